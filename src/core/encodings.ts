@@ -1,0 +1,173 @@
+/**
+ * Genome encodings: how a flat Float32Array becomes per-step actions on the 17 parts.
+ * Every gene value is normalised to [-1, 1]; `decode` scales it by the part's strength
+ * (see `partStrengths`), so operators never need to know the physical units.
+ *
+ * A genome is a sequence of genes; gene g drives physics steps [g*holdSteps, (g+1)*holdSteps).
+ * Each gene holds data for all 17 parts (thesis 3.1.1), laid out as an optional per-gene header
+ * followed by PART_COUNT blocks of `partSize` floats, so "mutate part of a gene" (thesis 3.1.2)
+ * is "re-draw one block".
+ */
+import { PART_COUNT, PARTS, partMass } from './model.ts';
+import type { Rng } from './rng.ts';
+import type { EncodingConfig, TaskConfig } from './task.ts';
+
+const G = 9.81;
+
+/** Per-step actions, in newtons and newton-metres, 3 floats per part for force and torque. */
+export interface ActionFrame {
+  /** Always applied (world frame). */
+  force: Float32Array;
+  /** Vertical push-off (N, upward), applied only while the part touches the ground. */
+  pushOff: Float32Array;
+  /** World-frame torque. */
+  torque: Float32Array;
+}
+
+export function createActionFrame(): ActionFrame {
+  return { force: new Float32Array(PART_COUNT * 3), pushOff: new Float32Array(PART_COUNT), torque: new Float32Array(PART_COUNT * 3) };
+}
+
+export interface Encoding {
+  readonly name: string;
+  readonly description: string;
+  /** Floats before the per-part blocks of a gene. */
+  readonly headerSize: number;
+  /** Floats per part in a gene. */
+  readonly partSize: number;
+  /** Whether decode writes forces or push-off (lets the simulator skip those calls). */
+  readonly usesForces: boolean;
+  /** Fills one whole gene (header and every part) with fresh random values. */
+  randomGene(rng: Rng, genome: Float32Array, gene: number): void;
+  /** Re-draws the block of one part in one gene (the thesis's partial mutation). */
+  randomPart(rng: Rng, genome: Float32Array, gene: number, part: number): void;
+  /** Writes the actions of gene `gene` into `out`. */
+  decode(genome: Float32Array, gene: number, strength: PartStrengths, out: ActionFrame): void;
+}
+
+export function geneSize(e: Encoding): number {
+  return e.headerSize + PART_COUNT * e.partSize;
+}
+
+/** Physics steps of an episode. */
+export function episodeSteps(task: TaskConfig): number {
+  return Math.round(task.episodeSeconds * task.stepHz);
+}
+
+export function geneCount(task: TaskConfig): number {
+  return Math.ceil(episodeSteps(task) / task.encoding.holdSteps);
+}
+
+export function genomeLength(task: TaskConfig): number {
+  return geneCount(task) * geneSize(getEncoding(task.encoding.name));
+}
+
+/**
+ * Maximum torque, force and push-off per part. A part may apply up to
+ * torqueScale * m * g * length newton-metres: enough to lift itself torqueScale times, so a hand
+ * cannot spin at absurd rates and a thigh can still swing the leg.
+ */
+export interface PartStrengths {
+  torque: Float32Array;
+  force: Float32Array;
+  pushOff: Float32Array;
+}
+
+export function partStrengths(enc: EncodingConfig): PartStrengths {
+  const torque = new Float32Array(PART_COUNT), force = new Float32Array(PART_COUNT), pushOff = new Float32Array(PART_COUNT);
+  for (let i = 0; i < PART_COUNT; i++) {
+    const w = partMass(i) * G;
+    torque[i] = enc.torqueScale * w * PARTS[i].length;
+    force[i] = enc.forceScale * w;
+    pushOff[i] = enc.pushOffScale * w;
+  }
+  return { torque, force, pushOff };
+}
+
+function fillUniform(rng: Rng, a: Float32Array, from: number, count: number): void {
+  for (let i = 0; i < count; i++) a[from + i] = rng.range(-1, 1);
+}
+
+/** Thesis representation 2: a torque vector per part per gene. */
+const torque: Encoding = {
+  name: 'torque',
+  description: 'one torque vector per part per gene (thesis representation 2)',
+  headerSize: 0,
+  partSize: 3,
+  usesForces: false,
+  randomGene(rng, genome, gene) {
+    fillUniform(rng, genome, gene * PART_COUNT * 3, PART_COUNT * 3);
+  },
+  randomPart(rng, genome, gene, part) {
+    fillUniform(rng, genome, (gene * PART_COUNT + part) * 3, 3);
+  },
+  decode(genome, gene, strength, out) {
+    const base = gene * PART_COUNT * 3;
+    const t = out.torque;
+    for (let i = 0; i < PART_COUNT; i++) {
+      const s = strength.torque[i];
+      const o = i * 3;
+      t[o] = genome[base + o] * s;
+      t[o + 1] = genome[base + o + 1] * s;
+      t[o + 2] = genome[base + o + 2] * s;
+    }
+  },
+};
+
+/**
+ * Thesis representation 1: per gene a torque axis shared by all parts (drawn per gene), and per
+ * part a horizontal force (x, z), a vertical push-off that acts only while the part touches the
+ * ground, and the torque magnitude about the gene's axis.
+ * Gene: [ax, ay, az, then per part: fx, fz, push, torque].
+ */
+const forceTorque: Encoding = {
+  name: 'force-torque',
+  description: 'horizontal force, ground push-off and a torque about a per-gene axis (thesis representation 1)',
+  headerSize: 3,
+  partSize: 4,
+  usesForces: true,
+  randomGene(rng, genome, gene) {
+    fillUniform(rng, genome, gene * (3 + PART_COUNT * 4), 3 + PART_COUNT * 4);
+  },
+  randomPart(rng, genome, gene, part) {
+    fillUniform(rng, genome, gene * (3 + PART_COUNT * 4) + 3 + part * 4, 4);
+  },
+  decode(genome, gene, strength, out) {
+    const base = gene * (3 + PART_COUNT * 4);
+    let ax = genome[base], ay = genome[base + 1], az = genome[base + 2];
+    const n = Math.sqrt(ax * ax + ay * ay + az * az);
+    // A near-zero axis means "no torque this gene" rather than a division blow-up.
+    if (n < 1e-6) ax = ay = az = 0;
+    else { ax /= n; ay /= n; az /= n; }
+    for (let i = 0; i < PART_COUNT; i++) {
+      const b = base + 3 + i * 4, o = i * 3;
+      out.force[o] = genome[b] * strength.force[i];
+      out.force[o + 1] = 0;
+      out.force[o + 2] = genome[b + 1] * strength.force[i];
+      // Push-off only upward: a negative gene value means "do not push".
+      out.pushOff[i] = Math.max(0, genome[b + 2]) * strength.pushOff[i];
+      const m = genome[b + 3] * strength.torque[i];
+      out.torque[o] = ax * m;
+      out.torque[o + 1] = ay * m;
+      out.torque[o + 2] = az * m;
+    }
+  },
+};
+
+export const ENCODINGS: Readonly<Record<string, Encoding>> = { torque, 'force-torque': forceTorque };
+export const ENCODING_NAMES = Object.keys(ENCODINGS) as readonly string[];
+
+export function getEncoding(name: string): Encoding {
+  const e = ENCODINGS[name];
+  if (!e) throw new Error(`unknown encoding "${name}" (known: ${ENCODING_NAMES.join(', ')})`);
+  return e;
+}
+
+/** A fresh random genome for a task (every gene drawn by randomGene). */
+export function randomGenome(task: TaskConfig, rng: Rng): Float32Array {
+  const enc = getEncoding(task.encoding.name);
+  const n = geneCount(task);
+  const g = new Float32Array(n * geneSize(enc));
+  for (let i = 0; i < n; i++) enc.randomGene(rng, g, i);
+  return g;
+}

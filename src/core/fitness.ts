@@ -1,0 +1,125 @@
+/**
+ * Fitness terms: pure functions from an episode trace to [0, 1]. The simulator records the
+ * trace (samples every `task.sampleSeconds`); the terms never touch the physics engine, so each
+ * can be tested on hand-made situations. A task's fitness is the weighted mean of its terms.
+ *
+ * Only + - * / sqrt min max abs on this path: they are exact in every JS engine.
+ */
+import { STANDING_HEAD_Y, PARTS, PART } from './model.ts';
+import type { TaskConfig, TermConfig } from './task.ts';
+
+export type V3 = readonly [number, number, number];
+
+/** The state the terms look at, at one moment of an episode. */
+export interface Sample {
+  /** Physics step after which it was taken (0 = before the first step). */
+  step: number;
+  pelvis: V3;
+  head: V3;
+  footL: V3;
+  footR: V3;
+  /** Whether each foot touches the ground. */
+  contactL: boolean;
+  contactR: boolean;
+}
+
+export interface Trace {
+  /** The state before the first step. */
+  initial: Sample;
+  /** Samples every task.sampleSeconds, in order; the last one is the final state. */
+  samples: Sample[];
+}
+
+export type TermName = TermConfig['term'];
+export type TermValues = Partial<Record<TermName, number>>;
+
+export const clamp01 = (x: number) => (x < 0 ? 0 : x > 1 ? 1 : x);
+
+function horizontalDistance(a: V3, x: number, z: number): number {
+  const dx = a[0] - x, dz = a[2] - z;
+  return Math.sqrt(dx * dx + dz * dz);
+}
+
+/** Thesis pathfinding: 1 - d(pelvis, target) / d(start, target), on the ground plane, clamped. */
+export function reach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean'): number {
+  const d0 = horizontalDistance(trace.initial.pelvis, task.target.x, task.target.z);
+  if (!(d0 > 0)) return 0;
+  const score = (s: Sample) => clamp01(1 - horizontalDistance(s.pelvis, task.target.x, task.target.z) / d0);
+  const samples = trace.samples;
+  if (samples.length === 0) return 0;
+  if (mode === 'end') return score(samples[samples.length - 1]);
+  // Mean of the samples every 0.5 s (thesis 4.4).
+  const every = Math.round(0.5 * task.stepHz);
+  let sum = 0, n = 0;
+  for (const s of samples) if (s.step % every === 0) { sum += score(s); n++; }
+  return n === 0 ? score(samples[samples.length - 1]) : sum / n;
+}
+
+/** Thesis walking v1: mean over samples of head height / standing head height, clamped. */
+export function headHeight(trace: Trace): number {
+  const s = trace.samples;
+  if (s.length === 0) return 0;
+  let sum = 0;
+  for (const x of s) sum += clamp01(x.head[1] / STANDING_HEAD_Y);
+  return sum / s.length;
+}
+
+/** Height of a foot's centre when it stands flat on the ground. */
+const FOOT_REST_Y = PARTS[PART.footL].center[1];
+/** How far above rest a foot may be before "feet near the ground" scores 0. */
+const FOOT_LIFT_RANGE = 0.4;
+/** Horizontal head-to-feet offset at which "aligned" scores 0. */
+const ALIGN_RANGE = 0.5;
+
+/**
+ * One sample of the thesis's refined walking function (4.4), the mean of three parts:
+ * - feet near the ground: 1 when both feet rest on it, 0 when they are FOOT_LIFT_RANGE above;
+ * - head height, counted only while at least one foot touches the ground;
+ * - head above the feet: 1 when the head is straight above the feet's midpoint.
+ * A sample scores 0 when either foot is above the head (the thesis's jump-and-flip exploit).
+ */
+export function thesisWalkSample(s: Sample): number {
+  if (s.footL[1] > s.head[1] || s.footR[1] > s.head[1]) return 0;
+  const lift = (Math.max(0, s.footL[1] - FOOT_REST_Y) + Math.max(0, s.footR[1] - FOOT_REST_Y)) / 2;
+  const feet = clamp01(1 - lift / FOOT_LIFT_RANGE);
+  const head = s.contactL || s.contactR ? clamp01(s.head[1] / STANDING_HEAD_Y) : 0;
+  const mx = (s.footL[0] + s.footR[0]) / 2, mz = (s.footL[2] + s.footR[2]) / 2;
+  const align = clamp01(1 - horizontalDistance(s.head, mx, mz) / ALIGN_RANGE);
+  return (feet + head + align) / 3;
+}
+
+export function thesisWalk(trace: Trace): number {
+  const s = trace.samples;
+  if (s.length === 0) return 0;
+  let sum = 0;
+  for (const x of s) sum += thesisWalkSample(x);
+  return sum / s.length;
+}
+
+export function termValue(term: TermConfig, trace: Trace, task: TaskConfig): number {
+  switch (term.term) {
+    case 'reach': return reach(trace, task, term.mode);
+    case 'headHeight': return headHeight(trace);
+    case 'thesisWalk': return thesisWalk(trace);
+  }
+}
+
+/** Every term of the task and their weighted mean. */
+export function scoreTrace(trace: Trace, task: TaskConfig): { fitness: number; terms: TermValues } {
+  const terms: TermValues = {};
+  let sum = 0, wsum = 0;
+  for (const t of task.fitness.terms) {
+    const v = termValue(t, trace, task);
+    terms[t.term] = v;
+    sum += t.weight * v;
+    wsum += t.weight;
+  }
+  return { fitness: wsum > 0 ? sum / wsum : 0, terms };
+}
+
+export const TERM_NAMES: readonly TermName[] = ['reach', 'headHeight', 'thesisWalk'];
+export const TERM_DESCRIPTIONS: Readonly<Record<TermName, string>> = {
+  reach: 'pelvis distance to the target zone, relative to the start (thesis pathfinding)',
+  headHeight: 'mean head height relative to standing (thesis walking v1)',
+  thesisWalk: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)',
+};

@@ -1,0 +1,131 @@
+/**
+ * The task config: everything that shapes a candidate's result besides its genome (scene,
+ * physics, episode, encoding, fitness). A fitness is a pure function of
+ * (genome, task config, engine build, app version); nothing else may influence it.
+ *
+ * `resolveTask(partial)` = defaults + preset + overrides, validated. Every invariant is checked
+ * there once, so the rest of the code can trust a TaskConfig.
+ */
+import { z } from 'zod';
+import { formatIssues } from './validate.ts';
+
+const finite = () => z.number().refine(Number.isFinite, 'must be a finite number');
+
+export const TermSchema = z.discriminatedUnion('term', [
+  z.object({
+    term: z.literal('reach'),
+    weight: finite().min(0),
+    /** 'end': distance at the end of the episode; 'mean': mean of samples every 0.5 s. */
+    mode: z.enum(['end', 'mean']).default('end'),
+  }).strict(),
+  z.object({ term: z.literal('headHeight'), weight: finite().min(0) }).strict(),
+  z.object({ term: z.literal('thesisWalk'), weight: finite().min(0) }).strict(),
+]);
+export type TermConfig = z.infer<typeof TermSchema>;
+
+export const EncodingSchema = z.object({
+  name: z.enum(['torque', 'force-torque']),
+  /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
+  holdSteps: z.number().int().min(1).max(600),
+  /** Torque limit per part = torqueScale * mass * g * length. */
+  torqueScale: finite().min(0).max(100),
+  /** force-torque only: horizontal force limit per part = forceScale * mass * g. */
+  forceScale: finite().min(0).max(100),
+  /** force-torque only: push-off limit per part = pushOffScale * mass * g. */
+  pushOffScale: finite().min(0).max(100),
+}).strict();
+export type EncodingConfig = z.infer<typeof EncodingSchema>;
+
+const xz = z.object({ x: finite(), z: finite() }).strict();
+
+export const TaskSchema = z.object({
+  /** Preset this task came from (informational; the fields below are what counts). */
+  preset: z.string().max(64),
+  episodeSeconds: finite().min(0.25).max(120),
+  stepHz: z.number().int().min(30).max(480),
+  solverIterations: z.number().int().min(1).max(64),
+  gravity: finite().min(-100).max(0),
+  groundFriction: finite().min(0).max(10),
+  /** Where the pelvis starts (the start zone's centre), on the ground plane. */
+  start: xz,
+  /** The target zone's centre and radius. */
+  target: z.object({ x: finite(), z: finite(), radius: finite().min(0.05).max(100) }).strict(),
+  /** A part farther than this from the start (or below -1 m) ends the episode as a failure. */
+  arenaRadius: finite().min(2).max(10000),
+  /** Seconds between fitness samples (thesis: 0.25 s for walking). */
+  sampleSeconds: finite().min(1 / 480).max(10),
+  encoding: EncodingSchema,
+  fitness: z.object({ terms: z.array(TermSchema).min(1).max(16) }).strict(),
+}).strict().superRefine((t, ctx) => {
+  const steps = t.episodeSeconds * t.stepHz;
+  if (Math.abs(steps - Math.round(steps)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['episodeSeconds'], message: `episodeSeconds * stepHz must be a whole number of steps (got ${steps})` });
+  const ss = t.sampleSeconds * t.stepHz;
+  if (Math.abs(ss - Math.round(ss)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})` });
+  if (t.fitness.terms.every((x) => x.weight === 0)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
+  const dx = t.target.x - t.start.x, dz = t.target.z - t.start.z;
+  if (t.fitness.terms.some((x) => x.term === 'reach') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: 'the reach term needs the target at least 0.1 m from the start' });
+});
+export type TaskConfig = z.infer<typeof TaskSchema>;
+
+export function defaultTask(): TaskConfig {
+  return {
+    preset: 'reach',
+    episodeSeconds: 10,
+    stepHz: 60,
+    solverIterations: 8,
+    gravity: -9.81,
+    groundFriction: 0.9,
+    start: { x: 0, z: 0 },
+    target: { x: 4, z: 0, radius: 0.5 },
+    arenaRadius: 100,
+    sampleSeconds: 0.25,
+    encoding: { name: 'torque', holdSteps: 1, torqueScale: 1.5, forceScale: 0.5, pushOffScale: 1 },
+    fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] },
+  };
+}
+
+/** Named presets: overrides applied on top of the defaults. */
+export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
+  reach: { preset: 'reach', fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] } },
+  stand: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
+  'walk-thesis': { preset: 'walk-thesis', fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] } },
+};
+export const PRESET_NAMES = Object.keys(TASK_PRESETS);
+
+export type DeepPartial<T> = T extends readonly (infer U)[] ? U[] : T extends object ? { [K in keyof T]?: DeepPartial<T[K]> } : T;
+
+/** Merges plain objects; arrays and scalars in `over` replace those in `base`. */
+export function deepMerge<T>(base: T, over: unknown): T {
+  if (over === undefined) return base;
+  if (!isPlainObject(base) || !isPlainObject(over)) return over as T;
+  const out: Record<string, unknown> = { ...base };
+  for (const [k, v] of Object.entries(over)) out[k] = k in out ? deepMerge(out[k], v) : v;
+  return out as T;
+}
+
+function isPlainObject(x: unknown): x is Record<string, unknown> {
+  return typeof x === 'object' && x !== null && !Array.isArray(x);
+}
+
+export class ConfigError extends Error {
+  override name = 'ConfigError';
+}
+
+/**
+ * Defaults, then the named preset (`overrides.preset`, default "reach"), then the overrides;
+ * validated. Throws ConfigError naming each bad field, e.g. `task.encoding.holdSteps: ...`.
+ */
+export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig {
+  const presetName = isPlainObject(overrides) && typeof overrides.preset === 'string' ? overrides.preset : 'reach';
+  const preset = TASK_PRESETS[presetName];
+  if (!preset) throw new ConfigError(`${where}.preset: unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})`);
+  const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
+  return parseTask(merged, where);
+}
+
+/** Validates a complete task config (as stored in a run file). */
+export function parseTask(x: unknown, where = 'task'): TaskConfig {
+  const r = TaskSchema.safeParse(x);
+  if (!r.success) throw new ConfigError(formatIssues(r.error.issues, where));
+  return r.data;
+}

@@ -1,0 +1,156 @@
+/**
+ * evaluate(genome, task): one episode in a fresh world, returning the fitness, its terms, a hash
+ * of the trajectory and flags. A pure function of (genome, task, engine build, app version):
+ * no clocks, no Math.random, fixed creation order, fresh world, fixed step.
+ */
+import { createActionFrame, episodeSteps, geneCount, genomeLength, getEncoding, partStrengths } from '../core/encodings.ts';
+import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
+import { Hasher } from '../core/hash.ts';
+import { PART, PART_COUNT } from '../core/model.ts';
+import type { TaskConfig } from '../core/task.ts';
+import { buildWorld, touchesGround, type RagdollWorld } from './world.ts';
+
+export interface EvalFlags {
+  /** A body's position or rotation became NaN or infinite. */
+  nonFinite: boolean;
+  /** A body left the arena (farther than arenaRadius from the start, or fell below the ground). */
+  outOfArena: boolean;
+}
+
+export interface EvalResult {
+  /** Weighted mean of the task's terms, in [0, 1]; 0 when a flag is set. */
+  fitness: number;
+  terms: TermValues;
+  /** Physics steps simulated (fewer than the episode's when it ended early). */
+  steps: number;
+  /** 64-bit hash (hex) of every body's position and rotation at every sample. */
+  stateHash: string;
+  flags: EvalFlags;
+}
+
+export interface EvalOptions {
+  /** Record every body's pose after every step (and before the first). */
+  record?: boolean;
+}
+
+/** Floats per body per recorded frame: position xyz, rotation quaternion xyzw. */
+export const POSE_STRIDE = 7;
+export const FRAME_FLOATS = PART_COUNT * POSE_STRIDE;
+
+export interface EvalRecording extends EvalResult {
+  /** Frames of FRAME_FLOATS floats: frame 0 is the spawn pose, frame k the pose after step k. */
+  poses: Float32Array;
+}
+
+export function evaluate(genome: Float32Array, task: TaskConfig, opts: { record: true }): EvalRecording;
+export function evaluate(genome: Float32Array, task: TaskConfig, opts?: EvalOptions): EvalResult;
+export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptions = {}): EvalResult | EvalRecording {
+  const expected = genomeLength(task);
+  if (genome.length !== expected) {
+    throw new RangeError(`genome has ${genome.length} floats; encoding "${task.encoding.name}" with this task needs ${expected}`);
+  }
+  const rw = buildWorld(task);
+  try {
+    return run(rw, genome, task, opts);
+  } finally {
+    rw.world.free();
+  }
+}
+
+function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: EvalOptions): EvalResult | EvalRecording {
+  const enc = getEncoding(task.encoding.name);
+  const strength = partStrengths(task.encoding);
+  const frame = createActionFrame();
+  const steps = episodeSteps(task);
+  const hold = task.encoding.holdSteps;
+  const genes = geneCount(task);
+  const dt = 1 / task.stepHz;
+  const sampleEvery = Math.round(task.sampleSeconds * task.stepHz);
+  const { bodies, colliders } = rw;
+  const hasher = new Hasher();
+  const flags: EvalFlags = { nonFinite: false, outOfArena: false };
+  const poses = opts.record ? new Float32Array((steps + 1) * FRAME_FLOATS) : null;
+  // One scratch vector for every impulse call: the wrapper copies it into WASM memory.
+  const v = { x: 0, y: 0, z: 0 };
+
+  const samples: Sample[] = [];
+  const initial = sample(rw, 0);
+  if (poses) writePose(rw, poses, 0);
+
+  let gene = -1;
+  let done = 0;
+  for (let s = 0; s < steps; s++) {
+    const g = Math.min(genes - 1, Math.floor(s / hold));
+    if (g !== gene) { enc.decode(genome, g, strength, frame); gene = g; }
+    for (let i = 0; i < PART_COUNT; i++) {
+      const o = i * 3;
+      const b = bodies[i];
+      // Impulses (force * dt) rather than addForce: they act for this step only, no reset calls.
+      v.x = frame.torque[o] * dt; v.y = frame.torque[o + 1] * dt; v.z = frame.torque[o + 2] * dt;
+      b.applyTorqueImpulse(v, true);
+      if (enc.usesForces) {
+        const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
+        v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
+        b.applyImpulse(v, true);
+      }
+    }
+    rw.world.step();
+    done = s + 1;
+    if (poses) writePose(rw, poses, done);
+    if (done % sampleEvery === 0 || done === steps) {
+      if (!checkAndHash(rw, task, hasher, flags)) break;
+      samples.push(sample(rw, done));
+    }
+  }
+
+  const failed = flags.nonFinite || flags.outOfArena;
+  const trace: Trace = { initial, samples };
+  const scored = failed ? { fitness: 0, terms: zeroTerms(task) } : scoreTrace(trace, task);
+  const result: EvalResult = { fitness: scored.fitness, terms: scored.terms, steps: done, stateHash: hasher.word(done).hex(), flags };
+  if (poses) return { ...result, poses: done === steps ? poses : poses.slice(0, (done + 1) * FRAME_FLOATS) };
+  return result;
+}
+
+function zeroTerms(task: TaskConfig): TermValues {
+  const t: TermValues = {};
+  for (const x of task.fitness.terms) t[x.term] = 0;
+  return t;
+}
+
+/** Folds every body's pose into the hash; false (with a flag set) if the state is unusable. */
+function checkAndHash(rw: RagdollWorld, task: TaskConfig, h: Hasher, flags: EvalFlags): boolean {
+  const r2 = task.arenaRadius * task.arenaRadius;
+  for (const b of rw.bodies) {
+    const p = b.translation(), q = b.rotation();
+    h.f32bits(p.x).f32bits(p.y).f32bits(p.z).f32bits(q.x).f32bits(q.y).f32bits(q.z).f32bits(q.w);
+    if (!Number.isFinite(p.x + p.y + p.z + q.x + q.y + q.z + q.w)) { flags.nonFinite = true; return false; }
+    const dx = p.x - task.start.x, dz = p.z - task.start.z;
+    if (dx * dx + dz * dz > r2 || p.y < -1 || p.y > task.arenaRadius) { flags.outOfArena = true; return false; }
+  }
+  return true;
+}
+
+function sample(rw: RagdollWorld, step: number): Sample {
+  const at = (i: number): [number, number, number] => {
+    const p = rw.bodies[i].translation();
+    return [p.x, p.y, p.z];
+  };
+  return {
+    step,
+    pelvis: at(PART.pelvis),
+    head: at(PART.head),
+    footL: at(PART.footL),
+    footR: at(PART.footR),
+    contactL: touchesGround(rw, rw.colliders[PART.footL]),
+    contactR: touchesGround(rw, rw.colliders[PART.footR]),
+  };
+}
+
+function writePose(rw: RagdollWorld, out: Float32Array, frame: number): void {
+  let o = frame * FRAME_FLOATS;
+  for (const b of rw.bodies) {
+    const p = b.translation(), q = b.rotation();
+    out[o++] = p.x; out[o++] = p.y; out[o++] = p.z;
+    out[o++] = q.x; out[o++] = q.y; out[o++] = q.z; out[o++] = q.w;
+  }
+}

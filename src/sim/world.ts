@@ -1,0 +1,90 @@
+/**
+ * Builds a Rapier world for one episode from the model data and the task config.
+ * Creation order (ground, then parts in model order, then joints in model order) is fixed:
+ * it decides handle numbers and solver order, and so the result bit for bit.
+ */
+import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
+import { JOINTS, PARTS, partMass, type Shape } from '../core/model.ts';
+import type { TaskConfig } from '../core/task.ts';
+import { RAPIER } from './rapier.ts';
+
+type World = RAPIER_T.World;
+type RigidBody = RAPIER_T.RigidBody;
+type Collider = RAPIER_T.Collider;
+
+/** Spawn height above the ground: the soles start just clear of it, never inside. */
+export const SPAWN_LIFT = 0.002;
+/** Joint friction stand-in: mild angular damping keeps limbs from spinning forever. */
+const ANGULAR_DAMPING = 0.3;
+
+export interface RagdollWorld {
+  world: World;
+  ground: Collider;
+  bodies: RigidBody[];
+  colliders: Collider[];
+}
+
+function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
+  switch (shape.kind) {
+    case 'box': return RAPIER.ColliderDesc.cuboid(shape.hx, shape.hy, shape.hz);
+    case 'capsule': return RAPIER.ColliderDesc.capsule(shape.halfHeight, shape.radius);
+    case 'ball': return RAPIER.ColliderDesc.ball(shape.radius);
+  }
+}
+
+export function buildWorld(task: TaskConfig): RagdollWorld {
+  const world = new RAPIER.World({ x: 0, y: task.gravity, z: 0 });
+  world.timestep = 1 / task.stepHz;
+  world.integrationParameters.numSolverIterations = task.solverIterations;
+
+  const groundBody = world.createRigidBody(RAPIER.RigidBodyDesc.fixed().setTranslation(task.start.x, -0.5, task.start.z));
+  const half = task.arenaRadius + 10;
+  const ground = world.createCollider(RAPIER.ColliderDesc.cuboid(half, 0.5, half).setFriction(task.groundFriction).setRestitution(0), groundBody);
+
+  const bodies: RigidBody[] = [];
+  const colliders: Collider[] = [];
+  for (let i = 0; i < PARTS.length; i++) {
+    const p = PARTS[i];
+    const body = world.createRigidBody(
+      RAPIER.RigidBodyDesc.dynamic()
+        .setTranslation(p.center[0] + task.start.x, p.center[1] + SPAWN_LIFT, p.center[2] + task.start.z)
+        .setAngularDamping(ANGULAR_DAMPING)
+        .setCanSleep(false),
+    );
+    // Same friction on parts and ground: the default "average" combine rule then gives groundFriction.
+    const c = world.createCollider(colliderDesc(p.shape).setMass(partMass(i)).setFriction(task.groundFriction).setRestitution(0), body);
+    bodies.push(body);
+    colliders.push(c);
+  }
+
+  for (const j of JOINTS) {
+    const a = PARTS[j.parent].center, b = PARTS[j.child].center;
+    const a1 = { x: j.anchor[0] - a[0], y: j.anchor[1] - a[1], z: j.anchor[2] - a[2] };
+    const a2 = { x: j.anchor[0] - b[0], y: j.anchor[1] - b[1], z: j.anchor[2] - b[2] };
+    if (j.kind === 'hinge') {
+      const data = RAPIER.JointData.revolute(a1, a2, { x: j.axis[0], y: j.axis[1], z: j.axis[2] });
+      const joint = world.createImpulseJoint(data, bodies[j.parent], bodies[j.child], true) as RAPIER_T.RevoluteImpulseJoint;
+      joint.setContactsEnabled(false);
+      joint.setLimits(j.limits[0], j.limits[1]);
+    } else {
+      const data = RAPIER.JointData.spherical(a1, a2);
+      const joint = world.createImpulseJoint(data, bodies[j.parent], bodies[j.child], true);
+      joint.setContactsEnabled(false);
+      // The JS wrapper of a spherical joint has no limit methods; the raw joint set does, per axis.
+      const raw = world.impulseJoints.raw;
+      raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngX as number, j.limits.x[0], j.limits.x[1]);
+      raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngY as number, j.limits.y[0], j.limits.y[1]);
+      raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngZ as number, j.limits.z[0], j.limits.z[1]);
+    }
+  }
+  return { world, ground, bodies, colliders };
+}
+
+/** Whether a collider touches the ground (an active contact within 1 cm). */
+export function touchesGround(rw: RagdollWorld, c: Collider): boolean {
+  let touching = false;
+  rw.world.contactPair(rw.ground, c, (m) => {
+    for (let i = 0; i < m.numContacts(); i++) if (m.contactDist(i) <= 0.01) { touching = true; return; }
+  });
+  return touching;
+}
