@@ -63,9 +63,9 @@ export function genomeLength(task: TaskConfig): number {
 }
 
 /**
- * Maximum torque, force and push-off per part. A part may apply up to
- * torqueScale * m * g * length newton-metres: enough to lift itself torqueScale times, so a hand
- * cannot spin at absurd rates and a thigh can still swing the leg.
+ * Maximum torque, force and push-off per part. Torque: torqueScale times the part's joint
+ * strength (`Part.maxTorque`, adult peak values), so a hand cannot spin at absurd rates and a
+ * knee can still carry the body. Forces: a multiple of the part's weight.
  */
 export interface PartStrengths {
   torque: Float32Array;

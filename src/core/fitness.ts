@@ -68,14 +68,19 @@ export function headHeight(trace: Trace): number {
 const FOOT_REST_Y = PARTS[PART.footL].center[1];
 /** How far above rest a foot may be before "feet near the ground" scores 0. */
 const FOOT_LIFT_RANGE = 0.4;
-/** Horizontal head-to-feet offset at which "aligned" scores 0. */
-const ALIGN_RANGE = 0.5;
+/**
+ * Head-to-feet horizontal offset: within ALIGN_SLACK counts as aligned (standing upright the head
+ * is ~7 cm behind the feet's centres, which sit forward of the ankles), ALIGN_SLACK + ALIGN_RANGE
+ * scores 0.
+ */
+const ALIGN_SLACK = 0.1;
+const ALIGN_RANGE = 0.4;
 
 /**
  * One sample of the thesis's refined walking function (4.4), the mean of three parts:
  * - feet near the ground: 1 when both feet rest on it, 0 when they are FOOT_LIFT_RANGE above;
  * - head height, counted only while at least one foot touches the ground;
- * - head above the feet: 1 when the head is straight above the feet's midpoint.
+ * - head above the feet: 1 when the head is (nearly) straight above the feet's midpoint.
  * A sample scores 0 when either foot is above the head (the thesis's jump-and-flip exploit).
  */
 export function thesisWalkSample(s: Sample): number {
@@ -84,7 +89,7 @@ export function thesisWalkSample(s: Sample): number {
   const feet = clamp01(1 - lift / FOOT_LIFT_RANGE);
   const head = s.contactL || s.contactR ? clamp01(s.head[1] / STANDING_HEAD_Y) : 0;
   const mx = (s.footL[0] + s.footR[0]) / 2, mz = (s.footL[2] + s.footR[2]) / 2;
-  const align = clamp01(1 - horizontalDistance(s.head, mx, mz) / ALIGN_RANGE);
+  const align = clamp01(1 - Math.max(0, horizontalDistance(s.head, mx, mz) - ALIGN_SLACK) / ALIGN_RANGE);
   return (feet + head + align) / 3;
 }
 

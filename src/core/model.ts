@@ -35,8 +35,14 @@ export interface Part {
   shape: Shape;
   /** Centre of the part in the standing pose (world, metres). */
   center: readonly [number, number, number];
-  /** Characteristic length (m), used to scale the torque a genome may apply. */
+  /** Characteristic length (m). */
   length: number;
+  /**
+   * Peak torque (N·m) of the joint that connects this part to its parent: adult isometric
+   * strength, rounded (hip and knee extensors ~180, ankle plantar flexors ~120, lumbar spine
+   * ~150, shoulder ~70, elbow ~60, wrist ~12, neck ~40). The root has no joint: 0.
+   */
+  maxTorque: number;
 }
 
 /**
@@ -55,8 +61,8 @@ export type Joint =
 const L = 0.09; // half the distance between the hips (z)
 const S = 0.205; // shoulder z
 
-function part(name: PartName, parent: number, massFraction: number, shape: Shape, center: [number, number, number], length: number): Part {
-  return { name, parent, massFraction, shape, center, length };
+function part(name: PartName, parent: number, massFraction: number, shape: Shape, center: [number, number, number], length: number, maxTorque: number): Part {
+  return { name, parent, massFraction, shape, center, length, maxTorque };
 }
 
 // Heights (y) of the joints in the standing pose.
@@ -64,23 +70,23 @@ const ANKLE = 0.085, KNEE = 0.51, HIP = 0.93, WAIST = 1.04, RIBS = 1.22, NECK = 
 const SHOULDER = 1.435, ELBOW = 1.145, WRIST = 0.885;
 
 export const PARTS: readonly Part[] = [
-  part('pelvis', -1, 0.1117, { kind: 'box', hx: 0.1, hy: 0.07, hz: 0.14 }, [0, 0.97, 0], 0.14),
-  part('abdomen', 0, 0.1633, { kind: 'box', hx: 0.1, hy: 0.085, hz: 0.135 }, [0, 1.13, 0], 0.18),
-  part('chest', 1, 0.1596, { kind: 'box', hx: 0.11, hy: 0.125, hz: 0.15 }, [0, 1.35, 0], 0.26),
-  part('neck', 2, 0.01, { kind: 'capsule', halfHeight: 0.02, radius: 0.045 }, [0, (NECK + SKULL) / 2, 0], 0.085),
-  part('head', 3, 0.0594, { kind: 'ball', radius: 0.095 }, [0, STATURE - 0.095, 0], 0.19),
-  part('upperArmL', 2, 0.0271, { kind: 'capsule', halfHeight: 0.1, radius: 0.045 }, [0, (SHOULDER + ELBOW) / 2, -S], 0.29),
-  part('forearmL', 5, 0.0162, { kind: 'capsule', halfHeight: 0.095, radius: 0.038 }, [0, (ELBOW + WRIST) / 2, -S], 0.26),
-  part('handL', 6, 0.0061, { kind: 'box', hx: 0.045, hy: 0.085, hz: 0.02 }, [0, WRIST - 0.09, -S], 0.18),
-  part('upperArmR', 2, 0.0271, { kind: 'capsule', halfHeight: 0.1, radius: 0.045 }, [0, (SHOULDER + ELBOW) / 2, S], 0.29),
-  part('forearmR', 8, 0.0162, { kind: 'capsule', halfHeight: 0.095, radius: 0.038 }, [0, (ELBOW + WRIST) / 2, S], 0.26),
-  part('handR', 9, 0.0061, { kind: 'box', hx: 0.045, hy: 0.085, hz: 0.02 }, [0, WRIST - 0.09, S], 0.18),
-  part('thighL', 0, 0.1416, { kind: 'capsule', halfHeight: 0.14, radius: 0.068 }, [0, (HIP + KNEE) / 2, -L], 0.42),
-  part('shinL', 11, 0.0433, { kind: 'capsule', halfHeight: 0.16, radius: 0.05 }, [0, (KNEE + ANKLE) / 2, -L], 0.425),
-  part('footL', 12, 0.0137, { kind: 'box', hx: 0.13, hy: 0.0425, hz: 0.05 }, [0.07, 0.0425, -L], 0.26),
-  part('thighR', 0, 0.1416, { kind: 'capsule', halfHeight: 0.14, radius: 0.068 }, [0, (HIP + KNEE) / 2, L], 0.42),
-  part('shinR', 14, 0.0433, { kind: 'capsule', halfHeight: 0.16, radius: 0.05 }, [0, (KNEE + ANKLE) / 2, L], 0.425),
-  part('footR', 15, 0.0137, { kind: 'box', hx: 0.13, hy: 0.0425, hz: 0.05 }, [0.07, 0.0425, L], 0.26),
+  part('pelvis', -1, 0.1117, { kind: 'box', hx: 0.1, hy: 0.07, hz: 0.14 }, [0, 0.97, 0], 0.14, 0),
+  part('abdomen', 0, 0.1633, { kind: 'box', hx: 0.1, hy: 0.085, hz: 0.135 }, [0, 1.13, 0], 0.18, 150),
+  part('chest', 1, 0.1596, { kind: 'box', hx: 0.11, hy: 0.125, hz: 0.15 }, [0, 1.35, 0], 0.26, 120),
+  part('neck', 2, 0.01, { kind: 'capsule', halfHeight: 0.02, radius: 0.045 }, [0, (NECK + SKULL) / 2, 0], 0.085, 40),
+  part('head', 3, 0.0594, { kind: 'ball', radius: 0.095 }, [0, STATURE - 0.095, 0], 0.19, 25),
+  part('upperArmL', 2, 0.0271, { kind: 'capsule', halfHeight: 0.1, radius: 0.045 }, [0, (SHOULDER + ELBOW) / 2, -S], 0.29, 70),
+  part('forearmL', 5, 0.0162, { kind: 'capsule', halfHeight: 0.095, radius: 0.038 }, [0, (ELBOW + WRIST) / 2, -S], 0.26, 60),
+  part('handL', 6, 0.0061, { kind: 'box', hx: 0.045, hy: 0.085, hz: 0.02 }, [0, WRIST - 0.09, -S], 0.18, 12),
+  part('upperArmR', 2, 0.0271, { kind: 'capsule', halfHeight: 0.1, radius: 0.045 }, [0, (SHOULDER + ELBOW) / 2, S], 0.29, 70),
+  part('forearmR', 8, 0.0162, { kind: 'capsule', halfHeight: 0.095, radius: 0.038 }, [0, (ELBOW + WRIST) / 2, S], 0.26, 60),
+  part('handR', 9, 0.0061, { kind: 'box', hx: 0.045, hy: 0.085, hz: 0.02 }, [0, WRIST - 0.09, S], 0.18, 12),
+  part('thighL', 0, 0.1416, { kind: 'capsule', halfHeight: 0.14, radius: 0.068 }, [0, (HIP + KNEE) / 2, -L], 0.42, 180),
+  part('shinL', 11, 0.0433, { kind: 'capsule', halfHeight: 0.16, radius: 0.05 }, [0, (KNEE + ANKLE) / 2, -L], 0.425, 180),
+  part('footL', 12, 0.0137, { kind: 'box', hx: 0.13, hy: 0.0425, hz: 0.05 }, [0.07, 0.0425, -L], 0.26, 120),
+  part('thighR', 0, 0.1416, { kind: 'capsule', halfHeight: 0.14, radius: 0.068 }, [0, (HIP + KNEE) / 2, L], 0.42, 180),
+  part('shinR', 14, 0.0433, { kind: 'capsule', halfHeight: 0.16, radius: 0.05 }, [0, (KNEE + ANKLE) / 2, L], 0.425, 180),
+  part('footR', 15, 0.0137, { kind: 'box', hx: 0.13, hy: 0.0425, hz: 0.05 }, [0.07, 0.0425, L], 0.26, 120),
 ];
 
 export const PART_COUNT = PARTS.length; // 17
@@ -90,13 +96,14 @@ export const PART: Readonly<Record<PartName, number>> = Object.fromEntries(PARTS
 
 const SPINE = { x: [-0.35, 0.35], y: [-0.4, 0.4], z: [-0.3, 0.5] } as const;
 const NECK_LIM = { x: [-0.4, 0.4], y: [-0.6, 0.6], z: [-0.5, 0.6] } as const;
-// Shoulder: arms hang down; z swings the arm forward (+) and back (-), x raises it sideways.
-const SHOULDER_L = { x: [-1.6, 0.3], y: [-0.9, 0.9], z: [-0.8, 2.4] } as const;
-const SHOULDER_R = { x: [-0.3, 1.6], y: [-0.9, 0.9], z: [-0.8, 2.4] } as const;
+// Shoulder: arms hang down; z swings the arm forward (+) and back (-); x raises it sideways
+// (a positive rotation about +x lifts the left arm, at -z, outward; a negative one the right).
+const SHOULDER_L = { x: [-0.3, 1.6], y: [-0.9, 0.9], z: [-0.8, 2.4] } as const;
+const SHOULDER_R = { x: [-1.6, 0.3], y: [-0.9, 0.9], z: [-0.8, 2.4] } as const;
 const WRIST_LIM = { x: [-0.4, 0.4], y: [-0.5, 0.5], z: [-1.0, 1.0] } as const;
 // Hip: z flexes the thigh forward (+) up to 120 degrees, back (-) to 30 degrees.
-const HIP_L = { x: [-0.7, 0.3], y: [-0.5, 0.5], z: [-0.5, 2.1] } as const;
-const HIP_R = { x: [-0.3, 0.7], y: [-0.5, 0.5], z: [-0.5, 2.1] } as const;
+const HIP_L = { x: [-0.3, 0.7], y: [-0.5, 0.5], z: [-0.5, 2.1] } as const;
+const HIP_R = { x: [-0.7, 0.3], y: [-0.5, 0.5], z: [-0.5, 2.1] } as const;
 const ANKLE_LIM = { x: [-0.3, 0.3], y: [-0.3, 0.3], z: [-0.5, 0.8] } as const;
 const LATERAL = [0, 0, 1] as const;
 

@@ -27,7 +27,13 @@ export const EncodingSchema = z.object({
   name: z.enum(['torque', 'force-torque']),
   /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
   holdSteps: z.number().int().min(1).max(600),
-  /** Torque limit per part = torqueScale * mass * g * length. */
+  /**
+   * true: a part's torque acts across its joint (the parent receives the opposite torque), like a
+   * muscle; the ragdoll cannot spin itself in the air. false: torques act on each part alone, as
+   * in the thesis (Unity AddTorque).
+   */
+  torqueReaction: z.boolean(),
+  /** Torque limit per part = torqueScale * the part's joint strength (model.ts `maxTorque`). */
   torqueScale: finite().min(0).max(100),
   /** force-torque only: horizontal force limit per part = forceScale * mass * g. */
   forceScale: finite().min(0).max(100),
@@ -72,14 +78,14 @@ export function defaultTask(): TaskConfig {
     preset: 'reach',
     episodeSeconds: 10,
     stepHz: 60,
-    solverIterations: 8,
+    solverIterations: 12,
     gravity: -9.81,
     groundFriction: 0.9,
     start: { x: 0, z: 0 },
     target: { x: 4, z: 0, radius: 0.5 },
     arenaRadius: 100,
     sampleSeconds: 0.25,
-    encoding: { name: 'torque', holdSteps: 1, torqueScale: 1.5, forceScale: 0.5, pushOffScale: 1 },
+    encoding: { name: 'torque', holdSteps: 1, torqueReaction: true, torqueScale: 1, forceScale: 0.5, pushOffScale: 1 },
     fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] },
   };
 }

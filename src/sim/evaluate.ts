@@ -6,12 +6,16 @@
 import { createActionFrame, episodeSteps, geneCount, genomeLength, getEncoding, partStrengths } from '../core/encodings.ts';
 import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
 import { Hasher } from '../core/hash.ts';
-import { PART, PART_COUNT } from '../core/model.ts';
+import { PART, PART_COUNT, PARTS } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
-import { buildWorld, touchesGround, type RagdollWorld } from './world.ts';
+import { buildWorld, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
 
 export interface EvalFlags {
-  /** A body's position or rotation became NaN or infinite. */
+  /**
+   * A body's position or rotation became NaN or infinite, or the genome held a value that is
+   * not a finite number in [-1, 1] (the engine silently freezes on a NaN impulse, which would
+   * otherwise score a perfect "stand").
+   */
   nonFinite: boolean;
   /** A body left the arena (farther than arenaRadius from the start, or fell below the ground). */
   outOfArena: boolean;
@@ -49,6 +53,10 @@ export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptio
   if (genome.length !== expected) {
     throw new RangeError(`genome has ${genome.length} floats; encoding "${task.encoding.name}" with this task needs ${expected}`);
   }
+  if (!genomeInRange(genome)) {
+    const failed: EvalResult = { fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: true, outOfArena: false } };
+    return opts.record ? { ...failed, poses: spawnPose(task) } : failed;
+  }
   const rw = buildWorld(task);
   try {
     return run(rw, genome, task, opts);
@@ -73,20 +81,36 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   // One scratch vector for every impulse call: the wrapper copies it into WASM memory.
   const v = { x: 0, y: 0, z: 0 };
 
+  // Foot contacts cost a narrow-phase query each; only the walking term reads them.
+  const contacts = task.fitness.terms.some((t) => t.term === 'thesisWalk');
   const samples: Sample[] = [];
-  const initial = sample(rw, 0);
+  const initial = sample(rw, 0, contacts);
   if (poses) writePose(rw, poses, 0);
 
   let gene = -1;
+  let appliedGene = -1;
+  const net = new Float64Array(PART_COUNT * 3);
+  const reaction = task.encoding.torqueReaction;
   let done = 0;
   for (let s = 0; s < steps; s++) {
     const g = Math.min(genes - 1, Math.floor(s / hold));
     if (g !== gene) { enc.decode(genome, g, strength, frame); gene = g; }
+    if (g !== appliedGene) {
+      // Sum each part's own torque and, with reaction on, minus its children's: a torque that
+      // turns a part also turns its parent the other way, as a muscle across the joint would.
+      net.fill(0);
+      for (let i = 0; i < PART_COUNT; i++) {
+        const o = i * 3, p = PARTS[i].parent;
+        net[o] += frame.torque[o]; net[o + 1] += frame.torque[o + 1]; net[o + 2] += frame.torque[o + 2];
+        if (reaction && p >= 0) { net[p * 3] -= frame.torque[o]; net[p * 3 + 1] -= frame.torque[o + 1]; net[p * 3 + 2] -= frame.torque[o + 2]; }
+      }
+      appliedGene = g;
+    }
     for (let i = 0; i < PART_COUNT; i++) {
       const o = i * 3;
       const b = bodies[i];
-      // Impulses (force * dt) rather than addForce: they act for this step only, no reset calls.
-      v.x = frame.torque[o] * dt; v.y = frame.torque[o + 1] * dt; v.z = frame.torque[o + 2] * dt;
+      // Impulses (torque * dt) rather than addTorque: they act for this step only, no reset calls.
+      v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
       b.applyTorqueImpulse(v, true);
       if (enc.usesForces) {
         const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
@@ -99,7 +123,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
     if (poses) writePose(rw, poses, done);
     if (done % sampleEvery === 0 || done === steps) {
       if (!checkAndHash(rw, task, hasher, flags)) break;
-      samples.push(sample(rw, done));
+      samples.push(sample(rw, done, contacts));
     }
   }
 
@@ -109,6 +133,25 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const result: EvalResult = { fitness: scored.fitness, terms: scored.terms, steps: done, stateHash: hasher.word(done).hex(), flags };
   if (poses) return { ...result, poses: done === steps ? poses : poses.slice(0, (done + 1) * FRAME_FLOATS) };
   return result;
+}
+
+/** One frame: every part at its spawn position, unrotated (what buildWorld creates). */
+function spawnPose(task: TaskConfig): Float32Array {
+  const out = new Float32Array(FRAME_FLOATS);
+  for (let i = 0; i < PART_COUNT; i++) {
+    const c = PARTS[i].center, o = i * POSE_STRIDE;
+    out[o] = c[0] + task.start.x; out[o + 1] = c[1] + SPAWN_LIFT; out[o + 2] = c[2] + task.start.z; out[o + 6] = 1;
+  }
+  return out;
+}
+
+function genomeInRange(g: Float32Array): boolean {
+  for (let i = 0; i < g.length; i++) {
+    const x = g[i];
+    // Written so that NaN fails too.
+    if (!(x >= -1 && x <= 1)) return false;
+  }
+  return true;
 }
 
 function zeroTerms(task: TaskConfig): TermValues {
@@ -130,7 +173,7 @@ function checkAndHash(rw: RagdollWorld, task: TaskConfig, h: Hasher, flags: Eval
   return true;
 }
 
-function sample(rw: RagdollWorld, step: number): Sample {
+function sample(rw: RagdollWorld, step: number, contacts: boolean): Sample {
   const at = (i: number): [number, number, number] => {
     const p = rw.bodies[i].translation();
     return [p.x, p.y, p.z];
@@ -141,8 +184,8 @@ function sample(rw: RagdollWorld, step: number): Sample {
     head: at(PART.head),
     footL: at(PART.footL),
     footR: at(PART.footR),
-    contactL: touchesGround(rw, rw.colliders[PART.footL]),
-    contactR: touchesGround(rw, rw.colliders[PART.footR]),
+    contactL: contacts && touchesGround(rw, rw.colliders[PART.footL]),
+    contactR: contacts && touchesGround(rw, rw.colliders[PART.footR]),
   };
 }
 

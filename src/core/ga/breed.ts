@@ -1,0 +1,70 @@
+/**
+ * Making generations: the initial random population, and generation g+1 from generation g's
+ * genomes and recorded results. Only this file composes the operators, so the strategy and a
+ * rebuild from a run file cannot drift apart.
+ *
+ * Randomness comes from streams named per generation ("selection:5", "crossover:5",
+ * "mutation:5" for building generation 5), so what generation g draws never depends on how
+ * much earlier generations consumed.
+ */
+import { geneCount, geneSize, getEncoding, randomGenome } from '../encodings.ts';
+import { Hasher } from '../hash.ts';
+import { Rng } from '../rng.ts';
+import type { RunConfig } from './config.ts';
+import { crossover } from './crossover.ts';
+import { eliteIndices } from './elitism.ts';
+import { mutate } from './mutation.ts';
+import { makeSelector } from './selection.ts';
+import type { Candidate, CandidateResult } from './types.ts';
+
+export function initialPopulation(config: RunConfig, seed: number): Candidate[] {
+  const rng = Rng.from(seed, 'init');
+  const out: Candidate[] = [];
+  for (let i = 0; i < config.ga.population; i++) out.push({ genome: randomGenome(config.task, rng), elite: false, known: null });
+  return out;
+}
+
+/**
+ * Generation `next` from the previous generation's genomes and results (candidate order).
+ * Elites (best first, ties to the lower index) fill the first slots with their known result;
+ * the rest are bred in pairs: select two parents, cross them (with the crossover rate), mutate
+ * each child; an odd last slot drops the second child.
+ */
+export function breed(config: RunConfig, seed: number, next: number, prev: readonly Float32Array[], results: readonly CandidateResult[]): Candidate[] {
+  const { ga, task } = config;
+  if (prev.length !== ga.population || results.length !== ga.population) {
+    throw new RangeError(`breeding generation ${next}: expected ${ga.population} genomes and results, got ${prev.length} and ${results.length}`);
+  }
+  const enc = getEncoding(task.encoding.name);
+  const gs = geneSize(enc);
+  const expected = geneCount(task) * gs;
+  for (let i = 0; i < prev.length; i++) {
+    if (prev[i].length !== expected) throw new RangeError(`breeding generation ${next}: genome ${i} has ${prev[i].length} floats, the task needs ${expected}`);
+  }
+  const fitness = results.map((r) => r.fitness);
+  const out: Candidate[] = [];
+  for (const i of eliteIndices(fitness, ga.elitism)) out.push({ genome: prev[i].slice(), elite: true, known: results[i] });
+
+  const select = makeSelector(ga.selection, fitness);
+  const sRng = Rng.from(seed, `selection:${next}`);
+  const xRng = Rng.from(seed, `crossover:${next}`);
+  const mRng = Rng.from(seed, `mutation:${next}`);
+  while (out.length < ga.population) {
+    const a = select(sRng), b = select(sRng);
+    const [c1, c2] = crossover(prev[a], prev[b], ga.crossover, gs, xRng);
+    mutate(c1, ga.mutation, enc, gs, mRng);
+    out.push({ genome: c1, elite: false, known: null });
+    if (out.length < ga.population) {
+      mutate(c2, ga.mutation, enc, gs, mRng);
+      out.push({ genome: c2, elite: false, known: null });
+    }
+  }
+  return out;
+}
+
+/** Hash over every genome of a generation, in order, by float32 bit pattern. */
+export function hashGenomes(genomes: readonly Float32Array[]): string {
+  const h = new Hasher();
+  for (const g of genomes) h.floats(g);
+  return h.word(genomes.length).hex();
+}

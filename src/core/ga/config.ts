@@ -1,0 +1,153 @@
+/**
+ * GA parameters and the run config (task + GA). Same pattern as the task config: one full
+ * `defaultGaConfig()`, one `resolveRunConfig(overrides)` that merges and validates everything,
+ * so the strategy and operators can trust their inputs without re-checking.
+ */
+import { z } from 'zod';
+import { ConfigError, deepMerge, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
+import { formatIssues } from '../validate.ts';
+
+const finite = () => z.number().refine(Number.isFinite, 'must be a finite number');
+const rate = () => finite().min(0).max(1);
+
+export const SELECTION_KINDS = ['roulette', 'tournament', 'rank'] as const;
+export const CROSSOVER_KINDS = ['variable', 'one-point', 'two-point', 'uniform'] as const;
+export const MUTATION_KINDS = ['whole-gene', 'partial-gene', 'gaussian'] as const;
+
+export const GaSchema = z.object({
+  population: z.number().int().min(2).max(100_000),
+  generations: z.number().int().min(1).max(1_000_000),
+  elitism: z.number().int().min(0),
+  selection: z.object({
+    kind: z.enum(SELECTION_KINDS),
+    tournamentSize: z.number().int().min(1),
+  }).strict(),
+  crossover: z.object({
+    kind: z.enum(CROSSOVER_KINDS),
+    rate: rate(),
+  }).strict(),
+  mutation: z.object({
+    kind: z.enum(MUTATION_KINDS),
+    rate: rate(),
+    sigma: finite().min(0).max(2),
+  }).strict(),
+  stop: z.object({
+    targetFitness: finite().nullable(),
+    stagnation: z.number().int().min(1).nullable(),
+  }).strict(),
+}).strict().superRefine((ga, ctx) => {
+  if (ga.elitism >= ga.population) ctx.addIssue({ code: 'custom', path: ['elitism'], message: `must be less than population (${ga.population}): at least one candidate must be bred` });
+  if (ga.selection.tournamentSize > ga.population) ctx.addIssue({ code: 'custom', path: ['selection', 'tournamentSize'], message: `must be at most population (${ga.population})` });
+});
+
+export interface GaConfig {
+  /** Candidates per generation (int >= 2). */
+  population: number;
+  /** Maximum number of generations (int >= 1); the run stops after this many. */
+  generations: number;
+  /** The best x candidates are copied unchanged into the first x slots of the next generation (0 <= x < population). */
+  elitism: number;
+  selection: {
+    /** roulette: probability proportional to fitness (thesis 3.1.5); tournament: best of k random picks; rank: probability proportional to rank. */
+    kind: 'roulette' | 'tournament' | 'rank';
+    /** Picks per tournament (only used by 'tournament'; 1 <= k <= population). */
+    tournamentSize: number;
+  };
+  crossover: {
+    /** variable: a random number of cuts in [1, n-1] (thesis 3.1.3); one-point; two-point; uniform: every gene from either parent. Cuts fall between genes. */
+    kind: 'variable' | 'one-point' | 'two-point' | 'uniform';
+    /** Probability that a pair of parents is crossed over; otherwise the children are copies. */
+    rate: number;
+  };
+  mutation: {
+    /** whole-gene: redraw a gene; partial-gene: redraw one part's block of a gene (thesis 3.1.2); gaussian: add sigma * N(0,1) to every value of a gene. */
+    kind: 'whole-gene' | 'partial-gene' | 'gaussian';
+    /** Probability per gene that it mutates. */
+    rate: number;
+    /** Standard deviation of the gaussian perturbation (values are in [-1, 1]); only used by 'gaussian'. */
+    sigma: number;
+  };
+  stop: {
+    /** Stop as soon as a generation's best fitness is >= this (null: never). */
+    targetFitness: number | null;
+    /** Stop after this many generations without an improvement of the best fitness (null: never). */
+    stagnation: number | null;
+  };
+}
+
+export interface RunConfig {
+  task: TaskConfig;
+  ga: GaConfig;
+}
+
+/**
+ * Sized for the default headless run (reach task, 10 s torque episodes, ~0.12 s CPU each):
+ * 32 x 20 candidates minus 2 reused elites per generation is ~600 episodes, about 40 s on
+ * 2 cores, enough generations for the best fitness to climb visibly.
+ * Tournament selection (k = 3) keeps a steady selection pressure whatever the fitness scale
+ * (reach values cluster near 0 early on, where roulette barely discriminates); the thesis's
+ * crossover and partial mutation are the defaults. A partial-gene rate of 0.05 re-draws about
+ * 30 of the 600 genes' part blocks per child: small steps, so good motions are not destroyed.
+ */
+export function defaultGaConfig(): GaConfig {
+  return {
+    population: 32,
+    generations: 20,
+    elitism: 2,
+    selection: { kind: 'tournament', tournamentSize: 3 },
+    crossover: { kind: 'variable', rate: 0.8 },
+    mutation: { kind: 'partial-gene', rate: 0.05, sigma: 0.2 },
+    stop: { targetFitness: null, stagnation: null },
+  };
+}
+
+export const RunConfigSchema = z.object({ task: TaskSchema, ga: GaSchema }).strict();
+
+// Both schemas must produce exactly the interfaces above (a compile error otherwise).
+type Same<A, B> = [A] extends [B] ? ([B] extends [A] ? true : false) : false;
+const gaSchemaMatches: Same<z.infer<typeof GaSchema>, GaConfig> = true;
+void gaSchemaMatches;
+
+const OverridesSchema = z.object({ task: z.unknown().optional(), ga: z.unknown().optional() }).strict();
+
+/**
+ * Defaults + overrides, validated. `overrides.task` goes through resolveTask (so it may name
+ * a preset); `overrides.ga` is merged onto defaultGaConfig(). Every problem in both halves is
+ * reported at once, one line per field: "ga.population: Too small: expected number to be >=2".
+ */
+export function resolveRunConfig(overrides: unknown = {}): RunConfig {
+  const top = OverridesSchema.safeParse(overrides ?? {});
+  if (!top.success) {
+    const o = overrides as Record<string, unknown>;
+    const unknown = typeof o === 'object' && !Array.isArray(o) ? Object.keys(o).filter((k) => k !== 'task' && k !== 'ga') : [];
+    throw new ConfigError(unknown.length
+      ? unknown.map((k) => `${k}: unknown section (a run config has "task" and "ga")`).join('\n')
+      : `run config: expected an object with "task" and/or "ga", got ${Array.isArray(o) ? 'an array' : typeof o}`);
+  }
+  const errors: string[] = [];
+  let task: TaskConfig | null = null;
+  try {
+    task = resolveTask(top.data.task ?? {}, 'task');
+  } catch (e) {
+    if (!(e instanceof ConfigError)) throw e;
+    errors.push(e.message);
+  }
+  const ga = GaSchema.safeParse(deepMerge(defaultGaConfig(), top.data.ga));
+  if (!ga.success) errors.push(formatIssues(ga.error.issues, 'ga'));
+  if (errors.length || !task || !ga.success) throw new ConfigError(errors.join('\n'));
+  return { task, ga: ga.data };
+}
+
+/** Validates a complete run config (as stored in a run file); `where` prefixes the paths. */
+export function parseRunConfig(x: unknown, where = ''): RunConfig {
+  const r = RunConfigSchema.safeParse(x);
+  if (!r.success) throw new ConfigError(formatIssues(r.error.issues, where));
+  return r.data;
+}
+
+/** Validates a complete GA config on its own. */
+export function parseGaConfig(x: unknown, where = 'ga'): GaConfig {
+  const r = GaSchema.safeParse(x);
+  if (!r.success) throw new ConfigError(formatIssues(r.error.issues, where));
+  return r.data;
+}

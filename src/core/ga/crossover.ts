@@ -1,0 +1,81 @@
+/**
+ * Crossover at gene granularity: a cut always falls between two genes, so every gene of a
+ * child is a verbatim copy of the same gene of one parent (a gene is one step's actions for
+ * all 17 parts, thesis 3.1.1). Each kind produces a "swap mask" over genes; one copy routine
+ * applies any mask, which keeps the kinds comparable and easy to test.
+ */
+import type { Rng } from '../rng.ts';
+import type { GaConfig } from './config.ts';
+
+export type CrossoverKind = GaConfig['crossover']['kind'];
+
+/**
+ * `k` distinct cut positions out of 1..n-1, ascending (Knuth's selection sampling: one integer
+ * draw per position, exact in every engine). A cut at c separates genes c-1 and c.
+ */
+export function chooseCuts(n: number, k: number, rng: Rng): number[] {
+  const positions = n - 1;
+  if (k < 0 || k > positions) throw new RangeError(`cannot choose ${k} cuts among ${positions} positions`);
+  const cuts: number[] = [];
+  for (let c = 1; c <= positions && cuts.length < k; c++) {
+    const left = positions - c + 1;
+    if (rng.int(left) < k - cuts.length) cuts.push(c);
+  }
+  return cuts;
+}
+
+/** Cut positions for the cut-based kinds; [] when the genome has a single gene. */
+export function cutPoints(kind: Exclude<CrossoverKind, 'uniform'>, n: number, rng: Rng): number[] {
+  if (n < 2) return [];
+  switch (kind) {
+    case 'one-point': return chooseCuts(n, 1, rng);
+    case 'two-point': return chooseCuts(n, Math.min(2, n - 1), rng);
+    // Thesis 3.1.3: the number of cuts itself is random in [1, n-1].
+    case 'variable': return chooseCuts(n, 1 + rng.int(n - 1), rng);
+  }
+}
+
+/** mask[g] = 1: child 1 takes gene g from parent b (and child 2 from a); 0: the other way round. */
+export function swapMask(kind: CrossoverKind, n: number, rng: Rng): Uint8Array {
+  const mask = new Uint8Array(n);
+  if (kind === 'uniform') {
+    for (let g = 0; g < n; g++) mask[g] = rng.u32() >>> 31;
+    return mask;
+  }
+  const cuts = cutPoints(kind, n, rng);
+  let side = 0, next = 0;
+  for (let g = 0; g < n; g++) {
+    if (next < cuts.length && cuts[next] === g) { side ^= 1; next++; }
+    mask[g] = side;
+  }
+  return mask;
+}
+
+/** Two children from two parents and a gene mask; parents are not modified. */
+export function applyMask(a: Float32Array, b: Float32Array, mask: Uint8Array, geneSize: number): [Float32Array, Float32Array] {
+  if (a.length !== b.length) throw new RangeError(`parents differ in length (${a.length} vs ${b.length})`);
+  if (mask.length * geneSize !== a.length) throw new RangeError(`mask of ${mask.length} genes x ${geneSize} floats does not fit a genome of ${a.length}`);
+  const c1 = a.slice(), c2 = b.slice();
+  // Copy runs of swapped genes in one go.
+  for (let g = 0; g < mask.length;) {
+    if (!mask[g]) { g++; continue; }
+    let e = g;
+    while (e < mask.length && mask[e]) e++;
+    const s = g * geneSize, t = e * geneSize;
+    c1.set(b.subarray(s, t), s);
+    c2.set(a.subarray(s, t), s);
+    g = e;
+  }
+  return [c1, c2];
+}
+
+/**
+ * With probability `rate` the parents are crossed with a fresh mask; otherwise the children
+ * are plain copies. The rate draw always happens, so the stream's consumption depends only on
+ * the outcomes, never on the genome contents.
+ */
+export function crossover(a: Float32Array, b: Float32Array, cx: GaConfig['crossover'], geneSize: number, rng: Rng): [Float32Array, Float32Array] {
+  const n = a.length / geneSize;
+  if (!rng.chance(cx.rate)) return [a.slice(), b.slice()];
+  return applyMask(a, b, swapMask(cx.kind, n, rng), geneSize);
+}

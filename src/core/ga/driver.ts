@@ -1,0 +1,131 @@
+/**
+ * The evolution loop shared by the CLI and the browser: ask, simulate the non-elites, tell,
+ * record, repeat. The caller supplies the evaluator (a worker pool, or evaluate() in-process)
+ * and persists the run in onGeneration; the loop itself is pure and deterministic given the
+ * evaluator's results.
+ */
+import type { TaskConfig } from '../task.ts';
+import { mergeBest } from '../runfile/best.ts';
+import type { RunFile } from '../runfile/types.ts';
+import { Strategy } from './strategy.ts';
+import type { Candidate, CandidateResult, GenerationRecord } from './types.ts';
+
+export type EvaluateFn = (task: TaskConfig, genomes: Float32Array[], onResult?: (i: number, r: CandidateResult) => void) => Promise<CandidateResult[]>;
+
+/** The part of AbortSignal the loop uses (the pure core has no DOM types). */
+export interface AbortSignalLike {
+  readonly aborted: boolean;
+  readonly reason?: unknown;
+  addEventListener(type: 'abort', listener: () => void, options?: { once?: boolean }): void;
+  removeEventListener(type: 'abort', listener: () => void): void;
+}
+
+/** Rejection of an aborted run (name 'AbortError', as DOM and Node use). */
+export class AbortError extends Error {
+  override name = 'AbortError';
+  constructor(message = 'the run was aborted') {
+    super(message);
+  }
+}
+
+export interface Progress {
+  /** Generation being simulated. */
+  generation: number;
+  /** Episodes of this generation simulated so far (reused elites are not counted). */
+  done: number;
+  /** Episodes this generation needs (population minus reused elites). */
+  total: number;
+  /** Candidate index and result of the episode that just finished (absent on the first call of a generation). */
+  candidate?: number;
+  result?: CandidateResult;
+}
+
+export interface RunEvolutionOptions {
+  /** New or partially complete; continues after its last generation. Updated in place. */
+  run: RunFile;
+  /** Called with the non-elite genomes only (copies: the evaluator may transfer or keep them). */
+  evaluate: EvaluateFn;
+  /** After each generation is recorded in `run`; awaited before the next one starts. */
+  onGeneration?: (record: GenerationRecord, run: RunFile, candidates: Candidate[]) => void | Promise<void>;
+  onProgress?: (p: Progress) => void;
+  /** Abort between or within generations: rejects with an AbortError; the run keeps completed generations. */
+  signal?: AbortSignalLike;
+}
+
+function abortError(signal: AbortSignalLike): AbortError {
+  const r = signal.reason;
+  return new AbortError(r instanceof Error && r.message ? r.message : 'the run was aborted');
+}
+
+/** `p`, or an AbortError as soon as the signal fires (the evaluator is left to the caller to cancel). */
+function raceAbort<T>(p: Promise<T>, signal?: AbortSignalLike): Promise<T> {
+  if (!signal) return p;
+  return new Promise<T>((resolve, reject) => {
+    const onAbort = () => reject(abortError(signal));
+    if (signal.aborted) { onAbort(); p.catch(() => {}); return; }
+    signal.addEventListener('abort', onAbort, { once: true });
+    p.then(
+      (v) => { signal.removeEventListener('abort', onAbort); resolve(v); },
+      (e) => { signal.removeEventListener('abort', onAbort); reject(e); },
+    );
+  });
+}
+
+/**
+ * Runs (or continues) a run until a stop criterion is met. Results for elites come from their
+ * known values; everything else is simulated by `evaluate`. A generation is recorded only once
+ * all its results are in, so an abort or an evaluator failure never leaves half a generation in
+ * the run. On abort the run is marked 'stopped' (resumable) before the promise rejects.
+ */
+export async function runEvolution(opts: RunEvolutionOptions): Promise<RunFile> {
+  const { run, signal } = opts;
+  const strategy = run.generations.length ? Strategy.resume(run.config, run.seed, run.generations) : new Strategy(run.config, run.seed);
+  run.stopReason = strategy.stopReason();
+  run.status = run.stopReason ? 'complete' : 'running';
+  try {
+    while (!strategy.stopReason()) {
+      if (signal?.aborted) throw abortError(signal);
+      await step(strategy, opts);
+    }
+  } catch (e) {
+    const aborted = e instanceof Error && e.name === 'AbortError';
+    // 'stopped' = interrupted but resumable: every recorded generation is complete.
+    run.status = 'stopped';
+    run.stopReason = aborted ? 'aborted' : 'error';
+    throw aborted && !(e instanceof AbortError) ? new AbortError((e as Error).message) : e;
+  }
+  return run;
+}
+
+/** One generation: simulate, tell, record, report. */
+async function step(strategy: Strategy, opts: RunEvolutionOptions): Promise<void> {
+  const { run, evaluate, onGeneration, onProgress, signal } = opts;
+  const generation = strategy.generation;
+  const candidates = strategy.ask();
+  const todo: number[] = [];
+  candidates.forEach((c, i) => { if (c.known === null) todo.push(i); });
+  const total = todo.length;
+  let done = 0;
+  onProgress?.({ generation, done, total });
+  const onResult = (j: number, r: CandidateResult) => {
+    if (!(j >= 0 && j < total)) return;
+    done++;
+    onProgress?.({ generation, done, total, candidate: todo[j], result: r });
+  };
+  const genomes = todo.map((i) => candidates[i].genome.slice());
+  const simulated = await raceAbort(Promise.resolve().then(() => evaluate(strategy.config.task, genomes, onResult)), signal);
+  if (!Array.isArray(simulated) || simulated.length !== total) {
+    throw new Error(`generation ${generation}: the evaluator returned ${Array.isArray(simulated) ? simulated.length : typeof simulated} results for ${total} genomes`);
+  }
+  if (signal?.aborted) throw abortError(signal);
+  if (done < total) onProgress?.({ generation, done: total, total });
+
+  const results: CandidateResult[] = candidates.map((c) => c.known as CandidateResult);
+  todo.forEach((ci, j) => { results[ci] = simulated[j]; });
+  const record = strategy.tell(results);
+  run.generations.push(record);
+  run.best = mergeBest(run.best, record, candidates.map((c) => c.genome));
+  run.stopReason = strategy.stopReason();
+  run.status = run.stopReason ? 'complete' : 'running';
+  await onGeneration?.(record, run, candidates);
+}

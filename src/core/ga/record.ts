@@ -1,0 +1,84 @@
+/**
+ * Turning a generation's results into its GenerationRecord and back. The strategy derives the
+ * elites' known results from the record (not from the raw results), so a strategy resumed from
+ * a run file holds exactly the same state as one that never stopped.
+ */
+import type { TermValues } from '../fitness.ts';
+import type { TaskConfig } from '../task.ts';
+import { generationStats } from './stats.ts';
+import { FLAG_NON_FINITE, FLAG_OUT_OF_ARENA, type Candidate, type CandidateResult, type GenerationRecord } from './types.ts';
+
+/** Term names of a task, in config order, without duplicates. */
+export function termNames(task: TaskConfig): string[] {
+  return [...new Set(task.fitness.terms.map((t) => t.term))];
+}
+
+/** 0 for anything that is not a finite number; -0 becomes 0 so values compare equal after JSON. */
+function clean(x: unknown): number {
+  return typeof x === 'number' && Number.isFinite(x) ? x + 0 : 0;
+}
+
+/**
+ * Sanitises one result. A non-finite fitness (an evaluator bug or a blown-up simulation the
+ * evaluator did not catch) becomes 0 with the nonFinite flag, as the simulator itself does: a
+ * NaN must never reach selection, and JSON cannot store it. A negative fitness is outside the
+ * [0, 1] contract of every fitness term and is refused.
+ */
+export function normaliseResult(r: CandidateResult, names: readonly string[], where: string): CandidateResult {
+  if (!r || typeof r !== 'object') throw new TypeError(`${where}: expected a result object, got ${String(r)}`);
+  const finite = typeof r.fitness === 'number' && Number.isFinite(r.fitness);
+  if (finite && r.fitness < 0) throw new RangeError(`${where}: fitness ${r.fitness} is negative; fitness must be >= 0`);
+  const terms: TermValues = {};
+  for (const n of names) (terms as Record<string, number>)[n] = finite ? clean((r.terms as Record<string, unknown> | undefined)?.[n]) : 0;
+  return {
+    fitness: finite ? r.fitness + 0 : 0,
+    terms,
+    stateHash: String(r.stateHash ?? ''),
+    steps: clean(r.steps),
+    flags: { nonFinite: !finite || !!r.flags?.nonFinite, outOfArena: !!r.flags?.outOfArena },
+  };
+}
+
+export function flagBits(f: CandidateResult['flags']): number {
+  return (f.nonFinite ? FLAG_NON_FINITE : 0) | (f.outOfArena ? FLAG_OUT_OF_ARENA : 0);
+}
+
+export function makeRecord(index: number, task: TaskConfig, candidates: readonly Candidate[], results: readonly CandidateResult[], genomeHash: string): GenerationRecord {
+  const names = termNames(task);
+  const rs = results.map((r, i) => normaliseResult(r, names, `generation ${index}, candidate ${i}`));
+  const terms: Record<string, number[]> = {};
+  for (const n of names) terms[n] = rs.map((r) => (r.terms as Record<string, number>)[n]);
+  const fitness = rs.map((r) => r.fitness);
+  const reused = candidates.filter((c) => c.known !== null).length;
+  return {
+    index,
+    fitness,
+    terms,
+    stateHash: rs.map((r) => r.stateHash),
+    elite: candidates.map((c) => c.elite),
+    stats: generationStats(fitness, (i) => rs[i].terms),
+    genomeHash,
+    evaluated: candidates.length - reused,
+    reused,
+    steps: rs.map((r) => r.steps),
+    flags: rs.map((r) => flagBits(r.flags)),
+  };
+}
+
+/**
+ * Candidate i's result as the record stores it. Records without `steps`/`flags` (written by
+ * hand or trimmed) fall back to 0 and no flags: those fields are informational and never
+ * influence breeding.
+ */
+export function resultFromRecord(rec: GenerationRecord, i: number): CandidateResult {
+  const terms: TermValues = {};
+  for (const [n, v] of Object.entries(rec.terms)) (terms as Record<string, number>)[n] = v[i];
+  const bits = rec.flags?.[i] ?? 0;
+  return {
+    fitness: rec.fitness[i],
+    terms,
+    stateHash: rec.stateHash[i],
+    steps: rec.steps?.[i] ?? 0,
+    flags: { nonFinite: (bits & FLAG_NON_FINITE) !== 0, outOfArena: (bits & FLAG_OUT_OF_ARENA) !== 0 },
+  };
+}

@@ -1,0 +1,70 @@
+/**
+ * Data that crosses the strategy's boundary: candidates going out to be simulated, results
+ * coming back, and the per-generation record that goes into the run file. Plain data only, so
+ * records survive JSON, IndexedDB and structured cloning unchanged.
+ */
+import type { TermValues } from '../fitness.ts';
+
+export interface CandidateFlags {
+  /** The simulation produced NaN/Infinity (or the evaluator returned a non-finite fitness). */
+  nonFinite: boolean;
+  /** A body left the arena. */
+  outOfArena: boolean;
+}
+
+/** What an evaluation says about one genome (structurally an EvalResult without poses). */
+export interface CandidateResult {
+  fitness: number;
+  terms: TermValues;
+  stateHash: string;
+  steps: number;
+  flags: CandidateFlags;
+}
+
+export interface Candidate {
+  genome: Float32Array;
+  /** Copied unchanged from the previous generation's best (thesis 3.1.4). */
+  elite: boolean;
+  /** known result (elites: deterministic physics, not re-simulated) */
+  known: CandidateResult | null;
+}
+
+export interface GenerationStats {
+  best: number;
+  mean: number;
+  median: number;
+  min: number;
+  /** Population standard deviation (divides by n, not n - 1). */
+  std: number;
+  /** First candidate with the best fitness. */
+  bestIndex: number;
+  bestTerms: TermValues;
+}
+
+export interface GenerationRecord {
+  index: number;
+  /** Candidate order. These values, with config and seed, are all a rebuild needs. */
+  fitness: number[];
+  /** Per term name, candidate order. */
+  terms: Record<string, number[]>;
+  /** Per candidate: hash of the simulated trajectory (replay compares against it). */
+  stateHash: string[];
+  /** Per candidate. */
+  elite: boolean[];
+  stats: GenerationStats;
+  /** Hash over all genomes of this generation, in order (see hashGenomes). */
+  genomeHash: string;
+  /** Episodes simulated. */
+  evaluated: number;
+  /** Elites whose result was reused instead of re-simulated. */
+  reused: number;
+  /** Per candidate: physics steps simulated (fewer than the episode's when it ended early). Always written; optional on read. */
+  steps?: number[];
+  /** Per candidate: bit set of FLAG_NON_FINITE | FLAG_OUT_OF_ARENA (0 = clean run). Always written; optional on read. */
+  flags?: number[];
+}
+
+export const FLAG_NON_FINITE = 1;
+export const FLAG_OUT_OF_ARENA = 2;
+
+export type StopReason = 'generations' | 'target' | 'stagnation';

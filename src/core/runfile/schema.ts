@@ -1,0 +1,65 @@
+/**
+ * The zod schema of a run file v1 (shape and types only; cross-field checks live in
+ * validate.ts). Strict objects: an unknown field is reported rather than silently dropped,
+ * because a file re-saved after loading must not lose data.
+ */
+import { z } from 'zod';
+import { RunConfigSchema } from '../ga/config.ts';
+import type { GenerationRecord } from '../ga/types.ts';
+import { RUN_FORMAT, RUN_VERSION, type BestGenome, type RunFile } from './types.ts';
+
+const int0 = () => z.number().int().min(0);
+
+export const TermValuesSchema = z.record(z.string(), z.number());
+
+export const StatsSchema = z.object({
+  best: z.number(),
+  mean: z.number(),
+  median: z.number(),
+  min: z.number(),
+  std: z.number(),
+  bestIndex: int0(),
+  bestTerms: TermValuesSchema,
+}).strict();
+
+export const GenerationRecordSchema = z.object({
+  index: int0(),
+  fitness: z.array(z.number().min(0)),
+  terms: z.record(z.string(), z.array(z.number())),
+  stateHash: z.array(z.string()),
+  elite: z.array(z.boolean()),
+  stats: StatsSchema,
+  genomeHash: z.string().regex(/^[0-9a-f]{16}$/, 'expected 16 hex digits'),
+  evaluated: int0(),
+  reused: int0(),
+  steps: z.array(int0()).optional(),
+  flags: z.array(z.number().int().min(0).max(3)).optional(),
+}).strict();
+
+export const BestGenomeSchema = z.object({
+  generation: int0(),
+  candidate: int0(),
+  fitness: z.number().min(0),
+  genome: z.string(),
+}).strict();
+
+export const RunFileSchema = z.object({
+  format: z.literal(RUN_FORMAT),
+  version: z.literal(RUN_VERSION),
+  app: z.object({ name: z.string(), version: z.string() }).strict(),
+  engine: z.string(),
+  createdAt: z.string(),
+  config: RunConfigSchema,
+  seed: int0(),
+  status: z.enum(['running', 'complete', 'stopped']),
+  stopReason: z.string().nullable(),
+  generations: z.array(GenerationRecordSchema),
+  best: z.array(BestGenomeSchema),
+}).strict();
+
+// Whatever the schemas accept must be a valid value of the TypeScript types (a compile error otherwise).
+type Fits<A, B> = [A] extends [B] ? true : false;
+const recordMatches: Fits<z.infer<typeof GenerationRecordSchema>, GenerationRecord> = true;
+const bestMatches: Fits<z.infer<typeof BestGenomeSchema>, BestGenome> = true;
+const runMatches: Fits<z.infer<typeof RunFileSchema>, RunFile> = true;
+void recordMatches; void bestMatches; void runMatches;

@@ -1,0 +1,55 @@
+/**
+ * Run file format v1: a run stored as an event log. Config + seed + every candidate's recorded
+ * result are enough to rebuild any generation's genomes (the GA is deterministic); the best
+ * genomes are also kept verbatim so a champion replays even if the operators change later.
+ */
+import type { RunConfig } from '../ga/config.ts';
+import type { GenerationRecord } from '../ga/types.ts';
+
+export type { RunConfig } from '../ga/config.ts';
+export type { GenerationRecord, GenerationStats } from '../ga/types.ts';
+
+export const RUN_FORMAT = 'ragdoll-ga-run';
+export const RUN_VERSION = 1;
+
+/** How many of the run's best genomes are kept verbatim. */
+export const BEST_KEEP = 3;
+
+export interface BestGenome {
+  generation: number;
+  candidate: number;
+  fitness: number;
+  /** base64 of the genome's float32 values, little-endian. */
+  genome: string;
+}
+
+export type RunStatus = 'running' | 'complete' | 'stopped';
+
+export interface RunFile {
+  format: 'ragdoll-ga-run';
+  version: 1;
+  app: { name: string; version: string };
+  engine: string;
+  createdAt: string;
+  config: RunConfig;
+  seed: number;
+  /** running: may continue; complete: a stop criterion was met; stopped: interrupted (resumable). */
+  status: RunStatus;
+  /** 'generations' | 'target' | 'stagnation' when complete, 'aborted' when stopped, else null. */
+  stopReason: string | null;
+  generations: GenerationRecord[];
+  /** Top few distinct genomes of the whole run, best first, verbatim. */
+  best: BestGenome[];
+}
+
+/** A run file (or a value claiming to be one) is unusable; the message names the field path and problem. */
+export class RunFileError extends Error {
+  override name = 'RunFileError';
+  /** One entry per problem, each "path: message" (without the source prefix). */
+  readonly problems: string[];
+  constructor(problems: string | string[], source?: string) {
+    const list = Array.isArray(problems) ? problems : [problems];
+    super(list.map((p) => (source ? `${source}: ${p}` : p)).join('\n'));
+    this.problems = list;
+  }
+}

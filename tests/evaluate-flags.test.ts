@@ -1,0 +1,68 @@
+import { beforeAll, describe, expect, it } from 'vitest';
+import { initPhysics } from '../src/sim/rapier.ts';
+import { evaluate } from '../src/sim/evaluate.ts';
+import { ConfigError, resolveTask } from '../src/core/task.ts';
+import { genomeLength, randomGenome } from '../src/core/encodings.ts';
+import { Rng } from '../src/core/rng.ts';
+
+describe('evaluate: bad states end the episode with fitness 0 and a flag', () => {
+  beforeAll(async () => { await initPhysics(); });
+
+  it('a NaN in the genome is caught, never returned as a fitness', () => {
+    const task = resolveTask({ preset: 'stand', episodeSeconds: 2 });
+    const g = new Float32Array(genomeLength(task));
+    g[5] = NaN;
+    const r = evaluate(g, task);
+    expect(r.flags.nonFinite).toBe(true);
+    expect(r.fitness).toBe(0);
+    expect(r.terms).toEqual({ headHeight: 0 });
+    expect(r.steps).toBe(0);
+    // An out-of-range value is refused the same way; a recording still has the spawn frame.
+    g[5] = 1.5;
+    const rec = evaluate(g, task, { record: true });
+    expect(rec.flags.nonFinite).toBe(true);
+    expect(rec.poses.length).toBe(17 * 7);
+  });
+
+  it('a body flung out of the arena ends the episode', () => {
+    const task = resolveTask({ episodeSeconds: 4, arenaRadius: 2, target: { x: 1.5, z: 0 }, encoding: { name: 'force-torque', forceScale: 60 } });
+    const g = randomGenome(task, Rng.from(3, 'flags'));
+    // Every part pushes hard along +x for the whole episode.
+    for (let i = 0; i < g.length; i++) g[i] = 1;
+    const r = evaluate(g, task);
+    expect(r.flags.outOfArena).toBe(true);
+    expect(r.fitness).toBe(0);
+    expect(r.steps).toBeLessThan(240);
+  });
+
+  it('a genome of the wrong length is refused with a message', () => {
+    const task = resolveTask({ episodeSeconds: 1 });
+    expect(() => evaluate(new Float32Array(10), task)).toThrow(/genome has 10 floats; encoding "torque" with this task needs 3060/);
+  });
+
+  it('recording does not change the result', () => {
+    const task = resolveTask({ preset: 'walk-thesis', episodeSeconds: 2 });
+    const g = randomGenome(task, Rng.from(9, 'rec'));
+    const { poses, ...recorded } = evaluate(g, task, { record: true });
+    expect(recorded).toEqual(evaluate(g, task));
+    expect(poses.length).toBe((recorded.steps + 1) * 17 * 7);
+  });
+});
+
+describe('task config validation', () => {
+  it('names the field and the problem', () => {
+    expect(() => resolveTask({ episodeSeconds: -1 })).toThrow(ConfigError);
+    expect(() => resolveTask({ episodeSeconds: -1 })).toThrow(/task\.episodeSeconds: /);
+    expect(() => resolveTask({ encoding: { name: 'jets' } })).toThrow(/task\.encoding\.name: /);
+    expect(() => resolveTask({ stepHz: 60, episodeSeconds: 1.001 })).toThrow(/whole number of steps/);
+    expect(() => resolveTask({ preset: 'fly' })).toThrow(/task\.preset: unknown preset "fly" \(known: reach, stand, walk-thesis\)/);
+    expect(() => resolveTask({ gravty: -9 })).toThrow(/gravty/);
+    expect(() => resolveTask({ fitness: { terms: [{ term: 'headHeight', weight: 0 }] } })).toThrow(/at least one term needs a weight above 0/);
+  });
+
+  it('presets pick their fitness terms', () => {
+    expect(resolveTask({ preset: 'stand' }).fitness.terms.map((t) => t.term)).toEqual(['headHeight']);
+    expect(resolveTask({ preset: 'walk-thesis' }).fitness.terms.map((t) => t.term)).toEqual(['thesisWalk']);
+    expect(resolveTask().fitness.terms).toEqual([{ term: 'reach', weight: 1, mode: 'end' }]);
+  });
+});

@@ -1,0 +1,76 @@
+import { describe, expect, it } from 'vitest';
+import { headHeight, reach, scoreTrace, thesisWalk, thesisWalkSample, type Sample, type Trace } from '../src/core/fitness.ts';
+import { PART, PARTS, STANDING_HEAD_Y } from '../src/core/model.ts';
+import { resolveTask } from '../src/core/task.ts';
+
+const at = (name: keyof typeof PART, dx = 0): [number, number, number] => {
+  const c = PARTS[PART[name]].center;
+  return [c[0] + dx, c[1], c[2]];
+};
+
+/** The standing pose, shifted dx along +x. */
+function standing(step: number, dx = 0): Sample {
+  return { step, pelvis: at('pelvis', dx), head: at('head', dx), footL: at('footL', dx), footR: at('footR', dx), contactL: true, contactR: true };
+}
+
+/** Lying on the back: everything near the ground. */
+function lying(step: number): Sample {
+  return { step, pelvis: [0, 0.12, 0], head: [-0.75, 0.1, 0], footL: [0.9, 0.06, -0.09], footR: [0.9, 0.06, 0.09], contactL: true, contactR: true };
+}
+
+function trace(samples: Sample[]): Trace {
+  return { initial: standing(0), samples };
+}
+
+const steps = (n: number, f: (s: number) => Sample) => Array.from({ length: n }, (_, i) => f((i + 1) * 15));
+
+describe('fitness terms', () => {
+  const task = resolveTask({ preset: 'reach', target: { x: 4, z: 0 } });
+
+  it('headHeight: standing scores 1, lying scores low', () => {
+    expect(headHeight(trace(steps(40, (s) => standing(s))))).toBeCloseTo(1, 10);
+    expect(headHeight(trace(steps(40, lying)))).toBeLessThan(0.1);
+    // Half the time standing, half lying: the mean of the two.
+    const half = steps(40, (s) => (s <= 300 ? standing(s) : lying(s)));
+    expect(headHeight(trace(half))).toBeCloseTo((1 + 0.1 / STANDING_HEAD_Y) / 2, 10);
+  });
+
+  it('reach: 0 where it started, 1 on the target, clamped when moving away', () => {
+    expect(reach(trace([standing(600)]), task, 'end')).toBe(0);
+    expect(reach(trace([standing(600, 4)]), task, 'end')).toBe(1);
+    expect(reach(trace([standing(600, 1)]), task, 'end')).toBeCloseTo(0.25, 12);
+    expect(reach(trace([standing(600, -3)]), task, 'end')).toBe(0);
+    expect(reach(trace([standing(600, 9)]), task, 'end')).toBe(0); // overshoot by 5 m: farther than the start
+  });
+
+  it('reach mean: the mean over samples every 0.5 s', () => {
+    // Samples every 0.25 s; only every other one (steps multiple of 30) counts.
+    const s = [standing(15, 4), standing(30, 1), standing(45, 4), standing(60, 2)];
+    expect(reach(trace(s), task, 'mean')).toBeCloseTo((0.25 + 0.5) / 2, 12);
+  });
+
+  it('thesisWalk: standing scores 1, feet above the head score 0, airborne loses the head part', () => {
+    expect(thesisWalkSample(standing(15))).toBeCloseTo(1, 10);
+    const flipped: Sample = { ...standing(15), head: [0, 0.3, 0], footL: [0, 1.2, -0.09], footR: [0, 1.2, 0.09] };
+    expect(thesisWalkSample(flipped)).toBe(0);
+    const footOverHead: Sample = { ...standing(15), footL: [0, 1.8, -0.09] };
+    expect(thesisWalkSample(footOverHead)).toBe(0);
+    // A foot lifted 0.5 m: the "feet near the ground" part drops, the rest stays.
+    const lift = (0.5 - PARTS[PART.footL].center[1]) / 2;
+    const footUp: Sample = { ...standing(15), footL: [0.07, 0.5, -0.09] };
+    expect(thesisWalkSample(footUp)).toBeCloseTo((1 - lift / 0.4 + 1 + 1) / 3, 10);
+    const airborne: Sample = { ...standing(15), contactL: false, contactR: false };
+    expect(thesisWalkSample(airborne)).toBeCloseTo(2 / 3, 10);
+    expect(thesisWalk(trace(steps(40, lying)))).toBeLessThan(0.5);
+    expect(thesisWalk(trace(steps(40, (s) => standing(s))))).toBeCloseTo(1, 10);
+  });
+
+  it('a task combines its terms as a weighted mean', () => {
+    const mixed = resolveTask({ fitness: { terms: [{ term: 'reach', weight: 3 }, { term: 'headHeight', weight: 1 }] } });
+    const t = trace([standing(600, 1)]);
+    const r = scoreTrace(t, mixed);
+    expect(r.terms.reach).toBeCloseTo(0.25, 12);
+    expect(r.terms.headHeight).toBeCloseTo(1, 10);
+    expect(r.fitness).toBeCloseTo((3 * 0.25 + 1) / 4, 12);
+  });
+});
