@@ -82,12 +82,13 @@ export interface RunConfig {
 
 /**
  * Sized for the default headless run (reach task, 10 s torque episodes, ~0.12 s CPU each):
- * 32 x 20 candidates minus 2 reused elites per generation is ~600 episodes, about 40 s on
- * 2 cores, enough generations for the best fitness to climb visibly.
+ * 32 x 20 candidates minus 2 reused elites per generation is ~600 episodes, about a minute on
+ * 2 cores; in-process with seed 1 the best reach fitness climbed from 0.17 to 0.36 and the mean
+ * from 0.02 to 0.18 over the 20 generations.
  * Tournament selection (k = 3) keeps a steady selection pressure whatever the fitness scale
  * (reach values cluster near 0 early on, where roulette barely discriminates); the thesis's
- * crossover and partial mutation are the defaults. A partial-gene rate of 0.05 re-draws about
- * 30 of the 600 genes' part blocks per child: small steps, so good motions are not destroyed.
+ * crossover and partial mutation are the defaults. A partial-gene rate of 0.05 re-draws one part's block in
+ * about 30 of the 600 genes per child: small steps, so good motions are not destroyed.
  */
 export function defaultGaConfig(): GaConfig {
   return {

@@ -92,7 +92,7 @@ export async function runEvolution(opts: RunEvolutionOptions): Promise<RunFile> 
     // 'stopped' = interrupted but resumable: every recorded generation is complete.
     run.status = 'stopped';
     run.stopReason = aborted ? 'aborted' : 'error';
-    throw aborted && !(e instanceof AbortError) ? new AbortError((e as Error).message) : e;
+    throw e;
   }
   return run;
 }

@@ -55,5 +55,5 @@ export function serializeRunFile(run: RunFile): string {
   });
   const lines = (xs: readonly unknown[], name: string) => (xs.length ? '\n' + xs.map((x, i) => json(x, `${name}[${i}]`)).join(',\n') + '\n' : '');
   const text = json(head, 'run');
-  return `${text.slice(0, -1)},\n"generations":[${lines(run.generations, 'generations')}],\n"best":[${lines(run.best, 'best')}]}\n`;
+  return `${text.slice(0, -1)},\n"generations":[${lines(run.generations, 'generations')}],"best":[${lines(run.best, 'best')}]}\n`;
 }

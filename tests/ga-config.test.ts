@@ -1,0 +1,66 @@
+import { describe, expect, it } from 'vitest';
+import { defaultGaConfig, parseRunConfig, resolveRunConfig } from '../src/core/ga/config.ts';
+import { ConfigError, defaultTask } from '../src/core/task.ts';
+
+function errorOf(f: () => unknown): Error {
+  try { f(); } catch (e) { return e as Error; }
+  throw new Error('expected an error');
+}
+
+describe('GA config', () => {
+  it('defaults resolve to a valid run config with the reach task', () => {
+    const c = resolveRunConfig();
+    expect(c.ga).toEqual(defaultGaConfig());
+    expect(c.task).toEqual(defaultTask());
+    expect(parseRunConfig(c)).toEqual(c);
+  });
+
+  it('takes a task preset and GA overrides', () => {
+    const c = resolveRunConfig({ task: { preset: 'stand' }, ga: { population: 10 } });
+    expect(c.task.preset).toBe('stand');
+    expect(c.task.fitness.terms[0].term).toBe('headHeight');
+    expect(c.ga.population).toBe(10);
+    expect(c.ga.generations).toBe(defaultGaConfig().generations);
+  });
+
+  it('deep-merges nested GA fields and accepts null stop criteria', () => {
+    const c = resolveRunConfig({ ga: { mutation: { rate: 0.1 }, stop: { targetFitness: 0.9 } } });
+    expect(c.ga.mutation).toEqual({ ...defaultGaConfig().mutation, rate: 0.1 });
+    expect(c.ga.stop).toEqual({ targetFitness: 0.9, stagnation: null });
+  });
+
+  it('names the field path in errors', () => {
+    const e = errorOf(() => resolveRunConfig({ ga: { population: 1 } }));
+    expect(e).toBeInstanceOf(ConfigError);
+    expect(e.message).toContain('ga.population: Too small: expected number to be >=2');
+  });
+
+  it('reports task and GA problems together', () => {
+    const e = errorOf(() => resolveRunConfig({ task: { episodeSeconds: -1 }, ga: { crossover: { kind: 'nine-point' } } }));
+    expect(e.message).toMatch(/^task\.episodeSeconds: /m);
+    expect(e.message).toMatch(/^ga\.crossover\.kind: Invalid option/m);
+  });
+
+  it('checks cross-field rules', () => {
+    expect(errorOf(() => resolveRunConfig({ ga: { population: 4, elitism: 4 } })).message).toContain('ga.elitism: must be less than population (4)');
+    expect(errorOf(() => resolveRunConfig({ ga: { population: 4, selection: { tournamentSize: 5 } } })).message).toContain('ga.selection.tournamentSize: must be at most population (4)');
+  });
+
+  it('refuses unknown keys, wrong types and out-of-range rates', () => {
+    expect(errorOf(() => resolveRunConfig({ gaa: {} })).message).toBe('gaa: unknown section (a run config has "task" and "ga")');
+    expect(errorOf(() => resolveRunConfig([1])).message).toContain('run config: expected an object');
+    expect(errorOf(() => resolveRunConfig({ ga: { popul: 3 } })).message).toContain('ga: Unrecognized key: "popul"');
+    expect(errorOf(() => resolveRunConfig({ ga: { generations: 2.5 } })).message).toContain('ga.generations:');
+    expect(errorOf(() => resolveRunConfig({ ga: { mutation: { rate: 1.5 } } })).message).toContain('ga.mutation.rate: Too big');
+    expect(errorOf(() => resolveRunConfig({ ga: 5 })).message).toContain('ga: Invalid input: expected object');
+    expect(errorOf(() => resolveRunConfig({ task: { preset: 'fly' } })).message).toContain('task.preset: unknown preset "fly"');
+  });
+
+  it('parseRunConfig validates a complete config and prefixes paths', () => {
+    const c = resolveRunConfig();
+    const bad = { ...c, ga: { ...c.ga, elitism: -1 } };
+    expect(errorOf(() => parseRunConfig(bad, 'config')).message).toContain('config.ga.elitism: Too small');
+    const { ga: _ga, ...noGa } = c;
+    expect(errorOf(() => parseRunConfig(noGa)).message).toContain('ga: Invalid input');
+  });
+});
