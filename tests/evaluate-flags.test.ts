@@ -55,9 +55,10 @@ describe('task config validation', () => {
     expect(() => resolveTask({ episodeSeconds: -1 })).toThrow(/task\.episodeSeconds: /);
     expect(() => resolveTask({ encoding: { name: 'jets' } })).toThrow(/task\.encoding\.name: /);
     expect(() => resolveTask({ stepHz: 60, episodeSeconds: 1.001 })).toThrow(/whole number of steps/);
-    expect(() => resolveTask({ preset: 'fly' })).toThrow(/task\.preset: unknown preset "fly" \(known: reach, stand, walk-thesis\)/);
+    expect(() => resolveTask({ preset: 'fly' })).toThrow(/task\.preset: unknown preset "fly" \(known: reach, stand, walk-thesis, walk\)/);
     expect(() => resolveTask({ gravty: -9 })).toThrow(/gravty/);
     expect(() => resolveTask({ fitness: { terms: [{ term: 'headHeight', weight: 0 }] } })).toThrow(/at least one term needs a weight above 0/);
+    expect(() => resolveTask({ fitness: { terms: [{ term: 'walk', weight: 1 }, { term: 'walk', weight: 2 }] } })).toThrow(/task\.fitness\.terms\[1\]\.term: term "walk" appears twice/);
   });
 
   it('presets pick their fitness terms', () => {

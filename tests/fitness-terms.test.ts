@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { headHeight, reach, scoreTrace, thesisWalk, thesisWalkSample, type Sample, type Trace } from '../src/core/fitness.ts';
+import { headHeight, reach, scoreTrace, thesisWalk, thesisWalkSample, walk, type Sample, type Trace } from '../src/core/fitness.ts';
 import { PART, PARTS, STANDING_HEAD_Y } from '../src/core/model.ts';
 import { resolveTask } from '../src/core/task.ts';
 
@@ -63,6 +63,18 @@ describe('fitness terms', () => {
     expect(thesisWalkSample(airborne)).toBeCloseTo(2 / 3, 10);
     expect(thesisWalk(trace(steps(40, lying)))).toBeLessThan(0.5);
     expect(thesisWalk(trace(steps(40, (s) => standing(s))))).toBeCloseTo(1, 10);
+  });
+
+  it('walk: upright progress counts, falling forward does not, going back subtracts', () => {
+    const walkTask = resolveTask({ preset: 'walk' }); // target 6 m ahead
+    // Upright all the way to 3 m: half the distance.
+    expect(walk(trace(steps(40, (s) => standing(s, (3 * s) / 600))), walkTask)).toBeCloseTo(0.5, 10);
+    // Lying, slid 3 m forward: the head is down, no credit.
+    const slid = steps(40, (s) => { const l = lying(s); return { ...l, pelvis: [(3 * s) / 600, 0.12, 0] }; });
+    expect(walk(trace(slid), walkTask)).toBe(0);
+    // 2 m forward then 2 m back, upright: nothing gained.
+    const rock = steps(40, (s) => standing(s, s <= 300 ? (2 * s) / 300 : 2 - (2 * (s - 300)) / 300));
+    expect(walk(trace(rock), walkTask)).toBeCloseTo(0, 10);
   });
 
   it('a task combines its terms as a weighted mean', () => {

@@ -19,8 +19,8 @@ interface Vector { encoding: string; preset: string; episodeSeconds: number; gen
 interface GoldenFile { engine: string; vectors: Vector[] }
 
 const CASES: Array<Omit<Vector, 'stateHash' | 'fitness' | 'steps'>> = [];
-for (const encoding of ['torque', 'force-torque']) {
-  for (const preset of ['reach', 'stand', 'walk-thesis']) {
+for (const encoding of ['torque', 'force-torque', 'motor']) {
+  for (const preset of ['reach', 'stand', 'walk-thesis', 'walk']) {
     for (const genomeSeed of [1, 2]) CASES.push({ encoding, preset, episodeSeconds: 3, genomeSeed });
   }
 }

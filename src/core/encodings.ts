@@ -3,12 +3,13 @@
  * Every gene value is normalised to [-1, 1]; `decode` scales it by the part's strength
  * (see `partStrengths`), so operators never need to know the physical units.
  *
- * A genome is a sequence of genes; gene g drives physics steps [g*holdSteps, (g+1)*holdSteps).
+ * A genome is a sequence of genes; gene g drives physics steps [g*holdSteps, (g+1)*holdSteps)
+ * (`geneAt`). With cycleGenes = n > 0 the genome has n genes that repeat every n*holdSteps steps.
  * Each gene holds data for all 17 parts (thesis 3.1.1), laid out as an optional per-gene header
  * followed by PART_COUNT blocks of `partSize` floats, so "mutate part of a gene" (thesis 3.1.2)
  * is "re-draw one block".
  */
-import { PART_COUNT, PARTS, partMass } from './model.ts';
+import { JOINTS, PART_COUNT, PARTS, partMass } from './model.ts';
 import type { Rng } from './rng.ts';
 import type { EncodingConfig, TaskConfig } from './task.ts';
 
@@ -22,10 +23,20 @@ export interface ActionFrame {
   pushOff: Float32Array;
   /** World-frame torque. */
   torque: Float32Array;
+  /**
+   * Joint motor targets (rad, relative to the standing pose) of the joint between each part and
+   * its parent, per local axis x, y, z; a hinge uses only z. Used by encodings with usesMotors.
+   */
+  target: Float32Array;
 }
 
 export function createActionFrame(): ActionFrame {
-  return { force: new Float32Array(PART_COUNT * 3), pushOff: new Float32Array(PART_COUNT), torque: new Float32Array(PART_COUNT * 3) };
+  return {
+    force: new Float32Array(PART_COUNT * 3),
+    pushOff: new Float32Array(PART_COUNT),
+    torque: new Float32Array(PART_COUNT * 3),
+    target: new Float32Array(PART_COUNT * 3),
+  };
 }
 
 export interface Encoding {
@@ -37,6 +48,8 @@ export interface Encoding {
   readonly partSize: number;
   /** Whether decode writes forces or push-off (lets the simulator skip those calls). */
   readonly usesForces: boolean;
+  /** Whether decode writes joint motor targets instead of torques. */
+  readonly usesMotors: boolean;
   /** Fills one whole gene (header and every part) with fresh random values. */
   randomGene(rng: Rng, genome: Float32Array, gene: number): void;
   /** Re-draws the block of one part in one gene (the thesis's partial mutation). */
@@ -55,7 +68,13 @@ export function episodeSteps(task: TaskConfig): number {
 }
 
 export function geneCount(task: TaskConfig): number {
-  return Math.ceil(episodeSteps(task) / task.encoding.holdSteps);
+  return task.encoding.cycleGenes > 0 ? task.encoding.cycleGenes : Math.ceil(episodeSteps(task) / task.encoding.holdSteps);
+}
+
+/** The gene that drives physics step `step`. */
+export function geneAt(task: TaskConfig, step: number): number {
+  const g = Math.floor(step / task.encoding.holdSteps);
+  return task.encoding.cycleGenes > 0 ? g % task.encoding.cycleGenes : g;
 }
 
 export function genomeLength(task: TaskConfig): number {
@@ -63,25 +82,33 @@ export function genomeLength(task: TaskConfig): number {
 }
 
 /**
- * Maximum torque, force and push-off per part. Torque: torqueScale times the part's joint
- * strength (`Part.maxTorque`, adult peak values), so a hand cannot spin at absurd rates and a
- * knee can still carry the body. Forces: a multiple of the part's weight.
+ * Maximum torque, force and push-off per part. A torque applied to a part (torque encodings) is
+ * at most torqueScale * m * g * length: enough to lift the part about its end, so a hand cannot
+ * spin at absurd rates. Torques that large on light distal parts already strain the impulse
+ * solver; adult joint strengths (Part.maxTorque: ~180 N·m at hip and knee) are only safe through
+ * joint motors, which the solver handles together with the limits (the motor encoding).
+ * Forces: a multiple of the part's weight.
  */
 export interface PartStrengths {
+  /** Torque encodings: torque applied to the part itself (N·m). */
   torque: Float32Array;
+  /** Motor encoding: peak torque of the joint between the part and its parent (N·m). */
+  motor: Float32Array;
   force: Float32Array;
   pushOff: Float32Array;
 }
 
 export function partStrengths(enc: EncodingConfig): PartStrengths {
   const torque = new Float32Array(PART_COUNT), force = new Float32Array(PART_COUNT), pushOff = new Float32Array(PART_COUNT);
+  const motor = new Float32Array(PART_COUNT);
   for (let i = 0; i < PART_COUNT; i++) {
     const w = partMass(i) * G;
     torque[i] = enc.torqueScale * w * PARTS[i].length;
+    motor[i] = enc.torqueScale * PARTS[i].maxTorque;
     force[i] = enc.forceScale * w;
     pushOff[i] = enc.pushOffScale * w;
   }
-  return { torque, force, pushOff };
+  return { torque, force, pushOff, motor };
 }
 
 function fillUniform(rng: Rng, a: Float32Array, from: number, count: number): void {
@@ -95,6 +122,7 @@ const torque: Encoding = {
   headerSize: 0,
   partSize: 3,
   usesForces: false,
+  usesMotors: false,
   randomGene(rng, genome, gene) {
     fillUniform(rng, genome, gene * PART_COUNT * 3, PART_COUNT * 3);
   },
@@ -126,6 +154,7 @@ const forceTorque: Encoding = {
   headerSize: 3,
   partSize: 4,
   usesForces: true,
+  usesMotors: false,
   randomGene(rng, genome, gene) {
     fillUniform(rng, genome, gene * (3 + PART_COUNT * 4), 3 + PART_COUNT * 4);
   },
@@ -154,7 +183,50 @@ const forceTorque: Encoding = {
   },
 };
 
-export const ENCODINGS: Readonly<Record<string, Encoding>> = { torque, 'force-torque': forceTorque };
+/**
+ * Per part, the limits of the joint to its parent as [lo, hi] for local x, y, z ([0, 0] where
+ * the axis is locked: the root, and a hinge's x and y).
+ */
+const JOINT_RANGES: Float32Array = (() => {
+  const r = new Float32Array(PART_COUNT * 6);
+  for (const j of JOINTS) {
+    const o = j.child * 6;
+    if (j.kind === 'hinge') { r[o + 4] = j.limits[0]; r[o + 5] = j.limits[1]; }
+    else { r.set([j.limits.x[0], j.limits.x[1], j.limits.y[0], j.limits.y[1], j.limits.z[0], j.limits.z[1]], o); }
+  }
+  return r;
+})();
+
+/**
+ * Joint motors: per gene and part, target angles of the joint to its parent (x, y, z; a hinge
+ * uses z). The engine's position motors drive each joint toward its target with at most the
+ * joint's strength (`Part.maxTorque` x torqueScale), solved together with the joint limits, so
+ * strong muscles never pull the ragdoll apart. Gene value 0 is the standing pose, +1 the upper
+ * limit, -1 the lower one. Hold a gene for several steps (holdSteps) for smooth motion.
+ */
+const motor: Encoding = {
+  name: 'motor',
+  description: 'target angles for every joint motor, 0 = standing pose (PD muscles, smoothest motion)',
+  headerSize: 0,
+  partSize: 3,
+  usesForces: false,
+  usesMotors: true,
+  randomGene(rng, genome, gene) {
+    fillUniform(rng, genome, gene * PART_COUNT * 3, PART_COUNT * 3);
+  },
+  randomPart(rng, genome, gene, part) {
+    fillUniform(rng, genome, (gene * PART_COUNT + part) * 3, 3);
+  },
+  decode(genome, gene, _strength, out) {
+    const base = gene * PART_COUNT * 3;
+    for (let k = 0; k < PART_COUNT * 3; k++) {
+      const x = genome[base + k];
+      out.target[k] = x >= 0 ? x * JOINT_RANGES[k * 2 + 1] : -x * JOINT_RANGES[k * 2];
+    }
+  },
+};
+
+export const ENCODINGS: Readonly<Record<string, Encoding>> = { torque, 'force-torque': forceTorque, motor };
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as readonly string[];
 
 export function getEncoding(name: string): Encoding {

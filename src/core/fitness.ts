@@ -101,11 +101,39 @@ export function thesisWalk(trace: Trace): number {
   return sum / s.length;
 }
 
+/** Head height (relative to standing) below which the ragdoll counts as fallen for `walk`. */
+const UPRIGHT_LOW = 0.6;
+/** Head height (relative to standing) from which it counts as fully upright. */
+const UPRIGHT_HIGH = 0.9;
+
+/**
+ * Walking: progress toward the target made while upright. Each sample interval adds the pelvis's
+ * advance along the start-to-target direction, weighted by how upright the ragdoll is (head
+ * height between UPRIGHT_LOW and UPRIGHT_HIGH of standing maps to 0..1); the sum is divided by
+ * the start-to-target distance and clamped. Falling forward earns almost nothing, moving back
+ * while upright subtracts, so neither diving nor rocking pays.
+ */
+export function walk(trace: Trace, task: TaskConfig): number {
+  const p0 = trace.initial.pelvis;
+  const dx = task.target.x - p0[0], dz = task.target.z - p0[2];
+  const d0 = Math.sqrt(dx * dx + dz * dz);
+  if (!(d0 > 0)) return 0;
+  const ux = dx / d0, uz = dz / d0;
+  let prev = trace.initial, sum = 0;
+  for (const s of trace.samples) {
+    const upright = clamp01((s.head[1] / STANDING_HEAD_Y - UPRIGHT_LOW) / (UPRIGHT_HIGH - UPRIGHT_LOW));
+    sum += upright * ((s.pelvis[0] - prev.pelvis[0]) * ux + (s.pelvis[2] - prev.pelvis[2]) * uz);
+    prev = s;
+  }
+  return clamp01(sum / d0);
+}
+
 export function termValue(term: TermConfig, trace: Trace, task: TaskConfig): number {
   switch (term.term) {
     case 'reach': return reach(trace, task, term.mode);
     case 'headHeight': return headHeight(trace);
     case 'thesisWalk': return thesisWalk(trace);
+    case 'walk': return walk(trace, task);
   }
 }
 
@@ -122,9 +150,10 @@ export function scoreTrace(trace: Trace, task: TaskConfig): { fitness: number; t
   return { fitness: wsum > 0 ? sum / wsum : 0, terms };
 }
 
-export const TERM_NAMES: readonly TermName[] = ['reach', 'headHeight', 'thesisWalk'];
+export const TERM_NAMES: readonly TermName[] = ['reach', 'headHeight', 'thesisWalk', 'walk'];
 export const TERM_DESCRIPTIONS: Readonly<Record<TermName, string>> = {
   reach: 'pelvis distance to the target zone, relative to the start (thesis pathfinding)',
   headHeight: 'mean head height relative to standing (thesis walking v1)',
   thesisWalk: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)',
+  walk: 'progress toward the target made while upright (falling forward earns nothing)',
 };

@@ -20,20 +20,29 @@ export const TermSchema = z.discriminatedUnion('term', [
   }).strict(),
   z.object({ term: z.literal('headHeight'), weight: finite().min(0) }).strict(),
   z.object({ term: z.literal('thesisWalk'), weight: finite().min(0) }).strict(),
+  z.object({ term: z.literal('walk'), weight: finite().min(0) }).strict(),
 ]);
 export type TermConfig = z.infer<typeof TermSchema>;
 
 export const EncodingSchema = z.object({
-  name: z.enum(['torque', 'force-torque']),
+  name: z.enum(['torque', 'force-torque', 'motor']),
   /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
   holdSteps: z.number().int().min(1).max(600),
+  /**
+   * 0: one gene per holdSteps for the whole episode (thesis). n > 0: the genome holds n genes that
+   * repeat as a cycle of n * holdSteps steps (a gait), a far smaller search space.
+   */
+  cycleGenes: z.number().int().min(0).max(1000),
   /**
    * true: a part's torque acts across its joint (the parent receives the opposite torque), like a
    * muscle; the ragdoll cannot spin itself in the air. false: torques act on each part alone, as
    * in the thesis (Unity AddTorque).
    */
   torqueReaction: z.boolean(),
-  /** Torque limit per part = torqueScale * the part's joint strength (model.ts `maxTorque`). */
+  /**
+   * Strength multiplier. Torque encodings: torque limit per part = torqueScale * mass * g * length.
+   * Motor encoding: joint motor limit = torqueScale * the joint's strength (model.ts maxTorque).
+   */
   torqueScale: finite().min(0).max(100),
   /** force-torque only: horizontal force limit per part = forceScale * mass * g. */
   forceScale: finite().min(0).max(100),
@@ -69,7 +78,12 @@ export const TaskSchema = z.object({
   if (Math.abs(ss - Math.round(ss)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})` });
   if (t.fitness.terms.every((x) => x.weight === 0)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
   const dx = t.target.x - t.start.x, dz = t.target.z - t.start.z;
-  if (t.fitness.terms.some((x) => x.term === 'reach') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: 'the reach term needs the target at least 0.1 m from the start' });
+  if (t.fitness.terms.some((x) => x.term === 'reach' || x.term === 'walk') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: 'the reach and walk terms need the target at least 0.1 m from the start' });
+  const seen = new Set<string>();
+  t.fitness.terms.forEach((x, i) => {
+    if (seen.has(x.term)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms', i, 'term'], message: `term "${x.term}" appears twice; give it one weight` });
+    seen.add(x.term);
+  });
 });
 export type TaskConfig = z.infer<typeof TaskSchema>;
 
@@ -85,7 +99,7 @@ export function defaultTask(): TaskConfig {
     target: { x: 4, z: 0, radius: 0.5 },
     arenaRadius: 100,
     sampleSeconds: 0.25,
-    encoding: { name: 'torque', holdSteps: 1, torqueReaction: true, torqueScale: 1, forceScale: 0.5, pushOffScale: 1 },
+    encoding: { name: 'torque', holdSteps: 1, cycleGenes: 0, torqueReaction: true, torqueScale: 1, forceScale: 0.5, pushOffScale: 1 },
     fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] },
   };
 }
@@ -95,6 +109,14 @@ export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
   reach: { preset: 'reach', fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] } },
   stand: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
   'walk-thesis': { preset: 'walk-thesis', fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] } },
+  // Walking: joint motors driven by a repeating 8-keyframe cycle of 1.07 s (a gait), scored on
+  // upright progress toward a target 6 m ahead, plus staying up.
+  walk: {
+    preset: 'walk',
+    target: { x: 6, z: 0, radius: 0.5 },
+    encoding: { name: 'motor', holdSteps: 8, cycleGenes: 8 },
+    fitness: { terms: [{ term: 'walk', weight: 3 }, { term: 'headHeight', weight: 1 }] },
+  },
 };
 export const PRESET_NAMES = Object.keys(TASK_PRESETS);
 

@@ -3,12 +3,12 @@
  * of the trajectory and flags. A pure function of (genome, task, engine build, app version):
  * no clocks, no Math.random, fixed creation order, fresh world, fixed step.
  */
-import { createActionFrame, episodeSteps, geneCount, genomeLength, getEncoding, partStrengths } from '../core/encodings.ts';
+import { createActionFrame, episodeSteps, geneAt, genomeLength, getEncoding, partStrengths } from '../core/encodings.ts';
 import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
 import { Hasher } from '../core/hash.ts';
 import { PART, PART_COUNT, PARTS } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
-import { buildWorld, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
+import { buildWorld, motorAxes, motorGains, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
 
 export interface EvalFlags {
   /**
@@ -70,8 +70,6 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const strength = partStrengths(task.encoding);
   const frame = createActionFrame();
   const steps = episodeSteps(task);
-  const hold = task.encoding.holdSteps;
-  const genes = geneCount(task);
   const dt = 1 / task.stepHz;
   const sampleEvery = Math.round(task.sampleSeconds * task.stepHz);
   const { bodies, colliders } = rw;
@@ -88,34 +86,29 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   if (poses) writePose(rw, poses, 0);
 
   let gene = -1;
-  let appliedGene = -1;
   const net = new Float64Array(PART_COUNT * 3);
   const reaction = task.encoding.torqueReaction;
   let done = 0;
   for (let s = 0; s < steps; s++) {
-    const g = Math.min(genes - 1, Math.floor(s / hold));
-    if (g !== gene) { enc.decode(genome, g, strength, frame); gene = g; }
-    if (g !== appliedGene) {
-      // Sum each part's own torque and, with reaction on, minus its children's: a torque that
-      // turns a part also turns its parent the other way, as a muscle across the joint would.
-      net.fill(0);
-      for (let i = 0; i < PART_COUNT; i++) {
-        const o = i * 3, p = PARTS[i].parent;
-        net[o] += frame.torque[o]; net[o + 1] += frame.torque[o + 1]; net[o + 2] += frame.torque[o + 2];
-        if (reaction && p >= 0) { net[p * 3] -= frame.torque[o]; net[p * 3 + 1] -= frame.torque[o + 1]; net[p * 3 + 2] -= frame.torque[o + 2]; }
-      }
-      appliedGene = g;
+    const g = geneAt(task, s);
+    if (g !== gene) {
+      enc.decode(genome, g, strength, frame);
+      gene = g;
+      if (enc.usesMotors) setMotorTargets(rw, frame.target, strength.motor);
+      else netTorques(frame.torque, reaction, net);
     }
-    for (let i = 0; i < PART_COUNT; i++) {
-      const o = i * 3;
-      const b = bodies[i];
-      // Impulses (torque * dt) rather than addTorque: they act for this step only, no reset calls.
-      v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
-      b.applyTorqueImpulse(v, true);
-      if (enc.usesForces) {
-        const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
-        v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
-        b.applyImpulse(v, true);
+    if (!enc.usesMotors) {
+      for (let i = 0; i < PART_COUNT; i++) {
+        const o = i * 3;
+        const b = bodies[i];
+        // Impulses (torque * dt) rather than addTorque: they act for this step only, no reset calls.
+        v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
+        b.applyTorqueImpulse(v, true);
+        if (enc.usesForces) {
+          const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
+          v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
+          b.applyImpulse(v, true);
+        }
       }
     }
     rw.world.step();
@@ -152,6 +145,32 @@ function genomeInRange(g: Float32Array): boolean {
     if (!(x >= -1 && x <= 1)) return false;
   }
   return true;
+}
+
+/**
+ * Torque on each part: its own and, with reaction on, minus its children's, so a torque that
+ * turns a part turns its parent the other way, as a muscle across the joint would.
+ */
+function netTorques(torque: Float32Array, reaction: boolean, net: Float64Array): void {
+  net.fill(0);
+  for (let i = 0; i < PART_COUNT; i++) {
+    const o = i * 3, p = PARTS[i].parent;
+    net[o] += torque[o]; net[o + 1] += torque[o + 1]; net[o + 2] += torque[o + 2];
+    if (reaction && p >= 0) { net[p * 3] -= torque[o]; net[p * 3 + 1] -= torque[o + 1]; net[p * 3 + 2] -= torque[o + 2]; }
+  }
+}
+
+/** Points every joint motor at this gene's targets (a hinge's only axis is its z target). */
+function setMotorTargets(rw: RagdollWorld, target: Float32Array, strength: Float32Array): void {
+  const raw = rw.world.impulseJoints.raw;
+  for (const j of rw.joints) {
+    const { stiffness, damping } = motorGains(strength[j.child]);
+    const axes = motorAxes(j.hinge);
+    for (let a = 0; a < axes.length; a++) {
+      const t = target[j.child * 3 + (j.hinge ? 2 : a)];
+      raw.jointConfigureMotorPosition(j.handle, axes[a], t, stiffness, damping);
+    }
+  }
 }
 
 function zeroTerms(task: TaskConfig): TermValues {

@@ -6,6 +6,7 @@
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 import { JOINTS, PARTS, partMass, type Shape } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
+import { getEncoding, partStrengths } from '../core/encodings.ts';
 import { RAPIER } from './rapier.ts';
 
 type World = RAPIER_T.World;
@@ -22,6 +23,21 @@ export interface RagdollWorld {
   ground: Collider;
   bodies: RigidBody[];
   colliders: Collider[];
+  /** Per joint (model order): its handle, child part and whether it is a hinge. */
+  joints: Array<{ handle: number; child: number; hinge: boolean }>;
+}
+
+/**
+ * Joint motor gains (force-based PD): a motor reaches its full strength at MOTOR_SATURATION rad
+ * from its target; damping is MOTOR_DAMPING seconds times the stiffness (about critical for
+ * the limbs' inertia at 60 Hz).
+ */
+const MOTOR_SATURATION = 0.3;
+const MOTOR_DAMPING = 0.08;
+
+export function motorGains(strength: number): { stiffness: number; damping: number } {
+  const stiffness = strength / MOTOR_SATURATION;
+  return { stiffness, damping: stiffness * MOTOR_DAMPING };
 }
 
 function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
@@ -33,6 +49,7 @@ function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
 }
 
 export function buildWorld(task: TaskConfig): RagdollWorld {
+  const motors = getEncoding(task.encoding.name).usesMotors ? partStrengths(task.encoding).motor : null;
   const world = new RAPIER.World({ x: 0, y: task.gravity, z: 0 });
   world.timestep = 1 / task.stepHz;
   world.integrationParameters.numSolverIterations = task.solverIterations;
@@ -57,6 +74,8 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
     colliders.push(c);
   }
 
+  const joints: RagdollWorld['joints'] = [];
+  const raw = world.impulseJoints.raw;
   for (const j of JOINTS) {
     const a = PARTS[j.parent].center, b = PARTS[j.child].center;
     const a1 = { x: j.anchor[0] - a[0], y: j.anchor[1] - a[1], z: j.anchor[2] - a[2] };
@@ -66,19 +85,36 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
       const joint = world.createImpulseJoint(data, bodies[j.parent], bodies[j.child], true) as RAPIER_T.RevoluteImpulseJoint;
       joint.setContactsEnabled(false);
       joint.setLimits(j.limits[0], j.limits[1]);
+      joints.push({ handle: joint.handle, child: j.child, hinge: true });
     } else {
       const data = RAPIER.JointData.spherical(a1, a2);
       const joint = world.createImpulseJoint(data, bodies[j.parent], bodies[j.child], true);
       joint.setContactsEnabled(false);
       // The JS wrapper of a spherical joint has no limit methods; the raw joint set does, per axis.
-      const raw = world.impulseJoints.raw;
       raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngX as number, j.limits.x[0], j.limits.x[1]);
       raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngY as number, j.limits.y[0], j.limits.y[1]);
       raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngZ as number, j.limits.z[0], j.limits.z[1]);
+      joints.push({ handle: joint.handle, child: j.child, hinge: false });
+    }
+    if (motors) {
+      const last = joints[joints.length - 1];
+      const { stiffness, damping } = motorGains(motors[j.child]);
+      for (const axis of motorAxes(last.hinge)) {
+        raw.jointConfigureMotorModel(last.handle, axis, RAPIER.MotorModel.ForceBased as number);
+        raw.jointSetMotorMaxForce(last.handle, axis, motors[j.child]);
+        raw.jointConfigureMotorPosition(last.handle, axis, 0, stiffness, damping);
+      }
     }
   }
-  return { world, ground, bodies, colliders };
+  return { world, ground, bodies, colliders, joints };
 }
+
+/** The motorised axes of a joint: a revolute joint's free axis is its local x. */
+export function motorAxes(hinge: boolean): readonly number[] {
+  return hinge ? HINGE_AXES : BALL_AXES;
+}
+const HINGE_AXES = [RAPIER.JointAxis.AngX as number];
+const BALL_AXES = [RAPIER.JointAxis.AngX as number, RAPIER.JointAxis.AngY as number, RAPIER.JointAxis.AngZ as number];
 
 /** Whether a collider touches the ground (an active contact within 1 cm). */
 export function touchesGround(rw: RagdollWorld, c: Collider): boolean {
