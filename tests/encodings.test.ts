@@ -36,7 +36,7 @@ describe('encodings', () => {
   });
 
   it('cycleGenes repeats a short genome over the episode', () => {
-    const task = resolveTask({ preset: 'walk', episodeSeconds: 4 });
+    const task = resolveTask({ preset: 'walk', episodeSeconds: 4, encoding: { holdSteps: 8, cycleGenes: 8 } });
     expect(geneCount(task)).toBe(8);
     expect(geneAt(task, 0)).toBe(0);
     expect(geneAt(task, 8 * 8)).toBe(0);

@@ -109,12 +109,13 @@ export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
   reach: { preset: 'reach', fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] } },
   stand: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
   'walk-thesis': { preset: 'walk-thesis', fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] } },
-  // Walking: joint motors driven by a repeating 8-keyframe cycle of 1.07 s (a gait), scored on
-  // upright progress toward a target 6 m ahead, plus staying up.
+  // Walking: joint motors with a new target pose every 0.1 s, scored on upright progress toward
+  // a target 6 m ahead, plus staying up. (A repeating gait, cycleGenes: 8, evolved slower in
+  // the runs measured so far; see the README.)
   walk: {
     preset: 'walk',
     target: { x: 6, z: 0, radius: 0.5 },
-    encoding: { name: 'motor', holdSteps: 8, cycleGenes: 8 },
+    encoding: { name: 'motor', holdSteps: 6 },
     fitness: { terms: [{ term: 'walk', weight: 3 }, { term: 'headHeight', weight: 1 }] },
   },
 };
