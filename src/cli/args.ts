@@ -1,0 +1,217 @@
+/**
+ * Command-line parsing for `npm run headless`. Hand-written rather than node:util parseArgs
+ * because parseArgs refuses `--population -3` as "ambiguous" before the value can be validated,
+ * and the message for a bad value should name the flag and the config field it sets.
+ *
+ * This module only turns argv into a Command; reading --config, merging and validating through
+ * resolveRunConfig happen in run-config.ts so every default has one source (the core).
+ */
+import { defaultGaConfig } from '../core/ga/config.ts';
+import { defaultTask } from '../core/task.ts';
+
+/** Bad usage: exit code 2, message names the flag. */
+export class UsageError extends Error {
+  override name = 'UsageError';
+}
+
+type Kind = 'number' | 'number-or-none' | 'string' | 'boolean';
+
+export interface FlagSpec {
+  name: string;
+  kind: Kind;
+  /** Field of the run config this flag sets, e.g. ['ga', 'population']. */
+  path?: readonly string[];
+  /** Placeholder shown in --help. */
+  arg?: string;
+  help: string;
+  /** Default shown in --help when there is no config path to read it from. */
+  defaultText?: string;
+  /** Which commands accept it. */
+  modes: readonly Mode[];
+}
+
+type Mode = 'run' | 'resume' | 'replay';
+const RUN: readonly Mode[] = ['run'];
+
+export const FLAGS: readonly FlagSpec[] = [
+  { name: 'task', kind: 'string', path: ['task', 'preset'], arg: 'preset', help: 'task preset (reach, stand, walk-thesis)', modes: RUN },
+  { name: 'encoding', kind: 'string', path: ['task', 'encoding', 'name'], arg: 'name', help: 'genome encoding (torque, force-torque)', modes: RUN },
+  { name: 'episode-seconds', kind: 'number', path: ['task', 'episodeSeconds'], arg: 's', help: 'simulated seconds per episode', modes: RUN },
+  { name: 'step-hz', kind: 'number', path: ['task', 'stepHz'], arg: 'hz', help: 'physics steps per second', modes: RUN },
+  { name: 'hold-steps', kind: 'number', path: ['task', 'encoding', 'holdSteps'], arg: 'n', help: 'physics steps each gene is held for', modes: RUN },
+  { name: 'torque-scale', kind: 'number', path: ['task', 'encoding', 'torqueScale'], arg: 'x', help: 'torque limit per part, as a multiple of its joint strength', modes: RUN },
+  { name: 'population', kind: 'number', path: ['ga', 'population'], arg: 'n', help: 'candidates per generation', modes: RUN },
+  { name: 'generations', kind: 'number', path: ['ga', 'generations'], arg: 'n', help: 'maximum generations (with --resume: extend the run to n)', modes: ['run', 'resume'] },
+  { name: 'elitism', kind: 'number', path: ['ga', 'elitism'], arg: 'n', help: 'best candidates copied unchanged (and not re-simulated)', modes: RUN },
+  { name: 'selection', kind: 'string', path: ['ga', 'selection', 'kind'], arg: 'kind', help: 'roulette, tournament or rank', modes: RUN },
+  { name: 'tournament-size', kind: 'number', path: ['ga', 'selection', 'tournamentSize'], arg: 'k', help: 'picks per tournament', modes: RUN },
+  { name: 'crossover', kind: 'string', path: ['ga', 'crossover', 'kind'], arg: 'kind', help: 'variable, one-point, two-point or uniform', modes: RUN },
+  { name: 'crossover-rate', kind: 'number', path: ['ga', 'crossover', 'rate'], arg: 'p', help: 'probability a pair of parents is crossed', modes: RUN },
+  { name: 'mutation', kind: 'string', path: ['ga', 'mutation', 'kind'], arg: 'kind', help: 'whole-gene, partial-gene or gaussian', modes: RUN },
+  { name: 'mutation-rate', kind: 'number', path: ['ga', 'mutation', 'rate'], arg: 'p', help: 'probability per gene that it mutates', modes: RUN },
+  { name: 'sigma', kind: 'number', path: ['ga', 'mutation', 'sigma'], arg: 'x', help: 'gaussian mutation standard deviation', modes: RUN },
+  { name: 'target-fitness', kind: 'number-or-none', path: ['ga', 'stop', 'targetFitness'], arg: 'f|none', help: 'stop once the best fitness reaches f', modes: RUN },
+  { name: 'stagnation', kind: 'number-or-none', path: ['ga', 'stop', 'stagnation'], arg: 'n|none', help: 'stop after n generations without improvement', modes: RUN },
+  { name: 'seed', kind: 'number', arg: 'n', help: 'GA seed (integer >= 0)', defaultText: 'random, recorded in the run file', modes: RUN },
+  { name: 'config', kind: 'string', arg: 'file.json', help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it', defaultText: 'none', modes: RUN },
+  { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
+  { name: 'out', kind: 'string', arg: 'file', help: 'run file to write (refuses to overwrite)', defaultText: 'runs/<timestamp>-<id>.json', modes: RUN },
+  { name: 'quiet', kind: 'boolean', help: 'one plain progress line per generation, even on a terminal', defaultText: 'off', modes: ['run', 'resume'] },
+  { name: 'resume', kind: 'string', arg: 'file', help: 'continue the run in file after its last generation (written in place)', defaultText: 'none', modes: ['resume'] },
+  { name: 'replay', kind: 'string', arg: 'file', help: 're-simulate one candidate of a run file and compare', defaultText: 'none', modes: ['replay'] },
+  { name: 'generation', kind: 'number', arg: 'g', help: 'with --replay: generation index (0-based)', defaultText: 'required', modes: ['replay'] },
+  { name: 'candidate', kind: 'number', arg: 'i', help: 'with --replay: candidate index (0-based)', defaultText: 'required', modes: ['replay'] },
+  { name: 'help', kind: 'boolean', help: 'show this help', modes: [] },
+  { name: 'version', kind: 'boolean', help: 'print the app and engine versions', modes: [] },
+];
+
+const BY_NAME = new Map(FLAGS.map((f) => [f.name, f]));
+
+export type FlagValue = string | number | boolean | null;
+
+/** argv as flag name -> value, in the order given (later repeats win). */
+export type ParsedFlags = Map<string, FlagValue>;
+
+export function parseFlags(argv: readonly string[]): ParsedFlags {
+  const out: ParsedFlags = new Map();
+  for (let i = 0; i < argv.length; i++) {
+    const a = argv[i];
+    if (a === '-h') { out.set('help', true); continue; }
+    if (!a.startsWith('--') || a === '--') throw new UsageError(`unexpected argument ${JSON.stringify(a)}: every option is a --flag (see --help)`);
+    const eq = a.indexOf('=');
+    const name = a.slice(2, eq < 0 ? undefined : eq);
+    const spec = BY_NAME.get(name);
+    if (!spec) throw new UsageError(`unknown flag --${name} (see --help)`);
+    let raw: string | undefined;
+    if (eq >= 0) raw = a.slice(eq + 1);
+    if (spec.kind === 'boolean') {
+      if (raw !== undefined) throw new UsageError(`--${name} takes no value`);
+      out.set(name, true);
+      continue;
+    }
+    if (raw === undefined) {
+      const next = argv[i + 1];
+      // A following --flag means the value was forgotten; "-3" is a value (and then refused by validation).
+      if (next === undefined || next.startsWith('--')) throw new UsageError(`--${name} needs a value (${spec.arg ?? 'value'})`);
+      raw = next;
+      i++;
+    }
+    out.set(name, convert(spec, raw));
+  }
+  return out;
+}
+
+function convert(spec: FlagSpec, raw: string): FlagValue {
+  if (spec.kind === 'string') {
+    if (raw === '') throw new UsageError(`--${spec.name} needs a non-empty value`);
+    return raw;
+  }
+  if (spec.kind === 'number-or-none' && raw === 'none') return null;
+  const n = raw.trim() === '' ? NaN : Number(raw);
+  if (!Number.isFinite(n)) throw new UsageError(`--${spec.name}: expected a number${spec.kind === 'number-or-none' ? ' or "none"' : ''}, got ${JSON.stringify(raw)}`);
+  return n;
+}
+
+export interface RunCommand {
+  kind: 'run';
+  flags: ParsedFlags;
+  seed: number | null;
+  workers: number | null;
+  out: string | null;
+  config: string | null;
+  quiet: boolean;
+}
+export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean }
+export interface ReplayCommand { kind: 'replay'; file: string; generation: number; candidate: number }
+export type Command = { kind: 'help' } | { kind: 'version' } | RunCommand | ResumeCommand | ReplayCommand;
+
+/** Parses argv into one command; UsageError on anything unknown, missing or misplaced. */
+export function parseCommand(argv: readonly string[]): Command {
+  const flags = parseFlags(argv);
+  if (flags.get('help')) return { kind: 'help' };
+  if (flags.get('version')) return { kind: 'version' };
+  if (flags.has('resume') && flags.has('replay')) throw new UsageError('--resume and --replay cannot be combined');
+  const mode: Mode = flags.has('replay') ? 'replay' : flags.has('resume') ? 'resume' : 'run';
+  for (const name of flags.keys()) {
+    const spec = BY_NAME.get(name)!;
+    if (spec.modes.includes(mode)) continue;
+    if (mode === 'run') throw new UsageError(`--${name} is only used with --${spec.modes[0]}`);
+    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers and --quiet apply)`);
+    throw new UsageError(`--${name} cannot be used with --replay (it takes only --generation and --candidate)`);
+  }
+  const workers = optionalCount(flags, 'workers', 1);
+  if (mode === 'replay') {
+    const need = (n: string) => {
+      if (!flags.has(n)) throw new UsageError(`--replay needs --${n}`);
+      return optionalCount(flags, n, 0)!;
+    };
+    return { kind: 'replay', file: flags.get('replay') as string, generation: need('generation'), candidate: need('candidate') };
+  }
+  const quiet = flags.get('quiet') === true;
+  if (mode === 'resume') {
+    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet };
+  }
+  const seed = optionalCount(flags, 'seed', 0);
+  if (seed !== null && seed > 0xffffffff) throw new UsageError(`--seed: expected a whole number from 0 to 4294967295, got ${seed}`);
+  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet };
+}
+
+function optionalCount(flags: ParsedFlags, name: string, min: number): number | null {
+  if (!flags.has(name)) return null;
+  const v = flags.get(name) as number;
+  if (!Number.isSafeInteger(v) || v < min) throw new UsageError(`--${name}: expected a whole number >= ${min}, got ${v}`);
+  return v;
+}
+
+/** The run-config overrides the flags spell out, as { task: {...}, ga: {...} }. */
+export function flagOverrides(flags: ParsedFlags): Record<string, unknown> {
+  const out: Record<string, unknown> = {};
+  for (const [name, value] of flags) {
+    const path = BY_NAME.get(name)?.path;
+    if (!path) continue;
+    let o = out;
+    for (const k of path.slice(0, -1)) o = (o[k] ??= {}) as Record<string, unknown>;
+    o[path[path.length - 1]] = value;
+  }
+  return out;
+}
+
+/** Config path ("ga.population") -> flag that sets it, to name the flag in validation errors. */
+export function flagForPath(path: string): FlagSpec | undefined {
+  return FLAGS.find((f) => f.path && f.path.join('.') === path);
+}
+
+export function helpText(): string {
+  const defaults = { task: defaultTask(), ga: defaultGaConfig() } as unknown as Record<string, unknown>;
+  const rows = FLAGS.map((f) => {
+    const left = `  --${f.name}${f.arg ? ` <${f.arg}>` : ''}`;
+    const d = f.path ? show(getPath(defaults, f.path)) : f.defaultText;
+    return [left, `${f.help}${d !== undefined ? ` (default: ${d})` : ''}`];
+  });
+  const width = Math.max(...rows.map(([l]) => l.length)) + 2;
+  return [
+    'Usage: npm run headless -- [flags]',
+    '',
+    'Evolves a ragdoll motion on every core and writes a run file (JSON) after every generation.',
+    '  npm run headless                                   default run (reach task)',
+    '  npm run headless -- --task stand --population 64   choose parameters',
+    '  npm run headless -- --resume runs/x.json           continue a stopped run',
+    '  npm run headless -- --replay runs/x.json --generation 3 --candidate 0',
+    '',
+    'Flags:',
+    ...rows.map(([l, r]) => l.padEnd(width) + r),
+    '',
+    'Exit codes: 0 success (replay: bit-for-bit match), 1 internal failure or replay mismatch,',
+    '2 bad usage or bad input, 130 interrupted (the run file keeps every finished generation).',
+  ].join('\n');
+}
+
+function getPath(o: Record<string, unknown>, path: readonly string[]): unknown {
+  let x: unknown = o;
+  for (const k of path) x = (x as Record<string, unknown>)?.[k];
+  return x;
+}
+
+function show(v: unknown): string {
+  return v === null ? 'none' : String(v);
+}

@@ -1,0 +1,144 @@
+/**
+ * New runs and resumed runs: both end in `evolve`, which drives runEvolution on a worker pool
+ * and writes the run file after every generation. Everything that can be wrong with the input
+ * (flags, config, an existing --out, an unusable --resume file) is found before a worker starts
+ * or a byte is written.
+ */
+import { existsSync } from 'node:fs';
+import { randomBytes } from 'node:crypto';
+import { runEvolution } from '../core/ga/driver.ts';
+import { GenerationMismatchError, Strategy } from '../core/ga/strategy.ts';
+import { newRunFile, serializeRunFile, type RunFile } from '../core/runfile/index.ts';
+import { engineId, initPhysics } from '../sim/rapier.ts';
+import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
+import { UsageError, type ResumeCommand, type RunCommand } from './args.ts';
+import { ProgressDisplay } from './progress.ts';
+import { newRunSettings } from './run-config.ts';
+import { defaultRunPath, readRunFile, writeFileAtomic } from './store.ts';
+
+export interface Io {
+  stdout: { write(s: string): unknown };
+  stderr: { write(s: string): unknown; isTTY?: boolean; columns?: number };
+}
+
+export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
+  const { config, seed } = newRunSettings(cmd);
+  const file = cmd.out ?? defaultRunPath();
+  if (existsSync(file)) throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
+  await initPhysics();
+  const run = newRunFile(config, seed ?? randomBytes(4).readUInt32LE(0), { engine: engineId(), createdAt: new Date().toISOString() });
+  try {
+    writeFileAtomic(file, serializeRunFile(run));
+  } catch (e) {
+    throw new UsageError(`--out ${file}: cannot write the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+  }
+  return evolve(run, file, cmd.workers, cmd.quiet, io);
+}
+
+export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
+  const file = cmd.file;
+  const run = readRunFile(file, 'resume');
+  const done = run.generations.length;
+  if (cmd.generations !== null) {
+    if (cmd.generations < done) throw new UsageError(`--generations ${cmd.generations}: the run in ${file} already has ${done} generations`);
+    if (run.status === 'complete' && run.stopReason !== 'generations') {
+      throw new UsageError(`--resume ${file}: the run is complete (stopped by ${run.stopReason}); more generations would stop again at once`);
+    }
+    run.config.ga.generations = cmd.generations;
+  }
+  if (run.generations.length >= run.config.ga.generations || (run.status === 'complete' && cmd.generations === null)) {
+    throw new UsageError(`--resume ${file}: the run is already complete (${done} of ${run.config.ga.generations} generations${run.stopReason ? `, stop: ${run.stopReason}` : ''}); pass --generations N with N > ${done} to extend it`);
+  }
+  await initPhysics();
+  if (run.engine !== engineId()) {
+    throw new UsageError(`--resume ${file}: the run was made with ${run.engine}, this build has ${engineId()}; its results could not be continued bit for bit`);
+  }
+  try {
+    // Rebuilds (no physics) and hash-checks every generation before anything is written.
+    const s = Strategy.resume(run.config, run.seed, run.generations);
+    if (s.stopReason() && s.stopReason() !== 'generations') throw new UsageError(`--resume ${file}: the run already met its stop criterion (${s.stopReason()})`);
+  } catch (e) {
+    if (e instanceof GenerationMismatchError) throw new UsageError(`--resume ${file}: generations[${e.generation}]: ${e.message}`);
+    throw e;
+  }
+  io.stderr.write(`resuming ${file} after generation ${done} of ${run.config.ga.generations}\n`);
+  return evolve(run, file, cmd.workers, cmd.quiet, io);
+}
+
+async function evolve(run: RunFile, file: string, workers: number | null, quiet: boolean, io: Io): Promise<number> {
+  const { ga } = run.config;
+  const pool = createNodePool(workers ?? defaultPoolSize());
+  const controller = new AbortController();
+  let interrupted = false;
+  const onSigint = () => {
+    if (interrupted) {
+      io.stderr.write('\ninterrupted twice: exiting now\n');
+      process.exit(130);
+    }
+    interrupted = true;
+    io.stderr.write('\ninterrupted: stopping (finished generations are kept; Ctrl-C again to quit at once)\n');
+    controller.abort();
+    pool.cancel();
+  };
+  process.on('SIGINT', onSigint);
+  const startedAt = performance.now();
+  const first = run.generations.length;
+  let progress: ProgressDisplay | null = null;
+  try {
+    await pool.warmUp();
+    progress = new ProgressDisplay(io.stderr, {
+      live: !quiet && io.stderr.isTTY === true,
+      generations: ga.generations,
+      perGeneration: ga.population - ga.elitism,
+      firstGeneration: first,
+      population: ga.population,
+    });
+    const display = progress;
+    await runEvolution({
+      run,
+      evaluate: pool.evaluate,
+      signal: controller.signal,
+      onProgress: (p) => display.update(p),
+      onGeneration: (record, r) => {
+        writeFileAtomic(file, serializeRunFile(r));
+        display.generation(record);
+      },
+    });
+    progress.end();
+    io.stdout.write(summary(run, file, first, pool.size, (performance.now() - startedAt) / 1000));
+    return 0;
+  } catch (e) {
+    progress?.end();
+    const aborted = interrupted || (e instanceof Error && e.name === 'AbortError');
+    run.status = 'stopped';
+    run.stopReason = aborted ? 'aborted' : 'error';
+    // The last finished generation is already on disk; this only records why the run stopped.
+    try {
+      writeFileAtomic(file, serializeRunFile(run));
+    } catch (writeError) {
+      if (aborted) throw writeError;
+      io.stderr.write(`could not record the stop in ${file}: ${(writeError as Error).message}\n`);
+    }
+    if (!aborted) throw e;
+    io.stdout.write(`stopped after ${run.generations.length} of ${ga.generations} generations\nfile: ${file}\nresume: npm run headless -- --resume ${file}\n`);
+    return 130;
+  } finally {
+    process.off('SIGINT', onSigint);
+    await pool.close();
+  }
+}
+
+function summary(run: RunFile, file: string, first: number, workers: number, seconds: number): string {
+  const gens = run.generations;
+  const simulated = gens.slice(first).reduce((n, g) => n + g.evaluated, 0);
+  const reused = gens.slice(first).reduce((n, g) => n + g.reused, 0);
+  const best = run.best[0];
+  const lines = [
+    `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason ?? 'none'}), seed ${run.seed}`,
+    best ? `best fitness ${best.fitness} (generation ${best.generation}, candidate ${best.candidate})` : 'no generations recorded',
+    `episodes: ${simulated} simulated, ${reused} reused; ${seconds.toFixed(1)} s, ${(simulated / Math.max(seconds, 1e-9)).toFixed(1)} episodes/s on ${workers} worker${workers === 1 ? '' : 's'}`,
+    `file: ${file}`,
+  ];
+  if (best) lines.push(`replay: npm run headless -- --replay ${file} --generation ${best.generation} --candidate ${best.candidate}`);
+  return lines.join('\n') + '\n';
+}

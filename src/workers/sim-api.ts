@@ -1,0 +1,27 @@
+/**
+ * The API every simulation worker exposes, in the browser (Web Worker) and in Node
+ * (worker_threads) alike. Types only: the main thread imports this without pulling in Rapier.
+ *
+ * Genomes travel packed back to back in ONE Float32Array whose buffer is transferred, so a
+ * batch costs one message and no structured clone of the genome data; recorded poses come
+ * back transferred the same way.
+ */
+import type { TaskConfig } from '../core/task.ts';
+import type { EvalResult } from '../sim/evaluate.ts';
+
+export interface BatchOptions {
+  /** Record every body's pose after every step (for the live view and replay). */
+  record?: boolean;
+}
+
+export type BatchResult = EvalResult & { poses?: Float32Array };
+
+export interface SimWorkerApi {
+  /** Initialises the physics engine (idempotent) and names the engine build. */
+  init(): Promise<{ engine: string }>;
+  /**
+   * Simulates `count` genomes of genomeLength(task) floats each, packed back to back in
+   * `packed`; returns one result per genome, in order.
+   */
+  evaluateBatch(task: TaskConfig, packed: Float32Array, count: number, opts?: BatchOptions): Promise<BatchResult[]>;
+}
