@@ -1,0 +1,401 @@
+/**
+ * Runs an evolution in the page and decides what the scene shows. No DOM and no Three.js here:
+ * the page (main.ts) renders `shown` through `playback` every frame and listens to the events.
+ *
+ * The GA loop is the shared `runEvolution` driver; only the evaluator differs with the speed:
+ * - 1x / 2x / 4x / 8x: every shown candidate is simulated with its poses recorded (each in its
+ *   own world, so they overlap at the start zone without ever touching), the recordings stream
+ *   into the playback as they arrive, and the generation ends only when its playback has run
+ *   its course at real time x speed.
+ * - Max: the pool evaluates without recording, as fast as it can; after each generation only
+ *   its best candidate is recorded (one extra episode, ahead of queued work) and looped in the
+ *   scene. Rendering never waits on, nor holds up, the simulations.
+ * Recording only copies poses out of the world after each step; the physics, and so every
+ * fitness, is the same either way (pinned by tests/app-recording.test.ts and the e2e
+ * determinism test against the CLI).
+ */
+import { episodeSteps } from '../core/encodings.ts';
+import type { RunConfig } from '../core/ga/config.ts';
+import { runEvolution } from '../core/ga/driver.ts';
+import { eliteIndices } from '../core/ga/elitism.ts';
+import type { Candidate, CandidateResult, GenerationRecord } from '../core/ga/types.ts';
+import type { TermValues } from '../core/fitness.ts';
+import { newRunFile, rebuildGeneration, type RunFile } from '../core/runfile/runfile.ts';
+import type { TaskConfig } from '../core/task.ts';
+import type { EvalResult } from '../sim/evaluate.ts';
+import type { SimPool } from '../workers/pool.ts';
+import { Playback } from './playback.ts';
+
+export type Speed = 1 | 2 | 4 | 8 | 'max';
+export const SPEEDS: readonly Speed[] = [1, 2, 4, 8, 'max'];
+
+/** Ragdolls drawn at once; a bigger population is still evaluated in full, only not all drawn. */
+export const MAX_SHOWN = 48;
+
+export type RunState = 'idle' | 'starting' | 'running' | 'paused' | 'stopping';
+
+/** What the scene shows: a generation being played (paced), or one candidate on a loop (Max, or the end of a run). */
+export interface Shown {
+  kind: 'none' | 'generation' | 'best';
+  generation: number;
+  task: TaskConfig | null;
+  /** Per slot: the candidate's index in its generation. */
+  candidate: number[];
+  /** Per slot: copied unchanged from the previous generation (drawn with a green outline). */
+  elite: boolean[];
+  /** Per slot: the simulation's result, once known. */
+  fitness: (number | null)[];
+  terms: (TermValues | null)[];
+  /** Slot with the highest known fitness (-1: none yet). */
+  bestSlot: number;
+  /** Bumped on every change, so the view re-colours only when needed. */
+  version: number;
+}
+
+export interface ControllerEvents {
+  state(s: RunState): void;
+  /** A generation's evaluation begins (index, population). */
+  generationStart(generation: number, population: number, run: RunFile): void;
+  /** Candidates of the current generation whose result is known (elites count as known). */
+  progress(done: number, total: number): void;
+  /** One episode was simulated for the GA (for evaluations per second). */
+  evaluated(): void;
+  generationDone(record: GenerationRecord, run: RunFile): void;
+  /** The run ended: complete, stopped by the user, or failed (message; run is null if it never started). */
+  finished(run: RunFile | null, how: 'complete' | 'stopped' | 'error', message?: string): void;
+}
+
+/** Where runs are kept (the IndexedDB store, see persist.ts); errors are handled inside. */
+export interface RunSink {
+  begin(run: RunFile, resumeId: string | null): Promise<void>;
+  generation(record: GenerationRecord, run: RunFile): Promise<void>;
+}
+
+interface Deferred { promise: Promise<void>; resolve(): void }
+function deferred(): Deferred {
+  let resolve!: () => void;
+  const promise = new Promise<void>((r) => { resolve = r; });
+  return { promise, resolve };
+}
+
+/** The GA's view of a simulation: the result without the recording. */
+export function stripPoses(r: EvalResult & { poses?: Float32Array }): CandidateResult {
+  return { fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena } };
+}
+
+function isAbort(e: unknown): boolean {
+  return e instanceof Error && e.name === 'AbortError';
+}
+
+function termsAt(record: GenerationRecord, i: number): TermValues {
+  const t: Record<string, number> = {};
+  for (const [name, values] of Object.entries(record.terms)) t[name] = values[i];
+  return t as TermValues;
+}
+
+export class EvolveController {
+  readonly playback = new Playback();
+  shown: Shown = { kind: 'none', generation: -1, task: null, candidate: [], elite: [], fitness: [], terms: [], bestSlot: -1, version: 0 };
+  state: RunState = 'idle';
+  run: RunFile | null = null;
+  /** When the page is hidden nobody watches: paced generations do not wait for their playback. */
+  hidden = false;
+  private speedValue: Speed = 2;
+  private pool: SimPool | null = null;
+  private abort: AbortController | null = null;
+  private pauseGate: Deferred | null = null;
+  /** The last completed generation: its candidates and whatever poses were recorded (by candidate). */
+  private prev: { record: GenerationRecord; candidates: Candidate[]; poses: (Float32Array | null)[] } | null = null;
+  private pendingPoses: (Float32Array | null)[] | null = null;
+  /** Generation whose playback is on screen (paced), so late recordings of an old one are ignored. */
+  private playing = -1;
+  /** State hash of the candidate looped at Max, so an unchanged best is not recorded again. */
+  private loopHash: string | null = null;
+
+  constructor(private readonly deps: {
+    /** A pool with `workers` workers (the page may reuse or replace its current one). */
+    pool(workers: number): Promise<SimPool>;
+    sink: RunSink | null;
+    events: ControllerEvents;
+    maxShown?: number;
+  }) {
+    this.playback.speed = 2;
+  }
+
+  get speed(): Speed { return this.speedValue; }
+  get busy(): boolean { return this.state !== 'idle'; }
+
+  setSpeed(s: Speed): void {
+    this.speedValue = s;
+    if (s === 'max') {
+      // Let a paced generation end now; the next ones run unthrottled.
+      if (this.shown.kind === 'generation') this.playback.skip();
+    } else {
+      this.playback.speed = s;
+    }
+  }
+
+  setHidden(hidden: boolean): void {
+    this.hidden = hidden;
+    if (hidden && this.shown.kind === 'generation') this.playback.skip();
+  }
+
+  /** Starts a new run. */
+  async start(config: RunConfig, seed: number, workers: number): Promise<void> {
+    if (this.busy) throw new Error('a run is already in progress: stop it first');
+    this.run = null;
+    this.setState('starting');
+    try {
+      const pool = await this.deps.pool(workers);
+      this.pool = pool;
+      // The engine build is part of what a fitness depends on: ask the workers, which run it.
+      const [engine] = await pool.warmUp();
+      const run = newRunFile(config, seed, { engine, createdAt: new Date().toISOString() });
+      this.prev = null;
+      await this.deps.sink?.begin(run, null);
+      await this.loop(run);
+    } catch (e) {
+      this.fail(e);
+    }
+  }
+
+  /** Continues a stored run after its last generation, appending to the same stored run. */
+  async resume(run: RunFile, storeId: string, workers: number): Promise<void> {
+    if (this.busy) throw new Error('a run is already in progress: stop it first');
+    this.run = null;
+    this.setState('starting');
+    try {
+      const pool = await this.deps.pool(workers);
+      this.pool = pool;
+      const [engine] = await pool.warmUp();
+      if (run.engine !== engine) {
+        throw new Error(`this run was simulated with ${run.engine}, this page runs ${engine}: continuing it would mix results of two engines`);
+      }
+      // The last generation's genomes (rebuilt from the log, hash-checked) let its elites be drawn.
+      const last = run.generations.length - 1;
+      this.prev = last >= 0 ? { record: run.generations[last], candidates: rebuildGeneration(run, last), poses: [] } : null;
+      await this.deps.sink?.begin(run, storeId);
+      await this.loop(run);
+    } catch (e) {
+      this.fail(e);
+    }
+  }
+
+  pause(): void {
+    if (this.state !== 'running') return;
+    this.pauseGate = deferred();
+    this.playback.paused = true;
+    this.setState('paused');
+  }
+
+  resumePlay(): void {
+    if (this.state !== 'paused') return;
+    this.playback.paused = false;
+    const g = this.pauseGate;
+    this.pauseGate = null;
+    g?.resolve();
+    this.setState('running');
+  }
+
+  /** Stops the run: in-flight simulations are cancelled; completed generations stay in the run. */
+  stop(): void {
+    if (!this.abort || this.state === 'stopping') return;
+    this.setState('stopping');
+    this.abort.abort(new Error('stopped'));
+    this.pool?.cancel();
+    this.playback.paused = false;
+    this.playback.release();
+    const g = this.pauseGate;
+    this.pauseGate = null;
+    g?.resolve();
+  }
+
+  private setState(s: RunState): void {
+    this.state = s;
+    this.deps.events.state(s);
+  }
+
+  private fail(e: unknown): void {
+    const message = e instanceof Error ? e.message : String(e);
+    this.abort = null;
+    this.setState('idle');
+    this.deps.events.finished(this.run, 'error', message);
+  }
+
+  private async loop(run: RunFile): Promise<void> {
+    this.run = run;
+    this.loopHash = null;
+    const abort = new AbortController();
+    this.abort = abort;
+    this.setState('running');
+    let how: 'complete' | 'stopped' | 'error' = 'complete';
+    let message: string | undefined;
+    try {
+      await runEvolution({
+        run,
+        signal: abort.signal,
+        evaluate: (task, genomes, onResult) => this.evaluate(task, genomes, onResult, abort.signal),
+        onGeneration: (record, r, candidates) => this.onGeneration(record, r, candidates, abort.signal),
+      });
+      // Done: keep the champion of the last generation moving on screen.
+      if (this.prev) this.showBest(this.prev.record, this.prev.candidates, run.config.task);
+    } catch (e) {
+      if (abort.signal.aborted || isAbort(e)) how = 'stopped';
+      else { how = 'error'; message = e instanceof Error ? e.message : String(e); }
+    } finally {
+      this.abort = null;
+      this.pauseGate = null;
+      this.playback.paused = false;
+      this.setState('idle');
+    }
+    this.deps.events.finished(run, how, message);
+  }
+
+  /** Waits while paused (or until the run is stopped). */
+  private async gate(signal: AbortSignal): Promise<void> {
+    while (this.pauseGate && !signal.aborted) await this.pauseGate.promise;
+  }
+
+  private async evaluate(task: TaskConfig, genomes: Float32Array[], onResult: ((i: number, r: CandidateResult) => void) | undefined, signal: AbortSignal): Promise<CandidateResult[]> {
+    await this.gate(signal);
+    const pool = this.pool!;
+    const run = this.run!;
+    const generation = run.generations.length;
+    const population = run.config.ga.population;
+    const elites = population - genomes.length;
+    this.deps.events.generationStart(generation, population, run);
+    let done = elites;
+    this.deps.events.progress(done, population);
+    const tick = (i: number, r: CandidateResult) => {
+      onResult?.(i, r);
+      done++;
+      this.deps.events.progress(done, population);
+      this.deps.events.evaluated();
+    };
+    if (this.speedValue === 'max') {
+      this.pendingPoses = null;
+      const out = await pool.evaluate(task, genomes, (i, r) => tick(i, stripPoses(r)));
+      return out.map(stripPoses);
+    }
+    return this.evaluatePaced(pool, task, genomes, elites, generation, tick);
+  }
+
+  /**
+   * One paced generation: slots 0..elites-1 are the elites (their poses from the previous
+   * generation's recordings, or re-recorded for display), then the bred candidates in order.
+   */
+  private async evaluatePaced(pool: SimPool, task: TaskConfig, genomes: Float32Array[], elites: number, generation: number, tick: (i: number, r: CandidateResult) => void): Promise<CandidateResult[]> {
+    const population = elites + genomes.length;
+    const shownN = Math.min(population, this.deps.maxShown ?? MAX_SHOWN);
+    const poses: (Float32Array | null)[] = new Array(population).fill(null);
+    this.pendingPoses = poses;
+    this.playing = generation;
+    this.playback.reset(shownN, task.stepHz, episodeSteps(task));
+    this.playback.speed = this.speedValue === 'max' ? 1 : this.speedValue;
+    const shown: Shown = {
+      kind: 'generation', generation, task,
+      candidate: Array.from({ length: shownN }, (_, i) => i),
+      elite: Array.from({ length: shownN }, (_, i) => i < elites),
+      fitness: new Array(shownN).fill(null),
+      terms: new Array(shownN).fill(null),
+      bestSlot: -1,
+      version: this.shown.version + 1,
+    };
+    this.shown = shown;
+    const current = () => this.playing === generation && this.shown === shown;
+    const place = (slot: number, p: Float32Array, fitness: number, terms: TermValues) => {
+      poses[slot] = p;
+      if (!current() || slot >= shownN) return;
+      this.playback.setTrack(slot, p);
+      shown.fitness[slot] = fitness;
+      shown.terms[slot] = terms;
+      if (shown.bestSlot < 0 || fitness > (shown.fitness[shown.bestSlot] ?? -Infinity)) shown.bestSlot = slot;
+      shown.version++;
+    };
+
+    // Elites: results known; draw them from the previous generation's recordings when there are some.
+    const display: Array<() => Promise<void>> = [];
+    if (elites > 0 && this.prev) {
+      const prev = this.prev;
+      const src = eliteIndices(prev.record.fitness, elites);
+      src.forEach((from, slot) => {
+        if (slot >= shownN) return;
+        const fitness = prev.record.fitness[from], terms = termsAt(prev.record, from);
+        const p = prev.poses[from];
+        if (p) { place(slot, p, fitness, terms); return; }
+        // Display only: a failure here must not fail the generation, the elite is just not drawn.
+        display.push(() => pool.evaluateRecorded(task, prev.candidates[from].genome).then(
+          (r) => place(slot, r.poses, fitness, terms),
+          () => { if (current()) this.playback.drop(slot); },
+        ));
+      });
+    } else {
+      for (let slot = 0; slot < Math.min(elites, shownN); slot++) this.playback.drop(slot);
+    }
+
+    const results: CandidateResult[] = new Array(genomes.length);
+    const recorded: number[] = [], rest: number[] = [];
+    genomes.forEach((_, i) => (elites + i < shownN ? recorded : rest).push(i));
+    const jobs: Array<() => Promise<void>> = recorded.map((i) => () => pool.evaluateRecorded(task, genomes[i]).then((r) => {
+      const res = stripPoses(r);
+      results[i] = res;
+      place(elites + i, r.poses, res.fitness, res.terms);
+      tick(i, res);
+    }));
+    const all = [...display, ...jobs];
+    // evaluateRecorded jumps the queue; submitting in reverse keeps the slots roughly in order.
+    const pending: Promise<void>[] = [];
+    for (let k = all.length - 1; k >= 0; k--) pending.push(all[k]());
+    if (rest.length > 0) {
+      // Candidates beyond what is drawn: plain evaluation, no recording.
+      pending.push(pool.evaluate(task, rest.map((i) => genomes[i]), (k, r) => tick(rest[k], stripPoses(r))).then((out) => {
+        out.forEach((r, k) => { results[rest[k]] = stripPoses(r); });
+      }));
+    }
+    await Promise.all(pending);
+    return results;
+  }
+
+  private async onGeneration(record: GenerationRecord, run: RunFile, candidates: Candidate[], signal: AbortSignal): Promise<void> {
+    this.prev = { record, candidates, poses: this.pendingPoses ?? [] };
+    this.pendingPoses = null;
+    this.deps.events.generationDone(record, run);
+    await this.deps.sink?.generation(record, run);
+    if (signal.aborted) return;
+    if (this.speedValue !== 'max' && this.shown.kind === 'generation' && this.playing === record.index) {
+      if (this.hidden) this.playback.skip();
+      await this.playback.whenFinished();
+    }
+    if (this.speedValue === 'max' && !signal.aborted) this.showBest(record, candidates, run.config.task);
+  }
+
+  /** Loops one generation's best in the scene (recorded ahead of the queue if it was not already). */
+  private showBest(record: GenerationRecord, candidates: Candidate[], task: TaskConfig): void {
+    const best = record.stats.bestIndex;
+    const hash = record.stateHash[best];
+    if (hash === this.loopHash && this.shown.kind === 'best') {
+      // Same champion (an elite carried over): keep looping it, only relabel the generation.
+      this.shown = { ...this.shown, generation: record.index, version: this.shown.version + 1 };
+      return;
+    }
+    this.loopHash = hash;
+    const show = (poses: Float32Array) => {
+      if (this.loopHash !== hash) return;
+      this.playing = -1;
+      this.playback.reset(1, task.stepHz, episodeSteps(task), true);
+      this.playback.speed = 1;
+      this.playback.setTrack(0, poses);
+      this.shown = {
+        kind: 'best', generation: record.index, task,
+        candidate: [best], elite: [record.elite[best]],
+        fitness: [record.fitness[best]], terms: [termsAt(record, best)],
+        bestSlot: 0, version: this.shown.version + 1,
+      };
+    };
+    const known = this.prev?.record === record ? this.prev.poses[best] : null;
+    if (known) { show(known); return; }
+    const pool = this.pool;
+    if (!pool) return;
+    pool.evaluateRecorded(task, candidates[best].genome).then((r) => show(r.poses), () => { /* cancelled or failed: keep the old loop */ });
+  }
+}

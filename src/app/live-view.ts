@@ -1,0 +1,152 @@
+/**
+ * The 3D view of what the controller shows: per frame it advances the playback clock, writes
+ * every ragdoll's interpolated pose into the instanced meshes, moves the selection ring and the
+ * follow camera, and renders. Colours and outlines change only when the shown set changes
+ * (`shown.version`), not per frame; the frame path allocates nothing.
+ */
+import * as THREE from 'three';
+import { CameraRig, type CameraMode } from './camera.ts';
+import type { EvolveController, Shown } from './evolve-controller.ts';
+import { RagdollMeshes } from './ragdoll-mesh.ts';
+import type { TaskConfig } from '../core/task.ts';
+import { createStage, type Quality, type Stage } from './scene.ts';
+
+const COLOR_BEST = new THREE.Color(0xffc83d);
+const COLOR_ELITE = new THREE.Color(0x6fdc7a);
+const COLOR_SELECTED_RING = 0xffffff;
+
+/**
+ * New candidates in muted slate tones (a small spread tells neighbours apart), darker than the
+ * gold best and the green elites, so those stand out of the heap at the start zone.
+ */
+function baseColor(slot: number, out: THREE.Color): THREE.Color {
+  const k = (slot * 7) % 12;
+  return out.setHSL(0.58 + k * 0.01, 0.12 + (k % 3) * 0.04, 0.36 + (k % 4) * 0.035);
+}
+
+export class LiveView {
+  readonly stage: Stage;
+  readonly rig: CameraRig;
+  private readonly meshes: RagdollMeshes;
+  private readonly ring: THREE.Mesh;
+  private readonly raycaster = new THREE.Raycaster();
+  private readonly ndc = new THREE.Vector2();
+  private readonly sample = { a: 0, b: 0, alpha: 0 };
+  private readonly scratchColor = new THREE.Color();
+  private drawn = new Uint8Array(0);
+  private shownRef: Shown | null = null;
+  private shownVersion = -1;
+  private zonesTask: unknown = null;
+  /** Slot the user clicked (-1: follow the best). Cleared when a new set of ragdolls is shown. */
+  selected = -1;
+
+  constructor(canvas: HTMLCanvasElement, private readonly controller: EvolveController, quality: Quality = 'high') {
+    this.stage = createStage(canvas, quality);
+    this.rig = new CameraRig(this.stage.camera, canvas);
+    this.meshes = new RagdollMeshes(this.stage.scene, 16);
+    this.ring = new THREE.Mesh(
+      new THREE.RingGeometry(0.32, 0.38, 40),
+      new THREE.MeshBasicMaterial({ color: COLOR_SELECTED_RING, transparent: true, opacity: 0.85, depthWrite: false }),
+    );
+    this.ring.rotation.x = -Math.PI / 2;
+    this.ring.visible = false;
+    this.stage.scene.add(this.ring);
+  }
+
+  /** Shows a task's zones while nothing runs (the settings' task, before Evolve). */
+  previewTask(task: TaskConfig): void {
+    if (this.controller.busy) return;
+    this.zonesTask = task;
+    this.stage.setZones(task);
+  }
+
+  setCameraMode(mode: CameraMode): void {
+    this.rig.mode = mode;
+  }
+
+  /** The slot the camera follows and the info panel describes. */
+  get focusSlot(): number {
+    const s = this.controller.shown;
+    if (this.selected >= 0 && this.selected < s.candidate.length) return this.selected;
+    return s.bestSlot >= 0 ? s.bestSlot : s.candidate.length > 0 ? 0 : -1;
+  }
+
+  /** Selects the ragdoll under a click (client coordinates); a click on nothing returns to following the best. */
+  pickAt(clientX: number, clientY: number): number {
+    const rect = this.stage.renderer.domElement.getBoundingClientRect();
+    this.ndc.set(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    this.raycaster.setFromCamera(this.ndc, this.stage.camera);
+    this.selected = this.meshes.pick(this.raycaster);
+    this.shownVersion = -1; // re-colour (selection ring) on the next frame
+    return this.selected;
+  }
+
+  /** Where slot `slot`'s pelvis is on screen (client coordinates), or null if it is not drawn. For tests. */
+  screenPosition(slot: number): { x: number; y: number } | null {
+    if (slot < 0 || slot >= this.meshes.count || !this.drawn[slot]) return null;
+    const p = this.meshes.pelvisPositions;
+    const v = new THREE.Vector3(p[slot * 3], p[slot * 3 + 1], p[slot * 3 + 2]).project(this.stage.camera);
+    const rect = this.stage.renderer.domElement.getBoundingClientRect();
+    return { x: rect.left + ((v.x + 1) / 2) * rect.width, y: rect.top + ((1 - v.y) / 2) * rect.height };
+  }
+
+  /** One animation frame: dt in seconds of wall time. */
+  frame(dt: number): void {
+    const { controller, meshes, stage } = this;
+    const shown = controller.shown;
+    if (shown !== this.shownRef) this.onNewShown(shown);
+    if (shown.version !== this.shownVersion) this.recolor(shown);
+
+    const pb = controller.playback;
+    pb.advance(dt);
+    const n = Math.min(pb.count, meshes.count);
+    for (let i = 0; i < n; i++) {
+      const poses = pb.tracks[i];
+      if (poses && pb.sample(i, this.sample)) {
+        meshes.writePose(i, poses, this.sample.a, this.sample.b, this.sample.alpha);
+        this.drawn[i] = 1;
+      } else if (this.drawn[i]) {
+        meshes.hide(i);
+        this.drawn[i] = 0;
+      }
+    }
+    meshes.commit();
+
+    const focus = this.focusSlot;
+    const pel = meshes.pelvisPositions;
+    if (focus >= 0 && focus < n && this.drawn[focus]) {
+      const x = pel[focus * 3], y = pel[focus * 3 + 1], z = pel[focus * 3 + 2];
+      this.rig.update(dt, x, y, z);
+      this.ring.visible = this.selected >= 0;
+      if (this.ring.visible) this.ring.position.set(x, 0.01, z);
+    } else {
+      this.rig.update(dt, NaN, 0, 0);
+      this.ring.visible = false;
+    }
+    stage.aimSun(this.rig.target);
+    stage.resize();
+    stage.render();
+  }
+
+  private onNewShown(shown: Shown): void {
+    this.shownRef = shown;
+    this.selected = -1;
+    const n = shown.candidate.length;
+    this.meshes.setVisibleCount(n);
+    if (this.drawn.length < n) this.drawn = new Uint8Array(Math.max(n, this.drawn.length * 2));
+    this.drawn.fill(0);
+    this.meshes.setOutlined(shown.elite.flatMap((e, i) => (e && shown.kind === 'generation' ? [i] : [])));
+    if (shown.task && shown.task !== this.zonesTask) {
+      this.zonesTask = shown.task;
+      this.stage.setZones(shown.task);
+    }
+  }
+
+  private recolor(shown: Shown): void {
+    this.shownVersion = shown.version;
+    for (let i = 0; i < shown.candidate.length; i++) {
+      const c = i === shown.bestSlot ? COLOR_BEST : shown.elite[i] ? COLOR_ELITE : baseColor(i, this.scratchColor);
+      this.meshes.setColor(i, c);
+    }
+  }
+}

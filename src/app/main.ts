@@ -1,0 +1,342 @@
+/**
+ * The page: wires the controls, the controller, the 3D view, the chart, the status read-outs
+ * and the runs library together. Everything with logic lives in the modules it imports; this
+ * file only connects them.
+ */
+import './styles.css';
+import type { TermValues } from '../core/fitness.ts';
+import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
+import type { SimPool } from '../workers/pool.ts';
+import { createBrowserPool } from './browser-pool.ts';
+import { FitnessChart } from './chart.ts';
+import { ControlsForm } from './controls-form.ts';
+import { EvolveController, type RunState, type Speed } from './evolve-controller.ts';
+import { configToValues, defaultValues, defaultWorkers, type FormResult } from './form-model.ts';
+import { LiveTerms } from './live-terms.ts';
+import { LiveView } from './live-view.ts';
+import { setupPersistence, type Persistence } from './persist.ts';
+import { softwareRenderer, type Quality } from './scene.ts';
+import { GenerationTimer, RateMeter } from './rate.ts';
+import { fmtFitness, StatusView } from './status.ts';
+
+/** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
+export interface RagdollHook {
+  readonly records: GenerationRecord[];
+  readonly run: RunFile | null;
+  readonly state: RunState;
+  readonly speed: Speed;
+  /** Frames rendered in the last full second. */
+  readonly fps: number;
+  readonly evalsPerSecond: number;
+  readonly storeId: string | null;
+  /** Animation frames rendered since the page loaded. */
+  readonly frames: number;
+  readonly quality: string;
+  /** Screen position of a drawn ragdoll's pelvis (to click it), or null. */
+  screenPosition(slot: number): { x: number; y: number } | null;
+}
+declare global {
+  interface Window { __ragdoll?: RagdollHook }
+}
+
+const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+
+const status = new StatusView();
+const chart = new FitnessChart($<HTMLCanvasElement>('chart'));
+const evolveBtn = $<HTMLButtonElement>('evolve');
+const pauseBtn = $<HTMLButtonElement>('pause');
+const stopBtn = $<HTMLButtonElement>('stop');
+const cameraBtn = $<HTMLButtonElement>('camera-mode');
+const sceneInfo = $('scene-info');
+const selectedInfo = $('selected-info');
+
+/** The 3D view (null when WebGL is unavailable: everything else still works). */
+let view: LiveView | null = null;
+
+// --- Pool: created on the first Evolve, replaced when the worker count changes. ---
+let pool: SimPool | null = null;
+async function getPool(workers: number): Promise<SimPool> {
+  if (pool && pool.size === workers) return pool;
+  const old = pool;
+  pool = null;
+  await old?.close();
+  pool = createBrowserPool(workers);
+  return pool;
+}
+
+// --- Progress bookkeeping for the status line. ---
+const rate = new RateMeter();
+const genTimer = new GenerationTimer();
+let population = 0, doneInGen = 0;
+let persistence: Persistence | null = null;
+/** How the last run ended, for the status line while idle. */
+let lastOutcome: 'complete' | 'stopped' | 'failed' | null = null;
+
+function runBest(run: RunFile | null): { best: number | null; terms: TermValues | null } {
+  let best: number | null = null, terms: TermValues | null = null;
+  for (const r of run?.generations ?? []) if (best === null || r.stats.best > best) { best = r.stats.best; terms = r.stats.bestTerms; }
+  return { best, terms };
+}
+
+function showRunTotals(run: RunFile | null): void {
+  const completed = run?.generations.length ?? 0;
+  status.setCompleted(completed, run?.config.ga.generations ?? 0);
+  const { best, terms } = runBest(run);
+  status.setBest(best);
+  status.setBestTerms(terms);
+}
+
+const STATE_LABEL: Record<RunState, string> = { idle: 'idle', starting: 'starting workers…', running: 'running', paused: 'paused', stopping: 'stopping…' };
+
+function refreshStatusLine(): void {
+  const run = controller.run;
+  const total = run?.config.ga.generations ?? 0;
+  const completed = run?.generations.length ?? 0;
+  const now = performance.now();
+  const active = controller.state === 'running' || controller.state === 'paused';
+  let state = controller.state === 'idle' && lastOutcome ? lastOutcome : STATE_LABEL[controller.state];
+  if (controller.state === 'paused' && controller.speed === 'max') state = 'paused (takes effect after this generation at Max)';
+  status.setLine({
+    state,
+    active,
+    completed,
+    total: active || completed > 0 ? total : 0,
+    done: active ? doneInGen : 0,
+    population: population || run?.config.ga.population || 0,
+    rate: rate.rate(),
+    etaMs: active ? genTimer.eta(total - completed) : NaN,
+  });
+}
+
+// --- The controller and its events. ---
+const controller: EvolveController = new EvolveController({
+  pool: getPool,
+  get sink() { return persistence?.sink ?? null; },
+  events: {
+    state(s) {
+      const busy = s !== 'idle';
+      form.setDisabled(busy);
+      updateEvolveEnabled(form.result);
+      pauseBtn.disabled = !(s === 'running' || s === 'paused');
+      pauseBtn.textContent = s === 'paused' ? 'Resume' : 'Pause';
+      stopBtn.disabled = !(s === 'running' || s === 'paused');
+      refreshStatusLine();
+    },
+    generationStart(_g, pop) {
+      population = pop;
+      const now = performance.now();
+      genTimer.end(now);
+      rate.startGeneration(now);
+      refreshStatusLine();
+    },
+    progress(done) {
+      doneInGen = done;
+    },
+    evaluated() {
+      rate.tick(performance.now());
+    },
+    generationDone(record, run) {
+      chart.push(record.stats);
+      showRunTotals(run);
+      refreshStatusLine();
+    },
+    finished(run, how, message) {
+      lastOutcome = how === 'error' ? 'failed' : how;
+      const n = run?.generations.length ?? 0;
+      if (how === 'complete') status.message('info', `Run complete: ${n} generation${n === 1 ? '' : 's'} (${run?.stopReason ?? 'done'}). The best candidate of the last generation is shown on a loop.`);
+      else if (how === 'stopped') status.message('info', `Stopped after ${n} completed generation${n === 1 ? '' : 's'}. Resume it from the Runs list.`);
+      else status.message('error', `The run failed: ${message ?? 'unknown error'}`);
+      refreshStatusLine();
+    },
+  },
+});
+
+// --- Controls. ---
+/** Evolve was pressed and the run is about to start (the store may still be opening). */
+let pendingStart = false;
+
+function updateEvolveEnabled(r: FormResult): void {
+  evolveBtn.disabled = !r.ok || controller.busy || pendingStart;
+  evolveBtn.title = r.ok ? 'Start a new run with the settings below' : 'Fix the highlighted settings first';
+}
+const form = new ControlsForm($('controls'), defaultValues(navigator.hardwareConcurrency), (r) => {
+  if (evolveBtn) updateEvolveEnabled(r);
+  if (r.config) view?.previewTask(r.config.task);
+});
+updateEvolveEnabled(form.result);
+
+function beginRunDisplay(): void {
+  lastOutcome = null;
+  status.clearMessages();
+  rate.reset();
+  genTimer.reset();
+  doneInGen = 0;
+}
+
+evolveBtn.addEventListener('click', () => {
+  const r = form.result;
+  if (!r.ok || !r.config || controller.busy) return;
+  beginRunDisplay();
+  chart.clear();
+  showRunTotals(null);
+  const { config, seed, workers } = r;
+  pendingStart = true;
+  updateEvolveEnabled(r);
+  // Give the store a moment to open so the run is saved from its first generation.
+  void storeReady.then(() => {
+    pendingStart = false;
+    return controller.start(config, seed, workers);
+  });
+});
+pauseBtn.addEventListener('click', () => {
+  if (controller.state === 'paused') controller.resumePlay();
+  else controller.pause();
+});
+stopBtn.addEventListener('click', () => controller.stop());
+
+for (const input of document.querySelectorAll<HTMLInputElement>('input[name="speed"]')) {
+  input.addEventListener('change', () => {
+    if (!input.checked) return;
+    controller.setSpeed(input.value === 'max' ? 'max' : (Number(input.value) as Speed));
+  });
+  if (input.checked) controller.setSpeed(input.value === 'max' ? 'max' : (Number(input.value) as Speed));
+}
+
+async function resumeStored(id: string, run: RunFile): Promise<void> {
+  if (controller.busy) {
+    status.message('warning', 'A run is in progress: stop it before resuming another.');
+    return;
+  }
+  if (run.status === 'complete') {
+    status.message('info', `That run is complete (${run.stopReason ?? 'all generations done'}); there is nothing to continue.`);
+    return;
+  }
+  const values = configToValues(run.config, run.seed);
+  const current = form.result.ok ? form.result.workers : defaultWorkers(navigator.hardwareConcurrency);
+  values.workers = String(current);
+  form.setValues(values);
+  beginRunDisplay();
+  chart.clear();
+  for (const r of run.generations) chart.push(r.stats);
+  showRunTotals(run);
+  status.message('info', `Resuming after generation ${run.generations.length}.`);
+  await controller.resume(run, id, current);
+}
+
+// --- 3D view. ---
+// ?quality=high|low overrides the automatic choice; ?fps=N caps the frame rate. On a software
+// renderer the view is drawn frugally, at most 30 times a second and 10 at Max speed: there
+// every frame is CPU time taken from the simulation workers.
+const params = new URLSearchParams(location.search);
+const software = softwareRenderer();
+const quality: Quality = params.get('quality') === 'low' || params.get('quality') === 'high' ? params.get('quality') as Quality : software ? 'low' : 'high';
+const maxFps = Number(params.get('fps')) > 0 ? Number(params.get('fps')) : software ? 30 : Infinity;
+const maxFpsAtMax = Number(params.get('fps')) > 0 ? maxFps : software ? 10 : Infinity;
+try {
+  view = new LiveView($<HTMLCanvasElement>('scene'), controller, quality);
+} catch (e) {
+  $('no-webgl').hidden = false;
+  console.warn('3D view unavailable:', e);
+}
+
+if (form.result.config) view?.previewTask(form.result.config.task);
+
+cameraBtn.addEventListener('click', () => {
+  const follow = cameraBtn.getAttribute('aria-pressed') !== 'true';
+  cameraBtn.setAttribute('aria-pressed', String(follow));
+  cameraBtn.textContent = follow ? 'Camera: follow' : 'Camera: free';
+  view?.setCameraMode(follow ? 'follow' : 'free');
+});
+
+{
+  // A click (not a drag: that orbits) selects the ragdoll under the pointer.
+  const canvas = $<HTMLCanvasElement>('scene');
+  let downX = 0, downY = 0;
+  canvas.addEventListener('pointerdown', (e) => { downX = e.clientX; downY = e.clientY; });
+  canvas.addEventListener('pointerup', (e) => {
+    if (Math.abs(e.clientX - downX) + Math.abs(e.clientY - downY) > 5 || e.button !== 0) return;
+    view?.pickAt(e.clientX, e.clientY);
+    updateInfo();
+  });
+}
+
+document.addEventListener('visibilitychange', () => controller.setHidden(document.hidden));
+
+// --- Render loop and fps. ---
+let last = performance.now();
+let frames = 0, fps = 0, fpsFrames = 0, fpsSince = last;
+function tick(now: number): void {
+  requestAnimationFrame(tick);
+  // Under a frame cap, skip this display refresh (a small slack keeps 30 on a 60 Hz display).
+  const minFrameMs = 1000 / (controller.speed === 'max' ? maxFpsAtMax : maxFps);
+  if (now - last < minFrameMs - 2) return;
+  const dt = Math.max(0, (now - last) / 1000);
+  last = now;
+  view?.frame(dt);
+  if (!view) controller.playback.advance(dt);
+  frames++;
+  fpsFrames++;
+  if (now - fpsSince >= 1000) {
+    fps = (fpsFrames * 1000) / (now - fpsSince);
+    fpsFrames = 0;
+    fpsSince = now;
+  }
+}
+requestAnimationFrame(tick);
+
+// --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
+const liveTerms = new LiveTerms();
+const liveOut: TermValues = {};
+
+function updateInfo(): void {
+  const s = controller.shown;
+  const pb = controller.playback;
+  if (s.kind === 'none') {
+    sceneInfo.textContent = 'Press Evolve to start. Drag to orbit, scroll to zoom, click a ragdoll to select it.';
+  } else {
+    const t = s.task ? `t = ${pb.time.toFixed(1)} s / ${s.task.episodeSeconds} s` : '';
+    const speed = controller.speed === 'max' ? 'Max' : `${controller.speed}x`;
+    sceneInfo.textContent = s.kind === 'generation'
+      ? `Generation ${s.generation} · ${s.candidate.length} ragdolls · ${speed} · ${pb.running ? t : 'simulating…'}`
+      : `Best of generation ${s.generation} (fitness ${fmtFitness(s.fitness[0])}) on a loop · ${speed} · ${t}`;
+  }
+  const slot = view?.focusSlot ?? -1;
+  if (!view || slot < 0 || !s.task || s.kind === 'none') { selectedInfo.hidden = true; return; }
+  selectedInfo.hidden = false;
+  const poses = pb.tracks[slot];
+  const final = s.terms[slot];
+  const liveFitness = poses ? liveTerms.compute(poses, pb.frame, s.task, liveOut) : null;
+  const who = view.selected >= 0 ? 'Selected: candidate' : s.kind === 'best' ? `Best of generation ${s.generation}: candidate` : 'Best so far: candidate';
+  const tags = [s.elite[slot] ? 'elite' : '', view.selected >= 0 && slot === s.bestSlot ? 'best' : ''].filter(Boolean).join(', ');
+  const rows = s.task.fitness.terms.map((t) => `<tr><td>${t.term}</td><td>${poses ? fmtFitness(liveOut[t.term]) : '—'}</td><td>${fmtFitness(final?.[t.term])}</td></tr>`).join('');
+  selectedInfo.innerHTML =
+    `<h3>${who} ${s.candidate[slot]}${tags ? ` (${tags})` : ''}</h3>` +
+    `<table><thead><tr><th>term</th><th>so far</th><th>final</th></tr></thead><tbody>${rows}` +
+    `<tr><td><b>fitness</b></td><td>${fmtFitness(liveFitness)}</td><td><b>${fmtFitness(s.fitness[slot])}</b></td></tr></tbody></table>` +
+    `<p class="note">"so far": the terms if the episode ended now (foot contact estimated from height). ${view.selected >= 0 ? 'Click empty ground to follow the best again.' : 'Click a ragdoll to select it.'}</p>`;
+}
+setInterval(() => { updateInfo(); if (controller.busy) refreshStatusLine(); }, 250);
+updateInfo();
+refreshStatusLine();
+showRunTotals(null);
+
+// --- Runs library (IndexedDB); the page works without it. ---
+const storeOpened = setupPersistence($('runs-panel'), {
+  onResume: (id, run) => void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`)),
+  notify: (level, text) => status.message(level, text),
+}).then((p) => { persistence = p; }, (e) => status.message('warning', `Runs cannot be saved: ${e instanceof Error ? e.message : String(e)}`));
+/** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
+const storeReady = Promise.race([storeOpened, new Promise<void>((r) => setTimeout(r, 3000))]);
+
+window.__ragdoll = {
+  get records() { return controller.run?.generations ?? []; },
+  get run() { return controller.run; },
+  get state() { return pendingStart ? 'starting' : controller.state; },
+  get speed() { return controller.speed; },
+  get fps() { return fps; },
+  get evalsPerSecond() { return rate.rate(); },
+  get storeId() { return persistence?.currentId ?? null; },
+  get frames() { return frames; },
+  screenPosition: (slot) => view?.screenPosition(slot) ?? null,
+  quality: `${quality}${software ? ' (software renderer)' : ''}, max ${maxFps} fps (${maxFpsAtMax} at Max)`,
+};

@@ -1,0 +1,223 @@
+/**
+ * Draws a population of ragdolls from recorded poses, with the physics model's own shapes
+ * (`PARTS` in core/model.ts): what is drawn is what was simulated.
+ *
+ * One InstancedMesh per distinct shape (all boxes share a unit cube scaled per part, all balls a
+ * unit sphere; capsules cannot be scaled without distorting their caps, so there is one mesh per
+ * capsule size), each holding that shape's parts for every candidate: instance
+ * `slot * parts.length + k`. Elites get a second, slightly larger back-face "hull" instance in
+ * green: an outline like the thesis's (figures 18-19). Per frame only matrices are written,
+ * through scratch objects: no allocation in the render loop.
+ */
+import * as THREE from 'three';
+import { PARTS, PART, type Shape } from '../core/model.ts';
+import { FRAME_FLOATS, POSE_STRIDE } from './pose-frames.ts';
+
+/** Outline thickness (m) added around each shape. */
+const OUTLINE = 0.022;
+
+interface Group {
+  parts: number[];
+  /** Scale applied to the unit geometry, per part (xyz). */
+  scale: Float32Array;
+  outlineScale: Float32Array;
+  geometry: THREE.BufferGeometry;
+  mesh: THREE.InstancedMesh;
+  outline: THREE.InstancedMesh;
+}
+
+function groupKey(s: Shape): string {
+  return s.kind === 'capsule' ? `capsule:${s.halfHeight}:${s.radius}` : s.kind;
+}
+
+function geometryFor(s: Shape): THREE.BufferGeometry {
+  switch (s.kind) {
+    case 'box': return new THREE.BoxGeometry(1, 1, 1);
+    case 'ball': return new THREE.SphereGeometry(1, 20, 14);
+    // Rapier's capsule: halfHeight is half the cylinder, along local Y, as three's.
+    case 'capsule': return new THREE.CapsuleGeometry(s.radius, 2 * s.halfHeight, 6, 14);
+  }
+}
+
+function scaleFor(s: Shape, pad: number): [number, number, number] {
+  switch (s.kind) {
+    case 'box': return [2 * s.hx + 2 * pad, 2 * s.hy + 2 * pad, 2 * s.hz + 2 * pad];
+    case 'ball': return [s.radius + pad, s.radius + pad, s.radius + pad];
+    case 'capsule': { const k = (s.radius + pad) / s.radius; return [k, (s.halfHeight + s.radius + pad) / (s.halfHeight + s.radius), k]; }
+  }
+}
+
+const _m = new THREE.Matrix4();
+const _p = new THREE.Vector3();
+const _q = new THREE.Quaternion();
+const _s = new THREE.Vector3();
+const _qa = new Float32Array(4);
+const HIDDEN = new THREE.Matrix4().makeScale(0, 0, 0);
+
+export class RagdollMeshes {
+  private groups: Group[] = [];
+  private capacity = 0;
+  private visible = 0;
+  /** Outline slot j draws candidate outlined[j]; -1 maps a candidate to no outline. */
+  private outlineOf = new Int32Array(0);
+  private outlined: number[] = [];
+  /** Pelvis position per slot (xyz), as last drawn: what the follow camera tracks. */
+  private pelvisBuf = new Float32Array(0);
+  private readonly root = new THREE.Group();
+  private readonly material = new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.55, metalness: 0.05 });
+  private readonly outlineMaterial = new THREE.MeshBasicMaterial({ color: 0x39ff6a, side: THREE.BackSide });
+
+  constructor(scene: THREE.Scene, capacity: number) {
+    scene.add(this.root);
+    this.ensureCapacity(capacity);
+  }
+
+  get pelvisPositions(): Float32Array { return this.pelvisBuf; }
+
+  /** (Re)builds the meshes when a population needs more slots than there are. Not a per-frame path. */
+  ensureCapacity(n: number): void {
+    if (n <= this.capacity) return;
+    for (const g of this.groups) {
+      this.root.remove(g.mesh, g.outline);
+      g.mesh.dispose(); g.outline.dispose(); g.geometry.dispose();
+    }
+    this.groups = [];
+    const byKey = new Map<string, number[]>();
+    PARTS.forEach((p, i) => {
+      const k = groupKey(p.shape);
+      if (!byKey.has(k)) byKey.set(k, []);
+      byKey.get(k)!.push(i);
+    });
+    for (const parts of byKey.values()) {
+      const shape = PARTS[parts[0]].shape;
+      const geometry = geometryFor(shape);
+      const scale = new Float32Array(parts.length * 3), outlineScale = new Float32Array(parts.length * 3);
+      parts.forEach((pi, k) => {
+        scale.set(scaleFor(PARTS[pi].shape, 0), k * 3);
+        outlineScale.set(scaleFor(PARTS[pi].shape, OUTLINE), k * 3);
+      });
+      const mesh = new THREE.InstancedMesh(geometry, this.material, n * parts.length);
+      mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      mesh.castShadow = true;
+      mesh.receiveShadow = true;
+      // Instances move far from where a bounding sphere was last computed: never cull.
+      mesh.frustumCulled = false;
+      mesh.count = 0;
+      const outline = new THREE.InstancedMesh(geometry, this.outlineMaterial, n * parts.length);
+      outline.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
+      outline.frustumCulled = false;
+      outline.count = 0;
+      const white = new THREE.Color(0xffffff);
+      for (let i = 0; i < n * parts.length; i++) mesh.setColorAt(i, white);
+      this.root.add(mesh, outline);
+      this.groups.push({ parts, scale, outlineScale, geometry, mesh, outline });
+    }
+    this.capacity = n;
+    this.outlineOf = new Int32Array(n).fill(-1);
+    this.pelvisBuf = new Float32Array(n * 3);
+    this.setVisibleCount(Math.min(this.visible, n));
+    this.setOutlined(this.outlined.filter((s) => s < n));
+  }
+
+  /** Slots 0..n-1 are drawn (a slot without a pose yet stays hidden until `writePose`). */
+  setVisibleCount(n: number): void {
+    this.ensureCapacity(n);
+    this.visible = n;
+    for (const g of this.groups) {
+      g.mesh.count = n * g.parts.length;
+      for (let i = 0; i < g.mesh.count; i++) g.mesh.setMatrixAt(i, HIDDEN);
+      g.mesh.instanceMatrix.needsUpdate = true;
+    }
+  }
+
+  get count(): number { return this.visible; }
+
+  /** Candidates drawn with a green outline (the elites carried over from the previous generation). */
+  setOutlined(slots: readonly number[]): void {
+    this.outlined = slots.slice();
+    this.outlineOf.fill(-1);
+    slots.forEach((s, j) => { if (s < this.capacity) this.outlineOf[s] = j; });
+    for (const g of this.groups) {
+      g.outline.count = slots.length * g.parts.length;
+      for (let i = 0; i < g.outline.count; i++) g.outline.setMatrixAt(i, HIDDEN);
+      g.outline.instanceMatrix.needsUpdate = true;
+    }
+  }
+
+  setColor(slot: number, color: THREE.Color): void {
+    for (const g of this.groups) {
+      const base = slot * g.parts.length;
+      for (let k = 0; k < g.parts.length; k++) g.mesh.setColorAt(base + k, color);
+      if (g.mesh.instanceColor) g.mesh.instanceColor.needsUpdate = true;
+    }
+  }
+
+  /** Hides one slot (e.g. its recording has not arrived). */
+  hide(slot: number): void {
+    for (const g of this.groups) {
+      const base = slot * g.parts.length;
+      for (let k = 0; k < g.parts.length; k++) g.mesh.setMatrixAt(base + k, HIDDEN);
+      const j = this.outlineOf[slot];
+      if (j >= 0) for (let k = 0; k < g.parts.length; k++) g.outline.setMatrixAt(j * g.parts.length + k, HIDDEN);
+    }
+  }
+
+  /**
+   * Draws slot `slot` between recorded frames a and b of `poses` (blend alpha): positions
+   * lerped, rotations slerped, straight from the Float32Array.
+   */
+  writePose(slot: number, poses: Float32Array, a: number, b: number, alpha: number): void {
+    const oj = this.outlineOf[slot];
+    for (const g of this.groups) {
+      const n = g.parts.length;
+      for (let k = 0; k < n; k++) {
+        const part = g.parts[k];
+        const oa = a * FRAME_FLOATS + part * POSE_STRIDE, ob = b * FRAME_FLOATS + part * POSE_STRIDE;
+        _p.set(
+          poses[oa] + (poses[ob] - poses[oa]) * alpha,
+          poses[oa + 1] + (poses[ob + 1] - poses[oa + 1]) * alpha,
+          poses[oa + 2] + (poses[ob + 2] - poses[oa + 2]) * alpha,
+        );
+        // slerpFlat reads and writes any indexable array; its typings say number[] only.
+        THREE.Quaternion.slerpFlat(_qa as unknown as number[], 0, poses as unknown as number[], oa + 3, poses as unknown as number[], ob + 3, alpha);
+        _q.set(_qa[0], _qa[1], _qa[2], _qa[3]);
+        _s.set(g.scale[k * 3], g.scale[k * 3 + 1], g.scale[k * 3 + 2]);
+        _m.compose(_p, _q, _s);
+        g.mesh.setMatrixAt(slot * n + k, _m);
+        if (oj >= 0) {
+          _s.set(g.outlineScale[k * 3], g.outlineScale[k * 3 + 1], g.outlineScale[k * 3 + 2]);
+          _m.compose(_p, _q, _s);
+          g.outline.setMatrixAt(oj * n + k, _m);
+        }
+        if (part === PART.pelvis) {
+          this.pelvisBuf[slot * 3] = _p.x; this.pelvisBuf[slot * 3 + 1] = _p.y; this.pelvisBuf[slot * 3 + 2] = _p.z;
+        }
+      }
+    }
+  }
+
+  /** Uploads this frame's matrices. */
+  commit(): void {
+    for (const g of this.groups) {
+      g.mesh.instanceMatrix.needsUpdate = true;
+      if (g.outline.count > 0) g.outline.instanceMatrix.needsUpdate = true;
+    }
+  }
+
+  /** The candidate slot under the ray, or -1. Only on clicks: bounding spheres are refreshed here. */
+  pick(raycaster: THREE.Raycaster): number {
+    let best = -1, bestDist = Infinity;
+    for (const g of this.groups) {
+      if (g.mesh.count === 0) continue;
+      g.mesh.computeBoundingSphere();
+      const hits = raycaster.intersectObject(g.mesh, false);
+      for (const h of hits) {
+        if (h.instanceId !== undefined && h.distance < bestDist) {
+          bestDist = h.distance;
+          best = Math.floor(h.instanceId / g.parts.length);
+        }
+      }
+    }
+    return best;
+  }
+}

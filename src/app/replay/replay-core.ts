@@ -1,0 +1,154 @@
+/**
+ * Replay logic, without a DOM: (run, generation, candidate) -> genome -> re-simulation -> verdict.
+ *
+ * A generation's genomes are rebuilt from the run's event log (`rebuildGeneration`: GA operators
+ * only, no physics), then only the chosen candidate is simulated. The verdict compares the
+ * re-simulated fitness and trajectory hash with the recorded ones using ===: "reproduced
+ * bit-for-bit" means exactly equal, nothing less.
+ */
+import { decodeGenome } from '../../core/runfile/index.ts';
+import { rebuildGeneration } from '../../core/runfile/index.ts';
+import type { RunFile } from '../../core/runfile/index.ts';
+import type { TaskConfig } from '../../core/task.ts';
+import type { TermValues } from '../../core/fitness.ts';
+import type { EvalResult } from '../../sim/evaluate.ts';
+
+/** What re-simulates one genome with recorded poses: the worker pool, or an in-page evaluator. */
+export interface ReplaySimulator {
+  evaluateRecorded(task: TaskConfig, genome: Float32Array): Promise<EvalResult & { poses: Float32Array }>;
+}
+
+export class ReplayError extends Error {
+  override name = 'ReplayError';
+}
+
+export interface RecordedCandidate {
+  generation: number;
+  candidate: number;
+  fitness: number;
+  stateHash: string;
+  terms: TermValues;
+  elite: boolean;
+}
+
+export interface ReplayVerdict {
+  reproduced: boolean;
+  fitnessEqual: boolean;
+  hashEqual: boolean;
+  /** "reproduced bit-for-bit" or "diverged (...)" */
+  label: string;
+}
+
+export interface ReplayOutcome {
+  recorded: RecordedCandidate;
+  genome: Float32Array;
+  /** Where the genome came from: rebuilt from the log, or the run's verbatim best genomes. */
+  genomeSource: 'rebuilt' | 'verbatim';
+  /** When the run keeps this candidate verbatim: whether the rebuilt genome equals it bit for bit (null: not kept). */
+  verbatimMatch: boolean | null;
+  result: EvalResult & { poses: Float32Array };
+  verdict: ReplayVerdict;
+}
+
+export function generationCount(run: RunFile): number {
+  return run.generations.length;
+}
+
+export function candidateCount(run: RunFile, generation: number): number {
+  return checkGeneration(run, generation).fitness.length;
+}
+
+function checkGeneration(run: RunFile, generation: number) {
+  const n = run.generations.length;
+  if (!Number.isInteger(generation) || generation < 0 || generation >= n) {
+    throw new ReplayError(n === 0 ? 'This run has no completed generation to replay yet.' : `generation ${generation} does not exist: this run has generations 0 to ${n - 1}`);
+  }
+  return run.generations[generation];
+}
+
+/** What the run file says about one candidate. */
+export function recordedCandidate(run: RunFile, generation: number, candidate: number): RecordedCandidate {
+  const g = checkGeneration(run, generation);
+  const n = g.fitness.length;
+  if (!Number.isInteger(candidate) || candidate < 0 || candidate >= n) {
+    throw new ReplayError(`candidate ${candidate} does not exist: generation ${generation} has candidates 0 to ${n - 1}`);
+  }
+  const terms: TermValues = {};
+  for (const [name, values] of Object.entries(g.terms)) (terms as Record<string, number>)[name] = values[candidate];
+  return { generation, candidate, fitness: g.fitness[candidate], stateHash: g.stateHash[candidate], terms, elite: g.elite[candidate] };
+}
+
+/** Exact comparison: the same float64 and the same trajectory hash, or it diverged. */
+export function compareResult(recorded: Pick<RecordedCandidate, 'fitness' | 'stateHash'>, replayed: Pick<EvalResult, 'fitness' | 'stateHash'>): ReplayVerdict {
+  const fitnessEqual = replayed.fitness === recorded.fitness;
+  const hashEqual = replayed.stateHash === recorded.stateHash;
+  const reproduced = fitnessEqual && hashEqual;
+  const why = [!fitnessEqual && 'fitness differs', !hashEqual && 'trajectory hash differs'].filter(Boolean).join(', ');
+  return { reproduced, fitnessEqual, hashEqual, label: reproduced ? 'reproduced bit-for-bit' : `diverged (${why})` };
+}
+
+/** All 17 significant digits: two numbers that print the same here are the same float64. */
+export function formatExact(x: number): string {
+  return Number.isFinite(x) ? x.toPrecision(17) : String(x);
+}
+
+function sameBits(a: Float32Array, b: Float32Array): boolean {
+  if (a.length !== b.length) return false;
+  const ua = new Uint32Array(a.buffer, a.byteOffset, a.length), ub = new Uint32Array(b.buffer, b.byteOffset, b.length);
+  for (let i = 0; i < ua.length; i++) if (ua[i] !== ub[i]) return false;
+  return true;
+}
+
+/**
+ * Genomes of whole generations, rebuilt on demand and kept for the most recent few, so stepping
+ * through the candidates of one generation rebuilds it once.
+ */
+export class GenomeCache {
+  private readonly entries = new Map<string, Float32Array[]>();
+  constructor(private readonly capacity = 2) {}
+
+  generation(run: RunFile, runKey: string, generation: number): Float32Array[] {
+    checkGeneration(run, generation);
+    const key = `${runKey}#${generation}`;
+    let genomes = this.entries.get(key);
+    if (!genomes) {
+      genomes = rebuildGeneration(run, generation).map((c) => c.genome);
+      this.entries.set(key, genomes);
+      while (this.entries.size > this.capacity) this.entries.delete(this.entries.keys().next().value as string);
+    } else {
+      // Refresh recency.
+      this.entries.delete(key);
+      this.entries.set(key, genomes);
+    }
+    return genomes;
+  }
+}
+
+/**
+ * The genome of one candidate: rebuilt from the log; if the rebuild fails (e.g. the GA's
+ * operators changed since the run was recorded) a verbatim best genome is used when the run
+ * kept one for this candidate.
+ */
+export function candidateGenome(run: RunFile, generation: number, candidate: number, cache?: { key: string; cache: GenomeCache }): Pick<ReplayOutcome, 'genome' | 'genomeSource' | 'verbatimMatch'> {
+  recordedCandidate(run, generation, candidate);
+  const kept = run.best.find((b) => b.generation === generation && b.candidate === candidate);
+  const verbatim = kept ? decodeGenome(kept.genome) : null;
+  let genomes: Float32Array[];
+  try {
+    genomes = cache ? cache.cache.generation(run, cache.key, generation) : rebuildGeneration(run, generation).map((c) => c.genome);
+  } catch (e) {
+    if (verbatim) return { genome: verbatim, genomeSource: 'verbatim', verbatimMatch: null };
+    throw new ReplayError(`generation ${generation} could not be rebuilt from the run's log: ${e instanceof Error ? e.message : String(e)}`, { cause: e });
+  }
+  const genome = genomes[candidate];
+  return { genome, genomeSource: 'rebuilt', verbatimMatch: verbatim ? sameBits(genome, verbatim) : null };
+}
+
+/** Rebuilds the candidate's genome, simulates it once (with poses) and compares with the record. */
+export async function replayCandidate(run: RunFile, generation: number, candidate: number, sim: ReplaySimulator, cache?: { key: string; cache: GenomeCache }): Promise<ReplayOutcome> {
+  const recorded = recordedCandidate(run, generation, candidate);
+  const g = candidateGenome(run, generation, candidate, cache);
+  // A copy: the simulator may transfer (detach) the buffer it is given, and the cache keeps ours.
+  const result = await sim.evaluateRecorded(run.config.task, g.genome.slice());
+  return { recorded, ...g, result, verdict: compareResult(recorded, result) };
+}

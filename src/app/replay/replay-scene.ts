@@ -1,0 +1,106 @@
+/**
+ * The replay's 3D view: one ragdoll drawn from a recorded trajectory on the app's stage, a
+ * follow camera on it, and a clock (the app's Playback) with play / pause / seek / speed.
+ * Renders only while the replay is open.
+ */
+import * as THREE from 'three';
+import type { TaskConfig } from '../../core/task.ts';
+import { CameraRig } from '../camera.ts';
+import { Playback } from '../playback.ts';
+import { RagdollMeshes } from '../ragdoll-mesh.ts';
+import { createStage, type Stage } from '../scene.ts';
+
+const REPLAY_COLOR = new THREE.Color(0xffd166);
+
+export class ReplayScene {
+  private readonly stage: Stage;
+  private readonly meshes: RagdollMeshes;
+  readonly rig: CameraRig;
+  readonly playback = new Playback();
+  private poses: Float32Array | null = null;
+  private raf = 0;
+  private last = 0;
+  private readonly at = { a: 0, b: 0, alpha: 0 };
+  private readonly lookAt = new THREE.Vector3();
+  /** Called every rendered frame with the clock's time (seconds) and frame. */
+  onFrame: (time: number, frame: number) => void = () => {};
+
+  constructor(readonly canvas: HTMLCanvasElement) {
+    this.stage = createStage(canvas);
+    this.meshes = new RagdollMeshes(this.stage.scene, 1);
+    this.meshes.setVisibleCount(1);
+    this.meshes.setColor(0, REPLAY_COLOR);
+    this.rig = new CameraRig(this.stage.camera, canvas);
+  }
+
+  /** Shows a new trajectory from its start. Playing resumes unless paused. */
+  load(task: TaskConfig, poses: Float32Array, steps: number): void {
+    this.stage.setZones(task);
+    this.poses = poses;
+    const paused = this.playback.paused;
+    const speed = this.playback.speed;
+    this.playback.reset(1, task.stepHz, steps);
+    this.playback.setTrack(0, poses);
+    this.playback.paused = paused;
+    this.playback.speed = speed;
+    // Jump the camera to the new ragdoll rather than gliding across the arena.
+    const px = poses[0], py = poses[1], pz = poses[2];
+    const offset = new THREE.Vector3().subVectors(this.stage.camera.position, this.rig.target);
+    this.rig.target.set(px, 0.8, pz);
+    this.stage.camera.position.copy(this.rig.target).add(offset);
+  }
+
+  clear(): void {
+    this.poses = null;
+    this.meshes.hide(0);
+    this.meshes.commit();
+  }
+
+  get lastFrame(): number { return this.playback.lastFrame; }
+
+  seek(frame: number): void {
+    this.playback.frame = Math.max(0, Math.min(Math.round(frame), this.playback.lastFrame));
+  }
+
+  restart(): void {
+    this.seek(0);
+    this.playback.paused = false;
+  }
+
+  start(): void {
+    if (this.raf) return;
+    this.last = performance.now();
+    const loop = (now: number) => {
+      this.raf = requestAnimationFrame(loop);
+      const dt = (now - this.last) / 1000;
+      this.last = now;
+      this.frame(dt);
+    };
+    this.raf = requestAnimationFrame(loop);
+  }
+
+  stop(): void {
+    if (this.raf) cancelAnimationFrame(this.raf);
+    this.raf = 0;
+  }
+
+  private frame(dt: number): void {
+    this.stage.resize();
+    const pb = this.playback;
+    let x = Number.NaN, y = 0, z = 0;
+    if (this.poses) {
+      pb.advance(dt);
+      if (pb.sample(0, this.at)) {
+        this.meshes.writePose(0, this.poses, this.at.a, this.at.b, this.at.alpha);
+        this.meshes.commit();
+        const p = this.meshes.pelvisPositions;
+        x = p[0]; y = p[1]; z = p[2];
+      }
+      this.onFrame(pb.time, pb.frame);
+    }
+    this.rig.update(dt, x, y, z);
+    this.lookAt.copy(this.rig.target);
+    this.stage.aimSun(this.lookAt);
+    this.stage.render();
+  }
+}

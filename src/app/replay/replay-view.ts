@@ -1,0 +1,288 @@
+/**
+ * Replay mode (thesis 2.2.4, 3.4, figure 22): a full-window view over the app. Pick a generation
+ * and a candidate (pickers, previous / next buttons, arrow keys); the candidate's genome is
+ * rebuilt from the run's log and simulated once, in a worker; the recorded fitness and hash are
+ * shown next to the re-simulated ones with a "reproduced bit-for-bit" / "diverged" badge. The
+ * trajectory plays back with play / pause / restart, a scrubber and 0.25x-8x speed, the follow
+ * camera on the ragdoll, and its fitness terms over time.
+ */
+import { APP_VERSION } from '../../core/version.ts';
+import type { RunFile } from '../../core/runfile/index.ts';
+import type { SimPool } from '../../workers/pool.ts';
+import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from './replay-core.ts';
+import { ReplayScene } from './replay-scene.ts';
+import { episodeSeries } from './series.ts';
+import { chooseSimulator } from './simulators.ts';
+import { TimeChart } from './time-chart.ts';
+
+export interface ReplayRun { id: string; name: string; run: RunFile }
+
+export interface ReplayView {
+  readonly el: HTMLElement;
+  /** Opens the replay of `run` at a generation (default: the last) and candidate (default: its best). */
+  open(run: ReplayRun, generation?: number, candidate?: number): Promise<void>;
+  close(): void;
+}
+
+const SPEEDS = [0.25, 0.5, 1, 2, 4, 8];
+const CURVE_COLORS = ['#3ddc84', '#7aa7ff', '#ffd166', '#c792ea', '#ff8a65'];
+
+function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: Partial<Record<string, string>> = {}, ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
+  const el = doc.createElement(tag);
+  for (const [k, v] of Object.entries(props)) {
+    if (v === undefined) continue;
+    if (k === 'class') el.className = v;
+    else if (k === 'text') el.textContent = v;
+    else if (k.startsWith('data-')) el.setAttribute(k, v);
+    else el.setAttribute(k, v);
+  }
+  el.append(...children);
+  return el;
+}
+
+export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'evaluateRecorded'> | null | undefined }): ReplayView {
+  const sim = chooseSimulator(opts.pool);
+  const cache = new GenomeCache();
+
+  // ---- DOM ----
+  const title = h(doc, 'h2', { class: 'replay-title' });
+  const closeBtn = h(doc, 'button', { type: 'button', class: 'replay-close', title: 'Leave replay mode (Esc)', text: 'Close replay' });
+  const genSelect = h(doc, 'select', { 'data-testid': 'replay-generation', 'aria-label': 'Generation' });
+  const candSelect = h(doc, 'select', { 'data-testid': 'replay-candidate', 'aria-label': 'Candidate' });
+  const prevBtn = h(doc, 'button', { type: 'button', title: 'Previous candidate (←)', text: '◀ prev' });
+  const nextBtn = h(doc, 'button', { type: 'button', title: 'Next candidate (→)', text: 'next ▶' });
+  const playBtn = h(doc, 'button', { type: 'button', class: 'replay-play', title: 'Play / pause (space)', text: 'Pause' });
+  const restartBtn = h(doc, 'button', { type: 'button', title: 'Play from the start', text: 'Restart' });
+  const scrub = h(doc, 'input', { type: 'range', min: '0', max: '0', step: '1', value: '0', class: 'replay-scrub', 'aria-label': 'Timeline', 'data-testid': 'replay-scrubber' });
+  const timeOut = h(doc, 'span', { class: 'replay-time', text: '0.00 s' });
+  const speedSelect = h(doc, 'select', { 'aria-label': 'Playback speed', title: 'Playback speed' });
+  for (const s of SPEEDS) speedSelect.append(h(doc, 'option', { value: String(s), text: `${s}x` }));
+  speedSelect.value = '1';
+  const followBtn = h(doc, 'button', { type: 'button', title: 'Toggle the follow camera (drag to orbit, wheel to zoom either way)', text: 'Camera: follow' });
+  const canvas = h(doc, 'canvas', { class: 'replay-canvas' });
+  const recordedOut = h(doc, 'output', { 'data-testid': 'recorded-fitness', class: 'replay-number' });
+  const replayedOut = h(doc, 'output', { 'data-testid': 'replayed-fitness', class: 'replay-number' });
+  const recordedHash = h(doc, 'code', { 'data-testid': 'recorded-hash' });
+  const replayedHash = h(doc, 'code', { 'data-testid': 'replayed-hash' });
+  const badge = h(doc, 'div', { 'data-testid': 'replay-badge', class: 'replay-badge', 'data-state': 'idle', role: 'status' });
+  const termsBody = h(doc, 'tbody');
+  const notes = h(doc, 'p', { class: 'replay-notes' });
+  const chartCanvas = h(doc, 'canvas', { class: 'replay-chart', 'data-testid': 'replay-chart' });
+
+  const row = (label: string, a: Node, b: Node) => h(doc, 'tr', {}, h(doc, 'th', { text: label }), h(doc, 'td', {}, a), h(doc, 'td', {}, b));
+  const results = h(doc, 'table', { class: 'replay-results' },
+    h(doc, 'thead', {}, h(doc, 'tr', {}, h(doc, 'th'), h(doc, 'th', { text: 'recorded' }), h(doc, 'th', { text: 're-simulated' }))),
+    h(doc, 'tbody', {}, row('fitness', recordedOut, replayedOut), row('trajectory hash', recordedHash, replayedHash)),
+  );
+  const termsTable = h(doc, 'table', { class: 'replay-terms' },
+    h(doc, 'thead', {}, h(doc, 'tr', {}, h(doc, 'th', { text: 'term' }), h(doc, 'th', { text: 'recorded' }), h(doc, 'th', { text: 're-simulated' }))),
+    termsBody,
+  );
+  const side = h(doc, 'div', { class: 'replay-side' },
+    h(doc, 'div', { class: 'replay-pickers' },
+      h(doc, 'label', {}, 'Generation ', genSelect),
+      h(doc, 'label', {}, 'Candidate ', candSelect),
+      h(doc, 'div', { class: 'replay-step' }, prevBtn, nextBtn),
+    ),
+    badge, results, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable,
+    h(doc, 'h3', { text: 'Over time' }), chartCanvas, notes,
+  );
+  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn);
+  const stageWrap = h(doc, 'div', { class: 'replay-stage' }, canvas, transport);
+  const el = h(doc, 'div', { class: 'replay-overlay', 'data-testid': 'replay-view', role: 'dialog', 'aria-label': 'Replay' },
+    h(doc, 'div', { class: 'replay-head' }, title, closeBtn),
+    h(doc, 'div', { class: 'replay-body' }, stageWrap, side),
+  );
+  el.hidden = true;
+  doc.body.append(el);
+
+  // ---- state ----
+  let current: ReplayRun | null = null;
+  let gen = 0, cand = 0;
+  let token = 0;
+  let scene: ReplayScene | null = null;
+  let chart: TimeChart | null = null;
+  let scrubbing = false;
+
+  /** The 3D view, created on first use; null where WebGL is unavailable (the numbers still work). */
+  let sceneFailed: string | null = null;
+  const ensureScene = (): ReplayScene | null => {
+    if (scene || sceneFailed !== null) return scene;
+    try {
+      scene = new ReplayScene(canvas);
+    } catch (e) {
+      sceneFailed = e instanceof Error ? e.message : String(e);
+      canvas.hidden = true;
+      stageWrap.prepend(h(doc, 'p', { class: 'replay-no-webgl', text: `The 3D view is off (WebGL could not start: ${sceneFailed}); the replay's numbers and chart still work.` }));
+      return null;
+    }
+    const sc = scene;
+    sc.onFrame = (t, frame) => {
+      if (!scrubbing) scrub.value = String(frame);
+      timeOut.textContent = `${t.toFixed(2)} s`;
+      playBtn.textContent = sc.playback.paused || frame >= sc.lastFrame ? 'Play' : 'Pause';
+      chart?.draw(t);
+    };
+    return sc;
+  };
+
+  const setBadge = (state: 'pending' | 'reproduced' | 'diverged' | 'error', text: string) => {
+    badge.dataset.state = state;
+    badge.textContent = text;
+  };
+
+  const fillGenerations = (run: RunFile) => {
+    genSelect.replaceChildren(...run.generations.map((g) => h(doc, 'option', { value: String(g.index), text: `${g.index} · best ${g.stats.best.toFixed(4)}` })));
+  };
+
+  const fillCandidates = (run: RunFile, g: number) => {
+    const rec = run.generations[g];
+    candSelect.replaceChildren(...rec.fitness.map((f, i) => h(doc, 'option', {
+      value: String(i),
+      text: `${i} · ${f.toFixed(4)}${rec.elite[i] ? ' · elite' : ''}${i === rec.stats.bestIndex ? ' · ★ best' : ''}`,
+    })));
+  };
+
+  const showRecorded = (run: RunFile, g: number, c: number) => {
+    const rec = recordedCandidate(run, g, c);
+    recordedOut.textContent = formatExact(rec.fitness);
+    recordedHash.textContent = rec.stateHash;
+    replayedOut.textContent = '…';
+    replayedHash.textContent = '…';
+    termsBody.replaceChildren(...Object.entries(rec.terms).map(([name, v]) => h(doc, 'tr', { 'data-term': name }, h(doc, 'th', { text: name }), h(doc, 'td', { text: formatExact(v as number) }), h(doc, 'td', { text: '…' }))));
+    prevBtn.disabled = c <= 0;
+    nextBtn.disabled = c >= candidateCount(run, g) - 1;
+  };
+
+  const showOutcome = (run: RunFile, o: ReplayOutcome) => {
+    replayedOut.textContent = formatExact(o.result.fitness);
+    replayedHash.textContent = o.result.stateHash;
+    for (const tr of Array.from(termsBody.rows)) {
+      const name = tr.dataset.term!;
+      const v = (o.result.terms as Record<string, number | undefined>)[name];
+      const cell = tr.cells[2];
+      cell.textContent = v === undefined ? '–' : formatExact(v);
+      cell.classList.toggle('replay-mismatch', v !== (o.recorded.terms as Record<string, number>)[name]);
+    }
+    replayedOut.classList.toggle('replay-mismatch', !o.verdict.fitnessEqual);
+    replayedHash.classList.toggle('replay-mismatch', !o.verdict.hashEqual);
+    setBadge(o.verdict.reproduced ? 'reproduced' : 'diverged', o.verdict.reproduced ? '✔ reproduced bit-for-bit' : `✘ ${o.verdict.label}`);
+    const lines = [
+      o.genomeSource === 'rebuilt'
+        ? `Genome rebuilt from the run's log (GA operators re-run over generations 0–${o.recorded.generation}, no physics); simulated ${sim.where}.`
+        : `Genome taken verbatim from the run's best genomes (the log could not be rebuilt); simulated ${sim.where}.`,
+    ];
+    if (o.verbatimMatch !== null) lines.push(o.verbatimMatch ? 'It equals the genome the run kept verbatim, bit for bit.' : 'Warning: it differs from the genome the run kept verbatim.');
+    if (o.result.flags.nonFinite || o.result.flags.outOfArena) lines.push(`The episode ended early (${o.result.flags.nonFinite ? 'non-finite state' : 'left the arena'}) after ${o.result.steps} steps.`);
+    if (run.app.version !== APP_VERSION) lines.push(`Recorded with ${run.app.name} ${run.app.version}; this page is ${APP_VERSION}: a different version may simulate differently.`);
+    notes.textContent = lines.join(' ');
+
+    const s = ensureScene();
+    if (s) {
+      s.load(run.config.task, o.result.poses, o.result.steps);
+      scrub.max = String(s.lastFrame);
+      scrub.value = '0';
+    }
+    const series = episodeSeries(o.result.poses, run.config.task);
+    chart ??= new TimeChart(chartCanvas);
+    chart.setData(series.time, series.curves.map((c, i) => ({ label: c.label, color: CURVE_COLORS[i % CURVE_COLORS.length], values: c.values, axis: c.axis })));
+  };
+
+  /** Shows candidate (g, c): the recorded values at once, the re-simulated ones when ready. */
+  const select = async (g: number, c: number): Promise<void> => {
+    const r = current;
+    if (!r) return;
+    const my = ++token;
+    gen = g; cand = c;
+    if (genSelect.value !== String(g)) genSelect.value = String(g);
+    if (candSelect.options.length !== candidateCount(r.run, g) || candSelect.dataset.generation !== String(g)) {
+      fillCandidates(r.run, g);
+      candSelect.dataset.generation = String(g);
+    }
+    candSelect.value = String(c);
+    showRecorded(r.run, g, c);
+    setBadge('pending', `re-simulating candidate ${c} of generation ${g} …`);
+    notes.textContent = '';
+    scene?.clear();
+    try {
+      // Yield a frame so the pending state is painted before a (possibly long) rebuild.
+      await new Promise((res) => setTimeout(res, 0));
+      if (my !== token) return;
+      const outcome = await replayCandidate(r.run, g, c, sim, { key: r.id, cache });
+      if (my !== token) return;
+      showOutcome(r.run, outcome);
+    } catch (e) {
+      if (my !== token) return;
+      setBadge('error', `could not replay: ${e instanceof Error ? e.message : String(e)}`);
+    }
+  };
+
+  const step = (d: number) => {
+    if (!current) return;
+    const n = candidateCount(current.run, gen);
+    const c = Math.max(0, Math.min(n - 1, cand + d));
+    if (c !== cand) void select(gen, c);
+  };
+
+  genSelect.addEventListener('change', () => {
+    if (!current) return;
+    const g = Number(genSelect.value);
+    void select(g, Math.min(cand, candidateCount(current.run, g) - 1));
+  });
+  candSelect.addEventListener('change', () => void select(gen, Number(candSelect.value)));
+  prevBtn.addEventListener('click', () => step(-1));
+  nextBtn.addEventListener('click', () => step(1));
+  playBtn.addEventListener('click', () => {
+    if (!scene) return;
+    const pb = scene.playback;
+    // At the end, Play starts over.
+    if (pb.paused || pb.frame >= pb.lastFrame) {
+      if (pb.frame >= pb.lastFrame) scene.seek(0);
+      pb.paused = false;
+    } else pb.paused = true;
+    playBtn.textContent = pb.paused ? 'Play' : 'Pause';
+  });
+  restartBtn.addEventListener('click', () => scene?.restart());
+  scrub.addEventListener('input', () => { scrubbing = true; scene?.seek(Number(scrub.value)); });
+  scrub.addEventListener('change', () => { scrubbing = false; });
+  speedSelect.addEventListener('change', () => { if (scene) scene.playback.speed = Number(speedSelect.value); });
+  followBtn.addEventListener('click', () => {
+    const rig = ensureScene()?.rig;
+    if (!rig) return;
+    rig.mode = rig.mode === 'follow' ? 'free' : 'follow';
+    followBtn.textContent = `Camera: ${rig.mode}`;
+  });
+  closeBtn.addEventListener('click', () => view.close());
+
+  const typing = (t: EventTarget | null) => t instanceof HTMLElement && (t.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA'].includes(t.tagName)) && !(t instanceof HTMLInputElement && t.type === 'range');
+  doc.addEventListener('keydown', (e) => {
+    if (el.hidden || e.altKey || e.ctrlKey || e.metaKey || typing(e.target)) return;
+    if (e.key === 'ArrowLeft') { e.preventDefault(); step(-1); }
+    else if (e.key === 'ArrowRight') { e.preventDefault(); step(1); }
+    else if (e.key === ' ') { e.preventDefault(); playBtn.click(); }
+    else if (e.key === 'Escape') view.close();
+  });
+
+  const view: ReplayView = {
+    el,
+    async open(r, generation, candidate) {
+      if (r.run.generations.length === 0) throw new Error(`"${r.name}" has no completed generation to replay yet.`);
+      current = r;
+      title.textContent = `Replay · ${r.name}`;
+      fillGenerations(r.run);
+      delete candSelect.dataset.generation;
+      el.hidden = false;
+      ensureScene()?.start();
+      const g = generation ?? r.run.generations.length - 1;
+      const c = candidate ?? r.run.generations[g]?.stats.bestIndex ?? 0;
+      await select(g, c);
+    },
+    close() {
+      token++;
+      el.hidden = true;
+      scene?.stop();
+      current = null;
+    },
+  };
+  return view;
+}

@@ -1,0 +1,29 @@
+// A real run for the replay and import tests: the GA driver with the real Rapier evaluate(),
+// tiny population, 1 s episodes.
+import { resolveRunConfig } from '../src/core/ga/config.ts';
+import { runEvolution } from '../src/core/ga/driver.ts';
+import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
+import { evaluate } from '../src/sim/evaluate.ts';
+import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import type { ReplaySimulator } from '../src/app/replay/replay-core.ts';
+
+export async function smallRun(opts: { seed?: number; generations?: number; population?: number } = {}): Promise<RunFile> {
+  await initPhysics();
+  const config = resolveRunConfig({
+    task: { preset: 'reach', episodeSeconds: 1 },
+    ga: { population: opts.population ?? 4, generations: opts.generations ?? 3, elitism: 1 },
+  });
+  const run = newRunFile(config, opts.seed ?? 11, { engine: engineId(), createdAt: '2025-06-01T12:00:00.000Z' });
+  return runEvolution({
+    run,
+    evaluate: async (task, genomes) => genomes.map((g) => evaluate(g, task)),
+  });
+}
+
+/** Simulates on this thread, like the page does without a worker pool. */
+export const inProcess: ReplaySimulator = {
+  async evaluateRecorded(task, genome) {
+    await initPhysics();
+    return evaluate(genome, task, { record: true });
+  },
+};
