@@ -18,9 +18,10 @@ describe('encodings', () => {
       expect(g.length).toBe(geneCount(task) * geneSize(enc));
       expect(g.every((x) => x >= -1 && x <= 1)).toBe(true);
       const before = g.slice();
-      enc.randomPart(Rng.from(2, 'enc'), g, 5, PART.shinL);
+      const gene = Math.min(5, geneCount(task) - 1);
+      enc.randomPart(Rng.from(2, 'enc'), g, gene, PART.shinL);
       const changed = [...g.keys()].filter((i) => g[i] !== before[i]);
-      const start = 5 * geneSize(enc) + enc.headerSize + PART.shinL * enc.partSize;
+      const start = gene * geneSize(enc) + enc.headerSize + PART.shinL * enc.partSize;
       expect(changed.length).toBeGreaterThan(0);
       expect(changed.every((i) => i >= start && i < start + enc.partSize)).toBe(true);
     });
@@ -36,7 +37,7 @@ describe('encodings', () => {
   });
 
   it('cycleGenes repeats a short genome over the episode', () => {
-    const task = resolveTask({ preset: 'walk', episodeSeconds: 4, encoding: { holdSteps: 8, cycleGenes: 8 } });
+    const task = resolveTask({ preset: 'walk', episodeSeconds: 4, encoding: { name: 'motor', holdSteps: 8, cycleGenes: 8 } });
     expect(geneCount(task)).toBe(8);
     expect(geneAt(task, 0)).toBe(0);
     expect(geneAt(task, 8 * 8)).toBe(0);

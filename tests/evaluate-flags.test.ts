@@ -1,7 +1,7 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { ConfigError, resolveTask } from '../src/core/task.ts';
+import { ConfigError, PRESET_NAMES, resolveTask } from '../src/core/task.ts';
 import { genomeLength, randomGenome } from '../src/core/encodings.ts';
 import { Rng } from '../src/core/rng.ts';
 
@@ -55,7 +55,7 @@ describe('task config validation', () => {
     expect(() => resolveTask({ episodeSeconds: -1 })).toThrow(/task\.episodeSeconds: /);
     expect(() => resolveTask({ encoding: { name: 'jets' } })).toThrow(/task\.encoding\.name: /);
     expect(() => resolveTask({ stepHz: 60, episodeSeconds: 1.001 })).toThrow(/whole number of steps/);
-    expect(() => resolveTask({ preset: 'fly' })).toThrow(/task\.preset: unknown preset "fly" \(known: reach, stand, walk-thesis, walk\)/);
+    expect(() => resolveTask({ preset: 'fly' })).toThrow(`task.preset: unknown preset "fly" (known: ${PRESET_NAMES.join(', ')})`);
     expect(() => resolveTask({ gravty: -9 })).toThrow(/gravty/);
     expect(() => resolveTask({ fitness: { terms: [{ term: 'headHeight', weight: 0 }] } })).toThrow(/at least one term needs a weight above 0/);
     expect(() => resolveTask({ fitness: { terms: [{ term: 'walk', weight: 1 }, { term: 'walk', weight: 2 }] } })).toThrow(/task\.fitness\.terms\[1\]\.term: term "walk" appears twice/);

@@ -19,7 +19,7 @@ interface Vector { encoding: string; preset: string; episodeSeconds: number; gen
 interface GoldenFile { engine: string; vectors: Vector[] }
 
 const CASES: Array<Omit<Vector, 'stateHash' | 'fitness' | 'steps'>> = [];
-for (const encoding of ['torque', 'force-torque', 'motor']) {
+for (const encoding of ['torque', 'force-torque', 'motor', 'gait']) {
   for (const preset of ['reach', 'stand', 'walk-thesis', 'walk']) {
     for (const genomeSeed of [1, 2]) CASES.push({ encoding, preset, episodeSeconds: 3, genomeSeed });
   }

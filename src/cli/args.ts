@@ -7,7 +7,8 @@
  * resolveRunConfig happen in run-config.ts so every default has one source (the core).
  */
 import { defaultGaConfig } from '../core/ga/config.ts';
-import { defaultTask } from '../core/task.ts';
+import { defaultTask, PRESET_NAMES } from '../core/task.ts';
+import { ENCODING_NAMES } from '../core/encodings.ts';
 
 /** Bad usage: exit code 2, message names the flag. */
 export class UsageError extends Error {
@@ -34,8 +35,8 @@ type Mode = 'run' | 'resume' | 'replay';
 const RUN: readonly Mode[] = ['run'];
 
 export const FLAGS: readonly FlagSpec[] = [
-  { name: 'task', kind: 'string', path: ['task', 'preset'], arg: 'preset', help: 'task preset (reach, stand, walk-thesis)', modes: RUN },
-  { name: 'encoding', kind: 'string', path: ['task', 'encoding', 'name'], arg: 'name', help: 'genome encoding (torque, force-torque)', modes: RUN },
+  { name: 'task', kind: 'string', path: ['task', 'preset'], arg: 'preset', help: `task preset (${PRESET_NAMES.join(', ')})`, modes: RUN },
+  { name: 'encoding', kind: 'string', path: ['task', 'encoding', 'name'], arg: 'name', help: `genome encoding (${ENCODING_NAMES.join(', ')})`, modes: RUN },
   { name: 'episode-seconds', kind: 'number', path: ['task', 'episodeSeconds'], arg: 's', help: 'simulated seconds per episode', modes: RUN },
   { name: 'step-hz', kind: 'number', path: ['task', 'stepHz'], arg: 'hz', help: 'physics steps per second', modes: RUN },
   { name: 'hold-steps', kind: 'number', path: ['task', 'encoding', 'holdSteps'], arg: 'n', help: 'physics steps each gene is held for', modes: RUN },

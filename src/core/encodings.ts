@@ -12,6 +12,7 @@
 import { JOINTS, PART_COUNT, PARTS, partMass } from './model.ts';
 import type { Rng } from './rng.ts';
 import type { EncodingConfig, TaskConfig } from './task.ts';
+import { gaitConfig, GAIT_PART_SIZE, geneToAngle, JOINT_RANGES } from './gait.ts';
 
 const G = 9.81;
 
@@ -68,12 +69,15 @@ export function episodeSteps(task: TaskConfig): number {
 }
 
 export function geneCount(task: TaskConfig): number {
+  if (task.encoding.name === 'gait') return gaitConfig(task).genes;
   return task.encoding.cycleGenes > 0 ? task.encoding.cycleGenes : Math.ceil(episodeSteps(task) / task.encoding.holdSteps);
 }
 
 /** The gene that drives physics step `step`. */
 export function geneAt(task: TaskConfig, step: number): number {
   const g = Math.floor(step / task.encoding.holdSteps);
+  // A gait's second half-cycle replays the genes mirrored (core/gait.ts).
+  if (task.encoding.name === 'gait') return g % gaitConfig(task).genes;
   return task.encoding.cycleGenes > 0 ? g % task.encoding.cycleGenes : g;
 }
 
@@ -184,20 +188,6 @@ const forceTorque: Encoding = {
 };
 
 /**
- * Per part, the limits of the joint to its parent as [lo, hi] for local x, y, z ([0, 0] where
- * the axis is locked: the root, and a hinge's x and y).
- */
-const JOINT_RANGES: Float32Array = (() => {
-  const r = new Float32Array(PART_COUNT * 6);
-  for (const j of JOINTS) {
-    const o = j.child * 6;
-    if (j.kind === 'hinge') { r[o + 4] = j.limits[0]; r[o + 5] = j.limits[1]; }
-    else { r.set([j.limits.x[0], j.limits.x[1], j.limits.y[0], j.limits.y[1], j.limits.z[0], j.limits.z[1]], o); }
-  }
-  return r;
-})();
-
-/**
  * Joint motors: per gene and part, target angles of the joint to its parent (x, y, z; a hinge
  * uses z). The engine's position motors drive each joint toward its target with at most the
  * joint's strength (`Part.maxTorque` x torqueScale), solved together with the joint limits, so
@@ -226,7 +216,46 @@ const motor: Encoding = {
   },
 };
 
-export const ENCODINGS: Readonly<Record<string, Encoding>> = { torque, 'force-torque': forceTorque, motor };
+/** Keyframes start near the standing pose (a fraction of each joint's range): a random pose at
+ * full range throws the ragdoll over before the reflexes can matter, and mutation still reaches
+ * the whole range by recombining and re-drawing. */
+const GAIT_INIT = 0.3;
+
+function fillGaitPart(rng: Rng, genome: Float32Array, at: number): void {
+  genome[at] = rng.range(-GAIT_INIT, GAIT_INIT);
+  genome[at + 1] = rng.range(-GAIT_INIT, GAIT_INIT);
+  genome[at + 2] = rng.range(-GAIT_INIT, GAIT_INIT);
+  genome[at + 3] = rng.range(-1, 1);
+}
+
+/**
+ * Closed-loop gait (core/gait.ts): per gene, a keyframe of joint targets (as 'motor') and a
+ * reflex factor per part, for one half of a mirrored cycle; balance reflexes from the pelvis's
+ * lean are added to the targets while simulating. decode gives the keyframe alone (open loop).
+ * Gene: per part [tx, ty, tz, reflex]; the pelvis's tx is the lean the reflexes hold.
+ */
+const gait: Encoding = {
+  name: 'gait',
+  description: 'mirrored keyframe cycle of joint motor targets with evolved balance reflexes (closed loop)',
+  headerSize: 0,
+  partSize: GAIT_PART_SIZE,
+  usesForces: false,
+  usesMotors: true,
+  randomGene(rng, genome, gene) {
+    for (let i = 0; i < PART_COUNT; i++) fillGaitPart(rng, genome, (gene * PART_COUNT + i) * GAIT_PART_SIZE);
+  },
+  randomPart(rng, genome, gene, part) {
+    fillGaitPart(rng, genome, (gene * PART_COUNT + part) * GAIT_PART_SIZE);
+  },
+  decode(genome, gene, _strength, out) {
+    const base = gene * PART_COUNT * GAIT_PART_SIZE;
+    for (let i = 0; i < PART_COUNT; i++) {
+      for (let a = 0; a < 3; a++) out.target[i * 3 + a] = geneToAngle(genome[base + i * GAIT_PART_SIZE + a], i * 3 + a);
+    }
+  },
+};
+
+export const ENCODINGS: Readonly<Record<string, Encoding>> = { torque, 'force-torque': forceTorque, motor, gait };
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as readonly string[];
 
 export function getEncoding(name: string): Encoding {

@@ -24,8 +24,25 @@ export const TermSchema = z.discriminatedUnion('term', [
 ]);
 export type TermConfig = z.infer<typeof TermSchema>;
 
+/** The 'gait' encoding's controller (see core/gait.ts); other encodings ignore it. */
+export const GaitSchema = z.object({
+  /** Keyframes per half cycle (the genome's genes); the full cycle is 2 * genes * holdSteps steps. */
+  genes: z.number().int().min(1).max(64),
+  /** Physics steps between sensor reads and motor target updates. */
+  feedbackSteps: z.number().int().min(1).max(60),
+  /** Ankle reflex: target offset (rad) per unit of lean (pelvis offset from the feet / pelvis height). 0 = off. */
+  ankleGain: finite().min(0).max(20),
+  /** Hip reflex: target offset (rad) per unit of pelvis tilt (up vector x/z), both hips. */
+  hipGain: finite().min(0).max(20),
+  /** Swing-hip reflex: target offset (rad) per unit of lean, swing leg only. 0 = no stepping reflex. */
+  stepGain: finite().min(0).max(20),
+  /** Seconds of lean rate added to the lean (the reflexes' derivative term). */
+  damping: finite().min(0).max(1),
+}).strict();
+export type GaitConfig = z.infer<typeof GaitSchema>;
+
 export const EncodingSchema = z.object({
-  name: z.enum(['torque', 'force-torque', 'motor']),
+  name: z.enum(['torque', 'force-torque', 'motor', 'gait']),
   /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
   holdSteps: z.number().int().min(1).max(600),
   /**
@@ -48,6 +65,8 @@ export const EncodingSchema = z.object({
   forceScale: finite().min(0).max(100),
   /** force-torque only: push-off limit per part = pushOffScale * mass * g. */
   pushOffScale: finite().min(0).max(100),
+  /** gait encoding only; absent means core/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
+  gait: GaitSchema.optional(),
 }).strict();
 export type EncodingConfig = z.infer<typeof EncodingSchema>;
 
@@ -117,6 +136,14 @@ export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
     target: { x: 6, z: 0, radius: 0.5 },
     encoding: { name: 'motor', holdSteps: 6 },
     fitness: { terms: [{ term: 'walk', weight: 3 }, { term: 'headHeight', weight: 1 }] },
+  },
+  // The thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes
+  // against the lean over the feet, 4 mirrored keyframes. Reaches ~0.99 within a few
+  // generations where open-loop encodings fall.
+  'stand-balance': {
+    preset: 'stand-balance',
+    encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
+    fitness: { terms: [{ term: 'headHeight', weight: 1 }] },
   },
 };
 export const PRESET_NAMES = Object.keys(TASK_PRESETS);

@@ -8,6 +8,7 @@ import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fi
 import { Hasher } from '../core/hash.ts';
 import { PART, PART_COUNT, PARTS } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
+import { GaitController, gaitConfig, type GaitSensors } from '../core/gait.ts';
 import { buildWorld, motorAxes, motorGains, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
 
 export interface EvalFlags {
@@ -85,29 +86,43 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const initial = sample(rw, 0, contacts);
   if (poses) writePose(rw, poses, 0);
 
+  // Closed loop: the gait controller reads the pelvis once per control step, never per physics step.
+  const gait = task.encoding.name === 'gait' ? new GaitController(genome, task) : null;
+  const feedbackSteps = gait ? gaitConfig(task).feedbackSteps : 0;
+  const gains = enc.usesMotors ? motorGainTable(rw, strength.motor) : null;
+  const sensors: GaitSensors = { qx: 0, qy: 0, qz: 0, qw: 1, px: 0, pz: 0, fx: 0, fz: 0 };
+
   let gene = -1;
   const net = new Float64Array(PART_COUNT * 3);
   const reaction = task.encoding.torqueReaction;
   let done = 0;
   for (let s = 0; s < steps; s++) {
-    const g = geneAt(task, s);
-    if (g !== gene) {
-      enc.decode(genome, g, strength, frame);
-      gene = g;
-      if (enc.usesMotors) setMotorTargets(rw, frame.target, strength.motor);
-      else netTorques(frame.torque, reaction, net);
-    }
-    if (!enc.usesMotors) {
-      for (let i = 0; i < PART_COUNT; i++) {
-        const o = i * 3;
-        const b = bodies[i];
-        // Impulses (torque * dt) rather than addTorque: they act for this step only, no reset calls.
-        v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
-        b.applyTorqueImpulse(v, true);
-        if (enc.usesForces) {
-          const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
-          v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
-          b.applyImpulse(v, true);
+    if (gait) {
+      if (s % feedbackSteps === 0) {
+        readGaitSensors(rw, sensors);
+        gait.update(s, sensors, frame.target);
+        setMotorTargets(rw, frame.target, gains!);
+      }
+    } else {
+      const g = geneAt(task, s);
+      if (g !== gene) {
+        enc.decode(genome, g, strength, frame);
+        gene = g;
+        if (gains) setMotorTargets(rw, frame.target, gains);
+        else netTorques(frame.torque, reaction, net);
+      }
+      if (!enc.usesMotors) {
+        for (let i = 0; i < PART_COUNT; i++) {
+          const o = i * 3;
+          const b = bodies[i];
+          // Impulses (torque * dt) rather than addTorque: they act for this step only, no reset calls.
+          v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
+          b.applyTorqueImpulse(v, true);
+          if (enc.usesForces) {
+            const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
+            v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
+            b.applyImpulse(v, true);
+          }
         }
       }
     }
@@ -160,15 +175,33 @@ function netTorques(torque: Float32Array, reaction: boolean, net: Float64Array):
   }
 }
 
-/** Points every joint motor at this gene's targets (a hinge's only axis is its z target). */
-function setMotorTargets(rw: RagdollWorld, target: Float32Array, strength: Float32Array): void {
-  const raw = rw.world.impulseJoints.raw;
-  for (const j of rw.joints) {
+/** The four reads the gait reflexes need (pelvis rotation and position, both feet). */
+function readGaitSensors(rw: RagdollWorld, out: GaitSensors): void {
+  const b = rw.bodies;
+  const q = b[PART.pelvis].rotation(), p = b[PART.pelvis].translation();
+  const l = b[PART.footL].translation(), r = b[PART.footR].translation();
+  out.qx = q.x; out.qy = q.y; out.qz = q.z; out.qw = q.w;
+  out.px = p.x; out.pz = p.z;
+  out.fx = (l.x + r.x) / 2; out.fz = (l.z + r.z) / 2;
+}
+
+/** Stiffness and damping per joint (model order), computed once per episode. */
+function motorGainTable(rw: RagdollWorld, strength: Float32Array): Float64Array {
+  const t = new Float64Array(rw.joints.length * 2);
+  rw.joints.forEach((j, i) => {
     const { stiffness, damping } = motorGains(strength[j.child]);
-    const axes = motorAxes(j.hinge);
+    t[i * 2] = stiffness; t[i * 2 + 1] = damping;
+  });
+  return t;
+}
+
+/** Points every joint motor at its target (a hinge's only axis is its z target). */
+function setMotorTargets(rw: RagdollWorld, target: Float32Array, gains: Float64Array): void {
+  const raw = rw.world.impulseJoints.raw;
+  for (let i = 0; i < rw.joints.length; i++) {
+    const j = rw.joints[i], axes = motorAxes(j.hinge);
     for (let a = 0; a < axes.length; a++) {
-      const t = target[j.child * 3 + (j.hinge ? 2 : a)];
-      raw.jointConfigureMotorPosition(j.handle, axes[a], t, stiffness, damping);
+      raw.jointConfigureMotorPosition(j.handle, axes[a], target[j.child * 3 + (j.hinge ? 2 : a)], gains[i * 2], gains[i * 2 + 1]);
     }
   }
 }

@@ -1,0 +1,78 @@
+/**
+ * The 'gait' encoding: a mirrored keyframe cycle with balance reflexes (core/gait.ts), simulated
+ * closed loop. Deterministic like every encoding, and the reflexes do what they claim: with an
+ * all-zero genome (stand still) the ankle reflex keeps the ragdoll up far longer than open-loop
+ * targets do.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import { initPhysics } from '../src/sim/rapier.ts';
+import { evaluate, FRAME_FLOATS, POSE_STRIDE } from '../src/sim/evaluate.ts';
+import { resolveTask, type TaskConfig } from '../src/core/task.ts';
+import { geneAt, geneCount, genomeLength, randomGenome } from '../src/core/encodings.ts';
+import { GaitController, MIRROR_PART, WALK_GAIT, type GaitSensors } from '../src/core/gait.ts';
+import { PART, PART_COUNT, STANDING_HEAD_Y } from '../src/core/model.ts';
+import { Rng } from '../src/core/rng.ts';
+
+const UPRIGHT = 0.8 * STANDING_HEAD_Y;
+
+/** Seconds until the head first drops below 80 % of its standing height (the episode's length if never). */
+function secondsUpright(poses: Float32Array, task: TaskConfig): number {
+  const frames = poses.length / FRAME_FLOATS;
+  for (let f = 0; f < frames; f++) if (poses[f * FRAME_FLOATS + PART.head * POSE_STRIDE + 1] < UPRIGHT) return f / task.stepHz;
+  return (frames - 1) / task.stepHz;
+}
+
+function walkTask(gait: Partial<NonNullable<TaskConfig['encoding']['gait']>> = {}, episodeSeconds = 10): TaskConfig {
+  return resolveTask({ preset: 'walk', episodeSeconds, encoding: { name: 'gait', gait: { ...WALK_GAIT, ...gait } } });
+}
+
+describe('gait encoding', () => {
+  beforeAll(async () => { await initPhysics(); });
+
+  it('has 4 keyframes per half cycle, replayed in the second half', () => {
+    const task = walkTask();
+    expect(task.encoding.name).toBe('gait');
+    expect(geneCount(task)).toBe(4);
+    // The second half-cycle replays genes 0..3.
+    expect([0, 6, 23, 24, 47, 48].map((s) => geneAt(task, s))).toEqual([0, 1, 3, 0, 3, 0]);
+  });
+
+  it('is deterministic: the same genome twice gives the same stateHash and fitness', () => {
+    const task = walkTask({}, 3);
+    const g = randomGenome(task, Rng.from(7, 'gait'));
+    const a = evaluate(g, task), b = evaluate(g.slice(), task);
+    expect(a.stateHash).toBe(b.stateHash);
+    expect(a.fitness).toBe(b.fitness);
+    expect(a.steps).toBe(180);
+    // The genome matters: another one takes another path.
+    expect(evaluate(randomGenome(task, Rng.from(8, 'gait')), task).stateHash).not.toBe(a.stateHash);
+  });
+
+  it('the second half-cycle is the first mirrored (left and right swapped)', () => {
+    const task = walkTask({ ankleGain: 0, stepGain: 0, hipGain: 0 });
+    const g = new Float32Array(genomeLength(task));
+    g[(0 * PART_COUNT + PART.thighL) * 4 + 2] = 0.5; // keyframe 0: left hip flexed
+    g[(0 * PART_COUNT + PART.thighL) * 4 + 0] = 0.5; // and abducted
+    const c = new GaitController(g, task);
+    const still: GaitSensors = { qx: 0, qy: 0, qz: 0, qw: 1, px: 0, pz: 0, fx: 0.07, fz: 0 };
+    const first = new Float32Array(PART_COUNT * 3), second = new Float32Array(PART_COUNT * 3);
+    c.update(0, still, first);
+    c.update(4 * task.encoding.holdSteps, still, second);
+    expect(MIRROR_PART[PART.thighL]).toBe(PART.thighR);
+    expect(first[PART.thighL * 3 + 2]).toBeCloseTo(0.5 * 2.1, 5);
+    expect(second[PART.thighR * 3 + 2]).toBeCloseTo(first[PART.thighL * 3 + 2], 5);
+    expect(second[PART.thighR * 3]).toBeCloseTo(-first[PART.thighL * 3], 5);
+    expect(second[PART.thighL * 3 + 2]).toBe(0);
+  });
+
+  it('the ankle reflex keeps a zero genome upright far longer than open-loop targets', () => {
+    // The stepping reflex is off here: with no evolved step it only shoves a planted foot.
+    const closed = walkTask({ stepGain: 0 });
+    const open = walkTask({ ankleGain: 0, stepGain: 0, hipGain: 0 });
+    const zero = new Float32Array(genomeLength(closed));
+    const up = secondsUpright(evaluate(zero, closed, { record: true }).poses, closed);
+    const down = secondsUpright(evaluate(zero, open, { record: true }).poses, open);
+    expect(down).toBeLessThan(2.5);
+    expect(up).toBeGreaterThan(down + 2);
+  });
+});
