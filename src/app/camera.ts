@@ -28,6 +28,8 @@ export class CameraRig {
     this.controls.maxDistance = 60;
     // Never look from below the ground.
     this.controls.maxPolarAngle = Math.PI * 0.49;
+    // Arrow keys pan while the canvas has focus (it is focusable), for people without a mouse.
+    this.controls.listenToKeyEvents(dom);
     this.controls.target.set(1, 0.8, 0);
     this.controls.update();
   }

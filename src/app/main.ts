@@ -12,12 +12,12 @@ import { FitnessChart } from './chart.ts';
 import { ControlsForm } from './controls-form.ts';
 import { EvolveController, type RunState, type Speed } from './evolve-controller.ts';
 import { configToValues, defaultValues, defaultWorkers, type FormResult } from './form-model.ts';
-import { LiveTerms } from './live-terms.ts';
+import { InfoOverlay } from './info-overlay.ts';
 import { LiveView } from './live-view.ts';
 import { setupPersistence, type Persistence } from './persist.ts';
 import { softwareRenderer, type Quality } from './scene.ts';
 import { GenerationTimer, RateMeter } from './rate.ts';
-import { fmtFitness, StatusView } from './status.ts';
+import { StatusView } from './status.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
 export interface RagdollHook {
@@ -203,7 +203,7 @@ for (const input of document.querySelectorAll<HTMLInputElement>('input[name="spe
 }
 
 async function resumeStored(id: string, run: RunFile): Promise<void> {
-  if (controller.busy) {
+  if (controller.busy || pendingStart) {
     status.message('warning', 'A run is in progress: stop it before resuming another.');
     return;
   }
@@ -285,36 +285,8 @@ function tick(now: number): void {
 requestAnimationFrame(tick);
 
 // --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
-const liveTerms = new LiveTerms();
-const liveOut: TermValues = {};
-
-function updateInfo(): void {
-  const s = controller.shown;
-  const pb = controller.playback;
-  if (s.kind === 'none') {
-    sceneInfo.textContent = 'Press Evolve to start. Drag to orbit, scroll to zoom, click a ragdoll to select it.';
-  } else {
-    const t = s.task ? `t = ${pb.time.toFixed(1)} s / ${s.task.episodeSeconds} s` : '';
-    const speed = controller.speed === 'max' ? 'Max' : `${controller.speed}x`;
-    sceneInfo.textContent = s.kind === 'generation'
-      ? `Generation ${s.generation} · ${s.candidate.length} ragdolls · ${speed} · ${pb.running ? t : 'simulating…'}`
-      : `Best of generation ${s.generation} (fitness ${fmtFitness(s.fitness[0])}) on a loop · ${speed} · ${t}`;
-  }
-  const slot = view?.focusSlot ?? -1;
-  if (!view || slot < 0 || !s.task || s.kind === 'none') { selectedInfo.hidden = true; return; }
-  selectedInfo.hidden = false;
-  const poses = pb.tracks[slot];
-  const final = s.terms[slot];
-  const liveFitness = poses ? liveTerms.compute(poses, pb.frame, s.task, liveOut) : null;
-  const who = view.selected >= 0 ? 'Selected: candidate' : s.kind === 'best' ? `Best of generation ${s.generation}: candidate` : 'Best so far: candidate';
-  const tags = [s.elite[slot] ? 'elite' : '', view.selected >= 0 && slot === s.bestSlot ? 'best' : ''].filter(Boolean).join(', ');
-  const rows = s.task.fitness.terms.map((t) => `<tr><td>${t.term}</td><td>${poses ? fmtFitness(liveOut[t.term]) : '—'}</td><td>${fmtFitness(final?.[t.term])}</td></tr>`).join('');
-  selectedInfo.innerHTML =
-    `<h3>${who} ${s.candidate[slot]}${tags ? ` (${tags})` : ''}</h3>` +
-    `<table><thead><tr><th>term</th><th>so far</th><th>final</th></tr></thead><tbody>${rows}` +
-    `<tr><td><b>fitness</b></td><td>${fmtFitness(liveFitness)}</td><td><b>${fmtFitness(s.fitness[slot])}</b></td></tr></tbody></table>` +
-    `<p class="note">"so far": the terms if the episode ended now (foot contact estimated from height). ${view.selected >= 0 ? 'Click empty ground to follow the best again.' : 'Click a ragdoll to select it.'}</p>`;
-}
+const overlay = new InfoOverlay(sceneInfo, selectedInfo, controller);
+const updateInfo = () => overlay.update(view);
 setInterval(() => { updateInfo(); if (controller.busy) refreshStatusLine(); }, 250);
 updateInfo();
 refreshStatusLine();

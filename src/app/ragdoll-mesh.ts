@@ -5,7 +5,9 @@
  * One InstancedMesh per distinct shape (all boxes share a unit cube scaled per part, all balls a
  * unit sphere; capsules cannot be scaled without distorting their caps, so there is one mesh per
  * capsule size), each holding that shape's parts for every candidate: instance
- * `slot * parts.length + k`. Elites get a second, slightly larger back-face "hull" instance in
+ * `(count - 1 - slot) * parts.length + k`, so slot 0 is drawn last. Children often move exactly
+ * like the elites they came from (slots 0, 1, ...) for a while; with equal depth the last drawn
+ * wins, and the highlighted elite stays visible instead of a copy in plain colours. Elites get a second, slightly larger back-face "hull" instance in
  * green: an outline like the thesis's (figures 18-19). Per frame only matrices are written,
  * through scratch objects: no allocation in the render loop.
  */
@@ -146,7 +148,7 @@ export class RagdollMeshes {
 
   setColor(slot: number, color: THREE.Color): void {
     for (const g of this.groups) {
-      const base = slot * g.parts.length;
+      const base = this.base(slot, g.parts.length);
       for (let k = 0; k < g.parts.length; k++) g.mesh.setColorAt(base + k, color);
       if (g.mesh.instanceColor) g.mesh.instanceColor.needsUpdate = true;
     }
@@ -155,7 +157,7 @@ export class RagdollMeshes {
   /** Hides one slot (e.g. its recording has not arrived). */
   hide(slot: number): void {
     for (const g of this.groups) {
-      const base = slot * g.parts.length;
+      const base = this.base(slot, g.parts.length);
       for (let k = 0; k < g.parts.length; k++) g.mesh.setMatrixAt(base + k, HIDDEN);
       const j = this.outlineOf[slot];
       if (j >= 0) for (let k = 0; k < g.parts.length; k++) g.outline.setMatrixAt(j * g.parts.length + k, HIDDEN);
@@ -183,7 +185,7 @@ export class RagdollMeshes {
         _q.set(_qa[0], _qa[1], _qa[2], _qa[3]);
         _s.set(g.scale[k * 3], g.scale[k * 3 + 1], g.scale[k * 3 + 2]);
         _m.compose(_p, _q, _s);
-        g.mesh.setMatrixAt(slot * n + k, _m);
+        g.mesh.setMatrixAt(this.base(slot, n) + k, _m);
         if (oj >= 0) {
           _s.set(g.outlineScale[k * 3], g.outlineScale[k * 3 + 1], g.outlineScale[k * 3 + 2]);
           _m.compose(_p, _q, _s);
@@ -194,6 +196,11 @@ export class RagdollMeshes {
         }
       }
     }
+  }
+
+  /** First instance of a slot in a mesh of `n` parts per ragdoll (reverse order, see the class comment). */
+  private base(slot: number, n: number): number {
+    return (this.visible - 1 - slot) * n;
   }
 
   /** Uploads this frame's matrices. */
@@ -214,7 +221,7 @@ export class RagdollMeshes {
       for (const h of hits) {
         if (h.instanceId !== undefined && h.distance < bestDist) {
           bestDist = h.distance;
-          best = Math.floor(h.instanceId / g.parts.length);
+          best = this.visible - 1 - Math.floor(h.instanceId / g.parts.length);
         }
       }
     }

@@ -1,0 +1,47 @@
+/**
+ * The text over the scene: what is shown (generation, speed, episode time) and the panel of the
+ * followed or selected ragdoll with its fitness terms "so far" (recomputed from the recording at
+ * the frame on screen) next to the final values the simulation returned.
+ */
+import type { TermValues } from '../core/fitness.ts';
+import type { EvolveController } from './evolve-controller.ts';
+import { LiveTerms } from './live-terms.ts';
+import type { LiveView } from './live-view.ts';
+import { fmtFitness } from './status.ts';
+
+export class InfoOverlay {
+  private readonly live = new LiveTerms();
+  private readonly liveOut: TermValues = {};
+
+  constructor(private readonly sceneInfo: HTMLElement, private readonly selectedInfo: HTMLElement, private readonly controller: EvolveController) {}
+
+  update(view: LiveView | null): void {
+    const s = this.controller.shown;
+    const pb = this.controller.playback;
+    if (s.kind === 'none') {
+      this.sceneInfo.textContent = 'Press Evolve to start. Drag to orbit, scroll to zoom, click a ragdoll to select it.';
+    } else {
+      const t = s.task ? `t = ${pb.time.toFixed(1)} s / ${s.task.episodeSeconds} s` : '';
+      const speed = this.controller.speed === 'max' ? 'Max' : `${this.controller.speed}x`;
+      this.sceneInfo.textContent = s.kind === 'generation'
+        ? `Generation ${s.generation} · ${s.candidate.length} ragdolls · ${speed} · ${pb.running ? t : 'simulating…'}`
+        : `Best of generation ${s.generation} (fitness ${fmtFitness(s.fitness[0])}) on a loop · ${speed} · ${t}`;
+    }
+    const slot = view?.focusSlot ?? -1;
+    if (!view || slot < 0 || !s.task || s.kind === 'none') { this.selectedInfo.hidden = true; return; }
+    this.selectedInfo.hidden = false;
+    const poses = pb.tracks[slot];
+    const final = s.terms[slot];
+    const out = this.liveOut;
+    const liveFitness = poses ? this.live.compute(poses, pb.frame, s.task, out) : null;
+    const who = view.selected >= 0 ? 'Selected: candidate' : s.kind === 'best' ? `Best of generation ${s.generation}: candidate` : 'Best so far: candidate';
+    const tags = [s.elite[slot] ? 'elite' : '', view.selected >= 0 && slot === s.bestSlot ? 'best' : ''].filter(Boolean).join(', ');
+    // Term names come from the config schema's fixed set, so they are safe to put in markup.
+    const rows = s.task.fitness.terms.map((t) => `<tr><td>${t.term}</td><td>${poses ? fmtFitness(out[t.term]) : '—'}</td><td>${fmtFitness(final?.[t.term])}</td></tr>`).join('');
+    this.selectedInfo.innerHTML =
+      `<h3>${who} ${s.candidate[slot]}${tags ? ` (${tags})` : ''}</h3>` +
+      `<table><thead><tr><th>term</th><th>so far</th><th>final</th></tr></thead><tbody>${rows}` +
+      `<tr><td><b>fitness</b></td><td>${fmtFitness(liveFitness)}</td><td><b>${fmtFitness(s.fitness[slot])}</b></td></tr></tbody></table>` +
+      `<p class="note">"so far": the terms if the episode ended now (foot contact estimated from height). ${view.selected >= 0 ? 'Click empty ground to follow the best again.' : 'Click a ragdoll to select it.'}</p>`;
+  }
+}

@@ -1,0 +1,109 @@
+// The page's evolution controller, run in Node against a real worker_threads pool: recording
+// poses for the live view (1x-8x) must not change a single result, and Max (no recording) must
+// give the same run too. Also pins how elites are placed in the view and how Stop ends a run.
+import { afterAll, describe, expect, it } from 'vitest';
+import { resolveRunConfig } from '../src/core/ga/config.ts';
+import { runEvolution } from '../src/core/ga/driver.ts';
+import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
+import { EvolveController, stripPoses, type ControllerEvents, type Speed } from '../src/app/evolve-controller.ts';
+import { FRAME_FLOATS as APP_FRAME_FLOATS, POSE_STRIDE as APP_POSE_STRIDE } from '../src/app/pose-frames.ts';
+import { FRAME_FLOATS, POSE_STRIDE, evaluate } from '../src/sim/evaluate.ts';
+import { initPhysics } from '../src/sim/rapier.ts';
+import { createNodePool } from '../src/workers/node-pool.ts';
+import { randomGenome, episodeSteps } from '../src/core/encodings.ts';
+import { Rng } from '../src/core/rng.ts';
+
+const pool = createNodePool(1);
+afterAll(() => pool.close());
+
+const config = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 5, generations: 3, elitism: 2 } });
+const SEED = 9;
+
+/** Runs the controller to the end; a timer stands in for animation frames. */
+async function runController(speed: Speed, onDone?: (c: EvolveController, gen: number) => void): Promise<{ run: RunFile; how: string; shownElites: boolean[][]; shownFitness: (number | null)[][] }> {
+  let finish!: (v: { run: RunFile; how: string }) => void;
+  const finished = new Promise<{ run: RunFile; how: string }>((r) => { finish = r; });
+  const shownElites: boolean[][] = [];
+  const shownFitness: (number | null)[][] = [];
+  let controller!: EvolveController;
+  const events: ControllerEvents = {
+    state() {},
+    generationStart() {},
+    progress() {},
+    evaluated() {},
+    generationDone(record) {
+      if (controller.shown.kind === 'generation') {
+        shownElites.push(controller.shown.elite.slice());
+        shownFitness.push(controller.shown.fitness.slice());
+      }
+      onDone?.(controller, record.index);
+    },
+    finished(run, how, message) {
+      if (how === 'error') throw new Error(message);
+      finish({ run: run!, how });
+    },
+  };
+  controller = new EvolveController({ pool: async () => pool, sink: null, events });
+  controller.setSpeed(speed);
+  const frames = setInterval(() => controller.playback.advance(0.05), 2);
+  try {
+    await controller.start(config, SEED, 1);
+    const out = await finished;
+    return { ...out, shownElites, shownFitness };
+  } finally {
+    clearInterval(frames);
+  }
+}
+
+describe('live evolution controller', () => {
+  it('uses the simulator\'s pose layout', () => {
+    expect(APP_POSE_STRIDE).toBe(POSE_STRIDE);
+    expect(APP_FRAME_FLOATS).toBe(FRAME_FLOATS);
+  });
+
+  it('recording poses does not change the physics: same result with and without', async () => {
+    await initPhysics();
+    const task = config.task;
+    for (let k = 0; k < 3; k++) {
+      const g = randomGenome(task, Rng.from(k, 'app-recording'));
+      const plain = evaluate(g, task);
+      const rec = evaluate(g, task, { record: true });
+      expect(stripPoses(rec)).toEqual(stripPoses(plain));
+      expect(Object.is(rec.fitness, plain.fitness)).toBe(true);
+      expect(rec.poses.length).toBe((rec.steps + 1) * FRAME_FLOATS);
+      expect(rec.steps).toBe(episodeSteps(task));
+    }
+  });
+
+  it('paced (recorded, played back) and Max (unrecorded) runs equal a plain runEvolution, bit for bit', async () => {
+    const reference = newRunFile(config, SEED, { engine: 'x', createdAt: 'y' });
+    await runEvolution({ run: reference, evaluate: (task, genomes, onResult) => pool.evaluate(task, genomes, onResult) });
+
+    const paced = await runController(8);
+    const max = await runController('max');
+    for (const got of [paced, max]) {
+      expect(got.how).toBe('complete');
+      expect(got.run.status).toBe('complete');
+      expect(got.run.generations.map((g) => g.fitness)).toEqual(reference.generations.map((g) => g.fitness));
+      expect(got.run.generations.map((g) => g.stateHash)).toEqual(reference.generations.map((g) => g.stateHash));
+      expect(got.run.generations.map((g) => g.genomeHash)).toEqual(reference.generations.map((g) => g.genomeHash));
+      expect(got.run.best).toEqual(reference.best);
+    }
+    // The paced view showed every candidate; elites were the first slots with their known fitness.
+    expect(paced.shownElites).toEqual([
+      [false, false, false, false, false],
+      [true, true, false, false, false],
+      [true, true, false, false, false],
+    ]);
+    paced.shownFitness.forEach((f, g) => expect(f).toEqual(reference.generations[g].fitness));
+  });
+
+  it('Stop cancels the run between or within generations and keeps what was completed', async () => {
+    let stopped = -1;
+    const got = await runController(8, (c, gen) => { if (gen === 0) { stopped = gen; c.stop(); } });
+    expect(stopped).toBe(0);
+    expect(got.how).toBe('stopped');
+    expect(got.run.status).toBe('stopped');
+    expect(got.run.generations).toHaveLength(1);
+  });
+});

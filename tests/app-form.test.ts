@@ -1,0 +1,83 @@
+import { describe, expect, it } from 'vitest';
+import { resolveRunConfig } from '../src/core/ga/config.ts';
+import { CUSTOM, FIELDS, configToValues, defaultValues, defaultWorkers, routeErrors, validateForm } from '../src/app/form-model.ts';
+
+describe('controls form model', () => {
+  it('defaults are valid and sized for visible progress within a minute', () => {
+    const r = validateForm(defaultValues(4));
+    expect(r.errors).toEqual({});
+    expect(r.ok).toBe(true);
+    expect(r.config!.task.preset).toBe('reach');
+    expect(r.config!.task.episodeSeconds).toBe(5);
+    expect(r.config!.ga.population).toBeLessThanOrEqual(16);
+    expect(r.workers).toBe(3);
+    expect(r.seed).toBe(1);
+  });
+
+  it('workers default to threads - 1, at least 1', () => {
+    expect(defaultWorkers(1)).toBe(1);
+    expect(defaultWorkers(2)).toBe(1);
+    expect(defaultWorkers(8)).toBe(7);
+    expect(defaultWorkers(undefined)).toBe(1);
+  });
+
+  it('each bad value is reported on its own field, by the same validation as the CLI', () => {
+    const v = { ...defaultValues(2), population: '1', elitism: '0', tournamentSize: '1', crossoverRate: '1.5', episodeSeconds: '', seed: '-3', workers: 'x' };
+    const r = validateForm(v);
+    expect(r.ok).toBe(false);
+    expect(r.config).toBeNull();
+    expect(r.errors.population).toMatch(/2/);
+    expect(r.errors.crossoverRate).toMatch(/1/);
+    expect(r.errors.episodeSeconds).toBe('required');
+    expect(r.errors.seed).toMatch(/between 0/);
+    expect(r.errors.workers).toMatch(/not a number/);
+    expect(Object.keys(r.errors).sort()).toEqual(['crossoverRate', 'episodeSeconds', 'population', 'seed', 'workers']);
+  });
+
+  it('cross-field rules land on the field they name', () => {
+    expect(validateForm({ ...defaultValues(2), population: '4', elitism: '4' }).errors.elitism).toMatch(/less than population/);
+    expect(validateForm({ ...defaultValues(2), population: '4', tournamentSize: '9' }).errors.tournamentSize).toMatch(/at most population/);
+    expect(validateForm({ ...defaultValues(2), episodeSeconds: '1.01' }).errors.episodeSeconds).toMatch(/whole number of steps/);
+    expect(validateForm({ ...defaultValues(2), population: '2.5' }).errors.population).toMatch(/whole number/);
+  });
+
+  it('a custom mix of terms needs no rebuild: weights become the task fitness, zero weights drop out', () => {
+    const r = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '2', w_headHeight: '1', w_thesisWalk: '0', reachMode: 'mean' });
+    expect(r.ok).toBe(true);
+    expect(r.config!.task.preset).toBe(CUSTOM);
+    expect(r.config!.task.fitness.terms).toEqual([{ term: 'reach', weight: 2, mode: 'mean' }, { term: 'headHeight', weight: 1 }]);
+    const none = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '0', w_headHeight: '0', w_thesisWalk: '0' });
+    expect(none.ok).toBe(false);
+    expect(none.errors.w_reach).toMatch(/weight above 0/);
+  });
+
+  it('hidden fields are not validated (tournament size only for tournament selection)', () => {
+    const r = validateForm({ ...defaultValues(2), selection: 'rank', tournamentSize: 'junk', mutation: 'whole-gene', sigma: '' });
+    expect(r.ok).toBe(true);
+  });
+
+  it('a stored run config shows in the form as it was (presets recognised, custom mixes kept)', () => {
+    const c = resolveRunConfig({ task: { preset: 'stand', episodeSeconds: 2 }, ga: { population: 6, elitism: 1, mutation: { kind: 'gaussian', sigma: 0.3 } } });
+    const v = configToValues(c, 42);
+    expect(v.preset).toBe('stand');
+    const back = validateForm({ ...v, workers: '1' });
+    expect(back.config).toEqual(c);
+    expect(back.seed).toBe(42);
+    const custom = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '1', w_thesisWalk: '3' }).config!;
+    const v2 = configToValues(custom, 1);
+    expect(v2.preset).toBe(CUSTOM);
+    expect(validateForm({ ...v2, workers: '1' }).config).toEqual(custom);
+  });
+
+  it('routes every error line by the longest matching field path; unknown paths go to the general slot', () => {
+    expect(routeErrors('ga.selection.tournamentSize: too big\nga.selection.kind: bad\nwhatever: x')).toEqual([
+      ['tournamentSize', 'too big'], ['selection', 'bad'], ['', 'whatever: x'],
+    ]);
+    expect(routeErrors('task.fitness.terms[1].weight: must be >= 0')).toEqual([['w_reach', 'must be >= 0']]);
+  });
+
+  it('every field has hover help and a unique id', () => {
+    expect(new Set(FIELDS.map((f) => f.id)).size).toBe(FIELDS.length);
+    for (const f of FIELDS) expect(f.help.length).toBeGreaterThan(10);
+  });
+});
