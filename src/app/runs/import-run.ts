@@ -1,0 +1,118 @@
+/**
+ * Importing a run file (file picker, drag and drop, `?run=<url>`): size limit first, then the
+ * run-file parser's full validation, then one store transaction. Any failure throws an
+ * ImportError naming the source and the problem, before anything is written, so a bad file can
+ * never change the stored runs. DOM-light: needs only `File`/`fetch`-shaped inputs.
+ */
+import { parseRunFile } from '../../core/runfile/index.ts';
+import type { RunFile } from '../../core/runfile/index.ts';
+import type { RunStore, RunSummary } from '../store/run-store.ts';
+
+/** Larger files are refused unread: a legitimate run file (an event log) is far smaller. */
+export const MAX_RUN_FILE_BYTES = 50 * 1024 * 1024;
+
+export class ImportError extends Error {
+  override name = 'ImportError';
+}
+
+export type ImportOutcome =
+  | { kind: 'imported'; id: string; name: string; run: RunFile; duplicateOf: RunSummary[] }
+  | { kind: 'skipped'; run: RunFile; duplicateOf: RunSummary[] };
+
+export interface ImportOptions {
+  /** Where the text came from (file name or URL), for messages. */
+  source: string;
+  /** Name for the stored run; default: the file's base name, else the run's default name. */
+  name?: string;
+  /**
+   * Called when the store already holds this run (same createdAt, seed and config).
+   * true: keep both (the new copy gets a distinct name); false: import nothing.
+   */
+  confirmDuplicate(existing: RunSummary[], run: RunFile): boolean | Promise<boolean>;
+  /** Size limit (default MAX_RUN_FILE_BYTES). */
+  maxBytes?: number;
+}
+
+export function formatBytes(n: number): string {
+  return n >= 1024 * 1024 ? `${(n / (1024 * 1024)).toFixed(1)} MB` : n >= 1024 ? `${(n / 1024).toFixed(1)} KB` : `${n} bytes`;
+}
+
+function tooBig(source: string, bytes: number, max: number): ImportError {
+  return new ImportError(`${source} is ${formatBytes(bytes)}; run files larger than ${formatBytes(max)} are refused.`);
+}
+
+/** Validates `text` as a run file and stores it. Nothing is written unless every check passes. */
+export async function importRunText(store: RunStore, text: string, opts: ImportOptions): Promise<ImportOutcome> {
+  // UTF-16 length never exceeds the UTF-8 byte count, so this never refuses a file under the limit.
+  const max = opts.maxBytes ?? MAX_RUN_FILE_BYTES;
+  if (text.length > max) throw tooBig(opts.source, text.length, max);
+  let run: RunFile;
+  try {
+    run = parseRunFile(text, opts.source);
+  } catch (e) {
+    const msg = e instanceof Error ? e.message : String(e);
+    throw new ImportError(msg.includes(opts.source) ? msg : `${opts.source}: ${msg}`, { cause: e });
+  }
+  const duplicateOf = (await store.findSameRun?.(run)) ?? [];
+  if (duplicateOf.length > 0 && !(await opts.confirmDuplicate(duplicateOf, run))) {
+    return { kind: 'skipped', run, duplicateOf };
+  }
+  const name = opts.name ?? nameFromSource(opts.source);
+  const id = await store.createRun(run, name);
+  const stored = (await store.listRuns()).find((r) => r.id === id);
+  return { kind: 'imported', id, name: stored?.name ?? name ?? '', run, duplicateOf };
+}
+
+/** "runs/walk-42.json" or "https://x/y/walk-42.json?dl=1" -> "walk-42"; undefined when nothing useful is left. */
+export function nameFromSource(source: string): string | undefined {
+  const path = source.split(/[?#]/)[0];
+  const base = path.split(/[\\/]/).filter(Boolean).pop() ?? '';
+  let name = base;
+  try { name = decodeURIComponent(base); } catch { /* keep it raw */ }
+  name = name.replace(/\.json$/i, '').trim();
+  return name.length > 0 && name.length <= 200 && !/^[a-z]+:$/i.test(name) ? name : undefined;
+}
+
+/** Reads a picked or dropped file, refusing one over the size limit before reading it. */
+export async function readRunFile(file: Pick<File, 'name' | 'size' | 'text'>, maxBytes = MAX_RUN_FILE_BYTES): Promise<string> {
+  if (file.size > maxBytes) throw tooBig(file.name, file.size, maxBytes);
+  try {
+    return await file.text();
+  } catch (e) {
+    throw new ImportError(`${file.name} could not be read: ${e instanceof Error ? e.message : String(e)}`, { cause: e });
+  }
+}
+
+/**
+ * Fetches a shared run file (`?run=<url>`). Refuses an HTTP error, and stops reading once the
+ * body passes the size limit instead of buffering an arbitrarily large download.
+ */
+export async function fetchRunText(url: string, fetchFn: typeof fetch = fetch, maxBytes = MAX_RUN_FILE_BYTES): Promise<string> {
+  let res: Response;
+  try {
+    res = await fetchFn(url);
+  } catch (e) {
+    throw new ImportError(`${url} could not be fetched (${e instanceof Error ? e.message : String(e)}). Is the address right, and does its server allow cross-origin requests (CORS)?`, { cause: e });
+  }
+  if (!res.ok) throw new ImportError(`${url} could not be fetched: HTTP ${res.status}${res.statusText ? ` ${res.statusText}` : ''}.`);
+  const declared = Number(res.headers.get('content-length'));
+  if (Number.isFinite(declared) && declared > maxBytes) throw tooBig(url, declared, maxBytes);
+  if (!res.body) return res.text();
+  const reader = res.body.getReader();
+  const chunks: Uint8Array[] = [];
+  let total = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    total += value.byteLength;
+    if (total > maxBytes) {
+      await reader.cancel();
+      throw tooBig(url, total, maxBytes);
+    }
+    chunks.push(value);
+  }
+  const all = new Uint8Array(total);
+  let o = 0;
+  for (const c of chunks) { all.set(c, o); o += c.byteLength; }
+  return new TextDecoder('utf-8').decode(all);
+}

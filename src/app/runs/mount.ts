@@ -1,0 +1,143 @@
+/**
+ * The runs library panel: stored runs with rename / delete / export / resume / replay, an
+ * opened run's generations and chart, import (file input, drop on the page, `?run=<url>`), and
+ * the replay mode. Every failure lands in the panel's message area.
+ */
+import type { SimPool } from '../../workers/pool.ts';
+import type { RunStore, RunSummary } from '../store/run-store.ts';
+import { createReplayView, type ReplayView } from '../replay/replay-view.ts';
+import { exportRun } from './export-run.ts';
+import { wireImports } from './import-ui.ts';
+import { createMessageArea, errorText } from './messages.ts';
+import { createRunDetail } from './run-detail.ts';
+import { renderRunsTable } from './runs-table.ts';
+import './runs.css';
+
+export interface RunsContext {
+  store: RunStore;
+  onResume(id: string): void;
+  pool: SimPool;
+}
+
+export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Promise<void> } {
+  const doc = panel.ownerDocument;
+  const { store } = ctx;
+  panel.classList.add('runs-panel');
+
+  const header = doc.createElement('div');
+  header.className = 'runs-header';
+  const h2 = doc.createElement('h2');
+  h2.textContent = 'Runs';
+  const importLabel = doc.createElement('label');
+  importLabel.className = 'runs-import';
+  importLabel.title = 'Import a run file (.json) written by this page or by npm run headless. You can also drop a file anywhere on the page, or open the page with ?run=<url>.';
+  const input = doc.createElement('input');
+  input.type = 'file';
+  input.accept = '.json,application/json';
+  input.multiple = true;
+  input.dataset.testid = 'import-run';
+  importLabel.append('Import run file', input);
+  const hint = doc.createElement('span');
+  hint.className = 'runs-hint';
+  hint.textContent = 'or drop one on the page';
+  header.append(h2, importLabel, hint);
+
+  const messages = createMessageArea(doc);
+  const list = doc.createElement('div');
+  list.className = 'runs-list';
+  const detail = createRunDetail(doc, (id, g, c) => void openReplay(id, g, c).catch(fail(`Could not replay generation ${g}`)));
+  panel.append(header, messages.el, list, detail.el);
+
+  detail.el.addEventListener('run-detail-hidden', () => {
+    for (const tr of Array.from(list.querySelectorAll('.run-open'))) tr.classList.remove('run-open');
+  });
+
+  let replay: ReplayView | null = null;
+  let runs: RunSummary[] = [];
+
+  const fail = (what: string) => (e: unknown) => messages.show('error', `${what}: ${errorText(e)}`);
+
+  async function openDetail(id: string): Promise<void> {
+    const r = runs.find((x) => x.id === id);
+    const run = await store.getRun(id);
+    detail.show(id, r?.name ?? id, run);
+    for (const tr of Array.from(list.querySelectorAll<HTMLElement>('[data-run-id]'))) tr.classList.toggle('run-open', tr.dataset.runId === id);
+  }
+
+  async function openReplay(id: string, generation?: number, candidate?: number): Promise<void> {
+    const name = runs.find((x) => x.id === id)?.name ?? id;
+    const run = await store.getRun(id);
+    replay ??= createReplayView(doc, { pool: ctx.pool });
+    await replay.open({ id, name, run }, generation, candidate);
+  }
+
+  const actions = {
+    open: (r: RunSummary) => void openDetail(r.id).catch(fail(`Could not open "${r.name}"`)),
+    replay: (r: RunSummary) => void openReplay(r.id).catch(fail(`Could not replay "${r.name}"`)),
+    resume: (r: RunSummary) => {
+      try { ctx.onResume(r.id); } catch (e) { fail(`Could not resume "${r.name}"`)(e); }
+    },
+    exportRun: (r: RunSummary) => void exportRun(store, r.id, r.name, doc)
+      .then((file) => messages.show('success', `Exported "${r.name}" as ${file}.`))
+      .catch(fail(`Could not export "${r.name}"`)),
+    rename: async (r: RunSummary, name: string) => {
+      try {
+        await store.renameRun(r.id, name);
+      } catch (e) {
+        fail(`Could not rename "${r.name}"`)(e);
+      }
+      await refresh();
+    },
+    remove: async (r: RunSummary) => {
+      try {
+        await store.deleteRun(r.id);
+        if (detail.runId === r.id) detail.hide();
+        messages.show('info', `Deleted "${r.name}".`);
+      } catch (e) {
+        fail(`Could not delete "${r.name}"`)(e);
+      }
+      await refresh();
+    },
+  };
+
+  // Refreshes run one after another, so an older listing never overwrites a newer one.
+  let chain: Promise<void> = Promise.resolve();
+  function refresh(): Promise<void> {
+    chain = chain.then(async () => {
+      try {
+        runs = await store.listRuns();
+      } catch (e) {
+        fail('Could not list the stored runs')(e);
+        return;
+      }
+      list.replaceChildren(renderRunsTable(doc, runs, actions, detail.runId));
+      const open = detail.runId && runs.find((r) => r.id === detail.runId);
+      if (open && open.generations !== detail.generations) await openDetail(open.id).catch(fail(`Could not update "${open.name}"`));
+    });
+    return chain;
+  }
+
+  const imports = wireImports({
+    input,
+    dropTarget: doc.body,
+    store,
+    messages,
+    onImported: async (outcome) => {
+      await refresh();
+      await openDetail(outcome.id).catch(fail('Could not open the imported run'));
+    },
+  });
+
+  void refresh().then(async () => {
+    const loc = doc.defaultView?.location;
+    if (!loc) return;
+    const outcome = await imports.importFromLocation(loc);
+    if (outcome === null && !new URLSearchParams(loc.search).has('run')) return;
+    // Handled (imported, skipped or refused): drop ?run= so a reload does not import it again.
+    const url = new URL(loc.href);
+    url.searchParams.delete('run');
+    doc.defaultView?.history.replaceState(null, '', url.href);
+  });
+
+  return { refresh };
+}
