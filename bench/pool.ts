@@ -2,7 +2,7 @@
  * Pool throughput: episodes per second in-process, on 1 worker and on 2, after warm-up; the
  * scaling ratio (2 workers / 1) and the pool's overhead (1 worker vs in-process on the same
  * genomes). Medians of a few repeats: the machine is shared, so single timings are noisy.
- * Targets (issue 3): overhead <= 10%, 2 workers >= 1.8x one worker.
+ * Targets: overhead <= 10%, 2 workers >= 1.8x one worker.
  */
 import { availableParallelism, loadavg } from 'node:os';
 import { randomGenome } from '../src/core/encodings.ts';

@@ -3,7 +3,7 @@
  * touched (same bytes afterwards, no .tmp left beside it).
  */
 import { existsSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { defaultGaConfig } from '../src/core/ga/config.ts';
 import { defaultTask } from '../src/core/task.ts';
@@ -20,7 +20,7 @@ async function onFile(name: string, text: string, args: (f: string) => string[])
   const before = readFileSync(file);
   const r = await cli(...args(file));
   expect(readFileSync(file).equals(before)).toBe(true);
-  expect(existsSync(`${file}.tmp`)).toBe(false);
+  expect(readdirSync(dirname(file)).filter((f) => f.endsWith('.tmp'))).toEqual([]);
   return r;
 }
 

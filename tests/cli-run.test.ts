@@ -3,7 +3,7 @@
  * run, whatever the worker count), interrupt with SIGINT then resume, and replay bit for bit.
  */
 import { existsSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { cli, startCli, tempDir, TINY } from './cli-helper.ts';
@@ -58,7 +58,9 @@ describe('headless CLI', () => {
     const file = join(dir, 'interrupted.json');
     const run = startCli([...TINY, '--generations', '200', '--workers', '2', '--out', file]);
     // Interrupt once the first generation is on disk (its progress line comes after the write).
-    await new Promise<void>((resolve) => {
+    await new Promise<void>((resolve, reject) => {
+      // Give up (instead of polling forever) if the child exits before reaching generation 1.
+      run.child.once('exit', (code) => reject(new Error(`the CLI exited with ${code} before generation 1:\n${run.stderrText()}`)));
       const check = () => (/generation 1\//.test(run.stderrText()) ? resolve() : setTimeout(check, 20));
       check();
     });
@@ -108,6 +110,6 @@ describe('headless CLI', () => {
     expect(r.code).toBe(2);
     expect(r.stderr).toMatch(/already complete \(2 of 2 generations, stop: generations\); pass --generations N/);
     expect(readFileSync(whole).equals(before)).toBe(true);
-    expect(existsSync(`${whole}.tmp`)).toBe(false);
+    expect(readdirSync(dirname(whole)).filter((f) => f.endsWith('.tmp'))).toEqual([]);
   });
 });

@@ -1,10 +1,10 @@
 /** The CLI's pure parts: argument parsing, the progress display, the atomic file store. */
-import { existsSync, readdirSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { flagOverrides, parseCommand, parseFlags, UsageError } from '../src/cli/args.ts';
 import { ProgressDisplay } from '../src/cli/progress.ts';
-import { defaultRunPath, writeFileAtomic } from '../src/cli/store.ts';
+import { createFileExclusive, defaultRunPath, writeFileAtomic } from '../src/cli/store.ts';
 import type { GenerationRecord } from '../src/core/ga/types.ts';
 import { tempDir } from './cli-helper.ts';
 
@@ -73,6 +73,13 @@ describe('progress display', () => {
     p.generation(record(0, 0.75, 0.5));
     expect(out).toBe('generation 1/2: best 0.7500 mean 0.5000 run best 0.7500 | 2 simulated, 0 reused | 1.0 eval/s | elapsed 0:02 | ETA 0:02\n');
   });
+
+  it('a resumed run keeps the best of the generations already in the file', () => {
+    let out = '';
+    const p = new ProgressDisplay({ write: (s) => { out += s; } }, { live: false, generations: 4, perGeneration: 2, firstGeneration: 2, population: 2, runBest: 0.9, now: () => 0 });
+    p.generation(record(2, 0.5, 0.25));
+    expect(out).toMatch(/^generation 3\/4: best 0\.5000 mean 0\.2500 run best 0\.9000 /);
+  });
 });
 
 describe('file store', () => {
@@ -82,8 +89,20 @@ describe('file store', () => {
     writeFileAtomic(file, 'one');
     writeFileAtomic(file, 'two');
     expect(readFileSync(file, 'utf8')).toBe('two');
-    expect(existsSync(`${file}.tmp`)).toBe(false);
     expect(readdirSync(join(dir, 'sub'))).toEqual(['run.json']);
+  });
+
+  it('refuses to create over an existing file, and removes its temp file when a write fails', () => {
+    const dir = tempDir();
+    const file = join(dir, 'run.json');
+    createFileExclusive(file, 'first');
+    expect(() => createFileExclusive(file, 'second')).toThrow(/EEXIST/);
+    expect(readFileSync(file, 'utf8')).toBe('first');
+    // A directory in the target's place makes the rename fail after the temp file was written.
+    const blocked = join(dir, 'blocked');
+    mkdirSync(join(blocked, 'inside'), { recursive: true });
+    expect(() => writeFileAtomic(blocked, 'x')).toThrow();
+    expect(readdirSync(dir).filter((f) => f.endsWith('.tmp'))).toEqual([]);
   });
 
   it('names default run files runs/<UTC timestamp>-<id>.json', () => {

@@ -67,3 +67,21 @@ describe('task config validation', () => {
     expect(resolveTask().fitness.terms).toEqual([{ term: 'reach', weight: 1, mode: 'end' }]);
   });
 });
+
+describe('task config: hostile or inconsistent input', () => {
+  it('a preset name from Object.prototype is an unknown preset, not a crash', () => {
+    expect(() => resolveTask({ preset: 'constructor' })).toThrow(/task\.preset: unknown preset "constructor"/);
+    expect(() => resolveTask({ preset: 'toString' })).toThrow(/task\.preset: unknown preset "toString"/);
+  });
+
+  it('"__proto__" in a config never reaches a prototype', () => {
+    const t = resolveTask(JSON.parse('{"__proto__": {"polluted": true}, "episodeSeconds": 2}'));
+    expect(t.episodeSeconds).toBe(2);
+    expect(({} as Record<string, unknown>).polluted).toBeUndefined();
+  });
+
+  it('reach "mean" needs samples that fall on every 0.5 s', () => {
+    expect(() => resolveTask({ sampleSeconds: 0.3, fitness: { terms: [{ term: 'reach', weight: 1, mode: 'mean' }] } })).toThrow(/task\.sampleSeconds: reach with mode "mean" samples every 0\.5 s/);
+    expect(resolveTask({ sampleSeconds: 0.1, fitness: { terms: [{ term: 'reach', weight: 1, mode: 'mean' }] } }).sampleSeconds).toBe(0.1);
+  });
+});

@@ -1,5 +1,5 @@
 /**
- * Size budget of the format (issue: default headless run <= 2 MB; 100 x 100 <= 10 MB), with
+ * Size budget of the format (default headless run <= 2 MB; 100 x 100 <= 10 MB), with
  * synthetic records shaped exactly like the strategy's (no physics needed to measure bytes).
  */
 import { describe, expect, it } from 'vitest';

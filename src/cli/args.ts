@@ -40,7 +40,7 @@ export const FLAGS: readonly FlagSpec[] = [
   { name: 'episode-seconds', kind: 'number', path: ['task', 'episodeSeconds'], arg: 's', help: 'simulated seconds per episode', modes: RUN },
   { name: 'step-hz', kind: 'number', path: ['task', 'stepHz'], arg: 'hz', help: 'physics steps per second', modes: RUN },
   { name: 'hold-steps', kind: 'number', path: ['task', 'encoding', 'holdSteps'], arg: 'n', help: 'physics steps each gene is held for', modes: RUN },
-  { name: 'torque-scale', kind: 'number', path: ['task', 'encoding', 'torqueScale'], arg: 'x', help: 'torque limit per part, as a multiple of its joint strength', modes: RUN },
+  { name: 'torque-scale', kind: 'number', path: ['task', 'encoding', 'torqueScale'], arg: 'x', help: 'strength multiplier: torque encodings m·g·length per part, motor/gait the joint strengths', modes: RUN },
   { name: 'population', kind: 'number', path: ['ga', 'population'], arg: 'n', help: 'candidates per generation', modes: RUN },
   { name: 'generations', kind: 'number', path: ['ga', 'generations'], arg: 'n', help: 'maximum generations (with --resume: extend the run to n)', modes: ['run', 'resume'] },
   { name: 'elitism', kind: 'number', path: ['ga', 'elitism'], arg: 'n', help: 'best candidates copied unchanged (and not re-simulated)', modes: RUN },

@@ -14,7 +14,7 @@ import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
 import { UsageError, type ResumeCommand, type RunCommand } from './args.ts';
 import { ProgressDisplay } from './progress.ts';
 import { newRunSettings } from './run-config.ts';
-import { defaultRunPath, readRunFile, writeFileAtomic } from './store.ts';
+import { createFileExclusive, defaultRunPath, readRunFile, writeFileAtomic } from './store.ts';
 
 export interface Io {
   stdout: { write(s: string): unknown };
@@ -28,9 +28,11 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
   await initPhysics();
   const run = newRunFile(config, seed ?? randomBytes(4).readUInt32LE(0), { engine: engineId(), createdAt: new Date().toISOString() });
   try {
-    writeFileAtomic(file, serializeRunFile(run));
+    createFileExclusive(file, serializeRunFile(run));
   } catch (e) {
-    throw new UsageError(`--out ${file}: cannot write the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+    const code = (e as NodeJS.ErrnoException).code;
+    if (code === 'EEXIST') throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
+    throw new UsageError(`--out ${file}: cannot write the file (${code ?? (e as Error).message})`);
   }
   return evolve(run, file, cmd.workers, cmd.quiet, io);
 }
@@ -92,6 +94,7 @@ async function evolve(run: RunFile, file: string, workers: number | null, quiet:
       perGeneration: ga.population - ga.elitism,
       firstGeneration: first,
       population: ga.population,
+      runBest: run.best[0]?.fitness,
     });
     const display = progress;
     await runEvolution({

@@ -20,6 +20,8 @@ export interface ProgressOptions {
   perGeneration: number;
   firstGeneration: number;
   population: number;
+  /** Best fitness of the generations already in the file (a resumed run), if any. */
+  runBest?: number;
   now?: () => number;
 }
 
@@ -38,6 +40,7 @@ export class ProgressDisplay {
   constructor(private readonly out: ProgressSink, private readonly opts: ProgressOptions) {
     this.now = opts.now ?? (() => performance.now());
     this.start = this.now();
+    this.runBest = opts.runBest ?? -Infinity;
   }
 
   /** From runEvolution's onProgress: one call per finished episode. */

@@ -1,25 +1,47 @@
 /**
- * Run files on disk. Writes are atomic (write `<file>.tmp`, fsync, rename over the target), so a
- * crash or Ctrl-C mid-write leaves the previous complete file; reads never modify the file, and
- * a file that fails validation is reported, not "repaired".
+ * Run files on disk. Writes are atomic (write a temp file beside the target, fsync, rename over
+ * it), so a crash or Ctrl-C mid-write leaves the previous complete file; each write has its own
+ * temp name, so two processes never interleave into one; reads never modify the file, and a file
+ * that fails validation is reported, not "repaired".
  */
 import { randomBytes } from 'node:crypto';
-import { closeSync, fsyncSync, mkdirSync, openSync, readFileSync, renameSync, writeSync } from 'node:fs';
+import { closeSync, fsyncSync, mkdirSync, openSync, readFileSync, renameSync, unlinkSync, writeSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { parseRunFile, RunFileError, type RunFile } from '../core/runfile/index.ts';
 import { UsageError } from './args.ts';
 
 export function writeFileAtomic(file: string, text: string): void {
   mkdirSync(dirname(file), { recursive: true });
-  const tmp = `${file}.tmp`;
-  const fd = openSync(tmp, 'w');
+  const tmp = `${file}.${process.pid}-${randomBytes(4).toString('hex')}.tmp`;
+  try {
+    const fd = openSync(tmp, 'wx');
+    try {
+      writeSync(fd, text);
+      fsyncSync(fd);
+    } finally {
+      closeSync(fd);
+    }
+    renameSync(tmp, file);
+  } catch (e) {
+    // Never leave a half-written temp file behind (a full disk, say).
+    try { unlinkSync(tmp); } catch { /* not created, or already renamed */ }
+    throw e;
+  }
+}
+
+/**
+ * Creates `file` with `text`, refusing if it already exists (checked by the create itself, so
+ * two runs started on the same --out cannot both win).
+ */
+export function createFileExclusive(file: string, text: string): void {
+  mkdirSync(dirname(file), { recursive: true });
+  const fd = openSync(file, 'wx');
   try {
     writeSync(fd, text);
     fsyncSync(fd);
   } finally {
     closeSync(fd);
   }
-  renameSync(tmp, file);
 }
 
 /** Reads and validates a run file; any problem is a UsageError (exit 2) naming the flag and file. */

@@ -9,10 +9,10 @@
  * followed by PART_COUNT blocks of `partSize` floats, so "mutate part of a gene" (thesis 3.1.2)
  * is "re-draw one block".
  */
-import { JOINTS, PART_COUNT, PARTS, partMass } from './model.ts';
+import { PART_COUNT, PARTS, partMass } from './model.ts';
 import type { Rng } from './rng.ts';
 import type { EncodingConfig, TaskConfig } from './task.ts';
-import { gaitConfig, GAIT_PART_SIZE, geneToAngle, JOINT_RANGES } from './gait.ts';
+import { gaitConfig, GAIT_PART_SIZE, geneToAngle } from './gait.ts';
 
 const G = 9.81;
 
@@ -119,6 +119,16 @@ function fillUniform(rng: Rng, a: Float32Array, from: number, count: number): vo
   for (let i = 0; i < count; i++) a[from + i] = rng.range(-1, 1);
 }
 
+/** randomGene / randomPart of an encoding whose gene is 17 blocks of 3 uniform values. */
+const uniformVec3Parts: Pick<Encoding, 'randomGene' | 'randomPart'> = {
+  randomGene(rng, genome, gene) {
+    fillUniform(rng, genome, gene * PART_COUNT * 3, PART_COUNT * 3);
+  },
+  randomPart(rng, genome, gene, part) {
+    fillUniform(rng, genome, (gene * PART_COUNT + part) * 3, 3);
+  },
+};
+
 /** Thesis representation 2: a torque vector per part per gene. */
 const torque: Encoding = {
   name: 'torque',
@@ -127,12 +137,7 @@ const torque: Encoding = {
   partSize: 3,
   usesForces: false,
   usesMotors: false,
-  randomGene(rng, genome, gene) {
-    fillUniform(rng, genome, gene * PART_COUNT * 3, PART_COUNT * 3);
-  },
-  randomPart(rng, genome, gene, part) {
-    fillUniform(rng, genome, (gene * PART_COUNT + part) * 3, 3);
-  },
+  ...uniformVec3Parts,
   decode(genome, gene, strength, out) {
     const base = gene * PART_COUNT * 3;
     const t = out.torque;
@@ -201,18 +206,10 @@ const motor: Encoding = {
   partSize: 3,
   usesForces: false,
   usesMotors: true,
-  randomGene(rng, genome, gene) {
-    fillUniform(rng, genome, gene * PART_COUNT * 3, PART_COUNT * 3);
-  },
-  randomPart(rng, genome, gene, part) {
-    fillUniform(rng, genome, (gene * PART_COUNT + part) * 3, 3);
-  },
+  ...uniformVec3Parts,
   decode(genome, gene, _strength, out) {
     const base = gene * PART_COUNT * 3;
-    for (let k = 0; k < PART_COUNT * 3; k++) {
-      const x = genome[base + k];
-      out.target[k] = x >= 0 ? x * JOINT_RANGES[k * 2 + 1] : -x * JOINT_RANGES[k * 2];
-    }
+    for (let k = 0; k < PART_COUNT * 3; k++) out.target[k] = geneToAngle(genome[base + k], k);
   },
 };
 

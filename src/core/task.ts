@@ -9,7 +9,8 @@
 import { z } from 'zod';
 import { formatIssues } from './validate.ts';
 
-const finite = () => z.number().refine(Number.isFinite, 'must be a finite number');
+/** A number schema that refuses NaN and ±Infinity (JSON cannot carry them, configs must not). */
+export const finite = () => z.number().refine(Number.isFinite, 'must be a finite number');
 
 export const TermSchema = z.discriminatedUnion('term', [
   z.object({
@@ -98,6 +99,10 @@ export const TaskSchema = z.object({
   if (t.fitness.terms.every((x) => x.weight === 0)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
   const dx = t.target.x - t.start.x, dz = t.target.z - t.start.z;
   if (t.fitness.terms.some((x) => x.term === 'reach' || x.term === 'walk') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: 'the reach and walk terms need the target at least 0.1 m from the start' });
+  const half = 0.5 * t.stepHz;
+  if (t.fitness.terms.some((x) => x.term === 'reach' && x.mode === 'mean') && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % Math.round(ss) !== 0)) {
+    ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: 'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps' });
+  }
   const seen = new Set<string>();
   t.fitness.terms.forEach((x, i) => {
     if (seen.has(x.term)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms', i, 'term'], message: `term "${x.term}" appears twice; give it one weight` });
@@ -155,7 +160,11 @@ export function deepMerge<T>(base: T, over: unknown): T {
   if (over === undefined) return base;
   if (!isPlainObject(base) || !isPlainObject(over)) return over as T;
   const out: Record<string, unknown> = { ...base };
-  for (const [k, v] of Object.entries(over)) out[k] = k in out ? deepMerge(out[k], v) : v;
+  for (const [k, v] of Object.entries(over)) {
+    // A config file is user input: never let "__proto__" reach an object's prototype.
+    if (k === '__proto__' || k === 'constructor' || k === 'prototype') continue;
+    out[k] = Object.hasOwn(out, k) ? deepMerge(out[k], v) : v;
+  }
   return out as T;
 }
 
@@ -173,7 +182,7 @@ export class ConfigError extends Error {
  */
 export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig {
   const presetName = isPlainObject(overrides) && typeof overrides.preset === 'string' ? overrides.preset : 'reach';
-  const preset = TASK_PRESETS[presetName];
+  const preset = Object.hasOwn(TASK_PRESETS, presetName) ? TASK_PRESETS[presetName] : undefined;
   if (!preset) throw new ConfigError(`${where}.preset: unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})`);
   const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
   return parseTask(merged, where);

@@ -15,7 +15,9 @@
  */
 import { wrap, transfer, type Endpoint, type Remote } from 'comlink';
 import { genomeLength } from '../core/encodings.ts';
-import type { EvaluateFn } from '../core/ga/driver.ts';
+import { AbortError, type EvaluateFn } from '../core/ga/driver.ts';
+
+export { AbortError };
 import type { TaskConfig } from '../core/task.ts';
 import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
 import type { BatchResult, SimWorkerApi } from './sim-api.ts';
@@ -41,10 +43,6 @@ export interface SimPoolOptions {
   batchSize?: number;
   /** Extra attempts for a batch whose worker failed before the batch is given up (default 2). */
   maxRetries?: number;
-}
-
-export class AbortError extends Error {
-  override name = 'AbortError';
 }
 
 /** A batch failed on every attempt; the message lists the candidates and each attempt's cause. */

@@ -4,10 +4,9 @@
  * so the strategy and operators can trust their inputs without re-checking.
  */
 import { z } from 'zod';
-import { ConfigError, deepMerge, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
+import { ConfigError, deepMerge, finite, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
 import { formatIssues } from '../validate.ts';
 
-const finite = () => z.number().refine(Number.isFinite, 'must be a finite number');
 const rate = () => finite().min(0).max(1);
 
 export const SELECTION_KINDS = ['roulette', 'tournament', 'rank'] as const;
@@ -146,9 +145,3 @@ export function parseRunConfig(x: unknown, where = ''): RunConfig {
   return r.data;
 }
 
-/** Validates a complete GA config on its own. */
-export function parseGaConfig(x: unknown, where = 'ga'): GaConfig {
-  const r = GaSchema.safeParse(x);
-  if (!r.success) throw new ConfigError(formatIssues(r.error.issues, where));
-  return r.data;
-}
