@@ -1,3 +1,4 @@
+import { spawnSync } from 'node:child_process';
 import { defineConfig } from '@playwright/test';
 
 /**
@@ -7,7 +8,22 @@ import { defineConfig } from '@playwright/test';
  * One worker: the machines running this have two cores, and the page itself starts simulation
  * workers.
  */
-const PORT = Number(process.env.E2E_PORT ?? 4173);
+/**
+ * The preview server's port: E2E_PORT, or one the OS reports free right now (asked of a child
+ * process, because the config must be read synchronously). A fixed port collides with other
+ * runs on a shared machine. It goes into the environment so Playwright's worker processes,
+ * which load this file again, use the same one; --strictPort makes a port taken in between fail
+ * loudly instead of serving elsewhere.
+ */
+function freePort(): number {
+  const r = spawnSync(process.execPath, ['-e', "const s = require('node:net').createServer().listen(0, '127.0.0.1', () => { process.stdout.write(String(s.address().port)); s.close(); })"], { encoding: 'utf8' });
+  const port = Number(r.stdout);
+  if (r.status !== 0 || !Number.isInteger(port) || port <= 0) throw new Error(`could not find a free port for the e2e server (set E2E_PORT): ${r.stderr || r.stdout}`);
+  return port;
+}
+process.env.E2E_PORT ||= String(freePort());
+const PORT = Number(process.env.E2E_PORT);
+if (!Number.isInteger(PORT) || PORT <= 0 || PORT > 65535) throw new Error(`E2E_PORT must be a port number (1-65535), got "${process.env.E2E_PORT}"`);
 const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
 
 export default defineConfig({

@@ -2,28 +2,25 @@
 // every candidate of every generation in the page (Web Workers in Chromium) as in the headless
 // CLI (worker_threads in Node 20), both with poses recorded for the live view (8x) and without
 // (Max).
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test } from '@playwright/test';
-import { ROOT, pageRecords, startRun, waitIdle, watchConsole } from './helpers.ts';
+import { pageRecords, startRun, tempDir, waitIdle, watchConsole } from './helpers.ts';
+import { cli } from './runs-helpers.ts';
 
 const RUN = { population: 4, generations: 2, episodeSeconds: 1, seed: 7 };
 
 function headless(): { config: unknown; seed: number; generations: Array<{ index: number; fitness: number[]; stateHash: string[]; genomeHash: string }> } {
-  const out = join(mkdtempSync(join(tmpdir(), 'ragdoll-det-')), 'run.json');
-  const r = spawnSync(process.execPath, ['--import', 'tsx', 'src/cli/headless.ts',
-    '--population', String(RUN.population), '--generations', String(RUN.generations),
-    '--episode-seconds', String(RUN.episodeSeconds), '--seed', String(RUN.seed), '--workers', '1', '--out', out, '--quiet'],
-  { cwd: ROOT, encoding: 'utf8', timeout: 120_000 });
-  if (r.status !== 0) throw new Error(`headless CLI failed (${r.status}):\n${r.stdout}\n${r.stderr}`);
+  const out = join(tempDir('det'), 'run.json');
+  const r = cli(['--population', String(RUN.population), '--generations', String(RUN.generations),
+    '--episode-seconds', String(RUN.episodeSeconds), '--seed', String(RUN.seed), '--workers', '1', '--out', out, '--quiet']);
+  if (r.code !== 0) throw new Error(`headless CLI failed (${r.code}):\n${r.stdout}\n${r.stderr}`);
   return JSON.parse(readFileSync(out, 'utf8'));
 }
 
 test('browser fitness equals the headless CLI bit for bit, recorded (8x) and unrecorded (Max)', async ({ page }) => {
-  const cli = headless();
-  expect(cli.generations).toHaveLength(RUN.generations);
+  const reference = headless();
+  expect(reference.generations).toHaveLength(RUN.generations);
   const errors = watchConsole(page);
   await page.goto('./');
 
@@ -31,12 +28,12 @@ test('browser fitness equals the headless CLI bit for bit, recorded (8x) and unr
     await startRun(page, { ...RUN, workers: 1, speed });
     await waitIdle(page);
     const config = await page.evaluate(() => window.__ragdoll!.run!.config);
-    expect(config, 'the page and the CLI must run the same config').toEqual(cli.config);
+    expect(config, 'the page and the CLI must run the same config').toEqual(reference.config);
     const got = await pageRecords(page);
-    expect(got.map((g) => g.genomeHash), `${speed}: genomes`).toEqual(cli.generations.map((g) => g.genomeHash));
-    expect(got.map((g) => g.stateHash), `${speed}: trajectories`).toEqual(cli.generations.map((g) => g.stateHash));
+    expect(got.map((g) => g.genomeHash), `${speed}: genomes`).toEqual(reference.generations.map((g) => g.genomeHash));
+    expect(got.map((g) => g.stateHash), `${speed}: trajectories`).toEqual(reference.generations.map((g) => g.stateHash));
     // toEqual uses Object.is on numbers: every float64 identical.
-    expect(got.map((g) => g.fitness), `${speed}: fitness`).toEqual(cli.generations.map((g) => g.fitness));
+    expect(got.map((g) => g.fitness), `${speed}: fitness`).toEqual(reference.generations.map((g) => g.fitness));
   }
   expect(errors).toEqual([]);
 });

@@ -1,6 +1,6 @@
 // The main page as a person uses it: set a small run, press Evolve, watch generations complete
 // live in the 3D view with the chart filling in; invalid settings are caught inline; Max speed,
-// selecting a ragdoll, and Stop.
+// selecting a ragdoll, Stop (saved as stopped in the runs library) and Resume.
 import { expect, test } from '@playwright/test';
 import { artifactPath, setField, startRun, waitForGenerations, waitIdle, watchConsole } from './helpers.ts';
 
@@ -8,17 +8,22 @@ test('Evolve runs generations live: counter, best fitness, chart points, no cons
   const errors = watchConsole(page);
   await page.goto('./');
   await expect(page.getByTestId('generation')).toHaveText('0');
-  // 1x: each generation plays for a whole episode, so the run is still live while it is checked.
-  await startRun(page, { population: 6, generations: 4, episodeSeconds: 1, workers: 1, speed: '1x' });
+  // 1x: each generation plays for a whole episode; paused, the run stays in the middle of one
+  // for as long as the checks take, however slow the machine.
+  await startRun(page, { population: 6, generations: 6, episodeSeconds: 1, workers: 1, speed: '1x' });
 
   await waitForGenerations(page, 2);
+  const pause = page.locator('#pause');
+  await pause.click();
+  await expect.poll(() => page.evaluate(() => window.__ragdoll?.state)).toBe('paused');
+  await expect(pause).toHaveText('Resume');
   const chart = page.locator('#chart');
   await expect.poll(async () => Number(await chart.getAttribute('data-points'))).toBeGreaterThanOrEqual(2);
   const best = Number(await page.getByTestId('best-fitness').textContent());
   expect(best).toBeGreaterThanOrEqual(0);
   expect(best).toBeLessThanOrEqual(1);
-  await expect(page.locator('#status-line')).toContainText(/generation \d+\/4/);
-  await expect(page.locator('#scene-info')).toContainText(/Generation \d+ · 6 ragdolls/);
+  await expect(page.locator('#status-line')).toContainText(/paused · generation \d+\/6/);
+  await expect(page.locator('#scene-info')).toContainText(/Generation \d+ · 6 ragdolls · 1x/);
 
   // The 3D view is drawing (WebGL 2 in headless Chromium runs on SwiftShader).
   const frames = await page.evaluate(() => window.__ragdoll!.frames);
@@ -26,9 +31,10 @@ test('Evolve runs generations live: counter, best fitness, chart points, no cons
   await page.screenshot({ path: info.outputPath('evolve.png') });
   await page.screenshot({ path: artifactPath('evolve.png') });
 
+  await pause.click();
   await waitIdle(page);
-  await expect(page.getByTestId('generation')).toHaveText('4');
-  await expect(chart).toHaveAttribute('data-points', '4');
+  await expect(page.getByTestId('generation')).toHaveText('6');
+  await expect(chart).toHaveAttribute('data-points', '6');
   await expect(page.locator('#messages')).toContainText('Run complete');
   expect(errors).toEqual([]);
 });
@@ -66,10 +72,13 @@ test('bad settings are reported next to the field and keep Evolve disabled', asy
   expect(errors).toEqual([]);
 });
 
-test('Max speed loops the best, a click selects a ragdoll, Stop ends the run', async ({ page }) => {
+test('Max speed loops the best, a click selects a ragdoll, Stop ends the run, Resume continues it', async ({ page }) => {
+  test.setTimeout(150_000);
   const errors = watchConsole(page);
   await page.goto('./');
-  await startRun(page, { population: 4, generations: 50, episodeSeconds: 1, workers: 1, speed: 'Max' });
+  // Far more generations than can finish before Stop is pressed, however fast the machine.
+  const GENERATIONS = 100_000;
+  await startRun(page, { population: 4, generations: GENERATIONS, episodeSeconds: 1, workers: 1, speed: 'Max' });
   await waitForGenerations(page, 2);
   await expect(page.locator('#scene-info')).toContainText('on a loop');
 
@@ -83,12 +92,32 @@ test('Max speed loops the best, a click selects a ragdoll, Stop ends the run', a
     await expect(page.locator('#selected-info')).toContainText('reach', { timeout: 1000 });
   }).toPass({ timeout: 30_000 });
 
-  await page.getByRole('button', { name: 'Stop', exact: true }).click();
+  const stop = page.getByRole('button', { name: 'Stop', exact: true });
+  await stop.click();
   await waitIdle(page);
   await expect(page.locator('#messages')).toContainText('Stopped after');
   const done = Number(await page.getByTestId('generation').textContent());
   expect(done).toBeGreaterThanOrEqual(2);
-  expect(done).toBeLessThan(50);
+  expect(done).toBeLessThan(GENERATIONS);
   await expect(page.getByRole('button', { name: 'Evolve', exact: true })).toBeEnabled();
+
+  // The library has it as stopped, with every completed generation.
+  const row = page.getByTestId('run-row').first();
+  await expect(page.getByTestId('run-row')).toHaveCount(1);
+  await expect(row.getByTestId('run-status')).toHaveText('stopped');
+  await expect(row.getByTestId('run-generations')).toHaveText(String(done));
+
+  // Resume continues the same stored run after its last generation; stopped again, it says so.
+  await row.getByRole('button', { name: 'Resume' }).click();
+  await expect(page.locator('#messages')).toContainText(`Resuming after generation ${done}`);
+  await waitForGenerations(page, done + 1);
+  await expect(row.getByTestId('run-status')).toHaveText('incomplete');
+  await stop.click();
+  await waitIdle(page);
+  const more = Number(await page.getByTestId('generation').textContent());
+  expect(more).toBeGreaterThan(done);
+  await expect(row.getByTestId('run-status')).toHaveText('stopped');
+  await expect(row.getByTestId('run-generations')).toHaveText(String(more));
+  expect(await page.evaluate(() => window.__ragdoll!.run!.generations.length)).toBe(more);
   expect(errors).toEqual([]);
 });

@@ -4,7 +4,8 @@
 import { existsSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
 import puppeteer, { type Page as PPage } from 'puppeteer-core';
-import { cli, headlessRun, importFile, replayCandidate, tempDir } from './runs-helpers.ts';
+import { tempDir } from './helpers.ts';
+import { cli, headlessRun, importFile, replayCandidate } from './runs-helpers.ts';
 
 const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
 const G = 1, C = 2;

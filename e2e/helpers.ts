@@ -1,11 +1,19 @@
-// Shared steps of the evolve e2e specs: settings, starting a run, waiting on the stable hooks
-// (the Evolve button, data-testid="generation" / "best-fitness") and the window.__ragdoll hook.
-import { mkdirSync } from 'node:fs';
-import { resolve } from 'node:path';
+// Shared steps of the e2e specs: the repository root, temporary folders, watching the console,
+// settings, starting a run, waiting on the stable hooks (the Evolve button,
+// data-testid="generation" / "best-fitness") and the window.__ragdoll hook. The runs specs' own
+// steps (CLI, import, replay) are in runs-helpers.ts.
+import { mkdirSync, mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
 import { expect, type Page } from '@playwright/test';
 
 export const ROOT = resolve(import.meta.dirname, '..');
 export const ARTIFACTS = resolve(ROOT, 'e2e/artifacts');
+
+/** A fresh temporary folder for one test's files. */
+export function tempDir(prefix: string): string {
+  return mkdtempSync(join(tmpdir(), `ragdoll-${prefix}-`));
+}
 
 /** Collects console errors and uncaught exceptions of the page (a test asserts it stays empty). */
 export function watchConsole(page: Page): string[] {

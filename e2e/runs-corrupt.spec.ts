@@ -3,7 +3,8 @@
 import { writeFileSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test } from '@playwright/test';
-import { headlessRun, importFile, runRows, tempDir } from './runs-helpers.ts';
+import { tempDir } from './helpers.ts';
+import { headlessRun, importFile, runRows } from './runs-helpers.ts';
 
 test('a corrupt file is refused and the stored runs are intact', async ({ page }, info) => {
   test.setTimeout(180_000);
@@ -28,7 +29,7 @@ test('a corrupt file is refused and the stored runs are intact', async ({ page }
   await expect(message).toBeVisible();
   await expect(message).toContainText('Import refused');
   await expect(message).toContainText('truncated.json');
-  await expect(message).toContainText('truncated');
+  await expect(message).toContainText('the file looks truncated');
   await page.locator('.runs-panel').screenshot({ path: info.outputPath('refused.png') });
 
   await input.setInputFiles(future);

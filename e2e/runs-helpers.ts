@@ -1,17 +1,12 @@
 // Shared steps of the runs e2e specs: the headless CLI (run and replay), importing a file in
-// the page, opening the replay of a stored run.
+// the page, opening the replay of a stored run. (Root, temp folders, console: helpers.ts.)
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import { expect, type Page } from '@playwright/test';
+import { ROOT } from './helpers.ts';
 
-export const ROOT = resolve(import.meta.dirname, '..');
 const CLI = ['--import', 'tsx', 'src/cli/headless.ts'];
-
-export function tempDir(prefix: string): string {
-  return mkdtempSync(join(tmpdir(), `ragdoll-${prefix}-`));
-}
 
 export interface CliResult { code: number | null; stdout: string; stderr: string }
 
@@ -28,14 +23,6 @@ export function headlessRun(dir: string, name: string, args: string[] = []): { f
   if (r.code !== 0) throw new Error(`headless run failed (${r.code}):\n${r.stdout}\n${r.stderr}`);
   const text = readFileSync(file, 'utf8');
   return { file, text, run: JSON.parse(text) };
-}
-
-/** Fails the test on any console error or uncaught exception of the page. */
-export function watchConsole(page: Page): string[] {
-  const errors: string[] = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-  page.on('pageerror', (e) => errors.push(e.message));
-  return errors;
 }
 
 export async function importFile(page: Page, file: string): Promise<void> {

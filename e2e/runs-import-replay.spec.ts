@@ -1,7 +1,8 @@
 // A run file written by `npm run headless` is imported in the page and a candidate of a middle
 // generation is re-simulated in the browser: its fitness must equal the recorded one exactly.
 import { expect, test } from '@playwright/test';
-import { headlessRun, importFile, readVerdict, replayCandidate, runRows, tempDir, watchConsole } from './runs-helpers.ts';
+import { tempDir, watchConsole } from './helpers.ts';
+import { headlessRun, importFile, readVerdict, replayCandidate, runRows } from './runs-helpers.ts';
 
 test('a headless run file replays bit-for-bit in the browser', async ({ page }, info) => {
   test.setTimeout(240_000);
@@ -20,7 +21,10 @@ test('a headless run file replays bit-for-bit in the browser', async ({ page }, 
   await expect(page.getByTestId('run-chart')).toHaveAttribute('data-points', '3');
 
   const g = 1, c = 2;
+  const liveFrames = () => page.evaluate(() => window.__ragdoll!.frames);
   const v = await replayCandidate(page, g, c);
+  // The replay covers the live scene, which is not drawn meanwhile (software WebGL would draw twice per frame).
+  const framesBehind = await liveFrames();
   expect(v.badge).toContain('reproduced bit-for-bit');
   expect(v.replayed).toBe(v.recorded);
   // What the page shows is the file's number, all 17 digits.
@@ -39,7 +43,9 @@ test('a headless run file replays bit-for-bit in the browser', async ({ page }, 
   // Let the playback run a moment, then keep a picture of the replay view.
   await page.waitForTimeout(800);
   await page.screenshot({ path: info.outputPath('replay.png') });
+  expect(await liveFrames()).toBe(framesBehind);
   await page.getByRole('button', { name: 'Close replay' }).click();
+  await expect.poll(liveFrames).toBeGreaterThan(framesBehind);
   await page.locator('.runs-panel').screenshot({ path: info.outputPath('library.png') });
   expect(errors).toEqual([]);
 });

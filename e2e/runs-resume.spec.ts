@@ -4,7 +4,8 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test } from '@playwright/test';
-import { cli, runRows, tempDir, watchConsole } from './runs-helpers.ts';
+import { tempDir, watchConsole } from './helpers.ts';
+import { cli, runRows } from './runs-helpers.ts';
 
 const GENERATIONS = 5;
 

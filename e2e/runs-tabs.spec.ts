@@ -1,7 +1,8 @@
 // Two tabs on the same stored runs: what one tab does is seen by the other after a refresh, and
 // acting on a run another tab deleted gives a clear message instead of corrupting anything.
 import { expect, test } from '@playwright/test';
-import { headlessRun, importFile, runRows, tempDir } from './runs-helpers.ts';
+import { tempDir } from './helpers.ts';
+import { headlessRun, importFile, runRows } from './runs-helpers.ts';
 
 test('a run deleted in one tab is reported, not resurrected, in another', async ({ context }) => {
   test.setTimeout(180_000);

@@ -1,6 +1,9 @@
 import { describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { CUSTOM, FIELDS, configToValues, defaultValues, defaultWorkers, routeErrors, validateForm } from '../src/app/form-model.ts';
+import { CUSTOM, FIELDS, FIELD_BY_ID, configToValues, defaultValues, defaultWorkers, presetOption, routeErrors, validateForm } from '../src/app/form-model.ts';
+import { ENCODINGS } from '../src/core/encodings.ts';
+import { TERM_DESCRIPTIONS } from '../src/core/fitness.ts';
+import { PRESET_NAMES } from '../src/core/task.ts';
 
 describe('controls form model', () => {
   it('defaults are valid and sized for visible progress within a minute', () => {
@@ -79,5 +82,22 @@ describe('controls form model', () => {
   it('every field has hover help and a unique id', () => {
     expect(new Set(FIELDS.map((f) => f.id)).size).toBe(FIELDS.length);
     for (const f of FIELDS) expect(f.help.length).toBeGreaterThan(10);
+  });
+
+  it('every preset explains itself from its own config: terms and encoding as the core describes them', () => {
+    const options = FIELD_BY_ID.preset.options!;
+    for (const p of PRESET_NAMES) {
+      const task = resolveRunConfig({ task: { preset: p } }).task;
+      const o = presetOption(p);
+      expect(options).toContainEqual(o);
+      expect(o.label).toMatch(new RegExp(`^${p} — .{10,}`));
+      for (const t of task.fitness.terms) expect(o.title).toContain(TERM_DESCRIPTIONS[t.term]);
+      expect(o.title).toContain(ENCODINGS[task.encoding.name].description);
+      expect(FIELD_BY_ID.preset.help).toContain(`${p} = `);
+    }
+    expect(presetOption('stand-balance').label).toContain('closed-loop gait encoding: ankle reflexes');
+    // The walk preset holds each target pose for a while; it has no gait cycle.
+    expect(presetOption('walk').label).toContain('new target pose every 0.1 s');
+    expect(presetOption('walk').label).not.toMatch(/gait/);
   });
 });

@@ -62,6 +62,33 @@ describe('run store', () => {
     expect(serializeRunFile(await store.getRun(id))).toBe(before);
   });
 
+  it('records how a run ended in the header and the summary together', async () => {
+    const { store } = await freshStore();
+    const full = sampleRun({ seed: 6, generations: 2 });
+    const id = await store.createRun({ ...full, generations: [], best: [], status: 'running' });
+    await store.appendGeneration(id, full.generations[0], sampleBest(0), 'running', null);
+    await store.setStatus(id, 'stopped', 'aborted', 1);
+    const back = await store.getRun(id);
+    expect(back.status).toBe('stopped');
+    expect(back.stopReason).toBe('aborted');
+    expect(back.generations).toEqual([full.generations[0]]);
+    expect(back.best).toEqual(sampleBest(0));
+    expect((await store.listRuns())[0]).toMatchObject({ id, status: 'stopped', generations: 1 });
+    // A stopped run goes on: the next generation is accepted and the status follows it.
+    await store.appendGeneration(id, full.generations[1], sampleBest(1), 'running', null);
+    expect((await store.listRuns())[0]).toMatchObject({ status: 'running', generations: 2 });
+  });
+
+  it('leaves the status alone when the run has moved on elsewhere, or is gone', async () => {
+    const { store } = await freshStore();
+    const id = await store.createRun(sampleRun({ seed: 8, generations: 2 }));
+    const before = serializeRunFile(await store.getRun(id));
+    await expectStoreError(store.setStatus(id, 'stopped', 'aborted', 1), 'conflict', /has 2 stored generations, not 1/);
+    expect(serializeRunFile(await store.getRun(id))).toBe(before);
+    expect((await store.listRuns())[0].status).toBe('running');
+    await expectStoreError(store.setStatus('nope', 'stopped', 'aborted'), 'not-found');
+  });
+
   it('lets only one of two tabs store the same generation', async () => {
     const { store: tabA, name } = await freshStore();
     const { store: tabB } = await freshStore(name);

@@ -67,6 +67,7 @@ export class ControlsForm {
         const opt = doc.createElement('option');
         opt.value = o.value;
         opt.textContent = o.label;
+        if (o.title) opt.title = o.title;
         sel.append(opt);
       }
       input = sel;

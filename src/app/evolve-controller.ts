@@ -11,13 +11,14 @@
  *   its best candidate is recorded (one extra episode, ahead of queued work) and looped in the
  *   scene. Rendering never waits on, nor holds up, the simulations.
  * Recording only copies poses out of the world after each step; the physics, and so every
- * fitness, is the same either way (pinned by tests/app-recording.test.ts and the e2e
+ * fitness, is the same either way (pinned by tests/app-controller.test.ts and the e2e
  * determinism test against the CLI).
  */
 import { episodeSteps } from '../core/encodings.ts';
 import type { RunConfig } from '../core/ga/config.ts';
 import { runEvolution } from '../core/ga/driver.ts';
 import { eliteIndices } from '../core/ga/elitism.ts';
+import { resultFromRecord } from '../core/ga/record.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from '../core/ga/types.ts';
 import type { TermValues } from '../core/fitness.ts';
 import { newRunFile, rebuildGeneration, type RunFile } from '../core/runfile/runfile.ts';
@@ -60,6 +61,7 @@ export interface ControllerEvents {
   progress(done: number, total: number): void;
   /** One episode was simulated for the GA (for evaluations per second). */
   evaluated(): void;
+  /** A generation completed and, when runs are stored, has been saved. */
   generationDone(record: GenerationRecord, run: RunFile): void;
   /** The run ended: complete, stopped by the user, or failed (message; run is null if it never started). */
   finished(run: RunFile | null, how: 'complete' | 'stopped' | 'error', message?: string): void;
@@ -67,9 +69,24 @@ export interface ControllerEvents {
 
 /** Where runs are kept (the IndexedDB store, see persist.ts); errors are handled inside. */
 export interface RunSink {
+  /** A run starts (resumeId: the stored run it continues, null for a new one). */
   begin(run: RunFile, resumeId: string | null): Promise<void>;
+  /** A generation completed; awaited before the page reports it. */
   generation(record: GenerationRecord, run: RunFile): Promise<void>;
+  /** The run ended (complete, stopped or failed): `run.status` / `run.stopReason` say how. */
+  end(run: RunFile): Promise<void>;
 }
+
+/** What a run needs once the workers are up and their engine build is known. */
+interface Launch {
+  run: RunFile;
+  /** The stored run it continues (null: a new run). */
+  storeId: string | null;
+  prev: Previous | null;
+}
+
+/** A completed generation: its candidates and whatever poses were recorded (by candidate). */
+interface Previous { record: GenerationRecord; candidates: Candidate[]; poses: (Float32Array | null)[] }
 
 interface Deferred { promise: Promise<void>; resolve(): void }
 function deferred(): Deferred {
@@ -88,9 +105,7 @@ function isAbort(e: unknown): boolean {
 }
 
 function termsAt(record: GenerationRecord, i: number): TermValues {
-  const t: Record<string, number> = {};
-  for (const [name, values] of Object.entries(record.terms)) t[name] = values[i];
-  return t as TermValues;
+  return resultFromRecord(record, i).terms;
 }
 
 export class EvolveController {
@@ -104,8 +119,8 @@ export class EvolveController {
   private pool: SimPool | null = null;
   private abort: AbortController | null = null;
   private pauseGate: Deferred | null = null;
-  /** The last completed generation: its candidates and whatever poses were recorded (by candidate). */
-  private prev: { record: GenerationRecord; candidates: Candidate[]; poses: (Float32Array | null)[] } | null = null;
+  /** The last completed generation. */
+  private prev: Previous | null = null;
   private pendingPoses: (Float32Array | null)[] | null = null;
   /** Generation whose playback is on screen (paced), so late recordings of an old one are ignored. */
   private playing = -1;
@@ -142,6 +157,27 @@ export class EvolveController {
 
   /** Starts a new run. */
   async start(config: RunConfig, seed: number, workers: number): Promise<void> {
+    await this.launch(workers, (engine) => ({
+      run: newRunFile(config, seed, { engine, createdAt: new Date().toISOString() }),
+      storeId: null,
+      prev: null,
+    }));
+  }
+
+  /** Continues a stored run after its last generation, appending to the same stored run. */
+  async resume(run: RunFile, storeId: string, workers: number): Promise<void> {
+    await this.launch(workers, (engine) => {
+      if (run.engine !== engine) {
+        throw new Error(`this run was simulated with ${run.engine}, this page runs ${engine}: continuing it would mix results of two engines`);
+      }
+      // The last generation's genomes (rebuilt from the log, hash-checked) let its elites be drawn.
+      const last = run.generations.length - 1;
+      return { run, storeId, prev: last >= 0 ? { record: run.generations[last], candidates: rebuildGeneration(run, last), poses: [] } : null };
+    });
+  }
+
+  /** Shared by start and resume: workers up, the run prepared for their engine, stored, evolved. */
+  private async launch(workers: number, prepare: (engine: string) => Launch): Promise<void> {
     if (this.busy) throw new Error('a run is already in progress: stop it first');
     this.run = null;
     this.setState('starting');
@@ -150,32 +186,12 @@ export class EvolveController {
       this.pool = pool;
       // The engine build is part of what a fitness depends on: ask the workers, which run it.
       const [engine] = await pool.warmUp();
-      const run = newRunFile(config, seed, { engine, createdAt: new Date().toISOString() });
-      this.prev = null;
-      await this.deps.sink?.begin(run, null);
-      await this.loop(run);
-    } catch (e) {
-      this.fail(e);
-    }
-  }
-
-  /** Continues a stored run after its last generation, appending to the same stored run. */
-  async resume(run: RunFile, storeId: string, workers: number): Promise<void> {
-    if (this.busy) throw new Error('a run is already in progress: stop it first');
-    this.run = null;
-    this.setState('starting');
-    try {
-      const pool = await this.deps.pool(workers);
-      this.pool = pool;
-      const [engine] = await pool.warmUp();
-      if (run.engine !== engine) {
-        throw new Error(`this run was simulated with ${run.engine}, this page runs ${engine}: continuing it would mix results of two engines`);
-      }
-      // The last generation's genomes (rebuilt from the log, hash-checked) let its elites be drawn.
-      const last = run.generations.length - 1;
-      this.prev = last >= 0 ? { record: run.generations[last], candidates: rebuildGeneration(run, last), poses: [] } : null;
-      await this.deps.sink?.begin(run, storeId);
-      await this.loop(run);
+      const { run, storeId, prev } = prepare(engine);
+      this.prev = prev;
+      // One sink for the whole run, even if the page's store becomes available meanwhile.
+      const sink = this.deps.sink;
+      await sink?.begin(run, storeId);
+      await this.loop(run, sink);
     } catch (e) {
       this.fail(e);
     }
@@ -222,7 +238,7 @@ export class EvolveController {
     this.deps.events.finished(this.run, 'error', message);
   }
 
-  private async loop(run: RunFile): Promise<void> {
+  private async loop(run: RunFile, sink: RunSink | null): Promise<void> {
     this.run = run;
     this.loopHash = null;
     const abort = new AbortController();
@@ -235,7 +251,7 @@ export class EvolveController {
         run,
         signal: abort.signal,
         evaluate: (task, genomes, onResult) => this.evaluate(task, genomes, onResult, abort.signal),
-        onGeneration: (record, r, candidates) => this.onGeneration(record, r, candidates, abort.signal),
+        onGeneration: (record, r, candidates) => this.onGeneration(record, r, candidates, abort.signal, sink),
       });
       // Done: keep the champion of the last generation moving on screen.
       if (this.prev) this.showBest(this.prev.record, this.prev.candidates, run.config.task);
@@ -246,6 +262,8 @@ export class EvolveController {
       this.abort = null;
       this.pauseGate = null;
       this.playback.paused = false;
+      // Saved before the page goes idle, so a new run cannot start while this one's end is being written.
+      try { await sink?.end(run); } catch { /* the sink reports its own failures */ }
       this.setState('idle');
     }
     this.deps.events.finished(run, how, message);
@@ -356,11 +374,12 @@ export class EvolveController {
     return results;
   }
 
-  private async onGeneration(record: GenerationRecord, run: RunFile, candidates: Candidate[], signal: AbortSignal): Promise<void> {
+  private async onGeneration(record: GenerationRecord, run: RunFile, candidates: Candidate[], signal: AbortSignal, sink: RunSink | null): Promise<void> {
     this.prev = { record, candidates, poses: this.pendingPoses ?? [] };
     this.pendingPoses = null;
+    // Saved first: once the page counts a generation as done, a reload can no longer lose it.
+    await sink?.generation(record, run);
     this.deps.events.generationDone(record, run);
-    await this.deps.sink?.generation(record, run);
     if (signal.aborted) return;
     if (this.speedValue !== 'max' && this.shown.kind === 'generation' && this.playing === record.index) {
       if (this.hidden) this.playback.skip();

@@ -10,7 +10,7 @@
 import { resolveRunConfig, type RunConfig } from '../core/ga/config.ts';
 import { ENCODING_NAMES, ENCODINGS } from '../core/encodings.ts';
 import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../core/fitness.ts';
-import type { TermConfig } from '../core/task.ts';
+import type { TaskConfig, TermConfig } from '../core/task.ts';
 import { PRESET_NAMES } from '../core/task.ts';
 
 export type FieldKind = 'int' | 'number' | 'select';
@@ -23,7 +23,8 @@ export interface FieldSpec {
   path: string;
   help: string;
   group: 'task' | 'ga' | 'run';
-  options?: readonly { value: string; label: string }[];
+  /** A select's choices; `title` is an option's own hover help. */
+  options?: readonly { value: string; label: string; title?: string }[];
   step?: number;
   min?: number;
   /** Shown only when this returns true for the current values. */
@@ -35,12 +36,43 @@ export type FormValues = Record<string, string>;
 export const CUSTOM = 'custom';
 const isCustom = (v: FormValues) => v.preset === CUSTOM;
 
-const PRESET_HELP: Record<string, string> = {
-  reach: 'move the pelvis into the target zone 4 m ahead',
-  stand: 'keep the head high (thesis walking v1)',
-  'walk-thesis': "the thesis's refined walking function",
-  walk: 'walk upright to a target 6 m ahead (joint motors, gait cycle)',
+/** A preset's task, as the CLI and run files resolve it. */
+const presetTask = (p: string): TaskConfig => resolveRunConfig({ task: { preset: p } }).task;
+const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
+
+/**
+ * What each preset is for, in a few words (the picker's labels), with its numbers taken from the
+ * preset itself; what it is scored on and how the genome drives the body come from the term and
+ * encoding descriptions (presetDetails).
+ */
+const PRESET_HELP: Record<string, (t: TaskConfig) => string> = {
+  reach: (t) => `move the pelvis into the target zone ${ahead(t)}`,
+  stand: () => 'keep the head high (thesis walking v1)',
+  'walk-thesis': () => "the thesis's refined walking function",
+  walk: (t) => `joint motors, new target pose every ${t.encoding.holdSteps / t.stepHz} s; scored on upright progress toward the target ${ahead(t)}`,
+  'stand-balance': () => "the thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes",
 };
+
+/** The fitness terms (with weights when there are several) and the encoding of a task, described. */
+export function presetDetails(t: TaskConfig): string {
+  const terms = t.fitness.terms;
+  const scored = terms.map((x) => `${x.term}${terms.length > 1 ? ` (weight ${x.weight})` : ''}: ${TERM_DESCRIPTIONS[x.term]}`).join('; ');
+  const enc = t.encoding.name;
+  return `Scored on ${scored}. Encoding ${enc}: ${ENCODINGS[enc]?.description ?? enc}.`;
+}
+
+/** One line per preset for the picker's hover help: its terms and its encoding. */
+function presetSummary(p: string): string {
+  const t = presetTask(p);
+  return `${p} = ${t.fitness.terms.map((x) => x.term).join(' + ')}, ${t.encoding.name} encoding`;
+}
+
+/** The picker's label and hover help of a preset. */
+export function presetOption(p: string): { value: string; label: string; title: string } {
+  const t = presetTask(p);
+  const blurb = PRESET_HELP[p]?.(t);
+  return { value: p, label: blurb ? `${p} — ${blurb}` : p, title: `${blurb ? `${p}: ${blurb}. ` : ''}${presetDetails(t)}` };
+}
 
 /** Encoding select value meaning "whatever the task preset uses". */
 export const PRESET_ENCODING = '';
@@ -53,8 +85,8 @@ const weightField = (t: TermName): FieldSpec => ({
 export const FIELDS: readonly FieldSpec[] = [
   {
     id: 'preset', label: 'Task', kind: 'select', path: 'task.preset', group: 'task',
-    help: 'What the ragdolls are rewarded for. "custom" mixes the fitness terms with your own weights (no rebuild needed).',
-    options: [...PRESET_NAMES.map((p) => ({ value: p, label: `${p} — ${PRESET_HELP[p] ?? ''}` })), { value: CUSTOM, label: 'custom — weighted mix of terms' }],
+    help: `What the ragdolls are rewarded for: ${PRESET_NAMES.map(presetSummary).join('; ')}. "custom" mixes the fitness terms with your own weights (no rebuild needed).`,
+    options: [...PRESET_NAMES.map(presetOption), { value: CUSTOM, label: 'custom — weighted mix of terms', title: 'Your own weighted mean of the fitness terms (weights below), in the reach task\'s scene.' }],
   },
   ...TERM_NAMES.map(weightField),
   {

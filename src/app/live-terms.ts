@@ -6,10 +6,10 @@
  * Display only. Foot contact is not in the recording, so it is estimated from the foot's height
  * here; the final values shown next to these come from the simulation itself.
  */
-import { termValue, type Sample, type TermValues } from '../core/fitness.ts';
+import { scoreTrace, type Sample, type TermValues } from '../core/fitness.ts';
 import { PART, PARTS } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
-import { FRAME_FLOATS, POSE_STRIDE } from './pose-frames.ts';
+import { FRAME_FLOATS, POSE_STRIDE, frameCount } from './pose-frames.ts';
 
 const FOOT_CONTACT_Y = PARTS[PART.footL].center[1] + 0.03;
 
@@ -38,23 +38,16 @@ export class LiveTerms {
   /** Terms and weighted fitness as of recorded frame `frame`; writes the terms into `out`. */
   compute(poses: Float32Array, frame: number, task: TaskConfig, out: TermValues): number {
     const every = Math.max(1, Math.round(task.sampleSeconds * task.stepHz));
-    const frames = Math.floor(poses.length / FRAME_FLOATS);
-    const last = Math.max(0, Math.min(frame, frames - 1));
+    const last = Math.max(0, Math.min(frame, frameCount(poses) - 1));
     fill(this.initial, poses, 0);
     let n = 0;
     for (let f = every; f <= last; f += every) this.sampleAt(n++, poses, f);
     // The frame on screen counts as the final sample, like the episode's last step does.
     if (last % every !== 0 || last === 0) this.sampleAt(n++, poses, last);
     this.view.length = n;
-    const trace = { initial: this.initial as unknown as Sample, samples: this.view };
-    let sum = 0, wsum = 0;
-    for (const t of task.fitness.terms) {
-      const v = termValue(t, trace, task);
-      out[t.term] = v;
-      sum += t.weight * v;
-      wsum += t.weight;
-    }
-    return wsum > 0 ? sum / wsum : 0;
+    const { fitness, terms } = scoreTrace({ initial: this.initial as unknown as Sample, samples: this.view }, task);
+    Object.assign(out, terms);
+    return fitness;
   }
 
   private sampleAt(i: number, poses: Float32Array, frame: number): void {

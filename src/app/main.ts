@@ -25,11 +25,11 @@ export interface RagdollHook {
   readonly run: RunFile | null;
   readonly state: RunState;
   readonly speed: Speed;
-  /** Frames rendered in the last full second. */
+  /** Live-view frames rendered in the last full second (none while the replay covers it). */
   readonly fps: number;
   readonly evalsPerSecond: number;
   readonly storeId: string | null;
-  /** Animation frames rendered since the page loaded. */
+  /** Live-view frames rendered since the page loaded. */
   readonly frames: number;
   readonly quality: string;
   /** Screen position of a drawn ragdoll's pelvis (to click it), or null. */
@@ -68,7 +68,6 @@ async function getPool(workers: number): Promise<SimPool> {
 const rate = new RateMeter();
 const genTimer = new GenerationTimer();
 let population = 0, doneInGen = 0;
-let persistence: Persistence | null = null;
 /** How the last run ended, for the status line while idle. */
 let lastOutcome: 'complete' | 'stopped' | 'failed' | null = null;
 
@@ -111,7 +110,7 @@ function refreshStatusLine(): void {
 // --- The controller and its events. ---
 const controller: EvolveController = new EvolveController({
   pool: getPool,
-  get sink() { return persistence?.sink ?? null; },
+  get sink() { return persistence.sink; },
   events: {
     state(s) {
       const busy = s !== 'idle';
@@ -144,7 +143,7 @@ const controller: EvolveController = new EvolveController({
       lastOutcome = how === 'error' ? 'failed' : how;
       const n = run?.generations.length ?? 0;
       if (how === 'complete') status.message('info', `Run complete: ${n} generation${n === 1 ? '' : 's'} (${run?.stopReason ?? 'done'}). The best candidate of the last generation is shown on a loop.`);
-      else if (how === 'stopped') status.message('info', `Stopped after ${n} completed generation${n === 1 ? '' : 's'}. Resume it from the Runs list.`);
+      else if (how === 'stopped') status.message('info', `Stopped after ${n} completed generation${n === 1 ? '' : 's'}. ${persistence.currentId !== null ? 'Resume it from the Runs list.' : 'It was not saved, so it cannot be resumed.'}`);
       else status.message('error', `The run failed: ${message ?? 'unknown error'}`);
       refreshStatusLine();
     },
@@ -263,6 +262,12 @@ cameraBtn.addEventListener('click', () => {
 document.addEventListener('visibilitychange', () => controller.setHidden(document.hidden));
 
 // --- Render loop and fps. ---
+/**
+ * The replay view covers the page while it is open: the live scene is not drawn then (on a
+ * software renderer that would halve the replay's frame rate), only its clock runs on, so
+ * paced generations keep their pace.
+ */
+let replayOpen = false;
 let last = performance.now();
 let frames = 0, fps = 0, fpsFrames = 0, fpsSince = last;
 function tick(now: number): void {
@@ -272,10 +277,13 @@ function tick(now: number): void {
   if (now - last < minFrameMs - 2) return;
   const dt = Math.max(0, (now - last) / 1000);
   last = now;
-  view?.frame(dt);
-  if (!view) controller.playback.advance(dt);
-  frames++;
-  fpsFrames++;
+  if (view && !replayOpen) {
+    view.frame(dt);
+    frames++;
+    fpsFrames++;
+  } else {
+    controller.playback.advance(dt);
+  }
   if (now - fpsSince >= 1000) {
     fps = (fpsFrames * 1000) / (now - fpsSince);
     fpsFrames = 0;
@@ -287,18 +295,23 @@ requestAnimationFrame(tick);
 // --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
 const overlay = new InfoOverlay(sceneInfo, selectedInfo, controller);
 const updateInfo = () => overlay.update(view);
-setInterval(() => { updateInfo(); if (controller.busy) refreshStatusLine(); }, 250);
+setInterval(() => {
+  if (!replayOpen) updateInfo();
+  if (controller.busy) refreshStatusLine();
+}, 250);
 updateInfo();
 refreshStatusLine();
 showRunTotals(null);
 
 // --- Runs library (IndexedDB); the page works without it. ---
-const storeOpened = setupPersistence($('runs-panel'), {
+// A run started before the store is open is not saved, and the page says so (persist.ts).
+const persistence: Persistence = setupPersistence($('runs-panel'), {
   onResume: (id, run) => void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`)),
   notify: (level, text) => status.message(level, text),
-}).then((p) => { persistence = p; }, (e) => status.message('warning', `Runs cannot be saved: ${e instanceof Error ? e.message : String(e)}`));
+  onReplayOpen: (open) => { replayOpen = open; },
+});
 /** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
-const storeReady = Promise.race([storeOpened, new Promise<void>((r) => setTimeout(r, 3000))]);
+const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
 
 window.__ragdoll = {
   get records() { return controller.run?.generations ?? []; },
@@ -307,7 +320,7 @@ window.__ragdoll = {
   get speed() { return controller.speed; },
   get fps() { return fps; },
   get evalsPerSecond() { return rate.rate(); },
-  get storeId() { return persistence?.currentId ?? null; },
+  get storeId() { return persistence.currentId; },
   get frames() { return frames; },
   screenPosition: (slot) => view?.screenPosition(slot) ?? null,
   quality: `${quality}${software ? ' (software renderer)' : ''}, max ${maxFps} fps (${maxFpsAtMax} at Max)`,

@@ -2,9 +2,12 @@
  * The page's boundary with the runs library (src/app/store, src/app/runs): every run started
  * here is created in the IndexedDB store when Evolve starts, each completed generation is
  * appended as it completes (one transaction each, so a closed tab loses at most the generation
- * in progress), the runs panel is mounted, and its Resume button continues a stored run here.
+ * in progress), how the run ended (stopped, failed) is written when it ends, the runs panel is
+ * mounted, and its Resume button continues a stored run here.
  *
  * Storage problems never stop an evolution: the run goes on, unsaved, with a visible warning.
+ * That includes a run started while the store is still opening (another tab of an older
+ * version can hold the upgrade up indefinitely): it is not saved, and the page says so.
  */
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { mountRuns } from './runs/mount.ts';
@@ -16,6 +19,8 @@ export interface Persistence {
   sink: RunSink;
   /** Id of the stored run being evolved (null: not stored). */
   readonly currentId: string | null;
+  /** Settles once the store is open or has failed to open (never rejects). */
+  readonly ready: Promise<void>;
 }
 
 export interface PersistOptions {
@@ -23,6 +28,8 @@ export interface PersistOptions {
   onResume(id: string, run: RunFile): void;
   /** A message for the person (storage failures). */
   notify(level: 'warning' | 'error', text: string): void;
+  /** The replay view over the page opened (true) or closed (false). */
+  onReplayOpen?(open: boolean): void;
   /** Store name (tests use their own database). */
   dbName?: string;
 }
@@ -31,19 +38,19 @@ function text(e: unknown): string {
   return e instanceof Error ? e.message : String(e);
 }
 
-export async function setupPersistence(panel: HTMLElement, opts: PersistOptions): Promise<Persistence> {
+/** Opens the store in the background and returns at once; the sink knows whether it is open yet. */
+export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Persistence {
   let store: RunStore | null = null;
+  /** Why runs are not saved (null: the store is open, or still opening). */
+  let unavailable: string | null = null;
+  let opening = true;
   let refresh: () => Promise<void> = async () => {};
-  try {
-    store = await openRunStore(opts.dbName);
-  } catch (e) {
-    const p = panel.ownerDocument.createElement('p');
-    p.className = 'runs-unavailable';
-    p.textContent = `Runs cannot be saved in this browser: ${text(e)}`;
-    panel.append(p);
-  }
-  if (store) {
-    const s = store;
+
+  const ready = openRunStore(opts.dbName, {
+    onBlocked: () => opts.notify('warning', 'The run database is waiting for another tab of this page (an older version) to close it: until that tab is closed or reloaded, runs started here are not saved.'),
+    onVersionChange: () => opts.notify('warning', 'The run database was upgraded in another tab, so this tab has let go of it: runs are no longer saved here. Reload the page to keep saving runs.'),
+  }).then((s) => {
+    store = s;
     const panelApi = mountRuns(panel, {
       store: s,
       onResume: (id) => {
@@ -52,22 +59,37 @@ export async function setupPersistence(panel: HTMLElement, opts: PersistOptions)
       // Replays get their own single worker, started on first use: they neither queue behind
       // nor get cancelled with the evolution's simulations.
       pool: lazyPool(() => createBrowserPool(1)),
+      onReplayOpen: opts.onReplayOpen,
     });
     refresh = () => panelApi.refresh();
-  }
+  }, (e) => {
+    unavailable = text(e);
+    const p = panel.ownerDocument.createElement('p');
+    p.className = 'runs-unavailable';
+    p.textContent = `Runs cannot be saved in this browser: ${unavailable}`;
+    panel.append(p);
+  }).catch((e) => opts.notify('error', `The runs panel could not start: ${text(e)}`)).finally(() => { opening = false; });
 
   let currentId: string | null = null;
   /** Set after a failed write: later generations would be refused as out of order anyway. */
   let broken = false;
+  /** The store the current run is saved in: a store that opens mid-run does not pick the run up halfway. */
+  let runStore: RunStore | null = null;
 
   const sink: RunSink = {
     async begin(run: RunFile, resumeId: string | null) {
       broken = false;
+      currentId = null;
+      runStore = store;
+      if (!runStore) {
+        const why = unavailable ?? (opening ? 'the run database has not opened yet (another tab of this page may be holding it)' : 'the run database is not available');
+        opts.notify('warning', `This run is not being saved: ${why}.`);
+        return;
+      }
       currentId = resumeId;
-      if (!store) return;
       if (resumeId === null) {
         try {
-          currentId = await store.createRun(run);
+          currentId = await runStore.createRun(run);
         } catch (e) {
           broken = true;
           opts.notify('warning', `This run is not being saved: ${text(e)}`);
@@ -76,15 +98,25 @@ export async function setupPersistence(panel: HTMLElement, opts: PersistOptions)
       await refresh();
     },
     async generation(record: GenerationRecord, run: RunFile) {
-      if (!store || currentId === null || broken) return;
+      if (!runStore || currentId === null || broken) return;
       try {
-        await store.appendGeneration(currentId, record, run.best, run.status, run.stopReason);
+        await runStore.appendGeneration(currentId, record, run.best, run.status, run.stopReason);
       } catch (e) {
         broken = true;
         opts.notify('warning', `Generation ${record.index + 1} could not be saved, so this run is saved only up to generation ${record.index}: ${text(e)}`);
       }
       await refresh();
     },
+    async end(run: RunFile) {
+      if (!runStore || currentId === null || broken) return;
+      try {
+        // Checked against the generations this tab saved: if another tab has moved the run on, its status is not ours to set.
+        await runStore.setStatus(currentId, run.status, run.stopReason, run.generations.length);
+      } catch (e) {
+        opts.notify('warning', `The run's end (${run.status}) could not be saved; its completed generations are: ${text(e)}`);
+      }
+      await refresh();
+    },
   };
-  return { sink, get currentId() { return currentId; } };
+  return { sink, ready, get currentId() { return currentId; } };
 }

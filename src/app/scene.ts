@@ -15,6 +15,7 @@ export interface Stage {
   setZones(task: TaskConfig): void;
   /** Keeps the sun (and its shadow frustum) over the point of interest. */
   aimSun(at: THREE.Vector3): void;
+  /** Applies a size change of the canvas, if there was one (cheap: call it before every render). */
   resize(): void;
   render(): void;
 }
@@ -144,8 +145,20 @@ export function createStage(canvas: HTMLCanvasElement, quality: Quality = 'high'
     sun.target.position.copy(at);
   }
 
+  // The canvas's CSS size, as a ResizeObserver reports it: reading clientWidth every frame would
+  // force a style and layout pass per frame. null: no change since the last resize().
+  let pending: { w: number; h: number } | null = { w: canvas.clientWidth, h: canvas.clientHeight };
+  if (typeof ResizeObserver !== 'undefined') {
+    new ResizeObserver((entries) => {
+      const r = entries[entries.length - 1].contentRect;
+      pending = { w: r.width, h: r.height };
+    }).observe(canvas);
+  }
   function resize(): void {
-    const w = canvas.clientWidth || 1, h = canvas.clientHeight || 1;
+    if (typeof ResizeObserver === 'undefined') pending = { w: canvas.clientWidth, h: canvas.clientHeight };
+    if (!pending) return;
+    const w = Math.max(1, Math.round(pending.w)), h = Math.max(1, Math.round(pending.h));
+    pending = null;
     const c = renderer.domElement;
     if (c.width !== Math.floor(w * renderer.getPixelRatio()) || c.height !== Math.floor(h * renderer.getPixelRatio())) {
       renderer.setSize(w, h, false);

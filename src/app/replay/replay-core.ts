@@ -6,9 +6,8 @@
  * re-simulated fitness and trajectory hash with the recorded ones using ===: "reproduced
  * bit-for-bit" means exactly equal, nothing less.
  */
-import { decodeGenome } from '../../core/runfile/index.ts';
-import { rebuildGeneration } from '../../core/runfile/index.ts';
-import type { RunFile } from '../../core/runfile/index.ts';
+import { resultFromRecord } from '../../core/ga/record.ts';
+import { decodeGenome, rebuildGeneration, type RunFile } from '../../core/runfile/index.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import type { TermValues } from '../../core/fitness.ts';
 import type { EvalResult } from '../../sim/evaluate.ts';
@@ -50,10 +49,6 @@ export interface ReplayOutcome {
   verdict: ReplayVerdict;
 }
 
-export function generationCount(run: RunFile): number {
-  return run.generations.length;
-}
-
 export function candidateCount(run: RunFile, generation: number): number {
   return checkGeneration(run, generation).fitness.length;
 }
@@ -73,9 +68,8 @@ export function recordedCandidate(run: RunFile, generation: number, candidate: n
   if (!Number.isInteger(candidate) || candidate < 0 || candidate >= n) {
     throw new ReplayError(`candidate ${candidate} does not exist: generation ${generation} has candidates 0 to ${n - 1}`);
   }
-  const terms: TermValues = {};
-  for (const [name, values] of Object.entries(g.terms)) (terms as Record<string, number>)[name] = values[candidate];
-  return { generation, candidate, fitness: g.fitness[candidate], stateHash: g.stateHash[candidate], terms, elite: g.elite[candidate] };
+  const r = resultFromRecord(g, candidate);
+  return { generation, candidate, fitness: r.fitness, stateHash: r.stateHash, terms: r.terms, elite: g.elite[candidate] };
 }
 
 /** Exact comparison: the same float64 and the same trajectory hash, or it diverged. */

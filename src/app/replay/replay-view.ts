@@ -33,14 +33,13 @@ function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: 
     if (v === undefined) continue;
     if (k === 'class') el.className = v;
     else if (k === 'text') el.textContent = v;
-    else if (k.startsWith('data-')) el.setAttribute(k, v);
     else el.setAttribute(k, v);
   }
   el.append(...children);
   return el;
 }
 
-export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'evaluateRecorded'> | null | undefined }): ReplayView {
+export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'evaluateRecorded'> | null | undefined; onOpenChange?(open: boolean): void }): ReplayView {
   const sim = chooseSimulator(opts.pool);
   const cache = new GenomeCache();
 
@@ -117,10 +116,16 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
       return null;
     }
     const sc = scene;
+    // Called every animation frame: touch the DOM only when what it shows changes (the
+    // comparisons read back plain properties, which costs no layout; other handlers write them too).
+    let shownTime = '';
     sc.onFrame = (t, frame) => {
-      if (!scrubbing) scrub.value = String(frame);
-      timeOut.textContent = `${t.toFixed(2)} s`;
-      playBtn.textContent = sc.playback.paused || frame >= sc.lastFrame ? 'Play' : 'Pause';
+      const f = String(frame);
+      if (!scrubbing && scrub.value !== f) scrub.value = f;
+      const time = `${t.toFixed(2)} s`;
+      if (time !== shownTime) { timeOut.textContent = time; shownTime = time; }
+      const play = sc.playback.paused || frame >= sc.lastFrame ? 'Play' : 'Pause';
+      if (playBtn.textContent !== play) playBtn.textContent = play;
       chart?.draw(t);
     };
     return sc;
@@ -271,7 +276,7 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
       title.textContent = `Replay · ${r.name}`;
       fillGenerations(r.run);
       delete candSelect.dataset.generation;
-      el.hidden = false;
+      if (el.hidden) { el.hidden = false; opts.onOpenChange?.(true); }
       ensureScene()?.start();
       const g = generation ?? r.run.generations.length - 1;
       const c = candidate ?? r.run.generations[g]?.stats.bestIndex ?? 0;
@@ -279,7 +284,7 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
     },
     close() {
       token++;
-      el.hidden = true;
+      if (!el.hidden) { el.hidden = true; opts.onOpenChange?.(false); }
       scene?.stop();
       current = null;
     },

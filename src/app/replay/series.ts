@@ -7,7 +7,7 @@
  * Derived from the recorded float32 poses (foot contact estimated from height), so they show
  * the shape of the episode; the exact final values come from the simulation result.
  */
-import type { TermName, TermValues } from '../../core/fitness.ts';
+import { clamp01, type TermName, type TermValues } from '../../core/fitness.ts';
 import { PART, STANDING_HEAD_Y } from '../../core/model.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import { LiveTerms } from '../live-terms.ts';
@@ -36,8 +36,6 @@ export function partPosition(poses: Float32Array, frame: number, part: number): 
   const o = frame * FRAME_FLOATS + part * POSE_STRIDE;
   return [poses[o], poses[o + 1], poses[o + 2]];
 }
-
-const clamp01 = (x: number) => (x < 0 ? 0 : x > 1 ? 1 : x);
 
 export function episodeSeries(poses: Float32Array, task: TaskConfig): EpisodeSeries {
   const frames = frameCount(poses);

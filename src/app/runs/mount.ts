@@ -17,6 +17,8 @@ export interface RunsContext {
   store: RunStore;
   onResume(id: string): void;
   pool: SimPool;
+  /** The replay view (over the whole page) opened or closed: the page stops drawing what it hides. */
+  onReplayOpen?(open: boolean): void;
 }
 
 export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Promise<void> } {
@@ -67,7 +69,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   async function openReplay(id: string, generation?: number, candidate?: number): Promise<void> {
     const name = runs.find((x) => x.id === id)?.name ?? id;
     const run = await store.getRun(id);
-    replay ??= createReplayView(doc, { pool: ctx.pool });
+    replay ??= createReplayView(doc, { pool: ctx.pool, onOpenChange: ctx.onReplayOpen });
     await replay.open({ id, name, run }, generation, candidate);
   }
 

@@ -15,6 +15,7 @@
  * either the whole generation or none of it. IndexedDB runs readwrite transactions with overlapping scopes one
  * after another, across tabs too, so the "is this the next generation?" check inside that
  * transaction is atomic: two tabs appending to the same run cannot interleave or overwrite.
+ * How a run ended (stopped, failed) is written the same way: header and summary together.
  */
 import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction } from 'idb';
 import type { BestGenome, GenerationRecord, RunFile } from '../../core/runfile/index.ts';
@@ -30,6 +31,12 @@ export interface RunStore {
   createRun(run: RunFile, name?: string): Promise<string>;
   /** Stores one completed generation and the updated header, in one transaction. Refuses (StoreError 'conflict') an index that is not exactly the next one. */
   appendGeneration(id: string, record: GenerationRecord, best: BestGenome[], status: RunFile['status'], stopReason: string | null): Promise<void>;
+  /**
+   * Records how a run ended (stopped, failed, complete) in the header and the summary, in one
+   * transaction. With `generations`, refuses (StoreError 'conflict') when the stored run has a
+   * different number of generations: another tab has moved it on, and its status is its own.
+   */
+  setStatus(id: string, status: RunFile['status'], stopReason: string | null, generations?: number): Promise<void>;
   getRun(id: string): Promise<RunFile>;
   /** Newest first. */
   listRuns(): Promise<RunSummary[]>;
@@ -168,6 +175,23 @@ class IdbRunStore implements RunStore {
       await runs.put(rec);
       sum.generations = record.index + 1;
       sum.best = maxOf(sum.best, maxBest(best, [record]));
+      sum.status = status;
+      await summaries.put(sum);
+    });
+  }
+
+  async setStatus(id: string, status: RunFile['status'], stopReason: string | null, generations?: number): Promise<void> {
+    await this.write(['runs', 'summaries'], `saving the status of run ${id}`, async (tx) => {
+      const summaries = tx.objectStore('summaries'), runs = tx.objectStore('runs');
+      const sum = await summaries.get(id);
+      const rec = await runs.get(id);
+      if (!sum || !rec) throw new StoreError('not-found', `Cannot save the status of run ${id}: it is not in the store (deleted in another tab?).`);
+      if (generations !== undefined && sum.generations !== generations) {
+        throw new StoreError('conflict', `Run "${sum.name}" has ${sum.generations} stored generations, not ${generations}: another tab or session is running it, so its status was left alone.`);
+      }
+      rec.header.status = status;
+      rec.header.stopReason = stopReason;
+      await runs.put(rec);
       sum.status = status;
       await summaries.put(sum);
     });
