@@ -14,13 +14,7 @@ export function writeFileAtomic(file: string, text: string): void {
   mkdirSync(dirname(file), { recursive: true });
   const tmp = `${file}.${process.pid}-${randomBytes(4).toString('hex')}.tmp`;
   try {
-    const fd = openSync(tmp, 'wx');
-    try {
-      writeSync(fd, text);
-      fsyncSync(fd);
-    } finally {
-      closeSync(fd);
-    }
+    writeNewFile(tmp, text);
     renameSync(tmp, file);
   } catch (e) {
     // Never leave a half-written temp file behind (a full disk, say).
@@ -35,6 +29,11 @@ export function writeFileAtomic(file: string, text: string): void {
  */
 export function createFileExclusive(file: string, text: string): void {
   mkdirSync(dirname(file), { recursive: true });
+  writeNewFile(file, text);
+}
+
+/** Writes a file that must not exist yet, and flushes it to disk before returning. */
+function writeNewFile(file: string, text: string): void {
   const fd = openSync(file, 'wx');
   try {
     writeSync(fd, text);
