@@ -5,6 +5,7 @@
  */
 import type { TermValues } from '../core/fitness.ts';
 import { TERM_DESCRIPTIONS, type TermName } from '../core/fitness.ts';
+import { dismissButton } from './dismiss.ts';
 import { formatDuration } from './rate.ts';
 
 function el<T extends HTMLElement>(id: string): T {
@@ -69,14 +70,7 @@ export class StatusView {
     const p = document.createElement('p');
     p.className = `message message-${level}`;
     p.textContent = text;
-    const close = document.createElement('button');
-    close.type = 'button';
-    close.className = 'message-close';
-    close.textContent = '×';
-    close.title = 'Dismiss';
-    close.setAttribute('aria-label', 'Dismiss message');
-    close.addEventListener('click', () => p.remove());
-    p.append(close);
+    p.append(dismissButton(document, 'message-close', () => p.remove()));
     this.messages.append(p);
     while (this.messages.children.length > 4) this.messages.firstElementChild?.remove();
   }

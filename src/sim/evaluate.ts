@@ -9,7 +9,7 @@ import { Hasher } from '../core/hash.ts';
 import { PART, PART_COUNT, PARTS } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { GaitController, gaitConfig, type GaitSensors } from '../core/gait.ts';
-import { buildWorld, motorAxes, motorGains, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
+import { buildWorld, motorAxes, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
 
 export interface EvalFlags {
   /**
@@ -89,7 +89,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   // Closed loop: the gait controller reads the pelvis once per control step, never per physics step.
   const gait = task.encoding.name === 'gait' ? new GaitController(genome, task) : null;
   const feedbackSteps = gait ? gaitConfig(task).feedbackSteps : 0;
-  const gains = enc.usesMotors ? motorGainTable(rw, strength.motor) : null;
+  const gains = rw.motorGains;
   const sensors: GaitSensors = { qx: 0, qy: 0, qz: 0, qw: 1, px: 0, pz: 0, fx: 0, fz: 0 };
 
   let gene = -1;
@@ -183,16 +183,6 @@ function readGaitSensors(rw: RagdollWorld, out: GaitSensors): void {
   out.qx = q.x; out.qy = q.y; out.qz = q.z; out.qw = q.w;
   out.px = p.x; out.pz = p.z;
   out.fx = (l.x + r.x) / 2; out.fz = (l.z + r.z) / 2;
-}
-
-/** Stiffness and damping per joint (model order), computed once per episode. */
-function motorGainTable(rw: RagdollWorld, strength: Float32Array): Float64Array {
-  const t = new Float64Array(rw.joints.length * 2);
-  rw.joints.forEach((j, i) => {
-    const { stiffness, damping } = motorGains(strength[j.child]);
-    t[i * 2] = stiffness; t[i * 2 + 1] = damping;
-  });
-  return t;
 }
 
 /** Points every joint motor at its target (a hinge's only axis is its z target). */

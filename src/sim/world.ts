@@ -25,6 +25,8 @@ export interface RagdollWorld {
   colliders: Collider[];
   /** Per joint (model order): its handle, child part and whether it is a hinge. */
   joints: Array<{ handle: number; child: number; hinge: boolean }>;
+  /** Motor encodings: stiffness and damping per joint (model order, pairs); null otherwise. */
+  motorGains: Float64Array | null;
 }
 
 /**
@@ -75,6 +77,7 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
   }
 
   const joints: RagdollWorld['joints'] = [];
+  const gains = motors ? new Float64Array(JOINTS.length * 2) : null;
   const raw = world.impulseJoints.raw;
   for (const j of JOINTS) {
     const a = PARTS[j.parent].center, b = PARTS[j.child].center;
@@ -99,6 +102,8 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
     if (motors) {
       const last = joints[joints.length - 1];
       const { stiffness, damping } = motorGains(motors[j.child]);
+      gains![(joints.length - 1) * 2] = stiffness;
+      gains![(joints.length - 1) * 2 + 1] = damping;
       for (const axis of motorAxes(last.hinge)) {
         raw.jointConfigureMotorModel(last.handle, axis, RAPIER.MotorModel.ForceBased as number);
         raw.jointSetMotorMaxForce(last.handle, axis, motors[j.child]);
@@ -106,7 +111,7 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
       }
     }
   }
-  return { world, ground, bodies, colliders, joints };
+  return { world, ground, bodies, colliders, joints, motorGains: gains };
 }
 
 /** The motorised axes of a joint: a revolute joint's free axis is its local x. */

@@ -2,6 +2,7 @@
  * The runs panel's message area: one visible line for errors (which stay until replaced or
  * dismissed: a refused import or a storage error must not flash by), successes and questions.
  */
+import { dismissButton } from '../dismiss.ts';
 
 export type MessageKind = 'error' | 'info' | 'success';
 
@@ -42,14 +43,7 @@ export function createMessageArea(doc: Document): MessageArea {
     show(kind, text) {
       settle();
       render(kind, text);
-      const close = doc.createElement('button');
-      close.type = 'button';
-      close.className = 'runs-message-close';
-      close.textContent = '×';
-      close.title = 'Dismiss';
-      close.setAttribute('aria-label', 'Dismiss message');
-      close.addEventListener('click', () => { el.hidden = true; el.replaceChildren(); });
-      el.append(close);
+      el.append(dismissButton(doc, 'runs-message-close', () => { el.hidden = true; el.replaceChildren(); }));
     },
     ask(text, choices) {
       settle();
