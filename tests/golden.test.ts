@@ -1,35 +1,63 @@
 /**
- * Golden vectors: (encoding, task, genome seed) -> stateHash and fitness, committed in
- * tests/golden/vectors.json. Any change that alters the physics or the fitness (engine version,
- * model, solver settings, term formulas) fails here. When the change is intended, regenerate with
- * `npm run golden:update` and give the reason in the commit message.
+ * Golden vectors: (case, genome seed) -> stateHash and fitness, committed in
+ * tests/golden/vectors.json. The cases are derived, not listed: every registered encoding under
+ * every task preset (the preset's own controller settings apply, e.g. stand-balance's ankle
+ * reflex), plus every config in examples/ as written. A new encoding, preset or example makes
+ * the coverage check fail until the vectors are regenerated; any change that alters the physics
+ * or the fitness (engine version, model, solver settings, controllers, term formulas) fails a
+ * vector. When the change is intended, regenerate with `npm run golden:update` and give the
+ * reason in the commit message.
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { initPhysics, engineId } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { resolveTask } from '../src/core/task.ts';
-import { randomGenome } from '../src/core/encodings.ts';
+import { PRESET_NAMES, resolveTask, type TaskConfig } from '../src/core/task.ts';
+import { ENCODING_NAMES, randomGenome } from '../src/core/encodings.ts';
+import { resolveRunConfig } from '../src/core/ga/config.ts';
 import { Rng } from '../src/core/rng.ts';
 
 const FILE = new URL('./golden/vectors.json', import.meta.url);
+const EXAMPLES = new URL('../examples/', import.meta.url);
 const UPDATE = process.env.UPDATE_GOLDEN === '1';
 
-interface Vector { encoding: string; preset: string; episodeSeconds: number; genomeSeed: number; stateHash: string; fitness: number; steps: number }
+/** A preset run with one encoding (short episode), or an example config exactly as written. */
+type Case = { encoding: string; preset: string; episodeSeconds: number; genomeSeed: number } | { example: string; genomeSeed: number };
+type Vector = Case & { stateHash: string; fitness: number; steps: number };
 interface GoldenFile { engine: string; vectors: Vector[] }
 
-const CASES: Array<Omit<Vector, 'stateHash' | 'fitness' | 'steps'>> = [];
-for (const encoding of ['torque', 'force-torque', 'motor', 'gait']) {
-  for (const preset of ['reach', 'stand', 'walk-thesis', 'walk']) {
-    for (const genomeSeed of [1, 2]) CASES.push({ encoding, preset, episodeSeconds: 3, genomeSeed });
+const SEEDS = [1, 2];
+const CASES: Case[] = [];
+for (const encoding of ENCODING_NAMES) {
+  for (const preset of PRESET_NAMES) {
+    for (const genomeSeed of SEEDS) CASES.push({ encoding, preset, episodeSeconds: 3, genomeSeed });
   }
 }
+for (const example of readdirSync(EXAMPLES).filter((f) => f.endsWith('.json')).sort()) {
+  for (const genomeSeed of SEEDS) CASES.push({ example, genomeSeed });
+}
 
-function compute(c: (typeof CASES)[number]): Vector {
-  const task = resolveTask({ preset: c.preset, episodeSeconds: c.episodeSeconds, encoding: { name: c.encoding } });
+function caseTask(c: Case): TaskConfig {
+  if ('example' in c) {
+    const { task, ga } = JSON.parse(readFileSync(new URL(c.example, EXAMPLES), 'utf8')) as { task?: unknown; ga?: unknown };
+    return resolveRunConfig({ task, ga }).task;
+  }
+  return resolveTask({ preset: c.preset, episodeSeconds: c.episodeSeconds, encoding: { name: c.encoding } });
+}
+
+function caseKey(c: Case): Case {
+  return 'example' in c ? { example: c.example, genomeSeed: c.genomeSeed } : { encoding: c.encoding, preset: c.preset, episodeSeconds: c.episodeSeconds, genomeSeed: c.genomeSeed };
+}
+
+function compute(c: Case): Vector {
+  const task = caseTask(c);
   const genome = randomGenome(task, Rng.from(c.genomeSeed, 'golden'));
   const r = evaluate(genome, task);
-  return { ...c, stateHash: r.stateHash, fitness: r.fitness, steps: r.steps };
+  return { ...caseKey(c), stateHash: r.stateHash, fitness: r.fitness, steps: r.steps };
+}
+
+function label(c: Case): string {
+  return 'example' in c ? `examples/${c.example}` : `${c.encoding} / ${c.preset}`;
 }
 
 describe('golden vectors', () => {
@@ -45,12 +73,12 @@ describe('golden vectors', () => {
   }
 
   const golden = JSON.parse(readFileSync(FILE, 'utf8')) as GoldenFile;
-  it('covers every case and this engine build', () => {
+  it('covers every encoding x preset and every example, for this engine build', () => {
     expect(golden.engine).toBe(engineId());
-    expect(golden.vectors.map(({ encoding, preset, episodeSeconds, genomeSeed }) => ({ encoding, preset, episodeSeconds, genomeSeed }))).toEqual(CASES);
+    expect(golden.vectors.map(caseKey)).toEqual(CASES);
   });
   for (const v of golden.vectors) {
-    it(`${v.encoding} / ${v.preset} / seed ${v.genomeSeed}: stateHash ${v.stateHash}`, () => {
+    it(`${label(v)} / seed ${v.genomeSeed}: stateHash ${v.stateHash}`, () => {
       expect(compute(v)).toEqual(v);
     });
   }
