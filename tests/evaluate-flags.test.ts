@@ -1,6 +1,8 @@
-import { beforeAll, describe, expect, it } from 'vitest';
-import { initPhysics } from '../src/sim/rapier.ts';
-import { evaluate } from '../src/sim/evaluate.ts';
+import { beforeAll, describe, expect, it, vi } from 'vitest';
+import { initPhysics, RAPIER } from '../src/sim/rapier.ts';
+import { checkAndHash, evaluate, type EvalFlags } from '../src/sim/evaluate.ts';
+import { Hasher } from '../src/core/hash.ts';
+import { PART_COUNT } from '../src/core/model.ts';
 import { ConfigError, PRESET_NAMES, resolveTask } from '../src/core/task.ts';
 import { genomeLength, randomGenome } from '../src/core/encodings.ts';
 import { Rng } from '../src/core/rng.ts';
@@ -46,6 +48,56 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
     const { poses, ...recorded } = evaluate(g, task, { record: true });
     expect(recorded).toEqual(evaluate(g, task));
     expect(poses.length).toBe((recorded.steps + 1) * 17 * 7);
+  });
+});
+
+describe('evaluate: a blown-up episode hashes the same on every machine', () => {
+  /** A float whose bits are `bits` (float32). */
+  const f32 = (bits: number) => new Float32Array(new Uint32Array([bits]).buffer)[0];
+  /** Bodies at distinct finite poses, except body 5 whose x is the given value. */
+  const bodiesWith = (x5: number) => ({
+    bodies: Array.from({ length: PART_COUNT }, (_, i) => ({
+      translation: () => ({ x: i === 5 ? x5 : 0.1 * i, y: 1, z: 0 }),
+      rotation: () => ({ x: 0, y: 0, z: 0, w: 1 }),
+    })),
+  }) as unknown as Parameters<typeof checkAndHash>[0];
+  const check = (x5: number) => {
+    const h = new Hasher(), flags: EvalFlags = { nonFinite: false, outOfArena: false };
+    const ok = checkAndHash(bodiesWith(x5), resolveTask(), h, flags);
+    return { ok, flags, hash: h.hex() };
+  };
+
+  it('+NaN, -NaN, another NaN payload and Infinity give one hash and the nonFinite flag', () => {
+    // WebAssembly leaves NaN's sign (and payload) to the CPU: the hash must not see it.
+    const results = [f32(0x7fc00000), f32(0xffc00000), f32(0x7fc00001), Infinity].map(check);
+    expect(new Set(results.map((r) => r.hash)).size).toBe(1);
+    for (const r of results) {
+      expect(r.ok).toBe(false);
+      expect(r.flags).toEqual({ nonFinite: true, outOfArena: false });
+    }
+    // ...and differs from the hash of a finite state.
+    expect(check(0.5).ok).toBe(true);
+    expect(check(0.5).hash).not.toBe(results[0].hash);
+  });
+});
+
+describe('evaluate: the WASM world is freed on every path', () => {
+  beforeAll(async () => { await initPhysics(); });
+
+  it('a world whose building fails half-way is freed before the error propagates', () => {
+    const task = resolveTask({ episodeSeconds: 1 });
+    // A task that fails inside buildWorld, after the world exists (a TaskConfig is trusted there).
+    const broken = { ...task, start: undefined } as unknown as typeof task;
+    const free = vi.spyOn(RAPIER.World.prototype, 'free');
+    try {
+      expect(() => evaluate(new Float32Array(genomeLength(task)), broken)).toThrow(TypeError);
+      expect(free).toHaveBeenCalledTimes(1);
+      free.mockClear();
+      evaluate(new Float32Array(genomeLength(task)), task);
+      expect(free).toHaveBeenCalledTimes(1);
+    } finally {
+      free.mockRestore();
+    }
   });
 });
 

@@ -202,13 +202,20 @@ function zeroTerms(task: TaskConfig): TermValues {
   return t;
 }
 
+/**
+ * Hashed in place of a body's pose that is not finite: NaN's sign bit is not deterministic across
+ * CPUs in WebAssembly, so hashing the floats themselves would make a blown-up episode's hash
+ * differ from machine to machine.
+ */
+export const NON_FINITE_MARKER = 0x4e614e21;
+
 /** Folds every body's pose into the hash; false (with a flag set) if the state is unusable. */
-function checkAndHash(rw: RagdollWorld, task: TaskConfig, h: Hasher, flags: EvalFlags): boolean {
+export function checkAndHash(rw: Pick<RagdollWorld, 'bodies'>, task: TaskConfig, h: Hasher, flags: EvalFlags): boolean {
   const r2 = task.arenaRadius * task.arenaRadius;
   for (const b of rw.bodies) {
     const p = b.translation(), q = b.rotation();
+    if (!Number.isFinite(p.x + p.y + p.z + q.x + q.y + q.z + q.w)) { h.word(NON_FINITE_MARKER); flags.nonFinite = true; return false; }
     h.f32bits(p.x).f32bits(p.y).f32bits(p.z).f32bits(q.x).f32bits(q.y).f32bits(q.z).f32bits(q.w);
-    if (!Number.isFinite(p.x + p.y + p.z + q.x + q.y + q.z + q.w)) { flags.nonFinite = true; return false; }
     const dx = p.x - task.start.x, dz = p.z - task.start.z;
     if (dx * dx + dz * dz > r2 || p.y < -1 || p.y > task.arenaRadius) { flags.outOfArena = true; return false; }
   }

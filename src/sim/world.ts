@@ -51,8 +51,18 @@ function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
 }
 
 export function buildWorld(task: TaskConfig): RagdollWorld {
-  const motors = getEncoding(task.encoding.name).usesMotors ? partStrengths(task.encoding).motor : null;
   const world = new RAPIER.World({ x: 0, y: task.gravity, z: 0 });
+  try {
+    return populate(world, task);
+  } catch (e) {
+    // A world is WASM memory the garbage collector never reclaims: free it on the way out.
+    world.free();
+    throw e;
+  }
+}
+
+function populate(world: World, task: TaskConfig): RagdollWorld {
+  const motors = getEncoding(task.encoding.name).usesMotors ? partStrengths(task.encoding).motor : null;
   world.timestep = 1 / task.stepHz;
   world.integrationParameters.numSolverIterations = task.solverIterations;
 
