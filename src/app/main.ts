@@ -85,35 +85,46 @@ function showRunTotals(run: RunFile | null): void {
   status.setBestTerms(terms);
 }
 
-const STATE_LABEL: Record<RunState, string> = { idle: 'idle', starting: 'starting workers…', running: 'running', paused: 'paused', stopping: 'stopping…' };
+/**
+ * The replay view covers the page while it is open: the live scene is not drawn then (on a
+ * software renderer that would halve the replay's frame rate), only its clock runs on, so
+ * paced generations keep their pace.
+ */
+let replayOpen = false;
 
-function refreshStatusLine(): void {
-  const run = controller.run;
-  const total = run?.config.ga.generations ?? 0;
-  const completed = run?.generations.length ?? 0;
-  const now = performance.now();
-  const active = controller.state === 'running' || controller.state === 'paused';
-  let state = controller.state === 'idle' && lastOutcome ? lastOutcome : STATE_LABEL[controller.state];
-  if (controller.state === 'paused' && controller.speed === 'max') state = 'paused (takes effect after this generation at Max)';
-  status.setLine({
-    state,
-    active,
-    completed,
-    total: active || completed > 0 ? total : 0,
-    done: active ? doneInGen : 0,
-    population: population || run?.config.ga.population || 0,
-    rate: rate.rate(),
-    etaMs: active ? genTimer.eta(total - completed) : NaN,
-  });
+// --- Runs library (IndexedDB); the page works without it. ---
+// A run started before the store is open is not saved, and the page says so (persist.ts).
+const persistence: Persistence = setupPersistence($('runs-panel'), {
+  onResume: (id, run) => void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`)),
+  notify: (level, text) => status.message(level, text),
+  onReplayOpen: (open) => { replayOpen = open; },
+});
+/** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
+const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
+
+// --- Controls. ---
+/** Evolve was pressed and the run is about to start (the store may still be opening). */
+let pendingStart = false;
+
+/** A run is in progress (kept from the controller's state events, so the form needs no controller). */
+let busy = false;
+
+function updateEvolveEnabled(r: FormResult): void {
+  evolveBtn.disabled = !r.ok || busy || pendingStart;
+  evolveBtn.title = r.ok ? 'Start a new run with the settings below' : 'Fix the highlighted settings first';
 }
+const form = new ControlsForm($('controls'), defaultValues(navigator.hardwareConcurrency), (r) => {
+  updateEvolveEnabled(r);
+  if (r.config) view?.previewTask(r.config.task);
+});
 
 // --- The controller and its events. ---
 const controller: EvolveController = new EvolveController({
   pool: getPool,
-  get sink() { return persistence.sink; },
+  sink: persistence.sink,
   events: {
     state(s) {
-      const busy = s !== 'idle';
+      busy = s !== 'idle';
       form.setDisabled(busy);
       updateEvolveEnabled(form.result);
       pauseBtn.disabled = !(s === 'running' || s === 'paused');
@@ -150,19 +161,31 @@ const controller: EvolveController = new EvolveController({
   },
 });
 
-// --- Controls. ---
-/** Evolve was pressed and the run is about to start (the store may still be opening). */
-let pendingStart = false;
+const STATE_LABEL: Record<RunState, string> = { idle: 'idle', starting: 'starting workers…', running: 'running', paused: 'paused', stopping: 'stopping…' };
 
-function updateEvolveEnabled(r: FormResult): void {
-  evolveBtn.disabled = !r.ok || controller.busy || pendingStart;
-  evolveBtn.title = r.ok ? 'Start a new run with the settings below' : 'Fix the highlighted settings first';
+function refreshStatusLine(): void {
+  const run = controller.run;
+  const total = run?.config.ga.generations ?? 0;
+  const completed = run?.generations.length ?? 0;
+  const now = performance.now();
+  const active = controller.state === 'running' || controller.state === 'paused';
+  let state = controller.state === 'idle' && lastOutcome ? lastOutcome : STATE_LABEL[controller.state];
+  if (controller.state === 'paused' && controller.speed === 'max') state = 'paused (takes effect after this generation at Max)';
+  status.setLine({
+    state,
+    active,
+    completed,
+    total: active || completed > 0 ? total : 0,
+    done: active ? doneInGen : 0,
+    population: population || run?.config.ga.population || 0,
+    rate: rate.rate(),
+    etaMs: active ? genTimer.eta(total - completed) : NaN,
+  });
 }
-const form = new ControlsForm($('controls'), defaultValues(navigator.hardwareConcurrency), (r) => {
-  if (evolveBtn) updateEvolveEnabled(r);
-  if (r.config) view?.previewTask(r.config.task);
-});
-updateEvolveEnabled(form.result);
+
+// --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
+const overlay = new InfoOverlay(sceneInfo, selectedInfo, controller);
+const updateInfo = () => overlay.update(view);
 
 function beginRunDisplay(): void {
   lastOutcome = null;
@@ -262,12 +285,6 @@ cameraBtn.addEventListener('click', () => {
 document.addEventListener('visibilitychange', () => controller.setHidden(document.hidden));
 
 // --- Render loop and fps. ---
-/**
- * The replay view covers the page while it is open: the live scene is not drawn then (on a
- * software renderer that would halve the replay's frame rate), only its clock runs on, so
- * paced generations keep their pace.
- */
-let replayOpen = false;
 let last = performance.now();
 let frames = 0, fps = 0, fpsFrames = 0, fpsSince = last;
 function tick(now: number): void {
@@ -292,9 +309,7 @@ function tick(now: number): void {
 }
 requestAnimationFrame(tick);
 
-// --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
-const overlay = new InfoOverlay(sceneInfo, selectedInfo, controller);
-const updateInfo = () => overlay.update(view);
+// Text overlays and the status line, 4 times a second.
 setInterval(() => {
   if (!replayOpen) updateInfo();
   if (controller.busy) refreshStatusLine();
@@ -302,16 +317,6 @@ setInterval(() => {
 updateInfo();
 refreshStatusLine();
 showRunTotals(null);
-
-// --- Runs library (IndexedDB); the page works without it. ---
-// A run started before the store is open is not saved, and the page says so (persist.ts).
-const persistence: Persistence = setupPersistence($('runs-panel'), {
-  onResume: (id, run) => void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`)),
-  notify: (level, text) => status.message(level, text),
-  onReplayOpen: (open) => { replayOpen = open; },
-});
-/** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
-const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
 
 window.__ragdoll = {
   get records() { return controller.run?.generations ?? []; },

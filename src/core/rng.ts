@@ -76,18 +76,4 @@ export class Rng {
     for (let i = 0; i < 12; i++) s += this.float();
     return s - 6;
   }
-
-  /** The generator's state, to save and restore (for resume). */
-  state(): [number, number, number, number] {
-    return [this.a, this.b, this.c, this.d];
-  }
-
-  static fromState(s: readonly number[]): Rng {
-    const r = Object.create(Rng.prototype) as Rng;
-    r.a = s[0] | 0;
-    r.b = s[1] | 0;
-    r.c = s[2] | 0;
-    r.d = s[3] | 0;
-    return r;
-  }
 }
