@@ -53,6 +53,20 @@ describe('SimPool failure handling', () => {
     });
   }
 
+  it('a replay (recorded episode) whose engine panics is re-simulated on a fresh engine, bit for bit', async () => {
+    // The page replays in a worker of its own pool for this reason: a panicked WASM instance
+    // cannot be re-created in the page, a worker's can (by replacing the worker).
+    const { pool, spawned, counters } = crashPool('panic', 4, true);
+    try {
+      const replayed = await pool.evaluateRecorded(task, gs[4]);
+      expect(counters()).toEqual([1, 2]);
+      expect(spawned()).toBe(2);
+      expect(replayed).toEqual(evaluate(gs[4], task, { record: true }));
+    } finally {
+      await pool.close();
+    }
+  });
+
   it('a batch that fails on every attempt rejects naming its candidates and the cause', async () => {
     const { pool, spawned } = crashPool('exit', 1, false, 1);
     try {

@@ -12,7 +12,7 @@ import type { TaskConfig } from '../../core/task.ts';
 import type { TermValues } from '../../core/fitness.ts';
 import type { EvalResult } from '../../sim/evaluate.ts';
 
-/** What re-simulates one genome with recorded poses: the worker pool, or an in-page evaluator. */
+/** What re-simulates one genome with recorded poses (on the page: a worker of a pool; in tests also in-process). */
 export interface ReplaySimulator {
   evaluateRecorded(task: TaskConfig, genome: Float32Array): Promise<EvalResult & { poses: Float32Array }>;
 }

@@ -12,7 +12,7 @@ import type { SimPool } from '../../workers/pool.ts';
 import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from './replay-core.ts';
 import { ReplayScene } from './replay-scene.ts';
 import { episodeSeries } from './series.ts';
-import { chooseSimulator } from './simulators.ts';
+import { poolSimulator } from './simulators.ts';
 import { TimeChart } from './time-chart.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }
@@ -39,8 +39,8 @@ function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: 
   return el;
 }
 
-export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'evaluateRecorded'> | null | undefined; onOpenChange?(open: boolean): void }): ReplayView {
-  const sim = chooseSimulator(opts.pool);
+export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'evaluateRecorded'>; onOpenChange?(open: boolean): void }): ReplayView {
+  const sim = poolSimulator(opts.pool);
   const cache = new GenomeCache();
 
   // ---- DOM ----
