@@ -3,6 +3,8 @@ import { createActionFrame, ENCODING_NAMES, geneAt, geneCount, geneSize, genomeL
 import { JOINTS, PART, PART_COUNT } from '../src/core/model.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { Rng } from '../src/core/rng.ts';
+import { createSensors } from '../src/core/controller.ts';
+import { geneToAngle } from '../src/core/gait.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { jointAngles } from './fixtures/pose-math.ts';
@@ -27,13 +29,30 @@ describe('encodings', () => {
     });
   }
 
-  it('torque: decode scales by each part\'s strength', () => {
+  it('torque: the controller scales each gene by the part\'s strength, decoding only when the gene changes', () => {
     const task = resolveTask({ episodeSeconds: 1 });
     const g = new Float32Array(genomeLength(task)).fill(0.5);
     const out = createActionFrame();
     const strength = partStrengths(task.encoding);
-    getEncoding('torque').decode(g, 0, strength, out);
+    const c = getEncoding('torque').controller(g, task);
+    const s = createSensors();
+    expect(c.closedLoop).toBe(false);
+    expect(c.control(s, out)).toBe(true);
     for (let i = 0; i < PART_COUNT; i++) expect(out.torque[i * 3 + 1]).toBeCloseTo(0.5 * strength.torque[i], 4);
+    expect(c.control(s, out)).toBe(false);
+    s.step = 1;
+    expect(c.control(s, out)).toBe(true);
+  });
+
+  it('open-loop controllers hold the last gene after the genome ends (the judging second)', () => {
+    const task = resolveTask({ episodeSeconds: 1, encoding: { name: 'motor', holdSteps: 6 } });
+    const g = new Float32Array(genomeLength(task));
+    const last = geneCount(task) - 1;
+    g[last * geneSize(getEncoding('motor')) + PART.shinR * 3 + 2] = -1;
+    const c = getEncoding('motor').controller(g, task), out = createActionFrame(), s = createSensors();
+    s.step = 5 * task.stepHz;
+    expect(c.control(s, out)).toBe(true);
+    expect(out.target[PART.shinR * 3 + 2]).toBe(geneToAngle(-1, PART.shinR * 3 + 2));
   });
 
   it('cycleGenes repeats a short genome over the episode', () => {

@@ -1,7 +1,7 @@
 /**
- * Genome encodings: how a flat Float32Array becomes per-step actions on the 17 parts.
- * Every gene value is normalised to [-1, 1]; `decode` scales it by the part's strength
- * (see `partStrengths`), so operators never need to know the physical units.
+ * Genome encodings: how a flat Float32Array becomes a controller (core/controller.ts) that
+ * writes actions on the 17 parts. Every gene value is normalised to [-1, 1]; decoding scales it
+ * by the part's strength (see `partStrengths`), so operators never need to know the physical units.
  *
  * A genome is a sequence of genes; gene g drives physics steps [g*holdSteps, (g+1)*holdSteps)
  * (`geneAt`). With cycleGenes = n > 0 the genome has n genes that repeat every n*holdSteps steps.
@@ -12,7 +12,8 @@
 import { PART_COUNT, PARTS, partMass } from './model.ts';
 import type { Rng } from './rng.ts';
 import type { EncodingConfig, TaskConfig } from './task.ts';
-import { gaitConfig, GAIT_PART_SIZE, geneToAngle } from './gait.ts';
+import { gaitConfig, GAIT_PART_SIZE, GaitController, geneToAngle } from './gait.ts';
+import type { Controller } from './controller.ts';
 
 const G = 9.81;
 
@@ -47,16 +48,43 @@ export interface Encoding {
   readonly headerSize: number;
   /** Floats per part in a gene. */
   readonly partSize: number;
-  /** Whether decode writes forces or push-off (lets the simulator skip those calls). */
+  /** Whether the controller writes forces or push-off (lets the simulator skip those calls). */
   readonly usesForces: boolean;
-  /** Whether decode writes joint motor targets instead of torques. */
+  /** Whether the controller writes joint motor targets instead of torques. */
   readonly usesMotors: boolean;
   /** Fills one whole gene (header and every part) with fresh random values. */
   randomGene(rng: Rng, genome: Float32Array, gene: number): void;
   /** Re-draws the block of one part in one gene (the thesis's partial mutation). */
   randomPart(rng: Rng, genome: Float32Array, gene: number, part: number): void;
-  /** Writes the actions of gene `gene` into `out`. */
-  decode(genome: Float32Array, gene: number, strength: PartStrengths, out: ActionFrame): void;
+  /** Genes in a genome for this task, when the encoding decides it (otherwise from cycleGenes and the episode). */
+  genes?(task: TaskConfig): number;
+  /** The genome as a controller (src/core/controller.ts): what the simulator runs. */
+  controller(genome: Float32Array, task: TaskConfig): Controller;
+}
+
+/** An open-loop encoding's gene -> actions (the thesis's representations). */
+type Decode = (genome: Float32Array, gene: number, strength: PartStrengths, out: ActionFrame) => void;
+
+/**
+ * An open-loop encoding as a controller: every physics step it looks up the gene that drives
+ * it and decodes that gene when it differs from the last one; sensors are never read. After
+ * the genome's last gene (the judging second after an episode) the last gene holds.
+ */
+export function keyframeController(decode: Decode, genome: Float32Array, task: TaskConfig): Controller {
+  const strength = partStrengths(task.encoding);
+  const last = geneCount(task) - 1;
+  let gene = -1;
+  return {
+    period: 1,
+    closedLoop: false,
+    control(s, out) {
+      const g = Math.min(geneAt(task, s.step), last);
+      if (g === gene) return false;
+      decode(genome, g, strength, out);
+      gene = g;
+      return true;
+    },
+  };
 }
 
 export function geneSize(e: Encoding): number {
@@ -69,15 +97,16 @@ export function episodeSteps(task: TaskConfig): number {
 }
 
 export function geneCount(task: TaskConfig): number {
-  if (task.encoding.name === 'gait') return gaitConfig(task).genes;
+  const enc = getEncoding(task.encoding.name);
+  if (enc.genes) return enc.genes(task);
   return task.encoding.cycleGenes > 0 ? task.encoding.cycleGenes : Math.ceil(episodeSteps(task) / task.encoding.holdSteps);
 }
 
 /** The gene that drives physics step `step`. */
 export function geneAt(task: TaskConfig, step: number): number {
   const g = Math.floor(step / task.encoding.holdSteps);
-  // A gait's second half-cycle replays the genes mirrored (core/gait.ts).
-  if (task.encoding.name === 'gait') return g % gaitConfig(task).genes;
+  // An encoding that sets its own gene count repeats them (a gait's second half-cycle replays them mirrored).
+  if (getEncoding(task.encoding.name).genes) return g % geneCount(task);
   return task.encoding.cycleGenes > 0 ? g % task.encoding.cycleGenes : g;
 }
 
@@ -138,17 +167,19 @@ const torque: Encoding = {
   usesForces: false,
   usesMotors: false,
   ...uniformVec3Parts,
-  decode(genome, gene, strength, out) {
-    const base = gene * PART_COUNT * 3;
-    const t = out.torque;
-    for (let i = 0; i < PART_COUNT; i++) {
-      const s = strength.torque[i];
-      const o = i * 3;
-      t[o] = genome[base + o] * s;
-      t[o + 1] = genome[base + o + 1] * s;
-      t[o + 2] = genome[base + o + 2] * s;
-    }
-  },
+  controller: (genome, task) => keyframeController(decodeTorque, genome, task),
+};
+
+const decodeTorque: Decode = (genome, gene, strength, out) => {
+  const base = gene * PART_COUNT * 3;
+  const t = out.torque;
+  for (let i = 0; i < PART_COUNT; i++) {
+    const s = strength.torque[i];
+    const o = i * 3;
+    t[o] = genome[base + o] * s;
+    t[o + 1] = genome[base + o + 1] * s;
+    t[o + 2] = genome[base + o + 2] * s;
+  }
 };
 
 /**
@@ -170,26 +201,28 @@ const forceTorque: Encoding = {
   randomPart(rng, genome, gene, part) {
     fillUniform(rng, genome, gene * (3 + PART_COUNT * 4) + 3 + part * 4, 4);
   },
-  decode(genome, gene, strength, out) {
-    const base = gene * (3 + PART_COUNT * 4);
-    let ax = genome[base], ay = genome[base + 1], az = genome[base + 2];
-    const n = Math.sqrt(ax * ax + ay * ay + az * az);
-    // A near-zero axis means "no torque this gene" rather than a division blow-up.
-    if (n < 1e-6) ax = ay = az = 0;
-    else { ax /= n; ay /= n; az /= n; }
-    for (let i = 0; i < PART_COUNT; i++) {
-      const b = base + 3 + i * 4, o = i * 3;
-      out.force[o] = genome[b] * strength.force[i];
-      out.force[o + 1] = 0;
-      out.force[o + 2] = genome[b + 1] * strength.force[i];
-      // Push-off only upward: a negative gene value means "do not push".
-      out.pushOff[i] = Math.max(0, genome[b + 2]) * strength.pushOff[i];
-      const m = genome[b + 3] * strength.torque[i];
-      out.torque[o] = ax * m;
-      out.torque[o + 1] = ay * m;
-      out.torque[o + 2] = az * m;
-    }
-  },
+  controller: (genome, task) => keyframeController(decodeForceTorque, genome, task),
+};
+
+const decodeForceTorque: Decode = (genome, gene, strength, out) => {
+  const base = gene * (3 + PART_COUNT * 4);
+  let ax = genome[base], ay = genome[base + 1], az = genome[base + 2];
+  const n = Math.sqrt(ax * ax + ay * ay + az * az);
+  // A near-zero axis means "no torque this gene" rather than a division blow-up.
+  if (n < 1e-6) ax = ay = az = 0;
+  else { ax /= n; ay /= n; az /= n; }
+  for (let i = 0; i < PART_COUNT; i++) {
+    const b = base + 3 + i * 4, o = i * 3;
+    out.force[o] = genome[b] * strength.force[i];
+    out.force[o + 1] = 0;
+    out.force[o + 2] = genome[b + 1] * strength.force[i];
+    // Push-off only upward: a negative gene value means "do not push".
+    out.pushOff[i] = Math.max(0, genome[b + 2]) * strength.pushOff[i];
+    const m = genome[b + 3] * strength.torque[i];
+    out.torque[o] = ax * m;
+    out.torque[o + 1] = ay * m;
+    out.torque[o + 2] = az * m;
+  }
 };
 
 /**
@@ -207,10 +240,12 @@ const motor: Encoding = {
   usesForces: false,
   usesMotors: true,
   ...uniformVec3Parts,
-  decode(genome, gene, _strength, out) {
-    const base = gene * PART_COUNT * 3;
-    for (let k = 0; k < PART_COUNT * 3; k++) out.target[k] = geneToAngle(genome[base + k], k);
-  },
+  controller: (genome, task) => keyframeController(decodeMotor, genome, task),
+};
+
+const decodeMotor: Decode = (genome, gene, _strength, out) => {
+  const base = gene * PART_COUNT * 3;
+  for (let k = 0; k < PART_COUNT * 3; k++) out.target[k] = geneToAngle(genome[base + k], k);
 };
 
 /** Keyframes start near the standing pose (a fraction of each joint's range): a random pose at
@@ -228,7 +263,7 @@ function fillGaitPart(rng: Rng, genome: Float32Array, at: number): void {
 /**
  * Closed-loop gait (core/gait.ts): per gene, a keyframe of joint targets (as 'motor') and a
  * reflex factor per part, for one half of a mirrored cycle; balance reflexes from the pelvis's
- * lean are added to the targets while simulating. decode gives the keyframe alone (open loop).
+ * lean are added to the targets once per control step (feedbackSteps).
  * Gene: per part [tx, ty, tz, reflex]; the pelvis's tx is the lean the reflexes hold.
  */
 const gait: Encoding = {
@@ -244,12 +279,9 @@ const gait: Encoding = {
   randomPart(rng, genome, gene, part) {
     fillGaitPart(rng, genome, (gene * PART_COUNT + part) * GAIT_PART_SIZE);
   },
-  decode(genome, gene, _strength, out) {
-    const base = gene * PART_COUNT * GAIT_PART_SIZE;
-    for (let i = 0; i < PART_COUNT; i++) {
-      for (let a = 0; a < 3; a++) out.target[i * 3 + a] = geneToAngle(genome[base + i * GAIT_PART_SIZE + a], i * 3 + a);
-    }
-  },
+  // One half of the cycle; the other half replays it mirrored.
+  genes: (task) => gaitConfig(task).genes,
+  controller: (genome, task) => new GaitController(genome, task),
 };
 
 export const ENCODINGS: Readonly<Record<string, Encoding>> = { torque, 'force-torque': forceTorque, motor, gait };

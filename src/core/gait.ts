@@ -16,6 +16,8 @@
  */
 import { JOINTS, PART, PART_COUNT, PARTS } from './model.ts';
 import type { GaitConfig, TaskConfig } from './task.ts';
+import type { Controller, Sensors } from './controller.ts';
+import type { ActionFrame } from './encodings.ts';
 
 export const DEFAULT_GAIT: GaitConfig = { genes: 4, feedbackSteps: 2, ankleGain: 0, hipGain: 0, stepGain: 0, damping: 0.1 };
 
@@ -84,7 +86,10 @@ const PELVIS_Y = PARTS[PART.pelvis].center[1];
 /** A foot's centre lies this far ahead of its ankle: standing, the pelvis is above the ankles. */
 const FOOT_CENTER_X = PARTS[PART.footL].center[0] - PARTS[PART.pelvis].center[0];
 
-export class GaitController {
+export class GaitController implements Controller {
+  readonly period: number;
+  readonly closedLoop = true;
+  private readonly sensed: GaitSensors = { qx: 0, qy: 0, qz: 0, qw: 1, px: 0, pz: 0, fx: 0, fz: 0 };
   private readonly n: number;
   private readonly hold: number;
   private readonly cfg: GaitConfig;
@@ -104,6 +109,7 @@ export class GaitController {
     this.cfg = cfg;
     this.n = cfg.genes;
     this.hold = task.encoding.holdSteps;
+    this.period = cfg.feedbackSteps;
     this.dtFeedback = cfg.feedbackSteps / task.stepHz;
     const n = this.n, per = PART_COUNT * GAIT_PART_SIZE;
     if (genome.length !== n * per) throw new RangeError(`gait genome has ${genome.length} floats; ${n} keyframes need ${n * per}`);
@@ -124,6 +130,16 @@ export class GaitController {
       // The pelvis has no joint: its first value is the keyframe's lean (same on both halves).
       this.lean[k] = this.lean[k + n] = genome[k * per + PART.pelvis * GAIT_PART_SIZE] * LEAN_RANGE;
     }
+  }
+
+  /** The four reads the reflexes need (pelvis rotation and position, both feet), then update(). */
+  control(s: Sensors, out: ActionFrame): boolean {
+    const g = this.sensed, o = PART.pelvis * 4, l = PART.footL * 3, r = PART.footR * 3;
+    g.qx = s.rot[o]; g.qy = s.rot[o + 1]; g.qz = s.rot[o + 2]; g.qw = s.rot[o + 3];
+    g.px = s.pos[PART.pelvis * 3]; g.pz = s.pos[PART.pelvis * 3 + 2];
+    g.fx = (s.pos[l] + s.pos[r]) / 2; g.fz = (s.pos[l + 2] + s.pos[r + 2]) / 2;
+    this.update(s.step, g, out.target);
+    return true;
   }
 
   /** Joint targets (rad, PART_COUNT * 3, as ActionFrame.target) for physics step `step`. */

@@ -3,12 +3,12 @@
  * of the trajectory and flags. A pure function of (genome, task, engine build, app version):
  * no clocks, no Math.random, fixed creation order, fresh world, fixed step.
  */
-import { createActionFrame, episodeSteps, geneAt, genomeLength, getEncoding, partStrengths } from '../core/encodings.ts';
+import { createActionFrame, episodeSteps, genomeLength, getEncoding } from '../core/encodings.ts';
+import { createSensors, type Sensors } from '../core/controller.ts';
 import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
 import { Hasher } from '../core/hash.ts';
-import { PART, PART_COUNT, PARTS } from '../core/model.ts';
+import { PART, PART_COUNT, PARTS, partMass, totalMass } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
-import { GaitController, gaitConfig, type GaitSensors } from '../core/gait.ts';
 import { buildWorld, motorAxes, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
 
 export interface EvalFlags {
@@ -68,7 +68,6 @@ export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptio
 
 function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: EvalOptions): EvalResult | EvalRecording {
   const enc = getEncoding(task.encoding.name);
-  const strength = partStrengths(task.encoding);
   const frame = createActionFrame();
   const steps = episodeSteps(task);
   const dt = 1 / task.stepHz;
@@ -86,43 +85,32 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const initial = sample(rw, 0, contacts);
   if (poses) writePose(rw, poses, 0);
 
-  // Closed loop: the gait controller reads the pelvis once per control step, never per physics step.
-  const gait = task.encoding.name === 'gait' ? new GaitController(genome, task) : null;
-  const feedbackSteps = gait ? gaitConfig(task).feedbackSteps : 0;
+  const controller = enc.controller(genome, task);
+  const sensors = createSensors();
   const gains = rw.motorGains;
-  const sensors: GaitSensors = { qx: 0, qy: 0, qz: 0, qw: 1, px: 0, pz: 0, fx: 0, fz: 0 };
-
-  let gene = -1;
   const net = new Float64Array(PART_COUNT * 3);
   const reaction = task.encoding.torqueReaction;
   let done = 0;
   for (let s = 0; s < steps; s++) {
-    if (gait) {
-      if (s % feedbackSteps === 0) {
-        readGaitSensors(rw, sensors);
-        gait.update(s, sensors, frame.target);
-        setMotorTargets(rw, frame.target, gains!);
-      }
-    } else {
-      const g = geneAt(task, s);
-      if (g !== gene) {
-        enc.decode(genome, g, strength, frame);
-        gene = g;
+    if (s % controller.period === 0) {
+      sensors.step = s;
+      if (controller.closedLoop) readSensors(rw, sensors);
+      if (controller.control(sensors, frame)) {
         if (gains) setMotorTargets(rw, frame.target, gains);
         else netTorques(frame.torque, reaction, net);
       }
-      if (!enc.usesMotors) {
-        for (let i = 0; i < PART_COUNT; i++) {
-          const o = i * 3;
-          const b = bodies[i];
-          // Impulses (torque * dt) rather than addTorque: they act for this step only, no reset calls.
-          v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
-          b.applyTorqueImpulse(v, true);
-          if (enc.usesForces) {
-            const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
-            v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
-            b.applyImpulse(v, true);
-          }
+    }
+    if (!enc.usesMotors) {
+      for (let i = 0; i < PART_COUNT; i++) {
+        const o = i * 3;
+        const b = bodies[i];
+        // Impulses (torque * dt) rather than addTorque: they act for this step only, no reset calls.
+        v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
+        b.applyTorqueImpulse(v, true);
+        if (enc.usesForces) {
+          const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
+          v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
+          b.applyImpulse(v, true);
         }
       }
     }
@@ -175,15 +163,27 @@ function netTorques(torque: Float32Array, reaction: boolean, net: Float64Array):
   }
 }
 
-/** The four reads the gait reflexes need (pelvis rotation and position, both feet). */
-function readGaitSensors(rw: RagdollWorld, out: GaitSensors): void {
-  const b = rw.bodies;
-  const q = b[PART.pelvis].rotation(), p = b[PART.pelvis].translation();
-  const l = b[PART.footL].translation(), r = b[PART.footR].translation();
-  out.qx = q.x; out.qy = q.y; out.qz = q.z; out.qw = q.w;
-  out.px = p.x; out.pz = p.z;
-  out.fx = (l.x + r.x) / 2; out.fz = (l.z + r.z) / 2;
+/** Every sensor a controller may read (core/controller.ts), straight from the engine. */
+function readSensors(rw: RagdollWorld, out: Sensors): void {
+  let mx = 0, my = 0, mz = 0, vx = 0, vy = 0, vz = 0;
+  for (let i = 0; i < PART_COUNT; i++) {
+    const b = rw.bodies[i], m = PART_MASS[i];
+    const p = b.translation(), q = b.rotation(), w = b.angvel(), v = b.linvel();
+    out.pos[i * 3] = p.x; out.pos[i * 3 + 1] = p.y; out.pos[i * 3 + 2] = p.z;
+    out.rot[i * 4] = q.x; out.rot[i * 4 + 1] = q.y; out.rot[i * 4 + 2] = q.z; out.rot[i * 4 + 3] = q.w;
+    out.angvel[i * 3] = w.x; out.angvel[i * 3 + 1] = w.y; out.angvel[i * 3 + 2] = w.z;
+    mx += m * p.x; my += m * p.y; mz += m * p.z;
+    vx += m * v.x; vy += m * v.y; vz += m * v.z;
+  }
+  out.com[0] = mx / MASS; out.com[1] = my / MASS; out.com[2] = mz / MASS;
+  out.comVel[0] = vx / MASS; out.comVel[1] = vy / MASS; out.comVel[2] = vz / MASS;
+  out.contactL = touchesGround(rw, rw.colliders[PART.footL]);
+  out.contactR = touchesGround(rw, rw.colliders[PART.footR]);
 }
+
+/** Part masses (kg), in model order. */
+const PART_MASS = Float64Array.from(PARTS, (_, i) => partMass(i));
+const MASS = totalMass();
 
 /** Points every joint motor at its target (a hinge's only axis is its z target). */
 function setMotorTargets(rw: RagdollWorld, target: Float32Array, gains: Float64Array): void {
