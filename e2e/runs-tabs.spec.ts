@@ -1,7 +1,8 @@
-// Two tabs on the same stored runs: what one tab does is seen by the other after a refresh, and
-// acting on a run another tab deleted gives a clear message instead of corrupting anything.
+// Two tabs on the same stored runs: what one tab does is seen by the other after a refresh,
+// acting on a run another tab deleted gives a clear message instead of corrupting anything, and
+// a run one tab is evolving cannot be resumed in the other (a Web Lock per run).
 import { expect, test } from '@playwright/test';
-import { tempDir } from './helpers.ts';
+import { startRun, tempDir, waitForGenerations, waitIdle } from './helpers.ts';
 import { headlessRun, importFile, runRows } from './runs-helpers.ts';
 
 test('a run deleted in one tab is reported, not resurrected, in another', async ({ context }) => {
@@ -25,4 +26,33 @@ test('a run deleted in one tab is reported, not resurrected, in another', async 
   await expect(b.getByTestId('runs-message')).toContainText('not in the store (deleted in another tab?)');
   await b.reload();
   await expect(runRows(b)).toHaveCount(0);
+});
+
+test('a run being evolved in one tab is refused at once in another, which can view it read-only', async ({ context }) => {
+  test.setTimeout(240_000);
+  const a = await context.newPage();
+  await a.goto('./');
+  // Paced at 1x with many generations: still running while the other tab tries to resume it.
+  await startRun(a, { population: 4, generations: 40, episodeSeconds: 1, seed: 3, workers: 1, speed: '1x' });
+  await waitForGenerations(a, 1);
+
+  const b = await context.newPage();
+  await b.goto('./');
+  await expect(runRows(b)).toHaveCount(1);
+  await runRows(b).first().getByRole('button', { name: 'Resume' }).click();
+  const message = b.getByTestId('runs-message');
+  await expect(message).toContainText('is being evolved in another tab of this page, so it cannot be resumed here');
+  // Nothing started in b.
+  expect(await b.evaluate(() => window.__ragdoll?.state)).toBe('idle');
+  await message.getByRole('button', { name: 'View read-only' }).click();
+  await expect(b.getByTestId('run-detail')).toBeVisible();
+  expect(await b.evaluate(() => window.__ragdoll?.state)).toBe('idle');
+
+  // Once a has stopped, the lock is free and b resumes the run.
+  await a.getByRole('button', { name: 'Stop', exact: true }).click();
+  await waitIdle(a);
+  await runRows(b).first().getByRole('button', { name: 'Resume' }).click();
+  await expect.poll(() => b.evaluate(() => window.__ragdoll?.storeId), { timeout: 60_000 }).toBe(await a.evaluate(() => window.__ragdoll?.storeId));
+  await b.getByRole('button', { name: 'Stop', exact: true }).click();
+  await waitIdle(b);
 });

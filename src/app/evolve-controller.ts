@@ -69,7 +69,10 @@ export interface ControllerEvents {
 
 /** Where runs are kept (the IndexedDB store, see persist.ts); errors are handled inside. */
 export interface RunSink {
-  /** A run starts (resumeId: the stored run it continues, null for a new one). */
+  /**
+   * A run starts (resumeId: the stored run it continues, null for a new one). Rejects when the
+   * run may not be continued here (another tab is evolving it): nothing is evolved then.
+   */
   begin(run: RunFile, resumeId: string | null): Promise<void>;
   /** A generation completed; awaited before the page reports it. */
   generation(record: GenerationRecord, run: RunFile): Promise<void>;

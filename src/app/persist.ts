@@ -12,6 +12,7 @@
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { mountRuns } from './runs/mount.ts';
 import { openRunStore, type RunStore } from './store/run-store.ts';
+import { RunLockedError, runLocked, tryLockRun, type RunLock } from './store/run-lock.ts';
 import type { RunSink } from './evolve-controller.ts';
 import { createBrowserPool, lazyPool } from './browser-pool.ts';
 
@@ -53,8 +54,11 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
     store = s;
     const panelApi = mountRuns(panel, {
       store: s,
-      onResume: (id) => {
+      onResume: async (id) => {
+        // The run this tab evolves holds its lock too: the page answers that one itself.
+        if (!(lock && currentId === id) && await runLocked(id)) return 'locked';
         s.getRun(id).then((run) => opts.onResume(id, run), (e) => opts.notify('error', `Could not load the run to resume: ${text(e)}`));
+        return 'resuming';
       },
       // Replays get their own single worker, started on first use: they neither queue behind
       // nor get cancelled with the evolution's simulations.
@@ -75,21 +79,30 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
   let broken = false;
   /** The store the current run is saved in: a store that opens mid-run does not pick the run up halfway. */
   let runStore: RunStore | null = null;
+  /** This tab's hold on the stored run it evolves (see store/run-lock.ts). */
+  let lock: RunLock | null = null;
+  const letGo = () => { lock?.release(); lock = null; };
 
   const sink: RunSink = {
     async begin(run: RunFile, resumeId: string | null) {
       broken = false;
       currentId = null;
+      letGo();
       runStore = store;
       if (!runStore) {
         const why = unavailable ?? (opening ? 'the run database has not opened yet (another tab of this page may be holding it)' : 'the run database is not available');
         opts.notify('warning', `This run is not being saved: ${why}.`);
         return;
       }
-      currentId = resumeId;
-      if (resumeId === null) {
+      if (resumeId !== null) {
+        // Checked when Resume was pressed; taken now (another tab may have been quicker).
+        lock = await tryLockRun(resumeId);
+        if (!lock) throw new RunLockedError('this run is being evolved in another tab of this page: continue it there, or stop it there first');
+        currentId = resumeId;
+      } else {
         try {
           currentId = await runStore.createRun(run);
+          lock = await tryLockRun(currentId);
         } catch (e) {
           broken = true;
           opts.notify('warning', `This run is not being saved: ${text(e)}`);
@@ -108,12 +121,14 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
       await refresh();
     },
     async end(run: RunFile) {
-      if (!runStore || currentId === null || broken) return;
+      if (!runStore || currentId === null || broken) { letGo(); return; }
       try {
         // Checked against the generations this tab saved: if another tab has moved the run on, its status is not ours to set.
         await runStore.setStatus(currentId, run.status, run.stopReason, run.generations.length);
       } catch (e) {
         opts.notify('warning', `The run's end (${run.status}) could not be saved; its completed generations are: ${text(e)}`);
+      } finally {
+        letGo();
       }
       await refresh();
     },

@@ -15,7 +15,8 @@ import './runs.css';
 
 export interface RunsContext {
   store: RunStore;
-  onResume(id: string): void;
+  /** Resume the stored run `id` here; 'locked': another tab is evolving it (nothing was started). */
+  onResume(id: string): Promise<'resuming' | 'locked'>;
   pool: SimPool;
   /** The replay view (over the whole page) opened or closed: the page stops drawing what it hides. */
   onReplayOpen?(open: boolean): void;
@@ -73,12 +74,19 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     await replay.open({ id, name, run }, generation, candidate);
   }
 
+  async function resume(r: RunSummary): Promise<void> {
+    if (await ctx.onResume(r.id) === 'resuming') return;
+    const view = await messages.ask(`"${r.name}" is being evolved in another tab of this page, so it cannot be resumed here. Continue it in that tab, or look at it here, read-only.`, [
+      { label: 'View read-only', value: true },
+      { label: 'Dismiss', value: false },
+    ]);
+    if (view) await openDetail(r.id);
+  }
+
   const actions = {
     open: (r: RunSummary) => void openDetail(r.id).catch(fail(`Could not open "${r.name}"`)),
     replay: (r: RunSummary) => void openReplay(r.id).catch(fail(`Could not replay "${r.name}"`)),
-    resume: (r: RunSummary) => {
-      try { ctx.onResume(r.id); } catch (e) { fail(`Could not resume "${r.name}"`)(e); }
-    },
+    resume: (r: RunSummary) => void resume(r).catch(fail(`Could not resume "${r.name}"`)),
     exportRun: (r: RunSummary) => void exportRun(store, r.id, r.name, doc)
       .then((file) => messages.show('success', `Exported "${r.name}" as ${file}.`))
       .catch(fail(`Could not export "${r.name}"`)),
