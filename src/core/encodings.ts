@@ -284,11 +284,13 @@ const gait: Encoding = {
   controller: (genome, task) => new GaitController(genome, task),
 };
 
-export const ENCODINGS: Readonly<Record<string, Encoding>> = { torque, 'force-torque': forceTorque, motor, gait };
-export const ENCODING_NAMES = Object.keys(ENCODINGS) as readonly string[];
+/** Every encoding by its config name (`task.encoding.name`): the task schema, CLI and page list these. */
+export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait } satisfies Record<string, Encoding>;
+export type EncodingName = keyof typeof ENCODINGS;
+export const ENCODING_NAMES = Object.keys(ENCODINGS) as [EncodingName, ...EncodingName[]];
 
 export function getEncoding(name: string): Encoding {
-  const e = ENCODINGS[name];
+  const e = Object.hasOwn(ENCODINGS, name) ? (ENCODINGS as Record<string, Encoding>)[name] : undefined;
   if (!e) throw new Error(`unknown encoding "${name}" (known: ${ENCODING_NAMES.join(', ')})`);
   return e;
 }

@@ -128,13 +128,24 @@ export function walk(trace: Trace, task: TaskConfig): number {
   return clamp01(sum / d0);
 }
 
+/** A fitness term: what it measures (for help texts) and its value for a trace, in [0, 1]. */
+export interface TermSpec<T extends TermConfig> {
+  readonly description: string;
+  value(term: T, trace: Trace, task: TaskConfig): number;
+}
+
+/** Every fitness term by name: exactly the terms of TermSchema (task.ts), checked by the compiler. */
+export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { term: K }>> } = {
+  reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding)', value: (t, trace, task) => reach(trace, task, t.mode) },
+  headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace) => headHeight(trace) },
+  thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace) => thesisWalk(trace) },
+  walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
+};
+export const TERM_NAMES = Object.keys(TERMS) as readonly TermName[];
+export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<Record<TermName, string>>;
+
 export function termValue(term: TermConfig, trace: Trace, task: TaskConfig): number {
-  switch (term.term) {
-    case 'reach': return reach(trace, task, term.mode);
-    case 'headHeight': return headHeight(trace);
-    case 'thesisWalk': return thesisWalk(trace);
-    case 'walk': return walk(trace, task);
-  }
+  return (TERMS[term.term] as TermSpec<TermConfig>).value(term, trace, task);
 }
 
 /** Every term of the task and their weighted mean. */
@@ -149,11 +160,3 @@ export function scoreTrace(trace: Trace, task: TaskConfig): { fitness: number; t
   }
   return { fitness: wsum > 0 ? sum / wsum : 0, terms };
 }
-
-export const TERM_NAMES: readonly TermName[] = ['reach', 'headHeight', 'thesisWalk', 'walk'];
-export const TERM_DESCRIPTIONS: Readonly<Record<TermName, string>> = {
-  reach: 'pelvis distance to the target zone, relative to the start (thesis pathfinding)',
-  headHeight: 'mean head height relative to standing (thesis walking v1)',
-  thesisWalk: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)',
-  walk: 'progress toward the target made while upright (falling forward earns nothing)',
-};

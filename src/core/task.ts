@@ -7,11 +7,12 @@
  * there once, so the rest of the code can trust a TaskConfig.
  */
 import { z } from 'zod';
-import { formatIssues } from './validate.ts';
+import { ENCODING_NAMES } from './encodings.ts';
+import { finite, formatIssues } from './validate.ts';
 
-/** A number schema that refuses NaN and ±Infinity (JSON cannot carry them, configs must not). */
-export const finite = () => z.number().refine(Number.isFinite, 'must be a finite number');
+export { finite };
 
+/** One schema per fitness term; fitness.ts's TERMS registry must implement exactly these (a compile error otherwise). */
 export const TermSchema = z.discriminatedUnion('term', [
   z.object({
     term: z.literal('reach'),
@@ -43,7 +44,8 @@ export const GaitSchema = z.object({
 export type GaitConfig = z.infer<typeof GaitSchema>;
 
 export const EncodingSchema = z.object({
-  name: z.enum(['torque', 'force-torque', 'motor', 'gait']),
+  /** A name in ENCODINGS (encodings.ts). */
+  name: z.enum(ENCODING_NAMES),
   /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
   holdSteps: z.number().int().min(1).max(600),
   /**

@@ -1,3 +1,8 @@
+import { z } from 'zod';
+
+/** A number schema that refuses NaN and ±Infinity (JSON cannot carry them, configs must not). */
+export const finite = () => z.number().refine(Number.isFinite, 'must be a finite number');
+
 /** Turns schema issues into one message per line, each naming the field path. */
 export interface IssueLike {
   path: readonly PropertyKey[];

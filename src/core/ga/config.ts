@@ -6,27 +6,32 @@
 import { z } from 'zod';
 import { ConfigError, deepMerge, finite, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
 import { formatIssues } from '../validate.ts';
+import { CROSSOVERS, type CrossoverKind } from './crossover.ts';
+import { MUTATIONS, type MutationKind } from './mutation.ts';
+import { SELECTIONS, type SelectionKind } from './selection.ts';
 
 const rate = () => finite().min(0).max(1);
 
-export const SELECTION_KINDS = ['roulette', 'tournament', 'rank'] as const;
-export const CROSSOVER_KINDS = ['variable', 'one-point', 'two-point', 'uniform'] as const;
-export const MUTATION_KINDS = ['whole-gene', 'partial-gene', 'gaussian'] as const;
+/** A registry's names as a non-empty tuple (what z.enum takes). */
+const namesOf = <K extends string>(registry: Readonly<Record<K, unknown>>) => Object.keys(registry) as [K, ...K[]];
+export const SELECTION_KINDS: readonly SelectionKind[] = namesOf(SELECTIONS);
+export const CROSSOVER_KINDS: readonly CrossoverKind[] = namesOf(CROSSOVERS);
+export const MUTATION_KINDS: readonly MutationKind[] = namesOf(MUTATIONS);
 
 export const GaSchema = z.object({
   population: z.number().int().min(2).max(100_000),
   generations: z.number().int().min(1).max(1_000_000),
   elitism: z.number().int().min(0),
   selection: z.object({
-    kind: z.enum(SELECTION_KINDS),
+    kind: z.enum(namesOf(SELECTIONS)),
     tournamentSize: z.number().int().min(1),
   }).strict(),
   crossover: z.object({
-    kind: z.enum(CROSSOVER_KINDS),
+    kind: z.enum(namesOf(CROSSOVERS)),
     rate: rate(),
   }).strict(),
   mutation: z.object({
-    kind: z.enum(MUTATION_KINDS),
+    kind: z.enum(namesOf(MUTATIONS)),
     rate: rate(),
     sigma: finite().min(0).max(2),
   }).strict(),
@@ -47,20 +52,20 @@ export interface GaConfig {
   /** The best x candidates are copied unchanged into the first x slots of the next generation (0 <= x < population). */
   elitism: number;
   selection: {
-    /** roulette: probability proportional to fitness (thesis 3.1.5); tournament: best of k random picks; rank: probability proportional to rank. */
-    kind: 'roulette' | 'tournament' | 'rank';
+    /** A name in SELECTIONS (selection.ts), which describes each. */
+    kind: SelectionKind;
     /** Picks per tournament (only used by 'tournament'; 1 <= k <= population). */
     tournamentSize: number;
   };
   crossover: {
-    /** variable: a random number of cuts in [1, n-1] (thesis 3.1.3); one-point; two-point; uniform: every gene from either parent. Cuts fall between genes. */
-    kind: 'variable' | 'one-point' | 'two-point' | 'uniform';
+    /** A name in CROSSOVERS (crossover.ts), which describes each; cuts fall between genes. */
+    kind: CrossoverKind;
     /** Probability that a pair of parents is crossed over; otherwise the children are copies. */
     rate: number;
   };
   mutation: {
-    /** whole-gene: redraw a gene; partial-gene: redraw one part's block of a gene (thesis 3.1.2); gaussian: add sigma * N(0,1) to every value of a gene. */
-    kind: 'whole-gene' | 'partial-gene' | 'gaussian';
+    /** A name in MUTATIONS (mutation.ts), which describes each. */
+    kind: MutationKind;
     /** Probability per gene that it mutates. */
     rate: number;
     /** Standard deviation of the gaussian perturbation (values are in [-1, 1]); only used by 'gaussian'. */

@@ -7,8 +7,6 @@
 import type { Rng } from '../rng.ts';
 import type { GaConfig } from './config.ts';
 
-export type CrossoverKind = GaConfig['crossover']['kind'];
-
 /**
  * `k` distinct cut positions out of 1..n-1, ascending (Knuth's selection sampling: one integer
  * draw per position, exact in every engine). A cut at c separates genes c-1 and c.
@@ -24,31 +22,54 @@ export function chooseCuts(n: number, k: number, rng: Rng): number[] {
   return cuts;
 }
 
-/** Cut positions for the cut-based kinds; [] when the genome has a single gene. */
-export function cutPoints(kind: Exclude<CrossoverKind, 'uniform'>, n: number, rng: Rng): number[] {
-  if (n < 2) return [];
-  switch (kind) {
-    case 'one-point': return chooseCuts(n, 1, rng);
-    case 'two-point': return chooseCuts(n, Math.min(2, n - 1), rng);
-    // Thesis 3.1.3: the number of cuts itself is random in [1, n-1].
-    case 'variable': return chooseCuts(n, 1 + rng.int(n - 1), rng);
-  }
+/** A crossover kind: the gene swap mask it draws for a genome of n genes. */
+export interface CrossoverOperator {
+  /** One line for help texts (CLI --help, the page's hover help). */
+  readonly description: string;
+  /** mask[g] = 1: child 1 takes gene g from parent b (and child 2 from a); 0: the other way round. */
+  mask(n: number, rng: Rng): Uint8Array;
 }
 
-/** mask[g] = 1: child 1 takes gene g from parent b (and child 2 from a); 0: the other way round. */
-export function swapMask(kind: CrossoverKind, n: number, rng: Rng): Uint8Array {
+/** A mask that switches parent at every cut. */
+function maskFromCuts(n: number, cuts: readonly number[]): Uint8Array {
   const mask = new Uint8Array(n);
-  if (kind === 'uniform') {
-    for (let g = 0; g < n; g++) mask[g] = rng.u32() >>> 31;
-    return mask;
-  }
-  const cuts = cutPoints(kind, n, rng);
   let side = 0, next = 0;
   for (let g = 0; g < n; g++) {
     if (next < cuts.length && cuts[next] === g) { side ^= 1; next++; }
     mask[g] = side;
   }
   return mask;
+}
+
+/** Cut positions of the cut-based kinds; [] when the genome has a single gene. */
+const CUTS = {
+  'one-point': (n: number, rng: Rng) => chooseCuts(n, 1, rng),
+  'two-point': (n: number, rng: Rng) => chooseCuts(n, Math.min(2, n - 1), rng),
+  variable: (n: number, rng: Rng) => chooseCuts(n, 1 + rng.int(n - 1), rng),
+};
+export function cutPoints(kind: keyof typeof CUTS, n: number, rng: Rng): number[] {
+  return n < 2 ? [] : CUTS[kind](n, rng);
+}
+const byCuts = (kind: keyof typeof CUTS) => (n: number, rng: Rng) => maskFromCuts(n, cutPoints(kind, n, rng));
+
+/** Every crossover kind by its config name (`ga.crossover.kind`): the schema, CLI and page list these. */
+export const CROSSOVERS = {
+  variable: { description: 'a random number of cuts, 1 to genes-1, at random places between genes (thesis 3.1.3)', mask: byCuts('variable') },
+  'one-point': { description: 'one cut at a random place between genes', mask: byCuts('one-point') },
+  'two-point': { description: 'two cuts at random places between genes', mask: byCuts('two-point') },
+  uniform: {
+    description: 'every gene from either parent, by a fair coin',
+    mask: (n, rng) => {
+      const mask = new Uint8Array(n);
+      for (let g = 0; g < n; g++) mask[g] = rng.u32() >>> 31;
+      return mask;
+    },
+  },
+} as const satisfies Record<string, CrossoverOperator>;
+export type CrossoverKind = keyof typeof CROSSOVERS;
+
+export function swapMask(kind: CrossoverKind, n: number, rng: Rng): Uint8Array {
+  return CROSSOVERS[kind].mask(n, rng);
 }
 
 /** Two children from two parents and a gene mask; parents are not modified. */

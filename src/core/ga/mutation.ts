@@ -20,6 +20,21 @@ export function gaussianGene(rng: Rng, genome: Float32Array, gene: number, geneS
   }
 }
 
+/** A mutation kind: how one chosen gene is changed. */
+export interface MutationOperator {
+  /** One line for help texts (CLI --help, the page's hover help). */
+  readonly description: string;
+  mutateGene(rng: Rng, genome: Float32Array, gene: number, enc: Encoding, geneSize: number, m: GaConfig['mutation']): void;
+}
+
+/** Every mutation kind by its config name (`ga.mutation.kind`): the schema, CLI and page list these. */
+export const MUTATIONS = {
+  'whole-gene': { description: 're-draw the whole gene', mutateGene: (rng, genome, g, enc) => enc.randomGene(rng, genome, g) },
+  'partial-gene': { description: "re-draw one random body part's block of the gene (thesis 3.1.2)", mutateGene: (rng, genome, g, enc) => enc.randomPart(rng, genome, g, rng.int(PART_COUNT)) },
+  gaussian: { description: 'add sigma * N(0,1) to every value of the gene, clamped to [-1, 1]', mutateGene: (rng, genome, g, _enc, geneSize, m) => gaussianGene(rng, genome, g, geneSize, m.sigma) },
+} as const satisfies Record<string, MutationOperator>;
+export type MutationKind = keyof typeof MUTATIONS;
+
 /**
  * Mutates `genome` in place: each gene mutates with probability `rate`. Returns how many genes
  * mutated (useful for tests and diagnostics).
@@ -27,15 +42,12 @@ export function gaussianGene(rng: Rng, genome: Float32Array, gene: number, geneS
 export function mutate(genome: Float32Array, m: GaConfig['mutation'], enc: Encoding, geneSize: number, rng: Rng): number {
   const genes = genome.length / geneSize;
   if (!Number.isInteger(genes)) throw new RangeError(`genome of ${genome.length} floats is not a whole number of ${geneSize}-float genes`);
+  const op = MUTATIONS[m.kind];
   let count = 0;
   for (let g = 0; g < genes; g++) {
     if (!rng.chance(m.rate)) continue;
     count++;
-    switch (m.kind) {
-      case 'whole-gene': enc.randomGene(rng, genome, g); break;
-      case 'partial-gene': enc.randomPart(rng, genome, g, rng.int(PART_COUNT)); break;
-      case 'gaussian': gaussianGene(rng, genome, g, geneSize, m.sigma); break;
-    }
+    op.mutateGene(rng, genome, g, enc, geneSize, m);
   }
   return count;
 }

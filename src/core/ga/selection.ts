@@ -111,10 +111,21 @@ export function rankSelector(fitness: ArrayLike<number>): Selector {
   return (rng) => searchWheel(cum, rng.float());
 }
 
+/** A selection scheme: built once per generation from the fitness values, then drawn from. */
+export interface SelectionOperator {
+  /** One line for help texts (CLI --help, the page's hover help). */
+  readonly description: string;
+  make(fitness: ArrayLike<number>, sel: GaConfig['selection']): Selector;
+}
+
+/** Every selection scheme by its config name (`ga.selection.kind`): the schema, CLI and page list these. */
+export const SELECTIONS = {
+  roulette: { description: 'chance proportional to fitness (thesis 3.1.5)', make: (f) => rouletteSelector(f) },
+  tournament: { description: 'the fittest of tournamentSize uniform picks', make: (f, sel) => tournamentSelector(f, sel.tournamentSize) },
+  rank: { description: 'chance proportional to rank (scale-free)', make: (f) => rankSelector(f) },
+} as const satisfies Record<string, SelectionOperator>;
+export type SelectionKind = keyof typeof SELECTIONS;
+
 export function makeSelector(sel: GaConfig['selection'], fitness: ArrayLike<number>): Selector {
-  switch (sel.kind) {
-    case 'roulette': return rouletteSelector(fitness);
-    case 'tournament': return tournamentSelector(fitness, sel.tournamentSize);
-    case 'rank': return rankSelector(fitness);
-  }
+  return SELECTIONS[sel.kind].make(fitness, sel);
 }
