@@ -56,6 +56,7 @@ export const FLAGS: readonly FlagSpec[] = [
   { name: 'seed', kind: 'number', arg: 'n', help: 'GA seed (integer >= 0)', defaultText: 'random, recorded in the run file', modes: RUN },
   { name: 'config', kind: 'string', arg: 'file.json', help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it', defaultText: 'none', modes: RUN },
   { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
+  { name: 'farm', kind: 'string', arg: 'redis-url', help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)', defaultText: 'none: local threads', modes: ['run', 'resume'] },
   { name: 'out', kind: 'string', arg: 'file', help: 'run file to write (refuses to overwrite)', defaultText: 'runs/<timestamp>-<id>.json', modes: RUN },
   { name: 'quiet', kind: 'boolean', help: 'one plain progress line per generation, even on a terminal', defaultText: 'off', modes: ['run', 'resume'] },
   { name: 'resume', kind: 'string', arg: 'file', help: 'continue the run in file after its last generation (written in place)', defaultText: 'none', modes: ['resume'] },
@@ -121,8 +122,10 @@ export interface RunCommand {
   out: string | null;
   config: string | null;
   quiet: boolean;
+  /** Redis URL of an evaluation farm, or null for local threads. */
+  farm: string | null;
 }
-export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean }
+export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean; farm: string | null }
 export interface ReplayCommand { kind: 'replay'; file: string; generation: number; candidate: number }
 export type Command = { kind: 'help' } | { kind: 'version' } | RunCommand | ResumeCommand | ReplayCommand;
 
@@ -137,7 +140,7 @@ export function parseCommand(argv: readonly string[]): Command {
     const spec = BY_NAME.get(name)!;
     if (spec.modes.includes(mode)) continue;
     if (mode === 'run') throw new UsageError(`--${name} is only used with --${spec.modes[0]}`);
-    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers and --quiet apply)`);
+    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm and --quiet apply)`);
     throw new UsageError(`--${name} cannot be used with --replay (it takes only --generation and --candidate)`);
   }
   const workers = optionalCount(flags, 'workers', 1);
@@ -149,12 +152,14 @@ export function parseCommand(argv: readonly string[]): Command {
     return { kind: 'replay', file: flags.get('replay') as string, generation: need('generation'), candidate: need('candidate') };
   }
   const quiet = flags.get('quiet') === true;
+  const farm = (flags.get('farm') as string | undefined) ?? null;
+  if (farm !== null && workers !== null) throw new UsageError('--workers cannot be used with --farm: each machine sets its own with npm run farm-worker -- <redis-url> --workers N');
   if (mode === 'resume') {
-    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet };
+    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm };
   }
   const seed = optionalCount(flags, 'seed', 0);
   if (seed !== null && seed > 0xffffffff) throw new UsageError(`--seed: expected a whole number from 0 to 4294967295, got ${seed}`);
-  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet };
+  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm };
 }
 
 function optionalCount(flags: ParsedFlags, name: string, min: number): number | null {

@@ -6,11 +6,13 @@
  */
 import { existsSync } from 'node:fs';
 import { randomBytes } from 'node:crypto';
-import { runEvolution } from '../core/ga/driver.ts';
+import { runEvolution, type EvaluateFn } from '../core/ga/driver.ts';
 import { GenerationMismatchError, Strategy } from '../core/ga/strategy.ts';
 import { newRunFile, serializeRunFile, type RunFile } from '../core/runfile/index.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
+import { FarmUrlError } from '../farm/connection.ts';
+import { FarmError, FarmEvaluator, farmRunId } from '../farm/coordinator.ts';
 import { UsageError, type ResumeCommand, type RunCommand } from './args.ts';
 import { ProgressDisplay } from './progress.ts';
 import { newRunSettings } from './run-config.ts';
@@ -34,7 +36,7 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
     if (code === 'EEXIST') throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
     throw new UsageError(`--out ${file}: cannot write the file (${code ?? (e as Error).message})`);
   }
-  return evolve(run, file, cmd.workers, cmd.quiet, io);
+  return evolve(run, file, cmd, io);
 }
 
 export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
@@ -64,12 +66,28 @@ export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
     throw e;
   }
   io.stderr.write(`resuming ${file} after generation ${done} of ${run.config.ga.generations}\n`);
-  return evolve(run, file, cmd.workers, cmd.quiet, io);
+  return evolve(run, file, cmd, io);
 }
 
-async function evolve(run: RunFile, file: string, workers: number | null, quiet: boolean, io: Io): Promise<number> {
+/** Where the episodes run: the local pool, or a farm on Redis (same interface). */
+interface Evaluator {
+  evaluate: EvaluateFn;
+  warmUp(): Promise<unknown>;
+  cancel(): void;
+  close(): Promise<void>;
+  readonly size: number;
+  /** Farm only: machines and workers, for the progress line. */
+  describe?(): string;
+}
+
+async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers' | 'quiet' | 'farm'>, io: Io): Promise<number> {
   const { ga } = run.config;
-  const pool = createNodePool(workers ?? defaultPoolSize());
+  const { quiet } = cmd;
+  let progress: ProgressDisplay | null = null;
+  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize()) : await connectFarm(cmd.farm, run, (m) => {
+    progress?.end();
+    io.stderr.write(`${m}\n`);
+  });
   const controller = new AbortController();
   let interrupted = false;
   const onSigint = () => {
@@ -85,7 +103,6 @@ async function evolve(run: RunFile, file: string, workers: number | null, quiet:
   process.on('SIGINT', onSigint);
   const startedAt = performance.now();
   const first = run.generations.length;
-  let progress: ProgressDisplay | null = null;
   try {
     await pool.warmUp();
     progress = new ProgressDisplay(io.stderr, {
@@ -95,6 +112,7 @@ async function evolve(run: RunFile, file: string, workers: number | null, quiet:
       firstGeneration: first,
       population: ga.population,
       runBest: run.best[0]?.fitness,
+      extra: pool.describe ? () => pool.describe!() : undefined,
     });
     const display = progress;
     await runEvolution({
@@ -108,7 +126,7 @@ async function evolve(run: RunFile, file: string, workers: number | null, quiet:
       },
     });
     progress.end();
-    io.stdout.write(summary(run, file, first, pool.size, (performance.now() - startedAt) / 1000));
+    io.stdout.write(summary(run, file, first, pool.describe ? pool.describe() : `${pool.size} worker${pool.size === 1 ? '' : 's'}`, (performance.now() - startedAt) / 1000));
     return 0;
   } catch (e) {
     progress?.end();
@@ -131,7 +149,16 @@ async function evolve(run: RunFile, file: string, workers: number | null, quiet:
   }
 }
 
-function summary(run: RunFile, file: string, first: number, workers: number, seconds: number): string {
+async function connectFarm(url: string, run: RunFile, onStatus: (message: string) => void): Promise<FarmEvaluator> {
+  try {
+    return await FarmEvaluator.connect({ url, run: farmRunId(run), onStatus });
+  } catch (e) {
+    if (e instanceof FarmUrlError || e instanceof FarmError) throw new UsageError(`--farm: ${e.message}`);
+    throw e;
+  }
+}
+
+function summary(run: RunFile, file: string, first: number, workers: string, seconds: number): string {
   const gens = run.generations;
   const simulated = gens.slice(first).reduce((n, g) => n + g.evaluated, 0);
   const reused = gens.slice(first).reduce((n, g) => n + g.reused, 0);
@@ -139,7 +166,7 @@ function summary(run: RunFile, file: string, first: number, workers: number, sec
   const lines = [
     `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason ?? 'none'}), seed ${run.seed}`,
     best ? `best fitness ${best.fitness} (generation ${best.generation}, candidate ${best.candidate})` : 'no generations recorded',
-    `episodes: ${simulated} simulated, ${reused} reused; ${seconds.toFixed(1)} s, ${(simulated / Math.max(seconds, 1e-9)).toFixed(1)} episodes/s on ${workers} worker${workers === 1 ? '' : 's'}`,
+    `episodes: ${simulated} simulated, ${reused} reused; ${seconds.toFixed(1)} s, ${(simulated / Math.max(seconds, 1e-9)).toFixed(1)} episodes/s on ${workers}`,
     `file: ${file}`,
   ];
   if (best) lines.push(`replay: npm run headless -- --replay ${file} --generation ${best.generation} --candidate ${best.candidate}`);

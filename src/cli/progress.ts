@@ -22,6 +22,8 @@ export interface ProgressOptions {
   population: number;
   /** Best fitness of the generations already in the file (a resumed run), if any. */
   runBest?: number;
+  /** Appended to every line, e.g. the machines and workers of a farm. */
+  extra?: () => string;
   now?: () => number;
 }
 
@@ -101,13 +103,15 @@ export class ProgressDisplay {
     else if (this.last) parts.push(`gen ${this.last.index + 1}/${N} done`);
     if (this.last) parts.push(`best ${fmt(this.last.stats.best)} mean ${fmt(this.last.stats.mean)}`);
     parts.push(`${this.rate().toFixed(1)} eval/s`, `ETA ${this.eta()}`);
+    if (this.opts.extra) parts.push(this.opts.extra());
     return parts.join(' | ');
   }
 
   private plainLine(rec: GenerationRecord): string {
     const elapsed = duration((this.now() - this.start) / 1000);
     return `generation ${rec.index + 1}/${this.opts.generations}: best ${fmt(rec.stats.best)} mean ${fmt(rec.stats.mean)} run best ${fmt(this.runBest)}` +
-      ` | ${rec.evaluated} simulated, ${rec.reused} reused | ${this.rate().toFixed(1)} eval/s | elapsed ${elapsed} | ETA ${this.eta()}`;
+      ` | ${rec.evaluated} simulated, ${rec.reused} reused | ${this.rate().toFixed(1)} eval/s | elapsed ${elapsed} | ETA ${this.eta()}` +
+      (this.opts.extra ? ` | ${this.opts.extra()}` : '');
   }
 }
 

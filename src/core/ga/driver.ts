@@ -10,7 +10,13 @@ import type { RunFile } from '../runfile/types.ts';
 import { Strategy } from './strategy.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from './types.ts';
 
-export type EvaluateFn = (task: TaskConfig, genomes: Float32Array[], onResult?: (i: number, r: CandidateResult) => void) => Promise<CandidateResult[]>;
+/** Which generation (and island) a call evaluates: lets a remote evaluator name its jobs deterministically. */
+export interface EvaluateContext {
+  generation: number;
+  island: number;
+}
+
+export type EvaluateFn = (task: TaskConfig, genomes: Float32Array[], onResult?: (i: number, r: CandidateResult) => void, ctx?: EvaluateContext) => Promise<CandidateResult[]>;
 
 /** The part of AbortSignal the loop uses (the pure core has no DOM types). */
 export interface AbortSignalLike {
@@ -113,7 +119,7 @@ async function step(strategy: Strategy, opts: RunEvolutionOptions): Promise<void
     onProgress?.({ generation, done, total, candidate: todo[j], result: r });
   };
   const genomes = todo.map((i) => candidates[i].genome.slice());
-  const simulated = await raceAbort(Promise.resolve().then(() => evaluate(strategy.config.task, genomes, onResult)), signal);
+  const simulated = await raceAbort(Promise.resolve().then(() => evaluate(strategy.config.task, genomes, onResult, { generation, island: 0 })), signal);
   if (!Array.isArray(simulated) || simulated.length !== total) {
     throw new Error(`generation ${generation}: the evaluator returned ${Array.isArray(simulated) ? simulated.length : typeof simulated} results for ${total} genomes`);
   }

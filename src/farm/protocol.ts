@@ -1,0 +1,173 @@
+/**
+ * What the coordinator and the farm workers say to each other through Redis, and how each side
+ * checks what it receives. Both sides validate everything with zod before use: a job or a
+ * result is data from the network, never trusted and never executed.
+ *
+ * - Job ids are deterministic, `<run>-<island>-<generation>-<start>-<count>`: a resumed
+ *   coordinator asks for exactly the jobs the old one did, so finished ones are reused and
+ *   nothing is evaluated twice under two names.
+ * - A generation's genomes live in ONE binary key (float32, little-endian, back to back); a job
+ *   names only its slice. Job data stays a few hundred bytes whatever the genome size.
+ * - Results are JSON, which cannot carry NaN, ±Infinity or -0: those travel as the strings
+ *   "NaN", "Infinity", "-Infinity", "-0" and are turned back into the exact numbers.
+ */
+import { z } from 'zod';
+import { hashFloats, hashString } from '../core/hash.ts';
+import type { TaskConfig } from '../core/task.ts';
+import { formatIssues } from '../core/validate.ts';
+import type { EvalResult } from '../sim/evaluate.ts';
+
+/** Bumped whenever job data or results change shape. */
+export const PROTOCOL = 1;
+/** The BullMQ queue every farm worker listens on. */
+export const QUEUE = 'ragdoll-ga-eval';
+/** Key prefix of everything else the farm stores (genomes, worker heartbeats). */
+export const KEY_PREFIX = 'ragdoll-ga';
+
+/** Key of the binary genomes of one generation of one island of one run. */
+export function genomesKey(run: string, island: number, generation: number): string {
+  return `${KEY_PREFIX}:genomes:${run}:${island}:${generation}`;
+}
+
+export function jobId(run: string, island: number, generation: number, start: number, count: number): string {
+  return `${run}-${island}-${generation}-${start}-${count}`;
+}
+
+export const HEARTBEAT_MATCH = `${KEY_PREFIX}:worker:*`;
+export function heartbeatKey(worker: string): string {
+  return `${KEY_PREFIX}:worker:${worker}`;
+}
+
+/** JSON of `x` with object keys sorted: the same value gives the same text whatever built it. */
+export function canonicalJson(x: unknown): string {
+  return JSON.stringify(x, (_k, v) => (v && typeof v === 'object' && !Array.isArray(v) ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, v[k]])) : v));
+}
+
+/** Hash of a validated task: two builds that read a task differently (defaults, schema) differ here. */
+export function taskHash(task: TaskConfig): string {
+  return hashString(canonicalJson(task));
+}
+
+/** Genomes back to back as little-endian float32, copied by bit pattern (NaN payloads and -0 survive). */
+export function packGenomes(genomes: readonly Float32Array[], floats: number): Uint8Array {
+  const bytes = new Uint8Array(genomes.length * floats * 4);
+  const view = new DataView(bytes.buffer);
+  genomes.forEach((g, i) => {
+    if (g.length !== floats) throw new RangeError(`genome ${i} has ${g.length} floats; this task needs ${floats}`);
+    const bits = new Uint32Array(g.buffer, g.byteOffset, g.length);
+    for (let k = 0; k < floats; k++) view.setUint32((i * floats + k) * 4, bits[k], true);
+  });
+  return bytes;
+}
+
+/** The inverse of packGenomes: one Float32Array of every genome back to back. */
+export function unpackGenomes(bytes: Uint8Array): Float32Array {
+  if (bytes.length % 4 !== 0) throw new RangeError(`${bytes.length} bytes is not a whole number of float32 values`);
+  const out = new Float32Array(bytes.length / 4);
+  const bits = new Uint32Array(out.buffer);
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.length);
+  for (let i = 0; i < bits.length; i++) bits[i] = view.getUint32(i * 4, true);
+  return out;
+}
+
+/** Hash of a chunk of genomes as packed float32 (what the worker reads is checked against it). */
+export function chunkHash(packed: Float32Array): string {
+  return hashFloats(packed);
+}
+
+const id = z.string().regex(/^[0-9a-zA-Z_.]{1,64}$/, 'expected 1-64 letters, digits, "_" or "."');
+const count = z.number().int().min(0).max(1_000_000);
+const hex16 = z.string().regex(/^[0-9a-f]{16}$/, 'expected 16 hex digits');
+
+export const JobDataSchema = z.object({
+  v: z.literal(PROTOCOL),
+  run: id,
+  island: count,
+  generation: count,
+  start: count,
+  count: count.min(1),
+  /** Floats per genome (genomeLength(task)). */
+  floats: count.min(1),
+  /** Genomes in the generation's key. */
+  total: count.min(1),
+  chunkHash: hex16,
+  /** The task as the coordinator resolved it; the worker validates it with its own schema. */
+  task: z.unknown(),
+  taskHash: hex16,
+  /** "name@version" of the coordinator's app, and its engine build: results must never mix. */
+  app: z.string().max(200),
+  engine: z.string().max(200),
+}).strict().refine((d) => d.start + d.count <= d.total, { message: 'start + count exceeds total' });
+export type JobData = z.infer<typeof JobDataSchema>;
+
+const SPECIAL = ['NaN', 'Infinity', '-Infinity', '-0'] as const;
+type Special = (typeof SPECIAL)[number];
+export type WireNumber = number | Special;
+
+/** A number as JSON can carry it exactly. */
+export function toWire(x: number): WireNumber {
+  if (Number.isNaN(x)) return 'NaN';
+  if (x === Infinity) return 'Infinity';
+  if (x === -Infinity) return '-Infinity';
+  if (Object.is(x, -0)) return '-0';
+  return x;
+}
+
+export function fromWire(x: WireNumber): number {
+  switch (x) {
+    case 'NaN': return NaN;
+    case 'Infinity': return Infinity;
+    case '-Infinity': return -Infinity;
+    case '-0': return -0;
+    default: return x;
+  }
+}
+
+const wireNumber = z.union([z.number(), z.enum(SPECIAL)]).transform(fromWire);
+
+const WireResultSchema = z.object({
+  fitness: wireNumber,
+  terms: z.record(z.string().max(64), wireNumber),
+  steps: wireNumber,
+  stateHash: z.string().max(64),
+  flags: z.object({ nonFinite: z.boolean(), outOfArena: z.boolean() }).strict(),
+}).strict();
+
+export const JobResultSchema = z.object({
+  v: z.literal(PROTOCOL),
+  chunkHash: hex16,
+  /** Which farm worker computed it (host:pid), for messages. */
+  worker: z.string().max(300),
+  results: z.array(WireResultSchema),
+}).strict();
+
+export interface JobResult {
+  v: typeof PROTOCOL;
+  chunkHash: string;
+  worker: string;
+  results: EvalResult[];
+}
+
+/** A result as the worker sends it (every number exact). */
+export function encodeResult(r: EvalResult): z.input<typeof WireResultSchema> {
+  const terms: Record<string, WireNumber> = {};
+  for (const [k, v] of Object.entries(r.terms)) terms[k] = toWire(v as number);
+  return { fitness: toWire(r.fitness), terms, steps: toWire(r.steps), stateHash: r.stateHash, flags: { nonFinite: !!r.flags.nonFinite, outOfArena: !!r.flags.outOfArena } };
+}
+
+/** Validates job data; throws an Error whose message names every bad field. */
+export function parseJobData(x: unknown): JobData {
+  const r = JobDataSchema.safeParse(x);
+  if (!r.success) throw new Error(formatIssues(r.error.issues, 'job'));
+  return r.data;
+}
+
+/** Validates a job's return value against the job it answers. */
+export function parseJobResult(x: unknown, job: Pick<JobData, 'count' | 'chunkHash'>, where: string): JobResult {
+  const r = JobResultSchema.safeParse(x);
+  if (!r.success) throw new Error(`${where}: malformed result: ${formatIssues(r.error.issues, 'result')}`);
+  const v = r.data;
+  if (v.results.length !== job.count) throw new Error(`${where}: ${v.results.length} results for ${job.count} genomes (from ${v.worker})`);
+  if (v.chunkHash !== job.chunkHash) throw new Error(`${where}: result is for genomes hashing to ${v.chunkHash}, the job's hash to ${job.chunkHash} (from ${v.worker})`);
+  return v as JobResult;
+}

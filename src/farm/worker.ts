@@ -1,0 +1,142 @@
+/**
+ * A farm worker: one process per machine, hosting the project's own simulation pool and
+ * taking evaluation jobs from the farm's queue. It runs exactly the pool a local run uses, so
+ * a genome's result is the same bit for bit wherever it is simulated.
+ *
+ * Every job is validated before anything is read for it; a malformed job, or one made by
+ * another app version, engine build or task schema, fails with a message (UnrecoverableError:
+ * no retries) and the worker goes on with the next job. Simulation runs in the pool's threads,
+ * never on this process's event loop, so BullMQ's lock renewals keep running during long
+ * episodes and a live worker's job is never mistaken for a stalled one.
+ */
+import { hostname } from 'node:os';
+import { UnrecoverableError, Worker, type Job } from 'bullmq';
+import { Redis } from 'ioredis';
+import { genomeLength } from '../core/encodings.ts';
+import { parseTask } from '../core/task.ts';
+import { APP_NAME, APP_VERSION } from '../core/version.ts';
+import { createNodePool } from '../workers/node-pool.ts';
+import type { SimPool } from '../workers/pool.ts';
+import { parseRedisUrl } from './connection.ts';
+import { HEARTBEAT_EVERY_MS, HEARTBEAT_TTL_S, type Heartbeat } from './heartbeat.ts';
+import { chunkHash, encodeResult, genomesKey, heartbeatKey, jobId, parseJobData, PROTOCOL, QUEUE, taskHash, unpackGenomes } from './protocol.ts';
+
+/**
+ * Lock settings: a job whose worker died (kill -9, power loss) goes back to the queue after
+ * about lockDuration + stalledInterval, ~6 s, instead of BullMQ's default ~60 s. The lock is
+ * renewed every lockDuration / 2 on the event loop, which simulation never blocks.
+ */
+export const LOCK_DURATION_MS = 5000;
+export const STALLED_INTERVAL_MS = 1000;
+/** A job may lose its worker this often before BullMQ fails it (the coordinator then re-queues it). */
+export const MAX_STALLED = 3;
+
+export interface FarmWorkerOptions {
+  url: string;
+  /** Simulation threads (the pool size) and so concurrent jobs. */
+  workers: number;
+  log?: (line: string) => void;
+}
+
+export interface FarmWorker {
+  /** host:pid */
+  readonly id: string;
+  readonly engine: string;
+  /** Finishes running jobs (or abandons them with force), then disconnects. */
+  close(force?: boolean): Promise<void>;
+}
+
+export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWorker> {
+  const log = opts.log ?? (() => {});
+  const conn = parseRedisUrl(opts.url);
+  const app = `${APP_NAME}@${APP_VERSION}`;
+  const id = `${hostname()}:${process.pid}`;
+  const pool = createNodePool(opts.workers);
+  let redis: Redis | null = null;
+  let worker: Worker | null = null;
+  try {
+    const [engine] = await pool.warmUp();
+    redis = new Redis({ ...conn.options, lazyConnect: true });
+    redis.on('error', () => {});
+    await redis.connect().catch((e: Error) => { throw new Error(`cannot use Redis at ${conn.display}: ${e.message}`); });
+    const beat: Heartbeat = { host: hostname(), pid: process.pid, slots: opts.workers, app, engine };
+    const r = redis;
+    const sendBeat = () => r.set(heartbeatKey(id), JSON.stringify(beat), 'EX', HEARTBEAT_TTL_S).catch(() => {});
+    await sendBeat();
+    const beats = setInterval(sendBeat, HEARTBEAT_EVERY_MS);
+    const process_ = (job: Job) => processJob(job, { redis: r, pool, app, engine, id });
+    worker = new Worker(QUEUE, process_, {
+      connection: conn.bullmq,
+      concurrency: opts.workers,
+      lockDuration: LOCK_DURATION_MS,
+      stalledInterval: STALLED_INTERVAL_MS,
+      maxStalledCount: MAX_STALLED,
+      name: id,
+    });
+    worker.on('error', () => {});
+    worker.on('failed', (job, err) => log(`job ${job?.id ?? '?'} failed: ${err.message}`));
+    await worker.waitUntilReady();
+    log(`farm worker ${id}: ${opts.workers} simulation worker${opts.workers === 1 ? '' : 's'} (${engine}, ${app}) on ${conn.display}`);
+    const w = worker;
+    let closing: Promise<void> | null = null;
+    return {
+      id,
+      engine,
+      close: (force = false) => (closing ??= (async () => {
+        clearInterval(beats);
+        await w.close(force).catch(() => {});
+        await r.del(heartbeatKey(id)).catch(() => {});
+        r.disconnect();
+        await pool.close();
+      })()),
+    };
+  } catch (e) {
+    await worker?.close(true).catch(() => {});
+    redis?.disconnect();
+    await pool.close();
+    throw e;
+  }
+}
+
+interface Context {
+  redis: Redis;
+  pool: SimPool;
+  app: string;
+  engine: string;
+  id: string;
+}
+
+/** One job: validate, refuse what must not mix, read the slice of genomes, simulate, answer. */
+async function processJob(job: Job, ctx: Context) {
+  let data;
+  try {
+    data = parseJobData(job.data);
+  } catch (e) {
+    throw new UnrecoverableError(`malformed job ${job.id} (refused by ${ctx.id}; protocol ${PROTOCOL}): ${(e as Error).message.replace(/\n/g, '; ')}`);
+  }
+  if (data.app !== ctx.app || data.engine !== ctx.engine) {
+    throw new UnrecoverableError(`refused by ${ctx.id}: the job comes from ${data.app} with ${data.engine}, this worker runs ${ctx.app} with ${ctx.engine}; results of different builds must not mix (run the same version everywhere)`);
+  }
+  let task;
+  try {
+    task = parseTask(data.task, 'job.task');
+  } catch (e) {
+    throw new UnrecoverableError(`malformed job ${job.id} (refused by ${ctx.id}): ${(e as Error).message.replace(/\n/g, '; ')}`);
+  }
+  if (taskHash(task) !== data.taskHash) {
+    throw new UnrecoverableError(`refused by ${ctx.id}: this worker reads the job's task with hash ${taskHash(task)}, the coordinator with ${data.taskHash} (a different task schema or defaults)`);
+  }
+  if (genomeLength(task) !== data.floats) throw new UnrecoverableError(`malformed job ${job.id}: ${data.floats} floats per genome, the task needs ${genomeLength(task)}`);
+  if (job.id !== jobId(data.run, data.island, data.generation, data.start, data.count)) throw new UnrecoverableError(`malformed job ${job.id}: the id does not match its data`);
+
+  const bytesPer = data.floats * 4;
+  const key = genomesKey(data.run, data.island, data.generation);
+  const bytes = await ctx.redis.getrangeBuffer(key, data.start * bytesPer, (data.start + data.count) * bytesPer - 1);
+  // Missing (e.g. Redis restarted): an ordinary error, so the job is retried after the coordinator re-writes the key.
+  if (bytes.length !== data.count * bytesPer) throw new Error(`genomes key ${key} holds ${bytes.length} bytes for this job's ${data.count} genomes (${data.count * bytesPer} needed)`);
+  const packed = unpackGenomes(bytes);
+  if (chunkHash(packed) !== data.chunkHash) throw new UnrecoverableError(`malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
+  const genomes = Array.from({ length: data.count }, (_, i) => packed.subarray(i * data.floats, (i + 1) * data.floats));
+  const results = await ctx.pool.evaluate(task, genomes);
+  return { v: PROTOCOL, chunkHash: data.chunkHash, worker: ctx.id, results: results.map(encodeResult) };
+}
