@@ -58,7 +58,7 @@ async function main(argv: readonly string[]): Promise<number> {
   try {
     worker = await startFarmWorker({ ...args, log });
   } catch (e) {
-    const usage = e instanceof FarmUrlError || /^cannot use Redis/.test((e as Error).message);
+    const usage = e instanceof FarmUrlError;
     process.stderr.write(`${usage ? 'error' : 'internal error'}: ${(e as Error).message}\n`);
     return usage ? 2 : 1;
   }

@@ -4,7 +4,7 @@
  * Messages only ever show the redacted URL.
  */
 import type { ConnectionOptions } from 'bullmq';
-import type { RedisOptions } from 'ioredis';
+import { Redis, type RedisOptions } from 'ioredis';
 
 export class FarmUrlError extends Error {
   override name = 'FarmUrlError';
@@ -50,4 +50,23 @@ export function parseRedisUrl(text: string, env: Record<string, string | undefin
   };
   const auth = username || password ? `${username ?? ''}${password ? ':***' : ''}@` : '';
   return { options, bullmq: options as ConnectionOptions, display: `${url.protocol}//${auth}${url.host}${db ? `/${db}` : ''}` };
+}
+
+/**
+ * One connection attempt without retries, so a wrong address or password is reported at once
+ * (the long-lived clients retry forever: once a run is going, a lost Redis is waited for).
+ */
+export async function probe(conn: FarmConnection): Promise<void> {
+  const client = new Redis({ ...conn.options, lazyConnect: true, retryStrategy: () => null, maxRetriesPerRequest: 0, connectTimeout: 10_000 });
+  // The cause (ECONNREFUSED, WRONGPASS, a TLS error) arrives as an 'error' event; the rejection only says the connection closed.
+  let cause: Error | null = null;
+  client.on('error', (e: Error) => { cause ??= e; });
+  try {
+    await client.connect();
+    await client.ping();
+  } catch (e) {
+    throw new FarmUrlError(`cannot use Redis at ${conn.display}: ${(cause ?? (e as Error)).message}`);
+  } finally {
+    client.disconnect();
+  }
 }

@@ -22,7 +22,7 @@ import type { RunFile } from '../core/runfile/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { engineId } from '../sim/rapier.ts';
-import { parseRedisUrl, type FarmConnection } from './connection.ts';
+import { parseRedisUrl, probe, type FarmConnection } from './connection.ts';
 import { chunkHash, genomesKey, HEARTBEAT_MATCH, jobId, packGenomes, parseJobResult, PROTOCOL, QUEUE, taskHash, unpackGenomes, type JobData } from './protocol.ts';
 import { HeartbeatSchema, type Heartbeat } from './heartbeat.ts';
 
@@ -133,6 +133,7 @@ export class FarmEvaluator {
 
   /** Connects to Redis (failing with a clear message if it cannot) and starts watching the farm. */
   static async connect(opts: FarmOptions): Promise<FarmEvaluator> {
+    await probe(parseRedisUrl(opts.url));
     const farm = new FarmEvaluator(opts);
     try {
       await farm.redis.connect();

@@ -17,7 +17,7 @@ import { parseTask } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { createNodePool } from '../workers/node-pool.ts';
 import type { SimPool } from '../workers/pool.ts';
-import { parseRedisUrl } from './connection.ts';
+import { parseRedisUrl, probe } from './connection.ts';
 import { HEARTBEAT_EVERY_MS, HEARTBEAT_TTL_S, type Heartbeat } from './heartbeat.ts';
 import { chunkHash, encodeResult, genomesKey, heartbeatKey, jobId, parseJobData, PROTOCOL, QUEUE, taskHash, unpackGenomes } from './protocol.ts';
 
@@ -49,6 +49,7 @@ export interface FarmWorker {
 export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWorker> {
   const log = opts.log ?? (() => {});
   const conn = parseRedisUrl(opts.url);
+  await probe(conn);
   const app = `${APP_NAME}@${APP_VERSION}`;
   const id = `${hostname()}:${process.pid}`;
   const pool = createNodePool(opts.workers);
@@ -58,7 +59,7 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
     const [engine] = await pool.warmUp();
     redis = new Redis({ ...conn.options, lazyConnect: true });
     redis.on('error', () => {});
-    await redis.connect().catch((e: Error) => { throw new Error(`cannot use Redis at ${conn.display}: ${e.message}`); });
+    await redis.connect();
     const beat: Heartbeat = { host: hostname(), pid: process.pid, slots: opts.workers, app, engine };
     const r = redis;
     const sendBeat = () => r.set(heartbeatKey(id), JSON.stringify(beat), 'EX', HEARTBEAT_TTL_S).catch(() => {});

@@ -1,0 +1,60 @@
+/** The farm's wire format without Redis: exact numbers, validation of jobs and results, URLs. */
+import { describe, expect, it } from 'vitest';
+import { parseRedisUrl } from '../src/farm/connection.ts';
+import { encodeResult, packGenomes, parseJobData, parseJobResult, unpackGenomes } from '../src/farm/protocol.ts';
+import type { EvalResult } from '../src/sim/evaluate.ts';
+
+const result = (fitness: number, reach: number, steps: number): EvalResult => ({
+  fitness, terms: { reach } as EvalResult['terms'], steps, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: true },
+});
+
+describe('farm protocol', () => {
+  it('carries NaN, ±Infinity and -0 exactly through JSON', () => {
+    const sent = [result(NaN, -0, 60), result(Infinity, -Infinity, 0), result(0.1 + 0.2, 5e-324, -0)];
+    const wire = JSON.parse(JSON.stringify({ v: 1, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'h:1', results: sent.map(encodeResult) }));
+    const got = parseJobResult(wire, { count: 3, chunkHash: 'aaaaaaaaaaaaaaaa' }, 'job x').results;
+    for (let i = 0; i < sent.length; i++) {
+      expect(Object.is(got[i].fitness, sent[i].fitness)).toBe(true);
+      expect(Object.is(got[i].terms.reach, sent[i].terms.reach)).toBe(true);
+      expect(Object.is(got[i].steps, sent[i].steps)).toBe(true);
+      expect(got[i].flags).toEqual(sent[i].flags);
+    }
+  });
+
+  it('refuses a result for other genomes, of the wrong count, or with a bad field', () => {
+    const ok = { v: 1, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'h:1', results: [encodeResult(result(0.5, 0.5, 60))] };
+    expect(() => parseJobResult(ok, { count: 1, chunkHash: 'bbbbbbbbbbbbbbbb' }, 'job x')).toThrow(/job x: result is for genomes hashing to aaaaaaaaaaaaaaaa/);
+    expect(() => parseJobResult(ok, { count: 2, chunkHash: 'aaaaaaaaaaaaaaaa' }, 'job x')).toThrow(/1 results for 2 genomes/);
+    const bad = { ...ok, results: [{ ...ok.results[0], fitness: 'lots' }] };
+    expect(() => parseJobResult(bad, { count: 1, chunkHash: 'aaaaaaaaaaaaaaaa' }, 'job x')).toThrow(/job x: malformed result: result\.results\[0\]\.fitness/);
+  });
+
+  it('validates job data field by field', () => {
+    const job = { v: 1, run: 'abc', island: 0, generation: 2, start: 4, count: 2, floats: 10, total: 6, chunkHash: 'aaaaaaaaaaaaaaaa', task: {}, taskHash: 'bbbbbbbbbbbbbbbb', app: 'a@1', engine: 'e@1' };
+    expect(parseJobData(job).count).toBe(2);
+    expect(() => parseJobData({ ...job, count: -1 })).toThrow(/job\.count/);
+    expect(() => parseJobData({ ...job, start: 5 })).toThrow(/start \+ count exceeds total/);
+    expect(() => parseJobData({ ...job, run: '../../etc' })).toThrow(/job\.run/);
+    expect(() => parseJobData({ ...job, extra: 1 })).toThrow(/extra/);
+    expect(() => parseJobData('rm -rf /')).toThrow(/job/);
+  });
+
+  it('packs genomes by bit pattern (NaN payloads and -0 survive)', () => {
+    const g = new Float32Array([1, -0, 0.5, 0]);
+    new Uint32Array(g.buffer)[3] = 0x7fc00123;
+    const back = unpackGenomes(packGenomes([g, g], 4));
+    expect(Array.from(new Uint32Array(back.buffer))).toEqual([...new Uint32Array(g.buffer), ...new Uint32Array(g.buffer)]);
+    expect(() => packGenomes([g], 5)).toThrow(/genome 0 has 4 floats; this task needs 5/);
+  });
+
+  it('reads redis:// and rediss:// URLs, with passwords kept out of messages', () => {
+    const plain = parseRedisUrl('redis://10.0.0.5', {});
+    expect(plain.options).toMatchObject({ host: '10.0.0.5', port: 6379, db: 0, password: undefined, tls: undefined });
+    const tls = parseRedisUrl('rediss://farm:s%40cret@redis.lab:7000/2', {});
+    expect(tls.options).toMatchObject({ host: 'redis.lab', port: 7000, db: 2, username: 'farm', password: 's@cret', tls: { servername: 'redis.lab' } });
+    expect(tls.display).toBe('rediss://farm:***@redis.lab:7000/2');
+    expect(parseRedisUrl('redis://h:1', { RAGDOLL_REDIS_PASSWORD: 'pw' }).options.password).toBe('pw');
+    expect(() => parseRedisUrl('http://h:1', {})).toThrow(/not a Redis URL scheme/);
+    expect(() => parseRedisUrl('localhost:6379', {})).toThrow(/not a Redis URL scheme|not a URL/);
+  });
+});

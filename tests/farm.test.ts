@@ -1,0 +1,187 @@
+/**
+ * The evaluation farm against a real redis-server (a child process on a free port) and real
+ * farm worker processes: a farm run gives exactly a local run's generations, whatever is
+ * killed on the way (a worker mid-job, the coordinator, Redis itself), and bad jobs fail alone.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { Queue, QueueEvents } from 'bullmq';
+import { Redis } from 'ioredis';
+import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
+import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
+import { FarmEvaluator } from '../src/farm/coordinator.ts';
+import { QUEUE } from '../src/farm/protocol.ts';
+import { resolveTask } from '../src/core/task.ts';
+import { genomeLength } from '../src/core/encodings.ts';
+import { initPhysics } from '../src/sim/rapier.ts';
+import { createNodePool } from '../src/workers/node-pool.ts';
+import { cli, startCli, tempDir } from './cli-helper.ts';
+import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
+import { freePort, startRedis, type RedisServer } from './redis-helper.ts';
+
+const dir = tempDir();
+let redis: RedisServer;
+const workers: FarmWorkerProcess[] = [];
+const RUN = ['--population', '8', '--episode-seconds', '2', '--seed', '4242', '--quiet'];
+
+function load(file: string): RunFile {
+  return parseRunFile(readFileSync(file, 'utf8'), file);
+}
+
+async function worker(url = redis.url): Promise<FarmWorkerProcess> {
+  const w = await startWorkerProcess(url, 1);
+  workers.push(w);
+  return w;
+}
+
+async function localRun(name: string, generations: number): Promise<RunFile> {
+  const file = join(dir, `${name}.json`);
+  const r = await cli(...RUN, '--generations', String(generations), '--workers', '2', '--out', file);
+  expect(r.code).toBe(0);
+  return load(file);
+}
+
+beforeAll(async () => {
+  redis = await startRedis();
+});
+
+afterEach(async () => {
+  await Promise.all(workers.splice(0).map((w) => kill(w)));
+  const r = new Redis(redis.port, '127.0.0.1');
+  await r.flushall();
+  r.disconnect();
+});
+
+afterAll(async () => {
+  await redis?.stop();
+});
+
+describe('evaluation farm on a real Redis', () => {
+  it('2 worker processes give the generations of a local run; with no worker yet it says so', async () => {
+    const local = await localRun('local2', 2);
+    const file = join(dir, 'farm2.json');
+    const run = startCli([...RUN, '--generations', '2', '--farm', redis.url, '--out', file]);
+    await until(() => /no farm worker is connected/.test(run.stderrText()));
+    await Promise.all([worker(), worker()]);
+    const r = await run.done;
+    expect(r.stderr).toMatch(/farm: 1 machine, 2 workers/);
+    expect(r.code).toBe(0);
+    expect(load(file).generations).toEqual(local.generations);
+    expect(load(file).best).toEqual(local.best);
+  });
+
+  it('kill -9 of a worker mid-job: the job is retried by another worker, the run is unchanged', async () => {
+    const local = await localRun('local-kill', 2);
+    const events = new QueueEvents(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
+    await events.waitUntilReady();
+    const stalled: string[] = [];
+    events.on('stalled', ({ jobId }) => stalled.push(jobId));
+    const first = new Promise<void>((resolve) => events.once('active', () => resolve()));
+    const victim = await worker();
+    const file = join(dir, 'farm-kill.json');
+    const run = startCli([...RUN, '--generations', '2', '--farm', redis.url, '--out', file]);
+    await first;
+    await kill(victim);
+    await worker();
+    const r = await run.done;
+    await events.close();
+    expect(r.code).toBe(0);
+    expect(stalled.length).toBeGreaterThanOrEqual(1);
+    expect(load(file).generations).toEqual(local.generations);
+  });
+
+  it('kill -9 of the coordinator: --resume with --farm carries on to the same run', async () => {
+    const local = await localRun('local3', 3);
+    await Promise.all([worker(), worker()]);
+    const file = join(dir, 'farm-resume.json');
+    const run = startCli([...RUN, '--generations', '3', '--farm', redis.url, '--out', file]);
+    await until(() => /generation 1\/3/.test(run.stderrText()));
+    run.child.kill('SIGKILL');
+    await run.done;
+    expect(load(file).generations.length).toBeLessThan(3);
+    const r = await cli('--resume', file, '--farm', redis.url, '--quiet');
+    expect(r.code).toBe(0);
+    expect(load(file).generations).toEqual(local.generations);
+  });
+
+  it('a malformed job, or one from another build, fails alone; the worker goes on serving', async () => {
+    await worker();
+    const queue = new Queue(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
+    const events = new QueueEvents(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
+    await events.waitUntilReady();
+    const failed = new Map<string, string>();
+    events.on('failed', ({ jobId, failedReason }) => failed.set(jobId, failedReason));
+    await queue.add('evaluate', { v: 1, run: 'x', code: 'process.exit(1)' }, { jobId: 'bad-1' });
+    const task = resolveTask({ episodeSeconds: 1 });
+    const other = { v: 1, run: 'x', island: 0, generation: 0, start: 0, count: 1, floats: genomeLength(task), total: 1, chunkHash: '0000000000000000', task, taskHash: '0000000000000000', app: 'ragdoll-ga@0.0.0-other', engine: 'other-engine@1' };
+    await queue.add('evaluate', other, { jobId: 'x-0-0-0-1' });
+    await until(() => failed.size === 2);
+    expect(failed.get('bad-1')).toMatch(/^malformed job bad-1 .*job: Unrecognized key.*code/);
+    expect(failed.get('x-0-0-0-1')).toMatch(/^refused by .*ragdoll-ga@0\.0\.0-other with other-engine@1, this worker runs ragdoll-ga@/);
+    await events.close();
+    await queue.close();
+
+    await initPhysics();
+    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'after.bad' });
+    const pool = createNodePool(1);
+    try {
+      const genomes = [new Float32Array(genomeLength(task)).fill(0.25), new Float32Array(genomeLength(task)).fill(-0.5)];
+      const got = await farm.evaluate(task, genomes, undefined, { generation: 0, island: 0 });
+      expect(got).toEqual(await pool.evaluate(task, genomes));
+    } finally {
+      await farm.close();
+      await pool.close();
+    }
+  });
+
+  it('Redis lost mid-generation: the coordinator waits, re-adds what it has no result for, results unchanged', async () => {
+    await worker();
+    await initPhysics();
+    const task = resolveTask({ episodeSeconds: 1 });
+    const genomes = Array.from({ length: 8 }, (_, i) => new Float32Array(genomeLength(task)).fill((i - 4) / 8));
+    const pool = createNodePool(1);
+    const expected = await pool.evaluate(task, genomes);
+    await pool.close();
+    const said: string[] = [];
+    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'lost', onStatus: (m) => said.push(m) });
+    let restarted: Promise<void> | null = null;
+    try {
+      const got = await farm.evaluate(task, genomes, () => {
+        // At the first result, Redis dies with everything in it (no persistence) and comes back.
+        restarted ??= redis.stop().then(async () => { redis = await startRedis({ port: redis.port }); });
+      }, { generation: 0, island: 0 });
+      expect(got).toEqual(expected);
+      expect(said.join('\n')).toMatch(/lost: waiting for it[\s\S]*is back: checking unfinished jobs/);
+    } finally {
+      await restarted;
+      await farm.close();
+    }
+  });
+
+  it('an unreachable Redis or --workers on the coordinator: exit 2 naming the flag', async () => {
+    const port = await freePort();
+    const a = await cli(...RUN, '--farm', `redis://127.0.0.1:${port}`, '--out', join(dir, 'never.json'));
+    expect(a.stderr).toMatch(new RegExp(`error: --farm: cannot use Redis at redis://127\\.0\\.0\\.1:${port}: .*ECONNREFUSED`));
+    expect(a.code).toBe(2);
+    const b = await cli(...RUN, '--farm', redis.url, '--workers', '2');
+    expect(b.stderr).toMatch(/error: --workers cannot be used with --farm/);
+    expect(b.code).toBe(2);
+  });
+
+  it('a password-protected Redis: the right password works, a wrong one is refused by name', async () => {
+    const secure = await startRedis({ args: ['--requirepass', 's3cret'] });
+    try {
+      await expect(FarmEvaluator.connect({ url: `redis://:wrong@127.0.0.1:${secure.port}`, run: 'pw' })).rejects.toThrow(/cannot use Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+: .*(WRONGPASS|invalid)/);
+      await initPhysics();
+      const farm = await FarmEvaluator.connect({ url: `redis://:s3cret@127.0.0.1:${secure.port}`, run: 'pw' });
+      await farm.close();
+    } finally {
+      await secure.stop();
+    }
+  });
+});
+
+/** Polls a condition (no time limit of its own: the test timeout bounds it). */
+async function until(cond: () => boolean): Promise<void> {
+  while (!cond()) await new Promise((r) => setTimeout(r, 50));
+}
