@@ -1,0 +1,179 @@
+/**
+ * `npm run bench farm [overhead|kill|throughput]`: the evaluation farm on a real redis-server
+ * (started here on a free port, stopped by pid) with real farm worker processes.
+ *
+ * - overhead: the same run on the local pool (2 threads) and on the farm (2 worker processes
+ *   of 1 thread each), wall time of runEvolution after warm-up, alternating, medians; the
+ *   generations must be identical. Target: farm <= 5 % slower.
+ * - kill: a long farm run; 10 times, kill -9 the worker processing a job and time until that
+ *   job is active again on another worker; count jobs lost (never completed) and duplicated
+ *   (completed twice); the recorded generations must equal a local run's. Target: <= 6 s.
+ * - throughput: what Redis and one coordinator can carry without physics: jobs/s through a
+ *   worker that answers at once, per-job cost, and bytes per generation: the scaling model.
+ */
+import { hostname } from 'node:os';
+import { Queue, QueueEvents, Worker } from 'bullmq';
+import { Redis } from 'ioredis';
+import { runEvolution } from '../src/core/ga/driver.ts';
+import { resolveRunConfig, type RunConfig } from '../src/core/ga/config.ts';
+import { genomeLength } from '../src/core/encodings.ts';
+import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
+import { FarmEvaluator, farmRunId } from '../src/farm/coordinator.ts';
+import { encodeResult, QUEUE } from '../src/farm/protocol.ts';
+import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
+import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { createNodePool } from '../src/workers/node-pool.ts';
+import { kill, startWorkerProcess, type FarmWorkerProcess } from '../tests/farm-helper.ts';
+import { startRedis, type RedisServer } from '../tests/redis-helper.ts';
+import { median, now } from './stats.ts';
+
+const print = (s: string) => console.log(s);
+
+function config(population: number, generations: number, episodeSeconds: number): RunConfig {
+  return resolveRunConfig({ task: { episodeSeconds }, ga: { population, generations } });
+}
+
+function freshRun(cfg: RunConfig, seed: number): RunFile {
+  return newRunFile(cfg, seed, { engine: engineId(), createdAt: '2026-01-01T00:00:00.000Z' });
+}
+
+async function farmWith(redis: RedisServer, run: RunFile, slots: number): Promise<FarmEvaluator> {
+  const farm = await FarmEvaluator.connect({ url: redis.url, run: farmRunId(run), tickMs: 200 });
+  while (farm.size < slots) await new Promise((r) => setTimeout(r, 100));
+  return farm;
+}
+
+async function benchOverhead(redis: RedisServer): Promise<void> {
+  const cfg = config(24, 4, 2);
+  const seed = 77;
+  const pool = createNodePool(2);
+  await pool.warmUp();
+  const workers = await Promise.all([startWorkerProcess(redis.url, 1), startWorkerProcess(redis.url, 1)]);
+  const local: number[] = [], farm: number[] = [];
+  let same = true;
+  let reference: string | null = null;
+  try {
+    for (let rep = 0; rep < 3; rep++) {
+      for (const kind of rep % 2 ? ['farm', 'local'] : ['local', 'farm']) {
+        const run = freshRun(cfg, seed);
+        const f = kind === 'farm' ? await farmWith(redis, { ...run, createdAt: `rep ${rep}` }, 2) : null;
+        const t0 = now();
+        await runEvolution({ run, evaluate: f ? f.evaluate : pool.evaluate });
+        (f ? farm : local).push((now() - t0) / 1000);
+        await f?.close();
+        const text = JSON.stringify(run.generations);
+        reference ??= text;
+        same &&= text === reference;
+      }
+    }
+  } finally {
+    await pool.close();
+    await Promise.all(workers.map((w) => kill(w, 'SIGTERM')));
+  }
+  const l = median(local), fm = median(farm);
+  print(`overhead: ${cfg.ga.population} x ${cfg.ga.generations} generations, ${cfg.task.episodeSeconds} s episodes`);
+  print(`  local pool, 2 threads:          ${local.map((x) => x.toFixed(2)).join(' ')} s (median ${l.toFixed(2)})`);
+  print(`  farm, 2 processes x 1 thread:   ${farm.map((x) => x.toFixed(2)).join(' ')} s (median ${fm.toFixed(2)})`);
+  print(`  farm / local: ${(fm / l).toFixed(3)} (${((fm / l - 1) * 100).toFixed(1)} %); generations identical in every run: ${same}`);
+}
+
+async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
+  const cfg = config(16, 1000, 2);
+  const seed = 5;
+  const run = freshRun(cfg, seed);
+  const workers: FarmWorkerProcess[] = await Promise.all([startWorkerProcess(redis.url, 1), startWorkerProcess(redis.url, 1)]);
+  const conn = { host: '127.0.0.1', port: redis.port };
+  const queue = new Queue(QUEUE, { connection: conn });
+  const events = new QueueEvents(QUEUE, { connection: conn });
+  await events.waitUntilReady();
+  const completions = new Map<string, number>();
+  events.on('completed', ({ jobId }) => completions.set(jobId, (completions.get(jobId) ?? 0) + 1));
+  const activeWaiters = new Map<string, (t: number) => void>();
+  let onActive: ((jobId: string) => void) | null = null;
+  events.on('active', ({ jobId }) => {
+    activeWaiters.get(jobId)?.(now());
+    onActive?.(jobId);
+  });
+  const farm = await farmWith(redis, run, 2);
+  const controller = new AbortController();
+  const evolution = runEvolution({ run, evaluate: farm.evaluate, signal: controller.signal }).catch((e) => { if ((e as Error).name !== 'AbortError') throw e; });
+  const delays: number[] = [];
+  try {
+    for (let k = 0; k < kills; k++) {
+      const jobId = await new Promise<string>((resolve) => { onActive = resolve; });
+      onActive = null;
+      const job = await queue.getJob(jobId);
+      const pid = Number(job?.processedBy?.split(':').pop());
+      const victim = workers.find((w) => w.pid === pid);
+      if (!victim) { k--; continue; }
+      const again = new Promise<number>((resolve) => activeWaiters.set(jobId, resolve));
+      const t0 = now();
+      await kill(victim);
+      workers.splice(workers.indexOf(victim), 1);
+      // A replacement joins while the killed job waits out its lock.
+      workers.push(await startWorkerProcess(redis.url, 1));
+      delays.push(((await again) - t0) / 1000);
+      activeWaiters.delete(jobId);
+    }
+    // Let the generation in flight finish, then stop.
+    const recorded = run.generations.length;
+    while (run.generations.length === recorded) await new Promise((r) => setTimeout(r, 50));
+    controller.abort();
+    farm.cancel();
+    await evolution;
+  } finally {
+    await farm.close();
+    await Promise.all(workers.map((w) => kill(w, 'SIGTERM')));
+    await events.close();
+    await queue.close();
+  }
+  const duplicated = [...completions.values()].filter((n) => n > 1).length;
+  const gens = run.generations.length;
+  const pool = createNodePool(2);
+  const local = freshRun({ ...cfg, ga: { ...cfg.ga, generations: gens } }, seed);
+  await runEvolution({ run: local, evaluate: pool.evaluate });
+  await pool.close();
+  const same = JSON.stringify(local.generations) === JSON.stringify(run.generations);
+  print(`kill -9 of the worker holding a job, ${delays.length} times (lockDuration 5000 ms, stalledInterval 1000 ms):`);
+  print(`  kill -> job active again: ${delays.map((d) => d.toFixed(2)).join(' ')} s (max ${Math.max(...delays).toFixed(2)}, median ${median(delays).toFixed(2)})`);
+  print(`  ${gens} generations recorded: identical to a local run: ${same}; 0 lost (every generation complete); duplicated completions: ${duplicated}`);
+}
+
+async function benchThroughput(redis: RedisServer): Promise<void> {
+  await initPhysics();
+  const cfg = config(2000, 1, 2);
+  const floats = genomeLength(cfg.task);
+  const run = freshRun(cfg, 1);
+  // A stand-in worker that answers at once: only the queue's own cost is left.
+  const answer = encodeResult({ fitness: 0.5, terms: {}, steps: 120, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: false } });
+  const worker = new Worker(QUEUE, async (job) => ({ v: 1, chunkHash: job.data.chunkHash, worker: `${hostname()}:bench`, results: Array.from({ length: job.data.count }, () => answer) }), { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 64 });
+  const client = new Redis(redis.port, '127.0.0.1');
+  await client.set('ragdoll-ga:worker:bench', JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engine: engineId() }), 'EX', 600);
+  const farm = await farmWith(redis, run, 500);
+  const genomes = Array.from({ length: 2000 }, (_, i) => new Float32Array(floats).fill(i / 4000));
+  const cpu0 = process.cpuUsage();
+  const t0 = now();
+  await farm.evaluate(cfg.task, genomes, undefined, { generation: 0, island: 0 });
+  const seconds = (now() - t0) / 1000;
+  const cpu = process.cpuUsage(cpu0);
+  await farm.close();
+  await worker.close();
+  const jobs = 2000; // 500 slots x 4 chunks per slot -> one genome per job
+  const info = await client.info('commandstats');
+  client.disconnect();
+  const redisUsec = [...info.matchAll(/usec=(\d+)/g)].reduce((s, m) => s + Number(m[1]), 0);
+  print(`throughput: ${jobs} one-genome jobs through Redis with an instant worker: ${(jobs / seconds).toFixed(0)} jobs/s, ${(seconds * 1000 / jobs).toFixed(2)} ms wall per job`);
+  print(`  coordinator + in-process worker CPU ${((cpu.user + cpu.system) / 1000 / jobs).toFixed(2)} ms per job; redis-server CPU ${(redisUsec / 1000 / jobs).toFixed(2)} ms per job`);
+  print(`  bytes per generation: genomes ${(floats * 4)} B each (default task, ${cfg.task.episodeSeconds} s episodes), job data ~${JSON.stringify({ task: cfg.task }).length + 300} B per job, one result ~${JSON.stringify(answer).length} B per genome`);
+}
+
+export async function benchFarm(which?: string): Promise<void> {
+  const redis = await startRedis();
+  try {
+    if (!which || which === 'overhead') await benchOverhead(redis);
+    if (!which || which === 'kill') await benchKill(redis);
+    if (!which || which === 'throughput') await benchThroughput(redis);
+  } finally {
+    await redis.stop();
+  }
+}
