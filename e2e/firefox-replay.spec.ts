@@ -53,10 +53,12 @@ async function firefoxReplay(baseURL: string, fileName: string, text: string): P
   }
 }
 
-test('Firefox, Chromium and Node replay the same candidate to the same bits', async ({ page, baseURL }) => {
+// Each strategy: the browsers rebuild generation G from the log with their own JS engine, so a
+// GA operator or a CMA-ES update that rounded differently would fail the genome-hash check there.
+for (const strategy of ['ga', 'cma-es']) test(`${strategy}: Firefox, Chromium and Node replay the same candidate to the same bits`, async ({ page, baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const { file, text, run } = headlessRun(tempDir('firefox'), 'engines');
+  const { file, text, run } = headlessRun(tempDir(`firefox-${strategy}`), 'engines', ['--strategy', strategy]);
   const recorded = (run.generations[G].fitness[C] as number).toPrecision(17);
 
   // Node: the CLI re-simulates from the file.
@@ -74,6 +76,7 @@ test('Firefox, Chromium and Node replay the same candidate to the same bits', as
 
   // Firefox.
   const firefox = await firefoxReplay(baseURL!, 'engines.json', text);
+  expect(run.config.ga.strategy).toBe(strategy);
   test.info().annotations.push({ type: 'firefox', description: `${firefox.version}: ${firefox.badge} (${firefox.replayed})` });
 
   expect(node.fitness).toBe(recorded);

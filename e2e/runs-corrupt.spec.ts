@@ -13,7 +13,8 @@ test('a corrupt file is refused and the stored runs are intact', async ({ page }
   const truncated = join(dir, 'truncated.json');
   writeFileSync(truncated, good.text.slice(0, Math.floor(good.text.length * 0.6)));
   const future = join(dir, 'future.json');
-  writeFileSync(future, good.text.replace('"version":1', '"version":2'));
+  const newer = JSON.parse(good.text).version + 1;
+  writeFileSync(future, good.text.replace(`"version":${newer - 1}`, `"version":${newer}`));
   const lying = join(dir, 'lying.json');
   const bad = JSON.parse(good.text);
   bad.generations[2].fitness[0] = 'high';
@@ -34,7 +35,7 @@ test('a corrupt file is refused and the stored runs are intact', async ({ page }
 
   await input.setInputFiles(future);
   await expect(message).toContainText('future.json');
-  await expect(message).toContainText('version 2 is newer');
+  await expect(message).toContainText(`version ${newer} is newer`);
 
   await input.setInputFiles(lying);
   await expect(message).toContainText('generations[2].fitness[0]');

@@ -72,6 +72,21 @@ describe('controls form model', () => {
     expect(validateForm({ ...v2, workers: '1' }).config).toEqual(custom);
   });
 
+  it('the strategy picker: CMA-ES hides the GA-only settings, validates its sigma, and a CMA-ES config round-trips', () => {
+    expect(FIELD_BY_ID.strategy.options!.map((o) => o.value)).toEqual(['ga', 'cma-es']);
+    expect(defaultValues(2).strategy).toBe('ga');
+    const v = { ...defaultValues(2), strategy: 'cma-es', cmaSigma: '0.4', elitism: 'junk', mutationRate: '' };
+    for (const id of ['elitism', 'selection', 'tournamentSize', 'crossover', 'crossoverRate', 'mutation', 'mutationRate', 'sigma']) expect(FIELD_BY_ID[id].when!(v)).toBe(false);
+    expect(FIELD_BY_ID.cmaSigma.when!(v)).toBe(true);
+    expect(FIELD_BY_ID.cmaSigma.when!(defaultValues(2))).toBe(false);
+    const r = validateForm(v);
+    expect(r.errors).toEqual({});
+    expect(r.config!.ga.strategy).toBe('cma-es');
+    expect(r.config!.ga.cmaes.sigma).toBe(0.4);
+    expect(validateForm(configToValues(r.config!, 1)).config).toEqual(r.config);
+    expect(validateForm({ ...v, cmaSigma: '0' }).errors.cmaSigma).toMatch(/Too small/);
+  });
+
   it('routes every error line by the longest matching field path; unknown paths go to the general slot', () => {
     expect(routeErrors('ga.selection.tournamentSize: too big\nga.selection.kind: bad\nwhatever: x')).toEqual([
       ['tournamentSize', 'too big'], ['selection', 'bad'], ['', 'whatever: x'],

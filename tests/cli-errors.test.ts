@@ -7,6 +7,7 @@ import { dirname, join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { defaultGaConfig } from '../src/core/ga/config.ts';
 import { defaultTask } from '../src/core/task.ts';
+import { RUN_VERSION } from '../src/core/runfile/index.ts';
 import { cli, tempDir, TINY } from './cli-helper.ts';
 
 const dir = tempDir();
@@ -102,10 +103,10 @@ describe('headless CLI errors', () => {
 
     it(`${name}: a file from a newer format version is refused clearly`, async () => {
       const run = JSON.parse(goodText);
-      run.version = 2;
+      run.version = RUN_VERSION + 1;
       const r = await onFile(`newer${name}.json`, JSON.stringify(run), args);
       expect(r.code).toBe(2);
-      expect(r.stderr).toMatch(/version 2 is newer/);
+      expect(r.stderr).toContain(`version ${RUN_VERSION + 1} is newer`);
     });
 
     it(`${name}: a missing file exits 2 naming it`, async () => {

@@ -112,4 +112,18 @@ describe('headless CLI', () => {
     expect(readFileSync(whole).equals(before)).toBe(true);
     expect(readdirSync(dirname(whole)).filter((f) => f.endsWith('.tmp'))).toEqual([]);
   });
+
+  it('--strategy cma-es: a run split by --resume equals the whole run, and --replay matches bit for bit', async () => {
+    const cmaWhole = join(dir, 'cma-whole.json'), cmaSplit = join(dir, 'cma-split.json');
+    expect((await cli(...TINY, '--strategy', 'cma-es', '--generations', '2', '--workers', '2', '--out', cmaWhole)).code).toBe(0);
+    expect((await cli(...TINY, '--strategy', 'cma-es', '--generations', '1', '--workers', '1', '--out', cmaSplit)).code).toBe(0);
+    expect((await cli('--resume', cmaSplit, '--generations', '2', '--workers', '1')).code).toBe(0);
+    const a = load(cmaWhole), b = load(cmaSplit);
+    expect(a.config.ga.strategy).toBe('cma-es');
+    expect(a.generations.map((g) => g.reused)).toEqual([0, 0]);
+    expect(log(b)).toEqual(log(a));
+    const r = await cli('--replay', cmaWhole, '--generation', '1', '--candidate', '2');
+    expect(r.stdout).toMatch(/match: bit-for-bit/);
+    expect(r.code).toBe(0);
+  });
 });

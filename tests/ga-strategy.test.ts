@@ -1,7 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { resolveRunConfig, type RunConfig } from '../src/core/ga/config.ts';
 import { hashGenomes } from '../src/core/ga/breed.ts';
-import { GenerationMismatchError, Strategy } from '../src/core/ga/strategy.ts';
+import { Strategy } from '../src/core/ga/strategy.ts';
+import { GenerationMismatchError } from '../src/core/search.ts';
 import type { CandidateResult, GenerationRecord } from '../src/core/ga/types.ts';
 import { genomeLength } from '../src/core/encodings.ts';
 import { fakeResult } from './fixtures/ga-fake.ts';

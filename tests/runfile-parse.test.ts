@@ -1,5 +1,5 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { resolveRunConfig } from '../src/core/ga/config.ts';
+import { defaultCmaEsConfig, resolveRunConfig } from '../src/core/ga/config.ts';
 import { runEvolution } from '../src/core/ga/driver.ts';
 import { newRunFile, parseRunFile, rebuildGeneration, rebuildGenome, RunFileError, serializeRunFile, validateRunFile, RUN_FORMAT, RUN_VERSION, type RunFile } from '../src/core/runfile/runfile.ts';
 import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
@@ -81,9 +81,23 @@ describe('run file v1: reading bad files', () => {
   });
 
   it('a newer version is refused clearly', () => {
-    expect(parseBroken({ ...copy(), version: 2 }, 'new.json')).toBe('new.json: run file version 2 is newer than this app supports (1); update ragdoll-ga');
-    expect(parseBroken({ ...copy(), version: '1' })).toBe('version: expected 1, got "1"');
-    expect(parseBroken({ ...copy(), version: 0 })).toBe('version: expected 1, got 0');
+    const next = RUN_VERSION + 1;
+    expect(parseBroken({ ...copy(), version: next }, 'new.json')).toBe(`new.json: run file version ${next} is newer than this app supports (${RUN_VERSION}); update ragdoll-ga`);
+    expect(parseBroken({ ...copy(), version: '1' })).toBe(`version: expected a whole number from 1 to ${RUN_VERSION}, got "1"`);
+    expect(parseBroken({ ...copy(), version: 0 })).toBe(`version: expected a whole number from 1 to ${RUN_VERSION}, got 0`);
+  });
+
+  it('a version 1 file (from before ga.strategy) reads as a GA run, upgraded, and rebuilds', () => {
+    const old = copy();
+    old.version = 1;
+    delete old.config.ga.strategy;
+    delete old.config.ga.cmaes;
+    const r = parseRunFile(JSON.stringify(old), 'v1.json');
+    expect(r.version).toBe(RUN_VERSION);
+    expect(r.config.ga.strategy).toBe('ga');
+    expect(r.config.ga.cmaes).toEqual(defaultCmaEsConfig());
+    expect(r.config).toEqual(run.config);
+    for (const g of [0, 4]) expect(rebuildGeneration(r, g)).toEqual(rebuildGeneration(run, g));
   });
 
   it('missing and ill-typed fields name their path', () => {

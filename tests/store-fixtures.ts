@@ -1,7 +1,8 @@
 // Hand-made run files for the store tests: the store treats records as opaque data, so these
 // need the run file's shape, not a real GA run (the replay tests use a real one).
 import { defaultTask } from '../src/core/task.ts';
-import type { BestGenome, GenerationRecord, RunFile } from '../src/core/runfile/index.ts';
+import { defaultCmaEsConfig } from '../src/core/ga/config.ts';
+import { RUN_VERSION, type BestGenome, type GenerationRecord, type RunFile } from '../src/core/runfile/index.ts';
 
 export function sampleGeneration(index: number, salt = 0): GenerationRecord {
   const fitness = [0.1, 0.25, 0.5, 0.125].map((f) => f + index / 100 + salt / 1000);
@@ -26,13 +27,14 @@ export function sampleRun(o: { seed: number; generations: number; createdAt?: st
   const generations = Array.from({ length: o.generations }, (_, i) => sampleGeneration(i));
   return {
     format: 'ragdoll-ga-run',
-    version: 1,
+    version: RUN_VERSION,
     app: { name: 'ragdoll-ga', version: '0.1.0' },
     engine: '@dimforge/rapier3d-deterministic-compat@0.21.0',
     createdAt: o.createdAt ?? '2025-06-01T12:00:00.000Z',
     config: {
       task: defaultTask(),
       ga: {
+        strategy: 'ga', cmaes: defaultCmaEsConfig(),
         population: 4, generations: 10, elitism: 1,
         selection: { kind: 'tournament', tournamentSize: 2 },
         crossover: { kind: 'one-point', rate: 0.9 },

@@ -3,7 +3,7 @@ import 'fake-indexeddb/auto';
 import { afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { openRunStore, type RunStore } from '../src/app/store/run-store.ts';
 import { fetchRunText, importRunText, ImportError, nameFromSource, readRunFile } from '../src/app/runs/import-run.ts';
-import { serializeRunFile, type RunFile } from '../src/core/runfile/index.ts';
+import { RUN_VERSION, serializeRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { exportFileName } from '../src/app/runs/export-run.ts';
 import { smallRun } from './replay-small-run.ts';
 
@@ -53,7 +53,7 @@ describe('run import', () => {
 
   it('refuses a file from a newer version, naming the version', async () => {
     const { store } = await storeWithOneRun();
-    await refused(store, text.replace('"version":1', '"version":7'), 'future.json', /version 7 is newer/);
+    await refused(store, text.replace(`"version":${RUN_VERSION}`, '"version":7'), 'future.json', /version 7 is newer/);
   });
 
   it('refuses a file whose log does not add up, naming the field', async () => {

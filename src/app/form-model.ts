@@ -7,7 +7,8 @@
  * names each bad field by path ("ga.population: ..."), and each path is routed to the input
  * that produced it, so the message appears next to that input.
  */
-import { resolveRunConfig, type RunConfig } from '../core/ga/config.ts';
+import { parseRunConfig, resolveRunConfig, STRATEGY_NAMES, type RunConfig } from '../core/ga/config.ts';
+import { STRATEGIES } from '../core/strategies.ts';
 import { ENCODING_NAMES, ENCODINGS } from '../core/encodings.ts';
 import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../core/fitness.ts';
 import type { TaskConfig, TermConfig } from '../core/task.ts';
@@ -35,6 +36,9 @@ export type FormValues = Record<string, string>;
 
 export const CUSTOM = 'custom';
 const isCustom = (v: FormValues) => v.preset === CUSTOM;
+/** The GA's own settings are hidden (and not sent) when CMA-ES is chosen. */
+const isGa = (v: FormValues) => v.strategy !== 'cma-es';
+const isCma = (v: FormValues) => v.strategy === 'cma-es';
 
 /** A preset's task, as the CLI and run files resolve it. */
 const presetTask = (p: string): TaskConfig => resolveRunConfig({ task: { preset: p } }).task;
@@ -104,33 +108,42 @@ export const FIELDS: readonly FieldSpec[] = [
     help: 'How a genome drives the body ("as the task" keeps the preset\'s own encoding settings): ' + ENCODING_NAMES.map((n) => `${n}: ${ENCODINGS[n].description}`).join('; '),
     options: [{ value: PRESET_ENCODING, label: 'as the task' }, ...ENCODING_NAMES.map((n) => ({ value: n, label: n }))],
   },
+  {
+    id: 'strategy', label: 'Strategy', kind: 'select', path: 'ga.strategy', group: 'ga',
+    help: 'How new candidates are made: ' + STRATEGY_NAMES.map((n) => `${n}: ${STRATEGIES[n].description}`).join('; ') + '.',
+    options: STRATEGY_NAMES.map((n) => ({ value: n, label: n, title: STRATEGIES[n].description })),
+  },
+  {
+    id: 'cmaSigma', label: 'CMA-ES sigma', kind: 'number', path: 'ga.cmaes.sigma', group: 'ga', step: 0.05, min: 0,
+    help: 'CMA-ES: initial step size, the standard deviation of the first generation\'s genes around 0 (genes live in [-1, 1]); it adapts from there.', when: isCma,
+  },
   { id: 'population', label: 'Population', kind: 'int', path: 'ga.population', group: 'ga', min: 2, help: 'Candidates per generation (at least 2). Each one is a full physics episode.' },
   { id: 'generations', label: 'Generations', kind: 'int', path: 'ga.generations', group: 'ga', min: 1, help: 'Generations to run before stopping (at least 1).' },
-  { id: 'elitism', label: 'Elitism', kind: 'int', path: 'ga.elitism', group: 'ga', min: 0, help: 'Best candidates copied unchanged into the next generation (outlined green); must be below the population.' },
+  { id: 'elitism', label: 'Elitism', kind: 'int', path: 'ga.elitism', group: 'ga', min: 0, help: 'Best candidates copied unchanged into the next generation (outlined green); must be below the population.', when: isGa },
   {
     id: 'selection', label: 'Selection', kind: 'select', path: 'ga.selection.kind', group: 'ga',
     help: 'How parents are picked: roulette (chance proportional to fitness), tournament (best of k random), rank (chance by rank).',
-    options: [{ value: 'tournament', label: 'tournament' }, { value: 'roulette', label: 'roulette' }, { value: 'rank', label: 'rank' }],
+    options: [{ value: 'tournament', label: 'tournament' }, { value: 'roulette', label: 'roulette' }, { value: 'rank', label: 'rank' }], when: isGa,
   },
   {
     id: 'tournamentSize', label: 'Tournament size', kind: 'int', path: 'ga.selection.tournamentSize', group: 'ga', min: 1,
-    help: 'Candidates drawn per tournament; the fittest of them becomes a parent. Larger = greedier.', when: (v) => v.selection === 'tournament',
+    help: 'Candidates drawn per tournament; the fittest of them becomes a parent. Larger = greedier.', when: (v) => isGa(v) && v.selection === 'tournament',
   },
   {
     id: 'crossover', label: 'Crossover', kind: 'select', path: 'ga.crossover.kind', group: 'ga',
     help: 'How two parents combine: variable (thesis: random cut per gene), one-point, two-point, uniform (per gene).',
-    options: [{ value: 'variable', label: 'variable' }, { value: 'one-point', label: 'one-point' }, { value: 'two-point', label: 'two-point' }, { value: 'uniform', label: 'uniform' }],
+    options: [{ value: 'variable', label: 'variable' }, { value: 'one-point', label: 'one-point' }, { value: 'two-point', label: 'two-point' }, { value: 'uniform', label: 'uniform' }], when: isGa,
   },
-  { id: 'crossoverRate', label: 'Crossover rate', kind: 'number', path: 'ga.crossover.rate', group: 'ga', step: 0.05, min: 0, help: 'Probability (0..1) that a pair of parents is crossed; otherwise the children are copies.' },
+  { id: 'crossoverRate', label: 'Crossover rate', kind: 'number', path: 'ga.crossover.rate', group: 'ga', step: 0.05, min: 0, help: 'Probability (0..1) that a pair of parents is crossed; otherwise the children are copies.', when: isGa },
   {
     id: 'mutation', label: 'Mutation', kind: 'select', path: 'ga.mutation.kind', group: 'ga',
     help: 'whole-gene: re-draw a whole gene; partial-gene: re-draw one body part of a gene (thesis); gaussian: add noise of width sigma.',
-    options: [{ value: 'whole-gene', label: 'whole-gene' }, { value: 'partial-gene', label: 'partial-gene' }, { value: 'gaussian', label: 'gaussian' }],
+    options: [{ value: 'whole-gene', label: 'whole-gene' }, { value: 'partial-gene', label: 'partial-gene' }, { value: 'gaussian', label: 'gaussian' }], when: isGa,
   },
-  { id: 'mutationRate', label: 'Mutation rate', kind: 'number', path: 'ga.mutation.rate', group: 'ga', step: 0.01, min: 0, help: 'Probability (0..1) per gene of being mutated.' },
+  { id: 'mutationRate', label: 'Mutation rate', kind: 'number', path: 'ga.mutation.rate', group: 'ga', step: 0.01, min: 0, help: 'Probability (0..1) per gene of being mutated.', when: isGa },
   {
     id: 'sigma', label: 'Sigma', kind: 'number', path: 'ga.mutation.sigma', group: 'ga', step: 0.05, min: 0,
-    help: 'Gaussian mutation: standard deviation of the noise added to a gene value (values live in [-1, 1]).', when: (v) => v.mutation === 'gaussian',
+    help: 'Gaussian mutation: standard deviation of the noise added to a gene value (values live in [-1, 1]).', when: (v) => isGa(v) && v.mutation === 'gaussian',
   },
   { id: 'seed', label: 'Seed', kind: 'int', path: 'seed', group: 'run', min: 0, help: 'Seeds every random choice of the GA: the same seed and settings give the same run, bit for bit, in any browser and in the CLI.' },
   { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: 'Web Workers simulating in parallel (default: CPU threads - 1). Does not change results, only speed.' },
@@ -159,7 +172,9 @@ export function defaultValues(hardwareConcurrency?: number): FormValues {
 }
 
 /** Form values showing a run config (used for defaults and when resuming a stored run). */
-export function configToValues(c: RunConfig, seed: number): FormValues {
+export function configToValues(stored: RunConfig, seed: number): FormValues {
+  // Parsed: a run stored by an older version lacks the fields added since (their defaults apply).
+  const c = parseRunConfig(stored);
   const terms = c.task.fitness.terms;
   const presetTerms = presetMatches(c) ? c.task.preset : CUSTOM;
   const reach = terms.find((x) => x.term === 'reach');
@@ -171,6 +186,8 @@ export function configToValues(c: RunConfig, seed: number): FormValues {
     reachMode: reach && reach.term === 'reach' ? reach.mode : 'end',
     episodeSeconds: String(c.task.episodeSeconds),
     encoding: encodingMatchesPreset(c, presetTerms) ? PRESET_ENCODING : c.task.encoding.name,
+    strategy: c.ga.strategy,
+    cmaSigma: String(c.ga.cmaes.sigma),
     population: String(c.ga.population),
     generations: String(c.ga.generations),
     elitism: String(c.ga.elitism),
@@ -256,12 +273,15 @@ export function validateForm(v: FormValues): FormResult {
   if (!errors.episodeSeconds) task.episodeSeconds = num('episodeSeconds');
   if (custom) task.fitness = { terms: customTerms(v, num) };
   const ga: Record<string, unknown> = {
+    strategy: v.strategy,
+    cmaes: {},
     selection: { kind: v.selection },
     crossover: { kind: v.crossover },
     mutation: { kind: v.mutation },
   };
   // Fields already known to be bad stay out of the overrides: the schema would only repeat the error.
   const put = (obj: Record<string, unknown>, key: string, id: string) => { if (!errors[id] && Number.isFinite(nums[id])) obj[key] = nums[id]; };
+  put(ga.cmaes as Record<string, unknown>, 'sigma', 'cmaSigma');
   put(ga, 'population', 'population');
   put(ga, 'generations', 'generations');
   put(ga, 'elitism', 'elitism');

@@ -6,7 +6,9 @@
  * This module only turns argv into a Command; reading --config, merging and validating through
  * resolveRunConfig happen in run-config.ts so every default has one source (the core).
  */
-import { defaultGaConfig } from '../core/ga/config.ts';
+import { FULL_COVARIANCE_MAX_DIM } from '../core/cma-es/strategy.ts';
+import { defaultGaConfig, STRATEGY_NAMES } from '../core/ga/config.ts';
+import { STRATEGIES } from '../core/strategies.ts';
 import { defaultTask, PRESET_NAMES } from '../core/task.ts';
 import { ENCODING_NAMES } from '../core/encodings.ts';
 
@@ -41,16 +43,19 @@ export const FLAGS: readonly FlagSpec[] = [
   { name: 'step-hz', kind: 'number', path: ['task', 'stepHz'], arg: 'hz', help: 'physics steps per second', modes: RUN },
   { name: 'hold-steps', kind: 'number', path: ['task', 'encoding', 'holdSteps'], arg: 'n', help: 'physics steps each gene is held for', modes: RUN },
   { name: 'torque-scale', kind: 'number', path: ['task', 'encoding', 'torqueScale'], arg: 'x', help: 'strength multiplier: torque encodings m·g·length per part, motor/gait the joint strengths', modes: RUN },
+  { name: 'strategy', kind: 'string', path: ['ga', 'strategy'], arg: 'name', help: `search strategy (${STRATEGY_NAMES.join(', ')}): ${STRATEGY_NAMES.map((n) => `${n}, ${STRATEGIES[n].description}`).join('; ')}`, modes: RUN },
+  { name: 'cma-sigma', kind: 'number', path: ['ga', 'cmaes', 'sigma'], arg: 'x', help: 'cma-es: initial step size (standard deviation of the genes around 0)', modes: RUN },
+  { name: 'cma-covariance', kind: 'string', path: ['ga', 'cmaes', 'covariance'], arg: 'kind', help: `cma-es: full, diagonal, or auto (full up to ${FULL_COVARIANCE_MAX_DIM} genes)`, modes: RUN },
   { name: 'population', kind: 'number', path: ['ga', 'population'], arg: 'n', help: 'candidates per generation', modes: RUN },
   { name: 'generations', kind: 'number', path: ['ga', 'generations'], arg: 'n', help: 'maximum generations (with --resume: extend the run to n)', modes: ['run', 'resume'] },
-  { name: 'elitism', kind: 'number', path: ['ga', 'elitism'], arg: 'n', help: 'best candidates copied unchanged (and not re-simulated)', modes: RUN },
-  { name: 'selection', kind: 'string', path: ['ga', 'selection', 'kind'], arg: 'kind', help: 'roulette, tournament or rank', modes: RUN },
-  { name: 'tournament-size', kind: 'number', path: ['ga', 'selection', 'tournamentSize'], arg: 'k', help: 'picks per tournament', modes: RUN },
-  { name: 'crossover', kind: 'string', path: ['ga', 'crossover', 'kind'], arg: 'kind', help: 'variable, one-point, two-point or uniform', modes: RUN },
-  { name: 'crossover-rate', kind: 'number', path: ['ga', 'crossover', 'rate'], arg: 'p', help: 'probability a pair of parents is crossed', modes: RUN },
-  { name: 'mutation', kind: 'string', path: ['ga', 'mutation', 'kind'], arg: 'kind', help: 'whole-gene, partial-gene or gaussian', modes: RUN },
-  { name: 'mutation-rate', kind: 'number', path: ['ga', 'mutation', 'rate'], arg: 'p', help: 'probability per gene that it mutates', modes: RUN },
-  { name: 'sigma', kind: 'number', path: ['ga', 'mutation', 'sigma'], arg: 'x', help: 'gaussian mutation standard deviation', modes: RUN },
+  { name: 'elitism', kind: 'number', path: ['ga', 'elitism'], arg: 'n', help: 'ga: best candidates copied unchanged (and not re-simulated)', modes: RUN },
+  { name: 'selection', kind: 'string', path: ['ga', 'selection', 'kind'], arg: 'kind', help: 'ga: roulette, tournament or rank', modes: RUN },
+  { name: 'tournament-size', kind: 'number', path: ['ga', 'selection', 'tournamentSize'], arg: 'k', help: 'ga: picks per tournament', modes: RUN },
+  { name: 'crossover', kind: 'string', path: ['ga', 'crossover', 'kind'], arg: 'kind', help: 'ga: variable, one-point, two-point or uniform', modes: RUN },
+  { name: 'crossover-rate', kind: 'number', path: ['ga', 'crossover', 'rate'], arg: 'p', help: 'ga: probability a pair of parents is crossed', modes: RUN },
+  { name: 'mutation', kind: 'string', path: ['ga', 'mutation', 'kind'], arg: 'kind', help: 'ga: whole-gene, partial-gene or gaussian', modes: RUN },
+  { name: 'mutation-rate', kind: 'number', path: ['ga', 'mutation', 'rate'], arg: 'p', help: 'ga: probability per gene that it mutates', modes: RUN },
+  { name: 'sigma', kind: 'number', path: ['ga', 'mutation', 'sigma'], arg: 'x', help: 'ga: gaussian mutation standard deviation', modes: RUN },
   { name: 'target-fitness', kind: 'number-or-none', path: ['ga', 'stop', 'targetFitness'], arg: 'f|none', help: 'stop once the best fitness reaches f', modes: RUN },
   { name: 'stagnation', kind: 'number-or-none', path: ['ga', 'stop', 'stagnation'], arg: 'n|none', help: 'stop after n generations without improvement', modes: RUN },
   { name: 'seed', kind: 'number', arg: 'n', help: 'GA seed (integer >= 0)', defaultText: 'random, recorded in the run file', modes: RUN },
@@ -201,6 +206,7 @@ export function helpText(): string {
     'Evolves a ragdoll motion on every core and writes a run file (JSON) after every generation.',
     '  npm run headless                                   default run (reach task)',
     '  npm run headless -- --task stand --population 64   choose parameters',
+    '  npm run headless -- --strategy cma-es              CMA-ES instead of the GA',
     '  npm run headless -- --resume runs/x.json           continue a stopped run',
     '  npm run headless -- --replay runs/x.json --generation 3 --candidate 0',
     '',

@@ -7,7 +7,8 @@
 import { existsSync } from 'node:fs';
 import { randomBytes } from 'node:crypto';
 import { runEvolution, type EvaluateFn } from '../core/ga/driver.ts';
-import { GenerationMismatchError, Strategy } from '../core/ga/strategy.ts';
+import { GenerationMismatchError } from '../core/search.ts';
+import { eliteCount, resumeStrategy } from '../core/strategies.ts';
 import { newRunFile, serializeRunFile, type RunFile } from '../core/runfile/index.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
@@ -59,7 +60,7 @@ export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
   }
   try {
     // Rebuilds (no physics) and hash-checks every generation before anything is written.
-    const s = Strategy.resume(run.config, run.seed, run.generations);
+    const s = resumeStrategy(run.config, run.seed, run.generations);
     if (s.stopReason() && s.stopReason() !== 'generations') throw new UsageError(`--resume ${file}: the run already met its stop criterion (${s.stopReason()})`);
   } catch (e) {
     if (e instanceof GenerationMismatchError) throw new UsageError(`--resume ${file}: generations[${e.generation}]: ${e.message}`);
@@ -108,7 +109,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     progress = new ProgressDisplay(io.stderr, {
       live: !quiet && io.stderr.isTTY === true,
       generations: ga.generations,
-      perGeneration: ga.population - ga.elitism,
+      perGeneration: ga.population - eliteCount(run.config),
       firstGeneration: first,
       population: ga.population,
       runBest: run.best[0]?.fitness,

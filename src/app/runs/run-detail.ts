@@ -63,6 +63,8 @@ export function createRunDetail(doc: Document, onReplay: (id: string, generation
       fact('created', new Date(run.createdAt).toLocaleString());
       fact('task', `${t.preset}, ${t.episodeSeconds} s at ${t.stepHz} Hz`);
       fact('encoding', t.encoding.name);
+      // Stored by a version from before CMA-ES: those runs are GA runs.
+      fact('strategy', ga.strategy ?? 'ga');
       fact('population', String(ga.population));
       fact('generations', `${run.generations.length} of ${ga.generations}`);
       fact('seed', String(run.seed));

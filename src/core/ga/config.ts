@@ -17,8 +17,28 @@ const namesOf = <K extends string>(registry: Readonly<Record<K, unknown>>) => Ob
 export const SELECTION_KINDS: readonly SelectionKind[] = namesOf(SELECTIONS);
 export const CROSSOVER_KINDS: readonly CrossoverKind[] = namesOf(CROSSOVERS);
 export const MUTATION_KINDS: readonly MutationKind[] = namesOf(MUTATIONS);
+/**
+ * Search strategies; each has an entry in STRATEGIES (src/core/strategies.ts), which is typed by
+ * this list (it cannot be derived from the registry: the registry's entries import this module).
+ */
+export const STRATEGY_NAMES = ['ga', 'cma-es'] as const;
+export type StrategyName = (typeof STRATEGY_NAMES)[number];
+export const CMA_COVARIANCE_KINDS = ['auto', 'full', 'diagonal'] as const;
+
+/** CMA-ES settings; run files written before they existed read as these defaults. */
+export function defaultCmaEsConfig(): CmaEsConfig {
+  return { sigma: 0.3, covariance: 'auto' };
+}
+
+const CmaEsSchema = z.object({
+  sigma: finite().gt(0).max(2),
+  covariance: z.enum(CMA_COVARIANCE_KINDS),
+}).strict();
 
 export const GaSchema = z.object({
+  // Defaults, not required: run files from before CMA-ES existed are GA runs.
+  strategy: z.enum(STRATEGY_NAMES).default('ga'),
+  cmaes: CmaEsSchema.default(defaultCmaEsConfig),
   population: z.number().int().min(2).max(100_000),
   generations: z.number().int().min(1).max(1_000_000),
   elitism: z.number().int().min(0),
@@ -44,7 +64,18 @@ export const GaSchema = z.object({
   if (ga.selection.tournamentSize > ga.population) ctx.addIssue({ code: 'custom', path: ['selection', 'tournamentSize'], message: `must be at most population (${ga.population})` });
 });
 
+export interface CmaEsConfig {
+  /** Initial step size σ0: the standard deviation of generation 0's genes around the mean 0 (genes live in [-1, 1]). */
+  sigma: number;
+  /** full: an n×n covariance (n = genome length); diagonal: sep-CMA-ES, one variance per gene; auto: full up to FULL_COVARIANCE_MAX_DIM genes. */
+  covariance: 'auto' | 'full' | 'diagonal';
+}
+
+/** The search settings. `strategy` picks the GA or CMA-ES; population, generations and stop apply to both, the rest to its own strategy only. */
 export interface GaConfig {
+  /** ga: the genetic algorithm (selection, crossover, mutation, elitism); cma-es: CMA-ES (the `cmaes` settings). */
+  strategy: StrategyName;
+  cmaes: CmaEsConfig;
   /** Candidates per generation (int >= 2). */
   population: number;
   /** Maximum number of generations (int >= 1); the run stops after this many. */
@@ -96,6 +127,8 @@ export interface RunConfig {
  */
 export function defaultGaConfig(): GaConfig {
   return {
+    strategy: 'ga',
+    cmaes: defaultCmaEsConfig(),
     population: 32,
     generations: 20,
     elitism: 2,

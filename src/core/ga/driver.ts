@@ -1,13 +1,14 @@
 /**
- * The evolution loop shared by the CLI and the browser: ask, simulate the non-elites, tell,
- * record, repeat. The caller supplies the evaluator (a worker pool, or evaluate() in-process)
+ * The evolution loop shared by the CLI and the browser, for every search strategy (the GA,
+ * CMA-ES): ask, simulate the non-elites, tell, record, repeat. The caller supplies the evaluator (a worker pool, or evaluate() in-process)
  * and persists the run in onGeneration; the loop itself is pure and deterministic given the
  * evaluator's results.
  */
 import type { TaskConfig } from '../task.ts';
 import { mergeBest } from '../runfile/best.ts';
 import type { RunFile } from '../runfile/types.ts';
-import { Strategy } from './strategy.ts';
+import type { SearchStrategy } from '../search.ts';
+import { createStrategy, resumeStrategy } from '../strategies.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from './types.ts';
 
 /** Which generation (and island) a call evaluates: lets a remote evaluator name its jobs deterministically. */
@@ -85,7 +86,7 @@ function raceAbort<T>(p: Promise<T>, signal?: AbortSignalLike): Promise<T> {
  */
 export async function runEvolution(opts: RunEvolutionOptions): Promise<RunFile> {
   const { run, signal } = opts;
-  const strategy = run.generations.length ? Strategy.resume(run.config, run.seed, run.generations) : new Strategy(run.config, run.seed);
+  const strategy = run.generations.length ? resumeStrategy(run.config, run.seed, run.generations) : createStrategy(run.config, run.seed);
   run.stopReason = strategy.stopReason();
   run.status = run.stopReason ? 'complete' : 'running';
   try {
@@ -104,7 +105,7 @@ export async function runEvolution(opts: RunEvolutionOptions): Promise<RunFile> 
 }
 
 /** One generation: simulate, tell, record, report. */
-async function step(strategy: Strategy, opts: RunEvolutionOptions): Promise<void> {
+async function step(strategy: SearchStrategy, opts: RunEvolutionOptions): Promise<void> {
   const { run, evaluate, onGeneration, onProgress, signal } = opts;
   const generation = strategy.generation;
   const candidates = strategy.ask();

@@ -1,9 +1,10 @@
 /**
  * Rebuilding a generation's genomes from a run file: the event-log idea of the format. Runs the
- * operators forward from config + seed with the recorded fitness values (no physics) and checks
+ * strategy (GA operators or CMA-ES updates) forward from config + seed with the recorded fitness values (no physics) and checks
  * every generation on the way against its recorded genomeHash.
  */
-import { GenerationMismatchError, Strategy } from '../ga/strategy.ts';
+import { GenerationMismatchError } from '../search.ts';
+import { resumeStrategy } from '../strategies.ts';
 import type { Candidate } from '../ga/types.ts';
 import { RunFileError, type RunFile } from './types.ts';
 
@@ -13,7 +14,7 @@ export function rebuildGeneration(run: RunFile, generation: number): Candidate[]
     throw new RunFileError(`generation ${generation} is not in this run (it has ${n} generation${n === 1 ? '' : 's'}${n ? `: 0..${n - 1}` : ''})`);
   }
   try {
-    const s = Strategy.resume(run.config, run.seed, run.generations.slice(0, generation));
+    const s = resumeStrategy(run.config, run.seed, run.generations.slice(0, generation));
     const hash = s.genomeHash();
     const recorded = run.generations[generation].genomeHash;
     if (hash !== recorded) {

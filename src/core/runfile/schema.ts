@@ -1,5 +1,5 @@
 /**
- * The zod schema of a run file v1 (shape and types only; cross-field checks live in
+ * The zod schema of a run file (shape and types only; cross-field checks live in
  * validate.ts). Strict objects: an unknown field is reported rather than silently dropped,
  * because a file re-saved after loading must not lose data.
  */
@@ -45,7 +45,9 @@ export const BestGenomeSchema = z.object({
 
 export const RunFileSchema = z.object({
   format: z.literal(RUN_FORMAT),
-  version: z.literal(RUN_VERSION),
+  // Older versions are accepted: their configs get the defaults of the fields added since, so
+  // what the schema returns is a current-version run.
+  version: z.number().int().min(1).max(RUN_VERSION).transform((): typeof RUN_VERSION => RUN_VERSION),
   app: z.object({ name: z.string(), version: z.string() }).strict(),
   engine: z.string(),
   createdAt: z.string(),

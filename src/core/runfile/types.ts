@@ -1,5 +1,5 @@
 /**
- * Run file format v1: a run stored as an event log. Config + seed + every candidate's recorded
+ * Run file format: a run stored as an event log. Config + seed + every candidate's recorded
  * result are enough to rebuild any generation's genomes (the GA is deterministic); the best
  * genomes are also kept verbatim so a champion replays even if the operators change later.
  */
@@ -10,7 +10,11 @@ export type { RunConfig } from '../ga/config.ts';
 export type { GenerationRecord, GenerationStats } from '../ga/types.ts';
 
 export const RUN_FORMAT = 'ragdoll-ga-run';
-export const RUN_VERSION = 1;
+/**
+ * Version 2 added config.ga.strategy and config.ga.cmaes (CMA-ES beside the GA). Older files
+ * still read: their configs get the defaults (a GA run), and they are upgraded in memory.
+ */
+export const RUN_VERSION = 2;
 
 /** How many of the run's best genomes are kept verbatim. */
 export const BEST_KEEP = 3;
@@ -27,7 +31,7 @@ export type RunStatus = 'running' | 'complete' | 'stopped';
 
 export interface RunFile {
   format: 'ragdoll-ga-run';
-  version: 1;
+  version: typeof RUN_VERSION;
   app: { name: string; version: string };
   engine: string;
   createdAt: string;

@@ -6,6 +6,7 @@
  */
 import { genomeLength } from '../encodings.ts';
 import { termNames } from '../ga/record.ts';
+import { eliteCount } from '../strategies.ts';
 import { formatIssues } from '../validate.ts';
 import { decodeGenome } from './codec.ts';
 import { RunFileSchema } from './schema.ts';
@@ -63,7 +64,7 @@ function checkHeader(x: unknown, source?: string): void {
   if (typeof v === 'number' && Number.isInteger(v) && v > RUN_VERSION) {
     throw new RunFileError(`run file version ${v} is newer than this app supports (${RUN_VERSION}); update ragdoll-ga`, source);
   }
-  if (v !== RUN_VERSION) throw new RunFileError(`version: expected ${RUN_VERSION}, got ${v === undefined ? 'nothing' : describe(v)}`, source);
+  if (!(typeof v === 'number' && Number.isInteger(v) && v >= 1)) throw new RunFileError(`version: expected a whole number from 1 to ${RUN_VERSION}, got ${v === undefined ? 'nothing' : describe(v)}`, source);
 }
 
 /** Cross-field checks on a value that already matches the schema. */
@@ -85,9 +86,9 @@ export function semanticProblems(run: RunFile): string[] {
       else len(`terms.${n}`, g.terms[n]);
     }
     for (const n of Object.keys(g.terms)) if (!names.includes(n)) out.push(`${at}.terms.${n}: not a term of this task's fitness (${names.join(', ')})`);
-    const elites = i === 0 ? 0 : Math.min(ga.elitism, P);
+    const elites = i === 0 ? 0 : eliteCount(run.config);
     const badElite = g.elite.findIndex((e, j) => e !== j < elites);
-    if (badElite >= 0) out.push(`${at}.elite[${badElite}]: expected ${badElite < elites}; ${i === 0 ? 'generation 0 has no elites' : `the first ${elites} candidates (config.ga.elitism) are the elites`}`);
+    if (badElite >= 0) out.push(`${at}.elite[${badElite}]: expected ${badElite < elites}; ${i === 0 ? 'generation 0 has no elites' : ga.strategy === 'ga' ? `the first ${elites} candidates (config.ga.elitism) are the elites` : `${ga.strategy} has no elites`}`);
     if (g.evaluated + g.reused !== P) out.push(`${at}: evaluated (${g.evaluated}) + reused (${g.reused}) must equal the population (${P})`);
     if (g.stats.bestIndex >= P) out.push(`${at}.stats.bestIndex: ${g.stats.bestIndex} is not a candidate (population ${P})`);
   });

@@ -1,0 +1,106 @@
+/**
+ * CMA-ES as a search strategy (the `cma-es` entry of STRATEGIES), with the GA's contract:
+ * deterministic from config + seed, and rebuilt from a run file's fitness values alone.
+ *
+ * - λ = ga.population, μ = ⌊λ/2⌋; no elites (every candidate is a new sample).
+ * - Generation 0 is centred on genome 0 (for the motor encodings: the standing pose, zero torque
+ *   for the torque encodings) with step size ga.cmaes.sigma.
+ * - Generation g's samples come from the stream `cma-es:g`.
+ * - Genes must lie in [-1, 1]: each sample is clamped into the box (and rounded to float32, as
+ *   every genome is), and CMA-ES adapts on the clamped points it actually evaluated; their steps
+ *   are length-capped (see CmaEs.tell), so clamping shortens steps but cannot inflate σ. Clamping
+ *   rather than mirroring: for motor targets and torques the bounds are meaningful values (a
+ *   joint limit, the full strength), and a clamped gene stays there, where a mirrored one would
+ *   bounce back inside.
+ * - The mean stays in the box (a weighted mean of points in the box), up to rounding, which a
+ *   final clamp removes.
+ */
+import { genomeLength } from '../encodings.ts';
+import { hashGenomes } from '../ga/breed.ts';
+import { parseRunConfig, type RunConfig } from '../ga/config.ts';
+import { makeRecord } from '../ga/record.ts';
+import type { Candidate, CandidateResult, GenerationRecord, StopReason } from '../ga/types.ts';
+import { Rng } from '../rng.ts';
+import { StopTracker, type SearchStrategy } from '../search.ts';
+import { CmaEs, type CovarianceKind } from './cma-es.ts';
+
+/**
+ * Up to this many genes, covariance 'auto' means a full matrix. Its Jacobi decomposition costs
+ * O(n³) about every generation (~0.1 s at n = 100 in Node here), and rebuilding generation g
+ * from a run file repeats it g times; above it the diagonal form costs O(n) per sample.
+ */
+export const FULL_COVARIANCE_MAX_DIM = 100;
+
+export function covarianceKind(config: RunConfig): CovarianceKind {
+  const c = config.ga.cmaes.covariance;
+  if (c !== 'auto') return c;
+  return genomeLength(config.task) <= FULL_COVARIANCE_MAX_DIM ? 'full' : 'diagonal';
+}
+
+/** Candidate indices best first: higher fitness first, ties to the lower index. */
+function rankByFitness(fitness: readonly number[]): number[] {
+  return fitness.map((_, i) => i).sort((a, b) => fitness[b] - fitness[a] || a - b);
+}
+
+export class CmaEsStrategy implements SearchStrategy {
+  readonly config: RunConfig;
+  readonly seed: number;
+  private gen = 0;
+  private readonly es: CmaEs;
+  private candidates: Candidate[];
+  private readonly stop: StopTracker;
+
+  constructor(config: RunConfig, seed: number) {
+    if (!Number.isSafeInteger(seed) || seed < 0) throw new RangeError(`seed must be an integer >= 0, got ${seed}`);
+    this.config = parseRunConfig(config);
+    this.seed = seed;
+    const dim = genomeLength(this.config.task);
+    this.es = new CmaEs({ dim, lambda: this.config.ga.population, sigma: this.config.ga.cmaes.sigma, mean: new Float64Array(dim), covariance: covarianceKind(this.config) });
+    this.stop = new StopTracker(this.config);
+    this.candidates = this.sample();
+  }
+
+  get generation(): number {
+    return this.gen;
+  }
+
+  ask(): Candidate[] {
+    return this.candidates;
+  }
+
+  genomeHash(): string {
+    return hashGenomes(this.candidates.map((c) => c.genome));
+  }
+
+  tell(results: readonly CandidateResult[]): GenerationRecord {
+    const n = this.candidates.length;
+    if (!Array.isArray(results) || results.length !== n) {
+      throw new RangeError(`generation ${this.gen}: expected ${n} results (one per candidate), got ${Array.isArray(results) ? results.length : typeof results}`);
+    }
+    const record = makeRecord(this.gen, this.config.task, this.candidates, results, this.genomeHash());
+    this.advance(record);
+    return record;
+  }
+
+  advance(rec: GenerationRecord): void {
+    if (rec.fitness.length !== this.candidates.length) throw new RangeError(`generation ${rec.index}: ${rec.fitness.length} fitness values for ${this.candidates.length} candidates`);
+    this.es.tell(this.candidates.map((c) => c.genome), rankByFitness(rec.fitness));
+    const m = this.es.mean;
+    for (let i = 0; i < m.length; i++) m[i] = Math.min(1, Math.max(-1, m[i]));
+    this.stop.record(rec.index, rec.fitness);
+    this.gen = rec.index + 1;
+    this.candidates = this.sample();
+  }
+
+  stopReason(): StopReason | null {
+    return this.stop.reason();
+  }
+
+  private sample(): Candidate[] {
+    return this.es.ask(Rng.from(this.seed, `cma-es:${this.gen}`)).map((x) => {
+      const genome = new Float32Array(x.length);
+      for (let i = 0; i < x.length; i++) genome[i] = Math.min(1, Math.max(-1, x[i]));
+      return { genome, elite: false, known: null };
+    });
+  }
+}
