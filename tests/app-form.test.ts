@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { CUSTOM, FIELDS, FIELD_BY_ID, configToValues, defaultValues, defaultWorkers, presetOption, routeErrors, validateForm } from '../src/app/form-model.ts';
+import { CUSTOM, FIELDS, FIELD_BY_ID, configToValues, defaultValues, defaultWorkers, presetOption, routeIssues, validateForm } from '../src/app/form-model.ts';
 import { ENCODINGS } from '../src/core/encodings.ts';
 import { TERM_DESCRIPTIONS } from '../src/core/fitness.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
@@ -32,7 +32,7 @@ describe('controls form model', () => {
     expect(r.errors.population).toMatch(/2/);
     expect(r.errors.crossoverRate).toMatch(/1/);
     expect(r.errors.episodeSeconds).toBe('required');
-    expect(r.errors.seed).toMatch(/between 0/);
+    expect(r.errors.seed).toBe('must be a whole number from 0 to 4294967295');
     expect(r.errors.workers).toMatch(/not a number/);
     expect(Object.keys(r.errors).sort()).toEqual(['crossoverRate', 'episodeSeconds', 'population', 'seed', 'workers']);
   });
@@ -88,10 +88,10 @@ describe('controls form model', () => {
   });
 
   it('routes every error line by the longest matching field path; unknown paths go to the general slot', () => {
-    expect(routeErrors('ga.selection.tournamentSize: too big\nga.selection.kind: bad\nwhatever: x')).toEqual([
+    expect(routeIssues([{ path: 'ga.selection.tournamentSize', message: 'too big' }, { path: 'ga.selection.kind', message: 'bad' }, { path: 'whatever', message: 'x' }])).toEqual([
       ['tournamentSize', 'too big'], ['selection', 'bad'], ['', 'whatever: x'],
     ]);
-    expect(routeErrors('task.fitness.terms[1].weight: must be >= 0')).toEqual([['w_reach', 'must be >= 0']]);
+    expect(routeIssues([{ path: 'task.fitness.terms[1].weight', message: 'must be >= 0' }])).toEqual([['w_reach', 'must be >= 0']]);
   });
 
   it('every field has hover help and a unique id', () => {

@@ -24,7 +24,7 @@ describe('argument parsing', () => {
     expect(msg(['--popsize', '3'])).toBe('unknown flag --popsize (see --help)');
     expect(msg(['--quiet=yes'])).toBe('--quiet takes no value');
     expect(msg(['--seed', '--quiet'])).toBe('--seed needs a value (n)');
-    expect(msg(['--seed', '1.5'])).toBe('--seed: expected a whole number >= 0, got 1.5');
+    expect(msg(['--seed', '1.5'])).toBe('--seed: must be a whole number from 0 to 4294967295, got 1.5');
     expect(msg(['--workers', '0'])).toBe('--workers: expected a whole number >= 1, got 0');
     expect(msg(['--replay', 'f.json', '--generation', '0'])).toBe('--replay needs --candidate');
     expect(msg(['--replay', 'f.json', '--resume', 'f.json'])).toBe('--resume and --replay cannot be combined');

@@ -3,13 +3,17 @@
  * become a run config. Pure (no DOM), so the mapping and its validation are tested in Node;
  * `controls-form.ts` renders these specs.
  *
- * Validation goes through the same `resolveRunConfig` as the CLI and run files: a ConfigError
- * names each bad field by path ("ga.population: ..."), and each path is routed to the input
- * that produced it, so the message appears next to that input.
+ * The settings the CLI also has (label, help, choices, range) come from the one catalogue in
+ * core (core/fields.ts); this module adds only what is the page's own (the custom term mix, the
+ * preset picker's blurbs, the worker count). Validation goes through the same `resolveRunConfig`
+ * as the CLI and run files: each issue of a ConfigError names its field by path, and is routed
+ * to the input that produced it, so the message appears next to that input.
  */
-import { parseRunConfig, resolveRunConfig, STRATEGY_NAMES, type RunConfig } from '../core/ga/config.ts';
-import { STRATEGIES } from '../core/strategies.ts';
-import { ENCODING_NAMES, ENCODINGS } from '../core/encodings.ts';
+import { parseRunConfig, resolveRunConfig, type RunConfig } from '../core/ga/config.ts';
+import { ENCODINGS } from '../core/encodings.ts';
+import { rangeText, SETTING_BY_ID } from '../core/fields.ts';
+import { parseSeed } from '../core/seed.ts';
+import { ConfigError, type ConfigIssue } from '../core/validate.ts';
 import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../core/fitness.ts';
 import type { TaskConfig, TermConfig } from '../core/task.ts';
 import { PRESET_NAMES } from '../core/task.ts';
@@ -36,9 +40,6 @@ export type FormValues = Record<string, string>;
 
 export const CUSTOM = 'custom';
 const isCustom = (v: FormValues) => v.preset === CUSTOM;
-/** The GA's own settings are hidden (and not sent) when CMA-ES is chosen. */
-const isGa = (v: FormValues) => v.strategy !== 'cma-es';
-const isCma = (v: FormValues) => v.strategy === 'cma-es';
 
 /** A preset's task, as the CLI and run files resolve it. */
 const presetTask = (p: string): TaskConfig => resolveRunConfig({ task: { preset: p } }).task;
@@ -86,12 +87,35 @@ const weightField = (t: TermName): FieldSpec => ({
   help: `Weight of "${t}" in the weighted mean: ${TERM_DESCRIPTIONS[t]}. 0 leaves the term out.`, when: isCustom,
 });
 
+export const MAX_WORKERS = 32;
+
+/**
+ * A page field for a setting of the catalogue (core/fields.ts); `page` adds or replaces what is
+ * the page's own. A setting another one rules out (the GA's operators under CMA-ES) is hidden,
+ * and not sent.
+ */
+function setting(id: string, group: FieldSpec['group'], page: Partial<FieldSpec> = {}): FieldSpec {
+  const f = SETTING_BY_ID[id];
+  const only = f.onlyWith;
+  return {
+    id,
+    label: f.label,
+    kind: f.kind === 'choice' ? 'select' : f.kind === 'int' ? 'int' : 'number',
+    path: f.path.join('.'),
+    help: `${f.help}${rangeText(f)}.`,
+    group,
+    options: f.choices?.map((c) => ({ value: c.value, label: c.value, title: c.help })),
+    min: f.min,
+    when: only ? (v) => only.every((o) => v[o.id] === o.value) : undefined,
+    ...page,
+  };
+}
+
 export const FIELDS: readonly FieldSpec[] = [
-  {
-    id: 'preset', label: 'Task', kind: 'select', path: 'task.preset', group: 'task',
+  setting('preset', 'task', {
     help: `What the ragdolls are rewarded for: ${PRESET_NAMES.map(presetSummary).join('; ')}. "custom" mixes the fitness terms with your own weights (no rebuild needed).`,
     options: [...PRESET_NAMES.map(presetOption), { value: CUSTOM, label: 'custom — weighted mix of terms', title: 'Your own weighted mean of the fitness terms (weights below), in the reach task\'s scene.' }],
-  },
+  }),
   ...TERM_NAMES.map(weightField),
   {
     id: 'reachMode', label: 'reach measured', kind: 'select', path: 'task.fitness.terms', group: 'task',
@@ -99,54 +123,25 @@ export const FIELDS: readonly FieldSpec[] = [
     options: [{ value: 'end', label: 'at the end' }, { value: 'mean', label: 'mean every 0.5 s' }],
     when: (v) => isCustom(v) && Number(v.w_reach) > 0,
   },
-  {
-    id: 'episodeSeconds', label: 'Episode (s)', kind: 'number', path: 'task.episodeSeconds', group: 'task', step: 0.25, min: 0.25,
-    help: 'Simulated seconds per candidate (60 physics steps per second). Short episodes give quick generations.',
-  },
-  {
-    id: 'encoding', label: 'Encoding', kind: 'select', path: 'task.encoding.name', group: 'task',
-    help: 'How a genome drives the body ("as the task" keeps the preset\'s own encoding settings): ' + ENCODING_NAMES.map((n) => `${n}: ${ENCODINGS[n].description}`).join('; '),
-    options: [{ value: PRESET_ENCODING, label: 'as the task' }, ...ENCODING_NAMES.map((n) => ({ value: n, label: n }))],
-  },
-  {
-    id: 'strategy', label: 'Strategy', kind: 'select', path: 'ga.strategy', group: 'ga',
-    help: 'How new candidates are made: ' + STRATEGY_NAMES.map((n) => `${n}: ${STRATEGIES[n].description}`).join('; ') + '.',
-    options: STRATEGY_NAMES.map((n) => ({ value: n, label: n, title: STRATEGIES[n].description })),
-  },
-  {
-    id: 'cmaSigma', label: 'CMA-ES sigma', kind: 'number', path: 'ga.cmaes.sigma', group: 'ga', step: 0.05, min: 0,
-    help: 'CMA-ES: initial step size, the standard deviation of the first generation\'s genes around 0 (genes live in [-1, 1]); it adapts from there.', when: isCma,
-  },
-  { id: 'population', label: 'Population', kind: 'int', path: 'ga.population', group: 'ga', min: 2, help: 'Candidates per generation (at least 2). Each one is a full physics episode.' },
-  { id: 'generations', label: 'Generations', kind: 'int', path: 'ga.generations', group: 'ga', min: 1, help: 'Generations to run before stopping (at least 1).' },
-  { id: 'elitism', label: 'Elitism', kind: 'int', path: 'ga.elitism', group: 'ga', min: 0, help: 'Best candidates copied unchanged into the next generation (outlined green); must be below the population.', when: isGa },
-  {
-    id: 'selection', label: 'Selection', kind: 'select', path: 'ga.selection.kind', group: 'ga',
-    help: 'How parents are picked: roulette (chance proportional to fitness), tournament (best of k random), rank (chance by rank).',
-    options: [{ value: 'tournament', label: 'tournament' }, { value: 'roulette', label: 'roulette' }, { value: 'rank', label: 'rank' }], when: isGa,
-  },
-  {
-    id: 'tournamentSize', label: 'Tournament size', kind: 'int', path: 'ga.selection.tournamentSize', group: 'ga', min: 1,
-    help: 'Candidates drawn per tournament; the fittest of them becomes a parent. Larger = greedier.', when: (v) => isGa(v) && v.selection === 'tournament',
-  },
-  {
-    id: 'crossover', label: 'Crossover', kind: 'select', path: 'ga.crossover.kind', group: 'ga',
-    help: 'How two parents combine: variable (thesis: random cut per gene), one-point, two-point, uniform (per gene).',
-    options: [{ value: 'variable', label: 'variable' }, { value: 'one-point', label: 'one-point' }, { value: 'two-point', label: 'two-point' }, { value: 'uniform', label: 'uniform' }], when: isGa,
-  },
-  { id: 'crossoverRate', label: 'Crossover rate', kind: 'number', path: 'ga.crossover.rate', group: 'ga', step: 0.05, min: 0, help: 'Probability (0..1) that a pair of parents is crossed; otherwise the children are copies.', when: isGa },
-  {
-    id: 'mutation', label: 'Mutation', kind: 'select', path: 'ga.mutation.kind', group: 'ga',
-    help: 'whole-gene: re-draw a whole gene; partial-gene: re-draw one body part of a gene (thesis); gaussian: add noise of width sigma.',
-    options: [{ value: 'whole-gene', label: 'whole-gene' }, { value: 'partial-gene', label: 'partial-gene' }, { value: 'gaussian', label: 'gaussian' }], when: isGa,
-  },
-  { id: 'mutationRate', label: 'Mutation rate', kind: 'number', path: 'ga.mutation.rate', group: 'ga', step: 0.01, min: 0, help: 'Probability (0..1) per gene of being mutated.', when: isGa },
-  {
-    id: 'sigma', label: 'Sigma', kind: 'number', path: 'ga.mutation.sigma', group: 'ga', step: 0.05, min: 0,
-    help: 'Gaussian mutation: standard deviation of the noise added to a gene value (values live in [-1, 1]).', when: (v) => isGa(v) && v.mutation === 'gaussian',
-  },
-  { id: 'seed', label: 'Seed', kind: 'int', path: 'seed', group: 'run', min: 0, help: 'Seeds every random choice of the GA: the same seed and settings give the same run, bit for bit, in any browser and in the CLI.' },
-  { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: 'Web Workers simulating in parallel (default: CPU threads - 1). Does not change results, only speed.' },
+  setting('episodeSeconds', 'task', { step: 0.25 }),
+  setting('encoding', 'task', {
+    help: `${SETTING_BY_ID.encoding.help} ("as the task" keeps the preset's own encoding settings).`,
+    options: [{ value: PRESET_ENCODING, label: 'as the task' }, ...SETTING_BY_ID.encoding.choices!.map((c) => ({ value: c.value, label: c.value, title: c.help }))],
+  }),
+  setting('strategy', 'ga'),
+  setting('cmaSigma', 'ga', { step: 0.05 }),
+  setting('population', 'ga'),
+  setting('generations', 'ga'),
+  setting('elitism', 'ga'),
+  setting('selection', 'ga'),
+  setting('tournamentSize', 'ga'),
+  setting('crossover', 'ga'),
+  setting('crossoverRate', 'ga', { step: 0.05 }),
+  setting('mutation', 'ga'),
+  setting('mutationRate', 'ga', { step: 0.01 }),
+  setting('sigma', 'ga', { step: 0.05 }),
+  setting('seed', 'run'),
+  { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads - 1). Does not change results, only speed.` },
 ];
 
 export const FIELD_BY_ID: Readonly<Record<string, FieldSpec>> = Object.fromEntries(FIELDS.map((f) => [f.id, f]));
@@ -156,7 +151,6 @@ export function defaultWorkers(hardwareConcurrency: number | undefined): number 
   const n = Math.floor(hardwareConcurrency ?? 2) - 1;
   return Math.max(1, Math.min(MAX_WORKERS, n));
 }
-export const MAX_WORKERS = 32;
 
 /**
  * Defaults chosen to show progress within a minute: a small population and 5 s episodes on the
@@ -264,7 +258,9 @@ export function validateForm(v: FormValues): FormResult {
   }
   const num = (id: string) => nums[id];
   const seed = num('seed'), workers = num('workers');
-  if (!errors.seed && !(seed >= 0 && seed <= 0xffffffff)) errors.seed = 'must be between 0 and 4294967295';
+  if (!errors.seed) {
+    try { parseSeed(seed); } catch (e) { if (!(e instanceof ConfigError)) throw e; errors.seed = e.issues[0].message; }
+  }
   if (!errors.workers && !(workers >= 1 && workers <= MAX_WORKERS)) errors.workers = `must be between 1 and ${MAX_WORKERS}`;
 
   const custom = isCustom(v);
@@ -296,7 +292,8 @@ export function validateForm(v: FormValues): FormResult {
     // The preset field is informational; a custom mix is labelled as such in run lists.
     if (custom) config = { ...config, task: { ...config.task, preset: CUSTOM } };
   } catch (e) {
-    for (const [fieldId, msg] of routeErrors(e instanceof Error ? e.message : String(e))) {
+    if (!(e instanceof ConfigError)) throw e;
+    for (const [fieldId, msg] of routeIssues(e.issues)) {
       if (!errors[fieldId]) errors[fieldId] = msg;
     }
   }
@@ -305,23 +302,19 @@ export function validateForm(v: FormValues): FormResult {
 }
 
 /**
- * Splits a ConfigError message ("path: message" per line) into (field id, message) pairs by the
- * longest field path that prefixes the error's path; lines no field owns go to ''.
+ * Routes each issue to the field whose path is the longest prefix of the issue's path, as
+ * (field id, message) pairs; issues no field owns go to '' with their path.
  */
-export function routeErrors(message: string): Array<[string, string]> {
+export function routeIssues(issues: readonly ConfigIssue[]): Array<[string, string]> {
   const out: Array<[string, string]> = [];
-  for (const line of message.split('\n')) {
-    if (!line.trim()) continue;
-    const m = /^([\w.[\]-]+): (.*)$/.exec(line);
-    const path = m ? m[1] : '';
-    const text = m ? m[2] : line;
+  for (const { path, message } of issues) {
     let best: FieldSpec | null = null;
     for (const f of FIELDS) {
       if ((path === f.path || path.startsWith(f.path + '.') || path.startsWith(f.path + '[')) && (!best || f.path.length > best.path.length)) best = f;
     }
     // Errors about the custom term mix belong to the first weight input (the whole group shares it).
     const id = best ? (best.path === 'task.fitness.terms' ? 'w_reach' : best.id) : '';
-    out.push([id, best ? text : line]);
+    out.push([id, best ? message : `${path}: ${message}`]);
   }
   return out;
 }

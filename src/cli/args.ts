@@ -6,11 +6,11 @@
  * This module only turns argv into a Command; reading --config, merging and validating through
  * resolveRunConfig happen in run-config.ts so every default has one source (the core).
  */
-import { FULL_COVARIANCE_MAX_DIM } from '../core/cma-es/strategy.ts';
-import { defaultGaConfig, STRATEGY_NAMES } from '../core/ga/config.ts';
-import { STRATEGIES } from '../core/strategies.ts';
-import { defaultTask, PRESET_NAMES } from '../core/task.ts';
-import { ENCODING_NAMES } from '../core/encodings.ts';
+import { defaultGaConfig } from '../core/ga/config.ts';
+import { defaultTask } from '../core/task.ts';
+import { rangeText, SETTING_BY_ID, SETTING_FIELDS, type SettingField } from '../core/fields.ts';
+import { ConfigError } from '../core/validate.ts';
+import { parseSeed } from '../core/seed.ts';
 
 /** Bad usage: exit code 2, message names the flag. */
 export class UsageError extends Error {
@@ -36,29 +36,22 @@ export interface FlagSpec {
 type Mode = 'run' | 'resume' | 'replay';
 const RUN: readonly Mode[] = ['run'];
 
+/** A setting's flag: its config path (none for the seed, which is stored beside the config) and help. */
+function settingFlag(f: SettingField, modes: readonly Mode[], extra = ''): FlagSpec {
+  const only = f.onlyWith ? ` (only with ${f.onlyWith.map((o) => `--${SETTING_BY_ID[o.id].flag} ${o.value}`).join(' and ')})` : '';
+  return {
+    name: f.flag,
+    kind: f.kind === 'choice' ? 'string' : f.kind === 'number-or-none' ? 'number-or-none' : 'number',
+    path: f.path[0] === 'seed' ? undefined : f.path,
+    arg: f.arg,
+    help: `${f.help}${rangeText(f)}${only}${extra}`,
+    defaultText: f.path[0] === 'seed' ? 'random, recorded in the run file' : undefined,
+    modes,
+  };
+}
+
 export const FLAGS: readonly FlagSpec[] = [
-  { name: 'task', kind: 'string', path: ['task', 'preset'], arg: 'preset', help: `task preset (${PRESET_NAMES.join(', ')})`, modes: RUN },
-  { name: 'encoding', kind: 'string', path: ['task', 'encoding', 'name'], arg: 'name', help: `genome encoding (${ENCODING_NAMES.join(', ')})`, modes: RUN },
-  { name: 'episode-seconds', kind: 'number', path: ['task', 'episodeSeconds'], arg: 's', help: 'simulated seconds per episode', modes: RUN },
-  { name: 'step-hz', kind: 'number', path: ['task', 'stepHz'], arg: 'hz', help: 'physics steps per second', modes: RUN },
-  { name: 'hold-steps', kind: 'number', path: ['task', 'encoding', 'holdSteps'], arg: 'n', help: 'physics steps each gene is held for', modes: RUN },
-  { name: 'torque-scale', kind: 'number', path: ['task', 'encoding', 'torqueScale'], arg: 'x', help: 'strength multiplier: torque encodings m·g·length per part, motor/gait the joint strengths', modes: RUN },
-  { name: 'strategy', kind: 'string', path: ['ga', 'strategy'], arg: 'name', help: `search strategy (${STRATEGY_NAMES.join(', ')}): ${STRATEGY_NAMES.map((n) => `${n}, ${STRATEGIES[n].description}`).join('; ')}`, modes: RUN },
-  { name: 'cma-sigma', kind: 'number', path: ['ga', 'cmaes', 'sigma'], arg: 'x', help: 'cma-es: initial step size (standard deviation of the genes around 0)', modes: RUN },
-  { name: 'cma-covariance', kind: 'string', path: ['ga', 'cmaes', 'covariance'], arg: 'kind', help: `cma-es: full, diagonal, or auto (full up to ${FULL_COVARIANCE_MAX_DIM} genes)`, modes: RUN },
-  { name: 'population', kind: 'number', path: ['ga', 'population'], arg: 'n', help: 'candidates per generation', modes: RUN },
-  { name: 'generations', kind: 'number', path: ['ga', 'generations'], arg: 'n', help: 'maximum generations (with --resume: extend the run to n)', modes: ['run', 'resume'] },
-  { name: 'elitism', kind: 'number', path: ['ga', 'elitism'], arg: 'n', help: 'ga: best candidates copied unchanged (and not re-simulated)', modes: RUN },
-  { name: 'selection', kind: 'string', path: ['ga', 'selection', 'kind'], arg: 'kind', help: 'ga: roulette, tournament or rank', modes: RUN },
-  { name: 'tournament-size', kind: 'number', path: ['ga', 'selection', 'tournamentSize'], arg: 'k', help: 'ga: picks per tournament', modes: RUN },
-  { name: 'crossover', kind: 'string', path: ['ga', 'crossover', 'kind'], arg: 'kind', help: 'ga: variable, one-point, two-point or uniform', modes: RUN },
-  { name: 'crossover-rate', kind: 'number', path: ['ga', 'crossover', 'rate'], arg: 'p', help: 'ga: probability a pair of parents is crossed', modes: RUN },
-  { name: 'mutation', kind: 'string', path: ['ga', 'mutation', 'kind'], arg: 'kind', help: 'ga: whole-gene, partial-gene or gaussian', modes: RUN },
-  { name: 'mutation-rate', kind: 'number', path: ['ga', 'mutation', 'rate'], arg: 'p', help: 'ga: probability per gene that it mutates', modes: RUN },
-  { name: 'sigma', kind: 'number', path: ['ga', 'mutation', 'sigma'], arg: 'x', help: 'ga: gaussian mutation standard deviation', modes: RUN },
-  { name: 'target-fitness', kind: 'number-or-none', path: ['ga', 'stop', 'targetFitness'], arg: 'f|none', help: 'stop once the best fitness reaches f', modes: RUN },
-  { name: 'stagnation', kind: 'number-or-none', path: ['ga', 'stop', 'stagnation'], arg: 'n|none', help: 'stop after n generations without improvement', modes: RUN },
-  { name: 'seed', kind: 'number', arg: 'n', help: 'GA seed (integer >= 0)', defaultText: 'random, recorded in the run file', modes: RUN },
+  ...SETTING_FIELDS.map((f) => f.id === 'generations' ? settingFlag(f, ['run', 'resume'], '; with --resume: extend the run to n') : settingFlag(f, RUN)),
   { name: 'config', kind: 'string', arg: 'file.json', help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it', defaultText: 'none', modes: RUN },
   { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
   { name: 'farm', kind: 'string', arg: 'redis-url', help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)', defaultText: 'none: local threads', modes: ['run', 'resume'] },
@@ -162,9 +155,17 @@ export function parseCommand(argv: readonly string[]): Command {
   if (mode === 'resume') {
     return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm };
   }
-  const seed = optionalCount(flags, 'seed', 0);
-  if (seed !== null && seed > 0xffffffff) throw new UsageError(`--seed: expected a whole number from 0 to 4294967295, got ${seed}`);
+  const seed = flags.has('seed') ? flagSeed(flags.get('seed')) : null;
   return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm };
+}
+
+function flagSeed(v: FlagValue | undefined): number {
+  try {
+    return parseSeed(v);
+  } catch (e) {
+    if (!(e instanceof ConfigError)) throw e;
+    throw new UsageError(`--seed: ${e.issues[0].message}, got ${v}`);
+  }
 }
 
 function optionalCount(flags: ParsedFlags, name: string, min: number): number | null {

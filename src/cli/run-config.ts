@@ -1,12 +1,14 @@
 /**
  * Builds a new run's config from --config and the flags: file first, flags over it, then
- * resolveRunConfig (the one place defaults and validation live). Validation messages are
- * re-labelled with the flag (or file) that set the bad field, so "--population -3" reports
+ * resolveRunConfig (the one place defaults and validation live). Each validation issue is
+ * labelled with the flag (or file) that set the bad field, so "--population -3" reports
  * "--population: ga.population: ...".
  */
 import { readFileSync } from 'node:fs';
 import { resolveRunConfig, type RunConfig } from '../core/ga/config.ts';
-import { ConfigError, deepMerge } from '../core/task.ts';
+import { deepMerge } from '../core/task.ts';
+import { parseSeed } from '../core/seed.ts';
+import { ConfigError, pathSegments, type ConfigIssue } from '../core/validate.ts';
 import { flagForPath, flagOverrides, UsageError, type RunCommand } from './args.ts';
 
 export interface NewRunSettings {
@@ -58,22 +60,24 @@ export function newRunSettings(cmd: RunCommand): NewRunSettings {
     config = resolveRunConfig(deepMerge(fromFile, fromFlags));
   } catch (e) {
     if (!(e instanceof ConfigError)) throw e;
-    throw new UsageError(e.message.split('\n').map((line) => label(line, fromFlags, fromFile, cmd)).join('\n'));
+    throw new UsageError(e.issues.map((issue) => label(issue, fromFlags, fromFile, cmd)).join('\n'));
   }
   let seed = cmd.seed;
   if (seed === null && file.seed !== undefined) {
-    if (typeof file.seed !== 'number' || !Number.isSafeInteger(file.seed) || file.seed < 0 || file.seed > 0xffffffff) {
-      throw new UsageError(`--config ${cmd.config}: seed: expected a whole number from 0 to 4294967295, got ${JSON.stringify(file.seed)}`);
+    try {
+      seed = parseSeed(file.seed);
+    } catch (e) {
+      if (!(e instanceof ConfigError)) throw e;
+      throw new UsageError(`--config ${cmd.config}: seed: ${e.issues[0].message}, got ${JSON.stringify(file.seed)}`);
     }
-    seed = file.seed;
   }
   return { config, seed };
 }
 
-/** Prefixes one "path: message" line with the flag or file the value came from. */
-function label(line: string, fromFlags: object, fromFile: object, cmd: RunCommand): string {
-  const path = line.slice(0, line.indexOf(': ') >= 0 ? line.indexOf(': ') : line.length);
-  const parts = path.replace(/\[(\d+)\]/g, '.$1').split('.');
+/** One issue as a line, prefixed with the flag or file its value came from. */
+function label(issue: ConfigIssue, fromFlags: object, fromFile: object, cmd: RunCommand): string {
+  const line = `${issue.path}: ${issue.message}`;
+  const parts = pathSegments(issue.path);
   for (let n = parts.length; n > 0; n--) {
     const prefix = parts.slice(0, n);
     const flag = flagForPath(prefix.join('.'));

@@ -8,9 +8,9 @@
  */
 import { z } from 'zod';
 import { ENCODING_NAMES } from './encodings.ts';
-import { finite, formatIssues } from './validate.ts';
+import { ConfigError, finite, toIssues } from './validate.ts';
 
-export { finite };
+export { ConfigError, finite };
 
 /** One schema per fitness term; fitness.ts's TERMS registry must implement exactly these (a compile error otherwise). */
 export const TermSchema = z.discriminatedUnion('term', [
@@ -174,10 +174,6 @@ function isPlainObject(x: unknown): x is Record<string, unknown> {
   return typeof x === 'object' && x !== null && !Array.isArray(x);
 }
 
-export class ConfigError extends Error {
-  override name = 'ConfigError';
-}
-
 /**
  * Defaults, then the named preset (`overrides.preset`, default "reach"), then the overrides;
  * validated. Throws ConfigError naming each bad field, e.g. `task.encoding.holdSteps: ...`.
@@ -185,7 +181,7 @@ export class ConfigError extends Error {
 export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig {
   const presetName = isPlainObject(overrides) && typeof overrides.preset === 'string' ? overrides.preset : 'reach';
   const preset = Object.hasOwn(TASK_PRESETS, presetName) ? TASK_PRESETS[presetName] : undefined;
-  if (!preset) throw new ConfigError(`${where}.preset: unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})`);
+  if (!preset) throw new ConfigError([{ path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` }]);
   const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
   return parseTask(merged, where);
 }
@@ -193,6 +189,6 @@ export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig
 /** Validates a complete task config (as stored in a run file). */
 export function parseTask(x: unknown, where = 'task'): TaskConfig {
   const r = TaskSchema.safeParse(x);
-  if (!r.success) throw new ConfigError(formatIssues(r.error.issues, where));
+  if (!r.success) throw new ConfigError(toIssues(r.error.issues, where));
   return r.data;
 }

@@ -5,7 +5,7 @@
  */
 import { z } from 'zod';
 import { ConfigError, deepMerge, finite, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
-import { formatIssues } from '../validate.ts';
+import { toIssues, type ConfigIssue } from '../validate.ts';
 import { CROSSOVERS, type CrossoverKind } from './crossover.ts';
 import { MUTATIONS, type MutationKind } from './mutation.ts';
 import { SELECTIONS, type SelectionKind } from './selection.ts';
@@ -159,27 +159,27 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
     const o = overrides as Record<string, unknown>;
     const unknown = typeof o === 'object' && !Array.isArray(o) ? Object.keys(o).filter((k) => k !== 'task' && k !== 'ga') : [];
     throw new ConfigError(unknown.length
-      ? unknown.map((k) => `${k}: unknown section (a run config has "task" and "ga")`).join('\n')
-      : `run config: expected an object with "task" and/or "ga", got ${Array.isArray(o) ? 'an array' : typeof o}`);
+      ? unknown.map((k) => ({ path: k, message: 'unknown section (a run config has "task" and "ga")' }))
+      : [{ path: 'run config', message: `expected an object with "task" and/or "ga", got ${Array.isArray(o) ? 'an array' : typeof o}` }]);
   }
-  const errors: string[] = [];
+  const issues: ConfigIssue[] = [];
   let task: TaskConfig | null = null;
   try {
     task = resolveTask(top.data.task ?? {}, 'task');
   } catch (e) {
     if (!(e instanceof ConfigError)) throw e;
-    errors.push(e.message);
+    issues.push(...e.issues);
   }
   const ga = GaSchema.safeParse(deepMerge(defaultGaConfig(), top.data.ga));
-  if (!ga.success) errors.push(formatIssues(ga.error.issues, 'ga'));
-  if (errors.length || !task || !ga.success) throw new ConfigError(errors.join('\n'));
+  if (!ga.success) issues.push(...toIssues(ga.error.issues, 'ga'));
+  if (issues.length || !task || !ga.success) throw new ConfigError(issues);
   return { task, ga: ga.data };
 }
 
 /** Validates a complete run config (as stored in a run file); `where` prefixes the paths. */
 export function parseRunConfig(x: unknown, where = ''): RunConfig {
   const r = RunConfigSchema.safeParse(x);
-  if (!r.success) throw new ConfigError(formatIssues(r.error.issues, where));
+  if (!r.success) throw new ConfigError(toIssues(r.error.issues, where));
   return r.data;
 }
 

@@ -3,6 +3,7 @@
  * validate.ts). Strict objects: an unknown field is reported rather than silently dropped,
  * because a file re-saved after loading must not lose data.
  */
+import { SeedSchema } from '../seed.ts';
 import { z } from 'zod';
 import { RunConfigSchema } from '../ga/config.ts';
 import type { GenerationRecord } from '../ga/types.ts';
@@ -52,7 +53,7 @@ export const RunFileSchema = z.object({
   engine: z.string(),
   createdAt: z.string(),
   config: RunConfigSchema,
-  seed: int0(),
+  seed: SeedSchema,
   status: z.enum(['running', 'complete', 'stopped']),
   stopReason: z.string().nullable(),
   generations: z.array(GenerationRecordSchema),
