@@ -64,7 +64,9 @@ describe('encodings', () => {
   });
 
   it('motor: joints follow their targets (0 = standing pose, +1 = upper limit)', () => {
-    const task = resolveTask({ preset: 'stand', episodeSeconds: 1, encoding: { name: 'motor', holdSteps: 6 } });
+    // At the encoding's default 4 iterations a loaded knee yields as the body sinks on it (the
+    // solver converges less along the leg); 12 iterations show the target itself.
+    const task = resolveTask({ preset: 'stand', episodeSeconds: 1, solverIterations: 12, encoding: { name: 'motor', holdSteps: 6 } });
     const enc = getEncoding('motor');
     const g = new Float32Array(genomeLength(task));
     for (let k = 0; k < geneCount(task); k++) {

@@ -1,6 +1,7 @@
 /**
  * Golden vectors: (case, genome seed) -> stateHash and fitness, committed in
- * tests/golden/vectors.json. The cases are derived, not listed: every registered encoding under
+ * tests/golden/<build>.json, one file per engine build the project simulates with. The cases
+ * are derived, not listed: every registered encoding under
  * every task preset (the preset's own controller settings apply, e.g. stand-balance's ankle
  * reflex), plus every config in examples/ as written. A new encoding, preset or example makes
  * the coverage check fail until the vectors are regenerated; any change that alters the physics
@@ -10,14 +11,14 @@
  */
 import { readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { initPhysics, engineId } from '../src/sim/rapier.ts';
+import { ENGINE_BUILDS, initPhysics, engineId } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { PRESET_NAMES, resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { ENCODING_NAMES, randomGenome } from '../src/core/encodings.ts';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
 import { Rng } from '../src/core/rng.ts';
 
-const FILE = new URL('./golden/vectors.json', import.meta.url);
+const fileOf = (pkg: string) => new URL(`./golden/${pkg.split('/').pop()}.json`, import.meta.url);
 const EXAMPLES = new URL('../examples/', import.meta.url);
 const UPDATE = process.env.UPDATE_GOLDEN === '1';
 
@@ -60,11 +61,12 @@ function label(c: Case): string {
   return 'example' in c ? `examples/${c.example}` : `${c.encoding} / ${c.preset}`;
 }
 
-describe('golden vectors', () => {
-  beforeAll(async () => { await initPhysics(); });
+describe.each(ENGINE_BUILDS.map((b) => b.package))('golden vectors: %s', (pkg) => {
+  const FILE = fileOf(pkg);
+  beforeAll(async () => { await initPhysics(pkg); });
 
   if (UPDATE) {
-    it('regenerates tests/golden/vectors.json', () => {
+    it('regenerates its file in tests/golden/', () => {
       const file: GoldenFile = { engine: engineId(), vectors: CASES.map(compute) };
       writeFileSync(FILE, JSON.stringify(file, null, 2) + '\n');
       expect(file.vectors).toHaveLength(CASES.length);

@@ -7,8 +7,8 @@ import { evaluate } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import type { ReplaySimulator } from '../src/app/replay/replay-core.ts';
 
-export async function smallRun(opts: { seed?: number; generations?: number; population?: number } = {}): Promise<RunFile> {
-  await initPhysics();
+export async function smallRun(opts: { seed?: number; generations?: number; population?: number; engine?: string } = {}): Promise<RunFile> {
+  await initPhysics(opts.engine);
   const config = resolveRunConfig({
     task: { preset: 'reach', episodeSeconds: 1 },
     ga: { population: opts.population ?? 4, generations: opts.generations ?? 3, elitism: 1 },
@@ -22,8 +22,8 @@ export async function smallRun(opts: { seed?: number; generations?: number; popu
 
 /** Simulates on this thread, like the page does without a worker pool. */
 export const inProcess: ReplaySimulator = {
-  async evaluateRecorded(task, genome) {
-    await initPhysics();
+  async evaluateRecorded(task, genome, engine) {
+    await initPhysics(engine);
     return evaluate(genome, task, { record: true });
   },
 };

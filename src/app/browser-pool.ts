@@ -41,11 +41,12 @@ export function lazyPool(make: () => SimPool): SimPool {
   const facade = {
     get size() { return pool?.size ?? 1; },
     evaluate: ((task, genomes, onResult) => get().evaluate(task, genomes, onResult)) as SimPool['evaluate'],
-    evaluateRecorded: (task, genome) => get().evaluateRecorded(task, genome),
+    evaluateRecorded: (task, genome, engine) => get().evaluateRecorded(task, genome, engine),
+    useEngine: (engine) => get().useEngine(engine),
     warmUp: () => get().warmUp(),
     cancel: () => pool?.cancel(),
     close: async () => { const p = pool; pool = null; await p?.close(); },
-  } satisfies Partial<Record<keyof SimPool, unknown>> & Pick<SimPool, 'evaluateRecorded' | 'cancel' | 'close' | 'warmUp'>;
+  } satisfies Partial<Record<keyof SimPool, unknown>> & Pick<SimPool, 'evaluateRecorded' | 'useEngine' | 'cancel' | 'close' | 'warmUp'>;
   // SimPool has private members, so a structural stand-in needs the cast; every public member is forwarded.
   return facade as unknown as SimPool;
 }

@@ -160,7 +160,7 @@ export class EvolveController {
 
   /** Starts a new run. */
   async start(config: RunConfig, seed: number, workers: number): Promise<void> {
-    await this.launch(workers, (engine) => ({
+    await this.launch(workers, undefined, (engine) => ({
       run: newRunFile(config, seed, { engine, createdAt: new Date().toISOString() }),
       storeId: null,
       prev: null,
@@ -169,7 +169,8 @@ export class EvolveController {
 
   /** Continues a stored run after its last generation, appending to the same stored run. */
   async resume(run: RunFile, storeId: string, workers: number): Promise<void> {
-    await this.launch(workers, (engine) => {
+    // The run continues on the engine build it was made with: the workers load that build.
+    await this.launch(workers, run.engine, (engine) => {
       if (run.engine !== engine) {
         throw new Error(`this run was simulated with ${run.engine}, this page runs ${engine}: continuing it would mix results of two engines`);
       }
@@ -180,7 +181,7 @@ export class EvolveController {
   }
 
   /** Shared by start and resume: workers up, the run prepared for their engine, stored, evolved. */
-  private async launch(workers: number, prepare: (engine: string) => Launch): Promise<void> {
+  private async launch(workers: number, engine: string | undefined, prepare: (engine: string) => Launch): Promise<void> {
     if (this.busy) throw new Error('a run is already in progress: stop it first');
     this.run = null;
     this.setState('starting');
@@ -188,8 +189,9 @@ export class EvolveController {
       const pool = await this.deps.pool(workers);
       this.pool = pool;
       // The engine build is part of what a fitness depends on: ask the workers, which run it.
-      const [engine] = await pool.warmUp();
-      const { run, storeId, prev } = prepare(engine);
+      pool.useEngine(engine);
+      const [loaded] = await pool.warmUp();
+      const { run, storeId, prev } = prepare(loaded);
       this.prev = prev;
       // One sink for the whole run, even if the page's store becomes available meanwhile.
       const sink = this.deps.sink;

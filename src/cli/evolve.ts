@@ -54,9 +54,11 @@ export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
   if (run.generations.length >= run.config.ga.generations || (run.status === 'complete' && cmd.generations === null)) {
     throw new UsageError(`--resume ${file}: the run is already complete (${done} of ${run.config.ga.generations} generations${run.stopReason ? `, stop: ${run.stopReason}` : ''}); pass --generations N with N > ${done} to extend it`);
   }
-  await initPhysics();
-  if (run.engine !== engineId()) {
-    throw new UsageError(`--resume ${file}: the run was made with ${run.engine}, this build has ${engineId()}; its results could not be continued bit for bit`);
+  // The run continues on the engine build it was made with (results of two builds never mix).
+  try {
+    await initPhysics(run.engine);
+  } catch (e) {
+    throw new UsageError(`--resume ${file}: ${(e as Error).message}`);
   }
   try {
     // Rebuilds (no physics) and hash-checks every generation before anything is written.
@@ -85,7 +87,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
   const { ga } = run.config;
   const { quiet } = cmd;
   let progress: ProgressDisplay | null = null;
-  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize()) : await connectFarm(cmd.farm, run, (m) => {
+  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, run, (m) => {
     progress?.end();
     io.stderr.write(`${m}\n`);
   });

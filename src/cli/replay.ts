@@ -5,7 +5,7 @@
  */
 import { rebuildGenome, RunFileError } from '../core/runfile/index.ts';
 import { evaluate } from '../sim/evaluate.ts';
-import { engineId, initPhysics } from '../sim/rapier.ts';
+import { initPhysics } from '../sim/rapier.ts';
 import { UsageError, type ReplayCommand } from './args.ts';
 import type { Io } from './evolve.ts';
 import { readRunFile } from './store.ts';
@@ -24,7 +24,12 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
     if (e instanceof RunFileError) throw new UsageError(`--replay ${file}: ${e.message}`);
     throw e;
   }
-  await initPhysics();
+  // Re-simulated on the build the run was made with.
+  try {
+    await initPhysics(run.engine);
+  } catch (e) {
+    throw new UsageError(`--replay ${file}: ${(e as Error).message}`);
+  }
   const rec = run.generations[g];
   const r = evaluate(genome, run.config.task);
   // Records store -0 as 0 (JSON); compare the recomputed value the same way.
@@ -37,7 +42,6 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
     `recorded:   fitness ${rec.fitness[i]} stateHash ${rec.stateHash[i]}`,
     `recomputed: fitness ${fitness} stateHash ${r.stateHash}`,
   ];
-  if (run.engine !== engineId()) lines.push(`note: the run was made with ${run.engine}; this build has ${engineId()}`);
   lines.push(fitOk && hashOk ? 'match: bit-for-bit' : `MISMATCH: ${[fitOk ? '' : 'fitness differs', hashOk ? '' : 'stateHash differs'].filter(Boolean).join(', ')}`);
   io.stdout.write(lines.join('\n') + '\n');
   return fitOk && hashOk ? 0 : 1;

@@ -17,6 +17,20 @@ import type { Controller } from './controller.ts';
 
 const G = 9.81;
 
+/**
+ * Raw torques on the parts: at fewer iterations the joints open further and the angular limits
+ * give way under sustained maximal torque (tests/model.test.ts).
+ */
+const TORQUE_SOLVER_ITERATIONS = 10;
+/**
+ * Joint motors are solved with the joints; more iterations barely change their gaps (they come
+ * from ground impacts), but they do make the motors track their targets more stiffly: a
+ * controller is tuned at its encoding's count.
+ */
+const MOTOR_SOLVER_ITERATIONS = 4;
+/** The gait encoding's reflex gains were tuned at 12; at 4 the ankle reflex loses most of its effect. */
+const GAIT_SOLVER_ITERATIONS = 12;
+
 /** Per-step actions, in newtons and newton-metres, 3 floats per part for force and torque. */
 export interface ActionFrame {
   /** Always applied (world frame). */
@@ -52,6 +66,12 @@ export interface Encoding {
   readonly usesForces: boolean;
   /** Whether the controller writes joint motor targets instead of torques. */
   readonly usesMotors: boolean;
+  /**
+   * Solver iterations a task with this encoding gets unless it sets its own: the fewest at which
+   * its joints stay together on hard episodes (tests/joint-integrity.test.ts). Joint motors are
+   * solved with the joints, so motor encodings need far fewer than raw torques.
+   */
+  readonly solverIterations: number;
   /** Fills one whole gene (header and every part) with fresh random values. */
   randomGene(rng: Rng, genome: Float32Array, gene: number): void;
   /** Re-draws the block of one part in one gene (the thesis's partial mutation). */
@@ -166,6 +186,7 @@ const torque: Encoding = {
   partSize: 3,
   usesForces: false,
   usesMotors: false,
+  solverIterations: TORQUE_SOLVER_ITERATIONS,
   ...uniformVec3Parts,
   controller: (genome, task) => keyframeController(decodeTorque, genome, task),
 };
@@ -195,6 +216,7 @@ const forceTorque: Encoding = {
   partSize: 4,
   usesForces: true,
   usesMotors: false,
+  solverIterations: TORQUE_SOLVER_ITERATIONS,
   randomGene(rng, genome, gene) {
     fillUniform(rng, genome, gene * (3 + PART_COUNT * 4), 3 + PART_COUNT * 4);
   },
@@ -239,6 +261,7 @@ const motor: Encoding = {
   partSize: 3,
   usesForces: false,
   usesMotors: true,
+  solverIterations: MOTOR_SOLVER_ITERATIONS,
   ...uniformVec3Parts,
   controller: (genome, task) => keyframeController(decodeMotor, genome, task),
 };
@@ -273,6 +296,7 @@ const gait: Encoding = {
   partSize: GAIT_PART_SIZE,
   usesForces: false,
   usesMotors: true,
+  solverIterations: GAIT_SOLVER_ITERATIONS,
   randomGene(rng, genome, gene) {
     for (let i = 0; i < PART_COUNT; i++) fillGaitPart(rng, genome, (gene * PART_COUNT + i) * GAIT_PART_SIZE);
   },

@@ -7,7 +7,7 @@
  * there once, so the rest of the code can trust a TaskConfig.
  */
 import { z } from 'zod';
-import { ENCODING_NAMES } from './encodings.ts';
+import { ENCODING_NAMES, ENCODINGS } from './encodings.ts';
 import { ConfigError, finite, toIssues } from './validate.ts';
 
 export { ConfigError, finite };
@@ -114,18 +114,20 @@ export const TaskSchema = z.object({
 export type TaskConfig = z.infer<typeof TaskSchema>;
 
 export function defaultTask(): TaskConfig {
+  const encoding: EncodingConfig = { name: 'torque', holdSteps: 1, cycleGenes: 0, torqueReaction: true, torqueScale: 1, forceScale: 0.5, pushOffScale: 1 };
   return {
     preset: 'reach',
     episodeSeconds: 10,
     stepHz: 60,
-    solverIterations: 12,
+    // The encoding's; resolveTask gives each encoding its own unless a preset or the caller sets it.
+    solverIterations: ENCODINGS[encoding.name].solverIterations,
     gravity: -9.81,
     groundFriction: 0.9,
     start: { x: 0, z: 0 },
     target: { x: 4, z: 0, radius: 0.5 },
     arenaRadius: 100,
     sampleSeconds: 0.25,
-    encoding: { name: 'torque', holdSteps: 1, cycleGenes: 0, torqueReaction: true, torqueScale: 1, forceScale: 0.5, pushOffScale: 1 },
+    encoding,
     fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] },
   };
 }
@@ -183,6 +185,10 @@ export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig
   const preset = Object.hasOwn(TASK_PRESETS, presetName) ? TASK_PRESETS[presetName] : undefined;
   if (!preset) throw new ConfigError([{ path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` }]);
   const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
+  // Solver iterations follow the encoding unless the preset or the caller set them.
+  const explicit = [preset, overrides].some((o) => isPlainObject(o) && o.solverIterations !== undefined);
+  const enc = isPlainObject(merged) && isPlainObject(merged.encoding) && typeof merged.encoding.name === 'string' && Object.hasOwn(ENCODINGS, merged.encoding.name) ? ENCODINGS[merged.encoding.name] : undefined;
+  if (!explicit && enc) merged.solverIterations = enc.solverIterations;
   return parseTask(merged, where);
 }
 

@@ -1,23 +1,93 @@
 /**
- * The physics engine: Rapier built with enhanced determinism, WASM inlined (the "compat" build),
- * so the same module loads in Node, in browsers and in workers without fetching a .wasm file.
- * `initPhysics()` is idempotent; call it once per thread before building a world.
+ * The physics engine, as data: which Rapier build simulates is a choice, loaded on demand with a
+ * dynamic import so a page downloads the one build it uses. Both builds are "compat" packages
+ * (WASM inlined), so they load in Node, browsers and workers without fetching a .wasm file, and
+ * they share one API.
+ *
+ * A fitness is a function of the engine build, so a run file names the build it was made with
+ * (`engineId()`), and replaying or resuming it selects that build again (`initPhysics(run.engine)`).
+ * One build is active per thread at a time; `initPhysics` switches it (evaluations are synchronous,
+ * so a switch never lands in the middle of one).
  */
-import RAPIER from '@dimforge/rapier3d-deterministic-compat';
+import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 
-export { RAPIER };
-export const ENGINE_PACKAGE = '@dimforge/rapier3d-deterministic-compat';
+export type Rapier = typeof RAPIER_T;
 
-let ready: Promise<typeof RAPIER> | null = null;
-
-export function initPhysics(): Promise<typeof RAPIER> {
-  if (!ready) {
-    ready = RAPIER.init().then(() => RAPIER);
-  }
-  return ready;
+export interface EngineBuild {
+  /** npm package name: the first part of an engine id. */
+  package: string;
+  /** What it is, for help text and docs. */
+  description: string;
+  load: () => Promise<{ default: Rapier }>;
 }
 
-/** "name@version" of the engine build: part of what a fitness is a function of. */
+/**
+ * Builds the project can create and replay runs with. Both passed the cross-engine determinism
+ * tests (bit-identical trajectories in Node, Chromium and Firefox). The SIMD build is ~1.4x faster;
+ * WASM SIMD (fixed-width, not relaxed) is specified deterministic.
+ */
+export const ENGINE_BUILDS: readonly EngineBuild[] = [
+  {
+    package: '@dimforge/rapier3d-simd-compat',
+    description: 'Rapier with WASM SIMD (fixed-width 128-bit): the fastest build; every current browser has WASM SIMD',
+    load: () => import('@dimforge/rapier3d-simd-compat') as unknown as Promise<{ default: Rapier }>,
+  },
+  {
+    package: '@dimforge/rapier3d-deterministic-compat',
+    description: 'Rapier with enhanced determinism, no SIMD: what runs made before the SIMD build used',
+    load: () => import('@dimforge/rapier3d-deterministic-compat'),
+  },
+];
+
+/** The build new runs use. */
+export const DEFAULT_ENGINE_PACKAGE = ENGINE_BUILDS[0].package;
+
+/** The active build's module. Read it at call time (not at import): it is set by initPhysics. */
+export let RAPIER: Rapier = undefined as unknown as Rapier;
+let activePackage: string | null = null;
+
+const loaded = new Map<string, Promise<Rapier>>();
+
+/** The package of an engine id ("name@version") or of a bare package name. */
+export function enginePackage(idOrPackage: string): string {
+  const at = idOrPackage.lastIndexOf('@');
+  return at > 0 ? idOrPackage.slice(0, at) : idOrPackage;
+}
+
+function findBuild(idOrPackage: string): EngineBuild {
+  const pkg = enginePackage(idOrPackage);
+  const build = ENGINE_BUILDS.find((b) => b.package === pkg);
+  if (!build) throw new Error(`unknown engine build "${idOrPackage}" (known: ${ENGINE_BUILDS.map((b) => b.package).join(', ')})`);
+  return build;
+}
+
+/**
+ * Loads and initialises a build (default: the one new runs use) and makes it the active one on
+ * this thread. Accepts a package name or a full engine id from a run file; an id whose version
+ * differs from the installed one is refused, since its results could not be reproduced.
+ * Idempotent per build.
+ */
+export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Promise<Rapier> {
+  const build = findBuild(engine);
+  let p = loaded.get(build.package);
+  if (!p) {
+    p = build.load().then(async (m) => {
+      await m.default.init();
+      return m.default;
+    });
+    loaded.set(build.package, p);
+  }
+  const R = await p;
+  if (engine.includes('@', 1) && engine !== `${build.package}@${R.version()}`) {
+    throw new Error(`engine ${engine} is not installed (this build has ${build.package}@${R.version()}); its results could not be reproduced bit for bit`);
+  }
+  RAPIER = R;
+  activePackage = build.package;
+  return R;
+}
+
+/** "name@version" of the active engine build: part of what a fitness is a function of. */
 export function engineId(): string {
-  return `${ENGINE_PACKAGE}@${RAPIER.version()}`;
+  if (!activePackage) throw new Error('no engine build is loaded yet: call initPhysics() first');
+  return `${activePackage}@${RAPIER.version()}`;
 }

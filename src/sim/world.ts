@@ -51,6 +51,7 @@ function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
 }
 
 export function buildWorld(task: TaskConfig): RagdollWorld {
+  initAxes();
   const world = new RAPIER.World({ x: 0, y: task.gravity, z: 0 });
   try {
     return populate(world, task);
@@ -128,8 +129,15 @@ function populate(world: World, task: TaskConfig): RagdollWorld {
 export function motorAxes(hinge: boolean): readonly number[] {
   return hinge ? HINGE_AXES : BALL_AXES;
 }
-const HINGE_AXES = [RAPIER.JointAxis.AngX as number];
-const BALL_AXES = [RAPIER.JointAxis.AngX as number, RAPIER.JointAxis.AngY as number, RAPIER.JointAxis.AngZ as number];
+// JointAxis values are the same in every build (an enum of the shared API); read at first use
+// because the build is loaded on demand.
+let HINGE_AXES: readonly number[] = [];
+let BALL_AXES: readonly number[] = [];
+function initAxes(): void {
+  if (HINGE_AXES.length) return;
+  HINGE_AXES = [RAPIER.JointAxis.AngX as number];
+  BALL_AXES = [RAPIER.JointAxis.AngX as number, RAPIER.JointAxis.AngY as number, RAPIER.JointAxis.AngZ as number];
+}
 
 /** Whether a collider touches the ground (an active contact within 1 cm). */
 export function touchesGround(rw: RagdollWorld, c: Collider): boolean {

@@ -43,6 +43,8 @@ export interface SimPoolOptions {
   batchSize?: number;
   /** Extra attempts for a batch whose worker failed before the batch is given up (default 2). */
   maxRetries?: number;
+  /** Engine build (package name or a run file's engine id); default: the build new runs use. */
+  engine?: string;
 }
 
 /** A batch failed on every attempt; the message lists the candidates and each attempt's cause. */
@@ -55,6 +57,7 @@ export class SimPoolError extends Error {
 
 interface Job {
   task: TaskConfig;
+  engine: string | undefined;
   genomes: Float32Array[];
   record: boolean;
   results: BatchResult[];
@@ -88,6 +91,7 @@ export class SimPool {
   private readonly spawnWorker: () => WorkerHandle;
   private readonly batchSize: number | undefined;
   private readonly maxRetries: number;
+  private engine: string | undefined;
   private readonly slots: (Slot | null)[];
   private readonly running: boolean[];
   private queue: Batch[] = [];
@@ -103,6 +107,7 @@ export class SimPool {
     this.spawnWorker = opts.spawn;
     this.batchSize = opts.batchSize;
     this.maxRetries = retries;
+    this.engine = opts.engine;
     this.slots = new Array<Slot | null>(opts.size).fill(null);
     this.running = new Array<boolean>(opts.size).fill(false);
   }
@@ -114,13 +119,24 @@ export class SimPool {
   };
 
   /** One genome with every pose recorded, ahead of queued work (live view, replay). */
-  async evaluateRecorded(task: TaskConfig, genome: Float32Array): Promise<EvalRecording> {
-    const [r] = await this.submit(task, [genome], true, 1, undefined, true);
+  async evaluateRecorded(task: TaskConfig, genome: Float32Array, engine: string | undefined = this.engine): Promise<EvalRecording> {
+    const [r] = await this.submit(task, [genome], true, 1, undefined, true, engine);
     if (!r.poses) throw new Error('worker returned a recording without poses');
     return r as EvalRecording;
   }
 
-  /** Starts every worker and waits until each has initialised the engine (for timing, or to fail early). */
+  /**
+   * The engine build later work runs on (a run file's engine id to resume or replay it); work
+   * already queued keeps the build it was submitted with.
+   */
+  useEngine(engine: string | undefined): void {
+    this.engine = engine;
+  }
+
+  /**
+   * Starts every worker and waits until each has initialised the engine build (for timing, or to
+   * fail early); the engine id of each worker.
+   */
   async warmUp(): Promise<string[]> {
     this.assertOpen();
     const engines: string[] = [];
@@ -128,7 +144,9 @@ export class SimPool {
       if (!this.slots[i]) this.slots[i] = this.makeSlot();
     }
     for (const s of this.slots) {
-      if (s) engines.push(((await Promise.race([s.ready, s.down])) as { engine: string }).engine);
+      if (!s) continue;
+      await Promise.race([s.ready, s.down]);
+      engines.push((await Promise.race([s.api.init(this.engine), s.down])).engine);
     }
     return engines;
   }
@@ -159,7 +177,7 @@ export class SimPool {
     if (this.closed) throw new Error('the simulation pool is closed');
   }
 
-  private submit(task: TaskConfig, genomes: Float32Array[], record: boolean, batchSize: number, onResult: Job['onResult'], urgent: boolean): Promise<BatchResult[]> {
+  private submit(task: TaskConfig, genomes: Float32Array[], record: boolean, batchSize: number, onResult: Job['onResult'], urgent: boolean, engine = this.engine): Promise<BatchResult[]> {
     return new Promise<BatchResult[]>((resolve, reject) => {
       this.assertOpen();
       const len = genomeLength(task);
@@ -168,7 +186,7 @@ export class SimPool {
         if (g.length !== len) throw new RangeError(`genome ${i} has ${g.length} floats; this task needs ${len}`);
       });
       if (genomes.length === 0) return resolve([]);
-      const job: Job = { task, genomes, record, results: new Array(genomes.length), remaining: genomes.length, onResult, resolve, reject, done: false };
+      const job: Job = { task, engine, genomes, record, results: new Array(genomes.length), remaining: genomes.length, onResult, resolve, reject, done: false };
       this.jobs.add(job);
       const batches: Batch[] = [];
       for (let start = 0; start < genomes.length; start += batchSize) {
@@ -205,7 +223,7 @@ export class SimPool {
       const packed = new Float32Array(len * indices.length);
       indices.forEach((idx, k) => packed.set(job.genomes[idx], k * len));
       const out = await Promise.race([
-        slot.api.evaluateBatch(job.task, transfer(packed, [packed.buffer]), indices.length, { record: job.record }),
+        slot.api.evaluateBatch(job.task, transfer(packed, [packed.buffer]), indices.length, { record: job.record, engine: job.engine }),
         slot.down,
       ]);
       if (!Array.isArray(out) || out.length !== indices.length) throw new Error(`worker returned ${Array.isArray(out) ? out.length : typeof out} results for ${indices.length} genomes`);

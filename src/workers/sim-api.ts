@@ -12,13 +12,15 @@ import type { EvalResult } from '../sim/evaluate.ts';
 export interface BatchOptions {
   /** Record every body's pose after every step (for the live view and replay). */
   record?: boolean;
+  /** Engine build to simulate with (package name or engine id); default: the build new runs use. */
+  engine?: string;
 }
 
 export type BatchResult = EvalResult & { poses?: Float32Array };
 
 export interface SimWorkerApi {
-  /** Initialises the physics engine (idempotent) and names the engine build. */
-  init(): Promise<{ engine: string }>;
+  /** Initialises an engine build (idempotent; default: the build new runs use) and names it. */
+  init(engine?: string): Promise<{ engine: string }>;
   /**
    * Simulates `count` genomes of genomeLength(task) floats each, packed back to back in
    * `packed`; returns one result per genome, in order.

@@ -26,12 +26,12 @@ export function evaluatePacked(task: TaskConfig, packed: Float32Array, count: nu
 
 export function createSimService(): SimWorkerApi {
   return {
-    async init() {
-      await initPhysics();
+    async init(engine) {
+      await initPhysics(engine);
       return { engine: engineId() };
     },
     async evaluateBatch(task, packed, count, opts = {}) {
-      await initPhysics();
+      await initPhysics(opts.engine);
       const out = evaluatePacked(task, packed, count, opts);
       const buffers: ArrayBuffer[] = [];
       for (const r of out) if (r.poses) buffers.push(r.poses.buffer as ArrayBuffer);

@@ -14,7 +14,8 @@ import type { EvalResult } from '../../sim/evaluate.ts';
 
 /** What re-simulates one genome with recorded poses (on the page: a worker of a pool; in tests also in-process). */
 export interface ReplaySimulator {
-  evaluateRecorded(task: TaskConfig, genome: Float32Array): Promise<EvalResult & { poses: Float32Array }>;
+  /** `engine`: the run file's engine id; the simulator loads that build (it refuses one it lacks). */
+  evaluateRecorded(task: TaskConfig, genome: Float32Array, engine: string): Promise<EvalResult & { poses: Float32Array }>;
 }
 
 export class ReplayError extends Error {
@@ -143,6 +144,6 @@ export async function replayCandidate(run: RunFile, generation: number, candidat
   const recorded = recordedCandidate(run, generation, candidate);
   const g = candidateGenome(run, generation, candidate, cache);
   // A copy: the simulator may transfer (detach) the buffer it is given, and the cache keeps ours.
-  const result = await sim.evaluateRecorded(run.config.task, g.genome.slice());
+  const result = await sim.evaluateRecorded(run.config.task, g.genome.slice(), run.engine);
   return { recorded, ...g, result, verdict: compareResult(recorded, result) };
 }

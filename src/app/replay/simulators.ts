@@ -8,5 +8,5 @@ import type { SimPool } from '../../workers/pool.ts';
 import type { ReplaySimulator } from './replay-core.ts';
 
 export function poolSimulator(pool: Pick<SimPool, 'evaluateRecorded'>): ReplaySimulator & { where: string } {
-  return { where: 'in a worker', evaluateRecorded: (task, genome) => pool.evaluateRecorded(task, genome) };
+  return { where: 'in a worker', evaluateRecorded: (task, genome, engine) => pool.evaluateRecorded(task, genome, engine) };
 }

@@ -1,0 +1,78 @@
+// The engine build is data: runs name theirs, and replay, resume and the pool load it again.
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, engineId, initPhysics } from '../src/sim/rapier.ts';
+import { evaluate } from '../src/sim/evaluate.ts';
+import { resolveTask } from '../src/core/task.ts';
+import { randomGenome } from '../src/core/encodings.ts';
+import { Rng } from '../src/core/rng.ts';
+import { replayCandidate } from '../src/app/replay/replay-core.ts';
+import { createNodePool } from '../src/workers/node-pool.ts';
+import type { RunFile } from '../src/core/runfile/index.ts';
+import { inProcess, smallRun } from './replay-small-run.ts';
+
+const DET = '@dimforge/rapier3d-deterministic-compat';
+const task = resolveTask({ preset: 'walk', episodeSeconds: 1 });
+const genome = randomGenome(task, Rng.from(5, 'engine-builds'));
+
+describe('engine builds', () => {
+  let detRun: RunFile;
+  beforeAll(async () => { detRun = await smallRun({ engine: DET, generations: 2 }); });
+  const pool = createNodePool(1);
+  afterAll(() => pool.close());
+
+  it('new runs use the SIMD build; both builds are known and load', async () => {
+    expect(DEFAULT_ENGINE_PACKAGE).toBe('@dimforge/rapier3d-simd-compat');
+    for (const b of ENGINE_BUILDS) {
+      await initPhysics(b.package);
+      expect(engineId()).toMatch(new RegExp(`^${b.package}@\\d+\\.\\d+\\.\\d+$`));
+      expect(enginePackage(engineId())).toBe(b.package);
+    }
+  });
+
+  it('each build simulates the same episode the same way every time, and the builds differ', async () => {
+    const hashes: string[] = [];
+    for (const b of ENGINE_BUILDS) {
+      await initPhysics(b.package);
+      const a = evaluate(genome, task), c = evaluate(genome, task);
+      expect(c).toEqual(a);
+      hashes.push(a.stateHash);
+    }
+    // Different builds are different functions: a run must name the one it was made with.
+    expect(new Set(hashes).size).toBe(ENGINE_BUILDS.length);
+  });
+
+  it('refuses unknown builds and versions it does not have, naming them', async () => {
+    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(/unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat\)/);
+    await expect(initPhysics(`${DET}@0.0.1`)).rejects.toThrow(/engine @dimforge\/rapier3d-deterministic-compat@0\.0\.1 is not installed/);
+  });
+
+  it('a run made with the deterministic build replays bit for bit with it, in-process and in a worker', async () => {
+    expect(detRun.engine.startsWith(`${DET}@`)).toBe(true);
+    await initPhysics(); // the thread's active build is the default: replay must switch by itself
+    for (const sim of [inProcess, pool]) {
+      const o = await replayCandidate(detRun, 1, 2, sim);
+      expect(o.verdict.reproduced).toBe(true);
+    }
+  });
+
+  it('the same record replayed on the other build diverges (the build is part of the result)', async () => {
+    await initPhysics(DEFAULT_ENGINE_PACKAGE);
+    const other: RunFile = { ...detRun, engine: engineId() };
+    await initPhysics(DET);
+    const o = await replayCandidate(other, 1, 2, inProcess);
+    expect(o.verdict.hashEqual).toBe(false);
+  });
+
+  it('a pool switched to a build runs later work on it', async () => {
+    await initPhysics(DET);
+    const local = evaluate(genome, task);
+    pool.useEngine(detRun.engine);
+    const [engine] = await pool.warmUp();
+    expect(engine).toBe(detRun.engine);
+    const [remote] = await pool.evaluate(task, [genome]);
+    expect(remote).toEqual(local);
+    pool.useEngine(undefined);
+    const [simd] = await pool.evaluate(task, [genome]);
+    expect(simd.stateHash).not.toBe(local.stateHash);
+  });
+});
