@@ -1,0 +1,239 @@
+/**
+ * `npm run bench:evolve`: what each search strategy finds on each task, under the same budget.
+ * A fixed suite, {reach, walk-thesis, walk} × {ga, cma-es} × seeds {1, 2, 3}, each run on the
+ * same driver and worker pool as `npm run headless`, with a fixed number of evaluations (the
+ * generation count follows from it: the GA's elites are not re-simulated, so it gets more
+ * generations out of the same budget). Tasks are read by name from TASK_PRESETS, so a preset's
+ * changes (encoding, fitness, early termination) are picked up as they land.
+ *
+ * Writes under bench/out/: evolve.csv (per run per generation: evaluations, best, mean),
+ * evolve.svg (one panel per task), evolve.md (the table below, for the README) and every run
+ * file in runs/ (so any candidate can be replayed with `npm run headless -- --replay`). Prints
+ * per run: best fitness, the gait report of the best (distance, steps, upright, flight),
+ * evaluations, CPU minutes. A script, not a test: nothing here is asserted.
+ */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { resolveRunConfig, STRATEGY_NAMES, type RunConfig } from '../src/core/ga/config.ts';
+import { runEvolution } from '../src/core/ga/driver.ts';
+import { newRunFile, serializeRunFile, type RunFile } from '../src/core/runfile/index.ts';
+import { eliteCount } from '../src/core/strategies.ts';
+import { PRESET_NAMES } from '../src/core/task.ts';
+import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';
+import { plotSvg, type Series } from './evolve-plot.ts';
+
+interface Options {
+  tasks: string[];
+  strategies: string[];
+  seeds: number[];
+  /** Evaluations (simulated episodes) per run. */
+  budget: number;
+  population: number;
+  /** Overrides the presets' episode length (null: the preset's own). */
+  episodeSeconds: number | null;
+  workers: number;
+  out: string;
+}
+
+const DEFAULTS: Options = {
+  tasks: ['reach', 'walk-thesis', 'walk'],
+  strategies: ['ga', 'cma-es'],
+  seeds: [1, 2, 3],
+  budget: 320,
+  population: 32,
+  episodeSeconds: null,
+  workers: defaultPoolSize(),
+  out: 'bench/out',
+};
+/** --quick: the whole suite in a few minutes, to check the script, not to compare strategies. */
+const QUICK: Partial<Options> = { budget: 24, population: 8, episodeSeconds: 2 };
+
+const HELP = `Usage: npm run bench:evolve -- [flags]
+
+Runs {tasks} x {strategies} x {seeds} with a fixed budget of evaluations per run and writes
+bench/out/evolve.csv, evolve.svg, evolve.md and runs/*.json.
+
+  --tasks a,b         task presets (default: ${DEFAULTS.tasks.join(',')}; known: ${PRESET_NAMES.join(', ')})
+  --strategies a,b    search strategies (default: ${DEFAULTS.strategies.join(',')})
+  --seeds 1,2,3       seeds (default: ${DEFAULTS.seeds.join(',')})
+  --budget n          evaluations per run (default: ${DEFAULTS.budget})
+  --population n      candidates per generation (default: ${DEFAULTS.population})
+  --episode-seconds s override the presets' episode length (default: the preset's)
+  --workers n         simulation worker threads (default: ${DEFAULTS.workers})
+  --out dir           output directory (default: ${DEFAULTS.out})
+  --quick             budget ${QUICK.budget}, population ${QUICK.population}, ${QUICK.episodeSeconds} s episodes: a smoke run of the suite
+`;
+
+class UsageError extends Error {}
+
+function parseArgs(argv: readonly string[]): Options | null {
+  const o: Options = { ...DEFAULTS };
+  const given = new Set<string>();
+  const int = (flag: string, v: string, min: number) => {
+    const n = Number(v);
+    if (!Number.isSafeInteger(n) || n < min) throw new UsageError(`${flag}: expected a whole number >= ${min}, got ${JSON.stringify(v)}`);
+    return n;
+  };
+  const list = (flag: string, v: string, known: readonly string[]) => {
+    const xs = v.split(',').map((x) => x.trim()).filter(Boolean);
+    const bad = xs.filter((x) => !known.includes(x));
+    if (!xs.length || bad.length) throw new UsageError(`${flag}: unknown ${bad.join(', ') || '(empty)'} (known: ${known.join(', ')})`);
+    return xs;
+  };
+  for (let i = 0; i < argv.length; i++) {
+    const flag = argv[i];
+    if (flag === '--help' || flag === '-h') return null;
+    if (flag === '--quick') { given.add('quick'); continue; }
+    const v = argv[++i];
+    if (v === undefined) throw new UsageError(`${flag} needs a value (see --help)`);
+    given.add(flag);
+    switch (flag) {
+      case '--tasks': o.tasks = list(flag, v, PRESET_NAMES); break;
+      case '--strategies': o.strategies = list(flag, v, STRATEGY_NAMES); break;
+      case '--seeds': o.seeds = v.split(',').map((s) => int(flag, s, 0)); break;
+      case '--budget': o.budget = int(flag, v, 2); break;
+      case '--population': o.population = int(flag, v, 2); break;
+      case '--episode-seconds': {
+        const s = Number(v);
+        if (!(s > 0)) throw new UsageError(`--episode-seconds: expected a number > 0, got ${JSON.stringify(v)}`);
+        o.episodeSeconds = s;
+        break;
+      }
+      case '--workers': o.workers = int(flag, v, 1); break;
+      case '--out': o.out = v; break;
+      default: throw new UsageError(`unknown flag ${flag} (see --help)`);
+    }
+  }
+  if (given.has('quick')) {
+    if (!given.has('--budget')) o.budget = QUICK.budget!;
+    if (!given.has('--population')) o.population = QUICK.population!;
+    if (!given.has('--episode-seconds')) o.episodeSeconds = QUICK.episodeSeconds!;
+  }
+  if (o.budget < o.population) throw new UsageError(`--budget ${o.budget}: must be at least the population (${o.population}), one generation`);
+  return o;
+}
+
+/** The run config of one suite entry: generations are what the budget pays for. */
+function suiteConfig(o: Options, task: string, strategy: string): RunConfig {
+  const overrides = (generations: number) => ({
+    task: { preset: task, ...(o.episodeSeconds !== null ? { episodeSeconds: o.episodeSeconds } : {}) },
+    ga: { strategy, population: o.population, generations },
+  });
+  const probe = resolveRunConfig(overrides(1));
+  const P = o.population, E = eliteCount(probe);
+  // Generation 0 simulates P episodes, each later one P - E (elites are reused).
+  const generations = 1 + Math.floor((o.budget - P) / (P - E));
+  return resolveRunConfig(overrides(generations));
+}
+
+interface GaitFields { distance: number; steps: number; upright: boolean; flight: number }
+
+/**
+ * HOOK for the gait report (issue 8, item 3: a pure gait report in src/core, from the trace).
+ * It is not on main yet; once it is, re-simulate `run.best[0]` and return its distance, steps,
+ * upright and flight here. Until then the table prints '-' for those fields.
+ */
+function gaitReportOfBest(_run: RunFile): GaitFields | null {
+  return null;
+}
+
+interface RunRow {
+  task: string;
+  strategy: string;
+  seed: number;
+  best: number;
+  gait: GaitFields | null;
+  generations: number;
+  evaluations: number;
+  cpuMinutes: number;
+  wallMinutes: number;
+}
+
+const COLUMNS = ['task', 'strategy', 'seed', 'best', 'distance (m)', 'steps', 'upright', 'flight', 'generations', 'evaluations', 'CPU min', 'wall min'];
+
+function cells(r: RunRow): string[] {
+  const g = r.gait;
+  return [r.task, r.strategy, String(r.seed), r.best.toFixed(4),
+    g ? g.distance.toFixed(2) : '-', g ? String(g.steps) : '-', g ? (g.upright ? 'yes' : 'no') : '-', g ? `${(g.flight * 100).toFixed(0)} %` : '-',
+    String(r.generations), String(r.evaluations), r.cpuMinutes.toFixed(2), r.wallMinutes.toFixed(2)];
+}
+
+function textTable(rows: readonly RunRow[]): string {
+  const all = [COLUMNS, ...rows.map(cells)];
+  const w = COLUMNS.map((_, j) => Math.max(...all.map((r) => r[j].length)));
+  return all.map((r) => r.map((c, j) => (j < 2 ? c.padEnd(w[j]) : c.padStart(w[j]))).join('  ')).join('\n') + '\n';
+}
+
+function markdownTable(rows: readonly RunRow[]): string {
+  return [`| ${COLUMNS.join(' | ')} |`, `|${COLUMNS.map((_, j) => (j < 2 ? '---' : '---:')).join('|')}|`, ...rows.map((r) => `| ${cells(r).join(' | ')} |`)].join('\n') + '\n';
+}
+
+async function main(argv: readonly string[]): Promise<number> {
+  let o: Options | null;
+  try {
+    o = parseArgs(argv);
+  } catch (e) {
+    if (!(e instanceof UsageError)) throw e;
+    process.stderr.write(`error: ${e.message}\n`);
+    return 2;
+  }
+  if (!o) { process.stdout.write(HELP); return 0; }
+  const runsDir = join(o.out, 'runs');
+  mkdirSync(runsDir, { recursive: true });
+  await initPhysics();
+  const pool = createNodePool(o.workers);
+  const rows: RunRow[] = [];
+  const series: Series[] = [];
+  const csv = ['task,strategy,seed,generation,evaluations,best,mean'];
+  try {
+    await pool.warmUp();
+    process.stderr.write(`bench:evolve: ${o.tasks.length} tasks x ${o.strategies.length} strategies x ${o.seeds.length} seeds, ${o.budget} evaluations per run, population ${o.population}, ${o.workers} workers\n`);
+    for (const task of o.tasks) {
+      for (const strategy of o.strategies) {
+        for (const seed of o.seeds) {
+          const config = suiteConfig(o, task, strategy);
+          const run = newRunFile(config, seed, { engine: engineId(), createdAt: new Date().toISOString() });
+          const s: Series = { task, strategy, seed, points: [] };
+          let evaluations = 0;
+          const cpu0 = process.cpuUsage(), wall0 = performance.now();
+          await runEvolution({
+            run,
+            evaluate: pool.evaluate,
+            onGeneration: (rec) => {
+              evaluations += rec.evaluated;
+              s.points.push({ evaluations, best: rec.stats.best, mean: rec.stats.mean });
+              csv.push(`${task},${strategy},${seed},${rec.index},${evaluations},${rec.stats.best},${rec.stats.mean}`);
+              process.stderr.write(`  ${task} ${strategy} seed ${seed}: generation ${rec.index + 1}/${config.ga.generations} best ${rec.stats.best.toFixed(4)} mean ${rec.stats.mean.toFixed(4)}\n`);
+            },
+          });
+          const cpu = process.cpuUsage(cpu0);
+          const file = join(runsDir, `${task}-${strategy}-${seed}.json`);
+          writeFileSync(file, serializeRunFile(run));
+          series.push(s);
+          rows.push({
+            task, strategy, seed,
+            best: run.best[0]?.fitness ?? 0,
+            gait: gaitReportOfBest(run),
+            generations: run.generations.length,
+            evaluations,
+            // Process CPU time: the pool's worker threads are part of this process.
+            cpuMinutes: (cpu.user + cpu.system) / 60e6,
+            wallMinutes: (performance.now() - wall0) / 60e3,
+          });
+          process.stderr.write(`done ${task} ${strategy} seed ${seed}: best ${rows[rows.length - 1].best} (${file})\n`);
+        }
+      }
+    }
+  } finally {
+    await pool.close();
+  }
+  writeFileSync(join(o.out, 'evolve.csv'), csv.join('\n') + '\n');
+  writeFileSync(join(o.out, 'evolve.svg'), plotSvg(series, `best (solid) and mean (dashed) fitness per generation, ${o.budget} evaluations per run, population ${o.population}`));
+  writeFileSync(join(o.out, 'evolve.md'), markdownTable(rows));
+  process.stdout.write(textTable(rows));
+  process.stdout.write(`wrote ${join(o.out, 'evolve.csv')}, evolve.svg, evolve.md and ${rows.length} run files in ${runsDir}\n`);
+  return 0;
+}
+
+process.exitCode = await main(process.argv.slice(2));
