@@ -5,7 +5,7 @@ import { afterAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
 import { runEvolution } from '../src/core/ga/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
-import { EvolveController, stripPoses, type ControllerEvents, type RunSink, type Speed } from '../src/app/evolve-controller.ts';
+import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, type Speed } from '../src/app/evolve-controller.ts';
 import { FRAME_FLOATS as APP_FRAME_FLOATS, POSE_STRIDE as APP_POSE_STRIDE } from '../src/app/pose-frames.ts';
 import { FRAME_FLOATS, POSE_STRIDE, evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
@@ -20,7 +20,7 @@ const config = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population:
 const SEED = 9;
 
 /** Runs the controller to the end; a timer stands in for animation frames. */
-async function runController(speed: Speed, onDone?: (c: EvolveController, gen: number) => void, sink: RunSink | null = null, log: string[] = []): Promise<{ run: RunFile; how: string; shownElites: boolean[][]; shownFitness: (number | null)[][] }> {
+async function runController(speed: Speed, onDone?: (c: EvolveController, gen: number) => void, sinks: RunSinks | null = null, log: string[] = []): Promise<{ run: RunFile; how: string; shownElites: boolean[][]; shownFitness: (number | null)[][] }> {
   let finish!: (v: { run: RunFile; how: string }) => void;
   const finished = new Promise<{ run: RunFile; how: string }>((r) => { finish = r; });
   const shownElites: boolean[][] = [];
@@ -45,7 +45,7 @@ async function runController(speed: Speed, onDone?: (c: EvolveController, gen: n
       finish({ run: run!, how });
     },
   };
-  controller = new EvolveController({ pool: async () => pool, sink, events });
+  controller = new EvolveController({ pool: async () => pool, sinks, events });
   controller.setSpeed(speed);
   const frames = setInterval(() => controller.playback.advance(0.05), 2);
   try {
@@ -113,11 +113,11 @@ describe('live evolution controller', () => {
     const log: string[] = [];
     /** A store that takes a while to write: the page must not run ahead of it. */
     const slow = () => new Promise((r) => setTimeout(r, 20));
-    const sink: RunSink = {
-      async begin(run, resumeId) { log.push(`begin ${run.generations.length} ${resumeId}`); },
+    const sink: RunSinks = (resumeId) => ({
+      async begin(run) { log.push(`begin ${run.generations.length} ${resumeId}`); },
       async generation(record) { await slow(); log.push(`saved ${record.index}`); },
       async end(run) { await slow(); log.push(`end ${run.status} ${run.stopReason} ${run.generations.length}`); },
-    };
+    });
     const stopped = await runController(8, (c, gen) => { if (gen === 1) c.stop(); }, sink, log);
     expect(stopped.how).toBe('stopped');
     expect(log).toEqual(['begin 0 null', 'saved 0', 'done 0', 'saved 1', 'done 1', 'end stopped aborted 2', 'finished stopped']);

@@ -1,8 +1,13 @@
-// Hand-made run files for the store tests: the store treats records as opaque data, so these
-// need the run file's shape, not a real GA run (the replay tests use a real one).
+// Hand-made run files for the store tests: valid run files (the store validates what it reads
+// back like a file), but not a real GA run (the replay tests use a real one).
 import { defaultTask } from '../src/core/task.ts';
 import { defaultCmaEsConfig } from '../src/core/ga/config.ts';
-import { RUN_VERSION, type BestGenome, type GenerationRecord, type RunFile } from '../src/core/runfile/index.ts';
+import { genomeLength } from '../src/core/encodings.ts';
+import { encodeGenome, RUN_VERSION, type BestGenome, type GenerationRecord, type RunFile } from '../src/core/runfile/index.ts';
+
+/** A short episode keeps the verbatim best genomes small. */
+const TASK = { ...defaultTask(), episodeSeconds: 0.25 };
+const GENOME = encodeGenome(new Float32Array(genomeLength(TASK)).fill(0.5));
 
 export function sampleGeneration(index: number, salt = 0): GenerationRecord {
   const fitness = [0.1, 0.25, 0.5, 0.125].map((f) => f + index / 100 + salt / 1000);
@@ -19,8 +24,9 @@ export function sampleGeneration(index: number, salt = 0): GenerationRecord {
   };
 }
 
-export function sampleBest(generation: number): BestGenome[] {
-  return [{ generation, candidate: 2, fitness: 0.5 + generation / 100, genome: 'AACAPwAAgD8=' }];
+/** The best genome of sampleGeneration(generation, salt). */
+export function sampleBest(generation: number, salt = 0): BestGenome[] {
+  return [{ generation, candidate: 2, fitness: sampleGeneration(generation, salt).fitness[2], genome: GENOME }];
 }
 
 export function sampleRun(o: { seed: number; generations: number; createdAt?: string }): RunFile {
@@ -32,7 +38,7 @@ export function sampleRun(o: { seed: number; generations: number; createdAt?: st
     engine: '@dimforge/rapier3d-deterministic-compat@0.21.0',
     createdAt: o.createdAt ?? '2025-06-01T12:00:00.000Z',
     config: {
-      task: defaultTask(),
+      task: TASK,
       ga: {
         strategy: 'ga', cmaes: defaultCmaEsConfig(),
         population: 4, generations: 10, elitism: 1,

@@ -113,7 +113,7 @@ describe('run store', () => {
     await expectStoreError(store.appendGeneration(id, sampleGeneration(1, 5), badBest, 'running', null), 'invalid');
     expect(serializeRunFile(await store.getRun(id))).toBe(before);
     // The index is still free: nothing half-written blocks the next save.
-    await store.appendGeneration(id, sampleGeneration(1, 5), sampleBest(1), 'running', null);
+    await store.appendGeneration(id, sampleGeneration(1, 5), sampleBest(1, 5), 'running', null);
     expect((await store.getRun(id)).generations).toHaveLength(2);
   });
 
@@ -126,7 +126,7 @@ describe('run store', () => {
     const realPut = proto.put;
     proto.put = function () { throw new DOMException('The quota has been exceeded.', 'QuotaExceededError'); };
     try {
-      const err = await expectStoreError(store.appendGeneration(id, sampleGeneration(1, 5), sampleBest(1), 'running', null), 'quota', /Storage is full/);
+      const err = await expectStoreError(store.appendGeneration(id, sampleGeneration(1, 5), sampleBest(1, 5), 'running', null), 'quota', /Storage is full/);
       expect(err.message).toMatch(/generation 1/);
     } finally {
       proto.put = realPut;
@@ -177,6 +177,17 @@ describe('run store', () => {
     await raw.delete('generations', [id, 1]);
     raw.close();
     await expectStoreError(store.getRun(id), 'corrupt', /generation 1 is missing/);
+  });
+
+  it('validates a stored run like a file: a record edited or damaged in storage is reported, not returned', async () => {
+    const { store, name } = await freshStore();
+    const id = await store.createRun(sampleRun({ seed: 1, generations: 3 }));
+    const raw = await openDB(name);
+    const row = await raw.get('generations', [id, 1]);
+    row.record.fitness[0] = -4;
+    await raw.put('generations', row);
+    raw.close();
+    await expectStoreError(store.getRun(id), 'corrupt', /is damaged: generations\[1\]\.fitness\[0\]: Too small/);
   });
 
   it('refuses generations that are not numbered in order when creating a run', async () => {

@@ -22,6 +22,7 @@ import { resultFromRecord } from '../core/ga/record.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from '../core/ga/types.ts';
 import type { TermValues } from '../core/fitness.ts';
 import { newRunFile, rebuildGeneration, type RunFile } from '../core/runfile/runfile.ts';
+import { prepareResume, type RunSink } from '../core/runfile/lifecycle.ts';
 import type { TaskConfig } from '../core/task.ts';
 import type { EvalResult } from '../sim/evaluate.ts';
 import type { SimPool } from '../workers/pool.ts';
@@ -67,18 +68,8 @@ export interface ControllerEvents {
   finished(run: RunFile | null, how: 'complete' | 'stopped' | 'error', message?: string): void;
 }
 
-/** Where runs are kept (the IndexedDB store, see persist.ts); errors are handled inside. */
-export interface RunSink {
-  /**
-   * A run starts (resumeId: the stored run it continues, null for a new one). Rejects when the
-   * run may not be continued here (another tab is evolving it): nothing is evolved then.
-   */
-  begin(run: RunFile, resumeId: string | null): Promise<void>;
-  /** A generation completed; awaited before the page reports it. */
-  generation(record: GenerationRecord, run: RunFile): Promise<void>;
-  /** The run ended (complete, stopped or failed): `run.status` / `run.stopReason` say how. */
-  end(run: RunFile): Promise<void>;
-}
+/** Where the page keeps a run: a RunSink (core/runfile) for the stored run it continues (null: a new one); see persist.ts. */
+export type RunSinks = (storeId: string | null) => RunSink;
 
 /** What a run needs once the workers are up and their engine build is known. */
 interface Launch {
@@ -133,7 +124,7 @@ export class EvolveController {
   constructor(private readonly deps: {
     /** A pool with `workers` workers (the page may reuse or replace its current one). */
     pool(workers: number): Promise<SimPool>;
-    sink: RunSink | null;
+    sinks: RunSinks | null;
     events: ControllerEvents;
     maxShown?: number;
   }) {
@@ -171,12 +162,11 @@ export class EvolveController {
   async resume(run: RunFile, storeId: string, workers: number): Promise<void> {
     // The run continues on the engine build it was made with: the workers load that build.
     await this.launch(workers, run.engine, (engine) => {
-      if (run.engine !== engine) {
-        throw new Error(`this run was simulated with ${run.engine}, this page runs ${engine}: continuing it would mix results of two engines`);
-      }
+      // The same checks as the CLI's --resume: generations to go, same engine, the log rebuilds.
+      const resumed = prepareResume(run, engine);
       // The last generation's genomes (rebuilt from the log, hash-checked) let its elites be drawn.
-      const last = run.generations.length - 1;
-      return { run, storeId, prev: last >= 0 ? { record: run.generations[last], candidates: rebuildGeneration(run, last), poses: [] } : null };
+      const last = resumed.generations.length - 1;
+      return { run: resumed, storeId, prev: last >= 0 ? { record: resumed.generations[last], candidates: rebuildGeneration(resumed, last), poses: [] } : null };
     });
   }
 
@@ -194,9 +184,7 @@ export class EvolveController {
       const { run, storeId, prev } = prepare(loaded);
       this.prev = prev;
       // One sink for the whole run, even if the page's store becomes available meanwhile.
-      const sink = this.deps.sink;
-      await sink?.begin(run, storeId);
-      await this.loop(run, sink);
+      await this.loop(run, this.deps.sinks?.(storeId));
     } catch (e) {
       this.fail(e);
     }
@@ -243,7 +231,7 @@ export class EvolveController {
     this.deps.events.finished(this.run, 'error', message);
   }
 
-  private async loop(run: RunFile, sink: RunSink | null): Promise<void> {
+  private async loop(run: RunFile, sink: RunSink | undefined): Promise<void> {
     this.run = run;
     this.loopHash = null;
     const abort = new AbortController();
@@ -256,7 +244,8 @@ export class EvolveController {
         run,
         signal: abort.signal,
         evaluate: (task, genomes, onResult) => this.evaluate(task, genomes, onResult, abort.signal),
-        onGeneration: (record, r, candidates) => this.onGeneration(record, r, candidates, abort.signal, sink),
+        sink,
+        onGeneration: (record, r, candidates) => this.onGeneration(record, r, candidates, abort.signal),
       });
       // Done: keep the champion of the last generation moving on screen.
       if (this.prev) this.showBest(this.prev.record, this.prev.candidates, run.config.task);
@@ -267,8 +256,7 @@ export class EvolveController {
       this.abort = null;
       this.pauseGate = null;
       this.playback.paused = false;
-      // Saved before the page goes idle, so a new run cannot start while this one's end is being written.
-      try { await sink?.end(run); } catch { /* the sink reports its own failures */ }
+      // The driver has saved the run's end before it settled, so a new run cannot start while it is being written.
       this.setState('idle');
     }
     this.deps.events.finished(run, how, message);
@@ -379,11 +367,11 @@ export class EvolveController {
     return results;
   }
 
-  private async onGeneration(record: GenerationRecord, run: RunFile, candidates: Candidate[], signal: AbortSignal, sink: RunSink | null): Promise<void> {
+  private async onGeneration(record: GenerationRecord, run: RunFile, candidates: Candidate[], signal: AbortSignal): Promise<void> {
     this.prev = { record, candidates, poses: this.pendingPoses ?? [] };
     this.pendingPoses = null;
-    // Saved first: once the page counts a generation as done, a reload can no longer lose it.
-    await sink?.generation(record, run);
+    // Saved already (the driver hands each generation to the sink first): once the page counts a
+    // generation as done, a reload can no longer lose it.
     this.deps.events.generationDone(record, run);
     if (signal.aborted) return;
     if (this.speedValue !== 'max' && this.shown.kind === 'generation' && this.playing === record.index) {

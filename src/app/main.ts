@@ -6,6 +6,7 @@
 import './styles.css';
 import type { TermValues } from '../core/fitness.ts';
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
+import { checkContinuable, ResumeError } from '../core/runfile/lifecycle.ts';
 import type { SimPool } from '../workers/pool.ts';
 import { createBrowserPool } from './browser-pool.ts';
 import { FitnessChart } from './chart.ts';
@@ -121,7 +122,7 @@ const form = new ControlsForm($('controls'), defaultValues(navigator.hardwareCon
 // --- The controller and its events. ---
 const controller: EvolveController = new EvolveController({
   pool: getPool,
-  sink: persistence.sink,
+  sinks: persistence.sinks,
   events: {
     state(s) {
       busy = s !== 'idle';
@@ -229,8 +230,12 @@ async function resumeStored(id: string, run: RunFile): Promise<void> {
     status.message('warning', 'A run is in progress: stop it before resuming another.');
     return;
   }
-  if (run.status === 'complete') {
-    status.message('info', `That run is complete (${run.stopReason ?? 'all generations done'}); there is nothing to continue.`);
+  try {
+    // The engine-free checks now; the rest once the workers report their engine (controller.resume).
+    checkContinuable(run);
+  } catch (e) {
+    if (!(e instanceof ResumeError)) throw e;
+    status.message('info', `That run cannot be continued: ${e.message}.`);
     return;
   }
   const values = configToValues(run.config, run.seed);

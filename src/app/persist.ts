@@ -13,11 +13,13 @@ import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { mountRuns } from './runs/mount.ts';
 import { openRunStore, type RunStore } from './store/run-store.ts';
 import { RunLockedError, runLocked, tryLockRun, type RunLock } from './store/run-lock.ts';
-import type { RunSink } from './evolve-controller.ts';
+import type { RunSink } from '../core/runfile/lifecycle.ts';
+import type { RunSinks } from './evolve-controller.ts';
 import { createBrowserPool, lazyPool } from './browser-pool.ts';
 
 export interface Persistence {
-  sink: RunSink;
+  /** The store as the sink of one run: a new one (null) or the stored run it continues. Reports its own failures; never rejects but to refuse a run another tab holds. */
+  sinks: RunSinks;
   /** Id of the stored run being evolved (null: not stored). */
   readonly currentId: string | null;
   /** Settles once the store is open or has failed to open (never rejects). */
@@ -83,8 +85,9 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
   let lock: RunLock | null = null;
   const letGo = () => { lock?.release(); lock = null; };
 
-  const sink: RunSink = {
-    async begin(run: RunFile, resumeId: string | null) {
+  /** One run at a time: the page evolves one run, so the sinks share this state. */
+  const sinkFor = (resumeId: string | null): RunSink => ({
+    async begin(run: RunFile) {
       broken = false;
       currentId = null;
       letGo();
@@ -132,6 +135,6 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
       }
       await refresh();
     },
-  };
-  return { sink, ready, get currentId() { return currentId; } };
+  });
+  return { sinks: sinkFor, ready, get currentId() { return currentId; } };
 }

@@ -7,9 +7,8 @@
 import { existsSync } from 'node:fs';
 import { randomBytes } from 'node:crypto';
 import { runEvolution, type EvaluateFn } from '../core/ga/driver.ts';
-import { GenerationMismatchError } from '../core/search.ts';
-import { eliteCount, resumeStrategy } from '../core/strategies.ts';
-import { newRunFile, serializeRunFile, type RunFile } from '../core/runfile/index.ts';
+import { eliteCount } from '../core/strategies.ts';
+import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RunFile, type RunSink } from '../core/runfile/index.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
 import { FarmUrlError } from '../farm/connection.ts';
@@ -42,34 +41,48 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
 
 export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
   const file = cmd.file;
-  const run = readRunFile(file, 'resume');
-  const done = run.generations.length;
-  if (cmd.generations !== null) {
-    if (cmd.generations < done) throw new UsageError(`--generations ${cmd.generations}: the run in ${file} already has ${done} generations`);
-    if (run.status === 'complete' && run.stopReason !== 'generations') {
-      throw new UsageError(`--resume ${file}: the run is complete (stopped by ${run.stopReason}); more generations would stop again at once`);
-    }
-    run.config.ga.generations = cmd.generations;
-  }
-  if (run.generations.length >= run.config.ga.generations || (run.status === 'complete' && cmd.generations === null)) {
-    throw new UsageError(`--resume ${file}: the run is already complete (${done} of ${run.config.ga.generations} generations${run.stopReason ? `, stop: ${run.stopReason}` : ''}); pass --generations N with N > ${done} to extend it`);
+  const stored = readRunFile(file, 'resume');
+  const refused = (e: ResumeError) => {
+    if (e.problem === 'generations') return new UsageError(`--generations ${cmd.generations}: ${e.message} (${file})`);
+    const hint = e.problem === 'complete' && cmd.generations === null ? `; pass --generations N with N > ${stored.generations.length} to extend it` : '';
+    return new UsageError(`--resume ${file}: ${e.message}${hint}`);
+  };
+  try {
+    checkContinuable(stored, { generations: cmd.generations });
+  } catch (e) {
+    throw e instanceof ResumeError ? refused(e) : e;
   }
   // The run continues on the engine build it was made with (results of two builds never mix).
   try {
-    await initPhysics(run.engine);
+    await initPhysics(stored.engine);
   } catch (e) {
     throw new UsageError(`--resume ${file}: ${(e as Error).message}`);
   }
+  let run: RunFile;
   try {
     // Rebuilds (no physics) and hash-checks every generation before anything is written.
-    const s = resumeStrategy(run.config, run.seed, run.generations);
-    if (s.stopReason() && s.stopReason() !== 'generations') throw new UsageError(`--resume ${file}: the run already met its stop criterion (${s.stopReason()})`);
+    run = prepareResume(stored, engineId(), { generations: cmd.generations });
   } catch (e) {
-    if (e instanceof GenerationMismatchError) throw new UsageError(`--resume ${file}: generations[${e.generation}]: ${e.message}`);
-    throw e;
+    throw e instanceof ResumeError ? refused(e) : e;
   }
-  io.stderr.write(`resuming ${file} after generation ${done} of ${run.config.ga.generations}\n`);
+  io.stderr.write(`resuming ${file} after generation ${run.generations.length} of ${run.config.ga.generations}\n`);
   return evolve(run, file, cmd, io);
+}
+
+/**
+ * The run file as a RunSink: rewritten atomically after every generation, and once more with how
+ * the run ended. A failure to record the end is kept (`endError`) for the caller to report: the
+ * last finished generation is on disk either way.
+ */
+function fileSink(file: string): RunSink & { endError: Error | null } {
+  return {
+    endError: null,
+    begin() {},
+    generation(_record, run) { writeFileAtomic(file, serializeRunFile(run)); },
+    end(run) {
+      try { writeFileAtomic(file, serializeRunFile(run)); } catch (e) { this.endError = e as Error; }
+    },
+  };
 }
 
 /** Where the episodes run: the local pool, or a farm on Redis (same interface). */
@@ -106,6 +119,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
   process.on('SIGINT', onSigint);
   const startedAt = performance.now();
   const first = run.generations.length;
+  const sink = fileSink(file);
   try {
     await pool.warmUp();
     progress = new ProgressDisplay(io.stderr, {
@@ -122,26 +136,21 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
       run,
       evaluate: pool.evaluate,
       signal: controller.signal,
+      sink,
       onProgress: (p) => display.update(p),
-      onGeneration: (record, r) => {
-        writeFileAtomic(file, serializeRunFile(r));
-        display.generation(record);
-      },
+      onGeneration: (record) => display.generation(record),
     });
     progress.end();
+    if (sink.endError) io.stderr.write(`could not write the finished run to ${file} again: ${sink.endError.message}\n`);
     io.stdout.write(summary(run, file, first, pool.describe ? pool.describe() : `${pool.size} worker${pool.size === 1 ? '' : 's'}`, (performance.now() - startedAt) / 1000));
     return 0;
   } catch (e) {
     progress?.end();
     const aborted = interrupted || (e instanceof Error && e.name === 'AbortError');
-    run.status = 'stopped';
-    run.stopReason = aborted ? 'aborted' : 'error';
-    // The last finished generation is already on disk; this only records why the run stopped.
-    try {
-      writeFileAtomic(file, serializeRunFile(run));
-    } catch (writeError) {
-      if (aborted) throw writeError;
-      io.stderr.write(`could not record the stop in ${file}: ${(writeError as Error).message}\n`);
+    // The driver has recorded why the run stopped and the sink has written it (the last finished generation was on disk already).
+    if (sink.endError) {
+      if (aborted) throw sink.endError;
+      io.stderr.write(`could not record the stop in ${file}: ${sink.endError.message}\n`);
     }
     if (!aborted) throw e;
     io.stdout.write(`stopped after ${run.generations.length} of ${ga.generations} generations\nfile: ${file}\nresume: npm run headless -- --resume ${file}\n`);

@@ -18,7 +18,7 @@
  * How a run ended (stopped, failed) is written the same way: header and summary together.
  */
 import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction } from 'idb';
-import type { BestGenome, GenerationRecord, RunFile } from '../../core/runfile/index.ts';
+import { RunFileError, validateRunFile, type BestGenome, type GenerationRecord, type RunFile } from '../../core/runfile/index.ts';
 import { StoreError, toStoreError } from './errors.ts';
 import { defaultRunName, runIdentity, uniqueName } from './naming.ts';
 
@@ -213,7 +213,16 @@ class IdbRunStore implements RunStore {
         throw new StoreError('corrupt', `Run "${sum.name}" is damaged: it counts ${sum.generations} generations but ${generations.length} are stored.`);
       }
       // Spreading the header keeps its field order, with the placeholder replaced in place.
-      return { ...rec.header, generations } as RunFile;
+      const run = { ...rec.header, generations } as RunFile;
+      // Checked like a file (storage can be edited or damaged outside this page); the stored
+      // object itself is returned, so an export is the imported file byte for byte.
+      try {
+        validateRunFile(run);
+      } catch (e) {
+        if (!(e instanceof RunFileError)) throw e;
+        throw new StoreError('corrupt', `Run "${sum.name}" is damaged: ${e.message}`);
+      }
+      return run;
     });
   }
 

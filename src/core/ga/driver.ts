@@ -1,12 +1,13 @@
 /**
  * The evolution loop shared by the CLI and the browser, for every search strategy (the GA,
- * CMA-ES): ask, simulate the non-elites, tell, record, repeat. The caller supplies the evaluator (a worker pool, or evaluate() in-process)
- * and persists the run in onGeneration; the loop itself is pure and deterministic given the
- * evaluator's results.
+ * CMA-ES): ask, simulate the non-elites, tell, record, repeat. The caller supplies the evaluator
+ * (a worker pool, or evaluate() in-process) and a RunSink that keeps the run (the CLI's file, the
+ * page's store); the loop itself is pure and deterministic given the evaluator's results.
  */
 import type { TaskConfig } from '../task.ts';
 import { mergeBest } from '../runfile/best.ts';
 import type { RunFile } from '../runfile/types.ts';
+import type { RunSink } from '../runfile/lifecycle.ts';
 import type { SearchStrategy } from '../search.ts';
 import { createStrategy, resumeStrategy } from '../strategies.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from './types.ts';
@@ -52,7 +53,9 @@ export interface RunEvolutionOptions {
   run: RunFile;
   /** Called with the non-elite genomes only (copies: the evaluator may transfer or keep them). */
   evaluate: EvaluateFn;
-  /** After each generation is recorded in `run`; awaited before the next one starts. */
+  /** Keeps the run: begun before the first new generation, told of each one, ended however the run ends. */
+  sink?: RunSink;
+  /** After each generation is recorded in `run` (and given to the sink); awaited before the next one starts. */
   onGeneration?: (record: GenerationRecord, run: RunFile, candidates: Candidate[]) => void | Promise<void>;
   onProgress?: (p: Progress) => void;
   /** Abort between or within generations: rejects with an AbortError; the run keeps completed generations. */
@@ -85,10 +88,11 @@ function raceAbort<T>(p: Promise<T>, signal?: AbortSignalLike): Promise<T> {
  * the run. On abort the run is marked 'stopped' (resumable) before the promise rejects.
  */
 export async function runEvolution(opts: RunEvolutionOptions): Promise<RunFile> {
-  const { run, signal } = opts;
+  const { run, signal, sink } = opts;
   const strategy = run.generations.length ? resumeStrategy(run.config, run.seed, run.generations) : createStrategy(run.config, run.seed);
   run.stopReason = strategy.stopReason();
   run.status = run.stopReason ? 'complete' : 'running';
+  await sink?.begin(run);
   try {
     while (!strategy.stopReason()) {
       if (signal?.aborted) throw abortError(signal);
@@ -100,13 +104,15 @@ export async function runEvolution(opts: RunEvolutionOptions): Promise<RunFile> 
     run.status = 'stopped';
     run.stopReason = aborted ? 'aborted' : 'error';
     throw e;
+  } finally {
+    await sink?.end(run);
   }
   return run;
 }
 
 /** One generation: simulate, tell, record, report. */
 async function step(strategy: SearchStrategy, opts: RunEvolutionOptions): Promise<void> {
-  const { run, evaluate, onGeneration, onProgress, signal } = opts;
+  const { run, evaluate, onGeneration, onProgress, signal, sink } = opts;
   const generation = strategy.generation;
   const candidates = strategy.ask();
   const todo: number[] = [];
@@ -134,5 +140,6 @@ async function step(strategy: SearchStrategy, opts: RunEvolutionOptions): Promis
   run.best = mergeBest(run.best, record, candidates.map((c) => c.genome));
   run.stopReason = strategy.stopReason();
   run.status = run.stopReason ? 'complete' : 'running';
+  await sink?.generation(record, run);
   await onGeneration?.(record, run, candidates);
 }

@@ -1,1 +1,2 @@
 export * from './runfile.ts';
+export * from './lifecycle.ts';
