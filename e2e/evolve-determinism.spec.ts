@@ -1,7 +1,7 @@
 // Cross-runtime determinism: the same config and seed give, bit for bit, the same fitness of
 // every candidate of every generation in the page (Web Workers in Chromium) as in the headless
 // CLI (worker_threads in Node 20), both with poses recorded for the live view (8x) and without
-// (Max).
+// (Max), for each strategy.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test } from '@playwright/test';
@@ -10,22 +10,23 @@ import { cli } from './runs-helpers.ts';
 
 const RUN = { population: 4, generations: 2, episodeSeconds: 1, seed: 7 };
 
-function headless(): { config: unknown; seed: number; generations: Array<{ index: number; fitness: number[]; stateHash: string[]; genomeHash: string }> } {
+function headless(strategy: string): { config: unknown; seed: number; generations: Array<{ index: number; fitness: number[]; stateHash: string[]; genomeHash: string }> } {
   const out = join(tempDir('det'), 'run.json');
   const r = cli(['--population', String(RUN.population), '--generations', String(RUN.generations),
-    '--episode-seconds', String(RUN.episodeSeconds), '--seed', String(RUN.seed), '--workers', '1', '--out', out, '--quiet']);
+    '--episode-seconds', String(RUN.episodeSeconds), '--seed', String(RUN.seed), '--strategy', strategy, '--workers', '1', '--out', out, '--quiet']);
   if (r.code !== 0) throw new Error(`headless CLI failed (${r.code}):\n${r.stdout}\n${r.stderr}`);
   return JSON.parse(readFileSync(out, 'utf8'));
 }
 
-test('browser fitness equals the headless CLI bit for bit, recorded (8x) and unrecorded (Max)', async ({ page }) => {
-  const reference = headless();
+// CMA-ES only at Max: what recording changes (nothing) does not depend on the strategy.
+for (const [strategy, speeds] of [['ga', ['8x', 'Max']], ['cma-es', ['Max']]] as const) test(`${strategy}: browser fitness equals the headless CLI bit for bit, ${speeds.join(' and ')}`, async ({ page }) => {
+  const reference = headless(strategy);
   expect(reference.generations).toHaveLength(RUN.generations);
   const errors = watchConsole(page);
   await page.goto('./');
 
-  for (const speed of ['8x', 'Max'] as const) {
-    await startRun(page, { ...RUN, workers: 1, speed });
+  for (const speed of speeds) {
+    await startRun(page, { ...RUN, strategy, workers: 1, speed });
     await waitIdle(page);
     const config = await page.evaluate(() => window.__ragdoll!.run!.config);
     expect(config, 'the page and the CLI must run the same config').toEqual(reference.config);

@@ -30,10 +30,11 @@ export async function setField(page: Page, label: string, value: string): Promis
   await f.blur();
 }
 
-export interface SmallRun { population?: number; generations?: number; episodeSeconds?: number; seed?: number; workers?: number; speed?: '1x' | '2x' | '4x' | '8x' | 'Max' }
+export interface SmallRun { strategy?: 'ga' | 'cma-es'; population?: number; generations?: number; episodeSeconds?: number; seed?: number; workers?: number; speed?: '1x' | '2x' | '4x' | '8x' | 'Max' }
 
 /** Sets a small run up and presses Evolve. */
 export async function startRun(page: Page, r: SmallRun): Promise<void> {
+  if (r.strategy !== undefined) await page.getByLabel('Strategy', { exact: true }).selectOption(r.strategy);
   if (r.population !== undefined) await setField(page, 'Population', String(r.population));
   if (r.generations !== undefined) await setField(page, 'Generations', String(r.generations));
   if (r.episodeSeconds !== undefined) await setField(page, 'Episode (s)', String(r.episodeSeconds));
