@@ -1,18 +1,37 @@
-/** Every config in examples/ stays valid as the config schema evolves. */
-import { readdirSync, readFileSync } from 'node:fs';
-import { describe, expect, it } from 'vitest';
+/**
+ * Every file in examples/ stays usable as the formats evolve: configs resolve to a valid run
+ * config; run files (walker.json, shipped with the page) validate, and their best candidate
+ * re-simulates to its record bit for bit.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
+import { replayCandidate } from '../src/app/replay/replay-core.ts';
+import { initPhysics } from '../src/sim/rapier.ts';
+import { exampleFiles, readExample } from './fixtures/examples.ts';
+import { inProcess } from './replay-small-run.ts';
 
-const DIR = new URL('../examples/', import.meta.url);
-const files = readdirSync(DIR).filter((f) => f.endsWith('.json'));
+const files = exampleFiles();
 
-describe('example configs', () => {
-  it('there is at least one', () => expect(files.length).toBeGreaterThan(0));
+describe('examples', () => {
+  beforeAll(async () => { await initPhysics(); });
+  it('there is a config and the walker run file', () => {
+    expect(files.map(readExample).some((e) => e.kind === 'config')).toBe(true);
+    expect(files).toContain('walker.json');
+  });
   for (const f of files) {
-    it(`${f} resolves to a valid run config`, () => {
-      const { task, ga } = JSON.parse(readFileSync(new URL(f, DIR), 'utf8')) as { task?: unknown; ga?: unknown };
-      const config = resolveRunConfig({ task, ga });
-      expect(config.task.fitness.terms.length).toBeGreaterThan(0);
-    });
+    const ex = readExample(f);
+    if (ex.kind === 'config') {
+      it(`${f} resolves to a valid run config`, () => {
+        const config = resolveRunConfig({ task: ex.task, ga: ex.ga });
+        expect(config.task.fitness.terms.length).toBeGreaterThan(0);
+      });
+    } else {
+      it(`${f}: the best candidate replays bit for bit`, async () => {
+        const best = ex.run.best[0];
+        const o = await replayCandidate(ex.run, best.generation, best.candidate, inProcess);
+        expect(o.verdict.reproduced).toBe(true);
+        expect(o.result.fitness).toBe(ex.run.generations[best.generation].fitness[best.candidate]);
+      });
+    }
   }
 });

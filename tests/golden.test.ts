@@ -9,7 +9,7 @@
  * vector. When the change is intended, regenerate with `npm run golden:update` and give the
  * reason in the commit message.
  */
-import { readdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { ENGINE_BUILDS, initPhysics, engineId } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
@@ -17,9 +17,9 @@ import { PRESET_NAMES, resolveTask, type TaskConfig } from '../src/core/task.ts'
 import { ENCODING_NAMES, randomGenome } from '../src/core/encodings.ts';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
 import { Rng } from '../src/core/rng.ts';
+import { exampleFiles, readExample } from './fixtures/examples.ts';
 
 const fileOf = (pkg: string) => new URL(`./golden/${pkg.split('/').pop()}.json`, import.meta.url);
-const EXAMPLES = new URL('../examples/', import.meta.url);
 const UPDATE = process.env.UPDATE_GOLDEN === '1';
 
 /** A preset run with one encoding (short episode), or an example config exactly as written. */
@@ -34,14 +34,14 @@ for (const encoding of ENCODING_NAMES) {
     for (const genomeSeed of SEEDS) CASES.push({ encoding, preset, episodeSeconds: 3, genomeSeed });
   }
 }
-for (const example of readdirSync(EXAMPLES).filter((f) => f.endsWith('.json')).sort()) {
+for (const example of exampleFiles()) {
   for (const genomeSeed of SEEDS) CASES.push({ example, genomeSeed });
 }
 
 function caseTask(c: Case): TaskConfig {
   if ('example' in c) {
-    const { task, ga } = JSON.parse(readFileSync(new URL(c.example, EXAMPLES), 'utf8')) as { task?: unknown; ga?: unknown };
-    return resolveRunConfig({ task, ga }).task;
+    const ex = readExample(c.example);
+    return ex.kind === 'run' ? ex.run.config.task : resolveRunConfig({ task: ex.task, ga: ex.ga }).task;
   }
   return resolveTask({ preset: c.preset, episodeSeconds: c.episodeSeconds, encoding: { name: c.encoding } });
 }

@@ -11,6 +11,8 @@ import { wireImports } from './import-ui.ts';
 import { createMessageArea, errorText } from './messages.ts';
 import { createRunDetail } from './run-detail.ts';
 import { renderRunsTable } from './runs-table.ts';
+import { storeWalker } from './watch-walker.ts';
+import walkerUrl from '../../../examples/walker.json?url';
 import './runs.css';
 
 export interface RunsContext {
@@ -138,9 +140,29 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     },
   });
 
+  async function watchWalker(): Promise<void> {
+    messages.show('info', 'Loading the walker ...');
+    const w = await storeWalker(store, walkerUrl);
+    await refresh();
+    await openReplay(w.id, w.generation, w.candidate);
+    messages.show('success', `Replaying the walker: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
+  }
+  // The "Watch a walker" link works as a plain address too (?watch=walker), for sharing.
+  doc.getElementById('watch-walker')?.addEventListener('click', (e) => {
+    e.preventDefault();
+    void watchWalker().catch(fail('Could not show the walker'));
+  });
+
   void refresh().then(async () => {
     const loc = doc.defaultView?.location;
     if (!loc) return;
+    if (new URLSearchParams(loc.search).get('watch') === 'walker') {
+      await watchWalker().catch(fail('Could not show the walker'));
+      const url = new URL(loc.href);
+      url.searchParams.delete('watch');
+      doc.defaultView?.history.replaceState(null, '', url.href);
+      return;
+    }
     const outcome = await imports.importFromLocation(loc);
     if (outcome === null && !new URLSearchParams(loc.search).has('run')) return;
     // Handled (imported, skipped or refused): drop ?run= so a reload does not import it again.
