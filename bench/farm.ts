@@ -53,7 +53,7 @@ async function benchOverhead(redis: RedisServer): Promise<void> {
   let same = true;
   let reference: string | null = null;
   try {
-    for (let rep = 0; rep < 3; rep++) {
+    for (let rep = 0; rep < 5; rep++) {
       for (const kind of rep % 2 ? ['farm', 'local'] : ['local', 'farm']) {
         const run = freshRun(cfg, seed);
         const f = kind === 'farm' ? await farmWith(redis, { ...run, createdAt: `rep ${rep}` }, 2) : null;
@@ -71,10 +71,11 @@ async function benchOverhead(redis: RedisServer): Promise<void> {
     await Promise.all(workers.map((w) => kill(w, 'SIGTERM')));
   }
   const l = median(local), fm = median(farm);
+  const best = Math.min(...farm) / Math.min(...local);
   print(`overhead: ${cfg.ga.population} x ${cfg.ga.generations} generations, ${cfg.task.episodeSeconds} s episodes`);
   print(`  local pool, 2 threads:          ${local.map((x) => x.toFixed(2)).join(' ')} s (median ${l.toFixed(2)})`);
   print(`  farm, 2 processes x 1 thread:   ${farm.map((x) => x.toFixed(2)).join(' ')} s (median ${fm.toFixed(2)})`);
-  print(`  farm / local: ${(fm / l).toFixed(3)} (${((fm / l - 1) * 100).toFixed(1)} %); generations identical in every run: ${same}`);
+  print(`  farm / local: medians ${(fm / l).toFixed(3)} (${((fm / l - 1) * 100).toFixed(1)} %), fastest runs ${best.toFixed(3)} (${((best - 1) * 100).toFixed(1)} %); generations identical in every run: ${same}`);
 }
 
 async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
@@ -140,7 +141,6 @@ async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
 }
 
 async function benchThroughput(redis: RedisServer): Promise<void> {
-  await initPhysics();
   const cfg = config(2000, 1, 2);
   const floats = genomeLength(cfg.task);
   const run = freshRun(cfg, 1);
@@ -168,6 +168,7 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
 }
 
 export async function benchFarm(which?: string): Promise<void> {
+  await initPhysics();
   const redis = await startRedis();
   try {
     if (!which || which === 'overhead') await benchOverhead(redis);

@@ -115,4 +115,13 @@ describe('controls form model', () => {
     expect(presetOption('walk').label).toContain('new target pose every 0.1 s');
     expect(presetOption('walk').label).not.toMatch(/gait/);
   });
+
+  it('islands: the counts go into the config and come back from it; a population that does not share out is refused on the field', () => {
+    const r = validateForm({ ...defaultValues(2), population: '12', islands: '3', migrateEvery: '4', migrants: '2' });
+    expect(r.ok).toBe(true);
+    expect(r.config!.ga.islands).toEqual({ count: 3, migrateEvery: 4, migrants: 2 });
+    expect(configToValues(r.config!, 1)).toMatchObject({ islands: '3', migrateEvery: '4', migrants: '2' });
+    expect(FIELD_BY_ID.migrants.when!({ ...defaultValues(2), islands: '1' })).toBe(false);
+    expect(validateForm({ ...defaultValues(2), population: '12', islands: '5' }).errors.islands).toMatch(/5 islands cannot share a population of 12/);
+  });
 });

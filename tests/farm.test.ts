@@ -23,6 +23,8 @@ const dir = tempDir();
 let redis: RedisServer;
 const workers: FarmWorkerProcess[] = [];
 const RUN = ['--population', '8', '--episode-seconds', '2', '--seed', '4242', '--quiet'];
+/** The same with the island model: 2 islands of 4, migrating after every generation. */
+const ISLANDS = [...RUN, '--islands', '2', '--migrate-every', '1'];
 
 function load(file: string): RunFile {
   return parseRunFile(readFileSync(file, 'utf8'), file);
@@ -34,9 +36,9 @@ async function worker(url = redis.url): Promise<FarmWorkerProcess> {
   return w;
 }
 
-async function localRun(name: string, generations: number): Promise<RunFile> {
+async function localRun(name: string, generations: number, flags = RUN): Promise<RunFile> {
   const file = join(dir, `${name}.json`);
-  const r = await cli(...RUN, '--generations', String(generations), '--workers', '2', '--out', file);
+  const r = await cli(...flags, '--generations', String(generations), '--workers', '2', '--out', file);
   expect(r.code).toBe(0);
   return load(file);
 }
@@ -70,8 +72,8 @@ describe('evaluation farm on a real Redis', () => {
     expect(load(file).best).toEqual(local.best);
   });
 
-  it('kill -9 of a worker mid-job: the job is retried by another worker, the run is unchanged', async () => {
-    const local = await localRun('local-kill', 2);
+  it('kill -9 of a worker mid-job (islands, one worker at a time): the job is retried by another worker, the run is unchanged', async () => {
+    const local = await localRun('local-kill', 2, ISLANDS);
     const events = new QueueEvents(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
     await events.waitUntilReady();
     const stalled: string[] = [];
@@ -79,7 +81,7 @@ describe('evaluation farm on a real Redis', () => {
     const first = new Promise<void>((resolve) => events.once('active', () => resolve()));
     const victim = await worker();
     const file = join(dir, 'farm-kill.json');
-    const run = startCli([...RUN, '--generations', '2', '--farm', redis.url, '--out', file]);
+    const run = startCli([...ISLANDS, '--generations', '2', '--farm', redis.url, '--out', file]);
     await first;
     await kill(victim);
     await worker();
@@ -90,11 +92,11 @@ describe('evaluation farm on a real Redis', () => {
     expect(load(file).generations).toEqual(local.generations);
   });
 
-  it('kill -9 of the coordinator: --resume with --farm carries on to the same run', async () => {
-    const local = await localRun('local3', 3);
+  it('kill -9 of the coordinator (islands, 2 workers): --resume with --farm carries on to the same run', async () => {
+    const local = await localRun('local3', 3, ISLANDS);
     await Promise.all([worker(), worker()]);
     const file = join(dir, 'farm-resume.json');
-    const run = startCli([...RUN, '--generations', '3', '--farm', redis.url, '--out', file]);
+    const run = startCli([...ISLANDS, '--generations', '3', '--farm', redis.url, '--out', file]);
     await until(() => /generation 1\/3/.test(run.stderrText()));
     run.child.kill('SIGKILL');
     await run.done;

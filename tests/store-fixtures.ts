@@ -1,7 +1,7 @@
 // Hand-made run files for the store tests: valid run files (the store validates what it reads
 // back like a file), but not a real GA run (the replay tests use a real one).
 import { defaultTask } from '../src/core/task.ts';
-import { defaultCmaEsConfig } from '../src/core/ga/config.ts';
+import { defaultCmaEsConfig, defaultIslandConfig } from '../src/core/ga/config.ts';
 import { genomeLength } from '../src/core/encodings.ts';
 import { encodeGenome, RUN_VERSION, type BestGenome, type GenerationRecord, type RunFile } from '../src/core/runfile/index.ts';
 
@@ -40,7 +40,7 @@ export function sampleRun(o: { seed: number; generations: number; createdAt?: st
     config: {
       task: TASK,
       ga: {
-        strategy: 'ga', cmaes: defaultCmaEsConfig(),
+        strategy: 'ga', cmaes: defaultCmaEsConfig(), islands: defaultIslandConfig(),
         population: 4, generations: 10, elitism: 1,
         selection: { kind: 'tournament', tournamentSize: 2 },
         crossover: { kind: 'one-point', rate: 0.9 },

@@ -140,6 +140,9 @@ export const FIELDS: readonly FieldSpec[] = [
   setting('mutation', 'ga'),
   setting('mutationRate', 'ga', { step: 0.01 }),
   setting('sigma', 'ga', { step: 0.05 }),
+  setting('islands', 'ga'),
+  setting('migrateEvery', 'ga', { when: (v) => v.strategy === 'ga' && Number(v.islands) > 1 }),
+  setting('migrants', 'ga', { when: (v) => v.strategy === 'ga' && Number(v.islands) > 1 }),
   setting('seed', 'run'),
   { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads - 1). Does not change results, only speed.` },
 ];
@@ -192,6 +195,9 @@ export function configToValues(stored: RunConfig, seed: number): FormValues {
     mutation: c.ga.mutation.kind,
     mutationRate: String(c.ga.mutation.rate),
     sigma: String(c.ga.mutation.sigma),
+    islands: String(c.ga.islands.count),
+    migrateEvery: String(c.ga.islands.migrateEvery),
+    migrants: String(c.ga.islands.migrants),
     seed: String(seed),
     workers: '1',
   };
@@ -274,6 +280,7 @@ export function validateForm(v: FormValues): FormResult {
     selection: { kind: v.selection },
     crossover: { kind: v.crossover },
     mutation: { kind: v.mutation },
+    islands: {},
   };
   // Fields already known to be bad stay out of the overrides: the schema would only repeat the error.
   const put = (obj: Record<string, unknown>, key: string, id: string) => { if (!errors[id] && Number.isFinite(nums[id])) obj[key] = nums[id]; };
@@ -285,6 +292,9 @@ export function validateForm(v: FormValues): FormResult {
   put(ga.crossover as Record<string, unknown>, 'rate', 'crossoverRate');
   put(ga.mutation as Record<string, unknown>, 'rate', 'mutationRate');
   put(ga.mutation as Record<string, unknown>, 'sigma', 'sigma');
+  put(ga.islands as Record<string, unknown>, 'count', 'islands');
+  put(ga.islands as Record<string, unknown>, 'migrateEvery', 'migrateEvery');
+  put(ga.islands as Record<string, unknown>, 'migrants', 'migrants');
 
   let config: RunConfig | null = null;
   try {

@@ -5,6 +5,7 @@
  */
 import { CmaEsStrategy } from './cma-es/strategy.ts';
 import { parseRunConfig, type RunConfig, type StrategyName } from './ga/config.ts';
+import { IslandStrategy, islandPopulation } from './ga/islands.ts';
 import { Strategy as GaStrategy } from './ga/strategy.ts';
 import type { GenerationRecord } from './ga/types.ts';
 import { replayRecords, type SearchStrategy } from './search.ts';
@@ -22,8 +23,9 @@ export const STRATEGIES: Readonly<Record<StrategyName, StrategyEntry>> = {
   ga: {
     name: 'ga',
     description: 'genetic algorithm: selection, crossover, mutation, elitism',
-    create: (config, seed) => new GaStrategy(config, seed),
-    elites: (config) => Math.min(config.ga.elitism, config.ga.population),
+    create: (config, seed) => (config.ga.islands.count > 1 ? new IslandStrategy(config, seed) : new GaStrategy(config, seed)),
+    // Per island: the first slots of every island are its elites (islands.ts).
+    elites: (config) => Math.min(config.ga.elitism, islandPopulation(config)),
   },
   'cma-es': {
     name: 'cma-es',
@@ -48,7 +50,9 @@ export function resumeStrategy(config: RunConfig, seed: number, records: readonl
   return replayRecords(createStrategy(config, seed), records);
 }
 
-/** How many candidates of every generation after the first are elites (not re-simulated). */
+/** How many candidates of every generation after the first are elites (not re-simulated), over all islands. */
 export function eliteCount(config: RunConfig): number {
-  return entry(parseRunConfig(config)).elites(config);
+  const c = parseRunConfig(config);
+  return entry(c).elites(c) * c.ga.islands.count;
 }
+

@@ -35,6 +35,17 @@ const CmaEsSchema = z.object({
   covariance: z.enum(CMA_COVARIANCE_KINDS),
 }).strict();
 
+/** The island model (islands.ts); run files written before it existed read as one island. */
+export function defaultIslandConfig(): IslandConfig {
+  return { count: 1, migrateEvery: 5, migrants: 1 };
+}
+
+const IslandsSchema = z.object({
+  count: z.number().int().min(1).max(1024),
+  migrateEvery: z.number().int().min(1),
+  migrants: z.number().int().min(1),
+}).strict();
+
 export const GaSchema = z.object({
   // Defaults, not required: run files from before CMA-ES existed are GA runs.
   strategy: z.enum(STRATEGY_NAMES).default('ga'),
@@ -59,10 +70,35 @@ export const GaSchema = z.object({
     targetFitness: finite().nullable(),
     stagnation: z.number().int().min(1).nullable(),
   }).strict(),
+  // A default, not required: run files from before the island model are one population.
+  islands: IslandsSchema.default(defaultIslandConfig),
 }).strict().superRefine((ga, ctx) => {
-  if (ga.elitism >= ga.population) ctx.addIssue({ code: 'custom', path: ['elitism'], message: `must be less than population (${ga.population}): at least one candidate must be bred` });
-  if (ga.selection.tournamentSize > ga.population) ctx.addIssue({ code: 'custom', path: ['selection', 'tournamentSize'], message: `must be at most population (${ga.population})` });
+  const K = ga.islands.count;
+  if (!(ga.population >= 2)) return; // reported by the population field itself
+  if (K > 1 && ga.strategy !== 'ga') {
+    ctx.addIssue({ code: 'custom', path: ['islands', 'count'], message: `the island model runs the GA; ${ga.strategy} keeps one population (use 1)` });
+    return;
+  }
+  if (ga.population % K !== 0 || ga.population / K < 2) {
+    ctx.addIssue({ code: 'custom', path: ['islands', 'count'], message: `${K} islands cannot share a population of ${ga.population}: population must be a multiple of the island count, with at least 2 candidates per island` });
+    return;
+  }
+  // Per island: with one island these are the plain GA's rules.
+  const P = ga.population / K;
+  const of = K > 1 ? `the population of one island (${P} = population / islands.count)` : `population (${P})`;
+  if (ga.elitism >= P) ctx.addIssue({ code: 'custom', path: ['elitism'], message: `must be less than ${of}: at least one candidate must be bred` });
+  if (ga.selection.tournamentSize > P) ctx.addIssue({ code: 'custom', path: ['selection', 'tournamentSize'], message: `must be at most ${of}` });
+  if (K > 1 && ga.islands.migrants >= P) ctx.addIssue({ code: 'custom', path: ['islands', 'migrants'], message: `must be less than ${of}` });
 });
+
+export interface IslandConfig {
+  /** Number of islands K (1: one population). population is shared out evenly: a multiple of K. */
+  count: number;
+  /** Migrate after every this many generations (int >= 1). */
+  migrateEvery: number;
+  /** Candidates each island sends to the next one of the ring per migration (1 <= n < population / K). */
+  migrants: number;
+}
 
 export interface CmaEsConfig {
   /** Initial step size σ0: the standard deviation of generation 0's genes around the mean 0 (genes live in [-1, 1]). */
@@ -108,6 +144,8 @@ export interface GaConfig {
     /** Stop after this many generations without an improvement of the best fitness (null: never). */
     stagnation: number | null;
   };
+  /** The island model (GA only): elitism, selection and tournament size then apply within each island. */
+  islands: IslandConfig;
 }
 
 export interface RunConfig {
@@ -136,6 +174,7 @@ export function defaultGaConfig(): GaConfig {
     crossover: { kind: 'variable', rate: 0.8 },
     mutation: { kind: 'partial-gene', rate: 0.05, sigma: 0.2 },
     stop: { targetFitness: null, stagnation: null },
+    islands: defaultIslandConfig(),
   };
 }
 

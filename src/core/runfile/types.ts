@@ -11,10 +11,11 @@ export type { GenerationRecord, GenerationStats } from '../ga/types.ts';
 
 export const RUN_FORMAT = 'ragdoll-ga-run';
 /**
- * Version 2 added config.ga.strategy and config.ga.cmaes (CMA-ES beside the GA). Older files
- * still read: their configs get the defaults (a GA run), and they are upgraded in memory.
+ * Version 2 added config.ga.strategy and config.ga.cmaes (CMA-ES beside the GA), version 3
+ * config.ga.islands (the island model). Older files still read: their configs get the defaults
+ * (a GA run on one population), and they are upgraded in memory.
  */
-export const RUN_VERSION = 2;
+export const RUN_VERSION = 3;
 
 /** How many of the run's best genomes are kept verbatim. */
 export const BEST_KEEP = 3;

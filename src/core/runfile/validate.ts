@@ -74,6 +74,7 @@ export function semanticProblems(run: RunFile): string[] {
   const P = ga.population;
   const names = termNames(task);
   if (run.generations.length > ga.generations) out.push(`generations: ${run.generations.length} generations recorded, but config.ga.generations is ${ga.generations}`);
+  const islandSize = P / ga.islands.count;
   run.generations.forEach((g, i) => {
     const at = `generations[${i}]`;
     if (g.index !== i) out.push(`${at}.index: expected ${i} (generations are numbered 0, 1, 2, ... in order), got ${g.index}`);
@@ -87,8 +88,11 @@ export function semanticProblems(run: RunFile): string[] {
     }
     for (const n of Object.keys(g.terms)) if (!names.includes(n)) out.push(`${at}.terms.${n}: not a term of this task's fitness (${names.join(', ')})`);
     const elites = i === 0 ? 0 : eliteCount(run.config);
-    const badElite = g.elite.findIndex((e, j) => e !== j < elites);
-    if (badElite >= 0) out.push(`${at}.elite[${badElite}]: expected ${badElite < elites}; ${i === 0 ? 'generation 0 has no elites' : ga.strategy === 'ga' ? `the first ${elites} candidates (config.ga.elitism) are the elites` : `${ga.strategy} has no elites`}`);
+    // The first elites of every island (one island: the first of the generation).
+    const eliteAt = (j: number) => j % islandSize < elites / ga.islands.count;
+    const badElite = g.elite.findIndex((e, j) => e !== eliteAt(j));
+    const layout = ga.islands.count > 1 ? `the first ${elites / ga.islands.count} candidates of each island (config.ga.elitism) are the elites` : `the first ${elites} candidates (config.ga.elitism) are the elites`;
+    if (badElite >= 0) out.push(`${at}.elite[${badElite}]: expected ${eliteAt(badElite)}; ${i === 0 ? 'generation 0 has no elites' : ga.strategy === 'ga' ? layout : `${ga.strategy} has no elites`}`);
     if (g.evaluated + g.reused !== P) out.push(`${at}: evaluated (${g.evaluated}) + reused (${g.reused}) must equal the population (${P})`);
     if (g.stats.bestIndex >= P) out.push(`${at}.stats.bestIndex: ${g.stats.bestIndex} is not a candidate (population ${P})`);
   });
