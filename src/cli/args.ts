@@ -55,6 +55,7 @@ export const FLAGS: readonly FlagSpec[] = [
   { name: 'config', kind: 'string', arg: 'file.json', help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it', defaultText: 'none', modes: RUN },
   { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
   { name: 'farm', kind: 'string', arg: 'redis-url', help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)', defaultText: 'none: local threads', modes: ['run', 'resume'] },
+  { name: 'farm-chunk', kind: 'number', arg: 'n', help: 'with --farm: at least n genomes per job (fewer, larger jobs for big farms; see README)', defaultText: 'about 4 jobs per farm worker', modes: ['run', 'resume'] },
   { name: 'out', kind: 'string', arg: 'file', help: 'run file to write (refuses to overwrite)', defaultText: 'runs/<timestamp>-<id>.json', modes: RUN },
   { name: 'quiet', kind: 'boolean', help: 'one plain progress line per generation, even on a terminal', defaultText: 'off', modes: ['run', 'resume'] },
   { name: 'resume', kind: 'string', arg: 'file', help: 'continue the run in file after its last generation (written in place)', defaultText: 'none', modes: ['resume'] },
@@ -122,8 +123,10 @@ export interface RunCommand {
   quiet: boolean;
   /** Redis URL of an evaluation farm, or null for local threads. */
   farm: string | null;
+  /** With a farm: the least genomes per job (null: automatic). */
+  farmChunk: number | null;
 }
-export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean; farm: string | null }
+export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean; farm: string | null; farmChunk: number | null }
 export interface ReplayCommand { kind: 'replay'; file: string; generation: number; candidate: number }
 export type Command = { kind: 'help' } | { kind: 'version' } | RunCommand | ResumeCommand | ReplayCommand;
 
@@ -152,11 +155,13 @@ export function parseCommand(argv: readonly string[]): Command {
   const quiet = flags.get('quiet') === true;
   const farm = (flags.get('farm') as string | undefined) ?? null;
   if (farm !== null && workers !== null) throw new UsageError('--workers cannot be used with --farm: each machine sets its own with npm run farm-worker -- <redis-url> --workers N');
+  const farmChunk = optionalCount(flags, 'farm-chunk', 1);
+  if (farmChunk !== null && farm === null) throw new UsageError('--farm-chunk is only used with --farm');
   if (mode === 'resume') {
-    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm };
+    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm, farmChunk };
   }
   const seed = flags.has('seed') ? flagSeed(flags.get('seed')) : null;
-  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm };
+  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm, farmChunk };
 }
 
 function flagSeed(v: FlagValue | undefined): number {

@@ -96,11 +96,11 @@ interface Evaluator {
   describe?(): string;
 }
 
-async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers' | 'quiet' | 'farm'>, io: Io): Promise<number> {
+async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers' | 'quiet' | 'farm' | 'farmChunk'>, io: Io): Promise<number> {
   const { ga } = run.config;
   const { quiet } = cmd;
   let progress: ProgressDisplay | null = null;
-  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, run, (m) => {
+  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd.farmChunk, run, (m) => {
     progress?.end();
     io.stderr.write(`${m}\n`);
   });
@@ -161,9 +161,9 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
   }
 }
 
-async function connectFarm(url: string, run: RunFile, onStatus: (message: string) => void): Promise<FarmEvaluator> {
+async function connectFarm(url: string, minChunk: number | null, run: RunFile, onStatus: (message: string) => void): Promise<FarmEvaluator> {
   try {
-    return await FarmEvaluator.connect({ url, run: farmRunId(run), onStatus });
+    return await FarmEvaluator.connect({ url, run: farmRunId(run), onStatus, minChunk: minChunk ?? undefined });
   } catch (e) {
     if (e instanceof FarmUrlError || e instanceof FarmError) throw new UsageError(`--farm: ${e.message}`);
     throw e;

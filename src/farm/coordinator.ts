@@ -52,6 +52,8 @@ export interface FarmOptions {
   tickMs?: number;
   /** Reconcile when no result has arrived for this long (default 5000 ms). */
   quietMs?: number;
+  /** Least genomes per job (default 1); the chunk is otherwise about a quarter of a worker's share. */
+  minChunk?: number;
   /** Re-queues of one chunk after it failed for transient reasons, before the run stops (default 3). */
   maxRequeues?: number;
 }
@@ -213,8 +215,8 @@ export class FarmEvaluator {
     const floats = genomeLength(task);
     const n = genomes.length;
     const bytes = Buffer.from(packGenomes(genomes, floats).buffer);
-    // Same rule as the pool's batches: about four chunks per simulation slot.
-    const size = Math.max(1, Math.ceil(n / (Math.max(1, this.status.workers) * 4)));
+    // Same rule as the pool's batches: about four chunks per simulation slot; never below minChunk.
+    const size = Math.max(this.opts.minChunk ?? 1, Math.ceil(n / (Math.max(1, this.status.workers) * 4)));
     const hash = taskHash(task);
     const key = genomesKey(this.opts.run, island, generation);
     const chunks: Chunk[] = [];
