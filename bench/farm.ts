@@ -38,7 +38,7 @@ function freshRun(cfg: RunConfig, seed: number): RunFile {
 }
 
 async function farmWith(redis: RedisServer, run: RunFile, slots: number): Promise<FarmEvaluator> {
-  const farm = await FarmEvaluator.connect({ url: redis.url, run: farmRunId(run), tickMs: 200 });
+  const farm = await FarmEvaluator.connect({ url: redis.url, run: farmRunId(run), engine: run.engine, tickMs: 200 });
   while (farm.size < slots) await new Promise((r) => setTimeout(r, 100));
   return farm;
 }

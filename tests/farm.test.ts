@@ -13,7 +13,7 @@ import { FarmEvaluator } from '../src/farm/coordinator.ts';
 import { QUEUE } from '../src/farm/protocol.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength } from '../src/core/encodings.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { cli, startCli, tempDir } from './cli-helper.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
@@ -124,7 +124,7 @@ describe('evaluation farm on a real Redis', () => {
     await queue.close();
 
     await initPhysics();
-    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'after.bad' });
+    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'after.bad', engine: engineId() });
     const pool = createNodePool(1);
     try {
       const genomes = [new Float32Array(genomeLength(task)).fill(0.25), new Float32Array(genomeLength(task)).fill(-0.5)];
@@ -145,7 +145,7 @@ describe('evaluation farm on a real Redis', () => {
     const expected = await pool.evaluate(task, genomes);
     await pool.close();
     const said: string[] = [];
-    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'lost', onStatus: (m) => said.push(m) });
+    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'lost', engine: engineId(), onStatus: (m) => said.push(m) });
     let restarted: Promise<void> | null = null;
     try {
       const got = await farm.evaluate(task, genomes, () => {
@@ -172,10 +172,10 @@ describe('evaluation farm on a real Redis', () => {
 
   it('a password-protected Redis: the right password works, a wrong one is refused by name', async () => {
     const secure = await startRedis({ args: ['--requirepass', 's3cret'] });
+    await initPhysics();
     try {
-      await expect(FarmEvaluator.connect({ url: `redis://:wrong@127.0.0.1:${secure.port}`, run: 'pw' })).rejects.toThrow(/cannot use Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+: .*(WRONGPASS|invalid)/);
-      await initPhysics();
-      const farm = await FarmEvaluator.connect({ url: `redis://:s3cret@127.0.0.1:${secure.port}`, run: 'pw' });
+      await expect(FarmEvaluator.connect({ url: `redis://:wrong@127.0.0.1:${secure.port}`, run: 'pw', engine: engineId() })).rejects.toThrow(/cannot use Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+: .*(WRONGPASS|invalid)/);
+      const farm = await FarmEvaluator.connect({ url: `redis://:s3cret@127.0.0.1:${secure.port}`, run: 'pw', engine: engineId() });
       await farm.close();
     } finally {
       await secure.stop();

@@ -163,7 +163,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
 
 async function connectFarm(url: string, minChunk: number | null, run: RunFile, onStatus: (message: string) => void): Promise<FarmEvaluator> {
   try {
-    return await FarmEvaluator.connect({ url, run: farmRunId(run), onStatus, minChunk: minChunk ?? undefined });
+    return await FarmEvaluator.connect({ url, run: farmRunId(run), engine: run.engine, onStatus, minChunk: minChunk ?? undefined });
   } catch (e) {
     if (e instanceof FarmUrlError || e instanceof FarmError) throw new UsageError(`--farm: ${e.message}`);
     throw e;

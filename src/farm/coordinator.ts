@@ -21,7 +21,6 @@ import { hashString } from '../core/hash.ts';
 import type { RunFile } from '../core/runfile/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
-import { engineId } from '../sim/rapier.ts';
 import { parseRedisUrl, probe, type FarmConnection } from './connection.ts';
 import { chunkHash, genomesKey, HEARTBEAT_MATCH, jobId, packGenomes, parseJobResult, PROTOCOL, QUEUE, taskHash, unpackGenomes, type JobData } from './protocol.ts';
 import { HeartbeatSchema, type Heartbeat } from './heartbeat.ts';
@@ -46,6 +45,8 @@ export interface FarmStatus {
 export interface FarmOptions {
   url: string;
   run: string;
+  /** The run's engine build (engine id): workers simulate with it, or refuse. */
+  engine: string;
   /** A change worth telling the user (workers joining, Redis lost, no worker). */
   onStatus?: (message: string) => void;
   /** Milliseconds between checks of workers and unfinished jobs (default 1000). */
@@ -93,7 +94,6 @@ export class FarmEvaluator {
   private readonly events: QueueEvents;
   private readonly redis: Redis;
   private readonly app = `${APP_NAME}@${APP_VERSION}`;
-  private readonly engine = engineId();
   private readonly byJob = new Map<string, { gen: Generation; chunk: Chunk }>();
   private readonly inFlight = new Set<Generation>();
   /** Job ids of the last finished generation per island, removed when the next one starts. */
@@ -225,7 +225,7 @@ export class FarmEvaluator {
       const packed = unpackGenomes(bytes.subarray(start * floats * 4, (start + count) * floats * 4));
       const data: JobData = {
         v: PROTOCOL, run: this.opts.run, island, generation, start, count, floats, total: n,
-        chunkHash: chunkHash(packed), task, taskHash: hash, app: this.app, engine: this.engine,
+        chunkHash: chunkHash(packed), task, taskHash: hash, app: this.app, engine: this.opts.engine,
       };
       chunks.push({ id: jobId(this.opts.run, island, generation, start, count), data, done: false, requeues: 0 });
     }
@@ -354,11 +354,11 @@ export class FarmEvaluator {
         }
       }
     } while (cursor !== '0');
-    const ok = beats.filter((b) => b.app === this.app && b.engine === this.engine);
+    const ok = beats.filter((b) => b.app === this.app && b.engines.includes(this.opts.engine));
     const status: FarmStatus = {
       machines: new Set(ok.map((b) => b.host)).size,
       workers: ok.reduce((n, b) => n + b.slots, 0),
-      incompatible: beats.filter((b) => !ok.includes(b)).map((b) => `${b.host}:${b.pid} (${b.app}, ${b.engine})`).sort(),
+      incompatible: beats.filter((b) => !ok.includes(b)).map((b) => `${b.host}:${b.pid} (${b.app}, ${b.engines.join(' or ')})`).sort(),
     };
     this.status = status;
     const text = this.describe() + (status.incompatible.length ? `; incompatible workers (they refuse this run's jobs): ${status.incompatible.join(', ')}` : '');

@@ -13,6 +13,7 @@ export const HeartbeatSchema = z.object({
   pid: z.number().int().min(0),
   slots: z.number().int().min(1).max(4096),
   app: z.string().max(200),
-  engine: z.string().max(200),
+  /** Engine builds (ids) this worker can simulate. */
+  engines: z.array(z.string().max(200)).max(16),
 }).strict();
 export type Heartbeat = z.infer<typeof HeartbeatSchema>;

@@ -15,6 +15,7 @@ import { Redis } from 'ioredis';
 import { genomeLength } from '../core/encodings.ts';
 import { parseTask } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
+import { engineId, ENGINE_BUILDS, initPhysics } from '../sim/rapier.ts';
 import { createNodePool } from '../workers/node-pool.ts';
 import type { SimPool } from '../workers/pool.ts';
 import { parseRedisUrl, probe } from './connection.ts';
@@ -41,7 +42,8 @@ export interface FarmWorkerOptions {
 export interface FarmWorker {
   /** host:pid */
   readonly id: string;
-  readonly engine: string;
+  /** Engine builds it simulates (ids). */
+  readonly engines: readonly string[];
   /** Finishes running jobs (or abandons them with force), then disconnects. */
   close(force?: boolean): Promise<void>;
 }
@@ -56,16 +58,22 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
   let redis: Redis | null = null;
   let worker: Worker | null = null;
   try {
-    const [engine] = await pool.warmUp();
+    await pool.warmUp();
+    // Every installed build: a run is simulated with the build it was made with.
+    const engines: string[] = [];
+    for (const b of ENGINE_BUILDS) {
+      await initPhysics(b.package);
+      engines.push(engineId());
+    }
     redis = new Redis({ ...conn.options, lazyConnect: true });
     redis.on('error', () => {});
     await redis.connect();
-    const beat: Heartbeat = { host: hostname(), pid: process.pid, slots: opts.workers, app, engine };
+    const beat: Heartbeat = { host: hostname(), pid: process.pid, slots: opts.workers, app, engines };
     const r = redis;
     const sendBeat = () => r.set(heartbeatKey(id), JSON.stringify(beat), 'EX', HEARTBEAT_TTL_S).catch(() => {});
     await sendBeat();
     const beats = setInterval(sendBeat, HEARTBEAT_EVERY_MS);
-    const process_ = (job: Job) => processJob(job, { redis: r, pool, app, engine, id });
+    const process_ = (job: Job) => processJob(job, { redis: r, pool, app, engines, id });
     worker = new Worker(QUEUE, process_, {
       connection: conn.bullmq,
       concurrency: opts.workers,
@@ -77,12 +85,12 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
     worker.on('error', () => {});
     worker.on('failed', (job, err) => log(`job ${job?.id ?? '?'} failed: ${err.message}`));
     await worker.waitUntilReady();
-    log(`farm worker ${id}: ${opts.workers} simulation worker${opts.workers === 1 ? '' : 's'} (${engine}, ${app}) on ${conn.display}`);
+    log(`farm worker ${id}: ${opts.workers} simulation worker${opts.workers === 1 ? '' : 's'} (${app}; ${engines.join(', ')}) on ${conn.display}`);
     const w = worker;
     let closing: Promise<void> | null = null;
     return {
       id,
-      engine,
+      engines,
       close: (force = false) => (closing ??= (async () => {
         clearInterval(beats);
         await w.close(force).catch(() => {});
@@ -103,7 +111,7 @@ interface Context {
   redis: Redis;
   pool: SimPool;
   app: string;
-  engine: string;
+  engines: readonly string[];
   id: string;
 }
 
@@ -115,8 +123,8 @@ async function processJob(job: Job, ctx: Context) {
   } catch (e) {
     throw new UnrecoverableError(`malformed job ${job.id} (refused by ${ctx.id}; protocol ${PROTOCOL}): ${(e as Error).message.replace(/\n/g, '; ')}`);
   }
-  if (data.app !== ctx.app || data.engine !== ctx.engine) {
-    throw new UnrecoverableError(`refused by ${ctx.id}: the job comes from ${data.app} with ${data.engine}, this worker runs ${ctx.app} with ${ctx.engine}; results of different builds must not mix (run the same version everywhere)`);
+  if (data.app !== ctx.app || !ctx.engines.includes(data.engine)) {
+    throw new UnrecoverableError(`refused by ${ctx.id}: the job comes from ${data.app} with ${data.engine}, this worker runs ${ctx.app} with ${ctx.engines.join(' or ')}; results of different builds must not mix (run the same version everywhere)`);
   }
   let task;
   try {
@@ -138,6 +146,6 @@ async function processJob(job: Job, ctx: Context) {
   const packed = unpackGenomes(bytes);
   if (chunkHash(packed) !== data.chunkHash) throw new UnrecoverableError(`malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
   const genomes = Array.from({ length: data.count }, (_, i) => packed.subarray(i * data.floats, (i + 1) * data.floats));
-  const results = await ctx.pool.evaluate(task, genomes);
+  const results = await ctx.pool.evaluateWith(data.engine, task, genomes);
   return { v: PROTOCOL, chunkHash: data.chunkHash, worker: ctx.id, results: results.map(encodeResult) };
 }

@@ -118,6 +118,12 @@ export class SimPool {
     return this.submit(task, genomes, false, size, onResult, false);
   };
 
+  /** evaluate() on a given engine build, whatever the pool's current one (a farm worker serves runs of either build). */
+  evaluateWith(engine: string, task: TaskConfig, genomes: Float32Array[]): Promise<EvalResult[]> {
+    const size = this.batchSize ?? Math.max(1, Math.ceil(genomes.length / (this.size * 4)));
+    return this.submit(task, genomes, false, size, undefined, false, engine);
+  }
+
   /** One genome with every pose recorded, ahead of queued work (live view, replay). */
   async evaluateRecorded(task: TaskConfig, genome: Float32Array, engine: string | undefined = this.engine): Promise<EvalRecording> {
     const [r] = await this.submit(task, [genome], true, 1, undefined, true, engine);
