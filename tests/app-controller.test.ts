@@ -6,8 +6,7 @@ import { resolveRunConfig } from '../src/core/ga/config.ts';
 import { runEvolution } from '../src/core/ga/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
 import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, type Speed } from '../src/app/evolve-controller.ts';
-import { FRAME_FLOATS as APP_FRAME_FLOATS, POSE_STRIDE as APP_POSE_STRIDE } from '../src/app/pose-frames.ts';
-import { FRAME_FLOATS, POSE_STRIDE, evaluate } from '../src/sim/evaluate.ts';
+import { FRAME_FLOATS, evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { randomGenome, episodeSteps } from '../src/core/encodings.ts';
@@ -58,11 +57,6 @@ async function runController(speed: Speed, onDone?: (c: EvolveController, gen: n
 }
 
 describe('live evolution controller', () => {
-  it('uses the simulator\'s pose layout', () => {
-    expect(APP_POSE_STRIDE).toBe(POSE_STRIDE);
-    expect(APP_FRAME_FLOATS).toBe(FRAME_FLOATS);
-  });
-
   it('recording poses does not change the physics: same result with and without', async () => {
     await initPhysics();
     const task = config.task;

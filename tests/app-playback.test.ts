@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Playback } from '../src/app/playback.ts';
-import { FRAME_FLOATS } from '../src/app/pose-frames.ts';
+import { FRAME_FLOATS } from '../src/core/pose.ts';
 import { GenerationTimer, RateMeter, formatDuration } from '../src/app/rate.ts';
 
 /** A recording of `frames` frames whose first float counts the frame. */

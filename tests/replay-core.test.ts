@@ -1,8 +1,7 @@
 // Replay logic against a real run: rebuild a generation's genomes from the log, simulate one
 // candidate, and compare exactly with what the run recorded.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { FRAME_FLOATS as SIM_FRAME_FLOATS } from '../src/sim/evaluate.ts';
-import { FRAME_FLOATS } from '../src/app/pose-frames.ts';
+import { FRAME_FLOATS } from '../src/core/pose.ts';
 import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/app/replay/replay-core.ts';
 import { episodeSeries } from '../src/app/replay/series.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
@@ -100,7 +99,6 @@ describe('replay core', () => {
   });
 
   it('derives curves over time from the recording', async () => {
-    expect(FRAME_FLOATS).toBe(SIM_FRAME_FLOATS);
     const o = await replayCandidate(run, 0, 0, inProcess);
     const s = episodeSeries(o.result.poses, run.config.task);
     expect(s.time[0]).toBe(0);

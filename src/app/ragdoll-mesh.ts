@@ -13,7 +13,7 @@
  */
 import * as THREE from 'three';
 import { PARTS, PART, type Shape } from '../core/model.ts';
-import { FRAME_FLOATS, POSE_STRIDE } from './pose-frames.ts';
+import { FRAME_FLOATS, POSE_STRIDE } from '../core/pose.ts';
 
 /** Outline thickness (m) added around each shape. */
 const OUTLINE = 0.022;

@@ -3,6 +3,7 @@
  * of the trajectory and flags. A pure function of (genome, task, engine build, app version):
  * no clocks, no Math.random, fixed creation order, fresh world, fixed step.
  */
+import { FRAME_FLOATS, isSampleStep, POSE_STRIDE, sampleInterval } from '../core/pose.ts';
 import { createActionFrame, episodeSteps, genomeLength, getEncoding } from '../core/encodings.ts';
 import { createSensors, type Sensors } from '../core/controller.ts';
 import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
@@ -38,9 +39,7 @@ export interface EvalOptions {
   record?: boolean;
 }
 
-/** Floats per body per recorded frame: position xyz, rotation quaternion xyzw. */
-export const POSE_STRIDE = 7;
-export const FRAME_FLOATS = PART_COUNT * POSE_STRIDE;
+export { POSE_STRIDE, FRAME_FLOATS };
 
 export interface EvalRecording extends EvalResult {
   /** Frames of FRAME_FLOATS floats: frame 0 is the spawn pose, frame k the pose after step k. */
@@ -71,7 +70,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const frame = createActionFrame();
   const steps = episodeSteps(task);
   const dt = 1 / task.stepHz;
-  const sampleEvery = Math.round(task.sampleSeconds * task.stepHz);
+  const sampleEvery = sampleInterval(task);
   const { bodies, colliders } = rw;
   const hasher = new Hasher();
   const flags: EvalFlags = { nonFinite: false, outOfArena: false };
@@ -117,7 +116,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
     rw.world.step();
     done = s + 1;
     if (poses) writePose(rw, poses, done);
-    if (done % sampleEvery === 0 || done === steps) {
+    if (isSampleStep(done, steps, sampleEvery)) {
       if (!checkAndHash(rw, task, hasher, flags)) break;
       samples.push(sample(rw, done, contacts));
     }

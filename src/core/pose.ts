@@ -1,0 +1,81 @@
+/**
+ * Recorded poses and the fitness sampling schedule, one definition for the simulator (which
+ * writes poses and samples the episode) and the page (which reads poses and re-derives the terms
+ * from them). Pure data: the page imports this without pulling the physics engine in.
+ *
+ * A recording is frames of PART_COUNT parts x (px, py, pz, qx, qy, qz, qw), float32: frame 0 is
+ * the spawn pose, frame k the pose after physics step k.
+ */
+import type { Sample, Trace } from './fitness.ts';
+import { PART, PART_COUNT } from './model.ts';
+import type { TaskConfig } from './task.ts';
+
+/** Floats per part per frame: position xyz, rotation quaternion xyzw. */
+export const POSE_STRIDE = 7;
+export const FRAME_FLOATS = PART_COUNT * POSE_STRIDE;
+
+/** Frames in a recording. */
+export function frameCount(poses: Float32Array): number {
+  return Math.floor(poses.length / FRAME_FLOATS);
+}
+
+/** Offset of `part`'s pose in frame `frame`. */
+export function poseOffset(frame: number, part: number): number {
+  return frame * FRAME_FLOATS + part * POSE_STRIDE;
+}
+
+/** Physics steps between fitness samples. */
+export function sampleInterval(task: TaskConfig): number {
+  return Math.max(1, Math.round(task.sampleSeconds * task.stepHz));
+}
+
+/** Whether the state after step `step` (1..steps) is a fitness sample: every interval, and the last step. */
+export function isSampleStep(step: number, steps: number, interval: number): boolean {
+  return step % interval === 0 || step === steps;
+}
+
+type MutableV3 = [number, number, number];
+/** A Sample whose arrays are filled in place (reused frame after frame). */
+export interface SampleBuffer extends Sample {
+  pelvis: MutableV3; head: MutableV3; footL: MutableV3; footR: MutableV3;
+}
+
+export function sampleBuffer(): SampleBuffer {
+  return { step: 0, pelvis: [0, 0, 0], head: [0, 0, 0], footL: [0, 0, 0], footR: [0, 0, 0], contactL: false, contactR: false };
+}
+
+/**
+ * The Sample of recorded frame `frame`. A recording has no contacts: a foot counts as touching
+ * when its centre is below `footContactY`.
+ */
+export function readSample(poses: Float32Array, frame: number, footContactY: number, out: SampleBuffer = sampleBuffer()): SampleBuffer {
+  const at = (part: number, v: MutableV3) => {
+    const o = poseOffset(frame, part);
+    v[0] = poses[o]; v[1] = poses[o + 1]; v[2] = poses[o + 2];
+  };
+  out.step = frame;
+  at(PART.pelvis, out.pelvis); at(PART.head, out.head); at(PART.footL, out.footL); at(PART.footR, out.footR);
+  out.contactL = out.footL[1] < footContactY;
+  out.contactR = out.footR[1] < footContactY;
+  return out;
+}
+
+/**
+ * The trace the simulator would have sampled had the episode ended after step `last` (the last
+ * recorded frame at most): frame 0, then every sample interval, then `last` itself. Buffers from
+ * `pool` are reused (and added to), so a caller drawing every frame allocates nothing.
+ */
+export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: number, footContactY: number, pool: SampleBuffer[] = [], initial: SampleBuffer = sampleBuffer()): Trace {
+  const end = Math.max(0, Math.min(last, frameCount(poses) - 1));
+  const every = sampleInterval(task);
+  readSample(poses, 0, footContactY, initial);
+  const samples: Sample[] = [];
+  const take = (frame: number) => {
+    if (samples.length >= pool.length) pool.push(sampleBuffer());
+    samples.push(readSample(poses, frame, footContactY, pool[samples.length]));
+  };
+  for (let f = every; f <= end; f += every) take(f);
+  // The last frame counts as the final sample, as the episode's last step does (a 0-step view samples frame 0).
+  if (end % every !== 0 || end === 0) take(end);
+  return { initial, samples };
+}

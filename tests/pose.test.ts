@@ -1,0 +1,41 @@
+/**
+ * One pose module (core/pose.ts) for the simulator and the page: the page's trace from a
+ * recording samples the steps the simulator sampled, so terms re-derived from poses at the last
+ * frame are the simulator's own, bit for bit (Rapier's positions are float32, as poses are).
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import { randomGenome } from '../src/core/encodings.ts';
+import { scoreTrace } from '../src/core/fitness.ts';
+import { PART, PARTS } from '../src/core/model.ts';
+import { frameCount, isSampleStep, sampleInterval, traceFromPoses } from '../src/core/pose.ts';
+import { Rng } from '../src/core/rng.ts';
+import { resolveTask } from '../src/core/task.ts';
+import { LiveTerms } from '../src/app/live-terms.ts';
+import { evaluate } from '../src/sim/evaluate.ts';
+import { initPhysics } from '../src/sim/rapier.ts';
+
+beforeAll(async () => { await initPhysics(); });
+
+describe('trace from poses', () => {
+  it('samples exactly the steps the simulator samples', () => {
+    const task = resolveTask({ episodeSeconds: 1.1, sampleSeconds: 0.25 });
+    const steps = 66, every = sampleInterval(task);
+    const sim = Array.from({ length: steps }, (_, i) => i + 1).filter((s) => isSampleStep(s, steps, every));
+    const poses = new Float32Array((steps + 1) * 17 * 7);
+    expect(traceFromPoses(poses, task, steps, 0).samples.map((s) => s.step)).toEqual(sim);
+    expect(sim).toEqual([15, 30, 45, 60, 66]);
+  });
+
+  for (const preset of ['reach', 'stand', 'walk']) {
+    it(`${preset}: terms from the recording at its last frame equal the simulated fitness`, () => {
+      const task = resolveTask({ preset, episodeSeconds: 2 });
+      const r = evaluate(randomGenome(task, Rng.from(4, 'pose')), task, { record: true });
+      const last = frameCount(r.poses) - 1;
+      expect(last).toBe(r.steps);
+      expect(scoreTrace(traceFromPoses(r.poses, task, last, PARTS[PART.footL].center[1] + 0.03), task)).toEqual({ fitness: r.fitness, terms: r.terms });
+      const terms = {};
+      expect(new LiveTerms().compute(r.poses, last, task, terms)).toBe(r.fitness);
+      expect(terms).toEqual(r.terms);
+    });
+  }
+});
