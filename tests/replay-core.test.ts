@@ -12,7 +12,8 @@ import { inProcess, smallRun } from './replay-small-run.ts';
 let run: RunFile;
 let pool: SimPool;
 beforeAll(async () => {
-  run = await smallRun();
+  // A seed whose best improves after generation 0 (the fallback test needs such a candidate).
+  run = await smallRun({ seed: 12 });
   pool = createNodePool(1);
 });
 afterAll(async () => { await pool.close(); });

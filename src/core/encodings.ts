@@ -11,7 +11,7 @@
  */
 import { PART_COUNT, PARTS, partMass } from './model.ts';
 import type { Rng } from './rng.ts';
-import type { EncodingConfig, TaskConfig } from './task.ts';
+import type { EncodingConfig, SolverConfig, TaskConfig } from './task.ts';
 import { gaitConfig, GAIT_PART_SIZE, GaitController, geneToAngle } from './gait.ts';
 import type { Controller } from './controller.ts';
 
@@ -22,12 +22,23 @@ const G = 9.81;
  * give way under sustained maximal torque (tests/model.test.ts).
  */
 const TORQUE_SOLVER_ITERATIONS = 10;
+/** Raw torques slam hands and feet into the ground as motors do (MOTOR_SOLVER): the same remedies but the motor damping. */
+const TORQUE_SOLVER: SolverConfig = { pgsIterations: 2, predictionDistance: 0.1, distalArmature: 0.02 };
 /**
  * Joint motors are solved with the joints; more iterations barely change their gaps (they come
  * from ground impacts), but they do make the motors track their targets more stiffly: a
  * controller is tuned at its encoding's count.
  */
 const MOTOR_SOLVER_ITERATIONS = 4;
+/**
+ * Adult-strength motors swing light hands and feet into the ground at several m/s, and the
+ * body's weight then lands on a part 1/100 of its mass: at engine defaults a joint opens for a
+ * step by 5 cm at the 99th percentile, at any iteration count. Two velocity iterations per solver
+ * iteration, contacts solved from 10 cm before they touch, armature on the hands and feet and
+ * 1.5x the motor damping (slower swings, softer impacts) hold it to 1.6 cm
+ * (tests/joint-integrity.test.ts; README "Physics settings" has each option's share).
+ */
+const MOTOR_SOLVER: SolverConfig = { pgsIterations: 2, predictionDistance: 0.1, distalArmature: 0.02, motorDamping: 0.12 };
 /** The gait encoding's reflex gains were tuned at 12; at 4 the ankle reflex loses most of its effect. */
 const GAIT_SOLVER_ITERATIONS = 12;
 
@@ -72,6 +83,8 @@ export interface Encoding {
    * solved with the joints, so motor encodings need far fewer than raw torques.
    */
   readonly solverIterations: number;
+  /** Further solver settings a task with this encoding gets unless it sets its own; none: engine defaults. */
+  readonly solver?: SolverConfig;
   /** Fills one whole gene (header and every part) with fresh random values. */
   randomGene(rng: Rng, genome: Float32Array, gene: number): void;
   /** Re-draws the block of one part in one gene (the thesis's partial mutation). */
@@ -187,6 +200,7 @@ const torque: Encoding = {
   usesForces: false,
   usesMotors: false,
   solverIterations: TORQUE_SOLVER_ITERATIONS,
+  solver: TORQUE_SOLVER,
   ...uniformVec3Parts,
   controller: (genome, task) => keyframeController(decodeTorque, genome, task),
 };
@@ -217,6 +231,7 @@ const forceTorque: Encoding = {
   usesForces: true,
   usesMotors: false,
   solverIterations: TORQUE_SOLVER_ITERATIONS,
+  solver: TORQUE_SOLVER,
   randomGene(rng, genome, gene) {
     fillUniform(rng, genome, gene * (3 + PART_COUNT * 4), 3 + PART_COUNT * 4);
   },
@@ -262,6 +277,7 @@ const motor: Encoding = {
   usesForces: false,
   usesMotors: true,
   solverIterations: MOTOR_SOLVER_ITERATIONS,
+  solver: MOTOR_SOLVER,
   ...uniformVec3Parts,
   controller: (genome, task) => keyframeController(decodeMotor, genome, task),
 };

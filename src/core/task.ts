@@ -75,12 +75,30 @@ export type EncodingConfig = z.infer<typeof EncodingSchema>;
 
 const xz = z.object({ x: finite(), z: finite() }).strict();
 
+/**
+ * Solver settings beyond the iteration count, for bodies whose light hands and feet take hard
+ * impacts (tests/joint-integrity.test.ts). Absent: the engine's defaults and no armature, which
+ * is what tasks made before this field simulated.
+ */
+export const SolverSchema = z.object({
+  /** Rapier's numInternalPgsIterations: velocity iterations within each solver iteration. */
+  pgsIterations: z.number().int().min(1).max(16),
+  /** Rapier's normalizedPredictionDistance (m): contacts are solved this far before they touch. */
+  predictionDistance: finite().min(0).max(1),
+  /** Extra rotational inertia (kg·m², each axis) on each hand and foot, as a muscle's armature. */
+  distalArmature: finite().min(0).max(1),
+  /** Joint motor damping as seconds times the motor's stiffness (absent: sim/world.ts MOTOR_DAMPING). */
+  motorDamping: finite().min(0).max(1).optional(),
+}).strict();
+export type SolverConfig = z.infer<typeof SolverSchema>;
+
 export const TaskSchema = z.object({
   /** Preset this task came from (informational; the fields below are what counts). */
   preset: z.string().max(64),
   episodeSeconds: finite().min(0.25).max(120),
   stepHz: z.number().int().min(30).max(480),
   solverIterations: z.number().int().min(1).max(64),
+  solver: SolverSchema.optional(),
   gravity: finite().min(-100).max(0),
   groundFriction: finite().min(0).max(10),
   /** Where the pelvis starts (the start zone's centre), on the ground plane. */
@@ -121,6 +139,7 @@ export function defaultTask(): TaskConfig {
     stepHz: 60,
     // The encoding's; resolveTask gives each encoding its own unless a preset or the caller sets it.
     solverIterations: ENCODINGS[encoding.name].solverIterations,
+    solver: { ...ENCODINGS[encoding.name].solver! },
     gravity: -9.81,
     groundFriction: 0.9,
     start: { x: 0, z: 0 },
@@ -185,10 +204,14 @@ export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig
   const preset = Object.hasOwn(TASK_PRESETS, presetName) ? TASK_PRESETS[presetName] : undefined;
   if (!preset) throw new ConfigError([{ path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` }]);
   const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
-  // Solver iterations follow the encoding unless the preset or the caller set them.
-  const explicit = [preset, overrides].some((o) => isPlainObject(o) && o.solverIterations !== undefined);
+  // Solver settings follow the encoding unless the preset or the caller set them.
+  const explicit = (key: 'solverIterations' | 'solver') => [preset, overrides].some((o) => isPlainObject(o) && o[key] !== undefined);
   const enc = isPlainObject(merged) && isPlainObject(merged.encoding) && typeof merged.encoding.name === 'string' && Object.hasOwn(ENCODINGS, merged.encoding.name) ? ENCODINGS[merged.encoding.name] : undefined;
-  if (!explicit && enc) merged.solverIterations = enc.solverIterations;
+  if (enc && !explicit('solverIterations')) merged.solverIterations = enc.solverIterations;
+  if (enc && !explicit('solver')) {
+    if (enc.solver) merged.solver = { ...enc.solver };
+    else delete merged.solver;
+  }
   return parseTask(merged, where);
 }
 

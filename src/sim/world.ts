@@ -4,7 +4,7 @@
  * it decides handle numbers and solver order, and so the result bit for bit.
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
-import { JOINTS, PARTS, partMass, type Shape } from '../core/model.ts';
+import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { getEncoding, partStrengths } from '../core/encodings.ts';
 import { RAPIER } from './rapier.ts';
@@ -37,9 +37,9 @@ export interface RagdollWorld {
 const MOTOR_SATURATION = 0.3;
 const MOTOR_DAMPING = 0.08;
 
-export function motorGains(strength: number): { stiffness: number; damping: number } {
+export function motorGains(strength: number, damping = MOTOR_DAMPING): { stiffness: number; damping: number } {
   const stiffness = strength / MOTOR_SATURATION;
-  return { stiffness, damping: stiffness * MOTOR_DAMPING };
+  return { stiffness, damping: stiffness * damping };
 }
 
 function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
@@ -49,6 +49,9 @@ function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
     case 'ball': return RAPIER.ColliderDesc.ball(shape.radius);
   }
 }
+
+/** The light ends of the limbs that take armature (task.solver.distalArmature). */
+const DISTAL: readonly number[] = [PART.handL, PART.handR, PART.footL, PART.footR];
 
 export function buildWorld(task: TaskConfig): RagdollWorld {
   initAxes();
@@ -66,6 +69,11 @@ function populate(world: World, task: TaskConfig): RagdollWorld {
   const motors = getEncoding(task.encoding.name).usesMotors ? partStrengths(task.encoding).motor : null;
   world.timestep = 1 / task.stepHz;
   world.integrationParameters.numSolverIterations = task.solverIterations;
+  const solver = task.solver;
+  if (solver) {
+    world.integrationParameters.numInternalPgsIterations = solver.pgsIterations;
+    world.integrationParameters.normalizedPredictionDistance = solver.predictionDistance;
+  }
 
   const groundBody = world.createRigidBody(RAPIER.RigidBodyDesc.fixed().setTranslation(task.start.x, -0.5, task.start.z));
   const half = task.arenaRadius + 10;
@@ -75,12 +83,16 @@ function populate(world: World, task: TaskConfig): RagdollWorld {
   const colliders: Collider[] = [];
   for (let i = 0; i < PARTS.length; i++) {
     const p = PARTS[i];
-    const body = world.createRigidBody(
-      RAPIER.RigidBodyDesc.dynamic()
-        .setTranslation(p.center[0] + task.start.x, p.center[1] + SPAWN_LIFT, p.center[2] + task.start.z)
-        .setAngularDamping(ANGULAR_DAMPING)
-        .setCanSleep(false),
-    );
+    const desc = RAPIER.RigidBodyDesc.dynamic()
+      .setTranslation(p.center[0] + task.start.x, p.center[1] + SPAWN_LIFT, p.center[2] + task.start.z)
+      .setAngularDamping(ANGULAR_DAMPING)
+      .setCanSleep(false);
+    if (solver && solver.distalArmature > 0 && DISTAL.includes(i)) {
+      // Added to the collider's own mass properties: no extra mass, only rotational inertia.
+      const a = solver.distalArmature;
+      desc.setAdditionalMassProperties(0, { x: 0, y: 0, z: 0 }, { x: a, y: a, z: a }, { x: 0, y: 0, z: 0, w: 1 });
+    }
+    const body = world.createRigidBody(desc);
     // Same friction on parts and ground: the default "average" combine rule then gives groundFriction.
     const c = world.createCollider(colliderDesc(p.shape).setMass(partMass(i)).setFriction(task.groundFriction).setRestitution(0), body);
     bodies.push(body);
@@ -112,7 +124,7 @@ function populate(world: World, task: TaskConfig): RagdollWorld {
     }
     if (motors) {
       const last = joints[joints.length - 1];
-      const { stiffness, damping } = motorGains(motors[j.child]);
+      const { stiffness, damping } = motorGains(motors[j.child], solver?.motorDamping);
       gains![(joints.length - 1) * 2] = stiffness;
       gains![(joints.length - 1) * 2 + 1] = damping;
       for (const axis of motorAxes(last.hinge)) {
