@@ -128,10 +128,10 @@ describe('headless CLI errors', () => {
     const g = await cli('--replay', good, '--generation', '5', '--candidate', '0');
     expect(g.code).toBe(2);
     expect(g.stderr).toContain('error: --generation 5:');
-    expect(g.stderr).toContain('generations 0..0');
+    expect(g.stderr).toContain('generation 5 does not exist: this run has generations 0 to 0');
     const c = await cli('--replay', good, '--generation', '0', '--candidate', '4');
     expect(c.code).toBe(2);
-    expect(c.stderr).toContain('error: --candidate 4: generation 0 has candidates 0..3');
+    expect(c.stderr).toContain('error: --candidate 4: candidate 4 does not exist: generation 0 has candidates 0 to 3');
     const missing = await cli('--replay', good, '--generation', '0');
     expect(missing.code).toBe(2);
     expect(missing.stderr).toContain('error: --replay needs --candidate');

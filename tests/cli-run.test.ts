@@ -100,7 +100,7 @@ describe('headless CLI', () => {
     run.generations[1].stateHash[3] = (h[0] === '0' ? '1' : '0') + h.slice(1);
     writeFileSync(tampered, JSON.stringify(run));
     const r = await cli('--replay', tampered, '--generation', '1', '--candidate', '3');
-    expect(r.stdout).toMatch(/MISMATCH: stateHash differs/);
+    expect(r.stdout).toMatch(/MISMATCH: trajectory hash differs/);
     expect(r.code).toBe(1);
   });
 

@@ -5,7 +5,7 @@ import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { randomGenome } from '../src/core/encodings.ts';
 import { Rng } from '../src/core/rng.ts';
-import { replayCandidate } from '../src/app/replay/replay-core.ts';
+import { replayCandidate } from '../src/core/replay.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { RunFile } from '../src/core/runfile/index.ts';
 import { inProcess, smallRun } from './replay-small-run.ts';

@@ -5,7 +5,7 @@
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { replayCandidate } from '../src/app/replay/replay-core.ts';
+import { replayCandidate } from '../src/core/replay.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { exampleFiles, readExample } from './fixtures/examples.ts';
 import { inProcess } from './replay-small-run.ts';

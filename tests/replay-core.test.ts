@@ -2,7 +2,7 @@
 // candidate, and compare exactly with what the run recorded.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { FRAME_FLOATS } from '../src/core/pose.ts';
-import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/app/replay/replay-core.ts';
+import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/core/replay.ts';
 import { episodeSeries } from '../src/app/replay/series.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
@@ -20,14 +20,14 @@ afterAll(async () => { await pool.close(); });
 
 const clone = (r: RunFile): RunFile => JSON.parse(JSON.stringify(r));
 
-describe('replay core', () => {
+describe('replay core (shared by the page and --replay)', () => {
   it('reproduces a middle-generation candidate bit for bit, in a worker', async () => {
     const c = 1;
     const o = await replayCandidate(run, 1, c, pool);
     expect(o.recorded.fitness).toBe(run.generations[1].fitness[c]);
     expect(o.result.fitness === run.generations[1].fitness[c]).toBe(true);
     expect(o.result.stateHash).toBe(run.generations[1].stateHash[c]);
-    expect(o.verdict).toEqual({ reproduced: true, fitnessEqual: true, hashEqual: true, label: 'reproduced bit-for-bit' });
+    expect(o.verdict).toEqual({ reproduced: true, fitnessEqual: true, hashEqual: true, differences: [], label: 'reproduced bit-for-bit' });
     expect(o.genomeSource).toBe('rebuilt');
     expect(o.result.poses.length).toBe((o.result.steps + 1) * FRAME_FLOATS);
   });
@@ -60,9 +60,12 @@ describe('replay core', () => {
     const o = await replayCandidate(bad, g, c, inProcess);
     expect(o.verdict.reproduced).toBe(false);
     expect(o.verdict.fitnessEqual).toBe(false);
-    expect(o.verdict.label).toMatch(/^diverged/);
+    expect(o.verdict.label).toBe('diverged (fitness differs)');
+    expect(o.verdict.differences).toEqual(['fitness differs']);
     expect(formatExact(next[0])).not.toBe(formatExact(f));
-    expect(compareResult({ fitness: f, stateHash: 'ffffffffffffffff' }, o.result)).toMatchObject({ reproduced: false, fitnessEqual: true, hashEqual: false });
+    expect(compareResult({ fitness: f, stateHash: 'ffffffffffffffff' }, o.result)).toMatchObject({ reproduced: false, fitnessEqual: true, hashEqual: false, differences: ['trajectory hash differs'] });
+    // A recorded 0 matches a re-simulated -0 (JSON cannot keep the sign), as in the CLI.
+    expect(compareResult({ fitness: 0, stateHash: 'a' }, { fitness: -0, stateHash: 'a' }).reproduced).toBe(true);
   });
 
   it('checks the rebuilt genome against the verbatim best genome', () => {

@@ -3,9 +3,9 @@
 import { resolveRunConfig } from '../src/core/ga/config.ts';
 import { runEvolution } from '../src/core/ga/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
-import { evaluate } from '../src/sim/evaluate.ts';
+import { evaluate, type EvalRecording } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
-import type { ReplaySimulator } from '../src/app/replay/replay-core.ts';
+import type { ReplaySimulator } from '../src/core/replay.ts';
 
 export async function smallRun(opts: { seed?: number; generations?: number; population?: number; engine?: string } = {}): Promise<RunFile> {
   await initPhysics(opts.engine);
@@ -21,7 +21,7 @@ export async function smallRun(opts: { seed?: number; generations?: number; popu
 }
 
 /** Simulates on this thread, like the page does without a worker pool. */
-export const inProcess: ReplaySimulator = {
+export const inProcess: ReplaySimulator<EvalRecording> = {
   async evaluateRecorded(task, genome, engine) {
     await initPhysics(engine);
     return evaluate(genome, task, { record: true });

@@ -1,9 +1,10 @@
 /**
- * `--replay <file> --generation g --candidate i`: rebuilds one genome from the run's event log
- * (no stored genome needed), re-simulates it in this process and compares with what the run
- * recorded. The comparison is exact: fitness as a float64 and the 64-bit trajectory hash.
+ * `--replay <file> --generation g --candidate i`: the replay check of core/replay.ts (the page's
+ * too): the genome rebuilt from the run's event log (or, if the log no longer rebuilds, the
+ * run's verbatim best genome), re-simulated in this process and compared exactly: fitness as a
+ * float64 and the 64-bit trajectory hash.
  */
-import { rebuildGenome, RunFileError } from '../core/runfile/index.ts';
+import { replayCandidate, ReplayError, type ReplaySimulator } from '../core/replay.ts';
 import { evaluate } from '../sim/evaluate.ts';
 import { initPhysics } from '../sim/rapier.ts';
 import { UsageError, type ReplayCommand } from './args.ts';
@@ -13,36 +14,33 @@ import { readRunFile } from './store.ts';
 export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
   const { file, generation: g, candidate: i } = cmd;
   const run = readRunFile(file, 'replay');
-  const n = run.generations.length;
-  if (g >= n) throw new UsageError(`--generation ${g}: ${file} has ${n === 0 ? 'no generations yet' : `generations 0..${n - 1}`}`);
-  const P = run.config.ga.population;
-  if (i >= P) throw new UsageError(`--candidate ${i}: generation ${g} has candidates 0..${P - 1}`);
-  let genome: Float32Array;
+  // Re-simulated on the build the run was made with; no poses needed here.
+  const sim: ReplaySimulator = {
+    async evaluateRecorded(task, genome, engine) {
+      try {
+        await initPhysics(engine);
+      } catch (e) {
+        throw new UsageError(`--replay ${file}: ${(e as Error).message}`);
+      }
+      return evaluate(genome, task);
+    },
+  };
+  let o;
   try {
-    genome = rebuildGenome(run, g, i);
+    o = await replayCandidate(run, g, i, sim);
   } catch (e) {
-    if (e instanceof RunFileError) throw new UsageError(`--replay ${file}: ${e.message}`);
-    throw e;
+    if (!(e instanceof ReplayError)) throw e;
+    throw new UsageError(`${e.field === 'generation' ? `--generation ${g}` : e.field === 'candidate' ? `--candidate ${i}` : `--replay ${file}`}: ${e.message}`);
   }
-  // Re-simulated on the build the run was made with.
-  try {
-    await initPhysics(run.engine);
-  } catch (e) {
-    throw new UsageError(`--replay ${file}: ${(e as Error).message}`);
-  }
-  const rec = run.generations[g];
-  const r = evaluate(genome, run.config.task);
-  // Records store -0 as 0 (JSON); compare the recomputed value the same way.
-  const fitness = r.fitness + 0;
-  const fitOk = Object.is(fitness, rec.fitness[i]);
-  const hashOk = r.stateHash === rec.stateHash[i];
+  const { recorded, result, verdict } = o;
   const lines = [
     `run:        ${file} (seed ${run.seed}, ${run.app.name} ${run.app.version}, ${run.engine})`,
-    `candidate:  generation ${g}, candidate ${i}${rec.elite[i] ? ' (elite)' : ''}`,
-    `recorded:   fitness ${rec.fitness[i]} stateHash ${rec.stateHash[i]}`,
-    `recomputed: fitness ${fitness} stateHash ${r.stateHash}`,
+    `candidate:  generation ${g}, candidate ${i}${recorded.elite ? ' (elite)' : ''}${o.genomeSource === 'verbatim' ? ', genome from the run\'s best genomes (the log does not rebuild)' : ''}`,
+    `recorded:   fitness ${recorded.fitness} stateHash ${recorded.stateHash}`,
+    // A stored -0 reads back as 0 (JSON): shown the same way.
+    `recomputed: fitness ${result.fitness + 0} stateHash ${result.stateHash}`,
+    verdict.reproduced ? 'match: bit-for-bit' : `MISMATCH: ${verdict.differences.join(', ')}`,
   ];
-  lines.push(fitOk && hashOk ? 'match: bit-for-bit' : `MISMATCH: ${[fitOk ? '' : 'fitness differs', hashOk ? '' : 'stateHash differs'].filter(Boolean).join(', ')}`);
   io.stdout.write(lines.join('\n') + '\n');
-  return fitOk && hashOk ? 0 : 1;
+  return verdict.reproduced ? 0 : 1;
 }

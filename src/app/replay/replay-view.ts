@@ -9,7 +9,8 @@
 import { APP_VERSION } from '../../core/version.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
 import type { SimPool } from '../../workers/pool.ts';
-import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from './replay-core.ts';
+import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from '../../core/replay.ts';
+import type { EvalRecording } from '../../sim/evaluate.ts';
 import { ReplayScene } from './replay-scene.ts';
 import { episodeSeries } from './series.ts';
 import { poolSimulator } from './simulators.ts';
@@ -159,7 +160,7 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
     nextBtn.disabled = c >= candidateCount(run, g) - 1;
   };
 
-  const showOutcome = (run: RunFile, o: ReplayOutcome) => {
+  const showOutcome = (run: RunFile, o: ReplayOutcome<EvalRecording>) => {
     replayedOut.textContent = formatExact(o.result.fitness);
     replayedHash.textContent = o.result.stateHash;
     for (const tr of Array.from(termsBody.rows)) {

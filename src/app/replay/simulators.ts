@@ -4,9 +4,10 @@
  * instantiates its WASM once per realm); the pool replaces a worker whose call failed, so the
  * next replay runs on a fresh engine instance.
  */
+import type { EvalRecording } from '../../sim/evaluate.ts';
 import type { SimPool } from '../../workers/pool.ts';
-import type { ReplaySimulator } from './replay-core.ts';
+import type { ReplaySimulator } from '../../core/replay.ts';
 
-export function poolSimulator(pool: Pick<SimPool, 'evaluateRecorded'>): ReplaySimulator & { where: string } {
+export function poolSimulator(pool: Pick<SimPool, 'evaluateRecorded'>): ReplaySimulator<EvalRecording> & { where: string } {
   return { where: 'in a worker', evaluateRecorded: (task, genome, engine) => pool.evaluateRecorded(task, genome, engine) };
 }

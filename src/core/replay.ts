@@ -1,25 +1,35 @@
 /**
- * Replay logic, without a DOM: (run, generation, candidate) -> genome -> re-simulation -> verdict.
+ * The replay check, one for the page's replay view and the CLI's --replay:
+ * (run, generation, candidate) -> genome -> re-simulation -> verdict.
  *
  * A generation's genomes are rebuilt from the run's event log (`rebuildGeneration`: GA operators
  * only, no physics), then only the chosen candidate is simulated. The verdict compares the
  * re-simulated fitness and trajectory hash with the recorded ones using ===: "reproduced
  * bit-for-bit" means exactly equal, nothing less.
  */
-import { resultFromRecord } from '../../core/ga/record.ts';
-import { decodeGenome, rebuildGeneration, type RunFile } from '../../core/runfile/index.ts';
-import type { TaskConfig } from '../../core/task.ts';
-import type { TermValues } from '../../core/fitness.ts';
-import type { EvalResult } from '../../sim/evaluate.ts';
+import { resultFromRecord } from './ga/record.ts';
+import type { CandidateResult } from './ga/types.ts';
+import { decodeGenome, rebuildGeneration, type RunFile } from './runfile/index.ts';
+import type { TaskConfig } from './task.ts';
+import type { TermValues } from './fitness.ts';
 
-/** What re-simulates one genome with recorded poses (on the page: a worker of a pool; in tests also in-process). */
-export interface ReplaySimulator {
-  /** `engine`: the run file's engine id; the simulator loads that build (it refuses one it lacks). */
-  evaluateRecorded(task: TaskConfig, genome: Float32Array, engine: string): Promise<EvalResult & { poses: Float32Array }>;
+/** A re-simulation's result: at least what the verdict compares (the page's also has the poses). */
+export type Replayed = Pick<CandidateResult, 'fitness' | 'stateHash'>;
+
+/**
+ * What re-simulates one genome (the page: a worker of a pool, with poses; the CLI: evaluate() in
+ * process). `engine`: the run file's engine id; the simulator loads that build (it refuses one it lacks).
+ */
+export interface ReplaySimulator<R extends Replayed = Replayed> {
+  evaluateRecorded(task: TaskConfig, genome: Float32Array, engine: string): Promise<R>;
 }
 
+/** The generation or candidate asked for does not exist (`field` says which), or its genome cannot be had. */
 export class ReplayError extends Error {
   override name = 'ReplayError';
+  constructor(message: string, readonly field: 'generation' | 'candidate' | null = null, options?: { cause?: unknown }) {
+    super(message, options);
+  }
 }
 
 export interface RecordedCandidate {
@@ -35,18 +45,20 @@ export interface ReplayVerdict {
   reproduced: boolean;
   fitnessEqual: boolean;
   hashEqual: boolean;
+  /** What differs: "fitness differs", "trajectory hash differs" (empty when reproduced). */
+  differences: string[];
   /** "reproduced bit-for-bit" or "diverged (...)" */
   label: string;
 }
 
-export interface ReplayOutcome {
+export interface ReplayOutcome<R extends Replayed = Replayed> {
   recorded: RecordedCandidate;
   genome: Float32Array;
   /** Where the genome came from: rebuilt from the log, or the run's verbatim best genomes. */
   genomeSource: 'rebuilt' | 'verbatim';
   /** When the run keeps this candidate verbatim: whether the rebuilt genome equals it bit for bit (null: not kept). */
   verbatimMatch: boolean | null;
-  result: EvalResult & { poses: Float32Array };
+  result: R;
   verdict: ReplayVerdict;
 }
 
@@ -57,7 +69,7 @@ export function candidateCount(run: RunFile, generation: number): number {
 function checkGeneration(run: RunFile, generation: number) {
   const n = run.generations.length;
   if (!Number.isInteger(generation) || generation < 0 || generation >= n) {
-    throw new ReplayError(n === 0 ? 'This run has no completed generation to replay yet.' : `generation ${generation} does not exist: this run has generations 0 to ${n - 1}`);
+    throw new ReplayError(n === 0 ? 'This run has no completed generation to replay yet.' : `generation ${generation} does not exist: this run has generations 0 to ${n - 1}`, 'generation');
   }
   return run.generations[generation];
 }
@@ -67,19 +79,22 @@ export function recordedCandidate(run: RunFile, generation: number, candidate: n
   const g = checkGeneration(run, generation);
   const n = g.fitness.length;
   if (!Number.isInteger(candidate) || candidate < 0 || candidate >= n) {
-    throw new ReplayError(`candidate ${candidate} does not exist: generation ${generation} has candidates 0 to ${n - 1}`);
+    throw new ReplayError(`candidate ${candidate} does not exist: generation ${generation} has candidates 0 to ${n - 1}`, 'candidate');
   }
   const r = resultFromRecord(g, candidate);
   return { generation, candidate, fitness: r.fitness, stateHash: r.stateHash, terms: r.terms, elite: g.elite[candidate] };
 }
 
-/** Exact comparison: the same float64 and the same trajectory hash, or it diverged. */
-export function compareResult(recorded: Pick<RecordedCandidate, 'fitness' | 'stateHash'>, replayed: Pick<EvalResult, 'fitness' | 'stateHash'>): ReplayVerdict {
-  const fitnessEqual = replayed.fitness === recorded.fitness;
+/**
+ * Exact comparison: the same float64 and the same trajectory hash, or it diverged. A stored -0
+ * reads back as 0 (JSON), so fitness is compared as x + 0.
+ */
+export function compareResult(recorded: Replayed, replayed: Replayed): ReplayVerdict {
+  const fitnessEqual = Object.is(replayed.fitness + 0, recorded.fitness + 0);
   const hashEqual = replayed.stateHash === recorded.stateHash;
   const reproduced = fitnessEqual && hashEqual;
-  const why = [!fitnessEqual && 'fitness differs', !hashEqual && 'trajectory hash differs'].filter(Boolean).join(', ');
-  return { reproduced, fitnessEqual, hashEqual, label: reproduced ? 'reproduced bit-for-bit' : `diverged (${why})` };
+  const differences = [!fitnessEqual && 'fitness differs', !hashEqual && 'trajectory hash differs'].filter((x): x is string => !!x);
+  return { reproduced, fitnessEqual, hashEqual, differences, label: reproduced ? 'reproduced bit-for-bit' : `diverged (${differences.join(', ')})` };
 }
 
 /** All 17 significant digits: two numbers that print the same here are the same float64. */
@@ -133,14 +148,14 @@ export function candidateGenome(run: RunFile, generation: number, candidate: num
     genomes = cache ? cache.cache.generation(run, cache.key, generation) : rebuildGeneration(run, generation).map((c) => c.genome);
   } catch (e) {
     if (verbatim) return { genome: verbatim, genomeSource: 'verbatim', verbatimMatch: null };
-    throw new ReplayError(`generation ${generation} could not be rebuilt from the run's log: ${e instanceof Error ? e.message : String(e)}`, { cause: e });
+    throw new ReplayError(`generation ${generation} could not be rebuilt from the run's log: ${e instanceof Error ? e.message : String(e)}`, null, { cause: e });
   }
   const genome = genomes[candidate];
   return { genome, genomeSource: 'rebuilt', verbatimMatch: verbatim ? sameBits(genome, verbatim) : null };
 }
 
 /** Rebuilds the candidate's genome, simulates it once (with poses) and compares with the record. */
-export async function replayCandidate(run: RunFile, generation: number, candidate: number, sim: ReplaySimulator, cache?: { key: string; cache: GenomeCache }): Promise<ReplayOutcome> {
+export async function replayCandidate<R extends Replayed>(run: RunFile, generation: number, candidate: number, sim: ReplaySimulator<R>, cache?: { key: string; cache: GenomeCache }): Promise<ReplayOutcome<R>> {
   const recorded = recordedCandidate(run, generation, candidate);
   const g = candidateGenome(run, generation, candidate, cache);
   // A copy: the simulator may transfer (detach) the buffer it is given, and the cache keeps ours.
