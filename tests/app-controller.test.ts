@@ -5,7 +5,7 @@ import { afterAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
 import { runEvolution } from '../src/core/ga/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
-import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, type Speed } from '../src/app/evolve-controller.ts';
+import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, type Speed } from '../src/app/model/evolve-controller.ts';
 import { FRAME_FLOATS, evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { CUSTOM, FIELDS, FIELD_BY_ID, configToValues, defaultValues, defaultWorkers, presetOption, routeIssues, validateForm } from '../src/app/form-model.ts';
+import { CUSTOM, FIELDS, FIELD_BY_ID, configToValues, defaultValues, defaultWorkers, presetOption, routeIssues, validateForm } from '../src/app/model/form-model.ts';
 import { ENCODINGS } from '../src/core/encodings.ts';
 import { TERM_DESCRIPTIONS } from '../src/core/fitness.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';

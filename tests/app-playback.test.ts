@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
-import { Playback } from '../src/app/playback.ts';
+import { Playback } from '../src/app/model/playback.ts';
 import { FRAME_FLOATS } from '../src/core/pose.ts';
-import { GenerationTimer, RateMeter, formatDuration } from '../src/app/rate.ts';
+import { GenerationTimer, RateMeter, formatDuration } from '../src/app/model/rate.ts';
 
 /** A recording of `frames` frames whose first float counts the frame. */
 function track(frames: number): Float32Array {

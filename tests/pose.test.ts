@@ -10,7 +10,7 @@ import { PART, PARTS } from '../src/core/model.ts';
 import { frameCount, isSampleStep, sampleInterval, traceFromPoses } from '../src/core/pose.ts';
 import { Rng } from '../src/core/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
-import { LiveTerms } from '../src/app/live-terms.ts';
+import { LiveTerms } from '../src/app/model/live-terms.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 

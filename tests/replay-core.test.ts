@@ -3,7 +3,7 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { FRAME_FLOATS } from '../src/core/pose.ts';
 import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/core/replay.ts';
-import { episodeSeries } from '../src/app/replay/series.ts';
+import { episodeSeries } from '../src/app/model/series.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 import type { RunFile } from '../src/core/runfile/index.ts';

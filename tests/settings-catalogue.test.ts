@@ -5,7 +5,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import { FLAGS, helpText, parseCommand, UsageError } from '../src/cli/args.ts';
-import { FIELD_BY_ID, validateForm, defaultValues } from '../src/app/form-model.ts';
+import { FIELD_BY_ID, validateForm, defaultValues } from '../src/app/model/form-model.ts';
 import { SETTING_FIELDS, SETTING_BY_ID } from '../src/core/fields.ts';
 import { CROSSOVERS } from '../src/core/ga/crossover.ts';
 import { CROSSOVER_KINDS, MUTATION_KINDS, SELECTION_KINDS, resolveRunConfig } from '../src/core/ga/config.ts';

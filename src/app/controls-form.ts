@@ -1,10 +1,10 @@
 /**
- * Renders the control fields (specs in form-model.ts) and keeps them validated on every edit:
+ * Renders the control fields (specs in model/form-model.ts) and keeps them validated on every edit:
  * each bad value gets its message inline next to its input, and `onChange` reports whether the
  * whole form is valid (the page disables Evolve while it is not). Hover help is each field's
  * `title`.
  */
-import { FIELDS, validateForm, type FieldSpec, type FormResult, type FormValues } from './form-model.ts';
+import { FIELDS, validateForm, type FieldSpec, type FormResult, type FormValues } from './model/form-model.ts';
 
 const GROUP_TITLES: Record<FieldSpec['group'], string> = { task: 'Task', ga: 'Genetic algorithm', run: 'Run' };
 

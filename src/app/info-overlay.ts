@@ -4,8 +4,8 @@
  * the frame on screen) next to the final values the simulation returned.
  */
 import type { TermValues } from '../core/fitness.ts';
-import type { EvolveController } from './evolve-controller.ts';
-import { LiveTerms } from './live-terms.ts';
+import type { EvolveController } from './model/evolve-controller.ts';
+import { LiveTerms } from './model/live-terms.ts';
 import type { LiveView } from './live-view.ts';
 import { fmtFitness } from './status.ts';
 

@@ -6,7 +6,7 @@
  */
 import * as THREE from 'three';
 import { CameraRig, type CameraMode } from './camera.ts';
-import type { EvolveController, Shown } from './evolve-controller.ts';
+import type { EvolveController, Shown } from './model/evolve-controller.ts';
 import { RagdollMeshes } from './ragdoll-mesh.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, type Quality, type Stage } from './scene.ts';

@@ -11,13 +11,13 @@ import type { SimPool } from '../workers/pool.ts';
 import { createBrowserPool } from './browser-pool.ts';
 import { FitnessChart } from './chart.ts';
 import { ControlsForm } from './controls-form.ts';
-import { EvolveController, type RunState, type Speed } from './evolve-controller.ts';
-import { configToValues, defaultValues, defaultWorkers, type FormResult } from './form-model.ts';
+import { EvolveController, type RunState, type Speed } from './model/evolve-controller.ts';
+import { configToValues, defaultValues, defaultWorkers, type FormResult } from './model/form-model.ts';
 import { InfoOverlay } from './info-overlay.ts';
 import { LiveView } from './live-view.ts';
 import { setupPersistence, type Persistence } from './persist.ts';
 import { softwareRenderer, type Quality } from './scene.ts';
-import { GenerationTimer, RateMeter } from './rate.ts';
+import { GenerationTimer, RateMeter } from './model/rate.ts';
 import { StatusView } from './status.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */

@@ -14,7 +14,7 @@ import { mountRuns } from './runs/mount.ts';
 import { openRunStore, type RunStore } from './store/run-store.ts';
 import { RunLockedError, runLocked, tryLockRun, type RunLock } from './store/run-lock.ts';
 import type { RunSink } from '../core/runfile/lifecycle.ts';
-import type { RunSinks } from './evolve-controller.ts';
+import type { RunSinks } from './model/evolve-controller.ts';
 import { createBrowserPool, lazyPool } from './browser-pool.ts';
 
 export interface Persistence {

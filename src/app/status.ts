@@ -6,7 +6,7 @@
 import type { TermValues } from '../core/fitness.ts';
 import { TERM_DESCRIPTIONS, type TermName } from '../core/fitness.ts';
 import { dismissButton } from './dismiss.ts';
-import { formatDuration } from './rate.ts';
+import { formatDuration } from './model/rate.ts';
 
 function el<T extends HTMLElement>(id: string): T {
   const e = document.getElementById(id);

@@ -1,7 +1,7 @@
 /**
  * The run settings a person can set, described once: config path, page label, CLI flag, help,
  * choices (from the registries) and range (from the schemas). The CLI's flags and --help
- * (src/cli/args.ts) and the page's form (src/app/form-model.ts) are both built from this list,
+ * (src/cli/args.ts) and the page's form (src/app/model/form-model.ts) are both built from this list,
  * so a new encoding, operator or preset, or a changed bound, reaches both at once.
  */
 import { z } from 'zod';

@@ -6,7 +6,7 @@
 import * as THREE from 'three';
 import type { TaskConfig } from '../../core/task.ts';
 import { CameraRig } from '../camera.ts';
-import { Playback } from '../playback.ts';
+import { Playback } from '../model/playback.ts';
 import { RagdollMeshes } from '../ragdoll-mesh.ts';
 import { createStage, type Stage } from '../scene.ts';
 

@@ -12,8 +12,8 @@ import type { SimPool } from '../../workers/pool.ts';
 import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from '../../core/replay.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import { ReplayScene } from './replay-scene.ts';
-import { episodeSeries } from './series.ts';
-import { poolSimulator } from './simulators.ts';
+import { episodeSeries } from '../model/series.ts';
+import { poolSimulator } from '../model/simulators.ts';
 import { TimeChart } from './time-chart.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }

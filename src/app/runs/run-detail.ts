@@ -4,7 +4,7 @@
  */
 import { FitnessChart } from '../chart.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
-import { formatFitness } from './format.ts';
+import { formatFitness } from '../model/format.ts';
 
 export interface RunDetail {
   readonly el: HTMLElement;

@@ -4,7 +4,7 @@
  * accident and stays scriptable.
  */
 import type { RunSummary } from '../store/run-store.ts';
-import { formatDate, formatFitness } from './format.ts';
+import { formatDate, formatFitness } from '../model/format.ts';
 
 export interface RowActions {
   open(r: RunSummary): void;

@@ -19,10 +19,10 @@
  */
 import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction } from 'idb';
 import { RunFileError, validateRunFile, type BestGenome, type GenerationRecord, type RunFile } from '../../core/runfile/index.ts';
-import { StoreError, toStoreError } from './errors.ts';
-import { defaultRunName, runIdentity, uniqueName } from './naming.ts';
+import { StoreError, toStoreError } from '../model/store-errors.ts';
+import { defaultRunName, runIdentity, uniqueName } from '../model/naming.ts';
 
-export { StoreError } from './errors.ts';
+export { StoreError } from '../model/store-errors.ts';
 
 export interface RunSummary { id: string; name: string; createdAt: string; task: string; encoding: string; generations: number; best: number | null; status: RunFile['status'] }
 

@@ -7,10 +7,10 @@
  * Display only. Foot contact is not in the recording, so it is estimated from the foot's height
  * here; the final values shown next to these come from the simulation itself.
  */
-import { scoreTrace, type TermValues } from '../core/fitness.ts';
-import { PART, PARTS } from '../core/model.ts';
-import { sampleBuffer, traceFromPoses, type SampleBuffer } from '../core/pose.ts';
-import type { TaskConfig } from '../core/task.ts';
+import { scoreTrace, type TermValues } from '../../core/fitness.ts';
+import { PART, PARTS } from '../../core/model.ts';
+import { sampleBuffer, traceFromPoses, type SampleBuffer } from '../../core/pose.ts';
+import type { TaskConfig } from '../../core/task.ts';
 
 const FOOT_CONTACT_Y = PARTS[PART.footL].center[1] + 0.03;
 

@@ -14,18 +14,18 @@
  * fitness, is the same either way (pinned by tests/app-controller.test.ts and the e2e
  * determinism test against the CLI).
  */
-import { episodeSteps } from '../core/encodings.ts';
-import type { RunConfig } from '../core/ga/config.ts';
-import { runEvolution } from '../core/ga/driver.ts';
-import { eliteIndices } from '../core/ga/elitism.ts';
-import { resultFromRecord } from '../core/ga/record.ts';
-import type { Candidate, CandidateResult, GenerationRecord } from '../core/ga/types.ts';
-import type { TermValues } from '../core/fitness.ts';
-import { newRunFile, rebuildGeneration, type RunFile } from '../core/runfile/runfile.ts';
-import { prepareResume, type RunSink } from '../core/runfile/lifecycle.ts';
-import type { TaskConfig } from '../core/task.ts';
-import type { EvalResult } from '../sim/evaluate.ts';
-import type { SimPool } from '../workers/pool.ts';
+import { episodeSteps } from '../../core/encodings.ts';
+import type { RunConfig } from '../../core/ga/config.ts';
+import { runEvolution } from '../../core/ga/driver.ts';
+import { eliteIndices } from '../../core/ga/elitism.ts';
+import { resultFromRecord } from '../../core/ga/record.ts';
+import type { Candidate, CandidateResult, GenerationRecord } from '../../core/ga/types.ts';
+import type { TermValues } from '../../core/fitness.ts';
+import { newRunFile, rebuildGeneration, type RunFile } from '../../core/runfile/runfile.ts';
+import { prepareResume, type RunSink } from '../../core/runfile/lifecycle.ts';
+import type { TaskConfig } from '../../core/task.ts';
+import type { EvalResult } from '../../sim/evaluate.ts';
+import type { SimPool } from '../../workers/pool.ts';
 import { Playback } from './playback.ts';
 
 export type Speed = 1 | 2 | 4 | 8 | 'max';

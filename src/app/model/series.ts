@@ -10,7 +10,7 @@
 import { clamp01, type TermName, type TermValues } from '../../core/fitness.ts';
 import { PART, STANDING_HEAD_Y } from '../../core/model.ts';
 import type { TaskConfig } from '../../core/task.ts';
-import { LiveTerms } from '../live-terms.ts';
+import { LiveTerms } from './live-terms.ts';
 import { FRAME_FLOATS, POSE_STRIDE, frameCount } from '../../core/pose.ts';
 
 /** Points per second of episode: smooth enough for a small chart, cheap to compute. */
