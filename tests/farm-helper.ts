@@ -1,7 +1,7 @@
 /** Farm worker processes for tests: `npm run farm-worker` as a child process, stopped by pid. */
 import { spawn, type ChildProcess } from 'node:child_process';
 import { join } from 'node:path';
-import { ROOT } from './cli-helper.ts';
+import { ROOT, type CliResult } from './cli-helper.ts';
 
 const ENTRY = join(ROOT, 'src/cli/farm-worker.ts');
 
@@ -31,4 +31,16 @@ export async function startWorkerProcess(url: string, workers = 1): Promise<Farm
 export async function kill(w: FarmWorkerProcess, signal: NodeJS.Signals = 'SIGKILL'): Promise<void> {
   if (w.child.exitCode === null && w.child.signalCode === null) process.kill(w.pid, signal);
   await w.exited;
+}
+
+/** Runs `npm run farm-worker -- ...` to its end (for usage errors). */
+export function workerCli(...args: string[]): Promise<CliResult> {
+  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, ...args], { cwd: ROOT, stdio: ['ignore', 'pipe', 'pipe'] });
+  let stdout = '', stderr = '';
+  child.stdout!.setEncoding('utf8').on('data', (s: string) => { stdout += s; });
+  child.stderr!.setEncoding('utf8').on('data', (s: string) => { stderr += s; });
+  return new Promise((resolve, reject) => {
+    child.on('error', reject);
+    child.on('close', (code, signal) => resolve({ code, signal, stdout, stderr }));
+  });
 }

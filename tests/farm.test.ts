@@ -16,7 +16,7 @@ import { genomeLength } from '../src/core/encodings.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { cli, startCli, tempDir } from './cli-helper.ts';
-import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
+import { kill, startWorkerProcess, workerCli, type FarmWorkerProcess } from './farm-helper.ts';
 import { freePort, startRedis, type RedisServer } from './redis-helper.ts';
 
 const dir = tempDir();
@@ -160,7 +160,7 @@ describe('evaluation farm on a real Redis', () => {
     }
   });
 
-  it('an unreachable Redis or --workers on the coordinator: exit 2 naming the flag', async () => {
+  it('an unreachable Redis, --workers on the coordinator, a bad farm-worker flag: exit 2 with a clear message', async () => {
     const port = await freePort();
     const a = await cli(...RUN, '--farm', `redis://127.0.0.1:${port}`, '--out', join(dir, 'never.json'));
     expect(a.stderr).toMatch(new RegExp(`error: --farm: cannot use Redis at redis://127\\.0\\.0\\.1:${port}: .*ECONNREFUSED`));
@@ -168,6 +168,12 @@ describe('evaluation farm on a real Redis', () => {
     const b = await cli(...RUN, '--farm', redis.url, '--workers', '2');
     expect(b.stderr).toMatch(/error: --workers cannot be used with --farm/);
     expect(b.code).toBe(2);
+    const w = await workerCli(`redis://127.0.0.1:${port}`, '--workers', '1');
+    expect(w.stderr).toMatch(new RegExp(`error: cannot use Redis at redis://127\\.0\\.0\\.1:${port}: .*ECONNREFUSED`));
+    expect(w.code).toBe(2);
+    const u = await workerCli('--workers', '0');
+    expect(u.stderr).toBe('error: --workers: expected a whole number >= 1, got "0"\n');
+    expect(u.code).toBe(2);
   });
 
   it('a password-protected Redis: the right password works, a wrong one is refused by name', async () => {
