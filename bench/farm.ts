@@ -21,6 +21,7 @@ import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { FarmEvaluator, farmRunId } from '../src/farm/coordinator.ts';
 import { encodeResult, QUEUE } from '../src/farm/protocol.ts';
 import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
+import { LOCK_DURATION_MS, STALLED_INTERVAL_MS } from '../src/farm/worker.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from '../tests/farm-helper.ts';
@@ -44,7 +45,7 @@ async function farmWith(redis: RedisServer, run: RunFile, slots: number): Promis
 }
 
 async function benchOverhead(redis: RedisServer): Promise<void> {
-  const cfg = config(24, 4, 2);
+  const cfg = config(48, 4, 4);
   const seed = 77;
   const pool = createNodePool(2);
   await pool.warmUp();
@@ -53,13 +54,14 @@ async function benchOverhead(redis: RedisServer): Promise<void> {
   let same = true;
   let reference: string | null = null;
   try {
-    for (let rep = 0; rep < 5; rep++) {
+    // Rep 0 warms both paths up (JIT, engine load, Redis connections) and is not counted.
+    for (let rep = 0; rep <= 5; rep++) {
       for (const kind of rep % 2 ? ['farm', 'local'] : ['local', 'farm']) {
         const run = freshRun(cfg, seed);
         const f = kind === 'farm' ? await farmWith(redis, { ...run, createdAt: `rep ${rep}` }, 2) : null;
         const t0 = now();
         await runEvolution({ run, evaluate: f ? f.evaluate : pool.evaluate });
-        (f ? farm : local).push((now() - t0) / 1000);
+        if (rep > 0) (f ? farm : local).push((now() - t0) / 1000);
         await f?.close();
         const text = JSON.stringify(run.generations);
         reference ??= text;
@@ -135,7 +137,7 @@ async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
   await runEvolution({ run: local, evaluate: pool.evaluate });
   await pool.close();
   const same = JSON.stringify(local.generations) === JSON.stringify(run.generations);
-  print(`kill -9 of the worker holding a job, ${delays.length} times (lockDuration 5000 ms, stalledInterval 1000 ms):`);
+  print(`kill -9 of the worker holding a job, ${delays.length} times (lockDuration ${LOCK_DURATION_MS} ms, stalledInterval ${STALLED_INTERVAL_MS} ms):`);
   print(`  kill -> job active again: ${delays.map((d) => d.toFixed(2)).join(' ')} s (max ${Math.max(...delays).toFixed(2)}, median ${median(delays).toFixed(2)})`);
   print(`  ${gens} generations recorded: identical to a local run: ${same}; 0 lost (every generation complete); duplicated completions: ${duplicated}`);
 }
@@ -148,7 +150,7 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
   const answer = encodeResult({ fitness: 0.5, terms: {}, steps: 120, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: false } });
   const worker = new Worker(QUEUE, async (job) => ({ v: 1, chunkHash: job.data.chunkHash, worker: `${hostname()}:bench`, results: Array.from({ length: job.data.count }, () => answer) }), { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 64 });
   const client = new Redis(redis.port, '127.0.0.1');
-  await client.set('ragdoll-ga:worker:bench', JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engine: engineId() }), 'EX', 600);
+  await client.set('ragdoll-ga:worker:bench', JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engines: [engineId()] }), 'EX', 600);
   const farm = await farmWith(redis, run, 500);
   const genomes = Array.from({ length: 2000 }, (_, i) => new Float32Array(floats).fill(i / 4000));
   const cpu0 = process.cpuUsage();

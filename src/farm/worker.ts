@@ -23,11 +23,13 @@ import { HEARTBEAT_EVERY_MS, HEARTBEAT_TTL_S, type Heartbeat } from './heartbeat
 import { chunkHash, encodeResult, genomesKey, heartbeatKey, jobId, parseJobData, PROTOCOL, QUEUE, taskHash, unpackGenomes } from './protocol.ts';
 
 /**
- * Lock settings: a job whose worker died (kill -9, power loss) goes back to the queue after
- * about lockDuration + stalledInterval, ~6 s, instead of BullMQ's default ~60 s. The lock is
- * renewed every lockDuration / 2 on the event loop, which simulation never blocks.
+ * Lock settings: a job whose worker died (kill -9, power loss) goes back to the queue once its
+ * lock expires and the next stalled check runs, ~4-5.5 s (measured: npm run bench farm kill),
+ * instead of BullMQ's default ~60 s; with a 5 s lock it took up to 6.6 s on a loaded machine.
+ * The lock is renewed every lockDuration / 2 on the event loop, which simulation never blocks
+ * (it runs in the pool's threads), so a live worker keeps its jobs however long an episode is.
  */
-export const LOCK_DURATION_MS = 5000;
+export const LOCK_DURATION_MS = 4000;
 export const STALLED_INTERVAL_MS = 1000;
 /** A job may lose its worker this often before BullMQ fails it (the coordinator then re-queues it). */
 export const MAX_STALLED = 3;
