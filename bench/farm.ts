@@ -11,6 +11,7 @@
  * - throughput: what Redis and one coordinator can carry without physics: jobs/s through a
  *   worker that answers at once, per-job cost, and bytes per generation: the scaling model.
  */
+import { emptyGaitReport } from '../src/core/gait-report.ts';
 import { hostname } from 'node:os';
 import { Queue, QueueEvents, Worker } from 'bullmq';
 import { Redis } from 'ioredis';
@@ -147,7 +148,7 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
   const floats = genomeLength(cfg.task);
   const run = freshRun(cfg, 1);
   // A stand-in worker that answers at once: only the queue's own cost is left.
-  const answer = encodeResult({ fitness: 0.5, terms: {}, steps: 120, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: false } });
+  const answer = encodeResult({ fitness: 0.5, terms: {}, steps: 120, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: false }, gait: emptyGaitReport() });
   const worker = new Worker(QUEUE, async (job) => ({ v: 1, chunkHash: job.data.chunkHash, worker: `${hostname()}:bench`, results: Array.from({ length: job.data.count }, () => answer) }), { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 64 });
   const client = new Redis(redis.port, '127.0.0.1');
   await client.set('ragdoll-ga:worker:bench', JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engines: [engineId()] }), 'EX', 600);

@@ -111,8 +111,8 @@ describe('controls form model', () => {
       expect(FIELD_BY_ID.preset.help).toContain(`${p} = `);
     }
     expect(presetOption('stand-balance').label).toContain('closed-loop gait encoding: ankle reflexes');
-    // The walk preset holds each target pose for a while; it has no gait cycle.
-    expect(presetOption('walk').label).toContain('new target pose every 0.1 s');
+    // The walk preset's label says what it uses and how it is judged, with its own numbers.
+    expect(presetOption('walk').label).toContain('balance controller walks toward a target 10 m ahead');
     expect(presetOption('walk').label).not.toMatch(/gait/);
   });
 

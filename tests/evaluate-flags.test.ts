@@ -45,9 +45,15 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
   it('recording does not change the result', () => {
     const task = resolveTask({ preset: 'walk-thesis', episodeSeconds: 2 });
     const g = randomGenome(task, Rng.from(9, 'rec'));
-    const { poses, ...recorded } = evaluate(g, task, { record: true });
+    const { poses, extraPoses, gaitTrace, ...recorded } = evaluate(g, task, { record: true });
     expect(recorded).toEqual(evaluate(g, task));
     expect(poses.length).toBe((recorded.steps + 1) * 17 * 7);
+    // The judging second: a pose per step and a gait frame every second step, until it ends (a full second, or a fall).
+    const judged = extraPoses.length / (17 * 7) - 1;
+    expect(judged).toBeGreaterThan(0);
+    expect(judged).toBeLessThanOrEqual(task.stepHz);
+    expect(gaitTrace.contacts.length).toBe(gaitTrace.episodeFrames + judged / 2);
+    expect(gaitTrace.episodeFrames).toBe(recorded.steps / 2 + 1);
   });
 });
 

@@ -66,7 +66,7 @@ describe('fitness terms', () => {
   });
 
   it('walk: upright progress counts, falling forward does not, going back subtracts', () => {
-    const walkTask = resolveTask({ preset: 'walk' }); // target 6 m ahead
+    const walkTask = resolveTask({ preset: 'walk', target: { x: 6, z: 0, radius: 0.5 } }); // target 6 m ahead
     // Upright all the way to 3 m: half the distance.
     expect(walk(trace(steps(40, (s) => standing(s, (3 * s) / 600))), walkTask)).toBeCloseTo(0.5, 10);
     // Lying, slid 3 m forward: the head is down, no credit.

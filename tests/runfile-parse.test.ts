@@ -100,6 +100,21 @@ describe('run file v1: reading bad files', () => {
     for (const g of [0, 4]) expect(rebuildGeneration(r, g)).toEqual(rebuildGeneration(run, g));
   });
 
+  it('a version 2 file (before gait reports) reads without them; a v3 best gait report round-trips and is checked', () => {
+    const old = copy();
+    old.version = 2;
+    for (const g of old.generations) delete g.bestGait;
+    const r = parseRunFile(JSON.stringify(old), 'v2.json');
+    expect(r.version).toBe(RUN_VERSION);
+    expect(r.generations.every((g) => g.bestGait === undefined)).toBe(true);
+    for (const g of [0, 4]) expect(rebuildGeneration(r, g)).toEqual(rebuildGeneration(run, g));
+    const withGait = copy();
+    withGait.generations[1].bestGait = { distance: 5.25, upright: true, fallSeconds: null, steps: 12, flight: 0.01, seconds: 11 };
+    expect(parseRunFile(serializeRunFile(validateRunFile(withGait))).generations[1].bestGait).toEqual(withGait.generations[1].bestGait);
+    withGait.generations[1].bestGait.steps = -1;
+    expect(parseBroken(withGait)).toContain('generations[1].bestGait.steps');
+  });
+
   it('missing and ill-typed fields name their path', () => {
     const a = copy(); a.generations[3].fitness[7] = 'high';
     expect(parseBroken(a, 'r.json')).toBe('r.json: generations[3].fitness[7]: Invalid input: expected number, received string');

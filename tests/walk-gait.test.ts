@@ -23,7 +23,12 @@ function secondsUpright(poses: Float32Array, task: TaskConfig): number {
 }
 
 function walkTask(gait: Partial<NonNullable<TaskConfig['encoding']['gait']>> = {}, episodeSeconds = 10): TaskConfig {
-  return resolveTask({ preset: 'walk', episodeSeconds, encoding: { name: 'gait', gait: { ...WALK_GAIT, ...gait } } });
+  // The walk scene these figures were measured in: target 6 m ahead, 0.1 s keyframes, no early termination.
+  return resolveTask({
+    preset: 'walk', episodeSeconds, target: { x: 6, z: 0, radius: 0.5 }, endOnFall: false,
+    encoding: { name: 'gait', holdSteps: 6, gait: { ...WALK_GAIT, ...gait } },
+    fitness: { terms: [{ term: 'walk', weight: 3 }, { term: 'headHeight', weight: 1 }] },
+  });
 }
 
 describe('gait encoding', () => {

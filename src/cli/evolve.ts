@@ -9,6 +9,7 @@ import { randomBytes } from 'node:crypto';
 import { runEvolution, type EvaluateFn } from '../core/ga/driver.ts';
 import { eliteCount } from '../core/strategies.ts';
 import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RunFile, type RunSink } from '../core/runfile/index.ts';
+import { formatGaitReport } from '../core/gait-report.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
 import { FarmUrlError } from '../farm/connection.ts';
@@ -178,6 +179,7 @@ function summary(run: RunFile, file: string, first: number, workers: string, sec
   const lines = [
     `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason ?? 'none'}), seed ${run.seed}`,
     best ? `best fitness ${best.fitness} (generation ${best.generation}, candidate ${best.candidate})` : 'no generations recorded',
+    ...(best && gens[best.generation]?.bestGait ? [`best gait: ${formatGaitReport(gens[best.generation].bestGait!)}`] : []),
     `episodes: ${simulated} simulated, ${reused} reused; ${seconds.toFixed(1)} s, ${(simulated / Math.max(seconds, 1e-9)).toFixed(1)} episodes/s on ${workers}`,
     `file: ${file}`,
   ];

@@ -5,7 +5,8 @@
  * float64 and the 64-bit trajectory hash.
  */
 import { replayCandidate, ReplayError, type ReplaySimulator } from '../core/replay.ts';
-import { evaluate } from '../sim/evaluate.ts';
+import { evaluate, type EvalResult } from '../sim/evaluate.ts';
+import { formatGaitReport } from '../core/gait-report.ts';
 import { initPhysics } from '../sim/rapier.ts';
 import { UsageError, type ReplayCommand } from './args.ts';
 import type { Io } from './evolve.ts';
@@ -15,7 +16,7 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
   const { file, generation: g, candidate: i } = cmd;
   const run = readRunFile(file, 'replay');
   // Re-simulated on the build the run was made with; no poses needed here.
-  const sim: ReplaySimulator = {
+  const sim: ReplaySimulator<EvalResult> = {
     async evaluateRecorded(task, genome, engine) {
       try {
         await initPhysics(engine);
@@ -39,6 +40,7 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
     `recorded:   fitness ${recorded.fitness} stateHash ${recorded.stateHash}`,
     // A stored -0 reads back as 0 (JSON): shown the same way.
     `recomputed: fitness ${result.fitness + 0} stateHash ${result.stateHash}`,
+    `gait:       ${formatGaitReport(result.gait)}`,
     verdict.reproduced ? 'match: bit-for-bit' : `MISMATCH: ${verdict.differences.join(', ')}`,
   ];
   io.stdout.write(lines.join('\n') + '\n');

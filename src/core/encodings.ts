@@ -14,6 +14,7 @@ import type { Rng } from './rng.ts';
 import type { EncodingConfig, SolverConfig, TaskConfig } from './task.ts';
 import { gaitConfig, GAIT_PART_SIZE, GaitController, geneToAngle } from './gait.ts';
 import type { Controller } from './controller.ts';
+import { BALANCE_PARAM_COUNT, BalanceController } from './balance.ts';
 
 const G = 9.81;
 
@@ -324,8 +325,34 @@ const gait: Encoding = {
   controller: (genome, task) => new GaitController(genome, task),
 };
 
+/** The balance encoding's initial genomes lie within this of the nominal (all-zero) controller. */
+const BALANCE_INIT = 0.25;
+
+/**
+ * SIMBICON-style balance controller (core/balance.ts): one gene of BALANCE_PARAM_COUNT
+ * normalised parameters, read as PART_COUNT pairs so partial mutation re-draws one pair. The
+ * all-zero genome is the hand-set controller; random genomes are drawn around it.
+ */
+const balance: Encoding = {
+  name: 'balance',
+  description: 'SIMBICON-style walking controller: state machine, world-frame torso and swing hip, foot-placement feedback (closed loop)',
+  headerSize: 0,
+  partSize: BALANCE_PARAM_COUNT / PART_COUNT,
+  usesForces: false,
+  usesMotors: true,
+  randomGene(rng, genome, gene) {
+    for (let i = 0; i < BALANCE_PARAM_COUNT; i++) genome[gene * BALANCE_PARAM_COUNT + i] = rng.range(-BALANCE_INIT, BALANCE_INIT);
+  },
+  randomPart(rng, genome, gene, part) {
+    const n = BALANCE_PARAM_COUNT / PART_COUNT;
+    for (let i = 0; i < n; i++) genome[gene * BALANCE_PARAM_COUNT + part * n + i] = rng.range(-BALANCE_INIT, BALANCE_INIT);
+  },
+  genes: () => 1,
+  controller: (genome, task) => new BalanceController(genome, task),
+};
+
 /** Every encoding by its config name (`task.encoding.name`): the task schema, CLI and page list these. */
-export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait } satisfies Record<string, Encoding>;
+export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait, balance } satisfies Record<string, Encoding>;
 export type EncodingName = keyof typeof ENCODINGS;
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as [EncodingName, ...EncodingName[]];
 

@@ -1,9 +1,10 @@
 /**
- * Natural logarithm and exponential from + − × ÷ only, so every JS engine computes the same
+ * Natural logarithm, exponential and atan2 from + − × ÷ only, so every JS engine computes the same
  * bits (Math.log and Math.exp are only approximately specified and do differ between engines).
  * Both reduce the argument exactly (halving, doubling and adding ln 2 a whole number of times)
  * and then sum a fixed number of series terms in a fixed order: the result is a deterministic
- * function of the input, accurate to a few units in the last place.
+ * function of the input, accurate to a few units in the last place. atan2 likewise, from
+ * + − × ÷ and sqrt (exact in IEEE 754).
  */
 
 /** 2·atanh(z) = ln((1 + z) / (1 − z)) for |z| ≤ 1/3: 2·Σ z^(2k+1)/(2k+1), 30 terms (z^61 < 1e-29). */
@@ -51,4 +52,28 @@ export function exp(x: number): number {
   while (k > 0) { sum *= 2; k--; }
   while (k < 0) { sum /= 2; k++; }
   return sum;
+}
+
+const HALF_PI = 1.5707963267948966;
+const PI = 3.141592653589793;
+
+/**
+ * atan(t) for t in [0, 1]: two half-angle reductions, atan(t) = 2 atan(t / (1 + sqrt(1 + t²))),
+ * bring t below tan(pi/16) ~ 0.2, where the odd Taylor series to t^15 is accurate to ~1e-12.
+ */
+function atan01(t: number): number {
+  const a = t / (1 + Math.sqrt(1 + t * t));
+  const b = a / (1 + Math.sqrt(1 + a * a));
+  const b2 = b * b;
+  const s = b * (1 + b2 * (-1 / 3 + b2 * (1 / 5 + b2 * (-1 / 7 + b2 * (1 / 9 + b2 * (-1 / 11 + b2 * (1 / 13 - b2 / 15)))))));
+  return 4 * s;
+}
+
+/** The angle of the vector (x, y) from the +x axis, in (-pi, pi]; 0 for the zero vector. */
+export function atan2(y: number, x: number): number {
+  const ax = Math.abs(x), ay = Math.abs(y);
+  if (ax === 0 && ay === 0) return 0;
+  let a = ay <= ax ? atan01(ay / ax) : HALF_PI - atan01(ax / ay);
+  if (x < 0) a = PI - a;
+  return y < 0 ? -a : a;
 }

@@ -7,6 +7,7 @@
  */
 import { STANDING_HEAD_Y, PARTS, PART } from './model.ts';
 import type { TaskConfig, TermConfig } from './task.ts';
+import { advanceAt, fallFrame, gaitReport, type GaitTrace } from './gait-report.ts';
 
 export type V3 = readonly [number, number, number];
 
@@ -28,6 +29,8 @@ export interface Trace {
   initial: Sample;
   /** Samples every task.sampleSeconds, in order; the last one is the final state. */
   samples: Sample[];
+  /** The gait report's trace at the control rate, through the judging second (absent: no gait terms). */
+  gait?: GaitTrace;
 }
 
 export type TermName = TermConfig['term'];
@@ -128,6 +131,35 @@ export function walk(trace: Trace, task: TaskConfig): number {
   return clamp01(sum / d0);
 }
 
+/** Longest stride the gaitWalk term credits per counted step (m). */
+const STRIDE_CREDIT = 0.8;
+/** Flight below this share of the time is walking (a heel rising off before the toe lands); above it, running or hopping. */
+const FLIGHT_FREE = 0.1;
+/** Progress counts up to this long before a fall (the lunge that ends in it does not). */
+const FALL_BACKOFF_SECONDS = 0.5;
+
+/**
+ * Walking as the gait report (core/gait-report.ts) judges it: progress along the start-to-target
+ * direction made before any fall (up to FALL_BACKOFF_SECONDS before it), credited at most
+ * STRIDE_CREDIT per alternating step, so sliding, lunging or diving earns little; plus the
+ * counted steps, plus a small share for staying upright through the judging second; all
+ * scaled down by the share of time in flight (hopping and running) once it reaches FLIGHT_FREE.
+ * 0.6 * min(1, credited / distance) + 0.3 * min(1, steps / steps goal) + 0.1 * upright, so the
+ * value is 1 exactly when a walker meets every goal (the walk preset stops there).
+ */
+export function gaitWalk(trace: Trace, goal: { distance: number; steps: number }): number {
+  const g = trace.gait;
+  if (!g || g.contacts.length === 0) return 0;
+  const r = gaitReport(g);
+  const end = Math.min(g.episodeFrames, g.contacts.length) - 1;
+  const fall = fallFrame(g);
+  const upTo = fall < 0 ? end : Math.max(0, Math.min(end, fall - Math.round(FALL_BACKOFF_SECONDS * g.stepHz / g.every)));
+  const credited = Math.min(Math.max(0, advanceAt(g, upTo)), r.steps * STRIDE_CREDIT);
+  // Tenths, so that meeting every goal gives exactly 1 (0.6 + 0.3 + 0.1 does not, in binary).
+  const v = (6 * clamp01(credited / goal.distance) + 3 * clamp01(r.steps / goal.steps) + (r.upright ? 1 : 0)) / 10;
+  return r.flight < FLIGHT_FREE ? v : v * (1 - r.flight);
+}
+
 /** A fitness term: what it measures (for help texts) and its value for a trace, in [0, 1]. */
 export interface TermSpec<T extends TermConfig> {
   readonly description: string;
@@ -140,6 +172,7 @@ export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { t
   headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace) => headHeight(trace) },
   thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace) => thesisWalk(trace) },
   walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
+  gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', value: (t, trace) => gaitWalk(trace, t) },
 };
 export const TERM_NAMES = Object.keys(TERMS) as readonly TermName[];
 export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<Record<TermName, string>>;

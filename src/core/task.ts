@@ -23,6 +23,14 @@ export const TermSchema = z.discriminatedUnion('term', [
   z.object({ term: z.literal('headHeight'), weight: finite().min(0) }).strict(),
   z.object({ term: z.literal('thesisWalk'), weight: finite().min(0) }).strict(),
   z.object({ term: z.literal('walk'), weight: finite().min(0) }).strict(),
+  z.object({
+    term: z.literal('gaitWalk'),
+    weight: finite().min(0),
+    /** Metres of credited progress for the full distance share. */
+    distance: finite().min(0.1).max(1000).default(5),
+    /** Alternating steps for the full steps share. */
+    steps: z.number().int().min(1).max(10000).default(10),
+  }).strict(),
 ]);
 export type TermConfig = z.infer<typeof TermSchema>;
 
@@ -110,6 +118,11 @@ export const TaskSchema = z.object({
   /** Seconds between fitness samples (thesis: 0.25 s for walking). */
   sampleSeconds: finite().min(1 / 480).max(10),
   encoding: EncodingSchema,
+  /**
+   * Early termination: the episode ends at the first gait frame (core/gait-report.ts) with the
+   * head below 60 % of its standing height; the fitness is what the trace earned until then.
+   */
+  endOnFall: z.boolean().default(false),
   fitness: z.object({ terms: z.array(TermSchema).min(1).max(16) }).strict(),
 }).strict().superRefine((t, ctx) => {
   const steps = t.episodeSeconds * t.stepHz;
@@ -118,7 +131,7 @@ export const TaskSchema = z.object({
   if (Math.abs(ss - Math.round(ss)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})` });
   if (t.fitness.terms.every((x) => x.weight === 0)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
   const dx = t.target.x - t.start.x, dz = t.target.z - t.start.z;
-  if (t.fitness.terms.some((x) => x.term === 'reach' || x.term === 'walk') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: 'the reach and walk terms need the target at least 0.1 m from the start' });
+  if (t.fitness.terms.some((x) => x.term === 'reach' || x.term === 'walk' || x.term === 'gaitWalk') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: 'the reach, walk and gaitWalk terms need the target at least 0.1 m from the start' });
   const half = 0.5 * t.stepHz;
   if (t.fitness.terms.some((x) => x.term === 'reach' && x.mode === 'mean') && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % Math.round(ss) !== 0)) {
     ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: 'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps' });
@@ -147,6 +160,7 @@ export function defaultTask(): TaskConfig {
     arenaRadius: 100,
     sampleSeconds: 0.25,
     encoding,
+    endOnFall: false,
     fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] },
   };
 }
@@ -156,14 +170,15 @@ export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
   reach: { preset: 'reach', fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] } },
   stand: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
   'walk-thesis': { preset: 'walk-thesis', fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] } },
-  // Walking: joint motors with a new target pose every 0.1 s, scored on upright progress toward
-  // a target 6 m ahead, plus staying up. (A repeating gait, cycleGenes: 8, evolved slower in
-  // the runs measured so far; see the README.)
+  // Walking, judged strictly (core/gait-report.ts): the balance controller, scored by the
+  // gaitWalk term (progress before any fall, credited per alternating step), and episodes end at
+  // a fall. The target lies far ahead so the heading control never turns back within 11 s.
   walk: {
     preset: 'walk',
-    target: { x: 6, z: 0, radius: 0.5 },
-    encoding: { name: 'motor', holdSteps: 6 },
-    fitness: { terms: [{ term: 'walk', weight: 3 }, { term: 'headHeight', weight: 1 }] },
+    target: { x: 10, z: 0, radius: 0.5 },
+    encoding: { name: 'balance' },
+    endOnFall: true,
+    fitness: { terms: [{ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }] },
   },
   // The thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes
   // against the lean over the feet, 4 mirrored keyframes. Reaches ~0.99 within a few

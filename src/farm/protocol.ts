@@ -16,6 +16,7 @@ import { hashFloats, hashString } from '../core/hash.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { formatIssues } from '../core/validate.ts';
 import type { EvalResult } from '../sim/evaluate.ts';
+import { GaitReportSchema } from '../core/runfile/schema.ts';
 
 /** Bumped whenever job data or results change shape. */
 export const PROTOCOL = 1;
@@ -131,6 +132,7 @@ const WireResultSchema = z.object({
   steps: wireNumber,
   stateHash: z.string().max(64),
   flags: z.object({ nonFinite: z.boolean(), outOfArena: z.boolean() }).strict(),
+  gait: GaitReportSchema,
 }).strict();
 
 export const JobResultSchema = z.object({
@@ -152,7 +154,7 @@ export interface JobResult {
 export function encodeResult(r: EvalResult): z.input<typeof WireResultSchema> {
   const terms: Record<string, WireNumber> = {};
   for (const [k, v] of Object.entries(r.terms)) terms[k] = toWire(v as number);
-  return { fitness: toWire(r.fitness), terms, steps: toWire(r.steps), stateHash: r.stateHash, flags: { nonFinite: !!r.flags.nonFinite, outOfArena: !!r.flags.outOfArena } };
+  return { fitness: toWire(r.fitness), terms, steps: toWire(r.steps), stateHash: r.stateHash, flags: { nonFinite: !!r.flags.nonFinite, outOfArena: !!r.flags.outOfArena }, gait: { ...r.gait } };
 }
 
 /** Validates job data; throws an Error whose message names every bad field. */

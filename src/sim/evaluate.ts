@@ -6,9 +6,10 @@
 import { FRAME_FLOATS, isSampleStep, POSE_STRIDE, sampleInterval } from '../core/pose.ts';
 import { createActionFrame, episodeSteps, genomeLength, getEncoding } from '../core/encodings.ts';
 import { createSensors, type Sensors } from '../core/controller.ts';
+import { CONTACT_L, CONTACT_R, emptyGaitReport, GAIT_EVERY, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, UPRIGHT_FRACTION, type GaitReport, type GaitTrace } from '../core/gait-report.ts';
 import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
 import { Hasher } from '../core/hash.ts';
-import { PART, PART_COUNT, PARTS, partMass, totalMass } from '../core/model.ts';
+import { PART, PART_COUNT, PARTS, partMass, STANDING_HEAD_Y, totalMass } from '../core/model.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { buildWorld, motorAxes, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
 
@@ -32,6 +33,8 @@ export interface EvalResult {
   /** 64-bit hash (hex) of every body's position and rotation at every sample. */
   stateHash: string;
   flags: EvalFlags;
+  /** The strict gait report (core/gait-report.ts), judged through one extra second after the episode. */
+  gait: GaitReport;
 }
 
 export interface EvalOptions {
@@ -44,6 +47,10 @@ export { POSE_STRIDE, FRAME_FLOATS };
 export interface EvalRecording extends EvalResult {
   /** Frames of FRAME_FLOATS floats: frame 0 is the spawn pose, frame k the pose after step k. */
   poses: Float32Array;
+  /** The judging second after the episode (core/gait-report.ts): frame k is the pose k steps after the episode's end; empty when it ended early. */
+  extraPoses: Float32Array;
+  /** What the gait report was computed from (head, pelvis, feet, contacts at the control rate). */
+  gaitTrace: GaitTrace;
 }
 
 export function evaluate(genome: Float32Array, task: TaskConfig, opts: { record: true }): EvalRecording;
@@ -54,8 +61,8 @@ export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptio
     throw new RangeError(`genome has ${genome.length} floats; encoding "${task.encoding.name}" with this task needs ${expected}`);
   }
   if (!genomeInRange(genome)) {
-    const failed: EvalResult = { fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: true, outOfArena: false } };
-    return opts.record ? { ...failed, poses: spawnPose(task) } : failed;
+    const failed: EvalResult = { fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: true, outOfArena: false }, gait: emptyGaitReport() };
+    return opts.record ? { ...failed, poses: spawnPose(task), extraPoses: new Float32Array(0), gaitTrace: new GaitRecorder(task, 0, 0).trace() } : failed;
   }
   const rw = buildWorld(task);
   try {
@@ -75,6 +82,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const hasher = new Hasher();
   const flags: EvalFlags = { nonFinite: false, outOfArena: false };
   const poses = opts.record ? new Float32Array((steps + 1) * FRAME_FLOATS) : null;
+  const extra = opts.record ? new Float32Array((Math.round(JUDGE_SECONDS * task.stepHz) + 1) * FRAME_FLOATS) : null;
   // One scratch vector for every impulse call: the wrapper copies it into WASM memory.
   const v = { x: 0, y: 0, z: 0 };
 
@@ -89,8 +97,13 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const gains = rw.motorGains;
   const net = new Float64Array(PART_COUNT * 3);
   const reaction = task.encoding.torqueReaction;
-  let done = 0;
-  for (let s = 0; s < steps; s++) {
+  // The gait report's trace: a frame every GAIT_EVERY steps, through the episode and the judging second.
+  const judgeSteps = Math.round(JUDGE_SECONDS * task.stepHz);
+  const gait = new GaitRecorder(task, steps, judgeSteps);
+  gait.record(rw);
+  const endOnFall = task.endOnFall;
+  let done = 0, judged = 0;
+  for (let s = 0; s < steps + judgeSteps; s++) {
     if (s % controller.period === 0) {
       sensors.step = s;
       if (controller.closedLoop) readSensors(rw, sensors);
@@ -114,20 +127,81 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
       }
     }
     rw.world.step();
+    const fell = (s + 1) % GAIT_EVERY === 0 && gait.record(rw);
+    if (s >= steps) {
+      // The judging second: only the gait report looks at it; it ends at a fall.
+      judged = s + 1 - steps;
+      if (extra) writePose(rw, extra, judged);
+      if (fell || !finiteState(rw)) break;
+      continue;
+    }
     done = s + 1;
     if (poses) writePose(rw, poses, done);
-    if (isSampleStep(done, steps, sampleEvery)) {
+    if (extra && done === steps) writePose(rw, extra, 0);
+    // Early termination (task.endOnFall): the episode ends at the frame the head drops.
+    const stop = fell && endOnFall;
+    if (isSampleStep(done, steps, sampleEvery) || stop) {
       if (!checkAndHash(rw, task, hasher, flags)) break;
       samples.push(sample(rw, done, contacts));
     }
+    if (stop) break;
   }
 
   const failed = flags.nonFinite || flags.outOfArena;
-  const trace: Trace = { initial, samples };
+  const trace: Trace = { initial, samples, gait: gait.trace() };
   const scored = failed ? { fitness: 0, terms: zeroTerms(task) } : scoreTrace(trace, task);
-  const result: EvalResult = { fitness: scored.fitness, terms: scored.terms, steps: done, stateHash: hasher.word(done).hex(), flags };
-  if (poses) return { ...result, poses: done === steps ? poses : poses.slice(0, (done + 1) * FRAME_FLOATS) };
+  const report = failed ? emptyGaitReport() : gaitReport(trace.gait!);
+  const result: EvalResult = { fitness: scored.fitness, terms: scored.terms, steps: done, stateHash: hasher.word(done).hex(), flags, gait: report };
+  if (poses) return { ...result, poses: done === steps ? poses : poses.slice(0, (done + 1) * FRAME_FLOATS), extraPoses: done === steps ? extra!.slice(0, (judged + 1) * FRAME_FLOATS) : new Float32Array(0), gaitTrace: trace.gait! };
   return result;
+}
+
+/** Records the gait trace (core/gait-report.ts): head, pelvis, feet and foot contacts per frame. */
+class GaitRecorder {
+  private readonly frames: Float64Array;
+  private readonly contacts: Uint8Array;
+  private n = 0;
+  private readonly low = UPRIGHT_FRACTION * STANDING_HEAD_Y;
+  private readonly episodeFrames: number;
+  private readonly dirX: number;
+  private readonly dirZ: number;
+
+  constructor(private readonly task: TaskConfig, steps: number, judgeSteps: number) {
+    this.episodeFrames = Math.floor(steps / GAIT_EVERY) + 1;
+    const total = Math.floor((steps + judgeSteps) / GAIT_EVERY) + 1;
+    this.frames = new Float64Array(total * GAIT_FRAME);
+    this.contacts = new Uint8Array(total);
+    const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z, d = Math.sqrt(dx * dx + dz * dz);
+    this.dirX = d > 0 ? dx / d : 1;
+    this.dirZ = d > 0 ? dz / d : 0;
+  }
+
+  /** Adds a frame; true when the head is below the upright line (a fall). */
+  record(rw: RagdollWorld): boolean {
+    const b = rw.bodies, o = this.n * GAIT_FRAME, a = this.frames;
+    const h = b[PART.head].translation(), p = b[PART.pelvis].translation(), l = b[PART.footL].translation(), r = b[PART.footR].translation();
+    a[o + GF.headY] = h.y; a[o + GF.pelvisX] = p.x; a[o + GF.pelvisZ] = p.z;
+    a[o + GF.footLX] = l.x; a[o + GF.footLZ] = l.z; a[o + GF.footRX] = r.x; a[o + GF.footRZ] = r.z;
+    this.contacts[this.n] = (touchesGround(rw, rw.colliders[PART.footL]) ? CONTACT_L : 0) | (touchesGround(rw, rw.colliders[PART.footR]) ? CONTACT_R : 0);
+    this.n++;
+    return h.y < this.low;
+  }
+
+  trace(): GaitTrace {
+    return {
+      stepHz: this.task.stepHz, every: GAIT_EVERY, episodeFrames: this.episodeFrames,
+      frames: this.frames.subarray(0, this.n * GAIT_FRAME), contacts: this.contacts.subarray(0, this.n),
+      dirX: this.dirX, dirZ: this.dirZ,
+    };
+  }
+}
+
+function finiteState(rw: RagdollWorld): boolean {
+  for (const b of rw.bodies) {
+    const p = b.translation();
+    if (!Number.isFinite(p.x + p.y + p.z)) return false;
+  }
+  return true;
 }
 
 /** One frame: every part at its spawn position, unrotated (what buildWorld creates). */

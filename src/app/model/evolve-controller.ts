@@ -91,7 +91,7 @@ function deferred(): Deferred {
 
 /** The GA's view of a simulation: the result without the recording. */
 export function stripPoses(r: EvalResult & { poses?: Float32Array }): CandidateResult {
-  return { fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena } };
+  return { fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena }, gait: r.gait };
 }
 
 function isAbort(e: unknown): boolean {

@@ -54,7 +54,7 @@ const PRESET_HELP: Record<string, (t: TaskConfig) => string> = {
   reach: (t) => `move the pelvis into the target zone ${ahead(t)}`,
   stand: () => 'keep the head high (thesis walking v1)',
   'walk-thesis': () => "the thesis's refined walking function",
-  walk: (t) => `joint motors, new target pose every ${t.encoding.holdSteps / t.stepHz} s; scored on upright progress toward the target ${ahead(t)}`,
+  walk: (t) => `the balance controller walks toward a target ${ahead(t)}, judged strictly: alternating steps, upright through an extra second; an episode ends at a fall`,
   'stand-balance': () => "the thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes",
 };
 

@@ -4,7 +4,7 @@
  * so the strategy and operators can trust their inputs without re-checking.
  */
 import { z } from 'zod';
-import { ConfigError, deepMerge, finite, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
+import { ConfigError, deepMerge, finite, resolveTask, TaskSchema, type DeepPartial, type TaskConfig } from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
 import { CROSSOVERS, type CrossoverKind } from './crossover.ts';
 import { MUTATIONS, type MutationKind } from './mutation.ts';
@@ -209,10 +209,36 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
     if (!(e instanceof ConfigError)) throw e;
     issues.push(...e.issues);
   }
-  const ga = GaSchema.safeParse(deepMerge(defaultGaConfig(), top.data.ga));
+  const ga = GaSchema.safeParse(deepMerge(gaDefaultsFor(task), top.data.ga));
   if (!ga.success) issues.push(...toIssues(ga.error.issues, 'ga'));
   if (issues.length || !task || !ga.success) throw new ConfigError(issues);
   return { task, ga: ga.data };
+}
+
+/**
+ * GA settings that suit an encoding: the balance controller's genome is one gene of a few dozen
+ * parameters, so every child is perturbed a little (gaussian, rate 1) rather than a gene
+ * re-drawn now and then (crossover, which cuts between genes, cannot mix a one-gene genome).
+ */
+export const ENCODING_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
+  balance: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
+};
+
+/**
+ * GA settings that suit a preset. walk: sized to finish within 30 minutes on 2 cores, and to
+ * stop as soon as a walker meets every target (gaitWalk = 1 only then).
+ */
+export const PRESET_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
+  walk: { population: 32, generations: 60, stop: { targetFitness: 1 } },
+};
+
+/** defaultGaConfig(), then the task's encoding's settings, then its preset's. */
+export function gaDefaultsFor(task: TaskConfig | null): GaConfig {
+  let ga = defaultGaConfig();
+  if (!task) return ga;
+  if (Object.hasOwn(ENCODING_GA, task.encoding.name)) ga = deepMerge(ga, ENCODING_GA[task.encoding.name]);
+  if (Object.hasOwn(PRESET_GA, task.preset)) ga = deepMerge(ga, PRESET_GA[task.preset]);
+  return ga;
 }
 
 /** Validates a complete run config (as stored in a run file); `where` prefixes the paths. */

@@ -5,6 +5,7 @@
  */
 import type { TermValues } from '../fitness.ts';
 import type { TaskConfig } from '../task.ts';
+import type { GaitReport } from '../gait-report.ts';
 import { generationStats } from './stats.ts';
 import { FLAG_NON_FINITE, FLAG_OUT_OF_ARENA, type Candidate, type CandidateResult, type GenerationRecord } from './types.ts';
 
@@ -36,7 +37,15 @@ export function normaliseResult(r: CandidateResult, names: readonly string[], wh
     stateHash: String(r.stateHash ?? ''),
     steps: clean(r.steps),
     flags: { nonFinite: !finite || !!r.flags?.nonFinite, outOfArena: !!r.flags?.outOfArena },
+    ...(isGaitReport(r.gait) ? { gait: { ...r.gait } } : {}),
   };
+}
+
+function isGaitReport(g: unknown): g is GaitReport {
+  if (!g || typeof g !== 'object') return false;
+  const x = g as Record<string, unknown>;
+  const num = (v: unknown) => typeof v === 'number' && Number.isFinite(v);
+  return num(x.distance) && typeof x.upright === 'boolean' && (x.fallSeconds === null || num(x.fallSeconds)) && num(x.steps) && num(x.flight) && num(x.seconds);
 }
 
 export function flagBits(f: CandidateResult['flags']): number {
@@ -50,18 +59,20 @@ export function makeRecord(index: number, task: TaskConfig, candidates: readonly
   for (const n of names) terms[n] = rs.map((r) => (r.terms as Record<string, number>)[n]);
   const fitness = rs.map((r) => r.fitness);
   const reused = candidates.filter((c) => c.known !== null).length;
+  const stats = generationStats(fitness, (i) => rs[i].terms);
   return {
     index,
     fitness,
     terms,
     stateHash: rs.map((r) => r.stateHash),
     elite: candidates.map((c) => c.elite),
-    stats: generationStats(fitness, (i) => rs[i].terms),
+    stats,
     genomeHash,
     evaluated: candidates.length - reused,
     reused,
     steps: rs.map((r) => r.steps),
     flags: rs.map((r) => flagBits(r.flags)),
+    bestGait: rs[stats.bestIndex].gait ?? null,
   };
 }
 
@@ -80,5 +91,7 @@ export function resultFromRecord(rec: GenerationRecord, i: number): CandidateRes
     stateHash: rec.stateHash[i],
     steps: rec.steps?.[i] ?? 0,
     flags: { nonFinite: (bits & FLAG_NON_FINITE) !== 0, outOfArena: (bits & FLAG_OUT_OF_ARENA) !== 0 },
+    // Only the best candidate's report is stored (an elite carried over keeps it).
+    ...(i === rec.stats.bestIndex && rec.bestGait ? { gait: { ...rec.bestGait } } : {}),
   };
 }

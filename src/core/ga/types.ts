@@ -4,6 +4,7 @@
  * records survive JSON, IndexedDB and structured cloning unchanged.
  */
 import type { TermValues } from '../fitness.ts';
+import type { GaitReport } from '../gait-report.ts';
 
 export interface CandidateFlags {
   /** The simulation produced NaN/Infinity (or the evaluator returned a non-finite fitness). */
@@ -19,6 +20,8 @@ export interface CandidateResult {
   stateHash: string;
   steps: number;
   flags: CandidateFlags;
+  /** The strict gait report (core/gait-report.ts), when the evaluator gives one. */
+  gait?: GaitReport;
 }
 
 export interface Candidate {
@@ -62,6 +65,8 @@ export interface GenerationRecord {
   steps?: number[];
   /** Per candidate: bit set of FLAG_NON_FINITE | FLAG_OUT_OF_ARENA (0 = clean run). Always written; optional on read. */
   flags?: number[];
+  /** The gait report of the generation's best candidate (stats.bestIndex); null when it has none. Run file v2; absent in v1 files. */
+  bestGait?: GaitReport | null;
 }
 
 export const FLAG_NON_FINITE = 1;

@@ -13,6 +13,15 @@ const int0 = () => z.number().int().min(0);
 
 export const TermValuesSchema = z.record(z.string(), z.number());
 
+export const GaitReportSchema = z.object({
+  distance: z.number(),
+  upright: z.boolean(),
+  fallSeconds: z.number().min(0).nullable(),
+  steps: int0(),
+  flight: z.number().min(0).max(1),
+  seconds: z.number().min(0),
+}).strict();
+
 export const StatsSchema = z.object({
   best: z.number(),
   mean: z.number(),
@@ -35,6 +44,7 @@ export const GenerationRecordSchema = z.object({
   reused: int0(),
   steps: z.array(int0()).optional(),
   flags: z.array(z.number().int().min(0).max(3)).optional(),
+  bestGait: GaitReportSchema.nullable().optional(),
 }).strict();
 
 export const BestGenomeSchema = z.object({

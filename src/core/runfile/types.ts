@@ -14,8 +14,10 @@ export const RUN_FORMAT = 'ragdoll-ga-run';
  * Version 2 added config.ga.strategy and config.ga.cmaes (CMA-ES beside the GA), version 3
  * config.ga.islands (the island model). Older files still read: their configs get the defaults
  * (a GA run on one population), and they are upgraded in memory.
+ * Version 4 added each generation's best candidate's gait report (GenerationRecord.bestGait);
+ * older files have none.
  */
-export const RUN_VERSION = 3;
+export const RUN_VERSION = 4;
 
 /** How many of the run's best genomes are kept verbatim. */
 export const BEST_KEEP = 3;

@@ -1,0 +1,241 @@
+/**
+ * The 'balance' encoding's controller: a SIMBICON-style walker (Yin, Loken, van de Panne 2007),
+ * written for this model and its joint motors.
+ *
+ * - A finite-state machine of two states per step: swing (ends after `stateTime`), then landing
+ *   (ends when the swing foot touches the ground, or after `landingTime`); then the legs swap
+ *   roles and the same two states run mirrored.
+ * - Per state, targets for the swing hip, swing knee, swing ankle, stance knee and stance ankle.
+ * - The pelvis (the torso's root) and the swing thigh are tracked in the world's heading frame:
+ *   the swing hip's motor target is the thigh's desired world angle minus the pelvis's, and the
+ *   stance hip's target is its current angle corrected by the pelvis's error from its desired
+ *   lean, so the stance hip takes whatever torque keeps the pelvis upright (SIMBICON's
+ *   tau_stance = -tau_torso - tau_swing, done by the position motor against the planted leg).
+ * - Balance feedback on the swing hip: theta = theta0 + cd * d + cv * v, sagittal and coronal,
+ *   d the centre of mass's horizontal offset from the stance ankle, v its velocity.
+ * - Heading: the stance hip turns the pelvis toward the target, the swing hip points the swing
+ *   thigh that way; arms swing against the legs.
+ *
+ * Angles come from the bodies' quaternions by plain arithmetic and exact-math's atan2.
+ * Joint conventions (model.ts): about z (lateral) + flexes a hip, - bends a knee, + lifts the
+ * toes; about x (forward) + abducts the left hip, - the right one.
+ */
+import type { ActionFrame } from './encodings.ts';
+import type { Controller, Sensors } from './controller.ts';
+import { atan2 } from './exact-math.ts';
+import { JOINT_RANGES } from './gait.ts';
+import { JOINTS, PART, PART_COUNT, PARTS } from './model.ts';
+import type { TaskConfig } from './task.ts';
+
+/** One controller parameter: gene value -1 maps to lo, 0 to nominal, +1 to hi (piecewise linear). */
+export interface BalanceParam {
+  name: string;
+  lo: number;
+  nominal: number;
+  hi: number;
+  description: string;
+}
+
+const p = (name: string, lo: number, nominal: number, hi: number, description: string): BalanceParam => ({ name, lo, nominal, hi, description });
+
+/**
+ * The parameters, in genome order. The nominal values (the all-zero genome) are a hand-set
+ * controller; ranges are wide enough for the GA to find other gaits. Angles in radians.
+ */
+export const BALANCE_PARAMS: readonly BalanceParam[] = [
+  p('stateTime', 0.12, 0.3, 0.6, 'seconds of the swing state'),
+  p('landingTime', 0.05, 0.3, 0.8, 'longest landing state (s); it ends earlier on swing-foot contact'),
+  p('torsoLean', -0.2, 0.05, 0.4, 'pelvis forward lean held through the stance hip (world)'),
+  p('chestLean', -0.3, 0, 0.4, 'spine forward bend (both spine joints)'),
+  p('swingHip0', -0.4, 0.5, 1.2, 'swing state: swing thigh forward angle (world)'),
+  p('swingHip1', -0.4, 0.2, 1.2, 'landing state: swing thigh forward angle (world)'),
+  p('swingKnee0', 0, 1.0, 2.0, 'swing state: swing knee bend'),
+  p('swingKnee1', 0, 0.05, 1.5, 'landing state: swing knee bend'),
+  p('swingAnkle0', -0.4, 0.2, 0.7, 'swing state: swing foot toes-up angle (world)'),
+  p('swingAnkle1', -0.4, 0, 0.7, 'landing state: swing foot toes-up angle (world)'),
+  p('stanceKnee0', 0, 0.05, 1.0, 'swing state: stance knee bend'),
+  p('stanceKnee1', 0, 0.1, 1.0, 'landing state: stance knee bend'),
+  p('stanceAnkle0', -0.5, 0, 0.5, 'swing state: stance ankle toes-up angle (relative to the shin)'),
+  p('stanceAnkle1', -0.5, 0, 0.5, 'landing state: stance ankle toes-up angle (relative to the shin)'),
+  p('cd0', -1, 0, 3, 'swing state: sagittal swing-hip gain on the centre of mass offset (rad/m)'),
+  p('cd1', -1, 2.2, 4, 'landing state: sagittal swing-hip gain on the centre of mass offset (rad/m)'),
+  p('cv0', -1, 0.2, 2, 'swing state: sagittal swing-hip gain on the centre of mass velocity (rad s/m)'),
+  p('cv1', -1, 0, 2, 'landing state: sagittal swing-hip gain on the centre of mass velocity (rad s/m)'),
+  p('hipAbduction', -0.2, 0.05, 0.4, 'swing thigh outward angle (world, coronal)'),
+  p('cdSide', -1, 1, 4, 'coronal swing-hip gain on the centre of mass offset (rad/m)'),
+  p('cvSide', -1, 0.3, 2, 'coronal swing-hip gain on the centre of mass velocity (rad s/m)'),
+  p('pelvisRoll', -0.2, 0, 0.2, 'pelvis tilt toward the stance side held through the stance hip (world)'),
+  p('stanceAnkleSide', -2, 0, 2, 'stance ankle roll per metre of sideways centre of mass offset'),
+  p('stanceAnkleFwd', -3, 0, 3, 'stance ankle toes-down per metre of forward centre of mass offset'),
+  p('ankleDamp', 0, 0.2, 1, 'seconds of centre of mass velocity added to its offset in the ankle feedback'),
+  p('heading', 0, 1, 2, 'gain of the turn toward the target (stance and swing hip twist)'),
+  p('armSwing', -1, 0.5, 1.5, 'shoulder swing per unit of the opposite thigh\'s angle'),
+  p('armOut', 0, 0.1, 0.6, 'shoulder abduction'),
+  p('elbow', 0, 0.3, 1.5, 'elbow bend'),
+  p('neck', -0.3, 0, 0.3, 'neck and head bend, forward positive'),
+  p('landingMin', 0, 0.0, 0.3, 'seconds the landing state lasts at least before contact can end it'),
+  p('torsoGain', 0, 1, 4, 'extra stance-hip stiffness on the pelvis lean error (multiples of the motor\'s own)'),
+  p('stanceHipDamp', 0, 0, 1, 'pelvis angular velocity fed into the stance hip target (s)'),
+  p('swingHipDamp', 0, 0, 1, 'swing thigh angular velocity fed into its target (s)'),
+];
+
+export const BALANCE_PARAM_COUNT = BALANCE_PARAMS.length;
+const IDX: Readonly<Record<string, number>> = Object.fromEntries(BALANCE_PARAMS.map((q, i) => [q.name, i]));
+
+/** Gene value in [-1, 1] -> parameter value: 0 the nominal, -1 lo, +1 hi. */
+export function paramValue(i: number, x: number): number {
+  const q = BALANCE_PARAMS[i];
+  // Written so that -1, 0 and +1 give lo, nominal and hi exactly.
+  if (x === 0) return q.nominal;
+  return x > 0 ? q.hi - (1 - x) * (q.hi - q.nominal) : q.lo + (1 + x) * (q.nominal - q.lo);
+}
+
+/** The ankle joint in a foot's local frame (x forward, y up): the anchor minus the foot's centre. */
+const ANKLE_IN_FOOT = (() => {
+  const j = JOINTS.find((x) => x.child === PART.footL)!, c = PARTS[PART.footL].center;
+  return [j.anchor[0] - c[0], j.anchor[1] - c[1]] as const;
+})();
+
+/** Physics steps between control steps. */
+const PERIOD = 1;
+
+/** A body's local axes in the world, from its quaternion (x, y, z, w at rot[o..o+3]). */
+function axes(rot: Float64Array, part: number, out: Float64Array): void {
+  const o = part * 4, x = rot[o], y = rot[o + 1], z = rot[o + 2], w = rot[o + 3];
+  // local x (forward / along the foot)
+  out[0] = 1 - 2 * (y * y + z * z); out[1] = 2 * (x * y + w * z); out[2] = 2 * (x * z - w * y);
+  // local y (up / along a limb)
+  out[3] = 2 * (x * y - w * z); out[4] = 1 - 2 * (x * x + z * z); out[5] = 2 * (y * z + w * x);
+}
+
+export class BalanceController implements Controller {
+  readonly period = PERIOD;
+  readonly closedLoop = true;
+  private readonly v: Float64Array;
+  private readonly dt: number;
+  private readonly target: { x: number; z: number };
+  /** 0: the left leg swings, 1: the right one. */
+  private swing = 0;
+  /** 0: swing state, 1: landing state. */
+  private state = 0;
+  private stateStart = 0;
+  private readonly ax = new Float64Array(6);
+
+  constructor(genome: Float32Array, task: TaskConfig) {
+    if (genome.length !== BALANCE_PARAM_COUNT) throw new RangeError(`balance genome has ${genome.length} floats; it needs ${BALANCE_PARAM_COUNT}`);
+    this.v = Float64Array.from(genome, (x, i) => paramValue(i, x));
+    this.dt = 1 / task.stepHz;
+    this.target = { x: task.target.x, z: task.target.z };
+  }
+
+  private get(name: string): number {
+    return this.v[IDX[name]];
+  }
+
+  control(s: Sensors, out: ActionFrame): boolean {
+    this.advance(s);
+    const v = this.v, st = this.state, a = this.ax;
+    const swingThigh = this.swing === 0 ? PART.thighL : PART.thighR;
+    const stanceThigh = this.swing === 0 ? PART.thighR : PART.thighL;
+    const swingShin = swingThigh + 1, swingFoot = swingThigh + 2, stanceShin = stanceThigh + 1, stanceFoot = stanceThigh + 2;
+    // Outward is -z for the left leg: side turns "outward" angles into the joint's x sign.
+    const swingSide = this.swing === 0 ? 1 : -1;
+
+    // Heading frame: the pelvis's forward direction on the ground.
+    axes(s.rot, PART.pelvis, a);
+    let hx = a[0], hz = a[2];
+    const hn = Math.sqrt(hx * hx + hz * hz);
+    if (hn > 1e-9) { hx /= hn; hz /= hn; } else { hx = 1; hz = 0; }
+    // Heading coordinates of a world vector: forward = (hx, hz), right = (-hz, hx).
+    const fwd = (x: number, z: number) => x * hx + z * hz;
+    const right = (x: number, z: number) => -x * hz + z * hx;
+    // Pitch (about the lateral axis, + tilts a limb's lower end forward) and roll (about the
+    // forward axis, + tilts a limb's lower end to the left) of a limb whose long axis is local y.
+    const pitchOf = (part: number) => { axes(s.rot, part, a); return atan2(-fwd(a[3], a[5]), a[4]); };
+    const rollOf = (part: number) => { axes(s.rot, part, a); return atan2(right(a[3], a[5]), a[4]); };
+
+    const pelvisPitch = pitchOf(PART.pelvis), pelvisRoll = rollOf(PART.pelvis);
+    const swingPitch = pitchOf(swingThigh);
+    const stancePitch = pitchOf(stanceThigh), stanceRoll = rollOf(stanceThigh);
+    const swingShinPitch = pitchOf(swingShin);
+    // Angular velocity about the heading frame's lateral axis (+z when facing +x): the pitch rate.
+    const pitchRate = (part: number) => -s.angvel[part * 3] * hz + s.angvel[part * 3 + 2] * hx;
+
+    // Balance feedback: centre of mass relative to the stance ankle, and its velocity.
+    axes(s.rot, stanceFoot, a);
+    const ankleX = s.pos[stanceFoot * 3] + ANKLE_IN_FOOT[0] * a[0] + ANKLE_IN_FOOT[1] * a[3];
+    const ankleZ = s.pos[stanceFoot * 3 + 2] + ANKLE_IN_FOOT[0] * a[2] + ANKLE_IN_FOOT[1] * a[5];
+    const dx = s.com[0] - ankleX, dz = s.com[2] - ankleZ;
+    const d = fwd(dx, dz), dSide = right(dx, dz);
+    const vel = fwd(s.comVel[0], s.comVel[2]), velSide = right(s.comVel[0], s.comVel[2]);
+
+    const t = out.target;
+    t.fill(0);
+    const sw = (a0: string) => v[IDX[a0 + st]];
+
+    // Swing hip, world frame: thigh angle = theta0 + cd d + cv v; the joint target is relative to the pelvis.
+    const swingWorld = sw('swingHip') + sw('cd') * d + sw('cv') * vel;
+    t[swingThigh * 3 + 2] = swingWorld - pelvisPitch - this.get('swingHipDamp') * pitchRate(swingThigh);
+    // Coronal: outward by hipAbduction; toward where the centre of mass drifts (+right moves the foot right).
+    const swingSideWorld = swingSide * this.get('hipAbduction') - (this.get('cdSide') * dSide + this.get('cvSide') * velSide);
+    t[swingThigh * 3] = swingSideWorld - pelvisRoll;
+
+    // Stance hip: correct the pelvis toward its lean (forward lean is a negative pitch here).
+    const lean = -this.get('torsoLean');
+    const tg = 1 + this.get('torsoGain');
+    t[stanceThigh * 3 + 2] = (stancePitch - pelvisPitch) + tg * (pelvisPitch - lean) + this.get('stanceHipDamp') * pitchRate(PART.pelvis);
+    const rollWant = -swingSide * this.get('pelvisRoll');
+    t[stanceThigh * 3] = (stanceRoll - pelvisRoll) + tg * (pelvisRoll - rollWant);
+
+    // Heading: yaw error from the pelvis's forward direction to the target direction.
+    const tx = this.target.x - s.pos[PART.pelvis * 3], tz = this.target.z - s.pos[PART.pelvis * 3 + 2];
+    const yawErr = atan2(-right(tx, tz), fwd(tx, tz));
+    const hg = this.get('heading');
+    t[stanceThigh * 3 + 1] = -hg * yawErr;
+    t[swingThigh * 3 + 1] = hg * yawErr;
+
+    // Knees (a negative angle bends), ankles.
+    t[swingShin * 3 + 2] = -sw('swingKnee');
+    t[stanceShin * 3 + 2] = -sw('stanceKnee');
+    // A swing foot on the ground (double support) pushes against the lean like the stance foot.
+    const swingDown = this.swing === 0 ? s.contactL : s.contactR;
+    const ankleLean = this.get('stanceAnkleFwd') * (d + this.get('ankleDamp') * vel);
+    t[swingFoot * 3 + 2] = swingDown ? sw('stanceAnkle') - ankleLean : sw('swingAnkle') - swingShinPitch;
+    t[stanceFoot * 3 + 2] = sw('stanceAnkle') - ankleLean;
+    t[stanceFoot * 3] = this.get('stanceAnkleSide') * dSide;
+
+    // Upper body: spine and neck bends (forward is -z), arms against the legs.
+    const chest = -this.get('chestLean') / 2, neck = -this.get('neck') / 2;
+    t[PART.abdomen * 3 + 2] = chest; t[PART.chest * 3 + 2] = chest;
+    t[PART.neck * 3 + 2] = neck; t[PART.head * 3 + 2] = neck;
+    const thighL = this.swing === 0 ? swingPitch : stancePitch, thighR = this.swing === 0 ? stancePitch : swingPitch;
+    const arm = this.get('armSwing');
+    t[PART.upperArmL * 3 + 2] = arm * thighR;
+    t[PART.upperArmR * 3 + 2] = arm * thighL;
+    t[PART.upperArmL * 3] = this.get('armOut');
+    t[PART.upperArmR * 3] = -this.get('armOut');
+    t[PART.forearmL * 3 + 2] = this.get('elbow');
+    t[PART.forearmR * 3 + 2] = this.get('elbow');
+
+    for (let j = 0; j < PART_COUNT * 3; j++) {
+      const lo = JOINT_RANGES[j * 2], hi = JOINT_RANGES[j * 2 + 1];
+      t[j] = t[j] < lo ? lo : t[j] > hi ? hi : t[j];
+    }
+    return true;
+  }
+
+  /** The state machine: swing for stateTime, then landing until contact (after landingMin) or landingTime. */
+  private advance(s: Sensors): void {
+    const elapsed = (s.step - this.stateStart) * this.dt;
+    if (this.state === 0) {
+      if (elapsed >= this.get('stateTime')) { this.state = 1; this.stateStart = s.step; }
+      return;
+    }
+    const contact = this.swing === 0 ? s.contactL : s.contactR;
+    if ((contact && elapsed >= this.get('landingMin')) || elapsed >= this.get('landingTime')) {
+      this.state = 0;
+      this.swing = 1 - this.swing;
+      this.stateStart = s.step;
+    }
+  }
+}
