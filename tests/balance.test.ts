@@ -91,9 +91,13 @@ describe('balance encoding', () => {
     beforeAll(async () => { await initPhysics(); });
 
     it('early termination: a fallen episode stops at the fall and keeps exactly the fitness it earned', () => {
-      // The nominal controller takes a few steps, then falls within the episode.
-      const g = new Float32Array(BALANCE_PARAM_COUNT);
-      const early = evaluate(g, task), full = evaluate(g, { ...task, endOnFall: false });
+      // The first of the GA's initial genomes (seed 1) that takes a step before it falls.
+      let g: Float32Array = new Float32Array(BALANCE_PARAM_COUNT), full = evaluate(g, { ...task, endOnFall: false });
+      for (let seed = 1; seed <= 40 && !(full.gait.steps > 0 && full.gait.fallSeconds! < task.episodeSeconds); seed++) {
+        g = randomGenome(task, Rng.from(seed, 'early-termination'));
+        full = evaluate(g, { ...task, endOnFall: false });
+      }
+      const early = evaluate(g, task);
       expect(full.steps).toBe(task.episodeSeconds * task.stepHz);
       expect(early.steps).toBeLessThan(full.steps);
       expect(early.gait.fallSeconds).toBe(full.gait.fallSeconds);
@@ -101,6 +105,7 @@ describe('balance encoding', () => {
       expect(early.gait.upright).toBe(false);
       expect(early.gait.steps).toBe(full.gait.steps);
       expect(early.fitness).toBe(full.fitness);
+      expect(early.gait.steps).toBeGreaterThan(0);
       expect(early.fitness).toBeGreaterThan(0);
     });
   });

@@ -17,10 +17,12 @@ import { jointSeparation } from './fixtures/pose-math.ts';
 const SECONDS = 3;
 const HARD_EPISODES: Record<string, Array<{ task: object; seeds: number[] }>> = {
   // The walking setup, and a new target pose every step (the most violent motor genome).
+  // (endOnFall off: the whole episode counts, fallen or not.)
   motor: [
-    { task: { preset: 'walk' }, seeds: [1, 2, 3] },
-    { task: { preset: 'walk', encoding: { holdSteps: 1 } }, seeds: [1, 2] },
+    { task: { preset: 'walk', endOnFall: false, encoding: { name: 'motor', holdSteps: 6 } }, seeds: [1, 2, 3] },
+    { task: { preset: 'walk', endOnFall: false, encoding: { name: 'motor', holdSteps: 1 } }, seeds: [1, 2] },
   ],
+  balance: [{ task: { preset: 'walk', endOnFall: false }, seeds: [1, 2, 3] }],
   gait: [{ task: { preset: 'stand-balance' }, seeds: [1, 2, 3] }],
   torque: [{ task: { preset: 'reach', encoding: { name: 'torque' } }, seeds: [1, 2, 3] }],
   'force-torque': [{ task: { preset: 'reach', encoding: { name: 'force-torque' } }, seeds: [1, 2, 3] }],
