@@ -13,7 +13,7 @@ let run: RunFile;
 let pool: SimPool;
 beforeAll(async () => {
   // A seed whose best improves after generation 0 (the fallback test needs such a candidate).
-  run = await smallRun({ seed: 12 });
+  run = await smallRun({ seed: 16 });
   pool = createNodePool(1);
 });
 afterAll(async () => { await pool.close(); });
