@@ -11,12 +11,15 @@
  * file in runs/ (so any candidate can be replayed with `npm run headless -- --replay`). Prints
  * per run: best fitness, the gait report of the best (distance, steps, upright, flight),
  * evaluations, CPU minutes. A script, not a test: nothing here is asserted.
+ * Gait report (core/gait-report.ts): distance along the start-target direction, alternating
+ * steps, upright through the extra judging second (or when it fell), share of flight.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { resolveRunConfig, STRATEGY_NAMES, type RunConfig } from '../src/core/ga/config.ts';
 import { runEvolution } from '../src/core/ga/driver.ts';
 import { newRunFile, serializeRunFile, type RunFile } from '../src/core/runfile/index.ts';
+import type { GaitReport } from '../src/core/gait-report.ts';
 import { eliteCount } from '../src/core/strategies.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
@@ -127,15 +130,14 @@ function suiteConfig(o: Options, task: string, strategy: string): RunConfig {
   return resolveRunConfig(overrides(generations));
 }
 
-interface GaitFields { distance: number; steps: number; upright: boolean; flight: number }
-
 /**
- * HOOK for the gait report (issue 8, item 3: a pure gait report in src/core, from the trace).
- * It is not on main yet; once it is, re-simulate `run.best[0]` and return its distance, steps,
- * upright and flight here. Until then the table prints '-' for those fields.
+ * The gait report of the run's best candidate: every generation records its best's report
+ * (GenerationRecord.bestGait), and the run's best is one generation's best.
  */
-function gaitReportOfBest(_run: RunFile): GaitFields | null {
-  return null;
+function gaitReportOfBest(run: RunFile): GaitReport | null {
+  const b = run.best[0];
+  const g = b ? run.generations[b.generation] : undefined;
+  return g && g.stats.bestIndex === b!.candidate ? g.bestGait ?? null : null;
 }
 
 interface RunRow {
@@ -143,7 +145,7 @@ interface RunRow {
   strategy: string;
   seed: number;
   best: number;
-  gait: GaitFields | null;
+  gait: GaitReport | null;
   generations: number;
   evaluations: number;
   cpuMinutes: number;
@@ -155,7 +157,7 @@ const COLUMNS = ['task', 'strategy', 'seed', 'best', 'distance (m)', 'steps', 'u
 function cells(r: RunRow): string[] {
   const g = r.gait;
   return [r.task, r.strategy, String(r.seed), r.best.toFixed(4),
-    g ? g.distance.toFixed(2) : '-', g ? String(g.steps) : '-', g ? (g.upright ? 'yes' : 'no') : '-', g ? `${(g.flight * 100).toFixed(0)} %` : '-',
+    g ? g.distance.toFixed(2) : '-', g ? String(g.steps) : '-', g ? (g.upright ? 'yes' : `fell ${(g.fallSeconds ?? g.seconds).toFixed(2)} s`) : '-', g ? `${(g.flight * 100).toFixed(1)} %` : '-',
     String(r.generations), String(r.evaluations), r.cpuMinutes.toFixed(2), r.wallMinutes.toFixed(2)];
 }
 
