@@ -27,7 +27,8 @@ const EPISODE_SECONDS = 10;
 
 /** The setups compared: [label, task overrides]. */
 const SETUPS: Array<[string, object]> = [
-  ['walking setup (walk: motor)', { preset: 'walk' }],
+  ['walking setup (walk: balance)', { preset: 'walk', endOnFall: false }],
+  ['motor (reach, new pose every 0.1 s)', { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } }],
   ['torque (reach)', { preset: 'reach', encoding: { name: 'torque' } }],
   ['force-torque (reach)', { preset: 'reach', encoding: { name: 'force-torque' } }],
   ['gait (stand-balance)', { preset: 'stand-balance' }],
@@ -82,8 +83,8 @@ function rawStepUs(task: TaskConfig, torques: Float32Array | null): number {
 
 function episodeMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
   const t0 = now();
-  evaluate(genome, task);
-  return (now() - t0) / task.episodeSeconds;
+  const r = evaluate(genome, task);
+  return (now() - t0) / (r.steps / task.stepHz);
 }
 
 /**

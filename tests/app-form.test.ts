@@ -13,15 +13,15 @@ describe('controls form model', () => {
     expect(r.config!.task.preset).toBe('reach');
     expect(r.config!.task.episodeSeconds).toBe(5);
     expect(r.config!.ga.population).toBeLessThanOrEqual(16);
-    expect(r.workers).toBe(3);
+    expect(r.workers).toBe(4);
     expect(r.seed).toBe(1);
   });
 
-  it('workers default to threads - 1, at least 1', () => {
+  it('workers default to every hardware thread, at least 1', () => {
     expect(defaultWorkers(1)).toBe(1);
-    expect(defaultWorkers(2)).toBe(1);
-    expect(defaultWorkers(8)).toBe(7);
-    expect(defaultWorkers(undefined)).toBe(1);
+    expect(defaultWorkers(2)).toBe(2);
+    expect(defaultWorkers(8)).toBe(8);
+    expect(defaultWorkers(undefined)).toBe(2);
   });
 
   it('each bad value is reported on its own field, by the same validation as the CLI', () => {

@@ -2,6 +2,8 @@
  * The simulation pool of the page: SimPool with Web Workers. Each worker is an ES module worker
  * (it imports Rapier with its WASM inlined); Vite bundles it from the `new URL(...)` below.
  */
+import type { TaskConfig } from '../core/task.ts';
+import type { EvalResult } from '../sim/evaluate.ts';
 import { SimPool, type WorkerHandle } from '../workers/pool.ts';
 
 export function spawnBrowserWorker(): WorkerHandle {
@@ -27,8 +29,52 @@ export function spawnBrowserWorker(): WorkerHandle {
   };
 }
 
-export function createBrowserPool(size: number): SimPool {
-  return new SimPool({ size, spawn: spawnBrowserWorker });
+export function createBrowserPool(size: number, engine?: string): SimPool {
+  return new SimPool({ size, spawn: spawnBrowserWorker, engine });
+}
+
+export interface WorkerEvaluation {
+  /** The engine id every worker reported. */
+  engines: string[];
+  /** Per item, in order. */
+  results: EvalResult[];
+  /** Wall time of each pass over the items (ms), after the workers started. */
+  passMs: number[];
+}
+
+/**
+ * Evaluates (task, genome) items `passes` times on a fresh pool of this page's workers with an
+ * engine build: what the browser benchmark times and the cross-engine test compares with Node
+ * (window.__ragdoll.evaluateInWorkers). Items with equal tasks go to the pool as one call, so it
+ * batches them as it does a generation. Genomes come as plain arrays (exact: every float32 is a
+ * double).
+ */
+export async function evaluateInWorkers(items: Array<{ task: TaskConfig; genome: number[] }>, opts: { workers: number; engine?: string; passes?: number }): Promise<WorkerEvaluation> {
+  const groups = new Map<string, { task: TaskConfig; at: number[]; genomes: Float32Array[] }>();
+  items.forEach((it, i) => {
+    const key = JSON.stringify(it.task);
+    let g = groups.get(key);
+    if (!g) groups.set(key, (g = { task: it.task, at: [], genomes: [] }));
+    g.at.push(i);
+    g.genomes.push(Float32Array.from(it.genome));
+  });
+  const pool = createBrowserPool(opts.workers, opts.engine);
+  try {
+    const engines = await pool.warmUp();
+    const passMs: number[] = [];
+    const results: EvalResult[] = new Array(items.length);
+    for (let p = 0; p < (opts.passes ?? 1); p++) {
+      const t0 = performance.now();
+      await Promise.all([...groups.values()].map(async (g) => {
+        const out = await pool.evaluate(g.task, g.genomes);
+        out.forEach((r, k) => { results[g.at[k]] = r; });
+      }));
+      passMs.push(performance.now() - t0);
+    }
+    return { engines, results, passMs };
+  } finally {
+    await pool.close();
+  }
 }
 
 /**

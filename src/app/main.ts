@@ -8,7 +8,7 @@ import type { TermValues } from '../core/fitness.ts';
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { checkContinuable, ResumeError } from '../core/runfile/lifecycle.ts';
 import type { SimPool } from '../workers/pool.ts';
-import { createBrowserPool } from './browser-pool.ts';
+import { createBrowserPool, evaluateInWorkers } from './browser-pool.ts';
 import { FitnessChart } from './chart.ts';
 import { ControlsForm } from './controls-form.ts';
 import { EvolveController, type RunState, type Speed } from './model/evolve-controller.ts';
@@ -35,6 +35,8 @@ export interface RagdollHook {
   readonly quality: string;
   /** Screen position of a drawn ragdoll's pelvis (to click it), or null. */
   screenPosition(slot: number): { x: number; y: number } | null;
+  /** Genomes evaluated on a fresh pool of this page's workers (browser benchmark, cross-engine test). */
+  evaluateInWorkers: typeof evaluateInWorkers;
 }
 declare global {
   interface Window { __ragdoll?: RagdollHook }
@@ -333,5 +335,6 @@ window.__ragdoll = {
   get storeId() { return persistence.currentId; },
   get frames() { return frames; },
   screenPosition: (slot) => view?.screenPosition(slot) ?? null,
+  evaluateInWorkers,
   quality: `${quality}${software ? ' (software renderer)' : ''}, max ${maxFps} fps (${maxFpsAtMax} at Max)`,
 };

@@ -144,14 +144,18 @@ export const FIELDS: readonly FieldSpec[] = [
   setting('migrateEvery', 'ga', { when: (v) => v.strategy === 'ga' && Number(v.islands) > 1 }),
   setting('migrants', 'ga', { when: (v) => v.strategy === 'ga' && Number(v.islands) > 1 }),
   setting('seed', 'run'),
-  { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads - 1). Does not change results, only speed.` },
+  { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads). Does not change results, only speed.` },
 ];
 
 export const FIELD_BY_ID: Readonly<Record<string, FieldSpec>> = Object.fromEntries(FIELDS.map((f) => [f.id, f]));
 
-/** Workers by default: every hardware thread but one (kept for the page), at least 1. */
+/**
+ * Workers by default: every hardware thread. The view is cheap enough to share them: at Max it
+ * draws 10 fps, and at paced speeds only the shown candidates are simulated, so the workers idle
+ * part of the time anyway (`npm run bench browser` measures the throughput).
+ */
 export function defaultWorkers(hardwareConcurrency: number | undefined): number {
-  const n = Math.floor(hardwareConcurrency ?? 2) - 1;
+  const n = Math.floor(hardwareConcurrency ?? 2);
   return Math.max(1, Math.min(MAX_WORKERS, n));
 }
 

@@ -1,0 +1,65 @@
+// Cross-engine determinism for every engine build the project creates or replays runs with:
+// the golden cases of genome seed 1 (every encoding x preset and every example, from
+// tests/fixtures/golden-cases.ts; seed 2 only doubles the time), evaluated in the page's own Web Workers
+// in Chromium (Playwright) and Firefox ESR (puppeteer-core, as firefox-replay.spec.ts), must give
+// exactly the committed vectors in tests/golden/<build>.json, which Node reproduces in
+// tests/golden.test.ts: same state hash, same fitness bits, same step count.
+import { existsSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+import puppeteer from 'puppeteer-core';
+import { ENGINE_BUILDS } from '../src/sim/rapier.ts';
+import { CASES, caseGenome, caseLabel, caseTask, readGolden } from '../tests/fixtures/golden-cases.ts';
+import type { TaskConfig } from '../src/core/task.ts';
+
+const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
+const PICKED = CASES.map((c, i) => ({ c, i })).filter(({ c }) => c.genomeSeed === 1);
+const ITEMS: Array<{ task: TaskConfig; genome: number[] }> = PICKED.map(({ c }) => {
+  const task = caseTask(c);
+  return { task, genome: Array.from(caseGenome(c, task)) };
+});
+
+type Evaluate = (items: typeof ITEMS, engine: string) => Promise<{ engines: string[]; results: Array<{ stateHash: string; fitness: number; steps: number }> }>;
+
+// Runs in the page (serialised as source: it may use only its argument and the page's globals).
+const inPage = ([items, engine]: readonly [typeof ITEMS, string]) =>
+  window.__ragdoll!.evaluateInWorkers(items, { workers: 2, engine }).then((r) => ({ engines: r.engines, results: r.results.map((x) => ({ stateHash: x.stateHash, fitness: x.fitness, steps: x.steps })) }));
+
+async function checkBuilds(evaluate: Evaluate): Promise<void> {
+  for (const { package: pkg } of ENGINE_BUILDS) {
+    const golden = readGolden(pkg);
+    const got = await evaluate(ITEMS, pkg);
+    expect(got.engines, pkg).toEqual([golden.engine, golden.engine]);
+    // Fitness compared as exact bits (toBe on numbers is Object.is).
+    const vectors = PICKED.map(({ i }) => golden.vectors[i]);
+    const want = vectors.map((v) => `${caseLabel(v)}: ${v.stateHash} ${v.fitness} ${v.steps}`);
+    const have = got.results.map((r, k) => `${caseLabel(PICKED[k].c)}: ${r.stateHash} ${r.fitness} ${r.steps}`);
+    expect(have, pkg).toEqual(want);
+    got.results.forEach((r, k) => expect(r.fitness, have[k]).toBe(vectors[k].fitness));
+  }
+}
+
+async function openPage(page: Page): Promise<void> {
+  await page.goto('./');
+  await page.waitForFunction(() => window.__ragdoll !== undefined);
+}
+
+test('Chromium: the page workers reproduce the golden vectors of every engine build', async ({ page }) => {
+  test.setTimeout(240_000);
+  await openPage(page);
+  await checkBuilds((items, engine) => page.evaluate(inPage, [items, engine] as const));
+});
+
+test('Firefox: the page workers reproduce the golden vectors of every engine build', async ({ baseURL }) => {
+  test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
+  test.setTimeout(300_000);
+  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  try {
+    const page = await browser.newPage();
+    await page.goto(baseURL!, { waitUntil: 'load' });
+    await page.waitForFunction(() => window.__ragdoll !== undefined);
+    test.info().annotations.push({ type: 'firefox', description: await browser.version() });
+    await checkBuilds((items, engine) => page.evaluate(inPage, [items, engine] as const));
+  } finally {
+    await browser.close();
+  }
+});
