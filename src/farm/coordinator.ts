@@ -35,7 +35,7 @@ export class FarmError extends Error {
   override name = 'FarmError';
 }
 
-export interface FarmStatus {
+interface FarmStatus {
   machines: number;
   workers: number;
   /** Workers whose app or engine differs from this coordinator's (they refuse its jobs). */
@@ -151,10 +151,6 @@ export class FarmEvaluator {
   /** Simulation slots of the compatible workers seen (the chunk size follows it). */
   get size(): number {
     return this.status.workers;
-  }
-
-  farmStatus(): FarmStatus {
-    return { ...this.status, incompatible: [...this.status.incompatible] };
   }
 
   /** "2 machines, 4 workers": for the progress line. */
