@@ -14,8 +14,8 @@ export interface FarmWorkerProcess {
 }
 
 /** Starts a worker; resolves once it is connected and its pool is warm. */
-export async function startWorkerProcess(url: string, workers = 1): Promise<FarmWorkerProcess> {
-  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, url, '--workers', String(workers)], { cwd: ROOT, stdio: ['ignore', 'ignore', 'pipe'] });
+export async function startWorkerProcess(url: string, workers = 1, env: NodeJS.ProcessEnv = process.env): Promise<FarmWorkerProcess> {
+  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, url, '--workers', String(workers)], { cwd: ROOT, env, stdio: ['ignore', 'ignore', 'pipe'] });
   let log = '';
   const exited = new Promise<number | null>((resolve) => child.on('close', (code) => resolve(code)));
   await new Promise<void>((resolve, reject) => {

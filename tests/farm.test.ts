@@ -3,6 +3,7 @@
  * farm worker processes: a farm run gives exactly a local run's generations, whatever is
  * killed on the way (a worker mid-job, the coordinator, Redis itself), and bad jobs fail alone.
  */
+import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Queue, QueueEvents } from 'bullmq';
@@ -174,6 +175,29 @@ describe('evaluation farm on a real Redis', () => {
     const u = await workerCli('--workers', '0');
     expect(u.stderr).toBe('error: --workers: expected a whole number >= 1, got "0"\n');
     expect(u.code).toBe(2);
+  });
+
+  it('rediss:// with a private CA (NODE_EXTRA_CA_CERTS) runs over TLS; without the CA the certificate is refused by name', async () => {
+    const key = join(dir, 'key.pem'), cert = join(dir, 'cert.pem');
+    execFileSync('openssl', ['req', '-x509', '-newkey', 'rsa:2048', '-nodes', '-keyout', key, '-out', cert, '-days', '1', '-subj', '/CN=localhost', '-addext', 'subjectAltName=DNS:localhost'], { stdio: 'ignore' });
+    const port = await freePort();
+    // The plain port off, TLS on the free one.
+    const tls = await startRedis({ port, args: ['--port', '0', '--tls-port', String(port), '--tls-cert-file', cert, '--tls-key-file', key, '--tls-auth-clients', 'no'] });
+    const url = `rediss://localhost:${port}`;
+    const env = { ...process.env, NODE_EXTRA_CA_CERTS: cert };
+    try {
+      workers.push(await startWorkerProcess(url, 1, env));
+      const ok = await startCli([...RUN, '--generations', '1', '--farm', url, '--out', join(dir, 'tls.json')], env).done;
+      expect(ok.stderr).toMatch(/farm: 1 machine, 1 worker/);
+      expect(ok.code).toBe(0);
+      expect(load(join(dir, 'tls.json')).generations).toHaveLength(1);
+      const bad = await cli(...RUN, '--generations', '1', '--farm', url, '--out', join(dir, 'tls-bad.json'));
+      expect(bad.stderr).toMatch(new RegExp(`error: --farm: cannot use Redis at rediss://localhost:${port}: self-signed certificate`));
+      expect(bad.code).toBe(2);
+    } finally {
+      await Promise.all(workers.splice(0).map((w) => kill(w)));
+      await tls.stop();
+    }
   });
 
   it('a password-protected Redis: the right password works, a wrong one is refused by name', async () => {
