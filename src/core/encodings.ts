@@ -45,12 +45,6 @@ const MOTOR_SOLVER_ITERATIONS = 4;
 const MOTOR_SOLVER: SolverConfig = { pgsIterations: 2, predictionDistance: 0.1, distalArmature: 0.02, motorDamping: 0.12 };
 /** The gait encoding's reflex gains were tuned at 12; at 4 the ankle reflex loses most of its effect. */
 const GAIT_SOLVER_ITERATIONS = 12;
-/**
- * The balance controller holds the whole body up through one stance leg (pelvis, hip, knee,
- * ankle, foot, ground in series): at 4 iterations that chain gives way (the walk preset's GA,
- * seed 1, stayed below 0.33 in 55 generations); at 8 it found a walker in 15 generations.
- */
-const BALANCE_SOLVER_ITERATIONS = 8;
 
 /** Per-step actions, in newtons and newton-metres, 3 floats per part for force and torque. */
 export interface ActionFrame {
@@ -356,7 +350,7 @@ const balance: Encoding = {
     const n = BALANCE_PARAM_COUNT / PART_COUNT;
     for (let i = 0; i < n; i++) genome[gene * BALANCE_PARAM_COUNT + part * n + i] = rng.range(-BALANCE_INIT, BALANCE_INIT);
   },
-  solverIterations: BALANCE_SOLVER_ITERATIONS,
+  solverIterations: MOTOR_SOLVER_ITERATIONS,
   solver: MOTOR_SOLVER,
   genes: () => 1,
   controller: (genome, task) => new BalanceController(genome, task),

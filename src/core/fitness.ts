@@ -58,13 +58,17 @@ export function reach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean'): num
   return n === 0 ? score(samples[samples.length - 1]) : sum / n;
 }
 
-/** Thesis walking v1: mean over samples of head height / standing head height, clamped. */
-export function headHeight(trace: Trace): number {
+/**
+ * Thesis walking v1: mean over samples of head height / standing head height, clamped. `expected`:
+ * the samples of a whole episode; one that ended early (endOnFall) scores 0 for those it missed,
+ * so falling early never raises a mean.
+ */
+export function headHeight(trace: Trace, expected = 0): number {
   const s = trace.samples;
   if (s.length === 0) return 0;
   let sum = 0;
   for (const x of s) sum += clamp01(x.head[1] / STANDING_HEAD_Y);
-  return sum / s.length;
+  return sum / Math.max(s.length, expected);
 }
 
 /** Height of a foot's centre when it stands flat on the ground. */
@@ -96,12 +100,19 @@ export function thesisWalkSample(s: Sample): number {
   return (feet + head + align) / 3;
 }
 
-export function thesisWalk(trace: Trace): number {
+/** The refined walking function's mean over samples; `expected` as for headHeight. */
+export function thesisWalk(trace: Trace, expected = 0): number {
   const s = trace.samples;
   if (s.length === 0) return 0;
   let sum = 0;
   for (const x of s) sum += thesisWalkSample(x);
-  return sum / s.length;
+  return sum / Math.max(s.length, expected);
+}
+
+/** Samples a whole episode of the task has: every sample interval, and the last step. */
+export function episodeSamples(task: TaskConfig): number {
+  const steps = Math.round(task.episodeSeconds * task.stepHz), every = Math.max(1, Math.round(task.sampleSeconds * task.stepHz));
+  return Math.floor(steps / every) + (steps % every === 0 ? 0 : 1);
 }
 
 /** Head height (relative to standing) below which the ragdoll counts as fallen for `walk`. */
@@ -169,8 +180,8 @@ export interface TermSpec<T extends TermConfig> {
 /** Every fitness term by name: exactly the terms of TermSchema (task.ts), checked by the compiler. */
 export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { term: K }>> } = {
   reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding)', value: (t, trace, task) => reach(trace, task, t.mode) },
-  headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace) => headHeight(trace) },
-  thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace) => thesisWalk(trace) },
+  headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace, task) => headHeight(trace, episodeSamples(task)) },
+  thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, episodeSamples(task)) },
   walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
   gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', value: (t, trace) => gaitWalk(trace, t) },
 };

@@ -229,7 +229,7 @@ export const ENCODING_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
  * stop as soon as a walker meets every target (gaitWalk = 1 only then).
  */
 export const PRESET_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
-  walk: { population: 32, generations: 60, stop: { targetFitness: 1 } },
+  walk: { population: 32, generations: 200, stop: { targetFitness: 1 } },
 };
 
 /** defaultGaConfig(), then the task's encoding's settings, then its preset's. */
