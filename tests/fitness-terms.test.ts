@@ -77,6 +77,14 @@ describe('fitness terms', () => {
     expect(walk(trace(rock), walkTask)).toBeCloseTo(0, 10);
   });
 
+  it('with endOnFall the mean terms count the samples an early-ended episode missed as 0', () => {
+    const task = resolveTask({ preset: 'stand', endOnFall: true });
+    // Upright for the first 2.5 s of a 10 s episode (10 of 40 samples), then the episode ended.
+    const t = trace(steps(10, (s) => standing(s)));
+    expect(scoreTrace(t, task).terms.headHeight).toBeCloseTo(0.25, 12);
+    expect(scoreTrace(t, { ...task, endOnFall: false }).terms.headHeight).toBeCloseTo(1, 12);
+  });
+
   it('a task combines its terms as a weighted mean', () => {
     const mixed = resolveTask({ fitness: { terms: [{ term: 'reach', weight: 3 }, { term: 'headHeight', weight: 1 }] } });
     const t = trace([standing(600, 1)]);

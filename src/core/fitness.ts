@@ -109,7 +109,7 @@ export function thesisWalk(trace: Trace, expected = 0): number {
   return sum / Math.max(s.length, expected);
 }
 
-/** Samples a whole episode of the task has: every sample interval, and the last step. */
+/** Samples a whole episode of the task has (every sample interval, and the last step): the mean terms' divisor under endOnFall. */
 export function episodeSamples(task: TaskConfig): number {
   const steps = Math.round(task.episodeSeconds * task.stepHz), every = Math.max(1, Math.round(task.sampleSeconds * task.stepHz));
   return Math.floor(steps / every) + (steps % every === 0 ? 0 : 1);
@@ -180,8 +180,8 @@ export interface TermSpec<T extends TermConfig> {
 /** Every fitness term by name: exactly the terms of TermSchema (task.ts), checked by the compiler. */
 export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { term: K }>> } = {
   reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding)', value: (t, trace, task) => reach(trace, task, t.mode) },
-  headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace, task) => headHeight(trace, episodeSamples(task)) },
-  thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, episodeSamples(task)) },
+  headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace, task) => headHeight(trace, task.endOnFall ? episodeSamples(task) : 0) },
+  thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0) },
   walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
   gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', value: (t, trace) => gaitWalk(trace, t) },
 };

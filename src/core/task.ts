@@ -169,9 +169,14 @@ export function defaultTask(): TaskConfig {
 export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
   reach: { preset: 'reach', fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] } },
   stand: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
-  // The thesis's refined walking function, scored on the balance controller; a fall ends the
-  // episode and the samples it missed count 0.
-  'walk-thesis': { preset: 'walk-thesis', encoding: { name: 'balance' }, endOnFall: true, fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] } },
+  // The thesis's refined walking function on a controller that balances: the closed-loop gait
+  // encoding with the ankle reflex (as stand-balance). The balance encoding, evolved on this
+  // term alone, stayed near 0.35 (it has to learn to walk before it can stand).
+  'walk-thesis': {
+    preset: 'walk-thesis',
+    encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
+    fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] },
+  },
   // Walking, judged strictly (core/gait-report.ts): the balance controller, scored by the
   // gaitWalk term (progress before any fall, credited per alternating step), and episodes end at
   // a fall. The target lies far ahead so the heading control never turns back within 11 s.
