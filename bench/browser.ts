@@ -3,7 +3,9 @@
  * Chromium (Playwright) and Firefox ESR (puppeteer-core over WebDriver BiDi), next to the Node
  * pool on the same genomes, for 1 and N workers; per worker as a ratio to Node's. Builds the page
  * with Vite and serves dist/ with `vite preview`, as the e2e tests do. The task is the page's
- * default (reach, 5 s episodes, the torque encoding). Target: Chromium >= 0.9x Node per worker.
+ * default (reach, 5 s episodes, the torque encoding). The page is opened with ?fps=10, the frame
+ * cap it applies at Max speed on a software renderer, so its idle view costs what it costs while
+ * evolving at Max. Target: Chromium >= 0.9x Node per worker.
  */
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
 import { existsSync } from 'node:fs';
@@ -80,7 +82,7 @@ async function chromiumRow(url: string, items: Items, n: number): Promise<Row> {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--no-first-run'] });
   try {
     const page = await browser.newPage();
-    await page.goto(url);
+    await page.goto(`${url}?fps=10`);
     await page.waitForFunction(() => window.__ragdoll !== undefined);
     const one = await page.evaluate(inPage, [items, 1, PASSES + 1] as const);
     const many = await page.evaluate(inPage, [items, n, PASSES + 1] as const);
@@ -94,7 +96,7 @@ async function firefoxRow(url: string, items: Items, n: number): Promise<Row> {
   const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
   try {
     const page = await browser.newPage();
-    await page.goto(url, { waitUntil: 'load' });
+    await page.goto(`${url}?fps=10`, { waitUntil: 'load' });
     await page.waitForFunction(() => window.__ragdoll !== undefined);
     const one = await page.evaluate(inPage, [items, 1, PASSES + 1] as const);
     const many = await page.evaluate(inPage, [items, n, PASSES + 1] as const);
