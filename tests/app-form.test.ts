@@ -10,8 +10,8 @@ describe('controls form model', () => {
     const r = validateForm(defaultValues(4));
     expect(r.errors).toEqual({});
     expect(r.ok).toBe(true);
-    expect(r.config!.task.preset).toBe('reach');
-    expect(r.config!.task.episodeSeconds).toBe(5);
+    expect(r.config!.task.preset).toBe('walk');
+    expect(r.config!.task.encoding.name).toBe('balance');
     expect(r.config!.ga.population).toBeLessThanOrEqual(16);
     expect(r.workers).toBe(4);
     expect(r.seed).toBe(1);
@@ -45,11 +45,11 @@ describe('controls form model', () => {
   });
 
   it('a custom mix of terms needs no rebuild: weights become the task fitness, zero weights drop out', () => {
-    const r = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '2', w_headHeight: '1', w_thesisWalk: '0', reachMode: 'mean' });
+    const r = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '2', w_headHeight: '1', w_thesisWalk: '0', w_gaitWalk: '0', reachMode: 'mean' });
     expect(r.ok).toBe(true);
     expect(r.config!.task.preset).toBe(CUSTOM);
     expect(r.config!.task.fitness.terms).toEqual([{ term: 'reach', weight: 2, mode: 'mean' }, { term: 'headHeight', weight: 1 }]);
-    const none = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '0', w_headHeight: '0', w_thesisWalk: '0' });
+    const none = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '0', w_headHeight: '0', w_thesisWalk: '0', w_gaitWalk: '0' });
     expect(none.ok).toBe(false);
     expect(none.errors.w_reach).toMatch(/weight above 0/);
   });
@@ -117,7 +117,7 @@ describe('controls form model', () => {
   });
 
   it('islands: the counts go into the config and come back from it; a population that does not share out is refused on the field', () => {
-    const r = validateForm({ ...defaultValues(2), population: '12', islands: '3', migrateEvery: '4', migrants: '2' });
+    const r = validateForm({ ...defaultValues(2), population: '24', islands: '3', migrateEvery: '4', migrants: '2' });
     expect(r.ok).toBe(true);
     expect(r.config!.ga.islands).toEqual({ count: 3, migrateEvery: 4, migrants: 2 });
     expect(configToValues(r.config!, 1)).toMatchObject({ islands: '3', migrateEvery: '4', migrants: '2' });

@@ -4,10 +4,12 @@
  * the frame on screen) next to the final values the simulation returned.
  */
 import type { TermValues } from '../core/fitness.ts';
+import type { GaitReport } from '../core/gait-report.ts';
 import type { EvolveController } from './model/evolve-controller.ts';
 import { LiveTerms } from './model/live-terms.ts';
 import type { LiveView } from './live-view.ts';
 import { fmtFitness } from './status.ts';
+import { gaitRows } from './model/format.ts';
 
 export class InfoOverlay {
   private readonly live = new LiveTerms();
@@ -42,6 +44,14 @@ export class InfoOverlay {
       `<h3>${who} ${s.candidate[slot]}${tags ? ` (${tags})` : ''}</h3>` +
       `<table><thead><tr><th>term</th><th>so far</th><th>final</th></tr></thead><tbody>${rows}` +
       `<tr><td><b>fitness</b></td><td>${fmtFitness(liveFitness)}</td><td><b>${fmtFitness(s.fitness[slot])}</b></td></tr></tbody></table>` +
+      gaitTable(s.gait[slot]) +
       `<p class="note">"so far": the terms if the episode ended now (foot contact estimated from height). ${view.selected >= 0 ? 'Click empty ground to follow the best again.' : 'Click a ragdoll to select it.'}</p>`;
   }
+}
+
+/** The final gait report of the candidate (labels and values are the page's own text). */
+function gaitTable(g: GaitReport | null | undefined): string {
+  if (!g) return '';
+  const rows = gaitRows(g).map(([label, value, title]) => `<tr title="${title}"><td>${label}</td><td colspan="2">${value}</td></tr>`).join('');
+  return `<table class="gait" data-testid="selected-gait"><tbody>${rows}</tbody></table>`;
 }

@@ -5,6 +5,7 @@
  */
 import './styles.css';
 import type { TermValues } from '../core/fitness.ts';
+import type { GaitReport } from '../core/gait-report.ts';
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { checkContinuable, ResumeError } from '../core/runfile/lifecycle.ts';
 import type { SimPool } from '../workers/pool.ts';
@@ -74,18 +75,18 @@ let population = 0, doneInGen = 0;
 /** How the last run ended, for the status line while idle. */
 let lastOutcome: 'complete' | 'stopped' | 'failed' | null = null;
 
-function runBest(run: RunFile | null): { best: number | null; terms: TermValues | null } {
-  let best: number | null = null, terms: TermValues | null = null;
-  for (const r of run?.generations ?? []) if (best === null || r.stats.best > best) { best = r.stats.best; terms = r.stats.bestTerms; }
-  return { best, terms };
+function runBest(run: RunFile | null): { best: number | null; terms: TermValues | null; gait: GaitReport | null } {
+  let best: number | null = null, terms: TermValues | null = null, gait: GaitReport | null = null;
+  for (const r of run?.generations ?? []) if (best === null || r.stats.best > best) { best = r.stats.best; terms = r.stats.bestTerms; gait = r.bestGait ?? null; }
+  return { best, terms, gait };
 }
 
 function showRunTotals(run: RunFile | null): void {
   const completed = run?.generations.length ?? 0;
   status.setCompleted(completed, run?.config.ga.generations ?? 0);
-  const { best, terms } = runBest(run);
+  const { best, terms, gait } = runBest(run);
   status.setBest(best);
-  status.setBestTerms(terms);
+  status.setBestTerms(terms, gait);
 }
 
 /**

@@ -7,6 +7,8 @@ import type { TermValues } from '../core/fitness.ts';
 import { TERM_DESCRIPTIONS, type TermName } from '../core/fitness.ts';
 import { dismissButton } from './dismiss.ts';
 import { formatDuration } from './model/rate.ts';
+import { gaitRows } from './model/format.ts';
+import type { GaitReport } from '../core/gait-report.ts';
 
 function el<T extends HTMLElement>(id: string): T {
   const e = document.getElementById(id);
@@ -51,19 +53,22 @@ export class StatusView {
     if (this.line.textContent !== text) this.line.textContent = text;
   }
 
-  setBestTerms(terms: TermValues | null): void {
+  /** The run's best candidate: its fitness terms and, when the evaluator gave one, its gait report. */
+  setBestTerms(terms: TermValues | null, gait: GaitReport | null = null): void {
     this.terms.replaceChildren();
     // The heading and list only mean something once a generation has completed.
     if (this.terms.parentElement) this.terms.parentElement.hidden = !terms;
     if (!terms) return;
-    for (const [name, value] of Object.entries(terms)) {
+    const row = (label: string, value: string, title: string) => {
       const dt = document.createElement('dt');
-      dt.textContent = name;
-      dt.title = TERM_DESCRIPTIONS[name as TermName] ?? '';
+      dt.textContent = label;
+      dt.title = title;
       const dd = document.createElement('dd');
-      dd.textContent = fmtFitness(value);
+      dd.textContent = value;
       this.terms.append(dt, dd);
-    }
+    };
+    for (const [name, value] of Object.entries(terms)) row(name, fmtFitness(value), TERM_DESCRIPTIONS[name as TermName] ?? '');
+    if (gait) for (const [label, value, title] of gaitRows(gait)) row(label, value, title);
   }
 
   message(level: 'info' | 'warning' | 'error', text: string): void {

@@ -7,6 +7,7 @@
  * the spawn pose, frame k the pose after physics step k.
  */
 import type { Sample, Trace } from './fitness.ts';
+import { CONTACT_L, CONTACT_R, GAIT_EVERY, GAIT_FRAME, GF, type GaitTrace } from './gait-report.ts';
 import { PART, PART_COUNT } from './model.ts';
 import type { TaskConfig } from './task.ts';
 
@@ -77,5 +78,26 @@ export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: numb
   for (let f = every; f <= end; f += every) take(f);
   // The last frame counts as the final sample, as the episode's last step does (a 0-step view samples frame 0).
   if (end % every !== 0 || end === 0) take(end);
-  return { initial, samples };
+  return { initial, samples, gait: gaitTraceFromPoses(poses, task, end, footContactY) };
+}
+
+/**
+ * The gait report's trace (core/gait-report.ts) read from a recording up to frame `last`, as the
+ * simulator records it (a frame every GAIT_EVERY steps, direction from start to target), with
+ * foot contact estimated from height and no judging second: the report "if it ended now".
+ */
+export function gaitTraceFromPoses(poses: Float32Array, task: TaskConfig, last: number, footContactY: number): GaitTrace {
+  const n = Math.floor(last / GAIT_EVERY) + 1;
+  const frames = new Float64Array(n * GAIT_FRAME), contacts = new Uint8Array(n);
+  for (let k = 0; k < n; k++) {
+    const f = k * GAIT_EVERY, o = k * GAIT_FRAME;
+    const h = poseOffset(f, PART.head), p = poseOffset(f, PART.pelvis), l = poseOffset(f, PART.footL), r = poseOffset(f, PART.footR);
+    frames[o + GF.headY] = poses[h + 1];
+    frames[o + GF.pelvisX] = poses[p]; frames[o + GF.pelvisZ] = poses[p + 2];
+    frames[o + GF.footLX] = poses[l]; frames[o + GF.footLZ] = poses[l + 2];
+    frames[o + GF.footRX] = poses[r]; frames[o + GF.footRZ] = poses[r + 2];
+    contacts[k] = (poses[l + 1] < footContactY ? CONTACT_L : 0) | (poses[r + 1] < footContactY ? CONTACT_R : 0);
+  }
+  const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z, d = Math.sqrt(dx * dx + dz * dz);
+  return { stepHz: task.stepHz, every: GAIT_EVERY, episodeFrames: n, frames, contacts, dirX: d > 0 ? dx / d : 1, dirZ: d > 0 ? dz / d : 0 };
 }

@@ -21,6 +21,7 @@ import { eliteIndices } from '../../core/ga/elitism.ts';
 import { resultFromRecord } from '../../core/ga/record.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from '../../core/ga/types.ts';
 import type { TermValues } from '../../core/fitness.ts';
+import type { GaitReport } from '../../core/gait-report.ts';
 import { newRunFile, rebuildGeneration, type RunFile } from '../../core/runfile/runfile.ts';
 import { prepareResume, type RunSink } from '../../core/runfile/lifecycle.ts';
 import type { TaskConfig } from '../../core/task.ts';
@@ -48,6 +49,8 @@ export interface Shown {
   /** Per slot: the simulation's result, once known. */
   fitness: (number | null)[];
   terms: (TermValues | null)[];
+  /** Per slot: the strict gait report (distance, steps, upright), once known. */
+  gait: (GaitReport | null)[];
   /** Slot with the highest known fitness (-1: none yet). */
   bestSlot: number;
   /** Bumped on every change, so the view re-colours only when needed. */
@@ -104,7 +107,7 @@ function termsAt(record: GenerationRecord, i: number): TermValues {
 
 export class EvolveController {
   readonly playback = new Playback();
-  shown: Shown = { kind: 'none', generation: -1, task: null, candidate: [], elite: [], fitness: [], terms: [], bestSlot: -1, version: 0 };
+  shown: Shown = { kind: 'none', generation: -1, task: null, candidate: [], elite: [], fitness: [], terms: [], gait: [], bestSlot: -1, version: 0 };
   state: RunState = 'idle';
   run: RunFile | null = null;
   /** When the page is hidden nobody watches: paced generations do not wait for their playback. */
@@ -309,17 +312,19 @@ export class EvolveController {
       elite: Array.from({ length: shownN }, (_, i) => i < elites),
       fitness: new Array(shownN).fill(null),
       terms: new Array(shownN).fill(null),
+      gait: new Array(shownN).fill(null),
       bestSlot: -1,
       version: this.shown.version + 1,
     };
     this.shown = shown;
     const current = () => this.playing === generation && this.shown === shown;
-    const place = (slot: number, p: Float32Array, fitness: number, terms: TermValues) => {
+    const place = (slot: number, p: Float32Array, fitness: number, terms: TermValues, gait: GaitReport | null) => {
       poses[slot] = p;
       if (!current() || slot >= shownN) return;
       this.playback.setTrack(slot, p);
       shown.fitness[slot] = fitness;
       shown.terms[slot] = terms;
+      shown.gait[slot] = gait;
       if (shown.bestSlot < 0 || fitness > (shown.fitness[shown.bestSlot] ?? -Infinity)) shown.bestSlot = slot;
       shown.version++;
     };
@@ -332,11 +337,13 @@ export class EvolveController {
       src.forEach((from, slot) => {
         if (slot >= shownN) return;
         const fitness = prev.record.fitness[from], terms = termsAt(prev.record, from);
+        // The record keeps the report of its best only; a re-recording gives it for any elite.
+        const gait = resultFromRecord(prev.record, from).gait ?? null;
         const p = prev.poses[from];
-        if (p) { place(slot, p, fitness, terms); return; }
+        if (p) { place(slot, p, fitness, terms, gait); return; }
         // Display only: a failure here must not fail the generation, the elite is just not drawn.
         display.push(() => pool.evaluateRecorded(task, prev.candidates[from].genome).then(
-          (r) => place(slot, r.poses, fitness, terms),
+          (r) => place(slot, r.poses, fitness, terms, r.gait),
           () => { if (current()) this.playback.drop(slot); },
         ));
       });
@@ -350,7 +357,7 @@ export class EvolveController {
     const jobs: Array<() => Promise<void>> = recorded.map((i) => () => pool.evaluateRecorded(task, genomes[i]).then((r) => {
       const res = stripPoses(r);
       results[i] = res;
-      place(elites + i, r.poses, res.fitness, res.terms);
+      place(elites + i, r.poses, res.fitness, res.terms, res.gait ?? null);
       tick(i, res);
     }));
     const all = [...display, ...jobs];
@@ -400,7 +407,7 @@ export class EvolveController {
       this.shown = {
         kind: 'best', generation: record.index, task,
         candidate: [best], elite: [record.elite[best]],
-        fitness: [record.fitness[best]], terms: [termsAt(record, best)],
+        fitness: [record.fitness[best]], terms: [termsAt(record, best)], gait: [resultFromRecord(record, best).gait ?? null],
         bestSlot: 0, version: this.shown.version + 1,
       };
     };

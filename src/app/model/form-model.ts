@@ -160,12 +160,14 @@ export function defaultWorkers(hardwareConcurrency: number | undefined): number 
 }
 
 /**
- * Defaults chosen to show progress within a minute: a small population and 5 s episodes on the
- * reach task (its fitness rises visibly within a few generations). GA settings otherwise come
- * from the GA's own defaults.
+ * Defaults chosen so a new visitor sees the population learn within a minute: the walk task
+ * (the balance controller, judged strictly; a fallen ragdoll's episode ends at its fall) with a
+ * small population. Measured headless, seed 1: best 0.18 after 3 generations, 0.90 after 12
+ * (6 m in alternating steps), in 24 s on 2 workers; at the page's 2x each generation plays for
+ * at most 5 s. GA settings otherwise come from the preset's defaults.
  */
 export function defaultValues(hardwareConcurrency?: number): FormValues {
-  const base = resolveRunConfig({ task: { preset: 'reach', episodeSeconds: 5 }, ga: { population: 12 } });
+  const base = resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 16 } });
   const v = configToValues(base, 1);
   v.generations = String(Math.max(base.ga.generations, 1));
   v.workers = String(defaultWorkers(hardwareConcurrency));

@@ -15,6 +15,8 @@ import { ReplayScene } from './replay-scene.ts';
 import { episodeSeries } from '../model/series.ts';
 import { poolSimulator } from '../model/simulators.ts';
 import { TimeChart } from './time-chart.ts';
+import { FRAME_FLOATS } from '../../core/pose.ts';
+import { gaitRows } from '../model/format.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }
 
@@ -66,6 +68,9 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
   const replayedHash = h(doc, 'code', { 'data-testid': 'replayed-hash' });
   const badge = h(doc, 'div', { 'data-testid': 'replay-badge', class: 'replay-badge', 'data-state': 'idle', role: 'status' });
   const termsBody = h(doc, 'tbody');
+  const gaitBody = h(doc, 'tbody');
+  const gaitTable = h(doc, 'table', { class: 'replay-terms', 'data-testid': 'replay-gait' }, gaitBody);
+  const gaitHead = h(doc, 'h3', { text: 'Walking, strictly judged (re-simulated)', title: 'The gait report: through the episode and one extra second after it' });
   const notes = h(doc, 'p', { class: 'replay-notes' });
   const chartCanvas = h(doc, 'canvas', { class: 'replay-chart', 'data-testid': 'replay-chart' });
 
@@ -84,7 +89,7 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
       h(doc, 'label', {}, 'Candidate ', candSelect),
       h(doc, 'div', { class: 'replay-step' }, prevBtn, nextBtn),
     ),
-    badge, results, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable,
+    badge, results, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable, gaitHead, gaitTable,
     h(doc, 'h3', { text: 'Over time' }), chartCanvas, notes,
   );
   const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn);
@@ -155,6 +160,8 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
     recordedHash.textContent = rec.stateHash;
     replayedOut.textContent = '…';
     replayedHash.textContent = '…';
+    gaitBody.replaceChildren();
+    gaitHead.hidden = gaitTable.hidden = true;
     termsBody.replaceChildren(...Object.entries(rec.terms).map(([name, v]) => h(doc, 'tr', { 'data-term': name }, h(doc, 'th', { text: name }), h(doc, 'td', { text: formatExact(v as number) }), h(doc, 'td', { text: '…' }))));
     prevBtn.disabled = c <= 0;
     nextBtn.disabled = c >= candidateCount(run, g) - 1;
@@ -183,9 +190,23 @@ export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'eva
     if (run.app.version !== APP_VERSION) lines.push(`Recorded with ${run.app.name} ${run.app.version}; this page is ${APP_VERSION}: a different version may simulate differently.`);
     notes.textContent = lines.join(' ');
 
+    const g = o.result.gait;
+    gaitHead.hidden = gaitTable.hidden = !g;
+    if (g) gaitBody.replaceChildren(...gaitRows(g).map(([label, value, title]) => h(doc, 'tr', { title }, h(doc, 'th', { text: label }), h(doc, 'td', { text: value }))));
+
+    // The playback runs on through the judging second after the episode: what the report saw.
+    const judged = Math.max(0, o.result.extraPoses.length / FRAME_FLOATS - 1);
+    let poses = o.result.poses;
+    if (judged > 0) {
+      poses = new Float32Array(o.result.poses.length + judged * FRAME_FLOATS);
+      poses.set(o.result.poses);
+      poses.set(o.result.extraPoses.subarray(FRAME_FLOATS), o.result.poses.length);
+      lines.push(`The playback goes on for ${(judged / run.config.task.stepHz).toFixed(1)} s after the episode (${run.config.task.episodeSeconds} s): the judging second of the gait report.`);
+      notes.textContent = lines.join(' ');
+    }
     const s = ensureScene();
     if (s) {
-      s.load(run.config.task, o.result.poses, o.result.steps);
+      s.load(run.config.task, poses, o.result.steps + judged);
       scrub.max = String(s.lastFrame);
       scrub.value = '0';
     }
