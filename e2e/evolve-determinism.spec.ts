@@ -8,11 +8,14 @@ import { expect, test } from '@playwright/test';
 import { pageRecords, startRun, tempDir, waitIdle, watchConsole } from './helpers.ts';
 import { cli } from './runs-helpers.ts';
 
-const RUN = { population: 4, generations: 2, episodeSeconds: 1, seed: 7 };
+// The page's default task (walk: the balance controller, episodes end at a fall).
+const RUN = { task: 'walk', population: 4, elitism: 1, generations: 2, episodeSeconds: 1, seed: 7 };
 
 function headless(strategy: string): { config: unknown; seed: number; generations: Array<{ index: number; fitness: number[]; stateHash: string[]; genomeHash: string }> } {
   const out = join(tempDir('det'), 'run.json');
-  const r = cli(['--population', String(RUN.population), '--generations', String(RUN.generations),
+  // Elitism is a GA setting: the page hides it for CMA-ES, which keeps the preset's.
+  const elitism = strategy === 'ga' ? ['--elitism', String(RUN.elitism)] : [];
+  const r = cli(['--task', RUN.task, '--population', String(RUN.population), ...elitism, '--generations', String(RUN.generations),
     '--episode-seconds', String(RUN.episodeSeconds), '--seed', String(RUN.seed), '--strategy', strategy, '--workers', '1', '--out', out, '--quiet']);
   if (r.code !== 0) throw new Error(`headless CLI failed (${r.code}):\n${r.stdout}\n${r.stderr}`);
   return JSON.parse(readFileSync(out, 'utf8'));

@@ -39,7 +39,7 @@ test('the production build runs from a sub-path of a plain static file server', 
     page.on('response', (r) => { if (r.status() >= 400) failed.push(`${r.status()} ${r.url()}`); });
     await page.goto(url);
     expect(await page.evaluate(() => crossOriginIsolated)).toBe(false);
-    await startRun(page, { population: 4, generations: 1, episodeSeconds: 1, workers: 1, speed: 'Max' });
+    await startRun(page, { population: 4, elitism: 1, generations: 1, episodeSeconds: 1, workers: 1, speed: 'Max' });
     await waitIdle(page);
     await expect(page.getByTestId('generation')).toHaveText('1');
     expect(failed).toEqual([]);

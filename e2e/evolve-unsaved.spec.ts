@@ -4,7 +4,7 @@
 import { expect, test, type Page } from '@playwright/test';
 import { startRun, waitIdle, watchConsole } from './helpers.ts';
 
-const RUN = { population: 4, generations: 1, episodeSeconds: 1, workers: 1, speed: 'Max' } as const;
+const RUN = { population: 4, elitism: 1, generations: 1, episodeSeconds: 1, workers: 1, speed: 'Max' } as const;
 
 function messages(page: Page) {
   return page.locator('#messages');

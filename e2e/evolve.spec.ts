@@ -78,7 +78,7 @@ test('Max speed loops the best, a click selects a ragdoll, Stop ends the run, Re
   await page.goto('./');
   // Far more generations than can finish before Stop is pressed, however fast the machine.
   const GENERATIONS = 100_000;
-  await startRun(page, { population: 4, generations: GENERATIONS, episodeSeconds: 1, workers: 1, speed: 'Max' });
+  await startRun(page, { population: 4, elitism: 1, generations: GENERATIONS, episodeSeconds: 1, workers: 1, speed: 'Max' });
   await waitForGenerations(page, 2);
   await expect(page.locator('#scene-info')).toContainText('on a loop');
 
@@ -89,7 +89,9 @@ test('Max speed loops the best, a click selects a ragdoll, Stop ends the run, Re
     expect(at).not.toBeNull();
     await page.mouse.click(at!.x, at!.y);
     await expect(page.locator('#selected-info')).toContainText('Selected: candidate', { timeout: 1000 });
-    await expect(page.locator('#selected-info')).toContainText('reach', { timeout: 1000 });
+    // The default task's term, and the strict gait report of the candidate.
+    await expect(page.locator('#selected-info')).toContainText('gaitWalk', { timeout: 1000 });
+    await expect(page.getByTestId('selected-gait')).toContainText('steps', { timeout: 1000 });
   }).toPass({ timeout: 30_000 });
 
   const stop = page.getByRole('button', { name: 'Stop', exact: true });

@@ -30,12 +30,15 @@ export async function setField(page: Page, label: string, value: string): Promis
   await f.blur();
 }
 
-export interface SmallRun { strategy?: 'ga' | 'cma-es'; population?: number; generations?: number; episodeSeconds?: number; seed?: number; workers?: number; speed?: '1x' | '2x' | '4x' | '8x' | 'Max' }
+export interface SmallRun { task?: string; strategy?: 'ga' | 'cma-es'; population?: number; elitism?: number; generations?: number; episodeSeconds?: number; seed?: number; workers?: number; speed?: '1x' | '2x' | '4x' | '8x' | 'Max' }
 
 /** Sets a small run up and presses Evolve. */
 export async function startRun(page: Page, r: SmallRun): Promise<void> {
-  if (r.strategy !== undefined) await page.getByLabel('Strategy', { exact: true }).selectOption(r.strategy);
+  if (r.task !== undefined) await page.getByLabel('Task', { exact: true }).selectOption(r.task);
   if (r.population !== undefined) await setField(page, 'Population', String(r.population));
+  // Before the strategy: elitism is a GA field, hidden (and ignored) with CMA-ES.
+  if (r.elitism !== undefined && r.strategy !== 'cma-es') await setField(page, 'Elitism', String(r.elitism));
+  if (r.strategy !== undefined) await page.getByLabel('Strategy', { exact: true }).selectOption(r.strategy);
   if (r.generations !== undefined) await setField(page, 'Generations', String(r.generations));
   if (r.episodeSeconds !== undefined) await setField(page, 'Episode (s)', String(r.episodeSeconds));
   if (r.seed !== undefined) await setField(page, 'Seed', String(r.seed));

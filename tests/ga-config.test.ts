@@ -46,6 +46,11 @@ describe('GA config', () => {
     expect(errorOf(() => resolveRunConfig({ ga: { population: 4, selection: { tournamentSize: 5 } } })).message).toContain('ga.selection.tournamentSize: must be at most population (4)');
   });
 
+  it('elitism is a GA rule: CMA-ES, which has no elites, accepts any (the walk preset keeps 4)', () => {
+    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 4 } }).ga.elitism).toBe(4);
+    expect(errorOf(() => resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4 } })).message).toContain('ga.elitism: must be less than population (4)');
+  });
+
   it('refuses unknown keys, wrong types and out-of-range rates', () => {
     expect(errorOf(() => resolveRunConfig({ gaa: {} })).message).toBe('gaa: unknown section (a run config has "task" and "ga")');
     expect(errorOf(() => resolveRunConfig([1])).message).toContain('run config: expected an object');

@@ -86,7 +86,8 @@ export const GaSchema = z.object({
   // Per island: with one island these are the plain GA's rules.
   const P = ga.population / K;
   const of = K > 1 ? `the population of one island (${P} = population / islands.count)` : `population (${P})`;
-  if (ga.elitism >= P) ctx.addIssue({ code: 'custom', path: ['elitism'], message: `must be less than ${of}: at least one candidate must be bred` });
+  // Elitism is a GA setting; CMA-ES has no elites and ignores it (the page hides the field then).
+  if (ga.strategy === 'ga' && ga.elitism >= P) ctx.addIssue({ code: 'custom', path: ['elitism'], message: `must be less than ${of}: at least one candidate must be bred` });
   if (ga.selection.tournamentSize > P) ctx.addIssue({ code: 'custom', path: ['selection', 'tournamentSize'], message: `must be at most ${of}` });
   if (K > 1 && ga.islands.migrants >= P) ctx.addIssue({ code: 'custom', path: ['islands', 'migrants'], message: `must be less than ${of}` });
 });
