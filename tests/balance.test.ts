@@ -5,6 +5,8 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
+import { readFileSync } from 'node:fs';
+import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
 import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, paramValue } from '../src/core/balance.ts';
 import { createSensors, type Sensors } from '../src/core/controller.ts';
 import { createActionFrame, genomeLength, getEncoding, randomGenome } from '../src/core/encodings.ts';
@@ -107,6 +109,18 @@ describe('balance encoding', () => {
       expect(early.fitness).toBe(full.fitness);
       expect(early.gait.steps).toBeGreaterThan(0);
       expect(early.fitness).toBeGreaterThan(0);
+    });
+
+    it('examples/walker.json: its best walks by every target of the walk task, on its engine build', async () => {
+      const run = parseRunFile(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8'), 'walker.json');
+      await initPhysics(run.engine);
+      const r = evaluate(decodeGenome(run.best[0].genome), run.config.task);
+      expect(r.fitness).toBe(run.best[0].fitness);
+      expect(r.gait.distance).toBeGreaterThanOrEqual(5);
+      expect(r.gait.steps).toBeGreaterThanOrEqual(10);
+      expect(r.gait.upright).toBe(true);
+      expect(r.gait.seconds).toBe(run.config.task.episodeSeconds + 1);
+      expect(r.gait.flight).toBeLessThan(0.1);
     });
   });
 });
