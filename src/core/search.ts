@@ -5,7 +5,9 @@
  * (rebuilding a run from its log, no physics). A strategy never simulates anything, so one
  * object drives the CLI, the page and the rebuild of any generation from a run file.
  */
-import type { RunConfig } from './ga/config.ts';
+import { hashGenomes } from './ga/breed.ts';
+import { parseRunConfig, type RunConfig } from './ga/config.ts';
+import { makeRecord } from './ga/record.ts';
 import type { Candidate, CandidateResult, GenerationRecord, StopReason } from './ga/types.ts';
 
 export interface SearchStrategy {
@@ -26,6 +28,58 @@ export interface SearchStrategy {
   advance(record: GenerationRecord): void;
   /** Why the run should stop after the generations told so far (null: keep going). */
   stopReason(): StopReason | null;
+}
+
+/**
+ * What every strategy does the same way: a validated config and seed, the current generation's
+ * candidates, their hash, tell() as "record, then advance()", and the stop rules. A strategy
+ * sets `candidates` in its constructor and implements advance().
+ */
+export abstract class PopulationSearch implements SearchStrategy {
+  readonly config: RunConfig;
+  readonly seed: number;
+  protected gen = 0;
+  protected candidates: Candidate[] = [];
+  protected readonly stop: StopTracker;
+
+  constructor(config: RunConfig, seed: number) {
+    if (!Number.isSafeInteger(seed) || seed < 0) throw new RangeError(`seed must be an integer >= 0, got ${seed}`);
+    this.config = parseRunConfig(config);
+    this.seed = seed;
+    this.stop = new StopTracker(this.config);
+  }
+
+  get generation(): number {
+    return this.gen;
+  }
+
+  ask(): Candidate[] {
+    return this.candidates;
+  }
+
+  genomeHash(): string {
+    return hashGenomes(this.candidates.map((c) => c.genome));
+  }
+
+  /**
+   * Non-finite fitness is recorded as 0 with the nonFinite flag; a negative fitness or a wrong
+   * count throws and leaves the strategy unchanged.
+   */
+  tell(results: readonly CandidateResult[]): GenerationRecord {
+    const n = this.candidates.length;
+    if (!Array.isArray(results) || results.length !== n) {
+      throw new RangeError(`generation ${this.gen}: expected ${n} results (one per candidate), got ${Array.isArray(results) ? results.length : typeof results}`);
+    }
+    const record = makeRecord(this.gen, this.config.task, this.candidates, results, this.genomeHash());
+    this.advance(record);
+    return record;
+  }
+
+  stopReason(): StopReason | null {
+    return this.stop.reason();
+  }
+
+  abstract advance(record: GenerationRecord): void;
 }
 
 /** A recorded generation does not match what the strategy rebuilds from config + seed + log. */

@@ -16,12 +16,10 @@
  *   final clamp removes.
  */
 import { genomeLength } from '../encodings.ts';
-import { hashGenomes } from '../ga/breed.ts';
-import { parseRunConfig, type RunConfig } from '../ga/config.ts';
-import { makeRecord } from '../ga/record.ts';
-import type { Candidate, CandidateResult, GenerationRecord, StopReason } from '../ga/types.ts';
+import type { RunConfig } from '../ga/config.ts';
+import type { Candidate, GenerationRecord } from '../ga/types.ts';
 import { Rng } from '../rng.ts';
-import { StopTracker, type SearchStrategy } from '../search.ts';
+import { PopulationSearch } from '../search.ts';
 import { CmaEs, type CovarianceKind } from './cma-es.ts';
 
 /**
@@ -42,44 +40,14 @@ function rankByFitness(fitness: readonly number[]): number[] {
   return fitness.map((_, i) => i).sort((a, b) => fitness[b] - fitness[a] || a - b);
 }
 
-export class CmaEsStrategy implements SearchStrategy {
-  readonly config: RunConfig;
-  readonly seed: number;
-  private gen = 0;
+export class CmaEsStrategy extends PopulationSearch {
   private readonly es: CmaEs;
-  private candidates: Candidate[];
-  private readonly stop: StopTracker;
 
   constructor(config: RunConfig, seed: number) {
-    if (!Number.isSafeInteger(seed) || seed < 0) throw new RangeError(`seed must be an integer >= 0, got ${seed}`);
-    this.config = parseRunConfig(config);
-    this.seed = seed;
+    super(config, seed);
     const dim = genomeLength(this.config.task);
     this.es = new CmaEs({ dim, lambda: this.config.ga.population, sigma: this.config.ga.cmaes.sigma, mean: new Float64Array(dim), covariance: covarianceKind(this.config) });
-    this.stop = new StopTracker(this.config);
     this.candidates = this.sample();
-  }
-
-  get generation(): number {
-    return this.gen;
-  }
-
-  ask(): Candidate[] {
-    return this.candidates;
-  }
-
-  genomeHash(): string {
-    return hashGenomes(this.candidates.map((c) => c.genome));
-  }
-
-  tell(results: readonly CandidateResult[]): GenerationRecord {
-    const n = this.candidates.length;
-    if (!Array.isArray(results) || results.length !== n) {
-      throw new RangeError(`generation ${this.gen}: expected ${n} results (one per candidate), got ${Array.isArray(results) ? results.length : typeof results}`);
-    }
-    const record = makeRecord(this.gen, this.config.task, this.candidates, results, this.genomeHash());
-    this.advance(record);
-    return record;
   }
 
   advance(rec: GenerationRecord): void {
@@ -90,10 +58,6 @@ export class CmaEsStrategy implements SearchStrategy {
     this.stop.record(rec.index, rec.fitness);
     this.gen = rec.index + 1;
     this.candidates = this.sample();
-  }
-
-  stopReason(): StopReason | null {
-    return this.stop.reason();
   }
 
   private sample(): Candidate[] {

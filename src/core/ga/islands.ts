@@ -12,12 +12,12 @@
  * file rebuilds it without Redis or physics.
  */
 import { Rng } from '../rng.ts';
-import { StopTracker, type SearchStrategy } from '../search.ts';
-import { breed, hashGenomes, initialPopulation } from './breed.ts';
-import { defaultIslandConfig, parseRunConfig, type RunConfig } from './config.ts';
+import { PopulationSearch } from '../search.ts';
+import { breed, initialPopulation } from './breed.ts';
+import { defaultIslandConfig, type RunConfig } from './config.ts';
 import { eliteIndices } from './elitism.ts';
-import { makeRecord, resultFromRecord } from './record.ts';
-import type { Candidate, CandidateResult, GenerationRecord, StopReason } from './types.ts';
+import { resultFromRecord } from './record.ts';
+import type { Candidate, GenerationRecord } from './types.ts';
 
 /** Candidates per island. */
 export function islandPopulation(config: RunConfig): number {
@@ -41,18 +41,12 @@ interface Island {
   candidates: Candidate[];
 }
 
-export class IslandStrategy implements SearchStrategy {
-  readonly config: RunConfig;
-  readonly seed: number;
-  private gen = 0;
+/** ask() gives every island's candidates, island after island (the same array until tell()). */
+export class IslandStrategy extends PopulationSearch {
   private readonly islands: Island[];
-  private candidates: Candidate[];
-  private readonly stop: StopTracker;
 
   constructor(config: RunConfig, seed: number) {
-    if (!Number.isSafeInteger(seed) || seed < 0) throw new RangeError(`seed must be an integer >= 0, got ${seed}`);
-    this.config = parseRunConfig(config);
-    this.seed = seed;
+    super(config, seed);
     const K = this.config.ga.islands.count;
     const P = islandPopulation(this.config);
     // Each island is a plain GA of P candidates (its elitism, selection and operators as configured).
@@ -62,34 +56,6 @@ export class IslandStrategy implements SearchStrategy {
       return { config: islandConfig, seed: s, candidates: initialPopulation(islandConfig, s) };
     });
     this.candidates = this.islands.flatMap((i) => i.candidates);
-    this.stop = new StopTracker(this.config);
-  }
-
-  get generation(): number {
-    return this.gen;
-  }
-
-  /** Every island's candidates, island after island (the same array until tell()). */
-  ask(): Candidate[] {
-    return this.candidates;
-  }
-
-  genomeHash(): string {
-    return hashGenomes(this.candidates.map((c) => c.genome));
-  }
-
-  tell(results: readonly CandidateResult[]): GenerationRecord {
-    const n = this.candidates.length;
-    if (!Array.isArray(results) || results.length !== n) {
-      throw new RangeError(`generation ${this.gen}: expected ${n} results (one per candidate), got ${Array.isArray(results) ? results.length : typeof results}`);
-    }
-    const record = makeRecord(this.gen, this.config.task, this.candidates, results, this.genomeHash());
-    this.advance(record);
-    return record;
-  }
-
-  stopReason(): StopReason | null {
-    return this.stop.reason();
   }
 
   /** Moves to the next generation from the current one's record: migration, then breeding per island. */
