@@ -20,6 +20,7 @@ test('reload mid-run, resume, export, replay in the CLI', async ({ page }, info)
     await f.blur();
   };
   await fill('Population', '4');
+  await fill('Elitism', '1');
   await fill('Generations', String(GENERATIONS));
   await fill('Episode (s)', '1');
   await fill('Seed', '5');

@@ -33,7 +33,7 @@ test('a run being evolved in one tab is refused at once in another, which can vi
   const a = await context.newPage();
   await a.goto('./');
   // Paced at 1x with many generations: still running while the other tab tries to resume it.
-  await startRun(a, { population: 4, generations: 40, episodeSeconds: 1, seed: 3, workers: 1, speed: '1x' });
+  await startRun(a, { population: 4, elitism: 1, generations: 40, episodeSeconds: 1, seed: 3, workers: 1, speed: '1x' });
   await waitForGenerations(a, 1);
 
   const b = await context.newPage();
