@@ -10,7 +10,10 @@ import { PART, PARTS } from '../src/core/model.ts';
 import { frameCount, isSampleStep, sampleInterval, traceFromPoses } from '../src/core/pose.ts';
 import { Rng } from '../src/core/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
-import { LiveTerms } from '../src/app/model/live-terms.ts';
+import { FOOT_CONTACT_Y, LiveTerms } from '../src/app/model/live-terms.ts';
+import { gaitReport } from '../src/core/gait-report.ts';
+import { rebuildGenome } from '../src/core/runfile/index.ts';
+import { readExample } from './fixtures/examples.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 
@@ -32,10 +35,35 @@ describe('trace from poses', () => {
       const r = evaluate(randomGenome(task, Rng.from(4, 'pose')), task, { record: true });
       const last = frameCount(r.poses) - 1;
       expect(last).toBe(r.steps);
-      expect(scoreTrace(traceFromPoses(r.poses, task, last, PARTS[PART.footL].center[1] + 0.03), task)).toEqual({ fitness: r.fitness, terms: r.terms });
+      expect(scoreTrace(traceFromPoses(r.poses, task, last, FOOT_CONTACT_Y), task)).toEqual({ fitness: r.fitness, terms: r.terms });
       const terms = {};
       expect(new LiveTerms().compute(r.poses, last, task, terms)).toBe(r.fitness);
       expect(terms).toEqual(r.terms);
     });
   }
+});
+
+describe('gait trace from poses', () => {
+  beforeAll(async () => { await initPhysics(); });
+
+  it("the walker's recording gives the page its gait report: the distance exactly, the steps as the engine counted them", () => {
+    const ex = readExample('walker.json');
+    if (ex.kind !== 'run') throw new Error('walker.json is not a run file');
+    const best = ex.run.best[0];
+    const task = ex.run.config.task;
+    const r = evaluate(rebuildGenome(ex.run, best.generation, best.candidate), task, { record: true });
+    const trace = traceFromPoses(r.poses, task, frameCount(r.poses) - 1, FOOT_CONTACT_Y);
+    const live = gaitReport(trace.gait!);
+    expect(live.distance).toBe(r.gait.distance);
+    // Contacts are estimated from foot height there (no judging second, so never "upright").
+    expect(live.steps).toBe(r.gait.steps);
+    expect(live.flight).toBeLessThan(0.1);
+    expect(new LiveTerms().compute(r.poses, frameCount(r.poses) - 1, task, {})).toBeGreaterThan(0.8);
+  });
+
+  it('is left out for tasks whose terms do not read it', () => {
+    const task = resolveTask({ preset: 'reach', episodeSeconds: 1 });
+    const r = evaluate(randomGenome(task, Rng.from(1, 'pose')), task, { record: true });
+    expect(traceFromPoses(r.poses, task, 10, FOOT_CONTACT_Y).gait).toBeUndefined();
+  });
 });

@@ -174,6 +174,8 @@ export function gaitWalk(trace: Trace, goal: { distance: number; steps: number }
 /** A fitness term: what it measures (for help texts) and its value for a trace, in [0, 1]. */
 export interface TermSpec<T extends TermConfig> {
   readonly description: string;
+  /** Reads trace.gait (the gait report's trace); a trace rebuilt from poses needs it only then. */
+  readonly usesGaitTrace?: true;
   value(term: T, trace: Trace, task: TaskConfig): number;
 }
 
@@ -183,10 +185,15 @@ export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { t
   headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace, task) => headHeight(trace, task.endOnFall ? episodeSamples(task) : 0) },
   thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0) },
   walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
-  gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', value: (t, trace) => gaitWalk(trace, t) },
+  gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', usesGaitTrace: true, value: (t, trace) => gaitWalk(trace, t) },
 };
 export const TERM_NAMES = Object.keys(TERMS) as readonly TermName[];
 export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<Record<TermName, string>>;
+
+/** Whether any term of the task reads the gait report's trace. */
+export function usesGaitTrace(task: TaskConfig): boolean {
+  return task.fitness.terms.some((t) => TERMS[t.term].usesGaitTrace === true);
+}
 
 export function termValue(term: TermConfig, trace: Trace, task: TaskConfig): number {
   return (TERMS[term.term] as TermSpec<TermConfig>).value(term, trace, task);

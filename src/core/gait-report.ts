@@ -16,6 +16,7 @@
  * Only + - * / sqrt abs min max on this path.
  */
 import { STANDING_HEAD_Y } from './model.ts';
+import type { TaskConfig } from './task.ts';
 
 /** Physics steps between two frames of the gait trace. */
 export const GAIT_EVERY = 2;
@@ -61,6 +62,12 @@ export interface GaitReport {
   flight: number;
   /** Seconds the report covers (episode and judging second, or until the simulation stopped). */
   seconds: number;
+}
+
+/** Unit vector from the start toward the target on the ground plane (+x when they coincide). */
+export function targetDirection(task: TaskConfig): { x: number; z: number } {
+  const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z, d = Math.sqrt(dx * dx + dz * dz);
+  return d > 0 ? { x: dx / d, z: dz / d } : { x: 1, z: 0 };
 }
 
 /** The report of an empty trace (nothing simulated). */

@@ -6,8 +6,8 @@
  * A recording is frames of PART_COUNT parts x (px, py, pz, qx, qy, qz, qw), float32: frame 0 is
  * the spawn pose, frame k the pose after physics step k.
  */
-import type { Sample, Trace } from './fitness.ts';
-import { CONTACT_L, CONTACT_R, GAIT_EVERY, GAIT_FRAME, GF, type GaitTrace } from './gait-report.ts';
+import { usesGaitTrace, type Sample, type Trace } from './fitness.ts';
+import { CONTACT_L, CONTACT_R, GAIT_EVERY, GAIT_FRAME, GF, targetDirection, type GaitTrace } from './gait-report.ts';
 import { PART, PART_COUNT } from './model.ts';
 import type { TaskConfig } from './task.ts';
 
@@ -78,7 +78,8 @@ export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: numb
   for (let f = every; f <= end; f += every) take(f);
   // The last frame counts as the final sample, as the episode's last step does (a 0-step view samples frame 0).
   if (end % every !== 0 || end === 0) take(end);
-  return { initial, samples, gait: gaitTraceFromPoses(poses, task, end, footContactY) };
+  // The gait trace costs a pass over the recording: only for a task whose terms read it.
+  return usesGaitTrace(task) ? { initial, samples, gait: gaitTraceFromPoses(poses, task, end, footContactY) } : { initial, samples };
 }
 
 /**
@@ -98,6 +99,6 @@ export function gaitTraceFromPoses(poses: Float32Array, task: TaskConfig, last: 
     frames[o + GF.footRX] = poses[r]; frames[o + GF.footRZ] = poses[r + 2];
     contacts[k] = (poses[l + 1] < footContactY ? CONTACT_L : 0) | (poses[r + 1] < footContactY ? CONTACT_R : 0);
   }
-  const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z, d = Math.sqrt(dx * dx + dz * dz);
-  return { stepHz: task.stepHz, every: GAIT_EVERY, episodeFrames: n, frames, contacts, dirX: d > 0 ? dx / d : 1, dirZ: d > 0 ? dz / d : 0 };
+  const dir = targetDirection(task);
+  return { stepHz: task.stepHz, every: GAIT_EVERY, episodeFrames: n, frames, contacts, dirX: dir.x, dirZ: dir.z };
 }

@@ -6,7 +6,7 @@
 import { FRAME_FLOATS, isSampleStep, POSE_STRIDE, sampleInterval } from '../core/pose.ts';
 import { createActionFrame, episodeSteps, genomeLength, getEncoding } from '../core/encodings.ts';
 import { createSensors, type Sensors } from '../core/controller.ts';
-import { CONTACT_L, CONTACT_R, emptyGaitReport, GAIT_EVERY, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, UPRIGHT_FRACTION, type GaitReport, type GaitTrace } from '../core/gait-report.ts';
+import { targetDirection, CONTACT_L, CONTACT_R, emptyGaitReport, GAIT_EVERY, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, UPRIGHT_FRACTION, type GaitReport, type GaitTrace } from '../core/gait-report.ts';
 import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
 import { Hasher } from '../core/hash.ts';
 import { PART, PART_COUNT, PARTS, partMass, STANDING_HEAD_Y, totalMass } from '../core/model.ts';
@@ -171,9 +171,9 @@ class GaitRecorder {
     const total = Math.floor((steps + judgeSteps) / GAIT_EVERY) + 1;
     this.frames = new Float64Array(total * GAIT_FRAME);
     this.contacts = new Uint8Array(total);
-    const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z, d = Math.sqrt(dx * dx + dz * dz);
-    this.dirX = d > 0 ? dx / d : 1;
-    this.dirZ = d > 0 ? dz / d : 0;
+    const dir = targetDirection(task);
+    this.dirX = dir.x;
+    this.dirZ = dir.z;
   }
 
   /** Adds a frame; true when the head is below the upright line (a fall). */

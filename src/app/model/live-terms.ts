@@ -12,7 +12,12 @@ import { PART, PARTS } from '../../core/model.ts';
 import { sampleBuffer, traceFromPoses, type SampleBuffer } from '../../core/pose.ts';
 import type { TaskConfig } from '../../core/task.ts';
 
-const FOOT_CONTACT_Y = PARTS[PART.footL].center[1] + 0.03;
+/**
+ * A foot counts as touching below this height of its centre: 5 cm above flat rest, since a foot
+ * landing on its heel or rolling onto its toes lifts its centre. On the shipped walker this
+ * counts exactly the engine's 13 steps; 3 cm counted 9 and a quarter of the time in flight.
+ */
+export const FOOT_CONTACT_Y = PARTS[PART.footL].center[1] + 0.05;
 
 export class LiveTerms {
   private readonly pool: SampleBuffer[] = [];
