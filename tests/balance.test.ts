@@ -7,7 +7,7 @@ import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { readFileSync } from 'node:fs';
 import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
-import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, paramValue } from '../src/core/balance.ts';
+import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, balanceGenome, paramValue, STANDING } from '../src/core/balance.ts';
 import { createSensors, type Sensors } from '../src/core/controller.ts';
 import { createActionFrame, genomeLength, getEncoding, randomGenome } from '../src/core/encodings.ts';
 import { atan2 } from '../src/core/exact-math.ts';
@@ -79,6 +79,58 @@ describe('balance encoding', () => {
     expect(hip(1)).toBeGreaterThan(hip(0));
   });
 
+  it('balanceGenome writes parameter values as genes (paramValue inverts it) and refuses unknown names and values out of range', () => {
+    const g = balanceGenome({ stanceKnee1: 0, stanceAnkleFwd: 2, stateTime: 0.6 });
+    expect(paramValue(idx('stanceKnee1'), g[idx('stanceKnee1')])).toBe(0);
+    expect(paramValue(idx('stanceAnkleFwd'), g[idx('stanceAnkleFwd')])).toBeCloseTo(2, 6);
+    expect(g[idx('stateTime')]).toBe(1);
+    expect([...g].filter((x) => x !== 0)).toHaveLength(3);
+    expect(() => balanceGenome({ kneee: 1 })).toThrow(/unknown balance parameter "kneee"/);
+    expect(() => balanceGenome({ stateTime: 2 })).toThrow(/stateTime = 2 is outside its range \[0\.12, 0\.6\]/);
+  });
+
+  it('stands at a touchdown within standRadius of the target: both legs in stance from then on, mirrored', () => {
+    const g = new Float32Array(BALANCE_PARAM_COUNT);
+    const near = resolveTask({ preset: 'walk', target: { x: 0.2, z: 0, radius: 0.5 }, encoding: { name: 'balance', standRadius: 0.5 } });
+    const out = createActionFrame();
+    // Within standRadius from the start: standing at once, the same targets for both legs.
+    const c = new BalanceController(g, near);
+    c.control(standing(0), out);
+    expect(out.target[PART.shinL * 3 + 2]).toBe(out.target[PART.shinR * 3 + 2]);
+    expect(out.target[PART.shinL * 3 + 2]).toBeCloseTo(-paramValue(idx('stanceKnee1'), 0), 6);
+    expect(out.target[PART.footL * 3 + 2]).toBe(out.target[PART.footR * 3 + 2]);
+    // It lasts: after the swing state's time it has not started a step.
+    c.control(standing(100), out);
+    expect(out.target[PART.shinL * 3 + 2]).toBe(out.target[PART.shinR * 3 + 2]);
+    // Moving too fast to stop over the feet (capture point past the toes): the rear leg steps.
+    const fast = standing(101);
+    fast.comVel[0] = 1;
+    for (const p of [PART.thighR, PART.shinR, PART.footR]) fast.pos[p * 3] += 0.1;
+    c.control(fast, out);
+    expect(out.target[PART.shinL * 3 + 2]).toBeCloseTo(-paramValue(idx('swingKnee0'), 0), 6);
+    expect(out.target[PART.shinR * 3 + 2]).toBeCloseTo(-paramValue(idx('stanceKnee0'), 0), 6);
+    // Outside the radius it walks; arriving mid-swing does not stop it with a foot in the air:
+    // it stands at the swing foot's touchdown.
+    const far = resolveTask({ preset: 'walk', target: { x: 1, z: 0, radius: 0.5 }, encoding: { name: 'balance', standRadius: 0.5 } });
+    const w = new BalanceController(g, far);
+    const stateSteps = Math.ceil(paramValue(idx('stateTime'), 0) * far.stepHz);
+    const arrived = (step: number, swingDown: boolean) => {
+      const s = standing(step);
+      for (let i = 0; i < PART_COUNT; i++) s.pos[i * 3] += 0.6;
+      s.contactL = swingDown;
+      return s;
+    };
+    w.control(standing(0), out);
+    expect(out.target[PART.shinL * 3 + 2]).toBeCloseTo(-paramValue(idx('swingKnee0'), 0), 6);
+    w.control(arrived(1, false), out);
+    expect(out.target[PART.shinL * 3 + 2]).toBeCloseTo(-paramValue(idx('swingKnee0'), 0), 6);
+    w.control(arrived(stateSteps, false), out);
+    expect(out.target[PART.shinL * 3 + 2]).toBeCloseTo(-paramValue(idx('swingKnee1'), 0), 6);
+    w.control(arrived(stateSteps + 1, true), out);
+    expect(out.target[PART.shinL * 3 + 2]).toBe(out.target[PART.shinR * 3 + 2]);
+    expect(out.target[PART.shinL * 3 + 2]).toBeCloseTo(-paramValue(idx('stanceKnee1'), 0), 6);
+  });
+
   it('atan2 from + - * / sqrt agrees with Math.atan2 to 1e-12 in every quadrant', () => {
     for (let k = 0; k < 2000; k++) {
       const a = -3.2 + k * 0.0032, r = 0.1 + (k % 7);
@@ -109,6 +161,29 @@ describe('balance encoding', () => {
       expect(early.fitness).toBe(full.fitness);
       expect(early.gait.steps).toBeGreaterThan(0);
       expect(early.fitness).toBeGreaterThan(0);
+    });
+
+    it('the hand-set STANDING genome stands: upright through a 10 s episode and its judging second, in place, without a step', () => {
+      const stand = resolveTask({ preset: 'stand', encoding: { name: 'balance', standRadius: 1000 } });
+      expect(stand.episodeSeconds).toBe(10);
+      const r = evaluate(balanceGenome(STANDING), stand);
+      expect(r.gait.upright).toBe(true);
+      expect(r.gait.seconds).toBe(11);
+      expect(r.gait.steps).toBe(0);
+      expect(Math.abs(r.gait.distance)).toBeLessThan(0.5);
+      expect(r.fitness).toBeGreaterThan(0.9);
+      // What stands is the double-support state with the ankle feedback: without standRadius the
+      // same genome walks off and falls, and the nominal genome does not stand either.
+      expect(evaluate(balanceGenome(STANDING), { ...stand, encoding: { ...stand.encoding, standRadius: undefined } }).gait.upright).toBe(false);
+      expect(evaluate(new Float32Array(BALANCE_PARAM_COUNT), stand).gait.upright).toBe(false);
+    });
+
+    it('standRadius absent and 0 are the same episode, bit for bit', () => {
+      const g = randomGenome(task, Rng.from(3, 'stand-radius'));
+      const a = evaluate(g, task), b = evaluate(g, { ...task, encoding: { ...task.encoding, standRadius: 0 } });
+      expect(task.encoding.standRadius).toBeUndefined();
+      expect(b.stateHash).toBe(a.stateHash);
+      expect(b.fitness).toBe(a.fitness);
     });
 
     it('examples/walker.json: its best walks by every target of the walk task, on its engine build', async () => {

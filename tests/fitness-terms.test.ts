@@ -2,6 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { headHeight, reach, scoreTrace, thesisWalk, thesisWalkSample, walk, type Sample, type Trace } from '../src/core/fitness.ts';
 import { PART, PARTS, STANDING_HEAD_Y } from '../src/core/model.ts';
 import { resolveTask } from '../src/core/task.ts';
+import { GAIT_FRAME, GF, type GaitTrace } from '../src/core/gait-report.ts';
 
 const at = (name: keyof typeof PART, dx = 0): [number, number, number] => {
   const c = PARTS[PART[name]].center;
@@ -41,6 +42,41 @@ describe('fitness terms', () => {
     expect(reach(trace([standing(600, 1)]), task, 'end')).toBeCloseTo(0.25, 12);
     expect(reach(trace([standing(600, -3)]), task, 'end')).toBe(0);
     expect(reach(trace([standing(600, 9)]), task, 'end')).toBe(0); // overshoot by 5 m: farther than the start
+  });
+
+  describe('reach with upright: arrive, then stay there, on your feet', () => {
+    const HZ = 60, EVERY = 2, FPS = HZ / EVERY;
+    /** A 10 s episode and its judging second, one gait frame per 1/30 s: pelvis x and head height at time t. */
+    const gait = (at: (t: number) => { x: number; head?: number }, seconds = 10): GaitTrace => {
+      const n = (seconds + 1) * FPS + 1, frames = new Float64Array(n * GAIT_FRAME);
+      for (let f = 0; f < n; f++) {
+        const p = at(f / FPS);
+        frames[f * GAIT_FRAME + GF.headY] = p.head ?? STANDING_HEAD_Y;
+        frames[f * GAIT_FRAME + GF.pelvisX] = p.x;
+      }
+      return { stepHz: HZ, every: EVERY, episodeFrames: seconds * FPS + 1, frames, contacts: new Uint8Array(n).fill(3), dirX: 1, dirZ: 0 };
+    };
+    const withGait = (endX: number, g: GaitTrace): Trace => ({ initial: standing(0), samples: [standing(600, endX)], gait: g });
+
+    it('standing on the target through the judging second scores 1; without upright the thesis value', () => {
+      const walkThenStand = (t: number) => ({ x: Math.min(4, t) });
+      expect(reach(withGait(4, gait(walkThenStand)), task, 'end', true)).toBe(1);
+      expect(reach(withGait(4, gait(walkThenStand)), task, 'end')).toBe(1);
+    });
+
+    it('walking on through the zone in the judging second scores where it got to', () => {
+      // At the target at 10 s, 0.5 m past it one second later: 1 - 0.5 / 4.
+      const t = withGait(4, gait((t) => ({ x: 0.4 * t + (t > 10 ? 0.1 * (t - 10) : 0) })));
+      expect(reach(t, task, 'end', true)).toBeCloseTo(1 - 0.5 / 4, 12);
+      expect(reach(t, task, 'end', false)).toBe(1);
+    });
+
+    it('a fall scales the score by the share of the 11 s before it: a dive into the zone earns little', () => {
+      const dive = withGait(4, gait((t) => ({ x: Math.min(4, t), head: t >= 5 ? 0.3 : undefined })));
+      expect(reach(dive, task, 'end', true)).toBeCloseTo(150 / 330, 12);
+      // No gait trace to judge by (a trace rebuilt without one): nothing is credited.
+      expect(reach({ initial: standing(0), samples: [standing(600, 4)] }, task, 'end', true)).toBe(0);
+    });
   });
 
   it('reach mean: the mean over samples every 0.5 s', () => {

@@ -90,11 +90,44 @@ export function paramValue(i: number, x: number): number {
   return x > 0 ? q.hi - (1 - x) * (q.hi - q.nominal) : q.lo + (1 + x) * (q.nominal - q.lo);
 }
 
+/**
+ * The genome whose parameters take these values, the others their nominal (paramValue's
+ * inverse, to float32 precision): how hand-set controllers are written.
+ */
+export function balanceGenome(values: Readonly<Record<string, number>>): Float32Array {
+  const g = new Float32Array(BALANCE_PARAM_COUNT);
+  for (const [name, v] of Object.entries(values)) {
+    const i = IDX[name];
+    if (i === undefined) throw new RangeError(`unknown balance parameter "${name}"`);
+    const q = BALANCE_PARAMS[i];
+    if (!(v >= q.lo && v <= q.hi)) throw new RangeError(`balance parameter ${name} = ${v} is outside its range [${q.lo}, ${q.hi}]`);
+    g[i] = v === q.nominal ? 0 : v > q.nominal ? (v - q.nominal) / (q.hi - q.nominal) : (v - q.nominal) / (q.nominal - q.lo);
+  }
+  return g;
+}
+
+/**
+ * A hand-set controller that stands (with a task's standRadius covering the start): the
+ * nominal with straight knees and the ankles pushing the centre of mass back over the feet.
+ * tests/balance.test.ts holds it upright through a 10 s episode and its judging second.
+ */
+export const STANDING: Readonly<Record<string, number>> = { stanceKnee1: 0, stanceAnkleFwd: 2, stanceAnkleSide: 1, ankleDamp: 0 };
+
 /** The ankle joint in a foot's local frame (x forward, y up): the anchor minus the foot's centre. */
 const ANKLE_IN_FOOT = (() => {
   const j = JOINTS.find((x) => x.child === PART.footL)!, c = PARTS[PART.footL].center;
   return [j.anchor[0] - c[0], j.anchor[1] - c[1]] as const;
 })();
+
+/**
+ * Standing, the coronal ankle feedback is this many times stanceAnkleSide: two ankles carry the
+ * weight and no foot placement helps, so the walking range (±2 rad/m) is too weak to hold a
+ * sideways drift (hand-set standing genomes fell within 3-13 s at 1x, stood through 11 s at 4x).
+ */
+const STAND_SIDE_GAIN = 4;
+
+/** How far the toes reach ahead of the ankle joint (m): the front edge of the feet's support. */
+const TOE_AHEAD_OF_ANKLE = PARTS[PART.footL].center[0] + (PARTS[PART.footL].shape as { hx: number }).hx - (JOINTS.find((x) => x.child === PART.footL)!.anchor[0]);
 
 /** Physics steps between control steps. */
 const PERIOD = 1;
@@ -108,24 +141,43 @@ function axes(rot: Float64Array, part: number, out: Float64Array): void {
   out[3] = 2 * (x * y - w * z); out[4] = 1 - 2 * (x * x + z * z); out[5] = 2 * (y * z + w * x);
 }
 
+/** Clamps motor targets to the joints' ranges. */
+function clampTargets(t: Float32Array | Float64Array): void {
+  for (let j = 0; j < PART_COUNT * 3; j++) {
+    const lo = JOINT_RANGES[j * 2], hi = JOINT_RANGES[j * 2 + 1];
+    t[j] = t[j] < lo ? lo : t[j] > hi ? hi : t[j];
+  }
+}
+
 export class BalanceController implements Controller {
   readonly period = PERIOD;
   readonly closedLoop = true;
   private readonly v: Float64Array;
   private readonly dt: number;
+  /** Gravity's magnitude (m/s^2). */
+  private readonly gravity: number;
   private readonly target: { x: number; z: number };
   /** 0: the left leg swings, 1: the right one. */
   private swing = 0;
-  /** 0: swing state, 1: landing state. */
+  /** 0: swing state, 1: landing state, 2: standing (double support, see standRadius). */
   private state = 0;
+  /** Squared distance from the target within which the controller stands; 0: never. */
+  private readonly standRadius2: number;
   private stateStart = 0;
-  private readonly ax = new Float64Array(6);
+  /** Scratch: a body's local x and y axes (0..5), an ankle's x and z (6, 7). */
+  private readonly ax = new Float64Array(8);
+  /** The heading frame (the pelvis's forward direction on the ground), set by heading(). */
+  private hx = 1;
+  private hz = 0;
 
   constructor(genome: Float32Array, task: TaskConfig) {
     if (genome.length !== BALANCE_PARAM_COUNT) throw new RangeError(`balance genome has ${genome.length} floats; it needs ${BALANCE_PARAM_COUNT}`);
     this.v = Float64Array.from(genome, (x, i) => paramValue(i, x));
     this.dt = 1 / task.stepHz;
+    this.gravity = -task.gravity;
     this.target = { x: task.target.x, z: task.target.z };
+    const r = task.encoding.standRadius ?? 0;
+    this.standRadius2 = r * r;
   }
 
   private get(name: string): number {
@@ -134,6 +186,7 @@ export class BalanceController implements Controller {
 
   control(s: Sensors, out: ActionFrame): boolean {
     this.advance(s);
+    if (this.state === 2 && !this.stepOut(s)) return this.stand(s, out);
     const v = this.v, st = this.state, a = this.ax;
     const swingThigh = this.swing === 0 ? PART.thighL : PART.thighR;
     const stanceThigh = this.swing === 0 ? PART.thighR : PART.thighL;
@@ -141,31 +194,21 @@ export class BalanceController implements Controller {
     // Outward is -z for the left leg: side turns "outward" angles into the joint's x sign.
     const swingSide = this.swing === 0 ? 1 : -1;
 
-    // Heading frame: the pelvis's forward direction on the ground.
-    axes(s.rot, PART.pelvis, a);
-    let hx = a[0], hz = a[2];
-    const hn = Math.sqrt(hx * hx + hz * hz);
-    if (hn > 1e-9) { hx /= hn; hz /= hn; } else { hx = 1; hz = 0; }
-    // Heading coordinates of a world vector: forward = (hx, hz), right = (-hz, hx).
-    const fwd = (x: number, z: number) => x * hx + z * hz;
-    const right = (x: number, z: number) => -x * hz + z * hx;
-    // Pitch (about the lateral axis, + tilts a limb's lower end forward) and roll (about the
-    // forward axis, + tilts a limb's lower end to the left) of a limb whose long axis is local y.
-    const pitchOf = (part: number) => { axes(s.rot, part, a); return atan2(-fwd(a[3], a[5]), a[4]); };
-    const rollOf = (part: number) => { axes(s.rot, part, a); return atan2(right(a[3], a[5]), a[4]); };
+    this.heading(s);
+    const fwd = (x: number, z: number) => this.fwd(x, z);
+    const right = (x: number, z: number) => this.right(x, z);
+    const pitchOf = (part: number) => this.pitchOf(s, part);
+    const rollOf = (part: number) => this.rollOf(s, part);
 
     const pelvisPitch = pitchOf(PART.pelvis), pelvisRoll = rollOf(PART.pelvis);
     const swingPitch = pitchOf(swingThigh);
     const stancePitch = pitchOf(stanceThigh), stanceRoll = rollOf(stanceThigh);
     const swingShinPitch = pitchOf(swingShin);
-    // Angular velocity about the heading frame's lateral axis (+z when facing +x): the pitch rate.
-    const pitchRate = (part: number) => -s.angvel[part * 3] * hz + s.angvel[part * 3 + 2] * hx;
+    const pitchRate = (part: number) => this.pitchRate(s, part);
 
     // Balance feedback: centre of mass relative to the stance ankle, and its velocity.
-    axes(s.rot, stanceFoot, a);
-    const ankleX = s.pos[stanceFoot * 3] + ANKLE_IN_FOOT[0] * a[0] + ANKLE_IN_FOOT[1] * a[3];
-    const ankleZ = s.pos[stanceFoot * 3 + 2] + ANKLE_IN_FOOT[0] * a[2] + ANKLE_IN_FOOT[1] * a[5];
-    const dx = s.com[0] - ankleX, dz = s.com[2] - ankleZ;
+    this.ankle(s, stanceFoot);
+    const dx = s.com[0] - a[6], dz = s.com[2] - a[7];
     const d = fwd(dx, dz), dSide = right(dx, dz);
     const vel = fwd(s.comVel[0], s.comVel[2]), velSide = right(s.comVel[0], s.comVel[2]);
 
@@ -217,15 +260,128 @@ export class BalanceController implements Controller {
     t[PART.forearmL * 3 + 2] = this.get('elbow');
     t[PART.forearmR * 3 + 2] = this.get('elbow');
 
-    for (let j = 0; j < PART_COUNT * 3; j++) {
-      const lo = JOINT_RANGES[j * 2], hi = JOINT_RANGES[j * 2 + 1];
-      t[j] = t[j] < lo ? lo : t[j] > hi ? hi : t[j];
-    }
+    clampTargets(t);
     return true;
   }
 
-  /** The state machine: swing for stateTime, then landing until contact (after landingMin) or landingTime. */
+  /** Sets the heading frame from the pelvis's forward direction on the ground. */
+  private heading(s: Sensors): void {
+    const a = this.ax;
+    axes(s.rot, PART.pelvis, a);
+    let hx = a[0], hz = a[2];
+    const hn = Math.sqrt(hx * hx + hz * hz);
+    if (hn > 1e-9) { hx /= hn; hz /= hn; } else { hx = 1; hz = 0; }
+    this.hx = hx; this.hz = hz;
+  }
+
+  /** Heading coordinates of a world vector: forward = (hx, hz), right = (-hz, hx). */
+  private fwd(x: number, z: number): number { return x * this.hx + z * this.hz; }
+  private right(x: number, z: number): number { return -x * this.hz + z * this.hx; }
+
+  /**
+   * Pitch (about the lateral axis, + tilts a limb's lower end forward) and roll (about the
+   * forward axis, + tilts a limb's lower end to the left) of a limb whose long axis is local y.
+   */
+  private pitchOf(s: Sensors, part: number): number {
+    const a = this.ax;
+    axes(s.rot, part, a);
+    return atan2(-this.fwd(a[3], a[5]), a[4]);
+  }
+
+  private rollOf(s: Sensors, part: number): number {
+    const a = this.ax;
+    axes(s.rot, part, a);
+    return atan2(this.right(a[3], a[5]), a[4]);
+  }
+
+  /** Angular velocity about the heading frame's lateral axis (+z when facing +x): the pitch rate. */
+  private pitchRate(s: Sensors, part: number): number {
+    return -s.angvel[part * 3] * this.hz + s.angvel[part * 3 + 2] * this.hx;
+  }
+
+  /** A foot's ankle joint on the ground plane, into ax[6] (x) and ax[7] (z). */
+  private ankle(s: Sensors, foot: number): void {
+    const a = this.ax;
+    axes(s.rot, foot, a);
+    a[6] = s.pos[foot * 3] + ANKLE_IN_FOOT[0] * a[0] + ANKLE_IN_FOOT[1] * a[3];
+    a[7] = s.pos[foot * 3 + 2] + ANKLE_IN_FOOT[0] * a[2] + ANKLE_IN_FOOT[1] * a[5];
+  }
+
+  /**
+   * Standing (state 2): both legs in stance. Each hip keeps the pelvis at its lean (as the
+   * stance hip does when walking) and holds the legs parallel side to side (a pelvis on two
+   * free legs is a four-bar linkage that folds sideways); the ankles push the centre of mass
+   * back over the point between them (stanceAnkleFwd, stanceAnkleSide, ankleDamp); no heading
+   * control (at the target its direction is undefined); knees,
+   * stance ankle offset, spine, neck and elbows keep their landing-state values, arms hang.
+   */
+  private stand(s: Sensors, out: ActionFrame): boolean {
+    const a = this.ax, t = out.target;
+    this.heading(s);
+    const pelvisPitch = this.pitchOf(s, PART.pelvis);
+    this.ankle(s, PART.footL);
+    const lx = a[6], lz = a[7];
+    this.ankle(s, PART.footR);
+    const dx = s.com[0] - (lx + a[6]) / 2, dz = s.com[2] - (lz + a[7]) / 2;
+    const d = this.fwd(dx, dz), dSide = this.right(dx, dz);
+    const vel = this.fwd(s.comVel[0], s.comVel[2]), velSide = this.right(s.comVel[0], s.comVel[2]);
+    t.fill(0);
+    const lean = -this.get('torsoLean'), tg = 1 + this.get('torsoGain'), damp = this.get('ankleDamp');
+    const ankleFwd = this.get('stanceAnkle1') - this.get('stanceAnkleFwd') * (d + damp * vel);
+    const ankleSide = STAND_SIDE_GAIN * this.get('stanceAnkleSide') * (dSide + damp * velSide);
+    for (const thigh of [PART.thighL, PART.thighR]) {
+      t[thigh * 3 + 2] = (this.pitchOf(s, thigh) - pelvisPitch) + tg * (pelvisPitch - lean) + this.get('stanceHipDamp') * this.pitchRate(s, PART.pelvis);
+      t[(thigh + 1) * 3 + 2] = -this.get('stanceKnee1');
+      t[(thigh + 2) * 3 + 2] = ankleFwd;
+      t[(thigh + 2) * 3] = ankleSide;
+    }
+    const chest = -this.get('chestLean') / 2, neck = -this.get('neck') / 2;
+    t[PART.abdomen * 3 + 2] = chest; t[PART.chest * 3 + 2] = chest;
+    t[PART.neck * 3 + 2] = neck; t[PART.head * 3 + 2] = neck;
+    t[PART.upperArmL * 3] = this.get('armOut');
+    t[PART.upperArmR * 3] = -this.get('armOut');
+    t[PART.forearmL * 3 + 2] = this.get('elbow');
+    t[PART.forearmR * 3 + 2] = this.get('elbow');
+    clampTargets(t);
+    return true;
+  }
+
+  /**
+   * Standing, the ankles can hold the centre of mass only while its capture point (where it
+   * would come to rest, offset + velocity * sqrt(height / g)) stays over the feet. Arriving at
+   * walking speed it does not: then the rear leg takes a step (the walking states, whose foot
+   * placement feedback brakes), and at its touchdown the controller stands again.
+   */
+  private stepOut(s: Sensors): boolean {
+    if (!(this.gravity > 0)) return false;
+    const a = this.ax;
+    this.heading(s);
+    this.ankle(s, PART.footL);
+    const l = this.fwd(a[6], a[7]);
+    this.ankle(s, PART.footR);
+    const r = this.fwd(a[6], a[7]);
+    const cp = this.fwd(s.com[0], s.com[2]) + this.fwd(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
+    if (cp <= Math.max(l, r) + TOE_AHEAD_OF_ANKLE) return false;
+    this.state = 0;
+    this.swing = l < r ? 0 : 1;
+    this.stateStart = s.step;
+    return true;
+  }
+
+  /** Whether the pelvis is within standRadius of the target. */
+  private nearTarget(s: Sensors): boolean {
+    const x = this.target.x - s.pos[PART.pelvis * 3], z = this.target.z - s.pos[PART.pelvis * 3 + 2];
+    return x * x + z * z < this.standRadius2;
+  }
+
+  /**
+   * The state machine: swing for stateTime, then landing until contact (after landingMin) or
+   * landingTime. Standing (state 2) begins at the start or at a touchdown within standRadius
+   * of the target, and lasts.
+   */
   private advance(s: Sensors): void {
+    if (this.state === 2) return;
+    if (s.step === 0 && this.nearTarget(s)) { this.state = 2; return; }
     const elapsed = (s.step - this.stateStart) * this.dt;
     if (this.state === 0) {
       if (elapsed >= this.get('stateTime')) { this.state = 1; this.stateStart = s.step; }
@@ -233,6 +389,7 @@ export class BalanceController implements Controller {
     }
     const contact = this.swing === 0 ? s.contactL : s.contactR;
     if ((contact && elapsed >= this.get('landingMin')) || elapsed >= this.get('landingTime')) {
+      if (contact && this.nearTarget(s)) { this.state = 2; return; }
       this.state = 0;
       this.swing = 1 - this.swing;
       this.stateStart = s.step;

@@ -7,7 +7,7 @@
  */
 import { STANDING_HEAD_Y, PARTS, PART } from './model.ts';
 import type { TaskConfig, TermConfig } from './task.ts';
-import { advanceAt, fallFrame, gaitReport, type GaitTrace } from './gait-report.ts';
+import { advanceAt, fallFrame, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, type GaitTrace } from './gait-report.ts';
 
 export type V3 = readonly [number, number, number];
 
@@ -43,8 +43,39 @@ function horizontalDistance(a: V3, x: number, z: number): number {
   return Math.sqrt(dx * dx + dz * dz);
 }
 
-/** Thesis pathfinding: 1 - d(pelvis, target) / d(start, target), on the ground plane, clamped. */
-export function reach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean'): number {
+/**
+ * Thesis pathfinding: 1 - d(pelvis, target) / d(start, target), on the ground plane, clamped.
+ * `upright`: arriving is not enough, the ragdoll must stay: the score is the lower of the
+ * episode's and the judging second's end (the gait trace's last frame), scaled by the share of
+ * that time before any fall (none: 1), so a dive into the zone, or walking on through it,
+ * earns little.
+ */
+export function reach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean', upright = false): number {
+  const r = reachDistance(trace, task, mode);
+  const g = trace.gait;
+  if (!upright) return r;
+  if (!g || g.contacts.length === 0) return 0;
+  const last = (g.contacts.length - 1) * GAIT_FRAME;
+  const after = reachScore(g.frames[GF.pelvisX], g.frames[GF.pelvisZ], g.frames[last + GF.pelvisX], g.frames[last + GF.pelvisZ], task);
+  return Math.min(r, after) * uprightShare(g);
+}
+
+/** Share of the episode and its judging second before the head dropped (gait-report.ts); 1 if it never did. */
+function uprightShare(g: GaitTrace): number {
+  const fall = fallFrame(g);
+  if (fall < 0) return 1;
+  const total = g.episodeFrames - 1 + Math.round(JUDGE_SECONDS * g.stepHz / g.every);
+  return clamp01(fall / total);
+}
+
+/** 1 - d(x, z to target) / d(start to target), clamped; 0 if the start is on the target. */
+function reachScore(x0: number, z0: number, x: number, z: number, task: TaskConfig): number {
+  const d0 = Math.sqrt((x0 - task.target.x) * (x0 - task.target.x) + (z0 - task.target.z) * (z0 - task.target.z));
+  if (!(d0 > 0)) return 0;
+  return clamp01(1 - Math.sqrt((x - task.target.x) * (x - task.target.x) + (z - task.target.z) * (z - task.target.z)) / d0);
+}
+
+function reachDistance(trace: Trace, task: TaskConfig, mode: 'end' | 'mean'): number {
   const d0 = horizontalDistance(trace.initial.pelvis, task.target.x, task.target.z);
   if (!(d0 > 0)) return 0;
   const score = (s: Sample) => clamp01(1 - horizontalDistance(s.pelvis, task.target.x, task.target.z) / d0);
@@ -174,25 +205,25 @@ export function gaitWalk(trace: Trace, goal: { distance: number; steps: number }
 /** A fitness term: what it measures (for help texts) and its value for a trace, in [0, 1]. */
 export interface TermSpec<T extends TermConfig> {
   readonly description: string;
-  /** Reads trace.gait (the gait report's trace); a trace rebuilt from poses needs it only then. */
-  readonly usesGaitTrace?: true;
+  /** Whether it reads trace.gait (the gait report's trace); a trace rebuilt from poses needs it only then. */
+  usesGaitTrace?(term: T): boolean;
   value(term: T, trace: Trace, task: TaskConfig): number;
 }
 
 /** Every fitness term by name: exactly the terms of TermSchema (task.ts), checked by the compiler. */
 export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { term: K }>> } = {
-  reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding)', value: (t, trace, task) => reach(trace, task, t.mode) },
+  reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding); with upright, scaled by the time before any fall', usesGaitTrace: (t) => t.upright === true, value: (t, trace, task) => reach(trace, task, t.mode, t.upright === true) },
   headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace, task) => headHeight(trace, task.endOnFall ? episodeSamples(task) : 0) },
   thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0) },
   walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
-  gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', usesGaitTrace: true, value: (t, trace) => gaitWalk(trace, t) },
+  gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', usesGaitTrace: () => true, value: (t, trace) => gaitWalk(trace, t) },
 };
 export const TERM_NAMES = Object.keys(TERMS) as readonly TermName[];
 export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<Record<TermName, string>>;
 
 /** Whether any term of the task reads the gait report's trace. */
 export function usesGaitTrace(task: TaskConfig): boolean {
-  return task.fitness.terms.some((t) => TERMS[t.term].usesGaitTrace === true);
+  return task.fitness.terms.some((t) => (TERMS[t.term] as TermSpec<TermConfig>).usesGaitTrace?.(t) === true);
 }
 
 export function termValue(term: TermConfig, trace: Trace, task: TaskConfig): number {

@@ -19,6 +19,12 @@ export const TermSchema = z.discriminatedUnion('term', [
     weight: finite().min(0),
     /** 'end': distance at the end of the episode; 'mean': mean of samples every 0.5 s. */
     mode: z.enum(['end', 'mean']).default('end'),
+    /**
+     * true: a fall (head below 60 % of its standing height, through the judging second after the
+     * episode) scales the score by the share of that time before it, so a dive into the zone
+     * earns little and arriving to stand there earns all. Absent or false (the thesis's): the distance alone.
+     */
+    upright: z.boolean().optional(),
   }).strict(),
   z.object({ term: z.literal('headHeight'), weight: finite().min(0) }).strict(),
   z.object({ term: z.literal('thesisWalk'), weight: finite().min(0) }).strict(),
@@ -78,6 +84,12 @@ export const EncodingSchema = z.object({
   pushOffScale: finite().min(0).max(100),
   /** gait encoding only; absent means core/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
   gait: GaitSchema.optional(),
+  /**
+   * balance encoding only: metres from the target within which the controller stops stepping and
+   * stands in double support (core/balance.ts), from the start or from the first touchdown there.
+   * Absent or 0: it never stands (files made before it existed replay unchanged).
+   */
+  standRadius: finite().min(0).max(1000).optional(),
 }).strict();
 export type EncodingConfig = z.infer<typeof EncodingSchema>;
 
