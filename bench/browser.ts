@@ -3,7 +3,7 @@
  * Chromium (Playwright) and Firefox ESR (puppeteer-core over WebDriver BiDi), next to the Node
  * pool on the same genomes, for 1 and N workers; per worker as a ratio to Node's. Builds the page
  * with Vite and serves dist/ with `vite preview`, as the e2e tests do. The task is the page's
- * default (reach, 5 s episodes, the torque encoding). The page is opened with ?fps=10, the frame
+ * reach task with the torque encoding (5 s episodes). The page is opened with ?fps=10, the frame
  * cap it applies at Max speed on a software renderer, so its idle view costs what it costs while
  * evolving at Max. Target: Chromium >= 0.9x Node per worker.
  */
@@ -109,7 +109,7 @@ async function firefoxRow(url: string, items: Items, n: number): Promise<Row> {
 export async function benchBrowser(genomeCount = 16): Promise<void> {
   const load = loadavg()[0];
   const n = Math.max(2, availableParallelism());
-  const task = resolveTask({ preset: 'reach', episodeSeconds: 5 });
+  const task = resolveTask({ preset: 'reach', episodeSeconds: 5, encoding: { name: 'torque' } });
   const rng = Rng.from(1, 'bench-browser');
   const items: Items = Array.from({ length: genomeCount }, () => ({ task, genome: Array.from(randomGenome(task, rng)) }));
   const rows: Record<string, Row | { error: string }> = {};

@@ -32,7 +32,7 @@ import { median, now } from './stats.ts';
 const print = (s: string) => console.log(s);
 
 function config(population: number, generations: number, episodeSeconds: number): RunConfig {
-  return resolveRunConfig({ task: { episodeSeconds }, ga: { population, generations } });
+  return resolveRunConfig({ task: { episodeSeconds, encoding: { name: 'torque' } }, ga: { population, generations } });
 }
 
 function freshRun(cfg: RunConfig, seed: number): RunFile {

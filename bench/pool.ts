@@ -43,7 +43,7 @@ const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.len
 
 export async function benchPool(opts: { genomes?: number; repeats?: number; task?: TaskConfig; print?: (s: string) => void } = {}): Promise<PoolBench> {
   const load = loadavg()[0];
-  const task = opts.task ?? resolveTask({});
+  const task = opts.task ?? resolveTask({ encoding: { name: 'torque' } });
   const n = opts.genomes ?? 16;
   const repeats = opts.repeats ?? 3;
   const print = opts.print ?? ((s: string) => console.log(s));

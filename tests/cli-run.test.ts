@@ -33,7 +33,7 @@ describe('headless CLI', () => {
     expect(wholeRun.status).toBe('complete');
     expect(wholeRun.stopReason).toBe('generations');
     expect(wholeRun.generations.map((g) => g.index)).toEqual([0, 1]);
-    expect(wholeRun.generations[1].reused).toBe(2); // default elitism: elites are not re-simulated
+    expect(wholeRun.generations[1].reused).toBe(1); // default elitism (at most a quarter of the population): elites are not re-simulated
     expect(wholeRun.config.ga.population).toBe(4);
     expect(wholeRun.config.task.episodeSeconds).toBe(1);
     expect(wholeRun.seed).toBe(1234);

@@ -30,7 +30,7 @@ describe('encodings', () => {
   }
 
   it('torque: the controller scales each gene by the part\'s strength, decoding only when the gene changes', () => {
-    const task = resolveTask({ episodeSeconds: 1 });
+    const task = resolveTask({ episodeSeconds: 1, encoding: { name: 'torque' } });
     const g = new Float32Array(genomeLength(task)).fill(0.5);
     const out = createActionFrame();
     const strength = partStrengths(task.encoding);

@@ -38,7 +38,7 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
   });
 
   it('a genome of the wrong length is refused with a message', () => {
-    const task = resolveTask({ episodeSeconds: 1 });
+    const task = resolveTask({ episodeSeconds: 1, encoding: { name: 'torque' } });
     expect(() => evaluate(new Float32Array(10), task)).toThrow(/genome has 10 floats; encoding "torque" with this task needs 3060/);
   });
 
@@ -122,7 +122,11 @@ describe('task config validation', () => {
   it('presets pick their fitness terms', () => {
     expect(resolveTask({ preset: 'stand' }).fitness.terms.map((t) => t.term)).toEqual(['headHeight']);
     expect(resolveTask({ preset: 'walk-thesis' }).fitness.terms.map((t) => t.term)).toEqual(['thesisWalk']);
-    expect(resolveTask().fitness.terms).toEqual([{ term: 'reach', weight: 1, mode: 'end' }]);
+    expect(resolveTask().fitness.terms).toEqual([{ term: 'reach', weight: 1, mode: 'end', upright: true }]);
+    // The reach preset's balance controller stands at the target; its standRadius does not follow a change of encoding.
+    expect(resolveTask().encoding).toMatchObject({ name: 'balance', standRadius: 0.3 });
+    expect(resolveTask({ encoding: { name: 'torque' } }).encoding.standRadius).toBeUndefined();
+    expect(resolveTask().encoding.standRadius).toBe(0.3);
   });
 });
 

@@ -122,7 +122,7 @@ describe('fitness terms', () => {
   });
 
   it('a task combines its terms as a weighted mean', () => {
-    const mixed = resolveTask({ fitness: { terms: [{ term: 'reach', weight: 3 }, { term: 'headHeight', weight: 1 }] } });
+    const mixed = resolveTask({ endOnFall: false, fitness: { terms: [{ term: 'reach', weight: 3 }, { term: 'headHeight', weight: 1 }] } });
     const t = trace([standing(600, 1)]);
     const r = scoreTrace(t, mixed);
     expect(r.terms.reach).toBeCloseTo(0.25, 12);

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { defaultGaConfig, parseRunConfig, resolveRunConfig } from '../src/core/ga/config.ts';
-import { ConfigError, defaultTask } from '../src/core/task.ts';
+import { defaultGaConfig, gaDefaultsFor, parseRunConfig, resolveRunConfig } from '../src/core/ga/config.ts';
+import { ConfigError, resolveTask } from '../src/core/task.ts';
 
 function errorOf(f: () => unknown): Error {
   try { f(); } catch (e) { return e as Error; }
@@ -10,8 +10,10 @@ function errorOf(f: () => unknown): Error {
 describe('GA config', () => {
   it('defaults resolve to a valid run config with the reach task', () => {
     const c = resolveRunConfig();
-    expect(c.ga).toEqual(defaultGaConfig());
-    expect(c.task).toEqual(defaultTask());
+    expect(c.task).toEqual(resolveTask({ preset: 'reach' }));
+    // The reach preset's balance encoding brings its GA settings (4 elites of 32, gaussian mutation).
+    expect(c.ga).toEqual(gaDefaultsFor(c.task));
+    expect(c.ga).toMatchObject({ population: 32, elitism: 4, mutation: { kind: 'gaussian', rate: 1 } });
     expect(parseRunConfig(c)).toEqual(c);
   });
 
@@ -24,7 +26,7 @@ describe('GA config', () => {
   });
 
   it('deep-merges nested GA fields and accepts null stop criteria', () => {
-    const c = resolveRunConfig({ ga: { mutation: { rate: 0.1 }, stop: { targetFitness: 0.9 } } });
+    const c = resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { mutation: { rate: 0.1 }, stop: { targetFitness: 0.9 } } });
     expect(c.ga.mutation).toEqual({ ...defaultGaConfig().mutation, rate: 0.1 });
     expect(c.ga.stop).toEqual({ targetFitness: 0.9, stagnation: null });
   });
@@ -46,9 +48,18 @@ describe('GA config', () => {
     expect(errorOf(() => resolveRunConfig({ ga: { population: 4, selection: { tournamentSize: 5 } } })).message).toContain('ga.selection.tournamentSize: must be at most population (4)');
   });
 
-  it('elitism is a GA rule: CMA-ES, which has no elites, accepts any (the walk preset keeps 4)', () => {
-    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 4 } }).ga.elitism).toBe(4);
-    expect(errorOf(() => resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4 } })).message).toContain('ga.elitism: must be less than population (4)');
+  it('elitism is a GA rule: CMA-ES, which has no elites, accepts any', () => {
+    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 4, elitism: 4 } }).ga.elitism).toBe(4);
+    expect(errorOf(() => resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4, elitism: 4 } })).message).toContain('ga.elitism: must be less than population (4)');
+  });
+
+  it('default elitism is the encoding\'s or preset\'s, at most a quarter of the population (of one island)', () => {
+    expect(resolveRunConfig({ task: { preset: 'walk' } }).ga.elitism).toBe(4);
+    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4 } }).ga.elitism).toBe(1);
+    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 3 } }).ga.elitism).toBe(0);
+    expect(resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { population: 4 } }).ga.elitism).toBe(1);
+    expect(resolveRunConfig({ task: { encoding: { name: 'torque' } } }).ga.elitism).toBe(defaultGaConfig().elitism);
+    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 32, islands: { count: 4 } } }).ga.elitism).toBe(2);
   });
 
   it('refuses unknown keys, wrong types and out-of-range rates', () => {

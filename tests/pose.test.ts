@@ -62,8 +62,13 @@ describe('gait trace from poses', () => {
   });
 
   it('is left out for tasks whose terms do not read it', () => {
-    const task = resolveTask({ preset: 'reach', episodeSeconds: 1 });
+    const task = resolveTask({ preset: 'stand', episodeSeconds: 1 });
     const r = evaluate(randomGenome(task, Rng.from(1, 'pose')), task, { record: true });
     expect(traceFromPoses(r.poses, task, 10, FOOT_CONTACT_Y).gait).toBeUndefined();
+    // reach with upright (the reach preset's) reads it; the thesis's plain reach does not.
+    const reach = resolveTask({ preset: 'reach', episodeSeconds: 1 });
+    expect(traceFromPoses(r.poses, reach, 10, FOOT_CONTACT_Y).gait).toBeDefined();
+    const plain = resolveTask({ preset: 'reach', episodeSeconds: 1, fitness: { terms: [{ term: 'reach', weight: 1 }] } });
+    expect(traceFromPoses(r.poses, plain, 10, FOOT_CONTACT_Y).gait).toBeUndefined();
   });
 });

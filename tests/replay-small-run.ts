@@ -10,7 +10,7 @@ import type { ReplaySimulator } from '../src/core/replay.ts';
 export async function smallRun(opts: { seed?: number; generations?: number; population?: number; engine?: string } = {}): Promise<RunFile> {
   await initPhysics(opts.engine);
   const config = resolveRunConfig({
-    task: { preset: 'reach', episodeSeconds: 1 },
+    task: { preset: 'reach', episodeSeconds: 1, encoding: { name: 'torque' } },
     ga: { population: opts.population ?? 4, generations: opts.generations ?? 3, elitism: 1 },
   });
   const run = newRunFile(config, opts.seed ?? 11, { engine: engineId(), createdAt: '2025-06-01T12:00:00.000Z' });

@@ -9,7 +9,7 @@ let run: RunFile;
 let text: string;
 
 beforeAll(async () => {
-  const config = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 8, generations: 5, elitism: 2 } });
+  const config = resolveRunConfig({ task: { episodeSeconds: 1, encoding: { name: 'torque' } }, ga: { population: 8, generations: 5, elitism: 2 } });
   run = await runEvolution({ run: newRunFile(config, 42, { engine: 'engine@1', createdAt: '2024-05-01T12:00:00.000Z' }), evaluate: fakeEvaluator() });
   text = serializeRunFile(run);
 });

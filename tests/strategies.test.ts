@@ -17,10 +17,10 @@ import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
 
 /** Torque encoding, 1 s: 60 genes × 51 = 3060 floats (CMA-ES: diagonal covariance). */
 const large = (strategy: StrategyName, ga: object = {}): RunConfig =>
-  resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { strategy, population: 10, generations: 8, elitism: 2, ...ga } });
+  resolveRunConfig({ task: { episodeSeconds: 1, encoding: { name: 'torque' } }, ga: { strategy, population: 10, generations: 8, elitism: 2, ...ga } });
 /** One repeated gene: 51 floats (CMA-ES: full covariance). */
 const small = (strategy: StrategyName, ga: object = {}): RunConfig =>
-  resolveRunConfig({ task: { episodeSeconds: 1, encoding: { cycleGenes: 1 } }, ga: { strategy, population: 12, generations: 8, elitism: 2, ...ga } });
+  resolveRunConfig({ task: { episodeSeconds: 1, encoding: { name: 'torque', cycleGenes: 1 } }, ga: { strategy, population: 12, generations: 8, elitism: 2, ...ga } });
 
 const result = (fitness: number, hash = 'h'): CandidateResult => ({ fitness, terms: { reach: fitness }, stateHash: hash, steps: 60, flags: { nonFinite: false, outOfArena: false } });
 

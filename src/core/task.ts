@@ -85,9 +85,10 @@ export const EncodingSchema = z.object({
   /** gait encoding only; absent means core/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
   gait: GaitSchema.optional(),
   /**
-   * balance encoding only: metres from the target within which the controller stops stepping and
-   * stands in double support (core/balance.ts), from the start or from the first touchdown there.
-   * Absent or 0: it never stands (files made before it existed replay unchanged).
+   * balance encoding only (resolveTask drops it for the others): metres from the target within
+   * which the controller stops stepping and stands in double support (core/balance.ts), from the
+   * start or from the first touchdown there. Absent or 0: it never stands (files made before it
+   * existed replay unchanged).
    */
   standRadius: finite().min(0).max(1000).optional(),
 }).strict();
@@ -179,7 +180,16 @@ export function defaultTask(): TaskConfig {
 
 /** Named presets: overrides applied on top of the defaults. */
 export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
-  reach: { preset: 'reach', fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }] } },
+  // Walk to the target zone and stay there: the balance controller stands once a touchdown lands
+  // within 0.3 m of it; reach counts only what is still there, on its feet, a second after the
+  // episode; episodes end at a fall. The thesis's version: --encoding torque with a plain reach
+  // term (README, Fitness terms and tasks).
+  reach: {
+    preset: 'reach',
+    encoding: { name: 'balance', standRadius: 0.3 },
+    endOnFall: true,
+    fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
+  },
   stand: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
   // The thesis's refined walking function on a controller that balances: the closed-loop gait
   // encoding with the ankle reflex (as stand-balance). The balance encoding, evolved on this
@@ -246,6 +256,8 @@ export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig
     if (enc.solver) merged.solver = { ...enc.solver };
     else delete merged.solver;
   }
+  // standRadius belongs to the balance controller: a preset's does not follow a change of encoding.
+  if (isPlainObject(merged) && isPlainObject(merged.encoding) && merged.encoding.name !== 'balance') delete merged.encoding.standRadius;
   return parseTask(merged, where);
 }
 

@@ -210,7 +210,7 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
     if (!(e instanceof ConfigError)) throw e;
     issues.push(...e.issues);
   }
-  const ga = GaSchema.safeParse(deepMerge(gaDefaultsFor(task), top.data.ga));
+  const ga = GaSchema.safeParse(capDefaultElitism(deepMerge(gaDefaultsFor(task), top.data.ga), top.data.ga));
   if (!ga.success) issues.push(...toIssues(ga.error.issues, 'ga'));
   if (issues.length || !task || !ga.success) throw new ConfigError(issues);
   return { task, ga: ga.data };
@@ -232,6 +232,19 @@ export const ENCODING_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
 export const PRESET_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
   walk: { population: 32, generations: 200, stop: { targetFitness: 1 } },
 };
+
+/**
+ * Elites a run gets unless it says: the encoding's or preset's number, but at most a quarter of
+ * the population (of one island), so a small population stays a valid config and keeps breeding.
+ */
+function capDefaultElitism(ga: GaConfig, given: unknown): GaConfig {
+  if (isRecord(given) && given.elitism !== undefined) return ga;
+  const islands = isRecord(ga.islands) && typeof ga.islands.count === 'number' && ga.islands.count >= 1 ? ga.islands.count : 1;
+  if (typeof ga.population !== 'number' || !(ga.population >= 1)) return ga;
+  return { ...ga, elitism: Math.min(ga.elitism, Math.floor(ga.population / islands / 4)) };
+}
+
+const isRecord = (x: unknown): x is Record<string, unknown> => typeof x === 'object' && x !== null && !Array.isArray(x);
 
 /** defaultGaConfig(), then the task's encoding's settings, then its preset's. */
 export function gaDefaultsFor(task: TaskConfig | null): GaConfig {
