@@ -329,8 +329,10 @@ export class BalanceController implements Controller {
     const lean = -this.get('torsoLean'), tg = 1 + this.get('torsoGain'), damp = this.get('ankleDamp');
     const ankleFwd = this.get('stanceAnkle1') - this.get('stanceAnkleFwd') * (d + damp * vel);
     const ankleSide = STAND_SIDE_GAIN * this.get('stanceAnkleSide') * (dSide + damp * velSide);
-    for (const thigh of [PART.thighL, PART.thighR]) {
+    for (let leg = 0; leg < 2; leg++) {
+      const thigh = leg === 0 ? PART.thighL : PART.thighR;
       t[thigh * 3 + 2] = (this.pitchOf(s, thigh) - pelvisPitch) + tg * (pelvisPitch - lean) + this.get('stanceHipDamp') * this.pitchRate(s, PART.pelvis);
+      t[thigh * 3] = 0;
       t[(thigh + 1) * 3 + 2] = -this.get('stanceKnee1');
       t[(thigh + 2) * 3 + 2] = ankleFwd;
       t[(thigh + 2) * 3] = ankleSide;
