@@ -23,7 +23,9 @@ import { freePort, startRedis, type RedisServer } from './redis-helper.ts';
 const dir = tempDir();
 let redis: RedisServer;
 const workers: FarmWorkerProcess[] = [];
-const RUN = ['--population', '8', '--episode-seconds', '2', '--seed', '4242', '--quiet'];
+// The torque encoding's 2 s episodes all run their full length, so a generation outlasts the
+// farm's 1 s status tick (the reach preset's balance episodes end at a fall, often within 0.5 s).
+const RUN = ['--encoding', 'torque', '--population', '8', '--episode-seconds', '2', '--seed', '4242', '--quiet'];
 /** The same with the island model: 2 islands of 4, migrating after every generation. */
 const ISLANDS = [...RUN, '--islands', '2', '--migrate-every', '1'];
 

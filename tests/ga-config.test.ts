@@ -11,9 +11,10 @@ describe('GA config', () => {
   it('defaults resolve to a valid run config with the reach task', () => {
     const c = resolveRunConfig();
     expect(c.task).toEqual(resolveTask({ preset: 'reach' }));
-    // The reach preset's balance encoding brings its GA settings (4 elites of 32, gaussian mutation).
+    // The balance encoding brings its GA settings (4 elites, gaussian mutation), the reach preset
+    // its own (64 candidates on 4 islands).
     expect(c.ga).toEqual(gaDefaultsFor(c.task));
-    expect(c.ga).toMatchObject({ population: 32, elitism: 4, mutation: { kind: 'gaussian', rate: 1 } });
+    expect(c.ga).toMatchObject({ population: 64, elitism: 4, mutation: { kind: 'gaussian', rate: 1 }, islands: { count: 4 } });
     expect(parseRunConfig(c)).toEqual(c);
   });
 
@@ -51,6 +52,17 @@ describe('GA config', () => {
   it('elitism is a GA rule: CMA-ES, which has no elites, accepts any', () => {
     expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 4, elitism: 4 } }).ga.elitism).toBe(4);
     expect(errorOf(() => resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4, elitism: 4 } })).message).toContain('ga.elitism: must be less than population (4)');
+  });
+
+  it('a preset\'s island count applies to the GA only, and only with at least 8 candidates per island', () => {
+    expect(resolveRunConfig({ task: { preset: 'reach' } }).ga.islands.count).toBe(4);
+    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32 } }).ga.islands.count).toBe(4);
+    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 24 } }).ga.islands.count).toBe(3);
+    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 4 } }).ga.islands.count).toBe(1);
+    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es' } }).ga.islands.count).toBe(1);
+    // Said by the caller, it stays (and is checked).
+    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32, islands: { count: 8 } } }).ga.islands.count).toBe(8);
+    expect(errorOf(() => resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es', islands: { count: 4 } } })).message).toContain('ga.islands.count');
   });
 
   it('default elitism is the encoding\'s or preset\'s, at most a quarter of the population (of one island)', () => {

@@ -51,7 +51,7 @@ function syntheticRun(config: RunConfig): RunFile {
 
 describe('run file size budget', () => {
   it('100 candidates x 100 generations, default 10 s torque episodes: <= 10 MB, and it reads back', () => {
-    const config = resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { population: 100, generations: 100 } });
+    const config = resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { population: 100, generations: 100, islands: { count: 1 } } });
     expect(config.task.episodeSeconds).toBe(10);
     expect(config.task.encoding.name).toBe('torque');
     const text = serializeRunFile(syntheticRun(config));

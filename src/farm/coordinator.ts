@@ -184,7 +184,11 @@ export class FarmEvaluator {
       this.needReconcile = true;
     }
     try {
-      return await done;
+      const results = await done;
+      // Name the workers that did this generation now, not at the next tick: a quick generation
+      // can end before the tick that would have seen them join.
+      await this.scanWorkers().catch(() => {});
+      return results;
     } finally {
       this.inFlight.delete(gen);
       for (const c of gen.chunks) this.byJob.delete(c.id);
