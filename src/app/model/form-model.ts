@@ -51,7 +51,7 @@ const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.
  * encoding descriptions (presetDetails).
  */
 const PRESET_HELP: Record<string, (t: TaskConfig) => string> = {
-  reach: (t) => `move the pelvis into the target zone ${ahead(t)}`,
+  reach: (t) => `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
   stand: () => 'keep the head high (thesis walking v1)',
   'walk-thesis': () => "the thesis's refined walking function",
   walk: (t) => `the balance controller walks toward a target ${ahead(t)}, judged strictly: alternating steps, upright through an extra second; an episode ends at a fall`,
