@@ -212,7 +212,7 @@ export interface TermSpec<T extends TermConfig> {
 
 /** Every fitness term by name: exactly the terms of TermSchema (task.ts), checked by the compiler. */
 export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { term: K }>> } = {
-  reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding); with upright, scaled by the time before any fall', usesGaitTrace: (t) => t.upright === true, value: (t, trace, task) => reach(trace, task, t.mode, t.upright === true) },
+  reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding); with upright, the lower of the values at the episode\'s end and a second later, scaled by the time before any fall', usesGaitTrace: (t) => t.upright === true, value: (t, trace, task) => reach(trace, task, t.mode, t.upright === true) },
   headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace, task) => headHeight(trace, task.endOnFall ? episodeSamples(task) : 0) },
   thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0) },
   walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },

@@ -20,9 +20,11 @@ export const TermSchema = z.discriminatedUnion('term', [
     /** 'end': distance at the end of the episode; 'mean': mean of samples every 0.5 s. */
     mode: z.enum(['end', 'mean']).default('end'),
     /**
-     * true: a fall (head below 60 % of its standing height, through the judging second after the
-     * episode) scales the score by the share of that time before it, so a dive into the zone
-     * earns little and arriving to stand there earns all. Absent or false (the thesis's): the distance alone.
+     * true: the ragdoll has to stay: the score is the lower of the values at the episode's end
+     * and at the end of the judging second after it, times the share of that time before a fall
+     * (head below 60 % of its standing height), so a dive into the zone or walking on through it
+     * earns little and arriving to stand there earns all. Absent or false (the thesis's): the
+     * distance alone.
      */
     upright: z.boolean().optional(),
   }).strict(),
