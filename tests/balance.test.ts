@@ -89,7 +89,7 @@ describe('balance encoding', () => {
     expect(() => balanceGenome({ stateTime: 2 })).toThrow(/stateTime = 2 is outside its range \[0\.12, 0\.6\]/);
   });
 
-  it('stands at a touchdown within standRadius of the target: both legs in stance from then on, mirrored', () => {
+  it('stands within standRadius of the target (from the start, or at a touchdown): both legs in stance; too fast to stop, the rear leg steps', () => {
     const g = new Float32Array(BALANCE_PARAM_COUNT);
     const near = resolveTask({ preset: 'walk', target: { x: 0.2, z: 0, radius: 0.5 }, encoding: { name: 'balance', standRadius: 0.5 } });
     const out = createActionFrame();

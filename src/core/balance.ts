@@ -186,7 +186,7 @@ export class BalanceController implements Controller {
 
   control(s: Sensors, out: ActionFrame): boolean {
     this.advance(s);
-    if (this.state === 2 && !this.stepOut(s)) return this.stand(s, out);
+    if (this.state === 2 && this.stand(s, out)) return true;
     const v = this.v, st = this.state, a = this.ax;
     const swingThigh = this.swing === 0 ? PART.thighL : PART.thighR;
     const stanceThigh = this.swing === 0 ? PART.thighR : PART.thighL;
@@ -247,21 +247,26 @@ export class BalanceController implements Controller {
     t[stanceFoot * 3 + 2] = sw('stanceAnkle') - ankleLean;
     t[stanceFoot * 3] = this.get('stanceAnkleSide') * dSide;
 
-    // Upper body: spine and neck bends (forward is -z), arms against the legs.
+    // Arms against the legs.
+    const thighL = this.swing === 0 ? swingPitch : stancePitch, thighR = this.swing === 0 ? stancePitch : swingPitch;
+    const arm = this.get('armSwing');
+    this.upperBody(t, arm * thighR, arm * thighL);
+
+    clampTargets(t);
+    return true;
+  }
+
+  /** Spine and neck bends (forward is -z), shoulders out, elbows bent, arms swung forward by swingL / swingR. */
+  private upperBody(t: Float32Array, swingL: number, swingR: number): void {
     const chest = -this.get('chestLean') / 2, neck = -this.get('neck') / 2;
     t[PART.abdomen * 3 + 2] = chest; t[PART.chest * 3 + 2] = chest;
     t[PART.neck * 3 + 2] = neck; t[PART.head * 3 + 2] = neck;
-    const thighL = this.swing === 0 ? swingPitch : stancePitch, thighR = this.swing === 0 ? stancePitch : swingPitch;
-    const arm = this.get('armSwing');
-    t[PART.upperArmL * 3 + 2] = arm * thighR;
-    t[PART.upperArmR * 3 + 2] = arm * thighL;
+    t[PART.upperArmL * 3 + 2] = swingL;
+    t[PART.upperArmR * 3 + 2] = swingR;
     t[PART.upperArmL * 3] = this.get('armOut');
     t[PART.upperArmR * 3] = -this.get('armOut');
     t[PART.forearmL * 3 + 2] = this.get('elbow');
     t[PART.forearmR * 3 + 2] = this.get('elbow');
-
-    clampTargets(t);
-    return true;
   }
 
   /** Sets the heading frame from the pelvis's forward direction on the ground. */
@@ -312,61 +317,51 @@ export class BalanceController implements Controller {
    * stance hip does when walking) and holds the legs parallel side to side (a pelvis on two
    * free legs is a four-bar linkage that folds sideways); the ankles push the centre of mass
    * back over the point between them (stanceAnkleFwd, stanceAnkleSide, ankleDamp); no heading
-   * control (at the target its direction is undefined); knees,
-   * stance ankle offset, spine, neck and elbows keep their landing-state values, arms hang.
+   * control (at the target its direction is undefined); knees, stance ankle offset, spine, neck
+   * and elbows keep their landing-state values, arms hang.
+   *
+   * The ankles can hold the centre of mass only while its capture point (where it would come
+   * to rest, offset + velocity * sqrt(height / g)) stays over the feet. Arriving at walking
+   * speed it does not: then the rear leg takes a step (the walking states, whose foot placement
+   * feedback brakes), stand() returns false and writes nothing, and at that step's touchdown the
+   * controller stands again.
    */
   private stand(s: Sensors, out: ActionFrame): boolean {
     const a = this.ax, t = out.target;
     this.heading(s);
-    const pelvisPitch = this.pitchOf(s, PART.pelvis);
     this.ankle(s, PART.footL);
     const lx = a[6], lz = a[7];
     this.ankle(s, PART.footR);
-    const dx = s.com[0] - (lx + a[6]) / 2, dz = s.com[2] - (lz + a[7]) / 2;
+    const rx = a[6], rz = a[7];
+    if (this.gravity > 0) {
+      const l = this.fwd(lx, lz), r = this.fwd(rx, rz);
+      const cp = this.fwd(s.com[0], s.com[2]) + this.fwd(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
+      if (cp > Math.max(l, r) + TOE_AHEAD_OF_ANKLE) {
+        this.state = 0;
+        this.swing = l < r ? 0 : 1;
+        this.stateStart = s.step;
+        return false;
+      }
+    }
+    const pelvisPitch = this.pitchOf(s, PART.pelvis);
+    const dx = s.com[0] - (lx + rx) / 2, dz = s.com[2] - (lz + rz) / 2;
     const d = this.fwd(dx, dz), dSide = this.right(dx, dz);
     const vel = this.fwd(s.comVel[0], s.comVel[2]), velSide = this.right(s.comVel[0], s.comVel[2]);
     t.fill(0);
     const lean = -this.get('torsoLean'), tg = 1 + this.get('torsoGain'), damp = this.get('ankleDamp');
+    const hipDamp = this.get('stanceHipDamp') * this.pitchRate(s, PART.pelvis);
     const ankleFwd = this.get('stanceAnkle1') - this.get('stanceAnkleFwd') * (d + damp * vel);
     const ankleSide = STAND_SIDE_GAIN * this.get('stanceAnkleSide') * (dSide + damp * velSide);
     for (let leg = 0; leg < 2; leg++) {
       const thigh = leg === 0 ? PART.thighL : PART.thighR;
-      t[thigh * 3 + 2] = (this.pitchOf(s, thigh) - pelvisPitch) + tg * (pelvisPitch - lean) + this.get('stanceHipDamp') * this.pitchRate(s, PART.pelvis);
+      t[thigh * 3 + 2] = (this.pitchOf(s, thigh) - pelvisPitch) + tg * (pelvisPitch - lean) + hipDamp;
       t[thigh * 3] = 0;
       t[(thigh + 1) * 3 + 2] = -this.get('stanceKnee1');
       t[(thigh + 2) * 3 + 2] = ankleFwd;
       t[(thigh + 2) * 3] = ankleSide;
     }
-    const chest = -this.get('chestLean') / 2, neck = -this.get('neck') / 2;
-    t[PART.abdomen * 3 + 2] = chest; t[PART.chest * 3 + 2] = chest;
-    t[PART.neck * 3 + 2] = neck; t[PART.head * 3 + 2] = neck;
-    t[PART.upperArmL * 3] = this.get('armOut');
-    t[PART.upperArmR * 3] = -this.get('armOut');
-    t[PART.forearmL * 3 + 2] = this.get('elbow');
-    t[PART.forearmR * 3 + 2] = this.get('elbow');
+    this.upperBody(t, 0, 0);
     clampTargets(t);
-    return true;
-  }
-
-  /**
-   * Standing, the ankles can hold the centre of mass only while its capture point (where it
-   * would come to rest, offset + velocity * sqrt(height / g)) stays over the feet. Arriving at
-   * walking speed it does not: then the rear leg takes a step (the walking states, whose foot
-   * placement feedback brakes), and at its touchdown the controller stands again.
-   */
-  private stepOut(s: Sensors): boolean {
-    if (!(this.gravity > 0)) return false;
-    const a = this.ax;
-    this.heading(s);
-    this.ankle(s, PART.footL);
-    const l = this.fwd(a[6], a[7]);
-    this.ankle(s, PART.footR);
-    const r = this.fwd(a[6], a[7]);
-    const cp = this.fwd(s.com[0], s.com[2]) + this.fwd(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
-    if (cp <= Math.max(l, r) + TOE_AHEAD_OF_ANKLE) return false;
-    this.state = 0;
-    this.swing = l < r ? 0 : 1;
-    this.stateStart = s.step;
     return true;
   }
 

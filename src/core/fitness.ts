@@ -38,9 +38,19 @@ export type TermValues = Partial<Record<TermName, number>>;
 
 export const clamp01 = (x: number) => (x < 0 ? 0 : x > 1 ? 1 : x);
 
-function horizontalDistance(a: V3, x: number, z: number): number {
-  const dx = a[0] - x, dz = a[2] - z;
+function planarDistance(x: number, z: number, tx: number, tz: number): number {
+  const dx = x - tx, dz = z - tz;
   return Math.sqrt(dx * dx + dz * dz);
+}
+
+function horizontalDistance(a: V3, x: number, z: number): number {
+  return planarDistance(a[0], a[2], x, z);
+}
+
+/** 1 - d((x, z), target) / d((x0, z0), target), clamped; 0 if (x0, z0) is on the target. */
+function reachScore(x0: number, z0: number, x: number, z: number, task: TaskConfig): number {
+  const d0 = planarDistance(x0, z0, task.target.x, task.target.z);
+  return d0 > 0 ? clamp01(1 - planarDistance(x, z, task.target.x, task.target.z) / d0) : 0;
 }
 
 /**
@@ -51,13 +61,13 @@ function horizontalDistance(a: V3, x: number, z: number): number {
  * earns little.
  */
 export function reach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean', upright = false): number {
-  const r = reachDistance(trace, task, mode);
+  const atEnd = thesisReach(trace, task, mode);
+  if (!upright) return atEnd;
   const g = trace.gait;
-  if (!upright) return r;
   if (!g || g.contacts.length === 0) return 0;
   const last = (g.contacts.length - 1) * GAIT_FRAME;
   const after = reachScore(g.frames[GF.pelvisX], g.frames[GF.pelvisZ], g.frames[last + GF.pelvisX], g.frames[last + GF.pelvisZ], task);
-  return Math.min(r, after) * uprightShare(g);
+  return Math.min(atEnd, after) * uprightShare(g);
 }
 
 /** Share of the episode and its judging second before the head dropped (gait-report.ts); 1 if it never did. */
@@ -68,17 +78,10 @@ function uprightShare(g: GaitTrace): number {
   return clamp01(fall / total);
 }
 
-/** 1 - d(x, z to target) / d(start to target), clamped; 0 if the start is on the target. */
-function reachScore(x0: number, z0: number, x: number, z: number, task: TaskConfig): number {
-  const d0 = Math.sqrt((x0 - task.target.x) * (x0 - task.target.x) + (z0 - task.target.z) * (z0 - task.target.z));
-  if (!(d0 > 0)) return 0;
-  return clamp01(1 - Math.sqrt((x - task.target.x) * (x - task.target.x) + (z - task.target.z) * (z - task.target.z)) / d0);
-}
-
-function reachDistance(trace: Trace, task: TaskConfig, mode: 'end' | 'mean'): number {
-  const d0 = horizontalDistance(trace.initial.pelvis, task.target.x, task.target.z);
-  if (!(d0 > 0)) return 0;
-  const score = (s: Sample) => clamp01(1 - horizontalDistance(s.pelvis, task.target.x, task.target.z) / d0);
+/** The thesis's reach: at the last sample ('end') or the mean of the samples every 0.5 s ('mean'). */
+function thesisReach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean'): number {
+  const p0 = trace.initial.pelvis;
+  const score = (s: Sample) => reachScore(p0[0], p0[2], s.pelvis[0], s.pelvis[2], task);
   const samples = trace.samples;
   if (samples.length === 0) return 0;
   if (mode === 'end') return score(samples[samples.length - 1]);
