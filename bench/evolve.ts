@@ -11,16 +11,16 @@
  * file in runs/ (so any candidate can be replayed with `npm run headless -- --replay`). Prints
  * per run: best fitness, the gait report of the best (distance, steps, upright, flight),
  * evaluations, CPU minutes. A script, not a test: nothing here is asserted.
- * Gait report (core/gait-report.ts): distance along the start-target direction, alternating
+ * Gait report (core/fitness/gait-report.ts): distance along the start-target direction, alternating
  * steps, upright through the extra judging second (or when it fell), share of flight.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { resolveRunConfig, STRATEGY_NAMES, type RunConfig } from '../src/core/ga/config.ts';
-import { runEvolution } from '../src/core/ga/driver.ts';
+import { resolveRunConfig, STRATEGY_NAMES, type RunConfig } from '../src/core/search/config.ts';
+import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, serializeRunFile, type RunFile } from '../src/core/runfile/index.ts';
-import type { GaitReport } from '../src/core/gait-report.ts';
-import { eliteCount } from '../src/core/strategies.ts';
+import type { GaitReport } from '../src/core/fitness/gait-report.ts';
+import { eliteCount } from '../src/core/search/strategies.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';

@@ -11,13 +11,13 @@
  * - throughput: what Redis and one coordinator can carry without physics: jobs/s through a
  *   worker that answers at once, per-job cost, and bytes per generation: the scaling model.
  */
-import { emptyGaitReport } from '../src/core/gait-report.ts';
+import { emptyGaitReport } from '../src/core/fitness/gait-report.ts';
 import { hostname } from 'node:os';
 import { Queue, QueueEvents, Worker } from 'bullmq';
 import { Redis } from 'ioredis';
-import { runEvolution } from '../src/core/ga/driver.ts';
-import { resolveRunConfig, type RunConfig } from '../src/core/ga/config.ts';
-import { genomeLength } from '../src/core/encodings.ts';
+import { runEvolution } from '../src/core/search/driver.ts';
+import { resolveRunConfig, type RunConfig } from '../src/core/search/config.ts';
+import { genomeLength } from '../src/core/control/encodings.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { FarmEvaluator, farmRunId } from '../src/farm/coordinator.ts';
 import { encodeResult, QUEUE } from '../src/farm/protocol.ts';

@@ -16,8 +16,8 @@ import { ENGINE_BUILDS, initPhysics } from '../src/sim/rapier.ts';
 import { buildWorld } from '../src/sim/world.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
-import { episodeSteps, randomGenome } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
+import { episodeSteps, randomGenome } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { median, now } from './stats.ts';
 
 const NEW_BUILD = ENGINE_BUILDS[0].package;

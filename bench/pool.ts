@@ -5,8 +5,8 @@
  * Targets: overhead <= 10%, 2 workers >= 1.8x one worker.
  */
 import { availableParallelism, loadavg } from 'node:os';
-import { randomGenome } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
+import { randomGenome } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';

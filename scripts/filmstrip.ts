@@ -7,9 +7,9 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { deflateSync } from 'node:zlib';
 import { decodeGenome, parseRunFile, rebuildGenome } from '../src/core/runfile/index.ts';
-import { formatGaitReport } from '../src/core/gait-report.ts';
-import { PART, PARTS, type PartName } from '../src/core/model.ts';
-import { FRAME_FLOATS, POSE_STRIDE } from '../src/core/pose.ts';
+import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
+import { PART, PARTS, type PartName } from '../src/core/body/model.ts';
+import { FRAME_FLOATS, POSE_STRIDE } from '../src/core/body/pose.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 

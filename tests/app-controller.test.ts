@@ -2,15 +2,15 @@
 // poses for the live view (1x-8x) must not change a single result, and Max (no recording) must
 // give the same run too. Also pins how elites are placed in the view and how Stop ends a run.
 import { afterAll, describe, expect, it } from 'vitest';
-import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { runEvolution } from '../src/core/ga/driver.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
+import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
 import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, type Speed } from '../src/app/model/evolve-controller.ts';
 import { FRAME_FLOATS, evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
-import { randomGenome, episodeSteps } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
+import { randomGenome, episodeSteps } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
 
 const pool = createNodePool(1);
 afterAll(() => pool.close());

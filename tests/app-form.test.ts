@@ -1,8 +1,8 @@
 import { describe, expect, it } from 'vitest';
-import { resolveRunConfig } from '../src/core/ga/config.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
 import { CUSTOM, FIELDS, FIELD_BY_ID, configToValues, defaultValues, defaultWorkers, presetOption, routeIssues, validateForm } from '../src/app/model/form-model.ts';
-import { ENCODINGS } from '../src/core/encodings.ts';
-import { TERM_DESCRIPTIONS } from '../src/core/fitness.ts';
+import { ENCODINGS } from '../src/core/control/encodings.ts';
+import { TERM_DESCRIPTIONS } from '../src/core/fitness/terms.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
 
 describe('controls form model', () => {

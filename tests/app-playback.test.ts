@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { Playback } from '../src/app/model/playback.ts';
-import { FRAME_FLOATS } from '../src/core/pose.ts';
+import { FRAME_FLOATS } from '../src/core/body/pose.ts';
 import { GenerationTimer, RateMeter, formatDuration } from '../src/app/model/rate.ts';
 
 /** A recording of `frames` frames whose first float counts the frame. */

@@ -1,5 +1,5 @@
 /**
- * The balance encoding (core/balance.ts): genome -> parameters, the state machine, mirroring,
+ * The balance encoding (core/control/balance.ts): genome -> parameters, the state machine, mirroring,
  * world-frame swing hip with foot-placement feedback, and exact angles.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -7,12 +7,12 @@ import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { readFileSync } from 'node:fs';
 import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
-import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, balanceGenome, paramValue, STANDING } from '../src/core/balance.ts';
-import { createSensors, type Sensors } from '../src/core/controller.ts';
-import { createActionFrame, genomeLength, getEncoding, randomGenome } from '../src/core/encodings.ts';
-import { atan2 } from '../src/core/exact-math.ts';
-import { PART, PART_COUNT, PARTS } from '../src/core/model.ts';
-import { Rng } from '../src/core/rng.ts';
+import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, balanceGenome, paramValue, STANDING } from '../src/core/control/balance.ts';
+import { createSensors, type Sensors } from '../src/core/control/controller.ts';
+import { createActionFrame, genomeLength, getEncoding, randomGenome } from '../src/core/control/encodings.ts';
+import { atan2 } from '../src/core/util/exact-math.ts';
+import { PART, PART_COUNT, PARTS } from '../src/core/body/model.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 
 const task = resolveTask({ preset: 'walk' });

@@ -5,7 +5,7 @@
 import { existsSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { defaultGaConfig } from '../src/core/ga/config.ts';
+import { defaultGaConfig } from '../src/core/search/config.ts';
 import { defaultTask } from '../src/core/task.ts';
 import { RUN_VERSION } from '../src/core/runfile/index.ts';
 import { cli, tempDir, TINY } from './cli-helper.ts';

@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 import { flagOverrides, parseCommand, parseFlags, UsageError } from '../src/cli/args.ts';
 import { ProgressDisplay } from '../src/cli/progress.ts';
 import { createFileExclusive, defaultRunPath, writeFileAtomic } from '../src/cli/store.ts';
-import type { GenerationRecord } from '../src/core/ga/types.ts';
+import type { GenerationRecord } from '../src/core/search/types.ts';
 import { tempDir } from './cli-helper.ts';
 
 describe('argument parsing', () => {

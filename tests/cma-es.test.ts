@@ -1,8 +1,8 @@
 import { describe, expect, it } from 'vitest';
-import { CmaEs, recombinationWeights, type CovarianceKind } from '../src/core/cma-es/cma-es.ts';
-import { symmetricEigen } from '../src/core/cma-es/jacobi.ts';
-import { exp, ln, LN2 } from '../src/core/exact-math.ts';
-import { Rng } from '../src/core/rng.ts';
+import { CmaEs, recombinationWeights, type CovarianceKind } from '../src/core/search/cma-es/cma-es.ts';
+import { symmetricEigen } from '../src/core/search/cma-es/jacobi.ts';
+import { exp, ln, LN2 } from '../src/core/util/exact-math.ts';
+import { Rng } from '../src/core/util/rng.ts';
 
 type Objective = (x: ArrayLike<number>) => number;
 

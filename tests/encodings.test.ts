@@ -1,10 +1,10 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { createActionFrame, ENCODING_NAMES, geneAt, geneCount, geneSize, genomeLength, getEncoding, partStrengths, randomGenome } from '../src/core/encodings.ts';
-import { JOINTS, PART, PART_COUNT } from '../src/core/model.ts';
+import { createActionFrame, ENCODING_NAMES, geneAt, geneCount, geneSize, genomeLength, getEncoding, partStrengths, randomGenome } from '../src/core/control/encodings.ts';
+import { JOINTS, PART, PART_COUNT } from '../src/core/body/model.ts';
 import { resolveTask } from '../src/core/task.ts';
-import { Rng } from '../src/core/rng.ts';
-import { createSensors } from '../src/core/controller.ts';
-import { geneToAngle } from '../src/core/gait.ts';
+import { Rng } from '../src/core/util/rng.ts';
+import { createSensors } from '../src/core/control/controller.ts';
+import { geneToAngle } from '../src/core/control/gait.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { jointAngles } from './fixtures/pose-math.ts';

@@ -1,11 +1,11 @@
 import { beforeAll, describe, expect, it, vi } from 'vitest';
 import { initPhysics, RAPIER } from '../src/sim/rapier.ts';
 import { checkAndHash, evaluate, type EvalFlags } from '../src/sim/evaluate.ts';
-import { Hasher } from '../src/core/hash.ts';
-import { PART_COUNT } from '../src/core/model.ts';
+import { Hasher } from '../src/core/util/hash.ts';
+import { PART_COUNT } from '../src/core/body/model.ts';
 import { ConfigError, PRESET_NAMES, resolveTask } from '../src/core/task.ts';
-import { genomeLength, randomGenome } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
+import { genomeLength, randomGenome } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
 
 describe('evaluate: bad states end the episode with fitness 0 and a flag', () => {
   beforeAll(async () => { await initPhysics(); });

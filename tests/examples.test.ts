@@ -4,8 +4,8 @@
  * re-simulates to its record bit for bit.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { replayCandidate } from '../src/core/replay.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
+import { replayCandidate } from '../src/core/runfile/replay.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { exampleFiles, readExample } from './fixtures/examples.ts';
 import { inProcess } from './replay-small-run.ts';

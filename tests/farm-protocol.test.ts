@@ -3,7 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { parseRedisUrl } from '../src/farm/connection.ts';
 import { encodeResult, packGenomes, parseJobData, parseJobResult, unpackGenomes } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
-import { emptyGaitReport } from '../src/core/gait-report.ts';
+import { emptyGaitReport } from '../src/core/fitness/gait-report.ts';
 
 const result = (fitness: number, reach: number, steps: number): EvalResult => ({
   fitness, terms: { reach } as EvalResult['terms'], steps, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: true }, gait: emptyGaitReport(),

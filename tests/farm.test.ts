@@ -13,7 +13,7 @@ import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { FarmEvaluator } from '../src/farm/coordinator.ts';
 import { QUEUE } from '../src/farm/protocol.ts';
 import { resolveTask } from '../src/core/task.ts';
-import { genomeLength } from '../src/core/encodings.ts';
+import { genomeLength } from '../src/core/control/encodings.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { cli, startCli, tempDir } from './cli-helper.ts';
@@ -64,12 +64,22 @@ afterAll(async () => {
 describe('evaluation farm on a real Redis', () => {
   it('2 worker processes give the generations of a local run; with no worker yet it says so', async () => {
     const local = await localRun('local2', 2);
+    // The queue is held until the coordinator itself reports both workers (its heartbeat scan):
+    // otherwise the first worker up could finish the run before the second one joins.
+    const queue = new Queue(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
+    await queue.pause();
     const file = join(dir, 'farm2.json');
     const run = startCli([...RUN, '--generations', '2', '--farm', redis.url, '--out', file]);
     await until(() => /no farm worker is connected/.test(run.stderrText()));
     await Promise.all([worker(), worker()]);
+    await until(() => /^farm: 1 machine, 2 workers$/m.test(run.stderrText()));
+    expect(await queue.getJobCounts('completed')).toEqual({ completed: 0 });
+    await queue.resume();
+    await queue.close();
     const r = await run.done;
-    expect(r.stderr).toMatch(/farm: 1 machine, 2 workers/);
+    // Every generation's progress line names the farm that did it.
+    expect(r.stderr).toMatch(/^generation 1\/2: .*farm: 1 machine, 2 workers$/m);
+    expect(r.stderr).toMatch(/^generation 2\/2: .*farm: 1 machine, 2 workers$/m);
     expect(r.code).toBe(0);
     expect(load(file).generations).toEqual(local.generations);
     expect(load(file).best).toEqual(local.best);

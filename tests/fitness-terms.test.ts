@@ -1,8 +1,8 @@
 import { describe, expect, it } from 'vitest';
-import { headHeight, reach, scoreTrace, thesisWalk, thesisWalkSample, walk, type Sample, type Trace } from '../src/core/fitness.ts';
-import { PART, PARTS, STANDING_HEAD_Y } from '../src/core/model.ts';
+import { headHeight, reach, scoreTrace, thesisWalk, thesisWalkSample, walk, type Sample, type Trace } from '../src/core/fitness/terms.ts';
+import { PART, PARTS, STANDING_HEAD_Y } from '../src/core/body/model.ts';
 import { resolveTask } from '../src/core/task.ts';
-import { GAIT_FRAME, GF, type GaitTrace } from '../src/core/gait-report.ts';
+import { GAIT_FRAME, GF, type GaitTrace } from '../src/core/fitness/gait-report.ts';
 
 const at = (name: keyof typeof PART, dx = 0): [number, number, number] => {
   const c = PARTS[PART[name]].center;

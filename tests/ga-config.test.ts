@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { defaultGaConfig, gaDefaultsFor, parseRunConfig, resolveRunConfig } from '../src/core/ga/config.ts';
+import { defaultGaConfig, gaDefaultsFor, parseRunConfig, resolveRunConfig } from '../src/core/search/config.ts';
 import { ConfigError, resolveTask } from '../src/core/task.ts';
 
 function errorOf(f: () => unknown): Error {

@@ -1,10 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { runEvolution, type EvaluateFn, type Progress } from '../src/core/ga/driver.ts';
-import type { CandidateResult, GenerationRecord } from '../src/core/ga/types.ts';
-import { hashGenomes } from '../src/core/ga/breed.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
+import { runEvolution, type EvaluateFn, type Progress } from '../src/core/search/driver.ts';
+import type { CandidateResult, GenerationRecord } from '../src/core/search/types.ts';
+import { hashGenomes } from '../src/core/search/ga/breed.ts';
 import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile, decodeGenome } from '../src/core/runfile/runfile.ts';
-import { hashFloats } from '../src/core/hash.ts';
+import { hashFloats } from '../src/core/util/hash.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';

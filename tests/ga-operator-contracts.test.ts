@@ -4,13 +4,13 @@
  * seed alone, and the inputs left untouched. Each kind's own statistics are in ga-operators.test.ts.
  */
 import { describe, expect, it } from 'vitest';
-import { applyMask, CROSSOVERS } from '../src/core/ga/crossover.ts';
-import { MUTATIONS, mutate } from '../src/core/ga/mutation.ts';
-import { SELECTIONS, makeSelector } from '../src/core/ga/selection.ts';
-import { CROSSOVER_KINDS, MUTATION_KINDS, SELECTION_KINDS, defaultGaConfig, resolveRunConfig } from '../src/core/ga/config.ts';
-import { geneSize, getEncoding, ENCODING_NAMES } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
-import { TERM_NAMES, TERMS } from '../src/core/fitness.ts';
+import { applyMask, CROSSOVERS } from '../src/core/search/ga/crossover.ts';
+import { MUTATIONS, mutate } from '../src/core/search/ga/mutation.ts';
+import { SELECTIONS, makeSelector } from '../src/core/search/ga/selection.ts';
+import { CROSSOVER_KINDS, MUTATION_KINDS, SELECTION_KINDS, defaultGaConfig, resolveRunConfig } from '../src/core/search/config.ts';
+import { geneSize, getEncoding, ENCODING_NAMES } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
+import { TERM_NAMES, TERMS } from '../src/core/fitness/terms.ts';
 import { resolveTask, TermSchema } from '../src/core/task.ts';
 
 describe('registries are the config schema', () => {

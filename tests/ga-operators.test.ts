@@ -1,12 +1,12 @@
 import { describe, expect, it } from 'vitest';
-import { applyMask, chooseCuts, crossover, cutPoints, swapMask } from '../src/core/ga/crossover.ts';
-import { eliteIndices } from '../src/core/ga/elitism.ts';
-import { gaussianGene, mutate } from '../src/core/ga/mutation.ts';
-import { checkSelectable, cumulativeProbabilities, rankSelector, rankWeights, rouletteSelector, searchWheel, tournamentSelector, makeSelector } from '../src/core/ga/selection.ts';
-import { generationStats } from '../src/core/ga/stats.ts';
-import { geneSize, getEncoding } from '../src/core/encodings.ts';
-import { PART_COUNT } from '../src/core/model.ts';
-import { Rng } from '../src/core/rng.ts';
+import { applyMask, chooseCuts, crossover, cutPoints, swapMask } from '../src/core/search/ga/crossover.ts';
+import { eliteIndices } from '../src/core/search/ga/elitism.ts';
+import { gaussianGene, mutate } from '../src/core/search/ga/mutation.ts';
+import { checkSelectable, cumulativeProbabilities, rankSelector, rankWeights, rouletteSelector, searchWheel, tournamentSelector, makeSelector } from '../src/core/search/ga/selection.ts';
+import { generationStats } from '../src/core/search/stats.ts';
+import { geneSize, getEncoding } from '../src/core/control/encodings.ts';
+import { PART_COUNT } from '../src/core/body/model.ts';
+import { Rng } from '../src/core/util/rng.ts';
 
 function counts(draw: (r: Rng) => number, n: number, draws: number, seed = 1): number[] {
   const rng = Rng.from(seed, 'test');

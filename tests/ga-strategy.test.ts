@@ -1,10 +1,10 @@
 import { describe, expect, it } from 'vitest';
-import { resolveRunConfig, type RunConfig } from '../src/core/ga/config.ts';
-import { hashGenomes } from '../src/core/ga/breed.ts';
-import { Strategy } from '../src/core/ga/strategy.ts';
-import { GenerationMismatchError } from '../src/core/search.ts';
-import type { CandidateResult, GenerationRecord } from '../src/core/ga/types.ts';
-import { genomeLength } from '../src/core/encodings.ts';
+import { resolveRunConfig, type RunConfig } from '../src/core/search/config.ts';
+import { hashGenomes } from '../src/core/search/ga/breed.ts';
+import { Strategy } from '../src/core/search/ga/strategy.ts';
+import { GenerationMismatchError } from '../src/core/search/search.ts';
+import type { CandidateResult, GenerationRecord } from '../src/core/search/types.ts';
+import { genomeLength } from '../src/core/control/encodings.ts';
 import { fakeResult } from './fixtures/ga-fake.ts';
 
 const config = (ga: object = {}): RunConfig => resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 10, generations: 6, elitism: 2, ...ga } });

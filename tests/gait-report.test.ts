@@ -3,9 +3,9 @@
  * dive in the judging second, shuffling in place, sliding and stepping after a fall do not.
  */
 import { describe, expect, it } from 'vitest';
-import { CONTACT_L, CONTACT_R, formatGaitReport, GAIT_FRAME, gaitReport, GF, type GaitTrace } from '../src/core/gait-report.ts';
-import { gaitWalk } from '../src/core/fitness.ts';
-import { STANDING_HEAD_Y } from '../src/core/model.ts';
+import { CONTACT_L, CONTACT_R, formatGaitReport, GAIT_FRAME, gaitReport, GF, type GaitTrace } from '../src/core/fitness/gait-report.ts';
+import { gaitWalk } from '../src/core/fitness/terms.ts';
+import { STANDING_HEAD_Y } from '../src/core/body/model.ts';
 
 const HZ = 60, EVERY = 2, FPS = HZ / EVERY;
 

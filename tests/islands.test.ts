@@ -4,12 +4,12 @@
  * rebuild from the run file, and the config and run-file rules that come with it.
  */
 import { describe, expect, it } from 'vitest';
-import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { runEvolution, type EvaluateFn } from '../src/core/ga/driver.ts';
-import { hashFloats } from '../src/core/hash.ts';
-import { IslandStrategy, islandSeed, migratesAfter } from '../src/core/ga/islands.ts';
-import { createStrategy } from '../src/core/strategies.ts';
-import { Strategy } from '../src/core/ga/strategy.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
+import { runEvolution, type EvaluateFn } from '../src/core/search/driver.ts';
+import { hashFloats } from '../src/core/util/hash.ts';
+import { IslandStrategy, islandSeed, migratesAfter } from '../src/core/search/ga/islands.ts';
+import { createStrategy } from '../src/core/search/strategies.ts';
+import { Strategy } from '../src/core/search/ga/strategy.ts';
 import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile } from '../src/core/runfile/runfile.ts';
 import { ConfigError } from '../src/core/task.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';

@@ -6,9 +6,9 @@
  * and its worst within 12 cm.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { JOINTS } from '../src/core/model.ts';
-import { randomGenome } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
+import { JOINTS } from '../src/core/body/model.ts';
+import { randomGenome } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';

@@ -5,8 +5,8 @@
  * works again afterwards.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { randomGenome } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
+import { randomGenome } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';

@@ -1,17 +1,17 @@
 /**
- * One pose module (core/pose.ts) for the simulator and the page: the page's trace from a
+ * One pose module (core/body/pose.ts) for the simulator and the page: the page's trace from a
  * recording samples the steps the simulator sampled, so terms re-derived from poses at the last
  * frame are the simulator's own, bit for bit (Rapier's positions are float32, as poses are).
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { randomGenome } from '../src/core/encodings.ts';
-import { scoreTrace } from '../src/core/fitness.ts';
-import { PART, PARTS } from '../src/core/model.ts';
-import { frameCount, isSampleStep, sampleInterval, traceFromPoses } from '../src/core/pose.ts';
-import { Rng } from '../src/core/rng.ts';
+import { randomGenome } from '../src/core/control/encodings.ts';
+import { scoreTrace } from '../src/core/fitness/terms.ts';
+import { PART, PARTS } from '../src/core/body/model.ts';
+import { frameCount, isSampleStep, sampleInterval, traceFromPoses } from '../src/core/body/pose.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { FOOT_CONTACT_Y, LiveTerms } from '../src/app/model/live-terms.ts';
-import { gaitReport } from '../src/core/gait-report.ts';
+import { gaitReport } from '../src/core/fitness/gait-report.ts';
 import { rebuildGenome } from '../src/core/runfile/index.ts';
 import { readExample } from './fixtures/examples.ts';
 import { evaluate } from '../src/sim/evaluate.ts';

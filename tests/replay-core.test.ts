@@ -1,8 +1,8 @@
 // Replay logic against a real run: rebuild a generation's genomes from the log, simulate one
 // candidate, and compare exactly with what the run recorded.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { FRAME_FLOATS } from '../src/core/pose.ts';
-import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/core/replay.ts';
+import { FRAME_FLOATS } from '../src/core/body/pose.ts';
+import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/core/runfile/replay.ts';
 import { episodeSeries } from '../src/app/model/series.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';

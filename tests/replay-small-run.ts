@@ -1,11 +1,11 @@
 // A real run for the replay and import tests: the GA driver with the real Rapier evaluate(),
 // tiny population, 1 s episodes.
-import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { runEvolution } from '../src/core/ga/driver.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
+import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { evaluate, type EvalRecording } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
-import type { ReplaySimulator } from '../src/core/replay.ts';
+import type { ReplaySimulator } from '../src/core/runfile/replay.ts';
 
 export async function smallRun(opts: { seed?: number; generations?: number; population?: number; engine?: string } = {}): Promise<RunFile> {
   await initPhysics(opts.engine);

@@ -3,8 +3,8 @@
  * generation, end however it ends) and prepareResume decides whether a stored run can go on here.
  */
 import { describe, expect, it } from 'vitest';
-import { resolveRunConfig } from '../src/core/ga/config.ts';
-import { runEvolution } from '../src/core/ga/driver.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
+import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, prepareResume, ResumeError, type RunFile, type RunSink } from '../src/core/runfile/index.ts';
 import { fakeEvaluator } from './fixtures/ga-fake.ts';
 

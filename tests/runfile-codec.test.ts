@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { base64ToBytes, bytesToBase64, decodeGenome, encodeGenome } from '../src/core/runfile/codec.ts';
 import { RunFileError } from '../src/core/runfile/types.ts';
-import { Rng } from '../src/core/rng.ts';
+import { Rng } from '../src/core/util/rng.ts';
 
 describe('genome codec', () => {
   it('writes little-endian float32 bytes as standard base64', () => {

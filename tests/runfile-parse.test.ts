@@ -1,6 +1,6 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { defaultCmaEsConfig, resolveRunConfig } from '../src/core/ga/config.ts';
-import { runEvolution } from '../src/core/ga/driver.ts';
+import { defaultCmaEsConfig, resolveRunConfig } from '../src/core/search/config.ts';
+import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, parseRunFile, rebuildGeneration, rebuildGenome, RunFileError, serializeRunFile, validateRunFile, RUN_FORMAT, RUN_VERSION, type RunFile } from '../src/core/runfile/runfile.ts';
 import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
 import { fakeEvaluator } from './fixtures/ga-fake.ts';

@@ -3,12 +3,12 @@
  * synthetic records shaped exactly like the strategy's (no physics needed to measure bytes).
  */
 import { describe, expect, it } from 'vitest';
-import { resolveRunConfig, type RunConfig } from '../src/core/ga/config.ts';
-import { generationStats } from '../src/core/ga/stats.ts';
-import type { GenerationRecord } from '../src/core/ga/types.ts';
-import { genomeLength } from '../src/core/encodings.ts';
-import { Hasher } from '../src/core/hash.ts';
-import { Rng } from '../src/core/rng.ts';
+import { resolveRunConfig, type RunConfig } from '../src/core/search/config.ts';
+import { generationStats } from '../src/core/search/stats.ts';
+import type { GenerationRecord } from '../src/core/search/types.ts';
+import { genomeLength } from '../src/core/control/encodings.ts';
+import { Hasher } from '../src/core/util/hash.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { encodeGenome, newRunFile, parseRunFile, serializeRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
 
 const MB = 1024 * 1024;

@@ -3,8 +3,8 @@ import type { Worker } from 'node:worker_threads';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
-import { randomGenome } from '../src/core/encodings.ts';
-import { Rng } from '../src/core/rng.ts';
+import { randomGenome } from '../src/core/control/encodings.ts';
+import { Rng } from '../src/core/util/rng.ts';
 import { spawnTsWorker } from './fixtures/ts-worker.ts';
 
 const tasks: Record<string, TaskConfig> = {

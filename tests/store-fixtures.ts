@@ -1,8 +1,8 @@
 // Hand-made run files for the store tests: valid run files (the store validates what it reads
 // back like a file), but not a real GA run (the replay tests use a real one).
 import { defaultTask } from '../src/core/task.ts';
-import { defaultCmaEsConfig, defaultIslandConfig } from '../src/core/ga/config.ts';
-import { genomeLength } from '../src/core/encodings.ts';
+import { defaultCmaEsConfig, defaultIslandConfig } from '../src/core/search/config.ts';
+import { genomeLength } from '../src/core/control/encodings.ts';
 import { encodeGenome, RUN_VERSION, type BestGenome, type GenerationRecord, type RunFile } from '../src/core/runfile/index.ts';
 
 /** A short episode keeps the verbatim best genomes small. */

@@ -1,16 +1,16 @@
 // The contract every search strategy in STRATEGIES keeps, run over each entry; then what is
 // particular to CMA-ES as a strategy (clamping, no elites, run files, replay with real physics).
 import { describe, expect, it } from 'vitest';
-import { covarianceKind, FULL_COVARIANCE_MAX_DIM } from '../src/core/cma-es/strategy.ts';
-import { genomeLength } from '../src/core/encodings.ts';
-import { hashGenomes } from '../src/core/ga/breed.ts';
-import { resolveRunConfig, STRATEGY_NAMES, type RunConfig, type StrategyName } from '../src/core/ga/config.ts';
-import { runEvolution } from '../src/core/ga/driver.ts';
-import type { CandidateResult, GenerationRecord } from '../src/core/ga/types.ts';
-import { hashFloats } from '../src/core/hash.ts';
+import { covarianceKind, FULL_COVARIANCE_MAX_DIM } from '../src/core/search/cma-es/strategy.ts';
+import { genomeLength } from '../src/core/control/encodings.ts';
+import { hashGenomes } from '../src/core/search/ga/breed.ts';
+import { resolveRunConfig, STRATEGY_NAMES, type RunConfig, type StrategyName } from '../src/core/search/config.ts';
+import { runEvolution } from '../src/core/search/driver.ts';
+import type { CandidateResult, GenerationRecord } from '../src/core/search/types.ts';
+import { hashFloats } from '../src/core/util/hash.ts';
 import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile } from '../src/core/runfile/index.ts';
-import { GenerationMismatchError, type SearchStrategy } from '../src/core/search.ts';
-import { createStrategy, eliteCount, resumeStrategy, STRATEGIES } from '../src/core/strategies.ts';
+import { GenerationMismatchError, type SearchStrategy } from '../src/core/search/search.ts';
+import { createStrategy, eliteCount, resumeStrategy, STRATEGIES } from '../src/core/search/strategies.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';

@@ -1,5 +1,5 @@
 /**
- * The 'gait' encoding: a mirrored keyframe cycle with balance reflexes (core/gait.ts), simulated
+ * The 'gait' encoding: a mirrored keyframe cycle with balance reflexes (core/control/gait.ts), simulated
  * closed loop. Deterministic like every encoding, and the reflexes do what they claim: with an
  * all-zero genome (stand still) the ankle reflex keeps the ragdoll up far longer than open-loop
  * targets do.
@@ -8,10 +8,10 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate, FRAME_FLOATS, POSE_STRIDE } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
-import { geneAt, geneCount, genomeLength, randomGenome } from '../src/core/encodings.ts';
-import { GaitController, MIRROR_PART, WALK_GAIT, type GaitSensors } from '../src/core/gait.ts';
-import { PART, PART_COUNT, STANDING_HEAD_Y } from '../src/core/model.ts';
-import { Rng } from '../src/core/rng.ts';
+import { geneAt, geneCount, genomeLength, randomGenome } from '../src/core/control/encodings.ts';
+import { GaitController, MIRROR_PART, WALK_GAIT, type GaitSensors } from '../src/core/control/gait.ts';
+import { PART, PART_COUNT, STANDING_HEAD_Y } from '../src/core/body/model.ts';
+import { Rng } from '../src/core/util/rng.ts';
 
 const UPRIGHT = 0.8 * STANDING_HEAD_Y;
 

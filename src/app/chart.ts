@@ -5,7 +5,7 @@
  *
  * `data-points` on the canvas carries the number of generations drawn (a stable hook for tests).
  */
-import type { GenerationStats } from '../core/ga/types.ts';
+import type { GenerationStats } from '../core/search/types.ts';
 
 export const SERIES = [
   { key: 'best', label: 'best', color: '#3ddc84' },

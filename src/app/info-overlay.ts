@@ -3,8 +3,8 @@
  * followed or selected ragdoll with its fitness terms "so far" (recomputed from the recording at
  * the frame on screen) next to the final values the simulation returned.
  */
-import type { TermValues } from '../core/fitness.ts';
-import type { GaitReport } from '../core/gait-report.ts';
+import type { TermValues } from '../core/fitness/terms.ts';
+import type { GaitReport } from '../core/fitness/gait-report.ts';
 import type { EvolveController } from './model/evolve-controller.ts';
 import { LiveTerms } from './model/live-terms.ts';
 import type { LiveView } from './live-view.ts';

@@ -4,8 +4,8 @@
  * file only connects them.
  */
 import './styles.css';
-import type { TermValues } from '../core/fitness.ts';
-import type { GaitReport } from '../core/gait-report.ts';
+import type { TermValues } from '../core/fitness/terms.ts';
+import type { GaitReport } from '../core/fitness/gait-report.ts';
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { checkContinuable, ResumeError } from '../core/runfile/lifecycle.ts';
 import type { SimPool } from '../workers/pool.ts';

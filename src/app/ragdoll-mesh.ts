@@ -1,6 +1,6 @@
 /**
  * Draws a population of ragdolls from recorded poses, with the physics model's own shapes
- * (`PARTS` in core/model.ts): what is drawn is what was simulated.
+ * (`PARTS` in core/body/model.ts): what is drawn is what was simulated.
  *
  * One InstancedMesh per distinct shape (all boxes share a unit cube scaled per part, all balls a
  * unit sphere; capsules cannot be scaled without distorting their caps, so there is one mesh per
@@ -12,8 +12,8 @@
  * through scratch objects: no allocation in the render loop.
  */
 import * as THREE from 'three';
-import { PARTS, PART, type Shape } from '../core/model.ts';
-import { FRAME_FLOATS, POSE_STRIDE } from '../core/pose.ts';
+import { PARTS, PART, type Shape } from '../core/body/model.ts';
+import { FRAME_FLOATS, POSE_STRIDE } from '../core/body/pose.ts';
 
 /** Outline thickness (m) added around each shape. */
 const OUTLINE = 0.022;

@@ -3,12 +3,12 @@
  * `data-testid="generation"` / `"best-fitness"`), the status line (generation i/N, candidates
  * done, evaluations per second, ETA), the best candidate's terms and the message area.
  */
-import type { TermValues } from '../core/fitness.ts';
-import { TERM_DESCRIPTIONS, type TermName } from '../core/fitness.ts';
+import type { TermValues } from '../core/fitness/terms.ts';
+import { TERM_DESCRIPTIONS, type TermName } from '../core/fitness/terms.ts';
 import { dismissButton } from './dismiss.ts';
 import { formatDuration } from './model/rate.ts';
 import { gaitRows } from './model/format.ts';
-import type { GaitReport } from '../core/gait-report.ts';
+import type { GaitReport } from '../core/fitness/gait-report.ts';
 
 function el<T extends HTMLElement>(id: string): T {
   const e = document.getElementById(id);

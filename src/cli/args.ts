@@ -6,7 +6,7 @@
  * This module only turns argv into a Command; reading --config, merging and validating through
  * resolveRunConfig happen in run-config.ts so every default has one source (the core).
  */
-import { defaultGaConfig } from '../core/ga/config.ts';
+import { defaultGaConfig } from '../core/search/config.ts';
 import { defaultTask } from '../core/task.ts';
 import { rangeText, SETTING_BY_ID, SETTING_FIELDS, type SettingField } from '../core/fields.ts';
 import { ConfigError } from '../core/validate.ts';

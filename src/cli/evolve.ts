@@ -4,12 +4,13 @@
  * (flags, config, an existing --out, an unusable --resume file) is found before a worker starts
  * or a byte is written.
  */
-import { existsSync } from 'node:fs';
+import { existsSync, statSync } from 'node:fs';
+import { dirname } from 'node:path';
 import { randomBytes } from 'node:crypto';
-import { runEvolution, type EvaluateFn } from '../core/ga/driver.ts';
-import { eliteCount } from '../core/strategies.ts';
+import { runEvolution, type EvaluateFn } from '../core/search/driver.ts';
+import { eliteCount } from '../core/search/strategies.ts';
 import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RunFile, type RunSink } from '../core/runfile/index.ts';
-import { formatGaitReport } from '../core/gait-report.ts';
+import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
 import { FarmUrlError } from '../farm/connection.ts';
@@ -17,7 +18,7 @@ import { FarmError, FarmEvaluator, farmRunId } from '../farm/coordinator.ts';
 import { UsageError, type ResumeCommand, type RunCommand } from './args.ts';
 import { ProgressDisplay } from './progress.ts';
 import { newRunSettings } from './run-config.ts';
-import { createFileExclusive, defaultRunPath, readRunFile, writeFileAtomic } from './store.ts';
+import { createFileExclusive, defaultRunPath, readRunFile, writeFileAtomic, WriteError } from './store.ts';
 
 export interface Io {
   stdout: { write(s: string): unknown };
@@ -27,6 +28,7 @@ export interface Io {
 export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
   const { config, seed } = newRunSettings(cmd);
   const file = cmd.out ?? defaultRunPath();
+  checkOutFolder(file);
   if (existsSync(file)) throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
   await initPhysics();
   const run = newRunFile(config, seed ?? randomBytes(4).readUInt32LE(0), { engine: engineId(), createdAt: new Date().toISOString() });
@@ -34,10 +36,21 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
     createFileExclusive(file, serializeRunFile(run));
   } catch (e) {
     const code = (e as NodeJS.ErrnoException).code;
+    if (e instanceof WriteError) throw e;
     if (code === 'EEXIST') throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
     throw new UsageError(`--out ${file}: cannot write the file (${code ?? (e as Error).message})`);
   }
   return evolve(run, file, cmd, io);
+}
+
+/** A file where --out needs a folder (runs/x.json/y.json) is named as such, not as "the file already exists". */
+function checkOutFolder(file: string): void {
+  for (let dir = dirname(file); ; dir = dirname(dir)) {
+    let st;
+    try { st = statSync(dir); } catch { st = null; }
+    if (st && !st.isDirectory()) throw new UsageError(`--out ${file}: ${dir} is a file, not a folder; choose a path in a folder`);
+    if (st || dirname(dir) === dir) return;
+  }
 }
 
 export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
@@ -151,7 +164,8 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     // The driver has recorded why the run stopped and the sink has written it (the last finished generation was on disk already).
     if (sink.endError) {
       if (aborted) throw sink.endError;
-      io.stderr.write(`could not record the stop in ${file}: ${sink.endError.message}\n`);
+      // A failed generation write has said all there is to say (the last good file is intact) in its own line.
+      if (!(e instanceof WriteError)) io.stderr.write(`could not record the stop in ${file}: ${sink.endError.message}\n`);
     }
     if (!aborted) throw e;
     io.stdout.write(`stopped after ${run.generations.length} of ${ga.generations} generations\nfile: ${file}\nresume: npm run headless -- --resume ${file}\n`);

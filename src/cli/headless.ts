@@ -1,7 +1,8 @@
 /**
  * `npm run headless`: batch evolution on every core, resume, and replay. See --help.
  * Exit codes: 0 success, 1 internal failure (or a replay mismatch), 2 bad usage or bad input
- * (the message names the flag or field), 130 interrupted.
+ * (the message names the flag or field), a run file that cannot be written (a full disk), or a
+ * farm stop (a worker refused or sent a malformed result), 130 interrupted.
  */
 import { ConfigError } from '../core/task.ts';
 import { RunFileError } from '../core/runfile/index.ts';
@@ -10,6 +11,9 @@ import { engineId, initPhysics } from '../sim/rapier.ts';
 import { helpText, parseCommand, UsageError } from './args.ts';
 import { resumeRun, startRun, type Io } from './evolve.ts';
 import { replay } from './replay.ts';
+import { WriteError } from './store.ts';
+import { FarmError } from '../farm/coordinator.ts';
+import { safeLines } from '../core/text.ts';
 
 async function main(argv: readonly string[], io: Io = { stdout: process.stdout, stderr: process.stderr }): Promise<number> {
   try {
@@ -30,11 +34,12 @@ async function main(argv: readonly string[], io: Io = { stdout: process.stdout, 
         return await replay(cmd, io);
     }
   } catch (e) {
-    if (e instanceof UsageError || e instanceof ConfigError || e instanceof RunFileError) {
-      io.stderr.write(e.message.split('\n').map((l) => `error: ${l}`).join('\n') + '\n');
+    // Every line escaped and bounded: messages quote names and values from files and Redis.
+    if (e instanceof UsageError || e instanceof ConfigError || e instanceof RunFileError || e instanceof WriteError || e instanceof FarmError) {
+      io.stderr.write(safeLines(e.message).map((l) => `error: ${l}`).join('\n') + '\n');
       return 2;
     }
-    io.stderr.write(`internal error: ${e instanceof Error ? (e.stack ?? e.message) : String(e)}\n`);
+    io.stderr.write(safeLines(`internal error: ${e instanceof Error ? (e.stack ?? e.message) : String(e)}`).join('\n') + '\n');
     return 1;
   }
 }

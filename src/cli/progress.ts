@@ -4,8 +4,8 @@
  * generation, so a log file is not flooded with carriage returns.
  * Clocks here only feed the display: nothing measured reaches the run.
  */
-import type { Progress } from '../core/ga/driver.ts';
-import type { GenerationRecord } from '../core/ga/types.ts';
+import type { Progress } from '../core/search/driver.ts';
+import type { GenerationRecord } from '../core/search/types.ts';
 
 export interface ProgressSink {
   write(s: string): unknown;

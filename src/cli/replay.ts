@@ -1,12 +1,12 @@
 /**
- * `--replay <file> --generation g --candidate i`: the replay check of core/replay.ts (the page's
+ * `--replay <file> --generation g --candidate i`: the replay check of core/runfile/replay.ts (the page's
  * too): the genome rebuilt from the run's event log (or, if the log no longer rebuilds, the
  * run's verbatim best genome), re-simulated in this process and compared exactly: fitness as a
  * float64 and the 64-bit trajectory hash.
  */
-import { replayCandidate, ReplayError, type ReplaySimulator } from '../core/replay.ts';
+import { replayCandidate, ReplayError, type ReplaySimulator } from '../core/runfile/replay.ts';
 import { evaluate, type EvalResult } from '../sim/evaluate.ts';
-import { formatGaitReport } from '../core/gait-report.ts';
+import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { initPhysics } from '../sim/rapier.ts';
 import { UsageError, type ReplayCommand } from './args.ts';
 import type { Io } from './evolve.ts';

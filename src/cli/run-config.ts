@@ -5,7 +5,7 @@
  * "--population: ga.population: ...".
  */
 import { readFileSync } from 'node:fs';
-import { resolveRunConfig, type RunConfig } from '../core/ga/config.ts';
+import { resolveRunConfig, type RunConfig } from '../core/search/config.ts';
 import { deepMerge } from '../core/task.ts';
 import { parseSeed } from '../core/seed.ts';
 import { ConfigError, pathSegments, type ConfigIssue } from '../core/validate.ts';

@@ -5,13 +5,13 @@
  * so a new encoding, operator or preset, or a changed bound, reaches both at once.
  */
 import { z } from 'zod';
-import { CROSSOVERS } from './ga/crossover.ts';
-import { CMA_COVARIANCE_KINDS, CROSSOVER_KINDS, GaSchema, MUTATION_KINDS, SELECTION_KINDS, STRATEGY_NAMES } from './ga/config.ts';
-import { FULL_COVARIANCE_MAX_DIM } from './cma-es/strategy.ts';
-import { STRATEGIES } from './strategies.ts';
-import { MUTATIONS } from './ga/mutation.ts';
-import { SELECTIONS } from './ga/selection.ts';
-import { ENCODING_NAMES, ENCODINGS } from './encodings.ts';
+import { CROSSOVERS } from './search/ga/crossover.ts';
+import { CMA_COVARIANCE_KINDS, CROSSOVER_KINDS, GaSchema, MUTATION_KINDS, SELECTION_KINDS, STRATEGY_NAMES } from './search/config.ts';
+import { FULL_COVARIANCE_MAX_DIM } from './search/cma-es/strategy.ts';
+import { STRATEGIES } from './search/strategies.ts';
+import { MUTATIONS } from './search/ga/mutation.ts';
+import { SELECTIONS } from './search/ga/selection.ts';
+import { ENCODING_NAMES, ENCODINGS } from './control/encodings.ts';
 import { SeedSchema } from './seed.ts';
 import { defaultTask, PRESET_NAMES, TaskSchema } from './task.ts';
 

@@ -7,7 +7,7 @@
  * there once, so the rest of the code can trust a TaskConfig.
  */
 import { z } from 'zod';
-import { ENCODING_NAMES, ENCODINGS } from './encodings.ts';
+import { ENCODING_NAMES, ENCODINGS } from './control/encodings.ts';
 import { ConfigError, finite, toIssues } from './validate.ts';
 
 export { ConfigError, finite };
@@ -42,7 +42,7 @@ export const TermSchema = z.discriminatedUnion('term', [
 ]);
 export type TermConfig = z.infer<typeof TermSchema>;
 
-/** The 'gait' encoding's controller (see core/gait.ts); other encodings ignore it. */
+/** The 'gait' encoding's controller (see core/control/gait.ts); other encodings ignore it. */
 export const GaitSchema = z.object({
   /** Keyframes per half cycle (the genome's genes); the full cycle is 2 * genes * holdSteps steps. */
   genes: z.number().int().min(1).max(64),
@@ -84,11 +84,11 @@ export const EncodingSchema = z.object({
   forceScale: finite().min(0).max(100),
   /** force-torque only: push-off limit per part = pushOffScale * mass * g. */
   pushOffScale: finite().min(0).max(100),
-  /** gait encoding only; absent means core/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
+  /** gait encoding only; absent means core/control/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
   gait: GaitSchema.optional(),
   /**
    * balance encoding only (resolveTask drops it for the others): metres from the target within
-   * which the controller stops stepping and stands in double support (core/balance.ts), from the
+   * which the controller stops stepping and stands in double support (core/control/balance.ts), from the
    * start or from the first touchdown there. Absent or 0: it never stands (files made before it
    * existed replay unchanged).
    */
@@ -134,7 +134,7 @@ export const TaskSchema = z.object({
   sampleSeconds: finite().min(1 / 480).max(10),
   encoding: EncodingSchema,
   /**
-   * Early termination: the episode ends at the first gait frame (core/gait-report.ts) with the
+   * Early termination: the episode ends at the first gait frame (core/fitness/gait-report.ts) with the
    * head below 60 % of its standing height; the fitness is what the trace earned until then.
    */
   endOnFall: z.boolean().default(false),
@@ -201,7 +201,7 @@ export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
     encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
     fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] },
   },
-  // Walking, judged strictly (core/gait-report.ts): the balance controller, scored by the
+  // Walking, judged strictly (core/fitness/gait-report.ts): the balance controller, scored by the
   // gaitWalk term (progress before any fall, credited per alternating step), and episodes end at
   // a fall. The target lies far ahead so the heading control never turns back within 11 s.
   walk: {

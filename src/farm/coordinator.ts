@@ -14,10 +14,10 @@
  */
 import { Queue, QueueEvents, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
-import { genomeLength } from '../core/encodings.ts';
-import { AbortError, type EvaluateContext, type EvaluateFn } from '../core/ga/driver.ts';
-import type { CandidateResult } from '../core/ga/types.ts';
-import { hashString } from '../core/hash.ts';
+import { genomeLength } from '../core/control/encodings.ts';
+import { AbortError, type EvaluateContext, type EvaluateFn } from '../core/search/driver.ts';
+import type { CandidateResult } from '../core/search/types.ts';
+import { hashString } from '../core/util/hash.ts';
 import type { RunFile } from '../core/runfile/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';

@@ -12,7 +12,7 @@
  *   "NaN", "Infinity", "-Infinity", "-0" and are turned back into the exact numbers.
  */
 import { z } from 'zod';
-import { hashFloats, hashString } from '../core/hash.ts';
+import { hashFloats, hashString } from '../core/util/hash.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { formatIssues } from '../core/validate.ts';
 import type { EvalResult } from '../sim/evaluate.ts';

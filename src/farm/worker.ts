@@ -12,7 +12,7 @@
 import { hostname } from 'node:os';
 import { UnrecoverableError, Worker, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
-import { genomeLength } from '../core/encodings.ts';
+import { genomeLength } from '../core/control/encodings.ts';
 import { parseTask } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { engineId, ENGINE_BUILDS, initPhysics } from '../sim/rapier.ts';

@@ -3,13 +3,13 @@
  * of the trajectory and flags. A pure function of (genome, task, engine build, app version):
  * no clocks, no Math.random, fixed creation order, fresh world, fixed step.
  */
-import { FRAME_FLOATS, isSampleStep, POSE_STRIDE, sampleInterval } from '../core/pose.ts';
-import { createActionFrame, episodeSteps, genomeLength, getEncoding } from '../core/encodings.ts';
-import { createSensors, type Sensors } from '../core/controller.ts';
-import { targetDirection, CONTACT_L, CONTACT_R, emptyGaitReport, GAIT_EVERY, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, UPRIGHT_FRACTION, type GaitReport, type GaitTrace } from '../core/gait-report.ts';
-import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness.ts';
-import { Hasher } from '../core/hash.ts';
-import { PART, PART_COUNT, PARTS, partMass, STANDING_HEAD_Y, totalMass } from '../core/model.ts';
+import { FRAME_FLOATS, isSampleStep, POSE_STRIDE, sampleInterval } from '../core/body/pose.ts';
+import { createActionFrame, episodeSteps, genomeLength, getEncoding } from '../core/control/encodings.ts';
+import { createSensors, type Sensors } from '../core/control/controller.ts';
+import { targetDirection, CONTACT_L, CONTACT_R, emptyGaitReport, GAIT_EVERY, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, UPRIGHT_FRACTION, type GaitReport, type GaitTrace } from '../core/fitness/gait-report.ts';
+import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness/terms.ts';
+import { Hasher } from '../core/util/hash.ts';
+import { PART, PART_COUNT, PARTS, partMass, STANDING_HEAD_Y, totalMass } from '../core/body/model.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { buildWorld, motorAxes, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
 
@@ -33,7 +33,7 @@ export interface EvalResult {
   /** 64-bit hash (hex) of every body's position and rotation at every sample. */
   stateHash: string;
   flags: EvalFlags;
-  /** The strict gait report (core/gait-report.ts), judged through one extra second after the episode. */
+  /** The strict gait report (core/fitness/gait-report.ts), judged through one extra second after the episode. */
   gait: GaitReport;
 }
 
@@ -47,7 +47,7 @@ export { POSE_STRIDE, FRAME_FLOATS };
 export interface EvalRecording extends EvalResult {
   /** Frames of FRAME_FLOATS floats: frame 0 is the spawn pose, frame k the pose after step k. */
   poses: Float32Array;
-  /** The judging second after the episode (core/gait-report.ts): frame k is the pose k steps after the episode's end; empty when it ended early. */
+  /** The judging second after the episode (core/fitness/gait-report.ts): frame k is the pose k steps after the episode's end; empty when it ended early. */
   extraPoses: Float32Array;
   /** What the gait report was computed from (head, pelvis, feet, contacts at the control rate). */
   gaitTrace: GaitTrace;
@@ -156,7 +156,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   return result;
 }
 
-/** Records the gait trace (core/gait-report.ts): head, pelvis, feet and foot contacts per frame. */
+/** Records the gait trace (core/fitness/gait-report.ts): head, pelvis, feet and foot contacts per frame. */
 class GaitRecorder {
   private readonly frames: Float64Array;
   private readonly contacts: Uint8Array;
@@ -236,7 +236,7 @@ function netTorques(torque: Float32Array, reaction: boolean, net: Float64Array):
   }
 }
 
-/** Every sensor a controller may read (core/controller.ts), straight from the engine. */
+/** Every sensor a controller may read (core/control/controller.ts), straight from the engine. */
 function readSensors(rw: RagdollWorld, out: Sensors): void {
   let mx = 0, my = 0, mz = 0, vx = 0, vy = 0, vz = 0;
   for (let i = 0; i < PART_COUNT; i++) {

@@ -4,9 +4,9 @@
  * it decides handle numbers and solver order, and so the result bit for bit.
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
-import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/model.ts';
+import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/body/model.ts';
 import type { TaskConfig } from '../core/task.ts';
-import { getEncoding, partStrengths } from '../core/encodings.ts';
+import { getEncoding, partStrengths } from '../core/control/encodings.ts';
 import { RAPIER } from './rapier.ts';
 
 type World = RAPIER_T.World;

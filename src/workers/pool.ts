@@ -14,8 +14,8 @@
  *   and rejects pending work with an AbortError; the next call spawns fresh workers.
  */
 import { wrap, transfer, type Endpoint, type Remote } from 'comlink';
-import { genomeLength } from '../core/encodings.ts';
-import { AbortError, type EvaluateFn } from '../core/ga/driver.ts';
+import { genomeLength } from '../core/control/encodings.ts';
+import { AbortError, type EvaluateFn } from '../core/search/driver.ts';
 
 export { AbortError };
 import type { TaskConfig } from '../core/task.ts';

@@ -4,7 +4,7 @@
  * once per worker, on the first call that needs it.
  */
 import { transfer } from 'comlink';
-import { genomeLength } from '../core/encodings.ts';
+import { genomeLength } from '../core/control/encodings.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { evaluate } from '../sim/evaluate.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';

@@ -14,14 +14,14 @@
  * fitness, is the same either way (pinned by tests/app-controller.test.ts and the e2e
  * determinism test against the CLI).
  */
-import { episodeSteps } from '../../core/encodings.ts';
-import type { RunConfig } from '../../core/ga/config.ts';
-import { runEvolution } from '../../core/ga/driver.ts';
-import { eliteIndices } from '../../core/ga/elitism.ts';
-import { resultFromRecord } from '../../core/ga/record.ts';
-import type { Candidate, CandidateResult, GenerationRecord } from '../../core/ga/types.ts';
-import type { TermValues } from '../../core/fitness.ts';
-import type { GaitReport } from '../../core/gait-report.ts';
+import { episodeSteps } from '../../core/control/encodings.ts';
+import type { RunConfig } from '../../core/search/config.ts';
+import { runEvolution } from '../../core/search/driver.ts';
+import { eliteIndices } from '../../core/search/ga/elitism.ts';
+import { resultFromRecord } from '../../core/search/record.ts';
+import type { Candidate, CandidateResult, GenerationRecord } from '../../core/search/types.ts';
+import type { TermValues } from '../../core/fitness/terms.ts';
+import type { GaitReport } from '../../core/fitness/gait-report.ts';
 import { newRunFile, rebuildGeneration, type RunFile } from '../../core/runfile/runfile.ts';
 import { prepareResume, type RunSink } from '../../core/runfile/lifecycle.ts';
 import type { TaskConfig } from '../../core/task.ts';

@@ -9,12 +9,12 @@
  * as the CLI and run files: each issue of a ConfigError names its field by path, and is routed
  * to the input that produced it, so the message appears next to that input.
  */
-import { parseRunConfig, resolveRunConfig, type RunConfig } from '../../core/ga/config.ts';
-import { ENCODINGS } from '../../core/encodings.ts';
+import { parseRunConfig, resolveRunConfig, type RunConfig } from '../../core/search/config.ts';
+import { ENCODINGS } from '../../core/control/encodings.ts';
 import { rangeText, SETTING_BY_ID } from '../../core/fields.ts';
 import { parseSeed } from '../../core/seed.ts';
 import { ConfigError, type ConfigIssue } from '../../core/validate.ts';
-import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness.ts';
+import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness/terms.ts';
 import type { TaskConfig, TermConfig } from '../../core/task.ts';
 import { PRESET_NAMES } from '../../core/task.ts';
 

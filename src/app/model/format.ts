@@ -1,5 +1,5 @@
 /** Number and date formats of the runs library and the page's panels. */
-import type { GaitReport } from '../../core/gait-report.ts';
+import type { GaitReport } from '../../core/fitness/gait-report.ts';
 
 /** Four decimals: enough to compare runs at a glance (replay shows all 17 digits). */
 export function formatFitness(x: number | null): string {

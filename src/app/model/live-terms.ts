@@ -1,15 +1,15 @@
 /**
  * Fitness terms "so far" for the selected ragdoll, computed on the main thread from its recorded
  * poses with the very same term functions and sampling schedule the simulator scores with
- * (core/fitness.ts, core/pose.ts): the value each term would have if the episode ended at the
+ * (core/fitness/terms.ts, core/body/pose.ts): the value each term would have if the episode ended at the
  * frame on screen.
  *
  * Display only. Foot contact is not in the recording, so it is estimated from the foot's height
  * here; the final values shown next to these come from the simulation itself.
  */
-import { scoreTrace, type TermValues } from '../../core/fitness.ts';
-import { PART, PARTS } from '../../core/model.ts';
-import { sampleBuffer, traceFromPoses, type SampleBuffer } from '../../core/pose.ts';
+import { scoreTrace, type TermValues } from '../../core/fitness/terms.ts';
+import { PART, PARTS } from '../../core/body/model.ts';
+import { sampleBuffer, traceFromPoses, type SampleBuffer } from '../../core/body/pose.ts';
 import type { TaskConfig } from '../../core/task.ts';
 
 /**

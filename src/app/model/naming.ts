@@ -3,7 +3,7 @@
  * makes two stored runs "the same run": the same file imported twice, or an export re-imported.
  * Names are only labels: a clash gets a " (2)", " (3)" ... suffix rather than an error.
  */
-import { hashString } from '../../core/hash.ts';
+import { hashString } from '../../core/util/hash.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
 
 export function runIdentity(run: Pick<RunFile, 'createdAt' | 'seed' | 'config'>): string {

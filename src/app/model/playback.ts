@@ -15,7 +15,7 @@
  * time (its pose there is exactly what its world computed). A paced generation ends when every expected track has arrived and the
  * clock has passed the longest of them; `loop` (used for Max speed) wraps the clock instead.
  */
-import { frameCount } from '../../core/pose.ts';
+import { frameCount } from '../../core/body/pose.ts';
 
 /**
  * Longest wall-clock step the clock takes in one update: a stall (tab in the background, a

@@ -7,11 +7,11 @@
  * Derived from the recorded float32 poses (foot contact estimated from height), so they show
  * the shape of the episode; the exact final values come from the simulation result.
  */
-import { clamp01, type TermName, type TermValues } from '../../core/fitness.ts';
-import { PART, STANDING_HEAD_Y } from '../../core/model.ts';
+import { clamp01, type TermName, type TermValues } from '../../core/fitness/terms.ts';
+import { PART, STANDING_HEAD_Y } from '../../core/body/model.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import { LiveTerms } from './live-terms.ts';
-import { FRAME_FLOATS, POSE_STRIDE, frameCount } from '../../core/pose.ts';
+import { FRAME_FLOATS, POSE_STRIDE, frameCount } from '../../core/body/pose.ts';
 
 /** Points per second of episode: smooth enough for a small chart, cheap to compute. */
 const POINTS_PER_SECOND = 20;

@@ -6,7 +6,7 @@
  */
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import type { SimPool } from '../../workers/pool.ts';
-import type { ReplaySimulator } from '../../core/replay.ts';
+import type { ReplaySimulator } from '../../core/runfile/replay.ts';
 
 export function poolSimulator(pool: Pick<SimPool, 'evaluateRecorded'>): ReplaySimulator<EvalRecording> & { where: string } {
   return { where: 'in a worker', evaluateRecorded: (task, genome, engine) => pool.evaluateRecorded(task, genome, engine) };

@@ -9,13 +9,13 @@
 import { APP_VERSION } from '../../core/version.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
 import type { SimPool } from '../../workers/pool.ts';
-import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from '../../core/replay.ts';
+import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from '../../core/runfile/replay.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import { ReplayScene } from './replay-scene.ts';
 import { episodeSeries } from '../model/series.ts';
 import { poolSimulator } from '../model/simulators.ts';
 import { TimeChart } from './time-chart.ts';
-import { FRAME_FLOATS } from '../../core/pose.ts';
+import { FRAME_FLOATS } from '../../core/body/pose.ts';
 import { gaitRows } from '../model/format.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }

@@ -4,8 +4,8 @@
  * Ties keep the earlier entry (lower generation, then lower candidate), so the list is the same
  * however the run was split into sessions.
  */
-import { hashFloats } from '../hash.ts';
-import type { GenerationRecord } from '../ga/types.ts';
+import { hashFloats } from '../util/hash.ts';
+import type { GenerationRecord } from '../search/types.ts';
 import { decodeGenome, encodeGenome } from './codec.ts';
 import { BEST_KEEP, type BestGenome } from './types.ts';
 

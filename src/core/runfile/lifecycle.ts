@@ -3,9 +3,9 @@
  * given to the driver), and whether a stored run may be continued here (prepareResume, checked
  * before a worker starts or anything is written).
  */
-import type { GenerationRecord } from '../ga/types.ts';
-import { GenerationMismatchError } from '../search.ts';
-import { resumeStrategy } from '../strategies.ts';
+import type { GenerationRecord } from '../search/types.ts';
+import { GenerationMismatchError } from '../search/search.ts';
+import { resumeStrategy } from '../search/strategies.ts';
 import type { RunFile } from './types.ts';
 
 /** Where a run is kept while it evolves: the CLI's run file, the page's IndexedDB store. */

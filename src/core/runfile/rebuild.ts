@@ -3,9 +3,9 @@
  * strategy (GA operators or CMA-ES updates) forward from config + seed with the recorded fitness values (no physics) and checks
  * every generation on the way against its recorded genomeHash.
  */
-import { GenerationMismatchError } from '../search.ts';
-import { resumeStrategy } from '../strategies.ts';
-import type { Candidate } from '../ga/types.ts';
+import { GenerationMismatchError } from '../search/search.ts';
+import { resumeStrategy } from '../search/strategies.ts';
+import type { Candidate } from '../search/types.ts';
 import { RunFileError, type RunFile } from './types.ts';
 
 export function rebuildGeneration(run: RunFile, generation: number): Candidate[] {

@@ -2,7 +2,7 @@
  * Run files: creating, writing and reading them. This module is the format's front door and
  * re-exports the rest (types, codec, validation, rebuild), so callers need one import.
  */
-import { parseRunConfig, type RunConfig } from '../ga/config.ts';
+import { parseRunConfig, type RunConfig } from '../search/config.ts';
 import { APP_NAME, APP_VERSION } from '../version.ts';
 import { RUN_FORMAT, RUN_VERSION, RunFileError, type RunFile } from './types.ts';
 

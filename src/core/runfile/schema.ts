@@ -5,8 +5,8 @@
  */
 import { SeedSchema } from '../seed.ts';
 import { z } from 'zod';
-import { RunConfigSchema } from '../ga/config.ts';
-import type { GenerationRecord } from '../ga/types.ts';
+import { RunConfigSchema } from '../search/config.ts';
+import type { GenerationRecord } from '../search/types.ts';
 import { RUN_FORMAT, RUN_VERSION, type BestGenome, type RunFile } from './types.ts';
 
 const int0 = () => z.number().int().min(0);

@@ -3,11 +3,11 @@
  * result are enough to rebuild any generation's genomes (the GA is deterministic); the best
  * genomes are also kept verbatim so a champion replays even if the operators change later.
  */
-import type { RunConfig } from '../ga/config.ts';
-import type { GenerationRecord } from '../ga/types.ts';
+import type { RunConfig } from '../search/config.ts';
+import type { GenerationRecord } from '../search/types.ts';
 
-export type { RunConfig } from '../ga/config.ts';
-export type { GenerationRecord, GenerationStats } from '../ga/types.ts';
+export type { RunConfig } from '../search/config.ts';
+export type { GenerationRecord, GenerationStats } from '../search/types.ts';
 
 export const RUN_FORMAT = 'ragdoll-ga-run';
 /**

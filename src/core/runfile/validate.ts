@@ -4,9 +4,9 @@
  * that decode and match the log). Every problem is reported with its field path; reading never
  * modifies the input.
  */
-import { genomeLength } from '../encodings.ts';
-import { termNames } from '../ga/record.ts';
-import { eliteCount } from '../strategies.ts';
+import { genomeLength } from '../control/encodings.ts';
+import { termNames } from '../search/record.ts';
+import { eliteCount } from '../search/strategies.ts';
 import { formatIssues } from '../validate.ts';
 import { decodeGenome } from './codec.ts';
 import { RunFileSchema } from './schema.ts';

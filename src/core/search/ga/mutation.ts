@@ -6,10 +6,10 @@
  * Arithmetic here is + and * in float64 followed by a store into a Float32Array: both are
  * exactly specified by IEEE 754, so a mutated genome is bit-identical in every engine.
  */
-import type { Encoding } from '../encodings.ts';
-import { PART_COUNT } from '../model.ts';
-import type { Rng } from '../rng.ts';
-import type { GaConfig } from './config.ts';
+import type { Encoding } from '../../control/encodings.ts';
+import { PART_COUNT } from '../../body/model.ts';
+import type { Rng } from '../../util/rng.ts';
+import type { GaConfig } from '../config.ts';
 
 /** Adds sigma * N(0,1) to every value of one gene, clamped to the encoding's range [-1, 1]. */
 export function gaussianGene(rng: Rng, genome: Float32Array, gene: number, geneSize: number, sigma: number): void {

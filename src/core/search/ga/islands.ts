@@ -11,13 +11,13 @@
  * run is the same whatever evaluates it, in one process or on a farm of any size, and a run
  * file rebuilds it without Redis or physics.
  */
-import { Rng } from '../rng.ts';
+import { Rng } from '../../util/rng.ts';
 import { PopulationSearch } from '../search.ts';
 import { breed, initialPopulation } from './breed.ts';
-import { defaultIslandConfig, type RunConfig } from './config.ts';
+import { defaultIslandConfig, type RunConfig } from '../config.ts';
 import { eliteIndices } from './elitism.ts';
-import { resultFromRecord } from './record.ts';
-import type { Candidate, GenerationRecord } from './types.ts';
+import { resultFromRecord } from '../record.ts';
+import type { Candidate, GenerationRecord } from '../types.ts';
 
 /** Candidates per island. */
 export function islandPopulation(config: RunConfig): number {

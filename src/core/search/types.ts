@@ -3,8 +3,8 @@
  * coming back, and the per-generation record that goes into the run file. Plain data only, so
  * records survive JSON, IndexedDB and structured cloning unchanged.
  */
-import type { TermValues } from '../fitness.ts';
-import type { GaitReport } from '../gait-report.ts';
+import type { TermValues } from '../fitness/terms.ts';
+import type { GaitReport } from '../fitness/gait-report.ts';
 
 export interface CandidateFlags {
   /** The simulation produced NaN/Infinity (or the evaluator returned a non-finite fitness). */
@@ -20,7 +20,7 @@ export interface CandidateResult {
   stateHash: string;
   steps: number;
   flags: CandidateFlags;
-  /** The strict gait report (core/gait-report.ts), when the evaluator gives one. */
+  /** The strict gait report (core/fitness/gait-report.ts), when the evaluator gives one. */
   gait?: GaitReport;
 }
 

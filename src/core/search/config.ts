@@ -6,9 +6,9 @@
 import { z } from 'zod';
 import { ConfigError, deepMerge, finite, resolveTask, TaskSchema, type DeepPartial, type TaskConfig } from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
-import { CROSSOVERS, type CrossoverKind } from './crossover.ts';
-import { MUTATIONS, type MutationKind } from './mutation.ts';
-import { SELECTIONS, type SelectionKind } from './selection.ts';
+import { CROSSOVERS, type CrossoverKind } from './ga/crossover.ts';
+import { MUTATIONS, type MutationKind } from './ga/mutation.ts';
+import { SELECTIONS, type SelectionKind } from './ga/selection.ts';
 
 const rate = () => finite().min(0).max(1);
 
@@ -18,7 +18,7 @@ export const SELECTION_KINDS: readonly SelectionKind[] = namesOf(SELECTIONS);
 export const CROSSOVER_KINDS: readonly CrossoverKind[] = namesOf(CROSSOVERS);
 export const MUTATION_KINDS: readonly MutationKind[] = namesOf(MUTATIONS);
 /**
- * Search strategies; each has an entry in STRATEGIES (src/core/strategies.ts), which is typed by
+ * Search strategies; each has an entry in STRATEGIES (src/core/search/strategies.ts), which is typed by
  * this list (it cannot be derived from the registry: the registry's entries import this module).
  */
 export const STRATEGY_NAMES = ['ga', 'cma-es'] as const;

@@ -5,8 +5,8 @@
  *
  * Only + - * / sqrt min max abs on this path: they are exact in every JS engine.
  */
-import { STANDING_HEAD_Y, PARTS, PART } from './model.ts';
-import type { TaskConfig, TermConfig } from './task.ts';
+import { STANDING_HEAD_Y, PARTS, PART } from '../body/model.ts';
+import type { TaskConfig, TermConfig } from '../task.ts';
 import { advanceAt, fallFrame, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, type GaitTrace } from './gait-report.ts';
 
 export type V3 = readonly [number, number, number];
@@ -184,7 +184,7 @@ const FLIGHT_FREE = 0.1;
 const FALL_BACKOFF_SECONDS = 0.5;
 
 /**
- * Walking as the gait report (core/gait-report.ts) judges it: progress along the start-to-target
+ * Walking as the gait report (core/fitness/gait-report.ts) judges it: progress along the start-to-target
  * direction made before any fall (up to FALL_BACKOFF_SECONDS before it), credited at most
  * STRIDE_CREDIT per alternating step, so sliding, lunging or diving earns little; plus the
  * counted steps, plus a small share for staying upright through the judging second; all

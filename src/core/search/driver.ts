@@ -8,8 +8,8 @@ import type { TaskConfig } from '../task.ts';
 import { mergeBest } from '../runfile/best.ts';
 import type { RunFile } from '../runfile/types.ts';
 import type { RunSink } from '../runfile/lifecycle.ts';
-import type { SearchStrategy } from '../search.ts';
-import { createStrategy, resumeStrategy } from '../strategies.ts';
+import type { SearchStrategy } from './search.ts';
+import { createStrategy, resumeStrategy } from './strategies.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from './types.ts';
 
 /** Which generation (and island) a call evaluates: lets a remote evaluator name its jobs deterministically. */

@@ -12,8 +12,8 @@
  * into CMA-ES"), each step's Mahalanobis length is capped at √n + 2n/(n+2), so a repaired point
  * cannot blow up the step size.
  */
-import { exp, ln } from '../exact-math.ts';
-import type { Rng } from '../rng.ts';
+import { exp, ln } from '../../util/exact-math.ts';
+import type { Rng } from '../../util/rng.ts';
 import { DiagonalCovariance, FullCovariance, type Covariance } from './covariance.ts';
 
 export type CovarianceKind = 'full' | 'diagonal';

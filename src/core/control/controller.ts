@@ -7,7 +7,7 @@
  * a controller never touches the engine, so it can be tested on hand-made sensor values.
  * Only + - * / sqrt abs min max fround on these paths.
  */
-import { PART_COUNT } from './model.ts';
+import { PART_COUNT } from '../body/model.ts';
 import type { ActionFrame } from './encodings.ts';
 
 /** What a controller may read at a control step (world frame, SI units). */

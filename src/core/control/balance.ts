@@ -22,10 +22,10 @@
  */
 import type { ActionFrame } from './encodings.ts';
 import type { Controller, Sensors } from './controller.ts';
-import { atan2 } from './exact-math.ts';
+import { atan2 } from '../util/exact-math.ts';
 import { JOINT_RANGES } from './gait.ts';
-import { JOINTS, PART, PART_COUNT, PARTS } from './model.ts';
-import type { TaskConfig } from './task.ts';
+import { JOINTS, PART, PART_COUNT, PARTS } from '../body/model.ts';
+import type { TaskConfig } from '../task.ts';
 
 /** One controller parameter: gene value -1 maps to lo, 0 to nominal, +1 to hi (piecewise linear). */
 export interface BalanceParam {

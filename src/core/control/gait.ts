@@ -14,8 +14,8 @@
  *
  * Only + - * / on this path (the pelvis's up vector comes from its quaternion by plain arithmetic).
  */
-import { JOINTS, PART, PART_COUNT, PARTS } from './model.ts';
-import type { GaitConfig, TaskConfig } from './task.ts';
+import { JOINTS, PART, PART_COUNT, PARTS } from '../body/model.ts';
+import type { GaitConfig, TaskConfig } from '../task.ts';
 import type { Controller, Sensors } from './controller.ts';
 import type { ActionFrame } from './encodings.ts';
 

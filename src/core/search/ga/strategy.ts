@@ -5,9 +5,9 @@
  */
 import { PopulationSearch, replayRecords } from '../search.ts';
 import { breed, initialPopulation } from './breed.ts';
-import type { RunConfig } from './config.ts';
-import { resultFromRecord } from './record.ts';
-import type { GenerationRecord } from './types.ts';
+import type { RunConfig } from '../config.ts';
+import { resultFromRecord } from '../record.ts';
+import type { GenerationRecord } from '../types.ts';
 
 export class Strategy extends PopulationSearch {
   constructor(config: RunConfig, seed: number) {

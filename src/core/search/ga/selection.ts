@@ -3,8 +3,8 @@
  * `Selector`) and then drawn from repeatedly, so the O(n log n) preparation is not repeated
  * per draw. Every draw consumes randomness only from the rng it is given.
  */
-import type { Rng } from '../rng.ts';
-import type { GaConfig } from './config.ts';
+import type { Rng } from '../../util/rng.ts';
+import type { GaConfig } from '../config.ts';
 
 /** Draws the index of one parent. */
 export type Selector = (rng: Rng) => number;

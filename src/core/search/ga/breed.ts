@@ -7,15 +7,15 @@
  * "mutation:5" for building generation 5), so what generation g draws never depends on how
  * much earlier generations consumed.
  */
-import { geneCount, geneSize, getEncoding, randomGenome } from '../encodings.ts';
-import { Hasher } from '../hash.ts';
-import { Rng } from '../rng.ts';
-import type { RunConfig } from './config.ts';
+import { geneCount, geneSize, getEncoding, randomGenome } from '../../control/encodings.ts';
+import { Hasher } from '../../util/hash.ts';
+import { Rng } from '../../util/rng.ts';
+import type { RunConfig } from '../config.ts';
 import { crossover } from './crossover.ts';
 import { eliteIndices } from './elitism.ts';
 import { mutate } from './mutation.ts';
 import { makeSelector } from './selection.ts';
-import type { Candidate, CandidateResult } from './types.ts';
+import type { Candidate, CandidateResult } from '../types.ts';
 
 export function initialPopulation(config: RunConfig, seed: number): Candidate[] {
   const rng = Rng.from(seed, 'init');

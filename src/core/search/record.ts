@@ -3,9 +3,9 @@
  * elites' known results from the record (not from the raw results), so a strategy resumed from
  * a run file holds exactly the same state as one that never stopped.
  */
-import type { TermValues } from '../fitness.ts';
+import type { TermValues } from '../fitness/terms.ts';
 import type { TaskConfig } from '../task.ts';
-import type { GaitReport } from '../gait-report.ts';
+import type { GaitReport } from '../fitness/gait-report.ts';
 import { generationStats } from './stats.ts';
 import { FLAG_NON_FINITE, FLAG_OUT_OF_ARENA, type Candidate, type CandidateResult, type GenerationRecord } from './types.ts';
 

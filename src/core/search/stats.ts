@@ -1,5 +1,5 @@
 /** Per-generation summary statistics (only + - * / and sqrt: identical in every engine). */
-import type { TermValues } from '../fitness.ts';
+import type { TermValues } from '../fitness/terms.ts';
 import type { GenerationStats } from './types.ts';
 
 export function generationStats(fitness: readonly number[], termsOf: (i: number) => TermValues): GenerationStats {

@@ -6,9 +6,9 @@
  * object drives the CLI, the page and the rebuild of any generation from a run file.
  */
 import { hashGenomes } from './ga/breed.ts';
-import { parseRunConfig, type RunConfig } from './ga/config.ts';
-import { makeRecord } from './ga/record.ts';
-import type { Candidate, CandidateResult, GenerationRecord, StopReason } from './ga/types.ts';
+import { parseRunConfig, type RunConfig } from './config.ts';
+import { makeRecord } from './record.ts';
+import type { Candidate, CandidateResult, GenerationRecord, StopReason } from './types.ts';
 
 export interface SearchStrategy {
   readonly config: RunConfig;

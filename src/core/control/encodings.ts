@@ -1,5 +1,5 @@
 /**
- * Genome encodings: how a flat Float32Array becomes a controller (core/controller.ts) that
+ * Genome encodings: how a flat Float32Array becomes a controller (core/control/controller.ts) that
  * writes actions on the 17 parts. Every gene value is normalised to [-1, 1]; decoding scales it
  * by the part's strength (see `partStrengths`), so operators never need to know the physical units.
  *
@@ -9,9 +9,9 @@
  * followed by PART_COUNT blocks of `partSize` floats, so "mutate part of a gene" (thesis 3.1.2)
  * is "re-draw one block".
  */
-import { PART_COUNT, PARTS, partMass } from './model.ts';
-import type { Rng } from './rng.ts';
-import type { EncodingConfig, SolverConfig, TaskConfig } from './task.ts';
+import { PART_COUNT, PARTS, partMass } from '../body/model.ts';
+import type { Rng } from '../util/rng.ts';
+import type { EncodingConfig, SolverConfig, TaskConfig } from '../task.ts';
 import { gaitConfig, GAIT_PART_SIZE, GaitController, geneToAngle } from './gait.ts';
 import type { Controller } from './controller.ts';
 import { BALANCE_PARAM_COUNT, BalanceController } from './balance.ts';
@@ -95,7 +95,7 @@ export interface Encoding {
   randomPart(rng: Rng, genome: Float32Array, gene: number, part: number): void;
   /** Genes in a genome for this task, when the encoding decides it (otherwise from cycleGenes and the episode). */
   genes?(task: TaskConfig): number;
-  /** The genome as a controller (src/core/controller.ts): what the simulator runs. */
+  /** The genome as a controller (src/core/control/controller.ts): what the simulator runs. */
   controller(genome: Float32Array, task: TaskConfig): Controller;
 }
 
@@ -304,7 +304,7 @@ function fillGaitPart(rng: Rng, genome: Float32Array, at: number): void {
 }
 
 /**
- * Closed-loop gait (core/gait.ts): per gene, a keyframe of joint targets (as 'motor') and a
+ * Closed-loop gait (core/control/gait.ts): per gene, a keyframe of joint targets (as 'motor') and a
  * reflex factor per part, for one half of a mirrored cycle; balance reflexes from the pelvis's
  * lean are added to the targets once per control step (feedbackSteps).
  * Gene: per part [tx, ty, tz, reflex]; the pelvis's tx is the lean the reflexes hold.
@@ -332,7 +332,7 @@ const gait: Encoding = {
 const BALANCE_INIT = 0.25;
 
 /**
- * SIMBICON-style balance controller (core/balance.ts): one gene of BALANCE_PARAM_COUNT
+ * SIMBICON-style balance controller (core/control/balance.ts): one gene of BALANCE_PARAM_COUNT
  * normalised parameters, read as PART_COUNT pairs so partial mutation re-draws one pair. The
  * all-zero genome is the hand-set controller; random genomes are drawn around it.
  */

@@ -15,8 +15,8 @@
  *
  * Only + - * / sqrt abs min max on this path.
  */
-import { STANDING_HEAD_Y } from './model.ts';
-import type { TaskConfig } from './task.ts';
+import { STANDING_HEAD_Y } from '../body/model.ts';
+import type { TaskConfig } from '../task.ts';
 
 /** Physics steps between two frames of the gait trace. */
 export const GAIT_EVERY = 2;

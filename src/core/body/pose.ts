@@ -6,10 +6,10 @@
  * A recording is frames of PART_COUNT parts x (px, py, pz, qx, qy, qz, qw), float32: frame 0 is
  * the spawn pose, frame k the pose after physics step k.
  */
-import { usesGaitTrace, type Sample, type Trace } from './fitness.ts';
-import { CONTACT_L, CONTACT_R, GAIT_EVERY, GAIT_FRAME, GF, targetDirection, type GaitTrace } from './gait-report.ts';
+import { usesGaitTrace, type Sample, type Trace } from '../fitness/terms.ts';
+import { CONTACT_L, CONTACT_R, GAIT_EVERY, GAIT_FRAME, GF, targetDirection, type GaitTrace } from '../fitness/gait-report.ts';
 import { PART, PART_COUNT } from './model.ts';
-import type { TaskConfig } from './task.ts';
+import type { TaskConfig } from '../task.ts';
 
 /** Floats per part per frame: position xyz, rotation quaternion xyzw. */
 export const POSE_STRIDE = 7;
@@ -83,7 +83,7 @@ export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: numb
 }
 
 /**
- * The gait report's trace (core/gait-report.ts) read from a recording up to frame `last`, as the
+ * The gait report's trace (core/fitness/gait-report.ts) read from a recording up to frame `last`, as the
  * simulator records it (a frame every GAIT_EVERY steps, direction from start to target), with
  * foot contact estimated from height and no judging second: the report "if it ended now".
  */

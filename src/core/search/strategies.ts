@@ -1,13 +1,13 @@
 /**
  * The search strategies, by the name `config.ga.strategy` holds. Adding one: its name in
- * STRATEGY_NAMES (ga/config.ts), an entry here; tests/strategies.test.ts runs the shared
+ * STRATEGY_NAMES (search/config.ts), an entry here; tests/strategies.test.ts runs the shared
  * contract over every entry.
  */
 import { CmaEsStrategy } from './cma-es/strategy.ts';
-import { parseRunConfig, type RunConfig, type StrategyName } from './ga/config.ts';
+import { parseRunConfig, type RunConfig, type StrategyName } from './config.ts';
 import { IslandStrategy, islandPopulation } from './ga/islands.ts';
 import { Strategy as GaStrategy } from './ga/strategy.ts';
-import type { GenerationRecord } from './ga/types.ts';
+import type { GenerationRecord } from './types.ts';
 import { replayRecords, type SearchStrategy } from './search.ts';
 
 export interface StrategyEntry {

@@ -4,8 +4,8 @@
  * all 17 parts, thesis 3.1.1). Each kind produces a "swap mask" over genes; one copy routine
  * applies any mask, which keeps the kinds comparable and easy to test.
  */
-import type { Rng } from '../rng.ts';
-import type { GaConfig } from './config.ts';
+import type { Rng } from '../../util/rng.ts';
+import type { GaConfig } from '../config.ts';
 
 /**
  * `k` distinct cut positions out of 1..n-1, ascending (Knuth's selection sampling: one integer

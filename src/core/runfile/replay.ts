@@ -7,11 +7,11 @@
  * re-simulated fitness and trajectory hash with the recorded ones using ===: "reproduced
  * bit-for-bit" means exactly equal, nothing less.
  */
-import { resultFromRecord } from './ga/record.ts';
-import type { CandidateResult } from './ga/types.ts';
-import { decodeGenome, rebuildGeneration, type RunFile } from './runfile/index.ts';
-import type { TaskConfig } from './task.ts';
-import type { TermValues } from './fitness.ts';
+import { resultFromRecord } from '../search/record.ts';
+import type { CandidateResult } from '../search/types.ts';
+import { decodeGenome, rebuildGeneration, type RunFile } from './index.ts';
+import type { TaskConfig } from '../task.ts';
+import type { TermValues } from '../fitness/terms.ts';
 
 /** A re-simulation's result: at least what the verdict compares (the page's also has the poses). */
 export type Replayed = Pick<CandidateResult, 'fitness' | 'stateHash'>;

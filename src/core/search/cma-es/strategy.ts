@@ -15,10 +15,10 @@
  * - The mean stays in the box (a weighted mean of points in the box), up to rounding, which a
  *   final clamp removes.
  */
-import { genomeLength } from '../encodings.ts';
-import type { RunConfig } from '../ga/config.ts';
-import type { Candidate, GenerationRecord } from '../ga/types.ts';
-import { Rng } from '../rng.ts';
+import { genomeLength } from '../../control/encodings.ts';
+import type { RunConfig } from '../config.ts';
+import type { Candidate, GenerationRecord } from '../types.ts';
+import { Rng } from '../../util/rng.ts';
 import { PopulationSearch } from '../search.ts';
 import { CmaEs, type CovarianceKind } from './cma-es.ts';
 
