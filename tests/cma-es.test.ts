@@ -1,45 +1,12 @@
 import { describe, expect, it } from 'vitest';
-import { CmaEs, recombinationWeights, type CovarianceKind } from '../src/core/search/cma-es/cma-es.ts';
+import { CmaEs, recombinationWeights } from '../src/core/search/cma-es/cma-es.ts';
 import { symmetricEigen } from '../src/core/search/cma-es/jacobi.ts';
 import { exp, ln, LN2 } from '../src/core/util/exact-math.ts';
 import { Rng } from '../src/core/util/rng.ts';
+import { ellipsoid, minimise, rosenbrock, sphere } from './fixtures/cma-problems.ts';
 
-type Objective = (x: ArrayLike<number>) => number;
-
-const sphere: Objective = (x) => {
-  let s = 0;
-  for (let i = 0; i < x.length; i++) s += (x[i] - 0.3) * (x[i] - 0.3);
-  return s;
-};
-const rosenbrock: Objective = (x) => {
-  let s = 0;
-  for (let i = 0; i < x.length - 1; i++) s += 100 * (x[i + 1] - x[i] * x[i]) ** 2 + (1 - x[i]) ** 2;
-  return s;
-};
-/** Separable, condition number 1e6: only an adapted (diagonal) covariance solves it in the budget. */
-const ellipsoid: Objective = (x) => {
-  let s = 0;
-  for (let i = 0; i < x.length; i++) s += 10 ** ((6 * i) / (x.length - 1)) * x[i] * x[i];
-  return s;
-};
-
-/** Minimises f from mean 0, σ 0.5, Hansen's default λ; generations until f < target (or the budget). */
-function minimise(f: Objective, dim: number, covariance: CovarianceKind, budget: number, target = 1e-10) {
-  const lambda = 4 + Math.floor(3 * Math.log(dim));
-  const es = new CmaEs({ dim, lambda, sigma: 0.5, mean: new Float64Array(dim), covariance });
-  let best = Infinity, generations = 0;
-  const trace: number[] = [];
-  while (generations < budget && best >= target) {
-    const points = es.ask(Rng.from(1, `test:${generations}`));
-    const values = points.map(f);
-    const ranking = values.map((_, i) => i).sort((a, b) => values[a] - values[b] || a - b);
-    best = Math.min(best, values[ranking[0]]);
-    trace.push(values[ranking[0]]);
-    es.tell(points, ranking);
-    generations++;
-  }
-  return { best, generations, trace, sigma: es.sigma };
-}
+// How many generations each problem takes in 10-50 dimensions is a table in
+// `npm run bench cma-es` (bench/cma-es.ts); here only that each covariance kind converges.
 
 describe('exact ln and exp (+ − × ÷ only)', () => {
   it('agree with Math.log / Math.exp to a few ulps over the whole range', () => {
@@ -100,26 +67,15 @@ describe('Jacobi eigen-decomposition', () => {
 
 describe('CMA-ES converges (deterministic: fixed seeds, counted generations)', () => {
   for (const covariance of ['full', 'diagonal'] as const) {
-    for (const [dim, budget] of [[10, 250], [30, 450], [50, 650]] as const) {
-      it(`sphere, ${dim} dimensions, ${covariance} covariance: f < 1e-10 within ${budget} generations`, () => {
-        const r = minimise(sphere, dim, covariance, budget);
-        expect(r.best).toBeLessThan(1e-10);
-        expect(r.sigma).toBeLessThan(1e-3);
-      });
-    }
+    it(`sphere, 10 dimensions, ${covariance} covariance: f < 1e-10 and the step size shrinks`, () => {
+      const r = minimise(sphere, 10, covariance, 250);
+      expect(r.best).toBeLessThan(1e-10);
+      expect(r.sigma).toBeLessThan(1e-3);
+    });
   }
 
-  it('rosenbrock, 10 dimensions, full covariance: f < 1e-10 within 1200 generations', () => {
-    expect(minimise(rosenbrock, 10, 'full', 1200).best).toBeLessThan(1e-10);
-  });
-
-  it('rosenbrock, 30 dimensions, diagonal covariance: f < 1e-6 within 8000 generations', () => {
-    expect(minimise(rosenbrock, 30, 'diagonal', 8000, 1e-6).best).toBeLessThan(1e-6);
-  });
-
-  it('an ellipsoid of condition 1e6 in 30 dimensions: the diagonal covariance learns the scales (without adaptation: f ≈ 185 after 1500)', () => {
-    const r = minimise(ellipsoid, 30, 'diagonal', 800);
-    expect(r.best).toBeLessThan(1e-10);
+  it('an ellipsoid of condition 1e6 in 30 dimensions: the diagonal covariance learns the scales (f < 1e-10 within 800 generations)', () => {
+    expect(minimise(ellipsoid, 30, 'diagonal', 800).best).toBeLessThan(1e-10);
   });
 
   it('is a pure function of its inputs: the same run twice is bit-identical', () => {
