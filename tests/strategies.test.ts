@@ -45,9 +45,12 @@ function expectInBox(genomes: readonly Float32Array[]): void {
 }
 
 describe.each(STRATEGY_NAMES.map((name) => [name]))('strategy contract: %s', (name) => {
-  it('is registered under its name', () => {
+  it('is registered under its name, and the name picks its own search', () => {
     expect(STRATEGIES[name].name).toBe(name);
-    expect(createStrategy(large(name), 1)).toBeInstanceOf(Object);
+    const s = createStrategy(large(name), 1);
+    expect([s.config.ga.strategy, s.seed, s.generation]).toEqual([name, 1, 0]);
+    // Same config and seed under every other name: another first generation (not an alias).
+    for (const other of STRATEGY_NAMES.filter((n) => n !== name)) expect(createStrategy(large(other), 1).genomeHash()).not.toBe(s.genomeHash());
   });
 
   for (const [label, make] of [['3060 genes', large], ['51 genes', small]] as const) {
