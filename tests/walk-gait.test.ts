@@ -10,10 +10,17 @@ import { evaluate, FRAME_FLOATS, POSE_STRIDE } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { geneAt, geneCount, genomeLength, randomGenome } from '../src/core/control/encodings.ts';
 import { GaitController, MIRROR_PART, WALK_GAIT, type GaitSensors } from '../src/core/control/gait.ts';
-import { PART, PART_COUNT, STANDING_HEAD_Y } from '../src/core/body/model.ts';
+import { JOINTS, PART, PART_COUNT, STANDING_HEAD_Y } from '../src/core/body/model.ts';
 import { Rng } from '../src/core/util/rng.ts';
 
 const UPRIGHT = 0.8 * STANDING_HEAD_Y;
+
+/** The left hip's upper flexion limit (rad), from the model. */
+function hipFlexionMax(): number {
+  const hip = JOINTS.find((j) => j.child === PART.thighL);
+  if (hip?.kind !== 'ball') throw new Error('the left hip is not a ball joint');
+  return hip.limits.z[1];
+}
 
 /** Seconds until the head first drops below 80 % of its standing height (the episode's length if never). */
 function secondsUpright(poses: Float32Array, task: TaskConfig): number {
@@ -34,12 +41,15 @@ function walkTask(gait: Partial<NonNullable<TaskConfig['encoding']['gait']>> = {
 describe('gait encoding', () => {
   beforeAll(async () => { await initPhysics(); });
 
-  it('has 4 keyframes per half cycle, replayed in the second half', () => {
-    const task = walkTask();
-    expect(task.encoding.name).toBe('gait');
-    expect(geneCount(task)).toBe(4);
-    // The second half-cycle replays genes 0..3.
-    expect([0, 6, 23, 24, 47, 48].map((s) => geneAt(task, s))).toEqual([0, 1, 3, 0, 3, 0]);
+  it('has encoding.gait.genes keyframes per half cycle, of holdSteps steps each, replayed in the second half', () => {
+    for (const genes of [2, 4]) {
+      const task = walkTask({ genes });
+      const hold = task.encoding.holdSteps, half = genes * hold;
+      expect(geneCount(task)).toBe(genes);
+      // Each keyframe lasts holdSteps; the second half-cycle replays genes 0..genes-1, then the cycle repeats.
+      const steps = [0, hold - 1, hold, half - 1, half, 2 * half - 1, 2 * half];
+      expect(steps.map((s) => geneAt(task, s))).toEqual([0, 0, 1, genes - 1, 0, genes - 1, 0]);
+    }
   });
 
   it('is deterministic: the same genome twice gives the same stateHash and fitness', () => {
@@ -48,7 +58,7 @@ describe('gait encoding', () => {
     const a = evaluate(g, task), b = evaluate(g.slice(), task);
     expect(a.stateHash).toBe(b.stateHash);
     expect(a.fitness).toBe(b.fitness);
-    expect(a.steps).toBe(180);
+    expect(a.steps).toBe(task.episodeSeconds * task.stepHz);
     // The genome matters: another one takes another path.
     expect(evaluate(randomGenome(task, Rng.from(8, 'gait')), task).stateHash).not.toBe(a.stateHash);
   });
@@ -62,9 +72,10 @@ describe('gait encoding', () => {
     const still: GaitSensors = { qx: 0, qy: 0, qz: 0, qw: 1, px: 0, pz: 0, fx: 0.07, fz: 0 };
     const first = new Float32Array(PART_COUNT * 3), second = new Float32Array(PART_COUNT * 3);
     c.update(0, still, first);
-    c.update(4 * task.encoding.holdSteps, still, second);
+    c.update(geneCount(task) * task.encoding.holdSteps, still, second); // the first step of the second half-cycle
     expect(MIRROR_PART[PART.thighL]).toBe(PART.thighR);
-    expect(first[PART.thighL * 3 + 2]).toBeCloseTo(0.5 * 2.1, 5);
+    // Gene 0.5 is halfway from the standing pose to the joint's upper flexion limit.
+    expect(first[PART.thighL * 3 + 2]).toBeCloseTo(0.5 * hipFlexionMax(), 5);
     expect(second[PART.thighR * 3 + 2]).toBeCloseTo(first[PART.thighL * 3 + 2], 5);
     expect(second[PART.thighR * 3]).toBeCloseTo(-first[PART.thighL * 3], 5);
     expect(second[PART.thighL * 3 + 2]).toBe(0);
