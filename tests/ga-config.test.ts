@@ -14,8 +14,23 @@ describe('GA config', () => {
     // The balance encoding brings its GA settings (4 elites, gaussian mutation), the reach preset
     // its own (64 candidates on 4 islands).
     expect(c.ga).toEqual(gaDefaultsFor(c.task));
-    expect(c.ga).toMatchObject({ population: 64, elitism: 4, mutation: { kind: 'gaussian', rate: 1 }, islands: { count: 4 } });
     expect(parseRunConfig(c)).toEqual(c);
+  });
+
+  it('an encoding\'s GA settings follow the encoding into any preset; a preset\'s stay with the preset', () => {
+    const plain = defaultGaConfig();
+    const reach = resolveRunConfig({ task: { preset: 'reach' } }).ga;
+    const standOnBalance = resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'balance' } } }).ga;
+    const standOnTorque = resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'torque' } } }).ga;
+    expect(resolveTask({ preset: 'reach' }).encoding.name).toBe('balance');
+    // The balance encoding's mutation, wherever it runs; the GA's own on another encoding.
+    expect(standOnBalance.mutation).toEqual(reach.mutation);
+    expect(standOnBalance.mutation).not.toEqual(plain.mutation);
+    expect(standOnTorque.mutation).toEqual(plain.mutation);
+    // reach's population and islands are its own: stand on the same encoding keeps the GA's.
+    expect(reach.population).not.toBe(plain.population);
+    expect(reach.islands.count).toBeGreaterThan(1);
+    expect([standOnBalance.population, standOnBalance.islands.count]).toEqual([plain.population, plain.islands.count]);
   });
 
   it('takes a task preset and GA overrides', () => {
@@ -55,10 +70,20 @@ describe('GA config', () => {
   });
 
   it('a preset\'s island count applies to the GA only, and only with at least 8 candidates per island', () => {
-    expect(resolveRunConfig({ task: { preset: 'reach' } }).ga.islands.count).toBe(4);
-    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32 } }).ga.islands.count).toBe(4);
-    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 24 } }).ga.islands.count).toBe(3);
-    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 4 } }).ga.islands.count).toBe(1);
+    const preset = gaDefaultsFor(resolveTask({ preset: 'reach' })).islands.count;
+    expect(preset).toBeGreaterThan(2);
+    const islandsAt = (population: number) => resolveRunConfig({ task: { preset: 'reach' }, ga: { population } }).ga.islands.count;
+    // Enough candidates: the preset's count.
+    expect(islandsAt(8 * preset)).toBe(preset);
+    // Fewer: the most islands, up to the preset's, that split the population evenly into islands of 8 or more.
+    for (const population of [4, 8, 12, 16, 24, 8 * preset - 8, 8 * preset + 8, 100]) {
+      const k = islandsAt(population);
+      const fits = (n: number) => population % n === 0 && population / n >= 8;
+      expect(k === 1 || fits(k)).toBe(true);
+      for (let more = k + 1; more <= preset; more++) expect(fits(more)).toBe(false);
+    }
+    expect(islandsAt(8 * (preset - 1))).toBe(preset - 1);
+    expect(islandsAt(4)).toBe(1);
     expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es' } }).ga.islands.count).toBe(1);
     // Said by the caller, it stays (and is checked).
     expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32, islands: { count: 8 } } }).ga.islands.count).toBe(8);
@@ -66,12 +91,19 @@ describe('GA config', () => {
   });
 
   it('default elitism is the encoding\'s or preset\'s, at most a quarter of the population (of one island)', () => {
-    expect(resolveRunConfig({ task: { preset: 'walk' } }).ga.elitism).toBe(4);
-    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4 } }).ga.elitism).toBe(1);
-    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 3 } }).ga.elitism).toBe(0);
+    const walk = gaDefaultsFor(resolveTask({ preset: 'walk' }));
+    const own = walk.elitism;
+    expect(own).toBeGreaterThan(1);
+    expect(resolveRunConfig({ task: { preset: 'walk' } }).ga.elitism).toBe(Math.min(own, Math.floor(walk.population / 4)));
+    for (const population of [3, 4, 4 * own - 1, 4 * own, 64]) {
+      expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population } }).ga.elitism).toBe(Math.min(own, Math.floor(population / 4)));
+    }
+    // Of one island: 4 islands of 8 leave room for 2.
+    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 32, islands: { count: 4 } } }).ga.elitism).toBe(Math.min(own, 2));
     expect(resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { population: 4 } }).ga.elitism).toBe(1);
     expect(resolveRunConfig({ task: { encoding: { name: 'torque' } } }).ga.elitism).toBe(defaultGaConfig().elitism);
-    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 32, islands: { count: 4 } } }).ga.elitism).toBe(2);
+    // Said by the caller, it is not capped (and is checked against the population).
+    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 8, elitism: 3 } }).ga.elitism).toBe(3);
   });
 
   it('refuses unknown keys, wrong types and out-of-range rates', () => {
