@@ -70,9 +70,9 @@ describe('evaluation farm on a real Redis', () => {
     await queue.pause();
     const file = join(dir, 'farm2.json');
     const run = startCli([...RUN, '--generations', '2', '--farm', redis.url, '--out', file]);
-    await until(() => /no farm worker is connected/.test(run.stderrText()));
+    await untilSaid(run, /no farm worker is connected/);
     await Promise.all([worker(), worker()]);
-    await until(() => /^farm: 1 machine, 2 workers$/m.test(run.stderrText()));
+    await untilSaid(run, /^farm: 1 machine, 2 workers$/m);
     expect(await queue.getJobCounts('completed')).toEqual({ completed: 0 });
     await queue.resume();
     await queue.close();
@@ -110,7 +110,7 @@ describe('evaluation farm on a real Redis', () => {
     await Promise.all([worker(), worker()]);
     const file = join(dir, 'farm-resume.json');
     const run = startCli([...ISLANDS, '--generations', '3', '--farm', redis.url, '--out', file]);
-    await until(() => /generation 1\/3/.test(run.stderrText()));
+    await untilSaid(run, /generation 1\/3/);
     run.child.kill('SIGKILL');
     await run.done;
     expect(load(file).generations.length).toBeLessThan(3);
@@ -228,4 +228,14 @@ describe('evaluation farm on a real Redis', () => {
 /** Polls a condition (no time limit of its own: the test timeout bounds it). */
 async function until(cond: () => boolean): Promise<void> {
   while (!cond()) await new Promise((r) => setTimeout(r, 50));
+}
+
+/** Waits until a running CLI has said `re` on stderr; fails at once, with what it said, if it exits first. */
+async function untilSaid(run: ReturnType<typeof startCli>, re: RegExp): Promise<void> {
+  let exited: { code: number | null } | null = null;
+  void run.done.then((r) => { exited = r; });
+  while (!re.test(run.stderrText())) {
+    if (exited) throw new Error(`the run exited (${(exited as { code: number | null }).code}) before saying ${re}; it said:\n${run.stderrText()}`);
+    await new Promise((r) => setTimeout(r, 50));
+  }
 }
