@@ -65,7 +65,7 @@ export interface GenerationRecord {
   steps?: number[];
   /** Per candidate: bit set of FLAG_NON_FINITE | FLAG_OUT_OF_ARENA (0 = clean run). Always written; optional on read. */
   flags?: number[];
-  /** The gait report of the generation's best candidate (stats.bestIndex); null when it has none. Run file v2; absent in v1 files. */
+  /** The gait report of the generation's best candidate (stats.bestIndex); null when it has none. Run file v4 (RUN_VERSION); absent in older files. */
   bestGait?: GaitReport | null;
 }
 
