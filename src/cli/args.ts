@@ -11,6 +11,7 @@ import { defaultTask } from '../core/task.ts';
 import { rangeText, SETTING_BY_ID, SETTING_FIELDS, type SettingField } from '../core/fields.ts';
 import { ConfigError } from '../core/validate.ts';
 import { parseSeed } from '../core/seed.ts';
+import { DEFAULT_VERIFY_SHARE, YOUNG_GENERATIONS } from '../farm/verify.ts';
 
 /** Bad usage: exit code 2, message names the flag. */
 export class UsageError extends Error {
@@ -56,6 +57,7 @@ export const FLAGS: readonly FlagSpec[] = [
   { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
   { name: 'farm', kind: 'string', arg: 'redis-url', help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)', defaultText: 'none: local threads', modes: ['run', 'resume'] },
   { name: 'farm-chunk', kind: 'number', arg: 'n', help: 'with --farm: at least n genomes per job (fewer, larger jobs for big farms; see README)', defaultText: 'about 4 jobs per farm worker', modes: ['run', 'resume'] },
+  { name: 'verify-share', kind: 'number', arg: 'x', help: 'with --farm: share (0-1) of the workers\' results simulated again here; a worker whose result differs is refused and its results simulated again (0: no checks)', defaultText: `${DEFAULT_VERIFY_SHARE}, and at least one per worker per generation in the first ${YOUNG_GENERATIONS}`, modes: ['run', 'resume'] },
   { name: 'out', kind: 'string', arg: 'file', help: 'run file to write (refuses to overwrite)', defaultText: 'runs/<timestamp>-<id>.json', modes: RUN },
   { name: 'quiet', kind: 'boolean', help: 'one plain progress line per generation, even on a terminal', defaultText: 'off', modes: ['run', 'resume'] },
   { name: 'resume', kind: 'string', arg: 'file', help: 'continue the run in file after its last generation (written in place)', defaultText: 'none', modes: ['resume'] },
@@ -125,8 +127,10 @@ export interface RunCommand {
   farm: string | null;
   /** With a farm: the least genomes per job (null: automatic). */
   farmChunk: number | null;
+  /** With a farm: the share of results re-simulated (null: the default). */
+  verifyShare: number | null;
 }
-export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean; farm: string | null; farmChunk: number | null }
+export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean; farm: string | null; farmChunk: number | null; verifyShare: number | null }
 export interface ReplayCommand { kind: 'replay'; file: string; generation: number; candidate: number }
 export type Command = { kind: 'help' } | { kind: 'version' } | RunCommand | ResumeCommand | ReplayCommand;
 
@@ -141,7 +145,7 @@ export function parseCommand(argv: readonly string[]): Command {
     const spec = BY_NAME.get(name)!;
     if (spec.modes.includes(mode)) continue;
     if (mode === 'run') throw new UsageError(`--${name} is only used with --${spec.modes[0]}`);
-    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm and --quiet apply)`);
+    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm, --farm-chunk, --verify-share and --quiet apply)`);
     throw new UsageError(`--${name} cannot be used with --replay (it takes only --generation and --candidate)`);
   }
   const workers = optionalCount(flags, 'workers', 1);
@@ -157,11 +161,18 @@ export function parseCommand(argv: readonly string[]): Command {
   if (farm !== null && workers !== null) throw new UsageError('--workers cannot be used with --farm: each machine sets its own with npm run farm-worker -- <redis-url> --workers N');
   const farmChunk = optionalCount(flags, 'farm-chunk', 1);
   if (farmChunk !== null && farm === null) throw new UsageError('--farm-chunk is only used with --farm');
+  let verifyShare: number | null = null;
+  if (flags.has('verify-share')) {
+    const v = flags.get('verify-share') as number;
+    if (farm === null) throw new UsageError('--verify-share is only used with --farm');
+    if (!(Number.isFinite(v) && v >= 0 && v <= 1)) throw new UsageError(`--verify-share: expected a share from 0 to 1 (e.g. 0.03), got ${v}`);
+    verifyShare = v;
+  }
   if (mode === 'resume') {
-    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm, farmChunk };
+    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm, farmChunk, verifyShare };
   }
   const seed = flags.has('seed') ? flagSeed(flags.get('seed')) : null;
-  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm, farmChunk };
+  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm, farmChunk, verifyShare };
 }
 
 function flagSeed(v: FlagValue | undefined): number {
@@ -220,7 +231,8 @@ export function helpText(): string {
     ...rows.map(([l, r]) => l.padEnd(width) + r),
     '',
     'Exit codes: 0 success (replay: bit-for-bit match), 1 internal failure or replay mismatch,',
-    '2 bad usage or bad input, 130 interrupted (the run file keeps every finished generation).',
+    '2 bad usage or bad input (also a run file that cannot be written, or a farm stop), 130 interrupted',
+    '(the run file keeps every finished generation).',
   ].join('\n');
 }
 

@@ -9,7 +9,9 @@ import { dirname } from 'node:path';
 import { randomBytes } from 'node:crypto';
 import { runEvolution, type EvaluateFn } from '../core/search/driver.ts';
 import { eliteCount } from '../core/search/strategies.ts';
-import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RunFile, type RunSink } from '../core/runfile/index.ts';
+import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RefusedWorker, type RunFile, type RunSink } from '../core/runfile/index.ts';
+import { safeLine, safeText } from '../core/text.ts';
+import { DEFAULT_VERIFY_SHARE } from '../farm/verify.ts';
 import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
@@ -88,12 +90,18 @@ export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
  * the run ended. A failure to record the end is kept (`endError`) for the caller to report: the
  * last finished generation is on disk either way.
  */
-function fileSink(file: string): RunSink & { endError: Error | null } {
+function fileSink(file: string, refused: () => RefusedWorker[]): RunSink & { endError: Error | null } {
+  // Refused farm workers go into the file with the generation that saw them caught.
+  const note = (run: RunFile) => {
+    const r = refused();
+    if (r.length) run.refusedWorkers = r.map((x) => ({ ...x }));
+  };
   return {
     endError: null,
     begin() {},
-    generation(_record, run) { writeFileAtomic(file, serializeRunFile(run)); },
+    generation(_record, run) { note(run); writeFileAtomic(file, serializeRunFile(run)); },
     end(run) {
+      note(run);
       try { writeFileAtomic(file, serializeRunFile(run)); } catch (e) { this.endError = e as Error; }
     },
   };
@@ -108,15 +116,19 @@ interface Evaluator {
   readonly size: number;
   /** Farm only: machines and workers, for the progress line. */
   describe?(): string;
+  /** Farm only: workers refused because a result of theirs differed from its re-simulation. */
+  refusals?(): RefusedWorker[];
+  /** Farm only: results re-simulated to check the workers. */
+  readonly verified?: number;
 }
 
-async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers' | 'quiet' | 'farm' | 'farmChunk'>, io: Io): Promise<number> {
+async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers' | 'quiet' | 'farm' | 'farmChunk' | 'verifyShare'>, io: Io): Promise<number> {
   const { ga } = run.config;
   const { quiet } = cmd;
   let progress: ProgressDisplay | null = null;
-  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd.farmChunk, run, (m) => {
+  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd, run, (m) => {
     progress?.end();
-    io.stderr.write(`${m}\n`);
+    io.stderr.write(`${safeLine(m)}\n`);
   });
   const controller = new AbortController();
   let interrupted = false;
@@ -133,7 +145,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
   process.on('SIGINT', onSigint);
   const startedAt = performance.now();
   const first = run.generations.length;
-  const sink = fileSink(file);
+  const sink = fileSink(file, () => pool.refusals?.() ?? []);
   try {
     await pool.warmUp();
     progress = new ProgressDisplay(io.stderr, {
@@ -156,7 +168,8 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     });
     progress.end();
     if (sink.endError) io.stderr.write(`could not write the finished run to ${file} again: ${sink.endError.message}\n`);
-    io.stdout.write(summary(run, file, first, pool.describe ? pool.describe() : `${pool.size} worker${pool.size === 1 ? '' : 's'}`, (performance.now() - startedAt) / 1000));
+    const workers = pool.describe ? `${pool.describe()}${pool.verified !== undefined ? `, ${pool.verified} results re-simulated here to check them` : ''}` : `${pool.size} worker${pool.size === 1 ? '' : 's'}`;
+    io.stdout.write(summary(run, file, first, workers, (performance.now() - startedAt) / 1000));
     return 0;
   } catch (e) {
     progress?.end();
@@ -176,13 +189,35 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
   }
 }
 
-async function connectFarm(url: string, minChunk: number | null, run: RunFile, onStatus: (message: string) => void): Promise<FarmEvaluator> {
+/**
+ * The farm, with a one-thread local pool on the run's engine build that re-simulates the share
+ * of results --verify-share asks for (verify.ts); closed with the farm.
+ */
+async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'verifyShare'>, run: RunFile, onStatus: (message: string) => void): Promise<Evaluator> {
+  const share = cmd.verifyShare ?? DEFAULT_VERIFY_SHARE;
+  const local = share > 0 ? createNodePool(1, { engine: run.engine }) : null;
+  let farm: FarmEvaluator;
   try {
-    return await FarmEvaluator.connect({ url, run: farmRunId(run), engine: run.engine, onStatus, minChunk: minChunk ?? undefined });
+    farm = await FarmEvaluator.connect({
+      url, run: farmRunId(run), engine: run.engine, onStatus, minChunk: cmd.farmChunk ?? undefined,
+      verify: local ? { share, salt: randomBytes(8).toString('hex'), simulate: (task, genomes) => local.evaluate(task, genomes) } : undefined,
+      refused: run.refusedWorkers,
+    });
   } catch (e) {
+    await local?.close();
     if (e instanceof FarmUrlError || e instanceof FarmError) throw new UsageError(`--farm: ${e.message}`);
     throw e;
   }
+  return {
+    evaluate: farm.evaluate,
+    warmUp: async () => { await Promise.all([farm.warmUp(), local?.warmUp()]); },
+    cancel: () => { farm.cancel(); local?.cancel(); },
+    close: async () => { await Promise.allSettled([farm.close(), local?.close()]); },
+    get size() { return farm.size; },
+    describe: () => farm.describe(),
+    refusals: () => farm.refusals(),
+    get verified() { return farm.verified; },
+  };
 }
 
 function summary(run: RunFile, file: string, first: number, workers: string, seconds: number): string {

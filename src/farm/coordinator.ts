@@ -11,10 +11,16 @@
  * results, re-queues jobs that failed for transient reasons, and re-adds jobs (and the genomes
  * key) that are gone, e.g. after Redis restarted without persistence. Each chunk is taken
  * once, whichever path delivers it first, so nothing is lost or counted twice.
+ *
+ * Workers are not trusted blindly: every result is bounded by the protocol's schema, and a
+ * share of them (verify.ts) is simulated again here; determinism makes any difference a wrong
+ * result. A worker caught is refused by name for the rest of the run, and every result it gave
+ * to a generation not yet recorded is discarded and simulated again by the others, so the run
+ * is the one a local run makes.
  */
 import { Queue, QueueEvents, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
-import { genomeLength } from '../core/control/encodings.ts';
+import { episodeSteps, genomeLength } from '../core/control/encodings.ts';
 import { AbortError, type EvaluateContext, type EvaluateFn } from '../core/search/driver.ts';
 import type { CandidateResult } from '../core/search/types.ts';
 import { hashString } from '../core/util/hash.ts';
@@ -22,8 +28,13 @@ import type { RunFile } from '../core/runfile/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { parseRedisUrl, probe, type FarmConnection } from './connection.ts';
-import { chunkHash, genomesKey, HEARTBEAT_MATCH, jobId, packGenomes, parseJobResult, PROTOCOL, QUEUE, taskHash, unpackGenomes, type JobData } from './protocol.ts';
+import { chunkHash, genomesKey, HEARTBEAT_MATCH, jobId, packGenomes, parseJobResult, PROTOCOL, QUEUE, resultDifferences, taskHash, unpackGenomes, type JobData } from './protocol.ts';
 import { HeartbeatSchema, type Heartbeat } from './heartbeat.ts';
+import { termNames } from '../core/search/record.ts';
+import { safeText } from '../core/text.ts';
+import { sampledForCheck, YOUNG_GENERATIONS, type Refusal, type VerifyOptions } from './verify.ts';
+
+export type { Refusal, VerifyOptions } from './verify.ts';
 
 /** The run's name in job ids: the same for a run and its resumption, different for two runs. */
 export function farmRunId(run: Pick<RunFile, 'createdAt' | 'seed' | 'config'>): string {
@@ -57,21 +68,43 @@ export interface FarmOptions {
   minChunk?: number;
   /** Re-queues of one chunk after it failed for transient reasons, before the run stops (default 3). */
   maxRequeues?: number;
+  /** Re-simulate a share of the workers' results here and refuse a worker whose results differ. */
+  verify?: VerifyOptions;
+  /** Workers refused earlier in this run (a resumed run's file lists them): their results are never taken. */
+  refused?: readonly Refusal[];
 }
+
+/** A refused worker's answer to one chunk is discarded and the job re-queued this often before the run stops. */
+const MAX_DISCARDS = 50;
 
 interface Chunk {
   id: string;
   data: JobData;
   done: boolean;
   requeues: number;
+  /** Who delivered the results taken (null until then, and again once they are discarded). */
+  worker: string | null;
+  /** Answers of refused workers thrown away. */
+  discards: number;
+  /** A remove-and-add of the job is under way (its old answer must not be taken meanwhile). */
+  requeuing: boolean;
 }
 
 interface Generation {
+  generation: number;
+  island: number;
+  task: TaskConfig;
   key: string;
   bytes: Buffer;
   chunks: Chunk[];
   results: CandidateResult[];
   remaining: number;
+  /** Re-simulations not yet compared: the generation is not handed back before they are. */
+  verifying: number;
+  /** Workers with at least one result of this generation checked (the young-run rule). */
+  checked: Set<string>;
+  /** Indices already given to onResult (a result simulated again is not counted twice). */
+  reported: boolean[];
   onResult?: (i: number, r: CandidateResult) => void;
   resolve(r: CandidateResult[]): void;
   reject(e: unknown): void;
@@ -107,8 +140,13 @@ export class FarmEvaluator {
   private noWorkerSaid = false;
   private status: FarmStatus = { machines: 0, workers: 0, incompatible: [] };
   private statusText = '';
+  /** Refused workers by name, with the first reason (recorded in the run file). */
+  private readonly refusedBy = new Map<string, Refusal>();
+  /** Re-simulations done, for the summary. */
+  private checks = 0;
 
   private constructor(private readonly opts: FarmOptions) {
+    for (const r of opts.refused ?? []) this.refusedBy.set(r.worker, r);
     this.conn = parseRedisUrl(opts.url);
     this.display = this.conn.display;
     this.queue = new Queue(QUEUE, { connection: this.conn.bullmq });
@@ -156,7 +194,18 @@ export class FarmEvaluator {
   /** "2 machines, 4 workers": for the progress line. */
   describe(): string {
     const { machines, workers } = this.status;
-    return `farm: ${machines} machine${machines === 1 ? '' : 's'}, ${workers} worker${workers === 1 ? '' : 's'}`;
+    const refused = this.refusedBy.size;
+    return `farm: ${machines} machine${machines === 1 ? '' : 's'}, ${workers} worker${workers === 1 ? '' : 's'}${refused ? `, ${refused} refused` : ''}`;
+  }
+
+  /** Workers refused in this run (earlier sessions included), in the order they were caught. */
+  refusals(): Refusal[] {
+    return [...this.refusedBy.values()];
+  }
+
+  /** Results re-simulated here so far. */
+  get verified(): number {
+    return this.checks;
   }
 
   /** Takes a first look at the workers, so the user hears at once if there are none. */
@@ -227,9 +276,12 @@ export class FarmEvaluator {
         v: PROTOCOL, run: this.opts.run, island, generation, start, count, floats, total: n,
         chunkHash: chunkHash(packed), task, taskHash: hash, app: this.app, engine: this.opts.engine,
       };
-      chunks.push({ id: jobId(this.opts.run, island, generation, start, count), data, done: false, requeues: 0 });
+      chunks.push({ id: jobId(this.opts.run, island, generation, start, count), data, done: false, requeues: 0, worker: null, discards: 0, requeuing: false });
     }
-    return { key, bytes, chunks, results: new Array(n), remaining: n, onResult, resolve: () => {}, reject: () => {}, finished: false };
+    return {
+      generation, island, task, key, bytes, chunks, results: new Array(n), remaining: n, verifying: 0, checked: new Set(), reported: new Array(n).fill(false),
+      onResult, resolve: () => {}, reject: () => {}, finished: false,
+    };
   }
 
   /** Genomes first, then the jobs (an existing id is kept as it is: that is how a resume reuses them). */
@@ -242,7 +294,7 @@ export class FarmEvaluator {
 
   private onCompleted(id: string, value: unknown): void {
     const entry = this.byJob.get(id);
-    if (!entry || entry.chunk.done || entry.gen.finished) return;
+    if (!entry || entry.chunk.done || entry.chunk.requeuing || entry.gen.finished) return;
     this.accept(entry.gen, entry.chunk, value);
   }
 
@@ -250,35 +302,136 @@ export class FarmEvaluator {
     const entry = this.byJob.get(id);
     if (!entry || entry.chunk.done || entry.gen.finished) return;
     try {
+      // State first, then the job: a job read before its state could be older than that state.
+      if ((await this.queue.getJobState(id)) !== 'failed') return;
       const job = await this.queue.getJob(id);
-      if (job && (await job.getState()) === 'failed') await this.handleFailed(entry.gen, entry.chunk, job);
+      if (job) await this.handleFailed(entry.gen, entry.chunk, job);
     } catch {
       this.needReconcile = true;
     }
   }
 
   private accept(gen: Generation, chunk: Chunk, value: unknown): void {
-    let results: CandidateResult[];
+    let parsed;
     try {
-      results = parseJobResult(value, chunk.data, `job ${chunk.id}`).results;
+      parsed = parseJobResult(value, { count: chunk.data.count, chunkHash: chunk.data.chunkHash, terms: termNames(gen.task), maxSteps: episodeSteps(gen.task) }, `job ${chunk.id}`);
     } catch (e) {
       this.finish(gen, new FarmError((e as Error).message));
       return;
     }
+    const { results, worker } = parsed;
+    if (this.refusedBy.has(worker)) {
+      this.discard(gen, chunk, worker);
+      return;
+    }
     chunk.done = true;
+    chunk.worker = worker;
     this.lastProgress = Date.now();
     try {
       results.forEach((r, k) => {
         const i = chunk.data.start + k;
         gen.results[i] = r;
-        gen.onResult?.(i, r);
+        if (!gen.reported[i]) {
+          gen.reported[i] = true;
+          gen.onResult?.(i, r);
+        }
       });
     } catch (e) {
       this.finish(gen, e);
       return;
     }
     gen.remaining -= results.length;
-    if (gen.remaining === 0) this.finish(gen, null);
+    this.check(gen, chunk, worker, results);
+    this.settle(gen);
+  }
+
+  /** Hands the generation back once every result is in and every re-simulation agrees. */
+  private settle(gen: Generation): void {
+    if (gen.remaining === 0 && gen.verifying === 0) this.finish(gen, null);
+  }
+
+  /**
+   * Re-simulates this chunk's sampled results here (verify.ts says which), then compares them
+   * bit for bit. The generation waits for the comparison; a difference refuses the worker.
+   */
+  private check(gen: Generation, chunk: Chunk, worker: string, results: readonly CandidateResult[]): void {
+    const v = this.opts.verify;
+    if (!v || v.share <= 0) return;
+    const { start, count } = chunk.data;
+    const picked: number[] = [];
+    for (let i = start; i < start + count; i++) if (sampledForCheck(v, this.opts.run, gen.island, gen.generation, i)) picked.push(i);
+    // While the run is young, every worker has at least one result of every generation checked: a liar is caught in its first generation.
+    if (picked.length === 0 && gen.generation < (v.young ?? YOUNG_GENERATIONS) && !gen.checked.has(worker)) picked.push(start);
+    if (picked.length === 0) return;
+    gen.checked.add(worker);
+    const bytesPer = chunk.data.floats * 4;
+    const genomes = picked.map((i) => unpackGenomes(gen.bytes.subarray(i * bytesPer, (i + 1) * bytesPer)));
+    const claimed = picked.map((i) => results[i - start]);
+    gen.verifying++;
+    void v.simulate(gen.task, genomes).then(
+      (local) => {
+        this.checks += picked.length;
+        for (let k = 0; k < picked.length; k++) {
+          const diff = resultDifferences(claimed[k], local[k]);
+          if (diff.length && !this.refusedBy.has(worker)) {
+            this.refuse({ worker, generation: gen.generation, island: gen.island, index: picked[k], reason: `its result differs from the re-simulation here (${diff.join(', ')})` });
+            break;
+          }
+        }
+        gen.verifying--;
+        if (!gen.finished) this.settle(gen);
+      },
+      (e) => {
+        gen.verifying--;
+        this.finish(gen, new FarmError(`cannot re-simulate a result of ${safeText(worker, 120)} here to check it: ${(e as Error).message}`));
+      },
+    );
+  }
+
+  /**
+   * Refuses a worker for the rest of the run: says so, and discards every result it gave to a
+   * generation still in flight (those jobs are simulated again by the others).
+   */
+  private refuse(r: Refusal): void {
+    this.refusedBy.set(r.worker, r);
+    let n = 0;
+    for (const gen of this.inFlight) {
+      if (gen.finished) continue;
+      for (const c of gen.chunks) {
+        if (!c.done || c.worker !== r.worker) continue;
+        n += c.data.count;
+        c.done = false;
+        c.worker = null;
+        gen.remaining += c.data.count;
+        void this.requeue(gen, c);
+      }
+    }
+    this.say(`farm: worker ${safeText(r.worker, 120)} refused: generation ${r.generation}${r.island ? ` (island ${r.island})` : ''}, genome ${r.index}: ${r.reason}; its ${n} result${n === 1 ? '' : 's'} of unrecorded generations are discarded and simulated again by the other workers`);
+  }
+
+  /** An answer of a refused worker: thrown away, the job re-queued for the others. */
+  private discard(gen: Generation, chunk: Chunk, worker: string): void {
+    if (chunk.requeuing) return;
+    chunk.discards++;
+    if (chunk.discards > MAX_DISCARDS) {
+      this.finish(gen, new FarmError(`job ${chunk.id}: answered ${MAX_DISCARDS} times by refused workers (last ${safeText(worker, 120)}); start a trusted farm worker`));
+      return;
+    }
+    void this.requeue(gen, chunk);
+  }
+
+  /** Removes the job's answer and adds the job again (same id, same data). */
+  private async requeue(gen: Generation, chunk: Chunk): Promise<void> {
+    chunk.requeuing = true;
+    try {
+      await this.queue.remove(chunk.id);
+      if (!gen.finished) await this.queue.add('evaluate', chunk.data, { ...JOB_OPTIONS, jobId: chunk.id });
+    } catch {
+      // The reconciliation re-adds a job that is gone.
+      this.needReconcile = true;
+    } finally {
+      chunk.requeuing = false;
+    }
   }
 
   /**
@@ -287,7 +440,7 @@ export class FarmEvaluator {
    * was missing) is put back in the queue a few times.
    */
   private async handleFailed(gen: Generation, chunk: Chunk, job: Job): Promise<void> {
-    const reason = job.failedReason ?? 'unknown reason';
+    const reason = safeText(job.failedReason ?? 'unknown reason', 600);
     if (/^(refused|malformed)\b/.test(reason) || chunk.requeues >= (this.opts.maxRequeues ?? 3)) {
       this.finish(gen, new FarmError(`job ${chunk.id} failed: ${reason}`));
       return;
@@ -312,12 +465,19 @@ export class FarmEvaluator {
     const missing: Chunk[] = [];
     for (let i = 0; i < pending.length; i += 256) {
       await Promise.all(pending.slice(i, i + 256).map(async (c) => {
+        if (c.requeuing) return;
+        // The state first, then the job: a job completes between two reads, never goes back,
+        // so a job read after 'completed' holds its return value (read the other way round, a
+        // job fetched while active and then reported completed had no result yet).
+        const state = await this.queue.getJobState(c.id);
+        if (state === 'unknown') { if (!c.requeuing) missing.push(c); return; }
+        if (state !== 'completed' && state !== 'failed') return;
         const job = await this.queue.getJob(c.id);
+        if (c.done || c.requeuing || gen.finished) return;
+        // Removed since (by a resume that dropped it, or the age limit): add it again.
         if (!job) { missing.push(c); return; }
-        const state = await job.getState();
-        if (c.done || gen.finished) return;
         if (state === 'completed') this.accept(gen, c, job.returnvalue);
-        else if (state === 'failed') await this.handleFailed(gen, c, job);
+        else await this.handleFailed(gen, c, job);
       }));
     }
     if (missing.length && !gen.finished) {
@@ -354,11 +514,13 @@ export class FarmEvaluator {
         }
       }
     } while (cursor !== '0');
-    const ok = beats.filter((b) => b.app === this.app && b.engines.includes(this.opts.engine));
+    const refused = (b: Heartbeat) => this.refusedBy.has(`${b.host}:${b.pid}`);
+    const ok = beats.filter((b) => b.app === this.app && b.engines.includes(this.opts.engine) && !refused(b));
     const status: FarmStatus = {
       machines: new Set(ok.map((b) => b.host)).size,
       workers: ok.reduce((n, b) => n + b.slots, 0),
-      incompatible: beats.filter((b) => !ok.includes(b)).map((b) => `${b.host}:${b.pid} (${b.app}, ${b.engines.join(' or ')})`).sort(),
+      // Heartbeats are Redis data: every string escaped and bounded before it is shown.
+      incompatible: beats.filter((b) => !ok.includes(b) && !refused(b)).map((b) => `${safeText(b.host, 100)}:${b.pid} (${safeText(b.app, 100)}, ${b.engines.map((e) => safeText(e, 100)).join(' or ')})`).sort(),
     };
     this.status = status;
     const text = this.describe() + (status.incompatible.length ? `; incompatible workers (they refuse this run's jobs): ${status.incompatible.join(', ')}` : '');

@@ -17,6 +17,7 @@ import type { TaskConfig } from '../core/task.ts';
 import { formatIssues } from '../core/validate.ts';
 import type { EvalResult } from '../sim/evaluate.ts';
 import { GaitReportSchema } from '../core/runfile/schema.ts';
+import { safeText } from '../core/text.ts';
 
 /** Bumped whenever job data or results change shape. */
 export const PROTOCOL = 1;
@@ -164,12 +165,72 @@ export function parseJobData(x: unknown): JobData {
   return r.data;
 }
 
-/** Validates a job's return value against the job it answers. */
-export function parseJobResult(x: unknown, job: Pick<JobData, 'count' | 'chunkHash'>, where: string): JobResult {
+/** What a job's results must look like, as the local evaluator would make them. */
+export interface ResultBounds {
+  count: number;
+  chunkHash: string;
+  /** The task's term names: every result has exactly these terms. */
+  terms?: readonly string[];
+  /** Physics steps of a full episode: no result simulates more. */
+  maxSteps?: number;
+}
+
+/** The worker's self-reported name, escaped and bounded, when the value has one. */
+function workerOf(x: unknown): string {
+  const w = x && typeof x === 'object' ? (x as { worker?: unknown }).worker : undefined;
+  return typeof w === 'string' ? safeText(w, 120) : 'an unknown worker';
+}
+
+/**
+ * Validates a job's return value against the job it answers. Every number is bounded as the
+ * local evaluator makes it: a fitness finite and >= 0, finite terms with exactly the task's
+ * names, whole step counts within the episode, a 16-digit state hash. A worker cannot send a
+ * value the driver would reject or that a local run could never hold.
+ */
+export function parseJobResult(x: unknown, job: ResultBounds, where: string): JobResult {
   const r = JobResultSchema.safeParse(x);
-  if (!r.success) throw new Error(`${where}: malformed result: ${formatIssues(r.error.issues, 'result')}`);
+  if (!r.success) throw new Error(`${where}: malformed result from ${workerOf(x)}: ${formatIssues(r.error.issues, 'result').replace(/\n/g, '; ')}`);
   const v = r.data;
-  if (v.results.length !== job.count) throw new Error(`${where}: ${v.results.length} results for ${job.count} genomes (from ${v.worker})`);
-  if (v.chunkHash !== job.chunkHash) throw new Error(`${where}: result is for genomes hashing to ${v.chunkHash}, the job's hash to ${job.chunkHash} (from ${v.worker})`);
+  const from = `from ${safeText(v.worker, 120)}`;
+  if (v.results.length !== job.count) throw new Error(`${where}: malformed result ${from}: ${v.results.length} results for ${job.count} genomes`);
+  if (v.chunkHash !== job.chunkHash) throw new Error(`${where}: malformed result ${from}: it is for genomes hashing to ${v.chunkHash}, the job's hash to ${job.chunkHash}`);
+  v.results.forEach((res, i) => {
+    const bad = (field: string, what: string) => new Error(`${where}: malformed result ${from}: results[${i}].${field}: ${what}`);
+    if (!Number.isFinite(res.fitness) || res.fitness < 0) throw bad('fitness', `${res.fitness} is not a finite number >= 0`);
+    for (const [k, t] of Object.entries(res.terms)) if (!Number.isFinite(t)) throw bad(`terms.${safeText(k, 64)}`, `${t} is not finite`);
+    if (job.terms) {
+      const names = Object.keys(res.terms);
+      if (names.length !== job.terms.length || job.terms.some((n) => !(n in res.terms) || !Object.prototype.hasOwnProperty.call(res.terms, n))) {
+        throw bad('terms', `has ${names.map((n) => safeText(n, 64)).join(', ') || 'none'}, the task's terms are ${job.terms.join(', ')}`);
+      }
+    }
+    if (!Number.isInteger(res.steps) || res.steps < 0 || (job.maxSteps !== undefined && res.steps > job.maxSteps)) throw bad('steps', `${res.steps} is not a whole number of steps from 0 to ${job.maxSteps ?? 'the episode length'}`);
+    if (!/^[0-9a-f]{16}$/.test(res.stateHash)) throw bad('stateHash', 'expected 16 hex digits');
+  });
   return v as JobResult;
+}
+
+/**
+ * The fields where two results of the same genome differ (empty: identical bit for bit). The
+ * farm's check of a worker against its own re-simulation: determinism makes any difference a
+ * wrong result.
+ */
+export function resultDifferences(a: EvalResult | CandidateResultLike, b: EvalResult | CandidateResultLike): string[] {
+  const out: string[] = [];
+  if (!Object.is(a.fitness + 0, b.fitness + 0)) out.push(`fitness ${a.fitness} vs ${b.fitness}`);
+  if (a.stateHash !== b.stateHash) out.push(`stateHash ${safeText(a.stateHash, 20)} vs ${b.stateHash}`);
+  if (a.steps !== b.steps) out.push(`steps ${a.steps} vs ${b.steps}`);
+  if (canonicalJson(a.terms) !== canonicalJson(b.terms)) out.push('terms');
+  if (!!a.flags.nonFinite !== !!b.flags.nonFinite || !!a.flags.outOfArena !== !!b.flags.outOfArena) out.push('flags');
+  if (canonicalJson(a.gait ?? null) !== canonicalJson(b.gait ?? null)) out.push('gait');
+  return out;
+}
+
+interface CandidateResultLike {
+  fitness: number;
+  terms: object;
+  stateHash: string;
+  steps: number;
+  flags: { nonFinite: boolean; outOfArena: boolean };
+  gait?: object;
 }

@@ -55,5 +55,7 @@ export function serializeRunFile(run: RunFile): string {
   });
   const lines = (xs: readonly unknown[], name: string) => (xs.length ? '\n' + xs.map((x, i) => json(x, `${name}[${i}]`)).join(',\n') + '\n' : '');
   const text = json(head, 'run');
-  return `${text.slice(0, -1)},\n"generations":[${lines(run.generations, 'generations')}],"best":[${lines(run.best, 'best')}]}\n`;
+  // refusedWorkers only when there are some: files of runs without a refusal stay as they were.
+  const refused = run.refusedWorkers?.length ? `,\n"refusedWorkers":${json(run.refusedWorkers, 'refusedWorkers')}` : '';
+  return `${text.slice(0, -1)},\n"generations":[${lines(run.generations, 'generations')}],"best":[${lines(run.best, 'best')}]${refused}}\n`;
 }

@@ -68,6 +68,7 @@ export const RunFileSchema = z.object({
   stopReason: z.string().nullable(),
   generations: z.array(GenerationRecordSchema),
   best: z.array(BestGenomeSchema),
+  refusedWorkers: z.array(z.object({ worker: z.string(), generation: int0(), island: int0(), index: int0(), reason: z.string() }).strict()).optional(),
 }).strict();
 
 // Whatever the schemas accept must be a valid value of the TypeScript types (a compile error otherwise).

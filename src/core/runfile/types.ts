@@ -47,6 +47,22 @@ export interface RunFile {
   generations: GenerationRecord[];
   /** Top few distinct genomes of the whole run, best first, verbatim. */
   best: BestGenome[];
+  /**
+   * Farm workers refused during the run because a result of theirs differed from its
+   * re-simulation (their results were discarded and simulated again). Optional: absent in
+   * files without a refusal, and in every file written before the field existed.
+   */
+  refusedWorkers?: RefusedWorker[];
+}
+
+export interface RefusedWorker {
+  /** As the worker named itself (host:pid). */
+  worker: string;
+  generation: number;
+  island: number;
+  /** Position of the genome among the generation's simulated genomes. */
+  index: number;
+  reason: string;
 }
 
 /** A run file (or a value claiming to be one) is unusable; the message names the field path and problem. */

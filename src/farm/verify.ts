@@ -1,0 +1,51 @@
+/**
+ * Which of a farm worker's results the coordinator simulates again to check them. The farm's
+ * results are a pure function of the genome (determinism), so one re-simulation that differs
+ * proves a worker wrong, whatever its reason (a forged answer, a miscompiled build, bad memory).
+ *
+ * The sample: each result is checked with probability `share`, decided by a hash of a salt,
+ * the run, the island, the generation and the genome's position, so the choice is fixed for a
+ * given salt and spread evenly over workers; the salt is drawn per coordinator session, so a
+ * worker cannot know which of its answers will be checked. Which results are checked never
+ * changes a result: the run is the same whatever the salt. While the run is young (its first
+ * YOUNG_GENERATIONS generations) every worker also has at least one result of every generation
+ * checked, so a worker that lies about everything is caught in the first generation it works on.
+ */
+import type { CandidateResult } from '../core/search/types.ts';
+import type { TaskConfig } from '../core/task.ts';
+import { hashString } from '../core/util/hash.ts';
+
+/** Default share of results simulated again (see DEFAULT in --help): about 3 in 100. */
+export const DEFAULT_VERIFY_SHARE = 0.03;
+/** Generations during which every worker has at least one result per generation checked. */
+export const YOUNG_GENERATIONS = 3;
+
+export interface VerifyOptions {
+  /** 0..1: the share of results simulated again (0: no checks at all). */
+  share: number;
+  /** Simulates genomes here, as a local run would (the same engine build). */
+  simulate(task: TaskConfig, genomes: Float32Array[]): Promise<CandidateResult[]>;
+  /** Salt of the sample (default: drawn by the caller per session). */
+  salt: string;
+  /** Generations of the young-run rule (default YOUNG_GENERATIONS). */
+  young?: number;
+}
+
+/** A worker caught: recorded in the run file (RunFile.refusedWorkers) and refused for the rest of the run. */
+export interface Refusal {
+  /** The worker's name as it reports itself (host:pid). */
+  worker: string;
+  generation: number;
+  island: number;
+  /** Position of the genome among the generation's simulated genomes (elites are not simulated). */
+  index: number;
+  reason: string;
+}
+
+/** Whether result `index` of (run, island, generation) is re-simulated. */
+export function sampledForCheck(v: Pick<VerifyOptions, 'share' | 'salt'>, run: string, island: number, generation: number, index: number): boolean {
+  if (v.share <= 0) return false;
+  if (v.share >= 1) return true;
+  const h = hashString(`${v.salt}|${run}|${island}|${generation}|${index}`);
+  return parseInt(h.slice(0, 8), 16) / 0x1_0000_0000 < v.share;
+}
