@@ -7,7 +7,7 @@
  * changes (encoding, fitness, early termination) are picked up as they land.
  *
  * Writes under bench/out/: evolve.csv (per run per generation: evaluations, best, mean),
- * evolve.svg (one panel per task), evolve.md (the table below, for the README) and every run
+ * evolve.svg (one panel per task), evolve.md (the table, for docs/results.md) and every run
  * file in runs/ (so any candidate can be replayed with `npm run headless -- --replay`). Prints
  * per run: best fitness, the gait report of the best (distance, steps, upright, flight),
  * evaluations, CPU minutes. A script, not a test: nothing here is asserted.

@@ -43,7 +43,7 @@ describe('examples', () => {
         expect(gait.steps).toBeGreaterThanOrEqual(goal.steps);
         expect(gait.upright).toBe(true);
         expect(gait.seconds).toBe(task.episodeSeconds + JUDGE_SECONDS);
-        // The README's walking goal: under 10 % of the time with both feet off the ground.
+        // The walking goal (docs/walking.md): under 10 % of the time with both feet off the ground.
         expect(gait.flight).toBeLessThan(0.1);
       });
     }

@@ -56,7 +56,7 @@ export const FLAGS: readonly FlagSpec[] = [
   { name: 'config', kind: 'string', arg: 'file.json', help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it', defaultText: 'none', modes: RUN },
   { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
   { name: 'farm', kind: 'string', arg: 'redis-url', help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)', defaultText: 'none: local threads', modes: ['run', 'resume'] },
-  { name: 'farm-chunk', kind: 'number', arg: 'n', help: 'with --farm: at least n genomes per job (fewer, larger jobs for big farms; see README)', defaultText: 'about 4 jobs per farm worker', modes: ['run', 'resume'] },
+  { name: 'farm-chunk', kind: 'number', arg: 'n', help: 'with --farm: at least n genomes per job (fewer, larger jobs for big farms; see docs/farm.md)', defaultText: 'about 4 jobs per farm worker', modes: ['run', 'resume'] },
   { name: 'verify-share', kind: 'number', arg: 'x', help: 'with --farm: share (0-1) of the workers\' results simulated again here; a worker whose result differs is refused and its results simulated again (0: no checks)', defaultText: `${DEFAULT_VERIFY_SHARE}, and at least one per worker per generation in the first ${YOUNG_GENERATIONS}`, modes: ['run', 'resume'] },
   { name: 'out', kind: 'string', arg: 'file', help: 'run file to write (refuses to overwrite)', defaultText: 'runs/<timestamp>-<id>.json', modes: RUN },
   { name: 'quiet', kind: 'boolean', help: 'one plain progress line per generation, even on a terminal', defaultText: 'off', modes: ['run', 'resume'] },

@@ -40,7 +40,7 @@ const MOTOR_SOLVER_ITERATIONS = 4;
  * step by 5 cm at the 99th percentile, at any iteration count. Two velocity iterations per solver
  * iteration, contacts solved from 10 cm before they touch, armature on the hands and feet and
  * 1.5x the motor damping (slower swings, softer impacts) hold it to 1.6 cm
- * (tests/joint-integrity.test.ts; README "Physics settings" has each option's share).
+ * (tests/joint-integrity.test.ts; docs/physics.md has each option's share).
  */
 const MOTOR_SOLVER: SolverConfig = { pgsIterations: 2, predictionDistance: 0.1, distalArmature: 0.02, motorDamping: 0.12 };
 /** The gait encoding's reflex gains were tuned at 12; at 4 the ankle reflex loses most of its effect. */
