@@ -12,6 +12,7 @@ import { eliteCount } from '../core/search/strategies.ts';
 import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RefusedWorker, type RunFile, type RunSink } from '../core/runfile/index.ts';
 import { safeLine, safeText } from '../core/text.ts';
 import { DEFAULT_VERIFY_SHARE } from '../farm/verify.ts';
+import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
@@ -58,6 +59,11 @@ function checkOutFolder(file: string): void {
 export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
   const file = cmd.file;
   const stored = readRunFile(file, 'resume');
+  // A fitness is a function of the app version too (as the farm's workers insist): another
+  // version's run is never continued, and never relabelled as this one's.
+  if (stored.app.name !== APP_NAME || stored.app.version !== APP_VERSION) {
+    throw new UsageError(`--resume ${file}: app: the run was made by ${safeText(stored.app.name, 60)} ${safeText(stored.app.version, 60)}, this is ${APP_NAME} ${APP_VERSION}; results of two versions must not mix, so continue it with the version that made it`);
+  }
   const refused = (e: ResumeError) => {
     if (e.problem === 'generations') return new UsageError(`--generations ${cmd.generations}: ${e.message} (${file})`);
     const hint = e.problem === 'complete' && cmd.generations === null ? `; pass --generations N with N > ${stored.generations.length} to extend it` : '';

@@ -11,6 +11,8 @@ import { initPhysics } from '../sim/rapier.ts';
 import { UsageError, type ReplayCommand } from './args.ts';
 import type { Io } from './evolve.ts';
 import { readRunFile } from './store.ts';
+import { safeText } from '../core/text.ts';
+import type { GaitReport } from '../core/fitness/gait-report.ts';
 
 export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
   const { file, generation: g, candidate: i } = cmd;
@@ -34,15 +36,31 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
     throw new UsageError(`${e.field === 'generation' ? `--generation ${g}` : e.field === 'candidate' ? `--candidate ${i}` : `--replay ${file}`}: ${e.message}`);
   }
   const { recorded, result, verdict } = o;
+  // The generation's best candidate has its gait report recorded: a tampered one is a mismatch too.
+  const rec = run.generations[g];
+  const gaitDiff = rec.stats.bestIndex === i && rec.bestGait ? gaitDifferences(rec.bestGait, result.gait) : [];
+  const differences = [...(verdict.reproduced ? [] : verdict.differences), ...(gaitDiff.length ? [`gait report (generations[${g}].bestGait: ${gaitDiff.join(', ')})`] : [])];
   const lines = [
-    `run:        ${file} (seed ${run.seed}, ${run.app.name} ${run.app.version}, ${run.engine})`,
+    // Strings from the file are escaped and bounded: none can clear the screen or forge a line.
+    `run:        ${file} (seed ${run.seed}, ${safeText(run.app.name, 80)} ${safeText(run.app.version, 80)}, ${safeText(run.engine, 120)})`,
     `candidate:  generation ${g}, candidate ${i}${recorded.elite ? ' (elite)' : ''}${o.genomeSource === 'verbatim' ? ', genome from the run\'s best genomes (the log does not rebuild)' : ''}`,
     `recorded:   fitness ${recorded.fitness} stateHash ${recorded.stateHash}`,
     // A stored -0 reads back as 0 (JSON): shown the same way.
     `recomputed: fitness ${result.fitness + 0} stateHash ${result.stateHash}`,
     `gait:       ${formatGaitReport(result.gait)}`,
-    verdict.reproduced ? 'match: bit-for-bit' : `MISMATCH: ${verdict.differences.join(', ')}`,
+    differences.length === 0 ? 'match: bit-for-bit' : `MISMATCH: ${differences.join(', ')}`,
   ];
   io.stdout.write(lines.join('\n') + '\n');
-  return verdict.reproduced ? 0 : 1;
+  return differences.length === 0 ? 0 : 1;
+}
+
+/** Fields of two gait reports that differ (exactly; a stored -0 reads back as 0). */
+function gaitDifferences(recorded: GaitReport, recomputed: GaitReport): string[] {
+  const out: string[] = [];
+  for (const k of Object.keys(recomputed) as (keyof GaitReport)[]) {
+    const a = recorded[k], b = recomputed[k];
+    const eq = typeof a === 'number' && typeof b === 'number' ? Object.is(a + 0, b + 0) : a === b;
+    if (!eq) out.push(`${k} recorded ${safeText(String(a), 40)}, recomputed ${String(b)}`);
+  }
+  return out;
 }

@@ -10,7 +10,7 @@ import { randomBytes } from 'node:crypto';
 import { closeSync, fsyncSync, mkdirSync, openSync, readFileSync, renameSync, statSync, unlinkSync, writeSync } from 'node:fs';
 import { basename, dirname, join } from 'node:path';
 import { parseRunFile, RunFileError, type RunFile } from '../core/runfile/index.ts';
-import { safeText } from '../core/text.ts';
+import { consistencyProblems } from '../core/runfile/consistency.ts';
 import { UsageError } from './args.ts';
 
 /**
@@ -120,12 +120,18 @@ export function readRunFile(file: string, flag: string): RunFile {
   } catch (e) {
     throw new UsageError(`--${flag} ${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
   }
+  let run: RunFile;
   try {
-    return parseRunFile(text, file);
+    run = parseRunFile(text, file);
   } catch (e) {
     if (e instanceof RunFileError) throw new UsageError(`--${flag}: ${e.message}`);
     throw e;
   }
+  // What the log implies (elites, best list, stats, terms, status): a resume would carry an
+  // inconsistency forward and a replay would vouch for it. One line, the field named.
+  const problems = consistencyProblems(run, { allowUnrebuilt: flag === 'replay' });
+  if (problems.length) throw new UsageError(`--${flag} ${file}: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`);
+  return run;
 }
 
 /** runs/<UTC timestamp>-<random id>.json: sorts by time, and two runs started together never collide. */
