@@ -112,6 +112,13 @@ export const SolverSchema = z.object({
   distalArmature: finite().min(0).max(1),
   /** Joint motor damping as seconds times the motor's stiffness (absent: sim/world.ts MOTOR_DAMPING). */
   motorDamping: finite().min(0).max(1).optional(),
+  /**
+   * Which of the ragdoll's own part pairs may collide (sim/world.ts selfContactGroups): 'all'
+   * (absent: what tasks made before this field simulated) is every pair but jointed neighbours;
+   * 'lowerLegs' only a shin or foot against the other leg's shin or foot (everything still meets
+   * the ground), which skips the contacts a walk never makes (arms vs torso, thigh vs thigh).
+   */
+  selfContacts: z.enum(['all', 'lowerLegs']).optional(),
 }).strict();
 export type SolverConfig = z.infer<typeof SolverSchema>;
 

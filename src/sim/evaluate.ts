@@ -11,7 +11,10 @@ import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fi
 import { Hasher } from '../core/util/hash.ts';
 import { PART, PART_COUNT, PARTS, partMass, STANDING_HEAD_Y, totalMass } from '../core/body/model.ts';
 import type { TaskConfig } from '../core/task.ts';
-import { buildWorld, motorAxes, SPAWN_LIFT, touchesGround, type RagdollWorld } from './world.ts';
+import { SPAWN_LIFT } from './world.ts';
+import { buildRagdoll } from './rapier.ts';
+// The engine contract: evaluate() reads and drives the ragdoll only through it.
+import type { RagdollSim as RagdollWorld } from './engine.ts';
 
 export interface EvalFlags {
   /**
@@ -64,11 +67,11 @@ export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptio
     const failed: EvalResult = { fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: true, outOfArena: false }, gait: emptyGaitReport() };
     return opts.record ? { ...failed, poses: spawnPose(task), extraPoses: new Float32Array(0), gaitTrace: new GaitRecorder(task, 0, 0).trace() } : failed;
   }
-  const rw = buildWorld(task);
+  const rw = buildRagdoll(task);
   try {
     return run(rw, genome, task, opts);
   } finally {
-    rw.world.free();
+    rw.free();
   }
 }
 
@@ -78,7 +81,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const steps = episodeSteps(task);
   const dt = 1 / task.stepHz;
   const sampleEvery = sampleInterval(task);
-  const { bodies, colliders } = rw;
+  const { bodies } = rw;
   const hasher = new Hasher();
   const flags: EvalFlags = { nonFinite: false, outOfArena: false };
   const poses = opts.record ? new Float32Array((steps + 1) * FRAME_FLOATS) : null;
@@ -108,7 +111,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
       sensors.step = s;
       if (controller.closedLoop) readSensors(rw, sensors);
       if (controller.control(sensors, frame)) {
-        if (gains) setMotorTargets(rw, frame.target, gains);
+        if (gains) rw.setMotorTargets(frame.target);
         else netTorques(frame.torque, reaction, net);
       }
     }
@@ -120,13 +123,13 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
         v.x = net[o] * dt; v.y = net[o + 1] * dt; v.z = net[o + 2] * dt;
         b.applyTorqueImpulse(v, true);
         if (enc.usesForces) {
-          const push = frame.pushOff[i] > 0 && touchesGround(rw, colliders[i]) ? frame.pushOff[i] : 0;
+          const push = frame.pushOff[i] > 0 && rw.touchesGround(i) ? frame.pushOff[i] : 0;
           v.x = frame.force[o] * dt; v.y = (frame.force[o + 1] + push) * dt; v.z = frame.force[o + 2] * dt;
           b.applyImpulse(v, true);
         }
       }
     }
-    rw.world.step();
+    rw.step();
     const fell = (s + 1) % GAIT_EVERY === 0 && gait.record(rw);
     if (s >= steps) {
       // The judging second: only the gait report looks at it; it ends at a fall.
@@ -182,7 +185,7 @@ class GaitRecorder {
     const h = b[PART.head].translation(), p = b[PART.pelvis].translation(), l = b[PART.footL].translation(), r = b[PART.footR].translation();
     a[o + GF.headY] = h.y; a[o + GF.pelvisX] = p.x; a[o + GF.pelvisZ] = p.z;
     a[o + GF.footLX] = l.x; a[o + GF.footLZ] = l.z; a[o + GF.footRX] = r.x; a[o + GF.footRZ] = r.z;
-    this.contacts[this.n] = (touchesGround(rw, rw.colliders[PART.footL]) ? CONTACT_L : 0) | (touchesGround(rw, rw.colliders[PART.footR]) ? CONTACT_R : 0);
+    this.contacts[this.n] = (rw.touchesGround(PART.footL) ? CONTACT_L : 0) | (rw.touchesGround(PART.footR) ? CONTACT_R : 0);
     this.n++;
     return h.y < this.low;
   }
@@ -250,24 +253,13 @@ function readSensors(rw: RagdollWorld, out: Sensors): void {
   }
   out.com[0] = mx / MASS; out.com[1] = my / MASS; out.com[2] = mz / MASS;
   out.comVel[0] = vx / MASS; out.comVel[1] = vy / MASS; out.comVel[2] = vz / MASS;
-  out.contactL = touchesGround(rw, rw.colliders[PART.footL]);
-  out.contactR = touchesGround(rw, rw.colliders[PART.footR]);
+  out.contactL = rw.touchesGround(PART.footL);
+  out.contactR = rw.touchesGround(PART.footR);
 }
 
 /** Part masses (kg), in model order. */
 const PART_MASS = Float64Array.from(PARTS, (_, i) => partMass(i));
 const MASS = totalMass();
-
-/** Points every joint motor at its target (a hinge's only axis is its z target). */
-function setMotorTargets(rw: RagdollWorld, target: Float32Array, gains: Float64Array): void {
-  const raw = rw.world.impulseJoints.raw;
-  for (let i = 0; i < rw.joints.length; i++) {
-    const j = rw.joints[i], axes = motorAxes(j.hinge);
-    for (let a = 0; a < axes.length; a++) {
-      raw.jointConfigureMotorPosition(j.handle, axes[a], target[j.child * 3 + (j.hinge ? 2 : a)], gains[i * 2], gains[i * 2 + 1]);
-    }
-  }
-}
 
 function zeroTerms(task: TaskConfig): TermValues {
   const t: TermValues = {};
@@ -306,8 +298,8 @@ function sample(rw: RagdollWorld, step: number, contacts: boolean): Sample {
     head: at(PART.head),
     footL: at(PART.footL),
     footR: at(PART.footR),
-    contactL: contacts && touchesGround(rw, rw.colliders[PART.footL]),
-    contactR: contacts && touchesGround(rw, rw.colliders[PART.footR]),
+    contactL: contacts && rw.touchesGround(PART.footL),
+    contactR: contacts && rw.touchesGround(PART.footR),
   };
 }
 

@@ -10,16 +10,35 @@
  * so a switch never lands in the middle of one).
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
+import type { TaskConfig } from '../core/task.ts';
+import type { Engine, RagdollSim } from './engine.ts';
+import { buildWorld } from './world.ts';
 
 export type Rapier = typeof RAPIER_T;
 
 export interface EngineBuild {
   /** npm package name: the first part of an engine id. */
   package: string;
+  /** The engine family (sim/engine.ts) the build belongs to. */
+  family: string;
   /** What it is, for help text and docs. */
   description: string;
-  load: () => Promise<{ default: Rapier }>;
+  /** Loads and initialises the build: the engine contract's Engine (sim/engine.ts). */
+  load: () => Promise<Engine>;
 }
+
+/**
+ * The Rapier family: every build is a module of the same API; world.ts builds the ragdoll with
+ * the active one (RAPIER, set when initPhysics selects the build).
+ */
+function rapierBuild(load: () => Promise<{ default: Rapier }>): () => Promise<Engine> {
+  return async () => {
+    const R = (await load()).default;
+    await R.init();
+    return { family: 'rapier', version: R.version(), module: R, buildRagdoll: buildWorld } as RapierEngine;
+  };
+}
+interface RapierEngine extends Engine { module: Rapier }
 
 /**
  * Builds the project can create and replay runs with. Both passed the cross-engine determinism
@@ -29,24 +48,30 @@ export interface EngineBuild {
 export const ENGINE_BUILDS: readonly EngineBuild[] = [
   {
     package: '@dimforge/rapier3d-simd-compat',
+    family: 'rapier',
     description: 'Rapier with WASM SIMD (fixed-width 128-bit): the fastest build; every current browser has WASM SIMD',
-    load: () => import('@dimforge/rapier3d-simd-compat') as unknown as Promise<{ default: Rapier }>,
+    load: rapierBuild(() => import('@dimforge/rapier3d-simd-compat') as unknown as Promise<{ default: Rapier }>),
   },
   {
     package: '@dimforge/rapier3d-deterministic-compat',
+    family: 'rapier',
     description: 'Rapier with enhanced determinism, no SIMD: what runs made before the SIMD build used',
-    load: () => import('@dimforge/rapier3d-deterministic-compat'),
+    load: rapierBuild(() => import('@dimforge/rapier3d-deterministic-compat')),
   },
 ];
 
 /** The build new runs use. */
 export const DEFAULT_ENGINE_PACKAGE = ENGINE_BUILDS[0].package;
 
-/** The active build's module. Read it at call time (not at import): it is set by initPhysics. */
+/**
+ * The active build's module when it is a Rapier build. Read it at call time (not at import): it
+ * is set by initPhysics.
+ */
 export let RAPIER: Rapier = undefined as unknown as Rapier;
 let activePackage: string | null = null;
+let active: Engine | null = null;
 
-const loaded = new Map<string, Promise<Rapier>>();
+const loaded = new Map<string, Promise<Engine>>();
 
 /** The package of an engine id ("name@version") or of a bare package name. */
 export function enginePackage(idOrPackage: string): string {
@@ -71,23 +96,27 @@ export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Prom
   const build = findBuild(engine);
   let p = loaded.get(build.package);
   if (!p) {
-    p = build.load().then(async (m) => {
-      await m.default.init();
-      return m.default;
-    });
+    p = build.load();
     loaded.set(build.package, p);
   }
-  const R = await p;
-  if (engine.includes('@', 1) && engine !== `${build.package}@${R.version()}`) {
-    throw new Error(`engine ${engine} is not installed (this build has ${build.package}@${R.version()}); its results could not be reproduced bit for bit`);
+  const e = await p;
+  if (engine.includes('@', 1) && engine !== `${build.package}@${e.version}`) {
+    throw new Error(`engine ${engine} is not installed (this build has ${build.package}@${e.version}); its results could not be reproduced bit for bit`);
   }
-  RAPIER = R;
+  if (e.family === 'rapier') RAPIER = (e as RapierEngine).module;
+  active = e;
   activePackage = build.package;
-  return R;
+  return RAPIER;
+}
+
+/** Builds the ragdoll for one episode in the active build (the engine contract, sim/engine.ts). */
+export function buildRagdoll(task: TaskConfig): RagdollSim {
+  if (!active) throw new Error('no engine build is loaded yet: call initPhysics() first');
+  return active.buildRagdoll(task);
 }
 
 /** "name@version" of the active engine build: part of what a fitness is a function of. */
 export function engineId(): string {
   if (!activePackage) throw new Error('no engine build is loaded yet: call initPhysics() first');
-  return `${activePackage}@${RAPIER.version()}`;
+  return `${activePackage}@${active!.version}`;
 }

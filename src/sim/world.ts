@@ -1,12 +1,14 @@
 /**
- * Builds a Rapier world for one episode from the model data and the task config.
- * Creation order (ground, then parts in model order, then joints in model order) is fixed:
- * it decides handle numbers and solver order, and so the result bit for bit.
+ * Builds a Rapier world for one episode from the model data and the task config, as the engine
+ * contract's RagdollSim (sim/engine.ts). Creation order (ground, then parts in model order, then
+ * joints in model order) is fixed: it decides handle numbers and solver order, and so the result
+ * bit for bit. It uses the active build's module (sim/rapier.ts RAPIER): the builds share one API.
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/body/model.ts';
-import type { TaskConfig } from '../core/task.ts';
+import type { SolverConfig, TaskConfig } from '../core/task.ts';
 import { getEncoding, partStrengths } from '../core/control/encodings.ts';
+import type { RagdollSim } from './engine.ts';
 import { RAPIER } from './rapier.ts';
 
 type World = RAPIER_T.World;
@@ -18,7 +20,8 @@ export const SPAWN_LIFT = 0.002;
 /** Joint friction stand-in: mild angular damping keeps limbs from spinning forever. */
 const ANGULAR_DAMPING = 0.3;
 
-export interface RagdollWorld {
+/** The Rapier family's RagdollSim: the contract (sim/engine.ts) and the Rapier objects behind it. */
+export interface RagdollWorld extends RagdollSim {
   world: World;
   ground: Collider;
   bodies: RigidBody[];
@@ -57,7 +60,7 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
   initAxes();
   const world = new RAPIER.World({ x: 0, y: task.gravity, z: 0 });
   try {
-    return populate(world, task);
+    return withContract(populate(world, task));
   } catch (e) {
     // A world is WASM memory the garbage collector never reclaims: free it on the way out.
     world.free();
@@ -65,7 +68,7 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
   }
 }
 
-function populate(world: World, task: TaskConfig): RagdollWorld {
+function populate(world: World, task: TaskConfig): RapierParts {
   const motors = getEncoding(task.encoding.name).usesMotors ? partStrengths(task.encoding).motor : null;
   world.timestep = 1 / task.stepHz;
   world.integrationParameters.numSolverIterations = task.solverIterations;
@@ -81,6 +84,7 @@ function populate(world: World, task: TaskConfig): RagdollWorld {
 
   const bodies: RigidBody[] = [];
   const colliders: Collider[] = [];
+  const groups = selfContactGroups(solver);
   for (let i = 0; i < PARTS.length; i++) {
     const p = PARTS[i];
     const desc = RAPIER.RigidBodyDesc.dynamic()
@@ -94,7 +98,9 @@ function populate(world: World, task: TaskConfig): RagdollWorld {
     }
     const body = world.createRigidBody(desc);
     // Same friction on parts and ground: the default "average" combine rule then gives groundFriction.
-    const c = world.createCollider(colliderDesc(p.shape).setMass(partMass(i)).setFriction(task.groundFriction).setRestitution(0), body);
+    const cd = colliderDesc(p.shape).setMass(partMass(i)).setFriction(task.groundFriction).setRestitution(0);
+    if (groups) cd.setCollisionGroups(groups[i]);
+    const c = world.createCollider(cd, body);
     bodies.push(body);
     colliders.push(c);
   }
@@ -135,6 +141,63 @@ function populate(world: World, task: TaskConfig): RagdollWorld {
     }
   }
   return { world, ground, bodies, colliders, joints, motorGains: gains };
+}
+
+/** The Rapier objects populate() makes; withContract adds the contract's methods. */
+type RapierParts = Omit<RagdollWorld, 'setMotorTargets' | 'touchesGround' | 'step' | 'free'>;
+
+/**
+ * Collision groups (Rapier InteractionGroups: membership bits << 16 | filter bits) per part for
+ * task.solver.selfContacts 'lowerLegs': every part meets the ground (whose groups are the
+ * default, all bits), and of the ragdoll's own pairs only a shin or foot meets the other leg's
+ * shin or foot. Arms against the torso, thigh against thigh and so on lie within the contact
+ * prediction distance of each other all episode long (the thighs 4.4 cm apart, an upper arm
+ * 1 cm from the chest): each such pair cost a contact manifold and solver constraints every
+ * step for contacts a walk never makes. Absent or 'all': every pair but jointed neighbours, as
+ * before the setting existed.
+ */
+const LOWER_L = [PART.shinL, PART.footL], LOWER_R = [PART.shinR, PART.footR];
+const GROUND_BIT = 0x1, LEFT_BIT = 0x2, RIGHT_BIT = 0x4, REST_BIT = 0x8;
+function selfContactGroups(solver: SolverConfig | undefined): number[] | null {
+  if (!solver?.selfContacts || solver.selfContacts === 'all') return null;
+  return PARTS.map((_, i) =>
+    LOWER_L.includes(i) ? (LEFT_BIT << 16) | GROUND_BIT | RIGHT_BIT
+      : LOWER_R.includes(i) ? (RIGHT_BIT << 16) | GROUND_BIT | LEFT_BIT
+        : (REST_BIT << 16) | GROUND_BIT);
+}
+
+/**
+ * The contract's methods on the Rapier objects. step() calls the physics pipeline itself: the
+ * JS World.step of rapier.js 0.21 then re-maps every body, collider and joint handle (about a
+ * hundred JS<->WASM crossings and closures a step, ~5 % of a walking episode) for objects a step
+ * never creates here. The pipeline call and its arguments are World.step's own, so the
+ * trajectory is the same bit for bit.
+ */
+function withContract(p: RapierParts): RagdollWorld {
+  const rw = p as RagdollWorld;
+  const w = p.world;
+  const gravity = RAPIER.VectorOps.intoRaw(w.gravity);
+  const pipeline = w.physicsPipeline.raw, params = w.integrationParameters.raw;
+  const islands = w.islands.raw, broad = w.broadPhase.raw, narrow = w.narrowPhase.raw;
+  const bodySet = w.bodies.raw, colliderSet = w.colliders.raw, soft = w.softBodies.raw;
+  const jointSet = w.impulseJoints.raw, multibody = w.multibodyJoints.raw, ccd = w.ccdSolver.raw;
+  rw.step = () => pipeline.step(gravity, params, islands, broad, narrow, bodySet, colliderSet, soft, jointSet, multibody, ccd);
+  rw.free = () => { gravity.free(); w.free(); };
+  rw.touchesGround = (part) => touchesGround(rw, rw.colliders[part]);
+  rw.setMotorTargets = (target) => setMotorTargets(rw, target);
+  return rw;
+}
+
+/** Points every joint motor at its target (a hinge's only axis is its z target). */
+function setMotorTargets(rw: RapierParts, target: Float32Array): void {
+  const raw = rw.world.impulseJoints.raw, gains = rw.motorGains;
+  if (!gains) return;
+  for (let i = 0; i < rw.joints.length; i++) {
+    const j = rw.joints[i], axes = motorAxes(j.hinge);
+    for (let a = 0; a < axes.length; a++) {
+      raw.jointConfigureMotorPosition(j.handle, axes[a], target[j.child * 3 + (j.hinge ? 2 : a)], gains[i * 2], gains[i * 2 + 1]);
+    }
+  }
 }
 
 /** The motorised axes of a joint: a revolute joint's free axis is its local x. */
