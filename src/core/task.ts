@@ -9,6 +9,8 @@
 import { z } from 'zod';
 import { ENCODING_NAMES, ENCODINGS } from './control/encodings.ts';
 import { ConfigError, finite, toIssues } from './validate.ts';
+import { GroundSchema } from './scenario/ground.ts';
+import { PushesSchema } from './scenario/pushes.ts';
 
 export { ConfigError, finite };
 
@@ -93,10 +95,17 @@ export const EncodingSchema = z.object({
    * existed replay unchanged).
    */
   standRadius: finite().min(0).max(1000).optional(),
+  /**
+   * balance encoding only: the walking speed (m/s) the controller regulates toward
+   * (core/control/balance.ts), slowing near the target so it arrives with its feet under it.
+   * Absent: no speed regulation (files made before it existed replay unchanged).
+   */
+  targetSpeed: finite().min(0).max(3).optional(),
 }).strict();
 export type EncodingConfig = z.infer<typeof EncodingSchema>;
 
 const xz = z.object({ x: finite(), z: finite() }).strict();
+const TargetSchema = z.object({ x: finite(), z: finite(), radius: finite().min(0.05).max(100) }).strict();
 
 /**
  * Solver settings beyond the iteration count, for bodies whose light hands and feet take hard
@@ -122,6 +131,17 @@ export const SolverSchema = z.object({
 }).strict();
 export type SolverConfig = z.infer<typeof SolverSchema>;
 
+/** One scenario of a task: a name and the fields it replaces (each validated as the task's own). */
+export const ScenarioSchema = z.object({
+  name: z.string().min(1).max(64),
+  episodeSeconds: finite().min(0.25).max(120).optional(),
+  pushes: PushesSchema.optional(),
+  ground: GroundSchema.optional(),
+  target: TargetSchema.optional(),
+  waypoints: z.array(TargetSchema).min(1).max(16).optional(),
+}).strict();
+export type ScenarioConfig = z.infer<typeof ScenarioSchema>;
+
 export const TaskSchema = z.object({
   /** Preset this task came from (informational; the fields below are what counts). */
   preset: z.string().max(64),
@@ -134,7 +154,12 @@ export const TaskSchema = z.object({
   /** Where the pelvis starts (the start zone's centre), on the ground plane. */
   start: xz,
   /** The target zone's centre and radius. */
-  target: z.object({ x: finite(), z: finite(), radius: finite().min(0.05).max(100) }).strict(),
+  target: TargetSchema,
+  /**
+   * A course: zones to pass through in order before the target (the balance controller heads
+   * for the first one not yet reached; the course term scores them). Absent: straight to the target.
+   */
+  waypoints: z.array(TargetSchema).min(1).max(16).optional(),
   /** A part farther than this from the start (or below -1 m) ends the episode as a failure. */
   arenaRadius: finite().min(2).max(10000),
   /** Seconds between fitness samples (thesis: 0.25 s for walking). */
@@ -146,6 +171,23 @@ export const TaskSchema = z.object({
    */
   endOnFall: z.boolean().default(false),
   fitness: z.object({ terms: z.array(TermSchema).min(1).max(16) }).strict(),
+  /** Forces on the parts during the episode (core/scenario/pushes.ts); absent or []: none. */
+  pushes: PushesSchema.optional(),
+  /** The ground (core/scenario/ground.ts); absent: flat, as every task before this field. */
+  ground: GroundSchema.optional(),
+  /**
+   * Several episodes per candidate, each the task with these fields replaced
+   * (core/scenario/scenarios.ts); the fitness aggregates theirs. Absent: one episode.
+   */
+  scenarios: z.array(ScenarioSchema).min(1).max(8).optional(),
+  /** How the scenarios' fitnesses combine: the worst ('min', the default) or the mean. */
+  aggregate: z.enum(['min', 'mean']).optional(),
+  /**
+   * The scenarios after the first are simulated only when the first scores at least this; below
+   * it they score 0 without being simulated (a candidate that falls at once is not tried on the
+   * slope). Absent: every scenario is simulated.
+   */
+  scenarioGate: finite().min(0).max(1).optional(),
 }).strict().superRefine((t, ctx) => {
   const steps = t.episodeSeconds * t.stepHz;
   if (Math.abs(steps - Math.round(steps)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['episodeSeconds'], message: `episodeSeconds * stepHz must be a whole number of steps (got ${steps})` });
@@ -158,6 +200,13 @@ export const TaskSchema = z.object({
   if (t.fitness.terms.some((x) => x.term === 'reach' && x.mode === 'mean') && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % Math.round(ss) !== 0)) {
     ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: 'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps' });
   }
+  const names = new Set<string>();
+  t.scenarios?.forEach((sc, i) => {
+    if (names.has(sc.name)) ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'name'], message: `scenario "${sc.name}" appears twice; names must differ` });
+    names.add(sc.name);
+    const len = (sc.episodeSeconds ?? t.episodeSeconds) * t.stepHz;
+    if (Math.abs(len - Math.round(len)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'episodeSeconds'], message: `episodeSeconds * stepHz must be a whole number of steps (got ${len})` });
+  });
   const seen = new Set<string>();
   t.fitness.terms.forEach((x, i) => {
     if (seen.has(x.term)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms', i, 'term'], message: `term "${x.term}" appears twice; give it one weight` });

@@ -7,6 +7,7 @@
  * build) triple gives one trajectory bit for bit.
  */
 import type { TaskConfig } from '../core/task.ts';
+import type { GroundModel } from '../core/scenario/ground.ts';
 
 export interface Vec3 { x: number; y: number; z: number }
 export interface Quat { x: number; y: number; z: number; w: number }
@@ -29,6 +30,8 @@ export interface RagdollSim {
   readonly bodies: readonly SimBody[];
   /** Motor encodings: stiffness and damping per joint (model order, pairs); null otherwise. */
   readonly motorGains: Float64Array | null;
+  /** The ground it was built on (core/scenario/ground.ts groundModel of the task). */
+  readonly groundModel: GroundModel;
   /**
    * Points every joint motor at its target: per part, the joint to its parent's target (rad,
    * relative to the standing pose) about local x, y, z (a hinge uses only z).

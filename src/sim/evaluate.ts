@@ -15,6 +15,11 @@ import { SPAWN_LIFT } from './world.ts';
 import { buildRagdoll } from './rapier.ts';
 // The engine contract: evaluate() reads and drives the ragdoll only through it.
 import type { RagdollSim as RagdollWorld } from './engine.ts';
+import { groundHeight, type GroundModel } from '../core/scenario/ground.ts';
+import { pushSteps, resolvePushes } from '../core/scenario/pushes.ts';
+import { aggregateFitness, passesGate, scenarioNames, scenarioTasks } from '../core/scenario/scenarios.ts';
+import { POSTURE_FRAME, writePosture } from '../core/body/posture.ts';
+import { emptyGaitQuality, gaitQuality, type GaitQuality } from '../core/fitness/gait-quality.ts';
 
 export interface EvalFlags {
   /**
@@ -38,11 +43,34 @@ export interface EvalResult {
   flags: EvalFlags;
   /** The strict gait report (core/fitness/gait-report.ts), judged through one extra second after the episode. */
   gait: GaitReport;
+  /** Speed, step length, cadence, torso pitch, stance knee (core/fitness/gait-quality.ts). */
+  quality: GaitQuality;
+  /**
+   * A task with scenarios: each one's result, in order (gait and quality above are the first
+   * one's). Absent for a task without scenarios.
+   */
+  scenarios?: ScenarioResult[];
+}
+
+/** One scenario's episode (core/scenario/scenarios.ts). */
+export interface ScenarioResult {
+  name: string;
+  fitness: number;
+  terms: TermValues;
+  steps: number;
+  stateHash: string;
+  flags: EvalFlags;
+  gait: GaitReport;
+  quality: GaitQuality;
+  /** Not simulated: the first scenario scored below task.scenarioGate (fitness 0). */
+  skipped: boolean;
 }
 
 export interface EvalOptions {
   /** Record every body's pose after every step (and before the first). */
   record?: boolean;
+  /** A task with scenarios: which one to record (default 0, the first). */
+  scenario?: number;
 }
 
 export { POSE_STRIDE, FRAME_FLOATS };
@@ -63,8 +91,9 @@ export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptio
   if (genome.length !== expected) {
     throw new RangeError(`genome has ${genome.length} floats; encoding "${task.encoding.name}" with this task needs ${expected}`);
   }
+  if (task.scenarios) return evaluateScenarios(genome, task, opts);
   if (!genomeInRange(genome)) {
-    const failed: EvalResult = { fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: true, outOfArena: false }, gait: emptyGaitReport() };
+    const failed: EvalResult = { fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: true, outOfArena: false }, gait: emptyGaitReport(), quality: emptyGaitQuality() };
     return opts.record ? { ...failed, poses: spawnPose(task), extraPoses: new Float32Array(0), gaitTrace: new GaitRecorder(task, 0, 0).trace() } : failed;
   }
   const rw = buildRagdoll(task);
@@ -73,6 +102,44 @@ export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptio
   } finally {
     rw.free();
   }
+}
+
+/**
+ * A task with scenarios: one episode per scenario (after the first, only if it passes the gate),
+ * the fitness and every term aggregated as the task says, the state hash over the scenarios'
+ * hashes in order. The recording (when asked) is the chosen scenario's.
+ */
+function evaluateScenarios(genome: Float32Array, task: TaskConfig, opts: EvalOptions): EvalResult | EvalRecording {
+  const tasks = scenarioTasks(task), names = scenarioNames(task);
+  const pick = opts.scenario ?? 0;
+  if (!(Number.isInteger(pick) && pick >= 0 && pick < tasks.length)) throw new RangeError(`scenario ${pick} does not exist: the task has ${tasks.length} (0-${tasks.length - 1})`);
+  const results: ScenarioResult[] = [];
+  let recording: EvalRecording | null = null;
+  for (let i = 0; i < tasks.length; i++) {
+    if (i > 0 && !passesGate(task, results[0].fitness) && !(opts.record && i === pick)) {
+      results.push({ name: names[i], fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: false, outOfArena: false }, gait: emptyGaitReport(), quality: emptyGaitQuality(), skipped: true });
+      continue;
+    }
+    const r: EvalResult = opts.record && i === pick ? (recording = evaluate(genome, tasks[i], { record: true })) : evaluate(genome, tasks[i]);
+    const skipped = i > 0 && !passesGate(task, results[0].fitness);
+    results.push({ name: names[i], fitness: skipped ? 0 : r.fitness, terms: skipped ? zeroTerms(task) : r.terms, steps: skipped ? 0 : r.steps, stateHash: skipped ? new Hasher().word(0).hex() : r.stateHash, flags: r.flags, gait: r.gait, quality: r.quality, skipped });
+  }
+  const terms: TermValues = {};
+  for (const t of task.fitness.terms) terms[t.term] = aggregateFitness(task, results.map((r) => r.terms[t.term] ?? 0));
+  const h = new Hasher();
+  let steps = 0;
+  for (const r of results) { h.string(r.stateHash); steps += r.steps; }
+  const result: EvalResult = {
+    fitness: aggregateFitness(task, results.map((r) => r.fitness)),
+    terms,
+    steps,
+    stateHash: h.hex(),
+    flags: { nonFinite: results.some((r) => r.flags.nonFinite), outOfArena: results.some((r) => r.flags.outOfArena) },
+    gait: results[0].gait,
+    quality: results[0].quality,
+    scenarios: results,
+  };
+  return recording ? { ...recording, ...result, gait: recording.gait, quality: recording.quality } : result;
 }
 
 function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: EvalOptions): EvalResult | EvalRecording {
@@ -102,11 +169,24 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const reaction = task.encoding.torqueReaction;
   // The gait report's trace: a frame every GAIT_EVERY steps, through the episode and the judging second.
   const judgeSteps = Math.round(JUDGE_SECONDS * task.stepHz);
-  const gait = new GaitRecorder(task, steps, judgeSteps);
+  const gait = new GaitRecorder(task, steps, judgeSteps, rw.groundModel);
   gait.record(rw);
   const endOnFall = task.endOnFall;
+  // Pushes (core/scenario/pushes.ts), in start order; `live` are those acting this step.
+  const pushes = pushSteps(resolvePushes(task.pushes), task.stepHz);
+  let nextPush = 0;
+  const live: typeof pushes = [];
   let done = 0, judged = 0;
   for (let s = 0; s < steps + judgeSteps; s++) {
+    if (pushes.length > 0) {
+      while (nextPush < pushes.length && pushes[nextPush].from <= s) live.push(pushes[nextPush++]);
+      for (let k = live.length - 1; k >= 0; k--) {
+        const p = live[k];
+        if (s >= p.to) { live.splice(k, 1); continue; }
+        v.x = p.fx * dt; v.y = p.fy * dt; v.z = p.fz * dt;
+        bodies[p.part].applyImpulse(v, true);
+      }
+    }
     if (s % controller.period === 0) {
       sensors.step = s;
       if (controller.closedLoop) readSensors(rw, sensors);
@@ -144,7 +224,7 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
     // Early termination (task.endOnFall): the episode ends at the frame the head drops.
     const stop = fell && endOnFall;
     if (isSampleStep(done, steps, sampleEvery) || stop) {
-      if (!checkAndHash(rw, task, hasher, flags)) break;
+      if (!checkAndHash(rw, task, hasher, flags, rw.groundModel)) break;
       samples.push(sample(rw, done, contacts));
     }
     if (stop) break;
@@ -154,7 +234,8 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   const trace: Trace = { initial, samples, gait: gait.trace() };
   const scored = failed ? { fitness: 0, terms: zeroTerms(task) } : scoreTrace(trace, task);
   const report = failed ? emptyGaitReport() : gaitReport(trace.gait!);
-  const result: EvalResult = { fitness: scored.fitness, terms: scored.terms, steps: done, stateHash: hasher.word(done).hex(), flags, gait: report };
+  const quality = failed ? emptyGaitQuality() : gaitQuality(trace.gait!);
+  const result: EvalResult = { fitness: scored.fitness, terms: scored.terms, steps: done, stateHash: hasher.word(done).hex(), flags, gait: report, quality };
   if (poses) return { ...result, poses: done === steps ? poses : poses.slice(0, (done + 1) * FRAME_FLOATS), extraPoses: done === steps ? extra!.slice(0, (judged + 1) * FRAME_FLOATS) : new Float32Array(0), gaitTrace: trace.gait! };
   return result;
 }
@@ -163,17 +244,20 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
 class GaitRecorder {
   private readonly frames: Float64Array;
   private readonly contacts: Uint8Array;
+  private readonly posture: Float64Array;
+  private readonly quats = new Float64Array(20);
   private n = 0;
   private readonly low = UPRIGHT_FRACTION * STANDING_HEAD_Y;
   private readonly episodeFrames: number;
   private readonly dirX: number;
   private readonly dirZ: number;
 
-  constructor(private readonly task: TaskConfig, steps: number, judgeSteps: number) {
+  constructor(private readonly task: TaskConfig, steps: number, judgeSteps: number, private readonly ground: GroundModel = { kind: 'flat' }) {
     this.episodeFrames = Math.floor(steps / GAIT_EVERY) + 1;
     const total = Math.floor((steps + judgeSteps) / GAIT_EVERY) + 1;
     this.frames = new Float64Array(total * GAIT_FRAME);
     this.contacts = new Uint8Array(total);
+    this.posture = new Float64Array(total * POSTURE_FRAME);
     const dir = targetDirection(task);
     this.dirX = dir.x;
     this.dirZ = dir.z;
@@ -183,21 +267,31 @@ class GaitRecorder {
   record(rw: RagdollWorld): boolean {
     const b = rw.bodies, o = this.n * GAIT_FRAME, a = this.frames;
     const h = b[PART.head].translation(), p = b[PART.pelvis].translation(), l = b[PART.footL].translation(), r = b[PART.footR].translation();
-    a[o + GF.headY] = h.y; a[o + GF.pelvisX] = p.x; a[o + GF.pelvisZ] = p.z;
+    // The head's height above the ground under it (flat ground: its y exactly).
+    a[o + GF.headY] = this.ground.kind === 'flat' ? h.y : h.y - groundHeight(this.ground, h.x, h.z); a[o + GF.pelvisX] = p.x; a[o + GF.pelvisZ] = p.z;
     a[o + GF.footLX] = l.x; a[o + GF.footLZ] = l.z; a[o + GF.footRX] = r.x; a[o + GF.footRZ] = r.z;
     this.contacts[this.n] = (rw.touchesGround(PART.footL) ? CONTACT_L : 0) | (rw.touchesGround(PART.footR) ? CONTACT_R : 0);
+    const q = this.quats;
+    for (let k = 0; k < POSTURE_PARTS.length; k++) {
+      const r = b[POSTURE_PARTS[k]].rotation();
+      q[k * 4] = r.x; q[k * 4 + 1] = r.y; q[k * 4 + 2] = r.z; q[k * 4 + 3] = r.w;
+    }
+    writePosture(q, this.dirX, this.dirZ, this.posture, this.n * POSTURE_FRAME);
     this.n++;
-    return h.y < this.low;
+    return a[o + GF.headY] < this.low;
   }
 
   trace(): GaitTrace {
     return {
       stepHz: this.task.stepHz, every: GAIT_EVERY, episodeFrames: this.episodeFrames,
       frames: this.frames.subarray(0, this.n * GAIT_FRAME), contacts: this.contacts.subarray(0, this.n),
-      dirX: this.dirX, dirZ: this.dirZ,
+      dirX: this.dirX, dirZ: this.dirZ, posture: this.posture.subarray(0, this.n * POSTURE_FRAME),
     };
   }
 }
+
+/** The parts writePosture reads (core/body/posture.ts), in its order. */
+const POSTURE_PARTS = [PART.chest, PART.thighL, PART.shinL, PART.thighR, PART.shinR];
 
 function finiteState(rw: RagdollWorld): boolean {
   for (const b of rw.bodies) {
@@ -275,14 +369,16 @@ function zeroTerms(task: TaskConfig): TermValues {
 export const NON_FINITE_MARKER = 0x4e614e21;
 
 /** Folds every body's pose into the hash; false (with a flag set) if the state is unusable. */
-export function checkAndHash(rw: Pick<RagdollWorld, 'bodies'>, task: TaskConfig, h: Hasher, flags: EvalFlags): boolean {
+export function checkAndHash(rw: Pick<RagdollWorld, 'bodies'>, task: TaskConfig, h: Hasher, flags: EvalFlags, ground: GroundModel = { kind: 'flat' }): boolean {
   const r2 = task.arenaRadius * task.arenaRadius;
   for (const b of rw.bodies) {
     const p = b.translation(), q = b.rotation();
     if (!Number.isFinite(p.x + p.y + p.z + q.x + q.y + q.z + q.w)) { h.word(NON_FINITE_MARKER); flags.nonFinite = true; return false; }
     h.f32bits(p.x).f32bits(p.y).f32bits(p.z).f32bits(q.x).f32bits(q.y).f32bits(q.z).f32bits(q.w);
     const dx = p.x - task.start.x, dz = p.z - task.start.z;
-    if (dx * dx + dz * dz > r2 || p.y < -1 || p.y > task.arenaRadius) { flags.outOfArena = true; return false; }
+    // Below the ground under it (flat: y itself) by more than a metre: through the floor.
+    const y = ground.kind === 'flat' ? p.y : p.y - groundHeight(ground, p.x, p.z);
+    if (dx * dx + dz * dz > r2 || y < -1 || y > task.arenaRadius) { flags.outOfArena = true; return false; }
   }
   return true;
 }

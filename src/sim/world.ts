@@ -10,6 +10,8 @@ import type { SolverConfig, TaskConfig } from '../core/task.ts';
 import { getEncoding, partStrengths } from '../core/control/encodings.ts';
 import type { RagdollSim } from './engine.ts';
 import { RAPIER } from './rapier.ts';
+import { buildGround, groundLift } from './ground.ts';
+import type { GroundModel } from '../core/scenario/ground.ts';
 
 type World = RAPIER_T.World;
 type RigidBody = RAPIER_T.RigidBody;
@@ -24,6 +26,9 @@ const ANGULAR_DAMPING = 0.3;
 export interface RagdollWorld extends RagdollSim {
   world: World;
   ground: Collider;
+  /** The bumps' heightfield (task.ground kind 'bumps'); null otherwise. */
+  patch: Collider | null;
+  groundModel: GroundModel;
   bodies: RigidBody[];
   colliders: Collider[];
   /** Per joint (model order): its handle, child part and whether it is a hinge. */
@@ -78,9 +83,9 @@ function populate(world: World, task: TaskConfig): RapierParts {
     world.integrationParameters.normalizedPredictionDistance = solver.predictionDistance;
   }
 
-  const groundBody = world.createRigidBody(RAPIER.RigidBodyDesc.fixed().setTranslation(task.start.x, -0.5, task.start.z));
-  const half = task.arenaRadius + 10;
-  const ground = world.createCollider(RAPIER.ColliderDesc.cuboid(half, 0.5, half).setFriction(task.groundFriction).setRestitution(0), groundBody);
+  // The ground first (core/scenario/ground.ts): flat ground is the box it always was.
+  const { box: ground, patch, model: groundModel } = buildGround(world, task);
+  const lift = SPAWN_LIFT + groundLift(groundModel);
 
   const bodies: RigidBody[] = [];
   const colliders: Collider[] = [];
@@ -88,7 +93,7 @@ function populate(world: World, task: TaskConfig): RapierParts {
   for (let i = 0; i < PARTS.length; i++) {
     const p = PARTS[i];
     const desc = RAPIER.RigidBodyDesc.dynamic()
-      .setTranslation(p.center[0] + task.start.x, p.center[1] + SPAWN_LIFT, p.center[2] + task.start.z)
+      .setTranslation(p.center[0] + task.start.x, p.center[1] + lift, p.center[2] + task.start.z)
       .setAngularDamping(ANGULAR_DAMPING)
       .setCanSleep(false);
     if (solver && solver.distalArmature > 0 && DISTAL.includes(i)) {
@@ -140,7 +145,7 @@ function populate(world: World, task: TaskConfig): RapierParts {
       }
     }
   }
-  return { world, ground, bodies, colliders, joints, motorGains: gains };
+  return { world, ground, patch, groundModel, bodies, colliders, joints, motorGains: gains };
 }
 
 /** The Rapier objects populate() makes; withContract adds the contract's methods. */
@@ -217,8 +222,10 @@ function initAxes(): void {
 /** Whether a collider touches the ground (an active contact within 1 cm). */
 export function touchesGround(rw: RagdollWorld, c: Collider): boolean {
   let touching = false;
-  rw.world.contactPair(rw.ground, c, (m) => {
+  const check = (m: RAPIER_T.TempContactManifold) => {
     for (let i = 0; i < m.numContacts(); i++) if (m.contactDist(i) <= 0.01) { touching = true; return; }
-  });
+  };
+  rw.world.contactPair(rw.ground, c, check);
+  if (!touching && rw.patch) rw.world.contactPair(rw.patch, c, check);
   return touching;
 }

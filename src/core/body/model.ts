@@ -93,6 +93,8 @@ export const PART_COUNT = PARTS.length; // 17
 
 /** Index of a part by name. */
 export const PART: Readonly<Record<PartName, number>> = Object.fromEntries(PARTS.map((p, i) => [p.name, i])) as Record<PartName, number>;
+/** Part names in model order. */
+export const PART_NAMES: readonly PartName[] = PARTS.map((p) => p.name);
 
 const SPINE = { x: [-0.35, 0.35], y: [-0.4, 0.4], z: [-0.3, 0.5] } as const;
 const NECK_LIM = { x: [-0.4, 0.4], y: [-0.6, 0.6], z: [-0.5, 0.6] } as const;

@@ -9,6 +9,11 @@
 import { usesGaitTrace, type Sample, type Trace } from '../fitness/terms.ts';
 import { CONTACT_L, CONTACT_R, GAIT_EVERY, GAIT_FRAME, GF, targetDirection, type GaitTrace } from '../fitness/gait-report.ts';
 import { PART, PART_COUNT } from './model.ts';
+import { POSTURE_FRAME, writePosture } from './posture.ts';
+import { groundHeight, groundModel } from '../scenario/ground.ts';
+
+/** The parts writePosture reads, in its order (as the simulator's recorder). */
+const POSTURE_PARTS = [PART.chest, PART.thighL, PART.shinL, PART.thighR, PART.shinR];
 import type { TaskConfig } from '../task.ts';
 
 /** Floats per part per frame: position xyz, rotation quaternion xyzw. */
@@ -89,16 +94,25 @@ export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: numb
  */
 export function gaitTraceFromPoses(poses: Float32Array, task: TaskConfig, last: number, footContactY: number): GaitTrace {
   const n = Math.floor(last / GAIT_EVERY) + 1;
-  const frames = new Float64Array(n * GAIT_FRAME), contacts = new Uint8Array(n);
+  const frames = new Float64Array(n * GAIT_FRAME), contacts = new Uint8Array(n), posture = new Float64Array(n * POSTURE_FRAME);
+  const dir = targetDirection(task);
+  const ground = groundModel(task), flat = ground.kind === 'flat';
+  // Heights above the ground under each point (flat: the recorded y itself).
+  const above = (o: number) => (flat ? poses[o + 1] : poses[o + 1] - groundHeight(ground, poses[o], poses[o + 2]));
+  const q = new Float64Array(POSTURE_PARTS.length * 4);
   for (let k = 0; k < n; k++) {
     const f = k * GAIT_EVERY, o = k * GAIT_FRAME;
     const h = poseOffset(f, PART.head), p = poseOffset(f, PART.pelvis), l = poseOffset(f, PART.footL), r = poseOffset(f, PART.footR);
-    frames[o + GF.headY] = poses[h + 1];
+    frames[o + GF.headY] = above(h);
     frames[o + GF.pelvisX] = poses[p]; frames[o + GF.pelvisZ] = poses[p + 2];
     frames[o + GF.footLX] = poses[l]; frames[o + GF.footLZ] = poses[l + 2];
     frames[o + GF.footRX] = poses[r]; frames[o + GF.footRZ] = poses[r + 2];
-    contacts[k] = (poses[l + 1] < footContactY ? CONTACT_L : 0) | (poses[r + 1] < footContactY ? CONTACT_R : 0);
+    contacts[k] = (above(l) < footContactY ? CONTACT_L : 0) | (above(r) < footContactY ? CONTACT_R : 0);
+    for (let j = 0; j < POSTURE_PARTS.length; j++) {
+      const b = poseOffset(f, POSTURE_PARTS[j]) + 3;
+      q[j * 4] = poses[b]; q[j * 4 + 1] = poses[b + 1]; q[j * 4 + 2] = poses[b + 2]; q[j * 4 + 3] = poses[b + 3];
+    }
+    writePosture(q, dir.x, dir.z, posture, k * POSTURE_FRAME);
   }
-  const dir = targetDirection(task);
-  return { stepHz: task.stepHz, every: GAIT_EVERY, episodeFrames: n, frames, contacts, dirX: dir.x, dirZ: dir.z };
+  return { stepHz: task.stepHz, every: GAIT_EVERY, episodeFrames: n, frames, contacts, dirX: dir.x, dirZ: dir.z, posture };
 }

@@ -20,28 +20,35 @@
  * Joint conventions (model.ts): about z (lateral) + flexes a hip, - bends a knee, + lifts the
  * toes; about x (forward) + abducts the left hip, - the right one.
  */
-import type { ActionFrame } from './encodings.ts';
-import type { Controller, Sensors } from './controller.ts';
+import type { ActionFrame, Controller, Sensors } from './controller.ts';
 import { atan2 } from '../util/exact-math.ts';
-import { JOINT_RANGES } from './gait.ts';
-import { JOINTS, PART, PART_COUNT, PARTS } from '../body/model.ts';
+import { clampTargets } from '../body/joints.ts';
+import { JOINTS, PART, PARTS } from '../body/model.ts';
 import type { TaskConfig } from '../task.ts';
 
 /** One controller parameter: gene value -1 maps to lo, 0 to nominal, +1 to hi (piecewise linear). */
 export interface BalanceParam {
-  name: string;
+  name: BalanceParamName;
   lo: number;
   nominal: number;
   hi: number;
   description: string;
 }
 
-const p = (name: string, lo: number, nominal: number, hi: number, description: string): BalanceParam => ({ name, lo, nominal, hi, description });
+const p = (name: BalanceParamName, lo: number, nominal: number, hi: number, description: string): BalanceParam => ({ name, lo, nominal, hi, description });
 
 /**
  * The parameters, in genome order. The nominal values (the all-zero genome) are a hand-set
  * controller; ranges are wide enough for the GA to find other gaits. Angles in radians.
  */
+/** Every parameter's name: a typed record of them (BalanceParams) is what the controller reads. */
+export type BalanceParamName =
+  | 'stateTime' | 'landingTime' | 'torsoLean' | 'chestLean' | 'swingHip0' | 'swingHip1' | 'swingKnee0' | 'swingKnee1'
+  | 'swingAnkle0' | 'swingAnkle1' | 'stanceKnee0' | 'stanceKnee1' | 'stanceAnkle0' | 'stanceAnkle1' | 'cd0' | 'cd1' | 'cv0' | 'cv1'
+  | 'hipAbduction' | 'cdSide' | 'cvSide' | 'pelvisRoll' | 'stanceAnkleSide' | 'stanceAnkleFwd' | 'ankleDamp' | 'heading'
+  | 'armSwing' | 'armOut' | 'elbow' | 'neck' | 'landingMin' | 'torsoGain' | 'stanceHipDamp' | 'swingHipDamp';
+export type BalanceParams = Record<BalanceParamName, number>;
+
 export const BALANCE_PARAMS: readonly BalanceParam[] = [
   p('stateTime', 0.12, 0.3, 0.6, 'seconds of the swing state'),
   p('landingTime', 0.05, 0.3, 0.8, 'longest landing state (s); it ends earlier on swing-foot contact'),
@@ -81,6 +88,18 @@ export const BALANCE_PARAMS: readonly BalanceParam[] = [
 
 export const BALANCE_PARAM_COUNT = BALANCE_PARAMS.length;
 const IDX: Readonly<Record<string, number>> = Object.fromEntries(BALANCE_PARAMS.map((q, i) => [q.name, i]));
+{
+  // Each name once, and every name of the type in the table (a missing one would read undefined).
+  const names = new Set(BALANCE_PARAMS.map((q) => q.name));
+  if (names.size !== BALANCE_PARAMS.length) throw new Error('BALANCE_PARAMS lists a parameter twice');
+}
+
+/** A genome's parameter values by name, decoded once per candidate (paramValue of each gene). */
+export function decodeBalance(genome: Float32Array): BalanceParams {
+  const out = {} as BalanceParams;
+  for (let i = 0; i < BALANCE_PARAMS.length; i++) out[BALANCE_PARAMS[i].name] = paramValue(i, genome[i]);
+  return out;
+}
 
 /** Gene value in [-1, 1] -> parameter value: 0 the nominal, -1 lo, +1 hi. */
 export function paramValue(i: number, x: number): number {
@@ -94,9 +113,9 @@ export function paramValue(i: number, x: number): number {
  * The genome whose parameters take these values, the others their nominal (paramValue's
  * inverse, to float32 precision): how hand-set controllers are written.
  */
-export function balanceGenome(values: Readonly<Record<string, number>>): Float32Array {
+export function balanceGenome(values: Readonly<Partial<BalanceParams>>): Float32Array {
   const g = new Float32Array(BALANCE_PARAM_COUNT);
-  for (const [name, v] of Object.entries(values)) {
+  for (const [name, v] of Object.entries(values) as [string, number][]) {
     const i = IDX[name];
     if (i === undefined) throw new RangeError(`unknown balance parameter "${name}"`);
     const q = BALANCE_PARAMS[i];
@@ -111,7 +130,7 @@ export function balanceGenome(values: Readonly<Record<string, number>>): Float32
  * nominal with straight knees and the ankles pushing the centre of mass back over the feet.
  * tests/balance.test.ts holds it upright through a 10 s episode and its judging second.
  */
-export const STANDING: Readonly<Record<string, number>> = { stanceKnee1: 0, stanceAnkleFwd: 2, stanceAnkleSide: 1, ankleDamp: 0 };
+export const STANDING: Readonly<Partial<BalanceParams>> = { stanceKnee1: 0, stanceAnkleFwd: 2, stanceAnkleSide: 1, ankleDamp: 0 };
 
 /** The ankle joint in a foot's local frame (x forward, y up): the anchor minus the foot's centre. */
 const ANKLE_IN_FOOT = (() => {
@@ -141,53 +160,99 @@ function axes(rot: Float64Array, part: number, out: Float64Array): void {
   out[3] = 2 * (x * y - w * z); out[4] = 1 - 2 * (x * x + z * z); out[5] = 2 * (y * z + w * x);
 }
 
-/** Clamps motor targets to the joints' ranges. */
-function clampTargets(t: Float32Array | Float64Array): void {
-  for (let j = 0; j < PART_COUNT * 3; j++) {
-    const lo = JOINT_RANGES[j * 2], hi = JOINT_RANGES[j * 2 + 1];
-    t[j] = t[j] < lo ? lo : t[j] > hi ? hi : t[j];
-  }
-}
+/** The controller's states: two per step (swing, then landing), and standing in double support. */
+export const State = { swing: 0, landing: 1, standing: 2 } as const;
+export type State = (typeof State)[keyof typeof State];
+
+/**
+ * Speed regulation (task.encoding.targetSpeed): extra swing-hip angle per m/s the centre of mass
+ * moves faster than wanted (the foot lands further ahead and brakes, SIMBICON's cv feedback on
+ * the speed error), and extra pelvis lean per m/s it moves slower (leaning into the walk).
+ */
+const SPEED_PLACE_GAIN = 0.25;
+const SPEED_LEAN_GAIN = 0.1;
+const SPEED_LEAN_MAX = 0.15;
+/** Within this many metres of the final target the wanted speed falls linearly to 0 (arrive slowly). */
+const SLOW_RADIUS = 1.5;
+
+/** A flag to walk to: a course's waypoints, then the target. */
+interface Zone { x: number; z: number; radius: number }
 
 export class BalanceController implements Controller {
   readonly period = PERIOD;
   readonly closedLoop = true;
-  private readonly v: Float64Array;
+  /** The parameters by name, decoded once (a misspelt name is a compile error). */
+  private readonly q: BalanceParams;
+  /** Per-state parameters (index: State.swing or State.landing), looked up once. */
+  private readonly swingHip: readonly [number, number];
+  private readonly swingKnee: readonly [number, number];
+  private readonly swingAnkle: readonly [number, number];
+  private readonly stanceKnee: readonly [number, number];
+  private readonly stanceAnkle: readonly [number, number];
+  private readonly cd: readonly [number, number];
+  private readonly cv: readonly [number, number];
   private readonly dt: number;
   /** Gravity's magnitude (m/s^2). */
   private readonly gravity: number;
-  private readonly target: { x: number; z: number };
+  /** Where it walks: the waypoints in order, then the target; `leg` is the one it heads for. */
+  private zones: Zone[];
+  private leg = 0;
+  /** Wanted walking speed (m/s); null: no speed regulation (the controller before it existed). */
+  private speed: number | null;
   /** 0: the left leg swings, 1: the right one. */
   private swing = 0;
-  /** 0: swing state, 1: landing state, 2: standing (double support, see standRadius). */
-  private state = 0;
+  private state: State = State.swing;
   /** Squared distance from the target within which the controller stands; 0: never. */
   private readonly standRadius2: number;
   private stateStart = 0;
+  /** steer() moved the flag: a standing controller checks whether it is still there. */
+  private moved = false;
   /** Scratch: a body's local x and y axes (0..5), an ankle's x and z (6, 7). */
   private readonly ax = new Float64Array(8);
   /** The heading frame (the pelvis's forward direction on the ground), set by heading(). */
   private hx = 1;
   private hz = 0;
 
-  constructor(genome: Float32Array, task: TaskConfig) {
+  constructor(genome: Float32Array, task: Pick<TaskConfig, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>) {
     if (genome.length !== BALANCE_PARAM_COUNT) throw new RangeError(`balance genome has ${genome.length} floats; it needs ${BALANCE_PARAM_COUNT}`);
-    this.v = Float64Array.from(genome, (x, i) => paramValue(i, x));
+    const q = (this.q = decodeBalance(genome));
+    this.swingHip = [q.swingHip0, q.swingHip1];
+    this.swingKnee = [q.swingKnee0, q.swingKnee1];
+    this.swingAnkle = [q.swingAnkle0, q.swingAnkle1];
+    this.stanceKnee = [q.stanceKnee0, q.stanceKnee1];
+    this.stanceAnkle = [q.stanceAnkle0, q.stanceAnkle1];
+    this.cd = [q.cd0, q.cd1];
+    this.cv = [q.cv0, q.cv1];
     this.dt = 1 / task.stepHz;
     this.gravity = -task.gravity;
-    this.target = { x: task.target.x, z: task.target.z };
+    this.zones = [...(task.waypoints ?? []).map((w) => ({ ...w })), { x: task.target.x, z: task.target.z, radius: task.target.radius }];
+    this.speed = task.encoding.targetSpeed ?? null;
     const r = task.encoding.standRadius ?? 0;
     this.standRadius2 = r * r;
   }
 
-  private get(name: string): number {
-    return this.v[IDX[name]];
+  /**
+   * Play mode: a new flag (replacing the course) and wanted speed (null: unregulated), from the
+   * next control step. Standing ends when the flag moves away.
+   */
+  steer(target: { x: number; z: number } | null, speed?: number | null): void {
+    if (target) {
+      const last = this.zones[this.zones.length - 1];
+      this.zones = [{ x: target.x, z: target.z, radius: last.radius }];
+      this.leg = 0;
+      this.moved = true;
+    }
+    if (speed !== undefined) this.speed = speed;
   }
 
+  /** Index of the zone it heads for (waypoints first, then the target). */
+  get zoneIndex(): number { return this.leg; }
+
   control(s: Sensors, out: ActionFrame): boolean {
+    this.nextZone(s);
     this.advance(s);
-    if (this.state === 2 && this.stand(s, out)) return true;
-    const v = this.v, st = this.state, a = this.ax;
+    if (this.state === State.standing && this.stand(s, out)) return true;
+    const q = this.q, st = this.state as 0 | 1;
     const swingThigh = this.swing === 0 ? PART.thighL : PART.thighR;
     const stanceThigh = this.swing === 0 ? PART.thighR : PART.thighL;
     const swingShin = swingThigh + 1, swingFoot = swingThigh + 2, stanceShin = stanceThigh + 1, stanceFoot = stanceThigh + 2;
@@ -195,78 +260,106 @@ export class BalanceController implements Controller {
     const swingSide = this.swing === 0 ? 1 : -1;
 
     this.heading(s);
-    const fwd = (x: number, z: number) => this.fwd(x, z);
-    const right = (x: number, z: number) => this.right(x, z);
-    const pitchOf = (part: number) => this.pitchOf(s, part);
-    const rollOf = (part: number) => this.rollOf(s, part);
-
-    const pelvisPitch = pitchOf(PART.pelvis), pelvisRoll = rollOf(PART.pelvis);
-    const swingPitch = pitchOf(swingThigh);
-    const stancePitch = pitchOf(stanceThigh), stanceRoll = rollOf(stanceThigh);
-    const swingShinPitch = pitchOf(swingShin);
-    const pitchRate = (part: number) => this.pitchRate(s, part);
+    const pelvisPitch = this.pitchOf(s, PART.pelvis), pelvisRoll = this.rollOf(s, PART.pelvis);
+    const swingPitch = this.pitchOf(s, swingThigh);
+    const stancePitch = this.pitchOf(s, stanceThigh), stanceRoll = this.rollOf(s, stanceThigh);
+    const swingShinPitch = this.pitchOf(s, swingShin);
 
     // Balance feedback: centre of mass relative to the stance ankle, and its velocity.
+    const a = this.ax;
     this.ankle(s, stanceFoot);
     const dx = s.com[0] - a[6], dz = s.com[2] - a[7];
-    const d = fwd(dx, dz), dSide = right(dx, dz);
-    const vel = fwd(s.comVel[0], s.comVel[2]), velSide = right(s.comVel[0], s.comVel[2]);
+    const d = this.fwd(dx, dz), dSide = this.right(dx, dz);
+    const vel = this.fwd(s.comVel[0], s.comVel[2]), velSide = this.right(s.comVel[0], s.comVel[2]);
 
     const t = out.target;
     t.fill(0);
-    const sw = (a0: string) => v[IDX[a0 + st]];
 
     // Swing hip, world frame: thigh angle = theta0 + cd d + cv v; the joint target is relative to the pelvis.
-    const swingWorld = sw('swingHip') + sw('cd') * d + sw('cv') * vel;
-    t[swingThigh * 3 + 2] = swingWorld - pelvisPitch - this.get('swingHipDamp') * pitchRate(swingThigh);
+    let swingWorld = this.swingHip[st] + this.cd[st] * d + this.cv[st] * vel;
+    let lean = -q.torsoLean;
+    if (this.speed !== null) {
+      const err = vel - this.wantedSpeed(s);
+      swingWorld += SPEED_PLACE_GAIN * err;
+      // Forward lean is a negative pitch here: slower than wanted leans further forward.
+      const extra = SPEED_LEAN_GAIN * err;
+      lean += extra > SPEED_LEAN_MAX ? SPEED_LEAN_MAX : extra < -SPEED_LEAN_MAX ? -SPEED_LEAN_MAX : extra;
+    }
+    t[swingThigh * 3 + 2] = swingWorld - pelvisPitch - q.swingHipDamp * this.pitchRate(s, swingThigh);
     // Coronal: outward by hipAbduction; toward where the centre of mass drifts (+right moves the foot right).
-    const swingSideWorld = swingSide * this.get('hipAbduction') - (this.get('cdSide') * dSide + this.get('cvSide') * velSide);
+    const swingSideWorld = swingSide * q.hipAbduction - (q.cdSide * dSide + q.cvSide * velSide);
     t[swingThigh * 3] = swingSideWorld - pelvisRoll;
 
-    // Stance hip: correct the pelvis toward its lean (forward lean is a negative pitch here).
-    const lean = -this.get('torsoLean');
-    const tg = 1 + this.get('torsoGain');
-    t[stanceThigh * 3 + 2] = (stancePitch - pelvisPitch) + tg * (pelvisPitch - lean) + this.get('stanceHipDamp') * pitchRate(PART.pelvis);
-    const rollWant = -swingSide * this.get('pelvisRoll');
+    // Stance hip: correct the pelvis toward its lean.
+    const tg = 1 + q.torsoGain;
+    this.stanceHip(t, stanceThigh, stancePitch - pelvisPitch, pelvisPitch, lean, tg, q.stanceHipDamp * this.pitchRate(s, PART.pelvis));
+    const rollWant = -swingSide * q.pelvisRoll;
     t[stanceThigh * 3] = (stanceRoll - pelvisRoll) + tg * (pelvisRoll - rollWant);
 
-    // Heading: yaw error from the pelvis's forward direction to the target direction.
-    const tx = this.target.x - s.pos[PART.pelvis * 3], tz = this.target.z - s.pos[PART.pelvis * 3 + 2];
-    const yawErr = atan2(-right(tx, tz), fwd(tx, tz));
-    const hg = this.get('heading');
-    t[stanceThigh * 3 + 1] = -hg * yawErr;
-    t[swingThigh * 3 + 1] = hg * yawErr;
+    // Heading: yaw error from the pelvis's forward direction to the zone it heads for.
+    const z = this.zones[this.leg];
+    const tx = z.x - s.pos[PART.pelvis * 3], tz = z.z - s.pos[PART.pelvis * 3 + 2];
+    const yawErr = atan2(-this.right(tx, tz), this.fwd(tx, tz));
+    t[stanceThigh * 3 + 1] = -q.heading * yawErr;
+    t[swingThigh * 3 + 1] = q.heading * yawErr;
 
     // Knees (a negative angle bends), ankles.
-    t[swingShin * 3 + 2] = -sw('swingKnee');
-    t[stanceShin * 3 + 2] = -sw('stanceKnee');
+    t[swingShin * 3 + 2] = -this.swingKnee[st];
+    t[stanceShin * 3 + 2] = -this.stanceKnee[st];
     // A swing foot on the ground (double support) pushes against the lean like the stance foot.
     const swingDown = this.swing === 0 ? s.contactL : s.contactR;
-    const ankleLean = this.get('stanceAnkleFwd') * (d + this.get('ankleDamp') * vel);
-    t[swingFoot * 3 + 2] = swingDown ? sw('stanceAnkle') - ankleLean : sw('swingAnkle') - swingShinPitch;
-    t[stanceFoot * 3 + 2] = sw('stanceAnkle') - ankleLean;
-    t[stanceFoot * 3] = this.get('stanceAnkleSide') * dSide;
+    const ankleLean = q.stanceAnkleFwd * (d + q.ankleDamp * vel);
+    t[swingFoot * 3 + 2] = swingDown ? this.stanceAnkle[st] - ankleLean : this.swingAnkle[st] - swingShinPitch;
+    t[stanceFoot * 3 + 2] = this.stanceAnkle[st] - ankleLean;
+    t[stanceFoot * 3] = q.stanceAnkleSide * dSide;
 
     // Arms against the legs.
     const thighL = this.swing === 0 ? swingPitch : stancePitch, thighR = this.swing === 0 ? stancePitch : swingPitch;
-    const arm = this.get('armSwing');
-    this.upperBody(t, arm * thighR, arm * thighL);
+    this.upperBody(t, q.armSwing * thighR, q.armSwing * thighL);
 
     clampTargets(t);
     return true;
   }
 
+  /**
+   * The stance-hip law (SIMBICON's tau_stance = -tau_torso - tau_swing, done by the position
+   * motor against the planted leg): the hip's current angle (thigh minus pelvis pitch) corrected
+   * by tg times the pelvis's error from its lean, plus the pelvis-rate damping.
+   */
+  private stanceHip(t: Float32Array, thigh: number, hipAngle: number, pelvisPitch: number, lean: number, tg: number, damp: number): void {
+    t[thigh * 3 + 2] = hipAngle + tg * (pelvisPitch - lean) + damp;
+  }
+
+  /** The speed it wants now: the target speed, falling to 0 over the last SLOW_RADIUS metres to the final flag. */
+  private wantedSpeed(s: Sensors): number {
+    const v = this.speed ?? 0;
+    if (this.leg < this.zones.length - 1) return v;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3], y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const dist = Math.sqrt(x * x + y * y);
+    return dist >= SLOW_RADIUS ? v : (v * dist) / SLOW_RADIUS;
+  }
+
+  /** A course: on to the next zone once the pelvis is inside the current waypoint. */
+  private nextZone(s: Sensors): void {
+    if (this.leg >= this.zones.length - 1) return;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3], y = z.z - s.pos[PART.pelvis * 3 + 2];
+    if (x * x + y * y < z.radius * z.radius) this.leg++;
+  }
+
   /** Spine and neck bends (forward is -z), shoulders out, elbows bent, arms swung forward by swingL / swingR. */
   private upperBody(t: Float32Array, swingL: number, swingR: number): void {
-    const chest = -this.get('chestLean') / 2, neck = -this.get('neck') / 2;
+    const q = this.q;
+    const chest = -q.chestLean / 2, neck = -q.neck / 2;
     t[PART.abdomen * 3 + 2] = chest; t[PART.chest * 3 + 2] = chest;
     t[PART.neck * 3 + 2] = neck; t[PART.head * 3 + 2] = neck;
     t[PART.upperArmL * 3 + 2] = swingL;
     t[PART.upperArmR * 3 + 2] = swingR;
-    t[PART.upperArmL * 3] = this.get('armOut');
-    t[PART.upperArmR * 3] = -this.get('armOut');
-    t[PART.forearmL * 3 + 2] = this.get('elbow');
-    t[PART.forearmR * 3 + 2] = this.get('elbow');
+    t[PART.upperArmL * 3] = q.armOut;
+    t[PART.upperArmR * 3] = -q.armOut;
+    t[PART.forearmL * 3 + 2] = q.elbow;
+    t[PART.forearmR * 3 + 2] = q.elbow;
   }
 
   /** Sets the heading frame from the pelvis's forward direction on the ground. */
@@ -313,21 +406,21 @@ export class BalanceController implements Controller {
   }
 
   /**
-   * Standing (state 2): both legs in stance. Each hip keeps the pelvis at its lean (as the
-   * stance hip does when walking) and holds the legs parallel side to side (a pelvis on two
-   * free legs is a four-bar linkage that folds sideways); the ankles push the centre of mass
-   * back over the point between them (stanceAnkleFwd, stanceAnkleSide, ankleDamp); no heading
-   * control (at the target its direction is undefined); knees, stance ankle offset, spine, neck
-   * and elbows keep their landing-state values, arms hang.
+   * Standing: both legs in stance. Each hip keeps the pelvis at its lean (the stance-hip law)
+   * and holds the legs parallel side to side (a pelvis on two free legs is a four-bar linkage
+   * that folds sideways); the ankles push the centre of mass back over the point between them
+   * (stanceAnkleFwd, stanceAnkleSide, ankleDamp); no heading control (at the target its direction
+   * is undefined); knees, stance ankle offset, spine, neck and elbows keep their landing-state
+   * values, arms hang.
    *
    * The ankles can hold the centre of mass only while its capture point (where it would come
    * to rest, offset + velocity * sqrt(height / g)) stays over the feet. Arriving at walking
    * speed it does not: then the rear leg takes a step (the walking states, whose foot placement
    * feedback brakes), stand() returns false and writes nothing, and at that step's touchdown the
-   * controller stands again.
+   * controller stands again. A flag moved away (play mode) ends standing the same way.
    */
   private stand(s: Sensors, out: ActionFrame): boolean {
-    const a = this.ax, t = out.target;
+    const a = this.ax, t = out.target, q = this.q;
     this.heading(s);
     this.ankle(s, PART.footL);
     const lx = a[6], lz = a[7];
@@ -336,8 +429,10 @@ export class BalanceController implements Controller {
     if (this.gravity > 0) {
       const l = this.fwd(lx, lz), r = this.fwd(rx, rz);
       const cp = this.fwd(s.com[0], s.com[2]) + this.fwd(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
-      if (cp > Math.max(l, r) + TOE_AHEAD_OF_ANKLE) {
-        this.state = 0;
+      const gone = this.moved && !this.nearTarget(s);
+      this.moved = false;
+      if (cp > Math.max(l, r) + TOE_AHEAD_OF_ANKLE || gone) {
+        this.state = State.swing;
         this.swing = l < r ? 0 : 1;
         this.stateStart = s.step;
         return false;
@@ -348,15 +443,15 @@ export class BalanceController implements Controller {
     const d = this.fwd(dx, dz), dSide = this.right(dx, dz);
     const vel = this.fwd(s.comVel[0], s.comVel[2]), velSide = this.right(s.comVel[0], s.comVel[2]);
     t.fill(0);
-    const lean = -this.get('torsoLean'), tg = 1 + this.get('torsoGain'), damp = this.get('ankleDamp');
-    const hipDamp = this.get('stanceHipDamp') * this.pitchRate(s, PART.pelvis);
-    const ankleFwd = this.get('stanceAnkle1') - this.get('stanceAnkleFwd') * (d + damp * vel);
-    const ankleSide = STAND_SIDE_GAIN * this.get('stanceAnkleSide') * (dSide + damp * velSide);
+    const lean = -q.torsoLean, tg = 1 + q.torsoGain, damp = q.ankleDamp;
+    const hipDamp = q.stanceHipDamp * this.pitchRate(s, PART.pelvis);
+    const ankleFwd = q.stanceAnkle1 - q.stanceAnkleFwd * (d + damp * vel);
+    const ankleSide = STAND_SIDE_GAIN * q.stanceAnkleSide * (dSide + damp * velSide);
     for (let leg = 0; leg < 2; leg++) {
       const thigh = leg === 0 ? PART.thighL : PART.thighR;
-      t[thigh * 3 + 2] = (this.pitchOf(s, thigh) - pelvisPitch) + tg * (pelvisPitch - lean) + hipDamp;
+      this.stanceHip(t, thigh, this.pitchOf(s, thigh) - pelvisPitch, pelvisPitch, lean, tg, hipDamp);
       t[thigh * 3] = 0;
-      t[(thigh + 1) * 3 + 2] = -this.get('stanceKnee1');
+      t[(thigh + 1) * 3 + 2] = -q.stanceKnee1;
       t[(thigh + 2) * 3 + 2] = ankleFwd;
       t[(thigh + 2) * 3] = ankleSide;
     }
@@ -365,29 +460,32 @@ export class BalanceController implements Controller {
     return true;
   }
 
-  /** Whether the pelvis is within standRadius of the target. */
+  /** Whether the pelvis is within standRadius of the final target (a course's last flag). */
   private nearTarget(s: Sensors): boolean {
-    const x = this.target.x - s.pos[PART.pelvis * 3], z = this.target.z - s.pos[PART.pelvis * 3 + 2];
-    return x * x + z * z < this.standRadius2;
+    if (this.leg < this.zones.length - 1) return false;
+    const z = this.zones[this.zones.length - 1];
+    const x = z.x - s.pos[PART.pelvis * 3], y = z.z - s.pos[PART.pelvis * 3 + 2];
+    return x * x + y * y < this.standRadius2;
   }
 
   /**
    * The state machine: swing for stateTime, then landing until contact (after landingMin) or
-   * landingTime. Standing (state 2) begins at the start or at a touchdown within standRadius
-   * of the target, and lasts.
+   * landingTime. Standing begins at the start or at a touchdown within standRadius of the
+   * target, and lasts while the flag stays there.
    */
   private advance(s: Sensors): void {
-    if (this.state === 2) return;
-    if (s.step === 0 && this.nearTarget(s)) { this.state = 2; return; }
+    if (this.state === State.standing) return;
+    if (s.step === 0 && this.nearTarget(s)) { this.state = State.standing; return; }
     const elapsed = (s.step - this.stateStart) * this.dt;
-    if (this.state === 0) {
-      if (elapsed >= this.get('stateTime')) { this.state = 1; this.stateStart = s.step; }
+    const q = this.q;
+    if (this.state === State.swing) {
+      if (elapsed >= q.stateTime) { this.state = State.landing; this.stateStart = s.step; }
       return;
     }
     const contact = this.swing === 0 ? s.contactL : s.contactR;
-    if ((contact && elapsed >= this.get('landingMin')) || elapsed >= this.get('landingTime')) {
-      if (contact && this.nearTarget(s)) { this.state = 2; return; }
-      this.state = 0;
+    if ((contact && elapsed >= q.landingMin) || elapsed >= q.landingTime) {
+      if (contact && this.nearTarget(s)) { this.state = State.standing; return; }
+      this.state = State.swing;
       this.swing = 1 - this.swing;
       this.stateStart = s.step;
     }

@@ -8,7 +8,6 @@
  * Only + - * / sqrt abs min max fround on these paths.
  */
 import { PART_COUNT } from '../body/model.ts';
-import type { ActionFrame } from './encodings.ts';
 
 /** What a controller may read at a control step (world frame, SI units). */
 export interface Sensors {
@@ -51,4 +50,28 @@ export interface Controller {
    * Returns whether `out` changed (the simulator re-sends motor targets and torques only then).
    */
   control(sensors: Sensors, out: ActionFrame): boolean;
+}
+
+/** Per-step actions, in newtons and newton-metres, 3 floats per part for force and torque. */
+export interface ActionFrame {
+  /** Always applied (world frame). */
+  force: Float32Array;
+  /** Vertical push-off (N, upward), applied only while the part touches the ground. */
+  pushOff: Float32Array;
+  /** World-frame torque. */
+  torque: Float32Array;
+  /**
+   * Joint motor targets (rad, relative to the standing pose) of the joint between each part and
+   * its parent, per local axis x, y, z; a hinge uses only z. Used by encodings with usesMotors.
+   */
+  target: Float32Array;
+}
+
+export function createActionFrame(): ActionFrame {
+  return {
+    force: new Float32Array(PART_COUNT * 3),
+    pushOff: new Float32Array(PART_COUNT),
+    torque: new Float32Array(PART_COUNT * 3),
+    target: new Float32Array(PART_COUNT * 3),
+  };
 }

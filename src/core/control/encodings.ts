@@ -13,7 +13,9 @@ import { PART_COUNT, PARTS, partMass } from '../body/model.ts';
 import type { Rng } from '../util/rng.ts';
 import type { EncodingConfig, SolverConfig, TaskConfig } from '../task.ts';
 import { gaitConfig, GAIT_PART_SIZE, GaitController, geneToAngle } from './gait.ts';
-import type { Controller } from './controller.ts';
+import { createActionFrame, type ActionFrame, type Controller } from './controller.ts';
+
+export { createActionFrame, type ActionFrame };
 import { BALANCE_PARAM_COUNT, BalanceController } from './balance.ts';
 
 const G = 9.81;
@@ -45,30 +47,6 @@ const MOTOR_SOLVER_ITERATIONS = 4;
 const MOTOR_SOLVER: SolverConfig = { pgsIterations: 2, predictionDistance: 0.1, distalArmature: 0.02, motorDamping: 0.12 };
 /** The gait encoding's reflex gains were tuned at 12; at 4 the ankle reflex loses most of its effect. */
 const GAIT_SOLVER_ITERATIONS = 12;
-
-/** Per-step actions, in newtons and newton-metres, 3 floats per part for force and torque. */
-export interface ActionFrame {
-  /** Always applied (world frame). */
-  force: Float32Array;
-  /** Vertical push-off (N, upward), applied only while the part touches the ground. */
-  pushOff: Float32Array;
-  /** World-frame torque. */
-  torque: Float32Array;
-  /**
-   * Joint motor targets (rad, relative to the standing pose) of the joint between each part and
-   * its parent, per local axis x, y, z; a hinge uses only z. Used by encodings with usesMotors.
-   */
-  target: Float32Array;
-}
-
-export function createActionFrame(): ActionFrame {
-  return {
-    force: new Float32Array(PART_COUNT * 3),
-    pushOff: new Float32Array(PART_COUNT),
-    torque: new Float32Array(PART_COUNT * 3),
-    target: new Float32Array(PART_COUNT * 3),
-  };
-}
 
 export interface Encoding {
   readonly name: string;

@@ -14,10 +14,11 @@
  *
  * Only + - * / on this path (the pelvis's up vector comes from its quaternion by plain arithmetic).
  */
-import { JOINTS, PART, PART_COUNT, PARTS } from '../body/model.ts';
+import { PART, PART_COUNT, PARTS } from '../body/model.ts';
 import type { GaitConfig, TaskConfig } from '../task.ts';
 import type { Controller, Sensors } from './controller.ts';
-import type { ActionFrame } from './encodings.ts';
+import type { ActionFrame } from './controller.ts';
+import { clampTargets, JOINT_RANGES } from '../body/joints.ts';
 
 export const DEFAULT_GAIT: GaitConfig = { genes: 4, feedbackSteps: 2, ankleGain: 0, hipGain: 0, stepGain: 0, damping: 0.1 };
 
@@ -36,17 +37,6 @@ export const LEAN_RANGE = 0.15;
 export function gaitConfig(task: TaskConfig): GaitConfig {
   return task.encoding.gait ?? DEFAULT_GAIT;
 }
-
-/** Per part: the limits of the joint to its parent as [lo, hi] per local axis x, y, z. */
-export const JOINT_RANGES: Float32Array = (() => {
-  const r = new Float32Array(PART_COUNT * 6);
-  for (const j of JOINTS) {
-    const o = j.child * 6;
-    if (j.kind === 'hinge') { r[o + 4] = j.limits[0]; r[o + 5] = j.limits[1]; }
-    else { r.set([j.limits.x[0], j.limits.x[1], j.limits.y[0], j.limits.y[1], j.limits.z[0], j.limits.z[1]], o); }
-  }
-  return r;
-})();
 
 /** Gene value in [-1, 1] -> angle: 0 the standing pose, +1 the upper limit, -1 the lower one. */
 export function geneToAngle(x: number, k: number): number {
@@ -181,10 +171,7 @@ export class GaitController implements Controller {
     out[thigh * 3 + 2] += g * pitch;
     out[thigh * 3] -= g * roll;
 
-    for (let j = 0; j < PART_COUNT * 3; j++) {
-      const lo = JOINT_RANGES[j * 2], hi = JOINT_RANGES[j * 2 + 1];
-      out[j] = out[j] < lo ? lo : out[j] > hi ? hi : out[j];
-    }
+    clampTargets(out);
   }
 
   /** A part's reflex gain multiplier, 1 + the evolved factor interpolated between keyframes. */

@@ -47,6 +47,8 @@ export interface GaitTrace {
   /** Unit vector from the start toward the target, on the ground plane. */
   dirX: number;
   dirZ: number;
+  /** Per frame: POSTURE_FRAME floats (core/body/posture.ts), for the quality figures; absent in traces made before them. */
+  posture?: Float64Array;
 }
 
 export interface GaitReport {

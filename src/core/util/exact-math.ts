@@ -77,3 +77,19 @@ export function atan2(y: number, x: number): number {
   if (x < 0) a = PI - a;
   return y < 0 ? -a : a;
 }
+
+/**
+ * sin and cos of a small angle (|x| <= pi/4), by their Taylor series to x^17 (error < 1e-16 in
+ * that range): plain arithmetic, so every JS engine gives the same bits. For the ground's slope.
+ */
+export function sinCosSmall(x: number): { sin: number; cos: number } {
+  if (!(Math.abs(x) <= PI / 4 + 1e-12)) throw new RangeError(`sinCosSmall: |x| must be at most pi/4, got ${x}`);
+  const x2 = x * x;
+  let s = 0, c = 0, ts = x, tc = 1;
+  for (let k = 1; k <= 9; k++) {
+    s += ts; c += tc;
+    ts *= -x2 / ((2 * k) * (2 * k + 1));
+    tc *= -x2 / ((2 * k - 1) * (2 * k));
+  }
+  return { sin: s, cos: c };
+}
