@@ -7,6 +7,7 @@
 import { startFarmWorker } from '../farm/worker.ts';
 import { FarmUrlError } from '../farm/connection.ts';
 import { defaultPoolSize } from '../workers/node-pool.ts';
+import { safeLine } from '../core/text.ts';
 
 const HELP = `Usage: npm run farm-worker -- <redis-url> [--workers N]
 
@@ -53,13 +54,13 @@ async function main(argv: readonly string[]): Promise<number> {
     process.stdout.write(HELP + '\n');
     return 0;
   }
-  const log = (line: string) => process.stderr.write(line + '\n');
+  const log = (line: string) => process.stderr.write(safeLine(line) + '\n');
   let worker;
   try {
     worker = await startFarmWorker({ ...args, log });
   } catch (e) {
     const usage = e instanceof FarmUrlError;
-    process.stderr.write(`${usage ? 'error' : 'internal error'}: ${(e as Error).message}\n`);
+    process.stderr.write(`${usage ? 'error' : 'internal error'}: ${safeLine((e as Error).message)}\n`);
     return usage ? 2 : 1;
   }
   const w = worker;

@@ -10,6 +10,7 @@ import { deepMerge } from '../core/task.ts';
 import { parseSeed } from '../core/seed.ts';
 import { ConfigError, pathSegments, type ConfigIssue } from '../core/validate.ts';
 import { flagForPath, flagOverrides, UsageError, type RunCommand } from './args.ts';
+import { quoteText, safeText } from '../core/text.ts';
 
 export interface NewRunSettings {
   config: RunConfig;
@@ -38,8 +39,37 @@ function readConfigFile(file: string): ConfigFile {
   }
   if (typeof x !== 'object' || x === null || Array.isArray(x)) throw new UsageError(`--config ${file}: expected a JSON object like {"task": {...}, "ga": {...}}`);
   const extra = Object.keys(x).filter((k) => !['task', 'ga', 'seed'].includes(k));
-  if (extra.length) throw new UsageError(`--config ${file}: unknown key${extra.length > 1 ? 's' : ''} ${extra.map((k) => JSON.stringify(k)).join(', ')} (expected task, ga, seed)`);
+  if (extra.length) throw new UsageError(`--config ${file}: unknown key${extra.length > 1 ? 's' : ''} ${extra.slice(0, 10).map((k) => quoteText(k, 80)).join(', ')}${extra.length > 10 ? ` and ${extra.length - 10} more` : ''} (expected task, ga, seed)`);
+  const hidden = hiddenKey(x);
+  if (hidden) throw new UsageError(`--config ${file}: ${hidden.path}: unknown key ${JSON.stringify(hidden.key)}`);
   return x as ConfigFile;
+}
+
+/** Keys the merge drops for safety (deepMerge): reported like any unknown key rather than ignored. */
+const HIDDEN_KEYS = ['__proto__', 'constructor', 'prototype'];
+
+/**
+ * The first object inside task or ga (at any depth) with an own "__proto__", "constructor" or
+ * "prototype" key, and its path. Walked with an explicit stack: a file may nest 200,000 levels.
+ */
+function hiddenKey(x: object): { path: string; key: string } | null {
+  const stack: Array<{ v: unknown; path: string }> = [];
+  for (const k of ['ga', 'task']) if (Object.hasOwn(x, k)) stack.push({ v: (x as Record<string, unknown>)[k], path: k });
+  let seen = 0;
+  while (stack.length && seen++ < 1_000_000) {
+    const { v, path } = stack.pop()!;
+    if (typeof v !== 'object' || v === null) continue;
+    if (Array.isArray(v)) {
+      for (let i = v.length - 1; i >= 0; i--) stack.push({ v: v[i], path: `${path}[${i}]` });
+      continue;
+    }
+    const keys = Object.keys(v);
+    const bad = keys.find((k) => HIDDEN_KEYS.includes(k));
+    if (bad) return { path, key: bad };
+    // Paths are built only for what is walked; a key name is bounded before it joins one.
+    for (let i = keys.length - 1; i >= 0; i--) stack.push({ v: (v as Record<string, unknown>)[keys[i]], path: `${path}.${safeText(keys[i], 60)}` });
+  }
+  return null;
 }
 
 function hasPath(o: unknown, path: string[]): boolean {
@@ -68,10 +98,18 @@ export function newRunSettings(cmd: RunCommand): NewRunSettings {
       seed = parseSeed(file.seed);
     } catch (e) {
       if (!(e instanceof ConfigError)) throw e;
-      throw new UsageError(`--config ${cmd.config}: seed: ${e.issues[0].message}, got ${JSON.stringify(file.seed)}`);
+      throw new UsageError(`--config ${cmd.config}: seed: ${e.issues[0].message}, got ${describeValue(file.seed)}`);
     }
   }
   return { config, seed };
+}
+
+/** A value from the file in a message: a string quoted and bounded, anything else as short JSON. */
+function describeValue(v: unknown): string {
+  if (typeof v === 'string') return quoteText(v, 80);
+  let text: string;
+  try { text = JSON.stringify(v) ?? String(v); } catch { text = typeof v; }
+  return safeText(text, 80);
 }
 
 /** One issue as a line, prefixed with the flag or file its value came from. */

@@ -41,7 +41,7 @@ export function toStoreError(e: unknown, action: string): StoreError {
   const detail = errorMessage(e);
   switch (name) {
     case 'QuotaExceededError':
-      return new StoreError('quota', `Storage is full: the browser refused to save while ${action}. Export and delete some runs, or allow this site more storage, then try again.`, { cause: e });
+      return new StoreError('quota', `Storage is full: the browser refused to save while ${action}; nothing of it was written and what was stored before is intact. Export and delete some runs, or allow this site more storage, then try again.`, { cause: e });
     case 'ConstraintError':
       return new StoreError('conflict', `A record already exists while ${action} (another tab may be writing the same run). Reload the library.`, { cause: e });
     case 'DataCloneError':

@@ -7,6 +7,7 @@
 import { parseRunFile } from '../../core/runfile/index.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
 import type { RunStore, RunSummary } from '../store/run-store.ts';
+import { safeLines, safeText } from '../../core/text.ts';
 
 /** Larger files are refused unread: a legitimate run file (an event log) is far smaller. */
 export const MAX_RUN_FILE_BYTES = 50 * 1024 * 1024;
@@ -38,7 +39,7 @@ export function formatBytes(n: number): string {
 }
 
 function tooBig(source: string, bytes: number, max: number): ImportError {
-  return new ImportError(`${source} is ${formatBytes(bytes)}; run files larger than ${formatBytes(max)} are refused.`);
+  return new ImportError(`${safeText(source, 200)} is ${formatBytes(bytes)}; run files larger than ${formatBytes(max)} are refused.`);
 }
 
 /** Validates `text` as a run file and stores it. Nothing is written unless every check passes. */
@@ -51,7 +52,8 @@ export async function importRunText(store: RunStore, text: string, opts: ImportO
     run = parseRunFile(text, opts.source);
   } catch (e) {
     const msg = e instanceof Error ? e.message : String(e);
-    throw new ImportError(msg.includes(opts.source) ? msg : `${opts.source}: ${msg}`, { cause: e });
+    // The file's own strings (key names, values) are escaped and bounded before they are shown.
+    throw new ImportError(safeLines(msg.includes(opts.source) ? msg : `${opts.source}: ${msg}`, 20).join('\n'), { cause: e });
   }
   const duplicateOf = (await store.findSameRun?.(run)) ?? [];
   if (duplicateOf.length > 0 && !(await opts.confirmDuplicate(duplicateOf, run))) {
@@ -79,30 +81,63 @@ export async function readRunFile(file: Pick<File, 'name' | 'size' | 'text'>, ma
   try {
     return await file.text();
   } catch (e) {
-    throw new ImportError(`${file.name} could not be read: ${e instanceof Error ? e.message : String(e)}`, { cause: e });
+    throw new ImportError(`${safeText(file.name, 200)} could not be read: ${safeText(e instanceof Error ? e.message : String(e))}`, { cause: e });
   }
 }
 
+/** A `?run=` server that sends nothing for this long (before the headers or mid-body) is given up on. */
+export const FETCH_STALL_MS = 30_000;
+
 /**
- * Fetches a shared run file (`?run=<url>`). Refuses an HTTP error, and stops reading once the
- * body passes the size limit instead of buffering an arbitrarily large download.
+ * Fetches a shared run file (`?run=<url>`). Refuses an HTTP error, stops reading once the
+ * body passes the size limit instead of buffering an arbitrarily large download, and gives up
+ * on a server that stalls (no data for `stallMs`) instead of leaving the import pending forever.
  */
-export async function fetchRunText(url: string, fetchFn: typeof fetch = fetch, maxBytes = MAX_RUN_FILE_BYTES): Promise<string> {
+export async function fetchRunText(url: string, fetchFn: typeof fetch = fetch, maxBytes = MAX_RUN_FILE_BYTES, stallMs = FETCH_STALL_MS): Promise<string> {
+  const shown = safeText(url, 200);
+  const ctl = new AbortController();
+  let timer: ReturnType<typeof setTimeout> | undefined;
+  let stalled: () => void = () => {};
+  const stall = new Promise<never>((_, reject) => { stalled = () => reject(new ImportError(`${shown} stopped sending: nothing arrived for ${Math.round(stallMs / 1000)} s, so the import was cancelled. Try again, or download the file and open it here.`)); });
+  stall.catch(() => {});
+  const arm = () => {
+    clearTimeout(timer);
+    // The stall error first: the abort then rejects the pending read, which the race has already settled.
+    timer = setTimeout(() => { stalled(); ctl.abort(); }, stallMs);
+  };
+  /** `p`, or the stall error once nothing has arrived for stallMs. */
+  const watched = <T>(p: Promise<T>): Promise<T> => { arm(); return Promise.race([p, stall]); };
+  try {
+    return await fetchBody(url, shown, fetchFn, maxBytes, ctl.signal, watched);
+  } finally {
+    clearTimeout(timer);
+  }
+}
+
+async function fetchBody(url: string, shown: string, fetchFn: typeof fetch, maxBytes: number, signal: AbortSignal, watched: <T>(p: Promise<T>) => Promise<T>): Promise<string> {
   let res: Response;
   try {
-    res = await fetchFn(url);
+    res = await watched(fetchFn(url, { signal }));
   } catch (e) {
-    throw new ImportError(`${url} could not be fetched (${e instanceof Error ? e.message : String(e)}). Is the address right, and does its server allow cross-origin requests (CORS)?`, { cause: e });
+    if (e instanceof ImportError) throw e;
+    throw new ImportError(`${shown} could not be fetched (${safeText(e instanceof Error ? e.message : String(e))}). Is the address right, and does its server allow cross-origin requests (CORS)?`, { cause: e });
   }
-  if (!res.ok) throw new ImportError(`${url} could not be fetched: HTTP ${res.status}${res.statusText ? ` ${res.statusText}` : ''}.`);
+  if (!res.ok) throw new ImportError(`${shown} could not be fetched: HTTP ${res.status}${res.statusText ? ` ${safeText(res.statusText, 100)}` : ''}.`);
   const declared = Number(res.headers.get('content-length'));
   if (Number.isFinite(declared) && declared > maxBytes) throw tooBig(url, declared, maxBytes);
-  if (!res.body) return res.text();
+  if (!res.body) return watched(res.text());
   const reader = res.body.getReader();
   const chunks: Uint8Array[] = [];
   let total = 0;
   for (;;) {
-    const { done, value } = await reader.read();
+    let step;
+    try {
+      step = await watched(reader.read());
+    } catch (e) {
+      void reader.cancel().catch(() => {});
+      throw e;
+    }
+    const { done, value } = step;
     if (done) break;
     total += value.byteLength;
     if (total > maxBytes) {
