@@ -83,7 +83,7 @@ describe('evaluation farm on a real Redis', () => {
     expect(r.code).toBe(0);
     expect(load(file).generations).toEqual(local.generations);
     expect(load(file).best).toEqual(local.best);
-  });
+  }, 240_000); // two whole runs and two worker processes: on a loaded 2-core machine this took up to 89 s
 
   it('kill -9 of a worker mid-job (islands, one worker at a time): the job is retried by another worker, the run is unchanged', async () => {
     const local = await localRun('local-kill', 2, ISLANDS);
