@@ -28,11 +28,24 @@ const HARD_EPISODES: Record<string, Array<{ task: object; seeds: number[] }>> = 
   'force-torque': [{ task: { preset: 'reach', encoding: { name: 'force-torque' } }, seeds: [1, 2, 3] }],
 };
 
+/**
+ * The cheaper contact settings new presets may adopt (task.solver; bench/solver-options.ts has
+ * their cost and gaps): only the lower legs collide with each other and, with motors, contacts
+ * predicted from 5 cm instead of 10. At 2 cm the p99 gap passes 2 cm whatever the armature
+ * (2.6-3.4 cm measured); the torque encodings' already does at 5 cm (2.3 cm).
+ */
+const CHEAP_CONTACTS: Record<string, object> = {
+  motor: { selfContacts: 'lowerLegs', predictionDistance: 0.05 },
+  balance: { selfContacts: 'lowerLegs', predictionDistance: 0.05 },
+  torque: { selfContacts: 'lowerLegs' },
+};
+
 /** The largest anchor gap over all joints after each step, over every episode. */
-function stepGaps(episodes: Array<{ task: object; seeds: number[] }>): number[] {
+function stepGaps(episodes: Array<{ task: object; seeds: number[] }>, solver: object = {}): number[] {
   const gaps: number[] = [];
   for (const e of episodes) {
-    const task = resolveTask({ ...e.task, episodeSeconds: SECONDS });
+    const resolved = resolveTask({ ...e.task, episodeSeconds: SECONDS });
+    const task = Object.keys(solver).length ? { ...resolved, solver: { ...resolved.solver!, ...solver } } : resolved;
     for (const seed of e.seeds) {
       const r = evaluate(randomGenome(task, Rng.from(seed)), task, { record: true });
       expect(r.flags, `seed ${seed}`).toEqual({ nonFinite: false, outOfArena: false });
@@ -53,6 +66,16 @@ describe('joint integrity on hard episodes', () => {
   for (const [encoding, episodes] of Object.entries(HARD_EPISODES)) {
     it(`${encoding}: per-step worst anchor gap p99 <= 2 cm, max <= 12 cm`, () => {
       const gaps = stepGaps(episodes);
+      const p99 = gaps[Math.floor(0.99 * gaps.length)];
+      const max = gaps[gaps.length - 1];
+      expect(p99, `p99 ${(p99 * 100).toFixed(2)} cm`).toBeLessThanOrEqual(0.02);
+      expect(max, `max ${(max * 100).toFixed(2)} cm`).toBeLessThanOrEqual(0.12);
+    });
+  }
+
+  for (const [encoding, solver] of Object.entries(CHEAP_CONTACTS)) {
+    it(`${encoding} with ${JSON.stringify(solver)}: p99 <= 2 cm, max <= 12 cm`, () => {
+      const gaps = stepGaps(HARD_EPISODES[encoding], solver);
       const p99 = gaps[Math.floor(0.99 * gaps.length)];
       const max = gaps[gaps.length - 1];
       expect(p99, `p99 ${(p99 * 100).toFixed(2)} cm`).toBeLessThanOrEqual(0.02);
