@@ -334,7 +334,7 @@ function netTorques(torque: Float32Array, reaction: boolean, net: Float64Array):
 }
 
 /** Every sensor a controller may read (core/control/controller.ts), straight from the engine. */
-function readSensors(rw: RagdollWorld, out: Sensors): void {
+export function readSensors(rw: RagdollWorld, out: Sensors): void {
   let mx = 0, my = 0, mz = 0, vx = 0, vy = 0, vz = 0;
   for (let i = 0; i < PART_COUNT; i++) {
     const b = rw.bodies[i], m = PART_MASS[i];
@@ -399,7 +399,7 @@ function sample(rw: RagdollWorld, step: number, contacts: boolean): Sample {
   };
 }
 
-function writePose(rw: RagdollWorld, out: Float32Array, frame: number): void {
+export function writePose(rw: RagdollWorld, out: Float32Array, frame: number): void {
   let o = frame * FRAME_FLOATS;
   for (const b of rw.bodies) {
     const p = b.translation(), q = b.rotation();
