@@ -1,24 +1,29 @@
 /**
- * Physics benchmarks, side by side with a peer engine:
- * - ms of wall time per simulated second for each setup the project runs (the walking setup, the
- *   thesis's torque encodings, the closed-loop gait), now and before: "before" is the setup runs
- *   used until the SIMD build and the per-encoding solver settings (deterministic build, 12
- *   solver iterations, engine-default solver settings), measured in the same process;
- * - MuJoCo's humanoid (dm_control's model, native rollout, `../shared/bench/mujoco_humanoid.sh`)
- *   in the same run, when Python and `mujoco` can be installed, and each setup's ratio to it;
+ * Physics benchmarks, side by side with a peer engine, in CPU time (process user + system time
+ * around each episode: on a shared, loaded machine wall time mostly measures the other processes):
+ * - CPU ms per simulated second for each setup the project runs (the walking setup, the thesis's
+ *   torque encodings, the closed-loop gait) on every engine build (ENGINE_BUILDS), each with its
+ *   encoding's solver settings; on the default build also with the cheaper contact settings new
+ *   presets may adopt (CHEAP_CONTACTS: tests/joint-integrity.test.ts holds them to the joint
+ *   limits), and "before": the setup runs used until the SIMD build and the per-encoding solver
+ *   settings (deterministic build, 12 solver iterations, engine-default solver settings);
+ * - MuJoCo's humanoid (dm_control's model, native rollout) in the same run: the shared
+ *   `../shared/bench/mujoco_humanoid.sh` (its own wall-time line; it makes the venv and fetches
+ *   the model on first use), then the same rollouts again timed in CPU time
+ *   (bench/mujoco_cpu.py), and each setup's ratio to that;
  * - the raw floor (building a world and stepping it) against the full evaluate() episode.
- * Rounds interleave the setups, and the table reports medians: the machine is shared and noisy,
- * so the ratios mean more than the absolute figures.
+ * Rounds interleave the setups and builds, and the table reports medians: the ratios mean more
+ * than the absolute figures.
  */
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { ENGINE_BUILDS, initPhysics } from '../src/sim/rapier.ts';
 import { buildWorld } from '../src/sim/world.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { resolveTask, type TaskConfig } from '../src/core/task.ts';
+import { resolveTask, type SolverConfig, type TaskConfig } from '../src/core/task.ts';
 import { episodeSteps, randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
-import { median, now } from './stats.ts';
+import { median } from './stats.ts';
 
 const NEW_BUILD = ENGINE_BUILDS[0].package;
 const OLD_BUILD = '@dimforge/rapier3d-deterministic-compat';
@@ -34,22 +39,44 @@ const SETUPS: Array<[string, object]> = [
   ['gait (stand-balance)', { preset: 'stand-balance' }],
 ];
 
+/**
+ * The contact settings a new preset of each encoding may adopt (task.solver fields replaced;
+ * tests/joint-integrity.test.ts checks them): motors take 5 cm prediction too, torques only the
+ * contact groups (at 5 cm their p99 joint gap passes 2 cm).
+ */
+export const CHEAP_CONTACTS: Record<string, Partial<SolverConfig>> = {
+  motor: { selfContacts: 'lowerLegs', predictionDistance: 0.05 },
+  balance: { selfContacts: 'lowerLegs', predictionDistance: 0.05 },
+  torque: { selfContacts: 'lowerLegs' },
+  'force-torque': { selfContacts: 'lowerLegs' },
+};
+
 /** The same task as runs made before the per-encoding solver settings simulated it. */
 function beforeTask(task: TaskConfig): TaskConfig {
   const { solver: _, ...rest } = task;
   return { ...rest, solverIterations: OLD_ITERATIONS };
 }
 
+/** The task with the cheaper contact settings, or null when its encoding has none (or no solver block). */
+function cheapTask(task: TaskConfig): TaskConfig | null {
+  const over = CHEAP_CONTACTS[task.encoding.name];
+  return over && task.solver ? { ...task, solver: { ...task.solver, ...over } } : null;
+}
+
 export interface SetupBench {
   label: string;
   iterations: number;
   solver: string;
-  /** ms per simulated second: this build and settings, and the old setup. */
-  now: number;
+  cheapSolver: string | null;
+  /** CPU ms per simulated second per engine build (ENGINE_BUILDS order), each encoding's settings. */
+  builds: number[];
+  /** The default build with CHEAP_CONTACTS; null when the encoding has none. */
+  cheap: number | null;
+  /** The old setup. */
   before: number;
 }
 
-export interface MujocoBench { msPerSimSecond: number; line: string }
+export interface MujocoBench { wallMsPerSimSecond: number; cpuMsPerSimSecond: number | null; line: string; cpuLine: string }
 
 export interface PhysicsBench {
   setups: SetupBench[];
@@ -60,12 +87,14 @@ export interface PhysicsBench {
   ratio: number;
 }
 
-/** µs per step of a bare world: no evaluate() bookkeeping, torques applied straight from a table. */
+const cpuMs = (c: NodeJS.CpuUsage): number => (c.user + c.system) / 1000;
+
+/** CPU µs per step of a bare world: no evaluate() bookkeeping, torques applied straight from a table. */
 function rawStepUs(task: TaskConfig, torques: Float32Array | null): number {
   const rw = buildWorld(task);
   const steps = episodeSteps(task);
   const v = { x: 0, y: 0, z: 0 };
-  const t0 = now();
+  const c0 = process.cpuUsage();
   for (let s = 0; s < steps; s++) {
     if (torques) {
       for (let i = 0; i < rw.bodies.length; i++) {
@@ -74,22 +103,23 @@ function rawStepUs(task: TaskConfig, torques: Float32Array | null): number {
         rw.bodies[i].applyTorqueImpulse(v, true);
       }
     }
-    rw.world.step();
+    rw.step();
   }
-  const us = ((now() - t0) * 1000) / steps;
-  rw.world.free();
+  const us = (cpuMs(process.cpuUsage(c0)) * 1000) / steps;
+  rw.free();
   return us;
 }
 
 function episodeMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
-  const t0 = now();
+  const c0 = process.cpuUsage();
   const r = evaluate(genome, task);
-  return (now() - t0) / (r.steps / task.stepHz);
+  return cpuMs(process.cpuUsage(c0)) / (r.steps / task.stepHz);
 }
 
 /**
  * The peer: runs the shared MuJoCo script (it makes its own venv under /tmp on first use, which
- * takes a minute or two) and reads its "N ms per 10 s episode" line.
+ * takes a minute or two) and reads its "N ms per 10 s episode" line (wall time), then times the
+ * same rollouts in CPU time with that venv's Python (bench/mujoco_cpu.py).
  */
 export function benchMujoco(): MujocoBench | { error: string } {
   const script = new URL('../../shared/bench/mujoco_humanoid.sh', import.meta.url).pathname;
@@ -97,27 +127,36 @@ export function benchMujoco(): MujocoBench | { error: string } {
   const r = spawnSync('bash', [script], { encoding: 'utf8', timeout: 900_000 });
   const m = /mujoco humanoid: (\d+(?:\.\d+)?) ms per 10 s episode.*/.exec(r.stdout ?? '');
   if (!m) return { error: `Python/mujoco not available (${r.error?.message ?? `exit ${r.status}`}): ${(r.stderr || r.stdout || '').trim().split('\n').slice(-2).join(' ')}` };
-  return { msPerSimSecond: Number(m[1]) / 10, line: m[0] };
+  const cpu = spawnSync('/tmp/mjenv/bin/python', [new URL('./mujoco_cpu.py', import.meta.url).pathname], { cwd: '/tmp/mjmodel', encoding: 'utf8', timeout: 900_000 });
+  const c = /mujoco humanoid: (\d+(?:\.\d+)?) ms CPU per 10 s episode.*/.exec(cpu.stdout ?? '');
+  return { wallMsPerSimSecond: Number(m[1]) / 10, cpuMsPerSimSecond: c ? Number(c[1]) / 10 : null, line: m[0], cpuLine: c ? c[0] : `CPU timing failed: ${(cpu.stderr || '').trim().split('\n').slice(-1)[0]}` };
 }
 
 export async function benchPhysics(reps = 5): Promise<PhysicsBench> {
-  await Promise.all([initPhysics(OLD_BUILD), initPhysics(NEW_BUILD)]);
+  const builds = ENGINE_BUILDS.map((b) => b.package);
+  await Promise.all(builds.map((b) => initPhysics(b)));
   const rng = Rng.from(1, 'bench');
   const cases = SETUPS.map(([label, over]) => {
     const task = resolveTask({ ...over, episodeSeconds: EPISODE_SECONDS });
-    return { label, task, before: beforeTask(task), genomes: Array.from({ length: reps }, () => randomGenome(task, rng)), now: [] as number[], old: [] as number[] };
+    return {
+      label, task, before: beforeTask(task), cheap: cheapTask(task),
+      genomes: Array.from({ length: reps }, () => randomGenome(task, rng)),
+      builds: builds.map(() => [] as number[]), cheapMs: [] as number[], old: [] as number[],
+    };
   });
   // Warm-up: the first episodes in a process run several times slower while WASM code is tiered up.
-  for (const build of [OLD_BUILD, NEW_BUILD]) {
+  for (const build of builds) {
     await initPhysics(build);
-    for (const c of cases) episodeMsPerSimSecond(c.genomes[0], c.task);
+    for (const c of cases) { episodeMsPerSimSecond(c.genomes[0], c.task); episodeMsPerSimSecond(c.genomes[0], c.before); }
   }
   for (let r = 0; r < reps; r++) {
     for (const c of cases) {
-      await initPhysics(NEW_BUILD);
-      c.now.push(episodeMsPerSimSecond(c.genomes[r], c.task));
-      await initPhysics(OLD_BUILD);
-      c.old.push(episodeMsPerSimSecond(c.genomes[r], c.before));
+      for (let b = 0; b < builds.length; b++) {
+        await initPhysics(builds[b]);
+        c.builds[b].push(episodeMsPerSimSecond(c.genomes[r], c.task));
+        if (builds[b] === NEW_BUILD && c.cheap) c.cheapMs.push(episodeMsPerSimSecond(c.genomes[r], c.cheap));
+        if (builds[b] === OLD_BUILD) c.old.push(episodeMsPerSimSecond(c.genomes[r], c.before));
+      }
     }
   }
 
@@ -140,7 +179,10 @@ export async function benchPhysics(reps = 5): Promise<PhysicsBench> {
 
   const mujoco = benchMujoco();
   return {
-    setups: cases.map((c) => ({ label: c.label, iterations: c.task.solverIterations, solver: solverLabel(c.task), now: median(c.now), before: median(c.old) })),
+    setups: cases.map((c) => ({
+      label: c.label, iterations: c.task.solverIterations, solver: solverLabel(c.task), cheapSolver: c.cheap ? solverLabel(c.cheap) : null,
+      builds: c.builds.map(median), cheap: c.cheap ? median(c.cheapMs) : null, before: median(c.old),
+    })),
     mujoco,
     rawZeroUs: median(zero),
     rawRandomUs,
@@ -152,26 +194,32 @@ export async function benchPhysics(reps = 5): Promise<PhysicsBench> {
 function solverLabel(t: TaskConfig): string {
   const s = t.solver;
   if (!s) return 'engine defaults';
-  return `PGS ${s.pgsIterations}, prediction ${s.predictionDistance} m, armature ${s.distalArmature}${s.motorDamping !== undefined ? `, motor damping ${s.motorDamping} s` : ''}`;
+  return `PGS ${s.pgsIterations}, prediction ${s.predictionDistance} m, armature ${s.distalArmature}${s.motorDamping !== undefined ? `, motor damping ${s.motorDamping} s` : ''}${s.selfContacts ? `, self contacts ${s.selfContacts}` : ''}`;
 }
 
+/** "@dimforge/rapier3d-simd-compat" -> "rapier3d-simd". */
+const shortName = (pkg: string): string => pkg.replace(/^@[^/]+\//, '').replace(/-compat$/, '');
+
 export function printPhysics(b: PhysicsBench): void {
-  const mj = 'msPerSimSecond' in b.mujoco ? b.mujoco.msPerSimSecond : null;
-  console.log(`\nPhysics side by side: ms of wall time per simulated second (median of interleaved ${EPISODE_SECONDS} s episodes, one thread)`);
-  console.log(`  now: ${NEW_BUILD}, each encoding's solver settings; before: ${OLD_BUILD}, ${OLD_ITERATIONS} iterations, engine defaults`);
+  const mj = 'cpuMsPerSimSecond' in b.mujoco ? b.mujoco.cpuMsPerSimSecond ?? b.mujoco.wallMsPerSimSecond : null;
+  const builds = ENGINE_BUILDS.map((e) => shortName(e.package));
+  console.log(`\nPhysics side by side: CPU ms per simulated second (median of interleaved ${EPISODE_SECONDS} s episodes, one thread)`);
+  console.log(`  every engine build at each encoding's solver settings; "cheap contacts": ${shortName(NEW_BUILD)} with CHEAP_CONTACTS (bench/physics.ts); before: ${shortName(OLD_BUILD)}, ${OLD_ITERATIONS} iterations, engine defaults`);
   const rows: Record<string, Record<string, string>> = {};
+  const x = (v: number | null) => (v !== null && mj ? `${(v / mj).toFixed(2)}x` : 'n/a');
   for (const s of b.setups) {
-    rows[s.label] = {
-      'now ms/sim-s': s.now.toFixed(2),
-      iterations: String(s.iterations),
-      'before ms/sim-s': s.before.toFixed(2),
-      'speed-up': `${(s.before / s.now).toFixed(2)}x`,
-      'vs MuJoCo': mj ? `${(s.now / mj).toFixed(2)}x` : 'n/a',
-    };
+    const row: Record<string, string> = {};
+    s.builds.forEach((v, i) => { row[builds[i]] = `${v.toFixed(2)} (${x(v)})`; });
+    row['cheap contacts'] = s.cheap !== null ? `${s.cheap.toFixed(2)} (${x(s.cheap)})` : '';
+    row.before = s.before.toFixed(2);
+    row['speed-up vs before'] = `${(s.before / Math.min(s.builds[0], s.cheap ?? Infinity)).toFixed(2)}x`;
+    rows[s.label] = row;
   }
-  if (mj) rows['MuJoCo humanoid (peer)'] = { 'now ms/sim-s': mj.toFixed(2), iterations: '', 'before ms/sim-s': '', 'speed-up': '', 'vs MuJoCo': '1.00x' };
+  if (mj) rows['MuJoCo humanoid, native (peer)'] = { [builds[0]]: `${mj.toFixed(2)} (1.00x)` };
   console.table(rows);
-  console.log('MuJoCo' + ('line' in b.mujoco ? `: ${b.mujoco.line}` : `: not measured: ${b.mujoco.error}`));
-  for (const s of b.setups) console.log(`  ${s.label}: ${s.solver}`);
-  console.log(`\nRaw floor (walk-thesis, torques): raw step ${b.rawZeroUs.toFixed(1)} µs (zero actions), ${b.rawRandomUs.toFixed(1)} µs (random torques); evaluate() ${b.evaluateUsPerStep.toFixed(1)} µs/step = ${b.ratio.toFixed(2)}x raw`);
+  console.log('  (in brackets: the ratio to MuJoCo native in CPU time, measured in this run)');
+  if ('line' in b.mujoco) console.log(`MuJoCo, wall time: ${b.mujoco.line}\nMuJoCo, CPU time: ${b.mujoco.cpuLine}`);
+  else console.log(`MuJoCo: not measured: ${b.mujoco.error}`);
+  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheap contacts: ${s.cheapSolver}` : ''}`);
+  console.log(`\nRaw floor (walk-thesis, torques, CPU): raw step ${b.rawZeroUs.toFixed(1)} µs (zero actions), ${b.rawRandomUs.toFixed(1)} µs (random torques); evaluate() ${b.evaluateUsPerStep.toFixed(1)} µs/step = ${b.ratio.toFixed(2)}x raw`);
 }
