@@ -41,6 +41,18 @@ export const TermSchema = z.discriminatedUnion('term', [
     /** Alternating steps for the full steps share. */
     steps: z.number().int().min(1).max(10000).default(10),
   }).strict(),
+  z.object({
+    term: z.literal('robustWalk'),
+    weight: finite().min(0),
+    /** Walking speed (m/s) whose distance over the episode earns the full progress share. */
+    speed: finite().min(0.1).max(3).default(1.2),
+    /** Mean torso pitch (degrees from vertical) that still earns the full posture share; twice it earns none. */
+    torsoDegrees: finite().min(1).max(45).default(10),
+  }).strict(),
+  z.object({
+    term: z.literal('course'),
+    weight: finite().min(0),
+  }).strict(),
 ]);
 export type TermConfig = z.infer<typeof TermSchema>;
 
@@ -195,7 +207,7 @@ export const TaskSchema = z.object({
   if (Math.abs(ss - Math.round(ss)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})` });
   if (t.fitness.terms.every((x) => x.weight === 0)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
   const dx = t.target.x - t.start.x, dz = t.target.z - t.start.z;
-  if (t.fitness.terms.some((x) => x.term === 'reach' || x.term === 'walk' || x.term === 'gaitWalk') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: 'the reach, walk and gaitWalk terms need the target at least 0.1 m from the start' });
+  if (t.fitness.terms.some((x) => x.term === 'reach' || x.term === 'walk' || x.term === 'gaitWalk' || x.term === 'robustWalk') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: `the ${t.fitness.terms.map((x) => x.term).filter((n) => n !== 'headHeight' && n !== 'thesisWalk').join(', ')} term needs the target at least 0.1 m from the start` });
   const half = 0.5 * t.stepHz;
   if (t.fitness.terms.some((x) => x.term === 'reach' && x.mode === 'mean') && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % Math.round(ss) !== 0)) {
     ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: 'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps' });
@@ -266,6 +278,37 @@ export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
     encoding: { name: 'balance' },
     endOnFall: true,
     fitness: { terms: [{ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }] },
+  },
+  // Walking that goes on (Wang, Fleet, Hertzmann 2009: one controller scored over perturbed
+  // episodes): the balance controller at a target speed of 1.0 m/s, scored by robustWalk (full progress at 1.2 m/s) over
+  // three scenarios, the mean of their values: 30 s on flat ground with four 250 N pushes to the
+  // pelvis, 20 s up a 5 degree slope, 20 s over 3 cm bumps. A candidate that scores below 0.25
+  // on the first is not tried on the others. The target lies 100 m ahead: never reached.
+  'robust-walk': {
+    preset: 'robust-walk',
+    episodeSeconds: 30,
+    target: { x: 100, z: 0, radius: 0.5 },
+    encoding: { name: 'balance', targetSpeed: 1.0 },
+    endOnFall: true,
+    fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
+    scenarios: [
+      { name: 'pushed', pushes: { seed: 1, count: 4, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 3, to: 27 } },
+      { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
+      { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
+    ],
+    aggregate: 'mean',
+    scenarioGate: 0.25,
+  },
+  // A course of flags: 3 m ahead, then 45 degrees left, 45 degrees left again, then 135 degrees
+  // right to the last flag, where it stands (standRadius) through the judging second.
+  course: {
+    preset: 'course',
+    episodeSeconds: 25,
+    target: { x: 7.5, z: 2.5, radius: 0.5 },
+    waypoints: [{ x: 3, z: 0, radius: 0.6 }, { x: 5, z: 2, radius: 0.6 }, { x: 5, z: 5, radius: 0.6 }],
+    encoding: { name: 'balance', standRadius: 0.3, targetSpeed: 0.8 },
+    endOnFall: true,
+    fitness: { terms: [{ term: 'course', weight: 1 }] },
   },
   // The thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes
   // against the lean over the feet, 4 mirrored keyframes. Reaches ~0.99 within a few

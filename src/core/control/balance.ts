@@ -174,6 +174,8 @@ const SPEED_LEAN_GAIN = 0.1;
 const SPEED_LEAN_MAX = 0.15;
 /** Within this many metres of the final target the wanted speed falls linearly to 0 (arrive slowly). */
 const SLOW_RADIUS = 1.5;
+/** The wanted speed is at most this much (m/s) above the current one. */
+const SPEED_RAMP = 0.3;
 
 /** A flag to walk to: a course's waypoints, then the target. */
 interface Zone { x: number; z: number; radius: number }
@@ -279,7 +281,10 @@ export class BalanceController implements Controller {
     let swingWorld = this.swingHip[st] + this.cd[st] * d + this.cv[st] * vel;
     let lean = -q.torsoLean;
     if (this.speed !== null) {
-      const err = vel - this.wantedSpeed(s);
+      // Never more than SPEED_RAMP below the current speed: it speeds up gently (a standing start
+      // would otherwise throw the swing foot far back and the pelvis forward at once).
+      const want = Math.min(this.wantedSpeed(s), (vel > 0 ? vel : 0) + SPEED_RAMP);
+      const err = vel - want;
       swingWorld += SPEED_PLACE_GAIN * err;
       // Forward lean is a negative pitch here: slower than wanted leans further forward.
       const extra = SPEED_LEAN_GAIN * err;

@@ -8,6 +8,7 @@
 import { STANDING_HEAD_Y, PARTS, PART } from '../body/model.ts';
 import type { TaskConfig, TermConfig } from '../task.ts';
 import { advanceAt, fallFrame, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, type GaitTrace } from './gait-report.ts';
+import { gaitQuality } from './gait-quality.ts';
 
 export type V3 = readonly [number, number, number];
 
@@ -205,6 +206,68 @@ export function gaitWalk(trace: Trace, goal: { distance: number; steps: number }
   return r.flight < FLIGHT_FREE ? v : v * (1 - r.flight);
 }
 
+/** Counted steps per second of episode that earn the robustWalk term's full steps share (42 in 30 s). */
+const ROBUST_STEPS_PER_SECOND = 1.4;
+
+/**
+ * Walking that goes on, judged strictly and asked to look human: progress before any fall
+ * (credited per alternating step, as gaitWalk) against speed x episode length, steps against
+ * ROBUST_STEPS_PER_SECOND, upright through the judging second, and a torso near vertical
+ * (mean pitch within torsoDegrees / 2 earns it all, 2 x torsoDegrees nothing). A stoop, a dive
+ * or a shuffle each cost their share; flight scales all of it down as for gaitWalk.
+ * (5 progress + 2 steps + 2 upright + 1 torso) / 10.
+ */
+export function robustWalk(trace: Trace, task: { episodeSeconds: number }, goal: { speed: number; torsoDegrees: number }): number {
+  const g = trace.gait;
+  if (!g || g.contacts.length === 0) return 0;
+  const r = gaitReport(g);
+  const end = Math.min(g.episodeFrames, g.contacts.length) - 1;
+  const fall = fallFrame(g);
+  const upTo = fall < 0 ? end : Math.max(0, Math.min(end, fall - Math.round(FALL_BACKOFF_SECONDS * g.stepHz / g.every)));
+  const credited = Math.min(Math.max(0, advanceAt(g, upTo)), r.steps * STRIDE_CREDIT);
+  const progress = clamp01(credited / (goal.speed * task.episodeSeconds));
+  const steps = clamp01(r.steps / (ROBUST_STEPS_PER_SECOND * task.episodeSeconds));
+  const pitch = Math.abs(gaitQuality(g).torsoPitchMean);
+  const torso = r.steps === 0 ? 0 : clamp01(1 - Math.max(0, pitch - goal.torsoDegrees / 2) / (1.5 * goal.torsoDegrees));
+  const v = (5 * progress + 2 * steps + 2 * (r.upright ? 1 : 0) + torso) / 10;
+  return r.flight < FLIGHT_FREE ? v : v * (1 - r.flight);
+}
+
+/**
+ * A course (task.waypoints, then the target): the zones the pelvis entered in order before any
+ * fall, then the stand at the last (the upright reach score of the target), 0.7 and 0.3 of the
+ * value. A zone counts only after the one before it, so cutting a corner past a flag earns
+ * nothing for it.
+ */
+export function course(trace: Trace, task: TaskConfig): number {
+  const g = trace.gait;
+  if (!g || g.contacts.length === 0) return 0;
+  const zones = [...(task.waypoints ?? []), task.target];
+  const fall = fallFrame(g);
+  const last = fall < 0 ? g.contacts.length - 1 : fall;
+  let reached = 0;
+  for (let f = 0; f <= last && reached < zones.length; f++) {
+    const z = zones[reached], o = f * GAIT_FRAME;
+    const dx = g.frames[o + GF.pelvisX] - z.x, dz = g.frames[o + GF.pelvisZ] - z.z;
+    if (dx * dx + dz * dz < z.radius * z.radius) reached++;
+  }
+  const stand = reached === zones.length ? reachFromLast(trace, task) : 0;
+  return (7 * (reached / zones.length) + 3 * stand) / 10;
+}
+
+/** The upright reach of the target measured from the last waypoint (the final leg of a course). */
+function reachFromLast(trace: Trace, task: TaskConfig): number {
+  const w = task.waypoints;
+  const from = w && w.length > 0 ? w[w.length - 1] : null;
+  if (!from) return reach(trace, task, 'end', true);
+  const g = trace.gait!;
+  const lastF = (g.contacts.length - 1) * GAIT_FRAME;
+  const atEnd = trace.samples.length > 0 ? trace.samples[trace.samples.length - 1].pelvis : trace.initial.pelvis;
+  const end = reachScore(from.x, from.z, atEnd[0], atEnd[2], task);
+  const after = reachScore(from.x, from.z, g.frames[lastF + GF.pelvisX], g.frames[lastF + GF.pelvisZ], task);
+  return Math.min(end, after) * uprightShare(g);
+}
+
 /** A fitness term: what it measures (for help texts) and its value for a trace, in [0, 1]. */
 export interface TermSpec<T extends TermConfig> {
   readonly description: string;
@@ -220,6 +283,8 @@ export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { t
   thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0) },
   walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
   gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', usesGaitTrace: () => true, value: (t, trace) => gaitWalk(trace, t) },
+  robustWalk: { description: 'walking that goes on: progress before any fall against a target speed, steps, upright through an extra second, an upright torso, less flight', usesGaitTrace: () => true, value: (t, trace, task) => robustWalk(trace, task, t) },
+  course: { description: 'a course of flags (waypoints, then the target): zones entered in order before any fall, then standing at the last', usesGaitTrace: () => true, value: (_t, trace, task) => course(trace, task) },
 };
 export const TERM_NAMES = Object.keys(TERMS) as readonly TermName[];
 export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<Record<TermName, string>>;

@@ -22,6 +22,24 @@ export const GaitReportSchema = z.object({
   seconds: z.number().min(0),
 }).strict();
 
+export const GaitQualitySchema = z.object({
+  speed: z.number(),
+  stepLength: z.number(),
+  cadence: z.number().min(0),
+  torsoPitchMean: z.number(),
+  torsoPitchWorst: z.number(),
+  stanceKnee: z.number(),
+}).strict();
+
+export const ScenarioSummarySchema = z.object({
+  name: z.string(),
+  fitness: z.number().min(0),
+  terms: TermValuesSchema,
+  gait: GaitReportSchema,
+  quality: GaitQualitySchema,
+  skipped: z.boolean(),
+}).strict();
+
 export const StatsSchema = z.object({
   best: z.number(),
   mean: z.number(),
@@ -45,6 +63,9 @@ export const GenerationRecordSchema = z.object({
   steps: z.array(int0()).optional(),
   flags: z.array(z.number().int().min(0).max(3)).optional(),
   bestGait: GaitReportSchema.nullable().optional(),
+  bestQuality: GaitQualitySchema.nullable().optional(),
+  scenarioFitness: z.record(z.string(), z.array(z.number().min(0))).optional(),
+  bestScenarios: z.array(ScenarioSummarySchema).nullable().optional(),
 }).strict();
 
 export const BestGenomeSchema = z.object({

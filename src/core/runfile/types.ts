@@ -16,8 +16,13 @@ export const RUN_FORMAT = 'ragdoll-ga-run';
  * (a GA run on one population), and they are upgraded in memory.
  * Version 4 added each generation's best candidate's gait report (GenerationRecord.bestGait);
  * older files have none.
+ * Version 5 added the task's pushes, ground, scenarios, waypoints and encoding.targetSpeed (all
+ * optional: absent is the task as before), the best candidate's gait quality figures
+ * (bestQuality) and, for tasks with scenarios, each candidate's fitness per scenario
+ * (scenarioFitness) and the best's outcome in each (bestScenarios); older files have none and
+ * replay unchanged.
  */
-export const RUN_VERSION = 4;
+export const RUN_VERSION = 5;
 
 /** How many of the run's best genomes are kept verbatim. */
 export const BEST_KEEP = 3;

@@ -115,7 +115,9 @@ export function groundHeight(m: GroundModel, x: number, z: number): number {
   const u = (along + BUMPS_BEHIND) / m.cell, v = (across + (m.rows * m.cell) / 2) / m.cell;
   if (!(u >= 0 && v >= 0 && u < m.cols && v < m.rows)) return 0;
   const c = Math.floor(u), r = Math.floor(v), fu = u - c, fv = v - r, n = m.rows + 1, h = m.heights;
-  return (h[r + c * n] * (1 - fu) + h[r + (c + 1) * n] * fu) * (1 - fv) + (h[r + 1 + c * n] * (1 - fu) + h[r + 1 + (c + 1) * n] * fu) * fv;
+  // The engine's two triangles per cell, split along the diagonal from (row + 1, col) to (row, col + 1).
+  const h00 = h[r + c * n], h10 = h[r + 1 + c * n], h01 = h[r + (c + 1) * n], h11 = h[r + 1 + (c + 1) * n];
+  return fu + fv <= 1 ? h00 + fv * (h10 - h00) + fu * (h01 - h00) : h11 + (1 - fv) * (h01 - h11) + (1 - fu) * (h10 - h11);
 }
 
 /**

@@ -72,9 +72,21 @@ export const GaSchema = z.object({
   }).strict(),
   // A default, not required: run files from before the island model are one population.
   islands: IslandsSchema.default(defaultIslandConfig),
+  /**
+   * GA only: the initial population drawn around a genome (candidate 0 is the genome itself, the
+   * others it plus gaussian noise of `spread` per gene, clamped to [-1, 1]) instead of at random:
+   * a run may start from a walker. Recorded in the run file like every setting, so the run
+   * still rebuilds from its log. Absent: random (every run before it).
+   */
+  init: z.object({
+    /** The genome as a run file stores it (base64 of little-endian float32). */
+    genome: z.string().min(4).max(1_000_000).regex(/^[A-Za-z0-9+/]+={0,2}$/, 'expected base64 (a run file\'s best[].genome)'),
+    spread: finite().min(0).max(2),
+  }).strict().optional(),
 }).strict().superRefine((ga, ctx) => {
   const K = ga.islands.count;
   if (!(ga.population >= 2)) return; // reported by the population field itself
+  if (ga.init && ga.strategy !== 'ga') ctx.addIssue({ code: 'custom', path: ['init'], message: `an initial genome seeds the GA's population; ${ga.strategy} has none (leave init out)` });
   if (K > 1 && ga.strategy !== 'ga') {
     ctx.addIssue({ code: 'custom', path: ['islands', 'count'], message: `the island model runs the GA; ${ga.strategy} keeps one population (use 1)` });
     return;
@@ -147,6 +159,8 @@ export interface GaConfig {
   };
   /** The island model (GA only): elitism, selection and tournament size then apply within each island. */
   islands: IslandConfig;
+  /** GA only: an initial population drawn around this genome (base64) with this spread; absent: random. */
+  init?: { genome: string; spread: number };
 }
 
 export interface RunConfig {
@@ -224,6 +238,9 @@ export const ENCODING_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
   balance: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
 };
 
+/** examples/walker.json's best genome (the walk preset, seed 2): where robust-walk starts. */
+const WALKER_GENOME = 'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
+
 /**
  * GA settings that suit a preset. walk: sized to finish within 30 minutes on 2 cores, and to
  * stop as soon as a walker meets every target (gaitWalk = 1 only then). reach: the island model.
@@ -233,6 +250,13 @@ export const PRESET_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
   // 64 x 20 in about 20 s on 2 cores. Four islands of 16 kept more seeds from settling on an early
   // fall than one population of 64 (8 seeds: best 0.63-0.97, mean 0.83, against 0.40-0.92, mean 0.72).
   reach: { population: 64, islands: { count: 4 } },
+  // Up to 70 simulated seconds per candidate: 24 a generation, stopping at a value only a walker
+  // that meets every goal of every scenario reaches.
+  // Starts from a walker (examples/walker.json's best, found by the walk preset in about a minute):
+  // from random genomes the scenarios' 30 s and 20 s episodes gave no signal in 80 generations
+  // (best 0.038, seed 1, nobody walked), as every candidate fell within 3 s.
+  'robust-walk': { population: 24, generations: 40, stop: { targetFitness: 0.97 }, init: { genome: WALKER_GENOME, spread: 0.05 } },
+  course: { population: 64, generations: 60, islands: { count: 4 } },
 };
 
 /**

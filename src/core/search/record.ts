@@ -7,7 +7,8 @@ import type { TermValues } from '../fitness/terms.ts';
 import type { TaskConfig } from '../task.ts';
 import type { GaitReport } from '../fitness/gait-report.ts';
 import { generationStats } from './stats.ts';
-import { FLAG_NON_FINITE, FLAG_OUT_OF_ARENA, type Candidate, type CandidateResult, type GenerationRecord } from './types.ts';
+import { FLAG_NON_FINITE, FLAG_OUT_OF_ARENA, type Candidate, type CandidateResult, type GenerationRecord, type ScenarioSummary } from './types.ts';
+import type { GaitQuality } from '../fitness/gait-quality.ts';
 
 /** Term names of a task, in config order, without duplicates. */
 export function termNames(task: TaskConfig): string[] {
@@ -38,6 +39,29 @@ export function normaliseResult(r: CandidateResult, names: readonly string[], wh
     steps: clean(r.steps),
     flags: { nonFinite: !finite || !!r.flags?.nonFinite, outOfArena: !!r.flags?.outOfArena },
     ...(isGaitReport(r.gait) ? { gait: { ...r.gait } } : {}),
+    ...(isQuality(r.quality) ? { quality: { ...r.quality } } : {}),
+    ...(Array.isArray(r.scenarios) ? { scenarios: r.scenarios.map((x) => normaliseScenario(x, names)) } : {}),
+  };
+}
+
+const QUALITY_KEYS = ['speed', 'stepLength', 'cadence', 'torsoPitchMean', 'torsoPitchWorst', 'stanceKnee'] as const;
+
+function isQuality(q: unknown): q is GaitQuality {
+  if (!q || typeof q !== 'object') return false;
+  const x = q as Record<string, unknown>;
+  return QUALITY_KEYS.every((k) => typeof x[k] === 'number' && Number.isFinite(x[k]));
+}
+
+function normaliseScenario(x: ScenarioSummary, names: readonly string[]): ScenarioSummary {
+  const terms: TermValues = {};
+  for (const n of names) (terms as Record<string, number>)[n] = clean((x.terms as Record<string, unknown> | undefined)?.[n]);
+  return {
+    name: String(x.name),
+    fitness: clean(x.fitness),
+    terms,
+    gait: isGaitReport(x.gait) ? { ...x.gait } : { distance: 0, upright: false, fallSeconds: 0, steps: 0, flight: 0, seconds: 0 },
+    quality: isQuality(x.quality) ? { ...x.quality } : { speed: 0, stepLength: 0, cadence: 0, torsoPitchMean: 0, torsoPitchWorst: 0, stanceKnee: 0 },
+    skipped: x.skipped === true,
   };
 }
 
@@ -73,7 +97,16 @@ export function makeRecord(index: number, task: TaskConfig, candidates: readonly
     steps: rs.map((r) => r.steps),
     flags: rs.map((r) => flagBits(r.flags)),
     bestGait: rs[stats.bestIndex].gait ?? null,
+    ...(rs[stats.bestIndex].quality ? { bestQuality: rs[stats.bestIndex].quality } : {}),
+    ...(task.scenarios ? scenarioFields(task.scenarios.map((x) => x.name), rs, stats.bestIndex) : {}),
   };
+}
+
+/** Per scenario, every candidate's fitness (0 where a result has none: an elite carried over), and the best's outcomes. */
+function scenarioFields(names: readonly string[], rs: readonly CandidateResult[], best: number): Pick<GenerationRecord, 'scenarioFitness' | 'bestScenarios'> {
+  const scenarioFitness: Record<string, number[]> = {};
+  names.forEach((n, k) => { scenarioFitness[n] = rs.map((r) => r.scenarios?.[k]?.fitness ?? 0); });
+  return { scenarioFitness, bestScenarios: rs[best].scenarios ?? null };
 }
 
 /**
@@ -93,5 +126,7 @@ export function resultFromRecord(rec: GenerationRecord, i: number): CandidateRes
     flags: { nonFinite: (bits & FLAG_NON_FINITE) !== 0, outOfArena: (bits & FLAG_OUT_OF_ARENA) !== 0 },
     // Only the best candidate's report is stored (an elite carried over keeps it).
     ...(i === rec.stats.bestIndex && rec.bestGait ? { gait: { ...rec.bestGait } } : {}),
+    ...(i === rec.stats.bestIndex && rec.bestQuality ? { quality: { ...rec.bestQuality } } : {}),
+    ...(i === rec.stats.bestIndex && rec.bestScenarios ? { scenarios: rec.bestScenarios.map((x) => ({ ...x })) } : {}),
   };
 }

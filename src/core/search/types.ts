@@ -5,6 +5,18 @@
  */
 import type { TermValues } from '../fitness/terms.ts';
 import type { GaitReport } from '../fitness/gait-report.ts';
+import type { GaitQuality } from '../fitness/gait-quality.ts';
+
+/** One scenario's outcome for a candidate (a task with scenarios, core/scenario/scenarios.ts). */
+export interface ScenarioSummary {
+  name: string;
+  fitness: number;
+  terms: TermValues;
+  gait: GaitReport;
+  quality: GaitQuality;
+  /** Not simulated: the first scenario scored below the task's scenarioGate. */
+  skipped: boolean;
+}
 
 export interface CandidateFlags {
   /** The simulation produced NaN/Infinity (or the evaluator returned a non-finite fitness). */
@@ -22,6 +34,10 @@ export interface CandidateResult {
   flags: CandidateFlags;
   /** The strict gait report (core/fitness/gait-report.ts), when the evaluator gives one. */
   gait?: GaitReport;
+  /** Speed, step length, cadence, torso, stance knee (core/fitness/gait-quality.ts), when the evaluator gives them. */
+  quality?: GaitQuality;
+  /** A task with scenarios: each scenario's outcome, in order. */
+  scenarios?: ScenarioSummary[];
 }
 
 export interface Candidate {
@@ -67,6 +83,12 @@ export interface GenerationRecord {
   flags?: number[];
   /** The gait report of the generation's best candidate (stats.bestIndex); null when it has none. Run file v4 (RUN_VERSION); absent in older files. */
   bestGait?: GaitReport | null;
+  /** The gait quality figures of the generation's best candidate; null when it has none. Run file v5. */
+  bestQuality?: GaitQuality | null;
+  /** A task with scenarios: per scenario name, each candidate's fitness in it (candidate order). Run file v5. */
+  scenarioFitness?: Record<string, number[]>;
+  /** A task with scenarios: the best candidate's outcome in each. Run file v5. */
+  bestScenarios?: ScenarioSummary[] | null;
 }
 
 export const FLAG_NON_FINITE = 1;

@@ -9,6 +9,7 @@
  */
 import { geneCount, geneSize, getEncoding, randomGenome } from '../../control/encodings.ts';
 import { Hasher } from '../../util/hash.ts';
+import { decodeGenome } from '../../runfile/codec.ts';
 import { Rng } from '../../util/rng.ts';
 import type { RunConfig } from '../config.ts';
 import { crossover } from './crossover.ts';
@@ -20,7 +21,27 @@ import type { Candidate, CandidateResult } from '../types.ts';
 export function initialPopulation(config: RunConfig, seed: number): Candidate[] {
   const rng = Rng.from(seed, 'init');
   const out: Candidate[] = [];
+  const init = config.ga.init;
+  if (init) return seededPopulation(config, init, rng);
   for (let i = 0; i < config.ga.population; i++) out.push({ genome: randomGenome(config.task, rng), elite: false, known: null });
+  return out;
+}
+
+/** ga.init: the genome itself, then copies with gaussian noise of `spread` per gene, clamped to [-1, 1]. */
+function seededPopulation(config: RunConfig, init: { genome: string; spread: number }, rng: Rng): Candidate[] {
+  const base = decodeGenome(init.genome, 'ga.init.genome');
+  const need = geneCount(config.task) * geneSize(getEncoding(config.task.encoding.name));
+  if (base.length !== need) throw new RangeError(`ga.init.genome has ${base.length} floats; encoding "${config.task.encoding.name}" with this task needs ${need}`);
+  if (!base.every((x) => x >= -1 && x <= 1)) throw new RangeError('ga.init.genome: every value must be a number in [-1, 1]');
+  const out: Candidate[] = [{ genome: Float32Array.from(base), elite: false, known: null }];
+  for (let i = 1; i < config.ga.population; i++) {
+    const g = new Float32Array(base.length);
+    for (let k = 0; k < g.length; k++) {
+      const x = base[k] + init.spread * rng.gaussian();
+      g[k] = x < -1 ? -1 : x > 1 ? 1 : x;
+    }
+    out.push({ genome: g, elite: false, known: null });
+  }
   return out;
 }
 
