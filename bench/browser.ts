@@ -5,7 +5,9 @@
  * with Vite and serves dist/ with `vite preview`, as the e2e tests do. The task is the page's
  * reach task with the torque encoding (5 s episodes). The page is opened with ?fps=10, the frame
  * cap it applies at Max speed on a software renderer, so its idle view costs what it costs while
- * evolving at Max. Target: Chromium >= 0.9x Node per worker.
+ * evolving at Max. Target: Chromium >= 0.9x Node per worker. A second Chromium row opens the page
+ * at 1 fps: the difference is what the page's own view costs the workers. BENCH_BROWSERS=Chromium
+ * (a comma list of row names) runs only those rows.
  */
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
 import { existsSync } from 'node:fs';
@@ -78,15 +80,15 @@ async function nodeRow(items: Items, task: TaskConfig, n: number): Promise<Row> 
   return { one: out[0], many: out[1] };
 }
 
-async function chromiumRow(url: string, items: Items, n: number): Promise<Row> {
+async function chromiumRow(url: string, items: Items, n: number, fps = 10): Promise<Row> {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--no-first-run'] });
   try {
     const page = await browser.newPage();
-    await page.goto(`${url}?fps=10`);
+    await page.goto(`${url}?fps=${fps}`);
     await page.waitForFunction(() => window.__ragdoll !== undefined);
     const one = await page.evaluate(inPage, [items, 1, PASSES + 1] as const);
     const many = await page.evaluate(inPage, [items, n, PASSES + 1] as const);
-    return { one: rate(items.length, one), many: rate(items.length, many), version: `Chromium ${browser.version()}` };
+    return { one: rate(items.length, one), many: rate(items.length, many), version: `Chromium ${browser.version()}${fps !== 10 ? ` (page at ${fps} fps)` : ''}` };
   } finally {
     await browser.close();
   }
@@ -116,7 +118,12 @@ export async function benchBrowser(genomeCount = 16): Promise<void> {
   rows.Node = await nodeRow(items, task, n);
   const { url, proc } = await serve();
   try {
-    for (const [name, path, run] of [['Chromium', CHROMIUM, chromiumRow], ['Firefox', FIREFOX, firefoxRow]] as const) {
+    // The second Chromium row idles the page's own view (1 frame a second): what the page's
+    // rendering (software WebGL on these machines) takes from the workers on 2 cores.
+    const idleChromium = (u: string, it: Items, k: number) => chromiumRow(u, it, k, 1);
+    const only = process.env.BENCH_BROWSERS?.split(',');
+    for (const [name, path, run] of [['Chromium', CHROMIUM, chromiumRow], ['Chromium idle view', CHROMIUM, idleChromium], ['Firefox', FIREFOX, firefoxRow]] as const) {
+      if (only && !only.includes(name)) continue;
       if (!existsSync(path)) { rows[name] = { error: `not found at ${path}` }; continue; }
       try { rows[name] = await run(url, items, n); } catch (e) { rows[name] = { error: String(e instanceof Error ? e.message : e).split('\n')[0] }; }
     }
