@@ -84,6 +84,7 @@ describe('balance encoding', () => {
     expect(paramValue(idx('stanceAnkleFwd'), g[idx('stanceAnkleFwd')])).toBeCloseTo(2, 6);
     expect(g[idx('stateTime')]).toBe(1);
     expect([...g].filter((x) => x !== 0)).toHaveLength(3);
+    // @ts-expect-error a misspelt parameter name is a compile error; at run time it is refused by name
     expect(() => balanceGenome({ kneee: 1 })).toThrow(/unknown balance parameter "kneee"/);
     expect(() => balanceGenome({ stateTime: 2 })).toThrow(/stateTime = 2 is outside its range \[0\.12, 0\.6\]/);
   });

@@ -7,7 +7,7 @@
 import { existsSync, statSync } from 'node:fs';
 import { dirname } from 'node:path';
 import { randomBytes } from 'node:crypto';
-import { runEvolution } from '../core/search/driver.ts';
+import { runEvolution, type EvaluateFn } from '../core/search/driver.ts';
 import { eliteCount } from '../core/search/strategies.ts';
 import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RefusedWorker, type RunFile, type RunSink } from '../core/runfile/index.ts';
 import { safeLine, safeText } from '../core/text.ts';
@@ -17,7 +17,6 @@ import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { formatGaitQuality } from '../core/fitness/gait-quality.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
-import { driverEvaluate, type Evaluator } from '../workers/evaluator.ts';
 import { FarmUrlError } from '../farm/connection.ts';
 import { FarmError, FarmEvaluator, farmRunId } from '../farm/coordinator.ts';
 import { UsageError, type ResumeCommand, type RunCommand } from './args.ts';
@@ -115,8 +114,13 @@ function fileSink(file: string, refused: () => RefusedWorker[]): RunSink & { end
   };
 }
 
-/** Where the episodes run: the local pool, or a farm on Redis (the same evaluator contract). */
-interface RunEvaluator extends Evaluator {
+/** Where the episodes run: the local pool, or a farm on Redis (same interface). */
+interface Evaluator {
+  evaluate: EvaluateFn;
+  warmUp(): Promise<unknown>;
+  cancel(): void;
+  close(): Promise<void>;
+  readonly size: number;
   /** Farm only: machines and workers, for the progress line. */
   describe?(): string;
   /** Farm only: workers refused because a result of theirs differed from its re-simulation. */
@@ -129,7 +133,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
   const { ga } = run.config;
   const { quiet } = cmd;
   let progress: ProgressDisplay | null = null;
-  const pool: RunEvaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd, run, (m) => {
+  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd, run, (m) => {
     progress?.end();
     io.stderr.write(`${safeLine(m)}\n`);
   });
@@ -142,8 +146,8 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     }
     interrupted = true;
     io.stderr.write('\ninterrupted: stopping (finished generations are kept; Ctrl-C again to quit at once)\n');
-    // The run's signal retires its simulations, whichever evaluator runs them.
     controller.abort();
+    pool.cancel();
   };
   process.on('SIGINT', onSigint);
   const startedAt = performance.now();
@@ -163,7 +167,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     const display = progress;
     await runEvolution({
       run,
-      evaluate: driverEvaluate(pool, controller.signal),
+      evaluate: pool.evaluate,
       signal: controller.signal,
       sink,
       onProgress: (p) => display.update(p),
@@ -196,7 +200,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
  * The farm, with a one-thread local pool on the run's engine build that re-simulates the share
  * of results --verify-share asks for (verify.ts); closed with the farm.
  */
-async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'verifyShare'>, run: RunFile, onStatus: (message: string) => void): Promise<RunEvaluator> {
+async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'verifyShare'>, run: RunFile, onStatus: (message: string) => void): Promise<Evaluator> {
   const share = cmd.verifyShare ?? DEFAULT_VERIFY_SHARE;
   const local = share > 0 ? createNodePool(1, { engine: run.engine }) : null;
   let farm: FarmEvaluator;
@@ -212,8 +216,9 @@ async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'ver
     throw e;
   }
   return {
-    evaluate: farm.evaluate.bind(farm),
-    warmUp: async () => (await Promise.all([farm.warmUp(), local?.warmUp()]))[0],
+    evaluate: farm.evaluate,
+    warmUp: async () => { await Promise.all([farm.warmUp(), local?.warmUp()]); },
+    cancel: () => { farm.cancel(); local?.cancel(); },
     close: async () => { await Promise.allSettled([farm.close(), local?.close()]); },
     get size() { return farm.size; },
     describe: () => farm.describe(),
@@ -228,7 +233,7 @@ function summary(run: RunFile, file: string, first: number, workers: string, sec
   const reused = gens.slice(first).reduce((n, g) => n + g.reused, 0);
   const best = run.best[0];
   const lines = [
-    `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason === null ? 'none' : safeText(run.stopReason, 60)}), seed ${run.seed}`,
+    `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason ?? 'none'}), seed ${run.seed}`,
     best ? `best fitness ${best.fitness} (generation ${best.generation}, candidate ${best.candidate})` : 'no generations recorded',
     ...(best && gens[best.generation]?.bestGait ? [`best gait: ${formatGaitReport(gens[best.generation].bestGait!)}`] : []),
     ...(best && gens[best.generation]?.bestQuality ? [`best gait quality: ${formatGaitQuality(gens[best.generation].bestQuality!)}`] : []),

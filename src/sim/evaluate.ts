@@ -43,8 +43,8 @@ export interface EvalResult {
   flags: EvalFlags;
   /** The strict gait report (core/fitness/gait-report.ts), judged through one extra second after the episode. */
   gait: GaitReport;
-  /** Speed, step length, cadence, torso pitch, stance knee (core/fitness/gait-quality.ts). */
-  quality: GaitQuality;
+  /** Speed, step length, cadence, torso pitch, stance knee (core/fitness/gait-quality.ts); always set by evaluate(). */
+  quality?: GaitQuality;
   /**
    * A task with scenarios: each one's result, in order (gait and quality above are the first
    * one's). Absent for a task without scenarios.
@@ -122,7 +122,7 @@ function evaluateScenarios(genome: Float32Array, task: TaskConfig, opts: EvalOpt
     }
     const r: EvalResult = opts.record && i === pick ? (recording = evaluate(genome, tasks[i], { record: true })) : evaluate(genome, tasks[i]);
     const skipped = i > 0 && !passesGate(task, results[0].fitness);
-    results.push({ name: names[i], fitness: skipped ? 0 : r.fitness, terms: skipped ? zeroTerms(task) : r.terms, steps: skipped ? 0 : r.steps, stateHash: skipped ? new Hasher().word(0).hex() : r.stateHash, flags: r.flags, gait: r.gait, quality: r.quality, skipped });
+    results.push({ name: names[i], fitness: skipped ? 0 : r.fitness, terms: skipped ? zeroTerms(task) : r.terms, steps: skipped ? 0 : r.steps, stateHash: skipped ? new Hasher().word(0).hex() : r.stateHash, flags: r.flags, gait: r.gait, quality: r.quality ?? emptyGaitQuality(), skipped });
   }
   const terms: TermValues = {};
   for (const t of task.fitness.terms) terms[t.term] = aggregateFitness(task, results.map((r) => r.terms[t.term] ?? 0));
