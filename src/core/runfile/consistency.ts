@@ -57,8 +57,9 @@ function arithmeticProblems(run: RunFile): string[] {
   const { task, ga } = run.config;
   const terms = task.fitness.terms;
   // The fitness is the weighted mean of the terms in config order (fitness/terms.ts scoreTrace);
-  // a term listed twice keeps one value, so its mean cannot be recomputed from the record.
-  const unique = new Set(terms.map((t) => t.term)).size === terms.length;
+  // a term listed twice keeps one value, and a task with scenarios aggregates each scenario's
+  // mean (min or mean), so neither can be recomputed from the record's terms.
+  const unique = new Set(terms.map((t) => t.term)).size === terms.length && !task.scenarios;
   const elites = eliteCount(run.config);
   for (const rec of run.generations) {
     if (out.length >= MAX_PROBLEMS) break;
