@@ -143,6 +143,13 @@ describe('the CLI refuses an inconsistent file in one line, exit 2', () => {
     expect(s.stderr).toMatch(new RegExp(`^error: --resume ${elite}: generations\\[5\\]\\.fitness\\[1\\]: elite 1 [^\\n]*\\n$`));
   });
 
+  it('--replay of a generation\'s best whose recorded bestGait was edited: MISMATCH naming the gait report, exit 1', async () => {
+    const file = tampered('gait.json', (x) => { x.generations[40].bestGait.distance += 1; });
+    const r = await cli('--replay', file, '--generation', '40', '--candidate', '7');
+    expect(r.stdout).toMatch(/^MISMATCH: gait report \(generations\[40\]\.bestGait: distance recorded [\d.]+, recomputed [\d.]+\)$/m);
+    expect(r.code).toBe(1);
+  });
+
   it('--resume of a run made by another app version is refused, naming the app field', async () => {
     const other = tampered('other-version.json', (x) => { x.app.version = '0.0.9'; x.status = 'stopped'; x.stopReason = 'aborted'; x.config.ga.stop.targetFitness = null; x.config.ga.generations = 200; });
     const r = await cli('--resume', other);
