@@ -14,7 +14,7 @@
 import { readFileSync } from 'node:fs';
 import { decodeGenome, parseRunFile, rebuildGenome } from '../src/core/runfile/index.ts';
 import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
-import { formatGaitQuality } from '../src/core/fitness/gait-quality.ts';
+import { emptyGaitQuality, formatGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { resolvePushes } from '../src/core/scenario/pushes.ts';
 import { parseTask, type TaskConfig } from '../src/core/task.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
@@ -69,7 +69,7 @@ async function main(): Promise<void> {
   let pass = true;
   for (const e of episodes) {
     const r = evaluate(genome, e.task);
-    const q = r.quality;
+    const q = r.quality ?? emptyGaitQuality();
     const problems: string[] = [];
     if (!r.gait.upright) problems.push(`fell at ${(r.gait.fallSeconds ?? r.gait.seconds).toFixed(1)} s`);
     if (e.walkGoals) {
