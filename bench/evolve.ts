@@ -24,6 +24,7 @@ import { eliteCount } from '../src/core/search/strategies.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';
+import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { plotSvg, type Series } from './evolve-plot.ts';
 
 interface Options {
@@ -201,7 +202,7 @@ async function main(argv: readonly string[]): Promise<number> {
           const cpu0 = process.cpuUsage(), wall0 = performance.now();
           await runEvolution({
             run,
-            evaluate: pool.evaluate,
+            evaluate: driverEvaluate(pool),
             onGeneration: (rec) => {
               evaluations += rec.evaluated;
               s.points.push({ evaluations, best: rec.stats.best, mean: rec.stats.mean });

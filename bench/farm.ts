@@ -25,6 +25,7 @@ import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
 import { LOCK_DURATION_MS, STALLED_INTERVAL_MS } from '../src/farm/worker.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
+import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from '../tests/farm-helper.ts';
 import { startRedis, type RedisServer } from '../tests/redis-helper.ts';
 import { median, now } from './stats.ts';
@@ -61,7 +62,7 @@ async function benchOverhead(redis: RedisServer): Promise<void> {
         const run = freshRun(cfg, seed);
         const f = kind === 'farm' ? await farmWith(redis, { ...run, createdAt: `rep ${rep}` }, 2) : null;
         const t0 = now();
-        await runEvolution({ run, evaluate: f ? f.evaluate : pool.evaluate });
+        await runEvolution({ run, evaluate: driverEvaluate(f ?? pool) });
         if (rep > 0) (f ? farm : local).push((now() - t0) / 1000);
         await f?.close();
         const text = JSON.stringify(run.generations);
@@ -100,7 +101,7 @@ async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
   });
   const farm = await farmWith(redis, run, 2);
   const controller = new AbortController();
-  const evolution = runEvolution({ run, evaluate: farm.evaluate, signal: controller.signal }).catch((e) => { if ((e as Error).name !== 'AbortError') throw e; });
+  const evolution = runEvolution({ run, evaluate: driverEvaluate(farm, controller.signal), signal: controller.signal }).catch((e) => { if ((e as Error).name !== 'AbortError') throw e; });
   const delays: number[] = [];
   try {
     for (let k = 0; k < kills; k++) {
@@ -123,7 +124,6 @@ async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
     const recorded = run.generations.length;
     while (run.generations.length === recorded) await new Promise((r) => setTimeout(r, 50));
     controller.abort();
-    farm.cancel();
     await evolution;
   } finally {
     await farm.close();
@@ -135,7 +135,7 @@ async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
   const gens = run.generations.length;
   const pool = createNodePool(2);
   const local = freshRun({ ...cfg, ga: { ...cfg.ga, generations: gens } }, seed);
-  await runEvolution({ run: local, evaluate: pool.evaluate });
+  await runEvolution({ run: local, evaluate: driverEvaluate(pool) });
   await pool.close();
   const same = JSON.stringify(local.generations) === JSON.stringify(run.generations);
   print(`kill -9 of the worker holding a job, ${delays.length} times (lockDuration ${LOCK_DURATION_MS} ms, stalledInterval ${STALLED_INTERVAL_MS} ms):`);
@@ -156,7 +156,7 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
   const genomes = Array.from({ length: 2000 }, (_, i) => new Float32Array(floats).fill(i / 4000));
   const cpu0 = process.cpuUsage();
   const t0 = now();
-  await farm.evaluate(cfg.task, genomes, undefined, { generation: 0, island: 0 });
+  await farm.evaluate(cfg.task, genomes, { at: { generation: 0, island: 0 } });
   const seconds = (now() - t0) / 1000;
   const cpu = process.cpuUsage(cpu0);
   await farm.close();

@@ -9,6 +9,7 @@ import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, typ
 import { FRAME_FLOATS, evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
+import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { randomGenome, episodeSteps } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 
@@ -73,7 +74,7 @@ describe('live evolution controller', () => {
 
   it('paced (recorded, played back) and Max (unrecorded) runs equal a plain runEvolution, bit for bit', async () => {
     const reference = newRunFile(config, SEED, { engine: 'x', createdAt: 'y' });
-    await runEvolution({ run: reference, evaluate: (task, genomes, onResult) => pool.evaluate(task, genomes, onResult) });
+    await runEvolution({ run: reference, evaluate: driverEvaluate(pool) });
 
     const paced = await runController(8);
     const max = await runController('max');

@@ -7,6 +7,7 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { replayCandidate } from '../src/core/runfile/replay.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
+import { poolSimulator } from '../src/app/model/simulators.ts';
 import type { RunFile } from '../src/core/runfile/index.ts';
 import { inProcess, smallRun } from './replay-small-run.ts';
 
@@ -49,7 +50,7 @@ describe('engine builds', () => {
   it('a run made with the deterministic build replays bit for bit with it, in-process and in a worker', async () => {
     expect(detRun.engine.startsWith(`${DET}@`)).toBe(true);
     await initPhysics(); // the thread's active build is the default: replay must switch by itself
-    for (const sim of [inProcess, pool]) {
+    for (const sim of [inProcess, poolSimulator(pool)]) {
       const o = await replayCandidate(detRun, 1, 2, sim);
       expect(o.verdict.reproduced).toBe(true);
     }
@@ -63,15 +64,13 @@ describe('engine builds', () => {
     expect(o.verdict.hashEqual).toBe(false);
   });
 
-  it('a pool switched to a build runs later work on it', async () => {
+  it('a call that names a build runs on it; one that names none, on the build new runs use', async () => {
     await initPhysics(DET);
     const local = evaluate(genome, task);
-    pool.useEngine(detRun.engine);
-    const [engine] = await pool.warmUp();
+    const [engine] = await pool.warmUp(detRun.engine);
     expect(engine).toBe(detRun.engine);
-    const [remote] = await pool.evaluate(task, [genome]);
+    const [remote] = await pool.evaluate(task, [genome], { engine: detRun.engine });
     expect(remote).toEqual(local);
-    pool.useEngine(undefined);
     const [simd] = await pool.evaluate(task, [genome]);
     expect(simd.stateHash).not.toBe(local.stateHash);
   });

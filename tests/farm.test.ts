@@ -11,7 +11,7 @@ import { Redis } from 'ioredis';
 import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { FarmEvaluator } from '../src/farm/coordinator.ts';
-import { QUEUE } from '../src/farm/protocol.ts';
+import { parseJobFailure, QUEUE } from '../src/farm/protocol.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength } from '../src/core/control/encodings.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
@@ -131,8 +131,12 @@ describe('evaluation farm on a real Redis', () => {
     const other = { v: 1, run: 'x', island: 0, generation: 0, start: 0, count: 1, floats: genomeLength(task), total: 1, chunkHash: '0000000000000000', task, taskHash: '0000000000000000', app: 'ragdoll-ga@0.0.0-other', engine: 'other-engine@1' };
     await queue.add('evaluate', other, { jobId: 'x-0-0-0-1' });
     await until(() => failed.size === 2);
-    expect(failed.get('bad-1')).toMatch(/^malformed job bad-1 .*job: Unrecognized key.*code/);
-    expect(failed.get('x-0-0-0-1')).toMatch(/^refused by .*ragdoll-ga@0\.0\.0-other with other-engine@1, this worker runs ragdoll-ga@/);
+    // Coded failures: the coordinator reads the code, people the message.
+    const bad = parseJobFailure(failed.get('bad-1')!), foreign = parseJobFailure(failed.get('x-0-0-0-1')!);
+    expect(bad.code).toBe('malformed');
+    expect(bad.message).toMatch(/^malformed job bad-1 .*job: Unrecognized key.*code/);
+    expect(foreign.code).toBe('refused');
+    expect(foreign.message).toMatch(/^refused by .*ragdoll-ga@0\.0\.0-other with other-engine@1, this worker runs ragdoll-ga@/);
     await events.close();
     await queue.close();
 
@@ -141,7 +145,7 @@ describe('evaluation farm on a real Redis', () => {
     const pool = createNodePool(1);
     try {
       const genomes = [new Float32Array(genomeLength(task)).fill(0.25), new Float32Array(genomeLength(task)).fill(-0.5)];
-      const got = await farm.evaluate(task, genomes, undefined, { generation: 0, island: 0 });
+      const got = await farm.evaluate(task, genomes, { at: { generation: 0, island: 0 } });
       expect(got).toEqual(await pool.evaluate(task, genomes));
     } finally {
       await farm.close();
@@ -161,10 +165,10 @@ describe('evaluation farm on a real Redis', () => {
     const farm = await FarmEvaluator.connect({ url: redis.url, run: 'lost', engine: engineId(), onStatus: (m) => said.push(m) });
     let restarted: Promise<void> | null = null;
     try {
-      const got = await farm.evaluate(task, genomes, () => {
+      const got = await farm.evaluate(task, genomes, { at: { generation: 0, island: 0 }, onResult: () => {
         // At the first result, Redis dies with everything in it (no persistence) and comes back.
         restarted ??= redis.stop().then(async () => { redis = await startRedis({ port: redis.port }); });
-      }, { generation: 0, island: 0 });
+      } });
       expect(got).toEqual(expected);
       expect(said.join('\n')).toMatch(/lost: waiting for it[\s\S]*is back: checking unfinished jobs/);
     } finally {

@@ -1,8 +1,8 @@
 /**
  * Workers that die mid-batch (process.exit, a genuine Rapier panic, an exception) are replaced
  * and their batch retried, with results identical to an undisturbed run; a batch that always
- * fails is given up naming its candidates; cancel() rejects with an AbortError and the pool
- * works again afterwards.
+ * fails is given up naming its candidates; an aborted call rejects with an AbortError and the
+ * pool works again afterwards.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { randomGenome } from '../src/core/control/encodings.ts';
@@ -12,6 +12,7 @@ import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool, spawnNodeWorker } from '../src/workers/node-pool.ts';
 import { SimPool, SimPoolError } from '../src/workers/pool.ts';
+import { recordOne } from '../src/workers/evaluator.ts';
 import type { CrashWorkerData } from './pool-crash-worker.ts';
 
 const CRASH_ENTRY = new URL('./pool-crash-worker.ts', import.meta.url);
@@ -58,7 +59,7 @@ describe('SimPool failure handling', () => {
     // cannot be re-created in the page, a worker's can (by replacing the worker).
     const { pool, spawned, counters } = crashPool('panic', 4, true);
     try {
-      const replayed = await pool.evaluateRecorded(task, gs[4]);
+      const replayed = await recordOne(pool, task, gs[4]);
       expect(counters()).toEqual([1, 2]);
       expect(spawned()).toBe(2);
       expect(replayed).toEqual(evaluate(gs[4], task, { record: true }));
@@ -89,17 +90,18 @@ describe('SimPool failure handling', () => {
     }
   });
 
-  it('cancel() rejects in-flight work with an AbortError and the pool works again afterwards', async () => {
+  it('an aborted call rejects with an AbortError and the pool works again afterwards', async () => {
     const pool = createNodePool(2, { batchSize: 1 });
     try {
       const long = resolveTask({ preset: 'reach', episodeSeconds: 4 });
       const lr = Rng.from(3, 'pool-cancel');
       const many = Array.from({ length: 12 }, () => randomGenome(long, lr));
       let arrived = 0;
-      const running = pool.evaluate(long, many, () => {
+      const ctl = new AbortController();
+      const running = pool.evaluate(long, many, { signal: ctl.signal, onResult: () => {
         arrived++;
-        if (arrived === 1) pool.cancel();
-      });
+        if (arrived === 1) ctl.abort();
+      } });
       const err = await running.then(() => null, (e: unknown) => e);
       expect((err as Error)?.name).toBe('AbortError');
       expect(arrived).toBeLessThan(many.length);

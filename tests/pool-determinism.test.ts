@@ -11,6 +11,7 @@ import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
+import { recordOne } from '../src/workers/evaluator.ts';
 
 const tasks: Record<string, TaskConfig> = {
   torque: resolveTask({ preset: 'reach', episodeSeconds: 1 }),
@@ -42,10 +43,10 @@ describe('SimPool determinism', () => {
 
       const seen = new Map<number, EvalResult>();
       const r1 = await one.evaluate(task, gs);
-      const r2 = await two.evaluate(task, gs, (i, r) => {
+      const r2 = await two.evaluate(task, gs, { onResult: (i, r) => {
         expect(seen.has(i)).toBe(false);
         seen.set(i, r);
-      });
+      } });
       const reversed = await two.evaluate(task, [...gs].reverse());
 
       expect(r1).toEqual(local);
@@ -69,11 +70,11 @@ describe('SimPool determinism', () => {
     expect(rb).toEqual(b.map((g) => evaluate(g, task)));
   });
 
-  it('evaluateRecorded returns the same poses and hash as an in-process recording', async () => {
+  it('a recording (recordOne) returns the same poses and hash as an in-process recording', async () => {
     const task = tasks.torque;
     const [g] = genomes(task, 1, 5);
     const local = evaluate(g, task, { record: true });
-    const remote = await two.evaluateRecorded(task, g);
+    const remote = await recordOne(two, task, g);
     expect(remote.poses).toBeInstanceOf(Float32Array);
     expect(remote.poses.length).toBe(local.poses.length);
     expect(Buffer.from(remote.poses.buffer, remote.poses.byteOffset, remote.poses.byteLength).equals(

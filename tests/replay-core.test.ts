@@ -5,6 +5,7 @@ import { FRAME_FLOATS } from '../src/core/body/pose.ts';
 import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/core/runfile/replay.ts';
 import { episodeSeries } from '../src/app/model/series.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
+import { poolSimulator } from '../src/app/model/simulators.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 import type { RunFile } from '../src/core/runfile/index.ts';
 import { inProcess, smallRun } from './replay-small-run.ts';
@@ -23,7 +24,7 @@ const clone = (r: RunFile): RunFile => JSON.parse(JSON.stringify(r));
 describe('replay core (shared by the page and --replay)', () => {
   it('reproduces a middle-generation candidate bit for bit, in a worker', async () => {
     const c = 1;
-    const o = await replayCandidate(run, 1, c, pool);
+    const o = await replayCandidate(run, 1, c, poolSimulator(pool));
     expect(o.recorded.fitness).toBe(run.generations[1].fitness[c]);
     expect(o.result.fitness === run.generations[1].fitness[c]).toBe(true);
     expect(o.result.stateHash).toBe(run.generations[1].stateHash[c]);

@@ -1,6 +1,8 @@
 /**
  * The simulation pool of the page: SimPool with Web Workers. Each worker is an ES module worker
  * (it imports Rapier with its WASM inlined); Vite bundles it from the `new URL(...)` below.
+ * The page has one pool for the evolution, the live view and replays (each call cancels on its
+ * own and says its priority); its workers start on first use and stop when idle.
  */
 import type { TaskConfig } from '../core/task.ts';
 import type { EvalResult } from '../sim/evaluate.ts';
@@ -75,24 +77,4 @@ export async function evaluateInWorkers(items: Array<{ task: TaskConfig; genome:
   } finally {
     await pool.close();
   }
-}
-
-/**
- * A pool that starts its workers only when first used and can be swapped: the runs panel's
- * replays get one of these, so they neither wait for nor get cancelled with the evolution's pool.
- */
-export function lazyPool(make: () => SimPool): SimPool {
-  let pool: SimPool | null = null;
-  const get = () => (pool ??= make());
-  const facade = {
-    get size() { return pool?.size ?? 1; },
-    evaluate: ((task, genomes, onResult) => get().evaluate(task, genomes, onResult)) as SimPool['evaluate'],
-    evaluateRecorded: (task, genome, engine) => get().evaluateRecorded(task, genome, engine),
-    useEngine: (engine) => get().useEngine(engine),
-    warmUp: () => get().warmUp(),
-    cancel: () => pool?.cancel(),
-    close: async () => { const p = pool; pool = null; await p?.close(); },
-  } satisfies Partial<Record<keyof SimPool, unknown>> & Pick<SimPool, 'evaluateRecorded' | 'useEngine' | 'cancel' | 'close' | 'warmUp'>;
-  // SimPool has private members, so a structural stand-in needs the cast; every public member is forwarded.
-  return facade as unknown as SimPool;
 }

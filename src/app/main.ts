@@ -8,8 +8,8 @@ import type { TermValues } from '../core/fitness/terms.ts';
 import type { GaitReport } from '../core/fitness/gait-report.ts';
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { checkContinuable, ResumeError } from '../core/runfile/lifecycle.ts';
-import type { SimPool } from '../workers/pool.ts';
 import { createBrowserPool, evaluateInWorkers } from './browser-pool.ts';
+import type { SimPool } from '../workers/pool.ts';
 import { FitnessChart } from './chart.ts';
 import { ControlsForm } from './controls-form.ts';
 import { EvolveController, type RunState, type Speed } from './model/evolve-controller.ts';
@@ -57,14 +57,11 @@ const selectedInfo = $('selected-info');
 /** The 3D view (null when WebGL is unavailable: everything else still works). */
 let view: LiveView | null = null;
 
-// --- Pool: created on the first Evolve, replaced when the worker count changes. ---
-let pool: SimPool | null = null;
+// --- The page's one pool: evolution, live view and replays; workers start on first use and
+// stop when idle; Evolve sets its size to the form's worker count. ---
+const pool = createBrowserPool(defaultWorkers(navigator.hardwareConcurrency));
 async function getPool(workers: number): Promise<SimPool> {
-  if (pool && pool.size === workers) return pool;
-  const old = pool;
-  pool = null;
-  await old?.close();
-  pool = createBrowserPool(workers);
+  pool.resize(workers);
   return pool;
 }
 
@@ -99,6 +96,7 @@ let replayOpen = false;
 // --- Runs library (IndexedDB); the page works without it. ---
 // A run started before the store is open is not saved, and the page says so (persist.ts).
 const persistence: Persistence = setupPersistence($('runs-panel'), {
+  pool,
   onResume: (id, run) => void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`)),
   notify: (level, text) => status.message(level, text),
   onReplayOpen: (open) => { replayOpen = open; },

@@ -15,7 +15,7 @@ import { openRunStore, type RunStore } from './store/run-store.ts';
 import { RunLockedError, runLocked, tryLockRun, type RunLock } from './store/run-lock.ts';
 import type { RunSink } from '../core/runfile/lifecycle.ts';
 import type { RunSinks } from './model/evolve-controller.ts';
-import { createBrowserPool, lazyPool } from './browser-pool.ts';
+import type { Evaluator } from '../workers/evaluator.ts';
 
 export interface Persistence {
   /** The store as the sink of one run: a new one (null) or the stored run it continues. Reports its own failures; never rejects but to refuse a run another tab holds. */
@@ -27,6 +27,8 @@ export interface Persistence {
 }
 
 export interface PersistOptions {
+  /** The page's evaluator: the runs panel's replays run there, ahead of an evolution's queued work. */
+  pool: Evaluator;
   /** Resume: the stored run `id` should continue in the page. */
   onResume(id: string, run: RunFile): void;
   /** A message for the person (storage failures). */
@@ -62,9 +64,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
         s.getRun(id).then((run) => opts.onResume(id, run), (e) => opts.notify('error', `Could not load the run to resume: ${text(e)}`));
         return 'resuming';
       },
-      // Replays get their own single worker, started on first use: they neither queue behind
-      // nor get cancelled with the evolution's simulations.
-      pool: lazyPool(() => createBrowserPool(1)),
+      pool: opts.pool,
       onReplayOpen: opts.onReplayOpen,
     });
     refresh = () => panelApi.refresh();

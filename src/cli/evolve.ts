@@ -7,7 +7,7 @@
 import { existsSync, statSync } from 'node:fs';
 import { dirname } from 'node:path';
 import { randomBytes } from 'node:crypto';
-import { runEvolution, type EvaluateFn } from '../core/search/driver.ts';
+import { runEvolution } from '../core/search/driver.ts';
 import { eliteCount } from '../core/search/strategies.ts';
 import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RefusedWorker, type RunFile, type RunSink } from '../core/runfile/index.ts';
 import { safeLine, safeText } from '../core/text.ts';
@@ -17,6 +17,7 @@ import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { formatGaitQuality } from '../core/fitness/gait-quality.ts';
 import { engineId, initPhysics } from '../sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
+import { driverEvaluate, type Evaluator } from '../workers/evaluator.ts';
 import { FarmUrlError } from '../farm/connection.ts';
 import { FarmError, FarmEvaluator, farmRunId } from '../farm/coordinator.ts';
 import { UsageError, type ResumeCommand, type RunCommand } from './args.ts';
@@ -114,13 +115,8 @@ function fileSink(file: string, refused: () => RefusedWorker[]): RunSink & { end
   };
 }
 
-/** Where the episodes run: the local pool, or a farm on Redis (same interface). */
-interface Evaluator {
-  evaluate: EvaluateFn;
-  warmUp(): Promise<unknown>;
-  cancel(): void;
-  close(): Promise<void>;
-  readonly size: number;
+/** Where the episodes run: the local pool, or a farm on Redis (the same evaluator contract). */
+interface RunEvaluator extends Evaluator {
   /** Farm only: machines and workers, for the progress line. */
   describe?(): string;
   /** Farm only: workers refused because a result of theirs differed from its re-simulation. */
@@ -133,7 +129,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
   const { ga } = run.config;
   const { quiet } = cmd;
   let progress: ProgressDisplay | null = null;
-  const pool: Evaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd, run, (m) => {
+  const pool: RunEvaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd, run, (m) => {
     progress?.end();
     io.stderr.write(`${safeLine(m)}\n`);
   });
@@ -146,8 +142,8 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     }
     interrupted = true;
     io.stderr.write('\ninterrupted: stopping (finished generations are kept; Ctrl-C again to quit at once)\n');
+    // The run's signal retires its simulations, whichever evaluator runs them.
     controller.abort();
-    pool.cancel();
   };
   process.on('SIGINT', onSigint);
   const startedAt = performance.now();
@@ -167,7 +163,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     const display = progress;
     await runEvolution({
       run,
-      evaluate: pool.evaluate,
+      evaluate: driverEvaluate(pool, controller.signal),
       signal: controller.signal,
       sink,
       onProgress: (p) => display.update(p),
@@ -200,7 +196,7 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
  * The farm, with a one-thread local pool on the run's engine build that re-simulates the share
  * of results --verify-share asks for (verify.ts); closed with the farm.
  */
-async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'verifyShare'>, run: RunFile, onStatus: (message: string) => void): Promise<Evaluator> {
+async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'verifyShare'>, run: RunFile, onStatus: (message: string) => void): Promise<RunEvaluator> {
   const share = cmd.verifyShare ?? DEFAULT_VERIFY_SHARE;
   const local = share > 0 ? createNodePool(1, { engine: run.engine }) : null;
   let farm: FarmEvaluator;
@@ -216,9 +212,8 @@ async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'ver
     throw e;
   }
   return {
-    evaluate: farm.evaluate,
-    warmUp: async () => { await Promise.all([farm.warmUp(), local?.warmUp()]); },
-    cancel: () => { farm.cancel(); local?.cancel(); },
+    evaluate: farm.evaluate.bind(farm),
+    warmUp: async () => (await Promise.all([farm.warmUp(), local?.warmUp()]))[0],
     close: async () => { await Promise.allSettled([farm.close(), local?.close()]); },
     get size() { return farm.size; },
     describe: () => farm.describe(),

@@ -1,8 +1,8 @@
 /**
- * FarmEvaluator: the GA driver's evaluator, backed by BullMQ on Redis instead of local threads.
- * It plugs in where the local pool does (same evaluate/warmUp/cancel/close), so the GA, the
- * strategy and the run file do not change; results are exactly the local pool's because every
- * farm worker runs that same pool.
+ * FarmEvaluator: the evaluator contract (workers/evaluator.ts) backed by BullMQ on Redis instead
+ * of local threads. It plugs in where the local pool does, so the GA, the strategy and the run
+ * file do not change; results are exactly the local pool's because every farm worker runs that
+ * same pool. It shares the pool's chunking rule and result collector.
  *
  * One generation: its genomes go into one binary key, then one job per chunk with a
  * deterministic id. Results arrive as job return values through one QueueEvents listener.
@@ -21,14 +21,15 @@
 import { Queue, QueueEvents, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
 import { episodeSteps, genomeLength } from '../core/control/encodings.ts';
-import { AbortError, type EvaluateContext, type EvaluateFn } from '../core/search/driver.ts';
+import { AbortError, abortReason, checkGenomes, chunkSize, Collector, spans, type EvaluateOptions, type Evaluator } from '../workers/evaluator.ts';
+import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
 import type { CandidateResult } from '../core/search/types.ts';
 import { hashString } from '../core/util/hash.ts';
 import type { RunFile } from '../core/runfile/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { parseRedisUrl, probe, type FarmConnection } from './connection.ts';
-import { chunkHash, genomesKey, HEARTBEAT_MATCH, jobId, packGenomes, parseJobResult, PROTOCOL, QUEUE, resultDifferences, taskHash, unpackGenomes, type JobData } from './protocol.ts';
+import { chunkHash, genomesKey, HEARTBEAT_MATCH, jobId, packGenomes, parseJobFailure, parseJobResult, PROTOCOL, QUEUE, resultDifferences, taskHash, unpackGenomes, type JobData } from './protocol.ts';
 import { HeartbeatSchema, type Heartbeat } from './heartbeat.ts';
 import { termNames } from '../core/search/record.ts';
 import { safeText } from '../core/text.ts';
@@ -41,9 +42,24 @@ export function farmRunId(run: Pick<RunFile, 'createdAt' | 'seed' | 'config'>): 
   return hashString(`${run.createdAt}|${run.seed}|${JSON.stringify(run.config)}`);
 }
 
+/**
+ * What went wrong, for code to act on (the message is for people):
+ * - redis: Redis cannot be used (unreachable, wrong password, TLS);
+ * - refused / malformed: a worker refused a job (another build or version) or found it malformed;
+ * - job-failed: a job failed on the workers more often than it is re-queued;
+ * - bad-result: a result fails the protocol's checks;
+ * - refused-answers: only refused workers answer a job;
+ * - verify: a result cannot be re-simulated here to check it;
+ * - unsupported: a call asks for what the farm does not do (recordings, another engine build).
+ */
+export type FarmErrorCode = 'redis' | 'refused' | 'malformed' | 'job-failed' | 'bad-result' | 'refused-answers' | 'verify' | 'unsupported';
+
 /** A farm problem the user must act on (a worker refusing jobs, a job failing for good). */
 export class FarmError extends Error {
   override name = 'FarmError';
+  constructor(readonly code: FarmErrorCode, message: string) {
+    super(message);
+  }
 }
 
 interface FarmStatus {
@@ -97,18 +113,10 @@ interface Generation {
   key: string;
   bytes: Buffer;
   chunks: Chunk[];
-  results: CandidateResult[];
-  remaining: number;
-  /** Re-simulations not yet compared: the generation is not handed back before they are. */
-  verifying: number;
+  /** The call's results; it waits for outstanding re-simulations (holds) too. */
+  collector: Collector<CandidateResult>;
   /** Workers with at least one result of this generation checked (the young-run rule). */
   checked: Set<string>;
-  /** Indices already given to onResult (a result simulated again is not counted twice). */
-  reported: boolean[];
-  onResult?: (i: number, r: CandidateResult) => void;
-  resolve(r: CandidateResult[]): void;
-  reject(e: unknown): void;
-  finished: boolean;
 }
 
 const JOB_OPTIONS = {
@@ -120,7 +128,7 @@ const JOB_OPTIONS = {
   removeOnFail: { age: 86_400 },
 } as const;
 
-export class FarmEvaluator {
+export class FarmEvaluator implements Evaluator {
   readonly display: string;
   private readonly conn: FarmConnection;
   private readonly queue: Queue;
@@ -180,7 +188,7 @@ export class FarmEvaluator {
       await Promise.all([farm.queue.waitUntilReady(), farm.events.waitUntilReady()]);
     } catch (e) {
       await farm.close();
-      throw new FarmError(`cannot use Redis at ${farm.display}: ${(e as Error).message}`);
+      throw new FarmError('redis', `cannot use Redis at ${farm.display}: ${(e as Error).message}`);
     }
     farm.timer = setInterval(() => { void farm.tick(); }, opts.tickMs ?? 1000);
     return farm;
@@ -214,15 +222,29 @@ export class FarmEvaluator {
     return [];
   }
 
-  evaluate: EvaluateFn = async (task, genomes, onResult, ctx) => {
+  /**
+   * One generation (opts.at names it; default generation 0 of island 0). An aborted call stops
+   * waiting; its jobs stay queued (a resume reuses them). The farm records no poses and runs the
+   * run's engine build only; priority does not apply (one run's generations go one at a time).
+   */
+  evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<EvalRecording> & { record: true }): Promise<EvalRecording[]>;
+  evaluate(task: TaskConfig, genomes: Float32Array[], opts?: EvaluateOptions): Promise<EvalResult[]>;
+  async evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<never> = {}): Promise<CandidateResult[]> {
+    if (this.closed) throw new Error('the farm evaluator is closed');
+    if (opts.record) throw new FarmError('unsupported', 'the farm does not record poses: record on a local pool');
+    if (opts.engine !== undefined && opts.engine !== this.opts.engine) throw new FarmError('unsupported', `this farm evaluator runs ${this.opts.engine}, not ${opts.engine}`);
+    checkGenomes(task, genomes);
+    if (opts.signal?.aborted) throw abortReason(opts.signal);
     if (genomes.length === 0) return [];
-    const { generation, island } = ctx ?? { generation: 0, island: 0 };
+    const { generation, island } = opts.at ?? { generation: 0, island: 0 };
     await this.dropFinished(island);
-    const gen = this.prepare(task, genomes, generation, island, onResult);
-    const done = new Promise<CandidateResult[]>((resolve, reject) => {
-      gen.resolve = resolve;
-      gen.reject = reject;
-    });
+    // A generation's onResult takes EvalResult: what the workers' results are.
+    const gen = this.prepare(task, genomes, generation, island, { signal: opts.signal, onResult: opts.onResult as EvaluateOptions<CandidateResult>['onResult'] });
+    const done = gen.collector.promise;
+    // Observed at once: a bad result can fail the call while its jobs are still being submitted
+    // (a job that already existed), before `await done` below; unobserved, that rejection would
+    // end the process with a stack trace instead of the farm's one-line error.
+    done.catch(() => {});
     this.inFlight.add(gen);
     for (const c of gen.chunks) this.byJob.set(c.id, { gen, chunk: c });
     this.lastProgress = Date.now();
@@ -245,32 +267,26 @@ export class FarmEvaluator {
     }
   };
 
-  /** Rejects unfinished evaluations with an AbortError; their jobs stay queued (a resume reuses them). */
-  cancel(): void {
-    for (const gen of [...this.inFlight]) this.finish(gen, new AbortError('simulation cancelled'));
-  }
-
+  /** Rejects unfinished evaluations with an AbortError (their jobs stay queued: a resume reuses them) and disconnects. */
   async close(): Promise<void> {
     this.closed = true;
     if (this.timer) clearInterval(this.timer);
     this.timer = null;
-    this.cancel();
+    for (const gen of [...this.inFlight]) gen.collector.fail(new AbortError('the farm evaluator is closed'));
     for (const island of [...this.lastJobs.keys()]) await this.dropFinished(island).catch(() => {});
     await Promise.allSettled([this.events.close(), this.queue.close()]);
     this.redis.disconnect();
   }
 
-  private prepare(task: TaskConfig, genomes: Float32Array[], generation: number, island: number, onResult: Generation['onResult']): Generation {
+  private prepare(task: TaskConfig, genomes: Float32Array[], generation: number, island: number, opts: Pick<EvaluateOptions<CandidateResult>, 'onResult' | 'signal'>): Generation {
     const floats = genomeLength(task);
     const n = genomes.length;
     const bytes = Buffer.from(packGenomes(genomes, floats).buffer);
-    // Same rule as the pool's batches: about four chunks per simulation slot; never below minChunk.
-    const size = Math.max(this.opts.minChunk ?? 1, Math.ceil(n / (Math.max(1, this.status.workers) * 4)));
     const hash = taskHash(task);
     const key = genomesKey(this.opts.run, island, generation);
     const chunks: Chunk[] = [];
-    for (let start = 0; start < n; start += size) {
-      const count = Math.min(size, n - start);
+    // The pool's chunking rule over the farm's simulation slots; never below minChunk.
+    for (const { start, count } of spans(n, chunkSize(n, this.status.workers, this.opts.minChunk ?? 1))) {
       const packed = unpackGenomes(bytes.subarray(start * floats * 4, (start + count) * floats * 4));
       const data: JobData = {
         v: PROTOCOL, run: this.opts.run, island, generation, start, count, floats, total: n,
@@ -278,10 +294,7 @@ export class FarmEvaluator {
       };
       chunks.push({ id: jobId(this.opts.run, island, generation, start, count), data, done: false, requeues: 0, worker: null, discards: 0, requeuing: false });
     }
-    return {
-      generation, island, task, key, bytes, chunks, results: new Array(n), remaining: n, verifying: 0, checked: new Set(), reported: new Array(n).fill(false),
-      onResult, resolve: () => {}, reject: () => {}, finished: false,
-    };
+    return { generation, island, task, key, bytes, chunks, collector: new Collector<CandidateResult>(n, opts), checked: new Set() };
   }
 
   /** Genomes first, then the jobs (an existing id is kept as it is: that is how a resume reuses them). */
@@ -294,13 +307,13 @@ export class FarmEvaluator {
 
   private onCompleted(id: string, value: unknown): void {
     const entry = this.byJob.get(id);
-    if (!entry || entry.chunk.done || entry.chunk.requeuing || entry.gen.finished) return;
+    if (!entry || entry.chunk.done || entry.chunk.requeuing || entry.gen.collector.done) return;
     this.accept(entry.gen, entry.chunk, value);
   }
 
   private async onFailed(id: string): Promise<void> {
     const entry = this.byJob.get(id);
-    if (!entry || entry.chunk.done || entry.gen.finished) return;
+    if (!entry || entry.chunk.done || entry.gen.collector.done) return;
     try {
       // State first, then the job: a job read before its state could be older than that state.
       if ((await this.queue.getJobState(id)) !== 'failed') return;
@@ -316,7 +329,7 @@ export class FarmEvaluator {
     try {
       parsed = parseJobResult(value, { count: chunk.data.count, chunkHash: chunk.data.chunkHash, terms: termNames(gen.task), maxSteps: episodeSteps(gen.task) }, `job ${chunk.id}`);
     } catch (e) {
-      this.finish(gen, new FarmError((e as Error).message));
+      gen.collector.fail(new FarmError('bad-result', (e as Error).message));
       return;
     }
     const { results, worker } = parsed;
@@ -327,27 +340,9 @@ export class FarmEvaluator {
     chunk.done = true;
     chunk.worker = worker;
     this.lastProgress = Date.now();
-    try {
-      results.forEach((r, k) => {
-        const i = chunk.data.start + k;
-        gen.results[i] = r;
-        if (!gen.reported[i]) {
-          gen.reported[i] = true;
-          gen.onResult?.(i, r);
-        }
-      });
-    } catch (e) {
-      this.finish(gen, e);
-      return;
-    }
-    gen.remaining -= results.length;
+    // The check first: it holds the generation, which the last chunk taken would otherwise hand back.
     this.check(gen, chunk, worker, results);
-    this.settle(gen);
-  }
-
-  /** Hands the generation back once every result is in and every re-simulation agrees. */
-  private settle(gen: Generation): void {
-    if (gen.remaining === 0 && gen.verifying === 0) this.finish(gen, null);
+    gen.collector.take(chunk.data.start, results);
   }
 
   /**
@@ -367,7 +362,7 @@ export class FarmEvaluator {
     const bytesPer = chunk.data.floats * 4;
     const genomes = picked.map((i) => unpackGenomes(gen.bytes.subarray(i * bytesPer, (i + 1) * bytesPer)));
     const claimed = picked.map((i) => results[i - start]);
-    gen.verifying++;
+    const release = gen.collector.hold();
     void v.simulate(gen.task, genomes).then(
       (local) => {
         this.checks += picked.length;
@@ -378,12 +373,11 @@ export class FarmEvaluator {
             break;
           }
         }
-        gen.verifying--;
-        if (!gen.finished) this.settle(gen);
+        release();
       },
       (e) => {
-        gen.verifying--;
-        this.finish(gen, new FarmError(`cannot re-simulate a result of ${safeText(worker, 120)} here to check it: ${(e as Error).message}`));
+        gen.collector.fail(new FarmError('verify', `cannot re-simulate a result of ${safeText(worker, 120)} here to check it: ${(e as Error).message}`));
+        release();
       },
     );
   }
@@ -396,13 +390,13 @@ export class FarmEvaluator {
     this.refusedBy.set(r.worker, r);
     let n = 0;
     for (const gen of this.inFlight) {
-      if (gen.finished) continue;
+      if (gen.collector.done) continue;
       for (const c of gen.chunks) {
         if (!c.done || c.worker !== r.worker) continue;
         n += c.data.count;
         c.done = false;
         c.worker = null;
-        gen.remaining += c.data.count;
+        gen.collector.reopen(c.data.start, c.data.count);
         void this.requeue(gen, c);
       }
     }
@@ -414,7 +408,7 @@ export class FarmEvaluator {
     if (chunk.requeuing) return;
     chunk.discards++;
     if (chunk.discards > MAX_DISCARDS) {
-      this.finish(gen, new FarmError(`job ${chunk.id}: answered ${MAX_DISCARDS} times by refused workers (last ${safeText(worker, 120)}); start a trusted farm worker`));
+      gen.collector.fail(new FarmError('refused-answers', `job ${chunk.id}: answered ${MAX_DISCARDS} times by refused workers (last ${safeText(worker, 120)}); start a trusted farm worker`));
       return;
     }
     void this.requeue(gen, chunk);
@@ -425,7 +419,7 @@ export class FarmEvaluator {
     chunk.requeuing = true;
     try {
       await this.queue.remove(chunk.id);
-      if (!gen.finished) await this.queue.add('evaluate', chunk.data, { ...JOB_OPTIONS, jobId: chunk.id });
+      if (!gen.collector.done) await this.queue.add('evaluate', chunk.data, { ...JOB_OPTIONS, jobId: chunk.id });
     } catch {
       // The reconciliation re-adds a job that is gone.
       this.needReconcile = true;
@@ -435,14 +429,19 @@ export class FarmEvaluator {
   }
 
   /**
-   * A job in the failed set. Refusals and malformed jobs (a worker of another version) stop
-   * the run: results must never mix. Anything else (a worker that died too often, a key that
-   * was missing) is put back in the queue a few times.
+   * A job in the failed set. Refusals and malformed jobs (a worker of another version: the
+   * worker's coded failure) stop the run: results must never mix. Anything else (a worker that
+   * died too often, a key that was missing) is put back in the queue a few times.
    */
   private async handleFailed(gen: Generation, chunk: Chunk, job: Job): Promise<void> {
-    const reason = safeText(job.failedReason ?? 'unknown reason', 600);
-    if (/^(refused|malformed)\b/.test(reason) || chunk.requeues >= (this.opts.maxRequeues ?? 3)) {
-      this.finish(gen, new FarmError(`job ${chunk.id} failed: ${reason}`));
+    const failure = parseJobFailure(job.failedReason ?? 'unknown reason');
+    const reason = safeText(failure.message, 600);
+    if (failure.code !== null) {
+      gen.collector.fail(new FarmError(failure.code, `job ${chunk.id} failed: ${reason}`));
+      return;
+    }
+    if (chunk.requeues >= (this.opts.maxRequeues ?? 3)) {
+      gen.collector.fail(new FarmError('job-failed', `job ${chunk.id} failed: ${reason}`));
       return;
     }
     chunk.requeues++;
@@ -450,16 +449,9 @@ export class FarmEvaluator {
     await job.retry('failed');
   }
 
-  private finish(gen: Generation, err: unknown): void {
-    if (gen.finished) return;
-    gen.finished = true;
-    if (err === null) gen.resolve(gen.results);
-    else gen.reject(err);
-  }
-
   /** Asks Redis about every unfinished job of `gen` and acts on what it finds. */
   private async reconcile(gen: Generation): Promise<void> {
-    if (gen.finished) return;
+    if (gen.collector.done) return;
     if (!(await this.redis.exists(gen.key))) await this.redis.set(gen.key, gen.bytes, 'EX', 86_400);
     const pending = gen.chunks.filter((c) => !c.done);
     const missing: Chunk[] = [];
@@ -473,14 +465,14 @@ export class FarmEvaluator {
         if (state === 'unknown') { if (!c.requeuing) missing.push(c); return; }
         if (state !== 'completed' && state !== 'failed') return;
         const job = await this.queue.getJob(c.id);
-        if (c.done || c.requeuing || gen.finished) return;
+        if (c.done || c.requeuing || gen.collector.done) return;
         // Removed since (by a resume that dropped it, or the age limit): add it again.
         if (!job) { missing.push(c); return; }
         if (state === 'completed') this.accept(gen, c, job.returnvalue);
         else await this.handleFailed(gen, c, job);
       }));
     }
-    if (missing.length && !gen.finished) {
+    if (missing.length && !gen.collector.done) {
       await this.queue.addBulk(missing.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })));
     }
   }

@@ -16,11 +16,11 @@ import { hashFloats, hashString } from '../core/util/hash.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { formatIssues } from '../core/validate.ts';
 import type { EvalResult } from '../sim/evaluate.ts';
-import { GaitReportSchema } from '../core/runfile/schema.ts';
+import { GaitQualitySchema, GaitReportSchema } from '../core/runfile/schema.ts';
 import { safeText } from '../core/text.ts';
 
 /** Bumped whenever job data or results change shape. */
-export const PROTOCOL = 1;
+export const PROTOCOL = 2;
 /** The BullMQ queue every farm worker listens on. */
 export const QUEUE = 'ragdoll-ga-eval';
 /** Key prefix of everything else the farm stores (genomes, worker heartbeats). */
@@ -134,6 +134,10 @@ const WireResultSchema = z.object({
   stateHash: z.string().max(64),
   flags: z.object({ nonFinite: z.boolean(), outOfArena: z.boolean() }).strict(),
   gait: GaitReportSchema,
+  // Protocol 2: the gait quality figures and a scenario task's per-scenario outcomes, which the
+  // run file records (bestQuality, scenarioFitness, bestScenarios): a farm run must hold them as a local one does.
+  quality: GaitQualitySchema.optional(),
+  scenarios: z.array(z.object({ name: z.string().max(64), fitness: wireNumber, terms: z.record(z.string().max(64), wireNumber), gait: GaitReportSchema, quality: GaitQualitySchema, skipped: z.boolean() }).strict()).max(8).optional(),
 }).strict();
 
 export const JobResultSchema = z.object({
@@ -155,7 +159,12 @@ export interface JobResult {
 export function encodeResult(r: EvalResult): z.input<typeof WireResultSchema> {
   const terms: Record<string, WireNumber> = {};
   for (const [k, v] of Object.entries(r.terms)) terms[k] = toWire(v as number);
-  return { fitness: toWire(r.fitness), terms, steps: toWire(r.steps), stateHash: r.stateHash, flags: { nonFinite: !!r.flags.nonFinite, outOfArena: !!r.flags.outOfArena }, gait: { ...r.gait } };
+  const wireTerms = (t: object) => Object.fromEntries(Object.entries(t).map(([k, v]) => [k, toWire(v as number)]));
+  return {
+    fitness: toWire(r.fitness), terms, steps: toWire(r.steps), stateHash: r.stateHash, flags: { nonFinite: !!r.flags.nonFinite, outOfArena: !!r.flags.outOfArena }, gait: { ...r.gait },
+    ...(r.quality ? { quality: { ...r.quality } } : {}),
+    ...(r.scenarios ? { scenarios: r.scenarios.map((x) => ({ name: x.name, fitness: toWire(x.fitness), terms: wireTerms(x.terms), gait: { ...x.gait }, quality: { ...x.quality }, skipped: x.skipped })) } : {}),
+  };
 }
 
 /** Validates job data; throws an Error whose message names every bad field. */
@@ -223,6 +232,8 @@ export function resultDifferences(a: EvalResult | CandidateResultLike, b: EvalRe
   if (canonicalJson(a.terms) !== canonicalJson(b.terms)) out.push('terms');
   if (!!a.flags.nonFinite !== !!b.flags.nonFinite || !!a.flags.outOfArena !== !!b.flags.outOfArena) out.push('flags');
   if (canonicalJson(a.gait ?? null) !== canonicalJson(b.gait ?? null)) out.push('gait');
+  if (canonicalJson(a.quality ?? null) !== canonicalJson(b.quality ?? null)) out.push('quality');
+  if (canonicalJson((a.scenarios ?? []).map(scenarioKey)) !== canonicalJson((b.scenarios ?? []).map(scenarioKey))) out.push('scenarios');
   return out;
 }
 
@@ -233,4 +244,32 @@ interface CandidateResultLike {
   steps: number;
   flags: { nonFinite: boolean; outOfArena: boolean };
   gait?: object;
+  quality?: object;
+  scenarios?: readonly { name: string; fitness: number; terms: object; gait: object; quality: object; skipped: boolean }[];
+}
+
+/** What the wire carries of a scenario's outcome (the fields the run file records). */
+function scenarioKey(x: { name: string; fitness: number; terms: object; gait: object; quality: object; skipped: boolean }) {
+  return { name: x.name, fitness: x.fitness, terms: x.terms, gait: x.gait, quality: x.quality, skipped: x.skipped };
+}
+
+/** Why a worker failed a job for good: another build or version (refused), or a job it cannot read (malformed). */
+export type JobFailureCode = 'refused' | 'malformed';
+const JobFailureSchema = z.object({ code: z.enum(['refused', 'malformed']), message: z.string().max(4000) }).strict();
+
+/**
+ * A coded failure as a worker gives it to BullMQ, whose failedReason is a string: JSON, so the
+ * coordinator reads the code instead of guessing it from the wording.
+ */
+export function jobFailureText(code: JobFailureCode, message: string): string {
+  return JSON.stringify({ code, message });
+}
+
+/** A job's failedReason: the worker's code and message, or code null (a crash, a missing key: worth re-queueing). */
+export function parseJobFailure(reason: string): { code: JobFailureCode | null; message: string } {
+  try {
+    const r = JobFailureSchema.safeParse(JSON.parse(reason));
+    if (r.success) return r.data;
+  } catch { /* not JSON: not a coded failure */ }
+  return { code: null, message: reason };
 }

@@ -4,7 +4,7 @@
  * a genome's result is the same bit for bit wherever it is simulated.
  *
  * Every job is validated before anything is read for it; a malformed job, or one made by
- * another app version, engine build or task schema, fails with a message (UnrecoverableError:
+ * another app version, engine build or task schema, fails with a coded message (UnrecoverableError:
  * no retries) and the worker goes on with the next job. Simulation runs in the pool's threads,
  * never on this process's event loop, so BullMQ's lock renewals keep running during long
  * episodes and a live worker's job is never mistaken for a stalled one.
@@ -20,7 +20,7 @@ import { createNodePool } from '../workers/node-pool.ts';
 import type { SimPool } from '../workers/pool.ts';
 import { parseRedisUrl, probe } from './connection.ts';
 import { HEARTBEAT_EVERY_MS, HEARTBEAT_TTL_S, type Heartbeat } from './heartbeat.ts';
-import { chunkHash, encodeResult, genomesKey, heartbeatKey, jobId, parseJobData, PROTOCOL, QUEUE, taskHash, unpackGenomes } from './protocol.ts';
+import { chunkHash, encodeResult, genomesKey, heartbeatKey, jobFailureText, jobId, parseJobData, parseJobFailure, PROTOCOL, QUEUE, taskHash, unpackGenomes, type JobFailureCode } from './protocol.ts';
 
 /**
  * Lock settings: a job whose worker died (kill -9, power loss) goes back to the queue once its
@@ -85,7 +85,7 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
       name: id,
     });
     worker.on('error', () => {});
-    worker.on('failed', (job, err) => log(`job ${job?.id ?? '?'} failed: ${err.message}`));
+    worker.on('failed', (job, err) => log(`job ${job?.id ?? '?'} failed: ${parseJobFailure(err.message).message}`));
     await worker.waitUntilReady();
     log(`farm worker ${id}: ${opts.workers} simulation worker${opts.workers === 1 ? '' : 's'} (${app}; ${engines.join(', ')}) on ${conn.display}`);
     const w = worker;
@@ -117,28 +117,33 @@ interface Context {
   id: string;
 }
 
+/** A job failed for good (no retries), with its code for the coordinator to read. */
+function refusal(code: JobFailureCode, message: string): UnrecoverableError {
+  return new UnrecoverableError(jobFailureText(code, message));
+}
+
 /** One job: validate, refuse what must not mix, read the slice of genomes, simulate, answer. */
 async function processJob(job: Job, ctx: Context) {
   let data;
   try {
     data = parseJobData(job.data);
   } catch (e) {
-    throw new UnrecoverableError(`malformed job ${job.id} (refused by ${ctx.id}; protocol ${PROTOCOL}): ${(e as Error).message.replace(/\n/g, '; ')}`);
+    throw refusal('malformed', `malformed job ${job.id} (refused by ${ctx.id}; protocol ${PROTOCOL}): ${(e as Error).message.replace(/\n/g, '; ')}`);
   }
   if (data.app !== ctx.app || !ctx.engines.includes(data.engine)) {
-    throw new UnrecoverableError(`refused by ${ctx.id}: the job comes from ${data.app} with ${data.engine}, this worker runs ${ctx.app} with ${ctx.engines.join(' or ')}; results of different builds must not mix (run the same version everywhere)`);
+    throw refusal('refused', `refused by ${ctx.id}: the job comes from ${data.app} with ${data.engine}, this worker runs ${ctx.app} with ${ctx.engines.join(' or ')}; results of different builds must not mix (run the same version everywhere)`);
   }
   let task;
   try {
     task = parseTask(data.task, 'job.task');
   } catch (e) {
-    throw new UnrecoverableError(`malformed job ${job.id} (refused by ${ctx.id}): ${(e as Error).message.replace(/\n/g, '; ')}`);
+    throw refusal('malformed', `malformed job ${job.id} (refused by ${ctx.id}): ${(e as Error).message.replace(/\n/g, '; ')}`);
   }
   if (taskHash(task) !== data.taskHash) {
-    throw new UnrecoverableError(`refused by ${ctx.id}: this worker reads the job's task with hash ${taskHash(task)}, the coordinator with ${data.taskHash} (a different task schema or defaults)`);
+    throw refusal('refused', `refused by ${ctx.id}: this worker reads the job's task with hash ${taskHash(task)}, the coordinator with ${data.taskHash} (a different task schema or defaults)`);
   }
-  if (genomeLength(task) !== data.floats) throw new UnrecoverableError(`malformed job ${job.id}: ${data.floats} floats per genome, the task needs ${genomeLength(task)}`);
-  if (job.id !== jobId(data.run, data.island, data.generation, data.start, data.count)) throw new UnrecoverableError(`malformed job ${job.id}: the id does not match its data`);
+  if (genomeLength(task) !== data.floats) throw refusal('malformed', `malformed job ${job.id}: ${data.floats} floats per genome, the task needs ${genomeLength(task)}`);
+  if (job.id !== jobId(data.run, data.island, data.generation, data.start, data.count)) throw refusal('malformed', `malformed job ${job.id}: the id does not match its data`);
 
   const bytesPer = data.floats * 4;
   const key = genomesKey(data.run, data.island, data.generation);
@@ -146,8 +151,8 @@ async function processJob(job: Job, ctx: Context) {
   // Missing (e.g. Redis restarted): an ordinary error, so the job is retried after the coordinator re-writes the key.
   if (bytes.length !== data.count * bytesPer) throw new Error(`genomes key ${key} holds ${bytes.length} bytes for this job's ${data.count} genomes (${data.count * bytesPer} needed)`);
   const packed = unpackGenomes(bytes);
-  if (chunkHash(packed) !== data.chunkHash) throw new UnrecoverableError(`malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
+  if (chunkHash(packed) !== data.chunkHash) throw refusal('malformed', `malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
   const genomes = Array.from({ length: data.count }, (_, i) => packed.subarray(i * data.floats, (i + 1) * data.floats));
-  const results = await ctx.pool.evaluateWith(data.engine, task, genomes);
+  const results = await ctx.pool.evaluate(task, genomes, { engine: data.engine });
   return { v: PROTOCOL, chunkHash: data.chunkHash, worker: ctx.id, results: results.map(encodeResult) };
 }

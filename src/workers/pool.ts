@@ -1,26 +1,29 @@
 /**
- * SimPool: runs simulations on N workers, environment-neutral (the caller injects `spawn`, so the
- * same pool drives Node worker_threads and browser Web Workers).
+ * SimPool: the Evaluator (evaluator.ts) over N workers of this machine, environment-neutral
+ * (the caller injects `spawn`, so the same pool drives Node worker_threads and browser Web Workers).
  *
  * Why it is built this way:
- * - Work is cut into batches on one shared queue and every free worker takes the next batch, so
- *   no worker idles while another still has a long list; batches keep per-message overhead low.
+ * - Work is cut into batches (the shared chunking rule) on one queue, high priority first, and
+ *   every free worker takes the next batch, so no worker idles while another still has a long
+ *   list; batches keep per-message overhead low.
  * - Genomes are copied into one packed buffer per batch that is transferred, never cloned, and
  *   the caller's arrays stay intact (the GA still needs them after evaluation).
  * - A worker that dies (error/exit, or a call that rejects, e.g. a WASM panic that may have left
  *   the engine in a bad state) is replaced and its batch retried; physics is deterministic, so a
  *   retried batch gives exactly the results the first attempt would have.
- * - Cancelling terminates the workers (the only way to stop a synchronous simulation mid-episode)
- *   and rejects pending work with an AbortError; the next call spawns fresh workers.
+ * - Cancelling is per call: an aborted call's queued batches are dropped and the workers running
+ *   its batches are terminated (the only way to stop a synchronous simulation mid-episode); the
+ *   other calls keep their workers and their batches. Workers start again on demand.
+ * - Workers idle for `idleMs` are shut down (a page left open holds no engines it does not use).
  */
 import { wrap, transfer, type Endpoint, type Remote } from 'comlink';
-import { genomeLength } from '../core/control/encodings.ts';
-import { AbortError, type EvaluateFn } from '../core/search/driver.ts';
-
-export { AbortError };
+import type { EvaluateFn } from '../core/search/driver.ts';
 import type { TaskConfig } from '../core/task.ts';
 import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
+import { AbortError, abortReason, checkGenomes, chunkSize, Collector, driverEvaluate, ranges, spans, type EvaluateOptions, type Evaluator, type Span } from './evaluator.ts';
 import type { BatchResult, SimWorkerApi } from './sim-api.ts';
+
+export { AbortError, ranges };
 
 /** One worker as the pool sees it: a comlink endpoint, a way to kill it, and crash notification. */
 export interface WorkerHandle {
@@ -30,21 +33,21 @@ export interface WorkerHandle {
   onCrash(cb: (err: Error) => void): void;
 }
 
-/** The GA driver's EvaluateFn, with the more precise EvalResult (which fits CandidateResult). */
-export type PoolEvaluateFn = (task: TaskConfig, genomes: Float32Array[], onResult?: (i: number, r: EvalResult) => void) => Promise<EvalResult[]>;
-// Compile-time check that the pool plugs straight into runEvolution.
-const fitsDriver: (f: PoolEvaluateFn) => EvaluateFn = (f) => f;
+// Compile-time check that the pool plugs into runEvolution through driverEvaluate.
+const fitsDriver: (p: SimPool) => EvaluateFn = (p) => driverEvaluate(p);
 void fitsDriver;
 
 export interface SimPoolOptions {
   size: number;
   spawn: () => WorkerHandle;
-  /** Genomes per batch; default ceil(n / (size * 4)) so each worker gets about four batches. */
+  /** Genomes per batch; default: the chunking rule (about four batches per worker). */
   batchSize?: number;
   /** Extra attempts for a batch whose worker failed before the batch is given up (default 2). */
   maxRetries?: number;
-  /** Engine build (package name or a run file's engine id); default: the build new runs use. */
+  /** Engine build of calls that name none (package name or a run file's engine id); default: the build new runs use. */
   engine?: string;
+  /** A worker with nothing to do for this long is shut down, and started again when work comes (default 60 s). */
+  idleMs?: number;
 }
 
 /** A batch failed on every attempt; the message lists the candidates and each attempt's cause. */
@@ -60,17 +63,12 @@ interface Job {
   engine: string | undefined;
   genomes: Float32Array[];
   record: boolean;
-  results: BatchResult[];
-  remaining: number;
-  onResult?: (i: number, r: BatchResult) => void;
-  resolve(r: BatchResult[]): void;
-  reject(e: unknown): void;
-  done: boolean;
+  high: boolean;
+  collector: Collector<BatchResult>;
 }
 
-interface Batch {
+interface Batch extends Span {
   job: Job;
-  indices: number[];
   causes: string[];
 }
 
@@ -83,98 +81,109 @@ interface Slot {
   fail(e: Error): void;
   busy: boolean;
   dead: boolean;
+  /** Terminated by the pool on purpose (its call was aborted, the pool closed): not a failure to retry. */
   cancelled: boolean;
+  idle: ReturnType<typeof setTimeout> | null;
 }
 
-export class SimPool {
-  readonly size: number;
+export class SimPool implements Evaluator {
+  private slotCount: number;
   private readonly spawnWorker: () => WorkerHandle;
   private readonly batchSize: number | undefined;
   private readonly maxRetries: number;
-  private engine: string | undefined;
-  private readonly slots: (Slot | null)[];
-  private readonly running: boolean[];
+  private readonly engine: string | undefined;
+  private readonly idleMs: number;
+  private readonly slots: (Slot | null)[] = [];
+  /** The batch each slot index is running (null: free). */
+  private readonly running: (Batch | null)[] = [];
   private queue: Batch[] = [];
   private jobs = new Set<Job>();
   private closed = false;
 
   constructor(opts: SimPoolOptions) {
-    if (!Number.isInteger(opts.size) || opts.size < 1) throw new RangeError(`pool size must be a whole number >= 1 (got ${opts.size})`);
     if (opts.batchSize !== undefined && (!Number.isInteger(opts.batchSize) || opts.batchSize < 1)) throw new RangeError(`batchSize must be a whole number >= 1 (got ${opts.batchSize})`);
     const retries = opts.maxRetries ?? 2;
     if (!Number.isInteger(retries) || retries < 0) throw new RangeError(`maxRetries must be a whole number >= 0 (got ${retries})`);
-    this.size = opts.size;
+    const idle = opts.idleMs ?? 60_000;
+    if (!(idle > 0)) throw new RangeError(`idleMs must be > 0 (got ${idle})`);
+    this.slotCount = checkSize(opts.size);
     this.spawnWorker = opts.spawn;
     this.batchSize = opts.batchSize;
     this.maxRetries = retries;
     this.engine = opts.engine;
-    this.slots = new Array<Slot | null>(opts.size).fill(null);
-    this.running = new Array<boolean>(opts.size).fill(false);
+    this.idleMs = idle;
+    this.fit();
   }
 
-  /** Simulates every genome; results in genome order, onResult(i, r) as each batch arrives. */
-  evaluate: PoolEvaluateFn = (task, genomes, onResult) => {
-    const size = this.batchSize ?? Math.max(1, Math.ceil(genomes.length / (this.size * 4)));
-    return this.submit(task, genomes, false, size, onResult, false);
-  };
-
-  /** evaluate() on a given engine build, whatever the pool's current one (a farm worker serves runs of either build). */
-  evaluateWith(engine: string, task: TaskConfig, genomes: Float32Array[]): Promise<EvalResult[]> {
-    const size = this.batchSize ?? Math.max(1, Math.ceil(genomes.length / (this.size * 4)));
-    return this.submit(task, genomes, false, size, undefined, false, engine);
+  get size(): number {
+    return this.slotCount;
   }
 
-  /** One genome with every pose recorded, ahead of queued work (live view, replay). */
-  async evaluateRecorded(task: TaskConfig, genome: Float32Array, engine: string | undefined = this.engine): Promise<EvalRecording> {
-    const [r] = await this.submit(task, [genome], true, 1, undefined, true, engine);
-    if (!r.poses) throw new Error('worker returned a recording without poses');
-    return r as EvalRecording;
+  /** Simulates every genome (see EvaluateOptions); results in genome order. */
+  evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<EvalRecording> & { record: true }): Promise<EvalRecording[]>;
+  evaluate(task: TaskConfig, genomes: Float32Array[], opts?: EvaluateOptions): Promise<EvalResult[]>;
+  evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<never> = {}): Promise<BatchResult[]> {
+    try {
+      this.assertOpen();
+      checkGenomes(task, genomes);
+      if (opts.signal?.aborted) throw abortReason(opts.signal);
+    } catch (e) {
+      return Promise.reject(e);
+    }
+    const job: Job = {
+      task, genomes, engine: opts.engine ?? this.engine, record: opts.record === true, high: opts.priority === 'high',
+      // A recording's onResult takes EvalRecording: what the workers return when record is set.
+      collector: new Collector<BatchResult>(genomes.length, { onResult: opts.onResult as ((i: number, r: BatchResult) => void) | undefined, signal: opts.signal, onSettle: (err) => this.retireJob(job, err) }),
+    };
+    this.jobs.add(job);
+    const batches = spans(genomes.length, this.batchSize ?? chunkSize(genomes.length, this.size)).map((s): Batch => ({ ...s, job, causes: [] }));
+    // High priority goes after the high-priority batches already queued, before everything else.
+    const at = job.high ? this.queue.findIndex((b) => !b.job.high) : -1;
+    this.queue.splice(at < 0 ? this.queue.length : at, 0, ...batches);
+    this.pump();
+    return job.collector.promise;
   }
 
   /**
-   * The engine build later work runs on (a run file's engine id to resume or replay it); work
-   * already queued keeps the build it was submitted with.
+   * Workers from now on (the page's worker count changed): new ones start on demand; surplus ones
+   * stop when idle, or after the batch they are running.
    */
-  useEngine(engine: string | undefined): void {
-    this.engine = engine;
+  resize(size: number): void {
+    this.slotCount = checkSize(size);
+    for (let i = this.slotCount; i < this.slots.length; i++) {
+      const s = this.slots[i];
+      if (s && !this.running[i]) this.retire(s);
+    }
+    this.fit();
+    this.pump();
   }
 
   /**
    * Starts every worker and waits until each has initialised the engine build (for timing, or to
    * fail early); the engine id of each worker.
    */
-  async warmUp(): Promise<string[]> {
+  async warmUp(engine: string | undefined = this.engine): Promise<string[]> {
     this.assertOpen();
     const engines: string[] = [];
     for (let i = 0; i < this.size; i++) {
       if (!this.slots[i]) this.slots[i] = this.makeSlot();
     }
-    for (const s of this.slots) {
+    for (const s of this.slots.slice(0, this.size)) {
       if (!s) continue;
       await Promise.race([s.ready, s.down]);
-      engines.push((await Promise.race([s.api.init(this.engine), s.down])).engine);
+      engines.push((await Promise.race([s.api.init(engine), s.down])).engine);
+      this.armIdle(s);
     }
     return engines;
   }
 
-  /** Stops everything now: workers are terminated, pending promises reject with an AbortError. */
-  cancel(): void {
-    const err = new AbortError('simulation cancelled');
-    this.queue = [];
-    for (const job of [...this.jobs]) this.finish(job, err);
-    for (const slot of this.slots) {
-      if (!slot) continue;
-      slot.cancelled = true;
-      this.retire(slot);
-      slot.fail(err);
-    }
-  }
-
-  /** Like cancel(), and the pool refuses further work. */
+  /** Rejects every unfinished call with an AbortError, terminates the workers and refuses further work. */
   async close(): Promise<void> {
     this.closed = true;
     const handles = this.slots.filter((s): s is Slot => s !== null).map((s) => s.handle);
-    this.cancel();
+    const err = new AbortError('the simulation pool is closed');
+    for (const job of [...this.jobs]) job.collector.fail(err);
+    for (const slot of this.slots) if (slot) this.stop(slot, err);
     // Node's Worker.terminate() returns a promise; waiting lets the process exit cleanly.
     await Promise.all(handles.map((h) => Promise.resolve(h.terminate() as unknown).catch(() => undefined)));
   }
@@ -183,25 +192,14 @@ export class SimPool {
     if (this.closed) throw new Error('the simulation pool is closed');
   }
 
-  private submit(task: TaskConfig, genomes: Float32Array[], record: boolean, batchSize: number, onResult: Job['onResult'], urgent: boolean, engine = this.engine): Promise<BatchResult[]> {
-    return new Promise<BatchResult[]>((resolve, reject) => {
-      this.assertOpen();
-      const len = genomeLength(task);
-      genomes.forEach((g, i) => {
-        if (!(g instanceof Float32Array)) throw new TypeError(`genome ${i} is not a Float32Array`);
-        if (g.length !== len) throw new RangeError(`genome ${i} has ${g.length} floats; this task needs ${len}`);
-      });
-      if (genomes.length === 0) return resolve([]);
-      const job: Job = { task, engine, genomes, record, results: new Array(genomes.length), remaining: genomes.length, onResult, resolve, reject, done: false };
-      this.jobs.add(job);
-      const batches: Batch[] = [];
-      for (let start = 0; start < genomes.length; start += batchSize) {
-        const indices: number[] = [];
-        for (let i = start; i < Math.min(genomes.length, start + batchSize); i++) indices.push(i);
-        batches.push({ job, indices, causes: [] });
-      }
-      this.queue = urgent ? [...batches, ...this.queue] : [...this.queue, ...batches];
-      this.pump();
+  /** A call settled: its queued batches go; on failure or abort, the workers running its batches are stopped. */
+  private retireJob(job: Job, err: unknown): void {
+    this.jobs.delete(job);
+    this.queue = this.queue.filter((b) => b.job !== job);
+    if (err === null) return;
+    this.running.forEach((b, i) => {
+      const slot = this.slots[i];
+      if (b?.job === job && slot) this.stop(slot, err instanceof Error ? err : new Error(String(err)));
     });
   }
 
@@ -209,40 +207,46 @@ export class SimPool {
     for (let i = 0; i < this.size && this.queue.length > 0; i++) {
       if (this.running[i]) continue;
       const batch = this.queue.shift()!;
-      this.running[i] = true;
+      this.running[i] = batch;
       void this.run(i, batch).finally(() => {
-        this.running[i] = false;
+        this.running[i] = null;
+        const s = this.slots[i];
+        if (s && i >= this.size) this.retire(s);
+        this.fit();
         this.pump();
+        if (s && !s.dead && !this.running[i]) this.armIdle(s);
       });
     }
   }
 
   private async run(i: number, batch: Batch): Promise<void> {
-    const { job, indices } = batch;
+    const { job, start, count } = batch;
     let slot: Slot | null = null;
     try {
       slot = this.slots[i] ?? (this.slots[i] = this.makeSlot());
       slot.busy = true;
+      if (slot.idle !== null) { clearTimeout(slot.idle); slot.idle = null; }
       await Promise.race([slot.ready, slot.down]);
-      if (job.done) return;
-      const len = job.genomes[indices[0]].length;
-      const packed = new Float32Array(len * indices.length);
-      indices.forEach((idx, k) => packed.set(job.genomes[idx], k * len));
+      if (job.collector.done) return;
+      const len = job.genomes[start].length;
+      const packed = new Float32Array(len * count);
+      for (let k = 0; k < count; k++) packed.set(job.genomes[start + k], k * len);
       const out = await Promise.race([
-        slot.api.evaluateBatch(job.task, transfer(packed, [packed.buffer]), indices.length, { record: job.record, engine: job.engine }),
+        slot.api.evaluateBatch(job.task, transfer(packed, [packed.buffer]), count, { record: job.record, engine: job.engine }),
         slot.down,
       ]);
-      if (!Array.isArray(out) || out.length !== indices.length) throw new Error(`worker returned ${Array.isArray(out) ? out.length : typeof out} results for ${indices.length} genomes`);
-      this.deliver(batch, out);
+      if (!Array.isArray(out) || out.length !== count) throw new Error(`worker returned ${Array.isArray(out) ? out.length : typeof out} results for ${count} genomes`);
+      job.collector.take(start, out);
     } catch (e) {
       if (slot?.cancelled) return;
       if (slot) this.retire(slot);
-      if (job.done) return;
+      if (job.collector.done) return;
       batch.causes.push(describe(e));
       if (batch.causes.length > this.maxRetries) {
-        const msg = `candidate${indices.length > 1 ? 's' : ''} ${ranges(indices)} could not be simulated after ${batch.causes.length} attempt${batch.causes.length > 1 ? 's' : ''}: ` +
+        const indices = Array.from({ length: count }, (_, k) => start + k);
+        const msg = `candidate${count > 1 ? 's' : ''} ${ranges(indices)} could not be simulated after ${batch.causes.length} attempt${batch.causes.length > 1 ? 's' : ''}: ` +
           batch.causes.map((c, k) => `attempt ${k + 1}: ${c}`).join('; ');
-        this.finish(job, new SimPoolError(msg, indices, batch.causes));
+        job.collector.fail(new SimPoolError(msg, indices, batch.causes));
       } else {
         this.queue.unshift(batch);
       }
@@ -251,29 +255,13 @@ export class SimPool {
     }
   }
 
-  private deliver(batch: Batch, out: BatchResult[]): void {
-    const { job, indices } = batch;
-    if (job.done) return;
-    try {
-      indices.forEach((idx, k) => {
-        job.results[idx] = out[k];
-        job.onResult?.(idx, out[k]);
-      });
-    } catch (e) {
-      this.finish(job, e);
-      return;
+  /** Slot arrays as long as the size, or longer while surplus workers finish their batch. */
+  private fit(): void {
+    while (this.slots.length < this.size) { this.slots.push(null); this.running.push(null); }
+    while (this.slots.length > this.size && !this.slots[this.slots.length - 1] && !this.running[this.running.length - 1]) {
+      this.slots.pop();
+      this.running.pop();
     }
-    job.remaining -= indices.length;
-    if (job.remaining === 0) this.finish(job, null);
-  }
-
-  private finish(job: Job, err: unknown): void {
-    if (job.done) return;
-    job.done = true;
-    this.jobs.delete(job);
-    this.queue = this.queue.filter((b) => b.job !== job);
-    if (err === null) job.resolve(job.results);
-    else job.reject(err);
   }
 
   private makeSlot(): Slot {
@@ -282,7 +270,7 @@ export class SimPool {
     down.catch(() => undefined);
     const handle = this.spawnWorker();
     const api = wrap<SimWorkerApi>(handle.endpoint);
-    const slot: Slot = { handle, api, ready: api.init(), down, fail, busy: false, dead: false, cancelled: false };
+    const slot: Slot = { handle, api, ready: api.init(), down, fail, busy: false, dead: false, cancelled: false, idle: null };
     slot.ready.catch(() => undefined);
     handle.onCrash((err) => {
       slot.fail(err);
@@ -292,28 +280,42 @@ export class SimPool {
     return slot;
   }
 
+  /** Shuts the worker down after idleMs unless it gets work first (run() clears the timer). */
+  private armIdle(slot: Slot): void {
+    if (slot.idle !== null || slot.dead) return;
+    const t = setTimeout(() => {
+      slot.idle = null;
+      if (!slot.busy && !slot.dead) this.retire(slot);
+      this.fit();
+    }, this.idleMs);
+    // Node: an idle timer alone must not keep the process alive.
+    (t as { unref?: () => void }).unref?.();
+    slot.idle = t;
+  }
+
+  /** Terminates a worker on purpose: what it was running rejects with `err` and is not retried. */
+  private stop(slot: Slot, err: Error): void {
+    slot.cancelled = true;
+    this.retire(slot);
+    slot.fail(err);
+  }
+
   private retire(slot: Slot): void {
     if (slot.dead) return;
     slot.dead = true;
+    if (slot.idle !== null) { clearTimeout(slot.idle); slot.idle = null; }
     try { slot.handle.terminate(); } catch { /* already gone */ }
     const i = this.slots.indexOf(slot);
     if (i >= 0) this.slots[i] = null;
   }
 }
 
+function checkSize(size: number): number {
+  if (!Number.isInteger(size) || size < 1) throw new RangeError(`pool size must be a whole number >= 1 (got ${size})`);
+  return size;
+}
+
 function describe(e: unknown): string {
   if (e instanceof Error) return `${e.name && e.name !== 'Error' ? `${e.name}: ` : ''}${e.message}`;
   return String(e);
-}
-
-/** "0-3, 7, 9-10": candidate lists stay readable in error messages. */
-export function ranges(xs: number[]): string {
-  const parts: string[] = [];
-  for (let k = 0; k < xs.length;) {
-    let j = k;
-    while (j + 1 < xs.length && xs[j + 1] === xs[j] + 1) j++;
-    parts.push(j === k ? `${xs[k]}` : `${xs[k]}-${xs[j]}`);
-    k = j + 1;
-  }
-  return parts.join(', ');
 }

@@ -26,7 +26,7 @@ import { newRunFile, rebuildGeneration, type RunFile } from '../../core/runfile/
 import { prepareResume, type RunSink } from '../../core/runfile/lifecycle.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import type { EvalResult } from '../../sim/evaluate.ts';
-import type { SimPool } from '../../workers/pool.ts';
+import { recordOne, type Evaluator } from '../../workers/evaluator.ts';
 import { Playback } from './playback.ts';
 
 export type Speed = 1 | 2 | 4 | 8 | 'max';
@@ -113,7 +113,7 @@ export class EvolveController {
   /** When the page is hidden nobody watches: paced generations do not wait for their playback. */
   hidden = false;
   private speedValue: Speed = 2;
-  private pool: SimPool | null = null;
+  private pool: Evaluator | null = null;
   private abort: AbortController | null = null;
   private pauseGate: Deferred | null = null;
   /** The last completed generation. */
@@ -126,7 +126,7 @@ export class EvolveController {
 
   constructor(private readonly deps: {
     /** A pool with `workers` workers (the page may reuse or replace its current one). */
-    pool(workers: number): Promise<SimPool>;
+    pool(workers: number): Promise<Evaluator>;
     sinks: RunSinks | null;
     events: ControllerEvents;
     maxShown?: number;
@@ -182,8 +182,8 @@ export class EvolveController {
       const pool = await this.deps.pool(workers);
       this.pool = pool;
       // The engine build is part of what a fitness depends on: ask the workers, which run it.
-      pool.useEngine(engine);
-      const [loaded] = await pool.warmUp();
+      // Every call of the run then names the run's build (the pool also serves replays of other runs).
+      const [loaded] = await pool.warmUp(engine);
       const { run, storeId, prev } = prepare(loaded);
       this.prev = prev;
       // One sink for the whole run, even if the page's store becomes available meanwhile.
@@ -213,8 +213,8 @@ export class EvolveController {
   stop(): void {
     if (!this.abort || this.state === 'stopping') return;
     this.setState('stopping');
+    // The run's calls carry this signal: their simulations stop, a replay's go on.
     this.abort.abort(new Error('stopped'));
-    this.pool?.cancel();
     this.playback.paused = false;
     this.playback.release();
     const g = this.pauseGate;
@@ -286,19 +286,20 @@ export class EvolveController {
       this.deps.events.progress(done, population);
       this.deps.events.evaluated();
     };
+    const engine = run.engine;
     if (this.speedValue === 'max') {
       this.pendingPoses = null;
-      const out = await pool.evaluate(task, genomes, (i, r) => tick(i, stripPoses(r)));
+      const out = await pool.evaluate(task, genomes, { signal, engine, onResult: (i, r) => tick(i, stripPoses(r)) });
       return out.map(stripPoses);
     }
-    return this.evaluatePaced(pool, task, genomes, elites, generation, tick);
+    return this.evaluatePaced(pool, task, genomes, elites, generation, tick, { signal, engine });
   }
 
   /**
    * One paced generation: slots 0..elites-1 are the elites (their poses from the previous
    * generation's recordings, or re-recorded for display), then the bred candidates in order.
    */
-  private async evaluatePaced(pool: SimPool, task: TaskConfig, genomes: Float32Array[], elites: number, generation: number, tick: (i: number, r: CandidateResult) => void): Promise<CandidateResult[]> {
+  private async evaluatePaced(pool: Evaluator, task: TaskConfig, genomes: Float32Array[], elites: number, generation: number, tick: (i: number, r: CandidateResult) => void, call: { signal: AbortSignal; engine: string }): Promise<CandidateResult[]> {
     const population = elites + genomes.length;
     const shownN = Math.min(population, this.deps.maxShown ?? MAX_SHOWN);
     const poses: (Float32Array | null)[] = new Array(population).fill(null);
@@ -342,7 +343,7 @@ export class EvolveController {
         const p = prev.poses[from];
         if (p) { place(slot, p, fitness, terms, gait); return; }
         // Display only: a failure here must not fail the generation, the elite is just not drawn.
-        display.push(() => pool.evaluateRecorded(task, prev.candidates[from].genome).then(
+        display.push(() => recordOne(pool, task, prev.candidates[from].genome, call).then(
           (r) => place(slot, r.poses, fitness, terms, r.gait),
           () => { if (current()) this.playback.drop(slot); },
         ));
@@ -354,19 +355,17 @@ export class EvolveController {
     const results: CandidateResult[] = new Array(genomes.length);
     const recorded: number[] = [], rest: number[] = [];
     genomes.forEach((_, i) => (elites + i < shownN ? recorded : rest).push(i));
-    const jobs: Array<() => Promise<void>> = recorded.map((i) => () => pool.evaluateRecorded(task, genomes[i]).then((r) => {
+    const jobs: Array<() => Promise<void>> = recorded.map((i) => () => recordOne(pool, task, genomes[i], call).then((r) => {
       const res = stripPoses(r);
       results[i] = res;
       place(elites + i, r.poses, res.fitness, res.terms, res.gait ?? null);
       tick(i, res);
     }));
-    const all = [...display, ...jobs];
-    // evaluateRecorded jumps the queue; submitting in reverse keeps the slots roughly in order.
-    const pending: Promise<void>[] = [];
-    for (let k = all.length - 1; k >= 0; k--) pending.push(all[k]());
+    // Recordings go ahead of queued work, first come first served: submitted in slot order, they play roughly in order.
+    const pending: Promise<void>[] = [...display, ...jobs].map((job) => job());
     if (rest.length > 0) {
       // Candidates beyond what is drawn: plain evaluation, no recording.
-      pending.push(pool.evaluate(task, rest.map((i) => genomes[i]), (k, r) => tick(rest[k], stripPoses(r))).then((out) => {
+      pending.push(pool.evaluate(task, rest.map((i) => genomes[i]), { ...call, onResult: (k, r) => tick(rest[k], stripPoses(r)) }).then((out) => {
         out.forEach((r, k) => { results[rest[k]] = stripPoses(r); });
       }));
     }
@@ -415,6 +414,6 @@ export class EvolveController {
     if (known) { show(known); return; }
     const pool = this.pool;
     if (!pool) return;
-    pool.evaluateRecorded(task, candidates[best].genome).then((r) => show(r.poses), () => { /* cancelled or failed: keep the old loop */ });
+    recordOne(pool, task, candidates[best].genome, { engine: this.run?.engine }).then((r) => show(r.poses), () => { /* cancelled or failed: keep the old loop */ });
   }
 }

@@ -5,9 +5,10 @@
  * next replay runs on a fresh engine instance.
  */
 import type { EvalRecording } from '../../sim/evaluate.ts';
-import type { SimPool } from '../../workers/pool.ts';
+import { recordOne, type Evaluator } from '../../workers/evaluator.ts';
 import type { ReplaySimulator } from '../../core/runfile/replay.ts';
 
-export function poolSimulator(pool: Pick<SimPool, 'evaluateRecorded'>): ReplaySimulator<EvalRecording> & { where: string } {
-  return { where: 'in a worker', evaluateRecorded: (task, genome, engine) => pool.evaluateRecorded(task, genome, engine) };
+/** A replay on the page's evaluator, ahead of the evolution's queued work (recordOne: high priority). */
+export function poolSimulator(pool: Evaluator): ReplaySimulator<EvalRecording> & { where: string } {
+  return { where: 'in a worker', evaluateRecorded: (task, genome, engine) => recordOne(pool, task, genome, { engine }) };
 }

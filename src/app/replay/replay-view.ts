@@ -8,7 +8,7 @@
  */
 import { APP_VERSION } from '../../core/version.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
-import type { SimPool } from '../../workers/pool.ts';
+import type { Evaluator } from '../../workers/evaluator.ts';
 import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from '../../core/runfile/replay.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import { ReplayScene } from './replay-scene.ts';
@@ -42,7 +42,7 @@ function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: 
   return el;
 }
 
-export function createReplayView(doc: Document, opts: { pool: Pick<SimPool, 'evaluateRecorded'>; onOpenChange?(open: boolean): void }): ReplayView {
+export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenChange?(open: boolean): void }): ReplayView {
   const sim = poolSimulator(opts.pool);
   const cache = new GenomeCache();
 

@@ -3,7 +3,7 @@
  * opened run's generations and chart, import (file input, drop on the page, `?run=<url>`), and
  * the replay mode. Every failure lands in the panel's message area.
  */
-import type { SimPool } from '../../workers/pool.ts';
+import type { Evaluator } from '../../workers/evaluator.ts';
 import type { RunStore, RunSummary } from '../store/run-store.ts';
 import { createReplayView, type ReplayView } from '../replay/replay-view.ts';
 import { exportRun } from './export-run.ts';
@@ -19,7 +19,8 @@ export interface RunsContext {
   store: RunStore;
   /** Resume the stored run `id` here; 'locked': another tab is evolving it (nothing was started). */
   onResume(id: string): Promise<'resuming' | 'locked'>;
-  pool: SimPool;
+  /** The page's one evaluator: replays go ahead of an evolution's queued work there. */
+  pool: Evaluator;
   /** The replay view (over the whole page) opened or closed: the page stops drawing what it hides. */
   onReplayOpen?(open: boolean): void;
 }
