@@ -27,6 +27,8 @@ const VARIANTS: Array<[string, Over]> = [
   ['lowerLegs, prediction 0.02', { selfContacts: 'lowerLegs', predictionDistance: 0.02 }],
   ['lowerLegs, prediction 0.02, armature 0.04', { selfContacts: 'lowerLegs', predictionDistance: 0.02, distalArmature: 0.04 }],
   ['lowerLegs, PGS 1', { selfContacts: 'lowerLegs', pgsIterations: 1 }],
+  // solverIterations is the task's own field (not task.solver): one fewer than the encoding's.
+  ['lowerLegs, prediction 0.05, one iteration fewer', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterationsLess: 1 }],
 ];
 const SETUPS: Array<[string, object, Array<{ task: object; seeds: number[] }>]> = [
   ['walking (walk: balance)', { preset: 'walk', endOnFall: false }, [
@@ -42,7 +44,8 @@ const SETUPS: Array<[string, object, Array<{ task: object; seeds: number[] }>]> 
 ];
 
 function withSolver(task: TaskConfig, over: Over): TaskConfig {
-  return { ...task, solver: { ...task.solver!, ...over } as TaskConfig['solver'] };
+  const { iterationsLess, ...solver } = over;
+  return { ...task, solverIterations: task.solverIterations - Number(iterationsLess ?? 0), solver: { ...task.solver!, ...solver } as TaskConfig['solver'] };
 }
 
 function cpuMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
