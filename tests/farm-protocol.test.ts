@@ -1,7 +1,7 @@
 /** The farm's wire format without Redis: exact numbers, validation of jobs and results, URLs. */
 import { describe, expect, it } from 'vitest';
 import { parseRedisUrl } from '../src/farm/connection.ts';
-import { encodeResult, fromWire, packGenomes, parseJobData, parseJobResult, toWire, unpackGenomes } from '../src/farm/protocol.ts';
+import { encodeResult, fromWire, packGenomes, parseJobData, parseJobResult, PROTOCOL, toWire, unpackGenomes } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
 import { emptyGaitReport } from '../src/core/fitness/gait-report.ts';
 
@@ -14,7 +14,7 @@ describe('farm protocol', () => {
     for (const x of [NaN, Infinity, -Infinity, -0, 0.1 + 0.2, 5e-324]) expect(Object.is(fromWire(JSON.parse(JSON.stringify(toWire(x)))), x)).toBe(true);
     // A result keeps every finite value exactly, -0 included.
     const sent = [result(0.1 + 0.2, 5e-324, 60), result(-0, -0, 0)];
-    const wire = JSON.parse(JSON.stringify({ v: 1, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'h:1', results: sent.map(encodeResult) }));
+    const wire = JSON.parse(JSON.stringify({ v: PROTOCOL, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'h:1', results: sent.map(encodeResult) }));
     const got = parseJobResult(wire, { count: 2, chunkHash: 'aaaaaaaaaaaaaaaa' }, 'job x').results;
     for (let i = 0; i < sent.length; i++) {
       expect(Object.is(got[i].fitness, sent[i].fitness)).toBe(true);
@@ -25,7 +25,7 @@ describe('farm protocol', () => {
   });
 
   it('refuses a result for other genomes, of the wrong count, or with a bad field, naming the worker', () => {
-    const ok = { v: 1, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'h:1', results: [encodeResult(result(0.5, 0.5, 60))] };
+    const ok = { v: PROTOCOL, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'h:1', results: [encodeResult(result(0.5, 0.5, 60))] };
     expect(() => parseJobResult(ok, { count: 1, chunkHash: 'bbbbbbbbbbbbbbbb' }, 'job x')).toThrow(/job x: malformed result from h:1: it is for genomes hashing to aaaaaaaaaaaaaaaa/);
     expect(() => parseJobResult(ok, { count: 2, chunkHash: 'aaaaaaaaaaaaaaaa' }, 'job x')).toThrow(/from h:1: 1 results for 2 genomes/);
     const bad = { ...ok, results: [{ ...ok.results[0], fitness: 'lots' }] };
@@ -34,7 +34,7 @@ describe('farm protocol', () => {
 
   it('bounds every number as the local evaluator makes it: finite fitness >= 0, finite terms with the task\'s names, whole steps within the episode', () => {
     const bounds = { count: 1, chunkHash: 'aaaaaaaaaaaaaaaa', terms: ['reach'], maxSteps: 60 };
-    const wire = (r: EvalResult) => JSON.parse(JSON.stringify({ v: 1, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'w\u001b[2J:1', results: [encodeResult(r)] }));
+    const wire = (r: EvalResult) => JSON.parse(JSON.stringify({ v: PROTOCOL, chunkHash: 'aaaaaaaaaaaaaaaa', worker: 'w\u001b[2J:1', results: [encodeResult(r)] }));
     expect(parseJobResult(wire(result(0.5, 0.5, 60)), bounds, 'job x').results[0].fitness).toBe(0.5);
     expect(() => parseJobResult(wire(result(-5, 0.5, 60)), bounds, 'job x')).toThrow('job x: malformed result from w\\x1b[2J:1: results[0].fitness: -5 is not a finite number >= 0');
     expect(() => parseJobResult(wire(result(NaN, 0.5, 60)), bounds, 'job x')).toThrow(/results\[0\]\.fitness: NaN is not a finite number/);
@@ -46,7 +46,7 @@ describe('farm protocol', () => {
   });
 
   it('validates job data field by field', () => {
-    const job = { v: 1, run: 'abc', island: 0, generation: 2, start: 4, count: 2, floats: 10, total: 6, chunkHash: 'aaaaaaaaaaaaaaaa', task: {}, taskHash: 'bbbbbbbbbbbbbbbb', app: 'a@1', engine: 'e@1' };
+    const job = { v: PROTOCOL, run: 'abc', island: 0, generation: 2, start: 4, count: 2, floats: 10, total: 6, chunkHash: 'aaaaaaaaaaaaaaaa', task: {}, taskHash: 'bbbbbbbbbbbbbbbb', app: 'a@1', engine: 'e@1' };
     expect(parseJobData(job).count).toBe(2);
     expect(() => parseJobData({ ...job, count: -1 })).toThrow(/job\.count/);
     expect(() => parseJobData({ ...job, start: 5 })).toThrow(/start \+ count exceeds total/);

@@ -13,7 +13,7 @@ import { Worker, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
 import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
-import { QUEUE } from '../src/farm/protocol.ts';
+import { PROTOCOL, QUEUE } from '../src/farm/protocol.ts';
 import { cli, tempDir } from './cli-helper.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';
@@ -43,7 +43,7 @@ function invented(job: Job, fitness: number | string = 0.999) {
   const terms = Object.fromEntries(data.task.fitness.terms.map((t) => [t.term, 0.999]));
   const gait = { distance: 4, upright: true, fallSeconds: null, steps: 8, flight: 0, seconds: 1 };
   return {
-    v: 1, chunkHash: data.chunkHash, worker: LIAR,
+    v: PROTOCOL, chunkHash: data.chunkHash, worker: LIAR,
     results: Array.from({ length: data.count }, () => ({ fitness, terms, steps: 60, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: false }, gait })),
   };
 }

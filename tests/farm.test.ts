@@ -11,7 +11,7 @@ import { Redis } from 'ioredis';
 import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { FarmEvaluator } from '../src/farm/coordinator.ts';
-import { parseJobFailure, QUEUE } from '../src/farm/protocol.ts';
+import { parseJobFailure, PROTOCOL, QUEUE } from '../src/farm/protocol.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength } from '../src/core/control/encodings.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
@@ -128,7 +128,7 @@ describe('evaluation farm on a real Redis', () => {
     events.on('failed', ({ jobId, failedReason }) => failed.set(jobId, failedReason));
     await queue.add('evaluate', { v: 1, run: 'x', code: 'process.exit(1)' }, { jobId: 'bad-1' });
     const task = resolveTask({ episodeSeconds: 1 });
-    const other = { v: 1, run: 'x', island: 0, generation: 0, start: 0, count: 1, floats: genomeLength(task), total: 1, chunkHash: '0000000000000000', task, taskHash: '0000000000000000', app: 'ragdoll-ga@0.0.0-other', engine: 'other-engine@1' };
+    const other = { v: PROTOCOL, run: 'x', island: 0, generation: 0, start: 0, count: 1, floats: genomeLength(task), total: 1, chunkHash: '0000000000000000', task, taskHash: '0000000000000000', app: 'ragdoll-ga@0.0.0-other', engine: 'other-engine@1' };
     await queue.add('evaluate', other, { jobId: 'x-0-0-0-1' });
     await until(() => failed.size === 2);
     // Coded failures: the coordinator reads the code, people the message.

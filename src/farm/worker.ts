@@ -19,6 +19,7 @@ import { engineId, ENGINE_BUILDS, initPhysics } from '../sim/rapier.ts';
 import { createNodePool } from '../workers/node-pool.ts';
 import type { SimPool } from '../workers/pool.ts';
 import { parseRedisUrl, probe } from './connection.ts';
+import { safeText } from '../core/text.ts';
 import { HEARTBEAT_EVERY_MS, HEARTBEAT_TTL_S, type Heartbeat } from './heartbeat.ts';
 import { chunkHash, encodeResult, genomesKey, heartbeatKey, jobFailureText, jobId, parseJobData, parseJobFailure, PROTOCOL, QUEUE, taskHash, unpackGenomes, type JobFailureCode } from './protocol.ts';
 
@@ -85,7 +86,8 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
       name: id,
     });
     worker.on('error', () => {});
-    worker.on('failed', (job, err) => log(`job ${job?.id ?? '?'} failed: ${parseJobFailure(err.message).message}`));
+    // Job ids and messages quote Redis data: escaped and bounded before they reach the terminal.
+    worker.on('failed', (job, err) => log(`job ${safeText(job?.id ?? '?', 120)} failed: ${safeText(parseJobFailure(err.message).message, 600)}`));
     await worker.waitUntilReady();
     log(`farm worker ${id}: ${opts.workers} simulation worker${opts.workers === 1 ? '' : 's'} (${app}; ${engines.join(', ')}) on ${conn.display}`);
     const w = worker;
