@@ -20,6 +20,8 @@ import { setupPersistence, type Persistence } from './persist.ts';
 import { softwareRenderer, type Quality } from './scene.ts';
 import { GenerationTimer, RateMeter } from './model/rate.ts';
 import { StatusView } from './status.ts';
+import { playIsOpen } from './play/play-view.ts';
+import { mountLivePlay } from './play/live-play.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
 export interface RagdollHook {
@@ -288,6 +290,9 @@ cameraBtn.addEventListener('click', () => {
   });
 }
 
+// Play mode (src/app/play) for the followed or selected candidate of a completed generation.
+mountLivePlay(document, cameraBtn.parentElement!, { controller, focusSlot: () => view?.focusSlot ?? -1 });
+
 document.addEventListener('visibilitychange', () => controller.setHidden(document.hidden));
 
 // --- Render loop and fps. ---
@@ -300,7 +305,7 @@ function tick(now: number): void {
   if (now - last < minFrameMs - 2) return;
   const dt = Math.max(0, (now - last) / 1000);
   last = now;
-  if (view && !replayOpen) {
+  if (view && !replayOpen && !playIsOpen()) {
     view.frame(dt);
     frames++;
     fpsFrames++;

@@ -59,9 +59,14 @@ export class LiveSession {
     this.rw = buildRagdoll(t);
   }
 
+  /** Pushes that acted during the last advance() (for the arrows on screen: a call may span a whole push). */
+  acted: LivePush[] = [];
+
   /** Simulates `n` physics steps (pushes, then the controller, then the step: evaluate()'s order). */
   advance(n: number): void {
     this.alive();
+    const first = this.step;
+    this.acted = this.pushes.filter((p) => p.from < first + n && p.to > first);
     const { rw, controller, sensors, frame, dt } = this;
     const v = this.scratch, bodies = rw.bodies;
     for (let k = 0; k < n; k++) {

@@ -14,7 +14,7 @@ export interface PlayFrame {
   step: number;
   /** Whether the head is below the upright line (core/fitness/gait-report.ts). */
   fallen: boolean;
-  /** Pushes acting now. */
+  /** Pushes that acted during the steps of this call. */
   pushes: ActivePush[];
   /** The zone the controller heads for (a course's waypoints, then the flag). */
   zone: number;

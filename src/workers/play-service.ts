@@ -36,7 +36,7 @@ export function createPlayService(): PlayWorkerApi {
       const simMs = performance.now() - t0;
       const frame: PlayFrame = {
         pose: s.pose(), step: s.step, fallen: s.fallen(), zone: s.zoneIndex, simMs,
-        pushes: s.activePushes().map((p) => ({ part: p.part, fx: p.fx, fy: p.fy, fz: p.fz })),
+        pushes: s.acted.map((p) => ({ part: p.part, fx: p.fx, fy: p.fy, fz: p.fz })),
       };
       return transfer(frame, [frame.pose.buffer as ArrayBuffer]);
     },

@@ -17,6 +17,7 @@ import { poolSimulator } from '../model/simulators.ts';
 import { TimeChart } from './time-chart.ts';
 import { FRAME_FLOATS } from '../../core/body/pose.ts';
 import { gaitRows } from '../model/format.ts';
+import { playEntry } from '../play/play-entry.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }
 
@@ -62,6 +63,8 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   speedSelect.value = '1';
   const followBtn = h(doc, 'button', { type: 'button', title: 'Toggle the follow camera (drag to orbit, wheel to zoom either way)', text: 'Camera: follow' });
   const canvas = h(doc, 'canvas', { class: 'replay-canvas' });
+  // Play mode (src/app/play): the replay pauses underneath and goes on where it was.
+  const play = playEntry(doc, { pause: () => scene?.stop(), resume: () => scene?.start() });
   const recordedOut = h(doc, 'output', { 'data-testid': 'recorded-fitness', class: 'replay-number' });
   const replayedOut = h(doc, 'output', { 'data-testid': 'replayed-fitness', class: 'replay-number' });
   const recordedHash = h(doc, 'code', { 'data-testid': 'recorded-hash' });
@@ -92,7 +95,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     badge, results, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable, gaitHead, gaitTable,
     h(doc, 'h3', { text: 'Over time' }), chartCanvas, notes,
   );
-  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn);
+  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn, play.button);
   const stageWrap = h(doc, 'div', { class: 'replay-stage' }, canvas, transport);
   const el = h(doc, 'div', { class: 'replay-overlay', 'data-testid': 'replay-view', role: 'dialog', 'aria-label': 'Replay' },
     h(doc, 'div', { class: 'replay-head' }, title, closeBtn),
@@ -179,6 +182,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     }
     replayedOut.classList.toggle('replay-mismatch', !o.verdict.fitnessEqual);
     replayedHash.classList.toggle('replay-mismatch', !o.verdict.hashEqual);
+    play.set({ task: run.config.task, genome: o.genome, engine: run.engine, label: `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}` });
     setBadge(o.verdict.reproduced ? 'reproduced' : 'diverged', o.verdict.reproduced ? '✔ reproduced bit-for-bit' : `✘ ${o.verdict.label}`);
     const lines = [
       o.genomeSource === 'rebuilt'
@@ -229,6 +233,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     candSelect.value = String(c);
     showRecorded(r.run, g, c);
     setBadge('pending', `re-simulating candidate ${c} of generation ${g} …`);
+    play.set(null, 're-simulating the candidate');
     notes.textContent = '';
     scene?.clear();
     try {

@@ -1,0 +1,131 @@
+// Play mode (src/app/play): from the replay of the shipped walker, a "Play live" toggle runs its
+// genome live in a worker; a push (Space, and a drag from a body part) acts and is drawn, the flag
+// moves (arrow keys, and a drag of its pole), Reset starts over, and leaving returns to the replay
+// where it was, its bit-for-bit verdict untouched. The same steps in Chromium (Playwright) and
+// Firefox ESR (puppeteer-core over WebDriver BiDi; Playwright cannot drive a stock Firefox).
+import { existsSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+import puppeteer, { type Page as PPage } from 'puppeteer-core';
+import { watchConsole } from './helpers.ts';
+
+const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
+
+/** What the steps need of a browser: both drivers evaluate expressions and move the mouse. */
+interface Driver {
+  value<T>(expr: string): Promise<T>;
+  until(expr: string, timeoutMs?: number): Promise<void>;
+  press(key: 'Space' | 'ArrowLeft' | 'Escape'): Promise<void>;
+  click(testid: string): Promise<void>;
+  drag(x1: number, y1: number, x2: number, y2: number): Promise<void>;
+}
+
+function playwrightDriver(page: Page): Driver {
+  return {
+    value: (expr) => page.evaluate(expr),
+    until: async (expr, timeout = 60_000) => { await page.waitForFunction(expr, undefined, { timeout, polling: 100 }); },
+    press: (key) => page.keyboard.press(key),
+    click: (id) => page.getByTestId(id).click(),
+    drag: async (x1, y1, x2, y2) => { await page.mouse.move(x1, y1); await page.mouse.down(); await page.mouse.move(x2, y2, { steps: 6 }); await page.mouse.up(); },
+  };
+}
+
+function puppeteerDriver(page: PPage): Driver {
+  return {
+    value: (expr) => page.evaluate(expr) as Promise<never>,
+    until: async (expr, timeout = 60_000) => { await page.waitForFunction(expr, { timeout, polling: 100 }); },
+    press: (key) => page.keyboard.press(key),
+    click: (id) => page.click(`[data-testid="${id}"]`),
+    drag: async (x1, y1, x2, y2) => { await page.mouse.move(x1, y1); await page.mouse.down(); await page.mouse.move(x2, y2, { steps: 6 }); await page.mouse.up(); },
+  };
+}
+
+const P = 'window.__ragdollPlay';
+const testid = (id: string) => `document.querySelector('[data-testid="${id}"]')`;
+
+interface Seen { label: string; flagStep: number; flagDragged: number; resetTime: number; beforeReset: number; scrubBefore: string; scrubAfter: string; badgeAfter: string; pushes: number; arrowFrames: number }
+
+/** The steps, on the page showing the walker's replay; returns what the assertions check. */
+async function playSteps(d: Driver): Promise<Seen> {
+  await d.until(`${testid('replay-badge')}?.dataset.state === 'reproduced'`, 150_000);
+  // Pause the replay: leaving play mode must find it at this very frame.
+  if ((await d.value<string>(`document.querySelector('.replay-play').textContent`)) === 'Pause') await d.value(`document.querySelector('.replay-play').click()`);
+  const scrubBefore = await d.value<string>(`${testid('replay-scrubber')}.value`);
+  await d.until(`!${testid('play-toggle')}.disabled`);
+  await d.click('play-toggle');
+  await d.until(`${P}?.open && ${P}.running && ${P}.time > 1`);
+  const label = await d.value<string>(`${testid('play-label')}.textContent`);
+
+  // Push from behind (Space), then a drag from the pelvis: both applied, an arrow drawn while they act.
+  await d.press('Space');
+  await d.until(`${P}.pushesApplied === 1 && ${P}.arrowFrames > 0`);
+  const s = await d.value<{ x: number; y: number }>(`(() => { const p = ${P}.pelvis; return ${P}.screenOf(p.x, p.y, p.z); })()`);
+  await d.drag(s.x, s.y, s.x + 80, s.y + 10);
+  await d.until(`${P}.pushesApplied === 2`);
+  const arrowFrames = await d.value<number>(`${P}.arrowFrames`);
+
+  // The flag: four presses of an arrow key move it 2 m; a drag of its pole moves it again.
+  const f0 = await d.value<{ x: number; z: number }>(`${P}.flag`);
+  for (let i = 0; i < 4; i++) await d.press('ArrowLeft');
+  await d.until(`Math.hypot(${P}.flag.x - ${f0.x}, ${P}.flag.z - ${f0.z}) > 1.99`);
+  const f1 = await d.value<{ x: number; z: number }>(`${P}.flag`);
+  const flagStep = Math.hypot(f1.x - f0.x, f1.z - f0.z);
+  const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1, ${f1.z})`);
+  await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
+  await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`);
+  const f2 = await d.value<{ x: number; z: number }>(`${P}.flag`);
+  const flagDragged = Math.hypot(f2.x - f1.x, f2.z - f1.z);
+  const pushes = await d.value<number>(`${P}.pushesApplied`);
+
+  // Reset: back to the start, the task's flag (10 m ahead), no pushes.
+  await d.until(`${P}.time > 2`);
+  const beforeReset = await d.value<number>(`${P}.time`);
+  await d.click('play-reset');
+  await d.until(`${P}.running && ${P}.time < ${beforeReset - 1} && ${P}.pushesApplied === 0 && ${P}.flag.x === 10 && ${P}.flag.z === 0`);
+  const resetTime = await d.value<number>(`${P}.time`);
+
+  // Leave: the replay again, where it was.
+  await d.press('Escape');
+  await d.until(`!${P}.open && ${testid('play-view')}.hidden && !${testid('replay-view')}.hidden`);
+  const scrubAfter = await d.value<string>(`${testid('replay-scrubber')}.value`);
+  const badgeAfter = await d.value<string>(`${testid('replay-badge')}.textContent`);
+  return { label, flagStep, flagDragged, resetTime, beforeReset, scrubBefore, scrubAfter, badgeAfter, pushes, arrowFrames };
+}
+
+function check(seen: Seen): void {
+  expect(seen.label).toContain('not a replay');
+  expect(seen.pushes).toBe(2);
+  expect(seen.arrowFrames).toBeGreaterThan(0);
+  expect(seen.flagStep).toBeCloseTo(2, 9);
+  expect(seen.flagDragged).toBeGreaterThan(0.3);
+  expect(seen.resetTime).toBeLessThan(seen.beforeReset - 1);
+  expect(seen.scrubAfter).toBe(seen.scrubBefore);
+  expect(seen.badgeAfter).toContain('reproduced bit-for-bit');
+}
+
+test('Chromium: play the walker live, push it, move its flag, reset, and return to the replay where it was', async ({ page }) => {
+  test.setTimeout(240_000);
+  const errors = watchConsole(page);
+  await page.goto('./?watch=walker');
+  const seen = await playSteps(playwrightDriver(page));
+  check(seen);
+  // The page says how it keeps up (measured), and play mode left nothing behind in the replay.
+  await expect(page.getByTestId('play-view')).toBeHidden();
+  expect(errors).toEqual([]);
+});
+
+test('Firefox: the same steps', async ({ baseURL }) => {
+  test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
+  test.setTimeout(300_000);
+  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  try {
+    const page = await browser.newPage();
+    await page.setViewport({ width: 1280, height: 800 });
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(`${baseURL}?watch=walker`, { waitUntil: 'load' });
+    check(await playSteps(puppeteerDriver(page)));
+    expect(errors).toEqual([]);
+  } finally {
+    await browser.close();
+  }
+});

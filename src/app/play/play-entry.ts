@@ -1,0 +1,43 @@
+/**
+ * The "Play" toggle the replay and the live view show: enabled for a balance-controller
+ * candidate whose genome is at hand, it pauses the view underneath, opens play mode
+ * (play-view.ts) on that genome, and resumes the view when play mode is left.
+ */
+import { openPlay, type PlayRequest } from './play-view.ts';
+
+export interface PlayEntry {
+  readonly button: HTMLButtonElement;
+  /** The candidate Play would run (null: none yet, with why for the tooltip). */
+  set(req: PlayRequest | null, why?: string): void;
+}
+
+const TITLE = 'Play mode: run this genome live, with no end: push it, move its flag, set its speed (not a replay: nothing is recorded)';
+
+export function playEntry(doc: Document, hooks: { pause(): void; resume(): void }): PlayEntry {
+  const button = doc.createElement('button');
+  button.type = 'button';
+  button.className = 'play-entry';
+  button.dataset.testid = 'play-toggle';
+  button.textContent = '▶ Play live';
+  button.disabled = true;
+  button.title = 'Play mode: waiting for the candidate';
+  let req: PlayRequest | null = null;
+  button.addEventListener('click', () => {
+    if (!req) return;
+    hooks.pause();
+    button.setAttribute('aria-pressed', 'true');
+    void openPlay(doc, req, () => {
+      button.setAttribute('aria-pressed', 'false');
+      hooks.resume();
+    });
+  });
+  return {
+    button,
+    set(r, why) {
+      const ok = !!r && r.task.encoding.name === 'balance';
+      req = ok ? r : null;
+      button.disabled = !ok;
+      button.title = ok ? TITLE : r ? `Play mode needs the balance controller (this run uses "${r.task.encoding.name}")` : `Play mode: ${why ?? 'waiting for the candidate'}`;
+    },
+  };
+}
