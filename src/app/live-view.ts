@@ -9,7 +9,7 @@ import { CameraRig, type CameraMode } from './camera.ts';
 import type { EvolveController, Shown } from './model/evolve-controller.ts';
 import { RagdollMeshes } from './ragdoll-mesh.ts';
 import type { TaskConfig } from '../core/task.ts';
-import { createStage, type Quality, type Stage } from './scene.ts';
+import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
 
 const COLOR_BEST = new THREE.Color(0xffc83d);
 const COLOR_ELITE = new THREE.Color(0x6fdc7a);
@@ -42,6 +42,8 @@ export class LiveView {
 
   constructor(canvas: HTMLCanvasElement, private readonly controller: EvolveController, quality: Quality = 'high') {
     this.stage = createStage(canvas, quality);
+    // The replay borrows this renderer (and its canvas) while it is open.
+    sharedGl.renderer ??= this.stage.renderer;
     this.rig = new CameraRig(this.stage.camera, canvas);
     this.meshes = new RagdollMeshes(this.stage.scene, 16);
     this.ring = new THREE.Mesh(
@@ -58,6 +60,11 @@ export class LiveView {
     if (this.controller.busy) return;
     this.zonesTask = task;
     this.stage.setZones(task);
+  }
+
+  /** The canvas is lent to the replay (true) or back (false): this camera ignores the pointer meanwhile. */
+  setLent(lent: boolean): void {
+    this.rig.controls.enabled = !lent;
   }
 
   setCameraMode(mode: CameraMode): void {

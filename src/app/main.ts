@@ -17,11 +17,9 @@ import { configToValues, defaultValues, defaultWorkers, type FormResult } from '
 import { InfoOverlay } from './info-overlay.ts';
 import { LiveView } from './live-view.ts';
 import { setupPersistence, type Persistence } from './persist.ts';
-import { softwareRenderer, type Quality } from './scene.ts';
+import { renderQuality } from './render-quality.ts';
 import { GenerationTimer, RateMeter } from './model/rate.ts';
 import { StatusView } from './status.ts';
-import { playIsOpen } from './play/play-view.ts';
-import { mountLivePlay } from './play/live-play.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
 export interface RagdollHook {
@@ -101,7 +99,7 @@ const persistence: Persistence = setupPersistence($('runs-panel'), {
   pool,
   onResume: (id, run) => void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`)),
   notify: (level, text) => status.message(level, text),
-  onReplayOpen: (open) => { replayOpen = open; },
+  onReplayOpen: (open) => { replayOpen = open; view?.setLent(open); },
 });
 /** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
 const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
@@ -257,11 +255,9 @@ async function resumeStored(id: string, run: RunFile): Promise<void> {
 // ?quality=high|low overrides the automatic choice; ?fps=N caps the frame rate. On a software
 // renderer the view is drawn frugally, at most 30 times a second and 10 at Max speed: there
 // every frame is CPU time taken from the simulation workers.
-const params = new URLSearchParams(location.search);
-const software = softwareRenderer();
-const quality: Quality = params.get('quality') === 'low' || params.get('quality') === 'high' ? params.get('quality') as Quality : software ? 'low' : 'high';
-const maxFps = Number(params.get('fps')) > 0 ? Number(params.get('fps')) : software ? 30 : Infinity;
-const maxFpsAtMax = Number(params.get('fps')) > 0 ? maxFps : software ? 10 : Infinity;
+const { quality, software, fpsParam } = renderQuality();
+const maxFps = fpsParam ?? (software ? 30 : Infinity);
+const maxFpsAtMax = fpsParam ?? (software ? 10 : Infinity);
 try {
   view = new LiveView($<HTMLCanvasElement>('scene'), controller, quality);
 } catch (e) {
@@ -284,14 +280,11 @@ cameraBtn.addEventListener('click', () => {
   let downX = 0, downY = 0;
   canvas.addEventListener('pointerdown', (e) => { downX = e.clientX; downY = e.clientY; });
   canvas.addEventListener('pointerup', (e) => {
-    if (Math.abs(e.clientX - downX) + Math.abs(e.clientY - downY) > 5 || e.button !== 0) return;
+    if (replayOpen || Math.abs(e.clientX - downX) + Math.abs(e.clientY - downY) > 5 || e.button !== 0) return;
     view?.pickAt(e.clientX, e.clientY);
     updateInfo();
   });
 }
-
-// Play mode (src/app/play) for the followed or selected candidate of a completed generation.
-mountLivePlay(document, cameraBtn.parentElement!, { controller, focusSlot: () => view?.focusSlot ?? -1 });
 
 document.addEventListener('visibilitychange', () => controller.setHidden(document.hidden));
 
@@ -305,7 +298,7 @@ function tick(now: number): void {
   if (now - last < minFrameMs - 2) return;
   const dt = Math.max(0, (now - last) / 1000);
   last = now;
-  if (view && !replayOpen && !playIsOpen()) {
+  if (view && !replayOpen) {
     view.frame(dt);
     frames++;
     fpsFrames++;

@@ -66,14 +66,28 @@ export function softwareRenderer(): boolean {
   }
 }
 
-export function createStage(canvas: HTMLCanvasElement, quality: Quality = 'high'): Stage {
+/**
+ * The page's first WebGL renderer (the live view's), lent to the replay: one context for the page,
+ * so opening a replay compiles no shader the live view has compiled already and creates no second
+ * context (on a software rasteriser that costs seconds). Its canvas moves into the replay while
+ * the replay is open; the live view does not draw then.
+ */
+export const sharedGl: { renderer: THREE.WebGLRenderer | null } = { renderer: null };
+
+/** A stage on `canvas` with its own renderer, or on an existing renderer (and its canvas). */
+export function createStage(target: HTMLCanvasElement | THREE.WebGLRenderer, quality: Quality = 'high'): Stage {
   const high = quality === 'high';
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: high, powerPreference: 'high-performance' });
-  renderer.setPixelRatio(high ? Math.min(window.devicePixelRatio || 1, 2) : 0.75);
-  renderer.shadowMap.enabled = true;
-  // PCF with a filter radius: soft edges; PCFSoftShadowMap is gone from three r18x.
-  renderer.shadowMap.type = THREE.PCFShadowMap;
-  renderer.toneMapping = THREE.ACESFilmicToneMapping;
+  let renderer: THREE.WebGLRenderer;
+  if (target instanceof THREE.WebGLRenderer) renderer = target;
+  else {
+    renderer = new THREE.WebGLRenderer({ canvas: target, antialias: high, powerPreference: 'high-performance' });
+    renderer.setPixelRatio(high ? Math.min(window.devicePixelRatio || 1, 2) : 0.75);
+    renderer.shadowMap.enabled = true;
+    // PCF with a filter radius: soft edges; PCFSoftShadowMap is gone from three r18x.
+    renderer.shadowMap.type = THREE.PCFShadowMap;
+    renderer.toneMapping = THREE.ACESFilmicToneMapping;
+  }
+  const canvas = renderer.domElement;
 
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(BACKGROUND);
@@ -160,8 +174,9 @@ export function createStage(canvas: HTMLCanvasElement, quality: Quality = 'high'
     const w = Math.max(1, Math.round(pending.w)), h = Math.max(1, Math.round(pending.h));
     pending = null;
     const c = renderer.domElement;
-    if (c.width !== Math.floor(w * renderer.getPixelRatio()) || c.height !== Math.floor(h * renderer.getPixelRatio())) {
-      renderer.setSize(w, h, false);
+    if (c.width !== Math.floor(w * renderer.getPixelRatio()) || c.height !== Math.floor(h * renderer.getPixelRatio())) renderer.setSize(w, h, false);
+    // Always this stage's own camera: a renderer shared with another stage may have the size already.
+    if (camera.aspect !== w / h) {
       camera.aspect = w / h;
       camera.updateProjectionMatrix();
     }

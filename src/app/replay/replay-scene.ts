@@ -8,7 +8,7 @@ import type { TaskConfig } from '../../core/task.ts';
 import { CameraRig } from '../camera.ts';
 import { Playback } from '../model/playback.ts';
 import { RagdollMeshes } from '../ragdoll-mesh.ts';
-import { createStage, type Stage } from '../scene.ts';
+import { createStage, type Quality, type Stage } from '../scene.ts';
 
 const REPLAY_COLOR = new THREE.Color(0xffd166);
 
@@ -25,18 +25,26 @@ export class ReplayScene {
   /** Called every rendered frame with the clock's time (seconds) and frame. */
   onFrame: (time: number, frame: number) => void = () => {};
 
-  constructor(readonly canvas: HTMLCanvasElement) {
-    this.stage = createStage(canvas);
+  readonly canvas: HTMLCanvasElement;
+
+  /** On its own canvas, or on a renderer lent by the page (sharedGl in scene.ts), drawing into that one's canvas. */
+  constructor(target: HTMLCanvasElement | THREE.WebGLRenderer, quality: Quality = 'high') {
+    this.stage = createStage(target, quality);
+    const canvas = this.canvas = this.stage.renderer.domElement;
     this.meshes = new RagdollMeshes(this.stage.scene, 1);
     this.meshes.setVisibleCount(1);
     this.meshes.setColor(0, REPLAY_COLOR);
     this.rig = new CameraRig(this.stage.camera, canvas);
   }
 
+  /** The first frame of a newly loaded trajectory is still to be drawn (then stamped on the canvas). */
+  private stampPending = false;
+
   /** Shows a new trajectory from its start. Playing resumes unless paused. */
   load(task: TaskConfig, poses: Float32Array, steps: number): void {
     this.stage.setZones(task);
     this.poses = poses;
+    this.stampPending = true;
     const paused = this.playback.paused;
     const speed = this.playback.speed;
     this.playback.reset(1, task.stepHz, steps);
@@ -52,6 +60,7 @@ export class ReplayScene {
 
   clear(): void {
     this.poses = null;
+    delete this.canvas.dataset.poseFrameAt;
     this.meshes.hide(0);
     this.meshes.commit();
   }
@@ -68,6 +77,7 @@ export class ReplayScene {
   }
 
   start(): void {
+    this.rig.controls.enabled = true;
     if (this.raf) return;
     this.last = performance.now();
     const loop = (now: number) => {
@@ -80,6 +90,8 @@ export class ReplayScene {
   }
 
   stop(): void {
+    // A lent canvas keeps this rig's listeners: they must not move this camera while the live view has it.
+    this.rig.controls.enabled = false;
     if (this.raf) cancelAnimationFrame(this.raf);
     this.raf = 0;
   }
@@ -102,5 +114,10 @@ export class ReplayScene {
     this.lookAt.copy(this.rig.target);
     this.stage.aimSun(this.lookAt);
     this.stage.render();
+    if (this.stampPending && this.poses) {
+      // When a ragdoll first stood on screen (performance.now()): the page's timings read it.
+      this.stampPending = false;
+      this.canvas.dataset.poseFrameAt = String(performance.now());
+    }
   }
 }

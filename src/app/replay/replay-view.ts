@@ -8,23 +8,41 @@
  */
 import { APP_VERSION } from '../../core/version.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
+import type { TaskConfig } from '../../core/task.ts';
 import type { Evaluator } from '../../workers/evaluator.ts';
 import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from '../../core/runfile/replay.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import { ReplayScene } from './replay-scene.ts';
+import { renderQuality } from '../render-quality.ts';
+import { sharedGl } from '../scene.ts';
 import { episodeSeries } from '../model/series.ts';
 import { poolSimulator } from '../model/simulators.ts';
 import { TimeChart } from './time-chart.ts';
-import { FRAME_FLOATS } from '../../core/body/pose.ts';
 import { gaitRows } from '../model/format.ts';
-import { playEntry } from '../play/play-entry.ts';
+import { playedPoses, samePoses } from '../model/replay-poses.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }
 
+/** A candidate's motion known before its re-simulation ends (the walker's, shipped with the page): played at once. */
+export interface KnownMotion {
+  generation: number;
+  candidate: number;
+  poses: Float32Array;
+  lastFrame: number;
+}
+
 export interface ReplayView {
   readonly el: HTMLElement;
-  /** Opens the replay of `run` at a generation (default: the last) and candidate (default: its best). */
-  open(run: ReplayRun, generation?: number, candidate?: number): Promise<void>;
+  /**
+   * Covers the page at once with a title and a progress line, before the run is at hand; with
+   * `early`, that motion plays meanwhile (open() with the same poses as `known` plays on undisturbed).
+   */
+  showPending(title: string, progress: string, early?: { task: TaskConfig; poses: Float32Array; lastFrame: number }): void;
+  /**
+   * Opens the replay of `run` at a generation (default: the last) and candidate (default: its
+   * best). With `known` for that candidate, its motion plays while the re-simulation checks it.
+   */
+  open(run: ReplayRun, generation?: number, candidate?: number, known?: KnownMotion): Promise<void>;
   close(): void;
 }
 
@@ -41,6 +59,30 @@ function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: 
   }
   el.append(...children);
   return el;
+}
+
+interface LentCanvas { take(): void; giveBack(): void }
+
+/**
+ * Moves the page's canvas into the replay in place of the replay's own (a moved canvas keeps its
+ * WebGL context), and back where it came from on close.
+ */
+function lendCanvas(page: HTMLCanvasElement, slot: HTMLCanvasElement): LentCanvas {
+  const home = page.ownerDocument.createComment('3D view lent to the replay');
+  return {
+    take() {
+      if (page.parentNode === slot.parentNode && slot.hidden) return;
+      page.replaceWith(home);
+      slot.before(page);
+      slot.hidden = true;
+      page.classList.add('replay-canvas');
+    },
+    giveBack() {
+      if (!home.parentNode) return;
+      page.classList.remove('replay-canvas');
+      home.replaceWith(page);
+    },
+  };
 }
 
 export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenChange?(open: boolean): void }): ReplayView {
@@ -63,8 +105,6 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   speedSelect.value = '1';
   const followBtn = h(doc, 'button', { type: 'button', title: 'Toggle the follow camera (drag to orbit, wheel to zoom either way)', text: 'Camera: follow' });
   const canvas = h(doc, 'canvas', { class: 'replay-canvas' });
-  // Play mode (src/app/play): the replay pauses underneath and goes on where it was.
-  const play = playEntry(doc, { pause: () => scene?.stop(), resume: () => scene?.start() });
   const recordedOut = h(doc, 'output', { 'data-testid': 'recorded-fitness', class: 'replay-number' });
   const replayedOut = h(doc, 'output', { 'data-testid': 'replayed-fitness', class: 'replay-number' });
   const recordedHash = h(doc, 'code', { 'data-testid': 'recorded-hash' });
@@ -95,7 +135,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     badge, results, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable, gaitHead, gaitTable,
     h(doc, 'h3', { text: 'Over time' }), chartCanvas, notes,
   );
-  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn, play.button);
+  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn);
   const stageWrap = h(doc, 'div', { class: 'replay-stage' }, canvas, transport);
   const el = h(doc, 'div', { class: 'replay-overlay', 'data-testid': 'replay-view', role: 'dialog', 'aria-label': 'Replay' },
     h(doc, 'div', { class: 'replay-head' }, title, closeBtn),
@@ -111,13 +151,23 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   let scene: ReplayScene | null = null;
   let chart: TimeChart | null = null;
   let scrubbing = false;
+  /** The poses on screen (null: none yet for this candidate). */
+  let playing: Float32Array | null = null;
+  /** Motion to play at once for one candidate of the run being opened. */
+  let known: KnownMotion | null = null;
+
+  /** The page's canvas while it is lent to the replay (null: the replay has its own canvas). */
+  let lent: LentCanvas | null = null;
 
   /** The 3D view, created on first use; null where WebGL is unavailable (the numbers still work). */
   let sceneFailed: string | null = null;
   const ensureScene = (): ReplayScene | null => {
     if (scene || sceneFailed !== null) return scene;
     try {
-      scene = new ReplayScene(canvas);
+      const shared = sharedGl.renderer;
+      scene = new ReplayScene(shared ?? canvas, renderQuality().quality);
+      if (shared) lent = lendCanvas(shared.domElement, canvas);
+      lent?.take();
     } catch (e) {
       sceneFailed = e instanceof Error ? e.message : String(e);
       canvas.hidden = true;
@@ -182,7 +232,6 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     }
     replayedOut.classList.toggle('replay-mismatch', !o.verdict.fitnessEqual);
     replayedHash.classList.toggle('replay-mismatch', !o.verdict.hashEqual);
-    play.set({ task: run.config.task, genome: o.genome, engine: run.engine, label: `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}` });
     setBadge(o.verdict.reproduced ? 'reproduced' : 'diverged', o.verdict.reproduced ? '✔ reproduced bit-for-bit' : `✘ ${o.verdict.label}`);
     const lines = [
       o.genomeSource === 'rebuilt'
@@ -199,21 +248,22 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     if (g) gaitBody.replaceChildren(...gaitRows(g).map(([label, value, title]) => h(doc, 'tr', { title }, h(doc, 'th', { text: label }), h(doc, 'td', { text: value }))));
 
     // The playback runs on through the judging second after the episode: what the report saw.
-    const judged = Math.max(0, o.result.extraPoses.length / FRAME_FLOATS - 1);
-    let poses = o.result.poses;
-    if (judged > 0) {
-      poses = new Float32Array(o.result.poses.length + judged * FRAME_FLOATS);
-      poses.set(o.result.poses);
-      poses.set(o.result.extraPoses.subarray(FRAME_FLOATS), o.result.poses.length);
-      lines.push(`The playback goes on for ${(judged / run.config.task.stepHz).toFixed(1)} s after the episode (${run.config.task.episodeSeconds} s): the judging second of the gait report.`);
-      notes.textContent = lines.join(' ');
+    const played = playedPoses(o.result);
+    if (played.judged > 0) {
+      lines.push(`The playback goes on for ${(played.judged / run.config.task.stepHz).toFixed(1)} s after the episode (${run.config.task.episodeSeconds} s): the judging second of the gait report.`);
     }
     const s = ensureScene();
-    if (s) {
-      s.load(run.config.task, poses, o.result.steps + judged);
+    if (playing && samePoses(playing, played.poses)) {
+      // The motion already on screen is the re-simulated one, float for float: it plays on undisturbed.
+      lines.push('The motion shown from the start (shipped with the page) is this re-simulation, float for float.');
+    } else if (s) {
+      if (playing) lines.push('The motion shown first (shipped with the page) differs from this re-simulation: the re-simulated one plays now.');
+      s.load(run.config.task, played.poses, played.lastFrame);
       scrub.max = String(s.lastFrame);
       scrub.value = '0';
     }
+    playing = played.poses;
+    notes.textContent = lines.join(' ');
     const series = episodeSeries(o.result.poses, run.config.task);
     chart ??= new TimeChart(chartCanvas);
     chart.setData(series.time, series.curves.map((c, i) => ({ label: c.label, color: CURVE_COLORS[i % CURVE_COLORS.length], values: c.values, axis: c.axis })));
@@ -233,9 +283,19 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     candSelect.value = String(c);
     showRecorded(r.run, g, c);
     setBadge('pending', `re-simulating candidate ${c} of generation ${g} …`);
-    play.set(null, 're-simulating the candidate');
     notes.textContent = '';
-    scene?.clear();
+    const k = known && known.generation === g && known.candidate === c ? known : null;
+    const sc = k ? ensureScene() : scene;
+    if (!k || playing !== k.poses) playing = null;
+    if (k && sc) {
+      if (playing !== k.poses) {
+        sc.load(r.run.config.task, k.poses, k.lastFrame);
+        scrub.max = String(sc.lastFrame);
+        scrub.value = '0';
+        playing = k.poses;
+      }
+      setBadge('pending', `playing the recorded motion; re-simulating candidate ${c} of generation ${g} here to check it bit for bit …`);
+    } else sc?.clear();
     try {
       // Yield a frame so the pending state is painted before a (possibly long) rebuild.
       await new Promise((res) => setTimeout(res, 0));
@@ -297,13 +357,39 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
 
   const view: ReplayView = {
     el,
-    async open(r, generation, candidate) {
+    showPending(name, progress, early) {
+      token++;
+      current = null;
+      title.textContent = `Replay · ${name}`;
+      setBadge('pending', progress);
+      for (const o of [recordedOut, replayedOut, recordedHash, replayedHash]) o.textContent = '…';
+      termsBody.replaceChildren();
+      notes.textContent = '';
+      if (el.hidden) { el.hidden = false; opts.onOpenChange?.(true); }
+      lent?.take();
+      // The 3D view starts now, while the run is fetched: its first frames compile the stage's shaders.
+      playing = null;
+      // Nothing is drawn until there is a motion: the frames of an empty stage would only hold the main thread up.
+      scene?.clear();
+      scene?.stop();
+      const sc = early ? ensureScene() : null;
+      if (sc && early) {
+        sc.load(early.task, early.poses, early.lastFrame);
+        scrub.max = String(sc.lastFrame);
+        scrub.value = '0';
+        playing = early.poses;
+        sc.start();
+      }
+    },
+    async open(r, generation, candidate, motion) {
       if (r.run.generations.length === 0) throw new Error(`"${r.name}" has no completed generation to replay yet.`);
       current = r;
+      known = motion ?? null;
       title.textContent = `Replay · ${r.name}`;
       fillGenerations(r.run);
       delete candSelect.dataset.generation;
       if (el.hidden) { el.hidden = false; opts.onOpenChange?.(true); }
+      lent?.take();
       ensureScene()?.start();
       const g = generation ?? r.run.generations.length - 1;
       const c = candidate ?? r.run.generations[g]?.stats.bestIndex ?? 0;
@@ -313,7 +399,10 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       token++;
       if (!el.hidden) { el.hidden = true; opts.onOpenChange?.(false); }
       scene?.stop();
+      lent?.giveBack();
       current = null;
+      known = null;
+      playing = null;
     },
   };
   return view;

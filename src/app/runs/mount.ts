@@ -11,8 +11,7 @@ import { wireImports } from './import-ui.ts';
 import { createMessageArea, errorText } from './messages.ts';
 import { createRunDetail } from './run-detail.ts';
 import { renderRunsTable } from './runs-table.ts';
-import { storeWalker } from './watch-walker.ts';
-import walkerUrl from '../../../examples/walker.json?url';
+import { knownMotion, loadWalkerMotion, loadWalkerRun, storeWalker, WALKER_NAME } from './watch-walker.ts';
 import './runs.css';
 
 export interface RunsContext {
@@ -70,11 +69,12 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     for (const tr of Array.from(list.querySelectorAll<HTMLElement>('[data-run-id]'))) tr.classList.toggle('run-open', tr.dataset.runId === id);
   }
 
+  const replayView = (): ReplayView => (replay ??= createReplayView(doc, { pool: ctx.pool, onOpenChange: ctx.onReplayOpen }));
+
   async function openReplay(id: string, generation?: number, candidate?: number): Promise<void> {
     const name = runs.find((x) => x.id === id)?.name ?? id;
     const run = await store.getRun(id);
-    replay ??= createReplayView(doc, { pool: ctx.pool, onOpenChange: ctx.onReplayOpen });
-    await replay.open({ id, name, run }, generation, candidate);
+    await replayView().open({ id, name, run }, generation, candidate);
   }
 
   async function resume(r: RunSummary): Promise<void> {
@@ -141,12 +141,25 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     },
   });
 
+  /**
+   * The walker plays from the file shipped with the page, not from the store: the overlay covers
+   * the page on the click, the shipped motion plays as soon as the two small files are here, and
+   * storing the run in the library (one transaction) and the re-simulation's check run meanwhile.
+   */
   async function watchWalker(): Promise<void> {
-    messages.show('info', 'Loading the walker ...');
-    const w = await storeWalker(store, walkerUrl);
-    await refresh();
-    await openReplay(w.id, w.generation, w.candidate);
-    messages.show('success', `Replaying the walker: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
+    const view = replayView();
+    view.showPending(WALKER_NAME, 'loading the walker …');
+    const run = loadWalkerRun();
+    const motion = await loadWalkerMotion();
+    if (motion && !view.el.hidden) view.showPending(WALKER_NAME, 'playing the walker\'s recorded motion; reading its run file to check it …', motion);
+    const w = await run;
+    const stored = storeWalker(store, w.text).then(() => refresh(), fail('Could not keep the walker in the runs list'));
+    // Closed while loading: nothing more to show (the run is still stored).
+    if (!view.el.hidden) {
+      await view.open({ id: 'walker.json', name: WALKER_NAME, run: w.run }, w.generation, w.candidate, knownMotion(w, motion) ?? undefined);
+      messages.show('success', `Replaying the walker: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
+    }
+    await stored;
   }
   // The "Watch a walker" link works as a plain address too (?watch=walker), for sharing.
   doc.getElementById('watch-walker')?.addEventListener('click', (e) => {
@@ -154,16 +167,17 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     void watchWalker().catch(fail('Could not show the walker'));
   });
 
+  const loc = doc.defaultView?.location;
+  const watching = !!loc && new URLSearchParams(loc.search).get('watch') === 'walker';
+  if (watching && loc) {
+    // At once, not after the listing: the walker does not need it.
+    const url = new URL(loc.href);
+    url.searchParams.delete('watch');
+    doc.defaultView?.history.replaceState(null, '', url.href);
+    void watchWalker().catch(fail('Could not show the walker'));
+  }
   void refresh().then(async () => {
-    const loc = doc.defaultView?.location;
-    if (!loc) return;
-    if (new URLSearchParams(loc.search).get('watch') === 'walker') {
-      await watchWalker().catch(fail('Could not show the walker'));
-      const url = new URL(loc.href);
-      url.searchParams.delete('watch');
-      doc.defaultView?.history.replaceState(null, '', url.href);
-      return;
-    }
+    if (!loc || watching) return;
     const outcome = await imports.importFromLocation(loc);
     if (outcome === null && !new URLSearchParams(loc.search).has('run')) return;
     // Handled (imported, skipped or refused): drop ?run= so a reload does not import it again.

@@ -1,26 +1,72 @@
 /**
  * "Watch a walker": a run file that ships with the page (examples/walker.json, made by
- * `npm run headless`), stored in the runs library once and replayed at its best candidate, so a
- * visitor sees what evolution found before running anything. Its replay is a real re-simulation
- * checked against the file's record, like any imported run.
+ * `npm run headless`), replayed at its best candidate, so a visitor sees what evolution found
+ * before running anything. Its replay is a real re-simulation checked against the file's record,
+ * like any imported run; the candidate's recorded motion ships too (assets/walker-poses.*, see
+ * scripts/walker-poses.ts), so the walker moves the moment it is asked for while the check runs.
+ * The run is also stored in the runs library (once), in the background.
  */
+import { FRAME_FLOATS } from '../../core/body/pose.ts';
+import { parseRunFile, type RunFile } from '../../core/runfile/index.ts';
+import type { ShippedPosesMeta } from '../model/replay-poses.ts';
+import type { KnownMotion } from '../replay/replay-view.ts';
 import type { RunStore } from '../store/run-store.ts';
+import { parseTask, type TaskConfig } from '../../core/task.ts';
 import { fetchRunText, importRunText } from './import-run.ts';
+import walkerUrl from '../../../examples/walker.json?url';
+import posesUrl from './assets/walker-poses.bin?url';
+import posesMeta from './assets/walker-poses.json';
 
 export const WALKER_NAME = 'Watch a walker';
 
-export interface WalkerReplay {
-  id: string;
+export interface Walker {
+  text: string;
+  run: RunFile;
   generation: number;
   candidate: number;
 }
 
-/** Stores the walker run unless the library already has it, and names its best candidate. */
-export async function storeWalker(store: RunStore, url: string, fetchFn?: typeof fetch): Promise<WalkerReplay> {
-  const text = await fetchRunText(url, fetchFn);
-  const outcome = await importRunText(store, text, { source: 'walker.json', name: WALKER_NAME, confirmDuplicate: () => false });
-  const id = outcome.kind === 'imported' ? outcome.id : outcome.duplicateOf[0].id;
-  const best = outcome.run.best[0];
+/** The walker's recorded motion, shipped beside the page: playable before the run file is read. */
+export interface ShippedMotion {
+  task: TaskConfig;
+  poses: Float32Array;
+  lastFrame: number;
+  meta: ShippedPosesMeta;
+}
+
+/** Fetches and reads the walker run. */
+export async function loadWalkerRun(fetchFn: typeof fetch = fetch): Promise<Walker> {
+  const text = await fetchRunText(walkerUrl, fetchFn);
+  const run = parseRunFile(text, 'walker.json');
+  const best = run.best[0];
   if (!best) throw new Error('the walker run has no best candidate');
-  return { id, generation: best.generation, candidate: best.candidate };
+  return { text, run, generation: best.generation, candidate: best.candidate };
+}
+
+/** Fetches the shipped motion; null when it cannot be had or is not whole frames (the replay then waits for its re-simulation). */
+export async function loadWalkerMotion(fetchFn: typeof fetch = fetch): Promise<ShippedMotion | null> {
+  const meta = posesMeta as unknown as ShippedPosesMeta;
+  try {
+    const res = await fetchFn(posesUrl);
+    if (!res.ok || meta.frameFloats !== FRAME_FLOATS) return null;
+    const bytes = await res.arrayBuffer();
+    if (bytes.byteLength !== (meta.lastFrame + 1) * FRAME_FLOATS * 4) return null;
+    return { task: parseTask(meta.task), poses: new Float32Array(bytes), lastFrame: meta.lastFrame, meta };
+  } catch {
+    return null;
+  }
+}
+
+/** The shipped motion as the replay's known motion, if it is exactly what it claims: this run's candidate, task and recorded hash. */
+export function knownMotion(w: Walker, m: ShippedMotion | null): KnownMotion | null {
+  if (!m || m.meta.generation !== w.generation || m.meta.candidate !== w.candidate) return null;
+  if (w.run.generations[w.generation]?.stateHash[w.candidate] !== m.meta.stateHash) return null;
+  if (JSON.stringify(w.run.config.task) !== JSON.stringify(m.task)) return null;
+  return { generation: w.generation, candidate: w.candidate, poses: m.poses, lastFrame: m.lastFrame };
+}
+
+/** Stores the walker run unless the library already has it; its id there. */
+export async function storeWalker(store: RunStore, text: string): Promise<string> {
+  const outcome = await importRunText(store, text, { source: 'walker.json', name: WALKER_NAME, confirmDuplicate: () => false });
+  return outcome.kind === 'imported' ? outcome.id : outcome.duplicateOf[0].id;
 }

@@ -144,14 +144,16 @@ class IdbRunStore implements RunStore {
     const header: RunHeader = { ...run, generations: [] };
     await this.write(ALL, `saving the new run "${wanted}"`, async (tx) => {
       const summaries = tx.objectStore('summaries');
+      // The header and the generations do not depend on the name: issued at once, in the same
+      // transaction, and awaited together (one round trip to the main thread, not one per generation).
+      const g = tx.objectStore('generations');
+      const writes = together(() => tx.objectStore('runs').add({ id, header }), ...gens.map((record) => () => g.add({ runId: id, index: record.index, record })));
       const taken = new Set((await summaries.getAll()).map((r) => r.name));
       await summaries.add({
         id, name: uniqueName(wanted, taken), createdAt: run.createdAt, task: run.config.task.preset, encoding: run.config.task.encoding.name,
         generations: gens.length, best: maxBest(run.best, gens), status: run.status, identity: runIdentity(run),
       });
-      await tx.objectStore('runs').add({ id, header });
-      const g = tx.objectStore('generations');
-      for (const record of gens) await g.add({ runId: id, index: record.index, record });
+      await writes;
     });
     return id;
   }
@@ -159,8 +161,7 @@ class IdbRunStore implements RunStore {
   async appendGeneration(id: string, record: GenerationRecord, best: BestGenome[], status: RunFile['status'], stopReason: string | null): Promise<void> {
     await this.write(ALL, `saving generation ${record.index} of run ${id}`, async (tx) => {
       const summaries = tx.objectStore('summaries'), runs = tx.objectStore('runs');
-      const sum = await summaries.get(id);
-      const rec = await runs.get(id);
+      const [sum, rec] = await together(() => summaries.get(id), () => runs.get(id));
       if (!sum || !rec) throw new StoreError('not-found', `Cannot save generation ${record.index}: run ${id} is not in the store (deleted in another tab?).`);
       if (record.index !== sum.generations) {
         throw new StoreError('conflict', record.index < sum.generations
@@ -168,43 +169,37 @@ class IdbRunStore implements RunStore {
           : `Generation ${record.index} cannot follow generation ${sum.generations - 1} of run "${sum.name}": generations must be saved in order. Nothing was written.`);
       }
       // add() (not put) so an existing record is never overwritten even if the count were stale.
-      await tx.objectStore('generations').add({ runId: id, index: record.index, record });
       rec.header.best = best;
       rec.header.status = status;
       rec.header.stopReason = stopReason;
-      await runs.put(rec);
       sum.generations = record.index + 1;
       sum.best = maxOf(sum.best, maxBest(best, [record]));
       sum.status = status;
-      await summaries.put(sum);
+      await together(() => tx.objectStore('generations').add({ runId: id, index: record.index, record }), () => runs.put(rec), () => summaries.put(sum));
     });
   }
 
   async setStatus(id: string, status: RunFile['status'], stopReason: string | null, generations?: number): Promise<void> {
     await this.write(['runs', 'summaries'], `saving the status of run ${id}`, async (tx) => {
       const summaries = tx.objectStore('summaries'), runs = tx.objectStore('runs');
-      const sum = await summaries.get(id);
-      const rec = await runs.get(id);
+      const [sum, rec] = await together(() => summaries.get(id), () => runs.get(id));
       if (!sum || !rec) throw new StoreError('not-found', `Cannot save the status of run ${id}: it is not in the store (deleted in another tab?).`);
       if (generations !== undefined && sum.generations !== generations) {
         throw new StoreError('conflict', `Run "${sum.name}" has ${sum.generations} stored generations, not ${generations}: another tab or session is running it, so its status was left alone.`);
       }
       rec.header.status = status;
       rec.header.stopReason = stopReason;
-      await runs.put(rec);
       sum.status = status;
-      await summaries.put(sum);
+      await together(() => runs.put(rec), () => summaries.put(sum));
     });
   }
 
   async getRun(id: string): Promise<RunFile> {
     return this.read(`reading run ${id}`, async () => {
       const tx = this.live().transaction(ALL, 'readonly');
-      const sum = await tx.objectStore('summaries').get(id);
-      const rec = await tx.objectStore('runs').get(id);
+      // Three independent reads, issued together.
+      const [sum, rec, rows] = await together(() => tx.objectStore('summaries').get(id), () => tx.objectStore('runs').get(id), () => tx.objectStore('generations').getAll(generationRange(id)), () => tx.done);
       if (!sum || !rec) throw new StoreError('not-found', `Run ${id} is not in the store (deleted in another tab?).`);
-      const rows = await tx.objectStore('generations').getAll(generationRange(id));
-      await tx.done;
       const generations = rows.map((r, i) => {
         if (r.index !== i) throw new StoreError('corrupt', `Run "${sum.name}" is damaged: generation ${i} is missing from the store (found ${r.index} in its place).`);
         return r.record;
@@ -289,6 +284,21 @@ class IdbRunStore implements RunStore {
       throw toStoreError(e, what);
     }
   }
+}
+
+/**
+ * Promise.all for requests of one transaction, issued in order by the thunks. When one fails
+ * (or throws as it is issued, e.g. a value that cannot be cloned) the transaction aborts and the
+ * others reject too (AbortError): those are observed here so they do not surface as unhandled.
+ */
+async function together<T extends readonly unknown[]>(...issue: { [K in keyof T]: () => Promise<T[K]> }): Promise<T> {
+  const issued: Promise<unknown>[] = [];
+  try {
+    for (const f of issue) issued.push(f());
+  } finally {
+    for (const r of issued) r.catch(() => {});
+  }
+  return Promise.all(issued) as Promise<unknown> as Promise<T>;
 }
 
 /** A transaction's own error (e.g. QuotaExceededError) says more than the AbortError it causes. */
