@@ -9,11 +9,11 @@
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { Worker, type Job } from 'bullmq';
+import { UnrecoverableError, Worker, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
 import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
-import { PROTOCOL, QUEUE } from '../src/farm/protocol.ts';
+import { jobFailureText, PROTOCOL, QUEUE } from '../src/farm/protocol.ts';
 import { cli, tempDir } from './cli-helper.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';
@@ -102,6 +102,17 @@ describe('untrusted farm workers', () => {
     expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
     // Nothing of the bad generation was recorded: the file is the empty run, still resumable.
     expect(load(file).generations).toEqual([]);
+  });
+
+  it('a worker refusing the jobs (another version) stops the run with one line, exit 2, no stack trace', async () => {
+    fakeWorker(() => { throw new UnrecoverableError(jobFailureText('refused', `refused by ${LIAR}: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y`)); });
+    const file = join(dir, 'farm-refused.json');
+    const r = await cli(...RUN, '--generations', '1', '--farm', redis.url, '--out', file);
+    expect(r.code).toBe(2);
+    const errors = r.stderr.split('\n').filter((l) => l.startsWith('error: '));
+    expect(errors).toHaveLength(1);
+    expect(errors[0]).toMatch(/^error: job \S+ failed: refused by liar-host:4242: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y$/);
+    expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
   });
 
   it('a heartbeat whose host forges terminal output is shown escaped', async () => {
