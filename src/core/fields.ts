@@ -13,7 +13,7 @@ import { MUTATIONS } from './search/ga/mutation.ts';
 import { SELECTIONS } from './search/ga/selection.ts';
 import { ENCODING_NAMES, ENCODINGS } from './control/encodings.ts';
 import { SeedSchema } from './seed.ts';
-import { defaultTask, PRESET_NAMES, TaskSchema } from './task.ts';
+import { defaultTask, PRESET_NAMES, PRESETS, resolveTask, TaskSchema } from './task.ts';
 
 export interface Choice {
   value: string;
@@ -82,8 +82,11 @@ const covarianceChoices = choices(CMA_COVARIANCE_KINDS, (n) => COVARIANCE_HELP[n
 const GA_ONLY = [{ id: 'strategy', value: 'ga' }] as const;
 const CMA_ONLY = [{ id: 'strategy', value: 'cma-es' }] as const;
 
+/** Each preset's own description (its entry in PRESETS, task.ts), of its resolved task. */
+const presetChoices = choices(PRESET_NAMES, (p) => PRESETS[p].description(resolveTask({ preset: p })));
+
 export const SETTING_FIELDS: readonly SettingField[] = [
-  task('preset', ['preset'], { flag: 'task', arg: 'preset', label: 'Task', kind: 'choice', help: `What the ragdolls are rewarded for, a task preset: ${PRESET_NAMES.join(', ')}`, choices: choices(PRESET_NAMES, (p) => `the ${p} preset`) }),
+  task('preset', ['preset'], { flag: 'task', arg: 'preset', label: 'Task', kind: 'choice', help: `What the ragdolls are rewarded for, a task preset: ${listed(presetChoices)}`, choices: presetChoices }),
   task('encoding', ['encoding', 'name'], { flag: 'encoding', arg: 'name', label: 'Encoding', kind: 'choice', help: `How a genome drives the body: ${listed(encodingChoices)}`, choices: encodingChoices }),
   task('episodeSeconds', ['episodeSeconds'], { flag: 'episode-seconds', arg: 's', label: 'Episode (s)', kind: 'number', help: `Simulated seconds per candidate episode (${defaultTask().stepHz} physics steps per second unless the task sets another rate); short episodes give quick generations` }),
   task('stepHz', ['stepHz'], { flag: 'step-hz', arg: 'hz', label: 'Physics steps per second', kind: 'int', help: 'Physics steps per simulated second' }),

@@ -248,78 +248,131 @@ export function defaultTask(): TaskConfig {
   };
 }
 
-/** Named presets: overrides applied on top of the defaults. */
-export const TASK_PRESETS: Readonly<Record<string, DeepPartial<TaskConfig>>> = {
+/**
+ * The task presets, each one entry that owns everything about itself: a line saying what it asks
+ * for (the page's picker and the CLI's help; its numbers read from the resolved task), its task
+ * overrides (applied on top of defaultTask()) and its search settings (applied on top of the GA's
+ * and the encoding's defaults by resolveRunConfig, which validates them: a misspelt setting is a
+ * ConfigError naming the field). Adding a preset is adding an entry here, plus its golden vectors
+ * (DEVELOPERS.md).
+ */
+export interface TaskPreset {
+  readonly description: (task: TaskConfig) => string;
+  readonly task: DeepPartial<TaskConfig>;
+  /** Overrides of the run's GA settings (search/config.ts GaConfig), where the run sets none. */
+  readonly ga?: Readonly<Record<string, unknown>>;
+}
+
+const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
+
+/** examples/walker.json's best genome (the walk preset, seed 2): where robust-walk starts. */
+const WALKER_GENOME = 'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
+
+export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // Walk to the target zone and stay there: the balance controller stands once a touchdown lands
   // within 0.3 m of it; reach counts only what is still there, on its feet, a second after the
   // episode; episodes end at a fall. The thesis's version: --encoding torque with a plain reach
-  // term (README, Fitness terms and tasks).
+  // term (docs/tasks.md).
   reach: {
-    preset: 'reach',
-    encoding: { name: 'balance', standRadius: 0.3 },
-    endOnFall: true,
-    fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
+    description: (t) => `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
+    task: {
+      preset: 'reach',
+      encoding: { name: 'balance', standRadius: 0.3 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
+    },
+    // 64 x 20 in about 20 s on 2 cores. Four islands of 16 kept more seeds from settling on an early
+    // fall than one population of 64 (8 seeds: best 0.63-0.97, mean 0.83, against 0.40-0.92, mean 0.72).
+    ga: { population: 64, islands: { count: 4 } },
   },
-  stand: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
+  stand: {
+    description: () => 'keep the head high (thesis walking v1)',
+    task: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
+  },
   // The thesis's refined walking function on a controller that balances: the closed-loop gait
   // encoding with the ankle reflex (as stand-balance). The balance encoding, evolved on this
   // term alone, stayed near 0.35 (it has to learn to walk before it can stand).
   'walk-thesis': {
-    preset: 'walk-thesis',
-    encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
-    fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] },
+    description: () => "the thesis's refined walking function",
+    task: {
+      preset: 'walk-thesis',
+      encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
+      fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] },
+    },
   },
   // Walking, judged strictly (core/fitness/gait-report.ts): the balance controller, scored by the
   // gaitWalk term (progress before any fall, credited per alternating step), and episodes end at
   // a fall. The target lies far ahead so the heading control never turns back within 11 s.
   walk: {
-    preset: 'walk',
-    target: { x: 10, z: 0, radius: 0.5 },
-    encoding: { name: 'balance' },
-    endOnFall: true,
-    fitness: { terms: [{ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }] },
+    description: (t) => `the balance controller walks toward a target ${ahead(t)}, judged strictly: alternating steps, upright through an extra second; an episode ends at a fall`,
+    task: {
+      preset: 'walk',
+      target: { x: 10, z: 0, radius: 0.5 },
+      encoding: { name: 'balance' },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }] },
+    },
+    // Sized to finish within 30 minutes on 2 cores, and to stop as soon as a walker meets every
+    // target (gaitWalk = 1 only then).
+    ga: { population: 32, generations: 200, stop: { targetFitness: 1 } },
   },
   // Walking that goes on (Wang, Fleet, Hertzmann 2009: one controller scored over perturbed
-  // episodes): the balance controller at a target speed of 1.0 m/s, scored by robustWalk (full progress at 1.2 m/s) over
-  // three scenarios, the mean of their values: 30 s on flat ground with four 250 N pushes to the
-  // pelvis, 20 s up a 5 degree slope, 20 s over 3 cm bumps. A candidate that scores below 0.25
-  // on the first is not tried on the others. The target lies 100 m ahead: never reached.
+  // episodes): the balance controller at a target speed of 1.0 m/s, scored by robustWalk (full
+  // progress at 1.2 m/s) over three scenarios, the mean of their values: 30 s on flat ground with
+  // four 250 N pushes to the pelvis, 20 s up a 5 degree slope, 20 s over 3 cm bumps. A candidate
+  // that scores below 0.25 on the first is not tried on the others. The target lies 100 m ahead:
+  // never reached.
   'robust-walk': {
-    preset: 'robust-walk',
-    episodeSeconds: 30,
-    target: { x: 100, z: 0, radius: 0.5 },
-    encoding: { name: 'balance', targetSpeed: 1.0 },
-    endOnFall: true,
-    fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
-    scenarios: [
-      { name: 'pushed', pushes: { seed: 1, count: 4, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 3, to: 27 } },
-      { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
-      { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
-    ],
-    aggregate: 'mean',
-    scenarioGate: 0.25,
+    description: (t) => `the balance controller walks on, ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s, pushed, uphill and over bumps (${t.scenarios?.length ?? 1} scenarios), torso upright`,
+    task: {
+      preset: 'robust-walk',
+      episodeSeconds: 30,
+      target: { x: 100, z: 0, radius: 0.5 },
+      encoding: { name: 'balance', targetSpeed: 1.0 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
+      scenarios: [
+        { name: 'pushed', pushes: { seed: 1, count: 4, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 3, to: 27 } },
+        { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
+        { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
+      ],
+      aggregate: 'mean',
+      scenarioGate: 0.25,
+    },
+    // Up to 70 simulated seconds per candidate: 24 a generation, stopping at a value only a walker
+    // that meets every goal of every scenario reaches. Starts from a walker (examples/walker.json's
+    // best, found by the walk preset in about a minute): from random genomes the scenarios' 30 s and
+    // 20 s episodes gave no signal in 80 generations (best 0.038, seed 1: every candidate fell within 3 s).
+    ga: { population: 24, generations: 40, stop: { targetFitness: 0.97 }, init: { genome: WALKER_GENOME, spread: 0.05 } },
   },
   // A course of flags: 3 m ahead, then 45 degrees left, 45 degrees left again, then 135 degrees
   // right to the last flag, where it stands (standRadius) through the judging second.
   course: {
-    preset: 'course',
-    episodeSeconds: 25,
-    target: { x: 7.5, z: 2.5, radius: 0.5 },
-    waypoints: [{ x: 3, z: 0, radius: 0.6 }, { x: 5, z: 2, radius: 0.6 }, { x: 5, z: 5, radius: 0.6 }],
-    encoding: { name: 'balance', standRadius: 0.3, targetSpeed: 0.8 },
-    endOnFall: true,
-    fitness: { terms: [{ term: 'course', weight: 1 }] },
+    description: (t) => `the balance controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there`,
+    task: {
+      preset: 'course',
+      episodeSeconds: 25,
+      target: { x: 7.5, z: 2.5, radius: 0.5 },
+      waypoints: [{ x: 3, z: 0, radius: 0.6 }, { x: 5, z: 2, radius: 0.6 }, { x: 5, z: 5, radius: 0.6 }],
+      encoding: { name: 'balance', standRadius: 0.3, targetSpeed: 0.8 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'course', weight: 1 }] },
+    },
+    ga: { population: 64, generations: 60, islands: { count: 4 } },
   },
   // The thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes
   // against the lean over the feet, 4 mirrored keyframes. Reaches ~0.99 within a few
   // generations where open-loop encodings fall.
   'stand-balance': {
-    preset: 'stand-balance',
-    encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
-    fitness: { terms: [{ term: 'headHeight', weight: 1 }] },
+    description: () => "the thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes",
+    task: {
+      preset: 'stand-balance',
+      encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
+      fitness: { terms: [{ term: 'headHeight', weight: 1 }] },
+    },
   },
 };
-export const PRESET_NAMES = Object.keys(TASK_PRESETS);
+export const PRESET_NAMES = Object.keys(PRESETS);
 
 export type DeepPartial<T> = T extends readonly (infer U)[] ? U[] : T extends object ? { [K in keyof T]?: DeepPartial<T[K]> } : T;
 
@@ -346,7 +399,7 @@ function isPlainObject(x: unknown): x is Record<string, unknown> {
  */
 export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig {
   const presetName = isPlainObject(overrides) && typeof overrides.preset === 'string' ? overrides.preset : 'reach';
-  const preset = Object.hasOwn(TASK_PRESETS, presetName) ? TASK_PRESETS[presetName] : undefined;
+  const preset = Object.hasOwn(PRESETS, presetName) ? PRESETS[presetName].task : undefined;
   if (!preset) throw new ConfigError([{ path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` }]);
   const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
   // Solver settings follow the encoding unless the preset or the caller set them.

@@ -16,7 +16,7 @@ import { parseSeed } from '../../core/seed.ts';
 import { ConfigError, type ConfigIssue } from '../../core/validate.ts';
 import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness/terms.ts';
 import type { TaskConfig, TermConfig } from '../../core/task.ts';
-import { PRESET_NAMES } from '../../core/task.ts';
+import { PRESET_NAMES, PRESETS } from '../../core/task.ts';
 
 export type FieldKind = 'int' | 'number' | 'select';
 
@@ -43,21 +43,6 @@ const isCustom = (v: FormValues) => v.preset === CUSTOM;
 
 /** A preset's task, as the CLI and run files resolve it. */
 const presetTask = (p: string): TaskConfig => resolveRunConfig({ task: { preset: p } }).task;
-const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
-
-/**
- * What each preset is for, in a few words (the picker's labels), with its numbers taken from the
- * preset itself; what it is scored on and how the genome drives the body come from the term and
- * encoding descriptions (presetDetails).
- */
-const PRESET_HELP: Record<string, (t: TaskConfig) => string> = {
-  reach: (t) => `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
-  stand: () => 'keep the head high (thesis walking v1)',
-  'walk-thesis': () => "the thesis's refined walking function",
-  walk: (t) => `the balance controller walks toward a target ${ahead(t)}, judged strictly: alternating steps, upright through an extra second; an episode ends at a fall`,
-  'stand-balance': () => "the thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes",
-};
-
 /** The fitness terms (with weights when there are several) and the encoding of a task, described. */
 export function presetDetails(t: TaskConfig): string {
   const terms = t.fitness.terms;
@@ -75,7 +60,8 @@ function presetSummary(p: string): string {
 /** The picker's label and hover help of a preset. */
 export function presetOption(p: string): { value: string; label: string; title: string } {
   const t = presetTask(p);
-  const blurb = PRESET_HELP[p]?.(t);
+  // What each preset is for, in a few words, with its numbers taken from the preset itself (its entry in PRESETS).
+  const blurb = Object.hasOwn(PRESETS, p) ? PRESETS[p].description(t) : undefined;
   return { value: p, label: blurb ? `${p} — ${blurb}` : p, title: `${blurb ? `${p}: ${blurb}. ` : ''}${presetDetails(t)}` };
 }
 

@@ -4,7 +4,7 @@
  * so the strategy and operators can trust their inputs without re-checking.
  */
 import { z } from 'zod';
-import { ConfigError, deepMerge, finite, resolveTask, TaskSchema, type DeepPartial, type TaskConfig } from '../task.ts';
+import { ConfigError, deepMerge, finite, PRESETS, resolveTask, TaskSchema, type DeepPartial, type TaskConfig } from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
 import { CROSSOVERS, type CrossoverKind } from './ga/crossover.ts';
 import { MUTATIONS, type MutationKind } from './ga/mutation.ts';
@@ -169,7 +169,7 @@ export interface RunConfig {
 }
 
 /**
- * The GA's own defaults, before an encoding's or a preset's (ENCODING_GA, PRESET_GA). Sized for
+ * The GA's own defaults, before an encoding's or a preset's (ENCODING_GA, PRESETS[name].ga in task.ts). Sized for
  * the thesis's reach task on 10 s torque episodes (~0.12 s CPU each): 32 x 20 candidates minus
  * 2 reused elites per generation is ~600 episodes, about a minute on 2 cores.
  * Tournament selection (k = 3) keeps a steady selection pressure whatever the fitness scale
@@ -238,27 +238,6 @@ export const ENCODING_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
   balance: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
 };
 
-/** examples/walker.json's best genome (the walk preset, seed 2): where robust-walk starts. */
-const WALKER_GENOME = 'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
-
-/**
- * GA settings that suit a preset. walk: sized to finish within 30 minutes on 2 cores, and to
- * stop as soon as a walker meets every target (gaitWalk = 1 only then). reach: the island model.
- */
-export const PRESET_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
-  walk: { population: 32, generations: 200, stop: { targetFitness: 1 } },
-  // 64 x 20 in about 20 s on 2 cores. Four islands of 16 kept more seeds from settling on an early
-  // fall than one population of 64 (8 seeds: best 0.63-0.97, mean 0.83, against 0.40-0.92, mean 0.72).
-  reach: { population: 64, islands: { count: 4 } },
-  // Up to 70 simulated seconds per candidate: 24 a generation, stopping at a value only a walker
-  // that meets every goal of every scenario reaches.
-  // Starts from a walker (examples/walker.json's best, found by the walk preset in about a minute):
-  // from random genomes the scenarios' 30 s and 20 s episodes gave no signal in 80 generations
-  // (best 0.038, seed 1, nobody walked), as every candidate fell within 3 s.
-  'robust-walk': { population: 24, generations: 40, stop: { targetFitness: 0.97 }, init: { genome: WALKER_GENOME, spread: 0.05 } },
-  course: { population: 64, generations: 60, islands: { count: 4 } },
-};
-
 /**
  * Defaults fitted to the run's own settings, where the caller left them out: a preset's island
  * count only for the GA, and only as many islands as leave at least MIN_ISLAND candidates each
@@ -290,7 +269,7 @@ export function gaDefaultsFor(task: TaskConfig | null): GaConfig {
   let ga = defaultGaConfig();
   if (!task) return ga;
   if (Object.hasOwn(ENCODING_GA, task.encoding.name)) ga = deepMerge(ga, ENCODING_GA[task.encoding.name]);
-  if (Object.hasOwn(PRESET_GA, task.preset)) ga = deepMerge(ga, PRESET_GA[task.preset]);
+  if (Object.hasOwn(PRESETS, task.preset) && PRESETS[task.preset].ga) ga = deepMerge(ga, PRESETS[task.preset].ga);
   return ga;
 }
 
