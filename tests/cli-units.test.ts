@@ -33,11 +33,14 @@ describe('argument parsing', () => {
 
   it('recognises the three commands', () => {
     expect(parseCommand([])).toMatchObject({ kind: 'run', seed: null, workers: null, out: null, quiet: false });
-    expect(parseCommand(['--resume', 'a.json', '--generations', '5', '--workers', '1'])).toEqual({ kind: 'resume', file: 'a.json', generations: 5, workers: 1, quiet: false, farm: null, farmChunk: null });
+    expect(parseCommand(['--resume', 'a.json', '--generations', '5', '--workers', '1'])).toEqual({ kind: 'resume', file: 'a.json', generations: 5, workers: 1, quiet: false, farm: null, farmChunk: null, verifyShare: null });
     expect(parseCommand(['--resume', 'a.json', '--farm', 'redis://h:6379'])).toMatchObject({ kind: 'resume', workers: null, farm: 'redis://h:6379' });
     expect(parseCommand(['--farm', 'rediss://h:6380'])).toMatchObject({ kind: 'run', farm: 'rediss://h:6380' });
     expect(parseCommand(['--farm', 'redis://h', '--farm-chunk', '20'])).toMatchObject({ kind: 'run', farmChunk: 20 });
     expect(() => parseCommand(['--farm-chunk', '20'])).toThrow('--farm-chunk is only used with --farm');
+    expect(parseCommand(['--farm', 'redis://h', '--verify-share', '0.1'])).toMatchObject({ kind: 'run', verifyShare: 0.1 });
+    expect(() => parseCommand(['--verify-share', '0.1'])).toThrow('--verify-share is only used with --farm');
+    expect(() => parseCommand(['--farm', 'redis://h', '--verify-share', '1.5'])).toThrow('--verify-share: expected a share from 0 to 1 (e.g. 0.03), got 1.5');
     expect(parseCommand(['--replay', 'a.json', '--generation', '2', '--candidate', '0'])).toEqual({ kind: 'replay', file: 'a.json', generation: 2, candidate: 0 });
     expect(parseCommand(['-h'])).toEqual({ kind: 'help' });
   });
