@@ -6,11 +6,12 @@
  */
 import { benchBrowser } from './browser.ts';
 import { benchCmaEs } from './cma-es.ts';
+import { benchControl } from './control.ts';
 import { benchFarm } from './farm.ts';
 import { benchPhysics, printPhysics } from './physics.ts';
 import { benchPool } from './pool.ts';
 
-const SECTIONS = ['physics', 'pool', 'browser', 'cma-es', 'farm'];
+const SECTIONS = ['physics', 'control', 'pool', 'browser', 'cma-es', 'farm'];
 const only = process.argv[2];
 if (only && !SECTIONS.includes(only)) {
   console.error(`error: unknown benchmark "${only}" (${SECTIONS.join(', ')}, or none for all but farm)`);
@@ -21,6 +22,7 @@ if (only === 'farm') {
   process.exit(0);
 }
 if (!only || only === 'physics') printPhysics(await benchPhysics());
+if (!only || only === 'control') await benchControl();
 if (!only || only === 'pool') await benchPool();
 if (!only || only === 'browser') await benchBrowser();
 if (!only || only === 'cma-es') benchCmaEs();

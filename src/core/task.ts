@@ -7,12 +7,17 @@
  * there once, so the rest of the code can trust a TaskConfig.
  */
 import { z } from 'zod';
-import { ENCODING_NAMES, ENCODINGS } from './control/encodings.ts';
+import { EncodingSchema, ENCODINGS, type EncodingConfig } from './control/encodings.ts';
+import { GaitSchema, SolverSchema, type GaitConfig, type SolverConfig } from './control/schema.ts';
 import { ConfigError, finite, toIssues } from './validate.ts';
 import { GroundSchema } from './scenario/ground.ts';
 import { PushesSchema } from './scenario/pushes.ts';
 
 export { ConfigError, finite };
+// The encoding's and the solver's schemas live with the encodings (control/): re-exported for the
+// rest of the code, which knows them as parts of a task.
+export { EncodingSchema, GaitSchema, SolverSchema };
+export type { EncodingConfig, GaitConfig, SolverConfig };
 
 /** One schema per fitness term; fitness.ts's TERMS registry must implement exactly these (a compile error otherwise). */
 export const TermSchema = z.discriminatedUnion('term', [
@@ -56,92 +61,14 @@ export const TermSchema = z.discriminatedUnion('term', [
 ]);
 export type TermConfig = z.infer<typeof TermSchema>;
 
-/** The 'gait' encoding's controller (see core/control/gait.ts); other encodings ignore it. */
-export const GaitSchema = z.object({
-  /** Keyframes per half cycle (the genome's genes); the full cycle is 2 * genes * holdSteps steps. */
-  genes: z.number().int().min(1).max(64),
-  /** Physics steps between sensor reads and motor target updates. */
-  feedbackSteps: z.number().int().min(1).max(60),
-  /** Ankle reflex: target offset (rad) per unit of lean (pelvis offset from the feet / pelvis height). 0 = off. */
-  ankleGain: finite().min(0).max(20),
-  /** Hip reflex: target offset (rad) per unit of pelvis tilt (up vector x/z), both hips. */
-  hipGain: finite().min(0).max(20),
-  /** Swing-hip reflex: target offset (rad) per unit of lean, swing leg only. 0 = no stepping reflex. */
-  stepGain: finite().min(0).max(20),
-  /** Seconds of lean rate added to the lean (the reflexes' derivative term). */
-  damping: finite().min(0).max(1),
-}).strict();
-export type GaitConfig = z.infer<typeof GaitSchema>;
 
-export const EncodingSchema = z.object({
-  /** A name in ENCODINGS (encodings.ts). */
-  name: z.enum(ENCODING_NAMES),
-  /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
-  holdSteps: z.number().int().min(1).max(600),
-  /**
-   * 0: one gene per holdSteps for the whole episode (thesis). n > 0: the genome holds n genes that
-   * repeat as a cycle of n * holdSteps steps (a gait), a far smaller search space.
-   */
-  cycleGenes: z.number().int().min(0).max(1000),
-  /**
-   * true: a part's torque acts across its joint (the parent receives the opposite torque), like a
-   * muscle; the ragdoll cannot spin itself in the air. false: torques act on each part alone, as
-   * in the thesis (Unity AddTorque).
-   */
-  torqueReaction: z.boolean(),
-  /**
-   * Strength multiplier. Torque encodings: torque limit per part = torqueScale * mass * g * length.
-   * Motor encoding: joint motor limit = torqueScale * the joint's strength (model.ts maxTorque).
-   */
-  torqueScale: finite().min(0).max(100),
-  /** force-torque only: horizontal force limit per part = forceScale * mass * g. */
-  forceScale: finite().min(0).max(100),
-  /** force-torque only: push-off limit per part = pushOffScale * mass * g. */
-  pushOffScale: finite().min(0).max(100),
-  /** gait encoding only; absent means core/control/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
-  gait: GaitSchema.optional(),
-  /**
-   * balance encoding only (resolveTask drops it for the others): metres from the target within
-   * which the controller stops stepping and stands in double support (core/control/balance.ts), from the
-   * start or from the first touchdown there. Absent or 0: it never stands (files made before it
-   * existed replay unchanged).
-   */
-  standRadius: finite().min(0).max(1000).optional(),
-  /**
-   * balance encoding only: the walking speed (m/s) the controller regulates toward
-   * (core/control/balance.ts), slowing near the target so it arrives with its feet under it.
-   * Absent: no speed regulation (files made before it existed replay unchanged).
-   */
-  targetSpeed: finite().min(0).max(3).optional(),
-}).strict();
-export type EncodingConfig = z.infer<typeof EncodingSchema>;
+
+
 
 const xz = z.object({ x: finite(), z: finite() }).strict();
 const TargetSchema = z.object({ x: finite(), z: finite(), radius: finite().min(0.05).max(100) }).strict();
 
-/**
- * Solver settings beyond the iteration count, for bodies whose light hands and feet take hard
- * impacts (tests/joint-integrity.test.ts). Absent: the engine's defaults and no armature, which
- * is what tasks made before this field simulated.
- */
-export const SolverSchema = z.object({
-  /** Rapier's numInternalPgsIterations: velocity iterations within each solver iteration. */
-  pgsIterations: z.number().int().min(1).max(16),
-  /** Rapier's normalizedPredictionDistance (m): contacts are solved this far before they touch. */
-  predictionDistance: finite().min(0).max(1),
-  /** Extra rotational inertia (kg·m², each axis) on each hand and foot, as a muscle's armature. */
-  distalArmature: finite().min(0).max(1),
-  /** Joint motor damping as seconds times the motor's stiffness (absent: sim/world.ts MOTOR_DAMPING). */
-  motorDamping: finite().min(0).max(1).optional(),
-  /**
-   * Which of the ragdoll's own part pairs may collide (sim/world.ts selfContactGroups): 'all'
-   * (absent: what tasks made before this field simulated) is every pair but jointed neighbours;
-   * 'lowerLegs' only a shin or foot against the other leg's shin or foot (everything still meets
-   * the ground), which skips the contacts a walk never makes (arms vs torso, thigh vs thigh).
-   */
-  selfContacts: z.enum(['all', 'lowerLegs']).optional(),
-}).strict();
-export type SolverConfig = z.infer<typeof SolverSchema>;
+
 
 /** One scenario of a task: a name and the fields it replaces (each validated as the task's own). */
 export const ScenarioSchema = z.object({

@@ -5,7 +5,7 @@
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 import { BUMPS_BEHIND, groundModel, slopeQuaternion, yawQuaternion, type GroundModel, type GroundTask } from '../core/scenario/ground.ts';
-import { RAPIER } from './rapier.ts';
+import { RAPIER } from './rapier-module.ts';
 
 export interface Ground {
   /** The box every ground kind has. */

@@ -13,6 +13,7 @@ import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 import type { TaskConfig } from '../core/task.ts';
 import type { Engine, RagdollSim } from './engine.ts';
 import { buildWorld } from './world.ts';
+import { RAPIER, setRapierModule } from './rapier-module.ts';
 
 export type Rapier = typeof RAPIER_T;
 
@@ -63,11 +64,9 @@ export const ENGINE_BUILDS: readonly EngineBuild[] = [
 /** The build new runs use. */
 export const DEFAULT_ENGINE_PACKAGE = ENGINE_BUILDS[0].package;
 
-/**
- * The active build's module when it is a Rapier build. Read it at call time (not at import): it
- * is set by initPhysics.
- */
-export let RAPIER: Rapier = undefined as unknown as Rapier;
+// The active build's module when it is a Rapier build (rapier-module.ts, which world.ts reads
+// without importing this registry). Read it at call time (not at import): initPhysics sets it.
+export { RAPIER } from './rapier-module.ts';
 let activePackage: string | null = null;
 let active: Engine | null = null;
 
@@ -103,7 +102,7 @@ export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Prom
   if (engine.includes('@', 1) && engine !== `${build.package}@${e.version}`) {
     throw new Error(`engine ${engine} is not installed (this build has ${build.package}@${e.version}); its results could not be reproduced bit for bit`);
   }
-  if (e.family === 'rapier') RAPIER = (e as RapierEngine).module;
+  if (e.family === 'rapier') setRapierModule((e as RapierEngine).module);
   active = e;
   activePackage = build.package;
   return RAPIER;

@@ -9,7 +9,7 @@ import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/body/model.ts
 import type { SolverConfig, TaskConfig } from '../core/task.ts';
 import { getEncoding, partStrengths } from '../core/control/encodings.ts';
 import type { RagdollSim } from './engine.ts';
-import { RAPIER } from './rapier.ts';
+import { RAPIER } from './rapier-module.ts';
 import { buildGround, groundLift } from './ground.ts';
 import type { GroundModel } from '../core/scenario/ground.ts';
 

@@ -20,11 +20,10 @@
  * Joint conventions (model.ts): about z (lateral) + flexes a hip, - bends a knee, + lifts the
  * toes; about x (forward) + abducts the left hip, - the right one.
  */
-import type { ActionFrame, Controller, Sensors } from './controller.ts';
+import type { ActionFrame, ControlTask, Controller, Sensors } from './controller.ts';
 import { atan2 } from '../util/exact-math.ts';
 import { clampTargets } from '../body/joints.ts';
 import { JOINTS, PART, PARTS } from '../body/model.ts';
-import type { TaskConfig } from '../task.ts';
 
 /** One controller parameter: gene value -1 maps to lo, 0 to nominal, +1 to hi (piecewise linear). */
 export interface BalanceParam {
@@ -215,7 +214,7 @@ export class BalanceController implements Controller {
   private hx = 1;
   private hz = 0;
 
-  constructor(genome: Float32Array, task: Pick<TaskConfig, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>) {
+  constructor(genome: Float32Array, task: Pick<ControlTask<{ standRadius?: number; targetSpeed?: number }>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>) {
     if (genome.length !== BALANCE_PARAM_COUNT) throw new RangeError(`balance genome has ${genome.length} floats; it needs ${BALANCE_PARAM_COUNT}`);
     const q = (this.q = decodeBalance(genome));
     this.swingHip = [q.swingHip0, q.swingHip1];

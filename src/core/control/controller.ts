@@ -75,3 +75,19 @@ export function createActionFrame(): ActionFrame {
     target: new Float32Array(PART_COUNT * 3),
   };
 }
+
+/** A zone on the ground: a flag to walk to. */
+export interface Zone { x: number; z: number; radius: number }
+
+/**
+ * What a controller reads of its task (a TaskConfig is one): the episode's timing, gravity, where
+ * to walk and its encoding's settings (E: the fields that encoding reads).
+ */
+export interface ControlTask<E> {
+  episodeSeconds: number;
+  stepHz: number;
+  gravity: number;
+  target: Zone;
+  waypoints?: readonly Zone[];
+  encoding: E;
+}

@@ -11,9 +11,14 @@
  */
 import { PART_COUNT, PARTS, partMass } from '../body/model.ts';
 import type { Rng } from '../util/rng.ts';
-import type { EncodingConfig, SolverConfig, TaskConfig } from '../task.ts';
+import { z } from 'zod';
+import { finite } from '../validate.ts';
+import { GaitSchema, type SolverConfig } from './schema.ts';
 import { gaitConfig, GAIT_PART_SIZE, GaitController, geneToAngle } from './gait.ts';
-import { createActionFrame, type ActionFrame, type Controller } from './controller.ts';
+import { createActionFrame, type ActionFrame, type ControlTask, type Controller } from './controller.ts';
+
+/** What the encodings read of a task (a TaskConfig is one). */
+type TaskConfig = ControlTask<EncodingConfig>;
 
 export { createActionFrame, type ActionFrame };
 import { BALANCE_PARAM_COUNT, BalanceController } from './balance.ts';
@@ -353,3 +358,47 @@ export function randomGenome(task: TaskConfig, rng: Rng): Float32Array {
   for (let i = 0; i < n; i++) enc.randomGene(rng, g, i);
   return g;
 }
+
+/** A task's encoding settings: the name of an entry above and the settings the entries read. */
+export const EncodingSchema = z.object({
+  /** A name in ENCODINGS (below). */
+  name: z.enum(ENCODING_NAMES),
+  /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
+  holdSteps: z.number().int().min(1).max(600),
+  /**
+   * 0: one gene per holdSteps for the whole episode (thesis). n > 0: the genome holds n genes that
+   * repeat as a cycle of n * holdSteps steps (a gait), a far smaller search space.
+   */
+  cycleGenes: z.number().int().min(0).max(1000),
+  /**
+   * true: a part's torque acts across its joint (the parent receives the opposite torque), like a
+   * muscle; the ragdoll cannot spin itself in the air. false: torques act on each part alone, as
+   * in the thesis (Unity AddTorque).
+   */
+  torqueReaction: z.boolean(),
+  /**
+   * Strength multiplier. Torque encodings: torque limit per part = torqueScale * mass * g * length.
+   * Motor encoding: joint motor limit = torqueScale * the joint's strength (model.ts maxTorque).
+   */
+  torqueScale: finite().min(0).max(100),
+  /** force-torque only: horizontal force limit per part = forceScale * mass * g. */
+  forceScale: finite().min(0).max(100),
+  /** force-torque only: push-off limit per part = pushOffScale * mass * g. */
+  pushOffScale: finite().min(0).max(100),
+  /** gait encoding only; absent means core/control/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
+  gait: GaitSchema.optional(),
+  /**
+   * balance encoding only (resolveTask drops it for the others): metres from the target within
+   * which the controller stops stepping and stands in double support (core/control/balance.ts), from the
+   * start or from the first touchdown there. Absent or 0: it never stands (files made before it
+   * existed replay unchanged).
+   */
+  standRadius: finite().min(0).max(1000).optional(),
+  /**
+   * balance encoding only: the walking speed (m/s) the controller regulates toward
+   * (core/control/balance.ts), slowing near the target so it arrives with its feet under it.
+   * Absent: no speed regulation (files made before it existed replay unchanged).
+   */
+  targetSpeed: finite().min(0).max(3).optional(),
+}).strict();
+export type EncodingConfig = z.infer<typeof EncodingSchema>;

@@ -15,8 +15,11 @@
  * Only + - * / on this path (the pelvis's up vector comes from its quaternion by plain arithmetic).
  */
 import { PART, PART_COUNT, PARTS } from '../body/model.ts';
-import type { GaitConfig, TaskConfig } from '../task.ts';
-import type { Controller, Sensors } from './controller.ts';
+import type { GaitConfig } from './schema.ts';
+import type { ControlTask, Controller, Sensors } from './controller.ts';
+
+/** What the gait controller reads of its task's encoding. */
+type TaskConfig = ControlTask<{ holdSteps: number; gait?: GaitConfig }>;
 import type { ActionFrame } from './controller.ts';
 import { clampTargets, JOINT_RANGES } from '../body/joints.ts';
 

@@ -6,9 +6,9 @@
 import { z } from 'zod';
 import { ConfigError, deepMerge, finite, PRESETS, resolveTask, TaskSchema, type DeepPartial, type TaskConfig } from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
-import { CROSSOVERS, type CrossoverKind } from './ga/crossover.ts';
-import { MUTATIONS, type MutationKind } from './ga/mutation.ts';
-import { SELECTIONS, type SelectionKind } from './ga/selection.ts';
+import { CROSSOVERS, type CrossoverKind, type CrossoverSettings } from './ga/crossover.ts';
+import { MUTATIONS, type MutationKind, type MutationSettings } from './ga/mutation.ts';
+import { SELECTIONS, type SelectionKind, type SelectionSettings } from './ga/selection.ts';
 
 const rate = () => finite().min(0).max(1);
 
@@ -131,26 +131,9 @@ export interface GaConfig {
   generations: number;
   /** The best x candidates are copied unchanged into the first x slots of the next generation (0 <= x < population). */
   elitism: number;
-  selection: {
-    /** A name in SELECTIONS (selection.ts), which describes each. */
-    kind: SelectionKind;
-    /** Picks per tournament (only used by 'tournament'; 1 <= k <= population). */
-    tournamentSize: number;
-  };
-  crossover: {
-    /** A name in CROSSOVERS (crossover.ts), which describes each; cuts fall between genes. */
-    kind: CrossoverKind;
-    /** Probability that a pair of parents is crossed over; otherwise the children are copies. */
-    rate: number;
-  };
-  mutation: {
-    /** A name in MUTATIONS (mutation.ts), which describes each. */
-    kind: MutationKind;
-    /** Probability per gene that it mutates. */
-    rate: number;
-    /** Standard deviation of the gaussian perturbation (values are in [-1, 1]); only used by 'gaussian'. */
-    sigma: number;
-  };
+  selection: SelectionSettings;
+  crossover: CrossoverSettings;
+  mutation: MutationSettings;
   stop: {
     /** Stop as soon as a generation's best fitness is >= this (null: never). */
     targetFitness: number | null;

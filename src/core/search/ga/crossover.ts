@@ -5,7 +5,6 @@
  * applies any mask, which keeps the kinds comparable and easy to test.
  */
 import type { Rng } from '../../util/rng.ts';
-import type { GaConfig } from '../config.ts';
 
 /**
  * `k` distinct cut positions out of 1..n-1, ascending (Knuth's selection sampling: one integer
@@ -68,6 +67,14 @@ export const CROSSOVERS = {
 } as const satisfies Record<string, CrossoverOperator>;
 export type CrossoverKind = keyof typeof CROSSOVERS;
 
+/** The GA's crossover settings (config.ts GaConfig.crossover). */
+export interface CrossoverSettings {
+  /** A name in CROSSOVERS, which describes each; cuts fall between genes. */
+  kind: CrossoverKind;
+  /** Probability that a pair of parents is crossed over; otherwise the children are copies. */
+  rate: number;
+}
+
 export function swapMask(kind: CrossoverKind, n: number, rng: Rng): Uint8Array {
   return CROSSOVERS[kind].mask(n, rng);
 }
@@ -95,7 +102,7 @@ export function applyMask(a: Float32Array, b: Float32Array, mask: Uint8Array, ge
  * are plain copies. The rate draw always happens, so the stream's consumption depends only on
  * the outcomes, never on the genome contents.
  */
-export function crossover(a: Float32Array, b: Float32Array, cx: GaConfig['crossover'], geneSize: number, rng: Rng): [Float32Array, Float32Array] {
+export function crossover(a: Float32Array, b: Float32Array, cx: CrossoverSettings, geneSize: number, rng: Rng): [Float32Array, Float32Array] {
   const n = a.length / geneSize;
   if (!rng.chance(cx.rate)) return [a.slice(), b.slice()];
   return applyMask(a, b, swapMask(cx.kind, n, rng), geneSize);

@@ -9,7 +9,6 @@
 import type { Encoding } from '../../control/encodings.ts';
 import { PART_COUNT } from '../../body/model.ts';
 import type { Rng } from '../../util/rng.ts';
-import type { GaConfig } from '../config.ts';
 
 /** Adds sigma * N(0,1) to every value of one gene, clamped to the encoding's range [-1, 1]. */
 export function gaussianGene(rng: Rng, genome: Float32Array, gene: number, geneSize: number, sigma: number): void {
@@ -24,7 +23,7 @@ export function gaussianGene(rng: Rng, genome: Float32Array, gene: number, geneS
 export interface MutationOperator {
   /** One line for help texts (CLI --help, the page's hover help). */
   readonly description: string;
-  mutateGene(rng: Rng, genome: Float32Array, gene: number, enc: Encoding, geneSize: number, m: GaConfig['mutation']): void;
+  mutateGene(rng: Rng, genome: Float32Array, gene: number, enc: Encoding, geneSize: number, m: MutationSettings): void;
 }
 
 /** Every mutation kind by its config name (`ga.mutation.kind`): the schema, CLI and page list these. */
@@ -35,11 +34,21 @@ export const MUTATIONS = {
 } as const satisfies Record<string, MutationOperator>;
 export type MutationKind = keyof typeof MUTATIONS;
 
+/** The GA's mutation settings (config.ts GaConfig.mutation). */
+export interface MutationSettings {
+  /** A name in MUTATIONS, which describes each. */
+  kind: MutationKind;
+  /** Probability per gene that it mutates. */
+  rate: number;
+  /** Standard deviation of the gaussian perturbation (values are in [-1, 1]); only used by 'gaussian'. */
+  sigma: number;
+}
+
 /**
  * Mutates `genome` in place: each gene mutates with probability `rate`. Returns how many genes
  * mutated (useful for tests and diagnostics).
  */
-export function mutate(genome: Float32Array, m: GaConfig['mutation'], enc: Encoding, geneSize: number, rng: Rng): number {
+export function mutate(genome: Float32Array, m: MutationSettings, enc: Encoding, geneSize: number, rng: Rng): number {
   const genes = genome.length / geneSize;
   if (!Number.isInteger(genes)) throw new RangeError(`genome of ${genome.length} floats is not a whole number of ${geneSize}-float genes`);
   const op = MUTATIONS[m.kind];

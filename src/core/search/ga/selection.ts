@@ -4,7 +4,6 @@
  * per draw. Every draw consumes randomness only from the rng it is given.
  */
 import type { Rng } from '../../util/rng.ts';
-import type { GaConfig } from '../config.ts';
 
 /** Draws the index of one parent. */
 export type Selector = (rng: Rng) => number;
@@ -115,7 +114,7 @@ export function rankSelector(fitness: ArrayLike<number>): Selector {
 export interface SelectionOperator {
   /** One line for help texts (CLI --help, the page's hover help). */
   readonly description: string;
-  make(fitness: ArrayLike<number>, sel: GaConfig['selection']): Selector;
+  make(fitness: ArrayLike<number>, sel: SelectionSettings): Selector;
 }
 
 /** Every selection scheme by its config name (`ga.selection.kind`): the schema, CLI and page list these. */
@@ -126,6 +125,14 @@ export const SELECTIONS = {
 } as const satisfies Record<string, SelectionOperator>;
 export type SelectionKind = keyof typeof SELECTIONS;
 
-export function makeSelector(sel: GaConfig['selection'], fitness: ArrayLike<number>): Selector {
+/** The GA's selection settings (config.ts GaConfig.selection). */
+export interface SelectionSettings {
+  /** A name in SELECTIONS, which describes each. */
+  kind: SelectionKind;
+  /** Picks per tournament (only used by 'tournament'; 1 <= k <= population). */
+  tournamentSize: number;
+}
+
+export function makeSelector(sel: SelectionSettings, fitness: ArrayLike<number>): Selector {
   return SELECTIONS[sel.kind].make(fitness, sel);
 }
