@@ -228,7 +228,7 @@ function summary(run: RunFile, file: string, first: number, workers: string, sec
   const reused = gens.slice(first).reduce((n, g) => n + g.reused, 0);
   const best = run.best[0];
   const lines = [
-    `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason ?? 'none'}), seed ${run.seed}`,
+    `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason === null ? 'none' : safeText(run.stopReason, 60)}), seed ${run.seed}`,
     best ? `best fitness ${best.fitness} (generation ${best.generation}, candidate ${best.candidate})` : 'no generations recorded',
     ...(best && gens[best.generation]?.bestGait ? [`best gait: ${formatGaitReport(gens[best.generation].bestGait!)}`] : []),
     ...(best && gens[best.generation]?.bestQuality ? [`best gait quality: ${formatGaitQuality(gens[best.generation].bestQuality!)}`] : []),
