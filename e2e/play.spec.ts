@@ -33,7 +33,8 @@ function puppeteerDriver(page: PPage): Driver {
   return {
     value: (expr) => page.evaluate(expr) as Promise<never>,
     until: async (expr, timeout = 60_000) => { await page.waitForFunction(expr, { timeout, polling: 100 }); },
-    press: (key) => page.keyboard.press(key),
+    // WebDriver BiDi knows the space bar as ' ', not 'Space'.
+    press: (key) => page.keyboard.press(key === 'Space' ? ' ' : key),
     click: (id) => page.click(`[data-testid="${id}"]`),
     drag: async (x1, y1, x2, y2) => { await page.mouse.move(x1, y1); await page.mouse.down(); await page.mouse.move(x2, y2, { steps: 6 }); await page.mouse.up(); },
   };
@@ -44,8 +45,12 @@ const testid = (id: string) => `document.querySelector('[data-testid="${id}"]')`
 
 interface Seen { label: string; flagStep: number; flagDragged: number; resetTime: number; beforeReset: number; scrubBefore: string; scrubAfter: string; badgeAfter: string; pushes: number; arrowFrames: number }
 
-/** The steps, on the page showing the walker's replay; returns what the assertions check. */
-async function playSteps(d: Driver): Promise<Seen> {
+/**
+ * The steps, on the page showing the walker's replay; returns what the assertions check. `drawn`:
+ * the browser has WebGL (headless Firefox here has none: play mode then simulates without a 3D
+ * view, and the steps that need one, the arrows and the drags, are left out).
+ */
+async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   await d.until(`${testid('replay-badge')}?.dataset.state === 'reproduced'`, 150_000);
   // Pause the replay: leaving play mode must find it at this very frame.
   if ((await d.value<string>(`document.querySelector('.replay-play').textContent`)) === 'Pause') await d.value(`document.querySelector('.replay-play').click()`);
@@ -57,21 +62,27 @@ async function playSteps(d: Driver): Promise<Seen> {
 
   // Push from behind (Space), then a drag from the pelvis: both applied, an arrow drawn while they act.
   await d.press('Space');
-  await d.until(`${P}.pushesApplied === 1 && ${P}.arrowFrames > 0`);
-  const s = await d.value<{ x: number; y: number }>(`(() => { const p = ${P}.pelvis; return ${P}.screenOf(p.x, p.y, p.z); })()`);
-  await d.drag(s.x, s.y, s.x + 80, s.y + 10);
-  await d.until(`${P}.pushesApplied === 2`);
+  await d.until(`${P}.pushesApplied === 1 && ${P}.arrowFrames > ${drawn ? 0 : -1}`);
+  if (drawn) {
+    const s = await d.value<{ x: number; y: number }>(`(() => { const p = ${P}.pelvis; return ${P}.screenOf(p.x, p.y, p.z); })()`);
+    await d.drag(s.x, s.y, s.x + 80, s.y + 10);
+    await d.until(`${P}.pushesApplied === 2`);
+  }
   const arrowFrames = await d.value<number>(`${P}.arrowFrames`);
 
-  // The flag: four presses of an arrow key move it 2 m; a drag of its pole moves it again.
+  // The flag, first put 2.5 m beside the walker (where the following camera shows it): four
+  // presses of an arrow key move it 2 m; a drag of its pole moves it again.
+  await d.value(`(() => { const p = ${P}.pelvis, h = ${P}.heading; ${P}.setFlag(p.x + 1.5 * h.x + 2.5 * h.z, p.z + 1.5 * h.z - 2.5 * h.x); })()`);
   const f0 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   for (let i = 0; i < 4; i++) await d.press('ArrowLeft');
   await d.until(`Math.hypot(${P}.flag.x - ${f0.x}, ${P}.flag.z - ${f0.z}) > 1.99`);
   const f1 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   const flagStep = Math.hypot(f1.x - f0.x, f1.z - f0.z);
-  const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1, ${f1.z})`);
-  await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
-  await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`);
+  if (drawn) {
+    const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1, ${f1.z})`);
+    await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
+    await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`);
+  }
   const f2 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   const flagDragged = Math.hypot(f2.x - f1.x, f2.z - f1.z);
   const pushes = await d.value<number>(`${P}.pushesApplied`);
@@ -91,12 +102,12 @@ async function playSteps(d: Driver): Promise<Seen> {
   return { label, flagStep, flagDragged, resetTime, beforeReset, scrubBefore, scrubAfter, badgeAfter, pushes, arrowFrames };
 }
 
-function check(seen: Seen): void {
+function check(seen: Seen, drawn: boolean): void {
   expect(seen.label).toContain('not a replay');
-  expect(seen.pushes).toBe(2);
-  expect(seen.arrowFrames).toBeGreaterThan(0);
+  expect(seen.pushes).toBe(drawn ? 2 : 1);
+  if (drawn) expect(seen.arrowFrames).toBeGreaterThan(0);
   expect(seen.flagStep).toBeCloseTo(2, 9);
-  expect(seen.flagDragged).toBeGreaterThan(0.3);
+  if (drawn) expect(seen.flagDragged).toBeGreaterThan(0.3);
   expect(seen.resetTime).toBeLessThan(seen.beforeReset - 1);
   expect(seen.scrubAfter).toBe(seen.scrubBefore);
   expect(seen.badgeAfter).toContain('reproduced bit-for-bit');
@@ -106,14 +117,14 @@ test('Chromium: play the walker live, push it, move its flag, reset, and return 
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./?watch=walker');
-  const seen = await playSteps(playwrightDriver(page));
-  check(seen);
+  const seen = await playSteps(playwrightDriver(page), true);
+  check(seen, true);
   // The page says how it keeps up (measured), and play mode left nothing behind in the replay.
   await expect(page.getByTestId('play-view')).toBeHidden();
   expect(errors).toEqual([]);
 });
 
-test('Firefox: the same steps', async ({ baseURL }) => {
+test('Firefox: the same steps (those that need WebGL only where it has it)', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
   const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
@@ -123,7 +134,8 @@ test('Firefox: the same steps', async ({ baseURL }) => {
     const errors: string[] = [];
     page.on('pageerror', (e) => errors.push(String(e)));
     await page.goto(`${baseURL}?watch=walker`, { waitUntil: 'load' });
-    check(await playSteps(puppeteerDriver(page)));
+    const drawn = await page.evaluate(`!!document.createElement('canvas').getContext('webgl2')`) as boolean;
+    check(await playSteps(puppeteerDriver(page), drawn), drawn);
     expect(errors).toEqual([]);
   } finally {
     await browser.close();

@@ -8,6 +8,7 @@ import * as THREE from 'three';
 import { CameraRig, type CameraMode } from './camera.ts';
 import type { EvolveController, Shown } from './model/evolve-controller.ts';
 import { RagdollMeshes } from './ragdoll-mesh.ts';
+import { ScenarioDecor } from './scenario/decor.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
 
@@ -28,6 +29,8 @@ export class LiveView {
   readonly stage: Stage;
   readonly rig: CameraRig;
   private readonly meshes: RagdollMeshes;
+  /** The shown task's ground, pushes and course, and the followed candidate's path (src/app/scenario). */
+  private readonly decor: ScenarioDecor;
   private readonly ring: THREE.Mesh;
   private readonly raycaster = new THREE.Raycaster();
   private readonly ndc = new THREE.Vector2();
@@ -53,6 +56,7 @@ export class LiveView {
     this.ring.rotation.x = -Math.PI / 2;
     this.ring.visible = false;
     this.stage.scene.add(this.ring);
+    this.decor = new ScenarioDecor(this.stage.scene);
   }
 
   /** Shows a task's zones while nothing runs (the settings' task, before Evolve). */
@@ -60,6 +64,7 @@ export class LiveView {
     if (this.controller.busy) return;
     this.zonesTask = task;
     this.stage.setZones(task);
+    this.decor.load(task);
   }
 
   /** The canvas is lent to the replay (true) or back (false): this camera ignores the pointer meanwhile. */
@@ -126,9 +131,12 @@ export class LiveView {
       this.rig.update(dt, x, y, z);
       this.ring.visible = this.selected >= 0;
       if (this.ring.visible) this.ring.position.set(x, 0.01, z);
+      const fp = pb.tracks[focus];
+      if (fp && pb.sample(focus, this.sample)) this.decor.frame(this.sample.alpha < 0.5 ? this.sample.a : this.sample.b, fp);
     } else {
       this.rig.update(dt, NaN, 0, 0);
       this.ring.visible = false;
+      this.decor.clear();
     }
     stage.aimSun(this.rig.target);
     stage.resize();
@@ -146,6 +154,7 @@ export class LiveView {
     if (shown.task && shown.task !== this.zonesTask) {
       this.zonesTask = shown.task;
       this.stage.setZones(shown.task);
+      this.decor.load(shown.task);
     }
   }
 

@@ -112,6 +112,7 @@ class PlayView {
   private readonly rateOut: HTMLElement;
   private readonly slowOut: HTMLElement;
   private readonly errorOut: HTMLElement;
+  private readonly viewOut: HTMLElement;
   private readonly newtonsIn: HTMLInputElement;
   private readonly secondsIn: HTMLInputElement;
   private readonly speedOn: HTMLInputElement;
@@ -182,6 +183,8 @@ class PlayView {
     this.slowOut.hidden = true;
     this.errorOut = h(d, 'p', { class: 'play-error', 'data-testid': 'play-error', role: 'alert' });
     this.errorOut.hidden = true;
+    this.viewOut = h(d, 'p', { class: 'play-slow', 'data-testid': 'play-no-view' });
+    this.viewOut.hidden = true;
 
     this.newtonsIn = h(d, 'input', { type: 'number', min: '10', max: '1500', step: '10', value: String(DEFAULT_PUSH_NEWTONS), 'data-testid': 'play-newtons', 'aria-label': 'Push force (N)' });
     this.secondsIn = h(d, 'input', { type: 'number', min: '0.05', max: '1', step: '0.05', value: String(DEFAULT_PUSH_SECONDS), 'data-testid': 'play-seconds', 'aria-label': 'Push duration (s)' });
@@ -215,7 +218,7 @@ class PlayView {
       h(d, 'p', { class: 'note', text: 'Pushes are drawn as red arrows at the part while they act. What happens here is simulated live and is not recorded: the run is not changed.' }),
     );
     const side = h(d, 'div', { class: 'replay-side play-side' },
-      this.statusOut, this.rateOut, this.slowOut, this.errorOut,
+      this.statusOut, this.rateOut, this.viewOut, this.slowOut, this.errorOut,
       this.scenarioLabel,
       h(d, 'h3', { text: 'Push the pelvis' }),
       h(d, 'div', { class: 'play-row' }, h(d, 'label', {}, 'force ', this.newtonsIn, ' N'), h(d, 'label', {}, 'for ', this.secondsIn, ' s')),
@@ -364,7 +367,10 @@ class PlayView {
     try {
       this.stage = createStage(this.canvas, softwareRenderer() ? 'low' : 'high');
     } catch (e) {
-      this.fail(`WebGL could not start: ${e instanceof Error ? e.message : String(e)}`);
+      // The walker is simulated all the same: the buttons and keys still push it and move its flag.
+      this.canvas.hidden = true;
+      this.viewOut.hidden = false;
+      this.viewOut.textContent = `The 3D view is off (WebGL could not start: ${e instanceof Error ? e.message : String(e)}); the walker is still simulated live: the buttons and keys push it and move its flag (the arrow keys as seen from behind it).`;
       return;
     }
     this.meshes = new RagdollMeshes(this.stage.scene, 1);
@@ -395,7 +401,7 @@ class PlayView {
       this.rateFrames = 0;
       this.rateSteps = 0;
       this.rateSince = now;
-      const slow = this.ready && (this.fps < MIN_FPS || this.realTime < MIN_REAL_TIME);
+      const slow = this.ready && ((!!this.stage && this.fps < MIN_FPS) || this.realTime < MIN_REAL_TIME);
       this.slowSince = slow ? (this.slowSince < 0 ? now : this.slowSince) : -1;
     }
   }
@@ -473,7 +479,7 @@ class PlayView {
       this.statusOut.textContent = `t = ${(f.step / t.stepHz).toFixed(1)} s · ${state}${zone} · flag at (${this.flag.x.toFixed(1)}, ${this.flag.z.toFixed(1)}) · ${this.pushesApplied} push${this.pushesApplied === 1 ? '' : 'es'}`;
       this.el.dataset.state = f.fallen ? 'fallen' : 'upright';
     }
-    this.rateOut.textContent = `drawing ${this.fps.toFixed(0)} fps · simulating at ${(this.realTime * 100).toFixed(0)} % of real time`;
+    this.rateOut.textContent = `${this.stage ? `drawing ${this.fps.toFixed(0)} fps · ` : ''}simulating at ${(this.realTime * 100).toFixed(0)} % of real time`;
     const slow = this.slowSince >= 0 && performance.now() - this.slowSince > 2000;
     this.slowOut.hidden = !slow;
     if (slow) this.slowOut.textContent = `This machine cannot keep up with play mode: ${this.fps < MIN_FPS ? `it draws ${this.fps.toFixed(0)} frames a second (30 wanted)` : ''}${this.fps < MIN_FPS && this.realTime < MIN_REAL_TIME ? ' and ' : ''}${this.realTime < MIN_REAL_TIME ? `the walker runs at ${(this.realTime * 100).toFixed(0)} % of real time` : ''}.`;
@@ -597,11 +603,12 @@ class PlayView {
     if (e.key === 'r' || e.key === 'R') { this.stopKey(e); void this.reset(); return; }
     const arrows: Record<string, [number, number]> = { ArrowUp: [1, 0], ArrowDown: [-1, 0], ArrowLeft: [0, -1], ArrowRight: [0, 1] };
     const a = arrows[e.key];
-    if (!a || !this.stage) return;
+    if (!a) return;
     this.stopKey(e);
-    // Forward and right as the camera sees the ground.
+    // Forward and right as the camera sees the ground (without a 3D view: as seen from behind the walker).
     const fwd = new THREE.Vector3();
-    this.stage.camera.getWorldDirection(fwd);
+    if (this.stage) this.stage.camera.getWorldDirection(fwd);
+    else { const hd = heading(this.pose, PART.pelvis); fwd.set(hd.x, 0, hd.z); }
     fwd.setY(0);
     if (fwd.lengthSq() < 1e-9) fwd.set(1, 0, 0);
     fwd.normalize();

@@ -8,6 +8,7 @@ import type { TaskConfig } from '../../core/task.ts';
 import { CameraRig } from '../camera.ts';
 import { Playback } from '../model/playback.ts';
 import { RagdollMeshes } from '../ragdoll-mesh.ts';
+import { ScenarioDecor } from '../scenario/decor.ts';
 import { createStage, type Quality, type Stage } from '../scene.ts';
 
 const REPLAY_COLOR = new THREE.Color(0xffd166);
@@ -17,6 +18,8 @@ export class ReplayScene {
   private readonly meshes: RagdollMeshes;
   readonly rig: CameraRig;
   readonly playback = new Playback();
+  /** The task's ground, pushes and course (src/app/scenario). */
+  private readonly decor: ScenarioDecor;
   private poses: Float32Array | null = null;
   private raf = 0;
   private last = 0;
@@ -34,6 +37,7 @@ export class ReplayScene {
     this.meshes = new RagdollMeshes(this.stage.scene, 1);
     this.meshes.setVisibleCount(1);
     this.meshes.setColor(0, REPLAY_COLOR);
+    this.decor = new ScenarioDecor(this.stage.scene);
     this.rig = new CameraRig(this.stage.camera, canvas);
   }
 
@@ -43,6 +47,7 @@ export class ReplayScene {
   /** Shows a new trajectory from its start. Playing resumes unless paused. */
   load(task: TaskConfig, poses: Float32Array, steps: number): void {
     this.stage.setZones(task);
+    this.decor.load(task, poses);
     this.poses = poses;
     this.stampPending = true;
     const paused = this.playback.paused;
@@ -60,6 +65,7 @@ export class ReplayScene {
 
   clear(): void {
     this.poses = null;
+    this.decor.clear();
     delete this.canvas.dataset.poseFrameAt;
     this.meshes.hide(0);
     this.meshes.commit();
@@ -104,6 +110,7 @@ export class ReplayScene {
       pb.advance(dt);
       if (pb.sample(0, this.at)) {
         this.meshes.writePose(0, this.poses, this.at.a, this.at.b, this.at.alpha);
+        this.decor.frame(this.at.alpha < 0.5 ? this.at.a : this.at.b, this.poses);
         this.meshes.commit();
         const p = this.meshes.pelvisPositions;
         x = p[0]; y = p[1]; z = p[2];

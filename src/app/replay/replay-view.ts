@@ -19,6 +19,8 @@ import { episodeSeries } from '../model/series.ts';
 import { poolSimulator } from '../model/simulators.ts';
 import { TimeChart } from './time-chart.ts';
 import { gaitRows } from '../model/format.ts';
+import { playEntry } from '../play/play-entry.ts';
+import { ScenarioPanel } from '../scenario/scenario-panel.ts';
 import { playedPoses, samePoses } from '../model/replay-poses.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }
@@ -105,6 +107,17 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   speedSelect.value = '1';
   const followBtn = h(doc, 'button', { type: 'button', title: 'Toggle the follow camera (drag to orbit, wheel to zoom either way)', text: 'Camera: follow' });
   const canvas = h(doc, 'canvas', { class: 'replay-canvas' });
+  // Play mode (src/app/play): the replay pauses underneath and goes on where it was.
+  const play = playEntry(doc, { pause: () => scene?.stop(), resume: () => scene?.start() });
+  // Per-scenario results and a picker that re-simulates one scenario (src/app/scenario).
+  const scenarioPanel = new ScenarioPanel(doc, { pool: opts.pool, play, load: (task, poses, last) => {
+    const s = ensureScene();
+    if (!s) return;
+    s.load(task, poses, last);
+    scrub.max = String(s.lastFrame);
+    scrub.value = '0';
+    playing = poses;
+  } });
   const recordedOut = h(doc, 'output', { 'data-testid': 'recorded-fitness', class: 'replay-number' });
   const replayedOut = h(doc, 'output', { 'data-testid': 'replayed-fitness', class: 'replay-number' });
   const recordedHash = h(doc, 'code', { 'data-testid': 'recorded-hash' });
@@ -132,10 +145,10 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       h(doc, 'label', {}, 'Candidate ', candSelect),
       h(doc, 'div', { class: 'replay-step' }, prevBtn, nextBtn),
     ),
-    badge, results, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable, gaitHead, gaitTable,
+    badge, results, scenarioPanel.el, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable, gaitHead, gaitTable,
     h(doc, 'h3', { text: 'Over time' }), chartCanvas, notes,
   );
-  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn);
+  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn, play.button);
   const stageWrap = h(doc, 'div', { class: 'replay-stage' }, canvas, transport);
   const el = h(doc, 'div', { class: 'replay-overlay', 'data-testid': 'replay-view', role: 'dialog', 'aria-label': 'Replay' },
     h(doc, 'div', { class: 'replay-head' }, title, closeBtn),
@@ -232,6 +245,8 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     }
     replayedOut.classList.toggle('replay-mismatch', !o.verdict.fitnessEqual);
     replayedHash.classList.toggle('replay-mismatch', !o.verdict.hashEqual);
+    play.set({ task: run.config.task, genome: o.genome, engine: run.engine, label: `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}` });
+    scenarioPanel.show(run, gen, cand, o.genome, o.result, `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}`);
     setBadge(o.verdict.reproduced ? 'reproduced' : 'diverged', o.verdict.reproduced ? '✔ reproduced bit-for-bit' : `✘ ${o.verdict.label}`);
     const lines = [
       o.genomeSource === 'rebuilt'
@@ -283,6 +298,8 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     candSelect.value = String(c);
     showRecorded(r.run, g, c);
     setBadge('pending', `re-simulating candidate ${c} of generation ${g} …`);
+    play.set(null, 're-simulating the candidate');
+    scenarioPanel.clear();
     notes.textContent = '';
     const k = known && known.generation === g && known.candidate === c ? known : null;
     const sc = k ? ensureScene() : scene;

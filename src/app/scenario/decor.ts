@@ -35,12 +35,28 @@ export class ScenarioDecor {
     this.course = new CourseMarks(scene);
   }
 
-  /** A new recording: `task` may have scenarios (then the recording is its first one's). */
-  load(task: TaskConfig, poses: Float32Array): void {
-    const t = task.scenarios ? scenarioTasks(task)[0] : task;
+  private task: TaskConfig | null = null;
+  private tracked: Float32Array | null = null;
+
+  /** A new task (and its recording, if at hand): `task` may have scenarios (then the recording is its first one's). */
+  load(task: TaskConfig, poses: Float32Array | null = null): void {
+    const t = (this.task = task.scenarios ? scenarioTasks(task)[0] : task);
     this.ground.set(t);
     this.course.set(t);
     this.pushes = pushSteps(resolvePushes(t.pushes), t.stepHz);
+    this.tracked = null;
+    this.path = new Float32Array(0);
+    this.zones = null;
+    this.shownPath = this.shownZone = -1;
+    this.course.clearPath();
+    if (poses) this.track(poses);
+  }
+
+  /** The recording whose path and flags are drawn (recomputed only when it is another one). */
+  track(poses: Float32Array): void {
+    const t = this.task;
+    if (!t || poses === this.tracked) return;
+    this.tracked = poses;
     const frames = Math.floor(poses.length / FRAME_FLOATS), o = PART.pelvis * POSE_STRIDE;
     const n = t.waypoints ? Math.floor((frames - 1) / PATH_EVERY) + 1 : 0;
     this.path = new Float32Array(n * 3);
@@ -66,9 +82,11 @@ export class ScenarioDecor {
 
   /** Draws what acts at recorded frame `k` (the pose after step k). */
   frame(k: number, poses: Float32Array): void {
+    this.track(poses);
     const a = this.active;
     a.length = 0;
-    for (const p of this.pushes) if (p.from <= k && k < p.to) a.push(p);
+    // A frame past the recording (a playback clock ahead of a late recording) shows no push.
+    if ((k + 1) * FRAME_FLOATS <= poses.length) for (const p of this.pushes) if (p.from <= k && k < p.to) a.push(p);
     this.arrows.show(a, poses, k * FRAME_FLOATS);
     if (this.path.length > 0) {
       const n = Math.min(this.path.length / 3, Math.floor(k / PATH_EVERY) + 1);
