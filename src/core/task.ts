@@ -246,7 +246,9 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // Walking that goes on (Wang, Fleet, Hertzmann 2009: one controller scored over perturbed
   // episodes): the balance controller at a target speed of 1.0 m/s, scored by robustWalk (full
   // progress at 1.2 m/s) over three scenarios, the mean of their values: 30 s on flat ground with
-  // four 250 N pushes to the pelvis, 20 s up a 5 degree slope, 20 s over 3 cm bumps. A candidate
+  // eight 250 N pushes to the pelvis, 20 s up a 5 degree slope, 20 s over 3 cm bumps (four pushes
+  // from one seed, seed 1's first run, survived them but only 1 of 7 unseen sets of four: eight
+  // give the GA more directions in the same episode). A candidate
   // that scores below 0.25 on the first is not tried on the others. The target lies 100 m ahead:
   // never reached.
   'robust-walk': {
@@ -259,7 +261,7 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       endOnFall: true,
       fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
       scenarios: [
-        { name: 'pushed', pushes: { seed: 1, count: 4, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 3, to: 27 } },
+        { name: 'pushed', pushes: { seed: 1, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28 } },
         { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
         { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
       ],
