@@ -15,13 +15,16 @@ export class InfoOverlay {
   private readonly live = new LiveTerms();
   private readonly liveOut: TermValues = {};
 
-  constructor(private readonly sceneInfo: HTMLElement, private readonly selectedInfo: HTMLElement, private readonly controller: EvolveController) {}
+  /** `expectation`: a line about what the settings in the form usually give ('' for none). */
+  constructor(private readonly sceneInfo: HTMLElement, private readonly selectedInfo: HTMLElement, private readonly controller: EvolveController, private readonly expectation: () => string = () => '') {}
 
   update(view: LiveView | null): void {
     const s = this.controller.shown;
     const pb = this.controller.playback;
     if (s.kind === 'none') {
-      this.sceneInfo.textContent = 'Press Evolve to start. Drag to orbit, scroll to zoom, click a ragdoll to select it.';
+      const line = this.expectation();
+      const text = `Press Evolve to start. Drag to orbit, scroll to zoom, click a ragdoll to select it.${line ? `\n${line}` : ''}`;
+      if (this.sceneInfo.textContent !== text) this.sceneInfo.textContent = text;
     } else {
       const t = s.task ? `t = ${pb.time.toFixed(1)} s / ${s.task.episodeSeconds} s` : '';
       const speed = this.controller.speed === 'max' ? 'Max' : `${this.controller.speed}x`;

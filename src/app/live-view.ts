@@ -8,9 +8,9 @@ import * as THREE from 'three';
 import { CameraRig, type CameraMode } from './camera.ts';
 import type { EvolveController, Shown } from './model/evolve-controller.ts';
 import { RagdollMeshes } from './ragdoll-mesh.ts';
-import { ScenarioDecor } from './scenario/decor.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
+import { standingPose } from './model/standing.ts';
 
 const COLOR_BEST = new THREE.Color(0xffc83d);
 const COLOR_ELITE = new THREE.Color(0x6fdc7a);
@@ -29,8 +29,6 @@ export class LiveView {
   readonly stage: Stage;
   readonly rig: CameraRig;
   private readonly meshes: RagdollMeshes;
-  /** The shown task's ground, pushes and course, and the followed candidate's path (src/app/scenario). */
-  private readonly decor: ScenarioDecor;
   private readonly ring: THREE.Mesh;
   private readonly raycaster = new THREE.Raycaster();
   private readonly ndc = new THREE.Vector2();
@@ -42,6 +40,13 @@ export class LiveView {
   private zonesTask: unknown = null;
   /** Slot the user clicked (-1: follow the best). Cleared when a new set of ragdolls is shown. */
   selected = -1;
+  /** The body standing at the start while nothing has run yet (null: not shown). */
+  private standing: Float32Array | null = null;
+  /** Something on screen changed since the last render (camera, poses, colours, size). */
+  private dirty = true;
+  private lastTime = -1;
+  /** Mean cost of a render (ms, smoothed): the page paces its frames by it. */
+  renderMs = 0;
 
   constructor(canvas: HTMLCanvasElement, private readonly controller: EvolveController, quality: Quality = 'high') {
     this.stage = createStage(canvas, quality);
@@ -56,7 +61,8 @@ export class LiveView {
     this.ring.rotation.x = -Math.PI / 2;
     this.ring.visible = false;
     this.stage.scene.add(this.ring);
-    this.decor = new ScenarioDecor(this.stage.scene);
+    this.rig.controls.addEventListener('change', () => { this.dirty = true; });
+    if (typeof ResizeObserver !== 'undefined') new ResizeObserver(() => { this.dirty = true; }).observe(canvas);
   }
 
   /** Shows a task's zones while nothing runs (the settings' task, before Evolve). */
@@ -64,7 +70,8 @@ export class LiveView {
     if (this.controller.busy) return;
     this.zonesTask = task;
     this.stage.setZones(task);
-    this.decor.load(task);
+    this.standing = standingPose(task);
+    this.dirty = true;
   }
 
   /** The canvas is lent to the replay (true) or back (false): this camera ignores the pointer meanwhile. */
@@ -102,12 +109,13 @@ export class LiveView {
     return { x: rect.left + ((v.x + 1) / 2) * rect.width, y: rect.top + ((1 - v.y) / 2) * rect.height };
   }
 
-  /** One animation frame: dt in seconds of wall time. */
-  frame(dt: number): void {
+  /** One animation frame: dt in seconds of wall time. Renders only when something moved; returns whether it rendered. */
+  frame(dt: number): boolean {
     const { controller, meshes, stage } = this;
     const shown = controller.shown;
+    if (shown.kind === 'none' && this.standing) return this.frameStanding(dt, this.standing);
     if (shown !== this.shownRef) this.onNewShown(shown);
-    if (shown.version !== this.shownVersion) this.recolor(shown);
+    if (shown.version !== this.shownVersion) { this.recolor(shown); this.dirty = true; }
 
     const pb = controller.playback;
     pb.advance(dt);
@@ -131,16 +139,43 @@ export class LiveView {
       this.rig.update(dt, x, y, z);
       this.ring.visible = this.selected >= 0;
       if (this.ring.visible) this.ring.position.set(x, 0.01, z);
-      const fp = pb.tracks[focus];
-      if (fp && pb.sample(focus, this.sample)) this.decor.frame(this.sample.alpha < 0.5 ? this.sample.a : this.sample.b, fp);
     } else {
       this.rig.update(dt, NaN, 0, 0);
       this.ring.visible = false;
-      this.decor.clear();
     }
-    stage.aimSun(this.rig.target);
-    stage.resize();
-    stage.render();
+    if (pb.time !== this.lastTime) { this.lastTime = pb.time; this.dirty = true; }
+    return this.render();
+  }
+
+  /** Before the first run: the ragdoll standing at the start, the camera on it. */
+  private frameStanding(dt: number, pose: Float32Array): boolean {
+    if (this.shownRef !== null || this.meshes.count < 1 || !this.drawn[0]) {
+      this.shownRef = null;
+      this.meshes.setVisibleCount(1);
+      this.meshes.setOutlined([]);
+      this.meshes.setColor(0, baseColor(0, this.scratchColor));
+      if (this.drawn.length < 1) this.drawn = new Uint8Array(16);
+      this.meshes.writePose(0, pose, 0, 0, 0);
+      this.meshes.commit();
+      this.drawn[0] = 1;
+      this.dirty = true;
+    }
+    this.ring.visible = false;
+    const p = this.meshes.pelvisPositions;
+    this.rig.update(dt, p[0], p[1], p[2]);
+    return this.render();
+  }
+
+  private render(): boolean {
+    if (!this.dirty) return false;
+    this.dirty = false;
+    const t0 = performance.now();
+    this.stage.aimSun(this.rig.target);
+    this.stage.resize();
+    this.stage.render();
+    const ms = performance.now() - t0;
+    this.renderMs = this.renderMs === 0 ? ms : this.renderMs * 0.8 + ms * 0.2;
+    return true;
   }
 
   private onNewShown(shown: Shown): void {
@@ -154,7 +189,6 @@ export class LiveView {
     if (shown.task && shown.task !== this.zonesTask) {
       this.zonesTask = shown.task;
       this.stage.setZones(shown.task);
-      this.decor.load(shown.task);
     }
   }
 

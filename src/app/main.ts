@@ -20,6 +20,7 @@ import { setupPersistence, type Persistence } from './persist.ts';
 import { renderQuality } from './render-quality.ts';
 import { GenerationTimer, RateMeter } from './model/rate.ts';
 import { StatusView } from './status.ts';
+import { expectationFor } from './model/expectation.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
 export interface RagdollHook {
@@ -30,6 +31,8 @@ export interface RagdollHook {
   /** Live-view frames rendered in the last full second (none while the replay covers it). */
   readonly fps: number;
   readonly evalsPerSecond: number;
+  /** Episodes simulated for the GA since the page loaded. */
+  readonly evaluations: number;
   readonly storeId: string | null;
   /** Live-view frames rendered since the page loaded. */
   readonly frames: number;
@@ -145,6 +148,7 @@ const controller: EvolveController = new EvolveController({
       doneInGen = done;
     },
     evaluated() {
+      evaluations++;
       rate.tick(performance.now());
     },
     generationDone(record, run) {
@@ -186,7 +190,7 @@ function refreshStatusLine(): void {
 }
 
 // --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
-const overlay = new InfoOverlay(sceneInfo, selectedInfo, controller);
+const overlay = new InfoOverlay(sceneInfo, selectedInfo, controller, () => expectationFor(form.result.config));
 const updateInfo = () => overlay.update(view);
 
 function beginRunDisplay(): void {
@@ -289,19 +293,32 @@ cameraBtn.addEventListener('click', () => {
 document.addEventListener('visibilitychange', () => controller.setHidden(document.hidden));
 
 // --- Render loop and fps. ---
+// The view yields to evolution: it renders only when something moved (LiveView.frame), at most
+// maxFps, and never more often than keeps its own cost under a quarter of the main thread while a
+// run is in progress (a software-rendered frame can take 0.25-1 s); "hide the 3D view" stops it.
+const hideView = $<HTMLInputElement>('hide-view');
+const RENDER_SHARE = 0.25;
+hideView.addEventListener('change', () => {
+  $('scene').classList.toggle('view-hidden', hideView.checked);
+  $('view-hidden-note').hidden = !hideView.checked;
+});
+let evaluations = 0;
 let last = performance.now();
 let frames = 0, fps = 0, fpsFrames = 0, fpsSince = last;
 function tick(now: number): void {
   requestAnimationFrame(tick);
   // Under a frame cap, skip this display refresh (a small slack keeps 30 on a 60 Hz display).
-  const minFrameMs = 1000 / (controller.speed === 'max' ? maxFpsAtMax : maxFps);
+  const capMs = 1000 / (controller.speed === 'max' ? maxFpsAtMax : maxFps);
+  const minFrameMs = controller.busy && view ? Math.max(capMs, view.renderMs / RENDER_SHARE) : capMs;
   if (now - last < minFrameMs - 2) return;
   const dt = Math.max(0, (now - last) / 1000);
   last = now;
+  if (hideView.checked) { controller.playback.advance(dt); return; }
   if (view && !replayOpen) {
-    view.frame(dt);
-    frames++;
-    fpsFrames++;
+    if (view.frame(dt)) {
+      frames++;
+      fpsFrames++;
+    }
   } else {
     controller.playback.advance(dt);
   }
@@ -329,6 +346,7 @@ window.__ragdoll = {
   get speed() { return controller.speed; },
   get fps() { return fps; },
   get evalsPerSecond() { return rate.rate(); },
+  get evaluations() { return evaluations; },
   get storeId() { return persistence.currentId; },
   get frames() { return frames; },
   screenPosition: (slot) => view?.screenPosition(slot) ?? null,
