@@ -75,7 +75,7 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   await d.value(`(() => { const p = ${P}.pelvis, h = ${P}.heading; ${P}.setFlag(p.x + 1.5 * h.x + 2.5 * h.z, p.z + 1.5 * h.z - 2.5 * h.x); })()`);
   const f0 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   for (let i = 0; i < 4; i++) await d.press('ArrowLeft');
-  await d.until(`Math.hypot(${P}.flag.x - ${f0.x}, ${P}.flag.z - ${f0.z}) > 1.99`);
+  await d.until(`Math.hypot(${P}.flag.x - ${f0.x}, ${P}.flag.z - ${f0.z}) > 1.9`);
   const f1 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   const flagStep = Math.hypot(f1.x - f0.x, f1.z - f0.z);
   if (drawn) {
@@ -106,7 +106,10 @@ function check(seen: Seen, drawn: boolean): void {
   expect(seen.label).toContain('not a replay');
   expect(seen.pushes).toBe(drawn ? 2 : 1);
   if (drawn) expect(seen.arrowFrames).toBeGreaterThan(0);
-  expect(seen.flagStep).toBeCloseTo(2, 9);
+  // Four steps of 0.5 m along the camera's forward (fixed while it follows); without a view along
+  // the walker's heading, which turns between the presses.
+  if (drawn) expect(seen.flagStep).toBeCloseTo(2, 9);
+  else { expect(seen.flagStep).toBeGreaterThan(1.9); expect(seen.flagStep).toBeLessThanOrEqual(2 + 1e-9); }
   if (drawn) expect(seen.flagDragged).toBeGreaterThan(0.3);
   expect(seen.resetTime).toBeLessThan(seen.beforeReset - 1);
   expect(seen.scrubAfter).toBe(seen.scrubBefore);
