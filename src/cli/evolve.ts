@@ -213,7 +213,9 @@ async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'ver
   }
   return {
     evaluate: farm.evaluate.bind(farm),
-    warmUp: async () => (await Promise.all([farm.warmUp(), local?.warmUp()]))[0],
+    // The checking thread starts beside the first generation instead of before it: its engine
+    // load would otherwise add to every run's wall time (a failure shows at the first check).
+    warmUp: async () => { void local?.warmUp().catch(() => {}); return farm.warmUp(); },
     close: async () => { await Promise.allSettled([farm.close(), local?.close()]); },
     get size() { return farm.size; },
     describe: () => farm.describe(),
