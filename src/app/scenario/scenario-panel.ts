@@ -100,14 +100,15 @@ export class ScenarioPanel {
     this.body.replaceChildren(...tasks.map((t, i) => {
       const s = result.scenarios?.[i];
       const recorded = rec?.[names[i]]?.[c];
-      const again = s ? (s.skipped ? 'skipped (gate)' : formatExact(s.fitness)) : formatExact(result.fitness);
+      const againValue = s ? (s.skipped ? null : s.fitness) : result.fitness;
       const tr = h(this.doc, 'tr', { 'data-scenario': String(i) },
         h(this.doc, 'th', { text: names[i] || '—' }),
         h(this.doc, 'td', { text: `${t.episodeSeconds} s` }),
         h(this.doc, 'td', { text: groundText(t) }),
         h(this.doc, 'td', { text: String(resolvePushes(t.pushes).length) }),
-        h(this.doc, 'td', { text: recorded === undefined ? '–' : formatExact(recorded) }),
-        h(this.doc, 'td', { text: again }),
+        // Four digits here; every digit in the tooltip (and in the note once a scenario is picked).
+        h(this.doc, 'td', recorded === undefined ? { text: '–' } : { text: recorded.toFixed(4), title: formatExact(recorded) }),
+        h(this.doc, 'td', againValue === null ? { text: 'skipped (gate)' } : { text: againValue.toFixed(4), title: formatExact(againValue) }),
       );
       if (recorded !== undefined && s && !s.skipped && recorded !== s.fitness) tr.cells[5].classList.add('replay-mismatch');
       return tr;
