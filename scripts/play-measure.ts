@@ -104,8 +104,9 @@ async function openBest(page: Page): Promise<void> {
 }
 
 async function reset(page: Page): Promise<void> {
+  const n = await page.evaluate(`${P}.resets`) as number;
   await page.getByTestId('play-reset').click();
-  await waitPlay(page, `${P}.running && ${P}.time < 0.5 && !${P}.everFallen`);
+  await waitPlay(page, `${P}.resets > ${n} && ${P}.running`);
 }
 
 function waitPlay(page: Page, expr: string): Promise<unknown> {

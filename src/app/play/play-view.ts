@@ -67,6 +67,8 @@ export interface PlayHook {
   readonly fps: number;
   readonly realTime: number;
   readonly pushesApplied: number;
+  /** Resets (and scenario restarts) since the page loaded. */
+  readonly resets: number;
   readonly activePushes: number;
   /** Frames drawn with a push arrow on screen since the session started. */
   readonly arrowFrames: number;
@@ -164,6 +166,7 @@ class PlayView {
   private flag = { x: 0, z: 0 };
   private pushesApplied = 0;
   private arrowFrames = 0;
+  private resets = 0;
   private everFallen = false;
   private drag: { kind: 'flag' } | { kind: 'push'; part: number; from: THREE.Vector3; sx: number; sy: number; force: THREE.Vector3 } | null = null;
   private lastSteer = 0;
@@ -313,6 +316,7 @@ class PlayView {
     this.inflight = false;
     this.clockStart();
     this.ready = true;
+    this.resets++;
   }
 
   private resetUi(task: TaskConfig): void {
@@ -637,6 +641,7 @@ class PlayView {
       get fps() { return self.fps; },
       get realTime() { return self.realTime; },
       get pushesApplied() { return self.pushesApplied; },
+      get resets() { return self.resets; },
       get activePushes() { return self.frame?.pushes.length ?? 0; },
       get arrowFrames() { return self.arrowFrames; },
       get zone() { return self.frame?.zone ?? 0; },
