@@ -287,7 +287,8 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       endOnFall: true,
       fitness: { terms: [{ term: 'course', weight: 1 }] },
     },
-    ga: { population: 64, generations: 60, islands: { count: 4 } },
+    // From the shipped walker, which falls at the first turn (course 0.175: one flag of four).
+    ga: { population: 32, generations: 30, init: { genome: WALKER_GENOME, spread: 0.05 } },
   },
   // The thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes
   // against the lean over the feet, 4 mirrored keyframes. Reaches ~0.99 within a few
