@@ -4,7 +4,7 @@
  * whole form is valid (the page disables Evolve while it is not). Hover help is each field's
  * `title`.
  */
-import { FIELDS, validateForm, type FieldSpec, type FormResult, type FormValues } from './model/form-model.ts';
+import { CUSTOM, FIELDS, presetValues, validateForm, type FieldSpec, type FormResult, type FormValues } from './model/form-model.ts';
 
 const GROUP_TITLES: Record<FieldSpec['group'], string> = { task: 'Task', ga: 'Genetic algorithm', run: 'Run' };
 
@@ -49,6 +49,17 @@ export class ControlsForm {
   /** Locks the fields while a run is in progress (a change would not affect it). */
   setDisabled(disabled: boolean): void {
     for (const el of this.inputs.values()) el.disabled = disabled;
+    if (this.resetButton) this.resetButton.disabled = disabled;
+  }
+
+  private resetButton: HTMLButtonElement | null = null;
+
+  /** The chosen preset's task and GA settings into the fields (a custom mix keeps what it has). */
+  private applyPreset(): void {
+    const v = this.values;
+    if (v.preset === CUSTOM) return;
+    const p = presetValues(v.preset);
+    for (const [id, el] of this.inputs) if (id !== 'seed' && id !== 'workers' && p[id] !== undefined) el.value = p[id];
   }
 
   private row(doc: Document, f: FieldSpec, value: string): HTMLElement {
@@ -89,8 +100,22 @@ export class ControlsForm {
     err.setAttribute('aria-live', 'polite');
     input.setAttribute('aria-describedby', err.id);
     input.addEventListener('input', () => { this.current = this.validate(); });
-    input.addEventListener('change', () => { this.current = this.validate(); });
+    input.addEventListener('change', () => {
+      // A task preset brings its own settings: the form then runs what `npm run headless -- --task X` runs.
+      if (f.id === 'preset') this.applyPreset();
+      this.current = this.validate();
+    });
     row.append(label, input, err);
+    if (f.id === 'preset') {
+      const reset = doc.createElement('button');
+      reset.type = 'button';
+      reset.className = 'preset-reset';
+      reset.textContent = 'Reset to preset';
+      reset.title = "Put every task and GA setting back to the chosen preset's own (what npm run headless -- --task <preset> runs); seed and workers stay";
+      reset.addEventListener('click', () => { this.applyPreset(); this.current = this.validate(); });
+      row.append(reset);
+      this.resetButton = reset;
+    }
     this.inputs.set(f.id, input);
     this.rows.set(f.id, row);
     this.errors.set(f.id, err);

@@ -160,6 +160,11 @@ export function defaultValues(hardwareConcurrency?: number): FormValues {
   return v;
 }
 
+/** The form values of a task preset as `npm run headless -- --task <preset>` runs it (seed and workers aside). */
+export function presetValues(preset: string): FormValues {
+  return configToValues(resolveRunConfig({ task: { preset } }), 1);
+}
+
 /** Form values showing a run config (used for defaults and when resuming a stored run). */
 export function configToValues(stored: RunConfig, seed: number): FormValues {
   // Parsed: a run stored by an older version lacks the fields added since (their defaults apply).
