@@ -47,6 +47,8 @@ export async function importRunText(store: RunStore, text: string, opts: ImportO
   // UTF-16 length never exceeds the UTF-8 byte count, so this never refuses a file under the limit.
   const max = opts.maxBytes ?? MAX_RUN_FILE_BYTES;
   if (text.length > max) throw tooBig(opts.source, text.length, max);
+  // A shared link to a page about the run (a repository view, a login page) instead of the file itself.
+  if (/^\s*</.test(text)) throw new ImportError(`${opts.source} is a web page (HTML), not a run file: link to the .json file itself (on GitHub, its "Raw" address).`);
   let run: RunFile;
   try {
     run = parseRunFile(text, opts.source);
