@@ -79,7 +79,8 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   const f1 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   const flagStep = Math.hypot(f1.x - f0.x, f1.z - f0.z);
   if (drawn) {
-    const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1, ${f1.z})`);
+    // The top of the pole, by the cloth: above a walker that may have fallen at its foot.
+    const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1.85, ${f1.z})`);
     await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
     await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`);
   }

@@ -556,7 +556,9 @@ class PlayView {
       const onGround = rayAtHeight(ray, 0);
       const r = Math.max(0.4, this.task?.target.radius ?? 0.5);
       const hit = pickPart(ray, this.pose);
-      if (!hit && (nearPole(ray, this.flag.x, this.flag.z, 0.12) || (onGround && Math.hypot(onGround.x - this.flag.x, onGround.z - this.flag.z) < r))) {
+      // The pole (and its cloth) before a body part behind or in front of it: it is thin, and
+      // aimed at on purpose; the disc on the ground only where no part is hit.
+      if (nearPole(ray, this.flag.x, this.flag.z, 0.12) || (!hit && onGround && Math.hypot(onGround.x - this.flag.x, onGround.z - this.flag.z) < r)) {
         this.drag = { kind: 'flag' };
       } else if (hit) {
         this.drag = { kind: 'push', part: hit.part, from: hit.point, sx: e.clientX, sy: e.clientY, force: new THREE.Vector3() };
