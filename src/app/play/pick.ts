@@ -12,7 +12,7 @@ const _a = new THREE.Vector3(), _b = new THREE.Vector3(), _q = new THREE.Quatern
 const _onRay = new THREE.Vector3(), _onSeg = new THREE.Vector3();
 
 /** The part the ray meets first, with the point on the ray closest to it; null: none. */
-export function pickPart(ray: THREE.Ray, pose: Float32Array): { part: number; point: THREE.Vector3 } | null {
+export function pickPart(ray: THREE.Ray, pose: Float32Array): { part: number; point: THREE.Vector3; distance: number } | null {
   let best = -1, bestT = Infinity;
   const point = new THREE.Vector3();
   for (let i = 0; i < PARTS.length; i++) {
@@ -36,7 +36,7 @@ export function pickPart(ray: THREE.Ray, pose: Float32Array): { part: number; po
     const t = _onRay.distanceTo(ray.origin);
     if (t < bestT) { bestT = t; best = i; point.copy(_onSeg); }
   }
-  return best < 0 ? null : { part: best, point };
+  return best < 0 ? null : { part: best, point, distance: bestT };
 }
 
 /** Where the ray meets the horizontal plane y = h (null: parallel or behind the camera). */
@@ -47,10 +47,13 @@ export function rayAtHeight(ray: THREE.Ray, h: number): THREE.Vector3 | null {
   return t > 0 ? ray.at(t, new THREE.Vector3()) : null;
 }
 
-/** Whether the ray passes within `r` of the vertical pole of a flag at (x, z) (0 to 2 m high). */
-export function nearPole(ray: THREE.Ray, x: number, z: number, r: number): boolean {
+/**
+ * How far along the ray it passes the vertical pole of a flag at (x, z) (0 to 2 m high), if it
+ * passes within `r` of it; null otherwise.
+ */
+export function poleDistance(ray: THREE.Ray, x: number, z: number, r: number): number | null {
   _a.set(x, 0, z); _b.set(x, 2, z);
-  return ray.distanceSqToSegment(_a, _b) <= r * r;
+  return ray.distanceSqToSegment(_a, _b, _onRay) <= r * r ? _onRay.distanceTo(ray.origin) : null;
 }
 
 /** The walker's heading (the pelvis's forward axis on the ground, unit), from a pose. */

@@ -25,7 +25,7 @@ import { createStage, softwareRenderer, type Stage } from '../scene.ts';
 import { CourseMarks } from '../scenario/course-marks.ts';
 import { GroundMesh } from '../scenario/ground-mesh.ts';
 import { PushArrows } from '../scenario/push-arrows.ts';
-import { heading, nearPole, pickPart, rayAtHeight } from './pick.ts';
+import { heading, pickPart, poleDistance, rayAtHeight } from './pick.ts';
 import './play.css';
 
 /** The page's default push: SIMBICON's walkers took 350 N for 0.2 s; the issue asks >= 150 N. */
@@ -556,9 +556,10 @@ class PlayView {
       const onGround = rayAtHeight(ray, 0);
       const r = Math.max(0.4, this.task?.target.radius ?? 0.5);
       const hit = pickPart(ray, this.pose);
-      // The pole (and its cloth) before a body part behind or in front of it: it is thin, and
-      // aimed at on purpose; the disc on the ground only where no part is hit.
-      if (nearPole(ray, this.flag.x, this.flag.z, 0.12) || (!hit && onGround && Math.hypot(onGround.x - this.flag.x, onGround.z - this.flag.z) < r)) {
+      // Whichever is nearer the camera, the pole or a body part; the disc on the ground only
+      // where no part is hit.
+      const pole = poleDistance(ray, this.flag.x, this.flag.z, 0.12);
+      if ((pole !== null && (!hit || pole < hit.distance)) || (!hit && onGround && Math.hypot(onGround.x - this.flag.x, onGround.z - this.flag.z) < r)) {
         this.drag = { kind: 'flag' };
       } else if (hit) {
         this.drag = { kind: 'push', part: hit.part, from: hit.point, sx: e.clientX, sy: e.clientY, force: new THREE.Vector3() };
