@@ -64,9 +64,14 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   await d.press('Space');
   await d.until(`${P}.pushesApplied === 1 && ${P}.arrowFrames > ${drawn ? 0 : -1}`);
   if (drawn) {
-    const s = await d.value<{ x: number; y: number }>(`(() => { const p = ${P}.pelvis; return ${P}.screenOf(p.x, p.y, p.z); })()`);
-    await d.drag(s.x, s.y, s.x + 80, s.y + 10);
-    await d.until(`${P}.pushesApplied === 2`);
+    // The walker moves between reading where its pelvis is drawn and the press landing there (a
+    // loaded machine draws a few frames a second): a press that found empty space orbits the
+    // camera instead, so try again from where the pelvis is now.
+    for (let tries = 0; ; tries++) {
+      const s = await d.value<{ x: number; y: number }>(`(() => { const p = ${P}.pelvis; return ${P}.screenOf(p.x, p.y, p.z); })()`);
+      await d.drag(s.x, s.y, s.x + 80, s.y + 10);
+      try { await d.until(`${P}.pushesApplied === 2`, 5_000); break; } catch (e) { if (tries >= 5) throw e; }
+    }
   }
   const arrowFrames = await d.value<number>(`${P}.arrowFrames`);
 

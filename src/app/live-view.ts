@@ -8,6 +8,7 @@ import * as THREE from 'three';
 import { CameraRig, type CameraMode } from './camera.ts';
 import type { EvolveController, Shown } from './model/evolve-controller.ts';
 import { RagdollMeshes } from './ragdoll-mesh.ts';
+import { ScenarioDecor } from './scenario/decor.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
 import { standingPose } from './model/standing.ts';
@@ -29,6 +30,8 @@ export class LiveView {
   readonly stage: Stage;
   readonly rig: CameraRig;
   private readonly meshes: RagdollMeshes;
+  /** The shown task's ground, pushes and course, and the followed candidate's path (src/app/scenario). */
+  private readonly decor: ScenarioDecor;
   private readonly ring: THREE.Mesh;
   private readonly raycaster = new THREE.Raycaster();
   private readonly ndc = new THREE.Vector2();
@@ -61,6 +64,7 @@ export class LiveView {
     this.ring.rotation.x = -Math.PI / 2;
     this.ring.visible = false;
     this.stage.scene.add(this.ring);
+    this.decor = new ScenarioDecor(this.stage.scene);
     this.rig.controls.addEventListener('change', () => { this.dirty = true; });
     if (typeof ResizeObserver !== 'undefined') new ResizeObserver(() => { this.dirty = true; }).observe(canvas);
   }
@@ -70,6 +74,7 @@ export class LiveView {
     if (this.controller.busy) return;
     this.zonesTask = task;
     this.stage.setZones(task);
+    this.decor.load(task);
     this.standing = standingPose(task);
     this.dirty = true;
   }
@@ -77,10 +82,12 @@ export class LiveView {
   /** The canvas is lent to the replay (true) or back (false): this camera ignores the pointer meanwhile. */
   setLent(lent: boolean): void {
     this.rig.controls.enabled = !lent;
+    this.dirty = true;
   }
 
   setCameraMode(mode: CameraMode): void {
     this.rig.mode = mode;
+    this.dirty = true;
   }
 
   /** The slot the camera follows and the info panel describes. */
@@ -97,6 +104,7 @@ export class LiveView {
     this.raycaster.setFromCamera(this.ndc, this.stage.camera);
     this.selected = this.meshes.pick(this.raycaster);
     this.shownVersion = -1; // re-colour (selection ring) on the next frame
+    this.dirty = true;
     return this.selected;
   }
 
@@ -139,9 +147,12 @@ export class LiveView {
       this.rig.update(dt, x, y, z);
       this.ring.visible = this.selected >= 0;
       if (this.ring.visible) this.ring.position.set(x, 0.01, z);
+      const fp = pb.tracks[focus];
+      if (fp && pb.sample(focus, this.sample)) this.decor.frame(this.sample.alpha < 0.5 ? this.sample.a : this.sample.b, fp);
     } else {
       this.rig.update(dt, NaN, 0, 0);
       this.ring.visible = false;
+      this.decor.clear();
     }
     if (pb.time !== this.lastTime) { this.lastTime = pb.time; this.dirty = true; }
     return this.render();
@@ -189,6 +200,7 @@ export class LiveView {
     if (shown.task && shown.task !== this.zonesTask) {
       this.zonesTask = shown.task;
       this.stage.setZones(shown.task);
+      this.decor.load(shown.task);
     }
   }
 

@@ -21,6 +21,8 @@ import { renderQuality } from './render-quality.ts';
 import { GenerationTimer, RateMeter } from './model/rate.ts';
 import { StatusView } from './status.ts';
 import { expectationFor } from './model/expectation.ts';
+import { playIsOpen } from './play/play-view.ts';
+import { mountLivePlay } from './play/live-play.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
 export interface RagdollHook {
@@ -290,6 +292,9 @@ cameraBtn.addEventListener('click', () => {
   });
 }
 
+// Play mode (src/app/play) for the followed or selected candidate of a completed generation.
+mountLivePlay(document, cameraBtn.parentElement!, { controller, focusSlot: () => view?.focusSlot ?? -1 });
+
 document.addEventListener('visibilitychange', () => controller.setHidden(document.hidden));
 
 // --- Render loop and fps. ---
@@ -314,7 +319,7 @@ function tick(now: number): void {
   const dt = Math.max(0, (now - last) / 1000);
   last = now;
   if (hideView.checked) { controller.playback.advance(dt); return; }
-  if (view && !replayOpen) {
+  if (view && !replayOpen && !playIsOpen()) {
     if (view.frame(dt)) {
       frames++;
       fpsFrames++;

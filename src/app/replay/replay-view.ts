@@ -19,9 +19,9 @@ import { episodeSeries } from '../model/series.ts';
 import { poolSimulator } from '../model/simulators.ts';
 import { TimeChart } from './time-chart.ts';
 import { gaitRows } from '../model/format.ts';
+import { playedPoses, samePoses } from '../model/replay-poses.ts';
 import { playEntry } from '../play/play-entry.ts';
 import { ScenarioPanel } from '../scenario/scenario-panel.ts';
-import { playedPoses, samePoses } from '../model/replay-poses.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }
 
