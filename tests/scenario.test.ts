@@ -162,6 +162,12 @@ describe('scenarios', () => {
     expect(rec.fitness).toBe(all.fitness);
     expect(rec.gait).toEqual(all.scenarios![1].gait);
     expect(() => evaluate(NOMINAL, task, { record: true, scenario: 3 })).toThrow(/scenario 3 does not exist/);
+    // Below the gate, recording a later scenario still reports it as not simulated.
+    const gated = { ...task, scenarioGate: 1 };
+    const plain = evaluate(NOMINAL, gated), rec2 = evaluate(NOMINAL, gated, { record: true, scenario: 2 });
+    expect(rec2.scenarios).toEqual(plain.scenarios);
+    expect(rec2.fitness).toBe(plain.fitness);
+    expect(rec2.stateHash).toBe(plain.stateHash);
   });
 
   it('scenario names must differ', () => {

@@ -121,8 +121,12 @@ function evaluateScenarios(genome: Float32Array, task: TaskConfig, opts: EvalOpt
       continue;
     }
     const r: EvalResult = opts.record && i === pick ? (recording = evaluate(genome, tasks[i], { record: true })) : evaluate(genome, tasks[i]);
+    // A scenario below the gate simulated only to be recorded reads as the unsimulated one would,
+    // so a recording and a plain evaluation of the candidate agree on every field.
     const skipped = i > 0 && !passesGate(task, results[0].fitness);
-    results.push({ name: names[i], fitness: skipped ? 0 : r.fitness, terms: skipped ? zeroTerms(task) : r.terms, steps: skipped ? 0 : r.steps, stateHash: skipped ? new Hasher().word(0).hex() : r.stateHash, flags: r.flags, gait: r.gait, quality: r.quality ?? emptyGaitQuality(), skipped });
+    results.push(skipped
+      ? { name: names[i], fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: false, outOfArena: false }, gait: emptyGaitReport(), quality: emptyGaitQuality(), skipped }
+      : { name: names[i], fitness: r.fitness, terms: r.terms, steps: r.steps, stateHash: r.stateHash, flags: r.flags, gait: r.gait, quality: r.quality ?? emptyGaitQuality(), skipped });
   }
   const terms: TermValues = {};
   for (const t of task.fitness.terms) terms[t.term] = aggregateFitness(task, results.map((r) => r.terms[t.term] ?? 0));
