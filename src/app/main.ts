@@ -74,6 +74,8 @@ async function getPool(workers: number): Promise<SimPool> {
 const rate = new RateMeter();
 const genTimer = new GenerationTimer();
 let population = 0, doneInGen = 0;
+/** Episodes simulated in this page so far (the test hook's evaluations/s). */
+let evaluations = 0;
 /** How the last run ended, for the status line while idle. */
 let lastOutcome: 'complete' | 'stopped' | 'failed' | null = null;
 
@@ -307,7 +309,6 @@ hideView.addEventListener('change', () => {
   $('scene').classList.toggle('view-hidden', hideView.checked);
   $('view-hidden-note').hidden = !hideView.checked;
 });
-let evaluations = 0;
 let last = performance.now();
 let frames = 0, fps = 0, fpsFrames = 0, fpsSince = last;
 function tick(now: number): void {
