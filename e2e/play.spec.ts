@@ -85,9 +85,13 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   const flagStep = Math.hypot(f1.x - f0.x, f1.z - f0.z);
   if (drawn) {
     // The top of the pole, by the cloth: above a walker that may have fallen at its foot.
-    const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1.85, ${f1.z})`);
-    await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
-    await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`);
+    // The following camera moves between reading where the pole is drawn and the press: try again
+    // from where it is drawn now (a press that missed it orbits the camera instead).
+    for (let tries = 0; ; tries++) {
+      const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1.85, ${f1.z})`);
+      await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
+      try { await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`, 5_000); break; } catch (e) { if (tries >= 5) throw e; }
+    }
   }
   const f2 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   const flagDragged = Math.hypot(f2.x - f1.x, f2.z - f1.z);

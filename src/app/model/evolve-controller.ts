@@ -94,7 +94,12 @@ function deferred(): Deferred {
 
 /** The GA's view of a simulation: the result without the recording. */
 export function stripPoses(r: EvalResult & { poses?: Float32Array }): CandidateResult {
-  return { fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena }, gait: r.gait };
+  // Every field the search records (what a headless run records from the same result), without the poses.
+  return {
+    fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena }, gait: r.gait,
+    ...(r.quality ? { quality: r.quality } : {}),
+    ...(r.scenarios ? { scenarios: r.scenarios.map(({ name, fitness, terms, gait, quality, skipped }) => ({ name, fitness, terms, gait, quality, skipped })) } : {}),
+  };
 }
 
 function isAbort(e: unknown): boolean {
