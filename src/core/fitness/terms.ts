@@ -185,6 +185,17 @@ const FLIGHT_FREE = 0.1;
 const FALL_BACKOFF_SECONDS = 0.5;
 
 /**
+ * Progress along the start-to-target direction before any fall (up to FALL_BACKOFF_SECONDS
+ * before it), capped at STRIDE_CREDIT per counted step: what gaitWalk and robustWalk credit.
+ */
+function creditedProgress(g: GaitTrace, steps: number): number {
+  const end = Math.min(g.episodeFrames, g.contacts.length) - 1;
+  const fall = fallFrame(g);
+  const upTo = fall < 0 ? end : Math.max(0, Math.min(end, fall - Math.round(FALL_BACKOFF_SECONDS * g.stepHz / g.every)));
+  return Math.min(Math.max(0, advanceAt(g, upTo)), steps * STRIDE_CREDIT);
+}
+
+/**
  * Walking as the gait report (core/fitness/gait-report.ts) judges it: progress along the start-to-target
  * direction made before any fall (up to FALL_BACKOFF_SECONDS before it), credited at most
  * STRIDE_CREDIT per alternating step, so sliding, lunging or diving earns little; plus the
@@ -197,10 +208,7 @@ export function gaitWalk(trace: Trace, goal: { distance: number; steps: number }
   const g = trace.gait;
   if (!g || g.contacts.length === 0) return 0;
   const r = gaitReport(g);
-  const end = Math.min(g.episodeFrames, g.contacts.length) - 1;
-  const fall = fallFrame(g);
-  const upTo = fall < 0 ? end : Math.max(0, Math.min(end, fall - Math.round(FALL_BACKOFF_SECONDS * g.stepHz / g.every)));
-  const credited = Math.min(Math.max(0, advanceAt(g, upTo)), r.steps * STRIDE_CREDIT);
+  const credited = creditedProgress(g, r.steps);
   // Tenths, so that meeting every goal gives exactly 1 (0.6 + 0.3 + 0.1 does not, in binary).
   const v = (6 * clamp01(credited / goal.distance) + 3 * clamp01(r.steps / goal.steps) + (r.upright ? 1 : 0)) / 10;
   return r.flight < FLIGHT_FREE ? v : v * (1 - r.flight);
@@ -221,10 +229,7 @@ export function robustWalk(trace: Trace, task: { episodeSeconds: number }, goal:
   const g = trace.gait;
   if (!g || g.contacts.length === 0) return 0;
   const r = gaitReport(g);
-  const end = Math.min(g.episodeFrames, g.contacts.length) - 1;
-  const fall = fallFrame(g);
-  const upTo = fall < 0 ? end : Math.max(0, Math.min(end, fall - Math.round(FALL_BACKOFF_SECONDS * g.stepHz / g.every)));
-  const credited = Math.min(Math.max(0, advanceAt(g, upTo)), r.steps * STRIDE_CREDIT);
+  const credited = creditedProgress(g, r.steps);
   const progress = clamp01(credited / (goal.speed * task.episodeSeconds));
   const steps = clamp01(r.steps / (ROBUST_STEPS_PER_SECOND * task.episodeSeconds));
   const pitch = Math.abs(gaitQuality(g).torsoPitchMean);
