@@ -75,9 +75,10 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   }
   const arrowFrames = await d.value<number>(`${P}.arrowFrames`);
 
-  // The flag, first put 2.5 m beside the walker (where the following camera shows it): four
-  // presses of an arrow key move it 2 m; a drag of its pole moves it again.
-  await d.value(`(() => { const p = ${P}.pelvis, h = ${P}.heading; ${P}.setFlag(p.x + 1.5 * h.x + 2.5 * h.z, p.z + 1.5 * h.z - 2.5 * h.x); })()`);
+  // The flag, first put 3 m ahead and 3.5 m beside the walker (where the following camera shows
+  // it, off the walker's path): four presses of an arrow key move it 2 m; a drag of its pole
+  // moves it again.
+  await d.value(`(() => { const p = ${P}.pelvis, h = ${P}.heading; ${P}.setFlag(p.x + 3 * h.x + 3.5 * h.z, p.z + 3 * h.z - 3.5 * h.x); })()`);
   const f0 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   for (let i = 0; i < 4; i++) await d.press('ArrowLeft');
   await d.until(`Math.hypot(${P}.flag.x - ${f0.x}, ${P}.flag.z - ${f0.z}) > 1.9`);
@@ -87,10 +88,25 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
     // The top of the pole, by the cloth: above a walker that may have fallen at its foot.
     // The following camera moves between reading where the pole is drawn and the press: try again
     // from where it is drawn now (a press that missed it orbits the camera instead).
+    // The walker heads for the flag and may stand in front of its pole: press the highest point
+    // of the pole that a press there would take (the page says which, without pressing).
+    const seenPicks: string[] = [];
     for (let tries = 0; ; tries++) {
-      const fs = await d.value<{ x: number; y: number }>(`${P}.screenOf(${f1.x}, 1.85, ${f1.z})`);
-      await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
-      try { await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`, 5_000); break; } catch (e) { if (tries >= 5) throw e; }
+      const fs = await d.value<{ x: number; y: number; pick: string } | null>(`(() => {
+        const r = ${testid('play-canvas')}.getBoundingClientRect();
+        for (const y of [1.85, 1.6, 1.35, 1.1, 0.85, 0.6, 0.35]) {
+          const s = ${P}.screenOf(${f1.x}, y, ${f1.z});
+          if (s.x < r.left + 2 || s.x > r.right - 2 || s.y < r.top + 2 || s.y > r.bottom - 2) continue;
+          const pick = ${P}.pickAt(s.x, s.y);
+          if (pick === 'flag') return { ...s, pick };
+        }
+        return null;
+      })()`);
+      seenPicks.push(fs ? `${fs.x.toFixed(0)},${fs.y.toFixed(0)}` : 'no point of the pole on screen and free');
+      if (fs) await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
+      try { await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`, 5_000); break; } catch (e) {
+        if (tries >= 7) throw new Error(`the flag's pole was not dragged in ${tries + 1} tries (presses at: ${seenPicks.join('; ')}): ${String(e)}`);
+      }
     }
   }
   const f2 = await d.value<{ x: number; z: number }>(`${P}.flag`);

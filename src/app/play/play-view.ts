@@ -75,6 +75,8 @@ export interface PlayHook {
   readonly zone: number;
   setFlag(x: number, z: number): void;
   pushFrom(side: 'behind' | 'left' | 'right'): void;
+  /** What a press at these client coordinates would take hold of (nothing is pressed). */
+  pickAt(clientX: number, clientY: number): 'flag' | 'part' | 'none';
   /** Client coordinates of a world point on the play canvas. */
   screenOf(x: number, y: number, z: number): { x: number; y: number };
 }
@@ -548,22 +550,31 @@ class PlayView {
     return this.raycaster.ray;
   }
 
+  /**
+   * What a press at a client point takes hold of: whichever is nearer the camera, the flag's pole
+   * or a body part; the flag's disc on the ground only where no part is hit.
+   */
+  private pickAt(clientX: number, clientY: number): { kind: 'flag' } | { kind: 'part'; part: number; point: THREE.Vector3 } | { kind: 'none' } {
+    if (!this.stage) return { kind: 'none' };
+    const ray = this.rayAt(clientX, clientY);
+    const hit = pickPart(ray, this.pose);
+    const pole = poleDistance(ray, this.flag.x, this.flag.z, 0.12);
+    if (pole !== null && (!hit || pole < hit.distance)) return { kind: 'flag' };
+    if (hit) return { kind: 'part', part: hit.part, point: hit.point };
+    const onGround = rayAtHeight(ray, 0);
+    const r = Math.max(0.4, this.task?.target.radius ?? 0.5);
+    if (onGround && Math.hypot(onGround.x - this.flag.x, onGround.z - this.flag.z) < r) return { kind: 'flag' };
+    return { kind: 'none' };
+  }
+
   private wireCanvas(): void {
     const c = this.canvas;
     c.addEventListener('pointerdown', (e) => {
       if (e.button !== 0 || !this.stage || !this.frame) return;
-      const ray = this.rayAt(e.clientX, e.clientY);
-      const onGround = rayAtHeight(ray, 0);
-      const r = Math.max(0.4, this.task?.target.radius ?? 0.5);
-      const hit = pickPart(ray, this.pose);
-      // Whichever is nearer the camera, the pole or a body part; the disc on the ground only
-      // where no part is hit.
-      const pole = poleDistance(ray, this.flag.x, this.flag.z, 0.12);
-      if ((pole !== null && (!hit || pole < hit.distance)) || (!hit && onGround && Math.hypot(onGround.x - this.flag.x, onGround.z - this.flag.z) < r)) {
-        this.drag = { kind: 'flag' };
-      } else if (hit) {
-        this.drag = { kind: 'push', part: hit.part, from: hit.point, sx: e.clientX, sy: e.clientY, force: new THREE.Vector3() };
-      } else return;
+      const pick = this.pickAt(e.clientX, e.clientY);
+      if (pick.kind === 'flag') this.drag = { kind: 'flag' };
+      else if (pick.kind === 'part') this.drag = { kind: 'push', part: pick.part, from: pick.point, sx: e.clientX, sy: e.clientY, force: new THREE.Vector3() };
+      else return;
       // The drag is ours, not the orbit's.
       this.rig!.controls.enabled = false;
       c.setPointerCapture(e.pointerId);
@@ -650,6 +661,7 @@ class PlayView {
       get zone() { return self.frame?.zone ?? 0; },
       setFlag: (x, z) => self.moveFlag(x, z, true),
       pushFrom: (side) => self.pushFrom(side),
+      pickAt: (x, y) => self.pickAt(x, y).kind,
       screenOf(x, y, z) {
         const v = new THREE.Vector3(x, y, z).project(self.stage!.camera);
         const r = self.canvas.getBoundingClientRect();
