@@ -1,10 +1,14 @@
 /**
  * `npm run bench:evolve`: what each search strategy finds on each task, under the same budget.
- * A fixed suite, {reach, walk-thesis, walk} × {ga, cma-es} × seeds {1, 2, 3}, each run on the
- * same driver and worker pool as `npm run headless`, with a fixed number of evaluations (the
- * generation count follows from it: the GA's elites are not re-simulated, so it gets more
+ * A fixed suite, {reach, walk-thesis, walk, robust-walk} × {ga, cma-es} × seeds {1, 2, 3}, each
+ * run on the same driver and worker pool as `npm run headless`, with a fixed number of evaluations
+ * (the generation count follows from it: the GA's elites are not re-simulated, so it gets more
  * generations out of the same budget). Tasks are read by name from TASK_PRESETS, so a preset's
- * changes (encoding, fitness, early termination) are picked up as they land.
+ * changes (encoding, fitness, early termination) are picked up as they land. robust-walk's
+ * candidates simulate up to 160 s each (its scenarios), so it has its own small budget
+ * (TASK_BUDGETS) unless --budget or --population set one for every task, and its rows add what
+ * `npm run judge` measures of the best (src/core/scenario/judging.ts): the judged episodes
+ * passed and the unseen pushed episodes survived.
  *
  * Writes under bench/out/: evolve.csv (per run per generation: evaluations, best, mean),
  * evolve.svg (one panel per task), evolve.md (the table, for docs/results.md) and every run
@@ -22,6 +26,10 @@ import { newRunFile, serializeRunFile, type RunFile } from '../src/core/runfile/
 import type { GaitReport } from '../src/core/fitness/gait-report.ts';
 import { eliteCount } from '../src/core/search/strategies.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
+import { decodeGenome } from '../src/core/runfile/index.ts';
+import { emptyGaitQuality } from '../src/core/fitness/gait-quality.ts';
+import { judgeEpisodes, judgeProblems } from '../src/core/scenario/judging.ts';
+import { evaluate } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/rapier.ts';
 import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
@@ -36,20 +44,40 @@ interface Options {
   population: number;
   /** Overrides the presets' episode length (null: the preset's own). */
   episodeSeconds: number | null;
+  /** Whether --budget / --population were given (then every task uses them, TASK_BUDGETS none). */
+  budgetGiven: boolean;
+  populationGiven: boolean;
+  /** Judge robust-walk's best after its run (off with --quick: 30 s episodes are not a smoke test). */
+  judge: boolean;
   workers: number;
   out: string;
 }
 
 const DEFAULTS: Options = {
-  tasks: ['reach', 'walk-thesis', 'walk'],
+  tasks: ['reach', 'walk-thesis', 'walk', 'robust-walk'],
   strategies: ['ga', 'cma-es'],
   seeds: [1, 2, 3],
   budget: 320,
   population: 32,
   episodeSeconds: null,
+  budgetGiven: false,
+  populationGiven: false,
+  judge: true,
   workers: defaultPoolSize(),
   out: 'bench/out',
 };
+/**
+ * A task's own budget and population where the flags set none: robust-walk's candidates simulate
+ * up to 160 s each (four 30 s pushed episodes, 20 s uphill, 20 s over bumps), 16 times the
+ * others' 10 s, so 16 evaluations at population 8 (the GA: 8, then 4 new a generation beside its
+ * 4 elites; CMA-ES: 2 generations).
+ */
+const TASK_BUDGETS: Readonly<Record<string, { budget: number; population: number }>> = {
+  'robust-walk': { budget: 16, population: 8 },
+};
+/** Push seeds the bench judges robust-walk's best on: none of the preset's (1-4) nor the judge's default (101-103). */
+const BENCH_PUSH_SEEDS = [201, 202, 203, 204, 205];
+
 /** --quick: the whole suite in a few minutes, to check the script, not to compare strategies. */
 const QUICK: Partial<Options> = { budget: 24, population: 8, episodeSeconds: 2 };
 
@@ -61,12 +89,12 @@ bench/out/evolve.csv, evolve.svg, evolve.md and runs/*.json.
   --tasks a,b         task presets (default: ${DEFAULTS.tasks.join(',')}; known: ${PRESET_NAMES.join(', ')})
   --strategies a,b    search strategies (default: ${DEFAULTS.strategies.join(',')})
   --seeds 1,2,3       seeds (default: ${DEFAULTS.seeds.join(',')})
-  --budget n          evaluations per run (default: ${DEFAULTS.budget})
-  --population n      candidates per generation (default: ${DEFAULTS.population})
+  --budget n          evaluations per run, every task (default: ${DEFAULTS.budget}; ${Object.entries(TASK_BUDGETS).map(([t, b]) => `${t} ${b.budget}`).join(', ')})
+  --population n      candidates per generation, every task (default: ${DEFAULTS.population}; ${Object.entries(TASK_BUDGETS).map(([t, b]) => `${t} ${b.population}`).join(', ')})
   --episode-seconds s override the presets' episode length (default: the preset's)
   --workers n         simulation worker threads (default: ${DEFAULTS.workers})
   --out dir           output directory (default: ${DEFAULTS.out})
-  --quick             budget ${QUICK.budget}, population ${QUICK.population}, ${QUICK.episodeSeconds} s episodes: a smoke run of the suite
+  --quick             budget ${QUICK.budget}, population ${QUICK.population}, ${QUICK.episodeSeconds} s episodes (a scenario's own length kept), no judging: a smoke run of the suite
 `;
 
 class UsageError extends Error {}
@@ -109,25 +137,41 @@ function parseArgs(argv: readonly string[]): Options | null {
       default: throw new UsageError(`unknown flag ${flag} (see --help)`);
     }
   }
+  o.budgetGiven = given.has('--budget');
+  o.populationGiven = given.has('--population');
   if (given.has('quick')) {
+    o.judge = false;
     if (!given.has('--budget')) o.budget = QUICK.budget!;
     if (!given.has('--population')) o.population = QUICK.population!;
     if (!given.has('--episode-seconds')) o.episodeSeconds = QUICK.episodeSeconds!;
   }
-  if (o.budget < o.population) throw new UsageError(`--budget ${o.budget}: must be at least the population (${o.population}), one generation`);
+  for (const t of o.tasks) {
+    const { budget, population } = taskBudget(o, t);
+    if (budget < population) throw new UsageError(`--budget ${budget}: must be at least the population (${population}) of ${t}, one generation`);
+  }
   return o;
+}
+
+/** A task's budget and population: the flags' when given (or --quick), else TASK_BUDGETS', else the suite's. */
+function taskBudget(o: Options, task: string): { budget: number; population: number } {
+  const own = TASK_BUDGETS[task];
+  return {
+    budget: o.budgetGiven || !own ? o.budget : own.budget,
+    population: o.populationGiven || !own ? o.population : own.population,
+  };
 }
 
 /** The run config of one suite entry: generations are what the budget pays for. */
 function suiteConfig(o: Options, task: string, strategy: string): RunConfig {
+  const { budget, population } = taskBudget(o, task);
   const overrides = (generations: number) => ({
     task: { preset: task, ...(o.episodeSeconds !== null ? { episodeSeconds: o.episodeSeconds } : {}) },
-    ga: { strategy, population: o.population, generations },
+    ga: { strategy, population, generations },
   });
   const probe = resolveRunConfig(overrides(1));
-  const P = o.population, E = eliteCount(probe);
+  const P = population, E = eliteCount(probe);
   // Generation 0 simulates P episodes, each later one P - E (elites are reused).
-  const generations = 1 + Math.floor((o.budget - P) / (P - E));
+  const generations = 1 + Math.floor((budget - P) / (P - E));
   return resolveRunConfig(overrides(generations));
 }
 
@@ -151,15 +195,36 @@ interface RunRow {
   evaluations: number;
   cpuMinutes: number;
   wallMinutes: number;
+  /** robust-walk: the judged episodes the best passed, and the unseen pushed ones it survived ("-" for other tasks). */
+  judged: string;
+  pushes: string;
 }
 
-const COLUMNS = ['task', 'strategy', 'seed', 'best', 'distance (m)', 'steps', 'upright', 'flight', 'generations', 'evaluations', 'CPU min', 'wall min'];
+/**
+ * The best of a robust-walk run judged as `npm run judge` does, on BENCH_PUSH_SEEDS: "passed/all"
+ * episodes and "survived/pushed" (main thread, after the run: its minutes are not the run's).
+ */
+function judgeBest(run: RunFile): { judged: string; pushes: string } {
+  const b = run.best[0];
+  if (!b) return { judged: '-', pushes: '-' };
+  const genome = decodeGenome(b.genome);
+  let passed = 0, all = 0, survived = 0, pushed = 0;
+  for (const e of judgeEpisodes(run.config.task, BENCH_PUSH_SEEDS)) {
+    const r = evaluate(genome, e.task);
+    all++;
+    if (judgeProblems(e.kind, r.gait, r.quality ?? emptyGaitQuality()).length === 0) passed++;
+    if (e.kind === 'pushed') { pushed++; if (r.gait.upright) survived++; }
+  }
+  return { judged: `${passed}/${all}`, pushes: `${survived}/${pushed}` };
+}
+
+const COLUMNS = ['task', 'strategy', 'seed', 'best', 'distance (m)', 'steps', 'upright', 'flight', 'generations', 'evaluations', 'CPU min', 'wall min', 'judged', 'unseen pushes'];
 
 function cells(r: RunRow): string[] {
   const g = r.gait;
   return [r.task, r.strategy, String(r.seed), r.best.toFixed(4),
     g ? g.distance.toFixed(2) : '-', g ? String(g.steps) : '-', g ? (g.upright ? 'yes' : `fell ${(g.fallSeconds ?? g.seconds).toFixed(2)} s`) : '-', g ? `${(g.flight * 100).toFixed(1)} %` : '-',
-    String(r.generations), String(r.evaluations), r.cpuMinutes.toFixed(2), r.wallMinutes.toFixed(2)];
+    String(r.generations), String(r.evaluations), r.cpuMinutes.toFixed(2), r.wallMinutes.toFixed(2), r.judged, r.pushes];
 }
 
 function textTable(rows: readonly RunRow[]): string {
@@ -191,7 +256,8 @@ async function main(argv: readonly string[]): Promise<number> {
   const csv = ['task,strategy,seed,generation,evaluations,best,mean'];
   try {
     await pool.warmUp();
-    process.stderr.write(`bench:evolve: ${o.tasks.length} tasks x ${o.strategies.length} strategies x ${o.seeds.length} seeds, ${o.budget} evaluations per run, population ${o.population}, ${o.workers} workers\n`);
+    const budgets = o.tasks.map((t) => { const b = taskBudget(o, t); return `${t} ${b.budget} at population ${b.population}`; }).join(', ');
+    process.stderr.write(`bench:evolve: ${o.tasks.length} tasks x ${o.strategies.length} strategies x ${o.seeds.length} seeds, evaluations per run: ${budgets}; ${o.workers} workers\n`);
     for (const task of o.tasks) {
       for (const strategy of o.strategies) {
         for (const seed of o.seeds) {
@@ -223,6 +289,7 @@ async function main(argv: readonly string[]): Promise<number> {
             // Process CPU time: the pool's worker threads are part of this process.
             cpuMinutes: (cpu.user + cpu.system) / 60e6,
             wallMinutes: (performance.now() - wall0) / 60e3,
+            ...(task === 'robust-walk' && o.judge ? judgeBest(run) : { judged: '-', pushes: '-' }),
           });
           process.stderr.write(`done ${task} ${strategy} seed ${seed}: best ${rows[rows.length - 1].best} (${file})\n`);
         }
@@ -232,7 +299,8 @@ async function main(argv: readonly string[]): Promise<number> {
     await pool.close();
   }
   writeFileSync(join(o.out, 'evolve.csv'), csv.join('\n') + '\n');
-  writeFileSync(join(o.out, 'evolve.svg'), plotSvg(series, `best (solid) and mean (dashed) fitness per generation, ${o.budget} evaluations per run, population ${o.population}`));
+  const sizes = [...new Set(o.tasks.map((t) => { const b = taskBudget(o, t); return `${b.budget} evaluations at population ${b.population}`; }))];
+  writeFileSync(join(o.out, 'evolve.svg'), plotSvg(series, `best (solid) and mean (dashed) fitness per generation, ${sizes.join(' or ')} per run`));
   writeFileSync(join(o.out, 'evolve.md'), markdownTable(rows));
   process.stdout.write(textTable(rows));
   process.stdout.write(`wrote ${join(o.out, 'evolve.csv')}, evolve.svg, evolve.md and ${rows.length} run files in ${runsDir}\n`);
