@@ -3,6 +3,12 @@
  * every ragdoll's interpolated pose into the instanced meshes, moves the selection ring and the
  * follow camera, and renders. Colours and outlines change only when the shown set changes
  * (`shown.version`), not per frame; the frame path allocates nothing.
+ *
+ * Layouts (model/layout.ts) draw the candidates side by side (lanes, grid) or where they were
+ * simulated (overlap), and the show set draws the best only, the best and the elites, or all:
+ * offsets are added when drawing, the recordings are never changed. The follow camera tracks
+ * the followed candidate's simulated motion (the pack's centre moves with it), so switching
+ * layouts does not swing the view sideways.
  */
 import * as THREE from 'three';
 import { CameraRig, type CameraMode } from './camera.ts';
@@ -12,10 +18,13 @@ import { ScenarioDecor } from './scenario/decor.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
 import { standingPose } from './model/standing.ts';
+import { heading, layoutOffsets, layoutRadius, visibleSlots, type Layout, type ShowSet } from './model/layout.ts';
 
 const COLOR_BEST = new THREE.Color(0xffc83d);
 const COLOR_ELITE = new THREE.Color(0x6fdc7a);
 const COLOR_SELECTED_RING = 0xffffff;
+/** Lowest angle (radians above the ground) the camera looks down at lanes and grids from, when it frames them. */
+const MIN_ELEVATION = (38 * Math.PI) / 180;
 
 /**
  * New candidates in muted slate tones (a small spread tells neighbours apart), darker than the
@@ -50,6 +59,15 @@ export class LiveView {
   private lastTime = -1;
   /** Mean cost of a render (ms, smoothed): the page paces its frames by it. */
   renderMs = 0;
+  private layoutValue: Layout = 'lanes';
+  private showValue: ShowSet = 'all';
+  /** The drawn slots (ascending) and their ground offsets (x, z per slot), for the shown set as last laid out. */
+  private visible: number[] = [];
+  private offsets = new Float32Array(32);
+  /** Layout, show set or best slot changed: lay out again on the next frame. */
+  private relayout = true;
+  /** Ground radius last framed by the camera (0: frame on the next layout). */
+  private framedRadius = 0;
 
   constructor(canvas: HTMLCanvasElement, private readonly controller: EvolveController, quality: Quality = 'high') {
     this.stage = createStage(canvas, quality);
@@ -90,6 +108,32 @@ export class LiveView {
     this.dirty = true;
   }
 
+  get layout(): Layout { return this.layoutValue; }
+  get show(): ShowSet { return this.showValue; }
+
+  /** How the candidates are placed on screen; the camera steps back to take them all in. */
+  setLayout(layout: Layout): void {
+    if (layout === this.layoutValue) return;
+    this.layoutValue = layout;
+    this.relayout = true;
+    this.framedRadius = 0;
+    this.dirty = true;
+  }
+
+  /** Which candidates are drawn. A selected candidate no longer drawn is let go (the best is followed). */
+  setShow(show: ShowSet): void {
+    if (show === this.showValue) return;
+    this.showValue = show;
+    this.relayout = true;
+    this.framedRadius = 0;
+    this.dirty = true;
+  }
+
+  /** Slots drawn now (in the show set and with a pose on screen). For tests. */
+  drawnSlots(): number[] {
+    return this.visible.filter((s) => this.drawn[s] === 1);
+  }
+
   /** The slot the camera follows and the info panel describes. */
   get focusSlot(): number {
     const s = this.controller.shown;
@@ -123,19 +167,24 @@ export class LiveView {
     const shown = controller.shown;
     if (shown.kind === 'none' && this.standing) return this.frameStanding(dt, this.standing);
     if (shown !== this.shownRef) this.onNewShown(shown);
-    if (shown.version !== this.shownVersion) { this.recolor(shown); this.dirty = true; }
+    if (shown.version !== this.shownVersion) { this.recolor(shown); this.relayout = true; this.dirty = true; }
+    if (this.relayout) this.layOut(shown);
 
     const pb = controller.playback;
     pb.advance(dt);
     const n = Math.min(pb.count, meshes.count);
-    for (let i = 0; i < n; i++) {
+    const off = this.offsets;
+    for (const i of this.visible) {
+      if (i >= n) continue;
       const poses = pb.tracks[i];
       if (poses && pb.sample(i, this.sample)) {
-        meshes.writePose(i, poses, this.sample.a, this.sample.b, this.sample.alpha);
-        this.drawn[i] = 1;
+        meshes.writePose(i, poses, this.sample.a, this.sample.b, this.sample.alpha, off[i * 2], off[i * 2 + 1]);
+        // A ragdoll appearing (its recording arrived, or it was laid out again) is a change even while the clock stands.
+        if (!this.drawn[i]) { this.drawn[i] = 1; this.dirty = true; }
       } else if (this.drawn[i]) {
         meshes.hide(i);
         this.drawn[i] = 0;
+        this.dirty = true;
       }
     }
     meshes.commit();
@@ -144,7 +193,8 @@ export class LiveView {
     const pel = meshes.pelvisPositions;
     if (focus >= 0 && focus < n && this.drawn[focus]) {
       const x = pel[focus * 3], y = pel[focus * 3 + 1], z = pel[focus * 3 + 2];
-      this.rig.update(dt, x, y, z);
+      // The camera follows where the candidate was simulated: the layout's centre moves with it.
+      this.rig.update(dt, x - off[focus * 2], y, z - off[focus * 2 + 1]);
       this.ring.visible = this.selected >= 0;
       if (this.ring.visible) this.ring.position.set(x, 0.01, z);
       const fp = pb.tracks[focus];
@@ -189,11 +239,54 @@ export class LiveView {
     return true;
   }
 
+  /**
+   * Which slots are drawn and where (the show set and layout, model/layout.ts); rebuilds the
+   * meshes' drawn set only when it changed, and steps the camera back when the drawn ragdolls
+   * need more room than it last framed.
+   */
+  private layOut(shown: Shown): void {
+    this.relayout = false;
+    const n = shown.candidate.length;
+    const visible = visibleSlots(this.showValue, n, shown.bestSlot, shown.kind === 'generation' ? shown.elite : []);
+    if (visible.length !== this.visible.length || visible.some((s, k) => s !== this.visible[k])) {
+      this.visible = visible;
+      this.meshes.setDrawnSlots(visible);
+      this.drawn.fill(0);
+    }
+    if (this.selected >= 0 && !visible.includes(this.selected)) this.selected = -1;
+    const task = shown.task ?? (this.zonesTask as TaskConfig | null);
+    const head = task ? heading(task.start, task.target) : { x: 1, z: 0 };
+    if (this.offsets.length < n * 2) this.offsets = new Float32Array(n * 2);
+    layoutOffsets(this.layoutValue, n, visible, head, this.offsets);
+    const radius = layoutRadius(this.layoutValue, visible.length);
+    if (this.framedRadius === 0 || radius > this.framedRadius) this.frameRadius(radius);
+  }
+
+  /** Moves the camera along its line of sight so a ground disc of `radius` m around the target fits the view. */
+  private frameRadius(radius: number): void {
+    this.framedRadius = radius;
+    const cam = this.stage.camera;
+    const half = ((cam.fov * Math.PI) / 180 / 2) * Math.min(1, cam.aspect);
+    // Never closer than the page's opening view (5.5 m).
+    const d = Math.max(5.5, radius / Math.sin(half));
+    const t = this.rig.target;
+    const dir = cam.position.sub(t);
+    // Lanes and rows seen from low down hide one another: look down at least MIN_ELEVATION.
+    const flat = Math.hypot(dir.x, dir.z);
+    if (this.layoutValue !== 'overlap' && flat > 1e-6 && dir.y < flat * Math.tan(MIN_ELEVATION)) dir.y = flat * Math.tan(MIN_ELEVATION);
+    cam.position.copy(dir.setLength(d)).add(t);
+    this.rig.controls.update();
+    this.dirty = true;
+  }
+
   private onNewShown(shown: Shown): void {
     this.shownRef = shown;
     this.selected = -1;
     const n = shown.candidate.length;
     this.meshes.setVisibleCount(n);
+    this.visible = [];
+    for (let i = 0; i < n; i++) this.visible.push(i);
+    this.relayout = true;
     if (this.drawn.length < n) this.drawn = new Uint8Array(Math.max(n, this.drawn.length * 2));
     this.drawn.fill(0);
     this.meshes.setOutlined(shown.elite.flatMap((e, i) => (e && shown.kind === 'generation' ? [i] : [])));

@@ -23,6 +23,8 @@ import { StatusView } from './status.ts';
 import { expectationFor } from './model/expectation.ts';
 import { playIsOpen } from './play/play-view.ts';
 import { mountLivePlay } from './play/live-play.ts';
+import { mountViewOptions } from './view-options.ts';
+import { NewBestCue } from './new-best.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
 export interface RagdollHook {
@@ -41,6 +43,13 @@ export interface RagdollHook {
   readonly quality: string;
   /** Screen position of a drawn ragdoll's pelvis (to click it), or null. */
   screenPosition(slot: number): { x: number; y: number } | null;
+  /** The live view's layout and show set (index.html #layout, #show-set), the slot clicked (-1: none) and the slots drawn. */
+  readonly layout: string;
+  readonly show: string;
+  readonly selected: number;
+  readonly drawnSlots: number[];
+  /** "New best" cues given (generation, best, the record it beat), latest last. */
+  readonly newBests: readonly { generation: number; best: number; previous: number }[];
   /** Genomes evaluated on a fresh pool of this page's workers (browser benchmark, cross-engine test). */
   evaluateInWorkers: typeof evaluateInWorkers;
 }
@@ -58,6 +67,7 @@ const stopBtn = $<HTMLButtonElement>('stop');
 const cameraBtn = $<HTMLButtonElement>('camera-mode');
 const sceneInfo = $('scene-info');
 const selectedInfo = $('selected-info');
+const newBest = new NewBestCue($('new-best'));
 
 /** The 3D view (null when WebGL is unavailable: everything else still works). */
 let view: LiveView | null = null;
@@ -156,6 +166,7 @@ const controller: EvolveController = new EvolveController({
       rate.tick(performance.now());
     },
     generationDone(record, run) {
+      newBest.update(run.generations);
       chart.push(record.stats);
       showRunTotals(run);
       refreshStatusLine();
@@ -199,6 +210,7 @@ const updateInfo = () => overlay.update(view);
 
 function beginRunDisplay(): void {
   lastOutcome = null;
+  newBest.clear();
   status.clearMessages();
   rate.reset();
   genTimer.reset();
@@ -274,6 +286,7 @@ try {
 }
 
 if (form.result.config) view?.previewTask(form.result.config.task);
+mountViewOptions($<HTMLSelectElement>('layout'), $<HTMLSelectElement>('show-set'), view);
 
 cameraBtn.addEventListener('click', () => {
   const follow = cameraBtn.getAttribute('aria-pressed') !== 'true';
@@ -356,6 +369,11 @@ window.__ragdoll = {
   get storeId() { return persistence.currentId; },
   get frames() { return frames; },
   screenPosition: (slot) => view?.screenPosition(slot) ?? null,
+  get layout() { return view?.layout ?? 'none'; },
+  get show() { return view?.show ?? 'none'; },
+  get selected() { return view?.selected ?? -1; },
+  get drawnSlots() { return view?.drawnSlots() ?? []; },
+  get newBests() { return newBest.given; },
   evaluateInWorkers,
   quality: `${quality}${software ? ' (software renderer)' : ''}, max ${maxFps} fps (${maxFpsAtMax} at Max)`,
 };

@@ -4,12 +4,16 @@
  *
  * One InstancedMesh per distinct shape (all boxes share a unit cube scaled per part, all balls a
  * unit sphere; capsules cannot be scaled without distorting their caps, so there is one mesh per
- * capsule size), each holding that shape's parts for every candidate: instance
- * `(count - 1 - slot) * parts.length + k`, so slot 0 is drawn last. Children often move exactly
+ * capsule size), each holding that shape's parts for every drawn candidate: instance
+ * `(drawn - 1 - d) * parts.length + k` for the slot drawn d-th (slots in ascending order), so
+ * slot 0 is drawn last. Only drawn slots have instances: showing fewer ragdolls draws fewer
+ * vertices (and shadow-map vertices), which is what a software renderer pays for. Children often move exactly
  * like the elites they came from (slots 0, 1, ...) for a while; with equal depth the last drawn
  * wins, and the highlighted elite stays visible instead of a copy in plain colours. Elites get a second, slightly larger back-face "hull" instance in
- * green: an outline like the thesis's (figures 18-19). Per frame only matrices are written,
- * through scratch objects: no allocation in the render loop.
+ * green: an outline like the thesis's (figures 18-19). A slot may be drawn away from where it
+ * was simulated (the live view's lanes and grid): `writePose` adds a ground offset to every
+ * part, a drawing transform only. Per frame only matrices are written, through scratch
+ * objects: no allocation in the render loop.
  */
 import * as THREE from 'three';
 import { PARTS, PART, type Shape } from '../core/body/model.ts';
@@ -54,12 +58,19 @@ const _p = new THREE.Vector3();
 const _q = new THREE.Quaternion();
 const _s = new THREE.Vector3();
 const _qa = new Float32Array(4);
+const _c = new THREE.Color();
 const HIDDEN = new THREE.Matrix4().makeScale(0, 0, 0);
 
 export class RagdollMeshes {
   private groups: Group[] = [];
   private capacity = 0;
+  /** Slots in use (0..visible-1) and, of those, the ones drawn: slot -> draw index (-1: not drawn), and back. */
   private visible = 0;
+  private drawIndex = new Int32Array(0);
+  private drawnSlots = new Int32Array(0);
+  private drawnCount = 0;
+  /** Each slot's colour (rgb), re-applied when the drawn set changes (instances move). */
+  private slotColor = new Float32Array(0);
   /** Outline slot j draws candidate outlined[j]; -1 maps a candidate to no outline. */
   private outlineOf = new Int32Array(0);
   private outlined: number[] = [];
@@ -117,45 +128,79 @@ export class RagdollMeshes {
     this.capacity = n;
     this.outlineOf = new Int32Array(n).fill(-1);
     this.pelvisBuf = new Float32Array(n * 3);
+    const colors = new Float32Array(n * 3).fill(1);
+    colors.set(this.slotColor.subarray(0, Math.min(this.slotColor.length, n * 3)));
+    this.slotColor = colors;
+    this.drawIndex = new Int32Array(n).fill(-1);
+    this.drawnSlots = new Int32Array(n);
     this.setVisibleCount(Math.min(this.visible, n));
     this.setOutlined(this.outlined.filter((s) => s < n));
   }
 
-  /** Slots 0..n-1 are drawn (a slot without a pose yet stays hidden until `writePose`). */
+  /** Slots 0..n-1 are in use and all drawn (a slot without a pose yet stays hidden until `writePose`). */
   setVisibleCount(n: number): void {
     this.ensureCapacity(n);
     this.visible = n;
+    const all: number[] = [];
+    for (let i = 0; i < n; i++) all.push(i);
+    this.setDrawnSlots(all);
+  }
+
+  /**
+   * Of the slots in use, only `slots` (ascending) are drawn, every one hidden until its next
+   * `writePose`; outlines are kept for drawn slots only. Not a per-frame path.
+   */
+  setDrawnSlots(slots: readonly number[]): void {
+    this.drawIndex.fill(-1);
+    let m = 0;
+    for (const s of slots) if (s >= 0 && s < this.visible && this.drawIndex[s] < 0) { this.drawIndex[s] = m; this.drawnSlots[m++] = s; }
+    this.drawnCount = m;
     for (const g of this.groups) {
-      g.mesh.count = n * g.parts.length;
+      g.mesh.count = m * g.parts.length;
       for (let i = 0; i < g.mesh.count; i++) g.mesh.setMatrixAt(i, HIDDEN);
       g.mesh.instanceMatrix.needsUpdate = true;
     }
+    for (let d = 0; d < m; d++) this.applyColor(this.drawnSlots[d]);
+    this.setOutlined(this.outlined);
   }
 
   get count(): number { return this.visible; }
+
+  /** Whether a slot in use has instances (is in the drawn set). */
+  isDrawn(slot: number): boolean { return slot >= 0 && slot < this.visible && this.drawIndex[slot] >= 0; }
 
   /** Candidates drawn with a green outline (the elites carried over from the previous generation). */
   setOutlined(slots: readonly number[]): void {
     this.outlined = slots.slice();
     this.outlineOf.fill(-1);
-    slots.forEach((s, j) => { if (s < this.capacity) this.outlineOf[s] = j; });
+    let j = 0;
+    for (const s of slots) if (s < this.capacity && this.drawIndex[s] >= 0) this.outlineOf[s] = j++;
     for (const g of this.groups) {
-      g.outline.count = slots.length * g.parts.length;
+      g.outline.count = j * g.parts.length;
       for (let i = 0; i < g.outline.count; i++) g.outline.setMatrixAt(i, HIDDEN);
       g.outline.instanceMatrix.needsUpdate = true;
     }
   }
 
   setColor(slot: number, color: THREE.Color): void {
+    if (slot < 0 || slot >= this.capacity) return;
+    this.slotColor[slot * 3] = color.r; this.slotColor[slot * 3 + 1] = color.g; this.slotColor[slot * 3 + 2] = color.b;
+    this.applyColor(slot);
+  }
+
+  private applyColor(slot: number): void {
+    if (this.drawIndex[slot] < 0) return;
+    _c.setRGB(this.slotColor[slot * 3], this.slotColor[slot * 3 + 1], this.slotColor[slot * 3 + 2]);
     for (const g of this.groups) {
       const base = this.base(slot, g.parts.length);
-      for (let k = 0; k < g.parts.length; k++) g.mesh.setColorAt(base + k, color);
+      for (let k = 0; k < g.parts.length; k++) g.mesh.setColorAt(base + k, _c);
       if (g.mesh.instanceColor) g.mesh.instanceColor.needsUpdate = true;
     }
   }
 
   /** Hides one slot (e.g. its recording has not arrived). */
   hide(slot: number): void {
+    if (this.drawIndex[slot] < 0) return;
     for (const g of this.groups) {
       const base = this.base(slot, g.parts.length);
       for (let k = 0; k < g.parts.length; k++) g.mesh.setMatrixAt(base + k, HIDDEN);
@@ -166,9 +211,11 @@ export class RagdollMeshes {
 
   /**
    * Draws slot `slot` between recorded frames a and b of `poses` (blend alpha): positions
-   * lerped, rotations slerped, straight from the Float32Array.
+   * lerped, rotations slerped, straight from the Float32Array; (dx, dz) moves it on the ground
+   * (drawing only). A slot not in the drawn set is skipped.
    */
-  writePose(slot: number, poses: Float32Array, a: number, b: number, alpha: number): void {
+  writePose(slot: number, poses: Float32Array, a: number, b: number, alpha: number, dx = 0, dz = 0): void {
+    if (this.drawIndex[slot] < 0) return;
     const oj = this.outlineOf[slot];
     for (const g of this.groups) {
       const n = g.parts.length;
@@ -176,9 +223,9 @@ export class RagdollMeshes {
         const part = g.parts[k];
         const oa = a * FRAME_FLOATS + part * POSE_STRIDE, ob = b * FRAME_FLOATS + part * POSE_STRIDE;
         _p.set(
-          poses[oa] + (poses[ob] - poses[oa]) * alpha,
+          poses[oa] + (poses[ob] - poses[oa]) * alpha + dx,
           poses[oa + 1] + (poses[ob + 1] - poses[oa + 1]) * alpha,
-          poses[oa + 2] + (poses[ob + 2] - poses[oa + 2]) * alpha,
+          poses[oa + 2] + (poses[ob + 2] - poses[oa + 2]) * alpha + dz,
         );
         // slerpFlat reads and writes any indexable array; its typings say number[] only.
         THREE.Quaternion.slerpFlat(_qa as unknown as number[], 0, poses as unknown as number[], oa + 3, poses as unknown as number[], ob + 3, alpha);
@@ -198,9 +245,9 @@ export class RagdollMeshes {
     }
   }
 
-  /** First instance of a slot in a mesh of `n` parts per ragdoll (reverse order, see the class comment). */
+  /** First instance of a drawn slot in a mesh of `n` parts per ragdoll (reverse order, see the class comment). */
   private base(slot: number, n: number): number {
-    return (this.visible - 1 - slot) * n;
+    return (this.drawnCount - 1 - this.drawIndex[slot]) * n;
   }
 
   /** Uploads this frame's matrices. */
@@ -221,7 +268,7 @@ export class RagdollMeshes {
       for (const h of hits) {
         if (h.instanceId !== undefined && h.distance < bestDist) {
           bestDist = h.distance;
-          best = this.visible - 1 - Math.floor(h.instanceId / g.parts.length);
+          best = this.drawnSlots[this.drawnCount - 1 - Math.floor(h.instanceId / g.parts.length)];
         }
       }
     }
