@@ -21,6 +21,7 @@ import { renderQuality } from './render-quality.ts';
 import { GenerationTimer, RateMeter } from './model/rate.ts';
 import { StatusView } from './status.ts';
 import { expectationFor } from './model/expectation.ts';
+import { defaultRunName } from './model/naming.ts';
 import { playIsOpen } from './play/play-view.ts';
 import { mountLivePlay } from './play/live-play.ts';
 import { mountViewOptions } from './view-options.ts';
@@ -60,7 +61,8 @@ declare global {
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
 const status = new StatusView();
-const chart = new FitnessChart($<HTMLCanvasElement>('chart'));
+// A click on a generation opens the replay of its best candidate (openGeneration, below).
+const chart = new FitnessChart($('chart'), { onPick: (g, best) => openGeneration(g, best) });
 const evolveBtn = $<HTMLButtonElement>('evolve');
 const pauseBtn = $<HTMLButtonElement>('pause');
 const stopBtn = $<HTMLButtonElement>('stop');
@@ -181,6 +183,20 @@ const controller: EvolveController = new EvolveController({
     },
   },
 });
+
+/**
+ * The replay of one generation of the run on the page (the fitness chart's clicks), in the page's
+ * one replay view. A copy of the run as it is now: the replay does not follow generations that
+ * complete while it is open.
+ */
+function openGeneration(generation: number, candidate: number): void {
+  const run = controller.run;
+  if (!run || generation >= run.generations.length) return;
+  const id = persistence.currentId ?? 'this-page';
+  const snapshot: RunFile = { ...run, generations: run.generations.slice() };
+  void persistence.replay({ id, name: defaultRunName(run), run: snapshot }, generation, candidate)
+    .catch((e) => status.message('error', `Could not replay generation ${generation}: ${e instanceof Error ? e.message : String(e)}`));
+}
 
 const STATE_LABEL: Record<RunState, string> = { idle: 'idle', starting: 'starting workers…', running: 'running', paused: 'paused', stopping: 'stopping…' };
 

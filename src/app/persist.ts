@@ -16,6 +16,7 @@ import { RunLockedError, runLocked, tryLockRun, type RunLock } from './store/run
 import type { RunSink } from '../core/runfile/lifecycle.ts';
 import type { RunSinks } from './model/evolve-controller.ts';
 import type { Evaluator } from '../workers/evaluator.ts';
+import { createReplayView, type ReplayRun, type ReplayView } from './replay/replay-view.ts';
 
 export interface Persistence {
   /** The store as the sink of one run: a new one (null) or the stored run it continues. Reports its own failures; never rejects but to refuse a run another tab holds. */
@@ -24,6 +25,8 @@ export interface Persistence {
   readonly currentId: string | null;
   /** Settles once the store is open or has failed to open (never rejects). */
   readonly ready: Promise<void>;
+  /** Opens the page's replay view on a run (the fitness chart's clicks); works without the store too. */
+  replay(run: ReplayRun, generation?: number, candidate?: number): Promise<void>;
 }
 
 export interface PersistOptions {
@@ -50,6 +53,9 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
   let unavailable: string | null = null;
   let opening = true;
   let refresh: () => Promise<void> = async () => {};
+  // One replay view for the runs panel and the fitness chart (one overlay, one borrowed canvas).
+  let replay: ReplayView | null = null;
+  const replayView = (): ReplayView => (replay ??= createReplayView(panel.ownerDocument, { pool: opts.pool, onOpenChange: opts.onReplayOpen }));
 
   const ready = openRunStore(opts.dbName, {
     onBlocked: () => opts.notify('warning', 'The run database is waiting for another tab of this page (an older version) to close it: until that tab is closed or reloaded, runs started here are not saved.'),
@@ -66,6 +72,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
       },
       pool: opts.pool,
       onReplayOpen: opts.onReplayOpen,
+      replayView,
     });
     refresh = () => panelApi.refresh();
   }, (e) => {
@@ -136,5 +143,5 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
       await refresh();
     },
   });
-  return { sinks: sinkFor, ready, get currentId() { return currentId; } };
+  return { sinks: sinkFor, ready, get currentId() { return currentId; }, replay: (run, g, c) => replayView().open(run, g, c) };
 }

@@ -22,6 +22,8 @@ export interface RunsContext {
   pool: Evaluator;
   /** The replay view (over the whole page) opened or closed: the page stops drawing what it hides. */
   onReplayOpen?(open: boolean): void;
+  /** The page's one replay view, when the page shares it (the fitness chart opens it too). */
+  replayView?(): ReplayView;
 }
 
 export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Promise<void> } {
@@ -69,7 +71,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     for (const tr of Array.from(list.querySelectorAll<HTMLElement>('[data-run-id]'))) tr.classList.toggle('run-open', tr.dataset.runId === id);
   }
 
-  const replayView = (): ReplayView => (replay ??= createReplayView(doc, { pool: ctx.pool, onOpenChange: ctx.onReplayOpen }));
+  const replayView = (): ReplayView => (replay ??= ctx.replayView?.() ?? createReplayView(doc, { pool: ctx.pool, onOpenChange: ctx.onReplayOpen }));
 
   async function openReplay(id: string, generation?: number, candidate?: number): Promise<void> {
     const name = runs.find((x) => x.id === id)?.name ?? id;

@@ -26,7 +26,7 @@ export function createRunDetail(doc: Document, onReplay: (id: string, generation
   close.textContent = 'Close';
   const facts = doc.createElement('dl');
   facts.className = 'run-facts';
-  const canvas = doc.createElement('canvas');
+  const canvas = doc.createElement('div');
   canvas.className = 'run-chart';
   canvas.dataset.testid = 'run-chart';
   const tableWrap = doc.createElement('div');
@@ -72,7 +72,7 @@ export function createRunDetail(doc: Document, onReplay: (id: string, generation
       fact('recorded with', `${run.app.name} ${run.app.version}, ${run.engine}`);
 
       // The chart measures its canvas: it must be visible (not hidden) when created.
-      chart ??= new FitnessChart(canvas);
+      chart ??= new FitnessChart(canvas, { onPick: (g, best) => { if (runId !== null) onReplay(runId, g, best); } });
       chart.clear();
       for (const g of run.generations) chart.push(g.stats);
 
