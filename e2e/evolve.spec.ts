@@ -113,7 +113,8 @@ test('Max speed loops the best, a click selects a ragdoll, Stop ends the run, Re
   await row.getByRole('button', { name: 'Resume' }).click();
   await expect(page.locator('#messages')).toContainText(`Resuming after generation ${done}`);
   await waitForGenerations(page, done + 1);
-  await expect(row.getByTestId('run-status')).toHaveText('incomplete');
+  // Evolved in this tab right now: the card says so (e2e/runs-live-status.spec.ts).
+  await expect(row.getByTestId('run-status')).toHaveText('running');
   await stop.click();
   await waitIdle(page);
   const more = Number(await page.getByTestId('generation').textContent());

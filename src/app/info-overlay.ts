@@ -23,7 +23,9 @@ export class InfoOverlay {
     const pb = this.controller.playback;
     if (s.kind === 'none') {
       const line = this.expectation();
-      const text = `Press Evolve to start. Drag to orbit, scroll to zoom, click a ragdoll to select it.${line ? `\n${line}` : ''}`;
+      // Without a 3D view (no WebGL) there is nothing to orbit or click.
+      const hint = view ? ' Drag to orbit, scroll to zoom, click a ragdoll to select it.' : '';
+      const text = `Press Evolve to start.${hint}${line ? `\n${line}` : ''}`;
       if (this.sceneInfo.textContent !== text) this.sceneInfo.textContent = text;
     } else {
       const t = s.task ? `t = ${pb.time.toFixed(1)} s / ${s.task.episodeSeconds} s` : '';

@@ -26,6 +26,7 @@ import { playIsOpen } from './play/play-view.ts';
 import { mountLivePlay } from './play/live-play.ts';
 import { mountViewOptions } from './view-options.ts';
 import { NewBestCue } from './new-best.ts';
+import { watchContextLoss } from './gl-loss.ts';
 
 /** Test and debugging hook: the run as computed in this page (stable; e2e tests read it). */
 export interface RagdollHook {
@@ -42,6 +43,8 @@ export interface RagdollHook {
   /** Live-view frames rendered since the page loaded. */
   readonly frames: number;
   readonly quality: string;
+  /** The 3D view's WebGL context is lost right now (the page says so; evolution goes on). */
+  readonly glLost: boolean;
   /** Screen position of a drawn ragdoll's pelvis (to click it), or null. */
   screenPosition(slot: number): { x: number; y: number } | null;
   /** The live view's layout and show set (index.html #layout, #show-set), the slot clicked (-1: none) and the slots drawn. */
@@ -297,8 +300,22 @@ const maxFpsAtMax = fpsParam ?? (software ? 10 : Infinity);
 try {
   view = new LiveView($<HTMLCanvasElement>('scene'), controller, quality);
 } catch (e) {
+  // Say why, and take the view's own controls (camera, hide, legend) away with it.
+  const why = e instanceof Error ? e.message : String(e);
+  $('no-webgl').textContent = `The 3D view is off because this browser could not start WebGL (${why.replace(/\.$/, '')}): evolution, charts, runs and replays' numbers still work.`;
   $('no-webgl').hidden = false;
+  document.body.classList.add('no-3d');
   console.warn('3D view unavailable:', e);
+}
+
+/** The view's context is gone (see gl-loss.ts): the page says so, and draws again when it is back. */
+let glLost = false;
+if (view) {
+  watchContextLoss($<HTMLCanvasElement>('scene'), {
+    lost: () => { glLost = true; $('gl-lost').hidden = false; },
+    // Marks the view for a redraw even if nothing moved (a paused or idle stage).
+    restored: () => { glLost = false; $('gl-lost').hidden = true; view?.setLent(replayOpen); },
+  });
 }
 
 if (form.result.config) view?.previewTask(form.result.config.task);
@@ -384,6 +401,7 @@ window.__ragdoll = {
   get evaluations() { return evaluations; },
   get storeId() { return persistence.currentId; },
   get frames() { return frames; },
+  get glLost() { return glLost; },
   screenPosition: (slot) => view?.screenPosition(slot) ?? null,
   get layout() { return view?.layout ?? 'none'; },
   get show() { return view?.show ?? 'none'; },

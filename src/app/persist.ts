@@ -72,6 +72,8 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
       },
       pool: opts.pool,
       onReplayOpen: opts.onReplayOpen,
+      // Evolved here while this tab holds its lock (from begin to end).
+      liveId: () => (lock ? currentId : null),
       replayView,
     });
     refresh = () => panelApi.refresh();

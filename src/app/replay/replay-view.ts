@@ -22,6 +22,8 @@ import { gaitRows } from '../model/format.ts';
 import { playedPoses, samePoses } from '../model/replay-poses.ts';
 import { playEntry } from '../play/play-entry.ts';
 import { ScenarioPanel } from '../scenario/scenario-panel.ts';
+import { modalFocus } from './modal-focus.ts';
+import { watchContextLoss } from '../gl-loss.ts';
 
 export interface ReplayRun { id: string; name: string; run: RunFile }
 
@@ -156,6 +158,17 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   );
   el.hidden = true;
   doc.body.append(el);
+  const modal = modalFocus(el);
+  /** Shown while the 3D view's WebGL context is lost (the numbers go on; three rebuilds its state when it is back). */
+  const glLost = h(doc, 'p', { class: 'replay-gl-lost', 'data-testid': 'replay-gl-lost', role: 'status', text: 'The 3D view lost its WebGL context (the browser took it back); it returns when the browser restores it. The numbers below are unaffected.' });
+  glLost.hidden = true;
+  stageWrap.prepend(glLost);
+  const opening = () => {
+    if (!el.hidden) return;
+    el.hidden = false;
+    modal.opened();
+    opts.onOpenChange?.(true);
+  };
 
   // ---- state ----
   let current: ReplayRun | null = null;
@@ -184,10 +197,13 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     } catch (e) {
       sceneFailed = e instanceof Error ? e.message : String(e);
       canvas.hidden = true;
-      stageWrap.prepend(h(doc, 'p', { class: 'replay-no-webgl', text: `The 3D view is off (WebGL could not start: ${sceneFailed}); the replay's numbers and chart still work.` }));
+      // Nothing can be drawn, so nothing can play: no transport but Play mode (which simulates without a view).
+      for (const c of [playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn]) c.hidden = true;
+      stageWrap.prepend(h(doc, 'p', { class: 'replay-no-webgl', 'data-testid': 'replay-no-webgl', text: `The 3D view is off because WebGL could not start (${sceneFailed}): there is no motion to play here; the replay's numbers, verdict and chart still work.` }));
       return null;
     }
     const sc = scene;
+    watchContextLoss(sc.canvas, { lost: () => { glLost.hidden = false; }, restored: () => { glLost.hidden = true; } });
     // Called every animation frame: touch the DOM only when what it shows changes (the
     // comparisons read back plain properties, which costs no layout; other handlers write them too).
     let shownTime = '';
@@ -365,11 +381,14 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
 
   const typing = (t: EventTarget | null) => t instanceof HTMLElement && (t.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA'].includes(t.tagName)) && !(t instanceof HTMLInputElement && t.type === 'range');
   doc.addEventListener('keydown', (e) => {
-    if (el.hidden || e.altKey || e.ctrlKey || e.metaKey || typing(e.target)) return;
+    if (el.hidden || e.altKey || e.ctrlKey || e.metaKey) return;
+    // Escape leaves from anywhere in the replay, a picker or a field included (a dialog's promise);
+    // not while play mode, stacked above it, has the keyboard.
+    if (e.key === 'Escape' && (el.contains(e.target as Node) || e.target === doc.body)) { view.close(); return; }
+    if (typing(e.target)) return;
     if (e.key === 'ArrowLeft') { e.preventDefault(); step(-1); }
     else if (e.key === 'ArrowRight') { e.preventDefault(); step(1); }
     else if (e.key === ' ') { e.preventDefault(); playBtn.click(); }
-    else if (e.key === 'Escape') view.close();
   });
 
   const view: ReplayView = {
@@ -382,7 +401,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       for (const o of [recordedOut, replayedOut, recordedHash, replayedHash]) o.textContent = '…';
       termsBody.replaceChildren();
       notes.textContent = '';
-      if (el.hidden) { el.hidden = false; opts.onOpenChange?.(true); }
+      opening();
       lent?.take();
       // The 3D view starts now, while the run is fetched: its first frames compile the stage's shaders.
       playing = null;
@@ -405,7 +424,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       title.textContent = `Replay · ${r.name}`;
       fillGenerations(r.run);
       delete candSelect.dataset.generation;
-      if (el.hidden) { el.hidden = false; opts.onOpenChange?.(true); }
+      opening();
       lent?.take();
       ensureScene()?.start();
       const g = generation ?? r.run.generations.length - 1;
@@ -414,7 +433,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     },
     close() {
       token++;
-      if (!el.hidden) { el.hidden = true; opts.onOpenChange?.(false); }
+      if (!el.hidden) { el.hidden = true; modal.closed(); opts.onOpenChange?.(false); }
       scene?.stop();
       lent?.giveBack();
       current = null;

@@ -24,6 +24,8 @@ export interface RunsContext {
   onReplayOpen?(open: boolean): void;
   /** The page's one replay view, when the page shares it (the fitness chart opens it too). */
   replayView?(): ReplayView;
+  /** The stored run this tab is evolving now (null: none): its card says so. */
+  liveId?(): string | null;
 }
 
 export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Promise<void> } {
@@ -125,7 +127,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
         fail('Could not list the stored runs')(e);
         return;
       }
-      list.replaceChildren(renderRunsTable(doc, runs, actions, detail.runId));
+      list.replaceChildren(renderRunsTable(doc, runs, actions, detail.runId, ctx.liveId?.() ?? null));
       const open = detail.runId && runs.find((r) => r.id === detail.runId);
       if (open && open.generations !== detail.generations) await openDetail(open.id).catch(fail(`Could not update "${open.name}"`));
     });

@@ -15,13 +15,18 @@ export interface RowActions {
   remove(r: RunSummary): Promise<void>;
 }
 
+/** A stored "running" run that no tab evolves was interrupted (a closed tab, a crash): incomplete. */
 const STATUS_TEXT: Record<RunSummary['status'], string> = {
   running: 'incomplete',
   stopped: 'stopped',
   complete: 'complete',
 };
 
-export function renderRunsTable(doc: Document, runs: RunSummary[], actions: RowActions, openId: string | null = null): HTMLElement {
+/**
+ * `liveId`: the run this tab is evolving right now. Its card says "running" whatever its stored
+ * status (a resumed run is stored as stopped until its next generation is written).
+ */
+export function renderRunsTable(doc: Document, runs: RunSummary[], actions: RowActions, openId: string | null = null, liveId: string | null = null): HTMLElement {
   if (runs.length === 0) {
     const p = doc.createElement('p');
     p.className = 'runs-empty';
@@ -33,7 +38,7 @@ export function renderRunsTable(doc: Document, runs: RunSummary[], actions: RowA
   list.className = 'runs-cards';
   list.dataset.testid = 'runs-table';
   for (const r of runs) {
-    const li = row(doc, r, actions);
+    const li = row(doc, r, actions, r.id === liveId);
     if (r.id === openId) li.classList.add('run-open');
     list.append(li);
   }
@@ -62,7 +67,7 @@ function field(doc: Document, label: string, value: string, testid?: string): HT
   return span;
 }
 
-function row(doc: Document, r: RunSummary, actions: RowActions): HTMLLIElement {
+function row(doc: Document, r: RunSummary, actions: RowActions, live: boolean): HTMLLIElement {
   const li = doc.createElement('li');
   li.className = 'run-card';
   li.dataset.runId = r.id;
@@ -76,8 +81,9 @@ function row(doc: Document, r: RunSummary, actions: RowActions): HTMLLIElement {
   const status = doc.createElement('span');
   status.className = 'run-status';
   status.dataset.testid = 'run-status';
-  status.dataset.status = r.status;
-  status.textContent = STATUS_TEXT[r.status];
+  status.dataset.status = live ? 'live' : r.status;
+  status.textContent = live ? 'running' : STATUS_TEXT[r.status];
+  if (live) status.title = 'Being evolved in this tab now';
   head.append(name, status);
   const meta = doc.createElement('div');
   meta.className = 'run-meta';
