@@ -2,9 +2,13 @@
  * `npm run bench farm [overhead|kill|throughput]`: the evaluation farm on a real redis-server
  * (started here on a free port, stopped by pid) with real farm worker processes.
  *
- * - overhead: the same run on the local pool (2 threads) and on the farm (2 worker processes
- *   of 1 thread each), wall time of runEvolution after warm-up, alternating, medians; the
- *   generations must be identical. Target: farm <= 5 % slower.
+ * - overhead [generations] [pairs]: the same run of the default task (the reach preset: 10 s
+ *   episodes that end at a fall), 48 candidates for 32 generations (over 30 s on a quiet 2-core
+ *   machine), on the local pool (2 threads) and on the farm (2 worker processes of 1 thread
+ *   each), wall time of runEvolution after warm-up, alternating, medians; the generations must
+ *   be identical. Every farm generation is timed on Redis's clock (farm-trace.ts): its
+ *   dispatch latency (genomes ready -> first job active, plus last job completed -> results
+ *   back). Targets: dispatch latency <= 20 ms per generation, farm / local <= 1.05.
  * - kill: a long farm run; 10 times, kill -9 the worker processing a job and time until that
  *   job is active again on another worker; count jobs lost (never completed) and duplicated
  *   (completed twice); the recorded generations must equal a local run's. Target: <= 6 s.
@@ -29,6 +33,7 @@ import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from '../tests/farm-helper.ts';
 import { startRedis, type RedisServer } from '../tests/redis-helper.ts';
 import { median, now } from './stats.ts';
+import { FarmTrace, latencySummary, type GenerationTiming } from './farm-trace.ts';
 
 const print = (s: string) => console.log(s);
 
@@ -46,40 +51,64 @@ async function farmWith(redis: RedisServer, run: RunFile, slots: number): Promis
   return farm;
 }
 
+/** A count from the command line after the section's name (npm run bench farm overhead 32 3), or the default. */
+function argCount(index: number, dflt: number): number {
+  const raw = process.argv[4 + index];
+  if (raw === undefined) return dflt;
+  const n = Number(raw);
+  if (!Number.isSafeInteger(n) || n < 1) throw new Error(`npm run bench farm overhead [generations] [pairs]: expected whole numbers >= 1, got ${JSON.stringify(raw)}`);
+  return n;
+}
+
 async function benchOverhead(redis: RedisServer): Promise<void> {
-  const cfg = config(48, 4, 4);
+  const generations = argCount(0, 32), pairs = argCount(1, 3);
+  // The CLI's default task, episodes ending at a fall: what a run spends per generation.
+  const cfg = resolveRunConfig({ task: {}, ga: { population: 48, generations } });
   const seed = 77;
   const pool = createNodePool(2);
   await pool.warmUp();
   const workers = await Promise.all([startWorkerProcess(redis.url, 1), startWorkerProcess(redis.url, 1)]);
   const local: number[] = [], farm: number[] = [];
+  const timings: GenerationTiming[] = [];
+  const trace = await FarmTrace.start(redis.port);
+  let coordinatorCpu = 0;
   let same = true;
   let reference: string | null = null;
   try {
-    // Rep 0 warms both paths up (JIT, engine load, Redis connections) and is not counted.
-    for (let rep = 0; rep <= 5; rep++) {
+    // Pair 0 warms both paths up (JIT, engine load, Redis connections) and is not counted.
+    for (let rep = 0; rep <= pairs; rep++) {
       for (const kind of rep % 2 ? ['farm', 'local'] : ['local', 'farm']) {
-        const run = freshRun(cfg, seed);
+        const run = freshRun(rep ? cfg : { ...cfg, ga: { ...cfg.ga, generations: 2 } }, seed);
         const f = kind === 'farm' ? await farmWith(redis, { ...run, createdAt: `rep ${rep}` }, 2) : null;
+        trace.forget();
+        const cpu0 = process.cpuUsage();
         const t0 = now();
-        await runEvolution({ run, evaluate: driverEvaluate(f ?? pool) });
+        await runEvolution({ run, evaluate: f ? trace.wrap(driverEvaluate(f)) : driverEvaluate(pool) });
         if (rep > 0) (f ? farm : local).push((now() - t0) / 1000);
+        if (rep > 0 && f) {
+          timings.push(...trace.timings());
+          const c = process.cpuUsage(cpu0);
+          coordinatorCpu += (c.user + c.system) / 1e6;
+        }
         await f?.close();
+        if (!rep) continue;
         const text = JSON.stringify(run.generations);
         reference ??= text;
         same &&= text === reference;
       }
     }
   } finally {
+    await trace.close();
     await pool.close();
     await Promise.all(workers.map((w) => kill(w, 'SIGTERM')));
   }
   const l = median(local), fm = median(farm);
   const best = Math.min(...farm) / Math.min(...local);
-  print(`overhead: ${cfg.ga.population} x ${cfg.ga.generations} generations, ${cfg.task.episodeSeconds} s episodes`);
+  print(`overhead: the ${cfg.task.preset} task, ${cfg.ga.population} x ${cfg.ga.generations} generations, ${cfg.task.episodeSeconds} s episodes ending at a fall, ${pairs} alternating pairs`);
   print(`  local pool, 2 threads:          ${local.map((x) => x.toFixed(2)).join(' ')} s (median ${l.toFixed(2)})`);
   print(`  farm, 2 processes x 1 thread:   ${farm.map((x) => x.toFixed(2)).join(' ')} s (median ${fm.toFixed(2)})`);
   print(`  farm / local: medians ${(fm / l).toFixed(3)} (${((fm / l - 1) * 100).toFixed(1)} %), fastest runs ${best.toFixed(3)} (${((best - 1) * 100).toFixed(1)} %); generations identical in every run: ${same}`);
+  print(`  farm dispatch latency per generation: ${latencySummary(timings).text}; coordinator CPU ${(coordinatorCpu * 1000 / timings.length).toFixed(1)} ms per generation`);
 }
 
 async function benchKill(redis: RedisServer, kills = 10): Promise<void> {

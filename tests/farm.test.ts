@@ -103,7 +103,7 @@ describe('evaluation farm on a real Redis', () => {
     expect(r.code).toBe(0);
     expect(stalled.length).toBeGreaterThanOrEqual(1);
     expect(load(file).generations).toEqual(local.generations);
-  });
+  }, 300_000); // a local run, a farm run and three worker processes: 141 s at load 25 on 2 cores
 
   it('kill -9 of the coordinator (islands, 2 workers): --resume with --farm carries on to the same run', async () => {
     const local = await localRun('local3', 3, ISLANDS);
@@ -117,7 +117,7 @@ describe('evaluation farm on a real Redis', () => {
     const r = await cli('--resume', file, '--farm', redis.url, '--quiet');
     expect(r.code).toBe(0);
     expect(load(file).generations).toEqual(local.generations);
-  });
+  }, 300_000); // a local run and a farm run in two sessions: 184 s at load 25 on 2 cores
 
   it('a malformed job, or one from another build, fails alone; the worker goes on serving', async () => {
     await worker();

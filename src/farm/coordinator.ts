@@ -152,6 +152,13 @@ export class FarmEvaluator implements Evaluator {
   private readonly refusedBy = new Map<string, Refusal>();
   /** Re-simulations done, for the summary. */
   private checks = 0;
+  /** host:pid of the workers the last heartbeat scan counted. */
+  private counted = new Set<string>();
+  /** Islands whose first generation of this session was submitted (later ones cannot have older jobs). */
+  private readonly submitted = new Set<number>();
+  private readonly submittedKeys = new Set<string>();
+  /** Clean-ups still running (close waits for them). */
+  private readonly background = new Set<Promise<void>>();
 
   private constructor(private readonly opts: FarmOptions) {
     for (const r of opts.refused ?? []) this.refusedBy.set(r.worker, r);
@@ -237,7 +244,6 @@ export class FarmEvaluator implements Evaluator {
     if (opts.signal?.aborted) throw abortReason(opts.signal);
     if (genomes.length === 0) return [];
     const { generation, island } = opts.at ?? { generation: 0, island: 0 };
-    await this.dropFinished(island);
     // A generation's onResult takes EvalResult: what the workers' results are.
     const gen = this.prepare(task, genomes, generation, island, { signal: opts.signal, onResult: opts.onResult as EvaluateOptions<CandidateResult>['onResult'] });
     const done = gen.collector.promise;
@@ -254,11 +260,15 @@ export class FarmEvaluator implements Evaluator {
       // Redis is away: the reconciliation re-adds everything once it is back.
       this.needReconcile = true;
     }
+    // The previous generation's jobs and genomes go while this one's are simulated, not before
+    // they are queued: the removal costs round trips that would delay every generation's start.
+    this.track(this.dropFinished(island, gen.key));
     try {
       const results = await done;
-      // Name the workers that did this generation now, not at the next tick: a quick generation
-      // can end before the tick that would have seen them join.
-      await this.scanWorkers().catch(() => {});
+      // Name the workers that did this generation now, not at the next tick, when one of them
+      // is not counted yet (a quick generation can end before the tick that would have seen it
+      // join); a generation done by counted workers returns at once.
+      if (gen.chunks.some((c) => c.worker !== null && !this.counted.has(c.worker))) await this.scanWorkers().catch(() => {});
       return results;
     } finally {
       this.inFlight.delete(gen);
@@ -273,6 +283,7 @@ export class FarmEvaluator implements Evaluator {
     if (this.timer) clearInterval(this.timer);
     this.timer = null;
     for (const gen of [...this.inFlight]) gen.collector.fail(new AbortError('the farm evaluator is closed'));
+    await Promise.allSettled([...this.background]);
     for (const island of [...this.lastJobs.keys()]) await this.dropFinished(island).catch(() => {});
     await Promise.allSettled([this.events.close(), this.queue.close()]);
     this.redis.disconnect();
@@ -297,12 +308,34 @@ export class FarmEvaluator implements Evaluator {
     return { generation, island, task, key, bytes, chunks, collector: new Collector<CandidateResult>(n, opts), checked: new Set() };
   }
 
-  /** Genomes first, then the jobs (an existing id is kept as it is: that is how a resume reuses them). */
+  /**
+   * Genomes first, then the jobs (an existing id is kept as it is: that is how a resume reuses
+   * them), in one round trip: both go out on the queue's own connection, which Redis serves in
+   * order, so the genomes key exists before any job that names it, without waiting for the SET's
+   * reply before sending the jobs.
+   */
   private async submit(gen: Generation): Promise<void> {
-    await this.redis.set(gen.key, gen.bytes, 'EX', 86_400);
-    await this.queue.addBulk(gen.chunks.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })));
-    // Jobs that already existed (finished before a coordinator restart) send no new event.
+    // BullMQ's client for this queue: ioredis behind a proxy that passes SET's arguments through.
+    const client = (await this.queue.getBackend().client) as unknown as Redis;
+    const written = client.set(gen.key, gen.bytes, 'EX', 86_400);
+    const added = this.queue.addBulk(gen.chunks.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })));
+    await Promise.all([written, added]);
+    // Jobs that already existed (finished before a coordinator restart) send no new event. Only
+    // the first generation an island submits in this session can find such jobs: an earlier
+    // session submitted a generation only after recording the one before, and the resumed run
+    // starts at the first unrecorded one. Later generations are watched by the events (and the
+    // reconciliation after a reconnect or a quiet spell) without asking Redis for every job.
+    // (A generation submitted again in this session, after an aborted call, is reconciled too.)
+    const routine = this.submitted.has(gen.island) && !this.submittedKeys.has(gen.key);
+    this.submittedKeys.add(gen.key);
+    if (routine) return;
     await this.reconcile(gen);
+    this.submitted.add(gen.island);
+  }
+
+  private track(p: Promise<void>): void {
+    this.background.add(p);
+    void p.finally(() => this.background.delete(p));
   }
 
   private onCompleted(id: string, value: unknown): void {
@@ -477,11 +510,12 @@ export class FarmEvaluator implements Evaluator {
     }
   }
 
-  /** Removes the genomes and jobs of the island's previous generation (recorded by now). */
-  private async dropFinished(island: number): Promise<void> {
+  /** Removes the genomes and jobs of the island's previous generation (recorded by now), unless that is `current` again. */
+  private async dropFinished(island: number, current?: string): Promise<void> {
     const last = this.lastJobs.get(island);
     if (!last) return;
     this.lastJobs.delete(island);
+    if (last.key === current) return;
     try {
       await this.redis.del(last.key);
       await Promise.all(last.ids.map((id) => this.queue.remove(id)));
@@ -515,6 +549,7 @@ export class FarmEvaluator implements Evaluator {
       incompatible: beats.filter((b) => !ok.includes(b) && !refused(b)).map((b) => `${safeText(b.host, 100)}:${b.pid} (${safeText(b.app, 100)}, ${b.engines.map((e) => safeText(e, 100)).join(' or ')})`).sort(),
     };
     this.status = status;
+    this.counted = new Set(ok.map((b) => `${b.host}:${b.pid}`));
     const text = this.describe() + (status.incompatible.length ? `; incompatible workers (they refuse this run's jobs): ${status.incompatible.join(', ')}` : '');
     if (text !== this.statusText) {
       this.statusText = text;

@@ -35,6 +35,18 @@ export const STALLED_INTERVAL_MS = 1000;
 /** A job may lose its worker this often before BullMQ fails it (the coordinator then re-queues it). */
 export const MAX_STALLED = 3;
 
+/** Genomes per pool batch: more than any job holds, so a job is one batch. */
+const MAX_BATCH = 1_000_000;
+/** The longest timer Node keeps (~24.8 days): in effect, threads are never shut down for idling. */
+const KEEP_THREADS_MS = 2 ** 31 - 1;
+/**
+ * A generation's genomes up to this size are read whole by the first of its jobs that a worker
+ * takes, and its later jobs read that copy: one round trip per generation instead of one per
+ * job. Larger ones (big torque populations) are read slice by slice, so no worker pulls a
+ * whole large generation through the network for a few genomes.
+ */
+export const GENOMES_CACHE_BYTES = 1 << 20;
+
 export interface FarmWorkerOptions {
   url: string;
   /** Simulation threads (the pool size) and so concurrent jobs. */
@@ -57,7 +69,10 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
   await probe(conn);
   const app = `${APP_NAME}@${APP_VERSION}`;
   const id = `${hostname()}:${process.pid}`;
-  const pool = createNodePool(opts.workers);
+  // One batch per job: the coordinator already cut the generation by the pool's chunking rule,
+  // so cutting a job again only adds thread round trips; and threads stay up between runs (a
+  // farm worker is there to simulate: restarting an engine would delay the next run's start).
+  const pool = createNodePool(opts.workers, { batchSize: MAX_BATCH, idleMs: KEEP_THREADS_MS });
   let redis: Redis | null = null;
   let worker: Worker | null = null;
   try {
@@ -76,7 +91,8 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
     const sendBeat = () => r.set(heartbeatKey(id), JSON.stringify(beat), 'EX', HEARTBEAT_TTL_S).catch(() => {});
     await sendBeat();
     const beats = setInterval(sendBeat, HEARTBEAT_EVERY_MS);
-    const process_ = (job: Job) => processJob(job, { redis: r, pool, app, engines, id });
+    const genomes = new GenomesCache(r);
+    const process_ = (job: Job) => processJob(job, { pool, app, engines, id, genomes });
     worker = new Worker(QUEUE, process_, {
       connection: conn.bullmq,
       concurrency: opts.workers,
@@ -111,8 +127,41 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
   }
 }
 
+/**
+ * The genomes of the generation a worker is on, read whole once (GENOMES_CACHE_BYTES at most)
+ * and shared by that generation's jobs; one entry, replaced by the next generation's key.
+ */
+export class GenomesCache {
+  private entry: { key: string; bytes: Promise<Buffer> } | null = null;
+  constructor(private readonly redis: Redis) {}
+
+  /**
+   * Bytes [from, to) of `key`, a generation of `total` bytes; shorter when the key is missing or
+   * short (then nothing is kept, so a retry reads Redis again). `fresh` reads Redis even when a
+   * copy is kept (a copy that fails the job's hash is never trusted over Redis).
+   */
+  async slice(key: string, total: number, from: number, to: number, fresh = false): Promise<Buffer> {
+    if (total > GENOMES_CACHE_BYTES) return this.redis.getrangeBuffer(key, from, to - 1);
+    if (fresh || this.entry?.key !== key) {
+      const bytes = this.redis.getBuffer(key).then((b) => b ?? Buffer.alloc(0));
+      this.entry = { key, bytes };
+      // A failed read is not kept: the job fails with it and its retry reads again.
+      bytes.catch(() => this.forget(key, bytes));
+    }
+    const entry = this.entry!;
+    const whole = await entry.bytes;
+    const part = whole.subarray(from, to);
+    if (part.length !== to - from) this.forget(key, entry.bytes);
+    return part;
+  }
+
+  private forget(key: string, bytes: Promise<Buffer>): void {
+    if (this.entry?.key === key && this.entry.bytes === bytes) this.entry = null;
+  }
+}
+
 interface Context {
-  redis: Redis;
+  genomes: GenomesCache;
   pool: SimPool;
   app: string;
   engines: readonly string[];
@@ -149,11 +198,17 @@ async function processJob(job: Job, ctx: Context) {
 
   const bytesPer = data.floats * 4;
   const key = genomesKey(data.run, data.island, data.generation);
-  const bytes = await ctx.redis.getrangeBuffer(key, data.start * bytesPer, (data.start + data.count) * bytesPer - 1);
+  const read = (fresh: boolean) => ctx.genomes.slice(key, data.total * bytesPer, data.start * bytesPer, (data.start + data.count) * bytesPer, fresh);
+  let bytes = await read(false);
   // Missing (e.g. Redis restarted): an ordinary error, so the job is retried after the coordinator re-writes the key.
   if (bytes.length !== data.count * bytesPer) throw new Error(`genomes key ${key} holds ${bytes.length} bytes for this job's ${data.count} genomes (${data.count * bytesPer} needed)`);
-  const packed = unpackGenomes(bytes);
-  if (chunkHash(packed) !== data.chunkHash) throw refusal('malformed', `malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
+  let packed = unpackGenomes(bytes);
+  // A kept copy that fails the hash is read again from Redis before the job is refused.
+  if (chunkHash(packed) !== data.chunkHash) {
+    bytes = await read(true);
+    packed = unpackGenomes(bytes);
+  }
+  if (bytes.length !== data.count * bytesPer || chunkHash(packed) !== data.chunkHash) throw refusal('malformed', `malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
   const genomes = Array.from({ length: data.count }, (_, i) => packed.subarray(i * data.floats, (i + 1) * data.floats));
   const results = await ctx.pool.evaluate(task, genomes, { engine: data.engine });
   return { v: PROTOCOL, chunkHash: data.chunkHash, worker: ctx.id, results: results.map(encodeResult) };
