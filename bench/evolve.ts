@@ -5,8 +5,8 @@
  * (the generation count follows from it: the GA's elites are not re-simulated, so it gets more
  * generations out of the same budget). Tasks are read by name from TASK_PRESETS, so a preset's
  * changes (encoding, fitness, early termination) are picked up as they land. robust-walk's
- * candidates simulate up to 160 s each (its scenarios), so it has its own small budget
- * (TASK_BUDGETS) unless --budget or --population set one for every task, and its rows add what
+ * candidates simulate up to 70 s each (its scenarios), so it has its own small budget and the GA
+ * only (TASK_BUDGETS) unless --budget or --population set one for every task, and its rows add what
  * `npm run judge` measures of the best (src/core/scenario/judging.ts): the judged episodes
  * passed and the unseen pushed episodes survived.
  *
@@ -67,13 +67,15 @@ const DEFAULTS: Options = {
   out: 'bench/out',
 };
 /**
- * A task's own budget and population where the flags set none: robust-walk's candidates simulate
- * up to 160 s each (four 30 s pushed episodes, 20 s uphill, 20 s over bumps), 16 times the
- * others' 10 s, so 16 evaluations at population 8 (the GA: 8, then 4 new a generation beside its
- * 4 elites; CMA-ES: 2 generations).
+ * A task's own budget and population where the flags set none, and the strategies it runs:
+ * robust-walk's candidates simulate up to 70 s each (30 s pushed, 20 s uphill, 20 s over bumps),
+ * 7 times the others' 10 s, so 16 evaluations at population 8 (8, then 6 new a generation beside
+ * the elites), and the GA only: the preset starts from a walker (ga.init), which CMA-ES does not
+ * take, and from random genomes nothing walks within such a budget (the preset's note: 80
+ * generations of 24 gave 0.038).
  */
-const TASK_BUDGETS: Readonly<Record<string, { budget: number; population: number }>> = {
-  'robust-walk': { budget: 16, population: 8 },
+const TASK_BUDGETS: Readonly<Record<string, { budget: number; population: number; strategies?: readonly string[] }>> = {
+  'robust-walk': { budget: 16, population: 8, strategies: ['ga'] },
 };
 /** Push seeds the bench judges robust-walk's best on: none of the preset's (1-4) nor the judge's default (101-103). */
 const BENCH_PUSH_SEEDS = [201, 202, 203, 204, 205];
@@ -259,7 +261,7 @@ async function main(argv: readonly string[]): Promise<number> {
     const budgets = o.tasks.map((t) => { const b = taskBudget(o, t); return `${t} ${b.budget} at population ${b.population}`; }).join(', ');
     process.stderr.write(`bench:evolve: ${o.tasks.length} tasks x ${o.strategies.length} strategies x ${o.seeds.length} seeds, evaluations per run: ${budgets}; ${o.workers} workers\n`);
     for (const task of o.tasks) {
-      for (const strategy of o.strategies) {
+      for (const strategy of o.strategies.filter((x) => TASK_BUDGETS[task]?.strategies?.includes(x) ?? true)) {
         for (const seed of o.seeds) {
           const config = suiteConfig(o, task, strategy);
           const run = newRunFile(config, seed, { engine: engineId(), createdAt: new Date().toISOString() });
