@@ -47,6 +47,8 @@ function schemaAt(root: z.ZodType, path: readonly string[]): z.ZodType {
   let s: z.ZodType = root;
   for (const k of path) {
     while (s instanceof z.ZodOptional || s instanceof z.ZodNullable || s instanceof z.ZodDefault) s = s.unwrap() as z.ZodType;
+    // A union of objects by kind (a task's encoding): the first option that has the field.
+    if (s instanceof z.ZodDiscriminatedUnion) s = (s.options as z.ZodObject[]).find((o) => Object.hasOwn(o.shape, k)) ?? s;
     s = (s as z.ZodObject).shape[k] as z.ZodType;
   }
   while (s instanceof z.ZodOptional || s instanceof z.ZodNullable || s instanceof z.ZodDefault) s = s.unwrap() as z.ZodType;

@@ -12,6 +12,7 @@ import { GaitSchema, SolverSchema, type GaitConfig, type SolverConfig } from './
 import { ConfigError, finite, toIssues } from './validate.ts';
 import { GroundSchema } from './scenario/ground.ts';
 import { PushesSchema } from './scenario/pushes.ts';
+import { termIssues, TermSchema, type TermConfig } from './fitness/terms.ts';
 
 export { ConfigError, finite };
 // The encoding's and the solver's schemas live with the encodings (control/): re-exported for the
@@ -19,51 +20,9 @@ export { ConfigError, finite };
 export { EncodingSchema, GaitSchema, SolverSchema };
 export type { EncodingConfig, GaitConfig, SolverConfig };
 
-/** One schema per fitness term; fitness.ts's TERMS registry must implement exactly these (a compile error otherwise). */
-export const TermSchema = z.discriminatedUnion('term', [
-  z.object({
-    term: z.literal('reach'),
-    weight: finite().min(0),
-    /** 'end': distance at the end of the episode; 'mean': mean of samples every 0.5 s. */
-    mode: z.enum(['end', 'mean']).default('end'),
-    /**
-     * true: the ragdoll has to stay: the score is the lower of the values at the episode's end
-     * and at the end of the judging second after it, times the share of that time before a fall
-     * (head below 60 % of its standing height), so a dive into the zone or walking on through it
-     * earns little and arriving to stand there earns all. Absent or false (the thesis's): the
-     * distance alone.
-     */
-    upright: z.boolean().optional(),
-  }).strict(),
-  z.object({ term: z.literal('headHeight'), weight: finite().min(0) }).strict(),
-  z.object({ term: z.literal('thesisWalk'), weight: finite().min(0) }).strict(),
-  z.object({ term: z.literal('walk'), weight: finite().min(0) }).strict(),
-  z.object({
-    term: z.literal('gaitWalk'),
-    weight: finite().min(0),
-    /** Metres of credited progress for the full distance share. */
-    distance: finite().min(0.1).max(1000).default(5),
-    /** Alternating steps for the full steps share. */
-    steps: z.number().int().min(1).max(10000).default(10),
-  }).strict(),
-  z.object({
-    term: z.literal('robustWalk'),
-    weight: finite().min(0),
-    /** Walking speed (m/s) whose distance over the episode earns the full progress share. */
-    speed: finite().min(0.1).max(3).default(1.2),
-    /** Mean torso pitch (degrees from vertical) that still earns the full posture share; twice it earns none. */
-    torsoDegrees: finite().min(1).max(45).default(10),
-  }).strict(),
-  z.object({
-    term: z.literal('course'),
-    weight: finite().min(0),
-  }).strict(),
-]);
-export type TermConfig = z.infer<typeof TermSchema>;
-
-
-
-
+// Each fitness term's schema lives in its entry (fitness/terms.ts): re-exported as a part of a task.
+export { TermSchema };
+export type { TermConfig };
 
 const xz = z.object({ x: finite(), z: finite() }).strict();
 const TargetSchema = z.object({ x: finite(), z: finite(), radius: finite().min(0.05).max(100) }).strict();
@@ -133,12 +92,8 @@ export const TaskSchema = z.object({
   const ss = t.sampleSeconds * t.stepHz;
   if (Math.abs(ss - Math.round(ss)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})` });
   if (t.fitness.terms.every((x) => x.weight === 0)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
-  const dx = t.target.x - t.start.x, dz = t.target.z - t.start.z;
-  if (t.fitness.terms.some((x) => x.term === 'reach' || x.term === 'walk' || x.term === 'gaitWalk' || x.term === 'robustWalk') && dx * dx + dz * dz < 0.01) ctx.addIssue({ code: 'custom', path: ['target'], message: `the ${t.fitness.terms.map((x) => x.term).filter((n) => n !== 'headHeight' && n !== 'thesisWalk').join(', ')} term needs the target at least 0.1 m from the start` });
-  const half = 0.5 * t.stepHz;
-  if (t.fitness.terms.some((x) => x.term === 'reach' && x.mode === 'mean') && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % Math.round(ss) !== 0)) {
-    ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: 'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps' });
-  }
+  // Each term checks the task around it (fitness/terms.ts: what it needs, its own rules).
+  for (const issue of termIssues(t)) ctx.addIssue({ code: 'custom', path: [...issue.path], message: issue.message });
   const names = new Set<string>();
   t.scenarios?.forEach((sc, i) => {
     if (names.has(sc.name)) ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'name'], message: `scenario "${sc.name}" appears twice; names must differ` });
@@ -152,7 +107,8 @@ export const TaskSchema = z.object({
     seen.add(x.term);
   });
 });
-export type TaskConfig = z.infer<typeof TaskSchema>;
+/** A validated task; its encoding read through EncodingConfig (every entry's own settings optional). */
+export type TaskConfig = Omit<z.infer<typeof TaskSchema>, 'encoding'> & { encoding: EncodingConfig };
 
 export function defaultTask(): TaskConfig {
   const encoding: EncodingConfig = { name: 'torque', holdSteps: 1, cycleGenes: 0, torqueReaction: true, torqueScale: 1, forceScale: 0.5, pushOffScale: 1 };
@@ -340,8 +296,13 @@ export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig
     if (enc.solver) merged.solver = { ...enc.solver };
     else delete merged.solver;
   }
-  // standRadius belongs to the balance controller: a preset's does not follow a change of encoding.
-  if (isPlainObject(merged) && isPlainObject(merged.encoding) && merged.encoding.name !== 'balance') delete merged.encoding.standRadius;
+  // An encoding's own settings (a gait block, a stand radius) belong to it: the defaults' and the
+  // preset's do not follow a change of encoding. The caller's stay, to be refused by name.
+  if (enc && isPlainObject(merged.encoding)) {
+    const given = isPlainObject(overrides) && isPlainObject(overrides.encoding) ? overrides.encoding : {};
+    const e: Record<string, unknown> = merged.encoding;
+    for (const k of Object.keys(e)) if (!Object.hasOwn(enc.schema.shape, k) && !Object.hasOwn(given, k)) delete e[k];
+  }
   return parseTask(merged, where);
 }
 

@@ -7,7 +7,7 @@ import { FRAME_FLOATS, isSampleStep, POSE_STRIDE, sampleInterval } from '../core
 import { createActionFrame, episodeSteps, genomeLength, getEncoding } from '../core/control/encodings.ts';
 import { createSensors, type Sensors } from '../core/control/controller.ts';
 import { targetDirection, CONTACT_L, CONTACT_R, emptyGaitReport, GAIT_EVERY, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, UPRIGHT_FRACTION, type GaitReport, type GaitTrace } from '../core/fitness/gait-report.ts';
-import { scoreTrace, type Sample, type TermValues, type Trace } from '../core/fitness/terms.ts';
+import { scoreTrace, termsNeed, type Sample, type TermValues, type Trace } from '../core/fitness/terms.ts';
 import { Hasher } from '../core/util/hash.ts';
 import { PART, PART_COUNT, PARTS, partMass, STANDING_HEAD_Y, totalMass } from '../core/body/model.ts';
 import type { TaskConfig } from '../core/task.ts';
@@ -160,8 +160,8 @@ function run(rw: RagdollWorld, genome: Float32Array, task: TaskConfig, opts: Eva
   // One scratch vector for every impulse call: the wrapper copies it into WASM memory.
   const v = { x: 0, y: 0, z: 0 };
 
-  // Foot contacts cost a narrow-phase query each; only the walking term reads them.
-  const contacts = task.fitness.terms.some((t) => t.term === 'thesisWalk');
+  // Foot contacts cost a narrow-phase query each; recorded only when a term needs them.
+  const contacts = termsNeed(task, 'contacts');
   const samples: Sample[] = [];
   const initial = sample(rw, 0, contacts);
   if (poses) writePose(rw, poses, 0);

@@ -13,12 +13,12 @@ import { PART_COUNT, PARTS, partMass } from '../body/model.ts';
 import type { Rng } from '../util/rng.ts';
 import { z } from 'zod';
 import { finite } from '../validate.ts';
-import { GaitSchema, type SolverConfig } from './schema.ts';
+import { EncodingBaseSchema, GaitSchema, type EncodingBaseConfig, type SolverConfig } from './schema.ts';
 import { gaitConfig, GAIT_PART_SIZE, GaitController, geneToAngle } from './gait.ts';
 import { createActionFrame, type ActionFrame, type ControlTask, type Controller } from './controller.ts';
 
-/** What the encodings read of a task (a TaskConfig is one). */
-type TaskConfig = ControlTask<EncodingConfig>;
+/** What the shared code below reads of a task: its encoding's shared settings (a TaskConfig is one). */
+type TaskConfig = ControlTask<EncodingBaseConfig>;
 
 export { createActionFrame, type ActionFrame };
 import { BALANCE_PARAM_COUNT, BalanceController } from './balance.ts';
@@ -53,9 +53,18 @@ const MOTOR_SOLVER: SolverConfig = { pgsIterations: 2, predictionDistance: 0.1, 
 /** The gait encoding's reflex gains were tuned at 12; at 4 the ankle reflex loses most of its effect. */
 const GAIT_SOLVER_ITERATIONS = 12;
 
-export interface Encoding {
+/**
+ * An encoding, one entry that owns everything about itself. C: its settings in a task
+ * (`task.encoding`), which its controller and gene count read.
+ */
+export interface Encoding<C = EncodingBaseConfig> {
   readonly name: string;
   readonly description: string;
+  /**
+   * Its settings' schema: `name`, the shared settings (schema.ts EncodingBaseSchema) and its own,
+   * strict, so another encoding's settings (a gait block on the balance controller) never parse.
+   */
+  readonly schema: z.ZodType<C>;
   /** Floats before the per-part blocks of a gene. */
   readonly headerSize: number;
   /** Floats per part in a gene. */
@@ -72,14 +81,30 @@ export interface Encoding {
   readonly solverIterations: number;
   /** Further solver settings a task with this encoding gets unless it sets its own; none: engine defaults. */
   readonly solver?: SolverConfig;
+  /**
+   * GA settings that suit it, over the GA's defaults and under a preset's (search/config.ts
+   * gaDefaultsFor, which validates them as every GA setting).
+   */
+  readonly ga?: Readonly<Record<string, unknown>>;
   /** Fills one whole gene (header and every part) with fresh random values. */
   randomGene(rng: Rng, genome: Float32Array, gene: number): void;
   /** Re-draws the block of one part in one gene (the thesis's partial mutation). */
   randomPart(rng: Rng, genome: Float32Array, gene: number, part: number): void;
   /** Genes in a genome for this task, when the encoding decides it (otherwise from cycleGenes and the episode). */
-  genes?(task: TaskConfig): number;
+  genes?(task: ControlTask<C>): number;
   /** The genome as a controller (src/core/control/controller.ts): what the simulator runs. */
-  controller(genome: Float32Array, task: TaskConfig): Controller;
+  controller(genome: Float32Array, task: ControlTask<C>): Controller;
+}
+
+/** An encoding's settings schema: its name, the shared settings, then its own (the order run files store them in). */
+function settings<N extends string, S extends z.ZodRawShape>(name: N, own: S) {
+  return z.object({ name: z.literal(name), ...EncodingBaseSchema.shape, ...own }).strict();
+}
+type Settings<N extends string, S extends z.ZodRawShape> = ReturnType<typeof settings<N, S>>;
+
+/** An entry from its name, its own settings and the rest (typed by its settings). */
+function defineEncoding<N extends string, S extends z.ZodRawShape>(name: N, own: S, spec: Omit<Encoding<z.infer<Settings<N, S>>>, 'name' | 'schema'>): Encoding<z.infer<Settings<N, S>>> & { readonly name: N; readonly schema: Settings<N, S> } {
+  return { name, schema: settings(name, own), ...spec };
 }
 
 /** An open-loop encoding's gene -> actions (the thesis's representations). */
@@ -151,7 +176,7 @@ export interface PartStrengths {
   pushOff: Float32Array;
 }
 
-export function partStrengths(enc: EncodingConfig): PartStrengths {
+export function partStrengths(enc: EncodingBaseConfig): PartStrengths {
   const torque = new Float32Array(PART_COUNT), force = new Float32Array(PART_COUNT), pushOff = new Float32Array(PART_COUNT);
   const motor = new Float32Array(PART_COUNT);
   for (let i = 0; i < PART_COUNT; i++) {
@@ -169,7 +194,7 @@ function fillUniform(rng: Rng, a: Float32Array, from: number, count: number): vo
 }
 
 /** randomGene / randomPart of an encoding whose gene is 17 blocks of 3 uniform values. */
-const uniformVec3Parts: Pick<Encoding, 'randomGene' | 'randomPart'> = {
+const uniformVec3Parts: Pick<Encoding<unknown>, 'randomGene' | 'randomPart'> = {
   randomGene(rng, genome, gene) {
     fillUniform(rng, genome, gene * PART_COUNT * 3, PART_COUNT * 3);
   },
@@ -179,8 +204,7 @@ const uniformVec3Parts: Pick<Encoding, 'randomGene' | 'randomPart'> = {
 };
 
 /** Thesis representation 2: a torque vector per part per gene. */
-const torque: Encoding = {
-  name: 'torque',
+const torque = defineEncoding('torque', {}, {
   description: 'one torque vector per part per gene (thesis representation 2)',
   headerSize: 0,
   partSize: 3,
@@ -190,7 +214,7 @@ const torque: Encoding = {
   solver: TORQUE_SOLVER,
   ...uniformVec3Parts,
   controller: (genome, task) => keyframeController(decodeTorque, genome, task),
-};
+});
 
 const decodeTorque: Decode = (genome, gene, strength, out) => {
   const base = gene * PART_COUNT * 3;
@@ -210,8 +234,7 @@ const decodeTorque: Decode = (genome, gene, strength, out) => {
  * ground, and the torque magnitude about the gene's axis.
  * Gene: [ax, ay, az, then per part: fx, fz, push, torque].
  */
-const forceTorque: Encoding = {
-  name: 'force-torque',
+const forceTorque = defineEncoding('force-torque', {}, {
   description: 'horizontal force, ground push-off and a torque about a per-gene axis (thesis representation 1)',
   headerSize: 3,
   partSize: 4,
@@ -226,7 +249,7 @@ const forceTorque: Encoding = {
     fillUniform(rng, genome, gene * (3 + PART_COUNT * 4) + 3 + part * 4, 4);
   },
   controller: (genome, task) => keyframeController(decodeForceTorque, genome, task),
-};
+});
 
 const decodeForceTorque: Decode = (genome, gene, strength, out) => {
   const base = gene * (3 + PART_COUNT * 4);
@@ -256,8 +279,7 @@ const decodeForceTorque: Decode = (genome, gene, strength, out) => {
  * strong muscles never pull the ragdoll apart. Gene value 0 is the standing pose, +1 the upper
  * limit, -1 the lower one. Hold a gene for several steps (holdSteps) for smooth motion.
  */
-const motor: Encoding = {
-  name: 'motor',
+const motor = defineEncoding('motor', {}, {
   description: 'target angles for every joint motor, 0 = standing pose (PD muscles, smoothest motion)',
   headerSize: 0,
   partSize: 3,
@@ -267,7 +289,7 @@ const motor: Encoding = {
   solver: MOTOR_SOLVER,
   ...uniformVec3Parts,
   controller: (genome, task) => keyframeController(decodeMotor, genome, task),
-};
+});
 
 const decodeMotor: Decode = (genome, gene, _strength, out) => {
   const base = gene * PART_COUNT * 3;
@@ -292,8 +314,10 @@ function fillGaitPart(rng: Rng, genome: Float32Array, at: number): void {
  * lean are added to the targets once per control step (feedbackSteps).
  * Gene: per part [tx, ty, tz, reflex]; the pelvis's tx is the lean the reflexes hold.
  */
-const gait: Encoding = {
-  name: 'gait',
+const gait = defineEncoding('gait', {
+  /** The controller's reflexes (core/control/gait.ts); absent means DEFAULT_GAIT (open loop, 4 keyframes). */
+  gait: GaitSchema.optional(),
+}, {
   description: 'mirrored keyframe cycle of joint motor targets with evolved balance reflexes (closed loop)',
   headerSize: 0,
   partSize: GAIT_PART_SIZE,
@@ -309,7 +333,7 @@ const gait: Encoding = {
   // One half of the cycle; the other half replays it mirrored.
   genes: (task) => gaitConfig(task).genes,
   controller: (genome, task) => new GaitController(genome, task),
-};
+});
 
 /** The balance encoding's initial genomes lie within this of the nominal (all-zero) controller. */
 const BALANCE_INIT = 0.25;
@@ -319,8 +343,20 @@ const BALANCE_INIT = 0.25;
  * normalised parameters, read as PART_COUNT pairs so partial mutation re-draws one pair. The
  * all-zero genome is the hand-set controller; random genomes are drawn around it.
  */
-const balance: Encoding = {
-  name: 'balance',
+const balance = defineEncoding('balance', {
+  /**
+   * Metres from the target within which the controller stops stepping and stands in double
+   * support (core/control/balance.ts), from the start or from the first touchdown there. Absent
+   * or 0: it never stands (files made before it existed replay unchanged).
+   */
+  standRadius: finite().min(0).max(1000).optional(),
+  /**
+   * The walking speed (m/s) the controller regulates toward (core/control/balance.ts), slowing
+   * near the target so it arrives with its feet under it. Absent: no speed regulation (files
+   * made before it existed replay unchanged).
+   */
+  targetSpeed: finite().min(0).max(3).optional(),
+}, {
   description: 'SIMBICON-style walking controller: state machine, world-frame torso and swing hip, foot-placement feedback (closed loop)',
   headerSize: 0,
   partSize: BALANCE_PARAM_COUNT / PART_COUNT,
@@ -335,17 +371,21 @@ const balance: Encoding = {
   },
   solverIterations: MOTOR_SOLVER_ITERATIONS,
   solver: MOTOR_SOLVER,
+  // The genome is one gene of a few dozen parameters: every child is perturbed a little
+  // (gaussian, rate 1) rather than a gene re-drawn now and then (crossover, which cuts between
+  // genes, cannot mix a one-gene genome).
+  ga: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
   genes: () => 1,
   controller: (genome, task) => new BalanceController(genome, task),
-};
+});
 
 /** Every encoding by its config name (`task.encoding.name`): the task schema, CLI and page list these. */
-export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait, balance } satisfies Record<string, Encoding>;
+export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait, balance } satisfies Record<string, { readonly name: string; readonly schema: z.ZodObject }>;
 export type EncodingName = keyof typeof ENCODINGS;
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as [EncodingName, ...EncodingName[]];
 
 export function getEncoding(name: string): Encoding {
-  const e = Object.hasOwn(ENCODINGS, name) ? (ENCODINGS as Record<string, Encoding>)[name] : undefined;
+  const e = Object.hasOwn(ENCODINGS, name) ? (ENCODINGS as unknown as Record<string, Encoding>)[name] : undefined;
   if (!e) throw new Error(`unknown encoding "${name}" (known: ${ENCODING_NAMES.join(', ')})`);
   return e;
 }
@@ -359,46 +399,19 @@ export function randomGenome(task: TaskConfig, rng: Rng): Float32Array {
   return g;
 }
 
-/** A task's encoding settings: the name of an entry above and the settings the entries read. */
-export const EncodingSchema = z.object({
-  /** A name in ENCODINGS (below). */
-  name: z.enum(ENCODING_NAMES),
-  /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
-  holdSteps: z.number().int().min(1).max(600),
-  /**
-   * 0: one gene per holdSteps for the whole episode (thesis). n > 0: the genome holds n genes that
-   * repeat as a cycle of n * holdSteps steps (a gait), a far smaller search space.
-   */
-  cycleGenes: z.number().int().min(0).max(1000),
-  /**
-   * true: a part's torque acts across its joint (the parent receives the opposite torque), like a
-   * muscle; the ragdoll cannot spin itself in the air. false: torques act on each part alone, as
-   * in the thesis (Unity AddTorque).
-   */
-  torqueReaction: z.boolean(),
-  /**
-   * Strength multiplier. Torque encodings: torque limit per part = torqueScale * mass * g * length.
-   * Motor encoding: joint motor limit = torqueScale * the joint's strength (model.ts maxTorque).
-   */
-  torqueScale: finite().min(0).max(100),
-  /** force-torque only: horizontal force limit per part = forceScale * mass * g. */
-  forceScale: finite().min(0).max(100),
-  /** force-torque only: push-off limit per part = pushOffScale * mass * g. */
-  pushOffScale: finite().min(0).max(100),
-  /** gait encoding only; absent means core/control/gait.ts DEFAULT_GAIT (open loop, 4 keyframes). */
-  gait: GaitSchema.optional(),
-  /**
-   * balance encoding only (resolveTask drops it for the others): metres from the target within
-   * which the controller stops stepping and stands in double support (core/control/balance.ts), from the
-   * start or from the first touchdown there. Absent or 0: it never stands (files made before it
-   * existed replay unchanged).
-   */
-  standRadius: finite().min(0).max(1000).optional(),
-  /**
-   * balance encoding only: the walking speed (m/s) the controller regulates toward
-   * (core/control/balance.ts), slowing near the target so it arrives with its feet under it.
-   * Absent: no speed regulation (files made before it existed replay unchanged).
-   */
-  targetSpeed: finite().min(0).max(3).optional(),
-}).strict();
-export type EncodingConfig = z.infer<typeof EncodingSchema>;
+type AnySettings = (typeof ENCODINGS)[EncodingName]['schema'];
+/**
+ * A task's encoding settings: one of the entries' schemas, by `name`. Another encoding's settings
+ * do not parse (resolveTask leaves a preset's behind when the encoding changes; older run files
+ * go through runfile/migrate.ts).
+ */
+export const EncodingSchema = z.discriminatedUnion('name', Object.values(ENCODINGS).map((e) => e.schema) as [AnySettings, ...AnySettings[]]);
+type OneEncodingConfig = z.infer<typeof EncodingSchema>;
+type OwnSettings<T> = T extends unknown ? Omit<T, keyof EncodingBaseConfig> : never;
+type Intersection<U> = (U extends unknown ? (x: U) => void : never) extends (x: infer I) => void ? I : never;
+/**
+ * A task's encoding as the code reads it: the name, the shared settings and every entry's own as
+ * optional. Reading another encoding's setting gives undefined (the schemas are strict: it is
+ * never there), so readers need not know which entry owns a setting.
+ */
+export type EncodingConfig = EncodingBaseConfig & { name: EncodingName } & Partial<Intersection<OwnSettings<OneEncodingConfig>>>;

@@ -1,12 +1,43 @@
 /**
  * Settings schemas the controllers and the simulator read, below the task (task.ts composes
- * them): the gait encoding's reflexes and the solver's settings. Kept apart from task.ts so that
+ * them): the settings every encoding shares, the gait encoding's reflexes and the solver's settings. Kept apart from task.ts so that
  * control/ never imports the task module that imports it.
  */
 import { z } from 'zod';
 import { finite } from '../validate.ts';
 
-/** The 'gait' encoding's controller (see core/control/gait.ts); other encodings ignore it. */
+/**
+ * The settings every encoding has (a task's `encoding` is these, its `name` and the entry's own,
+ * encodings.ts). Every run file stores all of them.
+ */
+export const EncodingBaseSchema = z.object({
+  /** Physics steps each gene is held for (thesis: 1, one gene per frame). */
+  holdSteps: z.number().int().min(1).max(600),
+  /**
+   * 0: one gene per holdSteps for the whole episode (thesis). n > 0: the genome holds n genes that
+   * repeat as a cycle of n * holdSteps steps (a gait), a far smaller search space.
+   */
+  cycleGenes: z.number().int().min(0).max(1000),
+  /**
+   * true: a part's torque acts across its joint (the parent receives the opposite torque), like a
+   * muscle; the ragdoll cannot spin itself in the air. false: torques act on each part alone, as
+   * in the thesis (Unity AddTorque).
+   */
+  torqueReaction: z.boolean(),
+  /**
+   * Strength multiplier. Torque encodings: torque limit per part = torqueScale * mass * g * length.
+   * Motor encoding: joint motor limit = torqueScale * the joint's strength (model.ts maxTorque).
+   */
+  torqueScale: finite().min(0).max(100),
+  /** force-torque only (stored with every encoding): horizontal force limit per part = forceScale * mass * g. */
+  forceScale: finite().min(0).max(100),
+  /** force-torque only (stored with every encoding): push-off limit per part = pushOffScale * mass * g. */
+  pushOffScale: finite().min(0).max(100),
+});
+/** The shared settings of any encoding, with its name. */
+export type EncodingBaseConfig = z.infer<typeof EncodingBaseSchema> & { name: string };
+
+/** The 'gait' encoding's controller (see core/control/gait.ts); only that encoding has it. */
 export const GaitSchema = z.object({
   /** Keyframes per half cycle (the genome's genes); the full cycle is 2 * genes * holdSteps steps. */
   genes: z.number().int().min(1).max(64),

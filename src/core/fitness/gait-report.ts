@@ -16,7 +16,6 @@
  * Only + - * / sqrt abs min max on this path.
  */
 import { STANDING_HEAD_Y } from '../body/model.ts';
-import type { TaskConfig } from '../task.ts';
 
 /** Physics steps between two frames of the gait trace. */
 export const GAIT_EVERY = 2;
@@ -67,7 +66,7 @@ export interface GaitReport {
 }
 
 /** Unit vector from the start toward the target on the ground plane (+x when they coincide). */
-export function targetDirection(task: TaskConfig): { x: number; z: number } {
+export function targetDirection(task: { start: { x: number; z: number }; target: { x: number; z: number } }): { x: number; z: number } {
   const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z, d = Math.sqrt(dx * dx + dz * dz);
   return d > 0 ? { x: dx / d, z: dz / d } : { x: 1, z: 0 };
 }

@@ -5,8 +5,9 @@
  *
  * Only + - * / sqrt min max abs on this path: they are exact in every JS engine.
  */
+import { z } from 'zod';
 import { STANDING_HEAD_Y, PARTS, PART } from '../body/model.ts';
-import type { TaskConfig, TermConfig } from '../task.ts';
+import { finite } from '../validate.ts';
 import { advanceAt, fallFrame, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, type GaitTrace } from './gait-report.ts';
 import { gaitQuality } from './gait-quality.ts';
 
@@ -34,8 +35,22 @@ export interface Trace {
   gait?: GaitTrace;
 }
 
-export type TermName = TermConfig['term'];
-export type TermValues = Partial<Record<TermName, number>>;
+/** A zone on the ground: the target or a course's flag. */
+interface Zone { x: number; z: number; radius: number }
+
+/**
+ * What the terms read of a task (a TaskConfig is one). Structural, so that this module never
+ * imports task.ts, which composes the terms' schemas into the task's.
+ */
+export interface TermTask {
+  episodeSeconds: number;
+  stepHz: number;
+  sampleSeconds: number;
+  endOnFall: boolean;
+  start: { x: number; z: number };
+  target: Zone;
+  waypoints?: readonly Zone[];
+}
 
 export const clamp01 = (x: number) => (x < 0 ? 0 : x > 1 ? 1 : x);
 
@@ -49,7 +64,7 @@ function horizontalDistance(a: V3, x: number, z: number): number {
 }
 
 /** 1 - d((x, z), target) / d((x0, z0), target), clamped; 0 if (x0, z0) is on the target. */
-function reachScore(x0: number, z0: number, x: number, z: number, task: TaskConfig): number {
+function reachScore(x0: number, z0: number, x: number, z: number, task: TermTask): number {
   const d0 = planarDistance(x0, z0, task.target.x, task.target.z);
   return d0 > 0 ? clamp01(1 - planarDistance(x, z, task.target.x, task.target.z) / d0) : 0;
 }
@@ -61,7 +76,7 @@ function reachScore(x0: number, z0: number, x: number, z: number, task: TaskConf
  * that time before any fall (none: 1), so a dive into the zone, or walking on through it,
  * earns little.
  */
-export function reach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean', upright = false): number {
+export function reach(trace: Trace, task: TermTask, mode: 'end' | 'mean', upright = false): number {
   const atEnd = thesisReach(trace, task, mode);
   if (!upright) return atEnd;
   const g = trace.gait;
@@ -80,7 +95,7 @@ function uprightShare(g: GaitTrace): number {
 }
 
 /** The thesis's reach: at the last sample ('end') or the mean of the samples every 0.5 s ('mean'). */
-function thesisReach(trace: Trace, task: TaskConfig, mode: 'end' | 'mean'): number {
+function thesisReach(trace: Trace, task: TermTask, mode: 'end' | 'mean'): number {
   const p0 = trace.initial.pelvis;
   const score = (s: Sample) => reachScore(p0[0], p0[2], s.pelvis[0], s.pelvis[2], task);
   const samples = trace.samples;
@@ -145,7 +160,7 @@ export function thesisWalk(trace: Trace, expected = 0): number {
 }
 
 /** Samples a whole episode of the task has (every sample interval, and the last step): the mean terms' divisor under endOnFall. */
-export function episodeSamples(task: TaskConfig): number {
+export function episodeSamples(task: TermTask): number {
   const steps = Math.round(task.episodeSeconds * task.stepHz), every = Math.max(1, Math.round(task.sampleSeconds * task.stepHz));
   return Math.floor(steps / every) + (steps % every === 0 ? 0 : 1);
 }
@@ -162,7 +177,7 @@ const UPRIGHT_HIGH = 0.9;
  * the start-to-target distance and clamped. Falling forward earns almost nothing, moving back
  * while upright subtracts, so neither diving nor rocking pays.
  */
-export function walk(trace: Trace, task: TaskConfig): number {
+export function walk(trace: Trace, task: TermTask): number {
   const p0 = trace.initial.pelvis;
   const dx = task.target.x - p0[0], dz = task.target.z - p0[2];
   const d0 = Math.sqrt(dx * dx + dz * dz);
@@ -244,7 +259,7 @@ export function robustWalk(trace: Trace, task: { episodeSeconds: number }, goal:
  * value. A zone counts only after the one before it, so cutting a corner past a flag earns
  * nothing for it.
  */
-export function course(trace: Trace, task: TaskConfig): number {
+export function course(trace: Trace, task: TermTask): number {
   const g = trace.gait;
   if (!g || g.contacts.length === 0) return 0;
   const zones = [...(task.waypoints ?? []), task.target];
@@ -261,7 +276,7 @@ export function course(trace: Trace, task: TaskConfig): number {
 }
 
 /** The upright reach of the target measured from the last waypoint (the final leg of a course). */
-function reachFromLast(trace: Trace, task: TaskConfig): number {
+function reachFromLast(trace: Trace, task: TermTask): number {
   const w = task.waypoints;
   const from = w && w.length > 0 ? w[w.length - 1] : null;
   if (!from) return reach(trace, task, 'end', true);
@@ -273,38 +288,165 @@ function reachFromLast(trace: Trace, task: TaskConfig): number {
   return Math.min(end, after) * uprightShare(g);
 }
 
-/** A fitness term: what it measures (for help texts) and its value for a trace, in [0, 1]. */
-export interface TermSpec<T extends TermConfig> {
-  readonly description: string;
-  /** Whether it reads trace.gait (the gait report's trace); a trace rebuilt from poses needs it only then. */
-  usesGaitTrace?(term: T): boolean;
-  value(term: T, trace: Trace, task: TaskConfig): number;
+/** What a term needs beyond the samples' positions; the task's checks and the simulator ask the entries. */
+export interface TermNeeds {
+  /** The target at least 0.1 m from the start (the term measures toward it). */
+  readonly target?: boolean;
+  /** Foot contacts in each sample (a narrow-phase query per sample, made only then). */
+  readonly contacts?: boolean;
+  /** The gait report's trace (trace.gait); a trace rebuilt from poses rebuilds it only then. */
+  readonly gaitTrace?: boolean;
 }
 
-/** Every fitness term by name: exactly the terms of TermSchema (task.ts), checked by the compiler. */
-export const TERMS: { readonly [K in TermName]: TermSpec<Extract<TermConfig, { term: K }>> } = {
-  reach: { description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding); with upright, the lower of the values at the episode\'s end and a second later, scaled by the time before any fall', usesGaitTrace: (t) => t.upright === true, value: (t, trace, task) => reach(trace, task, t.mode, t.upright === true) },
-  headHeight: { description: 'mean head height relative to standing (thesis walking v1)', value: (_t, trace, task) => headHeight(trace, task.endOnFall ? episodeSamples(task) : 0) },
-  thesisWalk: { description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)', value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0) },
-  walk: { description: 'progress toward the target made while upright (falling forward earns nothing)', value: (_t, trace, task) => walk(trace, task) },
-  gaitWalk: { description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight', usesGaitTrace: () => true, value: (t, trace) => gaitWalk(trace, t) },
-  robustWalk: { description: 'walking that goes on: progress before any fall against a target speed, steps, upright through an extra second, an upright torso, less flight', usesGaitTrace: () => true, value: (t, trace, task) => robustWalk(trace, task, t) },
-  course: { description: 'a course of flags (waypoints, then the target): zones entered in order before any fall, then standing at the last', usesGaitTrace: () => true, value: (_t, trace, task) => course(trace, task) },
+/** A problem a term finds with the task it is in: the path from the task's root and one line. */
+export interface TermIssue { readonly path: readonly (string | number)[]; readonly message: string }
+
+/**
+ * A fitness term, one entry that owns everything about itself: its settings' schema (`term` its
+ * name, `weight` its share), what it measures (for help texts), what it needs recorded, its
+ * checks on the task around it and its value for a trace, in [0, 1].
+ */
+export interface TermSpec<T extends { term: string; weight: number }> {
+  readonly description: string;
+  needs?(term: T): TermNeeds;
+  validate?(term: T, task: TermTask): readonly TermIssue[];
+  value(term: T, trace: Trace, task: TermTask): number;
+}
+
+type TermShape = { term: z.ZodLiteral<string>; weight: z.ZodNumber };
+type TermEntry<S extends z.ZodObject<TermShape>> = TermSpec<z.infer<S>> & { readonly schema: S };
+
+/** An entry from its schema and the rest (the callbacks typed by the schema). */
+function defineTerm<S extends z.ZodObject<TermShape>>(schema: S, spec: TermSpec<z.infer<S>>): TermEntry<S> {
+  return { schema, ...spec };
+}
+
+const weight = () => finite().min(0);
+/** The terms that measure toward the target: it must lie somewhere else than the start. */
+const towardTarget = (): TermNeeds => ({ target: true });
+
+/**
+ * Every fitness term by name (`{ term: name, weight, ... }` in a task). Adding one: an entry here
+ * (and its golden vectors if a preset uses it); the task schema, the CLI and the page read the
+ * rest from it.
+ */
+export const TERMS = {
+  reach: defineTerm(z.object({
+    term: z.literal('reach'),
+    weight: weight(),
+    /** 'end': distance at the end of the episode; 'mean': mean of samples every 0.5 s. */
+    mode: z.enum(['end', 'mean']).default('end'),
+    /**
+     * true: the ragdoll has to stay: the score is the lower of the values at the episode's end
+     * and at the end of the judging second after it, times the share of that time before a fall
+     * (head below 60 % of its standing height), so a dive into the zone or walking on through it
+     * earns little and arriving to stand there earns all. Absent or false (the thesis's): the
+     * distance alone.
+     */
+    upright: z.boolean().optional(),
+  }).strict(), {
+    description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding); with upright, the lower of the values at the episode\'s end and a second later, scaled by the time before any fall',
+    needs: (t) => ({ target: true, gaitTrace: t.upright === true }),
+    // 'mean' reads the samples every 0.5 s: there must be one there.
+    validate: (t, task) => {
+      const half = 0.5 * task.stepHz, ss = Math.round(task.sampleSeconds * task.stepHz);
+      return t.mode === 'mean' && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % ss !== 0)
+        ? [{ path: ['sampleSeconds'], message: 'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps' }]
+        : [];
+    },
+    value: (t, trace, task) => reach(trace, task, t.mode, t.upright === true),
+  }),
+  headHeight: defineTerm(z.object({ term: z.literal('headHeight'), weight: weight() }).strict(), {
+    description: 'mean head height relative to standing (thesis walking v1)',
+    value: (_t, trace, task) => headHeight(trace, task.endOnFall ? episodeSamples(task) : 0),
+  }),
+  thesisWalk: defineTerm(z.object({ term: z.literal('thesisWalk'), weight: weight() }).strict(), {
+    description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)',
+    needs: () => ({ contacts: true }),
+    value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0),
+  }),
+  walk: defineTerm(z.object({ term: z.literal('walk'), weight: weight() }).strict(), {
+    description: 'progress toward the target made while upright (falling forward earns nothing)',
+    needs: towardTarget,
+    value: (_t, trace, task) => walk(trace, task),
+  }),
+  gaitWalk: defineTerm(z.object({
+    term: z.literal('gaitWalk'),
+    weight: weight(),
+    /** Metres of credited progress for the full distance share. */
+    distance: finite().min(0.1).max(1000).default(5),
+    /** Alternating steps for the full steps share. */
+    steps: z.number().int().min(1).max(10000).default(10),
+  }).strict(), {
+    description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight',
+    needs: () => ({ target: true, gaitTrace: true }),
+    value: (t, trace) => gaitWalk(trace, t),
+  }),
+  robustWalk: defineTerm(z.object({
+    term: z.literal('robustWalk'),
+    weight: weight(),
+    /** Walking speed (m/s) whose distance over the episode earns the full progress share. */
+    speed: finite().min(0.1).max(3).default(1.2),
+    /** Mean torso pitch (degrees from vertical) that still earns the full posture share; twice it earns none. */
+    torsoDegrees: finite().min(1).max(45).default(10),
+  }).strict(), {
+    description: 'walking that goes on: progress before any fall against a target speed, steps, upright through an extra second, an upright torso, less flight',
+    needs: () => ({ target: true, gaitTrace: true }),
+    value: (t, trace, task) => robustWalk(trace, task, t),
+  }),
+  course: defineTerm(z.object({ term: z.literal('course'), weight: weight() }).strict(), {
+    description: 'a course of flags (waypoints, then the target): zones entered in order before any fall, then standing at the last',
+    needs: () => ({ gaitTrace: true }),
+    value: (_t, trace, task) => course(trace, task),
+  }),
 };
+
+type TermSchemaOf<K extends keyof typeof TERMS> = (typeof TERMS)[K]['schema'];
+type AnyTermSchema = TermSchemaOf<keyof typeof TERMS>;
+/** One schema per fitness term, from the entries above. */
+export const TermSchema = z.discriminatedUnion('term', Object.values(TERMS).map((e) => e.schema) as [AnyTermSchema, ...AnyTermSchema[]]);
+export type TermConfig = z.infer<typeof TermSchema>;
+export type TermName = TermConfig['term'];
+export type TermValues = Partial<Record<TermName, number>>;
+
 export const TERM_NAMES = Object.keys(TERMS) as readonly TermName[];
 export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<Record<TermName, string>>;
 
-/** Whether any term of the task reads the gait report's trace. */
-export function usesGaitTrace(task: TaskConfig): boolean {
-  return task.fitness.terms.some((t) => (TERMS[t.term] as TermSpec<TermConfig>).usesGaitTrace?.(t) === true);
+function spec(term: TermConfig): TermSpec<TermConfig> {
+  return TERMS[term.term] as unknown as TermSpec<TermConfig>;
 }
 
-export function termValue(term: TermConfig, trace: Trace, task: TaskConfig): number {
-  return (TERMS[term.term] as TermSpec<TermConfig>).value(term, trace, task);
+/** Which of the task's terms need `what` (in order). */
+export function termsNeeding(task: { fitness: { terms: readonly TermConfig[] } }, what: keyof TermNeeds): TermName[] {
+  return task.fitness.terms.filter((t) => spec(t).needs?.(t)[what] === true).map((t) => t.term);
+}
+
+/** Whether any term of the task needs `what` (the simulator records contacts and the gait trace only then). */
+export function termsNeed(task: { fitness: { terms: readonly TermConfig[] } }, what: keyof TermNeeds): boolean {
+  return termsNeeding(task, what).length > 0;
+}
+
+/** Whether any term of the task reads the gait report's trace. */
+export function usesGaitTrace(task: { fitness: { terms: readonly TermConfig[] } }): boolean {
+  return termsNeed(task, 'gaitTrace');
+}
+
+/** Every term's own problems with the task and the needs its terms share, paths from the task's root. */
+export function termIssues(task: TermTask & { fitness: { terms: readonly TermConfig[] } }): TermIssue[] {
+  const out: TermIssue[] = [];
+  const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z;
+  const toward = termsNeeding(task, 'target');
+  if (toward.length > 0 && dx * dx + dz * dz < 0.01) out.push({ path: ['target'], message: `the ${toward.join(', ')} term needs the target at least 0.1 m from the start` });
+  for (const t of task.fitness.terms) out.push(...(spec(t).validate?.(t, task) ?? []));
+  return out;
+}
+
+export function termValue(term: TermConfig, trace: Trace, task: TermTask): number {
+  return spec(term).value(term, trace, task);
 }
 
 /** Every term of the task and their weighted mean. */
-export function scoreTrace(trace: Trace, task: TaskConfig): { fitness: number; terms: TermValues } {
+export function scoreTrace(trace: Trace, task: TermTask & { fitness: { terms: readonly TermConfig[] } }): { fitness: number; terms: TermValues } {
   const terms: TermValues = {};
   let sum = 0, wsum = 0;
   for (const t of task.fitness.terms) {

@@ -1,14 +1,15 @@
 /**
  * Reading run files: JSON, then the schema, then the cross-field checks a schema cannot
  * express (generation order, array lengths against the population, elite layout, best genomes
- * that decode and match the log). Every problem is reported with its field path; reading never
- * modifies the input.
+ * that decode and match the log). Older shapes the schema no longer takes are rewritten first
+ * (migrate.ts). Every problem is reported with its field path; reading never modifies the input.
  */
 import { genomeLength } from '../control/encodings.ts';
 import { termNames } from '../search/record.ts';
 import { eliteCount } from '../search/strategies.ts';
 import { formatIssues } from '../validate.ts';
 import { decodeGenome } from './codec.ts';
+import { migrateRunFile } from './migrate.ts';
 import { RunFileSchema } from './schema.ts';
 import { RUN_FORMAT, RUN_VERSION, RunFileError, type RunFile } from './types.ts';
 
@@ -116,7 +117,7 @@ export function semanticProblems(run: RunFile): string[] {
 /** Validates a parsed value (e.g. from IndexedDB) as a run file; returns a checked copy. */
 export function validateRunFile(x: unknown, source?: string): RunFile {
   checkHeader(x, source);
-  const r = RunFileSchema.safeParse(x);
+  const r = RunFileSchema.safeParse(migrateRunFile(x));
   if (!r.success) throw new RunFileError(limit(formatIssues(r.error.issues, '').split('\n')), source);
   const run = r.data as RunFile;
   const problems = semanticProblems(run);

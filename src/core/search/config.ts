@@ -4,7 +4,8 @@
  * so the strategy and operators can trust their inputs without re-checking.
  */
 import { z } from 'zod';
-import { ConfigError, deepMerge, finite, PRESETS, resolveTask, TaskSchema, type DeepPartial, type TaskConfig } from '../task.ts';
+import { getEncoding } from '../control/encodings.ts';
+import { ConfigError, deepMerge, finite, PRESETS, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
 import { CROSSOVERS, type CrossoverKind, type CrossoverSettings } from './ga/crossover.ts';
 import { MUTATIONS, type MutationKind, type MutationSettings } from './ga/mutation.ts';
@@ -152,7 +153,7 @@ export interface RunConfig {
 }
 
 /**
- * The GA's own defaults, before an encoding's or a preset's (ENCODING_GA, PRESETS[name].ga in task.ts). Sized for
+ * The GA's own defaults, before an encoding's or a preset's (ENCODINGS[name].ga in control/encodings.ts, PRESETS[name].ga in task.ts). Sized for
  * the thesis's reach task on 10 s torque episodes (~0.12 s CPU each): 32 x 20 candidates minus
  * 2 reused elites per generation is ~600 episodes, about a minute on 2 cores.
  * Tournament selection (k = 3) keeps a steady selection pressure whatever the fitness scale
@@ -213,15 +214,6 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
 }
 
 /**
- * GA settings that suit an encoding: the balance controller's genome is one gene of a few dozen
- * parameters, so every child is perturbed a little (gaussian, rate 1) rather than a gene
- * re-drawn now and then (crossover, which cuts between genes, cannot mix a one-gene genome).
- */
-export const ENCODING_GA: Readonly<Record<string, DeepPartial<GaConfig>>> = {
-  balance: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
-};
-
-/**
  * Defaults fitted to the run's own settings, where the caller left them out: a preset's island
  * count only for the GA, and only as many islands as leave at least MIN_ISLAND candidates each
  * (the population a multiple of it); elites the encoding's or preset's number, but at most a
@@ -239,7 +231,14 @@ function fitDefaults(ga: GaConfig, given: unknown): GaConfig {
     out = { ...out, islands: { ...out.islands, count: k } };
   }
   if (!said('elitism')) out = { ...out, elitism: Math.min(out.elitism, Math.floor(out.population / out.islands.count / 4)) };
+  // A preset's seed genome seeds the GA only: `--strategy cma-es` on it starts where CMA-ES does.
+  if (out.init && out.strategy !== 'ga' && !said('init')) out = withoutInit(out);
   return out;
+}
+
+function withoutInit(ga: GaConfig): GaConfig {
+  const { init: _, ...rest } = ga;
+  return rest;
 }
 
 /** Fewest candidates per island a preset's default island count leaves. */
@@ -251,8 +250,12 @@ const isRecord = (x: unknown): x is Record<string, unknown> => typeof x === 'obj
 export function gaDefaultsFor(task: TaskConfig | null): GaConfig {
   let ga = defaultGaConfig();
   if (!task) return ga;
-  if (Object.hasOwn(ENCODING_GA, task.encoding.name)) ga = deepMerge(ga, ENCODING_GA[task.encoding.name]);
+  ga = deepMerge(ga, getEncoding(task.encoding.name).ga);
   if (Object.hasOwn(PRESETS, task.preset) && PRESETS[task.preset].ga) ga = deepMerge(ga, PRESETS[task.preset].ga);
+  // A preset's seed genome is one of its own encoding: another encoding (`--encoding torque` on
+  // the default preset) starts from random genomes, as the GA does without a preset.
+  const own = Object.hasOwn(PRESETS, task.preset) ? PRESETS[task.preset].task.encoding?.name : undefined;
+  if (ga.init && own !== undefined && own !== task.encoding.name) ga = withoutInit(ga);
   return ga;
 }
 

@@ -1,0 +1,86 @@
+/**
+ * Registry entries own their facts: an encoding's settings parse only on that encoding (a preset's
+ * do not follow a change of encoding; a caller's are refused by name), each entry's schema names
+ * the entry it sits under, and the terms' needs and checks come from their entries.
+ */
+import { describe, expect, it } from 'vitest';
+import { ENCODINGS, ENCODING_NAMES } from '../src/core/control/encodings.ts';
+import { WALK_GAIT } from '../src/core/control/gait.ts';
+import { termIssues, TERMS, TERM_NAMES, termsNeeding } from '../src/core/fitness/terms.ts';
+import { resolveRunConfig } from '../src/core/search/config.ts';
+import { parseTask, PRESETS, resolveTask } from '../src/core/task.ts';
+
+describe('encoding entries', () => {
+  it('each entry\'s schema is named as its key and owns its settings: no other entry has them', () => {
+    const own = (n: string) => Object.keys(ENCODINGS[n as keyof typeof ENCODINGS].schema.shape);
+    for (const n of ENCODING_NAMES) {
+      expect(ENCODINGS[n].name).toBe(n);
+      expect(ENCODINGS[n].schema.shape.name.value).toBe(n);
+    }
+    expect(own('gait')).toContain('gait');
+    expect(own('balance')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
+    for (const n of ENCODING_NAMES.filter((x) => x !== 'gait')) expect(own(n)).not.toContain('gait');
+    for (const n of ENCODING_NAMES.filter((x) => x !== 'balance')) expect(own(n)).not.toContain('standRadius');
+  });
+
+  it('a preset\'s own encoding settings stay behind when the encoding changes; the shared ones follow', () => {
+    const fromGait = resolveTask({ preset: 'walk-thesis', encoding: { name: 'balance' } }).encoding;
+    expect(PRESETS['walk-thesis'].task.encoding).toHaveProperty('gait');
+    expect(fromGait.name).toBe('balance');
+    expect(fromGait).not.toHaveProperty('gait');
+    const fromBalance = resolveTask({ preset: 'course', encoding: { name: 'gait' } }).encoding;
+    expect(fromBalance).not.toHaveProperty('standRadius');
+    expect(fromBalance).not.toHaveProperty('targetSpeed');
+    const scaled = resolveTask({ preset: 'course', encoding: { torqueScale: 2 } });
+    expect(resolveTask({ preset: 'course', encoding: { name: 'motor', torqueScale: 2 } }).encoding.torqueScale).toBe(scaled.encoding.torqueScale);
+    // The preset's encoding kept: its own settings stay.
+    expect(resolveTask({ preset: 'course' }).encoding).toMatchObject({ name: 'balance', standRadius: 0.3 });
+  });
+
+  it('another encoding\'s setting given by the caller or stored in a task is refused, naming the field', () => {
+    expect(() => resolveTask({ encoding: { name: 'torque', gait: WALK_GAIT } })).toThrow(/^task\.encoding: Unrecognized key: "gait"/m);
+    expect(() => resolveTask({ encoding: { name: 'gait', standRadius: 0.3 } })).toThrow(/^task\.encoding: Unrecognized key: "standRadius"/m);
+    const walk = resolveTask({ preset: 'walk' });
+    expect(() => parseTask({ ...walk, encoding: { ...walk.encoding, gait: WALK_GAIT } }, 'config.task')).toThrow(/^config\.task\.encoding: Unrecognized key: "gait"/m);
+    expect(() => resolveTask({ encoding: { name: 'jets' } })).toThrow(/^task\.encoding\.name: Invalid discriminator value/m);
+  });
+
+  it('an entry\'s GA settings are the run\'s defaults for it, under the preset\'s and the caller\'s', () => {
+    const balanceGa = ENCODINGS.balance.ga as { elitism: number; mutation: { kind: string } };
+    const plain = resolveRunConfig({ task: { preset: 'stand' } }).ga;
+    const balance = resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'balance' } } }).ga;
+    expect(plain.mutation.kind).not.toBe(balanceGa.mutation.kind);
+    expect(balance.mutation.kind).toBe(balanceGa.mutation.kind);
+    expect(balance.elitism).toBe(balanceGa.elitism);
+    expect(resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'balance' } }, ga: { elitism: 1 } }).ga.elitism).toBe(1);
+  });
+});
+
+describe('term entries', () => {
+  it('each entry\'s schema is named as its key', () => {
+    for (const n of TERM_NAMES) expect(TERMS[n].schema.shape.term.value).toBe(n);
+  });
+
+  it('the target check names exactly the terms that say they need the target', () => {
+    const at = (terms: unknown[]) => resolveTask({ preset: 'stand', target: { x: 0.05, z: 0, radius: 0.5 }, fitness: { terms } });
+    expect(() => at([{ term: 'headHeight', weight: 1 }, { term: 'thesisWalk', weight: 1 }, { term: 'course', weight: 1 }])).not.toThrow();
+    expect(() => at([{ term: 'headHeight', weight: 1 }, { term: 'walk', weight: 1 }, { term: 'robustWalk', weight: 1 }])).toThrow(/^task\.target: the walk, robustWalk term needs the target at least 0\.1 m from the start$/m);
+    const task = resolveTask({ preset: 'walk' });
+    expect(termsNeeding({ fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end' }, { term: 'course', weight: 1 }] } }, 'target')).toEqual(['reach']);
+    expect(termIssues(task)).toEqual([]);
+  });
+
+  it('a term\'s own rule comes from its entry, with a path from the task\'s root', () => {
+    const mean = { fitness: { terms: [{ term: 'reach', weight: 1, mode: 'mean' }] } };
+    expect(() => resolveTask({ ...mean, sampleSeconds: 0.2 })).toThrow(/^task\.sampleSeconds: reach with mode "mean" samples every 0\.5 s/m);
+    expect(resolveTask({ ...mean, sampleSeconds: 0.25 }).fitness.terms[0]).toMatchObject({ term: 'reach', mode: 'mean' });
+  });
+
+  it('what each term needs recorded comes from its entry', () => {
+    const needs = (term: object, what: 'contacts' | 'gaitTrace') => termsNeeding({ fitness: { terms: [term as never] } }, what).length > 0;
+    expect(TERM_NAMES.filter((n) => needs({ term: n, weight: 1 }, 'contacts'))).toEqual(['thesisWalk']);
+    expect(needs({ term: 'reach', weight: 1, mode: 'end' }, 'gaitTrace')).toBe(false);
+    expect(needs({ term: 'reach', weight: 1, mode: 'end', upright: true }, 'gaitTrace')).toBe(true);
+    expect(needs({ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }, 'gaitTrace')).toBe(true);
+  });
+});
