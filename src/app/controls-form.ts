@@ -2,9 +2,10 @@
  * Renders the control fields (specs in model/form-model.ts) and keeps them validated on every edit:
  * each bad value gets its message inline next to its input, and `onChange` reports whether the
  * whole form is valid (the page disables Evolve while it is not). Hover help is each field's
- * `title`.
+ * `title`. Under the fields, the run's estimated duration on this machine (model/estimate.ts).
  */
 import { CUSTOM, FIELDS, presetValues, validateForm, type FieldSpec, type FormResult, type FormValues } from './model/form-model.ts';
+import { estimateRun, estimateText, type EstimateInputs } from './model/estimate.ts';
 
 const GROUP_TITLES: Record<FieldSpec['group'], string> = { task: 'Task', ga: 'Genetic algorithm', run: 'Run' };
 
@@ -13,6 +14,9 @@ export class ControlsForm {
   private readonly rows = new Map<string, HTMLElement>();
   private readonly errors = new Map<string, HTMLElement>();
   private readonly general: HTMLElement;
+  private readonly estimate: HTMLElement;
+  /** What the estimate needs besides the form: the measured speed, the playback speed, the cores. */
+  private estimateInputs: Omit<EstimateInputs, 'workers'> = { measured: null, speed: 2, cores: 2 };
   private current: FormResult;
 
   constructor(container: HTMLElement, initial: FormValues, private readonly onChange: (r: FormResult) => void) {
@@ -29,7 +33,10 @@ export class ControlsForm {
     this.general = doc.createElement('p');
     this.general.className = 'field-error general-error';
     this.general.setAttribute('role', 'alert');
-    container.append(this.general);
+    this.estimate = doc.createElement('p');
+    this.estimate.className = 'run-estimate';
+    this.estimate.dataset.testid = 'run-estimate';
+    container.append(this.estimate, this.general);
     this.current = this.validate();
   }
 
@@ -44,6 +51,17 @@ export class ControlsForm {
   setValues(v: FormValues): void {
     for (const [id, el] of this.inputs) if (v[id] !== undefined) el.value = v[id];
     this.current = this.validate();
+  }
+
+  /** A new measured speed, playback speed or core count: the estimate is redone for the same settings. */
+  setEstimateInputs(inputs: Partial<Omit<EstimateInputs, 'workers'>>): void {
+    this.estimateInputs = { ...this.estimateInputs, ...inputs };
+    this.showEstimate(this.current);
+  }
+
+  private showEstimate(r: FormResult): void {
+    const text = r.ok && r.config ? estimateText(estimateRun(r.config, { ...this.estimateInputs, workers: r.workers }), this.estimateInputs) : '';
+    if (this.estimate.textContent !== text) this.estimate.textContent = text;
   }
 
   /** Locks the fields while a run is in progress (a change would not affect it). */
@@ -135,6 +153,7 @@ export class ControlsForm {
       this.rows.get(f.id)!.classList.toggle('invalid', !!msg);
     }
     this.general.textContent = r.errors[''] ?? '';
+    this.showEstimate(r);
     this.onChange(r);
     return r;
   }

@@ -22,6 +22,7 @@ import { GenerationTimer, RateMeter } from './model/rate.ts';
 import { StatusView } from './status.ts';
 import { expectationFor } from './model/expectation.ts';
 import { defaultRunName } from './model/naming.ts';
+import { parseThroughput, throughputOf, type Throughput } from './model/estimate.ts';
 import { playIsOpen } from './play/play-view.ts';
 import { mountLivePlay } from './play/live-play.ts';
 import { mountViewOptions } from './view-options.ts';
@@ -142,6 +143,15 @@ const form = new ControlsForm($('controls'), defaultValues(navigator.hardwareCon
   if (r.config) view?.previewTask(r.config.task);
 });
 
+// The estimated duration under the form: this browser's measured speed, kept between visits.
+const THROUGHPUT_KEY = 'ragdoll-ga.throughput';
+function storedThroughput(): Throughput | null {
+  try { return parseThroughput(localStorage.getItem(THROUGHPUT_KEY)); } catch { return null; }
+}
+/** Workers of the run in progress: its measured speed is stored with them. */
+let runWorkers = 1;
+form.setEstimateInputs({ measured: storedThroughput(), cores: navigator.hardwareConcurrency || 2 });
+
 // --- The controller and its events. ---
 const controller: EvolveController = new EvolveController({
   pool: getPool,
@@ -173,6 +183,11 @@ const controller: EvolveController = new EvolveController({
     generationDone(record, run) {
       newBest.update(run.generations);
       chart.push(record.stats);
+      const measured = throughputOf(rate.rate(), run.config.task, runWorkers);
+      if (measured) {
+        form.setEstimateInputs({ measured });
+        try { localStorage.setItem(THROUGHPUT_KEY, JSON.stringify(measured)); } catch { /* storage off: the figure lasts this visit */ }
+      }
       showRunTotals(run);
       refreshStatusLine();
     },
@@ -248,6 +263,7 @@ evolveBtn.addEventListener('click', () => {
   // Give the store a moment to open so the run is saved from its first generation.
   void storeReady.then(() => {
     pendingStart = false;
+    runWorkers = workers;
     return controller.start(config, seed, workers);
   });
 });
@@ -261,8 +277,12 @@ for (const input of document.querySelectorAll<HTMLInputElement>('input[name="spe
   input.addEventListener('change', () => {
     if (!input.checked) return;
     controller.setSpeed(input.value === 'max' ? 'max' : (Number(input.value) as Speed));
+    form.setEstimateInputs({ speed: controller.speed });
   });
-  if (input.checked) controller.setSpeed(input.value === 'max' ? 'max' : (Number(input.value) as Speed));
+  if (input.checked) {
+    controller.setSpeed(input.value === 'max' ? 'max' : (Number(input.value) as Speed));
+    form.setEstimateInputs({ speed: controller.speed });
+  }
 }
 
 async function resumeStored(id: string, run: RunFile): Promise<void> {
@@ -287,6 +307,7 @@ async function resumeStored(id: string, run: RunFile): Promise<void> {
   for (const r of run.generations) chart.push(r.stats);
   showRunTotals(run);
   status.message('info', `Resuming after generation ${run.generations.length}.`);
+  runWorkers = current;
   await controller.resume(run, id, current);
 }
 
