@@ -28,7 +28,13 @@ export class StatusView {
   private readonly terms = el('best-terms');
   private readonly messages = el('messages');
 
+  private completedShown = 0;
+
+  /** The completed generations the counter shows: the status line reads this one, so the two never differ. */
+  get completed(): number { return this.completedShown; }
+
   setCompleted(completed: number, total: number): void {
+    this.completedShown = completed;
     this.generation.textContent = String(completed);
     this.generationTotal.textContent = total > 0 ? `/ ${total}` : '';
   }
