@@ -2,7 +2,7 @@
 // (all, best + elites, best only), a click selecting a ragdoll in each layout through the page's
 // own selection path, and the "new best" banner when a generation beats the run's record.
 import { expect, test, type Page } from '@playwright/test';
-import { artifactPath, startRun, waitForGenerations, waitIdle, watchConsole } from './helpers.ts';
+import { artifactPath, startRun, waitIdle, watchConsole } from './helpers.ts';
 
 type Hook = NonNullable<Window['__ragdoll']>;
 const hook = <K extends keyof Hook>(page: Page, k: K) => page.evaluate((key) => window.__ragdoll![key], k) as Promise<Hook[K]>;
@@ -39,11 +39,13 @@ test('lanes and grid draw every candidate apart, a click selects one in each lay
   await page.goto('./');
   await expect(page.getByTestId('layout')).toHaveValue('lanes');
   await expect(page.getByTestId('show-set')).toHaveValue('all');
-  // 1x and paused in generation 1 (two elites carried over): the ragdolls hold still while clicked.
-  await startRun(page, { population: 6, elitism: 2, generations: 4, episodeSeconds: 1, workers: 1, speed: '1x' });
-  await waitForGenerations(page, 1);
+  // 1x, paused once a generation with two elites carried over is on screen: the ragdolls hold
+  // still while clicked (a paused generation's playback waits). Far more generations than run meanwhile.
+  await startRun(page, { population: 6, elitism: 2, generations: 50, episodeSeconds: 1, workers: 1, speed: '1x' });
+  await expect(page.locator('#scene-info')).toContainText(/Generation [1-9]\d* · 6 ragdolls/, { timeout: 120_000 });
   await page.locator('#pause').click();
   await expect.poll(() => hook(page, 'state')).toBe('paused');
+  await expect(page.locator('#scene-info')).toContainText(/Generation [1-9]\d* · 6 ragdolls/);
   const all = [0, 1, 2, 3, 4, 5];
   await expect.poll(() => hook(page, 'drawnSlots'), { timeout: 60_000 }).toEqual(all);
 
@@ -91,7 +93,7 @@ test('lanes and grid draw every candidate apart, a click selects one in each lay
   await expect.poll(() => hook(page, 'drawnSlots')).toEqual(all);
   // The choice is kept for the next visit.
   await page.getByTestId('layout').selectOption('grid');
-  await page.locator('#pause').click();
+  await page.getByRole('button', { name: 'Stop', exact: true }).click();
   await waitIdle(page);
   await page.reload();
   await expect(page.getByTestId('layout')).toHaveValue('grid');

@@ -41,6 +41,11 @@ export class LiveView {
   private readonly meshes: RagdollMeshes;
   /** The shown task's ground, pushes and course, and the followed candidate's path (src/app/scenario). */
   private readonly decor: ScenarioDecor;
+  /**
+   * The decor's own node (a nested scene: the decor's parts add themselves to a scene), moved with
+   * the followed candidate's layout offset so its path, pushes and flags stay on it in lanes and grids.
+   */
+  private readonly decorRoot = new THREE.Scene();
   private readonly ring: THREE.Mesh;
   private readonly raycaster = new THREE.Raycaster();
   private readonly ndc = new THREE.Vector2();
@@ -82,7 +87,8 @@ export class LiveView {
     this.ring.rotation.x = -Math.PI / 2;
     this.ring.visible = false;
     this.stage.scene.add(this.ring);
-    this.decor = new ScenarioDecor(this.stage.scene);
+    this.stage.scene.add(this.decorRoot);
+    this.decor = new ScenarioDecor(this.decorRoot);
     this.rig.controls.addEventListener('change', () => { this.dirty = true; });
     if (typeof ResizeObserver !== 'undefined') new ResizeObserver(() => { this.dirty = true; }).observe(canvas);
   }
@@ -93,6 +99,7 @@ export class LiveView {
     this.zonesTask = task;
     this.stage.setZones(task);
     this.decor.load(task);
+    this.decorRoot.position.set(0, 0, 0);
     this.standing = standingPose(task);
     this.dirty = true;
   }
@@ -198,6 +205,7 @@ export class LiveView {
       this.ring.visible = this.selected >= 0;
       if (this.ring.visible) this.ring.position.set(x, 0.01, z);
       const fp = pb.tracks[focus];
+      this.decorRoot.position.set(off[focus * 2], 0, off[focus * 2 + 1]);
       if (fp && pb.sample(focus, this.sample)) this.decor.frame(this.sample.alpha < 0.5 ? this.sample.a : this.sample.b, fp);
     } else {
       this.rig.update(dt, NaN, 0, 0);

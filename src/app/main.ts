@@ -55,6 +55,8 @@ export interface RagdollHook {
   readonly drawnSlots: number[];
   /** "New best" cues given (generation, best, the record it beat), latest last. */
   readonly newBests: readonly { generation: number; best: number; previous: number }[];
+  /** Mean cost of one live-view render (ms, smoothed): what the drawing takes from the main thread. */
+  readonly renderMs: number;
   /** Genomes evaluated on a fresh pool of this page's workers (browser benchmark, cross-engine test). */
   evaluateInWorkers: typeof evaluateInWorkers;
 }
@@ -429,6 +431,7 @@ window.__ragdoll = {
   get selected() { return view?.selected ?? -1; },
   get drawnSlots() { return view?.drawnSlots() ?? []; },
   get newBests() { return newBest.given; },
+  get renderMs() { return view?.renderMs ?? 0; },
   evaluateInWorkers,
   quality: `${quality}${software ? ' (software renderer)' : ''}, max ${maxFps} fps (${maxFpsAtMax} at Max)`,
 };
