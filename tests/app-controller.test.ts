@@ -60,7 +60,8 @@ async function runController(speed: Speed, onDone?: (c: EvolveController, gen: n
 describe('live evolution controller', () => {
   it('recording poses does not change the physics: same result with and without', async () => {
     await initPhysics();
-    const task = config.task;
+    // The whole episode, fall or not (the reach preset ends an episode at a fall): every step recorded.
+    const task = { ...config.task, endOnFall: false };
     for (let k = 0; k < 3; k++) {
       const g = randomGenome(task, Rng.from(k, 'app-recording'));
       const plain = evaluate(g, task);

@@ -11,6 +11,7 @@ import { IslandStrategy, islandSeed, migratesAfter } from '../src/core/search/ga
 import { createStrategy } from '../src/core/search/strategies.ts';
 import { Strategy } from '../src/core/search/ga/strategy.ts';
 import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile } from '../src/core/runfile/runfile.ts';
+import { decodeGenome } from '../src/core/runfile/codec.ts';
 import { ConfigError } from '../src/core/task.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
 
@@ -42,9 +43,20 @@ describe('island model', () => {
   });
 
   it('each island starts from its own seed stream', () => {
-    const s = new IslandStrategy(config(), 21);
-    const first = s.ask().map((c) => hashFloats(c.genome));
+    // Random genomes (the torque encoding: the default preset's seed genome is a balance one).
+    const { init: _, ...ga } = config().ga;
+    const random = resolveRunConfig({ task: { episodeSeconds: 1, encoding: { name: 'torque', cycleGenes: 1 } }, ga });
+    expect(random.ga.init).toBeUndefined();
+    const first = new IslandStrategy(random, 21).ask().map((c) => hashFloats(c.genome));
     expect(new Set(first).size).toBe(K * P);
+    // Around the preset's seed genome: every island's candidate 0 is that genome, and each island
+    // draws its own noise around it (no other two candidates alike).
+    const seeded = config();
+    const init = seeded.ga.init!;
+    expect(init).toBeDefined();
+    const around = new IslandStrategy(seeded, 21).ask().map((c) => hashFloats(c.genome));
+    for (let k = 0; k < K; k++) expect(around[k * P]).toBe(hashFloats(decodeGenome(init.genome)));
+    expect(new Set(around).size).toBe(K * P - (K - 1));
     expect(islandSeed(21, 0)).toBe(21);
     expect(new Set([0, 1, 2].map((k) => islandSeed(21, k))).size).toBe(3);
   });

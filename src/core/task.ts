@@ -160,13 +160,16 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     description: (t) => `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
     task: {
       preset: 'reach',
-      encoding: { name: 'balance', standRadius: 0.3 },
+      // 0.5 m/s: a walker that arrives slowly lands its feet under it and stands (at the walk's
+      // 0.8-1.2 m/s the stand after arriving fell within 2-4 s on most seeds).
+      encoding: { name: 'balance', standRadius: 0.3, targetSpeed: 0.5 },
       endOnFall: true,
       fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
     },
-    // 64 x 20 in about 20 s on 2 cores. Four islands of 16 kept more seeds from settling on an early
-    // fall than one population of 64 (8 seeds: best 0.63-0.97, mean 0.83, against 0.40-0.92, mean 0.72).
-    ga: { population: 64, islands: { count: 4 } },
+    // Four islands of 16 around the shipped walker (examples/walker.json's best), which already
+    // walks: from random genomes the best reached 0.95 (within 0.2 m of the flag, standing
+    // through the judging second) on 1 of 11 seeds (0.47-0.97).
+    ga: { population: 64, islands: { count: 4 }, init: { genome: WALKER_GENOME, spread: 0.05 } },
   },
   stand: {
     description: () => 'keep the head high (thesis walking v1)',
