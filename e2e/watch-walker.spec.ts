@@ -43,3 +43,45 @@ test('the Watch a walker link replays the shipped walker at its best candidate, 
   await expect(runRows(page)).toHaveCount(1);
   expect(errors).toEqual([]);
 });
+
+// The other shipped walkers: one "Watch" link each beside the walker's, and the same address
+// form (?watch=<key>); each replays its file's best candidate, re-simulated here to the bits.
+const SHIPPED = [
+  { key: 'robust', file: 'robust-walker.json', link: 'Watch a robust walker' },
+  { key: 'course', file: 'course-walker.json', link: 'Watch a course' },
+  { key: 'reach', file: 'reach-walker.json', link: 'Watch a stop at the flag' },
+] as const;
+
+for (const { key, file, link } of SHIPPED) test(`the ${link} link replays examples/${file} at its best candidate, reproduced bit-for-bit; ?watch=${key} too`, async ({ page }) => {
+  // The robust walker's best is re-simulated over its three scenarios (70 simulated seconds).
+  test.setTimeout(600_000);
+  const errors = watchConsole(page);
+  const run = JSON.parse(readFileSync(new URL(`../examples/${file}`, import.meta.url), 'utf8')) as typeof walker;
+  const { generation: g, candidate: c } = run.best[0];
+  const recorded = run.generations[g].fitness[c].toPrecision(17);
+  await page.goto('./');
+  await expect(page.getByTestId(`watch-${key}`)).toHaveText(link);
+  await page.getByTestId(`watch-${key}`).click();
+  await expect(page.getByTestId('replay-view')).toBeVisible();
+  await expect(page.getByTestId('replay-generation')).toHaveValue(String(g));
+  await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
+  // The page's own verdict: the re-simulation finished (the cap is generous for a loaded machine).
+  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 480_000 });
+  const v = await readVerdict(page);
+  expect(v.badge).toContain('reproduced bit-for-bit');
+  expect(v.recorded).toBe(recorded);
+  expect(v.replayed).toBe(recorded);
+  await page.getByRole('button', { name: 'Close replay' }).click();
+  await expect(runRows(page)).toHaveCount(1);
+  await expect(runRows(page).first()).toContainText(link);
+
+  // As an address: the same candidate, stored once, not twice.
+  await page.goto(`./?watch=${key}`);
+  await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
+  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 480_000 });
+  expect((await readVerdict(page)).badge).toContain('reproduced bit-for-bit');
+  await expect(page).not.toHaveURL(/watch=/);
+  await page.getByRole('button', { name: 'Close replay' }).click();
+  await expect(runRows(page)).toHaveCount(1);
+  expect(errors).toEqual([]);
+});

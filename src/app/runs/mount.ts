@@ -11,7 +11,7 @@ import { wireImports } from './import-ui.ts';
 import { createMessageArea, errorText } from './messages.ts';
 import { createRunDetail } from './run-detail.ts';
 import { renderRunsTable } from './runs-table.ts';
-import { knownMotion, loadWalkerMotion, loadWalkerRun, storeWalker, WALKER_NAME } from './watch-walker.ts';
+import { knownMotion, loadWalkerMotion, loadWalkerRun, SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, storeWalker, type ShippedRunKey } from './watch-walker.ts';
 import './runs.css';
 
 export interface RunsContext {
@@ -150,35 +150,41 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
    * the page on the click, the shipped motion plays as soon as the two small files are here, and
    * storing the run in the library (one transaction) and the re-simulation's check run meanwhile.
    */
-  async function watchWalker(): Promise<void> {
+  // The other shipped runs (SHIPPED_RUNS) the same way, without a shipped motion: the replay
+  // shows its pending state until the re-simulation has the poses.
+  async function watchWalker(key: ShippedRunKey = 'walker'): Promise<void> {
+    const { name, file } = SHIPPED_RUNS[key];
     const view = replayView();
-    view.showPending(WALKER_NAME, 'loading the walker …');
-    const run = loadWalkerRun();
-    const motion = await loadWalkerMotion();
-    if (motion && !view.el.hidden) view.showPending(WALKER_NAME, 'playing the walker\'s recorded motion; reading its run file to check it …', motion);
+    view.showPending(name, `loading ${file} …`);
+    const run = loadWalkerRun(fetch, key);
+    const motion = key === 'walker' ? await loadWalkerMotion() : null;
+    if (motion && !view.el.hidden) view.showPending(name, 'playing the walker\'s recorded motion; reading its run file to check it …', motion);
     const w = await run;
-    const stored = storeWalker(store, w.text).then(() => refresh(), fail('Could not keep the walker in the runs list'));
+    const stored = storeWalker(store, w.text, key).then(() => refresh(), fail(`Could not keep ${file} in the runs list`));
     // Closed while loading: nothing more to show (the run is still stored).
     if (!view.el.hidden) {
-      await view.open({ id: 'walker.json', name: WALKER_NAME, run: w.run }, w.generation, w.candidate, knownMotion(w, motion) ?? undefined);
-      messages.show('success', `Replaying the walker: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
+      await view.open({ id: file, name, run: w.run }, w.generation, w.candidate, knownMotion(w, motion) ?? undefined);
+      messages.show('success', `Replaying ${file}: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
     }
     await stored;
   }
-  // The "Watch a walker" link works as a plain address too (?watch=walker), for sharing.
-  doc.getElementById('watch-walker')?.addEventListener('click', (e) => {
-    e.preventDefault();
-    void watchWalker().catch(fail('Could not show the walker'));
-  });
+  // Each "Watch" link works as a plain address too (?watch=walker, ?watch=reach …), for sharing.
+  for (const key of SHIPPED_RUN_KEYS) {
+    doc.getElementById(`watch-${key}`)?.addEventListener('click', (e) => {
+      e.preventDefault();
+      void watchWalker(key).catch(fail(`Could not show ${SHIPPED_RUNS[key].file}`));
+    });
+  }
 
   const loc = doc.defaultView?.location;
-  const watching = !!loc && new URLSearchParams(loc.search).get('watch') === 'walker';
-  if (watching && loc) {
+  const watchKey = loc ? shippedRunKey(new URLSearchParams(loc.search).get('watch')) : null;
+  const watching = watchKey !== null;
+  if (watchKey && loc) {
     // At once, not after the listing: the walker does not need it.
     const url = new URL(loc.href);
     url.searchParams.delete('watch');
     doc.defaultView?.history.replaceState(null, '', url.href);
-    void watchWalker().catch(fail('Could not show the walker'));
+    void watchWalker(watchKey).catch(fail(`Could not show ${SHIPPED_RUNS[watchKey].file}`));
   }
   void refresh().then(async () => {
     if (!loc || watching) return;

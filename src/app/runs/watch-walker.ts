@@ -1,7 +1,8 @@
 /**
  * "Watch a walker": a run file that ships with the page (examples/walker.json, made by
  * `npm run headless`), replayed at its best candidate, so a visitor sees what evolution found
- * before running anything. Its replay is a real re-simulation checked against the file's record,
+ * before running anything; beside it the other shipped walkers (SHIPPED_RUNS: pushed and uphill,
+ * through a course, stopping at a flag), each a link and an address (?watch=robust). Its replay is a real re-simulation checked against the file's record,
  * like any imported run; the candidate's recorded motion ships too (assets/walker-poses.*, see
  * scripts/walker-poses.ts), so the walker moves the moment it is asked for while the check runs.
  * The run is also stored in the runs library (once), in the background.
@@ -14,10 +15,31 @@ import type { RunStore } from '../store/run-store.ts';
 import { parseTask, type TaskConfig } from '../../core/task.ts';
 import { fetchRunText, importRunText } from './import-run.ts';
 import walkerUrl from '../../../examples/walker.json?url';
+import robustUrl from '../../../examples/robust-walker.json?url';
+import courseUrl from '../../../examples/course-walker.json?url';
+import reachUrl from '../../../examples/reach-walker.json?url';
 import posesUrl from './assets/walker-poses.bin?url';
 import posesMeta from './assets/walker-poses.json';
 
 export const WALKER_NAME = 'Watch a walker';
+
+/**
+ * The shipped runs, by the key of their link (id "watch-<key>") and address (?watch=<key>); the
+ * name is the link's text and the run's name in the library. Only the walker ships its motion.
+ */
+export const SHIPPED_RUNS = {
+  walker: { name: WALKER_NAME, file: 'walker.json', url: walkerUrl },
+  robust: { name: 'Watch a robust walker', file: 'robust-walker.json', url: robustUrl },
+  course: { name: 'Watch a course', file: 'course-walker.json', url: courseUrl },
+  reach: { name: 'Watch a stop at the flag', file: 'reach-walker.json', url: reachUrl },
+} as const;
+export type ShippedRunKey = keyof typeof SHIPPED_RUNS;
+export const SHIPPED_RUN_KEYS = Object.keys(SHIPPED_RUNS) as ShippedRunKey[];
+
+/** The shipped run a ?watch= value names, or null (absent or unknown: the page opens as usual). */
+export function shippedRunKey(value: string | null): ShippedRunKey | null {
+  return value !== null && Object.hasOwn(SHIPPED_RUNS, value) ? (value as ShippedRunKey) : null;
+}
 
 export interface Walker {
   text: string;
@@ -34,12 +56,13 @@ export interface ShippedMotion {
   meta: ShippedPosesMeta;
 }
 
-/** Fetches and reads the walker run. */
-export async function loadWalkerRun(fetchFn: typeof fetch = fetch): Promise<Walker> {
-  const text = await fetchRunText(walkerUrl, fetchFn);
-  const run = parseRunFile(text, 'walker.json');
+/** Fetches and reads a shipped run (default: the walker), at its best candidate. */
+export async function loadWalkerRun(fetchFn: typeof fetch = fetch, key: ShippedRunKey = 'walker'): Promise<Walker> {
+  const { url, file } = SHIPPED_RUNS[key];
+  const text = await fetchRunText(url, fetchFn);
+  const run = parseRunFile(text, file);
   const best = run.best[0];
-  if (!best) throw new Error('the walker run has no best candidate');
+  if (!best) throw new Error(`the shipped run ${file} has no best candidate`);
   return { text, run, generation: best.generation, candidate: best.candidate };
 }
 
@@ -65,8 +88,9 @@ export function knownMotion(w: Walker, m: ShippedMotion | null): KnownMotion | n
   return { generation: w.generation, candidate: w.candidate, poses: m.poses, lastFrame: m.lastFrame };
 }
 
-/** Stores the walker run unless the library already has it; its id there. */
-export async function storeWalker(store: RunStore, text: string): Promise<string> {
-  const outcome = await importRunText(store, text, { source: 'walker.json', name: WALKER_NAME, confirmDuplicate: () => false });
+/** Stores a shipped run (default: the walker) unless the library already has it; its id there. */
+export async function storeWalker(store: RunStore, text: string, key: ShippedRunKey = 'walker'): Promise<string> {
+  const { file, name } = SHIPPED_RUNS[key];
+  const outcome = await importRunText(store, text, { source: file, name, confirmDuplicate: () => false });
   return outcome.kind === 'imported' ? outcome.id : outcome.duplicateOf[0].id;
 }
