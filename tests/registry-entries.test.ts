@@ -4,10 +4,11 @@
  * the entry it sits under, and the terms' needs and checks come from their entries.
  */
 import { describe, expect, it } from 'vitest';
-import { ENCODINGS, ENCODING_NAMES } from '../src/core/control/encodings.ts';
+import { ENCODINGS, ENCODING_NAMES, STEERABLE_ENCODINGS } from '../src/core/control/encodings.ts';
 import { WALK_GAIT } from '../src/core/control/gait.ts';
 import { termIssues, TERMS, TERM_NAMES, termsNeeding } from '../src/core/fitness/terms.ts';
-import { resolveRunConfig } from '../src/core/search/config.ts';
+import { resolveRunConfig, STRATEGY_NAMES } from '../src/core/search/config.ts';
+import { getStrategy, STRATEGIES, strategyOwns } from '../src/core/search/registry.ts';
 import { parseTask, PRESETS, resolveTask } from '../src/core/task.ts';
 
 describe('encoding entries', () => {
@@ -43,6 +44,12 @@ describe('encoding entries', () => {
     const walk = resolveTask({ preset: 'walk' });
     expect(() => parseTask({ ...walk, encoding: { ...walk.encoding, gait: WALK_GAIT } }, 'config.task')).toThrow(/^config\.task\.encoding: Unrecognized key: "gait"/m);
     expect(() => resolveTask({ encoding: { name: 'jets' } })).toThrow(/^task\.encoding\.name: Invalid discriminator value/m);
+  });
+
+  it('play mode\'s encodings are the entries whose controllers steer', () => {
+    expect(STEERABLE_ENCODINGS).toEqual(ENCODING_NAMES.filter((n) => 'steerable' in ENCODINGS[n] && ENCODINGS[n].steerable === true));
+    expect(STEERABLE_ENCODINGS.length).toBeGreaterThan(0);
+    for (const n of STEERABLE_ENCODINGS) expect(typeof (ENCODINGS[n].controller(new Float32Array(34), resolveTask({ preset: 'walk' })) as { steer?: unknown }).steer).toBe('function');
   });
 
   it('an entry\'s GA settings are the run\'s defaults for it, under the preset\'s and the caller\'s', () => {
@@ -82,5 +89,35 @@ describe('term entries', () => {
     expect(needs({ term: 'reach', weight: 1, mode: 'end' }, 'gaitTrace')).toBe(false);
     expect(needs({ term: 'reach', weight: 1, mode: 'end', upright: true }, 'gaitTrace')).toBe(true);
     expect(needs({ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }, 'gaitTrace')).toBe(true);
+  });
+});
+
+describe('strategy entries', () => {
+  it('the names are the entries\'; each entry\'s own settings and their defaults are in every resolved ga block', () => {
+    expect(STRATEGY_NAMES).toEqual(Object.keys(STRATEGIES));
+    for (const name of STRATEGY_NAMES) {
+      const ga = resolveRunConfig({ task: { preset: 'stand' }, ga: { strategy: name } }).ga;
+      expect(ga.strategy).toBe(name);
+      for (const e of Object.values(STRATEGIES)) expect(ga).toMatchObject(e.defaults());
+    }
+    expect(() => getStrategy('pso')).toThrow(/unknown strategy "pso" \(known: ga, cma-es\)/);
+  });
+
+  it('which strategy owns a setting comes from its schema', () => {
+    expect(strategyOwns('ga', 'islands')).toBe(true);
+    expect(strategyOwns('ga', 'elitism')).toBe(true);
+    expect(strategyOwns('cma-es', 'islands')).toBe(false);
+    expect(strategyOwns('cma-es', 'cmaes')).toBe(true);
+    expect(strategyOwns('pso', 'islands')).toBe(false);
+  });
+
+  it('only the chosen strategy\'s checks apply', () => {
+    const islands = { population: 8, islands: { count: 2 } };
+    expect(resolveRunConfig({ task: { preset: 'stand' }, ga: { strategy: 'ga', ...islands } }).ga.islands.count).toBe(2);
+    expect(() => resolveRunConfig({ task: { preset: 'stand' }, ga: { strategy: 'cma-es', ...islands } })).toThrow(/^ga\.islands\.count: the island model runs the GA; cma-es keeps one population/m);
+    // The GA's tournament bound is the GA's: CMA-ES never selects.
+    const big = { population: 4, selection: { kind: 'tournament', tournamentSize: 6 } };
+    expect(() => resolveRunConfig({ task: { preset: 'stand' }, ga: { strategy: 'ga', ...big } })).toThrow(/^ga\.selection\.tournamentSize: must be at most population \(4\)/m);
+    expect(resolveRunConfig({ task: { preset: 'stand' }, ga: { strategy: 'cma-es', ...big } }).ga.strategy).toBe('cma-es');
   });
 });

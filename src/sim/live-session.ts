@@ -6,7 +6,7 @@
  * does arrives at step boundaries only, so the physics itself stays the deterministic one.
  */
 import { FRAME_FLOATS } from '../core/body/pose.ts';
-import { createActionFrame, genomeLength, getEncoding } from '../core/control/encodings.ts';
+import { createActionFrame, genomeLength, getEncoding, STEERABLE_ENCODINGS } from '../core/control/encodings.ts';
 import { createSensors } from '../core/control/controller.ts';
 import { BalanceController } from '../core/control/balance.ts';
 import { PART, PART_COUNT, STANDING_HEAD_Y } from '../core/body/model.ts';
@@ -48,7 +48,7 @@ export class LiveSession {
     const tasks = scenarioTasks(task);
     if (!(Number.isInteger(scenario) && scenario >= 0 && scenario < tasks.length)) throw new RangeError(`scenario ${scenario} does not exist: the task has ${tasks.length} (0-${tasks.length - 1})`);
     const t = (this.task = tasks[scenario]);
-    if (t.encoding.name !== 'balance') throw new Error(`play mode needs the balance encoding (this task uses "${t.encoding.name}")`);
+    if (!getEncoding(t.encoding.name).steerable) throw new Error(`play mode needs the ${STEERABLE_ENCODINGS.join(' or ')} encoding (this task uses "${t.encoding.name}")`);
     const n = genomeLength(t);
     if (genome.length !== n) throw new RangeError(`genome has ${genome.length} floats; encoding "${t.encoding.name}" needs ${n}`);
     for (let i = 0; i < genome.length; i++) if (!(genome[i] >= -1 && genome[i] <= 1)) throw new RangeError(`genome value ${i} is ${genome[i]}: every gene must be a finite number in [-1, 1]`);

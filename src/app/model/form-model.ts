@@ -10,11 +10,12 @@
  * to the input that produced it, so the message appears next to that input.
  */
 import { parseRunConfig, resolveRunConfig, type RunConfig } from '../../core/search/config.ts';
+import { strategyOwns } from '../../core/search/registry.ts';
 import { ENCODINGS } from '../../core/control/encodings.ts';
 import { rangeText, SETTING_BY_ID } from '../../core/fields.ts';
 import { parseSeed } from '../../core/seed.ts';
 import { ConfigError, type ConfigIssue } from '../../core/validate.ts';
-import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness/terms.ts';
+import { findTerm, TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness/terms.ts';
 import type { TaskConfig, TermConfig } from '../../core/task.ts';
 import { PRESET_NAMES, PRESETS } from '../../core/task.ts';
 
@@ -127,8 +128,8 @@ export const FIELDS: readonly FieldSpec[] = [
   setting('mutationRate', 'ga', { step: 0.01 }),
   setting('sigma', 'ga', { step: 0.05 }),
   setting('islands', 'ga'),
-  setting('migrateEvery', 'ga', { when: (v) => v.strategy === 'ga' && Number(v.islands) > 1 }),
-  setting('migrants', 'ga', { when: (v) => v.strategy === 'ga' && Number(v.islands) > 1 }),
+  setting('migrateEvery', 'ga', { when: (v) => strategyOwns(v.strategy, 'islands') && Number(v.islands) > 1 }),
+  setting('migrants', 'ga', { when: (v) => strategyOwns(v.strategy, 'islands') && Number(v.islands) > 1 }),
   setting('seed', 'run'),
   { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads). Does not change results, only speed.` },
 ];
@@ -171,13 +172,13 @@ export function configToValues(stored: RunConfig, seed: number): FormValues {
   const c = parseRunConfig(stored);
   const terms = c.task.fitness.terms;
   const presetTerms = presetMatches(c) ? c.task.preset : CUSTOM;
-  const reach = terms.find((x) => x.term === 'reach');
+  const reach = findTerm(terms, 'reach');
   const weights: FormValues = {};
   for (const t of TERM_NAMES) weights[`w_${t}`] = String(terms.find((x) => x.term === t)?.weight ?? 0);
   return {
     preset: presetTerms,
     ...weights,
-    reachMode: reach && reach.term === 'reach' ? reach.mode : 'end',
+    reachMode: reach ? reach.mode : 'end',
     episodeSeconds: String(c.task.episodeSeconds),
     encoding: encodingMatchesPreset(c, presetTerms) ? PRESET_ENCODING : c.task.encoding.name,
     strategy: c.ga.strategy,

@@ -3,6 +3,7 @@
  * candidate whose genome is at hand, it pauses the view underneath, opens play mode
  * (play-view.ts) on that genome, and resumes the view when play mode is left.
  */
+import { STEERABLE_ENCODINGS } from '../../core/control/encodings.ts';
 import { openPlay, type PlayRequest } from './play-view.ts';
 
 export interface PlayEntry {
@@ -34,10 +35,10 @@ export function playEntry(doc: Document, hooks: { pause(): void; resume(): void 
   return {
     button,
     set(r, why) {
-      const ok = !!r && r.task.encoding.name === 'balance';
+      const ok = !!r && STEERABLE_ENCODINGS.includes(r.task.encoding.name);
       req = ok ? r : null;
       button.disabled = !ok;
-      button.title = ok ? TITLE : r ? `Play mode needs the balance controller (this run uses "${r.task.encoding.name}")` : `Play mode: ${why ?? 'waiting for the candidate'}`;
+      button.title = ok ? TITLE : r ? `Play mode needs the ${STEERABLE_ENCODINGS.join(' or ')} controller (this run uses "${r.task.encoding.name}")` : `Play mode: ${why ?? 'waiting for the candidate'}`;
     },
   };
 }

@@ -86,6 +86,8 @@ export interface Encoding<C = EncodingBaseConfig> {
    * gaDefaultsFor, which validates them as every GA setting).
    */
   readonly ga?: Readonly<Record<string, unknown>>;
+  /** Whether its controller steers (steer(target, speed), as BalanceController): play mode drives only those. */
+  readonly steerable?: boolean;
   /** Fills one whole gene (header and every part) with fresh random values. */
   randomGene(rng: Rng, genome: Float32Array, gene: number): void;
   /** Re-draws the block of one part in one gene (the thesis's partial mutation). */
@@ -375,6 +377,7 @@ const balance = defineEncoding('balance', {
   // (gaussian, rate 1) rather than a gene re-drawn now and then (crossover, which cuts between
   // genes, cannot mix a one-gene genome).
   ga: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
+  steerable: true,
   genes: () => 1,
   controller: (genome, task) => new BalanceController(genome, task),
 });
@@ -389,6 +392,9 @@ export function getEncoding(name: string): Encoding {
   if (!e) throw new Error(`unknown encoding "${name}" (known: ${ENCODING_NAMES.join(', ')})`);
   return e;
 }
+
+/** The encodings play mode can drive (their controllers steer). */
+export const STEERABLE_ENCODINGS: readonly EncodingName[] = ENCODING_NAMES.filter((n) => getEncoding(n).steerable === true);
 
 /** A fresh random genome for a task (every gene drawn by randomGene). */
 export function randomGenome(task: TaskConfig, rng: Rng): Float32Array {

@@ -441,6 +441,11 @@ export function termIssues(task: TermTask & { fitness: { terms: readonly TermCon
   return out;
 }
 
+/** The task's term of this name, typed as its entry's settings (undefined: the task has none). */
+export function findTerm<K extends TermName>(terms: readonly TermConfig[], name: K): Extract<TermConfig, { term: K }> | undefined {
+  return terms.find((t): t is Extract<TermConfig, { term: K }> => t.term === name);
+}
+
 export function termValue(term: TermConfig, trace: Trace, task: TermTask): number {
   return spec(term).value(term, trace, task);
 }

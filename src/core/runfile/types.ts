@@ -3,10 +3,10 @@
  * result are enough to rebuild any generation's genomes (the GA is deterministic); the best
  * genomes are also kept verbatim so a champion replays even if the operators change later.
  */
-import type { RunConfig } from '../search/config.ts';
+import type { RunConfig } from '../search/settings.ts';
 import type { GenerationRecord } from '../search/types.ts';
 
-export type { RunConfig } from '../search/config.ts';
+export type { RunConfig } from '../search/settings.ts';
 export type { GenerationRecord, GenerationStats } from '../search/types.ts';
 
 export const RUN_FORMAT = 'ragdoll-ga-run';

@@ -6,6 +6,7 @@
  */
 import { genomeLength } from '../control/encodings.ts';
 import { termNames } from '../search/record.ts';
+import { strategyOwns } from '../search/registry.ts';
 import { eliteCount } from '../search/strategies.ts';
 import { formatIssues } from '../validate.ts';
 import { decodeGenome } from './codec.ts';
@@ -93,7 +94,7 @@ export function semanticProblems(run: RunFile): string[] {
     const eliteAt = (j: number) => j % islandSize < elites / ga.islands.count;
     const badElite = g.elite.findIndex((e, j) => e !== eliteAt(j));
     const layout = ga.islands.count > 1 ? `the first ${elites / ga.islands.count} candidates of each island (config.ga.elitism) are the elites` : `the first ${elites} candidates (config.ga.elitism) are the elites`;
-    if (badElite >= 0) out.push(`${at}.elite[${badElite}]: expected ${eliteAt(badElite)}; ${i === 0 ? 'generation 0 has no elites' : ga.strategy === 'ga' ? layout : `${ga.strategy} has no elites`}`);
+    if (badElite >= 0) out.push(`${at}.elite[${badElite}]: expected ${eliteAt(badElite)}; ${i === 0 ? 'generation 0 has no elites' : strategyOwns(ga.strategy, 'elitism') ? layout : `${ga.strategy} has no elites`}`);
     if (g.evaluated + g.reused !== P) out.push(`${at}: evaluated (${g.evaluated}) + reused (${g.reused}) must equal the population (${P})`);
     if (g.stats.bestIndex >= P) out.push(`${at}.stats.bestIndex: ${g.stats.bestIndex} is not a candidate (population ${P})`);
   });

@@ -6,7 +6,7 @@
  * object drives the CLI, the page and the rebuild of any generation from a run file.
  */
 import { hashGenomes } from './ga/breed.ts';
-import { parseRunConfig, type RunConfig } from './config.ts';
+import type { RunConfig } from './settings.ts';
 import { makeRecord } from './record.ts';
 import type { Candidate, CandidateResult, GenerationRecord, StopReason } from './types.ts';
 
@@ -44,7 +44,8 @@ export abstract class PopulationSearch implements SearchStrategy {
 
   constructor(config: RunConfig, seed: number) {
     if (!Number.isSafeInteger(seed) || seed < 0) throw new RangeError(`seed must be an integer >= 0, got ${seed}`);
-    this.config = parseRunConfig(config);
+    // Validated by whoever made it (createStrategy, strategies.ts): the strategies sit below the config module.
+    this.config = config;
     this.seed = seed;
     this.stop = new StopTracker(this.config);
   }

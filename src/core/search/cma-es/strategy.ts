@@ -16,7 +16,7 @@
  *   final clamp removes.
  */
 import { genomeLength } from '../../control/encodings.ts';
-import type { RunConfig } from '../config.ts';
+import type { RunConfig } from '../settings.ts';
 import type { Candidate, GenerationRecord } from '../types.ts';
 import { Rng } from '../../util/rng.ts';
 import { PopulationSearch } from '../search.ts';

@@ -11,7 +11,7 @@ import { geneCount, geneSize, getEncoding, randomGenome } from '../../control/en
 import { Hasher } from '../../util/hash.ts';
 import { decodeGenome } from '../../runfile/codec.ts';
 import { Rng } from '../../util/rng.ts';
-import type { RunConfig } from '../config.ts';
+import type { RunConfig } from '../settings.ts';
 import { crossover } from './crossover.ts';
 import { eliteIndices } from './elitism.ts';
 import { mutate } from './mutation.ts';

@@ -14,7 +14,7 @@
 import { Rng } from '../../util/rng.ts';
 import { PopulationSearch } from '../search.ts';
 import { breed, initialPopulation } from './breed.ts';
-import { defaultIslandConfig, type RunConfig } from '../config.ts';
+import { defaultIslandConfig, type RunConfig } from '../settings.ts';
 import { eliteIndices } from './elitism.ts';
 import { resultFromRecord } from '../record.ts';
 import type { Candidate, GenerationRecord } from '../types.ts';

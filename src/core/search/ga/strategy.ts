@@ -5,7 +5,7 @@
  */
 import { PopulationSearch, replayRecords } from '../search.ts';
 import { breed, initialPopulation } from './breed.ts';
-import type { RunConfig } from '../config.ts';
+import type { RunConfig } from '../settings.ts';
 import { resultFromRecord } from '../record.ts';
 import type { GenerationRecord } from '../types.ts';
 
