@@ -1,5 +1,5 @@
 /**
- * What every search strategy (the GA, CMA-ES; registry in strategies.ts) is to the rest of the
+ * What every search strategy (the GA, CMA-ES; entries in registry.ts) is to the rest of the
  * project: ask() hands out a generation's candidates, tell() takes their results in candidate
  * order and moves to the next generation, advance() does the same from a recorded generation
  * (rebuilding a run from its log, no physics). A strategy never simulates anything, so one

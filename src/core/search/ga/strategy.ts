@@ -1,5 +1,5 @@
 /**
- * The GA as an ask/tell strategy (the `ga` entry of the strategy registry, strategies.ts):
+ * The GA as an ask/tell strategy (made by the `ga` entry of the strategy registry, ga/entry.ts):
  * ask() hands out a generation's candidates, tell() takes their results (candidate order) and
  * breeds the next generation.
  */
