@@ -9,6 +9,7 @@
 import { JUDGE_SECONDS } from '../../core/fitness/gait-report.ts';
 import { scenarioTasks } from '../../core/scenario/scenarios.ts';
 import type { RunConfig } from '../../core/search/config.ts';
+import { strategyOwns } from '../../core/search/registry.ts';
 import type { TaskConfig } from '../../core/task.ts';
 
 /** Simulation speed measured in this browser: nominal simulated seconds per wall second, with this many workers. */
@@ -32,7 +33,7 @@ export function candidateSeconds(task: TaskConfig): number {
 /** Episodes simulated in generation 0 and in each later one (the GA reuses its elites' results, per island). */
 export function generationEpisodes(config: RunConfig): { first: number; later: number } {
   const { ga } = config;
-  const reused = ga.strategy === 'ga' ? ga.elitism * ga.islands.count : 0;
+  const reused = strategyOwns(ga.strategy, 'elitism') ? ga.elitism * ga.islands.count : 0;
   return { first: ga.population, later: Math.max(0, ga.population - reused) };
 }
 
