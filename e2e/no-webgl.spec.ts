@@ -2,7 +2,10 @@
 // either): the page says in one line why there is no 3D view, shows none of the view's own
 // controls (camera, "hide the 3D view", legend) nor the orbit hint, and the replay shows no
 // playback controls for a motion it cannot draw, while its numbers and verdict still work.
+import { existsSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
+import puppeteer from 'puppeteer-core';
+import { FIREFOX } from './firefox-helpers.ts';
 import { watchConsole } from './helpers.ts';
 
 test.use({
@@ -40,4 +43,42 @@ test('without WebGL: a line says why, no 3D controls or orbit hint, no playback 
   await overlay.getByRole('button', { name: 'Close replay' }).click();
   await page.screenshot({ path: '/tmp/team/shots/no-webgl-page.png' });
   expect(errors.filter((e) => !/WebGL/i.test(e))).toEqual([]);
+});
+
+test('headless Firefox (no WebGL here): the same line, no 3D controls, no replay transport', async ({ baseURL }) => {
+  test.setTimeout(240_000);
+  test.skip(!existsSync(FIREFOX), `no Firefox at ${FIREFOX}`);
+  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  try {
+    const page = await browser.newPage();
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(baseURL!, { waitUntil: 'load' });
+    await page.waitForFunction(() => !document.getElementById('no-webgl')!.hidden, { timeout: 60_000 });
+    const seen = await page.evaluate(() => ({
+      webgl: document.createElement('canvas').getContext('webgl2') !== null,
+      why: document.getElementById('no-webgl')!.textContent,
+      shown: ['#scene', '#camera-mode', '.hide-view', '.legend', '.view-options'].filter((s) => { const e = document.querySelector<HTMLElement>(s); return !!e && e.getClientRects().length > 0; }),
+      info: document.getElementById('scene-info')!.textContent,
+    }));
+    expect(seen.webgl).toBe(false);
+    expect(seen.why).toContain('because');
+    expect(seen.shown).toEqual([]);
+    expect(seen.info).toContain('Press Evolve');
+    expect(seen.info).not.toMatch(/orbit|zoom|click a ragdoll/i);
+    await page.click('[data-testid="watch-walker"]');
+    await page.waitForFunction(() => /reproduced|diverged|error/.test(document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? ''), { timeout: 200_000, polling: 200 });
+    const replay = await page.evaluate(() => ({
+      badge: document.querySelector('[data-testid="replay-badge"]')!.textContent,
+      note: document.querySelector('[data-testid="replay-no-webgl"]')?.textContent ?? null,
+      transport: Array.from(document.querySelectorAll<HTMLElement>('.replay-transport > *')).filter((e) => e.getClientRects().length > 0).map((e) => e.textContent || e.getAttribute('aria-label')),
+    }));
+    expect(replay.badge).toContain('reproduced bit-for-bit');
+    expect(replay.note).toContain('WebGL');
+    // Only Play mode is left: it simulates without a view.
+    expect(replay.transport).toEqual(['▶ Play live']);
+    expect(errors).toEqual([]);
+  } finally {
+    await browser.close();
+  }
 });
