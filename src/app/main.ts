@@ -96,6 +96,8 @@ let population = 0, doneInGen = 0;
 let evaluations = 0;
 /** How the last run ended, for the status line while idle. */
 let lastOutcome: 'complete' | 'stopped' | 'failed' | null = null;
+/** The best fitness of the completed generations (showRunTotals). */
+let completedBest: number | null = null;
 
 function runBest(run: RunFile | null): { best: number | null; terms: TermValues | null; gait: GaitReport | null } {
   let best: number | null = null, terms: TermValues | null = null, gait: GaitReport | null = null;
@@ -107,6 +109,7 @@ function showRunTotals(run: RunFile | null): void {
   const completed = run?.generations.length ?? 0;
   status.setCompleted(completed, run?.config.ga.generations ?? 0);
   const { best, terms, gait } = runBest(run);
+  completedBest = best;
   status.setBest(best);
   status.setBestTerms(terms, gait);
 }
@@ -195,6 +198,8 @@ const controller: EvolveController = new EvolveController({
     },
     finished(run, how, message) {
       lastOutcome = how === 'error' ? 'failed' : how;
+      // What the run kept: a stopped generation's results are not in it.
+      showRunTotals(run);
       const n = run?.generations.length ?? 0;
       if (how === 'complete') status.message('info', `Run complete: ${n} generation${n === 1 ? '' : 's'} (${run?.stopReason ?? 'done'}). The best candidate of the last generation is shown on a loop.`);
       else if (how === 'stopped') status.message('info', `Stopped after ${n} completed generation${n === 1 ? '' : 's'}. ${persistence.currentId !== null ? 'Resume it from the Runs list.' : 'It was not saved, so it cannot be resumed.'}`);
@@ -223,7 +228,8 @@ const STATE_LABEL: Record<RunState, string> = { idle: 'idle', starting: 'startin
 function refreshStatusLine(): void {
   const run = controller.run;
   const total = run?.config.ga.generations ?? 0;
-  const completed = run?.generations.length ?? 0;
+  // The counter's figure, not run.generations: the run holds a generation while it is being saved, before the counter counts it.
+  const completed = status.completed;
   const now = performance.now();
   const active = controller.state === 'running' || controller.state === 'paused';
   let state = controller.state === 'idle' && lastOutcome ? lastOutcome : STATE_LABEL[controller.state];
@@ -240,9 +246,20 @@ function refreshStatusLine(): void {
   });
 }
 
+/**
+ * Best fitness with the results of the generation under way (the candidate box over the view shows
+ * them as they arrive): the counter is never below a "final" on screen. A stopped run drops them.
+ */
+function showBestSoFar(): void {
+  const s = controller.shown;
+  let best = completedBest;
+  if (controller.busy && s.kind === 'generation') for (const f of s.fitness) if (typeof f === 'number' && Number.isFinite(f) && (best === null || f > best)) best = f;
+  status.setBest(best);
+}
+
 // --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
 const overlay = new InfoOverlay(sceneInfo, selectedInfo, controller, () => expectationFor(form.result.config));
-const updateInfo = () => overlay.update(view);
+const updateInfo = () => { overlay.update(view); showBestSoFar(); };
 
 function beginRunDisplay(): void {
   lastOutcome = null;
