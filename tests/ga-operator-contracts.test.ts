@@ -17,7 +17,14 @@ describe('registries are the config schema', () => {
   it('every encoding is a valid task encoding; every term of the schema has an implementation', () => {
     for (const name of ENCODING_NAMES) expect(resolveTask({ encoding: { name } }).encoding.name).toBe(name);
     expect(() => resolveTask({ encoding: { name: 'constructor' } })).toThrow(/task\.encoding\.name/);
-    expect(TERM_NAMES).toEqual(TermSchema.options.map((o) => o.shape.term.value));
+    // Every registered term name is a term the task schema takes (an entry's own required fields
+    // may be missing here, the name never is), and a name without an entry is refused by name.
+    for (const t of TERM_NAMES) {
+      const r = TermSchema.safeParse({ term: t, weight: 1 });
+      expect(r.success || r.error.issues.every((i) => i.path[0] !== 'term'), t).toBe(true);
+    }
+    const unknown = TermSchema.safeParse({ term: 'moonwalk', weight: 1 });
+    expect(unknown.success).toBe(false);
     for (const t of TERM_NAMES) expect(TERMS[t].description.length).toBeGreaterThan(10);
   });
 

@@ -4,7 +4,7 @@
  * the entry it sits under, and the terms' needs and checks come from their entries.
  */
 import { describe, expect, it } from 'vitest';
-import { ENCODINGS, ENCODING_NAMES, STEERABLE_ENCODINGS } from '../src/core/control/encodings.ts';
+import { ENCODINGS, ENCODING_NAMES, getEncoding, STEERABLE_ENCODINGS } from '../src/core/control/encodings.ts';
 import { WALK_GAIT } from '../src/core/control/gait.ts';
 import { termIssues, TERMS, TERM_NAMES, termsNeeding } from '../src/core/fitness/terms.ts';
 import { resolveRunConfig, STRATEGY_NAMES } from '../src/core/search/config.ts';
@@ -49,7 +49,7 @@ describe('encoding entries', () => {
   it('play mode\'s encodings are the entries whose controllers steer', () => {
     expect(STEERABLE_ENCODINGS).toEqual(ENCODING_NAMES.filter((n) => 'steerable' in ENCODINGS[n] && ENCODINGS[n].steerable === true));
     expect(STEERABLE_ENCODINGS.length).toBeGreaterThan(0);
-    for (const n of STEERABLE_ENCODINGS) expect(typeof (ENCODINGS[n].controller(new Float32Array(34), resolveTask({ preset: 'walk' })) as { steer?: unknown }).steer).toBe('function');
+    for (const n of STEERABLE_ENCODINGS) expect(typeof (getEncoding(n).controller(new Float32Array(34), resolveTask({ preset: 'walk' })) as { steer?: unknown }).steer).toBe('function');
   });
 
   it('an entry\'s GA settings are the run\'s defaults for it, under the preset\'s and the caller\'s', () => {
