@@ -75,10 +75,10 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   }
   const arrowFrames = await d.value<number>(`${P}.arrowFrames`);
 
-  // The flag, first put 3 m ahead and 3.5 m beside the walker (where the following camera shows
-  // it, off the walker's path): four presses of an arrow key move it 2 m; a drag of its pole
-  // moves it again.
-  await d.value(`(() => { const p = ${P}.pelvis, h = ${P}.heading; ${P}.setFlag(p.x + 3 * h.x + 3.5 * h.z, p.z + 3 * h.z - 3.5 * h.x); })()`);
+  // The flag, first put 2.5 m beyond the walker and 3 m to its right as the camera sees them (the
+  // walker may have turned or fallen: its own heading says nothing of the view): four presses of
+  // the left arrow move it 2 m left, 1 m right of the walker, on screen; a drag of its pole moves it again.
+  await d.value(`(() => { const p = ${P}.pelvis, f = ${P}.viewForward; ${P}.setFlag(p.x + 2.5 * f.x - 3 * f.z, p.z + 2.5 * f.z + 3 * f.x); })()`);
   const f0 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   for (let i = 0; i < 4; i++) await d.press('ArrowLeft');
   await d.until(`Math.hypot(${P}.flag.x - ${f0.x}, ${P}.flag.z - ${f0.z}) > 1.9`);
@@ -92,18 +92,20 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
     // of the pole that a press there would take (the page says which, without pressing).
     const seenPicks: string[] = [];
     for (let tries = 0; ; tries++) {
-      const fs = await d.value<{ x: number; y: number; pick: string } | null>(`(() => {
+      const fs = await d.value<{ x: number; y: number; seen: string }>(`(() => {
         const r = ${testid('play-canvas')}.getBoundingClientRect();
+        const seen = [];
         for (const y of [1.85, 1.6, 1.35, 1.1, 0.85, 0.6, 0.35]) {
           const s = ${P}.screenOf(${f1.x}, y, ${f1.z});
-          if (s.x < r.left + 2 || s.x > r.right - 2 || s.y < r.top + 2 || s.y > r.bottom - 2) continue;
+          if (s.x < r.left + 2 || s.x > r.right - 2 || s.y < r.top + 2 || s.y > r.bottom - 2) { seen.push(y + ' m off screen (' + s.x.toFixed(0) + ',' + s.y.toFixed(0) + ')'); continue; }
           const pick = ${P}.pickAt(s.x, s.y);
-          if (pick === 'flag') return { ...s, pick };
+          if (pick === 'flag') return { ...s, seen: 'at ' + s.x.toFixed(0) + ',' + s.y.toFixed(0) };
+          seen.push(y + ' m takes ' + pick);
         }
-        return null;
+        return { x: NaN, y: NaN, seen: 'none free (' + seen.join(', ') + '; canvas ' + [r.left, r.top, r.width, r.height].map(Math.round).join(',') + '; flag ' + ${P}.flag.x.toFixed(2) + ',' + ${P}.flag.z.toFixed(2) + ')' };
       })()`);
-      seenPicks.push(fs ? `${fs.x.toFixed(0)},${fs.y.toFixed(0)}` : 'no point of the pole on screen and free');
-      if (fs) await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
+      seenPicks.push(fs.seen);
+      if (Number.isFinite(fs.x)) await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
       try { await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`, 5_000); break; } catch (e) {
         if (tries >= 7) throw new Error(`the flag's pole was not dragged in ${tries + 1} tries (presses at: ${seenPicks.join('; ')}): ${String(e)}`);
       }

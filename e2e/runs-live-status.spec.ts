@@ -41,12 +41,16 @@ test('a run card says "running" while this tab evolves it, from the Resume on', 
   await recordCard(page);
   await row.getByRole('button', { name: 'Resume' }).click();
   await waitForGenerations(page, done + 1);
-  await expect(row.getByTestId('run-generations')).toHaveText(String(done + 1));
+  // At Max speed with 1 s episodes more generations may be stored before the card is read: the
+  // card counts at least one more than at the stop.
+  await expect.poll(async () => Number(await row.getByTestId('run-generations').textContent())).toBeGreaterThan(done);
   // "running" was on the card before the first generation after the Resume was stored.
   const shown = await seen(page);
   expect(shown[0]).toBe(`stopped|${done}`);
   expect(shown).toContain(`running|${done}`);
-  expect(shown.indexOf(`running|${done}`)).toBeLessThan(shown.findIndex((s) => s.endsWith(`|${done + 1}`)));
+  const firstLater = shown.findIndex((s) => Number(s.split('|')[1]) > done);
+  expect(firstLater, shown.join(' ')).toBeGreaterThan(-1);
+  expect(shown.indexOf(`running|${done}`)).toBeLessThan(firstLater);
   await expect(row.getByTestId('run-status')).toHaveText('running');
   await stop.click();
   await waitIdle(page);

@@ -64,6 +64,8 @@ export interface PlayHook {
   readonly pelvis: { x: number; y: number; z: number };
   /** The pelvis's forward direction on the ground (unit). */
   readonly heading: { x: number; z: number };
+  /** Forward on the ground as the camera sees it (what the arrow keys move the flag along; unit). */
+  readonly viewForward: { x: number; z: number };
   readonly fps: number;
   readonly realTime: number;
   readonly pushesApplied: number;
@@ -623,15 +625,19 @@ class PlayView {
     const a = arrows[e.key];
     if (!a) return;
     this.stopKey(e);
-    // Forward and right as the camera sees the ground (without a 3D view: as seen from behind the walker).
+    const fwd = this.viewForward();
+    const right = new THREE.Vector3(-fwd.z, 0, fwd.x);
+    this.moveFlag(this.flag.x + FLAG_STEP * (a[0] * fwd.x + a[1] * right.x), this.flag.z + FLAG_STEP * (a[0] * fwd.z + a[1] * right.z), true);
+  }
+
+  /** Forward on the ground as the camera sees it (without a 3D view: as seen from behind the walker); unit. */
+  private viewForward(): THREE.Vector3 {
     const fwd = new THREE.Vector3();
     if (this.stage) this.stage.camera.getWorldDirection(fwd);
     else { const hd = heading(this.pose, PART.pelvis); fwd.set(hd.x, 0, hd.z); }
     fwd.setY(0);
     if (fwd.lengthSq() < 1e-9) fwd.set(1, 0, 0);
-    fwd.normalize();
-    const right = new THREE.Vector3(-fwd.z, 0, fwd.x);
-    this.moveFlag(this.flag.x + FLAG_STEP * (a[0] * fwd.x + a[1] * right.x), this.flag.z + FLAG_STEP * (a[0] * fwd.z + a[1] * right.z), true);
+    return fwd.normalize();
   }
 
   private stopKey(e: KeyboardEvent): void {
@@ -652,6 +658,7 @@ class PlayView {
       get flag() { return { ...self.flag }; },
       get pelvis() { const o = PART.pelvis * 7; return { x: self.pose[o], y: self.pose[o + 1], z: self.pose[o + 2] }; },
       get heading() { return heading(self.pose, PART.pelvis); },
+      get viewForward() { const f = self.viewForward(); return { x: f.x, z: f.z }; },
       get fps() { return self.fps; },
       get realTime() { return self.realTime; },
       get pushesApplied() { return self.pushesApplied; },
