@@ -6,9 +6,10 @@
  */
 import { z } from 'zod';
 import { CROSSOVERS } from './search/ga/crossover.ts';
-import { CMA_COVARIANCE_KINDS, CROSSOVER_KINDS, GaSchema, MUTATION_KINDS, SELECTION_KINDS, STRATEGY_NAMES } from './search/config.ts';
+import { CMA_COVARIANCE_KINDS, CROSSOVER_KINDS, GaSchema, MUTATION_KINDS, RunConfigSchema, SELECTION_KINDS, STRATEGY_NAMES } from './search/config.ts';
 import { FULL_COVARIANCE_MAX_DIM } from './search/cma-es/strategy.ts';
 import { STRATEGIES } from './search/strategies.ts';
+import { strategyOwns } from './search/registry.ts';
 import { MUTATIONS } from './search/ga/mutation.ts';
 import { SELECTIONS } from './search/ga/selection.ts';
 import { ENCODING_NAMES, ENCODINGS } from './control/encodings.ts';
@@ -24,7 +25,7 @@ export interface Choice {
 export interface SettingField {
   /** Stable key: the page's field id. */
   id: string;
-  /** Where the value goes: ['ga', 'population'], or ['seed'] (stored beside the config). */
+  /** Where the value goes: a path in the run config (its GA block, then population), or seed alone (stored beside the config). */
   path: readonly string[];
   /** The CLI flag, without its dashes. */
   flag: string;
@@ -64,8 +65,15 @@ function bounds(root: z.ZodType, path: readonly string[]): { min?: number; max?:
   return out;
 }
 
-const task = (id: string, path: string[], f: Omit<SettingField, 'id' | 'path'>): SettingField => ({ id, path: ['task', ...path], ...bounds(TaskSchema, path), ...f });
-const ga = (id: string, path: string[], f: Omit<SettingField, 'id' | 'path'>): SettingField => ({ id, path: ['ga', ...path], ...bounds(GaSchema, path), ...f });
+/** The run config's key that holds a block's schema (the paths follow RunConfigSchema). */
+function blockOf(schema: z.ZodType): string {
+  const key = Object.keys(RunConfigSchema.shape).find((k) => (RunConfigSchema.shape as Record<string, z.ZodType>)[k] === schema);
+  if (key === undefined) throw new Error('fields.ts: a settings block is not a field of RunConfigSchema');
+  return key;
+}
+const TASK_BLOCK = blockOf(TaskSchema), GA_BLOCK = blockOf(GaSchema);
+const task = (id: string, path: string[], f: Omit<SettingField, 'id' | 'path'>): SettingField => ({ id, path: [TASK_BLOCK, ...path], ...bounds(TaskSchema, path), ...f });
+const ga = (id: string, path: string[], f: Omit<SettingField, 'id' | 'path'>): SettingField => ({ id, path: [GA_BLOCK, ...path], ...bounds(GaSchema, path), ...f });
 const choices = (names: readonly string[], describe: (n: string) => string): Choice[] => names.map((value) => ({ value, help: describe(value) }));
 const listed = (cs: readonly Choice[]) => cs.map((c) => `${c.value}: ${c.help}`).join('; ');
 
@@ -80,9 +88,18 @@ const COVARIANCE_HELP: Record<(typeof CMA_COVARIANCE_KINDS)[number], string> = {
   diagonal: 'one variance per gene (sep-CMA-ES)',
 };
 const covarianceChoices = choices(CMA_COVARIANCE_KINDS, (n) => COVARIANCE_HELP[n as keyof typeof COVARIANCE_HELP]);
-/** The GA's own settings: unused by the other strategies. */
-const GA_ONLY = [{ id: 'strategy', value: 'ga' }] as const;
-const CMA_ONLY = [{ id: 'strategy', value: 'cma-es' }] as const;
+/**
+ * A strategy's own setting (a field of the `ga` block in its entry's schema) is used only with
+ * that strategy: the condition names the one entry that owns the field, so a new strategy's
+ * fields follow its entry.
+ */
+function ownerOnly(field: string): readonly { id: string; value: string }[] {
+  const owners = STRATEGY_NAMES.filter((n) => strategyOwns(n, field));
+  if (owners.length !== 1) throw new Error(`fields.ts: the ga field "${field}" should belong to one strategy entry, found ${owners.length} (${owners.join(', ') || 'none'})`);
+  return [{ id: 'strategy', value: owners[0] }];
+}
+const GA_ONLY = ownerOnly('elitism');
+const CMA_ONLY = ownerOnly('cmaes');
 
 /** Each preset's own description (its entry in PRESETS, task.ts), of its resolved task. */
 const presetChoices = choices(PRESET_NAMES, (p) => PRESETS[p].description(resolveTask({ preset: p })));
