@@ -20,7 +20,7 @@ const config = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population:
 const SEED = 9;
 
 /** Runs the controller to the end; a timer stands in for animation frames. */
-async function runController(speed: Speed, onDone?: (c: EvolveController, gen: number) => void, sinks: RunSinks | null = null, log: string[] = []): Promise<{ run: RunFile; how: string; shownElites: boolean[][]; shownFitness: (number | null)[][] }> {
+async function runController(speed: Speed, onDone?: (c: EvolveController, gen: number) => void, sinks: RunSinks | null = null, log: string[] = [], onEvent?: (c: EvolveController) => void): Promise<{ run: RunFile; how: string; shownElites: boolean[][]; shownFitness: (number | null)[][] }> {
   let finish!: (v: { run: RunFile; how: string }) => void;
   const finished = new Promise<{ run: RunFile; how: string }>((r) => { finish = r; });
   const shownElites: boolean[][] = [];
@@ -29,9 +29,10 @@ async function runController(speed: Speed, onDone?: (c: EvolveController, gen: n
   const events: ControllerEvents = {
     state() {},
     generationStart() {},
-    progress() {},
+    progress() { onEvent?.(controller); },
     evaluated() {},
     generationDone(record) {
+      onEvent?.(controller);
       log.push(`done ${record.index}`);
       if (controller.shown.kind === 'generation') {
         shownElites.push(controller.shown.elite.slice());
@@ -40,6 +41,7 @@ async function runController(speed: Speed, onDone?: (c: EvolveController, gen: n
       onDone?.(controller, record.index);
     },
     finished(run, how, message) {
+      onEvent?.(controller);
       log.push(`finished ${how}`);
       if (how === 'error') throw new Error(message);
       finish({ run: run!, how });
@@ -123,4 +125,35 @@ describe('live evolution controller', () => {
     expect(complete.how).toBe('complete');
     expect(log).toEqual(['begin 0 null', 'saved 0', 'done 0', 'saved 1', 'done 1', 'saved 2', 'done 2', 'end complete generations 3', 'finished complete']);
   });
+
+  it('gives what it shows a new version with every change, and lets the page only read it', async () => {
+    for (const speed of [8, 'max'] as const) {
+      /** What the view draws from, as it was at each event: the object, its version and a copy of its contents. */
+      const seen: { shown: object; version: number; content: string }[] = [];
+      await runController(speed, undefined, null, [], (c) => {
+        const s = c.shown;
+        seen.push({ shown: s, version: s.version, content: JSON.stringify({ ...s, task: null, version: 0 }) });
+      });
+      expect(seen.length).toBeGreaterThan(5);
+      for (let i = 1; i < seen.length; i++) {
+        const [a, b] = [seen[i - 1], seen[i]];
+        // Versions never go back, and anything the view would draw differently comes with a new one.
+        expect(b.version).toBeGreaterThanOrEqual(a.version);
+        if (b.shown !== a.shown || b.content !== a.content) expect(b.version, `event ${i} at speed ${speed}`).toBeGreaterThan(a.version);
+      }
+      expect(new Set(seen.map((e) => e.content)).size).toBeGreaterThan(1);
+    }
+    const c = new EvolveController({ pool: async () => pool, sinks: null, events: { state() {}, generationStart() {}, progress() {}, evaluated() {}, generationDone() {}, finished() {} } });
+    // Getters without setters: the compiler refuses an assignment, and so does the running code.
+    // @ts-expect-error the run state is the controller's: the page reads it
+    expect(() => { c.state = 'running'; }).toThrow(TypeError);
+    // @ts-expect-error the run is the controller's
+    expect(() => { c.run = null; }).toThrow(TypeError);
+    // @ts-expect-error what is shown changes only inside the controller, with its version
+    expect(() => { c.shown = c.shown; }).toThrow(TypeError);
+    // @ts-expect-error the page says the tab is hidden through setHidden
+    expect(() => { c.hidden = true; }).toThrow(TypeError);
+    expect(c.state).toBe('idle');
+  });
 });
+

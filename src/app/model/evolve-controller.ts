@@ -1,6 +1,7 @@
 /**
  * Runs an evolution in the page and decides what the scene shows. No DOM and no Three.js here:
- * the page (main.ts) renders `shown` through `playback` every frame and listens to the events.
+ * the page (mount-page.ts) renders `shown` through `playback` every frame and listens to the events;
+ * what it reads (state, run, shown) is read-only to it.
  *
  * The GA loop is the shared `runEvolution` driver; only the evaluator differs with the speed:
  * - 1x / 2x / 4x / 8x: every shown candidate is simulated with its poses recorded (each in its
@@ -112,11 +113,13 @@ function termsAt(record: GenerationRecord, i: number): TermValues {
 
 export class EvolveController {
   readonly playback = new Playback();
-  shown: Shown = { kind: 'none', generation: -1, task: null, candidate: [], elite: [], fitness: [], terms: [], gait: [], bestSlot: -1, version: 0 };
-  state: RunState = 'idle';
-  run: RunFile | null = null;
+  private shownValue: Shown = { kind: 'none', generation: -1, task: null, candidate: [], elite: [], fitness: [], terms: [], gait: [], bestSlot: -1, version: 0 };
+  private stateValue: RunState = 'idle';
+  private runValue: RunFile | null = null;
   /** When the page is hidden nobody watches: paced generations do not wait for their playback. */
-  hidden = false;
+  private hiddenValue = false;
+  /** The last `Shown.version` given: every change of what is shown takes the next one (changed()). */
+  private shownVersion = 0;
   private speedValue: Speed = 2;
   private pool: Evaluator | null = null;
   private abort: AbortController | null = null;
@@ -140,7 +143,19 @@ export class EvolveController {
   }
 
   get speed(): Speed { return this.speedValue; }
-  get busy(): boolean { return this.state !== 'idle'; }
+  get busy(): boolean { return this.stateValue !== 'idle'; }
+  get state(): RunState { return this.stateValue; }
+  /** The run in progress or last run (null before the first, and while a new one starts its workers). */
+  get run(): RunFile | null { return this.runValue; }
+  /** What the scene shows (read-only for the page: the controller changes it, and its version with it). */
+  get shown(): Readonly<Shown> { return this.shownValue; }
+  get hidden(): boolean { return this.hiddenValue; }
+
+  /** Marks `shown` (the one on screen, or about to be) as changed: the one place a version is given. */
+  private changed(shown: Omit<Shown, 'version'> & { version?: number }): Shown {
+    shown.version = ++this.shownVersion;
+    return shown as Shown;
+  }
 
   setSpeed(s: Speed): void {
     this.speedValue = s;
@@ -153,7 +168,7 @@ export class EvolveController {
   }
 
   setHidden(hidden: boolean): void {
-    this.hidden = hidden;
+    this.hiddenValue = hidden;
     if (hidden && this.shown.kind === 'generation') this.playback.skip();
   }
 
@@ -181,7 +196,7 @@ export class EvolveController {
   /** Shared by start and resume: workers up, the run prepared for their engine, stored, evolved. */
   private async launch(workers: number, engine: string | undefined, prepare: (engine: string) => Launch): Promise<void> {
     if (this.busy) throw new Error('a run is already in progress: stop it first');
-    this.run = null;
+    this.runValue = null;
     this.setState('starting');
     try {
       const pool = await this.deps.pool(workers);
@@ -228,7 +243,7 @@ export class EvolveController {
   }
 
   private setState(s: RunState): void {
-    this.state = s;
+    this.stateValue = s;
     this.deps.events.state(s);
   }
 
@@ -240,7 +255,7 @@ export class EvolveController {
   }
 
   private async loop(run: RunFile, sink: RunSink | undefined): Promise<void> {
-    this.run = run;
+    this.runValue = run;
     this.loopHash = null;
     const abort = new AbortController();
     this.abort = abort;
@@ -312,7 +327,7 @@ export class EvolveController {
     this.playing = generation;
     this.playback.reset(shownN, task.stepHz, episodeSteps(task));
     this.playback.speed = this.speedValue === 'max' ? 1 : this.speedValue;
-    const shown: Shown = {
+    const shown = this.changed({
       kind: 'generation', generation, task,
       candidate: Array.from({ length: shownN }, (_, i) => i),
       elite: Array.from({ length: shownN }, (_, i) => i < elites),
@@ -320,10 +335,9 @@ export class EvolveController {
       terms: new Array(shownN).fill(null),
       gait: new Array(shownN).fill(null),
       bestSlot: -1,
-      version: this.shown.version + 1,
-    };
-    this.shown = shown;
-    const current = () => this.playing === generation && this.shown === shown;
+    });
+    this.shownValue = shown;
+    const current = () => this.playing === generation && this.shownValue === shown;
     const place = (slot: number, p: Float32Array, fitness: number, terms: TermValues, gait: GaitReport | null) => {
       poses[slot] = p;
       if (!current() || slot >= shownN) return;
@@ -332,7 +346,7 @@ export class EvolveController {
       shown.terms[slot] = terms;
       shown.gait[slot] = gait;
       if (shown.bestSlot < 0 || fitness > (shown.fitness[shown.bestSlot] ?? -Infinity)) shown.bestSlot = slot;
-      shown.version++;
+      this.changed(shown);
     };
 
     // Elites: results known; draw them from the previous generation's recordings when there are some.
@@ -398,7 +412,7 @@ export class EvolveController {
     const hash = record.stateHash[best];
     if (hash === this.loopHash && this.shown.kind === 'best') {
       // Same champion (an elite carried over): keep looping it, only relabel the generation.
-      this.shown = { ...this.shown, generation: record.index, version: this.shown.version + 1 };
+      this.shownValue = this.changed({ ...this.shownValue, generation: record.index });
       return;
     }
     this.loopHash = hash;
@@ -408,12 +422,12 @@ export class EvolveController {
       this.playback.reset(1, task.stepHz, episodeSteps(task), true);
       this.playback.speed = 1;
       this.playback.setTrack(0, poses);
-      this.shown = {
+      this.shownValue = this.changed({
         kind: 'best', generation: record.index, task,
         candidate: [best], elite: [record.elite[best]],
         fitness: [record.fitness[best]], terms: [termsAt(record, best)], gait: [resultFromRecord(record, best).gait ?? null],
-        bestSlot: 0, version: this.shown.version + 1,
-      };
+        bestSlot: 0,
+      });
     };
     const known = this.prev?.record === record ? this.prev.poses[best] : null;
     if (known) { show(known); return; }
