@@ -22,7 +22,7 @@
  */
 import type { ActionFrame, ControlTask, Controller, Sensors } from './controller.ts';
 import { atan2 } from '../util/exact-math.ts';
-import { clampTargets } from '../body/joints.ts';
+import { clampTargets, JOINT_RANGES } from '../body/joints.ts';
 import { JOINTS, PART, PARTS } from '../body/model.ts';
 
 /** One controller parameter: gene value -1 maps to lo, 0 to nominal, +1 to hi (piecewise linear). */
@@ -179,6 +179,21 @@ const SPEED_RAMP = 0.3;
 /** A flag to walk to: a course's waypoints, then the target. */
 interface Zone { x: number; z: number; radius: number }
 
+/**
+ * Push recovery (task.encoding.recovery; absent: none of it, the controller as before):
+ * - frame: the balance feedback's frame turns this share of the way from the pelvis's heading to
+ *   the stance foot's (a planted foot does not yaw when a push twists the pelvis);
+ * - quickStep: once the sideways capture point (offset + velocity * sqrt(height / g)) lies this
+ *   many metres beyond the stance ankle on its outer side, the inner leg cannot catch it: its
+ *   swing ends at once so the outer leg steps sooner;
+ * - holdStep: while the sideways capture point lies more than this many metres beyond the swing
+ *   ankle on its outer side, the landing swing foot stays lifted (the swing state's knee bend) and
+ *   a touchdown does not end the step: the foot keeps going out until it can catch the body;
+ * - rollAssist: the share of the swing hip's outward target beyond the joint's range that the
+ *   stance hip adds to the pelvis's roll, so the swing foot still lands as far out as wanted.
+ */
+export interface Recovery { frame?: number; quickStep?: number; rollAssist?: number; holdStep?: number }
+
 export class BalanceController implements Controller {
   readonly period = PERIOD;
   readonly closedLoop = true;
@@ -213,8 +228,17 @@ export class BalanceController implements Controller {
   /** The heading frame (the pelvis's forward direction on the ground), set by heading(). */
   private hx = 1;
   private hz = 0;
+  /** The balance feedback's frame (recovery.frame; the heading frame without it). */
+  private fx = 1;
+  private fz = 0;
+  private readonly frameShare: number;
+  private readonly quickStep: number;
+  private readonly rollAssist: number;
+  private readonly holdStep: number;
+  /** holdStep: the swing foot is still short of the capture point (a touchdown does not end the step). */
+  private reaching = false;
 
-  constructor(genome: Float32Array, task: Pick<ControlTask<{ standRadius?: number; targetSpeed?: number }>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>) {
+  constructor(genome: Float32Array, task: Pick<ControlTask<{ standRadius?: number; targetSpeed?: number; recovery?: Recovery }>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>) {
     if (genome.length !== BALANCE_PARAM_COUNT) throw new RangeError(`balance genome has ${genome.length} floats; it needs ${BALANCE_PARAM_COUNT}`);
     const q = (this.q = decodeBalance(genome));
     this.swingHip = [q.swingHip0, q.swingHip1];
@@ -230,6 +254,11 @@ export class BalanceController implements Controller {
     this.speed = task.encoding.targetSpeed ?? null;
     const r = task.encoding.standRadius ?? 0;
     this.standRadius2 = r * r;
+    const rec = task.encoding.recovery;
+    this.frameShare = rec?.frame ?? 0;
+    this.quickStep = rec?.quickStep ?? 0;
+    this.rollAssist = rec?.rollAssist ?? 0;
+    this.holdStep = rec?.holdStep ?? 0;
   }
 
   /**
@@ -253,7 +282,7 @@ export class BalanceController implements Controller {
     this.nextZone(s);
     this.advance(s);
     if (this.state === State.standing && this.stand(s, out)) return true;
-    const q = this.q, st = this.state as 0 | 1;
+    const q = this.q;
     const swingThigh = this.swing === 0 ? PART.thighL : PART.thighR;
     const stanceThigh = this.swing === 0 ? PART.thighR : PART.thighL;
     const swingShin = swingThigh + 1, swingFoot = swingThigh + 2, stanceShin = stanceThigh + 1, stanceFoot = stanceThigh + 2;
@@ -270,11 +299,29 @@ export class BalanceController implements Controller {
     const a = this.ax;
     this.ankle(s, stanceFoot);
     const dx = s.com[0] - a[6], dz = s.com[2] - a[7];
-    const d = this.fwd(dx, dz), dSide = this.right(dx, dz);
-    const vel = this.fwd(s.comVel[0], s.comVel[2]), velSide = this.right(s.comVel[0], s.comVel[2]);
+    let d: number, dSide: number, vel: number, velSide: number;
+    if (this.frameShare > 0) {
+      this.feedbackFrame(s, stanceFoot);
+      d = dx * this.fx + dz * this.fz; dSide = -dx * this.fz + dz * this.fx;
+      vel = s.comVel[0] * this.fx + s.comVel[2] * this.fz; velSide = -s.comVel[0] * this.fz + s.comVel[2] * this.fx;
+    } else {
+      d = this.fwd(dx, dz); dSide = this.right(dx, dz);
+      vel = this.fwd(s.comVel[0], s.comVel[2]); velSide = this.right(s.comVel[0], s.comVel[2]);
+    }
+    if (this.quickStep > 0 && this.state === State.swing && this.gravity > 0) {
+      // Outward for the stance leg: +right for the right leg (the left one swings), -right for the left.
+      const out = this.swing === 0 ? 1 : -1;
+      if (out * (dSide + velSide * Math.sqrt(s.com[1] / this.gravity)) > this.quickStep) { this.state = State.landing; this.stateStart = s.step; }
+    }
 
+    const st = this.state as 0 | 1;
     const t = out.target;
     t.fill(0);
+    if (this.holdStep > 0 && this.gravity > 0) {
+      this.ankle(s, swingFoot);
+      const cp = this.right(s.com[0], s.com[2]) + this.right(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
+      this.reaching = -swingSide * (cp - this.right(a[6], a[7])) > this.holdStep;
+    }
 
     // Swing hip, world frame: thigh angle = theta0 + cd d + cv v; the joint target is relative to the pelvis.
     let swingWorld = this.swingHip[st] + this.cd[st] * d + this.cv[st] * vel;
@@ -297,7 +344,12 @@ export class BalanceController implements Controller {
     // Stance hip: correct the pelvis toward its lean.
     const tg = 1 + q.torsoGain;
     this.stanceHip(t, stanceThigh, stancePitch - pelvisPitch, pelvisPitch, lean, tg, q.stanceHipDamp * this.pitchRate(s, PART.pelvis));
-    const rollWant = -swingSide * q.pelvisRoll;
+    let rollWant = -swingSide * q.pelvisRoll;
+    if (this.rollAssist > 0) {
+      // The part of the swing hip's target beyond its range: rolling the pelvis by it lets the foot land there.
+      const j = t[swingThigh * 3], lo = JOINT_RANGES[swingThigh * 6], hi = JOINT_RANGES[swingThigh * 6 + 1];
+      rollWant += this.rollAssist * (j < lo ? j - lo : j > hi ? j - hi : 0);
+    }
     t[stanceThigh * 3] = (stanceRoll - pelvisRoll) + tg * (pelvisRoll - rollWant);
 
     // Heading: yaw error from the pelvis's forward direction to the zone it heads for.
@@ -308,7 +360,7 @@ export class BalanceController implements Controller {
     t[swingThigh * 3 + 1] = q.heading * yawErr;
 
     // Knees (a negative angle bends), ankles.
-    t[swingShin * 3 + 2] = -this.swingKnee[st];
+    t[swingShin * 3 + 2] = -(this.reaching && st === State.landing ? this.swingKnee[State.swing] : this.swingKnee[st]);
     t[stanceShin * 3 + 2] = -this.stanceKnee[st];
     // A swing foot on the ground (double support) pushes against the lean like the stance foot.
     const swingDown = this.swing === 0 ? s.contactL : s.contactR;
@@ -374,6 +426,20 @@ export class BalanceController implements Controller {
     const hn = Math.sqrt(hx * hx + hz * hz);
     if (hn > 1e-9) { hx /= hn; hz /= hn; } else { hx = 1; hz = 0; }
     this.hx = hx; this.hz = hz;
+  }
+
+  /** The feedback frame: the heading frame turned frameShare of the way toward the stance foot's forward axis. */
+  private feedbackFrame(s: Sensors, foot: number): void {
+    const a = this.ax;
+    axes(s.rot, foot, a);
+    let x = a[0], z = a[2];
+    const n = Math.sqrt(x * x + z * z);
+    if (n > 1e-9) { x /= n; z /= n; } else { x = this.hx; z = this.hz; }
+    const f = this.frameShare;
+    let fx = (1 - f) * this.hx + f * x, fz = (1 - f) * this.hz + f * z;
+    const m = Math.sqrt(fx * fx + fz * fz);
+    if (m > 1e-9) { fx /= m; fz /= m; } else { fx = this.hx; fz = this.hz; }
+    this.fx = fx; this.fz = fz;
   }
 
   /** Heading coordinates of a world vector: forward = (hx, hz), right = (-hz, hx). */
@@ -487,7 +553,7 @@ export class BalanceController implements Controller {
       return;
     }
     const contact = this.swing === 0 ? s.contactL : s.contactR;
-    if ((contact && elapsed >= q.landingMin) || elapsed >= q.landingTime) {
+    if ((contact && elapsed >= q.landingMin && !this.reaching) || elapsed >= q.landingTime) {
       if (contact && this.nearTarget(s)) { this.state = State.standing; return; }
       this.state = State.swing;
       this.swing = 1 - this.swing;

@@ -358,6 +358,13 @@ const balance = defineEncoding('balance', {
    * made before it existed replay unchanged).
    */
   targetSpeed: finite().min(0).max(3).optional(),
+  /** Push recovery (core/control/balance.ts Recovery). Absent: none (older files replay unchanged). */
+  recovery: z.object({
+    frame: finite().min(0).max(1).optional(),
+    quickStep: finite().min(0).max(2).optional(),
+    rollAssist: finite().min(0).max(2).optional(),
+    holdStep: finite().min(0).max(2).optional(),
+  }).strict().optional(),
 }, {
   description: 'SIMBICON-style walking controller: state machine, world-frame torso and swing hip, foot-placement feedback (closed loop)',
   headerSize: 0,
