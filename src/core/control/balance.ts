@@ -183,6 +183,8 @@ interface Zone { x: number; z: number; radius: number }
  * Push recovery (task.encoding.recovery; absent: none of it, the controller as before):
  * - frame: the balance feedback's frame turns this share of the way from the pelvis's heading to
  *   the stance foot's (a planted foot does not yaw when a push twists the pelvis);
+ * - aim: the same, toward the direction to the flag it heads for (which neither a push nor the
+ *   pelvis's sway turns); with frame, the two shares add up (at most 1);
  * - quickStep: once the sideways capture point (offset + velocity * sqrt(height / g)) lies this
  *   many metres beyond the stance ankle on its outer side, the inner leg cannot catch it: its
  *   swing ends at once so the outer leg steps sooner;
@@ -192,7 +194,7 @@ interface Zone { x: number; z: number; radius: number }
  * - rollAssist: the share of the swing hip's outward target beyond the joint's range that the
  *   stance hip adds to the pelvis's roll, so the swing foot still lands as far out as wanted.
  */
-export interface Recovery { frame?: number; quickStep?: number; rollAssist?: number; holdStep?: number }
+export interface Recovery { frame?: number; aim?: number; quickStep?: number; rollAssist?: number; holdStep?: number }
 
 export class BalanceController implements Controller {
   readonly period = PERIOD;
@@ -232,6 +234,7 @@ export class BalanceController implements Controller {
   private fx = 1;
   private fz = 0;
   private readonly frameShare: number;
+  private readonly aimShare: number;
   private readonly quickStep: number;
   private readonly rollAssist: number;
   private readonly holdStep: number;
@@ -256,6 +259,7 @@ export class BalanceController implements Controller {
     this.standRadius2 = r * r;
     const rec = task.encoding.recovery;
     this.frameShare = rec?.frame ?? 0;
+    this.aimShare = rec?.aim ?? 0;
     this.quickStep = rec?.quickStep ?? 0;
     this.rollAssist = rec?.rollAssist ?? 0;
     this.holdStep = rec?.holdStep ?? 0;
@@ -300,7 +304,7 @@ export class BalanceController implements Controller {
     this.ankle(s, stanceFoot);
     const dx = s.com[0] - a[6], dz = s.com[2] - a[7];
     let d: number, dSide: number, vel: number, velSide: number;
-    if (this.frameShare > 0) {
+    if (this.frameShare > 0 || this.aimShare > 0) {
       this.feedbackFrame(s, stanceFoot);
       d = dx * this.fx + dz * this.fz; dSide = -dx * this.fz + dz * this.fx;
       vel = s.comVel[0] * this.fx + s.comVel[2] * this.fz; velSide = -s.comVel[0] * this.fz + s.comVel[2] * this.fx;
@@ -435,8 +439,12 @@ export class BalanceController implements Controller {
     let x = a[0], z = a[2];
     const n = Math.sqrt(x * x + z * z);
     if (n > 1e-9) { x /= n; z /= n; } else { x = this.hx; z = this.hz; }
-    const f = this.frameShare;
-    let fx = (1 - f) * this.hx + f * x, fz = (1 - f) * this.hz + f * z;
+    const zone = this.zones[this.leg];
+    let gx = zone.x - s.pos[PART.pelvis * 3], gz = zone.z - s.pos[PART.pelvis * 3 + 2];
+    const gn = Math.sqrt(gx * gx + gz * gz);
+    if (gn > 1e-9) { gx /= gn; gz /= gn; } else { gx = this.hx; gz = this.hz; }
+    const f = this.frameShare, g = this.aimShare, h = 1 - f - g > 0 ? 1 - f - g : 0;
+    let fx = h * this.hx + f * x + g * gx, fz = h * this.hz + f * z + g * gz;
     const m = Math.sqrt(fx * fx + fz * fz);
     if (m > 1e-9) { fx /= m; fz /= m; } else { fx = this.hx; fz = this.hz; }
     this.fx = fx; this.fz = fz;

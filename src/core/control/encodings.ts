@@ -361,6 +361,7 @@ const balance = defineEncoding('balance', {
   /** Push recovery (core/control/balance.ts Recovery). Absent: none (older files replay unchanged). */
   recovery: z.object({
     frame: finite().min(0).max(1).optional(),
+    aim: finite().min(0).max(1).optional(),
     quickStep: finite().min(0).max(2).optional(),
     rollAssist: finite().min(0).max(2).optional(),
     holdStep: finite().min(0).max(2).optional(),
