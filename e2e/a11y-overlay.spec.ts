@@ -4,7 +4,7 @@
 // button). Every control the overlay and the page show reads at 4.5:1 or more, the 3D canvas
 // shows a focus ring when it has the focus.
 import { expect, test, type Page } from '@playwright/test';
-import { watchConsole } from './helpers.ts';
+import { contrasts, watchConsole } from './helpers.ts';
 import { runRows } from './runs-helpers.ts';
 
 /** Where the focus is: inside the overlay, or a short description of the element outside it. */
@@ -24,30 +24,9 @@ function inertParts(page: Page): Promise<Record<string, boolean>> {
     .map((e) => [`${e.tagName.toLowerCase()}.${e.className}`, (e as HTMLElement).inert])));
 }
 
-/** WCAG contrast of every visible, enabled control's text against the first opaque background behind it. */
-function lowContrast(page: Page, scope: string): Promise<Array<{ text: string; ratio: number }>> {
-  return page.evaluate((sel) => {
-    const rgb = (c: string) => (c.match(/[\d.]+/g) ?? []).map(Number);
-    const lum = ([r, g, b]: number[]) => {
-      const f = (v: number) => { const s = v / 255; return s <= 0.03928 ? s / 12.92 : ((s + 0.055) / 1.055) ** 2.4; };
-      return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
-    };
-    const background = (el: Element | null): number[] => {
-      for (let e = el; e; e = e.parentElement) {
-        const c = rgb(getComputedStyle(e).backgroundColor);
-        if (c.length >= 3 && (c.length < 4 || c[3] > 0.9)) return c;
-      }
-      return [15, 19, 26];
-    };
-    const controls = Array.from(document.querySelector(sel)!.querySelectorAll<HTMLElement>('button, select, a[href], label, summary, input:not([type=range]):not([type=checkbox]):not([type=radio]):not([type=file])'));
-    return controls
-      .filter((b) => b.offsetParent !== null && !(b as HTMLButtonElement).disabled && (b.textContent!.trim() !== '' || b instanceof HTMLInputElement))
-      .map((b) => {
-        const a = lum(rgb(getComputedStyle(b).color)), c = lum(background(b));
-        return { text: `${b.tagName.toLowerCase()} "${(b.textContent || (b as HTMLInputElement).value || '').trim().slice(0, 30)}"`, ratio: Math.round(((Math.max(a, c) + 0.05) / (Math.min(a, c) + 0.05)) * 100) / 100 };
-      })
-      .filter((c) => c.ratio < 4.5);
-  }, scope);
+/** The controls in `scope` whose text reads below 4.5:1. */
+async function lowContrast(page: Page, scope: string): Promise<Array<{ text: string; ratio: number }>> {
+  return (await contrasts(page, scope)).filter((c) => c.ratio < 4.5);
 }
 
 test('the replay overlay takes the focus, keeps Tab inside, makes the page inert and gives the focus back', async ({ page }) => {

@@ -1,32 +1,8 @@
 // The page's first minutes as a newcomer sees them: the ragdoll standing before Evolve with a line
 // saying what to expect, controls readable (contrast >= 4.5:1) and the 3D view's keyboard focus
 // visible, and a toggle that hides the view so evolution gets the CPU.
-import { expect, test, type Page } from '@playwright/test';
-import { startRun, waitForGenerations, watchConsole } from './helpers.ts';
-
-/** WCAG contrast of every visible button's text against the first opaque background behind it. */
-function contrasts(page: Page): Promise<Array<{ text: string; ratio: number }>> {
-  return page.evaluate(() => {
-    const rgb = (c: string) => (c.match(/[\d.]+/g) ?? []).map(Number);
-    const lum = ([r, g, b]: number[]) => {
-      const f = (v: number) => { const s = v / 255; return s <= 0.03928 ? s / 12.92 : ((s + 0.055) / 1.055) ** 2.4; };
-      return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
-    };
-    const background = (el: Element | null): number[] => {
-      for (let e = el; e; e = e.parentElement) {
-        const c = rgb(getComputedStyle(e).backgroundColor);
-        if (c.length >= 3 && (c.length < 4 || c[3] > 0.9)) return c;
-      }
-      return [15, 19, 26];
-    };
-    return Array.from(document.querySelectorAll<HTMLButtonElement>('button'))
-      .filter((b) => b.offsetParent !== null && !b.disabled && b.textContent!.trim() !== '')
-      .map((b) => {
-        const a = lum(rgb(getComputedStyle(b).color)), c = lum(background(b));
-        return { text: b.textContent!.trim(), ratio: (Math.max(a, c) + 0.05) / (Math.min(a, c) + 0.05) };
-      });
-  });
-}
+import { expect, test } from '@playwright/test';
+import { contrasts, overlaps, startRun, waitForGenerations, watchConsole } from './helpers.ts';
 
 test('before Evolve the ragdoll stands at the start and the page says what to expect', async ({ page }) => {
   const errors = watchConsole(page);
@@ -42,7 +18,8 @@ test('before Evolve the ragdoll stands at the start and the page says what to ex
 
 test('every button reads at 4.5:1 or more, and the 3D view shows keyboard focus', async ({ page }) => {
   await page.goto('./');
-  const low = (await contrasts(page)).filter((c) => c.ratio < 4.5);
+  // Every visible, enabled button with text (the controls the newcomer presses first).
+  const low = (await contrasts(page, 'body', 'button')).filter((c) => c.ratio < 4.5);
   expect(low).toEqual([]);
   await page.locator('#scene').focus();
   expect(await page.locator('#scene').evaluate((c) => getComputedStyle(c).outlineStyle)).not.toBe('none');
@@ -62,19 +39,6 @@ test('"Hide the 3D view" stops drawing while the run goes on', async ({ page }) 
   await page.getByTestId('hide-view').uncheck();
   await expect.poll(() => page.evaluate(() => window.__ragdoll!.frames)).toBeGreaterThan(frames);
 });
-
-/** Pairs of the given visible elements whose boxes overlap. */
-function overlaps(page: Page, selectors: string[]): Promise<string[]> {
-  return page.evaluate((sels) => {
-    const boxes = sels.flatMap((s) => Array.from(document.querySelectorAll<HTMLElement>(s)).filter((e) => e.offsetParent !== null).map((e) => ({ s, r: e.getBoundingClientRect() })));
-    const out: string[] = [];
-    for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) {
-      const a = boxes[i].r, b = boxes[j].r;
-      if (a.left < b.right - 1 && b.left < a.right - 1 && a.top < b.bottom - 1 && b.top < a.bottom - 1) out.push(`${boxes[i].s} / ${boxes[j].s}`);
-    }
-    return out;
-  }, selectors);
-}
 
 test('at phone width (390 px) nothing on the view covers anything else, and the replay keeps its controls on screen', async ({ page }) => {
   test.setTimeout(180_000);

@@ -5,26 +5,10 @@
 // with nothing stored. Screenshots of both widths go to /tmp/team/shots (looked at by hand).
 import { mkdirSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { watchConsole } from './helpers.ts';
+import { overlaps, watchConsole } from './helpers.ts';
 import { runRows } from './runs-helpers.ts';
 
 const SHOTS = process.env.SHOTS_DIR || 'e2e/artifacts';
-
-/** Pairs of the given visible elements whose boxes overlap (by more than a pixel). */
-function overlaps(page: Page, selectors: string[]): Promise<string[]> {
-  return page.evaluate((sels) => {
-    const boxes = sels.flatMap((s) => Array.from(document.querySelectorAll<HTMLElement>(s))
-      .filter((e) => e.offsetParent !== null && e.getClientRects().length > 0 && getComputedStyle(e).visibility !== 'hidden')
-      .map((e) => ({ s: `${s}${e.textContent ? ` "${e.textContent.trim().slice(0, 20)}"` : ''}`, r: e.getBoundingClientRect() })))
-      .filter((b) => b.r.width > 0 && b.r.height > 0);
-    const out: string[] = [];
-    for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) {
-      const a = boxes[i].r, b = boxes[j].r;
-      if (a.left < b.right - 1 && b.left < a.right - 1 && a.top < b.bottom - 1 && b.top < a.bottom - 1) out.push(`${boxes[i].s} / ${boxes[j].s}`);
-    }
-    return out;
-  }, selectors);
-}
 
 /** Visible elements that stick out of the viewport's width. */
 function offScreen(page: Page, scope: string): Promise<string[]> {
