@@ -17,54 +17,12 @@ import { buildRagdoll } from './rapier.ts';
 import type { RagdollSim as RagdollWorld } from './engine.ts';
 import { groundHeight, type GroundModel } from '../core/scenario/ground.ts';
 import { pushSteps, resolvePushes } from '../core/scenario/pushes.ts';
-import { aggregateFitness, passesGate, scenarioNames, scenarioTasks } from '../core/scenario/scenarios.ts';
+import { passesGate, scenarioTasks } from '../core/scenario/scenarios.ts';
+import { combineScenarios, zeroTerms, type EvalFlags, type EvalResult } from './result.ts';
 import { POSTURE_FRAME, writePosture } from '../core/body/posture.ts';
 import { emptyGaitQuality, gaitQuality, type GaitQuality } from '../core/fitness/gait-quality.ts';
 
-export interface EvalFlags {
-  /**
-   * A body's position or rotation became NaN or infinite, or the genome held a value that is
-   * not a finite number in [-1, 1] (the engine silently freezes on a NaN impulse, which would
-   * otherwise score a perfect "stand").
-   */
-  nonFinite: boolean;
-  /** A body left the arena (farther than arenaRadius from the start, or fell below the ground). */
-  outOfArena: boolean;
-}
-
-export interface EvalResult {
-  /** Weighted mean of the task's terms, in [0, 1]; 0 when a flag is set. */
-  fitness: number;
-  terms: TermValues;
-  /** Physics steps simulated (fewer than the episode's when it ended early). */
-  steps: number;
-  /** 64-bit hash (hex) of every body's position and rotation at every sample. */
-  stateHash: string;
-  flags: EvalFlags;
-  /** The strict gait report (core/fitness/gait-report.ts), judged through one extra second after the episode. */
-  gait: GaitReport;
-  /** Speed, step length, cadence, torso pitch, stance knee (core/fitness/gait-quality.ts); always set by evaluate(). */
-  quality?: GaitQuality;
-  /**
-   * A task with scenarios: each one's result, in order (gait and quality above are the first
-   * one's). Absent for a task without scenarios.
-   */
-  scenarios?: ScenarioResult[];
-}
-
-/** One scenario's episode (core/scenario/scenarios.ts). */
-export interface ScenarioResult {
-  name: string;
-  fitness: number;
-  terms: TermValues;
-  steps: number;
-  stateHash: string;
-  flags: EvalFlags;
-  gait: GaitReport;
-  quality: GaitQuality;
-  /** Not simulated: the first scenario scored below task.scenarioGate (fitness 0). */
-  skipped: boolean;
-}
+export type { EvalFlags, EvalResult, ScenarioResult } from './result.ts';
 
 export interface EvalOptions {
   /** Record every body's pose after every step (and before the first). */
@@ -106,43 +64,20 @@ export function evaluate(genome: Float32Array, task: TaskConfig, opts: EvalOptio
 
 /**
  * A task with scenarios: one episode per scenario (after the first, only if it passes the gate),
- * the fitness and every term aggregated as the task says, the state hash over the scenarios'
- * hashes in order. The recording (when asked) is the chosen scenario's.
+ * combined by combineScenarios. The recording (when asked) is the chosen scenario's.
  */
 function evaluateScenarios(genome: Float32Array, task: TaskConfig, opts: EvalOptions): EvalResult | EvalRecording {
-  const tasks = scenarioTasks(task), names = scenarioNames(task);
+  const tasks = scenarioTasks(task);
   const pick = opts.scenario ?? 0;
   if (!(Number.isInteger(pick) && pick >= 0 && pick < tasks.length)) throw new RangeError(`scenario ${pick} does not exist: the task has ${tasks.length} (0-${tasks.length - 1})`);
-  const results: ScenarioResult[] = [];
+  const episodes: (EvalResult | undefined)[] = [];
   let recording: EvalRecording | null = null;
   for (let i = 0; i < tasks.length; i++) {
-    if (i > 0 && !passesGate(task, results[0].fitness) && !(opts.record && i === pick)) {
-      results.push({ name: names[i], fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: false, outOfArena: false }, gait: emptyGaitReport(), quality: emptyGaitQuality(), skipped: true });
-      continue;
-    }
-    const r: EvalResult = opts.record && i === pick ? (recording = evaluate(genome, tasks[i], { record: true })) : evaluate(genome, tasks[i]);
-    // A scenario below the gate simulated only to be recorded reads as the unsimulated one would,
-    // so a recording and a plain evaluation of the candidate agree on every field.
-    const skipped = i > 0 && !passesGate(task, results[0].fitness);
-    results.push(skipped
-      ? { name: names[i], fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: false, outOfArena: false }, gait: emptyGaitReport(), quality: emptyGaitQuality(), skipped }
-      : { name: names[i], fitness: r.fitness, terms: r.terms, steps: r.steps, stateHash: r.stateHash, flags: r.flags, gait: r.gait, quality: r.quality ?? emptyGaitQuality(), skipped });
+    if (opts.record && i === pick) episodes.push(recording = evaluate(genome, tasks[i], { record: true }));
+    else if (i === 0 || passesGate(task, episodes[0]!.fitness)) episodes.push(evaluate(genome, tasks[i]));
+    else episodes.push(undefined);
   }
-  const terms: TermValues = {};
-  for (const t of task.fitness.terms) terms[t.term] = aggregateFitness(task, results.map((r) => r.terms[t.term] ?? 0));
-  const h = new Hasher();
-  let steps = 0;
-  for (const r of results) { h.string(r.stateHash); steps += r.steps; }
-  const result: EvalResult = {
-    fitness: aggregateFitness(task, results.map((r) => r.fitness)),
-    terms,
-    steps,
-    stateHash: h.hex(),
-    flags: { nonFinite: results.some((r) => r.flags.nonFinite), outOfArena: results.some((r) => r.flags.outOfArena) },
-    gait: results[0].gait,
-    quality: results[0].quality,
-    scenarios: results,
-  };
+  const result = combineScenarios(task, episodes);
   return recording ? { ...recording, ...result, gait: recording.gait, quality: recording.quality } : result;
 }
 
@@ -358,12 +293,6 @@ export function readSensors(rw: RagdollWorld, out: Sensors): void {
 /** Part masses (kg), in model order. */
 const PART_MASS = Float64Array.from(PARTS, (_, i) => partMass(i));
 const MASS = totalMass();
-
-function zeroTerms(task: TaskConfig): TermValues {
-  const t: TermValues = {};
-  for (const x of task.fitness.terms) t[x.term] = 0;
-  return t;
-}
 
 /**
  * Hashed in place of a body's pose that is not finite: NaN's sign bit is not deterministic across

@@ -100,6 +100,20 @@ export function ranges(xs: readonly number[]): string {
   return parts.join(', ');
 }
 
+/** A batch failed on every attempt; the message lists the candidates and each attempt's cause. */
+export class SimPoolError extends Error {
+  override name = 'SimPoolError';
+  constructor(message: string, readonly candidates: number[], readonly causes: string[]) {
+    super(message);
+  }
+}
+
+/** "candidates 0-3 could not be simulated after 3 attempts: attempt 1: ...; ..." (`what` names a scenario's episodes). */
+export function failureMessage(indices: readonly number[], causes: readonly string[], what = ''): string {
+  return `${what}candidate${indices.length > 1 ? 's' : ''} ${ranges(indices)} could not be simulated after ${causes.length} attempt${causes.length > 1 ? 's' : ''}: ` +
+    causes.map((c, k) => `attempt ${k + 1}: ${c}`).join('; ');
+}
+
 export function abortReason(signal: AbortSignalLike): AbortError {
   const r = signal.reason;
   return new AbortError(r instanceof Error && r.message && r.name !== 'AbortError' ? r.message : 'simulation cancelled');

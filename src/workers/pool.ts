@@ -15,15 +15,19 @@
  *   its batches are terminated (the only way to stop a synchronous simulation mid-episode); the
  *   other calls keep their workers and their batches. Workers start again on demand.
  * - Workers idle for `idleMs` are shut down (a page left open holds no engines it does not use).
+ * - A task with scenarios is scheduled as (candidate, scenario) units (scenario-units.ts): every
+ *   candidate's first scenario, then the later ones of those that pass the gate as calls of their
+ *   own, so a generation of few long candidates still spreads over every worker.
  */
 import { wrap, transfer, type Endpoint, type Remote } from 'comlink';
 import type { EvaluateFn } from '../core/search/driver.ts';
 import type { TaskConfig } from '../core/task.ts';
 import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
-import { AbortError, abortReason, checkGenomes, chunkSize, Collector, driverEvaluate, ranges, spans, type EvaluateOptions, type Evaluator, type Span } from './evaluator.ts';
+import { AbortError, abortReason, checkGenomes, chunkSize, Collector, driverEvaluate, failureMessage, ranges, SimPoolError, spans, type EvaluateOptions, type Evaluator, type Span } from './evaluator.ts';
 import type { BatchResult, SimWorkerApi } from './sim-api.ts';
+import { evaluateInUnits } from './scenario-units.ts';
 
-export { AbortError, ranges };
+export { AbortError, ranges, SimPoolError };
 
 /** One worker as the pool sees it: a comlink endpoint, a way to kill it, and crash notification. */
 export interface WorkerHandle {
@@ -48,14 +52,6 @@ export interface SimPoolOptions {
   engine?: string;
   /** A worker with nothing to do for this long is shut down, and started again when work comes (default 60 s). */
   idleMs?: number;
-}
-
-/** A batch failed on every attempt; the message lists the candidates and each attempt's cause. */
-export class SimPoolError extends Error {
-  override name = 'SimPoolError';
-  constructor(message: string, readonly candidates: number[], readonly causes: string[]) {
-    super(message);
-  }
 }
 
 interface Job {
@@ -130,13 +126,24 @@ export class SimPool implements Evaluator {
     } catch (e) {
       return Promise.reject(e);
     }
+    const batch = this.batchSize ?? chunkSize(genomes.length, this.size);
+    // A scenario task's episodes are units of their own (scenario-units.ts); a recording stays one
+    // whole-candidate call (its scenario is picked inside the worker).
+    if (task.scenarios && opts.record !== true) return evaluateInUnits(task, genomes, opts as EvaluateOptions, (t, g, o) => this.submit(t, g, o as EvaluateOptions<never>, batch));
+    return this.submit(task, genomes, opts, batch);
+  }
+
+  /** Queues one call's genomes in batches of `batch`; checked by evaluate(). */
+  private submit(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<never>, batch: number): Promise<BatchResult[]> {
+    if (this.closed) return Promise.reject(new AbortError('the simulation pool is closed'));
+    if (opts.signal?.aborted) return Promise.reject(abortReason(opts.signal));
     const job: Job = {
       task, genomes, engine: opts.engine ?? this.engine, record: opts.record === true, high: opts.priority === 'high',
       // A recording's onResult takes EvalRecording: what the workers return when record is set.
       collector: new Collector<BatchResult>(genomes.length, { onResult: opts.onResult as ((i: number, r: BatchResult) => void) | undefined, signal: opts.signal, onSettle: (err) => this.retireJob(job, err) }),
     };
     this.jobs.add(job);
-    const batches = spans(genomes.length, this.batchSize ?? chunkSize(genomes.length, this.size)).map((s): Batch => ({ ...s, job, causes: [] }));
+    const batches = spans(genomes.length, batch).map((s): Batch => ({ ...s, job, causes: [] }));
     // High priority goes after the high-priority batches already queued, before everything else.
     const at = job.high ? this.queue.findIndex((b) => !b.job.high) : -1;
     this.queue.splice(at < 0 ? this.queue.length : at, 0, ...batches);
@@ -244,9 +251,7 @@ export class SimPool implements Evaluator {
       batch.causes.push(describe(e));
       if (batch.causes.length > this.maxRetries) {
         const indices = Array.from({ length: count }, (_, k) => start + k);
-        const msg = `candidate${count > 1 ? 's' : ''} ${ranges(indices)} could not be simulated after ${batch.causes.length} attempt${batch.causes.length > 1 ? 's' : ''}: ` +
-          batch.causes.map((c, k) => `attempt ${k + 1}: ${c}`).join('; ');
-        job.collector.fail(new SimPoolError(msg, indices, batch.causes));
+        job.collector.fail(new SimPoolError(failureMessage(indices, batch.causes), indices, batch.causes));
       } else {
         this.queue.unshift(batch);
       }

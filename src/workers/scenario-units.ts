@@ -1,0 +1,71 @@
+/**
+ * A scenario task's candidates as (candidate, scenario) units. Evaluated whole, one candidate is
+ * one long call (its scenarios one after the other in one worker), so a generation of a few
+ * candidates leaves workers idle while one of them runs 70 simulated seconds. Here every
+ * candidate's first scenario is queued first; each one that passes the gate (passesGate) then
+ * queues its later scenarios as calls of their own, taken by whichever worker is free; and the
+ * episodes are combined by the one function evaluate() uses (combineScenarios), so a candidate's
+ * result is bit for bit the whole-candidate one.
+ *
+ * Environment-neutral, like the pool that uses it.
+ */
+import { passesGate, scenarioNames, scenarioTasks } from '../core/scenario/scenarios.ts';
+import type { TaskConfig } from '../core/task.ts';
+import { combineScenarios, type EvalResult } from '../sim/result.ts';
+import { Collector, failureMessage, SimPoolError, type EvaluateOptions } from './evaluator.ts';
+
+/** Simulates genomes of a task without scenarios (the pool's own queue). */
+export type RunEpisodes = (task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions) => Promise<EvalResult[]>;
+
+/**
+ * `task`'s candidates through `run`, one call per scenario stage: results in genome order,
+ * onResult once per candidate as soon as its last episode is in. Aborting (opts.signal) or a
+ * failed episode rejects the call and stops the calls still running (run's own cancellation).
+ */
+export function evaluateInUnits(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions, run: RunEpisodes): Promise<EvalResult[]> {
+  const tasks = scenarioTasks(task), names = scenarioNames(task);
+  const n = genomes.length;
+  // The calls below share this signal: it fires when the candidate call settles with an error.
+  const inner = new AbortController();
+  const collector = new Collector<EvalResult>(n, {
+    onResult: opts.onResult, signal: opts.signal,
+    onSettle: (err) => { if (err !== null) inner.abort(err); },
+  });
+  const episodes: (EvalResult | undefined)[][] = genomes.map(() => new Array<EvalResult | undefined>(tasks.length).fill(undefined));
+  const left = new Array<number>(n).fill(tasks.length);
+  const sub = { signal: inner.signal, engine: opts.engine, priority: opts.priority };
+  const finish = (i: number) => collector.take(i, [combineScenarios(task, episodes[i])]);
+
+  /** One stage's call: `ids` are the candidates (genome indices) it simulates scenario `s` of. */
+  const stage = (s: number, ids: readonly number[], onEpisode: (i: number, r: EvalResult) => void) => {
+    // Settled (aborted, failed) while a batch of units went out: the rest are not queued.
+    if (collector.done) return;
+    run(tasks[s], ids.map((i) => genomes[i]), { ...sub, onResult: (k, r) => onEpisode(ids[k], r) }).catch((e: unknown) => {
+      // A failure names the candidates of this call, not its positions in it.
+      collector.fail(e instanceof SimPoolError
+        ? new SimPoolError(failureMessage(e.candidates.map((k) => ids[k]), e.causes, `scenario ${s} (${names[s]}) of `), e.candidates.map((k) => ids[k]), e.causes)
+        : e);
+    });
+  };
+
+  const later = (i: number, r: EvalResult, s: number) => {
+    episodes[i][s] = r;
+    if (--left[i] === 0) finish(i);
+  };
+  // Candidates of one first-stage batch arrive in one turn: their later scenarios go out together.
+  let passed: number[] = [];
+  const flush = () => {
+    const ids = passed;
+    passed = [];
+    if (collector.done) return;
+    for (let s = 1; s < tasks.length; s++) stage(s, ids, (i, r) => later(i, r, s));
+  };
+  stage(0, Array.from({ length: n }, (_, i) => i), (i, r) => {
+    episodes[i][0] = r;
+    if (tasks.length === 1 || !passesGate(task, r.fitness)) { left[i] = 0; finish(i); return; }
+    left[i] = tasks.length - 1;
+    if (passed.length === 0) queueMicrotask(flush);
+    passed.push(i);
+  });
+  return collector.promise;
+}
