@@ -168,6 +168,21 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     }
     await stored;
   }
+  /**
+   * "Play with a walker" (?watch=course&play): play mode on the course walker, the shipped walker
+   * that was evolved to turn (the walker and the robust walker fall at a flag moved 90 degrees
+   * aside: docs/page.md), once its replay has re-simulated the candidate (open() resolves then),
+   * through the Play toggle's own click; not if the replay was closed meanwhile.
+   */
+  async function playWhenWatched(watched: Promise<void>): Promise<void> {
+    await watched;
+    const view = replayView(), b = view.el.querySelector<HTMLButtonElement>('[data-testid="play-toggle"]');
+    if (b && !b.disabled && !view.el.hidden) b.click();
+  }
+  doc.getElementById('play-walker')?.addEventListener('click', (e) => {
+    e.preventDefault();
+    void playWhenWatched(watchWalker('course')).catch(fail(`Could not play ${SHIPPED_RUNS.course.file}`));
+  });
   // Each "Watch" link works as a plain address too (?watch=walker, ?watch=reach …), for sharing.
   for (const key of SHIPPED_RUN_KEYS) {
     doc.getElementById(`watch-${key}`)?.addEventListener('click', (e) => {
@@ -183,8 +198,11 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     // At once, not after the listing: the walker does not need it.
     const url = new URL(loc.href);
     url.searchParams.delete('watch');
+    const play = url.searchParams.has('play');
+    url.searchParams.delete('play');
     doc.defaultView?.history.replaceState(null, '', url.href);
-    void watchWalker(watchKey).catch(fail(`Could not show ${SHIPPED_RUNS[watchKey].file}`));
+    const watched = watchWalker(watchKey);
+    void (play ? playWhenWatched(watched) : watched).catch(fail(`Could not show ${SHIPPED_RUNS[watchKey].file}`));
   }
   void refresh().then(async () => {
     if (!loc || watching) return;
