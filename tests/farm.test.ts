@@ -126,7 +126,7 @@ describe('evaluation farm on a real Redis', () => {
     await events.waitUntilReady();
     const failed = new Map<string, string>();
     events.on('failed', ({ jobId, failedReason }) => failed.set(jobId, failedReason));
-    await queue.add('evaluate', { v: 1, run: 'x', code: 'process.exit(1)' }, { jobId: 'bad-1' });
+    await queue.add('evaluate', { v: PROTOCOL, run: 'x', code: 'process.exit(1)' }, { jobId: 'bad-1' });
     const task = resolveTask({ episodeSeconds: 1 });
     const other = { v: PROTOCOL, run: 'x', island: 0, generation: 0, start: 0, count: 1, floats: genomeLength(task), total: 1, chunkHash: '0000000000000000', task, taskHash: '0000000000000000', app: 'ragdoll-ga@0.0.0-other', engine: 'other-engine@1' };
     await queue.add('evaluate', other, { jobId: 'x-0-0-0-1' });

@@ -23,6 +23,8 @@ import { Redis } from 'ioredis';
 import { episodeSteps, genomeLength } from '../core/control/encodings.ts';
 import { AbortError, abortReason, checkGenomes, chunkSize, Collector, spans, type EvaluateOptions, type Evaluator } from '../workers/evaluator.ts';
 import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
+import { combineScenarios } from '../sim/result.ts';
+import { passesGate, scenarioTasks } from '../core/scenario/scenarios.ts';
 import type { CandidateResult } from '../core/search/types.ts';
 import { hashString } from '../core/util/hash.ts';
 import type { RunFile } from '../core/runfile/types.ts';
@@ -96,6 +98,8 @@ const MAX_DISCARDS = 50;
 interface Chunk {
   id: string;
   data: JobData;
+  /** What its jobs simulate: the task, or for a scenario job that scenario's task (result bounds, re-simulation). */
+  episodeTask: TaskConfig;
   done: boolean;
   requeues: number;
   /** Who delivered the results taken (null until then, and again once they are discarded). */
@@ -117,6 +121,24 @@ interface Generation {
   collector: Collector<CandidateResult>;
   /** Workers with at least one result of this generation checked (the young-run rule). */
   checked: Set<string>;
+  /** A scenario task's episodes, per candidate and scenario (null: a task without scenarios). */
+  units: Units | null;
+  /** Submitted as a session's first generation of its island: jobs added later are reconciled too (they may exist already). */
+  resumable: boolean;
+}
+
+/**
+ * A scenario task's generation as (candidate, scenario) units: every candidate's first
+ * scenario in chunks by the chunking rule, then, for each candidate that passes the gate, one
+ * job per later scenario, added as its first-scenario result comes in; a candidate's result is
+ * combined (combineScenarios, as evaluate() does) once its last episode is in.
+ */
+interface Units {
+  tasks: TaskConfig[];
+  /** episodes[i][s]: candidate i's episode of scenario s, once taken. */
+  episodes: (EvalResult | undefined)[][];
+  /** Unit jobs already made, by id (a re-taken first scenario does not make them twice). */
+  made: Set<string>;
 }
 
 const JOB_OPTIONS = {
@@ -295,17 +317,27 @@ export class FarmEvaluator implements Evaluator {
     const bytes = Buffer.from(packGenomes(genomes, floats).buffer);
     const hash = taskHash(task);
     const key = genomesKey(this.opts.run, island, generation);
-    const chunks: Chunk[] = [];
-    // The pool's chunking rule over the farm's simulation slots; never below minChunk.
+    const units: Units | null = task.scenarios ? { tasks: scenarioTasks(task), episodes: genomes.map(() => new Array<EvalResult | undefined>(task.scenarios!.length).fill(undefined)), made: new Set() } : null;
+    const gen: Generation = { generation, island, task, key, bytes, chunks: [], collector: new Collector<CandidateResult>(n, opts), checked: new Set(), units, resumable: false };
+    // The pool's chunking rule over the farm's simulation slots; never below minChunk. A scenario
+    // task's chunks are of its first scenario: the later ones follow per candidate (addUnits).
     for (const { start, count } of spans(n, chunkSize(n, this.status.workers, this.opts.minChunk ?? 1))) {
-      const packed = unpackGenomes(bytes.subarray(start * floats * 4, (start + count) * floats * 4));
-      const data: JobData = {
-        v: PROTOCOL, run: this.opts.run, island, generation, start, count, floats, total: n,
-        chunkHash: chunkHash(packed), task, taskHash: hash, app: this.app, engine: this.opts.engine,
-      };
-      chunks.push({ id: jobId(this.opts.run, island, generation, start, count), data, done: false, requeues: 0, worker: null, discards: 0, requeuing: false });
+      gen.chunks.push(this.chunk(gen, start, count, units ? 0 : undefined, hash));
     }
-    return { generation, island, task, key, bytes, chunks, collector: new Collector<CandidateResult>(n, opts), checked: new Set() };
+    return gen;
+  }
+
+  /** The job of genomes start..start+count-1 of `gen` (of one scenario, or the whole task). */
+  private chunk(gen: Generation, start: number, count: number, scenario: number | undefined, hash = taskHash(gen.task)): Chunk {
+    const floats = genomeLength(gen.task);
+    const packed = unpackGenomes(gen.bytes.subarray(start * floats * 4, (start + count) * floats * 4));
+    const data: JobData = {
+      v: PROTOCOL, run: this.opts.run, island: gen.island, generation: gen.generation, start, count, floats, total: gen.bytes.length / (floats * 4),
+      ...(scenario === undefined ? {} : { scenario }),
+      chunkHash: chunkHash(packed), task: gen.task, taskHash: hash, app: this.app, engine: this.opts.engine,
+    };
+    const episodeTask = scenario === undefined ? gen.task : gen.units!.tasks[scenario];
+    return { id: jobId(this.opts.run, gen.island, gen.generation, start, count, scenario), data, episodeTask, done: false, requeues: 0, worker: null, discards: 0, requeuing: false };
   }
 
   /**
@@ -328,6 +360,7 @@ export class FarmEvaluator implements Evaluator {
     // (A generation submitted again in this session, after an aborted call, is reconciled too.)
     const routine = this.submitted.has(gen.island) && !this.submittedKeys.has(gen.key);
     this.submittedKeys.add(gen.key);
+    gen.resumable = !routine;
     if (routine) return;
     await this.reconcile(gen);
     this.submitted.add(gen.island);
@@ -360,7 +393,7 @@ export class FarmEvaluator implements Evaluator {
   private accept(gen: Generation, chunk: Chunk, value: unknown): void {
     let parsed;
     try {
-      parsed = parseJobResult(value, { count: chunk.data.count, chunkHash: chunk.data.chunkHash, terms: termNames(gen.task), maxSteps: episodeSteps(gen.task) }, `job ${chunk.id}`);
+      parsed = parseJobResult(value, { count: chunk.data.count, chunkHash: chunk.data.chunkHash, terms: termNames(gen.task), maxSteps: episodeSteps(chunk.episodeTask) }, `job ${chunk.id}`);
     } catch (e) {
       gen.collector.fail(new FarmError('bad-result', (e as Error).message));
       return;
@@ -375,7 +408,60 @@ export class FarmEvaluator implements Evaluator {
     this.lastProgress = Date.now();
     // The check first: it holds the generation, which the last chunk taken would otherwise hand back.
     this.check(gen, chunk, worker, results);
-    gen.collector.take(chunk.data.start, results);
+    if (gen.units) this.takeEpisodes(gen, chunk, results);
+    else gen.collector.take(chunk.data.start, results);
+  }
+
+  /**
+   * A scenario job's episodes: stored per candidate; a first scenario that passes the gate adds
+   * the candidate's later scenarios as jobs; a candidate whose episodes are all in is combined.
+   */
+  private takeEpisodes(gen: Generation, chunk: Chunk, results: readonly EvalResult[]): void {
+    const units = gen.units!, s = chunk.data.scenario!;
+    const added: Chunk[] = [];
+    results.forEach((r, k) => {
+      const i = chunk.data.start + k;
+      units.episodes[i][s] = r;
+      if (s !== 0 || !passesGate(gen.task, r.fitness)) return;
+      for (let later = 1; later < units.tasks.length; later++) {
+        const id = jobId(this.opts.run, gen.island, gen.generation, i, 1, later);
+        if (units.made.has(id)) continue;
+        units.made.add(id);
+        added.push(this.chunk(gen, i, 1, later));
+      }
+    });
+    if (added.length) this.addUnits(gen, added);
+    for (let k = 0; k < results.length; k++) {
+      const i = chunk.data.start + k, ep = units.episodes[i];
+      if (!ep[0] || (passesGate(gen.task, ep[0].fitness) && ep.some((e) => !e))) continue;
+      if (!gen.collector.take(i, [combineScenarios(gen.task, ep)])) return;
+    }
+  }
+
+  /** Later-scenario jobs of a generation under way: queued now; in a session's first generation, looked up too (a resume may find them done). */
+  private addUnits(gen: Generation, added: Chunk[]): void {
+    for (const c of added) { gen.chunks.push(c); this.byJob.set(c.id, { gen, chunk: c }); }
+    this.lastProgress = Date.now();
+    this.track((async () => {
+      try {
+        await this.queue.addBulk(added.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })));
+        if (gen.resumable) await this.reconcile(gen, added);
+      } catch {
+        // Redis is away: the reconciliation re-adds them once it is back.
+        this.needReconcile = true;
+      }
+    })());
+  }
+
+  /** A chunk's results are taken back (its worker was refused): the candidates it served are needed again. */
+  private reopen(gen: Generation, c: Chunk): void {
+    c.done = false;
+    c.worker = null;
+    if (!gen.units) { gen.collector.reopen(c.data.start, c.data.count); return; }
+    for (let i = c.data.start; i < c.data.start + c.data.count; i++) {
+      gen.units.episodes[i][c.data.scenario!] = undefined;
+      gen.collector.reopen(i, 1);
+    }
   }
 
   /**
@@ -387,7 +473,7 @@ export class FarmEvaluator implements Evaluator {
     if (!v || v.share <= 0) return;
     const { start, count } = chunk.data;
     const picked: number[] = [];
-    for (let i = start; i < start + count; i++) if (sampledForCheck(v, this.opts.run, gen.island, gen.generation, i)) picked.push(i);
+    for (let i = start; i < start + count; i++) if (sampledForCheck(v, this.opts.run, gen.island, gen.generation, i, chunk.data.scenario)) picked.push(i);
     // While the run is young, every worker has at least one result of every generation checked: a liar is caught in its first generation.
     if (picked.length === 0 && gen.generation < (v.young ?? YOUNG_GENERATIONS) && !gen.checked.has(worker)) picked.push(start);
     if (picked.length === 0) return;
@@ -396,7 +482,7 @@ export class FarmEvaluator implements Evaluator {
     const genomes = picked.map((i) => unpackGenomes(gen.bytes.subarray(i * bytesPer, (i + 1) * bytesPer)));
     const claimed = picked.map((i) => results[i - start]);
     const release = gen.collector.hold();
-    void v.simulate(gen.task, genomes).then(
+    void v.simulate(chunk.episodeTask, genomes).then(
       (local) => {
         this.checks += picked.length;
         for (let k = 0; k < picked.length; k++) {
@@ -427,9 +513,7 @@ export class FarmEvaluator implements Evaluator {
       for (const c of gen.chunks) {
         if (!c.done || c.worker !== r.worker) continue;
         n += c.data.count;
-        c.done = false;
-        c.worker = null;
-        gen.collector.reopen(c.data.start, c.data.count);
+        this.reopen(gen, c);
         void this.requeue(gen, c);
       }
     }
@@ -482,11 +566,11 @@ export class FarmEvaluator implements Evaluator {
     await job.retry('failed');
   }
 
-  /** Asks Redis about every unfinished job of `gen` and acts on what it finds. */
-  private async reconcile(gen: Generation): Promise<void> {
+  /** Asks Redis about every unfinished job of `gen` (or of `only`) and acts on what it finds. */
+  private async reconcile(gen: Generation, only: readonly Chunk[] = gen.chunks): Promise<void> {
     if (gen.collector.done) return;
     if (!(await this.redis.exists(gen.key))) await this.redis.set(gen.key, gen.bytes, 'EX', 86_400);
-    const pending = gen.chunks.filter((c) => !c.done);
+    const pending = only.filter((c) => !c.done);
     const missing: Chunk[] = [];
     for (let i = 0; i < pending.length; i += 256) {
       await Promise.all(pending.slice(i, i + 256).map(async (c) => {

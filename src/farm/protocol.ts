@@ -3,9 +3,12 @@
  * checks what it receives. Both sides validate everything with zod before use: a job or a
  * result is data from the network, never trusted and never executed.
  *
- * - Job ids are deterministic, `<run>-<island>-<generation>-<start>-<count>`: a resumed
- *   coordinator asks for exactly the jobs the old one did, so finished ones are reused and
- *   nothing is evaluated twice under two names.
+ * - Job ids are deterministic, `<run>-<island>-<generation>-<start>-<count>` (and `-s<k>` for
+ *   a job of scenario k of a scenario task): a resumed coordinator asks for exactly the jobs the
+ *   old one did, so finished ones are reused and nothing is evaluated twice under two names.
+ * - A scenario task's jobs each simulate one scenario's episode of their genomes (`scenario`),
+ *   as units the coordinator combines (sim/result.ts combineScenarios): the first scenario of
+ *   every candidate, then the later ones of those that pass the gate, one job per candidate.
  * - A generation's genomes live in ONE binary key (float32, little-endian, back to back); a job
  *   names only its slice. Job data stays a few hundred bytes whatever the genome size.
  * - Results are JSON, which cannot carry NaN, ±Infinity or -0: those travel as the strings
@@ -19,8 +22,8 @@ import type { EvalResult } from '../sim/evaluate.ts';
 import { GaitQualitySchema, GaitReportSchema } from '../core/runfile/schema.ts';
 import { safeText } from '../core/text.ts';
 
-/** Bumped whenever job data or results change shape. */
-export const PROTOCOL = 2;
+/** Bumped whenever job data or results change shape (3: a job may name one scenario of its task). */
+export const PROTOCOL = 3;
 /** The BullMQ queue every farm worker listens on. */
 export const QUEUE = 'ragdoll-ga-eval';
 /** Key prefix of everything else the farm stores (genomes, worker heartbeats). */
@@ -31,8 +34,8 @@ export function genomesKey(run: string, island: number, generation: number): str
   return `${KEY_PREFIX}:genomes:${run}:${island}:${generation}`;
 }
 
-export function jobId(run: string, island: number, generation: number, start: number, count: number): string {
-  return `${run}-${island}-${generation}-${start}-${count}`;
+export function jobId(run: string, island: number, generation: number, start: number, count: number, scenario?: number): string {
+  return `${run}-${island}-${generation}-${start}-${count}${scenario === undefined ? '' : `-s${scenario}`}`;
 }
 
 export const HEARTBEAT_MATCH = `${KEY_PREFIX}:worker:*`;
@@ -90,6 +93,11 @@ export const JobDataSchema = z.object({
   count: count.min(1),
   /** Floats per genome (genomeLength(task)). */
   floats: count.min(1),
+  /**
+   * A scenario task (protocol 3): the scenario whose episode each genome gets, as a task of its
+   * own (scenarioTasks(task)[scenario]); absent: the whole task.
+   */
+  scenario: z.number().int().min(0).max(7).optional(),
   /** Genomes in the generation's key. */
   total: count.min(1),
   chunkHash: hex16,

@@ -42,10 +42,14 @@ export interface Refusal {
   reason: string;
 }
 
-/** Whether result `index` of (run, island, generation) is re-simulated. */
-export function sampledForCheck(v: Pick<VerifyOptions, 'share' | 'salt'>, run: string, island: number, generation: number, index: number): boolean {
+/**
+ * Whether result `index` of (run, island, generation) is re-simulated; for a scenario task, its
+ * episode of `scenario` (each of a candidate's episodes is a result of its own, sampled apart;
+ * the first scenario's sample is the whole candidate's of a task without scenarios).
+ */
+export function sampledForCheck(v: Pick<VerifyOptions, 'share' | 'salt'>, run: string, island: number, generation: number, index: number, scenario?: number): boolean {
   if (v.share <= 0) return false;
   if (v.share >= 1) return true;
-  const h = hashString(`${v.salt}|${run}|${island}|${generation}|${index}`);
+  const h = hashString(`${v.salt}|${run}|${island}|${generation}|${index}${scenario ? `|s${scenario}` : ''}`);
   return parseInt(h.slice(0, 8), 16) / 0x1_0000_0000 < v.share;
 }

@@ -14,6 +14,7 @@ import { UnrecoverableError, Worker, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
 import { genomeLength } from '../core/control/encodings.ts';
 import { parseTask } from '../core/task.ts';
+import { scenarioTasks } from '../core/scenario/scenarios.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { engineId, ENGINE_BUILDS, initPhysics } from '../sim/rapier.ts';
 import { createNodePool } from '../workers/node-pool.ts';
@@ -175,6 +176,11 @@ function refusal(code: JobFailureCode, message: string): UnrecoverableError {
 
 /** One job: validate, refuse what must not mix, read the slice of genomes, simulate, answer. */
 async function processJob(job: Job, ctx: Context) {
+  // Another protocol's job is refused by its version first: its fields may mean something else.
+  const v = job.data && typeof job.data === 'object' ? (job.data as { v?: unknown }).v : undefined;
+  if (typeof v === 'number' && v !== PROTOCOL) {
+    throw refusal('refused', `refused by ${ctx.id}: job ${safeText(String(job.id), 120)} speaks farm protocol ${v}, this worker protocol ${PROTOCOL} (run the same version of ragdoll-ga on the coordinator and every worker)`);
+  }
   let data;
   try {
     data = parseJobData(job.data);
@@ -194,7 +200,11 @@ async function processJob(job: Job, ctx: Context) {
     throw refusal('refused', `refused by ${ctx.id}: this worker reads the job's task with hash ${taskHash(task)}, the coordinator with ${data.taskHash} (a different task schema or defaults)`);
   }
   if (genomeLength(task) !== data.floats) throw refusal('malformed', `malformed job ${job.id}: ${data.floats} floats per genome, the task needs ${genomeLength(task)}`);
-  if (job.id !== jobId(data.run, data.island, data.generation, data.start, data.count)) throw refusal('malformed', `malformed job ${job.id}: the id does not match its data`);
+  if (job.id !== jobId(data.run, data.island, data.generation, data.start, data.count, data.scenario)) throw refusal('malformed', `malformed job ${job.id}: the id does not match its data`);
+  const scenarios = task.scenarios?.length ?? 0;
+  if (data.scenario !== undefined && data.scenario >= scenarios) throw refusal('malformed', `malformed job ${job.id}: scenario ${data.scenario} of a task with ${scenarios ? `${scenarios} scenarios (0-${scenarios - 1})` : 'no scenarios'}`);
+  // One scenario's episode (the coordinator combines a candidate's scenarios): an ordinary task of its own.
+  const episodeTask = data.scenario === undefined ? task : scenarioTasks(task)[data.scenario];
 
   const bytesPer = data.floats * 4;
   const key = genomesKey(data.run, data.island, data.generation);
@@ -210,6 +220,6 @@ async function processJob(job: Job, ctx: Context) {
   }
   if (bytes.length !== data.count * bytesPer || chunkHash(packed) !== data.chunkHash) throw refusal('malformed', `malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
   const genomes = Array.from({ length: data.count }, (_, i) => packed.subarray(i * data.floats, (i + 1) * data.floats));
-  const results = await ctx.pool.evaluate(task, genomes, { engine: data.engine });
+  const results = await ctx.pool.evaluate(episodeTask, genomes, { engine: data.engine });
   return { v: PROTOCOL, chunkHash: data.chunkHash, worker: ctx.id, results: results.map(encodeResult) };
 }

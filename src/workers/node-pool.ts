@@ -46,5 +46,5 @@ export function defaultPoolSize(): number {
 }
 
 export function createNodePool(size: number = defaultPoolSize(), opts: Omit<SimPoolOptions, 'size' | 'spawn'> & { spawn?: () => WorkerHandle } = {}): SimPool {
-  return new SimPool({ size, spawn: opts.spawn ?? (() => spawnNodeWorker()), batchSize: opts.batchSize, maxRetries: opts.maxRetries, engine: opts.engine, idleMs: opts.idleMs });
+  return new SimPool({ size, spawn: opts.spawn ?? (() => spawnNodeWorker()), batchSize: opts.batchSize, maxRetries: opts.maxRetries, engine: opts.engine, idleMs: opts.idleMs, units: opts.units });
 }

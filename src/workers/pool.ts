@@ -52,6 +52,11 @@ export interface SimPoolOptions {
   engine?: string;
   /** A worker with nothing to do for this long is shut down, and started again when work comes (default 60 s). */
   idleMs?: number;
+  /**
+   * false: a scenario task's candidates go whole to one worker each, as before they were
+   * scheduled as units (for benches comparing the two; the results are the same). Default true.
+   */
+  units?: boolean;
 }
 
 interface Job {
@@ -89,6 +94,7 @@ export class SimPool implements Evaluator {
   private readonly maxRetries: number;
   private readonly engine: string | undefined;
   private readonly idleMs: number;
+  private readonly units: boolean;
   private readonly slots: (Slot | null)[] = [];
   /** The batch each slot index is running (null: free). */
   private readonly running: (Batch | null)[] = [];
@@ -108,6 +114,7 @@ export class SimPool implements Evaluator {
     this.maxRetries = retries;
     this.engine = opts.engine;
     this.idleMs = idle;
+    this.units = opts.units ?? true;
     this.fit();
   }
 
@@ -129,7 +136,7 @@ export class SimPool implements Evaluator {
     const batch = this.batchSize ?? chunkSize(genomes.length, this.size);
     // A scenario task's episodes are units of their own (scenario-units.ts); a recording stays one
     // whole-candidate call (its scenario is picked inside the worker).
-    if (task.scenarios && opts.record !== true) return evaluateInUnits(task, genomes, opts as EvaluateOptions, (t, g, o) => this.submit(t, g, o as EvaluateOptions<never>, batch));
+    if (task.scenarios && opts.record !== true && this.units) return evaluateInUnits(task, genomes, opts as EvaluateOptions, (t, g, o) => this.submit(t, g, o as EvaluateOptions<never>, batch));
     return this.submit(task, genomes, opts, batch);
   }
 
