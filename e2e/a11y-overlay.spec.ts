@@ -24,9 +24,11 @@ function inertParts(page: Page): Promise<Record<string, boolean>> {
     .map((e) => [`${e.tagName.toLowerCase()}.${e.className}`, (e as HTMLElement).inert])));
 }
 
-/** The controls in `scope` whose text reads below 4.5:1. */
+/** The controls in `scope` whose text reads below 4.5:1 (after checking that some were read at all). */
 async function lowContrast(page: Page, scope: string): Promise<Array<{ text: string; ratio: number }>> {
-  return (await contrasts(page, scope)).filter((c) => c.ratio < 4.5);
+  const all = await contrasts(page, scope);
+  expect(all.length, `controls read in ${scope}`).toBeGreaterThan(3);
+  return all.filter((c) => c.ratio < 4.5);
 }
 
 test('the replay overlay takes the focus, keeps Tab inside, makes the page inert and gives the focus back', async ({ page }) => {

@@ -19,8 +19,9 @@ test('before Evolve the ragdoll stands at the start and the page says what to ex
 test('every button reads at 4.5:1 or more, and the 3D view shows keyboard focus', async ({ page }) => {
   await page.goto('./');
   // Every visible, enabled button with text (the controls the newcomer presses first).
-  const low = (await contrasts(page, 'body', 'button')).filter((c) => c.ratio < 4.5);
-  expect(low).toEqual([]);
+  const all = await contrasts(page, 'body', 'button');
+  expect(all.map((c) => c.text)).toContain('button "Evolve"');
+  expect(all.filter((c) => c.ratio < 4.5)).toEqual([]);
   await page.locator('#scene').focus();
   expect(await page.locator('#scene').evaluate((c) => getComputedStyle(c).outlineStyle)).not.toBe('none');
 });
