@@ -1,7 +1,7 @@
 /** The farm's wire format without Redis: exact numbers, validation of jobs and results, URLs. */
 import { describe, expect, it } from 'vitest';
 import { parseRedisUrl } from '../src/farm/connection.ts';
-import { encodeResult, fromWire, packGenomes, parseJobData, parseJobResult, PROTOCOL, toWire, unpackGenomes } from '../src/farm/protocol.ts';
+import { encodeResult, fromWire, jobId, packGenomes, parseJobData, parseJobResult, PROTOCOL, toWire, unpackGenomes } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
 import { emptyGaitReport } from '../src/core/fitness/gait-report.ts';
 
@@ -53,6 +53,13 @@ describe('farm protocol', () => {
     expect(() => parseJobData({ ...job, run: '../../etc' })).toThrow(/job\.run/);
     expect(() => parseJobData({ ...job, extra: 1 })).toThrow(/extra/);
     expect(() => parseJobData('rm -rf /')).toThrow(/job/);
+    // Protocol 3: a job may name one scenario of its task (at most 8 scenarios: 0-7); its id says which.
+    expect(parseJobData({ ...job, scenario: 2 }).scenario).toBe(2);
+    expect(parseJobData(job).scenario).toBeUndefined();
+    expect(() => parseJobData({ ...job, scenario: 8 })).toThrow(/job\.scenario/);
+    expect(() => parseJobData({ ...job, scenario: 1.5 })).toThrow(/job\.scenario/);
+    expect(() => parseJobData({ ...job, v: PROTOCOL - 1 })).toThrow(/job\.v/);
+    expect([jobId('abc', 0, 2, 4, 2), jobId('abc', 0, 2, 4, 1, 0), jobId('abc', 0, 2, 4, 1, 2)]).toEqual(['abc-0-2-4-2', 'abc-0-2-4-1-s0', 'abc-0-2-4-1-s2']);
   });
 
   it('packs genomes by bit pattern (NaN payloads and -0 survive)', () => {

@@ -10,7 +10,11 @@
  * periodic reconciliation asks Redis for the state of every unfinished job: it takes finished
  * results, re-queues jobs that failed for transient reasons, and re-adds jobs (and the genomes
  * key) that are gone, e.g. after Redis restarted without persistence. Each chunk is taken
- * once, whichever path delivers it first, so nothing is lost or counted twice.
+ * once, whichever path delivers it first, so nothing is lost or counted twice. A task with
+ * scenarios goes out as (candidate, scenario) units (takeEpisodes): every candidate's first
+ * scenario in chunks, then one job per later scenario of each candidate past the gate, combined
+ * as evaluate() combines them (combineScenarios), so few long candidates still spread over
+ * every worker.
  *
  * Workers are not trusted blindly: every result is bounded by the protocol's schema, and a
  * share of them (verify.ts) is simulated again here; determinism makes any difference a wrong
