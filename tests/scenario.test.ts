@@ -49,6 +49,29 @@ describe('pushes', () => {
     expect(p.map((x) => x.at)).toEqual([...p.map((x) => x.at)].sort((a, b) => a - b));
   });
 
+  it('even pushes point count ways, 360/count degrees apart, each way once, in a seeded order and time', () => {
+    for (const count of [4, 8, 6]) {
+      const p = resolvePushes({ ...draw, count, even: true });
+      expect(p).toHaveLength(count);
+      const dirs = p.map((x) => [x.force.x / 250, x.force.z / 250] as const);
+      for (const [x, z] of dirs) expect(Math.hypot(x, z)).toBeCloseTo(1, 12);
+      // Each direction's nearest neighbours lie exactly one step away, on both sides.
+      const step = Math.cos((2 * Math.PI) / count);
+      for (const [x, z] of dirs) {
+        const dots = dirs.map(([u, w]) => x * u + z * w).sort((a, b) => b - a);
+        expect(dots[0]).toBeCloseTo(1, 12);
+        expect(dots[1]).toBeCloseTo(step, 9);
+        expect(dots[2]).toBeCloseTo(step, 9);
+      }
+      expect(p.map((x) => x.at)).toEqual([...p.map((x) => x.at)].sort((a, b) => a - b));
+    }
+    const a = resolvePushes({ ...draw, count: 8, even: true });
+    expect(resolvePushes({ ...draw, count: 8, even: true })).toEqual(a);
+    expect(resolvePushes({ ...draw, count: 8, even: true, seed: 6 })).not.toEqual(a);
+    // even: false is the independent draw, bit for bit.
+    expect(resolvePushes({ ...draw, even: false })).toEqual(resolvePushes(draw));
+  });
+
   it('no pushes ([]) is the episode without the field, bit for bit; a push changes it', () => {
     const plain = evaluate(NOMINAL, walkTask());
     expect(evaluate(NOMINAL, walkTask({ pushes: [] })).stateHash).toBe(plain.stateHash);
