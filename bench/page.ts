@@ -5,7 +5,9 @@
  *   and again after Evolve, 20 s, Stop: ms from the click to the first walker frame drawn and to
  *   the bit-for-bit verdict on screen. Median of N (default 5). Targets: <= 1000 ms and <= 8000 ms.
  * - rate: evaluations per second of the default run at Max with the 3D view on (adaptive frame
- *   rate) and hidden (the page's "hide the 3D view" toggle), 40 s each. Target: on >= 70 % of hidden.
+ *   rate) and hidden (the page's "hide the 3D view" toggle), 30 s each after a 5 s warm-up, N tries
+ *   of each interleaved. Target: the median on >= 70 % of the median hidden.
+ * Each try is printed with the 1-minute load average, then the medians.
  * Timestamps are taken in the page (performance.now() at the click, at the first frame, at the
  * badge change), so polling from here adds nothing to them.
  */
@@ -44,8 +46,14 @@ async function serve(): Promise<{ url: string; proc: ChildProcess }> {
   throw new Error(`vite preview did not answer at ${url}`);
 }
 
-/** Clicks "Watch a walker" and returns ms to the first walker frame and to the verdict (page clock). */
-async function watch(page: Page): Promise<{ frameMs: number; verdictMs: number; badge: string }> {
+interface WatchRow { frameMs: number; verdictMs: number; posesMs: number | null; workerMs: number | null; badge: string; load: number }
+
+/**
+ * Clicks "Watch a walker" and returns ms to the first walker frame and to the verdict (page
+ * clock), and, to tell where the time went, when the shipped poses and the simulation worker's
+ * script had arrived (resource timing; null when they were already there before the click).
+ */
+async function watch(page: Page): Promise<WatchRow> {
   await page.evaluate(() => {
     const w = window as unknown as { __t: Record<string, number> };
     w.__t = {};
@@ -55,12 +63,19 @@ async function watch(page: Page): Promise<{ frameMs: number; verdictMs: number; 
       if (b && /reproduced|diverged|error/.test(b.dataset.state ?? '') && !w.__t.verdict) w.__t.verdict = performance.now();
     }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-state'], childList: true });
   });
+  const load = loadavg()[0];
   await page.getByTestId('watch-walker').click();
   await page.waitForFunction(() => (window as unknown as { __t: Record<string, number> }).__t.verdict, null, { timeout: 120_000, polling: 200 });
   await page.waitForFunction(() => document.querySelector<HTMLElement>('.replay-canvas')?.dataset.poseFrameAt, null, { timeout: 120_000, polling: 200 });
-  const t: Record<string, number> = await page.evaluate(() => ({ ...(window as unknown as { __t: Record<string, number> }).__t, frame: Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt) }));
+  // No named functions inside evaluate(): tsx would wrap them in a helper the page does not have.
+  const t = await page.evaluate((parts) => {
+    const [poses, worker] = parts.map((part) => performance.getEntriesByType('resource').filter((e) => e.name.includes(part)).map((e) => (e as PerformanceResourceTiming).responseEnd).pop() ?? null);
+    const { click, verdict } = (window as unknown as { __t: { click: number; verdict: number } }).__t;
+    return { click, verdict, frame: Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt), poses, worker };
+  }, ['walker-poses', 'sim-worker']);
   const badge = (await page.getByTestId('replay-badge').textContent()) ?? '';
-  return { frameMs: t.frame - t.click, verdictMs: t.verdict - t.click, badge };
+  const since = (x: number | null) => (x === null || x < t.click ? null : x - t.click);
+  return { frameMs: t.frame - t.click, verdictMs: t.verdict - t.click, posesMs: since(t.poses), workerMs: since(t.worker), badge, load };
 }
 
 async function fresh(browser: Browser, url: string): Promise<Page> {
@@ -71,9 +86,12 @@ async function fresh(browser: Browser, url: string): Promise<Page> {
   return page;
 }
 
+const ms = (x: number | null) => (x === null ? 'before' : `${Math.round(x)}`);
+
 async function walkerRows(browser: Browser, url: string, runs: number): Promise<void> {
   for (const afterEvolve of [false, true]) {
-    const rows: Array<{ frameMs: number; verdictMs: number; badge: string }> = [];
+    const what = afterEvolve ? 'after Evolve, 20 s, Stop' : 'fresh page';
+    const rows: WatchRow[] = [];
     for (let i = 0; i < runs; i++) {
       const page = await fresh(browser, url);
       if (afterEvolve) {
@@ -81,30 +99,46 @@ async function walkerRows(browser: Browser, url: string, runs: number): Promise<
         await page.waitForTimeout(20_000);
         await page.getByRole('button', { name: 'Stop', exact: true }).click();
       }
-      rows.push(await watch(page));
+      const r = await watch(page);
+      rows.push(r);
+      console.log(`  ${what}, try ${i + 1}: first frame ${Math.round(r.frameMs)} ms, verdict ${Math.round(r.verdictMs)} ms (poses arrived ${ms(r.posesMs)}, worker script ${ms(r.workerMs)}), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`);
       await page.context().close();
     }
     const f = rows.map((r) => Math.round(r.frameMs)), v = rows.map((r) => Math.round(r.verdictMs));
-    console.log(`${afterEvolve ? 'after Evolve, 20 s, Stop' : 'fresh page'}: first frame ${f.join(', ')} ms (median ${median(f)}); verdict ${v.join(', ')} ms (median ${median(v)}); ${rows.map((r) => r.badge.includes('reproduced') ? 'reproduced' : r.badge).join(', ')}`);
+    console.log(`${what}: first frame ${f.join(', ')} ms (median ${median(f)}); verdict ${v.join(', ')} ms (median ${median(v)}); load ${rows.map((r) => r.load.toFixed(1)).join(', ')}`);
   }
 }
 
-async function rateRows(browser: Browser, url: string): Promise<void> {
-  for (const hidden of [false, true]) {
-    const page = await fresh(browser, url);
-    await page.getByLabel('Max', { exact: true }).check();
-    if (hidden) await page.getByTestId('hide-view').check();
-    await page.getByRole('button', { name: 'Evolve', exact: true }).click();
-    await page.waitForFunction(() => window.__ragdoll?.state === 'running');
-    await page.waitForTimeout(5_000);
-    const n0 = await page.evaluate(() => (window.__ragdoll as unknown as { evaluations: number }).evaluations);
-    const t0 = Date.now();
-    await page.waitForTimeout(40_000);
-    const n1 = await page.evaluate(() => (window.__ragdoll as unknown as { evaluations: number }).evaluations);
-    const fps = await page.evaluate(() => window.__ragdoll!.fps);
-    console.log(`view ${hidden ? 'hidden' : 'on (adaptive)'}: ${((n1 - n0) / ((Date.now() - t0) / 1000)).toFixed(2)} evaluations/s, ${fps.toFixed(1)} fps at the end`);
-    await page.context().close();
+/** Evaluations per second of the default run at Max, 30 s after a 5 s warm-up, the view on (adaptive) or hidden. */
+async function rate(browser: Browser, url: string, hidden: boolean): Promise<{ rate: number; fps: number; load: number }> {
+  const page = await fresh(browser, url);
+  await page.getByLabel('Max', { exact: true }).check();
+  if (hidden) await page.getByTestId('hide-view').check();
+  await page.getByRole('button', { name: 'Evolve', exact: true }).click();
+  await page.waitForFunction(() => window.__ragdoll?.state === 'running');
+  await page.waitForTimeout(5_000);
+  const read = () => page.evaluate(() => ({ n: window.__ragdoll!.evaluations, frames: window.__ragdoll!.frames, t: performance.now() }));
+  const a = await read();
+  await page.waitForTimeout(30_000);
+  const b = await read();
+  const load = loadavg()[0];
+  await page.context().close();
+  const s = (b.t - a.t) / 1000;
+  return { rate: (b.n - a.n) / s, fps: (b.frames - a.frames) / s, load };
+}
+
+async function rateRows(browser: Browser, url: string, runs: number): Promise<void> {
+  const on: number[] = [], off: number[] = [];
+  // Interleaved, so a change in the machine's load falls on both alike.
+  for (let i = 0; i < runs; i++) {
+    for (const hidden of [false, true]) {
+      const r = await rate(browser, url, hidden);
+      (hidden ? off : on).push(r.rate);
+      console.log(`  try ${i + 1}, view ${hidden ? 'hidden' : 'on (adaptive)'}: ${r.rate.toFixed(2)} evaluations/s, ${r.fps.toFixed(2)} frames/s drawn, load ${r.load.toFixed(1)}`);
+    }
   }
+  const mOn = median(on), mOff = median(off);
+  console.log(`view on: ${on.map((x) => x.toFixed(2)).join(', ')} (median ${mOn.toFixed(2)}); hidden: ${off.map((x) => x.toFixed(2)).join(', ')} (median ${mOff.toFixed(2)}); on/hidden ${(100 * mOn / mOff).toFixed(0)} % (target >= 70 %)`);
 }
 
 const what = process.argv[2] ?? 'walker';
@@ -115,7 +149,7 @@ const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true
 try {
   console.log(`load average before: ${loadavg().map((x) => x.toFixed(2)).join(' ')}`);
   if (what === 'walker') await walkerRows(browser, url, runs);
-  else if (what === 'rate') await rateRows(browser, url);
+  else if (what === 'rate') await rateRows(browser, url, runs);
   else throw new Error(`unknown section "${what}" (walker, rate)`);
   console.log(`load average after: ${loadavg().map((x) => x.toFixed(2)).join(' ')}`);
 } finally {

@@ -85,3 +85,44 @@ for (const { key, file, link } of SHIPPED) test(`the ${link} link replays exampl
   await expect(runRows(page)).toHaveCount(1);
   expect(errors).toEqual([]);
 });
+
+// Ready before the click: while the page is idle it fetches the walker's files and starts its
+// simulation workers (their engine initialised), so the click waits for neither; the replay
+// borrows the 3D view's canvas without resizing its drawing buffer (on this software rasteriser a
+// resize stalls the page for up to seconds), in both directions.
+test('the page readies the walker while idle, and the replay borrows the 3D view without resizing its drawing buffer', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await page.goto('./');
+  const fetched = (part: string) => page.evaluate((p) => performance.getEntriesByType('resource').filter((e) => e.name.includes(p)).length, part);
+  await expect.poll(() => page.evaluate(() => performance.getEntriesByName('ragdoll:workers-ready').length), { timeout: 120_000 }).toBe(1);
+  await expect.poll(() => fetched('walker-poses')).toBe(1);
+  // The run file and the recorded motion, once each.
+  await expect.poll(() => fetched('/walker-')).toBe(2);
+  const filesBefore = await fetched('/walker-');
+  await page.waitForFunction(() => (window.__ragdoll?.frames ?? 0) >= 1);
+  const box = () => page.evaluate(() => {
+    const c = document.getElementById('scene') as HTMLCanvasElement;
+    return { width: c.width, height: c.height, cssWidth: c.clientWidth, cssHeight: c.clientHeight, inReplay: c.closest('[data-testid="replay-view"]') !== null };
+  });
+  const live = await box();
+  expect(live.inReplay).toBe(false);
+
+  await page.getByTestId('watch-walker').click();
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="replay-view"] canvas[data-pose-frame-at]'));
+  const lent = await box();
+  expect(lent.inReplay).toBe(true);
+  // The replay's box is not the page's (a resize would have followed it, else this checks nothing) ...
+  expect([lent.cssWidth, lent.cssHeight]).not.toEqual([live.cssWidth, live.cssHeight]);
+  // ... and the buffer is the one the page drew into.
+  expect([lent.width, lent.height]).toEqual([live.width, live.height]);
+  expect((await readVerdict(page)).badge).toContain('reproduced bit-for-bit');
+  // The click read the files fetched while idle: none was fetched again.
+  expect(await fetched('/walker-')).toBe(filesBefore);
+
+  await page.getByRole('button', { name: 'Close replay' }).click();
+  const back = await box();
+  expect(back.inReplay).toBe(false);
+  expect([back.width, back.height]).toEqual([live.width, live.height]);
+  expect(errors).toEqual([]);
+});

@@ -2,7 +2,8 @@
  * The simulation pool of the page: SimPool with Web Workers. Each worker is an ES module worker
  * (it imports Rapier with its WASM inlined); Vite bundles it from the `new URL(...)` below.
  * The page has one pool for the evolution, the live view and replays (each call cancels on its
- * own and says its priority); its workers start on first use and stop when idle.
+ * own and says its priority); its workers start when the page is idle (warmWhenIdle) or on first
+ * use, and stop when idle.
  */
 import type { TaskConfig } from '../core/task.ts';
 import type { EvalResult } from '../sim/evaluate.ts';
@@ -33,6 +34,23 @@ export function spawnBrowserWorker(): WorkerHandle {
 
 export function createBrowserPool(size: number, engine?: string): SimPool {
   return new SimPool({ size, spawn: spawnBrowserWorker, engine });
+}
+
+/**
+ * Starts the pool's workers and their engine once the page has settled (an idle moment, or 2 s at
+ * the latest), so the first replay or run does not wait for them: a module worker that compiles
+ * Rapier's WASM takes 2-3 s on a loaded 2-core machine, most of "Watch a walker"'s verdict time on
+ * a fresh page. They stop again when left idle (SimPool's idleMs). A failure here is left to the
+ * first real call, which reports it where the person sees it.
+ */
+export function warmWhenIdle(pool: Pick<SimPool, 'warmUp'>, win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window): void {
+  // The marks let the page's timings (bench/page.ts) say whether a click waited for the workers.
+  const warm = () => {
+    performance.mark('ragdoll:workers-warming');
+    pool.warmUp().then(() => performance.mark('ragdoll:workers-ready'), () => {});
+  };
+  if (win.requestIdleCallback) win.requestIdleCallback(warm, { timeout: 2000 });
+  else win.setTimeout(warm, 500);
 }
 
 export interface WorkerEvaluation {

@@ -7,7 +7,7 @@
  */
 import type { RunFile } from '../core/runfile/types.ts';
 import { checkContinuable, ResumeError } from '../core/runfile/lifecycle.ts';
-import { createBrowserPool, evaluateInWorkers } from './browser-pool.ts';
+import { createBrowserPool, evaluateInWorkers, warmWhenIdle } from './browser-pool.ts';
 import type { SimPool } from '../workers/pool.ts';
 import { FitnessChart } from './chart.ts';
 import { ControlsForm } from './controls-form.ts';
@@ -58,9 +58,11 @@ export function mountPage(doc: Document): RagdollHook {
   // A click on a generation opens the replay of its best candidate (openGeneration, below).
   const chart = new FitnessChart($('chart'), { onPick: (g, best) => openGeneration(g, best) });
 
-  // --- The page's one pool: evolution, live view and replays; workers start on first use and
-  // stop when idle; Evolve sets its size to the form's worker count. ---
+  // --- The page's one pool: evolution, live view and replays; workers start when the page is
+  // idle (so the first replay or run does not wait for them) and stop when idle; Evolve sets its
+  // size to the form's worker count. ---
   const pool = createBrowserPool(defaultWorkers(navigator.hardwareConcurrency));
+  warmWhenIdle(pool);
   const getPool = async (workers: number): Promise<SimPool> => {
     pool.resize(workers);
     return pool;

@@ -30,10 +30,23 @@ export class ReplayScene {
 
   readonly canvas: HTMLCanvasElement;
 
+  /**
+   * With keepBuffer, the canvas keeps the drawing buffer it came with (only the camera's aspect
+   * follows the canvas's box; the browser scales the picture to it). Resizing a software
+   * rasteriser's drawing buffer stalls the main thread for 0.3-1.5 s on a loaded 2-core machine,
+   * once when the replay borrows the page's canvas and again when it gives it back, just when the
+   * walker's first frame is awaited; the smaller buffer also draws each frame faster there.
+   */
+  private readonly keepBuffer: boolean;
+  /** The canvas's box changed (or the replay restarted): read its size before the next frame. */
+  private measure = true;
+
   /** On its own canvas, or on a renderer lent by the page (sharedGl in scene.ts), drawing into that one's canvas. */
-  constructor(target: HTMLCanvasElement | THREE.WebGLRenderer, quality: Quality = 'high') {
+  constructor(target: HTMLCanvasElement | THREE.WebGLRenderer, quality: Quality = 'high', opts: { keepBuffer?: boolean } = {}) {
     this.stage = createStage(target, quality);
     const canvas = this.canvas = this.stage.renderer.domElement;
+    this.keepBuffer = opts.keepBuffer === true;
+    if (this.keepBuffer && typeof ResizeObserver !== 'undefined') new ResizeObserver(() => { this.measure = true; }).observe(canvas);
     this.meshes = new RagdollMeshes(this.stage.scene, 1);
     this.meshes.setVisibleCount(1);
     this.meshes.setColor(0, REPLAY_COLOR);
@@ -84,6 +97,7 @@ export class ReplayScene {
 
   start(): void {
     this.rig.controls.enabled = true;
+    this.measure = true;
     if (this.raf) return;
     this.last = performance.now();
     const loop = (now: number) => {
@@ -103,7 +117,13 @@ export class ReplayScene {
   }
 
   private frame(dt: number): void {
-    this.stage.resize();
+    if (!this.keepBuffer) this.stage.resize();
+    else if (this.measure) {
+      this.measure = false;
+      const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
+      const cam = this.stage.camera;
+      if (w > 0 && h > 0 && cam.aspect !== w / h) { cam.aspect = w / h; cam.updateProjectionMatrix(); }
+    }
     const pb = this.playback;
     let x = Number.NaN, y = 0, z = 0;
     if (this.poses) {

@@ -191,7 +191,8 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     if (scene || sceneFailed !== null) return scene;
     try {
       const shared = sharedGl.renderer;
-      scene = new ReplayScene(shared ?? canvas, renderQuality().quality);
+      // A borrowed canvas on a software rasteriser keeps its drawing buffer (see ReplayScene).
+      scene = new ReplayScene(shared ?? canvas, renderQuality().quality, { keepBuffer: shared !== null && renderQuality().software });
       if (shared) lent = lendCanvas(shared.domElement, canvas);
       lent?.take();
     } catch (e) {
@@ -333,7 +334,10 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       // Yield a frame so the pending state is painted before a (possibly long) rebuild.
       await new Promise((res) => setTimeout(res, 0));
       if (my !== token) return;
+      // The marks let the page's timings (bench/page.ts) split the check into its parts.
+      performance.mark('ragdoll:replay-check');
       const outcome = await replayCandidate(r.run, g, c, sim, { key: r.id, cache });
+      performance.mark('ragdoll:replay-checked');
       if (my !== token) return;
       showOutcome(r.run, outcome);
     } catch (e) {

@@ -32,6 +32,11 @@ export interface ImportOptions {
   confirmDuplicate(existing: RunSummary[], run: RunFile): boolean | Promise<boolean>;
   /** Size limit (default MAX_RUN_FILE_BYTES). */
   maxBytes?: number;
+  /**
+   * `text` already read by parseRunFile (a shipped run the page has just replayed): not read
+   * twice, since reading a run file holds the main thread for a noticeable while on a slow machine.
+   */
+  parsed?: RunFile;
 }
 
 export function formatBytes(n: number): string {
@@ -51,7 +56,7 @@ export async function importRunText(store: RunStore, text: string, opts: ImportO
   if (/^\s*</.test(text)) throw new ImportError(`${opts.source} is a web page (HTML), not a run file: link to the .json file itself (on GitHub, its "Raw" address).`);
   let run: RunFile;
   try {
-    run = parseRunFile(text, opts.source);
+    run = opts.parsed ?? parseRunFile(text, opts.source);
   } catch (e) {
     const msg = e instanceof Error ? e.message : String(e);
     // The file's own strings (key names, values) are escaped and bounded before they are shown.

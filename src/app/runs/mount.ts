@@ -11,7 +11,7 @@ import { wireImports } from './import-ui.ts';
 import { createMessageArea, errorText } from './messages.ts';
 import { createRunDetail } from './run-detail.ts';
 import { renderRunsTable } from './runs-table.ts';
-import { knownMotion, loadWalkerMotion, loadWalkerRun, SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, storeWalker, type ShippedRunKey } from './watch-walker.ts';
+import { knownMotion, loadWalkerRun, prefetchWalker, SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, shippedWalkerFiles, storeWalker, type ShippedRunKey } from './watch-walker.ts';
 import './runs.css';
 
 export interface RunsContext {
@@ -147,8 +147,9 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
 
   /**
    * The walker plays from the file shipped with the page, not from the store: the overlay covers
-   * the page on the click, the shipped motion plays as soon as the two small files are here, and
-   * storing the run in the library (one transaction) and the re-simulation's check run meanwhile.
+   * the page on the click, the shipped motion plays as soon as the two small files are here (they
+   * are fetched while the page is idle), the re-simulation's check runs meanwhile, and the run is
+   * stored in the library (one transaction) once the check is done.
    */
   // The other shipped runs (SHIPPED_RUNS) the same way, without a shipped motion: the replay
   // shows its pending state until the re-simulation has the poses.
@@ -156,17 +157,22 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     const { name, file } = SHIPPED_RUNS[key];
     const view = replayView();
     view.showPending(name, `loading ${file} …`);
-    const run = loadWalkerRun(fetch, key);
-    const motion = key === 'walker' ? await loadWalkerMotion() : null;
+    const files = key === 'walker' ? shippedWalkerFiles() : null;
+    const run = files?.run ?? loadWalkerRun(fetch, key);
+    const motion = files ? await files.motion : null;
     if (motion && !view.el.hidden) view.showPending(name, 'playing the walker\'s recorded motion; reading its run file to check it …', motion);
     const w = await run;
-    const stored = storeWalker(store, w.text, key).then(() => refresh(), fail(`Could not keep ${file} in the runs list`));
-    // Closed while loading: nothing more to show (the run is still stored).
-    if (!view.el.hidden) {
-      await view.open({ id: file, name, run: w.run }, w.generation, w.candidate, knownMotion(w, motion) ?? undefined);
-      messages.show('success', `Replaying ${file}: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
+    try {
+      // Closed while loading: nothing more to show (the run is still stored).
+      if (!view.el.hidden) {
+        await view.open({ id: file, name, run: w.run }, w.generation, w.candidate, knownMotion(w, motion) ?? undefined);
+        messages.show('success', `Replaying ${file}: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
+      }
+    } finally {
+      // Stored after the check, not beside it: writing the run's generations (and its first
+      // frames) would hold up the genome's rebuild on the main thread, and so the verdict.
+      await storeWalker(store, w.text, key, w.run).then(() => refresh(), fail(`Could not keep ${file} in the runs list`));
     }
-    await stored;
   }
   /**
    * "Play with a walker" (?watch=course&play): play mode on the course walker, the shipped walker
@@ -192,6 +198,8 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   }
 
   const loc = doc.defaultView?.location;
+  // The walker's files are read before the click asks for them (most visitors' first look).
+  if (doc.defaultView) prefetchWalker(doc.defaultView);
   const watchKey = loc ? shippedRunKey(new URLSearchParams(loc.search).get('watch')) : null;
   const watching = watchKey !== null;
   if (watchKey && loc) {

@@ -5,7 +5,8 @@
  * through a course, stopping at a flag), each a link and an address (?watch=robust). Its replay is a real re-simulation checked against the file's record,
  * like any imported run; the candidate's recorded motion ships too (assets/walker-poses.*, see
  * scripts/walker-poses.ts), so the walker moves the moment it is asked for while the check runs.
- * The run is also stored in the runs library (once), in the background.
+ * The run is also stored in the runs library (once), in the background. The walker's files are
+ * fetched while the page is idle, before anyone asks (prefetchWalker).
  */
 import { FRAME_FLOATS } from '../../core/body/pose.ts';
 import { parseRunFile, type RunFile } from '../../core/runfile/index.ts';
@@ -80,6 +81,31 @@ export async function loadWalkerMotion(fetchFn: typeof fetch = fetch): Promise<S
   }
 }
 
+/**
+ * The walker's two files, fetched and read once per page: at an idle moment after the page has
+ * loaded (prefetchWalker), so a click finds them here instead of waiting for the network and the
+ * run file's validation on a busy main thread. A failed fetch is forgotten, so the next click
+ * tries again (and reports what went wrong).
+ */
+let walkerFiles: { run: Promise<Walker>; motion: Promise<ShippedMotion | null> } | null = null;
+
+export function shippedWalkerFiles(fetchFn: typeof fetch = fetch): { run: Promise<Walker>; motion: Promise<ShippedMotion | null> } {
+  if (walkerFiles) return walkerFiles;
+  const files = { run: loadWalkerRun(fetchFn, 'walker'), motion: loadWalkerMotion(fetchFn) };
+  walkerFiles = files;
+  const forget = () => { if (walkerFiles === files) walkerFiles = null; };
+  files.run.catch(forget);
+  void files.motion.then((m) => { if (!m) forget(); });
+  return files;
+}
+
+/** Fetches the walker's files when the page is idle (or 3 s after the page asks, at the latest). */
+export function prefetchWalker(win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window): void {
+  const go = () => { shippedWalkerFiles().run.catch(() => {}); };
+  if (win.requestIdleCallback) win.requestIdleCallback(go, { timeout: 3000 });
+  else win.setTimeout(go, 1000);
+}
+
 /** The shipped motion as the replay's known motion, if it is exactly what it claims: this run's candidate, task and recorded hash. */
 export function knownMotion(w: Walker, m: ShippedMotion | null): KnownMotion | null {
   if (!m || m.meta.generation !== w.generation || m.meta.candidate !== w.candidate) return null;
@@ -88,9 +114,9 @@ export function knownMotion(w: Walker, m: ShippedMotion | null): KnownMotion | n
   return { generation: w.generation, candidate: w.candidate, poses: m.poses, lastFrame: m.lastFrame };
 }
 
-/** Stores a shipped run (default: the walker) unless the library already has it; its id there. */
-export async function storeWalker(store: RunStore, text: string, key: ShippedRunKey = 'walker'): Promise<string> {
+/** Stores a shipped run (default: the walker) unless the library already has it; its id there. `parsed`: its text as loadWalkerRun read it. */
+export async function storeWalker(store: RunStore, text: string, key: ShippedRunKey = 'walker', parsed?: RunFile): Promise<string> {
   const { file, name } = SHIPPED_RUNS[key];
-  const outcome = await importRunText(store, text, { source: file, name, confirmDuplicate: () => false });
+  const outcome = await importRunText(store, text, { source: file, name, confirmDuplicate: () => false, parsed });
   return outcome.kind === 'imported' ? outcome.id : outcome.duplicateOf[0].id;
 }
