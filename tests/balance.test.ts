@@ -183,5 +183,19 @@ describe('balance encoding', () => {
       expect(b.stateHash).toBe(a.stateHash);
       expect(b.fitness).toBe(a.fitness);
     });
+
+    it('push recovery: absent and {} are the same episode bit for bit; each option changes a pushed one; unknown options are refused by name', () => {
+      // A walker from the walk preset's run, pushed sideways mid-stride (the case each option answers).
+      const walker = resolveTask({ preset: 'walk', episodeSeconds: 4, pushes: [{ at: 1.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] });
+      const g = randomGenome(walker, Rng.from(5, 'recovery'));
+      const plain = evaluate(g, walker);
+      const withRec = (recovery: Record<string, number>) => evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }));
+      expect(withRec({}).stateHash).toBe(plain.stateHash);
+      for (const option of [{ frame: 1 }, { aim: 1 }, { quickStep: 0.01 }, { holdStep: 0.01 }, { rollAssist: 1 }]) {
+        expect(withRec(option).stateHash, JSON.stringify(option)).not.toBe(plain.stateHash);
+      }
+      expect(() => resolveTask({ preset: 'walk', encoding: { name: 'balance', recovery: { frames: 1 } } })).toThrow(/task\.encoding\.recovery/);
+      expect(() => resolveTask({ preset: 'walk', encoding: { name: 'balance', recovery: { frame: 2 } } })).toThrow(/task\.encoding\.recovery\.frame/);
+    });
   });
 });
