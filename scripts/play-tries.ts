@@ -14,7 +14,7 @@
  *
  *   npx vite build --outDir /tmp/dist && npx tsx scripts/play-tries.ts examples/robust-walker.json --dist /tmp/dist
  *   options: --tries 5  --port 4199  --dist dist  --newtons N (push force; default: the page's)
- *            --flag-distance 3  --only push,flag,fps
+ *            --flag-distance 3  --only push,flag,fps  --viewport 1280x800
  */
 import { spawn } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
@@ -23,7 +23,7 @@ import { chromium, type Page } from '@playwright/test';
 
 const ROOT = resolve(import.meta.dirname, '..');
 const args = process.argv.slice(2);
-const VALUED = new Set(['tries', 'port', 'dist', 'newtons', 'flag-distance', 'only']);
+const VALUED = new Set(['tries', 'port', 'dist', 'newtons', 'flag-distance', 'only', 'viewport']);
 const opts = new Map<string, string>();
 const files: string[] = [];
 for (let i = 0; i < args.length; i++) {
@@ -40,6 +40,8 @@ const port = Number(opts.get('port') ?? '4199');
 const dist = resolve(opts.get('dist') ?? resolve(ROOT, 'dist'));
 const newtons = opts.has('newtons') ? Number(opts.get('newtons')) : null;
 const flagDistance = Number(opts.get('flag-distance') ?? '3');
+const viewport = (opts.get('viewport') ?? '1280x800').split('x').map(Number);
+if (viewport.length !== 2 || !viewport.every((v) => Number.isInteger(v) && v >= 200 && v <= 4000)) fail(`--viewport must be WIDTHxHEIGHT, 200-4000 each (got ${opts.get('viewport')})`);
 const only = new Set((opts.get('only') ?? 'push,flag,fps').split(','));
 if (files.length !== 1) fail(`give one run file (got ${files.length}), e.g. examples/robust-walker.json`);
 const file = files[0];
@@ -72,7 +74,7 @@ async function main(): Promise<void> {
     if (!up) fail(`vite preview did not answer at ${base}`);
     const browser = await chromium.launch({ executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium', args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
     try {
-      const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+      const page = await browser.newPage({ viewport: { width: viewport[0], height: viewport[1] } });
       await page.goto(base);
       await openBest(page);
       await page.getByTestId('play-toggle').click();
@@ -103,8 +105,10 @@ async function drawing(page: Page): Promise<void> {
     samples.push({ fps: st.fps, realTime: st.realTime });
   }
   const slow = await page.getByTestId('play-slow').isVisible();
+  const said = await page.getByTestId('play-rate').textContent();
+  const size = await page.evaluate(`(() => { const c = document.querySelector('[data-testid="play-canvas"]'); const r = c.getBoundingClientRect(); return Math.round(r.width) + ' x ' + Math.round(r.height) + ' CSS px, drawn at ' + c.width + ' x ' + c.height; })()`) as string;
   const med = (xs: number[]) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-  console.log(`drawing, 10 simulated seconds of walking: fps ${samples.map((r) => r.fps.toFixed(1)).join(' ')} (median ${med(samples.map((r) => r.fps)).toFixed(1)}); real time ${samples.map((r) => (100 * r.realTime).toFixed(0)).join(' ')} % (median ${(100 * med(samples.map((r) => r.realTime))).toFixed(0)} %); the page's "cannot keep up" notice ${slow ? `is shown: "${await page.getByTestId('play-slow').textContent()}"` : 'is not shown'}`);
+  console.log(`drawing, 10 simulated seconds of walking, canvas ${size}: fps ${samples.map((r) => r.fps.toFixed(1)).join(' ')} (median ${med(samples.map((r) => r.fps)).toFixed(1)}); real time ${samples.map((r) => (100 * r.realTime).toFixed(0)).join(' ')} % (median ${(100 * med(samples.map((r) => r.realTime))).toFixed(0)} %); the page says "${said}"; its "cannot keep up" notice ${slow ? `is shown: "${await page.getByTestId('play-slow').textContent()}"` : 'is not shown'}`);
 }
 
 async function pushes(page: Page, side: 'behind' | 'left' | 'right'): Promise<void> {

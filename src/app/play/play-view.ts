@@ -40,6 +40,13 @@ const FLAG_STEP = 0.5;
 const MAX_BACKLOG_STEPS = 30;
 /** Below these the page says the machine cannot keep up. */
 const MIN_FPS = 27, MIN_REAL_TIME = 0.9;
+/**
+ * Drawing below MIN_FPS, the view draws fewer pixels: its pixel ratio times PIXEL_STEP each
+ * second, down to MIN_PIXEL_RATIO (never back up while open). A software rasteriser's frame cost
+ * grows with the pixels: on 2 loaded cores in SwiftShader (scripts/play-tries.ts) play mode drew
+ * 1-2 fps in a 1280 x 800 window and 28-30 fps in a 640 x 400 one.
+ */
+const PIXEL_STEP = 0.7, MIN_PIXEL_RATIO = 0.3;
 
 export interface PlayRequest {
   task: TaskConfig;
@@ -159,6 +166,8 @@ class PlayView {
   private frame: PlayFrame | null = null;
   private readonly pose = new Float32Array(FRAME_FLOATS);
   private fps = 0;
+  /** The view's pixel ratio before drawFewerPixels lowered it (null: never lowered). */
+  private fullPixelRatio: number | null = null;
   private realTime = 1;
   private rateSince = 0;
   private rateFrames = 0;
@@ -409,9 +418,18 @@ class PlayView {
       this.rateFrames = 0;
       this.rateSteps = 0;
       this.rateSince = now;
+      if (this.ready && this.stage && this.fps < MIN_FPS) this.drawFewerPixels(this.stage);
       const slow = this.ready && ((!!this.stage && this.fps < MIN_FPS) || this.realTime < MIN_REAL_TIME);
       this.slowSince = slow ? (this.slowSince < 0 ? now : this.slowSince) : -1;
     }
+  }
+
+  /** One step down in drawing resolution (stage.resize() applies it at the next frame). */
+  private drawFewerPixels(stage: Stage): void {
+    const pr = stage.renderer.getPixelRatio();
+    if (pr <= MIN_PIXEL_RATIO) return;
+    this.fullPixelRatio ??= pr;
+    stage.renderer.setPixelRatio(Math.max(MIN_PIXEL_RATIO, pr * PIXEL_STEP));
   }
 
   /** Asks the worker for the steps real time has gone through (one call in flight). */
@@ -487,7 +505,8 @@ class PlayView {
       this.statusOut.textContent = `t = ${(f.step / t.stepHz).toFixed(1)} s · ${state}${zone} · flag at (${this.flag.x.toFixed(1)}, ${this.flag.z.toFixed(1)}) · ${this.pushesApplied} push${this.pushesApplied === 1 ? '' : 'es'}`;
       this.el.dataset.state = f.fallen ? 'fallen' : 'upright';
     }
-    this.rateOut.textContent = `${this.stage ? `drawing ${this.fps.toFixed(0)} fps · ` : ''}simulating at ${(this.realTime * 100).toFixed(0)} % of real time`;
+    const lowered = this.stage && this.fullPixelRatio ? ` at ${Math.round((100 * this.stage.renderer.getPixelRatio()) / this.fullPixelRatio)} % resolution` : '';
+    this.rateOut.textContent = `${this.stage ? `drawing ${this.fps.toFixed(0)} fps${lowered} · ` : ''}simulating at ${(this.realTime * 100).toFixed(0)} % of real time`;
     const slow = this.slowSince >= 0 && performance.now() - this.slowSince > 2000;
     this.slowOut.hidden = !slow;
     if (slow) this.slowOut.textContent = `This machine cannot keep up with play mode: ${this.fps < MIN_FPS ? `it draws ${this.fps.toFixed(0)} frames a second (30 wanted)` : ''}${this.fps < MIN_FPS && this.realTime < MIN_REAL_TIME ? ' and ' : ''}${this.realTime < MIN_REAL_TIME ? `the walker runs at ${(this.realTime * 100).toFixed(0)} % of real time` : ''}.`;
