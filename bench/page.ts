@@ -1,5 +1,5 @@
 /**
- * `npx tsx bench/page.ts [walker|rate] [--runs N]`: the page's first-minute figures in headless
+ * `npx tsx bench/page.ts [walker|rate] [--runs N] [--no-build] [--root DIR]`: the page's first-minute figures in headless
  * Chromium (software WebGL), on the production build served by `vite preview`, as a user gets it.
  * - walker: "Watch a walker" on a fresh page (a new browser context each time: empty IndexedDB),
  *   and again after Evolve, 20 s, Stop: ms from the click to the first walker frame drawn and to
@@ -17,7 +17,9 @@ import { loadavg } from 'node:os';
 import { chromium, type Browser, type Page } from '@playwright/test';
 import { median } from './stats.ts';
 
-const ROOT = new URL('..', import.meta.url).pathname;
+// --root DIR: build and serve another checkout (an older commit, to compare with this one under the same load).
+const rootAt = process.argv.indexOf('--root');
+const ROOT = rootAt > 0 ? process.argv[rootAt + 1] : new URL('..', import.meta.url).pathname;
 const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
 const ARGS = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
 

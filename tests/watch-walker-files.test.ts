@@ -1,11 +1,14 @@
 // "Watch a walker" reads its two shipped files once per page, ahead of the click
 // (src/app/runs/watch-walker.ts), and the page starts its simulation workers while idle
-// (src/app/browser-pool.ts). Real files from examples/ and src/app/runs/assets/; only the
+// (src/app/browser-pool.ts) and runs the walker's first second once (warmEngine). Real files from examples/ and src/app/runs/assets/; only the
 // network is stood in for.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { knownMotion, shippedWalkerFiles } from '../src/app/runs/watch-walker.ts';
+import { knownMotion, loadWalkerRun, shippedWalkerFiles, warmEngine, WARM_SECONDS } from '../src/app/runs/watch-walker.ts';
 import { warmWhenIdle } from '../src/app/browser-pool.ts';
+import { decodeGenome } from '../src/core/runfile/index.ts';
+import { createNodePool } from '../src/workers/node-pool.ts';
+import type { Evaluator } from '../src/workers/evaluator.ts';
 
 const walkerText = readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8');
 const poses = readFileSync(new URL('../src/app/runs/assets/walker-poses.bin', import.meta.url));
@@ -73,5 +76,36 @@ describe('warmWhenIdle', () => {
     expect(calls).toEqual([]);
     timer!();
     expect(calls).toEqual(['warmUp']);
+  });
+});
+
+describe('warmEngine', () => {
+  it("simulates the walker's best for its first second on the walker's engine, and the check that follows on that worker gives the recorded bits", async () => {
+    const s = server();
+    s.heal();
+    const w = await loadWalkerRun(s.fetchFn);
+    const best = w.run.best[0];
+    const real = createNodePool(1);
+    const asked: Array<{ seconds: number; genome: Float32Array; engine?: string }> = [];
+    const spy = {
+      get size() { return real.size; },
+      evaluate: (task, genomes, opts) => {
+        asked.push({ seconds: task.episodeSeconds, genome: genomes[0], engine: opts?.engine });
+        return real.evaluate(task, genomes, opts as never);
+      },
+    } as Evaluator;
+    try {
+      await warmEngine(spy, w);
+      expect(asked).toHaveLength(1);
+      expect(asked[0].seconds).toBe(WARM_SECONDS);
+      expect(asked[0].seconds).toBeLessThan(w.run.config.task.episodeSeconds);
+      expect(Array.from(asked[0].genome)).toEqual(Array.from(decodeGenome(best.genome)));
+      expect(asked[0].engine).toBe(w.run.engine);
+      // The warmed worker's full episode is the run's record, bit for bit.
+      const [r] = await real.evaluate(w.run.config.task, [decodeGenome(best.genome)], { engine: w.run.engine });
+      expect([r.fitness, r.stateHash]).toEqual([w.run.generations[best.generation].fitness[best.candidate], w.run.generations[best.generation].stateHash[best.candidate]]);
+    } finally {
+      await real.close();
+    }
   });
 });

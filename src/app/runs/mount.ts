@@ -11,7 +11,7 @@ import { wireImports } from './import-ui.ts';
 import { createMessageArea, errorText } from './messages.ts';
 import { createRunDetail } from './run-detail.ts';
 import { renderRunsTable } from './runs-table.ts';
-import { knownMotion, loadWalkerRun, prefetchWalker, SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, shippedWalkerFiles, storeWalker, type ShippedRunKey } from './watch-walker.ts';
+import { knownMotion, loadWalkerRun, prefetchWalker, SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, shippedWalkerFiles, storeWalker, warmEngine, type ShippedRunKey } from './watch-walker.ts';
 import './runs.css';
 
 export interface RunsContext {
@@ -198,8 +198,9 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   }
 
   const loc = doc.defaultView?.location;
-  // The walker's files are read before the click asks for them (most visitors' first look).
-  if (doc.defaultView) prefetchWalker(doc.defaultView);
+  // The walker's files are read before the click asks for them (most visitors' first look), and
+  // its first second simulated once so the check does not pay the engine's first-episode cost.
+  if (doc.defaultView) prefetchWalker(doc.defaultView, (w) => void warmEngine(ctx.pool, w));
   const watchKey = loc ? shippedRunKey(new URLSearchParams(loc.search).get('watch')) : null;
   const watching = watchKey !== null;
   if (watchKey && loc) {

@@ -9,7 +9,8 @@
  * fetched while the page is idle, before anyone asks (prefetchWalker).
  */
 import { FRAME_FLOATS } from '../../core/body/pose.ts';
-import { parseRunFile, type RunFile } from '../../core/runfile/index.ts';
+import { decodeGenome, parseRunFile, type RunFile } from '../../core/runfile/index.ts';
+import type { Evaluator } from '../../workers/evaluator.ts';
 import type { ShippedPosesMeta } from '../model/replay-poses.ts';
 import type { KnownMotion } from '../replay/replay-view.ts';
 import type { RunStore } from '../store/run-store.ts';
@@ -99,11 +100,30 @@ export function shippedWalkerFiles(fetchFn: typeof fetch = fetch): { run: Promis
   return files;
 }
 
-/** Fetches the walker's files when the page is idle (or 3 s after the page asks, at the latest). */
-export function prefetchWalker(win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window): void {
-  const go = () => { shippedWalkerFiles().run.catch(() => {}); };
+/**
+ * Fetches the walker's files when the page is idle (or 3 s after the page asks, at the latest),
+ * then hands the run to `ready` (warmEngine: the first episode a fresh engine runs is its slowest).
+ */
+export function prefetchWalker(win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window, ready: (w: Walker) => void = () => {}): void {
+  const go = () => { shippedWalkerFiles().run.then(ready, () => {}); };
   if (win.requestIdleCallback) win.requestIdleCallback(go, { timeout: 3000 });
   else win.setTimeout(go, 1000);
+}
+
+/** Simulated seconds of the walker's task that warmEngine runs. */
+export const WARM_SECONDS = 1;
+
+/**
+ * Simulates the walker's best for its task's first WARM_SECONDS in one of the page's workers and
+ * throws the result away, so the engine's code is compiled to its fast tier before the check asks
+ * for it: a fresh worker took 2.2 s for the first 60 steps (under load), then 2.9 s for all 600 of
+ * the next episode. Results cannot depend on it (every evaluation builds a fresh world).
+ */
+export function warmEngine(pool: Evaluator, w: Walker): Promise<void> {
+  const best = w.run.best[0];
+  if (!best) return Promise.resolve();
+  const task = { ...w.run.config.task, episodeSeconds: Math.min(WARM_SECONDS, w.run.config.task.episodeSeconds) };
+  return pool.evaluate(task, [decodeGenome(best.genome)], { engine: w.run.engine }).then(() => {}, () => {});
 }
 
 /** The shipped motion as the replay's known motion, if it is exactly what it claims: this run's candidate, task and recorded hash. */
