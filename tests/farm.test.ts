@@ -122,22 +122,24 @@ describe('evaluation farm on a real Redis', () => {
   it('a malformed job, or one from another build, fails alone; the worker goes on serving', async () => {
     await worker();
     const queue = new Queue(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
-    const events = new QueueEvents(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
-    await events.waitUntilReady();
-    const failed = new Map<string, string>();
-    events.on('failed', ({ jobId, failedReason }) => failed.set(jobId, failedReason));
+    // Each job's failure is read from its own record once it is in the failed set (an event
+    // stream read from "now" can miss a failure that came before its first read).
+    const failure = async (id: string): Promise<string> => {
+      for (;;) {
+        if ((await queue.getJobState(id)) === 'failed') return (await queue.getJob(id))!.failedReason;
+        await new Promise((r) => setTimeout(r, 50));
+      }
+    };
     await queue.add('evaluate', { v: PROTOCOL, run: 'x', code: 'process.exit(1)' }, { jobId: 'bad-1' });
     const task = resolveTask({ episodeSeconds: 1 });
     const other = { v: PROTOCOL, run: 'x', island: 0, generation: 0, start: 0, count: 1, floats: genomeLength(task), total: 1, chunkHash: '0000000000000000', task, taskHash: '0000000000000000', app: 'ragdoll-ga@0.0.0-other', engine: 'other-engine@1' };
     await queue.add('evaluate', other, { jobId: 'x-0-0-0-1' });
-    await until(() => failed.size === 2);
     // Coded failures: the coordinator reads the code, people the message.
-    const bad = parseJobFailure(failed.get('bad-1')!), foreign = parseJobFailure(failed.get('x-0-0-0-1')!);
+    const bad = parseJobFailure(await failure('bad-1')), foreign = parseJobFailure(await failure('x-0-0-0-1'));
     expect(bad.code).toBe('malformed');
     expect(bad.message).toMatch(/^malformed job bad-1 .*job: Unrecognized key.*code/);
     expect(foreign.code).toBe('refused');
     expect(foreign.message).toMatch(/^refused by .*ragdoll-ga@0\.0\.0-other with other-engine@1, this worker runs ragdoll-ga@/);
-    await events.close();
     await queue.close();
 
     await initPhysics();
@@ -228,11 +230,6 @@ describe('evaluation farm on a real Redis', () => {
     }
   });
 });
-
-/** Polls a condition (no time limit of its own: the test timeout bounds it). */
-async function until(cond: () => boolean): Promise<void> {
-  while (!cond()) await new Promise((r) => setTimeout(r, 50));
-}
 
 /** Waits until a running CLI has said `re` on stderr; fails at once, with what it said, if it exits first. */
 async function untilSaid(run: ReturnType<typeof startCli>, re: RegExp): Promise<void> {

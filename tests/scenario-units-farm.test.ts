@@ -7,7 +7,7 @@
  * units are simulated again. A job of another protocol, or naming a scenario the task lacks,
  * is refused with a message that says so.
  */
-import { QueueEvents, Queue, Worker, type Job } from 'bullmq';
+import { Queue, Worker, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { genomeLength } from '../src/core/control/encodings.ts';
@@ -46,11 +46,6 @@ afterAll(async () => {
 
 function resultsHash(rs: readonly EvalResult[]): string {
   return hashString(canonicalJson(rs.map((r) => ({ fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: r.flags, scenarios: r.scenarios }))));
-}
-
-/** Polls a condition (no time limit of its own: the test timeout bounds it). */
-async function until(cond: () => boolean): Promise<void> {
-  while (!cond()) await new Promise((r) => setTimeout(r, 50));
 }
 
 /** Job ids of one run still in the queue. */
@@ -118,25 +113,27 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
 
   it('a job of another protocol, or of a scenario the task lacks, is refused with what and where', async () => {
     const queue = new Queue(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
-    const events = new QueueEvents(QUEUE, { connection: { host: '127.0.0.1', port: redis.port } });
+    // Each job's failure is read from its own record once it is in the failed set (an event
+    // stream read from "now" can miss a failure that came before its first read).
+    const failure = async (id: string): Promise<string> => {
+      for (;;) {
+        if ((await queue.getJobState(id)) === 'failed') return (await queue.getJob(id))!.failedReason;
+        await new Promise((r) => setTimeout(r, 50));
+      }
+    };
     try {
-      await events.waitUntilReady();
-      const failed = new Map<string, string>();
-      events.on('failed', ({ jobId: id, failedReason }) => failed.set(id, failedReason));
       const floats = genomeLength(fx.task);
       const base = { run: 'bad', island: 0, generation: 0, start: 0, count: 1, floats, total: 1, chunkHash: '0000000000000000', task: fx.task, taskHash: taskHash(fx.task), app: 'x', engine: engineId() };
       await queue.add('evaluate', { ...base, v: PROTOCOL - 1 }, { jobId: 'bad-0-0-0-1' });
       // The app check would refuse the job before its scenario is read: the worker's own app, read from its heartbeat.
       const beat = JSON.parse((await client.get((await client.keys('ragdoll-ga:worker:*'))[0]))!) as { app: string };
       await queue.add('evaluate', { ...base, v: PROTOCOL, app: beat.app, scenario: 5 }, { jobId: 'bad-0-0-0-1-s5' });
-      await until(() => failed.size === 2);
-      const old = parseJobFailure(failed.get('bad-0-0-0-1')!), missing = parseJobFailure(failed.get('bad-0-0-0-1-s5')!);
+      const old = parseJobFailure(await failure('bad-0-0-0-1')), missing = parseJobFailure(await failure('bad-0-0-0-1-s5'));
       expect(old.code).toBe('refused');
       expect(old.message).toMatch(new RegExp(`^refused by \\S+: job bad-0-0-0-1 speaks farm protocol ${PROTOCOL - 1}, this worker protocol ${PROTOCOL} \\(run the same version`));
       expect(missing.code).toBe('malformed');
       expect(missing.message).toMatch(/^malformed job bad-0-0-0-1-s5: scenario 5 of a task with 3 scenarios \(0-2\)$/);
     } finally {
-      await events.close();
       await queue.close();
     }
   }, 120_000);
