@@ -20,6 +20,7 @@ import { UPRIGHT_FRACTION } from '../src/core/fitness/gait-report.ts';
 import { evaluate, readSensors } from '../src/sim/evaluate.ts';
 import { buildRagdoll, initPhysics } from '../src/sim/rapier.ts';
 import type { TaskConfig } from '../src/core/task.ts';
+import { scenarioTasks } from '../src/core/scenario/scenarios.ts';
 
 const argv = process.argv.slice(2);
 const VALUED = new Set(['seconds', 'every', 'generation', 'candidate', 'iterations', 'pgs-iterations']);
@@ -52,7 +53,8 @@ async function main(): Promise<void> {
   const run = parseRunFile(readFileSync(file, 'utf8'), file);
   const g = o.has('generation') ? Number(o.get('generation')) : null, c = o.has('candidate') ? Number(o.get('candidate')) : null;
   const genome = g !== null && c !== null ? rebuildGenome(run, g, c) : decodeGenome(run.best[0].genome);
-  const base = run.config.task as TaskConfig;
+  // A task with scenarios (a held stand among them): its first scenario's task, held for `seconds`.
+  const base = scenarioTasks(run.config.task)[0];
   let task: TaskConfig = { ...base, episodeSeconds: seconds };
   if (o.has('iterations')) task = { ...task, solverIterations: Number(o.get('iterations')) };
   if (o.has('pgs-iterations')) task = { ...task, solver: { ...task.solver!, pgsIterations: Number(o.get('pgs-iterations')) } };
