@@ -191,7 +191,8 @@ describe('balance encoding', () => {
       const plain = evaluate(g, walker);
       const withRec = (recovery: Record<string, number>) => evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }));
       expect(withRec({}).stateHash).toBe(plain.stateHash);
-      for (const option of [{ frame: 1 }, { aim: 1 }, { quickStep: 0.01 }, { holdStep: 0.01 }, { rollAssist: 1 }]) {
+      const options: Record<string, number>[] = [{ frame: 1 }, { aim: 1 }, { quickStep: 0.01 }, { holdStep: 0.01 }, { rollAssist: 1 }];
+      for (const option of options) {
         expect(withRec(option).stateHash, JSON.stringify(option)).not.toBe(plain.stateHash);
       }
       expect(() => resolveTask({ preset: 'walk', encoding: { name: 'balance', recovery: { frames: 1 } } })).toThrow(/task\.encoding\.recovery/);
