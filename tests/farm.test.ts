@@ -61,7 +61,9 @@ afterAll(async () => {
   await redis?.stop();
 });
 
-describe('evaluation farm on a real Redis', () => {
+// Wall-time limits only as a net for a hung run (every wait in a test is on the farm's own output):
+// at load 15-24 on 2 cores one pass of this file took 850-890 s, its tests up to 296 s.
+describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
   it('2 worker processes give the generations of a local run; with no worker yet it says so', async () => {
     const local = await localRun('local2', 2);
     // The queue is held until the coordinator itself reports both workers (its heartbeat scan):
@@ -83,7 +85,7 @@ describe('evaluation farm on a real Redis', () => {
     expect(r.code).toBe(0);
     expect(load(file).generations).toEqual(local.generations);
     expect(load(file).best).toEqual(local.best);
-  }, 240_000); // two whole runs and two worker processes: on a loaded 2-core machine this took up to 89 s
+  }, 900_000); // two whole runs and two worker processes: 226 s at load 15-24 on 2 cores
 
   it('kill -9 of a worker mid-job (islands, one worker at a time): the job is retried by another worker, the run is unchanged', async () => {
     const local = await localRun('local-kill', 2, ISLANDS);
@@ -103,7 +105,7 @@ describe('evaluation farm on a real Redis', () => {
     expect(r.code).toBe(0);
     expect(stalled.length).toBeGreaterThanOrEqual(1);
     expect(load(file).generations).toEqual(local.generations);
-  }, 300_000); // a local run, a farm run and three worker processes: 141 s at load 25 on 2 cores
+  }, 900_000); // a local run, a farm run and three worker processes: 261 s at load 15-24 on 2 cores
 
   it('kill -9 of the coordinator (islands, 2 workers): --resume with --farm carries on to the same run', async () => {
     const local = await localRun('local3', 3, ISLANDS);
@@ -117,7 +119,7 @@ describe('evaluation farm on a real Redis', () => {
     const r = await cli('--resume', file, '--farm', redis.url, '--quiet');
     expect(r.code).toBe(0);
     expect(load(file).generations).toEqual(local.generations);
-  }, 300_000); // a local run and a farm run in two sessions: 184 s at load 25 on 2 cores
+  }, 900_000); // a local run and a farm run in two sessions: 296 s at load 15-24 on 2 cores
 
   it('a malformed job, or one from another build, fails alone; the worker goes on serving', async () => {
     await worker();
