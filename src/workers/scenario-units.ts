@@ -33,14 +33,22 @@ export function evaluateInUnits(task: TaskConfig, genomes: Float32Array[], opts:
   });
   const episodes: (EvalResult | undefined)[][] = genomes.map(() => new Array<EvalResult | undefined>(tasks.length).fill(undefined));
   const left = new Array<number>(n).fill(tasks.length);
-  const sub = { signal: inner.signal, engine: opts.engine, priority: opts.priority };
+  // Each call gets a signal of its own, aborted from one listener on `inner`: many calls at once on
+  // one signal would each add a listener to it (Node warns past 10, though each is removed when
+  // its call settles).
+  const live = new Set<AbortController>();
+  inner.signal.addEventListener('abort', () => { for (const c of live) c.abort(inner.signal.reason); }, { once: true });
+  const sub = { engine: opts.engine, priority: opts.priority };
   const finish = (i: number) => collector.take(i, [combineScenarios(task, episodes[i])]);
 
   /** One stage's call: `ids` are the candidates (genome indices) it simulates scenario `s` of. */
   const stage = (s: number, ids: readonly number[], onEpisode: (i: number, r: EvalResult) => void) => {
     // Settled (aborted, failed) while a batch of units went out: the rest are not queued.
     if (collector.done) return;
-    run(tasks[s], ids.map((i) => genomes[i]), { ...sub, onResult: (k, r) => onEpisode(ids[k], r) }).catch((e: unknown) => {
+    const own = new AbortController();
+    live.add(own);
+    run(tasks[s], ids.map((i) => genomes[i]), { ...sub, signal: own.signal, onResult: (k, r) => onEpisode(ids[k], r) }).then(() => { live.delete(own); }, (e: unknown) => {
+      live.delete(own);
       // A failure names the candidates of this call, not its positions in it.
       collector.fail(e instanceof SimPoolError
         ? new SimPoolError(failureMessage(e.candidates.map((k) => ids[k]), e.causes, `scenario ${s} (${names[s]}) of `), e.candidates.map((k) => ids[k]), e.causes)
