@@ -432,7 +432,10 @@ export class BalanceController implements Controller {
     this.hx = hx; this.hz = hz;
   }
 
-  /** The feedback frame: the heading frame turned frameShare of the way toward the stance foot's forward axis. */
+  /**
+   * The feedback frame: the heading frame turned frameShare of the way toward the stance foot's
+   * forward axis and aimShare of the way toward the direction to the flag it heads for.
+   */
   private feedbackFrame(s: Sensors, foot: number): void {
     const a = this.ax;
     axes(s.rot, foot, a);
