@@ -5,66 +5,23 @@
  * it took.
  */
 import { afterEach, beforeAll, describe, expect, it } from 'vitest';
-import type { Endpoint } from 'comlink';
 import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
-import { spawnNodeWorker } from '../src/workers/node-pool.ts';
 import { SimPool } from '../src/workers/pool.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
+import { watchedPool as watched } from './watched-pool.ts';
 
 const task = resolveTask({ preset: 'reach', episodeSeconds: 1 });
 const rng = Rng.from(21, 'pool-cancel');
 const gs = Array.from({ length: 8 }, () => randomGenome(task, rng));
 let local: EvalResult[];
 
-interface Posted { worker: number; record: boolean; count: number }
-
-/** A pool of real workers whose batch messages and terminations are logged. */
-function watchedPool(size: number, opts: { batchSize?: number; idleMs?: number; onPost?: (p: Posted) => void } = {}) {
-  const posted: Posted[] = [];
-  const terminated: number[] = [];
-  const waiting: Array<{ n: number; resolve: () => void }> = [];
-  let spawned = 0;
-  const pool = new SimPool({
-    size, batchSize: opts.batchSize ?? 1, idleMs: opts.idleMs,
-    spawn: () => {
-      const worker = spawned++;
-      const h = spawnNodeWorker();
-      const ep = h.endpoint;
-      const endpoint: Endpoint = {
-        postMessage(msg: { type?: string; path?: string[]; argumentList?: Array<{ value: unknown }> }, transfer?: Transferable[]) {
-          ep.postMessage(msg, transfer);
-          if (msg?.type === 'APPLY' && msg.path?.[0] === 'evaluateBatch') {
-            const [, , count, o] = msg.argumentList!.map((a) => a.value);
-            const p = { worker, record: (o as { record?: boolean } | undefined)?.record === true, count: count as number };
-            posted.push(p);
-            opts.onPost?.(p);
-          }
-        },
-        addEventListener: ep.addEventListener.bind(ep),
-        removeEventListener: ep.removeEventListener.bind(ep),
-        start: ep.start?.bind(ep),
-      };
-      return {
-        endpoint,
-        onCrash: h.onCrash,
-        terminate: () => {
-          terminated.push(worker);
-          for (const w of waiting.filter((x) => terminated.length >= x.n)) w.resolve();
-          return h.terminate();
-        },
-      };
-    },
-  });
-  return {
-    pool, posted, terminated,
-    spawned: () => spawned,
-    /** Resolves once `n` workers have been terminated. */
-    untilTerminated: (n: number) => new Promise<void>((resolve) => { if (terminated.length >= n) resolve(); else waiting.push({ n, resolve }); }),
-  };
+/** The shared watched pool (tests/watched-pool.ts), one genome a batch unless a test says otherwise. */
+function watchedPool(size: number, opts: Parameters<typeof watched>[1] = {}) {
+  return watched(size, { batchSize: 1, ...opts });
 }
 
 let open: SimPool[] = [];

@@ -7,7 +7,6 @@
  * cancelling a call stops its units only.
  */
 import { afterEach, beforeAll, describe, expect, it } from 'vitest';
-import type { Endpoint } from 'comlink';
 import { scenarioTasks } from '../src/core/scenario/scenarios.ts';
 import type { TaskConfig } from '../src/core/task.ts';
 import { hashString } from '../src/core/util/hash.ts';
@@ -15,12 +14,10 @@ import { canonicalJson } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/rapier.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
-import { spawnNodeWorker } from '../src/workers/node-pool.ts';
 import { SimPool } from '../src/workers/pool.ts';
 import { unitFixture, type UnitFixture } from './scenario-units-fixture.ts';
+import { watchedPool as watched, type Posted } from './watched-pool.ts';
 
-/** One batch message: which worker, which episode (scenario index; 'whole' for the scenario task itself), how many genomes. */
-interface Posted { worker: number; scenario: number | 'whole'; count: number; record: boolean }
 
 let fx: UnitFixture;
 let open: SimPool[] = [];
@@ -33,37 +30,15 @@ function scenarioOf(task: TaskConfig, t: TaskConfig): number | 'whole' {
   return i;
 }
 
-/** A pool of 2 real workers whose batch messages and terminations are logged. */
+/** The shared watched pool (tests/watched-pool.ts) of 2 workers, closed after each test. */
 function watchedPool(opts: { onPost?: (p: Posted) => void } = {}) {
-  const posted: Posted[] = [];
-  const terminated: number[] = [];
-  let spawned = 0;
-  const pool = new SimPool({
-    size: 2,
-    spawn: () => {
-      const worker = spawned++;
-      const h = spawnNodeWorker();
-      const ep = h.endpoint;
-      const endpoint: Endpoint = {
-        postMessage(msg: { type?: string; path?: string[]; argumentList?: Array<{ value: unknown }> }, transfer?: Transferable[]) {
-          ep.postMessage(msg, transfer);
-          if (msg?.type === 'APPLY' && msg.path?.[0] === 'evaluateBatch') {
-            const [t, , count, o] = msg.argumentList!.map((a) => a.value);
-            const p = { worker, scenario: scenarioOf(fx.task, t as TaskConfig), count: count as number, record: (o as { record?: boolean } | undefined)?.record === true };
-            posted.push(p);
-            opts.onPost?.(p);
-          }
-        },
-        addEventListener: ep.addEventListener.bind(ep),
-        removeEventListener: ep.removeEventListener.bind(ep),
-        start: ep.start?.bind(ep),
-      };
-      return { endpoint, onCrash: h.onCrash, terminate: () => { terminated.push(worker); return h.terminate(); } };
-    },
-  });
-  open.push(pool);
-  return { pool, posted, terminated };
+  const w = watched(2, opts);
+  open.push(w.pool);
+  return w;
 }
+
+/** Which episode a batch is: its scenario's index, or 'whole' for the scenario task itself. */
+const scenario = (p: Posted) => scenarioOf(fx.task, p.task);
 
 /** The fields a candidate's result is judged by, hashed as canonical JSON (-0 and key order included). */
 function resultsHash(rs: readonly EvalResult[]): string {
@@ -90,13 +65,13 @@ describe('SimPool: a scenario task as (candidate, scenario) units', () => {
     expect(fx.whole.some((r) => r.scenarios!.slice(1).every((s) => s.skipped))).toBe(true);
     expect(fx.whole.some((r) => r.scenarios!.every((s) => !s.skipped))).toBe(true);
 
-    const sent = (s: number | 'whole') => w.posted.filter((p) => p.scenario === s).reduce((n, p) => n + p.count, 0);
+    const sent = (s: number | 'whole') => w.posted.filter((p) => scenario(p) === s).reduce((n, p) => n + p.count, 0);
     expect([sent('whole'), sent(0), sent(1), sent(2)]).toEqual([0, fx.genomes.length, fx.passing.length, fx.passing.length]);
     // Every first scenario went out before any later one (they were queued first).
-    const lastFirst = w.posted.map((p) => p.scenario).lastIndexOf(0);
-    expect(w.posted.slice(0, lastFirst + 1).every((p) => p.scenario === 0)).toBe(true);
+    const lastFirst = w.posted.map(scenario).lastIndexOf(0);
+    expect(w.posted.slice(0, lastFirst + 1).every((p) => scenario(p) === 0)).toBe(true);
     // Both workers simulated later-scenario units: one candidate's scenarios are not tied to one worker.
-    expect(new Set(w.posted.filter((p) => p.scenario !== 0).map((p) => p.worker)).size).toBe(2);
+    expect(new Set(w.posted.filter((p) => scenario(p) !== 0).map((p) => p.worker)).size).toBe(2);
     // onResult: once per candidate, with its combined result.
     expect(seen.map(([i]) => i).sort()).toEqual(fx.genomes.map((_, i) => i));
     for (const [i, r] of seen) expect(r).toEqual(fx.whole[i]);
@@ -106,7 +81,7 @@ describe('SimPool: a scenario task as (candidate, scenario) units', () => {
     const w = watchedPool();
     const pick = fx.passing[0];
     const rec = await recordOne(w.pool, fx.task, fx.genomes[pick]);
-    expect(w.posted).toEqual([expect.objectContaining({ scenario: 'whole', count: 1, record: true })]);
+    expect(w.posted.map((p) => ({ scenario: scenario(p), count: p.count, record: p.record }))).toEqual([{ scenario: 'whole', count: 1, record: true }]);
     expect(rec.poses.length).toBeGreaterThan(0);
     const { fitness, terms, stateHash, steps, flags, scenarios } = fx.whole[pick];
     expect({ fitness: rec.fitness, terms: rec.terms, stateHash: rec.stateHash, steps: rec.steps, flags: rec.flags, scenarios: rec.scenarios }).toEqual({ fitness, terms, stateHash, steps, flags, scenarios });
@@ -115,20 +90,20 @@ describe('SimPool: a scenario task as (candidate, scenario) units', () => {
   it('aborting a call stops its units (the worker running one is terminated); the pool then gives the same results again', async () => {
     const stop = new AbortController();
     // Aborted the moment a later-scenario unit is handed to a worker: the call is certainly in its units then.
-    const w = watchedPool({ onPost: (p) => { if (p.scenario !== 0) stop.abort(); } });
+    const w = watchedPool({ onPost: (p) => { if (scenario(p) !== 0) stop.abort(); } });
     let reported = 0;
     const call = w.pool.evaluate(fx.task, fx.genomes, { signal: stop.signal, onResult: () => { reported++; } });
     await expect(call).rejects.toMatchObject({ name: 'AbortError' });
     const atAbort = w.posted.length;
     expect(w.terminated.length).toBeGreaterThanOrEqual(1);
-    const unit = w.posted.find((p) => p.scenario !== 0)!;
+    const unit = w.posted.find((p) => scenario(p) !== 0)!;
     expect(w.terminated).toContain(unit.worker);
     expect(reported).toBeLessThan(fx.genomes.length);
 
     expect(await w.pool.evaluate(fx.task, fx.genomes)).toEqual(fx.whole);
     // The aborted call sent nothing more after it was aborted: the second call's batches are its own.
     const again = w.posted.slice(atAbort);
-    expect(again.filter((p) => p.scenario === 0).reduce((n, p) => n + p.count, 0)).toBe(fx.genomes.length);
-    expect(again.filter((p) => p.scenario === 1).reduce((n, p) => n + p.count, 0)).toBe(fx.passing.length);
+    expect(again.filter((p) => scenario(p) === 0).reduce((n, p) => n + p.count, 0)).toBe(fx.genomes.length);
+    expect(again.filter((p) => scenario(p) === 1).reduce((n, p) => n + p.count, 0)).toBe(fx.passing.length);
   });
 });
