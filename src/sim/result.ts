@@ -41,15 +41,9 @@ export interface EvalResult {
   scenarios?: ScenarioResult[];
 }
 
-/** One scenario's episode (core/scenario/scenarios.ts). */
-export interface ScenarioResult {
+/** One scenario's episode (core/scenario/scenarios.ts): an episode's result, its quality always set. */
+export interface ScenarioResult extends Omit<EvalResult, 'quality' | 'scenarios'> {
   name: string;
-  fitness: number;
-  terms: TermValues;
-  steps: number;
-  stateHash: string;
-  flags: EvalFlags;
-  gait: GaitReport;
   quality: GaitQuality;
   /** Not simulated: the first scenario scored below task.scenarioGate (fitness 0). */
   skipped: boolean;
