@@ -437,11 +437,13 @@ export class BalanceController implements Controller {
    * forward axis and aimShare of the way toward the direction to the flag it heads for.
    */
   private feedbackFrame(s: Sensors, foot: number): void {
-    const a = this.ax;
-    axes(s.rot, foot, a);
-    let x = a[0], z = a[2];
-    const n = Math.sqrt(x * x + z * z);
-    if (n > 1e-9) { x /= n; z /= n; } else { x = this.hx; z = this.hz; }
+    let x = this.hx, z = this.hz;
+    if (this.frameShare > 0) {
+      const a = this.ax;
+      axes(s.rot, foot, a);
+      const n = Math.sqrt(a[0] * a[0] + a[2] * a[2]);
+      if (n > 1e-9) { x = a[0] / n; z = a[2] / n; }
+    }
     const zone = this.zones[this.leg];
     let gx = zone.x - s.pos[PART.pelvis * 3], gz = zone.z - s.pos[PART.pelvis * 3 + 2];
     const gn = Math.sqrt(gx * gx + gz * gz);
