@@ -191,7 +191,7 @@ describe('balance encoding', () => {
       const plain = evaluate(g, walker);
       const withRec = (recovery: Record<string, number>) => evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }));
       expect(withRec({}).stateHash).toBe(plain.stateHash);
-      const options: Record<string, number>[] = [{ frame: 1 }, { aim: 1 }, { quickStep: 0.01 }, { holdStep: 0.01 }, { rollAssist: 1 }];
+      const options: Record<string, number>[] = [{ frame: 1 }, { aim: 1 }, { quickStep: 0.01 }, { holdStep: 0.01 }, { rollAssist: 1 }, { smooth: 0.5 }];
       for (const option of options) {
         expect(withRec(option).stateHash, JSON.stringify(option)).not.toBe(plain.stateHash);
       }

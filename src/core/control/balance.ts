@@ -192,9 +192,14 @@ interface Zone { x: number; z: number; radius: number }
  *   ankle on its outer side, the landing swing foot stays lifted (the swing state's knee bend) and
  *   a touchdown does not end the step: the foot keeps going out until it can catch the body;
  * - rollAssist: the share of the swing hip's outward target beyond the joint's range that the
- *   stance hip adds to the pelvis's roll, so the swing foot still lands as far out as wanted.
+ *   stance hip adds to the pelvis's roll, so the swing foot still lands as far out as wanted;
+ * - smooth: seconds; the balance feedback's frame is the pelvis's heading low-passed with this
+ *   time constant (the first control step starts it at the pelvis's heading). A push, and the
+ *   pelvis's step-to-step sway, swing the pelvis's yaw by up to 25 degrees, and in a frame that
+ *   turns with it the forward speed reads as sideways velocity; a frame that follows only the
+ *   slow turns keeps the two apart. With frame or aim, their shares turn this frame.
  */
-export interface Recovery { frame?: number; aim?: number; quickStep?: number; rollAssist?: number; holdStep?: number }
+export interface Recovery { frame?: number; aim?: number; quickStep?: number; rollAssist?: number; holdStep?: number; smooth?: number }
 
 export class BalanceController implements Controller {
   readonly period = PERIOD;
@@ -238,6 +243,12 @@ export class BalanceController implements Controller {
   private readonly quickStep: number;
   private readonly rollAssist: number;
   private readonly holdStep: number;
+  /** recovery.smooth: the low-pass filter's share per control step (dt / time constant, at most 1); 0: none. */
+  private readonly smoothShare: number;
+  /** The low-passed heading (recovery.smooth), unit length once started. */
+  private sx = 0;
+  private sz = 0;
+  private smoothStarted = false;
   /** holdStep: the swing foot is still short of the capture point (a touchdown does not end the step). */
   private reaching = false;
 
@@ -263,6 +274,8 @@ export class BalanceController implements Controller {
     this.quickStep = rec?.quickStep ?? 0;
     this.rollAssist = rec?.rollAssist ?? 0;
     this.holdStep = rec?.holdStep ?? 0;
+    const tau = rec?.smooth ?? 0;
+    this.smoothShare = tau > 0 ? Math.min(1, (PERIOD * this.dt) / tau) : 0;
   }
 
   /**
@@ -294,6 +307,7 @@ export class BalanceController implements Controller {
     const swingSide = this.swing === 0 ? 1 : -1;
 
     this.heading(s);
+    if (this.smoothShare > 0) this.smoothHeading();
     const pelvisPitch = this.pitchOf(s, PART.pelvis), pelvisRoll = this.rollOf(s, PART.pelvis);
     const swingPitch = this.pitchOf(s, swingThigh);
     const stancePitch = this.pitchOf(s, stanceThigh), stanceRoll = this.rollOf(s, stanceThigh);
@@ -304,7 +318,7 @@ export class BalanceController implements Controller {
     this.ankle(s, stanceFoot);
     const dx = s.com[0] - a[6], dz = s.com[2] - a[7];
     let d: number, dSide: number, vel: number, velSide: number;
-    if (this.frameShare > 0 || this.aimShare > 0) {
+    if (this.frameShare > 0 || this.aimShare > 0 || this.smoothShare > 0) {
       this.feedbackFrame(s, stanceFoot);
       d = dx * this.fx + dz * this.fz; dSide = -dx * this.fz + dz * this.fx;
       vel = s.comVel[0] * this.fx + s.comVel[2] * this.fz; velSide = -s.comVel[0] * this.fz + s.comVel[2] * this.fx;
@@ -437,7 +451,9 @@ export class BalanceController implements Controller {
    * forward axis and aimShare of the way toward the direction to the flag it heads for.
    */
   private feedbackFrame(s: Sensors, foot: number): void {
-    let x = this.hx, z = this.hz;
+    // The frame the shares turn: the pelvis's heading, or its low-passed copy (recovery.smooth).
+    const bx = this.smoothShare > 0 ? this.sx : this.hx, bz = this.smoothShare > 0 ? this.sz : this.hz;
+    let x = bx, z = bz;
     if (this.frameShare > 0) {
       const a = this.ax;
       axes(s.rot, foot, a);
@@ -447,12 +463,23 @@ export class BalanceController implements Controller {
     const zone = this.zones[this.leg];
     let gx = zone.x - s.pos[PART.pelvis * 3], gz = zone.z - s.pos[PART.pelvis * 3 + 2];
     const gn = Math.sqrt(gx * gx + gz * gz);
-    if (gn > 1e-9) { gx /= gn; gz /= gn; } else { gx = this.hx; gz = this.hz; }
+    if (gn > 1e-9) { gx /= gn; gz /= gn; } else { gx = bx; gz = bz; }
     const f = this.frameShare, g = this.aimShare, h = 1 - f - g > 0 ? 1 - f - g : 0;
-    let fx = h * this.hx + f * x + g * gx, fz = h * this.hz + f * z + g * gz;
+    let fx = h * bx + f * x + g * gx, fz = h * bz + f * z + g * gz;
     const m = Math.sqrt(fx * fx + fz * fz);
-    if (m > 1e-9) { fx /= m; fz /= m; } else { fx = this.hx; fz = this.hz; }
+    if (m > 1e-9) { fx /= m; fz /= m; } else { fx = bx; fz = bz; }
     this.fx = fx; this.fz = fz;
+  }
+
+  /** recovery.smooth: moves the low-passed heading its share of the way to the pelvis's heading (set by heading()). */
+  private smoothHeading(): void {
+    if (!this.smoothStarted) { this.sx = this.hx; this.sz = this.hz; this.smoothStarted = true; return; }
+    const k = this.smoothShare;
+    let x = this.sx + k * (this.hx - this.sx), z = this.sz + k * (this.hz - this.sz);
+    const n = Math.sqrt(x * x + z * z);
+    // A half turn within one time constant (n near 0) cannot happen to a walking pelvis; keep the pelvis's then.
+    if (n > 1e-6) { x /= n; z /= n; } else { x = this.hx; z = this.hz; }
+    this.sx = x; this.sz = z;
   }
 
   /** Heading coordinates of a world vector: forward = (hx, hz), right = (-hz, hx). */

@@ -365,6 +365,7 @@ const balance = defineEncoding('balance', {
     quickStep: finite().min(0).max(2).optional(),
     rollAssist: finite().min(0).max(2).optional(),
     holdStep: finite().min(0).max(2).optional(),
+    smooth: finite().min(0).max(5).optional(),
   }).strict().optional(),
 }, {
   description: 'SIMBICON-style walking controller: state machine, world-frame torso and swing hip, foot-placement feedback (closed loop)',
