@@ -124,9 +124,9 @@ describe('task config validation', () => {
     expect(resolveTask({ preset: 'walk-thesis' }).fitness.terms.map((t) => t.term)).toEqual(['thesisWalk']);
     expect(resolveTask().fitness.terms).toEqual([{ term: 'reach', weight: 1, mode: 'end', upright: true }]);
     // The reach preset's balance controller stands at the target; its standRadius does not follow a change of encoding.
-    expect(resolveTask().encoding).toMatchObject({ name: 'balance', standRadius: 0.3 });
+    expect(resolveTask().encoding).toMatchObject({ name: 'balance', standRadius: 0.2 });
     expect(resolveTask({ encoding: { name: 'torque' } }).encoding.standRadius).toBeUndefined();
-    expect(resolveTask().encoding.standRadius).toBe(0.3);
+    expect(resolveTask().encoding.standRadius).toBe(0.2);
   });
 });
 

@@ -161,8 +161,10 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     task: {
       preset: 'reach',
       // 0.5 m/s: a walker that arrives slowly lands its feet under it and stands (at the walk's
-      // 0.8-1.2 m/s the stand after arriving fell within 2-4 s on most seeds).
-      encoding: { name: 'balance', standRadius: 0.3, targetSpeed: 0.5 },
+      // 0.8-1.2 m/s the stand after arriving fell within 2-4 s on most seeds). Standing begins at
+      // a touchdown within 0.2 m of the flag's centre, the distance the reach term's 0.95 allows
+      // (4 m ahead): from 0.3 m a stand could settle 0.21 m away and score 0.947 (seed 9101).
+      encoding: { name: 'balance', standRadius: 0.2, targetSpeed: 0.5 },
       endOnFall: true,
       fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
     },
