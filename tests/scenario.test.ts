@@ -196,6 +196,15 @@ describe('scenarios', () => {
   it('scenario names must differ', () => {
     expect(() => walkTask({ scenarios: [{ name: 'a' }, { name: 'a' }] })).toThrow(/appears twice/);
   });
+
+  it('a scenario of another length is refused by name where the genome is sized by the episode (open loop), accepted where it is not', () => {
+    const scenarios = [{ name: 'short' }, { name: 'long', episodeSeconds: 5 }];
+    expect(() => resolveTask({ preset: 'reach', encoding: { name: 'torque' }, scenarios })).toThrow(
+      /^task\.scenarios\[1\]\.episodeSeconds: scenario "long" lasts 5 s but the torque encoding's genome holds one gene per 1 steps of the task's 10 s/m,
+    );
+    expect(resolveTask({ preset: 'reach', encoding: { name: 'torque', cycleGenes: 10 }, scenarios }).scenarios).toHaveLength(2);
+    expect(walkTask({ scenarios }).scenarios).toHaveLength(2);
+  });
 });
 
 /** A hand-made gait trace: the pelvis at the given points, one per frame, head up, a foot down. */

@@ -100,6 +100,10 @@ export const TaskSchema = z.object({
     names.add(sc.name);
     const len = (sc.episodeSeconds ?? t.episodeSeconds) * t.stepHz;
     if (Math.abs(len - Math.round(len)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'episodeSeconds'], message: `episodeSeconds * stepHz must be a whole number of steps (got ${len})` });
+    else if (sc.episodeSeconds !== undefined && genesFollowEpisode(t) && geneSpan(t, sc.episodeSeconds) !== geneSpan(t, t.episodeSeconds)) {
+      // One genome serves every scenario: an open-loop genome sized by the episode cannot.
+      ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'episodeSeconds'], message: `scenario "${sc.name}" lasts ${sc.episodeSeconds} s but the ${t.encoding.name} encoding's genome holds one gene per ${t.encoding.holdSteps} steps of the task's ${t.episodeSeconds} s: give the scenario the task's episodeSeconds, or set encoding.cycleGenes` });
+    }
   });
   const seen = new Set<string>();
   t.fitness.terms.forEach((x, i) => {
@@ -107,6 +111,17 @@ export const TaskSchema = z.object({
     seen.add(x.term);
   });
 });
+/** Whether the genome's length follows the episode's (an encoding without its own gene count, cycleGenes 0). */
+function genesFollowEpisode(t: { encoding: { name: string; cycleGenes?: number } }): boolean {
+  const enc = ENCODINGS[t.encoding.name as keyof typeof ENCODINGS] as { genes?: unknown } | undefined;
+  return enc !== undefined && enc.genes === undefined && !(t.encoding.cycleGenes! > 0);
+}
+
+/** Genes an episode of this length needs (encodings.ts geneCount without cycleGenes). */
+function geneSpan(t: { stepHz: number; encoding: { holdSteps?: number } }, seconds: number): number {
+  return Math.ceil(Math.round(seconds * t.stepHz) / (t.encoding.holdSteps ?? 1));
+}
+
 /** A validated task; its encoding read through EncodingConfig (every entry's own settings optional). */
 export type TaskConfig = Omit<z.infer<typeof TaskSchema>, 'encoding'> & { encoding: EncodingConfig };
 
