@@ -168,7 +168,7 @@ const WALKER_GENOME = 'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k
 
 export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // Walk to the target zone and stay there: the balance controller stands once a touchdown lands
-  // within 0.3 m of it; reach counts only what is still there, on its feet, a second after the
+  // within 0.2 m of it; reach counts only what is still there, on its feet, a second after the
   // episode; episodes end at a fall. The thesis's version: --encoding torque with a plain reach
   // term (docs/tasks.md).
   reach: {
