@@ -1,0 +1,276 @@
+/**
+ * The ragdoll in Jolt (the single-thread WASM SIMD, cross-platform-deterministic build that
+ * scripts/jolt/build.sh makes, vendor/jolt/), built from the model data and the task config as
+ * sim/world.ts builds it in Rapier: the same shapes, masses, centres, anchors, joint limits,
+ * motor gains and caps, distal armature, angular damping and friction, no collisions between
+ * jointed neighbours, flat ground. Creation order is fixed (ground, parts in model order, joints
+ * in model order), as in world.ts.
+ *
+ * Not an engine family yet: nothing registers it in ENGINE_BUILDS, and it has no foot contacts
+ * (touchesGround throws) and only flat ground. bench/jolt-lab.ts measures it against Rapier.
+ *
+ * Jolt's frames: a six-DOF constraint's rotation X axis is its twist axis, so a ball joint's
+ * constraint frame puts X on the model's vertical (its y limits: twist), Y on the lateral axis
+ * (z limits) and Z on the forward axis (x limits); pyramid swing limits may be asymmetric, as the
+ * model's are. A hinge turns about the model's lateral axis, as in Rapier.
+ */
+import { JOINTS, PARTS, PART, partMass, type Shape } from '../../core/body/model.ts';
+import type { TaskConfig } from '../../core/task.ts';
+import { getEncoding, partStrengths } from '../../core/control/encodings.ts';
+import { sinCosSmall } from '../../core/util/exact-math.ts';
+import type { Quat, RagdollSim, SimBody, Vec3 } from '../engine.ts';
+import { groundModel } from '../../core/scenario/ground.ts';
+// Both numbers are world.ts's (not exported there): the same ragdoll needs the same values.
+const SPAWN_LIFT = 0.002;
+const ANGULAR_DAMPING = 0.3;
+/** world.ts motorGains: full strength MOTOR_SATURATION rad from the target. */
+const MOTOR_SATURATION = 0.3;
+const MOTOR_DAMPING = 0.08;
+
+/** The vendored build (vendor/jolt/build.json says how it was made). */
+export const JOLT_BUILD = 'jolt-physics.simd-det.wasm-compat (JoltPhysics.js 1.0.1, Jolt 5.5.0)';
+
+// The build's JS API is emscripten's WebIDL glue: untyped here, used through a few calls only.
+// eslint-disable-next-line @typescript-eslint/no-explicit-any
+export type JoltModule = any;
+
+/** Loads and initialises the vendored build (the wasm is inlined: no fetch, no files). */
+export async function loadJolt(): Promise<JoltModule> {
+  const init = (await import('../../../vendor/jolt/jolt-physics.simd-det.wasm-compat.js')).default;
+  return init();
+}
+
+/** Jolt's solver iterations (PhysicsSettings). */
+export interface JoltSolver { velocitySteps: number; positionSteps: number }
+
+const LAYER_STATIC = 0, LAYER_MOVING = 1;
+const DISTAL: readonly number[] = [PART.handL, PART.handR, PART.footL, PART.footR];
+
+/** Jolt's default convex radius, less for thin boxes (it must not exceed a half extent). */
+function convexRadius(s: { hx: number; hy: number; hz: number }): number {
+  return Math.min(0.05, 0.5 * Math.min(s.hx, s.hy, s.hz));
+}
+
+/**
+ * The quaternion of a rotation vector (axis times angle) from + - x / and sqrt only (no
+ * Math.sin: it differs between JS engines): halve the half angle until it is within
+ * sinCosSmall's range, then double back.
+ */
+export function quatFromRotationVector(x: number, y: number, z: number): Quat {
+  const angle = Math.sqrt(x * x + y * y + z * z);
+  if (angle === 0) return { x: 0, y: 0, z: 0, w: 1 };
+  let a = angle / 2, halvings = 0;
+  while (a > Math.PI / 4) { a /= 2; halvings++; }
+  let { sin, cos } = sinCosSmall(a);
+  for (let i = 0; i < halvings; i++) [sin, cos] = [2 * sin * cos, cos * cos - sin * sin];
+  const k = sin / angle;
+  return { x: x * k, y: y * k, z: z * k, w: cos };
+}
+
+/** A built Jolt ragdoll: the contract's RagdollSim plus the Jolt objects behind it. */
+export interface JoltRagdoll extends RagdollSim {
+  /** The Jolt interface (physics system, allocator, job system) of this episode. */
+  readonly jolt: JoltModule;
+}
+
+/**
+ * Builds the ragdoll for one episode in a fresh Jolt world. Only one Jolt world may exist at a
+ * time per module instance: JoltInterface registers Jolt's global type factory when made and
+ * removes it when destroyed.
+ */
+export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSolver): JoltRagdoll {
+  if (groundModel(task).kind !== 'flat') throw new Error(`sim/jolt: only flat ground is built in Jolt so far (task.ground ${JSON.stringify(task.ground)})`);
+  const temps: JoltModule[] = [];
+  const t = <T>(o: T): T => { temps.push(o); return o; };
+  const vec = (x: number, y: number, z: number) => t(new J.Vec3(x, y, z));
+  const rvec = (x: number, y: number, z: number) => t(new J.RVec3(x, y, z));
+
+  const settings = t(new J.JoltSettings());
+  settings.mMaxBodies = 64;
+  settings.mMaxBodyPairs = 1024;
+  settings.mMaxContactConstraints = 1024;
+  const pairs = new J.ObjectLayerPairFilterTable(2);
+  pairs.EnableCollision(LAYER_STATIC, LAYER_MOVING);
+  pairs.EnableCollision(LAYER_MOVING, LAYER_MOVING);
+  const bp = new J.BroadPhaseLayerInterfaceTable(2, 2);
+  bp.MapObjectToBroadPhaseLayer(LAYER_STATIC, t(new J.BroadPhaseLayer(0)));
+  bp.MapObjectToBroadPhaseLayer(LAYER_MOVING, t(new J.BroadPhaseLayer(1)));
+  settings.mObjectLayerPairFilter = pairs;
+  settings.mBroadPhaseLayerInterface = bp;
+  settings.mObjectVsBroadPhaseLayerFilter = new J.ObjectVsBroadPhaseLayerFilterTable(bp, 2, pairs, 2);
+  // The interface owns the three filters from here on and deletes them with itself.
+  const jolt = new J.JoltInterface(settings);
+  try {
+    const system = jolt.GetPhysicsSystem();
+    const ps = t(new J.PhysicsSettings());
+    ps.mNumVelocitySteps = solver.velocitySteps;
+    ps.mNumPositionSteps = solver.positionSteps;
+    ps.mDeterministicSimulation = true;
+    system.SetPhysicsSettings(ps);
+    system.SetGravity(vec(0, task.gravity, 0));
+    const bi = system.GetBodyInterface();
+
+    // The ground: world.ts's box (half extents arenaRadius + 10, 0.5), its top at y = 0.
+    const half = task.arenaRadius + 10;
+    const groundShape = new J.BoxShape(vec(half, 0.5, half), 0.05);
+    const gs = t(new J.BodyCreationSettings(groundShape, rvec(task.start.x, -0.5, task.start.z), t(new J.Quat(0, 0, 0, 1)), J.EMotionType_Static, LAYER_STATIC));
+    gs.mFriction = task.groundFriction;
+    gs.mRestitution = 0;
+    bi.CreateAndAddBody(gs, J.EActivation_DontActivate);
+
+    // Parts: jointed neighbours never collide (Rapier: contacts disabled on the joint). The
+    // filter is reference-counted by the bodies' collision groups: they delete it, not free().
+    const filter = new J.GroupFilterTable(PARTS.length);
+    for (const j of JOINTS) filter.DisableCollision(j.parent, j.child);
+    const solverCfg = task.solver;
+    const bodies: JoltModule[] = [];
+    for (let i = 0; i < PARTS.length; i++) {
+      const p = PARTS[i];
+      const shape = makeShape(J, p.shape, t);
+      const bcs = t(new J.BodyCreationSettings(shape, rvec(p.center[0] + task.start.x, p.center[1] + SPAWN_LIFT, p.center[2] + task.start.z), t(new J.Quat(0, 0, 0, 1)), J.EMotionType_Dynamic, LAYER_MOVING));
+      const mp = shape.GetMassProperties();
+      mp.ScaleToMass(partMass(i));
+      if (solverCfg && solverCfg.distalArmature > 0 && DISTAL.includes(i)) {
+        // Armature: rotational inertia added on every axis, no mass (world.ts).
+        const a = solverCfg.distalArmature, m = mp.mInertia;
+        const ax = m.GetAxisX(), ay = m.GetAxisY(), az = m.GetAxisZ();
+        m.SetAxisX(vec(ax.GetX() + a, ax.GetY(), ax.GetZ()));
+        m.SetAxisY(vec(ay.GetX(), ay.GetY() + a, ay.GetZ()));
+        m.SetAxisZ(vec(az.GetX(), az.GetY(), az.GetZ() + a));
+        mp.mInertia = m;
+      }
+      bcs.mOverrideMassProperties = J.EOverrideMassProperties_MassAndInertiaProvided;
+      bcs.mMassPropertiesOverride = mp;
+      bcs.mAngularDamping = ANGULAR_DAMPING;
+      bcs.mLinearDamping = 0; // Rapier's default; Jolt's is 0.05
+      bcs.mAllowSleeping = false;
+      bcs.mFriction = task.groundFriction;
+      bcs.mRestitution = 0;
+      bcs.mCollisionGroup = t(new J.CollisionGroup(filter, 0, i));
+      const body = bi.CreateBody(bcs);
+      bi.AddBody(body.GetID(), J.EActivation_Activate);
+      bodies.push(body);
+    }
+
+    const motors = getEncoding(task.encoding.name).usesMotors ? partStrengths(task.encoding).motor : null;
+    const gains = motors ? new Float64Array(JOINTS.length * 2) : null;
+    const joints: Array<{ c: JoltModule; child: number; hinge: boolean }> = [];
+    JOINTS.forEach((j, k) => {
+      const ax = j.anchor[0] + task.start.x, ay = j.anchor[1] + SPAWN_LIFT, az = j.anchor[2] + task.start.z;
+      let c: JoltModule;
+      if (j.kind === 'hinge') {
+        const s = t(new J.HingeConstraintSettings());
+        s.mSpace = J.EConstraintSpace_WorldSpace;
+        s.mPoint1 = s.mPoint2 = rvec(ax, ay, az);
+        s.mHingeAxis1 = s.mHingeAxis2 = vec(j.axis[0], j.axis[1], j.axis[2]);
+        s.mNormalAxis1 = s.mNormalAxis2 = vec(1, 0, 0);
+        s.mLimitsMin = j.limits[0];
+        s.mLimitsMax = j.limits[1];
+        c = J.castObject(s.Create(bodies[j.parent], bodies[j.child]), J.HingeConstraint);
+      } else {
+        const s = t(new J.SixDOFConstraintSettings());
+        s.mSpace = J.EConstraintSpace_WorldSpace;
+        s.mPosition1 = s.mPosition2 = rvec(ax, ay, az);
+        s.mAxisX1 = s.mAxisX2 = vec(0, 1, 0);
+        s.mAxisY1 = s.mAxisY2 = vec(0, 0, 1);
+        s.mSwingType = J.ESwingType_Pyramid;
+        s.MakeFixedAxis(J.SixDOFConstraintSettings_EAxis_TranslationX);
+        s.MakeFixedAxis(J.SixDOFConstraintSettings_EAxis_TranslationY);
+        s.MakeFixedAxis(J.SixDOFConstraintSettings_EAxis_TranslationZ);
+        s.SetLimitedAxis(J.SixDOFConstraintSettings_EAxis_RotationX, j.limits.y[0], j.limits.y[1]);
+        s.SetLimitedAxis(J.SixDOFConstraintSettings_EAxis_RotationY, j.limits.z[0], j.limits.z[1]);
+        s.SetLimitedAxis(J.SixDOFConstraintSettings_EAxis_RotationZ, j.limits.x[0], j.limits.x[1]);
+        c = J.castObject(s.Create(bodies[j.parent], bodies[j.child]), J.SixDOFConstraint);
+      }
+      system.AddConstraint(c);
+      const hinge = j.kind === 'hinge';
+      if (motors && gains) {
+        const strength = motors[j.child];
+        const stiffness = strength / MOTOR_SATURATION, damping = stiffness * (solverCfg?.motorDamping ?? MOTOR_DAMPING);
+        gains[k * 2] = stiffness;
+        gains[k * 2 + 1] = damping;
+        const axes = hinge ? [null] : ROT_AXES.map((n) => J[n] as number);
+        for (const axis of axes) {
+          const m = axis === null ? c.GetMotorSettings() : c.GetMotorSettings(axis);
+          m.mSpringSettings.mMode = J.ESpringMode_StiffnessAndDamping;
+          m.mSpringSettings.mStiffness = stiffness;
+          m.mSpringSettings.mDamping = damping;
+          m.mMinTorqueLimit = -strength;
+          m.mMaxTorqueLimit = strength;
+          if (axis === null) c.SetMotorState(J.EMotorState_Position);
+          else c.SetMotorState(axis, J.EMotorState_Position);
+        }
+      }
+      joints.push({ c, child: j.child, hinge });
+    });
+
+    for (const o of temps) J.destroy(o);
+    temps.length = 0;
+    const dt = 1 / task.stepHz;
+    const q = new J.Quat(0, 0, 0, 1), v = new J.Vec3(0, 0, 0);
+    const sims: SimBody[] = bodies.map((b) => bodyView(J, bi, b, v));
+    let freed = false;
+    return {
+      jolt,
+      bodies: sims,
+      motorGains: gains,
+      groundModel: groundModel(task),
+      setMotorTargets(target: Float32Array): void {
+        if (!gains) return;
+        for (const j of joints) {
+          const o = j.child * 3;
+          if (j.hinge) { j.c.SetTargetAngle(target[o + 2]); continue; }
+          // Constraint space (X vertical, Y lateral, Z forward) from the model's x, y, z targets.
+          const r = quatFromRotationVector(target[o + 1], target[o + 2], target[o]);
+          q.Set(r.x, r.y, r.z, r.w);
+          j.c.SetTargetOrientationCS(q);
+        }
+      },
+      touchesGround(): boolean {
+        throw new Error('sim/jolt: foot contacts are not built in Jolt yet');
+      },
+      step(): void { jolt.Step(dt, 1); },
+      free(): void {
+        if (freed) return;
+        freed = true;
+        J.destroy(q); J.destroy(v);
+        J.destroy(jolt);
+      },
+    };
+  } catch (e) {
+    for (const o of temps) J.destroy(o);
+    J.destroy(jolt);
+    throw e;
+  }
+}
+
+const ROT_AXES = ['SixDOFConstraintSettings_EAxis_RotationX', 'SixDOFConstraintSettings_EAxis_RotationY', 'SixDOFConstraintSettings_EAxis_RotationZ'] as const;
+
+function makeShape(J: JoltModule, s: Shape, t: <T>(o: T) => T): JoltModule {
+  switch (s.kind) {
+    case 'box': return new J.BoxShape(t(new J.Vec3(s.hx, s.hy, s.hz)), convexRadius(s));
+    case 'capsule': return new J.CapsuleShape(s.halfHeight, s.radius);
+    case 'ball': return new J.SphereShape(s.radius);
+  }
+}
+
+/** The contract's SimBody over a Jolt body; `scratch` is one reused Vec3 for impulses. */
+function bodyView(J: JoltModule, bi: JoltModule, b: JoltModule, scratch: JoltModule): SimBody {
+  const v3 = (v: JoltModule): Vec3 => ({ x: v.GetX(), y: v.GetY(), z: v.GetZ() });
+  return {
+    translation: () => v3(b.GetPosition()),
+    rotation: () => { const r = b.GetRotation(); return { x: r.GetX(), y: r.GetY(), z: r.GetZ(), w: r.GetW() }; },
+    linvel: () => v3(b.GetLinearVelocity()),
+    angvel: () => v3(b.GetAngularVelocity()),
+    applyTorqueImpulse(imp: Vec3, wake: boolean): void {
+      scratch.Set(imp.x, imp.y, imp.z);
+      b.AddAngularImpulse(scratch);
+      if (wake) bi.ActivateBody(b.GetID());
+    },
+    applyImpulse(imp: Vec3, wake: boolean): void {
+      scratch.Set(imp.x, imp.y, imp.z);
+      b.AddImpulse(scratch);
+      if (wake) bi.ActivateBody(b.GetID());
+    },
+  };
+}
