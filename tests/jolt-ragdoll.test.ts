@@ -13,6 +13,9 @@ import { resolveTask } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { Hasher } from '../src/core/util/hash.ts';
 import { buildJoltRagdoll, loadJolt, quatFromRotationVector, type JoltModule, type JoltRagdoll } from '../src/sim/jolt/ragdoll.ts';
+import { JOLT_VERSION, loadJoltEngine } from '../src/sim/jolt/engine.ts';
+import { initPhysics } from '../src/sim/rapier.ts';
+import { buildWorld } from '../src/sim/world.ts';
 import { rotate } from './fixtures/pose-math.ts';
 
 const task = resolveTask({ preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } });
@@ -136,9 +139,49 @@ describe('Jolt ragdoll', () => {
     } finally { rd.free(); }
   });
 
+  it('reports ground contacts: the standing feet touch, the head and hands do not', () => {
+    const rd = hold({}, 10);
+    try {
+      const touching = PARTS.map((_, i) => rd.touchesGround(i));
+      expect(touching[PART.footL] && touching[PART.footR]).toBe(true);
+      expect(touching.filter(Boolean).length).toBe(2);
+    } finally { rd.free(); }
+    // Lying down after a fall, more than the feet touch.
+    const fallen = hold({ [PART.shinL]: [0, 0, -2.4], [PART.shinR]: [0, 0, -2.4] }, 180);
+    try {
+      expect(PARTS.filter((_, i) => fallen.touchesGround(i)).length).toBeGreaterThan(2);
+    } finally { fallen.free(); }
+  });
+
   it('refuses ground it does not build, saying which', () => {
     const slope = resolveTask({ preset: 'reach', encoding: { name: 'motor' }, ground: { kind: 'slope', degrees: 5 } });
     expect(() => buildJoltRagdoll(J, slope, SOLVER)).toThrow(/only flat ground.*slope/);
+  });
+});
+
+describe('Jolt engine (the contract, not registered)', () => {
+  it('names the vendored build it loads', async () => {
+    const record = JSON.parse(readFileSync(new URL('../vendor/jolt/build.json', import.meta.url), 'utf8')) as { joltPhysicsJs: { version: string }; joltPhysics: { version: string } };
+    const engine = await loadJoltEngine();
+    expect(engine.family).toBe('jolt');
+    expect(JOLT_VERSION.startsWith(`${record.joltPhysicsJs.version}+jolt-${record.joltPhysics.version}+`)).toBe(true);
+    engine.buildRagdoll(task).free();
+  });
+
+  it('gives the motors the stiffness, damping and caps world.ts gives Rapier', async () => {
+    await initPhysics('@dimforge/rapier3d-simd-compat');
+    const rw = buildWorld(task), rd = buildJoltRagdoll(J, task, SOLVER);
+    try {
+      expect(rd.motorGains).not.toBeNull();
+      expect(rd.motorGains).toEqual(rw.motorGains);
+    } finally { rw.free(); rd.free(); }
+  });
+
+  it('refuses a second live world of one module instance, and builds again once it is freed', () => {
+    const first = buildJoltRagdoll(J, task, SOLVER);
+    expect(() => buildJoltRagdoll(J, task, SOLVER)).toThrow(/still alive: free\(\) it/);
+    first.free();
+    buildJoltRagdoll(J, task, SOLVER).free();
   });
 });
 

@@ -6,8 +6,8 @@
  * jointed neighbours, flat ground. Creation order is fixed (ground, parts in model order, joints
  * in model order), as in world.ts.
  *
- * Not an engine family yet: nothing registers it in ENGINE_BUILDS, and it has no foot contacts
- * (touchesGround throws) and only flat ground. bench/jolt-lab.ts measures it against Rapier.
+ * Not an engine build yet: nothing registers it in ENGINE_BUILDS; only flat ground is built.
+ * bench/jolt-lab.ts measures it against Rapier.
  *
  * Jolt's frames: a six-DOF constraint's rotation X axis is its twist axis, so a ball joint's
  * constraint frame puts X on the model's vertical (its y limits: twist), Y on the lateral axis
@@ -74,12 +74,16 @@ export interface JoltRagdoll extends RagdollSim {
 }
 
 /**
- * Builds the ragdoll for one episode in a fresh Jolt world. Only one Jolt world may exist at a
- * time per module instance: JoltInterface registers Jolt's global type factory when made and
- * removes it when destroyed.
+ * The module instances with a world alive. Only one Jolt world may exist at a time per module
+ * instance: JoltInterface registers Jolt's global type factory when made and removes it when
+ * destroyed, so a second one would pull it from under the first.
  */
+const LIVE = new WeakSet<object>();
+
+/** Builds the ragdoll for one episode in a fresh Jolt world (free() the previous one first). */
 export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSolver): JoltRagdoll {
   if (groundModel(task).kind !== 'flat') throw new Error(`sim/jolt: only flat ground is built in Jolt so far (task.ground ${JSON.stringify(task.ground)})`);
+  if (LIVE.has(J)) throw new Error('sim/jolt: a Jolt world of this module is still alive: free() it before building the next (Jolt keeps one global type factory per module)');
   const temps: JoltModule[] = [];
   const t = <T>(o: T): T => { temps.push(o); return o; };
   const vec = (x: number, y: number, z: number) => t(new J.Vec3(x, y, z));
@@ -116,7 +120,8 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
     const gs = t(new J.BodyCreationSettings(groundShape, rvec(task.start.x, -0.5, task.start.z), t(new J.Quat(0, 0, 0, 1)), J.EMotionType_Static, LAYER_STATIC));
     gs.mFriction = task.groundFriction;
     gs.mRestitution = 0;
-    bi.CreateAndAddBody(gs, J.EActivation_DontActivate);
+    const ground = bi.CreateBody(gs);
+    bi.AddBody(ground.GetID(), J.EActivation_DontActivate);
 
     // Parts: jointed neighbours never collide (Rapier: contacts disabled on the joint). The
     // filter is reference-counted by the bodies' collision groups: they delete it, not free().
@@ -206,10 +211,13 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
 
     for (const o of temps) J.destroy(o);
     temps.length = 0;
+    const touching = new Uint8Array(PARTS.length);
+    const listener = groundContacts(J, system, J.getPointer(ground), bodies.map((b) => J.getPointer(b) as number), touching);
     const dt = 1 / task.stepHz;
     const q = new J.Quat(0, 0, 0, 1), v = new J.Vec3(0, 0, 0);
     const sims: SimBody[] = bodies.map((b) => bodyView(J, bi, b, v));
     let freed = false;
+    LIVE.add(J);
     return {
       jolt,
       bodies: sims,
@@ -226,15 +234,19 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
           j.c.SetTargetOrientationCS(q);
         }
       },
-      touchesGround(): boolean {
-        throw new Error('sim/jolt: foot contacts are not built in Jolt yet');
+      touchesGround(part: number): boolean { return touching[part] === 1; },
+      step(): void {
+        // The listener marks the parts in contact during this step's narrow phase.
+        touching.fill(0);
+        jolt.Step(dt, 1);
       },
-      step(): void { jolt.Step(dt, 1); },
       free(): void {
         if (freed) return;
         freed = true;
         J.destroy(q); J.destroy(v);
         J.destroy(jolt);
+        J.destroy(listener);
+        LIVE.delete(J);
       },
     };
   } catch (e) {
@@ -242,6 +254,28 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
     J.destroy(jolt);
     throw e;
   }
+}
+
+/**
+ * Ground contacts as the contract reads them (an active contact within 1 cm): Jolt reports each
+ * touching or speculative body pair to the listener in every step (added or persisted), with
+ * the manifold's penetration depth (negative: a gap). Parts are told apart by body pointer.
+ */
+function groundContacts(J: JoltModule, system: JoltModule, groundPtr: number, partPtrs: number[], touching: Uint8Array): JoltModule {
+  const part = new Map(partPtrs.map((p, i) => [p, i]));
+  const listener = new J.ContactListenerJS();
+  const seen = (b1: number, b2: number, manifold: number): void => {
+    const other = b1 === groundPtr ? b2 : b2 === groundPtr ? b1 : -1;
+    if (other < 0) return;
+    const i = part.get(other);
+    if (i !== undefined && J.wrapPointer(manifold, J.ContactManifold).mPenetrationDepth >= -0.01) touching[i] = 1;
+  };
+  listener.OnContactValidate = () => J.ValidateResult_AcceptAllContactsForThisBodyPair;
+  listener.OnContactAdded = (b1: number, b2: number, m: number) => seen(b1, b2, m);
+  listener.OnContactPersisted = (b1: number, b2: number, m: number) => seen(b1, b2, m);
+  listener.OnContactRemoved = () => {};
+  system.SetContactListener(listener);
+  return listener;
 }
 
 const ROT_AXES = ['SixDOFConstraintSettings_EAxis_RotationX', 'SixDOFConstraintSettings_EAxis_RotationY', 'SixDOFConstraintSettings_EAxis_RotationZ'] as const;
