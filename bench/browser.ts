@@ -111,7 +111,9 @@ async function firefoxRow(url: string, items: Items, n: number): Promise<Row> {
 export async function benchBrowser(genomeCount = 16): Promise<void> {
   const load = loadavg()[0];
   const n = Math.max(2, availableParallelism());
-  const task = resolveTask({ preset: 'reach', episodeSeconds: 5, encoding: { name: 'torque' } });
+  // endOnFall off: random torque genomes fall within half a second, and episodes that short would
+  // time the pool's per-call overhead rather than the physics.
+  const task = resolveTask({ preset: 'reach', episodeSeconds: 5, endOnFall: false, encoding: { name: 'torque' } });
   const rng = Rng.from(1, 'bench-browser');
   const items: Items = Array.from({ length: genomeCount }, () => ({ task, genome: Array.from(randomGenome(task, rng)) }));
   const rows: Record<string, Row | { error: string }> = {};

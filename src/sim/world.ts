@@ -186,9 +186,19 @@ function withContract(p: RapierParts): RagdollWorld {
   const islands = w.islands.raw, broad = w.broadPhase.raw, narrow = w.narrowPhase.raw;
   const bodySet = w.bodies.raw, colliderSet = w.colliders.raw, soft = w.softBodies.raw;
   const jointSet = w.impulseJoints.raw, multibody = w.multibodyJoints.raw, ccd = w.ccdSolver.raw;
-  rw.step = () => pipeline.step(gravity, params, islands, broad, narrow, bodySet, colliderSet, soft, jointSet, multibody, ccd);
+  // Contacts change only in a step: a part's answer is kept until the next one. evaluate() asks
+  // for the feet in the sensors, the gait trace and the samples, often at the same state (the
+  // trace after step s, the sensors before step s + 1): each query is a contact-pair lookup and a
+  // manifold walk across the JS<->WASM boundary.
+  let stepped = 0;
+  const askedAt = new Float64Array(p.colliders.length).fill(-1);
+  const answer = new Uint8Array(p.colliders.length);
+  rw.step = () => { pipeline.step(gravity, params, islands, broad, narrow, bodySet, colliderSet, soft, jointSet, multibody, ccd); stepped++; };
   rw.free = () => { gravity.free(); w.free(); };
-  rw.touchesGround = (part) => touchesGround(rw, rw.colliders[part]);
+  rw.touchesGround = (part) => {
+    if (askedAt[part] !== stepped) { askedAt[part] = stepped; answer[part] = touchesGround(rw, rw.colliders[part]) ? 1 : 0; }
+    return answer[part] === 1;
+  };
   rw.setMotorTargets = (target) => setMotorTargets(rw, target);
   return rw;
 }
