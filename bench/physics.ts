@@ -3,9 +3,8 @@
  * around each episode: on a shared, loaded machine wall time mostly measures the other processes):
  * - CPU ms per simulated second for each setup the project runs (the walking setup, the thesis's
  *   torque encodings, the closed-loop gait) on every engine build (ENGINE_BUILDS), each with its
- *   encoding's solver settings; on the default build also with the cheaper contact settings new
- *   presets may adopt (CHEAP_CONTACTS: tests/joint-integrity.test.ts holds them to the joint
- *   limits), and "before": the setup runs used until the SIMD build and the per-encoding solver
+ *   encoding's solver settings; on the default build also with the cheaper settings new presets may
+ *   adopt (CHEAP_SETTINGS: tests/joint-integrity.test.ts holds them to the joint limits), and "before": the setup runs used until the SIMD build and the per-encoding solver
  *   settings (deterministic build, 12 solver iterations, engine-default solver settings);
  * - MuJoCo's humanoid (dm_control's model, native rollout) in the same run: the shared
  *   `../shared/bench/mujoco_humanoid.sh` (its own wall-time line; it makes the venv and fetches
@@ -21,7 +20,7 @@ import { ENGINE_BUILDS, initPhysics } from '../src/sim/rapier.ts';
 import { buildWorld } from '../src/sim/world.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask, type SolverConfig, type TaskConfig } from '../src/core/task.ts';
-import { episodeSteps, randomGenome } from '../src/core/control/encodings.ts';
+import { episodeSteps, getEncoding, randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { median } from './stats.ts';
 
@@ -33,6 +32,8 @@ const EPISODE_SECONDS = 10;
 /** The setups compared: [label, task overrides]. */
 const SETUPS: Array<[string, object]> = [
   ['walking setup (walk: balance)', { preset: 'walk', endOnFall: false }],
+  // The walk preset before it had its own solver settings: the balance encoding's (4 x 2 PGS, 0.1 m, every self pair).
+  ['walking setup before (balance encoding\'s solver)', { preset: 'walk', endOnFall: false, solverIterations: getEncoding('balance').solverIterations, solver: getEncoding('balance').solver }],
   ['motor (reach, new pose every 0.1 s)', { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } }],
   ['torque (reach)', { preset: 'reach', encoding: { name: 'torque' } }],
   ['force-torque (reach)', { preset: 'reach', encoding: { name: 'force-torque' } }],
@@ -40,15 +41,17 @@ const SETUPS: Array<[string, object]> = [
 ];
 
 /**
- * The contact settings a new preset of each encoding may adopt (task.solver fields replaced;
- * tests/joint-integrity.test.ts checks them): motors take 5 cm prediction too, torques only the
- * contact groups (at 5 cm their p99 joint gap passes 2 cm).
+ * The cheaper settings a new preset of each encoding may adopt (task.solver fields replaced, and
+ * solverIterations when given; tests/joint-integrity.test.ts checks them): motors take 5 cm
+ * prediction and only the lower legs' self contacts. The torque encodings have none: under
+ * sustained maximal torque (tests/model.test.ts's limits) 'lowerLegs' lets a ball joint turn
+ * 1.65 rad past its limit (the arm no longer stops against the torso), and fewer iterations
+ * (4-6 of 2-6 PGS) twist an elbow 0.34-0.46 rad off its axis (docs/physics.md). The balance
+ * encoding has none here: the walk preset runs its cheaper settings itself (src/core/task.ts),
+ * and the "walking setup before" row is the encoding's own.
  */
-export const CHEAP_CONTACTS: Record<string, Partial<SolverConfig>> = {
-  motor: { selfContacts: 'lowerLegs', predictionDistance: 0.05 },
-  balance: { selfContacts: 'lowerLegs', predictionDistance: 0.05 },
-  torque: { selfContacts: 'lowerLegs' },
-  'force-torque': { selfContacts: 'lowerLegs' },
+export const CHEAP_SETTINGS: Record<string, { solverIterations?: number; solver: Partial<SolverConfig> }> = {
+  motor: { solver: { selfContacts: 'lowerLegs', predictionDistance: 0.05 } },
 };
 
 /** The same task as runs made before the per-encoding solver settings simulated it. */
@@ -59,8 +62,8 @@ function beforeTask(task: TaskConfig): TaskConfig {
 
 /** The task with the cheaper contact settings, or null when its encoding has none (or no solver block). */
 function cheapTask(task: TaskConfig): TaskConfig | null {
-  const over = CHEAP_CONTACTS[task.encoding.name];
-  return over && task.solver ? { ...task, solver: { ...task.solver, ...over } } : null;
+  const over = CHEAP_SETTINGS[task.encoding.name];
+  return over && task.solver ? { ...task, solverIterations: over.solverIterations ?? task.solverIterations, solver: { ...task.solver, ...over.solver } } : null;
 }
 
 export interface SetupBench {
@@ -70,7 +73,7 @@ export interface SetupBench {
   cheapSolver: string | null;
   /** CPU ms per simulated second per engine build (ENGINE_BUILDS order), each encoding's settings. */
   builds: number[];
-  /** The default build with CHEAP_CONTACTS; null when the encoding has none. */
+  /** The default build with CHEAP_SETTINGS; null when the encoding has none. */
   cheap: number | null;
   /** The old setup. */
   before: number;
@@ -180,7 +183,7 @@ export async function benchPhysics(reps = 5): Promise<PhysicsBench> {
   const mujoco = benchMujoco();
   return {
     setups: cases.map((c) => ({
-      label: c.label, iterations: c.task.solverIterations, solver: solverLabel(c.task), cheapSolver: c.cheap ? solverLabel(c.cheap) : null,
+      label: c.label, iterations: c.task.solverIterations, solver: solverLabel(c.task), cheapSolver: c.cheap ? `${c.cheap.solverIterations} iterations, ${solverLabel(c.cheap)}` : null,
       builds: c.builds.map(median), cheap: c.cheap ? median(c.cheapMs) : null, before: median(c.old),
     })),
     mujoco,
@@ -204,13 +207,13 @@ export function printPhysics(b: PhysicsBench): void {
   const mj = 'cpuMsPerSimSecond' in b.mujoco ? b.mujoco.cpuMsPerSimSecond ?? b.mujoco.wallMsPerSimSecond : null;
   const builds = ENGINE_BUILDS.map((e) => shortName(e.package));
   console.log(`\nPhysics side by side: CPU ms per simulated second (median of interleaved ${EPISODE_SECONDS} s episodes, one thread)`);
-  console.log(`  every engine build at each encoding's solver settings; "cheap contacts": ${shortName(NEW_BUILD)} with CHEAP_CONTACTS (bench/physics.ts); before: ${shortName(OLD_BUILD)}, ${OLD_ITERATIONS} iterations, engine defaults`);
+  console.log(`  every engine build at each encoding's solver settings; "cheaper settings": ${shortName(NEW_BUILD)} with CHEAP_SETTINGS (bench/physics.ts); before: ${shortName(OLD_BUILD)}, ${OLD_ITERATIONS} iterations, engine defaults`);
   const rows: Record<string, Record<string, string>> = {};
   const x = (v: number | null) => (v !== null && mj ? `${(v / mj).toFixed(2)}x` : 'n/a');
   for (const s of b.setups) {
     const row: Record<string, string> = {};
     s.builds.forEach((v, i) => { row[builds[i]] = `${v.toFixed(2)} (${x(v)})`; });
-    row['cheap contacts'] = s.cheap !== null ? `${s.cheap.toFixed(2)} (${x(s.cheap)})` : '';
+    row['cheaper settings'] = s.cheap !== null ? `${s.cheap.toFixed(2)} (${x(s.cheap)})` : '';
     row.before = s.before.toFixed(2);
     row['speed-up vs before'] = `${(s.before / Math.min(s.builds[0], s.cheap ?? Infinity)).toFixed(2)}x`;
     rows[s.label] = row;
@@ -220,6 +223,6 @@ export function printPhysics(b: PhysicsBench): void {
   console.log('  (in brackets: the ratio to MuJoCo native in CPU time, measured in this run)');
   if ('line' in b.mujoco) console.log(`MuJoCo, wall time: ${b.mujoco.line}\nMuJoCo, CPU time: ${b.mujoco.cpuLine}`);
   else console.log(`MuJoCo: not measured: ${b.mujoco.error}`);
-  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheap contacts: ${s.cheapSolver}` : ''}`);
+  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheaper settings: ${s.cheapSolver}` : ''}`);
   console.log(`\nRaw floor (walk-thesis, torques, CPU): raw step ${b.rawZeroUs.toFixed(1)} µs (zero actions), ${b.rawRandomUs.toFixed(1)} µs (random torques); evaluate() ${b.evaluateUsPerStep.toFixed(1)} µs/step = ${b.ratio.toFixed(2)}x raw`);
 }

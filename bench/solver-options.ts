@@ -22,13 +22,13 @@ import { median } from './stats.ts';
 type Over = Record<string, unknown>;
 const VARIANTS: Array<[string, Over]> = [
   ['as now', {}],
-  ['selfContacts lowerLegs', { selfContacts: 'lowerLegs' }],
   ['lowerLegs, prediction 0.05', { selfContacts: 'lowerLegs', predictionDistance: 0.05 }],
-  ['lowerLegs, prediction 0.02', { selfContacts: 'lowerLegs', predictionDistance: 0.02 }],
-  ['lowerLegs, prediction 0.02, armature 0.04', { selfContacts: 'lowerLegs', predictionDistance: 0.02, distalArmature: 0.04 }],
-  ['lowerLegs, PGS 1', { selfContacts: 'lowerLegs', pgsIterations: 1 }],
-  // solverIterations is the task's own field (not task.solver): one fewer than the encoding's.
-  ['lowerLegs, prediction 0.05, one iteration fewer', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterationsLess: 1 }],
+  // solverIterations is the task's own field (not task.solver): `iterations` replaces it.
+  ['lowerLegs, prediction 0.05, 2 x 4 PGS', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4 }],
+  ['lowerLegs, prediction 0.05, 2 x 4 PGS, armature 0.04', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4, distalArmature: 0.04 }],
+  ['lowerLegs, prediction 0.07, 2 x 4 PGS', { selfContacts: 'lowerLegs', predictionDistance: 0.07, iterations: 2, pgsIterations: 4 }],
+  ['lowerLegs, prediction 0.05, 2 x 5 PGS', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 5 }],
+  ['lowerLegs, prediction 0.05, 2 x 4 PGS, motor damping 0.16', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4, motorDamping: 0.16 }],
 ];
 const SETUPS: Array<[string, object, Array<{ task: object; seeds: number[] }>]> = [
   ['walking (walk: balance)', { preset: 'walk', endOnFall: false }, [
@@ -44,8 +44,8 @@ const SETUPS: Array<[string, object, Array<{ task: object; seeds: number[] }>]> 
 ];
 
 function withSolver(task: TaskConfig, over: Over): TaskConfig {
-  const { iterationsLess, ...solver } = over;
-  return { ...task, solverIterations: task.solverIterations - Number(iterationsLess ?? 0), solver: { ...task.solver!, ...solver } as TaskConfig['solver'] };
+  const { iterations, ...solver } = over;
+  return { ...task, solverIterations: iterations === undefined ? task.solverIterations : Number(iterations), solver: { ...task.solver!, ...solver } as TaskConfig['solver'] };
 }
 
 function cpuMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
@@ -78,6 +78,7 @@ const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import
 const walkerGenome = decodeGenome(walker.best[0].genome);
 const rng = Rng.from(1, 'bench');
 for (const [label, setup, hard] of SETUPS) {
+  if (process.env.ONLY && !label.startsWith(process.env.ONLY)) continue;
   const base = resolveTask({ ...setup, episodeSeconds: 10 });
   const genomes = Array.from({ length: rounds }, () => randomGenome(base, rng));
   const tasks = VARIANTS.map(([, over]) => withSolver(base, over));
@@ -95,7 +96,8 @@ for (const [label, setup, hard] of SETUPS) {
       'gap max cm': (g.max * 100).toFixed(2),
     };
     if (label.startsWith('walking')) {
-      const t = withSolver(resolveTask(walker.config.task), over);
+      // The run file's task as stored (resolveTask would merge today's walk preset into it).
+      const t = withSolver(walker.config.task as TaskConfig, over);
       const w = evaluate(walkerGenome, t);
       row['walker fitness'] = w.fitness.toFixed(3);
       row['walker gait'] = `${w.gait.distance.toFixed(2)} m, ${w.gait.steps} steps`;

@@ -212,6 +212,8 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       preset: 'walk',
       target: { x: 10, z: 0, radius: 0.5 },
       encoding: { name: 'balance' },
+      // Cheaper physics for new walk runs (docs/physics.md, "The walk preset's solver"): 0.67x the balance encoding's CPU time, joints within tests/joint-integrity.test.ts's limits.
+      solverIterations: 2, solver: { pgsIterations: 4, predictionDistance: 0.05, distalArmature: 0.04, motorDamping: 0.12, selfContacts: 'lowerLegs' },
       endOnFall: true,
       fitness: { terms: [{ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }] },
     },
@@ -307,9 +309,14 @@ export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig
   const presetName = isPlainObject(overrides) && typeof overrides.preset === 'string' ? overrides.preset : 'reach';
   const preset = Object.hasOwn(PRESETS, presetName) ? PRESETS[presetName].task : undefined;
   if (!preset) throw new ConfigError([{ path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` }]);
-  const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
-  // Solver settings follow the encoding unless the preset or the caller set them.
-  const explicit = (key: 'solverIterations' | 'solver') => [preset, overrides].some((o) => isPlainObject(o) && o[key] !== undefined);
+  // A preset's solver settings are its own encoding's: under another encoding (walk-gait.json's
+  // gait under walk) that encoding's settings apply, as before presets had any.
+  const own = !(isPlainObject(overrides) && isPlainObject(overrides.encoding) && isPlainObject(preset.encoding) && overrides.encoding.name !== undefined && overrides.encoding.name !== preset.encoding.name);
+  const { solverIterations: _i, solver: _s, ...presetElse } = preset as Record<string, unknown>;
+  const applied = own ? preset : presetElse;
+  const merged = deepMerge(deepMerge(defaultTask(), applied), overrides);
+  // Solver settings follow the encoding unless the preset (for its own encoding) or the caller set them.
+  const explicit = (key: 'solverIterations' | 'solver') => [applied, overrides].some((o) => isPlainObject(o) && o[key] !== undefined);
   const enc = isPlainObject(merged) && isPlainObject(merged.encoding) && typeof merged.encoding.name === 'string' && Object.hasOwn(ENCODINGS, merged.encoding.name) ? ENCODINGS[merged.encoding.name] : undefined;
   if (enc && !explicit('solverIterations')) merged.solverIterations = enc.solverIterations;
   if (enc && !explicit('solver')) {
