@@ -48,7 +48,12 @@ async function serve(): Promise<{ url: string; proc: ChildProcess }> {
   throw new Error(`vite preview did not answer at ${url}`);
 }
 
-interface WatchRow { frameMs: number; verdictMs: number; posesMs: number | null; workerMs: number | null; badge: string; load: number }
+interface WatchRow {
+  /** ms from the click to the first walker frame drawn, and to that frame on screen (see watch()). */
+  frameMs: number; shownMs: number; verdictMs: number; posesMs: number | null; workerMs: number | null; badge: string; load: number;
+  /** The page's ragdoll:* marks after the click (ms since it), the main thread's long tasks between the click and the first frame (ms each), live-view frames drawn meanwhile. */
+  marks: string; longTasks: number[]; liveFrames: number;
+}
 
 /**
  * Clicks "Watch a walker" and returns ms to the first walker frame and to the verdict (page
@@ -59,7 +64,27 @@ async function watch(page: Page): Promise<WatchRow> {
   await page.evaluate(() => {
     const w = window as unknown as { __t: Record<string, number> };
     w.__t = {};
-    document.getElementById('watch-walker')!.addEventListener('click', () => { w.__t.click = performance.now(); }, { capture: true, once: true });
+    const lt: Array<{ start: number; duration: number }> = [];
+    (w as unknown as { __lt: typeof lt }).__lt = lt;
+    try {
+      new PerformanceObserver((l) => { for (const e of l.getEntries()) lt.push({ start: e.startTime, duration: e.duration }); }).observe({ type: 'longtask', buffered: false });
+    } catch { /* no long-task timing in this browser */ }
+    // Every animation frame after the click: [frame time, when its callbacks ran] (see watch()).
+    const ticks: Array<[number, number]> = [];
+    const f = w as unknown as { __ticks: typeof ticks; __tick: FrameRequestCallback };
+    f.__ticks = ticks;
+    // A property, not a named const: tsx would wrap a named function in a helper the page does not have.
+    f.__tick = (ts) => { ticks.push([ts, performance.now()]); if (ticks.length < 5000) requestAnimationFrame(f.__tick); };
+    document.getElementById('watch-walker')!.addEventListener('click', () => {
+      w.__t.click = performance.now();
+      w.__t.liveFrames = window.__ragdoll?.frames ?? 0;
+      requestAnimationFrame(f.__tick);
+    }, { capture: true, once: true });
+    new MutationObserver((_, obs) => {
+      if (!document.querySelector('.replay-canvas[data-pose-frame-at]')) return;
+      w.__t.liveFramesAtFrame = window.__ragdoll?.frames ?? 0;
+      obs.disconnect();
+    }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-pose-frame-at'] });
     new MutationObserver(() => {
       const b = document.querySelector<HTMLElement>('[data-testid="replay-badge"]');
       if (b && /reproduced|diverged|error/.test(b.dataset.state ?? '') && !w.__t.verdict) w.__t.verdict = performance.now();
@@ -69,15 +94,32 @@ async function watch(page: Page): Promise<WatchRow> {
   await page.getByTestId('watch-walker').click();
   await page.waitForFunction(() => (window as unknown as { __t: Record<string, number> }).__t.verdict, null, { timeout: 120_000, polling: 200 });
   await page.waitForFunction(() => document.querySelector<HTMLElement>('.replay-canvas')?.dataset.poseFrameAt, null, { timeout: 120_000, polling: 200 });
+  // Two more animation frames after it (see watch()).
+  await page.waitForFunction(() => {
+    const frame = Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt);
+    return (window as unknown as { __ticks: Array<[number, number]> }).__ticks.filter(([, at]) => at > frame).length >= 3;
+  }, null, { timeout: 120_000, polling: 200 });
   // No named functions inside evaluate(): tsx would wrap them in a helper the page does not have.
   const t = await page.evaluate((parts) => {
     const [poses, worker] = parts.map((part) => performance.getEntriesByType('resource').filter((e) => e.name.includes(part)).map((e) => (e as PerformanceResourceTiming).responseEnd).pop() ?? null);
-    const { click, verdict } = (window as unknown as { __t: { click: number; verdict: number } }).__t;
-    return { click, verdict, frame: Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt), poses, worker };
+    const { click, verdict, liveFrames, liveFramesAtFrame } = (window as unknown as { __t: { click: number; verdict: number; liveFrames: number; liveFramesAtFrame: number } }).__t;
+    const frame = Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt);
+    const marks = performance.getEntriesByType('mark').filter((m) => m.name.startsWith('ragdoll:') && m.startTime >= click).map((m) => `${m.name.slice(8)} ${Math.round(m.startTime - click)}`).join(', ');
+    const lt = (window as unknown as { __lt: Array<{ start: number; duration: number }> }).__lt;
+    const longTasks = lt.filter((e) => e.start + e.duration >= click && e.start <= frame).map((e) => Math.round(e.duration));
+    // On screen: a frame drawn in one animation frame is swapped while the next one waits, so
+    // it is shown when the second animation frame after its own begins (the browser begins none
+    // while a swap is pending); drawing is not showing on a software rasteriser.
+    const ticks = (window as unknown as { __ticks: Array<[number, number]> }).__ticks;
+    // Its own animation frame: the last that began (frame time) before it was drawn.
+    const own = ticks.filter(([ts]) => ts <= frame).map(([ts]) => ts).pop() ?? -Infinity;
+    const later = ticks.filter(([ts]) => ts > own);
+    const shown = later.length >= 2 ? later[1][1] : NaN;
+    return { click, verdict, frame, shown, poses, worker, marks, longTasks, liveFrames: liveFramesAtFrame - liveFrames };
   }, ['walker-poses', 'sim-worker']);
   const badge = (await page.getByTestId('replay-badge').textContent()) ?? '';
   const since = (x: number | null) => (x === null || x < t.click ? null : x - t.click);
-  return { frameMs: t.frame - t.click, verdictMs: t.verdict - t.click, posesMs: since(t.poses), workerMs: since(t.worker), badge, load };
+  return { frameMs: t.frame - t.click, shownMs: t.shown - t.click, verdictMs: t.verdict - t.click, posesMs: since(t.poses), workerMs: since(t.worker), badge, load, marks: t.marks, longTasks: t.longTasks, liveFrames: t.liveFrames };
 }
 
 async function fresh(browser: Browser, url: string): Promise<Page> {
@@ -91,7 +133,7 @@ async function fresh(browser: Browser, url: string): Promise<Page> {
 const ms = (x: number | null) => (x === null ? 'before' : `${Math.round(x)}`);
 
 async function walkerRows(browser: Browser, url: string, runs: number): Promise<void> {
-  for (const afterEvolve of [false, true]) {
+  for (const afterEvolve of only === 'fresh' ? [false] : only === 'after' ? [true] : [false, true]) {
     const what = afterEvolve ? 'after Evolve, 20 s, Stop' : 'fresh page';
     const rows: WatchRow[] = [];
     for (let i = 0; i < runs; i++) {
@@ -103,11 +145,12 @@ async function walkerRows(browser: Browser, url: string, runs: number): Promise<
       }
       const r = await watch(page);
       rows.push(r);
-      console.log(`  ${what}, try ${i + 1}: first frame ${Math.round(r.frameMs)} ms, verdict ${Math.round(r.verdictMs)} ms (poses arrived ${ms(r.posesMs)}, worker script ${ms(r.workerMs)}), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`);
+      console.log(`  ${what}, try ${i + 1}: first frame drawn ${Math.round(r.frameMs)} ms, shown ${Math.round(r.shownMs)} ms, verdict ${Math.round(r.verdictMs)} ms (poses arrived ${ms(r.posesMs)}, worker script ${ms(r.workerMs)}), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`);
+      console.log(`    marks: ${r.marks || 'none'}; long tasks before the frame: ${r.longTasks.join(', ') || 'none'} ms; live frames drawn meanwhile: ${r.liveFrames}`);
       await page.context().close();
     }
-    const f = rows.map((r) => Math.round(r.frameMs)), v = rows.map((r) => Math.round(r.verdictMs));
-    console.log(`${what}: first frame ${f.join(', ')} ms (median ${median(f)}); verdict ${v.join(', ')} ms (median ${median(v)}); load ${rows.map((r) => r.load.toFixed(1)).join(', ')}`);
+    const f = rows.map((r) => Math.round(r.frameMs)), sh = rows.map((r) => Math.round(r.shownMs)), v = rows.map((r) => Math.round(r.verdictMs));
+    console.log(`${what}: first frame drawn ${f.join(', ')} ms (median ${median(f)}); shown ${sh.join(', ')} ms (median ${median(sh)}); verdict ${v.join(', ')} ms (median ${median(v)}); load ${rows.map((r) => r.load.toFixed(1)).join(', ')}`);
   }
 }
 
@@ -146,6 +189,9 @@ async function rateRows(browser: Browser, url: string, runs: number): Promise<vo
 const what = process.argv[2] ?? 'walker';
 const runsAt = process.argv.indexOf('--runs');
 const runs = runsAt > 0 ? Number(process.argv[runsAt + 1]) : 5;
+// --only fresh|after: one of the walker's two series.
+const onlyAt = process.argv.indexOf('--only');
+const only = onlyAt > 0 ? process.argv[onlyAt + 1] : null;
 const { url, proc } = await serve();
 const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
 try {

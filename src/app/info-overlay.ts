@@ -14,6 +14,8 @@ import { gaitRows } from './model/format.ts';
 export class InfoOverlay {
   private readonly live = new LiveTerms();
   private readonly liveOut: TermValues = {};
+  /** The followed ragdoll's panel as last written. */
+  private selectedHtml = '';
 
   /** `expectation`: a line about what the settings in the form usually give ('' for none). */
   constructor(private readonly sceneInfo: HTMLElement, private readonly selectedInfo: HTMLElement, private readonly controller: EvolveController, private readonly expectation: () => string = () => '') {}
@@ -30,9 +32,11 @@ export class InfoOverlay {
     } else {
       const t = s.task ? `t = ${pb.time.toFixed(1)} s / ${s.task.episodeSeconds} s` : '';
       const speed = this.controller.speed === 'max' ? 'Max' : `${this.controller.speed}x`;
-      this.sceneInfo.textContent = s.kind === 'generation'
+      const text = s.kind === 'generation'
         ? `Generation ${s.generation} · ${s.candidate.length} ragdolls · ${speed} · ${pb.running ? t : 'simulating…'}`
         : `Best of generation ${s.generation} (fitness ${fmtFitness(s.fitness[0])}) on a loop · ${speed} · ${t}`;
+      // Written only when it changed: each write is a repaint (0.1-0.3 s to composite on a software rasteriser).
+      if (this.sceneInfo.textContent !== text) this.sceneInfo.textContent = text;
     }
     const slot = view?.focusSlot ?? -1;
     if (!view || slot < 0 || !s.task || s.kind === 'none') { this.selectedInfo.hidden = true; return; }
@@ -45,12 +49,14 @@ export class InfoOverlay {
     const tags = [s.elite[slot] ? 'elite' : '', view.selected >= 0 && slot === s.bestSlot ? 'best' : ''].filter(Boolean).join(', ');
     // Term names come from the config schema's fixed set, so they are safe to put in markup.
     const rows = s.task.fitness.terms.map((t) => `<tr><td>${t.term}</td><td>${poses ? fmtFitness(out[t.term]) : '—'}</td><td>${fmtFitness(final?.[t.term])}</td></tr>`).join('');
-    this.selectedInfo.innerHTML =
+    const html =
       `<h3>${who} ${s.candidate[slot]}${tags ? ` (${tags})` : ''}</h3>` +
       `<table><thead><tr><th>term</th><th>so far</th><th>final</th></tr></thead><tbody>${rows}` +
       `<tr><td><b>fitness</b></td><td>${fmtFitness(liveFitness)}</td><td><b>${fmtFitness(s.fitness[slot])}</b></td></tr></tbody></table>` +
       gaitTable(s.gait[slot]) +
       `<p class="note">"so far": the terms if the episode ended now (foot contact estimated from height). ${view.selected >= 0 ? 'Click empty ground to follow the best again.' : 'Click a ragdoll to select it.'}</p>`;
+    // Compared with what this wrote last (the browser's innerHTML serialises differently).
+    if (html !== this.selectedHtml) { this.selectedHtml = html; this.selectedInfo.innerHTML = html; }
   }
 }
 

@@ -272,7 +272,8 @@ export function mountPage(doc: Document): RagdollHook {
 
   // Text overlays and the status line, 4 times a second.
   setInterval(() => {
-    if (!page.state.replayOpen) updateInfo();
+    // The scene's text only when the picture moved with it (RenderLoop.textDue); the box's every time.
+    if (!page.state.replayOpen) { if (loop.textDue()) overlay.update(view); readouts.showBestSoFar(controller); }
     if (controller.busy) readouts.refreshLine(controller);
   }, 250);
   updateInfo();

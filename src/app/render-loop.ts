@@ -9,6 +9,13 @@ import type { LiveView } from './live-view.ts';
 import type { EvolveController } from './model/evolve-controller.ts';
 
 const RENDER_SHARE = 0.25;
+/** Weight of the newest measure in the smoothed frame cost. */
+const COST_WEIGHT = 0.3;
+/** A 60 Hz display's refresh; on a faster one the cost reads low by a few ms, on a GPU it is 0 either way. */
+const REFRESH_MS = 1000 / 60;
+const MAX_WAIT_MS = 5000;
+/** Animation frames after a drawn one that its cost is read over (see noteTick). */
+const TIMED_TICKS = 3;
 
 export interface RenderLoopDeps {
   controller: EvolveController;
@@ -28,9 +35,58 @@ export class RenderLoop {
   private fpsValue = 0;
   private fpsFrames = 0;
   private fpsSince: number;
+  /** A drawn frame being timed: when it began, and how many animation frames have begun since. */
+  private timing: { at: number; ticks: number } | null = null;
+  /** What a drawn frame costs the compositor (ms, smoothed): see noteTick. */
+  private frameCostValue = 0;
 
   constructor(private readonly deps: RenderLoopDeps) {
     this.last = this.fpsSince = performance.now();
+  }
+
+  /**
+   * What a drawn frame costs beyond the display's pace (ms): about 0 on a GPU, 0.3-1 s on a
+   * software rasteriser (SwiftShader), whose work happens in the browser's GPU process where
+   * the main thread's renderMs does not see it.
+   */
+  get frameCostMs(): number { return this.frameCostValue; }
+
+  /**
+   * Times a drawn frame by the animation frames after it: the browser begins one or two more
+   * while the frame is composited (Chromium with SwiftShader: one), then none until its swap is
+   * done, so the third to begin after it comes the frame's cost (plus up to three display
+   * refreshes) later.
+   */
+  private noteTick(now: number): void {
+    const t = this.timing;
+    if (!t || ++t.ticks < TIMED_TICKS) return;
+    this.timing = null;
+    const ms = now - t.at - TIMED_TICKS * REFRESH_MS;
+    // A longer wait is no frame's cost: the page was hidden (no animation frames) or the machine slept.
+    if (now - t.at > MAX_WAIT_MS) return;
+    const cost = Math.max(0, ms);
+    this.frameCostValue = this.frameCostValue === 0 ? cost : this.frameCostValue + (cost - this.frameCostValue) * COST_WEIGHT;
+  }
+
+  /** The clock's time and the frame count when the text over the view was last refreshed (textDue). */
+  private textTime = Number.NaN;
+  private textFrames = -1;
+
+  /**
+   * Whether the text over the view (the episode's time, the followed ragdoll's terms so far) is
+   * due for a refresh: it follows the picture, so while the clock runs it changes only after the
+   * view drew; each change is a repaint, which a software rasteriser composites in 0.1-0.3 s, and
+   * four a second kept it busy after a run was stopped. Always due when the clock stands (what
+   * changes then is not the time), without a view to draw (no WebGL) or with the view hidden.
+   */
+  textDue(): boolean {
+    const { view, hideView, controller } = this.deps;
+    const t = controller.playback.time;
+    const moved = t !== this.textTime;
+    this.textTime = t;
+    const drew = this.framesValue !== this.textFrames;
+    this.textFrames = this.framesValue;
+    return !view || hideView.checked || !moved || drew;
   }
 
   /** Live-view frames rendered since the page loaded. */
@@ -44,16 +100,23 @@ export class RenderLoop {
 
   private readonly tick = (now: number): void => {
     requestAnimationFrame(this.tick);
+    this.noteTick(now);
     const { controller, view, hideView } = this.deps;
     // Under a frame cap, skip this display refresh (a small slack keeps 30 on a 60 Hz display).
     const capMs = 1000 / (controller.speed === 'max' ? this.deps.maxFpsAtMax : this.deps.maxFps);
-    const minFrameMs = controller.busy && view ? Math.max(capMs, view.renderMs / RENDER_SHARE) : capMs;
+    // The frames' cost stays under RENDER_SHARE of the main thread while a run is in progress,
+    // and under RENDER_SHARE of the compositor's time always: a stopped run's view that kept a
+    // software rasteriser busy made whatever came next (the replay's first frame) wait behind
+    // its swaps, 0.5-1 s each on a loaded machine.
+    const mainMs = controller.busy && view ? view.renderMs / RENDER_SHARE : 0;
+    const minFrameMs = Math.max(capMs, mainMs, this.frameCostMs / RENDER_SHARE);
     if (now - this.last < minFrameMs - 2) return;
     const dt = Math.max(0, (now - this.last) / 1000);
     this.last = now;
     if (hideView.checked) { controller.playback.advance(dt); return; }
     if (view && !this.deps.covered()) {
       if (view.frame(dt)) {
+        this.timing ??= { at: now, ticks: 0 };
         this.framesValue++;
         this.fpsFrames++;
       }

@@ -56,6 +56,13 @@ export class ReplayScene {
 
   /** The first frame of a newly loaded trajectory is still to be drawn (then stamped on the canvas). */
   private stampPending = false;
+  /**
+   * Animation frames still to begin before that first frame is on screen (0: shown, or nothing
+   * pending). A frame drawn in one animation frame is composited and swapped while the next one
+   * waits, so the second one to begin after it finds it on screen (see firstShown).
+   */
+  private shownIn = 0;
+  private shownWaiters: Array<() => void> = [];
 
   /** Shows a new trajectory from its start. Playing resumes unless paused. */
   load(task: TaskConfig, poses: Float32Array, steps: number): void {
@@ -63,6 +70,7 @@ export class ReplayScene {
     this.decor.load(task, poses);
     this.poses = poses;
     this.stampPending = true;
+    this.shownIn = 0;
     const paused = this.playback.paused;
     const speed = this.playback.speed;
     this.playback.reset(1, task.stepHz, steps);
@@ -76,10 +84,32 @@ export class ReplayScene {
     this.stage.camera.position.copy(this.rig.target).add(offset);
   }
 
+  /**
+   * Resolves once the loaded trajectory's first frame is on screen (the second animation frame
+   * after it was drawn has begun: the browser does not begin one while a swap is pending, and on
+   * a software rasteriser a swap can take 0.5-1 s), or when there is nothing to wait for: no
+   * trajectory, the scene stopped or cleared, or the page hidden. Work that competes for the
+   * CPU (the replay's check) waits for it, so the first frame is not slowed by it.
+   */
+  firstShown(): Promise<void> {
+    // A hidden page begins no animation frames: nothing would be shown to wait for.
+    if (!this.poses || !this.raf || (!this.stampPending && this.shownIn === 0) || this.canvas.ownerDocument.hidden) return Promise.resolve();
+    return new Promise((resolve) => this.shownWaiters.push(resolve));
+  }
+
+  private settleShown(): void {
+    this.shownIn = 0;
+    const w = this.shownWaiters;
+    this.shownWaiters = [];
+    for (const f of w) f();
+  }
+
   clear(): void {
+    this.settleShown();
     this.poses = null;
     this.decor.clear();
     delete this.canvas.dataset.poseFrameAt;
+    delete this.canvas.dataset.poseFrameShownAt;
     this.meshes.hide(0);
     this.meshes.commit();
   }
@@ -114,9 +144,15 @@ export class ReplayScene {
     this.rig.controls.enabled = false;
     if (this.raf) cancelAnimationFrame(this.raf);
     this.raf = 0;
+    this.settleShown();
   }
 
   private frame(dt: number): void {
+    if (this.shownIn > 0 && --this.shownIn === 0) {
+      this.canvas.dataset.poseFrameShownAt = String(performance.now());
+      performance.mark('ragdoll:replay-first-shown');
+      this.settleShown();
+    }
     if (!this.keepBuffer) this.stage.resize();
     else if (this.measure) {
       this.measure = false;
@@ -145,6 +181,8 @@ export class ReplayScene {
       // When a ragdoll first stood on screen (performance.now()): the page's timings read it.
       this.stampPending = false;
       this.canvas.dataset.poseFrameAt = String(performance.now());
+      performance.mark('ragdoll:replay-first-frame');
+      this.shownIn = 2;
     }
   }
 }

@@ -331,8 +331,11 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       setBadge('pending', `playing the recorded motion; re-simulating candidate ${c} of generation ${g} here to check it bit for bit …`);
     } else sc?.clear();
     try {
-      // Yield a frame so the pending state is painted before a (possibly long) rebuild.
-      await new Promise((res) => setTimeout(res, 0));
+      // The genome's rebuild (main thread) and the re-simulation (a worker) compete with the
+      // first frame for two cores (on a software rasteriser the frame is CPU work too): with a
+      // motion on screen the check waits until its first frame is shown; otherwise it yields
+      // once, so the pending state is painted before a (possibly long) rebuild.
+      await (k && sc ? sc.firstShown() : new Promise((res) => setTimeout(res, 0)));
       if (my !== token) return;
       // The marks let the page's timings (bench/page.ts) split the check into its parts.
       performance.mark('ragdoll:replay-check');
@@ -398,6 +401,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   const view: ReplayView = {
     el,
     showPending(name, progress, early) {
+      performance.mark(early ? 'ragdoll:replay-pending-motion' : 'ragdoll:replay-pending');
       token++;
       current = null;
       title.textContent = `Replay · ${name}`;
@@ -413,6 +417,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       scene?.clear();
       scene?.stop();
       const sc = early ? ensureScene() : null;
+      if (early) performance.mark('ragdoll:replay-scene');
       if (sc && early) {
         sc.load(early.task, early.poses, early.lastFrame);
         scrub.max = String(sc.lastFrame);
@@ -423,6 +428,13 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     },
     async open(r, generation, candidate, motion) {
       if (r.run.generations.length === 0) throw new Error(`"${r.name}" has no completed generation to replay yet.`);
+      if (motion && playing === motion.poses && scene) {
+        // Its motion already plays (showPending): its first frame goes on screen before the
+        // pickers and tables are built and the check starts, which hold the main thread.
+        const my = token;
+        await scene.firstShown();
+        if (my !== token || el.hidden) return;
+      }
       current = r;
       known = motion ?? null;
       title.textContent = `Replay · ${r.name}`;

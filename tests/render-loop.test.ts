@@ -1,0 +1,122 @@
+// The live view's render loop against a model of the browser's frame pipeline (animation frames
+// on a virtual clock): on a software rasteriser, where a drawn frame keeps the compositor busy for
+// hundreds of ms, a stopped run's view takes at most about a quarter of the compositor's time, so
+// whatever comes next (the replay's first frame) rarely waits behind one of its swaps; on a GPU,
+// where a frame costs nothing there, the loop draws at its frame cap as before.
+import { afterEach, beforeEach, describe, expect, it } from 'vitest';
+import { RenderLoop, type RenderLoopDeps } from '../src/app/render-loop.ts';
+
+const REFRESH = 1000 / 60;
+
+interface Pipeline { draws: number[]; run(ms: number): void }
+
+/**
+ * Animation frames every display refresh; after a frame that drew, one more begins while it is
+ * composited, and the next waits until its swap is done (`costMs` after it was drawn), as
+ * Chromium's does with SwiftShader.
+ */
+function pipeline(costMs: number, busy = false): Pipeline {
+  let queue: FrameRequestCallback[] = [];
+  const g = globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number };
+  g.requestAnimationFrame = (cb) => { queue.push(cb); return queue.length; };
+  const draws: number[] = [];
+  let now = performance.now();
+  const view = { renderMs: 2, frame: () => { draws.push(now); return true; } };
+  const deps = {
+    controller: { speed: 1, busy, playback: { advance: () => {}, time: 0 } },
+    view,
+    hideView: { checked: false },
+    covered: () => false,
+    maxFps: 30,
+    maxFpsAtMax: 10,
+  } as unknown as RenderLoopDeps;
+  const loop = new RenderLoop(deps);
+  loop.start();
+  return {
+    draws,
+    run(ms) {
+      const end = now + ms;
+      // Swaps one after another; a tick waits for the swap of the frame drawn two ticks before it.
+      let swapEnd = -Infinity, gate = -Infinity;
+      while (now < end) {
+        const cbs = queue;
+        queue = [];
+        const drawn = draws.length;
+        for (const cb of cbs) cb(now);
+        const next = Math.max(now + REFRESH, gate);
+        gate = -Infinity;
+        if (draws.length > drawn) {
+          swapEnd = Math.max(swapEnd, now) + costMs;
+          gate = swapEnd + REFRESH;
+        }
+        now = next;
+      }
+    },
+  };
+}
+
+describe('RenderLoop pacing by the compositor\'s cost', () => {
+  let saved: unknown;
+  beforeEach(() => { saved = (globalThis as { requestAnimationFrame?: unknown }).requestAnimationFrame; });
+  afterEach(() => { (globalThis as { requestAnimationFrame?: unknown }).requestAnimationFrame = saved; });
+
+  it('keeps a stopped run\'s view under about a quarter of the compositor on a software rasteriser (500 ms a frame)', () => {
+    const p = pipeline(500);
+    p.run(60_000);
+    // Busy share: drawn frames times their cost over the minute. Drawing whenever the pipeline
+    // lets it (as before) keeps the compositor busy all the time: about 117 frames.
+    const share = (p.draws.length * 500) / 60_000;
+    expect(p.draws.length).toBeGreaterThan(10);
+    expect(share).toBeLessThanOrEqual(0.3);
+    // After the first few frames (the cost is learnt from them) no two frames are closer than the cost over the share.
+    const gaps = p.draws.slice(4).map((t, i) => t - p.draws[i + 3]);
+    expect(Math.min(...gaps)).toBeGreaterThanOrEqual(0.25 ** -1 * 500 * 0.8);
+  });
+
+  it('the same while a run is in progress, whose main-thread cost (renderMs) alone would allow more', () => {
+    const p = pipeline(500, true);
+    p.run(60_000);
+    expect((p.draws.length * 500) / 60_000).toBeLessThanOrEqual(0.3);
+  });
+
+  it('draws at its frame cap (30 a second) where a frame costs the compositor nothing', () => {
+    const p = pipeline(0);
+    p.run(10_000);
+    // 300 at the cap; a 60 Hz display's refreshes allow 30 a second exactly (every other one).
+    expect(p.draws.length).toBeGreaterThanOrEqual(295);
+    expect(p.draws.length).toBeLessThanOrEqual(301);
+  });
+
+  it('has the text over the view follow the picture: refreshed after a frame or while the clock stands, not as the clock runs undrawn', () => {
+    const playback = { time: 0, advance: () => {} };
+    const frames: FrameRequestCallback[] = [];
+    (globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number }).requestAnimationFrame = (cb) => frames.push(cb);
+    const hideView = { checked: false };
+    const loop = new RenderLoop({
+      controller: { speed: 1, busy: false, playback },
+      view: { renderMs: 2, frame: () => true },
+      hideView,
+      covered: () => false,
+      maxFps: 30,
+      maxFpsAtMax: 10,
+    } as unknown as RenderLoopDeps);
+    loop.start();
+    expect(loop.textDue()).toBe(true);
+    // The clock runs, the view has not drawn: not due.
+    playback.time = 0.25;
+    expect(loop.textDue()).toBe(false);
+    playback.time = 0.5;
+    expect(loop.textDue()).toBe(false);
+    // A frame drawn: due.
+    frames.shift()!(performance.now() + 1000);
+    expect(loop.frames).toBe(1);
+    playback.time = 0.75;
+    expect(loop.textDue()).toBe(true);
+    // The clock stands (paused, ended): due every time (speed, selection and form changes show).
+    expect(loop.textDue()).toBe(true);
+    // The view hidden: due.
+    playback.time = 1;
+    hideView.checked = true;
+    expect(loop.textDue()).toBe(true);
+  });
+});
