@@ -51,6 +51,13 @@ describe('run import', () => {
     await refused(store, text.slice(0, Math.floor(text.length / 2)), 'cut.json', /truncated/);
   });
 
+  it('refuses a file whose log contradicts it (the stats of a generation edited), naming the field, and keeps the stored runs', async () => {
+    const { store } = await storeWithOneRun();
+    const edited = JSON.parse(text) as { generations: { stats: { mean: number } }[] };
+    edited.generations[1].stats.mean += 0.125;
+    await refused(store, JSON.stringify(edited), 'edited.json', /^edited\.json: generations\[1\]\.stats/);
+  });
+
   it('refuses a file from a newer version, naming the version', async () => {
     const { store } = await storeWithOneRun();
     await refused(store, text.replace(`"version":${RUN_VERSION}`, '"version":7'), 'future.json', /version 7 is newer/);

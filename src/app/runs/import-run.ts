@@ -1,10 +1,12 @@
 /**
  * Importing a run file (file picker, drag and drop, `?run=<url>`): size limit first, then the
- * run-file parser's full validation, then one store transaction. Any failure throws an
+ * run-file parser's full validation and the log's consistency (core/runfile/consistency.ts),
+ * then one store transaction. Any failure throws an
  * ImportError naming the source and the problem, before anything is written, so a bad file can
  * never change the stored runs. DOM-light: needs only `File`/`fetch`-shaped inputs.
  */
 import { parseRunFile } from '../../core/runfile/index.ts';
+import { consistencyProblems } from '../../core/runfile/consistency.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
 import type { RunStore, RunSummary } from '../store/run-store.ts';
 import { safeLines, safeText } from '../../core/text.ts';
@@ -61,6 +63,13 @@ export async function importRunText(store: RunStore, text: string, opts: ImportO
     const msg = e instanceof Error ? e.message : String(e);
     // The file's own strings (key names, values) are escaped and bounded before they are shown.
     throw new ImportError(safeLines(msg.includes(opts.source) ? msg : `${opts.source}: ${msg}`, 20).join('\n'), { cause: e });
+  }
+  // What the log implies (elites, best list, stats, terms, status), as the CLI's loader checks
+  // it: a replay of an inconsistent file would vouch for the wrong genome, a resume carry the
+  // damage on. A log that no longer rebuilds is allowed (the replay says so), as for --replay.
+  if (!opts.parsed) {
+    const problems = consistencyProblems(run, { allowUnrebuilt: true });
+    if (problems.length) throw new ImportError(safeLines(`${opts.source}: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`, 20).join('\n'));
   }
   const duplicateOf = (await store.findSameRun?.(run)) ?? [];
   if (duplicateOf.length > 0 && !(await opts.confirmDuplicate(duplicateOf, run))) {
