@@ -27,7 +27,8 @@
 # shared with evolution runs.
 #
 # Usage: bash scripts/jolt/build.sh [out-dir]   (default vendor/jolt)
-#   env: WORK (default /tmp/jolt-build), JOBS (default 2), JOLT_JS_GIT, JOLT_GIT.
+#   env: WORK (default /tmp/jolt-build), JOBS (default 2), JOLT_JS_GIT, JOLT_GIT, INITIAL_MEMORY
+#   (bytes, default 32 MB).
 set -euo pipefail
 
 # The pinned sources. JoltPhysics.js v1.0.1 is the newest release whose pinned Jolt (GIT_TAG
@@ -125,6 +126,10 @@ GLUE_FLAGS=(
   -DEM_ASM_PTR=EM_ASM_INT
   -I"$SRC/JoltPhysics" -include "$SRC/JoltPhysics.js/JoltJS.h"
 )
+# The wasm heap, fixed (no growth): one ragdoll world uses under 12 MB of it, 10 MB of that
+# Jolt's temporary allocator (JoltJS.h's default), so 32 MB rather than JoltPhysics.js's 128 MB:
+# every page worker and farm process holds one instance.
+INITIAL_MEMORY=${INITIAL_MEMORY:-33554432}
 # Link: JoltPhysics.js's wasm-compat settings without closure (emscripten 3.1.6 names the stack
 # size TOTAL_STACK), for web and worker only: 3.1.6's Node branch of an ES module calls require()
 # and __dirname, which an ES module does not have, and installs process-wide uncaughtException
@@ -135,7 +140,7 @@ LINK_FLAGS=(
   --post-js glue.js --post-js "$SRC/JoltPhysics.js/helpers.js"
   -sALLOW_TABLE_GROWTH=1 -sWASM_BIGINT=0 -sENVIRONMENT=web,worker
   -sEXPORT_ES6=1 -sEXPORT_NAME=Jolt -sMODULARIZE=1 -sNO_EXIT_RUNTIME=1 -sNO_FILESYSTEM=1
-  -sTOTAL_STACK=1048576 -sINITIAL_MEMORY=134217728
+  -sTOTAL_STACK=1048576 -sINITIAL_MEMORY="$INITIAL_MEMORY"
   -sBINARYEN_IGNORE_IMPLICIT_TRAPS=1 -sWASM=1 -sSINGLE_FILE=1
 )
 
