@@ -20,12 +20,9 @@ import { getEncoding, partStrengths } from '../../core/control/encodings.ts';
 import { sinCosSmall } from '../../core/util/exact-math.ts';
 import type { Quat, RagdollSim, SimBody, Vec3 } from '../engine.ts';
 import { groundModel } from '../../core/scenario/ground.ts';
-// Both numbers are world.ts's (not exported there): the same ragdoll needs the same values.
-const SPAWN_LIFT = 0.002;
+import { motorGains, SPAWN_LIFT } from '../world.ts';
+/** world.ts's joint friction stand-in (not exported there): the same ragdoll needs the same value. */
 const ANGULAR_DAMPING = 0.3;
-/** world.ts motorGains: full strength MOTOR_SATURATION rad from the target. */
-const MOTOR_SATURATION = 0.3;
-const MOTOR_DAMPING = 0.08;
 
 /** The vendored build (vendor/jolt/build.json says how it was made). */
 export const JOLT_BUILD = 'jolt-physics.simd-det.wasm-compat (JoltPhysics.js 1.0.1, Jolt 5.5.0)';
@@ -191,7 +188,7 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
       const hinge = j.kind === 'hinge';
       if (motors && gains) {
         const strength = motors[j.child];
-        const stiffness = strength / MOTOR_SATURATION, damping = stiffness * (solverCfg?.motorDamping ?? MOTOR_DAMPING);
+        const { stiffness, damping } = motorGains(strength, solverCfg?.motorDamping);
         gains[k * 2] = stiffness;
         gains[k * 2 + 1] = damping;
         const axes = hinge ? [null] : ROT_AXES.map((n) => J[n] as number);
