@@ -17,7 +17,7 @@
  * per simulated second; then a determinism check: the final states' hash of each engine twice
  * in this process and once in a second Node process.
  *
- *   nice -n 10 npx tsx bench/jolt-lab.ts [--rounds 18] [--seconds 10] [--seed 1]
+ *   nice -n 10 npx tsx bench/jolt-lab.ts [--rounds 18] [--seconds 10] [--seed 1] [--jolt 10/2,4/1]
  *   npx tsx bench/jolt-lab.ts --hashes      (prints the hashes only: the second process)
  */
 import { spawnSync } from 'node:child_process';
@@ -26,7 +26,7 @@ import { initPhysics, engineId } from '../src/sim/rapier.ts';
 import { buildWorld } from '../src/sim/world.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { JOINT_RANGES } from '../src/core/body/joints.ts';
-import { PART_COUNT } from '../src/core/body/model.ts';
+import { JOINTS, PART_COUNT, PARTS } from '../src/core/body/model.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { Hasher } from '../src/core/util/hash.ts';
 import { median } from './stats.ts';
@@ -43,11 +43,18 @@ const arg = (name: string, dflt: number): number => {
 const TASK: TaskConfig = resolveTask({ preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } });
 const HOLD = 6; // steps between new targets: 0.1 s at 60 Hz
 
-/** Jolt's solver settings tried: its defaults, and Rapier's iteration count for the motor task. */
-const JOLT_SOLVERS: Array<[string, JoltSolver]> = [
-  ['Jolt SIMD det, defaults (10 velocity / 2 position steps)', { velocitySteps: 10, positionSteps: 2 }],
-  [`Jolt SIMD det, ${TASK.solverIterations} velocity / 1 position steps`, { velocitySteps: TASK.solverIterations, positionSteps: 1 }],
-];
+/**
+ * Jolt's solver settings tried (--jolt velocity/position,...): by default its own defaults, and
+ * Rapier's iteration count for the motor task.
+ */
+const JOLT_SPEC = process.argv.includes('--jolt') ? process.argv[process.argv.indexOf('--jolt') + 1] ?? '' : `10/2,${TASK.solverIterations}/1`;
+const JOLT_SOLVERS: Array<[string, JoltSolver]> = (() => {
+  return JOLT_SPEC.split(',').map((pair): [string, JoltSolver] => {
+    const m = /^(\d+)\/(\d+)$/.exec(pair);
+    if (!m || Number(m[1]) < 1 || Number(m[2]) < 0) throw new Error(`bench/jolt-lab.ts: --jolt takes velocity/position step pairs like 10/2,4/1; got "${pair}"`);
+    return [`Jolt SIMD det, ${m[1]} velocity / ${m[2]} position steps`, { velocitySteps: Number(m[1]), positionSteps: Number(m[2]) }];
+  });
+})();
 
 /** The episode's targets: every HOLD steps a fresh draw within each joint range (3 per part). */
 function targetStream(seed: number): (step: number, out: Float32Array) => boolean {
@@ -61,6 +68,36 @@ function targetStream(seed: number): (step: number, out: Float32Array) => boolea
 
 interface Body { translation(): { x: number; y: number; z: number }; rotation(): { x: number; y: number; z: number; w: number }; linvel(): { x: number; y: number; z: number }; angvel(): { x: number; y: number; z: number } }
 interface Sim { bodies: readonly Body[]; setMotorTargets(t: Float32Array): void; step(): void; free(): void }
+
+/** The largest distance between a joint's anchor as its parent and its child carry it. */
+function worstAnchorGap(sim: Sim): number {
+  let worst = 0;
+  for (const j of JOINTS) {
+    const end = (i: number): number[] => {
+      const b = sim.bodies[i], p = b.translation(), { x, y, z, w } = b.rotation(), c = PARTS[i].center;
+      const v = [j.anchor[0] - c[0], j.anchor[1] - c[1], j.anchor[2] - c[2]];
+      // v + 2w(q x v) + 2 q x (q x v)
+      const cx = y * v[2] - z * v[1], cy = z * v[0] - x * v[2], cz = x * v[1] - y * v[0];
+      return [p.x + v[0] + 2 * (w * cx + y * cz - z * cy), p.y + v[1] + 2 * (w * cy + z * cx - x * cz), p.z + v[2] + 2 * (w * cz + x * cy - y * cx)];
+    };
+    const a = end(j.parent), b = end(j.child);
+    worst = Math.max(worst, Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+  }
+  return worst;
+}
+
+/** Per step, the worst anchor gap over an episode (joint integrity, as tests/joint-integrity.test.ts measures it). */
+function gaps(make: () => Sim, seed: number, seconds: number): number[] {
+  const next = targetStream(seed), target = new Float32Array(PART_COUNT * 3), out: number[] = [];
+  const sim = make();
+  for (let s = 0; s < Math.round(seconds * TASK.stepHz); s++) {
+    if (next(s, target)) sim.setMotorTargets(target);
+    sim.step();
+    out.push(worstAnchorGap(sim));
+  }
+  sim.free();
+  return out;
+}
 
 /** Hash of every part's position, rotation and velocities (float32 bits). */
 function stateHash(sim: Sim): string {
@@ -129,9 +166,17 @@ async function main(): Promise<void> {
   });
   console.log(`load after: ${loadavg().map((l) => l.toFixed(2)).join(' ')}`);
 
+  // Joint integrity: per step the worst anchor gap, over 3 episodes.
+  console.log(`\njoint anchor gap per step (3 episodes of ${seconds} s, seeds ${seed}-${seed + 2}): p50 / p99 / worst`);
+  for (const [label, make] of rs) {
+    const g = [0, 1, 2].flatMap((k) => gaps(make, seed + k, seconds)).sort((x, y) => x - y);
+    const q = (f: number) => (g[Math.min(g.length - 1, Math.floor(f * g.length))] * 100).toFixed(2);
+    console.log(`  ${label.padEnd(58)} ${q(0.5)} / ${q(0.99)} / ${(g[g.length - 1] * 100).toFixed(2)} cm`);
+  }
+
   // Determinism: the same episode twice here and once in another Node process.
   const a = hashes(rs, seed, seconds), b = hashes(rs, seed, seconds);
-  const child = spawnSync(process.execPath, [...process.execArgv, process.argv[1], '--hashes', '--seed', String(seed), '--seconds', String(seconds)], { encoding: 'utf8' });
+  const child = spawnSync(process.execPath, [...process.execArgv, process.argv[1], '--hashes', '--seed', String(seed), '--seconds', String(seconds), '--jolt', JOLT_SPEC], { encoding: 'utf8' });
   if (child.status !== 0) throw new Error(`bench/jolt-lab.ts: the second process failed: ${child.stderr}`);
   const c = JSON.parse(child.stdout.trim().split('\n').pop()!) as string[];
   console.log(`\nfinal-state hashes (seed ${seed}, ${seconds} s): this process twice, then a second process`);
