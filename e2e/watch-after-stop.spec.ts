@@ -18,20 +18,20 @@ const SMALL = { population: 8, episodeSeconds: 2, generations: 50 } as const;
 /** Where the page's marks fell (ms), by name without the "ragdoll:" prefix: the last of each. */
 const MARKS = `(() => Object.fromEntries(performance.getEntriesByType('mark').filter((m) => m.name.startsWith('ragdoll:replay')).map((m) => [m.name.slice(8), m.startTime])))()`;
 
-test('after Evolve and Stop, the walker\'s first frame is on screen before its check starts, and the check reproduces it', async ({ page }) => {
+test('after Evolve and Stop, the walker\'s check waits for its first frame on screen, and reproduces it', async ({ page }) => {
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./');
   await startRun(page, SMALL);
   await waitForGenerations(page, 1);
-  // The badge's state and the live view's frame count when the first walker frame is on screen.
+  // The badge's state when the first walker frame is drawn, and the live view's frame count then.
   await page.evaluate(() => {
     new MutationObserver((_, obs) => {
-      if (!document.querySelector('[data-testid="replay-view"] canvas[data-pose-frame-shown-at]')) return;
+      if (!document.querySelector('[data-testid="replay-view"] canvas[data-pose-frame-at]')) return;
       const w = window as unknown as { atShown: { badge: string; frames: number } };
       w.atShown = { badge: document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? 'none', frames: window.__ragdoll!.frames };
       obs.disconnect();
-    }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-pose-frame-shown-at'] });
+    }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-pose-frame-at'] });
   });
   await page.getByRole('button', { name: 'Stop', exact: true }).click();
   await page.getByTestId('watch-walker').click();
@@ -44,11 +44,14 @@ test('after Evolve and Stop, the walker\'s first frame is on screen before its c
   await expect(page.getByTestId('replay-generation')).toHaveValue(String(G));
   await expect(page.getByTestId('replay-candidate')).toHaveValue(String(C));
 
-  // Drawn, then shown (two animation frames later), then the check: in that order.
+  // Drawn, then shown (two animation frames later); the check waited for it, or for the page's
+  // 1 s target for it to pass (a timer never fires early; 5 ms for the clocks' rounding).
+  await page.waitForFunction(() => document.querySelector('[data-testid="replay-view"] canvas[data-pose-frame-shown-at]'));
   const marks = await page.evaluate(MARKS) as Record<string, number>;
   expect(marks['replay-first-frame']).toBeGreaterThan(0);
   expect(marks['replay-first-shown']).toBeGreaterThan(marks['replay-first-frame']);
-  expect(marks['replay-check']).toBeGreaterThanOrEqual(marks['replay-first-shown']);
+  expect(marks['replay-wait-frame']).toBeGreaterThan(0);
+  expect(marks['replay-check']).toBeGreaterThanOrEqual(Math.min(marks['replay-first-shown'], marks['replay-wait-frame'] + 1000) - 5);
   // The live view drew nothing while the replay covered it.
   const atShown = await page.evaluate(() => (window as unknown as { atShown: { frames: number } }).atShown.frames);
   expect(await page.evaluate(() => window.__ragdoll!.frames)).toBe(atShown);
@@ -59,7 +62,7 @@ test('after Evolve and Stop, the walker\'s first frame is on screen before its c
   expect(errors).toEqual([]);
 });
 
-test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker bit for bit, and any first frame comes before the check', async ({ baseURL }) => {
+test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker bit for bit, and the check waits for any first frame', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
   const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
@@ -99,8 +102,9 @@ test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker b
     expect(v.recorded).toBe(RECORDED);
     expect(v.replayed).toBe(RECORDED);
     expect([v.g, v.c]).toEqual([String(G), String(C)]);
-    // With WebGL the walker's first frame was shown before the check started; without it there is no frame and the check starts at once.
-    if (marks['replay-first-shown'] !== undefined) expect(marks['replay-check']).toBeGreaterThanOrEqual(marks['replay-first-shown']);
+    // With WebGL the check waited for the walker's first frame (1 s at most); without it there is no frame and the check starts at once.
+    // (Its first frame may come after the check has started: not waited for here.)
+    if (marks['replay-wait-frame'] !== undefined) expect(marks['replay-check']).toBeGreaterThanOrEqual(Math.min(marks['replay-first-shown'] ?? Infinity, marks['replay-wait-frame'] + 1000) - 5);
     else expect(marks['replay-first-frame']).toBeUndefined();
     expect(marks['replay-checked']).toBeGreaterThan(marks['replay-check']);
     expect(errors).toEqual([]);

@@ -89,12 +89,16 @@ export class ReplayScene {
    * after it was drawn has begun: the browser does not begin one while a swap is pending, and on
    * a software rasteriser a swap can take 0.5-1 s), or when there is nothing to wait for: no
    * trajectory, the scene stopped or cleared, or the page hidden. Work that competes for the
-   * CPU (the replay's check) waits for it, so the first frame is not slowed by it.
+   * CPU (the replay's check) waits for it, so the first frame is not slowed by it; with `maxMs`,
+   * no longer than that (a frame slower than that is held up by more than the check).
    */
-  firstShown(): Promise<void> {
+  firstShown(maxMs = Infinity): Promise<void> {
     // A hidden page begins no animation frames: nothing would be shown to wait for.
     if (!this.poses || !this.raf || (!this.stampPending && this.shownIn === 0) || this.canvas.ownerDocument.hidden) return Promise.resolve();
-    return new Promise((resolve) => this.shownWaiters.push(resolve));
+    return new Promise((resolve) => {
+      this.shownWaiters.push(resolve);
+      if (Number.isFinite(maxMs)) setTimeout(resolve, maxMs);
+    });
   }
 
   private settleShown(): void {

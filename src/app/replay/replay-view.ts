@@ -51,6 +51,13 @@ export interface ReplayView {
 }
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4, 8];
+/**
+ * How long the check waits at most for a known motion's first frame to be on screen (ms): the
+ * page's target for that frame. A slower one is held up by more than the check (a fresh page's
+ * own start: workers, the engine's compilation, the first shaders), and the verdict (target 8 s)
+ * should not wait on it. Not on any simulation path: it only orders the page's work.
+ */
+const FIRST_FRAME_WAIT_MS = 1000;
 const CURVE_COLORS = ['#3ddc84', '#7aa7ff', '#ffd166', '#c792ea', '#ff8a65'];
 
 function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: Partial<Record<string, string>> = {}, ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
@@ -302,7 +309,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   };
 
   /** Shows candidate (g, c): the recorded values at once, the re-simulated ones when ready. */
-  const select = async (g: number, c: number): Promise<void> => {
+  const select = async (g: number, c: number, waited = false): Promise<void> => {
     const r = current;
     if (!r) return;
     const my = ++token;
@@ -333,9 +340,10 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     try {
       // The genome's rebuild (main thread) and the re-simulation (a worker) compete with the
       // first frame for two cores (on a software rasteriser the frame is CPU work too): with a
-      // motion on screen the check waits until its first frame is shown; otherwise it yields
-      // once, so the pending state is painted before a (possibly long) rebuild.
-      await (k && sc ? sc.firstShown() : new Promise((res) => setTimeout(res, 0)));
+      // motion on screen the check waits until its first frame is shown (FIRST_FRAME_WAIT_MS at
+      // most); otherwise it yields once, so the pending state is painted before a (possibly long) rebuild.
+      if (k && sc && !waited) performance.mark('ragdoll:replay-wait-frame');
+      await (k && sc && !waited ? sc.firstShown(FIRST_FRAME_WAIT_MS) : new Promise((res) => setTimeout(res, 0)));
       if (my !== token) return;
       // The marks let the page's timings (bench/page.ts) split the check into its parts.
       performance.mark('ragdoll:replay-check');
@@ -428,11 +436,13 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     },
     async open(r, generation, candidate, motion) {
       if (r.run.generations.length === 0) throw new Error(`"${r.name}" has no completed generation to replay yet.`);
-      if (motion && playing === motion.poses && scene) {
+      const waited = motion !== undefined && playing === motion.poses && scene !== null;
+      if (waited) {
         // Its motion already plays (showPending): its first frame goes on screen before the
         // pickers and tables are built and the check starts, which hold the main thread.
         const my = token;
-        await scene.firstShown();
+        performance.mark('ragdoll:replay-wait-frame');
+        await scene!.firstShown(FIRST_FRAME_WAIT_MS);
         if (my !== token || el.hidden) return;
       }
       current = r;
@@ -445,7 +455,7 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       ensureScene()?.start();
       const g = generation ?? r.run.generations.length - 1;
       const c = candidate ?? r.run.generations[g]?.stats.bestIndex ?? 0;
-      await select(g, c);
+      await select(g, c, waited);
     },
     close() {
       token++;
