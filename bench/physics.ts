@@ -33,7 +33,8 @@ const EPISODE_SECONDS = 10;
 const SETUPS: Array<[string, object]> = [
   ['walking setup (walk: balance)', { preset: 'walk', endOnFall: false }],
   // The walk preset before it had its own solver settings: the balance encoding's (4 x 2 PGS, 0.1 m, every self pair).
-  ['walking setup before (balance encoding\'s solver)', { preset: 'walk', endOnFall: false, solverIterations: getEncoding('balance').solverIterations, solver: getEncoding('balance').solver }],
+  // (selfContacts given: a partial solver override deep-merges with the preset's.)
+  ['walking setup before (balance encoding\'s solver)', { preset: 'walk', endOnFall: false, solverIterations: getEncoding('balance').solverIterations, solver: { ...getEncoding('balance').solver, selfContacts: 'all' } }],
   ['motor (reach, new pose every 0.1 s)', { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } }],
   ['torque (reach)', { preset: 'reach', encoding: { name: 'torque' } }],
   ['force-torque (reach)', { preset: 'reach', encoding: { name: 'force-torque' } }],
