@@ -15,12 +15,14 @@ export const JOLT_PACKAGE = 'jolt-physics-simd-det';
 export const JOLT_VERSION = '1.0.1+jolt-5.5.0+emcc-3.1.6';
 
 /**
- * Jolt's iterations for a task: as many velocity steps as Rapier's solver iterations times its
- * internal PGS iterations (both are velocity-level passes), and Jolt's default 2 position steps.
- * Provisional: joint integrity at these settings is checked only by tests/jolt-ragdoll.test.ts.
+ * Jolt's iterations for a task. Provisional, one setting for every task: 20 velocity and 4
+ * position steps, the cheapest tried whose joint gaps on the motor task are within the project's
+ * 2 cm p99 (bench/jolt-lab.ts: p99 1.62 cm against Rapier's 1.44; Jolt's defaults, 10 / 2, give
+ * 3.24 cm; 4 / 1, Rapier's iteration count, 5.97 cm). Per-encoding settings come with the
+ * family's joint-integrity tests.
  */
-export function joltSolverFor(task: TaskConfig): JoltSolver {
-  return { velocitySteps: task.solverIterations * (task.solver?.pgsIterations ?? 1), positionSteps: 2 };
+export function joltSolverFor(_task: TaskConfig): JoltSolver {
+  return { velocitySteps: 20, positionSteps: 4 };
 }
 
 /** Loads and initialises the build: the contract's Engine. */
