@@ -1,8 +1,8 @@
 /**
  * The Jolt lab's determinism across JS engines: bench/jolt-episode.ts bundled once (esbuild) and
  * run in Node, headless Chromium (Playwright) and Firefox ESR (puppeteer-core over WebDriver
- * BiDi), each on the page's main thread, from a static server on 127.0.0.1; the final-state
- * hashes must agree bit for bit.
+ * BiDi), each on the page's main thread and in a module worker, from a static server on
+ * 127.0.0.1; the final-state hashes must agree bit for bit.
  *
  *   npx tsx bench/jolt-browsers.ts [--seconds 10] [--seeds 1,2,3]
  */
@@ -27,14 +27,17 @@ if (!(seconds > 0) || seeds.some((s) => !Number.isInteger(s))) throw new Error('
 const dir = mkdtempSync(join(tmpdir(), 'jolt-browsers-'));
 await build({ entryPoints: [new URL('./jolt-episode.ts', import.meta.url).pathname], bundle: true, format: 'esm', platform: 'browser', outfile: join(dir, 'episode.js'), logLevel: 'error' });
 writeFileSync(join(dir, 'index.html'), '<!doctype html><title>jolt</title>');
+writeFileSync(join(dir, 'worker.js'), "import { joltHashes } from '/episode.js';\nonmessage = async (e) => postMessage(await joltHashes(e.data.seeds, e.data.seconds));\n");
 const server = createServer((req, res) => {
-  const file = req.url === '/episode.js' ? 'episode.js' : 'index.html';
+  const file = req.url === '/episode.js' ? 'episode.js' : req.url === '/worker.js' ? 'worker.js' : 'index.html';
   res.writeHead(200, { 'content-type': file.endsWith('.js') ? 'text/javascript' : 'text/html' });
   res.end(readFileSync(join(dir, file)));
 });
 await new Promise<void>((ok) => server.listen(0, '127.0.0.1', ok));
 const base = `http://127.0.0.1:${(server.address() as AddressInfo).port}/`;
 const inPage = `import('/episode.js').then((m) => m.joltHashes(${JSON.stringify(seeds)}, ${seconds}))`;
+// The same in a module worker: the answer is the worker's message.
+const inWorker = `new Promise((ok, fail) => { const w = new Worker('/worker.js', { type: 'module' }); w.onmessage = (e) => { ok(e.data); w.terminate(); }; w.onerror = (e) => fail(new Error(e.message || 'worker error')); w.postMessage({ seeds: ${JSON.stringify(seeds)}, seconds: ${seconds} }); })`;
 
 try {
   const results: Array<[string, string[][]]> = [['Node ' + process.version, await joltHashes(seeds, seconds)]];
@@ -43,12 +46,14 @@ try {
     const page = await cr.newPage();
     await page.goto(base);
     results.push([`Chromium ${cr.version()}`, await page.evaluate(inPage) as string[][]]);
+    results.push([`Chromium worker`, await page.evaluate(inWorker) as string[][]]);
   } finally { await cr.close(); }
   const ff = await puppeteer.launch({ browser: 'firefox', executablePath: process.env.FIREFOX_PATH || '/usr/bin/firefox-esr', headless: true, protocol: 'webDriverBiDi' });
   try {
     const page = await ff.newPage();
     await page.goto(base);
     results.push([`Firefox ${await ff.version()}`, await page.evaluate(inPage) as string[][]]);
+    results.push([`Firefox worker`, await page.evaluate(inWorker) as string[][]]);
   } finally { await ff.close(); }
 
   console.log(`Jolt SIMD det final-state hashes, ${seconds} s episodes, seeds ${seeds.join(', ')}:`);

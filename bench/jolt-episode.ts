@@ -13,6 +13,7 @@ import { buildJoltRagdoll, loadJolt, type JoltSolver } from '../src/sim/jolt/rag
 export const SOLVERS: Array<[string, JoltSolver]> = [
   ['10 velocity / 2 position steps', { velocitySteps: 10, positionSteps: 2 }],
   ['4 velocity / 1 position steps', { velocitySteps: 4, positionSteps: 1 }],
+  ['20 velocity / 4 position steps', { velocitySteps: 20, positionSteps: 4 }],
 ];
 
 /** Per solver setting, per seed: the final state's hash (13 float32 per part, by bit pattern). */
