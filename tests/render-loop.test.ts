@@ -1,6 +1,6 @@
 // The live view's render loop against a model of the browser's frame pipeline (animation frames
 // on a virtual clock): on a software rasteriser, where a drawn frame keeps the compositor busy for
-// hundreds of ms, a stopped run's view takes at most about a quarter of the compositor's time, so
+// hundreds of ms, a stopped run's view (playing on) takes at most about a quarter of the compositor's time, so
 // whatever comes next (the replay's first frame) rarely waits behind one of its swaps; on a GPU,
 // where a frame costs nothing there, the loop draws at its frame cap as before.
 import { afterEach, beforeEach, describe, expect, it } from 'vitest';
@@ -23,7 +23,7 @@ function pipeline(costMs: number, busy = false): Pipeline {
   let now = performance.now();
   const view = { renderMs: 2, frame: () => { draws.push(now); return true; } };
   const deps = {
-    controller: { speed: 1, busy, playback: { advance: () => {}, time: 0 } },
+    controller: { speed: 1, busy, shown: { kind: 'generation' }, playback: { advance: () => {}, time: 0 } },
     view,
     hideView: { checked: false },
     covered: () => false,
@@ -73,10 +73,11 @@ describe('RenderLoop pacing by the compositor\'s cost', () => {
     expect(Math.min(...gaps)).toBeGreaterThanOrEqual(0.25 ** -1 * 500 * 0.8);
   });
 
-  it('the same while a run is in progress, whose main-thread cost (renderMs) alone would allow more', () => {
+  it('while a run is in progress, paces by the main thread\'s cost alone, as before (the run\'s own rule)', () => {
     const p = pipeline(500, true);
     p.run(60_000);
-    expect((p.draws.length * 500) / 60_000).toBeLessThanOrEqual(0.3);
+    // renderMs 2 ms allows every frame the pipeline lets through: the compositor busy throughout.
+    expect((p.draws.length * 500) / 60_000).toBeGreaterThan(0.9);
   });
 
   it('draws at its frame cap (30 a second) where a frame costs the compositor nothing', () => {
@@ -93,7 +94,7 @@ describe('RenderLoop pacing by the compositor\'s cost', () => {
     (globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number }).requestAnimationFrame = (cb) => frames.push(cb);
     const hideView = { checked: false };
     const loop = new RenderLoop({
-      controller: { speed: 1, busy: false, playback },
+      controller: { speed: 1, busy: false, shown: { kind: 'generation' }, playback },
       view: { renderMs: 2, frame: () => true },
       hideView,
       covered: () => false,

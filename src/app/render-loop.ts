@@ -2,7 +2,8 @@
  * The live view's render loop and its frame counters. The view yields to evolution: it renders
  * only when something moved (LiveView.frame), at most maxFps, and never more often than keeps its
  * own cost under a quarter of the main thread while a run is in progress (a software-rendered
- * frame can take 0.25-1 s); "hide the 3D view" stops it. While the view is hidden or covered
+ * frame can take 0.25-1 s), and under a quarter of the compositor's time while a stopped run plays
+ * on (frameCostMs); "hide the 3D view" stops it. While the view is hidden or covered
  * (replay, play), only the playback's clock runs on, so paced generations keep their pace.
  */
 import type { LiveView } from './live-view.ts';
@@ -105,11 +106,13 @@ export class RenderLoop {
     // Under a frame cap, skip this display refresh (a small slack keeps 30 on a 60 Hz display).
     const capMs = 1000 / (controller.speed === 'max' ? this.deps.maxFpsAtMax : this.deps.maxFps);
     // The frames' cost stays under RENDER_SHARE of the main thread while a run is in progress,
-    // and under RENDER_SHARE of the compositor's time always: a stopped run's view that kept a
-    // software rasteriser busy made whatever came next (the replay's first frame) wait behind
-    // its swaps, 0.5-1 s each on a loaded machine.
+    // and under RENDER_SHARE of the compositor's time while a stopped or finished run plays on:
+    // drawing it whenever the compositor allowed kept a software rasteriser busy, so whatever
+    // came next (the replay's first frame) waited behind its swaps, 0.5-1 s each on a loaded
+    // machine. (The still stage before Evolve draws only when something changed.)
     const mainMs = controller.busy && view ? view.renderMs / RENDER_SHARE : 0;
-    const minFrameMs = Math.max(capMs, mainMs, this.frameCostMs / RENDER_SHARE);
+    const playsOn = !controller.busy && controller.shown.kind !== 'none';
+    const minFrameMs = Math.max(capMs, mainMs, playsOn ? this.frameCostMs / RENDER_SHARE : 0);
     if (now - this.last < minFrameMs - 2) return;
     const dt = Math.max(0, (now - this.last) / 1000);
     this.last = now;
