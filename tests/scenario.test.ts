@@ -17,6 +17,7 @@ import { buildGround } from '../src/sim/ground.ts';
 import { initPhysics, RAPIER } from '../src/sim/rapier.ts';
 import { initialPopulation } from '../src/core/search/ga/breed.ts';
 import { resolveRunConfig } from '../src/core/search/config.ts';
+import { createStrategy } from '../src/core/search/strategies.ts';
 import { encodeGenome } from '../src/core/runfile/codec.ts';
 
 beforeAll(async () => { await initPhysics(); });
@@ -197,13 +198,15 @@ describe('scenarios', () => {
     expect(() => walkTask({ scenarios: [{ name: 'a' }, { name: 'a' }] })).toThrow(/appears twice/);
   });
 
-  it('a scenario of another length is refused by name where the genome is sized by the episode (open loop), accepted where it is not', () => {
+  it('a run with a scenario of another length is refused by name where the genome is sized by the episode (open loop), accepted where it is not', () => {
     const scenarios = [{ name: 'short' }, { name: 'long', episodeSeconds: 5 }];
-    expect(() => resolveTask({ preset: 'reach', encoding: { name: 'torque' }, scenarios })).toThrow(
+    expect(() => resolveRunConfig({ task: { preset: 'reach', encoding: { name: 'torque' }, scenarios } })).toThrow(
       /^task\.scenarios\[1\]\.episodeSeconds: scenario "long" lasts 5 s but the torque encoding's genome holds one gene per 1 steps of the task's 10 s/m,
     );
-    expect(resolveTask({ preset: 'reach', encoding: { name: 'torque', cycleGenes: 10 }, scenarios }).scenarios).toHaveLength(2);
-    expect(walkTask({ scenarios }).scenarios).toHaveLength(2);
+    expect(resolveRunConfig({ task: { preset: 'reach', encoding: { name: 'torque', cycleGenes: 10 }, scenarios } }).task.scenarios).toHaveLength(2);
+    expect(resolveRunConfig({ task: { preset: 'walk', scenarios } }).task.scenarios).toHaveLength(2);
+    // A stored task alone still loads (the golden vectors hold every encoding under every preset).
+    expect(resolveTask({ preset: 'reach', encoding: { name: 'torque' }, scenarios }).scenarios).toHaveLength(2);
   });
 });
 
@@ -254,6 +257,20 @@ describe('ga.init: an initial population drawn around a genome', () => {
     expect(initialPopulation(config, 9).map((c) => Array.from(c.genome))).toEqual(pop.map((c) => Array.from(c.genome)));
     const short = resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4, init: { genome: encodeGenome(g.subarray(0, 10)), spread: 0.05 } } });
     expect(() => initialPopulation(short, 1)).toThrow(/ga\.init\.genome has 10 floats/);
-    expect(() => resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', init: { genome: encodeGenome(g), spread: 0.1 } } })).toThrow(/ga\.init/);
+  });
+
+  it('CMA-ES starts its mean at the genome with the spread as its step size; a spread of 0 is refused by name', () => {
+    const g = balanceGenome(STANDING);
+    const cma = (spread: number) => resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 8, init: { genome: encodeGenome(g), spread } } });
+    const near = createStrategy(cma(0.01), 3).ask();
+    const far = createStrategy(cma(0.2), 3).ask();
+    // The same draws scaled by the step size: every candidate lies within 6 steps of the genome, the wider ones further out.
+    const dist = (pop: typeof near) => pop.map((c) => Math.max(...Array.from(c.genome, (x, k) => Math.abs(x - g[k]))));
+    for (const d of dist(near)) expect(d).toBeLessThanOrEqual(0.01 * 6 + 1e-6);
+    expect(Math.max(...dist(far))).toBeGreaterThan(Math.max(...dist(near)));
+    expect(createStrategy(cma(0.01), 3).ask().map((c) => Array.from(c.genome))).toEqual(near.map((c) => Array.from(c.genome)));
+    const plain = createStrategy(resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 8 } }), 3).ask();
+    expect(dist(plain).every((d) => d > 0.06)).toBe(true);
+    expect(() => cma(0)).toThrow(/ga\.init\.spread: with cma-es the spread is the initial step size around the genome: it must be above 0/);
   });
 });

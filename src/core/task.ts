@@ -9,7 +9,7 @@
 import { z } from 'zod';
 import { EncodingSchema, ENCODINGS, type EncodingConfig } from './control/encodings.ts';
 import { GaitSchema, SolverSchema, type GaitConfig, type SolverConfig } from './control/schema.ts';
-import { ConfigError, finite, toIssues } from './validate.ts';
+import { ConfigError, finite, toIssues, type ConfigIssue } from './validate.ts';
 import { GroundSchema } from './scenario/ground.ts';
 import { PushesSchema } from './scenario/pushes.ts';
 import { termIssues, TermSchema, type TermConfig } from './fitness/terms.ts';
@@ -100,10 +100,6 @@ export const TaskSchema = z.object({
     names.add(sc.name);
     const len = (sc.episodeSeconds ?? t.episodeSeconds) * t.stepHz;
     if (Math.abs(len - Math.round(len)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'episodeSeconds'], message: `episodeSeconds * stepHz must be a whole number of steps (got ${len})` });
-    else if (sc.episodeSeconds !== undefined && genesFollowEpisode(t) && geneSpan(t, sc.episodeSeconds) !== geneSpan(t, t.episodeSeconds)) {
-      // One genome serves every scenario: an open-loop genome sized by the episode cannot.
-      ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'episodeSeconds'], message: `scenario "${sc.name}" lasts ${sc.episodeSeconds} s but the ${t.encoding.name} encoding's genome holds one gene per ${t.encoding.holdSteps} steps of the task's ${t.episodeSeconds} s: give the scenario the task's episodeSeconds, or set encoding.cycleGenes` });
-    }
   });
   const seen = new Set<string>();
   t.fitness.terms.forEach((x, i) => {
@@ -111,6 +107,24 @@ export const TaskSchema = z.object({
     seen.add(x.term);
   });
 });
+/**
+ * A run's one genome serves every scenario, so an open-loop genome sized by the episode (one
+ * gene per holdSteps steps) cannot serve a scenario of another length: its episode would end in
+ * a genome-length error at the first candidate that passes the gate. Checked for runs
+ * (search/config.ts resolveRunConfig), not in the task schema, so that a stored task such as
+ * the golden vectors' (every encoding under every preset, gated out before such a scenario)
+ * still loads and replays.
+ */
+export function scenarioGenomeIssues(t: TaskConfig, where = 'task'): ConfigIssue[] {
+  if (!t.scenarios || !genesFollowEpisode(t)) return [];
+  const out: ConfigIssue[] = [];
+  t.scenarios.forEach((sc, i) => {
+    if (sc.episodeSeconds === undefined || geneSpan(t, sc.episodeSeconds) === geneSpan(t, t.episodeSeconds)) return;
+    out.push({ path: `${where}.scenarios[${i}].episodeSeconds`, message: `scenario "${sc.name}" lasts ${sc.episodeSeconds} s but the ${t.encoding.name} encoding's genome holds one gene per ${t.encoding.holdSteps} steps of the task's ${t.episodeSeconds} s: give the scenario the task's episodeSeconds, or set encoding.cycleGenes` });
+  });
+  return out;
+}
+
 /** Whether the genome's length follows the episode's (an encoding without its own gene count, cycleGenes 0). */
 function genesFollowEpisode(t: { encoding: { name: string; cycleGenes?: number } }): boolean {
   const enc = ENCODINGS[t.encoding.name as keyof typeof ENCODINGS] as { genes?: unknown } | undefined;

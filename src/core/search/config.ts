@@ -6,7 +6,7 @@
  */
 import { z } from 'zod';
 import { getEncoding } from '../control/encodings.ts';
-import { ConfigError, deepMerge, finite, PRESETS, resolveTask, TaskSchema, type TaskConfig } from '../task.ts';
+import { ConfigError, deepMerge, finite, PRESETS, resolveTask, scenarioGenomeIssues, TaskSchema, type TaskConfig } from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
 import { getStrategy, STRATEGIES, STRATEGY_NAMES, strategyOwns, type StrategyName } from './registry.ts';
 import type { GaConfig, RunConfig } from './settings.ts';
@@ -80,6 +80,7 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
     if (!(e instanceof ConfigError)) throw e;
     issues.push(...e.issues);
   }
+  if (task) issues.push(...scenarioGenomeIssues(task));
   const ga = GaSchema.safeParse(fitDefaults(deepMerge(gaDefaultsFor(task), top.data.ga), top.data.ga));
   if (!ga.success) issues.push(...toIssues(ga.error.issues, 'ga'));
   if (issues.length || !task || !ga.success) throw new ConfigError(issues);

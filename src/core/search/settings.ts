@@ -61,7 +61,11 @@ export interface GaConfig {
   };
   /** The island model (GA only): elitism, selection and tournament size then apply within each island. */
   islands: IslandConfig;
-  /** GA only: an initial population drawn around this genome (base64) with this spread; absent: random. */
+  /**
+   * An initial population drawn around this genome (base64) with this spread (CMA-ES: its mean
+   * starts at the genome, its step size at the spread, in place of cmaes.sigma); absent: random
+   * (CMA-ES: the all-zero genome).
+   */
   init?: { genome: string; spread: number };
 }
 

@@ -20,7 +20,8 @@ const schema = z.object({
 
 function validate(ga: GaConfig): SettingsIssue[] {
   const out: SettingsIssue[] = [];
-  if (ga.init) out.push({ path: ['init'], message: `an initial genome seeds the GA's population; ${ga.strategy} has none (leave init out)` });
+  // With an initial genome the spread is CMA-ES's first step size, which must be above 0.
+  if (ga.init && !(ga.init.spread > 0)) out.push({ path: ['init', 'spread'], message: `with ${ga.strategy} the spread is the initial step size around the genome: it must be above 0 (got ${ga.init.spread})` });
   if (ga.islands.count > 1) out.push({ path: ['islands', 'count'], message: `the island model runs the GA; ${ga.strategy} keeps one population (use 1)` });
   return out;
 }

@@ -21,6 +21,7 @@ import type { Candidate, GenerationRecord } from '../types.ts';
 import { Rng } from '../../util/rng.ts';
 import { PopulationSearch } from '../search.ts';
 import { CmaEs, type CovarianceKind } from './cma-es.ts';
+import { initGenome } from '../ga/breed.ts';
 
 /**
  * Up to this many genes, covariance 'auto' means a full matrix. Its Jacobi decomposition costs
@@ -46,7 +47,12 @@ export class CmaEsStrategy extends PopulationSearch {
   constructor(config: RunConfig, seed: number) {
     super(config, seed);
     const dim = genomeLength(this.config.task);
-    this.es = new CmaEs({ dim, lambda: this.config.ga.population, sigma: this.config.ga.cmaes.sigma, mean: new Float64Array(dim), covariance: covarianceKind(this.config) });
+    // ga.init: the search starts at that genome with step size `spread` (as the GA draws its first
+    // population around it); otherwise at the all-zero genome with cmaes.sigma.
+    const init = this.config.ga.init;
+    const mean = init ? Float64Array.from(initGenome(this.config, init)) : new Float64Array(dim);
+    const sigma = init ? init.spread : this.config.ga.cmaes.sigma;
+    this.es = new CmaEs({ dim, lambda: this.config.ga.population, sigma, mean, covariance: covarianceKind(this.config) });
     this.candidates = this.sample();
   }
 

@@ -27,12 +27,18 @@ export function initialPopulation(config: RunConfig, seed: number): Candidate[] 
   return out;
 }
 
-/** ga.init: the genome itself, then copies with gaussian noise of `spread` per gene, clamped to [-1, 1]. */
-function seededPopulation(config: RunConfig, init: { genome: string; spread: number }, rng: Rng): Candidate[] {
+/** ga.init's genome, decoded and checked against the task (its length, values in [-1, 1]); shared with CMA-ES's mean. */
+export function initGenome(config: RunConfig, init: { genome: string }): Float32Array {
   const base = decodeGenome(init.genome, 'ga.init.genome');
   const need = geneCount(config.task) * geneSize(getEncoding(config.task.encoding.name));
   if (base.length !== need) throw new RangeError(`ga.init.genome has ${base.length} floats; encoding "${config.task.encoding.name}" with this task needs ${need}`);
   if (!base.every((x) => x >= -1 && x <= 1)) throw new RangeError('ga.init.genome: every value must be a number in [-1, 1]');
+  return base;
+}
+
+/** ga.init: the genome itself, then copies with gaussian noise of `spread` per gene, clamped to [-1, 1]. */
+function seededPopulation(config: RunConfig, init: { genome: string; spread: number }, rng: Rng): Candidate[] {
+  const base = initGenome(config, init);
   const out: Candidate[] = [{ genome: Float32Array.from(base), elite: false, known: null }];
   for (let i = 1; i < config.ga.population; i++) {
     const g = new Float32Array(base.length);
