@@ -32,9 +32,6 @@ const EPISODE_SECONDS = 10;
 /** The setups compared: [label, task overrides]. */
 const SETUPS: Array<[string, object]> = [
   ['walking setup (walk: balance)', { preset: 'walk', endOnFall: false }],
-  // The walk preset before it had its own solver settings: the balance encoding's (4 x 2 PGS, 0.1 m, every self pair).
-  // (selfContacts given: a partial solver override deep-merges with the preset's.)
-  ['walking setup before (balance encoding\'s solver)', { preset: 'walk', endOnFall: false, solverIterations: getEncoding('balance').solverIterations, solver: { ...getEncoding('balance').solver, selfContacts: 'all' } }],
   ['motor (reach, new pose every 0.1 s)', { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } }],
   ['torque (reach)', { preset: 'reach', encoding: { name: 'torque' } }],
   ['force-torque (reach)', { preset: 'reach', encoding: { name: 'force-torque' } }],
@@ -48,11 +45,13 @@ const SETUPS: Array<[string, object]> = [
  * sustained maximal torque (tests/model.test.ts's limits) 'lowerLegs' lets a ball joint turn
  * 1.65 rad past its limit (the arm no longer stops against the torso), and fewer iterations
  * (4-6 of 2-6 PGS) twist an elbow 0.34-0.46 rad off its axis (docs/physics.md). The balance
- * encoding has none here: the walk preset runs its cheaper settings itself (src/core/task.ts),
- * and the "walking setup before" row is the encoding's own.
+ * encoding's are 2 x 4 PGS with armature 0.04 on top: 0.67x the CPU time, but walkers evolved
+ * under them took longer on two seeds of three and stooped (docs/physics.md), so no preset
+ * uses them.
  */
 export const CHEAP_SETTINGS: Record<string, { solverIterations?: number; solver: Partial<SolverConfig> }> = {
   motor: { solver: { selfContacts: 'lowerLegs', predictionDistance: 0.05 } },
+  balance: { solverIterations: 2, solver: { pgsIterations: 4, predictionDistance: 0.05, distalArmature: 0.04, motorDamping: 0.12, selfContacts: 'lowerLegs' } },
 };
 
 /** The same task as runs made before the per-encoding solver settings simulated it. */

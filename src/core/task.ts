@@ -226,8 +226,6 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       preset: 'walk',
       target: { x: 10, z: 0, radius: 0.5 },
       encoding: { name: 'balance' },
-      // Cheaper physics for new walk runs (docs/physics.md, "The walk preset's solver"): 0.67x the balance encoding's CPU time, joints within tests/joint-integrity.test.ts's limits.
-      solverIterations: 2, solver: { pgsIterations: 4, predictionDistance: 0.05, distalArmature: 0.04, motorDamping: 0.12, selfContacts: 'lowerLegs' },
       endOnFall: true,
       fitness: { terms: [{ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }] },
     },
