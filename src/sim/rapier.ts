@@ -108,6 +108,17 @@ export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Prom
   return RAPIER;
 }
 
+/**
+ * Makes an engine that is not in ENGINE_BUILDS the active one on this thread (a family under
+ * measurement: bench/jolt-evaluate.ts times evaluate() on it). Nothing a run file names can
+ * select it, so no run is ever made or replayed with it; initPhysics() switches back.
+ */
+export function activateUnregisteredEngine(e: Engine, pkg: string): void {
+  if (ENGINE_BUILDS.some((b) => b.package === pkg)) throw new Error(`engine ${pkg} is a registered build: use initPhysics()`);
+  active = e;
+  activePackage = pkg;
+}
+
 /** Builds the ragdoll for one episode in the active build (the engine contract, sim/engine.ts). */
 export function buildRagdoll(task: TaskConfig): RagdollSim {
   if (!active) throw new Error('no engine build is loaded yet: call initPhysics() first');
