@@ -7,16 +7,13 @@ import { initPhysics } from '../src/sim/rapier.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, balanceGenome, paramValue, STANDING } from '../src/core/control/balance.ts';
 import { createSensors, type Sensors } from '../src/core/control/controller.ts';
-import { createActionFrame, genomeLength, getEncoding, randomGenome } from '../src/core/control/encodings.ts';
+import { createActionFrame, genomeLength, randomGenome } from '../src/core/control/encodings.ts';
 import { atan2 } from '../src/core/util/exact-math.ts';
 import { PART, PART_COUNT, PARTS } from '../src/core/body/model.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 
-// The walk preset at the balance encoding's own solver settings (its seeds were picked there;
-// the preset's cheaper settings are checked by tests/joint-integrity.test.ts and its runs).
-const OWN_SOLVER = { solverIterations: getEncoding('balance').solverIterations, solver: { ...getEncoding('balance').solver!, selfContacts: 'all' as const } };
-const task = resolveTask({ preset: 'walk', ...OWN_SOLVER });
+const task = resolveTask({ preset: 'walk' });
 const idx = (name: string) => BALANCE_PARAMS.findIndex((p) => p.name === name);
 
 /** Standing still: every part at its standing centre, unrotated, both feet down. */
@@ -189,7 +186,7 @@ describe('balance encoding', () => {
 
     it('push recovery: absent and {} are the same episode bit for bit; each option changes a pushed one; unknown options are refused by name', () => {
       // A walker from the walk preset's run, pushed sideways mid-stride (the case each option answers).
-      const walker = resolveTask({ preset: 'walk', ...OWN_SOLVER, episodeSeconds: 4, pushes: [{ at: 1.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] });
+      const walker = resolveTask({ preset: 'walk', episodeSeconds: 4, pushes: [{ at: 1.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] });
       const g = randomGenome(walker, Rng.from(5, 'recovery'));
       const plain = evaluate(g, walker);
       const withRec = (recovery: Record<string, number>) => evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }));

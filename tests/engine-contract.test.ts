@@ -4,7 +4,7 @@
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { PART, PART_COUNT } from '../src/core/body/model.ts';
-import { getEncoding, randomGenome } from '../src/core/control/encodings.ts';
+import { randomGenome } from '../src/core/control/encodings.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { Hasher } from '../src/core/util/hash.ts';
@@ -12,9 +12,7 @@ import { evaluate } from '../src/sim/evaluate.ts';
 import { buildRagdoll, ENGINE_BUILDS, engineId, initPhysics } from '../src/sim/rapier.ts';
 import { buildWorld, type RagdollWorld } from '../src/sim/world.ts';
 
-// At the balance encoding's own solver settings (0.1 m prediction, every self pair), not the
-// walk preset's cheaper ones: the self-contact test below needs the pairs 0.1 m finds.
-const walk = resolveTask({ preset: 'walk', episodeSeconds: 2, endOnFall: false, solverIterations: getEncoding('balance').solverIterations, solver: { ...getEncoding('balance').solver!, selfContacts: 'all' } });
+const walk = resolveTask({ preset: 'walk', episodeSeconds: 2, endOnFall: false });
 const withContacts = (t: TaskConfig, selfContacts: 'all' | 'lowerLegs'): TaskConfig => ({ ...t, solver: { ...t.solver!, selfContacts } });
 
 /** Every body's pose after each of `steps` steps, hashed. */

@@ -321,14 +321,9 @@ export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig
   const presetName = isPlainObject(overrides) && typeof overrides.preset === 'string' ? overrides.preset : 'reach';
   const preset = Object.hasOwn(PRESETS, presetName) ? PRESETS[presetName].task : undefined;
   if (!preset) throw new ConfigError([{ path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` }]);
-  // A preset's solver settings are its own encoding's: under another encoding (walk-gait.json's
-  // gait under walk) that encoding's settings apply, as before presets had any.
-  const own = !(isPlainObject(overrides) && isPlainObject(overrides.encoding) && isPlainObject(preset.encoding) && overrides.encoding.name !== undefined && overrides.encoding.name !== preset.encoding.name);
-  const { solverIterations: _i, solver: _s, ...presetElse } = preset as Record<string, unknown>;
-  const applied = own ? preset : presetElse;
-  const merged = deepMerge(deepMerge(defaultTask(), applied), overrides);
-  // Solver settings follow the encoding unless the preset (for its own encoding) or the caller set them.
-  const explicit = (key: 'solverIterations' | 'solver') => [applied, overrides].some((o) => isPlainObject(o) && o[key] !== undefined);
+  const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
+  // Solver settings follow the encoding unless the preset or the caller set them.
+  const explicit = (key: 'solverIterations' | 'solver') => [preset, overrides].some((o) => isPlainObject(o) && o[key] !== undefined);
   const enc = isPlainObject(merged) && isPlainObject(merged.encoding) && typeof merged.encoding.name === 'string' && Object.hasOwn(ENCODINGS, merged.encoding.name) ? ENCODINGS[merged.encoding.name] : undefined;
   if (enc && !explicit('solverIterations')) merged.solverIterations = enc.solverIterations;
   if (enc && !explicit('solver')) {
