@@ -4,7 +4,7 @@
  * candidate 60 times a simulated second. Reported as ns per control step (median of rounds).
  */
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { createActionFrame } from '../src/core/control/controller.ts';
 import { createSensors, type Sensors } from '../src/core/control/controller.ts';
 import { getEncoding } from '../src/core/control/encodings.ts';

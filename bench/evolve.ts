@@ -30,7 +30,7 @@ import { decodeGenome } from '../src/core/runfile/index.ts';
 import { emptyGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { judgeEpisodes, judgeProblems } from '../src/core/scenario/judging.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { plotSvg, type Series } from './evolve-plot.ts';

@@ -27,7 +27,7 @@ import { FarmEvaluator, farmRunId } from '../src/farm/coordinator.ts';
 import { encodeResult, QUEUE } from '../src/farm/protocol.ts';
 import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
 import { LOCK_DURATION_MS, STALLED_INTERVAL_MS } from '../src/farm/worker.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from '../tests/farm-helper.ts';

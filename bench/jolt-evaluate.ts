@@ -1,7 +1,7 @@
 /**
  * The keep-or-drop figure for the Jolt family: full evaluate() (controller, sensors, foot
  * contacts, gait trace, fitness: everything a candidate costs) in CPU time per simulated second,
- * Rapier SIMD against the vendored Jolt build (src/sim/jolt/, not registered in ENGINE_BUILDS),
+ * Rapier SIMD against the vendored Jolt build (src/sim/jolt/),
  * on the walking setup (the walk preset's balance controller) and the torque setup (the reach
  * preset with the torque encoding), 10 s episodes run to their end (no early stop, so a fall on
  * one engine does not shorten its episode). Rounds interleave the engines, alternating which
@@ -16,8 +16,8 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { loadJoltEngine, JOLT_PACKAGE } from '../src/sim/jolt/engine.ts';
-import { activateUnregisteredEngine, initPhysics } from '../src/sim/rapier.ts';
+import { JOLT_PACKAGE } from '../src/sim/jolt/package.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { median } from './stats.ts';
 
 const at = process.argv.indexOf('--rounds');
@@ -30,7 +30,6 @@ const SETUPS: Array<[string, TaskConfig]> = [
   ['torque (reach)', resolveTask({ preset: 'reach', encoding: { name: 'torque' }, endOnFall: false, episodeSeconds: SECONDS })],
 ];
 
-const jolt = await loadJoltEngine();
 const RAPIER_PACKAGE = '@dimforge/rapier3d-simd-compat';
 
 /** CPU ms per simulated second of one evaluate() on the active engine. */
@@ -42,8 +41,7 @@ function cpuMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
 }
 
 async function on(engine: 'rapier' | 'jolt'): Promise<void> {
-  if (engine === 'rapier') await initPhysics(RAPIER_PACKAGE);
-  else activateUnregisteredEngine(jolt, JOLT_PACKAGE);
+  await initPhysics(engine === 'rapier' ? RAPIER_PACKAGE : JOLT_PACKAGE);
 }
 
 const ms: Record<string, { rapier: number[]; jolt: number[] }> = Object.fromEntries(SETUPS.map(([l]) => [l, { rapier: [], jolt: [] }]));

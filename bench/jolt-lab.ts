@@ -22,7 +22,7 @@
  */
 import { spawnSync } from 'node:child_process';
 import { cpus, loadavg } from 'node:os';
-import { initPhysics, engineId } from '../src/sim/rapier.ts';
+import { initPhysics, engineId } from '../src/sim/engines.ts';
 import { buildWorld } from '../src/sim/world.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { JOINT_RANGES } from '../src/core/body/joints.ts';

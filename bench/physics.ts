@@ -16,7 +16,7 @@
  */
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
-import { ENGINE_BUILDS, initPhysics } from '../src/sim/rapier.ts';
+import { ENGINE_BUILDS, initPhysics } from '../src/sim/engines.ts';
 import { buildWorld } from '../src/sim/world.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask, type SolverConfig, type TaskConfig } from '../src/core/task.ts';

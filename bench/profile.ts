@@ -8,7 +8,7 @@
  * queries, JS<->WASM crossings). For the function-level view run it under
  * `node --import tsx --cpu-prof bench/profile.ts ...`, which names the WASM functions by index.
  */
-import { initPhysics, RAPIER } from '../src/sim/rapier.ts';
+import { initPhysics, RAPIER } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { randomGenome } from '../src/core/control/encodings.ts';

@@ -9,7 +9,7 @@
  * settings with some fields replaced.
  */
 import { readFileSync } from 'node:fs';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { randomGenome } from '../src/core/control/encodings.ts';

@@ -7,7 +7,7 @@
 import { existsSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import puppeteer from 'puppeteer-core';
-import { ENGINE_BUILDS } from '../src/sim/rapier.ts';
+import { ENGINE_BUILDS } from '../src/sim/engines.ts';
 import { CASES, caseGenome, caseLabel, caseTask, readGolden } from '../tests/fixtures/golden-cases.ts';
 import type { TaskConfig } from '../src/core/task.ts';
 

@@ -11,7 +11,7 @@ import { decodeGenome, parseRunFile, rebuildGenome } from '../src/core/runfile/i
 import { GAIT_EVERY, GAIT_FRAME, GF } from '../src/core/fitness/gait-report.ts';
 import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 
 const argv = process.argv.slice(2);
 const file = argv.find((a, i) => !a.startsWith('--') && !(i > 0 && argv[i - 1].startsWith('--')));

@@ -18,7 +18,7 @@ import { runEvolution } from '../src/core/search/driver.ts';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { FarmEvaluator, farmRunId } from '../src/farm/coordinator.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate, type Evaluator } from '../src/workers/evaluator.ts';
 import { FarmTrace, latencySummary, timingTable } from '../bench/farm-trace.ts';

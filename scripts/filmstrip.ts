@@ -11,7 +11,7 @@ import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
 import { PART, PARTS, type PartName } from '../src/core/body/model.ts';
 import { FRAME_FLOATS, POSE_STRIDE } from '../src/core/body/pose.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 
 const PX_PER_M = 90;
 const MARGIN = 20;

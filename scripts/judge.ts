@@ -13,7 +13,7 @@ import { emptyGaitQuality, formatGaitQuality } from '../src/core/fitness/gait-qu
 import { resolvePushes } from '../src/core/scenario/pushes.ts';
 import { judgeEpisodes, judgeProblems, JUDGE_BUMP_SEED, JUDGE_PUSH_SEEDS } from '../src/core/scenario/judging.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 
 interface Args { file: string; generation: number | null; candidate: number | null; pushSeeds: number[]; bumpSeed: number }
 

@@ -14,7 +14,7 @@ import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
 import { PART } from '../src/core/body/model.ts';
 import { POSE_STRIDE } from '../src/core/body/pose.ts';
 import { LiveSession } from '../src/sim/live-session.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 
 const argv = process.argv.slice(2);
 const VALUED = new Set(['speed', 'newtons', 'tries', 'flag-distance', 'scenario', 'seconds']);

@@ -18,7 +18,7 @@ import { createSensors } from '../src/core/control/controller.ts';
 import { PART, STANDING_HEAD_Y } from '../src/core/body/model.ts';
 import { UPRIGHT_FRACTION } from '../src/core/fitness/gait-report.ts';
 import { evaluate, readSensors } from '../src/sim/evaluate.ts';
-import { buildRagdoll, initPhysics } from '../src/sim/rapier.ts';
+import { buildRagdoll, initPhysics } from '../src/sim/engines.ts';
 import type { TaskConfig } from '../src/core/task.ts';
 import { scenarioTasks } from '../src/core/scenario/scenarios.ts';
 

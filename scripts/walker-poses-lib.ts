@@ -2,7 +2,7 @@
 import { FRAME_FLOATS } from '../src/core/body/pose.ts';
 import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { playedPoses, type ShippedPosesMeta } from '../src/app/model/replay-poses.ts';
 
 export async function walkerPoses(runText: string): Promise<{ meta: ShippedPosesMeta; bytes: Uint8Array }> {

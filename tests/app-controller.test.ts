@@ -7,7 +7,7 @@ import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
 import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, type Speed } from '../src/app/model/evolve-controller.ts';
 import { FRAME_FLOATS, evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { randomGenome, episodeSteps } from '../src/core/control/encodings.ts';

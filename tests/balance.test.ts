@@ -3,7 +3,7 @@
  * world-frame swing hip with foot-placement feedback, and exact angles.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, balanceGenome, paramValue, STANDING } from '../src/core/control/balance.ts';
 import { createSensors, type Sensors } from '../src/core/control/controller.ts';

@@ -5,7 +5,7 @@ import { resolveTask } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { createSensors } from '../src/core/control/controller.ts';
 import { geneToAngle } from '../src/core/control/gait.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { jointAngles } from './fixtures/pose-math.ts';
 

@@ -1,6 +1,6 @@
 // The engine build is data: runs name theirs, and replay, resume and the pool load it again.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, engineId, initPhysics } from '../src/sim/rapier.ts';
+import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, engineId, initPhysics } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { randomGenome } from '../src/core/control/encodings.ts';
@@ -21,11 +21,12 @@ describe('engine builds', () => {
   const pool = createNodePool(1);
   afterAll(() => pool.close());
 
-  it('new runs use the SIMD build; both builds are known and load', async () => {
+  it('new runs use the Rapier SIMD build; every build is known and loads', async () => {
     expect(DEFAULT_ENGINE_PACKAGE).toBe('@dimforge/rapier3d-simd-compat');
     for (const b of ENGINE_BUILDS) {
       await initPhysics(b.package);
-      expect(engineId()).toMatch(new RegExp(`^${b.package}@\\d+\\.\\d+\\.\\d+$`));
+      // A version as semver spells it, build metadata allowed (Jolt's names its sources and compiler).
+      expect(engineId()).toMatch(new RegExp(`^${b.package}@\\d+\\.\\d+\\.\\d+(\\+[0-9a-z.+-]+)?$`));
       expect(enginePackage(engineId())).toBe(b.package);
     }
   });
@@ -43,7 +44,7 @@ describe('engine builds', () => {
   });
 
   it('refuses unknown builds and versions it does not have, naming them', async () => {
-    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(/unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat\)/);
+    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(/unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat, jolt-physics-simd-det\)/);
     await expect(initPhysics(`${DET}@0.0.1`)).rejects.toThrow(/engine @dimforge\/rapier3d-deterministic-compat@0\.0\.1 is not installed/);
   });
 

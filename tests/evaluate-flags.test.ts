@@ -1,5 +1,5 @@
 import { beforeAll, describe, expect, it, vi } from 'vitest';
-import { initPhysics, RAPIER } from '../src/sim/rapier.ts';
+import { initPhysics, RAPIER } from '../src/sim/engines.ts';
 import { checkAndHash, evaluate, type EvalFlags } from '../src/sim/evaluate.ts';
 import { Hasher } from '../src/core/util/hash.ts';
 import { PART_COUNT } from '../src/core/body/model.ts';

@@ -8,7 +8,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { replayCandidate } from '../src/core/runfile/replay.ts';
 import { JUDGE_SECONDS } from '../src/core/fitness/gait-report.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { exampleFiles, readExample } from './fixtures/examples.ts';
 import { inProcess } from './replay-small-run.ts';
 

@@ -13,7 +13,7 @@ import { resolveTask } from '../src/core/task.ts';
 import { FarmEvaluator } from '../src/farm/coordinator.ts';
 import { QUEUE } from '../src/farm/protocol.ts';
 import { GENOMES_CACHE_BYTES, GenomesCache } from '../src/farm/worker.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { kill, startWorkerProcess } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';

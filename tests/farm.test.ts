@@ -14,7 +14,7 @@ import { FarmEvaluator } from '../src/farm/coordinator.ts';
 import { parseJobFailure, PROTOCOL, QUEUE } from '../src/farm/protocol.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength } from '../src/core/control/encodings.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { cli, startCli, tempDir } from './cli-helper.ts';
 import { kill, startWorkerProcess, workerCli, type FarmWorkerProcess } from './farm-helper.ts';

@@ -6,7 +6,7 @@ import { hashGenomes } from '../src/core/search/ga/breed.ts';
 import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile, decodeGenome } from '../src/core/runfile/runfile.ts';
 import { hashFloats } from '../src/core/util/hash.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
 
 const meta = { engine: 'test-engine', createdAt: '2024-01-01T00:00:00.000Z' };

@@ -11,7 +11,7 @@
  */
 import { writeFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { ENGINE_BUILDS, initPhysics, engineId } from '../src/sim/rapier.ts';
+import { ENGINE_BUILDS, initPhysics, engineId } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { CASES, caseGenome, caseKey, caseLabel, caseTask, goldenFileOf, readGolden, type Case, type GoldenFile, type Vector } from './fixtures/golden-cases.ts';
 

@@ -11,7 +11,7 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { jointSeparation } from './fixtures/pose-math.ts';
 
 const SECONDS = 3;

@@ -10,11 +10,12 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { JOINTS, PART, PART_COUNT, PARTS } from '../src/core/body/model.ts';
 import { JOINT_RANGES } from '../src/core/body/joints.ts';
 import { resolveTask } from '../src/core/task.ts';
+import { groundHeight, groundModel } from '../src/core/scenario/ground.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { Hasher } from '../src/core/util/hash.ts';
 import { buildJoltRagdoll, loadJolt, quatFromRotationVector, type JoltModule, type JoltRagdoll } from '../src/sim/jolt/ragdoll.ts';
 import { JOLT_VERSION, loadJoltEngine } from '../src/sim/jolt/engine.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { buildWorld } from '../src/sim/world.ts';
 import { rotate } from './fixtures/pose-math.ts';
 
@@ -153,13 +154,46 @@ describe('Jolt ragdoll', () => {
     } finally { fallen.free(); }
   });
 
-  it('refuses ground it does not build, saying which', () => {
-    const slope = resolveTask({ preset: 'reach', encoding: { name: 'motor' }, ground: { kind: 'slope', degrees: 5 } });
-    expect(() => buildJoltRagdoll(J, slope, SOLVER)).toThrow(/only flat ground.*slope/);
+  // The ground's surface, probed by rays straight down, is groundHeight's (the model the fall
+  // test, the gait report and the page read): a slope and bumps, away from the ragdoll.
+  it.each([
+    ['slope 8 deg', { kind: 'slope', degrees: 8 }],
+    ['slope -5 deg', { kind: 'slope', degrees: -5 }],
+    ['bumps 5 cm', { kind: 'bumps', amplitude: 0.05, wavelength: 1.5, seed: 3 }],
+  ] as const)('builds the ground groundHeight describes: %s', (_label, ground) => {
+    const t = resolveTask({ preset: 'reach', encoding: { name: 'motor' }, ground, start: { x: 1, z: -2 }, target: { x: 7, z: 4 } });
+    const model = groundModel(t);
+    const rd = buildJoltRagdoll(J, t, SOLVER);
+    const q = rd.jolt.GetPhysicsSystem().GetNarrowPhaseQuery();
+    const keep = [new J.RayCastSettings(), new J.CastRayClosestHitCollisionCollector(), new J.BroadPhaseLayerFilter(), new J.ObjectLayerFilter(), new J.BodyFilter(), new J.ShapeFilter()];
+    const [settings, hit, ...filters] = keep;
+    let worst = 0, probes = 0;
+    try {
+      const dx = Math.SQRT1_2, dz = Math.SQRT1_2;
+      for (let along = 1.5; along < 30; along += 0.37) {
+        for (let across = -3.5; across <= 3.5; across += 0.61) {
+          const x = 1 + along * dx - across * dz, z = -2 + along * dz + across * dx;
+          const h = groundHeight(model, x, z);
+          const ray = new J.RRayCast(new J.RVec3(x, h + 1, z), new J.Vec3(0, -2, 0));
+          hit.Reset();
+          q.CastRay(ray, settings, hit, ...filters);
+          J.destroy(ray);
+          expect(hit.HadHit()).toBe(true);
+          worst = Math.max(worst, Math.abs(h + 1 - 2 * hit.mHit.mFraction - h));
+          probes++;
+        }
+      }
+    } finally {
+      for (const o of keep) J.destroy(o);
+      rd.free();
+    }
+    expect(probes).toBeGreaterThan(700);
+    // float32 vertices and ray fractions: a few micrometres.
+    expect(worst).toBeLessThan(2e-5);
   });
 });
 
-describe('Jolt engine (the contract, not registered)', () => {
+describe('Jolt engine (the contract)', () => {
   it('names the vendored build it loads', async () => {
     const record = JSON.parse(readFileSync(new URL('../vendor/jolt/build.json', import.meta.url), 'utf8')) as { joltPhysicsJs: { version: string }; joltPhysics: { version: string } };
     const engine = await loadJoltEngine();

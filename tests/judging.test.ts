@@ -11,7 +11,7 @@ import { resolvePushes } from '../src/core/scenario/pushes.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { emptyGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 
 const robust = () => resolveTask({ preset: 'robust-walk' });
 

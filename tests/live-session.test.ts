@@ -10,7 +10,7 @@ import { decodeGenome } from '../src/core/runfile/codec.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { LiveSession } from '../src/sim/live-session.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 
 const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as { config: { task: TaskConfig }; best: Array<{ genome: string }> };
 const genome = decodeGenome(walker.best[0].genome);

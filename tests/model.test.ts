@@ -1,6 +1,6 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BODY_MASS, JOINTS, PARTS, PART, STATURE, standingHeight, totalMass } from '../src/core/body/model.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength, geneCount, getEncoding, geneSize } from '../src/core/control/encodings.ts';

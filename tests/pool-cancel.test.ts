@@ -9,7 +9,7 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { SimPool } from '../src/workers/pool.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
 import { watchedPool as watched } from './watched-pool.ts';

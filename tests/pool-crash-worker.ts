@@ -14,7 +14,7 @@ import nodeEndpoint from 'comlink/dist/esm/node-adapter.mjs';
 import { createSimService } from '../src/workers/sim-service.ts';
 import type { SimWorkerApi } from '../src/workers/sim-api.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics, RAPIER } from '../src/sim/rapier.ts';
+import { initPhysics, RAPIER } from '../src/sim/engines.ts';
 
 export interface CrashWorkerData {
   /** First two floats of the genome that triggers the failure. */

@@ -8,7 +8,7 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 import { recordOne } from '../src/workers/evaluator.ts';

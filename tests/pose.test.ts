@@ -15,7 +15,7 @@ import { gaitReport } from '../src/core/fitness/gait-report.ts';
 import { rebuildGenome } from '../src/core/runfile/index.ts';
 import { readExample } from './fixtures/examples.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 
 beforeAll(async () => { await initPhysics(); });
 

@@ -4,7 +4,7 @@ import { resolveRunConfig } from '../src/core/search/config.ts';
 import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { evaluate, type EvalRecording } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import type { ReplaySimulator } from '../src/core/runfile/replay.ts';
 
 export async function smallRun(opts: { seed?: number; generations?: number; population?: number; engine?: string } = {}): Promise<RunFile> {

@@ -10,7 +10,7 @@ import { migrateRunFile } from '../src/core/runfile/migrate.ts';
 import { replayCandidate } from '../src/core/runfile/replay.ts';
 import { RunFileSchema } from '../src/core/runfile/schema.ts';
 import { parseRunFile, validateRunFile } from '../src/core/runfile/index.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { EXAMPLES_DIR } from './fixtures/examples.ts';
 import { inProcess } from './replay-small-run.ts';
 

@@ -15,7 +15,7 @@ import { hashString } from '../src/core/util/hash.ts';
 import { FarmEvaluator } from '../src/farm/coordinator.ts';
 import { canonicalJson, encodeResult, jobId, parseJobFailure, PROTOCOL, QUEUE, taskHash } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';

@@ -12,7 +12,7 @@ import type { TaskConfig } from '../src/core/task.ts';
 import { hashString } from '../src/core/util/hash.ts';
 import { canonicalJson } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
 import { SimPool } from '../src/workers/pool.ts';
 import { unitFixture, type UnitFixture } from './scenario-units-fixture.ts';

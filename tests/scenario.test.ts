@@ -14,7 +14,7 @@ import { course, robustWalk, type Trace } from '../src/core/fitness/terms.ts';
 import { GAIT_FRAME, GF, type GaitTrace } from '../src/core/fitness/gait-report.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { buildGround } from '../src/sim/ground.ts';
-import { initPhysics, RAPIER } from '../src/sim/rapier.ts';
+import { initPhysics, RAPIER } from '../src/sim/engines.ts';
 import { initialPopulation } from '../src/core/search/ga/breed.ts';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { createStrategy } from '../src/core/search/strategies.ts';

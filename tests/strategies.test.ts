@@ -12,7 +12,7 @@ import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile } from '.
 import { GenerationMismatchError, type SearchStrategy } from '../src/core/search/search.ts';
 import { createStrategy, eliteCount, resumeStrategy, STRATEGIES } from '../src/core/search/strategies.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/rapier.ts';
+import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
 
 /** Torque encoding, 1 s: 60 genes × 51 = 3060 floats (CMA-ES: diagonal covariance). */

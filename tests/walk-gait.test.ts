@@ -5,7 +5,7 @@
  * targets do.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { initPhysics } from '../src/sim/rapier.ts';
+import { initPhysics } from '../src/sim/engines.ts';
 import { evaluate, FRAME_FLOATS, POSE_STRIDE } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { geneAt, geneCount, genomeLength, randomGenome } from '../src/core/control/encodings.ts';

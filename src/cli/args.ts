@@ -12,6 +12,7 @@ import { rangeText, SETTING_BY_ID, SETTING_FIELDS, type SettingField } from '../
 import { ConfigError } from '../core/validate.ts';
 import { parseSeed } from '../core/seed.ts';
 import { DEFAULT_VERIFY_SHARE, YOUNG_GENERATIONS } from '../farm/verify.ts';
+import { chooseEngine, DEFAULT_ENGINE_PACKAGE, engineChoices } from '../sim/engines.ts';
 
 /** Bad usage: exit code 2, message names the flag. */
 export class UsageError extends Error {
@@ -54,6 +55,7 @@ function settingFlag(f: SettingField, modes: readonly Mode[], extra = ''): FlagS
 export const FLAGS: readonly FlagSpec[] = [
   ...SETTING_FIELDS.map((f) => f.id === 'generations' ? settingFlag(f, ['run', 'resume'], '; with --resume: extend the run to n') : settingFlag(f, RUN)),
   { name: 'config', kind: 'string', arg: 'file.json', help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it', defaultText: 'none', modes: RUN },
+  { name: 'engine', kind: 'string', arg: 'build', help: `physics engine build of a new run, recorded in its run file (${engineChoices()})`, defaultText: DEFAULT_ENGINE_PACKAGE, modes: RUN },
   { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
   { name: 'farm', kind: 'string', arg: 'redis-url', help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)', defaultText: 'none: local threads', modes: ['run', 'resume'] },
   { name: 'farm-chunk', kind: 'number', arg: 'n', help: 'with --farm: at least n genomes per job (fewer, larger jobs for big farms; see docs/farm.md)', defaultText: 'about 4 jobs per farm worker', modes: ['run', 'resume'] },
@@ -129,6 +131,8 @@ export interface RunCommand {
   farmChunk: number | null;
   /** With a farm: the share of results re-simulated (null: the default). */
   verifyShare: number | null;
+  /** The engine build's package (--engine; null: the default build). */
+  engine: string | null;
 }
 export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean; farm: string | null; farmChunk: number | null; verifyShare: number | null }
 export interface ReplayCommand { kind: 'replay'; file: string; generation: number; candidate: number }
@@ -145,7 +149,7 @@ export function parseCommand(argv: readonly string[]): Command {
     const spec = BY_NAME.get(name)!;
     if (spec.modes.includes(mode)) continue;
     if (mode === 'run') throw new UsageError(`--${name} is only used with --${spec.modes[0]}`);
-    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm, --farm-chunk, --verify-share and --quiet apply)`);
+    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm, --farm-chunk, --verify-share and --quiet apply; it keeps its engine build too)`);
     throw new UsageError(`--${name} cannot be used with --replay (it takes only --generation and --candidate)`);
   }
   const workers = optionalCount(flags, 'workers', 1);
@@ -172,7 +176,11 @@ export function parseCommand(argv: readonly string[]): Command {
     return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm, farmChunk, verifyShare };
   }
   const seed = flags.has('seed') ? flagSeed(flags.get('seed')) : null;
-  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm, farmChunk, verifyShare };
+  let engine: string | null = null;
+  if (flags.has('engine')) {
+    try { engine = chooseEngine(flags.get('engine') as string); } catch (e) { throw new UsageError(`--engine: ${(e as Error).message}`); }
+  }
+  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm, farmChunk, verifyShare, engine };
 }
 
 function flagSeed(v: FlagValue | undefined): number {

@@ -15,7 +15,7 @@ import { DEFAULT_VERIFY_SHARE } from '../farm/verify.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { formatGaitQuality } from '../core/fitness/gait-quality.ts';
-import { engineId, initPhysics } from '../sim/rapier.ts';
+import { engineId, initPhysics } from '../sim/engines.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
 import { driverEvaluate, type Evaluator } from '../workers/evaluator.ts';
 import { FarmUrlError } from '../farm/connection.ts';
@@ -35,7 +35,7 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
   const file = cmd.out ?? defaultRunPath();
   checkOutFolder(file);
   if (existsSync(file)) throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
-  await initPhysics();
+  await initPhysics(cmd.engine ?? undefined);
   const run = newRunFile(config, seed ?? randomBytes(4).readUInt32LE(0), { engine: engineId(), createdAt: new Date().toISOString() });
   try {
     createFileExclusive(file, serializeRunFile(run));

@@ -7,7 +7,7 @@
 import { ConfigError } from '../core/task.ts';
 import { RunFileError } from '../core/runfile/index.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
-import { engineId, initPhysics } from '../sim/rapier.ts';
+import { engineId, initPhysics } from '../sim/engines.ts';
 import { helpText, parseCommand, UsageError } from './args.ts';
 import { resumeRun, startRun, type Io } from './evolve.ts';
 import { replay } from './replay.ts';

@@ -7,7 +7,7 @@
 import { replayCandidate, ReplayError, type ReplaySimulator } from '../core/runfile/replay.ts';
 import { evaluate, type EvalResult } from '../sim/evaluate.ts';
 import { formatGaitReport } from '../core/fitness/gait-report.ts';
-import { initPhysics } from '../sim/rapier.ts';
+import { initPhysics } from '../sim/engines.ts';
 import { UsageError, type ReplayCommand } from './args.ts';
 import type { Io } from './evolve.ts';
 import { readRunFile } from './store.ts';

@@ -16,7 +16,7 @@ import { genomeLength } from '../core/control/encodings.ts';
 import { parseTask } from '../core/task.ts';
 import { scenarioTasks } from '../core/scenario/scenarios.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
-import { engineId, ENGINE_BUILDS, initPhysics } from '../sim/rapier.ts';
+import { engineId, ENGINE_BUILDS, initPhysics } from '../sim/engines.ts';
 import { createNodePool } from '../workers/node-pool.ts';
 import type { SimPool } from '../workers/pool.ts';
 import { parseRedisUrl, probe } from './connection.ts';

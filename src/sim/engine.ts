@@ -1,7 +1,7 @@
 /**
  * The engine contract: what evaluate() needs from a physics engine, and nothing more. An engine
  * family (Rapier today) implements it once; each of its builds is then data in ENGINE_BUILDS
- * (sim/rapier.ts), named in run files and loaded on demand. Everything here is in model order
+ * (sim/engines.ts), named in run files and loaded on demand. Everything here is in model order
  * (core/body/model.ts PARTS and JOINTS) and in SI units; a family builds the ragdoll from the
  * model data and the task config alone, in a fixed creation order, so that a (genome, task,
  * build) triple gives one trajectory bit for bit.

@@ -12,7 +12,7 @@ import { Hasher } from '../core/util/hash.ts';
 import { PART, PART_COUNT, PARTS, partMass, STANDING_HEAD_Y, totalMass } from '../core/body/model.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { SPAWN_LIFT } from './world.ts';
-import { buildRagdoll } from './rapier.ts';
+import { buildRagdoll } from './engines.ts';
 // The engine contract: evaluate() reads and drives the ragdoll only through it.
 import type { RagdollSim as RagdollWorld } from './engine.ts';
 import { groundHeight, type GroundModel } from '../core/scenario/ground.ts';

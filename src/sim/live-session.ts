@@ -17,7 +17,7 @@ import { scenarioTasks } from '../core/scenario/scenarios.ts';
 import type { TaskConfig } from '../core/task.ts';
 import type { RagdollSim } from './engine.ts';
 import { readSensors, writePose } from './evaluate.ts';
-import { buildRagdoll } from './rapier.ts';
+import { buildRagdoll } from './engines.ts';
 
 /** A push acting now or later: [from, to) in physics steps, newtons in world axes. */
 export interface LivePush { from: number; to: number; part: number; fx: number; fy: number; fz: number }

@@ -2,7 +2,7 @@
  * Builds a Rapier world for one episode from the model data and the task config, as the engine
  * contract's RagdollSim (sim/engine.ts). Creation order (ground, then parts in model order, then
  * joints in model order) is fixed: it decides handle numbers and solver order, and so the result
- * bit for bit. It uses the active build's module (sim/rapier.ts RAPIER): the builds share one API.
+ * bit for bit. It uses the active build's module (sim/engines.ts RAPIER): the builds share one API.
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/body/model.ts';
@@ -163,6 +163,16 @@ type RapierParts = Omit<RagdollWorld, 'setMotorTargets' | 'touchesGround' | 'ste
  */
 const LOWER_L = [PART.shinL, PART.footL], LOWER_R = [PART.shinR, PART.footR];
 const GROUND_BIT = 0x1, LEFT_BIT = 0x2, RIGHT_BIT = 0x4, REST_BIT = 0x8;
+/**
+ * Whether two parts may touch each other under task.solver.selfContacts (jointed neighbours
+ * aside): every pair by default; with 'lowerLegs' only a shin or foot against the other leg's.
+ * What selfContactGroups encodes for Rapier, for an engine that filters pairs instead.
+ */
+export function selfPairCollides(a: number, b: number, solver: SolverConfig | undefined): boolean {
+  if (!solver?.selfContacts || solver.selfContacts === 'all') return true;
+  return (LOWER_L.includes(a) && LOWER_R.includes(b)) || (LOWER_R.includes(a) && LOWER_L.includes(b));
+}
+
 function selfContactGroups(solver: SolverConfig | undefined): number[] | null {
   if (!solver?.selfContacts || solver.selfContacts === 'all') return null;
   return PARTS.map((_, i) =>

@@ -6,7 +6,7 @@
 import { transfer } from 'comlink';
 import type { TaskConfig } from '../core/task.ts';
 import { LiveSession } from '../sim/live-session.ts';
-import { engineId, initPhysics } from '../sim/rapier.ts';
+import { engineId, initPhysics } from '../sim/engines.ts';
 import type { PlayFrame, PlayWorkerApi } from './play-api.ts';
 
 /** Most steps one call simulates: a page that fell far behind catches up over several frames. */

@@ -7,7 +7,7 @@ import { transfer } from 'comlink';
 import { genomeLength } from '../core/control/encodings.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { evaluate } from '../sim/evaluate.ts';
-import { engineId, initPhysics } from '../sim/rapier.ts';
+import { engineId, initPhysics } from '../sim/engines.ts';
 import type { BatchOptions, BatchResult, SimWorkerApi } from './sim-api.ts';
 
 /** Evaluates every genome of a packed batch in order (no transfer marking: callable in-process). */

@@ -1,18 +1,15 @@
 /**
  * The Jolt family behind the engine contract (sim/engine.ts): the vendored single-thread WASM
  * SIMD, cross-platform-deterministic build (vendor/jolt/, made by scripts/jolt/build.sh) and
- * the ragdoll built in it (ragdoll.ts). Not registered in ENGINE_BUILDS yet: it has no golden
- * vectors, no browser cross-checks and only flat ground, and it must first earn its place by
- * measurement (issue 20's keep-or-drop rule; bench/jolt-lab.ts, docs/physics.md "Jolt").
+ * the ragdoll built in it (ragdoll.ts), registered in ENGINE_BUILDS (sim/engines.ts) as an opt-in
+ * build; docs/physics.md "Jolt" has its measurements.
  */
 import type { TaskConfig } from '../../core/task.ts';
 import type { Engine } from '../engine.ts';
 import { buildJoltRagdoll, loadJolt, type JoltSolver } from './ragdoll.ts';
 
-/** What an engine id would name: the vendored build is no npm package. */
-export const JOLT_PACKAGE = 'jolt-physics-simd-det';
-/** JoltPhysics.js and Jolt versions and the compiler that made the build (vendor/jolt/build.json). */
-export const JOLT_VERSION = '1.0.1+jolt-5.5.0+emcc-3.1.6';
+import { JOLT_VERSION } from './package.ts';
+export { JOLT_PACKAGE, JOLT_VERSION } from './package.ts';
 
 /**
  * Jolt's iterations for a task. Provisional, one setting for every task: 20 velocity and 4

@@ -3,11 +3,8 @@
  * scripts/jolt/build.sh makes, vendor/jolt/), built from the model data and the task config as
  * sim/world.ts builds it in Rapier: the same shapes, masses, centres, anchors, joint limits,
  * motor gains and caps, distal armature, angular damping and friction, no collisions between
- * jointed neighbours, flat ground. Creation order is fixed (ground, parts in model order, joints
- * in model order), as in world.ts.
- *
- * Not an engine build yet: nothing registers it in ENGINE_BUILDS; only flat ground is built.
- * bench/jolt-lab.ts measures it against Rapier.
+ * jointed neighbours, the same ground (flat, slope or bumps). Creation order is fixed (ground,
+ * parts in model order, joints in model order), as in world.ts.
  *
  * Jolt's frames: a six-DOF constraint's rotation X axis is its twist axis, so a ball joint's
  * constraint frame puts X on the model's vertical (its y limits: twist), Y on the lateral axis
@@ -18,9 +15,11 @@ import { JOINTS, PARTS, PART, partMass, type Shape } from '../../core/body/model
 import type { TaskConfig } from '../../core/task.ts';
 import { getEncoding, partStrengths } from '../../core/control/encodings.ts';
 import { sinCosSmall } from '../../core/util/exact-math.ts';
+import { hashFloats } from '../../core/util/hash.ts';
 import type { Quat, RagdollSim, SimBody, Vec3 } from '../engine.ts';
-import { groundModel } from '../../core/scenario/ground.ts';
-import { motorGains, SPAWN_LIFT } from '../world.ts';
+import { BUMPS_BEHIND, groundModel, slopeQuaternion, type GroundModel } from '../../core/scenario/ground.ts';
+import { motorGains, selfPairCollides, SPAWN_LIFT } from '../world.ts';
+import { groundLift } from '../ground.ts';
 /** world.ts's joint friction stand-in (not exported there): the same ragdoll needs the same value. */
 const ANGULAR_DAMPING = 0.3;
 
@@ -79,7 +78,6 @@ const LIVE = new WeakSet<object>();
 
 /** Builds the ragdoll for one episode in a fresh Jolt world (free() the previous one first). */
 export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSolver): JoltRagdoll {
-  if (groundModel(task).kind !== 'flat') throw new Error(`sim/jolt: only flat ground is built in Jolt so far (task.ground ${JSON.stringify(task.ground)})`);
   if (LIVE.has(J)) throw new Error('sim/jolt: a Jolt world of this module is still alive: free() it before building the next (Jolt keeps one global type factory per module)');
   const temps: JoltModule[] = [];
   const t = <T>(o: T): T => { temps.push(o); return o; };
@@ -111,25 +109,25 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
     system.SetGravity(vec(0, task.gravity, 0));
     const bi = system.GetBodyInterface();
 
-    // The ground: world.ts's box (half extents arenaRadius + 10, 0.5), its top at y = 0.
-    const half = task.arenaRadius + 10;
-    const groundShape = new J.BoxShape(vec(half, 0.5, half), 0.05);
-    const gs = t(new J.BodyCreationSettings(groundShape, rvec(task.start.x, -0.5, task.start.z), t(new J.Quat(0, 0, 0, 1)), J.EMotionType_Static, LAYER_STATIC));
-    gs.mFriction = task.groundFriction;
-    gs.mRestitution = 0;
-    const ground = bi.CreateBody(gs);
-    bi.AddBody(ground.GetID(), J.EActivation_DontActivate);
+    // The ground first, as world.ts builds it (sim/ground.ts): the box, tilted for a slope, plus
+    // the bumps' surface.
+    const model = groundModel(task);
+    const grounds = buildJoltGround(J, bi, task, model, t);
+    const lift = SPAWN_LIFT + groundLift(model);
 
     // Parts: jointed neighbours never collide (Rapier: contacts disabled on the joint). The
     // filter is reference-counted by the bodies' collision groups: they delete it, not free().
     const filter = new J.GroupFilterTable(PARTS.length);
     for (const j of JOINTS) filter.DisableCollision(j.parent, j.child);
     const solverCfg = task.solver;
+    for (let a = 0; a < PARTS.length; a++) {
+      for (let b = a + 1; b < PARTS.length; b++) if (!selfPairCollides(a, b, solverCfg)) filter.DisableCollision(a, b);
+    }
     const bodies: JoltModule[] = [];
     for (let i = 0; i < PARTS.length; i++) {
       const p = PARTS[i];
       const shape = makeShape(J, p.shape, t);
-      const bcs = t(new J.BodyCreationSettings(shape, rvec(p.center[0] + task.start.x, p.center[1] + SPAWN_LIFT, p.center[2] + task.start.z), t(new J.Quat(0, 0, 0, 1)), J.EMotionType_Dynamic, LAYER_MOVING));
+      const bcs = t(new J.BodyCreationSettings(shape, rvec(p.center[0] + task.start.x, p.center[1] + lift, p.center[2] + task.start.z), t(new J.Quat(0, 0, 0, 1)), J.EMotionType_Dynamic, LAYER_MOVING));
       const mp = shape.GetMassProperties();
       mp.ScaleToMass(partMass(i));
       if (solverCfg && solverCfg.distalArmature > 0 && DISTAL.includes(i)) {
@@ -158,7 +156,7 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
     const gains = motors ? new Float64Array(JOINTS.length * 2) : null;
     const joints: Array<{ c: JoltModule; child: number; hinge: boolean }> = [];
     JOINTS.forEach((j, k) => {
-      const ax = j.anchor[0] + task.start.x, ay = j.anchor[1] + SPAWN_LIFT, az = j.anchor[2] + task.start.z;
+      const ax = j.anchor[0] + task.start.x, ay = j.anchor[1] + lift, az = j.anchor[2] + task.start.z;
       let c: JoltModule;
       if (j.kind === 'hinge') {
         const s = t(new J.HingeConstraintSettings());
@@ -209,7 +207,7 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
     for (const o of temps) J.destroy(o);
     temps.length = 0;
     const touching = new Uint8Array(PARTS.length);
-    const listener = groundContacts(J, system, J.getPointer(ground), bodies.map((b) => J.getPointer(b) as number), touching);
+    const listener = groundContacts(J, system, new Set(grounds.map((g: JoltModule) => J.getPointer(g) as number)), bodies.map((b) => J.getPointer(b) as number), touching);
     const dt = 1 / task.stepHz;
     const q = new J.Quat(0, 0, 0, 1), v = new J.Vec3(0, 0, 0);
     const sims: SimBody[] = bodies.map((b) => bodyView(J, bi, b, v));
@@ -219,7 +217,7 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
       jolt,
       bodies: sims,
       motorGains: gains,
-      groundModel: groundModel(task),
+      groundModel: model,
       setMotorTargets(target: Float32Array): void {
         if (!gains) return;
         for (const j of joints) {
@@ -258,11 +256,11 @@ export function buildJoltRagdoll(J: JoltModule, task: TaskConfig, solver: JoltSo
  * touching or speculative body pair to the listener in every step (added or persisted), with
  * the manifold's penetration depth (negative: a gap). Parts are told apart by body pointer.
  */
-function groundContacts(J: JoltModule, system: JoltModule, groundPtr: number, partPtrs: number[], touching: Uint8Array): JoltModule {
+function groundContacts(J: JoltModule, system: JoltModule, groundPtrs: ReadonlySet<number>, partPtrs: number[], touching: Uint8Array): JoltModule {
   const part = new Map(partPtrs.map((p, i) => [p, i]));
   const listener = new J.ContactListenerJS();
   const seen = (b1: number, b2: number, manifold: number): void => {
-    const other = b1 === groundPtr ? b2 : b2 === groundPtr ? b1 : -1;
+    const other = groundPtrs.has(b1) ? b2 : groundPtrs.has(b2) ? b1 : -1;
     if (other < 0) return;
     const i = part.get(other);
     if (i !== undefined && J.wrapPointer(manifold, J.ContactManifold).mPenetrationDepth >= -0.01) touching[i] = 1;
@@ -274,6 +272,101 @@ function groundContacts(J: JoltModule, system: JoltModule, groundPtr: number, pa
   system.SetContactListener(listener);
   return listener;
 }
+
+/**
+ * The ground's static bodies, as sim/ground.ts builds Rapier's: the box (half extents
+ * arenaRadius + 10 and 0.5, its top face through the start), tilted about the start for a
+ * slope; for bumps also a mesh of the heightfield's triangles (Rapier's split: the diagonal
+ * from (row + 1, col) to (row, col + 1), as groundHeight reads it), in world coordinates.
+ */
+function buildJoltGround(J: JoltModule, bi: JoltModule, task: TaskConfig, m: GroundModel, t: <T>(o: T) => T): JoltModule[] {
+  const half = task.arenaRadius + 10;
+  const add = (shape: JoltModule, x: number, y: number, z: number, q: { x: number; y: number; z: number; w: number }): JoltModule => {
+    const s = t(new J.BodyCreationSettings(shape, t(new J.RVec3(x, y, z)), t(new J.Quat(q.x, q.y, q.z, q.w)), J.EMotionType_Static, LAYER_STATIC));
+    s.mFriction = task.groundFriction;
+    s.mRestitution = 0;
+    const body = bi.CreateBody(s);
+    bi.AddBody(body.GetID(), J.EActivation_DontActivate);
+    return body;
+  };
+  const box = new J.BoxShape(t(new J.Vec3(half, 0.5, half)), 0.05);
+  if (m.kind === 'slope') {
+    const nx = -m.sin * m.dx, ny = m.cos, nz = -m.sin * m.dz;
+    return [add(box, m.sx - 0.5 * nx, -0.5 * ny, m.sz - 0.5 * nz, slopeQuaternion(m))];
+  }
+  const grounds = [add(box, task.start.x, -0.5, task.start.z, { x: 0, y: 0, z: 0, w: 1 })];
+  if (m.kind !== 'bumps') return grounds;
+  grounds.push(add(bumpsShape(J, m), 0, 0, 0, { x: 0, y: 0, z: 0, w: 1 }));
+  return grounds;
+}
+
+/**
+ * The bumps' mesh shapes built so far, per module instance, by ground model. Building one takes
+ * 150-250 ms (as long as a 20 s episode) and ~1 MB of the build's fixed 32 MB, so every episode
+ * on the same ground shares one; shapes are immutable, so sharing changes no result. The
+ * shapes are held with AddRef; the oldest is released past MESH_CACHE.
+ */
+const MESHES = new WeakMap<object, Map<string, JoltModule>>();
+const MESH_CACHE = 4;
+
+function bumpsShape(J: JoltModule, m: Extract<GroundModel, { kind: 'bumps' }>): JoltModule {
+  let cache = MESHES.get(J);
+  if (!cache) MESHES.set(J, cache = new Map());
+  const key = `${m.sx},${m.sz},${m.dx},${m.dz},${m.cols},${m.rows},${m.cell},${hashFloats(m.heights)}`;
+  const hit = cache.get(key);
+  if (hit) return hit;
+  const temps: JoltModule[] = [];
+  const own = <T>(o: T): T => { temps.push(o); return o; };
+  try {
+    const n = m.rows + 1;
+    const vertices = own(new J.VertexList());
+    vertices.reserve(n * (m.cols + 1));
+    const f = own(new J.Float3(0, 0, 0));
+    for (let c = 0; c <= m.cols; c++) {
+      const along = c * m.cell - BUMPS_BEHIND;
+      for (let r = 0; r <= m.rows; r++) {
+        // Across the walk: +1 to the walker's left-hand side of (dx, dz) as groundHeight reads it.
+        const across = r * m.cell - (m.rows * m.cell) / 2;
+        f.x = m.sx + along * m.dx - across * m.dz;
+        f.y = m.heights[r + c * n];
+        f.z = m.sz + along * m.dz + across * m.dx;
+        vertices.push_back(f);
+      }
+    }
+    const triangles = own(new J.IndexedTriangleList());
+    triangles.reserve(2 * m.rows * m.cols);
+    // One triangle object per triangle: the build's set_mIdx needs emscripten's malloc, not exported.
+    const push = (a: number, b: number, c: number): void => {
+      const tri = new J.IndexedTriangle(a, b, c, 0);
+      triangles.push_back(tri);
+      J.destroy(tri);
+    };
+    for (let c = 0; c < m.cols; c++) {
+      for (let r = 0; r < m.rows; r++) {
+        const i00 = r + c * n, i10 = i00 + 1, i01 = i00 + n, i11 = i01 + 1;
+        // Wound so that (v1 - v0) x (v2 - v0) points up: Jolt's front face.
+        push(i00, i10, i01);
+        push(i11, i01, i10);
+      }
+    }
+    const settings = own(new J.MeshShapeSettings(vertices, triangles, own(new J.PhysicsMaterialList())));
+    // A [Value] return: the glue's own static object, never destroyed here.
+    const result = settings.Create();
+    if (result.HasError()) throw new Error(`sim/jolt: the bumps' mesh was refused: ${result.GetError().c_str()}`);
+    const shape = result.Get();
+    shape.AddRef();
+    if (cache.size >= MESH_CACHE) {
+      const [oldest, old] = cache.entries().next().value as [string, JoltModule];
+      old.Release();
+      cache.delete(oldest);
+    }
+    cache.set(key, shape);
+    return shape;
+  } finally {
+    for (const o of temps) J.destroy(o);
+  }
+}
+
 
 const ROT_AXES = ['SixDOFConstraintSettings_EAxis_RotationX', 'SixDOFConstraintSettings_EAxis_RotationY', 'SixDOFConstraintSettings_EAxis_RotationZ'] as const;
 

@@ -1,8 +1,9 @@
 /**
- * The physics engine, as data: which Rapier build simulates is a choice, loaded on demand with a
- * dynamic import so a page downloads the one build it uses. Both builds are "compat" packages
- * (WASM inlined), so they load in Node, browsers and workers without fetching a .wasm file, and
- * they share one API.
+ * The physics engine, as data: which build simulates is a choice, loaded on demand with a
+ * dynamic import so a page downloads the one build it uses. Two families implement the engine
+ * contract (sim/engine.ts): Rapier (the default; two npm builds of one API, sim/world.ts) and Jolt
+ * (opt-in; one build made from source, vendor/jolt/, sim/jolt/). Every build has its WASM
+ * inlined, so it loads in Node, browsers and workers without fetching a .wasm file.
  *
  * A fitness is a function of the engine build, so a run file names the build it was made with
  * (`engineId()`), and replaying or resuming it selects that build again (`initPhysics(run.engine)`).
@@ -14,11 +15,13 @@ import type { TaskConfig } from '../core/task.ts';
 import type { Engine, RagdollSim } from './engine.ts';
 import { buildWorld } from './world.ts';
 import { RAPIER, setRapierModule } from './rapier-module.ts';
+// The name only: the Jolt family's code and its 5 MB build load on demand.
+import { JOLT_PACKAGE } from './jolt/package.ts';
 
 export type Rapier = typeof RAPIER_T;
 
 export interface EngineBuild {
-  /** npm package name: the first part of an engine id. */
+  /** npm package name (or the vendored build's name): the first part of an engine id. */
   package: string;
   /** The engine family (sim/engine.ts) the build belongs to. */
   family: string;
@@ -42,9 +45,11 @@ function rapierBuild(load: () => Promise<{ default: Rapier }>): () => Promise<En
 interface RapierEngine extends Engine { module: Rapier }
 
 /**
- * Builds the project can create and replay runs with. Both passed the cross-engine determinism
- * tests (bit-identical trajectories in Node, Chromium and Firefox). The SIMD build is ~1.4x faster;
- * WASM SIMD (fixed-width, not relaxed) is specified deterministic.
+ * Builds the project can create and replay runs with. Each passes the cross-engine determinism
+ * tests (bit-identical trajectories in Node, Chromium and Firefox: tests/golden/<build>.json,
+ * e2e/engine-builds.spec.ts). Rapier's SIMD build is ~1.4x faster than its deterministic one;
+ * WASM SIMD (fixed-width, not relaxed) is specified deterministic. Jolt's build is opt-in
+ * (`--engine`, the page's engine setting): docs/physics.md "Jolt" has its measurements.
  */
 export const ENGINE_BUILDS: readonly EngineBuild[] = [
   {
@@ -58,6 +63,12 @@ export const ENGINE_BUILDS: readonly EngineBuild[] = [
     family: 'rapier',
     description: 'Rapier with enhanced determinism, no SIMD: what runs made before the SIMD build used',
     load: rapierBuild(() => import('@dimforge/rapier3d-deterministic-compat')),
+  },
+  {
+    package: JOLT_PACKAGE,
+    family: 'jolt',
+    description: 'Jolt with WASM SIMD, cross-platform deterministic, single thread (built from source: scripts/jolt/build.sh)',
+    load: async () => (await import('./jolt/engine.ts')).loadJoltEngine(),
   },
 ];
 
@@ -78,6 +89,22 @@ export function enginePackage(idOrPackage: string): string {
   return at > 0 ? idOrPackage.slice(0, at) : idOrPackage;
 }
 
+/**
+ * The build a user names for a new run: a package ("jolt-physics-simd-det") or a family
+ * ("jolt": its first build). Throws naming what is known.
+ */
+export function chooseEngine(name: string): string {
+  const build = ENGINE_BUILDS.find((b) => b.package === name) ?? ENGINE_BUILDS.find((b) => b.family === name);
+  if (!build) throw new Error(`unknown engine "${name}" (known: ${engineChoices()})`);
+  return build.package;
+}
+
+/** The builds and families a user can name, for help text and errors. */
+export function engineChoices(): string {
+  const families = [...new Set(ENGINE_BUILDS.map((b) => b.family))];
+  return `${ENGINE_BUILDS.map((b) => b.package).join(', ')}; or a family: ${families.join(', ')}`;
+}
+
 function findBuild(idOrPackage: string): EngineBuild {
   const pkg = enginePackage(idOrPackage);
   const build = ENGINE_BUILDS.find((b) => b.package === pkg);
@@ -91,7 +118,7 @@ function findBuild(idOrPackage: string): EngineBuild {
  * differs from the installed one is refused, since its results could not be reproduced.
  * Idempotent per build.
  */
-export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Promise<Rapier> {
+export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Promise<void> {
   const build = findBuild(engine);
   let p = loaded.get(build.package);
   if (!p) {
@@ -105,18 +132,6 @@ export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Prom
   if (e.family === 'rapier') setRapierModule((e as RapierEngine).module);
   active = e;
   activePackage = build.package;
-  return RAPIER;
-}
-
-/**
- * Makes an engine that is not in ENGINE_BUILDS the active one on this thread (a family under
- * measurement: bench/jolt-evaluate.ts times evaluate() on it). Nothing a run file names can
- * select it, so no run is ever made or replayed with it; initPhysics() switches back.
- */
-export function activateUnregisteredEngine(e: Engine, pkg: string): void {
-  if (ENGINE_BUILDS.some((b) => b.package === pkg)) throw new Error(`engine ${pkg} is a registered build: use initPhysics()`);
-  active = e;
-  activePackage = pkg;
 }
 
 /** Builds the ragdoll for one episode in the active build (the engine contract, sim/engine.ts). */
