@@ -13,6 +13,7 @@ import { FitnessChart } from './chart.ts';
 import { ControlsForm } from './controls-form.ts';
 import { EvolveController, type Speed } from './model/evolve-controller.ts';
 import { configToValues, defaultValues, defaultWorkers } from './model/form-model.ts';
+import { engineValueOf } from './model/engine-choice.ts';
 import { createPageState } from './model/page-state.ts';
 import { InfoOverlay } from './info-overlay.ts';
 import { LiveView } from './live-view.ts';
@@ -166,6 +167,8 @@ export function mountPage(doc: Document): RagdollHook {
     const values = configToValues(run.config, run.seed);
     const current = form.result.ok ? form.result.workers : defaultWorkers(navigator.hardwareConcurrency);
     values.workers = String(current);
+    // The form shows the build the run continues on (controller.resume loads the run's own).
+    values.engine = engineValueOf(run.engine);
     form.setValues(values);
     readouts.beginRun();
     chart.clear();
@@ -185,12 +188,12 @@ export function mountPage(doc: Document): RagdollHook {
     readouts.beginRun();
     chart.clear();
     readouts.showTotals(null);
-    const { config, seed, workers } = r;
+    const { config, seed, workers, engine } = r;
     page.update({ pendingStart: true });
     // Give the store a moment to open so the run is saved from its first generation.
     void storeReady.then(() => {
       page.update({ pendingStart: false, runWorkers: workers });
-      return controller.start(config, seed, workers);
+      return controller.start(config, seed, workers, engine);
     });
   });
   pauseBtn.addEventListener('click', () => {

@@ -172,9 +172,12 @@ export class EvolveController {
     if (hidden && this.shown.kind === 'generation') this.playback.skip();
   }
 
-  /** Starts a new run. */
-  async start(config: RunConfig, seed: number, workers: number): Promise<void> {
-    await this.launch(workers, undefined, (engine) => ({
+  /**
+   * Starts a new run on an engine build (a package of ENGINE_BUILDS; undefined: the default).
+   * The run file records the engine id the workers report, not the name asked for.
+   */
+  async start(config: RunConfig, seed: number, workers: number, engine?: string): Promise<void> {
+    await this.launch(workers, engine, (engine) => ({
       run: newRunFile(config, seed, { engine, createdAt: new Date().toISOString() }),
       storeId: null,
       prev: null,

@@ -18,6 +18,7 @@ import { ConfigError, type ConfigIssue } from '../../core/validate.ts';
 import { findTerm, TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness/terms.ts';
 import type { TaskConfig, TermConfig } from '../../core/task.ts';
 import { PRESET_NAMES, PRESETS } from '../../core/task.ts';
+import { engineHelp, engineOptions, parseEngineChoice } from './engine-choice.ts';
 
 export type FieldKind = 'int' | 'number' | 'select';
 
@@ -131,6 +132,8 @@ export const FIELDS: readonly FieldSpec[] = [
   setting('migrateEvery', 'ga', { when: (v) => strategyOwns(v.strategy, 'islands') && Number(v.islands) > 1 }),
   setting('migrants', 'ga', { when: (v) => strategyOwns(v.strategy, 'islands') && Number(v.islands) > 1 }),
   setting('seed', 'run'),
+  // Not part of the run config: the run file records the engine id the workers report (engine-choice.ts).
+  { id: 'engine', label: 'Physics engine', kind: 'select', path: 'engine', group: 'run', help: engineHelp(), options: engineOptions() },
   { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads). Does not change results, only speed.` },
 ];
 
@@ -158,6 +161,7 @@ export function defaultValues(hardwareConcurrency?: number): FormValues {
   const v = configToValues(base, 1);
   v.generations = String(Math.max(base.ga.generations, 1));
   v.workers = String(defaultWorkers(hardwareConcurrency));
+  v.engine = parseEngineChoice(undefined).engine;
   return v;
 }
 
@@ -227,6 +231,8 @@ export interface FormResult {
   config: RunConfig | null;
   seed: number;
   workers: number;
+  /** The engine build (package) a new run asks its workers for. */
+  engine: string;
   /** Message per field id; '' is the key for errors no field owns. */
   errors: Record<string, string>;
 }
@@ -266,6 +272,8 @@ export function validateForm(v: FormValues): FormResult {
     try { parseSeed(seed); } catch (e) { if (!(e instanceof ConfigError)) throw e; errors.seed = e.issues[0].message; }
   }
   if (!errors.workers && !(workers >= 1 && workers <= MAX_WORKERS)) errors.workers = `must be between 1 and ${MAX_WORKERS}`;
+  const engine = parseEngineChoice(v.engine);
+  if (engine.error) errors.engine = engine.error;
 
   const custom = isCustom(v);
   const task: Record<string, unknown> = { preset: custom ? 'reach' : v.preset };
@@ -306,7 +314,7 @@ export function validateForm(v: FormValues): FormResult {
     }
   }
   const ok = Object.keys(errors).length === 0 && config !== null;
-  return { ok, config: ok ? config : null, seed, workers, errors };
+  return { ok, config: ok ? config : null, seed, workers, engine: engine.engine, errors };
 }
 
 /**
