@@ -1,7 +1,9 @@
 /**
  * `npm run bench browser`: evaluations per second through the page's own worker pool in headless
  * Chromium (Playwright) and Firefox ESR (puppeteer-core over WebDriver BiDi), next to the Node
- * pool on the same genomes, for 1 and N workers; per worker as a ratio to Node's. Builds the page
+ * pool on the same genomes, for 1 and N workers, per engine build (Rapier SIMD and Jolt by default;
+ * BENCH_ENGINES=<build or family>,... names others); per worker as a ratio to Node's pool on the
+ * same build, and each build's rate against Rapier SIMD's in the same environment. Builds the page
  * with Vite and serves dist/ with `vite preview`, as the e2e tests do. The task is the page's
  * reach task with the torque encoding (5 s episodes). The page is opened with ?fps=10, the frame
  * cap it applies at Max speed on a software renderer, so its idle view costs what it costs while
@@ -16,9 +18,11 @@ import { availableParallelism, loadavg } from 'node:os';
 import { chromium } from '@playwright/test';
 import puppeteer from 'puppeteer-core';
 import { randomGenome } from '../src/core/control/encodings.ts';
+import { ENGINE_BUILDS, chooseEngine } from '../src/sim/engines.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
+import { measuredCommit, shortName } from './physics.ts';
 import { median } from './stats.ts';
 
 const ROOT = new URL('..', import.meta.url).pathname;
@@ -27,8 +31,17 @@ const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
 const PASSES = 3;
 
 type Items = Array<{ task: TaskConfig; genome: number[] }>;
-/** Evaluations per second for 1 and N workers (median pass). */
-interface Row { one: number; many: number; version?: string }
+/** Evaluations per second for 1 and N workers (median pass), per engine build (package name). */
+type Rates = Record<string, { one: number; many: number }>;
+interface Row { rates: Rates; version?: string }
+
+/** The builds timed: BENCH_ENGINES (builds or families), else the default build and every other family's first. */
+function benchEngines(): string[] {
+  const named = process.env.BENCH_ENGINES?.split(',').filter(Boolean);
+  if (named) return [...new Set(named.map(chooseEngine))];
+  const families = [...new Set(ENGINE_BUILDS.map((b) => b.family))];
+  return families.map(chooseEngine);
+}
 
 function freePort(): Promise<number> {
   return new Promise((resolve, reject) => {
@@ -54,16 +67,38 @@ async function serve(): Promise<{ url: string; proc: ChildProcess }> {
 }
 
 // Runs in the page (serialised as source: it may use only its argument and the page's globals).
-const inPage = ([items, workers, passes]: readonly [Items, number, number]) =>
-  window.__ragdoll!.evaluateInWorkers(items, { workers, passes }).then((r) => r.passMs);
+const inPage = ([items, workers, passes, engine]: readonly [Items, number, number, string]) =>
+  window.__ragdoll!.evaluateInWorkers(items, { workers, passes, engine }).then((r) => ({ passMs: r.passMs, engines: r.engines }));
+
+/** One page's rates for every build, 1 worker then n, checking the workers ran the build asked for. */
+async function pageRates(run: (args: readonly [Items, number, number, string]) => Promise<{ passMs: number[]; engines: string[] }>, items: Items, n: number, engines: string[]): Promise<Rates> {
+  const rates: Rates = {};
+  for (const engine of engines) {
+    const got = [];
+    for (const size of [1, n]) {
+      const r = await run([items, size, PASSES + 1, engine] as const);
+      const wrong = r.engines.find((id) => !id.startsWith(`${engine}@`));
+      if (wrong) throw new Error(`the page's workers ran ${wrong}, not ${engine}`);
+      got.push(rate(items.length, r.passMs));
+    }
+    rates[engine] = { one: got[0], many: got[1] };
+  }
+  return rates;
+}
 
 const rate = (n: number, passMs: number[]) => n / (median(passMs.slice(1)) / 1000);
 
-async function nodeRow(items: Items, task: TaskConfig, n: number): Promise<Row> {
+async function nodeRow(items: Items, task: TaskConfig, n: number, engines: string[]): Promise<Row> {
+  const rates: Rates = {};
+  for (const engine of engines) rates[engine] = await nodeRates(items, task, n, engine);
+  return { rates };
+}
+
+async function nodeRates(items: Items, task: TaskConfig, n: number, engine: string): Promise<{ one: number; many: number }> {
   const genomes = items.map((x) => Float32Array.from(x.genome));
   const out: number[] = [];
   for (const size of [1, n]) {
-    const pool = createNodePool(size);
+    const pool = createNodePool(size, { engine });
     try {
       await pool.warmUp();
       const passMs: number[] = [];
@@ -80,29 +115,27 @@ async function nodeRow(items: Items, task: TaskConfig, n: number): Promise<Row> 
   return { one: out[0], many: out[1] };
 }
 
-async function chromiumRow(url: string, items: Items, n: number, fps = 10): Promise<Row> {
+async function chromiumRow(url: string, items: Items, n: number, engines: string[], fps = 10): Promise<Row> {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--no-first-run'] });
   try {
     const page = await browser.newPage();
     await page.goto(`${url}?fps=${fps}`);
     await page.waitForFunction(() => window.__ragdoll !== undefined);
-    const one = await page.evaluate(inPage, [items, 1, PASSES + 1] as const);
-    const many = await page.evaluate(inPage, [items, n, PASSES + 1] as const);
-    return { one: rate(items.length, one), many: rate(items.length, many), version: `Chromium ${browser.version()}${fps !== 10 ? ` (page at ${fps} fps)` : ''}` };
+    const rates = await pageRates((a) => page.evaluate(inPage, a), items, n, engines);
+    return { rates, version: `Chromium ${browser.version()}${fps !== 10 ? ` (page at ${fps} fps)` : ''}` };
   } finally {
     await browser.close();
   }
 }
 
-async function firefoxRow(url: string, items: Items, n: number): Promise<Row> {
+async function firefoxRow(url: string, items: Items, n: number, engines: string[]): Promise<Row> {
   const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
   try {
     const page = await browser.newPage();
     await page.goto(`${url}?fps=10`, { waitUntil: 'load' });
     await page.waitForFunction(() => window.__ragdoll !== undefined);
-    const one = await page.evaluate(inPage, [items, 1, PASSES + 1] as const);
-    const many = await page.evaluate(inPage, [items, n, PASSES + 1] as const);
-    return { one: rate(items.length, one), many: rate(items.length, many), version: await browser.version() };
+    const rates = await pageRates((a) => page.evaluate(inPage, a), items, n, engines);
+    return { rates, version: await browser.version() };
   } finally {
     await browser.close();
   }
@@ -110,40 +143,53 @@ async function firefoxRow(url: string, items: Items, n: number): Promise<Row> {
 
 export async function benchBrowser(genomeCount = 16): Promise<void> {
   const load = loadavg()[0];
+  const commit = measuredCommit();
   const n = Math.max(2, availableParallelism());
+  const engines = benchEngines();
   // endOnFall off: random torque genomes fall within half a second, and episodes that short would
   // time the pool's per-call overhead rather than the physics.
   const task = resolveTask({ preset: 'reach', episodeSeconds: 5, endOnFall: false, encoding: { name: 'torque' } });
   const rng = Rng.from(1, 'bench-browser');
   const items: Items = Array.from({ length: genomeCount }, () => ({ task, genome: Array.from(randomGenome(task, rng)) }));
   const rows: Record<string, Row | { error: string }> = {};
-  rows.Node = await nodeRow(items, task, n);
+  // Node's pool before and after the browsers, and the browsers compared with the mean of the
+  // two: the browser rows take minutes, over which the machine's load drifts.
+  const nodeBefore = await nodeRow(items, task, n, engines);
   const { url, proc } = await serve();
   try {
     // The second Chromium row idles the page's own view (1 frame a second): what the page's
     // rendering (software WebGL on these machines) takes from the workers on 2 cores.
-    const idleChromium = (u: string, it: Items, k: number) => chromiumRow(u, it, k, 1);
+    const idleChromium = (u: string, it: Items, k: number, e: string[]) => chromiumRow(u, it, k, e, 1);
     const only = process.env.BENCH_BROWSERS?.split(',');
     for (const [name, path, run] of [['Chromium', CHROMIUM, chromiumRow], ['Chromium idle view', CHROMIUM, idleChromium], ['Firefox', FIREFOX, firefoxRow]] as const) {
       if (only && !only.includes(name)) continue;
       if (!existsSync(path)) { rows[name] = { error: `not found at ${path}` }; continue; }
-      try { rows[name] = await run(url, items, n); } catch (e) { rows[name] = { error: String(e instanceof Error ? e.message : e).split('\n')[0] }; }
+      try { rows[name] = await run(url, items, n, engines); } catch (e) { rows[name] = { error: String(e instanceof Error ? e.message : e).split('\n')[0] }; }
     }
   } finally {
     process.kill(-proc.pid!);
   }
-  const node = rows.Node as Row;
-  console.log(`\nBrowser pool: ${genomeCount} episodes of ${task.episodeSeconds} s (${task.preset}, ${task.encoding.name}) through each environment's worker pool, median of ${PASSES} passes after one warm-up; load average before: ${load.toFixed(1)} on ${availableParallelism()} cores`);
+  const nodeAfter = await nodeRow(items, task, n, engines);
+  const mean = (a: number, b: number) => (a + b) / 2;
+  const node: Row = { rates: Object.fromEntries(engines.map((e) => [e, { one: mean(nodeBefore.rates[e].one, nodeAfter.rates[e].one), many: mean(nodeBefore.rates[e].many, nodeAfter.rates[e].many) }])), version: `Node ${process.version} (mean of before and after)` };
+  console.log(`\nBrowser pool: ${genomeCount} episodes of ${task.episodeSeconds} s (${task.preset}, ${task.encoding.name}) through each environment's worker pool, per engine build, median of ${PASSES} passes after one warm-up; commit ${commit}; load average before: ${load.toFixed(1)}, after: ${loadavg()[0].toFixed(1)} on ${availableParallelism()} cores`);
   const table: Record<string, Record<string, string>> = {};
-  for (const [name, r] of Object.entries(rows)) {
+  const all: Array<[string, Row | { error: string }]> = [['Node before', { ...nodeBefore, version: 'Node, before the browsers' }], ['Node after', { ...nodeAfter, version: 'Node, after the browsers' }], ['Node', node], ...Object.entries(rows)];
+  const base = engines[0];
+  for (const [name, r] of all) {
     if ('error' in r) { table[name] = { '1 worker eval/s': `n/a: ${r.error}` }; continue; }
-    table[r.version ?? name] = {
-      '1 worker eval/s': r.one.toFixed(2),
-      [`${n} workers eval/s`]: r.many.toFixed(2),
-      scaling: `${(r.many / r.one).toFixed(2)}x`,
-      'per worker vs Node (1 worker)': `${(r.one / node.one).toFixed(2)}x`,
-      [`per worker vs Node (${n} workers)`]: `${(r.many / node.many).toFixed(2)}x`,
-    };
+    for (const e of engines) {
+      const v = r.rates[e];
+      table[`${r.version ?? name}, ${shortName(e)}`] = {
+        '1 worker eval/s': v.one.toFixed(2),
+        [`${n} workers eval/s`]: v.many.toFixed(2),
+        scaling: `${(v.many / v.one).toFixed(2)}x`,
+        'per worker vs Node (1 worker)': `${(v.one / node.rates[e].one).toFixed(2)}x`,
+        [`per worker vs Node (${n} workers)`]: `${(v.many / node.rates[e].many).toFixed(2)}x`,
+        [`vs ${shortName(base)} here (1 worker)`]: `${(v.one / r.rates[base].one).toFixed(2)}x`,
+      };
+    }
   }
   console.table(table);
+  console.log(`  (per worker vs Node: against Node's pool on the same build, the mean of its rows before and after the browsers; the last column: the build's rate against ${shortName(base)}'s in the same environment)`);
 }
