@@ -24,6 +24,7 @@ import { execSync } from 'node:child_process';
 import { loadavg } from 'node:os';
 import { ENGINE_BUILDS, buildRagdoll, initPhysics } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
+import { joltSolverFor } from '../src/sim/jolt/engine.ts';
 import { resolveTask, type SolverConfig, type TaskConfig } from '../src/core/task.ts';
 import { episodeSteps, randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
@@ -80,6 +81,8 @@ export interface SetupBench {
   iterations: number;
   solver: string;
   cheapSolver: string | null;
+  /** Jolt's steps for the task (src/sim/jolt/engine.ts), as measured: they may change from commit to commit. */
+  joltSolver: string;
   /** CPU ms per simulated second per round, per engine build (ENGINE_BUILDS order), each encoding's settings. */
   builds: number[][];
   /** The default build with CHEAP_SETTINGS, per round; null when the encoding has none. */
@@ -217,6 +220,7 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
     builds: builds.map(shortName),
     setups: cases.map((c) => ({
       key: c.key, label: c.label, iterations: c.task.solverIterations, solver: solverLabel(c.task), cheapSolver: c.cheap ? `${c.cheap.solverIterations} iterations, ${solverLabel(c.cheap)}` : null,
+      joltSolver: joltLabel(c.task),
       builds: c.builds, cheap: c.cheap ? c.cheapMs : null, before: c.old,
     })),
     mujoco,
@@ -248,6 +252,11 @@ async function rawFloor(builds: string[], reps: number, rng: Rng): Promise<Physi
   }
   await initPhysics(NEW_BUILD);
   return got.map((g) => ({ zeroUs: median(g.zero), randomUs: median(g.rand), evaluateUs: median(g.evalUs) }));
+}
+
+function joltLabel(t: TaskConfig): string {
+  const j: { velocitySteps: number; positionSteps: number; substeps?: number } = joltSolverFor(t);
+  return `${j.velocitySteps} velocity / ${j.positionSteps} position steps${j.substeps && j.substeps > 1 ? ` in ${j.substeps} substeps` : ''}`;
 }
 
 function solverLabel(t: TaskConfig): string {
@@ -294,7 +303,7 @@ export function printPhysics(b: PhysicsBench): void {
   if ('line' in b.mujocoSetup) console.log(`MuJoCo, wall time (shared script, before the rounds): ${b.mujocoSetup.line}\nMuJoCo, CPU time (last round): ${b.mujocoLine}`);
   else console.log(`MuJoCo: not measured: ${b.mujocoSetup.error}`);
   for (const line of keepFigures(b)) console.log(line);
-  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheaper settings: ${s.cheapSolver}` : ''}`);
+  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheaper settings: ${s.cheapSolver}` : ''}; Jolt ${s.joltSolver}`);
   if (b.raw) {
     console.log('\nRaw floor (walk-thesis, torques, CPU, through the engine contract):');
     b.raw.forEach((r, i) => console.log(`  ${b.builds[i]}: raw step ${r.zeroUs.toFixed(1)} µs (zero actions), ${r.randomUs.toFixed(1)} µs (random torques); evaluate() ${r.evaluateUs.toFixed(1)} µs/step = ${(r.evaluateUs / r.randomUs).toFixed(2)}x raw`));
