@@ -3,7 +3,12 @@
 // tests/fixtures/golden-cases.ts; seed 2 only doubles the time), evaluated in the page's own Web Workers
 // in Chromium (Playwright) and Firefox ESR (puppeteer-core, as firefox-replay.spec.ts), must give
 // exactly the committed vectors in tests/golden/<build>.json, which Node reproduces in
-// tests/golden.test.ts: same state hash, same fitness bits, same step count.
+// tests/golden.test.ts: same state hash, same fitness bits, same step count. Every build runs
+// on 2 workers (the cases split between two WASM instances); the Jolt family's build also on 1,
+// where one instance builds and frees every case's world in turn (Jolt keeps one global type
+// factory per module, so that is where state left behind by one world would show). The Rapier
+// builds' 1-worker passes are left out for CI's time: measured at load 4-7, each pass of a build
+// took 10-19 s a browser, so they would add about 55 s to the spec (the Jolt one adds about 21 s).
 import { existsSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import puppeteer from 'puppeteer-core';
@@ -18,23 +23,30 @@ const ITEMS: Array<{ task: TaskConfig; genome: number[] }> = PICKED.map(({ c }) 
   return { task, genome: Array.from(caseGenome(c, task)) };
 });
 
-type Evaluate = (items: typeof ITEMS, engine: string) => Promise<{ engines: string[]; results: Array<{ stateHash: string; fitness: number; steps: number }> }>;
+/** Every build on 2 workers; the Jolt family's also on 1. */
+const PASSES = ENGINE_BUILDS.flatMap((b) => (b.family === 'jolt' ? [2, 1] : [2]).map((workers) => ({ pkg: b.package, workers })));
+
+type Evaluate = (items: typeof ITEMS, engine: string, workers: number) => Promise<{ engines: string[]; results: Array<{ stateHash: string; fitness: number; steps: number }> }>;
 
 // Runs in the page (serialised as source: it may use only its argument and the page's globals).
-const inPage = ([items, engine]: readonly [typeof ITEMS, string]) =>
-  window.__ragdoll!.evaluateInWorkers(items, { workers: 2, engine }).then((r) => ({ engines: r.engines, results: r.results.map((x) => ({ stateHash: x.stateHash, fitness: x.fitness, steps: x.steps })) }));
+const inPage = ([items, engine, workers]: readonly [typeof ITEMS, string, number]) =>
+  window.__ragdoll!.evaluateInWorkers(items, { workers, engine }).then((r) => ({ engines: r.engines, results: r.results.map((x) => ({ stateHash: x.stateHash, fitness: x.fitness, steps: x.steps })) }));
 
 async function checkBuilds(evaluate: Evaluate): Promise<void> {
-  for (const { package: pkg } of ENGINE_BUILDS) {
+  for (const { pkg, workers } of PASSES) {
     const golden = readGolden(pkg);
-    const got = await evaluate(ITEMS, pkg);
-    expect(got.engines, pkg).toEqual([golden.engine, golden.engine]);
+    const t0 = Date.now();
+    const got = await evaluate(ITEMS, pkg, workers);
+    // Wall time of each pass, for the spec's cost in CI (reported, never asserted).
+    console.log(`${test.info().title.split(':')[0]}: ${pkg} on ${workers} worker${workers === 1 ? '' : 's'}, ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+    expect(got.engines, `${pkg} on ${workers} workers`).toEqual(new Array(workers).fill(golden.engine));
     // Fitness compared as exact bits (toBe on numbers is Object.is).
     const vectors = PICKED.map(({ i }) => golden.vectors[i]);
+    const label = `${pkg} on ${workers} workers`;
     const want = vectors.map((v) => `${caseLabel(v)}: ${v.stateHash} ${v.fitness} ${v.steps}`);
     const have = got.results.map((r, k) => `${caseLabel(PICKED[k].c)}: ${r.stateHash} ${r.fitness} ${r.steps}`);
-    expect(have, pkg).toEqual(want);
-    got.results.forEach((r, k) => expect(r.fitness, have[k]).toBe(vectors[k].fitness));
+    expect(have, label).toEqual(want);
+    got.results.forEach((r, k) => expect(r.fitness, `${label}: ${have[k]}`).toBe(vectors[k].fitness));
   }
 }
 
@@ -46,7 +58,7 @@ async function openPage(page: Page): Promise<void> {
 test('Chromium: the page workers reproduce the golden vectors of every engine build', async ({ page }) => {
   test.setTimeout(240_000);
   await openPage(page);
-  await checkBuilds((items, engine) => page.evaluate(inPage, [items, engine] as const));
+  await checkBuilds((items, engine, workers) => page.evaluate(inPage, [items, engine, workers] as const));
 });
 
 test('Firefox: the page workers reproduce the golden vectors of every engine build', async ({ baseURL }) => {
@@ -58,7 +70,7 @@ test('Firefox: the page workers reproduce the golden vectors of every engine bui
     await page.goto(baseURL!, { waitUntil: 'load' });
     await page.waitForFunction(() => window.__ragdoll !== undefined);
     test.info().annotations.push({ type: 'firefox', description: await browser.version() });
-    await checkBuilds((items, engine) => page.evaluate(inPage, [items, engine] as const));
+    await checkBuilds((items, engine, workers) => page.evaluate(inPage, [items, engine, workers] as const));
   } finally {
     await browser.close();
   }
