@@ -13,7 +13,8 @@
  *    hard task, 10 s episodes run to their end (endOnFall off), in interleaved rounds: each round
  *    visits every setting in a rotated order with that round's genome (a seeded stream).
  * Then the pick: per encoding the cheapest setting (median CPU) whose figures pass every check
- * with margin (each within 0.8 of its bound). Everything on the vendored Jolt build through
+ * with margin (each within 0.8 of its bound) and whose gaps do so on ten more genome seeds of the
+ * same hard tasks (4-13); when no setting passes every check, the gaps alone decide. Everything on the vendored Jolt build through
  * evaluate(), the setting applied with withJoltSolver (measurement only).
  *
  *   nice -n 10 npx tsx bench/jolt-solver.ts [--grid 4/1,8/2,10/2x2,...] [--rounds 5]
@@ -30,7 +31,7 @@ import { HARD_EPISODES, maxTorqueReports, quantile, stepGaps, type LimitReport }
 import { median } from './stats.ts';
 
 /** Iterations alone, then substeps (v/p x n: n Jolt steps of 1 / (60 n) s per physics step). */
-const DEFAULT_GRID = '4/1,6/1,8/2,10/2,12/3,20/4,30/6,40/8,60/12,2/1x2,4/1x2,6/1x2,8/2x2,10/2x2,4/1x3';
+const DEFAULT_GRID = '4/1,6/1,8/2,10/2,12/3,20/4,30/6,40/8,60/12,2/1x2,4/1x2,6/1x2,8/2x2,10/2x2,4/1x3,8/2x3,10/2x3,8/2x4';
 const argOf = (name: string): string | undefined => {
   const i = process.argv.indexOf(`--${name}`);
   return i < 0 ? undefined : process.argv[i + 1] ?? '';
@@ -50,6 +51,8 @@ for (const e of ENCODINGS) if (!HARD_EPISODES[e]) throw new Error(`bench/jolt-so
 const label = (s: JoltSteps): string => `${s.velocitySteps}/${s.positionSteps}${s.substeps > 1 ? `x${s.substeps}` : ''}`;
 const cm = (m: number): string => (m * 100).toFixed(2);
 const MARGIN = 0.8;
+/** Genome seeds the tests do not run: the pick must hold its gaps with margin there too. */
+const HELD_OUT = [4, 5, 6, 7, 8, 9, 10, 11, 12, 13];
 
 interface Checks { p50: number; p99: number; max: number; hard: LimitReport; torque: LimitReport | null }
 
@@ -110,19 +113,31 @@ console.log('| encoding | vel/pos | gap p50 | gap p99 | gap worst | hard: hinge 
 console.log('|---|---|---|---|---|---|---|---|---|');
 const picks: Record<string, string> = {};
 for (const enc of ENCODINGS) {
-  let best: { s: JoltSteps; ms: number } | null = null;
+  const all: Array<{ s: JoltSteps; ms: number; every: boolean }> = [];
   for (const s of GRID) {
     const key = `${enc} ${label(s)}`;
     const c = checks.get(key)!, ms = median(cpu.get(key)!);
     const sh = shares(c), worst = Math.max(...sh);
     const verdict = worst >= 1 ? 'fail' : worst > MARGIN ? `pass (${(worst * 100).toFixed(0)} % of a bound)` : `pass, margin (${(worst * 100).toFixed(0)} %)`;
-    if (worst <= MARGIN && (!best || ms < best.ms)) best = { s, ms };
+    if (Math.max(sh[0], sh[1]) <= MARGIN) all.push({ s, ms, every: worst <= MARGIN });
     const h = c.hard, t = c.torque;
     const tq = t ? `${t.hingeOver.toFixed(2)} / ${t.offAxis.toFixed(2)} / ${t.ballOverP95.toFixed(3)} / ${t.ballOverMax.toFixed(2)} / ${cm(t.sepP99)} / ${cm(t.sepMax)}` : '-';
     console.log(`| ${enc} | ${label(s)} | ${cm(c.p50)} | ${cm(c.p99)} | ${cm(c.max)} | ${h.hingeOver.toFixed(2)} / ${h.ballOverP95.toFixed(3)} / ${h.ballOverMax.toFixed(2)} | ${tq} | ${verdict} | ${ms.toFixed(2)} |`);
   }
-  picks[enc] = best ? `${label(best.s)} (${best.ms.toFixed(2)} ms/sim-s)` : 'none passes with margin';
+  // The cheapest candidate whose gaps also hold with margin on seeds the tests do not run;
+  // when no setting passes every check, the gaps alone decide (and the pick says so).
+  const every = all.some((a) => a.every);
+  const candidates = all.filter((a) => a.every === every || !every).sort((a, b) => a.ms - b.ms);
+  const tried: string[] = [];
+  let pick = 'none';
+  for (const a of candidates) {
+    const gaps = withJoltSolver(a.s, () => stepGaps(HARD_EPISODES[enc].map((e) => ({ task: e.task, seeds: HELD_OUT })), {}));
+    const p99 = quantile(gaps, 0.99), max = gaps[gaps.length - 1];
+    tried.push(`${label(a.s)} p99 ${cm(p99)} worst ${cm(max)}`);
+    if (p99 / 0.02 <= MARGIN && max / 0.12 <= MARGIN) { pick = `${label(a.s)} (${a.ms.toFixed(2)} ms/sim-s)`; break; }
+  }
+  picks[enc] = `${every ? '' : 'no setting passes every check with margin; by the gaps alone: '}${pick}; seeds ${HELD_OUT[0]}-${HELD_OUT[HELD_OUT.length - 1]}: ${tried.join(', ')}`;
 }
 console.log('');
-console.log('Cheapest passing with margin, per encoding (now in JOLT_SOLVERS):');
+console.log('Cheapest passing with margin, also on the held-out seeds, per encoding, against JOLT_SOLVERS:');
 for (const enc of ENCODINGS) console.log(`  ${enc}: ${picks[enc]}   [JOLT_SOLVERS: ${label(JOLT_SOLVERS[enc as keyof typeof JOLT_SOLVERS])}]`);

@@ -16,19 +16,20 @@ export { JOLT_PACKAGE, JOLT_VERSION } from './package.ts';
  * Jolt's steps per encoding: the cheapest setting of a grid (bench/jolt-solver.ts; the table is
  * in docs/physics.md "Jolt: settings per encoding") that holds the joints on the encoding's hard
  * episodes (tests/joint-integrity.test.ts: per-step worst anchor gap p99 <= 2 cm, worst <= 12 cm)
- * with margin, also on ten seeds the tests do not run. Iterations alone hold the walking setup
- * only from 30 / 6 (p99 1.88 cm, no margin); two half steps of 8 / 2 hold it at 1.08 cm for less
- * CPU. The torque encodings need three thirds of a step (with fewer, their gaps exceed 2 cm), and
- * even then the hinges twist off their axis under sustained maximal torque more than Rapier's
- * (tests/model.test.ts's Jolt bounds). A Record over the encodings' names, so a new encoding
- * does not typecheck until it has its Jolt setting.
+ * with margin (within 0.8 of both bounds), also on ten genome seeds the tests do not run.
+ * Iterations alone hold the walking setup only from 30 / 6 (p99 1.88 cm, no margin); two half
+ * steps of 8 / 2 hold it at 1.08 cm for less CPU. The torque encodings need three or four steps
+ * a physics step (with fewer, their gaps exceed 2 cm), and even then the hinges twist off their
+ * axis under sustained maximal torque more than Rapier's (tests/model.test.ts's Jolt bounds).
+ * A Record over the encodings' names, so a new encoding does not typecheck until it has its
+ * Jolt setting.
  */
 export const JOLT_SOLVERS: Readonly<Record<EncodingName, JoltSteps>> = {
   motor: { velocitySteps: 8, positionSteps: 2, substeps: 2 },
   balance: { velocitySteps: 8, positionSteps: 2, substeps: 2 },
-  gait: { velocitySteps: 10, positionSteps: 2, substeps: 1 },
+  gait: { velocitySteps: 12, positionSteps: 3, substeps: 1 },
   torque: { velocitySteps: 10, positionSteps: 2, substeps: 3 },
-  'force-torque': { velocitySteps: 10, positionSteps: 2, substeps: 3 },
+  'force-torque': { velocitySteps: 8, positionSteps: 2, substeps: 4 },
 };
 
 /**
