@@ -7,8 +7,8 @@
 // on 2 workers (the cases split between two WASM instances); the Jolt family's build also on 1,
 // where one instance builds and frees every case's world in turn (Jolt keeps one global type
 // factory per module, so that is where state left behind by one world would show). The Rapier
-// builds' 1-worker passes are left out for CI's time: measured at load 4-7, each pass of a build
-// took 10-19 s a browser, so they would add about 55 s to the spec (the Jolt one adds about 21 s).
+// builds' 1-worker passes are left out for CI's time: measured at load 4-7, a pass of one build
+// took 9-19 s a browser, so they would add about 55 s to the spec; the Jolt one adds 9-11 s a browser.
 import { existsSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import puppeteer from 'puppeteer-core';

@@ -19,15 +19,15 @@ describe('the engine setting', () => {
     const opts = engineOptions();
     expect(opts.map((o) => o.value)).toEqual(ENGINE_BUILDS.map((b) => b.package));
     expect(opts[0].value).toBe(DEFAULT_ENGINE_PACKAGE);
-    expect(opts[0].label).toBe(`${DEFAULT_ENGINE_PACKAGE} (rapier, default)`);
-    expect(opts.find((o) => o.value === JOLT)!.label).toBe(`${JOLT} (jolt, opt-in)`);
-    expect(opts.filter((o) => o.label.endsWith('default)'))).toHaveLength(1);
+    expect(opts[0].label).toBe(`rapier · default · ${DEFAULT_ENGINE_PACKAGE}`);
+    expect(opts.find((o) => o.value === JOLT)!.label).toBe(`jolt · opt-in · ${JOLT}`);
+    expect(opts.filter((o) => o.label.includes(' default '))).toHaveLength(1);
     ENGINE_BUILDS.forEach((b, i) => expect(opts[i].title).toBe(`${b.description}.`));
     // A build added to the registry reaches the options without naming it here.
     const more = engineOptions([...ENGINE_BUILDS, { package: 'other-engine', family: 'other', description: 'a third family' }]);
-    expect(more.at(-1)).toEqual({ value: 'other-engine', label: 'other-engine (other, opt-in)', title: 'a third family.' });
+    expect(more.at(-1)).toEqual({ value: 'other-engine', label: 'other · opt-in · other-engine', title: 'a third family.' });
     // The default is the registry's, not the first entry's by position.
-    expect(engineOptions(ENGINE_BUILDS, JOLT).find((o) => o.value === JOLT)!.label).toBe(`${JOLT} (jolt, default)`);
+    expect(engineOptions(ENGINE_BUILDS, JOLT).find((o) => o.value === JOLT)!.label).toBe(`jolt · default · ${JOLT}`);
   });
 
   it('is the form model\'s "Physics engine" select in the run group, with each build in its help', () => {

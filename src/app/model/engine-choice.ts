@@ -12,11 +12,15 @@ export interface EngineOption { value: string; label: string; title: string }
 
 type Builds = readonly Pick<EngineBuild, 'package' | 'family' | 'description'>[];
 
-/** One option per registered build: its package (what run files name), family, and whether it is the default. */
+/**
+ * One option per registered build: its family and whether it is the default first (a closed
+ * select in the narrow form shows only the start of its label), then its package (what run
+ * files name).
+ */
 export function engineOptions(builds: Builds = ENGINE_BUILDS, defaultPackage: string = DEFAULT_ENGINE_PACKAGE): EngineOption[] {
   return builds.map((b) => {
     const role = b.package === defaultPackage ? 'default' : 'opt-in';
-    return { value: b.package, label: `${b.package} (${b.family}, ${role})`, title: `${b.description}.` };
+    return { value: b.package, label: `${b.family} · ${role} · ${b.package}`, title: `${b.description}.` };
   });
 }
 
