@@ -199,6 +199,10 @@ describe('Jolt engine (the contract)', () => {
     const engine = await loadJoltEngine();
     expect(engine.family).toBe('jolt');
     expect(JOLT_VERSION.startsWith(`${record.joltPhysicsJs.version}+jolt-${record.joltPhysics.version}+`)).toBe(true);
+    // The version names the steps table too (a task does not record Jolt's steps): a run made
+    // at other steps, or before the table, is refused rather than replayed on other physics.
+    expect(engine.version).toMatch(new RegExp(`^${JOLT_VERSION.replace(/[.+]/g, '\\$&')}\\+steps-[0-9a-f]{8}$`));
+    await expect(initPhysics(`jolt-physics-simd-det@${JOLT_VERSION}`)).rejects.toThrow(/is not installed/);
     engine.buildRagdoll(task).free();
   });
 

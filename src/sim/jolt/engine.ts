@@ -7,6 +7,7 @@
 import type { EncodingName } from '../../core/control/encodings.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import type { Engine, RagdollSim } from '../engine.ts';
+import { hashString } from '../../core/util/hash.ts';
 import { buildJoltRagdoll, loadJolt, type JoltModule, type JoltSolver } from './ragdoll.ts';
 
 import { JOLT_VERSION } from './package.ts';
@@ -97,8 +98,16 @@ export function buildJoltSteps(J: JoltModule, task: TaskConfig, s: JoltSteps): R
   };
 }
 
+/**
+ * The engine version a run file names: the build's, plus a digest of JOLT_SOLVERS. A task
+ * records Rapier's solver settings, but Jolt's come from this table, so a change to it is a
+ * change of engine: runs made before it are refused by name ("not installed") rather than
+ * replayed on other physics.
+ */
+export const JOLT_ENGINE_VERSION = `${JOLT_VERSION}+steps-${hashString(JSON.stringify(JOLT_SOLVERS)).slice(0, 8)}`;
+
 /** Loads and initialises the build: the contract's Engine. */
 export async function loadJoltEngine(): Promise<Engine> {
   const J = await loadJolt();
-  return { family: 'jolt', version: JOLT_VERSION, buildRagdoll: (task) => buildJoltSteps(J, task, measuring ?? joltSolverFor(task)) };
+  return { family: 'jolt', version: JOLT_ENGINE_VERSION, buildRagdoll: (task) => buildJoltSteps(J, task, measuring ?? joltSolverFor(task)) };
 }
