@@ -12,9 +12,10 @@
  * (a comma list of row names) runs only those rows.
  */
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
-import { existsSync } from 'node:fs';
+import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { createServer } from 'node:net';
-import { availableParallelism, loadavg } from 'node:os';
+import { availableParallelism, loadavg, tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { chromium } from '@playwright/test';
 import puppeteer from 'puppeteer-core';
 import { randomGenome } from '../src/core/control/encodings.ts';
@@ -52,14 +53,20 @@ function freePort(): Promise<number> {
   });
 }
 
-async function serve(): Promise<{ url: string; proc: ChildProcess }> {
-  const b = spawnSync('npx', ['vite', 'build', '--logLevel', 'error'], { cwd: ROOT, encoding: 'utf8' });
+/**
+ * Builds the page into a directory of its own and serves it: a build of dist/ by anything else
+ * while the bench runs (the e2e tests build it) would replace the chunks the page loads on
+ * demand (the Jolt build's among them) under the open page.
+ */
+async function serve(): Promise<{ url: string; proc: ChildProcess; outDir: string }> {
+  const outDir = mkdtempSync(join(tmpdir(), 'bench-browser-dist-'));
+  const b = spawnSync('npx', ['vite', 'build', '--logLevel', 'error', '--outDir', outDir, '--emptyOutDir'], { cwd: ROOT, encoding: 'utf8' });
   if (b.status !== 0) throw new Error(`vite build failed: ${b.stderr || b.stdout}`);
   const port = await freePort();
-  const proc = spawn('npx', ['vite', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1'], { cwd: ROOT, stdio: 'ignore', detached: true });
+  const proc = spawn('npx', ['vite', 'preview', '--outDir', outDir, '--port', String(port), '--strictPort', '--host', '127.0.0.1'], { cwd: ROOT, stdio: 'ignore', detached: true });
   const url = `http://127.0.0.1:${port}/`;
   for (let i = 0; i < 100; i++) {
-    try { if ((await fetch(url)).ok) return { url, proc }; } catch { /* not up yet */ }
+    try { if ((await fetch(url)).ok) return { url, proc, outDir }; } catch { /* not up yet */ }
     await new Promise((r) => setTimeout(r, 200));
   }
   process.kill(-proc.pid!);
@@ -155,7 +162,7 @@ export async function benchBrowser(genomeCount = 16): Promise<void> {
   // Node's pool before and after the browsers, and the browsers compared with the mean of the
   // two: the browser rows take minutes, over which the machine's load drifts.
   const nodeBefore = await nodeRow(items, task, n, engines);
-  const { url, proc } = await serve();
+  const { url, proc, outDir } = await serve();
   try {
     // The second Chromium row idles the page's own view (1 frame a second): what the page's
     // rendering (software WebGL on these machines) takes from the workers on 2 cores.
@@ -168,6 +175,7 @@ export async function benchBrowser(genomeCount = 16): Promise<void> {
     }
   } finally {
     process.kill(-proc.pid!);
+    rmSync(outDir, { recursive: true, force: true });
   }
   const nodeAfter = await nodeRow(items, task, n, engines);
   const mean = (a: number, b: number) => (a + b) / 2;
