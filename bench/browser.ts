@@ -1,8 +1,8 @@
 /**
  * `npm run bench browser`: evaluations per second through the page's own worker pool in headless
  * Chromium (Playwright) and Firefox ESR (puppeteer-core over WebDriver BiDi), next to the Node
- * pool on the same genomes, for 1 and N workers, per engine build (Rapier SIMD and Jolt by default;
- * BENCH_ENGINES=<build or family>,... names others); per worker as a ratio to Node's pool on the
+ * pool on the same genomes, for 1 and N workers, per engine build (each family's first by default:
+ * Rapier SIMD; BENCH_ENGINES=<build or family>,... names others); per worker as a ratio to Node's pool on the
  * same build, and each build's rate against Rapier SIMD's in the same environment. Builds the page
  * with Vite and serves dist/ with `vite preview`, as the e2e tests do. The task is the page's
  * reach task with the torque encoding (5 s episodes). The page is opened with ?fps=10, the frame
@@ -56,7 +56,7 @@ function freePort(): Promise<number> {
 /**
  * Builds the page into a directory of its own and serves it: a build of dist/ by anything else
  * while the bench runs (the e2e tests build it) would replace the chunks the page loads on
- * demand (the Jolt build's among them) under the open page.
+ * demand under the open page.
  */
 async function serve(): Promise<{ url: string; proc: ChildProcess; outDir: string }> {
   const outDir = mkdtempSync(join(tmpdir(), 'bench-browser-dist-'));

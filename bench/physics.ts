@@ -1,13 +1,13 @@
 /**
- * Physics benchmarks: every engine build (ENGINE_BUILDS: both Rapier builds and Jolt) side by
+ * Physics benchmarks: every engine build (ENGINE_BUILDS: both Rapier builds) side by
  * side with a peer engine, in CPU time (process user + system time around each episode: on a
  * shared, loaded machine wall time mostly measures the other processes):
  * - CPU ms per simulated second of the full evaluate() (controller, sensors, foot contacts, gait
  *   trace, fitness: everything a candidate costs) for each setup the project runs (the walking
  *   setup, the thesis's torque encodings, the closed-loop gait), 10 s episodes of random genomes
  *   run to their end (endOnFall false, so a fall on one engine does not shorten its episode, and
- *   every episode is as long as MuJoCo's), each build at each encoding's solver settings (Jolt at
- *   its own, src/sim/jolt/engine.ts); on the default build also with the cheaper settings new
+ *   every episode is as long as MuJoCo's), each build at each encoding's solver settings; on the
+ *   default build also with the cheaper settings new
  *   presets may adopt (CHEAP_SETTINGS: tests/joint-integrity.test.ts holds them to the joint
  *   limits), and "before": the setup runs used until the SIMD build and the per-encoding solver
  *   settings (deterministic build, 12 solver iterations, engine-default solver settings);
@@ -17,14 +17,13 @@
  * - the raw floor (building the ragdoll and stepping it through the engine contract, no
  *   evaluate() bookkeeping) against the full evaluate() episode, per build.
  * Rounds interleave the builds (the first one rotating) and the table reports medians.
- * `keepFigures` reads issue 20's figures off the result: Jolt's keep rule (<= 0.5x Rapier SIMD
- * on the walking and torque setups) and the MuJoCo targets.
+ * `keepFigures` reads the targets against MuJoCo off the result (walking <= 1.5x, torque
+ * <= 2.0x). (A second engine family, Jolt, was measured here and not kept: docs/physics.md.)
  */
 import { execSync } from 'node:child_process';
 import { loadavg } from 'node:os';
 import { ENGINE_BUILDS, buildRagdoll, initPhysics } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { joltSolverFor } from '../src/sim/jolt/engine.ts';
 import { resolveTask, type SolverConfig, type TaskConfig } from '../src/core/task.ts';
 import { episodeSteps, randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
@@ -81,8 +80,6 @@ export interface SetupBench {
   iterations: number;
   solver: string;
   cheapSolver: string | null;
-  /** Jolt's steps for the task (src/sim/jolt/engine.ts), as measured: they may change from commit to commit. */
-  joltSolver: string;
   /** CPU ms per simulated second per round, per engine build (ENGINE_BUILDS order), each encoding's settings. */
   builds: number[][];
   /** The default build with CHEAP_SETTINGS, per round; null when the encoding has none. */
@@ -144,7 +141,7 @@ export const shortName = (pkg: string): string => pkg.replace(/^@[^/]+\//, '').r
 export function measuredCommit(): string {
   try {
     const head = execSync('git rev-parse --short HEAD', { encoding: 'utf8' }).trim();
-    const dirty = execSync('git status --porcelain -- src vendor', { encoding: 'utf8' }).split('\n').filter(Boolean).map((l) => l.slice(3));
+    const dirty = execSync('git status --porcelain -- src', { encoding: 'utf8' }).split('\n').filter(Boolean).map((l) => l.slice(3));
     return dirty.length ? `${head} with uncommitted ${dirty.join(', ')}` : head;
   } catch {
     return 'unknown (not a git checkout)';
@@ -220,7 +217,6 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
     builds: builds.map(shortName),
     setups: cases.map((c) => ({
       key: c.key, label: c.label, iterations: c.task.solverIterations, solver: solverLabel(c.task), cheapSolver: c.cheap ? `${c.cheap.solverIterations} iterations, ${solverLabel(c.cheap)}` : null,
-      joltSolver: joltLabel(c.task),
       builds: c.builds, cheap: c.cheap ? c.cheapMs : null, before: c.old,
     })),
     mujoco,
@@ -254,11 +250,6 @@ async function rawFloor(builds: string[], reps: number, rng: Rng): Promise<Physi
   return got.map((g) => ({ zeroUs: median(g.zero), randomUs: median(g.rand), evaluateUs: median(g.evalUs) }));
 }
 
-function joltLabel(t: TaskConfig): string {
-  const j: { velocitySteps: number; positionSteps: number; substeps?: number } = joltSolverFor(t);
-  return `${j.velocitySteps} velocity / ${j.positionSteps} position steps${j.substeps && j.substeps > 1 ? ` in ${j.substeps} substeps` : ''}`;
-}
-
 function solverLabel(t: TaskConfig): string {
   const s = t.solver;
   if (!s) return 'engine defaults';
@@ -277,7 +268,7 @@ const fmtRange = (r: Ratio | null): string => (r ? `${r.median.toFixed(2)}x (rou
 export function printPhysics(b: PhysicsBench): void {
   const mj = b.mujoco.filter((v): v is number => v !== null);
   console.log(`\nPhysics side by side: CPU ms per simulated second of the full evaluate() (median of ${b.rounds} interleaved rounds of ${EPISODE_SECONDS} s episodes run to their end, one thread)`);
-  console.log(`  commit ${b.commit}; load ${Math.min(...b.loads).toFixed(1)}-${Math.max(...b.loads).toFixed(1)}; every engine build at each encoding's solver settings (Jolt at its own); "cheaper settings": ${shortName(NEW_BUILD)} with CHEAP_SETTINGS (bench/physics.ts); before: ${shortName(OLD_BUILD)}, ${OLD_ITERATIONS} iterations, engine defaults`);
+  console.log(`  commit ${b.commit}; load ${Math.min(...b.loads).toFixed(1)}-${Math.max(...b.loads).toFixed(1)}; every engine build at each encoding's solver settings; "cheaper settings": ${shortName(NEW_BUILD)} with CHEAP_SETTINGS (bench/physics.ts); before: ${shortName(OLD_BUILD)}, ${OLD_ITERATIONS} iterations, engine defaults`);
   const rows: Record<string, Record<string, string>> = {};
   for (const s of b.setups) {
     const row: Record<string, string> = {};
@@ -303,36 +294,24 @@ export function printPhysics(b: PhysicsBench): void {
   if ('line' in b.mujocoSetup) console.log(`MuJoCo, wall time (shared script, before the rounds): ${b.mujocoSetup.line}\nMuJoCo, CPU time (last round): ${b.mujocoLine}`);
   else console.log(`MuJoCo: not measured: ${b.mujocoSetup.error}`);
   for (const line of keepFigures(b)) console.log(line);
-  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheaper settings: ${s.cheapSolver}` : ''}; Jolt ${s.joltSolver}`);
+  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheaper settings: ${s.cheapSolver}` : ''}`);
   if (b.raw) {
     console.log('\nRaw floor (walk-thesis, torques, CPU, through the engine contract):');
     b.raw.forEach((r, i) => console.log(`  ${b.builds[i]}: raw step ${r.zeroUs.toFixed(1)} µs (zero actions), ${r.randomUs.toFixed(1)} µs (random torques); evaluate() ${r.evaluateUs.toFixed(1)} µs/step = ${(r.evaluateUs / r.randomUs).toFixed(2)}x raw`));
   }
 }
 
-/**
- * Issue 20's figures: Jolt's keep rule (full evaluate() CPU <= 0.5x Rapier SIMD's on the walking
- * and torque setups) and the targets against MuJoCo (Rapier walking <= 1.5x, torque <= 2.0x;
- * Jolt walking <= 1.0x), for the setups and builds this run measured.
- */
+/** The targets against MuJoCo (walking <= 1.5x, torque <= 2.0x), for the setups this run measured. */
 export function keepFigures(b: PhysicsBench): string[] {
-  const jolt = ENGINE_BUILDS.findIndex((e) => e.family === 'jolt');
   const setup = (key: string) => b.setups.find((s) => s.key === key);
   const verdict = (r: Ratio | null, limit: number) => (r ? (r.median <= limit ? 'meets' : 'misses') : 'not measured');
-  const out = ['\nIssue 20 figures (medians of the rounds\' ratios):'];
+  const out = ['\nTargets against MuJoCo (medians of the rounds\' ratios):'];
   for (const key of ['walking', 'torque']) {
     const s = setup(key);
     if (!s) continue;
     const rapier = pairedRatio(s.builds[0], b.mujoco);
     const target = key === 'walking' ? 1.5 : 2.0;
     out.push(`  ${b.builds[0]} ${key} / MuJoCo: ${fmt(rapier)} (target <= ${target.toFixed(1)}x: ${verdict(rapier, target)})`);
-    if (jolt < 0) continue;
-    const keep = pairedRatio(s.builds[jolt], s.builds[0]);
-    out.push(`  ${b.builds[jolt]} ${key} / ${b.builds[0]}: ${fmtRange(keep)} (keep rule <= 0.50x: ${verdict(keep, 0.5)})`);
-    if (key === 'walking') {
-      const jm = pairedRatio(s.builds[jolt], b.mujoco);
-      out.push(`  ${b.builds[jolt]} walking / MuJoCo: ${fmt(jm)} (target <= 1.0x: ${verdict(jm, 1.0)})`);
-    }
   }
   return out;
 }

@@ -4,15 +4,14 @@
 // in Chromium (Playwright) and Firefox ESR (puppeteer-core, as firefox-replay.spec.ts), must give
 // exactly the committed vectors in tests/golden/<build>.json, which Node reproduces in
 // tests/golden.test.ts: same state hash, same fitness bits, same step count. Every build runs
-// on 2 workers (the cases split between two WASM instances); the Jolt family's build also on 1,
-// where one instance builds and frees every case's world in turn (Jolt keeps one global type
-// factory per module, so that is where state left behind by one world would show). The Rapier
-// builds' 1-worker passes are left out for CI's time: measured at load 4-7, a pass of one build
-// took 9-19 s a browser, so they would add about 55 s to the spec; the Jolt one adds 9-11 s a browser.
+// on 2 workers (the cases split between two WASM instances); the default build also on 1, where
+// one instance builds and frees every case's world in turn (where state left behind by one world
+// would show). The other builds' 1-worker passes are left out for CI's time: measured at load
+// 4-7, a pass of one build took 9-19 s a browser.
 import { existsSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import puppeteer from 'puppeteer-core';
-import { ENGINE_BUILDS } from '../src/sim/engines.ts';
+import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS } from '../src/sim/engines.ts';
 import { CASES, caseGenome, caseLabel, caseTask, readGolden } from '../tests/fixtures/golden-cases.ts';
 import type { TaskConfig } from '../src/core/task.ts';
 
@@ -23,8 +22,8 @@ const ITEMS: Array<{ task: TaskConfig; genome: number[] }> = PICKED.map(({ c }) 
   return { task, genome: Array.from(caseGenome(c, task)) };
 });
 
-/** Every build on 2 workers; the Jolt family's also on 1. */
-const PASSES = ENGINE_BUILDS.flatMap((b) => (b.family === 'jolt' ? [2, 1] : [2]).map((workers) => ({ pkg: b.package, workers })));
+/** Every build on 2 workers; the default build also on 1. */
+const PASSES = ENGINE_BUILDS.flatMap((b) => (b.package === DEFAULT_ENGINE_PACKAGE ? [2, 1] : [2]).map((workers) => ({ pkg: b.package, workers })));
 
 type Evaluate = (items: typeof ITEMS, engine: string, workers: number) => Promise<{ engines: string[]; results: Array<{ stateHash: string; fitness: number; steps: number }> }>;
 

@@ -1,9 +1,8 @@
 // The page's "Physics engine" setting (src/app/model/engine-choice.ts): a default Evolve runs on
-// the default build and never fetches the Jolt build's chunk; Jolt chosen in the page evolves a
-// small run whose stored file names the Jolt engine id, replays bit for bit in the page and in the
-// CLI (Node), plays live from the replay and from the live view (a reset builds the next world in
-// the same play worker: Jolt takes one live world per WASM instance), and resumes on its own
-// build whatever the setting says. Waits follow the page's hook and test ids, never the clock.
+// the default build; another build chosen in the page (Rapier's deterministic one) evolves a
+// small run whose stored file names that build's engine id, replays bit for bit in the page and
+// in the CLI (Node), plays live from the replay and from the live view (a reset builds the next
+// world in the same play worker), and resumes on its own build whatever the setting says. Waits follow the page's hook and test ids, never the clock.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test, type Page } from '@playwright/test';
@@ -12,12 +11,10 @@ import { readGolden } from '../tests/fixtures/golden-cases.ts';
 import { startRun, tempDir, waitIdle, watchConsole } from './helpers.ts';
 import { cli, replayCandidate, runRows } from './runs-helpers.ts';
 
-const JOLT = ENGINE_BUILDS.find((b) => b.family === 'jolt')!.package;
+const OTHER = ENGINE_BUILDS.find((b) => b.package !== DEFAULT_ENGINE_PACKAGE)!.package;
 /** The engine ids the builds report (the golden vectors record them, and Node checks those). */
-const JOLT_ID = readGolden(JOLT).engine;
+const OTHER_ID = readGolden(OTHER).engine;
 const DEFAULT_ID = readGolden(DEFAULT_ENGINE_PACKAGE).engine;
-/** The Jolt build's own chunk (vendor/jolt/jolt-physics.simd-det.wasm-compat.js, 4 MB). */
-const JOLT_CHUNK = /\/assets\/jolt-physics[^/]*\.js$/;
 /** A Rapier build's chunk: what a worker fetches to start the default engine. */
 const RAPIER_CHUNK = /\/assets\/rapier-[^/]*\.js$/;
 const P = 'window.__ragdollPlay';
@@ -49,7 +46,7 @@ async function resetAndLeave(page: Page): Promise<void> {
   await page.waitForFunction(`!${P}.open`, undefined, { polling: 100 });
 }
 
-test('the setting lists every build, the default first; a default Evolve never fetches the Jolt chunk', async ({ page }) => {
+test('the setting lists every build, the default first; a default Evolve runs on the default', async ({ page }) => {
   test.setTimeout(180_000);
   const errors = watchConsole(page);
   const urls = watchRequests(page);
@@ -58,24 +55,22 @@ test('the setting lists every build, the default first; a default Evolve never f
   await expect(select).toHaveValue(DEFAULT_ENGINE_PACKAGE);
   const options = await select.locator('option').evaluateAll((os) => os.map((o) => ({ value: (o as HTMLOptionElement).value, text: o.textContent })));
   expect(options.map((o) => o.value)).toEqual(ENGINE_BUILDS.map((b) => b.package));
-  expect(options.find((o) => o.value === JOLT)!.text).toContain('opt-in');
+  expect(options.find((o) => o.value === OTHER)!.text).toContain('opt-in');
 
   await startRun(page, { population: 4, elitism: 1, generations: 1, episodeSeconds: 1, seed: 2, workers: 2, speed: 'Max' });
   await waitIdle(page);
   expect(await page.evaluate(() => window.__ragdoll!.run!.engine)).toBe(DEFAULT_ID);
-  // The workers' requests are seen (a Rapier chunk), and none was for Jolt's.
+  // The workers fetched a Rapier chunk (loaded on demand, not with the page).
   expect(urls.filter((u) => RAPIER_CHUNK.test(u)).length).toBeGreaterThan(0);
-  expect(urls.filter((u) => JOLT_CHUNK.test(u) || /jolt/i.test(u))).toEqual([]);
   expect(errors).toEqual([]);
 });
 
-test('Jolt chosen in the page: evolve, stop, the stored run names it, replays bit for bit, plays live, resumes on it', async ({ page }) => {
+test('another build chosen in the page: evolve, stop, the stored run names it, replays bit for bit, plays live, resumes on it', async ({ page }) => {
   test.setTimeout(420_000);
   const dir = tempDir('engine-setting');
   const errors = watchConsole(page);
-  const urls = watchRequests(page);
   await page.goto('./');
-  await engineSelect(page).selectOption(JOLT);
+  await engineSelect(page).selectOption(OTHER);
   // More generations than the test waits for (the walk preset stops early only at fitness 1, out of
   // reach of 1 s episodes): the run is still going when Stop is pressed, however fast it went.
   const GENERATIONS = 200;
@@ -84,21 +79,20 @@ test('Jolt chosen in the page: evolve, stop, the stored run names it, replays bi
   await page.getByRole('button', { name: 'Stop', exact: true }).click();
   await waitIdle(page);
   const run = await page.evaluate(() => ({ engine: window.__ragdoll!.run!.engine, status: window.__ragdoll!.run!.status, generations: window.__ragdoll!.run!.generations.length }));
-  expect(run.engine).toBe(JOLT_ID);
+  expect(run.engine).toBe(OTHER_ID);
   expect(run.status).toBe('stopped');
   expect(run.generations).toBeGreaterThanOrEqual(2);
   expect(run.generations).toBeLessThan(GENERATIONS);
-  expect(urls.filter((u) => JOLT_CHUNK.test(u)).length).toBeGreaterThan(0);
 
-  // The stored run (the library's export is the stored file) names the Jolt build, and Node replays it to its bits.
+  // The stored run (the library's export is the stored file) names the chosen build, and Node replays it to its bits.
   const row = runRows(page).first();
   await expect(row.getByTestId('run-generations')).toHaveText(String(run.generations));
   const download = page.waitForEvent('download');
   await row.getByRole('button', { name: 'Export' }).click();
-  const file = join(dir, 'jolt-run.json');
+  const file = join(dir, 'other-run.json');
   await (await download).saveAs(file);
   const stored = JSON.parse(readFileSync(file, 'utf8'));
-  expect(stored.engine).toBe(JOLT_ID);
+  expect(stored.engine).toBe(OTHER_ID);
   expect(stored.generations).toHaveLength(run.generations);
   const r = cli(['--replay', file, '--generation', '1', '--candidate', '0']);
   expect(r.stdout + r.stderr).toContain('match: bit-for-bit');
@@ -106,7 +100,7 @@ test('Jolt chosen in the page: evolve, stop, the stored run names it, replays bi
 
   // The run's details say which build made it.
   await row.getByRole('button', { name: 'Open' }).click();
-  await expect(page.getByTestId('run-detail')).toContainText(`, ${JOLT_ID}`);
+  await expect(page.getByTestId('run-detail')).toContainText(`, ${OTHER_ID}`);
 
   // The page's replay re-simulates on the run's own build: reproduced.
   const verdict = await replayCandidate(page, 1, 0);
@@ -129,16 +123,16 @@ test('Jolt chosen in the page: evolve, stop, the stored run names it, replays bi
   await playRunning(page, 1);
   await resetAndLeave(page);
 
-  // Resume with the setting back on the default: the run goes on on Jolt (the workers' build must
+  // Resume with the setting back on the default: the run goes on on its own build (the workers' build must
   // be the run's, or prepareResume refuses), and the form shows it.
   await engineSelect(page).selectOption(DEFAULT_ENGINE_PACKAGE);
   await row.getByRole('button', { name: 'Resume' }).click();
   await page.waitForFunction((n) => window.__ragdoll?.state === 'running' && (window.__ragdoll.records.length ?? 0) >= n, run.generations + 1, { timeout: 180_000, polling: 100 });
-  await expect(engineSelect(page)).toHaveValue(JOLT);
+  await expect(engineSelect(page)).toHaveValue(OTHER);
   await page.getByRole('button', { name: 'Stop', exact: true }).click();
   await waitIdle(page);
   const resumed = await page.evaluate(() => ({ engine: window.__ragdoll!.run!.engine, status: window.__ragdoll!.run!.status, generations: window.__ragdoll!.run!.generations.length }));
-  expect(resumed.engine).toBe(JOLT_ID);
+  expect(resumed.engine).toBe(OTHER_ID);
   expect(resumed.status).toBe('stopped');
   expect(resumed.generations).toBeGreaterThan(run.generations);
   await expect(row.getByTestId('run-generations')).toHaveText(String(resumed.generations));

@@ -1,6 +1,6 @@
 // The page's "Physics engine" setting (src/app/model/engine-choice.ts, the form model's engine
 // field) and its way to the workers: the evolve controller starts a run on the chosen build, run
-// in Node against a real worker_threads pool with the real Rapier and Jolt builds.
+// in Node against a real worker_threads pool with the real Rapier builds.
 import { afterAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { runEvolution } from '../src/core/search/driver.ts';
@@ -12,7 +12,7 @@ import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, engineId, initPhysics } from '..
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 
-const JOLT = ENGINE_BUILDS.find((b) => b.family === 'jolt')!.package;
+const OTHER = ENGINE_BUILDS.find((b) => b.package !== DEFAULT_ENGINE_PACKAGE)!.package;
 
 describe('the engine setting', () => {
   it('offers every registered build, the default first and so labelled, every other one opt-in', () => {
@@ -20,14 +20,14 @@ describe('the engine setting', () => {
     expect(opts.map((o) => o.value)).toEqual(ENGINE_BUILDS.map((b) => b.package));
     expect(opts[0].value).toBe(DEFAULT_ENGINE_PACKAGE);
     expect(opts[0].label).toBe(`rapier · default · ${DEFAULT_ENGINE_PACKAGE}`);
-    expect(opts.find((o) => o.value === JOLT)!.label).toBe(`jolt · opt-in · ${JOLT}`);
+    expect(opts.find((o) => o.value === OTHER)!.label).toBe(`rapier · opt-in · ${OTHER}`);
     expect(opts.filter((o) => o.label.includes(' default '))).toHaveLength(1);
     ENGINE_BUILDS.forEach((b, i) => expect(opts[i].title).toBe(`${b.description}.`));
     // A build added to the registry reaches the options without naming it here.
     const more = engineOptions([...ENGINE_BUILDS, { package: 'other-engine', family: 'other', description: 'a third family' }]);
     expect(more.at(-1)).toEqual({ value: 'other-engine', label: 'other · opt-in · other-engine', title: 'a third family.' });
     // The default is the registry's, not the first entry's by position.
-    expect(engineOptions(ENGINE_BUILDS, JOLT).find((o) => o.value === JOLT)!.label).toBe(`jolt · default · ${JOLT}`);
+    expect(engineOptions(ENGINE_BUILDS, OTHER).find((o) => o.value === OTHER)!.label).toBe(`rapier · default · ${OTHER}`);
   });
 
   it('is the form model\'s "Physics engine" select in the run group, with each build in its help', () => {
@@ -41,7 +41,7 @@ describe('the engine setting', () => {
   it('reads a form value: empty is the default build, a known package itself, anything else a one-line error naming the builds', () => {
     expect(parseEngineChoice(undefined)).toEqual({ engine: DEFAULT_ENGINE_PACKAGE, error: null });
     expect(parseEngineChoice('  ')).toEqual({ engine: DEFAULT_ENGINE_PACKAGE, error: null });
-    expect(parseEngineChoice(JOLT)).toEqual({ engine: JOLT, error: null });
+    expect(parseEngineChoice(OTHER)).toEqual({ engine: OTHER, error: null });
     const bad = parseEngineChoice('jolt');
     expect(bad.error).toBe(`unknown engine build "jolt" (known: ${ENGINE_BUILDS.map((b) => b.package).join(', ')})`);
     expect(bad.error).not.toContain('\n');
@@ -51,10 +51,10 @@ describe('the engine setting', () => {
     const base = validateForm(defaultValues(2));
     expect(base.ok).toBe(true);
     expect(base.engine).toBe(DEFAULT_ENGINE_PACKAGE);
-    const jolt = validateForm({ ...defaultValues(2), engine: JOLT });
-    expect(jolt.ok).toBe(true);
-    expect(jolt.engine).toBe(JOLT);
-    expect(jolt.config).toEqual(base.config);
+    const other = validateForm({ ...defaultValues(2), engine: OTHER });
+    expect(other.ok).toBe(true);
+    expect(other.engine).toBe(OTHER);
+    expect(other.config).toEqual(base.config);
     const bad = validateForm({ ...defaultValues(2), engine: 'bullet' });
     expect(bad.ok).toBe(false);
     expect(bad.config).toBeNull();
@@ -64,7 +64,7 @@ describe('the engine setting', () => {
 
   it('is left alone by a preset (its values carry no engine) and shows a stored run by its package', () => {
     expect(presetValues('walk').engine).toBeUndefined();
-    expect(engineValueOf(`${JOLT}@1.0.1+jolt-5.5.0+emcc-3.1.6`)).toBe(JOLT);
+    expect(engineValueOf(`${OTHER}@0.21.0`)).toBe(OTHER);
     expect(engineValueOf('@dimforge/rapier3d-simd-compat@0.19.3')).toBe('@dimforge/rapier3d-simd-compat');
   });
 });
@@ -92,22 +92,22 @@ describe('a run started on a chosen build', () => {
   }
 
   it('records the id the workers report and evolves on that build, bit for bit as the driver does', async () => {
-    await initPhysics(JOLT);
-    const joltId = engineId();
+    await initPhysics(OTHER);
+    const otherId = engineId();
     await initPhysics(DEFAULT_ENGINE_PACKAGE);
     const defaultId = engineId();
 
-    const jolt = await startRun(JOLT);
-    expect(jolt.engine).toBe(joltId);
-    const reference = newRunFile(config, SEED, { engine: joltId, createdAt: 'x' });
-    await runEvolution({ run: reference, evaluate: driverEvaluate(pool, undefined, JOLT) });
-    expect(jolt.generations.map((g) => g.fitness)).toEqual(reference.generations.map((g) => g.fitness));
-    expect(jolt.generations.map((g) => g.stateHash)).toEqual(reference.generations.map((g) => g.stateHash));
+    const other = await startRun(OTHER);
+    expect(other.engine).toBe(otherId);
+    const reference = newRunFile(config, SEED, { engine: otherId, createdAt: 'x' });
+    await runEvolution({ run: reference, evaluate: driverEvaluate(pool, undefined, OTHER) });
+    expect(other.generations.map((g) => g.fitness)).toEqual(reference.generations.map((g) => g.fitness));
+    expect(other.generations.map((g) => g.stateHash)).toEqual(reference.generations.map((g) => g.stateHash));
 
     // The same settings without a choice: the default build, and other physics.
     const rapier = await startRun();
     expect(rapier.engine).toBe(defaultId);
-    expect(rapier.generations[0].genomeHash).toBe(jolt.generations[0].genomeHash);
-    expect(rapier.generations[0].stateHash).not.toEqual(jolt.generations[0].stateHash);
+    expect(rapier.generations[0].genomeHash).toBe(other.generations[0].genomeHash);
+    expect(rapier.generations[0].stateHash).not.toEqual(other.generations[0].stateHash);
   }, 120_000);
 });

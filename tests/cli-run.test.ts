@@ -127,13 +127,14 @@ describe('headless CLI', () => {
     expect(r.code).toBe(0);
   });
 
-  it('--engine jolt: the run names the Jolt build, a split run equals the whole run (1 worker vs 2), --replay matches', async () => {
-    const jWhole = join(dir, 'jolt-whole.json'), jSplit = join(dir, 'jolt-split.json');
-    expect((await cli(...TINY, '--engine', 'jolt', '--generations', '2', '--workers', '2', '--out', jWhole)).code).toBe(0);
-    expect((await cli(...TINY, '--engine', 'jolt', '--generations', '1', '--workers', '1', '--out', jSplit)).code).toBe(0);
+  it('--engine: the run names the chosen build, a split run equals the whole run (1 worker vs 2), --replay matches', async () => {
+    const DET = '@dimforge/rapier3d-deterministic-compat';
+    const jWhole = join(dir, 'det-whole.json'), jSplit = join(dir, 'det-split.json');
+    expect((await cli(...TINY, '--engine', DET, '--generations', '2', '--workers', '2', '--out', jWhole)).code).toBe(0);
+    expect((await cli(...TINY, '--engine', DET, '--generations', '1', '--workers', '1', '--out', jSplit)).code).toBe(0);
     expect((await cli('--resume', jSplit, '--generations', '2', '--workers', '1')).code).toBe(0);
     const a = load(jWhole), b = load(jSplit);
-    expect(a.engine).toMatch(/^jolt-physics-simd-det@/);
+    expect(a.engine.startsWith(`${DET}@`)).toBe(true);
     expect(log(b)).toEqual(log(a));
     // Same genomes, other engine: other trajectories.
     expect(a.generations[0].stateHash).not.toEqual(wholeRun.generations[0].stateHash);

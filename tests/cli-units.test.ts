@@ -29,14 +29,13 @@ describe('argument parsing', () => {
     expect(msg(['--replay', 'f.json', '--generation', '0'])).toBe('--replay needs --candidate');
     expect(msg(['--replay', 'f.json', '--resume', 'f.json'])).toBe('--resume and --replay cannot be combined');
     expect(msg(['--candidate', '1'])).toBe('--candidate is only used with --replay');
-    expect(msg(['--engine', 'bullet'])).toBe('--engine: unknown engine "bullet" (known: @dimforge/rapier3d-simd-compat, @dimforge/rapier3d-deterministic-compat, jolt-physics-simd-det; or a family: rapier, jolt)');
-    expect(msg(['--resume', 'a.json', '--engine', 'jolt'])).toMatch(/^--engine cannot be used with --resume .*it keeps its engine build too\)$/);
+    expect(msg(['--engine', 'bullet'])).toBe('--engine: unknown engine "bullet" (known: @dimforge/rapier3d-simd-compat, @dimforge/rapier3d-deterministic-compat; or a family: rapier)');
+    expect(msg(['--resume', 'a.json', '--engine', 'rapier'])).toMatch(/^--engine cannot be used with --resume .*it keeps its engine build too\)$/);
   });
 
   it('recognises the three commands', () => {
     expect(parseCommand([])).toMatchObject({ kind: 'run', seed: null, workers: null, out: null, quiet: false, engine: null });
     // A build by package or by family (the family's first build).
-    expect(parseCommand(['--engine', 'jolt'])).toMatchObject({ kind: 'run', engine: 'jolt-physics-simd-det' });
     expect(parseCommand(['--engine', 'rapier'])).toMatchObject({ kind: 'run', engine: '@dimforge/rapier3d-simd-compat' });
     expect(parseCommand(['--engine', '@dimforge/rapier3d-deterministic-compat'])).toMatchObject({ kind: 'run', engine: '@dimforge/rapier3d-deterministic-compat' });
     expect(parseCommand(['--resume', 'a.json', '--generations', '5', '--workers', '1'])).toEqual({ kind: 'resume', file: 'a.json', generations: 5, workers: 1, quiet: false, farm: null, farmChunk: null, verifyShare: null });

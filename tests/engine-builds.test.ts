@@ -25,7 +25,7 @@ describe('engine builds', () => {
     expect(DEFAULT_ENGINE_PACKAGE).toBe('@dimforge/rapier3d-simd-compat');
     for (const b of ENGINE_BUILDS) {
       await initPhysics(b.package);
-      // A version as semver spells it, build metadata allowed (Jolt's names its sources and compiler).
+      // A version as semver spells it, build metadata allowed.
       expect(engineId()).toMatch(new RegExp(`^${b.package}@\\d+\\.\\d+\\.\\d+(\\+[0-9a-z.+-]+)?$`));
       expect(enginePackage(engineId())).toBe(b.package);
     }
@@ -44,7 +44,7 @@ describe('engine builds', () => {
   });
 
   it('refuses unknown builds and versions it does not have, naming them', async () => {
-    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(/unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat, jolt-physics-simd-det\)/);
+    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(/unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat\)/);
     await expect(initPhysics(`${DET}@0.0.1`)).rejects.toThrow(/engine @dimforge\/rapier3d-deterministic-compat@0\.0\.1 is not installed/);
   });
 

@@ -1,6 +1,6 @@
 /**
  * The engine contract (src/sim/engine.ts) on every engine build, and the task.solver options that
- * act on what the engine computes (selfContacts). Real Rapier and Jolt, short episodes.
+ * act on what Rapier computes (selfContacts). Real Rapier, short episodes.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { PART, PART_COUNT } from '../src/core/body/model.ts';
@@ -60,7 +60,7 @@ describe.each(ENGINE_BUILDS.map((b) => b.package))('engine contract: %s', (pkg) 
 
   it('the build names its family and builds a ragdoll of every part that steps, reads and frees', () => {
     const build = ENGINE_BUILDS.find((b) => b.package === pkg)!;
-    expect(build.family).toBe(pkg.startsWith('@dimforge/rapier3d') ? 'rapier' : 'jolt');
+    expect(build.family).toBe('rapier');
     expect(engineId().startsWith(`${pkg}@`)).toBe(true);
     const sim = buildRagdoll(walk);
     try {
@@ -82,7 +82,7 @@ describe.each(ENGINE_BUILDS.map((b) => b.package))('engine contract: %s', (pkg) 
     }
   });
 
-  it.skipIf(!pkg.startsWith('@dimforge/rapier3d'))("the contract's step is World.step bit for bit (the same pipeline call, without the handle re-mapping)", () => {
+  it("the contract's step is World.step bit for bit (the same pipeline call, without the handle re-mapping)", () => {
     for (const contacts of ['all', 'lowerLegs'] as const) {
       const task = withContacts(walk, contacts);
       expect(trajectoryHash((rw) => rw.step(), task, 90)).toBe(trajectoryHash((rw) => rw.world.step(), task, 90));
@@ -119,19 +119,6 @@ describe('task.solver.selfContacts', () => {
     }
     const g = randomGenome(walk, Rng.from(3));
     expect(evaluate(g, withContacts(walk, 'lowerLegs')).stateHash).not.toBe(evaluate(g, withContacts(walk, 'all')).stateHash);
-  });
-
-  it("Jolt honours 'lowerLegs' too: other trajectories than 'all', and 'all' is the same as absent", async () => {
-    await initPhysics('jolt-physics-simd-det');
-    try {
-      const g = randomGenome(walk, Rng.from(3));
-      const { selfContacts: _, ...solver } = withContacts(walk, 'all').solver!;
-      const all = evaluate(g, withContacts(walk, 'all'));
-      expect(evaluate(g, { ...walk, solver })).toEqual(all);
-      expect(evaluate(g, withContacts(walk, 'lowerLegs')).stateHash).not.toBe(all.stateHash);
-    } finally {
-      await initPhysics();
-    }
   });
 
   it('a bad value is refused with the field named', () => {

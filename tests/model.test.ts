@@ -5,7 +5,6 @@ import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength, geneCount, getEncoding, geneSize } from '../src/core/control/encodings.ts';
 import { jointAngles, jointSeparation, partPose } from './fixtures/pose-math.ts';
-import { JOLT_PACKAGE } from '../src/sim/jolt/engine.ts';
 import { limitReport, limitTask, maxTorqueReports } from './fixtures/joint-checks.ts';
 
 describe('ragdoll model', () => {
@@ -94,59 +93,6 @@ describe('ragdoll model', () => {
       const sep = separations(r.poses);
       expect(quantile(sep, 0.99)).toBeLessThan(0.01);
       expect(sep[sep.length - 1]).toBeLessThan(0.06);
-    }
-  });
-});
-
-/**
- * The same checks in the Jolt build, at its setting for the stand preset's torque encoding
- * (src/sim/jolt/engine.ts JOLT_SOLVERS). Where Jolt misses Rapier's bound at every setting
- * measured (bench/jolt-solver.ts, docs/physics.md "Jolt: settings per encoding"), its own bound
- * stands beside Rapier's, with the measured figure: these hold Jolt where it is, they do not
- * claim parity.
- */
-describe('ragdoll model in Jolt (torque encoding, Jolt\'s own setting)', () => {
-  beforeAll(async () => { await initPhysics(JOLT_PACKAGE); });
-  const task = limitTask();
-
-  it('spawns stably: no part is kicked upward in the first steps', () => {
-    const r = evaluate(new Float32Array(genomeLength(task)), task, { record: true });
-    for (let f = 1; f <= 10; f++) {
-      for (let i = 0; i < PARTS.length; i++) {
-        const vy = (partPose(r.poses, f, i).p[1] - partPose(r.poses, f - 1, i).p[1]) * task.stepHz;
-        expect(vy, `${PARTS[i].name} vertical speed at step ${f}`).toBeLessThan(0.3);
-      }
-    }
-  });
-
-  it('with zero actions it collapses but stays in one piece', () => {
-    const r = evaluate(new Float32Array(genomeLength(task)), task, { record: true });
-    const frames = r.poses.length / FRAME_FLOATS, last = frames - 1;
-    expect(partPose(r.poses, last, PART.head).p[1]).toBeLessThan(partPose(r.poses, 0, PART.head).p[1] * 0.6);
-    const rep = limitReport(r.poses);
-    // Rapier: p99 < 5 mm. Jolt opens its joints wider while falling: 6.4 mm at 10 / 2 x 3
-    // (14.6 mm at 20 / 4, 9.4 at 30 / 6).
-    expect(rep.sepP99).toBeLessThan(0.01);
-    expect(rep.sepMax).toBeLessThan(0.04);
-    let rest = 0;
-    for (const j of JOINTS) rest = Math.max(rest, jointSeparation(r.poses, last, j));
-    expect(rest).toBeLessThan(0.002);
-  });
-
-  it('joint limits hold under the maximum torque', () => {
-    for (const rep of maxTorqueReports(task)) {
-      expect(rep.hingeOver, rep.hingeWhere).toBeLessThanOrEqual(0.25);
-      // Rapier: < 0.25 rad. Jolt's elbows twist off their axis under the forearm's and hand's
-      // sustained maximal torque at every setting measured: 0.37 rad here, 0.35-1.08 over the grid.
-      expect(rep.offAxis, rep.offAxisWhere).toBeLessThan(0.5);
-      // Rapier: p95 < 0.15 rad. The excursion is measured per axis as Rapier limits a ball joint
-      // (pose-math.ts jointAngles); Jolt limits a twist and a pyramid swing, which part ways
-      // with it when a joint sits at two limits at once, so this bound is Rapier's measure
-      // read on Jolt: 0.17 rad here (0.10 at 60 / 12 and 8 / 2 x 4, the only settings measured under 0.15).
-      expect(rep.ballOverP95).toBeLessThan(0.25);
-      expect(rep.ballOverMax).toBeLessThan(1.2);
-      expect(rep.sepP99).toBeLessThan(0.01);
-      expect(rep.sepMax).toBeLessThan(0.06);
     }
   });
 });

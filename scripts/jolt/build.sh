@@ -26,6 +26,10 @@
 # Every compile runs under `nice -n 19` with at most JOBS=2 jobs: the machine's two cores are
 # shared with evolution runs.
 #
+# The Jolt engine family this build was made for was measured and not kept (docs/physics.md "Jolt,
+# measured and not kept"); its code is at commit 04b2c01 (src/sim/jolt/, vendor/jolt/, which this
+# script reproduces byte for byte). Kept to make the build again for a next measurement.
+#
 # Usage: bash scripts/jolt/build.sh [out-dir]   (default vendor/jolt)
 #   env: WORK (default /tmp/jolt-build), JOBS (default 2), JOLT_JS_GIT, JOLT_GIT, INITIAL_MEMORY
 #   (bytes, default 32 MB).

@@ -1,9 +1,10 @@
 /**
  * The physics engine, as data: which build simulates is a choice, loaded on demand with a
- * dynamic import so a page downloads the one build it uses. Two families implement the engine
- * contract (sim/engine.ts): Rapier (the default; two npm builds of one API, sim/world.ts) and Jolt
- * (opt-in; one build made from source, vendor/jolt/, sim/jolt/). Every build has its WASM
- * inlined, so it loads in Node, browsers and workers without fetching a .wasm file.
+ * dynamic import so a page downloads the one build it uses. A build implements the engine
+ * contract (sim/engine.ts); today's are Rapier's two npm builds of one API (sim/world.ts), both
+ * "compat" packages (WASM inlined), so they load in Node, browsers and workers without fetching
+ * a .wasm file. (A second family, Jolt, was measured behind the same contract and not kept:
+ * docs/physics.md "Jolt, measured and not kept".)
  *
  * A fitness is a function of the engine build, so a run file names the build it was made with
  * (`engineId()`), and replaying or resuming it selects that build again (`initPhysics(run.engine)`).
@@ -14,14 +15,12 @@ import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 import type { TaskConfig } from '../core/task.ts';
 import type { Engine, RagdollSim } from './engine.ts';
 import { buildWorld } from './world.ts';
-import { RAPIER, setRapierModule } from './rapier-module.ts';
-// The name only: the Jolt family's code and its 5 MB build load on demand.
-import { JOLT_PACKAGE } from './jolt/package.ts';
+import { setRapierModule } from './rapier-module.ts';
 
 export type Rapier = typeof RAPIER_T;
 
 export interface EngineBuild {
-  /** npm package name (or the vendored build's name): the first part of an engine id. */
+  /** npm package name: the first part of an engine id. */
   package: string;
   /** The engine family (sim/engine.ts) the build belongs to. */
   family: string;
@@ -48,8 +47,8 @@ interface RapierEngine extends Engine { module: Rapier }
  * Builds the project can create and replay runs with. Each passes the cross-engine determinism
  * tests (bit-identical trajectories in Node, Chromium and Firefox: tests/golden/<build>.json,
  * e2e/engine-builds.spec.ts). Rapier's SIMD build is ~1.4x faster than its deterministic one;
- * WASM SIMD (fixed-width, not relaxed) is specified deterministic. Jolt's build is opt-in
- * (`--engine`, the page's engine setting): docs/physics.md "Jolt" has its measurements.
+ * WASM SIMD (fixed-width, not relaxed) is specified deterministic. New runs use the first;
+ * `--engine` and the page's engine setting choose another.
  */
 export const ENGINE_BUILDS: readonly EngineBuild[] = [
   {
@@ -63,12 +62,6 @@ export const ENGINE_BUILDS: readonly EngineBuild[] = [
     family: 'rapier',
     description: 'Rapier with enhanced determinism, no SIMD: what runs made before the SIMD build used',
     load: rapierBuild(() => import('@dimforge/rapier3d-deterministic-compat')),
-  },
-  {
-    package: JOLT_PACKAGE,
-    family: 'jolt',
-    description: 'Jolt with WASM SIMD, cross-platform deterministic, single thread (built from source: scripts/jolt/build.sh)',
-    load: async () => (await import('./jolt/engine.ts')).loadJoltEngine(),
   },
 ];
 
@@ -90,8 +83,8 @@ export function enginePackage(idOrPackage: string): string {
 }
 
 /**
- * The build a user names for a new run: a package ("jolt-physics-simd-det") or a family
- * ("jolt": its first build). Throws naming what is known.
+ * The build a user names for a new run: a package ("@dimforge/rapier3d-deterministic-compat")
+ * or a family ("rapier": its first build). Throws naming what is known.
  */
 export function chooseEngine(name: string): string {
   const build = ENGINE_BUILDS.find((b) => b.package === name) ?? ENGINE_BUILDS.find((b) => b.family === name);

@@ -163,16 +163,6 @@ type RapierParts = Omit<RagdollWorld, 'setMotorTargets' | 'touchesGround' | 'ste
  */
 const LOWER_L = [PART.shinL, PART.footL], LOWER_R = [PART.shinR, PART.footR];
 const GROUND_BIT = 0x1, LEFT_BIT = 0x2, RIGHT_BIT = 0x4, REST_BIT = 0x8;
-/**
- * Whether two parts may touch each other under task.solver.selfContacts (jointed neighbours
- * aside): every pair by default; with 'lowerLegs' only a shin or foot against the other leg's.
- * What selfContactGroups encodes for Rapier, for an engine that filters pairs instead.
- */
-export function selfPairCollides(a: number, b: number, solver: SolverConfig | undefined): boolean {
-  if (!solver?.selfContacts || solver.selfContacts === 'all') return true;
-  return (LOWER_L.includes(a) && LOWER_R.includes(b)) || (LOWER_R.includes(a) && LOWER_L.includes(b));
-}
-
 function selfContactGroups(solver: SolverConfig | undefined): number[] | null {
   if (!solver?.selfContacts || solver.selfContacts === 'all') return null;
   return PARTS.map((_, i) =>

@@ -3,8 +3,8 @@
  * ENGINE_BUILDS (sim/engines.ts), the default one first as the registry has it, every other one
  * labelled opt-in. The choice is not part of the run config (a fitness is a function of it, so
  * the run file records the id the workers report, as the CLI's --engine does); a replay or resume
- * always uses the run's own build. Naming a build here loads nothing: its code (Jolt's is a 4 MB
- * chunk) is fetched by the workers only when a run or replay asks for it.
+ * always uses the run's own build. Naming a build here loads nothing: its code is fetched by the
+ * workers only when a run or replay asks for it.
  */
 import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, type EngineBuild } from '../../sim/engines.ts';
 
