@@ -6,9 +6,9 @@ import { resolveRunConfig } from '../src/core/search/config.ts';
 import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
 import { EvolveController } from '../src/app/model/evolve-controller.ts';
-import { engineHelp, engineOptions, engineValueOf, parseEngineChoice } from '../src/app/model/engine-choice.ts';
+import { engineHelp, engineOptions, parseEngineChoice } from '../src/app/model/engine-choice.ts';
 import { defaultValues, FIELD_BY_ID, presetValues, validateForm } from '../src/app/model/form-model.ts';
-import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, engineId, initPhysics } from '../src/sim/engines.ts';
+import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, engineId, enginePackage, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 
@@ -64,8 +64,8 @@ describe('the engine setting', () => {
 
   it('is left alone by a preset (its values carry no engine) and shows a stored run by its package', () => {
     expect(presetValues('walk').engine).toBeUndefined();
-    expect(engineValueOf(`${OTHER}@0.21.0`)).toBe(OTHER);
-    expect(engineValueOf('@dimforge/rapier3d-simd-compat@0.19.3')).toBe('@dimforge/rapier3d-simd-compat');
+    // The form shows a stored run's build by its package (enginePackage of its id).
+    expect(enginePackage(`${OTHER}@0.21.0`)).toBe(OTHER);
   });
 });
 

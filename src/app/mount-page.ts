@@ -13,7 +13,7 @@ import { FitnessChart } from './chart.ts';
 import { ControlsForm } from './controls-form.ts';
 import { EvolveController, type Speed } from './model/evolve-controller.ts';
 import { configToValues, defaultValues, defaultWorkers } from './model/form-model.ts';
-import { engineValueOf } from './model/engine-choice.ts';
+import { enginePackage } from '../sim/engines.ts';
 import { createPageState } from './model/page-state.ts';
 import { InfoOverlay } from './info-overlay.ts';
 import { LiveView } from './live-view.ts';
@@ -168,7 +168,7 @@ export function mountPage(doc: Document): RagdollHook {
     const current = form.result.ok ? form.result.workers : defaultWorkers(navigator.hardwareConcurrency);
     values.workers = String(current);
     // The form shows the build the run continues on (controller.resume loads the run's own).
-    values.engine = engineValueOf(run.engine);
+    values.engine = enginePackage(run.engine);
     form.setValues(values);
     readouts.beginRun();
     chart.clear();

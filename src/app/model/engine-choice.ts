@@ -6,7 +6,7 @@
  * always uses the run's own build. Naming a build here loads nothing: its code is fetched by the
  * workers only when a run or replay asks for it.
  */
-import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, type EngineBuild } from '../../sim/engines.ts';
+import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, type EngineBuild } from '../../sim/engines.ts';
 
 export interface EngineOption { value: string; label: string; title: string }
 
@@ -39,9 +39,4 @@ export function parseEngineChoice(value: string | undefined, builds: Builds = EN
   if (v === '') return { engine: defaultPackage, error: null };
   if (builds.some((b) => b.package === v)) return { engine: v, error: null };
   return { engine: defaultPackage, error: `unknown engine build "${v}" (known: ${builds.map((b) => b.package).join(', ')})` };
-}
-
-/** The form value showing a stored run's engine id ("name@version"): its package. */
-export function engineValueOf(engineId: string): string {
-  return enginePackage(engineId);
 }
