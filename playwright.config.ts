@@ -16,14 +16,23 @@ import { defineConfig } from '@playwright/test';
  * loudly instead of serving elsewhere.
  */
 function freePort(): number {
-  const r = spawnSync(process.execPath, ['-e', "const s = require('node:net').createServer().listen(0, '127.0.0.1', () => { process.stdout.write(String(s.address().port)); s.close(); })"], { encoding: 'utf8' });
+  const r = spawnSync(
+    process.execPath,
+    [
+      '-e',
+      "const s = require('node:net').createServer().listen(0, '127.0.0.1', () => { process.stdout.write(String(s.address().port)); s.close(); })",
+    ],
+    { encoding: 'utf8' },
+  );
   const port = Number(r.stdout);
-  if (r.status !== 0 || !Number.isInteger(port) || port <= 0) throw new Error(`could not find a free port for the e2e server (set E2E_PORT): ${r.stderr || r.stdout}`);
+  if (r.status !== 0 || !Number.isInteger(port) || port <= 0)
+    throw new Error(`could not find a free port for the e2e server (set E2E_PORT): ${r.stderr || r.stdout}`);
   return port;
 }
 process.env.E2E_PORT ||= String(freePort());
 const PORT = Number(process.env.E2E_PORT);
-if (!Number.isInteger(PORT) || PORT <= 0 || PORT > 65535) throw new Error(`E2E_PORT must be a port number (1-65535), got "${process.env.E2E_PORT}"`);
+if (!Number.isInteger(PORT) || PORT <= 0 || PORT > 65535)
+  throw new Error(`E2E_PORT must be a port number (1-65535), got "${process.env.E2E_PORT}"`);
 const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
 
 export default defineConfig({

@@ -34,7 +34,10 @@ const PASSES = 3;
 type Items = Array<{ task: TaskConfig; genome: number[] }>;
 /** Evaluations per second for 1 and N workers (median pass), per engine build (package name). */
 type Rates = Record<string, { one: number; many: number }>;
-interface Row { rates: Rates; version?: string }
+interface Row {
+  rates: Rates;
+  version?: string;
+}
 
 /** The builds timed: BENCH_ENGINES (builds or families), else the default build and every other family's first. */
 function benchEngines(): string[] {
@@ -60,13 +63,24 @@ function freePort(): Promise<number> {
  */
 async function serve(): Promise<{ url: string; proc: ChildProcess; outDir: string }> {
   const outDir = mkdtempSync(join(tmpdir(), 'bench-browser-dist-'));
-  const b = spawnSync('npx', ['vite', 'build', '--logLevel', 'error', '--outDir', outDir, '--emptyOutDir'], { cwd: ROOT, encoding: 'utf8' });
+  const b = spawnSync('npx', ['vite', 'build', '--logLevel', 'error', '--outDir', outDir, '--emptyOutDir'], {
+    cwd: ROOT,
+    encoding: 'utf8',
+  });
   if (b.status !== 0) throw new Error(`vite build failed: ${b.stderr || b.stdout}`);
   const port = await freePort();
-  const proc = spawn('npx', ['vite', 'preview', '--outDir', outDir, '--port', String(port), '--strictPort', '--host', '127.0.0.1'], { cwd: ROOT, stdio: 'ignore', detached: true });
+  const proc = spawn(
+    'npx',
+    ['vite', 'preview', '--outDir', outDir, '--port', String(port), '--strictPort', '--host', '127.0.0.1'],
+    { cwd: ROOT, stdio: 'ignore', detached: true },
+  );
   const url = `http://127.0.0.1:${port}/`;
   for (let i = 0; i < 100; i++) {
-    try { if ((await fetch(url)).ok) return { url, proc, outDir }; } catch { /* not up yet */ }
+    try {
+      if ((await fetch(url)).ok) return { url, proc, outDir };
+    } catch {
+      /* not up yet */
+    }
     await new Promise((r) => setTimeout(r, 200));
   }
   process.kill(-proc.pid!);
@@ -75,10 +89,17 @@ async function serve(): Promise<{ url: string; proc: ChildProcess; outDir: strin
 
 // Runs in the page (serialised as source: it may use only its argument and the page's globals).
 const inPage = ([items, workers, passes, engine]: readonly [Items, number, number, string]) =>
-  window.__ragdoll!.evaluateInWorkers(items, { workers, passes, engine }).then((r) => ({ passMs: r.passMs, engines: r.engines }));
+  window
+    .__ragdoll!.evaluateInWorkers(items, { workers, passes, engine })
+    .then((r) => ({ passMs: r.passMs, engines: r.engines }));
 
 /** One page's rates for every build, 1 worker then n, checking the workers ran the build asked for. */
-async function pageRates(run: (args: readonly [Items, number, number, string]) => Promise<{ passMs: number[]; engines: string[] }>, items: Items, n: number, engines: string[]): Promise<Rates> {
+async function pageRates(
+  run: (args: readonly [Items, number, number, string]) => Promise<{ passMs: number[]; engines: string[] }>,
+  items: Items,
+  n: number,
+  engines: string[],
+): Promise<Rates> {
   const rates: Rates = {};
   for (const engine of engines) {
     const got = [];
@@ -101,7 +122,12 @@ async function nodeRow(items: Items, task: TaskConfig, n: number, engines: strin
   return { rates };
 }
 
-async function nodeRates(items: Items, task: TaskConfig, n: number, engine: string): Promise<{ one: number; many: number }> {
+async function nodeRates(
+  items: Items,
+  task: TaskConfig,
+  n: number,
+  engine: string,
+): Promise<{ one: number; many: number }> {
   const genomes = items.map((x) => Float32Array.from(x.genome));
   const out: number[] = [];
   for (const size of [1, n]) {
@@ -123,7 +149,11 @@ async function nodeRates(items: Items, task: TaskConfig, n: number, engine: stri
 }
 
 async function chromiumRow(url: string, items: Items, n: number, engines: string[], fps = 10): Promise<Row> {
-  const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--no-first-run'] });
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--no-first-run'],
+  });
   try {
     const page = await browser.newPage();
     await page.goto(`${url}?fps=${fps}`);
@@ -136,7 +166,12 @@ async function chromiumRow(url: string, items: Items, n: number, engines: string
 }
 
 async function firefoxRow(url: string, items: Items, n: number, engines: string[]): Promise<Row> {
-  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  const browser = await puppeteer.launch({
+    browser: 'firefox',
+    executablePath: FIREFOX,
+    headless: true,
+    protocol: 'webDriverBiDi',
+  });
   try {
     const page = await browser.newPage();
     await page.goto(`${url}?fps=10`, { waitUntil: 'load' });
@@ -157,7 +192,10 @@ export async function benchBrowser(genomeCount = 16): Promise<void> {
   // time the pool's per-call overhead rather than the physics.
   const task = resolveTask({ preset: 'reach', episodeSeconds: 5, endOnFall: false, encoding: { name: 'torque' } });
   const rng = Rng.from(1, 'bench-browser');
-  const items: Items = Array.from({ length: genomeCount }, () => ({ task, genome: Array.from(randomGenome(task, rng)) }));
+  const items: Items = Array.from({ length: genomeCount }, () => ({
+    task,
+    genome: Array.from(randomGenome(task, rng)),
+  }));
   const rows: Record<string, Row | { error: string }> = {};
   // Node's pool before and after the browsers, and the browsers compared with the mean of the
   // two: the browser rows take minutes, over which the machine's load drifts.
@@ -168,10 +206,21 @@ export async function benchBrowser(genomeCount = 16): Promise<void> {
     // rendering (software WebGL on these machines) takes from the workers on 2 cores.
     const idleChromium = (u: string, it: Items, k: number, e: string[]) => chromiumRow(u, it, k, e, 1);
     const only = process.env.BENCH_BROWSERS?.split(',');
-    for (const [name, path, run] of [['Chromium', CHROMIUM, chromiumRow], ['Chromium idle view', CHROMIUM, idleChromium], ['Firefox', FIREFOX, firefoxRow]] as const) {
+    for (const [name, path, run] of [
+      ['Chromium', CHROMIUM, chromiumRow],
+      ['Chromium idle view', CHROMIUM, idleChromium],
+      ['Firefox', FIREFOX, firefoxRow],
+    ] as const) {
       if (only && !only.includes(name)) continue;
-      if (!existsSync(path)) { rows[name] = { error: `not found at ${path}` }; continue; }
-      try { rows[name] = await run(url, items, n, engines); } catch (e) { rows[name] = { error: String(e instanceof Error ? e.message : e).split('\n')[0] }; }
+      if (!existsSync(path)) {
+        rows[name] = { error: `not found at ${path}` };
+        continue;
+      }
+      try {
+        rows[name] = await run(url, items, n, engines);
+      } catch (e) {
+        rows[name] = { error: String(e instanceof Error ? e.message : e).split('\n')[0] };
+      }
     }
   } finally {
     process.kill(-proc.pid!);
@@ -179,13 +228,34 @@ export async function benchBrowser(genomeCount = 16): Promise<void> {
   }
   const nodeAfter = await nodeRow(items, task, n, engines);
   const mean = (a: number, b: number) => (a + b) / 2;
-  const node: Row = { rates: Object.fromEntries(engines.map((e) => [e, { one: mean(nodeBefore.rates[e].one, nodeAfter.rates[e].one), many: mean(nodeBefore.rates[e].many, nodeAfter.rates[e].many) }])), version: `Node ${process.version} (mean of before and after)` };
-  console.log(`\nBrowser pool: ${genomeCount} episodes of ${task.episodeSeconds} s (${task.preset}, ${task.encoding.name}) through each environment's worker pool, per engine build, median of ${PASSES} passes after one warm-up; commit ${commit}; load average before: ${load.toFixed(1)}, after: ${loadavg()[0].toFixed(1)} on ${availableParallelism()} cores`);
+  const node: Row = {
+    rates: Object.fromEntries(
+      engines.map((e) => [
+        e,
+        {
+          one: mean(nodeBefore.rates[e].one, nodeAfter.rates[e].one),
+          many: mean(nodeBefore.rates[e].many, nodeAfter.rates[e].many),
+        },
+      ]),
+    ),
+    version: `Node ${process.version} (mean of before and after)`,
+  };
+  console.log(
+    `\nBrowser pool: ${genomeCount} episodes of ${task.episodeSeconds} s (${task.preset}, ${task.encoding.name}) through each environment's worker pool, per engine build, median of ${PASSES} passes after one warm-up; commit ${commit}; load average before: ${load.toFixed(1)}, after: ${loadavg()[0].toFixed(1)} on ${availableParallelism()} cores`,
+  );
   const table: Record<string, Record<string, string>> = {};
-  const all: Array<[string, Row | { error: string }]> = [['Node before', { ...nodeBefore, version: 'Node, before the browsers' }], ['Node after', { ...nodeAfter, version: 'Node, after the browsers' }], ['Node', node], ...Object.entries(rows)];
+  const all: Array<[string, Row | { error: string }]> = [
+    ['Node before', { ...nodeBefore, version: 'Node, before the browsers' }],
+    ['Node after', { ...nodeAfter, version: 'Node, after the browsers' }],
+    ['Node', node],
+    ...Object.entries(rows),
+  ];
   const base = engines[0];
   for (const [name, r] of all) {
-    if ('error' in r) { table[name] = { '1 worker eval/s': `n/a: ${r.error}` }; continue; }
+    if ('error' in r) {
+      table[name] = { '1 worker eval/s': `n/a: ${r.error}` };
+      continue;
+    }
     for (const e of engines) {
       const v = r.rates[e];
       table[`${r.version ?? name}, ${shortName(e)}`] = {
@@ -199,5 +269,7 @@ export async function benchBrowser(genomeCount = 16): Promise<void> {
     }
   }
   console.table(table);
-  console.log(`  (per worker vs Node: against Node's pool on the same build, the mean of its rows before and after the browsers; the last column: the build's rate against ${shortName(base)}'s in the same environment)`);
+  console.log(
+    `  (per worker vs Node: against Node's pool on the same build, the mean of its rows before and after the browsers; the last column: the build's rate against ${shortName(base)}'s in the same environment)`,
+  );
 }

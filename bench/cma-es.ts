@@ -20,7 +20,15 @@ interface Problem {
 }
 
 export const CMA_PROBLEMS: readonly Problem[] = [
-  ...(['full', 'diagonal'] as const).flatMap((covariance) => ([[10, 250], [30, 450], [50, 650]] as const).map(([dim, budget]) => ({ name: 'sphere', f: sphere, dim, covariance, budget, target: 1e-10 }))),
+  ...(['full', 'diagonal'] as const).flatMap((covariance) =>
+    (
+      [
+        [10, 250],
+        [30, 450],
+        [50, 650],
+      ] as const
+    ).map(([dim, budget]) => ({ name: 'sphere', f: sphere, dim, covariance, budget, target: 1e-10 })),
+  ),
   { name: 'rosenbrock', f: rosenbrock, dim: 10, covariance: 'full', budget: 1200, target: 1e-10 },
   { name: 'rosenbrock', f: rosenbrock, dim: 30, covariance: 'diagonal', budget: 8000, target: 1e-6 },
   { name: 'ellipsoid (condition 1e6)', f: ellipsoid, dim: 30, covariance: 'diagonal', budget: 800, target: 1e-10 },
@@ -35,6 +43,8 @@ export function benchCmaEs(): void {
     const r = minimise(p.f, p.dim, p.covariance, p.budget, p.target);
     const ms = performance.now() - t0;
     const reached = r.best < p.target ? 'yes' : 'NO';
-    console.log(`| ${p.name} | ${p.dim} | ${p.covariance} | ${p.target.toExponential(0)} | ${r.generations} (${p.budget}) | ${reached} | ${r.best.toExponential(2)} | ${r.sigma.toExponential(2)} | ${ms.toFixed(0)} |`);
+    console.log(
+      `| ${p.name} | ${p.dim} | ${p.covariance} | ${p.target.toExponential(0)} | ${r.generations} (${p.budget}) | ${reached} | ${r.best.toExponential(2)} | ${r.sigma.toExponential(2)} | ${ms.toFixed(0)} |`,
+    );
   }
 }

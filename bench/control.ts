@@ -26,15 +26,20 @@ function sensorFrames(): { task: ReturnType<typeof resolveTask>; genome: Float32
     const s = createSensors();
     s.step = f;
     for (let i = 0; i < PART_COUNT; i++) {
-      const o = f * FRAME_FLOATS + i * POSE_STRIDE, p = o - FRAME_FLOATS;
+      const o = f * FRAME_FLOATS + i * POSE_STRIDE,
+        p = o - FRAME_FLOATS;
       s.pos.set(rec.poses.subarray(o, o + 3), i * 3);
       s.rot.set(rec.poses.subarray(o + 3, o + 7), i * 4);
       s.angvel[i * 3 + 2] = (rec.poses[o + 5] - rec.poses[p + 5]) * task.stepHz;
     }
     const pel = PART.pelvis * 3;
     s.com.set(s.pos.subarray(pel, pel + 3));
-    s.comVel[0] = (rec.poses[f * FRAME_FLOATS + PART.pelvis * POSE_STRIDE] - rec.poses[(f - 1) * FRAME_FLOATS + PART.pelvis * POSE_STRIDE]) * task.stepHz;
-    s.contactL = (f >> 5) % 2 === 0; s.contactR = !s.contactL;
+    s.comVel[0] =
+      (rec.poses[f * FRAME_FLOATS + PART.pelvis * POSE_STRIDE] -
+        rec.poses[(f - 1) * FRAME_FLOATS + PART.pelvis * POSE_STRIDE]) *
+      task.stepHz;
+    s.contactL = (f >> 5) % 2 === 0;
+    s.contactR = !s.contactL;
     frames.push(s);
   }
   return { task, genome, frames };
@@ -50,10 +55,16 @@ export async function benchControl(): Promise<void> {
     // CPU time, not wall time: the figure holds on a shared, loaded machine.
     const t0 = process.cpuUsage();
     let calls = 0;
-    for (let k = 0; k < 50; k++) for (const s of frames) { c.control(s, out); calls++; }
+    for (let k = 0; k < 50; k++)
+      for (const s of frames) {
+        c.control(s, out);
+        calls++;
+      }
     const t = process.cpuUsage(t0);
     rounds.push(((t.user + t.system) * 1000) / calls);
   }
   rounds.sort((a, b) => a - b);
-  console.log(`balance control step: ${rounds[4].toFixed(0)} ns CPU median (min ${rounds[0].toFixed(0)}, max ${rounds[8].toFixed(0)}) over 9 rounds of ${50 * frames.length} steps`);
+  console.log(
+    `balance control step: ${rounds[4].toFixed(0)} ns CPU median (min ${rounds[0].toFixed(0)}, max ${rounds[8].toFixed(0)}) over 9 rounds of ${50 * frames.length} steps`,
+  );
 }

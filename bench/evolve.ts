@@ -91,8 +91,14 @@ bench/out/evolve.csv, evolve.svg, evolve.md and runs/*.json.
   --tasks a,b         task presets (default: ${DEFAULTS.tasks.join(',')}; known: ${PRESET_NAMES.join(', ')})
   --strategies a,b    search strategies (default: ${DEFAULTS.strategies.join(',')})
   --seeds 1,2,3       seeds (default: ${DEFAULTS.seeds.join(',')})
-  --budget n          evaluations per run, every task (default: ${DEFAULTS.budget}; ${Object.entries(TASK_BUDGETS).map(([t, b]) => `${t} ${b.budget}`).join(', ')})
-  --population n      candidates per generation, every task (default: ${DEFAULTS.population}; ${Object.entries(TASK_BUDGETS).map(([t, b]) => `${t} ${b.population}`).join(', ')})
+  --budget n          evaluations per run, every task (default: ${DEFAULTS.budget}; ${Object.entries(TASK_BUDGETS)
+    .map(([t, b]) => `${t} ${b.budget}`)
+    .join(', ')})
+  --population n      candidates per generation, every task (default: ${DEFAULTS.population}; ${Object.entries(
+    TASK_BUDGETS,
+  )
+    .map(([t, b]) => `${t} ${b.population}`)
+    .join(', ')})
   --episode-seconds s override the presets' episode length (default: the preset's)
   --workers n         simulation worker threads (default: ${DEFAULTS.workers})
   --out dir           output directory (default: ${DEFAULTS.out})
@@ -106,37 +112,60 @@ function parseArgs(argv: readonly string[]): Options | null {
   const given = new Set<string>();
   const int = (flag: string, v: string, min: number) => {
     const n = Number(v);
-    if (!Number.isSafeInteger(n) || n < min) throw new UsageError(`${flag}: expected a whole number >= ${min}, got ${JSON.stringify(v)}`);
+    if (!Number.isSafeInteger(n) || n < min)
+      throw new UsageError(`${flag}: expected a whole number >= ${min}, got ${JSON.stringify(v)}`);
     return n;
   };
   const list = (flag: string, v: string, known: readonly string[]) => {
-    const xs = v.split(',').map((x) => x.trim()).filter(Boolean);
+    const xs = v
+      .split(',')
+      .map((x) => x.trim())
+      .filter(Boolean);
     const bad = xs.filter((x) => !known.includes(x));
-    if (!xs.length || bad.length) throw new UsageError(`${flag}: unknown ${bad.join(', ') || '(empty)'} (known: ${known.join(', ')})`);
+    if (!xs.length || bad.length)
+      throw new UsageError(`${flag}: unknown ${bad.join(', ') || '(empty)'} (known: ${known.join(', ')})`);
     return xs;
   };
   for (let i = 0; i < argv.length; i++) {
     const flag = argv[i];
     if (flag === '--help' || flag === '-h') return null;
-    if (flag === '--quick') { given.add('quick'); continue; }
+    if (flag === '--quick') {
+      given.add('quick');
+      continue;
+    }
     const v = argv[++i];
     if (v === undefined) throw new UsageError(`${flag} needs a value (see --help)`);
     given.add(flag);
     switch (flag) {
-      case '--tasks': o.tasks = list(flag, v, PRESET_NAMES); break;
-      case '--strategies': o.strategies = list(flag, v, STRATEGY_NAMES); break;
-      case '--seeds': o.seeds = v.split(',').map((s) => int(flag, s, 0)); break;
-      case '--budget': o.budget = int(flag, v, 2); break;
-      case '--population': o.population = int(flag, v, 2); break;
+      case '--tasks':
+        o.tasks = list(flag, v, PRESET_NAMES);
+        break;
+      case '--strategies':
+        o.strategies = list(flag, v, STRATEGY_NAMES);
+        break;
+      case '--seeds':
+        o.seeds = v.split(',').map((s) => int(flag, s, 0));
+        break;
+      case '--budget':
+        o.budget = int(flag, v, 2);
+        break;
+      case '--population':
+        o.population = int(flag, v, 2);
+        break;
       case '--episode-seconds': {
         const s = Number(v);
         if (!(s > 0)) throw new UsageError(`--episode-seconds: expected a number > 0, got ${JSON.stringify(v)}`);
         o.episodeSeconds = s;
         break;
       }
-      case '--workers': o.workers = int(flag, v, 1); break;
-      case '--out': o.out = v; break;
-      default: throw new UsageError(`unknown flag ${flag} (see --help)`);
+      case '--workers':
+        o.workers = int(flag, v, 1);
+        break;
+      case '--out':
+        o.out = v;
+        break;
+      default:
+        throw new UsageError(`unknown flag ${flag} (see --help)`);
     }
   }
   o.budgetGiven = given.has('--budget');
@@ -149,7 +178,10 @@ function parseArgs(argv: readonly string[]): Options | null {
   }
   for (const t of o.tasks) {
     const { budget, population } = taskBudget(o, t);
-    if (budget < population) throw new UsageError(`--budget ${budget}: must be at least the population (${population}) of ${t}, one generation`);
+    if (budget < population)
+      throw new UsageError(
+        `--budget ${budget}: must be at least the population (${population}) of ${t}, one generation`,
+      );
   }
   return o;
 }
@@ -171,7 +203,8 @@ function suiteConfig(o: Options, task: string, strategy: string): RunConfig {
     ga: { strategy, population, generations },
   });
   const probe = resolveRunConfig(overrides(1));
-  const P = population, E = eliteCount(probe);
+  const P = population,
+    E = eliteCount(probe);
   // Generation 0 simulates P episodes, each later one P - E (elites are reused).
   const generations = 1 + Math.floor((budget - P) / (P - E));
   return resolveRunConfig(overrides(generations));
@@ -184,7 +217,7 @@ function suiteConfig(o: Options, task: string, strategy: string): RunConfig {
 function gaitReportOfBest(run: RunFile): GaitReport | null {
   const b = run.best[0];
   const g = b ? run.generations[b.generation] : undefined;
-  return g && g.stats.bestIndex === b!.candidate ? g.bestGait ?? null : null;
+  return g && g.stats.bestIndex === b!.candidate ? (g.bestGait ?? null) : null;
 }
 
 interface RunRow {
@@ -210,23 +243,57 @@ function judgeBest(run: RunFile): { judged: string; pushes: string } {
   const b = run.best[0];
   if (!b) return { judged: '-', pushes: '-' };
   const genome = decodeGenome(b.genome);
-  let passed = 0, all = 0, survived = 0, pushed = 0;
+  let passed = 0,
+    all = 0,
+    survived = 0,
+    pushed = 0;
   for (const e of judgeEpisodes(run.config.task, BENCH_PUSH_SEEDS)) {
     const r = evaluate(genome, e.task);
     all++;
     if (judgeProblems(e.kind, r.gait, r.quality ?? emptyGaitQuality()).length === 0) passed++;
-    if (e.kind === 'pushed') { pushed++; if (r.gait.upright) survived++; }
+    if (e.kind === 'pushed') {
+      pushed++;
+      if (r.gait.upright) survived++;
+    }
   }
   return { judged: `${passed}/${all}`, pushes: `${survived}/${pushed}` };
 }
 
-const COLUMNS = ['task', 'strategy', 'seed', 'best', 'distance (m)', 'steps', 'upright', 'flight', 'generations', 'evaluations', 'CPU min', 'wall min', 'judged', 'unseen pushes'];
+const COLUMNS = [
+  'task',
+  'strategy',
+  'seed',
+  'best',
+  'distance (m)',
+  'steps',
+  'upright',
+  'flight',
+  'generations',
+  'evaluations',
+  'CPU min',
+  'wall min',
+  'judged',
+  'unseen pushes',
+];
 
 function cells(r: RunRow): string[] {
   const g = r.gait;
-  return [r.task, r.strategy, String(r.seed), r.best.toFixed(4),
-    g ? g.distance.toFixed(2) : '-', g ? String(g.steps) : '-', g ? (g.upright ? 'yes' : `fell ${(g.fallSeconds ?? g.seconds).toFixed(2)} s`) : '-', g ? `${(g.flight * 100).toFixed(1)} %` : '-',
-    String(r.generations), String(r.evaluations), r.cpuMinutes.toFixed(2), r.wallMinutes.toFixed(2), r.judged, r.pushes];
+  return [
+    r.task,
+    r.strategy,
+    String(r.seed),
+    r.best.toFixed(4),
+    g ? g.distance.toFixed(2) : '-',
+    g ? String(g.steps) : '-',
+    g ? (g.upright ? 'yes' : `fell ${(g.fallSeconds ?? g.seconds).toFixed(2)} s`) : '-',
+    g ? `${(g.flight * 100).toFixed(1)} %` : '-',
+    String(r.generations),
+    String(r.evaluations),
+    r.cpuMinutes.toFixed(2),
+    r.wallMinutes.toFixed(2),
+    r.judged,
+    r.pushes,
+  ];
 }
 
 function textTable(rows: readonly RunRow[]): string {
@@ -236,7 +303,13 @@ function textTable(rows: readonly RunRow[]): string {
 }
 
 function markdownTable(rows: readonly RunRow[]): string {
-  return [`| ${COLUMNS.join(' | ')} |`, `|${COLUMNS.map((_, j) => (j < 2 ? '---' : '---:')).join('|')}|`, ...rows.map((r) => `| ${cells(r).join(' | ')} |`)].join('\n') + '\n';
+  return (
+    [
+      `| ${COLUMNS.join(' | ')} |`,
+      `|${COLUMNS.map((_, j) => (j < 2 ? '---' : '---:')).join('|')}|`,
+      ...rows.map((r) => `| ${cells(r).join(' | ')} |`),
+    ].join('\n') + '\n'
+  );
 }
 
 async function main(argv: readonly string[]): Promise<number> {
@@ -248,7 +321,10 @@ async function main(argv: readonly string[]): Promise<number> {
     process.stderr.write(`error: ${e.message}\n`);
     return 2;
   }
-  if (!o) { process.stdout.write(HELP); return 0; }
+  if (!o) {
+    process.stdout.write(HELP);
+    return 0;
+  }
   const runsDir = join(o.out, 'runs');
   mkdirSync(runsDir, { recursive: true });
   await initPhysics();
@@ -258,8 +334,15 @@ async function main(argv: readonly string[]): Promise<number> {
   const csv = ['task,strategy,seed,generation,evaluations,best,mean'];
   try {
     await pool.warmUp();
-    const budgets = o.tasks.map((t) => { const b = taskBudget(o, t); return `${t} ${b.budget} at population ${b.population}`; }).join(', ');
-    process.stderr.write(`bench:evolve: ${o.tasks.length} tasks x ${o.strategies.length} strategies x ${o.seeds.length} seeds, evaluations per run: ${budgets}; ${o.workers} workers\n`);
+    const budgets = o.tasks
+      .map((t) => {
+        const b = taskBudget(o, t);
+        return `${t} ${b.budget} at population ${b.population}`;
+      })
+      .join(', ');
+    process.stderr.write(
+      `bench:evolve: ${o.tasks.length} tasks x ${o.strategies.length} strategies x ${o.seeds.length} seeds, evaluations per run: ${budgets}; ${o.workers} workers\n`,
+    );
     for (const task of o.tasks) {
       for (const strategy of o.strategies.filter((x) => TASK_BUDGETS[task]?.strategies?.includes(x) ?? true)) {
         for (const seed of o.seeds) {
@@ -267,7 +350,8 @@ async function main(argv: readonly string[]): Promise<number> {
           const run = newRunFile(config, seed, { engine: engineId(), createdAt: new Date().toISOString() });
           const s: Series = { task, strategy, seed, points: [] };
           let evaluations = 0;
-          const cpu0 = process.cpuUsage(), wall0 = performance.now();
+          const cpu0 = process.cpuUsage(),
+            wall0 = performance.now();
           await runEvolution({
             run,
             evaluate: driverEvaluate(pool),
@@ -275,7 +359,9 @@ async function main(argv: readonly string[]): Promise<number> {
               evaluations += rec.evaluated;
               s.points.push({ evaluations, best: rec.stats.best, mean: rec.stats.mean });
               csv.push(`${task},${strategy},${seed},${rec.index},${evaluations},${rec.stats.best},${rec.stats.mean}`);
-              process.stderr.write(`  ${task} ${strategy} seed ${seed}: generation ${rec.index + 1}/${config.ga.generations} best ${rec.stats.best.toFixed(4)} mean ${rec.stats.mean.toFixed(4)}\n`);
+              process.stderr.write(
+                `  ${task} ${strategy} seed ${seed}: generation ${rec.index + 1}/${config.ga.generations} best ${rec.stats.best.toFixed(4)} mean ${rec.stats.mean.toFixed(4)}\n`,
+              );
             },
           });
           const cpu = process.cpuUsage(cpu0);
@@ -283,7 +369,9 @@ async function main(argv: readonly string[]): Promise<number> {
           writeFileSync(file, serializeRunFile(run));
           series.push(s);
           rows.push({
-            task, strategy, seed,
+            task,
+            strategy,
+            seed,
             best: run.best[0]?.fitness ?? 0,
             gait: gaitReportOfBest(run),
             generations: run.generations.length,
@@ -301,11 +389,23 @@ async function main(argv: readonly string[]): Promise<number> {
     await pool.close();
   }
   writeFileSync(join(o.out, 'evolve.csv'), csv.join('\n') + '\n');
-  const sizes = [...new Set(o.tasks.map((t) => { const b = taskBudget(o, t); return `${b.budget} evaluations at population ${b.population}`; }))];
-  writeFileSync(join(o.out, 'evolve.svg'), plotSvg(series, `best (solid) and mean (dashed) fitness per generation, ${sizes.join(' or ')} per run`));
+  const sizes = [
+    ...new Set(
+      o.tasks.map((t) => {
+        const b = taskBudget(o, t);
+        return `${b.budget} evaluations at population ${b.population}`;
+      }),
+    ),
+  ];
+  writeFileSync(
+    join(o.out, 'evolve.svg'),
+    plotSvg(series, `best (solid) and mean (dashed) fitness per generation, ${sizes.join(' or ')} per run`),
+  );
   writeFileSync(join(o.out, 'evolve.md'), markdownTable(rows));
   process.stdout.write(textTable(rows));
-  process.stdout.write(`wrote ${join(o.out, 'evolve.csv')}, evolve.svg, evolve.md and ${rows.length} run files in ${runsDir}\n`);
+  process.stdout.write(
+    `wrote ${join(o.out, 'evolve.csv')}, evolve.svg, evolve.md and ${rows.length} run files in ${runsDir}\n`,
+  );
   return 0;
 }
 

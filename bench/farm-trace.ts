@@ -73,9 +73,17 @@ export class FarmTrace {
     }
     return this.gens.map((g, i) => {
       const e = byGen.get(i) ?? { added: [], active: [], completed: [] };
-      const first = Math.min(...e.active), last = Math.max(...e.completed);
+      const first = Math.min(...e.active),
+        last = Math.max(...e.completed);
       const next = this.gens[i + 1]?.ready;
-      return { jobs: e.active.length, submit: Math.min(...e.added) - g.ready, pickup: first - g.ready, compute: last - first, collect: g.resolved - last, breed: next === undefined ? NaN : next - g.resolved };
+      return {
+        jobs: e.active.length,
+        submit: Math.min(...e.added) - g.ready,
+        pickup: first - g.ready,
+        compute: last - first,
+        collect: g.resolved - last,
+        breed: next === undefined ? NaN : next - g.resolved,
+      };
     });
   }
 
@@ -87,15 +95,23 @@ export class FarmTrace {
 /** "median 12 ms, max 30 ms (pickup median 9, collect median 3); breed median 2 ms" */
 export function latencySummary(rows: readonly GenerationTiming[]): { median: number; max: number; text: string } {
   const lat = rows.map((r) => r.pickup + r.collect);
-  const m = median(lat), max = Math.max(...lat);
+  const m = median(lat),
+    max = Math.max(...lat);
   const breed = rows.map((r) => r.breed).filter((x) => !Number.isNaN(x));
-  return { median: m, max, text: `median ${m} ms, max ${max} ms over ${rows.length} generations (pickup median ${median(rows.map((r) => r.pickup))}, collect median ${median(rows.map((r) => r.collect))}); breed median ${breed.length ? median(breed) : '-'} ms` };
+  return {
+    median: m,
+    max,
+    text: `median ${m} ms, max ${max} ms over ${rows.length} generations (pickup median ${median(rows.map((r) => r.pickup))}, collect median ${median(rows.map((r) => r.collect))}); breed median ${breed.length ? median(breed) : '-'} ms`,
+  };
 }
 
 export function timingTable(rows: readonly GenerationTiming[]): string[] {
   const cell = (x: number) => (Number.isNaN(x) ? '-' : String(x)).padStart(7);
   return [
     '  gen  jobs   submit   pickup  compute  collect    breed   (ms)',
-    ...rows.map((r, i) => `  ${String(i).padStart(3)}  ${String(r.jobs).padStart(4)}  ${[r.submit, r.pickup, r.compute, r.collect, r.breed].map(cell).join('  ')}`),
+    ...rows.map(
+      (r, i) =>
+        `  ${String(i).padStart(3)}  ${String(r.jobs).padStart(4)}  ${[r.submit, r.pickup, r.compute, r.collect, r.breed].map(cell).join('  ')}`,
+    ),
   ];
 }

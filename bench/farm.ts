@@ -56,19 +56,24 @@ function argCount(index: number, dflt: number): number {
   const raw = process.argv[4 + index];
   if (raw === undefined) return dflt;
   const n = Number(raw);
-  if (!Number.isSafeInteger(n) || n < 1) throw new Error(`npm run bench farm overhead [generations] [pairs]: expected whole numbers >= 1, got ${JSON.stringify(raw)}`);
+  if (!Number.isSafeInteger(n) || n < 1)
+    throw new Error(
+      `npm run bench farm overhead [generations] [pairs]: expected whole numbers >= 1, got ${JSON.stringify(raw)}`,
+    );
   return n;
 }
 
 async function benchOverhead(redis: RedisServer): Promise<void> {
-  const generations = argCount(0, 32), pairs = argCount(1, 3);
+  const generations = argCount(0, 32),
+    pairs = argCount(1, 3);
   // The CLI's default task, episodes ending at a fall: what a run spends per generation.
   const cfg = resolveRunConfig({ task: {}, ga: { population: 48, generations } });
   const seed = 77;
   const pool = createNodePool(2);
   await pool.warmUp();
   const workers = await Promise.all([startWorkerProcess(redis.url, 1), startWorkerProcess(redis.url, 1)]);
-  const local: number[] = [], farm: number[] = [];
+  const local: number[] = [],
+    farm: number[] = [];
   const timings: GenerationTiming[] = [];
   const trace = await FarmTrace.start(redis.port);
   let coordinatorCpu = 0;
@@ -102,20 +107,30 @@ async function benchOverhead(redis: RedisServer): Promise<void> {
     await pool.close();
     await Promise.all(workers.map((w) => kill(w, 'SIGTERM')));
   }
-  const l = median(local), fm = median(farm);
+  const l = median(local),
+    fm = median(farm);
   const best = Math.min(...farm) / Math.min(...local);
-  print(`overhead: the ${cfg.task.preset} task, ${cfg.ga.population} x ${cfg.ga.generations} generations, ${cfg.task.episodeSeconds} s episodes ending at a fall, ${pairs} alternating pairs`);
+  print(
+    `overhead: the ${cfg.task.preset} task, ${cfg.ga.population} x ${cfg.ga.generations} generations, ${cfg.task.episodeSeconds} s episodes ending at a fall, ${pairs} alternating pairs`,
+  );
   print(`  local pool, 2 threads:          ${local.map((x) => x.toFixed(2)).join(' ')} s (median ${l.toFixed(2)})`);
   print(`  farm, 2 processes x 1 thread:   ${farm.map((x) => x.toFixed(2)).join(' ')} s (median ${fm.toFixed(2)})`);
-  print(`  farm / local: medians ${(fm / l).toFixed(3)} (${((fm / l - 1) * 100).toFixed(1)} %), fastest runs ${best.toFixed(3)} (${((best - 1) * 100).toFixed(1)} %); generations identical in every run: ${same}`);
-  print(`  farm dispatch latency per generation: ${latencySummary(timings).text}; coordinator CPU ${(coordinatorCpu * 1000 / timings.length).toFixed(1)} ms per generation`);
+  print(
+    `  farm / local: medians ${(fm / l).toFixed(3)} (${((fm / l - 1) * 100).toFixed(1)} %), fastest runs ${best.toFixed(3)} (${((best - 1) * 100).toFixed(1)} %); generations identical in every run: ${same}`,
+  );
+  print(
+    `  farm dispatch latency per generation: ${latencySummary(timings).text}; coordinator CPU ${((coordinatorCpu * 1000) / timings.length).toFixed(1)} ms per generation`,
+  );
 }
 
 async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
   const cfg = config(16, 1000, 2);
   const seed = 5;
   const run = freshRun(cfg, seed);
-  const workers: FarmWorkerProcess[] = await Promise.all([startWorkerProcess(redis.url, 1), startWorkerProcess(redis.url, 1)]);
+  const workers: FarmWorkerProcess[] = await Promise.all([
+    startWorkerProcess(redis.url, 1),
+    startWorkerProcess(redis.url, 1),
+  ]);
   const conn = { host: '127.0.0.1', port: redis.port };
   const queue = new Queue(QUEUE, { connection: conn });
   const events = new QueueEvents(QUEUE, { connection: conn });
@@ -130,16 +145,27 @@ async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
   });
   const farm = await farmWith(redis, run, 2);
   const controller = new AbortController();
-  const evolution = runEvolution({ run, evaluate: driverEvaluate(farm, controller.signal), signal: controller.signal }).catch((e) => { if ((e as Error).name !== 'AbortError') throw e; });
+  const evolution = runEvolution({
+    run,
+    evaluate: driverEvaluate(farm, controller.signal),
+    signal: controller.signal,
+  }).catch((e) => {
+    if ((e as Error).name !== 'AbortError') throw e;
+  });
   const delays: number[] = [];
   try {
     for (let k = 0; k < kills; k++) {
-      const jobId = await new Promise<string>((resolve) => { onActive = resolve; });
+      const jobId = await new Promise<string>((resolve) => {
+        onActive = resolve;
+      });
       onActive = null;
       const job = await queue.getJob(jobId);
       const pid = Number(job?.processedBy?.split(':').pop());
       const victim = workers.find((w) => w.pid === pid);
-      if (!victim) { k--; continue; }
+      if (!victim) {
+        k--;
+        continue;
+      }
       const again = new Promise<number>((resolve) => activeWaiters.set(jobId, resolve));
       const t0 = now();
       await kill(victim);
@@ -167,9 +193,15 @@ async function benchKill(redis: RedisServer, kills = 10): Promise<void> {
   await runEvolution({ run: local, evaluate: driverEvaluate(pool) });
   await pool.close();
   const same = JSON.stringify(local.generations) === JSON.stringify(run.generations);
-  print(`kill -9 of the worker holding a job, ${delays.length} times (lockDuration ${LOCK_DURATION_MS} ms, stalledInterval ${STALLED_INTERVAL_MS} ms):`);
-  print(`  kill -> job active again: ${delays.map((d) => d.toFixed(2)).join(' ')} s (max ${Math.max(...delays).toFixed(2)}, median ${median(delays).toFixed(2)})`);
-  print(`  ${gens} generations recorded: identical to a local run: ${same}; 0 lost (every generation complete); duplicated completions: ${duplicated}`);
+  print(
+    `kill -9 of the worker holding a job, ${delays.length} times (lockDuration ${LOCK_DURATION_MS} ms, stalledInterval ${STALLED_INTERVAL_MS} ms):`,
+  );
+  print(
+    `  kill -> job active again: ${delays.map((d) => d.toFixed(2)).join(' ')} s (max ${Math.max(...delays).toFixed(2)}, median ${median(delays).toFixed(2)})`,
+  );
+  print(
+    `  ${gens} generations recorded: identical to a local run: ${same}; 0 lost (every generation complete); duplicated completions: ${duplicated}`,
+  );
 }
 
 async function benchThroughput(redis: RedisServer): Promise<void> {
@@ -177,10 +209,31 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
   const floats = genomeLength(cfg.task);
   const run = freshRun(cfg, 1);
   // A stand-in worker that answers at once: only the queue's own cost is left.
-  const answer = encodeResult({ fitness: 0.5, terms: {}, steps: 120, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: false }, gait: emptyGaitReport() });
-  const worker = new Worker(QUEUE, async (job) => ({ v: 1, chunkHash: job.data.chunkHash, worker: `${hostname()}:bench`, results: Array.from({ length: job.data.count }, () => answer) }), { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 64 });
+  const answer = encodeResult({
+    fitness: 0.5,
+    terms: {},
+    steps: 120,
+    stateHash: '0123456789abcdef',
+    flags: { nonFinite: false, outOfArena: false },
+    gait: emptyGaitReport(),
+  });
+  const worker = new Worker(
+    QUEUE,
+    async (job) => ({
+      v: 1,
+      chunkHash: job.data.chunkHash,
+      worker: `${hostname()}:bench`,
+      results: Array.from({ length: job.data.count }, () => answer),
+    }),
+    { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 64 },
+  );
   const client = new Redis(redis.port, '127.0.0.1');
-  await client.set('ragdoll-ga:worker:bench', JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engines: [engineId()] }), 'EX', 600);
+  await client.set(
+    'ragdoll-ga:worker:bench',
+    JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engines: [engineId()] }),
+    'EX',
+    600,
+  );
   const farm = await farmWith(redis, run, 500);
   const genomes = Array.from({ length: 2000 }, (_, i) => new Float32Array(floats).fill(i / 4000));
   const cpu0 = process.cpuUsage();
@@ -194,9 +247,15 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
   const info = await client.info('commandstats');
   client.disconnect();
   const redisUsec = [...info.matchAll(/usec=(\d+)/g)].reduce((s, m) => s + Number(m[1]), 0);
-  print(`throughput: ${jobs} one-genome jobs through Redis with an instant worker: ${(jobs / seconds).toFixed(0)} jobs/s, ${(seconds * 1000 / jobs).toFixed(2)} ms wall per job`);
-  print(`  coordinator + in-process worker CPU ${((cpu.user + cpu.system) / 1000 / jobs).toFixed(2)} ms per job; redis-server CPU ${(redisUsec / 1000 / jobs).toFixed(2)} ms per job`);
-  print(`  bytes per generation: genomes ${(floats * 4)} B each (default task, ${cfg.task.episodeSeconds} s episodes), job data ~${JSON.stringify({ task: cfg.task }).length + 300} B per job, one result ~${JSON.stringify(answer).length} B per genome`);
+  print(
+    `throughput: ${jobs} one-genome jobs through Redis with an instant worker: ${(jobs / seconds).toFixed(0)} jobs/s, ${((seconds * 1000) / jobs).toFixed(2)} ms wall per job`,
+  );
+  print(
+    `  coordinator + in-process worker CPU ${((cpu.user + cpu.system) / 1000 / jobs).toFixed(2)} ms per job; redis-server CPU ${(redisUsec / 1000 / jobs).toFixed(2)} ms per job`,
+  );
+  print(
+    `  bytes per generation: genomes ${floats * 4} B each (default task, ${cfg.task.episodeSeconds} s episodes), job data ~${JSON.stringify({ task: cfg.task }).length + 300} B per job, one result ~${JSON.stringify(answer).length} B per genome`,
+  );
 }
 
 export async function benchFarm(which?: string): Promise<void> {

@@ -21,7 +21,15 @@ import { median } from './stats.ts';
 const rootAt = process.argv.indexOf('--root');
 const ROOT = rootAt > 0 ? process.argv[rootAt + 1] : new URL('..', import.meta.url).pathname;
 const CHROMIUM = process.env.CHROMIUM_PATH || '/usr/bin/chromium';
-const ARGS = ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'];
+const ARGS = [
+  '--no-sandbox',
+  '--use-angle=swiftshader',
+  '--enable-unsafe-swiftshader',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+];
 
 function freePort(): Promise<number> {
   return new Promise((resolve, reject) => {
@@ -38,10 +46,18 @@ async function serve(): Promise<{ url: string; proc: ChildProcess }> {
     if (b.status !== 0) throw new Error(`vite build failed: ${b.stderr || b.stdout}`);
   }
   const port = await freePort();
-  const proc = spawn('npx', ['vite', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1'], { cwd: ROOT, stdio: 'ignore', detached: true });
+  const proc = spawn('npx', ['vite', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1'], {
+    cwd: ROOT,
+    stdio: 'ignore',
+    detached: true,
+  });
   const url = `http://127.0.0.1:${port}/`;
   for (let i = 0; i < 100; i++) {
-    try { if ((await fetch(url)).ok) return { url, proc }; } catch { /* not up yet */ }
+    try {
+      if ((await fetch(url)).ok) return { url, proc };
+    } catch {
+      /* not up yet */
+    }
     await new Promise((r) => setTimeout(r, 200));
   }
   process.kill(-proc.pid!);
@@ -50,9 +66,17 @@ async function serve(): Promise<{ url: string; proc: ChildProcess }> {
 
 interface WatchRow {
   /** ms from the click to the first walker frame drawn, and to that frame on screen (see watch()). */
-  frameMs: number; shownMs: number; verdictMs: number; posesMs: number | null; workerMs: number | null; badge: string; load: number;
+  frameMs: number;
+  shownMs: number;
+  verdictMs: number;
+  posesMs: number | null;
+  workerMs: number | null;
+  badge: string;
+  load: number;
   /** The page's ragdoll:* marks after the click (ms since it), the main thread's long tasks between the click and the first frame (ms each), live-view frames drawn meanwhile. */
-  marks: string; longTasks: number[]; liveFrames: number;
+  marks: string;
+  longTasks: number[];
+  liveFrames: number;
 }
 
 /**
@@ -67,19 +91,30 @@ async function watch(page: Page): Promise<WatchRow> {
     const lt: Array<{ start: number; duration: number }> = [];
     (w as unknown as { __lt: typeof lt }).__lt = lt;
     try {
-      new PerformanceObserver((l) => { for (const e of l.getEntries()) lt.push({ start: e.startTime, duration: e.duration }); }).observe({ type: 'longtask', buffered: false });
-    } catch { /* no long-task timing in this browser */ }
+      new PerformanceObserver((l) => {
+        for (const e of l.getEntries()) lt.push({ start: e.startTime, duration: e.duration });
+      }).observe({ type: 'longtask', buffered: false });
+    } catch {
+      /* no long-task timing in this browser */
+    }
     // Every animation frame after the click: [frame time, when its callbacks ran] (see watch()).
     const ticks: Array<[number, number]> = [];
     const f = w as unknown as { __ticks: typeof ticks; __tick: FrameRequestCallback };
     f.__ticks = ticks;
     // A property, not a named const: tsx would wrap a named function in a helper the page does not have.
-    f.__tick = (ts) => { ticks.push([ts, performance.now()]); if (ticks.length < 5000) requestAnimationFrame(f.__tick); };
-    document.getElementById('watch-walker')!.addEventListener('click', () => {
-      w.__t.click = performance.now();
-      w.__t.liveFrames = window.__ragdoll?.frames ?? 0;
-      requestAnimationFrame(f.__tick);
-    }, { capture: true, once: true });
+    f.__tick = (ts) => {
+      ticks.push([ts, performance.now()]);
+      if (ticks.length < 5000) requestAnimationFrame(f.__tick);
+    };
+    document.getElementById('watch-walker')!.addEventListener(
+      'click',
+      () => {
+        w.__t.click = performance.now();
+        w.__t.liveFrames = window.__ragdoll?.frames ?? 0;
+        requestAnimationFrame(f.__tick);
+      },
+      { capture: true, once: true },
+    );
     new MutationObserver((_, obs) => {
       if (!document.querySelector('.replay-canvas[data-pose-frame-at]')) return;
       w.__t.liveFramesAtFrame = window.__ragdoll?.frames ?? 0;
@@ -87,39 +122,95 @@ async function watch(page: Page): Promise<WatchRow> {
     }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-pose-frame-at'] });
     new MutationObserver(() => {
       const b = document.querySelector<HTMLElement>('[data-testid="replay-badge"]');
-      if (b && /reproduced|diverged|error/.test(b.dataset.state ?? '') && !w.__t.verdict) w.__t.verdict = performance.now();
+      if (b && /reproduced|diverged|error/.test(b.dataset.state ?? '') && !w.__t.verdict)
+        w.__t.verdict = performance.now();
     }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-state'], childList: true });
   });
   const load = loadavg()[0];
   await page.getByTestId('watch-walker').click();
-  await page.waitForFunction(() => (window as unknown as { __t: Record<string, number> }).__t.verdict, null, { timeout: 120_000, polling: 200 });
-  await page.waitForFunction(() => document.querySelector<HTMLElement>('.replay-canvas')?.dataset.poseFrameAt, null, { timeout: 120_000, polling: 200 });
+  await page.waitForFunction(() => (window as unknown as { __t: Record<string, number> }).__t.verdict, null, {
+    timeout: 120_000,
+    polling: 200,
+  });
+  await page.waitForFunction(() => document.querySelector<HTMLElement>('.replay-canvas')?.dataset.poseFrameAt, null, {
+    timeout: 120_000,
+    polling: 200,
+  });
   // Two more animation frames after it (see watch()).
-  await page.waitForFunction(() => {
-    const frame = Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt);
-    return (window as unknown as { __ticks: Array<[number, number]> }).__ticks.filter(([, at]) => at > frame).length >= 3;
-  }, null, { timeout: 120_000, polling: 200 });
+  await page.waitForFunction(
+    () => {
+      const frame = Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt);
+      return (
+        (window as unknown as { __ticks: Array<[number, number]> }).__ticks.filter(([, at]) => at > frame).length >= 3
+      );
+    },
+    null,
+    { timeout: 120_000, polling: 200 },
+  );
   // No named functions inside evaluate(): tsx would wrap them in a helper the page does not have.
-  const t = await page.evaluate((parts) => {
-    const [poses, worker] = parts.map((part) => performance.getEntriesByType('resource').filter((e) => e.name.includes(part)).map((e) => (e as PerformanceResourceTiming).responseEnd).pop() ?? null);
-    const { click, verdict, liveFrames, liveFramesAtFrame } = (window as unknown as { __t: { click: number; verdict: number; liveFrames: number; liveFramesAtFrame: number } }).__t;
-    const frame = Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt);
-    const marks = performance.getEntriesByType('mark').filter((m) => m.name.startsWith('ragdoll:') && m.startTime >= click).map((m) => `${m.name.slice(8)} ${Math.round(m.startTime - click)}`).join(', ');
-    const lt = (window as unknown as { __lt: Array<{ start: number; duration: number }> }).__lt;
-    const longTasks = lt.filter((e) => e.start + e.duration >= click && e.start <= frame).map((e) => Math.round(e.duration));
-    // On screen: a frame drawn in one animation frame is swapped while the next one waits, so
-    // it is shown when the second animation frame after its own begins (the browser begins none
-    // while a swap is pending); drawing is not showing on a software rasteriser.
-    const ticks = (window as unknown as { __ticks: Array<[number, number]> }).__ticks;
-    // Its own animation frame: the last that began (frame time) before it was drawn.
-    const own = ticks.filter(([ts]) => ts <= frame).map(([ts]) => ts).pop() ?? -Infinity;
-    const later = ticks.filter(([ts]) => ts > own);
-    const shown = later.length >= 2 ? later[1][1] : NaN;
-    return { click, verdict, frame, shown, poses, worker, marks, longTasks, liveFrames: liveFramesAtFrame - liveFrames };
-  }, ['walker-poses', 'sim-worker']);
+  const t = await page.evaluate(
+    (parts) => {
+      const [poses, worker] = parts.map(
+        (part) =>
+          performance
+            .getEntriesByType('resource')
+            .filter((e) => e.name.includes(part))
+            .map((e) => (e as PerformanceResourceTiming).responseEnd)
+            .pop() ?? null,
+      );
+      const { click, verdict, liveFrames, liveFramesAtFrame } = (
+        window as unknown as { __t: { click: number; verdict: number; liveFrames: number; liveFramesAtFrame: number } }
+      ).__t;
+      const frame = Number(document.querySelector<HTMLElement>('.replay-canvas')!.dataset.poseFrameAt);
+      const marks = performance
+        .getEntriesByType('mark')
+        .filter((m) => m.name.startsWith('ragdoll:') && m.startTime >= click)
+        .map((m) => `${m.name.slice(8)} ${Math.round(m.startTime - click)}`)
+        .join(', ');
+      const lt = (window as unknown as { __lt: Array<{ start: number; duration: number }> }).__lt;
+      const longTasks = lt
+        .filter((e) => e.start + e.duration >= click && e.start <= frame)
+        .map((e) => Math.round(e.duration));
+      // On screen: a frame drawn in one animation frame is swapped while the next one waits, so
+      // it is shown when the second animation frame after its own begins (the browser begins none
+      // while a swap is pending); drawing is not showing on a software rasteriser.
+      const ticks = (window as unknown as { __ticks: Array<[number, number]> }).__ticks;
+      // Its own animation frame: the last that began (frame time) before it was drawn.
+      const own =
+        ticks
+          .filter(([ts]) => ts <= frame)
+          .map(([ts]) => ts)
+          .pop() ?? -Infinity;
+      const later = ticks.filter(([ts]) => ts > own);
+      const shown = later.length >= 2 ? later[1][1] : NaN;
+      return {
+        click,
+        verdict,
+        frame,
+        shown,
+        poses,
+        worker,
+        marks,
+        longTasks,
+        liveFrames: liveFramesAtFrame - liveFrames,
+      };
+    },
+    ['walker-poses', 'sim-worker'],
+  );
   const badge = (await page.getByTestId('replay-badge').textContent()) ?? '';
   const since = (x: number | null) => (x === null || x < t.click ? null : x - t.click);
-  return { frameMs: t.frame - t.click, shownMs: t.shown - t.click, verdictMs: t.verdict - t.click, posesMs: since(t.poses), workerMs: since(t.worker), badge, load, marks: t.marks, longTasks: t.longTasks, liveFrames: t.liveFrames };
+  return {
+    frameMs: t.frame - t.click,
+    shownMs: t.shown - t.click,
+    verdictMs: t.verdict - t.click,
+    posesMs: since(t.poses),
+    workerMs: since(t.worker),
+    badge,
+    load,
+    marks: t.marks,
+    longTasks: t.longTasks,
+    liveFrames: t.liveFrames,
+  };
 }
 
 async function fresh(browser: Browser, url: string): Promise<Page> {
@@ -145,24 +236,37 @@ async function walkerRows(browser: Browser, url: string, runs: number): Promise<
       }
       const r = await watch(page);
       rows.push(r);
-      console.log(`  ${what}, try ${i + 1}: first frame drawn ${Math.round(r.frameMs)} ms, shown ${Math.round(r.shownMs)} ms, verdict ${Math.round(r.verdictMs)} ms (poses arrived ${ms(r.posesMs)}, worker script ${ms(r.workerMs)}), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`);
-      console.log(`    marks: ${r.marks || 'none'}; long tasks before the frame: ${r.longTasks.join(', ') || 'none'} ms; live frames drawn meanwhile: ${r.liveFrames}`);
+      console.log(
+        `  ${what}, try ${i + 1}: first frame drawn ${Math.round(r.frameMs)} ms, shown ${Math.round(r.shownMs)} ms, verdict ${Math.round(r.verdictMs)} ms (poses arrived ${ms(r.posesMs)}, worker script ${ms(r.workerMs)}), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`,
+      );
+      console.log(
+        `    marks: ${r.marks || 'none'}; long tasks before the frame: ${r.longTasks.join(', ') || 'none'} ms; live frames drawn meanwhile: ${r.liveFrames}`,
+      );
       await page.context().close();
     }
-    const f = rows.map((r) => Math.round(r.frameMs)), sh = rows.map((r) => Math.round(r.shownMs)), v = rows.map((r) => Math.round(r.verdictMs));
-    console.log(`${what}: first frame drawn ${f.join(', ')} ms (median ${median(f)}); shown ${sh.join(', ')} ms (median ${median(sh)}); verdict ${v.join(', ')} ms (median ${median(v)}); load ${rows.map((r) => r.load.toFixed(1)).join(', ')}`);
+    const f = rows.map((r) => Math.round(r.frameMs)),
+      sh = rows.map((r) => Math.round(r.shownMs)),
+      v = rows.map((r) => Math.round(r.verdictMs));
+    console.log(
+      `${what}: first frame drawn ${f.join(', ')} ms (median ${median(f)}); shown ${sh.join(', ')} ms (median ${median(sh)}); verdict ${v.join(', ')} ms (median ${median(v)}); load ${rows.map((r) => r.load.toFixed(1)).join(', ')}`,
+    );
   }
 }
 
 /** Evaluations per second of the default run at Max, 30 s after a 5 s warm-up, the view on (adaptive) or hidden. */
-async function rate(browser: Browser, url: string, hidden: boolean): Promise<{ rate: number; fps: number; load: number }> {
+async function rate(
+  browser: Browser,
+  url: string,
+  hidden: boolean,
+): Promise<{ rate: number; fps: number; load: number }> {
   const page = await fresh(browser, url);
   await page.getByLabel('Max', { exact: true }).check();
   if (hidden) await page.getByTestId('hide-view').check();
   await page.getByRole('button', { name: 'Evolve', exact: true }).click();
   await page.waitForFunction(() => window.__ragdoll?.state === 'running');
   await page.waitForTimeout(5_000);
-  const read = () => page.evaluate(() => ({ n: window.__ragdoll!.evaluations, frames: window.__ragdoll!.frames, t: performance.now() }));
+  const read = () =>
+    page.evaluate(() => ({ n: window.__ragdoll!.evaluations, frames: window.__ragdoll!.frames, t: performance.now() }));
   const a = await read();
   await page.waitForTimeout(30_000);
   const b = await read();
@@ -173,17 +277,23 @@ async function rate(browser: Browser, url: string, hidden: boolean): Promise<{ r
 }
 
 async function rateRows(browser: Browser, url: string, runs: number): Promise<void> {
-  const on: number[] = [], off: number[] = [];
+  const on: number[] = [],
+    off: number[] = [];
   // Interleaved, so a change in the machine's load falls on both alike.
   for (let i = 0; i < runs; i++) {
     for (const hidden of [false, true]) {
       const r = await rate(browser, url, hidden);
       (hidden ? off : on).push(r.rate);
-      console.log(`  try ${i + 1}, view ${hidden ? 'hidden' : 'on (adaptive)'}: ${r.rate.toFixed(2)} evaluations/s, ${r.fps.toFixed(2)} frames/s drawn, load ${r.load.toFixed(1)}`);
+      console.log(
+        `  try ${i + 1}, view ${hidden ? 'hidden' : 'on (adaptive)'}: ${r.rate.toFixed(2)} evaluations/s, ${r.fps.toFixed(2)} frames/s drawn, load ${r.load.toFixed(1)}`,
+      );
     }
   }
-  const mOn = median(on), mOff = median(off);
-  console.log(`view on: ${on.map((x) => x.toFixed(2)).join(', ')} (median ${mOn.toFixed(2)}); hidden: ${off.map((x) => x.toFixed(2)).join(', ')} (median ${mOff.toFixed(2)}); on/hidden ${(100 * mOn / mOff).toFixed(0)} % (target >= 70 %)`);
+  const mOn = median(on),
+    mOff = median(off);
+  console.log(
+    `view on: ${on.map((x) => x.toFixed(2)).join(', ')} (median ${mOn.toFixed(2)}); hidden: ${off.map((x) => x.toFixed(2)).join(', ')} (median ${mOff.toFixed(2)}); on/hidden ${((100 * mOn) / mOff).toFixed(0)} % (target >= 70 %)`,
+  );
 }
 
 const what = process.argv[2] ?? 'walker';
@@ -195,11 +305,19 @@ const only = onlyAt > 0 ? process.argv[onlyAt + 1] : null;
 const { url, proc } = await serve();
 const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
 try {
-  console.log(`load average before: ${loadavg().map((x) => x.toFixed(2)).join(' ')}`);
+  console.log(
+    `load average before: ${loadavg()
+      .map((x) => x.toFixed(2))
+      .join(' ')}`,
+  );
   if (what === 'walker') await walkerRows(browser, url, runs);
   else if (what === 'rate') await rateRows(browser, url, runs);
   else throw new Error(`unknown section "${what}" (walker, rate)`);
-  console.log(`load average after: ${loadavg().map((x) => x.toFixed(2)).join(' ')}`);
+  console.log(
+    `load average after: ${loadavg()
+      .map((x) => x.toFixed(2))
+      .join(' ')}`,
+  );
 } finally {
   await browser.close();
   process.kill(-proc.pid!);

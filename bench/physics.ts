@@ -39,7 +39,11 @@ export const DEFAULT_ROUNDS = 9;
 /** The setups compared: key, label, task overrides. */
 const SETUPS: Array<{ key: string; label: string; over: object }> = [
   { key: 'walking', label: 'walking setup (walk: balance)', over: { preset: 'walk' } },
-  { key: 'motor', label: 'motor (reach, new pose every 0.1 s)', over: { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } } },
+  {
+    key: 'motor',
+    label: 'motor (reach, new pose every 0.1 s)',
+    over: { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } },
+  },
   { key: 'torque', label: 'torque (reach)', over: { preset: 'reach', encoding: { name: 'torque' } } },
   { key: 'force-torque', label: 'force-torque (reach)', over: { preset: 'reach', encoding: { name: 'force-torque' } } },
   { key: 'gait', label: 'gait (stand-balance)', over: { preset: 'stand-balance' } },
@@ -59,7 +63,16 @@ export const SETUP_KEYS = SETUPS.map((s) => s.key);
  */
 export const CHEAP_SETTINGS: Record<string, { solverIterations?: number; solver: Partial<SolverConfig> }> = {
   motor: { solver: { selfContacts: 'lowerLegs', predictionDistance: 0.05 } },
-  balance: { solverIterations: 2, solver: { pgsIterations: 4, predictionDistance: 0.05, distalArmature: 0.04, motorDamping: 0.12, selfContacts: 'lowerLegs' } },
+  balance: {
+    solverIterations: 2,
+    solver: {
+      pgsIterations: 4,
+      predictionDistance: 0.05,
+      distalArmature: 0.04,
+      motorDamping: 0.12,
+      selfContacts: 'lowerLegs',
+    },
+  },
 };
 
 /** The same task as runs made before the per-encoding solver settings simulated it. */
@@ -71,7 +84,13 @@ function beforeTask(task: TaskConfig): TaskConfig {
 /** The task with the cheaper contact settings, or null when its encoding has none (or no solver block). */
 function cheapTask(task: TaskConfig): TaskConfig | null {
   const over = CHEAP_SETTINGS[task.encoding.name];
-  return over && task.solver ? { ...task, solverIterations: over.solverIterations ?? task.solverIterations, solver: { ...task.solver, ...over.solver } } : null;
+  return over && task.solver
+    ? {
+        ...task,
+        solverIterations: over.solverIterations ?? task.solverIterations,
+        solver: { ...task.solver, ...over.solver },
+      }
+    : null;
 }
 
 export interface SetupBench {
@@ -117,7 +136,9 @@ function rawStepUs(task: TaskConfig, torques: Float32Array | null): number {
     if (torques) {
       for (let i = 0; i < sim.bodies.length; i++) {
         const o = (s * sim.bodies.length + i) * 3;
-        v.x = torques[o]; v.y = torques[o + 1]; v.z = torques[o + 2];
+        v.x = torques[o];
+        v.y = torques[o + 1];
+        v.z = torques[o + 2];
         sim.bodies[i].applyTorqueImpulse(v, true);
       }
     }
@@ -141,7 +162,10 @@ export const shortName = (pkg: string): string => pkg.replace(/^@[^/]+\//, '').r
 export function measuredCommit(): string {
   try {
     const head = execSync('git rev-parse --short HEAD', { encoding: 'utf8' }).trim();
-    const dirty = execSync('git status --porcelain -- src', { encoding: 'utf8' }).split('\n').filter(Boolean).map((l) => l.slice(3));
+    const dirty = execSync('git status --porcelain -- src', { encoding: 'utf8' })
+      .split('\n')
+      .filter(Boolean)
+      .map((l) => l.slice(3));
     return dirty.length ? `${head} with uncommitted ${dirty.join(', ')}` : head;
   } catch {
     return 'unknown (not a git checkout)';
@@ -161,7 +185,8 @@ export interface PhysicsOptions {
 
 export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBench> {
   const rounds = opts.rounds ?? DEFAULT_ROUNDS;
-  if (!Number.isInteger(rounds) || rounds < 1) throw new Error(`bench physics: rounds must be a whole number above 0, got ${rounds}`);
+  if (!Number.isInteger(rounds) || rounds < 1)
+    throw new Error(`bench physics: rounds must be a whole number above 0, got ${rounds}`);
   const unknown = (opts.setups ?? []).filter((k) => !SETUP_KEYS.includes(k));
   if (unknown.length) throw new Error(`bench physics: unknown setup "${unknown[0]}" (known: ${SETUP_KEYS.join(', ')})`);
   const log = opts.log ?? (() => {});
@@ -172,9 +197,15 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
   const cases = SETUPS.filter((s) => !opts.setups || opts.setups.includes(s.key)).map(({ key, label, over }) => {
     const task = resolveTask({ ...over, episodeSeconds: EPISODE_SECONDS, endOnFall: false });
     return {
-      key, label, task, before: beforeTask(task), cheap: cheapTask(task),
+      key,
+      label,
+      task,
+      before: beforeTask(task),
+      cheap: cheapTask(task),
       genomes: Array.from({ length: rounds }, () => randomGenome(task, rng)),
-      builds: builds.map(() => [] as number[]), cheapMs: [] as number[], old: [] as number[],
+      builds: builds.map(() => [] as number[]),
+      cheapMs: [] as number[],
+      old: [] as number[],
     };
   });
   const setup = mujocoSetup();
@@ -209,15 +240,23 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
         if (builds[b] === OLD_BUILD) c.old.push(episodeMsPerSimSecond(c.genomes[r], c.before));
       }
     }
-    log(`round ${r + 1}/${rounds} (load ${loads[r].toFixed(1)}): ${cases.map((c) => `${c.key} ${c.builds.map((xs) => xs[r].toFixed(1)).join('/')}`).join(', ')}${mujoco[r] != null ? `, MuJoCo ${mujoco[r]!.toFixed(1)}` : ''}`);
+    log(
+      `round ${r + 1}/${rounds} (load ${loads[r].toFixed(1)}): ${cases.map((c) => `${c.key} ${c.builds.map((xs) => xs[r].toFixed(1)).join('/')}`).join(', ')}${mujoco[r] != null ? `, MuJoCo ${mujoco[r]!.toFixed(1)}` : ''}`,
+    );
   }
 
   return {
     rounds,
     builds: builds.map(shortName),
     setups: cases.map((c) => ({
-      key: c.key, label: c.label, iterations: c.task.solverIterations, solver: solverLabel(c.task), cheapSolver: c.cheap ? `${c.cheap.solverIterations} iterations, ${solverLabel(c.cheap)}` : null,
-      builds: c.builds, cheap: c.cheap ? c.cheapMs : null, before: c.old,
+      key: c.key,
+      label: c.label,
+      iterations: c.task.solverIterations,
+      solver: solverLabel(c.task),
+      cheapSolver: c.cheap ? `${c.cheap.solverIterations} iterations, ${solverLabel(c.cheap)}` : null,
+      builds: c.builds,
+      cheap: c.cheap ? c.cheapMs : null,
+      before: c.old,
     })),
     mujoco,
     mujocoSetup: setup,
@@ -237,7 +276,10 @@ async function rawFloor(builds: string[], reps: number, rng: Rng): Promise<Physi
   for (let i = 0; i < torques.length; i++) torques[i] = rng.range(-0.3, 0.3);
   const genomes = Array.from({ length: reps }, () => randomGenome(task, rng));
   const got = builds.map(() => ({ zero: [] as number[], rand: [] as number[], evalUs: [] as number[] }));
-  for (const b of builds) { await initPhysics(b); rawStepUs(task, torques); }
+  for (const b of builds) {
+    await initPhysics(b);
+    rawStepUs(task, torques);
+  }
   for (let r = 0; r < reps; r++) {
     for (let i = 0; i < builds.length; i++) {
       await initPhysics(builds[i]);
@@ -257,47 +299,76 @@ function solverLabel(t: TaskConfig): string {
 }
 
 /** A paired ratio read round by round: the median of a[r] / b[r], and its range; null without pairs. */
-export interface Ratio { median: number; min: number; max: number }
+export interface Ratio {
+  median: number;
+  min: number;
+  max: number;
+}
 export function pairedRatio(a: readonly number[], b: ReadonlyArray<number | null>): Ratio | null {
   const rs = a.flatMap((v, r) => (b[r] != null && b[r]! > 0 ? [v / b[r]!] : []));
   return rs.length ? { median: median(rs), min: Math.min(...rs), max: Math.max(...rs) } : null;
 }
 const fmt = (r: Ratio | null): string => (r ? `${r.median.toFixed(2)}x` : 'n/a');
-const fmtRange = (r: Ratio | null): string => (r ? `${r.median.toFixed(2)}x (rounds ${r.min.toFixed(2)}-${r.max.toFixed(2)})` : 'n/a');
+const fmtRange = (r: Ratio | null): string =>
+  r ? `${r.median.toFixed(2)}x (rounds ${r.min.toFixed(2)}-${r.max.toFixed(2)})` : 'n/a';
 
 export function printPhysics(b: PhysicsBench): void {
   const mj = b.mujoco.filter((v): v is number => v !== null);
-  console.log(`\nPhysics side by side: CPU ms per simulated second of the full evaluate() (median of ${b.rounds} interleaved rounds of ${EPISODE_SECONDS} s episodes run to their end, one thread)`);
-  console.log(`  commit ${b.commit}; load ${Math.min(...b.loads).toFixed(1)}-${Math.max(...b.loads).toFixed(1)}; every engine build at each encoding's solver settings; "cheaper settings": ${shortName(NEW_BUILD)} with CHEAP_SETTINGS (bench/physics.ts); before: ${shortName(OLD_BUILD)}, ${OLD_ITERATIONS} iterations, engine defaults`);
+  console.log(
+    `\nPhysics side by side: CPU ms per simulated second of the full evaluate() (median of ${b.rounds} interleaved rounds of ${EPISODE_SECONDS} s episodes run to their end, one thread)`,
+  );
+  console.log(
+    `  commit ${b.commit}; load ${Math.min(...b.loads).toFixed(1)}-${Math.max(...b.loads).toFixed(1)}; every engine build at each encoding's solver settings; "cheaper settings": ${shortName(NEW_BUILD)} with CHEAP_SETTINGS (bench/physics.ts); before: ${shortName(OLD_BUILD)}, ${OLD_ITERATIONS} iterations, engine defaults`,
+  );
   const rows: Record<string, Record<string, string>> = {};
   for (const s of b.setups) {
     const row: Record<string, string> = {};
-    s.builds.forEach((v, i) => { row[b.builds[i]] = `${median(v).toFixed(2)} (${fmt(pairedRatio(v, b.mujoco))})`; });
+    s.builds.forEach((v, i) => {
+      row[b.builds[i]] = `${median(v).toFixed(2)} (${fmt(pairedRatio(v, b.mujoco))})`;
+    });
     row['cheaper settings'] = s.cheap ? `${median(s.cheap).toFixed(2)} (${fmt(pairedRatio(s.cheap, b.mujoco))})` : '';
     row.before = s.before.length ? median(s.before).toFixed(2) : '';
-    row['speed-up vs before'] = s.before.length ? `${(median(s.before) / Math.min(median(s.builds[0]), s.cheap ? median(s.cheap) : Infinity)).toFixed(2)}x` : '';
+    row['speed-up vs before'] = s.before.length
+      ? `${(median(s.before) / Math.min(median(s.builds[0]), s.cheap ? median(s.cheap) : Infinity)).toFixed(2)}x`
+      : '';
     rows[s.label] = row;
   }
   if (mj.length) rows['MuJoCo humanoid, native (peer)'] = { [b.builds[0]]: `${median(mj).toFixed(2)} (1.00x)` };
   console.table(rows);
-  console.log('  (in brackets: the ratio to MuJoCo native in CPU time, the median of the rounds\' ratios: MuJoCo ran once in every round)');
+  console.log(
+    "  (in brackets: the ratio to MuJoCo native in CPU time, the median of the rounds' ratios: MuJoCo ran once in every round)",
+  );
 
   const ratios: Record<string, Record<string, string>> = {};
   for (const s of b.setups) {
     const row: Record<string, string> = {};
-    s.builds.forEach((v, i) => { row[`${b.builds[i]} / MuJoCo`] = fmt(pairedRatio(v, b.mujoco)); });
-    s.builds.forEach((v, i) => { if (i > 0) row[`${b.builds[i]} / ${b.builds[0]}`] = fmtRange(pairedRatio(v, s.builds[0])); });
+    s.builds.forEach((v, i) => {
+      row[`${b.builds[i]} / MuJoCo`] = fmt(pairedRatio(v, b.mujoco));
+    });
+    s.builds.forEach((v, i) => {
+      if (i > 0) row[`${b.builds[i]} / ${b.builds[0]}`] = fmtRange(pairedRatio(v, s.builds[0]));
+    });
     ratios[s.label] = row;
   }
-  console.log('\nRatios, round by round (median; the range over rounds after Rapier SIMD\'s)');
+  console.log("\nRatios, round by round (median; the range over rounds after Rapier SIMD's)");
   console.table(ratios);
-  if ('line' in b.mujocoSetup) console.log(`MuJoCo, wall time (shared script, before the rounds): ${b.mujocoSetup.line}\nMuJoCo, CPU time (last round): ${b.mujocoLine}`);
+  if ('line' in b.mujocoSetup)
+    console.log(
+      `MuJoCo, wall time (shared script, before the rounds): ${b.mujocoSetup.line}\nMuJoCo, CPU time (last round): ${b.mujocoLine}`,
+    );
   else console.log(`MuJoCo: not measured: ${b.mujocoSetup.error}`);
   for (const line of keepFigures(b)) console.log(line);
-  for (const s of b.setups) console.log(`  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheaper settings: ${s.cheapSolver}` : ''}`);
+  for (const s of b.setups)
+    console.log(
+      `  ${s.label}: ${s.iterations} iterations, ${s.solver}${s.cheapSolver ? `; cheaper settings: ${s.cheapSolver}` : ''}`,
+    );
   if (b.raw) {
     console.log('\nRaw floor (walk-thesis, torques, CPU, through the engine contract):');
-    b.raw.forEach((r, i) => console.log(`  ${b.builds[i]}: raw step ${r.zeroUs.toFixed(1)} µs (zero actions), ${r.randomUs.toFixed(1)} µs (random torques); evaluate() ${r.evaluateUs.toFixed(1)} µs/step = ${(r.evaluateUs / r.randomUs).toFixed(2)}x raw`));
+    b.raw.forEach((r, i) =>
+      console.log(
+        `  ${b.builds[i]}: raw step ${r.zeroUs.toFixed(1)} µs (zero actions), ${r.randomUs.toFixed(1)} µs (random torques); evaluate() ${r.evaluateUs.toFixed(1)} µs/step = ${(r.evaluateUs / r.randomUs).toFixed(2)}x raw`,
+      ),
+    );
   }
 }
 
@@ -305,13 +376,15 @@ export function printPhysics(b: PhysicsBench): void {
 export function keepFigures(b: PhysicsBench): string[] {
   const setup = (key: string) => b.setups.find((s) => s.key === key);
   const verdict = (r: Ratio | null, limit: number) => (r ? (r.median <= limit ? 'meets' : 'misses') : 'not measured');
-  const out = ['\nTargets against MuJoCo (medians of the rounds\' ratios):'];
+  const out = ["\nTargets against MuJoCo (medians of the rounds' ratios):"];
   for (const key of ['walking', 'torque']) {
     const s = setup(key);
     if (!s) continue;
     const rapier = pairedRatio(s.builds[0], b.mujoco);
     const target = key === 'walking' ? 1.5 : 2.0;
-    out.push(`  ${b.builds[0]} ${key} / MuJoCo: ${fmt(rapier)} (target <= ${target.toFixed(1)}x: ${verdict(rapier, target)})`);
+    out.push(
+      `  ${b.builds[0]} ${key} / MuJoCo: ${fmt(rapier)} (target <= ${target.toFixed(1)}x: ${verdict(rapier, target)})`,
+    );
   }
   return out;
 }

@@ -41,7 +41,9 @@ export interface PoolBench {
 
 const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
-export async function benchPool(opts: { genomes?: number; repeats?: number; task?: TaskConfig; print?: (s: string) => void } = {}): Promise<PoolBench> {
+export async function benchPool(
+  opts: { genomes?: number; repeats?: number; task?: TaskConfig; print?: (s: string) => void } = {},
+): Promise<PoolBench> {
   const load = loadavg()[0];
   const task = opts.task ?? resolveTask({ encoding: { name: 'torque' } });
   const n = opts.genomes ?? 16;
@@ -56,7 +58,10 @@ export async function benchPool(opts: { genomes?: number; repeats?: number; task
   const two = createNodePool(2);
   const times = { inProcess: [] as number[], oneWorker: [] as number[], twoWorkers: [] as number[] };
   const cpu = { inProcess: [] as number[], oneWorker: [] as number[], twoWorkers: [] as number[] };
-  const cpuMs = (since: NodeJS.CpuUsage) => { const u = process.cpuUsage(since); return (u.user + u.system) / 1000; };
+  const cpuMs = (since: NodeJS.CpuUsage) => {
+    const u = process.cpuUsage(since);
+    return (u.user + u.system) / 1000;
+  };
   try {
     await Promise.all([one.warmUp(), two.warmUp()]);
     // Warm-up pass: JIT inside the workers, first-use allocations.
@@ -98,10 +103,17 @@ export async function benchPool(opts: { genomes?: number; repeats?: number; task
     load,
     cores: availableParallelism(),
   };
-  print(`pool: ${n} episodes of ${task.episodeSeconds} s (${task.preset}, ${task.encoding.name}), median of ${repeats}; load average before: ${res.load.toFixed(1)} on ${res.cores} cores`);
-  if (res.load > 0.5) print('  (other processes compete for the cores: wall-clock figures, the scaling above all, are unreliable now)');
+  print(
+    `pool: ${n} episodes of ${task.episodeSeconds} s (${task.preset}, ${task.encoding.name}), median of ${repeats}; load average before: ${res.load.toFixed(1)} on ${res.cores} cores`,
+  );
+  if (res.load > 0.5)
+    print('  (other processes compete for the cores: wall-clock figures, the scaling above all, are unreliable now)');
   print(`  ${'in-process'.padEnd(12)} ${res.inProcess.toFixed(2).padStart(7)} episodes/s`);
-  print(`  ${'1 worker'.padEnd(12)} ${res.oneWorker.toFixed(2).padStart(7)} episodes/s   overhead ${(res.overhead * 100).toFixed(1)}% wall, ${(res.cpuOverhead * 100).toFixed(1)}% CPU (target <= 10%)`);
-  print(`  ${'2 workers'.padEnd(12)} ${res.twoWorkers.toFixed(2).padStart(7)} episodes/s   scaling ${res.scaling.toFixed(2)}x (target >= 1.8x), ${res.twoWorkersCores.toFixed(2)} cores busy`);
+  print(
+    `  ${'1 worker'.padEnd(12)} ${res.oneWorker.toFixed(2).padStart(7)} episodes/s   overhead ${(res.overhead * 100).toFixed(1)}% wall, ${(res.cpuOverhead * 100).toFixed(1)}% CPU (target <= 10%)`,
+  );
+  print(
+    `  ${'2 workers'.padEnd(12)} ${res.twoWorkers.toFixed(2).padStart(7)} episodes/s   scaling ${res.scaling.toFixed(2)}x (target >= 1.8x), ${res.twoWorkersCores.toFixed(2)} cores busy`,
+  );
   return res;
 }

@@ -20,8 +20,20 @@ export const PROFILE_SETUPS: Record<string, object> = {
   motor: { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } },
 };
 
-const PHASES = ['step', 'collision_detection', 'broad_phase', 'narrow_phase', 'island_construction', 'solver', 'velocity_assembly', 'velocity_resolution', 'velocity_update', 'velocity_writeback', 'user_changes'] as const;
-type Phase = typeof PHASES[number];
+const PHASES = [
+  'step',
+  'collision_detection',
+  'broad_phase',
+  'narrow_phase',
+  'island_construction',
+  'solver',
+  'velocity_assembly',
+  'velocity_resolution',
+  'velocity_update',
+  'velocity_writeback',
+  'user_changes',
+] as const;
+type Phase = (typeof PHASES)[number];
 
 /** Wraps the raw pipeline's step to turn its profiler on and add up its phase timings (ms). */
 function hookPipeline(): Record<Phase, number> & { calls: number } {
@@ -55,10 +67,16 @@ const t0 = performance.now();
 let steps = 0;
 for (const g of genomes) steps += evaluate(g, task).steps;
 const ms = performance.now() - t0;
-console.log(`${name} ${JSON.stringify(extra)}: ${(ms / (steps / task.stepHz)).toFixed(2)} ms per simulated second, ${((ms * 1000) / steps).toFixed(1)} µs per step over ${episodes} episodes`);
+console.log(
+  `${name} ${JSON.stringify(extra)}: ${(ms / (steps / task.stepHz)).toFixed(2)} ms per simulated second, ${((ms * 1000) / steps).toFixed(1)} µs per step over ${episodes} episodes`,
+);
 if (sums) {
   const us = (p: Phase) => ((sums[p] * 1000) / sums.calls).toFixed(1).padStart(6);
   const outside = (ms * 1000) / steps - (sums.step * 1000) / sums.calls;
-  console.log(`  pipeline step ${us('step')} µs: collision detection ${us('collision_detection')} (broad ${us('broad_phase')}, narrow ${us('narrow_phase')}), islands ${us('island_construction')}, solver ${us('solver')} (assembly ${us('velocity_assembly')}, resolution ${us('velocity_resolution')}, update ${us('velocity_update')}, writeback ${us('velocity_writeback')}), user changes ${us('user_changes')}`);
-  console.log(`  outside the pipeline (controller, sensors, contact queries, crossings; profiler's own cost included): ${outside.toFixed(1)} µs per step`);
+  console.log(
+    `  pipeline step ${us('step')} µs: collision detection ${us('collision_detection')} (broad ${us('broad_phase')}, narrow ${us('narrow_phase')}), islands ${us('island_construction')}, solver ${us('solver')} (assembly ${us('velocity_assembly')}, resolution ${us('velocity_resolution')}, update ${us('velocity_update')}, writeback ${us('velocity_writeback')}), user changes ${us('user_changes')}`,
+  );
+  console.log(
+    `  outside the pipeline (controller, sensors, contact queries, crossings; profiler's own cost included): ${outside.toFixed(1)} µs per step`,
+  );
 }

@@ -24,28 +24,55 @@ const VARIANTS: Array<[string, Over]> = [
   ['as now', {}],
   ['lowerLegs, prediction 0.05', { selfContacts: 'lowerLegs', predictionDistance: 0.05 }],
   // solverIterations is the task's own field (not task.solver): `iterations` replaces it.
-  ['lowerLegs, prediction 0.05, 2 x 4 PGS', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4 }],
-  ['lowerLegs, prediction 0.05, 2 x 4 PGS, armature 0.04', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4, distalArmature: 0.04 }],
-  ['lowerLegs, prediction 0.07, 2 x 4 PGS', { selfContacts: 'lowerLegs', predictionDistance: 0.07, iterations: 2, pgsIterations: 4 }],
-  ['lowerLegs, prediction 0.05, 2 x 5 PGS', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 5 }],
-  ['lowerLegs, prediction 0.05, 2 x 4 PGS, motor damping 0.16', { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4, motorDamping: 0.16 }],
+  [
+    'lowerLegs, prediction 0.05, 2 x 4 PGS',
+    { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4 },
+  ],
+  [
+    'lowerLegs, prediction 0.05, 2 x 4 PGS, armature 0.04',
+    { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4, distalArmature: 0.04 },
+  ],
+  [
+    'lowerLegs, prediction 0.07, 2 x 4 PGS',
+    { selfContacts: 'lowerLegs', predictionDistance: 0.07, iterations: 2, pgsIterations: 4 },
+  ],
+  [
+    'lowerLegs, prediction 0.05, 2 x 5 PGS',
+    { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 5 },
+  ],
+  [
+    'lowerLegs, prediction 0.05, 2 x 4 PGS, motor damping 0.16',
+    { selfContacts: 'lowerLegs', predictionDistance: 0.05, iterations: 2, pgsIterations: 4, motorDamping: 0.16 },
+  ],
 ];
 const SETUPS: Array<[string, object, Array<{ task: object; seeds: number[] }>]> = [
-  ['walking (walk: balance)', { preset: 'walk', endOnFall: false }, [
-    { task: { preset: 'walk', endOnFall: false }, seeds: [1, 2, 3] },
-  ]],
-  ['motor (reach, 0.1 s poses)', { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } }, [
-    { task: { preset: 'walk', endOnFall: false, encoding: { name: 'motor', holdSteps: 6 } }, seeds: [1, 2, 3] },
-    { task: { preset: 'walk', endOnFall: false, encoding: { name: 'motor', holdSteps: 1 } }, seeds: [1, 2] },
-  ]],
-  ['torque (reach)', { preset: 'reach', encoding: { name: 'torque' } }, [
-    { task: { preset: 'reach', encoding: { name: 'torque' } }, seeds: [1, 2, 3] },
-  ]],
+  [
+    'walking (walk: balance)',
+    { preset: 'walk', endOnFall: false },
+    [{ task: { preset: 'walk', endOnFall: false }, seeds: [1, 2, 3] }],
+  ],
+  [
+    'motor (reach, 0.1 s poses)',
+    { preset: 'reach', encoding: { name: 'motor', holdSteps: 6 } },
+    [
+      { task: { preset: 'walk', endOnFall: false, encoding: { name: 'motor', holdSteps: 6 } }, seeds: [1, 2, 3] },
+      { task: { preset: 'walk', endOnFall: false, encoding: { name: 'motor', holdSteps: 1 } }, seeds: [1, 2] },
+    ],
+  ],
+  [
+    'torque (reach)',
+    { preset: 'reach', encoding: { name: 'torque' } },
+    [{ task: { preset: 'reach', encoding: { name: 'torque' } }, seeds: [1, 2, 3] }],
+  ],
 ];
 
 function withSolver(task: TaskConfig, over: Over): TaskConfig {
   const { iterations, ...solver } = over;
-  return { ...task, solverIterations: iterations === undefined ? task.solverIterations : Number(iterations), solver: { ...task.solver!, ...solver } as TaskConfig['solver'] };
+  return {
+    ...task,
+    solverIterations: iterations === undefined ? task.solverIterations : Number(iterations),
+    solver: { ...task.solver!, ...solver } as TaskConfig['solver'],
+  };
 }
 
 function cpuMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
@@ -104,6 +131,8 @@ for (const [label, setup, hard] of SETUPS) {
     }
     rows[name] = row;
   });
-  console.log(`\n${label}: ${rounds} interleaved rounds; solver as now: ${JSON.stringify(base.solver)}, ${base.solverIterations} iterations`);
+  console.log(
+    `\n${label}: ${rounds} interleaved rounds; solver as now: ${JSON.stringify(base.solver)}, ${base.solverIterations} iterations`,
+  );
   console.table(rows);
 }

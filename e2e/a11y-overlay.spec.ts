@@ -13,15 +13,21 @@ function focusPlace(page: Page): Promise<string> {
     const a = document.activeElement;
     const overlay = document.querySelector('[data-testid="replay-view"]')!;
     if (a && overlay.contains(a)) return 'overlay';
-    return a ? `${a.tagName.toLowerCase()}${a.id ? `#${a.id}` : ''}${a.getAttribute('data-testid') ? `[${a.getAttribute('data-testid')}]` : ''} "${(a.textContent ?? '').trim().slice(0, 30)}"` : 'none';
+    return a
+      ? `${a.tagName.toLowerCase()}${a.id ? `#${a.id}` : ''}${a.getAttribute('data-testid') ? `[${a.getAttribute('data-testid')}]` : ''} "${(a.textContent ?? '').trim().slice(0, 30)}"`
+      : 'none';
   });
 }
 
 /** The page's top-level parts other than the overlays, and whether each is inert. */
 function inertParts(page: Page): Promise<Record<string, boolean>> {
-  return page.evaluate(() => Object.fromEntries(Array.from(document.body.children)
-    .filter((e) => !e.classList.contains('replay-overlay') && e.tagName !== 'SCRIPT')
-    .map((e) => [`${e.tagName.toLowerCase()}.${e.className}`, (e as HTMLElement).inert])));
+  return page.evaluate(() =>
+    Object.fromEntries(
+      Array.from(document.body.children)
+        .filter((e) => !e.classList.contains('replay-overlay') && e.tagName !== 'SCRIPT')
+        .map((e) => [`${e.tagName.toLowerCase()}.${e.className}`, (e as HTMLElement).inert]),
+    ),
+  );
 }
 
 /** The controls in `scope` whose text reads below 4.5:1 (after checking that some were read at all). */
@@ -31,7 +37,9 @@ async function lowContrast(page: Page, scope: string): Promise<Array<{ text: str
   return all.filter((c) => c.ratio < 4.5);
 }
 
-test('the replay overlay takes the focus, keeps Tab inside, makes the page inert and gives the focus back', async ({ page }) => {
+test('the replay overlay takes the focus, keeps Tab inside, makes the page inert and gives the focus back', async ({
+  page,
+}) => {
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./');
@@ -45,11 +53,15 @@ test('the replay overlay takes the focus, keeps Tab inside, makes the page inert
   const parts = await inertParts(page);
   expect(Object.keys(parts).length).toBeGreaterThanOrEqual(2);
   expect(Object.entries(parts).filter(([, inert]) => !inert)).toEqual([]);
-  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 180_000 });
+  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, {
+    timeout: 180_000,
+  });
   expect(await lowContrast(page, '[data-testid="replay-view"]')).toEqual([]);
 
   // Round the overlay's controls twice each way: the focus never leaves it.
-  const count = await overlay.evaluate((el) => el.querySelectorAll('button:not(:disabled), select, input, canvas[tabindex], [tabindex="0"]').length);
+  const count = await overlay.evaluate(
+    (el) => el.querySelectorAll('button:not(:disabled), select, input, canvas[tabindex], [tabindex="0"]').length,
+  );
   expect(count).toBeGreaterThan(5);
   let sawCanvas = false;
   for (const key of ['Tab', 'Shift+Tab']) {
@@ -60,7 +72,10 @@ test('the replay overlay takes the focus, keeps Tab inside, makes the page inert
         const a = document.activeElement;
         return a instanceof HTMLCanvasElement ? getComputedStyle(a).outlineStyle : null;
       });
-      if (ring !== null) { sawCanvas = true; expect(ring).not.toBe('none'); }
+      if (ring !== null) {
+        sawCanvas = true;
+        expect(ring).not.toBe('none');
+      }
     }
   }
   // The 3D view is one of the stops, and shows that it has the focus.
@@ -78,7 +93,9 @@ test('the replay overlay takes the focus, keeps Tab inside, makes the page inert
   await runRows(page).first().getByRole('button', { name: 'Replay' }).click();
   await expect(overlay).toBeVisible();
   expect(await focusPlace(page)).toBe('overlay');
-  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 180_000 });
+  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, {
+    timeout: 180_000,
+  });
   await overlay.getByRole('button', { name: 'Close replay' }).click();
   await expect(overlay).toBeHidden();
   await expect(runRows(page).first().getByRole('button', { name: 'Replay' })).toBeFocused();

@@ -28,7 +28,9 @@ async function expectReplayOf(page: Page, g: number, best: { index: number; fitn
   expect(v.replayed).toBe(v.recorded);
 }
 
-test('hover shows a generation\'s values, drag zooms and double-click resets, a click opens that generation\'s best in the replay', async ({ page }) => {
+test("hover shows a generation's values, drag zooms and double-click resets, a click opens that generation's best in the replay", async ({
+  page,
+}) => {
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./');
@@ -36,24 +38,37 @@ test('hover shows a generation\'s values, drag zooms and double-click resets, a 
   const readout = page.getByTestId('chart-readout');
   await expect(readout).toContainText('once a generation completes');
 
-  await startRun(page, { population: 4, elitism: 1, generations: GENERATIONS, episodeSeconds: 1, seed: 5, workers: 1, speed: 'Max' });
+  await startRun(page, {
+    population: 4,
+    elitism: 1,
+    generations: GENERATIONS,
+    episodeSeconds: 1,
+    seed: 5,
+    workers: 1,
+    speed: 'Max',
+  });
   await waitIdle(page);
   await expect(chart).toHaveAttribute('data-points', String(GENERATIONS));
   const stats = await page.evaluate(() => window.__ragdoll!.records.map((r) => ({ ...r.stats, fitness: r.fitness })));
   // The text alternative: the latest generation's figures, without hovering.
   const last = stats[GENERATIONS - 1];
-  await expect(page.getByTestId('chart-summary')).toContainText(`Latest, generation ${GENERATIONS - 1}: best ${fmt(last.best)}, mean ${fmt(last.mean)}, min ${fmt(last.min)}`);
+  await expect(page.getByTestId('chart-summary')).toContainText(
+    `Latest, generation ${GENERATIONS - 1}: best ${fmt(last.best)}, mean ${fmt(last.mean)}, min ${fmt(last.min)}`,
+  );
 
   // Hover: each generation's own values.
   for (const g of [1, 0, 2]) {
     const p = await pointOf(chart, g);
     await page.mouse.move(p.x, p.y);
     await expect(chart, `hovering generation ${g}`).toHaveAttribute('data-hover', String(g));
-    await expect(readout).toHaveText(`generation ${g} · best ${fmt(stats[g].best)} · mean ${fmt(stats[g].mean)} · min ${fmt(stats[g].min)}`);
+    await expect(readout).toHaveText(
+      `generation ${g} · best ${fmt(stats[g].best)} · mean ${fmt(stats[g].mean)} · min ${fmt(stats[g].min)}`,
+    );
   }
 
   // Drag across generations 0-1: zoomed in; a double-click shows the whole run again.
-  const a = await pointOf(chart, 0), b = await pointOf(chart, 1);
+  const a = await pointOf(chart, 0),
+    b = await pointOf(chart, 1);
   await page.mouse.move(a.x + 4, a.y);
   await page.mouse.down();
   await page.mouse.move((a.x + b.x) / 2, a.y, { steps: 4 });

@@ -20,19 +20,23 @@ function lose(page: Page, how: 'loseContext' | 'restoreContext'): Promise<void> 
  * page's own (a drawing buffer is only readable until it is presented): one for a blank canvas.
  */
 function colours(page: Page): Promise<number> {
-  return page.evaluate(() => new Promise<number>((done) => {
-    const canvas = document.getElementById('scene') as HTMLCanvasElement;
-    requestAnimationFrame(() => {
-      const c = document.createElement('canvas');
-      c.width = 64; c.height = 64;
-      const g = c.getContext('2d', { willReadFrequently: true })!;
-      g.drawImage(canvas, 0, 0, 64, 64);
-      const d = g.getImageData(0, 0, 64, 64).data;
-      const seen = new Set<number>();
-      for (let i = 0; i < d.length; i += 4) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2] | (d[i + 3] << 24));
-      done(seen.size);
-    });
-  }));
+  return page.evaluate(
+    () =>
+      new Promise<number>((done) => {
+        const canvas = document.getElementById('scene') as HTMLCanvasElement;
+        requestAnimationFrame(() => {
+          const c = document.createElement('canvas');
+          c.width = 64;
+          c.height = 64;
+          const g = c.getContext('2d', { willReadFrequently: true })!;
+          g.drawImage(canvas, 0, 0, 64, 64);
+          const d = g.getImageData(0, 0, 64, 64).data;
+          const seen = new Set<number>();
+          for (let i = 0; i < d.length; i += 4) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2] | (d[i + 3] << 24));
+          done(seen.size);
+        });
+      }),
+  );
 }
 
 test('a lost WebGL context: the page says so, evolution goes on, the view comes back', async ({ page }) => {
@@ -57,7 +61,14 @@ test('a lost WebGL context: the page says so, evolution goes on, the view comes 
   await expect.poll(() => colours(page)).toBeGreaterThan(8);
 
   // During a run: lost, the generations keep coming; restored, the view draws the run again.
-  await startRun(page, { population: 4, elitism: 1, generations: 100_000, episodeSeconds: 1, workers: 1, speed: 'Max' });
+  await startRun(page, {
+    population: 4,
+    elitism: 1,
+    generations: 100_000,
+    episodeSeconds: 1,
+    workers: 1,
+    speed: 'Max',
+  });
   await waitForGenerations(page, 1);
   await lose(page, 'loseContext');
   await expect(note).toBeVisible();

@@ -23,13 +23,22 @@ const ITEMS: Array<{ task: TaskConfig; genome: number[] }> = PICKED.map(({ c }) 
 });
 
 /** Every build on 2 workers; the default build also on 1. */
-const PASSES = ENGINE_BUILDS.flatMap((b) => (b.package === DEFAULT_ENGINE_PACKAGE ? [2, 1] : [2]).map((workers) => ({ pkg: b.package, workers })));
+const PASSES = ENGINE_BUILDS.flatMap((b) =>
+  (b.package === DEFAULT_ENGINE_PACKAGE ? [2, 1] : [2]).map((workers) => ({ pkg: b.package, workers })),
+);
 
-type Evaluate = (items: typeof ITEMS, engine: string, workers: number) => Promise<{ engines: string[]; results: Array<{ stateHash: string; fitness: number; steps: number }> }>;
+type Evaluate = (
+  items: typeof ITEMS,
+  engine: string,
+  workers: number,
+) => Promise<{ engines: string[]; results: Array<{ stateHash: string; fitness: number; steps: number }> }>;
 
 // Runs in the page (serialised as source: it may use only its argument and the page's globals).
 const inPage = ([items, engine, workers]: readonly [typeof ITEMS, string, number]) =>
-  window.__ragdoll!.evaluateInWorkers(items, { workers, engine }).then((r) => ({ engines: r.engines, results: r.results.map((x) => ({ stateHash: x.stateHash, fitness: x.fitness, steps: x.steps })) }));
+  window.__ragdoll!.evaluateInWorkers(items, { workers, engine }).then((r) => ({
+    engines: r.engines,
+    results: r.results.map((x) => ({ stateHash: x.stateHash, fitness: x.fitness, steps: x.steps })),
+  }));
 
 async function checkBuilds(evaluate: Evaluate): Promise<void> {
   for (const { pkg, workers } of PASSES) {
@@ -37,7 +46,9 @@ async function checkBuilds(evaluate: Evaluate): Promise<void> {
     const t0 = Date.now();
     const got = await evaluate(ITEMS, pkg, workers);
     // Wall time of each pass, for the spec's cost in CI (reported, never asserted).
-    console.log(`${test.info().title.split(':')[0]}: ${pkg} on ${workers} worker${workers === 1 ? '' : 's'}, ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+    console.log(
+      `${test.info().title.split(':')[0]}: ${pkg} on ${workers} worker${workers === 1 ? '' : 's'}, ${((Date.now() - t0) / 1000).toFixed(1)} s`,
+    );
     expect(got.engines, `${pkg} on ${workers} workers`).toEqual(new Array(workers).fill(golden.engine));
     // Fitness compared as exact bits (toBe on numbers is Object.is).
     const vectors = PICKED.map(({ i }) => golden.vectors[i]);
@@ -63,7 +74,12 @@ test('Chromium: the page workers reproduce the golden vectors of every engine bu
 test('Firefox: the page workers reproduce the golden vectors of every engine build', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  const browser = await puppeteer.launch({
+    browser: 'firefox',
+    executablePath: FIREFOX,
+    headless: true,
+    protocol: 'webDriverBiDi',
+  });
   try {
     const page = await browser.newPage();
     await page.goto(baseURL!, { waitUntil: 'load' });

@@ -32,15 +32,21 @@ function engineSelect(page: Page) {
 
 /** Play mode is running a session that has simulated more than `seconds` (the page's play hook). */
 async function playRunning(page: Page, seconds: number): Promise<void> {
-  await page.waitForFunction(`${P}?.open && ${P}.running && ${P}.time > ${seconds}`, undefined, { timeout: 90_000, polling: 100 });
+  await page.waitForFunction(`${P}?.open && ${P}.running && ${P}.time > ${seconds}`, undefined, {
+    timeout: 90_000,
+    polling: 100,
+  });
   await expect(page.getByTestId('play-error')).toBeHidden();
 }
 
 /** Reset (a fresh world in the same worker), then leave play mode. */
 async function resetAndLeave(page: Page): Promise<void> {
-  const before = await page.evaluate(`${P}.resets`) as number;
+  const before = (await page.evaluate(`${P}.resets`)) as number;
   await page.getByTestId('play-reset').click();
-  await page.waitForFunction(`${P}.resets === ${before + 1} && ${P}.running && ${P}.step > 30`, undefined, { timeout: 90_000, polling: 100 });
+  await page.waitForFunction(`${P}.resets === ${before + 1} && ${P}.running && ${P}.step > 30`, undefined, {
+    timeout: 90_000,
+    polling: 100,
+  });
   await expect(page.getByTestId('play-error')).toBeHidden();
   await page.getByTestId('play-leave').click();
   await page.waitForFunction(`!${P}.open`, undefined, { polling: 100 });
@@ -53,11 +59,21 @@ test('the setting lists every build, the default first; a default Evolve runs on
   await page.goto('./');
   const select = engineSelect(page);
   await expect(select).toHaveValue(DEFAULT_ENGINE_PACKAGE);
-  const options = await select.locator('option').evaluateAll((os) => os.map((o) => ({ value: (o as HTMLOptionElement).value, text: o.textContent })));
+  const options = await select
+    .locator('option')
+    .evaluateAll((os) => os.map((o) => ({ value: (o as HTMLOptionElement).value, text: o.textContent })));
   expect(options.map((o) => o.value)).toEqual(ENGINE_BUILDS.map((b) => b.package));
   expect(options.find((o) => o.value === OTHER)!.text).toContain('opt-in');
 
-  await startRun(page, { population: 4, elitism: 1, generations: 1, episodeSeconds: 1, seed: 2, workers: 2, speed: 'Max' });
+  await startRun(page, {
+    population: 4,
+    elitism: 1,
+    generations: 1,
+    episodeSeconds: 1,
+    seed: 2,
+    workers: 2,
+    speed: 'Max',
+  });
   await waitIdle(page);
   expect(await page.evaluate(() => window.__ragdoll!.run!.engine)).toBe(DEFAULT_ID);
   // The workers fetched a Rapier chunk (loaded on demand, not with the page).
@@ -65,7 +81,9 @@ test('the setting lists every build, the default first; a default Evolve runs on
   expect(errors).toEqual([]);
 });
 
-test('another build chosen in the page: evolve, stop, the stored run names it, replays bit for bit, plays live, resumes on it', async ({ page }) => {
+test('another build chosen in the page: evolve, stop, the stored run names it, replays bit for bit, plays live, resumes on it', async ({
+  page,
+}) => {
   test.setTimeout(420_000);
   const dir = tempDir('engine-setting');
   const errors = watchConsole(page);
@@ -74,11 +92,26 @@ test('another build chosen in the page: evolve, stop, the stored run names it, r
   // More generations than the test waits for (the walk preset stops early only at fitness 1, out of
   // reach of 1 s episodes): the run is still going when Stop is pressed, however fast it went.
   const GENERATIONS = 200;
-  await startRun(page, { population: 4, elitism: 1, generations: GENERATIONS, episodeSeconds: 1, seed: 3, workers: 2, speed: 'Max' });
-  await page.waitForFunction(() => (window.__ragdoll?.records.length ?? 0) >= 2, undefined, { timeout: 180_000, polling: 100 });
+  await startRun(page, {
+    population: 4,
+    elitism: 1,
+    generations: GENERATIONS,
+    episodeSeconds: 1,
+    seed: 3,
+    workers: 2,
+    speed: 'Max',
+  });
+  await page.waitForFunction(() => (window.__ragdoll?.records.length ?? 0) >= 2, undefined, {
+    timeout: 180_000,
+    polling: 100,
+  });
   await page.getByRole('button', { name: 'Stop', exact: true }).click();
   await waitIdle(page);
-  const run = await page.evaluate(() => ({ engine: window.__ragdoll!.run!.engine, status: window.__ragdoll!.run!.status, generations: window.__ragdoll!.run!.generations.length }));
+  const run = await page.evaluate(() => ({
+    engine: window.__ragdoll!.run!.engine,
+    status: window.__ragdoll!.run!.status,
+    generations: window.__ragdoll!.run!.generations.length,
+  }));
   expect(run.engine).toBe(OTHER_ID);
   expect(run.status).toBe('stopped');
   expect(run.generations).toBeGreaterThanOrEqual(2);
@@ -127,11 +160,19 @@ test('another build chosen in the page: evolve, stop, the stored run names it, r
   // be the run's, or prepareResume refuses), and the form shows it.
   await engineSelect(page).selectOption(DEFAULT_ENGINE_PACKAGE);
   await row.getByRole('button', { name: 'Resume' }).click();
-  await page.waitForFunction((n) => window.__ragdoll?.state === 'running' && (window.__ragdoll.records.length ?? 0) >= n, run.generations + 1, { timeout: 180_000, polling: 100 });
+  await page.waitForFunction(
+    (n) => window.__ragdoll?.state === 'running' && (window.__ragdoll.records.length ?? 0) >= n,
+    run.generations + 1,
+    { timeout: 180_000, polling: 100 },
+  );
   await expect(engineSelect(page)).toHaveValue(OTHER);
   await page.getByRole('button', { name: 'Stop', exact: true }).click();
   await waitIdle(page);
-  const resumed = await page.evaluate(() => ({ engine: window.__ragdoll!.run!.engine, status: window.__ragdoll!.run!.status, generations: window.__ragdoll!.run!.generations.length }));
+  const resumed = await page.evaluate(() => ({
+    engine: window.__ragdoll!.run!.engine,
+    status: window.__ragdoll!.run!.status,
+    generations: window.__ragdoll!.run!.generations.length,
+  }));
   expect(resumed.engine).toBe(OTHER_ID);
   expect(resumed.status).toBe('stopped');
   expect(resumed.generations).toBeGreaterThan(run.generations);

@@ -9,23 +9,41 @@ import { ROOT, startRun, waitIdle, watchConsole } from './helpers.ts';
 
 const DIST = join(ROOT, 'dist');
 const BASE = '/some/project/path/';
-const TYPES: Record<string, string> = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.svg': 'image/svg+xml', '.json': 'application/json', '.png': 'image/png' };
+const TYPES: Record<string, string> = {
+  '.html': 'text/html',
+  '.js': 'text/javascript',
+  '.css': 'text/css',
+  '.svg': 'image/svg+xml',
+  '.json': 'application/json',
+  '.png': 'image/png',
+};
 
 function serveDist(): Promise<{ server: Server; url: string }> {
   const server = createServer((req, res) => {
     const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
-    if (!path.startsWith(BASE)) { res.writeHead(404).end(); return; }
+    if (!path.startsWith(BASE)) {
+      res.writeHead(404).end();
+      return;
+    }
     let file = normalize(join(DIST, path.slice(BASE.length)));
-    if (!file.startsWith(DIST)) { res.writeHead(403).end(); return; }
+    if (!file.startsWith(DIST)) {
+      res.writeHead(403).end();
+      return;
+    }
     if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
-    if (!existsSync(file)) { res.writeHead(404).end(); return; }
+    if (!existsSync(file)) {
+      res.writeHead(404).end();
+      return;
+    }
     // Only a content type: no COOP/COEP or any other header the page might rely on.
     res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' }).end(readFileSync(file));
   });
-  return new Promise((resolve) => server.listen(0, '127.0.0.1', () => {
-    const a = server.address();
-    resolve({ server, url: `http://127.0.0.1:${typeof a === 'object' && a ? a.port : 0}${BASE}` });
-  }));
+  return new Promise((resolve) =>
+    server.listen(0, '127.0.0.1', () => {
+      const a = server.address();
+      resolve({ server, url: `http://127.0.0.1:${typeof a === 'object' && a ? a.port : 0}${BASE}` });
+    }),
+  );
 }
 
 test('the production build runs from a sub-path of a plain static file server', async ({ page }) => {
@@ -36,7 +54,9 @@ test('the production build runs from a sub-path of a plain static file server', 
     const errors = watchConsole(page);
     const failed: string[] = [];
     page.on('requestfailed', (r) => failed.push(r.url()));
-    page.on('response', (r) => { if (r.status() >= 400) failed.push(`${r.status()} ${r.url()}`); });
+    page.on('response', (r) => {
+      if (r.status() >= 400) failed.push(`${r.status()} ${r.url()}`);
+    });
     await page.goto(url);
     expect(await page.evaluate(() => crossOriginIsolated)).toBe(false);
     await startRun(page, { population: 4, elitism: 1, generations: 1, episodeSeconds: 1, workers: 1, speed: 'Max' });

@@ -12,7 +12,9 @@ function messages(page: Page) {
 
 test('without IndexedDB a run goes on and the page says it is not saved', async ({ page }) => {
   const errors = watchConsole(page);
-  await page.addInitScript(() => { Object.defineProperty(window, 'indexedDB', { value: undefined }); });
+  await page.addInitScript(() => {
+    Object.defineProperty(window, 'indexedDB', { value: undefined });
+  });
   await page.goto('./');
   await expect(page.locator('.runs-unavailable')).toContainText('Runs cannot be saved in this browser');
   await startRun(page, RUN);
@@ -22,18 +24,26 @@ test('without IndexedDB a run goes on and the page says it is not saved', async 
   expect(errors).toEqual([]);
 });
 
-test('a run started while the store is held up by another tab is reported unsaved; once free, runs are saved', async ({ context }) => {
+test('a run started while the store is held up by another tab is reported unsaved; once free, runs are saved', async ({
+  context,
+}) => {
   test.setTimeout(120_000);
   // The old tab: the page, plus a connection that ignores upgrade requests (as an old page
   // without a versionchange handler would), so a newer version cannot open the database.
   const old = await context.newPage();
   await old.goto('./');
   await expect(old.getByTestId('import-run')).toBeAttached();
-  await old.evaluate(() => new Promise<void>((resolve, reject) => {
-    const req = indexedDB.open('ragdoll-ga');
-    req.onsuccess = () => { (window as unknown as { held: IDBDatabase }).held = req.result; resolve(); };
-    req.onerror = () => reject(req.error);
-  }));
+  await old.evaluate(
+    () =>
+      new Promise<void>((resolve, reject) => {
+        const req = indexedDB.open('ragdoll-ga');
+        req.onsuccess = () => {
+          (window as unknown as { held: IDBDatabase }).held = req.result;
+          resolve();
+        };
+        req.onerror = () => reject(req.error);
+      }),
+  );
 
   // The new tab asks for the next database version, like a newer build of the page would.
   const page = await context.newPage();

@@ -67,18 +67,29 @@ test('bad settings are reported next to the field and keep Evolve disabled', asy
   await expect(page.locator('.field.invalid')).toHaveCount(0);
 
   // Every control explains itself on hover.
-  const untitled = await page.locator('#controls input, #controls select').evaluateAll((els) => els.filter((e) => !(e as HTMLElement).title).length);
+  const untitled = await page
+    .locator('#controls input, #controls select')
+    .evaluateAll((els) => els.filter((e) => !(e as HTMLElement).title).length);
   expect(untitled).toBe(0);
   expect(errors).toEqual([]);
 });
 
-test('Max speed loops the best, a click selects a ragdoll, Stop ends the run, Resume continues it', async ({ page }) => {
+test('Max speed loops the best, a click selects a ragdoll, Stop ends the run, Resume continues it', async ({
+  page,
+}) => {
   test.setTimeout(150_000);
   const errors = watchConsole(page);
   await page.goto('./');
   // Far more generations than can finish before Stop is pressed, however fast the machine.
   const GENERATIONS = 100_000;
-  await startRun(page, { population: 4, elitism: 1, generations: GENERATIONS, episodeSeconds: 1, workers: 1, speed: 'Max' });
+  await startRun(page, {
+    population: 4,
+    elitism: 1,
+    generations: GENERATIONS,
+    episodeSeconds: 1,
+    workers: 1,
+    speed: 'Max',
+  });
   await waitForGenerations(page, 2);
   await expect(page.locator('#scene-info')).toContainText('on a loop');
 

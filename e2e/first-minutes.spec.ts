@@ -41,14 +41,18 @@ test('"Hide the 3D view" stops drawing while the run goes on', async ({ page }) 
   await expect.poll(() => page.evaluate(() => window.__ragdoll!.frames)).toBeGreaterThan(frames);
 });
 
-test('at phone width (390 px) nothing on the view covers anything else, and the replay keeps its controls on screen', async ({ page }) => {
+test('at phone width (390 px) nothing on the view covers anything else, and the replay keeps its controls on screen', async ({
+  page,
+}) => {
   test.setTimeout(180_000);
   await page.setViewportSize({ width: 390, height: 844 });
   await page.goto('./');
   await expect(page.locator('#scene-info')).toContainText('Press Evolve');
   expect(await overlaps(page, ['.toolbar > *', '#scene-info', '#selected-info'])).toEqual([]);
   await page.getByTestId('watch-walker').click();
-  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 120_000 });
+  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, {
+    timeout: 120_000,
+  });
   for (const name of ['Camera: follow', 'Restart', 'Close replay']) {
     const box = (await page.getByTestId('replay-view').getByRole('button', { name }).boundingBox())!;
     expect(box.x).toBeGreaterThanOrEqual(0);

@@ -18,7 +18,9 @@ export function tempDir(prefix: string): string {
 /** Collects console errors and uncaught exceptions of the page (a test asserts it stays empty). */
 export function watchConsole(page: Page): string[] {
   const errors: string[] = [];
-  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
   page.on('pageerror', (e) => errors.push(e.message));
   return errors;
 }
@@ -30,7 +32,17 @@ export async function setField(page: Page, label: string, value: string): Promis
   await f.blur();
 }
 
-export interface SmallRun { task?: string; strategy?: 'ga' | 'cma-es'; population?: number; elitism?: number; generations?: number; episodeSeconds?: number; seed?: number; workers?: number; speed?: '1x' | '2x' | '4x' | '8x' | 'Max' }
+export interface SmallRun {
+  task?: string;
+  strategy?: 'ga' | 'cma-es';
+  population?: number;
+  elitism?: number;
+  generations?: number;
+  episodeSeconds?: number;
+  seed?: number;
+  workers?: number;
+  speed?: '1x' | '2x' | '4x' | '8x' | 'Max';
+}
 
 /** Sets a small run up and presses Evolve. */
 export async function startRun(page: Page, r: SmallRun): Promise<void> {
@@ -55,7 +67,9 @@ export async function completedGenerations(page: Page): Promise<number> {
 }
 
 export async function waitForGenerations(page: Page, n: number, timeout = 120_000): Promise<void> {
-  await expect.poll(() => completedGenerations(page), { timeout, message: `waiting for ${n} completed generations` }).toBeGreaterThanOrEqual(n);
+  await expect
+    .poll(() => completedGenerations(page), { timeout, message: `waiting for ${n} completed generations` })
+    .toBeGreaterThanOrEqual(n);
 }
 
 /** Waits until no run is in progress. */
@@ -64,8 +78,17 @@ export async function waitIdle(page: Page, timeout = 120_000): Promise<void> {
 }
 
 /** The page's completed generation records (fitness per candidate etc.), exactly as computed there. */
-export function pageRecords(page: Page): Promise<Array<{ index: number; fitness: number[]; stateHash: string[]; genomeHash: string }>> {
-  return page.evaluate(() => (window.__ragdoll?.records ?? []).map((r) => ({ index: r.index, fitness: r.fitness, stateHash: r.stateHash, genomeHash: r.genomeHash })));
+export function pageRecords(
+  page: Page,
+): Promise<Array<{ index: number; fitness: number[]; stateHash: string[]; genomeHash: string }>> {
+  return page.evaluate(() =>
+    (window.__ragdoll?.records ?? []).map((r) => ({
+      index: r.index,
+      fitness: r.fitness,
+      stateHash: r.stateHash,
+      genomeHash: r.genomeHash,
+    })),
+  );
 }
 
 export function artifactPath(name: string): string {
@@ -74,36 +97,56 @@ export function artifactPath(name: string): string {
 }
 
 /** The controls whose text a person reads (contrasts' default): buttons, menus, links, labels, summaries and text inputs. */
-export const READABLE_CONTROLS = 'button, select, a[href], label, summary, input:not([type=range]):not([type=checkbox]):not([type=radio]):not([type=file])';
+export const READABLE_CONTROLS =
+  'button, select, a[href], label, summary, input:not([type=range]):not([type=checkbox]):not([type=radio]):not([type=file])';
 
 /**
  * WCAG contrast of the text of every visible, enabled control matching `controls` inside `scope`
  * (a selector), against the first opaque background behind it (the page's own colour when none
  * is). A control counts when it shows text or is an input (its value). Ratios are not rounded.
  */
-export function contrasts(page: Page, scope = 'body', controls = READABLE_CONTROLS): Promise<Array<{ text: string; ratio: number }>> {
-  return page.evaluate(([sel, ctl]) => {
-    const rgb = (c: string) => (c.match(/[\d.]+/g) ?? []).map(Number);
-    const lum = ([r, g, b]: number[]) => {
-      const f = (v: number) => { const s = v / 255; return s <= 0.03928 ? s / 12.92 : ((s + 0.055) / 1.055) ** 2.4; };
-      return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
-    };
-    const background = (el: Element | null): number[] => {
-      for (let e = el; e; e = e.parentElement) {
-        const c = rgb(getComputedStyle(e).backgroundColor);
-        if (c.length >= 3 && (c.length < 4 || c[3] > 0.9)) return c;
-      }
-      return [15, 19, 26];
-    };
-    const root = document.querySelector(sel);
-    if (!root) throw new Error(`contrasts: nothing on the page matches ${sel}`);
-    return Array.from(root.querySelectorAll<HTMLElement>(ctl))
-      .filter((b) => b.offsetParent !== null && !(b as HTMLButtonElement).disabled && (b.textContent!.trim() !== '' || b instanceof HTMLInputElement))
-      .map((b) => {
-        const a = lum(rgb(getComputedStyle(b).color)), c = lum(background(b));
-        return { text: `${b.tagName.toLowerCase()} "${(b.textContent || (b as HTMLInputElement).value || '').trim().slice(0, 30)}"`, ratio: (Math.max(a, c) + 0.05) / (Math.min(a, c) + 0.05) };
-      });
-  }, [scope, controls] as const);
+export function contrasts(
+  page: Page,
+  scope = 'body',
+  controls = READABLE_CONTROLS,
+): Promise<Array<{ text: string; ratio: number }>> {
+  return page.evaluate(
+    ([sel, ctl]) => {
+      const rgb = (c: string) => (c.match(/[\d.]+/g) ?? []).map(Number);
+      const lum = ([r, g, b]: number[]) => {
+        const f = (v: number) => {
+          const s = v / 255;
+          return s <= 0.03928 ? s / 12.92 : ((s + 0.055) / 1.055) ** 2.4;
+        };
+        return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
+      };
+      const background = (el: Element | null): number[] => {
+        for (let e = el; e; e = e.parentElement) {
+          const c = rgb(getComputedStyle(e).backgroundColor);
+          if (c.length >= 3 && (c.length < 4 || c[3] > 0.9)) return c;
+        }
+        return [15, 19, 26];
+      };
+      const root = document.querySelector(sel);
+      if (!root) throw new Error(`contrasts: nothing on the page matches ${sel}`);
+      return Array.from(root.querySelectorAll<HTMLElement>(ctl))
+        .filter(
+          (b) =>
+            b.offsetParent !== null &&
+            !(b as HTMLButtonElement).disabled &&
+            (b.textContent!.trim() !== '' || b instanceof HTMLInputElement),
+        )
+        .map((b) => {
+          const a = lum(rgb(getComputedStyle(b).color)),
+            c = lum(background(b));
+          return {
+            text: `${b.tagName.toLowerCase()} "${(b.textContent || (b as HTMLInputElement).value || '').trim().slice(0, 30)}"`,
+            ratio: (Math.max(a, c) + 0.05) / (Math.min(a, c) + 0.05),
+          };
+        });
+    },
+    [scope, controls] as const,
+  );
 }
 
 /**
@@ -112,16 +155,31 @@ export function contrasts(page: Page, scope = 'body', controls = READABLE_CONTRO
  * (offsetParent), not visibility:hidden, with a non-empty box.
  */
 export function overlaps(page: Page, selectors: readonly string[]): Promise<string[]> {
-  return page.evaluate((sels) => {
-    const boxes = sels.flatMap((s) => Array.from(document.querySelectorAll<HTMLElement>(s))
-      .filter((e) => e.offsetParent !== null && e.getClientRects().length > 0 && getComputedStyle(e).visibility !== 'hidden')
-      .map((e) => ({ s: `${s}${e.textContent ? ` "${e.textContent.trim().slice(0, 20)}"` : ''}`, r: e.getBoundingClientRect() })))
-      .filter((b) => b.r.width > 0 && b.r.height > 0);
-    const out: string[] = [];
-    for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) {
-      const a = boxes[i].r, b = boxes[j].r;
-      if (a.left < b.right - 1 && b.left < a.right - 1 && a.top < b.bottom - 1 && b.top < a.bottom - 1) out.push(`${boxes[i].s} / ${boxes[j].s}`);
-    }
-    return out;
-  }, [...selectors]);
+  return page.evaluate(
+    (sels) => {
+      const boxes = sels
+        .flatMap((s) =>
+          Array.from(document.querySelectorAll<HTMLElement>(s))
+            .filter(
+              (e) =>
+                e.offsetParent !== null && e.getClientRects().length > 0 && getComputedStyle(e).visibility !== 'hidden',
+            )
+            .map((e) => ({
+              s: `${s}${e.textContent ? ` "${e.textContent.trim().slice(0, 20)}"` : ''}`,
+              r: e.getBoundingClientRect(),
+            })),
+        )
+        .filter((b) => b.r.width > 0 && b.r.height > 0);
+      const out: string[] = [];
+      for (let i = 0; i < boxes.length; i++)
+        for (let j = i + 1; j < boxes.length; j++) {
+          const a = boxes[i].r,
+            b = boxes[j].r;
+          if (a.left < b.right - 1 && b.left < a.right - 1 && a.top < b.bottom - 1 && b.top < a.bottom - 1)
+            out.push(`${boxes[i].s} / ${boxes[j].s}`);
+        }
+      return out;
+    },
+    [...selectors],
+  );
 }

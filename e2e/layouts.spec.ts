@@ -7,7 +7,8 @@ import { artifactPath, startRun, waitIdle, watchConsole } from './helpers.ts';
 test.describe.configure({ retries: 2 });
 
 type Hook = NonNullable<Window['__ragdoll']>;
-const hook = <K extends keyof Hook>(page: Page, k: K) => page.evaluate((key) => window.__ragdoll![key], k) as Promise<Hook[K]>;
+const hook = <K extends keyof Hook>(page: Page, k: K) =>
+  page.evaluate((key) => window.__ragdoll![key], k) as Promise<Hook[K]>;
 
 /** Screen positions of every drawn ragdoll's pelvis, by slot. */
 async function pelvisPoints(page: Page, slots: number[]): Promise<{ x: number; y: number }[]> {
@@ -16,7 +17,9 @@ async function pelvisPoints(page: Page, slots: number[]): Promise<{ x: number; y
 
 function minDistance(points: { x: number; y: number }[]): number {
   let min = Infinity;
-  for (let i = 0; i < points.length; i++) for (let j = i + 1; j < points.length; j++) min = Math.min(min, Math.hypot(points[i].x - points[j].x, points[i].y - points[j].y));
+  for (let i = 0; i < points.length; i++)
+    for (let j = i + 1; j < points.length; j++)
+      min = Math.min(min, Math.hypot(points[i].x - points[j].x, points[i].y - points[j].y));
   return min;
 }
 
@@ -32,10 +35,16 @@ async function clickSlot(page: Page, slot: number): Promise<void> {
   const at = (await page.evaluate((s) => window.__ragdoll!.screenPosition(s), slot))!;
   expect(at, `slot ${slot} is drawn`).not.toBeNull();
   await page.mouse.click(at.x, at.y);
-  await expect.poll(() => hook(page, 'selected'), { message: `a click on slot ${slot} at (${at.x.toFixed(0)}, ${at.y.toFixed(0)}) selects it` }).toBe(slot);
+  await expect
+    .poll(() => hook(page, 'selected'), {
+      message: `a click on slot ${slot} at (${at.x.toFixed(0)}, ${at.y.toFixed(0)}) selects it`,
+    })
+    .toBe(slot);
 }
 
-test('lanes and grid draw every candidate apart, a click selects one in each layout, the show sets draw fewer', async ({ page }) => {
+test('lanes and grid draw every candidate apart, a click selects one in each layout, the show sets draw fewer', async ({
+  page,
+}) => {
   test.setTimeout(180_000);
   // Known flake (1 of 4 on a quiet machine at d7f070e, before the engine setting; once in a CI
   // run): a selection made while paused is sometimes let go a moment later ("Best so far"
@@ -108,7 +117,9 @@ test('lanes and grid draw every candidate apart, a click selects one in each lay
   expect(errors).toEqual([]);
 });
 
-test('a generation that beats the run\'s record says so over the view, with the new figure, in a live region', async ({ page }) => {
+test("a generation that beats the run's record says so over the view, with the new figure, in a live region", async ({
+  page,
+}) => {
   test.setTimeout(180_000);
   const errors = watchConsole(page);
   await page.goto('./');
@@ -128,7 +139,16 @@ test('a generation that beats the run\'s record says so over the view, with the 
     }).observe(el, { childList: true, characterData: true, subtree: true });
   });
   // The stand task scores from the first second (the walking terms need longer episodes).
-  await startRun(page, { task: 'stand', population: 4, elitism: 1, generations: 8, episodeSeconds: 1, workers: 1, seed: 3, speed: 'Max' });
+  await startRun(page, {
+    task: 'stand',
+    population: 4,
+    elitism: 1,
+    generations: 8,
+    episodeSeconds: 1,
+    workers: 1,
+    seed: 3,
+    speed: 'Max',
+  });
   await waitIdle(page);
   const bests = await page.evaluate(() => window.__ragdoll!.records.map((r) => r.stats.best));
   expect(bests).toHaveLength(8);
@@ -140,8 +160,14 @@ test('a generation that beats the run\'s record says so over the view, with the 
   }
   expect(expected.length, `seed 3 improves on its record at least once (bests ${bests.join(', ')})`).toBeGreaterThan(0);
   expect(await hook(page, 'newBests')).toEqual(expected);
-  const seen = await page.evaluate(() => (window as unknown as { __bannerSeen: { text: string; visible: boolean }[] }).__bannerSeen);
-  expect(seen.map((s) => s.text)).toEqual(expected.map((e) => `New best: ${e.best.toFixed(4)} in generation ${e.generation} (the record was ${e.previous.toFixed(4)})`));
+  const seen = await page.evaluate(
+    () => (window as unknown as { __bannerSeen: { text: string; visible: boolean }[] }).__bannerSeen,
+  );
+  expect(seen.map((s) => s.text)).toEqual(
+    expected.map(
+      (e) => `New best: ${e.best.toFixed(4)} in generation ${e.generation} (the record was ${e.previous.toFixed(4)})`,
+    ),
+  );
   expect(seen.every((s) => s.visible)).toBe(true);
   // It never stands in the way of a click on the view.
   expect(await banner.evaluate((el) => getComputedStyle(el).pointerEvents)).toBe('none');

@@ -11,32 +11,52 @@ import { watchConsole } from './helpers.ts';
 test.use({
   launchOptions: {
     executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
-    args: ['--no-sandbox', '--disable-3d-apis', '--disable-webgl', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
+    args: [
+      '--no-sandbox',
+      '--disable-3d-apis',
+      '--disable-webgl',
+      '--disable-background-networking',
+      '--disable-component-update',
+      '--disable-sync',
+      '--no-first-run',
+    ],
   },
 });
 
-test('without WebGL: a line says why, no 3D controls or orbit hint, no playback controls in the replay', async ({ page }) => {
+test('without WebGL: a line says why, no 3D controls or orbit hint, no playback controls in the replay', async ({
+  page,
+}) => {
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./');
-  expect(await page.evaluate(() => document.createElement('canvas').getContext('webgl2') === null && document.createElement('canvas').getContext('webgl') === null)).toBe(true);
+  expect(
+    await page.evaluate(
+      () =>
+        document.createElement('canvas').getContext('webgl2') === null &&
+        document.createElement('canvas').getContext('webgl') === null,
+    ),
+  ).toBe(true);
   const why = page.locator('#no-webgl');
   await expect(why).toBeVisible();
   await expect(why).toContainText('WebGL');
   // The reason itself, not only that there is none.
   await expect(why).toContainText(/because|:/);
-  for (const sel of ['#scene', '#camera-mode', '[data-testid="hide-view"]', '.hide-view', '.legend', '.view-options']) await expect(page.locator(sel), sel).toBeHidden();
+  for (const sel of ['#scene', '#camera-mode', '[data-testid="hide-view"]', '.hide-view', '.legend', '.view-options'])
+    await expect(page.locator(sel), sel).toBeHidden();
   await expect(page.locator('#scene-info')).toContainText('Press Evolve');
   await expect(page.locator('#scene-info')).not.toContainText(/orbit|zoom|click a ragdoll/i);
 
   await page.getByTestId('watch-walker').click();
   const overlay = page.getByTestId('replay-view');
   await expect(overlay).toBeVisible();
-  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 180_000 });
+  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, {
+    timeout: 180_000,
+  });
   await expect(page.getByTestId('replay-badge')).toContainText('reproduced bit-for-bit');
   await expect(overlay.getByTestId('replay-no-webgl')).toBeVisible();
   await expect(overlay.getByTestId('replay-no-webgl')).toContainText('WebGL');
-  for (const name of ['Pause', 'Play', 'Restart', 'Camera: follow', 'Camera: free']) await expect(overlay.getByRole('button', { name, exact: true }), name).toHaveCount(0);
+  for (const name of ['Pause', 'Play', 'Restart', 'Camera: follow', 'Camera: free'])
+    await expect(overlay.getByRole('button', { name, exact: true }), name).toHaveCount(0);
   await expect(page.getByTestId('replay-scrubber')).toBeHidden();
   await expect(overlay.getByLabel('Playback speed')).toBeHidden();
   await page.screenshot({ path: '/tmp/team/shots/no-webgl-replay.png' });
@@ -48,7 +68,12 @@ test('without WebGL: a line says why, no 3D controls or orbit hint, no playback 
 test('headless Firefox (no WebGL here): the same line, no 3D controls, no replay transport', async ({ baseURL }) => {
   test.setTimeout(240_000);
   test.skip(!existsSync(FIREFOX), `no Firefox at ${FIREFOX}`);
-  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  const browser = await puppeteer.launch({
+    browser: 'firefox',
+    executablePath: FIREFOX,
+    headless: true,
+    protocol: 'webDriverBiDi',
+  });
   try {
     const page = await browser.newPage();
     const errors: string[] = [];
@@ -58,7 +83,10 @@ test('headless Firefox (no WebGL here): the same line, no 3D controls, no replay
     const seen = await page.evaluate(() => ({
       webgl: document.createElement('canvas').getContext('webgl2') !== null,
       why: document.getElementById('no-webgl')!.textContent,
-      shown: ['#scene', '#camera-mode', '.hide-view', '.legend', '.view-options'].filter((s) => { const e = document.querySelector<HTMLElement>(s); return !!e && e.getClientRects().length > 0; }),
+      shown: ['#scene', '#camera-mode', '.hide-view', '.legend', '.view-options'].filter((s) => {
+        const e = document.querySelector<HTMLElement>(s);
+        return !!e && e.getClientRects().length > 0;
+      }),
       info: document.getElementById('scene-info')!.textContent,
     }));
     expect(seen.webgl).toBe(false);
@@ -67,11 +95,19 @@ test('headless Firefox (no WebGL here): the same line, no 3D controls, no replay
     expect(seen.info).toContain('Press Evolve');
     expect(seen.info).not.toMatch(/orbit|zoom|click a ragdoll/i);
     await page.click('[data-testid="watch-walker"]');
-    await page.waitForFunction(() => /reproduced|diverged|error/.test(document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? ''), { timeout: 200_000, polling: 200 });
+    await page.waitForFunction(
+      () =>
+        /reproduced|diverged|error/.test(
+          document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? '',
+        ),
+      { timeout: 200_000, polling: 200 },
+    );
     const replay = await page.evaluate(() => ({
       badge: document.querySelector('[data-testid="replay-badge"]')!.textContent,
       note: document.querySelector('[data-testid="replay-no-webgl"]')?.textContent ?? null,
-      transport: Array.from(document.querySelectorAll<HTMLElement>('.replay-transport > *')).filter((e) => e.getClientRects().length > 0).map((e) => e.textContent || e.getAttribute('aria-label')),
+      transport: Array.from(document.querySelectorAll<HTMLElement>('.replay-transport > *'))
+        .filter((e) => e.getClientRects().length > 0)
+        .map((e) => e.textContent || e.getAttribute('aria-label')),
     }));
     expect(replay.badge).toContain('reproduced bit-for-bit');
     expect(replay.note).toContain('WebGL');

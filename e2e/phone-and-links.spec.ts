@@ -12,15 +12,24 @@ const SHOTS = process.env.SHOTS_DIR || 'e2e/artifacts';
 
 /** Visible elements that stick out of the viewport's width. */
 function offScreen(page: Page, scope: string): Promise<string[]> {
-  return page.evaluate((sel) => Array.from(document.querySelector(sel)!.querySelectorAll<HTMLElement>('button, select, input, a, label'))
-    .filter((e) => e.offsetParent !== null)
-    .filter((e) => { const r = e.getBoundingClientRect(); return r.width > 0 && (r.left < -1 || r.right > innerWidth + 1); })
-    .map((e) => `${e.tagName.toLowerCase()} "${(e.textContent ?? '').trim().slice(0, 20)}"`), scope);
+  return page.evaluate(
+    (sel) =>
+      Array.from(document.querySelector(sel)!.querySelectorAll<HTMLElement>('button, select, input, a, label'))
+        .filter((e) => e.offsetParent !== null)
+        .filter((e) => {
+          const r = e.getBoundingClientRect();
+          return r.width > 0 && (r.left < -1 || r.right > innerWidth + 1);
+        })
+        .map((e) => `${e.tagName.toLowerCase()} "${(e.textContent ?? '').trim().slice(0, 20)}"`),
+    scope,
+  );
 }
 
 const VIEW_PARTS = ['.toolbar > *', '.view-options > *', '#scene-info', '#selected-info', '.legend', '#new-best'];
 
-test('at 390 px the view\'s overlays and the replay\'s controls neither overlap nor leave the screen', async ({ page }) => {
+test("at 390 px the view's overlays and the replay's controls neither overlap nor leave the screen", async ({
+  page,
+}) => {
   test.setTimeout(240_000);
   mkdirSync(SHOTS, { recursive: true });
   const errors = watchConsole(page);
@@ -32,9 +41,13 @@ test('at 390 px the view\'s overlays and the replay\'s controls neither overlap 
   await page.screenshot({ path: `${SHOTS}/phone-page.png` });
 
   await page.getByTestId('watch-walker').click();
-  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 180_000 });
+  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, {
+    timeout: 180_000,
+  });
   expect(await offScreen(page, '[data-testid="replay-view"]')).toEqual([]);
-  expect(await overlaps(page, ['.replay-transport > *:not(.replay-scrub)', '.replay-scrub', '.replay-head > *'])).toEqual([]);
+  expect(
+    await overlaps(page, ['.replay-transport > *:not(.replay-scrub)', '.replay-scrub', '.replay-head > *']),
+  ).toEqual([]);
   await page.screenshot({ path: `${SHOTS}/phone-replay.png` });
   await page.setViewportSize({ width: 1280, height: 800 });
   await page.screenshot({ path: `${SHOTS}/replay-overlay.png` });
@@ -44,7 +57,13 @@ test('at 390 px the view\'s overlays and the replay\'s controls neither overlap 
 test('?run= pointing at a web page: one message saying it is a web page, nothing stored', async ({ page }) => {
   const errors = watchConsole(page);
   const url = 'https://example.org/user/repo/blob/main/run.json';
-  await page.route(url, (r) => r.fulfill({ status: 200, contentType: 'text/html', body: '<!doctype html><html><head><title>repo</title></head><body>a repository page</body></html>' }));
+  await page.route(url, (r) =>
+    r.fulfill({
+      status: 200,
+      contentType: 'text/html',
+      body: '<!doctype html><html><head><title>repo</title></head><body>a repository page</body></html>',
+    }),
+  );
   await page.goto(`./?run=${encodeURIComponent(url)}`);
   const msg = page.getByTestId('runs-message');
   await expect(msg).toContainText('web page');

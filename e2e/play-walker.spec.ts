@@ -6,7 +6,9 @@ import { readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
 import { watchConsole } from './helpers.ts';
 
-const course = JSON.parse(readFileSync(new URL('../examples/course-walker.json', import.meta.url), 'utf8')) as { best: Array<{ generation: number; candidate: number }> };
+const course = JSON.parse(readFileSync(new URL('../examples/course-walker.json', import.meta.url), 'utf8')) as {
+  best: Array<{ generation: number; candidate: number }>;
+};
 const P = 'window.__ragdollPlay';
 
 test('Play with a walker opens play mode on the course walker, as a link and as an address', async ({ page }) => {
@@ -15,7 +17,10 @@ test('Play with a walker opens play mode on the course walker, as a link and as 
   const { generation: g, candidate: c } = course.best[0];
   await page.goto('./');
   await page.getByTestId('play-walker').click();
-  await page.waitForFunction(`${P}?.open && ${P}.running && ${P}.time > 0.5`, undefined, { timeout: 180_000, polling: 100 });
+  await page.waitForFunction(`${P}?.open && ${P}.running && ${P}.time > 0.5`, undefined, {
+    timeout: 180_000,
+    polling: 100,
+  });
   await expect(page.getByTestId('play-label')).toContainText('not a replay');
   // The course walker's own task: its last flag, its best candidate.
   expect(await page.evaluate(`${P}.flag`)).toEqual({ x: 7.5, z: 2.5 });

@@ -22,28 +22,53 @@ interface Driver {
 function playwrightDriver(page: Page): Driver {
   return {
     value: (expr) => page.evaluate(expr),
-    until: async (expr, timeout = 60_000) => { await page.waitForFunction(expr, undefined, { timeout, polling: 100 }); },
+    until: async (expr, timeout = 60_000) => {
+      await page.waitForFunction(expr, undefined, { timeout, polling: 100 });
+    },
     press: (key) => page.keyboard.press(key),
     click: (id) => page.getByTestId(id).click(),
-    drag: async (x1, y1, x2, y2) => { await page.mouse.move(x1, y1); await page.mouse.down(); await page.mouse.move(x2, y2, { steps: 6 }); await page.mouse.up(); },
+    drag: async (x1, y1, x2, y2) => {
+      await page.mouse.move(x1, y1);
+      await page.mouse.down();
+      await page.mouse.move(x2, y2, { steps: 6 });
+      await page.mouse.up();
+    },
   };
 }
 
 function puppeteerDriver(page: PPage): Driver {
   return {
     value: (expr) => page.evaluate(expr) as Promise<never>,
-    until: async (expr, timeout = 60_000) => { await page.waitForFunction(expr, { timeout, polling: 100 }); },
+    until: async (expr, timeout = 60_000) => {
+      await page.waitForFunction(expr, { timeout, polling: 100 });
+    },
     // WebDriver BiDi knows the space bar as ' ', not 'Space'.
     press: (key) => page.keyboard.press(key === 'Space' ? ' ' : key),
     click: (id) => page.click(`[data-testid="${id}"]`),
-    drag: async (x1, y1, x2, y2) => { await page.mouse.move(x1, y1); await page.mouse.down(); await page.mouse.move(x2, y2, { steps: 6 }); await page.mouse.up(); },
+    drag: async (x1, y1, x2, y2) => {
+      await page.mouse.move(x1, y1);
+      await page.mouse.down();
+      await page.mouse.move(x2, y2, { steps: 6 });
+      await page.mouse.up();
+    },
   };
 }
 
 const P = 'window.__ragdollPlay';
 const testid = (id: string) => `document.querySelector('[data-testid="${id}"]')`;
 
-interface Seen { label: string; flagStep: number; flagDragged: number; resetTime: number; beforeReset: number; scrubBefore: string; scrubAfter: string; badgeAfter: string; pushes: number; arrowFrames: number }
+interface Seen {
+  label: string;
+  flagStep: number;
+  flagDragged: number;
+  resetTime: number;
+  beforeReset: number;
+  scrubBefore: string;
+  scrubAfter: string;
+  badgeAfter: string;
+  pushes: number;
+  arrowFrames: number;
+}
 
 /**
  * The steps, on the page showing the walker's replay; returns what the assertions check. `drawn`:
@@ -53,7 +78,8 @@ interface Seen { label: string; flagStep: number; flagDragged: number; resetTime
 async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   await d.until(`${testid('replay-badge')}?.dataset.state === 'reproduced'`, 150_000);
   // Pause the replay: leaving play mode must find it at this very frame.
-  if ((await d.value<string>(`document.querySelector('.replay-play').textContent`)) === 'Pause') await d.value(`document.querySelector('.replay-play').click()`);
+  if ((await d.value<string>(`document.querySelector('.replay-play').textContent`)) === 'Pause')
+    await d.value(`document.querySelector('.replay-play').click()`);
   const scrubBefore = await d.value<string>(`${testid('replay-scrubber')}.value`);
   await d.until(`!${testid('play-toggle')}.disabled`);
   await d.click('play-toggle');
@@ -68,9 +94,16 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
     // loaded machine draws a few frames a second): a press that found empty space orbits the
     // camera instead, so try again from where the pelvis is now.
     for (let tries = 0; ; tries++) {
-      const s = await d.value<{ x: number; y: number }>(`(() => { const p = ${P}.pelvis; return ${P}.screenOf(p.x, p.y, p.z); })()`);
+      const s = await d.value<{ x: number; y: number }>(
+        `(() => { const p = ${P}.pelvis; return ${P}.screenOf(p.x, p.y, p.z); })()`,
+      );
       await d.drag(s.x, s.y, s.x + 80, s.y + 10);
-      try { await d.until(`${P}.pushesApplied === 2`, 5_000); break; } catch (e) { if (tries >= 5) throw e; }
+      try {
+        await d.until(`${P}.pushesApplied === 2`, 5_000);
+        break;
+      } catch (e) {
+        if (tries >= 5) throw e;
+      }
     }
   }
   const arrowFrames = await d.value<number>(`${P}.arrowFrames`);
@@ -78,7 +111,9 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   // The flag, first put 2.5 m beyond the walker and 3 m to its right as the camera sees them (the
   // walker may have turned or fallen: its own heading says nothing of the view): four presses of
   // the left arrow move it 2 m left, 1 m right of the walker, on screen; a drag of its pole moves it again.
-  await d.value(`(() => { const p = ${P}.pelvis, f = ${P}.viewForward; ${P}.setFlag(p.x + 2.5 * f.x - 3 * f.z, p.z + 2.5 * f.z + 3 * f.x); })()`);
+  await d.value(
+    `(() => { const p = ${P}.pelvis, f = ${P}.viewForward; ${P}.setFlag(p.x + 2.5 * f.x - 3 * f.z, p.z + 2.5 * f.z + 3 * f.x); })()`,
+  );
   const f0 = await d.value<{ x: number; z: number }>(`${P}.flag`);
   for (let i = 0; i < 4; i++) await d.press('ArrowLeft');
   await d.until(`Math.hypot(${P}.flag.x - ${f0.x}, ${P}.flag.z - ${f0.z}) > 1.9`);
@@ -106,8 +141,14 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
       })()`);
       seenPicks.push(fs.seen);
       if (Number.isFinite(fs.x)) await d.drag(fs.x, fs.y, fs.x - 120, fs.y + 40);
-      try { await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`, 5_000); break; } catch (e) {
-        if (tries >= 7) throw new Error(`the flag's pole was not dragged in ${tries + 1} tries (presses at: ${seenPicks.join('; ')}): ${String(e)}`);
+      try {
+        await d.until(`Math.hypot(${P}.flag.x - ${f1.x}, ${P}.flag.z - ${f1.z}) > 0.3`, 5_000);
+        break;
+      } catch (e) {
+        if (tries >= 7)
+          throw new Error(
+            `the flag's pole was not dragged in ${tries + 1} tries (presses at: ${seenPicks.join('; ')}): ${String(e)}`,
+          );
       }
     }
   }
@@ -119,7 +160,9 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   await d.until(`${P}.time > 2`);
   const beforeReset = await d.value<number>(`${P}.time`);
   await d.click('play-reset');
-  await d.until(`${P}.running && ${P}.time < ${beforeReset - 1} && ${P}.pushesApplied === 0 && ${P}.flag.x === 10 && ${P}.flag.z === 0`);
+  await d.until(
+    `${P}.running && ${P}.time < ${beforeReset - 1} && ${P}.pushesApplied === 0 && ${P}.flag.x === 10 && ${P}.flag.z === 0`,
+  );
   const resetTime = await d.value<number>(`${P}.time`);
 
   // Leave: the replay again, where it was.
@@ -127,7 +170,18 @@ async function playSteps(d: Driver, drawn: boolean): Promise<Seen> {
   await d.until(`!${P}.open && ${testid('play-view')}.hidden && !${testid('replay-view')}.hidden`);
   const scrubAfter = await d.value<string>(`${testid('replay-scrubber')}.value`);
   const badgeAfter = await d.value<string>(`${testid('replay-badge')}.textContent`);
-  return { label, flagStep, flagDragged, resetTime, beforeReset, scrubBefore, scrubAfter, badgeAfter, pushes, arrowFrames };
+  return {
+    label,
+    flagStep,
+    flagDragged,
+    resetTime,
+    beforeReset,
+    scrubBefore,
+    scrubAfter,
+    badgeAfter,
+    pushes,
+    arrowFrames,
+  };
 }
 
 function check(seen: Seen, drawn: boolean): void {
@@ -137,14 +191,19 @@ function check(seen: Seen, drawn: boolean): void {
   // Four steps of 0.5 m along the camera's forward (fixed while it follows); without a view along
   // the walker's heading, which turns between the presses.
   if (drawn) expect(seen.flagStep).toBeCloseTo(2, 9);
-  else { expect(seen.flagStep).toBeGreaterThan(1.9); expect(seen.flagStep).toBeLessThanOrEqual(2 + 1e-9); }
+  else {
+    expect(seen.flagStep).toBeGreaterThan(1.9);
+    expect(seen.flagStep).toBeLessThanOrEqual(2 + 1e-9);
+  }
   if (drawn) expect(seen.flagDragged).toBeGreaterThan(0.3);
   expect(seen.resetTime).toBeLessThan(seen.beforeReset - 1);
   expect(seen.scrubAfter).toBe(seen.scrubBefore);
   expect(seen.badgeAfter).toContain('reproduced bit-for-bit');
 }
 
-test('Chromium: play the walker live, push it, move its flag, reset, and return to the replay where it was', async ({ page }) => {
+test('Chromium: play the walker live, push it, move its flag, reset, and return to the replay where it was', async ({
+  page,
+}) => {
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./?watch=walker');
@@ -158,14 +217,19 @@ test('Chromium: play the walker live, push it, move its flag, reset, and return 
 test('Firefox: the same steps (those that need WebGL only where it has it)', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  const browser = await puppeteer.launch({
+    browser: 'firefox',
+    executablePath: FIREFOX,
+    headless: true,
+    protocol: 'webDriverBiDi',
+  });
   try {
     const page = await browser.newPage();
     await page.setViewport({ width: 1280, height: 800 });
     const errors: string[] = [];
     page.on('pageerror', (e) => errors.push(String(e)));
     await page.goto(`${baseURL}?watch=walker`, { waitUntil: 'load' });
-    const drawn = await page.evaluate(`!!document.createElement('canvas').getContext('webgl2')`) as boolean;
+    const drawn = (await page.evaluate(`!!document.createElement('canvas').getContext('webgl2')`)) as boolean;
     check(await playSteps(puppeteerDriver(page), drawn), drawn);
     expect(errors).toEqual([]);
   } finally {

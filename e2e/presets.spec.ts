@@ -11,7 +11,9 @@ import { PRESET_NAMES } from '../src/core/task.ts';
 import { setField, startRun, tempDir, waitIdle, watchConsole } from './helpers.ts';
 import { cli } from './runs-helpers.ts';
 
-test('every task preset sets the task and GA fields to its headless run; Reset to preset restores them', async ({ page }) => {
+test('every task preset sets the task and GA fields to its headless run; Reset to preset restores them', async ({
+  page,
+}) => {
   await page.goto('./');
   const field = (label: string) => page.getByLabel(label, { exact: true });
   for (const preset of PRESET_NAMES) {
@@ -42,21 +44,64 @@ test('every task preset sets the task and GA fields to its headless run; Reset t
  * quarter of an island as elites, at least 8 per island): the CLI is given them explicitly, as
  * the page's fields hold them, so both run the experiment the page shows.
  */
-function budget(preset: string): { population: number; generations: number; episodeSeconds: number; seed: number; elitism: number; islands: number; migrateEvery: number | null } {
+function budget(preset: string): {
+  population: number;
+  generations: number;
+  episodeSeconds: number;
+  seed: number;
+  elitism: number;
+  islands: number;
+  migrateEvery: number | null;
+} {
   const { islands, elitism } = resolveRunConfig({ task: { preset } }).ga;
   const population = islands.count > 1 ? islands.count * (elitism + 2) : 8;
-  return { population, generations: 2, episodeSeconds: 2, seed: 4, elitism, islands: islands.count, migrateEvery: islands.count > 1 ? 1 : null };
+  return {
+    population,
+    generations: 2,
+    episodeSeconds: 2,
+    seed: 4,
+    elitism,
+    islands: islands.count,
+    migrateEvery: islands.count > 1 ? 1 : null,
+  };
 }
 
-interface Gen { index: number; fitness: number[]; stateHash: string[]; genomeHash: string; stats: { best: number; mean: number; min: number; bestIndex: number } }
+interface Gen {
+  index: number;
+  fitness: number[];
+  stateHash: string[];
+  genomeHash: string;
+  stats: { best: number; mean: number; min: number; bestIndex: number };
+}
 
 function headless(preset: string): { config: unknown; seed: number; generations: Gen[] } {
   const b = budget(preset);
   const out = join(tempDir(`preset-${preset}`), 'run.json');
-  const ga = resolveRunConfig({ task: { preset } }).ga.strategy === 'ga' ? ['--elitism', String(b.elitism), '--islands', String(b.islands)] : [];
-  const r = cli(['--task', preset, '--population', String(b.population), '--generations', String(b.generations), '--episode-seconds', String(b.episodeSeconds),
-    ...ga, ...(b.migrateEvery === null ? [] : ['--migrate-every', String(b.migrateEvery)]), '--seed', String(b.seed), '--workers', '2', '--out', out, '--quiet']);
-  if (r.code !== 0) throw new Error(`npm run headless -- --task ${preset} failed (${r.code}):\n${r.stdout}\n${r.stderr}`);
+  const ga =
+    resolveRunConfig({ task: { preset } }).ga.strategy === 'ga'
+      ? ['--elitism', String(b.elitism), '--islands', String(b.islands)]
+      : [];
+  const r = cli([
+    '--task',
+    preset,
+    '--population',
+    String(b.population),
+    '--generations',
+    String(b.generations),
+    '--episode-seconds',
+    String(b.episodeSeconds),
+    ...ga,
+    ...(b.migrateEvery === null ? [] : ['--migrate-every', String(b.migrateEvery)]),
+    '--seed',
+    String(b.seed),
+    '--workers',
+    '2',
+    '--out',
+    out,
+    '--quiet',
+  ]);
+  if (r.code !== 0)
+    throw new Error(`npm run headless -- --task ${preset} failed (${r.code}):\n${r.stdout}\n${r.stderr}`);
   return JSON.parse(readFileSync(out, 'utf8'));
 }
 
@@ -66,16 +111,34 @@ async function pageRun(page: Page, preset: string): Promise<{ config: unknown; g
   if (b.migrateEvery !== null) await setField(page, 'Migrate every', String(b.migrateEvery));
   // Not drawn: the workers get the CPU (the results do not depend on it).
   await page.getByTestId('hide-view').check();
-  await startRun(page, { population: b.population, generations: b.generations, episodeSeconds: b.episodeSeconds, seed: b.seed, workers: 2, speed: 'Max' });
+  await startRun(page, {
+    population: b.population,
+    generations: b.generations,
+    episodeSeconds: b.episodeSeconds,
+    seed: b.seed,
+    workers: 2,
+    speed: 'Max',
+  });
   await waitIdle(page, 300_000);
   return page.evaluate(() => {
     const run = window.__ragdoll!.run!;
-    return { config: run.config, generations: run.generations.map((g) => ({ index: g.index, fitness: g.fitness, stateHash: g.stateHash, genomeHash: g.genomeHash, stats: { best: g.stats.best, mean: g.stats.mean, min: g.stats.min, bestIndex: g.stats.bestIndex } })) };
+    return {
+      config: run.config,
+      generations: run.generations.map((g) => ({
+        index: g.index,
+        fitness: g.fitness,
+        stateHash: g.stateHash,
+        genomeHash: g.genomeHash,
+        stats: { best: g.stats.best, mean: g.stats.mean, min: g.stats.min, bestIndex: g.stats.bestIndex },
+      })),
+    };
   });
 }
 
 for (const preset of PRESET_NAMES) {
-  test(`${preset}: the page's run equals npm run headless -- --task ${preset}, generation by generation`, async ({ page }) => {
+  test(`${preset}: the page's run equals npm run headless -- --task ${preset}, generation by generation`, async ({
+    page,
+  }) => {
     test.setTimeout(420_000);
     const reference = headless(preset);
     const b = budget(preset);

@@ -6,7 +6,12 @@
 import { expect, test } from '@playwright/test';
 import { startRun, waitForGenerations, watchConsole } from './helpers.ts';
 
-interface Sample { counter: string; best: string; line: string; final: string | null }
+interface Sample {
+  counter: string;
+  best: string;
+  line: string;
+  final: string | null;
+}
 
 test('status line, counters and the candidate box agree from the first generation', async ({ page }) => {
   test.setTimeout(240_000);
@@ -20,7 +25,12 @@ test('status line, counters and the candidate box agree from the first generatio
       const box = document.getElementById('selected-info')!;
       const rows = box.hidden ? [] : Array.from(box.querySelectorAll('table:not(.gait) tr'));
       const last = rows[rows.length - 1];
-      w.samples.push({ counter: text('[data-testid="generation"]'), best: text('[data-testid="best-fitness"]'), line: text('#status-line'), final: last ? last.lastElementChild?.textContent?.trim() ?? null : null });
+      w.samples.push({
+        counter: text('[data-testid="generation"]'),
+        best: text('[data-testid="best-fitness"]'),
+        line: text('#status-line'),
+        final: last ? (last.lastElementChild?.textContent?.trim() ?? null) : null,
+      });
     }, 100);
   });
   await startRun(page, { population: 6, elitism: 1, generations: 50, episodeSeconds: 1, workers: 1, speed: '4x' });
@@ -34,8 +44,10 @@ test('status line, counters and the candidate box agree from the first generatio
     if (m && m[1] !== s.counter) bad.push(`status "${s.line}" vs counter ${s.counter}`);
     if (s.final !== null && s.final !== '—') {
       boxSeen++;
-      if (!Number.isFinite(Number(s.best))) bad.push(`box final ${s.final} while Best fitness is "${s.best}" (counter ${s.counter})`);
-      else if (Number(s.final) > Number(s.best)) bad.push(`box final ${s.final} > Best fitness ${s.best} (counter ${s.counter})`);
+      if (!Number.isFinite(Number(s.best)))
+        bad.push(`box final ${s.final} while Best fitness is "${s.best}" (counter ${s.counter})`);
+      else if (Number(s.final) > Number(s.best))
+        bad.push(`box final ${s.final} > Best fitness ${s.best} (counter ${s.counter})`);
     }
   }
   expect(boxSeen).toBeGreaterThan(0);

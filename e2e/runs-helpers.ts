@@ -8,7 +8,11 @@ import { ROOT } from './helpers.ts';
 
 const CLI = ['--import', 'tsx', 'src/cli/headless.ts'];
 
-export interface CliResult { code: number | null; stdout: string; stderr: string }
+export interface CliResult {
+  code: number | null;
+  stdout: string;
+  stderr: string;
+}
 
 export function cli(args: string[]): CliResult {
   const r = spawnSync(process.execPath, [...CLI, ...args], { cwd: ROOT, encoding: 'utf8', timeout: 300_000 });
@@ -19,7 +23,20 @@ export function cli(args: string[]): CliResult {
 /** `npm run headless` with a tiny run; returns the file and its parsed content. */
 export function headlessRun(dir: string, name: string, args: string[] = []): { file: string; text: string; run: any } {
   const file = join(dir, `${name}.json`);
-  const r = cli(['--population', '4', '--generations', '3', '--episode-seconds', '1', '--seed', '11', '--out', file, '--quiet', ...args]);
+  const r = cli([
+    '--population',
+    '4',
+    '--generations',
+    '3',
+    '--episode-seconds',
+    '1',
+    '--seed',
+    '11',
+    '--out',
+    file,
+    '--quiet',
+    ...args,
+  ]);
   if (r.code !== 0) throw new Error(`headless run failed (${r.code}):\n${r.stdout}\n${r.stderr}`);
   const text = readFileSync(file, 'utf8');
   return { file, text, run: JSON.parse(text) };
@@ -35,7 +52,12 @@ export function runRows(page: Page) {
 }
 
 /** Opens the replay of the (first) stored run and shows candidate c of generation g. */
-export async function replayCandidate(page: Page, g: number, c: number, rowIndex = 0): Promise<{ recorded: string; replayed: string; badge: string }> {
+export async function replayCandidate(
+  page: Page,
+  g: number,
+  c: number,
+  rowIndex = 0,
+): Promise<{ recorded: string; replayed: string; badge: string }> {
   await runRows(page).nth(rowIndex).getByRole('button', { name: 'Replay' }).click();
   await expect(page.getByTestId('replay-view')).toBeVisible();
   await page.getByTestId('replay-generation').selectOption(String(g));

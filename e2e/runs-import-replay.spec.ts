@@ -20,7 +20,8 @@ test('a headless run file replays bit-for-bit in the browser', async ({ page }, 
   await expect(page.getByTestId('run-detail')).toBeVisible();
   await expect(page.getByTestId('run-chart')).toHaveAttribute('data-points', '3');
 
-  const g = 1, c = 2;
+  const g = 1,
+    c = 2;
   const liveFrames = () => page.evaluate(() => window.__ragdoll!.frames);
   const v = await replayCandidate(page, g, c);
   // The replay covers the live scene, which is not drawn meanwhile (software WebGL would draw twice per frame).
@@ -55,7 +56,11 @@ test('a run shared by URL (?run=<url>) is fetched and imported; a bad URL is rep
   const { text } = headlessRun(tempDir('url'), 'shared');
   await page.route('https://runs.example.org/**', (route) => {
     if (route.request().url().endsWith('/walk-11.json')) {
-      return route.fulfill({ status: 200, body: text, headers: { 'content-type': 'application/json', 'access-control-allow-origin': '*' } });
+      return route.fulfill({
+        status: 200,
+        body: text,
+        headers: { 'content-type': 'application/json', 'access-control-allow-origin': '*' },
+      });
     }
     return route.fulfill({ status: 404, body: 'not here', headers: { 'access-control-allow-origin': '*' } });
   });

@@ -16,7 +16,11 @@ function recordCard(page: Page): Promise<void> {
       const s = `${card.querySelector('[data-testid="run-status"]')?.textContent}|${card.querySelector('[data-testid="run-generations"]')?.textContent}`;
       if (w.cardSeen[w.cardSeen.length - 1] !== s) w.cardSeen.push(s);
     };
-    new MutationObserver(read).observe(document.querySelector('#runs-panel')!, { subtree: true, childList: true, characterData: true });
+    new MutationObserver(read).observe(document.querySelector('#runs-panel')!, {
+      subtree: true,
+      childList: true,
+      characterData: true,
+    });
     read();
   });
 }
@@ -26,7 +30,14 @@ test('a run card says "running" while this tab evolves it, from the Resume on', 
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./');
-  await startRun(page, { population: 4, elitism: 1, generations: 100_000, episodeSeconds: 1, workers: 1, speed: 'Max' });
+  await startRun(page, {
+    population: 4,
+    elitism: 1,
+    generations: 100_000,
+    episodeSeconds: 1,
+    workers: 1,
+    speed: 'Max',
+  });
   await expect(runRows(page)).toHaveCount(1);
   const row = runRows(page).first();
   await expect(row.getByTestId('run-status')).toHaveText('running');

@@ -28,12 +28,22 @@ test('a run deleted in one tab is reported, not resurrected, in another', async 
   await expect(runRows(b)).toHaveCount(0);
 });
 
-test('a run being evolved in one tab is refused at once in another, which can view it read-only', async ({ context }) => {
+test('a run being evolved in one tab is refused at once in another, which can view it read-only', async ({
+  context,
+}) => {
   test.setTimeout(240_000);
   const a = await context.newPage();
   await a.goto('./');
   // Paced at 1x with many generations: still running while the other tab tries to resume it.
-  await startRun(a, { population: 4, elitism: 1, generations: 40, episodeSeconds: 1, seed: 3, workers: 1, speed: '1x' });
+  await startRun(a, {
+    population: 4,
+    elitism: 1,
+    generations: 40,
+    episodeSeconds: 1,
+    seed: 3,
+    workers: 1,
+    speed: '1x',
+  });
   await waitForGenerations(a, 1);
 
   const b = await context.newPage();
@@ -52,7 +62,9 @@ test('a run being evolved in one tab is refused at once in another, which can vi
   await a.getByRole('button', { name: 'Stop', exact: true }).click();
   await waitIdle(a);
   await runRows(b).first().getByRole('button', { name: 'Resume' }).click();
-  await expect.poll(() => b.evaluate(() => window.__ragdoll?.storeId), { timeout: 60_000 }).toBe(await a.evaluate(() => window.__ragdoll?.storeId));
+  await expect
+    .poll(() => b.evaluate(() => window.__ragdoll?.storeId), { timeout: 60_000 })
+    .toBe(await a.evaluate(() => window.__ragdoll?.storeId));
   await b.getByRole('button', { name: 'Stop', exact: true }).click();
   await waitIdle(b);
 });

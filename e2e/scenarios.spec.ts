@@ -8,22 +8,31 @@ import { expect, test } from '@playwright/test';
 import { tempDir, watchConsole } from './helpers.ts';
 import { headlessRun, importFile, readVerdict, replayCandidate } from './runs-helpers.ts';
 
-test('the replay shows a candidate scenario by scenario, re-simulates the one picked, and plays it live', async ({ page }) => {
+test('the replay shows a candidate scenario by scenario, re-simulates the one picked, and plays it live', async ({
+  page,
+}) => {
   test.setTimeout(300_000);
   const errors = watchConsole(page);
   const dir = tempDir('scenarios');
   const config = join(dir, 'config.json');
-  writeFileSync(config, JSON.stringify({
-    task: {
-      preset: 'robust-walk',
-      scenarios: [
-        { name: 'pushed', episodeSeconds: 2, pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] },
-        { name: 'uphill', episodeSeconds: 2, ground: { kind: 'slope', degrees: 5 } },
-        { name: 'bumps', episodeSeconds: 2, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
-      ],
-      scenarioGate: 0,
-    },
-  }));
+  writeFileSync(
+    config,
+    JSON.stringify({
+      task: {
+        preset: 'robust-walk',
+        scenarios: [
+          {
+            name: 'pushed',
+            episodeSeconds: 2,
+            pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
+          },
+          { name: 'uphill', episodeSeconds: 2, ground: { kind: 'slope', degrees: 5 } },
+          { name: 'bumps', episodeSeconds: 2, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
+        ],
+        scenarioGate: 0,
+      },
+    }),
+  );
   const { file, run } = headlessRun(dir, 'robust', ['--config', config, '--generations', '1', '--elitism', '1']);
   const best = run.generations[0].stats.bestIndex as number;
   await page.goto('./');
@@ -43,13 +52,15 @@ test('the replay shows a candidate scenario by scenario, re-simulates the one pi
   await page.getByTestId('replay-scenario').selectOption('2');
   const note = page.getByTestId('replay-scenario-note');
   await expect(note).toContainText('Playing scenario "bumps"', { timeout: 120_000 });
-  await expect(note).toContainText('the same fitness and trajectory hash as in the candidate\'s evaluation');
+  await expect(note).toContainText("the same fitness and trajectory hash as in the candidate's evaluation");
   await expect(note).toContainText(`recorded ${fit.bumps[best].toPrecision(17)}, equal`);
   await expect(page.getByTestId('replay-pushes')).toHaveText('none');
   await readVerdict(page);
 
   await page.getByTestId('play-toggle').click();
-  await page.waitForFunction(() => window.__ragdollPlay?.open && window.__ragdollPlay.running, undefined, { timeout: 60_000 });
+  await page.waitForFunction(() => window.__ragdollPlay?.open && window.__ragdollPlay.running, undefined, {
+    timeout: 60_000,
+  });
   await expect(page.getByTestId('play-scenario')).toHaveValue('2');
   await page.keyboard.press('Escape');
   await expect(page.getByTestId('play-view')).toBeHidden();

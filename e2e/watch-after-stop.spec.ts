@@ -10,7 +10,10 @@ import { startRun, waitForGenerations, watchConsole } from './helpers.ts';
 import { FIREFOX } from './firefox-helpers.ts';
 import { readVerdict } from './runs-helpers.ts';
 
-const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as { best: Array<{ generation: number; candidate: number }>; generations: Array<{ fitness: number[] }> };
+const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as {
+  best: Array<{ generation: number; candidate: number }>;
+  generations: Array<{ fitness: number[] }>;
+};
 const { generation: G, candidate: C } = walker.best[0];
 const RECORDED = walker.generations[G].fitness[C].toPrecision(17);
 const SMALL = { population: 8, episodeSeconds: 2, generations: 50 } as const;
@@ -18,7 +21,9 @@ const SMALL = { population: 8, episodeSeconds: 2, generations: 50 } as const;
 /** Where the page's marks fell (ms), by name without the "ragdoll:" prefix: the last of each. */
 const MARKS = `(() => Object.fromEntries(performance.getEntriesByType('mark').filter((m) => m.name.startsWith('ragdoll:replay')).map((m) => [m.name.slice(8), m.startTime])))()`;
 
-test('after Evolve and Stop, the walker\'s check waits for its first frame on screen, and reproduces it', async ({ page }) => {
+test("after Evolve and Stop, the walker's check waits for its first frame on screen, and reproduces it", async ({
+  page,
+}) => {
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./');
@@ -29,14 +34,21 @@ test('after Evolve and Stop, the walker\'s check waits for its first frame on sc
     new MutationObserver((_, obs) => {
       if (!document.querySelector('[data-testid="replay-view"] canvas[data-pose-frame-at]')) return;
       const w = window as unknown as { atShown: { badge: string; frames: number } };
-      w.atShown = { badge: document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? 'none', frames: window.__ragdoll!.frames };
+      w.atShown = {
+        badge: document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? 'none',
+        frames: window.__ragdoll!.frames,
+      };
       obs.disconnect();
     }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-pose-frame-at'] });
   });
   await page.getByRole('button', { name: 'Stop', exact: true }).click();
   await page.getByTestId('watch-walker').click();
   await expect(page.getByTestId('replay-view')).toBeVisible();
-  await expect.poll(() => page.evaluate(() => (window as unknown as { atShown?: { badge: string } }).atShown?.badge), { timeout: 60_000 }).toBe('pending');
+  await expect
+    .poll(() => page.evaluate(() => (window as unknown as { atShown?: { badge: string } }).atShown?.badge), {
+      timeout: 60_000,
+    })
+    .toBe('pending');
   const v = await readVerdict(page);
   expect(v.badge).toContain('reproduced bit-for-bit');
   expect(v.recorded).toBe(RECORDED);
@@ -46,12 +58,16 @@ test('after Evolve and Stop, the walker\'s check waits for its first frame on sc
 
   // Drawn, then shown (two animation frames later); the check waited for it, or for the page's
   // 1 s target for it to pass (a timer never fires early; 5 ms for the clocks' rounding).
-  await page.waitForFunction(() => document.querySelector('[data-testid="replay-view"] canvas[data-pose-frame-shown-at]'));
-  const marks = await page.evaluate(MARKS) as Record<string, number>;
+  await page.waitForFunction(() =>
+    document.querySelector('[data-testid="replay-view"] canvas[data-pose-frame-shown-at]'),
+  );
+  const marks = (await page.evaluate(MARKS)) as Record<string, number>;
   expect(marks['replay-first-frame']).toBeGreaterThan(0);
   expect(marks['replay-first-shown']).toBeGreaterThan(marks['replay-first-frame']);
   expect(marks['replay-wait-frame']).toBeGreaterThan(0);
-  expect(marks['replay-check']).toBeGreaterThanOrEqual(Math.min(marks['replay-first-shown'], marks['replay-wait-frame'] + 1000) - 5);
+  expect(marks['replay-check']).toBeGreaterThanOrEqual(
+    Math.min(marks['replay-first-shown'], marks['replay-wait-frame'] + 1000) - 5,
+  );
   // The live view drew nothing while the replay covered it.
   const atShown = await page.evaluate(() => (window as unknown as { atShown: { frames: number } }).atShown.frames);
   expect(await page.evaluate(() => window.__ragdoll!.frames)).toBe(atShown);
@@ -62,10 +78,17 @@ test('after Evolve and Stop, the walker\'s check waits for its first frame on sc
   expect(errors).toEqual([]);
 });
 
-test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker bit for bit, and the check waits for any first frame', async ({ baseURL }) => {
+test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker bit for bit, and the check waits for any first frame', async ({
+  baseURL,
+}) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const browser = await puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+  const browser = await puppeteer.launch({
+    browser: 'firefox',
+    executablePath: FIREFOX,
+    headless: true,
+    protocol: 'webDriverBiDi',
+  });
   try {
     const page = await browser.newPage();
     await page.setViewport({ width: 1280, height: 800 });
@@ -76,7 +99,9 @@ test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker b
     // The small run, through the form's own fields (as startRun does in Chromium).
     await page.evaluate((r) => {
       const set = (label: string, value: string) => {
-        const input = Array.from(document.querySelectorAll('label')).find((l) => l.textContent?.trim().startsWith(label))?.control as HTMLInputElement | null;
+        const input = Array.from(document.querySelectorAll('label')).find((l) =>
+          l.textContent?.trim().startsWith(label),
+        )?.control as HTMLInputElement | null;
         if (!input) throw new Error(`no field "${label}"`);
         input.value = value;
         input.dispatchEvent(new Event('input', { bubbles: true }));
@@ -88,23 +113,41 @@ test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker b
     }, SMALL);
     await page.waitForFunction(() => !document.querySelector<HTMLButtonElement>('#evolve')?.disabled, { polling: 200 });
     await page.click('#evolve');
-    await page.waitForFunction(() => Number(document.querySelector('[data-testid="generation"]')?.textContent) >= 1, { timeout: 180_000, polling: 500 });
+    await page.waitForFunction(() => Number(document.querySelector('[data-testid="generation"]')?.textContent) >= 1, {
+      timeout: 180_000,
+      polling: 500,
+    });
     await page.click('#stop');
     await page.click('[data-testid="watch-walker"]');
-    await page.waitForFunction(() => /reproduced|diverged|error/.test(document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? ''), { timeout: 240_000, polling: 200 });
+    await page.waitForFunction(
+      () =>
+        /reproduced|diverged|error/.test(
+          document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? '',
+        ),
+      { timeout: 240_000, polling: 200 },
+    );
     const v = await page.evaluate(() => {
       const t = (id: string) => document.querySelector(`[data-testid="${id}"]`)?.textContent ?? '';
       const sel = (id: string) => document.querySelector<HTMLSelectElement>(`[data-testid="${id}"]`)?.value;
-      return { badge: t('replay-badge'), recorded: t('recorded-fitness'), replayed: t('replayed-fitness'), g: sel('replay-generation'), c: sel('replay-candidate') };
+      return {
+        badge: t('replay-badge'),
+        recorded: t('recorded-fitness'),
+        replayed: t('replayed-fitness'),
+        g: sel('replay-generation'),
+        c: sel('replay-candidate'),
+      };
     });
-    const marks = await page.evaluate(MARKS) as Record<string, number>;
+    const marks = (await page.evaluate(MARKS)) as Record<string, number>;
     expect(v.badge).toContain('reproduced bit-for-bit');
     expect(v.recorded).toBe(RECORDED);
     expect(v.replayed).toBe(RECORDED);
     expect([v.g, v.c]).toEqual([String(G), String(C)]);
     // With WebGL the check waited for the walker's first frame (1 s at most); without it there is no frame and the check starts at once.
     // (Its first frame may come after the check has started: not waited for here.)
-    if (marks['replay-wait-frame'] !== undefined) expect(marks['replay-check']).toBeGreaterThanOrEqual(Math.min(marks['replay-first-shown'] ?? Infinity, marks['replay-wait-frame'] + 1000) - 5);
+    if (marks['replay-wait-frame'] !== undefined)
+      expect(marks['replay-check']).toBeGreaterThanOrEqual(
+        Math.min(marks['replay-first-shown'] ?? Infinity, marks['replay-wait-frame'] + 1000) - 5,
+      );
     else expect(marks['replay-first-frame']).toBeUndefined();
     expect(marks['replay-checked']).toBeGreaterThan(marks['replay-check']);
     expect(errors).toEqual([]);

@@ -6,9 +6,14 @@ import { expect, test } from '@playwright/test';
 import { watchConsole } from './helpers.ts';
 import { readVerdict, runRows } from './runs-helpers.ts';
 
-const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as { best: Array<{ generation: number; candidate: number }>; generations: Array<{ fitness: number[] }> };
+const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as {
+  best: Array<{ generation: number; candidate: number }>;
+  generations: Array<{ fitness: number[] }>;
+};
 
-test('the Watch a walker link replays the shipped walker at its best candidate, reproduced bit-for-bit', async ({ page }) => {
+test('the Watch a walker link replays the shipped walker at its best candidate, reproduced bit-for-bit', async ({
+  page,
+}) => {
   test.setTimeout(180_000);
   const errors = watchConsole(page);
   await page.goto('./');
@@ -17,13 +22,16 @@ test('the Watch a walker link replays the shipped walker at its best candidate, 
     new MutationObserver((_, obs) => {
       const canvas = document.querySelector<HTMLElement>('[data-testid="replay-view"] canvas[data-pose-frame-at]');
       if (!canvas) return;
-      (window as unknown as { badgeAtFirstFrame: string }).badgeAtFirstFrame = document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? 'none';
+      (window as unknown as { badgeAtFirstFrame: string }).badgeAtFirstFrame =
+        document.querySelector<HTMLElement>('[data-testid="replay-badge"]')?.dataset.state ?? 'none';
       obs.disconnect();
     }).observe(document.body, { subtree: true, attributes: true, attributeFilter: ['data-pose-frame-at'] });
   });
   await page.getByTestId('watch-walker').click();
   await expect(page.getByTestId('replay-view')).toBeVisible();
-  await expect.poll(() => page.evaluate(() => (window as unknown as { badgeAtFirstFrame?: string }).badgeAtFirstFrame)).toBe('pending');
+  await expect
+    .poll(() => page.evaluate(() => (window as unknown as { badgeAtFirstFrame?: string }).badgeAtFirstFrame))
+    .toBe('pending');
   const { generation: g, candidate: c } = walker.best[0];
   await expect(page.getByTestId('replay-generation')).toHaveValue(String(g));
   await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
@@ -52,64 +60,85 @@ const SHIPPED = [
   { key: 'reach', file: 'reach-walker.json', link: 'Watch a stop at the flag' },
 ] as const;
 
-for (const { key, file, link } of SHIPPED) test(`the ${link} link replays examples/${file} at its best candidate, reproduced bit-for-bit; ?watch=${key} too`, async ({ page }) => {
-  // The robust walker's best is re-simulated over its three scenarios (70 simulated seconds).
-  test.setTimeout(600_000);
-  const errors = watchConsole(page);
-  const run = JSON.parse(readFileSync(new URL(`../examples/${file}`, import.meta.url), 'utf8')) as typeof walker;
-  const { generation: g, candidate: c } = run.best[0];
-  const recorded = run.generations[g].fitness[c].toPrecision(17);
-  await page.goto('./');
-  await expect(page.getByTestId(`watch-${key}`)).toHaveText(link);
-  await page.getByTestId(`watch-${key}`).click();
-  await expect(page.getByTestId('replay-view')).toBeVisible();
-  await expect(page.getByTestId('replay-generation')).toHaveValue(String(g));
-  await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
-  // The page's own verdict: the re-simulation finished (the cap is generous for a loaded machine).
-  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 480_000 });
-  const v = await readVerdict(page);
-  expect(v.badge).toContain('reproduced bit-for-bit');
-  expect(v.recorded).toBe(recorded);
-  expect(v.replayed).toBe(recorded);
-  await page.getByRole('button', { name: 'Close replay' }).click();
-  await expect(runRows(page)).toHaveCount(1);
-  await expect(runRows(page).first()).toContainText(link);
+for (const { key, file, link } of SHIPPED)
+  test(`the ${link} link replays examples/${file} at its best candidate, reproduced bit-for-bit; ?watch=${key} too`, async ({
+    page,
+  }) => {
+    // The robust walker's best is re-simulated over its three scenarios (70 simulated seconds).
+    test.setTimeout(600_000);
+    const errors = watchConsole(page);
+    const run = JSON.parse(readFileSync(new URL(`../examples/${file}`, import.meta.url), 'utf8')) as typeof walker;
+    const { generation: g, candidate: c } = run.best[0];
+    const recorded = run.generations[g].fitness[c].toPrecision(17);
+    await page.goto('./');
+    await expect(page.getByTestId(`watch-${key}`)).toHaveText(link);
+    await page.getByTestId(`watch-${key}`).click();
+    await expect(page.getByTestId('replay-view')).toBeVisible();
+    await expect(page.getByTestId('replay-generation')).toHaveValue(String(g));
+    await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
+    // The page's own verdict: the re-simulation finished (the cap is generous for a loaded machine).
+    await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, {
+      timeout: 480_000,
+    });
+    const v = await readVerdict(page);
+    expect(v.badge).toContain('reproduced bit-for-bit');
+    expect(v.recorded).toBe(recorded);
+    expect(v.replayed).toBe(recorded);
+    await page.getByRole('button', { name: 'Close replay' }).click();
+    await expect(runRows(page)).toHaveCount(1);
+    await expect(runRows(page).first()).toContainText(link);
 
-  // As an address: the same candidate, stored once, not twice.
-  await page.goto(`./?watch=${key}`);
-  await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
-  await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 480_000 });
-  expect((await readVerdict(page)).badge).toContain('reproduced bit-for-bit');
-  await expect(page).not.toHaveURL(/watch=/);
-  await page.getByRole('button', { name: 'Close replay' }).click();
-  await expect(runRows(page)).toHaveCount(1);
-  expect(errors).toEqual([]);
-});
+    // As an address: the same candidate, stored once, not twice.
+    await page.goto(`./?watch=${key}`);
+    await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
+    await expect(page.getByTestId('replay-badge')).toHaveAttribute('data-state', /reproduced|diverged|error/, {
+      timeout: 480_000,
+    });
+    expect((await readVerdict(page)).badge).toContain('reproduced bit-for-bit');
+    await expect(page).not.toHaveURL(/watch=/);
+    await page.getByRole('button', { name: 'Close replay' }).click();
+    await expect(runRows(page)).toHaveCount(1);
+    expect(errors).toEqual([]);
+  });
 
 // Ready before the click: while the page is idle it fetches the walker's files and starts its
 // simulation workers (their engine initialised), so the click waits for neither; the replay
 // borrows the 3D view's canvas without resizing its drawing buffer (on this software rasteriser a
 // resize stalls the page for up to seconds), in both directions.
-test('the page readies the walker while idle, and the replay borrows the 3D view without resizing its drawing buffer', async ({ page }) => {
+test('the page readies the walker while idle, and the replay borrows the 3D view without resizing its drawing buffer', async ({
+  page,
+}) => {
   test.setTimeout(180_000);
   const errors = watchConsole(page);
   await page.goto('./');
-  const fetched = (part: string) => page.evaluate((p) => performance.getEntriesByType('resource').filter((e) => e.name.includes(p)).length, part);
-  await expect.poll(() => page.evaluate(() => performance.getEntriesByName('ragdoll:workers-ready').length), { timeout: 120_000 }).toBe(1);
+  const fetched = (part: string) =>
+    page.evaluate((p) => performance.getEntriesByType('resource').filter((e) => e.name.includes(p)).length, part);
+  await expect
+    .poll(() => page.evaluate(() => performance.getEntriesByName('ragdoll:workers-ready').length), { timeout: 120_000 })
+    .toBe(1);
   await expect.poll(() => fetched('walker-poses')).toBe(1);
   // The run file and the recorded motion, once each.
   await expect.poll(() => fetched('/walker-')).toBe(2);
   const filesBefore = await fetched('/walker-');
   await page.waitForFunction(() => (window.__ragdoll?.frames ?? 0) >= 1);
-  const box = () => page.evaluate(() => {
-    const c = document.getElementById('scene') as HTMLCanvasElement;
-    return { width: c.width, height: c.height, cssWidth: c.clientWidth, cssHeight: c.clientHeight, inReplay: c.closest('[data-testid="replay-view"]') !== null };
-  });
+  const box = () =>
+    page.evaluate(() => {
+      const c = document.getElementById('scene') as HTMLCanvasElement;
+      return {
+        width: c.width,
+        height: c.height,
+        cssWidth: c.clientWidth,
+        cssHeight: c.clientHeight,
+        inReplay: c.closest('[data-testid="replay-view"]') !== null,
+      };
+    });
   const live = await box();
   expect(live.inReplay).toBe(false);
 
   await page.getByTestId('watch-walker').click();
-  await page.waitForFunction(() => document.querySelector<HTMLElement>('[data-testid="replay-view"] canvas[data-pose-frame-at]'));
+  await page.waitForFunction(() =>
+    document.querySelector<HTMLElement>('[data-testid="replay-view"] canvas[data-pose-frame-at]'),
+  );
   const lent = await box();
   expect(lent.inReplay).toBe(true);
   // The replay's box is not the page's (a resize would have followed it, else this checks nothing) ...

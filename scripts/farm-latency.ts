@@ -30,11 +30,15 @@ const arg = (name: string, dflt: number): number => {
   const i = argv.indexOf(`--${name}`);
   if (i < 0) return dflt;
   const n = Number(argv[i + 1]);
-  if (!Number.isFinite(n) || n <= 0) throw new Error(`--${name}: expected a number > 0, got ${JSON.stringify(argv[i + 1] ?? '')}`);
+  if (!Number.isFinite(n) || n <= 0)
+    throw new Error(`--${name}: expected a number > 0, got ${JSON.stringify(argv[i + 1] ?? '')}`);
   return n;
 };
-const population = arg('population', 48), generations = arg('generations', 8), seed = arg('seed', 77);
-const farmWorkers = arg('workers', 2), threads = arg('threads', 1);
+const population = arg('population', 48),
+  generations = arg('generations', 8),
+  seed = arg('seed', 77);
+const farmWorkers = arg('workers', 2),
+  threads = arg('threads', 1);
 const episode = argv.includes('--episode-seconds') ? arg('episode-seconds', 1) : undefined;
 const withLocal = !argv.includes('--no-local');
 const redisArg = argv.includes('--redis') ? argv[argv.indexOf('--redis') + 1] : null;
@@ -42,18 +46,24 @@ const redisArg = argv.includes('--redis') ? argv[argv.indexOf('--redis') + 1] : 
 // The default task (the CLI's: the reach preset) at a population the farm splits into several jobs per worker.
 const cfg = resolveRunConfig({ task: episode ? { episodeSeconds: episode } : {}, ga: { population, generations } });
 await initPhysics();
-const fresh = (createdAt: string, gens = generations): RunFile => newRunFile({ ...cfg, ga: { ...cfg.ga, generations: gens } }, seed, { engine: engineId(), createdAt });
+const fresh = (createdAt: string, gens = generations): RunFile =>
+  newRunFile({ ...cfg, ga: { ...cfg.ga, generations: gens } }, seed, { engine: engineId(), createdAt });
 
 /** CPU seconds (user + system) of each thread of a process, from /proc: the first is the main thread. */
 function threadCpu(pid: number): number[] {
-  return readdirSync(`/proc/${pid}/task`).sort((a, b) => Number(a) - Number(b)).map((t) => {
-    const f = readFileSync(`/proc/${pid}/task/${t}/stat`, 'utf8');
-    const parts = f.slice(f.lastIndexOf(')') + 2).split(' ');
-    return (Number(parts[11]) + Number(parts[12])) / 100;
-  });
+  return readdirSync(`/proc/${pid}/task`)
+    .sort((a, b) => Number(a) - Number(b))
+    .map((t) => {
+      const f = readFileSync(`/proc/${pid}/task/${t}/stat`, 'utf8');
+      const parts = f.slice(f.lastIndexOf(')') + 2).split(' ');
+      return (Number(parts[11]) + Number(parts[12])) / 100;
+    });
 }
 const sum = (xs: number[]) => xs.reduce((a, b) => a + b, 0);
-const selfCpu = () => { const u = process.cpuUsage(); return (u.user + u.system) / 1e6; };
+const selfCpu = () => {
+  const u = process.cpuUsage();
+  return (u.user + u.system) / 1e6;
+};
 
 async function connect(url: string, run: RunFile): Promise<FarmEvaluator> {
   const farm = await FarmEvaluator.connect({ url, run: farmRunId(run), engine: run.engine });
@@ -92,22 +102,30 @@ try {
   const cpu = { self: selfCpu() - before.self, redis: (await redisCpu()) - before.redis };
   await farm.close();
   const rows = trace.timings();
-  console.log(`farm: ${population} x ${generations} generations of the ${cfg.task.preset} task (${cfg.task.episodeSeconds} s episodes, endOnFall ${cfg.task.endOnFall}), seed ${seed}, ${farmWorkers} farm worker processes x ${threads} thread`);
+  console.log(
+    `farm: ${population} x ${generations} generations of the ${cfg.task.preset} task (${cfg.task.episodeSeconds} s episodes, endOnFall ${cfg.task.endOnFall}), seed ${seed}, ${farmWorkers} farm worker processes x ${threads} thread`,
+  );
   for (const line of timingTable(rows)) console.log(line);
   console.log(`  dispatch latency (pickup + collect) per generation: ${latencySummary(rows).text}`);
-  console.log(`  wall ${wall.toFixed(2)} s; CPU s: coordinator ${cpu.self.toFixed(2)}, farm workers ${all.toFixed(2)} (main threads ${main.toFixed(2)}), redis-server ${cpu.redis.toFixed(2)}`);
+  console.log(
+    `  wall ${wall.toFixed(2)} s; CPU s: coordinator ${cpu.self.toFixed(2)}, farm workers ${all.toFixed(2)} (main threads ${main.toFixed(2)}), redis-server ${cpu.redis.toFixed(2)}`,
+  );
 
   if (withLocal) {
     const pool = createNodePool(farmWorkers * threads);
     await pool.warmUp();
     await runEvolution({ run: fresh('warm-up', 1), evaluate: driverEvaluate(pool) });
     const local = fresh('farm-latency');
-    const c0 = selfCpu(), l0 = Date.now();
+    const c0 = selfCpu(),
+      l0 = Date.now();
     await runEvolution({ run: local, evaluate: driverEvaluate(pool) });
-    const lw = (Date.now() - l0) / 1000, lc = selfCpu() - c0;
+    const lw = (Date.now() - l0) / 1000,
+      lc = selfCpu() - c0;
     await pool.close();
     const same = JSON.stringify(local.generations) === JSON.stringify(run.generations);
-    console.log(`local pool, ${farmWorkers * threads} threads: wall ${lw.toFixed(2)} s, CPU ${lc.toFixed(2)} s; farm / local wall ${(wall / lw).toFixed(3)}; generations identical: ${same}`);
+    console.log(
+      `local pool, ${farmWorkers * threads} threads: wall ${lw.toFixed(2)} s, CPU ${lc.toFixed(2)} s; farm / local wall ${(wall / lw).toFixed(3)}; generations identical: ${same}`,
+    );
     if (!same) process.exitCode = 1;
   }
 } finally {

@@ -30,17 +30,30 @@ let farmSeconds = 0;
 try {
   for (let i = 0; i < runs; i++) {
     const seed = String(9000 + i);
-    const localFile = join(dir, `local-${i}.json`), farmFile = join(dir, `farm-${i}.json`);
+    const localFile = join(dir, `local-${i}.json`),
+      farmFile = join(dir, `farm-${i}.json`);
     const l = await cli(...RUN, '--seed', seed, '--workers', '2', '--out', localFile);
     const t = performance.now();
-    const f = await cli(...RUN, '--seed', seed, '--farm', redis.url, ...(share !== undefined ? ['--verify-share', share] : []), '--out', farmFile);
+    const f = await cli(
+      ...RUN,
+      '--seed',
+      seed,
+      '--farm',
+      redis.url,
+      ...(share !== undefined ? ['--verify-share', share] : []),
+      '--out',
+      farmFile,
+    );
     farmSeconds += (performance.now() - t) / 1000;
     let verdict: string;
     if (l.code !== 0) verdict = `local run failed (${l.code}): ${l.stderr.trim().split('\n').pop()}`;
     else if (f.code !== 0) verdict = `FARM RUN FAILED (exit ${f.code}): ${f.stderr.trim().split('\n').pop()}`;
     else {
-      const a = load(localFile), b = load(farmFile);
-      const same = JSON.stringify(a.generations) === JSON.stringify(b.generations) && JSON.stringify(a.best) === JSON.stringify(b.best);
+      const a = load(localFile),
+        b = load(farmFile);
+      const same =
+        JSON.stringify(a.generations) === JSON.stringify(b.generations) &&
+        JSON.stringify(a.best) === JSON.stringify(b.best);
       verdict = same ? 'finished, equal to the local run' : 'FINISHED BUT DIFFERENT from the local run';
       if (same) ok++;
     }
@@ -50,5 +63,7 @@ try {
   await Promise.all(workers.map((w) => kill(w)));
   await redis.stop();
 }
-process.stdout.write(`${ok} of ${runs} farm runs finished and equal to the local run (farm runs: ${farmSeconds.toFixed(1)} s in all)\n`);
+process.stdout.write(
+  `${ok} of ${runs} farm runs finished and equal to the local run (farm runs: ${farmSeconds.toFixed(1)} s in all)\n`,
+);
 process.exitCode = ok === runs ? 0 : 1;

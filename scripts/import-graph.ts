@@ -10,7 +10,8 @@ import { fileURLToPath } from 'node:url';
 /** Every relative module specifier of a source text: import/export ... from, import(), side-effect imports. */
 export function importsOf(text: string): string[] {
   const out: string[] = [];
-  const re = /(?:^|[\s;])(?:import|export)\s+(?:type\s+)?(?:[\w*{}\s,$]+?\s+from\s+)?['"](\.{1,2}\/[^'"]+)['"]|import\(\s*['"](\.{1,2}\/[^'"]+)['"]\s*\)/gm;
+  const re =
+    /(?:^|[\s;])(?:import|export)\s+(?:type\s+)?(?:[\w*{}\s,$]+?\s+from\s+)?['"](\.{1,2}\/[^'"]+)['"]|import\(\s*['"](\.{1,2}\/[^'"]+)['"]\s*\)/gm;
   for (const m of text.matchAll(re)) out.push(m[1] ?? m[2]);
   return out;
 }
@@ -46,7 +47,9 @@ function sources(dir: string): string[] {
 export function srcGraph(root: string): Map<string, string[]> {
   const g = new Map<string, string[]>();
   for (const f of sources(join(root, 'src'))) {
-    const deps = importsOf(readFileSync(f, 'utf8')).map((s) => relative(root, resolve(dirname(f), s))).filter((d) => /\.(ts|mts)$/.test(d));
+    const deps = importsOf(readFileSync(f, 'utf8'))
+      .map((s) => relative(root, resolve(dirname(f), s)))
+      .filter((d) => /\.(ts|mts)$/.test(d));
     g.set(relative(root, f), deps);
   }
   return g;
@@ -56,6 +59,9 @@ if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.ur
   const root = resolve(dirname(fileURLToPath(import.meta.url)), '..');
   const cycles = findCycles(srcGraph(root));
   for (const c of cycles) console.error(`import cycle: ${[...c, c[0]].join(' -> ')}`);
-  if (cycles.length > 0) { console.error(`${cycles.length} import cycle(s) in src/ (type-only imports count too)`); process.exit(1); }
+  if (cycles.length > 0) {
+    console.error(`${cycles.length} import cycle(s) in src/ (type-only imports count too)`);
+    process.exit(1);
+  }
   console.log('no import cycles in src/');
 }

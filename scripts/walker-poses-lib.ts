@@ -11,12 +11,22 @@ export async function walkerPoses(runText: string): Promise<{ meta: ShippedPoses
   if (!best) throw new Error('walker.json has no best candidate');
   await initPhysics(run.engine);
   const r = evaluate(decodeGenome(best.genome), run.config.task, { record: true });
-  if (r.fitness !== best.fitness) throw new Error(`walker.json: its best re-simulates to ${r.fitness}, not ${best.fitness}`);
+  if (r.fitness !== best.fitness)
+    throw new Error(`walker.json: its best re-simulates to ${r.fitness}, not ${best.fitness}`);
   const p = playedPoses(r);
   // Float32Array bytes are the platform's order; every machine this runs on is little-endian, checked here.
-  if (new Uint8Array(new Uint16Array([1]).buffer)[0] !== 1) throw new Error('big-endian machine: the shipped poses are little-endian');
+  if (new Uint8Array(new Uint16Array([1]).buffer)[0] !== 1)
+    throw new Error('big-endian machine: the shipped poses are little-endian');
   return {
-    meta: { task: run.config.task, generation: best.generation, candidate: best.candidate, stateHash: r.stateHash, lastFrame: p.lastFrame, judged: p.judged, frameFloats: FRAME_FLOATS },
+    meta: {
+      task: run.config.task,
+      generation: best.generation,
+      candidate: best.candidate,
+      stateHash: r.stateHash,
+      lastFrame: p.lastFrame,
+      judged: p.judged,
+      frameFloats: FRAME_FLOATS,
+    },
     bytes: new Uint8Array(p.poses.buffer, p.poses.byteOffset, p.poses.byteLength),
   };
 }

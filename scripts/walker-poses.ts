@@ -11,5 +11,10 @@ import { walkerPoses } from './walker-poses-lib.ts';
 const run = readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8');
 const { meta, bytes } = await walkerPoses(run);
 writeFileSync(new URL('../src/app/runs/assets/walker-poses.bin', import.meta.url), bytes);
-writeFileSync(new URL('../src/app/runs/assets/walker-poses.json', import.meta.url), `${JSON.stringify(meta, null, 2)}\n`);
-console.log(`src/app/runs/assets/walker-poses.bin: ${bytes.byteLength} bytes, generation ${meta.generation} candidate ${meta.candidate}, ${meta.lastFrame + 1} frames`);
+writeFileSync(
+  new URL('../src/app/runs/assets/walker-poses.json', import.meta.url),
+  `${JSON.stringify(meta, null, 2)}\n`,
+);
+console.log(
+  `src/app/runs/assets/walker-poses.bin: ${bytes.byteLength} bytes, generation ${meta.generation} candidate ${meta.candidate}, ${meta.lastFrame + 1} frames`,
+);

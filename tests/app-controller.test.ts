@@ -5,7 +5,13 @@ import { afterAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { runEvolution } from '../src/core/search/driver.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
-import { EvolveController, stripPoses, type ControllerEvents, type RunSinks, type Speed } from '../src/app/model/evolve-controller.ts';
+import {
+  EvolveController,
+  stripPoses,
+  type ControllerEvents,
+  type RunSinks,
+  type Speed,
+} from '../src/app/model/evolve-controller.ts';
 import { FRAME_FLOATS, evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
@@ -20,16 +26,26 @@ const config = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population:
 const SEED = 9;
 
 /** Runs the controller to the end; a timer stands in for animation frames. */
-async function runController(speed: Speed, onDone?: (c: EvolveController, gen: number) => void, sinks: RunSinks | null = null, log: string[] = [], onEvent?: (c: EvolveController) => void): Promise<{ run: RunFile; how: string; shownElites: boolean[][]; shownFitness: (number | null)[][] }> {
+async function runController(
+  speed: Speed,
+  onDone?: (c: EvolveController, gen: number) => void,
+  sinks: RunSinks | null = null,
+  log: string[] = [],
+  onEvent?: (c: EvolveController) => void,
+): Promise<{ run: RunFile; how: string; shownElites: boolean[][]; shownFitness: (number | null)[][] }> {
   let finish!: (v: { run: RunFile; how: string }) => void;
-  const finished = new Promise<{ run: RunFile; how: string }>((r) => { finish = r; });
+  const finished = new Promise<{ run: RunFile; how: string }>((r) => {
+    finish = r;
+  });
   const shownElites: boolean[][] = [];
   const shownFitness: (number | null)[][] = [];
   let controller!: EvolveController;
   const events: ControllerEvents = {
     state() {},
     generationStart() {},
-    progress() { onEvent?.(controller); },
+    progress() {
+      onEvent?.(controller);
+    },
     evaluated() {},
     generationDone(record) {
       onEvent?.(controller);
@@ -100,7 +116,12 @@ describe('live evolution controller', () => {
 
   it('Stop cancels the run between or within generations and keeps what was completed', async () => {
     let stopped = -1;
-    const got = await runController(8, (c, gen) => { if (gen === 0) { stopped = gen; c.stop(); } });
+    const got = await runController(8, (c, gen) => {
+      if (gen === 0) {
+        stopped = gen;
+        c.stop();
+      }
+    });
     expect(stopped).toBe(0);
     expect(got.how).toBe('stopped');
     expect(got.run.status).toBe('stopped');
@@ -112,18 +133,51 @@ describe('live evolution controller', () => {
     /** A store that takes a while to write: the page must not run ahead of it. */
     const slow = () => new Promise((r) => setTimeout(r, 20));
     const sink: RunSinks = (resumeId) => ({
-      async begin(run) { log.push(`begin ${run.generations.length} ${resumeId}`); },
-      async generation(record) { await slow(); log.push(`saved ${record.index}`); },
-      async end(run) { await slow(); log.push(`end ${run.status} ${run.stopReason} ${run.generations.length}`); },
+      async begin(run) {
+        log.push(`begin ${run.generations.length} ${resumeId}`);
+      },
+      async generation(record) {
+        await slow();
+        log.push(`saved ${record.index}`);
+      },
+      async end(run) {
+        await slow();
+        log.push(`end ${run.status} ${run.stopReason} ${run.generations.length}`);
+      },
     });
-    const stopped = await runController(8, (c, gen) => { if (gen === 1) c.stop(); }, sink, log);
+    const stopped = await runController(
+      8,
+      (c, gen) => {
+        if (gen === 1) c.stop();
+      },
+      sink,
+      log,
+    );
     expect(stopped.how).toBe('stopped');
-    expect(log).toEqual(['begin 0 null', 'saved 0', 'done 0', 'saved 1', 'done 1', 'end stopped aborted 2', 'finished stopped']);
+    expect(log).toEqual([
+      'begin 0 null',
+      'saved 0',
+      'done 0',
+      'saved 1',
+      'done 1',
+      'end stopped aborted 2',
+      'finished stopped',
+    ]);
 
     log.length = 0;
     const complete = await runController('max', undefined, sink, log);
     expect(complete.how).toBe('complete');
-    expect(log).toEqual(['begin 0 null', 'saved 0', 'done 0', 'saved 1', 'done 1', 'saved 2', 'done 2', 'end complete generations 3', 'finished complete']);
+    expect(log).toEqual([
+      'begin 0 null',
+      'saved 0',
+      'done 0',
+      'saved 1',
+      'done 1',
+      'saved 2',
+      'done 2',
+      'end complete generations 3',
+      'finished complete',
+    ]);
   });
 
   it('gives what it shows a new version with every change, and lets the page only read it', async () => {
@@ -139,21 +193,33 @@ describe('live evolution controller', () => {
         const [a, b] = [seen[i - 1], seen[i]];
         // Versions never go back, and anything the view would draw differently comes with a new one.
         expect(b.version).toBeGreaterThanOrEqual(a.version);
-        if (b.shown !== a.shown || b.content !== a.content) expect(b.version, `event ${i} at speed ${speed}`).toBeGreaterThan(a.version);
+        if (b.shown !== a.shown || b.content !== a.content)
+          expect(b.version, `event ${i} at speed ${speed}`).toBeGreaterThan(a.version);
       }
       expect(new Set(seen.map((e) => e.content)).size).toBeGreaterThan(1);
     }
-    const c = new EvolveController({ pool: async () => pool, sinks: null, events: { state() {}, generationStart() {}, progress() {}, evaluated() {}, generationDone() {}, finished() {} } });
+    const c = new EvolveController({
+      pool: async () => pool,
+      sinks: null,
+      events: { state() {}, generationStart() {}, progress() {}, evaluated() {}, generationDone() {}, finished() {} },
+    });
     // Getters without setters: the compiler refuses an assignment, and so does the running code.
-    // @ts-expect-error the run state is the controller's: the page reads it
-    expect(() => { c.state = 'running'; }).toThrow(TypeError);
-    // @ts-expect-error the run is the controller's
-    expect(() => { c.run = null; }).toThrow(TypeError);
-    // @ts-expect-error what is shown changes only inside the controller, with its version
-    expect(() => { c.shown = c.shown; }).toThrow(TypeError);
-    // @ts-expect-error the page says the tab is hidden through setHidden
-    expect(() => { c.hidden = true; }).toThrow(TypeError);
+    expect(() => {
+      // @ts-expect-error the run state is the controller's: the page reads it
+      c.state = 'running';
+    }).toThrow(TypeError);
+    expect(() => {
+      // @ts-expect-error the run is the controller's
+      c.run = null;
+    }).toThrow(TypeError);
+    expect(() => {
+      // @ts-expect-error what is shown changes only inside the controller, with its version
+      c.shown = c.shown;
+    }).toThrow(TypeError);
+    expect(() => {
+      // @ts-expect-error the page says the tab is hidden through setHidden
+      c.hidden = true;
+    }).toThrow(TypeError);
     expect(c.state).toBe('idle');
   });
 });
-

@@ -24,10 +24,19 @@ describe('the engine setting', () => {
     expect(opts.filter((o) => o.label.includes(' default '))).toHaveLength(1);
     ENGINE_BUILDS.forEach((b, i) => expect(opts[i].title).toBe(`${b.description}.`));
     // A build added to the registry reaches the options without naming it here.
-    const more = engineOptions([...ENGINE_BUILDS, { package: 'other-engine', family: 'other', description: 'a third family' }]);
-    expect(more.at(-1)).toEqual({ value: 'other-engine', label: 'other · opt-in · other-engine', title: 'a third family.' });
+    const more = engineOptions([
+      ...ENGINE_BUILDS,
+      { package: 'other-engine', family: 'other', description: 'a third family' },
+    ]);
+    expect(more.at(-1)).toEqual({
+      value: 'other-engine',
+      label: 'other · opt-in · other-engine',
+      title: 'a third family.',
+    });
     // The default is the registry's, not the first entry's by position.
-    expect(engineOptions(ENGINE_BUILDS, OTHER).find((o) => o.value === OTHER)!.label).toBe(`rapier · default · ${OTHER}`);
+    expect(engineOptions(ENGINE_BUILDS, OTHER).find((o) => o.value === OTHER)!.label).toBe(
+      `rapier · default · ${OTHER}`,
+    );
   });
 
   it('is the form model\'s "Physics engine" select in the run group, with each build in its help', () => {
@@ -35,7 +44,10 @@ describe('the engine setting', () => {
     expect(f).toMatchObject({ label: 'Physics engine', kind: 'select', group: 'run' });
     expect(f.options!.map((o) => o.value)).toEqual(ENGINE_BUILDS.map((b) => b.package));
     expect(f.help).toBe(engineHelp());
-    for (const b of ENGINE_BUILDS) expect(f.help).toContain(`${b.package}${b.package === DEFAULT_ENGINE_PACKAGE ? ' (default)' : ''}: ${b.description}`);
+    for (const b of ENGINE_BUILDS)
+      expect(f.help).toContain(
+        `${b.package}${b.package === DEFAULT_ENGINE_PACKAGE ? ' (default)' : ''}: ${b.description}`,
+      );
   });
 
   it('reads a form value: empty is the default build, a known package itself, anything else a one-line error naming the builds', () => {
@@ -72,18 +84,31 @@ describe('the engine setting', () => {
 describe('a run started on a chosen build', () => {
   const pool = createNodePool(1);
   afterAll(() => pool.close());
-  const config = resolveRunConfig({ task: { preset: 'walk', episodeSeconds: 1 }, ga: { population: 4, generations: 2, elitism: 1 } });
+  const config = resolveRunConfig({
+    task: { preset: 'walk', episodeSeconds: 1 },
+    ga: { population: 4, generations: 2, elitism: 1 },
+  });
   const SEED = 5;
 
   async function startRun(engine?: string): Promise<RunFile> {
     let finish!: (run: RunFile) => void, fail!: (e: Error) => void;
-    const done = new Promise<RunFile>((res, rej) => { finish = res; fail = rej; });
+    const done = new Promise<RunFile>((res, rej) => {
+      finish = res;
+      fail = rej;
+    });
     const controller = new EvolveController({
       pool: async () => pool,
       sinks: null,
       events: {
-        state() {}, generationStart() {}, progress() {}, evaluated() {}, generationDone() {},
-        finished(run, how, message) { if (how === 'complete') finish(run!); else fail(new Error(`${how}: ${message}`)); },
+        state() {},
+        generationStart() {},
+        progress() {},
+        evaluated() {},
+        generationDone() {},
+        finished(run, how, message) {
+          if (how === 'complete') finish(run!);
+          else fail(new Error(`${how}: ${message}`));
+        },
       },
     });
     controller.setSpeed('max');

@@ -2,9 +2,20 @@
 // asks for, their simulated time, and the wall time at a measured throughput.
 import { describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/search/config.ts';
-import { candidateSeconds, estimateRun, estimateText, generationEpisodes, parseThroughput, roughDuration, throughputOf } from '../src/app/model/estimate.ts';
+import {
+  candidateSeconds,
+  estimateRun,
+  estimateText,
+  generationEpisodes,
+  parseThroughput,
+  roughDuration,
+  throughputOf,
+} from '../src/app/model/estimate.ts';
 
-const small = resolveRunConfig({ task: { preset: 'walk', episodeSeconds: 4 }, ga: { population: 10, generations: 3, elitism: 2 } });
+const small = resolveRunConfig({
+  task: { preset: 'walk', episodeSeconds: 4 },
+  ga: { population: 10, generations: 3, elitism: 2 },
+});
 
 describe('the work a run asks for', () => {
   it('a candidate is its episode and the judging second, per scenario', () => {
@@ -18,8 +29,14 @@ describe('the work a run asks for', () => {
     expect(generationEpisodes(small)).toEqual({ first: 10, later: 8 });
     const reach = resolveRunConfig({ task: { preset: 'reach' } });
     expect(reach.ga.islands.count).toBeGreaterThan(1);
-    expect(generationEpisodes(reach)).toEqual({ first: reach.ga.population, later: reach.ga.population - reach.ga.elitism * reach.ga.islands.count });
-    const cma = resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 12, generations: 5 } });
+    expect(generationEpisodes(reach)).toEqual({
+      first: reach.ga.population,
+      later: reach.ga.population - reach.ga.elitism * reach.ga.islands.count,
+    });
+    const cma = resolveRunConfig({
+      task: { preset: 'walk' },
+      ga: { strategy: 'cma-es', population: 12, generations: 5 },
+    });
     expect(generationEpisodes(cma)).toEqual({ first: 12, later: 12 });
   });
 });
@@ -62,7 +79,15 @@ describe('measurements', () => {
   it('a stored one is read back, and anything else is ignored', () => {
     const t = { simSecondsPerSecond: 65, workers: 2, preset: 'walk' };
     expect(parseThroughput(JSON.stringify(t))).toEqual(t);
-    for (const bad of [null, '', 'not json', '[]', '{"simSecondsPerSecond":-1,"workers":2}', '{"simSecondsPerSecond":5,"workers":0.5}', '{"simSecondsPerSecond":"5","workers":1}']) {
+    for (const bad of [
+      null,
+      '',
+      'not json',
+      '[]',
+      '{"simSecondsPerSecond":-1,"workers":2}',
+      '{"simSecondsPerSecond":5,"workers":0.5}',
+      '{"simSecondsPerSecond":"5","workers":1}',
+    ]) {
       expect(parseThroughput(bad), String(bad)).toBeNull();
     }
   });

@@ -4,8 +4,15 @@ import { describe, expect, it } from 'vitest';
 import type { GenerationStats } from '../src/core/search/types.ts';
 import { FitnessSeries, keyStep, readout, summary, xRange, yMax, yRange } from '../src/app/model/fitness-series.ts';
 
-const stats = (best: number, mean: number, min: number, bestIndex = 0): GenerationStats =>
-  ({ best, mean, min, median: mean, std: 0, bestIndex, bestTerms: {} });
+const stats = (best: number, mean: number, min: number, bestIndex = 0): GenerationStats => ({
+  best,
+  mean,
+  min,
+  median: mean,
+  std: 0,
+  bestIndex,
+  bestTerms: {},
+});
 
 describe('FitnessSeries', () => {
   it('keeps one column per series, generation numbers from 0, in place', () => {
@@ -14,7 +21,12 @@ describe('FitnessSeries', () => {
     s.push(stats(0.5, 0.25, 0.125));
     s.push(stats(0.75, 0.5, 0.0625));
     s.columns().forEach((c, i) => expect(c).toBe(cols[i]));
-    expect(cols).toEqual([[0, 1], [0.5, 0.75], [0.25, 0.5], [0.125, 0.0625]]);
+    expect(cols).toEqual([
+      [0, 1],
+      [0.5, 0.75],
+      [0.25, 0.5],
+      [0.125, 0.0625],
+    ]);
     s.clear();
     expect(s.length).toBe(0);
     expect(cols).toEqual([[], [], [], []]);
@@ -65,7 +77,9 @@ describe('read-out and text alternative', () => {
     expect(readout(s, 9)).toBe('');
   });
   it('summarises the latest generation and where the best stands', () => {
-    expect(summary(s)).toBe('3 generations. Latest, generation 2: best 0.2500, mean 0.2100, min 0.0200. Best so far 0.3000, in generation 1.');
+    expect(summary(s)).toBe(
+      '3 generations. Latest, generation 2: best 0.2500, mean 0.2100, min 0.0200. Best so far 0.3000, in generation 1.',
+    );
   });
 });
 

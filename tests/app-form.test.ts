@@ -1,6 +1,16 @@
 import { describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/search/config.ts';
-import { CUSTOM, FIELDS, FIELD_BY_ID, configToValues, defaultValues, defaultWorkers, presetOption, routeIssues, validateForm } from '../src/app/model/form-model.ts';
+import {
+  CUSTOM,
+  FIELDS,
+  FIELD_BY_ID,
+  configToValues,
+  defaultValues,
+  defaultWorkers,
+  presetOption,
+  routeIssues,
+  validateForm,
+} from '../src/app/model/form-model.ts';
 import { ENCODINGS } from '../src/core/control/encodings.ts';
 import { TERM_DESCRIPTIONS } from '../src/core/fitness/terms.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
@@ -25,7 +35,16 @@ describe('controls form model', () => {
   });
 
   it('each bad value is reported on its own field, by the same validation as the CLI', () => {
-    const v = { ...defaultValues(2), population: '1', elitism: '0', tournamentSize: '1', crossoverRate: '1.5', episodeSeconds: '', seed: '-3', workers: 'x' };
+    const v = {
+      ...defaultValues(2),
+      population: '1',
+      elitism: '0',
+      tournamentSize: '1',
+      crossoverRate: '1.5',
+      episodeSeconds: '',
+      seed: '-3',
+      workers: 'x',
+    };
     const r = validateForm(v);
     expect(r.ok).toBe(false);
     expect(r.config).toBeNull();
@@ -38,29 +57,62 @@ describe('controls form model', () => {
   });
 
   it('cross-field rules land on the field they name', () => {
-    expect(validateForm({ ...defaultValues(2), population: '4', elitism: '4' }).errors.elitism).toMatch(/less than population/);
-    expect(validateForm({ ...defaultValues(2), population: '4', tournamentSize: '9' }).errors.tournamentSize).toMatch(/at most population/);
-    expect(validateForm({ ...defaultValues(2), episodeSeconds: '1.01' }).errors.episodeSeconds).toMatch(/whole number of steps/);
+    expect(validateForm({ ...defaultValues(2), population: '4', elitism: '4' }).errors.elitism).toMatch(
+      /less than population/,
+    );
+    expect(validateForm({ ...defaultValues(2), population: '4', tournamentSize: '9' }).errors.tournamentSize).toMatch(
+      /at most population/,
+    );
+    expect(validateForm({ ...defaultValues(2), episodeSeconds: '1.01' }).errors.episodeSeconds).toMatch(
+      /whole number of steps/,
+    );
     expect(validateForm({ ...defaultValues(2), population: '2.5' }).errors.population).toMatch(/whole number/);
   });
 
   it('a custom mix of terms needs no rebuild: weights become the task fitness, zero weights drop out', () => {
-    const r = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '2', w_headHeight: '1', w_thesisWalk: '0', w_gaitWalk: '0', reachMode: 'mean' });
+    const r = validateForm({
+      ...defaultValues(2),
+      preset: CUSTOM,
+      w_reach: '2',
+      w_headHeight: '1',
+      w_thesisWalk: '0',
+      w_gaitWalk: '0',
+      reachMode: 'mean',
+    });
     expect(r.ok).toBe(true);
     expect(r.config!.task.preset).toBe(CUSTOM);
-    expect(r.config!.task.fitness.terms).toEqual([{ term: 'reach', weight: 2, mode: 'mean' }, { term: 'headHeight', weight: 1 }]);
-    const none = validateForm({ ...defaultValues(2), preset: CUSTOM, w_reach: '0', w_headHeight: '0', w_thesisWalk: '0', w_gaitWalk: '0' });
+    expect(r.config!.task.fitness.terms).toEqual([
+      { term: 'reach', weight: 2, mode: 'mean' },
+      { term: 'headHeight', weight: 1 },
+    ]);
+    const none = validateForm({
+      ...defaultValues(2),
+      preset: CUSTOM,
+      w_reach: '0',
+      w_headHeight: '0',
+      w_thesisWalk: '0',
+      w_gaitWalk: '0',
+    });
     expect(none.ok).toBe(false);
     expect(none.errors.w_reach).toMatch(/weight above 0/);
   });
 
   it('hidden fields are not validated (tournament size only for tournament selection)', () => {
-    const r = validateForm({ ...defaultValues(2), selection: 'rank', tournamentSize: 'junk', mutation: 'whole-gene', sigma: '' });
+    const r = validateForm({
+      ...defaultValues(2),
+      selection: 'rank',
+      tournamentSize: 'junk',
+      mutation: 'whole-gene',
+      sigma: '',
+    });
     expect(r.ok).toBe(true);
   });
 
   it('a stored run config shows in the form as it was (presets recognised, custom mixes kept)', () => {
-    const c = resolveRunConfig({ task: { preset: 'stand', episodeSeconds: 2 }, ga: { population: 6, elitism: 1, mutation: { kind: 'gaussian', sigma: 0.3 } } });
+    const c = resolveRunConfig({
+      task: { preset: 'stand', episodeSeconds: 2 },
+      ga: { population: 6, elitism: 1, mutation: { kind: 'gaussian', sigma: 0.3 } },
+    });
     const v = configToValues(c, 42);
     expect(v.preset).toBe('stand');
     const back = validateForm({ ...v, workers: '1' });
@@ -76,7 +128,17 @@ describe('controls form model', () => {
     expect(FIELD_BY_ID.strategy.options!.map((o) => o.value)).toEqual(['ga', 'cma-es']);
     expect(defaultValues(2).strategy).toBe('ga');
     const v = { ...defaultValues(2), strategy: 'cma-es', cmaSigma: '0.4', elitism: 'junk', mutationRate: '' };
-    for (const id of ['elitism', 'selection', 'tournamentSize', 'crossover', 'crossoverRate', 'mutation', 'mutationRate', 'sigma']) expect(FIELD_BY_ID[id].when!(v)).toBe(false);
+    for (const id of [
+      'elitism',
+      'selection',
+      'tournamentSize',
+      'crossover',
+      'crossoverRate',
+      'mutation',
+      'mutationRate',
+      'sigma',
+    ])
+      expect(FIELD_BY_ID[id].when!(v)).toBe(false);
     expect(FIELD_BY_ID.cmaSigma.when!(v)).toBe(true);
     expect(FIELD_BY_ID.cmaSigma.when!(defaultValues(2))).toBe(false);
     const r = validateForm(v);
@@ -88,10 +150,20 @@ describe('controls form model', () => {
   });
 
   it('routes every error line by the longest matching field path; unknown paths go to the general slot', () => {
-    expect(routeIssues([{ path: 'ga.selection.tournamentSize', message: 'too big' }, { path: 'ga.selection.kind', message: 'bad' }, { path: 'whatever', message: 'x' }])).toEqual([
-      ['tournamentSize', 'too big'], ['selection', 'bad'], ['', 'whatever: x'],
+    expect(
+      routeIssues([
+        { path: 'ga.selection.tournamentSize', message: 'too big' },
+        { path: 'ga.selection.kind', message: 'bad' },
+        { path: 'whatever', message: 'x' },
+      ]),
+    ).toEqual([
+      ['tournamentSize', 'too big'],
+      ['selection', 'bad'],
+      ['', 'whatever: x'],
     ]);
-    expect(routeIssues([{ path: 'task.fitness.terms[1].weight', message: 'must be >= 0' }])).toEqual([['w_reach', 'must be >= 0']]);
+    expect(routeIssues([{ path: 'task.fitness.terms[1].weight', message: 'must be >= 0' }])).toEqual([
+      ['w_reach', 'must be >= 0'],
+    ]);
   });
 
   it('every field has hover help and a unique id', () => {
@@ -122,6 +194,8 @@ describe('controls form model', () => {
     expect(r.config!.ga.islands).toEqual({ count: 3, migrateEvery: 4, migrants: 2 });
     expect(configToValues(r.config!, 1)).toMatchObject({ islands: '3', migrateEvery: '4', migrants: '2' });
     expect(FIELD_BY_ID.migrants.when!({ ...defaultValues(2), islands: '1' })).toBe(false);
-    expect(validateForm({ ...defaultValues(2), population: '12', islands: '5' }).errors.islands).toMatch(/5 islands cannot share a population of 12/);
+    expect(validateForm({ ...defaultValues(2), population: '12', islands: '5' }).errors.islands).toMatch(
+      /5 islands cannot share a population of 12/,
+    );
   });
 });

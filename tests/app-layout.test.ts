@@ -3,7 +3,16 @@
  * (src/app/model/record-cue.ts): pure arithmetic, checked on exact values.
  */
 import { describe, expect, it } from 'vitest';
-import { GRID_ACROSS, GRID_ALONG, LANE_SPACING, gridColumns, heading, layoutOffsets, layoutRadius, visibleSlots } from '../src/app/model/layout.ts';
+import {
+  GRID_ACROSS,
+  GRID_ALONG,
+  LANE_SPACING,
+  gridColumns,
+  heading,
+  layoutOffsets,
+  layoutRadius,
+  visibleSlots,
+} from '../src/app/model/layout.ts';
 import { newBestOf } from '../src/app/model/record-cue.ts';
 
 const f = Math.fround;
@@ -37,19 +46,35 @@ describe('layoutOffsets', () => {
   it('lanes: one lane per drawn slot, across the heading, centred on the start', () => {
     const out = layoutOffsets('lanes', 3, [0, 1, 2], east);
     // Heading +x: the lanes lie along z, LANE_SPACING apart, the middle one on the start.
-    expect(pairs(out, [0, 1, 2])).toEqual([[0, f(LANE_SPACING)], [0, 0], [0, f(-LANE_SPACING)]]);
+    expect(pairs(out, [0, 1, 2])).toEqual([
+      [0, f(LANE_SPACING)],
+      [0, 0],
+      [0, f(-LANE_SPACING)],
+    ]);
   });
   it('lanes pack the drawn slots with no gaps; hidden slots are not moved', () => {
     const out = layoutOffsets('lanes', 6, [1, 4], east);
-    expect(pairs(out, [1, 4])).toEqual([[0, f(LANE_SPACING / 2)], [0, f(-LANE_SPACING / 2)]]);
-    expect(pairs(out, [0, 2, 3, 5])).toEqual([[0, 0], [0, 0], [0, 0], [0, 0]]);
+    expect(pairs(out, [1, 4])).toEqual([
+      [0, f(LANE_SPACING / 2)],
+      [0, f(-LANE_SPACING / 2)],
+    ]);
+    expect(pairs(out, [0, 2, 3, 5])).toEqual([
+      [0, 0],
+      [0, 0],
+      [0, 0],
+      [0, 0],
+    ]);
   });
   it('lanes turn with the task: heading +z puts them along x', () => {
     const out = layoutOffsets('lanes', 2, [0, 1], heading({ x: 0, z: 0 }, { x: 0, z: 5 }));
-    expect(pairs(out, [0, 1])).toEqual([[f(-LANE_SPACING / 2), 0], [f(LANE_SPACING / 2), 0]]);
+    expect(pairs(out, [0, 1])).toEqual([
+      [f(-LANE_SPACING / 2), 0],
+      [f(LANE_SPACING / 2), 0],
+    ]);
   });
   it('the best alone is drawn on the start spot in every layout', () => {
-    for (const l of ['overlap', 'lanes', 'grid'] as const) expect(pairs(layoutOffsets(l, 16, [7], east), [7])).toEqual([[0, 0]]);
+    for (const l of ['overlap', 'lanes', 'grid'] as const)
+      expect(pairs(layoutOffsets(l, 16, [7], east), [7])).toEqual([[0, 0]]);
   });
   it('grid: the smallest square, rows along the heading, every cell its own place', () => {
     expect([1, 2, 4, 5, 9, 10, 16].map(gridColumns)).toEqual([1, 2, 2, 3, 3, 4, 4]);
@@ -58,7 +83,10 @@ describe('layoutOffsets', () => {
     const places = new Set(pairs(out, slots).map(([x, z]) => `${x},${z}`));
     expect(places.size).toBe(16);
     // Slot 0: first column, front row (ahead of the start, along +x); slot 15: last column, back row.
-    expect(pairs(out, [0, 15])).toEqual([[f(1.5 * GRID_ALONG), f(1.5 * GRID_ACROSS)], [f(-1.5 * GRID_ALONG), f(-1.5 * GRID_ACROSS)]]);
+    expect(pairs(out, [0, 15])).toEqual([
+      [f(1.5 * GRID_ALONG), f(1.5 * GRID_ACROSS)],
+      [f(-1.5 * GRID_ALONG), f(-1.5 * GRID_ACROSS)],
+    ]);
   });
   it('reuses the buffer it is given and clears slots no longer drawn', () => {
     const buf = layoutOffsets('lanes', 4, [0, 1, 2, 3], east);

@@ -10,11 +10,21 @@ import { describe, expect, it } from 'vitest';
 
 /** Every use of a top-level const/let/class of `file` (or of the body of its function `fn`) that comes before its declaration. */
 export function usesBeforeDeclaration(file: string, fn?: string): string[] {
-  const program = ts.createProgram([file], { noResolve: true, noLib: true, allowImportingTsExtensions: true, noEmit: true });
+  const program = ts.createProgram([file], {
+    noResolve: true,
+    noLib: true,
+    allowImportingTsExtensions: true,
+    noEmit: true,
+  });
   const checker = program.getTypeChecker();
   const source = program.getSourceFile(file)!;
   const declaredAt = new Map<ts.Symbol, { name: string; pos: number }>();
-  const body = fn === undefined ? source.statements : source.statements.find((st): st is ts.FunctionDeclaration => ts.isFunctionDeclaration(st) && st.name?.text === fn)?.body?.statements;
+  const body =
+    fn === undefined
+      ? source.statements
+      : source.statements.find(
+          (st): st is ts.FunctionDeclaration => ts.isFunctionDeclaration(st) && st.name?.text === fn,
+        )?.body?.statements;
   if (!body) throw new Error(`${file}: no function ${fn}`);
   for (const st of body) {
     const names: ts.Identifier[] = [];
@@ -34,7 +44,9 @@ export function usesBeforeDeclaration(file: string, fn?: string): string[] {
       const at = node.getStart(source);
       if (d && at < d.pos) {
         const { line } = source.getLineAndCharacterOfPosition(at);
-        found.push(`${d.name} used on line ${line + 1} before its declaration on line ${source.getLineAndCharacterOfPosition(d.pos).line + 1}`);
+        found.push(
+          `${d.name} used on line ${line + 1} before its declaration on line ${source.getLineAndCharacterOfPosition(d.pos).line + 1}`,
+        );
       }
     }
     ts.forEachChild(node, visit);
@@ -47,7 +59,7 @@ describe('src/app/main.ts', () => {
   it('uses no top-level const, let or class before its declaration', () => {
     expect(usesBeforeDeclaration(fileURLToPath(new URL('../src/app/main.ts', import.meta.url)))).toEqual([]);
   });
-  it("mountPage builds its parts in order: no const, let or class of its body used before its declaration", () => {
+  it('mountPage builds its parts in order: no const, let or class of its body used before its declaration', () => {
     const file = fileURLToPath(new URL('../src/app/mount-page.ts', import.meta.url));
     expect(usesBeforeDeclaration(file)).toEqual([]);
     expect(usesBeforeDeclaration(file, 'mountPage')).toEqual([]);

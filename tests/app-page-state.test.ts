@@ -12,10 +12,12 @@ describe('page state', () => {
   it('calls a subscriber once per update that changes one of its fields, with the changed fields', () => {
     const page = createPageState();
     const heard: { busy: boolean; pending: boolean; changed: PageKey[] }[] = [];
-    page.subscribe(['busy', 'pendingStart'], (s, changed) => heard.push({ busy: s.busy, pending: s.pendingStart, changed: [...changed].sort() }));
+    page.subscribe(['busy', 'pendingStart'], (s, changed) =>
+      heard.push({ busy: s.busy, pending: s.pendingStart, changed: [...changed].sort() }),
+    );
     page.update({ busy: true, pendingStart: true, evaluations: 4 });
-    page.update({ busy: true });            // no change: not heard
-    page.update({ evaluations: 5 });        // not its field: not heard
+    page.update({ busy: true }); // no change: not heard
+    page.update({ evaluations: 5 }); // not its field: not heard
     page.update({ pendingStart: false });
     expect(heard).toEqual([
       { busy: true, pending: true, changed: ['busy', 'evaluations', 'pendingStart'] },

@@ -59,7 +59,9 @@ describe('Playback clock', () => {
     pb.reset(2, 60, 30); // 0.5 s
     pb.speed = 8;
     let done = false;
-    const w = pb.whenFinished().then(() => { done = true; });
+    const w = pb.whenFinished().then(() => {
+      done = true;
+    });
     pb.setTrack(0, track(31));
     pb.maxWait = 0;
     for (let i = 0; i < 20; i++) pb.advance(0.05);
@@ -134,7 +136,9 @@ describe('progress figures', () => {
   it('ETA is the mean generation time times what is left', () => {
     const t = new GenerationTimer();
     expect(Number.isNaN(t.eta(3))).toBe(true);
-    t.start(0); t.end(2000); t.end(6000);
+    t.start(0);
+    t.end(2000);
+    t.end(6000);
     expect(t.eta(5)).toBe(15000);
     expect(formatDuration(15000)).toBe('0:15');
     expect(formatDuration(3_725_000)).toBe('1:02:05');

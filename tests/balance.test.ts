@@ -5,7 +5,14 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { initPhysics } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { BALANCE_PARAMS, BALANCE_PARAM_COUNT, BalanceController, balanceGenome, paramValue, STANDING } from '../src/core/control/balance.ts';
+import {
+  BALANCE_PARAMS,
+  BALANCE_PARAM_COUNT,
+  BalanceController,
+  balanceGenome,
+  paramValue,
+  STANDING,
+} from '../src/core/control/balance.ts';
 import { createSensors, type Sensors } from '../src/core/control/controller.ts';
 import { createActionFrame, genomeLength, randomGenome } from '../src/core/control/encodings.ts';
 import { atan2 } from '../src/core/util/exact-math.ts';
@@ -47,7 +54,8 @@ describe('balance encoding', () => {
 
   it('swings for stateTime, lands on swing-foot contact, then the other leg swings, mirrored', () => {
     const g = new Float32Array(BALANCE_PARAM_COUNT);
-    const c = new BalanceController(g, task), out = createActionFrame();
+    const c = new BalanceController(g, task),
+      out = createActionFrame();
     const stateSteps = Math.ceil(paramValue(idx('stateTime'), 0) * task.stepHz);
     c.control(standing(0), out);
     const left = out.target.slice();
@@ -68,7 +76,9 @@ describe('balance encoding', () => {
   it('places the swing foot toward the fall: more hip flexion when the centre of mass moves ahead', () => {
     const g = new Float32Array(BALANCE_PARAM_COUNT);
     const hip = (v: number) => {
-      const c = new BalanceController(g, task), out = createActionFrame(), s = standing(0);
+      const c = new BalanceController(g, task),
+        out = createActionFrame(),
+        s = standing(0);
       s.comVel[0] = v;
       c.control(s, out);
       return out.target[PART.thighL * 3 + 2];
@@ -91,7 +101,11 @@ describe('balance encoding', () => {
 
   it('stands within standRadius of the target (from the start, or at a touchdown): both legs in stance; too fast to stop, the rear leg steps', () => {
     const g = new Float32Array(BALANCE_PARAM_COUNT);
-    const near = resolveTask({ preset: 'walk', target: { x: 0.2, z: 0, radius: 0.5 }, encoding: { name: 'balance', standRadius: 0.5 } });
+    const near = resolveTask({
+      preset: 'walk',
+      target: { x: 0.2, z: 0, radius: 0.5 },
+      encoding: { name: 'balance', standRadius: 0.5 },
+    });
     const out = createActionFrame();
     // Within standRadius from the start: standing at once, the same targets for both legs.
     const c = new BalanceController(g, near);
@@ -111,7 +125,11 @@ describe('balance encoding', () => {
     expect(out.target[PART.shinR * 3 + 2]).toBeCloseTo(-paramValue(idx('stanceKnee0'), 0), 6);
     // Outside the radius it walks; arriving mid-swing does not stop it with a foot in the air:
     // it stands at the swing foot's touchdown.
-    const far = resolveTask({ preset: 'walk', target: { x: 1, z: 0, radius: 0.5 }, encoding: { name: 'balance', standRadius: 0.5 } });
+    const far = resolveTask({
+      preset: 'walk',
+      target: { x: 1, z: 0, radius: 0.5 },
+      encoding: { name: 'balance', standRadius: 0.5 },
+    });
     const w = new BalanceController(g, far);
     const stateSteps = Math.ceil(paramValue(idx('stateTime'), 0) * far.stepHz);
     const arrived = (step: number, swingDown: boolean) => {
@@ -133,8 +151,10 @@ describe('balance encoding', () => {
 
   it('atan2 from + - * / sqrt agrees with Math.atan2 to 1e-12 in every quadrant', () => {
     for (let k = 0; k < 2000; k++) {
-      const a = -3.2 + k * 0.0032, r = 0.1 + (k % 7);
-      const x = r * Math.cos(a), y = r * Math.sin(a);
+      const a = -3.2 + k * 0.0032,
+        r = 0.1 + (k % 7);
+      const x = r * Math.cos(a),
+        y = r * Math.sin(a);
       expect(Math.abs(atan2(y, x) - Math.atan2(y, x))).toBeLessThan(1e-12);
     }
     expect(atan2(0, 0)).toBe(0);
@@ -142,7 +162,9 @@ describe('balance encoding', () => {
   });
 
   describe('in the simulator', () => {
-    beforeAll(async () => { await initPhysics(); });
+    beforeAll(async () => {
+      await initPhysics();
+    });
 
     it('early termination: a fallen episode stops at the fall and keeps exactly the fitness it earned', () => {
       // An initial genome that takes a step before it falls (seed 2 is the first such; seed 1 does not step).
@@ -172,13 +194,17 @@ describe('balance encoding', () => {
       expect(r.fitness).toBeGreaterThan(0.9);
       // What stands is the double-support state with the ankle feedback: without standRadius the
       // same genome walks off and falls, and the nominal genome does not stand either.
-      expect(evaluate(balanceGenome(STANDING), { ...stand, encoding: { ...stand.encoding, standRadius: undefined } }).gait.upright).toBe(false);
+      expect(
+        evaluate(balanceGenome(STANDING), { ...stand, encoding: { ...stand.encoding, standRadius: undefined } }).gait
+          .upright,
+      ).toBe(false);
       expect(evaluate(new Float32Array(BALANCE_PARAM_COUNT), stand).gait.upright).toBe(false);
     });
 
     it('standRadius absent and 0 are the same episode, bit for bit', () => {
       const g = randomGenome(task, Rng.from(3, 'stand-radius'));
-      const a = evaluate(g, task), b = evaluate(g, { ...task, encoding: { ...task.encoding, standRadius: 0 } });
+      const a = evaluate(g, task),
+        b = evaluate(g, { ...task, encoding: { ...task.encoding, standRadius: 0 } });
       expect(task.encoding.standRadius).toBeUndefined();
       expect(b.stateHash).toBe(a.stateHash);
       expect(b.fitness).toBe(a.fitness);
@@ -186,17 +212,33 @@ describe('balance encoding', () => {
 
     it('push recovery: absent and {} are the same episode bit for bit; each option changes a pushed one; unknown options are refused by name', () => {
       // A walker from the walk preset's run, pushed sideways mid-stride (the case each option answers).
-      const walker = resolveTask({ preset: 'walk', episodeSeconds: 4, pushes: [{ at: 1.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] });
+      const walker = resolveTask({
+        preset: 'walk',
+        episodeSeconds: 4,
+        pushes: [{ at: 1.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
+      });
       const g = randomGenome(walker, Rng.from(5, 'recovery'));
       const plain = evaluate(g, walker);
-      const withRec = (recovery: Record<string, number>) => evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }));
+      const withRec = (recovery: Record<string, number>) =>
+        evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }));
       expect(withRec({}).stateHash).toBe(plain.stateHash);
-      const options: Record<string, number>[] = [{ frame: 1 }, { aim: 1 }, { quickStep: 0.01 }, { holdStep: 0.01 }, { rollAssist: 1 }, { smooth: 0.5 }];
+      const options: Record<string, number>[] = [
+        { frame: 1 },
+        { aim: 1 },
+        { quickStep: 0.01 },
+        { holdStep: 0.01 },
+        { rollAssist: 1 },
+        { smooth: 0.5 },
+      ];
       for (const option of options) {
         expect(withRec(option).stateHash, JSON.stringify(option)).not.toBe(plain.stateHash);
       }
-      expect(() => resolveTask({ preset: 'walk', encoding: { name: 'balance', recovery: { frames: 1 } } })).toThrow(/task\.encoding\.recovery/);
-      expect(() => resolveTask({ preset: 'walk', encoding: { name: 'balance', recovery: { frame: 2 } } })).toThrow(/task\.encoding\.recovery\.frame/);
+      expect(() => resolveTask({ preset: 'walk', encoding: { name: 'balance', recovery: { frames: 1 } } })).toThrow(
+        /task\.encoding\.recovery/,
+      );
+      expect(() => resolveTask({ preset: 'walk', encoding: { name: 'balance', recovery: { frame: 2 } } })).toThrow(
+        /task\.encoding\.recovery\.frame/,
+      );
     });
   });
 });

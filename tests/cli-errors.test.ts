@@ -80,11 +80,16 @@ describe('headless CLI errors', () => {
     expect(readFileSync(good).equals(before)).toBe(true);
   });
 
-  for (const [name, args] of [['--resume', resume], ['--replay', replay]] as const) {
+  for (const [name, args] of [
+    ['--resume', resume],
+    ['--replay', replay],
+  ] as const) {
     it(`${name}: corrupt JSON exits 2 naming the file, which is left as it was`, async () => {
       const r = await onFile(`corrupt${name}.json`, '{"format": "ragdoll-ga-run", oops}', args);
       expect(r.code).toBe(2);
-      expect(r.stderr).toMatch(new RegExp(`error: ${name}: .*corrupt${name}\\.json: not valid JSON at line 1 column \\d+`));
+      expect(r.stderr).toMatch(
+        new RegExp(`error: ${name}: .*corrupt${name}\\.json: not valid JSON at line 1 column \\d+`),
+      );
     });
 
     it(`${name}: a truncated run file exits 2 saying so, and is left as it was`, async () => {
@@ -148,14 +153,36 @@ describe('headless CLI errors', () => {
   it('--help lists every flag with its default taken from the core', async () => {
     const r = await cli('--help');
     expect(r.code).toBe(0);
-    const line = (flag: string) => r.stdout.split('\n').find((l) => l.trimStart().startsWith(`--${flag} `) || l.trim() === `--${flag}`) ?? '';
-    const ga = defaultGaConfig(), task = defaultTask();
+    const line = (flag: string) =>
+      r.stdout.split('\n').find((l) => l.trimStart().startsWith(`--${flag} `) || l.trim() === `--${flag}`) ?? '';
+    const ga = defaultGaConfig(),
+      task = defaultTask();
     expect(line('population')).toContain(`(default: ${ga.population})`);
     expect(line('generations')).toContain(`(default: ${ga.generations})`);
     expect(line('mutation-rate')).toContain(`(default: ${ga.mutation.rate})`);
     expect(line('episode-seconds')).toContain(`(default: ${task.episodeSeconds})`);
     expect(line('task')).toContain(`(default: ${task.preset})`);
-    for (const f of ['encoding', 'seed', 'workers', 'out', 'config', 'elitism', 'selection', 'tournament-size', 'crossover', 'crossover-rate', 'mutation', 'sigma', 'target-fitness', 'stagnation', 'quiet', 'resume', 'replay', 'generation', 'candidate']) {
+    for (const f of [
+      'encoding',
+      'seed',
+      'workers',
+      'out',
+      'config',
+      'elitism',
+      'selection',
+      'tournament-size',
+      'crossover',
+      'crossover-rate',
+      'mutation',
+      'sigma',
+      'target-fitness',
+      'stagnation',
+      'quiet',
+      'resume',
+      'replay',
+      'generation',
+      'candidate',
+    ]) {
       expect(line(f)).toMatch(/\(default: /);
     }
   });

@@ -18,7 +18,9 @@ function load(file: string): RunFile {
 
 /** What must be identical between two runs of the same config and seed. */
 function log(run: RunFile, upTo = run.generations.length) {
-  return run.generations.slice(0, upTo).map((g) => ({ fitness: g.fitness, stateHash: g.stateHash, genomeHash: g.genomeHash, elite: g.elite }));
+  return run.generations
+    .slice(0, upTo)
+    .map((g) => ({ fitness: g.fitness, stateHash: g.stateHash, genomeHash: g.genomeHash, elite: g.elite }));
 }
 
 describe('headless CLI', () => {
@@ -60,7 +62,9 @@ describe('headless CLI', () => {
     // Interrupt once the first generation is on disk (its progress line comes after the write).
     await new Promise<void>((resolve, reject) => {
       // Give up (instead of polling forever) if the child exits before reaching generation 1.
-      run.child.once('exit', (code) => reject(new Error(`the CLI exited with ${code} before generation 1:\n${run.stderrText()}`)));
+      run.child.once('exit', (code) =>
+        reject(new Error(`the CLI exited with ${code} before generation 1:\n${run.stderrText()}`)),
+      );
       const check = () => (/generation 1\//.test(run.stderrText()) ? resolve() : setTimeout(check, 20));
       check();
     });
@@ -88,8 +92,12 @@ describe('headless CLI', () => {
       expect(r.stdout).toMatch(/match: bit-for-bit/);
       expect(r.code).toBe(0);
       const g = wholeRun.generations[1];
-      expect(r.stdout).toContain(`recorded:   fitness ${g.fitness[Number(candidate)]} stateHash ${g.stateHash[Number(candidate)]}`);
-      expect(r.stdout).toContain(`recomputed: fitness ${g.fitness[Number(candidate)]} stateHash ${g.stateHash[Number(candidate)]}`);
+      expect(r.stdout).toContain(
+        `recorded:   fitness ${g.fitness[Number(candidate)]} stateHash ${g.stateHash[Number(candidate)]}`,
+      );
+      expect(r.stdout).toContain(
+        `recomputed: fitness ${g.fitness[Number(candidate)]} stateHash ${g.stateHash[Number(candidate)]}`,
+      );
     }
   });
 
@@ -114,11 +122,17 @@ describe('headless CLI', () => {
   });
 
   it('--strategy cma-es: a run split by --resume equals the whole run, and --replay matches bit for bit', async () => {
-    const cmaWhole = join(dir, 'cma-whole.json'), cmaSplit = join(dir, 'cma-split.json');
-    expect((await cli(...TINY, '--strategy', 'cma-es', '--generations', '2', '--workers', '2', '--out', cmaWhole)).code).toBe(0);
-    expect((await cli(...TINY, '--strategy', 'cma-es', '--generations', '1', '--workers', '1', '--out', cmaSplit)).code).toBe(0);
+    const cmaWhole = join(dir, 'cma-whole.json'),
+      cmaSplit = join(dir, 'cma-split.json');
+    expect(
+      (await cli(...TINY, '--strategy', 'cma-es', '--generations', '2', '--workers', '2', '--out', cmaWhole)).code,
+    ).toBe(0);
+    expect(
+      (await cli(...TINY, '--strategy', 'cma-es', '--generations', '1', '--workers', '1', '--out', cmaSplit)).code,
+    ).toBe(0);
     expect((await cli('--resume', cmaSplit, '--generations', '2', '--workers', '1')).code).toBe(0);
-    const a = load(cmaWhole), b = load(cmaSplit);
+    const a = load(cmaWhole),
+      b = load(cmaSplit);
     expect(a.config.ga.strategy).toBe('cma-es');
     expect(a.generations.map((g) => g.reused)).toEqual([0, 0]);
     expect(log(b)).toEqual(log(a));
@@ -129,11 +143,13 @@ describe('headless CLI', () => {
 
   it('--engine: the run names the chosen build, a split run equals the whole run (1 worker vs 2), --replay matches', async () => {
     const DET = '@dimforge/rapier3d-deterministic-compat';
-    const jWhole = join(dir, 'det-whole.json'), jSplit = join(dir, 'det-split.json');
+    const jWhole = join(dir, 'det-whole.json'),
+      jSplit = join(dir, 'det-split.json');
     expect((await cli(...TINY, '--engine', DET, '--generations', '2', '--workers', '2', '--out', jWhole)).code).toBe(0);
     expect((await cli(...TINY, '--engine', DET, '--generations', '1', '--workers', '1', '--out', jSplit)).code).toBe(0);
     expect((await cli('--resume', jSplit, '--generations', '2', '--workers', '1')).code).toBe(0);
-    const a = load(jWhole), b = load(jSplit);
+    const a = load(jWhole),
+      b = load(jSplit);
     expect(a.engine.startsWith(`${DET}@`)).toBe(true);
     expect(log(b)).toEqual(log(a));
     // Same genomes, other engine: other trajectories.

@@ -46,8 +46,12 @@ describe('Jacobi eigen-decomposition', () => {
       const { values, vectors: v } = symmetricEigen(a, n);
       for (let i = 0; i < n; i++) {
         for (let j = 0; j < n; j++) {
-          let av = 0, vv = 0;
-          for (let k = 0; k < n; k++) { av += a[i * n + k] * v[k * n + j]; vv += v[k * n + i] * v[k * n + j]; }
+          let av = 0,
+            vv = 0;
+          for (let k = 0; k < n; k++) {
+            av += a[i * n + k] * v[k * n + j];
+            vv += v[k * n + i] * v[k * n + j];
+          }
           expect(Math.abs(av - values[j] * v[i * n + j])).toBeLessThan(1e-12 * n);
           expect(Math.abs(vv - (i === j ? 1 : 0))).toBeLessThan(1e-13 * n);
         }
@@ -79,7 +83,8 @@ describe('CMA-ES converges (deterministic: fixed seeds, counted generations)', (
   });
 
   it('is a pure function of its inputs: the same run twice is bit-identical', () => {
-    const a = minimise(rosenbrock, 10, 'full', 100, 0), b = minimise(rosenbrock, 10, 'full', 100, 0);
+    const a = minimise(rosenbrock, 10, 'full', 100, 0),
+      b = minimise(rosenbrock, 10, 'full', 100, 0);
     expect(a.trace).toEqual(b.trace);
     expect(a.trace.length).toBe(100);
   });

@@ -24,7 +24,11 @@ function mount(sizeBytes: number): string | null {
 }
 
 function unmount(): void {
-  try { execFileSync('umount', [mnt], { stdio: 'pipe' }); } catch { /* not mounted */ }
+  try {
+    execFileSync('umount', [mnt], { stdio: 'pipe' });
+  } catch {
+    /* not mounted */
+  }
 }
 
 const probe = mount(8192);
@@ -48,7 +52,9 @@ describe.skipIf(probe !== null)('run files on a full disk (tmpfs)', () => {
       expect(r.stdout).not.toMatch(/run complete/);
       expect(r.code).toBe(2);
       const lines = r.stderr.split('\n').filter((l) => l && !/^generation \d+\//.test(l));
-      expect(lines).toEqual([`error: cannot write ${file}: the disk is full (ENOSPC); the last good version of ${file} is intact`]);
+      expect(lines).toEqual([
+        `error: cannot write ${file}: the disk is full (ENOSPC); the last good version of ${file} is intact`,
+      ]);
       const kept = parseRunFile(readFileSync(file, 'utf8'), file);
       expect(kept.generations.length).toBeGreaterThan(0);
       expect(kept.generations.length).toBeLessThan(12);
@@ -63,9 +69,17 @@ describe.skipIf(probe !== null)('run files on a full disk (tmpfs)', () => {
     try {
       // Fill the disk so not even the empty run (~2.5 KB) fits.
       mkdirSync(join(mnt, 'runs'));
-      try { writeFileSync(join(mnt, 'filler'), Buffer.alloc(8192)); } catch { /* filled as far as it goes */ }
+      try {
+        writeFileSync(join(mnt, 'filler'), Buffer.alloc(8192));
+      } catch {
+        /* filled as far as it goes */
+      }
       writeFileSync(join(mnt, 'filler2'), '');
-      try { writeFileSync(join(mnt, 'filler2'), Buffer.alloc(4096)); } catch { /* full */ }
+      try {
+        writeFileSync(join(mnt, 'filler2'), Buffer.alloc(4096));
+      } catch {
+        /* full */
+      }
       const file = join(mnt, 'runs', 'new.json');
       const r = await cli(...RUN, '--generations', '2', '--out', file);
       expect(r.code).toBe(2);

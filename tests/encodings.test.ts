@@ -1,5 +1,15 @@
 import { beforeAll, describe, expect, it } from 'vitest';
-import { createActionFrame, ENCODING_NAMES, geneAt, geneCount, geneSize, genomeLength, getEncoding, partStrengths, randomGenome } from '../src/core/control/encodings.ts';
+import {
+  createActionFrame,
+  ENCODING_NAMES,
+  geneAt,
+  geneCount,
+  geneSize,
+  genomeLength,
+  getEncoding,
+  partStrengths,
+  randomGenome,
+} from '../src/core/control/encodings.ts';
 import { JOINTS, PART, PART_COUNT } from '../src/core/body/model.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
@@ -10,7 +20,9 @@ import { evaluate } from '../src/sim/evaluate.ts';
 import { jointAngles } from './fixtures/pose-math.ts';
 
 describe('encodings', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   for (const name of ENCODING_NAMES) {
     it(`${name}: random genomes lie in [-1, 1]; randomPart changes exactly one part block of one gene`, () => {
@@ -29,7 +41,7 @@ describe('encodings', () => {
     });
   }
 
-  it('torque: the controller scales each gene by the part\'s strength, decoding only when the gene changes', () => {
+  it("torque: the controller scales each gene by the part's strength, decoding only when the gene changes", () => {
     const task = resolveTask({ episodeSeconds: 1, encoding: { name: 'torque' } });
     const g = new Float32Array(genomeLength(task)).fill(0.5);
     const out = createActionFrame();
@@ -49,14 +61,20 @@ describe('encodings', () => {
     const g = new Float32Array(genomeLength(task));
     const last = geneCount(task) - 1;
     g[last * geneSize(getEncoding('motor')) + PART.shinR * 3 + 2] = -1;
-    const c = getEncoding('motor').controller(g, task), out = createActionFrame(), s = createSensors();
+    const c = getEncoding('motor').controller(g, task),
+      out = createActionFrame(),
+      s = createSensors();
     s.step = 5 * task.stepHz;
     expect(c.control(s, out)).toBe(true);
     expect(out.target[PART.shinR * 3 + 2]).toBe(geneToAngle(-1, PART.shinR * 3 + 2));
   });
 
   it('cycleGenes repeats a short genome over the episode', () => {
-    const task = resolveTask({ preset: 'walk', episodeSeconds: 4, encoding: { name: 'motor', holdSteps: 8, cycleGenes: 8 } });
+    const task = resolveTask({
+      preset: 'walk',
+      episodeSeconds: 4,
+      encoding: { name: 'motor', holdSteps: 8, cycleGenes: 8 },
+    });
     expect(geneCount(task)).toBe(8);
     expect(geneAt(task, 0)).toBe(0);
     expect(geneAt(task, 8 * 8)).toBe(0);
@@ -66,7 +84,12 @@ describe('encodings', () => {
   it('motor: joints follow their targets (0 = standing pose, +1 = upper limit)', () => {
     // At the encoding's default 4 iterations a loaded knee yields as the body sinks on it (the
     // solver converges less along the leg); 12 iterations show the target itself.
-    const task = resolveTask({ preset: 'stand', episodeSeconds: 1, solverIterations: 12, encoding: { name: 'motor', holdSteps: 6 } });
+    const task = resolveTask({
+      preset: 'stand',
+      episodeSeconds: 1,
+      solverIterations: 12,
+      encoding: { name: 'motor', holdSteps: 6 },
+    });
     const enc = getEncoding('motor');
     const g = new Float32Array(genomeLength(task));
     for (let k = 0; k < geneCount(task); k++) {
@@ -74,7 +97,8 @@ describe('encodings', () => {
       g[k * geneSize(enc) + PART.shinR * 3 + 2] = -0.5; // knee half bent: -1.2 rad
     }
     const r = evaluate(g, task, { record: true });
-    const elbow = JOINTS.find((j) => j.child === PART.forearmL)!, knee = JOINTS.find((j) => j.child === PART.shinR)!;
+    const elbow = JOINTS.find((j) => j.child === PART.forearmL)!,
+      knee = JOINTS.find((j) => j.child === PART.shinR)!;
     expect(jointAngles(r.poses, 50, elbow)[2]).toBeCloseTo(2.5, 1);
     expect(jointAngles(r.poses, 50, knee)[2]).toBeCloseTo(-1.2, 1);
   });

@@ -17,7 +17,9 @@ const genome = randomGenome(task, Rng.from(5, 'engine-builds'));
 
 describe('engine builds', () => {
   let detRun: RunFile;
-  beforeAll(async () => { detRun = await smallRun({ engine: DET, generations: 2 }); });
+  beforeAll(async () => {
+    detRun = await smallRun({ engine: DET, generations: 2 });
+  });
   const pool = createNodePool(1);
   afterAll(() => pool.close());
 
@@ -35,7 +37,8 @@ describe('engine builds', () => {
     const hashes: string[] = [];
     for (const b of ENGINE_BUILDS) {
       await initPhysics(b.package);
-      const a = evaluate(genome, task), c = evaluate(genome, task);
+      const a = evaluate(genome, task),
+        c = evaluate(genome, task);
       expect(c).toEqual(a);
       hashes.push(a.stateHash);
     }
@@ -44,8 +47,12 @@ describe('engine builds', () => {
   });
 
   it('refuses unknown builds and versions it does not have, naming them', async () => {
-    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(/unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat\)/);
-    await expect(initPhysics(`${DET}@0.0.1`)).rejects.toThrow(/engine @dimforge\/rapier3d-deterministic-compat@0\.0\.1 is not installed/);
+    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(
+      /unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat\)/,
+    );
+    await expect(initPhysics(`${DET}@0.0.1`)).rejects.toThrow(
+      /engine @dimforge\/rapier3d-deterministic-compat@0\.0\.1 is not installed/,
+    );
   });
 
   it('a run made with the deterministic build replays bit for bit with it, in-process and in a worker', async () => {

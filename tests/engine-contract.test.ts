@@ -13,7 +13,10 @@ import { buildRagdoll, ENGINE_BUILDS, engineId, initPhysics } from '../src/sim/e
 import { buildWorld, type RagdollWorld } from '../src/sim/world.ts';
 
 const walk = resolveTask({ preset: 'walk', episodeSeconds: 2, endOnFall: false });
-const withContacts = (t: TaskConfig, selfContacts: 'all' | 'lowerLegs'): TaskConfig => ({ ...t, solver: { ...t.solver!, selfContacts } });
+const withContacts = (t: TaskConfig, selfContacts: 'all' | 'lowerLegs'): TaskConfig => ({
+  ...t,
+  solver: { ...t.solver!, selfContacts },
+});
 
 /** Every body's pose after each of `steps` steps, hashed. */
 function trajectoryHash(step: (rw: RagdollWorld) => void, task: TaskConfig, steps: number): string {
@@ -26,7 +29,8 @@ function trajectoryHash(step: (rw: RagdollWorld) => void, task: TaskConfig, step
       rw.bodies[PART.thighR].applyTorqueImpulse({ x: -0.5, y: 0, z: 0.3 }, true);
       step(rw);
       for (const b of rw.bodies) {
-        const p = b.translation(), q = b.rotation();
+        const p = b.translation(),
+          q = b.rotation();
         h.f32bits(p.x).f32bits(p.y).f32bits(p.z).f32bits(q.x).f32bits(q.y).f32bits(q.z).f32bits(q.w);
       }
     }
@@ -45,7 +49,9 @@ function contactPairs(task: TaskConfig, steps: number): Set<string> {
     for (let i = 0; i < PART_COUNT; i++) {
       for (let j = i + 1; j < PART_COUNT; j++) {
         let any = false;
-        rw.world.contactPair(rw.colliders[i], rw.colliders[j], (m) => { if (m.numContacts() > 0) any = true; });
+        rw.world.contactPair(rw.colliders[i], rw.colliders[j], (m) => {
+          if (m.numContacts() > 0) any = true;
+        });
         if (any) pairs.add(`${i}-${j}`);
       }
     }
@@ -56,7 +62,9 @@ function contactPairs(task: TaskConfig, steps: number): Set<string> {
 }
 
 describe.each(ENGINE_BUILDS.map((b) => b.package))('engine contract: %s', (pkg) => {
-  beforeAll(async () => { await initPhysics(pkg); });
+  beforeAll(async () => {
+    await initPhysics(pkg);
+  });
 
   it('the build names its family and builds a ragdoll of every part that steps, reads and frees', () => {
     const build = ENGINE_BUILDS.find((b) => b.package === pkg)!;
@@ -91,7 +99,9 @@ describe.each(ENGINE_BUILDS.map((b) => b.package))('engine contract: %s', (pkg) 
 });
 
 describe('task.solver.selfContacts', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   it("'all' and absent are the same physics: every stored task replays unchanged", () => {
     const g = randomGenome(walk, Rng.from(3));
@@ -115,13 +125,17 @@ describe('task.solver.selfContacts', () => {
     for (const p of lower) {
       const [a, b] = p.split('-').map(Number);
       const lowerLeg = (x: number) => [PART.shinL, PART.footL, PART.shinR, PART.footR].indexOf(x);
-      expect(lowerLeg(a) >= 0 && lowerLeg(b) >= 0 && (lowerLeg(a) < 2) !== (lowerLeg(b) < 2), `pair ${p}`).toBe(true);
+      expect(lowerLeg(a) >= 0 && lowerLeg(b) >= 0 && lowerLeg(a) < 2 !== lowerLeg(b) < 2, `pair ${p}`).toBe(true);
     }
     const g = randomGenome(walk, Rng.from(3));
-    expect(evaluate(g, withContacts(walk, 'lowerLegs')).stateHash).not.toBe(evaluate(g, withContacts(walk, 'all')).stateHash);
+    expect(evaluate(g, withContacts(walk, 'lowerLegs')).stateHash).not.toBe(
+      evaluate(g, withContacts(walk, 'all')).stateHash,
+    );
   });
 
   it('a bad value is refused with the field named', () => {
-    expect(() => resolveTask({ preset: 'walk', solver: { ...walk.solver, selfContacts: 'arms' } })).toThrow(/solver\.selfContacts/);
+    expect(() => resolveTask({ preset: 'walk', solver: { ...walk.solver, selfContacts: 'arms' } })).toThrow(
+      /solver\.selfContacts/,
+    );
   });
 });

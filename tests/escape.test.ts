@@ -19,7 +19,9 @@ const ESC = '\u001b';
 
 describe('core/text', () => {
   it('escapes C0, DEL, C1, line separators and bidi overrides; leaves other text alone', () => {
-    expect(escapeControl(`a${ESC}[2Jb\nc\r\td\u007f\u009b\u2028\u202e é 漢`)).toBe('a\\x1b[2Jb\\nc\\r\\td\\x7f\\x9b\\u2028\\u202e é 漢');
+    expect(escapeControl(`a${ESC}[2Jb\nc\r\td\u007f\u009b\u2028\u202e é 漢`)).toBe(
+      'a\\x1b[2Jb\\nc\\r\\td\\x7f\\x9b\\u2028\\u202e é 漢',
+    );
     expect(escapeControl('plain text: match')).toBe('plain text: match');
   });
 
@@ -50,7 +52,12 @@ describe('the CLI prints file strings escaped and bounded', () => {
     expect(r.code).toBe(2);
     expect(r.stderr).not.toContain(ESC);
     expect(r.stderr).toContain('\\x1b[2J');
-    expect(r.stderr.split('\n').filter((l) => l.includes('match: bit-for-bit')).every((l) => l.startsWith('error: '))).toBe(true);
+    expect(
+      r.stderr
+        .split('\n')
+        .filter((l) => l.includes('match: bit-for-bit'))
+        .every((l) => l.startsWith('error: ')),
+    ).toBe(true);
     expect(r.stderr).not.toMatch(/^match: bit-for-bit/m);
   });
 
@@ -83,7 +90,9 @@ describe('the CLI prints file strings escaped and bounded', () => {
     writeFileSync(file, '{}');
     const r = await cli(...TINY, '--generations', '1', '--out', join(file, 'x.json'));
     expect(r.code).toBe(2);
-    expect(r.stderr).toBe(`error: --out ${join(file, 'x.json')}: ${file} is a file, not a folder; choose a path in a folder\n`);
+    expect(r.stderr).toBe(
+      `error: --out ${join(file, 'x.json')}: ${file} is a file, not a folder; choose a path in a folder\n`,
+    );
   });
 
   it('--replay of a run whose app name forges a line: shown escaped on the run line', async () => {
@@ -93,7 +102,9 @@ describe('the CLI prints file strings escaped and bounded', () => {
     writeFileSync(file, JSON.stringify(run));
     const r = await cli('--replay', file, '--generation', '40', '--candidate', '7');
     expect(r.stdout).not.toContain(ESC);
-    expect(r.stdout.split('\n')[0]).toBe(`run:        ${file} (seed ${run.seed}, \\x1b[2J\\x1b[H\\nmatch: bit-for-bit\\n ${run.app.version}, ${run.engine})`);
+    expect(r.stdout.split('\n')[0]).toBe(
+      `run:        ${file} (seed ${run.seed}, \\x1b[2J\\x1b[H\\nmatch: bit-for-bit\\n ${run.app.version}, ${run.engine})`,
+    );
     expect(r.stdout.split('\n').filter((l) => /^match: /.test(l))).toEqual(['match: bit-for-bit']);
     expect(r.code).toBe(0);
   });
@@ -101,13 +112,19 @@ describe('the CLI prints file strings escaped and bounded', () => {
 
 describe('the page: import messages and ?run=', () => {
   let server: Server | null = null;
-  afterAll(() => { server?.closeAllConnections(); server?.close(); });
+  afterAll(() => {
+    server?.closeAllConnections();
+    server?.close();
+  });
 
   it('an imported file with an ANSI term name: the message is escaped and bounded', async () => {
     const run = JSON.parse(readFileSync(join(ROOT, 'examples/walker.json'), 'utf8'));
     run.generations[0].terms[`${ESC}[31m${'z'.repeat(5000)}`] = run.generations[0].terms.gaitWalk;
     const store = { createRun: async () => 'x', listRuns: async () => [] } as never;
-    const err = await importRunText(store, JSON.stringify(run), { source: 'walker.json', confirmDuplicate: () => true }).catch((e) => e);
+    const err = await importRunText(store, JSON.stringify(run), {
+      source: 'walker.json',
+      confirmDuplicate: () => true,
+    }).catch((e) => e);
     expect(err).toBeInstanceOf(ImportError);
     expect(err.message).not.toContain(ESC);
     expect(err.message).toContain('\\x1b[31m');
@@ -123,13 +140,22 @@ describe('the page: import messages and ?run=', () => {
     await new Promise<void>((resolve) => server!.listen(0, '127.0.0.1', resolve));
     const { port } = server.address() as { port: number };
     const url = `http://127.0.0.1:${port}/run.json`;
-    await expect(fetchRunText(url, fetch, undefined, 300)).rejects.toThrow(new ImportError(`${url} stopped sending: nothing arrived for 0 s, so the import was cancelled. Try again, or download the file and open it here.`));
+    await expect(fetchRunText(url, fetch, undefined, 300)).rejects.toThrow(
+      new ImportError(
+        `${url} stopped sending: nothing arrived for 0 s, so the import was cancelled. Try again, or download the file and open it here.`,
+      ),
+    );
   });
 
   it("the page's quota message says nothing was written and what was stored is intact", () => {
-    const e = toStoreError(new DOMException('The quota has been exceeded.', 'QuotaExceededError'), 'saving generation 3 of run "walk"');
+    const e = toStoreError(
+      new DOMException('The quota has been exceeded.', 'QuotaExceededError'),
+      'saving generation 3 of run "walk"',
+    );
     expect(e.code).toBe('quota');
-    expect(e.message).toMatch(/^Storage is full: the browser refused to save while saving generation 3 of run "walk"; nothing of it was written and what was stored before is intact\./);
+    expect(e.message).toMatch(
+      /^Storage is full: the browser refused to save while saving generation 3 of run "walk"; nothing of it was written and what was stored before is intact\./,
+    );
   });
 });
 

@@ -8,7 +8,9 @@ import { genomeLength, randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 
 describe('evaluate: bad states end the episode with fitness 0 and a flag', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   it('a NaN in the genome is caught, never returned as a fitness', () => {
     const task = resolveTask({ preset: 'stand', episodeSeconds: 2 });
@@ -27,7 +29,12 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
   });
 
   it('a body flung out of the arena ends the episode', () => {
-    const task = resolveTask({ episodeSeconds: 4, arenaRadius: 2, target: { x: 1.5, z: 0 }, encoding: { name: 'force-torque', forceScale: 60 } });
+    const task = resolveTask({
+      episodeSeconds: 4,
+      arenaRadius: 2,
+      target: { x: 1.5, z: 0 },
+      encoding: { name: 'force-torque', forceScale: 60 },
+    });
     const g = randomGenome(task, Rng.from(3, 'flags'));
     // Every part pushes hard along +x for the whole episode.
     for (let i = 0; i < g.length; i++) g[i] = 1;
@@ -39,7 +46,9 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
 
   it('a genome of the wrong length is refused with a message', () => {
     const task = resolveTask({ episodeSeconds: 1, encoding: { name: 'torque' } });
-    expect(() => evaluate(new Float32Array(10), task)).toThrow(/genome has 10 floats; encoding "torque" with this task needs 3060/);
+    expect(() => evaluate(new Float32Array(10), task)).toThrow(
+      /genome has 10 floats; encoding "torque" with this task needs 3060/,
+    );
   });
 
   it('recording does not change the result', () => {
@@ -61,14 +70,16 @@ describe('evaluate: a blown-up episode hashes the same on every machine', () => 
   /** A float whose bits are `bits` (float32). */
   const f32 = (bits: number) => new Float32Array(new Uint32Array([bits]).buffer)[0];
   /** Bodies at distinct finite poses, except body 5 whose x is the given value. */
-  const bodiesWith = (x5: number) => ({
-    bodies: Array.from({ length: PART_COUNT }, (_, i) => ({
-      translation: () => ({ x: i === 5 ? x5 : 0.1 * i, y: 1, z: 0 }),
-      rotation: () => ({ x: 0, y: 0, z: 0, w: 1 }),
-    })),
-  }) as unknown as Parameters<typeof checkAndHash>[0];
+  const bodiesWith = (x5: number) =>
+    ({
+      bodies: Array.from({ length: PART_COUNT }, (_, i) => ({
+        translation: () => ({ x: i === 5 ? x5 : 0.1 * i, y: 1, z: 0 }),
+        rotation: () => ({ x: 0, y: 0, z: 0, w: 1 }),
+      })),
+    }) as unknown as Parameters<typeof checkAndHash>[0];
   const check = (x5: number) => {
-    const h = new Hasher(), flags: EvalFlags = { nonFinite: false, outOfArena: false };
+    const h = new Hasher(),
+      flags: EvalFlags = { nonFinite: false, outOfArena: false };
     const ok = checkAndHash(bodiesWith(x5), resolveTask(), h, flags);
     return { ok, flags, hash: h.hex() };
   };
@@ -88,7 +99,9 @@ describe('evaluate: a blown-up episode hashes the same on every machine', () => 
 });
 
 describe('evaluate: the WASM world is freed on every path', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   it('a world whose building fails half-way is freed before the error propagates', () => {
     const task = resolveTask({ episodeSeconds: 1 });
@@ -113,10 +126,23 @@ describe('task config validation', () => {
     expect(() => resolveTask({ episodeSeconds: -1 })).toThrow(/task\.episodeSeconds: /);
     expect(() => resolveTask({ encoding: { name: 'jets' } })).toThrow(/task\.encoding\.name: /);
     expect(() => resolveTask({ stepHz: 60, episodeSeconds: 1.001 })).toThrow(/whole number of steps/);
-    expect(() => resolveTask({ preset: 'fly' })).toThrow(`task.preset: unknown preset "fly" (known: ${PRESET_NAMES.join(', ')})`);
+    expect(() => resolveTask({ preset: 'fly' })).toThrow(
+      `task.preset: unknown preset "fly" (known: ${PRESET_NAMES.join(', ')})`,
+    );
     expect(() => resolveTask({ gravty: -9 })).toThrow(/gravty/);
-    expect(() => resolveTask({ fitness: { terms: [{ term: 'headHeight', weight: 0 }] } })).toThrow(/at least one term needs a weight above 0/);
-    expect(() => resolveTask({ fitness: { terms: [{ term: 'walk', weight: 1 }, { term: 'walk', weight: 2 }] } })).toThrow(/task\.fitness\.terms\[1\]\.term: term "walk" appears twice/);
+    expect(() => resolveTask({ fitness: { terms: [{ term: 'headHeight', weight: 0 }] } })).toThrow(
+      /at least one term needs a weight above 0/,
+    );
+    expect(() =>
+      resolveTask({
+        fitness: {
+          terms: [
+            { term: 'walk', weight: 1 },
+            { term: 'walk', weight: 2 },
+          ],
+        },
+      }),
+    ).toThrow(/task\.fitness\.terms\[1\]\.term: term "walk" appears twice/);
   });
 
   it('presets pick their fitness terms', () => {
@@ -143,7 +169,12 @@ describe('task config: hostile or inconsistent input', () => {
   });
 
   it('reach "mean" needs samples that fall on every 0.5 s', () => {
-    expect(() => resolveTask({ sampleSeconds: 0.3, fitness: { terms: [{ term: 'reach', weight: 1, mode: 'mean' }] } })).toThrow(/task\.sampleSeconds: reach with mode "mean" samples every 0\.5 s/);
-    expect(resolveTask({ sampleSeconds: 0.1, fitness: { terms: [{ term: 'reach', weight: 1, mode: 'mean' }] } }).sampleSeconds).toBe(0.1);
+    expect(() =>
+      resolveTask({ sampleSeconds: 0.3, fitness: { terms: [{ term: 'reach', weight: 1, mode: 'mean' }] } }),
+    ).toThrow(/task\.sampleSeconds: reach with mode "mean" samples every 0\.5 s/);
+    expect(
+      resolveTask({ sampleSeconds: 0.1, fitness: { terms: [{ term: 'reach', weight: 1, mode: 'mean' }] } })
+        .sampleSeconds,
+    ).toBe(0.1);
   });
 });

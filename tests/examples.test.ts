@@ -15,7 +15,9 @@ import { inProcess } from './replay-small-run.ts';
 const files = exampleFiles();
 
 describe('examples', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
   it('there is a config and the walker run file', () => {
     expect(files.map(readExample).some((e) => e.kind === 'config')).toBe(true);
     expect(files).toContain('walker.json');

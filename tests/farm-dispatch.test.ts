@@ -42,8 +42,13 @@ describe('farm dispatch round trips', () => {
     const cache = new GenomesCache(client);
     const bytes = Buffer.from(Array.from({ length: 48 }, (_, i) => i));
     await client.set('g:1', bytes);
-    const get0 = await calls('get'), range0 = await calls('getrange');
-    const parts = await Promise.all([cache.slice('g:1', 48, 0, 16), cache.slice('g:1', 48, 16, 32), cache.slice('g:1', 48, 32, 48)]);
+    const get0 = await calls('get'),
+      range0 = await calls('getrange');
+    const parts = await Promise.all([
+      cache.slice('g:1', 48, 0, 16),
+      cache.slice('g:1', 48, 16, 32),
+      cache.slice('g:1', 48, 32, 48),
+    ]);
     expect(Buffer.concat(parts)).toEqual(bytes);
     expect(await calls('get')).toBe(get0 + 1);
     expect(await calls('getrange')).toBe(range0);
@@ -67,12 +72,16 @@ describe('farm dispatch round trips', () => {
     expect(await calls('getrange')).toBe(r0 + 1);
   });
 
-  it('generations after a session\'s first ask for no job states; nothing is left behind; results equal the local pool\'s', async () => {
+  it("generations after a session's first ask for no job states; nothing is left behind; results equal the local pool's", async () => {
     await initPhysics();
     const task = resolveTask({ encoding: { name: 'torque' }, episodeSeconds: 1 });
     const L = genomeLength(task);
     // Fixed genomes (no randomness): three generations of 8.
-    const gens = [0, 1, 2].map((g) => Array.from({ length: 8 }, (_, i) => Float32Array.from({ length: L }, (_, k) => ((g * 31 + i * 7 + k) % 17) / 17 - 0.5)));
+    const gens = [0, 1, 2].map((g) =>
+      Array.from({ length: 8 }, (_, i) =>
+        Float32Array.from({ length: L }, (_, k) => ((g * 31 + i * 7 + k) % 17) / 17 - 0.5),
+      ),
+    );
     const w = await startWorkerProcess(redis.url, 1);
     const farm = await FarmEvaluator.connect({ url: redis.url, run: 'dispatch', engine: engineId() });
     const pool = createNodePool(1);
@@ -82,13 +91,21 @@ describe('farm dispatch round trips', () => {
       const queue = (farm as unknown as { queue: Queue }).queue;
       let states = 0;
       const getJobState = queue.getJobState.bind(queue);
-      queue.getJobState = (id: string) => { states++; return getJobState(id); };
+      queue.getJobState = (id: string) => {
+        states++;
+        return getJobState(id);
+      };
       const perGeneration: number[] = [];
       for (let g = 0; g < 3; g++) {
         const before = states;
         const results = await farm.evaluate(task, gens[g], { at: { generation: g, island: 0 } });
         perGeneration.push(states - before);
-        const key = (r: { fitness: number; stateHash: string; steps: number; terms: object }) => ({ fitness: r.fitness, stateHash: r.stateHash, steps: r.steps, terms: r.terms });
+        const key = (r: { fitness: number; stateHash: string; steps: number; terms: object }) => ({
+          fitness: r.fitness,
+          stateHash: r.stateHash,
+          steps: r.steps,
+          terms: r.terms,
+        });
         expect(results.map(key)).toEqual((await pool.evaluate(task, gens[g])).map(key));
       }
       // One job state per job in the first generation (a resume's jobs may exist), none after.

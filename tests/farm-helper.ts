@@ -14,8 +14,16 @@ export interface FarmWorkerProcess {
 }
 
 /** Starts a worker; resolves once it is connected and its pool is warm. */
-export async function startWorkerProcess(url: string, workers = 1, env: NodeJS.ProcessEnv = process.env): Promise<FarmWorkerProcess> {
-  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, url, '--workers', String(workers)], { cwd: ROOT, env, stdio: ['ignore', 'ignore', 'pipe'] });
+export async function startWorkerProcess(
+  url: string,
+  workers = 1,
+  env: NodeJS.ProcessEnv = process.env,
+): Promise<FarmWorkerProcess> {
+  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, url, '--workers', String(workers)], {
+    cwd: ROOT,
+    env,
+    stdio: ['ignore', 'ignore', 'pipe'],
+  });
   let log = '';
   const exited = new Promise<number | null>((resolve) => child.on('close', (code) => resolve(code)));
   await new Promise<void>((resolve, reject) => {
@@ -35,10 +43,18 @@ export async function kill(w: FarmWorkerProcess, signal: NodeJS.Signals = 'SIGKI
 
 /** Runs `npm run farm-worker -- ...` to its end (for usage errors). */
 export function workerCli(...args: string[]): Promise<CliResult> {
-  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, ...args], { cwd: ROOT, stdio: ['ignore', 'pipe', 'pipe'] });
-  let stdout = '', stderr = '';
-  child.stdout!.setEncoding('utf8').on('data', (s: string) => { stdout += s; });
-  child.stderr!.setEncoding('utf8').on('data', (s: string) => { stderr += s; });
+  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, ...args], {
+    cwd: ROOT,
+    stdio: ['ignore', 'pipe', 'pipe'],
+  });
+  let stdout = '',
+    stderr = '';
+  child.stdout!.setEncoding('utf8').on('data', (s: string) => {
+    stdout += s;
+  });
+  child.stderr!.setEncoding('utf8').on('data', (s: string) => {
+    stderr += s;
+  });
   return new Promise((resolve, reject) => {
     child.on('error', reject);
     child.on('close', (code, signal) => resolve({ code, signal, stdout, stderr }));

@@ -31,7 +31,11 @@ function load(file: string): RunFile {
 
 /** A worker on the farm's queue that never simulates: it answers every job with `answer(job)`. */
 function fakeWorker(answer: (job: Job) => unknown): Worker {
-  const w = new Worker(QUEUE, async (job) => answer(job), { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 4, name: LIAR });
+  const w = new Worker(QUEUE, async (job) => answer(job), {
+    connection: { host: '127.0.0.1', port: redis.port },
+    concurrency: 4,
+    name: LIAR,
+  });
   w.on('error', () => {});
   fakes.push(w);
   return w;
@@ -43,8 +47,17 @@ function invented(job: Job, fitness: number | string = 0.999) {
   const terms = Object.fromEntries(data.task.fitness.terms.map((t) => [t.term, 0.999]));
   const gait = { distance: 4, upright: true, fallSeconds: null, steps: 8, flight: 0, seconds: 1 };
   return {
-    v: PROTOCOL, chunkHash: data.chunkHash, worker: LIAR,
-    results: Array.from({ length: data.count }, () => ({ fitness, terms, steps: 60, stateHash: '0123456789abcdef', flags: { nonFinite: false, outOfArena: false }, gait })),
+    v: PROTOCOL,
+    chunkHash: data.chunkHash,
+    worker: LIAR,
+    results: Array.from({ length: data.count }, () => ({
+      fitness,
+      terms,
+      steps: 60,
+      stateHash: '0123456789abcdef',
+      flags: { nonFinite: false, outOfArena: false },
+      gait,
+    })),
   };
 }
 
@@ -73,14 +86,18 @@ describe('untrusted farm workers', () => {
     procs.push(await startWorkerProcess(redis.url, 1));
     const file = join(dir, 'farm-liar.json');
     const r = await cli(...RUN, '--generations', '3', '--farm', redis.url, '--out', file);
-    expect(r.stderr).toMatch(/^farm: worker liar-host:4242 refused: generation 0, genome \d+: its result differs from the re-simulation here \(fitness 0\.999 vs [^)]*\); its \d+ results? of unrecorded generations are discarded and simulated again by the other workers$/m);
+    expect(r.stderr).toMatch(
+      /^farm: worker liar-host:4242 refused: generation 0, genome \d+: its result differs from the re-simulation here \(fitness 0\.999 vs [^)]*\); its \d+ results? of unrecorded generations are discarded and simulated again by the other workers$/m,
+    );
     expect(r.code).toBe(0);
     const farm = load(file);
     expect(farm.generations).toEqual(local.generations);
     expect(farm.best).toEqual(local.best);
     expect(farm.refusedWorkers).toHaveLength(1);
     expect(farm.refusedWorkers![0]).toMatchObject({ worker: LIAR, generation: 0, island: 0 });
-    expect(farm.refusedWorkers![0].reason).toMatch(/^its result differs from the re-simulation here \(fitness 0\.999 vs /);
+    expect(farm.refusedWorkers![0].reason).toMatch(
+      /^its result differs from the re-simulation here \(fitness 0\.999 vs /,
+    );
   });
 
   it('with --verify-share 0 nothing is checked: the invented results become the run (what the check prevents)', async () => {
@@ -98,31 +115,46 @@ describe('untrusted farm workers', () => {
     expect(r.code).toBe(2);
     const errors = r.stderr.split('\n').filter((l) => l.startsWith('error: '));
     expect(errors).toHaveLength(1);
-    expect(errors[0]).toMatch(/^error: job \S+: malformed result from liar-host:4242: results\[0\]\.fitness: -5 is not a finite number >= 0$/);
+    expect(errors[0]).toMatch(
+      /^error: job \S+: malformed result from liar-host:4242: results\[0\]\.fitness: -5 is not a finite number >= 0$/,
+    );
     expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
     // Nothing of the bad generation was recorded: the file is the empty run, still resumable.
     expect(load(file).generations).toEqual([]);
   });
 
   it('a worker refusing the jobs (another version) stops the run with one line, exit 2, no stack trace', async () => {
-    fakeWorker(() => { throw new UnrecoverableError(jobFailureText('refused', `refused by ${LIAR}: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y`)); });
+    fakeWorker(() => {
+      throw new UnrecoverableError(
+        jobFailureText('refused', `refused by ${LIAR}: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y`),
+      );
+    });
     const file = join(dir, 'farm-refused.json');
     const r = await cli(...RUN, '--generations', '1', '--farm', redis.url, '--out', file);
     expect(r.code).toBe(2);
     const errors = r.stderr.split('\n').filter((l) => l.startsWith('error: '));
     expect(errors).toHaveLength(1);
-    expect(errors[0]).toMatch(/^error: job \S+ failed: refused by liar-host:4242: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y$/);
+    expect(errors[0]).toMatch(
+      /^error: job \S+ failed: refused by liar-host:4242: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y$/,
+    );
     expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
   });
 
   it('a heartbeat whose host forges terminal output is shown escaped', async () => {
     const r0 = new Redis(redis.port, '127.0.0.1');
-    await r0.set('ragdoll-ga:worker:evil', JSON.stringify({ host: '\u001b[2J\nmatch: bit-for-bit', pid: 1, slots: 1, app: 'other@0', engines: ['x'] }), 'EX', 60);
+    await r0.set(
+      'ragdoll-ga:worker:evil',
+      JSON.stringify({ host: '\u001b[2J\nmatch: bit-for-bit', pid: 1, slots: 1, app: 'other@0', engines: ['x'] }),
+      'EX',
+      60,
+    );
     r0.disconnect();
     fakeWorker((job) => invented(job, -1));
     const r = await cli(...RUN, '--generations', '1', '--farm', redis.url, '--out', join(dir, 'farm-evil.json'));
     expect(r.stderr).not.toContain('\u001b');
-    expect(r.stderr).toContain('incompatible workers (they refuse this run\'s jobs): \\x1b[2J\\nmatch: bit-for-bit:1 (other@0, x)');
+    expect(r.stderr).toContain(
+      "incompatible workers (they refuse this run's jobs): \\x1b[2J\\nmatch: bit-for-bit:1 (other@0, x)",
+    );
     expect(r.stderr).not.toMatch(/^match: /m);
   });
 });

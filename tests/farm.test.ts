@@ -134,21 +134,41 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
     };
     await queue.add('evaluate', { v: PROTOCOL, run: 'x', code: 'process.exit(1)' }, { jobId: 'bad-1' });
     const task = resolveTask({ episodeSeconds: 1 });
-    const other = { v: PROTOCOL, run: 'x', island: 0, generation: 0, start: 0, count: 1, floats: genomeLength(task), total: 1, chunkHash: '0000000000000000', task, taskHash: '0000000000000000', app: 'ragdoll-ga@0.0.0-other', engine: 'other-engine@1' };
+    const other = {
+      v: PROTOCOL,
+      run: 'x',
+      island: 0,
+      generation: 0,
+      start: 0,
+      count: 1,
+      floats: genomeLength(task),
+      total: 1,
+      chunkHash: '0000000000000000',
+      task,
+      taskHash: '0000000000000000',
+      app: 'ragdoll-ga@0.0.0-other',
+      engine: 'other-engine@1',
+    };
     await queue.add('evaluate', other, { jobId: 'x-0-0-0-1' });
     // Coded failures: the coordinator reads the code, people the message.
-    const bad = parseJobFailure(await failure('bad-1')), foreign = parseJobFailure(await failure('x-0-0-0-1'));
+    const bad = parseJobFailure(await failure('bad-1')),
+      foreign = parseJobFailure(await failure('x-0-0-0-1'));
     expect(bad.code).toBe('malformed');
     expect(bad.message).toMatch(/^malformed job bad-1 .*job: Unrecognized key.*code/);
     expect(foreign.code).toBe('refused');
-    expect(foreign.message).toMatch(/^refused by .*ragdoll-ga@0\.0\.0-other with other-engine@1, this worker runs ragdoll-ga@/);
+    expect(foreign.message).toMatch(
+      /^refused by .*ragdoll-ga@0\.0\.0-other with other-engine@1, this worker runs ragdoll-ga@/,
+    );
     await queue.close();
 
     await initPhysics();
     const farm = await FarmEvaluator.connect({ url: redis.url, run: 'after.bad', engine: engineId() });
     const pool = createNodePool(1);
     try {
-      const genomes = [new Float32Array(genomeLength(task)).fill(0.25), new Float32Array(genomeLength(task)).fill(-0.5)];
+      const genomes = [
+        new Float32Array(genomeLength(task)).fill(0.25),
+        new Float32Array(genomeLength(task)).fill(-0.5),
+      ];
       const got = await farm.evaluate(task, genomes, { at: { generation: 0, island: 0 } });
       expect(got).toEqual(await pool.evaluate(task, genomes));
     } finally {
@@ -166,13 +186,23 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
     const expected = await pool.evaluate(task, genomes);
     await pool.close();
     const said: string[] = [];
-    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'lost', engine: engineId(), onStatus: (m) => said.push(m) });
+    const farm = await FarmEvaluator.connect({
+      url: redis.url,
+      run: 'lost',
+      engine: engineId(),
+      onStatus: (m) => said.push(m),
+    });
     let restarted: Promise<void> | null = null;
     try {
-      const got = await farm.evaluate(task, genomes, { at: { generation: 0, island: 0 }, onResult: () => {
-        // At the first result, Redis dies with everything in it (no persistence) and comes back.
-        restarted ??= redis.stop().then(async () => { redis = await startRedis({ port: redis.port }); });
-      } });
+      const got = await farm.evaluate(task, genomes, {
+        at: { generation: 0, island: 0 },
+        onResult: () => {
+          // At the first result, Redis dies with everything in it (no persistence) and comes back.
+          restarted ??= redis.stop().then(async () => {
+            redis = await startRedis({ port: redis.port });
+          });
+        },
+      });
       expect(got).toEqual(expected);
       expect(said.join('\n')).toMatch(/lost: waiting for it[\s\S]*is back: checking unfinished jobs/);
     } finally {
@@ -184,7 +214,9 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
   it('an unreachable Redis, --workers on the coordinator, a bad farm-worker flag: exit 2 with a clear message', async () => {
     const port = await freePort();
     const a = await cli(...RUN, '--farm', `redis://127.0.0.1:${port}`, '--out', join(dir, 'never.json'));
-    expect(a.stderr).toMatch(new RegExp(`error: --farm: cannot use Redis at redis://127\\.0\\.0\\.1:${port}: .*ECONNREFUSED`));
+    expect(a.stderr).toMatch(
+      new RegExp(`error: --farm: cannot use Redis at redis://127\\.0\\.0\\.1:${port}: .*ECONNREFUSED`),
+    );
     expect(a.code).toBe(2);
     const b = await cli(...RUN, '--farm', redis.url, '--workers', '2');
     expect(b.stderr).toMatch(/error: --workers cannot be used with --farm/);
@@ -198,21 +230,59 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
   });
 
   it('rediss:// with a private CA (NODE_EXTRA_CA_CERTS) runs over TLS; without the CA the certificate is refused by name', async () => {
-    const key = join(dir, 'key.pem'), cert = join(dir, 'cert.pem');
-    execFileSync('openssl', ['req', '-x509', '-newkey', 'rsa:2048', '-nodes', '-keyout', key, '-out', cert, '-days', '1', '-subj', '/CN=localhost', '-addext', 'subjectAltName=DNS:localhost'], { stdio: 'ignore' });
+    const key = join(dir, 'key.pem'),
+      cert = join(dir, 'cert.pem');
+    execFileSync(
+      'openssl',
+      [
+        'req',
+        '-x509',
+        '-newkey',
+        'rsa:2048',
+        '-nodes',
+        '-keyout',
+        key,
+        '-out',
+        cert,
+        '-days',
+        '1',
+        '-subj',
+        '/CN=localhost',
+        '-addext',
+        'subjectAltName=DNS:localhost',
+      ],
+      { stdio: 'ignore' },
+    );
     const port = await freePort();
     // The plain port off, TLS on the free one.
-    const tls = await startRedis({ port, args: ['--port', '0', '--tls-port', String(port), '--tls-cert-file', cert, '--tls-key-file', key, '--tls-auth-clients', 'no'] });
+    const tls = await startRedis({
+      port,
+      args: [
+        '--port',
+        '0',
+        '--tls-port',
+        String(port),
+        '--tls-cert-file',
+        cert,
+        '--tls-key-file',
+        key,
+        '--tls-auth-clients',
+        'no',
+      ],
+    });
     const url = `rediss://localhost:${port}`;
     const env = { ...process.env, NODE_EXTRA_CA_CERTS: cert };
     try {
       workers.push(await startWorkerProcess(url, 1, env));
-      const ok = await startCli([...RUN, '--generations', '1', '--farm', url, '--out', join(dir, 'tls.json')], env).done;
+      const ok = await startCli([...RUN, '--generations', '1', '--farm', url, '--out', join(dir, 'tls.json')], env)
+        .done;
       expect(ok.stderr).toMatch(/farm: 1 machine, 1 worker/);
       expect(ok.code).toBe(0);
       expect(load(join(dir, 'tls.json')).generations).toHaveLength(1);
       const bad = await cli(...RUN, '--generations', '1', '--farm', url, '--out', join(dir, 'tls-bad.json'));
-      expect(bad.stderr).toMatch(new RegExp(`error: --farm: cannot use Redis at rediss://localhost:${port}: self-signed certificate`));
+      expect(bad.stderr).toMatch(
+        new RegExp(`error: --farm: cannot use Redis at rediss://localhost:${port}: self-signed certificate`),
+      );
       expect(bad.code).toBe(2);
     } finally {
       await Promise.all(workers.splice(0).map((w) => kill(w)));
@@ -224,8 +294,14 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
     const secure = await startRedis({ args: ['--requirepass', 's3cret'] });
     await initPhysics();
     try {
-      await expect(FarmEvaluator.connect({ url: `redis://:wrong@127.0.0.1:${secure.port}`, run: 'pw', engine: engineId() })).rejects.toThrow(/cannot use Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+: .*(WRONGPASS|invalid)/);
-      const farm = await FarmEvaluator.connect({ url: `redis://:s3cret@127.0.0.1:${secure.port}`, run: 'pw', engine: engineId() });
+      await expect(
+        FarmEvaluator.connect({ url: `redis://:wrong@127.0.0.1:${secure.port}`, run: 'pw', engine: engineId() }),
+      ).rejects.toThrow(/cannot use Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+: .*(WRONGPASS|invalid)/);
+      const farm = await FarmEvaluator.connect({
+        url: `redis://:s3cret@127.0.0.1:${secure.port}`,
+        run: 'pw',
+        engine: engineId(),
+      });
       await farm.close();
     } finally {
       await secure.stop();
@@ -236,9 +312,14 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
 /** Waits until a running CLI has said `re` on stderr; fails at once, with what it said, if it exits first. */
 async function untilSaid(run: ReturnType<typeof startCli>, re: RegExp): Promise<void> {
   let exited: { code: number | null } | null = null;
-  void run.done.then((r) => { exited = r; });
+  void run.done.then((r) => {
+    exited = r;
+  });
   while (!re.test(run.stderrText())) {
-    if (exited) throw new Error(`the run exited (${(exited as { code: number | null }).code}) before saying ${re}; it said:\n${run.stderrText()}`);
+    if (exited)
+      throw new Error(
+        `the run exited (${(exited as { code: number | null }).code}) before saying ${re}; it said:\n${run.stderrText()}`,
+      );
     await new Promise((r) => setTimeout(r, 50));
   }
 }

@@ -1,5 +1,14 @@
 import { describe, expect, it } from 'vitest';
-import { headHeight, reach, scoreTrace, thesisWalk, thesisWalkSample, walk, type Sample, type Trace } from '../src/core/fitness/terms.ts';
+import {
+  headHeight,
+  reach,
+  scoreTrace,
+  thesisWalk,
+  thesisWalkSample,
+  walk,
+  type Sample,
+  type Trace,
+} from '../src/core/fitness/terms.ts';
 import { PART, PARTS, STANDING_HEAD_Y } from '../src/core/body/model.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { GAIT_FRAME, GF, type GaitTrace } from '../src/core/fitness/gait-report.ts';
@@ -11,12 +20,28 @@ const at = (name: keyof typeof PART, dx = 0): [number, number, number] => {
 
 /** The standing pose, shifted dx along +x. */
 function standing(step: number, dx = 0): Sample {
-  return { step, pelvis: at('pelvis', dx), head: at('head', dx), footL: at('footL', dx), footR: at('footR', dx), contactL: true, contactR: true };
+  return {
+    step,
+    pelvis: at('pelvis', dx),
+    head: at('head', dx),
+    footL: at('footL', dx),
+    footR: at('footR', dx),
+    contactL: true,
+    contactR: true,
+  };
 }
 
 /** Lying on the back: everything near the ground. */
 function lying(step: number): Sample {
-  return { step, pelvis: [0, 0.12, 0], head: [-0.75, 0.1, 0], footL: [0.9, 0.06, -0.09], footR: [0.9, 0.06, 0.09], contactL: true, contactR: true };
+  return {
+    step,
+    pelvis: [0, 0.12, 0],
+    head: [-0.75, 0.1, 0],
+    footL: [0.9, 0.06, -0.09],
+    footR: [0.9, 0.06, 0.09],
+    contactL: true,
+    contactR: true,
+  };
 }
 
 function trace(samples: Sample[]): Trace {
@@ -45,18 +70,33 @@ describe('fitness terms', () => {
   });
 
   describe('reach with upright: arrive, then stay there, on your feet', () => {
-    const HZ = 60, EVERY = 2, FPS = HZ / EVERY;
+    const HZ = 60,
+      EVERY = 2,
+      FPS = HZ / EVERY;
     /** A 10 s episode and its judging second, one gait frame per 1/30 s: pelvis x and head height at time t. */
     const gait = (at: (t: number) => { x: number; head?: number }, seconds = 10): GaitTrace => {
-      const n = (seconds + 1) * FPS + 1, frames = new Float64Array(n * GAIT_FRAME);
+      const n = (seconds + 1) * FPS + 1,
+        frames = new Float64Array(n * GAIT_FRAME);
       for (let f = 0; f < n; f++) {
         const p = at(f / FPS);
         frames[f * GAIT_FRAME + GF.headY] = p.head ?? STANDING_HEAD_Y;
         frames[f * GAIT_FRAME + GF.pelvisX] = p.x;
       }
-      return { stepHz: HZ, every: EVERY, episodeFrames: seconds * FPS + 1, frames, contacts: new Uint8Array(n).fill(3), dirX: 1, dirZ: 0 };
+      return {
+        stepHz: HZ,
+        every: EVERY,
+        episodeFrames: seconds * FPS + 1,
+        frames,
+        contacts: new Uint8Array(n).fill(3),
+        dirX: 1,
+        dirZ: 0,
+      };
     };
-    const withGait = (endX: number, g: GaitTrace): Trace => ({ initial: standing(0), samples: [standing(600, endX)], gait: g });
+    const withGait = (endX: number, g: GaitTrace): Trace => ({
+      initial: standing(0),
+      samples: [standing(600, endX)],
+      gait: g,
+    });
 
     it('standing on the target through the judging second scores 1; without upright the thesis value', () => {
       const walkThenStand = (t: number) => ({ x: Math.min(4, t) });
@@ -66,13 +106,19 @@ describe('fitness terms', () => {
 
     it('walking on through the zone in the judging second scores where it got to', () => {
       // At the target at 10 s, 0.5 m past it one second later: 1 - 0.5 / 4.
-      const t = withGait(4, gait((t) => ({ x: 0.4 * t + (t > 10 ? 0.1 * (t - 10) : 0) })));
+      const t = withGait(
+        4,
+        gait((t) => ({ x: 0.4 * t + (t > 10 ? 0.1 * (t - 10) : 0) })),
+      );
       expect(reach(t, task, 'end', true)).toBeCloseTo(1 - 0.5 / 4, 12);
       expect(reach(t, task, 'end', false)).toBe(1);
     });
 
     it('a fall scales the score by the share of the 11 s before it: a dive into the zone earns little', () => {
-      const dive = withGait(4, gait((t) => ({ x: Math.min(4, t), head: t >= 5 ? 0.3 : undefined })));
+      const dive = withGait(
+        4,
+        gait((t) => ({ x: Math.min(4, t), head: t >= 5 ? 0.3 : undefined })),
+      );
       expect(reach(dive, task, 'end', true)).toBeCloseTo(150 / 330, 12);
       // No gait trace to judge by (a trace rebuilt without one): nothing is credited.
       expect(reach({ initial: standing(0), samples: [standing(600, 4)] }, task, 'end', true)).toBe(0);
@@ -106,7 +152,10 @@ describe('fitness terms', () => {
     // Upright all the way to 3 m: half the distance.
     expect(walk(trace(steps(40, (s) => standing(s, (3 * s) / 600))), walkTask)).toBeCloseTo(0.5, 10);
     // Lying, slid 3 m forward: the head is down, no credit.
-    const slid = steps(40, (s) => { const l = lying(s); return { ...l, pelvis: [(3 * s) / 600, 0.12, 0] }; });
+    const slid = steps(40, (s) => {
+      const l = lying(s);
+      return { ...l, pelvis: [(3 * s) / 600, 0.12, 0] };
+    });
     expect(walk(trace(slid), walkTask)).toBe(0);
     // 2 m forward then 2 m back, upright: nothing gained.
     const rock = steps(40, (s) => standing(s, s <= 300 ? (2 * s) / 300 : 2 - (2 * (s - 300)) / 300));
@@ -122,7 +171,15 @@ describe('fitness terms', () => {
   });
 
   it('a task combines its terms as a weighted mean', () => {
-    const mixed = resolveTask({ endOnFall: false, fitness: { terms: [{ term: 'reach', weight: 3 }, { term: 'headHeight', weight: 1 }] } });
+    const mixed = resolveTask({
+      endOnFall: false,
+      fitness: {
+        terms: [
+          { term: 'reach', weight: 3 },
+          { term: 'headHeight', weight: 1 },
+        ],
+      },
+    });
     const t = trace([standing(600, 1)]);
     const r = scoreTrace(t, mixed);
     expect(r.terms.reach).toBeCloseTo(0.25, 12);

@@ -3,7 +3,11 @@ import { defaultGaConfig, gaDefaultsFor, parseRunConfig, resolveRunConfig } from
 import { ConfigError, resolveTask } from '../src/core/task.ts';
 
 function errorOf(f: () => unknown): Error {
-  try { f(); } catch (e) { return e as Error; }
+  try {
+    f();
+  } catch (e) {
+    return e as Error;
+  }
   throw new Error('expected an error');
 }
 
@@ -17,7 +21,7 @@ describe('GA config', () => {
     expect(parseRunConfig(c)).toEqual(c);
   });
 
-  it('an encoding\'s GA settings follow the encoding into any preset; a preset\'s stay with the preset', () => {
+  it("an encoding's GA settings follow the encoding into any preset; a preset's stay with the preset", () => {
     const plain = defaultGaConfig();
     const reach = resolveRunConfig({ task: { preset: 'reach' } }).ga;
     const standOnBalance = resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'balance' } } }).ga;
@@ -42,7 +46,10 @@ describe('GA config', () => {
   });
 
   it('deep-merges nested GA fields and accepts null stop criteria', () => {
-    const c = resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { mutation: { rate: 0.1 }, stop: { targetFitness: 0.9 } } });
+    const c = resolveRunConfig({
+      task: { encoding: { name: 'torque' } },
+      ga: { mutation: { rate: 0.1 }, stop: { targetFitness: 0.9 } },
+    });
     expect(c.ga.mutation).toEqual({ ...defaultGaConfig().mutation, rate: 0.1 });
     expect(c.ga.stop).toEqual({ targetFitness: 0.9, stagnation: null });
   });
@@ -54,25 +61,36 @@ describe('GA config', () => {
   });
 
   it('reports task and GA problems together', () => {
-    const e = errorOf(() => resolveRunConfig({ task: { episodeSeconds: -1 }, ga: { crossover: { kind: 'nine-point' } } }));
+    const e = errorOf(() =>
+      resolveRunConfig({ task: { episodeSeconds: -1 }, ga: { crossover: { kind: 'nine-point' } } }),
+    );
     expect(e.message).toMatch(/^task\.episodeSeconds: /m);
     expect(e.message).toMatch(/^ga\.crossover\.kind: Invalid option/m);
   });
 
   it('checks cross-field rules', () => {
-    expect(errorOf(() => resolveRunConfig({ ga: { population: 4, elitism: 4 } })).message).toContain('ga.elitism: must be less than population (4)');
-    expect(errorOf(() => resolveRunConfig({ ga: { population: 4, selection: { tournamentSize: 5 } } })).message).toContain('ga.selection.tournamentSize: must be at most population (4)');
+    expect(errorOf(() => resolveRunConfig({ ga: { population: 4, elitism: 4 } })).message).toContain(
+      'ga.elitism: must be less than population (4)',
+    );
+    expect(
+      errorOf(() => resolveRunConfig({ ga: { population: 4, selection: { tournamentSize: 5 } } })).message,
+    ).toContain('ga.selection.tournamentSize: must be at most population (4)');
   });
 
   it('elitism is a GA rule: CMA-ES, which has no elites, accepts any', () => {
-    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 4, elitism: 4 } }).ga.elitism).toBe(4);
-    expect(errorOf(() => resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4, elitism: 4 } })).message).toContain('ga.elitism: must be less than population (4)');
+    expect(
+      resolveRunConfig({ task: { preset: 'walk' }, ga: { strategy: 'cma-es', population: 4, elitism: 4 } }).ga.elitism,
+    ).toBe(4);
+    expect(
+      errorOf(() => resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 4, elitism: 4 } })).message,
+    ).toContain('ga.elitism: must be less than population (4)');
   });
 
-  it('a preset\'s island count applies to the GA only, and only with at least 8 candidates per island', () => {
+  it("a preset's island count applies to the GA only, and only with at least 8 candidates per island", () => {
     const preset = gaDefaultsFor(resolveTask({ preset: 'reach' })).islands.count;
     expect(preset).toBeGreaterThan(2);
-    const islandsAt = (population: number) => resolveRunConfig({ task: { preset: 'reach' }, ga: { population } }).ga.islands.count;
+    const islandsAt = (population: number) =>
+      resolveRunConfig({ task: { preset: 'reach' }, ga: { population } }).ga.islands.count;
     // Enough candidates: the preset's count.
     expect(islandsAt(8 * preset)).toBe(preset);
     // Fewer: the most islands, up to the preset's, that split the population evenly into islands of 8 or more.
@@ -86,20 +104,31 @@ describe('GA config', () => {
     expect(islandsAt(4)).toBe(1);
     expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es' } }).ga.islands.count).toBe(1);
     // Said by the caller, it stays (and is checked).
-    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32, islands: { count: 8 } } }).ga.islands.count).toBe(8);
-    expect(errorOf(() => resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es', islands: { count: 4 } } })).message).toContain('ga.islands.count');
+    expect(
+      resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32, islands: { count: 8 } } }).ga.islands.count,
+    ).toBe(8);
+    expect(
+      errorOf(() => resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es', islands: { count: 4 } } }))
+        .message,
+    ).toContain('ga.islands.count');
   });
 
-  it('default elitism is the encoding\'s or preset\'s, at most a quarter of the population (of one island)', () => {
+  it("default elitism is the encoding's or preset's, at most a quarter of the population (of one island)", () => {
     const walk = gaDefaultsFor(resolveTask({ preset: 'walk' }));
     const own = walk.elitism;
     expect(own).toBeGreaterThan(1);
-    expect(resolveRunConfig({ task: { preset: 'walk' } }).ga.elitism).toBe(Math.min(own, Math.floor(walk.population / 4)));
+    expect(resolveRunConfig({ task: { preset: 'walk' } }).ga.elitism).toBe(
+      Math.min(own, Math.floor(walk.population / 4)),
+    );
     for (const population of [3, 4, 4 * own - 1, 4 * own, 64]) {
-      expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population } }).ga.elitism).toBe(Math.min(own, Math.floor(population / 4)));
+      expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population } }).ga.elitism).toBe(
+        Math.min(own, Math.floor(population / 4)),
+      );
     }
     // Of one island: 4 islands of 8 leave room for 2.
-    expect(resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 32, islands: { count: 4 } } }).ga.elitism).toBe(Math.min(own, 2));
+    expect(
+      resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 32, islands: { count: 4 } } }).ga.elitism,
+    ).toBe(Math.min(own, 2));
     expect(resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { population: 4 } }).ga.elitism).toBe(1);
     expect(resolveRunConfig({ task: { encoding: { name: 'torque' } } }).ga.elitism).toBe(defaultGaConfig().elitism);
     // Said by the caller, it is not capped (and is checked against the population).
@@ -107,13 +136,19 @@ describe('GA config', () => {
   });
 
   it('refuses unknown keys, wrong types and out-of-range rates', () => {
-    expect(errorOf(() => resolveRunConfig({ gaa: {} })).message).toBe('gaa: unknown section (a run config has "task" and "ga")');
+    expect(errorOf(() => resolveRunConfig({ gaa: {} })).message).toBe(
+      'gaa: unknown section (a run config has "task" and "ga")',
+    );
     expect(errorOf(() => resolveRunConfig([1])).message).toContain('run config: expected an object');
     expect(errorOf(() => resolveRunConfig({ ga: { popul: 3 } })).message).toContain('ga: Unrecognized key: "popul"');
     expect(errorOf(() => resolveRunConfig({ ga: { generations: 2.5 } })).message).toContain('ga.generations:');
-    expect(errorOf(() => resolveRunConfig({ ga: { mutation: { rate: 1.5 } } })).message).toContain('ga.mutation.rate: Too big');
+    expect(errorOf(() => resolveRunConfig({ ga: { mutation: { rate: 1.5 } } })).message).toContain(
+      'ga.mutation.rate: Too big',
+    );
     expect(errorOf(() => resolveRunConfig({ ga: 5 })).message).toContain('ga: Invalid input: expected object');
-    expect(errorOf(() => resolveRunConfig({ task: { preset: 'fly' } })).message).toContain('task.preset: unknown preset "fly"');
+    expect(errorOf(() => resolveRunConfig({ task: { preset: 'fly' } })).message).toContain(
+      'task.preset: unknown preset "fly"',
+    );
   });
 
   it('parseRunConfig validates a complete config and prefixes paths', () => {

@@ -3,14 +3,21 @@ import { resolveRunConfig } from '../src/core/search/config.ts';
 import { runEvolution, type EvaluateFn, type Progress } from '../src/core/search/driver.ts';
 import type { CandidateResult, GenerationRecord } from '../src/core/search/types.ts';
 import { hashGenomes } from '../src/core/search/ga/breed.ts';
-import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile, decodeGenome } from '../src/core/runfile/runfile.ts';
+import {
+  newRunFile,
+  parseRunFile,
+  rebuildGeneration,
+  serializeRunFile,
+  decodeGenome,
+} from '../src/core/runfile/runfile.ts';
 import { hashFloats } from '../src/core/util/hash.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
 
 const meta = { engine: 'test-engine', createdAt: '2024-01-01T00:00:00.000Z' };
-const config = (ga: object = {}) => resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 8, generations: 6, elitism: 2, ...ga } });
+const config = (ga: object = {}) =>
+  resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 8, generations: 6, elitism: 2, ...ga } });
 
 describe('runEvolution', () => {
   it('evaluates only non-elites, records every generation and completes', async () => {
@@ -54,7 +61,18 @@ describe('runEvolution', () => {
 
   it('the genomes the evaluator saw are exactly the genomes rebuilt from the run file', async () => {
     const log: Float32Array[][] = [];
-    const run = await runEvolution({ run: newRunFile(config({ crossover: { kind: 'two-point', rate: 0.7 }, mutation: { kind: 'gaussian', rate: 0.1, sigma: 0.3 }, selection: { kind: 'roulette', tournamentSize: 1 } }), 9, meta), evaluate: fakeEvaluator(log) });
+    const run = await runEvolution({
+      run: newRunFile(
+        config({
+          crossover: { kind: 'two-point', rate: 0.7 },
+          mutation: { kind: 'gaussian', rate: 0.1, sigma: 0.3 },
+          selection: { kind: 'roulette', tournamentSize: 1 },
+        }),
+        9,
+        meta,
+      ),
+      evaluate: fakeEvaluator(log),
+    });
     const reread = parseRunFile(serializeRunFile(run), 'run.json');
     for (let g = 0; g < reread.generations.length; g++) {
       const rebuilt = rebuildGeneration(reread, g);
@@ -70,8 +88,16 @@ describe('runEvolution', () => {
 
     const ctl = new AbortController();
     const part = newRunFile(c, 33, meta);
-    await expect(runEvolution({ run: part, evaluate: fakeEvaluator(), onGeneration: (rec) => { if (rec.index === 3) ctl.abort(); }, signal: ctl.signal }))
-      .rejects.toMatchObject({ name: 'AbortError' });
+    await expect(
+      runEvolution({
+        run: part,
+        evaluate: fakeEvaluator(),
+        onGeneration: (rec) => {
+          if (rec.index === 3) ctl.abort();
+        },
+        signal: ctl.signal,
+      }),
+    ).rejects.toMatchObject({ name: 'AbortError' });
     expect(part.generations.length).toBe(4);
     expect(part.status).toBe('stopped');
     expect(part.stopReason).toBe('aborted');
@@ -93,7 +119,10 @@ describe('runEvolution', () => {
     let calls = 0;
     const slow: EvaluateFn = (_t, genomes) => {
       calls++;
-      if (calls === 3) { setTimeout(() => ctl.abort(), 5); return new Promise<CandidateResult[]>(() => {}); }
+      if (calls === 3) {
+        setTimeout(() => ctl.abort(), 5);
+        return new Promise<CandidateResult[]>(() => {});
+      }
       return Promise.resolve(genomes.map(fakeResult));
     };
     const run = newRunFile(config(), 1, meta);
@@ -108,20 +137,25 @@ describe('runEvolution', () => {
     const ctl = new AbortController();
     ctl.abort();
     const log: Float32Array[][] = [];
-    await expect(runEvolution({ run: newRunFile(config(), 1, meta), evaluate: fakeEvaluator(log), signal: ctl.signal })).rejects.toMatchObject({ name: 'AbortError' });
+    await expect(
+      runEvolution({ run: newRunFile(config(), 1, meta), evaluate: fakeEvaluator(log), signal: ctl.signal }),
+    ).rejects.toMatchObject({ name: 'AbortError' });
     expect(log.length).toBe(0);
   });
 
   it('a wrong number of results from the evaluator is an error naming the generation; nothing is recorded', async () => {
     const run = newRunFile(config(), 1, meta);
     const short: EvaluateFn = async (_t, gs) => gs.slice(1).map(fakeResult);
-    await expect(runEvolution({ run, evaluate: short })).rejects.toThrow('generation 0: the evaluator returned 7 results for 8 genomes');
+    await expect(runEvolution({ run, evaluate: short })).rejects.toThrow(
+      'generation 0: the evaluator returned 7 results for 8 genomes',
+    );
     expect(run.generations.length).toBe(0);
     expect(run.status).toBe('stopped');
   });
 
   it('NaN fitness from an evaluator is stored as 0 with a flag, and the file stays readable', async () => {
-    const nan: EvaluateFn = async (_t, gs) => gs.map((g, i) => (i === 0 ? { ...fakeResult(g), fitness: NaN, terms: { reach: NaN } } : fakeResult(g)));
+    const nan: EvaluateFn = async (_t, gs) =>
+      gs.map((g, i) => (i === 0 ? { ...fakeResult(g), fitness: NaN, terms: { reach: NaN } } : fakeResult(g)));
     const run = await runEvolution({ run: newRunFile(config({ generations: 2 }), 1, meta), evaluate: nan });
     expect(run.generations[0].fitness[0]).toBe(0);
     expect(run.generations[0].flags?.[0]).toBe(1);
@@ -139,13 +173,17 @@ describe('runEvolution', () => {
 
   it('works end to end with the real physics (tiny population, 1 s episodes)', async () => {
     await initPhysics();
-    const real: EvaluateFn = async (task, genomes, onResult) => genomes.map((g, i) => {
-      const r = evaluate(g, task);
-      onResult?.(i, r);
-      return r;
-    });
+    const real: EvaluateFn = async (task, genomes, onResult) =>
+      genomes.map((g, i) => {
+        const r = evaluate(g, task);
+        onResult?.(i, r);
+        return r;
+      });
     const c = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 4, generations: 2, elitism: 1 } });
-    const run = await runEvolution({ run: newRunFile(c, 3, { engine: engineId(), createdAt: meta.createdAt }), evaluate: real });
+    const run = await runEvolution({
+      run: newRunFile(c, 3, { engine: engineId(), createdAt: meta.createdAt }),
+      evaluate: real,
+    });
     expect(run.generations.length).toBe(2);
     expect(run.generations[1].reused).toBe(1);
     expect(run.status).toBe('complete');

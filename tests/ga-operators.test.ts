@@ -2,7 +2,16 @@ import { describe, expect, it } from 'vitest';
 import { applyMask, chooseCuts, crossover, cutPoints, swapMask } from '../src/core/search/ga/crossover.ts';
 import { eliteIndices } from '../src/core/search/ga/elitism.ts';
 import { gaussianGene, mutate } from '../src/core/search/ga/mutation.ts';
-import { checkSelectable, cumulativeProbabilities, rankSelector, rankWeights, rouletteSelector, searchWheel, tournamentSelector, makeSelector } from '../src/core/search/ga/selection.ts';
+import {
+  checkSelectable,
+  cumulativeProbabilities,
+  rankSelector,
+  rankWeights,
+  rouletteSelector,
+  searchWheel,
+  tournamentSelector,
+  makeSelector,
+} from '../src/core/search/ga/selection.ts';
 import { generationStats } from '../src/core/search/stats.ts';
 import { geneSize, getEncoding } from '../src/core/control/encodings.ts';
 import { PART_COUNT } from '../src/core/body/model.ts';
@@ -79,7 +88,8 @@ describe('selection', () => {
 
   it('the same seed gives the same picks', () => {
     const sel = makeSelector({ kind: 'roulette', tournamentSize: 2 }, [0.3, 0.2, 0.5]);
-    const a = Rng.from(9, 'selection:1'), b = Rng.from(9, 'selection:1');
+    const a = Rng.from(9, 'selection:1'),
+      b = Rng.from(9, 'selection:1');
     const xs = Array.from({ length: 50 }, () => sel(a));
     expect(Array.from({ length: 50 }, () => sel(b))).toEqual(xs);
   });
@@ -90,7 +100,13 @@ describe('crossover', () => {
 
   it('chooseCuts picks k distinct ascending positions in 1..n-1', () => {
     const rng = Rng.from(3, 'test');
-    for (const [n, k] of [[10, 1], [10, 9], [600, 300], [2, 1], [5, 0]]) {
+    for (const [n, k] of [
+      [10, 1],
+      [10, 9],
+      [600, 300],
+      [2, 1],
+      [5, 0],
+    ]) {
       const cuts = chooseCuts(n, k, rng);
       expect(cuts.length).toBe(k);
       for (let i = 0; i < k; i++) {
@@ -151,7 +167,10 @@ describe('crossover', () => {
           const v = c1[g * gs];
           if (v !== 0.25 && v !== -0.5) bad.push(g);
           for (let i = g * gs; i < (g + 1) * gs; i++) {
-            if (c1[i] !== v || c2[i] !== (v === 0.25 ? -0.5 : 0.25)) { bad.push(g); break; }
+            if (c1[i] !== v || c2[i] !== (v === 0.25 ? -0.5 : 0.25)) {
+              bad.push(g);
+              break;
+            }
           }
         }
         expect(bad).toEqual([]);
@@ -170,7 +189,8 @@ describe('crossover', () => {
     expect(c2).toEqual(b);
     expect(c1).not.toBe(a);
     let crossed = 0;
-    for (let t = 0; t < 2000; t++) if (crossover(a, b, { kind: 'one-point', rate: 0.5 }, gs, rng)[0].includes(-0.5)) crossed++;
+    for (let t = 0; t < 2000; t++)
+      if (crossover(a, b, { kind: 'one-point', rate: 0.5 }, gs, rng)[0].includes(-0.5)) crossed++;
     expect(Math.abs(crossed / 2000 - 0.5)).toBeLessThan(0.05);
   });
 
@@ -189,7 +209,11 @@ describe('mutation', () => {
   function changedGenes(before: Float32Array, after: Float32Array, size = gs): number[] {
     const out: number[] = [];
     for (let g = 0; g < before.length / size; g++) {
-      for (let i = g * size; i < (g + 1) * size; i++) if (before[i] !== after[i]) { out.push(g); break; }
+      for (let i = g * size; i < (g + 1) * size; i++)
+        if (before[i] !== after[i]) {
+          out.push(g);
+          break;
+        }
     }
     return out;
   }
@@ -259,7 +283,8 @@ describe('mutation', () => {
   });
 
   it('same seed, same mutation', () => {
-    const a = new Float32Array(genes * gs), b = new Float32Array(genes * gs);
+    const a = new Float32Array(genes * gs),
+      b = new Float32Array(genes * gs);
     mutate(a, { kind: 'partial-gene', rate: 0.05, sigma: 0 }, enc, gs, Rng.from(5, 'mutation:3'));
     mutate(b, { kind: 'partial-gene', rate: 0.05, sigma: 0 }, enc, gs, Rng.from(5, 'mutation:3'));
     expect(a).toEqual(b);
@@ -277,7 +302,15 @@ describe('elitism and stats', () => {
   it('generationStats: best, mean, median, min, population std, bestIndex, bestTerms', () => {
     const f = [0.5, 1, 0, 0.5, 1];
     const s = generationStats(f, (i) => ({ reach: i / 10 }));
-    expect(s).toEqual({ best: 1, mean: 0.6, median: 0.5, min: 0, std: Math.sqrt((0.01 + 0.16 + 0.36 + 0.01 + 0.16) / 5), bestIndex: 1, bestTerms: { reach: 0.1 } });
+    expect(s).toEqual({
+      best: 1,
+      mean: 0.6,
+      median: 0.5,
+      min: 0,
+      std: Math.sqrt((0.01 + 0.16 + 0.36 + 0.01 + 0.16) / 5),
+      bestIndex: 1,
+      bestTerms: { reach: 0.1 },
+    });
     expect(generationStats([0.25, 0.75], () => ({})).median).toBe(0.5);
     expect(generationStats([0.3], () => ({})).std).toBe(0);
   });

@@ -7,7 +7,8 @@ import type { CandidateResult, GenerationRecord } from '../src/core/search/types
 import { genomeLength } from '../src/core/control/encodings.ts';
 import { fakeResult } from './fixtures/ga-fake.ts';
 
-const config = (ga: object = {}): RunConfig => resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 10, generations: 6, elitism: 2, ...ga } });
+const config = (ga: object = {}): RunConfig =>
+  resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 10, generations: 6, elitism: 2, ...ga } });
 
 /** Runs a strategy with the fake evaluator (elites get their known result, as the driver does). */
 function run(s: Strategy, generations: number): GenerationRecord[] {
@@ -22,7 +23,9 @@ function run(s: Strategy, generations: number): GenerationRecord[] {
 describe('Strategy', () => {
   it('generation 0 is random, of the right size, and reproducible from the seed', () => {
     const c = config();
-    const a = new Strategy(c, 7), b = new Strategy(c, 7), other = new Strategy(c, 8);
+    const a = new Strategy(c, 7),
+      b = new Strategy(c, 7),
+      other = new Strategy(c, 8);
     expect(a.generation).toBe(0);
     expect(a.ask().length).toBe(10);
     expect(a.ask()[0].genome.length).toBe(genomeLength(c.task));
@@ -34,7 +37,9 @@ describe('Strategy', () => {
 
   it('the same config and seed give the same run; another seed another run', () => {
     const c = config();
-    const r1 = run(new Strategy(c, 11), 6), r2 = run(new Strategy(c, 11), 6), r3 = run(new Strategy(c, 12), 6);
+    const r1 = run(new Strategy(c, 11), 6),
+      r2 = run(new Strategy(c, 11), 6),
+      r3 = run(new Strategy(c, 12), 6);
     expect(r1).toEqual(r2);
     expect(r1.map((r) => r.genomeHash)).not.toEqual(r3.map((r) => r.genomeHash));
   });
@@ -46,7 +51,10 @@ describe('Strategy', () => {
     const rec0 = s.tell(results);
     expect(rec0.reused).toBe(0);
     expect(rec0.evaluated).toBe(10);
-    const order = rec0.fitness.map((f, i) => [f, i]).sort((x, y) => y[0] - x[0] || x[1] - y[1]).map((x) => x[1]);
+    const order = rec0.fitness
+      .map((f, i) => [f, i])
+      .sort((x, y) => y[0] - x[0] || x[1] - y[1])
+      .map((x) => x[1]);
     const next = s.ask();
     expect(s.generation).toBe(1);
     expect(next.map((c) => c.elite)).toEqual([true, true, false, false, false, false, false, false, false, false]);
@@ -127,9 +135,18 @@ describe('Strategy', () => {
 
   it('stops after N generations without improvement of the best', () => {
     const s = new Strategy(config({ generations: 50, stop: { stagnation: 3 } }), 1);
-    const flat = (): CandidateResult => ({ fitness: 0.5, terms: { reach: 0.5 }, stateHash: 'x', steps: 60, flags: { nonFinite: false, outOfArena: false } });
+    const flat = (): CandidateResult => ({
+      fitness: 0.5,
+      terms: { reach: 0.5 },
+      stateHash: 'x',
+      steps: 60,
+      flags: { nonFinite: false, outOfArena: false },
+    });
     let n = 0;
-    while (!s.stopReason()) { s.tell(s.ask().map(flat)); n++; }
+    while (!s.stopReason()) {
+      s.tell(s.ask().map(flat));
+      n++;
+    }
     expect(n).toBe(4); // generation 0 sets the best; 1, 2, 3 do not improve it
     expect(s.stopReason()).toBe('stagnation');
   });
@@ -152,7 +169,11 @@ describe('Strategy', () => {
     const tampered = structuredClone(recs);
     tampered[1].fitness[6] = 0.99;
     let err: unknown;
-    try { Strategy.resume(c, 21, tampered); } catch (e) { err = e; }
+    try {
+      Strategy.resume(c, 21, tampered);
+    } catch (e) {
+      err = e;
+    }
     expect(err).toBeInstanceOf(GenerationMismatchError);
     expect((err as GenerationMismatchError).generation).toBe(2);
     expect((err as Error).message).toContain('generation 2:');

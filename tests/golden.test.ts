@@ -13,7 +13,18 @@ import { writeFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { ENGINE_BUILDS, initPhysics, engineId } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { CASES, caseGenome, caseKey, caseLabel, caseTask, goldenFileOf, readGolden, type Case, type GoldenFile, type Vector } from './fixtures/golden-cases.ts';
+import {
+  CASES,
+  caseGenome,
+  caseKey,
+  caseLabel,
+  caseTask,
+  goldenFileOf,
+  readGolden,
+  type Case,
+  type GoldenFile,
+  type Vector,
+} from './fixtures/golden-cases.ts';
 
 const UPDATE = process.env.UPDATE_GOLDEN === '1';
 
@@ -25,7 +36,9 @@ function compute(c: Case): Vector {
 
 describe.each(ENGINE_BUILDS.map((b) => b.package))('golden vectors: %s', (pkg) => {
   const FILE = goldenFileOf(pkg);
-  beforeAll(async () => { await initPhysics(pkg); });
+  beforeAll(async () => {
+    await initPhysics(pkg);
+  });
 
   if (UPDATE) {
     it('regenerates its file in tests/golden/', () => {

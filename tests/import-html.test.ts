@@ -8,9 +8,14 @@ describe('import of a web page', () => {
   it('says it is a web page, not a run file, and stores nothing', async () => {
     const store = await openRunStore('import-html');
     const page = '<!doctype html>\n<html><head><title>walker.json · GitHub</title></head><body>…</body></html>';
-    const err = await importRunText(store, page, { source: 'https://github.com/x/y/blob/main/walker.json', confirmDuplicate: () => false }).catch((e) => e);
+    const err = await importRunText(store, page, {
+      source: 'https://github.com/x/y/blob/main/walker.json',
+      confirmDuplicate: () => false,
+    }).catch((e) => e);
     expect(err).toBeInstanceOf(ImportError);
-    expect(err.message).toBe('https://github.com/x/y/blob/main/walker.json is a web page (HTML), not a run file: link to the .json file itself (on GitHub, its "Raw" address).');
+    expect(err.message).toBe(
+      'https://github.com/x/y/blob/main/walker.json is a web page (HTML), not a run file: link to the .json file itself (on GitHub, its "Raw" address).',
+    );
     expect(await store.listRuns()).toEqual([]);
     store.close();
   });

@@ -16,11 +16,19 @@ import { ConfigError } from '../src/core/task.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
 
 const meta = { engine: 'test-engine', createdAt: '2024-01-01T00:00:00.000Z' };
-const K = 3, P = 6;
-const config = (islands: object = {}, ga: object = {}) => resolveRunConfig({
-  task: { episodeSeconds: 1 },
-  ga: { population: K * P, generations: 7, elitism: 1, islands: { count: K, migrateEvery: 2, migrants: 2, ...islands }, ...ga },
-});
+const K = 3,
+  P = 6;
+const config = (islands: object = {}, ga: object = {}) =>
+  resolveRunConfig({
+    task: { episodeSeconds: 1 },
+    ga: {
+      population: K * P,
+      generations: 7,
+      elitism: 1,
+      islands: { count: K, migrateEvery: 2, migrants: 2, ...islands },
+      ...ga,
+    },
+  });
 
 /** Results delivered in a scrambled order after scrambled delays: a farm's worst case. */
 function jitteryEvaluator(seed: number): EvaluateFn {
@@ -28,12 +36,23 @@ function jitteryEvaluator(seed: number): EvaluateFn {
   const next = () => (n = (Math.imul(n, 1103515245) + 12345) >>> 0);
   return async (_task, genomes, onResult) => {
     const out = genomes.map(fakeResult);
-    await Promise.all(out.map((r, i) => new Promise<void>((done) => setTimeout(() => { onResult?.(i, r); done(); }, next() % 5))));
+    await Promise.all(
+      out.map(
+        (r, i) =>
+          new Promise<void>((done) =>
+            setTimeout(() => {
+              onResult?.(i, r);
+              done();
+            }, next() % 5),
+          ),
+      ),
+    );
     return out;
   };
 }
 
-const log = (gens: { fitness: number[]; genomeHash: string; stateHash: string[]; elite: boolean[] }[]) => gens.map((g) => ({ f: g.fitness, h: g.genomeHash, s: g.stateHash, e: g.elite }));
+const log = (gens: { fitness: number[]; genomeHash: string; stateHash: string[]; elite: boolean[] }[]) =>
+  gens.map((g) => ({ f: g.fitness, h: g.genomeHash, s: g.stateHash, e: g.elite }));
 
 describe('island model', () => {
   it('one island is exactly the plain GA', () => {
@@ -71,9 +90,14 @@ describe('island model', () => {
     const next = s.ask();
     for (let k = 0; k < K; k++) {
       const from = (k + K - 1) % K;
-      const best = (isl: number) => { let b = isl * P; for (let i = isl * P; i < isl * P + P; i++) if (results[i].fitness > results[b].fitness) b = i; return b; };
+      const best = (isl: number) => {
+        let b = isl * P;
+        for (let i = isl * P; i < isl * P + P; i++) if (results[i].fitness > results[b].fitness) b = i;
+        return b;
+      };
       // The island's elite is the best of its own candidates and the migrant it received.
-      const own = best(k), migrant = best(from);
+      const own = best(k),
+        migrant = best(from);
       const expected = results[migrant].fitness > results[own].fitness ? migrant : own;
       expect(next[k * P].elite).toBe(true);
       expect(hashFloats(next[k * P].genome)).toBe(hashFloats(gen0[expected]));
@@ -81,7 +105,7 @@ describe('island model', () => {
     }
   });
 
-  it('without a migration no island sees another island\'s genomes', () => {
+  it("without a migration no island sees another island's genomes", () => {
     const cfg = config({ migrateEvery: 100 });
     const s = new IslandStrategy(cfg, 3);
     const gen0 = s.ask().map((c) => c.genome);
@@ -121,19 +145,42 @@ describe('island model', () => {
   });
 
   it('config rules name the field: population shared evenly, elitism, tournament and migrants per island', () => {
-    const msg = (ga: object) => { try { resolveRunConfig({ ga }); return ''; } catch (e) { expect(e).toBeInstanceOf(ConfigError); return (e as Error).message; } };
-    expect(msg({ population: 10, islands: { count: 3 } })).toMatch(/^ga\.islands\.count: 3 islands cannot share a population of 10/);
-    expect(msg({ population: 8, elitism: 4, islands: { count: 2 } })).toMatch(/^ga\.elitism: must be less than the population of one island \(4 = population \/ islands\.count\)/);
-    expect(msg({ population: 8, elitism: 1, selection: { kind: 'tournament', tournamentSize: 5 }, islands: { count: 2 } })).toMatch(/^ga\.selection\.tournamentSize: must be at most the population of one island/);
-    expect(msg({ population: 8, elitism: 1, islands: { count: 2, migrants: 4 } })).toMatch(/^ga\.islands\.migrants: must be less than the population of one island/);
+    const msg = (ga: object) => {
+      try {
+        resolveRunConfig({ ga });
+        return '';
+      } catch (e) {
+        expect(e).toBeInstanceOf(ConfigError);
+        return (e as Error).message;
+      }
+    };
+    expect(msg({ population: 10, islands: { count: 3 } })).toMatch(
+      /^ga\.islands\.count: 3 islands cannot share a population of 10/,
+    );
+    expect(msg({ population: 8, elitism: 4, islands: { count: 2 } })).toMatch(
+      /^ga\.elitism: must be less than the population of one island \(4 = population \/ islands\.count\)/,
+    );
+    expect(
+      msg({ population: 8, elitism: 1, selection: { kind: 'tournament', tournamentSize: 5 }, islands: { count: 2 } }),
+    ).toMatch(/^ga\.selection\.tournamentSize: must be at most the population of one island/);
+    expect(msg({ population: 8, elitism: 1, islands: { count: 2, migrants: 4 } })).toMatch(
+      /^ga\.islands\.migrants: must be less than the population of one island/,
+    );
     expect(msg({ population: 8, islands: { count: 2, migrateEvery: 0 } })).toMatch(/^ga\.islands\.migrateEvery/);
-    expect(msg({ population: 8, strategy: 'cma-es', islands: { count: 2 } })).toMatch(/^ga\.islands\.count: the island model runs the GA; cma-es keeps one population/);
+    expect(msg({ population: 8, strategy: 'cma-es', islands: { count: 2 } })).toMatch(
+      /^ga\.islands\.count: the island model runs the GA; cma-es keeps one population/,
+    );
   });
 
   it('a run file whose elite flags do not follow the islands is refused, naming the slot', async () => {
-    const run = await runEvolution({ run: newRunFile(config({}, { generations: 2 }), 8, meta), evaluate: fakeEvaluator() });
+    const run = await runEvolution({
+      run: newRunFile(config({}, { generations: 2 }), 8, meta),
+      evaluate: fakeEvaluator(),
+    });
     const bad = JSON.parse(serializeRunFile(run));
     bad.generations[1].elite[P] = false;
-    expect(() => parseRunFile(JSON.stringify(bad), 'x.json')).toThrow(`x.json: generations[1].elite[${P}]: expected true; the first 1 candidates of each island (config.ga.elitism) are the elites`);
+    expect(() => parseRunFile(JSON.stringify(bad), 'x.json')).toThrow(
+      `x.json: generations[1].elite[${P}]: expected true; the first 1 candidates of each island (config.ga.elitism) are the elites`,
+    );
   });
 });

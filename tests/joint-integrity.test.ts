@@ -29,7 +29,9 @@ function expectWhole(gaps: number[]): void {
 }
 
 describe('joint integrity on hard episodes', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   for (const [encoding, episodes] of Object.entries(HARD_EPISODES)) {
     it(`${encoding}: per-step worst anchor gap p99 <= 2 cm, max <= 12 cm`, () => {

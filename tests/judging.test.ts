@@ -18,7 +18,13 @@ const robust = () => resolveTask({ preset: 'robust-walk' });
 describe('judgeEpisodes', () => {
   it('one plain episode each: no scenarios, the target 100 m ahead, ending at a fall', () => {
     const eps = judgeEpisodes(robust(), [101, 102], 7);
-    expect(eps.map((e) => e.name)).toEqual(['flat', 'pushed (seed 101)', 'pushed (seed 102)', 'uphill 5°', 'bumps 3 cm (seed 7)']);
+    expect(eps.map((e) => e.name)).toEqual([
+      'flat',
+      'pushed (seed 101)',
+      'pushed (seed 102)',
+      'uphill 5°',
+      'bumps 3 cm (seed 7)',
+    ]);
     expect(eps.map((e) => e.kind)).toEqual(['flat', 'pushed', 'pushed', 'uphill', 'bumps']);
     for (const e of eps) {
       expect(e.task.scenarios).toBeUndefined();
@@ -50,7 +56,7 @@ describe('judgeEpisodes', () => {
     expect(resolvePushes(judgePushes(104))).not.toEqual(ps);
   });
 
-  it('drops a standing radius (the flag is never reached) and the run\'s course', () => {
+  it("drops a standing radius (the flag is never reached) and the run's course", () => {
     const t = judgeTask(resolveTask({ preset: 'course' }), { episodeSeconds: 30 });
     expect(t.encoding.standRadius).toBeUndefined();
     expect(t.waypoints).toBeUndefined();
@@ -67,8 +73,9 @@ describe('judgeProblems', () => {
   const q = { ...emptyGaitQuality(), speed: 1.1, torsoPitchMean: -4 };
   it('passes a walker that meets every flat target, and names each one missed', () => {
     expect(judgeProblems('flat', walking, q)).toEqual([]);
-    expect(judgeProblems('flat', { ...walking, steps: 39, flight: 0.1 }, { ...q, speed: 0.89, torsoPitchMean: -10.5 }))
-      .toEqual(['speed 0.89 < 0.9 m/s', '39 < 40 steps', 'flight 10.0 % >= 10 %', 'torso -10.5° > 10°']);
+    expect(
+      judgeProblems('flat', { ...walking, steps: 39, flight: 0.1 }, { ...q, speed: 0.89, torsoPitchMean: -10.5 }),
+    ).toEqual(['speed 0.89 < 0.9 m/s', '39 < 40 steps', 'flight 10.0 % >= 10 %', 'torso -10.5° > 10°']);
   });
   it('asks only to stay upright of the pushed, uphill and bumps episodes', () => {
     const slow = { ...q, speed: 0.5 };
@@ -80,12 +87,21 @@ describe('judgeProblems', () => {
 });
 
 describe('a judged pushed episode', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
   it('simulates its pushes: the poses equal the unpushed ones up to the push, and differ after it', () => {
     const base = resolveTask({ preset: 'robust-walk' });
     // 2 s of the nominal controller, with and without one push at 1 s (step 60 at 60 Hz).
     const flat = evaluate(new Float32Array(34), judgeTask(base, { episodeSeconds: 2 }), { record: true });
-    const pushed = evaluate(new Float32Array(34), judgeTask(base, { episodeSeconds: 2, pushes: [{ at: 1, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] }), { record: true });
+    const pushed = evaluate(
+      new Float32Array(34),
+      judgeTask(base, {
+        episodeSeconds: 2,
+        pushes: [{ at: 1, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
+      }),
+      { record: true },
+    );
     const frame = (r: typeof flat, k: number) => Array.from(r.poses.subarray(k * FRAME_FLOATS, (k + 1) * FRAME_FLOATS));
     expect(frame(pushed, 60)).toEqual(frame(flat, 60));
     expect(frame(pushed, 72)).not.toEqual(frame(flat, 72));

@@ -12,7 +12,10 @@ import { evaluate } from '../src/sim/evaluate.ts';
 import { LiveSession } from '../src/sim/live-session.ts';
 import { initPhysics } from '../src/sim/engines.ts';
 
-const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as { config: { task: TaskConfig }; best: Array<{ genome: string }> };
+const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as {
+  config: { task: TaskConfig };
+  best: Array<{ genome: string }>;
+};
 const genome = decodeGenome(walker.best[0].genome);
 
 /** Every frame of a live session from its spawn pose, `steps` steps, as one recording. */
@@ -27,7 +30,9 @@ function livePoses(s: LiveSession, steps: number, each: (step: number) => void =
   return out;
 }
 
-beforeAll(async () => { await initPhysics(); });
+beforeAll(async () => {
+  await initPhysics();
+});
 
 describe('LiveSession', () => {
   it('left alone, walks the recorded episode pose for pose (the shipped walker, 2 s)', () => {
@@ -37,50 +42,78 @@ describe('LiveSession', () => {
     try {
       expect(livePoses(s, 120)).toEqual(rec.poses);
       expect(s.fallen()).toBe(false);
-    } finally { s.free(); }
+    } finally {
+      s.free();
+    }
   });
 
   it("applies a task's own pushes at their steps, as evaluate() does (a scenario of robust-walk)", () => {
-    const task = resolveTask({ preset: 'robust-walk', episodeSeconds: 1.5, scenarios: [{ name: 'flat' }, { name: 'pushed', pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 300 }, seconds: 0.2 }] }] });
-    const rec = evaluate(genome, task, { record: true, scenario: 1 }) as ReturnType<typeof evaluate> & { poses: Float32Array };
+    const task = resolveTask({
+      preset: 'robust-walk',
+      episodeSeconds: 1.5,
+      scenarios: [
+        { name: 'flat' },
+        { name: 'pushed', pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 300 }, seconds: 0.2 }] },
+      ],
+    });
+    const rec = evaluate(genome, task, { record: true, scenario: 1 }) as ReturnType<typeof evaluate> & {
+      poses: Float32Array;
+    };
     const s = new LiveSession(genome, task, 1);
     try {
       expect(livePoses(s, 90)).toEqual(rec.poses);
       const flat = evaluate(genome, task, { record: true, scenario: 0 }) as typeof rec;
       expect(rec.poses).not.toEqual(flat.poses);
-    } finally { s.free(); }
+    } finally {
+      s.free();
+    }
   });
 
   it('a push through push() is the same impulse as a task push at that step', () => {
     const task = { ...walker.config.task, episodeSeconds: 1.5 };
-    const pushed: TaskConfig = { ...task, pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] };
+    const pushed: TaskConfig = {
+      ...task,
+      pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
+    };
     const rec = evaluate(genome, pushed, { record: true });
     const s = new LiveSession(genome, task);
     try {
-      const poses = livePoses(s, 90, (step) => { if (step === 30) s.push(PART.pelvis, { x: 0, y: 0, z: 250 }, 0.2); });
+      const poses = livePoses(s, 90, (step) => {
+        if (step === 30) s.push(PART.pelvis, { x: 0, y: 0, z: 250 }, 0.2);
+      });
       expect(poses).toEqual(rec.poses);
       const plain = evaluate(genome, task, { record: true });
       expect(poses.subarray(31 * FRAME_FLOATS)).not.toEqual(plain.poses.subarray(31 * FRAME_FLOATS));
-    } finally { s.free(); }
+    } finally {
+      s.free();
+    }
   });
 
   it('steer() moves the flag: the walker heads for the new place instead', () => {
     const task = walker.config.task;
-    const straight = new LiveSession(genome, task), turned = new LiveSession(genome, task);
+    const straight = new LiveSession(genome, task),
+      turned = new LiveSession(genome, task);
     try {
-      straight.advance(60); turned.advance(60);
+      straight.advance(60);
+      turned.advance(60);
       // A flag 1 m to the side of the one 10 m ahead (the shipped walker falls in sharper turns).
       turned.steer({ x: 10, z: -1 });
-      straight.advance(300); turned.advance(300);
+      straight.advance(300);
+      turned.advance(300);
       const z = (s: LiveSession) => s.pose()[PART.pelvis * 7 + 2];
       // Straight on it drifts to +z; heading for the moved flag it walks toward -z.
       expect(z(straight) - z(turned)).toBeGreaterThan(0.5);
       expect(turned.fallen()).toBe(false);
-    } finally { straight.free(); turned.free(); }
+    } finally {
+      straight.free();
+      turned.free();
+    }
   });
 
   it('refuses what it cannot play, in one line naming the field', () => {
-    expect(() => new LiveSession(genome, resolveTask({ preset: 'stand' }))).toThrow(/play mode needs the balance encoding/);
+    expect(() => new LiveSession(genome, resolveTask({ preset: 'stand' }))).toThrow(
+      /play mode needs the balance encoding/,
+    );
     expect(() => new LiveSession(genome.subarray(1), walker.config.task)).toThrow(/genome has \d+ floats/);
     expect(() => new LiveSession(genome, walker.config.task, 1)).toThrow(/scenario 1 does not exist/);
     const s = new LiveSession(genome, walker.config.task);
@@ -89,7 +122,9 @@ describe('LiveSession', () => {
       expect(() => s.push(0, { x: NaN, y: 0, z: 1 }, 0.2)).toThrow(/push force component NaN/);
       expect(() => s.push(0, { x: 1, y: 0, z: 1 }, 0)).toThrow(/push seconds 0/);
       expect(() => s.steer(null, 7)).toThrow(/target speed 7/);
-    } finally { s.free(); }
+    } finally {
+      s.free();
+    }
     expect(() => s.advance(1)).toThrow(/freed/);
   });
 });

@@ -8,7 +8,9 @@ import { jointAngles, jointSeparation, partPose } from './fixtures/pose-math.ts'
 import { limitReport, limitTask, maxTorqueReports } from './fixtures/joint-checks.ts';
 
 describe('ragdoll model', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   it('has the 17 thesis parts', () => {
     expect(PARTS).toHaveLength(17);
@@ -67,7 +69,8 @@ describe('ragdoll model', () => {
     for (const sign of [1, -1]) {
       const g = new Float32Array(genomeLength(task));
       const per = geneSize(enc);
-      for (let k = 0; k < geneCount(task); k++) for (let i = 0; i < per; i++) g[k * per + i] = sign * (i % 3 === 1 ? -1 : 1);
+      for (let k = 0; k < geneCount(task); k++)
+        for (let i = 0; i < per; i++) g[k * per + i] = sign * (i % 3 === 1 ? -1 : 1);
       const r = evaluate(g, task, { record: true });
       expect(r.flags).toEqual({ nonFinite: false, outOfArena: false });
       const over: number[] = [];
@@ -81,7 +84,12 @@ describe('ragdoll model', () => {
             expect(az, name).toBeLessThanOrEqual(j.limits[1] + 0.25);
             expect(Math.abs(ax) + Math.abs(ay), `${name} off-axis`).toBeLessThan(0.25);
           } else {
-            for (const [v, lim] of [[ax, j.limits.x], [ay, j.limits.y], [az, j.limits.z]] as const) over.push(Math.max(0, lim[0] - v, v - lim[1]));
+            for (const [v, lim] of [
+              [ax, j.limits.x],
+              [ay, j.limits.y],
+              [az, j.limits.z],
+            ] as const)
+              over.push(Math.max(0, lim[0] - v, v - lim[1]));
           }
         }
       }

@@ -43,7 +43,13 @@ describe('SimPool: per-call cancellation, priority, size and idle workers', () =
   it("aborting a replay retires only the replay's worker: the evolution's batches run on to the same results", async () => {
     const replay = new AbortController();
     // The replay is aborted the moment its batch is handed to a worker: it is certainly running then.
-    const w = track(watchedPool(2, { onPost: (p) => { if (p.record) replay.abort(); } }));
+    const w = track(
+      watchedPool(2, {
+        onPost: (p) => {
+          if (p.record) replay.abort();
+        },
+      }),
+    );
     const evolution = w.pool.evaluate(task, gs);
     const replayed = recordOne(w.pool, task, gs[3], { signal: replay.signal });
     await expect(replayed).rejects.toMatchObject({ name: 'AbortError' });
@@ -60,19 +66,24 @@ describe('SimPool: per-call cancellation, priority, size and idle workers', () =
     expect(w.posted.indexOf(replayPost[0])).toBeLessThanOrEqual(2);
   });
 
-  it("aborting an evolution leaves a replay running to its bit-identical recording", async () => {
+  it('aborting an evolution leaves a replay running to its bit-identical recording', async () => {
     const evolution = new AbortController();
     const w = track(watchedPool(2));
     const replayed = recordOne(w.pool, task, gs[5]);
     let stoppedByThen: number[] = [];
-    void replayed.then(() => { stoppedByThen = [...w.terminated]; });
+    void replayed.then(() => {
+      stoppedByThen = [...w.terminated];
+    });
     const evolved = w.pool.evaluate(task, gs, { signal: evolution.signal, onResult: () => evolution.abort() });
     await expect(evolved).rejects.toMatchObject({ name: 'AbortError' });
     const rec = await replayed;
     const want = evaluate(gs[5], task, { record: true });
     expect({ ...rec, poses: null }).toEqual({ ...want, poses: null });
-    expect(Buffer.from(rec.poses.buffer, rec.poses.byteOffset, rec.poses.byteLength).equals(
-      Buffer.from(want.poses.buffer, want.poses.byteOffset, want.poses.byteLength))).toBe(true);
+    expect(
+      Buffer.from(rec.poses.buffer, rec.poses.byteOffset, rec.poses.byteLength).equals(
+        Buffer.from(want.poses.buffer, want.poses.byteOffset, want.poses.byteLength),
+      ),
+    ).toBe(true);
     // The replay's worker was not stopped while it ran the replay (afterwards it may take an evolution batch and be).
     expect(stoppedByThen).not.toContain(w.posted.find((p) => p.record)!.worker);
     // The aborted call's queued batches were dropped: fewer than all of them were ever sent.

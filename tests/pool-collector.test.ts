@@ -31,7 +31,10 @@ describe('Collector', () => {
     expect(c.done).toBe(false);
     c.take(0, ['a']);
     expect(await c.promise).toEqual(['a', 'b']);
-    expect(seen).toEqual([[0, 'lie'], [1, 'b']]);
+    expect(seen).toEqual([
+      [0, 'lie'],
+      [1, 'b'],
+    ]);
   });
 
   it('a hold keeps a complete call open until it is released', async () => {
@@ -57,7 +60,11 @@ describe('Collector', () => {
   });
 
   it('an onResult that throws fails the call with its error', async () => {
-    const c = new Collector<number>(2, { onResult: () => { throw new Error('display broke'); } });
+    const c = new Collector<number>(2, {
+      onResult: () => {
+        throw new Error('display broke');
+      },
+    });
     expect(c.take(0, [1, 2])).toBe(false);
     await expect(c.promise).rejects.toThrow('display broke');
   });
@@ -82,7 +89,11 @@ describe('chunking rule', () => {
   });
 
   it('spans cover every genome once, in order, the last one shorter', () => {
-    expect(spans(7, 3)).toEqual([{ start: 0, count: 3 }, { start: 3, count: 3 }, { start: 6, count: 1 }]);
+    expect(spans(7, 3)).toEqual([
+      { start: 0, count: 3 },
+      { start: 3, count: 3 },
+      { start: 6, count: 1 },
+    ]);
     expect(spans(0, 3)).toEqual([]);
     expect(() => spans(4, 0)).toThrow(/chunk size must be a whole number >= 1/);
   });

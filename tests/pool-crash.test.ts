@@ -26,7 +26,15 @@ function crashPool(mode: CrashWorkerData['mode'], victim: number, once: boolean,
   const sab = once ? new SharedArrayBuffer(8) : null;
   const data: CrashWorkerData = { trigger: [gs[victim][0], gs[victim][1]], mode, once: sab };
   let spawned = 0;
-  const pool = new SimPool({ size: 2, batchSize: 3, maxRetries, spawn: () => { spawned++; return spawnNodeWorker(CRASH_ENTRY, data); } });
+  const pool = new SimPool({
+    size: 2,
+    batchSize: 3,
+    maxRetries,
+    spawn: () => {
+      spawned++;
+      return spawnNodeWorker(CRASH_ENTRY, data);
+    },
+  });
   return { pool, spawned: () => spawned, counters: () => (sab ? [...new Int32Array(sab)] : null) };
 }
 
@@ -71,10 +79,15 @@ describe('SimPool failure handling', () => {
   it('a batch that fails on every attempt rejects naming its candidates and the cause', async () => {
     const { pool, spawned } = crashPool('exit', 1, false, 1);
     try {
-      const err = await pool.evaluate(task, gs).then(() => null, (e: unknown) => e);
+      const err = await pool.evaluate(task, gs).then(
+        () => null,
+        (e: unknown) => e,
+      );
       expect(err).toBeInstanceOf(SimPoolError);
       expect((err as SimPoolError).candidates).toEqual([0, 1, 2]);
-      expect((err as Error).message).toMatch(/^candidates 0-2 could not be simulated after 2 attempts: attempt 1: worker exited unexpectedly with code 7; attempt 2: worker exited unexpectedly with code 7$/);
+      expect((err as Error).message).toMatch(
+        /^candidates 0-2 could not be simulated after 2 attempts: attempt 1: worker exited unexpectedly with code 7; attempt 2: worker exited unexpectedly with code 7$/,
+      );
       expect(spawned()).toBeGreaterThanOrEqual(3);
     } finally {
       await pool.close();
@@ -84,7 +97,9 @@ describe('SimPool failure handling', () => {
   it('a worker error message reaches the rejection (panic, no retries left)', async () => {
     const { pool } = crashPool('panic', 5, false, 0);
     try {
-      await expect(pool.evaluate(task, gs)).rejects.toThrow(/candidates 3-5 could not be simulated after 1 attempt: attempt 1: RuntimeError: unreachable/);
+      await expect(pool.evaluate(task, gs)).rejects.toThrow(
+        /candidates 3-5 could not be simulated after 1 attempt: attempt 1: RuntimeError: unreachable/,
+      );
     } finally {
       await pool.close();
     }
@@ -98,11 +113,17 @@ describe('SimPool failure handling', () => {
       const many = Array.from({ length: 12 }, () => randomGenome(long, lr));
       let arrived = 0;
       const ctl = new AbortController();
-      const running = pool.evaluate(long, many, { signal: ctl.signal, onResult: () => {
-        arrived++;
-        if (arrived === 1) ctl.abort();
-      } });
-      const err = await running.then(() => null, (e: unknown) => e);
+      const running = pool.evaluate(long, many, {
+        signal: ctl.signal,
+        onResult: () => {
+          arrived++;
+          if (arrived === 1) ctl.abort();
+        },
+      });
+      const err = await running.then(
+        () => null,
+        (e: unknown) => e,
+      );
       expect((err as Error)?.name).toBe('AbortError');
       expect(arrived).toBeLessThan(many.length);
       expect(await pool.evaluate(task, gs)).toEqual(local);

@@ -43,10 +43,12 @@ describe('SimPool determinism', () => {
 
       const seen = new Map<number, EvalResult>();
       const r1 = await one.evaluate(task, gs);
-      const r2 = await two.evaluate(task, gs, { onResult: (i, r) => {
-        expect(seen.has(i)).toBe(false);
-        seen.set(i, r);
-      } });
+      const r2 = await two.evaluate(task, gs, {
+        onResult: (i, r) => {
+          expect(seen.has(i)).toBe(false);
+          seen.set(i, r);
+        },
+      });
       const reversed = await two.evaluate(task, [...gs].reverse());
 
       expect(r1).toEqual(local);
@@ -64,7 +66,8 @@ describe('SimPool determinism', () => {
 
   it('two jobs in flight at once each get their own results', async () => {
     const task = tasks.torque;
-    const a = genomes(task, 4, 1), b = genomes(task, 3, 2);
+    const a = genomes(task, 4, 1),
+      b = genomes(task, 3, 2);
     const [ra, rb] = await Promise.all([two.evaluate(task, a), two.evaluate(task, b)]);
     expect(ra).toEqual(a.map((g) => evaluate(g, task)));
     expect(rb).toEqual(b.map((g) => evaluate(g, task)));
@@ -77,8 +80,11 @@ describe('SimPool determinism', () => {
     const remote = await recordOne(two, task, g);
     expect(remote.poses).toBeInstanceOf(Float32Array);
     expect(remote.poses.length).toBe(local.poses.length);
-    expect(Buffer.from(remote.poses.buffer, remote.poses.byteOffset, remote.poses.byteLength).equals(
-      Buffer.from(local.poses.buffer, local.poses.byteOffset, local.poses.byteLength))).toBe(true);
+    expect(
+      Buffer.from(remote.poses.buffer, remote.poses.byteOffset, remote.poses.byteLength).equals(
+        Buffer.from(local.poses.buffer, local.poses.byteOffset, local.poses.byteLength),
+      ),
+    ).toBe(true);
     expect({ ...remote, poses: null }).toEqual({ ...local, poses: null });
   });
 

@@ -17,12 +17,15 @@ import { readExample } from './fixtures/examples.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { initPhysics } from '../src/sim/engines.ts';
 
-beforeAll(async () => { await initPhysics(); });
+beforeAll(async () => {
+  await initPhysics();
+});
 
 describe('trace from poses', () => {
   it('samples exactly the steps the simulator samples', () => {
     const task = resolveTask({ episodeSeconds: 1.1, sampleSeconds: 0.25 });
-    const steps = 66, every = sampleInterval(task);
+    const steps = 66,
+      every = sampleInterval(task);
     const sim = Array.from({ length: steps }, (_, i) => i + 1).filter((s) => isSampleStep(s, steps, every));
     const poses = new Float32Array((steps + 1) * 17 * 7);
     expect(traceFromPoses(poses, task, steps, 0).samples.map((s) => s.step)).toEqual(sim);
@@ -35,7 +38,10 @@ describe('trace from poses', () => {
       const r = evaluate(randomGenome(task, Rng.from(4, 'pose')), task, { record: true });
       const last = frameCount(r.poses) - 1;
       expect(last).toBe(r.steps);
-      expect(scoreTrace(traceFromPoses(r.poses, task, last, FOOT_CONTACT_Y), task)).toEqual({ fitness: r.fitness, terms: r.terms });
+      expect(scoreTrace(traceFromPoses(r.poses, task, last, FOOT_CONTACT_Y), task)).toEqual({
+        fitness: r.fitness,
+        terms: r.terms,
+      });
       const terms = {};
       expect(new LiveTerms().compute(r.poses, last, task, terms)).toBe(r.fitness);
       expect(terms).toEqual(r.terms);
@@ -44,7 +50,9 @@ describe('trace from poses', () => {
 });
 
 describe('gait trace from poses', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   it("the walker's recording gives the page its gait report: the distance exactly, the steps as the engine counted them", () => {
     const ex = readExample('walker.json');
@@ -68,7 +76,11 @@ describe('gait trace from poses', () => {
     // reach with upright (the reach preset's) reads it; the thesis's plain reach does not.
     const reach = resolveTask({ preset: 'reach', episodeSeconds: 1 });
     expect(traceFromPoses(r.poses, reach, 10, FOOT_CONTACT_Y).gait).toBeDefined();
-    const plain = resolveTask({ preset: 'reach', episodeSeconds: 1, fitness: { terms: [{ term: 'reach', weight: 1 }] } });
+    const plain = resolveTask({
+      preset: 'reach',
+      episodeSeconds: 1,
+      fitness: { terms: [{ term: 'reach', weight: 1 }] },
+    });
     expect(traceFromPoses(r.poses, plain, 10, FOOT_CONTACT_Y).gait).toBeUndefined();
   });
 });

@@ -27,10 +27,16 @@ export function freePort(): Promise<number> {
 
 export async function startRedis(opts: { port?: number; args?: string[] } = {}): Promise<RedisServer> {
   const port = opts.port ?? (await freePort());
-  const child: ChildProcess = spawn('redis-server', ['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--appendonly', 'no', ...(opts.args ?? [])], { stdio: ['ignore', 'pipe', 'pipe'] });
+  const child: ChildProcess = spawn(
+    'redis-server',
+    ['--port', String(port), '--bind', '127.0.0.1', '--save', '', '--appendonly', 'no', ...(opts.args ?? [])],
+    { stdio: ['ignore', 'pipe', 'pipe'] },
+  );
   let out = '';
   await new Promise<void>((resolve, reject) => {
-    child.on('error', (e) => reject(new Error(`cannot start redis-server (is it installed? apt-get install -y redis-server): ${e.message}`)));
+    child.on('error', (e) =>
+      reject(new Error(`cannot start redis-server (is it installed? apt-get install -y redis-server): ${e.message}`)),
+    );
     child.on('exit', (code) => reject(new Error(`redis-server exited with code ${code}: ${out}`)));
     child.stdout!.setEncoding('utf8').on('data', (s: string) => {
       out += s;

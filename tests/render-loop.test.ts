@@ -8,7 +8,10 @@ import { RenderLoop, type RenderLoopDeps } from '../src/app/render-loop.ts';
 
 const REFRESH = 1000 / 60;
 
-interface Pipeline { draws: number[]; run(ms: number): void }
+interface Pipeline {
+  draws: number[];
+  run(ms: number): void;
+}
 
 /**
  * Animation frames every display refresh; after a frame that drew, one more begins while it is
@@ -18,10 +21,19 @@ interface Pipeline { draws: number[]; run(ms: number): void }
 function pipeline(costMs: number, busy = false): Pipeline {
   let queue: FrameRequestCallback[] = [];
   const g = globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number };
-  g.requestAnimationFrame = (cb) => { queue.push(cb); return queue.length; };
+  g.requestAnimationFrame = (cb) => {
+    queue.push(cb);
+    return queue.length;
+  };
   const draws: number[] = [];
   let now = performance.now();
-  const view = { renderMs: 2, frame: () => { draws.push(now); return true; } };
+  const view = {
+    renderMs: 2,
+    frame: () => {
+      draws.push(now);
+      return true;
+    },
+  };
   const deps = {
     controller: { speed: 1, busy, shown: { kind: 'generation' }, playback: { advance: () => {}, time: 0 } },
     view,
@@ -37,7 +49,8 @@ function pipeline(costMs: number, busy = false): Pipeline {
     run(ms) {
       const end = now + ms;
       // Swaps one after another; a tick waits for the swap of the frame drawn two ticks before it.
-      let swapEnd = -Infinity, gate = -Infinity;
+      let swapEnd = -Infinity,
+        gate = -Infinity;
       while (now < end) {
         const cbs = queue;
         queue = [];
@@ -55,12 +68,16 @@ function pipeline(costMs: number, busy = false): Pipeline {
   };
 }
 
-describe('RenderLoop pacing by the compositor\'s cost', () => {
+describe("RenderLoop pacing by the compositor's cost", () => {
   let saved: unknown;
-  beforeEach(() => { saved = (globalThis as { requestAnimationFrame?: unknown }).requestAnimationFrame; });
-  afterEach(() => { (globalThis as { requestAnimationFrame?: unknown }).requestAnimationFrame = saved; });
+  beforeEach(() => {
+    saved = (globalThis as { requestAnimationFrame?: unknown }).requestAnimationFrame;
+  });
+  afterEach(() => {
+    (globalThis as { requestAnimationFrame?: unknown }).requestAnimationFrame = saved;
+  });
 
-  it('keeps a stopped run\'s view under about a quarter of the compositor on a software rasteriser (500 ms a frame)', () => {
+  it("keeps a stopped run's view under about a quarter of the compositor on a software rasteriser (500 ms a frame)", () => {
     const p = pipeline(500);
     p.run(60_000);
     // Busy share: drawn frames times their cost over the minute. Drawing whenever the pipeline
@@ -73,7 +90,7 @@ describe('RenderLoop pacing by the compositor\'s cost', () => {
     expect(Math.min(...gaps)).toBeGreaterThanOrEqual(0.25 ** -1 * 500 * 0.8);
   });
 
-  it('while a run is in progress, paces by the main thread\'s cost alone, as before (the run\'s own rule)', () => {
+  it("while a run is in progress, paces by the main thread's cost alone, as before (the run's own rule)", () => {
     const p = pipeline(500, true);
     p.run(60_000);
     // renderMs 2 ms allows every frame the pipeline lets through: the compositor busy throughout.
@@ -91,7 +108,9 @@ describe('RenderLoop pacing by the compositor\'s cost', () => {
   it('has the text over the view follow the picture: refreshed after a frame or while the clock stands, not as the clock runs undrawn', () => {
     const playback = { time: 0, advance: () => {} };
     const frames: FrameRequestCallback[] = [];
-    (globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number }).requestAnimationFrame = (cb) => frames.push(cb);
+    (globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number }).requestAnimationFrame = (
+      cb,
+    ) => frames.push(cb);
     const hideView = { checked: false };
     const loop = new RenderLoop({
       controller: { speed: 1, busy: false, shown: { kind: 'generation' }, playback },

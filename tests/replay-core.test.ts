@@ -2,7 +2,16 @@
 // candidate, and compare exactly with what the run recorded.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { FRAME_FLOATS } from '../src/core/body/pose.ts';
-import { candidateCount, candidateGenome, compareResult, formatExact, GenomeCache, recordedCandidate, replayCandidate, ReplayError } from '../src/core/runfile/replay.ts';
+import {
+  candidateCount,
+  candidateGenome,
+  compareResult,
+  formatExact,
+  GenomeCache,
+  recordedCandidate,
+  replayCandidate,
+  ReplayError,
+} from '../src/core/runfile/replay.ts';
 import { episodeSeries } from '../src/app/model/series.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { poolSimulator } from '../src/app/model/simulators.ts';
@@ -17,7 +26,9 @@ beforeAll(async () => {
   run = await smallRun({ seed: 16 });
   pool = createNodePool(1);
 });
-afterAll(async () => { await pool.close(); });
+afterAll(async () => {
+  await pool.close();
+});
 
 const clone = (r: RunFile): RunFile => JSON.parse(JSON.stringify(r));
 
@@ -28,7 +39,13 @@ describe('replay core (shared by the page and --replay)', () => {
     expect(o.recorded.fitness).toBe(run.generations[1].fitness[c]);
     expect(o.result.fitness === run.generations[1].fitness[c]).toBe(true);
     expect(o.result.stateHash).toBe(run.generations[1].stateHash[c]);
-    expect(o.verdict).toEqual({ reproduced: true, fitnessEqual: true, hashEqual: true, differences: [], label: 'reproduced bit-for-bit' });
+    expect(o.verdict).toEqual({
+      reproduced: true,
+      fitnessEqual: true,
+      hashEqual: true,
+      differences: [],
+      label: 'reproduced bit-for-bit',
+    });
     expect(o.genomeSource).toBe('rebuilt');
     expect(o.result.poses.length).toBe((o.result.steps + 1) * FRAME_FLOATS);
   });
@@ -51,7 +68,8 @@ describe('replay core (shared by the page and --replay)', () => {
   });
 
   it('says "diverged" when the recorded fitness or hash differs in the last bit', async () => {
-    const g = 1, c = 2;
+    const g = 1,
+      c = 2;
     const bad = clone(run);
     const f = bad.generations[g].fitness[c];
     // The next float64 up: same to 16 digits, not the same number.
@@ -64,7 +82,12 @@ describe('replay core (shared by the page and --replay)', () => {
     expect(o.verdict.label).toBe('diverged (fitness differs)');
     expect(o.verdict.differences).toEqual(['fitness differs']);
     expect(formatExact(next[0])).not.toBe(formatExact(f));
-    expect(compareResult({ fitness: f, stateHash: 'ffffffffffffffff' }, o.result)).toMatchObject({ reproduced: false, fitnessEqual: true, hashEqual: false, differences: ['trajectory hash differs'] });
+    expect(compareResult({ fitness: f, stateHash: 'ffffffffffffffff' }, o.result)).toMatchObject({
+      reproduced: false,
+      fitnessEqual: true,
+      hashEqual: false,
+      differences: ['trajectory hash differs'],
+    });
     // A recorded 0 matches a re-simulated -0 (JSON cannot keep the sign), as in the CLI.
     expect(compareResult({ fitness: 0, stateHash: 'a' }, { fitness: -0, stateHash: 'a' }).reproduced).toBe(true);
   });
@@ -84,7 +107,9 @@ describe('replay core (shared by the page and --replay)', () => {
     expect(b).toBeDefined();
     const kept = candidateGenome(bad, b!.generation, b!.candidate);
     expect(kept.genomeSource).toBe('verbatim');
-    const other = Array.from({ length: bad.config.ga.population }, (_, i) => i).find((i) => !bad.best.some((x) => x.generation === b!.generation && x.candidate === i))!;
+    const other = Array.from({ length: bad.config.ga.population }, (_, i) => i).find(
+      (i) => !bad.best.some((x) => x.generation === b!.generation && x.candidate === i),
+    )!;
     expect(() => candidateGenome(bad, b!.generation, other)).toThrow(ReplayError);
     expect(() => candidateGenome(bad, b!.generation, other)).toThrow(/could not be rebuilt.*genomeHash/s);
   });
@@ -99,7 +124,9 @@ describe('replay core (shared by the page and --replay)', () => {
 
   it('names the valid range for a generation or candidate that does not exist', () => {
     expect(() => recordedCandidate(run, 3, 0)).toThrow(/generation 3 does not exist: this run has generations 0 to 2/);
-    expect(() => recordedCandidate(run, 0, 4)).toThrow(/candidate 4 does not exist: generation 0 has candidates 0 to 3/);
+    expect(() => recordedCandidate(run, 0, 4)).toThrow(
+      /candidate 4 does not exist: generation 0 has candidates 0 to 3/,
+    );
     expect(() => recordedCandidate(run, 0.5, 0)).toThrow(ReplayError);
   });
 

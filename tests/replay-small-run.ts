@@ -7,7 +7,9 @@ import { evaluate, type EvalRecording } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/engines.ts';
 import type { ReplaySimulator } from '../src/core/runfile/replay.ts';
 
-export async function smallRun(opts: { seed?: number; generations?: number; population?: number; engine?: string } = {}): Promise<RunFile> {
+export async function smallRun(
+  opts: { seed?: number; generations?: number; population?: number; engine?: string } = {},
+): Promise<RunFile> {
   await initPhysics(opts.engine);
   const config = resolveRunConfig({
     task: { preset: 'reach', episodeSeconds: 1, encoding: { name: 'torque' } },

@@ -26,7 +26,10 @@ describe('genome codec', () => {
     const bits = new Uint32Array(g.buffer);
     const rng = Rng.from(2, 'test');
     for (let i = 0; i < bits.length; i++) bits[i] = rng.u32();
-    bits[0] = 0x80000000; bits[1] = 0x00000001; bits[2] = 0x7fc00001; bits[3] = 0xffffffff;
+    bits[0] = 0x80000000;
+    bits[1] = 0x00000001;
+    bits[2] = 0x7fc00001;
+    bits[3] = 0xffffffff;
     const back = decodeGenome(encodeGenome(g));
     expect(Array.from(new Uint32Array(back.buffer))).toEqual(Array.from(bits));
   });

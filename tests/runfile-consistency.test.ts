@@ -30,7 +30,10 @@ async function fakeRun(ga: object, seed = 7): Promise<RunFile> {
 
 /** The record's stats made consistent again after its fitness values were edited. */
 function restat(rec: GenerationRecord): void {
-  rec.stats = generationStats(rec.fitness, (i) => Object.fromEntries(Object.entries(rec.terms).map(([n, v]) => [n, v[i]])) as never);
+  rec.stats = generationStats(
+    rec.fitness,
+    (i) => Object.fromEntries(Object.entries(rec.terms).map(([n, v]) => [n, v[i]])) as never,
+  );
 }
 
 /** A copy through the file format, so every check sees exactly what a loader would. */
@@ -57,11 +60,24 @@ describe('consistent runs pass', () => {
       await fakeRun({ elitism: 1, generations: 40, stop: { targetFitness: 0.52, stagnation: null } }),
       await fakeRun({ elitism: 1, generations: 40, stop: { targetFitness: null, stagnation: 2 } }),
     ];
-    expect(runs.map((r) => r.stopReason)).toEqual(['generations', 'generations', 'generations', 'target', 'stagnation']);
+    expect(runs.map((r) => r.stopReason)).toEqual([
+      'generations',
+      'generations',
+      'generations',
+      'target',
+      'stagnation',
+    ]);
     const ctl = new AbortController();
     const config = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 8, generations: 6, elitism: 2 } });
     const part = newRunFile(config, 11, meta);
-    await runEvolution({ run: part, evaluate: fakeEvaluator(), signal: ctl.signal, onGeneration: (rec) => { if (rec.index === 2) ctl.abort(); } }).catch(() => {});
+    await runEvolution({
+      run: part,
+      evaluate: fakeEvaluator(),
+      signal: ctl.signal,
+      onGeneration: (rec) => {
+        if (rec.index === 2) ctl.abort();
+      },
+    }).catch(() => {});
     expect(part.status).toBe('stopped');
     runs.push(reload(part));
     const resumed = reload(part);
@@ -74,51 +90,121 @@ describe('consistent runs pass', () => {
 describe('each inconsistency is found and its field named', () => {
   it('an elite whose result differs from its source (fitness, terms and stats kept consistent with each other)', async () => {
     const base = await fakeRun({ elitism: 2 });
-    const p = problemsOf((run) => {
-      const rec = run.generations[3];
-      rec.fitness[0] = rec.fitness[0] / 2;
-      rec.terms.reach[0] = rec.fitness[0];
-      restat(rec);
-    }, () => structuredClone(base));
-    expect(p[0]).toMatch(/^generations\[3\]\.fitness\[0\]: elite 0 is an unchanged copy .* differs from its source's \(fitness /);
+    const p = problemsOf(
+      (run) => {
+        const rec = run.generations[3];
+        rec.fitness[0] = rec.fitness[0] / 2;
+        rec.terms.reach[0] = rec.fitness[0];
+        restat(rec);
+      },
+      () => structuredClone(base),
+    );
+    expect(p[0]).toMatch(
+      /^generations\[3\]\.fitness\[0\]: elite 0 is an unchanged copy .* differs from its source's \(fitness /,
+    );
   });
 
   it("an elite's stateHash", () => {
-    expect(problemsOf((run) => { run.generations[5].stateHash[1] = '0123456789abcdef'; })[0]).toMatch(/^generations\[5\]\.fitness\[1\]: elite 1 .*\(stateHash\)/);
+    expect(
+      problemsOf((run) => {
+        run.generations[5].stateHash[1] = '0123456789abcdef';
+      })[0],
+    ).toMatch(/^generations\[5\]\.fitness\[1\]: elite 1 .*\(stateHash\)/);
   });
 
   it("best[0].genome swapped with best[1]'s", () => {
-    expect(problemsOf((run) => { [run.best[0].genome, run.best[1].genome] = [run.best[1].genome, run.best[0].genome]; })).toEqual(['best[0].genome: differs from the genome the log rebuilds for generation 40, candidate 7']);
+    expect(
+      problemsOf((run) => {
+        [run.best[0].genome, run.best[1].genome] = [run.best[1].genome, run.best[0].genome];
+      }),
+    ).toEqual(['best[0].genome: differs from the genome the log rebuilds for generation 40, candidate 7']);
   });
 
   it('a best list that is not the best, has a duplicate, or is empty', () => {
-    expect(problemsOf((run) => { run.best.splice(0, 1); })[0]).toMatch(/^best: not the run's best distinct genomes: the log gives \[generation 40 candidate 7 /);
-    expect(problemsOf((run) => { run.best[2] = { ...run.best[1] }; })[0]).toMatch(/^best: not the run's best distinct genomes/);
-    expect(problemsOf((run) => { run.best = []; })).toContain('best: empty, but 41 generations are recorded');
+    expect(
+      problemsOf((run) => {
+        run.best.splice(0, 1);
+      })[0],
+    ).toMatch(/^best: not the run's best distinct genomes: the log gives \[generation 40 candidate 7 /);
+    expect(
+      problemsOf((run) => {
+        run.best[2] = { ...run.best[1] };
+      })[0],
+    ).toMatch(/^best: not the run's best distinct genomes/);
+    expect(
+      problemsOf((run) => {
+        run.best = [];
+      }),
+    ).toContain('best: empty, but 41 generations are recorded');
   });
 
   it('stats contradicting fitness', () => {
-    expect(problemsOf((run) => { run.generations[7].stats.mean += 0.01; })[0]).toMatch(/^generations\[7\]\.stats\.mean: .* does not agree with the generation's fitness values/);
-    expect(problemsOf((run) => { run.generations[7].stats.bestIndex = (run.generations[7].stats.bestIndex + 1) % 32; })[0]).toMatch(/^generations\[7\]\.stats\.bestIndex/);
+    expect(
+      problemsOf((run) => {
+        run.generations[7].stats.mean += 0.01;
+      })[0],
+    ).toMatch(/^generations\[7\]\.stats\.mean: .* does not agree with the generation's fitness values/);
+    expect(
+      problemsOf((run) => {
+        run.generations[7].stats.bestIndex = (run.generations[7].stats.bestIndex + 1) % 32;
+      })[0],
+    ).toMatch(/^generations\[7\]\.stats\.bestIndex/);
   });
 
   it('terms not matching fitness', () => {
-    expect(problemsOf((run) => { run.generations[9].terms.gaitWalk[4] += 0.125; })[0]).toMatch(/^generations\[9\]\.terms: candidate 4's terms give fitness/);
+    expect(
+      problemsOf((run) => {
+        run.generations[9].terms.gaitWalk[4] += 0.125;
+      })[0],
+    ).toMatch(/^generations\[9\]\.terms: candidate 4's terms give fitness/);
   });
 
   it('complete with too few generations; running with a stop reason; complete with a reason the log does not give', () => {
-    expect(problemsOf((run) => { run.config.ga.stop.targetFitness = null; run.stopReason = 'generations'; })[0]).toBe('status: "complete" (stop: generations) with 41 of 200 generations recorded');
-    expect(problemsOf((run) => { run.status = 'running'; })).toContain('stopReason: "target", but a running run has none (status "running")');
-    expect(problemsOf((run) => { run.status = 'running'; run.stopReason = null; })).toContain('status: "running", but the recorded fitness values meet the stop criterion (target): the run is complete');
-    expect(problemsOf((run) => { run.stopReason = 'stagnation'; })).toContain('stopReason: the file says "stagnation", the recorded fitness values give "target"');
+    expect(
+      problemsOf((run) => {
+        run.config.ga.stop.targetFitness = null;
+        run.stopReason = 'generations';
+      })[0],
+    ).toBe('status: "complete" (stop: generations) with 41 of 200 generations recorded');
+    expect(
+      problemsOf((run) => {
+        run.status = 'running';
+      }),
+    ).toContain('stopReason: "target", but a running run has none (status "running")');
+    expect(
+      problemsOf((run) => {
+        run.status = 'running';
+        run.stopReason = null;
+      }),
+    ).toContain(
+      'status: "running", but the recorded fitness values meet the stop criterion (target): the run is complete',
+    );
+    expect(
+      problemsOf((run) => {
+        run.stopReason = 'stagnation';
+      }),
+    ).toContain('stopReason: the file says "stagnation", the recorded fitness values give "target"');
   });
 
   it('evaluated and reused swapped', () => {
-    expect(problemsOf((run) => { const g = run.generations[2]; [g.evaluated, g.reused] = [g.reused, g.evaluated]; })[0]).toBe('generations[2].reused: 28, but the generation has 4 elites (reused, not simulated) and 28 simulated (evaluated 4)');
+    expect(
+      problemsOf((run) => {
+        const g = run.generations[2];
+        [g.evaluated, g.reused] = [g.reused, g.evaluated];
+      })[0],
+    ).toBe(
+      'generations[2].reused: 28, but the generation has 4 elites (reused, not simulated) and 28 simulated (evaluated 4)',
+    );
   });
 
-  it("a tampered bestGait of a generation whose best is an elite", () => {
-    expect(problemsOf((run) => { run.generations[1].bestGait!.steps += 1; })).toContain("generations[1].bestGait: the best candidate is an elite, and its gait report differs from its source's");
+  it('a tampered bestGait of a generation whose best is an elite', () => {
+    expect(
+      problemsOf((run) => {
+        run.generations[1].bestGait!.steps += 1;
+      }),
+    ).toContain(
+      "generations[1].bestGait: the best candidate is an elite, and its gait report differs from its source's",
+    );
   });
 });
 
@@ -132,28 +218,49 @@ describe('the CLI refuses an inconsistent file in one line, exit 2', () => {
   }
 
   it('--replay of swapped best genomes, --resume of an edited elite', async () => {
-    const swapped = tampered('swapped.json', (x) => { [x.best[0].genome, x.best[1].genome] = [x.best[1].genome, x.best[0].genome]; });
+    const swapped = tampered('swapped.json', (x) => {
+      [x.best[0].genome, x.best[1].genome] = [x.best[1].genome, x.best[0].genome];
+    });
     const r = await cli('--replay', swapped, '--generation', '40', '--candidate', '7');
     expect(r.code).toBe(2);
     expect(r.stdout).toBe('');
-    expect(r.stderr).toBe(`error: --replay ${swapped}: best[0].genome: differs from the genome the log rebuilds for generation 40, candidate 7\n`);
-    const elite = tampered('elite.json', (x) => { x.generations[5].stateHash[1] = '0123456789abcdef'; x.config.ga.generations = 200; });
+    expect(r.stderr).toBe(
+      `error: --replay ${swapped}: best[0].genome: differs from the genome the log rebuilds for generation 40, candidate 7\n`,
+    );
+    const elite = tampered('elite.json', (x) => {
+      x.generations[5].stateHash[1] = '0123456789abcdef';
+      x.config.ga.generations = 200;
+    });
     const s = await cli('--resume', elite);
     expect(s.code).toBe(2);
-    expect(s.stderr).toMatch(new RegExp(`^error: --resume ${elite}: generations\\[5\\]\\.fitness\\[1\\]: elite 1 [^\\n]*\\n$`));
+    expect(s.stderr).toMatch(
+      new RegExp(`^error: --resume ${elite}: generations\\[5\\]\\.fitness\\[1\\]: elite 1 [^\\n]*\\n$`),
+    );
   });
 
-  it('--replay of a generation\'s best whose recorded bestGait was edited: MISMATCH naming the gait report, exit 1', async () => {
-    const file = tampered('gait.json', (x) => { x.generations[40].bestGait.distance += 1; });
+  it("--replay of a generation's best whose recorded bestGait was edited: MISMATCH naming the gait report, exit 1", async () => {
+    const file = tampered('gait.json', (x) => {
+      x.generations[40].bestGait.distance += 1;
+    });
     const r = await cli('--replay', file, '--generation', '40', '--candidate', '7');
-    expect(r.stdout).toMatch(/^MISMATCH: gait report \(generations\[40\]\.bestGait: distance recorded [\d.]+, recomputed [\d.]+\)$/m);
+    expect(r.stdout).toMatch(
+      /^MISMATCH: gait report \(generations\[40\]\.bestGait: distance recorded [\d.]+, recomputed [\d.]+\)$/m,
+    );
     expect(r.code).toBe(1);
   });
 
   it('--resume of a run made by another app version is refused, naming the app field', async () => {
-    const other = tampered('other-version.json', (x) => { x.app.version = '0.0.9'; x.status = 'stopped'; x.stopReason = 'aborted'; x.config.ga.stop.targetFitness = null; x.config.ga.generations = 200; });
+    const other = tampered('other-version.json', (x) => {
+      x.app.version = '0.0.9';
+      x.status = 'stopped';
+      x.stopReason = 'aborted';
+      x.config.ga.stop.targetFitness = null;
+      x.config.ga.generations = 200;
+    });
     const r = await cli('--resume', other);
     expect(r.code).toBe(2);
-    expect(r.stderr).toMatch(/^error: --resume .*other-version\.json: app: the run was made by ragdoll-ga 0\.0\.9, this is ragdoll-ga \S+; results of two versions must not mix/);
+    expect(r.stderr).toMatch(
+      /^error: --resume .*other-version\.json: app: the run was made by ragdoll-ga 0\.0\.9, this is ragdoll-ga \S+; results of two versions must not mix/,
+    );
   });
 });

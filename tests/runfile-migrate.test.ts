@@ -24,7 +24,9 @@ function withForeignSettings(): Json {
 }
 
 describe('run file migration', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   it('the current schema refuses the old shape; the migrated file loads with the encoding as stored otherwise', () => {
     const old = withForeignSettings();
@@ -36,7 +38,7 @@ describe('run file migration', () => {
     expect(old.config.task.encoding.gait).toEqual(WALK_GAIT);
   });
 
-  it('the migrated run\'s best replays bit for bit', async () => {
+  it("the migrated run's best replays bit for bit", async () => {
     const run = parseRunFile(JSON.stringify(withForeignSettings()), 'old.json');
     const best = run.best[0];
     const o = await replayCandidate(run, best.generation, best.candidate, inProcess);
@@ -44,13 +46,15 @@ describe('run file migration', () => {
     expect(o.result.fitness).toBe(run.generations[best.generation].fitness[best.candidate]);
   });
 
-  it('an encoding\'s own settings and a setting no encoding has are left for the schema', () => {
+  it("an encoding's own settings and a setting no encoding has are left for the schema", () => {
     const gait = JSON.parse(walkerText) as Json;
     gait.config.task.encoding = { ...gait.config.task.encoding, name: 'gait', gait: { ...WALK_GAIT } };
     expect((migrateRunFile(gait) as Json).config.task.encoding.gait).toEqual(WALK_GAIT);
     expect(migrateRunFile(gait)).toBe(gait);
     const typo = JSON.parse(walkerText) as Json;
     typo.config.task.encoding.standRadus = 0.3;
-    expect(() => parseRunFile(JSON.stringify(typo), 'typo.json')).toThrow(/config\.task\.encoding: Unrecognized key: "standRadus"/);
+    expect(() => parseRunFile(JSON.stringify(typo), 'typo.json')).toThrow(
+      /config\.task\.encoding: Unrecognized key: "standRadus"/,
+    );
   });
 });

@@ -14,7 +14,10 @@ import { encodeGenome, newRunFile, parseRunFile, serializeRunFile, type RunFile 
 const MB = 1024 * 1024;
 
 function syntheticRun(config: RunConfig): RunFile {
-  const run = newRunFile(config, 123456789, { engine: '@dimforge/rapier3d-deterministic-compat@0.21.0', createdAt: '2024-05-01T12:00:00.000Z' });
+  const run = newRunFile(config, 123456789, {
+    engine: '@dimforge/rapier3d-deterministic-compat@0.21.0',
+    createdAt: '2024-05-01T12:00:00.000Z',
+  });
   const { population: P, generations: G, elitism: E } = config.ga;
   const rng = Rng.from(1, 'size');
   const steps = Math.round(config.task.episodeSeconds * config.task.stepHz);
@@ -42,7 +45,12 @@ function syntheticRun(config: RunConfig): RunFile {
   run.best = [0, 1, 2].map((c) => {
     const genome = new Float32Array(len);
     for (let i = 0; i < len; i++) genome[i] = rng.range(-1, 1);
-    return { generation: G - 1, candidate: c, fitness: run.generations[G - 1].fitness[c], genome: encodeGenome(genome) };
+    return {
+      generation: G - 1,
+      candidate: c,
+      fitness: run.generations[G - 1].fitness[c],
+      genome: encodeGenome(genome),
+    };
   });
   run.status = 'complete';
   run.stopReason = 'generations';
@@ -51,7 +59,10 @@ function syntheticRun(config: RunConfig): RunFile {
 
 describe('run file size budget', () => {
   it('100 candidates x 100 generations, default 10 s torque episodes: <= 10 MB, and it reads back', () => {
-    const config = resolveRunConfig({ task: { encoding: { name: 'torque' } }, ga: { population: 100, generations: 100, islands: { count: 1 } } });
+    const config = resolveRunConfig({
+      task: { encoding: { name: 'torque' } },
+      ga: { population: 100, generations: 100, islands: { count: 1 } },
+    });
     expect(config.task.episodeSeconds).toBe(10);
     expect(config.task.encoding.name).toBe('torque');
     const text = serializeRunFile(syntheticRun(config));
@@ -66,7 +77,16 @@ describe('run file size budget', () => {
 
   it('a three-term walking task at 100 x 100 stays within 10 MB too', () => {
     const config = resolveRunConfig({
-      task: { preset: 'walk-thesis', fitness: { terms: [{ term: 'thesisWalk', weight: 1 }, { term: 'headHeight', weight: 1 }, { term: 'reach', weight: 1, mode: 'mean' }] } },
+      task: {
+        preset: 'walk-thesis',
+        fitness: {
+          terms: [
+            { term: 'thesisWalk', weight: 1 },
+            { term: 'headHeight', weight: 1 },
+            { term: 'reach', weight: 1, mode: 'mean' },
+          ],
+        },
+      },
       ga: { population: 100, generations: 100 },
     });
     expect(serializeRunFile(syntheticRun(config)).length).toBeLessThanOrEqual(10 * MB);

@@ -15,7 +15,11 @@ import { ScenarioDecor } from '../src/app/scenario/decor.ts';
 const LIFT = 0.003;
 
 describe('GroundMesh', () => {
-  for (const ground of [{ kind: 'slope', degrees: 5 }, { kind: 'slope', degrees: -8 }, { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 7 }] as const) {
+  for (const ground of [
+    { kind: 'slope', degrees: 5 },
+    { kind: 'slope', degrees: -8 },
+    { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 7 },
+  ] as const) {
     it(`${ground.kind} ${JSON.stringify(ground)}: every vertex on the ground model's surface`, () => {
       const task = resolveTask({ preset: 'walk', ground, target: { x: 3, z: 4, radius: 0.5 } });
       const scene = new THREE.Scene();
@@ -23,7 +27,8 @@ describe('GroundMesh', () => {
       g.set(task);
       const pos = g.drawn!.geometry.attributes.position;
       const m = groundModel(task);
-      let worst = 0, nonzero = 0;
+      let worst = 0,
+        nonzero = 0;
       for (let i = 0; i < pos.count; i++) {
         const want = groundHeight(m, pos.getX(i), pos.getZ(i));
         worst = Math.max(worst, Math.abs(pos.getY(i) - LIFT - want));
@@ -45,14 +50,18 @@ describe('GroundMesh', () => {
 
 describe('ScenarioDecor', () => {
   it('draws a push as an arrow at its part exactly from its first to its last step', () => {
-    const task = resolveTask({ preset: 'walk', pushes: [{ at: 0.5, part: 'chest', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }] });
+    const task = resolveTask({
+      preset: 'walk',
+      pushes: [{ at: 0.5, part: 'chest', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
+    });
     const frames = 61;
     const poses = new Float32Array(frames * FRAME_FLOATS);
     for (let k = 0; k < frames; k++) poses[k * FRAME_FLOATS + PART.chest * POSE_STRIDE + 1] = 1 + k / 100;
     const scene = new THREE.Scene();
     const d = new ScenarioDecor(scene);
     d.load(task, poses);
-    const arrows = () => scene.children.filter((c): c is THREE.ArrowHelper => c instanceof THREE.ArrowHelper && c.visible);
+    const arrows = () =>
+      scene.children.filter((c): c is THREE.ArrowHelper => c instanceof THREE.ArrowHelper && c.visible);
     const shown: number[] = [];
     for (let k = 0; k < frames; k++) {
       d.frame(k, poses);

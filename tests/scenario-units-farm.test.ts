@@ -13,7 +13,15 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { genomeLength } from '../src/core/control/encodings.ts';
 import { hashString } from '../src/core/util/hash.ts';
 import { FarmEvaluator } from '../src/farm/coordinator.ts';
-import { canonicalJson, encodeResult, jobId, parseJobFailure, PROTOCOL, QUEUE, taskHash } from '../src/farm/protocol.ts';
+import {
+  canonicalJson,
+  encodeResult,
+  jobId,
+  parseJobFailure,
+  PROTOCOL,
+  QUEUE,
+  taskHash,
+} from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
 import { engineId, initPhysics } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
@@ -45,7 +53,18 @@ afterAll(async () => {
 });
 
 function resultsHash(rs: readonly EvalResult[]): string {
-  return hashString(canonicalJson(rs.map((r) => ({ fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: r.flags, scenarios: r.scenarios }))));
+  return hashString(
+    canonicalJson(
+      rs.map((r) => ({
+        fitness: r.fitness,
+        terms: r.terms,
+        stateHash: r.stateHash,
+        steps: r.steps,
+        flags: r.flags,
+        scenarios: r.scenarios,
+      })),
+    ),
+  );
 }
 
 /** Job ids of one run still in the queue. */
@@ -56,12 +75,20 @@ async function jobIds(run: string): Promise<string[]> {
 
 describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
   it('first scenarios in chunks, one job per later scenario of the candidates past the gate; every episode checked here; results bit for bit the whole-candidate ones', async () => {
-    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'units', engine: engineId(), verify: { share: 1, salt: 's', simulate: (t, g) => local.evaluate(t, g) } });
+    const farm = await FarmEvaluator.connect({
+      url: redis.url,
+      run: 'units',
+      engine: engineId(),
+      verify: { share: 1, salt: 's', simulate: (t, g) => local.evaluate(t, g) },
+    });
     try {
       await farm.warmUp();
       expect(farm.size).toBe(2);
       const seen: number[] = [];
-      const got = await farm.evaluate(fx.task, fx.genomes, { at: { generation: 0, island: 0 }, onResult: (i) => seen.push(i) });
+      const got = await farm.evaluate(fx.task, fx.genomes, {
+        at: { generation: 0, island: 0 },
+        onResult: (i) => seen.push(i),
+      });
       expect(resultsHash(got)).toBe(resultsHash(fx.whole));
       expect(got).toEqual(fx.whole);
       expect(seen.sort()).toEqual(fx.genomes.map((_, i) => i));
@@ -86,17 +113,40 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
     const lied: string[] = [];
     // Answers instantly, so it takes jobs of both kinds: first scenarios (all made to pass the
     // gate) and the units they add; it leaves the queue after a few answers, as a caught worker would be left.
-    const liar: Worker = new Worker(QUEUE, async (job: Job) => {
-      if (++answered === 6) void liar.close();
-      lied.push(String(job.id));
-      const data = job.data as { count: number; chunkHash: string };
-      const fake = (r: EvalResult): EvalResult => ({ fitness: 0.999, terms: Object.fromEntries(Object.keys(r.terms).map((k) => [k, 0.999])), steps: r.steps, stateHash: '0123456789abcdef', flags: r.flags, gait: r.scenarios![0].gait, quality: r.scenarios![0].quality });
-      return { v: PROTOCOL, chunkHash: data.chunkHash, worker: LIAR, results: Array.from({ length: data.count }, () => encodeResult(fake(fx.whole[0]))) };
-    }, { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 4, name: LIAR });
+    const liar: Worker = new Worker(
+      QUEUE,
+      async (job: Job) => {
+        if (++answered === 6) void liar.close();
+        lied.push(String(job.id));
+        const data = job.data as { count: number; chunkHash: string };
+        const fake = (r: EvalResult): EvalResult => ({
+          fitness: 0.999,
+          terms: Object.fromEntries(Object.keys(r.terms).map((k) => [k, 0.999])),
+          steps: r.steps,
+          stateHash: '0123456789abcdef',
+          flags: r.flags,
+          gait: r.scenarios![0].gait,
+          quality: r.scenarios![0].quality,
+        });
+        return {
+          v: PROTOCOL,
+          chunkHash: data.chunkHash,
+          worker: LIAR,
+          results: Array.from({ length: data.count }, () => encodeResult(fake(fx.whole[0]))),
+        };
+      },
+      { connection: { host: '127.0.0.1', port: redis.port }, concurrency: 4, name: LIAR },
+    );
     liar.on('error', () => {});
     await liar.waitUntilReady();
     const said: string[] = [];
-    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'liar', engine: engineId(), onStatus: (m) => said.push(m), verify: { share: 1, salt: 's', simulate: (t, g) => local.evaluate(t, g) } });
+    const farm = await FarmEvaluator.connect({
+      url: redis.url,
+      run: 'liar',
+      engine: engineId(),
+      onStatus: (m) => said.push(m),
+      verify: { share: 1, salt: 's', simulate: (t, g) => local.evaluate(t, g) },
+    });
     try {
       await farm.warmUp();
       const got = await farm.evaluate(fx.task, fx.genomes, { at: { generation: 0, island: 0 } });
@@ -104,7 +154,9 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
       // It answered first scenarios and later-scenario units: both were taken back.
       expect(lied.some((id) => id.endsWith('-s0')) && lied.some((id) => !id.endsWith('-s0'))).toBe(true);
       expect(farm.refusals().map((r) => r.worker)).toEqual([LIAR]);
-      expect(said.join('\n')).toMatch(/worker liar-host:4343 refused: generation 0, genome \d+: its result differs from the re-simulation here/);
+      expect(said.join('\n')).toMatch(
+        /worker liar-host:4343 refused: generation 0, genome \d+: its result differs from the re-simulation here/,
+      );
     } finally {
       await farm.close();
       await liar.close(true);
@@ -123,14 +175,32 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
     };
     try {
       const floats = genomeLength(fx.task);
-      const base = { run: 'bad', island: 0, generation: 0, start: 0, count: 1, floats, total: 1, chunkHash: '0000000000000000', task: fx.task, taskHash: taskHash(fx.task), app: 'x', engine: engineId() };
+      const base = {
+        run: 'bad',
+        island: 0,
+        generation: 0,
+        start: 0,
+        count: 1,
+        floats,
+        total: 1,
+        chunkHash: '0000000000000000',
+        task: fx.task,
+        taskHash: taskHash(fx.task),
+        app: 'x',
+        engine: engineId(),
+      };
       await queue.add('evaluate', { ...base, v: PROTOCOL - 1 }, { jobId: 'bad-0-0-0-1' });
       // The app check would refuse the job before its scenario is read: the worker's own app, read from its heartbeat.
       const beat = JSON.parse((await client.get((await client.keys('ragdoll-ga:worker:*'))[0]))!) as { app: string };
       await queue.add('evaluate', { ...base, v: PROTOCOL, app: beat.app, scenario: 5 }, { jobId: 'bad-0-0-0-1-s5' });
-      const old = parseJobFailure(await failure('bad-0-0-0-1')), missing = parseJobFailure(await failure('bad-0-0-0-1-s5'));
+      const old = parseJobFailure(await failure('bad-0-0-0-1')),
+        missing = parseJobFailure(await failure('bad-0-0-0-1-s5'));
       expect(old.code).toBe('refused');
-      expect(old.message).toMatch(new RegExp(`^refused by \\S+: job bad-0-0-0-1 speaks farm protocol ${PROTOCOL - 1}, this worker protocol ${PROTOCOL} \\(run the same version`));
+      expect(old.message).toMatch(
+        new RegExp(
+          `^refused by \\S+: job bad-0-0-0-1 speaks farm protocol ${PROTOCOL - 1}, this worker protocol ${PROTOCOL} \\(run the same version`,
+        ),
+      );
       expect(missing.code).toBe('malformed');
       expect(missing.message).toMatch(/^malformed job bad-0-0-0-1-s5: scenario 5 of a task with 3 scenarios \(0-2\)$/);
     } finally {

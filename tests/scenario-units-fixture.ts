@@ -36,6 +36,7 @@ export function unitFixture(): UnitFixture {
   const gate = sorted[Math.floor(sorted.length / 2)];
   const task = resolveTask({ preset: 'stand', episodeSeconds: 1, scenarios: SCENARIOS, scenarioGate: gate });
   const passing = first.flatMap((f, i) => (f >= gate ? [i] : []));
-  if (passing.length === 0 || passing.length === genomes.length) throw new Error(`the fixture's gate ${gate} does not split the candidates (${first.join(', ')})`);
+  if (passing.length === 0 || passing.length === genomes.length)
+    throw new Error(`the fixture's gate ${gate} does not split the candidates (${first.join(', ')})`);
   return { task, genomes, whole: genomes.map((g) => evaluate(g, task)), passing };
 }

@@ -18,7 +18,6 @@ import { SimPool } from '../src/workers/pool.ts';
 import { unitFixture, type UnitFixture } from './scenario-units-fixture.ts';
 import { watchedPool as watched, type Posted } from './watched-pool.ts';
 
-
 let fx: UnitFixture;
 let open: SimPool[] = [];
 
@@ -42,7 +41,18 @@ const scenario = (p: Posted) => scenarioOf(fx.task, p.task);
 
 /** The fields a candidate's result is judged by, hashed as canonical JSON (-0 and key order included). */
 function resultsHash(rs: readonly EvalResult[]): string {
-  return hashString(canonicalJson(rs.map((r) => ({ fitness: Object.is(r.fitness, -0) ? '-0' : r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: r.flags, scenarios: r.scenarios }))));
+  return hashString(
+    canonicalJson(
+      rs.map((r) => ({
+        fitness: Object.is(r.fitness, -0) ? '-0' : r.fitness,
+        terms: r.terms,
+        stateHash: r.stateHash,
+        steps: r.steps,
+        flags: r.flags,
+        scenarios: r.scenarios,
+      })),
+    ),
+  );
 }
 
 describe('SimPool: a scenario task as (candidate, scenario) units', () => {
@@ -66,7 +76,12 @@ describe('SimPool: a scenario task as (candidate, scenario) units', () => {
     expect(fx.whole.some((r) => r.scenarios!.every((s) => !s.skipped))).toBe(true);
 
     const sent = (s: number | 'whole') => w.posted.filter((p) => scenario(p) === s).reduce((n, p) => n + p.count, 0);
-    expect([sent('whole'), sent(0), sent(1), sent(2)]).toEqual([0, fx.genomes.length, fx.passing.length, fx.passing.length]);
+    expect([sent('whole'), sent(0), sent(1), sent(2)]).toEqual([
+      0,
+      fx.genomes.length,
+      fx.passing.length,
+      fx.passing.length,
+    ]);
     // Every first scenario went out before any later one (they were queued first).
     const lastFirst = w.posted.map(scenario).lastIndexOf(0);
     expect(w.posted.slice(0, lastFirst + 1).every((p) => scenario(p) === 0)).toBe(true);
@@ -81,18 +96,36 @@ describe('SimPool: a scenario task as (candidate, scenario) units', () => {
     const w = watchedPool();
     const pick = fx.passing[0];
     const rec = await recordOne(w.pool, fx.task, fx.genomes[pick]);
-    expect(w.posted.map((p) => ({ scenario: scenario(p), count: p.count, record: p.record }))).toEqual([{ scenario: 'whole', count: 1, record: true }]);
+    expect(w.posted.map((p) => ({ scenario: scenario(p), count: p.count, record: p.record }))).toEqual([
+      { scenario: 'whole', count: 1, record: true },
+    ]);
     expect(rec.poses.length).toBeGreaterThan(0);
     const { fitness, terms, stateHash, steps, flags, scenarios } = fx.whole[pick];
-    expect({ fitness: rec.fitness, terms: rec.terms, stateHash: rec.stateHash, steps: rec.steps, flags: rec.flags, scenarios: rec.scenarios }).toEqual({ fitness, terms, stateHash, steps, flags, scenarios });
+    expect({
+      fitness: rec.fitness,
+      terms: rec.terms,
+      stateHash: rec.stateHash,
+      steps: rec.steps,
+      flags: rec.flags,
+      scenarios: rec.scenarios,
+    }).toEqual({ fitness, terms, stateHash, steps, flags, scenarios });
   });
 
   it('aborting a call stops its units (the worker running one is terminated); the pool then gives the same results again', async () => {
     const stop = new AbortController();
     // Aborted the moment a later-scenario unit is handed to a worker: the call is certainly in its units then.
-    const w = watchedPool({ onPost: (p) => { if (scenario(p) !== 0) stop.abort(); } });
+    const w = watchedPool({
+      onPost: (p) => {
+        if (scenario(p) !== 0) stop.abort();
+      },
+    });
     let reported = 0;
-    const call = w.pool.evaluate(fx.task, fx.genomes, { signal: stop.signal, onResult: () => { reported++; } });
+    const call = w.pool.evaluate(fx.task, fx.genomes, {
+      signal: stop.signal,
+      onResult: () => {
+        reported++;
+      },
+    });
     await expect(call).rejects.toMatchObject({ name: 'AbortError' });
     const atAbort = w.posted.length;
     expect(w.terminated.length).toBeGreaterThanOrEqual(1);

@@ -26,8 +26,22 @@ describe('the settings catalogue', () => {
   });
 
   it("the page's fields for those settings share label, help, path and choices", () => {
-    for (const id of ['episodeSeconds', 'population', 'generations', 'elitism', 'selection', 'tournamentSize', 'crossover', 'crossoverRate', 'mutation', 'mutationRate', 'sigma', 'seed']) {
-      const s = SETTING_BY_ID[id], page = FIELD_BY_ID[id];
+    for (const id of [
+      'episodeSeconds',
+      'population',
+      'generations',
+      'elitism',
+      'selection',
+      'tournamentSize',
+      'crossover',
+      'crossoverRate',
+      'mutation',
+      'mutationRate',
+      'sigma',
+      'seed',
+    ]) {
+      const s = SETTING_BY_ID[id],
+        page = FIELD_BY_ID[id];
       expect(page.label).toBe(s.label);
       expect(page.help.startsWith(s.help)).toBe(true);
       expect(page.path).toBe(s.path.join('.'));
@@ -47,7 +61,7 @@ describe('the settings catalogue', () => {
     expect([SETTING_BY_ID.seed.min, SETTING_BY_ID.seed.max]).toEqual([0, MAX_SEED]);
   });
 
-  it('help says what the code does: variable crossover draws 1..n-1 cuts; the physics rate is the default task\'s', () => {
+  it("help says what the code does: variable crossover draws 1..n-1 cuts; the physics rate is the default task's", () => {
     expect(CROSSOVERS.variable.description).toMatch(/1 to genes-1/);
     expect(FIELD_BY_ID.crossover.help).toContain(`variable: ${CROSSOVERS.variable.description}`);
     expect(helpText()).toContain(`variable: ${CROSSOVERS.variable.description}`);
@@ -67,7 +81,9 @@ describe('one seed schema', () => {
     for (const bad of [-1, 1.5, MAX_SEED + 1]) {
       expect(() => parseSeed(bad)).toThrow('seed: must be a whole number from 0 to 4294967295');
       // (the page's own number parsing answers first for a fraction)
-      expect(validateForm({ ...defaultValues(2), seed: String(bad) }).errors.seed).toBe(Number.isInteger(bad) ? 'must be a whole number from 0 to 4294967295' : 'must be a whole number, got 1.5');
+      expect(validateForm({ ...defaultValues(2), seed: String(bad) }).errors.seed).toBe(
+        Number.isInteger(bad) ? 'must be a whole number from 0 to 4294967295' : 'must be a whole number, got 1.5',
+      );
       expect(() => parseCommand(['--seed', String(bad)])).toThrow(UsageError);
       expect(RunFileSchema.shape.seed).toBe(SeedSchema);
       expect(SeedSchema.safeParse(bad).success).toBe(false);
@@ -77,7 +93,13 @@ describe('one seed schema', () => {
 
 describe('ConfigError carries structured issues', () => {
   it('one { path, message } per problem, in both halves of a run config', () => {
-    const e = (() => { try { resolveRunConfig({ task: { episodeSeconds: -1 }, ga: { mutation: { rate: 2 } } }); } catch (x) { return x; } })();
+    const e = (() => {
+      try {
+        resolveRunConfig({ task: { episodeSeconds: -1 }, ga: { mutation: { rate: 2 } } });
+      } catch (x) {
+        return x;
+      }
+    })();
     expect(e).toBeInstanceOf(ConfigError);
     const issues = (e as ConfigError).issues;
     expect(issues.map((i) => i.path)).toEqual(['task.episodeSeconds', 'ga.mutation.rate']);

@@ -26,7 +26,9 @@ function inWorker(w: Worker, task: TaskConfig, gs: Float32Array[]): Promise<Eval
 }
 
 describe('evaluate is deterministic', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   for (const [name, task] of Object.entries(tasks)) {
     it(`${name}: same genome, interleaved with others, gives the same fitness and stateHash`, () => {
@@ -51,7 +53,9 @@ describe('evaluate is deterministic', () => {
       w1 = spawnTsWorker(entry);
       w2 = spawnTsWorker(entry);
     });
-    afterAll(async () => { await Promise.all([w1?.terminate(), w2?.terminate()]); });
+    afterAll(async () => {
+      await Promise.all([w1?.terminate(), w2?.terminate()]);
+    });
 
     it('two threads, in opposite orders, agree bit for bit with the main thread', async () => {
       const task = tasks.torque;

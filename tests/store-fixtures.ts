@@ -3,7 +3,13 @@
 import { defaultTask } from '../src/core/task.ts';
 import { defaultCmaEsConfig, defaultIslandConfig } from '../src/core/search/config.ts';
 import { genomeLength } from '../src/core/control/encodings.ts';
-import { encodeGenome, RUN_VERSION, type BestGenome, type GenerationRecord, type RunFile } from '../src/core/runfile/index.ts';
+import {
+  encodeGenome,
+  RUN_VERSION,
+  type BestGenome,
+  type GenerationRecord,
+  type RunFile,
+} from '../src/core/runfile/index.ts';
 
 /** A short episode keeps the verbatim best genomes small. */
 const TASK = { ...defaultTask(), episodeSeconds: 0.25 };
@@ -15,9 +21,19 @@ export function sampleGeneration(index: number, salt = 0): GenerationRecord {
     index,
     fitness,
     terms: { reach: fitness.slice() },
-    stateHash: fitness.map((_, i) => `${index.toString(16).padStart(8, '0')}${(i + salt).toString(16).padStart(8, '0')}`),
+    stateHash: fitness.map(
+      (_, i) => `${index.toString(16).padStart(8, '0')}${(i + salt).toString(16).padStart(8, '0')}`,
+    ),
     elite: [index > 0, false, false, false],
-    stats: { best: Math.max(...fitness), mean: 0.24375, median: 0.1875, min: Math.min(...fitness), std: 0.15, bestIndex: 2, bestTerms: { reach: Math.max(...fitness) } },
+    stats: {
+      best: Math.max(...fitness),
+      mean: 0.24375,
+      median: 0.1875,
+      min: Math.min(...fitness),
+      std: 0.15,
+      bestIndex: 2,
+      bestTerms: { reach: Math.max(...fitness) },
+    },
     genomeHash: `feedbeef${index.toString(16).padStart(8, '0')}`,
     evaluated: index > 0 ? 3 : 4,
     reused: index > 0 ? 1 : 0,
@@ -40,8 +56,12 @@ export function sampleRun(o: { seed: number; generations: number; createdAt?: st
     config: {
       task: TASK,
       ga: {
-        strategy: 'ga', cmaes: defaultCmaEsConfig(), islands: defaultIslandConfig(),
-        population: 4, generations: 10, elitism: 1,
+        strategy: 'ga',
+        cmaes: defaultCmaEsConfig(),
+        islands: defaultIslandConfig(),
+        population: 4,
+        generations: 10,
+        elitism: 1,
         selection: { kind: 'tournament', tournamentSize: 2 },
         crossover: { kind: 'one-point', rate: 0.9 },
         mutation: { kind: 'gaussian', rate: 0.05, sigma: 0.1 },

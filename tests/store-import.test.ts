@@ -23,14 +23,21 @@ async function storeWithOneRun() {
   if (existing.kind !== 'imported') throw new Error('setup failed');
   return { store, existingId: existing.id };
 }
-afterEach(() => { while (stores.length) stores.pop()!.close(); });
+afterEach(() => {
+  while (stores.length) stores.pop()!.close();
+});
 
-const never = () => { throw new Error('no duplicate expected'); };
+const never = () => {
+  throw new Error('no duplicate expected');
+};
 
 async function refused(store: RunStore, body: string, source: string, message: RegExp) {
   const before = await store.listRuns();
   const snapshot = await Promise.all(before.map((r) => store.getRun(r.id).then(serializeRunFile)));
-  const err = await importRunText(store, body, { source, confirmDuplicate: never }).then(() => null, (e: unknown) => e);
+  const err = await importRunText(store, body, { source, confirmDuplicate: never }).then(
+    () => null,
+    (e: unknown) => e,
+  );
   expect(err).toBeInstanceOf(ImportError);
   expect((err as Error).message).toMatch(message);
   expect((err as Error).message).toContain(source);
@@ -80,10 +87,23 @@ describe('run import', () => {
   it('refuses an oversized file before reading or parsing it', async () => {
     const { store } = await storeWithOneRun();
     let read = false;
-    const file = { name: 'huge.json', size: 60 * 1024 * 1024, text: async () => { read = true; return text; } };
-    await expect(readRunFile(file)).rejects.toThrow(/huge\.json is 60\.0 MB; run files larger than 50\.0 MB are refused/);
+    const file = {
+      name: 'huge.json',
+      size: 60 * 1024 * 1024,
+      text: async () => {
+        read = true;
+        return text;
+      },
+    };
+    await expect(readRunFile(file)).rejects.toThrow(
+      /huge\.json is 60\.0 MB; run files larger than 50\.0 MB are refused/,
+    );
     expect(read).toBe(false);
-    const err = await importRunText(store, text, { source: 'small-limit.json', confirmDuplicate: never, maxBytes: 100 }).catch((e: unknown) => e);
+    const err = await importRunText(store, text, {
+      source: 'small-limit.json',
+      confirmDuplicate: never,
+      maxBytes: 100,
+    }).catch((e: unknown) => e);
     expect(err).toBeInstanceOf(ImportError);
     expect((err as Error).message).toMatch(/larger than 100 bytes/);
     expect(await store.listRuns()).toHaveLength(1);
@@ -92,7 +112,13 @@ describe('run import', () => {
   it('asks before storing the same run again, and keeps both under distinct names when told to', async () => {
     const { store, existingId } = await storeWithOneRun();
     let asked: string[] = [];
-    const skipped = await importRunText(store, text, { source: 'first.json', confirmDuplicate: (ex) => { asked = ex.map((r) => r.id); return false; } });
+    const skipped = await importRunText(store, text, {
+      source: 'first.json',
+      confirmDuplicate: (ex) => {
+        asked = ex.map((r) => r.id);
+        return false;
+      },
+    });
     expect(skipped.kind).toBe('skipped');
     expect(asked).toEqual([existingId]);
     expect(await store.listRuns()).toHaveLength(1);
@@ -105,14 +131,28 @@ describe('run import', () => {
   it('fetches a shared run, and names the problem when it cannot', async () => {
     const ok = await fetchRunText('https://example.test/r.json', async () => new Response(text));
     expect(ok).toBe(text);
-    await expect(fetchRunText('https://example.test/missing.json', async () => new Response('nope', { status: 404, statusText: 'Not Found' })))
-      .rejects.toThrow(/missing\.json could not be fetched: HTTP 404 Not Found/);
-    await expect(fetchRunText('https://example.test/x.json', async () => { throw new TypeError('Failed to fetch'); }))
-      .rejects.toThrow(/could not be fetched \(Failed to fetch\).*CORS/);
+    await expect(
+      fetchRunText(
+        'https://example.test/missing.json',
+        async () => new Response('nope', { status: 404, statusText: 'Not Found' }),
+      ),
+    ).rejects.toThrow(/missing\.json could not be fetched: HTTP 404 Not Found/);
+    await expect(
+      fetchRunText('https://example.test/x.json', async () => {
+        throw new TypeError('Failed to fetch');
+      }),
+    ).rejects.toThrow(/could not be fetched \(Failed to fetch\).*CORS/);
     // A body that keeps coming is cut off at the limit, not buffered whole.
     let pulled = 0;
-    const endless = new ReadableStream<Uint8Array>({ pull(c) { pulled++; c.enqueue(new Uint8Array(1024)); } });
-    await expect(fetchRunText('https://example.test/endless.json', async () => new Response(endless), 10_000)).rejects.toThrow(/larger than 9\.8 KB/);
+    const endless = new ReadableStream<Uint8Array>({
+      pull(c) {
+        pulled++;
+        c.enqueue(new Uint8Array(1024));
+      },
+    });
+    await expect(
+      fetchRunText('https://example.test/endless.json', async () => new Response(endless), 10_000),
+    ).rejects.toThrow(/larger than 9\.8 KB/);
     expect(pulled).toBeLessThan(20);
   });
 

@@ -13,10 +13,15 @@ async function freshStore(name = `test-${++n}`, opts = {}) {
   opened.push(s);
   return { store: s, name };
 }
-afterEach(() => { while (opened.length) opened.pop()!.close(); });
+afterEach(() => {
+  while (opened.length) opened.pop()!.close();
+});
 
 async function expectStoreError(p: Promise<unknown>, code: string, text?: RegExp) {
-  const err = await p.then(() => null, (e: unknown) => e);
+  const err = await p.then(
+    () => null,
+    (e: unknown) => e,
+  );
   expect(err).toBeInstanceOf(StoreError);
   expect((err as StoreError).code).toBe(code);
   if (text) expect((err as StoreError).message).toMatch(text);
@@ -40,7 +45,13 @@ describe('run store', () => {
     const full = sampleRun({ seed: 3, generations: 3 });
     const id = await store.createRun({ ...full, generations: [], best: [], status: 'running' });
     for (const g of full.generations) {
-      await store.appendGeneration(id, g, sampleBest(g.index), g.index === 2 ? 'complete' : 'running', g.index === 2 ? 'generations' : null);
+      await store.appendGeneration(
+        id,
+        g,
+        sampleBest(g.index),
+        g.index === 2 ? 'complete' : 'running',
+        g.index === 2 ? 'generations' : null,
+      );
     }
     const back = await store.getRun(id);
     expect(back.generations).toEqual(full.generations);
@@ -57,8 +68,16 @@ describe('run store', () => {
     const run = sampleRun({ seed: 1, generations: 2 });
     const id = await store.createRun(run);
     const before = serializeRunFile(await store.getRun(id));
-    await expectStoreError(store.appendGeneration(id, sampleGeneration(1, 99), [], 'running', null), 'conflict', /Generation 1 .* already stored/);
-    await expectStoreError(store.appendGeneration(id, sampleGeneration(5, 99), [], 'running', null), 'conflict', /must be saved in order/);
+    await expectStoreError(
+      store.appendGeneration(id, sampleGeneration(1, 99), [], 'running', null),
+      'conflict',
+      /Generation 1 .* already stored/,
+    );
+    await expectStoreError(
+      store.appendGeneration(id, sampleGeneration(5, 99), [], 'running', null),
+      'conflict',
+      /must be saved in order/,
+    );
     expect(serializeRunFile(await store.getRun(id))).toBe(before);
   });
 
@@ -93,8 +112,12 @@ describe('run store', () => {
     const { store: tabA, name } = await freshStore();
     const { store: tabB } = await freshStore(name);
     const id = await tabA.createRun(sampleRun({ seed: 2, generations: 1 }));
-    const a = sampleGeneration(1, 10), b = sampleGeneration(1, 20);
-    const outcomes = await Promise.allSettled([tabA.appendGeneration(id, a, [], 'running', null), tabB.appendGeneration(id, b, [], 'running', null)]);
+    const a = sampleGeneration(1, 10),
+      b = sampleGeneration(1, 20);
+    const outcomes = await Promise.allSettled([
+      tabA.appendGeneration(id, a, [], 'running', null),
+      tabB.appendGeneration(id, b, [], 'running', null),
+    ]);
     expect(outcomes.filter((o) => o.status === 'fulfilled')).toHaveLength(1);
     const failed = outcomes.find((o) => o.status === 'rejected') as PromiseRejectedResult;
     expect(failed.reason).toBeInstanceOf(StoreError);
@@ -124,9 +147,15 @@ describe('run store', () => {
     // Simulates a full disk: the browser fails the write with a QuotaExceededError.
     const proto = globalThis.IDBObjectStore.prototype;
     const realPut = proto.put;
-    proto.put = function () { throw new DOMException('The quota has been exceeded.', 'QuotaExceededError'); };
+    proto.put = function () {
+      throw new DOMException('The quota has been exceeded.', 'QuotaExceededError');
+    };
     try {
-      const err = await expectStoreError(store.appendGeneration(id, sampleGeneration(1, 5), sampleBest(1, 5), 'running', null), 'quota', /Storage is full/);
+      const err = await expectStoreError(
+        store.appendGeneration(id, sampleGeneration(1, 5), sampleBest(1, 5), 'running', null),
+        'quota',
+        /Storage is full/,
+      );
       expect(err.message).toMatch(/generation 1/);
     } finally {
       proto.put = realPut;
@@ -136,10 +165,23 @@ describe('run store', () => {
 
   it('renames, lists newest first, and gives clashing names a suffix', async () => {
     const { store } = await freshStore();
-    const older = await store.createRun(sampleRun({ seed: 1, generations: 1, createdAt: '2024-01-01T00:00:00.000Z' }), 'mine');
-    const newer = await store.createRun(sampleRun({ seed: 2, generations: 1, createdAt: '2025-01-01T00:00:00.000Z' }), 'mine');
-    const third = await store.createRun(sampleRun({ seed: 3, generations: 1, createdAt: '2023-01-01T00:00:00.000Z' }), 'mine');
-    expect((await store.listRuns()).map((r) => [r.id, r.name])).toEqual([[newer, 'mine (2)'], [older, 'mine'], [third, 'mine (3)']]);
+    const older = await store.createRun(
+      sampleRun({ seed: 1, generations: 1, createdAt: '2024-01-01T00:00:00.000Z' }),
+      'mine',
+    );
+    const newer = await store.createRun(
+      sampleRun({ seed: 2, generations: 1, createdAt: '2025-01-01T00:00:00.000Z' }),
+      'mine',
+    );
+    const third = await store.createRun(
+      sampleRun({ seed: 3, generations: 1, createdAt: '2023-01-01T00:00:00.000Z' }),
+      'mine',
+    );
+    expect((await store.listRuns()).map((r) => [r.id, r.name])).toEqual([
+      [newer, 'mine (2)'],
+      [older, 'mine'],
+      [third, 'mine (3)'],
+    ]);
     await store.renameRun(older, '  walking champion ');
     expect((await store.listRuns()).find((r) => r.id === older)?.name).toBe('walking champion');
     await expectStoreError(store.renameRun(older, '   '), 'invalid', /empty/);
@@ -153,7 +195,9 @@ describe('run store', () => {
     const id = await store.createRun(run);
     expect((await store.findSameRun!(run)).map((r) => r.id)).toEqual([id]);
     expect(await store.findSameRun!({ ...run, seed: 10 })).toEqual([]);
-    expect(await store.findSameRun!({ ...run, config: { ...run.config, ga: { ...run.config.ga, population: 5 } } })).toEqual([]);
+    expect(
+      await store.findSameRun!({ ...run, config: { ...run.config, ga: { ...run.config.ga, population: 5 } } }),
+    ).toEqual([]);
   });
 
   it('deletes a run with all its generations and leaves the others alone', async () => {
@@ -200,7 +244,11 @@ describe('run store', () => {
 
   it('steps aside when another tab upgrades the database, and says so', async () => {
     let told = 0;
-    const { store, name } = await freshStore(undefined, { onVersionChange: () => { told++; } });
+    const { store, name } = await freshStore(undefined, {
+      onVersionChange: () => {
+        told++;
+      },
+    });
     await store.createRun(sampleRun({ seed: 1, generations: 1 }));
     // A newer version opening elsewhere must not be blocked by this connection.
     const newer = await openDB(name, 2);

@@ -17,12 +17,24 @@ import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
 
 /** Torque encoding, 1 s: 60 genes × 51 = 3060 floats (CMA-ES: diagonal covariance). */
 const large = (strategy: StrategyName, ga: object = {}): RunConfig =>
-  resolveRunConfig({ task: { episodeSeconds: 1, encoding: { name: 'torque' } }, ga: { strategy, population: 10, generations: 8, elitism: 2, ...ga } });
+  resolveRunConfig({
+    task: { episodeSeconds: 1, encoding: { name: 'torque' } },
+    ga: { strategy, population: 10, generations: 8, elitism: 2, ...ga },
+  });
 /** One repeated gene: 51 floats (CMA-ES: full covariance). */
 const small = (strategy: StrategyName, ga: object = {}): RunConfig =>
-  resolveRunConfig({ task: { episodeSeconds: 1, encoding: { name: 'torque', cycleGenes: 1 } }, ga: { strategy, population: 12, generations: 8, elitism: 2, ...ga } });
+  resolveRunConfig({
+    task: { episodeSeconds: 1, encoding: { name: 'torque', cycleGenes: 1 } },
+    ga: { strategy, population: 12, generations: 8, elitism: 2, ...ga },
+  });
 
-const result = (fitness: number, hash = 'h'): CandidateResult => ({ fitness, terms: { reach: fitness }, stateHash: hash, steps: 60, flags: { nonFinite: false, outOfArena: false } });
+const result = (fitness: number, hash = 'h'): CandidateResult => ({
+  fitness,
+  terms: { reach: fitness },
+  stateHash: hash,
+  steps: 60,
+  flags: { nonFinite: false, outOfArena: false },
+});
 
 /** Runs a strategy with `fitness` (elites get their known result, as the driver does); every generation's genomes are kept. */
 function drive(s: SearchStrategy, generations: number, fitness: (g: Float32Array) => CandidateResult = fakeResult) {
@@ -50,10 +62,14 @@ describe.each(STRATEGY_NAMES.map((name) => [name]))('strategy contract: %s', (na
     const s = createStrategy(large(name), 1);
     expect([s.config.ga.strategy, s.seed, s.generation]).toEqual([name, 1, 0]);
     // Same config and seed under every other name: another first generation (not an alias).
-    for (const other of STRATEGY_NAMES.filter((n) => n !== name)) expect(createStrategy(large(other), 1).genomeHash()).not.toBe(s.genomeHash());
+    for (const other of STRATEGY_NAMES.filter((n) => n !== name))
+      expect(createStrategy(large(other), 1).genomeHash()).not.toBe(s.genomeHash());
   });
 
-  for (const [label, make] of [['3060 genes', large], ['51 genes', small]] as const) {
+  for (const [label, make] of [
+    ['3060 genes', large],
+    ['51 genes', small],
+  ] as const) {
     it(`${label}: ask() returns the population, genomes of the task's length, in [-1, 1], every generation`, () => {
       const c = make(name);
       const s = createStrategy(c, 3);
@@ -71,7 +87,9 @@ describe.each(STRATEGY_NAMES.map((name) => [name]))('strategy contract: %s', (na
 
     it(`${label}: deterministic from the seed; another seed gives another run`, () => {
       const c = make(name);
-      const a = drive(createStrategy(c, 11), 6), b = drive(createStrategy(c, 11), 6), other = drive(createStrategy(c, 12), 6);
+      const a = drive(createStrategy(c, 11), 6),
+        b = drive(createStrategy(c, 11), 6),
+        other = drive(createStrategy(c, 12), 6);
       expect(a.records).toEqual(b.records);
       expect(a.genomes.map(hashGenomes)).toEqual(b.genomes.map(hashGenomes));
       expect(a.records.map((r) => r.genomeHash)).not.toEqual(other.records.map((r) => r.genomeHash));
@@ -94,7 +112,11 @@ describe.each(STRATEGY_NAMES.map((name) => [name]))('strategy contract: %s', (na
 
   it('never emits NaN or a gene outside [-1, 1], whatever the fitness says', () => {
     // Fitness that drives every gene to the +1 bound, all-equal fitness, and wildly spread fitness.
-    const toCorner = (g: Float32Array) => { let s = 0; for (const x of g) s += x; return result(1e6 + s); };
+    const toCorner = (g: Float32Array) => {
+      let s = 0;
+      for (const x of g) s += x;
+      return result(1e6 + s);
+    };
     const flat = () => result(0);
     const wild = (g: Float32Array) => result(g[0] > 0 ? 1e300 : 1e-300);
     for (const f of [toCorner, flat, wild]) {
@@ -111,7 +133,9 @@ describe.each(STRATEGY_NAMES.map((name) => [name]))('strategy contract: %s', (na
     const before = s.genomeHash();
     const n = s.ask().length;
     expect(() => s.tell([])).toThrow(`generation 0: expected ${n} results (one per candidate), got 0`);
-    expect(() => s.tell(s.ask().map((_, i) => result(i === 3 ? -1 : 0.5)))).toThrow('generation 0, candidate 3: fitness -1 is negative');
+    expect(() => s.tell(s.ask().map((_, i) => result(i === 3 ? -1 : 0.5)))).toThrow(
+      'generation 0, candidate 3: fitness -1 is negative',
+    );
     expect(s.generation).toBe(0);
     expect(s.genomeHash()).toBe(before);
   });
@@ -132,14 +156,21 @@ describe.each(STRATEGY_NAMES.map((name) => [name]))('strategy contract: %s', (na
     const c = small(name);
     const { records } = drive(createStrategy(c, 21), 3);
     let err: unknown;
-    try { resumeStrategy(c, 22, records); } catch (e) { err = e; }
+    try {
+      resumeStrategy(c, 22, records);
+    } catch (e) {
+      err = e;
+    }
     expect(err).toBeInstanceOf(GenerationMismatchError);
     expect((err as Error).message).toMatch(/^generation 0: rebuilt genomes hash to [0-9a-f]{16} but the run recorded/);
   });
 
   it('a run file written by the driver reads back and rebuilds every generation the evaluator saw', async () => {
     const log: Float32Array[][] = [];
-    const run = await runEvolution({ run: newRunFile(large(name, { generations: 5 }), 9, { engine: 'e', createdAt: '2024-01-01T00:00:00.000Z' }), evaluate: fakeEvaluator(log) });
+    const run = await runEvolution({
+      run: newRunFile(large(name, { generations: 5 }), 9, { engine: 'e', createdAt: '2024-01-01T00:00:00.000Z' }),
+      evaluate: fakeEvaluator(log),
+    });
     const reread = parseRunFile(serializeRunFile(run), 'run.json');
     expect(reread.config.ga.strategy).toBe(name);
     const elites = eliteCount(reread.config);
@@ -172,7 +203,9 @@ describe('CMA-ES as a strategy', () => {
 
   it('generation 0 is spread around genome 0 with the configured sigma', () => {
     for (const sigma of [0.1, 0.3]) {
-      const genes = createStrategy(large('cma-es', { cmaes: { sigma } }), 4).ask().flatMap((c) => [...c.genome]);
+      const genes = createStrategy(large('cma-es', { cmaes: { sigma } }), 4)
+        .ask()
+        .flatMap((c) => [...c.genome]);
       const mean = genes.reduce((a, b) => a + b, 0) / genes.length;
       const std = Math.sqrt(genes.reduce((a, b) => a + (b - mean) * (b - mean), 0) / genes.length);
       expect(Math.abs(mean)).toBeLessThan(0.01);
@@ -188,14 +221,19 @@ describe('CMA-ES as a strategy', () => {
   });
 
   it('its config is validated with the field named', () => {
-    expect(() => resolveRunConfig({ ga: { strategy: 'pso' } })).toThrow(/ga\.strategy: Invalid option: expected one of "ga"\|"cma-es"/);
+    expect(() => resolveRunConfig({ ga: { strategy: 'pso' } })).toThrow(
+      /ga\.strategy: Invalid option: expected one of "ga"\|"cma-es"/,
+    );
     expect(() => resolveRunConfig({ ga: { cmaes: { sigma: 0 } } })).toThrow(/ga\.cmaes\.sigma: Too small/);
     expect(() => resolveRunConfig({ ga: { cmaes: { covariance: 'dense' } } })).toThrow(/ga\.cmaes\.covariance/);
   });
 
   it('with real physics: a run file of a CMA-ES run replays every candidate bit for bit', async () => {
     await initPhysics();
-    const config = resolveRunConfig({ task: { preset: 'reach', episodeSeconds: 1 }, ga: { strategy: 'cma-es', population: 4, generations: 2 } });
+    const config = resolveRunConfig({
+      task: { preset: 'reach', episodeSeconds: 1 },
+      ga: { strategy: 'cma-es', population: 4, generations: 2 },
+    });
     const run = await runEvolution({
       run: newRunFile(config, 3, { engine: engineId(), createdAt: '2025-06-01T12:00:00.000Z' }),
       evaluate: async (task, genomes) => genomes.map((g) => evaluate(g, task)),

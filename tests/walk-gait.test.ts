@@ -25,26 +25,38 @@ function hipFlexionMax(): number {
 /** Seconds until the head first drops below 80 % of its standing height (the episode's length if never). */
 function secondsUpright(poses: Float32Array, task: TaskConfig): number {
   const frames = poses.length / FRAME_FLOATS;
-  for (let f = 0; f < frames; f++) if (poses[f * FRAME_FLOATS + PART.head * POSE_STRIDE + 1] < UPRIGHT) return f / task.stepHz;
+  for (let f = 0; f < frames; f++)
+    if (poses[f * FRAME_FLOATS + PART.head * POSE_STRIDE + 1] < UPRIGHT) return f / task.stepHz;
   return (frames - 1) / task.stepHz;
 }
 
 function walkTask(gait: Partial<NonNullable<TaskConfig['encoding']['gait']>> = {}, episodeSeconds = 10): TaskConfig {
   // The walk scene these figures were measured in: target 6 m ahead, 0.1 s keyframes, no early termination.
   return resolveTask({
-    preset: 'walk', episodeSeconds, target: { x: 6, z: 0, radius: 0.5 }, endOnFall: false,
+    preset: 'walk',
+    episodeSeconds,
+    target: { x: 6, z: 0, radius: 0.5 },
+    endOnFall: false,
     encoding: { name: 'gait', holdSteps: 6, gait: { ...WALK_GAIT, ...gait } },
-    fitness: { terms: [{ term: 'walk', weight: 3 }, { term: 'headHeight', weight: 1 }] },
+    fitness: {
+      terms: [
+        { term: 'walk', weight: 3 },
+        { term: 'headHeight', weight: 1 },
+      ],
+    },
   });
 }
 
 describe('gait encoding', () => {
-  beforeAll(async () => { await initPhysics(); });
+  beforeAll(async () => {
+    await initPhysics();
+  });
 
   it('has encoding.gait.genes keyframes per half cycle, of holdSteps steps each, replayed in the second half', () => {
     for (const genes of [2, 4]) {
       const task = walkTask({ genes });
-      const hold = task.encoding.holdSteps, half = genes * hold;
+      const hold = task.encoding.holdSteps,
+        half = genes * hold;
       expect(geneCount(task)).toBe(genes);
       // Each keyframe lasts holdSteps; the second half-cycle replays genes 0..genes-1, then the cycle repeats.
       const steps = [0, hold - 1, hold, half - 1, half, 2 * half - 1, 2 * half];
@@ -55,7 +67,8 @@ describe('gait encoding', () => {
   it('is deterministic: the same genome twice gives the same stateHash and fitness', () => {
     const task = walkTask({}, 3);
     const g = randomGenome(task, Rng.from(7, 'gait'));
-    const a = evaluate(g, task), b = evaluate(g.slice(), task);
+    const a = evaluate(g, task),
+      b = evaluate(g.slice(), task);
     expect(a.stateHash).toBe(b.stateHash);
     expect(a.fitness).toBe(b.fitness);
     expect(a.steps).toBe(task.episodeSeconds * task.stepHz);
@@ -70,7 +83,8 @@ describe('gait encoding', () => {
     g[(0 * PART_COUNT + PART.thighL) * 4 + 0] = 0.5; // and abducted
     const c = new GaitController(g, task);
     const still: GaitSensors = { qx: 0, qy: 0, qz: 0, qw: 1, px: 0, pz: 0, fx: 0.07, fz: 0 };
-    const first = new Float32Array(PART_COUNT * 3), second = new Float32Array(PART_COUNT * 3);
+    const first = new Float32Array(PART_COUNT * 3),
+      second = new Float32Array(PART_COUNT * 3);
     c.update(0, still, first);
     c.update(geneCount(task) * task.encoding.holdSteps, still, second); // the first step of the second half-cycle
     expect(MIRROR_PART[PART.thighL]).toBe(PART.thighR);

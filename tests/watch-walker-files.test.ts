@@ -4,7 +4,13 @@
 // network is stood in for.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { knownMotion, loadWalkerRun, shippedWalkerFiles, warmEngine, WARM_SECONDS } from '../src/app/runs/watch-walker.ts';
+import {
+  knownMotion,
+  loadWalkerRun,
+  shippedWalkerFiles,
+  warmEngine,
+  WARM_SECONDS,
+} from '../src/app/runs/watch-walker.ts';
 import { warmWhenIdle } from '../src/app/browser-pool.ts';
 import { decodeGenome } from '../src/core/runfile/index.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
@@ -26,7 +32,13 @@ function server() {
     if (url.includes('walker')) return new Response(walkerText);
     return new Response('not found', { status: 404 });
   }) as typeof fetch;
-  return { fetchFn, asked, heal: () => { broken = false; } };
+  return {
+    fetchFn,
+    asked,
+    heal: () => {
+      broken = false;
+    },
+  };
 }
 
 describe('shippedWalkerFiles', () => {
@@ -58,8 +70,21 @@ describe('warmWhenIdle', () => {
   it('starts the workers from the idle callback, not before, and keeps a failed start quiet', async () => {
     let idle: (() => void) | null = null;
     const calls: string[] = [];
-    const win = { requestIdleCallback: (cb: () => void) => { idle = cb; return 1; }, setTimeout: () => { throw new Error('setTimeout used although requestIdleCallback exists'); } };
-    const pool = { warmUp: async () => { calls.push('warmUp'); throw new Error('no engine here'); } };
+    const win = {
+      requestIdleCallback: (cb: () => void) => {
+        idle = cb;
+        return 1;
+      },
+      setTimeout: () => {
+        throw new Error('setTimeout used although requestIdleCallback exists');
+      },
+    };
+    const pool = {
+      warmUp: async () => {
+        calls.push('warmUp');
+        throw new Error('no engine here');
+      },
+    };
     warmWhenIdle(pool, win as never);
     expect(calls).toEqual([]);
     expect(idle).not.toBeNull();
@@ -72,7 +97,20 @@ describe('warmWhenIdle', () => {
   it('falls back to a timer where there is no requestIdleCallback', () => {
     const calls: string[] = [];
     let timer: (() => void) | null = null;
-    warmWhenIdle({ warmUp: async () => { calls.push('warmUp'); return []; } }, { setTimeout: ((cb: () => void) => { timer = cb; return 1; }) as never });
+    warmWhenIdle(
+      {
+        warmUp: async () => {
+          calls.push('warmUp');
+          return [];
+        },
+      },
+      {
+        setTimeout: ((cb: () => void) => {
+          timer = cb;
+          return 1;
+        }) as never,
+      },
+    );
     expect(calls).toEqual([]);
     timer!();
     expect(calls).toEqual(['warmUp']);
@@ -88,7 +126,9 @@ describe('warmEngine', () => {
     const real = createNodePool(1);
     const asked: Array<{ seconds: number; genome: Float32Array; engine?: string }> = [];
     const spy = {
-      get size() { return real.size; },
+      get size() {
+        return real.size;
+      },
       evaluate: (task, genomes, opts) => {
         asked.push({ seconds: task.episodeSeconds, genome: genomes[0], engine: opts?.engine });
         return real.evaluate(task, genomes, opts as never);
@@ -103,7 +143,10 @@ describe('warmEngine', () => {
       expect(asked[0].engine).toBe(w.run.engine);
       // The warmed worker's full episode is the run's record, bit for bit.
       const [r] = await real.evaluate(w.run.config.task, [decodeGenome(best.genome)], { engine: w.run.engine });
-      expect([r.fitness, r.stateHash]).toEqual([w.run.generations[best.generation].fitness[best.candidate], w.run.generations[best.generation].stateHash[best.candidate]]);
+      expect([r.fitness, r.stateHash]).toEqual([
+        w.run.generations[best.generation].fitness[best.candidate],
+        w.run.generations[best.generation].stateHash[best.candidate],
+      ]);
     } finally {
       await real.close();
     }

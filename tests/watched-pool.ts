@@ -9,25 +9,43 @@ import { spawnNodeWorker } from '../src/workers/node-pool.ts';
 import { SimPool } from '../src/workers/pool.ts';
 
 /** One batch message: which worker, the batch's task, how many genomes, whether it records. */
-export interface Posted { worker: number; task: TaskConfig; count: number; record: boolean }
+export interface Posted {
+  worker: number;
+  task: TaskConfig;
+  count: number;
+  record: boolean;
+}
 
-export function watchedPool(size: number, opts: { batchSize?: number; idleMs?: number; onPost?: (p: Posted) => void } = {}) {
+export function watchedPool(
+  size: number,
+  opts: { batchSize?: number; idleMs?: number; onPost?: (p: Posted) => void } = {},
+) {
   const posted: Posted[] = [];
   const terminated: number[] = [];
   const waiting: Array<{ n: number; resolve: () => void }> = [];
   let spawned = 0;
   const pool = new SimPool({
-    size, batchSize: opts.batchSize, idleMs: opts.idleMs,
+    size,
+    batchSize: opts.batchSize,
+    idleMs: opts.idleMs,
     spawn: () => {
       const worker = spawned++;
       const h = spawnNodeWorker();
       const ep = h.endpoint;
       const endpoint: Endpoint = {
-        postMessage(msg: { type?: string; path?: string[]; argumentList?: Array<{ value: unknown }> }, transfer?: Transferable[]) {
+        postMessage(
+          msg: { type?: string; path?: string[]; argumentList?: Array<{ value: unknown }> },
+          transfer?: Transferable[],
+        ) {
           ep.postMessage(msg, transfer);
           if (msg?.type === 'APPLY' && msg.path?.[0] === 'evaluateBatch') {
             const [t, , count, o] = msg.argumentList!.map((a) => a.value);
-            const p = { worker, task: t as TaskConfig, count: count as number, record: (o as { record?: boolean } | undefined)?.record === true };
+            const p = {
+              worker,
+              task: t as TaskConfig,
+              count: count as number,
+              record: (o as { record?: boolean } | undefined)?.record === true,
+            };
             posted.push(p);
             opts.onPost?.(p);
           }
@@ -48,9 +66,15 @@ export function watchedPool(size: number, opts: { batchSize?: number; idleMs?: n
     },
   });
   return {
-    pool, posted, terminated,
+    pool,
+    posted,
+    terminated,
     spawned: () => spawned,
     /** Resolves once `n` workers have been terminated. */
-    untilTerminated: (n: number) => new Promise<void>((resolve) => { if (terminated.length >= n) resolve(); else waiting.push({ n, resolve }); }),
+    untilTerminated: (n: number) =>
+      new Promise<void>((resolve) => {
+        if (terminated.length >= n) resolve();
+        else waiting.push({ n, resolve });
+      }),
   };
 }

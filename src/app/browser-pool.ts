@@ -10,7 +10,10 @@ import type { EvalResult } from '../sim/evaluate.ts';
 import { SimPool, type WorkerHandle } from '../workers/pool.ts';
 
 export function spawnBrowserWorker(): WorkerHandle {
-  const worker = new Worker(new URL('../workers/sim-worker.browser.ts', import.meta.url), { type: 'module', name: 'ragdoll-sim' });
+  const worker = new Worker(new URL('../workers/sim-worker.browser.ts', import.meta.url), {
+    type: 'module',
+    name: 'ragdoll-sim',
+  });
   let crashed: ((err: Error) => void) | null = null;
   let terminated = false;
   const report = (err: Error) => {
@@ -24,11 +27,18 @@ export function spawnBrowserWorker(): WorkerHandle {
     e.preventDefault();
     report(new Error(`simulation worker failed: ${e.message || 'error while loading or running the worker'}`));
   });
-  worker.addEventListener('messageerror', () => report(new Error('simulation worker sent a message that could not be read')));
+  worker.addEventListener('messageerror', () =>
+    report(new Error('simulation worker sent a message that could not be read')),
+  );
   return {
     endpoint: worker,
-    terminate() { terminated = true; worker.terminate(); },
-    onCrash(cb) { crashed = cb; },
+    terminate() {
+      terminated = true;
+      worker.terminate();
+    },
+    onCrash(cb) {
+      crashed = cb;
+    },
   };
 }
 
@@ -43,11 +53,17 @@ export function createBrowserPool(size: number, engine?: string): SimPool {
  * a fresh page. They stop again when left idle (SimPool's idleMs). A failure here is left to the
  * first real call, which reports it where the person sees it.
  */
-export function warmWhenIdle(pool: Pick<SimPool, 'warmUp'>, win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window): void {
+export function warmWhenIdle(
+  pool: Pick<SimPool, 'warmUp'>,
+  win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window,
+): void {
   // The marks let the page's timings (bench/page.ts) say whether a click waited for the workers.
   const warm = () => {
     performance.mark('ragdoll:workers-warming');
-    pool.warmUp().then(() => performance.mark('ragdoll:workers-ready'), () => {});
+    pool.warmUp().then(
+      () => performance.mark('ragdoll:workers-ready'),
+      () => {},
+    );
   };
   if (win.requestIdleCallback) win.requestIdleCallback(warm, { timeout: 2000 });
   else win.setTimeout(warm, 500);
@@ -69,7 +85,10 @@ export interface WorkerEvaluation {
  * batches them as it does a generation. Genomes come as plain arrays (exact: every float32 is a
  * double).
  */
-export async function evaluateInWorkers(items: Array<{ task: TaskConfig; genome: number[] }>, opts: { workers: number; engine?: string; passes?: number }): Promise<WorkerEvaluation> {
+export async function evaluateInWorkers(
+  items: Array<{ task: TaskConfig; genome: number[] }>,
+  opts: { workers: number; engine?: string; passes?: number },
+): Promise<WorkerEvaluation> {
   const groups = new Map<string, { task: TaskConfig; at: number[]; genomes: Float32Array[] }>();
   items.forEach((it, i) => {
     const key = JSON.stringify(it.task);
@@ -85,10 +104,14 @@ export async function evaluateInWorkers(items: Array<{ task: TaskConfig; genome:
     const results: EvalResult[] = new Array(items.length);
     for (let p = 0; p < (opts.passes ?? 1); p++) {
       const t0 = performance.now();
-      await Promise.all([...groups.values()].map(async (g) => {
-        const out = await pool.evaluate(g.task, g.genomes);
-        out.forEach((r, k) => { results[g.at[k]] = r; });
-      }));
+      await Promise.all(
+        [...groups.values()].map(async (g) => {
+          const out = await pool.evaluate(g.task, g.genomes);
+          out.forEach((r, k) => {
+            results[g.at[k]] = r;
+          });
+        }),
+      );
       passMs.push(performance.now() - t0);
     }
     return { engines, results, passMs };

@@ -20,7 +20,10 @@ export class CameraRig {
   /** Where the camera wants to look (pelvis of the followed candidate, eased in height). */
   private readonly desired = new THREE.Vector3(0, 0.9, 0);
 
-  constructor(private readonly camera: THREE.PerspectiveCamera, dom: HTMLElement) {
+  constructor(
+    private readonly camera: THREE.PerspectiveCamera,
+    dom: HTMLElement,
+  ) {
     this.controls = new OrbitControls(camera, dom);
     this.controls.enableDamping = true;
     this.controls.dampingFactor = 0.08;
@@ -34,7 +37,9 @@ export class CameraRig {
     this.controls.update();
   }
 
-  get target(): THREE.Vector3 { return this.controls.target; }
+  get target(): THREE.Vector3 {
+    return this.controls.target;
+  }
 
   /**
    * Per frame: in follow mode ease the target towards (x, y, z) (the followed pelvis; pass

@@ -13,7 +13,16 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import type { GenerationStats } from '../core/search/types.ts';
-import { CLICK_WAIT_MS, FitnessSeries, keyStep, readout, SERIES, summary, xRange, yRange } from './model/fitness-series.ts';
+import {
+  CLICK_WAIT_MS,
+  FitnessSeries,
+  keyStep,
+  readout,
+  SERIES,
+  summary,
+  xRange,
+  yRange,
+} from './model/fitness-series.ts';
 
 export { SERIES, yMax } from './model/fitness-series.ts';
 
@@ -22,7 +31,12 @@ export interface FitnessChartOptions {
   onPick?(generation: number, bestIndex: number): void;
 }
 
-const AXIS = { stroke: '#8b95a7', grid: { stroke: 'rgba(255,255,255,0.08)', width: 1 }, ticks: { stroke: 'rgba(255,255,255,0.12)', width: 1, size: 4 }, font: '10px system-ui, sans-serif' };
+const AXIS = {
+  stroke: '#8b95a7',
+  grid: { stroke: 'rgba(255,255,255,0.08)', width: 1 },
+  ticks: { stroke: 'rgba(255,255,255,0.12)', width: 1, size: 4 },
+  font: '10px system-ui, sans-serif',
+};
 
 export class FitnessChart {
   private readonly series = new FitnessSeries();
@@ -34,14 +48,22 @@ export class FitnessChart {
   private hovered: number | null = null;
   private pendingClick: ReturnType<typeof setTimeout> | null = null;
 
-  constructor(private readonly el: HTMLElement, private readonly opts: FitnessChartOptions = {}) {
+  constructor(
+    private readonly el: HTMLElement,
+    private readonly opts: FitnessChartOptions = {},
+  ) {
     const doc = el.ownerDocument;
     el.classList.add('fitness-chart');
     el.tabIndex = 0;
     el.setAttribute('role', 'group');
     el.setAttribute('aria-roledescription', 'chart');
-    el.setAttribute('aria-label', `Best, mean and minimum fitness per generation.${opts.onPick ? ' Arrow keys pick a generation, Enter replays its best candidate,' : ' Arrow keys pick a generation,'} Escape shows the whole run.`);
-    el.title = opts.onPick ? 'Hover for a generation\'s values, drag to zoom, double-click to see the whole run, click to replay that generation\'s best' : 'Hover for a generation\'s values, drag to zoom, double-click to see the whole run';
+    el.setAttribute(
+      'aria-label',
+      `Best, mean and minimum fitness per generation.${opts.onPick ? ' Arrow keys pick a generation, Enter replays its best candidate,' : ' Arrow keys pick a generation,'} Escape shows the whole run.`,
+    );
+    el.title = opts.onPick
+      ? "Hover for a generation's values, drag to zoom, double-click to see the whole run, click to replay that generation's best"
+      : "Hover for a generation's values, drag to zoom, double-click to see the whole run";
     this.readoutEl = doc.createElement('p');
     this.readoutEl.className = 'chart-readout';
     this.readoutEl.dataset.testid = 'chart-readout';
@@ -68,28 +90,48 @@ export class FitnessChart {
     el.replaceChildren(head, plotEl, this.live);
 
     const { width, height } = this.size(head);
-    this.plot = new uPlot({
-      width,
-      height,
-      legend: { show: false },
-      cursor: { drag: { x: true, y: false, setScale: true }, points: { size: 6 } },
-      scales: {
-        x: { time: false, range: (_u, lo, hi) => (lo === hi ? [lo, lo + 1] : [lo, hi]) },
-        y: { range: (_u, lo, hi) => yRange(lo, hi) },
+    this.plot = new uPlot(
+      {
+        width,
+        height,
+        legend: { show: false },
+        cursor: { drag: { x: true, y: false, setScale: true }, points: { size: 6 } },
+        scales: {
+          x: { time: false, range: (_u, lo, hi) => (lo === hi ? [lo, lo + 1] : [lo, hi]) },
+          y: { range: (_u, lo, hi) => yRange(lo, hi) },
+        },
+        axes: [
+          {
+            ...AXIS,
+            label: 'generation',
+            labelSize: 14,
+            labelFont: AXIS.font,
+            size: 22,
+            incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000],
+          },
+          { ...AXIS, size: 38, values: (_u, ticks) => ticks.map((v) => v.toFixed(2)) },
+        ],
+        series: [
+          { label: 'generation' },
+          ...SERIES.map((s) => ({
+            label: s.label,
+            stroke: s.color,
+            width: s.key === 'best' ? 2 : 1.5,
+            points: { show: (u: uPlot) => u.data[0].length <= 40, size: 4, fill: s.color },
+          })),
+        ],
+        hooks: {
+          setCursor: [(u) => this.setHovered(u.cursor.idx ?? null)],
+          setScale: [
+            (u, key) => {
+              if (key === 'x') this.setZoomed(u);
+            },
+          ],
+        },
       },
-      axes: [
-        { ...AXIS, label: 'generation', labelSize: 14, labelFont: AXIS.font, size: 22, incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000] },
-        { ...AXIS, size: 38, values: (_u, ticks) => ticks.map((v) => v.toFixed(2)) },
-      ],
-      series: [
-        { label: 'generation' },
-        ...SERIES.map((s) => ({ label: s.label, stroke: s.color, width: s.key === 'best' ? 2 : 1.5, points: { show: (u: uPlot) => u.data[0].length <= 40, size: 4, fill: s.color } })),
-      ],
-      hooks: {
-        setCursor: [(u) => this.setHovered(u.cursor.idx ?? null)],
-        setScale: [(u, key) => { if (key === 'x') this.setZoomed(u); }],
-      },
-    }, this.series.columns(), plotEl);
+      this.series.columns(),
+      plotEl,
+    );
 
     this.bindPointer();
     this.bindKeys();
@@ -98,7 +140,9 @@ export class FitnessChart {
   }
 
   /** Generations drawn. */
-  get points(): number { return this.series.length; }
+  get points(): number {
+    return this.series.length;
+  }
 
   clear(): void {
     this.series.clear();
@@ -169,14 +213,23 @@ export class FitnessChart {
    */
   private bindPointer(): void {
     const over = this.plot.over;
-    const cancel = () => { if (this.pendingClick !== null) clearTimeout(this.pendingClick); this.pendingClick = null; };
+    const cancel = () => {
+      if (this.pendingClick !== null) clearTimeout(this.pendingClick);
+      this.pendingClick = null;
+    };
     over.addEventListener('click', (e) => {
       cancel();
       if (e.detail > 1) return;
       const g = this.hovered;
-      this.pendingClick = setTimeout(() => { this.pendingClick = null; this.pick(g); }, CLICK_WAIT_MS);
+      this.pendingClick = setTimeout(() => {
+        this.pendingClick = null;
+        this.pick(g);
+      }, CLICK_WAIT_MS);
     });
-    over.addEventListener('dblclick', () => { cancel(); this.resetZoom(); });
+    over.addEventListener('dblclick', () => {
+      cancel();
+      this.resetZoom();
+    });
   }
 
   private bindKeys(): void {
@@ -187,7 +240,13 @@ export class FitnessChart {
         this.pick(this.hovered ?? this.series.length - 1);
         return;
       }
-      if (e.key === 'Escape') { if (this.zoomed) { e.preventDefault(); this.resetZoom(); } return; }
+      if (e.key === 'Escape') {
+        if (this.zoomed) {
+          e.preventDefault();
+          this.resetZoom();
+        }
+        return;
+      }
       const g = keyStep(e.key, this.hovered, this.series.length);
       if (g === null) return;
       e.preventDefault();

@@ -4,7 +4,15 @@
  * whole form is valid (the page disables Evolve while it is not). Hover help is each field's
  * `title`. Under the fields, the run's estimated duration on this machine (model/estimate.ts).
  */
-import { CUSTOM, FIELDS, presetValues, validateForm, type FieldSpec, type FormResult, type FormValues } from './model/form-model.ts';
+import {
+  CUSTOM,
+  FIELDS,
+  presetValues,
+  validateForm,
+  type FieldSpec,
+  type FormResult,
+  type FormValues,
+} from './model/form-model.ts';
 import { estimateRun, estimateText, type EstimateInputs } from './model/estimate.ts';
 
 const GROUP_TITLES: Record<FieldSpec['group'], string> = { task: 'Task', ga: 'Genetic algorithm', run: 'Run' };
@@ -19,7 +27,11 @@ export class ControlsForm {
   private estimateInputs: Omit<EstimateInputs, 'workers'> = { measured: null, speed: 2, cores: 2 };
   private current: FormResult;
 
-  constructor(container: HTMLElement, initial: FormValues, private readonly onChange: (r: FormResult) => void) {
+  constructor(
+    container: HTMLElement,
+    initial: FormValues,
+    private readonly onChange: (r: FormResult) => void,
+  ) {
     const doc = container.ownerDocument;
     for (const group of ['task', 'ga', 'run'] as const) {
       const fs = doc.createElement('fieldset');
@@ -40,7 +52,9 @@ export class ControlsForm {
     this.current = this.validate();
   }
 
-  get result(): FormResult { return this.current; }
+  get result(): FormResult {
+    return this.current;
+  }
 
   get values(): FormValues {
     const v: FormValues = {};
@@ -60,7 +74,10 @@ export class ControlsForm {
   }
 
   private showEstimate(r: FormResult): void {
-    const text = r.ok && r.config ? estimateText(estimateRun(r.config, { ...this.estimateInputs, workers: r.workers }), this.estimateInputs) : '';
+    const text =
+      r.ok && r.config
+        ? estimateText(estimateRun(r.config, { ...this.estimateInputs, workers: r.workers }), this.estimateInputs)
+        : '';
     if (this.estimate.textContent !== text) this.estimate.textContent = text;
   }
 
@@ -117,7 +134,9 @@ export class ControlsForm {
     err.id = `e-${f.id}`;
     err.setAttribute('aria-live', 'polite');
     input.setAttribute('aria-describedby', err.id);
-    input.addEventListener('input', () => { this.current = this.validate(); });
+    input.addEventListener('input', () => {
+      this.current = this.validate();
+    });
     input.addEventListener('change', () => {
       // A task preset brings its own settings: the form then runs what `npm run headless -- --task X` runs.
       if (f.id === 'preset') this.applyPreset();
@@ -129,8 +148,12 @@ export class ControlsForm {
       reset.type = 'button';
       reset.className = 'preset-reset';
       reset.textContent = 'Reset to preset';
-      reset.title = "Put every task and GA setting back to the chosen preset's own (what npm run headless -- --task <preset> runs); seed and workers stay";
-      reset.addEventListener('click', () => { this.applyPreset(); this.current = this.validate(); });
+      reset.title =
+        "Put every task and GA setting back to the chosen preset's own (what npm run headless -- --task <preset> runs); seed and workers stay";
+      reset.addEventListener('click', () => {
+        this.applyPreset();
+        this.current = this.validate();
+      });
       row.append(reset);
       this.resetButton = reset;
     }

@@ -74,7 +74,11 @@ export class LiveView {
   /** Ground radius last framed by the camera (0: frame on the next layout). */
   private framedRadius = 0;
 
-  constructor(canvas: HTMLCanvasElement, private readonly controller: EvolveController, quality: Quality = 'high') {
+  constructor(
+    canvas: HTMLCanvasElement,
+    private readonly controller: EvolveController,
+    quality: Quality = 'high',
+  ) {
     this.stage = createStage(canvas, quality);
     // The replay borrows this renderer (and its canvas) while it is open.
     sharedGl.renderer ??= this.stage.renderer;
@@ -89,8 +93,13 @@ export class LiveView {
     this.stage.scene.add(this.ring);
     this.stage.scene.add(this.decorRoot);
     this.decor = new ScenarioDecor(this.decorRoot);
-    this.rig.controls.addEventListener('change', () => { this.dirty = true; });
-    if (typeof ResizeObserver !== 'undefined') new ResizeObserver(() => { this.dirty = true; }).observe(canvas);
+    this.rig.controls.addEventListener('change', () => {
+      this.dirty = true;
+    });
+    if (typeof ResizeObserver !== 'undefined')
+      new ResizeObserver(() => {
+        this.dirty = true;
+      }).observe(canvas);
   }
 
   /** Shows a task's zones while nothing runs (the settings' task, before Evolve). */
@@ -115,8 +124,12 @@ export class LiveView {
     this.dirty = true;
   }
 
-  get layout(): Layout { return this.layoutValue; }
-  get show(): ShowSet { return this.showValue; }
+  get layout(): Layout {
+    return this.layoutValue;
+  }
+  get show(): ShowSet {
+    return this.showValue;
+  }
 
   /** How the candidates are placed on screen; the camera steps back to take them all in. */
   setLayout(layout: Layout): void {
@@ -174,7 +187,11 @@ export class LiveView {
     const shown = controller.shown;
     if (shown.kind === 'none' && this.standing) return this.frameStanding(dt, this.standing);
     if (shown !== this.shownRef) this.onNewShown(shown);
-    if (shown.version !== this.shownVersion) { this.recolor(shown); this.relayout = true; this.dirty = true; }
+    if (shown.version !== this.shownVersion) {
+      this.recolor(shown);
+      this.relayout = true;
+      this.dirty = true;
+    }
     if (this.relayout) this.layOut(shown);
 
     const pb = controller.playback;
@@ -187,7 +204,10 @@ export class LiveView {
       if (poses && pb.sample(i, this.sample)) {
         meshes.writePose(i, poses, this.sample.a, this.sample.b, this.sample.alpha, off[i * 2], off[i * 2 + 1]);
         // A ragdoll appearing (its recording arrived, or it was laid out again) is a change even while the clock stands.
-        if (!this.drawn[i]) { this.drawn[i] = 1; this.dirty = true; }
+        if (!this.drawn[i]) {
+          this.drawn[i] = 1;
+          this.dirty = true;
+        }
       } else if (this.drawn[i]) {
         meshes.hide(i);
         this.drawn[i] = 0;
@@ -199,20 +219,26 @@ export class LiveView {
     const focus = this.focusSlot;
     const pel = meshes.pelvisPositions;
     if (focus >= 0 && focus < n && this.drawn[focus]) {
-      const x = pel[focus * 3], y = pel[focus * 3 + 1], z = pel[focus * 3 + 2];
+      const x = pel[focus * 3],
+        y = pel[focus * 3 + 1],
+        z = pel[focus * 3 + 2];
       // The camera follows where the candidate was simulated: the layout's centre moves with it.
       this.rig.update(dt, x - off[focus * 2], y, z - off[focus * 2 + 1]);
       this.ring.visible = this.selected >= 0;
       if (this.ring.visible) this.ring.position.set(x, 0.01, z);
       const fp = pb.tracks[focus];
       this.decorRoot.position.set(off[focus * 2], 0, off[focus * 2 + 1]);
-      if (fp && pb.sample(focus, this.sample)) this.decor.frame(this.sample.alpha < 0.5 ? this.sample.a : this.sample.b, fp);
+      if (fp && pb.sample(focus, this.sample))
+        this.decor.frame(this.sample.alpha < 0.5 ? this.sample.a : this.sample.b, fp);
     } else {
       this.rig.update(dt, NaN, 0, 0);
       this.ring.visible = false;
       this.decor.clear();
     }
-    if (pb.time !== this.lastTime) { this.lastTime = pb.time; this.dirty = true; }
+    if (pb.time !== this.lastTime) {
+      this.lastTime = pb.time;
+      this.dirty = true;
+    }
     return this.render();
   }
 
@@ -281,7 +307,8 @@ export class LiveView {
     const dir = cam.position.sub(t);
     // Lanes and rows seen from low down hide one another: look down at least MIN_ELEVATION.
     const flat = Math.hypot(dir.x, dir.z);
-    if (this.layoutValue !== 'overlap' && flat > 1e-6 && dir.y < flat * Math.tan(MIN_ELEVATION)) dir.y = flat * Math.tan(MIN_ELEVATION);
+    if (this.layoutValue !== 'overlap' && flat > 1e-6 && dir.y < flat * Math.tan(MIN_ELEVATION))
+      dir.y = flat * Math.tan(MIN_ELEVATION);
     cam.position.copy(dir.setLength(d)).add(t);
     this.rig.controls.update();
     this.dirty = true;

@@ -35,7 +35,11 @@ import { RunReadouts } from './run-readouts.ts';
 /** The estimated duration under the form: this browser's measured speed, kept between visits. */
 const THROUGHPUT_KEY = 'ragdoll-ga.throughput';
 function storedThroughput(): Throughput | null {
-  try { return parseThroughput(localStorage.getItem(THROUGHPUT_KEY)); } catch { return null; }
+  try {
+    return parseThroughput(localStorage.getItem(THROUGHPUT_KEY));
+  } catch {
+    return null;
+  }
 }
 
 /** Mounts the page on `doc` (index.html's elements) and returns its test hook. */
@@ -73,7 +77,10 @@ export function mountPage(doc: Document): RagdollHook {
   // A run started before the store is open is not saved, and the page says so (persist.ts).
   const persistence: Persistence = setupPersistence($('runs-panel'), {
     pool,
-    onResume: (id, run) => void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`)),
+    onResume: (id, run) =>
+      void resumeStored(id, run).catch((e) =>
+        status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`),
+      ),
     notify: (level, text) => status.message(level, text),
     onReplayOpen: (open) => page.update({ replayOpen: open }),
   });
@@ -81,7 +88,9 @@ export function mountPage(doc: Document): RagdollHook {
   const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
 
   // --- Controls (the form reports its first result while it is built). ---
-  const form = new ControlsForm($('controls'), defaultValues(navigator.hardwareConcurrency), (r) => page.update({ form: r }));
+  const form = new ControlsForm($('controls'), defaultValues(navigator.hardwareConcurrency), (r) =>
+    page.update({ form: r }),
+  );
   form.setEstimateInputs({ measured: storedThroughput(), cores: navigator.hardwareConcurrency || 2 });
 
   // --- The controller and its events. ---
@@ -118,7 +127,11 @@ export function mountPage(doc: Document): RagdollHook {
         const measured = throughputOf(readouts.rate.rate(), run.config.task, page.state.runWorkers);
         if (measured) {
           form.setEstimateInputs({ measured });
-          try { localStorage.setItem(THROUGHPUT_KEY, JSON.stringify(measured)); } catch { /* storage off: the figure lasts this visit */ }
+          try {
+            localStorage.setItem(THROUGHPUT_KEY, JSON.stringify(measured));
+          } catch {
+            /* storage off: the figure lasts this visit */
+          }
         }
         readouts.showTotals(run);
         readouts.refreshLine(controller);
@@ -128,8 +141,16 @@ export function mountPage(doc: Document): RagdollHook {
         // What the run kept: a stopped generation's results are not in it.
         readouts.showTotals(run);
         const n = run?.generations.length ?? 0;
-        if (how === 'complete') status.message('info', `Run complete: ${n} generation${n === 1 ? '' : 's'} (${run?.stopReason ?? 'done'}). The best candidate of the last generation is shown on a loop.`);
-        else if (how === 'stopped') status.message('info', `Stopped after ${n} completed generation${n === 1 ? '' : 's'}. ${persistence.currentId !== null ? 'Resume it from the Runs list.' : 'It was not saved, so it cannot be resumed.'}`);
+        if (how === 'complete')
+          status.message(
+            'info',
+            `Run complete: ${n} generation${n === 1 ? '' : 's'} (${run?.stopReason ?? 'done'}). The best candidate of the last generation is shown on a loop.`,
+          );
+        else if (how === 'stopped')
+          status.message(
+            'info',
+            `Stopped after ${n} completed generation${n === 1 ? '' : 's'}. ${persistence.currentId !== null ? 'Resume it from the Runs list.' : 'It was not saved, so it cannot be resumed.'}`,
+          );
         else status.message('error', `The run failed: ${message ?? 'unknown error'}`);
         readouts.refreshLine(controller);
       },
@@ -146,8 +167,14 @@ export function mountPage(doc: Document): RagdollHook {
     if (!run || generation >= run.generations.length) return;
     const id = persistence.currentId ?? 'this-page';
     const snapshot: RunFile = { ...run, generations: run.generations.slice() };
-    void persistence.replay({ id, name: defaultRunName(run), run: snapshot }, generation, candidate)
-      .catch((e) => status.message('error', `Could not replay generation ${generation}: ${e instanceof Error ? e.message : String(e)}`));
+    void persistence
+      .replay({ id, name: defaultRunName(run), run: snapshot }, generation, candidate)
+      .catch((e) =>
+        status.message(
+          'error',
+          `Could not replay generation ${generation}: ${e instanceof Error ? e.message : String(e)}`,
+        ),
+      );
   }
 
   /** Continues a stored run (the Runs list's Resume) with the form's worker count. */
@@ -180,7 +207,9 @@ export function mountPage(doc: Document): RagdollHook {
   }
 
   // --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
-  const overlay = new InfoOverlay($('scene-info'), $('selected-info'), controller, () => expectationFor(form.result.config));
+  const overlay = new InfoOverlay($('scene-info'), $('selected-info'), controller, () =>
+    expectationFor(form.result.config),
+  );
 
   evolveBtn.addEventListener('click', () => {
     const r = form.result;
@@ -227,16 +256,24 @@ export function mountPage(doc: Document): RagdollHook {
     // The replay view covers the page while it is open: the live scene is not drawn then (on a
     // software renderer that would halve the replay's frame rate), and its orbit controls rest.
     page.subscribe(['replayOpen'], ({ replayOpen }) => view.setLent(replayOpen));
-    page.subscribe(['form'], ({ form: r }) => { if (r?.config) view.previewTask(r.config.task); });
+    page.subscribe(['form'], ({ form: r }) => {
+      if (r?.config) view.previewTask(r.config.task);
+    });
     // The view's context is gone (see gl-loss.ts): the page says so, and draws again when it is back.
     page.subscribe(['glLost'], ({ glLost, replayOpen }) => {
       $('gl-lost').hidden = !glLost;
       // Marks the view for a redraw even if nothing moved (a paused or idle stage).
       if (!glLost) view.setLent(replayOpen);
     });
-    watchContextLoss(canvas, { lost: () => page.update({ glLost: true }), restored: () => page.update({ glLost: false }) });
+    watchContextLoss(canvas, {
+      lost: () => page.update({ glLost: true }),
+      restored: () => page.update({ glLost: false }),
+    });
   }
-  const updateInfo = () => { overlay.update(view); readouts.showBestSoFar(controller); };
+  const updateInfo = () => {
+    overlay.update(view);
+    readouts.showBestSoFar(controller);
+  };
 
   if (form.result.config) view?.previewTask(form.result.config.task);
   mountViewOptions($<HTMLSelectElement>('layout'), $<HTMLSelectElement>('show-set'), view);
@@ -251,9 +288,13 @@ export function mountPage(doc: Document): RagdollHook {
   {
     // A click (not a drag: that orbits) selects the ragdoll under the pointer.
     const down = { x: 0, y: 0 };
-    canvas.addEventListener('pointerdown', (e) => { down.x = e.clientX; down.y = e.clientY; });
+    canvas.addEventListener('pointerdown', (e) => {
+      down.x = e.clientX;
+      down.y = e.clientY;
+    });
     canvas.addEventListener('pointerup', (e) => {
-      if (page.state.replayOpen || Math.abs(e.clientX - down.x) + Math.abs(e.clientY - down.y) > 5 || e.button !== 0) return;
+      if (page.state.replayOpen || Math.abs(e.clientX - down.x) + Math.abs(e.clientY - down.y) > 5 || e.button !== 0)
+        return;
       view?.pickAt(e.clientX, e.clientY);
       updateInfo();
     });
@@ -270,13 +311,23 @@ export function mountPage(doc: Document): RagdollHook {
     canvas.classList.toggle('view-hidden', hideView.checked);
     $('view-hidden-note').hidden = !hideView.checked;
   });
-  const loop = new RenderLoop({ controller, view, hideView, covered: () => page.state.replayOpen || playIsOpen(), maxFps, maxFpsAtMax });
+  const loop = new RenderLoop({
+    controller,
+    view,
+    hideView,
+    covered: () => page.state.replayOpen || playIsOpen(),
+    maxFps,
+    maxFpsAtMax,
+  });
   loop.start();
 
   // Text overlays and the status line, 4 times a second.
   setInterval(() => {
     // The scene's text only when the picture moved with it (RenderLoop.textDue); the box's every time.
-    if (!page.state.replayOpen) { if (loop.textDue()) overlay.update(view); readouts.showBestSoFar(controller); }
+    if (!page.state.replayOpen) {
+      if (loop.textDue()) overlay.update(view);
+      readouts.showBestSoFar(controller);
+    }
     if (controller.busy) readouts.refreshLine(controller);
   }, 250);
   updateInfo();
@@ -284,30 +335,67 @@ export function mountPage(doc: Document): RagdollHook {
   readouts.showTotals(null);
 
   return {
-    get records() { return controller.run?.generations ?? []; },
-    get run() { return controller.run; },
-    get state() { return page.state.pendingStart ? 'starting' : controller.state; },
-    get speed() { return controller.speed; },
-    get fps() { return loop.fps; },
-    get evalsPerSecond() { return readouts.rate.rate(); },
-    get evaluations() { return page.state.evaluations; },
-    get storeId() { return persistence.currentId; },
-    get frames() { return loop.frames; },
-    get glLost() { return page.state.glLost; },
+    get records() {
+      return controller.run?.generations ?? [];
+    },
+    get run() {
+      return controller.run;
+    },
+    get state() {
+      return page.state.pendingStart ? 'starting' : controller.state;
+    },
+    get speed() {
+      return controller.speed;
+    },
+    get fps() {
+      return loop.fps;
+    },
+    get evalsPerSecond() {
+      return readouts.rate.rate();
+    },
+    get evaluations() {
+      return page.state.evaluations;
+    },
+    get storeId() {
+      return persistence.currentId;
+    },
+    get frames() {
+      return loop.frames;
+    },
+    get glLost() {
+      return page.state.glLost;
+    },
     screenPosition: (slot) => view?.screenPosition(slot) ?? null,
-    get layout() { return view?.layout ?? 'none'; },
-    get show() { return view?.show ?? 'none'; },
-    get selected() { return view?.selected ?? -1; },
-    get drawnSlots() { return view?.drawnSlots() ?? []; },
-    get newBests() { return newBest.given; },
-    get renderMs() { return view?.renderMs ?? 0; },
+    get layout() {
+      return view?.layout ?? 'none';
+    },
+    get show() {
+      return view?.show ?? 'none';
+    },
+    get selected() {
+      return view?.selected ?? -1;
+    },
+    get drawnSlots() {
+      return view?.drawnSlots() ?? [];
+    },
+    get newBests() {
+      return newBest.given;
+    },
+    get renderMs() {
+      return view?.renderMs ?? 0;
+    },
     evaluateInWorkers,
     quality: `${quality}${software ? ' (software renderer)' : ''}, max ${maxFps} fps (${maxFpsAtMax} at Max)`,
   };
 }
 
 /** The live view, or null with the page saying why, and its own controls (camera, hide, legend) taken away with it. */
-function startView(doc: Document, canvas: HTMLCanvasElement, controller: EvolveController, quality: ReturnType<typeof renderQuality>['quality']): LiveView | null {
+function startView(
+  doc: Document,
+  canvas: HTMLCanvasElement,
+  controller: EvolveController,
+  quality: ReturnType<typeof renderQuality>['quality'],
+): LiveView | null {
   try {
     return new LiveView(canvas, controller, quality);
   } catch (e) {

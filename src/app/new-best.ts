@@ -29,7 +29,10 @@ export class NewBestCue {
     void this.banner.offsetWidth;
     this.banner.classList.add('new-best-in');
     if (this.timer !== null) clearTimeout(this.timer);
-    this.timer = setTimeout(() => { this.banner.textContent = ''; this.timer = null; }, SHOW_MS);
+    this.timer = setTimeout(() => {
+      this.banner.textContent = '';
+      this.timer = null;
+    }, SHOW_MS);
   }
 
   /** A new run: no banner from the previous one. */

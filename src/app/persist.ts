@@ -55,35 +55,55 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
   let refresh: () => Promise<void> = async () => {};
   // One replay view for the runs panel and the fitness chart (one overlay, one borrowed canvas).
   let replay: ReplayView | null = null;
-  const replayView = (): ReplayView => (replay ??= createReplayView(panel.ownerDocument, { pool: opts.pool, onOpenChange: opts.onReplayOpen }));
+  const replayView = (): ReplayView =>
+    (replay ??= createReplayView(panel.ownerDocument, { pool: opts.pool, onOpenChange: opts.onReplayOpen }));
 
   const ready = openRunStore(opts.dbName, {
-    onBlocked: () => opts.notify('warning', 'The run database is waiting for another tab of this page (an older version) to close it: until that tab is closed or reloaded, runs started here are not saved.'),
-    onVersionChange: () => opts.notify('warning', 'The run database was upgraded in another tab, so this tab has let go of it: runs are no longer saved here. Reload the page to keep saving runs.'),
-  }).then((s) => {
-    store = s;
-    const panelApi = mountRuns(panel, {
-      store: s,
-      onResume: async (id) => {
-        // The run this tab evolves holds its lock too: the page answers that one itself.
-        if (!(lock && currentId === id) && await runLocked(id)) return 'locked';
-        s.getRun(id).then((run) => opts.onResume(id, run), (e) => opts.notify('error', `Could not load the run to resume: ${text(e)}`));
-        return 'resuming';
+    onBlocked: () =>
+      opts.notify(
+        'warning',
+        'The run database is waiting for another tab of this page (an older version) to close it: until that tab is closed or reloaded, runs started here are not saved.',
+      ),
+    onVersionChange: () =>
+      opts.notify(
+        'warning',
+        'The run database was upgraded in another tab, so this tab has let go of it: runs are no longer saved here. Reload the page to keep saving runs.',
+      ),
+  })
+    .then(
+      (s) => {
+        store = s;
+        const panelApi = mountRuns(panel, {
+          store: s,
+          onResume: async (id) => {
+            // The run this tab evolves holds its lock too: the page answers that one itself.
+            if (!(lock && currentId === id) && (await runLocked(id))) return 'locked';
+            s.getRun(id).then(
+              (run) => opts.onResume(id, run),
+              (e) => opts.notify('error', `Could not load the run to resume: ${text(e)}`),
+            );
+            return 'resuming';
+          },
+          pool: opts.pool,
+          onReplayOpen: opts.onReplayOpen,
+          // Evolved here while this tab holds its lock (from begin to end).
+          liveId: () => (lock ? currentId : null),
+          replayView,
+        });
+        refresh = () => panelApi.refresh();
       },
-      pool: opts.pool,
-      onReplayOpen: opts.onReplayOpen,
-      // Evolved here while this tab holds its lock (from begin to end).
-      liveId: () => (lock ? currentId : null),
-      replayView,
+      (e) => {
+        unavailable = text(e);
+        const p = panel.ownerDocument.createElement('p');
+        p.className = 'runs-unavailable';
+        p.textContent = `Runs cannot be saved in this browser: ${unavailable}`;
+        panel.append(p);
+      },
+    )
+    .catch((e) => opts.notify('error', `The runs panel could not start: ${text(e)}`))
+    .finally(() => {
+      opening = false;
     });
-    refresh = () => panelApi.refresh();
-  }, (e) => {
-    unavailable = text(e);
-    const p = panel.ownerDocument.createElement('p');
-    p.className = 'runs-unavailable';
-    p.textContent = `Runs cannot be saved in this browser: ${unavailable}`;
-    panel.append(p);
-  }).catch((e) => opts.notify('error', `The runs panel could not start: ${text(e)}`)).finally(() => { opening = false; });
 
   let currentId: string | null = null;
   /** Set after a failed write: later generations would be refused as out of order anyway. */
@@ -92,7 +112,10 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
   let runStore: RunStore | null = null;
   /** This tab's hold on the stored run it evolves (see store/run-lock.ts). */
   let lock: RunLock | null = null;
-  const letGo = () => { lock?.release(); lock = null; };
+  const letGo = () => {
+    lock?.release();
+    lock = null;
+  };
 
   /** One run at a time: the page evolves one run, so the sinks share this state. */
   const sinkFor = (resumeId: string | null): RunSink => ({
@@ -102,14 +125,21 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
       letGo();
       runStore = store;
       if (!runStore) {
-        const why = unavailable ?? (opening ? 'the run database has not opened yet (another tab of this page may be holding it)' : 'the run database is not available');
+        const why =
+          unavailable ??
+          (opening
+            ? 'the run database has not opened yet (another tab of this page may be holding it)'
+            : 'the run database is not available');
         opts.notify('warning', `This run is not being saved: ${why}.`);
         return;
       }
       if (resumeId !== null) {
         // Checked when Resume was pressed; taken now (another tab may have been quicker).
         lock = await tryLockRun(resumeId);
-        if (!lock) throw new RunLockedError('this run is being evolved in another tab of this page: continue it there, or stop it there first');
+        if (!lock)
+          throw new RunLockedError(
+            'this run is being evolved in another tab of this page: continue it there, or stop it there first',
+          );
         currentId = resumeId;
       } else {
         try {
@@ -128,22 +158,38 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
         await runStore.appendGeneration(currentId, record, run.best, run.status, run.stopReason);
       } catch (e) {
         broken = true;
-        opts.notify('warning', `Generation ${record.index + 1} could not be saved, so this run is saved only up to generation ${record.index}: ${text(e)}`);
+        opts.notify(
+          'warning',
+          `Generation ${record.index + 1} could not be saved, so this run is saved only up to generation ${record.index}: ${text(e)}`,
+        );
       }
       await refresh();
     },
     async end(run: RunFile) {
-      if (!runStore || currentId === null || broken) { letGo(); return; }
+      if (!runStore || currentId === null || broken) {
+        letGo();
+        return;
+      }
       try {
         // Checked against the generations this tab saved: if another tab has moved the run on, its status is not ours to set.
         await runStore.setStatus(currentId, run.status, run.stopReason, run.generations.length);
       } catch (e) {
-        opts.notify('warning', `The run's end (${run.status}) could not be saved; its completed generations are: ${text(e)}`);
+        opts.notify(
+          'warning',
+          `The run's end (${run.status}) could not be saved; its completed generations are: ${text(e)}`,
+        );
       } finally {
         letGo();
       }
       await refresh();
     },
   });
-  return { sinks: sinkFor, ready, get currentId() { return currentId; }, replay: (run, g, c) => replayView().open(run, g, c) };
+  return {
+    sinks: sinkFor,
+    ready,
+    get currentId() {
+      return currentId;
+    },
+    replay: (run, g, c) => replayView().open(run, g, c),
+  };
 }

@@ -38,5 +38,7 @@ export interface RagdollHook {
   evaluateInWorkers: typeof evaluateInWorkers;
 }
 declare global {
-  interface Window { __ragdoll?: RagdollHook }
+  interface Window {
+    __ragdoll?: RagdollHook;
+  }
 }

@@ -38,18 +38,26 @@ function groupKey(s: Shape): string {
 
 function geometryFor(s: Shape): THREE.BufferGeometry {
   switch (s.kind) {
-    case 'box': return new THREE.BoxGeometry(1, 1, 1);
-    case 'ball': return new THREE.SphereGeometry(1, 20, 14);
+    case 'box':
+      return new THREE.BoxGeometry(1, 1, 1);
+    case 'ball':
+      return new THREE.SphereGeometry(1, 20, 14);
     // Rapier's capsule: halfHeight is half the cylinder, along local Y, as three's.
-    case 'capsule': return new THREE.CapsuleGeometry(s.radius, 2 * s.halfHeight, 6, 14);
+    case 'capsule':
+      return new THREE.CapsuleGeometry(s.radius, 2 * s.halfHeight, 6, 14);
   }
 }
 
 function scaleFor(s: Shape, pad: number): [number, number, number] {
   switch (s.kind) {
-    case 'box': return [2 * s.hx + 2 * pad, 2 * s.hy + 2 * pad, 2 * s.hz + 2 * pad];
-    case 'ball': return [s.radius + pad, s.radius + pad, s.radius + pad];
-    case 'capsule': { const k = (s.radius + pad) / s.radius; return [k, (s.halfHeight + s.radius + pad) / (s.halfHeight + s.radius), k]; }
+    case 'box':
+      return [2 * s.hx + 2 * pad, 2 * s.hy + 2 * pad, 2 * s.hz + 2 * pad];
+    case 'ball':
+      return [s.radius + pad, s.radius + pad, s.radius + pad];
+    case 'capsule': {
+      const k = (s.radius + pad) / s.radius;
+      return [k, (s.halfHeight + s.radius + pad) / (s.halfHeight + s.radius), k];
+    }
   }
 }
 
@@ -85,14 +93,18 @@ export class RagdollMeshes {
     this.ensureCapacity(capacity);
   }
 
-  get pelvisPositions(): Float32Array { return this.pelvisBuf; }
+  get pelvisPositions(): Float32Array {
+    return this.pelvisBuf;
+  }
 
   /** (Re)builds the meshes when a population needs more slots than there are. Not a per-frame path. */
   ensureCapacity(n: number): void {
     if (n <= this.capacity) return;
     for (const g of this.groups) {
       this.root.remove(g.mesh, g.outline);
-      g.mesh.dispose(); g.outline.dispose(); g.geometry.dispose();
+      g.mesh.dispose();
+      g.outline.dispose();
+      g.geometry.dispose();
     }
     this.groups = [];
     const byKey = new Map<string, number[]>();
@@ -104,7 +116,8 @@ export class RagdollMeshes {
     for (const parts of byKey.values()) {
       const shape = PARTS[parts[0]].shape;
       const geometry = geometryFor(shape);
-      const scale = new Float32Array(parts.length * 3), outlineScale = new Float32Array(parts.length * 3);
+      const scale = new Float32Array(parts.length * 3),
+        outlineScale = new Float32Array(parts.length * 3);
       parts.forEach((pi, k) => {
         scale.set(scaleFor(PARTS[pi].shape, 0), k * 3);
         outlineScale.set(scaleFor(PARTS[pi].shape, OUTLINE), k * 3);
@@ -153,7 +166,11 @@ export class RagdollMeshes {
   setDrawnSlots(slots: readonly number[]): void {
     this.drawIndex.fill(-1);
     let m = 0;
-    for (const s of slots) if (s >= 0 && s < this.visible && this.drawIndex[s] < 0) { this.drawIndex[s] = m; this.drawnSlots[m++] = s; }
+    for (const s of slots)
+      if (s >= 0 && s < this.visible && this.drawIndex[s] < 0) {
+        this.drawIndex[s] = m;
+        this.drawnSlots[m++] = s;
+      }
     this.drawnCount = m;
     for (const g of this.groups) {
       g.mesh.count = m * g.parts.length;
@@ -164,10 +181,14 @@ export class RagdollMeshes {
     this.setOutlined(this.outlined);
   }
 
-  get count(): number { return this.visible; }
+  get count(): number {
+    return this.visible;
+  }
 
   /** Whether a slot in use has instances (is in the drawn set). */
-  isDrawn(slot: number): boolean { return slot >= 0 && slot < this.visible && this.drawIndex[slot] >= 0; }
+  isDrawn(slot: number): boolean {
+    return slot >= 0 && slot < this.visible && this.drawIndex[slot] >= 0;
+  }
 
   /** Candidates drawn with a green outline (the elites carried over from the previous generation). */
   setOutlined(slots: readonly number[]): void {
@@ -184,7 +205,9 @@ export class RagdollMeshes {
 
   setColor(slot: number, color: THREE.Color): void {
     if (slot < 0 || slot >= this.capacity) return;
-    this.slotColor[slot * 3] = color.r; this.slotColor[slot * 3 + 1] = color.g; this.slotColor[slot * 3 + 2] = color.b;
+    this.slotColor[slot * 3] = color.r;
+    this.slotColor[slot * 3 + 1] = color.g;
+    this.slotColor[slot * 3 + 2] = color.b;
     this.applyColor(slot);
   }
 
@@ -221,14 +244,23 @@ export class RagdollMeshes {
       const n = g.parts.length;
       for (let k = 0; k < n; k++) {
         const part = g.parts[k];
-        const oa = a * FRAME_FLOATS + part * POSE_STRIDE, ob = b * FRAME_FLOATS + part * POSE_STRIDE;
+        const oa = a * FRAME_FLOATS + part * POSE_STRIDE,
+          ob = b * FRAME_FLOATS + part * POSE_STRIDE;
         _p.set(
           poses[oa] + (poses[ob] - poses[oa]) * alpha + dx,
           poses[oa + 1] + (poses[ob + 1] - poses[oa + 1]) * alpha,
           poses[oa + 2] + (poses[ob + 2] - poses[oa + 2]) * alpha + dz,
         );
         // slerpFlat reads and writes any indexable array; its typings say number[] only.
-        THREE.Quaternion.slerpFlat(_qa as unknown as number[], 0, poses as unknown as number[], oa + 3, poses as unknown as number[], ob + 3, alpha);
+        THREE.Quaternion.slerpFlat(
+          _qa as unknown as number[],
+          0,
+          poses as unknown as number[],
+          oa + 3,
+          poses as unknown as number[],
+          ob + 3,
+          alpha,
+        );
         _q.set(_qa[0], _qa[1], _qa[2], _qa[3]);
         _s.set(g.scale[k * 3], g.scale[k * 3 + 1], g.scale[k * 3 + 2]);
         _m.compose(_p, _q, _s);
@@ -239,7 +271,9 @@ export class RagdollMeshes {
           g.outline.setMatrixAt(oj * n + k, _m);
         }
         if (part === PART.pelvis) {
-          this.pelvisBuf[slot * 3] = _p.x; this.pelvisBuf[slot * 3 + 1] = _p.y; this.pelvisBuf[slot * 3 + 2] = _p.z;
+          this.pelvisBuf[slot * 3] = _p.x;
+          this.pelvisBuf[slot * 3 + 1] = _p.y;
+          this.pelvisBuf[slot * 3 + 2] = _p.z;
         }
       }
     }
@@ -260,7 +294,8 @@ export class RagdollMeshes {
 
   /** The candidate slot under the ray, or -1. Only on clicks: bounding spheres are refreshed here. */
   pick(raycaster: THREE.Raycaster): number {
-    let best = -1, bestDist = Infinity;
+    let best = -1,
+      bestDist = Infinity;
     for (const g of this.groups) {
       if (g.mesh.count === 0) continue;
       g.mesh.computeBoundingSphere();

@@ -50,7 +50,9 @@ export class RenderLoop {
    * software rasteriser (SwiftShader), whose work happens in the browser's GPU process where
    * the main thread's renderMs does not see it.
    */
-  get frameCostMs(): number { return this.frameCostValue; }
+  get frameCostMs(): number {
+    return this.frameCostValue;
+  }
 
   /**
    * Times a drawn frame by the animation frames after it: the browser begins one or two more
@@ -66,7 +68,8 @@ export class RenderLoop {
     // A longer wait is no frame's cost: the page was hidden (no animation frames) or the machine slept.
     if (now - t.at > MAX_WAIT_MS) return;
     const cost = Math.max(0, ms);
-    this.frameCostValue = this.frameCostValue === 0 ? cost : this.frameCostValue + (cost - this.frameCostValue) * COST_WEIGHT;
+    this.frameCostValue =
+      this.frameCostValue === 0 ? cost : this.frameCostValue + (cost - this.frameCostValue) * COST_WEIGHT;
   }
 
   /** The clock's time and the frame count when the text over the view was last refreshed (textDue). */
@@ -91,9 +94,13 @@ export class RenderLoop {
   }
 
   /** Live-view frames rendered since the page loaded. */
-  get frames(): number { return this.framesValue; }
+  get frames(): number {
+    return this.framesValue;
+  }
   /** Live-view frames rendered in the last full second. */
-  get fps(): number { return this.fpsValue; }
+  get fps(): number {
+    return this.fpsValue;
+  }
 
   start(): void {
     requestAnimationFrame(this.tick);
@@ -116,7 +123,10 @@ export class RenderLoop {
     if (now - this.last < minFrameMs - 2) return;
     const dt = Math.max(0, (now - this.last) / 1000);
     this.last = now;
-    if (hideView.checked) { controller.playback.advance(dt); return; }
+    if (hideView.checked) {
+      controller.playback.advance(dt);
+      return;
+    }
     if (view && !this.deps.covered()) {
       if (view.frame(dt)) {
         this.timing ??= { at: now, ticks: 0 };

@@ -20,6 +20,10 @@ export function renderQuality(): RenderQuality {
   const software = softwareRenderer();
   const q = params.get('quality');
   const fps = Number(params.get('fps'));
-  decided = { quality: q === 'low' || q === 'high' ? q : software ? 'low' : 'high', software, fpsParam: fps > 0 ? fps : null };
+  decided = {
+    quality: q === 'low' || q === 'high' ? q : software ? 'low' : 'high',
+    software,
+    fpsParam: fps > 0 ? fps : null,
+  };
   return decided;
 }

@@ -16,11 +16,24 @@ import type { StatusView } from './status.ts';
 /** What the read-outs read of the controller. */
 export type RunView = Pick<EvolveController, 'state' | 'speed' | 'run' | 'busy' | 'shown'>;
 
-const STATE_LABEL: Record<RunState, string> = { idle: 'idle', starting: 'starting workers…', running: 'running', paused: 'paused', stopping: 'stopping…' };
+const STATE_LABEL: Record<RunState, string> = {
+  idle: 'idle',
+  starting: 'starting workers…',
+  running: 'running',
+  paused: 'paused',
+  stopping: 'stopping…',
+};
 
 function runBest(run: RunFile | null): { best: number | null; terms: TermValues | null; gait: GaitReport | null } {
-  let best: number | null = null, terms: TermValues | null = null, gait: GaitReport | null = null;
-  for (const r of run?.generations ?? []) if (best === null || r.stats.best > best) { best = r.stats.best; terms = r.stats.bestTerms; gait = r.bestGait ?? null; }
+  let best: number | null = null,
+    terms: TermValues | null = null,
+    gait: GaitReport | null = null;
+  for (const r of run?.generations ?? [])
+    if (best === null || r.stats.best > best) {
+      best = r.stats.best;
+      terms = r.stats.bestTerms;
+      gait = r.bestGait ?? null;
+    }
   return { best, terms, gait };
 }
 
@@ -29,7 +42,11 @@ export class RunReadouts {
   readonly rate = new RateMeter();
   readonly genTimer = new GenerationTimer();
 
-  constructor(private readonly status: StatusView, private readonly page: PageStore, private readonly newBest: NewBestCue) {}
+  constructor(
+    private readonly status: StatusView,
+    private readonly page: PageStore,
+    private readonly newBest: NewBestCue,
+  ) {}
 
   /** The counter, Best fitness and its terms from what the run kept. */
   showTotals(run: RunFile | null): void {
@@ -70,7 +87,9 @@ export class RunReadouts {
   showBestSoFar(c: RunView): void {
     const s = c.shown;
     let best = this.page.state.completedBest;
-    if (c.busy && s.kind === 'generation') for (const f of s.fitness) if (typeof f === 'number' && Number.isFinite(f) && (best === null || f > best)) best = f;
+    if (c.busy && s.kind === 'generation')
+      for (const f of s.fitness)
+        if (typeof f === 'number' && Number.isFinite(f) && (best === null || f > best)) best = f;
     this.status.setBest(best);
   }
 

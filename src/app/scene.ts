@@ -25,7 +25,8 @@ const BACKGROUND = 0x141922;
 const GROUND_SIZE = 400;
 
 function gridTexture(renderer: THREE.WebGLRenderer): THREE.CanvasTexture {
-  const n = 128, c = document.createElement('canvas');
+  const n = 128,
+    c = document.createElement('canvas');
   c.width = c.height = n;
   const g = c.getContext('2d')!;
   g.fillStyle = '#232a35';
@@ -104,8 +105,12 @@ export function createStage(target: HTMLCanvasElement | THREE.WebGLRenderer, qua
   sun.shadow.bias = -0.0005;
   sun.shadow.normalBias = 0.02;
   const sc = sun.shadow.camera;
-  sc.left = -SHADOW_HALF; sc.right = SHADOW_HALF; sc.top = SHADOW_HALF; sc.bottom = -SHADOW_HALF;
-  sc.near = 0.5; sc.far = 30;
+  sc.left = -SHADOW_HALF;
+  sc.right = SHADOW_HALF;
+  sc.top = SHADOW_HALF;
+  sc.bottom = -SHADOW_HALF;
+  sc.near = 0.5;
+  sc.far = 30;
   scene.add(sun, sun.target);
 
   // The ground carries a 1 m grid as a repeating texture rather than a GridHelper: long lines
@@ -122,34 +127,59 @@ export function createStage(target: HTMLCanvasElement | THREE.WebGLRenderer, qua
   // Zone markers: flat discs slightly above the grid (no z-fighting), and a pole on the target.
   const zoneGeo = new THREE.CircleGeometry(1, 48);
   const ringGeo = new THREE.RingGeometry(0.96, 1, 64);
-  const startDisc = new THREE.Mesh(zoneGeo, new THREE.MeshBasicMaterial({ color: 0x4f8cff, transparent: true, opacity: 0.25, depthWrite: false }));
+  const startDisc = new THREE.Mesh(
+    zoneGeo,
+    new THREE.MeshBasicMaterial({ color: 0x4f8cff, transparent: true, opacity: 0.25, depthWrite: false }),
+  );
   const startRing = new THREE.Mesh(ringGeo, new THREE.MeshBasicMaterial({ color: 0x7fb0ff }));
-  const targetDisc = new THREE.Mesh(zoneGeo, new THREE.MeshBasicMaterial({ color: 0xff9f43, transparent: true, opacity: 0.3, depthWrite: false }));
+  const targetDisc = new THREE.Mesh(
+    zoneGeo,
+    new THREE.MeshBasicMaterial({ color: 0xff9f43, transparent: true, opacity: 0.3, depthWrite: false }),
+  );
   const targetRing = new THREE.Mesh(ringGeo, new THREE.MeshBasicMaterial({ color: 0xffc078 }));
   for (const m of [startDisc, startRing, targetDisc, targetRing]) {
     m.rotation.x = -Math.PI / 2;
     m.renderOrder = 1;
     scene.add(m);
   }
-  const pole = new THREE.Mesh(new THREE.CylinderGeometry(0.02, 0.02, 2, 8), new THREE.MeshStandardMaterial({ color: 0xffc078, emissive: 0x553300 }));
+  const pole = new THREE.Mesh(
+    new THREE.CylinderGeometry(0.02, 0.02, 2, 8),
+    new THREE.MeshStandardMaterial({ color: 0xffc078, emissive: 0x553300 }),
+  );
   pole.castShadow = true;
-  const flag = new THREE.Mesh(new THREE.PlaneGeometry(0.4, 0.25), new THREE.MeshStandardMaterial({ color: 0xff9f43, side: THREE.DoubleSide, emissive: 0x442200 }));
+  const flag = new THREE.Mesh(
+    new THREE.PlaneGeometry(0.4, 0.25),
+    new THREE.MeshStandardMaterial({ color: 0xff9f43, side: THREE.DoubleSide, emissive: 0x442200 }),
+  );
   scene.add(pole, flag);
   // A faint line from start to target shows the direction of the task.
   const pathGeo = new THREE.BufferGeometry().setFromPoints([new THREE.Vector3(), new THREE.Vector3(1, 0, 0)]);
-  const path = new THREE.Line(pathGeo, new THREE.LineDashedMaterial({ color: 0x9aa7bd, dashSize: 0.2, gapSize: 0.15, transparent: true, opacity: 0.6 }));
+  const path = new THREE.Line(
+    pathGeo,
+    new THREE.LineDashedMaterial({ color: 0x9aa7bd, dashSize: 0.2, gapSize: 0.15, transparent: true, opacity: 0.6 }),
+  );
   scene.add(path);
 
   function setZones(task: TaskConfig): void {
-    const sx = task.start.x, sz = task.start.z, tx = task.target.x, tz = task.target.z, r = task.target.radius;
-    startDisc.position.set(sx, 0.004, sz); startDisc.scale.setScalar(0.5);
-    startRing.position.set(sx, 0.005, sz); startRing.scale.setScalar(0.5);
-    targetDisc.position.set(tx, 0.004, tz); targetDisc.scale.setScalar(r);
-    targetRing.position.set(tx, 0.005, tz); targetRing.scale.setScalar(r);
+    const sx = task.start.x,
+      sz = task.start.z,
+      tx = task.target.x,
+      tz = task.target.z,
+      r = task.target.radius;
+    startDisc.position.set(sx, 0.004, sz);
+    startDisc.scale.setScalar(0.5);
+    startRing.position.set(sx, 0.005, sz);
+    startRing.scale.setScalar(0.5);
+    targetDisc.position.set(tx, 0.004, tz);
+    targetDisc.scale.setScalar(r);
+    targetRing.position.set(tx, 0.005, tz);
+    targetRing.scale.setScalar(r);
     pole.position.set(tx, 1, tz);
     flag.position.set(tx + 0.2, 1.85, tz);
     const pos = pathGeo.attributes.position as THREE.BufferAttribute;
-    pos.setXYZ(0, sx, 0.006, sz); pos.setXYZ(1, tx, 0.006, tz); pos.needsUpdate = true;
+    pos.setXYZ(0, sx, 0.006, sz);
+    pos.setXYZ(1, tx, 0.006, tz);
+    pos.needsUpdate = true;
     pathGeo.computeBoundingSphere();
     path.computeLineDistances();
   }
@@ -171,10 +201,12 @@ export function createStage(target: HTMLCanvasElement | THREE.WebGLRenderer, qua
   function resize(): void {
     if (typeof ResizeObserver === 'undefined') pending = { w: canvas.clientWidth, h: canvas.clientHeight };
     if (!pending) return;
-    const w = Math.max(1, Math.round(pending.w)), h = Math.max(1, Math.round(pending.h));
+    const w = Math.max(1, Math.round(pending.w)),
+      h = Math.max(1, Math.round(pending.h));
     pending = null;
     const c = renderer.domElement;
-    if (c.width !== Math.floor(w * renderer.getPixelRatio()) || c.height !== Math.floor(h * renderer.getPixelRatio())) renderer.setSize(w, h, false);
+    if (c.width !== Math.floor(w * renderer.getPixelRatio()) || c.height !== Math.floor(h * renderer.getPixelRatio()))
+      renderer.setSize(w, h, false);
     // Always this stage's own camera: a renderer shared with another stage may have the size already.
     if (camera.aspect !== w / h) {
       camera.aspect = w / h;

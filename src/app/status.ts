@@ -31,7 +31,9 @@ export class StatusView {
   private completedShown = 0;
 
   /** The completed generations the counter shows: the status line reads this one, so the two never differ. */
-  get completed(): number { return this.completedShown; }
+  get completed(): number {
+    return this.completedShown;
+  }
 
   setCompleted(completed: number, total: number): void {
     this.completedShown = completed;
@@ -47,7 +49,16 @@ export class StatusView {
    * "running · generation 3/20 · 7/12 candidates · 14.2 eval/s · ETA 0:42": generations
    * completed of the run's total, and candidates with a result in the generation under way.
    */
-  setLine(s: { state: string; active: boolean; completed: number; total: number; done: number; population: number; rate: number; etaMs: number }): void {
+  setLine(s: {
+    state: string;
+    active: boolean;
+    completed: number;
+    total: number;
+    done: number;
+    population: number;
+    rate: number;
+    etaMs: number;
+  }): void {
     const parts: string[] = [s.state];
     if (s.total > 0) {
       parts.push(`generation ${s.completed}/${s.total}`);
@@ -73,7 +84,8 @@ export class StatusView {
       dd.textContent = value;
       this.terms.append(dt, dd);
     };
-    for (const [name, value] of Object.entries(terms)) row(name, fmtFitness(value), TERM_DESCRIPTIONS[name as TermName] ?? '');
+    for (const [name, value] of Object.entries(terms))
+      row(name, fmtFitness(value), TERM_DESCRIPTIONS[name as TermName] ?? '');
     if (gait) for (const [label, value, title] of gaitRows(gait)) row(label, value, title);
   }
 

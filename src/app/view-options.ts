@@ -14,10 +14,18 @@ export interface LayoutTarget {
 const KEY = 'ragdoll-ga.view-options';
 
 function stored(): { layout?: string; show?: string } {
-  try { return JSON.parse(localStorage.getItem(KEY) ?? '{}') as { layout?: string; show?: string }; } catch { return {}; }
+  try {
+    return JSON.parse(localStorage.getItem(KEY) ?? '{}') as { layout?: string; show?: string };
+  } catch {
+    return {};
+  }
 }
 
-export function mountViewOptions(layoutSelect: HTMLSelectElement, showSelect: HTMLSelectElement, view: LayoutTarget | null): void {
+export function mountViewOptions(
+  layoutSelect: HTMLSelectElement,
+  showSelect: HTMLSelectElement,
+  view: LayoutTarget | null,
+): void {
   const params = new URLSearchParams(location.search);
   const saved = stored();
   const layout = params.get('layout') ?? saved.layout ?? '';
@@ -25,16 +33,24 @@ export function mountViewOptions(layoutSelect: HTMLSelectElement, showSelect: HT
   if (isLayout(layout)) layoutSelect.value = layout;
   if (isShowSet(show)) showSelect.value = show;
   const apply = () => {
-    const l = layoutSelect.value, s = showSelect.value;
+    const l = layoutSelect.value,
+      s = showSelect.value;
     if (isLayout(l)) view?.setLayout(l);
     if (isShowSet(s)) view?.setShow(s);
   };
   const save = () => {
-    try { localStorage.setItem(KEY, JSON.stringify({ layout: layoutSelect.value, show: showSelect.value })); } catch { /* private mode: not kept */ }
+    try {
+      localStorage.setItem(KEY, JSON.stringify({ layout: layoutSelect.value, show: showSelect.value }));
+    } catch {
+      /* private mode: not kept */
+    }
   };
   for (const el of [layoutSelect, showSelect]) {
     el.disabled = view === null;
-    el.addEventListener('change', () => { apply(); save(); });
+    el.addEventListener('change', () => {
+      apply();
+      save();
+    });
   }
   apply();
 }

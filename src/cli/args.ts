@@ -40,7 +40,9 @@ const RUN: readonly Mode[] = ['run'];
 
 /** A setting's flag: its config path (none for the seed, which is stored beside the config) and help. */
 function settingFlag(f: SettingField, modes: readonly Mode[], extra = ''): FlagSpec {
-  const only = f.onlyWith ? ` (only with ${f.onlyWith.map((o) => `--${SETTING_BY_ID[o.id].flag} ${o.value}`).join(' and ')})` : '';
+  const only = f.onlyWith
+    ? ` (only with ${f.onlyWith.map((o) => `--${SETTING_BY_ID[o.id].flag} ${o.value}`).join(' and ')})`
+    : '';
   return {
     name: f.flag,
     kind: f.kind === 'choice' ? 'string' : f.kind === 'number-or-none' ? 'number-or-none' : 'number',
@@ -53,19 +55,106 @@ function settingFlag(f: SettingField, modes: readonly Mode[], extra = ''): FlagS
 }
 
 export const FLAGS: readonly FlagSpec[] = [
-  ...SETTING_FIELDS.map((f) => f.id === 'generations' ? settingFlag(f, ['run', 'resume'], '; with --resume: extend the run to n') : settingFlag(f, RUN)),
-  { name: 'config', kind: 'string', arg: 'file.json', help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it', defaultText: 'none', modes: RUN },
-  { name: 'engine', kind: 'string', arg: 'build', help: `physics engine build of a new run, recorded in its run file (${engineChoices()})`, defaultText: DEFAULT_ENGINE_PACKAGE, modes: RUN },
-  { name: 'workers', kind: 'number', arg: 'n', help: 'simulation worker threads', defaultText: 'available cores', modes: ['run', 'resume'] },
-  { name: 'farm', kind: 'string', arg: 'redis-url', help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)', defaultText: 'none: local threads', modes: ['run', 'resume'] },
-  { name: 'farm-chunk', kind: 'number', arg: 'n', help: 'with --farm: at least n genomes per job (fewer, larger jobs for big farms; see docs/farm.md)', defaultText: 'about 4 jobs per farm worker', modes: ['run', 'resume'] },
-  { name: 'verify-share', kind: 'number', arg: 'x', help: 'with --farm: share (0-1) of the workers\' results simulated again here; a worker whose result differs is refused and its results simulated again (0: no checks)', defaultText: `${DEFAULT_VERIFY_SHARE}, and at least one per worker per generation in the first ${YOUNG_GENERATIONS}`, modes: ['run', 'resume'] },
-  { name: 'out', kind: 'string', arg: 'file', help: 'run file to write (refuses to overwrite)', defaultText: 'runs/<timestamp>-<id>.json', modes: RUN },
-  { name: 'quiet', kind: 'boolean', help: 'one plain progress line per generation, even on a terminal', defaultText: 'off', modes: ['run', 'resume'] },
-  { name: 'resume', kind: 'string', arg: 'file', help: 'continue the run in file after its last generation (written in place)', defaultText: 'none', modes: ['resume'] },
-  { name: 'replay', kind: 'string', arg: 'file', help: 're-simulate one candidate of a run file and compare', defaultText: 'none', modes: ['replay'] },
-  { name: 'generation', kind: 'number', arg: 'g', help: 'with --replay: generation index (0-based)', defaultText: 'required', modes: ['replay'] },
-  { name: 'candidate', kind: 'number', arg: 'i', help: 'with --replay: candidate index (0-based)', defaultText: 'required', modes: ['replay'] },
+  ...SETTING_FIELDS.map((f) =>
+    f.id === 'generations'
+      ? settingFlag(f, ['run', 'resume'], '; with --resume: extend the run to n')
+      : settingFlag(f, RUN),
+  ),
+  {
+    name: 'config',
+    kind: 'string',
+    arg: 'file.json',
+    help: 'JSON {"task": {...}, "ga": {...}, "seed": n}; flags override it',
+    defaultText: 'none',
+    modes: RUN,
+  },
+  {
+    name: 'engine',
+    kind: 'string',
+    arg: 'build',
+    help: `physics engine build of a new run, recorded in its run file (${engineChoices()})`,
+    defaultText: DEFAULT_ENGINE_PACKAGE,
+    modes: RUN,
+  },
+  {
+    name: 'workers',
+    kind: 'number',
+    arg: 'n',
+    help: 'simulation worker threads',
+    defaultText: 'available cores',
+    modes: ['run', 'resume'],
+  },
+  {
+    name: 'farm',
+    kind: 'string',
+    arg: 'redis-url',
+    help: 'simulate on farm workers through Redis (start `npm run farm-worker -- <redis-url>` on each machine)',
+    defaultText: 'none: local threads',
+    modes: ['run', 'resume'],
+  },
+  {
+    name: 'farm-chunk',
+    kind: 'number',
+    arg: 'n',
+    help: 'with --farm: at least n genomes per job (fewer, larger jobs for big farms; see docs/farm.md)',
+    defaultText: 'about 4 jobs per farm worker',
+    modes: ['run', 'resume'],
+  },
+  {
+    name: 'verify-share',
+    kind: 'number',
+    arg: 'x',
+    help: "with --farm: share (0-1) of the workers' results simulated again here; a worker whose result differs is refused and its results simulated again (0: no checks)",
+    defaultText: `${DEFAULT_VERIFY_SHARE}, and at least one per worker per generation in the first ${YOUNG_GENERATIONS}`,
+    modes: ['run', 'resume'],
+  },
+  {
+    name: 'out',
+    kind: 'string',
+    arg: 'file',
+    help: 'run file to write (refuses to overwrite)',
+    defaultText: 'runs/<timestamp>-<id>.json',
+    modes: RUN,
+  },
+  {
+    name: 'quiet',
+    kind: 'boolean',
+    help: 'one plain progress line per generation, even on a terminal',
+    defaultText: 'off',
+    modes: ['run', 'resume'],
+  },
+  {
+    name: 'resume',
+    kind: 'string',
+    arg: 'file',
+    help: 'continue the run in file after its last generation (written in place)',
+    defaultText: 'none',
+    modes: ['resume'],
+  },
+  {
+    name: 'replay',
+    kind: 'string',
+    arg: 'file',
+    help: 're-simulate one candidate of a run file and compare',
+    defaultText: 'none',
+    modes: ['replay'],
+  },
+  {
+    name: 'generation',
+    kind: 'number',
+    arg: 'g',
+    help: 'with --replay: generation index (0-based)',
+    defaultText: 'required',
+    modes: ['replay'],
+  },
+  {
+    name: 'candidate',
+    kind: 'number',
+    arg: 'i',
+    help: 'with --replay: candidate index (0-based)',
+    defaultText: 'required',
+    modes: ['replay'],
+  },
   { name: 'help', kind: 'boolean', help: 'show this help', modes: [] },
   { name: 'version', kind: 'boolean', help: 'print the app and engine versions', modes: [] },
 ];
@@ -81,8 +170,12 @@ export function parseFlags(argv: readonly string[]): ParsedFlags {
   const out: ParsedFlags = new Map();
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
-    if (a === '-h') { out.set('help', true); continue; }
-    if (!a.startsWith('--') || a === '--') throw new UsageError(`unexpected argument ${JSON.stringify(a)}: every option is a --flag (see --help)`);
+    if (a === '-h') {
+      out.set('help', true);
+      continue;
+    }
+    if (!a.startsWith('--') || a === '--')
+      throw new UsageError(`unexpected argument ${JSON.stringify(a)}: every option is a --flag (see --help)`);
     const eq = a.indexOf('=');
     const name = a.slice(2, eq < 0 ? undefined : eq);
     const spec = BY_NAME.get(name);
@@ -97,7 +190,8 @@ export function parseFlags(argv: readonly string[]): ParsedFlags {
     if (raw === undefined) {
       const next = argv[i + 1];
       // A following --flag means the value was forgotten; "-3" is a value (and then refused by validation).
-      if (next === undefined || next.startsWith('--')) throw new UsageError(`--${name} needs a value (${spec.arg ?? 'value'})`);
+      if (next === undefined || next.startsWith('--'))
+        throw new UsageError(`--${name} needs a value (${spec.arg ?? 'value'})`);
       raw = next;
       i++;
     }
@@ -113,7 +207,10 @@ function convert(spec: FlagSpec, raw: string): FlagValue {
   }
   if (spec.kind === 'number-or-none' && raw === 'none') return null;
   const n = raw.trim() === '' ? NaN : Number(raw);
-  if (!Number.isFinite(n)) throw new UsageError(`--${spec.name}: expected a number${spec.kind === 'number-or-none' ? ' or "none"' : ''}, got ${JSON.stringify(raw)}`);
+  if (!Number.isFinite(n))
+    throw new UsageError(
+      `--${spec.name}: expected a number${spec.kind === 'number-or-none' ? ' or "none"' : ''}, got ${JSON.stringify(raw)}`,
+    );
   return n;
 }
 
@@ -134,8 +231,22 @@ export interface RunCommand {
   /** The engine build's package (--engine; null: the default build). */
   engine: string | null;
 }
-export interface ResumeCommand { kind: 'resume'; file: string; generations: number | null; workers: number | null; quiet: boolean; farm: string | null; farmChunk: number | null; verifyShare: number | null }
-export interface ReplayCommand { kind: 'replay'; file: string; generation: number; candidate: number }
+export interface ResumeCommand {
+  kind: 'resume';
+  file: string;
+  generations: number | null;
+  workers: number | null;
+  quiet: boolean;
+  farm: string | null;
+  farmChunk: number | null;
+  verifyShare: number | null;
+}
+export interface ReplayCommand {
+  kind: 'replay';
+  file: string;
+  generation: number;
+  candidate: number;
+}
 export type Command = { kind: 'help' } | { kind: 'version' } | RunCommand | ResumeCommand | ReplayCommand;
 
 /** Parses argv into one command; UsageError on anything unknown, missing or misplaced. */
@@ -149,7 +260,10 @@ export function parseCommand(argv: readonly string[]): Command {
     const spec = BY_NAME.get(name)!;
     if (spec.modes.includes(mode)) continue;
     if (mode === 'run') throw new UsageError(`--${name} is only used with --${spec.modes[0]}`);
-    if (mode === 'resume') throw new UsageError(`--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm, --farm-chunk, --verify-share and --quiet apply; it keeps its engine build too)`);
+    if (mode === 'resume')
+      throw new UsageError(
+        `--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm, --farm-chunk, --verify-share and --quiet apply; it keeps its engine build too)`,
+      );
     throw new UsageError(`--${name} cannot be used with --replay (it takes only --generation and --candidate)`);
   }
   const workers = optionalCount(flags, 'workers', 1);
@@ -158,29 +272,63 @@ export function parseCommand(argv: readonly string[]): Command {
       if (!flags.has(n)) throw new UsageError(`--replay needs --${n}`);
       return optionalCount(flags, n, 0)!;
     };
-    return { kind: 'replay', file: flags.get('replay') as string, generation: need('generation'), candidate: need('candidate') };
+    return {
+      kind: 'replay',
+      file: flags.get('replay') as string,
+      generation: need('generation'),
+      candidate: need('candidate'),
+    };
   }
   const quiet = flags.get('quiet') === true;
   const farm = (flags.get('farm') as string | undefined) ?? null;
-  if (farm !== null && workers !== null) throw new UsageError('--workers cannot be used with --farm: each machine sets its own with npm run farm-worker -- <redis-url> --workers N');
+  if (farm !== null && workers !== null)
+    throw new UsageError(
+      '--workers cannot be used with --farm: each machine sets its own with npm run farm-worker -- <redis-url> --workers N',
+    );
   const farmChunk = optionalCount(flags, 'farm-chunk', 1);
   if (farmChunk !== null && farm === null) throw new UsageError('--farm-chunk is only used with --farm');
   let verifyShare: number | null = null;
   if (flags.has('verify-share')) {
     const v = flags.get('verify-share') as number;
     if (farm === null) throw new UsageError('--verify-share is only used with --farm');
-    if (!(Number.isFinite(v) && v >= 0 && v <= 1)) throw new UsageError(`--verify-share: expected a share from 0 to 1 (e.g. 0.03), got ${v}`);
+    if (!(Number.isFinite(v) && v >= 0 && v <= 1))
+      throw new UsageError(`--verify-share: expected a share from 0 to 1 (e.g. 0.03), got ${v}`);
     verifyShare = v;
   }
   if (mode === 'resume') {
-    return { kind: 'resume', file: flags.get('resume') as string, generations: optionalCount(flags, 'generations', 1), workers, quiet, farm, farmChunk, verifyShare };
+    return {
+      kind: 'resume',
+      file: flags.get('resume') as string,
+      generations: optionalCount(flags, 'generations', 1),
+      workers,
+      quiet,
+      farm,
+      farmChunk,
+      verifyShare,
+    };
   }
   const seed = flags.has('seed') ? flagSeed(flags.get('seed')) : null;
   let engine: string | null = null;
   if (flags.has('engine')) {
-    try { engine = chooseEngine(flags.get('engine') as string); } catch (e) { throw new UsageError(`--engine: ${(e as Error).message}`); }
+    try {
+      engine = chooseEngine(flags.get('engine') as string);
+    } catch (e) {
+      throw new UsageError(`--engine: ${(e as Error).message}`);
+    }
   }
-  return { kind: 'run', flags, seed, workers, out: (flags.get('out') as string | undefined) ?? null, config: (flags.get('config') as string | undefined) ?? null, quiet, farm, farmChunk, verifyShare, engine };
+  return {
+    kind: 'run',
+    flags,
+    seed,
+    workers,
+    out: (flags.get('out') as string | undefined) ?? null,
+    config: (flags.get('config') as string | undefined) ?? null,
+    quiet,
+    farm,
+    farmChunk,
+    verifyShare,
+    engine,
+  };
 }
 
 function flagSeed(v: FlagValue | undefined): number {
@@ -195,7 +343,8 @@ function flagSeed(v: FlagValue | undefined): number {
 function optionalCount(flags: ParsedFlags, name: string, min: number): number | null {
   if (!flags.has(name)) return null;
   const v = flags.get(name) as number;
-  if (!Number.isSafeInteger(v) || v < min) throw new UsageError(`--${name}: expected a whole number >= ${min}, got ${v}`);
+  if (!Number.isSafeInteger(v) || v < min)
+    throw new UsageError(`--${name}: expected a whole number >= ${min}, got ${v}`);
   return v;
 }
 

@@ -9,7 +9,16 @@ import { dirname } from 'node:path';
 import { randomBytes } from 'node:crypto';
 import { runEvolution } from '../core/search/driver.ts';
 import { eliteCount } from '../core/search/strategies.ts';
-import { checkContinuable, newRunFile, prepareResume, ResumeError, serializeRunFile, type RefusedWorker, type RunFile, type RunSink } from '../core/runfile/index.ts';
+import {
+  checkContinuable,
+  newRunFile,
+  prepareResume,
+  ResumeError,
+  serializeRunFile,
+  type RefusedWorker,
+  type RunFile,
+  type RunSink,
+} from '../core/runfile/index.ts';
 import { safeLine, safeText } from '../core/text.ts';
 import { DEFAULT_VERIFY_SHARE } from '../farm/verify.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
@@ -34,15 +43,24 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
   const { config, seed } = newRunSettings(cmd);
   const file = cmd.out ?? defaultRunPath();
   checkOutFolder(file);
-  if (existsSync(file)) throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
+  if (existsSync(file))
+    throw new UsageError(
+      `--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`,
+    );
   await initPhysics(cmd.engine ?? undefined);
-  const run = newRunFile(config, seed ?? randomBytes(4).readUInt32LE(0), { engine: engineId(), createdAt: new Date().toISOString() });
+  const run = newRunFile(config, seed ?? randomBytes(4).readUInt32LE(0), {
+    engine: engineId(),
+    createdAt: new Date().toISOString(),
+  });
   try {
     createFileExclusive(file, serializeRunFile(run));
   } catch (e) {
     const code = (e as NodeJS.ErrnoException).code;
     if (e instanceof WriteError) throw e;
-    if (code === 'EEXIST') throw new UsageError(`--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`);
+    if (code === 'EEXIST')
+      throw new UsageError(
+        `--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`,
+      );
     throw new UsageError(`--out ${file}: cannot write the file (${code ?? (e as Error).message})`);
   }
   return evolve(run, file, cmd, io);
@@ -52,8 +70,13 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
 function checkOutFolder(file: string): void {
   for (let dir = dirname(file); ; dir = dirname(dir)) {
     let st;
-    try { st = statSync(dir); } catch { st = null; }
-    if (st && !st.isDirectory()) throw new UsageError(`--out ${file}: ${dir} is a file, not a folder; choose a path in a folder`);
+    try {
+      st = statSync(dir);
+    } catch {
+      st = null;
+    }
+    if (st && !st.isDirectory())
+      throw new UsageError(`--out ${file}: ${dir} is a file, not a folder; choose a path in a folder`);
     if (st || dirname(dir) === dir) return;
   }
 }
@@ -64,11 +87,16 @@ export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
   // A fitness is a function of the app version too (as the farm's workers insist): another
   // version's run is never continued, and never relabelled as this one's.
   if (stored.app.name !== APP_NAME || stored.app.version !== APP_VERSION) {
-    throw new UsageError(`--resume ${file}: app: the run was made by ${safeText(stored.app.name, 60)} ${safeText(stored.app.version, 60)}, this is ${APP_NAME} ${APP_VERSION}; results of two versions must not mix, so continue it with the version that made it`);
+    throw new UsageError(
+      `--resume ${file}: app: the run was made by ${safeText(stored.app.name, 60)} ${safeText(stored.app.version, 60)}, this is ${APP_NAME} ${APP_VERSION}; results of two versions must not mix, so continue it with the version that made it`,
+    );
   }
   const refused = (e: ResumeError) => {
     if (e.problem === 'generations') return new UsageError(`--generations ${cmd.generations}: ${e.message} (${file})`);
-    const hint = e.problem === 'complete' && cmd.generations === null ? `; pass --generations N with N > ${stored.generations.length} to extend it` : '';
+    const hint =
+      e.problem === 'complete' && cmd.generations === null
+        ? `; pass --generations N with N > ${stored.generations.length} to extend it`
+        : '';
     return new UsageError(`--resume ${file}: ${e.message}${hint}`);
   };
   try {
@@ -107,10 +135,17 @@ function fileSink(file: string, refused: () => RefusedWorker[]): RunSink & { end
   return {
     endError: null,
     begin() {},
-    generation(_record, run) { note(run); writeFileAtomic(file, serializeRunFile(run)); },
+    generation(_record, run) {
+      note(run);
+      writeFileAtomic(file, serializeRunFile(run));
+    },
     end(run) {
       note(run);
-      try { writeFileAtomic(file, serializeRunFile(run)); } catch (e) { this.endError = e as Error; }
+      try {
+        writeFileAtomic(file, serializeRunFile(run));
+      } catch (e) {
+        this.endError = e as Error;
+      }
     },
   };
 }
@@ -125,14 +160,22 @@ interface RunEvaluator extends Evaluator {
   readonly verified?: number;
 }
 
-async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers' | 'quiet' | 'farm' | 'farmChunk' | 'verifyShare'>, io: Io): Promise<number> {
+async function evolve(
+  run: RunFile,
+  file: string,
+  cmd: Pick<RunCommand, 'workers' | 'quiet' | 'farm' | 'farmChunk' | 'verifyShare'>,
+  io: Io,
+): Promise<number> {
   const { ga } = run.config;
   const { quiet } = cmd;
   let progress: ProgressDisplay | null = null;
-  const pool: RunEvaluator = cmd.farm === null ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine }) : await connectFarm(cmd.farm, cmd, run, (m) => {
-    progress?.end();
-    io.stderr.write(`${safeLine(m)}\n`);
-  });
+  const pool: RunEvaluator =
+    cmd.farm === null
+      ? createNodePool(cmd.workers ?? defaultPoolSize(), { engine: run.engine })
+      : await connectFarm(cmd.farm, cmd, run, (m) => {
+          progress?.end();
+          io.stderr.write(`${safeLine(m)}\n`);
+        });
   const controller = new AbortController();
   let interrupted = false;
   const onSigint = () => {
@@ -171,7 +214,9 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     });
     progress.end();
     if (sink.endError) io.stderr.write(`could not write the finished run to ${file} again: ${sink.endError.message}\n`);
-    const workers = pool.describe ? `${pool.describe()}${pool.verified !== undefined ? `, ${pool.verified} results re-simulated here to check them` : ''}` : `${pool.size} worker${pool.size === 1 ? '' : 's'}`;
+    const workers = pool.describe
+      ? `${pool.describe()}${pool.verified !== undefined ? `, ${pool.verified} results re-simulated here to check them` : ''}`
+      : `${pool.size} worker${pool.size === 1 ? '' : 's'}`;
     io.stdout.write(summary(run, file, first, workers, (performance.now() - startedAt) / 1000));
     return 0;
   } catch (e) {
@@ -181,10 +226,13 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
     if (sink.endError) {
       if (aborted) throw sink.endError;
       // A failed generation write has said all there is to say (the last good file is intact) in its own line.
-      if (!(e instanceof WriteError)) io.stderr.write(`could not record the stop in ${file}: ${sink.endError.message}\n`);
+      if (!(e instanceof WriteError))
+        io.stderr.write(`could not record the stop in ${file}: ${sink.endError.message}\n`);
     }
     if (!aborted) throw e;
-    io.stdout.write(`stopped after ${run.generations.length} of ${ga.generations} generations\nfile: ${file}\nresume: npm run headless -- --resume ${file}\n`);
+    io.stdout.write(
+      `stopped after ${run.generations.length} of ${ga.generations} generations\nfile: ${file}\nresume: npm run headless -- --resume ${file}\n`,
+    );
     return 130;
   } finally {
     process.off('SIGINT', onSigint);
@@ -196,14 +244,25 @@ async function evolve(run: RunFile, file: string, cmd: Pick<RunCommand, 'workers
  * The farm, with a one-thread local pool on the run's engine build that re-simulates the share
  * of results --verify-share asks for (verify.ts); closed with the farm.
  */
-async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'verifyShare'>, run: RunFile, onStatus: (message: string) => void): Promise<RunEvaluator> {
+async function connectFarm(
+  url: string,
+  cmd: Pick<RunCommand, 'farmChunk' | 'verifyShare'>,
+  run: RunFile,
+  onStatus: (message: string) => void,
+): Promise<RunEvaluator> {
   const share = cmd.verifyShare ?? DEFAULT_VERIFY_SHARE;
   const local = share > 0 ? createNodePool(1, { engine: run.engine }) : null;
   let farm: FarmEvaluator;
   try {
     farm = await FarmEvaluator.connect({
-      url, run: farmRunId(run), engine: run.engine, onStatus, minChunk: cmd.farmChunk ?? undefined,
-      verify: local ? { share, salt: randomBytes(8).toString('hex'), simulate: (task, genomes) => local.evaluate(task, genomes) } : undefined,
+      url,
+      run: farmRunId(run),
+      engine: run.engine,
+      onStatus,
+      minChunk: cmd.farmChunk ?? undefined,
+      verify: local
+        ? { share, salt: randomBytes(8).toString('hex'), simulate: (task, genomes) => local.evaluate(task, genomes) }
+        : undefined,
       refused: run.refusedWorkers,
     });
   } catch (e) {
@@ -215,12 +274,21 @@ async function connectFarm(url: string, cmd: Pick<RunCommand, 'farmChunk' | 'ver
     evaluate: farm.evaluate.bind(farm),
     // The checking thread starts beside the first generation instead of before it: its engine
     // load would otherwise add to every run's wall time (a failure shows at the first check).
-    warmUp: async () => { void local?.warmUp().catch(() => {}); return farm.warmUp(); },
-    close: async () => { await Promise.allSettled([farm.close(), local?.close()]); },
-    get size() { return farm.size; },
+    warmUp: async () => {
+      void local?.warmUp().catch(() => {});
+      return farm.warmUp();
+    },
+    close: async () => {
+      await Promise.allSettled([farm.close(), local?.close()]);
+    },
+    get size() {
+      return farm.size;
+    },
     describe: () => farm.describe(),
     refusals: () => farm.refusals(),
-    get verified() { return farm.verified; },
+    get verified() {
+      return farm.verified;
+    },
   };
 }
 
@@ -231,13 +299,27 @@ function summary(run: RunFile, file: string, first: number, workers: string, sec
   const best = run.best[0];
   const lines = [
     `run ${run.status}: ${gens.length} generation${gens.length === 1 ? '' : 's'} (stop: ${run.stopReason === null ? 'none' : safeText(run.stopReason, 60)}), seed ${run.seed}`,
-    best ? `best fitness ${best.fitness} (generation ${best.generation}, candidate ${best.candidate})` : 'no generations recorded',
-    ...(best && gens[best.generation]?.bestGait ? [`best gait: ${formatGaitReport(gens[best.generation].bestGait!)}`] : []),
-    ...(best && gens[best.generation]?.bestQuality ? [`best gait quality: ${formatGaitQuality(gens[best.generation].bestQuality!)}`] : []),
-    ...(best ? (gens[best.generation]?.bestScenarios ?? []).map((x) => `  scenario ${safeText(x.name, 64)}: fitness ${x.fitness.toFixed(4)}${x.skipped ? ' (not simulated: below the gate)' : `, ${formatGaitReport(x.gait)}; ${formatGaitQuality(x.quality)}`}`) : []),
+    best
+      ? `best fitness ${best.fitness} (generation ${best.generation}, candidate ${best.candidate})`
+      : 'no generations recorded',
+    ...(best && gens[best.generation]?.bestGait
+      ? [`best gait: ${formatGaitReport(gens[best.generation].bestGait!)}`]
+      : []),
+    ...(best && gens[best.generation]?.bestQuality
+      ? [`best gait quality: ${formatGaitQuality(gens[best.generation].bestQuality!)}`]
+      : []),
+    ...(best
+      ? (gens[best.generation]?.bestScenarios ?? []).map(
+          (x) =>
+            `  scenario ${safeText(x.name, 64)}: fitness ${x.fitness.toFixed(4)}${x.skipped ? ' (not simulated: below the gate)' : `, ${formatGaitReport(x.gait)}; ${formatGaitQuality(x.quality)}`}`,
+        )
+      : []),
     `episodes: ${simulated} simulated, ${reused} reused; ${seconds.toFixed(1)} s, ${(simulated / Math.max(seconds, 1e-9)).toFixed(1)} episodes/s on ${workers}`,
     `file: ${file}`,
   ];
-  if (best) lines.push(`replay: npm run headless -- --replay ${file} --generation ${best.generation} --candidate ${best.candidate}`);
+  if (best)
+    lines.push(
+      `replay: npm run headless -- --replay ${file} --generation ${best.generation} --candidate ${best.candidate}`,
+    );
   return lines.join('\n') + '\n';
 }

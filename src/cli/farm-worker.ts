@@ -27,7 +27,8 @@ function parseWorkerArgs(argv: readonly string[]): { url: string; workers: numbe
     if (a === '--workers' || a.startsWith('--workers=')) {
       const raw = a.includes('=') ? a.slice(a.indexOf('=') + 1) : argv[++i];
       const n = Number(raw);
-      if (raw === undefined || !Number.isSafeInteger(n) || n < 1) throw new UsageError(`--workers: expected a whole number >= 1, got ${JSON.stringify(raw ?? '')}`);
+      if (raw === undefined || !Number.isSafeInteger(n) || n < 1)
+        throw new UsageError(`--workers: expected a whole number >= 1, got ${JSON.stringify(raw ?? '')}`);
       workers = n;
     } else if (a.startsWith('--')) {
       throw new UsageError(`unknown flag ${a} (see --help)`);

@@ -15,7 +15,10 @@ import { WriteError } from './store.ts';
 import { FarmError } from '../farm/coordinator.ts';
 import { safeLines } from '../core/text.ts';
 
-async function main(argv: readonly string[], io: Io = { stdout: process.stdout, stderr: process.stderr }): Promise<number> {
+async function main(
+  argv: readonly string[],
+  io: Io = { stdout: process.stdout, stderr: process.stderr },
+): Promise<number> {
   try {
     const cmd = parseCommand(argv);
     switch (cmd.kind) {
@@ -35,11 +38,23 @@ async function main(argv: readonly string[], io: Io = { stdout: process.stdout, 
     }
   } catch (e) {
     // Every line escaped and bounded: messages quote names and values from files and Redis.
-    if (e instanceof UsageError || e instanceof ConfigError || e instanceof RunFileError || e instanceof WriteError || e instanceof FarmError) {
-      io.stderr.write(safeLines(e.message).map((l) => `error: ${l}`).join('\n') + '\n');
+    if (
+      e instanceof UsageError ||
+      e instanceof ConfigError ||
+      e instanceof RunFileError ||
+      e instanceof WriteError ||
+      e instanceof FarmError
+    ) {
+      io.stderr.write(
+        safeLines(e.message)
+          .map((l) => `error: ${l}`)
+          .join('\n') + '\n',
+      );
       return 2;
     }
-    io.stderr.write(safeLines(`internal error: ${e instanceof Error ? (e.stack ?? e.message) : String(e)}`).join('\n') + '\n');
+    io.stderr.write(
+      safeLines(`internal error: ${e instanceof Error ? (e.stack ?? e.message) : String(e)}`).join('\n') + '\n',
+    );
     return 1;
   }
 }

@@ -39,7 +39,10 @@ export class ProgressDisplay {
   private drawn = false;
   private readonly now: () => number;
 
-  constructor(private readonly out: ProgressSink, private readonly opts: ProgressOptions) {
+  constructor(
+    private readonly out: ProgressSink,
+    private readonly opts: ProgressOptions,
+  ) {
     this.now = opts.now ?? (() => performance.now());
     this.start = this.now();
     this.runBest = opts.runBest ?? -Infinity;
@@ -109,9 +112,11 @@ export class ProgressDisplay {
 
   private plainLine(rec: GenerationRecord): string {
     const elapsed = duration((this.now() - this.start) / 1000);
-    return `generation ${rec.index + 1}/${this.opts.generations}: best ${fmt(rec.stats.best)} mean ${fmt(rec.stats.mean)} run best ${fmt(this.runBest)}` +
+    return (
+      `generation ${rec.index + 1}/${this.opts.generations}: best ${fmt(rec.stats.best)} mean ${fmt(rec.stats.mean)} run best ${fmt(this.runBest)}` +
       ` | ${rec.evaluated} simulated, ${rec.reused} reused | ${this.rate().toFixed(1)} eval/s | elapsed ${elapsed} | ETA ${this.eta()}` +
-      (this.opts.extra ? ` | ${this.opts.extra()}` : '');
+      (this.opts.extra ? ` | ${this.opts.extra()}` : '')
+    );
   }
 }
 
@@ -122,7 +127,9 @@ function fmt(x: number): string {
 export function duration(seconds: number): string {
   if (!Number.isFinite(seconds)) return '--';
   const s = Math.round(seconds);
-  const h = Math.floor(s / 3600), m = Math.floor((s % 3600) / 60), r = s % 60;
+  const h = Math.floor(s / 3600),
+    m = Math.floor((s % 3600) / 60),
+    r = s % 60;
   const two = (n: number) => String(n).padStart(2, '0');
   return h > 0 ? `${h}:${two(m)}:${two(r)}` : `${m}:${two(r)}`;
 }

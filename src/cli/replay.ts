@@ -33,17 +33,22 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
     o = await replayCandidate(run, g, i, sim);
   } catch (e) {
     if (!(e instanceof ReplayError)) throw e;
-    throw new UsageError(`${e.field === 'generation' ? `--generation ${g}` : e.field === 'candidate' ? `--candidate ${i}` : `--replay ${file}`}: ${e.message}`);
+    throw new UsageError(
+      `${e.field === 'generation' ? `--generation ${g}` : e.field === 'candidate' ? `--candidate ${i}` : `--replay ${file}`}: ${e.message}`,
+    );
   }
   const { recorded, result, verdict } = o;
   // The generation's best candidate has its gait report recorded: a tampered one is a mismatch too.
   const rec = run.generations[g];
   const gaitDiff = rec.stats.bestIndex === i && rec.bestGait ? gaitDifferences(rec.bestGait, result.gait) : [];
-  const differences = [...(verdict.reproduced ? [] : verdict.differences), ...(gaitDiff.length ? [`gait report (generations[${g}].bestGait: ${gaitDiff.join(', ')})`] : [])];
+  const differences = [
+    ...(verdict.reproduced ? [] : verdict.differences),
+    ...(gaitDiff.length ? [`gait report (generations[${g}].bestGait: ${gaitDiff.join(', ')})`] : []),
+  ];
   const lines = [
     // Strings from the file are escaped and bounded: none can clear the screen or forge a line.
     `run:        ${file} (seed ${run.seed}, ${safeText(run.app.name, 80)} ${safeText(run.app.version, 80)}, ${safeText(run.engine, 120)})`,
-    `candidate:  generation ${g}, candidate ${i}${recorded.elite ? ' (elite)' : ''}${o.genomeSource === 'verbatim' ? ', genome from the run\'s best genomes (the log does not rebuild)' : ''}`,
+    `candidate:  generation ${g}, candidate ${i}${recorded.elite ? ' (elite)' : ''}${o.genomeSource === 'verbatim' ? ", genome from the run's best genomes (the log does not rebuild)" : ''}`,
     `recorded:   fitness ${recorded.fitness} stateHash ${recorded.stateHash}`,
     // A stored -0 reads back as 0 (JSON): shown the same way.
     `recomputed: fitness ${result.fitness + 0} stateHash ${result.stateHash}`,
@@ -58,7 +63,8 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
 function gaitDifferences(recorded: GaitReport, recomputed: GaitReport): string[] {
   const out: string[] = [];
   for (const k of Object.keys(recomputed) as (keyof GaitReport)[]) {
-    const a = recorded[k], b = recomputed[k];
+    const a = recorded[k],
+      b = recomputed[k];
     const eq = typeof a === 'number' && typeof b === 'number' ? Object.is(a + 0, b + 0) : a === b;
     if (!eq) out.push(`${k} recorded ${safeText(String(a), 40)}, recomputed ${String(b)}`);
   }

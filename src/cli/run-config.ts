@@ -29,7 +29,9 @@ function readConfigFile(file: string): ConfigFile {
   try {
     text = readFileSync(file, 'utf8');
   } catch (e) {
-    throw new UsageError(`--config ${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+    throw new UsageError(
+      `--config ${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
+    );
   }
   let x: unknown;
   try {
@@ -37,9 +39,16 @@ function readConfigFile(file: string): ConfigFile {
   } catch (e) {
     throw new UsageError(`--config ${file}: not valid JSON (${(e as Error).message})`);
   }
-  if (typeof x !== 'object' || x === null || Array.isArray(x)) throw new UsageError(`--config ${file}: expected a JSON object like {"task": {...}, "ga": {...}}`);
+  if (typeof x !== 'object' || x === null || Array.isArray(x))
+    throw new UsageError(`--config ${file}: expected a JSON object like {"task": {...}, "ga": {...}}`);
   const extra = Object.keys(x).filter((k) => !['task', 'ga', 'seed'].includes(k));
-  if (extra.length) throw new UsageError(`--config ${file}: unknown key${extra.length > 1 ? 's' : ''} ${extra.slice(0, 10).map((k) => quoteText(k, 80)).join(', ')}${extra.length > 10 ? ` and ${extra.length - 10} more` : ''} (expected task, ga, seed)`);
+  if (extra.length)
+    throw new UsageError(
+      `--config ${file}: unknown key${extra.length > 1 ? 's' : ''} ${extra
+        .slice(0, 10)
+        .map((k) => quoteText(k, 80))
+        .join(', ')}${extra.length > 10 ? ` and ${extra.length - 10} more` : ''} (expected task, ga, seed)`,
+    );
   const hidden = hiddenKey(x);
   if (hidden) throw new UsageError(`--config ${file}: ${hidden.path}: unknown key ${JSON.stringify(hidden.key)}`);
   return x as ConfigFile;
@@ -54,7 +63,8 @@ const HIDDEN_KEYS = ['__proto__', 'constructor', 'prototype'];
  */
 function hiddenKey(x: object): { path: string; key: string } | null {
   const stack: Array<{ v: unknown; path: string }> = [];
-  for (const k of ['ga', 'task']) if (Object.hasOwn(x, k)) stack.push({ v: (x as Record<string, unknown>)[k], path: k });
+  for (const k of ['ga', 'task'])
+    if (Object.hasOwn(x, k)) stack.push({ v: (x as Record<string, unknown>)[k], path: k });
   let seen = 0;
   while (stack.length && seen++ < 1_000_000) {
     const { v, path } = stack.pop()!;
@@ -67,7 +77,8 @@ function hiddenKey(x: object): { path: string; key: string } | null {
     const bad = keys.find((k) => HIDDEN_KEYS.includes(k));
     if (bad) return { path, key: bad };
     // Paths are built only for what is walked; a key name is bounded before it joins one.
-    for (let i = keys.length - 1; i >= 0; i--) stack.push({ v: (v as Record<string, unknown>)[keys[i]], path: `${path}.${safeText(keys[i], 60)}` });
+    for (let i = keys.length - 1; i >= 0; i--)
+      stack.push({ v: (v as Record<string, unknown>)[keys[i]], path: `${path}.${safeText(keys[i], 60)}` });
   }
   return null;
 }
@@ -108,7 +119,11 @@ export function newRunSettings(cmd: RunCommand): NewRunSettings {
 function describeValue(v: unknown): string {
   if (typeof v === 'string') return quoteText(v, 80);
   let text: string;
-  try { text = JSON.stringify(v) ?? String(v); } catch { text = typeof v; }
+  try {
+    text = JSON.stringify(v) ?? String(v);
+  } catch {
+    text = typeof v;
+  }
   return safeText(text, 80);
 }
 

@@ -7,7 +7,17 @@
  * validation is reported, not "repaired".
  */
 import { randomBytes } from 'node:crypto';
-import { closeSync, fsyncSync, mkdirSync, openSync, readFileSync, renameSync, statSync, unlinkSync, writeSync } from 'node:fs';
+import {
+  closeSync,
+  fsyncSync,
+  mkdirSync,
+  openSync,
+  readFileSync,
+  renameSync,
+  statSync,
+  unlinkSync,
+  writeSync,
+} from 'node:fs';
 import { basename, dirname, join } from 'node:path';
 import { parseRunFile, RunFileError, type RunFile } from '../core/runfile/index.ts';
 import { consistencyProblems } from '../core/runfile/consistency.ts';
@@ -19,13 +29,22 @@ import { UsageError } from './args.ts';
  */
 export class WriteError extends Error {
   override name = 'WriteError';
-  constructor(message: string, readonly code: string) {
+  constructor(
+    message: string,
+    readonly code: string,
+  ) {
     super(message);
   }
 }
 
 /** Errors a person fixes by freeing space or replacing hardware, as opposed to a path problem. */
-const DISK_CODES: Record<string, string> = { ENOSPC: 'the disk is full', EDQUOT: 'the disk quota is exhausted', EIO: 'an I/O error', EFBIG: 'the file is too large for this file system', EROFS: 'the file system is read-only' };
+const DISK_CODES: Record<string, string> = {
+  ENOSPC: 'the disk is full',
+  EDQUOT: 'the disk quota is exhausted',
+  EIO: 'an I/O error',
+  EFBIG: 'the file is too large for this file system',
+  EROFS: 'the file system is read-only',
+};
 
 function codeOf(e: unknown): string {
   return (e as NodeJS.ErrnoException).code ?? (e instanceof Error ? e.name : 'unknown');
@@ -46,14 +65,22 @@ export function writeFileAtomic(file: string, text: string): void {
   const dir = dirname(file);
   mkdirSync(dir, { recursive: true });
   let existed = true;
-  try { statSync(file); } catch { existed = false; }
+  try {
+    statSync(file);
+  } catch {
+    existed = false;
+  }
   const tmp = join(dir, `.${basename(file)}.${process.pid}-${randomBytes(4).toString('hex')}.tmp`);
   try {
     writeNewFile(tmp, text);
     renameSync(tmp, file);
   } catch (e) {
     // Never leave a half-written temp file behind (a full disk, say).
-    try { unlinkSync(tmp); } catch { /* not created, or already renamed */ }
+    try {
+      unlinkSync(tmp);
+    } catch {
+      /* not created, or already renamed */
+    }
     throw writeError(file, e, existed);
   }
   syncFolder(dir, file);
@@ -69,10 +96,16 @@ export function createFileExclusive(file: string, text: string): void {
   mkdirSync(dir, { recursive: true });
   let created = false;
   try {
-    writeNewFile(file, text, () => { created = true; });
+    writeNewFile(file, text, () => {
+      created = true;
+    });
   } catch (e) {
     if (!created) throw e;
-    try { unlinkSync(file); } catch { /* already gone */ }
+    try {
+      unlinkSync(file);
+    } catch {
+      /* already gone */
+    }
     throw writeError(file, e, false);
   }
   syncFolder(dir, file);
@@ -118,7 +151,9 @@ export function readRunFile(file: string, flag: string): RunFile {
   try {
     text = readFileSync(file, 'utf8');
   } catch (e) {
-    throw new UsageError(`--${flag} ${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+    throw new UsageError(
+      `--${flag} ${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
+    );
   }
   let run: RunFile;
   try {
@@ -130,7 +165,10 @@ export function readRunFile(file: string, flag: string): RunFile {
   // What the log implies (elites, best list, stats, terms, status): a resume would carry an
   // inconsistency forward and a replay would vouch for it. One line, the field named.
   const problems = consistencyProblems(run, { allowUnrebuilt: flag === 'replay' });
-  if (problems.length) throw new UsageError(`--${flag} ${file}: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`);
+  if (problems.length)
+    throw new UsageError(
+      `--${flag} ${file}: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`,
+    );
   return run;
 }
 

@@ -27,86 +27,117 @@ export type { TermConfig };
 const xz = z.object({ x: finite(), z: finite() }).strict();
 const TargetSchema = z.object({ x: finite(), z: finite(), radius: finite().min(0.05).max(100) }).strict();
 
-
-
 /** One scenario of a task: a name and the fields it replaces (each validated as the task's own). */
-export const ScenarioSchema = z.object({
-  name: z.string().min(1).max(64),
-  episodeSeconds: finite().min(0.25).max(120).optional(),
-  pushes: PushesSchema.optional(),
-  ground: GroundSchema.optional(),
-  target: TargetSchema.optional(),
-  waypoints: z.array(TargetSchema).min(1).max(16).optional(),
-}).strict();
+export const ScenarioSchema = z
+  .object({
+    name: z.string().min(1).max(64),
+    episodeSeconds: finite().min(0.25).max(120).optional(),
+    pushes: PushesSchema.optional(),
+    ground: GroundSchema.optional(),
+    target: TargetSchema.optional(),
+    waypoints: z.array(TargetSchema).min(1).max(16).optional(),
+  })
+  .strict();
 export type ScenarioConfig = z.infer<typeof ScenarioSchema>;
 
-export const TaskSchema = z.object({
-  /** Preset this task came from (informational; the fields below are what counts). */
-  preset: z.string().max(64),
-  episodeSeconds: finite().min(0.25).max(120),
-  stepHz: z.number().int().min(30).max(480),
-  solverIterations: z.number().int().min(1).max(64),
-  solver: SolverSchema.optional(),
-  gravity: finite().min(-100).max(0),
-  groundFriction: finite().min(0).max(10),
-  /** Where the pelvis starts (the start zone's centre), on the ground plane. */
-  start: xz,
-  /** The target zone's centre and radius. */
-  target: TargetSchema,
-  /**
-   * A course: zones to pass through in order before the target (the balance controller heads
-   * for the first one not yet reached; the course term scores them). Absent: straight to the target.
-   */
-  waypoints: z.array(TargetSchema).min(1).max(16).optional(),
-  /** A part farther than this from the start (or below -1 m) ends the episode as a failure. */
-  arenaRadius: finite().min(2).max(10000),
-  /** Seconds between fitness samples (thesis: 0.25 s for walking). */
-  sampleSeconds: finite().min(1 / 480).max(10),
-  encoding: EncodingSchema,
-  /**
-   * Early termination: the episode ends at the first gait frame (core/fitness/gait-report.ts) with the
-   * head below 60 % of its standing height; the fitness is what the trace earned until then.
-   */
-  endOnFall: z.boolean().default(false),
-  fitness: z.object({ terms: z.array(TermSchema).min(1).max(16) }).strict(),
-  /** Forces on the parts during the episode (core/scenario/pushes.ts); absent or []: none. */
-  pushes: PushesSchema.optional(),
-  /** The ground (core/scenario/ground.ts); absent: flat, as every task before this field. */
-  ground: GroundSchema.optional(),
-  /**
-   * Several episodes per candidate, each the task with these fields replaced
-   * (core/scenario/scenarios.ts); the fitness aggregates theirs. Absent: one episode.
-   */
-  scenarios: z.array(ScenarioSchema).min(1).max(8).optional(),
-  /** How the scenarios' fitnesses combine: the worst ('min', the default) or the mean. */
-  aggregate: z.enum(['min', 'mean']).optional(),
-  /**
-   * The scenarios after the first are simulated only when the first scores at least this; below
-   * it they score 0 without being simulated (a candidate that falls at once is not tried on the
-   * slope). Absent: every scenario is simulated.
-   */
-  scenarioGate: finite().min(0).max(1).optional(),
-}).strict().superRefine((t, ctx) => {
-  const steps = t.episodeSeconds * t.stepHz;
-  if (Math.abs(steps - Math.round(steps)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['episodeSeconds'], message: `episodeSeconds * stepHz must be a whole number of steps (got ${steps})` });
-  const ss = t.sampleSeconds * t.stepHz;
-  if (Math.abs(ss - Math.round(ss)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['sampleSeconds'], message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})` });
-  if (t.fitness.terms.every((x) => x.weight === 0)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
-  // Each term checks the task around it (fitness/terms.ts: what it needs, its own rules).
-  for (const issue of termIssues(t)) ctx.addIssue({ code: 'custom', path: [...issue.path], message: issue.message });
-  const names = new Set<string>();
-  t.scenarios?.forEach((sc, i) => {
-    if (names.has(sc.name)) ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'name'], message: `scenario "${sc.name}" appears twice; names must differ` });
-    names.add(sc.name);
-    const len = (sc.episodeSeconds ?? t.episodeSeconds) * t.stepHz;
-    if (Math.abs(len - Math.round(len)) > 1e-9) ctx.addIssue({ code: 'custom', path: ['scenarios', i, 'episodeSeconds'], message: `episodeSeconds * stepHz must be a whole number of steps (got ${len})` });
+export const TaskSchema = z
+  .object({
+    /** Preset this task came from (informational; the fields below are what counts). */
+    preset: z.string().max(64),
+    episodeSeconds: finite().min(0.25).max(120),
+    stepHz: z.number().int().min(30).max(480),
+    solverIterations: z.number().int().min(1).max(64),
+    solver: SolverSchema.optional(),
+    gravity: finite().min(-100).max(0),
+    groundFriction: finite().min(0).max(10),
+    /** Where the pelvis starts (the start zone's centre), on the ground plane. */
+    start: xz,
+    /** The target zone's centre and radius. */
+    target: TargetSchema,
+    /**
+     * A course: zones to pass through in order before the target (the balance controller heads
+     * for the first one not yet reached; the course term scores them). Absent: straight to the target.
+     */
+    waypoints: z.array(TargetSchema).min(1).max(16).optional(),
+    /** A part farther than this from the start (or below -1 m) ends the episode as a failure. */
+    arenaRadius: finite().min(2).max(10000),
+    /** Seconds between fitness samples (thesis: 0.25 s for walking). */
+    sampleSeconds: finite()
+      .min(1 / 480)
+      .max(10),
+    encoding: EncodingSchema,
+    /**
+     * Early termination: the episode ends at the first gait frame (core/fitness/gait-report.ts) with the
+     * head below 60 % of its standing height; the fitness is what the trace earned until then.
+     */
+    endOnFall: z.boolean().default(false),
+    fitness: z.object({ terms: z.array(TermSchema).min(1).max(16) }).strict(),
+    /** Forces on the parts during the episode (core/scenario/pushes.ts); absent or []: none. */
+    pushes: PushesSchema.optional(),
+    /** The ground (core/scenario/ground.ts); absent: flat, as every task before this field. */
+    ground: GroundSchema.optional(),
+    /**
+     * Several episodes per candidate, each the task with these fields replaced
+     * (core/scenario/scenarios.ts); the fitness aggregates theirs. Absent: one episode.
+     */
+    scenarios: z.array(ScenarioSchema).min(1).max(8).optional(),
+    /** How the scenarios' fitnesses combine: the worst ('min', the default) or the mean. */
+    aggregate: z.enum(['min', 'mean']).optional(),
+    /**
+     * The scenarios after the first are simulated only when the first scores at least this; below
+     * it they score 0 without being simulated (a candidate that falls at once is not tried on the
+     * slope). Absent: every scenario is simulated.
+     */
+    scenarioGate: finite().min(0).max(1).optional(),
+  })
+  .strict()
+  .superRefine((t, ctx) => {
+    const steps = t.episodeSeconds * t.stepHz;
+    if (Math.abs(steps - Math.round(steps)) > 1e-9)
+      ctx.addIssue({
+        code: 'custom',
+        path: ['episodeSeconds'],
+        message: `episodeSeconds * stepHz must be a whole number of steps (got ${steps})`,
+      });
+    const ss = t.sampleSeconds * t.stepHz;
+    if (Math.abs(ss - Math.round(ss)) > 1e-9)
+      ctx.addIssue({
+        code: 'custom',
+        path: ['sampleSeconds'],
+        message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})`,
+      });
+    if (t.fitness.terms.every((x) => x.weight === 0))
+      ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
+    // Each term checks the task around it (fitness/terms.ts: what it needs, its own rules).
+    for (const issue of termIssues(t)) ctx.addIssue({ code: 'custom', path: [...issue.path], message: issue.message });
+    const names = new Set<string>();
+    t.scenarios?.forEach((sc, i) => {
+      if (names.has(sc.name))
+        ctx.addIssue({
+          code: 'custom',
+          path: ['scenarios', i, 'name'],
+          message: `scenario "${sc.name}" appears twice; names must differ`,
+        });
+      names.add(sc.name);
+      const len = (sc.episodeSeconds ?? t.episodeSeconds) * t.stepHz;
+      if (Math.abs(len - Math.round(len)) > 1e-9)
+        ctx.addIssue({
+          code: 'custom',
+          path: ['scenarios', i, 'episodeSeconds'],
+          message: `episodeSeconds * stepHz must be a whole number of steps (got ${len})`,
+        });
+    });
+    const seen = new Set<string>();
+    t.fitness.terms.forEach((x, i) => {
+      if (seen.has(x.term))
+        ctx.addIssue({
+          code: 'custom',
+          path: ['fitness', 'terms', i, 'term'],
+          message: `term "${x.term}" appears twice; give it one weight`,
+        });
+      seen.add(x.term);
+    });
   });
-  const seen = new Set<string>();
-  t.fitness.terms.forEach((x, i) => {
-    if (seen.has(x.term)) ctx.addIssue({ code: 'custom', path: ['fitness', 'terms', i, 'term'], message: `term "${x.term}" appears twice; give it one weight` });
-    seen.add(x.term);
-  });
-});
 /**
  * A run's one genome serves every scenario, so an open-loop genome sized by the episode (one
  * gene per holdSteps steps) cannot serve a scenario of another length: its episode would end in
@@ -120,7 +151,10 @@ export function scenarioGenomeIssues(t: TaskConfig, where = 'task'): ConfigIssue
   const out: ConfigIssue[] = [];
   t.scenarios.forEach((sc, i) => {
     if (sc.episodeSeconds === undefined || geneSpan(t, sc.episodeSeconds) === geneSpan(t, t.episodeSeconds)) return;
-    out.push({ path: `${where}.scenarios[${i}].episodeSeconds`, message: `scenario "${sc.name}" lasts ${sc.episodeSeconds} s but the ${t.encoding.name} encoding's genome holds one gene per ${t.encoding.holdSteps} steps of the task's ${t.episodeSeconds} s: give the scenario the task's episodeSeconds, or set encoding.cycleGenes` });
+    out.push({
+      path: `${where}.scenarios[${i}].episodeSeconds`,
+      message: `scenario "${sc.name}" lasts ${sc.episodeSeconds} s but the ${t.encoding.name} encoding's genome holds one gene per ${t.encoding.holdSteps} steps of the task's ${t.episodeSeconds} s: give the scenario the task's episodeSeconds, or set encoding.cycleGenes`,
+    });
   });
   return out;
 }
@@ -140,7 +174,15 @@ function geneSpan(t: { stepHz: number; encoding: { holdSteps?: number } }, secon
 export type TaskConfig = Omit<z.infer<typeof TaskSchema>, 'encoding'> & { encoding: EncodingConfig };
 
 export function defaultTask(): TaskConfig {
-  const encoding: EncodingConfig = { name: 'torque', holdSteps: 1, cycleGenes: 0, torqueReaction: true, torqueScale: 1, forceScale: 0.5, pushOffScale: 1 };
+  const encoding: EncodingConfig = {
+    name: 'torque',
+    holdSteps: 1,
+    cycleGenes: 0,
+    torqueReaction: true,
+    torqueScale: 1,
+    forceScale: 0.5,
+    pushOffScale: 1,
+  };
   return {
     preset: 'reach',
     episodeSeconds: 10,
@@ -178,7 +220,8 @@ export interface TaskPreset {
 const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
 
 /** examples/walker.json's best genome (the walk preset, seed 2): where robust-walk starts. */
-const WALKER_GENOME = 'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
+const WALKER_GENOME =
+  'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
 
 export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // Walk to the target zone and stay there: the balance controller stands once a touchdown lands
@@ -186,7 +229,8 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // episode; episodes end at a fall. The thesis's version: --encoding torque with a plain reach
   // term (docs/tasks.md).
   reach: {
-    description: (t) => `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
+    description: (t) =>
+      `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
     task: {
       preset: 'reach',
       // 0.5 m/s: a walker that arrives slowly lands its feet under it and stands (at the walk's
@@ -213,7 +257,10 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     description: () => "the thesis's refined walking function",
     task: {
       preset: 'walk-thesis',
-      encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
+      encoding: {
+        name: 'gait',
+        gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 },
+      },
       fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] },
     },
   },
@@ -221,7 +268,8 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // gaitWalk term (progress before any fall, credited per alternating step), and episodes end at
   // a fall. The target lies far ahead so the heading control never turns back within 11 s.
   walk: {
-    description: (t) => `the balance controller walks toward a target ${ahead(t)}, judged strictly: alternating steps, upright through an extra second; an episode ends at a fall`,
+    description: (t) =>
+      `the balance controller walks toward a target ${ahead(t)}, judged strictly: alternating steps, upright through an extra second; an episode ends at a fall`,
     task: {
       preset: 'walk',
       target: { x: 10, z: 0, radius: 0.5 },
@@ -242,7 +290,8 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // that scores below 0.25 on the first is not tried on the others. The target lies 100 m ahead:
   // never reached.
   'robust-walk': {
-    description: (t) => `the balance controller walks on, ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s, pushed, uphill and over bumps (${t.scenarios?.length ?? 1} scenarios), torso upright`,
+    description: (t) =>
+      `the balance controller walks on, ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s, pushed, uphill and over bumps (${t.scenarios?.length ?? 1} scenarios), torso upright`,
     task: {
       preset: 'robust-walk',
       episodeSeconds: 30,
@@ -251,7 +300,10 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       endOnFall: true,
       fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
       scenarios: [
-        { name: 'pushed', pushes: { seed: 1, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28 } },
+        {
+          name: 'pushed',
+          pushes: { seed: 1, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28 },
+        },
         { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
         { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
       ],
@@ -262,17 +314,27 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     // that meets every goal of every scenario reaches. Starts from a walker (examples/walker.json's
     // best, found by the walk preset in about a minute): from random genomes the scenarios' 30 s and
     // 20 s episodes gave no signal in 80 generations (best 0.038, seed 1: every candidate fell within 3 s).
-    ga: { population: 24, generations: 40, stop: { targetFitness: 0.97 }, init: { genome: WALKER_GENOME, spread: 0.05 } },
+    ga: {
+      population: 24,
+      generations: 40,
+      stop: { targetFitness: 0.97 },
+      init: { genome: WALKER_GENOME, spread: 0.05 },
+    },
   },
   // A course of flags: 3 m ahead, then 45 degrees left, 45 degrees left again, then 135 degrees
   // right to the last flag, where it stands (standRadius) through the judging second.
   course: {
-    description: (t) => `the balance controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there`,
+    description: (t) =>
+      `the balance controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there`,
     task: {
       preset: 'course',
       episodeSeconds: 25,
       target: { x: 7.5, z: 2.5, radius: 0.5 },
-      waypoints: [{ x: 3, z: 0, radius: 0.6 }, { x: 5, z: 2, radius: 0.6 }, { x: 5, z: 5, radius: 0.6 }],
+      waypoints: [
+        { x: 3, z: 0, radius: 0.6 },
+        { x: 5, z: 2, radius: 0.6 },
+        { x: 5, z: 5, radius: 0.6 },
+      ],
       encoding: { name: 'balance', standRadius: 0.3, targetSpeed: 0.8 },
       endOnFall: true,
       fitness: { terms: [{ term: 'course', weight: 1 }] },
@@ -287,14 +349,21 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     description: () => "the thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes",
     task: {
       preset: 'stand-balance',
-      encoding: { name: 'gait', gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 } },
+      encoding: {
+        name: 'gait',
+        gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 },
+      },
       fitness: { terms: [{ term: 'headHeight', weight: 1 }] },
     },
   },
 };
 export const PRESET_NAMES = Object.keys(PRESETS);
 
-export type DeepPartial<T> = T extends readonly (infer U)[] ? U[] : T extends object ? { [K in keyof T]?: DeepPartial<T[K]> } : T;
+export type DeepPartial<T> = T extends readonly (infer U)[]
+  ? U[]
+  : T extends object
+    ? { [K in keyof T]?: DeepPartial<T[K]> }
+    : T;
 
 /** Merges plain objects; arrays and scalars in `over` replace those in `base`. */
 export function deepMerge<T>(base: T, over: unknown): T {
@@ -320,11 +389,21 @@ function isPlainObject(x: unknown): x is Record<string, unknown> {
 export function resolveTask(overrides: unknown = {}, where = 'task'): TaskConfig {
   const presetName = isPlainObject(overrides) && typeof overrides.preset === 'string' ? overrides.preset : 'reach';
   const preset = Object.hasOwn(PRESETS, presetName) ? PRESETS[presetName].task : undefined;
-  if (!preset) throw new ConfigError([{ path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` }]);
+  if (!preset)
+    throw new ConfigError([
+      { path: `${where}.preset`, message: `unknown preset "${presetName}" (known: ${PRESET_NAMES.join(', ')})` },
+    ]);
   const merged = deepMerge(deepMerge(defaultTask(), preset), overrides);
   // Solver settings follow the encoding unless the preset or the caller set them.
-  const explicit = (key: 'solverIterations' | 'solver') => [preset, overrides].some((o) => isPlainObject(o) && o[key] !== undefined);
-  const enc = isPlainObject(merged) && isPlainObject(merged.encoding) && typeof merged.encoding.name === 'string' && Object.hasOwn(ENCODINGS, merged.encoding.name) ? ENCODINGS[merged.encoding.name] : undefined;
+  const explicit = (key: 'solverIterations' | 'solver') =>
+    [preset, overrides].some((o) => isPlainObject(o) && o[key] !== undefined);
+  const enc =
+    isPlainObject(merged) &&
+    isPlainObject(merged.encoding) &&
+    typeof merged.encoding.name === 'string' &&
+    Object.hasOwn(ENCODINGS, merged.encoding.name)
+      ? ENCODINGS[merged.encoding.name]
+      : undefined;
   if (enc && !explicit('solverIterations')) merged.solverIterations = enc.solverIterations;
   if (enc && !explicit('solver')) {
     if (enc.solver) merged.solver = { ...enc.solver };

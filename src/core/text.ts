@@ -18,7 +18,14 @@ const NAMED: Record<string, string> = { '\n': '\\n', '\r': '\\r', '\t': '\\t' };
 
 /** `s` with every unsafe character written as an escape (\n, \t, \x1b, \u202e); nothing else changes. */
 export function escapeControl(s: string): string {
-  return s.replace(UNSAFE, (c) => NAMED[c] ?? (c.charCodeAt(0) < 0x100 ? `\\x${c.charCodeAt(0).toString(16).padStart(2, '0')}` : `\\u${c.charCodeAt(0).toString(16).padStart(4, '0')}`));
+  return s.replace(
+    UNSAFE,
+    (c) =>
+      NAMED[c] ??
+      (c.charCodeAt(0) < 0x100
+        ? `\\x${c.charCodeAt(0).toString(16).padStart(2, '0')}`
+        : `\\u${c.charCodeAt(0).toString(16).padStart(4, '0')}`),
+  );
 }
 
 /**
@@ -55,7 +62,8 @@ export function safeLines(message: string, maxLines = 40): string[] {
   const text = message.length > maxLines * (LINE_LIMIT + 1) ? message.slice(0, maxLines * (LINE_LIMIT + 1)) : message;
   const lines = text.split('\n');
   const out = lines.slice(0, maxLines).map((l) => safeLine(l));
-  if (lines.length > maxLines || text.length < message.length) out.push(`... (message cut: ${message.length} characters)`);
+  if (lines.length > maxLines || text.length < message.length)
+    out.push(`... (message cut: ${message.length} characters)`);
   return out;
 }
 

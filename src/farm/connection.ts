@@ -27,11 +27,14 @@ export function parseRedisUrl(text: string, env: Record<string, string | undefin
     throw new FarmUrlError(`${JSON.stringify(text)} is not a URL; expected redis://host:6379 or rediss://host:6380`);
   }
   if (url.protocol !== 'redis:' && url.protocol !== 'rediss:') {
-    throw new FarmUrlError(`${JSON.stringify(url.protocol)} is not a Redis URL scheme; expected redis:// or rediss:// (TLS)`);
+    throw new FarmUrlError(
+      `${JSON.stringify(url.protocol)} is not a Redis URL scheme; expected redis:// or rediss:// (TLS)`,
+    );
   }
   if (!url.hostname) throw new FarmUrlError(`${text}: no host; expected redis://host:6379`);
   const db = url.pathname && url.pathname !== '/' ? Number(url.pathname.slice(1)) : 0;
-  if (!Number.isInteger(db) || db < 0) throw new FarmUrlError(`${text}: database ${JSON.stringify(url.pathname.slice(1))} is not a whole number`);
+  if (!Number.isInteger(db) || db < 0)
+    throw new FarmUrlError(`${text}: database ${JSON.stringify(url.pathname.slice(1))} is not a whole number`);
   const port = url.port ? Number(url.port) : url.protocol === 'rediss:' ? 6380 : 6379;
   const password = url.password ? decodeURIComponent(url.password) : env.RAGDOLL_REDIS_PASSWORD || undefined;
   const username = url.username ? decodeURIComponent(url.username) : undefined;
@@ -49,7 +52,11 @@ export function parseRedisUrl(text: string, env: Record<string, string | undefin
     retryStrategy: (times) => Math.min(times * 200, 2000),
   };
   const auth = username || password ? `${username ?? ''}${password ? ':***' : ''}@` : '';
-  return { options, bullmq: options as ConnectionOptions, display: `${url.protocol}//${auth}${url.host}${db ? `/${db}` : ''}` };
+  return {
+    options,
+    bullmq: options as ConnectionOptions,
+    display: `${url.protocol}//${auth}${url.host}${db ? `/${db}` : ''}`,
+  };
 }
 
 /**
@@ -57,10 +64,18 @@ export function parseRedisUrl(text: string, env: Record<string, string | undefin
  * (the long-lived clients retry forever: once a run is going, a lost Redis is waited for).
  */
 export async function probe(conn: FarmConnection): Promise<void> {
-  const client = new Redis({ ...conn.options, lazyConnect: true, retryStrategy: () => null, maxRetriesPerRequest: 0, connectTimeout: 10_000 });
+  const client = new Redis({
+    ...conn.options,
+    lazyConnect: true,
+    retryStrategy: () => null,
+    maxRetriesPerRequest: 0,
+    connectTimeout: 10_000,
+  });
   // The cause (ECONNREFUSED, WRONGPASS, a TLS error) arrives as an 'error' event; the rejection only says the connection closed.
   let cause: Error | null = null;
-  client.on('error', (e: Error) => { cause ??= e; });
+  client.on('error', (e: Error) => {
+    cause ??= e;
+  });
   try {
     await client.connect();
     await client.ping();

@@ -25,7 +25,16 @@
 import { Queue, QueueEvents, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
 import { episodeSteps, genomeLength } from '../core/control/encodings.ts';
-import { AbortError, abortReason, checkGenomes, chunkSize, Collector, spans, type EvaluateOptions, type Evaluator } from '../workers/evaluator.ts';
+import {
+  AbortError,
+  abortReason,
+  checkGenomes,
+  chunkSize,
+  Collector,
+  spans,
+  type EvaluateOptions,
+  type Evaluator,
+} from '../workers/evaluator.ts';
 import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
 import { combineScenarios } from '../sim/result.ts';
 import { passesGate, scenarioTasks } from '../core/scenario/scenarios.ts';
@@ -35,7 +44,21 @@ import type { RunFile } from '../core/runfile/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { parseRedisUrl, probe, type FarmConnection } from './connection.ts';
-import { chunkHash, genomesKey, HEARTBEAT_MATCH, jobId, packGenomes, parseJobFailure, parseJobResult, PROTOCOL, QUEUE, resultDifferences, taskHash, unpackGenomes, type JobData } from './protocol.ts';
+import {
+  chunkHash,
+  genomesKey,
+  HEARTBEAT_MATCH,
+  jobId,
+  packGenomes,
+  parseJobFailure,
+  parseJobResult,
+  PROTOCOL,
+  QUEUE,
+  resultDifferences,
+  taskHash,
+  unpackGenomes,
+  type JobData,
+} from './protocol.ts';
 import { HeartbeatSchema, type Heartbeat } from './heartbeat.ts';
 import { termNames } from '../core/search/record.ts';
 import { safeText } from '../core/text.ts';
@@ -58,12 +81,16 @@ export function farmRunId(run: Pick<RunFile, 'createdAt' | 'seed' | 'config'>): 
  * - verify: a result cannot be re-simulated here to check it;
  * - unsupported: a call asks for what the farm does not do (recordings, another engine build).
  */
-export type FarmErrorCode = 'redis' | 'refused' | 'malformed' | 'job-failed' | 'bad-result' | 'refused-answers' | 'verify' | 'unsupported';
+export type FarmErrorCode =
+  'redis' | 'refused' | 'malformed' | 'job-failed' | 'bad-result' | 'refused-answers' | 'verify' | 'unsupported';
 
 /** A farm problem the user must act on (a worker refusing jobs, a job failing for good). */
 export class FarmError extends Error {
   override name = 'FarmError';
-  constructor(readonly code: FarmErrorCode, message: string) {
+  constructor(
+    readonly code: FarmErrorCode,
+    message: string,
+  ) {
     super(message);
   }
 }
@@ -209,7 +236,9 @@ export class FarmEvaluator implements Evaluator {
       this.say(`Redis at ${this.display} is back: checking unfinished jobs`);
     });
     this.events.on('completed', ({ jobId: id, returnvalue }) => this.onCompleted(id, returnvalue));
-    this.events.on('failed', ({ jobId: id }) => { void this.onFailed(id); });
+    this.events.on('failed', ({ jobId: id }) => {
+      void this.onFailed(id);
+    });
   }
 
   /** Connects to Redis (failing with a clear message if it cannot) and starts watching the farm. */
@@ -223,7 +252,9 @@ export class FarmEvaluator implements Evaluator {
       await farm.close();
       throw new FarmError('redis', `cannot use Redis at ${farm.display}: ${(e as Error).message}`);
     }
-    farm.timer = setInterval(() => { void farm.tick(); }, opts.tickMs ?? 1000);
+    farm.timer = setInterval(() => {
+      void farm.tick();
+    }, opts.tickMs ?? 1000);
     return farm;
   }
 
@@ -260,18 +291,30 @@ export class FarmEvaluator implements Evaluator {
    * waiting; its jobs stay queued (a resume reuses them). The farm records no poses and runs the
    * run's engine build only; priority does not apply (one run's generations go one at a time).
    */
-  evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<EvalRecording> & { record: true }): Promise<EvalRecording[]>;
+  evaluate(
+    task: TaskConfig,
+    genomes: Float32Array[],
+    opts: EvaluateOptions<EvalRecording> & { record: true },
+  ): Promise<EvalRecording[]>;
   evaluate(task: TaskConfig, genomes: Float32Array[], opts?: EvaluateOptions): Promise<EvalResult[]>;
-  async evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<never> = {}): Promise<CandidateResult[]> {
+  async evaluate(
+    task: TaskConfig,
+    genomes: Float32Array[],
+    opts: EvaluateOptions<never> = {},
+  ): Promise<CandidateResult[]> {
     if (this.closed) throw new Error('the farm evaluator is closed');
     if (opts.record) throw new FarmError('unsupported', 'the farm does not record poses: record on a local pool');
-    if (opts.engine !== undefined && opts.engine !== this.opts.engine) throw new FarmError('unsupported', `this farm evaluator runs ${this.opts.engine}, not ${opts.engine}`);
+    if (opts.engine !== undefined && opts.engine !== this.opts.engine)
+      throw new FarmError('unsupported', `this farm evaluator runs ${this.opts.engine}, not ${opts.engine}`);
     checkGenomes(task, genomes);
     if (opts.signal?.aborted) throw abortReason(opts.signal);
     if (genomes.length === 0) return [];
     const { generation, island } = opts.at ?? { generation: 0, island: 0 };
     // A generation's onResult takes EvalResult: what the workers' results are.
-    const gen = this.prepare(task, genomes, generation, island, { signal: opts.signal, onResult: opts.onResult as EvaluateOptions<CandidateResult>['onResult'] });
+    const gen = this.prepare(task, genomes, generation, island, {
+      signal: opts.signal,
+      onResult: opts.onResult as EvaluateOptions<CandidateResult>['onResult'],
+    });
     const done = gen.collector.promise;
     // Observed at once: a bad result can fail the call while its jobs are still being submitted
     // (a job that already existed), before `await done` below; unobserved, that rejection would
@@ -294,14 +337,15 @@ export class FarmEvaluator implements Evaluator {
       // Name the workers that did this generation now, not at the next tick, when one of them
       // is not counted yet (a quick generation can end before the tick that would have seen it
       // join); a generation done by counted workers returns at once.
-      if (gen.chunks.some((c) => c.worker !== null && !this.counted.has(c.worker))) await this.scanWorkers().catch(() => {});
+      if (gen.chunks.some((c) => c.worker !== null && !this.counted.has(c.worker)))
+        await this.scanWorkers().catch(() => {});
       return results;
     } finally {
       this.inFlight.delete(gen);
       for (const c of gen.chunks) this.byJob.delete(c.id);
       this.lastJobs.set(island, { key: gen.key, ids: gen.chunks.map((c) => c.id) });
     }
-  };
+  }
 
   /** Rejects unfinished evaluations with an AbortError (their jobs stay queued: a resume reuses them) and disconnects. */
   async close(): Promise<void> {
@@ -315,14 +359,37 @@ export class FarmEvaluator implements Evaluator {
     this.redis.disconnect();
   }
 
-  private prepare(task: TaskConfig, genomes: Float32Array[], generation: number, island: number, opts: Pick<EvaluateOptions<CandidateResult>, 'onResult' | 'signal'>): Generation {
+  private prepare(
+    task: TaskConfig,
+    genomes: Float32Array[],
+    generation: number,
+    island: number,
+    opts: Pick<EvaluateOptions<CandidateResult>, 'onResult' | 'signal'>,
+  ): Generation {
     const floats = genomeLength(task);
     const n = genomes.length;
     const bytes = Buffer.from(packGenomes(genomes, floats).buffer);
     const hash = taskHash(task);
     const key = genomesKey(this.opts.run, island, generation);
-    const units: Units | null = task.scenarios ? { tasks: scenarioTasks(task), episodes: genomes.map(() => new Array<EvalResult | undefined>(task.scenarios!.length).fill(undefined)), made: new Set() } : null;
-    const gen: Generation = { generation, island, task, key, bytes, chunks: [], collector: new Collector<CandidateResult>(n, opts), checked: new Set(), units, resumable: false };
+    const units: Units | null = task.scenarios
+      ? {
+          tasks: scenarioTasks(task),
+          episodes: genomes.map(() => new Array<EvalResult | undefined>(task.scenarios!.length).fill(undefined)),
+          made: new Set(),
+        }
+      : null;
+    const gen: Generation = {
+      generation,
+      island,
+      task,
+      key,
+      bytes,
+      chunks: [],
+      collector: new Collector<CandidateResult>(n, opts),
+      checked: new Set(),
+      units,
+      resumable: false,
+    };
     // The pool's chunking rule over the farm's simulation slots; never below minChunk. A scenario
     // task's chunks are of its first scenario: the later ones follow per candidate (addUnits).
     for (const { start, count } of spans(n, chunkSize(n, this.status.workers, this.opts.minChunk ?? 1))) {
@@ -332,16 +399,42 @@ export class FarmEvaluator implements Evaluator {
   }
 
   /** The job of genomes start..start+count-1 of `gen` (of one scenario, or the whole task). */
-  private chunk(gen: Generation, start: number, count: number, scenario: number | undefined, hash = taskHash(gen.task)): Chunk {
+  private chunk(
+    gen: Generation,
+    start: number,
+    count: number,
+    scenario: number | undefined,
+    hash = taskHash(gen.task),
+  ): Chunk {
     const floats = genomeLength(gen.task);
     const packed = unpackGenomes(gen.bytes.subarray(start * floats * 4, (start + count) * floats * 4));
     const data: JobData = {
-      v: PROTOCOL, run: this.opts.run, island: gen.island, generation: gen.generation, start, count, floats, total: gen.bytes.length / (floats * 4),
+      v: PROTOCOL,
+      run: this.opts.run,
+      island: gen.island,
+      generation: gen.generation,
+      start,
+      count,
+      floats,
+      total: gen.bytes.length / (floats * 4),
       ...(scenario === undefined ? {} : { scenario }),
-      chunkHash: chunkHash(packed), task: gen.task, taskHash: hash, app: this.app, engine: this.opts.engine,
+      chunkHash: chunkHash(packed),
+      task: gen.task,
+      taskHash: hash,
+      app: this.app,
+      engine: this.opts.engine,
     };
     const episodeTask = scenario === undefined ? gen.task : gen.units!.tasks[scenario];
-    return { id: jobId(this.opts.run, gen.island, gen.generation, start, count, scenario), data, episodeTask, done: false, requeues: 0, worker: null, discards: 0, requeuing: false };
+    return {
+      id: jobId(this.opts.run, gen.island, gen.generation, start, count, scenario),
+      data,
+      episodeTask,
+      done: false,
+      requeues: 0,
+      worker: null,
+      discards: 0,
+      requeuing: false,
+    };
   }
 
   /**
@@ -354,7 +447,9 @@ export class FarmEvaluator implements Evaluator {
     // BullMQ's client for this queue: ioredis behind a proxy that passes SET's arguments through.
     const client = (await this.queue.getBackend().client) as unknown as Redis;
     const written = client.set(gen.key, gen.bytes, 'EX', 86_400);
-    const added = this.queue.addBulk(gen.chunks.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })));
+    const added = this.queue.addBulk(
+      gen.chunks.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })),
+    );
     await Promise.all([written, added]);
     // Jobs that already existed (finished before a coordinator restart) send no new event. Only
     // the first generation an island submits in this session can find such jobs: an earlier
@@ -397,7 +492,16 @@ export class FarmEvaluator implements Evaluator {
   private accept(gen: Generation, chunk: Chunk, value: unknown): void {
     let parsed;
     try {
-      parsed = parseJobResult(value, { count: chunk.data.count, chunkHash: chunk.data.chunkHash, terms: termNames(gen.task), maxSteps: episodeSteps(chunk.episodeTask) }, `job ${chunk.id}`);
+      parsed = parseJobResult(
+        value,
+        {
+          count: chunk.data.count,
+          chunkHash: chunk.data.chunkHash,
+          terms: termNames(gen.task),
+          maxSteps: episodeSteps(chunk.episodeTask),
+        },
+        `job ${chunk.id}`,
+      );
     } catch (e) {
       gen.collector.fail(new FarmError('bad-result', (e as Error).message));
       return;
@@ -421,7 +525,8 @@ export class FarmEvaluator implements Evaluator {
    * the candidate's later scenarios as jobs; a candidate whose episodes are all in is combined.
    */
   private takeEpisodes(gen: Generation, chunk: Chunk, results: readonly EvalResult[]): void {
-    const units = gen.units!, s = chunk.data.scenario!;
+    const units = gen.units!,
+      s = chunk.data.scenario!;
     const added: Chunk[] = [];
     results.forEach((r, k) => {
       const i = chunk.data.start + k;
@@ -436,7 +541,8 @@ export class FarmEvaluator implements Evaluator {
     });
     if (added.length) this.addUnits(gen, added);
     for (let k = 0; k < results.length; k++) {
-      const i = chunk.data.start + k, ep = units.episodes[i];
+      const i = chunk.data.start + k,
+        ep = units.episodes[i];
       if (!ep[0] || (passesGate(gen.task, ep[0].fitness) && ep.some((e) => !e))) continue;
       if (!gen.collector.take(i, [combineScenarios(gen.task, ep)])) return;
     }
@@ -444,24 +550,34 @@ export class FarmEvaluator implements Evaluator {
 
   /** Later-scenario jobs of a generation under way: queued now; in a session's first generation, looked up too (a resume may find them done). */
   private addUnits(gen: Generation, added: Chunk[]): void {
-    for (const c of added) { gen.chunks.push(c); this.byJob.set(c.id, { gen, chunk: c }); }
+    for (const c of added) {
+      gen.chunks.push(c);
+      this.byJob.set(c.id, { gen, chunk: c });
+    }
     this.lastProgress = Date.now();
-    this.track((async () => {
-      try {
-        await this.queue.addBulk(added.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })));
-        if (gen.resumable) await this.reconcile(gen, added);
-      } catch {
-        // Redis is away: the reconciliation re-adds them once it is back.
-        this.needReconcile = true;
-      }
-    })());
+    this.track(
+      (async () => {
+        try {
+          await this.queue.addBulk(
+            added.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })),
+          );
+          if (gen.resumable) await this.reconcile(gen, added);
+        } catch {
+          // Redis is away: the reconciliation re-adds them once it is back.
+          this.needReconcile = true;
+        }
+      })(),
+    );
   }
 
   /** A chunk's results are taken back (its worker was refused): the candidates it served are needed again. */
   private reopen(gen: Generation, c: Chunk): void {
     c.done = false;
     c.worker = null;
-    if (!gen.units) { gen.collector.reopen(c.data.start, c.data.count); return; }
+    if (!gen.units) {
+      gen.collector.reopen(c.data.start, c.data.count);
+      return;
+    }
     for (let i = c.data.start; i < c.data.start + c.data.count; i++) {
       gen.units.episodes[i][c.data.scenario!] = undefined;
       gen.collector.reopen(i, 1);
@@ -477,9 +593,11 @@ export class FarmEvaluator implements Evaluator {
     if (!v || v.share <= 0) return;
     const { start, count } = chunk.data;
     const picked: number[] = [];
-    for (let i = start; i < start + count; i++) if (sampledForCheck(v, this.opts.run, gen.island, gen.generation, i, chunk.data.scenario)) picked.push(i);
+    for (let i = start; i < start + count; i++)
+      if (sampledForCheck(v, this.opts.run, gen.island, gen.generation, i, chunk.data.scenario)) picked.push(i);
     // While the run is young, every worker has at least one result of every generation checked: a liar is caught in its first generation.
-    if (picked.length === 0 && gen.generation < (v.young ?? YOUNG_GENERATIONS) && !gen.checked.has(worker)) picked.push(start);
+    if (picked.length === 0 && gen.generation < (v.young ?? YOUNG_GENERATIONS) && !gen.checked.has(worker))
+      picked.push(start);
     if (picked.length === 0) return;
     gen.checked.add(worker);
     const bytesPer = chunk.data.floats * 4;
@@ -492,14 +610,25 @@ export class FarmEvaluator implements Evaluator {
         for (let k = 0; k < picked.length; k++) {
           const diff = resultDifferences(claimed[k], local[k]);
           if (diff.length && !this.refusedBy.has(worker)) {
-            this.refuse({ worker, generation: gen.generation, island: gen.island, index: picked[k], reason: `its result differs from the re-simulation here (${diff.join(', ')})` });
+            this.refuse({
+              worker,
+              generation: gen.generation,
+              island: gen.island,
+              index: picked[k],
+              reason: `its result differs from the re-simulation here (${diff.join(', ')})`,
+            });
             break;
           }
         }
         release();
       },
       (e) => {
-        gen.collector.fail(new FarmError('verify', `cannot re-simulate a result of ${safeText(worker, 120)} here to check it: ${(e as Error).message}`));
+        gen.collector.fail(
+          new FarmError(
+            'verify',
+            `cannot re-simulate a result of ${safeText(worker, 120)} here to check it: ${(e as Error).message}`,
+          ),
+        );
         release();
       },
     );
@@ -521,7 +650,9 @@ export class FarmEvaluator implements Evaluator {
         void this.requeue(gen, c);
       }
     }
-    this.say(`farm: worker ${safeText(r.worker, 120)} refused: generation ${r.generation}${r.island ? ` (island ${r.island})` : ''}, genome ${r.index}: ${r.reason}; its ${n} result${n === 1 ? '' : 's'} of unrecorded generations are discarded and simulated again by the other workers`);
+    this.say(
+      `farm: worker ${safeText(r.worker, 120)} refused: generation ${r.generation}${r.island ? ` (island ${r.island})` : ''}, genome ${r.index}: ${r.reason}; its ${n} result${n === 1 ? '' : 's'} of unrecorded generations are discarded and simulated again by the other workers`,
+    );
   }
 
   /** An answer of a refused worker: thrown away, the job re-queued for the others. */
@@ -529,7 +660,12 @@ export class FarmEvaluator implements Evaluator {
     if (chunk.requeuing) return;
     chunk.discards++;
     if (chunk.discards > MAX_DISCARDS) {
-      gen.collector.fail(new FarmError('refused-answers', `job ${chunk.id}: answered ${MAX_DISCARDS} times by refused workers (last ${safeText(worker, 120)}); start a trusted farm worker`));
+      gen.collector.fail(
+        new FarmError(
+          'refused-answers',
+          `job ${chunk.id}: answered ${MAX_DISCARDS} times by refused workers (last ${safeText(worker, 120)}); start a trusted farm worker`,
+        ),
+      );
       return;
     }
     void this.requeue(gen, chunk);
@@ -577,24 +713,34 @@ export class FarmEvaluator implements Evaluator {
     const pending = only.filter((c) => !c.done);
     const missing: Chunk[] = [];
     for (let i = 0; i < pending.length; i += 256) {
-      await Promise.all(pending.slice(i, i + 256).map(async (c) => {
-        if (c.requeuing) return;
-        // The state first, then the job: a job completes between two reads, never goes back,
-        // so a job read after 'completed' holds its return value (read the other way round, a
-        // job fetched while active and then reported completed had no result yet).
-        const state = await this.queue.getJobState(c.id);
-        if (state === 'unknown') { if (!c.requeuing) missing.push(c); return; }
-        if (state !== 'completed' && state !== 'failed') return;
-        const job = await this.queue.getJob(c.id);
-        if (c.done || c.requeuing || gen.collector.done) return;
-        // Removed since (by a resume that dropped it, or the age limit): add it again.
-        if (!job) { missing.push(c); return; }
-        if (state === 'completed') this.accept(gen, c, job.returnvalue);
-        else await this.handleFailed(gen, c, job);
-      }));
+      await Promise.all(
+        pending.slice(i, i + 256).map(async (c) => {
+          if (c.requeuing) return;
+          // The state first, then the job: a job completes between two reads, never goes back,
+          // so a job read after 'completed' holds its return value (read the other way round, a
+          // job fetched while active and then reported completed had no result yet).
+          const state = await this.queue.getJobState(c.id);
+          if (state === 'unknown') {
+            if (!c.requeuing) missing.push(c);
+            return;
+          }
+          if (state !== 'completed' && state !== 'failed') return;
+          const job = await this.queue.getJob(c.id);
+          if (c.done || c.requeuing || gen.collector.done) return;
+          // Removed since (by a resume that dropped it, or the age limit): add it again.
+          if (!job) {
+            missing.push(c);
+            return;
+          }
+          if (state === 'completed') this.accept(gen, c, job.returnvalue);
+          else await this.handleFailed(gen, c, job);
+        }),
+      );
     }
     if (missing.length && !gen.collector.done) {
-      await this.queue.addBulk(missing.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })));
+      await this.queue.addBulk(
+        missing.map((c) => ({ name: 'evaluate', data: c.data, opts: { ...JOB_OPTIONS, jobId: c.id } })),
+      );
     }
   }
 
@@ -624,7 +770,9 @@ export class FarmEvaluator implements Evaluator {
           try {
             const b = HeartbeatSchema.safeParse(JSON.parse(text));
             if (b.success) beats.push(b.data);
-          } catch { /* not JSON: not a worker of ours */ }
+          } catch {
+            /* not JSON: not a worker of ours */
+          }
         }
       }
     } while (cursor !== '0');
@@ -634,18 +782,30 @@ export class FarmEvaluator implements Evaluator {
       machines: new Set(ok.map((b) => b.host)).size,
       workers: ok.reduce((n, b) => n + b.slots, 0),
       // Heartbeats are Redis data: every string escaped and bounded before it is shown.
-      incompatible: beats.filter((b) => !ok.includes(b) && !refused(b)).map((b) => `${safeText(b.host, 100)}:${b.pid} (${safeText(b.app, 100)}, ${b.engines.map((e) => safeText(e, 100)).join(' or ')})`).sort(),
+      incompatible: beats
+        .filter((b) => !ok.includes(b) && !refused(b))
+        .map(
+          (b) =>
+            `${safeText(b.host, 100)}:${b.pid} (${safeText(b.app, 100)}, ${b.engines.map((e) => safeText(e, 100)).join(' or ')})`,
+        )
+        .sort(),
     };
     this.status = status;
     this.counted = new Set(ok.map((b) => `${b.host}:${b.pid}`));
-    const text = this.describe() + (status.incompatible.length ? `; incompatible workers (they refuse this run's jobs): ${status.incompatible.join(', ')}` : '');
+    const text =
+      this.describe() +
+      (status.incompatible.length
+        ? `; incompatible workers (they refuse this run's jobs): ${status.incompatible.join(', ')}`
+        : '');
     if (text !== this.statusText) {
       this.statusText = text;
       if (status.workers > 0 || status.incompatible.length) this.say(text);
     }
     if (status.workers === 0 && !this.noWorkerSaid) {
       this.noWorkerSaid = true;
-      this.say(`no farm worker is connected to ${this.display}; jobs wait in the queue until one starts: npm run farm-worker -- ${this.display}`);
+      this.say(
+        `no farm worker is connected to ${this.display}; jobs wait in the queue until one starts: npm run farm-worker -- ${this.display}`,
+      );
     }
     if (status.workers > 0) this.noWorkerSaid = false;
   }

@@ -34,7 +34,14 @@ export function genomesKey(run: string, island: number, generation: number): str
   return `${KEY_PREFIX}:genomes:${run}:${island}:${generation}`;
 }
 
-export function jobId(run: string, island: number, generation: number, start: number, count: number, scenario?: number): string {
+export function jobId(
+  run: string,
+  island: number,
+  generation: number,
+  start: number,
+  count: number,
+  scenario?: number,
+): string {
   return `${run}-${island}-${generation}-${start}-${count}${scenario === undefined ? '' : `-s${scenario}`}`;
 }
 
@@ -45,7 +52,15 @@ export function heartbeatKey(worker: string): string {
 
 /** JSON of `x` with object keys sorted: the same value gives the same text whatever built it. */
 export function canonicalJson(x: unknown): string {
-  return JSON.stringify(x, (_k, v) => (v && typeof v === 'object' && !Array.isArray(v) ? Object.fromEntries(Object.keys(v).sort().map((k) => [k, v[k]])) : v));
+  return JSON.stringify(x, (_k, v) =>
+    v && typeof v === 'object' && !Array.isArray(v)
+      ? Object.fromEntries(
+          Object.keys(v)
+            .sort()
+            .map((k) => [k, v[k]]),
+        )
+      : v,
+  );
 }
 
 /** Hash of a validated task: two builds that read a task differently (defaults, schema) differ here. */
@@ -84,30 +99,33 @@ const id = z.string().regex(/^[0-9a-zA-Z_.]{1,64}$/, 'expected 1-64 letters, dig
 const count = z.number().int().min(0).max(1_000_000);
 const hex16 = z.string().regex(/^[0-9a-f]{16}$/, 'expected 16 hex digits');
 
-export const JobDataSchema = z.object({
-  v: z.literal(PROTOCOL),
-  run: id,
-  island: count,
-  generation: count,
-  start: count,
-  count: count.min(1),
-  /** Floats per genome (genomeLength(task)). */
-  floats: count.min(1),
-  /**
-   * A scenario task (protocol 3): the scenario whose episode each genome gets, as a task of its
-   * own (scenarioTasks(task)[scenario]); absent: the whole task.
-   */
-  scenario: z.number().int().min(0).max(7).optional(),
-  /** Genomes in the generation's key. */
-  total: count.min(1),
-  chunkHash: hex16,
-  /** The task as the coordinator resolved it; the worker validates it with its own schema. */
-  task: z.unknown(),
-  taskHash: hex16,
-  /** "name@version" of the coordinator's app, and its engine build: results must never mix. */
-  app: z.string().max(200),
-  engine: z.string().max(200),
-}).strict().refine((d) => d.start + d.count <= d.total, { message: 'start + count exceeds total' });
+export const JobDataSchema = z
+  .object({
+    v: z.literal(PROTOCOL),
+    run: id,
+    island: count,
+    generation: count,
+    start: count,
+    count: count.min(1),
+    /** Floats per genome (genomeLength(task)). */
+    floats: count.min(1),
+    /**
+     * A scenario task (protocol 3): the scenario whose episode each genome gets, as a task of its
+     * own (scenarioTasks(task)[scenario]); absent: the whole task.
+     */
+    scenario: z.number().int().min(0).max(7).optional(),
+    /** Genomes in the generation's key. */
+    total: count.min(1),
+    chunkHash: hex16,
+    /** The task as the coordinator resolved it; the worker validates it with its own schema. */
+    task: z.unknown(),
+    taskHash: hex16,
+    /** "name@version" of the coordinator's app, and its engine build: results must never mix. */
+    app: z.string().max(200),
+    engine: z.string().max(200),
+  })
+  .strict()
+  .refine((d) => d.start + d.count <= d.total, { message: 'start + count exceeds total' });
 export type JobData = z.infer<typeof JobDataSchema>;
 
 const SPECIAL = ['NaN', 'Infinity', '-Infinity', '-0'] as const;
@@ -125,36 +143,59 @@ export function toWire(x: number): WireNumber {
 
 export function fromWire(x: WireNumber): number {
   switch (x) {
-    case 'NaN': return NaN;
-    case 'Infinity': return Infinity;
-    case '-Infinity': return -Infinity;
-    case '-0': return -0;
-    default: return x;
+    case 'NaN':
+      return NaN;
+    case 'Infinity':
+      return Infinity;
+    case '-Infinity':
+      return -Infinity;
+    case '-0':
+      return -0;
+    default:
+      return x;
   }
 }
 
 const wireNumber = z.union([z.number(), z.enum(SPECIAL)]).transform(fromWire);
 
-const WireResultSchema = z.object({
-  fitness: wireNumber,
-  terms: z.record(z.string().max(64), wireNumber),
-  steps: wireNumber,
-  stateHash: z.string().max(64),
-  flags: z.object({ nonFinite: z.boolean(), outOfArena: z.boolean() }).strict(),
-  gait: GaitReportSchema,
-  // Protocol 2: the gait quality figures and a scenario task's per-scenario outcomes, which the
-  // run file records (bestQuality, scenarioFitness, bestScenarios): a farm run must hold them as a local one does.
-  quality: GaitQualitySchema.optional(),
-  scenarios: z.array(z.object({ name: z.string().max(64), fitness: wireNumber, terms: z.record(z.string().max(64), wireNumber), gait: GaitReportSchema, quality: GaitQualitySchema, skipped: z.boolean() }).strict()).max(8).optional(),
-}).strict();
+const WireResultSchema = z
+  .object({
+    fitness: wireNumber,
+    terms: z.record(z.string().max(64), wireNumber),
+    steps: wireNumber,
+    stateHash: z.string().max(64),
+    flags: z.object({ nonFinite: z.boolean(), outOfArena: z.boolean() }).strict(),
+    gait: GaitReportSchema,
+    // Protocol 2: the gait quality figures and a scenario task's per-scenario outcomes, which the
+    // run file records (bestQuality, scenarioFitness, bestScenarios): a farm run must hold them as a local one does.
+    quality: GaitQualitySchema.optional(),
+    scenarios: z
+      .array(
+        z
+          .object({
+            name: z.string().max(64),
+            fitness: wireNumber,
+            terms: z.record(z.string().max(64), wireNumber),
+            gait: GaitReportSchema,
+            quality: GaitQualitySchema,
+            skipped: z.boolean(),
+          })
+          .strict(),
+      )
+      .max(8)
+      .optional(),
+  })
+  .strict();
 
-export const JobResultSchema = z.object({
-  v: z.literal(PROTOCOL),
-  chunkHash: hex16,
-  /** Which farm worker computed it (host:pid), for messages. */
-  worker: z.string().max(300),
-  results: z.array(WireResultSchema),
-}).strict();
+export const JobResultSchema = z
+  .object({
+    v: z.literal(PROTOCOL),
+    chunkHash: hex16,
+    /** Which farm worker computed it (host:pid), for messages. */
+    worker: z.string().max(300),
+    results: z.array(WireResultSchema),
+  })
+  .strict();
 
 export interface JobResult {
   v: typeof PROTOCOL;
@@ -169,9 +210,25 @@ export function encodeResult(r: EvalResult): z.input<typeof WireResultSchema> {
   for (const [k, v] of Object.entries(r.terms)) terms[k] = toWire(v as number);
   const wireTerms = (t: object) => Object.fromEntries(Object.entries(t).map(([k, v]) => [k, toWire(v as number)]));
   return {
-    fitness: toWire(r.fitness), terms, steps: toWire(r.steps), stateHash: r.stateHash, flags: { nonFinite: !!r.flags.nonFinite, outOfArena: !!r.flags.outOfArena }, gait: { ...r.gait },
+    fitness: toWire(r.fitness),
+    terms,
+    steps: toWire(r.steps),
+    stateHash: r.stateHash,
+    flags: { nonFinite: !!r.flags.nonFinite, outOfArena: !!r.flags.outOfArena },
+    gait: { ...r.gait },
     ...(r.quality ? { quality: { ...r.quality } } : {}),
-    ...(r.scenarios ? { scenarios: r.scenarios.map((x) => ({ name: x.name, fitness: toWire(x.fitness), terms: wireTerms(x.terms), gait: { ...x.gait }, quality: { ...x.quality }, skipped: x.skipped })) } : {}),
+    ...(r.scenarios
+      ? {
+          scenarios: r.scenarios.map((x) => ({
+            name: x.name,
+            fitness: toWire(x.fitness),
+            terms: wireTerms(x.terms),
+            gait: { ...x.gait },
+            quality: { ...x.quality },
+            skipped: x.skipped,
+          })),
+        }
+      : {}),
   };
 }
 
@@ -206,22 +263,42 @@ function workerOf(x: unknown): string {
  */
 export function parseJobResult(x: unknown, job: ResultBounds, where: string): JobResult {
   const r = JobResultSchema.safeParse(x);
-  if (!r.success) throw new Error(`${where}: malformed result from ${workerOf(x)}: ${formatIssues(r.error.issues, 'result').replace(/\n/g, '; ')}`);
+  if (!r.success)
+    throw new Error(
+      `${where}: malformed result from ${workerOf(x)}: ${formatIssues(r.error.issues, 'result').replace(/\n/g, '; ')}`,
+    );
   const v = r.data;
   const from = `from ${safeText(v.worker, 120)}`;
-  if (v.results.length !== job.count) throw new Error(`${where}: malformed result ${from}: ${v.results.length} results for ${job.count} genomes`);
-  if (v.chunkHash !== job.chunkHash) throw new Error(`${where}: malformed result ${from}: it is for genomes hashing to ${v.chunkHash}, the job's hash to ${job.chunkHash}`);
+  if (v.results.length !== job.count)
+    throw new Error(`${where}: malformed result ${from}: ${v.results.length} results for ${job.count} genomes`);
+  if (v.chunkHash !== job.chunkHash)
+    throw new Error(
+      `${where}: malformed result ${from}: it is for genomes hashing to ${v.chunkHash}, the job's hash to ${job.chunkHash}`,
+    );
   v.results.forEach((res, i) => {
-    const bad = (field: string, what: string) => new Error(`${where}: malformed result ${from}: results[${i}].${field}: ${what}`);
-    if (!Number.isFinite(res.fitness) || res.fitness < 0) throw bad('fitness', `${res.fitness} is not a finite number >= 0`);
-    for (const [k, t] of Object.entries(res.terms)) if (!Number.isFinite(t)) throw bad(`terms.${safeText(k, 64)}`, `${t} is not finite`);
+    const bad = (field: string, what: string) =>
+      new Error(`${where}: malformed result ${from}: results[${i}].${field}: ${what}`);
+    if (!Number.isFinite(res.fitness) || res.fitness < 0)
+      throw bad('fitness', `${res.fitness} is not a finite number >= 0`);
+    for (const [k, t] of Object.entries(res.terms))
+      if (!Number.isFinite(t)) throw bad(`terms.${safeText(k, 64)}`, `${t} is not finite`);
     if (job.terms) {
       const names = Object.keys(res.terms);
-      if (names.length !== job.terms.length || job.terms.some((n) => !(n in res.terms) || !Object.prototype.hasOwnProperty.call(res.terms, n))) {
-        throw bad('terms', `has ${names.map((n) => safeText(n, 64)).join(', ') || 'none'}, the task's terms are ${job.terms.join(', ')}`);
+      if (
+        names.length !== job.terms.length ||
+        job.terms.some((n) => !(n in res.terms) || !Object.prototype.hasOwnProperty.call(res.terms, n))
+      ) {
+        throw bad(
+          'terms',
+          `has ${names.map((n) => safeText(n, 64)).join(', ') || 'none'}, the task's terms are ${job.terms.join(', ')}`,
+        );
       }
     }
-    if (!Number.isInteger(res.steps) || res.steps < 0 || (job.maxSteps !== undefined && res.steps > job.maxSteps)) throw bad('steps', `${res.steps} is not a whole number of steps from 0 to ${job.maxSteps ?? 'the episode length'}`);
+    if (!Number.isInteger(res.steps) || res.steps < 0 || (job.maxSteps !== undefined && res.steps > job.maxSteps))
+      throw bad(
+        'steps',
+        `${res.steps} is not a whole number of steps from 0 to ${job.maxSteps ?? 'the episode length'}`,
+      );
     if (!/^[0-9a-f]{16}$/.test(res.stateHash)) throw bad('stateHash', 'expected 16 hex digits');
   });
   return v as JobResult;
@@ -241,7 +318,8 @@ export function resultDifferences(a: EvalResult | CandidateResultLike, b: EvalRe
   if (!!a.flags.nonFinite !== !!b.flags.nonFinite || !!a.flags.outOfArena !== !!b.flags.outOfArena) out.push('flags');
   if (canonicalJson(a.gait ?? null) !== canonicalJson(b.gait ?? null)) out.push('gait');
   if (canonicalJson(a.quality ?? null) !== canonicalJson(b.quality ?? null)) out.push('quality');
-  if (canonicalJson((a.scenarios ?? []).map(scenarioKey)) !== canonicalJson((b.scenarios ?? []).map(scenarioKey))) out.push('scenarios');
+  if (canonicalJson((a.scenarios ?? []).map(scenarioKey)) !== canonicalJson((b.scenarios ?? []).map(scenarioKey)))
+    out.push('scenarios');
   return out;
 }
 
@@ -253,11 +331,25 @@ interface CandidateResultLike {
   flags: { nonFinite: boolean; outOfArena: boolean };
   gait?: object;
   quality?: object;
-  scenarios?: readonly { name: string; fitness: number; terms: object; gait: object; quality: object; skipped: boolean }[];
+  scenarios?: readonly {
+    name: string;
+    fitness: number;
+    terms: object;
+    gait: object;
+    quality: object;
+    skipped: boolean;
+  }[];
 }
 
 /** What the wire carries of a scenario's outcome (the fields the run file records). */
-function scenarioKey(x: { name: string; fitness: number; terms: object; gait: object; quality: object; skipped: boolean }) {
+function scenarioKey(x: {
+  name: string;
+  fitness: number;
+  terms: object;
+  gait: object;
+  quality: object;
+  skipped: boolean;
+}) {
   return { name: x.name, fitness: x.fitness, terms: x.terms, gait: x.gait, quality: x.quality, skipped: x.skipped };
 }
 
@@ -278,6 +370,8 @@ export function parseJobFailure(reason: string): { code: JobFailureCode | null; 
   try {
     const r = JobFailureSchema.safeParse(JSON.parse(reason));
     if (r.success) return r.data;
-  } catch { /* not JSON: not a coded failure */ }
+  } catch {
+    /* not JSON: not a coded failure */
+  }
   return { code: null, message: reason };
 }

@@ -47,7 +47,14 @@ export interface Refusal {
  * episode of `scenario` (each of a candidate's episodes is a result of its own, sampled apart;
  * the first scenario's sample is the whole candidate's of a task without scenarios).
  */
-export function sampledForCheck(v: Pick<VerifyOptions, 'share' | 'salt'>, run: string, island: number, generation: number, index: number, scenario?: number): boolean {
+export function sampledForCheck(
+  v: Pick<VerifyOptions, 'share' | 'salt'>,
+  run: string,
+  island: number,
+  generation: number,
+  index: number,
+  scenario?: number,
+): boolean {
   if (v.share <= 0) return false;
   if (v.share >= 1) return true;
   const h = hashString(`${v.salt}|${run}|${island}|${generation}|${index}${scenario ? `|s${scenario}` : ''}`);

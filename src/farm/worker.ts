@@ -22,7 +22,21 @@ import type { SimPool } from '../workers/pool.ts';
 import { parseRedisUrl, probe } from './connection.ts';
 import { safeText } from '../core/text.ts';
 import { HEARTBEAT_EVERY_MS, HEARTBEAT_TTL_S, type Heartbeat } from './heartbeat.ts';
-import { chunkHash, encodeResult, genomesKey, heartbeatKey, jobFailureText, jobId, parseJobData, parseJobFailure, PROTOCOL, QUEUE, taskHash, unpackGenomes, type JobFailureCode } from './protocol.ts';
+import {
+  chunkHash,
+  encodeResult,
+  genomesKey,
+  heartbeatKey,
+  jobFailureText,
+  jobId,
+  parseJobData,
+  parseJobFailure,
+  PROTOCOL,
+  QUEUE,
+  taskHash,
+  unpackGenomes,
+  type JobFailureCode,
+} from './protocol.ts';
 
 /**
  * Lock settings: a job whose worker died (kill -9, power loss) goes back to the queue once its
@@ -104,21 +118,26 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
     });
     worker.on('error', () => {});
     // Job ids and messages quote Redis data: escaped and bounded before they reach the terminal.
-    worker.on('failed', (job, err) => log(`job ${safeText(job?.id ?? '?', 120)} failed: ${safeText(parseJobFailure(err.message).message, 600)}`));
+    worker.on('failed', (job, err) =>
+      log(`job ${safeText(job?.id ?? '?', 120)} failed: ${safeText(parseJobFailure(err.message).message, 600)}`),
+    );
     await worker.waitUntilReady();
-    log(`farm worker ${id}: ${opts.workers} simulation worker${opts.workers === 1 ? '' : 's'} (${app}; ${engines.join(', ')}) on ${conn.display}`);
+    log(
+      `farm worker ${id}: ${opts.workers} simulation worker${opts.workers === 1 ? '' : 's'} (${app}; ${engines.join(', ')}) on ${conn.display}`,
+    );
     const w = worker;
     let closing: Promise<void> | null = null;
     return {
       id,
       engines,
-      close: (force = false) => (closing ??= (async () => {
-        clearInterval(beats);
-        await w.close(force).catch(() => {});
-        await r.del(heartbeatKey(id)).catch(() => {});
-        r.disconnect();
-        await pool.close();
-      })()),
+      close: (force = false) =>
+        (closing ??= (async () => {
+          clearInterval(beats);
+          await w.close(force).catch(() => {});
+          await r.del(heartbeatKey(id)).catch(() => {});
+          r.disconnect();
+          await pool.close();
+        })()),
     };
   } catch (e) {
     await worker?.close(true).catch(() => {});
@@ -179,46 +198,78 @@ async function processJob(job: Job, ctx: Context) {
   // Another protocol's job is refused by its version first: its fields may mean something else.
   const v = job.data && typeof job.data === 'object' ? (job.data as { v?: unknown }).v : undefined;
   if (typeof v === 'number' && v !== PROTOCOL) {
-    throw refusal('refused', `refused by ${ctx.id}: job ${safeText(String(job.id), 120)} speaks farm protocol ${v}, this worker protocol ${PROTOCOL} (run the same version of ragdoll-ga on the coordinator and every worker)`);
+    throw refusal(
+      'refused',
+      `refused by ${ctx.id}: job ${safeText(String(job.id), 120)} speaks farm protocol ${v}, this worker protocol ${PROTOCOL} (run the same version of ragdoll-ga on the coordinator and every worker)`,
+    );
   }
   let data;
   try {
     data = parseJobData(job.data);
   } catch (e) {
-    throw refusal('malformed', `malformed job ${job.id} (refused by ${ctx.id}; protocol ${PROTOCOL}): ${(e as Error).message.replace(/\n/g, '; ')}`);
+    throw refusal(
+      'malformed',
+      `malformed job ${job.id} (refused by ${ctx.id}; protocol ${PROTOCOL}): ${(e as Error).message.replace(/\n/g, '; ')}`,
+    );
   }
   if (data.app !== ctx.app || !ctx.engines.includes(data.engine)) {
-    throw refusal('refused', `refused by ${ctx.id}: the job comes from ${data.app} with ${data.engine}, this worker runs ${ctx.app} with ${ctx.engines.join(' or ')}; results of different builds must not mix (run the same version everywhere)`);
+    throw refusal(
+      'refused',
+      `refused by ${ctx.id}: the job comes from ${data.app} with ${data.engine}, this worker runs ${ctx.app} with ${ctx.engines.join(' or ')}; results of different builds must not mix (run the same version everywhere)`,
+    );
   }
   let task;
   try {
     task = parseTask(data.task, 'job.task');
   } catch (e) {
-    throw refusal('malformed', `malformed job ${job.id} (refused by ${ctx.id}): ${(e as Error).message.replace(/\n/g, '; ')}`);
+    throw refusal(
+      'malformed',
+      `malformed job ${job.id} (refused by ${ctx.id}): ${(e as Error).message.replace(/\n/g, '; ')}`,
+    );
   }
   if (taskHash(task) !== data.taskHash) {
-    throw refusal('refused', `refused by ${ctx.id}: this worker reads the job's task with hash ${taskHash(task)}, the coordinator with ${data.taskHash} (a different task schema or defaults)`);
+    throw refusal(
+      'refused',
+      `refused by ${ctx.id}: this worker reads the job's task with hash ${taskHash(task)}, the coordinator with ${data.taskHash} (a different task schema or defaults)`,
+    );
   }
-  if (genomeLength(task) !== data.floats) throw refusal('malformed', `malformed job ${job.id}: ${data.floats} floats per genome, the task needs ${genomeLength(task)}`);
-  if (job.id !== jobId(data.run, data.island, data.generation, data.start, data.count, data.scenario)) throw refusal('malformed', `malformed job ${job.id}: the id does not match its data`);
+  if (genomeLength(task) !== data.floats)
+    throw refusal(
+      'malformed',
+      `malformed job ${job.id}: ${data.floats} floats per genome, the task needs ${genomeLength(task)}`,
+    );
+  if (job.id !== jobId(data.run, data.island, data.generation, data.start, data.count, data.scenario))
+    throw refusal('malformed', `malformed job ${job.id}: the id does not match its data`);
   const scenarios = task.scenarios?.length ?? 0;
-  if (data.scenario !== undefined && data.scenario >= scenarios) throw refusal('malformed', `malformed job ${job.id}: scenario ${data.scenario} of a task with ${scenarios ? `${scenarios} scenarios (0-${scenarios - 1})` : 'no scenarios'}`);
+  if (data.scenario !== undefined && data.scenario >= scenarios)
+    throw refusal(
+      'malformed',
+      `malformed job ${job.id}: scenario ${data.scenario} of a task with ${scenarios ? `${scenarios} scenarios (0-${scenarios - 1})` : 'no scenarios'}`,
+    );
   // One scenario's episode (the coordinator combines a candidate's scenarios): an ordinary task of its own.
   const episodeTask = data.scenario === undefined ? task : scenarioTasks(task)[data.scenario];
 
   const bytesPer = data.floats * 4;
   const key = genomesKey(data.run, data.island, data.generation);
-  const read = (fresh: boolean) => ctx.genomes.slice(key, data.total * bytesPer, data.start * bytesPer, (data.start + data.count) * bytesPer, fresh);
+  const read = (fresh: boolean) =>
+    ctx.genomes.slice(key, data.total * bytesPer, data.start * bytesPer, (data.start + data.count) * bytesPer, fresh);
   let bytes = await read(false);
   // Missing (e.g. Redis restarted): an ordinary error, so the job is retried after the coordinator re-writes the key.
-  if (bytes.length !== data.count * bytesPer) throw new Error(`genomes key ${key} holds ${bytes.length} bytes for this job's ${data.count} genomes (${data.count * bytesPer} needed)`);
+  if (bytes.length !== data.count * bytesPer)
+    throw new Error(
+      `genomes key ${key} holds ${bytes.length} bytes for this job's ${data.count} genomes (${data.count * bytesPer} needed)`,
+    );
   let packed = unpackGenomes(bytes);
   // A kept copy that fails the hash is read again from Redis before the job is refused.
   if (chunkHash(packed) !== data.chunkHash) {
     bytes = await read(true);
     packed = unpackGenomes(bytes);
   }
-  if (bytes.length !== data.count * bytesPer || chunkHash(packed) !== data.chunkHash) throw refusal('malformed', `malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`);
+  if (bytes.length !== data.count * bytesPer || chunkHash(packed) !== data.chunkHash)
+    throw refusal(
+      'malformed',
+      `malformed job ${job.id}: the genomes in ${key} hash to ${chunkHash(packed)}, the job expects ${data.chunkHash}`,
+    );
   const genomes = Array.from({ length: data.count }, (_, i) => packed.subarray(i * data.floats, (i + 1) * data.floats));
   const results = await ctx.pool.evaluate(episodeTask, genomes, { engine: data.engine });
   return { v: PROTOCOL, chunkHash: data.chunkHash, worker: ctx.id, results: results.map(encodeResult) };

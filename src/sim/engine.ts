@@ -9,8 +9,17 @@
 import type { TaskConfig } from '../core/task.ts';
 import type { GroundModel } from '../core/scenario/ground.ts';
 
-export interface Vec3 { x: number; y: number; z: number }
-export interface Quat { x: number; y: number; z: number; w: number }
+export interface Vec3 {
+  x: number;
+  y: number;
+  z: number;
+}
+export interface Quat {
+  x: number;
+  y: number;
+  z: number;
+  w: number;
+}
 
 /** One part's rigid body. Readers return fresh objects; the writers copy their argument. */
 export interface SimBody {

@@ -41,7 +41,9 @@ function rapierBuild(load: () => Promise<{ default: Rapier }>): () => Promise<En
     return { family: 'rapier', version: R.version(), module: R, buildRagdoll: buildWorld } as RapierEngine;
   };
 }
-interface RapierEngine extends Engine { module: Rapier }
+interface RapierEngine extends Engine {
+  module: Rapier;
+}
 
 /**
  * Builds the project can create and replay runs with. Each passes the cross-engine determinism
@@ -101,7 +103,8 @@ export function engineChoices(): string {
 function findBuild(idOrPackage: string): EngineBuild {
   const pkg = enginePackage(idOrPackage);
   const build = ENGINE_BUILDS.find((b) => b.package === pkg);
-  if (!build) throw new Error(`unknown engine build "${idOrPackage}" (known: ${ENGINE_BUILDS.map((b) => b.package).join(', ')})`);
+  if (!build)
+    throw new Error(`unknown engine build "${idOrPackage}" (known: ${ENGINE_BUILDS.map((b) => b.package).join(', ')})`);
   return build;
 }
 
@@ -120,7 +123,9 @@ export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Prom
   }
   const e = await p;
   if (engine.includes('@', 1) && engine !== `${build.package}@${e.version}`) {
-    throw new Error(`engine ${engine} is not installed (this build has ${build.package}@${e.version}); its results could not be reproduced bit for bit`);
+    throw new Error(
+      `engine ${engine} is not installed (this build has ${build.package}@${e.version}); its results could not be reproduced bit for bit`,
+    );
   }
   if (e.family === 'rapier') setRapierModule((e as RapierEngine).module);
   active = e;

@@ -20,7 +20,14 @@ import { readSensors, writePose } from './evaluate.ts';
 import { buildRagdoll } from './engines.ts';
 
 /** A push acting now or later: [from, to) in physics steps, newtons in world axes. */
-export interface LivePush { from: number; to: number; part: number; fx: number; fy: number; fz: number }
+export interface LivePush {
+  from: number;
+  to: number;
+  part: number;
+  fx: number;
+  fy: number;
+  fz: number;
+}
 
 /** Longest push play mode accepts (s) and the strongest (N): beyond them the ragdoll only flies. */
 export const MAX_PUSH_SECONDS = 2;
@@ -46,12 +53,19 @@ export class LiveSession {
    */
   constructor(genome: Float32Array, task: TaskConfig, scenario = 0) {
     const tasks = scenarioTasks(task);
-    if (!(Number.isInteger(scenario) && scenario >= 0 && scenario < tasks.length)) throw new RangeError(`scenario ${scenario} does not exist: the task has ${tasks.length} (0-${tasks.length - 1})`);
+    if (!(Number.isInteger(scenario) && scenario >= 0 && scenario < tasks.length))
+      throw new RangeError(`scenario ${scenario} does not exist: the task has ${tasks.length} (0-${tasks.length - 1})`);
     const t = (this.task = tasks[scenario]);
-    if (!getEncoding(t.encoding.name).steerable) throw new Error(`play mode needs the ${STEERABLE_ENCODINGS.join(' or ')} encoding (this task uses "${t.encoding.name}")`);
+    if (!getEncoding(t.encoding.name).steerable)
+      throw new Error(
+        `play mode needs the ${STEERABLE_ENCODINGS.join(' or ')} encoding (this task uses "${t.encoding.name}")`,
+      );
     const n = genomeLength(t);
-    if (genome.length !== n) throw new RangeError(`genome has ${genome.length} floats; encoding "${t.encoding.name}" needs ${n}`);
-    for (let i = 0; i < genome.length; i++) if (!(genome[i] >= -1 && genome[i] <= 1)) throw new RangeError(`genome value ${i} is ${genome[i]}: every gene must be a finite number in [-1, 1]`);
+    if (genome.length !== n)
+      throw new RangeError(`genome has ${genome.length} floats; encoding "${t.encoding.name}" needs ${n}`);
+    for (let i = 0; i < genome.length; i++)
+      if (!(genome[i] >= -1 && genome[i] <= 1))
+        throw new RangeError(`genome value ${i} is ${genome[i]}: every gene must be a finite number in [-1, 1]`);
     const enc = getEncoding(t.encoding.name);
     this.controller = enc.controller(genome, t) as BalanceController;
     this.dt = 1 / t.stepHz;
@@ -68,15 +82,21 @@ export class LiveSession {
     const first = this.step;
     this.acted = this.pushes.filter((p) => p.from < first + n && p.to > first);
     const { rw, controller, sensors, frame, dt } = this;
-    const v = this.scratch, bodies = rw.bodies;
+    const v = this.scratch,
+      bodies = rw.bodies;
     for (let k = 0; k < n; k++) {
       const s = this.step;
       if (this.pushes.length > 0) {
         for (let i = this.pushes.length - 1; i >= 0; i--) {
           const p = this.pushes[i];
-          if (s >= p.to) { this.pushes.splice(i, 1); continue; }
+          if (s >= p.to) {
+            this.pushes.splice(i, 1);
+            continue;
+          }
           if (s < p.from) continue;
-          v.x = p.fx * dt; v.y = p.fy * dt; v.z = p.fz * dt;
+          v.x = p.fx * dt;
+          v.y = p.fy * dt;
+          v.z = p.fz * dt;
           bodies[p.part].applyImpulse(v, true);
         }
       }
@@ -95,10 +115,21 @@ export class LiveSession {
    */
   push(part: number, force: { x: number; y: number; z: number }, seconds: number): LivePush {
     this.alive();
-    if (!(Number.isInteger(part) && part >= 0 && part < PART_COUNT)) throw new RangeError(`push part ${part} is not a part index (0-${PART_COUNT - 1})`);
-    if (!(seconds > 0 && seconds <= MAX_PUSH_SECONDS)) throw new RangeError(`push seconds ${seconds} must be in (0, ${MAX_PUSH_SECONDS}]`);
-    for (const c of [force.x, force.y, force.z]) if (!(Math.abs(c) <= MAX_PUSH_NEWTONS)) throw new RangeError(`push force component ${c} N must be a number within ±${MAX_PUSH_NEWTONS} N`);
-    const p: LivePush = { from: this.step, to: this.step + Math.max(1, Math.round(seconds * this.task.stepHz)), part, fx: force.x, fy: force.y, fz: force.z };
+    if (!(Number.isInteger(part) && part >= 0 && part < PART_COUNT))
+      throw new RangeError(`push part ${part} is not a part index (0-${PART_COUNT - 1})`);
+    if (!(seconds > 0 && seconds <= MAX_PUSH_SECONDS))
+      throw new RangeError(`push seconds ${seconds} must be in (0, ${MAX_PUSH_SECONDS}]`);
+    for (const c of [force.x, force.y, force.z])
+      if (!(Math.abs(c) <= MAX_PUSH_NEWTONS))
+        throw new RangeError(`push force component ${c} N must be a number within ±${MAX_PUSH_NEWTONS} N`);
+    const p: LivePush = {
+      from: this.step,
+      to: this.step + Math.max(1, Math.round(seconds * this.task.stepHz)),
+      part,
+      fx: force.x,
+      fy: force.y,
+      fz: force.z,
+    };
     this.pushes.push(p);
     return p;
   }
@@ -111,13 +142,17 @@ export class LiveSession {
   /** A new flag (null: keep it) and target speed (null: unregulated; undefined: keep it): controller.steer. */
   steer(target: { x: number; z: number } | null, speed?: number | null): void {
     this.alive();
-    if (target && !(Number.isFinite(target.x) && Number.isFinite(target.z))) throw new RangeError(`flag position (${target.x}, ${target.z}) must be finite`);
-    if (speed !== undefined && speed !== null && !(speed >= 0 && speed <= 3)) throw new RangeError(`target speed ${speed} m/s must be in [0, 3]`);
+    if (target && !(Number.isFinite(target.x) && Number.isFinite(target.z)))
+      throw new RangeError(`flag position (${target.x}, ${target.z}) must be finite`);
+    if (speed !== undefined && speed !== null && !(speed >= 0 && speed <= 3))
+      throw new RangeError(`target speed ${speed} m/s must be in [0, 3]`);
     this.controller.steer(target, speed);
   }
 
   /** The zone the controller heads for (a course's waypoints first). */
-  get zoneIndex(): number { return this.controller.zoneIndex; }
+  get zoneIndex(): number {
+    return this.controller.zoneIndex;
+  }
 
   /** Every part's pose now (FRAME_FLOATS floats), into `out`. */
   pose(out: Float32Array = new Float32Array(FRAME_FLOATS)): Float32Array {

@@ -61,23 +61,57 @@ export interface ScenarioResult extends Omit<EvalResult, 'quality' | 'scenarios'
  */
 export function combineScenarios(task: TaskConfig, episodes: readonly (EvalResult | undefined)[]): EvalResult {
   const names = scenarioNames(task);
-  if (!task.scenarios || episodes.length !== names.length) throw new RangeError(`combineScenarios: ${episodes.length} episodes for a task with ${task.scenarios ? names.length : 'no'} scenarios`);
+  if (!task.scenarios || episodes.length !== names.length)
+    throw new RangeError(
+      `combineScenarios: ${episodes.length} episodes for a task with ${task.scenarios ? names.length : 'no'} scenarios`,
+    );
   const first = episodes[0];
-  if (!first) throw new RangeError('combineScenarios: the first scenario\'s episode is missing');
+  if (!first) throw new RangeError("combineScenarios: the first scenario's episode is missing");
   const gated = !passesGate(task, first.fitness);
   const results: ScenarioResult[] = episodes.map((r, i) => {
     const skipped = i > 0 && gated;
-    if (skipped) return { name: names[i], fitness: 0, terms: zeroTerms(task), steps: 0, stateHash: new Hasher().word(0).hex(), flags: { nonFinite: false, outOfArena: false }, gait: emptyGaitReport(), quality: emptyGaitQuality(), skipped };
+    if (skipped)
+      return {
+        name: names[i],
+        fitness: 0,
+        terms: zeroTerms(task),
+        steps: 0,
+        stateHash: new Hasher().word(0).hex(),
+        flags: { nonFinite: false, outOfArena: false },
+        gait: emptyGaitReport(),
+        quality: emptyGaitQuality(),
+        skipped,
+      };
     if (!r) throw new RangeError(`combineScenarios: scenario ${i} (${names[i]}) passed the gate but has no episode`);
-    return { name: names[i], fitness: r.fitness, terms: r.terms, steps: r.steps, stateHash: r.stateHash, flags: r.flags, gait: r.gait, quality: r.quality ?? emptyGaitQuality(), skipped };
+    return {
+      name: names[i],
+      fitness: r.fitness,
+      terms: r.terms,
+      steps: r.steps,
+      stateHash: r.stateHash,
+      flags: r.flags,
+      gait: r.gait,
+      quality: r.quality ?? emptyGaitQuality(),
+      skipped,
+    };
   });
   const terms: TermValues = {};
-  for (const t of task.fitness.terms) terms[t.term] = aggregateFitness(task, results.map((r) => r.terms[t.term] ?? 0));
+  for (const t of task.fitness.terms)
+    terms[t.term] = aggregateFitness(
+      task,
+      results.map((r) => r.terms[t.term] ?? 0),
+    );
   const h = new Hasher();
   let steps = 0;
-  for (const r of results) { h.string(r.stateHash); steps += r.steps; }
+  for (const r of results) {
+    h.string(r.stateHash);
+    steps += r.steps;
+  }
   return {
-    fitness: aggregateFitness(task, results.map((r) => r.fitness)),
+    fitness: aggregateFitness(
+      task,
+      results.map((r) => r.fitness),
+    ),
     terms,
     steps,
     stateHash: h.hex(),
@@ -94,4 +128,3 @@ export function zeroTerms(task: TaskConfig): TermValues {
   for (const x of task.fitness.terms) t[x.term] = 0;
   return t;
 }
-

@@ -52,9 +52,12 @@ export function motorGains(strength: number, damping = MOTOR_DAMPING): { stiffne
 
 function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
   switch (shape.kind) {
-    case 'box': return RAPIER.ColliderDesc.cuboid(shape.hx, shape.hy, shape.hz);
-    case 'capsule': return RAPIER.ColliderDesc.capsule(shape.halfHeight, shape.radius);
-    case 'ball': return RAPIER.ColliderDesc.ball(shape.radius);
+    case 'box':
+      return RAPIER.ColliderDesc.cuboid(shape.hx, shape.hy, shape.hz);
+    case 'capsule':
+      return RAPIER.ColliderDesc.capsule(shape.halfHeight, shape.radius);
+    case 'ball':
+      return RAPIER.ColliderDesc.ball(shape.radius);
   }
 }
 
@@ -114,12 +117,18 @@ function populate(world: World, task: TaskConfig): RapierParts {
   const gains = motors ? new Float64Array(JOINTS.length * 2) : null;
   const raw = world.impulseJoints.raw;
   for (const j of JOINTS) {
-    const a = PARTS[j.parent].center, b = PARTS[j.child].center;
+    const a = PARTS[j.parent].center,
+      b = PARTS[j.child].center;
     const a1 = { x: j.anchor[0] - a[0], y: j.anchor[1] - a[1], z: j.anchor[2] - a[2] };
     const a2 = { x: j.anchor[0] - b[0], y: j.anchor[1] - b[1], z: j.anchor[2] - b[2] };
     if (j.kind === 'hinge') {
       const data = RAPIER.JointData.revolute(a1, a2, { x: j.axis[0], y: j.axis[1], z: j.axis[2] });
-      const joint = world.createImpulseJoint(data, bodies[j.parent], bodies[j.child], true) as RAPIER_T.RevoluteImpulseJoint;
+      const joint = world.createImpulseJoint(
+        data,
+        bodies[j.parent],
+        bodies[j.child],
+        true,
+      ) as RAPIER_T.RevoluteImpulseJoint;
       joint.setContactsEnabled(false);
       joint.setLimits(j.limits[0], j.limits[1]);
       joints.push({ handle: joint.handle, child: j.child, hinge: true });
@@ -161,14 +170,21 @@ type RapierParts = Omit<RagdollWorld, 'setMotorTargets' | 'touchesGround' | 'ste
  * step for contacts a walk never makes. Absent or 'all': every pair but jointed neighbours, as
  * before the setting existed.
  */
-const LOWER_L = [PART.shinL, PART.footL], LOWER_R = [PART.shinR, PART.footR];
-const GROUND_BIT = 0x1, LEFT_BIT = 0x2, RIGHT_BIT = 0x4, REST_BIT = 0x8;
+const LOWER_L = [PART.shinL, PART.footL],
+  LOWER_R = [PART.shinR, PART.footR];
+const GROUND_BIT = 0x1,
+  LEFT_BIT = 0x2,
+  RIGHT_BIT = 0x4,
+  REST_BIT = 0x8;
 function selfContactGroups(solver: SolverConfig | undefined): number[] | null {
   if (!solver?.selfContacts || solver.selfContacts === 'all') return null;
   return PARTS.map((_, i) =>
-    LOWER_L.includes(i) ? (LEFT_BIT << 16) | GROUND_BIT | RIGHT_BIT
-      : LOWER_R.includes(i) ? (RIGHT_BIT << 16) | GROUND_BIT | LEFT_BIT
-        : (REST_BIT << 16) | GROUND_BIT);
+    LOWER_L.includes(i)
+      ? (LEFT_BIT << 16) | GROUND_BIT | RIGHT_BIT
+      : LOWER_R.includes(i)
+        ? (RIGHT_BIT << 16) | GROUND_BIT | LEFT_BIT
+        : (REST_BIT << 16) | GROUND_BIT,
+  );
 }
 
 /**
@@ -182,10 +198,17 @@ function withContract(p: RapierParts): RagdollWorld {
   const rw = p as RagdollWorld;
   const w = p.world;
   const gravity = RAPIER.VectorOps.intoRaw(w.gravity);
-  const pipeline = w.physicsPipeline.raw, params = w.integrationParameters.raw;
-  const islands = w.islands.raw, broad = w.broadPhase.raw, narrow = w.narrowPhase.raw;
-  const bodySet = w.bodies.raw, colliderSet = w.colliders.raw, soft = w.softBodies.raw;
-  const jointSet = w.impulseJoints.raw, multibody = w.multibodyJoints.raw, ccd = w.ccdSolver.raw;
+  const pipeline = w.physicsPipeline.raw,
+    params = w.integrationParameters.raw;
+  const islands = w.islands.raw,
+    broad = w.broadPhase.raw,
+    narrow = w.narrowPhase.raw;
+  const bodySet = w.bodies.raw,
+    colliderSet = w.colliders.raw,
+    soft = w.softBodies.raw;
+  const jointSet = w.impulseJoints.raw,
+    multibody = w.multibodyJoints.raw,
+    ccd = w.ccdSolver.raw;
   // Contacts change only in a step: a part's answer is kept until the next one. evaluate() asks
   // for the feet in the sensors, the gait trace and the samples, often at the same state (the
   // trace after step s, the sensors before step s + 1): each query is a contact-pair lookup and a
@@ -193,10 +216,19 @@ function withContract(p: RapierParts): RagdollWorld {
   let stepped = 0;
   const askedAt = new Float64Array(p.colliders.length).fill(-1);
   const answer = new Uint8Array(p.colliders.length);
-  rw.step = () => { pipeline.step(gravity, params, islands, broad, narrow, bodySet, colliderSet, soft, jointSet, multibody, ccd); stepped++; };
-  rw.free = () => { gravity.free(); w.free(); };
+  rw.step = () => {
+    pipeline.step(gravity, params, islands, broad, narrow, bodySet, colliderSet, soft, jointSet, multibody, ccd);
+    stepped++;
+  };
+  rw.free = () => {
+    gravity.free();
+    w.free();
+  };
   rw.touchesGround = (part) => {
-    if (askedAt[part] !== stepped) { askedAt[part] = stepped; answer[part] = touchesGround(rw, rw.colliders[part]) ? 1 : 0; }
+    if (askedAt[part] !== stepped) {
+      askedAt[part] = stepped;
+      answer[part] = touchesGround(rw, rw.colliders[part]) ? 1 : 0;
+    }
     return answer[part] === 1;
   };
   rw.setMotorTargets = (target) => setMotorTargets(rw, target);
@@ -205,12 +237,20 @@ function withContract(p: RapierParts): RagdollWorld {
 
 /** Points every joint motor at its target (a hinge's only axis is its z target). */
 function setMotorTargets(rw: RapierParts, target: Float32Array): void {
-  const raw = rw.world.impulseJoints.raw, gains = rw.motorGains;
+  const raw = rw.world.impulseJoints.raw,
+    gains = rw.motorGains;
   if (!gains) return;
   for (let i = 0; i < rw.joints.length; i++) {
-    const j = rw.joints[i], axes = motorAxes(j.hinge);
+    const j = rw.joints[i],
+      axes = motorAxes(j.hinge);
     for (let a = 0; a < axes.length; a++) {
-      raw.jointConfigureMotorPosition(j.handle, axes[a], target[j.child * 3 + (j.hinge ? 2 : a)], gains[i * 2], gains[i * 2 + 1]);
+      raw.jointConfigureMotorPosition(
+        j.handle,
+        axes[a],
+        target[j.child * 3 + (j.hinge ? 2 : a)],
+        gains[i * 2],
+        gains[i * 2 + 1],
+      );
     }
   }
 }
@@ -233,7 +273,11 @@ function initAxes(): void {
 export function touchesGround(rw: RagdollWorld, c: Collider): boolean {
   let touching = false;
   const check = (m: RAPIER_T.TempContactManifold) => {
-    for (let i = 0; i < m.numContacts(); i++) if (m.contactDist(i) <= 0.01) { touching = true; return; }
+    for (let i = 0; i < m.numContacts(); i++)
+      if (m.contactDist(i) <= 0.01) {
+        touching = true;
+        return;
+      }
   };
   rw.world.contactPair(rw.ground, c, check);
   if (!touching && rw.patch) rw.world.contactPair(rw.patch, c, check);

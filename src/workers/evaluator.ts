@@ -37,7 +37,11 @@ export interface Evaluator {
   /** Simulation slots (worker threads, or a farm's workers): the chunk size follows it. */
   readonly size: number;
   /** Results in genome order; the caller's genomes are never changed or detached. */
-  evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<EvalRecording> & { record: true }): Promise<EvalRecording[]>;
+  evaluate(
+    task: TaskConfig,
+    genomes: Float32Array[],
+    opts: EvaluateOptions<EvalRecording> & { record: true },
+  ): Promise<EvalRecording[]>;
   evaluate(task: TaskConfig, genomes: Float32Array[], opts?: EvaluateOptions): Promise<EvalResult[]>;
   /** Starts the slots on an engine build (to fail early, or before timing); the engine id of each. */
   warmUp(engine?: string): Promise<string[]>;
@@ -46,7 +50,12 @@ export interface Evaluator {
 }
 
 /** One genome with every pose recorded, ahead of queued work (live view, replay). */
-export async function recordOne(ev: Evaluator, task: TaskConfig, genome: Float32Array, opts: Omit<EvaluateOptions<EvalRecording>, 'record' | 'onResult'> = {}): Promise<EvalRecording> {
+export async function recordOne(
+  ev: Evaluator,
+  task: TaskConfig,
+  genome: Float32Array,
+  opts: Omit<EvaluateOptions<EvalRecording>, 'record' | 'onResult'> = {},
+): Promise<EvalRecording> {
   const [r] = await ev.evaluate(task, [genome], { priority: 'high', ...opts, record: true });
   if (!(r?.poses instanceof Float32Array)) throw new Error('the evaluator returned a recording without poses');
   return r;
@@ -103,20 +112,28 @@ export function ranges(xs: readonly number[]): string {
 /** A batch failed on every attempt; the message lists the candidates and each attempt's cause. */
 export class SimPoolError extends Error {
   override name = 'SimPoolError';
-  constructor(message: string, readonly candidates: number[], readonly causes: string[]) {
+  constructor(
+    message: string,
+    readonly candidates: number[],
+    readonly causes: string[],
+  ) {
     super(message);
   }
 }
 
 /** "candidates 0-3 could not be simulated after 3 attempts: attempt 1: ...; ..." (`what` names a scenario's episodes). */
 export function failureMessage(indices: readonly number[], causes: readonly string[], what = ''): string {
-  return `${what}candidate${indices.length > 1 ? 's' : ''} ${ranges(indices)} could not be simulated after ${causes.length} attempt${causes.length > 1 ? 's' : ''}: ` +
-    causes.map((c, k) => `attempt ${k + 1}: ${c}`).join('; ');
+  return (
+    `${what}candidate${indices.length > 1 ? 's' : ''} ${ranges(indices)} could not be simulated after ${causes.length} attempt${causes.length > 1 ? 's' : ''}: ` +
+    causes.map((c, k) => `attempt ${k + 1}: ${c}`).join('; ')
+  );
 }
 
 export function abortReason(signal: AbortSignalLike): AbortError {
   const r = signal.reason;
-  return new AbortError(r instanceof Error && r.message && r.name !== 'AbortError' ? r.message : 'simulation cancelled');
+  return new AbortError(
+    r instanceof Error && r.message && r.name !== 'AbortError' ? r.message : 'simulation cancelled',
+  );
 }
 
 /**
@@ -146,14 +163,20 @@ export class Collector<R> {
       onSettle?: (err: unknown) => void;
     } = {},
   ) {
-    this.promise = new Promise<R[]>((resolve, reject) => { this.resolve = resolve; this.reject = reject; });
+    this.promise = new Promise<R[]>((resolve, reject) => {
+      this.resolve = resolve;
+      this.reject = reject;
+    });
     this.results = new Array(size);
     this.has = new Array(size).fill(false);
     this.reported = new Array(size).fill(false);
     this.missing = size;
     const { signal } = opts;
     if (signal) {
-      if (signal.aborted) { void Promise.resolve().then(() => this.fail(abortReason(signal))); return; }
+      if (signal.aborted) {
+        void Promise.resolve().then(() => this.fail(abortReason(signal)));
+        return;
+      }
       this.onAbort = () => this.fail(abortReason(signal));
       signal.addEventListener('abort', this.onAbort, { once: true });
     }
@@ -168,12 +191,16 @@ export class Collector<R> {
   /** Results of genomes start, start + 1, ...; false (and nothing stored) once the call has settled. */
   take(start: number, out: readonly R[]): boolean {
     if (this.settled) return false;
-    if (start < 0 || start + out.length > this.size) throw new RangeError(`results for genomes ${start}-${start + out.length - 1} of a call with ${this.size}`);
+    if (start < 0 || start + out.length > this.size)
+      throw new RangeError(`results for genomes ${start}-${start + out.length - 1} of a call with ${this.size}`);
     try {
       out.forEach((r, k) => {
         const i = start + k;
         this.results[i] = r;
-        if (!this.has[i]) { this.has[i] = true; this.missing--; }
+        if (!this.has[i]) {
+          this.has[i] = true;
+          this.missing--;
+        }
         if (!this.reported[i]) {
           this.reported[i] = true;
           this.opts.onResult?.(i, r);
@@ -190,7 +217,10 @@ export class Collector<R> {
   /** Results of genomes start..start+count-1 turn out wrong: they are needed again (onResult is not called twice). */
   reopen(start: number, count: number): void {
     for (let i = start; i < start + count; i++) {
-      if (this.has[i]) { this.has[i] = false; this.missing++; }
+      if (this.has[i]) {
+        this.has[i] = false;
+        this.missing++;
+      }
     }
   }
 

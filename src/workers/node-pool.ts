@@ -14,14 +14,15 @@ import { SimPool, type SimPoolOptions, type WorkerHandle } from './pool.ts';
 const BOOT = new URL('./ts-worker-boot.mjs', import.meta.url);
 
 /** The simulation worker entry next to this module (.ts under tsx/vitest, .js once compiled). */
-export const SIM_WORKER_ENTRY = new URL(`./sim-worker.node${import.meta.url.endsWith('.ts') ? '.ts' : '.js'}`, import.meta.url);
+export const SIM_WORKER_ENTRY = new URL(
+  `./sim-worker.node${import.meta.url.endsWith('.ts') ? '.ts' : '.js'}`,
+  import.meta.url,
+);
 
 /** Starts a worker thread running `entry` and adapts it to the pool's WorkerHandle. */
 export function spawnNodeWorker(entry: URL = SIM_WORKER_ENTRY, workerData?: unknown): WorkerHandle {
   const isTs = /\.[cm]?ts$/.test(entry.pathname);
-  const worker = isTs
-    ? new Worker(BOOT, { argv: [entry.href], workerData })
-    : new Worker(entry, { workerData });
+  const worker = isTs ? new Worker(BOOT, { argv: [entry.href], workerData }) : new Worker(entry, { workerData });
   let terminated: Promise<number> | null = null;
   let crashed = false;
   const crashListeners: ((err: Error) => void)[] = [];
@@ -36,7 +37,9 @@ export function spawnNodeWorker(entry: URL = SIM_WORKER_ENTRY, workerData?: unkn
   return {
     endpoint: nodeEndpoint(worker),
     terminate: () => (terminated ??= worker.terminate()),
-    onCrash: (cb) => { crashListeners.push(cb); },
+    onCrash: (cb) => {
+      crashListeners.push(cb);
+    },
   };
 }
 
@@ -45,6 +48,17 @@ export function defaultPoolSize(): number {
   return availableParallelism();
 }
 
-export function createNodePool(size: number = defaultPoolSize(), opts: Omit<SimPoolOptions, 'size' | 'spawn'> & { spawn?: () => WorkerHandle } = {}): SimPool {
-  return new SimPool({ size, spawn: opts.spawn ?? (() => spawnNodeWorker()), batchSize: opts.batchSize, maxRetries: opts.maxRetries, engine: opts.engine, idleMs: opts.idleMs, units: opts.units });
+export function createNodePool(
+  size: number = defaultPoolSize(),
+  opts: Omit<SimPoolOptions, 'size' | 'spawn'> & { spawn?: () => WorkerHandle } = {},
+): SimPool {
+  return new SimPool({
+    size,
+    spawn: opts.spawn ?? (() => spawnNodeWorker()),
+    batchSize: opts.batchSize,
+    maxRetries: opts.maxRetries,
+    engine: opts.engine,
+    idleMs: opts.idleMs,
+    units: opts.units,
+  });
 }

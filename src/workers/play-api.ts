@@ -5,7 +5,12 @@
 import type { TaskConfig } from '../core/task.ts';
 
 /** A push acting on the walker: the part and the force (N, world axes). */
-export interface ActivePush { part: number; fx: number; fy: number; fz: number }
+export interface ActivePush {
+  part: number;
+  fx: number;
+  fy: number;
+  fz: number;
+}
 
 export interface PlayFrame {
   /** Every part's pose (core/body/pose.ts FRAME_FLOATS floats). */

@@ -30,18 +30,27 @@ export function createPlayService(): PlayWorkerApi {
     },
     async advance(steps) {
       const s = live();
-      if (!(Number.isInteger(steps) && steps >= 0)) throw new RangeError(`advance(${steps}): steps must be a whole number >= 0`);
+      if (!(Number.isInteger(steps) && steps >= 0))
+        throw new RangeError(`advance(${steps}): steps must be a whole number >= 0`);
       const t0 = performance.now();
       s.advance(Math.min(steps, MAX_STEPS_PER_CALL));
       const simMs = performance.now() - t0;
       const frame: PlayFrame = {
-        pose: s.pose(), step: s.step, fallen: s.fallen(), zone: s.zoneIndex, simMs,
+        pose: s.pose(),
+        step: s.step,
+        fallen: s.fallen(),
+        zone: s.zoneIndex,
+        simMs,
         pushes: s.acted.map((p) => ({ part: p.part, fx: p.fx, fy: p.fy, fz: p.fz })),
       };
       return transfer(frame, [frame.pose.buffer as ArrayBuffer]);
     },
-    async push(part, force, seconds) { live().push(part, force, seconds); },
-    async steer(target, speed) { live().steer(target, speed); },
+    async push(part, force, seconds) {
+      live().push(part, force, seconds);
+    },
+    async steer(target, speed) {
+      live().steer(target, speed);
+    },
     async reset() {
       if (!made) throw new Error('no play session: start() one first');
       session?.free();

@@ -23,7 +23,21 @@ import { wrap, transfer, type Endpoint, type Remote } from 'comlink';
 import type { EvaluateFn } from '../core/search/driver.ts';
 import type { TaskConfig } from '../core/task.ts';
 import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
-import { AbortError, abortReason, checkGenomes, chunkSize, Collector, driverEvaluate, failureMessage, ranges, SimPoolError, spans, type EvaluateOptions, type Evaluator, type Span } from './evaluator.ts';
+import {
+  AbortError,
+  abortReason,
+  checkGenomes,
+  chunkSize,
+  Collector,
+  driverEvaluate,
+  failureMessage,
+  ranges,
+  SimPoolError,
+  spans,
+  type EvaluateOptions,
+  type Evaluator,
+  type Span,
+} from './evaluator.ts';
 import type { BatchResult, SimWorkerApi } from './sim-api.ts';
 import { evaluateInUnits } from './scenario-units.ts';
 
@@ -103,9 +117,11 @@ export class SimPool implements Evaluator {
   private closed = false;
 
   constructor(opts: SimPoolOptions) {
-    if (opts.batchSize !== undefined && (!Number.isInteger(opts.batchSize) || opts.batchSize < 1)) throw new RangeError(`batchSize must be a whole number >= 1 (got ${opts.batchSize})`);
+    if (opts.batchSize !== undefined && (!Number.isInteger(opts.batchSize) || opts.batchSize < 1))
+      throw new RangeError(`batchSize must be a whole number >= 1 (got ${opts.batchSize})`);
     const retries = opts.maxRetries ?? 2;
-    if (!Number.isInteger(retries) || retries < 0) throw new RangeError(`maxRetries must be a whole number >= 0 (got ${retries})`);
+    if (!Number.isInteger(retries) || retries < 0)
+      throw new RangeError(`maxRetries must be a whole number >= 0 (got ${retries})`);
     const idle = opts.idleMs ?? 60_000;
     if (!(idle > 0)) throw new RangeError(`idleMs must be > 0 (got ${idle})`);
     this.slotCount = checkSize(opts.size);
@@ -123,7 +139,11 @@ export class SimPool implements Evaluator {
   }
 
   /** Simulates every genome (see EvaluateOptions); results in genome order. */
-  evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<EvalRecording> & { record: true }): Promise<EvalRecording[]>;
+  evaluate(
+    task: TaskConfig,
+    genomes: Float32Array[],
+    opts: EvaluateOptions<EvalRecording> & { record: true },
+  ): Promise<EvalRecording[]>;
   evaluate(task: TaskConfig, genomes: Float32Array[], opts?: EvaluateOptions): Promise<EvalResult[]>;
   evaluate(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<never> = {}): Promise<BatchResult[]> {
     try {
@@ -136,18 +156,34 @@ export class SimPool implements Evaluator {
     const batch = this.batchSize ?? chunkSize(genomes.length, this.size);
     // A scenario task's episodes are units of their own (scenario-units.ts); a recording stays one
     // whole-candidate call (its scenario is picked inside the worker).
-    if (task.scenarios && opts.record !== true && this.units) return evaluateInUnits(task, genomes, opts as EvaluateOptions, (t, g, o) => this.submit(t, g, o as EvaluateOptions<never>, batch));
+    if (task.scenarios && opts.record !== true && this.units)
+      return evaluateInUnits(task, genomes, opts as EvaluateOptions, (t, g, o) =>
+        this.submit(t, g, o as EvaluateOptions<never>, batch),
+      );
     return this.submit(task, genomes, opts, batch);
   }
 
   /** Queues one call's genomes in batches of `batch`; checked by evaluate(). */
-  private submit(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions<never>, batch: number): Promise<BatchResult[]> {
+  private submit(
+    task: TaskConfig,
+    genomes: Float32Array[],
+    opts: EvaluateOptions<never>,
+    batch: number,
+  ): Promise<BatchResult[]> {
     if (this.closed) return Promise.reject(new AbortError('the simulation pool is closed'));
     if (opts.signal?.aborted) return Promise.reject(abortReason(opts.signal));
     const job: Job = {
-      task, genomes, engine: opts.engine ?? this.engine, record: opts.record === true, high: opts.priority === 'high',
+      task,
+      genomes,
+      engine: opts.engine ?? this.engine,
+      record: opts.record === true,
+      high: opts.priority === 'high',
       // A recording's onResult takes EvalRecording: what the workers return when record is set.
-      collector: new Collector<BatchResult>(genomes.length, { onResult: opts.onResult as ((i: number, r: BatchResult) => void) | undefined, signal: opts.signal, onSettle: (err) => this.retireJob(job, err) }),
+      collector: new Collector<BatchResult>(genomes.length, {
+        onResult: opts.onResult as ((i: number, r: BatchResult) => void) | undefined,
+        signal: opts.signal,
+        onSettle: (err) => this.retireJob(job, err),
+      }),
     };
     this.jobs.add(job);
     const batches = spans(genomes.length, batch).map((s): Batch => ({ ...s, job, causes: [] }));
@@ -239,17 +275,24 @@ export class SimPool implements Evaluator {
     try {
       slot = this.slots[i] ?? (this.slots[i] = this.makeSlot());
       slot.busy = true;
-      if (slot.idle !== null) { clearTimeout(slot.idle); slot.idle = null; }
+      if (slot.idle !== null) {
+        clearTimeout(slot.idle);
+        slot.idle = null;
+      }
       await Promise.race([slot.ready, slot.down]);
       if (job.collector.done) return;
       const len = job.genomes[start].length;
       const packed = new Float32Array(len * count);
       for (let k = 0; k < count; k++) packed.set(job.genomes[start + k], k * len);
       const out = await Promise.race([
-        slot.api.evaluateBatch(job.task, transfer(packed, [packed.buffer]), count, { record: job.record, engine: job.engine }),
+        slot.api.evaluateBatch(job.task, transfer(packed, [packed.buffer]), count, {
+          record: job.record,
+          engine: job.engine,
+        }),
         slot.down,
       ]);
-      if (!Array.isArray(out) || out.length !== count) throw new Error(`worker returned ${Array.isArray(out) ? out.length : typeof out} results for ${count} genomes`);
+      if (!Array.isArray(out) || out.length !== count)
+        throw new Error(`worker returned ${Array.isArray(out) ? out.length : typeof out} results for ${count} genomes`);
       job.collector.take(start, out);
     } catch (e) {
       if (slot?.cancelled) return;
@@ -269,8 +312,15 @@ export class SimPool implements Evaluator {
 
   /** Slot arrays as long as the size, or longer while surplus workers finish their batch. */
   private fit(): void {
-    while (this.slots.length < this.size) { this.slots.push(null); this.running.push(null); }
-    while (this.slots.length > this.size && !this.slots[this.slots.length - 1] && !this.running[this.running.length - 1]) {
+    while (this.slots.length < this.size) {
+      this.slots.push(null);
+      this.running.push(null);
+    }
+    while (
+      this.slots.length > this.size &&
+      !this.slots[this.slots.length - 1] &&
+      !this.running[this.running.length - 1]
+    ) {
       this.slots.pop();
       this.running.pop();
     }
@@ -278,11 +328,23 @@ export class SimPool implements Evaluator {
 
   private makeSlot(): Slot {
     let fail!: (e: Error) => void;
-    const down = new Promise<never>((_, reject) => { fail = reject; });
+    const down = new Promise<never>((_, reject) => {
+      fail = reject;
+    });
     down.catch(() => undefined);
     const handle = this.spawnWorker();
     const api = wrap<SimWorkerApi>(handle.endpoint);
-    const slot: Slot = { handle, api, ready: api.init(), down, fail, busy: false, dead: false, cancelled: false, idle: null };
+    const slot: Slot = {
+      handle,
+      api,
+      ready: api.init(),
+      down,
+      fail,
+      busy: false,
+      dead: false,
+      cancelled: false,
+      idle: null,
+    };
     slot.ready.catch(() => undefined);
     handle.onCrash((err) => {
       slot.fail(err);
@@ -315,8 +377,15 @@ export class SimPool implements Evaluator {
   private retire(slot: Slot): void {
     if (slot.dead) return;
     slot.dead = true;
-    if (slot.idle !== null) { clearTimeout(slot.idle); slot.idle = null; }
-    try { slot.handle.terminate(); } catch { /* already gone */ }
+    if (slot.idle !== null) {
+      clearTimeout(slot.idle);
+      slot.idle = null;
+    }
+    try {
+      slot.handle.terminate();
+    } catch {
+      /* already gone */
+    }
     const i = this.slots.indexOf(slot);
     if (i >= 0) this.slots[i] = null;
   }

@@ -22,22 +22,39 @@ export type RunEpisodes = (task: TaskConfig, genomes: Float32Array[], opts: Eval
  * onResult once per candidate as soon as its last episode is in. Aborting (opts.signal) or a
  * failed episode rejects the call and stops the calls still running (run's own cancellation).
  */
-export function evaluateInUnits(task: TaskConfig, genomes: Float32Array[], opts: EvaluateOptions, run: RunEpisodes): Promise<EvalResult[]> {
-  const tasks = scenarioTasks(task), names = scenarioNames(task);
+export function evaluateInUnits(
+  task: TaskConfig,
+  genomes: Float32Array[],
+  opts: EvaluateOptions,
+  run: RunEpisodes,
+): Promise<EvalResult[]> {
+  const tasks = scenarioTasks(task),
+    names = scenarioNames(task);
   const n = genomes.length;
   // The calls below share this signal: it fires when the candidate call settles with an error.
   const inner = new AbortController();
   const collector = new Collector<EvalResult>(n, {
-    onResult: opts.onResult, signal: opts.signal,
-    onSettle: (err) => { if (err !== null) inner.abort(err); },
+    onResult: opts.onResult,
+    signal: opts.signal,
+    onSettle: (err) => {
+      if (err !== null) inner.abort(err);
+    },
   });
-  const episodes: (EvalResult | undefined)[][] = genomes.map(() => new Array<EvalResult | undefined>(tasks.length).fill(undefined));
+  const episodes: (EvalResult | undefined)[][] = genomes.map(() =>
+    new Array<EvalResult | undefined>(tasks.length).fill(undefined),
+  );
   const left = new Array<number>(n).fill(tasks.length);
   // Each call gets a signal of its own, aborted from one listener on `inner`: many calls at once on
   // one signal would each add a listener to it (Node warns past 10, though each is removed when
   // its call settles).
   const live = new Set<AbortController>();
-  inner.signal.addEventListener('abort', () => { for (const c of live) c.abort(inner.signal.reason); }, { once: true });
+  inner.signal.addEventListener(
+    'abort',
+    () => {
+      for (const c of live) c.abort(inner.signal.reason);
+    },
+    { once: true },
+  );
   const sub = { engine: opts.engine, priority: opts.priority };
   const finish = (i: number) => collector.take(i, [combineScenarios(task, episodes[i])]);
 
@@ -47,13 +64,32 @@ export function evaluateInUnits(task: TaskConfig, genomes: Float32Array[], opts:
     if (collector.done) return;
     const own = new AbortController();
     live.add(own);
-    run(tasks[s], ids.map((i) => genomes[i]), { ...sub, signal: own.signal, onResult: (k, r) => onEpisode(ids[k], r) }).then(() => { live.delete(own); }, (e: unknown) => {
-      live.delete(own);
-      // A failure names the candidates of this call, not its positions in it.
-      collector.fail(e instanceof SimPoolError
-        ? new SimPoolError(failureMessage(e.candidates.map((k) => ids[k]), e.causes, `scenario ${s} (${names[s]}) of `), e.candidates.map((k) => ids[k]), e.causes)
-        : e);
-    });
+    run(
+      tasks[s],
+      ids.map((i) => genomes[i]),
+      { ...sub, signal: own.signal, onResult: (k, r) => onEpisode(ids[k], r) },
+    ).then(
+      () => {
+        live.delete(own);
+      },
+      (e: unknown) => {
+        live.delete(own);
+        // A failure names the candidates of this call, not its positions in it.
+        collector.fail(
+          e instanceof SimPoolError
+            ? new SimPoolError(
+                failureMessage(
+                  e.candidates.map((k) => ids[k]),
+                  e.causes,
+                  `scenario ${s} (${names[s]}) of `,
+                ),
+                e.candidates.map((k) => ids[k]),
+                e.causes,
+              )
+            : e,
+        );
+      },
+    );
   };
 
   const later = (i: number, r: EvalResult, s: number) => {
@@ -68,12 +104,20 @@ export function evaluateInUnits(task: TaskConfig, genomes: Float32Array[], opts:
     if (collector.done) return;
     for (let s = 1; s < tasks.length; s++) stage(s, ids, (i, r) => later(i, r, s));
   };
-  stage(0, Array.from({ length: n }, (_, i) => i), (i, r) => {
-    episodes[i][0] = r;
-    if (tasks.length === 1 || !passesGate(task, r.fitness)) { left[i] = 0; finish(i); return; }
-    left[i] = tasks.length - 1;
-    if (passed.length === 0) queueMicrotask(flush);
-    passed.push(i);
-  });
+  stage(
+    0,
+    Array.from({ length: n }, (_, i) => i),
+    (i, r) => {
+      episodes[i][0] = r;
+      if (tasks.length === 1 || !passesGate(task, r.fitness)) {
+        left[i] = 0;
+        finish(i);
+        return;
+      }
+      left[i] = tasks.length - 1;
+      if (passed.length === 0) queueMicrotask(flush);
+      passed.push(i);
+    },
+  );
   return collector.promise;
 }

@@ -11,10 +11,17 @@ import { engineId, initPhysics } from '../sim/engines.ts';
 import type { BatchOptions, BatchResult, SimWorkerApi } from './sim-api.ts';
 
 /** Evaluates every genome of a packed batch in order (no transfer marking: callable in-process). */
-export function evaluatePacked(task: TaskConfig, packed: Float32Array, count: number, opts: BatchOptions = {}): BatchResult[] {
+export function evaluatePacked(
+  task: TaskConfig,
+  packed: Float32Array,
+  count: number,
+  opts: BatchOptions = {},
+): BatchResult[] {
   const len = genomeLength(task);
   if (!Number.isInteger(count) || count < 0 || packed.length !== len * count) {
-    throw new RangeError(`packed batch has ${packed.length} floats; ${count} genomes of ${len} floats each need ${len * count}`);
+    throw new RangeError(
+      `packed batch has ${packed.length} floats; ${count} genomes of ${len} floats each need ${len * count}`,
+    );
   }
   const out: BatchResult[] = [];
   for (let i = 0; i < count; i++) {

@@ -8,7 +8,11 @@
  */
 import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, type EngineBuild } from '../../sim/engines.ts';
 
-export interface EngineOption { value: string; label: string; title: string }
+export interface EngineOption {
+  value: string;
+  label: string;
+  title: string;
+}
 
 type Builds = readonly Pick<EngineBuild, 'package' | 'family' | 'description'>[];
 
@@ -17,7 +21,10 @@ type Builds = readonly Pick<EngineBuild, 'package' | 'family' | 'description'>[]
  * select in the narrow form shows only the start of its label), then its package (what run
  * files name).
  */
-export function engineOptions(builds: Builds = ENGINE_BUILDS, defaultPackage: string = DEFAULT_ENGINE_PACKAGE): EngineOption[] {
+export function engineOptions(
+  builds: Builds = ENGINE_BUILDS,
+  defaultPackage: string = DEFAULT_ENGINE_PACKAGE,
+): EngineOption[] {
   return builds.map((b) => {
     const role = b.package === defaultPackage ? 'default' : 'opt-in';
     return { value: b.package, label: `${b.family} · ${role} · ${b.package}`, title: `${b.description}.` };
@@ -26,7 +33,9 @@ export function engineOptions(builds: Builds = ENGINE_BUILDS, defaultPackage: st
 
 /** The setting's hover help: what it changes, and each build's own description. */
 export function engineHelp(builds: Builds = ENGINE_BUILDS, defaultPackage: string = DEFAULT_ENGINE_PACKAGE): string {
-  const listed = builds.map((b) => `${b.package}${b.package === defaultPackage ? ' (default)' : ''}: ${b.description}`).join('; ');
+  const listed = builds
+    .map((b) => `${b.package}${b.package === defaultPackage ? ' (default)' : ''}: ${b.description}`)
+    .join('; ');
   return `Physics engine build that simulates a new run, recorded in its run file (a replay or resume always uses the run's own build; results are bit-identical within a build, not between builds). An opt-in build is downloaded only when chosen: ${listed}.`;
 }
 
@@ -34,9 +43,16 @@ export function engineHelp(builds: Builds = ENGINE_BUILDS, defaultPackage: strin
  * The build a form value names, or an error that says what is known. An empty or missing value
  * is the default build (as the CLI without --engine).
  */
-export function parseEngineChoice(value: string | undefined, builds: Builds = ENGINE_BUILDS, defaultPackage: string = DEFAULT_ENGINE_PACKAGE): { engine: string; error: string | null } {
+export function parseEngineChoice(
+  value: string | undefined,
+  builds: Builds = ENGINE_BUILDS,
+  defaultPackage: string = DEFAULT_ENGINE_PACKAGE,
+): { engine: string; error: string | null } {
   const v = (value ?? '').trim();
   if (v === '') return { engine: defaultPackage, error: null };
   if (builds.some((b) => b.package === v)) return { engine: v, error: null };
-  return { engine: defaultPackage, error: `unknown engine build "${v}" (known: ${builds.map((b) => b.package).join(', ')})` };
+  return {
+    engine: defaultPackage,
+    error: `unknown engine build "${v}" (known: ${builds.map((b) => b.package).join(', ')})`,
+  };
 }

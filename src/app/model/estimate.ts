@@ -47,10 +47,16 @@ export function throughputOf(evalsPerSecond: number, task: TaskConfig, workers: 
 export function parseThroughput(raw: string | null): Throughput | null {
   if (!raw) return null;
   let v: unknown;
-  try { v = JSON.parse(raw); } catch { return null; }
+  try {
+    v = JSON.parse(raw);
+  } catch {
+    return null;
+  }
   if (!v || typeof v !== 'object') return null;
   const o = v as Record<string, unknown>;
-  const s = o.simSecondsPerSecond, w = o.workers, p = o.preset;
+  const s = o.simSecondsPerSecond,
+    w = o.workers,
+    p = o.preset;
   if (typeof s !== 'number' || !Number.isFinite(s) || s <= 0) return null;
   if (typeof w !== 'number' || !Number.isInteger(w) || w < 1) return null;
   return { simSecondsPerSecond: s, workers: w, preset: typeof p === 'string' ? p.slice(0, 64) : '' };
@@ -82,7 +88,7 @@ export function estimateRun(config: RunConfig, inputs: EstimateInputs): RunEstim
   const m = inputs.measured;
   if (!m) return { episodes, simulatedSeconds, seconds: null };
   const cores = Math.max(1, Math.floor(inputs.cores) || 1);
-  const rate = m.simSecondsPerSecond * Math.min(inputs.workers, cores) / Math.min(m.workers, cores);
+  const rate = (m.simSecondsPerSecond * Math.min(inputs.workers, cores)) / Math.min(m.workers, cores);
   // A paced generation lasts at least its playback; at Max the best is recorded once more to be shown.
   const floor = inputs.speed === 'max' ? 0 : config.task.episodeSeconds / inputs.speed;
   const extra = inputs.speed === 'max' ? each / rate : 0;
@@ -96,7 +102,8 @@ export function roughDuration(seconds: number): string {
   if (seconds < 60) return `about ${Math.max(5, Math.round(seconds / 5) * 5)} s`;
   const min = Math.round(seconds / 60);
   if (min < 60) return `about ${min} min`;
-  const h = Math.floor(min / 60), rest = min % 60;
+  const h = Math.floor(min / 60),
+    rest = min % 60;
   if (h >= 10) return `about ${Math.round(min / 60)} h`;
   return rest === 0 ? `about ${h} h` : `about ${h} h ${rest} min`;
 }
@@ -106,10 +113,16 @@ const count = (n: number) => String(n).replace(/\B(?=(\d{3})+(?!\d))/g, ',');
 /** The line under the form. */
 export function estimateText(e: RunEstimate, inputs: Pick<EstimateInputs, 'measured' | 'speed'>): string {
   const work = `${count(e.episodes)} episodes, ${roughDuration(e.simulatedSeconds).replace('about ', '')} of simulated time at most`;
-  if (e.seconds === null) return `This run: ${work}. An estimated duration appears here once this browser has measured its speed (after the first generation of a run).`;
+  if (e.seconds === null)
+    return `This run: ${work}. An estimated duration appears here once this browser has measured its speed (after the first generation of a run).`;
   const m = inputs.measured!;
   const where = m.preset ? ` in a ${m.preset} run` : '';
-  const pace = inputs.speed === 'max' ? '' : ` at ${inputs.speed}x (each generation plays for at least an episode / ${inputs.speed})`;
-  return `Estimated duration: ${roughDuration(e.seconds)} on this machine${pace}, for ${work}, at the ${m.simSecondsPerSecond.toFixed(1)} simulated s/s measured${where} with ${m.workers} worker${m.workers === 1 ? '' : 's'}. `
-    + 'An estimate: episodes that end at a fall are shorter, and a run that reaches its target stops sooner.';
+  const pace =
+    inputs.speed === 'max'
+      ? ''
+      : ` at ${inputs.speed}x (each generation plays for at least an episode / ${inputs.speed})`;
+  return (
+    `Estimated duration: ${roughDuration(e.seconds)} on this machine${pace}, for ${work}, at the ${m.simSecondsPerSecond.toFixed(1)} simulated s/s measured${where} with ${m.workers} worker${m.workers === 1 ? '' : 's'}. ` +
+    'An estimate: episodes that end at a fall are shorter, and a run that reaches its target stops sooner.'
+  );
 }

@@ -84,12 +84,21 @@ interface Launch {
 }
 
 /** A completed generation: its candidates and whatever poses were recorded (by candidate). */
-interface Previous { record: GenerationRecord; candidates: Candidate[]; poses: (Float32Array | null)[] }
+interface Previous {
+  record: GenerationRecord;
+  candidates: Candidate[];
+  poses: (Float32Array | null)[];
+}
 
-interface Deferred { promise: Promise<void>; resolve(): void }
+interface Deferred {
+  promise: Promise<void>;
+  resolve(): void;
+}
 function deferred(): Deferred {
   let resolve!: () => void;
-  const promise = new Promise<void>((r) => { resolve = r; });
+  const promise = new Promise<void>((r) => {
+    resolve = r;
+  });
   return { promise, resolve };
 }
 
@@ -97,9 +106,25 @@ function deferred(): Deferred {
 export function stripPoses(r: EvalResult & { poses?: Float32Array }): CandidateResult {
   // Every field the search records (what a headless run records from the same result), without the poses.
   return {
-    fitness: r.fitness, terms: r.terms, stateHash: r.stateHash, steps: r.steps, flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena }, gait: r.gait,
+    fitness: r.fitness,
+    terms: r.terms,
+    stateHash: r.stateHash,
+    steps: r.steps,
+    flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena },
+    gait: r.gait,
     ...(r.quality ? { quality: r.quality } : {}),
-    ...(r.scenarios ? { scenarios: r.scenarios.map(({ name, fitness, terms, gait, quality, skipped }) => ({ name, fitness, terms, gait, quality, skipped })) } : {}),
+    ...(r.scenarios
+      ? {
+          scenarios: r.scenarios.map(({ name, fitness, terms, gait, quality, skipped }) => ({
+            name,
+            fitness,
+            terms,
+            gait,
+            quality,
+            skipped,
+          })),
+        }
+      : {}),
   };
 }
 
@@ -113,7 +138,18 @@ function termsAt(record: GenerationRecord, i: number): TermValues {
 
 export class EvolveController {
   readonly playback = new Playback();
-  private shownValue: Shown = { kind: 'none', generation: -1, task: null, candidate: [], elite: [], fitness: [], terms: [], gait: [], bestSlot: -1, version: 0 };
+  private shownValue: Shown = {
+    kind: 'none',
+    generation: -1,
+    task: null,
+    candidate: [],
+    elite: [],
+    fitness: [],
+    terms: [],
+    gait: [],
+    bestSlot: -1,
+    version: 0,
+  };
   private stateValue: RunState = 'idle';
   private runValue: RunFile | null = null;
   /** When the page is hidden nobody watches: paced generations do not wait for their playback. */
@@ -132,24 +168,38 @@ export class EvolveController {
   /** State hash of the candidate looped at Max, so an unchanged best is not recorded again. */
   private loopHash: string | null = null;
 
-  constructor(private readonly deps: {
-    /** A pool with `workers` workers (the page may reuse or replace its current one). */
-    pool(workers: number): Promise<Evaluator>;
-    sinks: RunSinks | null;
-    events: ControllerEvents;
-    maxShown?: number;
-  }) {
+  constructor(
+    private readonly deps: {
+      /** A pool with `workers` workers (the page may reuse or replace its current one). */
+      pool(workers: number): Promise<Evaluator>;
+      sinks: RunSinks | null;
+      events: ControllerEvents;
+      maxShown?: number;
+    },
+  ) {
     this.playback.speed = 2;
   }
 
-  get speed(): Speed { return this.speedValue; }
-  get busy(): boolean { return this.stateValue !== 'idle'; }
-  get state(): RunState { return this.stateValue; }
+  get speed(): Speed {
+    return this.speedValue;
+  }
+  get busy(): boolean {
+    return this.stateValue !== 'idle';
+  }
+  get state(): RunState {
+    return this.stateValue;
+  }
   /** The run in progress or last run (null before the first, and while a new one starts its workers). */
-  get run(): RunFile | null { return this.runValue; }
+  get run(): RunFile | null {
+    return this.runValue;
+  }
   /** What the scene shows (read-only for the page: the controller changes it, and its version with it). */
-  get shown(): Readonly<Shown> { return this.shownValue; }
-  get hidden(): boolean { return this.hiddenValue; }
+  get shown(): Readonly<Shown> {
+    return this.shownValue;
+  }
+  get hidden(): boolean {
+    return this.hiddenValue;
+  }
 
   /** Marks `shown` (the one on screen, or about to be) as changed: the one place a version is given. */
   private changed(shown: Omit<Shown, 'version'> & { version?: number }): Shown {
@@ -192,12 +242,23 @@ export class EvolveController {
       const resumed = prepareResume(run, engine);
       // The last generation's genomes (rebuilt from the log, hash-checked) let its elites be drawn.
       const last = resumed.generations.length - 1;
-      return { run: resumed, storeId, prev: last >= 0 ? { record: resumed.generations[last], candidates: rebuildGeneration(resumed, last), poses: [] } : null };
+      return {
+        run: resumed,
+        storeId,
+        prev:
+          last >= 0
+            ? { record: resumed.generations[last], candidates: rebuildGeneration(resumed, last), poses: [] }
+            : null,
+      };
     });
   }
 
   /** Shared by start and resume: workers up, the run prepared for their engine, stored, evolved. */
-  private async launch(workers: number, engine: string | undefined, prepare: (engine: string) => Launch): Promise<void> {
+  private async launch(
+    workers: number,
+    engine: string | undefined,
+    prepare: (engine: string) => Launch,
+  ): Promise<void> {
     if (this.busy) throw new Error('a run is already in progress: stop it first');
     this.runValue = null;
     this.setState('starting');
@@ -277,7 +338,10 @@ export class EvolveController {
       if (this.prev) this.showBest(this.prev.record, this.prev.candidates, run.config.task);
     } catch (e) {
       if (abort.signal.aborted || isAbort(e)) how = 'stopped';
-      else { how = 'error'; message = e instanceof Error ? e.message : String(e); }
+      else {
+        how = 'error';
+        message = e instanceof Error ? e.message : String(e);
+      }
     } finally {
       this.abort = null;
       this.pauseGate = null;
@@ -293,7 +357,12 @@ export class EvolveController {
     while (this.pauseGate && !signal.aborted) await this.pauseGate.promise;
   }
 
-  private async evaluate(task: TaskConfig, genomes: Float32Array[], onResult: ((i: number, r: CandidateResult) => void) | undefined, signal: AbortSignal): Promise<CandidateResult[]> {
+  private async evaluate(
+    task: TaskConfig,
+    genomes: Float32Array[],
+    onResult: ((i: number, r: CandidateResult) => void) | undefined,
+    signal: AbortSignal,
+  ): Promise<CandidateResult[]> {
     await this.gate(signal);
     const pool = this.pool!;
     const run = this.run!;
@@ -322,7 +391,15 @@ export class EvolveController {
    * One paced generation: slots 0..elites-1 are the elites (their poses from the previous
    * generation's recordings, or re-recorded for display), then the bred candidates in order.
    */
-  private async evaluatePaced(pool: Evaluator, task: TaskConfig, genomes: Float32Array[], elites: number, generation: number, tick: (i: number, r: CandidateResult) => void, call: { signal: AbortSignal; engine: string }): Promise<CandidateResult[]> {
+  private async evaluatePaced(
+    pool: Evaluator,
+    task: TaskConfig,
+    genomes: Float32Array[],
+    elites: number,
+    generation: number,
+    tick: (i: number, r: CandidateResult) => void,
+    call: { signal: AbortSignal; engine: string },
+  ): Promise<CandidateResult[]> {
     const population = elites + genomes.length;
     const shownN = Math.min(population, this.deps.maxShown ?? MAX_SHOWN);
     const poses: (Float32Array | null)[] = new Array(population).fill(null);
@@ -331,7 +408,9 @@ export class EvolveController {
     this.playback.reset(shownN, task.stepHz, episodeSteps(task));
     this.playback.speed = this.speedValue === 'max' ? 1 : this.speedValue;
     const shown = this.changed({
-      kind: 'generation', generation, task,
+      kind: 'generation',
+      generation,
+      task,
       candidate: Array.from({ length: shownN }, (_, i) => i),
       elite: Array.from({ length: shownN }, (_, i) => i < elites),
       fitness: new Array(shownN).fill(null),
@@ -359,43 +438,70 @@ export class EvolveController {
       const src = eliteIndices(prev.record.fitness, elites);
       src.forEach((from, slot) => {
         if (slot >= shownN) return;
-        const fitness = prev.record.fitness[from], terms = termsAt(prev.record, from);
+        const fitness = prev.record.fitness[from],
+          terms = termsAt(prev.record, from);
         // The record keeps the report of its best only; a re-recording gives it for any elite.
         const gait = resultFromRecord(prev.record, from).gait ?? null;
         const p = prev.poses[from];
-        if (p) { place(slot, p, fitness, terms, gait); return; }
+        if (p) {
+          place(slot, p, fitness, terms, gait);
+          return;
+        }
         // Display only: a failure here must not fail the generation, the elite is just not drawn.
-        display.push(() => recordOne(pool, task, prev.candidates[from].genome, call).then(
-          (r) => place(slot, r.poses, fitness, terms, r.gait),
-          () => { if (current()) this.playback.drop(slot); },
-        ));
+        display.push(() =>
+          recordOne(pool, task, prev.candidates[from].genome, call).then(
+            (r) => place(slot, r.poses, fitness, terms, r.gait),
+            () => {
+              if (current()) this.playback.drop(slot);
+            },
+          ),
+        );
       });
     } else {
       for (let slot = 0; slot < Math.min(elites, shownN); slot++) this.playback.drop(slot);
     }
 
     const results: CandidateResult[] = new Array(genomes.length);
-    const recorded: number[] = [], rest: number[] = [];
+    const recorded: number[] = [],
+      rest: number[] = [];
     genomes.forEach((_, i) => (elites + i < shownN ? recorded : rest).push(i));
-    const jobs: Array<() => Promise<void>> = recorded.map((i) => () => recordOne(pool, task, genomes[i], call).then((r) => {
-      const res = stripPoses(r);
-      results[i] = res;
-      place(elites + i, r.poses, res.fitness, res.terms, res.gait ?? null);
-      tick(i, res);
-    }));
+    const jobs: Array<() => Promise<void>> = recorded.map(
+      (i) => () =>
+        recordOne(pool, task, genomes[i], call).then((r) => {
+          const res = stripPoses(r);
+          results[i] = res;
+          place(elites + i, r.poses, res.fitness, res.terms, res.gait ?? null);
+          tick(i, res);
+        }),
+    );
     // Recordings go ahead of queued work, first come first served: submitted in slot order, they play roughly in order.
     const pending: Promise<void>[] = [...display, ...jobs].map((job) => job());
     if (rest.length > 0) {
       // Candidates beyond what is drawn: plain evaluation, no recording.
-      pending.push(pool.evaluate(task, rest.map((i) => genomes[i]), { ...call, onResult: (k, r) => tick(rest[k], stripPoses(r)) }).then((out) => {
-        out.forEach((r, k) => { results[rest[k]] = stripPoses(r); });
-      }));
+      pending.push(
+        pool
+          .evaluate(
+            task,
+            rest.map((i) => genomes[i]),
+            { ...call, onResult: (k, r) => tick(rest[k], stripPoses(r)) },
+          )
+          .then((out) => {
+            out.forEach((r, k) => {
+              results[rest[k]] = stripPoses(r);
+            });
+          }),
+      );
     }
     await Promise.all(pending);
     return results;
   }
 
-  private async onGeneration(record: GenerationRecord, run: RunFile, candidates: Candidate[], signal: AbortSignal): Promise<void> {
+  private async onGeneration(
+    record: GenerationRecord,
+    run: RunFile,
+    candidates: Candidate[],
+    signal: AbortSignal,
+  ): Promise<void> {
     this.prev = { record, candidates, poses: this.pendingPoses ?? [] };
     this.pendingPoses = null;
     // Saved already (the driver hands each generation to the sink first): once the page counts a
@@ -426,16 +532,29 @@ export class EvolveController {
       this.playback.speed = 1;
       this.playback.setTrack(0, poses);
       this.shownValue = this.changed({
-        kind: 'best', generation: record.index, task,
-        candidate: [best], elite: [record.elite[best]],
-        fitness: [record.fitness[best]], terms: [termsAt(record, best)], gait: [resultFromRecord(record, best).gait ?? null],
+        kind: 'best',
+        generation: record.index,
+        task,
+        candidate: [best],
+        elite: [record.elite[best]],
+        fitness: [record.fitness[best]],
+        terms: [termsAt(record, best)],
+        gait: [resultFromRecord(record, best).gait ?? null],
         bestSlot: 0,
       });
     };
     const known = this.prev?.record === record ? this.prev.poses[best] : null;
-    if (known) { show(known); return; }
+    if (known) {
+      show(known);
+      return;
+    }
     const pool = this.pool;
     if (!pool) return;
-    recordOne(pool, task, candidates[best].genome, { engine: this.run?.engine }).then((r) => show(r.poses), () => { /* cancelled or failed: keep the old loop */ });
+    recordOne(pool, task, candidates[best].genome, { engine: this.run?.engine }).then(
+      (r) => show(r.poses),
+      () => {
+        /* cancelled or failed: keep the old loop */
+      },
+    );
   }
 }

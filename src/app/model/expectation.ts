@@ -18,7 +18,9 @@ export const DEFAULTS_MEASURED = {
 /** The line for the settings in the form: only the defaults (walk, 16 candidates) have measured figures. */
 export function expectationFor(config: RunConfig | null): string {
   if (!config || config.task.preset !== 'walk' || config.ga.population !== 16 || config.ga.strategy !== 'ga') return '';
-  return 'What to expect, measured with these settings (3 seeds, headless, 2-core machine): first steps (fitness above 0.3) after 8-17 generations; '
-    + 'one seed in three walked at generation 27 (about 2.5 minutes headless; at 2x each generation also plays for 5 s, so about 5 minutes here), '
-    + 'the other two reached 0.37 and 0.55 by generation 30. "Watch a walker" shows where it leads.';
+  return (
+    'What to expect, measured with these settings (3 seeds, headless, 2-core machine): first steps (fitness above 0.3) after 8-17 generations; ' +
+    'one seed in three walked at generation 27 (about 2.5 minutes headless; at 2x each generation also plays for 5 s, so about 5 minutes here), ' +
+    'the other two reached 0.37 and 0.55 by generation 30. "Watch a walker" shows where it leads.'
+  );
 }

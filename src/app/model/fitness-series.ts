@@ -40,7 +40,9 @@ export class FitnessSeries {
   private readonly mean: number[] = [];
   private readonly min: number[] = [];
 
-  get length(): number { return this.stats.length; }
+  get length(): number {
+    return this.stats.length;
+  }
 
   clear(): void {
     this.stats.length = this.x.length = this.best.length = this.mean.length = this.min.length = 0;
@@ -84,8 +86,10 @@ export function summary(series: FitnessSeries): string {
   const last = series.stats[n - 1];
   let best = 0;
   for (let g = 1; g < n; g++) if (series.stats[g].best > series.stats[best].best) best = g;
-  return `${n} generation${n === 1 ? '' : 's'}. Latest, generation ${n - 1}: best ${formatFitness(last.best)}, mean ${formatFitness(last.mean)}, min ${formatFitness(last.min)}. `
-    + `Best so far ${formatFitness(series.stats[best].best)}, in generation ${best}.`;
+  return (
+    `${n} generation${n === 1 ? '' : 's'}. Latest, generation ${n - 1}: best ${formatFitness(last.best)}, mean ${formatFitness(last.mean)}, min ${formatFitness(last.min)}. ` +
+    `Best so far ${formatFitness(series.stats[best].best)}, in generation ${best}.`
+  );
 }
 
 /** The generation a keyboard step lands on: arrows by one, Home / End to the ends; null: not a step key. */
@@ -94,11 +98,16 @@ export function keyStep(key: string, current: number | null, points: number): nu
   const last = points - 1;
   const at = current ?? last;
   switch (key) {
-    case 'ArrowLeft': return Math.max(0, at - 1);
-    case 'ArrowRight': return Math.min(last, at + 1);
-    case 'Home': return 0;
-    case 'End': return last;
-    default: return null;
+    case 'ArrowLeft':
+      return Math.max(0, at - 1);
+    case 'ArrowRight':
+      return Math.min(last, at + 1);
+    case 'Home':
+      return 0;
+    case 'End':
+      return last;
+    default:
+      return null;
   }
 }
 

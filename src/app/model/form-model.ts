@@ -48,7 +48,9 @@ const presetTask = (p: string): TaskConfig => resolveRunConfig({ task: { preset:
 /** The fitness terms (with weights when there are several) and the encoding of a task, described. */
 export function presetDetails(t: TaskConfig): string {
   const terms = t.fitness.terms;
-  const scored = terms.map((x) => `${x.term}${terms.length > 1 ? ` (weight ${x.weight})` : ''}: ${TERM_DESCRIPTIONS[x.term]}`).join('; ');
+  const scored = terms
+    .map((x) => `${x.term}${terms.length > 1 ? ` (weight ${x.weight})` : ''}: ${TERM_DESCRIPTIONS[x.term]}`)
+    .join('; ');
   const enc = t.encoding.name;
   return `Scored on ${scored}. Encoding ${enc}: ${ENCODINGS[enc]?.description ?? enc}.`;
 }
@@ -64,15 +66,26 @@ export function presetOption(p: string): { value: string; label: string; title: 
   const t = presetTask(p);
   // What each preset is for, in a few words, with its numbers taken from the preset itself (its entry in PRESETS).
   const blurb = Object.hasOwn(PRESETS, p) ? PRESETS[p].description(t) : undefined;
-  return { value: p, label: blurb ? `${p} — ${blurb}` : p, title: `${blurb ? `${p}: ${blurb}. ` : ''}${presetDetails(t)}` };
+  return {
+    value: p,
+    label: blurb ? `${p} — ${blurb}` : p,
+    title: `${blurb ? `${p}: ${blurb}. ` : ''}${presetDetails(t)}`,
+  };
 }
 
 /** Encoding select value meaning "whatever the task preset uses". */
 export const PRESET_ENCODING = '';
 
 const weightField = (t: TermName): FieldSpec => ({
-  id: `w_${t}`, label: `weight: ${t}`, kind: 'number', path: 'task.fitness.terms', group: 'task', step: 0.1, min: 0,
-  help: `Weight of "${t}" in the weighted mean: ${TERM_DESCRIPTIONS[t]}. 0 leaves the term out.`, when: isCustom,
+  id: `w_${t}`,
+  label: `weight: ${t}`,
+  kind: 'number',
+  path: 'task.fitness.terms',
+  group: 'task',
+  step: 0.1,
+  min: 0,
+  help: `Weight of "${t}" in the weighted mean: ${TERM_DESCRIPTIONS[t]}. 0 leaves the term out.`,
+  when: isCustom,
 });
 
 export const MAX_WORKERS = 32;
@@ -102,19 +115,36 @@ function setting(id: string, group: FieldSpec['group'], page: Partial<FieldSpec>
 export const FIELDS: readonly FieldSpec[] = [
   setting('preset', 'task', {
     help: `What the ragdolls are rewarded for: ${PRESET_NAMES.map(presetSummary).join('; ')}. "custom" mixes the fitness terms with your own weights (no rebuild needed).`,
-    options: [...PRESET_NAMES.map(presetOption), { value: CUSTOM, label: 'custom — weighted mix of terms', title: 'Your own weighted mean of the fitness terms (weights below), in the reach task\'s scene.' }],
+    options: [
+      ...PRESET_NAMES.map(presetOption),
+      {
+        value: CUSTOM,
+        label: 'custom — weighted mix of terms',
+        title: "Your own weighted mean of the fitness terms (weights below), in the reach task's scene.",
+      },
+    ],
   }),
   ...TERM_NAMES.map(weightField),
   {
-    id: 'reachMode', label: 'reach measured', kind: 'select', path: 'task.fitness.terms', group: 'task',
+    id: 'reachMode',
+    label: 'reach measured',
+    kind: 'select',
+    path: 'task.fitness.terms',
+    group: 'task',
     help: 'reach term: distance at the end of the episode, or the mean of samples every 0.5 s.',
-    options: [{ value: 'end', label: 'at the end' }, { value: 'mean', label: 'mean every 0.5 s' }],
+    options: [
+      { value: 'end', label: 'at the end' },
+      { value: 'mean', label: 'mean every 0.5 s' },
+    ],
     when: (v) => isCustom(v) && Number(v.w_reach) > 0,
   },
   setting('episodeSeconds', 'task', { step: 0.25 }),
   setting('encoding', 'task', {
     help: `${SETTING_BY_ID.encoding.help} ("as the task" keeps the preset's own encoding settings).`,
-    options: [{ value: PRESET_ENCODING, label: 'as the task' }, ...SETTING_BY_ID.encoding.choices!.map((c) => ({ value: c.value, label: c.value, title: c.help }))],
+    options: [
+      { value: PRESET_ENCODING, label: 'as the task' },
+      ...SETTING_BY_ID.encoding.choices!.map((c) => ({ value: c.value, label: c.value, title: c.help })),
+    ],
   }),
   setting('strategy', 'ga'),
   setting('cmaSigma', 'ga', { step: 0.05 }),
@@ -133,8 +163,24 @@ export const FIELDS: readonly FieldSpec[] = [
   setting('migrants', 'ga', { when: (v) => strategyOwns(v.strategy, 'islands') && Number(v.islands) > 1 }),
   setting('seed', 'run'),
   // Not part of the run config: the run file records the engine id the workers report (engine-choice.ts).
-  { id: 'engine', label: 'Physics engine', kind: 'select', path: 'engine', group: 'run', help: engineHelp(), options: engineOptions() },
-  { id: 'workers', label: 'Workers', kind: 'int', path: 'workers', group: 'run', min: 1, help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads). Does not change results, only speed.` },
+  {
+    id: 'engine',
+    label: 'Physics engine',
+    kind: 'select',
+    path: 'engine',
+    group: 'run',
+    help: engineHelp(),
+    options: engineOptions(),
+  },
+  {
+    id: 'workers',
+    label: 'Workers',
+    kind: 'int',
+    path: 'workers',
+    group: 'run',
+    min: 1,
+    help: `Web Workers simulating in parallel, 1 to ${MAX_WORKERS} (default: CPU threads). Does not change results, only speed.`,
+  },
 ];
 
 export const FIELD_BY_ID: Readonly<Record<string, FieldSpec>> = Object.fromEntries(FIELDS.map((f) => [f.id, f]));
@@ -250,7 +296,10 @@ function parseNumber(spec: FieldSpec, raw: string | undefined): { value: number;
 /** The fitness terms of a custom mix: terms with a weight above 0 (all of them if none, so the schema reports it). */
 function customTerms(v: FormValues, num: (id: string) => number): TermConfig[] {
   const all: TermConfig[] = TERM_NAMES.map((t) =>
-    t === 'reach' ? { term: 'reach', weight: num('w_reach'), mode: v.reachMode === 'mean' ? 'mean' : 'end' } : { term: t, weight: num(`w_${t}`) } as TermConfig);
+    t === 'reach'
+      ? { term: 'reach', weight: num('w_reach'), mode: v.reachMode === 'mean' ? 'mean' : 'end' }
+      : ({ term: t, weight: num(`w_${t}`) } as TermConfig),
+  );
   const used = all.filter((t) => t.weight > 0);
   return used.length > 0 ? used : all;
 }
@@ -261,17 +310,27 @@ export function validateForm(v: FormValues): FormResult {
   const nums: Record<string, number> = {};
   for (const f of FIELDS) {
     if (f.kind === 'select') continue;
-    if (f.when && !f.when(v)) { nums[f.id] = NaN; continue; }
+    if (f.when && !f.when(v)) {
+      nums[f.id] = NaN;
+      continue;
+    }
     const r = parseNumber(f, v[f.id]);
     nums[f.id] = r.value;
     if (r.error) errors[f.id] = r.error;
   }
   const num = (id: string) => nums[id];
-  const seed = num('seed'), workers = num('workers');
+  const seed = num('seed'),
+    workers = num('workers');
   if (!errors.seed) {
-    try { parseSeed(seed); } catch (e) { if (!(e instanceof ConfigError)) throw e; errors.seed = e.issues[0].message; }
+    try {
+      parseSeed(seed);
+    } catch (e) {
+      if (!(e instanceof ConfigError)) throw e;
+      errors.seed = e.issues[0].message;
+    }
   }
-  if (!errors.workers && !(workers >= 1 && workers <= MAX_WORKERS)) errors.workers = `must be between 1 and ${MAX_WORKERS}`;
+  if (!errors.workers && !(workers >= 1 && workers <= MAX_WORKERS))
+    errors.workers = `must be between 1 and ${MAX_WORKERS}`;
   const engine = parseEngineChoice(v.engine);
   if (engine.error) errors.engine = engine.error;
 
@@ -289,7 +348,9 @@ export function validateForm(v: FormValues): FormResult {
     islands: {},
   };
   // Fields already known to be bad stay out of the overrides: the schema would only repeat the error.
-  const put = (obj: Record<string, unknown>, key: string, id: string) => { if (!errors[id] && Number.isFinite(nums[id])) obj[key] = nums[id]; };
+  const put = (obj: Record<string, unknown>, key: string, id: string) => {
+    if (!errors[id] && Number.isFinite(nums[id])) obj[key] = nums[id];
+  };
   put(ga.cmaes as Record<string, unknown>, 'sigma', 'cmaSigma');
   put(ga, 'population', 'population');
   put(ga, 'generations', 'generations');
@@ -326,7 +387,11 @@ export function routeIssues(issues: readonly ConfigIssue[]): Array<[string, stri
   for (const { path, message } of issues) {
     let best: FieldSpec | null = null;
     for (const f of FIELDS) {
-      if ((path === f.path || path.startsWith(f.path + '.') || path.startsWith(f.path + '[')) && (!best || f.path.length > best.path.length)) best = f;
+      if (
+        (path === f.path || path.startsWith(f.path + '.') || path.startsWith(f.path + '[')) &&
+        (!best || f.path.length > best.path.length)
+      )
+        best = f;
     }
     // Errors about the custom term mix belong to the first weight input (the whole group shares it).
     const id = best ? (best.path === 'task.fitness.terms' ? 'w_reach' : best.id) : '';

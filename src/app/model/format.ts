@@ -8,7 +8,15 @@ export function formatFitness(x: number | null): string {
 
 export function formatDate(iso: string): string {
   const d = new Date(iso);
-  return Number.isNaN(d.getTime()) ? iso : d.toLocaleString(undefined, { year: 'numeric', month: 'short', day: 'numeric', hour: '2-digit', minute: '2-digit' });
+  return Number.isNaN(d.getTime())
+    ? iso
+    : d.toLocaleString(undefined, {
+        year: 'numeric',
+        month: 'short',
+        day: 'numeric',
+        hour: '2-digit',
+        minute: '2-digit',
+      });
 }
 
 /**
@@ -18,9 +26,21 @@ export function formatDate(iso: string): string {
  */
 export function gaitRows(r: GaitReport): Array<[label: string, value: string, title: string]> {
   return [
-    ['distance', `${r.distance.toFixed(2)} m`, 'advance of the pelvis along the start-to-target direction at the end of the episode'],
-    ['steps', String(r.steps), 'touchdowns of alternating feet, at least 0.1 s apart, each landing ahead of the other foot, before any fall'],
-    ['upright', r.upright ? `yes, through ${r.seconds.toFixed(1)} s` : `fell at ${(r.fallSeconds ?? r.seconds).toFixed(2)} s`, 'head at or above 60 % of its standing height at every moment, judged through one extra second after the episode'],
+    [
+      'distance',
+      `${r.distance.toFixed(2)} m`,
+      'advance of the pelvis along the start-to-target direction at the end of the episode',
+    ],
+    [
+      'steps',
+      String(r.steps),
+      'touchdowns of alternating feet, at least 0.1 s apart, each landing ahead of the other foot, before any fall',
+    ],
+    [
+      'upright',
+      r.upright ? `yes, through ${r.seconds.toFixed(1)} s` : `fell at ${(r.fallSeconds ?? r.seconds).toFixed(2)} s`,
+      'head at or above 60 % of its standing height at every moment, judged through one extra second after the episode',
+    ],
     ['flight', `${(r.flight * 100).toFixed(1)} %`, 'share of the time (until a fall) with both feet off the ground'],
   ];
 }

@@ -23,8 +23,12 @@ export const LANE_SPACING = 1.2;
 export const GRID_ACROSS = 1.6;
 export const GRID_ALONG = 2.4;
 
-export function isLayout(s: string): s is Layout { return (LAYOUTS as readonly string[]).includes(s); }
-export function isShowSet(s: string): s is ShowSet { return (SHOW_SETS as readonly string[]).includes(s); }
+export function isLayout(s: string): s is Layout {
+  return (LAYOUTS as readonly string[]).includes(s);
+}
+export function isShowSet(s: string): s is ShowSet {
+  return (SHOW_SETS as readonly string[]).includes(s);
+}
 
 /**
  * Slots to draw, ascending. `best`: the best known (slot 0 while no result is known: the slot the
@@ -42,7 +46,8 @@ export function visibleSlots(show: ShowSet, count: number, bestSlot: number, eli
 
 /** The task's heading on the ground (unit x, z): from the start to the target, +x when they coincide. */
 export function heading(start: { x: number; z: number }, target: { x: number; z: number }): { x: number; z: number } {
-  const dx = target.x - start.x, dz = target.z - start.z;
+  const dx = target.x - start.x,
+    dz = target.z - start.z;
   const len = Math.sqrt(dx * dx + dz * dz);
   return len > 1e-9 ? { x: dx / len, z: dz / len } : { x: 1, z: 0 };
 }
@@ -57,12 +62,19 @@ export function gridColumns(m: number): number {
  * short): the drawn slots `visible` get their place in `layout`, every other slot 0. Lanes run
  * along `head`, side by side across it; their centre line and the grid's centre are the start.
  */
-export function layoutOffsets(layout: Layout, count: number, visible: readonly number[], head: { x: number; z: number }, out?: Float32Array): Float32Array {
+export function layoutOffsets(
+  layout: Layout,
+  count: number,
+  visible: readonly number[],
+  head: { x: number; z: number },
+  out?: Float32Array,
+): Float32Array {
   const offsets = out && out.length >= count * 2 ? out : new Float32Array(count * 2);
   offsets.fill(0);
   if (layout === 'overlap') return offsets;
   // "Across": the ground direction at right angles to the heading, (z, -x).
-  const ax = head.z, az = -head.x;
+  const ax = head.z,
+    az = -head.x;
   const m = visible.length;
   const cols = layout === 'lanes' ? m : gridColumns(m);
   const rows = cols > 0 ? Math.ceil(m / cols) : 0;
@@ -70,7 +82,8 @@ export function layoutOffsets(layout: Layout, count: number, visible: readonly n
   for (let r = 0; r < m; r++) {
     const slot = visible[r];
     if (slot < 0 || slot >= count) continue;
-    const col = r % cols, row = Math.floor(r / cols);
+    const col = r % cols,
+      row = Math.floor(r / cols);
     const u = (col - (cols - 1) / 2) * across;
     // Later rows behind the first, so a walker heads away from the rows behind it.
     const v = layout === 'grid' ? -(row - (rows - 1) / 2) * GRID_ALONG : 0;
@@ -89,7 +102,9 @@ export function layoutRadius(layout: Layout, m: number): number {
   const margin = 1.5;
   if (layout === 'overlap' || m <= 1) return margin;
   if (layout === 'lanes') return ((m - 1) / 2) * LANE_SPACING + margin;
-  const cols = gridColumns(m), rows = Math.ceil(m / cols);
-  const w = ((cols - 1) / 2) * GRID_ACROSS, h = ((rows - 1) / 2) * GRID_ALONG;
+  const cols = gridColumns(m),
+    rows = Math.ceil(m / cols);
+  const w = ((cols - 1) / 2) * GRID_ACROSS,
+    h = ((rows - 1) / 2) * GRID_ALONG;
   return Math.sqrt(w * w + h * h) + margin;
 }

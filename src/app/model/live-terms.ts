@@ -25,7 +25,10 @@ export class LiveTerms {
 
   /** Terms and weighted fitness as of recorded frame `frame`; writes the terms into `out`. */
   compute(poses: Float32Array, frame: number, task: TaskConfig, out: TermValues): number {
-    const { fitness, terms } = scoreTrace(traceFromPoses(poses, task, frame, FOOT_CONTACT_Y, this.pool, this.initial), task);
+    const { fitness, terms } = scoreTrace(
+      traceFromPoses(poses, task, frame, FOOT_CONTACT_Y, this.pool, this.initial),
+      task,
+    );
     Object.assign(out, terms);
     return fitness;
   }

@@ -34,9 +34,17 @@ export interface PageState {
 export type PageKey = keyof PageState;
 
 export const INITIAL_PAGE_STATE: Readonly<PageState> = {
-  form: null, busy: false, pendingStart: false, runWorkers: 1,
-  population: 0, doneInGen: 0, evaluations: 0, lastOutcome: null, completedBest: null,
-  replayOpen: false, glLost: false,
+  form: null,
+  busy: false,
+  pendingStart: false,
+  runWorkers: 1,
+  population: 0,
+  doneInGen: 0,
+  evaluations: 0,
+  lastOutcome: null,
+  completedBest: null,
+  replayOpen: false,
+  glLost: false,
 };
 
 export type PageListener = (state: Readonly<PageState>, changed: ReadonlySet<PageKey>) => void;
@@ -54,24 +62,34 @@ export function createPageState(initial: Partial<PageState> = {}): PageStore {
   let state: Readonly<PageState> = { ...INITIAL_PAGE_STATE, ...initial };
   const listeners: { keys: ReadonlySet<PageKey>; listener: PageListener }[] = [];
   return {
-    get state() { return state; },
+    get state() {
+      return state;
+    },
     update(patch) {
       const changed = new Set<PageKey>();
       for (const k of Object.keys(patch) as PageKey[]) {
-        if (!Object.hasOwn(INITIAL_PAGE_STATE, k)) throw new Error(`page state: no field "${k}" (fields: ${Object.keys(INITIAL_PAGE_STATE).join(', ')})`);
+        if (!Object.hasOwn(INITIAL_PAGE_STATE, k))
+          throw new Error(`page state: no field "${k}" (fields: ${Object.keys(INITIAL_PAGE_STATE).join(', ')})`);
         if (!Object.is(patch[k], state[k])) changed.add(k);
       }
       if (changed.size === 0) return;
       state = { ...state, ...patch };
       // A copy: a listener that subscribes or unsubscribes does not change who hears this update.
       for (const { keys, listener } of listeners.slice()) {
-        for (const k of changed) if (keys.has(k)) { listener(state, changed); break; }
+        for (const k of changed)
+          if (keys.has(k)) {
+            listener(state, changed);
+            break;
+          }
       }
     },
     subscribe(keys, listener) {
       const entry = { keys: new Set(keys), listener };
       listeners.push(entry);
-      return () => { const i = listeners.indexOf(entry); if (i >= 0) listeners.splice(i, 1); };
+      return () => {
+        const i = listeners.indexOf(entry);
+        if (i >= 0) listeners.splice(i, 1);
+      };
     },
   };
 }

@@ -53,7 +53,10 @@ export class Playback {
     this.release();
     this.tracks.length = count;
     this.frames.length = count;
-    for (let i = 0; i < count; i++) { this.tracks[i] = null; this.frames[i] = 0; }
+    for (let i = 0; i < count; i++) {
+      this.tracks[i] = null;
+      this.frames[i] = 0;
+    }
     this.expected = count;
     this.arrived = 0;
     this.stepDt = 1 / stepHz;
@@ -67,7 +70,8 @@ export class Playback {
 
   /** Hands slot `i` its recording (see the class comment for when the clock starts). */
   setTrack(i: number, poses: Float32Array): void {
-    if (i < 0 || i >= this.tracks.length) throw new RangeError(`playback slot ${i} out of range 0..${this.tracks.length - 1}`);
+    if (i < 0 || i >= this.tracks.length)
+      throw new RangeError(`playback slot ${i} out of range 0..${this.tracks.length - 1}`);
     if (this.tracks[i] === null) this.arrived++;
     this.tracks[i] = poses;
     this.frames[i] = frameCount(poses);
@@ -83,15 +87,27 @@ export class Playback {
     this.settle();
   }
 
-  get count(): number { return this.tracks.length; }
-  get lastFrame(): number { return this.episodeFrames - 1; }
+  get count(): number {
+    return this.tracks.length;
+  }
+  get lastFrame(): number {
+    return this.episodeFrames - 1;
+  }
   /** Seconds into the episode the clock shows. */
-  get time(): number { return (this.frame + this.acc / this.stepDt) * this.stepDt; }
-  get allArrived(): boolean { return this.arrived >= this.expected; }
+  get time(): number {
+    return (this.frame + this.acc / this.stepDt) * this.stepDt;
+  }
+  get allArrived(): boolean {
+    return this.arrived >= this.expected;
+  }
   /** A paced generation is over: every track is in and the clock reached the episode's end. */
-  get finished(): boolean { return !this.loop && this.allArrived && (this.frame >= this.lastFrame || this.arrived === 0); }
+  get finished(): boolean {
+    return !this.loop && this.allArrived && (this.frame >= this.lastFrame || this.arrived === 0);
+  }
   /** Whether the clock runs (false while waiting for the first tracks). */
-  get running(): boolean { return this.started; }
+  get running(): boolean {
+    return this.started;
+  }
 
   /** Advances the clock by `realDt` seconds of wall time (scaled by speed). */
   advance(realDt: number): void {
@@ -129,9 +145,13 @@ export class Playback {
     const n = this.frames[i];
     if (!n) return false;
     if (this.frame >= n - 1) {
-      out.a = n - 1; out.b = n - 1; out.alpha = 0;
+      out.a = n - 1;
+      out.b = n - 1;
+      out.alpha = 0;
     } else {
-      out.a = this.frame; out.b = this.frame + 1; out.alpha = this.acc / this.stepDt;
+      out.a = this.frame;
+      out.b = this.frame + 1;
+      out.alpha = this.acc / this.stepDt;
     }
     return true;
   }

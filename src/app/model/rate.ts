@@ -16,7 +16,12 @@ export class RateMeter {
   private lastAt = NaN;
   constructor(private readonly keep = 5) {}
 
-  reset(): void { this.history.length = 0; this.start = NaN; this.count = 0; this.lastAt = NaN; }
+  reset(): void {
+    this.history.length = 0;
+    this.start = NaN;
+    this.count = 0;
+    this.lastAt = NaN;
+  }
 
   /** A generation's simulations begin at `nowMs`. */
   startGeneration(nowMs: number): void {
@@ -33,9 +38,16 @@ export class RateMeter {
 
   /** Evaluations per second; 0 before any result. */
   rate(): number {
-    let count = 0, ms = 0;
-    for (const h of this.history) { count += h.count; ms += h.ms; }
-    if (this.count > 0) { count += this.count; ms += this.lastAt - this.start; }
+    let count = 0,
+      ms = 0;
+    for (const h of this.history) {
+      count += h.count;
+      ms += h.ms;
+    }
+    if (this.count > 0) {
+      count += this.count;
+      ms += this.lastAt - this.start;
+    }
     return count > 0 && ms > 0 ? (count * 1000) / ms : 0;
   }
 
@@ -56,8 +68,13 @@ export class GenerationTimer {
   private startedAt = NaN;
   constructor(private readonly keep = 5) {}
 
-  reset(): void { this.durations.length = 0; this.startedAt = NaN; }
-  start(nowMs: number): void { this.startedAt = nowMs; }
+  reset(): void {
+    this.durations.length = 0;
+    this.startedAt = NaN;
+  }
+  start(nowMs: number): void {
+    this.startedAt = nowMs;
+  }
   end(nowMs: number): void {
     if (Number.isFinite(this.startedAt)) {
       this.durations.push(nowMs - this.startedAt);
@@ -78,7 +95,9 @@ export class GenerationTimer {
 export function formatDuration(ms: number): string {
   if (!Number.isFinite(ms) || ms < 0) return '—';
   const s = Math.round(ms / 1000);
-  const h = Math.floor(s / 3600), m = Math.floor((s % 3600) / 60), sec = s % 60;
+  const h = Math.floor(s / 3600),
+    m = Math.floor((s % 3600) / 60),
+    sec = s % 60;
   const two = (x: number) => String(x).padStart(2, '0');
   return h > 0 ? `${h}:${two(m)}:${two(sec)}` : `${m}:${two(sec)}`;
 }

@@ -44,22 +44,33 @@ export function episodeSeries(poses: Float32Array, task: TaskConfig): EpisodeSer
   for (let f = 0; f < frames; f += every) picks.push(f);
   if (frames > 0 && picks[picks.length - 1] !== frames - 1) picks.push(frames - 1);
   const n = picks.length;
-  const time = new Float64Array(n), frame = Int32Array.from(picks);
+  const time = new Float64Array(n),
+    frame = Int32Array.from(picks);
   const termNames = task.fitness.terms.map((t) => t.term);
   const termCurves = termNames.map((t) => new Float64Array(n));
-  const fitness = new Float64Array(n), head = new Float64Array(n), distance = new Float64Array(n);
+  const fitness = new Float64Array(n),
+    head = new Float64Array(n),
+    distance = new Float64Array(n);
   const live = new LiveTerms();
   const out: TermValues = {};
   picks.forEach((f, i) => {
     time[i] = f / task.stepHz;
     fitness[i] = live.compute(poses, f, task, out);
-    termNames.forEach((t, k) => { termCurves[k][i] = out[t] ?? 0; });
+    termNames.forEach((t, k) => {
+      termCurves[k][i] = out[t] ?? 0;
+    });
     head[i] = clamp01(partPosition(poses, f, PART.head)[1] / STANDING_HEAD_Y);
     const [x, , z] = partPosition(poses, f, PART.pelvis);
-    const dx = x - task.target.x, dz = z - task.target.z;
+    const dx = x - task.target.x,
+      dz = z - task.target.z;
     distance[i] = Math.sqrt(dx * dx + dz * dz);
   });
-  const curves: SeriesCurve[] = termNames.map((t, k) => ({ key: t, label: `${t} so far`, values: termCurves[k], axis: 'unit' as const }));
+  const curves: SeriesCurve[] = termNames.map((t, k) => ({
+    key: t,
+    label: `${t} so far`,
+    values: termCurves[k],
+    axis: 'unit' as const,
+  }));
   if (termNames.length > 1) curves.push({ key: 'fitness', label: 'fitness so far', values: fitness, axis: 'unit' });
   if (!termNames.includes('headHeight')) curves.push({ key: 'head', label: 'head height', values: head, axis: 'unit' });
   curves.push({ key: 'distance', label: 'pelvis to target', values: distance, axis: 'metres' });

@@ -10,5 +10,8 @@ import type { ReplaySimulator } from '../../core/runfile/replay.ts';
 
 /** A replay on the page's evaluator, ahead of the evolution's queued work (recordOne: high priority). */
 export function poolSimulator(pool: Evaluator): ReplaySimulator<EvalRecording> & { where: string } {
-  return { where: 'in a worker', evaluateRecorded: (task, genome, engine) => recordOne(pool, task, genome, { engine }) };
+  return {
+    where: 'in a worker',
+    evaluateRecorded: (task, genome, engine) => recordOne(pool, task, genome, { engine }),
+  };
 }

@@ -15,7 +15,11 @@ import { playEntry } from './play-entry.ts';
 
 const WAIT = 'once a generation is done, for its followed or selected candidate';
 
-export function mountLivePlay(doc: Document, toolbar: HTMLElement, deps: { controller: EvolveController; focusSlot(): number }): void {
+export function mountLivePlay(
+  doc: Document,
+  toolbar: HTMLElement,
+  deps: { controller: EvolveController; focusSlot(): number },
+): void {
   const entry = playEntry(doc, { pause: () => {}, resume: () => {} });
   entry.button.dataset.testid = 'live-play-toggle';
   entry.button.textContent = '▶ Play selected';
@@ -40,26 +44,41 @@ export function mountLivePlay(doc: Document, toolbar: HTMLElement, deps: { contr
   toolbar.parentElement?.append(panel);
 
   const cache = new GenomeCache();
-  let key = '', tableKey = '';
+  let key = '',
+    tableKey = '';
   let genome: Float32Array | null = null;
   const offer = () => {
     const run = deps.controller.run;
     if (!run || !genome) return;
-    const s = deps.controller.shown, slot = deps.focusSlot();
-    entry.set({ task: run.config.task, genome, engine: run.engine, label: `this run · generation ${s.generation}, candidate ${s.candidate[slot]}`, scenario: Number(picker.value) || 0 });
+    const s = deps.controller.shown,
+      slot = deps.focusSlot();
+    entry.set({
+      task: run.config.task,
+      genome,
+      engine: run.engine,
+      label: `this run · generation ${s.generation}, candidate ${s.candidate[slot]}`,
+      scenario: Number(picker.value) || 0,
+    });
   };
   picker.addEventListener('change', offer);
 
   const refresh = () => {
     const { controller } = deps;
-    const s = controller.shown, run = controller.run, slot = deps.focusSlot();
+    const s = controller.shown,
+      run = controller.run,
+      slot = deps.focusSlot();
     const done = !!run && s.kind !== 'none' && s.generation >= 0 && s.generation < run.generations.length;
     if (!run || !done || slot < 0 || slot >= s.candidate.length) {
-      if (key !== '') { key = ''; genome = null; entry.set(null, WAIT); }
+      if (key !== '') {
+        key = '';
+        genome = null;
+        entry.set(null, WAIT);
+      }
       panel.hidden = true;
       return;
     }
-    const g = s.generation, c = s.candidate[slot];
+    const g = s.generation,
+      c = s.candidate[slot];
     const task = run.config.task;
     const k = `${run.createdAt}:${g}:${c}`;
     if (k !== key) {
@@ -76,20 +95,36 @@ export function mountLivePlay(doc: Document, toolbar: HTMLElement, deps: { contr
     panel.hidden = !task.scenarios;
     if (!task.scenarios || tableKey === k) return;
     tableKey = k;
-    const names = scenarioNames(task), tasks = scenarioTasks(task), rec = run.generations[g].scenarioFitness;
+    const names = scenarioNames(task),
+      tasks = scenarioTasks(task),
+      rec = run.generations[g].scenarioFitness;
     head.textContent = `Scenarios · candidate ${c} of generation ${g}`;
-    body.replaceChildren(...tasks.map((t, i) => {
-      const tr = doc.createElement('tr');
-      const f = rec?.[names[i]]?.[c];
-      for (const text of [names[i], groundText(t), String(resolvePushes(t.pushes).length), f === undefined ? '–' : f.toFixed(4)]) {
-        const td = doc.createElement('td');
-        td.textContent = text;
-        tr.append(td);
-      }
-      return tr;
-    }));
+    body.replaceChildren(
+      ...tasks.map((t, i) => {
+        const tr = doc.createElement('tr');
+        const f = rec?.[names[i]]?.[c];
+        for (const text of [
+          names[i],
+          groundText(t),
+          String(resolvePushes(t.pushes).length),
+          f === undefined ? '–' : f.toFixed(4),
+        ]) {
+          const td = doc.createElement('td');
+          td.textContent = text;
+          tr.append(td);
+        }
+        return tr;
+      }),
+    );
     const keep = picker.value;
-    picker.replaceChildren(...names.map((n, i) => { const o = doc.createElement('option'); o.value = String(i); o.textContent = n; return o; }));
+    picker.replaceChildren(
+      ...names.map((n, i) => {
+        const o = doc.createElement('option');
+        o.value = String(i);
+        o.textContent = n;
+        return o;
+      }),
+    );
     picker.value = keep && Number(keep) < names.length ? keep : '0';
     offer();
   };

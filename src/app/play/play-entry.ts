@@ -12,7 +12,8 @@ export interface PlayEntry {
   set(req: PlayRequest | null, why?: string): void;
 }
 
-const TITLE = 'Play mode: run this genome live, with no end: push it, move its flag, set its speed (not a replay: nothing is recorded)';
+const TITLE =
+  'Play mode: run this genome live, with no end: push it, move its flag, set its speed (not a replay: nothing is recorded)';
 
 export function playEntry(doc: Document, hooks: { pause(): void; resume(): void }): PlayEntry {
   const button = doc.createElement('button');
@@ -38,7 +39,11 @@ export function playEntry(doc: Document, hooks: { pause(): void; resume(): void 
       const ok = !!r && STEERABLE_ENCODINGS.includes(r.task.encoding.name);
       req = ok ? r : null;
       button.disabled = !ok;
-      button.title = ok ? TITLE : r ? `Play mode needs the ${STEERABLE_ENCODINGS.join(' or ')} controller (this run uses "${r.task.encoding.name}")` : `Play mode: ${why ?? 'waiting for the candidate'}`;
+      button.title = ok
+        ? TITLE
+        : r
+          ? `Play mode needs the ${STEERABLE_ENCODINGS.join(' or ')} controller (this run uses "${r.task.encoding.name}")`
+          : `Play mode: ${why ?? 'waiting for the candidate'}`;
     },
   };
 }

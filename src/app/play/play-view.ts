@@ -39,14 +39,16 @@ const FLAG_STEP = 0.5;
 /** Most steps asked of the worker at once; a larger backlog is dropped (slower than real time). */
 const MAX_BACKLOG_STEPS = 30;
 /** Below these the page says the machine cannot keep up. */
-const MIN_FPS = 27, MIN_REAL_TIME = 0.9;
+const MIN_FPS = 27,
+  MIN_REAL_TIME = 0.9;
 /**
  * Drawing below MIN_FPS, the view draws fewer pixels: its pixel ratio times PIXEL_STEP each
  * second, down to MIN_PIXEL_RATIO (never back up while open). A software rasteriser's frame cost
  * grows with the pixels: on 2 loaded cores in SwiftShader (scripts/play-tries.ts) play mode drew
  * 1-2 fps in a 1280 x 800 window and 28-30 fps in a 640 x 400 one.
  */
-const PIXEL_STEP = 0.7, MIN_PIXEL_RATIO = 0.3;
+const PIXEL_STEP = 0.7,
+  MIN_PIXEL_RATIO = 0.3;
 
 export interface PlayRequest {
   task: TaskConfig;
@@ -90,10 +92,17 @@ export interface PlayHook {
   screenOf(x: number, y: number, z: number): { x: number; y: number };
 }
 declare global {
-  interface Window { __ragdollPlay?: PlayHook }
+  interface Window {
+    __ragdollPlay?: PlayHook;
+  }
 }
 
-function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: Record<string, string> = {}, ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
+function h<K extends keyof HTMLElementTagNameMap>(
+  doc: Document,
+  tag: K,
+  props: Record<string, string> = {},
+  ...children: (Node | string)[]
+): HTMLElementTagNameMap[K] {
   const el = doc.createElement(tag);
   for (const [k, v] of Object.entries(props)) {
     if (k === 'class') el.className = v;
@@ -181,7 +190,10 @@ class PlayView {
   private arrowFrames = 0;
   private resets = 0;
   private everFallen = false;
-  private drag: { kind: 'flag' } | { kind: 'push'; part: number; from: THREE.Vector3; sx: number; sy: number; force: THREE.Vector3 } | null = null;
+  private drag:
+    | { kind: 'flag' }
+    | { kind: 'push'; part: number; from: THREE.Vector3; sx: number; sy: number; force: THREE.Vector3 }
+    | null = null;
   private lastSteer = 0;
   private readonly minFrameMs: number;
   private infoTimer = 0;
@@ -189,10 +201,30 @@ class PlayView {
   constructor(private readonly doc: Document) {
     const d = doc;
     this.title = h(d, 'h2', { class: 'replay-title' });
-    const label = h(d, 'span', { class: 'play-label', 'data-testid': 'play-label', title: 'Simulated now, in a worker of this page, from what you do: not a replay, not checked against any record, and never saved' }, 'LIVE · play mode · not a replay');
-    const leave = h(d, 'button', { type: 'button', 'data-testid': 'play-leave', title: 'Leave play mode and return to where you were (Esc)' }, 'Leave play mode');
+    const label = h(
+      d,
+      'span',
+      {
+        class: 'play-label',
+        'data-testid': 'play-label',
+        title:
+          'Simulated now, in a worker of this page, from what you do: not a replay, not checked against any record, and never saved',
+      },
+      'LIVE · play mode · not a replay',
+    );
+    const leave = h(
+      d,
+      'button',
+      { type: 'button', 'data-testid': 'play-leave', title: 'Leave play mode and return to where you were (Esc)' },
+      'Leave play mode',
+    );
     leave.addEventListener('click', () => this.close());
-    this.canvas = h(d, 'canvas', { class: 'replay-canvas play-canvas', 'data-testid': 'play-canvas', tabindex: '0', 'aria-label': 'Live walker: drag from a body part to push it, drag the flag to move it' });
+    this.canvas = h(d, 'canvas', {
+      class: 'replay-canvas play-canvas',
+      'data-testid': 'play-canvas',
+      tabindex: '0',
+      'aria-label': 'Live walker: drag from a body part to push it, drag the flag to move it',
+    });
     this.statusOut = h(d, 'p', { class: 'play-status', 'data-testid': 'play-status', role: 'status' });
     this.rateOut = h(d, 'p', { class: 'play-rate', 'data-testid': 'play-rate' });
     this.slowOut = h(d, 'p', { class: 'play-slow', 'data-testid': 'play-slow', role: 'alert' });
@@ -202,49 +234,162 @@ class PlayView {
     this.viewOut = h(d, 'p', { class: 'play-slow', 'data-testid': 'play-no-view' });
     this.viewOut.hidden = true;
 
-    this.newtonsIn = h(d, 'input', { type: 'number', min: '10', max: '1500', step: '10', value: String(DEFAULT_PUSH_NEWTONS), 'data-testid': 'play-newtons', 'aria-label': 'Push force (N)' });
-    this.secondsIn = h(d, 'input', { type: 'number', min: '0.05', max: '1', step: '0.05', value: String(DEFAULT_PUSH_SECONDS), 'data-testid': 'play-seconds', 'aria-label': 'Push duration (s)' });
+    this.newtonsIn = h(d, 'input', {
+      type: 'number',
+      min: '10',
+      max: '1500',
+      step: '10',
+      value: String(DEFAULT_PUSH_NEWTONS),
+      'data-testid': 'play-newtons',
+      'aria-label': 'Push force (N)',
+    });
+    this.secondsIn = h(d, 'input', {
+      type: 'number',
+      min: '0.05',
+      max: '1',
+      step: '0.05',
+      value: String(DEFAULT_PUSH_SECONDS),
+      'data-testid': 'play-seconds',
+      'aria-label': 'Push duration (s)',
+    });
     const pushBtn = (side: 'behind' | 'left' | 'right', text: string, title: string) => {
       const b = h(d, 'button', { type: 'button', 'data-testid': `play-push-${side}`, title }, text);
       b.addEventListener('click', () => this.pushFrom(side));
       return b;
     };
     this.speedOn = h(d, 'input', { type: 'checkbox', 'data-testid': 'play-speed-on' });
-    this.speedIn = h(d, 'input', { type: 'range', min: '0', max: '2', step: '0.05', value: '1', 'data-testid': 'play-speed', 'aria-label': 'Target speed (m/s)' });
+    this.speedIn = h(d, 'input', {
+      type: 'range',
+      min: '0',
+      max: '2',
+      step: '0.05',
+      value: '1',
+      'data-testid': 'play-speed',
+      'aria-label': 'Target speed (m/s)',
+    });
     this.speedOut = h(d, 'output', { 'data-testid': 'play-speed-value' });
-    const onSpeed = () => { this.showSpeed(); void this.sendSpeed(); };
+    const onSpeed = () => {
+      this.showSpeed();
+      void this.sendSpeed();
+    };
     this.speedOn.addEventListener('change', onSpeed);
     this.speedIn.addEventListener('input', onSpeed);
-    const reset = h(d, 'button', { type: 'button', 'data-testid': 'play-reset', title: 'Back to the start: the spawn pose, the task\'s flag and speed (R)' }, 'Reset');
+    const reset = h(
+      d,
+      'button',
+      {
+        type: 'button',
+        'data-testid': 'play-reset',
+        title: "Back to the start: the spawn pose, the task's flag and speed (R)",
+      },
+      'Reset',
+    );
     reset.addEventListener('click', () => void this.reset());
-    const flagBack = h(d, 'button', { type: 'button', 'data-testid': 'play-flag-back', title: 'Put the flag back where the task has it' }, 'Flag back');
-    flagBack.addEventListener('click', () => { if (this.task) this.moveFlag(this.task.target.x, this.task.target.z, true); });
+    const flagBack = h(
+      d,
+      'button',
+      { type: 'button', 'data-testid': 'play-flag-back', title: 'Put the flag back where the task has it' },
+      'Flag back',
+    );
+    flagBack.addEventListener('click', () => {
+      if (this.task) this.moveFlag(this.task.target.x, this.task.target.z, true);
+    });
     this.scenarioSel = h(d, 'select', { 'data-testid': 'play-scenario', 'aria-label': 'Scenario' });
     this.scenarioSel.addEventListener('change', () => void this.restart(Number(this.scenarioSel.value)));
     this.scenarioLabel = h(d, 'label', {}, 'Scenario ', this.scenarioSel);
 
-    const help = h(d, 'div', { class: 'play-help', 'data-testid': 'play-help' },
+    const help = h(
+      d,
+      'div',
+      { class: 'play-help', 'data-testid': 'play-help' },
       h(d, 'h3', { text: 'How to play' }),
-      h(d, 'ul', {},
-        h(d, 'li', {}, h(d, 'b', { text: 'Push: ' }), 'drag from a body part; the push follows the drag (', String(NEWTONS_PER_METRE), ' N per metre, up to ', String(MAX_DRAG_NEWTONS), ' N) and acts for the duration below. A click on a part pushes it with the force below, away from you. ', h(d, 'kbd', { text: 'Space' }), ' pushes the pelvis from behind.'),
-        h(d, 'li', {}, h(d, 'b', { text: 'Flag: ' }), 'drag the flag (its pole or its disc), or move it with the ', h(d, 'kbd', { text: '←' }), h(d, 'kbd', { text: '↑' }), h(d, 'kbd', { text: '→' }), h(d, 'kbd', { text: '↓' }), ' keys (', String(FLAG_STEP), ' m a press, as seen from the camera): the controller turns and walks there.'),
-        h(d, 'li', {}, h(d, 'b', { text: 'Camera: ' }), 'drag empty space to orbit, right-drag to pan, scroll to zoom; it follows the walker.'),
+      h(
+        d,
+        'ul',
+        {},
+        h(
+          d,
+          'li',
+          {},
+          h(d, 'b', { text: 'Push: ' }),
+          'drag from a body part; the push follows the drag (',
+          String(NEWTONS_PER_METRE),
+          ' N per metre, up to ',
+          String(MAX_DRAG_NEWTONS),
+          ' N) and acts for the duration below. A click on a part pushes it with the force below, away from you. ',
+          h(d, 'kbd', { text: 'Space' }),
+          ' pushes the pelvis from behind.',
+        ),
+        h(
+          d,
+          'li',
+          {},
+          h(d, 'b', { text: 'Flag: ' }),
+          'drag the flag (its pole or its disc), or move it with the ',
+          h(d, 'kbd', { text: '←' }),
+          h(d, 'kbd', { text: '↑' }),
+          h(d, 'kbd', { text: '→' }),
+          h(d, 'kbd', { text: '↓' }),
+          ' keys (',
+          String(FLAG_STEP),
+          ' m a press, as seen from the camera): the controller turns and walks there.',
+        ),
+        h(
+          d,
+          'li',
+          {},
+          h(d, 'b', { text: 'Camera: ' }),
+          'drag empty space to orbit, right-drag to pan, scroll to zoom; it follows the walker.',
+        ),
         h(d, 'li', {}, h(d, 'kbd', { text: 'R' }), ' resets, ', h(d, 'kbd', { text: 'Esc' }), ' leaves play mode.'),
       ),
-      h(d, 'p', { class: 'note', text: 'Pushes are drawn as red arrows at the part while they act. What happens here is simulated live and is not recorded: the run is not changed.' }),
+      h(d, 'p', {
+        class: 'note',
+        text: 'Pushes are drawn as red arrows at the part while they act. What happens here is simulated live and is not recorded: the run is not changed.',
+      }),
     );
-    const side = h(d, 'div', { class: 'replay-side play-side' },
-      this.statusOut, this.rateOut, this.viewOut, this.slowOut, this.errorOut,
+    const side = h(
+      d,
+      'div',
+      { class: 'replay-side play-side' },
+      this.statusOut,
+      this.rateOut,
+      this.viewOut,
+      this.slowOut,
+      this.errorOut,
       this.scenarioLabel,
       h(d, 'h3', { text: 'Push the pelvis' }),
-      h(d, 'div', { class: 'play-row' }, h(d, 'label', {}, 'force ', this.newtonsIn, ' N'), h(d, 'label', {}, 'for ', this.secondsIn, ' s')),
-      h(d, 'div', { class: 'play-row' }, pushBtn('behind', 'From behind (Space)', 'Push the pelvis forward, from behind'), pushBtn('left', 'From the left', 'Push the pelvis toward its right'), pushBtn('right', 'From the right', 'Push the pelvis toward its left')),
+      h(
+        d,
+        'div',
+        { class: 'play-row' },
+        h(d, 'label', {}, 'force ', this.newtonsIn, ' N'),
+        h(d, 'label', {}, 'for ', this.secondsIn, ' s'),
+      ),
+      h(
+        d,
+        'div',
+        { class: 'play-row' },
+        pushBtn('behind', 'From behind (Space)', 'Push the pelvis forward, from behind'),
+        pushBtn('left', 'From the left', 'Push the pelvis toward its right'),
+        pushBtn('right', 'From the right', 'Push the pelvis toward its left'),
+      ),
       h(d, 'h3', { text: 'Target speed' }),
-      h(d, 'div', { class: 'play-row' }, h(d, 'label', { title: 'Off: the genome\'s own pace (no speed regulation)' }, this.speedOn, ' regulate'), this.speedIn, this.speedOut),
+      h(
+        d,
+        'div',
+        { class: 'play-row' },
+        h(d, 'label', { title: "Off: the genome's own pace (no speed regulation)" }, this.speedOn, ' regulate'),
+        this.speedIn,
+        this.speedOut,
+      ),
       h(d, 'div', { class: 'play-row' }, reset, flagBack),
       help,
     );
-    this.el = h(d, 'div', { class: 'replay-overlay play-overlay', 'data-testid': 'play-view', role: 'dialog', 'aria-label': 'Play mode' },
+    this.el = h(
+      d,
+      'div',
+      { class: 'replay-overlay play-overlay', 'data-testid': 'play-view', role: 'dialog', 'aria-label': 'Play mode' },
       h(d, 'div', { class: 'replay-head' }, h(d, 'div', { class: 'play-title' }, this.title, label), leave),
       h(d, 'div', { class: 'replay-body' }, h(d, 'div', { class: 'replay-stage' }, this.canvas), side),
     );
@@ -266,7 +411,9 @@ class PlayView {
     this.title.textContent = `Play · ${req.label}`;
     const names = scenarioNames(req.task);
     this.scenarioLabel.hidden = names.length < 2;
-    this.scenarioSel.replaceChildren(...names.map((n, i) => h(this.doc, 'option', { value: String(i), text: `${i} · ${n}` })));
+    this.scenarioSel.replaceChildren(
+      ...names.map((n, i) => h(this.doc, 'option', { value: String(i), text: `${i} · ${n}` })),
+    );
     this.scenarioSel.value = String(req.scenario ?? 0);
     this.doc.defaultView?.addEventListener('keydown', this.keys, true);
     this.ensureScene();
@@ -302,8 +449,14 @@ class PlayView {
     const task = (this.task = scenarioTasks(req.task)[scenario]);
     this.resetUi(task);
     this.statusOut.textContent = 'starting the live simulation …';
-    const worker = (this.worker = new Worker(new URL('../../workers/play-worker.browser.ts', import.meta.url), { type: 'module', name: 'ragdoll-play' }));
-    worker.addEventListener('error', (e) => { e.preventDefault(); this.fail(`the play worker failed: ${e.message || 'error while loading or running it'}`); });
+    const worker = (this.worker = new Worker(new URL('../../workers/play-worker.browser.ts', import.meta.url), {
+      type: 'module',
+      name: 'ragdoll-play',
+    }));
+    worker.addEventListener('error', (e) => {
+      e.preventDefault();
+      this.fail(`the play worker failed: ${e.message || 'error while loading or running it'}`);
+    });
     this.api = wrap<PlayWorkerApi>(worker);
     try {
       await this.api.start(req.engine, req.task, req.genome.slice(), scenario);
@@ -364,7 +517,8 @@ class PlayView {
   }
 
   private stopWorker(): void {
-    const w = this.worker, api = this.api;
+    const w = this.worker,
+      api = this.api;
     this.worker = null;
     this.api = null;
     this.ready = false;
@@ -446,23 +600,27 @@ class PlayView {
     this.asked += due;
     this.inflight = true;
     const my = this.epoch;
-    this.api.advance(due).then((f) => {
-      if (my !== this.epoch) return;
-      this.inflight = false;
-      this.onFrame(f);
-      if (this.ready) this.ask();
-    }, (e) => {
-      if (my !== this.epoch) return;
-      this.inflight = false;
-      this.fail(e instanceof Error ? e.message : String(e));
-    });
+    this.api.advance(due).then(
+      (f) => {
+        if (my !== this.epoch) return;
+        this.inflight = false;
+        this.onFrame(f);
+        if (this.ready) this.ask();
+      },
+      (e) => {
+        if (my !== this.epoch) return;
+        this.inflight = false;
+        this.fail(e instanceof Error ? e.message : String(e));
+      },
+    );
   }
 
   private onFrame(f: PlayFrame): void {
     this.rateSteps += f.step - this.lastStep;
     // Every 6 steps (0.1 s at 60 Hz) a point of the path walked.
     const o = PART.pelvis * 7;
-    if (Math.floor(f.step / 6) !== Math.floor(this.lastStep / 6) || this.lastStep === 0) this.course?.addPathPoint(f.pose[o], 0.02, f.pose[o + 2]);
+    if (Math.floor(f.step / 6) !== Math.floor(this.lastStep / 6) || this.lastStep === 0)
+      this.course?.addPathPoint(f.pose[o], 0.02, f.pose[o + 2]);
     this.lastStep = f.step;
     this.frame = f;
     this.pose.set(f.pose);
@@ -474,17 +632,25 @@ class PlayView {
   private draw(dt: number): void {
     const { stage, meshes, rig } = this;
     if (!stage || !meshes || !rig) return;
-    let x = Number.NaN, y = 0, z = 0;
+    let x = Number.NaN,
+      y = 0,
+      z = 0;
     if (this.frame) {
       meshes.writePose(0, this.pose, 0, 0, 0);
       meshes.commit();
       const p = meshes.pelvisPositions;
-      x = p[0]; y = p[1]; z = p[2];
+      x = p[0];
+      y = p[1];
+      z = p[2];
       const pushes = this.arrowsDue.length > 0 ? this.arrowsDue : this.frame.pushes;
       this.arrows!.show(pushes, this.pose);
       if (pushes.length > 0) this.arrowFrames++;
       this.arrowsDue = [];
-      if (this.drag?.kind === 'push') this.arrows!.preview({ part: this.drag.part, fx: this.drag.force.x, fy: this.drag.force.y, fz: this.drag.force.z }, this.pose);
+      if (this.drag?.kind === 'push')
+        this.arrows!.preview(
+          { part: this.drag.part, fx: this.drag.force.x, fy: this.drag.force.y, fz: this.drag.force.z },
+          this.pose,
+        );
       else this.arrows!.preview(null, null);
     } else {
       meshes.hide(0);
@@ -497,26 +663,38 @@ class PlayView {
   }
 
   private showInfo(): void {
-    const f = this.frame, t = this.task;
+    const f = this.frame,
+      t = this.task;
     if (!t) return;
     if (f && this.ready) {
       const state = f.fallen ? 'fallen: press Reset (R)' : 'upright';
-      const zone = t.waypoints && f.zone < t.waypoints.length ? ` · heading for waypoint ${f.zone + 1} of ${t.waypoints.length}` : '';
+      const zone =
+        t.waypoints && f.zone < t.waypoints.length
+          ? ` · heading for waypoint ${f.zone + 1} of ${t.waypoints.length}`
+          : '';
       this.statusOut.textContent = `t = ${(f.step / t.stepHz).toFixed(1)} s · ${state}${zone} · flag at (${this.flag.x.toFixed(1)}, ${this.flag.z.toFixed(1)}) · ${this.pushesApplied} push${this.pushesApplied === 1 ? '' : 'es'}`;
       this.el.dataset.state = f.fallen ? 'fallen' : 'upright';
     }
-    const lowered = this.stage && this.fullPixelRatio ? ` at ${Math.round((100 * this.stage.renderer.getPixelRatio()) / this.fullPixelRatio)} % resolution` : '';
+    const lowered =
+      this.stage && this.fullPixelRatio
+        ? ` at ${Math.round((100 * this.stage.renderer.getPixelRatio()) / this.fullPixelRatio)} % resolution`
+        : '';
     this.rateOut.textContent = `${this.stage ? `drawing ${this.fps.toFixed(0)} fps${lowered} · ` : ''}simulating at ${(this.realTime * 100).toFixed(0)} % of real time`;
     const slow = this.slowSince >= 0 && performance.now() - this.slowSince > 2000;
     this.slowOut.hidden = !slow;
-    if (slow) this.slowOut.textContent = `This machine cannot keep up with play mode: ${this.fps < MIN_FPS ? `it draws ${this.fps.toFixed(0)} frames a second (30 wanted)` : ''}${this.fps < MIN_FPS && this.realTime < MIN_REAL_TIME ? ' and ' : ''}${this.realTime < MIN_REAL_TIME ? `the walker runs at ${(this.realTime * 100).toFixed(0)} % of real time` : ''}.`;
+    if (slow)
+      this.slowOut.textContent = `This machine cannot keep up with play mode: ${this.fps < MIN_FPS ? `it draws ${this.fps.toFixed(0)} frames a second (30 wanted)` : ''}${this.fps < MIN_FPS && this.realTime < MIN_REAL_TIME ? ' and ' : ''}${this.realTime < MIN_REAL_TIME ? `the walker runs at ${(this.realTime * 100).toFixed(0)} % of real time` : ''}.`;
   }
 
   // ---- actions ----
 
   private pushForce(): { newtons: number; seconds: number } {
-    const n = Number(this.newtonsIn.value), s = Number(this.secondsIn.value);
-    return { newtons: n >= 10 && n <= MAX_DRAG_NEWTONS ? n : DEFAULT_PUSH_NEWTONS, seconds: s > 0 && s <= 1 ? s : DEFAULT_PUSH_SECONDS };
+    const n = Number(this.newtonsIn.value),
+      s = Number(this.secondsIn.value);
+    return {
+      newtons: n >= 10 && n <= MAX_DRAG_NEWTONS ? n : DEFAULT_PUSH_NEWTONS,
+      seconds: s > 0 && s <= 1 ? s : DEFAULT_PUSH_SECONDS,
+    };
   }
 
   /** The default push on the pelvis, along the walker's heading (behind) or across it. */
@@ -533,10 +711,16 @@ class PlayView {
   private applyPush(part: number, fx: number, fy: number, fz: number): void {
     if (!this.api || !this.ready) return;
     const n = Math.hypot(fx, fy, fz);
-    if (n > MAX_DRAG_NEWTONS) { fx *= MAX_DRAG_NEWTONS / n; fy *= MAX_DRAG_NEWTONS / n; fz *= MAX_DRAG_NEWTONS / n; }
+    if (n > MAX_DRAG_NEWTONS) {
+      fx *= MAX_DRAG_NEWTONS / n;
+      fy *= MAX_DRAG_NEWTONS / n;
+      fz *= MAX_DRAG_NEWTONS / n;
+    }
     const my = this.epoch;
     this.pushesApplied++;
-    void this.api.push(part, { x: fx, y: fy, z: fz }, this.pushForce().seconds).catch((e) => { if (my === this.epoch) this.fail(e instanceof Error ? e.message : String(e)); });
+    void this.api.push(part, { x: fx, y: fy, z: fz }, this.pushForce().seconds).catch((e) => {
+      if (my === this.epoch) this.fail(e instanceof Error ? e.message : String(e));
+    });
   }
 
   /** Moves the flag; `send` false while a drag goes on (sent at most 10 times a second). */
@@ -550,7 +734,9 @@ class PlayView {
     if (!send && now - this.lastSteer < 100) return;
     this.lastSteer = now;
     const my = this.epoch;
-    void this.api?.steer({ x, z }).catch((e) => { if (my === this.epoch) this.fail(e instanceof Error ? e.message : String(e)); });
+    void this.api?.steer({ x, z }).catch((e) => {
+      if (my === this.epoch) this.fail(e instanceof Error ? e.message : String(e));
+    });
   }
 
   private showSpeed(): void {
@@ -575,7 +761,10 @@ class PlayView {
    * What a press at a client point takes hold of: whichever is nearer the camera, the flag's pole
    * or a body part; the flag's disc on the ground only where no part is hit.
    */
-  private pickAt(clientX: number, clientY: number): { kind: 'flag' } | { kind: 'part'; part: number; point: THREE.Vector3 } | { kind: 'none' } {
+  private pickAt(
+    clientX: number,
+    clientY: number,
+  ): { kind: 'flag' } | { kind: 'part'; part: number; point: THREE.Vector3 } | { kind: 'none' } {
     if (!this.stage) return { kind: 'none' };
     const ray = this.rayAt(clientX, clientY);
     const hit = pickPart(ray, this.pose);
@@ -594,7 +783,15 @@ class PlayView {
       if (e.button !== 0 || !this.stage || !this.frame) return;
       const pick = this.pickAt(e.clientX, e.clientY);
       if (pick.kind === 'flag') this.drag = { kind: 'flag' };
-      else if (pick.kind === 'part') this.drag = { kind: 'push', part: pick.part, from: pick.point, sx: e.clientX, sy: e.clientY, force: new THREE.Vector3() };
+      else if (pick.kind === 'part')
+        this.drag = {
+          kind: 'push',
+          part: pick.part,
+          from: pick.point,
+          sx: e.clientX,
+          sy: e.clientY,
+          force: new THREE.Vector3(),
+        };
       else return;
       // The drag is ours, not the orbit's.
       this.rig!.controls.enabled = false;
@@ -620,7 +817,10 @@ class PlayView {
       this.rig!.controls.enabled = true;
       if (c.hasPointerCapture(e.pointerId)) c.releasePointerCapture(e.pointerId);
       if (e.type === 'pointercancel') return;
-      if (d.kind === 'flag') { this.moveFlag(this.flag.x, this.flag.z, true); return; }
+      if (d.kind === 'flag') {
+        this.moveFlag(this.flag.x, this.flag.z, true);
+        return;
+      }
       if (Math.hypot(e.clientX - d.sx, e.clientY - d.sy) < 6 || d.force.lengthSq() < 1) {
         // A click: the default force, away from the camera (horizontally).
         const dir = new THREE.Vector3().subVectors(d.from, this.stage!.camera.position).setY(0).normalize();
@@ -635,25 +835,50 @@ class PlayView {
   private keys(e: KeyboardEvent): void {
     if (!this.isOpen || e.altKey || e.ctrlKey || e.metaKey) return;
     const t = e.target;
-    const typing = t instanceof HTMLInputElement && (t.type === 'number' || t.type === 'range') || t instanceof HTMLSelectElement;
-    if (e.key === 'Escape') { this.stopKey(e); this.close(); return; }
+    const typing =
+      (t instanceof HTMLInputElement && (t.type === 'number' || t.type === 'range')) || t instanceof HTMLSelectElement;
+    if (e.key === 'Escape') {
+      this.stopKey(e);
+      this.close();
+      return;
+    }
     if (typing) return;
-    if (e.key === ' ') { this.stopKey(e); this.pushFrom('behind'); return; }
-    if (e.key === 'r' || e.key === 'R') { this.stopKey(e); void this.reset(); return; }
-    const arrows: Record<string, [number, number]> = { ArrowUp: [1, 0], ArrowDown: [-1, 0], ArrowLeft: [0, -1], ArrowRight: [0, 1] };
+    if (e.key === ' ') {
+      this.stopKey(e);
+      this.pushFrom('behind');
+      return;
+    }
+    if (e.key === 'r' || e.key === 'R') {
+      this.stopKey(e);
+      void this.reset();
+      return;
+    }
+    const arrows: Record<string, [number, number]> = {
+      ArrowUp: [1, 0],
+      ArrowDown: [-1, 0],
+      ArrowLeft: [0, -1],
+      ArrowRight: [0, 1],
+    };
     const a = arrows[e.key];
     if (!a) return;
     this.stopKey(e);
     const fwd = this.viewForward();
     const right = new THREE.Vector3(-fwd.z, 0, fwd.x);
-    this.moveFlag(this.flag.x + FLAG_STEP * (a[0] * fwd.x + a[1] * right.x), this.flag.z + FLAG_STEP * (a[0] * fwd.z + a[1] * right.z), true);
+    this.moveFlag(
+      this.flag.x + FLAG_STEP * (a[0] * fwd.x + a[1] * right.x),
+      this.flag.z + FLAG_STEP * (a[0] * fwd.z + a[1] * right.z),
+      true,
+    );
   }
 
   /** Forward on the ground as the camera sees it (without a 3D view: as seen from behind the walker); unit. */
   private viewForward(): THREE.Vector3 {
     const fwd = new THREE.Vector3();
     if (this.stage) this.stage.camera.getWorldDirection(fwd);
-    else { const hd = heading(this.pose, PART.pelvis); fwd.set(hd.x, 0, hd.z); }
+    else {
+      const hd = heading(this.pose, PART.pelvis);
+      fwd.set(hd.x, 0, hd.z);
+    }
     fwd.setY(0);
     if (fwd.lengthSq() < 1e-9) fwd.set(1, 0, 0);
     return fwd.normalize();
@@ -668,23 +893,59 @@ class PlayView {
   private installHook(): void {
     const self = this;
     window.__ragdollPlay = {
-      get open() { return self.isOpen; },
-      get running() { return self.ready && !!self.frame; },
-      get step() { return self.frame?.step ?? 0; },
-      get time() { return self.frame && self.task ? self.frame.step / self.task.stepHz : 0; },
-      get fallen() { return self.frame?.fallen ?? false; },
-      get everFallen() { return self.everFallen; },
-      get flag() { return { ...self.flag }; },
-      get pelvis() { const o = PART.pelvis * 7; return { x: self.pose[o], y: self.pose[o + 1], z: self.pose[o + 2] }; },
-      get heading() { return heading(self.pose, PART.pelvis); },
-      get viewForward() { const f = self.viewForward(); return { x: f.x, z: f.z }; },
-      get fps() { return self.fps; },
-      get realTime() { return self.realTime; },
-      get pushesApplied() { return self.pushesApplied; },
-      get resets() { return self.resets; },
-      get activePushes() { return self.frame?.pushes.length ?? 0; },
-      get arrowFrames() { return self.arrowFrames; },
-      get zone() { return self.frame?.zone ?? 0; },
+      get open() {
+        return self.isOpen;
+      },
+      get running() {
+        return self.ready && !!self.frame;
+      },
+      get step() {
+        return self.frame?.step ?? 0;
+      },
+      get time() {
+        return self.frame && self.task ? self.frame.step / self.task.stepHz : 0;
+      },
+      get fallen() {
+        return self.frame?.fallen ?? false;
+      },
+      get everFallen() {
+        return self.everFallen;
+      },
+      get flag() {
+        return { ...self.flag };
+      },
+      get pelvis() {
+        const o = PART.pelvis * 7;
+        return { x: self.pose[o], y: self.pose[o + 1], z: self.pose[o + 2] };
+      },
+      get heading() {
+        return heading(self.pose, PART.pelvis);
+      },
+      get viewForward() {
+        const f = self.viewForward();
+        return { x: f.x, z: f.z };
+      },
+      get fps() {
+        return self.fps;
+      },
+      get realTime() {
+        return self.realTime;
+      },
+      get pushesApplied() {
+        return self.pushesApplied;
+      },
+      get resets() {
+        return self.resets;
+      },
+      get activePushes() {
+        return self.frame?.pushes.length ?? 0;
+      },
+      get arrowFrames() {
+        return self.arrowFrames;
+      },
+      get zone() {
+        return self.frame?.zone ?? 0;
+      },
       setFlag: (x, z) => self.moveFlag(x, z, true),
       pushFrom: (side) => self.pushFrom(side),
       pickAt: (x, y) => self.pickAt(x, y).kind,
@@ -696,4 +957,3 @@ class PlayView {
     };
   }
 }
-

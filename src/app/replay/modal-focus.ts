@@ -17,8 +17,13 @@ export interface ModalFocus {
 
 /** The elements Tab reaches inside `root`, in document order (tabindex > 0 is not used on this page). */
 function tabbables(root: HTMLElement): HTMLElement[] {
-  return Array.from(root.querySelectorAll<HTMLElement>(TABBABLE)).filter((e) =>
-    e.tabIndex >= 0 && !(e as HTMLButtonElement).disabled && !e.closest('[hidden], [inert]') && e.getClientRects().length > 0);
+  return Array.from(root.querySelectorAll<HTMLElement>(TABBABLE)).filter(
+    (e) =>
+      e.tabIndex >= 0 &&
+      !(e as HTMLButtonElement).disabled &&
+      !e.closest('[hidden], [inert]') &&
+      e.getClientRects().length > 0,
+  );
 }
 
 export function modalFocus(el: HTMLElement): ModalFocus {
@@ -38,11 +43,21 @@ export function modalFocus(el: HTMLElement): ModalFocus {
   el.addEventListener('keydown', (e) => {
     if (!open || e.key !== 'Tab' || e.altKey || e.ctrlKey || e.metaKey) return;
     const list = tabbables(el);
-    if (list.length === 0) { e.preventDefault(); el.focus(); return; }
-    const first = list[0], last = list[list.length - 1];
+    if (list.length === 0) {
+      e.preventDefault();
+      el.focus();
+      return;
+    }
+    const first = list[0],
+      last = list[list.length - 1];
     const at = doc.activeElement;
-    if (e.shiftKey && (at === first || at === el)) { e.preventDefault(); last.focus(); }
-    else if (!e.shiftKey && at === last) { e.preventDefault(); first.focus(); }
+    if (e.shiftKey && (at === first || at === el)) {
+      e.preventDefault();
+      last.focus();
+    } else if (!e.shiftKey && at === last) {
+      e.preventDefault();
+      first.focus();
+    }
   });
 
   return {
@@ -53,8 +68,14 @@ export function modalFocus(el: HTMLElement): ModalFocus {
       opener = a instanceof HTMLElement && a !== doc.body && !el.contains(a) ? a : null;
       const card = opener?.closest<HTMLElement>('[data-run-id]');
       openerKey = card && opener ? { runId: card.dataset.runId!, text: opener.textContent ?? '' } : null;
-      madeInert = Array.from(doc.body.children).filter((c): c is HTMLElement =>
-        c instanceof HTMLElement && c !== el && !c.classList.contains('replay-overlay') && c.tagName !== 'SCRIPT' && !c.inert);
+      madeInert = Array.from(doc.body.children).filter(
+        (c): c is HTMLElement =>
+          c instanceof HTMLElement &&
+          c !== el &&
+          !c.classList.contains('replay-overlay') &&
+          c.tagName !== 'SCRIPT' &&
+          !c.inert,
+      );
       for (const c of madeInert) c.inert = true;
       el.focus({ preventScroll: true });
     },
@@ -66,8 +87,13 @@ export function modalFocus(el: HTMLElement): ModalFocus {
       let back = opener;
       // A run card is re-rendered whenever the list refreshes: its button then is a new element.
       if (back && !back.isConnected && openerKey) {
-        const card = Array.from(doc.querySelectorAll<HTMLElement>('[data-run-id]')).find((c) => c.dataset.runId === openerKey!.runId);
-        back = card ? Array.from(card.querySelectorAll<HTMLElement>('button')).find((b) => b.textContent === openerKey!.text) ?? null : null;
+        const card = Array.from(doc.querySelectorAll<HTMLElement>('[data-run-id]')).find(
+          (c) => c.dataset.runId === openerKey!.runId,
+        );
+        back = card
+          ? (Array.from(card.querySelectorAll<HTMLElement>('button')).find((b) => b.textContent === openerKey!.text) ??
+            null)
+          : null;
       }
       opener = null;
       openerKey = null;

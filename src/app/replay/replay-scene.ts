@@ -42,11 +42,18 @@ export class ReplayScene {
   private measure = true;
 
   /** On its own canvas, or on a renderer lent by the page (sharedGl in scene.ts), drawing into that one's canvas. */
-  constructor(target: HTMLCanvasElement | THREE.WebGLRenderer, quality: Quality = 'high', opts: { keepBuffer?: boolean } = {}) {
+  constructor(
+    target: HTMLCanvasElement | THREE.WebGLRenderer,
+    quality: Quality = 'high',
+    opts: { keepBuffer?: boolean } = {},
+  ) {
     this.stage = createStage(target, quality);
-    const canvas = this.canvas = this.stage.renderer.domElement;
+    const canvas = (this.canvas = this.stage.renderer.domElement);
     this.keepBuffer = opts.keepBuffer === true;
-    if (this.keepBuffer && typeof ResizeObserver !== 'undefined') new ResizeObserver(() => { this.measure = true; }).observe(canvas);
+    if (this.keepBuffer && typeof ResizeObserver !== 'undefined')
+      new ResizeObserver(() => {
+        this.measure = true;
+      }).observe(canvas);
     this.meshes = new RagdollMeshes(this.stage.scene, 1);
     this.meshes.setVisibleCount(1);
     this.meshes.setColor(0, REPLAY_COLOR);
@@ -78,7 +85,9 @@ export class ReplayScene {
     this.playback.paused = paused;
     this.playback.speed = speed;
     // Jump the camera to the new ragdoll rather than gliding across the arena.
-    const px = poses[0], py = poses[1], pz = poses[2];
+    const px = poses[0],
+      py = poses[1],
+      pz = poses[2];
     const offset = new THREE.Vector3().subVectors(this.stage.camera.position, this.rig.target);
     this.rig.target.set(px, 0.8, pz);
     this.stage.camera.position.copy(this.rig.target).add(offset);
@@ -94,7 +103,8 @@ export class ReplayScene {
    */
   firstShown(maxMs = Infinity): Promise<void> {
     // A hidden page begins no animation frames: nothing would be shown to wait for.
-    if (!this.poses || !this.raf || (!this.stampPending && this.shownIn === 0) || this.canvas.ownerDocument.hidden) return Promise.resolve();
+    if (!this.poses || !this.raf || (!this.stampPending && this.shownIn === 0) || this.canvas.ownerDocument.hidden)
+      return Promise.resolve();
     return new Promise((resolve) => {
       this.shownWaiters.push(resolve);
       if (Number.isFinite(maxMs)) setTimeout(resolve, maxMs);
@@ -118,7 +128,9 @@ export class ReplayScene {
     this.meshes.commit();
   }
 
-  get lastFrame(): number { return this.playback.lastFrame; }
+  get lastFrame(): number {
+    return this.playback.lastFrame;
+  }
 
   seek(frame: number): void {
     this.playback.frame = Math.max(0, Math.min(Math.round(frame), this.playback.lastFrame));
@@ -160,12 +172,18 @@ export class ReplayScene {
     if (!this.keepBuffer) this.stage.resize();
     else if (this.measure) {
       this.measure = false;
-      const w = this.canvas.clientWidth, h = this.canvas.clientHeight;
+      const w = this.canvas.clientWidth,
+        h = this.canvas.clientHeight;
       const cam = this.stage.camera;
-      if (w > 0 && h > 0 && cam.aspect !== w / h) { cam.aspect = w / h; cam.updateProjectionMatrix(); }
+      if (w > 0 && h > 0 && cam.aspect !== w / h) {
+        cam.aspect = w / h;
+        cam.updateProjectionMatrix();
+      }
     }
     const pb = this.playback;
-    let x = Number.NaN, y = 0, z = 0;
+    let x = Number.NaN,
+      y = 0,
+      z = 0;
     if (this.poses) {
       pb.advance(dt);
       if (pb.sample(0, this.at)) {
@@ -173,7 +191,9 @@ export class ReplayScene {
         this.decor.frame(this.at.alpha < 0.5 ? this.at.a : this.at.b, this.poses);
         this.meshes.commit();
         const p = this.meshes.pelvisPositions;
-        x = p[0]; y = p[1]; z = p[2];
+        x = p[0];
+        y = p[1];
+        z = p[2];
       }
       this.onFrame(pb.time, pb.frame);
     }

@@ -10,7 +10,14 @@ import { APP_VERSION } from '../../core/version.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import type { Evaluator } from '../../workers/evaluator.ts';
-import { candidateCount, formatExact, GenomeCache, replayCandidate, recordedCandidate, type ReplayOutcome } from '../../core/runfile/replay.ts';
+import {
+  candidateCount,
+  formatExact,
+  GenomeCache,
+  replayCandidate,
+  recordedCandidate,
+  type ReplayOutcome,
+} from '../../core/runfile/replay.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import { ReplayScene } from './replay-scene.ts';
 import { renderQuality } from '../render-quality.ts';
@@ -25,7 +32,11 @@ import { ScenarioPanel } from '../scenario/scenario-panel.ts';
 import { modalFocus } from './modal-focus.ts';
 import { watchContextLoss } from '../gl-loss.ts';
 
-export interface ReplayRun { id: string; name: string; run: RunFile }
+export interface ReplayRun {
+  id: string;
+  name: string;
+  run: RunFile;
+}
 
 /** A candidate's motion known before its re-simulation ends (the walker's, shipped with the page): played at once. */
 export interface KnownMotion {
@@ -41,7 +52,11 @@ export interface ReplayView {
    * Covers the page at once with a title and a progress line, before the run is at hand; with
    * `early`, that motion plays meanwhile (open() with the same poses as `known` plays on undisturbed).
    */
-  showPending(title: string, progress: string, early?: { task: TaskConfig; poses: Float32Array; lastFrame: number }): void;
+  showPending(
+    title: string,
+    progress: string,
+    early?: { task: TaskConfig; poses: Float32Array; lastFrame: number },
+  ): void;
   /**
    * Opens the replay of `run` at a generation (default: the last) and candidate (default: its
    * best). With `known` for that candidate, its motion plays while the re-simulation checks it.
@@ -60,7 +75,12 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8];
 const FIRST_FRAME_WAIT_MS = 1000;
 const CURVE_COLORS = ['#3ddc84', '#7aa7ff', '#ffd166', '#c792ea', '#ff8a65'];
 
-function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: Partial<Record<string, string>> = {}, ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
+function h<K extends keyof HTMLElementTagNameMap>(
+  doc: Document,
+  tag: K,
+  props: Partial<Record<string, string>> = {},
+  ...children: (Node | string)[]
+): HTMLElementTagNameMap[K] {
   const el = doc.createElement(tag);
   for (const [k, v] of Object.entries(props)) {
     if (v === undefined) continue;
@@ -72,7 +92,10 @@ function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: 
   return el;
 }
 
-interface LentCanvas { take(): void; giveBack(): void }
+interface LentCanvas {
+  take(): void;
+  giveBack(): void;
+}
 
 /**
  * Moves the page's canvas into the replay in place of the replay's own (a moved canvas keeps its
@@ -96,70 +119,160 @@ function lendCanvas(page: HTMLCanvasElement, slot: HTMLCanvasElement): LentCanva
   };
 }
 
-export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenChange?(open: boolean): void }): ReplayView {
+export function createReplayView(
+  doc: Document,
+  opts: { pool: Evaluator; onOpenChange?(open: boolean): void },
+): ReplayView {
   const sim = poolSimulator(opts.pool);
   const cache = new GenomeCache();
 
   // ---- DOM ----
   const title = h(doc, 'h2', { class: 'replay-title' });
-  const closeBtn = h(doc, 'button', { type: 'button', class: 'replay-close', title: 'Leave replay mode (Esc)', text: 'Close replay' });
+  const closeBtn = h(doc, 'button', {
+    type: 'button',
+    class: 'replay-close',
+    title: 'Leave replay mode (Esc)',
+    text: 'Close replay',
+  });
   const genSelect = h(doc, 'select', { 'data-testid': 'replay-generation', 'aria-label': 'Generation' });
   const candSelect = h(doc, 'select', { 'data-testid': 'replay-candidate', 'aria-label': 'Candidate' });
   const prevBtn = h(doc, 'button', { type: 'button', title: 'Previous candidate (←)', text: '◀ prev' });
   const nextBtn = h(doc, 'button', { type: 'button', title: 'Next candidate (→)', text: 'next ▶' });
-  const playBtn = h(doc, 'button', { type: 'button', class: 'replay-play', title: 'Play / pause (space)', text: 'Pause' });
+  const playBtn = h(doc, 'button', {
+    type: 'button',
+    class: 'replay-play',
+    title: 'Play / pause (space)',
+    text: 'Pause',
+  });
   const restartBtn = h(doc, 'button', { type: 'button', title: 'Play from the start', text: 'Restart' });
-  const scrub = h(doc, 'input', { type: 'range', min: '0', max: '0', step: '1', value: '0', class: 'replay-scrub', 'aria-label': 'Timeline', 'data-testid': 'replay-scrubber' });
+  const scrub = h(doc, 'input', {
+    type: 'range',
+    min: '0',
+    max: '0',
+    step: '1',
+    value: '0',
+    class: 'replay-scrub',
+    'aria-label': 'Timeline',
+    'data-testid': 'replay-scrubber',
+  });
   const timeOut = h(doc, 'span', { class: 'replay-time', text: '0.00 s' });
   const speedSelect = h(doc, 'select', { 'aria-label': 'Playback speed', title: 'Playback speed' });
   for (const s of SPEEDS) speedSelect.append(h(doc, 'option', { value: String(s), text: `${s}x` }));
   speedSelect.value = '1';
-  const followBtn = h(doc, 'button', { type: 'button', title: 'Toggle the follow camera (drag to orbit, wheel to zoom either way)', text: 'Camera: follow' });
+  const followBtn = h(doc, 'button', {
+    type: 'button',
+    title: 'Toggle the follow camera (drag to orbit, wheel to zoom either way)',
+    text: 'Camera: follow',
+  });
   const canvas = h(doc, 'canvas', { class: 'replay-canvas' });
   // Play mode (src/app/play): the replay pauses underneath and goes on where it was.
   const play = playEntry(doc, { pause: () => scene?.stop(), resume: () => scene?.start() });
   // Per-scenario results and a picker that re-simulates one scenario (src/app/scenario).
-  const scenarioPanel = new ScenarioPanel(doc, { pool: opts.pool, play, load: (task, poses, last) => {
-    const s = ensureScene();
-    if (!s) return;
-    s.load(task, poses, last);
-    scrub.max = String(s.lastFrame);
-    scrub.value = '0';
-    playing = poses;
-  } });
+  const scenarioPanel = new ScenarioPanel(doc, {
+    pool: opts.pool,
+    play,
+    load: (task, poses, last) => {
+      const s = ensureScene();
+      if (!s) return;
+      s.load(task, poses, last);
+      scrub.max = String(s.lastFrame);
+      scrub.value = '0';
+      playing = poses;
+    },
+  });
   const recordedOut = h(doc, 'output', { 'data-testid': 'recorded-fitness', class: 'replay-number' });
   const replayedOut = h(doc, 'output', { 'data-testid': 'replayed-fitness', class: 'replay-number' });
   const recordedHash = h(doc, 'code', { 'data-testid': 'recorded-hash' });
   const replayedHash = h(doc, 'code', { 'data-testid': 'replayed-hash' });
-  const badge = h(doc, 'div', { 'data-testid': 'replay-badge', class: 'replay-badge', 'data-state': 'idle', role: 'status' });
+  const badge = h(doc, 'div', {
+    'data-testid': 'replay-badge',
+    class: 'replay-badge',
+    'data-state': 'idle',
+    role: 'status',
+  });
   const termsBody = h(doc, 'tbody');
   const gaitBody = h(doc, 'tbody');
   const gaitTable = h(doc, 'table', { class: 'replay-terms', 'data-testid': 'replay-gait' }, gaitBody);
-  const gaitHead = h(doc, 'h3', { text: 'Walking, strictly judged (re-simulated)', title: 'The gait report: through the episode and one extra second after it' });
+  const gaitHead = h(doc, 'h3', {
+    text: 'Walking, strictly judged (re-simulated)',
+    title: 'The gait report: through the episode and one extra second after it',
+  });
   const notes = h(doc, 'p', { class: 'replay-notes' });
   const chartCanvas = h(doc, 'canvas', { class: 'replay-chart', 'data-testid': 'replay-chart' });
 
-  const row = (label: string, a: Node, b: Node) => h(doc, 'tr', {}, h(doc, 'th', { text: label }), h(doc, 'td', {}, a), h(doc, 'td', {}, b));
-  const results = h(doc, 'table', { class: 'replay-results' },
-    h(doc, 'thead', {}, h(doc, 'tr', {}, h(doc, 'th'), h(doc, 'th', { text: 'recorded' }), h(doc, 'th', { text: 're-simulated' }))),
+  const row = (label: string, a: Node, b: Node) =>
+    h(doc, 'tr', {}, h(doc, 'th', { text: label }), h(doc, 'td', {}, a), h(doc, 'td', {}, b));
+  const results = h(
+    doc,
+    'table',
+    { class: 'replay-results' },
+    h(
+      doc,
+      'thead',
+      {},
+      h(doc, 'tr', {}, h(doc, 'th'), h(doc, 'th', { text: 'recorded' }), h(doc, 'th', { text: 're-simulated' })),
+    ),
     h(doc, 'tbody', {}, row('fitness', recordedOut, replayedOut), row('trajectory hash', recordedHash, replayedHash)),
   );
-  const termsTable = h(doc, 'table', { class: 'replay-terms' },
-    h(doc, 'thead', {}, h(doc, 'tr', {}, h(doc, 'th', { text: 'term' }), h(doc, 'th', { text: 'recorded' }), h(doc, 'th', { text: 're-simulated' }))),
+  const termsTable = h(
+    doc,
+    'table',
+    { class: 'replay-terms' },
+    h(
+      doc,
+      'thead',
+      {},
+      h(
+        doc,
+        'tr',
+        {},
+        h(doc, 'th', { text: 'term' }),
+        h(doc, 'th', { text: 'recorded' }),
+        h(doc, 'th', { text: 're-simulated' }),
+      ),
+    ),
     termsBody,
   );
-  const side = h(doc, 'div', { class: 'replay-side' },
-    h(doc, 'div', { class: 'replay-pickers' },
+  const side = h(
+    doc,
+    'div',
+    { class: 'replay-side' },
+    h(
+      doc,
+      'div',
+      { class: 'replay-pickers' },
       h(doc, 'label', {}, 'Generation ', genSelect),
       h(doc, 'label', {}, 'Candidate ', candSelect),
       h(doc, 'div', { class: 'replay-step' }, prevBtn, nextBtn),
     ),
-    badge, results, scenarioPanel.el, h(doc, 'h3', { text: 'Fitness terms (final)' }), termsTable, gaitHead, gaitTable,
-    h(doc, 'h3', { text: 'Over time' }), chartCanvas, notes,
+    badge,
+    results,
+    scenarioPanel.el,
+    h(doc, 'h3', { text: 'Fitness terms (final)' }),
+    termsTable,
+    gaitHead,
+    gaitTable,
+    h(doc, 'h3', { text: 'Over time' }),
+    chartCanvas,
+    notes,
   );
-  const transport = h(doc, 'div', { class: 'replay-transport' }, playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn, play.button);
+  const transport = h(
+    doc,
+    'div',
+    { class: 'replay-transport' },
+    playBtn,
+    restartBtn,
+    scrub,
+    timeOut,
+    speedSelect,
+    followBtn,
+    play.button,
+  );
   const stageWrap = h(doc, 'div', { class: 'replay-stage' }, canvas, transport);
-  const el = h(doc, 'div', { class: 'replay-overlay', 'data-testid': 'replay-view', role: 'dialog', 'aria-label': 'Replay' },
+  const el = h(
+    doc,
+    'div',
+    { class: 'replay-overlay', 'data-testid': 'replay-view', role: 'dialog', 'aria-label': 'Replay' },
     h(doc, 'div', { class: 'replay-head' }, title, closeBtn),
     h(doc, 'div', { class: 'replay-body' }, stageWrap, side),
   );
@@ -167,7 +280,12 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   doc.body.append(el);
   const modal = modalFocus(el);
   /** Shown while the 3D view's WebGL context is lost (the numbers go on; three rebuilds its state when it is back). */
-  const glLost = h(doc, 'p', { class: 'replay-gl-lost', 'data-testid': 'replay-gl-lost', role: 'status', text: 'The 3D view lost its WebGL context (the browser took it back); it returns when the browser restores it. The numbers below are unaffected.' });
+  const glLost = h(doc, 'p', {
+    class: 'replay-gl-lost',
+    'data-testid': 'replay-gl-lost',
+    role: 'status',
+    text: 'The 3D view lost its WebGL context (the browser took it back); it returns when the browser restores it. The numbers below are unaffected.',
+  });
   glLost.hidden = true;
   stageWrap.prepend(glLost);
   const opening = () => {
@@ -179,7 +297,8 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
 
   // ---- state ----
   let current: ReplayRun | null = null;
-  let gen = 0, cand = 0;
+  let gen = 0,
+    cand = 0;
   let token = 0;
   let scene: ReplayScene | null = null;
   let chart: TimeChart | null = null;
@@ -199,7 +318,9 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     try {
       const shared = sharedGl.renderer;
       // A borrowed canvas on a software rasteriser keeps its drawing buffer (see ReplayScene).
-      scene = new ReplayScene(shared ?? canvas, renderQuality().quality, { keepBuffer: shared !== null && renderQuality().software });
+      scene = new ReplayScene(shared ?? canvas, renderQuality().quality, {
+        keepBuffer: shared !== null && renderQuality().software,
+      });
       if (shared) lent = lendCanvas(shared.domElement, canvas);
       lent?.take();
     } catch (e) {
@@ -207,11 +328,24 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       canvas.hidden = true;
       // Nothing can be drawn, so nothing can play: no transport but Play mode (which simulates without a view).
       for (const c of [playBtn, restartBtn, scrub, timeOut, speedSelect, followBtn]) c.hidden = true;
-      stageWrap.prepend(h(doc, 'p', { class: 'replay-no-webgl', 'data-testid': 'replay-no-webgl', text: `The 3D view is off because WebGL could not start (${sceneFailed}): there is no motion to play here; the replay's numbers, verdict and chart still work.` }));
+      stageWrap.prepend(
+        h(doc, 'p', {
+          class: 'replay-no-webgl',
+          'data-testid': 'replay-no-webgl',
+          text: `The 3D view is off because WebGL could not start (${sceneFailed}): there is no motion to play here; the replay's numbers, verdict and chart still work.`,
+        }),
+      );
       return null;
     }
     const sc = scene;
-    watchContextLoss(sc.canvas, { lost: () => { glLost.hidden = false; }, restored: () => { glLost.hidden = true; } });
+    watchContextLoss(sc.canvas, {
+      lost: () => {
+        glLost.hidden = false;
+      },
+      restored: () => {
+        glLost.hidden = true;
+      },
+    });
     // Called every animation frame: touch the DOM only when what it shows changes (the
     // comparisons read back plain properties, which costs no layout; other handlers write them too).
     let shownTime = '';
@@ -219,7 +353,10 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
       const f = String(frame);
       if (!scrubbing && scrub.value !== f) scrub.value = f;
       const time = `${t.toFixed(2)} s`;
-      if (time !== shownTime) { timeOut.textContent = time; shownTime = time; }
+      if (time !== shownTime) {
+        timeOut.textContent = time;
+        shownTime = time;
+      }
       const play = sc.playback.paused || frame >= sc.lastFrame ? 'Play' : 'Pause';
       if (playBtn.textContent !== play) playBtn.textContent = play;
       chart?.draw(t);
@@ -233,15 +370,23 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   };
 
   const fillGenerations = (run: RunFile) => {
-    genSelect.replaceChildren(...run.generations.map((g) => h(doc, 'option', { value: String(g.index), text: `${g.index} · best ${g.stats.best.toFixed(4)}` })));
+    genSelect.replaceChildren(
+      ...run.generations.map((g) =>
+        h(doc, 'option', { value: String(g.index), text: `${g.index} · best ${g.stats.best.toFixed(4)}` }),
+      ),
+    );
   };
 
   const fillCandidates = (run: RunFile, g: number) => {
     const rec = run.generations[g];
-    candSelect.replaceChildren(...rec.fitness.map((f, i) => h(doc, 'option', {
-      value: String(i),
-      text: `${i} · ${f.toFixed(4)}${rec.elite[i] ? ' · elite' : ''}${i === rec.stats.bestIndex ? ' · ★ best' : ''}`,
-    })));
+    candSelect.replaceChildren(
+      ...rec.fitness.map((f, i) =>
+        h(doc, 'option', {
+          value: String(i),
+          text: `${i} · ${f.toFixed(4)}${rec.elite[i] ? ' · elite' : ''}${i === rec.stats.bestIndex ? ' · ★ best' : ''}`,
+        }),
+      ),
+    );
   };
 
   const showRecorded = (run: RunFile, g: number, c: number) => {
@@ -252,7 +397,18 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     replayedHash.textContent = '…';
     gaitBody.replaceChildren();
     gaitHead.hidden = gaitTable.hidden = true;
-    termsBody.replaceChildren(...Object.entries(rec.terms).map(([name, v]) => h(doc, 'tr', { 'data-term': name }, h(doc, 'th', { text: name }), h(doc, 'td', { text: formatExact(v as number) }), h(doc, 'td', { text: '…' }))));
+    termsBody.replaceChildren(
+      ...Object.entries(rec.terms).map(([name, v]) =>
+        h(
+          doc,
+          'tr',
+          { 'data-term': name },
+          h(doc, 'th', { text: name }),
+          h(doc, 'td', { text: formatExact(v as number) }),
+          h(doc, 'td', { text: '…' }),
+        ),
+      ),
+    );
     prevBtn.disabled = c <= 0;
     nextBtn.disabled = c >= candidateCount(run, g) - 1;
   };
@@ -269,34 +425,70 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     }
     replayedOut.classList.toggle('replay-mismatch', !o.verdict.fitnessEqual);
     replayedHash.classList.toggle('replay-mismatch', !o.verdict.hashEqual);
-    play.set({ task: run.config.task, genome: o.genome, engine: run.engine, label: `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}` });
-    scenarioPanel.show(run, gen, cand, o.genome, o.result, `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}`);
-    setBadge(o.verdict.reproduced ? 'reproduced' : 'diverged', o.verdict.reproduced ? '✔ reproduced bit-for-bit' : `✘ ${o.verdict.label}`);
+    play.set({
+      task: run.config.task,
+      genome: o.genome,
+      engine: run.engine,
+      label: `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}`,
+    });
+    scenarioPanel.show(
+      run,
+      gen,
+      cand,
+      o.genome,
+      o.result,
+      `${current?.name ?? 'run'} · generation ${gen}, candidate ${cand}`,
+    );
+    setBadge(
+      o.verdict.reproduced ? 'reproduced' : 'diverged',
+      o.verdict.reproduced ? '✔ reproduced bit-for-bit' : `✘ ${o.verdict.label}`,
+    );
     const lines = [
       o.genomeSource === 'rebuilt'
         ? `Genome rebuilt from the run's log (GA operators re-run over generations 0–${o.recorded.generation}, no physics); simulated ${sim.where}.`
         : `Genome taken verbatim from the run's best genomes (the log could not be rebuilt); simulated ${sim.where}.`,
     ];
-    if (o.verbatimMatch !== null) lines.push(o.verbatimMatch ? 'It equals the genome the run kept verbatim, bit for bit.' : 'Warning: it differs from the genome the run kept verbatim.');
-    if (o.result.flags.nonFinite || o.result.flags.outOfArena) lines.push(`The episode ended early (${o.result.flags.nonFinite ? 'non-finite state' : 'left the arena'}) after ${o.result.steps} steps.`);
-    if (run.app.version !== APP_VERSION) lines.push(`Recorded with ${run.app.name} ${run.app.version}; this page is ${APP_VERSION}: a different version may simulate differently.`);
+    if (o.verbatimMatch !== null)
+      lines.push(
+        o.verbatimMatch
+          ? 'It equals the genome the run kept verbatim, bit for bit.'
+          : 'Warning: it differs from the genome the run kept verbatim.',
+      );
+    if (o.result.flags.nonFinite || o.result.flags.outOfArena)
+      lines.push(
+        `The episode ended early (${o.result.flags.nonFinite ? 'non-finite state' : 'left the arena'}) after ${o.result.steps} steps.`,
+      );
+    if (run.app.version !== APP_VERSION)
+      lines.push(
+        `Recorded with ${run.app.name} ${run.app.version}; this page is ${APP_VERSION}: a different version may simulate differently.`,
+      );
     notes.textContent = lines.join(' ');
 
     const g = o.result.gait;
     gaitHead.hidden = gaitTable.hidden = !g;
-    if (g) gaitBody.replaceChildren(...gaitRows(g).map(([label, value, title]) => h(doc, 'tr', { title }, h(doc, 'th', { text: label }), h(doc, 'td', { text: value }))));
+    if (g)
+      gaitBody.replaceChildren(
+        ...gaitRows(g).map(([label, value, title]) =>
+          h(doc, 'tr', { title }, h(doc, 'th', { text: label }), h(doc, 'td', { text: value })),
+        ),
+      );
 
     // The playback runs on through the judging second after the episode: what the report saw.
     const played = playedPoses(o.result);
     if (played.judged > 0) {
-      lines.push(`The playback goes on for ${(played.judged / run.config.task.stepHz).toFixed(1)} s after the episode (${run.config.task.episodeSeconds} s): the judging second of the gait report.`);
+      lines.push(
+        `The playback goes on for ${(played.judged / run.config.task.stepHz).toFixed(1)} s after the episode (${run.config.task.episodeSeconds} s): the judging second of the gait report.`,
+      );
     }
     const s = ensureScene();
     if (playing && samePoses(playing, played.poses)) {
       // The motion already on screen is the re-simulated one, float for float: it plays on undisturbed.
       lines.push('The motion shown from the start (shipped with the page) is this re-simulation, float for float.');
     } else if (s) {
-      if (playing) lines.push('The motion shown first (shipped with the page) differs from this re-simulation: the re-simulated one plays now.');
+      if (playing)
+        lines.push(
+          'The motion shown first (shipped with the page) differs from this re-simulation: the re-simulated one plays now.',
+        );
       s.load(run.config.task, played.poses, played.lastFrame);
       scrub.max = String(s.lastFrame);
       scrub.value = '0';
@@ -305,7 +497,15 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     notes.textContent = lines.join(' ');
     const series = episodeSeries(o.result.poses, run.config.task);
     chart ??= new TimeChart(chartCanvas);
-    chart.setData(series.time, series.curves.map((c, i) => ({ label: c.label, color: CURVE_COLORS[i % CURVE_COLORS.length], values: c.values, axis: c.axis })));
+    chart.setData(
+      series.time,
+      series.curves.map((c, i) => ({
+        label: c.label,
+        color: CURVE_COLORS[i % CURVE_COLORS.length],
+        values: c.values,
+        axis: c.axis,
+      })),
+    );
   };
 
   /** Shows candidate (g, c): the recorded values at once, the re-simulated ones when ready. */
@@ -313,7 +513,8 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     const r = current;
     if (!r) return;
     const my = ++token;
-    gen = g; cand = c;
+    gen = g;
+    cand = c;
     if (genSelect.value !== String(g)) genSelect.value = String(g);
     if (candSelect.options.length !== candidateCount(r.run, g) || candSelect.dataset.generation !== String(g)) {
       fillCandidates(r.run, g);
@@ -335,7 +536,10 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
         scrub.value = '0';
         playing = k.poses;
       }
-      setBadge('pending', `playing the recorded motion; re-simulating candidate ${c} of generation ${g} here to check it bit for bit …`);
+      setBadge(
+        'pending',
+        `playing the recorded motion; re-simulating candidate ${c} of generation ${g} here to check it bit for bit …`,
+      );
     } else sc?.clear();
     try {
       // The genome's rebuild (main thread) and the re-simulation (a worker) compete with the
@@ -383,9 +587,16 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     playBtn.textContent = pb.paused ? 'Play' : 'Pause';
   });
   restartBtn.addEventListener('click', () => scene?.restart());
-  scrub.addEventListener('input', () => { scrubbing = true; scene?.seek(Number(scrub.value)); });
-  scrub.addEventListener('change', () => { scrubbing = false; });
-  speedSelect.addEventListener('change', () => { if (scene) scene.playback.speed = Number(speedSelect.value); });
+  scrub.addEventListener('input', () => {
+    scrubbing = true;
+    scene?.seek(Number(scrub.value));
+  });
+  scrub.addEventListener('change', () => {
+    scrubbing = false;
+  });
+  speedSelect.addEventListener('change', () => {
+    if (scene) scene.playback.speed = Number(speedSelect.value);
+  });
   followBtn.addEventListener('click', () => {
     const rig = ensureScene()?.rig;
     if (!rig) return;
@@ -394,16 +605,29 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
   });
   closeBtn.addEventListener('click', () => view.close());
 
-  const typing = (t: EventTarget | null) => t instanceof HTMLElement && (t.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA'].includes(t.tagName)) && !(t instanceof HTMLInputElement && t.type === 'range');
+  const typing = (t: EventTarget | null) =>
+    t instanceof HTMLElement &&
+    (t.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA'].includes(t.tagName)) &&
+    !(t instanceof HTMLInputElement && t.type === 'range');
   doc.addEventListener('keydown', (e) => {
     if (el.hidden || e.altKey || e.ctrlKey || e.metaKey) return;
     // Escape leaves from anywhere in the replay, a picker or a field included (a dialog's promise);
     // not while play mode, stacked above it, has the keyboard.
-    if (e.key === 'Escape' && (el.contains(e.target as Node) || e.target === doc.body)) { view.close(); return; }
+    if (e.key === 'Escape' && (el.contains(e.target as Node) || e.target === doc.body)) {
+      view.close();
+      return;
+    }
     if (typing(e.target)) return;
-    if (e.key === 'ArrowLeft') { e.preventDefault(); step(-1); }
-    else if (e.key === 'ArrowRight') { e.preventDefault(); step(1); }
-    else if (e.key === ' ') { e.preventDefault(); playBtn.click(); }
+    if (e.key === 'ArrowLeft') {
+      e.preventDefault();
+      step(-1);
+    } else if (e.key === 'ArrowRight') {
+      e.preventDefault();
+      step(1);
+    } else if (e.key === ' ') {
+      e.preventDefault();
+      playBtn.click();
+    }
   });
 
   const view: ReplayView = {
@@ -459,7 +683,11 @@ export function createReplayView(doc: Document, opts: { pool: Evaluator; onOpenC
     },
     close() {
       token++;
-      if (!el.hidden) { el.hidden = true; modal.closed(); opts.onOpenChange?.(false); }
+      if (!el.hidden) {
+        el.hidden = true;
+        modal.closed();
+        opts.onOpenChange?.(false);
+      }
       scene?.stop();
       lent?.giveBack();
       current = null;

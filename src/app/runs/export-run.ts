@@ -7,7 +7,12 @@ import type { RunStore } from '../store/run-store.ts';
 
 /** A file name from a run name: letters, digits, dot, dash and underscore only. */
 export function exportFileName(name: string): string {
-  const base = name.normalize('NFKD').replace(/[^\w.-]+/g, '-').replace(/-+/g, '-').replace(/^-|-$/g, '').slice(0, 80);
+  const base = name
+    .normalize('NFKD')
+    .replace(/[^\w.-]+/g, '-')
+    .replace(/-+/g, '-')
+    .replace(/^-|-$/g, '')
+    .slice(0, 80);
   return `${base || 'run'}.json`;
 }
 

@@ -42,11 +42,17 @@ export interface ImportOptions {
 }
 
 export function formatBytes(n: number): string {
-  return n >= 1024 * 1024 ? `${(n / (1024 * 1024)).toFixed(1)} MB` : n >= 1024 ? `${(n / 1024).toFixed(1)} KB` : `${n} bytes`;
+  return n >= 1024 * 1024
+    ? `${(n / (1024 * 1024)).toFixed(1)} MB`
+    : n >= 1024
+      ? `${(n / 1024).toFixed(1)} KB`
+      : `${n} bytes`;
 }
 
 function tooBig(source: string, bytes: number, max: number): ImportError {
-  return new ImportError(`${safeText(source, 200)} is ${formatBytes(bytes)}; run files larger than ${formatBytes(max)} are refused.`);
+  return new ImportError(
+    `${safeText(source, 200)} is ${formatBytes(bytes)}; run files larger than ${formatBytes(max)} are refused.`,
+  );
 }
 
 /** Validates `text` as a run file and stores it. Nothing is written unless every check passes. */
@@ -55,21 +61,32 @@ export async function importRunText(store: RunStore, text: string, opts: ImportO
   const max = opts.maxBytes ?? MAX_RUN_FILE_BYTES;
   if (text.length > max) throw tooBig(opts.source, text.length, max);
   // A shared link to a page about the run (a repository view, a login page) instead of the file itself.
-  if (/^\s*</.test(text)) throw new ImportError(`${opts.source} is a web page (HTML), not a run file: link to the .json file itself (on GitHub, its "Raw" address).`);
+  if (/^\s*</.test(text))
+    throw new ImportError(
+      `${opts.source} is a web page (HTML), not a run file: link to the .json file itself (on GitHub, its "Raw" address).`,
+    );
   let run: RunFile;
   try {
     run = opts.parsed ?? parseRunFile(text, opts.source);
   } catch (e) {
     const msg = e instanceof Error ? e.message : String(e);
     // The file's own strings (key names, values) are escaped and bounded before they are shown.
-    throw new ImportError(safeLines(msg.includes(opts.source) ? msg : `${opts.source}: ${msg}`, 20).join('\n'), { cause: e });
+    throw new ImportError(safeLines(msg.includes(opts.source) ? msg : `${opts.source}: ${msg}`, 20).join('\n'), {
+      cause: e,
+    });
   }
   // What the log implies (elites, best list, stats, terms, status), as the CLI's loader checks
   // it: a replay of an inconsistent file would vouch for the wrong genome, a resume carry the
   // damage on. A log that no longer rebuilds is allowed (the replay says so), as for --replay.
   if (!opts.parsed) {
     const problems = consistencyProblems(run, { allowUnrebuilt: true });
-    if (problems.length) throw new ImportError(safeLines(`${opts.source}: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`, 20).join('\n'));
+    if (problems.length)
+      throw new ImportError(
+        safeLines(
+          `${opts.source}: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`,
+          20,
+        ).join('\n'),
+      );
   }
   const duplicateOf = (await store.findSameRun?.(run)) ?? [];
   if (duplicateOf.length > 0 && !(await opts.confirmDuplicate(duplicateOf, run))) {
@@ -86,18 +103,28 @@ export function nameFromSource(source: string): string | undefined {
   const path = source.split(/[?#]/)[0];
   const base = path.split(/[\\/]/).filter(Boolean).pop() ?? '';
   let name = base;
-  try { name = decodeURIComponent(base); } catch { /* keep it raw */ }
+  try {
+    name = decodeURIComponent(base);
+  } catch {
+    /* keep it raw */
+  }
   name = name.replace(/\.json$/i, '').trim();
   return name.length > 0 && name.length <= 200 && !/^[a-z]+:$/i.test(name) ? name : undefined;
 }
 
 /** Reads a picked or dropped file, refusing one over the size limit before reading it. */
-export async function readRunFile(file: Pick<File, 'name' | 'size' | 'text'>, maxBytes = MAX_RUN_FILE_BYTES): Promise<string> {
+export async function readRunFile(
+  file: Pick<File, 'name' | 'size' | 'text'>,
+  maxBytes = MAX_RUN_FILE_BYTES,
+): Promise<string> {
   if (file.size > maxBytes) throw tooBig(file.name, file.size, maxBytes);
   try {
     return await file.text();
   } catch (e) {
-    throw new ImportError(`${safeText(file.name, 200)} could not be read: ${safeText(e instanceof Error ? e.message : String(e))}`, { cause: e });
+    throw new ImportError(
+      `${safeText(file.name, 200)} could not be read: ${safeText(e instanceof Error ? e.message : String(e))}`,
+      { cause: e },
+    );
   }
 }
 
@@ -109,20 +136,38 @@ export const FETCH_STALL_MS = 30_000;
  * body passes the size limit instead of buffering an arbitrarily large download, and gives up
  * on a server that stalls (no data for `stallMs`) instead of leaving the import pending forever.
  */
-export async function fetchRunText(url: string, fetchFn: typeof fetch = fetch, maxBytes = MAX_RUN_FILE_BYTES, stallMs = FETCH_STALL_MS): Promise<string> {
+export async function fetchRunText(
+  url: string,
+  fetchFn: typeof fetch = fetch,
+  maxBytes = MAX_RUN_FILE_BYTES,
+  stallMs = FETCH_STALL_MS,
+): Promise<string> {
   const shown = safeText(url, 200);
   const ctl = new AbortController();
   let timer: ReturnType<typeof setTimeout> | undefined;
   let stalled: () => void = () => {};
-  const stall = new Promise<never>((_, reject) => { stalled = () => reject(new ImportError(`${shown} stopped sending: nothing arrived for ${Math.round(stallMs / 1000)} s, so the import was cancelled. Try again, or download the file and open it here.`)); });
+  const stall = new Promise<never>((_, reject) => {
+    stalled = () =>
+      reject(
+        new ImportError(
+          `${shown} stopped sending: nothing arrived for ${Math.round(stallMs / 1000)} s, so the import was cancelled. Try again, or download the file and open it here.`,
+        ),
+      );
+  });
   stall.catch(() => {});
   const arm = () => {
     clearTimeout(timer);
     // The stall error first: the abort then rejects the pending read, which the race has already settled.
-    timer = setTimeout(() => { stalled(); ctl.abort(); }, stallMs);
+    timer = setTimeout(() => {
+      stalled();
+      ctl.abort();
+    }, stallMs);
   };
   /** `p`, or the stall error once nothing has arrived for stallMs. */
-  const watched = <T>(p: Promise<T>): Promise<T> => { arm(); return Promise.race([p, stall]); };
+  const watched = <T>(p: Promise<T>): Promise<T> => {
+    arm();
+    return Promise.race([p, stall]);
+  };
   try {
     return await fetchBody(url, shown, fetchFn, maxBytes, ctl.signal, watched);
   } finally {
@@ -130,15 +175,28 @@ export async function fetchRunText(url: string, fetchFn: typeof fetch = fetch, m
   }
 }
 
-async function fetchBody(url: string, shown: string, fetchFn: typeof fetch, maxBytes: number, signal: AbortSignal, watched: <T>(p: Promise<T>) => Promise<T>): Promise<string> {
+async function fetchBody(
+  url: string,
+  shown: string,
+  fetchFn: typeof fetch,
+  maxBytes: number,
+  signal: AbortSignal,
+  watched: <T>(p: Promise<T>) => Promise<T>,
+): Promise<string> {
   let res: Response;
   try {
     res = await watched(fetchFn(url, { signal }));
   } catch (e) {
     if (e instanceof ImportError) throw e;
-    throw new ImportError(`${shown} could not be fetched (${safeText(e instanceof Error ? e.message : String(e))}). Is the address right, and does its server allow cross-origin requests (CORS)?`, { cause: e });
+    throw new ImportError(
+      `${shown} could not be fetched (${safeText(e instanceof Error ? e.message : String(e))}). Is the address right, and does its server allow cross-origin requests (CORS)?`,
+      { cause: e },
+    );
   }
-  if (!res.ok) throw new ImportError(`${shown} could not be fetched: HTTP ${res.status}${res.statusText ? ` ${safeText(res.statusText, 100)}` : ''}.`);
+  if (!res.ok)
+    throw new ImportError(
+      `${shown} could not be fetched: HTTP ${res.status}${res.statusText ? ` ${safeText(res.statusText, 100)}` : ''}.`,
+    );
   const declared = Number(res.headers.get('content-length'));
   if (Number.isFinite(declared) && declared > maxBytes) throw tooBig(url, declared, maxBytes);
   if (!res.body) return watched(res.text());
@@ -164,6 +222,9 @@ async function fetchBody(url: string, shown: string, fetchFn: typeof fetch, maxB
   }
   const all = new Uint8Array(total);
   let o = 0;
-  for (const c of chunks) { all.set(c, o); o += c.byteLength; }
+  for (const c of chunks) {
+    all.set(c, o);
+    o += c.byteLength;
+  }
   return new TextDecoder('utf-8').decode(all);
 }

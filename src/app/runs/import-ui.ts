@@ -24,7 +24,10 @@ export function wireImports(opts: {
   const askDuplicate = (existing: RunSummary[]) =>
     messages.ask(
       `This run is already stored as "${existing.map((r) => r.name).join('", "')}". Import another copy under a new name?`,
-      [{ label: 'Keep both', value: true }, { label: 'Skip', value: false }],
+      [
+        { label: 'Keep both', value: true },
+        { label: 'Skip', value: false },
+      ],
     );
 
   const run = async (source: string, getText: () => Promise<string>): Promise<ImportOutcome | null> => {

@@ -25,7 +25,11 @@ export function createMessageArea(doc: Document): MessageArea {
   let pendingDefault: unknown = undefined;
 
   const settle = () => {
-    if (pending) { const p = pending; pending = null; p(pendingDefault); }
+    if (pending) {
+      const p = pending;
+      pending = null;
+      p(pendingDefault);
+    }
   };
   const render = (kind: MessageKind, text: string) => {
     el.replaceChildren();
@@ -43,7 +47,12 @@ export function createMessageArea(doc: Document): MessageArea {
     show(kind, text) {
       settle();
       render(kind, text);
-      el.append(dismissButton(doc, 'runs-message-close', () => { el.hidden = true; el.replaceChildren(); }));
+      el.append(
+        dismissButton(doc, 'runs-message-close', () => {
+          el.hidden = true;
+          el.replaceChildren();
+        }),
+      );
     },
     ask(text, choices) {
       settle();
@@ -66,7 +75,11 @@ export function createMessageArea(doc: Document): MessageArea {
         }
       });
     },
-    clear() { settle(); el.hidden = true; el.replaceChildren(); },
+    clear() {
+      settle();
+      el.hidden = true;
+      el.replaceChildren();
+    },
   };
 }
 

@@ -11,7 +11,18 @@ import { wireImports } from './import-ui.ts';
 import { createMessageArea, errorText } from './messages.ts';
 import { createRunDetail } from './run-detail.ts';
 import { renderRunsTable } from './runs-table.ts';
-import { knownMotion, loadWalkerRun, prefetchWalker, SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, shippedWalkerFiles, storeWalker, warmEngine, type ShippedRunKey } from './watch-walker.ts';
+import {
+  knownMotion,
+  loadWalkerRun,
+  prefetchWalker,
+  SHIPPED_RUN_KEYS,
+  SHIPPED_RUNS,
+  shippedRunKey,
+  shippedWalkerFiles,
+  storeWalker,
+  warmEngine,
+  type ShippedRunKey,
+} from './watch-walker.ts';
 import './runs.css';
 
 export interface RunsContext {
@@ -39,7 +50,8 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   h2.textContent = 'Runs';
   const importLabel = doc.createElement('label');
   importLabel.className = 'runs-import';
-  importLabel.title = 'Import a run file (.json) written by this page or by npm run headless. You can also drop a file anywhere on the page, or open the page with ?run=<url>.';
+  importLabel.title =
+    'Import a run file (.json) written by this page or by npm run headless. You can also drop a file anywhere on the page, or open the page with ?run=<url>.';
   const input = doc.createElement('input');
   input.type = 'file';
   input.accept = '.json,application/json';
@@ -54,7 +66,10 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   const messages = createMessageArea(doc);
   const list = doc.createElement('div');
   list.className = 'runs-list';
-  const detail = createRunDetail(doc, (id, g, c) => void openReplay(id, g, c).catch(fail(`Could not replay generation ${g}`)));
+  const detail = createRunDetail(
+    doc,
+    (id, g, c) => void openReplay(id, g, c).catch(fail(`Could not replay generation ${g}`)),
+  );
   panel.append(header, messages.el, list, detail.el);
 
   detail.el.addEventListener('run-detail-hidden', () => {
@@ -70,10 +85,12 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     const r = runs.find((x) => x.id === id);
     const run = await store.getRun(id);
     detail.show(id, r?.name ?? id, run);
-    for (const tr of Array.from(list.querySelectorAll<HTMLElement>('[data-run-id]'))) tr.classList.toggle('run-open', tr.dataset.runId === id);
+    for (const tr of Array.from(list.querySelectorAll<HTMLElement>('[data-run-id]')))
+      tr.classList.toggle('run-open', tr.dataset.runId === id);
   }
 
-  const replayView = (): ReplayView => (replay ??= ctx.replayView?.() ?? createReplayView(doc, { pool: ctx.pool, onOpenChange: ctx.onReplayOpen }));
+  const replayView = (): ReplayView =>
+    (replay ??= ctx.replayView?.() ?? createReplayView(doc, { pool: ctx.pool, onOpenChange: ctx.onReplayOpen }));
 
   async function openReplay(id: string, generation?: number, candidate?: number): Promise<void> {
     const name = runs.find((x) => x.id === id)?.name ?? id;
@@ -82,11 +99,14 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   }
 
   async function resume(r: RunSummary): Promise<void> {
-    if (await ctx.onResume(r.id) === 'resuming') return;
-    const view = await messages.ask(`"${r.name}" is being evolved in another tab of this page, so it cannot be resumed here. Continue it in that tab, or look at it here, read-only.`, [
-      { label: 'View read-only', value: true },
-      { label: 'Dismiss', value: false },
-    ]);
+    if ((await ctx.onResume(r.id)) === 'resuming') return;
+    const view = await messages.ask(
+      `"${r.name}" is being evolved in another tab of this page, so it cannot be resumed here. Continue it in that tab, or look at it here, read-only.`,
+      [
+        { label: 'View read-only', value: true },
+        { label: 'Dismiss', value: false },
+      ],
+    );
     if (view) await openDetail(r.id);
   }
 
@@ -94,9 +114,10 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     open: (r: RunSummary) => void openDetail(r.id).catch(fail(`Could not open "${r.name}"`)),
     replay: (r: RunSummary) => void openReplay(r.id).catch(fail(`Could not replay "${r.name}"`)),
     resume: (r: RunSummary) => void resume(r).catch(fail(`Could not resume "${r.name}"`)),
-    exportRun: (r: RunSummary) => void exportRun(store, r.id, r.name, doc)
-      .then((file) => messages.show('success', `Exported "${r.name}" as ${file}.`))
-      .catch(fail(`Could not export "${r.name}"`)),
+    exportRun: (r: RunSummary) =>
+      void exportRun(store, r.id, r.name, doc)
+        .then((file) => messages.show('success', `Exported "${r.name}" as ${file}.`))
+        .catch(fail(`Could not export "${r.name}"`)),
     rename: async (r: RunSummary, name: string) => {
       try {
         await store.renameRun(r.id, name);
@@ -129,7 +150,8 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
       }
       list.replaceChildren(renderRunsTable(doc, runs, actions, detail.runId, ctx.liveId?.() ?? null));
       const open = detail.runId && runs.find((r) => r.id === detail.runId);
-      if (open && open.generations !== detail.generations) await openDetail(open.id).catch(fail(`Could not update "${open.name}"`));
+      if (open && open.generations !== detail.generations)
+        await openDetail(open.id).catch(fail(`Could not update "${open.name}"`));
     });
     return chain;
   }
@@ -160,18 +182,25 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     const files = key === 'walker' ? shippedWalkerFiles() : null;
     const run = files?.run ?? loadWalkerRun(fetch, key);
     const motion = files ? await files.motion : null;
-    if (motion && !view.el.hidden) view.showPending(name, 'playing the walker\'s recorded motion; reading its run file to check it …', motion);
+    if (motion && !view.el.hidden)
+      view.showPending(name, "playing the walker's recorded motion; reading its run file to check it …", motion);
     const w = await run;
     try {
       // Closed while loading: nothing more to show (the run is still stored).
       if (!view.el.hidden) {
         await view.open({ id: file, name, run: w.run }, w.generation, w.candidate, knownMotion(w, motion) ?? undefined);
-        messages.show('success', `Replaying ${file}: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`);
+        messages.show(
+          'success',
+          `Replaying ${file}: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`,
+        );
       }
     } finally {
       // Stored after the check, not beside it: writing the run's generations (and its first
       // frames) would hold up the genome's rebuild on the main thread, and so the verdict.
-      await storeWalker(store, w.text, key, w.run).then(() => refresh(), fail(`Could not keep ${file} in the runs list`));
+      await storeWalker(store, w.text, key, w.run).then(
+        () => refresh(),
+        fail(`Could not keep ${file} in the runs list`),
+      );
     }
   }
   /**
@@ -182,7 +211,8 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
    */
   async function playWhenWatched(watched: Promise<void>): Promise<void> {
     await watched;
-    const view = replayView(), b = view.el.querySelector<HTMLButtonElement>('[data-testid="play-toggle"]');
+    const view = replayView(),
+      b = view.el.querySelector<HTMLButtonElement>('[data-testid="play-toggle"]');
     if (b && !b.disabled && !view.el.hidden) b.click();
   }
   doc.getElementById('play-walker')?.addEventListener('click', (e) => {

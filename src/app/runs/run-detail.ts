@@ -14,7 +14,10 @@ export interface RunDetail {
   hide(): void;
 }
 
-export function createRunDetail(doc: Document, onReplay: (id: string, generation: number, candidate: number) => void): RunDetail {
+export function createRunDetail(
+  doc: Document,
+  onReplay: (id: string, generation: number, candidate: number) => void,
+): RunDetail {
   const el = doc.createElement('section');
   el.className = 'run-detail';
   el.dataset.testid = 'run-detail';
@@ -44,22 +47,29 @@ export function createRunDetail(doc: Document, onReplay: (id: string, generation
   close.addEventListener('click', () => detail.hide());
 
   const fact = (k: string, v: string) => {
-    const dt = doc.createElement('dt'); dt.textContent = k;
-    const dd = doc.createElement('dd'); dd.textContent = v;
+    const dt = doc.createElement('dt');
+    dt.textContent = k;
+    const dd = doc.createElement('dd');
+    dd.textContent = v;
     facts.append(dt, dd);
   };
 
   const detail: RunDetail = {
     el,
-    get runId() { return runId; },
-    get generations() { return generations; },
+    get runId() {
+      return runId;
+    },
+    get generations() {
+      return generations;
+    },
     show(id, name, run) {
       runId = id;
       generations = run.generations.length;
       el.hidden = false;
       title.textContent = name;
       facts.replaceChildren();
-      const t = run.config.task, ga = run.config.ga;
+      const t = run.config.task,
+        ga = run.config.ga;
       fact('created', new Date(run.createdAt).toLocaleString());
       fact('task', `${t.preset}, ${t.episodeSeconds} s at ${t.stepHz} Hz`);
       fact('encoding', t.encoding.name);
@@ -72,20 +82,32 @@ export function createRunDetail(doc: Document, onReplay: (id: string, generation
       fact('recorded with', `${run.app.name} ${run.app.version}, ${run.engine}`);
 
       // The chart measures its canvas: it must be visible (not hidden) when created.
-      chart ??= new FitnessChart(canvas, { onPick: (g, best) => { if (runId !== null) onReplay(runId, g, best); } });
+      chart ??= new FitnessChart(canvas, {
+        onPick: (g, best) => {
+          if (runId !== null) onReplay(runId, g, best);
+        },
+      });
       chart.clear();
       for (const g of run.generations) chart.push(g.stats);
 
       table.replaceChildren();
       const hr = table.createTHead().insertRow();
       for (const h of ['gen', 'best', 'mean', 'min', 'sims', '']) {
-        const th = doc.createElement('th'); th.textContent = h; hr.append(th);
+        const th = doc.createElement('th');
+        th.textContent = h;
+        hr.append(th);
       }
       const body = table.createTBody();
       for (const g of run.generations) {
         const tr = body.insertRow();
         tr.dataset.generation = String(g.index);
-        for (const v of [String(g.index), formatFitness(g.stats.best), formatFitness(g.stats.mean), formatFitness(g.stats.min), String(g.evaluated)]) {
+        for (const v of [
+          String(g.index),
+          formatFitness(g.stats.best),
+          formatFitness(g.stats.mean),
+          formatFitness(g.stats.min),
+          String(g.evaluated),
+        ]) {
           tr.insertCell().textContent = v;
         }
         tr.cells[4].title = `${g.evaluated} episodes simulated, ${g.reused} elite results reused`;

@@ -26,7 +26,13 @@ const STATUS_TEXT: Record<RunSummary['status'], string> = {
  * `liveId`: the run this tab is evolving right now. Its card says "running" whatever its stored
  * status (a resumed run is stored as stopped until its next generation is written).
  */
-export function renderRunsTable(doc: Document, runs: RunSummary[], actions: RowActions, openId: string | null = null, liveId: string | null = null): HTMLElement {
+export function renderRunsTable(
+  doc: Document,
+  runs: RunSummary[],
+  actions: RowActions,
+  openId: string | null = null,
+  liveId: string | null = null,
+): HTMLElement {
   if (runs.length === 0) {
     const p = doc.createElement('p');
     p.className = 'runs-empty';
@@ -89,22 +95,37 @@ function row(doc: Document, r: RunSummary, actions: RowActions, live: boolean): 
   meta.className = 'run-meta';
   const date = field(doc, 'date', formatDate(r.createdAt));
   date.title = r.createdAt;
-  meta.append(date, field(doc, 'task', r.task), field(doc, 'encoding', r.encoding), field(doc, 'gens', String(r.generations), 'run-generations'), field(doc, 'best', formatFitness(r.best), 'run-best'));
+  meta.append(
+    date,
+    field(doc, 'task', r.task),
+    field(doc, 'encoding', r.encoding),
+    field(doc, 'gens', String(r.generations), 'run-generations'),
+    field(doc, 'best', formatFitness(r.best), 'run-best'),
+  );
   const act = doc.createElement('div');
   act.className = 'run-actions';
   li.append(head, meta, act);
 
   const normal = (): void => {
     act.replaceChildren(
-      button(doc, 'Open', 'Show this run\'s generations and fitness chart', () => actions.open(r)),
-      button(doc, 'Replay', 'Re-simulate candidates of this run and compare with the recorded fitness', () => actions.replay(r)),
-      ...(r.status === 'complete' ? [] : [button(doc, 'Resume', 'Continue evolving from the last completed generation', () => actions.resume(r))]),
-      button(doc, 'Export', 'Download the run file (the same JSON format npm run headless writes)', () => actions.exportRun(r)),
+      button(doc, 'Open', "Show this run's generations and fitness chart", () => actions.open(r)),
+      button(doc, 'Replay', 'Re-simulate candidates of this run and compare with the recorded fitness', () =>
+        actions.replay(r),
+      ),
+      ...(r.status === 'complete'
+        ? []
+        : [button(doc, 'Resume', 'Continue evolving from the last completed generation', () => actions.resume(r))]),
+      button(doc, 'Export', 'Download the run file (the same JSON format npm run headless writes)', () =>
+        actions.exportRun(r),
+      ),
       button(doc, 'Rename', 'Rename this run', renaming),
-      button(doc, 'Delete', 'Delete this run from the browser\'s storage', confirming),
+      button(doc, 'Delete', "Delete this run from the browser's storage", confirming),
     );
     const replay = act.children[1] as HTMLButtonElement;
-    if (r.generations === 0) { replay.disabled = true; replay.title = 'No completed generation to replay yet'; }
+    if (r.generations === 0) {
+      replay.disabled = true;
+      replay.title = 'No completed generation to replay yet';
+    }
   };
 
   const renaming = (): void => {
@@ -114,14 +135,21 @@ function row(doc: Document, r: RunSummary, actions: RowActions, live: boolean): 
     input.maxLength = 200;
     input.setAttribute('aria-label', 'New name');
     const save = async () => {
-      if (input.value.trim() === r.name) { normal(); return; }
+      if (input.value.trim() === r.name) {
+        normal();
+        return;
+      }
       await actions.rename(r, input.value);
     };
     input.addEventListener('keydown', (e) => {
       if (e.key === 'Enter') void save();
       if (e.key === 'Escape') normal();
     });
-    act.replaceChildren(input, button(doc, 'Save', 'Save the new name', () => void save()), button(doc, 'Cancel', 'Keep the old name', normal));
+    act.replaceChildren(
+      input,
+      button(doc, 'Save', 'Save the new name', () => void save()),
+      button(doc, 'Cancel', 'Keep the old name', normal),
+    );
     input.focus();
     input.select();
   };
@@ -130,7 +158,11 @@ function row(doc: Document, r: RunSummary, actions: RowActions, live: boolean): 
     const q = doc.createElement('span');
     q.className = 'run-confirm';
     q.textContent = `Delete "${r.name}"? `;
-    act.replaceChildren(q, button(doc, 'Yes, delete', 'Delete this run and all its generations', () => void actions.remove(r)), button(doc, 'No', 'Keep this run', normal));
+    act.replaceChildren(
+      q,
+      button(doc, 'Yes, delete', 'Delete this run and all its generations', () => void actions.remove(r)),
+      button(doc, 'No', 'Keep this run', normal),
+    );
   };
 
   normal();

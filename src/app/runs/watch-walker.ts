@@ -90,13 +90,20 @@ export async function loadWalkerMotion(fetchFn: typeof fetch = fetch): Promise<S
  */
 let walkerFiles: { run: Promise<Walker>; motion: Promise<ShippedMotion | null> } | null = null;
 
-export function shippedWalkerFiles(fetchFn: typeof fetch = fetch): { run: Promise<Walker>; motion: Promise<ShippedMotion | null> } {
+export function shippedWalkerFiles(fetchFn: typeof fetch = fetch): {
+  run: Promise<Walker>;
+  motion: Promise<ShippedMotion | null>;
+} {
   if (walkerFiles) return walkerFiles;
   const files = { run: loadWalkerRun(fetchFn, 'walker'), motion: loadWalkerMotion(fetchFn) };
   walkerFiles = files;
-  const forget = () => { if (walkerFiles === files) walkerFiles = null; };
+  const forget = () => {
+    if (walkerFiles === files) walkerFiles = null;
+  };
   files.run.catch(forget);
-  void files.motion.then((m) => { if (!m) forget(); });
+  void files.motion.then((m) => {
+    if (!m) forget();
+  });
   return files;
 }
 
@@ -104,8 +111,13 @@ export function shippedWalkerFiles(fetchFn: typeof fetch = fetch): { run: Promis
  * Fetches the walker's files when the page is idle (or 3 s after the page asks, at the latest),
  * then hands the run to `ready` (warmEngine: the first episode a fresh engine runs is its slowest).
  */
-export function prefetchWalker(win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window, ready: (w: Walker) => void = () => {}): void {
-  const go = () => { shippedWalkerFiles().run.then(ready, () => {}); };
+export function prefetchWalker(
+  win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window,
+  ready: (w: Walker) => void = () => {},
+): void {
+  const go = () => {
+    shippedWalkerFiles().run.then(ready, () => {});
+  };
   if (win.requestIdleCallback) win.requestIdleCallback(go, { timeout: 3000 });
   else win.setTimeout(go, 1000);
 }
@@ -123,7 +135,10 @@ export function warmEngine(pool: Evaluator, w: Walker): Promise<void> {
   const best = w.run.best[0];
   if (!best) return Promise.resolve();
   const task = { ...w.run.config.task, episodeSeconds: Math.min(WARM_SECONDS, w.run.config.task.episodeSeconds) };
-  return pool.evaluate(task, [decodeGenome(best.genome)], { engine: w.run.engine }).then(() => {}, () => {});
+  return pool.evaluate(task, [decodeGenome(best.genome)], { engine: w.run.engine }).then(
+    () => {},
+    () => {},
+  );
 }
 
 /** The shipped motion as the replay's known motion, if it is exactly what it claims: this run's candidate, task and recorded hash. */
@@ -135,7 +150,12 @@ export function knownMotion(w: Walker, m: ShippedMotion | null): KnownMotion | n
 }
 
 /** Stores a shipped run (default: the walker) unless the library already has it; its id there. `parsed`: its text as loadWalkerRun read it. */
-export async function storeWalker(store: RunStore, text: string, key: ShippedRunKey = 'walker', parsed?: RunFile): Promise<string> {
+export async function storeWalker(
+  store: RunStore,
+  text: string,
+  key: ShippedRunKey = 'walker',
+  parsed?: RunFile,
+): Promise<string> {
   const { file, name } = SHIPPED_RUNS[key];
   const outcome = await importRunText(store, text, { source: file, name, confirmDuplicate: () => false, parsed });
   return outcome.kind === 'imported' ? outcome.id : outcome.duplicateOf[0].id;

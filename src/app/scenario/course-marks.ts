@@ -6,7 +6,9 @@
 import * as THREE from 'three';
 import type { TaskConfig } from '../../core/task.ts';
 
-const WAYPOINT = 0x7aa7ff, NEXT = 0xffd166, PATH = 0x3ddc84;
+const WAYPOINT = 0x7aa7ff,
+  NEXT = 0xffd166,
+  PATH = 0x3ddc84;
 /** Points of the path walked the line holds at most (older ones are dropped in halves). */
 const PATH_POINTS = 4096;
 
@@ -23,7 +25,10 @@ export class CourseMarks {
   constructor(scene: THREE.Scene) {
     this.pathGeo.setAttribute('position', new THREE.BufferAttribute(this.pathPos, 3));
     this.pathGeo.setDrawRange(0, 0);
-    const line = new THREE.Line(this.pathGeo, new THREE.LineBasicMaterial({ color: PATH, transparent: true, opacity: 0.8 }));
+    const line = new THREE.Line(
+      this.pathGeo,
+      new THREE.LineBasicMaterial({ color: PATH, transparent: true, opacity: 0.8 }),
+    );
     line.frustumCulled = false;
     this.group.add(line);
     scene.add(this.group);
@@ -38,7 +43,10 @@ export class CourseMarks {
     for (const m of this.marks) this.group.remove(m);
     this.marks = (task.waypoints ?? []).map((w) => {
       const g = new THREE.Group();
-      const ring = new THREE.Mesh(this.ringGeo, new THREE.MeshBasicMaterial({ color: WAYPOINT, transparent: true, opacity: 0.9 }));
+      const ring = new THREE.Mesh(
+        this.ringGeo,
+        new THREE.MeshBasicMaterial({ color: WAYPOINT, transparent: true, opacity: 0.9 }),
+      );
       ring.rotation.x = -Math.PI / 2;
       ring.scale.setScalar(w.radius);
       ring.position.y = 0.006;
@@ -54,7 +62,10 @@ export class CourseMarks {
   /** Highlights the waypoint the walker heads for (an index past the waypoints: none). */
   highlight(zone: number): void {
     this.marks.forEach((g, i) => {
-      for (const c of g.children) ((c as THREE.Mesh).material as THREE.MeshBasicMaterial).color.setHex(i === zone ? NEXT : i < zone ? 0x4a5568 : WAYPOINT);
+      for (const c of g.children)
+        ((c as THREE.Mesh).material as THREE.MeshBasicMaterial).color.setHex(
+          i === zone ? NEXT : i < zone ? 0x4a5568 : WAYPOINT,
+        );
     });
   }
 
@@ -80,7 +91,9 @@ export class CourseMarks {
       this.pathCount = PATH_POINTS / 2;
     }
     const o = this.pathCount++ * 3;
-    this.pathPos[o] = x; this.pathPos[o + 1] = y; this.pathPos[o + 2] = z;
+    this.pathPos[o] = x;
+    this.pathPos[o + 1] = y;
+    this.pathPos[o + 2] = z;
     (this.pathGeo.attributes.position as THREE.BufferAttribute).needsUpdate = true;
     this.pathGeo.setDrawRange(0, this.pathCount);
   }

@@ -57,12 +57,15 @@ export class ScenarioDecor {
     const t = this.task;
     if (!t || poses === this.tracked) return;
     this.tracked = poses;
-    const frames = Math.floor(poses.length / FRAME_FLOATS), o = PART.pelvis * POSE_STRIDE;
+    const frames = Math.floor(poses.length / FRAME_FLOATS),
+      o = PART.pelvis * POSE_STRIDE;
     const n = t.waypoints ? Math.floor((frames - 1) / PATH_EVERY) + 1 : 0;
     this.path = new Float32Array(n * 3);
     for (let k = 0; k < n; k++) {
       const f = k * PATH_EVERY * FRAME_FLOATS + o;
-      this.path[k * 3] = poses[f]; this.path[k * 3 + 1] = 0.02; this.path[k * 3 + 2] = poses[f + 2];
+      this.path[k * 3] = poses[f];
+      this.path[k * 3 + 1] = 0.02;
+      this.path[k * 3 + 2] = poses[f + 2];
     }
     // The zone headed for, as the controller moves on: once the pelvis is inside a waypoint.
     this.zones = null;
@@ -90,11 +93,17 @@ export class ScenarioDecor {
     this.arrows.show(a, poses, k * FRAME_FLOATS);
     if (this.path.length > 0) {
       const n = Math.min(this.path.length / 3, Math.floor(k / PATH_EVERY) + 1);
-      if (n !== this.shownPath) { this.course.setPath(this.path, n); this.shownPath = n; }
+      if (n !== this.shownPath) {
+        this.course.setPath(this.path, n);
+        this.shownPath = n;
+      }
     }
     if (this.zones) {
       const z = this.zones[Math.min(k, this.zones.length - 1)];
-      if (z !== this.shownZone) { this.course.highlight(z); this.shownZone = z; }
+      if (z !== this.shownZone) {
+        this.course.highlight(z);
+        this.shownZone = z;
+      }
     }
   }
 
@@ -105,5 +114,7 @@ export class ScenarioDecor {
   }
 
   /** The task's pushes in physics steps (for lists). */
-  get pushList(): readonly PushSteps[] { return this.pushes; }
+  get pushList(): readonly PushSteps[] {
+    return this.pushes;
+  }
 }

@@ -5,17 +5,30 @@
  * so that 3 cm bumps can be seen.
  */
 import * as THREE from 'three';
-import { BUMPS_BEHIND, groundHeight, groundModel, type GroundModel, type GroundTask } from '../../core/scenario/ground.ts';
+import {
+  BUMPS_BEHIND,
+  groundHeight,
+  groundModel,
+  type GroundModel,
+  type GroundTask,
+} from '../../core/scenario/ground.ts';
 
 /** Drawn slope: from SLOPE_BEHIND metres behind the start to SLOPE_AHEAD ahead, SLOPE_WIDTH across. */
-const SLOPE_BEHIND = 4, SLOPE_AHEAD = 60, SLOPE_WIDTH = 12;
+const SLOPE_BEHIND = 4,
+  SLOPE_AHEAD = 60,
+  SLOPE_WIDTH = 12;
 /** Lifted this far over the collider's surface so the stage's flat grid does not show through. */
 const LIFT = 0.003;
 
 export class GroundMesh {
   private mesh: THREE.Mesh | null = null;
   private key = '';
-  private readonly material = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.9, metalness: 0, side: THREE.DoubleSide });
+  private readonly material = new THREE.MeshStandardMaterial({
+    vertexColors: true,
+    roughness: 0.9,
+    metalness: 0,
+    side: THREE.DoubleSide,
+  });
 
   constructor(private readonly scene: THREE.Scene) {}
 
@@ -24,7 +37,11 @@ export class GroundMesh {
     const key = JSON.stringify([task.ground ?? null, task.start, task.target]);
     if (key === this.key) return;
     this.key = key;
-    if (this.mesh) { this.scene.remove(this.mesh); this.mesh.geometry.dispose(); this.mesh = null; }
+    if (this.mesh) {
+      this.scene.remove(this.mesh);
+      this.mesh.geometry.dispose();
+      this.mesh = null;
+    }
     const m = groundModel(task);
     if (m.kind === 'flat') return;
     this.mesh = new THREE.Mesh(m.kind === 'slope' ? slopeGeometry(m) : bumpsGeometry(m), this.material);
@@ -34,32 +51,51 @@ export class GroundMesh {
   }
 
   /** The mesh on screen (null: flat ground). For tests. */
-  get drawn(): THREE.Mesh | null { return this.mesh; }
+  get drawn(): THREE.Mesh | null {
+    return this.mesh;
+  }
 }
 
 /** A grid over (along, across) in the walk's frame, each vertex at the model's height there. */
-function grid(m: Exclude<GroundModel, { kind: 'flat' }>, along: number[], across: number[], height: (i: number, j: number, x: number, z: number) => number, range: [number, number]): THREE.BufferGeometry {
-  const nu = along.length, nv = across.length;
-  const pos = new Float32Array(nu * nv * 3), col = new Float32Array(nu * nv * 3);
-  const lo = new THREE.Color(0x26303f), hi = new THREE.Color(0x6b7f9e), c = new THREE.Color();
+function grid(
+  m: Exclude<GroundModel, { kind: 'flat' }>,
+  along: number[],
+  across: number[],
+  height: (i: number, j: number, x: number, z: number) => number,
+  range: [number, number],
+): THREE.BufferGeometry {
+  const nu = along.length,
+    nv = across.length;
+  const pos = new Float32Array(nu * nv * 3),
+    col = new Float32Array(nu * nv * 3);
+  const lo = new THREE.Color(0x26303f),
+    hi = new THREE.Color(0x6b7f9e),
+    c = new THREE.Color();
   for (let i = 0; i < nu; i++) {
     for (let j = 0; j < nv; j++) {
-      const a = along[i], b = across[j];
-      const x = m.sx + a * m.dx - b * m.dz, z = m.sz + a * m.dz + b * m.dx;
+      const a = along[i],
+        b = across[j];
+      const x = m.sx + a * m.dx - b * m.dz,
+        z = m.sz + a * m.dz + b * m.dx;
       const y = height(i, j, x, z);
       const k = (i * nv + j) * 3;
-      pos[k] = x; pos[k + 1] = y + LIFT; pos[k + 2] = z;
+      pos[k] = x;
+      pos[k + 1] = y + LIFT;
+      pos[k + 2] = z;
       const t = range[1] > range[0] ? (y - range[0]) / (range[1] - range[0]) : 0.5;
       // Every metre along the walk a lighter line: distance reads on a slope too.
       const line = Math.abs(a - Math.round(a)) < 0.02 ? 0.25 : 0;
       c.copy(lo).lerp(hi, Math.min(1, Math.max(0, t)) * 0.75 + line);
-      col[k] = c.r; col[k + 1] = c.g; col[k + 2] = c.b;
+      col[k] = c.r;
+      col[k + 1] = c.g;
+      col[k + 2] = c.b;
     }
   }
   const index: number[] = [];
   for (let i = 0; i < nu - 1; i++) {
     for (let j = 0; j < nv - 1; j++) {
-      const p = i * nv + j, q = p + nv;
+      const p = i * nv + j,
+        q = p + nv;
       index.push(p, p + 1, q, q, p + 1, q + 1);
     }
   }
@@ -76,11 +112,15 @@ function slopeGeometry(m: Extract<GroundModel, { kind: 'slope' }>): THREE.Buffer
   for (let a = -SLOPE_BEHIND; a <= SLOPE_AHEAD; a += 0.5) along.push(a);
   const across = [-SLOPE_WIDTH / 2, 0, SLOPE_WIDTH / 2];
   const h = (x: number, z: number) => groundHeight(m, x, z);
-  return grid(m, along, across, (_i, _j, x, z) => h(x, z), [-SLOPE_BEHIND * Math.abs(m.tan), SLOPE_AHEAD * Math.abs(m.tan)]);
+  return grid(m, along, across, (_i, _j, x, z) => h(x, z), [
+    -SLOPE_BEHIND * Math.abs(m.tan),
+    SLOPE_AHEAD * Math.abs(m.tan),
+  ]);
 }
 
 function bumpsGeometry(m: Extract<GroundModel, { kind: 'bumps' }>): THREE.BufferGeometry {
-  const along: number[] = [], across: number[] = [];
+  const along: number[] = [],
+    across: number[] = [];
   for (let c = 0; c <= m.cols; c++) along.push(c * m.cell - BUMPS_BEHIND);
   for (let r = 0; r <= m.rows; r++) across.push(r * m.cell - (m.rows * m.cell) / 2);
   let max = 0;

@@ -10,7 +10,12 @@ import { POSE_STRIDE } from '../../core/body/pose.ts';
 export const ARROW_NEWTONS = 300;
 const COLOR = 0xff5a5f;
 
-export interface DrawnPush { part: number; fx: number; fy: number; fz: number }
+export interface DrawnPush {
+  part: number;
+  fx: number;
+  fy: number;
+  fz: number;
+}
 
 export class PushArrows {
   private readonly arrows: THREE.ArrowHelper[] = [];
@@ -28,7 +33,8 @@ export class PushArrows {
       this.arrows.push(a);
     }
     for (let i = 0; i < this.arrows.length; i++) {
-      const a = this.arrows[i], p = pushes[i];
+      const a = this.arrows[i],
+        p = pushes[i];
       if (!p) a.visible = false;
       else this.place(a, p, pose, offset);
     }
@@ -37,19 +43,32 @@ export class PushArrows {
   /** The push a drag would apply (drawn in another colour), or none. */
   preview(push: DrawnPush | null, pose: Float32Array | null): void {
     if (!this.previewArrow) {
-      this.previewArrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 1, 0xffd166, 0.18, 0.1);
+      this.previewArrow = new THREE.ArrowHelper(
+        new THREE.Vector3(1, 0, 0),
+        new THREE.Vector3(),
+        1,
+        0xffd166,
+        0.18,
+        0.1,
+      );
       this.previewArrow.visible = false;
       this.scene.add(this.previewArrow);
     }
     const a = this.previewArrow;
-    if (!push || !pose) { a.visible = false; return; }
+    if (!push || !pose) {
+      a.visible = false;
+      return;
+    }
     this.place(a, push, pose, 0);
   }
   private previewArrow: THREE.ArrowHelper | null = null;
 
   private place(a: THREE.ArrowHelper, p: DrawnPush, pose: Float32Array, offset: number): void {
     const n = Math.hypot(p.fx, p.fy, p.fz);
-    if (!(n > 0)) { a.visible = false; return; }
+    if (!(n > 0)) {
+      a.visible = false;
+      return;
+    }
     const len = Math.max(0.3, n / ARROW_NEWTONS);
     this.dir.set(p.fx / n, p.fy / n, p.fz / n);
     const o = offset + p.part * POSE_STRIDE;

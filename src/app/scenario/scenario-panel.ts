@@ -23,7 +23,12 @@ export interface ScenarioPanelDeps {
   load(task: TaskConfig, poses: Float32Array, lastFrame: number): void;
 }
 
-function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: Record<string, string> = {}, ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
+function h<K extends keyof HTMLElementTagNameMap>(
+  doc: Document,
+  tag: K,
+  props: Record<string, string> = {},
+  ...children: (Node | string)[]
+): HTMLElementTagNameMap[K] {
   const el = doc.createElement(tag);
   for (const [k, v] of Object.entries(props)) {
     if (k === 'class') el.className = v;
@@ -38,7 +43,9 @@ function h<K extends keyof HTMLElementTagNameMap>(doc: Document, tag: K, props: 
 export function groundText(t: TaskConfig): string {
   const g = t.ground;
   if (!g || g.kind === 'flat') return 'flat';
-  return g.kind === 'slope' ? `slope ${g.degrees}° ${g.degrees >= 0 ? 'uphill' : 'downhill'}` : `bumps ${(g.amplitude * 100).toFixed(1)} cm, ${g.wavelength} m apart`;
+  return g.kind === 'slope'
+    ? `slope ${g.degrees}° ${g.degrees >= 0 ? 'uphill' : 'downhill'}`
+    : `bumps ${(g.amplitude * 100).toFixed(1)} cm, ${g.wavelength} m apart`;
 }
 
 /** The episode's poses followed by its judging second, one recording (as the replay plays it). */
@@ -57,22 +64,53 @@ export class ScenarioPanel {
   private readonly body: HTMLTableSectionElement;
   private readonly pushList: HTMLElement;
   private readonly note: HTMLElement;
-  private ctx: { run: RunFile; g: number; c: number; genome: Float32Array; result: EvalRecording; label: string } | null = null;
+  private ctx: {
+    run: RunFile;
+    g: number;
+    c: number;
+    genome: Float32Array;
+    result: EvalRecording;
+    label: string;
+  } | null = null;
   private token = 0;
 
-  constructor(private readonly doc: Document, private readonly deps: ScenarioPanelDeps) {
+  constructor(
+    private readonly doc: Document,
+    private readonly deps: ScenarioPanelDeps,
+  ) {
     this.picker = h(doc, 'select', { 'data-testid': 'replay-scenario', 'aria-label': 'Scenario' });
     this.picker.addEventListener('change', () => void this.pick(Number(this.picker.value)));
     this.body = h(doc, 'tbody');
     this.pushList = h(doc, 'ul', { class: 'scenario-pushes', 'data-testid': 'replay-pushes' });
     this.note = h(doc, 'p', { class: 'replay-notes', 'data-testid': 'replay-scenario-note' });
-    this.el = h(doc, 'section', { class: 'scenario-panel', 'data-testid': 'replay-scenarios' },
+    this.el = h(
+      doc,
+      'section',
+      { class: 'scenario-panel', 'data-testid': 'replay-scenarios' },
       h(doc, 'h3', { text: 'Scenarios' }),
       h(doc, 'label', {}, 'Show ', this.picker),
-      h(doc, 'table', { class: 'replay-terms' },
-        h(doc, 'thead', {}, h(doc, 'tr', {}, ...['scenario', 'episode', 'ground', 'pushes', 'recorded', 're-simulated'].map((t) => h(doc, 'th', { text: t })))),
-        this.body),
-      h(doc, 'h3', { text: 'Pushes of the scenario shown' }), this.pushList, this.note,
+      h(
+        doc,
+        'table',
+        { class: 'replay-terms' },
+        h(
+          doc,
+          'thead',
+          {},
+          h(
+            doc,
+            'tr',
+            {},
+            ...['scenario', 'episode', 'ground', 'pushes', 'recorded', 're-simulated'].map((t) =>
+              h(doc, 'th', { text: t }),
+            ),
+          ),
+        ),
+        this.body,
+      ),
+      h(doc, 'h3', { text: 'Pushes of the scenario shown' }),
+      this.pushList,
+      this.note,
     );
     this.el.hidden = true;
   }
@@ -88,42 +126,70 @@ export class ScenarioPanel {
   show(run: RunFile, g: number, c: number, genome: Float32Array, result: EvalRecording, label: string): void {
     this.token++;
     const task = run.config.task;
-    const tasks = scenarioTasks(task), names = scenarioNames(task);
-    const worth = !!task.scenarios || tasks.some((t) => resolvePushes(t.pushes).length > 0 || (t.ground && t.ground.kind !== 'flat') || !!t.waypoints);
+    const tasks = scenarioTasks(task),
+      names = scenarioNames(task);
+    const worth =
+      !!task.scenarios ||
+      tasks.some((t) => resolvePushes(t.pushes).length > 0 || (t.ground && t.ground.kind !== 'flat') || !!t.waypoints);
     this.ctx = { run, g, c, genome, result, label };
     this.el.hidden = !worth;
     if (!worth) return;
     const rec = run.generations[g]?.scenarioFitness;
-    this.picker.replaceChildren(...names.map((n, i) => h(this.doc, 'option', { value: String(i), text: n || 'the episode' })));
+    this.picker.replaceChildren(
+      ...names.map((n, i) => h(this.doc, 'option', { value: String(i), text: n || 'the episode' })),
+    );
     this.picker.value = '0';
     this.picker.disabled = tasks.length < 2;
-    this.body.replaceChildren(...tasks.map((t, i) => {
-      const s = result.scenarios?.[i];
-      const recorded = rec?.[names[i]]?.[c];
-      const againValue = s ? (s.skipped ? null : s.fitness) : result.fitness;
-      const tr = h(this.doc, 'tr', { 'data-scenario': String(i) },
-        h(this.doc, 'th', { text: names[i] || '—' }),
-        h(this.doc, 'td', { text: `${t.episodeSeconds} s` }),
-        h(this.doc, 'td', { text: groundText(t) }),
-        h(this.doc, 'td', { text: String(resolvePushes(t.pushes).length) }),
-        // Four digits here; every digit in the tooltip (and in the note once a scenario is picked).
-        h(this.doc, 'td', recorded === undefined ? { text: '–' } : { text: recorded.toFixed(4), title: formatExact(recorded) }),
-        h(this.doc, 'td', againValue === null ? { text: 'skipped (gate)' } : { text: againValue.toFixed(4), title: formatExact(againValue) }),
-      );
-      if (recorded !== undefined && s && !s.skipped && recorded !== s.fitness) tr.cells[5].classList.add('replay-mismatch');
-      return tr;
-    }));
+    this.body.replaceChildren(
+      ...tasks.map((t, i) => {
+        const s = result.scenarios?.[i];
+        const recorded = rec?.[names[i]]?.[c];
+        const againValue = s ? (s.skipped ? null : s.fitness) : result.fitness;
+        const tr = h(
+          this.doc,
+          'tr',
+          { 'data-scenario': String(i) },
+          h(this.doc, 'th', { text: names[i] || '—' }),
+          h(this.doc, 'td', { text: `${t.episodeSeconds} s` }),
+          h(this.doc, 'td', { text: groundText(t) }),
+          h(this.doc, 'td', { text: String(resolvePushes(t.pushes).length) }),
+          // Four digits here; every digit in the tooltip (and in the note once a scenario is picked).
+          h(
+            this.doc,
+            'td',
+            recorded === undefined ? { text: '–' } : { text: recorded.toFixed(4), title: formatExact(recorded) },
+          ),
+          h(
+            this.doc,
+            'td',
+            againValue === null
+              ? { text: 'skipped (gate)' }
+              : { text: againValue.toFixed(4), title: formatExact(againValue) },
+          ),
+        );
+        if (recorded !== undefined && s && !s.skipped && recorded !== s.fitness)
+          tr.cells[5].classList.add('replay-mismatch');
+        return tr;
+      }),
+    );
     this.listPushes(tasks[0]);
-    this.note.textContent = tasks.length > 1 ? 'The replay plays the first scenario; pick another to re-simulate and play it.' : '';
+    this.note.textContent =
+      tasks.length > 1 ? 'The replay plays the first scenario; pick another to re-simulate and play it.' : '';
     this.deps.play.set({ task, genome, engine: run.engine, label, scenario: 0 });
   }
 
   private listPushes(t: TaskConfig): void {
     const pushes = resolvePushes(t.pushes);
-    this.pushList.replaceChildren(...(pushes.length ? pushes.map((p) => {
-      const n = Math.hypot(p.force.x, p.force.y, p.force.z);
-      return h(this.doc, 'li', { text: `${p.at.toFixed(2)} s · ${p.part} · ${n.toFixed(0)} N (x ${p.force.x.toFixed(1)}, y ${p.force.y.toFixed(1)}, z ${p.force.z.toFixed(1)}) for ${p.seconds} s` });
-    }) : [h(this.doc, 'li', { text: 'none' })]));
+    this.pushList.replaceChildren(
+      ...(pushes.length
+        ? pushes.map((p) => {
+            const n = Math.hypot(p.force.x, p.force.y, p.force.z);
+            return h(this.doc, 'li', {
+              text: `${p.at.toFixed(2)} s · ${p.part} · ${n.toFixed(0)} N (x ${p.force.x.toFixed(1)}, y ${p.force.y.toFixed(1)}, z ${p.force.z.toFixed(1)}) for ${p.seconds} s`,
+            });
+          })
+        : [h(this.doc, 'li', { text: 'none' })]),
+    );
   }
 
   /** Re-simulates scenario i alone and plays it. */
@@ -131,7 +197,9 @@ export class ScenarioPanel {
     const ctx = this.ctx;
     if (!ctx) return;
     const my = ++this.token;
-    const task = ctx.run.config.task, t = scenarioTasks(task)[i], name = scenarioNames(task)[i];
+    const task = ctx.run.config.task,
+      t = scenarioTasks(task)[i],
+      name = scenarioNames(task)[i];
     this.listPushes(t);
     this.note.textContent = `re-simulating scenario "${name}" …`;
     try {
@@ -141,10 +209,21 @@ export class ScenarioPanel {
       this.deps.load(t, played.poses, played.lastFrame);
       const inResult = ctx.result.scenarios?.[i];
       const recorded = ctx.run.generations[ctx.g]?.scenarioFitness?.[name]?.[ctx.c];
-      const same = inResult && !inResult.skipped ? (inResult.fitness === r.fitness && inResult.stateHash === r.stateHash ? 'the same fitness and trajectory hash as in the candidate\'s evaluation' : 'differs from the candidate\'s evaluation') : 'not simulated in the candidate\'s evaluation (below the gate)';
+      const same =
+        inResult && !inResult.skipped
+          ? inResult.fitness === r.fitness && inResult.stateHash === r.stateHash
+            ? "the same fitness and trajectory hash as in the candidate's evaluation"
+            : "differs from the candidate's evaluation"
+          : "not simulated in the candidate's evaluation (below the gate)";
       this.note.textContent = `Playing scenario "${name}": fitness ${formatExact(r.fitness)} (${same}${recorded !== undefined ? `; recorded ${formatExact(recorded)}${recorded === r.fitness ? ', equal' : ''}` : ''}), ${r.steps} steps.`;
       this.note.dataset.state = inResult && !inResult.skipped && inResult.stateHash !== r.stateHash ? 'diverged' : 'ok';
-      this.deps.play.set({ task, genome: ctx.genome, engine: ctx.run.engine, label: `${ctx.label} · ${name}`, scenario: i });
+      this.deps.play.set({
+        task,
+        genome: ctx.genome,
+        engine: ctx.run.engine,
+        label: `${ctx.label} · ${name}`,
+        scenario: i,
+      });
     } catch (e) {
       if (my !== this.token) return;
       this.note.textContent = `could not re-simulate scenario "${name}": ${e instanceof Error ? e.message : String(e)}`;

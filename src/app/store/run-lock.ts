@@ -25,14 +25,16 @@ function pageLocks(): LockManager | undefined {
 export function tryLockRun(runId: string, locks: LockManager | undefined = pageLocks()): Promise<RunLock | null> {
   if (!locks) return Promise.resolve({ release() {} });
   return new Promise((resolve, reject) => {
-    locks.request(lockName(runId), { ifAvailable: true }, (lock) => {
-      if (!lock) {
-        resolve(null);
-        return undefined;
-      }
-      // Held until release() settles the promise the callback returned.
-      return new Promise<void>((done) => resolve({ release: () => done() }));
-    }).catch(reject);
+    locks
+      .request(lockName(runId), { ifAvailable: true }, (lock) => {
+        if (!lock) {
+          resolve(null);
+          return undefined;
+        }
+        // Held until release() settles the promise the callback returned.
+        return new Promise<void>((done) => resolve({ release: () => done() }));
+      })
+      .catch(reject);
   });
 }
 

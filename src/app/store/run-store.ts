@@ -18,19 +18,40 @@
  * How a run ended (stopped, failed) is written the same way: header and summary together.
  */
 import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction } from 'idb';
-import { RunFileError, validateRunFile, type BestGenome, type GenerationRecord, type RunFile } from '../../core/runfile/index.ts';
+import {
+  RunFileError,
+  validateRunFile,
+  type BestGenome,
+  type GenerationRecord,
+  type RunFile,
+} from '../../core/runfile/index.ts';
 import { StoreError, toStoreError } from '../model/store-errors.ts';
 import { defaultRunName, runIdentity, uniqueName } from '../model/naming.ts';
 
 export { StoreError } from '../model/store-errors.ts';
 
-export interface RunSummary { id: string; name: string; createdAt: string; task: string; encoding: string; generations: number; best: number | null; status: RunFile['status'] }
+export interface RunSummary {
+  id: string;
+  name: string;
+  createdAt: string;
+  task: string;
+  encoding: string;
+  generations: number;
+  best: number | null;
+  status: RunFile['status'];
+}
 
 export interface RunStore {
   /** Stores header + any generations of `run` in one transaction; returns the new id. A name already in use gets a " (2)" suffix. */
   createRun(run: RunFile, name?: string): Promise<string>;
   /** Stores one completed generation and the updated header, in one transaction. Refuses (StoreError 'conflict') an index that is not exactly the next one. */
-  appendGeneration(id: string, record: GenerationRecord, best: BestGenome[], status: RunFile['status'], stopReason: string | null): Promise<void>;
+  appendGeneration(
+    id: string,
+    record: GenerationRecord,
+    best: BestGenome[],
+    status: RunFile['status'],
+    stopReason: string | null,
+  ): Promise<void>;
   /**
    * Records how a run ended (stopped, failed, complete) in the header and the summary, in one
    * transaction. With `generations`, refuses (StoreError 'conflict') when the stored run has a
@@ -91,7 +112,10 @@ const ALL: StoreName[] = ['runs', 'summaries', 'generations'];
 /** Opens (creating or upgrading) the run database. Rejects with a StoreError. */
 export async function openRunStore(dbName: string = DEFAULT_DB_NAME, opts: RunStoreOptions = {}): Promise<RunStore> {
   if (typeof indexedDB === 'undefined') {
-    throw new StoreError('unavailable', 'This browser offers no IndexedDB (private browsing or storage disabled?): runs cannot be saved.');
+    throw new StoreError(
+      'unavailable',
+      'This browser offers no IndexedDB (private browsing or storage disabled?): runs cannot be saved.',
+    );
   }
   let store: IdbRunStore | null = null;
   try {
@@ -103,10 +127,17 @@ export async function openRunStore(dbName: string = DEFAULT_DB_NAME, opts: RunSt
           db.createObjectStore('generations', { keyPath: ['runId', 'index'] });
         }
       },
-      blocked() { opts.onBlocked?.(); },
+      blocked() {
+        opts.onBlocked?.();
+      },
       // Another tab is upgrading: step aside at once so it is not blocked, and say why later calls fail.
-      blocking() { store?.shutDown('The run database was upgraded in another tab. Reload this page to keep saving runs.'); opts.onVersionChange?.(); },
-      terminated() { store?.shutDown('The browser closed the run database (storage cleared?). Reload the page.'); },
+      blocking() {
+        store?.shutDown('The run database was upgraded in another tab. Reload this page to keep saving runs.');
+        opts.onVersionChange?.();
+      },
+      terminated() {
+        store?.shutDown('The browser closed the run database (storage cleared?). Reload the page.');
+      },
     });
     store = new IdbRunStore(db);
     return store;
@@ -137,7 +168,11 @@ class IdbRunStore implements RunStore {
   async createRun(run: RunFile, name?: string): Promise<string> {
     const gens = run.generations;
     gens.forEach((g, i) => {
-      if (g.index !== i) throw new StoreError('invalid', `run.generations[${i}].index is ${g.index}; generations must be numbered 0, 1, 2, ... in order`);
+      if (g.index !== i)
+        throw new StoreError(
+          'invalid',
+          `run.generations[${i}].index is ${g.index}; generations must be numbered 0, 1, 2, ... in order`,
+        );
     });
     const wanted = cleanName(name ?? defaultRunName(run), 'name');
     const id = newId();
@@ -147,26 +182,53 @@ class IdbRunStore implements RunStore {
       // The header and the generations do not depend on the name: issued at once, in the same
       // transaction, and awaited together (one round trip to the main thread, not one per generation).
       const g = tx.objectStore('generations');
-      const writes = together(() => tx.objectStore('runs').add({ id, header }), ...gens.map((record) => () => g.add({ runId: id, index: record.index, record })));
+      const writes = together(
+        () => tx.objectStore('runs').add({ id, header }),
+        ...gens.map((record) => () => g.add({ runId: id, index: record.index, record })),
+      );
       const taken = new Set((await summaries.getAll()).map((r) => r.name));
       await summaries.add({
-        id, name: uniqueName(wanted, taken), createdAt: run.createdAt, task: run.config.task.preset, encoding: run.config.task.encoding.name,
-        generations: gens.length, best: maxBest(run.best, gens), status: run.status, identity: runIdentity(run),
+        id,
+        name: uniqueName(wanted, taken),
+        createdAt: run.createdAt,
+        task: run.config.task.preset,
+        encoding: run.config.task.encoding.name,
+        generations: gens.length,
+        best: maxBest(run.best, gens),
+        status: run.status,
+        identity: runIdentity(run),
       });
       await writes;
     });
     return id;
   }
 
-  async appendGeneration(id: string, record: GenerationRecord, best: BestGenome[], status: RunFile['status'], stopReason: string | null): Promise<void> {
+  async appendGeneration(
+    id: string,
+    record: GenerationRecord,
+    best: BestGenome[],
+    status: RunFile['status'],
+    stopReason: string | null,
+  ): Promise<void> {
     await this.write(ALL, `saving generation ${record.index} of run ${id}`, async (tx) => {
-      const summaries = tx.objectStore('summaries'), runs = tx.objectStore('runs');
-      const [sum, rec] = await together(() => summaries.get(id), () => runs.get(id));
-      if (!sum || !rec) throw new StoreError('not-found', `Cannot save generation ${record.index}: run ${id} is not in the store (deleted in another tab?).`);
+      const summaries = tx.objectStore('summaries'),
+        runs = tx.objectStore('runs');
+      const [sum, rec] = await together(
+        () => summaries.get(id),
+        () => runs.get(id),
+      );
+      if (!sum || !rec)
+        throw new StoreError(
+          'not-found',
+          `Cannot save generation ${record.index}: run ${id} is not in the store (deleted in another tab?).`,
+        );
       if (record.index !== sum.generations) {
-        throw new StoreError('conflict', record.index < sum.generations
-          ? `Generation ${record.index} of run "${sum.name}" is already stored (it has ${sum.generations} generations): another tab or an earlier session is running it. Nothing was written.`
-          : `Generation ${record.index} cannot follow generation ${sum.generations - 1} of run "${sum.name}": generations must be saved in order. Nothing was written.`);
+        throw new StoreError(
+          'conflict',
+          record.index < sum.generations
+            ? `Generation ${record.index} of run "${sum.name}" is already stored (it has ${sum.generations} generations): another tab or an earlier session is running it. Nothing was written.`
+            : `Generation ${record.index} cannot follow generation ${sum.generations - 1} of run "${sum.name}": generations must be saved in order. Nothing was written.`,
+        );
       }
       // add() (not put) so an existing record is never overwritten even if the count were stale.
       rec.header.best = best;
@@ -175,22 +237,45 @@ class IdbRunStore implements RunStore {
       sum.generations = record.index + 1;
       sum.best = maxOf(sum.best, maxBest(best, [record]));
       sum.status = status;
-      await together(() => tx.objectStore('generations').add({ runId: id, index: record.index, record }), () => runs.put(rec), () => summaries.put(sum));
+      await together(
+        () => tx.objectStore('generations').add({ runId: id, index: record.index, record }),
+        () => runs.put(rec),
+        () => summaries.put(sum),
+      );
     });
   }
 
-  async setStatus(id: string, status: RunFile['status'], stopReason: string | null, generations?: number): Promise<void> {
+  async setStatus(
+    id: string,
+    status: RunFile['status'],
+    stopReason: string | null,
+    generations?: number,
+  ): Promise<void> {
     await this.write(['runs', 'summaries'], `saving the status of run ${id}`, async (tx) => {
-      const summaries = tx.objectStore('summaries'), runs = tx.objectStore('runs');
-      const [sum, rec] = await together(() => summaries.get(id), () => runs.get(id));
-      if (!sum || !rec) throw new StoreError('not-found', `Cannot save the status of run ${id}: it is not in the store (deleted in another tab?).`);
+      const summaries = tx.objectStore('summaries'),
+        runs = tx.objectStore('runs');
+      const [sum, rec] = await together(
+        () => summaries.get(id),
+        () => runs.get(id),
+      );
+      if (!sum || !rec)
+        throw new StoreError(
+          'not-found',
+          `Cannot save the status of run ${id}: it is not in the store (deleted in another tab?).`,
+        );
       if (generations !== undefined && sum.generations !== generations) {
-        throw new StoreError('conflict', `Run "${sum.name}" has ${sum.generations} stored generations, not ${generations}: another tab or session is running it, so its status was left alone.`);
+        throw new StoreError(
+          'conflict',
+          `Run "${sum.name}" has ${sum.generations} stored generations, not ${generations}: another tab or session is running it, so its status was left alone.`,
+        );
       }
       rec.header.status = status;
       rec.header.stopReason = stopReason;
       sum.status = status;
-      await together(() => runs.put(rec), () => summaries.put(sum));
+      await together(
+        () => runs.put(rec),
+        () => summaries.put(sum),
+      );
     });
   }
 
@@ -198,14 +283,26 @@ class IdbRunStore implements RunStore {
     return this.read(`reading run ${id}`, async () => {
       const tx = this.live().transaction(ALL, 'readonly');
       // Three independent reads, issued together.
-      const [sum, rec, rows] = await together(() => tx.objectStore('summaries').get(id), () => tx.objectStore('runs').get(id), () => tx.objectStore('generations').getAll(generationRange(id)), () => tx.done);
+      const [sum, rec, rows] = await together(
+        () => tx.objectStore('summaries').get(id),
+        () => tx.objectStore('runs').get(id),
+        () => tx.objectStore('generations').getAll(generationRange(id)),
+        () => tx.done,
+      );
       if (!sum || !rec) throw new StoreError('not-found', `Run ${id} is not in the store (deleted in another tab?).`);
       const generations = rows.map((r, i) => {
-        if (r.index !== i) throw new StoreError('corrupt', `Run "${sum.name}" is damaged: generation ${i} is missing from the store (found ${r.index} in its place).`);
+        if (r.index !== i)
+          throw new StoreError(
+            'corrupt',
+            `Run "${sum.name}" is damaged: generation ${i} is missing from the store (found ${r.index} in its place).`,
+          );
         return r.record;
       });
       if (generations.length !== sum.generations) {
-        throw new StoreError('corrupt', `Run "${sum.name}" is damaged: it counts ${sum.generations} generations but ${generations.length} are stored.`);
+        throw new StoreError(
+          'corrupt',
+          `Run "${sum.name}" is damaged: it counts ${sum.generations} generations but ${generations.length} are stored.`,
+        );
       }
       // Spreading the header keeps its field order, with the placeholder replaced in place.
       const run = { ...rec.header, generations } as RunFile;
@@ -224,7 +321,11 @@ class IdbRunStore implements RunStore {
   async listRuns(): Promise<RunSummary[]> {
     return this.read('listing the stored runs', async () => {
       const all = await this.live().getAll('summaries');
-      return all.map(summary).sort((a, b) => (a.createdAt < b.createdAt ? 1 : a.createdAt > b.createdAt ? -1 : a.name.localeCompare(b.name)));
+      return all
+        .map(summary)
+        .sort((a, b) =>
+          a.createdAt < b.createdAt ? 1 : a.createdAt > b.createdAt ? -1 : a.name.localeCompare(b.name),
+        );
     });
   }
 
@@ -240,7 +341,8 @@ class IdbRunStore implements RunStore {
     await this.write(['summaries'], `renaming run ${id}`, async (tx) => {
       const summaries = tx.objectStore('summaries');
       const sum = await summaries.get(id);
-      if (!sum) throw new StoreError('not-found', `Cannot rename: run ${id} is not in the store (deleted in another tab?).`);
+      if (!sum)
+        throw new StoreError('not-found', `Cannot rename: run ${id} is not in the store (deleted in another tab?).`);
       sum.name = clean;
       await summaries.put(sum);
     });
@@ -249,7 +351,11 @@ class IdbRunStore implements RunStore {
   async deleteRun(id: string): Promise<void> {
     await this.write(ALL, `deleting run ${id}`, async (tx) => {
       const summaries = tx.objectStore('summaries');
-      if (!(await summaries.getKey(id))) throw new StoreError('not-found', `Cannot delete: run ${id} is not in the store (already deleted in another tab?).`);
+      if (!(await summaries.getKey(id)))
+        throw new StoreError(
+          'not-found',
+          `Cannot delete: run ${id} is not in the store (already deleted in another tab?).`,
+        );
       await tx.objectStore('generations').delete(generationRange(id));
       await tx.objectStore('runs').delete(id);
       await summaries.delete(id);
@@ -272,7 +378,13 @@ class IdbRunStore implements RunStore {
       await body(t);
       await done;
     } catch (e) {
-      if (tx) { try { tx.abort(); } catch { /* already finished or aborted */ } }
+      if (tx) {
+        try {
+          tx.abort();
+        } catch {
+          /* already finished or aborted */
+        }
+      }
       throw toStoreError(commitError(tx, e), what);
     }
   }
@@ -311,7 +423,16 @@ function commitError(tx: { error: DOMException | null } | null, e: unknown): unk
 
 /** The RunSummary fields only (no identity), in the contract's order. */
 function summary(r: SummaryRecord): RunSummary {
-  return { id: r.id, name: r.name, createdAt: r.createdAt, task: r.task, encoding: r.encoding, generations: r.generations, best: r.best, status: r.status };
+  return {
+    id: r.id,
+    name: r.name,
+    createdAt: r.createdAt,
+    task: r.task,
+    encoding: r.encoding,
+    generations: r.generations,
+    best: r.best,
+    status: r.status,
+  };
 }
 
 function generationRange(id: string): IDBKeyRange {
@@ -334,7 +455,8 @@ function maxBest(best: readonly BestGenome[], gens: readonly GenerationRecord[])
 function cleanName(name: string, what: string): string {
   const s = String(name).trim();
   if (s.length === 0) throw new StoreError('invalid', `${what} is empty: a run needs a name.`);
-  if (s.length > MAX_NAME_LENGTH) throw new StoreError('invalid', `${what} is ${s.length} characters long; at most ${MAX_NAME_LENGTH} are allowed.`);
+  if (s.length > MAX_NAME_LENGTH)
+    throw new StoreError('invalid', `${what} is ${s.length} characters long; at most ${MAX_NAME_LENGTH} are allowed.`);
   return s;
 }
 

@@ -9,8 +9,12 @@ export const JOINT_RANGES: Float32Array = (() => {
   const r = new Float32Array(PART_COUNT * 6);
   for (const j of JOINTS) {
     const o = j.child * 6;
-    if (j.kind === 'hinge') { r[o + 4] = j.limits[0]; r[o + 5] = j.limits[1]; }
-    else { r.set([j.limits.x[0], j.limits.x[1], j.limits.y[0], j.limits.y[1], j.limits.z[0], j.limits.z[1]], o); }
+    if (j.kind === 'hinge') {
+      r[o + 4] = j.limits[0];
+      r[o + 5] = j.limits[1];
+    } else {
+      r.set([j.limits.x[0], j.limits.x[1], j.limits.y[0], j.limits.y[1], j.limits.z[0], j.limits.z[1]], o);
+    }
   }
   return r;
 })();
@@ -18,7 +22,8 @@ export const JOINT_RANGES: Float32Array = (() => {
 /** Clamps motor targets (3 per part, in model order) to the joints' ranges, in place. */
 export function clampTargets(t: Float32Array | Float64Array): void {
   for (let j = 0; j < PART_COUNT * 3; j++) {
-    const lo = JOINT_RANGES[j * 2], hi = JOINT_RANGES[j * 2 + 1];
+    const lo = JOINT_RANGES[j * 2],
+      hi = JOINT_RANGES[j * 2 + 1];
     t[j] = t[j] < lo ? lo : t[j] > hi ? hi : t[j];
   }
 }

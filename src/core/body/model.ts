@@ -22,9 +22,23 @@ export type Shape =
   | { kind: 'ball'; radius: number };
 
 export type PartName =
-  | 'pelvis' | 'abdomen' | 'chest' | 'neck' | 'head'
-  | 'upperArmL' | 'forearmL' | 'handL' | 'upperArmR' | 'forearmR' | 'handR'
-  | 'thighL' | 'shinL' | 'footL' | 'thighR' | 'shinR' | 'footR';
+  | 'pelvis'
+  | 'abdomen'
+  | 'chest'
+  | 'neck'
+  | 'head'
+  | 'upperArmL'
+  | 'forearmL'
+  | 'handL'
+  | 'upperArmR'
+  | 'forearmR'
+  | 'handR'
+  | 'thighL'
+  | 'shinL'
+  | 'footL'
+  | 'thighR'
+  | 'shinR'
+  | 'footR';
 
 export interface Part {
   name: PartName;
@@ -52,22 +66,48 @@ export interface Part {
  * in radians, relative to the standing pose.
  */
 export type Joint =
-  | { kind: 'hinge'; parent: number; child: number; anchor: readonly [number, number, number]; axis: readonly [number, number, number]; limits: readonly [number, number] }
   | {
-      kind: 'ball'; parent: number; child: number; anchor: readonly [number, number, number];
+      kind: 'hinge';
+      parent: number;
+      child: number;
+      anchor: readonly [number, number, number];
+      axis: readonly [number, number, number];
+      limits: readonly [number, number];
+    }
+  | {
+      kind: 'ball';
+      parent: number;
+      child: number;
+      anchor: readonly [number, number, number];
       limits: { x: readonly [number, number]; y: readonly [number, number]; z: readonly [number, number] };
     };
 
 const L = 0.09; // half the distance between the hips (z)
 const S = 0.205; // shoulder z
 
-function part(name: PartName, parent: number, massFraction: number, shape: Shape, center: [number, number, number], length: number, maxTorque: number): Part {
+function part(
+  name: PartName,
+  parent: number,
+  massFraction: number,
+  shape: Shape,
+  center: [number, number, number],
+  length: number,
+  maxTorque: number,
+): Part {
   return { name, parent, massFraction, shape, center, length, maxTorque };
 }
 
 // Heights (y) of the joints in the standing pose.
-const ANKLE = 0.085, KNEE = 0.51, HIP = 0.93, WAIST = 1.04, RIBS = 1.22, NECK = 1.48, SKULL = 1.565;
-const SHOULDER = 1.435, ELBOW = 1.145, WRIST = 0.885;
+const ANKLE = 0.085,
+  KNEE = 0.51,
+  HIP = 0.93,
+  WAIST = 1.04,
+  RIBS = 1.22,
+  NECK = 1.48,
+  SKULL = 1.565;
+const SHOULDER = 1.435,
+  ELBOW = 1.145,
+  WRIST = 0.885;
 
 export const PARTS: readonly Part[] = [
   part('pelvis', -1, 0.1117, { kind: 'box', hx: 0.1, hy: 0.07, hz: 0.14 }, [0, 0.97, 0], 0.14, 0),
@@ -75,24 +115,75 @@ export const PARTS: readonly Part[] = [
   part('chest', 1, 0.1596, { kind: 'box', hx: 0.11, hy: 0.125, hz: 0.15 }, [0, 1.35, 0], 0.26, 120),
   part('neck', 2, 0.01, { kind: 'capsule', halfHeight: 0.02, radius: 0.045 }, [0, (NECK + SKULL) / 2, 0], 0.085, 40),
   part('head', 3, 0.0594, { kind: 'ball', radius: 0.095 }, [0, STATURE - 0.095, 0], 0.19, 25),
-  part('upperArmL', 2, 0.0271, { kind: 'capsule', halfHeight: 0.1, radius: 0.045 }, [0, (SHOULDER + ELBOW) / 2, -S], 0.29, 70),
-  part('forearmL', 5, 0.0162, { kind: 'capsule', halfHeight: 0.095, radius: 0.038 }, [0, (ELBOW + WRIST) / 2, -S], 0.26, 60),
+  part(
+    'upperArmL',
+    2,
+    0.0271,
+    { kind: 'capsule', halfHeight: 0.1, radius: 0.045 },
+    [0, (SHOULDER + ELBOW) / 2, -S],
+    0.29,
+    70,
+  ),
+  part(
+    'forearmL',
+    5,
+    0.0162,
+    { kind: 'capsule', halfHeight: 0.095, radius: 0.038 },
+    [0, (ELBOW + WRIST) / 2, -S],
+    0.26,
+    60,
+  ),
   part('handL', 6, 0.0061, { kind: 'box', hx: 0.045, hy: 0.085, hz: 0.02 }, [0, WRIST - 0.09, -S], 0.18, 12),
-  part('upperArmR', 2, 0.0271, { kind: 'capsule', halfHeight: 0.1, radius: 0.045 }, [0, (SHOULDER + ELBOW) / 2, S], 0.29, 70),
-  part('forearmR', 8, 0.0162, { kind: 'capsule', halfHeight: 0.095, radius: 0.038 }, [0, (ELBOW + WRIST) / 2, S], 0.26, 60),
+  part(
+    'upperArmR',
+    2,
+    0.0271,
+    { kind: 'capsule', halfHeight: 0.1, radius: 0.045 },
+    [0, (SHOULDER + ELBOW) / 2, S],
+    0.29,
+    70,
+  ),
+  part(
+    'forearmR',
+    8,
+    0.0162,
+    { kind: 'capsule', halfHeight: 0.095, radius: 0.038 },
+    [0, (ELBOW + WRIST) / 2, S],
+    0.26,
+    60,
+  ),
   part('handR', 9, 0.0061, { kind: 'box', hx: 0.045, hy: 0.085, hz: 0.02 }, [0, WRIST - 0.09, S], 0.18, 12),
   part('thighL', 0, 0.1416, { kind: 'capsule', halfHeight: 0.14, radius: 0.068 }, [0, (HIP + KNEE) / 2, -L], 0.42, 180),
-  part('shinL', 11, 0.0433, { kind: 'capsule', halfHeight: 0.16, radius: 0.05 }, [0, (KNEE + ANKLE) / 2, -L], 0.425, 180),
+  part(
+    'shinL',
+    11,
+    0.0433,
+    { kind: 'capsule', halfHeight: 0.16, radius: 0.05 },
+    [0, (KNEE + ANKLE) / 2, -L],
+    0.425,
+    180,
+  ),
   part('footL', 12, 0.0137, { kind: 'box', hx: 0.13, hy: 0.0425, hz: 0.05 }, [0.07, 0.0425, -L], 0.26, 120),
   part('thighR', 0, 0.1416, { kind: 'capsule', halfHeight: 0.14, radius: 0.068 }, [0, (HIP + KNEE) / 2, L], 0.42, 180),
-  part('shinR', 14, 0.0433, { kind: 'capsule', halfHeight: 0.16, radius: 0.05 }, [0, (KNEE + ANKLE) / 2, L], 0.425, 180),
+  part(
+    'shinR',
+    14,
+    0.0433,
+    { kind: 'capsule', halfHeight: 0.16, radius: 0.05 },
+    [0, (KNEE + ANKLE) / 2, L],
+    0.425,
+    180,
+  ),
   part('footR', 15, 0.0137, { kind: 'box', hx: 0.13, hy: 0.0425, hz: 0.05 }, [0.07, 0.0425, L], 0.26, 120),
 ];
 
 export const PART_COUNT = PARTS.length; // 17
 
 /** Index of a part by name. */
-export const PART: Readonly<Record<PartName, number>> = Object.fromEntries(PARTS.map((p, i) => [p.name, i])) as Record<PartName, number>;
+export const PART: Readonly<Record<PartName, number>> = Object.fromEntries(PARTS.map((p, i) => [p.name, i])) as Record<
+  PartName,
+  number
+>;
 /** Part names in model order. */
 export const PART_NAMES: readonly PartName[] = PARTS.map((p) => p.name);
 
@@ -116,10 +207,24 @@ export const JOINTS: readonly Joint[] = [
   { kind: 'ball', parent: PART.neck, child: PART.head, anchor: [0, SKULL, 0], limits: NECK_LIM },
   { kind: 'ball', parent: PART.chest, child: PART.upperArmL, anchor: [0, SHOULDER, -S], limits: SHOULDER_L },
   // Elbow: the forearm folds forward, a positive rotation about +z.
-  { kind: 'hinge', parent: PART.upperArmL, child: PART.forearmL, anchor: [0, ELBOW, -S], axis: LATERAL, limits: [0, 2.5] },
+  {
+    kind: 'hinge',
+    parent: PART.upperArmL,
+    child: PART.forearmL,
+    anchor: [0, ELBOW, -S],
+    axis: LATERAL,
+    limits: [0, 2.5],
+  },
   { kind: 'ball', parent: PART.forearmL, child: PART.handL, anchor: [0, WRIST, -S], limits: WRIST_LIM },
   { kind: 'ball', parent: PART.chest, child: PART.upperArmR, anchor: [0, SHOULDER, S], limits: SHOULDER_R },
-  { kind: 'hinge', parent: PART.upperArmR, child: PART.forearmR, anchor: [0, ELBOW, S], axis: LATERAL, limits: [0, 2.5] },
+  {
+    kind: 'hinge',
+    parent: PART.upperArmR,
+    child: PART.forearmR,
+    anchor: [0, ELBOW, S],
+    axis: LATERAL,
+    limits: [0, 2.5],
+  },
   { kind: 'ball', parent: PART.forearmR, child: PART.handR, anchor: [0, WRIST, S], limits: WRIST_LIM },
   { kind: 'ball', parent: PART.pelvis, child: PART.thighL, anchor: [0, HIP, -L], limits: HIP_L },
   // Knee: the shin folds backward, a negative rotation about +z.
@@ -143,13 +248,19 @@ export function totalMass(): number {
 
 /** Lowest and highest y of a part's shape in the standing pose. */
 export function partExtentY(p: Part): [number, number] {
-  const h = p.shape.kind === 'box' ? p.shape.hy : p.shape.kind === 'capsule' ? p.shape.halfHeight + p.shape.radius : p.shape.radius;
+  const h =
+    p.shape.kind === 'box'
+      ? p.shape.hy
+      : p.shape.kind === 'capsule'
+        ? p.shape.halfHeight + p.shape.radius
+        : p.shape.radius;
   return [p.center[1] - h, p.center[1] + h];
 }
 
 /** Standing height: top of the head above the soles. */
 export function standingHeight(): number {
-  let lo = Infinity, hi = -Infinity;
+  let lo = Infinity,
+    hi = -Infinity;
   for (const p of PARTS) {
     const [a, b] = partExtentY(p);
     lo = Math.min(lo, a);

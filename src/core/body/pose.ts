@@ -7,7 +7,15 @@
  * the spawn pose, frame k the pose after physics step k.
  */
 import { usesGaitTrace, type Sample, type Trace } from '../fitness/terms.ts';
-import { CONTACT_L, CONTACT_R, GAIT_EVERY, GAIT_FRAME, GF, targetDirection, type GaitTrace } from '../fitness/gait-report.ts';
+import {
+  CONTACT_L,
+  CONTACT_R,
+  GAIT_EVERY,
+  GAIT_FRAME,
+  GF,
+  targetDirection,
+  type GaitTrace,
+} from '../fitness/gait-report.ts';
 import { PART, PART_COUNT } from './model.ts';
 import { POSTURE_FRAME, writePosture } from './posture.ts';
 import { groundHeight, groundModel } from '../scenario/ground.ts';
@@ -43,24 +51,45 @@ export function isSampleStep(step: number, steps: number, interval: number): boo
 type MutableV3 = [number, number, number];
 /** A Sample whose arrays are filled in place (reused frame after frame). */
 export interface SampleBuffer extends Sample {
-  pelvis: MutableV3; head: MutableV3; footL: MutableV3; footR: MutableV3;
+  pelvis: MutableV3;
+  head: MutableV3;
+  footL: MutableV3;
+  footR: MutableV3;
 }
 
 export function sampleBuffer(): SampleBuffer {
-  return { step: 0, pelvis: [0, 0, 0], head: [0, 0, 0], footL: [0, 0, 0], footR: [0, 0, 0], contactL: false, contactR: false };
+  return {
+    step: 0,
+    pelvis: [0, 0, 0],
+    head: [0, 0, 0],
+    footL: [0, 0, 0],
+    footR: [0, 0, 0],
+    contactL: false,
+    contactR: false,
+  };
 }
 
 /**
  * The Sample of recorded frame `frame`. A recording has no contacts: a foot counts as touching
  * when its centre is below `footContactY`.
  */
-export function readSample(poses: Float32Array, frame: number, footContactY: number, out: SampleBuffer = sampleBuffer()): SampleBuffer {
+export function readSample(
+  poses: Float32Array,
+  frame: number,
+  footContactY: number,
+  out: SampleBuffer = sampleBuffer(),
+): SampleBuffer {
   const at = (part: number, v: MutableV3) => {
     const o = poseOffset(frame, part);
-    v[0] = poses[o]; v[1] = poses[o + 1]; v[2] = poses[o + 2];
+    v[0] = poses[o];
+    v[1] = poses[o + 1];
+    v[2] = poses[o + 2];
   };
   out.step = frame;
-  at(PART.pelvis, out.pelvis); at(PART.head, out.head); at(PART.footL, out.footL); at(PART.footR, out.footR);
+  at(PART.pelvis, out.pelvis);
+  at(PART.head, out.head);
+  at(PART.footL, out.footL);
+  at(PART.footR, out.footR);
   out.contactL = out.footL[1] < footContactY;
   out.contactR = out.footR[1] < footContactY;
   return out;
@@ -71,7 +100,14 @@ export function readSample(poses: Float32Array, frame: number, footContactY: num
  * recorded frame at most): frame 0, then every sample interval, then `last` itself. Buffers from
  * `pool` are reused (and added to), so a caller drawing every frame allocates nothing.
  */
-export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: number, footContactY: number, pool: SampleBuffer[] = [], initial: SampleBuffer = sampleBuffer()): Trace {
+export function traceFromPoses(
+  poses: Float32Array,
+  task: TaskConfig,
+  last: number,
+  footContactY: number,
+  pool: SampleBuffer[] = [],
+  initial: SampleBuffer = sampleBuffer(),
+): Trace {
   const end = Math.max(0, Math.min(last, frameCount(poses) - 1));
   const every = sampleInterval(task);
   readSample(poses, 0, footContactY, initial);
@@ -84,7 +120,9 @@ export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: numb
   // The last frame counts as the final sample, as the episode's last step does (a 0-step view samples frame 0).
   if (end % every !== 0 || end === 0) take(end);
   // The gait trace costs a pass over the recording: only for a task whose terms read it.
-  return usesGaitTrace(task) ? { initial, samples, gait: gaitTraceFromPoses(poses, task, end, footContactY) } : { initial, samples };
+  return usesGaitTrace(task)
+    ? { initial, samples, gait: gaitTraceFromPoses(poses, task, end, footContactY) }
+    : { initial, samples };
 }
 
 /**
@@ -92,27 +130,54 @@ export function traceFromPoses(poses: Float32Array, task: TaskConfig, last: numb
  * simulator records it (a frame every GAIT_EVERY steps, direction from start to target), with
  * foot contact estimated from height and no judging second: the report "if it ended now".
  */
-export function gaitTraceFromPoses(poses: Float32Array, task: TaskConfig, last: number, footContactY: number): GaitTrace {
+export function gaitTraceFromPoses(
+  poses: Float32Array,
+  task: TaskConfig,
+  last: number,
+  footContactY: number,
+): GaitTrace {
   const n = Math.floor(last / GAIT_EVERY) + 1;
-  const frames = new Float64Array(n * GAIT_FRAME), contacts = new Uint8Array(n), posture = new Float64Array(n * POSTURE_FRAME);
+  const frames = new Float64Array(n * GAIT_FRAME),
+    contacts = new Uint8Array(n),
+    posture = new Float64Array(n * POSTURE_FRAME);
   const dir = targetDirection(task);
-  const ground = groundModel(task), flat = ground.kind === 'flat';
+  const ground = groundModel(task),
+    flat = ground.kind === 'flat';
   // Heights above the ground under each point (flat: the recorded y itself).
   const above = (o: number) => (flat ? poses[o + 1] : poses[o + 1] - groundHeight(ground, poses[o], poses[o + 2]));
   const q = new Float64Array(POSTURE_PARTS.length * 4);
   for (let k = 0; k < n; k++) {
-    const f = k * GAIT_EVERY, o = k * GAIT_FRAME;
-    const h = poseOffset(f, PART.head), p = poseOffset(f, PART.pelvis), l = poseOffset(f, PART.footL), r = poseOffset(f, PART.footR);
+    const f = k * GAIT_EVERY,
+      o = k * GAIT_FRAME;
+    const h = poseOffset(f, PART.head),
+      p = poseOffset(f, PART.pelvis),
+      l = poseOffset(f, PART.footL),
+      r = poseOffset(f, PART.footR);
     frames[o + GF.headY] = above(h);
-    frames[o + GF.pelvisX] = poses[p]; frames[o + GF.pelvisZ] = poses[p + 2];
-    frames[o + GF.footLX] = poses[l]; frames[o + GF.footLZ] = poses[l + 2];
-    frames[o + GF.footRX] = poses[r]; frames[o + GF.footRZ] = poses[r + 2];
+    frames[o + GF.pelvisX] = poses[p];
+    frames[o + GF.pelvisZ] = poses[p + 2];
+    frames[o + GF.footLX] = poses[l];
+    frames[o + GF.footLZ] = poses[l + 2];
+    frames[o + GF.footRX] = poses[r];
+    frames[o + GF.footRZ] = poses[r + 2];
     contacts[k] = (above(l) < footContactY ? CONTACT_L : 0) | (above(r) < footContactY ? CONTACT_R : 0);
     for (let j = 0; j < POSTURE_PARTS.length; j++) {
       const b = poseOffset(f, POSTURE_PARTS[j]) + 3;
-      q[j * 4] = poses[b]; q[j * 4 + 1] = poses[b + 1]; q[j * 4 + 2] = poses[b + 2]; q[j * 4 + 3] = poses[b + 3];
+      q[j * 4] = poses[b];
+      q[j * 4 + 1] = poses[b + 1];
+      q[j * 4 + 2] = poses[b + 2];
+      q[j * 4 + 3] = poses[b + 3];
     }
     writePosture(q, dir.x, dir.z, posture, k * POSTURE_FRAME);
   }
-  return { stepHz: task.stepHz, every: GAIT_EVERY, episodeFrames: n, frames, contacts, dirX: dir.x, dirZ: dir.z, posture };
+  return {
+    stepHz: task.stepHz,
+    every: GAIT_EVERY,
+    episodeFrames: n,
+    frames,
+    contacts,
+    dirX: dir.x,
+    dirZ: dir.z,
+    posture,
+  };
 }

@@ -10,7 +10,9 @@ export const POSTURE_FRAME = 3;
 
 /** A body's local y axis in the world, from its quaternion. */
 function upOf(x: number, y: number, z: number, w: number, out: Float64Array, o: number): void {
-  out[o] = 2 * (x * y - w * z); out[o + 1] = 1 - 2 * (x * x + z * z); out[o + 2] = 2 * (y * z + w * x);
+  out[o] = 2 * (x * y - w * z);
+  out[o + 1] = 1 - 2 * (x * x + z * z);
+  out[o + 2] = 2 * (y * z + w * x);
 }
 
 const scratch = new Float64Array(9);
@@ -35,6 +37,8 @@ function bend(q: Float64Array, thigh: number, shin: number): number {
   upOf(q[thigh], q[thigh + 1], q[thigh + 2], q[thigh + 3], a, 3);
   upOf(q[shin], q[shin + 1], q[shin + 2], q[shin + 3], a, 6);
   const dot = a[3] * a[6] + a[4] * a[7] + a[5] * a[8];
-  const cx = a[4] * a[8] - a[5] * a[7], cy = a[5] * a[6] - a[3] * a[8], cz = a[3] * a[7] - a[4] * a[6];
+  const cx = a[4] * a[8] - a[5] * a[7],
+    cy = a[5] * a[6] - a[3] * a[8],
+    cz = a[3] * a[7] - a[4] * a[6];
   return atan2(Math.sqrt(cx * cx + cy * cy + cz * cz), dot);
 }

@@ -34,7 +34,13 @@ export interface BalanceParam {
   description: string;
 }
 
-const p = (name: BalanceParamName, lo: number, nominal: number, hi: number, description: string): BalanceParam => ({ name, lo, nominal, hi, description });
+const p = (name: BalanceParamName, lo: number, nominal: number, hi: number, description: string): BalanceParam => ({
+  name,
+  lo,
+  nominal,
+  hi,
+  description,
+});
 
 /**
  * The parameters, in genome order. The nominal values (the all-zero genome) are a hand-set
@@ -42,10 +48,40 @@ const p = (name: BalanceParamName, lo: number, nominal: number, hi: number, desc
  */
 /** Every parameter's name: a typed record of them (BalanceParams) is what the controller reads. */
 export type BalanceParamName =
-  | 'stateTime' | 'landingTime' | 'torsoLean' | 'chestLean' | 'swingHip0' | 'swingHip1' | 'swingKnee0' | 'swingKnee1'
-  | 'swingAnkle0' | 'swingAnkle1' | 'stanceKnee0' | 'stanceKnee1' | 'stanceAnkle0' | 'stanceAnkle1' | 'cd0' | 'cd1' | 'cv0' | 'cv1'
-  | 'hipAbduction' | 'cdSide' | 'cvSide' | 'pelvisRoll' | 'stanceAnkleSide' | 'stanceAnkleFwd' | 'ankleDamp' | 'heading'
-  | 'armSwing' | 'armOut' | 'elbow' | 'neck' | 'landingMin' | 'torsoGain' | 'stanceHipDamp' | 'swingHipDamp';
+  | 'stateTime'
+  | 'landingTime'
+  | 'torsoLean'
+  | 'chestLean'
+  | 'swingHip0'
+  | 'swingHip1'
+  | 'swingKnee0'
+  | 'swingKnee1'
+  | 'swingAnkle0'
+  | 'swingAnkle1'
+  | 'stanceKnee0'
+  | 'stanceKnee1'
+  | 'stanceAnkle0'
+  | 'stanceAnkle1'
+  | 'cd0'
+  | 'cd1'
+  | 'cv0'
+  | 'cv1'
+  | 'hipAbduction'
+  | 'cdSide'
+  | 'cvSide'
+  | 'pelvisRoll'
+  | 'stanceAnkleSide'
+  | 'stanceAnkleFwd'
+  | 'ankleDamp'
+  | 'heading'
+  | 'armSwing'
+  | 'armOut'
+  | 'elbow'
+  | 'neck'
+  | 'landingMin'
+  | 'torsoGain'
+  | 'stanceHipDamp'
+  | 'swingHipDamp';
 export type BalanceParams = Record<BalanceParamName, number>;
 
 export const BALANCE_PARAMS: readonly BalanceParam[] = [
@@ -75,12 +111,12 @@ export const BALANCE_PARAMS: readonly BalanceParam[] = [
   p('stanceAnkleFwd', -3, 0, 3, 'stance ankle toes-down per metre of forward centre of mass offset'),
   p('ankleDamp', 0, 0.2, 1, 'seconds of centre of mass velocity added to its offset in the ankle feedback'),
   p('heading', 0, 1, 2, 'gain of the turn toward the target (stance and swing hip twist)'),
-  p('armSwing', -1, 0.5, 1.5, 'shoulder swing per unit of the opposite thigh\'s angle'),
+  p('armSwing', -1, 0.5, 1.5, "shoulder swing per unit of the opposite thigh's angle"),
   p('armOut', 0, 0.1, 0.6, 'shoulder abduction'),
   p('elbow', 0, 0.3, 1.5, 'elbow bend'),
   p('neck', -0.3, 0, 0.3, 'neck and head bend, forward positive'),
   p('landingMin', 0, 0.0, 0.3, 'seconds the landing state lasts at least before contact can end it'),
-  p('torsoGain', 0, 1, 4, 'extra stance-hip stiffness on the pelvis lean error (multiples of the motor\'s own)'),
+  p('torsoGain', 0, 1, 4, "extra stance-hip stiffness on the pelvis lean error (multiples of the motor's own)"),
   p('stanceHipDamp', 0, 0, 1, 'pelvis angular velocity fed into the stance hip target (s)'),
   p('swingHipDamp', 0, 0, 1, 'swing thigh angular velocity fed into its target (s)'),
 ];
@@ -118,8 +154,10 @@ export function balanceGenome(values: Readonly<Partial<BalanceParams>>): Float32
     const i = IDX[name];
     if (i === undefined) throw new RangeError(`unknown balance parameter "${name}"`);
     const q = BALANCE_PARAMS[i];
-    if (!(v >= q.lo && v <= q.hi)) throw new RangeError(`balance parameter ${name} = ${v} is outside its range [${q.lo}, ${q.hi}]`);
-    g[i] = v === q.nominal ? 0 : v > q.nominal ? (v - q.nominal) / (q.hi - q.nominal) : (v - q.nominal) / (q.nominal - q.lo);
+    if (!(v >= q.lo && v <= q.hi))
+      throw new RangeError(`balance parameter ${name} = ${v} is outside its range [${q.lo}, ${q.hi}]`);
+    g[i] =
+      v === q.nominal ? 0 : v > q.nominal ? (v - q.nominal) / (q.hi - q.nominal) : (v - q.nominal) / (q.nominal - q.lo);
   }
   return g;
 }
@@ -129,11 +167,17 @@ export function balanceGenome(values: Readonly<Partial<BalanceParams>>): Float32
  * nominal with straight knees and the ankles pushing the centre of mass back over the feet.
  * tests/balance.test.ts holds it upright through a 10 s episode and its judging second.
  */
-export const STANDING: Readonly<Partial<BalanceParams>> = { stanceKnee1: 0, stanceAnkleFwd: 2, stanceAnkleSide: 1, ankleDamp: 0 };
+export const STANDING: Readonly<Partial<BalanceParams>> = {
+  stanceKnee1: 0,
+  stanceAnkleFwd: 2,
+  stanceAnkleSide: 1,
+  ankleDamp: 0,
+};
 
 /** The ankle joint in a foot's local frame (x forward, y up): the anchor minus the foot's centre. */
 const ANKLE_IN_FOOT = (() => {
-  const j = JOINTS.find((x) => x.child === PART.footL)!, c = PARTS[PART.footL].center;
+  const j = JOINTS.find((x) => x.child === PART.footL)!,
+    c = PARTS[PART.footL].center;
   return [j.anchor[0] - c[0], j.anchor[1] - c[1]] as const;
 })();
 
@@ -145,18 +189,29 @@ const ANKLE_IN_FOOT = (() => {
 const STAND_SIDE_GAIN = 4;
 
 /** How far the toes reach ahead of the ankle joint (m): the front edge of the feet's support. */
-const TOE_AHEAD_OF_ANKLE = PARTS[PART.footL].center[0] + (PARTS[PART.footL].shape as { hx: number }).hx - (JOINTS.find((x) => x.child === PART.footL)!.anchor[0]);
+const TOE_AHEAD_OF_ANKLE =
+  PARTS[PART.footL].center[0] +
+  (PARTS[PART.footL].shape as { hx: number }).hx -
+  JOINTS.find((x) => x.child === PART.footL)!.anchor[0];
 
 /** Physics steps between control steps. */
 const PERIOD = 1;
 
 /** A body's local axes in the world, from its quaternion (x, y, z, w at rot[o..o+3]). */
 function axes(rot: Float64Array, part: number, out: Float64Array): void {
-  const o = part * 4, x = rot[o], y = rot[o + 1], z = rot[o + 2], w = rot[o + 3];
+  const o = part * 4,
+    x = rot[o],
+    y = rot[o + 1],
+    z = rot[o + 2],
+    w = rot[o + 3];
   // local x (forward / along the foot)
-  out[0] = 1 - 2 * (y * y + z * z); out[1] = 2 * (x * y + w * z); out[2] = 2 * (x * z - w * y);
+  out[0] = 1 - 2 * (y * y + z * z);
+  out[1] = 2 * (x * y + w * z);
+  out[2] = 2 * (x * z - w * y);
   // local y (up / along a limb)
-  out[3] = 2 * (x * y - w * z); out[4] = 1 - 2 * (x * x + z * z); out[5] = 2 * (y * z + w * x);
+  out[3] = 2 * (x * y - w * z);
+  out[4] = 1 - 2 * (x * x + z * z);
+  out[5] = 2 * (y * z + w * x);
 }
 
 /** The controller's states: two per step (swing, then landing), and standing in double support. */
@@ -177,7 +232,11 @@ const SLOW_RADIUS = 1.5;
 const SPEED_RAMP = 0.3;
 
 /** A flag to walk to: a course's waypoints, then the target. */
-interface Zone { x: number; z: number; radius: number }
+interface Zone {
+  x: number;
+  z: number;
+  radius: number;
+}
 
 /**
  * Push recovery (task.encoding.recovery; absent: none of it, the controller as before):
@@ -199,7 +258,14 @@ interface Zone { x: number; z: number; radius: number }
  *   turns with it the forward speed reads as sideways velocity; a frame that follows only the
  *   slow turns keeps the two apart. With frame or aim, their shares turn this frame.
  */
-export interface Recovery { frame?: number; aim?: number; quickStep?: number; rollAssist?: number; holdStep?: number; smooth?: number }
+export interface Recovery {
+  frame?: number;
+  aim?: number;
+  quickStep?: number;
+  rollAssist?: number;
+  holdStep?: number;
+  smooth?: number;
+}
 
 export class BalanceController implements Controller {
   readonly period = PERIOD;
@@ -252,8 +318,15 @@ export class BalanceController implements Controller {
   /** holdStep: the swing foot is still short of the capture point (a touchdown does not end the step). */
   private reaching = false;
 
-  constructor(genome: Float32Array, task: Pick<ControlTask<{ standRadius?: number; targetSpeed?: number; recovery?: Recovery }>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>) {
-    if (genome.length !== BALANCE_PARAM_COUNT) throw new RangeError(`balance genome has ${genome.length} floats; it needs ${BALANCE_PARAM_COUNT}`);
+  constructor(
+    genome: Float32Array,
+    task: Pick<
+      ControlTask<{ standRadius?: number; targetSpeed?: number; recovery?: Recovery }>,
+      'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'
+    >,
+  ) {
+    if (genome.length !== BALANCE_PARAM_COUNT)
+      throw new RangeError(`balance genome has ${genome.length} floats; it needs ${BALANCE_PARAM_COUNT}`);
     const q = (this.q = decodeBalance(genome));
     this.swingHip = [q.swingHip0, q.swingHip1];
     this.swingKnee = [q.swingKnee0, q.swingKnee1];
@@ -264,7 +337,10 @@ export class BalanceController implements Controller {
     this.cv = [q.cv0, q.cv1];
     this.dt = 1 / task.stepHz;
     this.gravity = -task.gravity;
-    this.zones = [...(task.waypoints ?? []).map((w) => ({ ...w })), { x: task.target.x, z: task.target.z, radius: task.target.radius }];
+    this.zones = [
+      ...(task.waypoints ?? []).map((w) => ({ ...w })),
+      { x: task.target.x, z: task.target.z, radius: task.target.radius },
+    ];
     this.speed = task.encoding.targetSpeed ?? null;
     const r = task.encoding.standRadius ?? 0;
     this.standRadius2 = r * r;
@@ -293,7 +369,9 @@ export class BalanceController implements Controller {
   }
 
   /** Index of the zone it heads for (waypoints first, then the target). */
-  get zoneIndex(): number { return this.leg; }
+  get zoneIndex(): number {
+    return this.leg;
+  }
 
   control(s: Sensors, out: ActionFrame): boolean {
     this.nextZone(s);
@@ -302,34 +380,47 @@ export class BalanceController implements Controller {
     const q = this.q;
     const swingThigh = this.swing === 0 ? PART.thighL : PART.thighR;
     const stanceThigh = this.swing === 0 ? PART.thighR : PART.thighL;
-    const swingShin = swingThigh + 1, swingFoot = swingThigh + 2, stanceShin = stanceThigh + 1, stanceFoot = stanceThigh + 2;
+    const swingShin = swingThigh + 1,
+      swingFoot = swingThigh + 2,
+      stanceShin = stanceThigh + 1,
+      stanceFoot = stanceThigh + 2;
     // Outward is -z for the left leg: side turns "outward" angles into the joint's x sign.
     const swingSide = this.swing === 0 ? 1 : -1;
 
     this.heading(s);
     if (this.smoothShare > 0) this.smoothHeading();
-    const pelvisPitch = this.pitchOf(s, PART.pelvis), pelvisRoll = this.rollOf(s, PART.pelvis);
+    const pelvisPitch = this.pitchOf(s, PART.pelvis),
+      pelvisRoll = this.rollOf(s, PART.pelvis);
     const swingPitch = this.pitchOf(s, swingThigh);
-    const stancePitch = this.pitchOf(s, stanceThigh), stanceRoll = this.rollOf(s, stanceThigh);
+    const stancePitch = this.pitchOf(s, stanceThigh),
+      stanceRoll = this.rollOf(s, stanceThigh);
     const swingShinPitch = this.pitchOf(s, swingShin);
 
     // Balance feedback: centre of mass relative to the stance ankle, and its velocity.
     const a = this.ax;
     this.ankle(s, stanceFoot);
-    const dx = s.com[0] - a[6], dz = s.com[2] - a[7];
+    const dx = s.com[0] - a[6],
+      dz = s.com[2] - a[7];
     let d: number, dSide: number, vel: number, velSide: number;
     if (this.frameShare > 0 || this.aimShare > 0 || this.smoothShare > 0) {
       this.feedbackFrame(s, stanceFoot);
-      d = dx * this.fx + dz * this.fz; dSide = -dx * this.fz + dz * this.fx;
-      vel = s.comVel[0] * this.fx + s.comVel[2] * this.fz; velSide = -s.comVel[0] * this.fz + s.comVel[2] * this.fx;
+      d = dx * this.fx + dz * this.fz;
+      dSide = -dx * this.fz + dz * this.fx;
+      vel = s.comVel[0] * this.fx + s.comVel[2] * this.fz;
+      velSide = -s.comVel[0] * this.fz + s.comVel[2] * this.fx;
     } else {
-      d = this.fwd(dx, dz); dSide = this.right(dx, dz);
-      vel = this.fwd(s.comVel[0], s.comVel[2]); velSide = this.right(s.comVel[0], s.comVel[2]);
+      d = this.fwd(dx, dz);
+      dSide = this.right(dx, dz);
+      vel = this.fwd(s.comVel[0], s.comVel[2]);
+      velSide = this.right(s.comVel[0], s.comVel[2]);
     }
     if (this.quickStep > 0 && this.state === State.swing && this.gravity > 0) {
       // Outward for the stance leg: +right for the right leg (the left one swings), -right for the left.
       const out = this.swing === 0 ? 1 : -1;
-      if (out * (dSide + velSide * Math.sqrt(s.com[1] / this.gravity)) > this.quickStep) { this.state = State.landing; this.stateStart = s.step; }
+      if (out * (dSide + velSide * Math.sqrt(s.com[1] / this.gravity)) > this.quickStep) {
+        this.state = State.landing;
+        this.stateStart = s.step;
+      }
     }
 
     const st = this.state as 0 | 1;
@@ -337,7 +428,8 @@ export class BalanceController implements Controller {
     t.fill(0);
     if (this.holdStep > 0 && this.gravity > 0) {
       this.ankle(s, swingFoot);
-      const cp = this.right(s.com[0], s.com[2]) + this.right(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
+      const cp =
+        this.right(s.com[0], s.com[2]) + this.right(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
       this.reaching = -swingSide * (cp - this.right(a[6], a[7])) > this.holdStep;
     }
 
@@ -361,18 +453,29 @@ export class BalanceController implements Controller {
 
     // Stance hip: correct the pelvis toward its lean.
     const tg = 1 + q.torsoGain;
-    this.stanceHip(t, stanceThigh, stancePitch - pelvisPitch, pelvisPitch, lean, tg, q.stanceHipDamp * this.pitchRate(s, PART.pelvis));
+    this.stanceHip(
+      t,
+      stanceThigh,
+      stancePitch - pelvisPitch,
+      pelvisPitch,
+      lean,
+      tg,
+      q.stanceHipDamp * this.pitchRate(s, PART.pelvis),
+    );
     let rollWant = -swingSide * q.pelvisRoll;
     if (this.rollAssist > 0) {
       // The part of the swing hip's target beyond its range: rolling the pelvis by it lets the foot land there.
-      const j = t[swingThigh * 3], lo = JOINT_RANGES[swingThigh * 6], hi = JOINT_RANGES[swingThigh * 6 + 1];
+      const j = t[swingThigh * 3],
+        lo = JOINT_RANGES[swingThigh * 6],
+        hi = JOINT_RANGES[swingThigh * 6 + 1];
       rollWant += this.rollAssist * (j < lo ? j - lo : j > hi ? j - hi : 0);
     }
-    t[stanceThigh * 3] = (stanceRoll - pelvisRoll) + tg * (pelvisRoll - rollWant);
+    t[stanceThigh * 3] = stanceRoll - pelvisRoll + tg * (pelvisRoll - rollWant);
 
     // Heading: yaw error from the pelvis's forward direction to the zone it heads for.
     const z = this.zones[this.leg];
-    const tx = z.x - s.pos[PART.pelvis * 3], tz = z.z - s.pos[PART.pelvis * 3 + 2];
+    const tx = z.x - s.pos[PART.pelvis * 3],
+      tz = z.z - s.pos[PART.pelvis * 3 + 2];
     const yawErr = atan2(-this.right(tx, tz), this.fwd(tx, tz));
     t[stanceThigh * 3 + 1] = -q.heading * yawErr;
     t[swingThigh * 3 + 1] = q.heading * yawErr;
@@ -388,7 +491,8 @@ export class BalanceController implements Controller {
     t[stanceFoot * 3] = q.stanceAnkleSide * dSide;
 
     // Arms against the legs.
-    const thighL = this.swing === 0 ? swingPitch : stancePitch, thighR = this.swing === 0 ? stancePitch : swingPitch;
+    const thighL = this.swing === 0 ? swingPitch : stancePitch,
+      thighR = this.swing === 0 ? stancePitch : swingPitch;
     this.upperBody(t, q.armSwing * thighR, q.armSwing * thighL);
 
     clampTargets(t);
@@ -400,7 +504,15 @@ export class BalanceController implements Controller {
    * motor against the planted leg): the hip's current angle (thigh minus pelvis pitch) corrected
    * by tg times the pelvis's error from its lean, plus the pelvis-rate damping.
    */
-  private stanceHip(t: Float32Array, thigh: number, hipAngle: number, pelvisPitch: number, lean: number, tg: number, damp: number): void {
+  private stanceHip(
+    t: Float32Array,
+    thigh: number,
+    hipAngle: number,
+    pelvisPitch: number,
+    lean: number,
+    tg: number,
+    damp: number,
+  ): void {
     t[thigh * 3 + 2] = hipAngle + tg * (pelvisPitch - lean) + damp;
   }
 
@@ -409,7 +521,8 @@ export class BalanceController implements Controller {
     const v = this.speed ?? 0;
     if (this.leg < this.zones.length - 1) return v;
     const z = this.zones[this.leg];
-    const x = z.x - s.pos[PART.pelvis * 3], y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
     const dist = Math.sqrt(x * x + y * y);
     return dist >= SLOW_RADIUS ? v : (v * dist) / SLOW_RADIUS;
   }
@@ -418,16 +531,20 @@ export class BalanceController implements Controller {
   private nextZone(s: Sensors): void {
     if (this.leg >= this.zones.length - 1) return;
     const z = this.zones[this.leg];
-    const x = z.x - s.pos[PART.pelvis * 3], y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
     if (x * x + y * y < z.radius * z.radius) this.leg++;
   }
 
   /** Spine and neck bends (forward is -z), shoulders out, elbows bent, arms swung forward by swingL / swingR. */
   private upperBody(t: Float32Array, swingL: number, swingR: number): void {
     const q = this.q;
-    const chest = -q.chestLean / 2, neck = -q.neck / 2;
-    t[PART.abdomen * 3 + 2] = chest; t[PART.chest * 3 + 2] = chest;
-    t[PART.neck * 3 + 2] = neck; t[PART.head * 3 + 2] = neck;
+    const chest = -q.chestLean / 2,
+      neck = -q.neck / 2;
+    t[PART.abdomen * 3 + 2] = chest;
+    t[PART.chest * 3 + 2] = chest;
+    t[PART.neck * 3 + 2] = neck;
+    t[PART.head * 3 + 2] = neck;
     t[PART.upperArmL * 3 + 2] = swingL;
     t[PART.upperArmR * 3 + 2] = swingR;
     t[PART.upperArmL * 3] = q.armOut;
@@ -440,10 +557,18 @@ export class BalanceController implements Controller {
   private heading(s: Sensors): void {
     const a = this.ax;
     axes(s.rot, PART.pelvis, a);
-    let hx = a[0], hz = a[2];
+    let hx = a[0],
+      hz = a[2];
     const hn = Math.sqrt(hx * hx + hz * hz);
-    if (hn > 1e-9) { hx /= hn; hz /= hn; } else { hx = 1; hz = 0; }
-    this.hx = hx; this.hz = hz;
+    if (hn > 1e-9) {
+      hx /= hn;
+      hz /= hn;
+    } else {
+      hx = 1;
+      hz = 0;
+    }
+    this.hx = hx;
+    this.hz = hz;
   }
 
   /**
@@ -452,39 +577,78 @@ export class BalanceController implements Controller {
    */
   private feedbackFrame(s: Sensors, foot: number): void {
     // The frame the shares turn: the pelvis's heading, or its low-passed copy (recovery.smooth).
-    const bx = this.smoothShare > 0 ? this.sx : this.hx, bz = this.smoothShare > 0 ? this.sz : this.hz;
-    let x = bx, z = bz;
+    const bx = this.smoothShare > 0 ? this.sx : this.hx,
+      bz = this.smoothShare > 0 ? this.sz : this.hz;
+    let x = bx,
+      z = bz;
     if (this.frameShare > 0) {
       const a = this.ax;
       axes(s.rot, foot, a);
       const n = Math.sqrt(a[0] * a[0] + a[2] * a[2]);
-      if (n > 1e-9) { x = a[0] / n; z = a[2] / n; }
+      if (n > 1e-9) {
+        x = a[0] / n;
+        z = a[2] / n;
+      }
     }
     const zone = this.zones[this.leg];
-    let gx = zone.x - s.pos[PART.pelvis * 3], gz = zone.z - s.pos[PART.pelvis * 3 + 2];
+    let gx = zone.x - s.pos[PART.pelvis * 3],
+      gz = zone.z - s.pos[PART.pelvis * 3 + 2];
     const gn = Math.sqrt(gx * gx + gz * gz);
-    if (gn > 1e-9) { gx /= gn; gz /= gn; } else { gx = bx; gz = bz; }
-    const f = this.frameShare, g = this.aimShare, h = 1 - f - g > 0 ? 1 - f - g : 0;
-    let fx = h * bx + f * x + g * gx, fz = h * bz + f * z + g * gz;
+    if (gn > 1e-9) {
+      gx /= gn;
+      gz /= gn;
+    } else {
+      gx = bx;
+      gz = bz;
+    }
+    const f = this.frameShare,
+      g = this.aimShare,
+      h = 1 - f - g > 0 ? 1 - f - g : 0;
+    let fx = h * bx + f * x + g * gx,
+      fz = h * bz + f * z + g * gz;
     const m = Math.sqrt(fx * fx + fz * fz);
-    if (m > 1e-9) { fx /= m; fz /= m; } else { fx = bx; fz = bz; }
-    this.fx = fx; this.fz = fz;
+    if (m > 1e-9) {
+      fx /= m;
+      fz /= m;
+    } else {
+      fx = bx;
+      fz = bz;
+    }
+    this.fx = fx;
+    this.fz = fz;
   }
 
   /** recovery.smooth: moves the low-passed heading its share of the way to the pelvis's heading (set by heading()). */
   private smoothHeading(): void {
-    if (!this.smoothStarted) { this.sx = this.hx; this.sz = this.hz; this.smoothStarted = true; return; }
+    if (!this.smoothStarted) {
+      this.sx = this.hx;
+      this.sz = this.hz;
+      this.smoothStarted = true;
+      return;
+    }
     const k = this.smoothShare;
-    let x = this.sx + k * (this.hx - this.sx), z = this.sz + k * (this.hz - this.sz);
+    let x = this.sx + k * (this.hx - this.sx),
+      z = this.sz + k * (this.hz - this.sz);
     const n = Math.sqrt(x * x + z * z);
     // A half turn within one time constant (n near 0) cannot happen to a walking pelvis; keep the pelvis's then.
-    if (n > 1e-6) { x /= n; z /= n; } else { x = this.hx; z = this.hz; }
-    this.sx = x; this.sz = z;
+    if (n > 1e-6) {
+      x /= n;
+      z /= n;
+    } else {
+      x = this.hx;
+      z = this.hz;
+    }
+    this.sx = x;
+    this.sz = z;
   }
 
   /** Heading coordinates of a world vector: forward = (hx, hz), right = (-hz, hx). */
-  private fwd(x: number, z: number): number { return x * this.hx + z * this.hz; }
-  private right(x: number, z: number): number { return -x * this.hz + z * this.hx; }
+  private fwd(x: number, z: number): number {
+    return x * this.hx + z * this.hz;
+  }
+  private right(x: number, z: number): number {
+    return -x * this.hz + z * this.hx;
+  }
 
   /**
    * Pitch (about the lateral axis, + tilts a limb's lower end forward) and roll (about the
@@ -530,14 +694,19 @@ export class BalanceController implements Controller {
    * controller stands again. A flag moved away (play mode) ends standing the same way.
    */
   private stand(s: Sensors, out: ActionFrame): boolean {
-    const a = this.ax, t = out.target, q = this.q;
+    const a = this.ax,
+      t = out.target,
+      q = this.q;
     this.heading(s);
     this.ankle(s, PART.footL);
-    const lx = a[6], lz = a[7];
+    const lx = a[6],
+      lz = a[7];
     this.ankle(s, PART.footR);
-    const rx = a[6], rz = a[7];
+    const rx = a[6],
+      rz = a[7];
     if (this.gravity > 0) {
-      const l = this.fwd(lx, lz), r = this.fwd(rx, rz);
+      const l = this.fwd(lx, lz),
+        r = this.fwd(rx, rz);
       const cp = this.fwd(s.com[0], s.com[2]) + this.fwd(s.comVel[0], s.comVel[2]) * Math.sqrt(s.com[1] / this.gravity);
       const gone = this.moved && !this.nearTarget(s);
       this.moved = false;
@@ -549,11 +718,16 @@ export class BalanceController implements Controller {
       }
     }
     const pelvisPitch = this.pitchOf(s, PART.pelvis);
-    const dx = s.com[0] - (lx + rx) / 2, dz = s.com[2] - (lz + rz) / 2;
-    const d = this.fwd(dx, dz), dSide = this.right(dx, dz);
-    const vel = this.fwd(s.comVel[0], s.comVel[2]), velSide = this.right(s.comVel[0], s.comVel[2]);
+    const dx = s.com[0] - (lx + rx) / 2,
+      dz = s.com[2] - (lz + rz) / 2;
+    const d = this.fwd(dx, dz),
+      dSide = this.right(dx, dz);
+    const vel = this.fwd(s.comVel[0], s.comVel[2]),
+      velSide = this.right(s.comVel[0], s.comVel[2]);
     t.fill(0);
-    const lean = -q.torsoLean, tg = 1 + q.torsoGain, damp = q.ankleDamp;
+    const lean = -q.torsoLean,
+      tg = 1 + q.torsoGain,
+      damp = q.ankleDamp;
     const hipDamp = q.stanceHipDamp * this.pitchRate(s, PART.pelvis);
     const ankleFwd = q.stanceAnkle1 - q.stanceAnkleFwd * (d + damp * vel);
     const ankleSide = STAND_SIDE_GAIN * q.stanceAnkleSide * (dSide + damp * velSide);
@@ -574,7 +748,8 @@ export class BalanceController implements Controller {
   private nearTarget(s: Sensors): boolean {
     if (this.leg < this.zones.length - 1) return false;
     const z = this.zones[this.zones.length - 1];
-    const x = z.x - s.pos[PART.pelvis * 3], y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
     return x * x + y * y < this.standRadius2;
   }
 
@@ -585,16 +760,25 @@ export class BalanceController implements Controller {
    */
   private advance(s: Sensors): void {
     if (this.state === State.standing) return;
-    if (s.step === 0 && this.nearTarget(s)) { this.state = State.standing; return; }
+    if (s.step === 0 && this.nearTarget(s)) {
+      this.state = State.standing;
+      return;
+    }
     const elapsed = (s.step - this.stateStart) * this.dt;
     const q = this.q;
     if (this.state === State.swing) {
-      if (elapsed >= q.stateTime) { this.state = State.landing; this.stateStart = s.step; }
+      if (elapsed >= q.stateTime) {
+        this.state = State.landing;
+        this.stateStart = s.step;
+      }
       return;
     }
     const contact = this.swing === 0 ? s.contactL : s.contactR;
     if ((contact && elapsed >= q.landingMin && !this.reaching) || elapsed >= q.landingTime) {
-      if (contact && this.nearTarget(s)) { this.state = State.standing; return; }
+      if (contact && this.nearTarget(s)) {
+        this.state = State.standing;
+        return;
+      }
       this.state = State.swing;
       this.swing = 1 - this.swing;
       this.stateStart = s.step;

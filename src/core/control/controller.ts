@@ -77,7 +77,11 @@ export function createActionFrame(): ActionFrame {
 }
 
 /** A zone on the ground: a flag to walk to. */
-export interface Zone { x: number; z: number; radius: number }
+export interface Zone {
+  x: number;
+  z: number;
+  radius: number;
+}
 
 /**
  * What a controller reads of its task (a TaskConfig is one): the episode's timing, gravity, where

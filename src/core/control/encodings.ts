@@ -49,7 +49,12 @@ const MOTOR_SOLVER_ITERATIONS = 4;
  * 1.5x the motor damping (slower swings, softer impacts) hold it to 1.6 cm
  * (tests/joint-integrity.test.ts; docs/physics.md has each option's share).
  */
-const MOTOR_SOLVER: SolverConfig = { pgsIterations: 2, predictionDistance: 0.1, distalArmature: 0.02, motorDamping: 0.12 };
+const MOTOR_SOLVER: SolverConfig = {
+  pgsIterations: 2,
+  predictionDistance: 0.1,
+  distalArmature: 0.02,
+  motorDamping: 0.12,
+};
 /** The gait encoding's reflex gains were tuned at 12; at 4 the ankle reflex loses most of its effect. */
 const GAIT_SOLVER_ITERATIONS = 12;
 
@@ -105,7 +110,11 @@ function settings<N extends string, S extends z.ZodRawShape>(name: N, own: S) {
 type Settings<N extends string, S extends z.ZodRawShape> = ReturnType<typeof settings<N, S>>;
 
 /** An entry from its name, its own settings and the rest (typed by its settings). */
-function defineEncoding<N extends string, S extends z.ZodRawShape>(name: N, own: S, spec: Omit<Encoding<z.infer<Settings<N, S>>>, 'name' | 'schema'>): Encoding<z.infer<Settings<N, S>>> & { readonly name: N; readonly schema: Settings<N, S> } {
+function defineEncoding<N extends string, S extends z.ZodRawShape>(
+  name: N,
+  own: S,
+  spec: Omit<Encoding<z.infer<Settings<N, S>>>, 'name' | 'schema'>,
+): Encoding<z.infer<Settings<N, S>>> & { readonly name: N; readonly schema: Settings<N, S> } {
   return { name, schema: settings(name, own), ...spec };
 }
 
@@ -146,7 +155,9 @@ export function episodeSteps(task: TaskConfig): number {
 export function geneCount(task: TaskConfig): number {
   const enc = getEncoding(task.encoding.name);
   if (enc.genes) return enc.genes(task);
-  return task.encoding.cycleGenes > 0 ? task.encoding.cycleGenes : Math.ceil(episodeSteps(task) / task.encoding.holdSteps);
+  return task.encoding.cycleGenes > 0
+    ? task.encoding.cycleGenes
+    : Math.ceil(episodeSteps(task) / task.encoding.holdSteps);
 }
 
 /** The gene that drives physics step `step`. */
@@ -179,7 +190,9 @@ export interface PartStrengths {
 }
 
 export function partStrengths(enc: EncodingBaseConfig): PartStrengths {
-  const torque = new Float32Array(PART_COUNT), force = new Float32Array(PART_COUNT), pushOff = new Float32Array(PART_COUNT);
+  const torque = new Float32Array(PART_COUNT),
+    force = new Float32Array(PART_COUNT),
+    pushOff = new Float32Array(PART_COUNT);
   const motor = new Float32Array(PART_COUNT);
   for (let i = 0; i < PART_COUNT; i++) {
     const w = partMass(i) * G;
@@ -206,17 +219,21 @@ const uniformVec3Parts: Pick<Encoding<unknown>, 'randomGene' | 'randomPart'> = {
 };
 
 /** Thesis representation 2: a torque vector per part per gene. */
-const torque = defineEncoding('torque', {}, {
-  description: 'one torque vector per part per gene (thesis representation 2)',
-  headerSize: 0,
-  partSize: 3,
-  usesForces: false,
-  usesMotors: false,
-  solverIterations: TORQUE_SOLVER_ITERATIONS,
-  solver: TORQUE_SOLVER,
-  ...uniformVec3Parts,
-  controller: (genome, task) => keyframeController(decodeTorque, genome, task),
-});
+const torque = defineEncoding(
+  'torque',
+  {},
+  {
+    description: 'one torque vector per part per gene (thesis representation 2)',
+    headerSize: 0,
+    partSize: 3,
+    usesForces: false,
+    usesMotors: false,
+    solverIterations: TORQUE_SOLVER_ITERATIONS,
+    solver: TORQUE_SOLVER,
+    ...uniformVec3Parts,
+    controller: (genome, task) => keyframeController(decodeTorque, genome, task),
+  },
+);
 
 const decodeTorque: Decode = (genome, gene, strength, out) => {
   const base = gene * PART_COUNT * 3;
@@ -236,32 +253,43 @@ const decodeTorque: Decode = (genome, gene, strength, out) => {
  * ground, and the torque magnitude about the gene's axis.
  * Gene: [ax, ay, az, then per part: fx, fz, push, torque].
  */
-const forceTorque = defineEncoding('force-torque', {}, {
-  description: 'horizontal force, ground push-off and a torque about a per-gene axis (thesis representation 1)',
-  headerSize: 3,
-  partSize: 4,
-  usesForces: true,
-  usesMotors: false,
-  solverIterations: TORQUE_SOLVER_ITERATIONS,
-  solver: TORQUE_SOLVER,
-  randomGene(rng, genome, gene) {
-    fillUniform(rng, genome, gene * (3 + PART_COUNT * 4), 3 + PART_COUNT * 4);
+const forceTorque = defineEncoding(
+  'force-torque',
+  {},
+  {
+    description: 'horizontal force, ground push-off and a torque about a per-gene axis (thesis representation 1)',
+    headerSize: 3,
+    partSize: 4,
+    usesForces: true,
+    usesMotors: false,
+    solverIterations: TORQUE_SOLVER_ITERATIONS,
+    solver: TORQUE_SOLVER,
+    randomGene(rng, genome, gene) {
+      fillUniform(rng, genome, gene * (3 + PART_COUNT * 4), 3 + PART_COUNT * 4);
+    },
+    randomPart(rng, genome, gene, part) {
+      fillUniform(rng, genome, gene * (3 + PART_COUNT * 4) + 3 + part * 4, 4);
+    },
+    controller: (genome, task) => keyframeController(decodeForceTorque, genome, task),
   },
-  randomPart(rng, genome, gene, part) {
-    fillUniform(rng, genome, gene * (3 + PART_COUNT * 4) + 3 + part * 4, 4);
-  },
-  controller: (genome, task) => keyframeController(decodeForceTorque, genome, task),
-});
+);
 
 const decodeForceTorque: Decode = (genome, gene, strength, out) => {
   const base = gene * (3 + PART_COUNT * 4);
-  let ax = genome[base], ay = genome[base + 1], az = genome[base + 2];
+  let ax = genome[base],
+    ay = genome[base + 1],
+    az = genome[base + 2];
   const n = Math.sqrt(ax * ax + ay * ay + az * az);
   // A near-zero axis means "no torque this gene" rather than a division blow-up.
   if (n < 1e-6) ax = ay = az = 0;
-  else { ax /= n; ay /= n; az /= n; }
+  else {
+    ax /= n;
+    ay /= n;
+    az /= n;
+  }
   for (let i = 0; i < PART_COUNT; i++) {
-    const b = base + 3 + i * 4, o = i * 3;
+    const b = base + 3 + i * 4,
+      o = i * 3;
     out.force[o] = genome[b] * strength.force[i];
     out.force[o + 1] = 0;
     out.force[o + 2] = genome[b + 1] * strength.force[i];
@@ -281,17 +309,21 @@ const decodeForceTorque: Decode = (genome, gene, strength, out) => {
  * strong muscles never pull the ragdoll apart. Gene value 0 is the standing pose, +1 the upper
  * limit, -1 the lower one. Hold a gene for several steps (holdSteps) for smooth motion.
  */
-const motor = defineEncoding('motor', {}, {
-  description: 'target angles for every joint motor, 0 = standing pose (PD muscles, smoothest motion)',
-  headerSize: 0,
-  partSize: 3,
-  usesForces: false,
-  usesMotors: true,
-  solverIterations: MOTOR_SOLVER_ITERATIONS,
-  solver: MOTOR_SOLVER,
-  ...uniformVec3Parts,
-  controller: (genome, task) => keyframeController(decodeMotor, genome, task),
-});
+const motor = defineEncoding(
+  'motor',
+  {},
+  {
+    description: 'target angles for every joint motor, 0 = standing pose (PD muscles, smoothest motion)',
+    headerSize: 0,
+    partSize: 3,
+    usesForces: false,
+    usesMotors: true,
+    solverIterations: MOTOR_SOLVER_ITERATIONS,
+    solver: MOTOR_SOLVER,
+    ...uniformVec3Parts,
+    controller: (genome, task) => keyframeController(decodeMotor, genome, task),
+  },
+);
 
 const decodeMotor: Decode = (genome, gene, _strength, out) => {
   const base = gene * PART_COUNT * 3;
@@ -316,26 +348,30 @@ function fillGaitPart(rng: Rng, genome: Float32Array, at: number): void {
  * lean are added to the targets once per control step (feedbackSteps).
  * Gene: per part [tx, ty, tz, reflex]; the pelvis's tx is the lean the reflexes hold.
  */
-const gait = defineEncoding('gait', {
-  /** The controller's reflexes (core/control/gait.ts); absent means DEFAULT_GAIT (open loop, 4 keyframes). */
-  gait: GaitSchema.optional(),
-}, {
-  description: 'mirrored keyframe cycle of joint motor targets with evolved balance reflexes (closed loop)',
-  headerSize: 0,
-  partSize: GAIT_PART_SIZE,
-  usesForces: false,
-  usesMotors: true,
-  solverIterations: GAIT_SOLVER_ITERATIONS,
-  randomGene(rng, genome, gene) {
-    for (let i = 0; i < PART_COUNT; i++) fillGaitPart(rng, genome, (gene * PART_COUNT + i) * GAIT_PART_SIZE);
+const gait = defineEncoding(
+  'gait',
+  {
+    /** The controller's reflexes (core/control/gait.ts); absent means DEFAULT_GAIT (open loop, 4 keyframes). */
+    gait: GaitSchema.optional(),
   },
-  randomPart(rng, genome, gene, part) {
-    fillGaitPart(rng, genome, (gene * PART_COUNT + part) * GAIT_PART_SIZE);
+  {
+    description: 'mirrored keyframe cycle of joint motor targets with evolved balance reflexes (closed loop)',
+    headerSize: 0,
+    partSize: GAIT_PART_SIZE,
+    usesForces: false,
+    usesMotors: true,
+    solverIterations: GAIT_SOLVER_ITERATIONS,
+    randomGene(rng, genome, gene) {
+      for (let i = 0; i < PART_COUNT; i++) fillGaitPart(rng, genome, (gene * PART_COUNT + i) * GAIT_PART_SIZE);
+    },
+    randomPart(rng, genome, gene, part) {
+      fillGaitPart(rng, genome, (gene * PART_COUNT + part) * GAIT_PART_SIZE);
+    },
+    // One half of the cycle; the other half replays it mirrored.
+    genes: (task) => gaitConfig(task).genes,
+    controller: (genome, task) => new GaitController(genome, task),
   },
-  // One half of the cycle; the other half replays it mirrored.
-  genes: (task) => gaitConfig(task).genes,
-  controller: (genome, task) => new GaitController(genome, task),
-});
+);
 
 /** The balance encoding's initial genomes lie within this of the nominal (all-zero) controller. */
 const BALANCE_INIT = 0.25;
@@ -345,54 +381,67 @@ const BALANCE_INIT = 0.25;
  * normalised parameters, read as PART_COUNT pairs so partial mutation re-draws one pair. The
  * all-zero genome is the hand-set controller; random genomes are drawn around it.
  */
-const balance = defineEncoding('balance', {
-  /**
-   * Metres from the target within which the controller stops stepping and stands in double
-   * support (core/control/balance.ts), from the start or from the first touchdown there. Absent
-   * or 0: it never stands (files made before it existed replay unchanged).
-   */
-  standRadius: finite().min(0).max(1000).optional(),
-  /**
-   * The walking speed (m/s) the controller regulates toward (core/control/balance.ts), slowing
-   * near the target so it arrives with its feet under it. Absent: no speed regulation (files
-   * made before it existed replay unchanged).
-   */
-  targetSpeed: finite().min(0).max(3).optional(),
-  /** Push recovery (core/control/balance.ts Recovery). Absent: none (older files replay unchanged). */
-  recovery: z.object({
-    frame: finite().min(0).max(1).optional(),
-    aim: finite().min(0).max(1).optional(),
-    quickStep: finite().min(0).max(2).optional(),
-    rollAssist: finite().min(0).max(2).optional(),
-    holdStep: finite().min(0).max(2).optional(),
-    smooth: finite().min(0).max(5).optional(),
-  }).strict().optional(),
-}, {
-  description: 'SIMBICON-style walking controller: state machine, world-frame torso and swing hip, foot-placement feedback (closed loop)',
-  headerSize: 0,
-  partSize: BALANCE_PARAM_COUNT / PART_COUNT,
-  usesForces: false,
-  usesMotors: true,
-  randomGene(rng, genome, gene) {
-    for (let i = 0; i < BALANCE_PARAM_COUNT; i++) genome[gene * BALANCE_PARAM_COUNT + i] = rng.range(-BALANCE_INIT, BALANCE_INIT);
+const balance = defineEncoding(
+  'balance',
+  {
+    /**
+     * Metres from the target within which the controller stops stepping and stands in double
+     * support (core/control/balance.ts), from the start or from the first touchdown there. Absent
+     * or 0: it never stands (files made before it existed replay unchanged).
+     */
+    standRadius: finite().min(0).max(1000).optional(),
+    /**
+     * The walking speed (m/s) the controller regulates toward (core/control/balance.ts), slowing
+     * near the target so it arrives with its feet under it. Absent: no speed regulation (files
+     * made before it existed replay unchanged).
+     */
+    targetSpeed: finite().min(0).max(3).optional(),
+    /** Push recovery (core/control/balance.ts Recovery). Absent: none (older files replay unchanged). */
+    recovery: z
+      .object({
+        frame: finite().min(0).max(1).optional(),
+        aim: finite().min(0).max(1).optional(),
+        quickStep: finite().min(0).max(2).optional(),
+        rollAssist: finite().min(0).max(2).optional(),
+        holdStep: finite().min(0).max(2).optional(),
+        smooth: finite().min(0).max(5).optional(),
+      })
+      .strict()
+      .optional(),
   },
-  randomPart(rng, genome, gene, part) {
-    const n = BALANCE_PARAM_COUNT / PART_COUNT;
-    for (let i = 0; i < n; i++) genome[gene * BALANCE_PARAM_COUNT + part * n + i] = rng.range(-BALANCE_INIT, BALANCE_INIT);
+  {
+    description:
+      'SIMBICON-style walking controller: state machine, world-frame torso and swing hip, foot-placement feedback (closed loop)',
+    headerSize: 0,
+    partSize: BALANCE_PARAM_COUNT / PART_COUNT,
+    usesForces: false,
+    usesMotors: true,
+    randomGene(rng, genome, gene) {
+      for (let i = 0; i < BALANCE_PARAM_COUNT; i++)
+        genome[gene * BALANCE_PARAM_COUNT + i] = rng.range(-BALANCE_INIT, BALANCE_INIT);
+    },
+    randomPart(rng, genome, gene, part) {
+      const n = BALANCE_PARAM_COUNT / PART_COUNT;
+      for (let i = 0; i < n; i++)
+        genome[gene * BALANCE_PARAM_COUNT + part * n + i] = rng.range(-BALANCE_INIT, BALANCE_INIT);
+    },
+    solverIterations: MOTOR_SOLVER_ITERATIONS,
+    solver: MOTOR_SOLVER,
+    // The genome is one gene of a few dozen parameters: every child is perturbed a little
+    // (gaussian, rate 1) rather than a gene re-drawn now and then (crossover, which cuts between
+    // genes, cannot mix a one-gene genome).
+    ga: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
+    steerable: true,
+    genes: () => 1,
+    controller: (genome, task) => new BalanceController(genome, task),
   },
-  solverIterations: MOTOR_SOLVER_ITERATIONS,
-  solver: MOTOR_SOLVER,
-  // The genome is one gene of a few dozen parameters: every child is perturbed a little
-  // (gaussian, rate 1) rather than a gene re-drawn now and then (crossover, which cuts between
-  // genes, cannot mix a one-gene genome).
-  ga: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
-  steerable: true,
-  genes: () => 1,
-  controller: (genome, task) => new BalanceController(genome, task),
-});
+);
 
 /** Every encoding by its config name (`task.encoding.name`): the task schema, CLI and page list these. */
-export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait, balance } satisfies Record<string, { readonly name: string; readonly schema: z.ZodObject }>;
+export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait, balance } satisfies Record<
+  string,
+  { readonly name: string; readonly schema: z.ZodObject }
+>;
 export type EncodingName = keyof typeof ENCODINGS;
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as [EncodingName, ...EncodingName[]];
 
@@ -403,7 +452,9 @@ export function getEncoding(name: string): Encoding {
 }
 
 /** The encodings play mode can drive (their controllers steer). */
-export const STEERABLE_ENCODINGS: readonly EncodingName[] = ENCODING_NAMES.filter((n) => getEncoding(n).steerable === true);
+export const STEERABLE_ENCODINGS: readonly EncodingName[] = ENCODING_NAMES.filter(
+  (n) => getEncoding(n).steerable === true,
+);
 
 /** A fresh random genome for a task (every gene drawn by randomGene). */
 export function randomGenome(task: TaskConfig, rng: Rng): Float32Array {
@@ -420,7 +471,10 @@ type AnySettings = (typeof ENCODINGS)[EncodingName]['schema'];
  * do not parse (resolveTask leaves a preset's behind when the encoding changes; older run files
  * go through runfile/migrate.ts).
  */
-export const EncodingSchema = z.discriminatedUnion('name', Object.values(ENCODINGS).map((e) => e.schema) as [AnySettings, ...AnySettings[]]);
+export const EncodingSchema = z.discriminatedUnion(
+  'name',
+  Object.values(ENCODINGS).map((e) => e.schema) as [AnySettings, ...AnySettings[]],
+);
 type OneEncodingConfig = z.infer<typeof EncodingSchema>;
 type OwnSettings<T> = T extends unknown ? Omit<T, keyof EncodingBaseConfig> : never;
 type Intersection<U> = (U extends unknown ? (x: U) => void : never) extends (x: infer I) => void ? I : never;
@@ -429,4 +483,6 @@ type Intersection<U> = (U extends unknown ? (x: U) => void : never) extends (x: 
  * optional. Reading another encoding's setting gives undefined (the schemas are strict: it is
  * never there), so readers need not know which entry owns a setting.
  */
-export type EncodingConfig = EncodingBaseConfig & { name: EncodingName } & Partial<Intersection<OwnSettings<OneEncodingConfig>>>;
+export type EncodingConfig = EncodingBaseConfig & { name: EncodingName } & Partial<
+    Intersection<OwnSettings<OneEncodingConfig>>
+  >;

@@ -23,14 +23,28 @@ type TaskConfig = ControlTask<{ holdSteps: number; gait?: GaitConfig }>;
 import type { ActionFrame } from './controller.ts';
 import { clampTargets, JOINT_RANGES } from '../body/joints.ts';
 
-export const DEFAULT_GAIT: GaitConfig = { genes: 4, feedbackSteps: 2, ankleGain: 0, hipGain: 0, stepGain: 0, damping: 0.1 };
+export const DEFAULT_GAIT: GaitConfig = {
+  genes: 4,
+  feedbackSteps: 2,
+  ankleGain: 0,
+  hipGain: 0,
+  stepGain: 0,
+  damping: 0.1,
+};
 
 /**
  * The reflex settings measured with the walk scene (`{ preset: 'walk', encoding: { name: 'gait',
  * gait: WALK_GAIT } }`): a zero genome then stands about 3x longer than open loop. Not a preset
  * of its own yet: in the runs so far it evolved standing, not stepping.
  */
-export const WALK_GAIT: GaitConfig = { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 1, damping: 0.1 };
+export const WALK_GAIT: GaitConfig = {
+  genes: 4,
+  feedbackSteps: 2,
+  ankleGain: 4,
+  hipGain: 0,
+  stepGain: 1,
+  damping: 0.1,
+};
 
 /** Floats per part in a gait gene: target x, y, z (as the motor encoding) and a reflex factor. */
 export const GAIT_PART_SIZE = 4;
@@ -67,11 +81,16 @@ const MIRROR_SIGN = [-1, -1, 1] as const;
 /** What the reflexes read, once per control step. */
 export interface GaitSensors {
   /** Pelvis rotation quaternion. */
-  qx: number; qy: number; qz: number; qw: number;
+  qx: number;
+  qy: number;
+  qz: number;
+  qw: number;
   /** Pelvis position on the ground plane. */
-  px: number; pz: number;
+  px: number;
+  pz: number;
   /** Midpoint of the two feet's centres on the ground plane (the middle of the support). */
-  fx: number; fz: number;
+  fx: number;
+  fz: number;
 }
 
 /** Pelvis height standing: turns the pelvis's offset from the feet into a lean (~ sine of the angle). */
@@ -104,14 +123,17 @@ export class GaitController implements Controller {
     this.hold = task.encoding.holdSteps;
     this.period = cfg.feedbackSteps;
     this.dtFeedback = cfg.feedbackSteps / task.stepHz;
-    const n = this.n, per = PART_COUNT * GAIT_PART_SIZE;
-    if (genome.length !== n * per) throw new RangeError(`gait genome has ${genome.length} floats; ${n} keyframes need ${n * per}`);
+    const n = this.n,
+      per = PART_COUNT * GAIT_PART_SIZE;
+    if (genome.length !== n * per)
+      throw new RangeError(`gait genome has ${genome.length} floats; ${n} keyframes need ${n * per}`);
     this.keys = new Float32Array(2 * n * PART_COUNT * 3);
     this.factors = new Float32Array(2 * n * PART_COUNT);
     this.lean = new Float32Array(2 * n);
     for (let k = 0; k < n; k++) {
       for (let i = 0; i < PART_COUNT; i++) {
-        const src = k * per + i * GAIT_PART_SIZE, m = MIRROR_PART[i];
+        const src = k * per + i * GAIT_PART_SIZE,
+          m = MIRROR_PART[i];
         for (let a = 0; a < 3; a++) {
           const t = geneToAngle(genome[src + a], i * 3 + a);
           this.keys[(k * PART_COUNT + i) * 3 + a] = t;
@@ -127,34 +149,50 @@ export class GaitController implements Controller {
 
   /** The four reads the reflexes need (pelvis rotation and position, both feet), then update(). */
   control(s: Sensors, out: ActionFrame): boolean {
-    const g = this.sensed, o = PART.pelvis * 4, l = PART.footL * 3, r = PART.footR * 3;
-    g.qx = s.rot[o]; g.qy = s.rot[o + 1]; g.qz = s.rot[o + 2]; g.qw = s.rot[o + 3];
-    g.px = s.pos[PART.pelvis * 3]; g.pz = s.pos[PART.pelvis * 3 + 2];
-    g.fx = (s.pos[l] + s.pos[r]) / 2; g.fz = (s.pos[l + 2] + s.pos[r + 2]) / 2;
+    const g = this.sensed,
+      o = PART.pelvis * 4,
+      l = PART.footL * 3,
+      r = PART.footR * 3;
+    g.qx = s.rot[o];
+    g.qy = s.rot[o + 1];
+    g.qz = s.rot[o + 2];
+    g.qw = s.rot[o + 3];
+    g.px = s.pos[PART.pelvis * 3];
+    g.pz = s.pos[PART.pelvis * 3 + 2];
+    g.fx = (s.pos[l] + s.pos[r]) / 2;
+    g.fz = (s.pos[l + 2] + s.pos[r + 2]) / 2;
     this.update(s.step, g, out.target);
     return true;
   }
 
   /** Joint targets (rad, PART_COUNT * 3, as ActionFrame.target) for physics step `step`. */
   update(step: number, s: GaitSensors, out: Float32Array): void {
-    const n2 = 2 * this.n, cfg = this.cfg;
+    const n2 = 2 * this.n,
+      cfg = this.cfg;
     const slot = Math.floor(step / this.hold);
-    const k = slot % n2, k2 = (k + 1) % n2;
+    const k = slot % n2,
+      k2 = (k + 1) % n2;
     const f = (step - slot * this.hold) / this.hold;
-    const ka = k * PART_COUNT * 3, kb = k2 * PART_COUNT * 3;
+    const ka = k * PART_COUNT * 3,
+      kb = k2 * PART_COUNT * 3;
     for (let j = 0; j < PART_COUNT * 3; j++) out[j] = this.keys[ka + j] + f * (this.keys[kb + j] - this.keys[ka + j]);
     const lean = this.lean[k] + f * (this.lean[k2] - this.lean[k]);
 
     // The body as an inverted pendulum over its feet: the pelvis's offset from the middle of the
     // support, per pelvis height (x forward, z to the right), plus its rate (damping).
-    const leanX = (s.px - s.fx + FOOT_CENTER_X) / PELVIS_Y, leanZ = (s.pz - s.fz) / PELVIS_Y;
+    const leanX = (s.px - s.fx + FOOT_CENTER_X) / PELVIS_Y,
+      leanZ = (s.pz - s.fz) / PELVIS_Y;
     const dX = this.started ? (leanX - this.prevUpX) / this.dtFeedback : 0;
     const dZ = this.started ? (leanZ - this.prevUpZ) / this.dtFeedback : 0;
-    this.prevUpX = leanX; this.prevUpZ = leanZ; this.started = true;
-    const pitch = leanX - lean + cfg.damping * dX, roll = leanZ + cfg.damping * dZ;
+    this.prevUpX = leanX;
+    this.prevUpZ = leanZ;
+    this.started = true;
+    const pitch = leanX - lean + cfg.damping * dX,
+      roll = leanZ + cfg.damping * dZ;
     // Pelvis up vector (rotation of +y): x its forward tilt, z its tilt to the right.
     const { qx, qy, qz, qw } = s;
-    const upX = 2 * (qx * qy - qw * qz), upZ = 2 * (qy * qz + qw * qx);
+    const upX = 2 * (qx * qy - qw * qz),
+      upZ = 2 * (qy * qz + qw * qx);
 
     // Ankle strategy: toes press down when leaning forward, the outer edge when leaning sideways;
     // the reaction turns the shin back upright.

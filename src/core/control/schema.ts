@@ -38,20 +38,22 @@ export const EncodingBaseSchema = z.object({
 export type EncodingBaseConfig = z.infer<typeof EncodingBaseSchema> & { name: string };
 
 /** The 'gait' encoding's controller (see core/control/gait.ts); only that encoding has it. */
-export const GaitSchema = z.object({
-  /** Keyframes per half cycle (the genome's genes); the full cycle is 2 * genes * holdSteps steps. */
-  genes: z.number().int().min(1).max(64),
-  /** Physics steps between sensor reads and motor target updates. */
-  feedbackSteps: z.number().int().min(1).max(60),
-  /** Ankle reflex: target offset (rad) per unit of lean (pelvis offset from the feet / pelvis height). 0 = off. */
-  ankleGain: finite().min(0).max(20),
-  /** Hip reflex: target offset (rad) per unit of pelvis tilt (up vector x/z), both hips. */
-  hipGain: finite().min(0).max(20),
-  /** Swing-hip reflex: target offset (rad) per unit of lean, swing leg only. 0 = no stepping reflex. */
-  stepGain: finite().min(0).max(20),
-  /** Seconds of lean rate added to the lean (the reflexes' derivative term). */
-  damping: finite().min(0).max(1),
-}).strict();
+export const GaitSchema = z
+  .object({
+    /** Keyframes per half cycle (the genome's genes); the full cycle is 2 * genes * holdSteps steps. */
+    genes: z.number().int().min(1).max(64),
+    /** Physics steps between sensor reads and motor target updates. */
+    feedbackSteps: z.number().int().min(1).max(60),
+    /** Ankle reflex: target offset (rad) per unit of lean (pelvis offset from the feet / pelvis height). 0 = off. */
+    ankleGain: finite().min(0).max(20),
+    /** Hip reflex: target offset (rad) per unit of pelvis tilt (up vector x/z), both hips. */
+    hipGain: finite().min(0).max(20),
+    /** Swing-hip reflex: target offset (rad) per unit of lean, swing leg only. 0 = no stepping reflex. */
+    stepGain: finite().min(0).max(20),
+    /** Seconds of lean rate added to the lean (the reflexes' derivative term). */
+    damping: finite().min(0).max(1),
+  })
+  .strict();
 export type GaitConfig = z.infer<typeof GaitSchema>;
 
 /**
@@ -59,21 +61,23 @@ export type GaitConfig = z.infer<typeof GaitSchema>;
  * impacts (tests/joint-integrity.test.ts). Absent: the engine's defaults and no armature, which
  * is what tasks made before this field simulated.
  */
-export const SolverSchema = z.object({
-  /** Rapier's numInternalPgsIterations: velocity iterations within each solver iteration. */
-  pgsIterations: z.number().int().min(1).max(16),
-  /** Rapier's normalizedPredictionDistance (m): contacts are solved this far before they touch. */
-  predictionDistance: finite().min(0).max(1),
-  /** Extra rotational inertia (kg·m², each axis) on each hand and foot, as a muscle's armature. */
-  distalArmature: finite().min(0).max(1),
-  /** Joint motor damping as seconds times the motor's stiffness (absent: sim/world.ts MOTOR_DAMPING). */
-  motorDamping: finite().min(0).max(1).optional(),
-  /**
-   * Which of the ragdoll's own part pairs may collide (sim/world.ts selfContactGroups): 'all'
-   * (absent: what tasks made before this field simulated) is every pair but jointed neighbours;
-   * 'lowerLegs' only a shin or foot against the other leg's shin or foot (everything still meets
-   * the ground), which skips the contacts a walk never makes (arms vs torso, thigh vs thigh).
-   */
-  selfContacts: z.enum(['all', 'lowerLegs']).optional(),
-}).strict();
+export const SolverSchema = z
+  .object({
+    /** Rapier's numInternalPgsIterations: velocity iterations within each solver iteration. */
+    pgsIterations: z.number().int().min(1).max(16),
+    /** Rapier's normalizedPredictionDistance (m): contacts are solved this far before they touch. */
+    predictionDistance: finite().min(0).max(1),
+    /** Extra rotational inertia (kg·m², each axis) on each hand and foot, as a muscle's armature. */
+    distalArmature: finite().min(0).max(1),
+    /** Joint motor damping as seconds times the motor's stiffness (absent: sim/world.ts MOTOR_DAMPING). */
+    motorDamping: finite().min(0).max(1).optional(),
+    /**
+     * Which of the ragdoll's own part pairs may collide (sim/world.ts selfContactGroups): 'all'
+     * (absent: what tasks made before this field simulated) is every pair but jointed neighbours;
+     * 'lowerLegs' only a shin or foot against the other leg's shin or foot (everything still meets
+     * the ground), which skips the contacts a walk never makes (arms vs torso, thigh vs thigh).
+     */
+    selfContacts: z.enum(['all', 'lowerLegs']).optional(),
+  })
+  .strict();
 export type SolverConfig = z.infer<typeof SolverSchema>;

@@ -29,7 +29,8 @@ export function emptyGaitQuality(): GaitQuality {
 
 /** The quality figures of a trace with a posture trace; empty ones without. */
 export function gaitQuality(t: GaitTrace): GaitQuality {
-  const n = t.contacts.length, p = t.posture;
+  const n = t.contacts.length,
+    p = t.posture;
   if (n < 2 || !p) return emptyGaitQuality();
   const fall = fallFrame(t);
   const end = Math.min(t.episodeFrames, n) - 1;
@@ -38,14 +39,18 @@ export function gaitQuality(t: GaitTrace): GaitQuality {
   const seconds = (last * t.every) / t.stepHz;
   const r = gaitReport(t);
   const dist = advanceAt(t, last);
-  let sum = 0, worst = 0;
+  let sum = 0,
+    worst = 0;
   for (let f = 0; f <= last; f++) {
     const a = p[f * POSTURE_FRAME];
     sum += a;
     if (Math.abs(a) > Math.abs(worst)) worst = a;
   }
   // Single-support runs: their middle frame, the stance leg's knee.
-  let knee = 0, phases = 0, runStart = -1, runFoot = 0;
+  let knee = 0,
+    phases = 0,
+    runStart = -1,
+    runFoot = 0;
   for (let f = 0; f <= last + 1; f++) {
     const c = f <= last ? t.contacts[f] : 0;
     const single = c === CONTACT_L || c === CONTACT_R ? c : 0;

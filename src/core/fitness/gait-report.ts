@@ -66,8 +66,13 @@ export interface GaitReport {
 }
 
 /** Unit vector from the start toward the target on the ground plane (+x when they coincide). */
-export function targetDirection(task: { start: { x: number; z: number }; target: { x: number; z: number } }): { x: number; z: number } {
-  const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z, d = Math.sqrt(dx * dx + dz * dz);
+export function targetDirection(task: { start: { x: number; z: number }; target: { x: number; z: number } }): {
+  x: number;
+  z: number;
+} {
+  const dx = task.target.x - task.start.x,
+    dz = task.target.z - task.start.z,
+    d = Math.sqrt(dx * dx + dz * dz);
   return d > 0 ? { x: dx / d, z: dz / d } : { x: 1, z: 0 };
 }
 
@@ -78,19 +83,23 @@ export function emptyGaitReport(): GaitReport {
 
 /** One line for people: "9.62 m, 27 steps, upright through 11.0 s, flight 0.0 %". */
 export function formatGaitReport(r: GaitReport): string {
-  const up = r.upright ? `upright through ${r.seconds.toFixed(1)} s` : `fell at ${(r.fallSeconds ?? r.seconds).toFixed(2)} s`;
+  const up = r.upright
+    ? `upright through ${r.seconds.toFixed(1)} s`
+    : `fell at ${(r.fallSeconds ?? r.seconds).toFixed(2)} s`;
   return `${r.distance.toFixed(2)} m, ${r.steps} step${r.steps === 1 ? '' : 's'}, ${up}, flight ${(r.flight * 100).toFixed(1)} %`;
 }
 
 /** Pelvis advance along the direction from frame 0 to frame f. */
 export function advanceAt(t: GaitTrace, f: number): number {
-  const a = t.frames, o = f * GAIT_FRAME;
+  const a = t.frames,
+    o = f * GAIT_FRAME;
   return (a[o + GF.pelvisX] - a[GF.pelvisX]) * t.dirX + (a[o + GF.pelvisZ] - a[GF.pelvisZ]) * t.dirZ;
 }
 
 /** First frame with the head below UPRIGHT_FRACTION of standing, or -1. */
 export function fallFrame(t: GaitTrace): number {
-  const n = t.contacts.length, low = UPRIGHT_FRACTION * STANDING_HEAD_Y;
+  const n = t.contacts.length,
+    low = UPRIGHT_FRACTION * STANDING_HEAD_Y;
   for (let f = 0; f < n; f++) if (t.frames[f * GAIT_FRAME + GF.headY] < low) return f;
   return -1;
 }
@@ -101,15 +110,19 @@ export function gaitReport(t: GaitTrace): GaitReport {
   const dtFrame = t.every / t.stepHz;
   const fall = fallFrame(t);
   // The judging second must have been simulated in full for the ragdoll to count as upright.
-  const judged = n >= t.episodeFrames + Math.round(JUDGE_SECONDS * t.stepHz / t.every);
+  const judged = n >= t.episodeFrames + Math.round((JUDGE_SECONDS * t.stepHz) / t.every);
   const upright = fall < 0 && judged;
   const episodeEnd = Math.min(t.episodeFrames, n) - 1;
   // Steps and flight count until the fall (or the episode's end).
   const last = fall >= 0 ? Math.min(fall, episodeEnd + 1) : episodeEnd + 1;
-  const gap = Math.round(STEP_GAP_SECONDS * t.stepHz / t.every);
-  let steps = 0, lastFoot = 0, lastStep = -Infinity, airborne = 0;
+  const gap = Math.round((STEP_GAP_SECONDS * t.stepHz) / t.every);
+  let steps = 0,
+    lastFoot = 0,
+    lastStep = -Infinity,
+    airborne = 0;
   for (let f = 1; f < last; f++) {
-    const c = t.contacts[f], prev = t.contacts[f - 1];
+    const c = t.contacts[f],
+      prev = t.contacts[f - 1];
     if (c === 0) airborne++;
     for (const foot of [CONTACT_L, CONTACT_R]) {
       if (!(c & foot) || prev & foot || foot === lastFoot || f - lastStep < gap) continue;
@@ -131,8 +144,12 @@ export function gaitReport(t: GaitTrace): GaitReport {
 
 /** How far the given foot is ahead of the other one along the direction, at frame f. */
 function ahead(t: GaitTrace, f: number, foot: number): number {
-  const a = t.frames, o = f * GAIT_FRAME;
-  const lx = a[o + GF.footLX], lz = a[o + GF.footLZ], rx = a[o + GF.footRX], rz = a[o + GF.footRZ];
+  const a = t.frames,
+    o = f * GAIT_FRAME;
+  const lx = a[o + GF.footLX],
+    lz = a[o + GF.footLZ],
+    rx = a[o + GF.footRX],
+    rz = a[o + GF.footRZ];
   const d = (lx - rx) * t.dirX + (lz - rz) * t.dirZ;
   return foot === CONTACT_L ? d : -d;
 }

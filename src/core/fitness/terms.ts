@@ -36,7 +36,11 @@ export interface Trace {
 }
 
 /** A zone on the ground: the target or a course's flag. */
-interface Zone { x: number; z: number; radius: number }
+interface Zone {
+  x: number;
+  z: number;
+  radius: number;
+}
 
 /**
  * What the terms read of a task (a TaskConfig is one). Structural, so that this module never
@@ -55,7 +59,8 @@ export interface TermTask {
 export const clamp01 = (x: number) => (x < 0 ? 0 : x > 1 ? 1 : x);
 
 function planarDistance(x: number, z: number, tx: number, tz: number): number {
-  const dx = x - tx, dz = z - tz;
+  const dx = x - tx,
+    dz = z - tz;
   return Math.sqrt(dx * dx + dz * dz);
 }
 
@@ -82,7 +87,13 @@ export function reach(trace: Trace, task: TermTask, mode: 'end' | 'mean', uprigh
   const g = trace.gait;
   if (!g || g.contacts.length === 0) return 0;
   const last = (g.contacts.length - 1) * GAIT_FRAME;
-  const after = reachScore(g.frames[GF.pelvisX], g.frames[GF.pelvisZ], g.frames[last + GF.pelvisX], g.frames[last + GF.pelvisZ], task);
+  const after = reachScore(
+    g.frames[GF.pelvisX],
+    g.frames[GF.pelvisZ],
+    g.frames[last + GF.pelvisX],
+    g.frames[last + GF.pelvisZ],
+    task,
+  );
   return Math.min(atEnd, after) * uprightShare(g);
 }
 
@@ -90,7 +101,7 @@ export function reach(trace: Trace, task: TermTask, mode: 'end' | 'mean', uprigh
 function uprightShare(g: GaitTrace): number {
   const fall = fallFrame(g);
   if (fall < 0) return 1;
-  const total = g.episodeFrames - 1 + Math.round(JUDGE_SECONDS * g.stepHz / g.every);
+  const total = g.episodeFrames - 1 + Math.round((JUDGE_SECONDS * g.stepHz) / g.every);
   return clamp01(fall / total);
 }
 
@@ -103,8 +114,13 @@ function thesisReach(trace: Trace, task: TermTask, mode: 'end' | 'mean'): number
   if (mode === 'end') return score(samples[samples.length - 1]);
   // Mean of the samples every 0.5 s (thesis 4.4).
   const every = Math.round(0.5 * task.stepHz);
-  let sum = 0, n = 0;
-  for (const s of samples) if (s.step % every === 0) { sum += score(s); n++; }
+  let sum = 0,
+    n = 0;
+  for (const s of samples)
+    if (s.step % every === 0) {
+      sum += score(s);
+      n++;
+    }
   return n === 0 ? score(samples[samples.length - 1]) : sum / n;
 }
 
@@ -145,7 +161,8 @@ export function thesisWalkSample(s: Sample): number {
   const lift = (Math.max(0, s.footL[1] - FOOT_REST_Y) + Math.max(0, s.footR[1] - FOOT_REST_Y)) / 2;
   const feet = clamp01(1 - lift / FOOT_LIFT_RANGE);
   const head = s.contactL || s.contactR ? clamp01(s.head[1] / STANDING_HEAD_Y) : 0;
-  const mx = (s.footL[0] + s.footR[0]) / 2, mz = (s.footL[2] + s.footR[2]) / 2;
+  const mx = (s.footL[0] + s.footR[0]) / 2,
+    mz = (s.footL[2] + s.footR[2]) / 2;
   const align = clamp01(1 - Math.max(0, horizontalDistance(s.head, mx, mz) - ALIGN_SLACK) / ALIGN_RANGE);
   return (feet + head + align) / 3;
 }
@@ -161,7 +178,8 @@ export function thesisWalk(trace: Trace, expected = 0): number {
 
 /** Samples a whole episode of the task has (every sample interval, and the last step): the mean terms' divisor under endOnFall. */
 export function episodeSamples(task: TermTask): number {
-  const steps = Math.round(task.episodeSeconds * task.stepHz), every = Math.max(1, Math.round(task.sampleSeconds * task.stepHz));
+  const steps = Math.round(task.episodeSeconds * task.stepHz),
+    every = Math.max(1, Math.round(task.sampleSeconds * task.stepHz));
   return Math.floor(steps / every) + (steps % every === 0 ? 0 : 1);
 }
 
@@ -179,11 +197,14 @@ const UPRIGHT_HIGH = 0.9;
  */
 export function walk(trace: Trace, task: TermTask): number {
   const p0 = trace.initial.pelvis;
-  const dx = task.target.x - p0[0], dz = task.target.z - p0[2];
+  const dx = task.target.x - p0[0],
+    dz = task.target.z - p0[2];
   const d0 = Math.sqrt(dx * dx + dz * dz);
   if (!(d0 > 0)) return 0;
-  const ux = dx / d0, uz = dz / d0;
-  let prev = trace.initial, sum = 0;
+  const ux = dx / d0,
+    uz = dz / d0;
+  let prev = trace.initial,
+    sum = 0;
   for (const s of trace.samples) {
     const upright = clamp01((s.head[1] / STANDING_HEAD_Y - UPRIGHT_LOW) / (UPRIGHT_HIGH - UPRIGHT_LOW));
     sum += upright * ((s.pelvis[0] - prev.pelvis[0]) * ux + (s.pelvis[2] - prev.pelvis[2]) * uz);
@@ -206,7 +227,8 @@ const FALL_BACKOFF_SECONDS = 0.5;
 function creditedProgress(g: GaitTrace, steps: number): number {
   const end = Math.min(g.episodeFrames, g.contacts.length) - 1;
   const fall = fallFrame(g);
-  const upTo = fall < 0 ? end : Math.max(0, Math.min(end, fall - Math.round(FALL_BACKOFF_SECONDS * g.stepHz / g.every)));
+  const upTo =
+    fall < 0 ? end : Math.max(0, Math.min(end, fall - Math.round((FALL_BACKOFF_SECONDS * g.stepHz) / g.every)));
   return Math.min(Math.max(0, advanceAt(g, upTo)), steps * STRIDE_CREDIT);
 }
 
@@ -240,7 +262,11 @@ const ROBUST_STEPS_PER_SECOND = 1.4;
  * or a shuffle each cost their share; flight scales all of it down as for gaitWalk.
  * (5 progress + 2 steps + 2 upright + 1 torso) / 10.
  */
-export function robustWalk(trace: Trace, task: { episodeSeconds: number }, goal: { speed: number; torsoDegrees: number }): number {
+export function robustWalk(
+  trace: Trace,
+  task: { episodeSeconds: number },
+  goal: { speed: number; torsoDegrees: number },
+): number {
   const g = trace.gait;
   if (!g || g.contacts.length === 0) return 0;
   const r = gaitReport(g);
@@ -267,8 +293,10 @@ export function course(trace: Trace, task: TermTask): number {
   const last = fall < 0 ? g.contacts.length - 1 : fall;
   let reached = 0;
   for (let f = 0; f <= last && reached < zones.length; f++) {
-    const z = zones[reached], o = f * GAIT_FRAME;
-    const dx = g.frames[o + GF.pelvisX] - z.x, dz = g.frames[o + GF.pelvisZ] - z.z;
+    const z = zones[reached],
+      o = f * GAIT_FRAME;
+    const dx = g.frames[o + GF.pelvisX] - z.x,
+      dz = g.frames[o + GF.pelvisZ] - z.z;
     if (dx * dx + dz * dz < z.radius * z.radius) reached++;
   }
   const stand = reached === zones.length ? reachFromLast(trace, task) : 0;
@@ -299,7 +327,10 @@ export interface TermNeeds {
 }
 
 /** A problem a term finds with the task it is in: the path from the task's root and one line. */
-export interface TermIssue { readonly path: readonly (string | number)[]; readonly message: string }
+export interface TermIssue {
+  readonly path: readonly (string | number)[];
+  readonly message: string;
+}
 
 /**
  * A fitness term, one entry that owns everything about itself: its settings' schema (`term` its
@@ -331,37 +362,51 @@ const towardTarget = (): TermNeeds => ({ target: true });
  * rest from it.
  */
 export const TERMS = {
-  reach: defineTerm(z.object({
-    term: z.literal('reach'),
-    weight: weight(),
-    /** 'end': distance at the end of the episode; 'mean': mean of samples every 0.5 s. */
-    mode: z.enum(['end', 'mean']).default('end'),
-    /**
-     * true: the ragdoll has to stay: the score is the lower of the values at the episode's end
-     * and at the end of the judging second after it, times the share of that time before a fall
-     * (head below 60 % of its standing height), so a dive into the zone or walking on through it
-     * earns little and arriving to stand there earns all. Absent or false (the thesis's): the
-     * distance alone.
-     */
-    upright: z.boolean().optional(),
-  }).strict(), {
-    description: 'pelvis distance to the target zone, relative to the start (thesis pathfinding); with upright, the lower of the values at the episode\'s end and a second later, scaled by the time before any fall',
-    needs: (t) => ({ target: true, gaitTrace: t.upright === true }),
-    // 'mean' reads the samples every 0.5 s: there must be one there.
-    validate: (t, task) => {
-      const half = 0.5 * task.stepHz, ss = Math.round(task.sampleSeconds * task.stepHz);
-      return t.mode === 'mean' && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % ss !== 0)
-        ? [{ path: ['sampleSeconds'], message: 'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps' }]
-        : [];
+  reach: defineTerm(
+    z
+      .object({
+        term: z.literal('reach'),
+        weight: weight(),
+        /** 'end': distance at the end of the episode; 'mean': mean of samples every 0.5 s. */
+        mode: z.enum(['end', 'mean']).default('end'),
+        /**
+         * true: the ragdoll has to stay: the score is the lower of the values at the episode's end
+         * and at the end of the judging second after it, times the share of that time before a fall
+         * (head below 60 % of its standing height), so a dive into the zone or walking on through it
+         * earns little and arriving to stand there earns all. Absent or false (the thesis's): the
+         * distance alone.
+         */
+        upright: z.boolean().optional(),
+      })
+      .strict(),
+    {
+      description:
+        "pelvis distance to the target zone, relative to the start (thesis pathfinding); with upright, the lower of the values at the episode's end and a second later, scaled by the time before any fall",
+      needs: (t) => ({ target: true, gaitTrace: t.upright === true }),
+      // 'mean' reads the samples every 0.5 s: there must be one there.
+      validate: (t, task) => {
+        const half = 0.5 * task.stepHz,
+          ss = Math.round(task.sampleSeconds * task.stepHz);
+        return t.mode === 'mean' && (Math.abs(half - Math.round(half)) > 1e-9 || Math.round(half) % ss !== 0)
+          ? [
+              {
+                path: ['sampleSeconds'],
+                message:
+                  'reach with mode "mean" samples every 0.5 s: sampleSeconds must divide 0.5 s and 0.5 s must be a whole number of steps',
+              },
+            ]
+          : [];
+      },
+      value: (t, trace, task) => reach(trace, task, t.mode, t.upright === true),
     },
-    value: (t, trace, task) => reach(trace, task, t.mode, t.upright === true),
-  }),
+  ),
   headHeight: defineTerm(z.object({ term: z.literal('headHeight'), weight: weight() }).strict(), {
     description: 'mean head height relative to standing (thesis walking v1)',
     value: (_t, trace, task) => headHeight(trace, task.endOnFall ? episodeSamples(task) : 0),
   }),
   thesisWalk: defineTerm(z.object({ term: z.literal('thesisWalk'), weight: weight() }).strict(), {
-    description: 'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)',
+    description:
+      'feet on the ground, head up while a foot touches, head above feet, 0 when feet above head (thesis walking, refined)',
     needs: () => ({ contacts: true }),
     value: (_t, trace, task) => thesisWalk(trace, task.endOnFall ? episodeSamples(task) : 0),
   }),
@@ -370,32 +415,45 @@ export const TERMS = {
     needs: towardTarget,
     value: (_t, trace, task) => walk(trace, task),
   }),
-  gaitWalk: defineTerm(z.object({
-    term: z.literal('gaitWalk'),
-    weight: weight(),
-    /** Metres of credited progress for the full distance share. */
-    distance: finite().min(0.1).max(1000).default(5),
-    /** Alternating steps for the full steps share. */
-    steps: z.number().int().min(1).max(10000).default(10),
-  }).strict(), {
-    description: 'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight',
-    needs: () => ({ target: true, gaitTrace: true }),
-    value: (t, trace) => gaitWalk(trace, t),
-  }),
-  robustWalk: defineTerm(z.object({
-    term: z.literal('robustWalk'),
-    weight: weight(),
-    /** Walking speed (m/s) whose distance over the episode earns the full progress share. */
-    speed: finite().min(0.1).max(3).default(1.2),
-    /** Mean torso pitch (degrees from vertical) that still earns the full posture share; twice it earns none. */
-    torsoDegrees: finite().min(1).max(45).default(10),
-  }).strict(), {
-    description: 'walking that goes on: progress before any fall against a target speed, steps, upright through an extra second, an upright torso, less flight',
-    needs: () => ({ target: true, gaitTrace: true }),
-    value: (t, trace, task) => robustWalk(trace, task, t),
-  }),
+  gaitWalk: defineTerm(
+    z
+      .object({
+        term: z.literal('gaitWalk'),
+        weight: weight(),
+        /** Metres of credited progress for the full distance share. */
+        distance: finite().min(0.1).max(1000).default(5),
+        /** Alternating steps for the full steps share. */
+        steps: z.number().int().min(1).max(10000).default(10),
+      })
+      .strict(),
+    {
+      description:
+        'walking as the gait report judges it: progress before any fall, credited per alternating step, steps, upright through an extra second, less flight',
+      needs: () => ({ target: true, gaitTrace: true }),
+      value: (t, trace) => gaitWalk(trace, t),
+    },
+  ),
+  robustWalk: defineTerm(
+    z
+      .object({
+        term: z.literal('robustWalk'),
+        weight: weight(),
+        /** Walking speed (m/s) whose distance over the episode earns the full progress share. */
+        speed: finite().min(0.1).max(3).default(1.2),
+        /** Mean torso pitch (degrees from vertical) that still earns the full posture share; twice it earns none. */
+        torsoDegrees: finite().min(1).max(45).default(10),
+      })
+      .strict(),
+    {
+      description:
+        'walking that goes on: progress before any fall against a target speed, steps, upright through an extra second, an upright torso, less flight',
+      needs: () => ({ target: true, gaitTrace: true }),
+      value: (t, trace, task) => robustWalk(trace, task, t),
+    },
+  ),
   course: defineTerm(z.object({ term: z.literal('course'), weight: weight() }).strict(), {
-    description: 'a course of flags (waypoints, then the target): zones entered in order before any fall, then standing at the last',
+    description:
+      'a course of flags (waypoints, then the target): zones entered in order before any fall, then standing at the last',
     needs: () => ({ gaitTrace: true }),
     value: (_t, trace, task) => course(trace, task),
   }),
@@ -404,13 +462,18 @@ export const TERMS = {
 type TermSchemaOf<K extends keyof typeof TERMS> = (typeof TERMS)[K]['schema'];
 type AnyTermSchema = TermSchemaOf<keyof typeof TERMS>;
 /** One schema per fitness term, from the entries above. */
-export const TermSchema = z.discriminatedUnion('term', Object.values(TERMS).map((e) => e.schema) as [AnyTermSchema, ...AnyTermSchema[]]);
+export const TermSchema = z.discriminatedUnion(
+  'term',
+  Object.values(TERMS).map((e) => e.schema) as [AnyTermSchema, ...AnyTermSchema[]],
+);
 export type TermConfig = z.infer<typeof TermSchema>;
 export type TermName = TermConfig['term'];
 export type TermValues = Partial<Record<TermName, number>>;
 
 export const TERM_NAMES = Object.keys(TERMS) as readonly TermName[];
-export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<Record<TermName, string>>;
+export const TERM_DESCRIPTIONS = Object.fromEntries(TERM_NAMES.map((n) => [n, TERMS[n].description])) as Readonly<
+  Record<TermName, string>
+>;
 
 function spec(term: TermConfig): TermSpec<TermConfig> {
   return TERMS[term.term] as unknown as TermSpec<TermConfig>;
@@ -434,15 +497,23 @@ export function usesGaitTrace(task: { fitness: { terms: readonly TermConfig[] } 
 /** Every term's own problems with the task and the needs its terms share, paths from the task's root. */
 export function termIssues(task: TermTask & { fitness: { terms: readonly TermConfig[] } }): TermIssue[] {
   const out: TermIssue[] = [];
-  const dx = task.target.x - task.start.x, dz = task.target.z - task.start.z;
+  const dx = task.target.x - task.start.x,
+    dz = task.target.z - task.start.z;
   const toward = termsNeeding(task, 'target');
-  if (toward.length > 0 && dx * dx + dz * dz < 0.01) out.push({ path: ['target'], message: `the ${toward.join(', ')} term needs the target at least 0.1 m from the start` });
+  if (toward.length > 0 && dx * dx + dz * dz < 0.01)
+    out.push({
+      path: ['target'],
+      message: `the ${toward.join(', ')} term needs the target at least 0.1 m from the start`,
+    });
   for (const t of task.fitness.terms) out.push(...(spec(t).validate?.(t, task) ?? []));
   return out;
 }
 
 /** The task's term of this name, typed as its entry's settings (undefined: the task has none). */
-export function findTerm<K extends TermName>(terms: readonly TermConfig[], name: K): Extract<TermConfig, { term: K }> | undefined {
+export function findTerm<K extends TermName>(
+  terms: readonly TermConfig[],
+  name: K,
+): Extract<TermConfig, { term: K }> | undefined {
   return terms.find((t): t is Extract<TermConfig, { term: K }> => t.term === name);
 }
 
@@ -451,9 +522,13 @@ export function termValue(term: TermConfig, trace: Trace, task: TermTask): numbe
 }
 
 /** Every term of the task and their weighted mean. */
-export function scoreTrace(trace: Trace, task: TermTask & { fitness: { terms: readonly TermConfig[] } }): { fitness: number; terms: TermValues } {
+export function scoreTrace(
+  trace: Trace,
+  task: TermTask & { fitness: { terms: readonly TermConfig[] } },
+): { fitness: number; terms: TermValues } {
   const terms: TermValues = {};
-  let sum = 0, wsum = 0;
+  let sum = 0,
+    wsum = 0;
   for (const t of task.fitness.terms) {
     const v = termValue(t, trace, task);
     terms[t.term] = v;

@@ -23,7 +23,12 @@ function before(a: Entry, b: Entry): number {
 }
 
 /** `best` merged with the candidates of one generation; returns a new array, best first. */
-export function mergeBest(best: readonly BestGenome[], record: GenerationRecord, genomes: readonly Float32Array[], keep = BEST_KEEP): BestGenome[] {
+export function mergeBest(
+  best: readonly BestGenome[],
+  record: GenerationRecord,
+  genomes: readonly Float32Array[],
+  keep = BEST_KEEP,
+): BestGenome[] {
   const list: Entry[] = best.map((b) => ({ ...b, text: b.genome, genome: null }));
   const seen = new Set(best.map((b) => hashFloats(decodeGenome(b.genome))));
   const floor = list.length >= keep ? Math.min(...list.map((e) => e.fitness)) : -Infinity;
@@ -40,5 +45,10 @@ export function mergeBest(best: readonly BestGenome[], record: GenerationRecord,
     added++;
   }
   list.sort(before);
-  return list.slice(0, keep).map((e) => ({ generation: e.generation, candidate: e.candidate, fitness: e.fitness, genome: e.text ?? encodeGenome(e.genome!) }));
+  return list.slice(0, keep).map((e) => ({
+    generation: e.generation,
+    candidate: e.candidate,
+    fitness: e.fitness,
+    genome: e.text ?? encodeGenome(e.genome!),
+  }));
 }

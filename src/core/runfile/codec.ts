@@ -15,7 +15,9 @@ export function bytesToBase64(bytes: Uint8Array): string {
   const chunk: number[] = [];
   const n = bytes.length;
   for (let i = 0; i < n; i += 3) {
-    const b0 = bytes[i], b1 = i + 1 < n ? bytes[i + 1] : 0, b2 = i + 2 < n ? bytes[i + 2] : 0;
+    const b0 = bytes[i],
+      b1 = i + 1 < n ? bytes[i + 1] : 0,
+      b2 = i + 2 < n ? bytes[i + 2] : 0;
     chunk.push(
       ALPHABET.charCodeAt(b0 >> 2),
       ALPHABET.charCodeAt(((b0 & 3) << 4) | (b1 >> 4)),
@@ -23,7 +25,10 @@ export function bytesToBase64(bytes: Uint8Array): string {
       i + 2 < n ? ALPHABET.charCodeAt(b2 & 63) : 61,
     );
     // Bounded chunks: String.fromCharCode with huge argument lists overflows the stack.
-    if (chunk.length >= 8192) { parts.push(String.fromCharCode(...chunk)); chunk.length = 0; }
+    if (chunk.length >= 8192) {
+      parts.push(String.fromCharCode(...chunk));
+      chunk.length = 0;
+    }
   }
   parts.push(String.fromCharCode(...chunk));
   return parts.join('');
@@ -31,7 +36,8 @@ export function bytesToBase64(bytes: Uint8Array): string {
 
 export function base64ToBytes(s: string, where = 'base64'): Uint8Array {
   if (typeof s !== 'string') throw new RunFileError(`${where}: expected a base64 string`);
-  if (s.length % 4 !== 0) throw new RunFileError(`${where}: base64 length ${s.length} is not a multiple of 4 (truncated?)`);
+  if (s.length % 4 !== 0)
+    throw new RunFileError(`${where}: base64 length ${s.length} is not a multiple of 4 (truncated?)`);
   let pad = 0;
   if (s.length > 0 && s[s.length - 1] === '=') pad = s[s.length - 2] === '=' ? 2 : 1;
   const out = new Uint8Array((s.length / 4) * 3 - pad);
@@ -43,7 +49,8 @@ export function base64ToBytes(s: string, where = 'base64'): Uint8Array {
       const c = s.charCodeAt(pos);
       let d = c < 128 ? DECODE[c] : -1;
       if (c === 61 && pos >= s.length - pad) d = 0;
-      if (d < 0) throw new RunFileError(`${where}: invalid base64 character ${JSON.stringify(s[pos])} at offset ${pos}`);
+      if (d < 0)
+        throw new RunFileError(`${where}: invalid base64 character ${JSON.stringify(s[pos])} at offset ${pos}`);
       v = (v << 6) | d;
     }
     out[o++] = (v >> 16) & 255;
@@ -63,7 +70,8 @@ export function encodeGenome(g: Float32Array): string {
 
 export function decodeGenome(s: string, where = 'genome'): Float32Array {
   const bytes = base64ToBytes(s, where);
-  if (bytes.length % 4 !== 0) throw new RunFileError(`${where}: ${bytes.length} bytes is not a whole number of float32 values`);
+  if (bytes.length % 4 !== 0)
+    throw new RunFileError(`${where}: ${bytes.length} bytes is not a whole number of float32 values`);
   const out = new Float32Array(bytes.length / 4);
   const bits = new Uint32Array(out.buffer);
   const view = new DataView(bytes.buffer);

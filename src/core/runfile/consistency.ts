@@ -66,34 +66,55 @@ function arithmeticProblems(run: RunFile): string[] {
     const at = `generations[${rec.index}]`;
     const stats = generationStats(rec.fitness, (i) => termsAt(rec, i));
     for (const k of ['best', 'mean', 'median', 'min', 'std', 'bestIndex'] as const) {
-      if (!same(rec.stats[k], stats[k])) { out.push(`${at}.stats.${k}: ${rec.stats[k]} does not agree with the generation's fitness values (${stats[k]})`); break; }
+      if (!same(rec.stats[k], stats[k])) {
+        out.push(`${at}.stats.${k}: ${rec.stats[k]} does not agree with the generation's fitness values (${stats[k]})`);
+        break;
+      }
     }
-    const bt = rec.stats.bestTerms as Record<string, number>, want = stats.bestTerms as Record<string, number>;
+    const bt = rec.stats.bestTerms as Record<string, number>,
+      want = stats.bestTerms as Record<string, number>;
     const btNames = Object.keys(bt);
     if (btNames.length !== Object.keys(want).length || btNames.some((n) => !(n in want) || !same(bt[n], want[n]))) {
       out.push(`${at}.stats.bestTerms: do not agree with the terms of candidate ${stats.bestIndex}`);
     }
     if (unique) {
       for (let i = 0; i < rec.fitness.length; i++) {
-        let sum = 0, wsum = 0;
-        for (const t of terms) { sum += t.weight * rec.terms[t.term][i]; wsum += t.weight; }
+        let sum = 0,
+          wsum = 0;
+        for (const t of terms) {
+          sum += t.weight * rec.terms[t.term][i];
+          wsum += t.weight;
+        }
         const f = wsum > 0 ? sum / wsum : 0;
-        if (!same(f, rec.fitness[i])) { out.push(`${at}.terms: candidate ${i}'s terms give fitness ${f}, generations[${rec.index}].fitness[${i}] is ${rec.fitness[i]}`); break; }
+        if (!same(f, rec.fitness[i])) {
+          out.push(
+            `${at}.terms: candidate ${i}'s terms give fitness ${f}, generations[${rec.index}].fitness[${i}] is ${rec.fitness[i]}`,
+          );
+          break;
+        }
       }
     }
     const eliteFlags = rec.elite.filter(Boolean).length;
     const expected = rec.index === 0 ? 0 : elites;
-    if (rec.reused !== eliteFlags || rec.reused !== expected) out.push(`${at}.reused: ${rec.reused}, but the generation has ${expected} elite${expected === 1 ? '' : 's'} (reused, not simulated) and ${ga.population - expected} simulated (evaluated ${rec.evaluated})`);
+    if (rec.reused !== eliteFlags || rec.reused !== expected)
+      out.push(
+        `${at}.reused: ${rec.reused}, but the generation has ${expected} elite${expected === 1 ? '' : 's'} (reused, not simulated) and ${ga.population - expected} simulated (evaluated ${rec.evaluated})`,
+      );
   }
   const n = run.generations.length;
   const reason = run.stopReason;
   const shown = reason === null ? 'null' : JSON.stringify(safeText(reason, 60));
-  if (run.status === 'running' && reason !== null) out.push(`stopReason: ${shown}, but a running run has none (status "running")`);
-  if (run.status === 'running' && n > 0 && n >= ga.generations) out.push(`status: "running", but all ${ga.generations} generations are recorded (the run is complete)`);
-  if (run.status === 'complete' && !COMPLETE_REASONS.includes(reason ?? '')) out.push(`stopReason: ${shown}; a complete run stopped by ${COMPLETE_REASONS.join(', ')}`);
-  if (run.status === 'complete' && reason === 'generations' && n !== ga.generations) out.push(`status: "complete" (stop: generations) with ${n} of ${ga.generations} generations recorded`);
+  if (run.status === 'running' && reason !== null)
+    out.push(`stopReason: ${shown}, but a running run has none (status "running")`);
+  if (run.status === 'running' && n > 0 && n >= ga.generations)
+    out.push(`status: "running", but all ${ga.generations} generations are recorded (the run is complete)`);
+  if (run.status === 'complete' && !COMPLETE_REASONS.includes(reason ?? ''))
+    out.push(`stopReason: ${shown}; a complete run stopped by ${COMPLETE_REASONS.join(', ')}`);
+  if (run.status === 'complete' && reason === 'generations' && n !== ga.generations)
+    out.push(`status: "complete" (stop: generations) with ${n} of ${ga.generations} generations recorded`);
   if (run.status === 'complete' && n === 0) out.push('status: "complete" with no generation recorded');
-  if (run.status === 'stopped' && !STOPPED_REASONS.includes(reason ?? '')) out.push(`stopReason: ${shown}; a stopped run was ${STOPPED_REASONS.join(' or ')}`);
+  if (run.status === 'stopped' && !STOPPED_REASONS.includes(reason ?? ''))
+    out.push(`stopReason: ${shown}; a stopped run was ${STOPPED_REASONS.join(' or ')}`);
   if (n > 0 && run.best.length === 0) out.push(`best: empty, but ${n} generation${n === 1 ? ' is' : 's are'} recorded`);
   return out;
 }
@@ -119,7 +140,9 @@ function logProblems(run: RunFile, opts: ConsistencyOptions): string[] {
     const hash = s.genomeHash();
     if (hash !== rec.genomeHash) {
       if (opts.allowUnrebuilt) return out;
-      out.push(`${at}.genomeHash: the log rebuilds genomes hashing to ${hash}, the file records ${safeText(rec.genomeHash, 20)} (made with other operators, config or seed, or edited)`);
+      out.push(
+        `${at}.genomeHash: the log rebuilds genomes hashing to ${hash}, the file records ${safeText(rec.genomeHash, 20)} (made with other operators, config or seed, or edited)`,
+      );
       return out;
     }
     for (let j = 0; j < cands.length && out.length < MAX_PROBLEMS; j++) {
@@ -130,15 +153,29 @@ function logProblems(run: RunFile, opts: ConsistencyOptions): string[] {
       if (!same(here.fitness, known.fitness)) diff.push(`fitness ${here.fitness} vs ${known.fitness}`);
       if (here.stateHash !== known.stateHash) diff.push('stateHash');
       if (here.steps !== known.steps) diff.push('steps');
-      if (here.flags.nonFinite !== known.flags.nonFinite || here.flags.outOfArena !== known.flags.outOfArena) diff.push('flags');
-      if (Object.keys(known.terms).some((t) => !same((here.terms as Record<string, number>)[t], (known.terms as Record<string, number>)[t]))) diff.push('terms');
-      if (diff.length) out.push(`${at}.fitness[${j}]: elite ${j} is an unchanged copy of a candidate of generation ${rec.index - 1}, but its recorded result differs from its source's (${diff.join(', ')})`);
+      if (here.flags.nonFinite !== known.flags.nonFinite || here.flags.outOfArena !== known.flags.outOfArena)
+        diff.push('flags');
+      if (
+        Object.keys(known.terms).some(
+          (t) => !same((here.terms as Record<string, number>)[t], (known.terms as Record<string, number>)[t]),
+        )
+      )
+        diff.push('terms');
+      if (diff.length)
+        out.push(
+          `${at}.fitness[${j}]: elite ${j} is an unchanged copy of a candidate of generation ${rec.index - 1}, but its recorded result differs from its source's (${diff.join(', ')})`,
+        );
     }
     if (rec.bestGait && cands[rec.stats.bestIndex]?.known?.gait) {
       const src = cands[rec.stats.bestIndex].known!.gait!;
-      if (JSON.stringify(src) !== JSON.stringify(rec.bestGait)) out.push(`${at}.bestGait: the best candidate is an elite, and its gait report differs from its source's`);
+      if (JSON.stringify(src) !== JSON.stringify(rec.bestGait))
+        out.push(`${at}.bestGait: the best candidate is an elite, and its gait report differs from its source's`);
     }
-    best = mergeBest(best, rec, cands.map((c) => c.genome));
+    best = mergeBest(
+      best,
+      rec,
+      cands.map((c) => c.genome),
+    );
     try {
       s.advance(rec);
     } catch (e) {
@@ -148,18 +185,30 @@ function logProblems(run: RunFile, opts: ConsistencyOptions): string[] {
   }
   out.push(...bestProblems(run.best, best));
   const reason = s.stopReason();
-  if (run.status === 'complete' && reason !== run.stopReason) out.push(`stopReason: the file says ${JSON.stringify(safeText(run.stopReason ?? 'null', 60))}, the recorded fitness values give ${reason === null ? 'no stop yet' : JSON.stringify(reason)}`);
-  if (run.status !== 'complete' && reason !== null) out.push(`status: "${run.status}", but the recorded fitness values meet the stop criterion (${reason}): the run is complete`);
+  if (run.status === 'complete' && reason !== run.stopReason)
+    out.push(
+      `stopReason: the file says ${JSON.stringify(safeText(run.stopReason ?? 'null', 60))}, the recorded fitness values give ${reason === null ? 'no stop yet' : JSON.stringify(reason)}`,
+    );
+  if (run.status !== 'complete' && reason !== null)
+    out.push(
+      `status: "${run.status}", but the recorded fitness values meet the stop criterion (${reason}): the run is complete`,
+    );
   return out;
 }
 
 function bestProblems(stored: readonly BestGenome[], rebuilt: readonly BestGenome[]): string[] {
   const key = (b: BestGenome) => `generation ${b.generation} candidate ${b.candidate} (fitness ${b.fitness})`;
-  const want = rebuilt.map(key), got = stored.map(key);
+  const want = rebuilt.map(key),
+    got = stored.map(key);
   if (want.join('|') !== got.join('|')) {
-    return [`best: not the run's best distinct genomes: the log gives [${want.join(', ')}], the file has [${got.slice(0, 5).join(', ')}${got.length > 5 ? ', ...' : ''}]`];
+    return [
+      `best: not the run's best distinct genomes: the log gives [${want.join(', ')}], the file has [${got.slice(0, 5).join(', ')}${got.length > 5 ? ', ...' : ''}]`,
+    ];
   }
   const i = stored.findIndex((b, k) => b.genome !== rebuilt[k].genome);
-  if (i >= 0) return [`best[${i}].genome: differs from the genome the log rebuilds for generation ${stored[i].generation}, candidate ${stored[i].candidate}`];
+  if (i >= 0)
+    return [
+      `best[${i}].genome: differs from the genome the log rebuilds for generation ${stored[i].generation}, candidate ${stored[i].candidate}`,
+    ];
   return [];
 }

@@ -23,7 +23,10 @@ export type ResumeProblem = 'generations' | 'complete' | 'engine' | 'stopped' | 
 
 export class ResumeError extends Error {
   override name = 'ResumeError';
-  constructor(message: string, readonly problem: ResumeProblem) {
+  constructor(
+    message: string,
+    readonly problem: ResumeProblem,
+  ) {
     super(message);
   }
 }
@@ -44,12 +47,18 @@ export function checkContinuable(stored: RunFile, options: ResumeOptions = {}): 
   if (extend !== null) {
     if (extend < done) throw new ResumeError(`the run already has ${done} generations`, 'generations');
     if (run.status === 'complete' && run.stopReason !== 'generations') {
-      throw new ResumeError(`the run is complete (stopped by ${run.stopReason}); more generations would stop again at once`, 'complete');
+      throw new ResumeError(
+        `the run is complete (stopped by ${run.stopReason}); more generations would stop again at once`,
+        'complete',
+      );
     }
     run.config.ga.generations = extend;
   }
   if (done >= run.config.ga.generations || (run.status === 'complete' && extend === null)) {
-    throw new ResumeError(`the run is already complete (${done} of ${run.config.ga.generations} generations${run.stopReason ? `, stop: ${run.stopReason}` : ''})`, 'complete');
+    throw new ResumeError(
+      `the run is already complete (${done} of ${run.config.ga.generations} generations${run.stopReason ? `, stop: ${run.stopReason}` : ''})`,
+      'complete',
+    );
   }
   return run;
 }
@@ -63,15 +72,20 @@ export function checkContinuable(stored: RunFile, options: ResumeOptions = {}): 
 export function prepareResume(stored: RunFile, engine: string, options: ResumeOptions = {}): RunFile {
   const run = checkContinuable(stored, options);
   if (run.engine !== engine) {
-    throw new ResumeError(`the run was made with ${run.engine}, this build has ${engine}; its results could not be continued bit for bit`, 'engine');
+    throw new ResumeError(
+      `the run was made with ${run.engine}, this build has ${engine}; its results could not be continued bit for bit`,
+      'engine',
+    );
   }
   let reason: string | null;
   try {
     reason = resumeStrategy(run.config, run.seed, run.generations).stopReason();
   } catch (e) {
-    if (e instanceof GenerationMismatchError) throw new ResumeError(`generations[${e.generation}]: ${e.message}`, 'mismatch');
+    if (e instanceof GenerationMismatchError)
+      throw new ResumeError(`generations[${e.generation}]: ${e.message}`, 'mismatch');
     throw e;
   }
-  if (reason && reason !== 'generations') throw new ResumeError(`the run already met its stop criterion (${reason})`, 'stopped');
+  if (reason && reason !== 'generations')
+    throw new ResumeError(`the run already met its stop criterion (${reason})`, 'stopped');
   return run;
 }

@@ -41,7 +41,8 @@ const FOREIGN_SETTINGS_UNTIL = 5;
  */
 export function migrateRunFile(x: unknown): unknown {
   if (!isRecord(x) || typeof x.version !== 'number' || x.version > FOREIGN_SETTINGS_UNTIL) return x;
-  const config = x.config, task = isRecord(config) ? config.task : undefined;
+  const config = x.config,
+    task = isRecord(config) ? config.task : undefined;
   if (!isRecord(config) || !isRecord(task) || !isRecord(task.encoding)) return x;
   const encoding = dropOtherEncodingsSettings(task.encoding);
   if (encoding === task.encoding) return x;

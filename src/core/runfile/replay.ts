@@ -27,7 +27,11 @@ export interface ReplaySimulator<R extends Replayed = Replayed> {
 /** The generation or candidate asked for does not exist (`field` says which), or its genome cannot be had. */
 export class ReplayError extends Error {
   override name = 'ReplayError';
-  constructor(message: string, readonly field: 'generation' | 'candidate' | null = null, options?: { cause?: unknown }) {
+  constructor(
+    message: string,
+    readonly field: 'generation' | 'candidate' | null = null,
+    options?: { cause?: unknown },
+  ) {
     super(message, options);
   }
 }
@@ -69,7 +73,12 @@ export function candidateCount(run: RunFile, generation: number): number {
 function checkGeneration(run: RunFile, generation: number) {
   const n = run.generations.length;
   if (!Number.isInteger(generation) || generation < 0 || generation >= n) {
-    throw new ReplayError(n === 0 ? 'This run has no completed generation to replay yet.' : `generation ${generation} does not exist: this run has generations 0 to ${n - 1}`, 'generation');
+    throw new ReplayError(
+      n === 0
+        ? 'This run has no completed generation to replay yet.'
+        : `generation ${generation} does not exist: this run has generations 0 to ${n - 1}`,
+      'generation',
+    );
   }
   return run.generations[generation];
 }
@@ -79,10 +88,20 @@ export function recordedCandidate(run: RunFile, generation: number, candidate: n
   const g = checkGeneration(run, generation);
   const n = g.fitness.length;
   if (!Number.isInteger(candidate) || candidate < 0 || candidate >= n) {
-    throw new ReplayError(`candidate ${candidate} does not exist: generation ${generation} has candidates 0 to ${n - 1}`, 'candidate');
+    throw new ReplayError(
+      `candidate ${candidate} does not exist: generation ${generation} has candidates 0 to ${n - 1}`,
+      'candidate',
+    );
   }
   const r = resultFromRecord(g, candidate);
-  return { generation, candidate, fitness: r.fitness, stateHash: r.stateHash, terms: r.terms, elite: g.elite[candidate] };
+  return {
+    generation,
+    candidate,
+    fitness: r.fitness,
+    stateHash: r.stateHash,
+    terms: r.terms,
+    elite: g.elite[candidate],
+  };
 }
 
 /**
@@ -93,8 +112,16 @@ export function compareResult(recorded: Replayed, replayed: Replayed): ReplayVer
   const fitnessEqual = Object.is(replayed.fitness + 0, recorded.fitness + 0);
   const hashEqual = replayed.stateHash === recorded.stateHash;
   const reproduced = fitnessEqual && hashEqual;
-  const differences = [!fitnessEqual && 'fitness differs', !hashEqual && 'trajectory hash differs'].filter((x): x is string => !!x);
-  return { reproduced, fitnessEqual, hashEqual, differences, label: reproduced ? 'reproduced bit-for-bit' : `diverged (${differences.join(', ')})` };
+  const differences = [!fitnessEqual && 'fitness differs', !hashEqual && 'trajectory hash differs'].filter(
+    (x): x is string => !!x,
+  );
+  return {
+    reproduced,
+    fitnessEqual,
+    hashEqual,
+    differences,
+    label: reproduced ? 'reproduced bit-for-bit' : `diverged (${differences.join(', ')})`,
+  };
 }
 
 /** All 17 significant digits: two numbers that print the same here are the same float64. */
@@ -104,7 +131,8 @@ export function formatExact(x: number): string {
 
 function sameBits(a: Float32Array, b: Float32Array): boolean {
   if (a.length !== b.length) return false;
-  const ua = new Uint32Array(a.buffer, a.byteOffset, a.length), ub = new Uint32Array(b.buffer, b.byteOffset, b.length);
+  const ua = new Uint32Array(a.buffer, a.byteOffset, a.length),
+    ub = new Uint32Array(b.buffer, b.byteOffset, b.length);
   for (let i = 0; i < ua.length; i++) if (ua[i] !== ub[i]) return false;
   return true;
 }
@@ -139,23 +167,40 @@ export class GenomeCache {
  * operators changed since the run was recorded) a verbatim best genome is used when the run
  * kept one for this candidate.
  */
-export function candidateGenome(run: RunFile, generation: number, candidate: number, cache?: { key: string; cache: GenomeCache }): Pick<ReplayOutcome, 'genome' | 'genomeSource' | 'verbatimMatch'> {
+export function candidateGenome(
+  run: RunFile,
+  generation: number,
+  candidate: number,
+  cache?: { key: string; cache: GenomeCache },
+): Pick<ReplayOutcome, 'genome' | 'genomeSource' | 'verbatimMatch'> {
   recordedCandidate(run, generation, candidate);
   const kept = run.best.find((b) => b.generation === generation && b.candidate === candidate);
   const verbatim = kept ? decodeGenome(kept.genome) : null;
   let genomes: Float32Array[];
   try {
-    genomes = cache ? cache.cache.generation(run, cache.key, generation) : rebuildGeneration(run, generation).map((c) => c.genome);
+    genomes = cache
+      ? cache.cache.generation(run, cache.key, generation)
+      : rebuildGeneration(run, generation).map((c) => c.genome);
   } catch (e) {
     if (verbatim) return { genome: verbatim, genomeSource: 'verbatim', verbatimMatch: null };
-    throw new ReplayError(`generation ${generation} could not be rebuilt from the run's log: ${e instanceof Error ? e.message : String(e)}`, null, { cause: e });
+    throw new ReplayError(
+      `generation ${generation} could not be rebuilt from the run's log: ${e instanceof Error ? e.message : String(e)}`,
+      null,
+      { cause: e },
+    );
   }
   const genome = genomes[candidate];
   return { genome, genomeSource: 'rebuilt', verbatimMatch: verbatim ? sameBits(genome, verbatim) : null };
 }
 
 /** Rebuilds the candidate's genome, simulates it once (with poses) and compares with the record. */
-export async function replayCandidate<R extends Replayed>(run: RunFile, generation: number, candidate: number, sim: ReplaySimulator<R>, cache?: { key: string; cache: GenomeCache }): Promise<ReplayOutcome<R>> {
+export async function replayCandidate<R extends Replayed>(
+  run: RunFile,
+  generation: number,
+  candidate: number,
+  sim: ReplaySimulator<R>,
+  cache?: { key: string; cache: GenomeCache },
+): Promise<ReplayOutcome<R>> {
   const recorded = recordedCandidate(run, generation, candidate);
   const g = candidateGenome(run, generation, candidate, cache);
   // A copy: the simulator may transfer (detach) the buffer it is given, and the cache keeps ours.

@@ -48,12 +48,15 @@ export function serializeRunFile(run: RunFile): string {
     status: run.status,
     stopReason: run.stopReason,
   };
-  const json = (x: unknown, where: string) => JSON.stringify(x, (key, v) => {
-    // JSON would write NaN/Infinity as null: a file that can never be read back.
-    if (typeof v === 'number' && !Number.isFinite(v)) throw new RunFileError(`${where}${key ? `, field ${key}` : ''}: ${v} cannot be stored in a run file`);
-    return v;
-  });
-  const lines = (xs: readonly unknown[], name: string) => (xs.length ? '\n' + xs.map((x, i) => json(x, `${name}[${i}]`)).join(',\n') + '\n' : '');
+  const json = (x: unknown, where: string) =>
+    JSON.stringify(x, (key, v) => {
+      // JSON would write NaN/Infinity as null: a file that can never be read back.
+      if (typeof v === 'number' && !Number.isFinite(v))
+        throw new RunFileError(`${where}${key ? `, field ${key}` : ''}: ${v} cannot be stored in a run file`);
+      return v;
+    });
+  const lines = (xs: readonly unknown[], name: string) =>
+    xs.length ? '\n' + xs.map((x, i) => json(x, `${name}[${i}]`)).join(',\n') + '\n' : '';
   const text = json(head, 'run');
   // refusedWorkers only when there are some: files of runs without a refusal stay as they were.
   const refused = run.refusedWorkers?.length ? `,\n"refusedWorkers":${json(run.refusedWorkers, 'refusedWorkers')}` : '';

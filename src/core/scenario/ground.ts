@@ -12,20 +12,29 @@ import { finite } from '../validate.ts';
 
 export const GroundSchema = z.discriminatedUnion('kind', [
   z.object({ kind: z.literal('flat') }).strict(),
-  z.object({
-    kind: z.literal('slope'),
-    /** Degrees uphill along the start-to-target direction (negative: downhill). */
-    degrees: finite().min(-20).max(20),
-  }).strict(),
-  z.object({
-    kind: z.literal('bumps'),
-    /** Half the height between the lowest and highest point of the bumps (m): heights lie in [0, 2 * amplitude]. */
-    amplitude: finite().min(0).max(0.2),
-    /** Distance between neighbouring bumps (m). */
-    wavelength: finite().min(0.2).max(10),
-    /** Seed of the heights' stream. */
-    seed: z.number().int().min(0).max(2 ** 31).default(1),
-  }).strict(),
+  z
+    .object({
+      kind: z.literal('slope'),
+      /** Degrees uphill along the start-to-target direction (negative: downhill). */
+      degrees: finite().min(-20).max(20),
+    })
+    .strict(),
+  z
+    .object({
+      kind: z.literal('bumps'),
+      /** Half the height between the lowest and highest point of the bumps (m): heights lie in [0, 2 * amplitude]. */
+      amplitude: finite().min(0).max(0.2),
+      /** Distance between neighbouring bumps (m). */
+      wavelength: finite().min(0.2).max(10),
+      /** Seed of the heights' stream. */
+      seed: z
+        .number()
+        .int()
+        .min(0)
+        .max(2 ** 31)
+        .default(1),
+    })
+    .strict(),
 ]);
 export type GroundConfig = z.infer<typeof GroundSchema>;
 
@@ -45,18 +54,36 @@ const BUMPS_FADE = 1;
 
 export type GroundModel =
   | { kind: 'flat' }
-  | { kind: 'slope'; sx: number; sz: number; dx: number; dz: number; degrees: number; sin: number; cos: number; tan: number }
   | {
-    kind: 'bumps'; sx: number; sz: number; dx: number; dz: number;
-    /** Grid points along (cols + 1) and across (rows + 1) the walk; cell size in metres. */
-    cols: number; rows: number; cell: number;
-    /** Heights (m), Rapier's column-major layout: index = row + col * (rows + 1). */
-    heights: Float32Array;
-  };
+      kind: 'slope';
+      sx: number;
+      sz: number;
+      dx: number;
+      dz: number;
+      degrees: number;
+      sin: number;
+      cos: number;
+      tan: number;
+    }
+  | {
+      kind: 'bumps';
+      sx: number;
+      sz: number;
+      dx: number;
+      dz: number;
+      /** Grid points along (cols + 1) and across (rows + 1) the walk; cell size in metres. */
+      cols: number;
+      rows: number;
+      cell: number;
+      /** Heights (m), Rapier's column-major layout: index = row + col * (rows + 1). */
+      heights: Float32Array;
+    };
 
 /** Unit vector from start to target on the ground plane (+x when they coincide). */
 function direction(t: GroundTask): { dx: number; dz: number } {
-  const dx = t.target.x - t.start.x, dz = t.target.z - t.start.z, d = Math.sqrt(dx * dx + dz * dz);
+  const dx = t.target.x - t.start.x,
+    dz = t.target.z - t.start.z,
+    d = Math.sqrt(dx * dx + dz * dz);
   return d > 0 ? { dx: dx / d, dz: dz / d } : { dx: 1, dz: 0 };
 }
 
@@ -64,7 +91,8 @@ export function groundModel(t: GroundTask): GroundModel {
   const g = t.ground;
   if (!g || g.kind === 'flat') return { kind: 'flat' };
   const { dx, dz } = direction(t);
-  const sx = t.start.x, sz = t.start.z;
+  const sx = t.start.x,
+    sz = t.start.z;
   if (g.kind === 'slope') {
     const { sin, cos } = sinCosSmall(g.degrees * (Math.PI / 180));
     return { kind: 'slope', sx, sz, dx, dz, degrees: g.degrees, sin, cos, tan: sin / cos };
@@ -81,11 +109,17 @@ const clamp01 = (x: number) => (x < 0 ? 0 : x > 1 ? 1 : x);
  * of cells an eighth of a wavelength wide (at most 0.25 m), faded to flat at the start and at the
  * patch's edges.
  */
-function bumpHeights(amplitude: number, wavelength: number, seed: number): { cols: number; rows: number; cell: number; heights: Float32Array } {
+function bumpHeights(
+  amplitude: number,
+  wavelength: number,
+  seed: number,
+): { cols: number; rows: number; cell: number; heights: Float32Array } {
   const cell = Math.min(0.25, wavelength / 8);
-  const cols = Math.ceil(BUMPS_LENGTH / cell), rows = Math.ceil(BUMPS_WIDTH / cell);
+  const cols = Math.ceil(BUMPS_LENGTH / cell),
+    rows = Math.ceil(BUMPS_WIDTH / cell);
   const spacing = wavelength / 2;
-  const lu = Math.ceil((cols * cell) / spacing) + 2, lv = Math.ceil((rows * cell) / spacing) + 2;
+  const lu = Math.ceil((cols * cell) / spacing) + 2,
+    lv = Math.ceil((rows * cell) / spacing) + 2;
   const rng = Rng.from(seed, 'ground-bumps');
   const lattice = new Float64Array(lu * lv);
   for (let i = 0; i < lattice.length; i++) lattice[i] = rng.range(-1, 1);
@@ -94,11 +128,21 @@ function bumpHeights(amplitude: number, wavelength: number, seed: number): { col
     const along = c * cell - BUMPS_BEHIND;
     for (let r = 0; r <= rows; r++) {
       const across = r * cell;
-      const u = (c * cell) / spacing, v = across / spacing;
-      const iu = Math.floor(u), iv = Math.floor(v), fu = smooth(u - iu), fv = smooth(v - iv);
+      const u = (c * cell) / spacing,
+        v = across / spacing;
+      const iu = Math.floor(u),
+        iv = Math.floor(v),
+        fu = smooth(u - iu),
+        fv = smooth(v - iv);
       const at = (a: number, b: number) => lattice[a * lv + b];
-      const n = (at(iu, iv) * (1 - fu) + at(iu + 1, iv) * fu) * (1 - fv) + (at(iu, iv + 1) * (1 - fu) + at(iu + 1, iv + 1) * fu) * fv;
-      const fade = clamp01((along - 0.5) / BUMPS_FADE) * clamp01(across / BUMPS_FADE) * clamp01((rows * cell - across) / BUMPS_FADE) * clamp01((cols * cell - c * cell) / BUMPS_FADE);
+      const n =
+        (at(iu, iv) * (1 - fu) + at(iu + 1, iv) * fu) * (1 - fv) +
+        (at(iu, iv + 1) * (1 - fu) + at(iu + 1, iv + 1) * fu) * fv;
+      const fade =
+        clamp01((along - 0.5) / BUMPS_FADE) *
+        clamp01(across / BUMPS_FADE) *
+        clamp01((rows * cell - across) / BUMPS_FADE) *
+        clamp01((cols * cell - c * cell) / BUMPS_FADE);
       heights[r + c * (rows + 1)] = amplitude * (1 + n) * fade;
     }
   }
@@ -108,16 +152,28 @@ function bumpHeights(amplitude: number, wavelength: number, seed: number): { col
 /** Height of the ground's surface at (x, z). Flat: 0 exactly. */
 export function groundHeight(m: GroundModel, x: number, z: number): number {
   if (m.kind === 'flat') return 0;
-  const rx = x - m.sx, rz = z - m.sz;
+  const rx = x - m.sx,
+    rz = z - m.sz;
   const along = rx * m.dx + rz * m.dz;
   if (m.kind === 'slope') return along * m.tan;
   const across = -rx * m.dz + rz * m.dx;
-  const u = (along + BUMPS_BEHIND) / m.cell, v = (across + (m.rows * m.cell) / 2) / m.cell;
+  const u = (along + BUMPS_BEHIND) / m.cell,
+    v = (across + (m.rows * m.cell) / 2) / m.cell;
   if (!(u >= 0 && v >= 0 && u < m.cols && v < m.rows)) return 0;
-  const c = Math.floor(u), r = Math.floor(v), fu = u - c, fv = v - r, n = m.rows + 1, h = m.heights;
+  const c = Math.floor(u),
+    r = Math.floor(v),
+    fu = u - c,
+    fv = v - r,
+    n = m.rows + 1,
+    h = m.heights;
   // The engine's two triangles per cell, split along the diagonal from (row + 1, col) to (row, col + 1).
-  const h00 = h[r + c * n], h10 = h[r + 1 + c * n], h01 = h[r + (c + 1) * n], h11 = h[r + 1 + (c + 1) * n];
-  return fu + fv <= 1 ? h00 + fv * (h10 - h00) + fu * (h01 - h00) : h11 + (1 - fv) * (h01 - h11) + (1 - fu) * (h10 - h11);
+  const h00 = h[r + c * n],
+    h10 = h[r + 1 + c * n],
+    h01 = h[r + (c + 1) * n],
+    h11 = h[r + 1 + (c + 1) * n];
+  return fu + fv <= 1
+    ? h00 + fv * (h10 - h00) + fu * (h01 - h00)
+    : h11 + (1 - fv) * (h01 - h11) + (1 - fu) * (h10 - h11);
 }
 
 /**
@@ -135,9 +191,15 @@ export function yawQuaternion(dx: number, dz: number): { x: number; y: number; z
  * The slope's rotation: the ground plane tilted by `degrees` about the horizontal axis across the
  * walk, so that it rises along (dx, dz). Its normal is (-sin dx, cos, -sin dz).
  */
-export function slopeQuaternion(m: Extract<GroundModel, { kind: 'slope' }>): { x: number; y: number; z: number; w: number } {
+export function slopeQuaternion(m: Extract<GroundModel, { kind: 'slope' }>): {
+  x: number;
+  y: number;
+  z: number;
+  w: number;
+} {
   // Half-angle of theta from its cosine; the sign follows the slope.
-  const ch = Math.sqrt((1 + m.cos) / 2), sh = (m.degrees < 0 ? -1 : 1) * Math.sqrt(Math.max(0, (1 - m.cos) / 2));
+  const ch = Math.sqrt((1 + m.cos) / 2),
+    sh = (m.degrees < 0 ? -1 : 1) * Math.sqrt(Math.max(0, (1 - m.cos) / 2));
   // Axis up x normal = (-dz, 0, dx) for an uphill slope (theta > 0).
   return { x: -m.dz * sh, y: 0, z: m.dx * sh, w: ch };
 }

@@ -34,7 +34,9 @@ export function judgeTask(base: TaskConfig, over: Partial<TaskConfig>): TaskConf
   // Standing needs a flag nearby; walking on for ever does not.
   delete enc.standRadius;
   return parseTask({
-    ...rest, encoding: enc, endOnFall: true,
+    ...rest,
+    encoding: enc,
+    endOnFall: true,
     target: { x: base.start.x + 100, z: base.start.z, radius: 0.5 },
     fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
     ...over,
@@ -47,13 +49,33 @@ export function judgePushes(seed: number): NonNullable<TaskConfig['pushes']> {
 }
 
 /** Every judged episode, in order: flat, one pushed per push seed, uphill, bumps. */
-export function judgeEpisodes(base: TaskConfig, pushSeeds: readonly number[] = JUDGE_PUSH_SEEDS, bumpSeed = JUDGE_BUMP_SEED): JudgeEpisode[] {
-  for (const s of pushSeeds) if (!Number.isInteger(s) || s < 0) throw new RangeError(`push seed ${s}: a whole number >= 0`);
+export function judgeEpisodes(
+  base: TaskConfig,
+  pushSeeds: readonly number[] = JUDGE_PUSH_SEEDS,
+  bumpSeed = JUDGE_BUMP_SEED,
+): JudgeEpisode[] {
+  for (const s of pushSeeds)
+    if (!Number.isInteger(s) || s < 0) throw new RangeError(`push seed ${s}: a whole number >= 0`);
   return [
     { name: 'flat', kind: 'flat', task: judgeTask(base, { episodeSeconds: 30 }) },
-    ...pushSeeds.map((seed): JudgeEpisode => ({ name: `pushed (seed ${seed})`, kind: 'pushed', task: judgeTask(base, { episodeSeconds: 30, pushes: judgePushes(seed) }) })),
-    { name: 'uphill 5°', kind: 'uphill', task: judgeTask(base, { episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } }) },
-    { name: `bumps 3 cm (seed ${bumpSeed})`, kind: 'bumps', task: judgeTask(base, { episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: bumpSeed } }) },
+    ...pushSeeds.map((seed): JudgeEpisode => ({
+      name: `pushed (seed ${seed})`,
+      kind: 'pushed',
+      task: judgeTask(base, { episodeSeconds: 30, pushes: judgePushes(seed) }),
+    })),
+    {
+      name: 'uphill 5°',
+      kind: 'uphill',
+      task: judgeTask(base, { episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } }),
+    },
+    {
+      name: `bumps 3 cm (seed ${bumpSeed})`,
+      kind: 'bumps',
+      task: judgeTask(base, {
+        episodeSeconds: 20,
+        ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: bumpSeed },
+      }),
+    },
   ];
 }
 

@@ -6,7 +6,16 @@
  */
 import { z } from 'zod';
 import { getEncoding } from '../control/encodings.ts';
-import { ConfigError, deepMerge, finite, PRESETS, resolveTask, scenarioGenomeIssues, TaskSchema, type TaskConfig } from '../task.ts';
+import {
+  ConfigError,
+  deepMerge,
+  finite,
+  PRESETS,
+  resolveTask,
+  scenarioGenomeIssues,
+  TaskSchema,
+  type TaskConfig,
+} from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
 import { getStrategy, STRATEGIES, STRATEGY_NAMES, strategyOwns, type StrategyName } from './registry.ts';
 import type { GaConfig, RunConfig } from './settings.ts';
@@ -20,23 +29,31 @@ export { STRATEGY_NAMES, type StrategyName };
 type Entry = (typeof STRATEGIES)[StrategyName];
 type Intersection<U> = (U extends unknown ? (x: U) => void : never) extends (x: infer I) => void ? I : never;
 /** Every strategy entry's own fields, one shape (each entry's schema, registry.ts). */
-const strategyFields = Object.assign({}, ...Object.values(STRATEGIES).map((e) => e.schema.shape)) as Intersection<Entry['schema']['shape']>;
+const strategyFields = Object.assign({}, ...Object.values(STRATEGIES).map((e) => e.schema.shape)) as Intersection<
+  Entry['schema']['shape']
+>;
 
-export const GaSchema = z.object({
-  // A default, not required: run files from before CMA-ES existed are GA runs.
-  strategy: z.enum(STRATEGY_NAMES).default('ga'),
-  population: z.number().int().min(2).max(100_000),
-  generations: z.number().int().min(1).max(1_000_000),
-  stop: z.object({
-    targetFitness: finite().nullable(),
-    stagnation: z.number().int().min(1).nullable(),
-  }).strict(),
-  ...strategyFields,
-}).strict().superRefine((ga, ctx) => {
-  if (!(ga.population >= 2)) return; // reported by the population field itself
-  // The chosen strategy's own checks (its entry); the others' settings are stored but unused.
-  for (const issue of getStrategy(ga.strategy).validate(ga)) ctx.addIssue({ code: 'custom', path: [...issue.path], message: issue.message });
-});
+export const GaSchema = z
+  .object({
+    // A default, not required: run files from before CMA-ES existed are GA runs.
+    strategy: z.enum(STRATEGY_NAMES).default('ga'),
+    population: z.number().int().min(2).max(100_000),
+    generations: z.number().int().min(1).max(1_000_000),
+    stop: z
+      .object({
+        targetFitness: finite().nullable(),
+        stagnation: z.number().int().min(1).nullable(),
+      })
+      .strict(),
+    ...strategyFields,
+  })
+  .strict()
+  .superRefine((ga, ctx) => {
+    if (!(ga.population >= 2)) return; // reported by the population field itself
+    // The chosen strategy's own checks (its entry); the others' settings are stored but unused.
+    for (const issue of getStrategy(ga.strategy).validate(ga))
+      ctx.addIssue({ code: 'custom', path: [...issue.path], message: issue.message });
+  });
 
 /**
  * The search's own defaults, before an encoding's or a preset's (ENCODINGS[name].ga in
@@ -45,7 +62,10 @@ export const GaSchema = z.object({
  * candidates minus 2 reused elites per generation is ~600 episodes, about a minute on 2 cores.
  */
 export function defaultGaConfig(): GaConfig {
-  const own = Object.assign({}, ...Object.values(STRATEGIES).map((e) => e.defaults())) as Omit<GaConfig, 'strategy' | 'population' | 'generations' | 'stop'>;
+  const own = Object.assign({}, ...Object.values(STRATEGIES).map((e) => e.defaults())) as Omit<
+    GaConfig,
+    'strategy' | 'population' | 'generations' | 'stop'
+  >;
   return { strategy: 'ga', population: 32, generations: 20, stop: { targetFitness: null, stagnation: null }, ...own };
 }
 
@@ -67,10 +87,18 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
   const top = OverridesSchema.safeParse(overrides ?? {});
   if (!top.success) {
     const o = overrides as Record<string, unknown>;
-    const unknown = typeof o === 'object' && !Array.isArray(o) ? Object.keys(o).filter((k) => k !== 'task' && k !== 'ga') : [];
-    throw new ConfigError(unknown.length
-      ? unknown.map((k) => ({ path: k, message: 'unknown section (a run config has "task" and "ga")' }))
-      : [{ path: 'run config', message: `expected an object with "task" and/or "ga", got ${Array.isArray(o) ? 'an array' : typeof o}` }]);
+    const unknown =
+      typeof o === 'object' && !Array.isArray(o) ? Object.keys(o).filter((k) => k !== 'task' && k !== 'ga') : [];
+    throw new ConfigError(
+      unknown.length
+        ? unknown.map((k) => ({ path: k, message: 'unknown section (a run config has "task" and "ga")' }))
+        : [
+            {
+              path: 'run config',
+              message: `expected an object with "task" and/or "ga", got ${Array.isArray(o) ? 'an array' : typeof o}`,
+            },
+          ],
+    );
   }
   const issues: ConfigIssue[] = [];
   let task: TaskConfig | null = null;
@@ -97,7 +125,13 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
 function fitDefaults(ga: GaConfig, given: unknown): GaConfig {
   const said = (k: string) => isRecord(given) && given[k] !== undefined;
   const saidIslands = isRecord(given) && isRecord(given.islands) && given.islands.count !== undefined;
-  if (typeof ga.population !== 'number' || !(ga.population >= 1) || !isRecord(ga.islands) || typeof ga.islands.count !== 'number') return ga;
+  if (
+    typeof ga.population !== 'number' ||
+    !(ga.population >= 1) ||
+    !isRecord(ga.islands) ||
+    typeof ga.islands.count !== 'number'
+  )
+    return ga;
   let out = ga;
   if (!saidIslands && ga.islands.count > 1) {
     // Only a strategy that has islands (its entry's settings) splits its population.
@@ -105,7 +139,8 @@ function fitDefaults(ga: GaConfig, given: unknown): GaConfig {
     while (k > 1 && (ga.population % k !== 0 || ga.population / k < MIN_ISLAND)) k--;
     out = { ...out, islands: { ...out.islands, count: k } };
   }
-  if (!said('elitism')) out = { ...out, elitism: Math.min(out.elitism, Math.floor(out.population / out.islands.count / 4)) };
+  if (!said('elitism'))
+    out = { ...out, elitism: Math.min(out.elitism, Math.floor(out.population / out.islands.count / 4)) };
   // A preset's seed genome seeds the GA only: `--strategy cma-es` on it starts where CMA-ES does.
   if (out.init && out.strategy !== 'ga' && !said('init')) out = withoutInit(out);
   return out;
@@ -140,4 +175,3 @@ export function parseRunConfig(x: unknown, where = ''): RunConfig {
   if (!r.success) throw new ConfigError(toIssues(r.error.issues, where));
   return r.data;
 }
-

@@ -18,7 +18,12 @@ export interface EvaluateContext {
   island: number;
 }
 
-export type EvaluateFn = (task: TaskConfig, genomes: Float32Array[], onResult?: (i: number, r: CandidateResult) => void, ctx?: EvaluateContext) => Promise<CandidateResult[]>;
+export type EvaluateFn = (
+  task: TaskConfig,
+  genomes: Float32Array[],
+  onResult?: (i: number, r: CandidateResult) => void,
+  ctx?: EvaluateContext,
+) => Promise<CandidateResult[]>;
 
 /** The part of AbortSignal the loop uses (the pure core has no DOM types). */
 export interface AbortSignalLike {
@@ -72,11 +77,21 @@ function raceAbort<T>(p: Promise<T>, signal?: AbortSignalLike): Promise<T> {
   if (!signal) return p;
   return new Promise<T>((resolve, reject) => {
     const onAbort = () => reject(abortError(signal));
-    if (signal.aborted) { onAbort(); p.catch(() => {}); return; }
+    if (signal.aborted) {
+      onAbort();
+      p.catch(() => {});
+      return;
+    }
     signal.addEventListener('abort', onAbort, { once: true });
     p.then(
-      (v) => { signal.removeEventListener('abort', onAbort); resolve(v); },
-      (e) => { signal.removeEventListener('abort', onAbort); reject(e); },
+      (v) => {
+        signal.removeEventListener('abort', onAbort);
+        resolve(v);
+      },
+      (e) => {
+        signal.removeEventListener('abort', onAbort);
+        reject(e);
+      },
     );
   });
 }
@@ -89,7 +104,9 @@ function raceAbort<T>(p: Promise<T>, signal?: AbortSignalLike): Promise<T> {
  */
 export async function runEvolution(opts: RunEvolutionOptions): Promise<RunFile> {
   const { run, signal, sink } = opts;
-  const strategy = run.generations.length ? resumeStrategy(run.config, run.seed, run.generations) : createStrategy(run.config, run.seed);
+  const strategy = run.generations.length
+    ? resumeStrategy(run.config, run.seed, run.generations)
+    : createStrategy(run.config, run.seed);
   run.stopReason = strategy.stopReason();
   run.status = run.stopReason ? 'complete' : 'running';
   await sink?.begin(run);
@@ -116,7 +133,9 @@ async function step(strategy: SearchStrategy, opts: RunEvolutionOptions): Promis
   const generation = strategy.generation;
   const candidates = strategy.ask();
   const todo: number[] = [];
-  candidates.forEach((c, i) => { if (c.known === null) todo.push(i); });
+  candidates.forEach((c, i) => {
+    if (c.known === null) todo.push(i);
+  });
   const total = todo.length;
   let done = 0;
   onProgress?.({ generation, done, total });
@@ -126,18 +145,29 @@ async function step(strategy: SearchStrategy, opts: RunEvolutionOptions): Promis
     onProgress?.({ generation, done, total, candidate: todo[j], result: r });
   };
   const genomes = todo.map((i) => candidates[i].genome.slice());
-  const simulated = await raceAbort(Promise.resolve().then(() => evaluate(strategy.config.task, genomes, onResult, { generation, island: 0 })), signal);
+  const simulated = await raceAbort(
+    Promise.resolve().then(() => evaluate(strategy.config.task, genomes, onResult, { generation, island: 0 })),
+    signal,
+  );
   if (!Array.isArray(simulated) || simulated.length !== total) {
-    throw new Error(`generation ${generation}: the evaluator returned ${Array.isArray(simulated) ? simulated.length : typeof simulated} results for ${total} genomes`);
+    throw new Error(
+      `generation ${generation}: the evaluator returned ${Array.isArray(simulated) ? simulated.length : typeof simulated} results for ${total} genomes`,
+    );
   }
   if (signal?.aborted) throw abortError(signal);
   if (done < total) onProgress?.({ generation, done: total, total });
 
   const results: CandidateResult[] = candidates.map((c) => c.known as CandidateResult);
-  todo.forEach((ci, j) => { results[ci] = simulated[j]; });
+  todo.forEach((ci, j) => {
+    results[ci] = simulated[j];
+  });
   const record = strategy.tell(results);
   run.generations.push(record);
-  run.best = mergeBest(run.best, record, candidates.map((c) => c.genome));
+  run.best = mergeBest(
+    run.best,
+    record,
+    candidates.map((c) => c.genome),
+  );
   run.stopReason = strategy.stopReason();
   run.status = run.stopReason ? 'complete' : 'running';
   await sink?.generation(record, run);

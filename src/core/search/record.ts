@@ -7,7 +7,14 @@ import type { TermValues } from '../fitness/terms.ts';
 import type { TaskConfig } from '../task.ts';
 import type { GaitReport } from '../fitness/gait-report.ts';
 import { generationStats } from './stats.ts';
-import { FLAG_NON_FINITE, FLAG_OUT_OF_ARENA, type Candidate, type CandidateResult, type GenerationRecord, type ScenarioSummary } from './types.ts';
+import {
+  FLAG_NON_FINITE,
+  FLAG_OUT_OF_ARENA,
+  type Candidate,
+  type CandidateResult,
+  type GenerationRecord,
+  type ScenarioSummary,
+} from './types.ts';
 import type { GaitQuality } from '../fitness/gait-quality.ts';
 
 /** Term names of a task, in config order, without duplicates. */
@@ -31,7 +38,8 @@ export function normaliseResult(r: CandidateResult, names: readonly string[], wh
   const finite = typeof r.fitness === 'number' && Number.isFinite(r.fitness);
   if (finite && r.fitness < 0) throw new RangeError(`${where}: fitness ${r.fitness} is negative; fitness must be >= 0`);
   const terms: TermValues = {};
-  for (const n of names) (terms as Record<string, number>)[n] = finite ? clean((r.terms as Record<string, unknown> | undefined)?.[n]) : 0;
+  for (const n of names)
+    (terms as Record<string, number>)[n] = finite ? clean((r.terms as Record<string, unknown> | undefined)?.[n]) : 0;
   return {
     fitness: finite ? r.fitness + 0 : 0,
     terms,
@@ -54,13 +62,18 @@ function isQuality(q: unknown): q is GaitQuality {
 
 function normaliseScenario(x: ScenarioSummary, names: readonly string[]): ScenarioSummary {
   const terms: TermValues = {};
-  for (const n of names) (terms as Record<string, number>)[n] = clean((x.terms as Record<string, unknown> | undefined)?.[n]);
+  for (const n of names)
+    (terms as Record<string, number>)[n] = clean((x.terms as Record<string, unknown> | undefined)?.[n]);
   return {
     name: String(x.name),
     fitness: clean(x.fitness),
     terms,
-    gait: isGaitReport(x.gait) ? { ...x.gait } : { distance: 0, upright: false, fallSeconds: 0, steps: 0, flight: 0, seconds: 0 },
-    quality: isQuality(x.quality) ? { ...x.quality } : { speed: 0, stepLength: 0, cadence: 0, torsoPitchMean: 0, torsoPitchWorst: 0, stanceKnee: 0 },
+    gait: isGaitReport(x.gait)
+      ? { ...x.gait }
+      : { distance: 0, upright: false, fallSeconds: 0, steps: 0, flight: 0, seconds: 0 },
+    quality: isQuality(x.quality)
+      ? { ...x.quality }
+      : { speed: 0, stepLength: 0, cadence: 0, torsoPitchMean: 0, torsoPitchWorst: 0, stanceKnee: 0 },
     skipped: x.skipped === true,
   };
 }
@@ -69,14 +82,27 @@ function isGaitReport(g: unknown): g is GaitReport {
   if (!g || typeof g !== 'object') return false;
   const x = g as Record<string, unknown>;
   const num = (v: unknown) => typeof v === 'number' && Number.isFinite(v);
-  return num(x.distance) && typeof x.upright === 'boolean' && (x.fallSeconds === null || num(x.fallSeconds)) && num(x.steps) && num(x.flight) && num(x.seconds);
+  return (
+    num(x.distance) &&
+    typeof x.upright === 'boolean' &&
+    (x.fallSeconds === null || num(x.fallSeconds)) &&
+    num(x.steps) &&
+    num(x.flight) &&
+    num(x.seconds)
+  );
 }
 
 export function flagBits(f: CandidateResult['flags']): number {
   return (f.nonFinite ? FLAG_NON_FINITE : 0) | (f.outOfArena ? FLAG_OUT_OF_ARENA : 0);
 }
 
-export function makeRecord(index: number, task: TaskConfig, candidates: readonly Candidate[], results: readonly CandidateResult[], genomeHash: string): GenerationRecord {
+export function makeRecord(
+  index: number,
+  task: TaskConfig,
+  candidates: readonly Candidate[],
+  results: readonly CandidateResult[],
+  genomeHash: string,
+): GenerationRecord {
   const names = termNames(task);
   const rs = results.map((r, i) => normaliseResult(r, names, `generation ${index}, candidate ${i}`));
   const terms: Record<string, number[]> = {};
@@ -98,14 +124,26 @@ export function makeRecord(index: number, task: TaskConfig, candidates: readonly
     flags: rs.map((r) => flagBits(r.flags)),
     bestGait: rs[stats.bestIndex].gait ?? null,
     ...(rs[stats.bestIndex].quality ? { bestQuality: rs[stats.bestIndex].quality } : {}),
-    ...(task.scenarios ? scenarioFields(task.scenarios.map((x) => x.name), rs, stats.bestIndex) : {}),
+    ...(task.scenarios
+      ? scenarioFields(
+          task.scenarios.map((x) => x.name),
+          rs,
+          stats.bestIndex,
+        )
+      : {}),
   };
 }
 
 /** Per scenario, every candidate's fitness (0 where a result has none: an elite carried over), and the best's outcomes. */
-function scenarioFields(names: readonly string[], rs: readonly CandidateResult[], best: number): Pick<GenerationRecord, 'scenarioFitness' | 'bestScenarios'> {
+function scenarioFields(
+  names: readonly string[],
+  rs: readonly CandidateResult[],
+  best: number,
+): Pick<GenerationRecord, 'scenarioFitness' | 'bestScenarios'> {
   const scenarioFitness: Record<string, number[]> = {};
-  names.forEach((n, k) => { scenarioFitness[n] = rs.map((r) => r.scenarios?.[k]?.fitness ?? 0); });
+  names.forEach((n, k) => {
+    scenarioFitness[n] = rs.map((r) => r.scenarios?.[k]?.fitness ?? 0);
+  });
   return { scenarioFitness, bestScenarios: rs[best].scenarios ?? null };
 }
 

@@ -33,7 +33,8 @@ export const STRATEGY_NAMES = Object.keys(STRATEGIES) as [StrategyName, ...Strat
 
 /** The entry of a strategy name; a name no entry has is an error that lists the known ones. */
 export function getStrategy(name: string): StrategyEntry {
-  if (!Object.hasOwn(STRATEGIES, name)) throw new Error(`unknown strategy "${name}" (known: ${STRATEGY_NAMES.join(', ')})`);
+  if (!Object.hasOwn(STRATEGIES, name))
+    throw new Error(`unknown strategy "${name}" (known: ${STRATEGY_NAMES.join(', ')})`);
   return STRATEGIES[name as StrategyName];
 }
 

@@ -69,7 +69,9 @@ export abstract class PopulationSearch implements SearchStrategy {
   tell(results: readonly CandidateResult[]): GenerationRecord {
     const n = this.candidates.length;
     if (!Array.isArray(results) || results.length !== n) {
-      throw new RangeError(`generation ${this.gen}: expected ${n} results (one per candidate), got ${Array.isArray(results) ? results.length : typeof results}`);
+      throw new RangeError(
+        `generation ${this.gen}: expected ${n} results (one per candidate), got ${Array.isArray(results) ? results.length : typeof results}`,
+      );
     }
     const record = makeRecord(this.gen, this.config.task, this.candidates, results, this.genomeHash());
     this.advance(record);
@@ -86,7 +88,10 @@ export abstract class PopulationSearch implements SearchStrategy {
 /** A recorded generation does not match what the strategy rebuilds from config + seed + log. */
 export class GenerationMismatchError extends Error {
   override name = 'GenerationMismatchError';
-  constructor(readonly generation: number, message: string) {
+  constructor(
+    readonly generation: number,
+    message: string,
+  ) {
     super(message);
   }
 }
@@ -99,16 +104,30 @@ export class GenerationMismatchError extends Error {
 export function replayRecords<S extends SearchStrategy>(s: S, records: readonly GenerationRecord[]): S {
   records.forEach((rec, i) => {
     const n = s.ask().length;
-    if (!rec || rec.index !== i) throw new GenerationMismatchError(i, `generation ${i}: record has index ${rec?.index}; records must be generations 0, 1, 2, ... in order`);
-    if (!Array.isArray(rec.fitness) || rec.fitness.length !== n) throw new GenerationMismatchError(i, `generation ${i}: ${rec.fitness?.length} fitness values recorded, the population is ${n}`);
+    if (!rec || rec.index !== i)
+      throw new GenerationMismatchError(
+        i,
+        `generation ${i}: record has index ${rec?.index}; records must be generations 0, 1, 2, ... in order`,
+      );
+    if (!Array.isArray(rec.fitness) || rec.fitness.length !== n)
+      throw new GenerationMismatchError(
+        i,
+        `generation ${i}: ${rec.fitness?.length} fitness values recorded, the population is ${n}`,
+      );
     const hash = s.genomeHash();
     if (rec.genomeHash !== hash) {
-      throw new GenerationMismatchError(i, `generation ${i}: rebuilt genomes hash to ${hash} but the run recorded ${rec.genomeHash}; the run was made with different operators, config or seed`);
+      throw new GenerationMismatchError(
+        i,
+        `generation ${i}: rebuilt genomes hash to ${hash} but the run recorded ${rec.genomeHash}; the run was made with different operators, config or seed`,
+      );
     }
     try {
       s.advance(rec);
     } catch (e) {
-      throw new GenerationMismatchError(i, `generation ${i}: cannot make the next generation from the recorded results: ${(e as Error).message}`);
+      throw new GenerationMismatchError(
+        i,
+        `generation ${i}: cannot make the next generation from the recorded results: ${(e as Error).message}`,
+      );
     }
   });
   return s;
@@ -127,7 +146,10 @@ export class StopTracker {
   record(index: number, fitness: readonly number[]): void {
     let best = -Infinity;
     for (const f of fitness) if (f > best) best = f;
-    if (best > this.bestSoFar) { this.bestSoFar = best; this.lastImprovement = index; }
+    if (best > this.bestSoFar) {
+      this.bestSoFar = best;
+      this.lastImprovement = index;
+    }
     this.lastBest = best;
     this.generations = index + 1;
   }

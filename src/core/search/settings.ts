@@ -75,4 +75,7 @@ export interface RunConfig {
 }
 
 /** A problem a strategy finds with the `ga` block that chose it: the path in the block and one line. */
-export interface SettingsIssue { readonly path: readonly (string | number)[]; readonly message: string }
+export interface SettingsIssue {
+  readonly path: readonly (string | number)[];
+  readonly message: string;
+}

@@ -5,11 +5,17 @@ import type { GenerationStats } from './types.ts';
 export function generationStats(fitness: readonly number[], termsOf: (i: number) => TermValues): GenerationStats {
   const n = fitness.length;
   if (n === 0) throw new RangeError('generationStats needs at least one fitness value');
-  let best = fitness[0], min = fitness[0], bestIndex = 0, sum = 0;
+  let best = fitness[0],
+    min = fitness[0],
+    bestIndex = 0,
+    sum = 0;
   for (let i = 0; i < n; i++) {
     const f = fitness[i];
     sum += f;
-    if (f > best) { best = f; bestIndex = i; }
+    if (f > best) {
+      best = f;
+      bestIndex = i;
+    }
     if (f < min) min = f;
   }
   const mean = sum / n;

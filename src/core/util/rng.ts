@@ -53,7 +53,8 @@ export class Rng {
 
   /** Uniform integer in [0, n), n >= 1 (rejection sampling: no modulo bias). */
   int(n: number): number {
-    if (!(n >= 1) || n > 4294967296 || !Number.isInteger(n)) throw new RangeError(`Rng.int: n must be an integer in [1, 2^32], got ${n}`);
+    if (!(n >= 1) || n > 4294967296 || !Number.isInteger(n))
+      throw new RangeError(`Rng.int: n must be an integer in [1, 2^32], got ${n}`);
     const limit = 4294967296 - (4294967296 % n);
     for (;;) {
       const x = this.u32();

@@ -70,8 +70,10 @@ export class CmaEs {
   constructor(o: CmaEsOptions) {
     const n = o.dim;
     if (!(Number.isInteger(n) && n >= 1)) throw new RangeError(`CMA-ES: dim must be an integer >= 1, got ${n}`);
-    if (!(Number.isInteger(o.lambda) && o.lambda >= 2)) throw new RangeError(`CMA-ES: lambda must be an integer >= 2, got ${o.lambda}`);
-    if (!(o.sigma > 0 && Number.isFinite(o.sigma))) throw new RangeError(`CMA-ES: sigma must be a finite number > 0, got ${o.sigma}`);
+    if (!(Number.isInteger(o.lambda) && o.lambda >= 2))
+      throw new RangeError(`CMA-ES: lambda must be an integer >= 2, got ${o.lambda}`);
+    if (!(o.sigma > 0 && Number.isFinite(o.sigma)))
+      throw new RangeError(`CMA-ES: sigma must be a finite number > 0, got ${o.sigma}`);
     if (o.mean.length !== n) throw new RangeError(`CMA-ES: mean has ${o.mean.length} values, dim is ${n}`);
     this.dim = n;
     this.lambda = o.lambda;
@@ -79,7 +81,7 @@ export class CmaEs {
     this.mu = this.weights.length;
     let sq = 0;
     for (const w of this.weights) sq += w * w;
-    const mueff = this.mueff = 1 / sq;
+    const mueff = (this.mueff = 1 / sq);
     this.cc = (4 + mueff / n) / (n + 4 + (2 * mueff) / n);
     this.cs = (mueff + 2) / (n + mueff + 5);
     let c1 = 2 / ((n + 1.3) * (n + 1.3) + mueff);
@@ -95,7 +97,10 @@ export class CmaEs {
     this.chiN = Math.sqrt(n) * (1 - 1 / (4 * n) + 1 / (21 * n * n));
     this.maxStepLength = Math.sqrt(n) + (2 * n) / (n + 2);
     this.kind = o.covariance;
-    this.cov = o.covariance === 'full' ? new FullCovariance(n, Math.max(1, Math.floor(1 / ((c1 + cmu) * n * 10)))) : new DiagonalCovariance(n);
+    this.cov =
+      o.covariance === 'full'
+        ? new FullCovariance(n, Math.max(1, Math.floor(1 / ((c1 + cmu) * n * 10))))
+        : new DiagonalCovariance(n);
     this.mean = Float64Array.from(o.mean);
     if (!this.mean.every(Number.isFinite)) throw new RangeError('CMA-ES: the mean must be finite');
     this.sigma = o.sigma;
@@ -108,7 +113,8 @@ export class CmaEs {
    * tails cut at ±6), drawn point by point, coordinate by coordinate.
    */
   ask(rng: Rng): Float64Array[] {
-    const n = this.dim, z = new Float64Array(n);
+    const n = this.dim,
+      z = new Float64Array(n);
     const out: Float64Array[] = [];
     for (let k = 0; k < this.lambda; k++) {
       for (let i = 0; i < n; i++) z[i] = rng.gaussian();
@@ -125,11 +131,17 @@ export class CmaEs {
    * best first (at least μ of them; only the μ best are used).
    */
   tell(points: readonly ArrayLike<number>[], ranking: readonly number[]): void {
-    const n = this.dim, mu = this.mu, w = this.weights;
-    if (points.length !== this.lambda) throw new RangeError(`CMA-ES: expected ${this.lambda} points, got ${points.length}`);
-    if (ranking.length < mu) throw new RangeError(`CMA-ES: the ranking needs at least ${mu} indices, got ${ranking.length}`);
+    const n = this.dim,
+      mu = this.mu,
+      w = this.weights;
+    if (points.length !== this.lambda)
+      throw new RangeError(`CMA-ES: expected ${this.lambda} points, got ${points.length}`);
+    if (ranking.length < mu)
+      throw new RangeError(`CMA-ES: the ranking needs at least ${mu} indices, got ${ranking.length}`);
     const ys: Float64Array[] = [];
-    const yw = new Float64Array(n), zw = new Float64Array(n), z = new Float64Array(n);
+    const yw = new Float64Array(n),
+      zw = new Float64Array(n),
+      z = new Float64Array(n);
     for (let k = 0; k < mu; k++) {
       const x = points[ranking[k]];
       if (!x || x.length !== n) throw new RangeError(`CMA-ES: point ${ranking[k]} must have ${n} values`);
@@ -149,7 +161,8 @@ export class CmaEs {
     }
     for (let i = 0; i < n; i++) this.mean[i] += this.sigma * yw[i];
 
-    const cs = this.cs, cc = this.cc;
+    const cs = this.cs,
+      cc = this.cc;
     const psGain = Math.sqrt(cs * (2 - cs) * this.mueff);
     let psNorm = 0;
     for (let i = 0; i < n; i++) {

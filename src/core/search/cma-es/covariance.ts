@@ -51,7 +51,14 @@ export class DiagonalCovariance implements Covariance {
     for (let i = 0; i < this.dim; i++) out[i] = y[i] / this.std[i];
   }
 
-  update(a: number, c1: number, pc: Float64Array, cmu: number, ys: readonly Float64Array[], w: readonly number[]): void {
+  update(
+    a: number,
+    c1: number,
+    pc: Float64Array,
+    cmu: number,
+    ys: readonly Float64Array[],
+    w: readonly number[],
+  ): void {
     const v = this.variance;
     for (let i = 0; i < this.dim; i++) {
       let rankMu = 0;
@@ -65,8 +72,12 @@ export class DiagonalCovariance implements Covariance {
   normalise(): number {
     let trace = 0;
     for (let i = 0; i < this.dim; i++) trace += this.variance[i];
-    const k2 = trace / this.dim, k = Math.sqrt(k2);
-    for (let i = 0; i < this.dim; i++) { this.variance[i] /= k2; this.std[i] /= k; }
+    const k2 = trace / this.dim,
+      k = Math.sqrt(k2);
+    for (let i = 0; i < this.dim; i++) {
+      this.variance[i] /= k2;
+      this.std[i] /= k;
+    }
     return k;
   }
 }
@@ -83,8 +94,12 @@ export class FullCovariance implements Covariance {
   private sinceDecomposition = 0;
   private readonly tmp: Float64Array;
 
-  constructor(readonly dim: number, private readonly interval: number) {
-    if (!(Number.isInteger(interval) && interval >= 1)) throw new RangeError(`FullCovariance: interval must be an integer >= 1, got ${interval}`);
+  constructor(
+    readonly dim: number,
+    private readonly interval: number,
+  ) {
+    if (!(Number.isInteger(interval) && interval >= 1))
+      throw new RangeError(`FullCovariance: interval must be an integer >= 1, got ${interval}`);
     this.c = new Float64Array(dim * dim);
     this.b = new Float64Array(dim * dim);
     for (let i = 0; i < dim; i++) this.c[i * dim + i] = this.b[i * dim + i] = 1;
@@ -93,7 +108,9 @@ export class FullCovariance implements Covariance {
   }
 
   scale(z: Float64Array, out: Float64Array): void {
-    const n = this.dim, b = this.b, d = this.d;
+    const n = this.dim,
+      b = this.b,
+      d = this.d;
     for (let i = 0; i < n; i++) {
       let s = 0;
       for (let j = 0; j < n; j++) s += b[i * n + j] * d[j] * z[j];
@@ -103,7 +120,10 @@ export class FullCovariance implements Covariance {
 
   /** C^−½ = B·D⁻¹·Bᵀ (symmetric, as in Hansen's reference code). */
   whiten(y: Float64Array, out: Float64Array): void {
-    const n = this.dim, b = this.b, d = this.d, t = this.tmp;
+    const n = this.dim,
+      b = this.b,
+      d = this.d,
+      t = this.tmp;
     for (let j = 0; j < n; j++) {
       let s = 0;
       for (let i = 0; i < n; i++) s += b[i * n + j] * y[i];
@@ -116,8 +136,16 @@ export class FullCovariance implements Covariance {
     }
   }
 
-  update(a: number, c1: number, pc: Float64Array, cmu: number, ys: readonly Float64Array[], w: readonly number[]): void {
-    const n = this.dim, c = this.c;
+  update(
+    a: number,
+    c1: number,
+    pc: Float64Array,
+    cmu: number,
+    ys: readonly Float64Array[],
+    w: readonly number[],
+  ): void {
+    const n = this.dim,
+      c = this.c;
     // Upper triangle, mirrored: C stays exactly symmetric.
     for (let i = 0; i < n; i++) {
       for (let j = i; j < n; j++) {
@@ -132,10 +160,12 @@ export class FullCovariance implements Covariance {
   }
 
   normalise(): number {
-    const n = this.dim, c = this.c;
+    const n = this.dim,
+      c = this.c;
     let trace = 0;
     for (let i = 0; i < n; i++) trace += c[i * n + i];
-    const k2 = trace / n, k = Math.sqrt(k2);
+    const k2 = trace / n,
+      k = Math.sqrt(k2);
     for (let i = 0; i < n * n; i++) c[i] /= k2;
     for (let i = 0; i < n; i++) this.d[i] /= k;
     return k;

@@ -18,13 +18,17 @@ export interface Eigen {
 
 /** Eigenvalues and eigenvectors of the symmetric n×n row-major matrix `m` (not modified; only its upper triangle is read). */
 export function symmetricEigen(m: Float64Array, n: number): Eigen {
-  if (m.length !== n * n) throw new RangeError(`symmetricEigen: expected ${n * n} entries for ${n}×${n}, got ${m.length}`);
+  if (m.length !== n * n)
+    throw new RangeError(`symmetricEigen: expected ${n * n} entries for ${n}×${n}, got ${m.length}`);
   const a = Float64Array.from(m);
   const v = new Float64Array(n * n);
   const d = new Float64Array(n);
   const b = new Float64Array(n);
   const z = new Float64Array(n);
-  for (let i = 0; i < n; i++) { v[i * n + i] = 1; d[i] = b[i] = a[i * n + i]; }
+  for (let i = 0; i < n; i++) {
+    v[i * n + i] = 1;
+    d[i] = b[i] = a[i * n + i];
+  }
 
   for (let sweep = 1; sweep <= MAX_SWEEPS; sweep++) {
     let off = 0;
@@ -54,8 +58,10 @@ export function symmetricEigen(m: Float64Array, n: number): Eigen {
         const s = t * c;
         const tau = s / (1 + c);
         h = t * apq;
-        z[p] -= h; z[q] += h;
-        d[p] -= h; d[q] += h;
+        z[p] -= h;
+        z[q] += h;
+        d[p] -= h;
+        d[q] += h;
         a[p * n + q] = 0;
         for (let j = 0; j < p; j++) rotate(a, j * n + p, j * n + q, s, tau);
         for (let j = p + 1; j < q; j++) rotate(a, p * n + j, j * n + q, s, tau);
@@ -63,14 +69,19 @@ export function symmetricEigen(m: Float64Array, n: number): Eigen {
         for (let j = 0; j < n; j++) rotate(v, j * n + p, j * n + q, s, tau);
       }
     }
-    for (let p = 0; p < n; p++) { b[p] += z[p]; d[p] = b[p]; z[p] = 0; }
+    for (let p = 0; p < n; p++) {
+      b[p] += z[p];
+      d[p] = b[p];
+      z[p] = 0;
+    }
   }
   return { values: d, vectors: v };
 }
 
 /** Rotates the pair (x[i], x[j]) by the angle whose sine is s (tau = s / (1 + cos)): NR's ROTATE. */
 function rotate(x: Float64Array, i: number, j: number, s: number, tau: number): void {
-  const g = x[i], h = x[j];
+  const g = x[i],
+    h = x[j];
   x[i] = g - s * (h + g * tau);
   x[j] = h + s * (g - h * tau);
 }

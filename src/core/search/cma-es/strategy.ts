@@ -52,13 +52,25 @@ export class CmaEsStrategy extends PopulationSearch {
     const init = this.config.ga.init;
     const mean = init ? Float64Array.from(initGenome(this.config, init)) : new Float64Array(dim);
     const sigma = init ? init.spread : this.config.ga.cmaes.sigma;
-    this.es = new CmaEs({ dim, lambda: this.config.ga.population, sigma, mean, covariance: covarianceKind(this.config) });
+    this.es = new CmaEs({
+      dim,
+      lambda: this.config.ga.population,
+      sigma,
+      mean,
+      covariance: covarianceKind(this.config),
+    });
     this.candidates = this.sample();
   }
 
   advance(rec: GenerationRecord): void {
-    if (rec.fitness.length !== this.candidates.length) throw new RangeError(`generation ${rec.index}: ${rec.fitness.length} fitness values for ${this.candidates.length} candidates`);
-    this.es.tell(this.candidates.map((c) => c.genome), rankByFitness(rec.fitness));
+    if (rec.fitness.length !== this.candidates.length)
+      throw new RangeError(
+        `generation ${rec.index}: ${rec.fitness.length} fitness values for ${this.candidates.length} candidates`,
+      );
+    this.es.tell(
+      this.candidates.map((c) => c.genome),
+      rankByFitness(rec.fitness),
+    );
     const m = this.es.mean;
     for (let i = 0; i < m.length; i++) m[i] = Math.min(1, Math.max(-1, m[i]));
     this.stop.record(rec.index, rec.fitness);

@@ -23,7 +23,8 @@ export function initialPopulation(config: RunConfig, seed: number): Candidate[] 
   const out: Candidate[] = [];
   const init = config.ga.init;
   if (init) return seededPopulation(config, init, rng);
-  for (let i = 0; i < config.ga.population; i++) out.push({ genome: randomGenome(config.task, rng), elite: false, known: null });
+  for (let i = 0; i < config.ga.population; i++)
+    out.push({ genome: randomGenome(config.task, rng), elite: false, known: null });
   return out;
 }
 
@@ -31,8 +32,12 @@ export function initialPopulation(config: RunConfig, seed: number): Candidate[] 
 export function initGenome(config: RunConfig, init: { genome: string }): Float32Array {
   const base = decodeGenome(init.genome, 'ga.init.genome');
   const need = geneCount(config.task) * geneSize(getEncoding(config.task.encoding.name));
-  if (base.length !== need) throw new RangeError(`ga.init.genome has ${base.length} floats; encoding "${config.task.encoding.name}" with this task needs ${need}`);
-  if (!base.every((x) => x >= -1 && x <= 1)) throw new RangeError('ga.init.genome: every value must be a number in [-1, 1]');
+  if (base.length !== need)
+    throw new RangeError(
+      `ga.init.genome has ${base.length} floats; encoding "${config.task.encoding.name}" with this task needs ${need}`,
+    );
+  if (!base.every((x) => x >= -1 && x <= 1))
+    throw new RangeError('ga.init.genome: every value must be a number in [-1, 1]');
   return base;
 }
 
@@ -57,27 +62,40 @@ function seededPopulation(config: RunConfig, init: { genome: string; spread: num
  * the rest are bred in pairs: select two parents, cross them (with the crossover rate), mutate
  * each child; an odd last slot drops the second child.
  */
-export function breed(config: RunConfig, seed: number, next: number, prev: readonly Float32Array[], results: readonly CandidateResult[]): Candidate[] {
+export function breed(
+  config: RunConfig,
+  seed: number,
+  next: number,
+  prev: readonly Float32Array[],
+  results: readonly CandidateResult[],
+): Candidate[] {
   const { ga, task } = config;
   if (prev.length !== ga.population || results.length !== ga.population) {
-    throw new RangeError(`breeding generation ${next}: expected ${ga.population} genomes and results, got ${prev.length} and ${results.length}`);
+    throw new RangeError(
+      `breeding generation ${next}: expected ${ga.population} genomes and results, got ${prev.length} and ${results.length}`,
+    );
   }
   const enc = getEncoding(task.encoding.name);
   const gs = geneSize(enc);
   const expected = geneCount(task) * gs;
   for (let i = 0; i < prev.length; i++) {
-    if (prev[i].length !== expected) throw new RangeError(`breeding generation ${next}: genome ${i} has ${prev[i].length} floats, the task needs ${expected}`);
+    if (prev[i].length !== expected)
+      throw new RangeError(
+        `breeding generation ${next}: genome ${i} has ${prev[i].length} floats, the task needs ${expected}`,
+      );
   }
   const fitness = results.map((r) => r.fitness);
   const out: Candidate[] = [];
-  for (const i of eliteIndices(fitness, ga.elitism)) out.push({ genome: prev[i].slice(), elite: true, known: results[i] });
+  for (const i of eliteIndices(fitness, ga.elitism))
+    out.push({ genome: prev[i].slice(), elite: true, known: results[i] });
 
   const select = makeSelector(ga.selection, fitness);
   const sRng = Rng.from(seed, `selection:${next}`);
   const xRng = Rng.from(seed, `crossover:${next}`);
   const mRng = Rng.from(seed, `mutation:${next}`);
   while (out.length < ga.population) {
-    const a = select(sRng), b = select(sRng);
+    const a = select(sRng),
+      b = select(sRng);
     const [c1, c2] = crossover(prev[a], prev[b], ga.crossover, gs, xRng);
     mutate(c1, ga.mutation, enc, gs, mRng);
     out.push({ genome: c1, elite: false, known: null });

@@ -32,9 +32,13 @@ export interface CrossoverOperator {
 /** A mask that switches parent at every cut. */
 function maskFromCuts(n: number, cuts: readonly number[]): Uint8Array {
   const mask = new Uint8Array(n);
-  let side = 0, next = 0;
+  let side = 0,
+    next = 0;
   for (let g = 0; g < n; g++) {
-    if (next < cuts.length && cuts[next] === g) { side ^= 1; next++; }
+    if (next < cuts.length && cuts[next] === g) {
+      side ^= 1;
+      next++;
+    }
     mask[g] = side;
   }
   return mask;
@@ -53,7 +57,10 @@ const byCuts = (kind: keyof typeof CUTS) => (n: number, rng: Rng) => maskFromCut
 
 /** Every crossover kind by its config name (`ga.crossover.kind`): the schema, CLI and page list these. */
 export const CROSSOVERS = {
-  variable: { description: 'a random number of cuts, 1 to genes-1, at random places between genes (thesis 3.1.3)', mask: byCuts('variable') },
+  variable: {
+    description: 'a random number of cuts, 1 to genes-1, at random places between genes (thesis 3.1.3)',
+    mask: byCuts('variable'),
+  },
   'one-point': { description: 'one cut at a random place between genes', mask: byCuts('one-point') },
   'two-point': { description: 'two cuts at random places between genes', mask: byCuts('two-point') },
   uniform: {
@@ -80,16 +87,27 @@ export function swapMask(kind: CrossoverKind, n: number, rng: Rng): Uint8Array {
 }
 
 /** Two children from two parents and a gene mask; parents are not modified. */
-export function applyMask(a: Float32Array, b: Float32Array, mask: Uint8Array, geneSize: number): [Float32Array, Float32Array] {
+export function applyMask(
+  a: Float32Array,
+  b: Float32Array,
+  mask: Uint8Array,
+  geneSize: number,
+): [Float32Array, Float32Array] {
   if (a.length !== b.length) throw new RangeError(`parents differ in length (${a.length} vs ${b.length})`);
-  if (mask.length * geneSize !== a.length) throw new RangeError(`mask of ${mask.length} genes x ${geneSize} floats does not fit a genome of ${a.length}`);
-  const c1 = a.slice(), c2 = b.slice();
+  if (mask.length * geneSize !== a.length)
+    throw new RangeError(`mask of ${mask.length} genes x ${geneSize} floats does not fit a genome of ${a.length}`);
+  const c1 = a.slice(),
+    c2 = b.slice();
   // Copy runs of swapped genes in one go.
   for (let g = 0; g < mask.length;) {
-    if (!mask[g]) { g++; continue; }
+    if (!mask[g]) {
+      g++;
+      continue;
+    }
     let e = g;
     while (e < mask.length && mask[e]) e++;
-    const s = g * geneSize, t = e * geneSize;
+    const s = g * geneSize,
+      t = e * geneSize;
     c1.set(b.subarray(s, t), s);
     c2.set(a.subarray(s, t), s);
     g = e;
@@ -102,7 +120,13 @@ export function applyMask(a: Float32Array, b: Float32Array, mask: Uint8Array, ge
  * are plain copies. The rate draw always happens, so the stream's consumption depends only on
  * the outcomes, never on the genome contents.
  */
-export function crossover(a: Float32Array, b: Float32Array, cx: CrossoverSettings, geneSize: number, rng: Rng): [Float32Array, Float32Array] {
+export function crossover(
+  a: Float32Array,
+  b: Float32Array,
+  cx: CrossoverSettings,
+  geneSize: number,
+  rng: Rng,
+): [Float32Array, Float32Array] {
   const n = a.length / geneSize;
   if (!rng.chance(cx.rate)) return [a.slice(), b.slice()];
   return applyMask(a, b, swapMask(cx.kind, n, rng), geneSize);

@@ -19,41 +19,58 @@ export const SELECTION_KINDS: readonly SelectionKind[] = namesOf(SELECTIONS);
 export const CROSSOVER_KINDS: readonly CrossoverKind[] = namesOf(CROSSOVERS);
 export const MUTATION_KINDS: readonly MutationKind[] = namesOf(MUTATIONS);
 
-const IslandsSchema = z.object({
-  count: z.number().int().min(1).max(1024),
-  migrateEvery: z.number().int().min(1),
-  migrants: z.number().int().min(1),
-}).strict();
+const IslandsSchema = z
+  .object({
+    count: z.number().int().min(1).max(1024),
+    migrateEvery: z.number().int().min(1),
+    migrants: z.number().int().min(1),
+  })
+  .strict();
 
-const schema = z.object({
-  elitism: z.number().int().min(0),
-  selection: z.object({
-    kind: z.enum(namesOf(SELECTIONS)),
-    tournamentSize: z.number().int().min(1),
-  }).strict(),
-  crossover: z.object({
-    kind: z.enum(namesOf(CROSSOVERS)),
-    rate: rate(),
-  }).strict(),
-  mutation: z.object({
-    kind: z.enum(namesOf(MUTATIONS)),
-    rate: rate(),
-    sigma: finite().min(0).max(2),
-  }).strict(),
-  // A default, not required: run files from before the island model are one population.
-  islands: IslandsSchema.default(defaultIslandConfig),
-  /**
-   * The initial population drawn around a genome (candidate 0 is the genome itself, the others
-   * it plus gaussian noise of `spread` per gene, clamped to [-1, 1]) instead of at random: a run
-   * may start from a walker. Recorded in the run file like every setting, so the run still
-   * rebuilds from its log. Absent: random (every run before it).
-   */
-  init: z.object({
-    /** The genome as a run file stores it (base64 of little-endian float32). */
-    genome: z.string().min(4).max(1_000_000).regex(/^[A-Za-z0-9+/]+={0,2}$/, 'expected base64 (a run file\'s best[].genome)'),
-    spread: finite().min(0).max(2),
-  }).strict().optional(),
-}).strict();
+const schema = z
+  .object({
+    elitism: z.number().int().min(0),
+    selection: z
+      .object({
+        kind: z.enum(namesOf(SELECTIONS)),
+        tournamentSize: z.number().int().min(1),
+      })
+      .strict(),
+    crossover: z
+      .object({
+        kind: z.enum(namesOf(CROSSOVERS)),
+        rate: rate(),
+      })
+      .strict(),
+    mutation: z
+      .object({
+        kind: z.enum(namesOf(MUTATIONS)),
+        rate: rate(),
+        sigma: finite().min(0).max(2),
+      })
+      .strict(),
+    // A default, not required: run files from before the island model are one population.
+    islands: IslandsSchema.default(defaultIslandConfig),
+    /**
+     * The initial population drawn around a genome (candidate 0 is the genome itself, the others
+     * it plus gaussian noise of `spread` per gene, clamped to [-1, 1]) instead of at random: a run
+     * may start from a walker. Recorded in the run file like every setting, so the run still
+     * rebuilds from its log. Absent: random (every run before it).
+     */
+    init: z
+      .object({
+        /** The genome as a run file stores it (base64 of little-endian float32). */
+        genome: z
+          .string()
+          .min(4)
+          .max(1_000_000)
+          .regex(/^[A-Za-z0-9+/]+={0,2}$/, "expected base64 (a run file's best[].genome)"),
+        spread: finite().min(0).max(2),
+      })
+      .strict()
+      .optional(),
+  })
+  .strict();
 
 /**
  * Sized for the thesis's reach task on 10 s torque episodes: 2 reused elites per generation.
@@ -76,14 +93,22 @@ function defaults(): Pick<GaConfig, 'elitism' | 'selection' | 'crossover' | 'mut
 function validate(ga: GaConfig): SettingsIssue[] {
   const K = ga.islands.count;
   if (ga.population % K !== 0 || ga.population / K < 2) {
-    return [{ path: ['islands', 'count'], message: `${K} islands cannot share a population of ${ga.population}: population must be a multiple of the island count, with at least 2 candidates per island` }];
+    return [
+      {
+        path: ['islands', 'count'],
+        message: `${K} islands cannot share a population of ${ga.population}: population must be a multiple of the island count, with at least 2 candidates per island`,
+      },
+    ];
   }
   const P = ga.population / K;
   const of = K > 1 ? `the population of one island (${P} = population / islands.count)` : `population (${P})`;
   const out: SettingsIssue[] = [];
-  if (ga.elitism >= P) out.push({ path: ['elitism'], message: `must be less than ${of}: at least one candidate must be bred` });
-  if (ga.selection.tournamentSize > P) out.push({ path: ['selection', 'tournamentSize'], message: `must be at most ${of}` });
-  if (K > 1 && ga.islands.migrants >= P) out.push({ path: ['islands', 'migrants'], message: `must be less than ${of}` });
+  if (ga.elitism >= P)
+    out.push({ path: ['elitism'], message: `must be less than ${of}: at least one candidate must be bred` });
+  if (ga.selection.tournamentSize > P)
+    out.push({ path: ['selection', 'tournamentSize'], message: `must be at most ${of}` });
+  if (K > 1 && ga.islands.migrants >= P)
+    out.push({ path: ['islands', 'migrants'], message: `must be less than ${of}` });
   return out;
 }
 
@@ -93,7 +118,8 @@ export const gaEntry = {
   schema,
   defaults,
   validate,
-  create: (config: RunConfig, seed: number): SearchStrategy => (config.ga.islands.count > 1 ? new IslandStrategy(config, seed) : new Strategy(config, seed)),
+  create: (config: RunConfig, seed: number): SearchStrategy =>
+    config.ga.islands.count > 1 ? new IslandStrategy(config, seed) : new Strategy(config, seed),
   // Per island: the first slots of every island are its elites (islands.ts).
   elites: (config: RunConfig) => Math.min(config.ga.elitism, islandPopulation(config)),
 } as const;

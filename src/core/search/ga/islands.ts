@@ -50,7 +50,10 @@ export class IslandStrategy extends PopulationSearch {
     const K = this.config.ga.islands.count;
     const P = islandPopulation(this.config);
     // Each island is a plain GA of P candidates (its elitism, selection and operators as configured).
-    const islandConfig: RunConfig = { task: this.config.task, ga: { ...this.config.ga, population: P, islands: defaultIslandConfig() } };
+    const islandConfig: RunConfig = {
+      task: this.config.task,
+      ga: { ...this.config.ga, population: P, islands: defaultIslandConfig() },
+    };
     this.islands = Array.from({ length: K }, (_, k) => {
       const s = islandSeed(seed, k);
       return { config: islandConfig, seed: s, candidates: initialPopulation(islandConfig, s) };
@@ -69,18 +72,30 @@ export class IslandStrategy extends PopulationSearch {
     if (migratesAfter(this.config, rec.index)) {
       const n = this.config.ga.islands.migrants;
       // All migrants are picked before any island changes: the ring's order never matters.
-      const sent = pop.map((p) => eliteIndices(p.results.map((r) => r.fitness), n).map((i) => ({ genome: p.genomes[i], result: p.results[i] })));
+      const sent = pop.map((p) =>
+        eliteIndices(
+          p.results.map((r) => r.fitness),
+          n,
+        ).map((i) => ({ genome: p.genomes[i], result: p.results[i] })),
+      );
       pop.forEach((p, k) => {
         const incoming = sent[(k - 1 + K) % K];
-        worstIndices(p.results.map((r) => r.fitness), n).forEach((slot, m) => {
+        worstIndices(
+          p.results.map((r) => r.fitness),
+          n,
+        ).forEach((slot, m) => {
           p.genomes[slot] = incoming[m].genome;
           p.results[slot] = incoming[m].result;
         });
       });
     }
-    const next = this.islands.map((island, k) => breed(island.config, island.seed, rec.index + 1, pop[k].genomes, pop[k].results));
+    const next = this.islands.map((island, k) =>
+      breed(island.config, island.seed, rec.index + 1, pop[k].genomes, pop[k].results),
+    );
     this.stop.record(rec.index, rec.fitness);
-    this.islands.forEach((island, k) => { island.candidates = next[k]; });
+    this.islands.forEach((island, k) => {
+      island.candidates = next[k];
+    });
     this.candidates = next.flat();
     this.gen = rec.index + 1;
   }

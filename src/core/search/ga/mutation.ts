@@ -28,9 +28,18 @@ export interface MutationOperator {
 
 /** Every mutation kind by its config name (`ga.mutation.kind`): the schema, CLI and page list these. */
 export const MUTATIONS = {
-  'whole-gene': { description: 're-draw the whole gene', mutateGene: (rng, genome, g, enc) => enc.randomGene(rng, genome, g) },
-  'partial-gene': { description: "re-draw one random body part's block of the gene (thesis 3.1.2)", mutateGene: (rng, genome, g, enc) => enc.randomPart(rng, genome, g, rng.int(PART_COUNT)) },
-  gaussian: { description: 'add sigma * N(0,1) to every value of the gene, clamped to [-1, 1]', mutateGene: (rng, genome, g, _enc, geneSize, m) => gaussianGene(rng, genome, g, geneSize, m.sigma) },
+  'whole-gene': {
+    description: 're-draw the whole gene',
+    mutateGene: (rng, genome, g, enc) => enc.randomGene(rng, genome, g),
+  },
+  'partial-gene': {
+    description: "re-draw one random body part's block of the gene (thesis 3.1.2)",
+    mutateGene: (rng, genome, g, enc) => enc.randomPart(rng, genome, g, rng.int(PART_COUNT)),
+  },
+  gaussian: {
+    description: 'add sigma * N(0,1) to every value of the gene, clamped to [-1, 1]',
+    mutateGene: (rng, genome, g, _enc, geneSize, m) => gaussianGene(rng, genome, g, geneSize, m.sigma),
+  },
 } as const satisfies Record<string, MutationOperator>;
 export type MutationKind = keyof typeof MUTATIONS;
 
@@ -50,7 +59,8 @@ export interface MutationSettings {
  */
 export function mutate(genome: Float32Array, m: MutationSettings, enc: Encoding, geneSize: number, rng: Rng): number {
   const genes = genome.length / geneSize;
-  if (!Number.isInteger(genes)) throw new RangeError(`genome of ${genome.length} floats is not a whole number of ${geneSize}-float genes`);
+  if (!Number.isInteger(genes))
+    throw new RangeError(`genome of ${genome.length} floats is not a whole number of ${geneSize}-float genes`);
   const op = MUTATIONS[m.kind];
   let count = 0;
   for (let g = 0; g < genes; g++) {

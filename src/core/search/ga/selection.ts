@@ -17,7 +17,8 @@ export function checkSelectable(fitness: ArrayLike<number>): void {
   if (fitness.length < 1) throw new RangeError('selection needs at least one candidate');
   for (let i = 0; i < fitness.length; i++) {
     const f = fitness[i];
-    if (typeof f !== 'number' || !Number.isFinite(f)) throw new RangeError(`fitness[${i}] is ${String(f)}; selection needs finite fitness values >= 0`);
+    if (typeof f !== 'number' || !Number.isFinite(f))
+      throw new RangeError(`fitness[${i}] is ${String(f)}; selection needs finite fitness values >= 0`);
     if (f < 0) throw new RangeError(`fitness[${i}] is ${f} (negative); selection needs finite fitness values >= 0`);
   }
 }
@@ -46,7 +47,8 @@ export function cumulativeProbabilities(weights: ArrayLike<number>): Float64Arra
 
 /** Smallest i with r < cum[i] (binary search); r in [0, 1). Zero-width intervals are never returned. */
 export function searchWheel(cum: Float64Array, r: number): number {
-  let lo = 0, hi = cum.length - 1;
+  let lo = 0,
+    hi = cum.length - 1;
   while (lo < hi) {
     const mid = (lo + hi) >>> 1;
     if (r < cum[mid]) hi = mid;
@@ -120,7 +122,10 @@ export interface SelectionOperator {
 /** Every selection scheme by its config name (`ga.selection.kind`): the schema, CLI and page list these. */
 export const SELECTIONS = {
   roulette: { description: 'chance proportional to fitness (thesis 3.1.5)', make: (f) => rouletteSelector(f) },
-  tournament: { description: 'the fittest of tournamentSize uniform picks', make: (f, sel) => tournamentSelector(f, sel.tournamentSize) },
+  tournament: {
+    description: 'the fittest of tournamentSize uniform picks',
+    make: (f, sel) => tournamentSelector(f, sel.tournamentSize),
+  },
   rank: { description: 'chance proportional to rank (scale-free)', make: (f) => rankSelector(f) },
 } as const satisfies Record<string, SelectionOperator>;
 export type SelectionKind = keyof typeof SELECTIONS;

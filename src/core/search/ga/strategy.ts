@@ -27,7 +27,13 @@ export class Strategy extends PopulationSearch {
   advance(rec: GenerationRecord): void {
     const n = this.candidates.length;
     const results = Array.from({ length: n }, (_, i) => resultFromRecord(rec, i));
-    const next = breed(this.config, this.seed, rec.index + 1, this.candidates.map((c) => c.genome), results);
+    const next = breed(
+      this.config,
+      this.seed,
+      rec.index + 1,
+      this.candidates.map((c) => c.genome),
+      results,
+    );
     this.stop.record(rec.index, rec.fitness);
     this.candidates = next;
     this.gen = rec.index + 1;
