@@ -612,6 +612,7 @@ export class FarmEvaluator implements Evaluator {
           if (diff.length && !this.refusedBy.has(worker)) {
             this.refuse({
               worker,
+              kind: 'differs',
               generation: gen.generation,
               island: gen.island,
               index: picked[k],

@@ -11,6 +11,7 @@
  * YOUNG_GENERATIONS generations) every worker also has at least one result of every generation
  * checked, so a worker that lies about everything is caught in the first generation it works on.
  */
+import type { RefusedWorker } from '../core/runfile/types.ts';
 import type { CandidateResult } from '../core/search/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { hashString } from '../core/util/hash.ts';
@@ -31,16 +32,8 @@ export interface VerifyOptions {
   young?: number;
 }
 
-/** A worker caught: recorded in the run file (RunFile.refusedWorkers) and refused for the rest of the run. */
-export interface Refusal {
-  /** The worker's name as it reports itself (host:pid). */
-  worker: string;
-  generation: number;
-  island: number;
-  /** Position of the genome among the generation's simulated genomes (elites are not simulated). */
-  index: number;
-  reason: string;
-}
+/** A worker refused for the rest of the run: recorded in the run file (RunFile.refusedWorkers). */
+export type Refusal = RefusedWorker;
 
 /**
  * Whether result `index` of (run, island, generation) is re-simulated; for a scenario task, its

@@ -31,8 +31,18 @@ function dropOtherEncodingsSettings(encoding: Record<string, unknown>): Record<s
   return Object.fromEntries(Object.entries(encoding).filter(([k]) => !foreign(k)));
 }
 
-/** The last version whose files may hold another encoding's settings. */
+/** The last version whose files may hold another encoding's settings, or refusals without a kind. */
 const FOREIGN_SETTINGS_UNTIL = 5;
+
+/**
+ * Versions 1-5: every refused worker was refused for a result that differed from its
+ * re-simulation (the only refusal the farm recorded), so the entry had no `kind`; version 6 names
+ * the kind. Refusals never shaped a fitness, so the rewrite changes no simulated bit.
+ */
+function kindOfOlderRefusals(refused: unknown): unknown {
+  if (!Array.isArray(refused) || !refused.some((r) => isRecord(r) && !('kind' in r))) return refused;
+  return refused.map((r: unknown) => (isRecord(r) && !('kind' in r) ? { ...r, kind: 'differs' } : r));
+}
 
 /**
  * A run file's parsed JSON with the rewrites its version needs, as a new object where anything
@@ -41,10 +51,13 @@ const FOREIGN_SETTINGS_UNTIL = 5;
  */
 export function migrateRunFile(x: unknown): unknown {
   if (!isRecord(x) || typeof x.version !== 'number' || x.version > FOREIGN_SETTINGS_UNTIL) return x;
+  let out = x;
+  const refusedWorkers = kindOfOlderRefusals(x.refusedWorkers);
+  if (refusedWorkers !== x.refusedWorkers) out = { ...out, refusedWorkers };
   const config = x.config,
     task = isRecord(config) ? config.task : undefined;
-  if (!isRecord(config) || !isRecord(task) || !isRecord(task.encoding)) return x;
+  if (!isRecord(config) || !isRecord(task) || !isRecord(task.encoding)) return out;
   const encoding = dropOtherEncodingsSettings(task.encoding);
-  if (encoding === task.encoding) return x;
-  return { ...x, config: { ...config, task: { ...task, encoding } } };
+  if (encoding === task.encoding) return out;
+  return { ...out, config: { ...config, task: { ...task, encoding } } };
 }

@@ -60,5 +60,6 @@ export function serializeRunFile(run: RunFile): string {
   const text = json(head, 'run');
   // refusedWorkers only when there are some: files of runs without a refusal stay as they were.
   const refused = run.refusedWorkers?.length ? `,\n"refusedWorkers":${json(run.refusedWorkers, 'refusedWorkers')}` : '';
-  return `${text.slice(0, -1)},\n"generations":[${lines(run.generations, 'generations')}],"best":[${lines(run.best, 'best')}]${refused}}\n`;
+  const redone = run.redone?.length ? `,\n"redone":${json(run.redone, 'redone')}` : '';
+  return `${text.slice(0, -1)},\n"generations":[${lines(run.generations, 'generations')}],"best":[${lines(run.best, 'best')}]${refused}${redone}}\n`;
 }

@@ -7,7 +7,7 @@ import { SeedSchema } from '../seed.ts';
 import { z } from 'zod';
 import { RunConfigSchema } from '../search/config.ts';
 import type { GenerationRecord } from '../search/types.ts';
-import { RUN_FORMAT, RUN_VERSION, type BestGenome, type RunFile } from './types.ts';
+import { REFUSAL_KINDS, RUN_FORMAT, RUN_VERSION, type BestGenome, type RunFile } from './types.ts';
 
 const int0 = () => z.number().int().min(0);
 
@@ -75,6 +75,8 @@ export const GenerationRecordSchema = z
     bestQuality: GaitQualitySchema.nullable().optional(),
     scenarioFitness: z.record(z.string(), z.array(z.number().min(0))).optional(),
     bestScenarios: z.array(ScenarioSummarySchema).nullable().optional(),
+    // v6: per candidate, its parents' indices in the previous generation (ranges: validate.ts).
+    parents: z.array(z.array(int0())).optional(),
   })
   .strict();
 
@@ -110,10 +112,18 @@ export const RunFileSchema = z
     refusedWorkers: z
       .array(
         z
-          .object({ worker: z.string(), generation: int0(), island: int0(), index: int0(), reason: z.string() })
+          .object({
+            worker: z.string(),
+            kind: z.enum(REFUSAL_KINDS),
+            generation: int0(),
+            island: int0().optional(),
+            index: int0().optional(),
+            reason: z.string(),
+          })
           .strict(),
       )
       .optional(),
+    redone: z.array(z.object({ worker: z.string(), from: int0(), through: int0() }).strict()).optional(),
   })
   .strict();
 

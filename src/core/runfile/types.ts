@@ -21,8 +21,15 @@ export const RUN_FORMAT = 'ragdoll-ga-run';
  * (bestQuality) and, for tasks with scenarios, each candidate's fitness per scenario
  * (scenarioFitness) and the best's outcome in each (bestScenarios); older files have none and
  * replay unchanged.
+ * Version 6 added what a farm run's trust record needs: every refused worker with the kind of
+ * refusal (`kind`: a result that differed from its re-simulation, a malformed result, another
+ * version or protocol, a coded refusal; island and index only for a differing result), the
+ * generations redone after a worker was caught (`redone`), and each generation's optional
+ * `parents` (per candidate, the indices of its parents in the previous generation). Older files
+ * have none of them; their refusals (all of a differing result) read as `kind: 'differs'`
+ * (migrate.ts).
  */
-export const RUN_VERSION = 5;
+export const RUN_VERSION = 6;
 
 /** How many of the run's best genomes are kept verbatim. */
 export const BEST_KEEP = 3;
@@ -53,21 +60,44 @@ export interface RunFile {
   /** Top few distinct genomes of the whole run, best first, verbatim. */
   best: BestGenome[];
   /**
-   * Farm workers refused during the run because a result of theirs differed from its
-   * re-simulation (their results were discarded and simulated again). Optional: absent in
-   * files without a refusal, and in every file written before the field existed.
+   * Farm workers refused during the run (none of their results is in the file: what they gave
+   * was discarded and simulated again by others). Optional: absent in files without a refusal,
+   * and in every file written before the field existed.
    */
   refusedWorkers?: RefusedWorker[];
+  /**
+   * Generations discarded and simulated again because a refused worker's results had been used
+   * in them (v6). Absent when none was redone.
+   */
+  redone?: RedoneGenerations[];
 }
+
+/** Why a farm worker was refused for the rest of a run. */
+export const REFUSAL_KINDS = ['differs', 'malformed', 'incompatible', 'refused'] as const;
+/**
+ * differs: a result differed from its re-simulation; malformed: a result the protocol's checks
+ * refuse; incompatible: another protocol, app version, engine build or task schema (from its
+ * heartbeat or its answer); refused: the worker refused a job with a coded reason.
+ */
+export type RefusalKind = (typeof REFUSAL_KINDS)[number];
 
 export interface RefusedWorker {
   /** As the worker named itself (host:pid). */
   worker: string;
+  kind: RefusalKind;
+  /** The generation being evaluated when it was refused. */
   generation: number;
-  island: number;
-  /** Position of the genome among the generation's simulated genomes. */
-  index: number;
+  /** differs: the island and the genome's position among the generation's simulated genomes. */
+  island?: number;
+  index?: number;
   reason: string;
+}
+
+/** Generations `from` through `through` were discarded and simulated again after `worker` was refused. */
+export interface RedoneGenerations {
+  worker: string;
+  from: number;
+  through: number;
 }
 
 /** A run file (or a value claiming to be one) is unusable; the message names the field path and problem. */

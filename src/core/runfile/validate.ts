@@ -136,6 +136,29 @@ export function semanticProblems(run: RunFile): string[] {
       out.push(`${at}: evaluated (${g.evaluated}) + reused (${g.reused}) must equal the population (${P})`);
     if (g.stats.bestIndex >= P)
       out.push(`${at}.stats.bestIndex: ${g.stats.bestIndex} is not a candidate (population ${P})`);
+    if (g.parents) {
+      len('parents', g.parents);
+      g.parents.forEach((ps, j) => {
+        if (i === 0 && ps.length)
+          out.push(`${at}.parents[${j}]: generation 0 has no previous generation, expected no parents`);
+        const bad = ps.findIndex((p) => p >= P);
+        if (bad >= 0)
+          out.push(
+            `${at}.parents[${j}][${bad}]: ${ps[bad]} is not a candidate of the previous generation (population ${P})`,
+          );
+      });
+    }
+  });
+  (run.refusedWorkers ?? []).forEach((r, i) => {
+    if (r.kind === 'differs' && (r.island === undefined || r.index === undefined))
+      out.push(`refusedWorkers[${i}]: a differing result names its island and index`);
+    if (r.island !== undefined && r.island >= ga.islands.count)
+      out.push(
+        `refusedWorkers[${i}].island: ${r.island} is not an island (config.ga.islands.count ${ga.islands.count})`,
+      );
+  });
+  (run.redone ?? []).forEach((r, i) => {
+    if (r.through < r.from) out.push(`redone[${i}]: through (${r.through}) is before from (${r.from})`);
   });
   const len = genomeLength(task);
   run.best.forEach((b, i) => {

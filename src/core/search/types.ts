@@ -89,6 +89,12 @@ export interface GenerationRecord {
   scenarioFitness?: Record<string, number[]>;
   /** A task with scenarios: the best candidate's outcome in each. Run file v5. */
   bestScenarios?: ScenarioSummary[] | null;
+  /**
+   * Per candidate, the indices of its parents in the previous generation (an elite: itself; a
+   * child: the one or two it was bred from). Run file v6; absent in older files, in generation 0
+   * and for strategies without parents.
+   */
+  parents?: number[][];
 }
 
 export const FLAG_NON_FINITE = 1;
