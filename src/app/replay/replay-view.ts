@@ -63,6 +63,16 @@ export interface ReplayView {
    */
   open(run: ReplayRun, generation?: number, candidate?: number, known?: KnownMotion): Promise<void>;
   close(): void;
+  /**
+   * What is shown (null: closed or pending): the run, candidate and, once re-simulated, its
+   * genome. Each new selection dispatches `replay-select` on `el`, closing `replay-close`
+   * (the page's address follows them: src/app/share).
+   */
+  readonly shown: { run: ReplayRun; generation: number; candidate: number; genome: Float32Array | null } | null;
+  /** The 3D view (null before the first replay, or without WebGL): what picture and video export record. */
+  readonly scene: ReplayScene | null;
+  /** A row under the title for the page's own tools (share, export: src/app/share, src/app/export). */
+  readonly tools: HTMLElement;
 }
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4, 8];
@@ -269,11 +279,12 @@ export function createReplayView(
     play.button,
   );
   const stageWrap = h(doc, 'div', { class: 'replay-stage' }, canvas, transport);
+  const tools = h(doc, 'div', { class: 'replay-tools' });
   const el = h(
     doc,
     'div',
     { class: 'replay-overlay', 'data-testid': 'replay-view', role: 'dialog', 'aria-label': 'Replay' },
-    h(doc, 'div', { class: 'replay-head' }, title, closeBtn),
+    h(doc, 'div', { class: 'replay-head' }, title, tools, closeBtn),
     h(doc, 'div', { class: 'replay-body' }, stageWrap, side),
   );
   el.hidden = true;
@@ -299,6 +310,8 @@ export function createReplayView(
   let current: ReplayRun | null = null;
   let gen = 0,
     cand = 0;
+  /** The shown candidate's genome once its re-simulation is done (null: not yet). */
+  let shownGenome: Float32Array | null = null;
   let token = 0;
   let scene: ReplayScene | null = null;
   let chart: TimeChart | null = null;
@@ -515,6 +528,8 @@ export function createReplayView(
     const my = ++token;
     gen = g;
     cand = c;
+    shownGenome = null;
+    el.dispatchEvent(new CustomEvent('replay-select', { detail: { id: r.id, generation: g, candidate: c } }));
     if (genSelect.value !== String(g)) genSelect.value = String(g);
     if (candSelect.options.length !== candidateCount(r.run, g) || candSelect.dataset.generation !== String(g)) {
       fillCandidates(r.run, g);
@@ -554,6 +569,7 @@ export function createReplayView(
       const outcome = await replayCandidate(r.run, g, c, sim, { key: r.id, cache });
       performance.mark('ragdoll:replay-checked');
       if (my !== token) return;
+      shownGenome = outcome.genome;
       showOutcome(r.run, outcome);
     } catch (e) {
       if (my !== token) return;
@@ -632,6 +648,13 @@ export function createReplayView(
 
   const view: ReplayView = {
     el,
+    tools,
+    get shown() {
+      return current ? { run: current, generation: gen, candidate: cand, genome: shownGenome } : null;
+    },
+    get scene() {
+      return scene;
+    },
     showPending(name, progress, early) {
       performance.mark(early ? 'ragdoll:replay-pending-motion' : 'ragdoll:replay-pending');
       token++;
@@ -687,6 +710,7 @@ export function createReplayView(
         el.hidden = true;
         modal.closed();
         opts.onOpenChange?.(false);
+        el.dispatchEvent(new CustomEvent('replay-close'));
       }
       scene?.stop();
       lent?.giveBack();
