@@ -1,95 +1,486 @@
 /**
- * `npm run judge -- <run file> [--generation g --candidate i] [--push-seeds 101,102,103] [--bump-seed 7]`:
- * judges one candidate (default: the run's best) the way the robust-walking targets read, on
- * episodes it was not scored on (src/core/scenario/judging.ts: 30 s flat with the walking goals,
- * 30 s with 4 pushes of 250 N per push seed, 20 s up 5 degrees, 20 s over 3 cm bumps).
- * Prints a line per episode, the pushed episodes survived and a verdict; exit 0 when every
- * episode passes, 1 otherwise.
+ * `npm run judge -- <run file> [flags]`: judges one candidate (default: the run's best) on
+ * episodes it was not scored on, after the same consistency checks as
+ * `npm run headless -- --replay` (a file whose log, best list or recorded fitness is not what
+ * its genomes make is refused, exit 2). See docs/judging.md for every flag, the figures and the
+ * JSON document (`--json`, schema in src/core/judge/report.ts).
+ *
+ * Sections, one function each (add one the same way: a flag in FLAGS, a field in Args, a
+ * function from the Context to its section of the report and its printed lines):
+ *   episodes     the robust-walking episodes (core/scenario/judging.ts): flat, pushed per push seed, uphill, bumps
+ *   pushSweep    --push-sweep: the largest survivable pelvis push per direction x gait phase
+ *   stands       --stand SECONDS, --stand-pushes
+ * Exit 0 when every judged figure meets its target, 1 otherwise, 2 on bad usage or a refused file.
+ * Episodes run on a pool of worker threads (--workers); progress goes to stderr.
  */
-import { readFileSync } from 'node:fs';
-import { decodeGenome, parseRunFile, rebuildGenome } from '../src/core/runfile/index.ts';
+import { readFileSync, statSync } from 'node:fs';
+import { availableParallelism } from 'node:os';
+import { parseRunFile, RunFileError, type RunFile } from '../src/core/runfile/index.ts';
+import { consistencyProblems } from '../src/core/runfile/consistency.ts';
+import { replayCandidate, ReplayError } from '../src/core/runfile/replay.ts';
 import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
 import { emptyGaitQuality, formatGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { resolvePushes } from '../src/core/scenario/pushes.ts';
-import { judgeEpisodes, judgeProblems, JUDGE_BUMP_SEED, JUDGE_PUSH_SEEDS } from '../src/core/scenario/judging.ts';
-import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import {
+  judgeEpisodes,
+  judgePushes,
+  judgeProblems,
+  JUDGE_BUMP_SEED,
+  JUDGE_PUSH_SEEDS,
+} from '../src/core/scenario/judging.ts';
+import { hashFloats } from '../src/core/util/hash.ts';
+import { safeText } from '../src/core/text.ts';
+import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
+import type { TaskConfig } from '../src/core/task.ts';
+import {
+  JUDGE_FORMAT,
+  JUDGE_VERSION,
+  JudgeReportSchema,
+  type JudgeConsistency,
+  type JudgeEpisodeReport,
+  type JudgeReport,
+  type JudgeRun,
+} from '../src/core/judge/report.ts';
+import { DIRECTION_COUNTS, SWEEP_DEFAULTS, bisectionEpisodes } from '../src/core/judge/push-sweep.ts';
+import { heldStand, pushSweep, pushedStands, type JudgeSimulator } from '../src/core/judge/sections.ts';
+import { formatPushSweep, formatStandPushes, formatHeldStand, verdictProblems } from '../src/core/judge/format.ts';
+import type { EvalRecording, EvalResult } from '../src/sim/evaluate.ts';
+import { createNodePool } from '../src/workers/node-pool.ts';
+import type { SimPool } from '../src/workers/pool.ts';
+
+/** A problem with the command line or the file: exit 2, nothing judged. */
+class UsageError extends Error {
+  override name = 'UsageError';
+}
+
+/** The largest run file read (the page's limit): a device or a huge file is refused, not read. */
+const MAX_FILE_BYTES = 50 * 1024 * 1024;
+/** Workers at most per core: more only adds threads that wait. */
+const MAX_WORKERS_PER_CORE = 2;
 
 interface Args {
   file: string;
   generation: number | null;
   candidate: number | null;
+  json: boolean;
+  episodes: boolean;
   pushSeeds: number[];
   bumpSeed: number;
+  pushSweep: boolean;
+  directions: number;
+  phases: number;
+  sweepMax: number;
+  sweepTolerance: number;
+  surviveSeconds: number;
+  settleSeconds: number;
+  stand: number | null;
+  standPushes: boolean;
+  workers: number;
 }
 
-function args(argv: string[]): Args {
+const USAGE =
+  'usage: npm run judge -- <run file> [--generation g --candidate i] [--json] [--no-episodes] [--push-seeds 101,102,103] [--bump-seed 7] [--push-sweep [--directions 8] [--phases 4] [--sweep-max 600] [--sweep-tolerance 10] [--survive-seconds 5] [--settle-seconds 4]] [--stand SECONDS] [--stand-pushes] [--workers N]';
+
+/** A number flag's value: finite, in [min, max], whole when asked. */
+function numberValue(flag: string, v: string, min: number, max: number, whole: boolean): number {
+  const n = v.trim() === '' ? NaN : Number(v);
+  if (!Number.isFinite(n) || n < min || n > max || (whole && !Number.isInteger(n)))
+    throw new UsageError(
+      `${flag} ${JSON.stringify(safeText(v, 40))}: ${whole ? 'a whole number' : 'a number'} from ${min} to ${max}`,
+    );
+  return n;
+}
+
+/** Flags that take a value: how each is read into Args. */
+const FLAGS: Record<string, (a: Args, v: string, flag: string) => void> = {
+  '--generation': (a, v, f) => (a.generation = numberValue(f, v, 0, 1e9, true)),
+  '--candidate': (a, v, f) => (a.candidate = numberValue(f, v, 0, 1e9, true)),
+  '--push-seeds': (a, v, f) =>
+    (a.pushSeeds = v
+      .split(',')
+      .map((s) => numberValue(`${f} (one of ${JSON.stringify(safeText(v, 40))})`, s, 0, 2 ** 31, true))),
+  '--bump-seed': (a, v, f) => (a.bumpSeed = numberValue(f, v, 0, 2 ** 31, true)),
+  '--directions': (a, v, f) => {
+    const n = numberValue(f, v, 1, 8, true);
+    if (!DIRECTION_COUNTS.includes(n)) throw new UsageError(`${f} ${n}: one of ${DIRECTION_COUNTS.join(', ')}`);
+    a.directions = n;
+  },
+  '--phases': (a, v, f) => (a.phases = numberValue(f, v, 1, 8, true)),
+  '--sweep-max': (a, v, f) => (a.sweepMax = numberValue(f, v, 1, 5000, false)),
+  '--sweep-tolerance': (a, v, f) => (a.sweepTolerance = numberValue(f, v, 0.1, 1000, false)),
+  '--survive-seconds': (a, v, f) => (a.surviveSeconds = numberValue(f, v, 0.5, 60, false)),
+  '--settle-seconds': (a, v, f) => (a.settleSeconds = numberValue(f, v, 0, 60, false)),
+  '--stand': (a, v, f) => (a.stand = numberValue(f, v, 0.25, 120, false)),
+  '--workers': (a, v, f) => (a.workers = numberValue(f, v, 1, 1024, true)),
+};
+
+/** Flags without a value. */
+const SWITCHES: Record<string, (a: Args) => void> = {
+  '--json': (a) => (a.json = true),
+  '--no-episodes': (a) => (a.episodes = false),
+  '--push-sweep': (a) => (a.pushSweep = true),
+  '--stand-pushes': (a) => (a.standPushes = true),
+};
+
+/** Flags that only mean something with --push-sweep. */
+const SWEEP_FLAGS = ['--phases', '--sweep-max', '--sweep-tolerance', '--survive-seconds', '--settle-seconds'];
+
+function parseArgs(argv: string[], cores = availableParallelism()): Args & { notes: string[] } {
   const a: Args = {
     file: '',
     generation: null,
     candidate: null,
+    json: false,
+    episodes: true,
     pushSeeds: [...JUDGE_PUSH_SEEDS],
     bumpSeed: JUDGE_BUMP_SEED,
+    pushSweep: false,
+    directions: SWEEP_DEFAULTS.directions,
+    phases: SWEEP_DEFAULTS.phases,
+    sweepMax: SWEEP_DEFAULTS.to,
+    sweepTolerance: SWEEP_DEFAULTS.tolerance,
+    surviveSeconds: SWEEP_DEFAULTS.surviveSeconds,
+    settleSeconds: SWEEP_DEFAULTS.settleSeconds,
+    stand: null,
+    standPushes: false,
+    workers: cores,
   };
+  const seen = new Set<string>();
+  const notes: string[] = [];
   for (let i = 0; i < argv.length; i++) {
-    const k = argv[i];
-    const val = () => {
-      const v = argv[++i];
-      if (v === undefined) throw new Error(`${k} needs a value`);
-      return v;
-    };
-    if (k === '--generation') a.generation = Number(val());
-    else if (k === '--candidate') a.candidate = Number(val());
-    else if (k === '--push-seeds') a.pushSeeds = val().split(',').map(Number);
-    else if (k === '--bump-seed') a.bumpSeed = Number(val());
-    else if (k.startsWith('--')) throw new Error(`unknown flag ${k}`);
-    else if (!a.file) a.file = k;
-    else throw new Error(`unexpected argument ${k}`);
+    const arg = argv[i];
+    const eq = arg.startsWith('--') ? arg.indexOf('=') : -1;
+    const k = eq > 0 ? arg.slice(0, eq) : arg;
+    if (k in FLAGS) {
+      const v = eq > 0 ? arg.slice(eq + 1) : argv[++i];
+      if (v === undefined) throw new UsageError(`${k} needs a value`);
+      if (seen.has(k)) throw new UsageError(`${k} given twice`);
+      FLAGS[k](a, v, k);
+      seen.add(k);
+    } else if (k in SWITCHES) {
+      if (eq > 0) throw new UsageError(`${k} takes no value`);
+      SWITCHES[k](a);
+      seen.add(k);
+    } else if (k === '--help' || k === '-h') {
+      throw new UsageError(USAGE);
+    } else if (k.startsWith('-') && k !== '-') {
+      throw new UsageError(`unknown flag ${JSON.stringify(safeText(k, 60))}\n${USAGE}`);
+    } else if (!a.file) a.file = arg;
+    else throw new UsageError(`unexpected argument ${JSON.stringify(safeText(arg, 60))} (one run file only)`);
   }
-  if (!a.file)
-    throw new Error(
-      'usage: npm run judge -- <run file> [--generation g --candidate i] [--push-seeds 101,102,103] [--bump-seed 7]',
+  if (!a.file) throw new UsageError(`no run file given\n${USAGE}`);
+  if ((a.generation === null) !== (a.candidate === null))
+    throw new UsageError(
+      a.generation === null
+        ? "--candidate needs --generation: name both (or neither, for the run's best)"
+        : "--generation needs --candidate: name both (or neither, for the run's best)",
     );
-  if (a.pushSeeds.some((s) => !Number.isInteger(s) || s < 0))
-    throw new Error('--push-seeds: whole numbers >= 0, comma-separated');
-  return a;
+  const sweepOnly = SWEEP_FLAGS.filter((f) => seen.has(f));
+  if (sweepOnly.length && !a.pushSweep) throw new UsageError(`${sweepOnly.join(', ')}: only with --push-sweep`);
+  if (seen.has('--directions') && !a.pushSweep && !a.standPushes)
+    throw new UsageError('--directions: only with --push-sweep or --stand-pushes');
+  if (a.sweepTolerance >= a.sweepMax)
+    throw new UsageError(`--sweep-tolerance ${a.sweepTolerance} N: smaller than the bracket (0 to ${a.sweepMax} N)`);
+  if (!a.episodes && (seen.has('--push-seeds') || seen.has('--bump-seed')))
+    throw new UsageError('--push-seeds and --bump-seed judge the episodes: not with --no-episodes');
+  const cap = Math.max(1, cores * MAX_WORKERS_PER_CORE);
+  if (a.workers > cap) {
+    notes.push(`--workers ${a.workers}: capped at ${cap} (${MAX_WORKERS_PER_CORE} per core on ${cores} cores)`);
+    a.workers = cap;
+  }
+  return { ...a, notes };
 }
 
-async function main(): Promise<void> {
-  const a = args(process.argv.slice(2));
-  const run = parseRunFile(readFileSync(a.file, 'utf8'), a.file);
-  const genome =
-    a.generation !== null && a.candidate !== null
-      ? rebuildGenome(run, a.generation, a.candidate)
-      : decodeGenome(run.best[0].genome);
-  await initPhysics(run.engine);
-  let pass = true,
-    pushed = 0,
-    survived = 0;
-  for (const e of judgeEpisodes(run.config.task, a.pushSeeds, a.bumpSeed)) {
-    const r = evaluate(genome, e.task);
+/** Reads and checks the run file: a missing file, a folder, a device or an oversized file named as such. */
+function loadRun(file: string): RunFile {
+  let st;
+  try {
+    st = statSync(file);
+  } catch (e) {
+    const code = (e as NodeJS.ErrnoException).code;
+    throw new UsageError(
+      `${file}: ${code === 'ENOENT' ? 'no such file' : `cannot read the file (${code ?? (e as Error).message})`}`,
+    );
+  }
+  if (st.isDirectory()) throw new UsageError(`${file}: is a folder, not a run file`);
+  if (!st.isFile()) throw new UsageError(`${file}: not a regular file (a device or a pipe), not a run file`);
+  if (st.size > MAX_FILE_BYTES)
+    throw new UsageError(`${file}: ${(st.size / 1024 / 1024).toFixed(1)} MB, larger than a run file may be (50 MB)`);
+  let text: string;
+  try {
+    text = readFileSync(file, 'utf8');
+  } catch (e) {
+    throw new UsageError(
+      `${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
+    );
+  }
+  let run: RunFile;
+  try {
+    run = parseRunFile(text, file);
+  } catch (e) {
+    if (e instanceof RunFileError) throw new UsageError(e.message);
+    throw e;
+  }
+  if (run.generations.length === 0) throw new UsageError(`${file}: the run has no completed generation to judge yet`);
+  // What the log implies (elites, best list, stats, terms, status), as --replay checks it.
+  const problems = consistencyProblems(run, { allowUnrebuilt: true });
+  if (problems.length)
+    throw new UsageError(
+      `${file}: refused, inconsistent: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`,
+    );
+  return run;
+}
+
+/** What every section reads. */
+interface Context {
+  args: Args;
+  run: RunFile;
+  genome: Float32Array;
+  task: TaskConfig;
+  pool: SimPool;
+  sim: JudgeSimulator;
+  progress: (done: number, total: number, what: string) => void;
+}
+
+/** A section's part of the report and its lines for people. */
+interface Section<K extends keyof JudgeReport> {
+  report: Pick<JudgeReport, K>;
+  lines: string[];
+}
+
+/**
+ * The candidate and the replay check: its genome rebuilt from the log (or the run's verbatim best
+ * genome when the log no longer rebuilds), simulated once on the run's own task and build, and
+ * compared bit for bit with what the file records. A difference refuses the file (exit 2).
+ */
+async function checkCandidate(
+  args: Args,
+  run: RunFile,
+  pool: SimPool,
+): Promise<{ genome: Float32Array; run: JudgeRun; consistency: JudgeConsistency; lines: string[] }> {
+  const g = args.generation ?? run.best[0].generation;
+  const i = args.candidate ?? run.best[0].candidate;
+  let o;
+  try {
+    o = await replayCandidate(run, g, i, {
+      evaluateRecorded: async (task, genome) => (await pool.evaluate(task, [genome]))[0],
+    });
+  } catch (e) {
+    if (!(e instanceof ReplayError)) throw e;
+    const flag =
+      e.field === 'generation' ? `--generation ${g}` : e.field === 'candidate' ? `--candidate ${i}` : args.file;
+    throw new UsageError(`${flag}: ${e.message}`);
+  }
+  const where = `${args.file}: generation ${g}, candidate ${i}`;
+  if (o.verbatimMatch === false)
+    throw new UsageError(`${where}: refused: the genome kept in best differs from the one the log rebuilds`);
+  if (!o.verdict.reproduced)
+    throw new UsageError(
+      `${where}: refused: the recorded result is not what its genome makes (${o.verdict.differences.join(', ')}: recorded fitness ${o.recorded.fitness}, re-simulated ${o.result.fitness + 0})`,
+    );
+  const genome = o.genome;
+  return {
+    genome,
+    run: {
+      file: args.file,
+      app: { name: run.app.name, version: run.app.version },
+      engine: run.engine,
+      seed: run.seed,
+      task: run.config.task.preset ?? null,
+      generation: g,
+      candidate: i,
+      fitness: o.recorded.fitness,
+      genomeHash: hashFloats(genome),
+      genomeLength: genome.length,
+    },
+    consistency: {
+      problems: [],
+      genomeSource: o.genomeSource,
+      recorded: { fitness: o.recorded.fitness, stateHash: o.recorded.stateHash },
+      recomputed: { fitness: o.result.fitness + 0, stateHash: o.result.stateHash },
+      reproduced: true,
+    },
+    lines: [
+      `run:        ${safeText(args.file, 200)} (seed ${run.seed}, ${safeText(run.app.name, 80)} ${safeText(run.app.version, 80)}, ${safeText(run.engine, 120)})`,
+      `candidate:  generation ${g}, candidate ${i}, fitness ${o.recorded.fitness}${o.genomeSource === 'verbatim' ? " (genome from the run's best genomes: the log does not rebuild)" : ''}`,
+      `consistent: the log checks out and the candidate replays bit for bit (stateHash ${o.result.stateHash})`,
+    ],
+  };
+}
+
+/** The robust-walking episodes: flat, pushed per push seed, uphill, bumps. */
+async function episodesSection(c: Context): Promise<Section<'episodes' | 'pushSets'>> {
+  const list = c.args.episodes ? judgeEpisodes(c.task, c.args.pushSeeds, c.args.bumpSeed) : [];
+  let done = 0;
+  const results = await Promise.all(
+    list.map(async (e) => {
+      const r = (await c.pool.evaluate(e.task, [c.genome]))[0];
+      c.progress(++done, list.length, 'episodes');
+      return r;
+    }),
+  );
+  const episodes: JudgeEpisodeReport[] = [];
+  const lines: string[] = [];
+  list.forEach((e, k) => {
+    const r: EvalResult = results[k];
     const q = r.quality ?? emptyGaitQuality();
     const problems = judgeProblems(e.kind, r.gait, q);
-    if (e.kind === 'pushed') {
-      pushed++;
-      if (r.gait.upright) survived++;
-    }
-    const pushes = e.task.pushes
-      ? ` pushes at ${resolvePushes(e.task.pushes)
-          .map((p) => `${p.at.toFixed(1)} s`)
-          .join(', ')};`
-      : '';
-    console.log(
-      `${problems.length ? 'FAIL' : 'pass'}  ${e.name.padEnd(22)} ${formatGaitReport(r.gait)}; ${formatGaitQuality(q)};${pushes}${problems.length ? ` — ${problems.join(', ')}` : ''}`,
+    const pushes = resolvePushes(e.task.pushes);
+    episodes.push({
+      name: e.name,
+      kind: e.kind,
+      episodeSeconds: e.task.episodeSeconds,
+      pushSeed: e.kind === 'pushed' && e.task.pushes && !Array.isArray(e.task.pushes) ? e.task.pushes.seed : null,
+      pass: problems.length === 0,
+      problems,
+      gait: { ...r.gait },
+      quality: { ...q },
+      pushes: pushes.map((p) => ({ at: p.at, part: p.part, force: { ...p.force }, seconds: p.seconds })),
+    });
+    const at = pushes.length ? ` pushes at ${pushes.map((p) => `${p.at.toFixed(1)} s`).join(', ')};` : '';
+    lines.push(
+      `${problems.length ? 'FAIL' : 'pass'}  ${e.name.padEnd(22)} ${formatGaitReport(r.gait)}; ${formatGaitQuality(q)};${at}${problems.length ? ` — ${problems.join(', ')}` : ''}`,
     );
-    if (problems.length) pass = false;
-  }
-  console.log(`pushed episodes survived: ${survived} of ${pushed}`);
-  console.log(pass ? 'verdict: meets every robust-walking target' : 'verdict: misses at least one target');
-  process.exitCode = pass ? 0 : 1;
+  });
+  const pushed = episodes.filter((e) => e.kind === 'pushed');
+  const survived = pushed.filter((e) => e.gait.upright).length;
+  const draw = judgePushes(0);
+  if (list.length) lines.push(`pushed episodes survived: ${survived} of ${pushed.length}`);
+  return {
+    report: {
+      episodes,
+      pushSets: {
+        seeds: c.args.episodes ? [...c.args.pushSeeds] : [],
+        newtons: draw.newtons,
+        seconds: draw.seconds,
+        count: draw.count,
+        survived,
+        of: pushed.length,
+      },
+    },
+    lines,
+  };
 }
 
-main().catch((e: unknown) => {
-  console.error(`error: ${e instanceof Error ? e.message : String(e)}`);
-  process.exitCode = 2;
-});
+/** --push-sweep. */
+async function pushSweepSection(c: Context): Promise<Section<'pushSweep'>> {
+  const a = c.args;
+  const s = await pushSweep(
+    c.sim,
+    c.genome,
+    c.task,
+    {
+      directions: a.directions,
+      phases: a.phases,
+      from: 0,
+      to: a.sweepMax,
+      tolerance: a.sweepTolerance,
+      seconds: SWEEP_DEFAULTS.seconds,
+      surviveSeconds: a.surviveSeconds,
+      settleSeconds: a.settleSeconds,
+    },
+    c.progress,
+  );
+  return { report: { pushSweep: s }, lines: formatPushSweep(s) };
+}
+
+/** --stand SECONDS and --stand-pushes. */
+async function standsSection(c: Context): Promise<Section<'stands'>> {
+  const [held, pushed] = await Promise.all([
+    c.args.stand !== null ? heldStand(c.sim, c.genome, c.task, c.args.stand) : undefined,
+    c.args.standPushes ? pushedStands(c.sim, c.genome, c.task, c.args.directions, c.progress) : undefined,
+  ]);
+  const stands: NonNullable<JudgeReport['stands']> = {};
+  const lines: string[] = [];
+  if (held) {
+    stands.held = held;
+    lines.push(formatHeldStand(held));
+  }
+  if (pushed) {
+    stands.pushed = pushed;
+    lines.push(...formatStandPushes(pushed));
+  }
+  return { report: { stands }, lines };
+}
+
+function progressLine(): (done: number, total: number, what: string) => void {
+  return (done, total, what) => {
+    process.stderr.write(`judge: ${what} ${done}/${total}\n`);
+  };
+}
+
+async function main(): Promise<number> {
+  const args = parseArgs(process.argv.slice(2));
+  for (const n of args.notes) process.stderr.write(`judge: ${n}\n`);
+  const run = loadRun(args.file);
+  const pool = createNodePool(args.workers, { engine: run.engine });
+  try {
+    const checked = await checkCandidate(args, run, pool);
+    const sim: JudgeSimulator = {
+      episode: async (task, genome) => (await pool.evaluate(task, [genome]))[0],
+      recorded: async (task, genome) => (await pool.evaluate(task, [genome], { record: true }))[0] as EvalRecording,
+    };
+    const c: Context = {
+      args,
+      run,
+      genome: checked.genome,
+      task: run.config.task,
+      pool,
+      sim,
+      progress: progressLine(),
+    };
+    if (args.pushSweep) {
+      const cells = args.directions * args.phases;
+      process.stderr.write(
+        `judge: push sweep of ${cells} cells, up to ${cells * bisectionEpisodes(0, args.sweepMax, args.sweepTolerance)} episodes of about ${(args.settleSeconds + args.surviveSeconds + 2).toFixed(0)} s on ${pool.size} workers\n`,
+      );
+    }
+    const [episodes, sweep, stands] = await Promise.all([
+      episodesSection(c),
+      args.pushSweep ? pushSweepSection(c) : undefined,
+      args.stand !== null || args.standPushes ? standsSection(c) : undefined,
+    ]);
+    const draft: Omit<JudgeReport, 'verdict'> = {
+      format: JUDGE_FORMAT,
+      version: JUDGE_VERSION,
+      app: { name: APP_NAME, version: APP_VERSION },
+      engine: run.engine,
+      run: checked.run,
+      consistency: checked.consistency,
+      ...episodes.report,
+      ...(sweep?.report ?? {}),
+      ...(stands?.report ?? {}),
+    };
+    const problems = verdictProblems(draft);
+    const report: JudgeReport = JudgeReportSchema.parse({
+      ...draft,
+      verdict: { pass: problems.length === 0, problems },
+    });
+    if (args.json) process.stdout.write(JSON.stringify(report, null, 2) + '\n');
+    else {
+      const lines = [
+        ...checked.lines,
+        ...episodes.lines,
+        ...(sweep?.lines ?? []),
+        ...(stands?.lines ?? []),
+        problems.length === 0
+          ? 'verdict: meets every judged target'
+          : `verdict: misses ${problems.length} target${problems.length === 1 ? '' : 's'}: ${problems.join('; ')}`,
+      ];
+      process.stdout.write(lines.join('\n') + '\n');
+    }
+    return problems.length === 0 ? 0 : 1;
+  } finally {
+    await pool.close();
+  }
+}
+
+main().then(
+  (code) => {
+    process.exitCode = code;
+  },
+  (e: unknown) => {
+    process.stderr.write(`error: ${e instanceof Error ? e.message : String(e)}\n`);
+    process.exitCode = e instanceof UsageError ? 2 : 1;
+  },
+);

@@ -12,6 +12,7 @@
  * schema before printing it, so what is printed always parses.
  */
 import { z } from 'zod';
+import { GaitLabSchema } from '../gait/lab-schema.ts';
 
 export const JUDGE_FORMAT = 'ragdoll-ga-judge';
 export const JUDGE_VERSION = 1;
@@ -203,7 +204,9 @@ export const JudgeStandPushesSchema = z
   .object({
     newtons: nonNeg,
     seconds: nonNeg,
-    /** Episode time of the push (s) and the episode's length after it. */
+    /** Whether the unpushed episode stood at all (else every push fails, `at` 0). */
+    stood: z.boolean(),
+    /** Episode time of the push (s): the first moment the unpushed episode stands; and the episode's length after it. */
     at: nonNeg,
     afterSeconds: nonNeg,
     pushes: z.array(JudgeStandPushSchema),
@@ -219,11 +222,8 @@ export const JudgeStandsSchema = z
   })
   .strict();
 
-/**
- * `--gait-lab`: the gait lab's figures (src/core/gait). Its schema is the gait lab's own;
- * until it is wired here the section is taken as any object.
- */
-export const JudgeGaitLabSchema = z.record(z.string(), z.unknown());
+/** `--gait-lab`: the gait lab's figures, in the gait lab's own schema (core/gait/lab-schema.ts). */
+export const JudgeGaitLabSchema = GaitLabSchema;
 
 export const JudgeReportSchema = z
   .object({

@@ -13,6 +13,7 @@
 import type { GaitReport } from '../fitness/gait-report.ts';
 import type { GaitQuality } from '../fitness/gait-quality.ts';
 import { parseTask, type TaskConfig } from '../task.ts';
+import type { PushDraw } from './pushes.ts';
 
 /** Push seeds judged by default: never used by a preset's scenarios (those use 1-3). */
 export const JUDGE_PUSH_SEEDS: readonly number[] = [101, 102, 103];
@@ -43,8 +44,18 @@ export function judgeTask(base: TaskConfig, over: Partial<TaskConfig>): TaskConf
   });
 }
 
+/**
+ * The run's own task as one plain episode (its target, flags, stand radius and fitness kept; its
+ * scenarios, pushes and ground removed; episodes ending at a fall): the stands and the push
+ * sweep judge what the candidate was made to do, on flat ground, with only the judge's pushes.
+ */
+export function ownTask(base: TaskConfig, over: Partial<TaskConfig>): TaskConfig {
+  const { scenarios: _s, aggregate: _a, scenarioGate: _g, pushes: _p, ground: _gr, ...rest } = base;
+  return parseTask({ ...rest, endOnFall: true, ...over });
+}
+
 /** The judged pushes of one seed: 4 x 250 N for 0.2 s to the pelvis between 3 and 27 s. */
-export function judgePushes(seed: number): NonNullable<TaskConfig['pushes']> {
+export function judgePushes(seed: number): PushDraw {
   return { seed, count: 4, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 3, to: 27 };
 }
 
