@@ -31,12 +31,12 @@ export function formatPushSweep(s: JudgePushSweep): string[] {
     standing
       ? 'phases: none (no step cycle: a standing candidate), one push time'
       : `phases: fraction of the step cycle (left touchdown to left touchdown, ${s.cycleSeconds!.toFixed(2)} s) at the push's start, cycle starting ${s.phases[0].at.toFixed(2)} s`,
-    `${'direction'.padEnd(14)}${head.map((h) => h.padStart(width + 2)).join('')}`,
+    `${'direction'.padEnd(16)}${head.map((h) => h.padStart(width + 2)).join('')}`,
   ];
   s.directions.forEach((d, di) => {
     const row = s.cells.slice(di * cols, di * cols + cols).map((c) => cellText(c.newtons, c.fellAt));
     lines.push(
-      `${`${directionName(d.degrees)} ${d.degrees}°`.padEnd(14)}${row.map((r) => r.padStart(width + 2)).join('')}`,
+      `${`${directionName(d.degrees)} ${d.degrees}°`.padEnd(16)}${row.map((r) => r.padStart(width + 2)).join('')}`,
     );
   });
   const w = s.weakest;

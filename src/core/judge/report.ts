@@ -204,7 +204,7 @@ export const JudgeStandPushesSchema = z
   .object({
     newtons: nonNeg,
     seconds: nonNeg,
-    /** Whether the unpushed episode stood at all (else every push fails, `at` 0). */
+    /** Whether the unpushed episode stood at all (else no push is simulated: `pushes` empty, `passed` 0, `at` 0). */
     stood: z.boolean(),
     /** Episode time of the push (s): the first moment the unpushed episode stands; and the episode's length after it. */
     at: nonNeg,

@@ -159,7 +159,7 @@ export async function heldStand(
 
 /**
  * `--stand-pushes`: the moment the unpushed episode stands, then one push from each direction
- * (all at once). Never standing: every push fails, `at` 0.
+ * (all at once). Never standing: no push simulated, `pushes` empty, every direction failed, `at` 0.
  */
 export async function pushedStands(
   sim: JudgeSimulator,
@@ -179,17 +179,8 @@ export async function pushedStands(
     seconds: STAND_PUSH_SECONDS,
     afterSeconds: STAND_PUSH_AFTER,
   };
-  if (moment === null) {
-    const pushes = directions.map((d) => ({
-      degrees: d.degrees,
-      upright: false,
-      fallSeconds: ref.gait.fallSeconds,
-      steps: 0,
-      stoodAgain: false,
-      pass: false,
-    }));
-    return { ...base_, at: 0, stood: false, pushes, passed: 0, of: pushes.length };
-  }
+  // Never standing: nothing to push; every direction counts as failed.
+  if (moment === null) return { ...base_, at: 0, stood: false, pushes: [], passed: 0, of: directions.length };
   const at = onStep(moment, base.stepHz);
   let done = 0;
   const pushes = await Promise.all(
