@@ -475,6 +475,12 @@ async function main(): Promise<number> {
   }
 }
 
+// A reader that stops early (`| head`) is not an error of the judge's: the figures were made.
+for (const stream of [process.stdout, process.stderr])
+  stream.on('error', (e: NodeJS.ErrnoException) => {
+    if (e.code !== 'EPIPE') throw e;
+  });
+
 main().then(
   (code) => {
     process.exitCode = code;
