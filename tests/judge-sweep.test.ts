@@ -18,7 +18,13 @@ import {
 } from '../src/core/judge/push-sweep.ts';
 import { judgeHeld, judgePushedStand, standAnchor, standingMoment, STAND_RADIUS } from '../src/core/judge/stands.ts';
 import { verdictProblems, formatPushSweep } from '../src/core/judge/format.ts';
-import { JudgeReportSchema, JUDGE_FORMAT, JUDGE_VERSION, type JudgePushSweep } from '../src/core/judge/report.ts';
+import {
+  JudgeReportSchema,
+  JUDGE_FORMAT,
+  JUDGE_VERSION,
+  type JudgePushSweep,
+  type JudgeReport,
+} from '../src/core/judge/report.ts';
 import { resolveTask } from '../src/core/task.ts';
 
 const HZ = 60,
@@ -211,7 +217,7 @@ describe('verdict and schema', () => {
     cellsAt350: 1,
     directionsAt350: 1,
   };
-  const doc = {
+  const doc: Omit<JudgeReport, 'verdict'> = {
     format: JUDGE_FORMAT,
     version: JUDGE_VERSION,
     app: { name: 'ragdoll-ga', version: '0.1.0' },
@@ -230,10 +236,10 @@ describe('verdict and schema', () => {
     },
     consistency: {
       problems: [],
-      genomeSource: 'rebuilt' as const,
+      genomeSource: 'rebuilt',
       recorded: { fitness: 0.5, stateHash: 'a' },
       recomputed: { fitness: 0.5, stateHash: 'a' },
-      reproduced: true as const,
+      reproduced: true,
     },
     episodes: [],
     pushSets: { seeds: [], newtons: 250, seconds: 0.2, count: 4, survived: 0, of: 0 },

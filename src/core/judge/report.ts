@@ -14,8 +14,8 @@
 import { z } from 'zod';
 import { GaitLabSchema } from '../gait/lab-schema.ts';
 
-export const JUDGE_FORMAT = 'ragdoll-ga-judge';
-export const JUDGE_VERSION = 1;
+export const JUDGE_FORMAT = 'ragdoll-ga-judge' as const;
+export const JUDGE_VERSION = 1 as const;
 
 const num = z.number();
 const nonNeg = z.number().min(0);
