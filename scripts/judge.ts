@@ -10,6 +10,7 @@
  *   episodes     the robust-walking episodes (core/scenario/judging.ts): flat, pushed per push seed, uphill, bumps
  *   pushSweep    --push-sweep: the largest survivable pelvis push per direction x gait phase
  *   stands       --stand SECONDS, --stand-pushes
+ *   gaitLab      --gait-lab: the gait lab's figures of the flat episode (core/gait: curves against human norms, cost of transport)
  * Exit 0 when every judged figure meets its target, 1 otherwise, 2 on bad usage or a refused file.
  * Episodes run on a pool of worker threads (--workers); progress goes to stderr.
  */
@@ -45,6 +46,8 @@ import { DIRECTION_COUNTS, SWEEP_DEFAULTS, bisectionEpisodes } from '../src/core
 import { heldStand, pushSweep, pushedStands, type JudgeSimulator } from '../src/core/judge/sections.ts';
 import { formatPushSweep, formatStandPushes, formatHeldStand, verdictProblems } from '../src/core/judge/format.ts';
 import type { EvalRecording, EvalResult } from '../src/sim/evaluate.ts';
+import { judgedGaitLab, LAB_SECONDS } from '../src/core/gait/judged.ts';
+import { formatLabTable } from '../src/core/gait/format.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 
@@ -75,11 +78,12 @@ interface Args {
   settleSeconds: number;
   stand: number | null;
   standPushes: boolean;
+  gaitLab: boolean;
   workers: number;
 }
 
 const USAGE =
-  'usage: npm run judge -- <run file> [--generation g --candidate i] [--json] [--no-episodes] [--push-seeds 101,102,103] [--bump-seed 7] [--push-sweep [--directions 8] [--phases 4] [--sweep-max 600] [--sweep-tolerance 10] [--survive-seconds 5] [--settle-seconds 4]] [--stand SECONDS] [--stand-pushes] [--workers N]';
+  'usage: npm run judge -- <run file> [--generation g --candidate i] [--json] [--no-episodes] [--push-seeds 101,102,103] [--bump-seed 7] [--push-sweep [--directions 8] [--phases 4] [--sweep-max 600] [--sweep-tolerance 10] [--survive-seconds 5] [--settle-seconds 4]] [--stand SECONDS] [--stand-pushes] [--gait-lab] [--workers N]';
 
 /** A number flag's value: finite, in [min, max], whole when asked. */
 function numberValue(flag: string, v: string, min: number, max: number, whole: boolean): number {
@@ -120,6 +124,7 @@ const SWITCHES: Record<string, (a: Args) => void> = {
   '--no-episodes': (a) => (a.episodes = false),
   '--push-sweep': (a) => (a.pushSweep = true),
   '--stand-pushes': (a) => (a.standPushes = true),
+  '--gait-lab': (a) => (a.gaitLab = true),
 };
 
 /** Flags that only mean something with --push-sweep. */
@@ -143,6 +148,7 @@ function parseArgs(argv: string[], cores = availableParallelism()): Args & { not
     settleSeconds: SWEEP_DEFAULTS.settleSeconds,
     stand: null,
     standPushes: false,
+    gaitLab: false,
     workers: cores,
   };
   const seen = new Set<string>();
@@ -403,6 +409,13 @@ async function standsSection(c: Context): Promise<Section<'stands'>> {
   return { report: { stands }, lines };
 }
 
+/** --gait-lab: the candidate's flat episode recorded and analysed (core/gait/judged.ts). */
+async function gaitLabSection(c: Context): Promise<Section<'gaitLab'>> {
+  const sim = { recorded: async (t: TaskConfig, g: Float32Array) => (await c.sim.recorded(t, g)) as EvalRecording };
+  const lab = await judgedGaitLab(sim, c.genome, c.task);
+  return { report: { gaitLab: lab }, lines: [`gait lab, flat ${LAB_SECONDS} s:`, ...formatLabTable(lab).split('\n')] };
+}
+
 function progressLine(): (done: number, total: number, what: string) => void {
   return (done, total, what) => {
     process.stderr.write(`judge: ${what} ${done}/${total}\n`);
@@ -440,6 +453,7 @@ async function main(): Promise<number> {
       args.pushSweep ? pushSweepSection(c) : undefined,
       args.stand !== null || args.standPushes ? standsSection(c) : undefined,
     ]);
+    const lab = args.gaitLab ? await gaitLabSection(c) : undefined;
     const draft: Omit<JudgeReport, 'verdict'> = {
       format: JUDGE_FORMAT,
       version: JUDGE_VERSION,
@@ -450,6 +464,7 @@ async function main(): Promise<number> {
       ...episodes.report,
       ...(sweep?.report ?? {}),
       ...(stands?.report ?? {}),
+      ...(lab?.report ?? {}),
     };
     const problems = verdictProblems(draft);
     const report: JudgeReport = JudgeReportSchema.parse({
@@ -463,6 +478,7 @@ async function main(): Promise<number> {
         ...episodes.lines,
         ...(sweep?.lines ?? []),
         ...(stands?.lines ?? []),
+        ...(lab?.lines ?? []),
         problems.length === 0
           ? 'verdict: meets every judged target'
           : `verdict: misses ${problems.length} target${problems.length === 1 ? '' : 's'}: ${problems.join('; ')}`,

@@ -8,9 +8,8 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import './gait.css';
-import { targetDirection } from '../../core/fitness/gait-report.ts';
 import { labRows } from '../../core/gait/format.ts';
-import { gaitLab, type LabMotors } from '../../core/gait/lab.ts';
+import { labOfRecording, type LabRecording } from '../../core/gait/judged.ts';
 import { CYCLE_POINTS, type GaitCurveName, type GaitLab } from '../../core/gait/lab-schema.ts';
 import { NORM_CURVES, NORMS, NORMS_SOURCE } from '../../core/gait/norms.ts';
 import type { TaskConfig } from '../../core/task.ts';
@@ -28,14 +27,6 @@ const X = Array.from({ length: CYCLE_POINTS }, (_, i) => (100 * i) / (CYCLE_POIN
 const WALKER = '#3ddc84';
 const HUMAN = '#8b95a7';
 
-/** What the panel reads of a recording (an EvalRecording is one; targets and gains when recorded). */
-export interface GaitRecording {
-  poses: Float32Array;
-  motorTargets?: Float32Array | null;
-  motorGains?: Float64Array | null;
-  motorLimits?: Float32Array | null;
-}
-
 function el<K extends keyof HTMLElementTagNameMap>(
   doc: Document,
   tag: K,
@@ -50,16 +41,6 @@ function el<K extends keyof HTMLElementTagNameMap>(
   }
   e.append(...children);
   return e;
-}
-
-/** The gait lab of a recording made on `task` (the figures the panel shows). */
-export function labOf(task: TaskConfig, rec: GaitRecording): GaitLab {
-  const d = targetDirection(task);
-  const motors: LabMotors | null =
-    rec.motorTargets && rec.motorGains && rec.motorLimits
-      ? { targets: rec.motorTargets, gains: rec.motorGains, limits: rec.motorLimits }
-      : null;
-  return gaitLab({ stepHz: task.stepHz, every: 1, poses: rec.poses, dirX: d.x, dirZ: d.z, motors });
 }
 
 export class GaitPanel {
@@ -138,9 +119,9 @@ export class GaitPanel {
   }
 
   /** Shows the gait lab of a recording made on `task`. */
-  show(task: TaskConfig, rec: GaitRecording): void {
+  show(task: TaskConfig, rec: LabRecording): void {
     this.clear();
-    const lab = labOf(task, rec);
+    const lab = labOfRecording(task, rec);
     this.lab = lab;
     this.el.hidden = false;
     const doc = this.doc;
