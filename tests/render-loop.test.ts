@@ -139,4 +139,47 @@ describe("RenderLoop pacing by the compositor's cost", () => {
     hideView.checked = true;
     expect(loop.textDue()).toBe(true);
   });
+
+  it('draws play mode instead of the live view while it is open, at the page cap, the playback clock running on', () => {
+    const frames: FrameRequestCallback[] = [];
+    (globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number }).requestAnimationFrame = (
+      cb,
+    ) => frames.push(cb);
+    let advanced = 0;
+    const liveDraws: number[] = [],
+      playDraws: number[] = [];
+    const play = { isOpen: false, frame: (_dt: number, now: number) => void playDraws.push(now) };
+    const loop = new RenderLoop({
+      // A run in progress with a costly view: play mode is not held to the evolution's pacing.
+      controller: {
+        speed: 1,
+        busy: true,
+        shown: { kind: 'generation' },
+        playback: { time: 0, advance: () => advanced++ },
+      },
+      view: { renderMs: 500, frame: (dt: number) => liveDraws.push(dt) > 0 },
+      hideView: { checked: false },
+      covered: () => false,
+      maxFps: 20,
+      maxFpsAtMax: 10,
+      play,
+    } as unknown as RenderLoopDeps);
+    loop.start();
+    let now = performance.now();
+    const run = (ms: number) => {
+      for (const end = now + ms; now < end; now += REFRESH) frames.shift()!(now);
+    };
+    play.isOpen = true;
+    run(10_000);
+    expect(liveDraws).toEqual([]);
+    // 20 a second, the page's cap: every third refresh of a 60 Hz display.
+    expect(playDraws.length).toBeGreaterThanOrEqual(195);
+    expect(playDraws.length).toBeLessThanOrEqual(201);
+    expect(advanced).toBe(playDraws.length);
+    play.isOpen = false;
+    const before = playDraws.length;
+    run(2000);
+    expect(playDraws.length).toBe(before);
+    expect(liveDraws.length).toBeGreaterThan(0);
+  });
 });

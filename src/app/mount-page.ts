@@ -23,7 +23,7 @@ import { StatusView } from './status.ts';
 import { expectationFor } from './model/expectation.ts';
 import { defaultRunName } from './model/naming.ts';
 import { parseThroughput, throughputOf, type Throughput } from './model/estimate.ts';
-import { playIsOpen } from './play/play-view.ts';
+import { PlayView } from './play/play-view.ts';
 import { mountLivePlay } from './play/live-play.ts';
 import { mountViewOptions } from './view-options.ts';
 import { NewBestCue } from './new-best.ts';
@@ -73,6 +73,10 @@ export function mountPage(doc: Document): RagdollHook {
     return pool;
   };
 
+  // Play mode (src/app/play): one per page, opened from the replay and the live view; it draws
+  // on the page's canvas through the render loop (below) while it covers the page.
+  const play = new PlayView(doc, { onOpenChange: (open) => page.update({ playOpen: open }) });
+
   // --- Runs library (IndexedDB); the page works without it. ---
   // A run started before the store is open is not saved, and the page says so (persist.ts).
   const persistence: Persistence = setupPersistence($('runs-panel'), {
@@ -83,6 +87,7 @@ export function mountPage(doc: Document): RagdollHook {
       ),
     notify: (level, text) => status.message(level, text),
     onReplayOpen: (open) => page.update({ replayOpen: open }),
+    play,
   });
   /** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
   const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
@@ -255,7 +260,7 @@ export function mountPage(doc: Document): RagdollHook {
   if (view) {
     // The replay view covers the page while it is open: the live scene is not drawn then (on a
     // software renderer that would halve the replay's frame rate), and its orbit controls rest.
-    page.subscribe(['replayOpen'], ({ replayOpen }) => view.setLent(replayOpen));
+    page.subscribe(['replayOpen', 'playOpen'], ({ replayOpen, playOpen }) => view.setLent(replayOpen || playOpen));
     page.subscribe(['form'], ({ form: r }) => {
       if (r?.config) view.previewTask(r.config.task);
     });
@@ -263,7 +268,7 @@ export function mountPage(doc: Document): RagdollHook {
     page.subscribe(['glLost'], ({ glLost, replayOpen }) => {
       $('gl-lost').hidden = !glLost;
       // Marks the view for a redraw even if nothing moved (a paused or idle stage).
-      if (!glLost) view.setLent(replayOpen);
+      if (!glLost) view.setLent(replayOpen || page.state.playOpen);
     });
     watchContextLoss(canvas, {
       lost: () => page.update({ glLost: true }),
@@ -293,7 +298,12 @@ export function mountPage(doc: Document): RagdollHook {
       down.y = e.clientY;
     });
     canvas.addEventListener('pointerup', (e) => {
-      if (page.state.replayOpen || Math.abs(e.clientX - down.x) + Math.abs(e.clientY - down.y) > 5 || e.button !== 0)
+      if (
+        page.state.replayOpen ||
+        page.state.playOpen ||
+        Math.abs(e.clientX - down.x) + Math.abs(e.clientY - down.y) > 5 ||
+        e.button !== 0
+      )
         return;
       view?.pickAt(e.clientX, e.clientY);
       updateInfo();
@@ -301,7 +311,7 @@ export function mountPage(doc: Document): RagdollHook {
   }
 
   // Play mode (src/app/play) for the followed or selected candidate of a completed generation.
-  mountLivePlay(doc, cameraBtn.parentElement!, { controller, focusSlot: () => view?.focusSlot ?? -1 });
+  mountLivePlay(doc, cameraBtn.parentElement!, { controller, focusSlot: () => view?.focusSlot ?? -1, play });
 
   doc.addEventListener('visibilitychange', () => controller.setHidden(doc.hidden));
 
@@ -315,7 +325,8 @@ export function mountPage(doc: Document): RagdollHook {
     controller,
     view,
     hideView,
-    covered: () => page.state.replayOpen || playIsOpen(),
+    covered: () => page.state.replayOpen,
+    play,
     maxFps,
     maxFpsAtMax,
   });

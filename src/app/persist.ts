@@ -17,6 +17,8 @@ import type { RunSink } from '../core/runfile/lifecycle.ts';
 import type { RunSinks } from './model/evolve-controller.ts';
 import type { Evaluator } from '../workers/evaluator.ts';
 import { createReplayView, type ReplayRun, type ReplayView } from './replay/replay-view.ts';
+import type { PlayView } from './play/play-view.ts';
+import { errorText } from '../core/util/error-text.ts';
 
 export interface Persistence {
   /** The store as the sink of one run: a new one (null) or the stored run it continues. Reports its own failures; never rejects but to refuse a run another tab holds. */
@@ -38,12 +40,10 @@ export interface PersistOptions {
   notify(level: 'warning' | 'error', text: string): void;
   /** The replay view over the page opened (true) or closed (false). */
   onReplayOpen?(open: boolean): void;
+  /** The page's play mode, for the replay's Play live. */
+  play?: PlayView;
   /** Store name (tests use their own database). */
   dbName?: string;
-}
-
-function text(e: unknown): string {
-  return e instanceof Error ? e.message : String(e);
 }
 
 /** Opens the store in the background and returns at once; the sink knows whether it is open yet. */
@@ -56,7 +56,11 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
   // One replay view for the runs panel and the fitness chart (one overlay, one borrowed canvas).
   let replay: ReplayView | null = null;
   const replayView = (): ReplayView =>
-    (replay ??= createReplayView(panel.ownerDocument, { pool: opts.pool, onOpenChange: opts.onReplayOpen }));
+    (replay ??= createReplayView(panel.ownerDocument, {
+      pool: opts.pool,
+      play: opts.play,
+      onOpenChange: opts.onReplayOpen,
+    }));
 
   const ready = openRunStore(opts.dbName, {
     onBlocked: () =>
@@ -80,7 +84,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
             if (!(lock && currentId === id) && (await runLocked(id))) return 'locked';
             s.getRun(id).then(
               (run) => opts.onResume(id, run),
-              (e) => opts.notify('error', `Could not load the run to resume: ${text(e)}`),
+              (e) => opts.notify('error', `Could not load the run to resume: ${errorText(e)}`),
             );
             return 'resuming';
           },
@@ -93,14 +97,14 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
         refresh = () => panelApi.refresh();
       },
       (e) => {
-        unavailable = text(e);
+        unavailable = errorText(e);
         const p = panel.ownerDocument.createElement('p');
         p.className = 'runs-unavailable';
         p.textContent = `Runs cannot be saved in this browser: ${unavailable}`;
         panel.append(p);
       },
     )
-    .catch((e) => opts.notify('error', `The runs panel could not start: ${text(e)}`))
+    .catch((e) => opts.notify('error', `The runs panel could not start: ${errorText(e)}`))
     .finally(() => {
       opening = false;
     });
@@ -147,7 +151,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
           lock = await tryLockRun(currentId);
         } catch (e) {
           broken = true;
-          opts.notify('warning', `This run is not being saved: ${text(e)}`);
+          opts.notify('warning', `This run is not being saved: ${errorText(e)}`);
         }
       }
       await refresh();
@@ -160,7 +164,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
         broken = true;
         opts.notify(
           'warning',
-          `Generation ${record.index + 1} could not be saved, so this run is saved only up to generation ${record.index}: ${text(e)}`,
+          `Generation ${record.index + 1} could not be saved, so this run is saved only up to generation ${record.index}: ${errorText(e)}`,
         );
       }
       await refresh();
@@ -176,7 +180,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
       } catch (e) {
         opts.notify(
           'warning',
-          `The run's end (${run.status}) could not be saved; its completed generations are: ${text(e)}`,
+          `The run's end (${run.status}) could not be saved; its completed generations are: ${errorText(e)}`,
         );
       } finally {
         letGo();

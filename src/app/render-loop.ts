@@ -5,6 +5,8 @@
  * frame can take 0.25-1 s), and under a quarter of the compositor's time while a stopped run plays
  * on (frameCostMs); "hide the 3D view" stops it. While the view is hidden or covered
  * (replay, play), only the playback's clock runs on, so paced generations keep their pace.
+ * Play mode draws through this loop too, on the page's one renderer, at the same frame cap
+ * (?fps, renderQuality): while it is open it is the one view drawn.
  */
 import type { LiveView } from './live-view.ts';
 import type { EvolveController } from './model/evolve-controller.ts';
@@ -28,6 +30,8 @@ export interface RenderLoopDeps {
   covered(): boolean;
   maxFps: number;
   maxFpsAtMax: number;
+  /** Play mode: drawn instead of the live view while it is open (its own text and counters). */
+  play?: { readonly isOpen: boolean; frame(dt: number, now: number): void };
 }
 
 export class RenderLoop {
@@ -109,7 +113,8 @@ export class RenderLoop {
   private readonly tick = (now: number): void => {
     requestAnimationFrame(this.tick);
     this.noteTick(now);
-    const { controller, view, hideView } = this.deps;
+    const { controller, view, hideView, play } = this.deps;
+    if (play?.isOpen) return this.playTick(now);
     // Under a frame cap, skip this display refresh (a small slack keeps 30 on a 60 Hz display).
     const capMs = 1000 / (controller.speed === 'max' ? this.deps.maxFpsAtMax : this.deps.maxFps);
     // The frames' cost stays under RENDER_SHARE of the main thread while a run is in progress,
@@ -142,4 +147,16 @@ export class RenderLoop {
       this.fpsSince = now;
     }
   };
+
+  /**
+   * A frame of play mode, at the page's frame cap (not the evolution's: play mode is in front,
+   * and what it simulates is its own worker's); the live view's playback clock runs on under it.
+   */
+  private playTick(now: number): void {
+    if (now - this.last < 1000 / this.deps.maxFps - 2) return;
+    const dt = Math.min(0.25, Math.max(0, (now - this.last) / 1000));
+    this.last = now;
+    this.deps.controller.playback.advance(dt);
+    this.deps.play!.frame(dt, now);
+  }
 }

@@ -1,9 +1,11 @@
 /**
- * How the page draws, decided once for all its 3D views (the live scene and the replay):
+ * How the page draws, the same for all its 3D views (the live scene, the replay, play mode):
  * `?quality=high|low` overrides the automatic choice (low on a software rasteriser, where every
- * pixel costs CPU the simulations need), `?fps=N` caps the frame rate.
+ * pixel costs CPU the simulations need), `?fps=N` caps the frame rate. Nothing is cached: the
+ * page decides once (mountPage) and the views drawing on the page's renderer read it from that
+ * renderer's own context, so no second context is created to find out.
  */
-import { softwareRenderer, type Quality } from './scene.ts';
+import { isSoftwareContext, softwareRenderer, type Quality } from './scene.ts';
 
 export interface RenderQuality {
   quality: Quality;
@@ -12,18 +14,18 @@ export interface RenderQuality {
   fpsParam: number | null;
 }
 
-let decided: RenderQuality | null = null;
-
-export function renderQuality(): RenderQuality {
-  if (decided) return decided;
-  const params = new URLSearchParams(location.search);
-  const software = softwareRenderer();
+/** From the address's parameters and a context already made (none: a probe context, let go at once). */
+export function renderQuality(
+  gl?: WebGLRenderingContext | WebGL2RenderingContext | null,
+  search: string = location.search,
+): RenderQuality {
+  const params = new URLSearchParams(search);
+  const software = gl ? isSoftwareContext(gl) : softwareRenderer();
   const q = params.get('quality');
   const fps = Number(params.get('fps'));
-  decided = {
+  return {
     quality: q === 'low' || q === 'high' ? q : software ? 'low' : 'high',
     software,
     fpsParam: fps > 0 ? fps : null,
   };
-  return decided;
 }

@@ -58,13 +58,19 @@ export function softwareRenderer(): boolean {
   try {
     const gl = document.createElement('canvas').getContext('webgl2');
     if (!gl) return true;
-    const ext = gl.getExtension('WEBGL_debug_renderer_info');
-    const name = String(gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    const software = isSoftwareContext(gl);
     gl.getExtension('WEBGL_lose_context')?.loseContext();
-    return /swiftshader|llvmpipe|softpipe|software|basic render/i.test(name);
+    return software;
   } catch {
     return true;
   }
+}
+
+/** Whether a WebGL context draws on the CPU (its renderer's name says so). */
+export function isSoftwareContext(gl: WebGLRenderingContext | WebGL2RenderingContext): boolean {
+  const ext = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = String(gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+  return /swiftshader|llvmpipe|softpipe|software|basic render/i.test(name);
 }
 
 /**

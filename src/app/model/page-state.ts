@@ -27,6 +27,8 @@ export interface PageState {
   completedBest: number | null;
   /** The replay view covers the page (the live scene is not drawn then, only its clock runs on). */
   replayOpen: boolean;
+  /** Play mode covers the page (it draws on the page's canvas; the live scene is not drawn then). */
+  playOpen: boolean;
   /** The 3D view's WebGL context is lost right now (the page says so; evolution goes on). */
   glLost: boolean;
 }
@@ -44,6 +46,7 @@ export const INITIAL_PAGE_STATE: Readonly<PageState> = {
   lastOutcome: null,
   completedBest: null,
   replayOpen: false,
+  playOpen: false,
   glLost: false,
 };
 

@@ -10,17 +10,19 @@ import { candidateGenome, GenomeCache } from '../../core/runfile/replay.ts';
 import { resolvePushes } from '../../core/scenario/pushes.ts';
 import { scenarioNames, scenarioTasks } from '../../core/scenario/scenarios.ts';
 import type { EvolveController } from '../model/evolve-controller.ts';
+import { errorText } from '../../core/util/error-text.ts';
 import { groundText } from '../scenario/scenario-panel.ts';
 import { playEntry } from './play-entry.ts';
+import type { PlayView } from './play-view.ts';
 
 const WAIT = 'once a generation is done, for its followed or selected candidate';
 
 export function mountLivePlay(
   doc: Document,
   toolbar: HTMLElement,
-  deps: { controller: EvolveController; focusSlot(): number },
+  deps: { controller: EvolveController; focusSlot(): number; play: PlayView },
 ): void {
-  const entry = playEntry(doc, { pause: () => {}, resume: () => {} });
+  const entry = playEntry(doc, deps.play, { pause: () => {}, resume: () => {} });
   entry.button.dataset.testid = 'live-play-toggle';
   entry.button.textContent = '▶ Play selected';
   toolbar.append(entry.button);
@@ -88,7 +90,7 @@ export function mountLivePlay(
         offer();
       } catch (e) {
         genome = null;
-        entry.set(null, `the genome could not be rebuilt (${e instanceof Error ? e.message : String(e)})`);
+        entry.set(null, `the genome could not be rebuilt (${errorText(e)})`);
       }
     }
     // The panel, for tasks with scenarios; rewritten only when the candidate changes.

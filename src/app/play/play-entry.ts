@@ -1,10 +1,10 @@
 /**
  * The "Play" toggle the replay and the live view show: enabled for a balance-controller
- * candidate whose genome is at hand, it pauses the view underneath, opens play mode
+ * candidate whose genome is at hand, it pauses the view underneath, opens the page's play mode
  * (play-view.ts) on that genome, and resumes the view when play mode is left.
  */
 import { STEERABLE_ENCODINGS } from '../../core/control/encodings.ts';
-import { openPlay, type PlayRequest } from './play-view.ts';
+import type { PlayRequest, PlayView } from './play-view.ts';
 
 export interface PlayEntry {
   readonly button: HTMLButtonElement;
@@ -15,7 +15,7 @@ export interface PlayEntry {
 const TITLE =
   'Play mode: run this genome live, with no end: push it, move its flag, set its speed (not a replay: nothing is recorded)';
 
-export function playEntry(doc: Document, hooks: { pause(): void; resume(): void }): PlayEntry {
+export function playEntry(doc: Document, play: PlayView, hooks: { pause(): void; resume(): void }): PlayEntry {
   const button = doc.createElement('button');
   button.type = 'button';
   button.className = 'play-entry';
@@ -28,7 +28,7 @@ export function playEntry(doc: Document, hooks: { pause(): void; resume(): void 
     if (!req) return;
     hooks.pause();
     button.setAttribute('aria-pressed', 'true');
-    void openPlay(doc, req, () => {
+    void play.open(req, () => {
       button.setAttribute('aria-pressed', 'false');
       hooks.resume();
     });

@@ -12,6 +12,7 @@ import {
   type GroundModel,
   type GroundTask,
 } from '../../core/scenario/ground.ts';
+import { unreachable } from '../../core/util/unreachable.ts';
 
 /** Drawn slope: from SLOPE_BEHIND metres behind the start to SLOPE_AHEAD ahead, SLOPE_WIDTH across. */
 const SLOPE_BEHIND = 4,
@@ -43,8 +44,9 @@ export class GroundMesh {
       this.mesh = null;
     }
     const m = groundModel(task);
-    if (m.kind === 'flat') return;
-    this.mesh = new THREE.Mesh(m.kind === 'slope' ? slopeGeometry(m) : bumpsGeometry(m), this.material);
+    const geometry = groundGeometry(m);
+    if (!geometry) return;
+    this.mesh = new THREE.Mesh(geometry, this.material);
     this.mesh.receiveShadow = true;
     this.mesh.name = `ground-${m.kind}`;
     this.scene.add(this.mesh);
@@ -53,6 +55,20 @@ export class GroundMesh {
   /** The mesh on screen (null: flat ground). For tests. */
   get drawn(): THREE.Mesh | null {
     return this.mesh;
+  }
+}
+
+/** The mesh of a ground model (null: flat, which the stage's grid is). */
+function groundGeometry(m: GroundModel): THREE.BufferGeometry | null {
+  switch (m.kind) {
+    case 'flat':
+      return null;
+    case 'slope':
+      return slopeGeometry(m);
+    case 'bumps':
+      return bumpsGeometry(m);
+    default:
+      return unreachable(m, 'ground kind');
   }
 }
 

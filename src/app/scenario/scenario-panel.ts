@@ -14,38 +14,33 @@ import { scenarioNames, scenarioTasks } from '../../core/scenario/scenarios.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import { recordOne, type Evaluator } from '../../workers/evaluator.ts';
+import { errorText } from '../../core/util/error-text.ts';
+import { unreachable } from '../../core/util/unreachable.ts';
+import { LatestOnly } from '../latest-only.ts';
 import type { PlayEntry } from '../play/play-entry.ts';
+import { h } from '../ui/dom.ts';
 
 export interface ScenarioPanelDeps {
   pool: Evaluator;
-  play: PlayEntry;
+  /** Play live for the scenario shown (null: the page has no play mode here). */
+  play: PlayEntry | null;
   /** Plays a recording on the replay's stage (poses then the judging second; its last frame). */
   load(task: TaskConfig, poses: Float32Array, lastFrame: number): void;
 }
 
-function h<K extends keyof HTMLElementTagNameMap>(
-  doc: Document,
-  tag: K,
-  props: Record<string, string> = {},
-  ...children: (Node | string)[]
-): HTMLElementTagNameMap[K] {
-  const el = doc.createElement(tag);
-  for (const [k, v] of Object.entries(props)) {
-    if (k === 'class') el.className = v;
-    else if (k === 'text') el.textContent = v;
-    else el.setAttribute(k, v);
-  }
-  el.append(...children);
-  return el;
-}
-
 /** A task's ground in words. */
 export function groundText(t: TaskConfig): string {
-  const g = t.ground;
-  if (!g || g.kind === 'flat') return 'flat';
-  return g.kind === 'slope'
-    ? `slope ${g.degrees}° ${g.degrees >= 0 ? 'uphill' : 'downhill'}`
-    : `bumps ${(g.amplitude * 100).toFixed(1)} cm, ${g.wavelength} m apart`;
+  const g = t.ground ?? ({ kind: 'flat' } as const);
+  switch (g.kind) {
+    case 'flat':
+      return 'flat';
+    case 'slope':
+      return `slope ${g.degrees}° ${g.degrees >= 0 ? 'uphill' : 'downhill'}`;
+    case 'bumps':
+      return `bumps ${(g.amplitude * 100).toFixed(1)} cm, ${g.wavelength} m apart`;
+    default:
+      return unreachable(g, 'ground kind');
+  }
 }
 
 /** The episode's poses followed by its judging second, one recording (as the replay plays it). */
@@ -72,7 +67,8 @@ export class ScenarioPanel {
     result: EvalRecording;
     label: string;
   } | null = null;
-  private token = 0;
+  /** The scenario picked last: picking another cancels its episode. */
+  private readonly latest = new LatestOnly();
 
   constructor(
     private readonly doc: Document,
@@ -117,14 +113,14 @@ export class ScenarioPanel {
 
   /** While the candidate is re-simulated. */
   clear(): void {
-    this.token++;
+    this.latest.cancel();
     this.ctx = null;
     this.el.hidden = true;
   }
 
   /** The candidate's outcome is in: rows for its scenarios, scenario 0 shown (what the replay plays). */
   show(run: RunFile, g: number, c: number, genome: Float32Array, result: EvalRecording, label: string): void {
-    this.token++;
+    this.latest.cancel();
     const task = run.config.task;
     const tasks = scenarioTasks(task),
       names = scenarioNames(task);
@@ -175,7 +171,7 @@ export class ScenarioPanel {
     this.listPushes(tasks[0]);
     this.note.textContent =
       tasks.length > 1 ? 'The replay plays the first scenario; pick another to re-simulate and play it.' : '';
-    this.deps.play.set({ task, genome, engine: run.engine, label, scenario: 0 });
+    this.deps.play?.set({ task, genome, engine: run.engine, label, scenario: 0 });
   }
 
   private listPushes(t: TaskConfig): void {
@@ -196,15 +192,15 @@ export class ScenarioPanel {
   private async pick(i: number): Promise<void> {
     const ctx = this.ctx;
     if (!ctx) return;
-    const my = ++this.token;
+    const signal = this.latest.next();
     const task = ctx.run.config.task,
       t = scenarioTasks(task)[i],
       name = scenarioNames(task)[i];
     this.listPushes(t);
     this.note.textContent = `re-simulating scenario "${name}" …`;
     try {
-      const r = await recordOne(this.deps.pool, t, ctx.genome, { engine: ctx.run.engine });
-      if (my !== this.token) return;
+      const r = await recordOne(this.deps.pool, t, ctx.genome, { engine: ctx.run.engine, signal });
+      if (signal.aborted) return;
       const played = withJudging(r);
       this.deps.load(t, played.poses, played.lastFrame);
       const inResult = ctx.result.scenarios?.[i];
@@ -217,7 +213,7 @@ export class ScenarioPanel {
           : "not simulated in the candidate's evaluation (below the gate)";
       this.note.textContent = `Playing scenario "${name}": fitness ${formatExact(r.fitness)} (${same}${recorded !== undefined ? `; recorded ${formatExact(recorded)}${recorded === r.fitness ? ', equal' : ''}` : ''}), ${r.steps} steps.`;
       this.note.dataset.state = inResult && !inResult.skipped && inResult.stateHash !== r.stateHash ? 'diverged' : 'ok';
-      this.deps.play.set({
+      this.deps.play?.set({
         task,
         genome: ctx.genome,
         engine: ctx.run.engine,
@@ -225,8 +221,8 @@ export class ScenarioPanel {
         scenario: i,
       });
     } catch (e) {
-      if (my !== this.token) return;
-      this.note.textContent = `could not re-simulate scenario "${name}": ${e instanceof Error ? e.message : String(e)}`;
+      if (signal.aborted) return;
+      this.note.textContent = `could not re-simulate scenario "${name}": ${errorText(e)}`;
     }
   }
 }
