@@ -30,10 +30,14 @@ test('Play with a walker opens play mode on the course walker, as a link and as 
   await expect(page.getByTestId('replay-view')).toBeVisible();
   await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
 
-  // As an address: the same, and the address loses ?watch and ?play (a reload does not reopen it).
+  // As an address: the same; the address keeps saying so while play mode is open.
   await page.goto('./?watch=course&play');
   await page.waitForFunction(`${P}?.open && ${P}.running`, undefined, { timeout: 180_000, polling: 100 });
   expect(await page.evaluate(`${P}.flag`)).toEqual({ x: 7.5, z: 2.5 });
-  expect(new URL(page.url()).search).toBe('');
+  expect(new URL(page.url()).search).toBe('?watch=course&play');
+  // Leaving play mode takes &play out: the replay is what is on screen.
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(`!${P}.open`, undefined, { timeout: 30_000, polling: 100 });
+  await expect(page).toHaveURL(/\?watch=course$/);
   expect(errors).toEqual([]);
 });

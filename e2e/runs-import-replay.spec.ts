@@ -67,8 +67,11 @@ test('a run shared by URL (?run=<url>) is fetched and imported; a bad URL is rep
   await page.goto('./?run=' + encodeURIComponent('https://runs.example.org/walk-11.json'));
   await expect(page.getByTestId('runs-message')).toContainText('Imported "walk-11"');
   await expect(runRows(page)).toHaveCount(1);
-  // Handled once: a reload does not import it again.
-  await expect(page).not.toHaveURL(/run=/);
+  // The address keeps the link (it says what is on screen); a reload does not import it again.
+  await expect(page).toHaveURL(/run=/);
+  await page.reload();
+  await expect(page.getByTestId('link-notice')).toContainText('already in this browser');
+  await expect(runRows(page)).toHaveCount(1);
 
   await page.goto('./?run=' + encodeURIComponent('https://runs.example.org/gone.json'));
   await expect(page.getByTestId('runs-message')).toContainText('gone.json could not be fetched: HTTP 404');

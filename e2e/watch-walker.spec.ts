@@ -46,8 +46,10 @@ test('the Watch a walker link replays the shipped walker at its best candidate, 
   await page.goto('./?watch=walker');
   await expect(page.getByTestId('replay-candidate')).toHaveValue(String(c));
   expect((await readVerdict(page)).badge).toContain('reproduced bit-for-bit');
-  await expect(page).not.toHaveURL(/watch=/);
+  // The address says what is on screen (a link to copy), until the replay closes.
+  await expect(page).toHaveURL(/\?watch=walker$/);
   await page.getByRole('button', { name: 'Close replay' }).click();
+  await expect(page).not.toHaveURL(/watch=/);
   await expect(runRows(page)).toHaveCount(1);
   expect(errors).toEqual([]);
 });
@@ -95,8 +97,9 @@ for (const { key, file, link } of SHIPPED)
       timeout: 480_000,
     });
     expect((await readVerdict(page)).badge).toContain('reproduced bit-for-bit');
-    await expect(page).not.toHaveURL(/watch=/);
+    await expect(page).toHaveURL(new RegExp(`\\?watch=${key}$`));
     await page.getByRole('button', { name: 'Close replay' }).click();
+    await expect(page).not.toHaveURL(/watch=/);
     await expect(runRows(page)).toHaveCount(1);
     expect(errors).toEqual([]);
   });

@@ -1,6 +1,6 @@
 /**
- * The one platform global the page's DOM-free model (src/app/model) uses: every target has it
- * (browsers, workers, Node 20), but its type lives in the DOM (or Node) library, which the
+ * The platform globals the page's DOM-free model (src/app/model) uses: every target has them
+ * (browsers, workers, Node 20), but their types live in the DOM (or Node) library, which the
  * model's compiler fence (tsconfig.model.json) leaves out on purpose. Only the part used.
  */
 interface ModelAbortSignal {
@@ -14,3 +14,12 @@ declare class AbortController {
   abort(reason?: unknown): void;
 }
 type AbortSignal = ModelAbortSignal;
+/** The page's address parameters (model/page-address.ts): the part used. */
+declare class URLSearchParams {
+  constructor(init?: string);
+  get(name: string): string | null;
+  has(name: string): boolean;
+  set(name: string, value: string): void;
+  delete(name: string): void;
+  toString(): string;
+}

@@ -93,6 +93,10 @@ export class Playback {
   get lastFrame(): number {
     return this.episodeFrames - 1;
   }
+  /** Seconds of one recorded step (1 / stepHz). */
+  get stepSeconds(): number {
+    return this.stepDt;
+  }
   /** Seconds into the episode the clock shows. */
   get time(): number {
     return (this.frame + this.acc / this.stepDt) * this.stepDt;

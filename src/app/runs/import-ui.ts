@@ -1,16 +1,14 @@
 /**
- * The three ways in: the file input (`data-testid="import-run"`), a file dropped anywhere on
- * the page, and `?run=<url>` in the page address. All of them end in `importRunText`, whose
+ * Two ways in: the file input (`data-testid="import-run"`) and a file dropped anywhere on
+ * the page (`?run=<url>` is share/links.ts's). Both end in `importRunText`, whose
  * refusals (and store errors) are shown in the message area; nothing is stored on failure.
  */
 import type { RunStore, RunSummary } from '../store/run-store.ts';
-import { fetchRunText, importRunText, readRunFile, type ImportOutcome } from './import-run.ts';
+import { importRunText, readRunFile, type ImportOutcome } from './import-run.ts';
 import { errorText, type MessageArea } from './messages.ts';
 
-export interface ImportUi {
-  /** Imports the `?run=` URL of `location`, if any. */
-  importFromLocation(location: Location): Promise<ImportOutcome | null>;
-}
+/** Links (`?run=<url>`) are opened by share/links.ts, which imports through importRunText too. */
+export type ImportUi = Record<string, never>;
 
 export function wireImports(opts: {
   input: HTMLInputElement;
@@ -74,18 +72,5 @@ export function wireImports(opts: {
     for (const f of Array.from(e.dataTransfer?.files ?? [])) await run(f.name, () => readRunFile(f));
   });
 
-  return {
-    async importFromLocation(location) {
-      const param = new URLSearchParams(location.search).get('run');
-      if (!param) return null;
-      let url: string;
-      try {
-        url = new URL(param, location.href).href;
-      } catch {
-        messages.show('error', `Import refused: ?run=${param} is not a valid address. Stored runs are unchanged.`);
-        return null;
-      }
-      return run(url, () => fetchRunText(url));
-    },
-  };
+  return {};
 }

@@ -15,14 +15,13 @@ import {
   knownMotion,
   loadWalkerRun,
   prefetchWalker,
-  SHIPPED_RUN_KEYS,
   SHIPPED_RUNS,
-  shippedRunKey,
   shippedWalkerFiles,
   storeWalker,
   warmEngine,
   type ShippedRunKey,
 } from './watch-walker.ts';
+import { mountLinks, type Links } from '../share/links.ts';
 import './runs.css';
 
 export interface RunsContext {
@@ -79,6 +78,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   let replay: ReplayView | null = null;
   let runs: RunSummary[] = [];
 
+  let links: Links | null = null;
   const fail = (what: string) => (e: unknown) => messages.show('error', `${what}: ${errorText(e)}`);
 
   async function openDetail(id: string): Promise<void> {
@@ -114,6 +114,16 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     open: (r: RunSummary) => void openDetail(r.id).catch(fail(`Could not open "${r.name}"`)),
     replay: (r: RunSummary) => void openReplay(r.id).catch(fail(`Could not replay "${r.name}"`)),
     resume: (r: RunSummary) => void resume(r).catch(fail(`Could not resume "${r.name}"`)),
+    link: (r: RunSummary) => {
+      const url = links?.storedHref(r.id);
+      if (url)
+        void copyText(url).then((copied) =>
+          messages.show(
+            'success',
+            `${copied ? 'Copied the link' : 'The link'} to "${r.name}" in this browser (it opens only here; to share the run, export it): ${url}`,
+          ),
+        );
+    },
     exportRun: (r: RunSummary) =>
       void exportRun(store, r.id, r.name, doc)
         .then((file) => messages.show('success', `Exported "${r.name}" as ${file}.`))
@@ -156,7 +166,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     return chain;
   }
 
-  const imports = wireImports({
+  wireImports({
     input,
     dropTarget: doc.body,
     store,
@@ -175,10 +185,11 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
    */
   // The other shipped runs (SHIPPED_RUNS) the same way, without a shipped motion: the replay
   // shows its pending state until the re-simulation has the poses.
-  async function watchWalker(key: ShippedRunKey = 'walker'): Promise<void> {
+  async function watchWalker(key: ShippedRunKey = 'walker', g?: number, c?: number): Promise<void> {
     const { name, file } = SHIPPED_RUNS[key];
     const view = replayView();
     view.showPending(name, `loading ${file} …`);
+    // Another candidate than its best (a link to one): no shipped motion for it.
     const files = key === 'walker' ? shippedWalkerFiles() : null;
     const run = files?.run ?? loadWalkerRun(fetch, key);
     const motion = files ? await files.motion : null;
@@ -188,10 +199,18 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     try {
       // Closed while loading: nothing more to show (the run is still stored).
       if (!view.el.hidden) {
-        await view.open({ id: file, name, run: w.run }, w.generation, w.candidate, knownMotion(w, motion) ?? undefined);
+        const gen = g ?? w.generation,
+          cand = c ?? (g === undefined || g === w.generation ? w.candidate : undefined);
+        const best = gen === w.generation && cand === w.candidate;
+        await view.open(
+          { id: file, name, run: w.run },
+          gen,
+          cand,
+          best ? (knownMotion(w, motion) ?? undefined) : undefined,
+        );
         messages.show(
           'success',
-          `Replaying ${file}: generation ${w.generation}, candidate ${w.candidate}, re-simulated here and checked against its record.`,
+          `Replaying ${file}: generation ${gen}, candidate ${view.shown?.candidate ?? cand}, re-simulated here and checked against its record.`,
         );
       }
     } finally {
@@ -215,43 +234,36 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
       b = view.el.querySelector<HTMLButtonElement>('[data-testid="play-toggle"]');
     if (b && !b.disabled && !view.el.hidden) b.click();
   }
-  doc.getElementById('play-walker')?.addEventListener('click', (e) => {
-    e.preventDefault();
-    void playWhenWatched(watchWalker('course')).catch(fail(`Could not play ${SHIPPED_RUNS.course.file}`));
-  });
-  // Each "Watch" link works as a plain address too (?watch=walker, ?watch=reach …), for sharing.
-  for (const key of SHIPPED_RUN_KEYS) {
-    doc.getElementById(`watch-${key}`)?.addEventListener('click', (e) => {
-      e.preventDefault();
-      void watchWalker(key).catch(fail(`Could not show ${SHIPPED_RUNS[key].file}`));
-    });
-  }
 
-  const loc = doc.defaultView?.location;
   // The walker's files are read before the click asks for them (most visitors' first look), and
   // its first second simulated once so the check does not pay the engine's first-episode cost.
   if (doc.defaultView) prefetchWalker(doc.defaultView, (w) => void warmEngine(ctx.pool, w));
-  const watchKey = loc ? shippedRunKey(new URLSearchParams(loc.search).get('watch')) : null;
-  const watching = watchKey !== null;
-  if (watchKey && loc) {
-    // At once, not after the listing: the walker does not need it.
-    const url = new URL(loc.href);
-    url.searchParams.delete('watch');
-    const play = url.searchParams.has('play');
-    url.searchParams.delete('play');
-    doc.defaultView?.history.replaceState(null, '', url.href);
-    const watched = watchWalker(watchKey);
-    void (play ? playWhenWatched(watched) : watched).catch(fail(`Could not show ${SHIPPED_RUNS[watchKey].file}`));
-  }
-  void refresh().then(async () => {
-    if (!loc || watching) return;
-    const outcome = await imports.importFromLocation(loc);
-    if (outcome === null && !new URLSearchParams(loc.search).has('run')) return;
-    // Handled (imported, skipped or refused): drop ?run= so a reload does not import it again.
-    const url = new URL(loc.href);
-    url.searchParams.delete('run');
-    doc.defaultView?.history.replaceState(null, '', url.href);
+  const listed = refresh();
+  // The address opens what it names (share/links.ts): a shipped run at once (it does not need the
+  // listing), a run file or a stored run once the library is listed; the header's links go through it.
+  links = mountLinks({
+    doc,
+    replayView,
+    store,
+    messages,
+    listed,
+    storedName: (id) => runs.find((r) => r.id === id)?.name,
+    refresh,
+    watch: (key, play, g, c) => {
+      const watched = watchWalker(key, g, c);
+      return play ? playWhenWatched(watched) : watched;
+    },
   });
 
   return { refresh };
+}
+
+/** Copies `text` to the clipboard when the page may (true), else false (the caller shows it). */
+async function copyText(text: string): Promise<boolean> {
+  try {
+    await navigator.clipboard.writeText(text);
+    return true;
+  } catch {
+    return false;
+  }
 }

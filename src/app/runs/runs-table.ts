@@ -11,6 +11,8 @@ export interface RowActions {
   replay(r: RunSummary): void;
   resume(r: RunSummary): void;
   exportRun(r: RunSummary): void;
+  /** Copies the address that opens this stored copy (in this browser only). */
+  link(r: RunSummary): void;
   rename(r: RunSummary, name: string): Promise<void>;
   remove(r: RunSummary): Promise<void>;
 }
@@ -117,6 +119,12 @@ function row(doc: Document, r: RunSummary, actions: RowActions, live: boolean): 
         : [button(doc, 'Resume', 'Continue evolving from the last completed generation', () => actions.resume(r))]),
       button(doc, 'Export', 'Download the run file (the same JSON format npm run headless writes)', () =>
         actions.exportRun(r),
+      ),
+      button(
+        doc,
+        'Link',
+        "Copy a link to this run's copy in this browser (it opens only here; to share the run, export it)",
+        () => actions.link(r),
       ),
       button(doc, 'Rename', 'Rename this run', renaming),
       button(doc, 'Delete', "Delete this run from the browser's storage", confirming),

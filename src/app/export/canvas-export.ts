@@ -1,0 +1,128 @@
+/**
+ * Pictures and videos of a 3D view, straight from its canvas: a PNG of the frame on screen, and
+ * a WebM of a replay from its start to its end, recorded by the browser's MediaRecorder from
+ * canvas.captureStream while the replay plays at the speed and with the camera it has on screen
+ * (so the video lasts the replay's length / speed, in real time). Nothing here simulates: what is
+ * recorded is what is drawn.
+ */
+import type { Playback } from '../model/playback.ts';
+
+/** What is recorded: a canvas that a clock draws into every animation frame. */
+export interface Recordable {
+  readonly canvas: HTMLCanvasElement;
+  readonly playback: Playback;
+  /** Back to the first frame, playing. */
+  restart(): void;
+}
+
+/** WebM types in the order tried (VP9 is sharper at the same size; every WebM player reads VP8). */
+const WEBM_TYPES = ['video/webm;codecs=vp9', 'video/webm;codecs=vp8', 'video/webm'];
+
+/** The WebM type this browser records, or null when it records none (no MediaRecorder, no captureStream). */
+export function webmType(canvas: HTMLCanvasElement): string | null {
+  if (typeof MediaRecorder === 'undefined' || typeof canvas.captureStream !== 'function') return null;
+  return WEBM_TYPES.find((t) => MediaRecorder.isTypeSupported(t)) ?? null;
+}
+
+/** Seconds of the replay from the start to its last frame at its speed: the video's length. */
+export function recordingSeconds(pb: Playback): number {
+  return (pb.lastFrame * pb.stepSeconds) / pb.speed;
+}
+
+/**
+ * Records `target` from its first frame to its last as WebM, calling `progress` with the share
+ * done (0-1) a few times a second. Rejects when the browser cannot record, or with an AbortError
+ * when `signal` aborts (nothing is kept then).
+ */
+export function recordWebm(
+  target: Recordable,
+  opts: { fps?: number; progress?(done: number): void; signal?: AbortSignal } = {},
+): Promise<Blob> {
+  const type = webmType(target.canvas);
+  if (!type)
+    return Promise.reject(new Error('this browser cannot record a video of the view (no MediaRecorder for WebM)'));
+  const stream = target.canvas.captureStream(opts.fps ?? 30);
+  const recorder = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 5_000_000 });
+  const chunks: Blob[] = [];
+  const pb = target.playback;
+  return new Promise<Blob>((resolve, reject) => {
+    let timer = 0;
+    let aborted = false;
+    const finish = () => {
+      clearInterval(timer);
+      for (const t of stream.getTracks()) t.stop();
+    };
+    recorder.ondataavailable = (e) => {
+      if (e.data.size > 0) chunks.push(e.data);
+    };
+    recorder.onstop = () => {
+      finish();
+      if (aborted) reject(new DOMException('the recording was cancelled', 'AbortError'));
+      else resolve(new Blob(chunks, { type: 'video/webm' }));
+    };
+    recorder.onerror = (e) => {
+      finish();
+      reject(new Error(`the browser stopped the recording: ${String((e as ErrorEvent).message ?? e.type)}`));
+    };
+    opts.signal?.addEventListener(
+      'abort',
+      () => {
+        aborted = true;
+        if (recorder.state !== 'inactive') recorder.stop();
+      },
+      { once: true },
+    );
+    target.restart();
+    pb.paused = false;
+    recorder.start(500);
+    // The clock's end: its last frame drawn, then one more animation frame so it is in the video.
+    timer = window.setInterval(() => {
+      opts.progress?.(pb.lastFrame > 0 ? Math.min(1, pb.frame / pb.lastFrame) : 1);
+      if (pb.frame >= pb.lastFrame && recorder.state === 'recording') {
+        clearInterval(timer);
+        requestAnimationFrame(() => requestAnimationFrame(() => recorder.state !== 'inactive' && recorder.stop()));
+      }
+    }, 100);
+  });
+}
+
+/**
+ * A PNG of the canvas as the next frame draws it: taken in an animation frame that begins after
+ * the view's own (which registered its callback first), so the drawing buffer holds the frame
+ * (a WebGL canvas keeps no copy of it once it is on screen).
+ */
+export function snapshotPng(canvas: HTMLCanvasElement): Promise<Blob> {
+  return new Promise((resolve, reject) =>
+    requestAnimationFrame(() =>
+      canvas.toBlob(
+        (b) => (b ? resolve(b) : reject(new Error('the browser gave no picture of the view'))),
+        'image/png',
+      ),
+    ),
+  );
+}
+
+/** Hands `blob` to the browser as a download named `file`. */
+export function download(doc: Document, blob: Blob, file: string): void {
+  const url = URL.createObjectURL(blob);
+  const a = doc.createElement('a');
+  a.href = url;
+  a.download = file;
+  a.hidden = true;
+  doc.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 60_000);
+}
+
+/** A file name part from free text: lower case letters, digits and dashes. */
+export function slug(text: string): string {
+  return (
+    text
+      .normalize('NFKD')
+      .toLowerCase()
+      .replace(/[^a-z0-9]+/g, '-')
+      .replace(/^-+|-+$/g, '')
+      .slice(0, 60) || 'ragdoll'
+  );
+}
