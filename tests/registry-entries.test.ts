@@ -4,7 +4,13 @@
  * the entry it sits under, and the terms' needs and checks come from their entries.
  */
 import { describe, expect, it } from 'vitest';
-import { ENCODINGS, ENCODING_NAMES, getEncoding, STEERABLE_ENCODINGS } from '../src/core/control/encodings.ts';
+import {
+  ENCODINGS,
+  ENCODING_NAMES,
+  genomeLength,
+  getEncoding,
+  STEERABLE_ENCODINGS,
+} from '../src/core/control/encodings.ts';
 import { WALK_GAIT } from '../src/core/control/gait.ts';
 import { termIssues, TERMS, TERM_NAMES, termsNeeding } from '../src/core/fitness/terms.ts';
 import { resolveRunConfig, STRATEGY_NAMES } from '../src/core/search/config.ts';
@@ -21,7 +27,9 @@ describe('encoding entries', () => {
     expect(own('gait')).toContain('gait');
     expect(own('balance')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
     for (const n of ENCODING_NAMES.filter((x) => x !== 'gait')) expect(own(n)).not.toContain('gait');
-    for (const n of ENCODING_NAMES.filter((x) => x !== 'balance')) expect(own(n)).not.toContain('standRadius');
+    expect(own('capture')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
+    for (const n of ENCODING_NAMES.filter((x) => x !== 'balance' && x !== 'capture'))
+      expect(own(n)).not.toContain('standRadius');
   });
 
   it("a preset's own encoding settings stay behind when the encoding changes; the shared ones follow", () => {
@@ -61,11 +69,12 @@ describe('encoding entries', () => {
       ENCODING_NAMES.filter((n) => 'steerable' in ENCODINGS[n] && ENCODINGS[n].steerable === true),
     );
     expect(STEERABLE_ENCODINGS.length).toBeGreaterThan(0);
-    for (const n of STEERABLE_ENCODINGS)
+    for (const n of STEERABLE_ENCODINGS) {
+      const task = resolveTask({ preset: 'walk', encoding: { name: n } });
       expect(
-        typeof (getEncoding(n).controller(new Float32Array(34), resolveTask({ preset: 'walk' })) as { steer?: unknown })
-          .steer,
+        typeof (getEncoding(n).controller(new Float32Array(genomeLength(task)), task) as { steer?: unknown }).steer,
       ).toBe('function');
+    }
   });
 
   it("an entry's GA settings are the run's defaults for it, under the preset's and the caller's", () => {

@@ -342,6 +342,32 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     // From the shipped walker, which falls at the first turn (course 0.175: one flag of four).
     ga: { population: 32, generations: 30, init: { genome: WALKER_GENOME, spread: 0.05 } },
   },
+  // Standing that lasts, on the capture controller (core/control/capture.ts), which stands by
+  // construction and steps when the capture point leaves the feet: scored by head height over
+  // 30 s unpushed and 30 s with four 150 N pushes from evenly spread directions, the mean of the
+  // two; episodes end at a fall. A stand that lasts a second past the episode earns no more than
+  // one that falls then: the score is the whole episode's mean. examples/stand-still.json is the
+  // balance encoding's version of the same (it falls within 11-15 s).
+  'stand-still': {
+    description: (t) =>
+      `the capture controller stands in place ${t.episodeSeconds} s, unpushed and pushed (${t.scenarios?.length ?? 1} scenarios), head high`,
+    task: {
+      preset: 'stand-still',
+      episodeSeconds: 30,
+      encoding: { name: 'capture', standRadius: 1000 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'headHeight', weight: 1 }] },
+      scenarios: [
+        { name: 'still' },
+        {
+          name: 'pushed',
+          pushes: { seed: 1, count: 4, newtons: 150, seconds: 0.2, parts: ['pelvis'], from: 3, to: 27, even: true },
+        },
+      ],
+      aggregate: 'mean',
+    },
+    ga: { population: 16, generations: 10 },
+  },
   // The thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes
   // against the lean over the feet, 4 mirrored keyframes. Reaches ~0.99 within a few
   // generations where open-loop encodings fall.

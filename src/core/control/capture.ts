@@ -1,0 +1,411 @@
+/**
+ * The 'capture' encoding's controller: standing and stepping that balance by construction, from
+ * the capture point (Pratt et al. 2006) and world-frame foot placement (Coros, Beaudoin, van de
+ * Panne 2010), with a heading frame that pushes do not turn (SIMBICON's stance-hip servo).
+ *
+ * - Standing (both feet down): the centre of mass is held over the feet by the ankles (PD on its
+ *   offset and velocity in the heading frame), the pelvis leans with the capture point's error
+ *   (hip strategy), knees near straight, legs parallel.
+ * - Once the capture point (x + v sqrt(h/g)) lies beyond the feet by stepMargin, in any
+ *   direction, it steps: the swing foot goes to an inverted-pendulum step from the centre of mass
+ *   (step = v sqrt(h/g + v^2/4g^2) per axis, times a gain, plus half the step width outward,
+ *   clamped), re-aimed every control step, solved for hip and knee by two-link IK in the
+ *   pelvis's actual frame (leg-ik.ts). A contact ends the step only past half of it.
+ * - It stands again only with the capture point over the feet and the feet under the hips;
+ *   otherwise the other leg steps (a closing step, or the next recovery step).
+ * - The stance hip holds the pelvis's lean, roll and heading (target = its current angle plus
+ *   torsoGain times the pelvis's error): the desired heading, not the pelvis's yaw, so a push's
+ *   twist is servoed back instead of turning the frame the feedback is measured in.
+ * - Walking (a target beyond standRadius, with targetSpeed): steps go on, each shortened by
+ *   walkPlaceShare seconds of the wanted velocity, the pelvis leaning into it, the heading turning
+ *   toward the flag at a bounded rate.
+ *
+ * Only + - * / sqrt and exact-math's atan2 on these paths.
+ */
+import type { ActionFrame, ControlTask, Controller, Sensors, Zone } from './controller.ts';
+import { atan2 } from '../util/exact-math.ts';
+import { clampTargets } from '../body/joints.ts';
+import { BODY_MASS, JOINTS, PART, PARTS } from '../body/model.ts';
+import { CAPTURE_PARAM_COUNT, decodeCapture, type CaptureParams } from './capture-params.ts';
+import { anklePos, fwdOf, limbPitch, limbRoll, partAxes, rightOf, SOLE, yawOf, type Heading } from './frames.ts';
+import { legIk, type LegAngles } from './leg-ik.ts';
+
+/** The ankle joint's height above the sole (m). */
+const ANKLE_HEIGHT = JOINTS.find((j) => j.child === PART.footL)!.anchor[1];
+/** The hip joints relative to the pelvis's centre (its local frame): down and to each side. */
+const HIP_DOWN = JOINTS.find((j) => j.child === PART.thighL)!.anchor[1] - PARTS[PART.pelvis].center[1];
+const HIP_SIDE = JOINTS.find((j) => j.child === PART.thighR)!.anchor[2];
+/** A step's touchdown can end it only past this share of its time (cartwheel-3d's gating). */
+const TOUCHDOWN_AFTER = 0.5;
+/** A step not ended by contact ends at this multiple of its time (the foot reaches down meanwhile). */
+const STEP_TIMEOUT = 1.8;
+/** The swing ankle's target this far below the ground once its time is up: it reaches for the ground. */
+const REACH_DOWN = 0.03;
+/** The swing foot never lands closer than this to the stance foot side to side (no crossing into it). */
+const MIN_WIDTH = 0.1;
+/** The heading turns toward the flag at most this fast (rad/s, as a share of the unit vector per second). */
+const TURN_RATE = 1.0;
+/** Within this many metres of the final flag the wanted speed falls linearly to 0. */
+const SLOW_RADIUS = 1.0;
+/** Feet under the hips: side to side within these multiples of stepWidth, and this close front to back (m). */
+const UNDER_HIPS = { lo: 0.5, hi: 1.7, fwd: 0.15 } as const;
+
+/**
+ * The joint motors reach their strength this far (rad) from their target (sim/world.ts
+ * MOTOR_SATURATION): a target offset of d asks for strength * d / MOTOR_SATURATION. The ankle
+ * laws below are written as torques and turned into target offsets with it.
+ */
+const MOTOR_SATURATION = 0.3;
+/** The integral term's hold on the centre of mass is at most this many metres of offset. */
+const INTEGRAL_MAX = 0.15;
+
+const Mode = { stand: 0, step: 1 } as const;
+type Mode = (typeof Mode)[keyof typeof Mode];
+
+function clamp(x: number, max: number): number {
+  return x > max ? max : x < -max ? -max : x;
+}
+
+/** Wraps an angle difference into (-pi, pi]. */
+function wrap(a: number): number {
+  while (a > Math.PI) a -= 2 * Math.PI;
+  while (a <= -Math.PI) a += 2 * Math.PI;
+  return a;
+}
+
+export interface CaptureSettings {
+  standRadius?: number;
+  targetSpeed?: number;
+}
+
+export class CaptureController implements Controller {
+  readonly period = 1;
+  readonly closedLoop = true;
+  private readonly q: CaptureParams;
+  private readonly dt: number;
+  private readonly gravity: number;
+  private zones: Zone[];
+  private leg = 0;
+  private speed: number;
+  private readonly standRadius2: number;
+  private mode: Mode = Mode.stand;
+  /** The stepping leg: 0 left, 1 right. */
+  private swing = 0;
+  private stepStart = 0;
+  private stepTime = 0;
+  /** Whether the swing foot has left the ground since the step began (a touchdown needs it). */
+  private airborne = false;
+  /** Where the swing ankle lifted off (x, z). */
+  private liftX = 0;
+  private liftZ = 0;
+  /** The desired heading (unit vector on the ground); started from the pelvis at the first control step. */
+  private readonly h: Heading = { hx: 1, hz: 0 };
+  private started = false;
+  /** Ankle target offset (rad) per newton-metre of one ankle's torque. */
+  private readonly perTorque: number;
+  /** The ankle law's integral of the centre of mass's offset (m, forward and sideways). */
+  private intF = 0;
+  private intS = 0;
+  // Scratch.
+  private readonly ax = new Float64Array(9);
+  private readonly pelvisAx = new Float64Array(9);
+  private readonly ankL = new Float64Array(3);
+  private readonly ankR = new Float64Array(3);
+  private readonly ik: LegAngles = { hipFlex: 0, hipSide: 0, knee: 0 };
+
+  constructor(
+    genome: Float32Array,
+    task: Pick<ControlTask<CaptureSettings>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>,
+  ) {
+    if (genome.length !== CAPTURE_PARAM_COUNT)
+      throw new RangeError(`capture genome has ${genome.length} floats; it needs ${CAPTURE_PARAM_COUNT}`);
+    this.q = decodeCapture(genome);
+    this.dt = 1 / task.stepHz;
+    this.gravity = -task.gravity;
+    this.zones = [
+      ...(task.waypoints ?? []).map((w) => ({ ...w })),
+      { x: task.target.x, z: task.target.z, radius: task.target.radius },
+    ];
+    this.speed = task.encoding.targetSpeed ?? 0;
+    const torqueScale = (task.encoding as { torqueScale?: number }).torqueScale ?? 1;
+    this.perTorque = MOTOR_SATURATION / (torqueScale * PARTS[PART.footL].maxTorque);
+    const r = task.encoding.standRadius ?? 0;
+    this.standRadius2 = r * r;
+  }
+
+  /** Play mode: a new flag and wanted speed (null: 0, stand where it is). */
+  steer(target: { x: number; z: number } | null, speed?: number | null): void {
+    if (target) {
+      const last = this.zones[this.zones.length - 1];
+      this.zones = [{ x: target.x, z: target.z, radius: last.radius }];
+      this.leg = 0;
+    }
+    if (speed !== undefined) this.speed = speed ?? 0;
+  }
+
+  get zoneIndex(): number {
+    return this.leg;
+  }
+
+  control(s: Sensors, out: ActionFrame): boolean {
+    const q = this.q;
+    const P = PART.pelvis;
+    partAxes(s.rot, P, this.pelvisAx);
+    if (!this.started) {
+      const a = this.pelvisAx,
+        n = Math.sqrt(a[0] * a[0] + a[2] * a[2]);
+      if (n > 1e-9) {
+        this.h.hx = a[0] / n;
+        this.h.hz = a[2] / n;
+      }
+      this.started = true;
+    }
+    this.nextZone(s);
+    const walk = this.walking(s);
+    if (walk) this.turn(s);
+    const h = this.h;
+    anklePos(s.pos, s.rot, PART.footL, this.ax, this.ankL);
+    anklePos(s.pos, s.rot, PART.footR, this.ax, this.ankR);
+    const l = this.ankL,
+      r = this.ankR;
+    // Ground level under the feet, the centre of mass's height over it and its capture point.
+    const ground = (l[1] < r[1] ? l[1] : r[1]) - ANKLE_HEIGHT;
+    let height = s.com[1] - ground;
+    if (height < 0.3) height = 0.3;
+    const g = this.gravity > 0 ? this.gravity : 9.81;
+    const tc = Math.sqrt(height / g);
+    const vf = fwdOf(h, s.comVel[0], s.comVel[2]),
+      vs = rightOf(h, s.comVel[0], s.comVel[2]);
+    const cf = fwdOf(h, s.com[0], s.com[2]),
+      cs = rightOf(h, s.com[0], s.com[2]);
+    const xiF = cf + vf * tc,
+      xiS = cs + vs * tc;
+    const want = walk ? this.wantedSpeed(s) : 0;
+
+    // Transitions.
+    if (this.mode === Mode.stand) {
+      if (walk || !this.insideFeet(xiF, xiS, q.stepMargin)) this.startStep(s, this.firstLeg(xiS, cs));
+    } else {
+      const elapsed = (s.step - this.stepStart) * this.dt;
+      const contact = this.swing === 0 ? s.contactL : s.contactR;
+      if (!contact) this.airborne = true;
+      // A touchdown: the swing foot back on the ground after leaving it, past half the step.
+      const touchdown = contact && this.airborne && elapsed >= TOUCHDOWN_AFTER * this.stepTime;
+      if (touchdown || elapsed >= STEP_TIMEOUT * this.stepTime) {
+        if (!walk && this.insideFeet(xiF, xiS, 0) && this.feetUnderHips()) this.mode = Mode.stand;
+        else this.startStep(s, 1 - this.swing);
+      }
+    }
+
+    const t = out.target;
+    t.fill(0);
+    const pelvisPitch = limbPitch(h, this.pelvisAx),
+      pelvisRoll = limbRoll(h, this.pelvisAx),
+      pelvisYaw = yawOf(this.pelvisAx);
+    const wantYaw = atan2(-h.hz, h.hx);
+    const tg = 1 + q.torsoGain;
+
+    if (this.mode === Mode.stand) {
+      // Ankle strategy: the ankles' torque that holds the centre of mass as a pendulum of
+      // stiffness ankleKp and damping ankleKd about comAhead, gravity's share included:
+      // tau = m g x + m h (kp (x - x*) + kd v + ki * integral), split over both ankles.
+      const mf = (fwdOf(h, l[0], l[2]) + fwdOf(h, r[0], r[2])) / 2,
+        ms = (rightOf(h, l[0], l[2]) + rightOf(h, r[0], r[2])) / 2;
+      const xf = cf - mf,
+        xs = cs - ms;
+      const ef = xf - q.comAhead;
+      this.intF = clamp(this.intF + q.ankleKi * ef * this.dt, INTEGRAL_MAX);
+      this.intS = clamp(this.intS + q.ankleKi * xs * this.dt, INTEGRAL_MAX);
+      const m = BODY_MASS,
+        k = this.perTorque / 2;
+      const dF = -k * m * (g * xf + height * (q.ankleKp * (ef + this.intF) + q.ankleKd * vf));
+      const dS = k * m * (g * xs + height * (q.ankleSideKp * (xs + this.intS) + q.ankleSideKd * vs));
+      const lean = q.torsoLean + q.hipStrategy * (xiF - mf - q.comAhead);
+      for (let leg = 0; leg < 2; leg++) {
+        const thigh = leg === 0 ? PART.thighL : PART.thighR;
+        partAxes(s.rot, thigh, this.ax);
+        t[thigh * 3 + 2] = limbPitch(h, this.ax) - pelvisPitch + tg * (pelvisPitch + lean);
+        t[(thigh + 1) * 3 + 2] = -q.standKnee;
+        partAxes(s.rot, thigh + 1, this.ax);
+        t[(thigh + 2) * 3 + 2] = -limbPitch(h, this.ax) + dF;
+        t[(thigh + 2) * 3] = -limbRoll(h, this.ax) + dS;
+      }
+    } else {
+      const sw = this.swing === 0 ? PART.thighL : PART.thighR,
+        st = this.swing === 0 ? PART.thighR : PART.thighL;
+      const side = this.swing === 0 ? -1 : 1; // the swing leg's outward direction along "right"
+      const stAnk = this.swing === 0 ? r : l;
+      const elapsed = (s.step - this.stepStart) * this.dt;
+      const phase = elapsed / this.stepTime;
+      // Where the swing ankle should land: the inverted-pendulum step from the centre of mass.
+      const g2 = 4 * g * g;
+      let stepF = q.stepGainFwd * vf * Math.sqrt(height / g + (vf * vf) / g2) - q.walkPlaceShare * want;
+      let stepS = q.stepGainSide * vs * Math.sqrt(height / g + (vs * vs) / g2) + (side * q.stepWidth) / 2;
+      stepF = stepF > q.stepMax ? q.stepMax : stepF < -q.stepMax ? -q.stepMax : stepF;
+      stepS = stepS > q.stepMax ? q.stepMax : stepS < -q.stepMax ? -q.stepMax : stepS;
+      let pf = cf + stepF,
+        ps = cs + stepS;
+      const stS = rightOf(h, stAnk[0], stAnk[2]);
+      if (side * (ps - stS) < MIN_WIDTH) ps = stS + side * MIN_WIDTH;
+      // The swing ankle's path: from lift-off toward the landing point, lifted mid-step.
+      const liftF = fwdOf(h, this.liftX, this.liftZ),
+        liftS = rightOf(h, this.liftX, this.liftZ);
+      const blend = phase >= 0.8 ? 1 : phase / 0.8;
+      const af = liftF + (pf - liftF) * blend,
+        as = liftS + (ps - liftS) * blend;
+      const up = phase < 0.3 ? phase / 0.3 : phase < 0.7 ? 1 : phase < 1 ? (1 - phase) / 0.3 : 0;
+      const ay = ground + ANKLE_HEIGHT + (phase < 1 ? q.liftHeight * up : -REACH_DOWN);
+      // World point -> the hip's frame -> two-link IK.
+      const wx = af * h.hx - as * h.hz,
+        wz = af * h.hz + as * h.hx;
+      const pa = this.pelvisAx,
+        hipSide = this.swing === 0 ? -HIP_SIDE : HIP_SIDE;
+      const hx = s.pos[P * 3] + HIP_DOWN * pa[3] + hipSide * pa[6],
+        hy = s.pos[P * 3 + 1] + HIP_DOWN * pa[4] + hipSide * pa[7],
+        hz = s.pos[P * 3 + 2] + HIP_DOWN * pa[5] + hipSide * pa[8];
+      const dx = wx - hx,
+        dy = ay - hy,
+        dz = wz - hz;
+      legIk(
+        dx * pa[0] + dy * pa[1] + dz * pa[2],
+        dx * pa[3] + dy * pa[4] + dz * pa[5],
+        dx * pa[6] + dy * pa[7] + dz * pa[8],
+        this.ik,
+      );
+      t[sw * 3 + 2] = this.ik.hipFlex;
+      t[sw * 3] = this.ik.hipSide;
+      t[(sw + 1) * 3 + 2] = -this.ik.knee;
+      partAxes(s.rot, sw + 1, this.ax);
+      t[(sw + 2) * 3 + 2] = -limbPitch(h, this.ax);
+      t[(sw + 2) * 3] = -limbRoll(h, this.ax);
+      // Stance leg: the hip servoes the pelvis's lean, roll and heading.
+      const lean = q.torsoLean + q.walkLean * want;
+      partAxes(s.rot, st, this.ax);
+      t[st * 3 + 2] = limbPitch(h, this.ax) - pelvisPitch + tg * (pelvisPitch + lean);
+      t[st * 3] = limbRoll(h, this.ax) - pelvisRoll + tg * pelvisRoll;
+      partAxes(s.rot, st + 2, this.ax);
+      const footYaw = yawOf(this.ax);
+      t[st * 3 + 1] = wrap(footYaw - pelvisYaw) + tg * wrap(pelvisYaw - wantYaw);
+      t[(st + 1) * 3 + 2] = -q.stanceKnee;
+      partAxes(s.rot, st + 1, this.ax);
+      const ef = cf - fwdOf(h, stAnk[0], stAnk[2]) - q.comAhead;
+      t[(st + 2) * 3 + 2] = -limbPitch(h, this.ax) - q.stanceAnkleKp * this.perTorque * BODY_MASS * g * ef;
+      t[(st + 2) * 3] = -limbRoll(h, this.ax);
+    }
+    this.upperBody(t);
+    clampTargets(t);
+    return true;
+  }
+
+  private upperBody(t: Float32Array): void {
+    const q = this.q;
+    t[PART.upperArmL * 3] = q.armOut;
+    t[PART.upperArmR * 3] = -q.armOut;
+    t[PART.forearmL * 3 + 2] = q.elbow;
+    t[PART.forearmR * 3 + 2] = q.elbow;
+  }
+
+  /** Starts a step of `leg` from the swing ankle's current place. */
+  private startStep(s: Sensors, leg: number): void {
+    this.mode = Mode.step;
+    this.intF = this.intS = 0;
+    this.airborne = false;
+    this.swing = leg;
+    this.stepStart = s.step;
+    const a = leg === 0 ? this.ankL : this.ankR;
+    this.liftX = a[0];
+    this.liftZ = a[2];
+    this.stepTime = this.walking(s) ? this.q.walkSwingTime : this.q.swingTime;
+  }
+
+  /**
+   * The first leg of a recovery: the one on the side the capture point runs to sideways (a side
+   * step, not a crossing one), else the one the centre of mass leans away from.
+   */
+  private firstLeg(xiS: number, cs: number): number {
+    const h = this.h;
+    const ms = (rightOf(h, this.ankL[0], this.ankL[2]) + rightOf(h, this.ankR[0], this.ankR[2])) / 2;
+    const d = xiS - ms;
+    if (Math.abs(d) > SOLE.halfWidth) return d > 0 ? 1 : 0;
+    return cs > ms ? 0 : 1;
+  }
+
+  /** Whether (f, s) in the heading frame lies over the feet's bounding box, grown by margin. */
+  private insideFeet(f: number, s: number, margin: number): boolean {
+    const h = this.h,
+      l = this.ankL,
+      r = this.ankR;
+    const lf = fwdOf(h, l[0], l[2]),
+      rf = fwdOf(h, r[0], r[2]),
+      ls = rightOf(h, l[0], l[2]),
+      rs = rightOf(h, r[0], r[2]);
+    const back = (lf < rf ? lf : rf) - SOLE.heel - margin,
+      front = (lf > rf ? lf : rf) + SOLE.toe + margin;
+    const left = (ls < rs ? ls : rs) - SOLE.halfWidth - margin,
+      right = (ls > rs ? ls : rs) + SOLE.halfWidth + margin;
+    return f >= back && f <= front && s >= left && s <= right;
+  }
+
+  /** The feet side by side about a step width apart: what standing starts from. */
+  private feetUnderHips(): boolean {
+    const h = this.h,
+      l = this.ankL,
+      r = this.ankR;
+    const w = rightOf(h, r[0], r[2]) - rightOf(h, l[0], l[2]),
+      f = fwdOf(h, r[0], r[2]) - fwdOf(h, l[0], l[2]);
+    const sw = this.q.stepWidth;
+    return w >= UNDER_HIPS.lo * sw && w <= UNDER_HIPS.hi * sw && Math.abs(f) <= UNDER_HIPS.fwd;
+  }
+
+  /** Whether it walks: a wanted speed and the final flag farther than standRadius. */
+  private walking(s: Sensors): boolean {
+    if (!(this.speed > 0)) return false;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    if (this.leg < this.zones.length - 1) return true;
+    return x * x + y * y >= this.standRadius2;
+  }
+
+  /** The heading turns toward the flag it heads for, by at most TURN_RATE per second. */
+  private turn(s: Sensors): void {
+    const z = this.zones[this.leg];
+    let x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const n = Math.sqrt(x * x + y * y);
+    if (n < 1e-6) return;
+    x /= n;
+    y /= n;
+    const k = TURN_RATE * this.dt;
+    let hx = this.h.hx + k * (x - this.h.hx),
+      hz = this.h.hz + k * (y - this.h.hz);
+    const m = Math.sqrt(hx * hx + hz * hz);
+    if (m < 1e-6) {
+      // Exactly behind: turn a quarter toward the right first.
+      hx = -this.h.hz;
+      hz = this.h.hx;
+    } else {
+      hx /= m;
+      hz /= m;
+    }
+    this.h.hx = hx;
+    this.h.hz = hz;
+  }
+
+  private wantedSpeed(s: Sensors): number {
+    if (this.leg < this.zones.length - 1) return this.speed;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const d = Math.sqrt(x * x + y * y);
+    return d >= SLOW_RADIUS ? this.speed : (this.speed * d) / SLOW_RADIUS;
+  }
+
+  private nextZone(s: Sensors): void {
+    if (this.leg >= this.zones.length - 1) return;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    if (x * x + y * y < z.radius * z.radius) this.leg++;
+  }
+}
