@@ -284,6 +284,21 @@ async function checkCandidate(
     throw new UsageError(
       `${where}: refused: the recorded result is not what its genome makes (${o.verdict.differences.join(', ')}: recorded fitness ${o.recorded.fitness}, re-simulated ${o.result.fitness + 0})`,
     );
+  // The generation's best has its gait report recorded: a tampered one is refused too, as --replay does.
+  const rec = run.generations[g];
+  if (rec.stats.bestIndex === i && rec.bestGait) {
+    const got = o.result.gait as unknown as Record<string, unknown>,
+      kept = rec.bestGait as unknown as Record<string, unknown>;
+    const differs = Object.keys(got).filter((k) =>
+      typeof got[k] === 'number' && typeof kept[k] === 'number'
+        ? !Object.is((got[k] as number) + 0, (kept[k] as number) + 0)
+        : got[k] !== kept[k],
+    );
+    if (differs.length)
+      throw new UsageError(
+        `${where}: refused: generations[${g}].bestGait differs from the re-simulated gait report (${differs.join(', ')})`,
+      );
+  }
   const genome = o.genome;
   return {
     genome,
