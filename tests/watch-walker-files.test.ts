@@ -4,13 +4,7 @@
 // network is stood in for.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import {
-  knownMotion,
-  loadWalkerRun,
-  shippedWalkerFiles,
-  warmEngine,
-  WARM_SECONDS,
-} from '../src/app/runs/watch-walker.ts';
+import { knownMotion, loadWalkerRun, WalkerFiles, warmEngine, WARM_SECONDS } from '../src/app/runs/watch-walker.ts';
 import { warmWhenIdle } from '../src/app/browser-pool.ts';
 import { decodeGenome } from '../src/core/runfile/index.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
@@ -41,16 +35,17 @@ function server() {
   };
 }
 
-describe('shippedWalkerFiles', () => {
+describe('WalkerFiles', () => {
   it('forgets a failed fetch, then fetches each file once and hands every later click the same reading', async () => {
     const s = server();
-    const failed = shippedWalkerFiles(s.fetchFn);
+    const files = new WalkerFiles(s.fetchFn);
+    const failed = files.get();
     await expect(failed.run).rejects.toThrow(/HTTP 503/);
     expect(await failed.motion).toBeNull();
     expect(s.asked).toHaveLength(2);
 
     s.heal();
-    const first = shippedWalkerFiles(s.fetchFn);
+    const first = files.get();
     expect(first).not.toBe(failed);
     const [w, m] = await Promise.all([first.run, first.motion]);
     expect(s.asked).toHaveLength(4);
@@ -59,7 +54,7 @@ describe('shippedWalkerFiles', () => {
     expect(m).not.toBeNull();
     expect(knownMotion(w, m)?.poses.byteLength).toBe(poses.byteLength);
 
-    const again = shippedWalkerFiles(s.fetchFn);
+    const again = files.get();
     expect(again).toBe(first);
     expect(await again.run).toBe(w);
     expect(s.asked).toHaveLength(4);

@@ -14,11 +14,10 @@ import { renderRunsTable } from './runs-table.ts';
 import {
   knownMotion,
   loadWalkerRun,
-  prefetchWalker,
   SHIPPED_RUNS,
-  shippedWalkerFiles,
   storeWalker,
   warmEngine,
+  WalkerFiles,
   type ShippedRunKey,
 } from './watch-walker.ts';
 import { mountLinks, type Links } from '../share/links.ts';
@@ -75,6 +74,8 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     for (const tr of Array.from(list.querySelectorAll('.run-open'))) tr.classList.remove('run-open');
   });
 
+  /** The shipped walker's files, fetched once for this page (watch-walker.ts). */
+  const walkerFiles = new WalkerFiles();
   let replay: ReplayView | null = null;
   let runs: RunSummary[] = [];
 
@@ -190,7 +191,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
     const view = replayView();
     view.showPending(name, `loading ${file} …`);
     // Another candidate than its best (a link to one): no shipped motion for it.
-    const files = key === 'walker' ? shippedWalkerFiles() : null;
+    const files = key === 'walker' ? walkerFiles.get() : null;
     const run = files?.run ?? loadWalkerRun(fetch, key);
     const motion = files ? await files.motion : null;
     if (motion && !view.el.hidden)
@@ -237,7 +238,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
 
   // The walker's files are read before the click asks for them (most visitors' first look), and
   // its first second simulated once so the check does not pay the engine's first-episode cost.
-  if (doc.defaultView) prefetchWalker(doc.defaultView, (w) => void warmEngine(ctx.pool, w));
+  if (doc.defaultView) walkerFiles.prefetch(doc.defaultView, (w) => void warmEngine(ctx.pool, w));
   const listed = refresh();
   // The address opens what it names (share/links.ts): a shipped run at once (it does not need the
   // listing), a run file or a stored run once the library is listed; the header's links go through it.

@@ -6,7 +6,7 @@
  * like any imported run; the candidate's recorded motion ships too (assets/walker-poses.*, see
  * scripts/walker-poses.ts), so the walker moves the moment it is asked for while the check runs.
  * The run is also stored in the runs library (once), in the background. The walker's files are
- * fetched while the page is idle, before anyone asks (prefetchWalker).
+ * fetched while the page is idle, before anyone asks (WalkerFiles.prefetch).
  */
 import { FRAME_FLOATS } from '../../core/body/pose.ts';
 import { decodeGenome, parseRunFile, type RunFile } from '../../core/runfile/index.ts';
@@ -83,43 +83,44 @@ export async function loadWalkerMotion(fetchFn: typeof fetch = fetch): Promise<S
 }
 
 /**
- * The walker's two files, fetched and read once per page: at an idle moment after the page has
- * loaded (prefetchWalker), so a click finds them here instead of waiting for the network and the
- * run file's validation on a busy main thread. A failed fetch is forgotten, so the next click
- * tries again (and reports what went wrong).
+ * The walker's two files, fetched and read once per page (mountRuns holds one of these): at an
+ * idle moment after the page has loaded (prefetch), so a click finds them here instead of
+ * waiting for the network and the run file's validation on a busy main thread. A failed fetch is
+ * forgotten, so the next click tries again (and reports what went wrong).
  */
-let walkerFiles: { run: Promise<Walker>; motion: Promise<ShippedMotion | null> } | null = null;
+export class WalkerFiles {
+  private files: { run: Promise<Walker>; motion: Promise<ShippedMotion | null> } | null = null;
 
-export function shippedWalkerFiles(fetchFn: typeof fetch = fetch): {
-  run: Promise<Walker>;
-  motion: Promise<ShippedMotion | null>;
-} {
-  if (walkerFiles) return walkerFiles;
-  const files = { run: loadWalkerRun(fetchFn, 'walker'), motion: loadWalkerMotion(fetchFn) };
-  walkerFiles = files;
-  const forget = () => {
-    if (walkerFiles === files) walkerFiles = null;
-  };
-  files.run.catch(forget);
-  void files.motion.then((m) => {
-    if (!m) forget();
-  });
-  return files;
-}
+  constructor(private readonly fetchFn: typeof fetch = (...a) => fetch(...a)) {}
 
-/**
- * Fetches the walker's files when the page is idle (or 3 s after the page asks, at the latest),
- * then hands the run to `ready` (warmEngine: the first episode a fresh engine runs is its slowest).
- */
-export function prefetchWalker(
-  win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window,
-  ready: (w: Walker) => void = () => {},
-): void {
-  const go = () => {
-    shippedWalkerFiles().run.then(ready, () => {});
-  };
-  if (win.requestIdleCallback) win.requestIdleCallback(go, { timeout: 3000 });
-  else win.setTimeout(go, 1000);
+  get(): { run: Promise<Walker>; motion: Promise<ShippedMotion | null> } {
+    if (this.files) return this.files;
+    const files = { run: loadWalkerRun(this.fetchFn, 'walker'), motion: loadWalkerMotion(this.fetchFn) };
+    this.files = files;
+    const forget = () => {
+      if (this.files === files) this.files = null;
+    };
+    files.run.catch(forget);
+    void files.motion.then((m) => {
+      if (!m) forget();
+    });
+    return files;
+  }
+
+  /**
+   * Fetches the files when the page is idle (or 3 s after the page asks, at the latest), then
+   * hands the run to `ready` (warmEngine: the first episode a fresh engine runs is its slowest).
+   */
+  prefetch(
+    win: Pick<Window, 'setTimeout'> & Partial<Pick<Window, 'requestIdleCallback'>> = window,
+    ready: (w: Walker) => void = () => {},
+  ): void {
+    const go = () => {
+      this.get().run.then(ready, () => {});
+    };
+    if (win.requestIdleCallback) win.requestIdleCallback(go, { timeout: 3000 });
+    else win.setTimeout(go, 1000);
+  }
 }
 
 /** Simulated seconds of the walker's task that warmEngine runs. */
