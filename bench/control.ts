@@ -4,7 +4,7 @@
  * candidate 60 times a simulated second. Reported as ns per control step (median of rounds).
  */
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createActionFrame } from '../src/core/control/controller.ts';
 import { createSensors, type Sensors } from '../src/core/control/controller.ts';
 import { getEncoding } from '../src/core/control/encodings.ts';
@@ -14,12 +14,14 @@ import { POSE_STRIDE, FRAME_FLOATS } from '../src/core/body/pose.ts';
 import { readFileSync } from 'node:fs';
 import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
 
+let engine: Engine;
+
 /** Sensor frames from the recorded poses of examples/walker.json's best (velocities by differences). */
 function sensorFrames(): { task: ReturnType<typeof resolveTask>; genome: Float32Array; frames: Sensors[] } {
   const run = parseRunFile(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8'));
   const genome = decodeGenome(run.best[0].genome);
   const task = run.config.task;
-  const rec = evaluate(genome, task, { record: true });
+  const rec = evaluate(genome, task, engine, { record: true });
   const n = Math.floor(rec.poses.length / FRAME_FLOATS) - 1;
   const frames: Sensors[] = [];
   for (let f = 1; f < n; f++) {
@@ -46,7 +48,7 @@ function sensorFrames(): { task: ReturnType<typeof resolveTask>; genome: Float32
 }
 
 export async function benchControl(): Promise<void> {
-  await initPhysics();
+  engine = await loadEngine();
   const { task, genome, frames } = sensorFrames();
   const out = createActionFrame();
   const rounds: number[] = [];

@@ -30,10 +30,12 @@ import { decodeGenome } from '../src/core/runfile/index.ts';
 import { emptyGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { judgeEpisodes, judgeProblems } from '../src/core/scenario/judging.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { plotSvg, type Series } from './evolve-plot.ts';
+
+let engine: Engine;
 
 interface Options {
   tasks: string[];
@@ -248,7 +250,7 @@ function judgeBest(run: RunFile): { judged: string; pushes: string } {
     survived = 0,
     pushed = 0;
   for (const e of judgeEpisodes(run.config.task, BENCH_PUSH_SEEDS)) {
-    const r = evaluate(genome, e.task);
+    const r = evaluate(genome, e.task, engine);
     all++;
     if (judgeProblems(e.kind, r.gait, r.quality ?? emptyGaitQuality()).length === 0) passed++;
     if (e.kind === 'pushed') {
@@ -327,7 +329,7 @@ async function main(argv: readonly string[]): Promise<number> {
   }
   const runsDir = join(o.out, 'runs');
   mkdirSync(runsDir, { recursive: true });
-  await initPhysics();
+  engine = await loadEngine();
   const pool = createNodePool(o.workers);
   const rows: RunRow[] = [];
   const series: Series[] = [];
@@ -347,7 +349,7 @@ async function main(argv: readonly string[]): Promise<number> {
       for (const strategy of o.strategies.filter((x) => TASK_BUDGETS[task]?.strategies?.includes(x) ?? true)) {
         for (const seed of o.seeds) {
           const config = suiteConfig(o, task, strategy);
-          const run = newRunFile(config, seed, { engine: engineId(), createdAt: new Date().toISOString() });
+          const run = newRunFile(config, seed, { engine: engine.id, createdAt: new Date().toISOString() });
           const s: Series = { task, strategy, seed, points: [] };
           let evaluations = 0;
           const cpu0 = process.cpuUsage(),

@@ -27,13 +27,15 @@ import { FarmEvaluator, farmRunId } from '../src/farm/coordinator.ts';
 import { encodeResult, QUEUE } from '../src/farm/protocol.ts';
 import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
 import { LOCK_DURATION_MS, STALLED_INTERVAL_MS } from '../src/farm/worker.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from '../tests/farm-helper.ts';
 import { startRedis, type RedisServer } from '../tests/redis-helper.ts';
 import { median, now } from './stats.ts';
 import { FarmTrace, latencySummary, type GenerationTiming } from './farm-trace.ts';
+
+let engine: Engine;
 
 const print = (s: string) => console.log(s);
 
@@ -42,7 +44,7 @@ function config(population: number, generations: number, episodeSeconds: number)
 }
 
 function freshRun(cfg: RunConfig, seed: number): RunFile {
-  return newRunFile(cfg, seed, { engine: engineId(), createdAt: '2026-01-01T00:00:00.000Z' });
+  return newRunFile(cfg, seed, { engine: engine.id, createdAt: '2026-01-01T00:00:00.000Z' });
 }
 
 async function farmWith(redis: RedisServer, run: RunFile, slots: number): Promise<FarmEvaluator> {
@@ -230,7 +232,7 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
   const client = new Redis(redis.port, '127.0.0.1');
   await client.set(
     'ragdoll-ga:worker:bench',
-    JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engines: [engineId()] }),
+    JSON.stringify({ host: 'bench', pid: 1, slots: 500, app: `${APP_NAME}@${APP_VERSION}`, engines: [engine.id] }),
     'EX',
     600,
   );
@@ -259,7 +261,7 @@ async function benchThroughput(redis: RedisServer): Promise<void> {
 }
 
 export async function benchFarm(which?: string): Promise<void> {
-  await initPhysics();
+  engine = await loadEngine();
   const redis = await startRedis();
   try {
     if (!which || which === 'overhead') await benchOverhead(redis);

@@ -22,7 +22,7 @@
  */
 import { execSync } from 'node:child_process';
 import { loadavg } from 'node:os';
-import { ENGINE_BUILDS, buildRagdoll, initPhysics } from '../src/sim/engines.ts';
+import { ENGINE_BUILDS, loadEngine, type Engine } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask, type SolverConfig, type TaskConfig } from '../src/core/task.ts';
 import { episodeSteps, randomGenome } from '../src/core/control/encodings.ts';
@@ -126,9 +126,9 @@ export interface PhysicsBench {
 
 const cpuMs = (c: NodeJS.CpuUsage): number => (c.user + c.system) / 1000;
 
-/** CPU µs per step of a bare ragdoll on the active build: no evaluate() bookkeeping, torques straight from a table. */
-function rawStepUs(task: TaskConfig, torques: Float32Array | null): number {
-  const sim = buildRagdoll(task);
+/** CPU µs per step of a bare ragdoll on a build: no evaluate() bookkeeping, torques straight from a table. */
+function rawStepUs(engine: Engine, task: TaskConfig, torques: Float32Array | null): number {
+  const sim = engine.buildRagdoll(task);
   const steps = episodeSteps(task);
   const v = { x: 0, y: 0, z: 0 };
   const c0 = process.cpuUsage();
@@ -149,9 +149,9 @@ function rawStepUs(task: TaskConfig, torques: Float32Array | null): number {
   return us;
 }
 
-function episodeMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
+function episodeMsPerSimSecond(engine: Engine, genome: Float32Array, task: TaskConfig): number {
   const c0 = process.cpuUsage();
-  const r = evaluate(genome, task);
+  const r = evaluate(genome, task, engine);
   return cpuMs(process.cpuUsage(c0)) / (r.steps / task.stepHz);
 }
 
@@ -192,7 +192,7 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
   const log = opts.log ?? (() => {});
   const commit = measuredCommit();
   const builds = ENGINE_BUILDS.map((b) => b.package);
-  await Promise.all(builds.map((b) => initPhysics(b)));
+  const engines = await Promise.all(builds.map((b) => loadEngine(b)));
   const rng = Rng.from(1, 'bench');
   const cases = SETUPS.filter((s) => !opts.setups || opts.setups.includes(s.key)).map(({ key, label, over }) => {
     const task = resolveTask({ ...over, episodeSeconds: EPISODE_SECONDS, endOnFall: false });
@@ -211,14 +211,14 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
   const setup = mujocoSetup();
   log(`MuJoCo: ${'line' in setup ? setup.line : setup.error}`);
   // Warm-up: the first episodes in a process run several times slower while WASM code is tiered up.
-  for (const build of builds) {
-    await initPhysics(build);
+  builds.forEach((build, b) => {
+    const engine = engines[b];
     for (const c of cases) {
-      episodeMsPerSimSecond(c.genomes[0], c.task);
-      if (build === NEW_BUILD && c.cheap) episodeMsPerSimSecond(c.genomes[0], c.cheap);
-      if (build === OLD_BUILD) episodeMsPerSimSecond(c.genomes[0], c.before);
+      episodeMsPerSimSecond(engine, c.genomes[0], c.task);
+      if (build === NEW_BUILD && c.cheap) episodeMsPerSimSecond(engine, c.genomes[0], c.cheap);
+      if (build === OLD_BUILD) episodeMsPerSimSecond(engine, c.genomes[0], c.before);
     }
-  }
+  });
   const mujoco: Array<number | null> = [];
   let mujocoLine = 'error' in setup ? setup.error : '';
   const loads: number[] = [];
@@ -233,11 +233,11 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
         mujocoLine = 'error' in m ? m.error : m.line;
       }
       const b = order[k];
-      await initPhysics(builds[b]);
+      const engine = engines[b];
       for (const c of cases) {
-        c.builds[b].push(episodeMsPerSimSecond(c.genomes[r], c.task));
-        if (builds[b] === NEW_BUILD && c.cheap) c.cheapMs.push(episodeMsPerSimSecond(c.genomes[r], c.cheap));
-        if (builds[b] === OLD_BUILD) c.old.push(episodeMsPerSimSecond(c.genomes[r], c.before));
+        c.builds[b].push(episodeMsPerSimSecond(engine, c.genomes[r], c.task));
+        if (builds[b] === NEW_BUILD && c.cheap) c.cheapMs.push(episodeMsPerSimSecond(engine, c.genomes[r], c.cheap));
+        if (builds[b] === OLD_BUILD) c.old.push(episodeMsPerSimSecond(engine, c.genomes[r], c.before));
       }
     }
     log(
@@ -261,14 +261,14 @@ export async function benchPhysics(opts: PhysicsOptions = {}): Promise<PhysicsBe
     mujoco,
     mujocoSetup: setup,
     mujocoLine,
-    raw: opts.raw === false ? null : await rawFloor(builds, Math.min(rounds, 5), rng),
+    raw: opts.raw === false ? null : rawFloor(engines, Math.min(rounds, 5), rng),
     loads,
     commit,
   };
 }
 
 /** The raw floor per build, for the thesis's walking task (torques), interleaved across builds. */
-async function rawFloor(builds: string[], reps: number, rng: Rng): Promise<PhysicsBench['raw']> {
+function rawFloor(builds: readonly Engine[], reps: number, rng: Rng): PhysicsBench['raw'] {
   const task = resolveTask({ preset: 'walk-thesis', episodeSeconds: EPISODE_SECONDS, endOnFall: false });
   const steps = episodeSteps(task);
   // Random impulses of the same size the torque encoding applies (up to ~0.5 N·m·s per step).
@@ -276,19 +276,14 @@ async function rawFloor(builds: string[], reps: number, rng: Rng): Promise<Physi
   for (let i = 0; i < torques.length; i++) torques[i] = rng.range(-0.3, 0.3);
   const genomes = Array.from({ length: reps }, () => randomGenome(task, rng));
   const got = builds.map(() => ({ zero: [] as number[], rand: [] as number[], evalUs: [] as number[] }));
-  for (const b of builds) {
-    await initPhysics(b);
-    rawStepUs(task, torques);
-  }
+  for (const b of builds) rawStepUs(b, task, torques);
   for (let r = 0; r < reps; r++) {
     for (let i = 0; i < builds.length; i++) {
-      await initPhysics(builds[i]);
-      got[i].zero.push(rawStepUs(task, null));
-      got[i].rand.push(rawStepUs(task, torques));
-      got[i].evalUs.push((episodeMsPerSimSecond(genomes[r], task) * task.episodeSeconds * 1000) / steps);
+      got[i].zero.push(rawStepUs(builds[i], task, null));
+      got[i].rand.push(rawStepUs(builds[i], task, torques));
+      got[i].evalUs.push((episodeMsPerSimSecond(builds[i], genomes[r], task) * task.episodeSeconds * 1000) / steps);
     }
   }
-  await initPhysics(NEW_BUILD);
   return got.map((g) => ({ zeroUs: median(g.zero), randomUs: median(g.rand), evaluateUs: median(g.evalUs) }));
 }
 

@@ -9,8 +9,10 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
+
+let engine: Engine;
 
 export interface PoolBench {
   genomes: number;
@@ -52,8 +54,8 @@ export async function benchPool(
   const rng = Rng.from(1, 'bench-pool');
   const genomes = Array.from({ length: n }, () => randomGenome(task, rng));
 
-  await initPhysics();
-  evaluate(genomes[0], task); // warm the in-process JIT too
+  engine = await loadEngine();
+  evaluate(genomes[0], task, engine); // warm the in-process JIT too
   const one = createNodePool(1);
   const two = createNodePool(2);
   const times = { inProcess: [] as number[], oneWorker: [] as number[], twoWorkers: [] as number[] };
@@ -70,7 +72,7 @@ export async function benchPool(
     for (let r = 0; r < repeats; r++) {
       let t = performance.now();
       let c = process.cpuUsage();
-      for (const g of genomes) evaluate(g, task);
+      for (const g of genomes) evaluate(g, task, engine);
       times.inProcess.push(performance.now() - t);
       cpu.inProcess.push(cpuMs(c));
       t = performance.now();

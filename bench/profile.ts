@@ -8,11 +8,13 @@
  * queries, JS<->WASM crossings). For the function-level view run it under
  * `node --import tsx --cpu-prof bench/profile.ts ...`, which names the WASM functions by index.
  */
-import { initPhysics, RAPIER } from '../src/sim/engines.ts';
+import { loadEngine, type Engine, rapierModule } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
+
+let engine: Engine;
 
 export const PROFILE_SETUPS: Record<string, object> = {
   walk: { preset: 'walk', endOnFall: false },
@@ -39,7 +41,7 @@ type Phase = (typeof PHASES)[number];
 function hookPipeline(): Record<Phase, number> & { calls: number } {
   const sums = Object.fromEntries(PHASES.map((p) => [p, 0])) as Record<Phase, number> & { calls: number };
   sums.calls = 0;
-  const w = new RAPIER.World({ x: 0, y: -9.81, z: 0 });
+  const w = new (rapierModule(engine).World)({ x: 0, y: -9.81, z: 0 });
   const proto = Object.getPrototypeOf(w.physicsPipeline.raw) as Record<string, (...a: unknown[]) => unknown>;
   w.free();
   const step = proto.step;
@@ -57,15 +59,15 @@ const name = process.argv[2] ?? 'walk';
 const episodes = Number(process.argv[3] ?? 10);
 const extra = process.argv[4] ? JSON.parse(process.argv[4]) : {};
 if (!PROFILE_SETUPS[name]) throw new Error(`unknown setup "${name}" (${Object.keys(PROFILE_SETUPS).join(', ')})`);
-await initPhysics(process.env.ENGINE || undefined);
+engine = await loadEngine(process.env.ENGINE || undefined);
 const task = resolveTask({ ...PROFILE_SETUPS[name], ...extra, episodeSeconds: 10 });
 const rng = Rng.from(1, 'bench');
 const genomes = Array.from({ length: episodes }, () => randomGenome(task, rng));
-evaluate(genomes[0], task);
+evaluate(genomes[0], task, engine);
 const sums = process.env.NO_HOOK ? null : hookPipeline();
 const t0 = performance.now();
 let steps = 0;
-for (const g of genomes) steps += evaluate(g, task).steps;
+for (const g of genomes) steps += evaluate(g, task, engine).steps;
 const ms = performance.now() - t0;
 console.log(
   `${name} ${JSON.stringify(extra)}: ${(ms / (steps / task.stepHz)).toFixed(2)} ms per simulated second, ${((ms * 1000) / steps).toFixed(1)} µs per step over ${episodes} episodes`,

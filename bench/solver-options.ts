@@ -9,7 +9,7 @@
  * settings with some fields replaced.
  */
 import { readFileSync } from 'node:fs';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { randomGenome } from '../src/core/control/encodings.ts';
@@ -18,6 +18,8 @@ import { JOINTS } from '../src/core/body/model.ts';
 import { decodeGenome } from '../src/core/runfile/codec.ts';
 import { jointSeparation } from '../tests/fixtures/pose-math.ts';
 import { median } from './stats.ts';
+
+let engine: Engine;
 
 type Over = Record<string, unknown>;
 const VARIANTS: Array<[string, Over]> = [
@@ -77,7 +79,7 @@ function withSolver(task: TaskConfig, over: Over): TaskConfig {
 
 function cpuMsPerSimSecond(genome: Float32Array, task: TaskConfig): number {
   const c0 = process.cpuUsage();
-  const r = evaluate(genome, task);
+  const r = evaluate(genome, task, engine);
   const c = process.cpuUsage(c0);
   return (c.user + c.system) / 1000 / (r.steps / task.stepHz);
 }
@@ -87,7 +89,7 @@ function gaps(episodes: Array<{ task: object; seeds: number[] }>, over: Over): {
   for (const e of episodes) {
     const task = withSolver(resolveTask({ ...e.task, episodeSeconds: 3 }), over);
     for (const seed of e.seeds) {
-      const r = evaluate(randomGenome(task, Rng.from(seed)), task, { record: true });
+      const r = evaluate(randomGenome(task, Rng.from(seed)), task, engine, { record: true });
       for (let f = 1; f < r.poses.length / FRAME_FLOATS; f++) {
         let worst = 0;
         for (const j of JOINTS) worst = Math.max(worst, jointSeparation(r.poses, f, j));
@@ -100,7 +102,7 @@ function gaps(episodes: Array<{ task: object; seeds: number[] }>, over: Over): {
 }
 
 const rounds = Number(process.argv[2] ?? 5);
-await initPhysics();
+engine = await loadEngine();
 const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8'));
 const walkerGenome = decodeGenome(walker.best[0].genome);
 const rng = Rng.from(1, 'bench');
@@ -125,7 +127,7 @@ for (const [label, setup, hard] of SETUPS) {
     if (label.startsWith('walking')) {
       // The run file's task as stored (resolveTask would merge today's walk preset into it).
       const t = withSolver(walker.config.task as TaskConfig, over);
-      const w = evaluate(walkerGenome, t);
+      const w = evaluate(walkerGenome, t, engine);
       row['walker fitness'] = w.fitness.toFixed(3);
       row['walker gait'] = `${w.gait.distance.toFixed(2)} m, ${w.gait.steps} steps`;
     }

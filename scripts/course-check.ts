@@ -11,7 +11,9 @@ import { decodeGenome, parseRunFile, rebuildGenome } from '../src/core/runfile/i
 import { GAIT_EVERY, GAIT_FRAME, GF } from '../src/core/fitness/gait-report.ts';
 import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
+
+let engine: Engine;
 
 const argv = process.argv.slice(2);
 const file = argv.find((a, i) => !a.startsWith('--') && !(i > 0 && argv[i - 1].startsWith('--')));
@@ -30,8 +32,8 @@ async function main(): Promise<void> {
     c = opt('candidate');
   const genome = g !== null && c !== null ? rebuildGenome(run, g, c) : decodeGenome(run.best[0].genome);
   const task = run.config.task;
-  await initPhysics(run.engine);
-  const r = evaluate(genome, task, { record: true });
+  engine = await loadEngine(run.engine);
+  const r = evaluate(genome, task, engine, { record: true });
   const tr = r.gaitTrace,
     frames = tr.contacts.length;
   const zones = [...(task.waypoints ?? []), task.target];

@@ -18,12 +18,14 @@ import { runEvolution } from '../src/core/search/driver.ts';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { newRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { FarmEvaluator, farmRunId } from '../src/farm/coordinator.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate, type Evaluator } from '../src/workers/evaluator.ts';
 import { FarmTrace, latencySummary, timingTable } from '../bench/farm-trace.ts';
 import { kill, startWorkerProcess } from '../tests/farm-helper.ts';
 import { startRedis } from '../tests/redis-helper.ts';
+
+let engine: Engine;
 
 const argv = process.argv.slice(2);
 const arg = (name: string, dflt: number): number => {
@@ -45,9 +47,9 @@ const redisArg = argv.includes('--redis') ? argv[argv.indexOf('--redis') + 1] : 
 
 // The default task (the CLI's: the reach preset) at a population the farm splits into several jobs per worker.
 const cfg = resolveRunConfig({ task: episode ? { episodeSeconds: episode } : {}, ga: { population, generations } });
-await initPhysics();
+engine = await loadEngine();
 const fresh = (createdAt: string, gens = generations): RunFile =>
-  newRunFile({ ...cfg, ga: { ...cfg.ga, generations: gens } }, seed, { engine: engineId(), createdAt });
+  newRunFile({ ...cfg, ga: { ...cfg.ga, generations: gens } }, seed, { engine: engine.id, createdAt });
 
 /** CPU seconds (user + system) of each thread of a process, from /proc: the first is the main thread. */
 function threadCpu(pid: number): number[] {

@@ -11,7 +11,9 @@ import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
 import { PART, PARTS, type PartName } from '../src/core/body/model.ts';
 import { FRAME_FLOATS, POSE_STRIDE } from '../src/core/body/pose.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
+
+let engine: Engine;
 
 const PX_PER_M = 90;
 const MARGIN = 20;
@@ -130,8 +132,8 @@ async function main(): Promise<void> {
   const g = a.generation ?? best.generation,
     i = a.candidate ?? best.candidate;
   const genome = a.generation === null ? decodeGenome(best.genome) : rebuildGenome(run, g, i);
-  await initPhysics(run.engine);
-  const r = evaluate(genome, run.config.task, { record: true });
+  engine = await loadEngine(run.engine);
+  const r = evaluate(genome, run.config.task, engine, { record: true });
   // Episode frames, then the judging second (its frame 0 repeats the episode's last pose).
   const frames = r.poses.length / FRAME_FLOATS,
     extra = Math.max(0, r.extraPoses.length / FRAME_FLOATS - 1);

@@ -14,7 +14,9 @@ import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
 import { PART } from '../src/core/body/model.ts';
 import { POSE_STRIDE } from '../src/core/body/pose.ts';
 import { LiveSession } from '../src/sim/live-session.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
+
+let engine: Engine;
 
 const argv = process.argv.slice(2);
 const VALUED = new Set(['speed', 'newtons', 'tries', 'flag-distance', 'scenario', 'seconds']);
@@ -57,10 +59,10 @@ function heading(pose: Float32Array): { x: number; z: number } {
 async function main(): Promise<void> {
   const run = parseRunFile(readFileSync(file, 'utf8'), file);
   const genome = decodeGenome(run.best[0].genome);
-  await initPhysics(run.engine);
+  engine = await loadEngine(run.engine);
   const hz = run.config.task.stepHz;
   const open = (): LiveSession => {
-    const s = new LiveSession(genome, run.config.task, scenario);
+    const s = new LiveSession(engine, genome, run.config.task, scenario);
     if (speedArg !== undefined) s.steer(null, speedArg === 'off' ? null : Number(speedArg));
     return s;
   };

@@ -13,12 +13,13 @@
  */
 import { readFileSync } from 'node:fs';
 import { decodeGenome, parseRunFile, rebuildGenome } from '../src/core/runfile/index.ts';
-import { createActionFrame, getEncoding } from '../src/core/control/encodings.ts';
+import { getEncoding } from '../src/core/control/encodings.ts';
 import { createSensors } from '../src/core/control/controller.ts';
 import { PART, STANDING_HEAD_Y } from '../src/core/body/model.ts';
 import { UPRIGHT_FRACTION } from '../src/core/fitness/gait-report.ts';
-import { evaluate, readSensors } from '../src/sim/evaluate.ts';
-import { buildRagdoll, initPhysics } from '../src/sim/engines.ts';
+import { evaluate } from '../src/sim/evaluate.ts';
+import { loadEngine } from '../src/sim/engines.ts';
+import { Episode } from '../src/sim/episode.ts';
 import type { TaskConfig } from '../src/core/task.ts';
 import { scenarioTasks } from '../src/core/scenario/scenarios.ts';
 
@@ -70,10 +71,10 @@ async function main(): Promise<void> {
   if (o.has('iterations')) task = { ...task, solverIterations: Number(o.get('iterations')) };
   if (o.has('pgs-iterations'))
     task = { ...task, solver: { ...task.solver!, pgsIterations: Number(o.get('pgs-iterations')) } };
-  await initPhysics(run.engine);
+  const engine = await loadEngine(run.engine);
   // The recorded score, and the same candidate's gait report held for `seconds` (evaluate's own).
-  const judged = evaluate(genome, base),
-    held = evaluate(genome, task);
+  const judged = evaluate(genome, base, engine),
+    held = evaluate(genome, task, engine);
   console.log(
     `${file}: fitness ${judged.fitness.toFixed(4)} (recorded ${run.best[0].fitness.toFixed(4)}); target (${base.target.x}, ${base.target.z}) r ${base.target.radius}; standRadius ${(base.encoding as { standRadius?: number }).standRadius}; targetSpeed ${(base.encoding as { targetSpeed?: number }).targetSpeed}; solver ${task.solverIterations} iterations ${JSON.stringify(task.solver ?? {})}`,
   );
@@ -81,12 +82,12 @@ async function main(): Promise<void> {
     `held ${seconds} s by evaluate(): fitness ${held.fitness.toFixed(4)}, upright ${held.gait.upright}${held.gait.upright ? '' : `, fell at ${(held.gait.fallSeconds ?? held.gait.seconds).toFixed(2)} s`}, ${held.steps} steps simulated`,
   );
 
-  const rw = buildRagdoll(task);
   const enc = getEncoding(task.encoding.name);
   const controller = enc.controller(genome, task);
+  const episode = new Episode(engine, task, controller),
+    rw = episode.sim;
   const peek = controller as unknown as Peek;
-  const sensors = createSensors(),
-    frame = createActionFrame();
+  const sensors = createSensors();
   const hz = task.stepHz,
     total = Math.round(seconds * hz) + hz,
     printEvery = Math.max(1, Math.round(every * hz));
@@ -113,10 +114,8 @@ async function main(): Promise<void> {
       '   t  state    sw  footL (x, z)    footR (x, z)    feet apart  com-mid fwd/side  v fwd  cp-front  torso°  head  pelvis→flag',
     );
   for (let s = 0; s < total; s++) {
+    episode.step();
     if (s % controller.period === 0) {
-      sensors.step = s;
-      readSensors(rw, sensors);
-      if (controller.control(sensors, frame)) rw.setMotorTargets(frame.target);
       if (peek.state !== lastState) {
         if (lastState === 2 && peek.state !== 2) stepOuts++;
         if (peek.state === 2) {
@@ -126,7 +125,6 @@ async function main(): Promise<void> {
         lastState = peek.state;
       }
     }
-    rw.step();
     const fl = rw.bodies[PART.footL].translation(),
       fr = rw.bodies[PART.footR].translation();
     // Creep: how far the feet slide while it stands in double support (both feet touching).
@@ -149,7 +147,7 @@ async function main(): Promise<void> {
     }
     if (fellAt < 0 && head.y < fallY) fellAt = (s + 1) / hz;
     if ((s + 1) % printEvery === 0 || (fellAt > 0 && fellAt === (s + 1) / hz)) {
-      readSensors(rw, sensors);
+      episode.readSensors(sensors);
       const com = sensors.com,
         v = sensors.comVel;
       // The heading frame: the pelvis's forward direction on the ground.
@@ -196,7 +194,7 @@ async function main(): Promise<void> {
     }
     if (fellAt > 0 && (s + 1) / hz > fellAt + 1) break;
   }
-  rw.free();
+  episode.close();
   if (standFrom && standTo) {
     const [t0, lx0, lz0, rx0, rz0, px0, pz0, h0] = standFrom,
       [t1, lx1, lz1, rx1, rz1, px1, pz1, h1] = standTo;

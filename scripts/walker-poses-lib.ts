@@ -2,15 +2,17 @@
 import { FRAME_FLOATS } from '../src/core/body/pose.ts';
 import { decodeGenome, parseRunFile } from '../src/core/runfile/index.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { playedPoses, type ShippedPosesMeta } from '../src/app/model/replay-poses.ts';
+
+let engine: Engine;
 
 export async function walkerPoses(runText: string): Promise<{ meta: ShippedPosesMeta; bytes: Uint8Array }> {
   const run = parseRunFile(runText, 'walker.json');
   const best = run.best[0];
   if (!best) throw new Error('walker.json has no best candidate');
-  await initPhysics(run.engine);
-  const r = evaluate(decodeGenome(best.genome), run.config.task, { record: true });
+  engine = await loadEngine(run.engine);
+  const r = evaluate(decodeGenome(best.genome), run.config.task, engine, { record: true });
   if (r.fitness !== best.fitness)
     throw new Error(`walker.json: its best re-simulates to ${r.fitness}, not ${best.fitness}`);
   const p = playedPoses(r);

@@ -13,11 +13,13 @@ import {
   type Speed,
 } from '../src/app/model/evolve-controller.ts';
 import { FRAME_FLOATS, evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { randomGenome, episodeSteps } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
+
+let engine: Engine;
 
 const pool = createNodePool(1);
 afterAll(() => pool.close());
@@ -77,13 +79,13 @@ async function runController(
 
 describe('live evolution controller', () => {
   it('recording poses does not change the physics: same result with and without', async () => {
-    await initPhysics();
+    engine = await loadEngine();
     // The whole episode, fall or not (the reach preset ends an episode at a fall): every step recorded.
     const task = { ...config.task, endOnFall: false };
     for (let k = 0; k < 3; k++) {
       const g = randomGenome(task, Rng.from(k, 'app-recording'));
-      const plain = evaluate(g, task);
-      const rec = evaluate(g, task, { record: true });
+      const plain = evaluate(g, task, engine);
+      const rec = evaluate(g, task, engine, { record: true });
       expect(stripPoses(rec)).toEqual(stripPoses(plain));
       expect(Object.is(rec.fitness, plain.fitness)).toBe(true);
       expect(rec.poses.length).toBe((rec.steps + 1) * FRAME_FLOATS);

@@ -8,7 +8,7 @@ import { newRunFile, type RunFile } from '../src/core/runfile/runfile.ts';
 import { EvolveController } from '../src/app/model/evolve-controller.ts';
 import { engineHelp, engineOptions, parseEngineChoice } from '../src/app/model/engine-choice.ts';
 import { defaultValues, FIELD_BY_ID, presetValues, validateForm } from '../src/app/model/form-model.ts';
-import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, engineId, enginePackage, initPhysics } from '../src/sim/engines.ts';
+import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, loadEngine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 
@@ -117,10 +117,8 @@ describe('a run started on a chosen build', () => {
   }
 
   it('records the id the workers report and evolves on that build, bit for bit as the driver does', async () => {
-    await initPhysics(OTHER);
-    const otherId = engineId();
-    await initPhysics(DEFAULT_ENGINE_PACKAGE);
-    const defaultId = engineId();
+    const otherId = (await loadEngine(OTHER)).id;
+    const defaultId = (await loadEngine(DEFAULT_ENGINE_PACKAGE)).id;
 
     const other = await startRun(OTHER);
     expect(other.engine).toBe(otherId);

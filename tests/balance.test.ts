@@ -3,7 +3,7 @@
  * world-frame swing hip with foot-placement feedback, and exact angles.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import {
   BALANCE_PARAMS,
@@ -19,6 +19,8 @@ import { atan2 } from '../src/core/util/exact-math.ts';
 import { PART, PART_COUNT, PARTS } from '../src/core/body/model.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
+
+let engine: Engine;
 
 const task = resolveTask({ preset: 'walk' });
 const idx = (name: string) => BALANCE_PARAMS.findIndex((p) => p.name === name);
@@ -163,15 +165,15 @@ describe('balance encoding', () => {
 
   describe('in the simulator', () => {
     beforeAll(async () => {
-      await initPhysics();
+      engine = await loadEngine();
     });
 
     it('early termination: a fallen episode stops at the fall and keeps exactly the fitness it earned', () => {
       // An initial genome that takes a step before it falls (seed 2 is the first such; seed 1 does not step).
       const g = randomGenome(task, Rng.from(2, 'early-termination'));
-      const full = evaluate(g, { ...task, endOnFall: false });
+      const full = evaluate(g, { ...task, endOnFall: false }, engine);
       expect(full.gait.fallSeconds).toBeLessThan(task.episodeSeconds);
-      const early = evaluate(g, task);
+      const early = evaluate(g, task, engine);
       expect(full.steps).toBe(task.episodeSeconds * task.stepHz);
       expect(early.steps).toBeLessThan(full.steps);
       expect(early.gait.fallSeconds).toBe(full.gait.fallSeconds);
@@ -186,7 +188,7 @@ describe('balance encoding', () => {
     it('the hand-set STANDING genome stands: upright through a 10 s episode and its judging second, in place, without a step', () => {
       const stand = resolveTask({ preset: 'stand', encoding: { name: 'balance', standRadius: 1000 } });
       expect(stand.episodeSeconds).toBe(10);
-      const r = evaluate(balanceGenome(STANDING), stand);
+      const r = evaluate(balanceGenome(STANDING), stand, engine);
       expect(r.gait.upright).toBe(true);
       expect(r.gait.seconds).toBe(11);
       expect(r.gait.steps).toBe(0);
@@ -195,16 +197,16 @@ describe('balance encoding', () => {
       // What stands is the double-support state with the ankle feedback: without standRadius the
       // same genome walks off and falls, and the nominal genome does not stand either.
       expect(
-        evaluate(balanceGenome(STANDING), { ...stand, encoding: { ...stand.encoding, standRadius: undefined } }).gait
-          .upright,
+        evaluate(balanceGenome(STANDING), { ...stand, encoding: { ...stand.encoding, standRadius: undefined } }, engine)
+          .gait.upright,
       ).toBe(false);
-      expect(evaluate(new Float32Array(BALANCE_PARAM_COUNT), stand).gait.upright).toBe(false);
+      expect(evaluate(new Float32Array(BALANCE_PARAM_COUNT), stand, engine).gait.upright).toBe(false);
     });
 
     it('standRadius absent and 0 are the same episode, bit for bit', () => {
       const g = randomGenome(task, Rng.from(3, 'stand-radius'));
-      const a = evaluate(g, task),
-        b = evaluate(g, { ...task, encoding: { ...task.encoding, standRadius: 0 } });
+      const a = evaluate(g, task, engine),
+        b = evaluate(g, { ...task, encoding: { ...task.encoding, standRadius: 0 } }, engine);
       expect(task.encoding.standRadius).toBeUndefined();
       expect(b.stateHash).toBe(a.stateHash);
       expect(b.fitness).toBe(a.fitness);
@@ -218,9 +220,9 @@ describe('balance encoding', () => {
         pushes: [{ at: 1.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
       });
       const g = randomGenome(walker, Rng.from(5, 'recovery'));
-      const plain = evaluate(g, walker);
+      const plain = evaluate(g, walker, engine);
       const withRec = (recovery: Record<string, number>) =>
-        evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }));
+        evaluate(g, resolveTask({ ...walker, encoding: { ...walker.encoding, recovery } }), engine);
       expect(withRec({}).stateHash).toBe(plain.stateHash);
       const options: Record<string, number>[] = [
         { frame: 1 },

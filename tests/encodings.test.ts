@@ -15,13 +15,15 @@ import { resolveTask } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { createSensors } from '../src/core/control/controller.ts';
 import { geneToAngle } from '../src/core/control/gait.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { jointAngles } from './fixtures/pose-math.ts';
 
+let engine: Engine;
+
 describe('encodings', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   for (const name of ENCODING_NAMES) {
@@ -96,7 +98,7 @@ describe('encodings', () => {
       g[k * geneSize(enc) + PART.forearmL * 3 + 2] = 1; // elbow fully bent: 2.5 rad
       g[k * geneSize(enc) + PART.shinR * 3 + 2] = -0.5; // knee half bent: -1.2 rad
     }
-    const r = evaluate(g, task, { record: true });
+    const r = evaluate(g, task, engine, { record: true });
     const elbow = JOINTS.find((j) => j.child === PART.forearmL)!,
       knee = JOINTS.find((j) => j.child === PART.shinR)!;
     expect(jointAngles(r.poses, 50, elbow)[2]).toBeCloseTo(2.5, 1);

@@ -1,6 +1,6 @@
 // The engine build is data: runs name theirs, and replay, resume and the pool load it again.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, engineId, initPhysics } from '../src/sim/engines.ts';
+import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS, enginePackage, loadEngine } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { randomGenome } from '../src/core/control/encodings.ts';
@@ -26,19 +26,19 @@ describe('engine builds', () => {
   it('new runs use the Rapier SIMD build; every build is known and loads', async () => {
     expect(DEFAULT_ENGINE_PACKAGE).toBe('@dimforge/rapier3d-simd-compat');
     for (const b of ENGINE_BUILDS) {
-      await initPhysics(b.package);
+      const { id } = await loadEngine(b.package);
       // A version as semver spells it, build metadata allowed.
-      expect(engineId()).toMatch(new RegExp(`^${b.package}@\\d+\\.\\d+\\.\\d+(\\+[0-9a-z.+-]+)?$`));
-      expect(enginePackage(engineId())).toBe(b.package);
+      expect(id).toMatch(new RegExp(`^${b.package}@\\d+\\.\\d+\\.\\d+(\\+[0-9a-z.+-]+)?$`));
+      expect(enginePackage(id)).toBe(b.package);
     }
   });
 
   it('each build simulates the same episode the same way every time, and the builds differ', async () => {
     const hashes: string[] = [];
     for (const b of ENGINE_BUILDS) {
-      await initPhysics(b.package);
-      const a = evaluate(genome, task),
-        c = evaluate(genome, task);
+      const engine = await loadEngine(b.package);
+      const a = evaluate(genome, task, engine),
+        c = evaluate(genome, task, engine);
       expect(c).toEqual(a);
       hashes.push(a.stateHash);
     }
@@ -47,17 +47,18 @@ describe('engine builds', () => {
   });
 
   it('refuses unknown builds and versions it does not have, naming them', async () => {
-    await expect(initPhysics('@example/physics@1.0.0')).rejects.toThrow(
+    await expect(loadEngine('@example/physics@1.0.0')).rejects.toThrow(
       /unknown engine build "@example\/physics@1\.0\.0" \(known: @dimforge\/rapier3d-simd-compat, @dimforge\/rapier3d-deterministic-compat\)/,
     );
-    await expect(initPhysics(`${DET}@0.0.1`)).rejects.toThrow(
+    await expect(loadEngine(`${DET}@0.0.1`)).rejects.toThrow(
       /engine @dimforge\/rapier3d-deterministic-compat@0\.0\.1 is not installed/,
     );
   });
 
   it('a run made with the deterministic build replays bit for bit with it, in-process and in a worker', async () => {
     expect(detRun.engine.startsWith(`${DET}@`)).toBe(true);
-    await initPhysics(); // the thread's active build is the default: replay must switch by itself
+    // The default build loaded first: replay must load the run's build by itself.
+    await loadEngine();
     for (const sim of [inProcess, poolSimulator(pool)]) {
       const o = await replayCandidate(detRun, 1, 2, sim);
       expect(o.verdict.reproduced).toBe(true);
@@ -65,16 +66,13 @@ describe('engine builds', () => {
   });
 
   it('the same record replayed on the other build diverges (the build is part of the result)', async () => {
-    await initPhysics(DEFAULT_ENGINE_PACKAGE);
-    const other: RunFile = { ...detRun, engine: engineId() };
-    await initPhysics(DET);
+    const other: RunFile = { ...detRun, engine: (await loadEngine(DEFAULT_ENGINE_PACKAGE)).id };
     const o = await replayCandidate(other, 1, 2, inProcess);
     expect(o.verdict.hashEqual).toBe(false);
   });
 
   it('a call that names a build runs on it; one that names none, on the build new runs use', async () => {
-    await initPhysics(DET);
-    const local = evaluate(genome, task);
+    const local = evaluate(genome, task, await loadEngine(DET));
     const [engine] = await pool.warmUp(detRun.engine);
     expect(engine).toBe(detRun.engine);
     const [remote] = await pool.evaluate(task, [genome], { engine: detRun.engine });

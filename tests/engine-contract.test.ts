@@ -9,7 +9,7 @@ import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { Hasher } from '../src/core/util/hash.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { buildRagdoll, ENGINE_BUILDS, engineId, initPhysics } from '../src/sim/engines.ts';
+import { ENGINE_BUILDS, loadEngine, rapierModule, type Engine } from '../src/sim/engines.ts';
 import { buildWorld, type RagdollWorld } from '../src/sim/world.ts';
 
 const walk = resolveTask({ preset: 'walk', episodeSeconds: 2, endOnFall: false });
@@ -19,8 +19,8 @@ const withContacts = (t: TaskConfig, selfContacts: 'all' | 'lowerLegs'): TaskCon
 });
 
 /** Every body's pose after each of `steps` steps, hashed. */
-function trajectoryHash(step: (rw: RagdollWorld) => void, task: TaskConfig, steps: number): string {
-  const rw = buildWorld(task);
+function trajectoryHash(engine: Engine, step: (rw: RagdollWorld) => void, task: TaskConfig, steps: number): string {
+  const rw = buildWorld(rapierModule(engine), task);
   const h = new Hasher();
   try {
     for (let s = 0; s < steps; s++) {
@@ -41,8 +41,8 @@ function trajectoryHash(step: (rw: RagdollWorld) => void, task: TaskConfig, step
 }
 
 /** Part pairs (i < j) with a contact manifold after `steps` steps of a stand with no actions. */
-function contactPairs(task: TaskConfig, steps: number): Set<string> {
-  const rw = buildWorld(task);
+function contactPairs(engine: Engine, task: TaskConfig, steps: number): Set<string> {
+  const rw = buildWorld(rapierModule(engine), task);
   try {
     for (let s = 0; s < steps; s++) rw.step();
     const pairs = new Set<string>();
@@ -62,15 +62,17 @@ function contactPairs(task: TaskConfig, steps: number): Set<string> {
 }
 
 describe.each(ENGINE_BUILDS.map((b) => b.package))('engine contract: %s', (pkg) => {
+  let engine: Engine;
   beforeAll(async () => {
-    await initPhysics(pkg);
+    engine = await loadEngine(pkg);
   });
 
   it('the build names its family and builds a ragdoll of every part that steps, reads and frees', () => {
     const build = ENGINE_BUILDS.find((b) => b.package === pkg)!;
     expect(build.family).toBe('rapier');
-    expect(engineId().startsWith(`${pkg}@`)).toBe(true);
-    const sim = buildRagdoll(walk);
+    expect(engine.family).toBe('rapier');
+    expect(engine.id.startsWith(`${pkg}@`)).toBe(true);
+    const sim = engine.buildRagdoll(walk);
     try {
       expect(sim.bodies).toHaveLength(PART_COUNT);
       expect(sim.motorGains).not.toBeNull();
@@ -93,25 +95,28 @@ describe.each(ENGINE_BUILDS.map((b) => b.package))('engine contract: %s', (pkg) 
   it("the contract's step is World.step bit for bit (the same pipeline call, without the handle re-mapping)", () => {
     for (const contacts of ['all', 'lowerLegs'] as const) {
       const task = withContacts(walk, contacts);
-      expect(trajectoryHash((rw) => rw.step(), task, 90)).toBe(trajectoryHash((rw) => rw.world.step(), task, 90));
+      expect(trajectoryHash(engine, (rw) => rw.step(), task, 90)).toBe(
+        trajectoryHash(engine, (rw) => rw.world.step(), task, 90),
+      );
     }
   });
 });
 
 describe('task.solver.selfContacts', () => {
+  let engine: Engine;
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   it("'all' and absent are the same physics: every stored task replays unchanged", () => {
     const g = randomGenome(walk, Rng.from(3));
     const { selfContacts: _, ...solver } = withContacts(walk, 'all').solver!;
-    expect(evaluate(g, withContacts(walk, 'all'))).toEqual(evaluate(g, { ...walk, solver }));
+    expect(evaluate(g, withContacts(walk, 'all'), engine)).toEqual(evaluate(g, { ...walk, solver }, engine));
   });
 
   it("'lowerLegs' drops the arm-torso and thigh-thigh pairs that 'all' keeps in contact all along, and changes the trajectory", () => {
-    const all = contactPairs(withContacts(walk, 'all'), 20);
-    const lower = contactPairs(withContacts(walk, 'lowerLegs'), 20);
+    const all = contactPairs(engine, withContacts(walk, 'all'), 20);
+    const lower = contactPairs(engine, withContacts(walk, 'lowerLegs'), 20);
     const pair = (a: number, b: number) => `${Math.min(a, b)}-${Math.max(a, b)}`;
     // Within the 0.1 m prediction distance from the first step: an upper arm and the abdomen, the
     // thighs (jointed neighbours such as an upper arm and the chest never collide).
@@ -128,8 +133,8 @@ describe('task.solver.selfContacts', () => {
       expect(lowerLeg(a) >= 0 && lowerLeg(b) >= 0 && lowerLeg(a) < 2 !== lowerLeg(b) < 2, `pair ${p}`).toBe(true);
     }
     const g = randomGenome(walk, Rng.from(3));
-    expect(evaluate(g, withContacts(walk, 'lowerLegs')).stateHash).not.toBe(
-      evaluate(g, withContacts(walk, 'all')).stateHash,
+    expect(evaluate(g, withContacts(walk, 'lowerLegs'), engine).stateHash).not.toBe(
+      evaluate(g, withContacts(walk, 'all'), engine).stateHash,
     );
   });
 

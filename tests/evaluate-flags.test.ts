@@ -1,5 +1,5 @@
 import { beforeAll, describe, expect, it, vi } from 'vitest';
-import { initPhysics, RAPIER } from '../src/sim/engines.ts';
+import { loadEngine, type Engine, rapierModule } from '../src/sim/engines.ts';
 import { checkAndHash, evaluate, type EvalFlags } from '../src/sim/evaluate.ts';
 import { Hasher } from '../src/core/util/hash.ts';
 import { PART_COUNT } from '../src/core/body/model.ts';
@@ -7,23 +7,25 @@ import { ConfigError, PRESET_NAMES, resolveTask } from '../src/core/task.ts';
 import { genomeLength, randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 
+let engine: Engine;
+
 describe('evaluate: bad states end the episode with fitness 0 and a flag', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   it('a NaN in the genome is caught, never returned as a fitness', () => {
     const task = resolveTask({ preset: 'stand', episodeSeconds: 2 });
     const g = new Float32Array(genomeLength(task));
     g[5] = NaN;
-    const r = evaluate(g, task);
+    const r = evaluate(g, task, engine);
     expect(r.flags.nonFinite).toBe(true);
     expect(r.fitness).toBe(0);
     expect(r.terms).toEqual({ headHeight: 0 });
     expect(r.steps).toBe(0);
     // An out-of-range value is refused the same way; a recording still has the spawn frame.
     g[5] = 1.5;
-    const rec = evaluate(g, task, { record: true });
+    const rec = evaluate(g, task, engine, { record: true });
     expect(rec.flags.nonFinite).toBe(true);
     expect(rec.poses.length).toBe(17 * 7);
   });
@@ -38,7 +40,7 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
     const g = randomGenome(task, Rng.from(3, 'flags'));
     // Every part pushes hard along +x for the whole episode.
     for (let i = 0; i < g.length; i++) g[i] = 1;
-    const r = evaluate(g, task);
+    const r = evaluate(g, task, engine);
     expect(r.flags.outOfArena).toBe(true);
     expect(r.fitness).toBe(0);
     expect(r.steps).toBeLessThan(240);
@@ -46,7 +48,7 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
 
   it('a genome of the wrong length is refused with a message', () => {
     const task = resolveTask({ episodeSeconds: 1, encoding: { name: 'torque' } });
-    expect(() => evaluate(new Float32Array(10), task)).toThrow(
+    expect(() => evaluate(new Float32Array(10), task, engine)).toThrow(
       /genome has 10 floats; encoding "torque" with this task needs 3060/,
     );
   });
@@ -54,8 +56,8 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
   it('recording does not change the result', () => {
     const task = resolveTask({ preset: 'walk-thesis', episodeSeconds: 2 });
     const g = randomGenome(task, Rng.from(9, 'rec'));
-    const { poses, extraPoses, gaitTrace, ...recorded } = evaluate(g, task, { record: true });
-    expect(recorded).toEqual(evaluate(g, task));
+    const { poses, extraPoses, gaitTrace, ...recorded } = evaluate(g, task, engine, { record: true });
+    expect(recorded).toEqual(evaluate(g, task, engine));
     expect(poses.length).toBe((recorded.steps + 1) * 17 * 7);
     // The judging second: a pose per step and a gait frame every second step, until it ends (a full second, or a fall).
     const judged = extraPoses.length / (17 * 7) - 1;
@@ -100,19 +102,19 @@ describe('evaluate: a blown-up episode hashes the same on every machine', () => 
 
 describe('evaluate: the WASM world is freed on every path', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   it('a world whose building fails half-way is freed before the error propagates', () => {
     const task = resolveTask({ episodeSeconds: 1 });
     // A task that fails inside buildWorld, after the world exists (a TaskConfig is trusted there).
     const broken = { ...task, start: undefined } as unknown as typeof task;
-    const free = vi.spyOn(RAPIER.World.prototype, 'free');
+    const free = vi.spyOn(rapierModule(engine).World.prototype, 'free');
     try {
-      expect(() => evaluate(new Float32Array(genomeLength(task)), broken)).toThrow(TypeError);
+      expect(() => evaluate(new Float32Array(genomeLength(task)), broken, engine)).toThrow(TypeError);
       expect(free).toHaveBeenCalledTimes(1);
       free.mockClear();
-      evaluate(new Float32Array(genomeLength(task)), task);
+      evaluate(new Float32Array(genomeLength(task)), task, engine);
       expect(free).toHaveBeenCalledTimes(1);
     } finally {
       free.mockRestore();

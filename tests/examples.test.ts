@@ -8,15 +8,17 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { replayCandidate } from '../src/core/runfile/replay.ts';
 import { JUDGE_SECONDS } from '../src/core/fitness/gait-report.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { exampleFiles, readExample } from './fixtures/examples.ts';
 import { inProcess } from './replay-small-run.ts';
+
+let engine: Engine;
 
 const files = exampleFiles();
 
 describe('examples', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
   it('there is a config and the walker run file', () => {
     expect(files.map(readExample).some((e) => e.kind === 'config')).toBe(true);

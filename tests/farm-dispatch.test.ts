@@ -13,10 +13,12 @@ import { resolveTask } from '../src/core/task.ts';
 import { FarmEvaluator } from '../src/farm/coordinator.ts';
 import { QUEUE } from '../src/farm/protocol.ts';
 import { GENOMES_CACHE_BYTES, GenomesCache } from '../src/farm/worker.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { kill, startWorkerProcess } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';
+
+let engine: Engine;
 
 let redis: RedisServer;
 let client: Redis;
@@ -73,7 +75,7 @@ describe('farm dispatch round trips', () => {
   });
 
   it("generations after a session's first ask for no job states; nothing is left behind; results equal the local pool's", async () => {
-    await initPhysics();
+    engine = await loadEngine();
     const task = resolveTask({ encoding: { name: 'torque' }, episodeSeconds: 1 });
     const L = genomeLength(task);
     // Fixed genomes (no randomness): three generations of 8.
@@ -83,7 +85,7 @@ describe('farm dispatch round trips', () => {
       ),
     );
     const w = await startWorkerProcess(redis.url, 1);
-    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'dispatch', engine: engineId() });
+    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'dispatch', engine: engine.id });
     const pool = createNodePool(1);
     try {
       await farm.warmUp();

@@ -14,11 +14,13 @@ import { FarmEvaluator } from '../src/farm/coordinator.ts';
 import { parseJobFailure, PROTOCOL, QUEUE } from '../src/farm/protocol.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength } from '../src/core/control/encodings.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { cli, startCli, tempDir } from './cli-helper.ts';
 import { kill, startWorkerProcess, workerCli, type FarmWorkerProcess } from './farm-helper.ts';
 import { freePort, startRedis, type RedisServer } from './redis-helper.ts';
+
+let engine: Engine;
 
 const dir = tempDir();
 let redis: RedisServer;
@@ -161,8 +163,8 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
     );
     await queue.close();
 
-    await initPhysics();
-    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'after.bad', engine: engineId() });
+    engine = await loadEngine();
+    const farm = await FarmEvaluator.connect({ url: redis.url, run: 'after.bad', engine: engine.id });
     const pool = createNodePool(1);
     try {
       const genomes = [
@@ -179,7 +181,7 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
 
   it('Redis lost mid-generation: the coordinator waits, re-adds what it has no result for, results unchanged', async () => {
     await worker();
-    await initPhysics();
+    engine = await loadEngine();
     const task = resolveTask({ episodeSeconds: 1 });
     const genomes = Array.from({ length: 8 }, (_, i) => new Float32Array(genomeLength(task)).fill((i - 4) / 8));
     const pool = createNodePool(1);
@@ -189,7 +191,7 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
     const farm = await FarmEvaluator.connect({
       url: redis.url,
       run: 'lost',
-      engine: engineId(),
+      engine: engine.id,
       onStatus: (m) => said.push(m),
     });
     let restarted: Promise<void> | null = null;
@@ -292,15 +294,15 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
 
   it('a password-protected Redis: the right password works, a wrong one is refused by name', async () => {
     const secure = await startRedis({ args: ['--requirepass', 's3cret'] });
-    await initPhysics();
+    engine = await loadEngine();
     try {
       await expect(
-        FarmEvaluator.connect({ url: `redis://:wrong@127.0.0.1:${secure.port}`, run: 'pw', engine: engineId() }),
+        FarmEvaluator.connect({ url: `redis://:wrong@127.0.0.1:${secure.port}`, run: 'pw', engine: engine.id }),
       ).rejects.toThrow(/cannot use Redis at redis:\/\/:\*\*\*@127\.0\.0\.1:\d+: .*(WRONGPASS|invalid)/);
       const farm = await FarmEvaluator.connect({
         url: `redis://:s3cret@127.0.0.1:${secure.port}`,
         run: 'pw',
-        engine: engineId(),
+        engine: engine.id,
       });
       await farm.close();
     } finally {

@@ -12,8 +12,10 @@ import {
 } from '../src/core/runfile/runfile.ts';
 import { hashFloats } from '../src/core/util/hash.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
+
+let engine: Engine;
 
 const meta = { engine: 'test-engine', createdAt: '2024-01-01T00:00:00.000Z' };
 const config = (ga: object = {}) =>
@@ -172,16 +174,16 @@ describe('runEvolution', () => {
   });
 
   it('works end to end with the real physics (tiny population, 1 s episodes)', async () => {
-    await initPhysics();
+    engine = await loadEngine();
     const real: EvaluateFn = async (task, genomes, onResult) =>
       genomes.map((g, i) => {
-        const r = evaluate(g, task);
+        const r = evaluate(g, task, engine);
         onResult?.(i, r);
         return r;
       });
     const c = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { population: 4, generations: 2, elitism: 1 } });
     const run = await runEvolution({
-      run: newRunFile(c, 3, { engine: engineId(), createdAt: meta.createdAt }),
+      run: newRunFile(c, 3, { engine: engine.id, createdAt: meta.createdAt }),
       evaluate: real,
     });
     expect(run.generations.length).toBe(2);
@@ -190,7 +192,7 @@ describe('runEvolution', () => {
     // Rebuild generation 1 from the file and re-simulate it: the same fitness and trajectories, bit for bit.
     const reread = parseRunFile(serializeRunFile(run));
     const cands = rebuildGeneration(reread, 1);
-    const again = cands.map((c) => evaluate(c.genome, reread.config.task));
+    const again = cands.map((c) => evaluate(c.genome, reread.config.task, engine));
     expect(again.map((r) => r.fitness)).toEqual(run.generations[1].fitness);
     expect(again.map((r) => r.stateHash)).toEqual(run.generations[1].stateHash);
   });

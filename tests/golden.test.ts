@@ -11,7 +11,7 @@
  */
 import { writeFileSync } from 'node:fs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { ENGINE_BUILDS, initPhysics, engineId } from '../src/sim/engines.ts';
+import { ENGINE_BUILDS, loadEngine, type Engine } from '../src/sim/engines.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import {
   CASES,
@@ -28,21 +28,22 @@ import {
 
 const UPDATE = process.env.UPDATE_GOLDEN === '1';
 
-function compute(c: Case): Vector {
+function compute(engine: Engine, c: Case): Vector {
   const task = caseTask(c);
-  const r = evaluate(caseGenome(c, task), task);
+  const r = evaluate(caseGenome(c, task), task, engine);
   return { ...caseKey(c), stateHash: r.stateHash, fitness: r.fitness, steps: r.steps };
 }
 
 describe.each(ENGINE_BUILDS.map((b) => b.package))('golden vectors: %s', (pkg) => {
   const FILE = goldenFileOf(pkg);
+  let engine: Engine;
   beforeAll(async () => {
-    await initPhysics(pkg);
+    engine = await loadEngine(pkg);
   });
 
   if (UPDATE) {
     it('regenerates its file in tests/golden/', () => {
-      const file: GoldenFile = { engine: engineId(), vectors: CASES.map(compute) };
+      const file: GoldenFile = { engine: engine.id, vectors: CASES.map((c) => compute(engine, c)) };
       writeFileSync(FILE, JSON.stringify(file, null, 2) + '\n');
       expect(file.vectors).toHaveLength(CASES.length);
     });
@@ -51,12 +52,12 @@ describe.each(ENGINE_BUILDS.map((b) => b.package))('golden vectors: %s', (pkg) =
 
   const golden = readGolden(pkg);
   it('covers every encoding x preset and every example, for this engine build', () => {
-    expect(golden.engine).toBe(engineId());
+    expect(golden.engine).toBe(engine.id);
     expect(golden.vectors.map(caseKey)).toEqual(CASES);
   });
   for (const v of golden.vectors) {
     it(`${caseLabel(v)} / seed ${v.genomeSeed}: stateHash ${v.stateHash}`, () => {
-      expect(compute(v)).toEqual(v);
+      expect(compute(engine, v)).toEqual(v);
     });
   }
 });

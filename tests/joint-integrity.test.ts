@@ -6,8 +6,10 @@
  * 99th percentile stays within 2 cm and its worst within 12 cm.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { HARD_EPISODES, quantile, stepGaps } from './fixtures/joint-checks.ts';
+
+let engine: Engine;
 
 /**
  * The cheaper contact settings new presets may adopt (task.solver; bench/solver-options.ts has
@@ -30,18 +32,18 @@ function expectWhole(gaps: number[]): void {
 
 describe('joint integrity on hard episodes', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   for (const [encoding, episodes] of Object.entries(HARD_EPISODES)) {
     it(`${encoding}: per-step worst anchor gap p99 <= 2 cm, max <= 12 cm`, () => {
-      expectWhole(stepGaps(episodes));
+      expectWhole(stepGaps(engine, episodes));
     });
   }
 
   for (const [encoding, solver] of Object.entries(CHEAP_CONTACTS)) {
     it(`${encoding} with ${JSON.stringify(solver)}: p99 <= 2 cm, max <= 12 cm`, () => {
-      expectWhole(stepGaps(HARD_EPISODES[encoding], solver));
+      expectWhole(stepGaps(engine, HARD_EPISODES[encoding], solver));
     });
   }
 });

@@ -11,7 +11,9 @@ import { resolvePushes } from '../src/core/scenario/pushes.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { emptyGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
+
+let engine: Engine;
 
 const robust = () => resolveTask({ preset: 'robust-walk' });
 
@@ -88,18 +90,19 @@ describe('judgeProblems', () => {
 
 describe('a judged pushed episode', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
   it('simulates its pushes: the poses equal the unpushed ones up to the push, and differ after it', () => {
     const base = resolveTask({ preset: 'robust-walk' });
     // 2 s of the nominal controller, with and without one push at 1 s (step 60 at 60 Hz).
-    const flat = evaluate(new Float32Array(34), judgeTask(base, { episodeSeconds: 2 }), { record: true });
+    const flat = evaluate(new Float32Array(34), judgeTask(base, { episodeSeconds: 2 }), engine, { record: true });
     const pushed = evaluate(
       new Float32Array(34),
       judgeTask(base, {
         episodeSeconds: 2,
         pushes: [{ at: 1, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
       }),
+      engine,
       { record: true },
     );
     const frame = (r: typeof flat, k: number) => Array.from(r.poses.subarray(k * FRAME_FLOATS, (k + 1) * FRAME_FLOATS));

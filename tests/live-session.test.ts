@@ -10,7 +10,10 @@ import { decodeGenome } from '../src/core/runfile/codec.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { LiveSession } from '../src/sim/live-session.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { Hasher } from '../src/core/util/hash.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
+
+let engine: Engine;
 
 const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as {
   config: { task: TaskConfig };
@@ -31,23 +34,18 @@ function livePoses(s: LiveSession, steps: number, each: (step: number) => void =
 }
 
 beforeAll(async () => {
-  await initPhysics();
+  engine = await loadEngine();
 });
 
-describe('LiveSession', () => {
-  it('left alone, walks the recorded episode pose for pose (the shipped walker, 2 s)', () => {
-    const task = { ...walker.config.task, episodeSeconds: 2 };
-    const rec = evaluate(genome, task, { record: true });
-    const s = new LiveSession(genome, task);
-    try {
-      expect(livePoses(s, 120)).toEqual(rec.poses);
-      expect(s.fallen()).toBe(false);
-    } finally {
-      s.free();
-    }
-  });
+/** Every float's bits, in order. */
+function poseHash(poses: Float32Array): string {
+  const h = new Hasher();
+  for (const x of poses) h.f32bits(x);
+  return h.hex();
+}
 
-  it("applies a task's own pushes at their steps, as evaluate() does (a scenario of robust-walk)", () => {
+describe('LiveSession', () => {
+  it('is the Episode evaluate() scores: left alone it walks the recording pose for pose, task pushes included (robust-walk scenario, 1.5 s)', () => {
     const task = resolveTask({
       preset: 'robust-walk',
       episodeSeconds: 1.5,
@@ -56,14 +54,16 @@ describe('LiveSession', () => {
         { name: 'pushed', pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 300 }, seconds: 0.2 }] },
       ],
     });
-    const rec = evaluate(genome, task, { record: true, scenario: 1 }) as ReturnType<typeof evaluate> & {
-      poses: Float32Array;
-    };
-    const s = new LiveSession(genome, task, 1);
+    const rec = evaluate(genome, task, engine, { record: true, scenario: 1 });
+    const s = new LiveSession(engine, genome, task, 1);
     try {
-      expect(livePoses(s, 90)).toEqual(rec.poses);
-      const flat = evaluate(genome, task, { record: true, scenario: 0 }) as typeof rec;
-      expect(rec.poses).not.toEqual(flat.poses);
+      const live = livePoses(s, 90);
+      expect(poseHash(live)).toBe(poseHash(rec.poses));
+      expect(live).toEqual(rec.poses);
+      expect(s.fallen()).toBe(false);
+      // The push mattered: the flat scenario's recording differs.
+      const flat = evaluate(genome, task, engine, { record: true, scenario: 0 });
+      expect(poseHash(flat.poses)).not.toBe(poseHash(rec.poses));
     } finally {
       s.free();
     }
@@ -75,14 +75,14 @@ describe('LiveSession', () => {
       ...task,
       pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
     };
-    const rec = evaluate(genome, pushed, { record: true });
-    const s = new LiveSession(genome, task);
+    const rec = evaluate(genome, pushed, engine, { record: true });
+    const s = new LiveSession(engine, genome, task);
     try {
       const poses = livePoses(s, 90, (step) => {
         if (step === 30) s.push(PART.pelvis, { x: 0, y: 0, z: 250 }, 0.2);
       });
       expect(poses).toEqual(rec.poses);
-      const plain = evaluate(genome, task, { record: true });
+      const plain = evaluate(genome, task, engine, { record: true });
       expect(poses.subarray(31 * FRAME_FLOATS)).not.toEqual(plain.poses.subarray(31 * FRAME_FLOATS));
     } finally {
       s.free();
@@ -91,8 +91,8 @@ describe('LiveSession', () => {
 
   it('steer() moves the flag: the walker heads for the new place instead', () => {
     const task = walker.config.task;
-    const straight = new LiveSession(genome, task),
-      turned = new LiveSession(genome, task);
+    const straight = new LiveSession(engine, genome, task),
+      turned = new LiveSession(engine, genome, task);
     try {
       straight.advance(60);
       turned.advance(60);
@@ -111,12 +111,12 @@ describe('LiveSession', () => {
   });
 
   it('refuses what it cannot play, in one line naming the field', () => {
-    expect(() => new LiveSession(genome, resolveTask({ preset: 'stand' }))).toThrow(
-      /play mode needs the balance encoding/,
+    expect(() => new LiveSession(engine, genome, resolveTask({ preset: 'stand' }))).toThrow(
+      /play mode needs the balance (or \w+ )?encoding/,
     );
-    expect(() => new LiveSession(genome.subarray(1), walker.config.task)).toThrow(/genome has \d+ floats/);
-    expect(() => new LiveSession(genome, walker.config.task, 1)).toThrow(/scenario 1 does not exist/);
-    const s = new LiveSession(genome, walker.config.task);
+    expect(() => new LiveSession(engine, genome.subarray(1), walker.config.task)).toThrow(/genome has \d+ floats/);
+    expect(() => new LiveSession(engine, genome, walker.config.task, 1)).toThrow(/scenario 1 does not exist/);
+    const s = new LiveSession(engine, genome, walker.config.task);
     try {
       expect(() => s.push(99, { x: 0, y: 0, z: 1 }, 0.2)).toThrow(/push part 99/);
       expect(() => s.push(0, { x: NaN, y: 0, z: 1 }, 0.2)).toThrow(/push force component NaN/);

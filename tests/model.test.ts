@@ -1,15 +1,17 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { BODY_MASS, JOINTS, PARTS, PART, STATURE, standingHeight, totalMass } from '../src/core/body/model.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { evaluate, FRAME_FLOATS } from '../src/sim/evaluate.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { genomeLength, geneCount, getEncoding, geneSize } from '../src/core/control/encodings.ts';
 import { jointAngles, jointSeparation, partPose } from './fixtures/pose-math.ts';
 import { limitReport, limitTask, maxTorqueReports } from './fixtures/joint-checks.ts';
 
+let engine: Engine;
+
 describe('ragdoll model', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   it('has the 17 thesis parts', () => {
@@ -29,7 +31,7 @@ describe('ragdoll model', () => {
   const frames = (poses: Float32Array) => poses.length / FRAME_FLOATS;
 
   it('spawns stably: no part is kicked upward in the first steps', () => {
-    const r = evaluate(new Float32Array(genomeLength(task)), task, { record: true });
+    const r = evaluate(new Float32Array(genomeLength(task)), task, engine, { record: true });
     const dt = 1 / task.stepHz;
     for (let f = 1; f <= 10; f++) {
       for (let i = 0; i < PARTS.length; i++) {
@@ -48,7 +50,7 @@ describe('ragdoll model', () => {
   const quantile = (sorted: number[], q: number) => sorted[Math.min(sorted.length - 1, Math.floor(q * sorted.length))];
 
   it('with zero actions it collapses but stays in one piece', () => {
-    const r = evaluate(new Float32Array(genomeLength(task)), task, { record: true });
+    const r = evaluate(new Float32Array(genomeLength(task)), task, engine, { record: true });
     const last = frames(r.poses) - 1;
     expect(partPose(r.poses, last, PART.head).p[1]).toBeLessThan(partPose(r.poses, 0, PART.head).p[1] * 0.6);
     const sep = separations(r.poses);
@@ -71,7 +73,7 @@ describe('ragdoll model', () => {
       const per = geneSize(enc);
       for (let k = 0; k < geneCount(task); k++)
         for (let i = 0; i < per; i++) g[k * per + i] = sign * (i % 3 === 1 ? -1 : 1);
-      const r = evaluate(g, task, { record: true });
+      const r = evaluate(g, task, engine, { record: true });
       expect(r.flags).toEqual({ nonFinite: false, outOfArena: false });
       const over: number[] = [];
       for (let f = 0; f < frames(r.poses); f++) {

@@ -9,10 +9,12 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { SimPool } from '../src/workers/pool.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
 import { watchedPool as watched } from './watched-pool.ts';
+
+let engine: Engine;
 
 const task = resolveTask({ preset: 'reach', episodeSeconds: 1 });
 const rng = Rng.from(21, 'pool-cancel');
@@ -32,8 +34,8 @@ function track<T extends { pool: SimPool }>(w: T): T {
 
 describe('SimPool: per-call cancellation, priority, size and idle workers', () => {
   beforeAll(async () => {
-    await initPhysics();
-    local = gs.map((g) => evaluate(g, task));
+    engine = await loadEngine();
+    local = gs.map((g) => evaluate(g, task, engine));
   });
   afterEach(async () => {
     await Promise.all(open.map((p) => p.close()));
@@ -77,7 +79,7 @@ describe('SimPool: per-call cancellation, priority, size and idle workers', () =
     const evolved = w.pool.evaluate(task, gs, { signal: evolution.signal, onResult: () => evolution.abort() });
     await expect(evolved).rejects.toMatchObject({ name: 'AbortError' });
     const rec = await replayed;
-    const want = evaluate(gs[5], task, { record: true });
+    const want = evaluate(gs[5], task, engine, { record: true });
     expect({ ...rec, poses: null }).toEqual({ ...want, poses: null });
     expect(
       Buffer.from(rec.poses.buffer, rec.poses.byteOffset, rec.poses.byteLength).equals(

@@ -14,7 +14,9 @@ import nodeEndpoint from 'comlink/dist/esm/node-adapter.mjs';
 import { createSimService } from '../src/workers/sim-service.ts';
 import type { SimWorkerApi } from '../src/workers/sim-api.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics, RAPIER } from '../src/sim/engines.ts';
+import { loadEngine, type Engine, rapierModule } from '../src/sim/engines.ts';
+
+let engine: Engine;
 
 export interface CrashWorkerData {
   /** First two floats of the genome that triggers the failure. */
@@ -30,7 +32,7 @@ const service = createSimService();
 const api: SimWorkerApi = {
   init: service.init,
   async evaluateBatch(task, packed, count, opts) {
-    await initPhysics();
+    engine = await loadEngine();
     const len = packed.length / count;
     for (let i = 0; i < count; i++) {
       if (packed[i * len] !== data.trigger[0] || packed[i * len + 1] !== data.trigger[1]) continue;
@@ -39,11 +41,13 @@ const api: SimWorkerApi = {
         Atomics.add(failures, 1, 1);
         if (Atomics.compareExchange(failures, 0, 0, 1) !== 0) break;
       }
-      for (let k = 0; k < i; k++) evaluate(packed.subarray(k * len, (k + 1) * len), task);
+      for (let k = 0; k < i; k++) evaluate(packed.subarray(k * len, (k + 1) * len), task, engine);
       if (data.mode === 'exit') process.exit(7);
       if (data.mode === 'panic') {
-        const world = new RAPIER.World({ x: 0, y: -9.81, z: 0 });
-        world.createCollider(RAPIER.ColliderDesc.trimesh(new Float32Array([0, 0, 0]), new Uint32Array([0, 5, 9])));
+        const world = new (rapierModule(engine).World)({ x: 0, y: -9.81, z: 0 });
+        world.createCollider(
+          rapierModule(engine).ColliderDesc.trimesh(new Float32Array([0, 0, 0]), new Uint32Array([0, 5, 9])),
+        );
       }
       throw new Error('injected failure');
     }

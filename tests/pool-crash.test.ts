@@ -9,11 +9,13 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool, spawnNodeWorker } from '../src/workers/node-pool.ts';
 import { SimPool, SimPoolError } from '../src/workers/pool.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
 import type { CrashWorkerData } from './pool-crash-worker.ts';
+
+let engine: Engine;
 
 const CRASH_ENTRY = new URL('./pool-crash-worker.ts', import.meta.url);
 const task = resolveTask({ preset: 'reach', episodeSeconds: 1 });
@@ -40,8 +42,8 @@ function crashPool(mode: CrashWorkerData['mode'], victim: number, once: boolean,
 
 describe('SimPool failure handling', () => {
   beforeAll(async () => {
-    await initPhysics();
-    local = gs.map((g) => evaluate(g, task));
+    engine = await loadEngine();
+    local = gs.map((g) => evaluate(g, task, engine));
   });
 
   for (const mode of ['exit', 'panic', 'throw'] as const) {
@@ -70,7 +72,7 @@ describe('SimPool failure handling', () => {
       const replayed = await recordOne(pool, task, gs[4]);
       expect(counters()).toEqual([1, 2]);
       expect(spawned()).toBe(2);
-      expect(replayed).toEqual(evaluate(gs[4], task, { record: true }));
+      expect(replayed).toEqual(evaluate(gs[4], task, engine, { record: true }));
     } finally {
       await pool.close();
     }

@@ -8,10 +8,12 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
+
+let engine: Engine;
 
 const tasks: Record<string, TaskConfig> = {
   torque: resolveTask({ preset: 'reach', episodeSeconds: 1 }),
@@ -26,7 +28,7 @@ function genomes(task: TaskConfig, n: number, seed: number): Float32Array[] {
 describe('SimPool determinism', () => {
   let one: SimPool, two: SimPool;
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
     one = createNodePool(1);
     two = createNodePool(2, { batchSize: 3 });
   });
@@ -39,7 +41,7 @@ describe('SimPool determinism', () => {
     it(`${name}: 1 worker, 2 workers, reversed order and in-process agree bit for bit`, async () => {
       const gs = genomes(task, 7, 11);
       const copies = gs.map((g) => g.slice());
-      const local = gs.map((g) => evaluate(g, task));
+      const local = gs.map((g) => evaluate(g, task, engine));
 
       const seen = new Map<number, EvalResult>();
       const r1 = await one.evaluate(task, gs);
@@ -69,14 +71,14 @@ describe('SimPool determinism', () => {
     const a = genomes(task, 4, 1),
       b = genomes(task, 3, 2);
     const [ra, rb] = await Promise.all([two.evaluate(task, a), two.evaluate(task, b)]);
-    expect(ra).toEqual(a.map((g) => evaluate(g, task)));
-    expect(rb).toEqual(b.map((g) => evaluate(g, task)));
+    expect(ra).toEqual(a.map((g) => evaluate(g, task, engine)));
+    expect(rb).toEqual(b.map((g) => evaluate(g, task, engine)));
   });
 
   it('a recording (recordOne) returns the same poses and hash as an in-process recording', async () => {
     const task = tasks.torque;
     const [g] = genomes(task, 1, 5);
-    const local = evaluate(g, task, { record: true });
+    const local = evaluate(g, task, engine, { record: true });
     const remote = await recordOne(two, task, g);
     expect(remote.poses).toBeInstanceOf(Float32Array);
     expect(remote.poses.length).toBe(local.poses.length);
@@ -92,6 +94,6 @@ describe('SimPool determinism', () => {
     const task = tasks.torque;
     const gs = genomes(task, 2, 3);
     await expect(two.evaluate(task, [gs[0], gs[1].subarray(1)])).rejects.toThrow(/genome 1 has \d+ floats/);
-    expect(await two.evaluate(task, gs)).toEqual(gs.map((g) => evaluate(g, task)));
+    expect(await two.evaluate(task, gs)).toEqual(gs.map((g) => evaluate(g, task, engine)));
   });
 });

@@ -15,10 +15,12 @@ import { gaitReport } from '../src/core/fitness/gait-report.ts';
 import { rebuildGenome } from '../src/core/runfile/index.ts';
 import { readExample } from './fixtures/examples.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
+
+let engine: Engine;
 
 beforeAll(async () => {
-  await initPhysics();
+  engine = await loadEngine();
 });
 
 describe('trace from poses', () => {
@@ -35,7 +37,7 @@ describe('trace from poses', () => {
   for (const preset of ['reach', 'stand', 'walk']) {
     it(`${preset}: terms from the recording at its last frame equal the simulated fitness`, () => {
       const task = resolveTask({ preset, episodeSeconds: 2 });
-      const r = evaluate(randomGenome(task, Rng.from(4, 'pose')), task, { record: true });
+      const r = evaluate(randomGenome(task, Rng.from(4, 'pose')), task, engine, { record: true });
       const last = frameCount(r.poses) - 1;
       expect(last).toBe(r.steps);
       expect(scoreTrace(traceFromPoses(r.poses, task, last, FOOT_CONTACT_Y), task)).toEqual({
@@ -51,7 +53,7 @@ describe('trace from poses', () => {
 
 describe('gait trace from poses', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   it("the walker's recording gives the page its gait report: the distance exactly, the steps as the engine counted them", () => {
@@ -59,7 +61,7 @@ describe('gait trace from poses', () => {
     if (ex.kind !== 'run') throw new Error('walker.json is not a run file');
     const best = ex.run.best[0];
     const task = ex.run.config.task;
-    const r = evaluate(rebuildGenome(ex.run, best.generation, best.candidate), task, { record: true });
+    const r = evaluate(rebuildGenome(ex.run, best.generation, best.candidate), task, engine, { record: true });
     const trace = traceFromPoses(r.poses, task, frameCount(r.poses) - 1, FOOT_CONTACT_Y);
     const live = gaitReport(trace.gait!);
     expect(live.distance).toBe(r.gait.distance);
@@ -71,7 +73,7 @@ describe('gait trace from poses', () => {
 
   it('is left out for tasks whose terms do not read it', () => {
     const task = resolveTask({ preset: 'stand', episodeSeconds: 1 });
-    const r = evaluate(randomGenome(task, Rng.from(1, 'pose')), task, { record: true });
+    const r = evaluate(randomGenome(task, Rng.from(1, 'pose')), task, engine, { record: true });
     expect(traceFromPoses(r.poses, task, 10, FOOT_CONTACT_Y).gait).toBeUndefined();
     // reach with upright (the reach preset's) reads it; the thesis's plain reach does not.
     const reach = resolveTask({ preset: 'reach', episodeSeconds: 1 });

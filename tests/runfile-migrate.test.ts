@@ -10,9 +10,11 @@ import { migrateRunFile } from '../src/core/runfile/migrate.ts';
 import { replayCandidate } from '../src/core/runfile/replay.ts';
 import { RunFileSchema } from '../src/core/runfile/schema.ts';
 import { parseRunFile, RUN_VERSION, serializeRunFile, validateRunFile } from '../src/core/runfile/index.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { EXAMPLES_DIR } from './fixtures/examples.ts';
 import { inProcess } from './replay-small-run.ts';
+
+let engine: Engine;
 
 type Json = { version: number; config: { task: { encoding: Record<string, unknown> } } };
 const walkerText = readFileSync(new URL('walker.json', EXAMPLES_DIR), 'utf8');
@@ -25,7 +27,7 @@ function withForeignSettings(): Json {
 
 describe('run file migration', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   it('the current schema refuses the old shape; the migrated file loads with the encoding as stored otherwise', () => {

@@ -23,12 +23,14 @@ import {
   taskHash,
 } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';
 import { unitFixture, type UnitFixture } from './scenario-units-fixture.ts';
+
+let engine: Engine;
 
 let redis: RedisServer;
 let client: Redis;
@@ -37,8 +39,8 @@ let local: SimPool;
 let fx: UnitFixture;
 
 beforeAll(async () => {
-  await initPhysics();
-  fx = unitFixture();
+  engine = await loadEngine();
+  fx = unitFixture(engine);
   redis = await startRedis();
   client = new Redis(redis.port, '127.0.0.1');
   worker = await startWorkerProcess(redis.url, 2);
@@ -78,7 +80,7 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
     const farm = await FarmEvaluator.connect({
       url: redis.url,
       run: 'units',
-      engine: engineId(),
+      engine: engine.id,
       verify: { share: 1, salt: 's', simulate: (t, g) => local.evaluate(t, g) },
     });
     try {
@@ -143,7 +145,7 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
     const farm = await FarmEvaluator.connect({
       url: redis.url,
       run: 'liar',
-      engine: engineId(),
+      engine: engine.id,
       onStatus: (m) => said.push(m),
       verify: { share: 1, salt: 's', simulate: (t, g) => local.evaluate(t, g) },
     });
@@ -187,7 +189,7 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
         task: fx.task,
         taskHash: taskHash(fx.task),
         app: 'x',
-        engine: engineId(),
+        engine: engine.id,
       };
       await queue.add('evaluate', { ...base, v: PROTOCOL - 1 }, { jobId: 'bad-0-0-0-1' });
       // The app check would refuse the job before its scenario is read: the worker's own app, read from its heartbeat.

@@ -8,6 +8,7 @@ import { randomGenome } from '../src/core/control/encodings.ts';
 import { scenarioTasks } from '../src/core/scenario/scenarios.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { Rng } from '../src/core/util/rng.ts';
+import type { Engine } from '../src/sim/engine.ts';
 import { evaluate, type EvalResult } from '../src/sim/evaluate.ts';
 
 const SCENARIOS = [
@@ -25,18 +26,18 @@ export interface UnitFixture {
   passing: number[];
 }
 
-/** Needs initPhysics() first. */
-export function unitFixture(): UnitFixture {
+/** The fixture on `engine` (the whole-candidate results are simulated in this thread). */
+export function unitFixture(engine: Engine): UnitFixture {
   const open = resolveTask({ preset: 'stand', episodeSeconds: 1, scenarios: SCENARIOS });
   const rng = Rng.from(17, 'scenario-units');
   const genomes = Array.from({ length: 6 }, () => randomGenome(open, rng));
   // The gate: the median of the candidates' first-scenario fitnesses, so that both sides are taken.
-  const first = genomes.map((g) => evaluate(g, scenarioTasks(open)[0]).fitness);
+  const first = genomes.map((g) => evaluate(g, scenarioTasks(open)[0], engine).fitness);
   const sorted = [...first].sort((a, b) => a - b);
   const gate = sorted[Math.floor(sorted.length / 2)];
   const task = resolveTask({ preset: 'stand', episodeSeconds: 1, scenarios: SCENARIOS, scenarioGate: gate });
   const passing = first.flatMap((f, i) => (f >= gate ? [i] : []));
   if (passing.length === 0 || passing.length === genomes.length)
     throw new Error(`the fixture's gate ${gate} does not split the candidates (${first.join(', ')})`);
-  return { task, genomes, whole: genomes.map((g) => evaluate(g, task)), passing };
+  return { task, genomes, whole: genomes.map((g) => evaluate(g, task, engine)), passing };
 }

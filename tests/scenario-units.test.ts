@@ -12,11 +12,13 @@ import type { TaskConfig } from '../src/core/task.ts';
 import { hashString } from '../src/core/util/hash.ts';
 import { canonicalJson } from '../src/farm/protocol.ts';
 import type { EvalResult } from '../src/sim/evaluate.ts';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { recordOne } from '../src/workers/evaluator.ts';
 import { SimPool } from '../src/workers/pool.ts';
 import { unitFixture, type UnitFixture } from './scenario-units-fixture.ts';
 import { watchedPool as watched, type Posted } from './watched-pool.ts';
+
+let engine: Engine;
 
 let fx: UnitFixture;
 let open: SimPool[] = [];
@@ -57,8 +59,8 @@ function resultsHash(rs: readonly EvalResult[]): string {
 
 describe('SimPool: a scenario task as (candidate, scenario) units', () => {
   beforeAll(async () => {
-    await initPhysics();
-    fx = unitFixture();
+    engine = await loadEngine();
+    fx = unitFixture(engine);
   });
   afterEach(async () => {
     await Promise.all(open.map((p) => p.close()));

@@ -14,14 +14,16 @@ import { course, robustWalk, type Trace } from '../src/core/fitness/terms.ts';
 import { GAIT_FRAME, GF, type GaitTrace } from '../src/core/fitness/gait-report.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { buildGround } from '../src/sim/ground.ts';
-import { initPhysics, RAPIER } from '../src/sim/engines.ts';
+import { loadEngine, type Engine, rapierModule } from '../src/sim/engines.ts';
 import { initialPopulation } from '../src/core/search/ga/breed.ts';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { createStrategy } from '../src/core/search/strategies.ts';
 import { encodeGenome } from '../src/core/runfile/codec.ts';
 
+let engine: Engine;
+
 beforeAll(async () => {
-  await initPhysics();
+  engine = await loadEngine();
 });
 
 /** The walk preset's balance controller, nominal genome, a short episode. */
@@ -86,11 +88,12 @@ describe('pushes', () => {
   });
 
   it('no pushes ([]) is the episode without the field, bit for bit; a push changes it', () => {
-    const plain = evaluate(NOMINAL, walkTask());
-    expect(evaluate(NOMINAL, walkTask({ pushes: [] })).stateHash).toBe(plain.stateHash);
+    const plain = evaluate(NOMINAL, walkTask(), engine);
+    expect(evaluate(NOMINAL, walkTask({ pushes: [] }), engine).stateHash).toBe(plain.stateHash);
     const pushed = evaluate(
       NOMINAL,
       walkTask({ pushes: [{ at: 0.5, part: 'pelvis', force: { x: 0, y: 0, z: 300 }, seconds: 0.2 }] }),
+      engine,
     );
     expect(pushed.stateHash).not.toBe(plain.stateHash);
   });
@@ -99,8 +102,8 @@ describe('pushes', () => {
     const t = walkTask({
       pushes: { seed: 3, count: 2, newtons: 200, seconds: 0.2, parts: ['pelvis'], from: 0.2, to: 1.5 },
     });
-    const a = evaluate(NOMINAL, t),
-      b = evaluate(NOMINAL, t);
+    const a = evaluate(NOMINAL, t, engine),
+      b = evaluate(NOMINAL, t, engine);
     expect(b.stateHash).toBe(a.stateHash);
     expect(b.fitness).toBe(a.fitness);
   });
@@ -115,10 +118,14 @@ describe('pushes', () => {
 
 describe('ground', () => {
   it('flat written out and a 0 degree slope are the flat episode, bit for bit; a 5 degree slope is another', () => {
-    const plain = evaluate(NOMINAL, walkTask());
-    expect(evaluate(NOMINAL, walkTask({ ground: { kind: 'flat' } })).stateHash).toBe(plain.stateHash);
-    expect(evaluate(NOMINAL, walkTask({ ground: { kind: 'slope', degrees: 0 } })).stateHash).toBe(plain.stateHash);
-    expect(evaluate(NOMINAL, walkTask({ ground: { kind: 'slope', degrees: 5 } })).stateHash).not.toBe(plain.stateHash);
+    const plain = evaluate(NOMINAL, walkTask(), engine);
+    expect(evaluate(NOMINAL, walkTask({ ground: { kind: 'flat' } }), engine).stateHash).toBe(plain.stateHash);
+    expect(evaluate(NOMINAL, walkTask({ ground: { kind: 'slope', degrees: 0 } }), engine).stateHash).toBe(
+      plain.stateHash,
+    );
+    expect(evaluate(NOMINAL, walkTask({ ground: { kind: 'slope', degrees: 5 } }), engine).stateHash).not.toBe(
+      plain.stateHash,
+    );
   });
 
   it('a slope rises along the start-to-target direction by tan(degrees) per metre', () => {
@@ -154,10 +161,16 @@ describe('ground', () => {
       { kind: 'slope', degrees: -7 },
       { kind: 'bumps', amplitude: 0.05, wavelength: 0.8, seed: 3 },
     ] as const) {
-      const world = new RAPIER.World({ x: 0, y: -9.81, z: 0 });
+      const world = new (rapierModule(engine).World)({ x: 0, y: -9.81, z: 0 });
       try {
         const target = { x: -2, z: -5 };
-        const g = buildGround(world, { ground, start: { x: 1, z: 2 }, target, arenaRadius: 100, groundFriction: 0.9 });
+        const g = buildGround(rapierModule(engine), world, {
+          ground,
+          start: { x: 1, z: 2 },
+          target,
+          arenaRadius: 100,
+          groundFriction: 0.9,
+        });
         world.step();
         const d = Math.hypot(target.x - 1, target.z - 2),
           dx = (target.x - 1) / d,
@@ -169,7 +182,7 @@ describe('ground', () => {
             b = ((i % 7) - 3) * 0.29 * (BUMPS_WIDTH / 8);
           const x = 1 + a * dx - b * dz,
             z = 2 + a * dz + b * dx;
-          const hit = world.castRay(new RAPIER.Ray({ x, y: 5, z }, { x: 0, y: -1, z: 0 }), 10, true);
+          const hit = world.castRay(new (rapierModule(engine).Ray)({ x, y: 5, z }, { x: 0, y: -1, z: 0 }), 10, true);
           expect(hit).not.toBeNull();
           worst = Math.max(worst, Math.abs(5 - hit!.timeOfImpact - groundHeight(g.model, x, z)));
         }
@@ -196,12 +209,12 @@ describe('scenarios', () => {
   });
 
   it('each scenario is its own episode; the fitness is the worst of theirs (min, the default) or their mean', () => {
-    const r = evaluate(NOMINAL, task);
-    const alone = scenarioTasks(task).map((t) => evaluate(NOMINAL, t));
+    const r = evaluate(NOMINAL, task, engine);
+    const alone = scenarioTasks(task).map((t) => evaluate(NOMINAL, t, engine));
     expect(r.scenarios!.map((s) => s.fitness)).toEqual(alone.map((x) => x.fitness));
     expect(r.scenarios!.map((s) => s.name)).toEqual(['plain', 'pushed', 'uphill']);
     expect(r.fitness).toBe(Math.min(...alone.map((x) => x.fitness)));
-    const mean = evaluate(NOMINAL, { ...task, aggregate: 'mean' });
+    const mean = evaluate(NOMINAL, { ...task, aggregate: 'mean' }, engine);
     expect(mean.fitness).toBe(
       aggregateFitness(
         { ...task, aggregate: 'mean' },
@@ -212,28 +225,28 @@ describe('scenarios', () => {
   });
 
   it('the same candidate twice: the same hash, fitness and per-scenario results', () => {
-    const a = evaluate(NOMINAL, task),
-      b = evaluate(NOMINAL, task);
+    const a = evaluate(NOMINAL, task, engine),
+      b = evaluate(NOMINAL, task, engine);
     expect(b).toEqual(a);
   });
 
   it('below the gate, the later scenarios are not simulated and score 0', () => {
-    const gated = evaluate(NOMINAL, { ...task, scenarioGate: 1 });
+    const gated = evaluate(NOMINAL, { ...task, scenarioGate: 1 }, engine);
     expect(gated.scenarios!.slice(1).every((s) => s.skipped && s.fitness === 0 && s.steps === 0)).toBe(true);
     expect(gated.scenarios![0].skipped).toBe(false);
     expect(gated.fitness).toBe(0);
   });
 
   it("a recording of a chosen scenario is that scenario's episode with the task's aggregate fitness", () => {
-    const all = evaluate(NOMINAL, task);
-    const rec = evaluate(NOMINAL, task, { record: true, scenario: 1 });
+    const all = evaluate(NOMINAL, task, engine);
+    const rec = evaluate(NOMINAL, task, engine, { record: true, scenario: 1 });
     expect(rec.fitness).toBe(all.fitness);
     expect(rec.gait).toEqual(all.scenarios![1].gait);
-    expect(() => evaluate(NOMINAL, task, { record: true, scenario: 3 })).toThrow(/scenario 3 does not exist/);
+    expect(() => evaluate(NOMINAL, task, engine, { record: true, scenario: 3 })).toThrow(/scenario 3 does not exist/);
     // Below the gate, recording a later scenario still reports it as not simulated.
     const gated = { ...task, scenarioGate: 1 };
-    const plain = evaluate(NOMINAL, gated),
-      rec2 = evaluate(NOMINAL, gated, { record: true, scenario: 2 });
+    const plain = evaluate(NOMINAL, gated, engine),
+      rec2 = evaluate(NOMINAL, gated, engine, { record: true, scenario: 2 });
     expect(rec2.scenarios).toEqual(plain.scenarios);
     expect(rec2.fitness).toBe(plain.fitness);
     expect(rec2.stateHash).toBe(plain.stateHash);

@@ -12,8 +12,10 @@ import { newRunFile, parseRunFile, rebuildGeneration, serializeRunFile } from '.
 import { GenerationMismatchError, type SearchStrategy } from '../src/core/search/search.ts';
 import { createStrategy, eliteCount, resumeStrategy, STRATEGIES } from '../src/core/search/strategies.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
-import { engineId, initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { fakeEvaluator, fakeResult } from './fixtures/ga-fake.ts';
+
+let engine: Engine;
 
 /** Torque encoding, 1 s: 60 genes × 51 = 3060 floats (CMA-ES: diagonal covariance). */
 const large = (strategy: StrategyName, ga: object = {}): RunConfig =>
@@ -229,20 +231,20 @@ describe('CMA-ES as a strategy', () => {
   });
 
   it('with real physics: a run file of a CMA-ES run replays every candidate bit for bit', async () => {
-    await initPhysics();
+    engine = await loadEngine();
     const config = resolveRunConfig({
       task: { preset: 'reach', episodeSeconds: 1 },
       ga: { strategy: 'cma-es', population: 4, generations: 2 },
     });
     const run = await runEvolution({
-      run: newRunFile(config, 3, { engine: engineId(), createdAt: '2025-06-01T12:00:00.000Z' }),
-      evaluate: async (task, genomes) => genomes.map((g) => evaluate(g, task)),
+      run: newRunFile(config, 3, { engine: engine.id, createdAt: '2025-06-01T12:00:00.000Z' }),
+      evaluate: async (task, genomes) => genomes.map((g) => evaluate(g, task, engine)),
     });
     const reread = parseRunFile(serializeRunFile(run));
     for (let g = 0; g < 2; g++) {
       const rebuilt = rebuildGeneration(reread, g);
       rebuilt.forEach((c, i) => {
-        const r = evaluate(c.genome, reread.config.task);
+        const r = evaluate(c.genome, reread.config.task, engine);
         expect(r.fitness).toBe(reread.generations[g].fitness[i]);
         expect(r.stateHash).toBe(reread.generations[g].stateHash[i]);
       });

@@ -5,13 +5,15 @@
  * targets do.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { initPhysics } from '../src/sim/engines.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { evaluate, FRAME_FLOATS, POSE_STRIDE } from '../src/sim/evaluate.ts';
 import { resolveTask, type TaskConfig } from '../src/core/task.ts';
 import { geneAt, geneCount, genomeLength, randomGenome } from '../src/core/control/encodings.ts';
 import { GaitController, MIRROR_PART, WALK_GAIT, type GaitSensors } from '../src/core/control/gait.ts';
 import { JOINTS, PART, PART_COUNT, STANDING_HEAD_Y } from '../src/core/body/model.ts';
 import { Rng } from '../src/core/util/rng.ts';
+
+let engine: Engine;
 
 const UPRIGHT = 0.8 * STANDING_HEAD_Y;
 
@@ -49,7 +51,7 @@ function walkTask(gait: Partial<NonNullable<TaskConfig['encoding']['gait']>> = {
 
 describe('gait encoding', () => {
   beforeAll(async () => {
-    await initPhysics();
+    engine = await loadEngine();
   });
 
   it('has encoding.gait.genes keyframes per half cycle, of holdSteps steps each, replayed in the second half', () => {
@@ -67,13 +69,13 @@ describe('gait encoding', () => {
   it('is deterministic: the same genome twice gives the same stateHash and fitness', () => {
     const task = walkTask({}, 3);
     const g = randomGenome(task, Rng.from(7, 'gait'));
-    const a = evaluate(g, task),
-      b = evaluate(g.slice(), task);
+    const a = evaluate(g, task, engine),
+      b = evaluate(g.slice(), task, engine);
     expect(a.stateHash).toBe(b.stateHash);
     expect(a.fitness).toBe(b.fitness);
     expect(a.steps).toBe(task.episodeSeconds * task.stepHz);
     // The genome matters: another one takes another path.
-    expect(evaluate(randomGenome(task, Rng.from(8, 'gait')), task).stateHash).not.toBe(a.stateHash);
+    expect(evaluate(randomGenome(task, Rng.from(8, 'gait')), task, engine).stateHash).not.toBe(a.stateHash);
   });
 
   it('the second half-cycle is the first mirrored (left and right swapped)', () => {
@@ -100,8 +102,8 @@ describe('gait encoding', () => {
     const closed = walkTask({ stepGain: 0 });
     const open = walkTask({ ankleGain: 0, stepGain: 0, hipGain: 0 });
     const zero = new Float32Array(genomeLength(closed));
-    const up = secondsUpright(evaluate(zero, closed, { record: true }).poses, closed);
-    const down = secondsUpright(evaluate(zero, open, { record: true }).poses, open);
+    const up = secondsUpright(evaluate(zero, closed, engine, { record: true }).poses, closed);
+    const down = secondsUpright(evaluate(zero, open, engine, { record: true }).poses, open);
     expect(down).toBeLessThan(2.5);
     expect(up).toBeGreaterThan(down + 2);
   });

@@ -17,7 +17,6 @@ import {
 } from '../src/app/model/walker-link.ts';
 import { deflateRaw } from '../src/app/share/deflate.ts';
 import { encodeGenome } from '../src/core/runfile/codec.ts';
-import { initPhysics } from '../src/sim/engines.ts';
 import { inProcess } from './replay-small-run.ts';
 
 const read = (f: string): RunFile => parseRunFile(readFileSync(`examples/${f}`, 'utf8'), f);
@@ -49,7 +48,6 @@ describe('walker links', () => {
     const back = walkerRunFile(
       await decodeWalkerLink(await encodeWalkerLink(walkerLinkOf(run, g, c, 'w'), deflateRaw), deflateRaw),
     );
-    await initPhysics();
     const o = await replayCandidate(back, 0, 0, inProcess);
     expect(o.verdict.label).toBe('reproduced bit-for-bit');
     expect(o.genomeSource).toBe('rebuilt');

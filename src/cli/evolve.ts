@@ -24,7 +24,7 @@ import { DEFAULT_VERIFY_SHARE } from '../farm/verify.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { formatGaitReport } from '../core/fitness/gait-report.ts';
 import { formatGaitQuality } from '../core/fitness/gait-quality.ts';
-import { engineId, initPhysics } from '../sim/engines.ts';
+import { loadEngine } from '../sim/engines.ts';
 import { createNodePool, defaultPoolSize } from '../workers/node-pool.ts';
 import { driverEvaluate, type Evaluator } from '../workers/evaluator.ts';
 import { FarmUrlError } from '../farm/connection.ts';
@@ -47,9 +47,9 @@ export async function startRun(cmd: RunCommand, io: Io): Promise<number> {
     throw new UsageError(
       `--out ${file}: the file already exists; choose another path, or continue it with --resume ${file}`,
     );
-  await initPhysics(cmd.engine ?? undefined);
+  const engine = await loadEngine(cmd.engine ?? undefined);
   const run = newRunFile(config, seed ?? randomBytes(4).readUInt32LE(0), {
-    engine: engineId(),
+    engine: engine.id,
     createdAt: new Date().toISOString(),
   });
   try {
@@ -105,15 +105,16 @@ export async function resumeRun(cmd: ResumeCommand, io: Io): Promise<number> {
     throw e instanceof ResumeError ? refused(e) : e;
   }
   // The run continues on the engine build it was made with (results of two builds never mix).
+  let engineId: string;
   try {
-    await initPhysics(stored.engine);
+    engineId = (await loadEngine(stored.engine)).id;
   } catch (e) {
     throw new UsageError(`--resume ${file}: ${(e as Error).message}`);
   }
   let run: RunFile;
   try {
     // Rebuilds (no physics) and hash-checks every generation before anything is written.
-    run = prepareResume(stored, engineId(), { generations: cmd.generations });
+    run = prepareResume(stored, engineId, { generations: cmd.generations });
   } catch (e) {
     throw e instanceof ResumeError ? refused(e) : e;
   }

@@ -7,7 +7,7 @@
 import { ConfigError } from '../core/task.ts';
 import { RunFileError } from '../core/runfile/index.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
-import { engineId, initPhysics } from '../sim/engines.ts';
+import { loadEngine } from '../sim/engines.ts';
 import { helpText, parseCommand, UsageError } from './args.ts';
 import { resumeRun, startRun, type Io } from './evolve.ts';
 import { replay } from './replay.ts';
@@ -26,8 +26,7 @@ async function main(
         io.stdout.write(helpText() + '\n');
         return 0;
       case 'version':
-        await initPhysics();
-        io.stdout.write(`${APP_NAME} ${APP_VERSION} (${engineId()})\n`);
+        io.stdout.write(`${APP_NAME} ${APP_VERSION} (${(await loadEngine()).id})\n`);
         return 0;
       case 'run':
         return await startRun(cmd, io);

@@ -7,7 +7,7 @@
 import { replayCandidate, ReplayError, type ReplaySimulator } from '../core/runfile/replay.ts';
 import { evaluate, type EvalResult } from '../sim/evaluate.ts';
 import { formatGaitReport } from '../core/fitness/gait-report.ts';
-import { initPhysics } from '../sim/engines.ts';
+import { loadEngine, type Engine } from '../sim/engines.ts';
 import { UsageError, type ReplayCommand } from './args.ts';
 import type { Io } from './evolve.ts';
 import { readRunFile } from './store.ts';
@@ -20,12 +20,13 @@ export async function replay(cmd: ReplayCommand, io: Io): Promise<number> {
   // Re-simulated on the build the run was made with; no poses needed here.
   const sim: ReplaySimulator<EvalResult> = {
     async evaluateRecorded(task, genome, engine) {
+      let built: Engine;
       try {
-        await initPhysics(engine);
+        built = await loadEngine(engine);
       } catch (e) {
         throw new UsageError(`--replay ${file}: ${(e as Error).message}`);
       }
-      return evaluate(genome, task);
+      return evaluate(genome, task, built);
     },
   };
   let o;

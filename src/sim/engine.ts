@@ -1,5 +1,5 @@
 /**
- * The engine contract: what evaluate() needs from a physics engine, and nothing more. An engine
+ * The engine contract: what an episode (sim/episode.ts) needs from a physics engine, and nothing more. An engine
  * family (Rapier today) implements it once; each of its builds is then data in ENGINE_BUILDS
  * (sim/engines.ts), named in run files and loaded on demand. Everything here is in model order
  * (core/body/model.ts PARTS and JOINTS) and in SI units; a family builds the ragdoll from the
@@ -54,12 +54,17 @@ export interface RagdollSim {
   free(): void;
 }
 
-/** A loaded, initialised engine build. */
+/**
+ * A loaded, initialised engine build (sim/engines.ts loadEngine). Passed to whatever simulates
+ * (evaluate(), an Episode): which build a result comes from is an argument, never a thread's state.
+ */
 export interface Engine {
   /** The family's name ("rapier"). */
   readonly family: string;
   /** The build's version, as its package states it: part of the engine id. */
   readonly version: string;
+  /** "package@version": what a run file names, and part of what a fitness is a function of. */
+  readonly id: string;
   /** Builds the ragdoll for one episode; throws (having freed what it made) on a task it cannot build. */
   buildRagdoll(task: TaskConfig): RagdollSim;
 }

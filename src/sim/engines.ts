@@ -1,23 +1,21 @@
 /**
  * The physics engine, as data: which build simulates is a choice, loaded on demand with a
  * dynamic import so a page downloads the one build it uses. A build implements the engine
- * contract (sim/engine.ts); today's are Rapier's two npm builds of one API (sim/world.ts), both
- * "compat" packages (WASM inlined), so they load in Node, browsers and workers without fetching
- * a .wasm file. (A second family, Jolt, was measured behind the same contract and not kept:
- * docs/physics.md "Jolt, measured and not kept".)
+ * contract (sim/engine.ts); today's are Rapier's two npm builds of one API (sim/rapier-engine.ts),
+ * both "compat" packages (WASM inlined), so they load in Node, browsers and workers without
+ * fetching a .wasm file. (A second family, Jolt, was measured behind the same contract and not
+ * kept: docs/physics.md "Jolt, measured and not kept".)
  *
  * A fitness is a function of the engine build, so a run file names the build it was made with
- * (`engineId()`), and replaying or resuming it selects that build again (`initPhysics(run.engine)`).
- * One build is active per thread at a time; `initPhysics` switches it (evaluations are synchronous,
- * so a switch never lands in the middle of one).
+ * (`engine.id`), and replaying or resuming it loads that build again (`loadEngine(run.engine)`).
+ * The Engine that loadEngine returns is passed to what simulates (evaluate(), an Episode); no
+ * build is "active": two builds serve one thread side by side.
  */
-import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
-import type { TaskConfig } from '../core/task.ts';
-import type { Engine, RagdollSim } from './engine.ts';
-import { buildWorld } from './world.ts';
-import { setRapierModule } from './rapier-module.ts';
+import type { Engine } from './engine.ts';
+import { rapierEngine, type Rapier } from './rapier-engine.ts';
 
-export type Rapier = typeof RAPIER_T;
+export type { Engine };
+export { rapierModule, type Rapier, type RapierEngine } from './rapier-engine.ts';
 
 export interface EngineBuild {
   /** npm package name: the first part of an engine id. */
@@ -30,19 +28,18 @@ export interface EngineBuild {
   load: () => Promise<Engine>;
 }
 
-/**
- * The Rapier family: every build is a module of the same API; world.ts builds the ragdoll with
- * the active one (RAPIER, set when initPhysics selects the build).
- */
-function rapierBuild(load: () => Promise<{ default: Rapier }>): () => Promise<Engine> {
-  return async () => {
-    const R = (await load()).default;
-    await R.init();
-    return { family: 'rapier', version: R.version(), module: R, buildRagdoll: buildWorld } as RapierEngine;
+/** A build of the Rapier family: its module, initialised, behind the contract (sim/rapier-engine.ts). */
+function rapierBuild(pkg: string, description: string, load: () => Promise<{ default: Rapier }>): EngineBuild {
+  return {
+    package: pkg,
+    family: 'rapier',
+    description,
+    load: async () => {
+      const R = (await load()).default;
+      await R.init();
+      return rapierEngine(pkg, R);
+    },
   };
-}
-interface RapierEngine extends Engine {
-  module: Rapier;
 }
 
 /**
@@ -53,29 +50,26 @@ interface RapierEngine extends Engine {
  * `--engine` and the page's engine setting choose another.
  */
 export const ENGINE_BUILDS: readonly EngineBuild[] = [
-  {
-    package: '@dimforge/rapier3d-simd-compat',
-    family: 'rapier',
-    description: 'Rapier with WASM SIMD (fixed-width 128-bit): the fastest build; every current browser has WASM SIMD',
-    load: rapierBuild(() => import('@dimforge/rapier3d-simd-compat') as unknown as Promise<{ default: Rapier }>),
-  },
-  {
-    package: '@dimforge/rapier3d-deterministic-compat',
-    family: 'rapier',
-    description: 'Rapier with enhanced determinism, no SIMD: what runs made before the SIMD build used',
-    load: rapierBuild(() => import('@dimforge/rapier3d-deterministic-compat')),
-  },
+  rapierBuild(
+    '@dimforge/rapier3d-simd-compat',
+    'Rapier with WASM SIMD (fixed-width 128-bit): the fastest build; every current browser has WASM SIMD',
+    () => import('@dimforge/rapier3d-simd-compat') as unknown as Promise<{ default: Rapier }>,
+  ),
+  rapierBuild(
+    '@dimforge/rapier3d-deterministic-compat',
+    'Rapier with enhanced determinism, no SIMD: what runs made before the SIMD build used',
+    () => import('@dimforge/rapier3d-deterministic-compat'),
+  ),
 ];
 
 /** The build new runs use. */
 export const DEFAULT_ENGINE_PACKAGE = ENGINE_BUILDS[0].package;
 
-// The active build's module when it is a Rapier build (rapier-module.ts, which world.ts reads
-// without importing this registry). Read it at call time (not at import): initPhysics sets it.
-export { RAPIER } from './rapier-module.ts';
-let activePackage: string | null = null;
-let active: Engine | null = null;
-
+/**
+ * Each build's Engine, loaded once per realm: an engine module instantiates its WASM once per
+ * realm anyway, so this memo only mirrors what the platform keeps. Nothing here says which build
+ * simulates.
+ */
 const loaded = new Map<string, Promise<Engine>>();
 
 /** The package of an engine id ("name@version") or of a bare package name. */
@@ -109,37 +103,42 @@ function findBuild(idOrPackage: string): EngineBuild {
 }
 
 /**
- * Loads and initialises a build (default: the one new runs use) and makes it the active one on
- * this thread. Accepts a package name or a full engine id from a run file; an id whose version
- * differs from the installed one is refused, since its results could not be reproduced.
- * Idempotent per build.
+ * Loads and initialises a build (default: the one new runs use) and returns its Engine, to pass
+ * to evaluate() or an Episode. Accepts a package name or a full engine id from a run file; an id
+ * whose version differs from the installed one is refused, since its results could not be
+ * reproduced. Each build loads once per realm.
  */
-export async function initPhysics(engine: string = DEFAULT_ENGINE_PACKAGE): Promise<void> {
+export async function loadEngine(engine: string = DEFAULT_ENGINE_PACKAGE): Promise<Engine> {
   const build = findBuild(engine);
   let p = loaded.get(build.package);
   if (!p) {
     p = build.load();
     loaded.set(build.package, p);
+    // A failed load is not kept: the next call tries again.
+    p.catch(() => loaded.delete(build.package));
   }
   const e = await p;
-  if (engine.includes('@', 1) && engine !== `${build.package}@${e.version}`) {
+  if (engine.includes('@', 1) && engine !== e.id) {
     throw new Error(
-      `engine ${engine} is not installed (this build has ${build.package}@${e.version}); its results could not be reproduced bit for bit`,
+      `engine ${engine} is not installed (this build has ${e.id}); its results could not be reproduced bit for bit`,
     );
   }
-  if (e.family === 'rapier') setRapierModule((e as RapierEngine).module);
-  active = e;
-  activePackage = build.package;
+  return e;
 }
 
-/** Builds the ragdoll for one episode in the active build (the engine contract, sim/engine.ts). */
-export function buildRagdoll(task: TaskConfig): RagdollSim {
-  if (!active) throw new Error('no engine build is loaded yet: call initPhysics() first');
-  return active.buildRagdoll(task);
+/**
+ * Transitional: the farm worker's start-up (src/farm/worker.ts) still names its builds through
+ * this pair, which remembers the build loaded last. Everything else passes the Engine from
+ * loadEngine(); once the farm worker does (`(await loadEngine(pkg)).id`), these two go.
+ * @deprecated use loadEngine() and engine.id
+ */
+const lastLoaded: { engine: Engine | null } = { engine: null };
+/** @deprecated use loadEngine() */
+export async function initPhysics(engine?: string): Promise<Engine> {
+  return (lastLoaded.engine = await loadEngine(engine));
 }
-
-/** "name@version" of the active engine build: part of what a fitness is a function of. */
+/** @deprecated use the Engine's id */
 export function engineId(): string {
-  if (!activePackage) throw new Error('no engine build is loaded yet: call initPhysics() first');
-  return `${activePackage}@${active!.version}`;
+  if (!lastLoaded.engine) throw new Error('no engine build is loaded yet: call loadEngine() first');
+  return lastLoaded.engine.id;
 }

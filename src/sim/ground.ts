@@ -12,7 +12,6 @@ import {
   type GroundModel,
   type GroundTask,
 } from '../core/scenario/ground.ts';
-import { RAPIER } from './rapier-module.ts';
 
 export interface Ground {
   /** The box every ground kind has. */
@@ -27,13 +26,15 @@ export function groundLift(m: GroundModel): number {
   return m.kind === 'slope' ? Math.abs(m.tan) * 0.2 : 0;
 }
 
+/** `R`: the Rapier build's module the world was made with. */
 export function buildGround(
+  R: typeof RAPIER_T,
   world: RAPIER_T.World,
   task: GroundTask & { arenaRadius: number; groundFriction: number },
 ): Ground {
   const model = groundModel(task);
   const half = task.arenaRadius + 10;
-  const box = RAPIER.ColliderDesc.cuboid(half, 0.5, half).setFriction(task.groundFriction).setRestitution(0);
+  const box = R.ColliderDesc.cuboid(half, 0.5, half).setFriction(task.groundFriction).setRestitution(0);
   if (model.kind === 'slope') {
     // The box's top face through the start, tilted: its centre half a metre below along the normal.
     const q = slopeQuaternion(model);
@@ -41,15 +42,13 @@ export function buildGround(
       ny = model.cos,
       nz = -model.sin * model.dz;
     const body = world.createRigidBody(
-      RAPIER.RigidBodyDesc.fixed()
+      R.RigidBodyDesc.fixed()
         .setTranslation(model.sx - 0.5 * nx, -0.5 * ny, model.sz - 0.5 * nz)
         .setRotation(q),
     );
     return { box: world.createCollider(box, body), patch: null, model };
   }
-  const groundBody = world.createRigidBody(
-    RAPIER.RigidBodyDesc.fixed().setTranslation(task.start.x, -0.5, task.start.z),
-  );
+  const groundBody = world.createRigidBody(R.RigidBodyDesc.fixed().setTranslation(task.start.x, -0.5, task.start.z));
   const boxCollider = world.createCollider(box, groundBody);
   if (model.kind !== 'bumps') return { box: boxCollider, patch: null, model };
   // The heightfield spans [-0.5, 0.5] x scale in its local x (along the walk) and z (across),
@@ -58,11 +57,11 @@ export function buildGround(
     wid = model.rows * model.cell;
   const mid = len / 2 - BUMPS_BEHIND;
   const patchBody = world.createRigidBody(
-    RAPIER.RigidBodyDesc.fixed()
+    R.RigidBodyDesc.fixed()
       .setTranslation(model.sx + model.dx * mid, 0, model.sz + model.dz * mid)
       .setRotation(yawQuaternion(model.dx, model.dz)),
   );
-  const hf = RAPIER.ColliderDesc.heightfield(model.rows, model.cols, model.heights, { x: len, y: 1, z: wid })
+  const hf = R.ColliderDesc.heightfield(model.rows, model.cols, model.heights, { x: len, y: 1, z: wid })
     .setFriction(task.groundFriction)
     .setRestitution(0);
   return { box: boxCollider, patch: world.createCollider(hf, patchBody), model };

@@ -2,17 +2,19 @@
  * Builds a Rapier world for one episode from the model data and the task config, as the engine
  * contract's RagdollSim (sim/engine.ts). Creation order (ground, then parts in model order, then
  * joints in model order) is fixed: it decides handle numbers and solver order, and so the result
- * bit for bit. It uses the active build's module (sim/engines.ts RAPIER): the builds share one API.
+ * bit for bit. The build's module is passed in (`R`): the Rapier builds share one API, and which
+ * one simulates is the caller's choice (sim/engines.ts), never a module's state.
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
 import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/body/model.ts';
 import type { SolverConfig, TaskConfig } from '../core/task.ts';
 import { getEncoding, partStrengths } from '../core/control/encodings.ts';
 import type { RagdollSim } from './engine.ts';
-import { RAPIER } from './rapier-module.ts';
 import { buildGround, groundLift } from './ground.ts';
 import type { GroundModel } from '../core/scenario/ground.ts';
 
+/** A Rapier build's module (every build has this API). */
+export type Rapier = typeof RAPIER_T;
 type World = RAPIER_T.World;
 type RigidBody = RAPIER_T.RigidBody;
 type Collider = RAPIER_T.Collider;
@@ -50,25 +52,25 @@ export function motorGains(strength: number, damping = MOTOR_DAMPING): { stiffne
   return { stiffness, damping: stiffness * damping };
 }
 
-function colliderDesc(shape: Shape): RAPIER_T.ColliderDesc {
+function colliderDesc(R: Rapier, shape: Shape): RAPIER_T.ColliderDesc {
   switch (shape.kind) {
     case 'box':
-      return RAPIER.ColliderDesc.cuboid(shape.hx, shape.hy, shape.hz);
+      return R.ColliderDesc.cuboid(shape.hx, shape.hy, shape.hz);
     case 'capsule':
-      return RAPIER.ColliderDesc.capsule(shape.halfHeight, shape.radius);
+      return R.ColliderDesc.capsule(shape.halfHeight, shape.radius);
     case 'ball':
-      return RAPIER.ColliderDesc.ball(shape.radius);
+      return R.ColliderDesc.ball(shape.radius);
   }
 }
 
 /** The light ends of the limbs that take armature (task.solver.distalArmature). */
 const DISTAL: readonly number[] = [PART.handL, PART.handR, PART.footL, PART.footR];
 
-export function buildWorld(task: TaskConfig): RagdollWorld {
-  initAxes();
-  const world = new RAPIER.World({ x: 0, y: task.gravity, z: 0 });
+export function buildWorld(R: Rapier, task: TaskConfig): RagdollWorld {
+  const world = new R.World({ x: 0, y: task.gravity, z: 0 });
   try {
-    return withContract(populate(world, task));
+    const axes = motorAxes(R);
+    return withContract(R, populate(R, axes, world, task), axes);
   } catch (e) {
     // A world is WASM memory the garbage collector never reclaims: free it on the way out.
     world.free();
@@ -76,7 +78,7 @@ export function buildWorld(task: TaskConfig): RagdollWorld {
   }
 }
 
-function populate(world: World, task: TaskConfig): RapierParts {
+function populate(R: Rapier, axes: MotorAxes, world: World, task: TaskConfig): RapierParts {
   const motors = getEncoding(task.encoding.name).usesMotors ? partStrengths(task.encoding).motor : null;
   world.timestep = 1 / task.stepHz;
   world.integrationParameters.numSolverIterations = task.solverIterations;
@@ -87,7 +89,7 @@ function populate(world: World, task: TaskConfig): RapierParts {
   }
 
   // The ground first (core/scenario/ground.ts): flat ground is the box it always was.
-  const { box: ground, patch, model: groundModel } = buildGround(world, task);
+  const { box: ground, patch, model: groundModel } = buildGround(R, world, task);
   const lift = SPAWN_LIFT + groundLift(groundModel);
 
   const bodies: RigidBody[] = [];
@@ -95,7 +97,7 @@ function populate(world: World, task: TaskConfig): RapierParts {
   const groups = selfContactGroups(solver);
   for (let i = 0; i < PARTS.length; i++) {
     const p = PARTS[i];
-    const desc = RAPIER.RigidBodyDesc.dynamic()
+    const desc = R.RigidBodyDesc.dynamic()
       .setTranslation(p.center[0] + task.start.x, p.center[1] + lift, p.center[2] + task.start.z)
       .setAngularDamping(ANGULAR_DAMPING)
       .setCanSleep(false);
@@ -106,7 +108,7 @@ function populate(world: World, task: TaskConfig): RapierParts {
     }
     const body = world.createRigidBody(desc);
     // Same friction on parts and ground: the default "average" combine rule then gives groundFriction.
-    const cd = colliderDesc(p.shape).setMass(partMass(i)).setFriction(task.groundFriction).setRestitution(0);
+    const cd = colliderDesc(R, p.shape).setMass(partMass(i)).setFriction(task.groundFriction).setRestitution(0);
     if (groups) cd.setCollisionGroups(groups[i]);
     const c = world.createCollider(cd, body);
     bodies.push(body);
@@ -122,7 +124,7 @@ function populate(world: World, task: TaskConfig): RapierParts {
     const a1 = { x: j.anchor[0] - a[0], y: j.anchor[1] - a[1], z: j.anchor[2] - a[2] };
     const a2 = { x: j.anchor[0] - b[0], y: j.anchor[1] - b[1], z: j.anchor[2] - b[2] };
     if (j.kind === 'hinge') {
-      const data = RAPIER.JointData.revolute(a1, a2, { x: j.axis[0], y: j.axis[1], z: j.axis[2] });
+      const data = R.JointData.revolute(a1, a2, { x: j.axis[0], y: j.axis[1], z: j.axis[2] });
       const joint = world.createImpulseJoint(
         data,
         bodies[j.parent],
@@ -133,13 +135,13 @@ function populate(world: World, task: TaskConfig): RapierParts {
       joint.setLimits(j.limits[0], j.limits[1]);
       joints.push({ handle: joint.handle, child: j.child, hinge: true });
     } else {
-      const data = RAPIER.JointData.spherical(a1, a2);
+      const data = R.JointData.spherical(a1, a2);
       const joint = world.createImpulseJoint(data, bodies[j.parent], bodies[j.child], true);
       joint.setContactsEnabled(false);
       // The JS wrapper of a spherical joint has no limit methods; the raw joint set does, per axis.
-      raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngX as number, j.limits.x[0], j.limits.x[1]);
-      raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngY as number, j.limits.y[0], j.limits.y[1]);
-      raw.jointSetLimits(joint.handle, RAPIER.JointAxis.AngZ as number, j.limits.z[0], j.limits.z[1]);
+      raw.jointSetLimits(joint.handle, R.JointAxis.AngX as number, j.limits.x[0], j.limits.x[1]);
+      raw.jointSetLimits(joint.handle, R.JointAxis.AngY as number, j.limits.y[0], j.limits.y[1]);
+      raw.jointSetLimits(joint.handle, R.JointAxis.AngZ as number, j.limits.z[0], j.limits.z[1]);
       joints.push({ handle: joint.handle, child: j.child, hinge: false });
     }
     if (motors) {
@@ -147,8 +149,8 @@ function populate(world: World, task: TaskConfig): RapierParts {
       const { stiffness, damping } = motorGains(motors[j.child], solver?.motorDamping);
       gains![(joints.length - 1) * 2] = stiffness;
       gains![(joints.length - 1) * 2 + 1] = damping;
-      for (const axis of motorAxes(last.hinge)) {
-        raw.jointConfigureMotorModel(last.handle, axis, RAPIER.MotorModel.ForceBased as number);
+      for (const axis of last.hinge ? axes.hinge : axes.ball) {
+        raw.jointConfigureMotorModel(last.handle, axis, R.MotorModel.ForceBased as number);
         raw.jointSetMotorMaxForce(last.handle, axis, motors[j.child]);
         raw.jointConfigureMotorPosition(last.handle, axis, 0, stiffness, damping);
       }
@@ -194,10 +196,10 @@ function selfContactGroups(solver: SolverConfig | undefined): number[] | null {
  * never creates here. The pipeline call and its arguments are World.step's own, so the
  * trajectory is the same bit for bit.
  */
-function withContract(p: RapierParts): RagdollWorld {
+function withContract(R: Rapier, p: RapierParts, axes: MotorAxes): RagdollWorld {
   const rw = p as RagdollWorld;
   const w = p.world;
-  const gravity = RAPIER.VectorOps.intoRaw(w.gravity);
+  const gravity = R.VectorOps.intoRaw(w.gravity);
   const pipeline = w.physicsPipeline.raw,
     params = w.integrationParameters.raw;
   const islands = w.islands.raw,
@@ -231,18 +233,18 @@ function withContract(p: RapierParts): RagdollWorld {
     }
     return answer[part] === 1;
   };
-  rw.setMotorTargets = (target) => setMotorTargets(rw, target);
+  rw.setMotorTargets = (target) => setMotorTargets(rw, axes, target);
   return rw;
 }
 
 /** Points every joint motor at its target (a hinge's only axis is its z target). */
-function setMotorTargets(rw: RapierParts, target: Float32Array): void {
+function setMotorTargets(rw: RapierParts, motor: MotorAxes, target: Float32Array): void {
   const raw = rw.world.impulseJoints.raw,
     gains = rw.motorGains;
   if (!gains) return;
   for (let i = 0; i < rw.joints.length; i++) {
     const j = rw.joints[i],
-      axes = motorAxes(j.hinge);
+      axes = j.hinge ? motor.hinge : motor.ball;
     for (let a = 0; a < axes.length; a++) {
       raw.jointConfigureMotorPosition(
         j.handle,
@@ -255,18 +257,17 @@ function setMotorTargets(rw: RapierParts, target: Float32Array): void {
   }
 }
 
-/** The motorised axes of a joint: a revolute joint's free axis is its local x. */
-export function motorAxes(hinge: boolean): readonly number[] {
-  return hinge ? HINGE_AXES : BALL_AXES;
+/** The motorised axes of a hinge (a revolute joint's free axis is its local x) and of a ball joint. */
+interface MotorAxes {
+  hinge: readonly number[];
+  ball: readonly number[];
 }
-// JointAxis values are the same in every build (an enum of the shared API); read at first use
-// because the build is loaded on demand.
-let HINGE_AXES: readonly number[] = [];
-let BALL_AXES: readonly number[] = [];
-function initAxes(): void {
-  if (HINGE_AXES.length) return;
-  HINGE_AXES = [RAPIER.JointAxis.AngX as number];
-  BALL_AXES = [RAPIER.JointAxis.AngX as number, RAPIER.JointAxis.AngY as number, RAPIER.JointAxis.AngZ as number];
+// JointAxis is an enum of the shared API; read from the build's module, which is loaded on demand.
+function motorAxes(R: Rapier): MotorAxes {
+  return {
+    hinge: [R.JointAxis.AngX as number],
+    ball: [R.JointAxis.AngX as number, R.JointAxis.AngY as number, R.JointAxis.AngZ as number],
+  };
 }
 
 /** Whether a collider touches the ground (an active contact within 1 cm). */

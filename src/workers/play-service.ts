@@ -6,7 +6,7 @@
 import { transfer } from 'comlink';
 import type { TaskConfig } from '../core/task.ts';
 import { LiveSession } from '../sim/live-session.ts';
-import { engineId, initPhysics } from '../sim/engines.ts';
+import { loadEngine, type Engine } from '../sim/engines.ts';
 import type { PlayFrame, PlayWorkerApi } from './play-api.ts';
 
 /** Most steps one call simulates: a page that fell far behind catches up over several frames. */
@@ -14,19 +14,19 @@ export const MAX_STEPS_PER_CALL = 120;
 
 export function createPlayService(): PlayWorkerApi {
   let session: LiveSession | null = null;
-  let made: { task: TaskConfig; genome: Float32Array; scenario: number } | null = null;
+  let made: { engine: Engine; task: TaskConfig; genome: Float32Array; scenario: number } | null = null;
   const live = (): LiveSession => {
     if (!session) throw new Error('no play session: start() one first');
     return session;
   };
   return {
     async start(engine, task, genome, scenario) {
-      await initPhysics(engine);
+      const e = await loadEngine(engine);
       session?.free();
       session = null;
-      session = new LiveSession(genome, task, scenario);
-      made = { task, genome: genome.slice(), scenario };
-      return { engine: engineId() };
+      session = new LiveSession(e, genome, task, scenario);
+      made = { engine: e, task, genome: genome.slice(), scenario };
+      return { engine: e.id };
     },
     async advance(steps) {
       const s = live();
@@ -55,7 +55,7 @@ export function createPlayService(): PlayWorkerApi {
       if (!made) throw new Error('no play session: start() one first');
       session?.free();
       session = null;
-      session = new LiveSession(made.genome, made.task, made.scenario);
+      session = new LiveSession(made.engine, made.genome, made.task, made.scenario);
     },
     async stop() {
       session?.free();

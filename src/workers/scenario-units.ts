@@ -2,14 +2,15 @@
  * A scenario task's candidates as (candidate, scenario) units. Evaluated whole, one candidate is
  * one long call (its scenarios one after the other in one worker), so a generation of a few
  * candidates leaves workers idle while one of them runs 70 simulated seconds. Here every
- * candidate's first scenario is queued first; each one that passes the gate (passesGate) then
- * queues its later scenarios as calls of their own, taken by whichever worker is free; and the
+ * candidate's first scenario is queued first; each one whose plan asks for more (core/scenario/plan.ts:
+ * it passes the gate) then queues its later scenarios as calls of their own, taken by whichever
+ * worker is free; and the
  * episodes are combined by the one function evaluate() uses (combineScenarios), so a candidate's
  * result is bit for bit the whole-candidate one.
  *
  * Environment-neutral, like the pool that uses it.
  */
-import { passesGate, scenarioNames, scenarioTasks } from '../core/scenario/scenarios.ts';
+import { scenarioPlan } from '../core/scenario/plan.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { combineScenarios, type EvalResult } from '../sim/result.ts';
 import { Collector, failureMessage, SimPoolError, type EvaluateOptions } from './evaluator.ts';
@@ -28,8 +29,8 @@ export function evaluateInUnits(
   opts: EvaluateOptions,
   run: RunEpisodes,
 ): Promise<EvalResult[]> {
-  const tasks = scenarioTasks(task),
-    names = scenarioNames(task);
+  const plan = scenarioPlan(task);
+  const { tasks, names } = plan;
   const n = genomes.length;
   // The calls below share this signal: it fires when the candidate call settles with an error.
   const inner = new AbortController();
@@ -96,27 +97,33 @@ export function evaluateInUnits(
     episodes[i][s] = r;
     if (--left[i] === 0) finish(i);
   };
-  // Candidates of one first-stage batch arrive in one turn: their later scenarios go out together.
-  let passed: number[] = [];
+  // Candidates of one first-stage batch arrive in one turn: their later scenarios go out together,
+  // one call per scenario (the plan asks every passing candidate for the same ones).
+  const passed = new Map<number, number[]>();
   const flush = () => {
-    const ids = passed;
-    passed = [];
+    const waiting = [...passed];
+    passed.clear();
     if (collector.done) return;
-    for (let s = 1; s < tasks.length; s++) stage(s, ids, (i, r) => later(i, r, s));
+    for (const [s, ids] of waiting) stage(s, ids, (i, r) => later(i, r, s));
   };
   stage(
-    0,
+    plan.first,
     Array.from({ length: n }, (_, i) => i),
     (i, r) => {
-      episodes[i][0] = r;
-      if (tasks.length === 1 || !passesGate(task, r.fitness)) {
+      episodes[i][plan.first] = r;
+      const more = plan.later(r.fitness);
+      if (more.length === 0) {
         left[i] = 0;
         finish(i);
         return;
       }
-      left[i] = tasks.length - 1;
-      if (passed.length === 0) queueMicrotask(flush);
-      passed.push(i);
+      left[i] = more.length;
+      if (passed.size === 0) queueMicrotask(flush);
+      for (const s of more) {
+        const ids = passed.get(s);
+        if (ids) ids.push(i);
+        else passed.set(s, [i]);
+      }
     },
   );
   return collector.promise;

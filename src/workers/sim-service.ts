@@ -1,17 +1,18 @@
 /**
  * The implementation behind SimWorkerApi, shared by the browser and the Node worker entries so
- * both run exactly the same simulation code. Runs inside a worker: Rapier is initialised lazily,
- * once per worker, on the first call that needs it.
+ * both run exactly the same simulation code. Runs inside a worker: each call names its engine
+ * build, loaded on the first call that needs it (once per worker) and passed to evaluate().
  */
 import { transfer } from 'comlink';
 import { genomeLength } from '../core/control/encodings.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { evaluate } from '../sim/evaluate.ts';
-import { engineId, initPhysics } from '../sim/engines.ts';
+import { loadEngine, type Engine } from '../sim/engines.ts';
 import type { BatchOptions, BatchResult, SimWorkerApi } from './sim-api.ts';
 
 /** Evaluates every genome of a packed batch in order (no transfer marking: callable in-process). */
 export function evaluatePacked(
+  engine: Engine,
   task: TaskConfig,
   packed: Float32Array,
   count: number,
@@ -26,7 +27,7 @@ export function evaluatePacked(
   const out: BatchResult[] = [];
   for (let i = 0; i < count; i++) {
     const genome = packed.subarray(i * len, (i + 1) * len);
-    out.push(opts.record ? evaluate(genome, task, { record: true }) : evaluate(genome, task));
+    out.push(opts.record ? evaluate(genome, task, engine, { record: true }) : evaluate(genome, task, engine));
   }
   return out;
 }
@@ -34,12 +35,10 @@ export function evaluatePacked(
 export function createSimService(): SimWorkerApi {
   return {
     async init(engine) {
-      await initPhysics(engine);
-      return { engine: engineId() };
+      return { engine: (await loadEngine(engine)).id };
     },
     async evaluateBatch(task, packed, count, opts = {}) {
-      await initPhysics(opts.engine);
-      const out = evaluatePacked(task, packed, count, opts);
+      const out = evaluatePacked(await loadEngine(opts.engine), task, packed, count, opts);
       const buffers: ArrayBuffer[] = [];
       for (const r of out) if (r.poses) buffers.push(r.poses.buffer as ArrayBuffer);
       return transfer(out, buffers);
