@@ -10,6 +10,9 @@ import { LAB_FRAME_FLOATS, LAB_POSE_STRIDE } from '../src/core/gait/angles.ts';
 import { gaitLab, positiveWork, rmsBetween, correlation } from '../src/core/gait/lab.ts';
 import { CYCLE_POINTS, GaitLabSchema } from '../src/core/gait/lab-schema.ts';
 import { NORM_CURVES, NORMS, normAt } from '../src/core/gait/norms.ts';
+import { effortScore, humanGaitScore, labOfTrace, within } from '../src/core/gait/natural.ts';
+import { termValue, TermSchema } from '../src/core/fitness/terms.ts';
+import type { GaitTrace } from '../src/core/fitness/gait-report.ts';
 
 const HZ = 50; // 50 frames per 1 s stride: the cycle's 51 points fall on frames exactly.
 const SPEED = 1.2;
@@ -183,5 +186,36 @@ describe('gait lab', () => {
     expect(lab.window.fell).toBe(true);
     expect(lab.window.to).toBeLessThanOrEqual(4.2);
     expect(lab.events.every((e) => e.seconds < 4.2)).toBe(true);
+  });
+
+  it('the humanGait term: the mean of nine shares, each 1 in the human range', () => {
+    expect([0.3, 0.6, 0.7, 0.8, 0.95, 1.1, 1.2].map((x) => within(x, 0.3, 0.6, 0.8, 1.1))).toEqual([
+      0, 1, 1, 1, 0.5000000000000001, 0, 0,
+    ]);
+    const poses = walk(6, NORMAL);
+    // A gait trace holding only what the term reads: its rate, direction and lab frames.
+    const g = {
+      stepHz: HZ,
+      every: 1,
+      dirX: 1,
+      dirZ: 0,
+      lab: { poses, targets: null, gains: null, limits: null },
+    } as unknown as GaitTrace;
+    const lab = labOfTrace(g)!;
+    expect(labOfTrace(g)).toBe(lab); // computed once per trace
+    // Hip and knee human, ankle not (the foot stays level), trunk upright, 1.2 m/s, 120/min, 0.6 m,
+    // 20 % double support: 8 shares but the ankle's and the arms' (no swing).
+    const ankle = lab.curves.find((c) => c.name === 'ankle')!.rmsFromNorm!;
+    const value = termValue(
+      TermSchema.parse({ term: 'humanGait', weight: 1 }),
+      { initial: null!, samples: [], gait: g },
+      null!,
+    );
+    expect(value).toBeCloseTo((7 + within(ankle, -1, 0, 5, 25)) / 9, 3);
+    expect(humanGaitScore(null)).toBe(0);
+    // No motor targets: no effort figures, so the effort term gives nothing.
+    expect(effortScore(lab, 2)).toBe(0);
+    expect(effortScore({ ...lab, effort: { ...lab.effort, costOfTransport: 0.5 } }, 2)).toBe(0.75);
+    expect(effortScore({ ...lab, effort: { ...lab.effort, costOfTransport: 3 } }, 2)).toBe(0);
   });
 });

@@ -48,6 +48,19 @@ export interface GaitTrace {
   dirZ: number;
   /** Per frame: POSTURE_FRAME floats (core/body/posture.ts), for the quality figures; absent in traces made before them. */
   posture?: Float64Array;
+  /** Per frame: every part's pose and the motor targets, for the gait lab's terms (core/gait/natural.ts); only when a term needs them. */
+  lab?: GaitLabFrames;
+}
+
+/** What the gait lab's terms read of an episode, a frame every GAIT_EVERY steps as the rest of the trace. */
+export interface GaitLabFrames {
+  /** FRAME_FLOATS per frame (core/body/pose.ts layout). */
+  poses: Float32Array;
+  /** PART_COUNT x 3 per frame: the motor targets in force over the steps after it (null: a torque encoding, or not recorded). */
+  targets: Float32Array | null;
+  /** Stiffness and damping per joint (JOINTS order) and the largest torque per part: the motors' PD law (null with targets). */
+  gains: Float64Array | null;
+  limits: Float32Array | null;
 }
 
 export interface GaitReport {

@@ -10,6 +10,7 @@ import { STANDING_HEAD_Y, PARTS, PART } from '../body/model.ts';
 import { finite } from '../validate.ts';
 import { advanceAt, fallFrame, GAIT_FRAME, gaitReport, GF, JUDGE_SECONDS, type GaitTrace } from './gait-report.ts';
 import { gaitQuality } from './gait-quality.ts';
+import { effortScore, humanGaitScore, labOfTrace } from '../gait/natural.ts';
 
 export type V3 = readonly [number, number, number];
 
@@ -324,6 +325,8 @@ export interface TermNeeds {
   readonly contacts?: boolean;
   /** The gait report's trace (trace.gait); a trace rebuilt from poses rebuilds it only then. */
   readonly gaitTrace?: boolean;
+  /** The gait lab's frames in the gait trace (trace.gait.lab: every part's pose and the motor targets). */
+  readonly gaitLab?: boolean;
 }
 
 /** A problem a term finds with the task it is in: the path from the task's root and one line. */
@@ -449,6 +452,28 @@ export const TERMS = {
         'walking that goes on: progress before any fall against a target speed, steps, upright through an extra second, an upright torso, less flight',
       needs: () => ({ target: true, gaitTrace: true }),
       value: (t, trace, task) => robustWalk(trace, task, t),
+    },
+  ),
+  humanGait: defineTerm(z.object({ term: z.literal('humanGait'), weight: weight() }).strict(), {
+    description:
+      'closeness to human walking (the gait lab): hip, knee and ankle curves against the human means, trunk lean, speed, cadence, step length, double support, arm swing against the legs',
+    needs: () => ({ target: true, gaitTrace: true, gaitLab: true }),
+    value: (_t, trace) => humanGaitScore(labOfTrace(trace.gait)),
+  }),
+  effort: defineTerm(
+    z
+      .object({
+        term: z.literal('effort'),
+        weight: weight(),
+        /** Mechanical cost of transport (positive joint work / (m g distance)) that earns nothing; none earns 1. */
+        cotZero: finite().min(0.01).max(100).default(2),
+      })
+      .strict(),
+    {
+      description:
+        'little effort: 1 - mechanical cost of transport (positive joint work of the motors / (m g distance)) / cotZero, over the steady gait cycles',
+      needs: () => ({ target: true, gaitTrace: true, gaitLab: true }),
+      value: (t, trace) => effortScore(labOfTrace(trace.gait), t.cotZero),
     },
   ),
   course: defineTerm(z.object({ term: z.literal('course'), weight: weight() }).strict(), {
