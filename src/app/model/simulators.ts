@@ -11,7 +11,8 @@ import type { ReplaySimulator } from '../../core/runfile/replay.ts';
 
 /**
  * A replay on the page's evaluator, ahead of the evolution's queued work (recordOne: high
- * priority); `signal` (a selection's, LatestOnly) cancels its episode when it fires.
+ * priority); `signal` (a selection's, LatestOnly) cancels its episode when it fires, as does
+ * the signal of the call itself (replayCandidate's `signal`).
  */
 export function poolSimulator(
   pool: Evaluator,
@@ -19,6 +20,7 @@ export function poolSimulator(
 ): ReplaySimulator<EvalRecording> & { where: string } {
   return {
     where: 'in a worker',
-    evaluateRecorded: (task, genome, engine) => recordOne(pool, task, genome, { engine, signal }),
+    evaluateRecorded: (task, genome, engine, opts) =>
+      recordOne(pool, task, genome, { engine, signal: opts?.signal ?? signal }),
   };
 }

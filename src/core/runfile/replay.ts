@@ -12,16 +12,33 @@ import type { CandidateResult } from '../search/types.ts';
 import { decodeGenome, rebuildGeneration, type RunFile } from './index.ts';
 import type { TaskConfig } from '../task.ts';
 import type { TermValues } from '../fitness/terms.ts';
+import { AbortError, type AbortSignalLike } from '../search/driver.ts';
 
 /** A re-simulation's result: at least what the verdict compares (the page's also has the poses). */
 export type Replayed = Pick<CandidateResult, 'fitness' | 'stateHash'>;
 
 /**
  * What re-simulates one genome (the page: a worker of a pool, with poses; the CLI: evaluate() in
- * process). `engine`: the run file's engine id; the simulator loads that build (it refuses one it lacks).
+ * process). `engine`: the run file's engine id; the simulator loads that build (it refuses one it
+ * lacks). `signal`: when it fires, the simulator stops the episode (a pool terminates the worker
+ * running it, or drops it from its queue) and rejects with an AbortError.
  */
 export interface ReplaySimulator<R extends Replayed = Replayed> {
-  evaluateRecorded(task: TaskConfig, genome: Float32Array, engine: string): Promise<R>;
+  evaluateRecorded(
+    task: TaskConfig,
+    genome: Float32Array,
+    engine: string,
+    opts?: { signal?: AbortSignalLike },
+  ): Promise<R>;
+}
+
+/** How replayCandidate works: a genome cache to rebuild generations once (both key and cache), a signal to cancel. */
+export interface ReplayOptions {
+  /** The run's key in the cache (a run store id). */
+  key?: string;
+  cache?: GenomeCache;
+  /** Cancels the replay: a new selection aborts the old one's episode instead of waiting for it. */
+  signal?: AbortSignalLike;
 }
 
 /** The generation or candidate asked for does not exist (`field` says which), or its genome cannot be had. */
@@ -193,17 +210,23 @@ export function candidateGenome(
   return { genome, genomeSource: 'rebuilt', verbatimMatch: verbatim ? sameBits(genome, verbatim) : null };
 }
 
-/** Rebuilds the candidate's genome, simulates it once (with poses) and compares with the record. */
+/**
+ * Rebuilds the candidate's genome, simulates it once (with poses) and compares with the record.
+ * Rejects with an AbortError when `opts.signal` fires first (the simulator stops the episode).
+ */
 export async function replayCandidate<R extends Replayed>(
   run: RunFile,
   generation: number,
   candidate: number,
   sim: ReplaySimulator<R>,
-  cache?: { key: string; cache: GenomeCache },
+  opts: ReplayOptions = {},
 ): Promise<ReplayOutcome<R>> {
+  const { signal } = opts;
+  if (signal?.aborted) throw new AbortError('replay cancelled');
   const recorded = recordedCandidate(run, generation, candidate);
+  const cache = opts.cache && opts.key !== undefined ? { key: opts.key, cache: opts.cache } : undefined;
   const g = candidateGenome(run, generation, candidate, cache);
   // A copy: the simulator may transfer (detach) the buffer it is given, and the cache keeps ours.
-  const result = await sim.evaluateRecorded(run.config.task, g.genome.slice(), run.engine);
+  const result = await sim.evaluateRecorded(run.config.task, g.genome.slice(), run.engine, { signal });
   return { recorded, ...g, result, verdict: compareResult(recorded, result) };
 }
