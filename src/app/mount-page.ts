@@ -31,6 +31,7 @@ import { watchContextLoss } from './gl-loss.ts';
 import type { RagdollHook } from './ragdoll-hook.ts';
 import { RenderLoop } from './render-loop.ts';
 import { RunReadouts } from './run-readouts.ts';
+import { errorText } from '../core/util/error-text.ts';
 
 /** The estimated duration under the form: this browser's measured speed, kept between visits. */
 const THROUGHPUT_KEY = 'ragdoll-ga.throughput';
@@ -82,9 +83,7 @@ export function mountPage(doc: Document): RagdollHook {
   const persistence: Persistence = setupPersistence($('runs-panel'), {
     pool,
     onResume: (id, run) =>
-      void resumeStored(id, run).catch((e) =>
-        status.message('error', `Could not resume: ${e instanceof Error ? e.message : String(e)}`),
-      ),
+      void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${errorText(e)}`)),
     notify: (level, text) => status.message(level, text),
     onReplayOpen: (open) => page.update({ replayOpen: open }),
     play,
@@ -174,12 +173,7 @@ export function mountPage(doc: Document): RagdollHook {
     const snapshot: RunFile = { ...run, generations: run.generations.slice() };
     void persistence
       .replay({ id, name: defaultRunName(run), run: snapshot }, generation, candidate)
-      .catch((e) =>
-        status.message(
-          'error',
-          `Could not replay generation ${generation}: ${e instanceof Error ? e.message : String(e)}`,
-        ),
-      );
+      .catch((e) => status.message('error', `Could not replay generation ${generation}: ${errorText(e)}`));
   }
 
   /** Continues a stored run (the Runs list's Resume) with the form's worker count. */
@@ -410,7 +404,7 @@ function startView(
   try {
     return new LiveView(canvas, controller, quality);
   } catch (e) {
-    const why = e instanceof Error ? e.message : String(e);
+    const why = errorText(e);
     const note = doc.getElementById('no-webgl')!;
     note.textContent = `The 3D view is off because this browser could not start WebGL (${why.replace(/\.$/, '')}): evolution, charts, runs and replays' numbers still work.`;
     note.hidden = false;

@@ -10,6 +10,7 @@ import { consistencyProblems } from '../../core/runfile/consistency.ts';
 import type { RunFile } from '../../core/runfile/index.ts';
 import type { RunStore, RunSummary } from '../store/run-store.ts';
 import { safeLines, safeText } from '../../core/text.ts';
+import { errorText } from '../../core/util/error-text.ts';
 
 /** Larger files are refused unread: a legitimate run file (an event log) is far smaller. */
 export const MAX_RUN_FILE_BYTES = 50 * 1024 * 1024;
@@ -69,7 +70,7 @@ export async function importRunText(store: RunStore, text: string, opts: ImportO
   try {
     run = opts.parsed ?? parseRunFile(text, opts.source);
   } catch (e) {
-    const msg = e instanceof Error ? e.message : String(e);
+    const msg = errorText(e);
     // The file's own strings (key names, values) are escaped and bounded before they are shown.
     throw new ImportError(safeLines(msg.includes(opts.source) ? msg : `${opts.source}: ${msg}`, 20).join('\n'), {
       cause: e,
@@ -121,10 +122,7 @@ export async function readRunFile(
   try {
     return await file.text();
   } catch (e) {
-    throw new ImportError(
-      `${safeText(file.name, 200)} could not be read: ${safeText(e instanceof Error ? e.message : String(e))}`,
-      { cause: e },
-    );
+    throw new ImportError(`${safeText(file.name, 200)} could not be read: ${safeText(errorText(e))}`, { cause: e });
   }
 }
 
@@ -189,7 +187,7 @@ async function fetchBody(
   } catch (e) {
     if (e instanceof ImportError) throw e;
     throw new ImportError(
-      `${shown} could not be fetched (${safeText(e instanceof Error ? e.message : String(e))}). Is the address right, and does its server allow cross-origin requests (CORS)?`,
+      `${shown} could not be fetched (${safeText(errorText(e))}). Is the address right, and does its server allow cross-origin requests (CORS)?`,
       { cause: e },
     );
   }

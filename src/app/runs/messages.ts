@@ -83,6 +83,4 @@ export function createMessageArea(doc: Document): MessageArea {
   };
 }
 
-export function errorText(e: unknown): string {
-  return e instanceof Error ? e.message : String(e);
-}
+export { errorText } from '../../core/util/error-text.ts';

@@ -13,6 +13,7 @@ import { decodeGenome } from './codec.ts';
 import { migrateRunFile } from './migrate.ts';
 import { RunFileSchema } from './schema.ts';
 import { RUN_FORMAT, RUN_VERSION, RunFileError, type RunFile } from './types.ts';
+import { errorText } from '../util/error-text.ts';
 
 /** Enough to fix a file; a systematically broken one would otherwise print thousands of lines. */
 const MAX_PROBLEMS = 20;
@@ -40,7 +41,7 @@ function parseJson(text: string, source?: string): unknown {
   try {
     return JSON.parse(text);
   } catch (e) {
-    const msg = e instanceof Error ? e.message : String(e);
+    const msg = errorText(e);
     const m = /position (\d+)/.exec(msg);
     const pos = m ? Number(m[1]) : null;
     const end = text.trimEnd().length;
