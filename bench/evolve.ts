@@ -8,7 +8,9 @@
  * candidates simulate up to 70 s each (its scenarios), so it has its own small budget and the GA
  * only (TASK_BUDGETS) unless --budget or --population set one for every task, and its rows add what
  * `npm run judge` measures of the best (src/core/scenario/judging.ts): the judged episodes
- * passed and the unseen pushed episodes survived.
+ * passed and the unseen pushed episodes survived. With --push-sweep, --stand S or --stand-pushes every
+ * row adds that balance figure of its best (bench/judge-figures.ts: the judge's sections on the
+ * bench's pool): off by default, since a push sweep alone is about 200 episodes.
  *
  * Writes under bench/out/: evolve.csv (per run per generation: evaluations, best, mean),
  * evolve.svg (one panel per task), evolve.md (the table, for docs/results.md) and every run
@@ -34,6 +36,7 @@ import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { plotSvg, type Series } from './evolve-plot.ts';
+import { balanceFigures, NO_BALANCE_FIGURES, type BalanceFigureOptions, type BalanceFigures } from './judge-figures.ts';
 
 let engine: Engine;
 
@@ -51,6 +54,8 @@ interface Options {
   populationGiven: boolean;
   /** Judge robust-walk's best after its run (off with --quick: 30 s episodes are not a smoke test). */
   judge: boolean;
+  /** The balance figures every row adds (bench/judge-figures.ts); all off by default. */
+  balance: BalanceFigureOptions;
   workers: number;
   out: string;
 }
@@ -65,6 +70,7 @@ const DEFAULTS: Options = {
   budgetGiven: false,
   populationGiven: false,
   judge: true,
+  balance: { pushSweep: false, stand: null, standPushes: false },
   workers: defaultPoolSize(),
   out: 'bench/out',
 };
@@ -103,6 +109,10 @@ bench/out/evolve.csv, evolve.svg, evolve.md and runs/*.json.
     .join(', ')})
   --episode-seconds s override the presets' episode length (default: the preset's)
   --workers n         simulation worker threads (default: ${DEFAULTS.workers})
+  --push-sweep        every row adds its best's push sweep (npm run judge -- --push-sweep: the weakest
+                      of 8 directions x 4 phases, N, and the cells that survive 250 N); ~200 episodes a row
+  --stand s           every row adds whether its best holds a stand of s seconds (npm run judge -- --stand)
+  --stand-pushes      every row adds its best's pushed stands passed (npm run judge -- --stand-pushes)
   --out dir           output directory (default: ${DEFAULTS.out})
   --quick             budget ${QUICK.budget}, population ${QUICK.population}, ${QUICK.episodeSeconds} s episodes (a scenario's own length kept), no judging: a smoke run of the suite
 `;
@@ -110,7 +120,7 @@ bench/out/evolve.csv, evolve.svg, evolve.md and runs/*.json.
 class UsageError extends Error {}
 
 function parseArgs(argv: readonly string[]): Options | null {
-  const o: Options = { ...DEFAULTS };
+  const o: Options = { ...DEFAULTS, balance: { ...DEFAULTS.balance } };
   const given = new Set<string>();
   const int = (flag: string, v: string, min: number) => {
     const n = Number(v);
@@ -133,6 +143,11 @@ function parseArgs(argv: readonly string[]): Options | null {
     if (flag === '--help' || flag === '-h') return null;
     if (flag === '--quick') {
       given.add('quick');
+      continue;
+    }
+    if (flag === '--push-sweep' || flag === '--stand-pushes') {
+      if (flag === '--push-sweep') o.balance.pushSweep = true;
+      else o.balance.standPushes = true;
       continue;
     }
     const v = argv[++i];
@@ -163,6 +178,13 @@ function parseArgs(argv: readonly string[]): Options | null {
       case '--workers':
         o.workers = int(flag, v, 1);
         break;
+      case '--stand': {
+        const s = Number(v);
+        if (!(s >= 0.25 && s <= 120))
+          throw new UsageError(`--stand: expected seconds from 0.25 to 120, got ${JSON.stringify(v)}`);
+        o.balance.stand = s;
+        break;
+      }
       case '--out':
         o.out = v;
         break;
@@ -235,6 +257,8 @@ interface RunRow {
   /** robust-walk: the judged episodes the best passed, and the unseen pushed ones it survived ("-" for other tasks). */
   judged: string;
   pushes: string;
+  /** The asked balance figures of the best ("-" where not asked). */
+  balance: BalanceFigures;
 }
 
 /**
@@ -276,6 +300,9 @@ const COLUMNS = [
   'wall min',
   'judged',
   'unseen pushes',
+  'push sweep',
+  'stand held',
+  'pushed stands',
 ];
 
 function cells(r: RunRow): string[] {
@@ -295,6 +322,9 @@ function cells(r: RunRow): string[] {
     r.wallMinutes.toFixed(2),
     r.judged,
     r.pushes,
+    r.balance.sweep,
+    r.balance.stand,
+    r.balance.standPushes,
   ];
 }
 
@@ -382,6 +412,10 @@ async function main(argv: readonly string[]): Promise<number> {
             cpuMinutes: (cpu.user + cpu.system) / 60e6,
             wallMinutes: (performance.now() - wall0) / 60e3,
             ...(task === 'robust-walk' && o.judge ? judgeBest(run) : { judged: '-', pushes: '-' }),
+            balance:
+              o.balance.pushSweep || o.balance.stand !== null || o.balance.standPushes
+                ? await balanceFigures(pool, run, o.balance)
+                : NO_BALANCE_FIGURES,
           });
           process.stderr.write(`done ${task} ${strategy} seed ${seed}: best ${rows[rows.length - 1].best} (${file})\n`);
         }
