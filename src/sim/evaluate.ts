@@ -11,11 +11,12 @@ import { emptyGaitReport, GAIT_EVERY, gaitReport, JUDGE_SECONDS } from '../core/
 import type { GaitTrace } from '../core/fitness/gait-report.ts';
 import { scoreTrace, termsNeed, type Sample, type Trace } from '../core/fitness/terms.ts';
 import { Hasher } from '../core/util/hash.ts';
-import { PART } from '../core/body/model.ts';
+import { PART, PART_COUNT } from '../core/body/model.ts';
 import type { TaskConfig } from '../core/task.ts';
 import type { Engine, RagdollSim } from './engine.ts';
 import { Episode } from './episode.ts';
 import { GaitRecorder } from './gait-recorder.ts';
+import { LabRecorder, watchTargets } from './lab-recorder.ts';
 import { spawnPose, writePose } from './pose-writer.ts';
 import { groundHeight, type GroundModel } from '../core/scenario/ground.ts';
 import { scenarioPlan } from '../core/scenario/plan.ts';
@@ -40,6 +41,10 @@ export interface EvalRecording extends EvalResult {
   extraPoses: Float32Array;
   /** What the gait report was computed from (head, pelvis, feet, contacts at the control rate). */
   gaitTrace: GaitTrace;
+  /** Motor encodings: PART_COUNT x 3 per frame of `poses`, the motor targets in force over the step after it (the gait lab's torques); null otherwise. */
+  motorTargets?: Float32Array | null;
+  /** Motor encodings: the joints' stiffness and damping (engine.ts motorGains); null otherwise. */
+  motorGains?: Float64Array | null;
 }
 
 export function evaluate(
@@ -78,12 +83,17 @@ export function evaluate(
           poses: spawnPose(task),
           extraPoses: new Float32Array(0),
           gaitTrace: new GaitRecorder(task, 0, 0).trace(),
+          motorTargets: null,
+          motorGains: null,
         }
       : failed;
   }
-  const episode = new Episode(engine, task, getEncoding(task.encoding.name).controller(genome, task));
+  // The motor targets, for the gait lab (sim/lab-recorder.ts): kept only when recorded or a term reads them.
+  const controller = getEncoding(task.encoding.name).controller(genome, task);
+  const watch = opts.record || termsNeed(task, 'gaitLab') ? watchTargets(controller) : null;
+  const episode = new Episode(engine, task, watch?.controller ?? controller);
   try {
-    return run(episode, task, opts);
+    return run(episode, task, opts, watch);
   } finally {
     episode.close();
   }
@@ -118,7 +128,12 @@ function evaluateScenarios(
 }
 
 /** The episode's steps, scored: samples and the hash at the sample steps, the gait trace, poses when recording. */
-function run(episode: Episode, task: TaskConfig, opts: EvalOptions): EvalResult | EvalRecording {
+function run(
+  episode: Episode,
+  task: TaskConfig,
+  opts: EvalOptions,
+  watch: ReturnType<typeof watchTargets> | null,
+): EvalResult | EvalRecording {
   const sim = episode.sim;
   const steps = episodeSteps(task);
   const sampleEvery = sampleInterval(task);
@@ -136,12 +151,18 @@ function run(episode: Episode, task: TaskConfig, opts: EvalOptions): EvalResult 
   // The gait report's trace: a frame every GAIT_EVERY steps, through the episode and the judging second.
   const gait = new GaitRecorder(task, steps, judgeSteps, sim.groundModel);
   gait.record(sim);
+  const lab = termsNeed(task, 'gaitLab') ? new LabRecorder(task, steps, judgeSteps, sim.motorGains) : null;
+  lab?.record(sim, null);
+  const targets = opts.record && sim.motorGains ? new Float32Array((steps + 1) * PART_COUNT * 3) : null;
   const endOnFall = task.endOnFall;
   let done = 0,
     judged = 0;
   for (let s = 0; s < steps + judgeSteps; s++) {
     episode.step();
     const fell = (s + 1) % GAIT_EVERY === 0 && gait.record(sim);
+    if (lab && (s + 1) % GAIT_EVERY === 0) lab.record(sim, watch!.current());
+    const held = targets && s < steps ? watch!.current() : null;
+    if (held) targets!.set(held, s * PART_COUNT * 3);
     if (s >= steps) {
       // The judging second: only the gait report looks at it; it ends at a fall.
       judged = s + 1 - steps;
@@ -162,7 +183,7 @@ function run(episode: Episode, task: TaskConfig, opts: EvalOptions): EvalResult 
   }
 
   const failed = flags.nonFinite || flags.outOfArena;
-  const trace: Trace = { initial, samples, gait: gait.trace() };
+  const trace: Trace = { initial, samples, gait: lab ? { ...gait.trace(), lab: lab.frames() } : gait.trace() };
   const scored = failed ? { fitness: 0, terms: zeroTerms(task) } : scoreTrace(trace, task);
   const report = failed ? emptyGaitReport() : gaitReport(trace.gait!);
   const quality = failed ? emptyGaitQuality() : gaitQuality(trace.gait!);
@@ -181,6 +202,8 @@ function run(episode: Episode, task: TaskConfig, opts: EvalOptions): EvalResult 
       poses: done === steps ? poses : poses.slice(0, (done + 1) * FRAME_FLOATS),
       extraPoses: done === steps ? extra!.slice(0, (judged + 1) * FRAME_FLOATS) : new Float32Array(0),
       gaitTrace: trace.gait!,
+      motorTargets: targets && (done === steps ? targets : targets.slice(0, (done + 1) * PART_COUNT * 3)),
+      motorGains: sim.motorGains,
     };
   return result;
 }
