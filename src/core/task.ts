@@ -223,6 +223,10 @@ const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.
 const WALKER_GENOME =
   'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
 
+/** examples/robust-walker.json's best genome (the robust-walk preset, seed 1): where walk-natural starts. */
+const ROBUST_WALKER_GENOME =
+  'J0xAvgD++jucDYO+/aMdv7aLHD85z2Y9QTJYPy/HvT59mAu+pw84Pv1QZ74XjZo+mOwUP+DiSz/RU6k8Zj5nPq0d2j6Os0m/p3IgP2thab5Tfdq87tW7Pj2Ntj6M5bM+xONOPqZ5Zb2aN9G9SveMvgAAgD9sGKe+0QybvZ9skT7fgMY+g2mKPg==';
+
 export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // Walk to the target zone and stay there: the balance controller stands once a touchdown lands
   // within 0.2 m of it; reach counts only what is still there, on its feet, a second after the
@@ -348,6 +352,34 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // two; episodes end at a fall. A stand that lasts a second past the episode earns no more than
   // one that falls then: the score is the whole episode's mean. examples/stand-still.json is the
   // balance encoding's version of the same (it falls within 11-15 s).
+  // Walking that looks human (the gait lab, core/gait): the strict rules of robustWalk (progress
+  // before any fall credited per alternating step, steps, upright through the judging second,
+  // torso within 8 degrees) at 1.3 m/s, plus closeness to human walking (humanGait: hip, knee and
+  // ankle curves against the human means, trunk, speed, cadence, step length, double support, arm
+  // swing) and little effort (effort: the motors' mechanical cost of transport), as Wang, Fleet and
+  // Hertzmann (2009) made optimised SIMBICON gaits natural. 10 s on flat ground; episodes end at a
+  // fall. From the shipped robust walker, which already walks at 1.25 m/s for 30 s (cost of
+  // transport 0.97, steps 0.54 m at 132 a minute).
+  'walk-natural': {
+    description: (t) =>
+      `the balance controller walks ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s like a person: strict gait rules, joint curves near human ones, little effort`,
+    task: {
+      preset: 'walk-natural',
+      episodeSeconds: 10,
+      target: { x: 100, z: 0, radius: 0.5 },
+      encoding: { name: 'balance', targetSpeed: 1.3 },
+      endOnFall: true,
+      fitness: {
+        terms: [
+          { term: 'robustWalk', weight: 2, speed: 1.3, torsoDegrees: 8 },
+          { term: 'humanGait', weight: 2 },
+          { term: 'effort', weight: 1, cotZero: 2 },
+        ],
+      },
+    },
+    // 16 x 40 around it: about 640 episodes of up to 11 s, within 30 minutes on 2 shared cores.
+    ga: { population: 16, generations: 40, init: { genome: ROBUST_WALKER_GENOME, spread: 0.05 } },
+  },
   'stand-still': {
     description: (t) =>
       `the capture controller stands in place ${t.episodeSeconds} s, unpushed and pushed (${t.scenarios?.length ?? 1} scenarios), head high`,
