@@ -145,6 +145,15 @@ describe('npm run judge refuses what --replay refuses (exit 2, named)', () => {
     expect(r.stdout).toBe('');
   }, 60_000);
 
+  it("a generation's best with its recorded gait report edited", async () => {
+    const run = JSON.parse(readFileSync(tiny, 'utf8'));
+    const rec = run.generations[0];
+    rec.bestGait.steps += 1;
+    const r = await judge(write('gait.json', JSON.stringify(run)), '--no-episodes');
+    expect(r.code).toBe(2);
+    expect(r.stderr).toContain(`candidate ${rec.stats.bestIndex}: refused: generations[0].bestGait differs`);
+  }, 60_000);
+
   it('a fitness edited alone (the best list, the stats no longer agree)', async () => {
     const run = JSON.parse(readFileSync(tiny, 'utf8'));
     run.generations[0].fitness[1] = 0.97;
