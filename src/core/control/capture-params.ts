@@ -29,7 +29,8 @@ export type CaptureParamName =
   | 'walkLean'
   | 'walkSwingTime'
   | 'armOut'
-  | 'elbow';
+  | 'elbow'
+  | 'stepMarginSide';
 
 export interface CaptureParam {
   name: CaptureParamName;
@@ -60,14 +61,14 @@ export const CAPTURE_PARAMS: readonly CaptureParam[] = [
   p('ankleKd', 0, 6, 12, "standing: the ankles' forward damping of the centre of mass, as 2 zeta omega (1/s)"),
   p('ankleSideKp', 2, 9, 25, 'standing: the same, sideways (1/s^2)'),
   p('ankleSideKd', 0, 6, 12, 'standing: the same, sideways (1/s)'),
-  p('ankleKi', 0, 2, 8, "standing: integral of the centre of mass's offset (1/s): what the motors' sag leaves"),
+  p('ankleKi', 0, 1, 8, "standing: integral of the centre of mass's offset (1/s): what the motors' sag leaves"),
   p('hipStrategy', 0, 0.5, 3, 'standing: pelvis forward lean per metre of forward capture point error (rad/m)'),
   p('torsoLean', -0.2, 0.02, 0.3, 'pelvis forward lean held through the stance hips (world)'),
   p(
     'torsoGain',
     0,
-    1,
-    4,
+    3,
+    6,
     "stance-hip stiffness on the pelvis's lean, roll and heading error (multiples of the motor's)",
   ),
   p('standKnee', 0, 0.05, 0.4, 'standing: knee bend'),
@@ -91,6 +92,13 @@ export const CAPTURE_PARAMS: readonly CaptureParam[] = [
   p('walkSwingTime', 0.25, 0.4, 0.6, 'seconds of a walking step'),
   p('armOut', 0, 0.15, 0.6, 'shoulder abduction'),
   p('elbow', 0, 0.3, 1.5, 'elbow bend'),
+  p(
+    'stepMarginSide',
+    -0.1,
+    -0.03,
+    0.1,
+    "metres the capture point may lie beyond the feet's outer edges sideways before a step (negative: inside them, stepping before the body's weight is over one foot)",
+  ),
 ];
 export type CaptureParams = Record<CaptureParamName, number>;
 export const CAPTURE_PARAM_COUNT = CAPTURE_PARAMS.length;

@@ -184,7 +184,7 @@ export class CaptureController implements Controller {
 
     // Transitions.
     if (this.mode === Mode.stand) {
-      if (walk || !this.insideFeet(xiF, xiS, q.stepMargin)) this.startStep(s, this.firstLeg(xiS, cs));
+      if (walk || !this.insideFeet(xiF, xiS, q.stepMargin, q.stepMarginSide)) this.startStep(s, this.firstLeg(xiS, cs));
     } else {
       const elapsed = (s.step - this.stepStart) * this.dt;
       const contact = this.swing === 0 ? s.contactL : s.contactR;
@@ -192,7 +192,7 @@ export class CaptureController implements Controller {
       // A touchdown: the swing foot back on the ground after leaving it, past half the step.
       const touchdown = contact && this.airborne && elapsed >= TOUCHDOWN_AFTER * this.stepTime;
       if (touchdown || elapsed >= STEP_TIMEOUT * this.stepTime) {
-        if (!walk && this.insideFeet(xiF, xiS, 0) && this.feetUnderHips()) this.mode = Mode.stand;
+        if (!walk && this.insideFeet(xiF, xiS, 0, 0) && this.feetUnderHips()) this.mode = Mode.stand;
         else this.startStep(s, 1 - this.swing);
       }
     }
@@ -225,6 +225,13 @@ export class CaptureController implements Controller {
         const thigh = leg === 0 ? PART.thighL : PART.thighR;
         partAxes(s.rot, thigh, this.ax);
         t[thigh * 3 + 2] = limbPitch(h, this.ax) - pelvisPitch + tg * (pelvisPitch + lean);
+        // Sideways, each leg points from where its hip would be with the pelvis centred over the
+        // feet down to its ankle: legs parallel when the feet are under the hips, splayed as wide
+        // as they stand otherwise (legs held parallel over wide feet roll the feet onto their edges).
+        const ank = leg === 0 ? l : r;
+        const hipS = ms + (leg === 0 ? -HIP_SIDE : HIP_SIDE);
+        const drop = s.pos[P * 3 + 1] + HIP_DOWN - ank[1];
+        t[thigh * 3] = atan2(hipS - rightOf(h, ank[0], ank[2]), drop > 0.1 ? drop : 0.1) - pelvisRoll;
         t[(thigh + 1) * 3 + 2] = -q.standKnee;
         partAxes(s.rot, thigh + 1, this.ax);
         t[(thigh + 2) * 3 + 2] = -limbPitch(h, this.ax) + dF;
@@ -330,8 +337,8 @@ export class CaptureController implements Controller {
     return cs > ms ? 0 : 1;
   }
 
-  /** Whether (f, s) in the heading frame lies over the feet's bounding box, grown by margin. */
-  private insideFeet(f: number, s: number, margin: number): boolean {
+  /** Whether (f, s) in the heading frame lies over the feet's bounding box, grown by margin (fore and aft) and side. */
+  private insideFeet(f: number, s: number, margin: number, side: number): boolean {
     const h = this.h,
       l = this.ankL,
       r = this.ankR;
@@ -341,8 +348,8 @@ export class CaptureController implements Controller {
       rs = rightOf(h, r[0], r[2]);
     const back = (lf < rf ? lf : rf) - SOLE.heel - margin,
       front = (lf > rf ? lf : rf) + SOLE.toe + margin;
-    const left = (ls < rs ? ls : rs) - SOLE.halfWidth - margin,
-      right = (ls > rs ? ls : rs) + SOLE.halfWidth + margin;
+    const left = (ls < rs ? ls : rs) - SOLE.halfWidth - side,
+      right = (ls > rs ? ls : rs) + SOLE.halfWidth + side;
     return f >= back && f <= front && s >= left && s <= right;
   }
 
