@@ -16,7 +16,7 @@ import { CASES, caseGenome, caseLabel, caseTask, readGolden } from '../tests/fix
 import type { TaskConfig } from '../src/core/task.ts';
 
 const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
-const PICKED = CASES.map((c, i) => ({ c, i })).filter(({ c }) => c.genomeSeed === 1);
+const PICKED = CASES.map((c, i) => ({ c, i })).filter(({ c }) => 'genomeSeed' in c && c.genomeSeed === 1);
 const ITEMS: Array<{ task: TaskConfig; genome: number[] }> = PICKED.map(({ c }) => {
   const task = caseTask(c);
   return { task, genome: Array.from(caseGenome(c, task)) };

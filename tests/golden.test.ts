@@ -16,6 +16,7 @@ import { evaluate } from '../src/sim/evaluate.ts';
 import {
   CASES,
   caseGenome,
+  caseGenomeLabel,
   caseKey,
   caseLabel,
   caseTask,
@@ -56,7 +57,7 @@ describe.each(ENGINE_BUILDS.map((b) => b.package))('golden vectors: %s', (pkg) =
     expect(golden.vectors.map(caseKey)).toEqual(CASES);
   });
   for (const v of golden.vectors) {
-    it(`${caseLabel(v)} / seed ${v.genomeSeed}: stateHash ${v.stateHash}`, () => {
+    it(`${caseLabel(v)} / ${caseGenomeLabel(v)}: stateHash ${v.stateHash}`, () => {
       expect(compute(engine, v)).toEqual(v);
     });
   }
