@@ -6,7 +6,7 @@
  * flat one's from the first push on, and not before).
  */
 import { beforeAll, describe, expect, it } from 'vitest';
-import { judgeEpisodes, judgeProblems, judgePushes, judgeTask } from '../src/core/scenario/judging.ts';
+import { judgeEpisodes, judgeProblems, judgePushes, judgeTask, ownTask } from '../src/core/scenario/judging.ts';
 import { resolvePushes } from '../src/core/scenario/pushes.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { emptyGaitQuality } from '../src/core/fitness/gait-quality.ts';
@@ -67,6 +67,24 @@ describe('judgeEpisodes', () => {
   it('refuses a push seed that is not a whole number >= 0, naming it', () => {
     expect(() => judgeEpisodes(robust(), [1.5])).toThrow('push seed 1.5');
     expect(() => judgeEpisodes(robust(), [-1])).toThrow('push seed -1');
+  });
+});
+
+describe('ownTask', () => {
+  it('keeps what the run was made to do (target, flags, stand radius, fitness), drops its scenarios, pushes and ground', () => {
+    const course = resolveTask({ preset: 'course' });
+    const t = ownTask(course, { episodeSeconds: 60 });
+    expect(t.target).toEqual(course.target);
+    expect(t.waypoints).toEqual(course.waypoints);
+    expect(t.encoding.standRadius).toBe(course.encoding.standRadius);
+    expect(t.fitness).toEqual(course.fitness);
+    expect(t.episodeSeconds).toBe(60);
+    const r = ownTask(robust(), { pushes: [{ at: 1, part: 'pelvis', force: { x: 1, y: 0, z: 0 }, seconds: 0.2 }] });
+    expect(r.scenarios).toBeUndefined();
+    expect(r.aggregate).toBeUndefined();
+    expect(r.ground).toBeUndefined();
+    expect(r.endOnFall).toBe(true);
+    expect(resolvePushes(r.pushes)).toHaveLength(1);
   });
 });
 
