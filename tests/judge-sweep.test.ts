@@ -245,8 +245,10 @@ describe('verdict and schema', () => {
     pushSets: { seeds: [], newtons: 250, seconds: 0.2, count: 4, survived: 0, of: 0 },
     pushSweep: sweep,
   };
-  it('names each missed target of the sweep', () => {
-    expect(verdictProblems(doc)).toEqual([
+  it("names each missed target of a walker's sweep; a standing candidate's sweep is reported, not judged", () => {
+    expect(verdictProblems(doc)).toEqual([]);
+    const walking = { ...doc, pushSweep: { ...sweep, cycleSeconds: 1 } };
+    expect(verdictProblems(walking)).toEqual([
       'push sweep: 1 of 2 cells below 250 N (weakest 234 N)',
       'push sweep: 1 of 2 directions survive 350 N at every phase (target 2)',
     ]);

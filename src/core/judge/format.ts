@@ -68,7 +68,9 @@ export function verdictProblems(r: Omit<JudgeReport, 'verdict'>): string[] {
   const out: string[] = [];
   for (const e of r.episodes) if (!e.pass) out.push(`${e.name}: ${e.problems.join(', ')}`);
   const s = r.pushSweep;
-  if (s) {
+  // The sweep's targets are walking's (a standing candidate's are the pushed stands'): a sweep
+  // that found no step cycle is reported, not judged.
+  if (s && s.cycleSeconds !== null) {
     if (s.weakest.newtons < SWEEP_TARGET_ALL)
       out.push(
         `push sweep: ${s.cells.length - s.cellsAt250} of ${s.cells.length} cells below ${SWEEP_TARGET_ALL} N (weakest ${s.weakest.newtons.toFixed(0)} N)`,
