@@ -30,8 +30,13 @@ import { LOCK_DURATION_MS, STALLED_INTERVAL_MS } from '../src/farm/worker.ts';
 import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
-import { kill, startWorkerProcess, type FarmWorkerProcess } from '../tests/farm-helper.ts';
-import { startRedis, type RedisServer } from '../tests/redis-helper.ts';
+import {
+  kill,
+  startRedis,
+  startWorkerProcess,
+  type FarmWorkerProcess,
+  type RedisServer,
+} from '../scripts/lib/processes.ts';
 import { median, now } from './stats.ts';
 import { FarmTrace, latencySummary, type GenerationTiming } from './farm-trace.ts';
 

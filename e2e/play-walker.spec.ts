@@ -1,6 +1,6 @@
 // "Play with a walker": the header link (and the address ?watch=course&play) opens play mode on
-// the shipped course walker, the shipped walker evolved to turn (scripts/play-tries.ts measured
-// it: upright after the default pushes, at flags moved 90 degrees aside). Play mode starts once
+// the shipped course walker, the shipped walker evolved to turn (docs/page.md has what was measured
+// of it: upright after the default pushes, at flags moved 90 degrees aside). Play mode starts once
 // its replay has the candidate; leaving it finds that replay.
 import { readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';

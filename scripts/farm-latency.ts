@@ -4,7 +4,7 @@
  * clock (bench/farm-trace.ts), then the same run on the local pool for the generations and
  * the ratio.
  *
- *   node --import tsx scripts/farm-latency.ts [--population 48] [--generations 8] [--seed 77]
+ *   npx tsx scripts/farm-latency.ts [--population 48] [--generations 8] [--seed 77]
  *     [--workers 2] [--threads 1] [--episode-seconds s] [--no-local] [--redis url]
  *
  * Prints each generation's submit, pickup, compute, collect and breed times and the dispatch
@@ -22,12 +22,21 @@ import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { driverEvaluate, type Evaluator } from '../src/workers/evaluator.ts';
 import { FarmTrace, latencySummary, timingTable } from '../bench/farm-trace.ts';
-import { kill, startWorkerProcess } from '../tests/farm-helper.ts';
-import { startRedis } from '../tests/redis-helper.ts';
+import { kill, startRedis, startWorkerProcess } from './lib/processes.ts';
 
 let engine: Engine;
 
 const argv = process.argv.slice(2);
+if (argv.includes('--help') || argv.includes('-h')) {
+  console.log(`usage: npx tsx scripts/farm-latency.ts [--population 48] [--generations 8] [--seed 77]
+  [--workers 2] [--threads 1] [--episode-seconds s] [--no-local] [--redis url]
+
+One run of the default task on a redis-server (started here unless --redis names one) with
+farm worker processes, each generation timed on the farm's own clock (submit, pickup,
+compute, collect, breed), then the same run on the local pool (--no-local: not); exit 1 if
+the generations differ.`);
+  process.exit(0);
+}
 const arg = (name: string, dflt: number): number => {
   const i = argv.indexOf(`--${name}`);
   if (i < 0) return dflt;

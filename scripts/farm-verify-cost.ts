@@ -1,22 +1,36 @@
 /**
  * What checking the farm's workers costs: the same farm run (two real farm worker processes on
- * a real redis-server) with `--verify-share 0` and with the default share, in alternating
- * pairs; prints each pair's wall times, the re-simulations the checked run did, and the
- * median overhead.
- *
- *   node --import tsx scripts/farm-verify-cost.ts [pairs=3] [generations=8] [population=32]
- *
- * Not part of the test suite; quote its figures with the machine's load.
+ * a real redis-server, started here and stopped by pid) with `--verify-share 0` and with the
+ * default share, in alternating pairs; prints each pair's wall times, the re-simulations the
+ * checked run did, and the median overhead. Listed in docs/farm.md; quote its figures with the
+ * machine's load. Not part of the test suite.
  */
 import { join } from 'node:path';
 import { loadavg } from 'node:os';
-import { cli, tempDir } from '../tests/cli-helper.ts';
-import { kill, startWorkerProcess } from '../tests/farm-helper.ts';
-import { startRedis } from '../tests/redis-helper.ts';
+import { cli, kill, startRedis, startWorkerProcess, tempDir } from './lib/processes.ts';
 
-const pairs = Number(process.argv[2] ?? 3);
-const generations = process.argv[3] ?? '8';
-const population = process.argv[4] ?? '32';
+const USAGE = `usage: npx tsx scripts/farm-verify-cost.ts [pairs=3] [generations=8] [population=32]
+
+Runs the same torque farm run (2 s episodes) unchecked (--verify-share 0) and checked (the
+default share), pairs times, alternating, on a redis-server and two farm worker processes it
+starts itself; prints each pair's wall times and the median overhead of the check.`;
+
+const argv = process.argv.slice(2);
+if (argv.includes('--help') || argv.includes('-h')) {
+  console.log(USAGE);
+  process.exit(0);
+}
+const whole = (i: number, fallback: number, what: string): number => {
+  const v = Number(argv[i] ?? fallback);
+  if (!Number.isInteger(v) || v < 1) {
+    console.error(`error: ${what} must be a whole number above 0, got "${argv[i]}"\n${USAGE}`);
+    process.exit(2);
+  }
+  return v;
+};
+const pairs = whole(0, 3, 'pairs');
+const generations = String(whole(1, 8, 'generations'));
+const population = String(whole(2, 32, 'population'));
 const RUN = [
   '--encoding',
   'torque',
