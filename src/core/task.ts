@@ -377,8 +377,16 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
         ],
       },
     },
-    // 16 x 40 around it: about 640 episodes of up to 11 s, within 30 minutes on 2 shared cores.
-    ga: { population: 16, generations: 40, init: { genome: ROBUST_WALKER_GENOME, spread: 0.05 } },
+    // 16 x 40 around it, in small steps (spread and mutation sigma 0.03 instead of the balance
+    // encoding's 0.08): mutations of a tuned gait mostly fall (docs/walking.md, the CMA-ES
+    // refinement), and a first version at spread 0.05 and sigma 0.08 was still below its
+    // starting walker after 12 generations. About 640 episodes of up to 11 s.
+    ga: {
+      population: 16,
+      generations: 40,
+      mutation: { kind: 'gaussian', rate: 1, sigma: 0.03 },
+      init: { genome: ROBUST_WALKER_GENOME, spread: 0.03 },
+    },
   },
   'stand-still': {
     description: (t) =>
