@@ -31,12 +31,15 @@ import { PRESET_NAMES } from '../src/core/task.ts';
 import { decodeGenome } from '../src/core/runfile/index.ts';
 import { emptyGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { judgeEpisodes, judgeProblems } from '../src/core/scenario/judging.ts';
-import { evaluate } from '../src/sim/evaluate.ts';
+import { evaluate, type EvalRecording } from '../src/sim/evaluate.ts';
 import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool, defaultPoolSize } from '../src/workers/node-pool.ts';
+import type { SimPool } from '../src/workers/pool.ts';
 import { driverEvaluate } from '../src/workers/evaluator.ts';
 import { plotSvg, type Series } from './evolve-plot.ts';
 import { balanceFigures, NO_BALANCE_FIGURES, type BalanceFigureOptions, type BalanceFigures } from './judge-figures.ts';
+import { judgedGaitLab, type LabSimulator } from '../src/core/gait/judged.ts';
+import { labCell } from '../src/core/gait/format.ts';
 
 let engine: Engine;
 
@@ -56,6 +59,8 @@ interface Options {
   judge: boolean;
   /** The balance figures every row adds (bench/judge-figures.ts); all off by default. */
   balance: BalanceFigureOptions;
+  /** Every row adds its best's gait lab figures (core/gait: npm run judge -- --gait-lab); off by default. */
+  gaitLab: boolean;
   workers: number;
   out: string;
 }
@@ -71,6 +76,7 @@ const DEFAULTS: Options = {
   populationGiven: false,
   judge: true,
   balance: { pushSweep: false, stand: null, standPushes: false },
+  gaitLab: false,
   workers: defaultPoolSize(),
   out: 'bench/out',
 };
@@ -113,6 +119,8 @@ bench/out/evolve.csv, evolve.svg, evolve.md and runs/*.json.
                       of 8 directions x 4 phases, N, and the cells that survive 250 N); ~200 episodes a row
   --stand s           every row adds whether its best holds a stand of s seconds (npm run judge -- --stand)
   --stand-pushes      every row adds its best's pushed stands passed (npm run judge -- --stand-pushes)
+  --gait-lab          every row adds its best's gait lab figures on 30 s flat (npm run judge -- --gait-lab: speed,
+                      cadence, step length, RMS of hip / knee / ankle from the human means, cost of transport)
   --out dir           output directory (default: ${DEFAULTS.out})
   --quick             budget ${QUICK.budget}, population ${QUICK.population}, ${QUICK.episodeSeconds} s episodes (a scenario's own length kept), no judging: a smoke run of the suite
 `;
@@ -143,6 +151,10 @@ function parseArgs(argv: readonly string[]): Options | null {
     if (flag === '--help' || flag === '-h') return null;
     if (flag === '--quick') {
       given.add('quick');
+      continue;
+    }
+    if (flag === '--gait-lab') {
+      o.gaitLab = true;
       continue;
     }
     if (flag === '--push-sweep' || flag === '--stand-pushes') {
@@ -259,6 +271,8 @@ interface RunRow {
   pushes: string;
   /** The asked balance figures of the best ("-" where not asked). */
   balance: BalanceFigures;
+  /** The best's gait lab figures (core/gait/format.ts labCell; "-" when not asked). */
+  gaitLab: string;
 }
 
 /**
@@ -285,6 +299,13 @@ function judgeBest(run: RunFile): { judged: string; pushes: string } {
   return { judged: `${passed}/${all}`, pushes: `${survived}/${pushed}` };
 }
 
+/** Recordings from the bench's pool, for the gait lab. */
+function labSimulator(pool: SimPool): LabSimulator {
+  return {
+    recorded: async (task, genome) => (await pool.evaluate(task, [genome], { record: true }))[0] as EvalRecording,
+  };
+}
+
 const COLUMNS = [
   'task',
   'strategy',
@@ -303,6 +324,7 @@ const COLUMNS = [
   'push sweep',
   'stand held',
   'pushed stands',
+  'gait lab',
 ];
 
 function cells(r: RunRow): string[] {
@@ -325,6 +347,7 @@ function cells(r: RunRow): string[] {
     r.balance.sweep,
     r.balance.stand,
     r.balance.standPushes,
+    r.gaitLab,
   ];
 }
 
@@ -416,6 +439,10 @@ async function main(argv: readonly string[]): Promise<number> {
               o.balance.pushSweep || o.balance.stand !== null || o.balance.standPushes
                 ? await balanceFigures(pool, run, o.balance)
                 : NO_BALANCE_FIGURES,
+            gaitLab:
+              o.gaitLab && run.best[0]
+                ? labCell(await judgedGaitLab(labSimulator(pool), decodeGenome(run.best[0].genome), run.config.task))
+                : '-',
           });
           process.stderr.write(`done ${task} ${strategy} seed ${seed}: best ${rows[rows.length - 1].best} (${file})\n`);
         }

@@ -86,3 +86,11 @@ export function formatLabTable(lab: GaitLab): string {
   const window = `window ${lab.window.from.toFixed(1)}-${lab.window.to.toFixed(1)} s${lab.window.fell ? ' (ends at a fall)' : ''}, ${lab.steadyCycles} steady cycles of ${lab.cycles}`;
   return [window, head, ...lines].join('\n');
 }
+
+/** One short cell of the main figures (the bench's rows): "1.25 m/s 132/min 0.54 m, RMS 11/26/24°, CoT 0.97". */
+export function labCell(lab: GaitLab): string {
+  if (lab.steadyCycles === 0) return 'no cycle';
+  const rms = (n: GaitCurveName) => lab.curves.find((c) => c.name === n)?.rmsFromNorm?.toFixed(0) ?? '-';
+  const cot = lab.effort.costOfTransport;
+  return `${lab.speed.toFixed(2)} m/s ${lab.cadence.toFixed(0)}/min ${lab.stepLength.toFixed(2)} m, RMS ${rms('hip')}/${rms('knee')}/${rms('ankle')}°, CoT ${cot === null ? '-' : cot.toFixed(2)}`;
+}
