@@ -82,7 +82,8 @@ export class Episode {
       }
     }
     if (!this.usesMotors) {
-      const net = this.net;
+      const net = this.net,
+        forces = this.usesForces;
       for (let i = 0; i < PART_COUNT; i++) {
         const o = i * 3;
         const b = bodies[i];
@@ -91,7 +92,7 @@ export class Episode {
         v.y = net[o + 1] * dt;
         v.z = net[o + 2] * dt;
         b.applyTorqueImpulse(v, true);
-        if (this.usesForces) {
+        if (forces) {
           const push = frame.pushOff[i] > 0 && sim.touchesGround(i) ? frame.pushOff[i] : 0;
           v.x = frame.force[o] * dt;
           v.y = (frame.force[o + 1] + push) * dt;
