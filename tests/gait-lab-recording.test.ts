@@ -1,0 +1,64 @@
+/**
+ * The gait lab on a real recording: the shipped walker (examples/walker.json's best) on its own
+ * walk task, re-simulated with evaluate(); and the walk-natural preset's terms, which read the
+ * same analysis from the simulator's lab frames.
+ */
+import { beforeAll, describe, expect, it } from 'vitest';
+import { decodeGenome } from '../src/core/runfile/index.ts';
+import { labOfRecording } from '../src/core/gait/judged.ts';
+import { GaitLabSchema } from '../src/core/gait/lab-schema.ts';
+import { resolveTask } from '../src/core/task.ts';
+import { evaluate } from '../src/sim/evaluate.ts';
+import { loadEngine, type Engine } from '../src/sim/engines.ts';
+import { readExample } from './fixtures/examples.ts';
+
+let engine: Engine;
+beforeAll(async () => {
+  engine = await loadEngine();
+});
+
+function walker(): { genome: Float32Array; task: ReturnType<typeof resolveTask> } {
+  const ex = readExample('walker.json');
+  if (ex.kind !== 'run') throw new Error('walker.json is not a run file');
+  return { genome: decodeGenome(ex.run.best[0].genome), task: ex.run.config.task };
+}
+
+describe('gait lab on evaluate() recordings', () => {
+  it("the shipped walker's 10 s: steady cycles, its shuffle's figures, PD-law effort, the same twice", () => {
+    const { genome, task } = walker();
+    const r = evaluate(genome, task, engine, { record: true });
+    expect(r.motorTargets!.length).toBe((r.poses.length / 119) * 51);
+    const lab = labOfRecording(task, r);
+    expect(GaitLabSchema.parse(lab)).toEqual(lab);
+    // docs/walking.md: 5.86 m in 10 s, 13 counted steps; the lab sees about 0.5 m/s in short fast steps.
+    expect(lab.steadyCycles).toBeGreaterThanOrEqual(8);
+    expect(lab.speed).toBeGreaterThan(0.3);
+    expect(lab.speed).toBeLessThan(0.9);
+    expect(lab.cadence).toBeGreaterThan(100);
+    expect(lab.stepLength).toBeGreaterThan(0.1);
+    expect(lab.stepLength).toBeLessThan(0.5);
+    expect(lab.stanceShare + lab.swingShare).toBeCloseTo(1, 12);
+    expect(lab.effort.torques).toBe('pd');
+    expect(lab.effort.costOfTransport!).toBeGreaterThan(0.05);
+    // A heel strike and a toe-off per cycle of either foot.
+    expect(lab.events.length).toBeGreaterThanOrEqual(2 * lab.steadyCycles);
+    // Bit for bit the same analysis of a second re-simulation.
+    expect(labOfRecording(task, evaluate(genome, task, engine, { record: true }))).toEqual(lab);
+  });
+
+  it('walk-natural scores the gait lab in the simulator: its terms in [0, 1], the same on every run and when recorded', () => {
+    const ex = readExample('robust-walker.json');
+    if (ex.kind !== 'run') throw new Error('robust-walker.json is not a run file');
+    const task = resolveTask({ preset: 'walk-natural', episodeSeconds: 4 });
+    const genome = decodeGenome(ex.run.best[0].genome);
+    const a = evaluate(genome, task, engine),
+      b = evaluate(genome, task, engine);
+    expect(b).toEqual(a);
+    expect(a.terms.humanGait!).toBeGreaterThan(0.2);
+    expect(a.terms.humanGait!).toBeLessThanOrEqual(1);
+    expect(a.terms.effort!).toBeGreaterThan(0);
+    expect(a.terms.effort!).toBeLessThan(1);
+    // The record run sees the same terms (the lab frames do not depend on recording).
+    expect(evaluate(genome, task, engine, { record: true }).terms).toEqual(a.terms);
+  });
+});
