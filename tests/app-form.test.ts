@@ -198,4 +198,20 @@ describe('controls form model', () => {
       /5 islands cannot share a population of 12/,
     );
   });
+
+  it("each number a catalogue setting's field shows goes to that setting's own config path", () => {
+    for (const strategy of ['ga', 'cma-es']) {
+      const base = { ...defaultValues(2), strategy, population: '24', islands: '2' };
+      for (const f of FIELDS) {
+        if (!f.configPath || f.kind === 'select' || (f.when && !f.when(base))) continue;
+        const at = (c: unknown) => f.configPath!.reduce((o, k) => (o as Record<string, unknown>)[k], c);
+        const before = Number(at(validateForm(base).config!));
+        // A value other than the one it has, within its range (+2 keeps a population shared by 2 islands).
+        const changed = f.kind === 'int' ? before + 2 : before * 0.5;
+        const r = validateForm({ ...base, [f.id]: String(changed) });
+        expect(r.errors, f.id).toEqual({});
+        expect(at(r.config!), f.id).toBe(changed);
+      }
+    }
+  });
 });

@@ -15,7 +15,7 @@ import { ENCODINGS } from '../../core/control/encodings.ts';
 import { rangeText, SETTING_BY_ID } from '../../core/fields.ts';
 import { parseSeed } from '../../core/seed.ts';
 import { ConfigError, type ConfigIssue } from '../../core/validate.ts';
-import { findTerm, TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness/terms.ts';
+import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness/terms.ts';
 import type { TaskConfig, TermConfig } from '../../core/task.ts';
 import { PRESET_NAMES, PRESETS } from '../../core/task.ts';
 import { engineHelp, engineOptions, parseEngineChoice } from './engine-choice.ts';
@@ -36,6 +36,14 @@ export interface FieldSpec {
   min?: number;
   /** Shown only when this returns true for the current values. */
   when?: (v: FormValues) => boolean;
+  /**
+   * Where the value goes in the run config's overrides (a catalogue setting's own path, under
+   * `task` or `ga`); `toConfig` maps the form's value to the config's (undefined: left out).
+   */
+  configPath?: readonly string[];
+  toConfig?: (value: string) => string | undefined;
+  /** A setting of one fitness term in the custom mix: which term, and its key there ('weight', 'mode'). */
+  term?: { name: TermName; key: string };
 }
 
 export type FormValues = Record<string, string>;
@@ -86,6 +94,7 @@ const weightField = (t: TermName): FieldSpec => ({
   min: 0,
   help: `Weight of "${t}" in the weighted mean: ${TERM_DESCRIPTIONS[t]}. 0 leaves the term out.`,
   when: isCustom,
+  term: { name: t, key: 'weight' },
 });
 
 export const MAX_WORKERS = 32;
@@ -108,6 +117,7 @@ function setting(id: string, group: FieldSpec['group'], page: Partial<FieldSpec>
     options: f.choices?.map((c) => ({ value: c.value, label: c.value, title: c.help })),
     min: f.min,
     when: only ? (v) => only.every((o) => v[o.id] === o.value) : undefined,
+    configPath: f.path[0] === 'task' || f.path[0] === 'ga' ? f.path : undefined,
     ...page,
   };
 }
@@ -123,6 +133,8 @@ export const FIELDS: readonly FieldSpec[] = [
         title: "Your own weighted mean of the fitness terms (weights below), in the reach task's scene.",
       },
     ],
+    // A custom mix is scored in the reach task's scene.
+    toConfig: (p) => (p === CUSTOM ? 'reach' : p),
   }),
   ...TERM_NAMES.map(weightField),
   {
@@ -137,6 +149,7 @@ export const FIELDS: readonly FieldSpec[] = [
       { value: 'mean', label: 'mean every 0.5 s' },
     ],
     when: (v) => isCustom(v) && Number(v.w_reach) > 0,
+    term: { name: 'reach', key: 'mode' },
   },
   setting('episodeSeconds', 'task', { step: 0.25 }),
   setting('encoding', 'task', {
@@ -145,6 +158,7 @@ export const FIELDS: readonly FieldSpec[] = [
       { value: PRESET_ENCODING, label: 'as the task' },
       ...SETTING_BY_ID.encoding.choices!.map((c) => ({ value: c.value, label: c.value, title: c.help })),
     ],
+    toConfig: (e) => (e === PRESET_ENCODING ? undefined : e),
   }),
   setting('strategy', 'ga'),
   setting('cmaSigma', 'ga', { step: 0.05 }),
@@ -222,13 +236,18 @@ export function configToValues(stored: RunConfig, seed: number): FormValues {
   const c = parseRunConfig(stored);
   const terms = c.task.fitness.terms;
   const presetTerms = presetMatches(c) ? c.task.preset : CUSTOM;
-  const reach = findTerm(terms, 'reach');
+  // Every term's settings in the custom mix: its weight (0: not in the mix) and its own (reach's mode).
   const weights: FormValues = {};
-  for (const t of TERM_NAMES) weights[`w_${t}`] = String(terms.find((x) => x.term === t)?.weight ?? 0);
+  for (const f of FIELDS) {
+    if (!f.term) continue;
+    const own = terms.find((x) => x.term === f.term!.name) as Record<string, unknown> | undefined;
+    const value = own?.[f.term.key];
+    weights[f.id] =
+      value === undefined ? (f.term.key === 'weight' ? '0' : (f.options?.[0]?.value ?? '')) : String(value);
+  }
   return {
     preset: presetTerms,
     ...weights,
-    reachMode: reach ? reach.mode : 'end',
     episodeSeconds: String(c.task.episodeSeconds),
     encoding: encodingMatchesPreset(c, presetTerms) ? PRESET_ENCODING : c.task.encoding.name,
     strategy: c.ga.strategy,
@@ -293,15 +312,30 @@ function parseNumber(spec: FieldSpec, raw: string | undefined): { value: number;
   return { value: x, error: null };
 }
 
-/** The fitness terms of a custom mix: terms with a weight above 0 (all of them if none, so the schema reports it). */
+/**
+ * The fitness terms of a custom mix: terms with a weight above 0 (all of them if none, so the
+ * schema reports it), each with its settings from the fields that name it (a select's value
+ * only if it is one of its options).
+ */
 function customTerms(v: FormValues, num: (id: string) => number): TermConfig[] {
-  const all: TermConfig[] = TERM_NAMES.map((t) =>
-    t === 'reach'
-      ? { term: 'reach', weight: num('w_reach'), mode: v.reachMode === 'mean' ? 'mean' : 'end' }
-      : ({ term: t, weight: num(`w_${t}`) } as TermConfig),
-  );
+  const all = TERM_NAMES.map((name) => {
+    const t: Record<string, unknown> = { term: name };
+    for (const f of FIELDS) {
+      if (f.term?.name !== name) continue;
+      if (f.kind !== 'select') t[f.term.key] = num(f.id);
+      else t[f.term.key] = f.options?.some((o) => o.value === v[f.id]) ? v[f.id] : f.options?.[0]?.value;
+    }
+    return t as unknown as TermConfig;
+  });
   const used = all.filter((t) => t.weight > 0);
   return used.length > 0 ? used : all;
+}
+
+/** Writes `value` at `path` in `obj`, making the objects on the way. */
+function setAt(obj: Record<string, unknown>, path: readonly string[], value: unknown): void {
+  let o = obj;
+  for (const k of path.slice(0, -1)) o = (o[k] ??= {}) as Record<string, unknown>;
+  o[path[path.length - 1]] = value;
 }
 
 /** Values -> overrides for resolveRunConfig, plus the run settings that are not part of the config. */
@@ -334,34 +368,20 @@ export function validateForm(v: FormValues): FormResult {
   const engine = parseEngineChoice(v.engine);
   if (engine.error) errors.engine = engine.error;
 
+  // Each setting at its own config path (the catalogue's): a choice as the form has it, a number
+  // only while its field is shown and valid (a field known to be bad stays out: the schema would
+  // only repeat the error). Term settings go into the custom mix instead.
   const custom = isCustom(v);
-  const task: Record<string, unknown> = { preset: custom ? 'reach' : v.preset };
-  if (v.encoding && v.encoding !== PRESET_ENCODING) task.encoding = { name: v.encoding };
-  if (!errors.episodeSeconds) task.episodeSeconds = num('episodeSeconds');
-  if (custom) task.fitness = { terms: customTerms(v, num) };
-  const ga: Record<string, unknown> = {
-    strategy: v.strategy,
-    cmaes: {},
-    selection: { kind: v.selection },
-    crossover: { kind: v.crossover },
-    mutation: { kind: v.mutation },
-    islands: {},
-  };
-  // Fields already known to be bad stay out of the overrides: the schema would only repeat the error.
-  const put = (obj: Record<string, unknown>, key: string, id: string) => {
-    if (!errors[id] && Number.isFinite(nums[id])) obj[key] = nums[id];
-  };
-  put(ga.cmaes as Record<string, unknown>, 'sigma', 'cmaSigma');
-  put(ga, 'population', 'population');
-  put(ga, 'generations', 'generations');
-  put(ga, 'elitism', 'elitism');
-  put(ga.selection as Record<string, unknown>, 'tournamentSize', 'tournamentSize');
-  put(ga.crossover as Record<string, unknown>, 'rate', 'crossoverRate');
-  put(ga.mutation as Record<string, unknown>, 'rate', 'mutationRate');
-  put(ga.mutation as Record<string, unknown>, 'sigma', 'sigma');
-  put(ga.islands as Record<string, unknown>, 'count', 'islands');
-  put(ga.islands as Record<string, unknown>, 'migrateEvery', 'migrateEvery');
-  put(ga.islands as Record<string, unknown>, 'migrants', 'migrants');
+  const overrides: Record<string, Record<string, unknown>> = { task: {}, ga: {} };
+  for (const f of FIELDS) {
+    if (!f.configPath || !Object.hasOwn(overrides, f.configPath[0])) continue;
+    let value: string | number | undefined;
+    if (f.kind === 'select') value = f.toConfig ? f.toConfig(v[f.id] ?? '') : v[f.id];
+    else if (!errors[f.id] && Number.isFinite(nums[f.id])) value = nums[f.id];
+    if (value !== undefined) setAt(overrides, f.configPath, value);
+  }
+  if (custom) overrides.task.fitness = { terms: customTerms(v, num) };
+  const { task, ga } = overrides;
 
   let config: RunConfig | null = null;
   try {
@@ -393,8 +413,8 @@ export function routeIssues(issues: readonly ConfigIssue[]): Array<[string, stri
       )
         best = f;
     }
-    // Errors about the custom term mix belong to the first weight input (the whole group shares it).
-    const id = best ? (best.path === 'task.fitness.terms' ? 'w_reach' : best.id) : '';
+    // A path several fields share (the custom term mix) belongs to the first of them (its first weight).
+    const id = best ? best.id : '';
     out.push([id, best ? message : `${path}: ${message}`]);
   }
   return out;
