@@ -5,8 +5,9 @@
  * its genomes make is refused, exit 2). See docs/judging.md for every flag, the figures and the
  * JSON document (`--json`, schema in src/core/judge/report.ts).
  *
- * Sections, one function each (add one the same way: a flag in FLAGS, a field in Args, a
- * function from the Context to its section of the report and its printed lines):
+ * Sections, one function each (add one the same way: a flag in FLAGS or SWITCHES and a field in
+ * JudgeArgs, core/judge/args.ts; a function from the Context to its section of the report and its
+ * printed lines):
  *   episodes     the robust-walking episodes (core/scenario/judging.ts): flat, pushed per push seed, uphill, bumps
  *   pushSweep    --push-sweep: the largest survivable pelvis push per direction x gait phase
  *   stands       --stand SECONDS, --stand-pushes
@@ -22,13 +23,7 @@ import { replayCandidate, ReplayError } from '../src/core/runfile/replay.ts';
 import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
 import { emptyGaitQuality, formatGaitQuality } from '../src/core/fitness/gait-quality.ts';
 import { resolvePushes } from '../src/core/scenario/pushes.ts';
-import {
-  judgeEpisodes,
-  judgePushes,
-  judgeProblems,
-  JUDGE_BUMP_SEED,
-  JUDGE_PUSH_SEEDS,
-} from '../src/core/scenario/judging.ts';
+import { judgeEpisodes, judgePushes, judgeProblems } from '../src/core/scenario/judging.ts';
 import { hashFloats } from '../src/core/util/hash.ts';
 import { safeText } from '../src/core/text.ts';
 import { APP_NAME, APP_VERSION } from '../src/core/version.ts';
@@ -42,7 +37,8 @@ import {
   type JudgeReport,
   type JudgeRun,
 } from '../src/core/judge/report.ts';
-import { DIRECTION_COUNTS, SWEEP_DEFAULTS, bisectionEpisodes } from '../src/core/judge/push-sweep.ts';
+import { SWEEP_DEFAULTS, bisectionEpisodes } from '../src/core/judge/push-sweep.ts';
+import { JudgeUsageError, parseJudgeArgs, type JudgeArgs } from '../src/core/judge/args.ts';
 import { heldStand, pushSweep, pushedStands, type JudgeSimulator } from '../src/core/judge/sections.ts';
 import { formatPushSweep, formatStandPushes, formatHeldStand, verdictProblems } from '../src/core/judge/format.ts';
 import type { EvalRecording, EvalResult } from '../src/sim/evaluate.ts';
@@ -52,150 +48,11 @@ import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 
 /** A problem with the command line or the file: exit 2, nothing judged. */
-class UsageError extends Error {
-  override name = 'UsageError';
-}
+const UsageError = JudgeUsageError;
+type Args = JudgeArgs;
 
 /** The largest run file read (the page's limit): a device or a huge file is refused, not read. */
 const MAX_FILE_BYTES = 50 * 1024 * 1024;
-/** Workers at most per core: more only adds threads that wait. */
-const MAX_WORKERS_PER_CORE = 2;
-
-interface Args {
-  file: string;
-  generation: number | null;
-  candidate: number | null;
-  json: boolean;
-  episodes: boolean;
-  pushSeeds: number[];
-  bumpSeed: number;
-  pushSweep: boolean;
-  directions: number;
-  phases: number;
-  sweepMax: number;
-  sweepTolerance: number;
-  surviveSeconds: number;
-  settleSeconds: number;
-  stand: number | null;
-  standPushes: boolean;
-  gaitLab: boolean;
-  workers: number;
-}
-
-const USAGE =
-  'usage: npm run judge -- <run file> [--generation g --candidate i] [--json] [--no-episodes] [--push-seeds 101,102,103] [--bump-seed 7] [--push-sweep [--directions 8] [--phases 4] [--sweep-max 600] [--sweep-tolerance 10] [--survive-seconds 5] [--settle-seconds 4]] [--stand SECONDS] [--stand-pushes] [--gait-lab] [--workers N]';
-
-/** A number flag's value: finite, in [min, max], whole when asked. */
-function numberValue(flag: string, v: string, min: number, max: number, whole: boolean): number {
-  const n = v.trim() === '' ? NaN : Number(v);
-  if (!Number.isFinite(n) || n < min || n > max || (whole && !Number.isInteger(n)))
-    throw new UsageError(
-      `${flag} ${JSON.stringify(safeText(v, 40))}: ${whole ? 'a whole number' : 'a number'} from ${min} to ${max}`,
-    );
-  return n;
-}
-
-/** Flags that take a value: how each is read into Args. */
-const FLAGS: Record<string, (a: Args, v: string, flag: string) => void> = {
-  '--generation': (a, v, f) => (a.generation = numberValue(f, v, 0, 1e9, true)),
-  '--candidate': (a, v, f) => (a.candidate = numberValue(f, v, 0, 1e9, true)),
-  '--push-seeds': (a, v, f) =>
-    (a.pushSeeds = v
-      .split(',')
-      .map((s) => numberValue(`${f} (one of ${JSON.stringify(safeText(v, 40))})`, s, 0, 2 ** 31, true))),
-  '--bump-seed': (a, v, f) => (a.bumpSeed = numberValue(f, v, 0, 2 ** 31, true)),
-  '--directions': (a, v, f) => {
-    const n = numberValue(f, v, 1, 8, true);
-    if (!DIRECTION_COUNTS.includes(n)) throw new UsageError(`${f} ${n}: one of ${DIRECTION_COUNTS.join(', ')}`);
-    a.directions = n;
-  },
-  '--phases': (a, v, f) => (a.phases = numberValue(f, v, 1, 8, true)),
-  '--sweep-max': (a, v, f) => (a.sweepMax = numberValue(f, v, 1, 5000, false)),
-  '--sweep-tolerance': (a, v, f) => (a.sweepTolerance = numberValue(f, v, 0.1, 1000, false)),
-  '--survive-seconds': (a, v, f) => (a.surviveSeconds = numberValue(f, v, 0.5, 60, false)),
-  '--settle-seconds': (a, v, f) => (a.settleSeconds = numberValue(f, v, 0, 60, false)),
-  '--stand': (a, v, f) => (a.stand = numberValue(f, v, 0.25, 120, false)),
-  '--workers': (a, v, f) => (a.workers = numberValue(f, v, 1, 1024, true)),
-};
-
-/** Flags without a value. */
-const SWITCHES: Record<string, (a: Args) => void> = {
-  '--json': (a) => (a.json = true),
-  '--no-episodes': (a) => (a.episodes = false),
-  '--push-sweep': (a) => (a.pushSweep = true),
-  '--stand-pushes': (a) => (a.standPushes = true),
-  '--gait-lab': (a) => (a.gaitLab = true),
-};
-
-/** Flags that only mean something with --push-sweep. */
-const SWEEP_FLAGS = ['--phases', '--sweep-max', '--sweep-tolerance', '--survive-seconds', '--settle-seconds'];
-
-function parseArgs(argv: string[], cores = availableParallelism()): Args & { notes: string[] } {
-  const a: Args = {
-    file: '',
-    generation: null,
-    candidate: null,
-    json: false,
-    episodes: true,
-    pushSeeds: [...JUDGE_PUSH_SEEDS],
-    bumpSeed: JUDGE_BUMP_SEED,
-    pushSweep: false,
-    directions: SWEEP_DEFAULTS.directions,
-    phases: SWEEP_DEFAULTS.phases,
-    sweepMax: SWEEP_DEFAULTS.to,
-    sweepTolerance: SWEEP_DEFAULTS.tolerance,
-    surviveSeconds: SWEEP_DEFAULTS.surviveSeconds,
-    settleSeconds: SWEEP_DEFAULTS.settleSeconds,
-    stand: null,
-    standPushes: false,
-    gaitLab: false,
-    workers: cores,
-  };
-  const seen = new Set<string>();
-  const notes: string[] = [];
-  for (let i = 0; i < argv.length; i++) {
-    const arg = argv[i];
-    const eq = arg.startsWith('--') ? arg.indexOf('=') : -1;
-    const k = eq > 0 ? arg.slice(0, eq) : arg;
-    if (k in FLAGS) {
-      const v = eq > 0 ? arg.slice(eq + 1) : argv[++i];
-      if (v === undefined) throw new UsageError(`${k} needs a value`);
-      if (seen.has(k)) throw new UsageError(`${k} given twice`);
-      FLAGS[k](a, v, k);
-      seen.add(k);
-    } else if (k in SWITCHES) {
-      if (eq > 0) throw new UsageError(`${k} takes no value`);
-      SWITCHES[k](a);
-      seen.add(k);
-    } else if (k === '--help' || k === '-h') {
-      throw new UsageError(USAGE);
-    } else if (k.startsWith('-') && k !== '-') {
-      throw new UsageError(`unknown flag ${JSON.stringify(safeText(k, 60))}\n${USAGE}`);
-    } else if (!a.file) a.file = arg;
-    else throw new UsageError(`unexpected argument ${JSON.stringify(safeText(arg, 60))} (one run file only)`);
-  }
-  if (!a.file) throw new UsageError(`no run file given\n${USAGE}`);
-  if ((a.generation === null) !== (a.candidate === null))
-    throw new UsageError(
-      a.generation === null
-        ? "--candidate needs --generation: name both (or neither, for the run's best)"
-        : "--generation needs --candidate: name both (or neither, for the run's best)",
-    );
-  const sweepOnly = SWEEP_FLAGS.filter((f) => seen.has(f));
-  if (sweepOnly.length && !a.pushSweep) throw new UsageError(`${sweepOnly.join(', ')}: only with --push-sweep`);
-  if (seen.has('--directions') && !a.pushSweep && !a.standPushes)
-    throw new UsageError('--directions: only with --push-sweep or --stand-pushes');
-  if (a.sweepTolerance >= a.sweepMax)
-    throw new UsageError(`--sweep-tolerance ${a.sweepTolerance} N: smaller than the bracket (0 to ${a.sweepMax} N)`);
-  if (!a.episodes && (seen.has('--push-seeds') || seen.has('--bump-seed')))
-    throw new UsageError('--push-seeds and --bump-seed judge the episodes: not with --no-episodes');
-  const cap = Math.max(1, cores * MAX_WORKERS_PER_CORE);
-  if (a.workers > cap) {
-    notes.push(`--workers ${a.workers}: capped at ${cap} (${MAX_WORKERS_PER_CORE} per core on ${cores} cores)`);
-    a.workers = cap;
-  }
-  return { ...a, notes };
-}
 
 /** Reads and checks the run file: a missing file, a folder, a device or an oversized file named as such. */
 function loadRun(file: string): RunFile {
@@ -438,7 +295,7 @@ function progressLine(): (done: number, total: number, what: string) => void {
 }
 
 async function main(): Promise<number> {
-  const args = parseArgs(process.argv.slice(2));
+  const args = parseJudgeArgs(process.argv.slice(2), availableParallelism());
   for (const n of args.notes) process.stderr.write(`judge: ${n}\n`);
   const run = loadRun(args.file);
   const pool = createNodePool(args.workers, { engine: run.engine });
@@ -518,6 +375,6 @@ main().then(
   },
   (e: unknown) => {
     process.stderr.write(`error: ${e instanceof Error ? e.message : String(e)}\n`);
-    process.exitCode = e instanceof UsageError ? 2 : 1;
+    process.exitCode = e instanceof JudgeUsageError ? 2 : 1;
   },
 );

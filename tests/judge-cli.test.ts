@@ -3,8 +3,9 @@
  * threads and Rapier): the JSON document of a small real push sweep and stand, the checks of
  * `--replay` before anything is judged (a pasted genome, a forged but consistent fitness, an
  * edited one: refused, named, exit 2) and the command line's edge cases (a 0-generation file, a
- * missing file, a folder, half a candidate, out-of-range numbers, unknown flags). Episodes are
- * kept short: 1-2 s windows, two directions, a coarse bracket.
+ * missing file, a folder, half a candidate, out-of-range numbers, unknown flags; every flag's
+ * cases without a process in tests/judge-args.test.ts). Episodes are kept short: 1-2 s windows,
+ * two directions, a coarse bracket.
  */
 import { spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -202,9 +203,8 @@ describe('npm run judge: edge cases', () => {
     expect(folder.stderr).toContain('folder.json: is a folder, not a run file');
   }, 60_000);
 
-  it('half a candidate, candidates and generations that do not exist', async () => {
+  it('half a candidate; a candidate or generation the file does not have', async () => {
     const cases: [string[], string][] = [
-      [['--generation', '0'], '--generation needs --candidate'],
       [['--candidate', '0'], '--candidate needs --generation'],
       [['--generation', '3', '--candidate', '0'], 'generation 3 does not exist: this run has generations 0 to 0'],
       [['--generation', '0', '--candidate', '9'], 'candidate 9 does not exist: generation 0 has candidates 0 to 3'],
@@ -216,27 +216,14 @@ describe('npm run judge: edge cases', () => {
     }
   }, 120_000);
 
-  it('unknown flags, out-of-range numbers, flags without their section', async () => {
-    const cases: [string[], string][] = [
-      [['--bogus'], 'unknown flag "--bogus"'],
-      [['--directions', '3', '--push-sweep'], '--directions 3: one of 1, 2, 4, 8'],
-      [['--phases', '1.5', '--push-sweep'], '--phases "1.5": a whole number from 1 to 8'],
-      [['--stand', '0'], '--stand "0": a number from 0.25 to 120'],
-      [['--workers', '0'], '--workers "0": a whole number from 1 to 1024'],
-      [['--generation', '-1', '--candidate', '0'], '--generation "-1": a whole number'],
-      [['--sweep-max', '300'], '--sweep-max: only with --push-sweep'],
-      [['--push-sweep', '--sweep-tolerance', '700'], '--sweep-tolerance 700 N: smaller than the bracket'],
-      [['--stand'], '--stand needs a value'],
-      [['--json', '--json=1'], '--json takes no value'],
-      [[join(dir, 'other.json')], 'unexpected argument'],
-    ];
-    for (const [flags, message] of cases) {
-      const r = await judge(tiny, ...flags);
-      expect(r.code, flags.join(' ')).toBe(2);
-      expect(r.stderr, flags.join(' ')).toContain(message);
-    }
-    const none = await judge();
-    expect(none.code).toBe(2);
-    expect(none.stderr).toContain('no run file given');
-  }, 120_000);
+  it('an unknown flag and an out-of-range number: exit 2 before anything runs (each case: tests/judge-args.test.ts)', async () => {
+    const unknown = await judge(tiny, '--bogus');
+    expect(unknown.code).toBe(2);
+    expect(unknown.stderr).toContain('unknown flag "--bogus"');
+    expect(unknown.stderr).toContain('usage: npm run judge');
+    const range = await judge(tiny, '--push-sweep', '--directions', '3');
+    expect(range.code).toBe(2);
+    expect(range.stderr).toContain('--directions 3: one of 1, 2, 4, 8');
+    expect(range.stdout).toBe('');
+  }, 60_000);
 });
