@@ -1,8 +1,11 @@
 /**
- * GA parameters and the run config (task + GA). Same pattern as the task config: one full
- * `defaultGaConfig()`, one `resolveRunConfig(overrides)` that merges and validates everything,
- * so the strategy and operators can trust their inputs without re-checking. The `ga` block is
- * the settings every strategy shares (below) and each strategy entry's own (registry.ts).
+ * The search settings and the run config (task + search). Same pattern as the task config: one
+ * full `defaultSearchConfig()`, one `resolveRunConfig(overrides)` that merges and validates
+ * everything, so the strategy and operators can trust their inputs without re-checking. The
+ * search block is the settings every strategy shares (below) and each strategy entry's own
+ * (registry.ts), the CMA-ES ones included; run files store it under the key `ga`, the name it had
+ * when the GA was the only strategy (kept: no stored file changes), and the old names GaSchema,
+ * GaConfig and defaultGaConfig stay as aliases of SearchSchema, SearchConfig, defaultSearchConfig.
  */
 import { z } from 'zod';
 import { getEncoding } from '../control/encodings.ts';
@@ -18,12 +21,12 @@ import {
 } from '../task.ts';
 import { toIssues, type ConfigIssue } from '../validate.ts';
 import { getStrategy, STRATEGIES, STRATEGY_NAMES, strategyOwns, type StrategyName } from './registry.ts';
-import type { GaConfig, RunConfig } from './settings.ts';
+import type { SearchConfig, RunConfig } from './settings.ts';
 
 export { CMA_COVARIANCE_KINDS } from './cma-es/entry.ts';
 export { CROSSOVER_KINDS, MUTATION_KINDS, SELECTION_KINDS } from './ga/entry.ts';
 export { defaultCmaEsConfig, defaultIslandConfig } from './settings.ts';
-export type { CmaEsConfig, GaConfig, IslandConfig, RunConfig } from './settings.ts';
+export type { CmaEsConfig, GaConfig, IslandConfig, RunConfig, SearchConfig } from './settings.ts';
 export { STRATEGY_NAMES, type StrategyName };
 
 type Entry = (typeof STRATEGIES)[StrategyName];
@@ -33,7 +36,8 @@ const strategyFields = Object.assign({}, ...Object.values(STRATEGIES).map((e) =>
   Entry['schema']['shape']
 >;
 
-export const GaSchema = z
+/** The search block's schema (the run file's `ga`): the shared settings and every strategy entry's own. */
+export const SearchSchema = z
   .object({
     // A default, not required: run files from before CMA-ES existed are GA runs.
     strategy: z.enum(STRATEGY_NAMES).default('ga'),
@@ -61,26 +65,30 @@ export const GaSchema = z
  * sized for the thesis's reach task on 10 s torque episodes (~0.12 s CPU each): 32 x 20
  * candidates minus 2 reused elites per generation is ~600 episodes, about a minute on 2 cores.
  */
-export function defaultGaConfig(): GaConfig {
+export function defaultSearchConfig(): SearchConfig {
   const own = Object.assign({}, ...Object.values(STRATEGIES).map((e) => e.defaults())) as Omit<
-    GaConfig,
+    SearchConfig,
     'strategy' | 'population' | 'generations' | 'stop'
   >;
   return { strategy: 'ga', population: 32, generations: 20, stop: { targetFitness: null, stagnation: null }, ...own };
 }
 
-export const RunConfigSchema = z.object({ task: TaskSchema, ga: GaSchema }).strict();
+/** The old names (the GA was the only strategy once): the same schema and defaults. */
+export const GaSchema = SearchSchema;
+export const defaultGaConfig = defaultSearchConfig;
+
+export const RunConfigSchema = z.object({ task: TaskSchema, ga: SearchSchema }).strict();
 
 // The schema must produce exactly the interface (settings.ts; `strategy` there a plain name), a compile error otherwise.
 type Same<A, B> = [A] extends [B] ? ([B] extends [A] ? true : false) : false;
-const gaSchemaMatches: Same<Omit<z.infer<typeof GaSchema>, 'strategy'>, Omit<GaConfig, 'strategy'>> = true;
+const gaSchemaMatches: Same<Omit<z.infer<typeof SearchSchema>, 'strategy'>, Omit<SearchConfig, 'strategy'>> = true;
 void gaSchemaMatches;
 
 const OverridesSchema = z.object({ task: z.unknown().optional(), ga: z.unknown().optional() }).strict();
 
 /**
  * Defaults + overrides, validated. `overrides.task` goes through resolveTask (so it may name
- * a preset); `overrides.ga` is merged onto defaultGaConfig(). Every problem in both halves is
+ * a preset); `overrides.ga` is merged onto defaultSearchConfig(). Every problem in both halves is
  * reported at once, one line per field: "ga.population: Too small: expected number to be >=2".
  */
 export function resolveRunConfig(overrides: unknown = {}): RunConfig {
@@ -109,7 +117,7 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
     issues.push(...e.issues);
   }
   if (task) issues.push(...scenarioGenomeIssues(task));
-  const ga = GaSchema.safeParse(fitDefaults(deepMerge(gaDefaultsFor(task), top.data.ga), top.data.ga));
+  const ga = SearchSchema.safeParse(fitDefaults(deepMerge(gaDefaultsFor(task), top.data.ga), top.data.ga));
   if (!ga.success) issues.push(...toIssues(ga.error.issues, 'ga'));
   if (issues.length || !task || !ga.success) throw new ConfigError(issues);
   return { task, ga: ga.data };
@@ -122,7 +130,7 @@ export function resolveRunConfig(overrides: unknown = {}): RunConfig {
  * quarter of the population (of one island). So `--population 4` or `--strategy cma-es` on a
  * preset with islands and elites stays a valid run.
  */
-function fitDefaults(ga: GaConfig, given: unknown): GaConfig {
+function fitDefaults(ga: SearchConfig, given: unknown): SearchConfig {
   const said = (k: string) => isRecord(given) && given[k] !== undefined;
   const saidIslands = isRecord(given) && isRecord(given.islands) && given.islands.count !== undefined;
   if (
@@ -146,7 +154,7 @@ function fitDefaults(ga: GaConfig, given: unknown): GaConfig {
   return out;
 }
 
-function withoutInit(ga: GaConfig): GaConfig {
+function withoutInit(ga: SearchConfig): SearchConfig {
   const { init: _, ...rest } = ga;
   return rest;
 }
@@ -156,9 +164,9 @@ const MIN_ISLAND = 8;
 
 const isRecord = (x: unknown): x is Record<string, unknown> => typeof x === 'object' && x !== null && !Array.isArray(x);
 
-/** defaultGaConfig(), then the task's encoding's settings, then its preset's. */
-export function gaDefaultsFor(task: TaskConfig | null): GaConfig {
-  let ga = defaultGaConfig();
+/** defaultSearchConfig(), then the task's encoding's settings, then its preset's. */
+export function gaDefaultsFor(task: TaskConfig | null): SearchConfig {
+  let ga = defaultSearchConfig();
   if (!task) return ga;
   ga = deepMerge(ga, getEncoding(task.encoding.name).ga);
   if (Object.hasOwn(PRESETS, task.preset) && PRESETS[task.preset].ga) ga = deepMerge(ga, PRESETS[task.preset].ga);

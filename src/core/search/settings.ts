@@ -36,11 +36,12 @@ export function defaultCmaEsConfig(): CmaEsConfig {
 }
 
 /**
- * The search settings. `strategy` names an entry of STRATEGIES (registry.ts); population,
- * generations and stop apply to every strategy, the rest to the strategy that owns it only
- * (every run file stores them all).
+ * The search settings: what a run file stores under its `ga` key (the name predates CMA-ES; run
+ * files keep it, so the stored shape never changed), for whichever strategy the run uses.
+ * `strategy` names an entry of STRATEGIES (registry.ts); population, generations and stop apply
+ * to every strategy, the rest to the strategy that owns it only (every run file stores them all).
  */
-export interface GaConfig {
+export interface SearchConfig {
   /** ga: the genetic algorithm (selection, crossover, mutation, elitism); cma-es: CMA-ES (the `cmaes` settings). */
   strategy: string;
   cmaes: CmaEsConfig;
@@ -69,9 +70,16 @@ export interface GaConfig {
   init?: { genome: string; spread: number };
 }
 
+/**
+ * The same settings under the name the code used before CMA-ES joined the GA in this block;
+ * new code names them SearchConfig (they are not GA settings alone).
+ */
+export type GaConfig = SearchConfig;
+
 export interface RunConfig {
   task: TaskConfig;
-  ga: GaConfig;
+  /** The search settings (SearchConfig), under the run file's historical key. */
+  ga: SearchConfig;
 }
 
 /** A problem a strategy finds with the `ga` block that chose it: the path in the block and one line. */
