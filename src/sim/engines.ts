@@ -4,7 +4,7 @@
  * contract (sim/engine.ts); today's are Rapier's two npm builds of one API (sim/rapier-engine.ts),
  * both "compat" packages (WASM inlined), so they load in Node, browsers and workers without
  * fetching a .wasm file. (A second family, Jolt, was measured behind the same contract and not
- * kept: docs/physics.md "Jolt, measured and not kept".)
+ * kept: docs/lab/jolt.md.)
  *
  * A fitness is a function of the engine build, so a run file names the build it was made with
  * (`engine.id`), and replaying or resuming it loads that build again (`loadEngine(run.engine)`).

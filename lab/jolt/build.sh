@@ -26,11 +26,11 @@
 # Every compile runs under `nice -n 19` with at most JOBS=2 jobs: the machine's two cores are
 # shared with evolution runs.
 #
-# The Jolt engine family this build was made for was measured and not kept (docs/physics.md "Jolt,
-# measured and not kept"); its code is at commit 04b2c01 (src/sim/jolt/, vendor/jolt/, which this
+# The Jolt engine family this build was made for was measured and not kept (docs/lab/jolt.md);
+# its code is at commit 04b2c01 (src/sim/jolt/, vendor/jolt/, which this
 # script reproduces byte for byte). Kept to make the build again for a next measurement.
 #
-# Usage: bash scripts/jolt/build.sh [out-dir]   (default vendor/jolt)
+# Usage: bash lab/jolt/build.sh [out-dir]   (default vendor/jolt)
 #   env: WORK (default /tmp/jolt-build), JOBS (default 2), JOLT_JS_GIT, JOLT_GIT, INITIAL_MEMORY
 #   (bytes, default 32 MB).
 set -euo pipefail
@@ -53,7 +53,7 @@ NAME=jolt-physics.simd-det.wasm-compat
 NICE="nice -n 19"
 
 step() { echo "== $*" >&2; }
-fail() { echo "scripts/jolt/build.sh: $*" >&2; exit 1; }
+fail() { echo "lab/jolt/build.sh: $*" >&2; exit 1; }
 
 # 1. Toolchain (network: Debian's registry, npm registry).
 if ! command -v emcc >/dev/null; then
