@@ -198,9 +198,13 @@ export class PlayView implements InputTarget {
     if (!this.frameData) return;
     const hd = heading(this.pose, PART.pelvis);
     const { newtons } = this.panel.pushForce();
-    // Heading (hx, hz); its right is (-hz, hx) (core/control/balance.ts right()).
-    const dx = side === 'behind' ? hd.x : side === 'left' ? -hd.z : hd.z;
-    const dz = side === 'behind' ? hd.z : side === 'left' ? hd.x : -hd.x;
+    // Heading (hx, hz); its right is (-hz, hx) (core/control/balance.ts right()). One entry per side.
+    const along: Record<PushSide, [number, number]> = {
+      behind: [hd.x, hd.z],
+      left: [-hd.z, hd.x],
+      right: [hd.z, -hd.x],
+    };
+    const [dx, dz] = along[side];
     this.push(PART.pelvis, dx * newtons, 0, dz * newtons);
   }
 
