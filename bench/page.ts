@@ -1,5 +1,5 @@
 /**
- * `npx tsx bench/page.ts [walker|rate] [--runs N] [--no-build] [--root DIR]`: the page's first-minute figures in headless
+ * `npx tsx bench/page.ts [walker|rate|first-walker] [--runs N] [--seeds 1,2,3] [--no-build] [--root DIR]`: the page's first-minute figures in headless
  * Chromium (software WebGL), on the production build served by `vite preview`, as a user gets it.
  * - walker: "Watch a walker" on a fresh page (a new browser context each time: empty IndexedDB),
  *   and again after Evolve, 20 s, Stop: ms from the click to the first walker frame drawn and to
@@ -7,13 +7,18 @@
  * - rate: evaluations per second of the default run at Max with the 3D view on (adaptive frame
  *   rate) and hidden (the page's "hide the 3D view" toggle), 30 s each after a 5 s warm-up, N tries
  *   of each interleaved. Target: the median on >= 70 % of the median hidden.
+ * - first-walker: the default run (Evolve with the form as a new visitor finds it, but the seed)
+ *   on seeds 1, 2 and 3 (--seeds), N tries each (default 3): seconds from the click to the first
+ *   completed generation whose best meets every walk goal (the walk preset's gaitWalk is 1 only
+ *   then), taken in the page; at most 180 s a try. Target: median <= 120 s per seed.
  * Each try is printed with the 1-minute load average, then the medians.
  * Timestamps are taken in the page (performance.now() at the click, at the first frame, at the
  * badge change), so polling from here adds nothing to them.
  */
 import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
 import { createServer } from 'node:net';
-import { loadavg } from 'node:os';
+import { loadavg, tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { chromium, type Browser, type Page } from '@playwright/test';
 import { median } from './stats.ts';
 
@@ -40,13 +45,20 @@ function freePort(): Promise<number> {
   });
 }
 
+/** The build this bench serves: a folder of its own, so an e2e build of dist/ meanwhile cannot replace the chunks the open page loads. */
+const OUT = join(tmpdir(), 'ragdoll-bench-page');
+
 async function serve(): Promise<{ url: string; proc: ChildProcess }> {
   if (!process.argv.includes('--no-build')) {
-    const b = spawnSync('npx', ['vite', 'build', '--logLevel', 'error'], { cwd: ROOT, encoding: 'utf8' });
+    const b = spawnSync('npx', ['vite', 'build', '--logLevel', 'error', '--outDir', OUT, '--emptyOutDir'], {
+      cwd: ROOT,
+      encoding: 'utf8',
+    });
     if (b.status !== 0) throw new Error(`vite build failed: ${b.stderr || b.stdout}`);
   }
   const port = await freePort();
-  const proc = spawn('npx', ['vite', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1'], {
+  const args = ['vite', 'preview', '--outDir', OUT, '--port', String(port), '--strictPort', '--host', '127.0.0.1'];
+  const proc = spawn('npx', args, {
     cwd: ROOT,
     stdio: 'ignore',
     detached: true,
@@ -296,7 +308,88 @@ async function rateRows(browser: Browser, url: string, runs: number): Promise<vo
   );
 }
 
+/** The longest a first-walker try waits (s). */
+const FIRST_WALKER_CAP = 180;
+
+/**
+ * Evolve at the defaults but `seed` on a fresh page: seconds (page clock) from the click to the
+ * first completed generation whose best meets every walk goal, and its generation; null when
+ * none did within FIRST_WALKER_CAP (then the best reached and the generations done).
+ */
+async function firstWalker(
+  browser: Browser,
+  url: string,
+  seed: number,
+): Promise<{ seconds: number | null; generation: number; best: number; load: number; speed: string }> {
+  const page = await fresh(browser, url);
+  const field = page.getByLabel('Seed', { exact: true });
+  await field.fill(String(seed));
+  await field.blur();
+  await page.waitForFunction(() => !document.querySelector<HTMLButtonElement>('#evolve')?.disabled);
+  await page.evaluate(() => {
+    const w = window as unknown as { __first: { at: number; walker: number | null } };
+    w.__first = { at: 0, walker: null };
+    document.getElementById('evolve')!.addEventListener('click', () => (w.__first.at = performance.now()), {
+      capture: true,
+      once: true,
+    });
+    const poll = setInterval(() => {
+      const recs = window.__ragdoll?.records ?? [];
+      if (recs.some((r) => r.stats.best >= 1)) {
+        w.__first.walker = performance.now();
+        clearInterval(poll);
+      }
+    }, 100);
+  });
+  await page.getByRole('button', { name: 'Evolve', exact: true }).click();
+  await page
+    .waitForFunction(
+      () => (window as unknown as { __first: { walker: number | null } }).__first.walker !== null,
+      null,
+      {
+        timeout: FIRST_WALKER_CAP * 1000,
+        polling: 500,
+      },
+    )
+    .catch(() => {});
+  const r = await page.evaluate(() => {
+    const f = (window as unknown as { __first: { at: number; walker: number | null } }).__first;
+    const recs = window.__ragdoll!.records;
+    const hit = recs.findIndex((x) => x.stats.best >= 1);
+    return {
+      seconds: f.walker === null ? null : (f.walker - f.at) / 1000,
+      generation: hit >= 0 ? hit : recs.length,
+      best: Math.max(0, ...recs.map((x) => x.stats.best)),
+      speed: String(window.__ragdoll!.speed),
+    };
+  });
+  const load = loadavg()[0];
+  await page.context().close();
+  return { ...r, load };
+}
+
+async function firstWalkerRows(browser: Browser, url: string, runs: number, seeds: number[]): Promise<void> {
+  const per = new Map<number, number[]>();
+  // Round-robin over the seeds, so a change in the machine's load falls on all of them alike.
+  for (let i = 0; i < runs; i++) {
+    for (const seed of seeds) {
+      const r = await firstWalker(browser, url, seed);
+      const t = r.seconds ?? Infinity;
+      per.set(seed, [...(per.get(seed) ?? []), t]);
+      console.log(
+        `  seed ${seed}, try ${i + 1} (speed ${r.speed}): ${r.seconds === null ? `no walker within ${FIRST_WALKER_CAP} s (best ${r.best.toFixed(4)} after ${r.generation} generations)` : `a walker at ${r.seconds.toFixed(1)} s, generation ${r.generation}`}, load ${r.load.toFixed(1)}`,
+      );
+    }
+  }
+  for (const [seed, ts] of per)
+    console.log(
+      `seed ${seed}: ${ts.map((t) => (Number.isFinite(t) ? t.toFixed(1) : `>${FIRST_WALKER_CAP}`)).join(', ')} s (median ${Number.isFinite(median(ts)) ? median(ts).toFixed(1) : `>${FIRST_WALKER_CAP}`} s; target <= 120 s)`,
+    );
+}
+
 const what = process.argv[2] ?? 'walker';
+const seedsAt = process.argv.indexOf('--seeds');
+const seeds = seedsAt > 0 ? process.argv[seedsAt + 1].split(',').map(Number) : [1, 2, 3];
 const runsAt = process.argv.indexOf('--runs');
 const runs = runsAt > 0 ? Number(process.argv[runsAt + 1]) : 5;
 // --only fresh|after: one of the walker's two series.
@@ -312,7 +405,8 @@ try {
   );
   if (what === 'walker') await walkerRows(browser, url, runs);
   else if (what === 'rate') await rateRows(browser, url, runs);
-  else throw new Error(`unknown section "${what}" (walker, rate)`);
+  else if (what === 'first-walker') await firstWalkerRows(browser, url, runsAt > 0 ? runs : 3, seeds);
+  else throw new Error(`unknown section "${what}" (walker, rate, first-walker)`);
   console.log(
     `load average after: ${loadavg()
       .map((x) => x.toFixed(2))

@@ -8,9 +8,10 @@ test('Evolve runs generations live: counter, best fitness, chart points, no cons
   const errors = watchConsole(page);
   await page.goto('./');
   await expect(page.getByTestId('generation')).toHaveText('0');
-  // 1x: each generation plays for a whole episode; paused, the run stays in the middle of one
-  // for as long as the checks take, however slow the machine.
-  await startRun(page, { population: 6, generations: 6, episodeSeconds: 1, workers: 1, speed: '1x' });
+  // 1x: each generation plays for a whole episode while the search runs ahead (it does not wait
+  // for the view); paused, the run holds its next generation for as long as the checks take.
+  // Enough generations that it is still running when paused, however fast the machine.
+  await startRun(page, { population: 6, generations: 12, episodeSeconds: 1, workers: 1, speed: '1x' });
 
   await waitForGenerations(page, 2);
   const pause = page.locator('#pause');
@@ -22,7 +23,7 @@ test('Evolve runs generations live: counter, best fitness, chart points, no cons
   const best = Number(await page.getByTestId('best-fitness').textContent());
   expect(best).toBeGreaterThanOrEqual(0);
   expect(best).toBeLessThanOrEqual(1);
-  await expect(page.locator('#status-line')).toContainText(/paused · generation \d+\/6/);
+  await expect(page.locator('#status-line')).toContainText(/paused · generation \d+\/12/);
   await expect(page.locator('#scene-info')).toContainText(/Generation \d+ · 6 ragdolls · 1x/);
 
   // The 3D view is drawing (WebGL 2 in headless Chromium runs on SwiftShader).
@@ -33,8 +34,8 @@ test('Evolve runs generations live: counter, best fitness, chart points, no cons
 
   await pause.click();
   await waitIdle(page);
-  await expect(page.getByTestId('generation')).toHaveText('6');
-  await expect(chart).toHaveAttribute('data-points', '6');
+  await expect(page.getByTestId('generation')).toHaveText('12');
+  await expect(chart).toHaveAttribute('data-points', '12');
   await expect(page.locator('#messages')).toContainText('Run complete');
   expect(errors).toEqual([]);
 });

@@ -140,8 +140,9 @@ describe('progress figures', () => {
     t.end(2000);
     t.end(6000);
     expect(t.eta(5)).toBe(15000);
-    expect(formatDuration(15000)).toBe('0:15');
-    expect(formatDuration(3_725_000)).toBe('1:02:05');
+    expect(formatDuration(15000)).toBe('15 s');
+    expect(formatDuration(1_169_000)).toBe('19 min 29 s');
+    expect(formatDuration(3_725_000)).toBe('1 h 02 min');
     expect(formatDuration(NaN)).toBe('—');
   });
 });

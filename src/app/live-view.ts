@@ -35,7 +35,16 @@ function baseColor(slot: number, out: THREE.Color): THREE.Color {
   return out.setHSL(0.58 + k * 0.01, 0.12 + (k % 3) * 0.04, 0.36 + (k % 4) * 0.035);
 }
 
+/** How far (px) from a ragdoll's pelvis on screen a click still selects it. */
+const PICK_RADIUS_PX = 36;
+
 export class LiveView {
+  private readonly canvas: HTMLCanvasElement;
+  /** The candidate numbers over the ragdolls (setLabels), one span per slot. */
+  private readonly labels: HTMLDivElement;
+  private readonly labelEls: HTMLSpanElement[] = [];
+  private labelsOn = false;
+  private readonly scratchV = new THREE.Vector3();
   readonly stage: Stage;
   readonly rig: CameraRig;
   private readonly meshes: RagdollMeshes;
@@ -80,13 +89,20 @@ export class LiveView {
     quality: Quality = 'high',
   ) {
     this.stage = createStage(canvas, quality);
+    this.canvas = canvas;
+    this.labels = canvas.ownerDocument.createElement('div');
+    this.labels.className = 'ragdoll-labels';
+    this.labels.setAttribute('aria-hidden', 'true');
+    this.labels.hidden = true;
+    canvas.after(this.labels);
     // The replay borrows this renderer (and its canvas) while it is open.
     sharedGl.renderer ??= this.stage.renderer;
     this.rig = new CameraRig(this.stage.camera, canvas);
     this.meshes = new RagdollMeshes(this.stage.scene, 16);
     this.ring = new THREE.Mesh(
-      new THREE.RingGeometry(0.32, 0.38, 40),
-      new THREE.MeshBasicMaterial({ color: COLOR_SELECTED_RING, transparent: true, opacity: 0.85, depthWrite: false }),
+      // Wide and opaque: the selected ragdoll is found at a glance among sixteen.
+      new THREE.RingGeometry(0.34, 0.5, 48),
+      new THREE.MeshBasicMaterial({ color: COLOR_SELECTED_RING, transparent: true, opacity: 0.95, depthWrite: false }),
     );
     this.ring.rotation.x = -Math.PI / 2;
     this.ring.visible = false;
@@ -166,9 +182,43 @@ export class LiveView {
     const rect = this.stage.renderer.domElement.getBoundingClientRect();
     this.ndc.set(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
     this.raycaster.setFromCamera(this.ndc, this.stage.camera);
-    this.selected = this.meshes.pick(this.raycaster);
+    let hit = this.meshes.pick(this.raycaster);
+    // A miss near a figure still picks it: the nearest drawn pelvis within PICK_RADIUS_PX (a
+    // 15-20 px figure is a small target, most of all on a touch screen).
+    if (hit < 0) {
+      let best = PICK_RADIUS_PX * PICK_RADIUS_PX;
+      for (const slot of this.drawnSlots()) {
+        const p = this.screenPosition(slot);
+        if (!p) continue;
+        // The pelvis is mid-height: a click on the head or the feet is still this ragdoll.
+        const dx = p.x - clientX,
+          dy = (p.y - clientY) * 0.6;
+        if (dx * dx + dy * dy < best) {
+          best = dx * dx + dy * dy;
+          hit = slot;
+        }
+      }
+    }
+    this.select(hit);
+    return this.selected;
+  }
+
+  /** Selects a slot (-1: none, the best is followed). */
+  select(slot: number): void {
+    this.selected = slot;
     this.shownVersion = -1; // re-colour (selection ring) on the next frame
     this.dirty = true;
+  }
+
+  /**
+   * The keyboard's selection: the next (+1) or previous (-1) drawn candidate, from the selected one
+   * (or the followed best), wrapping around.
+   */
+  selectStep(d: 1 | -1): number {
+    const drawn = this.drawnSlots();
+    if (drawn.length === 0) return -1;
+    const at = drawn.indexOf(this.focusSlot);
+    this.select(drawn[at < 0 ? 0 : (at + d + drawn.length) % drawn.length]);
     return this.selected;
   }
 
@@ -239,13 +289,54 @@ export class LiveView {
       this.lastTime = pb.time;
       this.dirty = true;
     }
-    return this.render();
+    const drew = this.render();
+    if (drew) this.placeLabels(shown);
+    return drew;
+  }
+
+  /** Candidate numbers over the ragdolls (the view's "Numbers" toggle). */
+  setLabels(on: boolean): void {
+    this.labelsOn = on;
+    this.labels.hidden = !on;
+    this.dirty = true;
+  }
+
+  /** Each drawn ragdoll's candidate number, over its head, where the frame just drawn has it (only while shown). */
+  private placeLabels(shown: Shown): void {
+    if (!this.labelsOn) return;
+    const cam = this.stage.camera;
+    const w = this.canvas.clientWidth,
+      h = this.canvas.clientHeight;
+    const pel = this.meshes.pelvisPositions;
+    const used = new Set<number>();
+    for (const slot of this.visible) {
+      if (!this.drawn[slot] || slot >= shown.candidate.length) continue;
+      this.scratchV.set(pel[slot * 3], pel[slot * 3 + 1] + 0.95, pel[slot * 3 + 2]).project(cam);
+      if (this.scratchV.z > 1) continue;
+      let el = this.labelEls[slot];
+      if (!el) {
+        el = this.labelEls[slot] = this.canvas.ownerDocument.createElement('span');
+        el.className = 'ragdoll-label';
+        this.labels.append(el);
+      }
+      const text = String(shown.candidate[slot]);
+      if (el.textContent !== text) el.textContent = text;
+      el.classList.toggle('ragdoll-label-selected', slot === this.selected);
+      el.classList.toggle('ragdoll-label-best', slot === shown.bestSlot);
+      el.style.transform = `translate(${(((this.scratchV.x + 1) / 2) * w).toFixed(1)}px, ${(((1 - this.scratchV.y) / 2) * h).toFixed(1)}px) translate(-50%, -100%)`;
+      el.hidden = false;
+      used.add(slot);
+    }
+    this.labelEls.forEach((el, slot) => {
+      if (el && !used.has(slot)) el.hidden = true;
+    });
   }
 
   /** Before the first run: the ragdoll standing at the start, the camera on it. */
   private frameStanding(dt: number, pose: Float32Array): boolean {
     if (this.shownRef !== null || this.meshes.count < 1 || !this.drawn[0]) {
       this.shownRef = null;
+      for (const el of this.labelEls) if (el) el.hidden = true;
       this.meshes.setVisibleCount(1);
       this.meshes.setOutlined([]);
       this.meshes.setColor(0, baseColor(0, this.scratchColor));
@@ -315,8 +406,17 @@ export class LiveView {
   }
 
   private onNewShown(shown: Shown): void {
+    // The selection follows its candidate into the generation now shown (an elite carried over, a
+    // child through its first parent: model/lineage.ts), else it is let go.
+    const was = this.shownRef;
+    const picked =
+      was && this.selected >= 0 && this.selected < was.candidate.length ? was.candidate[this.selected] : -1;
+    const line =
+      was && picked >= 0 && shown.kind === 'generation' && was.kind === 'generation'
+        ? this.controller.lineage.follow(was.generation, picked, shown.generation)
+        : -1;
     this.shownRef = shown;
-    this.selected = -1;
+    this.selected = line >= 0 ? shown.candidate.indexOf(line) : -1;
     const n = shown.candidate.length;
     this.meshes.setVisibleCount(n);
     this.visible = [];

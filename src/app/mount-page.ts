@@ -106,9 +106,14 @@ export function mountPage(doc: Document): RagdollHook {
         const busy = s !== 'idle';
         page.update({ busy });
         form.setDisabled(busy);
+        const lost = doc.activeElement === stopBtn || doc.activeElement === doc.body;
         pauseBtn.disabled = !(s === 'running' || s === 'paused');
         pauseBtn.textContent = s === 'paused' ? 'Resume' : 'Pause';
         stopBtn.disabled = !(s === 'running' || s === 'paused');
+        // Evolve (then Stop) is disabled under the keyboard's focus, which would fall to the page:
+        // it goes to the button that acts next (Pause once the run runs, Evolve once it ended).
+        if (lost && s === 'running') pauseBtn.focus({ preventScroll: true });
+        else if (lost && s === 'idle') evolveBtn.focus({ preventScroll: true });
         readouts.refreshLine(controller);
       },
       generationStart(_g, population) {
@@ -251,6 +256,14 @@ export function mountPage(doc: Document): RagdollHook {
   const maxFpsAtMax = fpsParam ?? (software ? 10 : Infinity);
   const canvas = $<HTMLCanvasElement>('scene');
   const view = startView(doc, canvas, controller, quality);
+  if (!view) {
+    // Nothing to watch: 1x-8x would only record poses nobody sees; Max is the default.
+    const max = doc.querySelector<HTMLInputElement>('input[name="speed"][value="max"]');
+    if (max && !max.checked) {
+      max.checked = true;
+      max.dispatchEvent(new Event('change'));
+    }
+  }
   if (view) {
     // The replay view covers the page while it is open: the live scene is not drawn then (on a
     // software renderer that would halve the replay's frame rate), and its orbit controls rest.
@@ -276,6 +289,8 @@ export function mountPage(doc: Document): RagdollHook {
 
   if (form.result.config) view?.previewTask(form.result.config.task);
   mountViewOptions($<HTMLSelectElement>('layout'), $<HTMLSelectElement>('show-set'), view);
+  const numbers = $<HTMLInputElement>('show-numbers');
+  numbers.addEventListener('change', () => view?.setLabels(numbers.checked));
 
   cameraBtn.addEventListener('click', () => {
     const follow = cameraBtn.getAttribute('aria-pressed') !== 'true';
@@ -300,6 +315,16 @@ export function mountPage(doc: Document): RagdollHook {
       )
         return;
       view?.pickAt(e.clientX, e.clientY);
+      updateInfo();
+    });
+    // The keyboard's selection, while the view has focus: ] next candidate, [ previous, Escape
+    // back to following the best (the arrow keys pan the camera).
+    canvas.addEventListener('keydown', (e) => {
+      if (!view || e.altKey || e.ctrlKey || e.metaKey) return;
+      if (e.key === ']' || e.key === '[') view.selectStep(e.key === ']' ? 1 : -1);
+      else if (e.key === 'Escape' && view.selected >= 0) view.select(-1);
+      else return;
+      e.preventDefault();
       updateInfo();
     });
   }

@@ -46,7 +46,7 @@ export class StatusView {
   }
 
   /**
-   * "running · generation 3/20 · 7/12 candidates · 14.2 eval/s · ETA 0:42": generations
+   * "running · generation 3/20 · 7/12 candidates · 14.2 eval/s · ETA 42 s": generations
    * completed of the run's total, and candidates with a result in the generation under way.
    */
   setLine(s: {

@@ -48,7 +48,11 @@ export function recordWebm(
   return new Promise<Blob>((resolve, reject) => {
     let timer = 0;
     let aborted = false;
+    // The video's frames carry wall-clock times: the replay's clock keeps wall time while it records.
+    const maxRealDt = pb.maxRealDt;
+    pb.maxRealDt = Infinity;
     const finish = () => {
+      pb.maxRealDt = maxRealDt;
       clearInterval(timer);
       for (const t of stream.getTracks()) t.stop();
     };
@@ -69,20 +73,33 @@ export function recordWebm(
       () => {
         aborted = true;
         if (recorder.state !== 'inactive') recorder.stop();
+        else {
+          finish();
+          reject(new DOMException('the recording was cancelled', 'AbortError'));
+        }
       },
       { once: true },
     );
+    // The first frame at rest, drawn before the recording starts: the clock then runs from the
+    // recording's own start (a first step would otherwise carry the wait since the last frame).
     target.restart();
-    pb.paused = false;
-    recorder.start(500);
+    pb.paused = true;
+    // (This callback begins after the view's own in the next frame, which draws the first pose.)
+    requestAnimationFrame(() => {
+      if (aborted) return;
+      pb.paused = false;
+      recorder.start(500);
+      startWatch();
+    });
     // The clock's end: its last frame drawn, then one more animation frame so it is in the video.
-    timer = window.setInterval(() => {
-      opts.progress?.(pb.lastFrame > 0 ? Math.min(1, pb.frame / pb.lastFrame) : 1);
-      if (pb.frame >= pb.lastFrame && recorder.state === 'recording') {
-        clearInterval(timer);
-        requestAnimationFrame(() => requestAnimationFrame(() => recorder.state !== 'inactive' && recorder.stop()));
-      }
-    }, 100);
+    const startWatch = () =>
+      (timer = window.setInterval(() => {
+        opts.progress?.(pb.lastFrame > 0 ? Math.min(1, pb.frame / pb.lastFrame) : 1);
+        if (pb.frame >= pb.lastFrame && recorder.state === 'recording') {
+          clearInterval(timer);
+          requestAnimationFrame(() => recorder.state !== 'inactive' && recorder.stop());
+        }
+      }, 100));
   });
 }
 

@@ -5,9 +5,11 @@
  *
  * The GA loop is the shared `runEvolution` driver; only the evaluator differs with the speed:
  * - 1x / 2x / 4x / 8x: every shown candidate is simulated with its poses recorded (each in its
- *   own world, so they overlap at the start zone without ever touching), the recordings stream
- *   into the playback as they arrive, and the generation ends only when its playback has run
- *   its course at real time x speed.
+ *   own world, so they overlap at the start zone without ever touching). The search runs ahead at
+ *   full speed: the view never paces it. It plays one generation at real time x speed; when that
+ *   playback ends it plays the newest generation whose recordings are all in (skipping older
+ *   ones), or joins the one being evaluated, whose recordings then stream in as they arrive
+ *   (the first generation is watched that way).
  * - Max: the pool evaluates without recording, as fast as it can; after each generation only
  *   its best candidate is recorded (one extra episode, ahead of queued work) and looped in the
  *   scene. Rendering never waits on, nor holds up, the simulations.
@@ -25,9 +27,11 @@ import type { TermValues } from '../../core/fitness/terms.ts';
 import type { GaitReport } from '../../core/fitness/gait-report.ts';
 import { newRunFile, rebuildGeneration, type RunFile } from '../../core/runfile/runfile.ts';
 import { prepareResume, type RunSink } from '../../core/runfile/lifecycle.ts';
+import { checkKeptSources } from '../../core/runfile/resume-check.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import type { EvalResult } from '../../sim/evaluate.ts';
 import { recordOne, type Evaluator } from '../../workers/evaluator.ts';
+import { Lineage } from './lineage.ts';
 import { Playback } from './playback.ts';
 
 export type Speed = 1 | 2 | 4 | 8 | 'max';
@@ -90,6 +94,18 @@ interface Previous {
   poses: (Float32Array | null)[];
 }
 
+/** A generation evaluated with recordings: what the view shows of it, and its recordings by slot. */
+interface PacedGeneration {
+  generation: number;
+  task: TaskConfig;
+  shown: Shown;
+  /** By slot (= candidate index): its recording once in (null: not yet, or not drawn). */
+  poses: (Float32Array | null)[];
+  /** Slots whose recording will not come (an elite whose display recording failed). */
+  dropped: Set<number>;
+  complete: boolean;
+}
+
 interface Deferred {
   promise: Promise<void>;
   resolve(): void;
@@ -138,6 +154,8 @@ function termsAt(record: GenerationRecord, i: number): TermValues {
 
 export class EvolveController {
   readonly playback = new Playback();
+  /** Which candidate continues which from generation to generation (the view's selection follows it). */
+  readonly lineage = new Lineage();
   private shownValue: Shown = {
     kind: 'none',
     generation: -1,
@@ -162,9 +180,15 @@ export class EvolveController {
   private pauseGate: Deferred | null = null;
   /** The last completed generation. */
   private prev: Previous | null = null;
-  private pendingPoses: (Float32Array | null)[] | null = null;
-  /** Generation whose playback is on screen (paced), so late recordings of an old one are ignored. */
+  /** The generation being evaluated with recordings (paced speeds), and the newest completed one. */
+  private inProgress: PacedGeneration | null = null;
+  private latest: PacedGeneration | null = null;
+  /** Generation whose playback is on screen (paced; -1: none), so late recordings of another are not drawn. */
   private playing = -1;
+  /** Bumped with each playback started, so the end of an old one does not move the view on. */
+  private playToken = 0;
+  /** What to show once the playback on screen ends and nothing newer is waiting (the run's end: its best). */
+  private afterPlayback: (() => void) | null = null;
   /** State hash of the candidate looped at Max, so an unchanged best is not recorded again. */
   private loopHash: string | null = null;
 
@@ -269,6 +293,9 @@ export class EvolveController {
       // Every call of the run then names the run's build (the pool also serves replays of other runs).
       const [loaded] = await pool.warmUp(engine);
       const { run, storeId, prev } = prepare(loaded);
+      // A resumed run's elites and best genomes are simulated again before it breeds from them:
+      // a consistent but edited file is refused by the field that does not reproduce.
+      await checkKeptSources(run, (task, genomes) => pool.evaluate(task, genomes, { engine: loaded }));
       this.prev = prev;
       // One sink for the whole run, even if the page's store becomes available meanwhile.
       await this.loop(run, this.deps.sinks?.(storeId));
@@ -291,6 +318,9 @@ export class EvolveController {
     this.pauseGate = null;
     g?.resolve();
     this.setState('running');
+    // A generation completed while paused and the view had nothing left to play: it plays now.
+    if (this.latest && this.latest.generation > this.playing && this.speedValue !== 'max' && this.viewIdle())
+      this.play(this.latest);
   }
 
   /** Stops the run: in-flight simulations are cancelled; completed generations stay in the run. */
@@ -321,6 +351,9 @@ export class EvolveController {
   private async loop(run: RunFile, sink: RunSink | undefined): Promise<void> {
     this.runValue = run;
     this.loopHash = null;
+    this.inProgress = this.latest = null;
+    this.afterPlayback = null;
+    this.lineage.clear();
     const abort = new AbortController();
     this.abort = abort;
     this.setState('running');
@@ -334,8 +367,15 @@ export class EvolveController {
         sink,
         onGeneration: (record, r, candidates) => this.onGeneration(record, r, candidates, abort.signal),
       });
-      // Done: keep the champion of the last generation moving on screen.
-      if (this.prev) this.showBest(this.prev.record, this.prev.candidates, run.config.task);
+      // Done: keep the champion of the last generation moving on screen, once the view has played
+      // the generations it has not shown yet (the search ran ahead of it).
+      const prev = this.prev;
+      if (prev) {
+        const best = () => this.showBest(prev.record, prev.candidates, run.config.task);
+        if (this.speedValue !== 'max' && this.shownValue.kind === 'generation' && !this.viewIdle())
+          this.afterPlayback = best;
+        else best();
+      }
     } catch (e) {
       if (abort.signal.aborted || isAbort(e)) how = 'stopped';
       else {
@@ -380,7 +420,7 @@ export class EvolveController {
     };
     const engine = run.engine;
     if (this.speedValue === 'max') {
-      this.pendingPoses = null;
+      this.inProgress = null;
       const out = await pool.evaluate(task, genomes, { signal, engine, onResult: (i, r) => tick(i, stripPoses(r)) });
       return out.map(stripPoses);
     }
@@ -403,32 +443,46 @@ export class EvolveController {
     const population = elites + genomes.length;
     const shownN = Math.min(population, this.deps.maxShown ?? MAX_SHOWN);
     const poses: (Float32Array | null)[] = new Array(population).fill(null);
-    this.pendingPoses = poses;
-    this.playing = generation;
-    this.playback.reset(shownN, task.stepHz, episodeSteps(task));
-    this.playback.speed = this.speedValue === 'max' ? 1 : this.speedValue;
-    const shown = this.changed({
-      kind: 'generation',
+    const gen: PacedGeneration = {
       generation,
       task,
-      candidate: Array.from({ length: shownN }, (_, i) => i),
-      elite: Array.from({ length: shownN }, (_, i) => i < elites),
-      fitness: new Array(shownN).fill(null),
-      terms: new Array(shownN).fill(null),
-      gait: new Array(shownN).fill(null),
-      bestSlot: -1,
-    });
-    this.shownValue = shown;
+      poses,
+      dropped: new Set(),
+      complete: false,
+      shown: {
+        kind: 'generation',
+        generation,
+        task,
+        candidate: Array.from({ length: shownN }, (_, i) => i),
+        elite: Array.from({ length: shownN }, (_, i) => i < elites),
+        fitness: new Array(shownN).fill(null),
+        terms: new Array(shownN).fill(null),
+        gait: new Array(shownN).fill(null),
+        bestSlot: -1,
+        version: 0,
+      },
+    };
+    this.inProgress = gen;
+    // Its elites' line is known now (the view may show this generation before it completes).
+    if (this.prev) this.lineage.record(generation, population, eliteIndices(this.prev.record.fitness, elites));
+    // Nothing newer to play (the first generation, or the view has caught up): watch this one as it comes in.
+    if (this.viewIdle()) this.play(gen);
+    const shown = gen.shown;
     const current = () => this.playing === generation && this.shownValue === shown;
     const place = (slot: number, p: Float32Array, fitness: number, terms: TermValues, gait: GaitReport | null) => {
+      if (slot >= shownN) return;
       poses[slot] = p;
-      if (!current() || slot >= shownN) return;
-      this.playback.setTrack(slot, p);
       shown.fitness[slot] = fitness;
       shown.terms[slot] = terms;
       shown.gait[slot] = gait;
       if (shown.bestSlot < 0 || fitness > (shown.fitness[shown.bestSlot] ?? -Infinity)) shown.bestSlot = slot;
+      if (!current()) return;
+      this.playback.setTrack(slot, p);
       this.changed(shown);
+    };
+    const drop = (slot: number) => {
+      gen.dropped.add(slot);
+      if (current()) this.playback.drop(slot);
     };
 
     // Elites: results known; draw them from the previous generation's recordings when there are some.
@@ -451,14 +505,12 @@ export class EvolveController {
         display.push(() =>
           recordOne(pool, task, prev.candidates[from].genome, call).then(
             (r) => place(slot, r.poses, fitness, terms, r.gait),
-            () => {
-              if (current()) this.playback.drop(slot);
-            },
+            () => drop(slot),
           ),
         );
       });
     } else {
-      for (let slot = 0; slot < Math.min(elites, shownN); slot++) this.playback.drop(slot);
+      for (let slot = 0; slot < Math.min(elites, shownN); slot++) drop(slot);
     }
 
     const results: CandidateResult[] = new Array(genomes.length);
@@ -502,17 +554,73 @@ export class EvolveController {
     candidates: Candidate[],
     signal: AbortSignal,
   ): Promise<void> {
-    this.prev = { record, candidates, poses: this.pendingPoses ?? [] };
-    this.pendingPoses = null;
+    const paced = this.inProgress?.generation === record.index ? this.inProgress : null;
+    const before = this.prev;
+    if (before) {
+      const elites = record.elite.filter(Boolean).length;
+      this.lineage.record(
+        record.index,
+        record.fitness.length,
+        eliteIndices(before.record.fitness, elites),
+        record.parents,
+      );
+    }
+    this.prev = { record, candidates, poses: paced?.poses ?? [] };
+    if (paced) {
+      paced.complete = true;
+      this.inProgress = null;
+      this.latest = paced;
+    }
     // Saved already (the driver hands each generation to the sink first): once the page counts a
     // generation as done, a reload can no longer lose it.
     this.deps.events.generationDone(record, run);
     if (signal.aborted) return;
-    if (this.speedValue !== 'max' && this.shown.kind === 'generation' && this.playing === record.index) {
-      if (this.hidden) this.playback.skip();
-      await this.playback.whenFinished();
-    }
+    // The view never holds the search up: the next generation starts now. If the view has
+    // nothing newer to play, it plays this one.
+    // Not while paused: the view stays as it is (a selection made then stays on its ragdoll).
+    if (paced && this.playing !== paced.generation && this.stateValue !== 'paused' && this.viewIdle()) this.play(paced);
     if (this.speedValue === 'max' && !signal.aborted) this.showBest(record, candidates, run.config.task);
+  }
+
+  /** The view has no generation left to play: none yet, its playback is over, or it loops a best. */
+  private viewIdle(): boolean {
+    return this.shownValue.kind !== 'generation' || this.playback.finished;
+  }
+
+  /**
+   * Puts a paced generation on screen from its start: its recordings so far (all of them once it
+   * is complete; the rest stream in through place()); when its playback ends, the view moves on.
+   */
+  private play(gen: PacedGeneration): void {
+    const n = gen.shown.candidate.length;
+    this.playing = gen.generation;
+    this.playback.reset(n, gen.task.stepHz, episodeSteps(gen.task));
+    this.playback.speed = this.speedValue === 'max' ? 1 : this.speedValue;
+    for (let slot = 0; slot < n; slot++) {
+      const p = gen.poses[slot];
+      if (p) this.playback.setTrack(slot, p);
+      else if (gen.dropped.has(slot) || (gen.complete && !p)) this.playback.drop(slot);
+    }
+    this.shownValue = this.changed(gen.shown);
+    const my = ++this.playToken;
+    void this.playback.whenFinished().then(() => {
+      if (my === this.playToken && this.playing === gen.generation) this.playbackEnded();
+    });
+  }
+
+  /** The playback on screen is over: the newest complete generation, else the one being evaluated, else what the run's end left. */
+  private playbackEnded(): void {
+    // Let go (Stop, a mode change) rather than played to its end: the view stays as it is.
+    if (this.speedValue === 'max' || this.stateValue === 'stopping' || !this.playback.finished) return;
+    const shownGen = this.playing;
+    if (this.latest && this.latest.generation > shownGen) this.play(this.latest);
+    else if (this.inProgress && this.inProgress.generation > shownGen && this.stateValue !== 'idle')
+      this.play(this.inProgress);
+    else if (this.afterPlayback) {
+      const f = this.afterPlayback;
+      this.afterPlayback = null;
+      f();
+    }
   }
 
   /** Loops one generation's best in the scene (recorded ahead of the queue if it was not already). */

@@ -94,10 +94,12 @@ export class GenerationTimer {
 
 export function formatDuration(ms: number): string {
   if (!Number.isFinite(ms) || ms < 0) return '—';
+  // Words, not "19:29": a status line's "ETA 19:29" reads as a time of day.
   const s = Math.round(ms / 1000);
   const h = Math.floor(s / 3600),
     m = Math.floor((s % 3600) / 60),
     sec = s % 60;
-  const two = (x: number) => String(x).padStart(2, '0');
-  return h > 0 ? `${h}:${two(m)}:${two(sec)}` : `${m}:${two(sec)}`;
+  if (h > 0) return `${h} h ${String(m).padStart(2, '0')} min`;
+  if (m > 0) return `${m} min ${String(sec).padStart(2, '0')} s`;
+  return `${sec} s`;
 }
