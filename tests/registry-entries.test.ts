@@ -45,7 +45,7 @@ describe('encoding entries', () => {
       scaled.encoding.torqueScale,
     );
     // The preset's encoding kept: its own settings stay.
-    expect(resolveTask({ preset: 'course' }).encoding).toMatchObject({ name: 'balance', standRadius: 0.3 });
+    expect(resolveTask({ preset: 'course' }).encoding).toMatchObject({ name: 'capture', standRadius: 0.3 });
   });
 
   it("another encoding's setting given by the caller or stored in a task is refused, naming the field", () => {

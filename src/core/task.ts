@@ -326,25 +326,27 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     },
   },
   // A course of flags: 3 m ahead, then 45 degrees left, 45 degrees left again, then 135 degrees
-  // right to the last flag, where it stands (standRadius) through the judging second.
+  // right to the last flag, where it stands (standRadius) until the episode's end and a second
+  // after. The capture controller's nominal genome walks it at 0.8 m/s in about 24 s; 40 s makes
+  // the stand there last 16 s (at 25 s the balance controller's best fell 1.5 s after its
+  // judging second).
   course: {
     description: (t) =>
-      `the balance controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there`,
+      `the capture controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there`,
     task: {
       preset: 'course',
-      episodeSeconds: 25,
+      episodeSeconds: 40,
       target: { x: 7.5, z: 2.5, radius: 0.5 },
       waypoints: [
         { x: 3, z: 0, radius: 0.6 },
         { x: 5, z: 2, radius: 0.6 },
         { x: 5, z: 5, radius: 0.6 },
       ],
-      encoding: { name: 'balance', standRadius: 0.3, targetSpeed: 0.8 },
+      encoding: { name: 'capture', standRadius: 0.3, targetSpeed: 0.8 },
       endOnFall: true,
       fitness: { terms: [{ term: 'course', weight: 1 }] },
     },
-    // From the shipped walker, which falls at the first turn (course 0.175: one flag of four).
-    ga: { population: 32, generations: 30, init: { genome: WALKER_GENOME, spread: 0.05 } },
+    ga: { population: 32, generations: 30 },
   },
   // Standing that lasts, on the capture controller (core/control/capture.ts), which stands by
   // construction and steps when the capture point leaves the feet: scored by head height over

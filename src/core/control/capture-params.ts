@@ -76,7 +76,7 @@ export const CAPTURE_PARAMS: readonly CaptureParam[] = [
   p('swingTime', 0.2, 0.35, 0.6, 'seconds of a recovery step'),
   p('liftHeight', 0.02, 0.07, 0.2, "swing ankle's lift at mid-step (m)"),
   p('stepGainFwd', 0.6, 1.1, 1.8, 'forward step per unit of the inverted-pendulum step (Coros 2010 sagittal gain)'),
-  p('stepGainSide', 0.6, 1.3, 2, 'sideways step per unit of the inverted-pendulum step (coronal gain)'),
+  p('stepGainSide', 0.4, 1, 2, 'sideways step per unit of the inverted-pendulum step (coronal gain)'),
   p('stepMax', 0.2, 0.4, 0.6, 'longest step from the centre of mass per axis (m)'),
   p('stepWidth', 0.1, 0.18, 0.3, 'nominal distance between the ankles side to side (m)'),
   p('stanceKnee', 0, 0.08, 0.4, 'stepping: stance knee bend'),

@@ -41,6 +41,8 @@ const TOUCHDOWN_AFTER = 0.5;
 const STEP_TIMEOUT = 1.8;
 /** The swing ankle's target this far below the ground once its time is up: it reaches for the ground. */
 const REACH_DOWN = 0.03;
+/** The swing ankle reaches the landing point's horizontal place by this share of the step (then only lowers). */
+const SWING_REACH = 0.5;
 /** The swing foot never lands closer than this to the stance foot side to side (no crossing into it). */
 const MIN_WIDTH = 0.1;
 /** The heading turns toward the flag at most this fast (rad/s, as a share of the unit vector per second). */
@@ -257,7 +259,7 @@ export class CaptureController implements Controller {
       // The swing ankle's path: from lift-off toward the landing point, lifted mid-step.
       const liftF = fwdOf(h, this.liftX, this.liftZ),
         liftS = rightOf(h, this.liftX, this.liftZ);
-      const blend = phase >= 0.8 ? 1 : phase / 0.8;
+      const blend = phase >= SWING_REACH ? 1 : phase / SWING_REACH;
       const af = liftF + (pf - liftF) * blend,
         as = liftS + (ps - liftS) * blend;
       const up = phase < 0.3 ? phase / 0.3 : phase < 0.7 ? 1 : phase < 1 ? (1 - phase) / 0.3 : 0;
