@@ -190,7 +190,7 @@ describe('gait lab', () => {
 
   it('the humanGait term: the mean of nine shares, each 1 in the human range', () => {
     expect([0.3, 0.6, 0.7, 0.8, 0.95, 1.1, 1.2].map((x) => within(x, 0.3, 0.6, 0.8, 1.1))).toEqual([
-      0, 1, 1, 1, 0.5000000000000001, 0, 0,
+      0, 1, 1, 1, 0.5000000000000003, 0, 0,
     ]);
     const poses = walk(6, NORMAL);
     // A gait trace holding only what the term reads: its rate, direction and lab frames.
