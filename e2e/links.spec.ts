@@ -113,9 +113,14 @@ test('a walker link copied from the replay opens in a fresh browser and replays 
   try {
     const p = await fresh.newPage();
     const freshErrors = watchConsole(p);
+    const opened = Date.now();
     await p.goto(link);
-    await expect(p.getByTestId('replay-view')).toBeVisible();
+    // The links are read once the runs library has opened (a fresh context's IndexedDB: slow under load).
+    await expect(p.getByTestId('replay-view')).toBeVisible({ timeout: 90_000 });
     const v = await readVerdict(p);
+    console.log(
+      `walker link in a fresh context: verdict ${((Date.now() - opened) / 1000).toFixed(1)} s after the address was opened`,
+    );
     const { generation: g, candidate: c } = walker.best[0];
     expect(v.badge).toContain('reproduced bit-for-bit');
     expect(v.recorded).toBe(walker.generations[g].fitness[c].toPrecision(17));

@@ -20,7 +20,7 @@ export function expectationFor(config: RunConfig | null): string {
   if (!config || config.task.preset !== 'walk' || config.ga.population !== 16 || config.ga.strategy !== 'ga') return '';
   return (
     'What to expect, measured with these settings (3 seeds, headless, 2-core machine): first steps (fitness above 0.3) after 8-17 generations; ' +
-    'one seed in three walked at generation 27 (about 2.5 minutes headless; at 2x each generation also plays for 5 s, so about 5 minutes here), ' +
-    'the other two reached 0.37 and 0.55 by generation 30. "Watch a walker" shows where it leads.'
+    'one seed in three walked at generation 27 (about 2.5 minutes headless), the other two reached 0.37 and 0.55 by generation 30. ' +
+    'The view does not hold the search up: it replays the newest generations while the next ones are evaluated. "Watch a walker" shows where it leads.'
   );
 }

@@ -46,6 +46,11 @@ export class Playback {
   private waited = 0;
   /** Longest real wait (s) for the remaining tracks before the clock starts anyway. */
   maxWait = 1;
+  /**
+   * Longest wall-clock step per update (MAX_REAL_DT). A video recording lifts it: its frames are
+   * stamped with wall time, so the clock must keep wall time too, however slowly frames come.
+   */
+  maxRealDt = MAX_REAL_DT;
   private waiters: Array<() => void> = [];
 
   /** Starts a new generation of `count` slots simulated at `stepHz` for `episodeSteps` steps. */
@@ -122,7 +127,7 @@ export class Playback {
       if (this.waited < this.maxWait && !this.allArrived) return;
       this.started = true;
     }
-    this.acc += Math.min(realDt, MAX_REAL_DT) * this.speed;
+    this.acc += Math.min(realDt, this.maxRealDt) * this.speed;
     const last = this.lastFrame;
     while (this.acc >= this.stepDt) {
       if (this.frame < last) {

@@ -53,6 +53,8 @@ export function mountLinks(deps: LinkDeps): Links {
   let current: PageAddress = { kind: 'page' };
   /** While an address is being opened, what it opens replaces the entry instead of adding one. */
   let applying = 0;
+  /** The replay is being closed because the address says the page (Back): no entry for that. */
+  let closingForAddress = false;
   /** The link each replayed run was opened by (replay id → its address without g, c). */
   const bases = new Map<string, PageAddress>();
   for (const key of SHIPPED_RUN_KEYS) bases.set(SHIPPED_RUNS[key].file, { kind: 'watch', key, play: false });
@@ -104,7 +106,8 @@ export function mountLinks(deps: LinkDeps): Links {
     });
     el.addEventListener('replay-close', () => {
       notice.hide();
-      if (!applying) write({ kind: 'page' }, 'push');
+      // Closed by a person (Close, Escape) even while an opening is still settling: a new entry.
+      if (!closingForAddress) write({ kind: 'page' }, 'push');
     });
     // Play mode on a shipped run says so in the address (&play), and leaving it takes it out.
     const playEl = doc.querySelector<HTMLElement>('[data-testid="play-view"]');
@@ -180,7 +183,14 @@ export function mountLinks(deps: LinkDeps): Links {
       switch (address.kind) {
         case 'page':
           notice.hide();
-          if (!view().el.hidden) view().close();
+          if (!view().el.hidden) {
+            closingForAddress = true;
+            try {
+              view().close();
+            } finally {
+              closingForAddress = false;
+            }
+          }
           return;
         case 'watch': {
           const key = shippedRunKey(address.key);
@@ -216,7 +226,14 @@ export function mountLinks(deps: LinkDeps): Links {
             : `Could not open the link: ${errorText(e)}.`;
       if (address.kind === 'run') deps.messages.show('error', what);
       // Nothing it names is on screen: the address says the page again (a reload does not try again).
-      if (!view().el.hidden && view().shown === null) view().close();
+      if (!view().el.hidden && view().shown === null) {
+        closingForAddress = true;
+        try {
+          view().close();
+        } finally {
+          closingForAddress = false;
+        }
+      }
       write({ kind: 'page' }, 'replace');
       notice.show('error', what);
     });
