@@ -22,11 +22,13 @@ export interface CliResult {
   stderr: string;
 }
 
-export function startCli(
+/** A tsx entry of this checkout as a child process, its output collected. */
+function startEntry(
+  entry: string,
   args: readonly string[],
   env: NodeJS.ProcessEnv = process.env,
 ): { child: ChildProcess; done: Promise<CliResult>; stderrText: () => string } {
-  const child = spawn(process.execPath, ['--import', 'tsx', ENTRY, ...args], {
+  const child = spawn(process.execPath, ['--import', 'tsx', entry, ...args], {
     cwd: ROOT,
     env,
     stdio: ['ignore', 'pipe', 'pipe'],
@@ -44,6 +46,14 @@ export function startCli(
     child.on('close', (code, signal) => resolve({ code, signal, stdout, stderr }));
   });
   return { child, done, stderrText: () => stderr };
+}
+
+/** `node --import tsx src/cli/headless.ts ...`, as a user runs it. */
+export function startCli(
+  args: readonly string[],
+  env: NodeJS.ProcessEnv = process.env,
+): { child: ChildProcess; done: Promise<CliResult>; stderrText: () => string } {
+  return startEntry(ENTRY, args, env);
 }
 
 export function cli(...args: string[]): Promise<CliResult> {
@@ -94,22 +104,7 @@ export async function kill(w: FarmWorkerProcess, signal: NodeJS.Signals = 'SIGKI
 
 /** Runs `npm run farm-worker -- ...` to its end (for usage errors). */
 export function workerCli(...args: string[]): Promise<CliResult> {
-  const child = spawn(process.execPath, ['--import', 'tsx', WORKER_ENTRY, ...args], {
-    cwd: ROOT,
-    stdio: ['ignore', 'pipe', 'pipe'],
-  });
-  let stdout = '',
-    stderr = '';
-  child.stdout!.setEncoding('utf8').on('data', (s: string) => {
-    stdout += s;
-  });
-  child.stderr!.setEncoding('utf8').on('data', (s: string) => {
-    stderr += s;
-  });
-  return new Promise((resolve, reject) => {
-    child.on('error', reject);
-    child.on('close', (code, signal) => resolve({ code, signal, stdout, stderr }));
-  });
+  return startEntry(WORKER_ENTRY, args).done;
 }
 
 export interface RedisServer {

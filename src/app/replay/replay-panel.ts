@@ -4,6 +4,7 @@
  * verdict badge, recorded against re-simulated fitness and hash, the scenario panel, the terms,
  * the gait report, the chart over time, notes). What the controls do is the view's (replay-view.ts).
  */
+import type { RunFile } from '../../core/runfile/index.ts';
 import { h } from '../ui/dom.ts';
 
 export const SPEEDS = [0.25, 0.5, 1, 2, 4, 8];
@@ -183,6 +184,28 @@ export class ReplayPanel {
     ...children: (Node | string)[]
   ): HTMLElementTagNameMap[K] {
     return h(this.doc, tag, props, ...children);
+  }
+
+  /** The generation picker: every generation with its best. */
+  fillGenerations(run: RunFile): void {
+    this.genSelect.replaceChildren(
+      ...run.generations.map((g) =>
+        this.make('option', { value: String(g.index), text: `${g.index} · best ${g.stats.best.toFixed(4)}` }),
+      ),
+    );
+  }
+
+  /** The candidate picker of generation g: fitness, elites and the best marked. */
+  fillCandidates(run: RunFile, g: number): void {
+    const rec = run.generations[g];
+    this.candSelect.replaceChildren(
+      ...rec.fitness.map((f, i) =>
+        this.make('option', {
+          value: String(i),
+          text: `${i} · ${f.toFixed(4)}${rec.elite[i] ? ' · elite' : ''}${i === rec.stats.bestIndex ? ' · ★ best' : ''}`,
+        }),
+      ),
+    );
   }
 
   setBadge(state: BadgeState, text: string): void {

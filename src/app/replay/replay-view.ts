@@ -212,26 +212,6 @@ class Replay implements ReplayView {
     return sc;
   }
 
-  private fillGenerations(run: RunFile): void {
-    this.p.genSelect.replaceChildren(
-      ...run.generations.map((g) =>
-        h(this.doc, 'option', { value: String(g.index), text: `${g.index} · best ${g.stats.best.toFixed(4)}` }),
-      ),
-    );
-  }
-
-  private fillCandidates(run: RunFile, g: number): void {
-    const rec = run.generations[g];
-    this.p.candSelect.replaceChildren(
-      ...rec.fitness.map((f, i) =>
-        h(this.doc, 'option', {
-          value: String(i),
-          text: `${i} · ${f.toFixed(4)}${rec.elite[i] ? ' · elite' : ''}${i === rec.stats.bestIndex ? ' · ★ best' : ''}`,
-        }),
-      ),
-    );
-  }
-
   private showOutcome(run: RunFile, o: ReplayOutcome<EvalRecording>, where: string): void {
     const label = `${this.current?.name ?? 'run'} · generation ${this.gen}, candidate ${this.cand}`;
     this.play?.set({ task: run.config.task, genome: o.genome, engine: run.engine, label });
@@ -276,7 +256,7 @@ class Replay implements ReplayView {
     this.el.dispatchEvent(new CustomEvent('replay-select', { detail: { id: r.id, generation: g, candidate: c } }));
     if (p.genSelect.value !== String(g)) p.genSelect.value = String(g);
     if (p.candSelect.options.length !== candidateCount(r.run, g) || p.candSelect.dataset.generation !== String(g)) {
-      this.fillCandidates(r.run, g);
+      p.fillCandidates(r.run, g);
       p.candSelect.dataset.generation = String(g);
     }
     p.candSelect.value = String(c);
@@ -427,7 +407,7 @@ class Replay implements ReplayView {
     this.current = r;
     this.known = motion ?? null;
     this.p.title.textContent = `Replay · ${r.name}`;
-    this.fillGenerations(r.run);
+    this.p.fillGenerations(r.run);
     delete this.p.candSelect.dataset.generation;
     this.opening();
     this.lent?.take();
