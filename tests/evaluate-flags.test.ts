@@ -56,7 +56,17 @@ describe('evaluate: bad states end the episode with fitness 0 and a flag', () =>
   it('recording does not change the result', () => {
     const task = resolveTask({ preset: 'walk-thesis', episodeSeconds: 2 });
     const g = randomGenome(task, Rng.from(9, 'rec'));
-    const { poses, extraPoses, gaitTrace, ...recorded } = evaluate(g, task, engine, { record: true });
+    // What only a recording carries: the poses, the gait trace and the motors' targets and gains.
+    const {
+      poses,
+      extraPoses,
+      gaitTrace,
+      motorTargets: _t,
+      motorGains: _g,
+      ...recorded
+    } = evaluate(g, task, engine, {
+      record: true,
+    });
     expect(recorded).toEqual(evaluate(g, task, engine));
     expect(poses.length).toBe((recorded.steps + 1) * 17 * 7);
     // The judging second: a pose per step and a gait frame every second step, until it ends (a full second, or a fall).
