@@ -5,8 +5,9 @@
  */
 import type { GenerationRecord } from '../search/types.ts';
 import { GenerationMismatchError } from '../search/search.ts';
-import { resumeStrategy } from '../search/strategies.ts';
-import type { RunFile } from './types.ts';
+import { createStrategy, resumeStrategy } from '../search/strategies.ts';
+import { mergeBest } from './best.ts';
+import type { BestGenome, RunFile } from './types.ts';
 
 /** Where a run is kept while it evolves: the CLI's run file, the page's IndexedDB store. */
 export interface RunSink {
@@ -18,8 +19,11 @@ export interface RunSink {
   end(run: RunFile): Promise<void> | void;
 }
 
-/** Why a stored run cannot be continued: 'generations' (the requested count), 'complete', 'engine', 'stopped' (its stop criterion), 'mismatch' (its log does not rebuild). */
-export type ResumeProblem = 'generations' | 'complete' | 'engine' | 'stopped' | 'mismatch';
+/**
+ * Why a stored run cannot be continued: 'generations' (the requested count), 'complete', 'engine', 'stopped' (its
+ * stop criterion), 'mismatch' (its log does not rebuild), 'forged' (a result it breeds from does not reproduce).
+ */
+export type ResumeProblem = 'generations' | 'complete' | 'engine' | 'stopped' | 'mismatch' | 'forged';
 
 export class ResumeError extends Error {
   override name = 'ResumeError';
@@ -88,4 +92,27 @@ export function prepareResume(stored: RunFile, engine: string, options: ResumeOp
   if (reason && reason !== 'generations')
     throw new ResumeError(`the run already met its stop criterion (${reason})`, 'stopped');
   return run;
+}
+
+/**
+ * Cuts `run` back to its first `generations` generations in place (a farm redo: the later ones
+ * used a refused worker's results): the best list is rebuilt from what is left (the log rebuilt,
+ * no physics), and the run is running again.
+ */
+export function truncateRun(run: RunFile, generations: number): void {
+  const kept = run.generations.slice(0, generations);
+  const s = createStrategy(run.config, run.seed);
+  let best: BestGenome[] = [];
+  for (const rec of kept) {
+    best = mergeBest(
+      best,
+      rec,
+      s.ask().map((c) => c.genome),
+    );
+    s.advance(rec);
+  }
+  run.generations = kept;
+  run.best = best;
+  run.status = 'running';
+  run.stopReason = null;
 }
