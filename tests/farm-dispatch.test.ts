@@ -90,7 +90,7 @@ describe('farm dispatch round trips', () => {
     try {
       await farm.warmUp();
       expect(farm.size).toBe(1);
-      const queue = (farm as unknown as { queue: Queue }).queue;
+      const queue = (farm as unknown as { jobs: { queue: Queue } }).jobs.queue;
       let states = 0;
       const getJobState = queue.getJobState.bind(queue);
       queue.getJobState = (id: string) => {

@@ -4,7 +4,8 @@
  * answering instantly, so it takes most jobs) is caught by re-simulation in its first
  * generation, refused by name in the progress output and in the run file, and its results are
  * simulated again by the honest worker, so the run equals the local run. A worker sending a
- * result the local evaluator could never make (a negative fitness) stops the run with one
+ * result the local evaluator could never make (a negative fitness), or refusing the jobs, is
+ * refused for the run; with no trusted worker left the run stops after --farm-stall with one
  * line naming it, exit 2, no stack trace.
  */
 import { readFileSync } from 'node:fs';
@@ -87,7 +88,7 @@ describe('untrusted farm workers', () => {
     const file = join(dir, 'farm-liar.json');
     const r = await cli(...RUN, '--generations', '3', '--farm', redis.url, '--out', file);
     expect(r.stderr).toMatch(
-      /^farm: worker liar-host:4242 refused: generation 0, genome \d+: its result differs from the re-simulation here \(fitness 0\.999 vs [^)]*\); its \d+ results? of unrecorded generations are discarded and simulated again by the other workers$/m,
+      /^farm: worker liar-host:4242 refused \(a result differs\): generation 0, genome \d+: its result differs from the re-simulation here \(fitness 0\.999 vs [^)]*\)(; its \d+ results? of this generation are simulated again by the other workers)?$/m,
     );
     expect(r.code).toBe(0);
     const farm = load(file);
@@ -108,34 +109,40 @@ describe('untrusted farm workers', () => {
     expect(load(file).generations[0].fitness).toEqual(new Array(8).fill(0.999));
   });
 
-  it('a negative fitness from a worker stops the run with one line naming the worker, exit 2', async () => {
+  it('a negative fitness from a worker refuses it; with no trusted worker the run stops after --farm-stall, one line, exit 2', async () => {
     fakeWorker((job) => invented(job, -5));
     const file = join(dir, 'farm-negative.json');
-    const r = await cli(...RUN, '--generations', '2', '--farm', redis.url, '--out', file);
+    const r = await cli(...RUN, '--generations', '2', '--farm', redis.url, '--farm-stall', '2', '--out', file);
     expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(
+      /^farm: worker liar-host:4242 refused \(malformed answer\): generation 0: job \S+: malformed result from liar-host:4242: results\[0\]\.fitness: -5 is not a finite number >= 0$/m,
+    );
     const errors = r.stderr.split('\n').filter((l) => l.startsWith('error: '));
     expect(errors).toHaveLength(1);
     expect(errors[0]).toMatch(
-      /^error: job \S+: malformed result from liar-host:4242: results\[0\]\.fitness: -5 is not a finite number >= 0$/,
+      /^error: no trusted farm worker has answered for 2 s; refused: liar-host:4242 \(malformed answer: /,
     );
     expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
     // Nothing of the bad generation was recorded: the file is the empty run, still resumable.
     expect(load(file).generations).toEqual([]);
   });
 
-  it('a worker refusing the jobs (another version) stops the run with one line, exit 2, no stack trace', async () => {
+  it('a worker refusing the jobs (another version) is refused for the run; alone, the run stops after --farm-stall, exit 2', async () => {
     fakeWorker(() => {
       throw new UnrecoverableError(
         jobFailureText('refused', `refused by ${LIAR}: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y`),
       );
     });
     const file = join(dir, 'farm-refused.json');
-    const r = await cli(...RUN, '--generations', '1', '--farm', redis.url, '--out', file);
+    const r = await cli(...RUN, '--generations', '1', '--farm', redis.url, '--farm-stall', '2', '--out', file);
     expect(r.code).toBe(2);
+    expect(r.stderr).toMatch(
+      /^farm: worker liar-host:4242 refused \(another version or build\): generation 0: refused by liar-host:4242: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y$/m,
+    );
     const errors = r.stderr.split('\n').filter((l) => l.startsWith('error: '));
     expect(errors).toHaveLength(1);
     expect(errors[0]).toMatch(
-      /^error: job \S+ failed: refused by liar-host:4242: the job comes from ragdoll-ga@x, this worker runs ragdoll-ga@y$/,
+      /^error: no trusted farm worker has answered for 2 s; refused: liar-host:4242 \(another version or build: /,
     );
     expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
   });
@@ -150,10 +157,20 @@ describe('untrusted farm workers', () => {
     );
     r0.disconnect();
     fakeWorker((job) => invented(job, -1));
-    const r = await cli(...RUN, '--generations', '1', '--farm', redis.url, '--out', join(dir, 'farm-evil.json'));
+    const r = await cli(
+      ...RUN,
+      '--generations',
+      '1',
+      '--farm',
+      redis.url,
+      '--farm-stall',
+      '2',
+      '--out',
+      join(dir, 'farm-evil.json'),
+    );
     expect(r.stderr).not.toContain('\u001b');
     expect(r.stderr).toContain(
-      "incompatible workers (they refuse this run's jobs): \\x1b[2J\\nmatch: bit-for-bit:1 (other@0, x)",
+      'farm: worker \\x1b[2J\\nmatch: bit-for-bit:1 refused (another version or build): generation 0: it runs other@0 with x, this run needs ragdoll-ga@',
     );
     expect(r.stderr).not.toMatch(/^match: /m);
   });

@@ -11,7 +11,7 @@ import { defaultTask } from '../core/task.ts';
 import { rangeText, SETTING_BY_ID, SETTING_FIELDS, type SettingField } from '../core/fields.ts';
 import { ConfigError } from '../core/validate.ts';
 import { parseSeed } from '../core/seed.ts';
-import { DEFAULT_VERIFY_SHARE, YOUNG_GENERATIONS } from '../farm/verify.ts';
+import { DEFAULT_STALL_MS, DEFAULT_VERIFY_SHARE, YOUNG_GENERATIONS } from '../farm/verify.ts';
 import { chooseEngine, DEFAULT_ENGINE_PACKAGE, engineChoices } from '../sim/engines.ts';
 
 /** Bad usage: exit code 2, message names the flag. */
@@ -106,6 +106,14 @@ export const FLAGS: readonly FlagSpec[] = [
     arg: 'x',
     help: "with --farm: share (0-1) of the workers' results simulated again here; a worker whose result differs is refused and its results simulated again (0: no checks)",
     defaultText: `${DEFAULT_VERIFY_SHARE}, and at least one per worker per generation in the first ${YOUNG_GENERATIONS}`,
+    modes: ['run', 'resume'],
+  },
+  {
+    name: 'farm-stall',
+    kind: 'number',
+    arg: 's',
+    help: 'with --farm: stop (exit 2, resumable) when refused workers answer and no trusted worker has for s seconds',
+    defaultText: `${DEFAULT_STALL_MS / 1000}`,
     modes: ['run', 'resume'],
   },
   {
@@ -228,6 +236,8 @@ export interface RunCommand {
   farmChunk: number | null;
   /** With a farm: the share of results re-simulated (null: the default). */
   verifyShare: number | null;
+  /** With a farm: seconds without a trusted answer (while refused workers answer) before the run stops (null: the default). */
+  farmStall: number | null;
   /** The engine build's package (--engine; null: the default build). */
   engine: string | null;
 }
@@ -240,6 +250,7 @@ export interface ResumeCommand {
   farm: string | null;
   farmChunk: number | null;
   verifyShare: number | null;
+  farmStall: number | null;
 }
 export interface ReplayCommand {
   kind: 'replay';
@@ -262,7 +273,7 @@ export function parseCommand(argv: readonly string[]): Command {
     if (mode === 'run') throw new UsageError(`--${name} is only used with --${spec.modes[0]}`);
     if (mode === 'resume')
       throw new UsageError(
-        `--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm, --farm-chunk, --verify-share and --quiet apply; it keeps its engine build too)`,
+        `--${name} cannot be used with --resume (a resumed run keeps its config; only --generations, --workers, --farm, --farm-chunk, --verify-share, --farm-stall and --quiet apply; it keeps its engine build too)`,
       );
     throw new UsageError(`--${name} cannot be used with --replay (it takes only --generation and --candidate)`);
   }
@@ -295,6 +306,14 @@ export function parseCommand(argv: readonly string[]): Command {
       throw new UsageError(`--verify-share: expected a share from 0 to 1 (e.g. 0.03), got ${v}`);
     verifyShare = v;
   }
+  let farmStall: number | null = null;
+  if (flags.has('farm-stall')) {
+    const v = flags.get('farm-stall') as number;
+    if (farm === null) throw new UsageError('--farm-stall is only used with --farm');
+    if (!(Number.isFinite(v) && v > 0 && v <= 86_400))
+      throw new UsageError(`--farm-stall: expected seconds above 0 (e.g. 60), got ${v}`);
+    farmStall = v;
+  }
   if (mode === 'resume') {
     return {
       kind: 'resume',
@@ -305,6 +324,7 @@ export function parseCommand(argv: readonly string[]): Command {
       farm,
       farmChunk,
       verifyShare,
+      farmStall,
     };
   }
   const seed = flags.has('seed') ? flagSeed(flags.get('seed')) : null;
@@ -327,6 +347,7 @@ export function parseCommand(argv: readonly string[]): Command {
     farm,
     farmChunk,
     verifyShare,
+    farmStall,
     engine,
   };
 }
@@ -388,7 +409,7 @@ export function helpText(): string {
     ...rows.map(([l, r]) => l.padEnd(width) + r),
     '',
     'Exit codes: 0 success (replay: bit-for-bit match), 1 internal failure or replay mismatch,',
-    '2 bad usage or bad input (also a run file that cannot be written, or a farm stop), 130 interrupted',
+    '2 bad usage or bad input (also a run file that cannot be written, or a farm stop), 130 interrupted (Ctrl-C; 143 SIGTERM, 129 SIGHUP)',
     '(the run file keeps every finished generation).',
   ].join('\n');
 }

@@ -8,6 +8,8 @@ import { startFarmWorker } from '../farm/worker.ts';
 import { FarmUrlError } from '../farm/connection.ts';
 import { defaultPoolSize } from '../workers/node-pool.ts';
 import { safeLine } from '../core/text.ts';
+import { availableParallelism } from 'node:os';
+import { THREADS_PER_CORE } from './run-evaluator.ts';
 
 const HELP = `Usage: npm run farm-worker -- <redis-url> [--workers N]
 
@@ -56,6 +58,14 @@ async function main(argv: readonly string[]): Promise<number> {
     return 0;
   }
   const log = (line: string) => process.stderr.write(safeLine(line) + '\n');
+  // Each thread holds an engine: far more than the cores only adds memory and switching.
+  const cap = THREADS_PER_CORE * availableParallelism();
+  if (args.workers > cap) {
+    log(
+      `--workers ${args.workers}: using ${cap} (${THREADS_PER_CORE} per core on ${availableParallelism()} cores; more threads would only wait)`,
+    );
+    args = { ...args, workers: cap };
+  }
   let worker;
   try {
     worker = await startFarmWorker({ ...args, log });

@@ -2,14 +2,16 @@
  * `npm run headless`: batch evolution on every core, resume, and replay. See --help.
  * Exit codes: 0 success, 1 internal failure (or a replay mismatch), 2 bad usage or bad input
  * (the message names the flag or field), a run file that cannot be written (a full disk), or a
- * farm stop (a worker refused or sent a malformed result), 130 interrupted.
+ * farm stop (no trusted worker answers), 128 + the signal when stopped by SIGINT (130), SIGTERM
+ * (143) or SIGHUP (129).
  */
 import { ConfigError } from '../core/task.ts';
 import { RunFileError } from '../core/runfile/index.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { loadEngine } from '../sim/engines.ts';
 import { helpText, parseCommand, UsageError } from './args.ts';
-import { resumeRun, startRun, type Io } from './evolve.ts';
+import { resumeRun, startRun } from './evolve.ts';
+import { tolerantStream, type Io } from './signals.ts';
 import { replay } from './replay.ts';
 import { WriteError } from './store.ts';
 import { FarmError } from '../farm/coordinator.ts';
@@ -17,7 +19,8 @@ import { safeLines } from '../core/text.ts';
 
 async function main(
   argv: readonly string[],
-  io: Io = { stdout: process.stdout, stderr: process.stderr },
+  // A reader that goes away (`| head -1`) never stops the run: its writes are dropped (EPIPE).
+  io: Io = { stdout: tolerantStream(process.stdout), stderr: tolerantStream(process.stderr) },
 ): Promise<number> {
   try {
     const cmd = parseCommand(argv);

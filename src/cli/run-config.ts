@@ -4,7 +4,7 @@
  * labelled with the flag (or file) that set the bad field, so "--population -3" reports
  * "--population: ga.population: ...".
  */
-import { readFileSync } from 'node:fs';
+import { readTextFile } from './files.ts';
 import { resolveRunConfig, type RunConfig } from '../core/search/config.ts';
 import { deepMerge } from '../core/task.ts';
 import { parseSeed } from '../core/seed.ts';
@@ -25,14 +25,7 @@ interface ConfigFile {
 }
 
 function readConfigFile(file: string): ConfigFile {
-  let text: string;
-  try {
-    text = readFileSync(file, 'utf8');
-  } catch (e) {
-    throw new UsageError(
-      `--config ${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
-    );
-  }
+  const text = readTextFile(file, 'config');
   let x: unknown;
   try {
     x = JSON.parse(text);

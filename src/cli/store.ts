@@ -7,21 +7,12 @@
  * validation is reported, not "repaired".
  */
 import { randomBytes } from 'node:crypto';
-import {
-  closeSync,
-  fsyncSync,
-  mkdirSync,
-  openSync,
-  readFileSync,
-  renameSync,
-  statSync,
-  unlinkSync,
-  writeSync,
-} from 'node:fs';
+import { closeSync, fsyncSync, mkdirSync, openSync, renameSync, statSync, unlinkSync, writeSync } from 'node:fs';
 import { basename, dirname, join } from 'node:path';
 import { parseRunFile, RunFileError, type RunFile } from '../core/runfile/index.ts';
 import { consistencyProblems } from '../core/runfile/consistency.ts';
 import { UsageError } from './args.ts';
+import { readTextFile } from './files.ts';
 
 /**
  * A run file could not be written (a full disk, an I/O error, a quota). The message is one line
@@ -147,14 +138,8 @@ function syncFolder(dir: string, file: string): void {
 
 /** Reads and validates a run file; any problem is a UsageError (exit 2) naming the flag and file. */
 export function readRunFile(file: string, flag: string): RunFile {
-  let text: string;
-  try {
-    text = readFileSync(file, 'utf8');
-  } catch (e) {
-    throw new UsageError(
-      `--${flag} ${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
-    );
-  }
+  // A regular file within the read limit, UTF-8 or UTF-16 with its mark (files.ts).
+  const text = readTextFile(file, flag);
   let run: RunFile;
   try {
     run = parseRunFile(text, file);

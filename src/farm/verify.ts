@@ -18,6 +18,8 @@ import { hashString } from '../core/util/hash.ts';
 
 /** Default share of results simulated again (see DEFAULT in --help): about 3 in 100. */
 export const DEFAULT_VERIFY_SHARE = 0.03;
+/** With refused workers answering, the run stops when no trusted worker has answered for this long. */
+export const DEFAULT_STALL_MS = 60_000;
 /** Generations during which every worker has at least one result per generation checked. */
 export const YOUNG_GENERATIONS = 3;
 
