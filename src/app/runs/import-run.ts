@@ -128,17 +128,24 @@ export async function readRunFile(
 
 /** A `?run=` server that sends nothing for this long (before the headers or mid-body) is given up on. */
 export const FETCH_STALL_MS = 30_000;
+/**
+ * And one that is still sending after this long: a server dripping a byte now and then never
+ * stalls, but 50 MB (the size limit) arrive well within this on any link a page is used on.
+ */
+export const FETCH_TOTAL_MS = 120_000;
 
 /**
  * Fetches a shared run file (`?run=<url>`). Refuses an HTTP error, stops reading once the
  * body passes the size limit instead of buffering an arbitrarily large download, and gives up
- * on a server that stalls (no data for `stallMs`) instead of leaving the import pending forever.
+ * on a server that stalls (no data for `stallMs`) or is still sending after `totalMs`, instead of
+ * leaving the import pending for as long as the server likes.
  */
 export async function fetchRunText(
   url: string,
   fetchFn: typeof fetch = fetch,
   maxBytes = MAX_RUN_FILE_BYTES,
   stallMs = FETCH_STALL_MS,
+  totalMs = FETCH_TOTAL_MS,
 ): Promise<string> {
   const shown = safeText(url, 200);
   const ctl = new AbortController();
@@ -153,6 +160,22 @@ export async function fetchRunText(
       );
   });
   stall.catch(() => {});
+  // The overall limit rejects through the same race as a stall.
+  const overall = setTimeout(() => {
+    stalled = () => {};
+    rejectTotal();
+    ctl.abort();
+  }, totalMs);
+  let rejectTotal: () => void = () => {};
+  const total = new Promise<never>((_, reject) => {
+    rejectTotal = () =>
+      reject(
+        new ImportError(
+          `${shown} was still arriving after ${Math.round(totalMs / 1000)} s (the server sends it very slowly), so the import was cancelled. Try again, or download the file and open it here.`,
+        ),
+      );
+  });
+  total.catch(() => {});
   const arm = () => {
     clearTimeout(timer);
     // The stall error first: the abort then rejects the pending read, which the race has already settled.
@@ -164,12 +187,13 @@ export async function fetchRunText(
   /** `p`, or the stall error once nothing has arrived for stallMs. */
   const watched = <T>(p: Promise<T>): Promise<T> => {
     arm();
-    return Promise.race([p, stall]);
+    return Promise.race([p, stall, total]);
   };
   try {
     return await fetchBody(url, shown, fetchFn, maxBytes, ctl.signal, watched);
   } finally {
     clearTimeout(timer);
+    clearTimeout(overall);
   }
 }
 
