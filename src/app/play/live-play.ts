@@ -14,6 +14,7 @@ import { errorText } from '../../core/util/error-text.ts';
 import { groundText } from '../scenario/scenario-panel.ts';
 import { playEntry } from './play-entry.ts';
 import type { PlayView } from './play-view.ts';
+import { h } from '../ui/dom.ts';
 
 const WAIT = 'once a generation is done, for its followed or selected candidate';
 
@@ -27,22 +28,19 @@ export function mountLivePlay(
   entry.button.textContent = '▶ Play selected';
   toolbar.append(entry.button);
 
-  const panel = doc.createElement('div');
-  panel.className = 'live-scenarios';
-  panel.dataset.testid = 'live-scenarios';
+  const head = h(doc, 'h3');
+  const picker = h(doc, 'select', { 'data-testid': 'live-scenario', 'aria-label': 'Scenario to play' });
+  const body = h(doc, 'tbody');
+  const columns = ['scenario', 'ground', 'pushes', 'fitness'].map((text) => h(doc, 'th', { text }));
+  const panel = h(
+    doc,
+    'div',
+    { class: 'live-scenarios', 'data-testid': 'live-scenarios' },
+    head,
+    h(doc, 'table', {}, h(doc, 'thead', {}, h(doc, 'tr', {}, ...columns)), body),
+    h(doc, 'label', {}, 'Play scenario ', picker),
+  );
   panel.hidden = true;
-  const head = doc.createElement('h3');
-  const picker = doc.createElement('select');
-  picker.dataset.testid = 'live-scenario';
-  picker.setAttribute('aria-label', 'Scenario to play');
-  const pickLabel = doc.createElement('label');
-  pickLabel.append('Play scenario ', picker);
-  const table = doc.createElement('table');
-  const body = doc.createElement('tbody');
-  const thead = doc.createElement('thead');
-  thead.innerHTML = '<tr><th>scenario</th><th>ground</th><th>pushes</th><th>fitness</th></tr>';
-  table.append(thead, body);
-  panel.append(head, table, pickLabel);
   toolbar.parentElement?.append(panel);
 
   const cache = new GenomeCache();
@@ -103,30 +101,18 @@ export function mountLivePlay(
     head.textContent = `Scenarios · candidate ${c} of generation ${g}`;
     body.replaceChildren(
       ...tasks.map((t, i) => {
-        const tr = doc.createElement('tr');
         const f = rec?.[names[i]]?.[c];
-        for (const text of [
+        const cells = [
           names[i],
           groundText(t),
           String(resolvePushes(t.pushes).length),
           f === undefined ? '–' : f.toFixed(4),
-        ]) {
-          const td = doc.createElement('td');
-          td.textContent = text;
-          tr.append(td);
-        }
-        return tr;
+        ];
+        return h(doc, 'tr', {}, ...cells.map((text) => h(doc, 'td', { text })));
       }),
     );
     const keep = picker.value;
-    picker.replaceChildren(
-      ...names.map((n, i) => {
-        const o = doc.createElement('option');
-        o.value = String(i);
-        o.textContent = n;
-        return o;
-      }),
-    );
+    picker.replaceChildren(...names.map((n, i) => h(doc, 'option', { value: String(i), text: n })));
     picker.value = keep && Number(keep) < names.length ? keep : '0';
     offer();
   };

@@ -4,6 +4,7 @@
  * (play-view.ts) on that genome, and resumes the view when play mode is left.
  */
 import { STEERABLE_ENCODINGS } from '../../core/control/encodings.ts';
+import { h } from '../ui/dom.ts';
 import type { PlayRequest, PlayView } from './play-view.ts';
 
 export interface PlayEntry {
@@ -16,13 +17,14 @@ const TITLE =
   'Play mode: run this genome live, with no end: push it, move its flag, set its speed (not a replay: nothing is recorded)';
 
 export function playEntry(doc: Document, play: PlayView, hooks: { pause(): void; resume(): void }): PlayEntry {
-  const button = doc.createElement('button');
-  button.type = 'button';
-  button.className = 'play-entry';
-  button.dataset.testid = 'play-toggle';
-  button.textContent = '▶ Play live';
+  const button = h(doc, 'button', {
+    type: 'button',
+    class: 'play-entry',
+    'data-testid': 'play-toggle',
+    title: 'Play mode: waiting for the candidate',
+    text: '▶ Play live',
+  });
   button.disabled = true;
-  button.title = 'Play mode: waiting for the candidate';
   let req: PlayRequest | null = null;
   button.addEventListener('click', () => {
     if (!req) return;
