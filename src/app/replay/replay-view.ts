@@ -103,6 +103,7 @@ class Replay implements ReplayView {
   private readonly gait: GaitPanel;
   private readonly modal: ReturnType<typeof modalFocus>;
   private readonly cache = new GenomeCache();
+  private readonly sim: ReturnType<typeof poolSimulator>;
   /** The selection whose episode is simulated: a newer one cancels it. */
   private readonly latest = new LatestOnly();
   private current: ReplayRun | null = null;
@@ -126,6 +127,7 @@ class Replay implements ReplayView {
     private readonly doc: Document,
     private readonly opts: ReplayViewOptions,
   ) {
+    this.sim = poolSimulator(opts.pool);
     // Play mode (src/app/play): the replay pauses underneath and goes on where it was.
     this.play = opts.play
       ? playEntry(doc, opts.play, { pause: () => this.sceneValue?.stop(), resume: () => this.sceneValue?.start() })
@@ -286,12 +288,11 @@ class Replay implements ReplayView {
       if (signal.aborted) return;
       // The marks let the page's timings (bench/page.ts) split the check into its parts.
       performance.mark('ragdoll:replay-check');
-      const sim = poolSimulator(this.opts.pool, signal);
-      const outcome = await replayCandidate(r.run, g, c, sim, { key: r.id, cache: this.cache });
+      const outcome = await replayCandidate(r.run, g, c, this.sim, { key: r.id, cache: this.cache, signal });
       performance.mark('ragdoll:replay-checked');
       if (signal.aborted) return;
       this.shownGenome = outcome.genome;
-      this.showOutcome(r.run, outcome, sim.where);
+      this.showOutcome(r.run, outcome, this.sim.where);
     } catch (e) {
       if (signal.aborted) return;
       p.setBadge('error', `could not replay: ${errorText(e)}`);
