@@ -96,7 +96,7 @@ test('a walker link copied from the replay opens in a fresh browser and replays 
   page,
   browser,
 }) => {
-  test.setTimeout(240_000);
+  test.setTimeout(480_000);
   mkdirSync(SHOTS, { recursive: true });
   const errors = watchConsole(page);
   await page.goto('./?watch=walker');
@@ -117,6 +117,8 @@ test('a walker link copied from the replay opens in a fresh browser and replays 
     await p.goto(link);
     // The links are read once the runs library has opened (a fresh context's IndexedDB: slow under load).
     await expect(p.getByTestId('replay-view')).toBeVisible({ timeout: 90_000 });
+    const badge = p.getByTestId('replay-badge');
+    await expect(badge).toHaveAttribute('data-state', /reproduced|diverged|error/, { timeout: 300_000 });
     const v = await readVerdict(p);
     console.log(
       `walker link in a fresh context: verdict ${((Date.now() - opened) / 1000).toFixed(1)} s after the address was opened`,

@@ -106,7 +106,8 @@ export function mountPage(doc: Document): RagdollHook {
         const busy = s !== 'idle';
         page.update({ busy });
         form.setDisabled(busy);
-        const lost = doc.activeElement === stopBtn || doc.activeElement === doc.body;
+        // (A browser may still report the disabled button as focused for a while, or already the page.)
+        const lost = [evolveBtn, stopBtn, doc.body].includes(doc.activeElement as HTMLButtonElement);
         pauseBtn.disabled = !(s === 'running' || s === 'paused');
         pauseBtn.textContent = s === 'paused' ? 'Resume' : 'Pause';
         stopBtn.disabled = !(s === 'running' || s === 'paused');
