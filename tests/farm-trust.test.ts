@@ -154,8 +154,9 @@ describe('a farm no single worker can stop or fool', () => {
     await r0.set(
       'ragdoll-ga:worker:old-host:7',
       JSON.stringify({ host: 'old-host', pid: 7, slots: 2, app: 'ragdoll-ga@0.0.9', engines: ['x@1'] }),
+      // Long enough to outlive a slow start of the processes on a loaded machine.
       'EX',
-      60,
+      900,
     );
     r0.disconnect();
     // A worker of another version whose heartbeat says nothing: it refuses the jobs it takes.

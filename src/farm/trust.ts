@@ -123,41 +123,49 @@ export class Trust {
 /**
  * Which of a generation's simulated results would be kept (positions in the evaluator's call:
  * the non-elite genomes, island by island): a result that becomes one of the next generation's
- * elites (it reaches the fitness of its island's current elites, or of the first generation's
- * best) or enters the run's best list (it reaches the list's last fitness, or the list is not
- * full). A superset is harmless (a few checks more); a result left out could be kept unchecked,
- * so ties are in.
+ * elites (it ranks among its island's best `elitism` with the current elites, which are the
+ * previous generation's best of that island, and which win ties, sitting first), or one that
+ * enters the run's best list (it beats the list's last entry, or the list is not full), hence
+ * also the final best. With islands, an island's best also migrate: as many as migrate are kept.
  */
 export function keptResults(run: RunFile, generation: number, fitness: readonly number[]): number[] {
   const { config } = run;
   const islands = config.ga.islands.count;
-  const elites = getStrategy(config.ga.strategy).elites(config);
+  const perIsland = Math.max(
+    getStrategy(config.ga.strategy).elites(config),
+    islands > 1 ? config.ga.islands.migrants : 0,
+  );
   const n = fitness.length;
   const per = n / islands;
   const out = new Set<number>();
-  const top = (idx: number[], k: number) =>
-    idx.sort((a, b) => fitness[b] - fitness[a] || a - b).slice(0, Math.max(0, k));
-  // The current elites' fitness, island by island (the previous generation's best of each).
   const prev = generation > 0 ? run.generations[generation - 1] : undefined;
-  let floor = -Infinity;
-  if (prev && elites > 0) {
-    const size = prev.fitness.length / islands;
-    for (let k = 0; k < islands; k++) {
-      const own = prev.fitness.slice(k * size, (k + 1) * size).sort((a, b) => b - a);
-      // Migration may move candidates between islands: the lowest island floor holds for all.
-      const f = own[Math.min(elites, own.length) - 1];
-      floor = k === 0 ? f : Math.min(floor, f);
-    }
+  for (let k = 0; k < islands && perIsland > 0; k++) {
+    // The island's current elites: the previous generation's best of the island (none in generation 0).
+    const size = prev ? prev.fitness.length / islands : 0;
+    const elites = prev
+      ? prev.fitness
+          .slice(k * size, (k + 1) * size)
+          .sort((a, b) => b - a)
+          .slice(0, Math.min(perIsland, size))
+      : [];
+    const own: number[] = [];
+    for (let i = k * per; i < (k + 1) * per; i++) own.push(i);
+    for (const i of entering(fitness, own, elites, perIsland)) out.add(i);
   }
-  for (let k = 0; k < islands; k++) {
-    const idx: number[] = [];
-    for (let i = k * per; i < (k + 1) * per; i++) if (fitness[i] >= floor) idx.push(i);
-    for (const i of top(idx, elites)) out.add(i);
-  }
-  const best = run.best;
-  const bestFloor = best.length >= BEST_KEEP ? best[best.length - 1].fitness : -Infinity;
-  const contenders: number[] = [];
-  for (let i = 0; i < n; i++) if (fitness[i] >= bestFloor) contenders.push(i);
-  for (const i of top(contenders, BEST_KEEP)) out.add(i);
+  // The best list keeps its earlier entry on a tie, as the elites do.
+  const all = fitness.map((_, i) => i);
+  for (const i of entering(
+    fitness,
+    all,
+    run.best.map((b) => b.fitness),
+    BEST_KEEP,
+  ))
+    out.add(i);
   return [...out].sort((a, b) => a - b);
+}
+
+/** Which of `idx` rank among the best `k` of them together with `held` (which win ties; ties among idx go to the lower index). */
+function entering(fitness: readonly number[], idx: number[], held: readonly number[], k: number): number[] {
+  const order = [...idx].sort((a, b) => fitness[b] - fitness[a] || a - b);
+  return order.filter((i, rank) => held.filter((f) => f >= fitness[i]).length + rank < k);
 }

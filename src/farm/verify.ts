@@ -16,8 +16,12 @@ import type { CandidateResult } from '../core/search/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { hashString } from '../core/util/hash.ts';
 
-/** Default share of results simulated again (see DEFAULT in --help): about 3 in 100. */
-export const DEFAULT_VERIFY_SHARE = 0.03;
+/**
+ * Default share of results simulated again at random (see DEFAULT in --help): about 1 in 100.
+ * Every kept result is checked besides (trust.ts keptResults), which is what the run builds on;
+ * the sample is for the forged results that sway selection without being kept.
+ */
+export const DEFAULT_VERIFY_SHARE = 0.01;
 /** With refused workers answering, the run stops when no trusted worker has answered for this long. */
 export const DEFAULT_STALL_MS = 60_000;
 /** Generations during which every worker has at least one result per generation checked. */
