@@ -33,6 +33,7 @@ import type { EvalResult } from '../../sim/evaluate.ts';
 import { recordOne, type Evaluator } from '../../workers/evaluator.ts';
 import { Lineage } from './lineage.ts';
 import { Playback } from './playback.ts';
+import { errorText } from '../../core/util/error-text.ts';
 
 export type Speed = 1 | 2 | 4 | 8 | 'max';
 export const SPEEDS: readonly Speed[] = [1, 2, 4, 8, 'max'];
@@ -342,7 +343,7 @@ export class EvolveController {
   }
 
   private fail(e: unknown): void {
-    const message = e instanceof Error ? e.message : String(e);
+    const message = errorText(e);
     this.abort = null;
     this.setState('idle');
     this.deps.events.finished(this.run, 'error', message);
@@ -380,7 +381,7 @@ export class EvolveController {
       if (abort.signal.aborted || isAbort(e)) how = 'stopped';
       else {
         how = 'error';
-        message = e instanceof Error ? e.message : String(e);
+        message = errorText(e);
       }
     } finally {
       this.abort = null;
