@@ -13,6 +13,7 @@ import { decodeGenome, rebuildGeneration, type RunFile } from './index.ts';
 import type { TaskConfig } from '../task.ts';
 import type { TermValues } from '../fitness/terms.ts';
 import { AbortError, type AbortSignalLike } from '../search/driver.ts';
+import { errorText } from '../util/error-text.ts';
 
 /** A re-simulation's result: at least what the verdict compares (the page's also has the poses). */
 export type Replayed = Pick<CandidateResult, 'fitness' | 'stateHash'>;
@@ -200,11 +201,9 @@ export function candidateGenome(
       : rebuildGeneration(run, generation).map((c) => c.genome);
   } catch (e) {
     if (verbatim) return { genome: verbatim, genomeSource: 'verbatim', verbatimMatch: null };
-    throw new ReplayError(
-      `generation ${generation} could not be rebuilt from the run's log: ${e instanceof Error ? e.message : String(e)}`,
-      null,
-      { cause: e },
-    );
+    throw new ReplayError(`generation ${generation} could not be rebuilt from the run's log: ${errorText(e)}`, null, {
+      cause: e,
+    });
   }
   const genome = genomes[candidate];
   return { genome, genomeSource: 'rebuilt', verbatimMatch: verbatim ? sameBits(genome, verbatim) : null };
