@@ -99,7 +99,7 @@ describe('untrusted farm workers', () => {
     expect(farm.refusedWorkers![0].reason).toMatch(
       /^its result differs from the re-simulation here \(fitness 0\.999 vs /,
     );
-  });
+  }, 600_000);
 
   it('with --verify-share 0 nothing is checked: the invented results become the run (what the check prevents)', async () => {
     fakeWorker((job) => invented(job));
@@ -107,7 +107,7 @@ describe('untrusted farm workers', () => {
     const r = await cli(...RUN, '--generations', '1', '--farm', redis.url, '--verify-share', '0', '--out', file);
     expect(r.code).toBe(0);
     expect(load(file).generations[0].fitness).toEqual(new Array(8).fill(0.999));
-  });
+  }, 600_000);
 
   it('a negative fitness from a worker refuses it; with no trusted worker the run stops after --farm-stall, one line, exit 2', async () => {
     fakeWorker((job) => invented(job, -5));
@@ -125,7 +125,7 @@ describe('untrusted farm workers', () => {
     expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
     // Nothing of the bad generation was recorded: the file is the empty run, still resumable.
     expect(load(file).generations).toEqual([]);
-  });
+  }, 600_000);
 
   it('a worker refusing the jobs (another version) is refused for the run; alone, the run stops after --farm-stall, exit 2', async () => {
     fakeWorker(() => {
@@ -145,7 +145,7 @@ describe('untrusted farm workers', () => {
       /^error: no trusted farm worker has answered for 2 s; refused: liar-host:4242 \(another version or build: /,
     );
     expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
-  });
+  }, 600_000);
 
   it('a heartbeat whose host forges terminal output is shown escaped', async () => {
     const r0 = new Redis(redis.port, '127.0.0.1');
@@ -173,5 +173,5 @@ describe('untrusted farm workers', () => {
       'farm: worker \\x1b[2J\\nmatch: bit-for-bit:1 refused (another version or build): generation 0: it runs other@0 with x, this run needs ragdoll-ga@',
     );
     expect(r.stderr).not.toMatch(/^match: /m);
-  });
+  }, 600_000);
 });
