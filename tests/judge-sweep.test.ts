@@ -207,6 +207,7 @@ describe('verdict and schema', () => {
     surviveSeconds: 5,
     directions: sweepDirections(2, 1, 0).map((d) => ({ degrees: d.degrees, x: d.x, z: d.z })),
     phases: [{ fraction: null, at: 4 }],
+    unpushed: { seconds: 12, fallSeconds: null },
     cycleSeconds: null,
     cells: [
       { direction: 0, phase: 0, at: 4, newtons: 600, fellAt: null, episodes: 1 },
@@ -255,7 +256,10 @@ describe('verdict and schema', () => {
   });
   it('the table: a row per direction, ">=" where the top of the bracket was survived', () => {
     const lines = formatPushSweep(sweep);
-    expect(lines[1]).toContain('standing');
+    expect(lines[1]).toContain('a standing candidate');
+    expect(formatPushSweep({ ...sweep, unpushed: { seconds: 12, fallSeconds: 1.7 } })[1]).toContain(
+      'the unpushed episode falls at 1.7 s',
+    );
     expect(lines[3]).toMatch(/^forward 0°\s+>=600$/);
     expect(lines[4]).toMatch(/^back 180°\s+234$/);
   });

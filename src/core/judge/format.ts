@@ -29,7 +29,9 @@ export function formatPushSweep(s: JudgePushSweep): string[] {
   const lines = [
     `push sweep: largest survived ${s.seconds} s ${s.part} push (N), bisection ${s.bracket.from}-${s.bracket.to} N to ${s.toleranceNewtons} N; survived = upright ${s.surviveSeconds} s after the push and the judging second`,
     standing
-      ? 'phases: none (no step cycle: a standing candidate), one push time'
+      ? s.unpushed.fallSeconds !== null
+        ? `phases: none (no step cycle: the unpushed episode falls at ${s.unpushed.fallSeconds.toFixed(1)} s), one push time`
+        : 'phases: none (no step cycle: a standing candidate), one push time'
       : `phases: fraction of the step cycle (left touchdown to left touchdown, ${s.cycleSeconds!.toFixed(2)} s) at the push's start, cycle starting ${s.phases[0].at.toFixed(2)} s`,
     `${'direction'.padEnd(16)}${head.map((h) => h.padStart(width + 2)).join('')}`,
   ];

@@ -156,6 +156,8 @@ export const JudgePushSweepSchema = z
      * steps) has one phase, `fraction` null.
      */
     phases: z.array(z.object({ fraction: num.min(0).max(1).nullable(), at: nonNeg }).strict()),
+    /** The unpushed episode the phases were read from: its length (s) and when it fell (null: upright through its end). */
+    unpushed: z.object({ seconds: nonNeg, fallSeconds: num.nullable() }).strict(),
     /** The step cycle the phases were taken from (s; null when standing). */
     cycleSeconds: nonNeg.nullable(),
     /** cells[direction * phases.length + phase]. */

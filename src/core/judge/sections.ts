@@ -128,6 +128,7 @@ export async function pushSweep(
     surviveSeconds: s.surviveSeconds,
     directions: directions.map((d) => ({ degrees: d.degrees, x: d.x, z: d.z })),
     phases,
+    unpushed: { seconds: refSeconds, fallSeconds: refFall },
     cycleSeconds: found.cycleSeconds,
     cells,
     ...sum,
