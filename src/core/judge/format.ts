@@ -23,7 +23,7 @@ export function formatPushSweep(s: JudgePushSweep): string[] {
   const cols = s.phases.length;
   const standing = s.phases.length === 1 && s.phases[0].fraction === null;
   const head = standing
-    ? [`standing (push at ${s.phases[0].at.toFixed(2)} s)`]
+    ? [`${s.unpushed.fallSeconds !== null ? 'no cycle' : 'standing'} (push at ${s.phases[0].at.toFixed(2)} s)`]
     : s.phases.map((p) => `phase ${(p.fraction ?? 0).toFixed(2)}`);
   const width = Math.max(...head.map((h) => h.length), 7);
   const lines = [
