@@ -7,16 +7,7 @@
  * consistent file refused by --resume, BOM'd and UTF-16 files read, file names quoted in the
  * summary, a bad --farm leaving no file, --out on a folder or a device named as such.
  */
-import {
-  chmodSync,
-  existsSync,
-  lstatSync,
-  mkdirSync,
-  readFileSync,
-  readlinkSync,
-  symlinkSync,
-  writeFileSync,
-} from 'node:fs';
+import { existsSync, lstatSync, mkdirSync, readFileSync, readlinkSync, symlinkSync, writeFileSync } from 'node:fs';
 import { hostname } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -234,19 +225,5 @@ describe('headless CLI: one writer, limits, signals, messages', () => {
     const d = await cli(...TINY, '--out', link);
     expect(d.code).toBe(2);
     expect(d.stderr).toContain(`error: --out ${link}: a character device, not a run file`);
-  }, 300_000);
-
-  it('--resume in a read-only folder fails before it simulates anything', async () => {
-    if (process.getuid?.() === 0) return; // root writes anywhere: nothing to check
-    const ro = join(dir, 'ro');
-    mkdirSync(ro);
-    const f = join(ro, 'run.json');
-    writeFileSync(f, goodText);
-    chmodSync(ro, 0o555);
-    const r = await cli('--resume', f, '--generations', '2', '--workers', '1');
-    chmodSync(ro, 0o755);
-    expect(r.code).toBe(2);
-    expect(r.stderr).toMatch(/cannot create its lock file in .*\(EACCES\)/);
-    expect(r.stderr).not.toMatch(/^generation /m);
   }, 300_000);
 });

@@ -11,7 +11,10 @@
  */
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { mountRuns } from './runs/mount.ts';
-import { openRunStore, type RunStore } from './store/run-store.ts';
+import { openRunStore, StoreError, type RunStore } from './store/run-store.ts';
+
+/** A failed save is tried again this often (besides with every new generation). */
+const RETRY_MS = 5000;
 import { RunLockedError, runLocked, tryLockRun, type RunLock } from './store/run-lock.ts';
 import type { RunSink } from '../core/runfile/lifecycle.ts';
 import type { RunSinks } from './model/evolve-controller.ts';
@@ -110,22 +113,114 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
     });
 
   let currentId: string | null = null;
-  /** Set after a failed write: later generations would be refused as out of order anyway. */
+  /** The store refused the run for good (another tab moved it on, or it was deleted): saving stops. */
   let broken = false;
   /** The store the current run is saved in: a store that opens mid-run does not pick the run up halfway. */
   let runStore: RunStore | null = null;
   /** This tab's hold on the stored run it evolves (see store/run-lock.ts). */
   let lock: RunLock | null = null;
+  /**
+   * What is stored of the current run (its first `saved` generations), and the run as the page
+   * has it: a failed save (a full disk, a quota) is retried with the next generation and every
+   * RETRY_MS, writing every generation still missing, so nothing is lost once storage frees up.
+   */
+  let saved = 0;
+  let latest: RunFile | null = null;
+  let failing = false;
+  let ended = false;
+  let retry: ReturnType<typeof setInterval> | null = null;
   const letGo = () => {
     lock?.release();
     lock = null;
+  };
+  const stopRetrying = () => {
+    if (retry !== null) clearInterval(retry);
+    retry = null;
+  };
+
+  /** How much of this run the store holds now (null: none of it, e.g. deleted in another tab). */
+  const storedCount = async (id: string): Promise<number | null> => {
+    try {
+      return (await runStore!.listRuns()).find((r) => r.id === id)?.generations ?? null;
+    } catch {
+      return null;
+    }
+  };
+
+  /**
+   * Writes what the store is missing of `run` (the run itself if it could not be created, then
+   * every generation not stored yet, in order, then its end once it has ended). True when the
+   * store holds all of it.
+   */
+  const flush = async (run: RunFile): Promise<boolean> => {
+    if (!runStore || broken) return false;
+    try {
+      if (currentId === null) {
+        currentId = await runStore.createRun(run);
+        saved = run.generations.length;
+        lock = await tryLockRun(currentId);
+      }
+      for (const record of run.generations.slice(saved)) {
+        await runStore.appendGeneration(currentId, record, run.best, run.status, run.stopReason);
+        saved = record.index + 1;
+      }
+      if (ended) await runStore.setStatus(currentId, run.status, run.stopReason, run.generations.length);
+    } catch (e) {
+      // Another tab moved the run on, or it was deleted: retrying cannot help, and must not write over that.
+      const final = e instanceof StoreError && (e.code === 'conflict' || e.code === 'not-found');
+      const have = currentId === null ? null : await storedCount(currentId);
+      if (!failing || final) {
+        const at = saved < run.generations.length ? `Generation ${saved}` : `The run's end (${run.status})`;
+        const kept =
+          have === null
+            ? 'nothing of this run is stored'
+            : `the stored run has ${have === 0 ? 'no generations' : `generations 0-${have - 1}`}`;
+        opts.notify(
+          'warning',
+          `${at} could not be saved: ${errorText(e)}. So far ${kept}; ${final ? 'saving has stopped for this run' : 'saving is retried with every generation and every few seconds, and the page says when it has caught up'}.`,
+        );
+      }
+      failing = true;
+      if (final) {
+        broken = true;
+        stopRetrying();
+      } else if (retry === null) retry = setInterval(() => void retryNow(), RETRY_MS);
+      return false;
+    }
+    if (failing)
+      opts.notify(
+        'warning',
+        `Saving works again: all ${run.generations.length} generation${run.generations.length === 1 ? '' : 's'} of this run are stored${ended ? ', and how it ended' : ''}.`,
+      );
+    failing = false;
+    stopRetrying();
+    return true;
+  };
+  let flushing: Promise<boolean> | null = null;
+  /** One flush at a time: a timer's retry and a new generation never write the same generation twice. */
+  const flushOnce = (run: RunFile): Promise<boolean> =>
+    (flushing ??= flush(run).finally(() => {
+      flushing = null;
+    }));
+  const retryNow = async () => {
+    if (!latest || flushing) return;
+    if ((await flushOnce(latest)) && ended) {
+      letGo();
+      await refresh();
+    }
   };
 
   /** One run at a time: the page evolves one run, so the sinks share this state. */
   const sinkFor = (resumeId: string | null): RunSink => ({
     async begin(run: RunFile) {
+      // A new run: the last one's unsaved rest gets one last try, then is let go.
+      if (latest && failing) await flushOnce(latest);
+      stopRetrying();
       broken = false;
+      failing = false;
+      ended = false;
       currentId = null;
+      latest = run;
       letGo();
       runStore = store;
       if (!runStore) {
@@ -145,46 +240,28 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
             'this run is being evolved in another tab of this page: continue it there, or stop it there first',
           );
         currentId = resumeId;
+        saved = run.generations.length;
       } else {
-        try {
-          currentId = await runStore.createRun(run);
-          lock = await tryLockRun(currentId);
-        } catch (e) {
-          broken = true;
-          opts.notify('warning', `This run is not being saved: ${errorText(e)}`);
-        }
+        saved = 0;
+        await flushOnce(run);
       }
       await refresh();
     },
-    async generation(record: GenerationRecord, run: RunFile) {
-      if (!runStore || currentId === null || broken) return;
-      try {
-        await runStore.appendGeneration(currentId, record, run.best, run.status, run.stopReason);
-      } catch (e) {
-        broken = true;
-        opts.notify(
-          'warning',
-          `Generation ${record.index + 1} could not be saved, so this run is saved only up to generation ${record.index}: ${errorText(e)}`,
-        );
-      }
+    async generation(_record: GenerationRecord, run: RunFile) {
+      latest = run;
+      if (!runStore || broken) return;
+      await flushOnce(run);
       await refresh();
     },
     async end(run: RunFile) {
-      if (!runStore || currentId === null || broken) {
+      latest = run;
+      ended = true;
+      if (!runStore || broken) {
         letGo();
         return;
       }
-      try {
-        // Checked against the generations this tab saved: if another tab has moved the run on, its status is not ours to set.
-        await runStore.setStatus(currentId, run.status, run.stopReason, run.generations.length);
-      } catch (e) {
-        opts.notify(
-          'warning',
-          `The run's end (${run.status}) could not be saved; its completed generations are: ${errorText(e)}`,
-        );
-      } finally {
-        letGo();
-      }
+      // Not saved yet: the lock stays while the retries go on (another tab must not take the run halfway).
+      if (await flushOnce(run)) letGo();
       await refresh();
     },
   });
