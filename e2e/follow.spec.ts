@@ -59,7 +59,7 @@ test('numbers over the ragdolls, keyboard selection, a forgiving click, focus ke
   await page.mouse.click(at.x + (near.x > at.x ? -20 : 20), at.y);
   await expect.poll(async () => (await hook(page)).selected).toBe(slot);
   await page.getByTestId('show-numbers').uncheck();
-  await expect(labels).toHaveCount(0);
+  await expect(page.locator('.ragdoll-labels')).toBeHidden();
   await page.locator('#stop').click();
   expect(errors).toEqual([]);
 });

@@ -213,7 +213,7 @@ export function mountPage(doc: Document): RagdollHook {
 
   // --- Text overlays, 4 times a second (not per frame: DOM writes are not free). ---
   const overlay = new InfoOverlay($('scene-info'), $('selected-info'), controller, () =>
-    expectationFor(form.result.config),
+    expectationFor(form.result.config, form.result.ok ? form.result.seed : undefined),
   );
 
   evolveBtn.addEventListener('click', () => {

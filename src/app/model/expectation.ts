@@ -15,12 +15,31 @@ export const DEFAULTS_MEASURED = {
   seconds: [129, 183, 148],
 } as const;
 
-/** The line for the settings in the form: only the defaults (walk, 16 candidates) have measured figures. */
-export function expectationFor(config: RunConfig | null): string {
+/**
+ * In this page: `npx tsx bench/page.ts first-walker` (Evolve at the defaults, 2x, Chromium with
+ * SwiftShader, 3 tries per seed, at most 180 s each) at 879821a on the same machine shared with
+ * other work (load average 36-45): the seconds to the first generation whose best met every walk
+ * goal, or null (none within 180 s: the best reached instead).
+ */
+export const PAGE_MEASURED: Record<number, { seconds: (number | null)[]; best: number[]; generation: number[] }> = {
+  1: { seconds: [null, null, null], best: [0.65, 0.9, 0.65], generation: [79, 83, 65] },
+  2: { seconds: [null, null, null], best: [0.67, 0.48, 0.54], generation: [99, 62, 76] },
+  3: { seconds: [65.8, 90.6, 65.0], best: [1, 1, 1], generation: [26, 26, 26] },
+};
+
+/** The line for the settings in the form: only the defaults (walk, 16 candidates) have measured figures, said for the seed shown. */
+export function expectationFor(config: RunConfig | null, seed?: number): string {
   if (!config || config.task.preset !== 'walk' || config.ga.population !== 16 || config.ga.strategy !== 'ga') return '';
+  const page = seed !== undefined ? PAGE_MEASURED[seed] : undefined;
+  const here = !page
+    ? ''
+    : page.seconds.every((t) => t !== null)
+      ? ` With seed ${seed}, measured in this page (3 tries, a shared 2-core machine): a walker after ${page.seconds.map((t) => Math.round(t!)).join(', ')} s.`
+      : ` With seed ${seed}, measured in this page (3 tries, a shared 2-core machine): no walker within 3 minutes (best ${page.best.map((b) => b.toFixed(2)).join(', ')}).`;
   return (
     'What to expect, measured with these settings (3 seeds, headless, 2-core machine): first steps (fitness above 0.3) after 8-17 generations; ' +
-    'one seed in three walked at generation 27 (about 2.5 minutes headless), the other two reached 0.37 and 0.55 by generation 30. ' +
-    'The view does not hold the search up: it replays the newest generations while the next ones are evaluated. "Watch a walker" shows where it leads.'
+    'one seed in three walked at generation 27 (about 2.5 minutes headless), the other two reached 0.37 and 0.55 by generation 30.' +
+    here +
+    ' "Watch a walker" shows where it leads.'
   );
 }
