@@ -64,6 +64,8 @@ test('a desktop window: the new-best banner clear of the legend and the layout m
   });
   for (const width of [1280, 1000]) {
     await page.setViewportSize({ width, height: 800 });
-    expect(await overlaps(page, ['#new-best', '.legend', '.view-options'])).toEqual([]);
+    // The legend where it fits beside the menus (1280), none where it would not (1000).
+    await expect(page.locator('.legend')).toBeVisible({ visible: width > 1240 });
+    expect(await overlaps(page, ['#new-best', '.legend', '.view-options > *'])).toEqual([]);
   }
 });
