@@ -171,8 +171,9 @@ describe('headless CLI: one writer, limits, signals, messages', () => {
     writeFileSync(f, serializeRunFile(run));
     const before = readFileSync(f);
     const r = await cli('--resume', f, '--generations', '2', '--workers', '1');
+    // Candidate 0 is the next generation's elite: named by the generation it was recorded in.
     expect(r.stderr).toMatch(
-      /^error: --resume \S+: best\[0\] \(generations\[0\]\.fitness\[0\]\): the run would breed from this result, and it does not reproduce \(fitness 0\.97 in the file, [0-9.e-]+ simulated; trajectory hash/m,
+      /^error: --resume \S+: generations\[0\]\.fitness\[0\]: the run would breed from this result, and it does not reproduce \(fitness 0\.97 in the file, [0-9.e-]+ simulated\); the file was edited or made by other physics$/m,
     );
     expect(r.code).toBe(2);
     expect(readFileSync(f).equals(before)).toBe(true);

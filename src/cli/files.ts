@@ -71,11 +71,12 @@ export function decodeText(bytes: Uint8Array, where: string): string {
 }
 
 function utf8(bytes: Uint8Array, where: string): string {
+  // UTF-16 without its mark shows as a NUL every other byte (valid UTF-8, but no JSON has one).
+  const nul = bytes.subarray(0, 64).includes(0);
   try {
+    if (nul) throw new Error('NUL');
     return new TextDecoder('utf-8', { fatal: true }).decode(bytes);
   } catch {
-    // UTF-16 without its mark shows as a NUL every other byte.
-    const nul = bytes.subarray(0, 64).includes(0);
     throw new UsageError(
       `${where}: not UTF-8 text${nul ? ' (it looks like UTF-16 without a byte-order mark: save it as UTF-8)' : ' (save it as UTF-8)'}`,
     );

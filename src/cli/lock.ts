@@ -12,7 +12,7 @@
  */
 import { randomBytes } from 'node:crypto';
 import { hostname } from 'node:os';
-import { linkSync, readFileSync, realpathSync, unlinkSync, writeFileSync } from 'node:fs';
+import { linkSync, mkdirSync, readFileSync, realpathSync, unlinkSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { UsageError } from './args.ts';
 import { quotePath } from './files.ts';
@@ -75,6 +75,8 @@ export function lockRunFile(file: string, flag: string, say: (line: string) => v
   const me: Holder = { pid: process.pid, host: hostname(), since: new Date().toISOString() };
   const tmp = join(dirname(target), `.${basename(target)}.lock.${process.pid}-${randomBytes(4).toString('hex')}`);
   try {
+    // The run file's folder is made here (as the run file's own write would), so the lock can sit in it.
+    mkdirSync(dirname(target), { recursive: true });
     writeFileSync(tmp, JSON.stringify(me) + '\n', { flag: 'wx' });
   } catch (e) {
     const code = (e as NodeJS.ErrnoException).code ?? (e as Error).message;

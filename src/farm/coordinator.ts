@@ -15,24 +15,24 @@
  * back to the first generation that used them (FarmRedo), which the caller redoes exactly.
  */
 import type { Job } from 'bullmq';
-import { episodeSteps, genomeLength } from '../core/control/encodings.ts';
+import { episodeSteps } from '../core/control/encodings.ts';
 import { AbortError, abortReason, checkGenomes, type EvaluateOptions, type Evaluator } from '../workers/evaluator.ts';
 import type { EvalRecording, EvalResult } from '../sim/evaluate.ts';
 import type { CandidateResult } from '../core/search/types.ts';
-import { hashFloats, hashString } from '../core/util/hash.ts';
-import type { RedoneGenerations, RefusalKind, RunFile } from '../core/runfile/types.ts';
+import type { RedoneGenerations, RefusalKind } from '../core/runfile/types.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
 import { parseRedisUrl, probe } from './connection.ts';
-import { packGenomes, parseJobFailure, parseJobResult } from './protocol.ts';
+import { parseJobFailure, parseJobResult } from './protocol.ts';
 import { termNames } from '../core/search/record.ts';
 import { safeText } from '../core/text.ts';
 import { DEFAULT_STALL_MS, type Refusal, type VerifyOptions } from './verify.ts';
-import { episodePlan, type Chunk } from './job-layout.ts';
+import type { Chunk } from './job-layout.ts';
 import { FarmQueue } from './farm-queue.ts';
 import { EMPTY_ROSTER, readHeartbeats, rosterOf, rosterText, type Roster } from './roster.ts';
 import { FarmRedo, Trust } from './trust.ts';
-import { FarmError, kindText } from './farm-error.ts';
+import { answerer, errorMessage, FarmError, kindText, noTrustedWorker } from './farm-error.ts';
+import type { FarmOptions } from './farm-options.ts';
 import { FarmGeneration } from './farm-generation.ts';
 import { checkKept, sampleChunk, type CheckContext } from './checks.ts';
 
@@ -40,45 +40,7 @@ export { DEFAULT_STALL_MS, type Refusal, type VerifyOptions } from './verify.ts'
 export { FarmRedo } from './trust.ts';
 export { FarmError, type FarmErrorCode } from './farm-error.ts';
 
-/** The run's name in job ids: the same for a run and its resumption, different for two runs. */
-export function farmRunId(run: Pick<RunFile, 'createdAt' | 'seed' | 'config'>): string {
-  return hashString(`${run.createdAt}|${run.seed}|${JSON.stringify(run.config)}`);
-}
-
-export interface FarmOptions {
-  url: string;
-  run: string;
-  /** The run's engine build (engine id): workers simulate with it, or refuse. */
-  engine: string;
-  /** A change worth telling the user (workers joining, Redis lost, no worker, a refusal). */
-  onStatus?: (message: string) => void;
-  /** Milliseconds between checks of workers and unfinished jobs (default 1000). */
-  tickMs?: number;
-  /** Reconcile when no result has arrived for this long (default 5000 ms). */
-  quietMs?: number;
-  /** Least genomes per job (default 1); the chunk is otherwise about a quarter of a worker's share. */
-  minChunk?: number;
-  /** Re-queues of one chunk after it failed for nobody's fault (a crash), before the run stops (default 3). */
-  maxRequeues?: number;
-  /** Re-simulates results here: the kept ones and a share of the rest; a worker whose result differs is refused. */
-  verify?: VerifyOptions;
-  /**
-   * Positions (in the call's genomes) of the results of `generation` that would be kept (trust.ts
-   * keptResults); re-simulated before the generation is returned. Needs `verify`.
-   */
-  kept?: (generation: number, fitness: readonly number[]) => number[];
-  /** Workers refused and generations redone earlier in this run (the run file's). */
-  refused?: readonly Refusal[];
-  redone?: readonly RedoneGenerations[];
-  /** With refused workers answering, stop when no trusted worker has answered for this long (default 60 s). */
-  stallMs?: number;
-}
-
-/** The name a worker gave in an answer, when it gave one. */
-function answerer(x: unknown): string | null {
-  const w = x && typeof x === 'object' ? (x as { worker?: unknown }).worker : undefined;
-  return typeof w === 'string' && w.length > 0 && w.length <= 300 ? w : null;
-}
+export { farmRunId, type FarmOptions } from './farm-options.ts';
 
 export class FarmEvaluator implements Evaluator {
   readonly display: string;
@@ -150,22 +112,18 @@ export class FarmEvaluator implements Evaluator {
     return rosterText(this.roster, this.trust.refusedCount);
   }
 
-  /** Workers refused in this run (earlier sessions included), in the order they were refused. */
+  /** Workers refused and generations redone in this run (earlier sessions included), in order. */
   refusals(): Refusal[] {
     return this.trust.refusals();
   }
-
-  /** FarmGenerations redone in this run (earlier sessions included). */
   redone(): RedoneGenerations[] {
     return this.trust.redone();
   }
 
-  /** Results re-simulated here so far. */
+  /** Results re-simulated here so far, and their physics steps (their cost against the run's simulated steps). */
   get verified(): number {
     return this.trust.checks;
   }
-
-  /** Physics steps of those re-simulations (their cost against the run's simulated steps). */
   get verifiedSteps(): number {
     return this.trust.checkedSteps;
   }
@@ -202,11 +160,16 @@ export class FarmEvaluator implements Evaluator {
     if (genomes.length === 0) return [];
     const { generation, island } = opts.at ?? { generation: 0, island: 0 };
     this.current = generation;
-    // A generation's onResult takes EvalResult: what the workers' results are.
-    const gen = this.prepare(task, genomes, generation, island, {
-      signal: opts.signal,
-      onResult: opts.onResult as EvaluateOptions<CandidateResult>['onResult'],
-    });
+    const gen = FarmGeneration.of(
+      task,
+      genomes,
+      { run: this.opts.run, island, generation, app: this.app, engine: this.opts.engine },
+      // A generation's onResult takes EvalResult: what the workers' results are.
+      { signal: opts.signal, onResult: opts.onResult as EvaluateOptions<CandidateResult>['onResult'] },
+      !!(this.opts.kept && this.opts.verify),
+    );
+    // Genomes with a trusted result from a generation already returned (a redo) are not asked again.
+    gen.layOut((h) => !!this.trust.lookup(h), this.roster.workers, this.opts.minChunk ?? 1);
     const done = gen.collector.promise;
     // Observed at once: the call can fail while its jobs are still being submitted; unobserved,
     // that rejection would end the process with a stack trace instead of the farm's one line.
@@ -246,30 +209,6 @@ export class FarmEvaluator implements Evaluator {
     this.timer = null;
     for (const gen of [...this.inFlight]) gen.collector.fail(new AbortError('the farm evaluator is closed'));
     await this.jobs.close();
-  }
-
-  private prepare(
-    task: TaskConfig,
-    genomes: Float32Array[],
-    generation: number,
-    island: number,
-    opts: Pick<EvaluateOptions<CandidateResult>, 'onResult' | 'signal'>,
-  ): FarmGeneration {
-    const layout = {
-      run: this.opts.run,
-      island,
-      generation,
-      task,
-      plan: episodePlan(task),
-      bytes: Buffer.from(packGenomes(genomes, genomeLength(task)).buffer),
-      app: this.app,
-      engine: this.opts.engine,
-    };
-    const hashes = genomes.map((g) => hashFloats(g));
-    const gen = new FarmGeneration(layout, hashes, opts, !!(this.opts.kept && this.opts.verify));
-    // Genomes with a trusted result from a generation already returned (a redo) are not asked again.
-    gen.layOut((h) => !!this.trust.lookup(h), this.roster.workers, this.opts.minChunk ?? 1);
-    return gen;
   }
 
   private async submit(gen: FarmGeneration): Promise<void> {
@@ -315,7 +254,7 @@ export class FarmEvaluator implements Evaluator {
       const worker = answerer(value) ?? processedBy;
       // Who answered is BullMQ's record of the job (its worker's name): read it before refusing.
       if (!worker) return this.named(gen, chunk, value);
-      this.refuse({ worker, kind: 'malformed', generation: gen.generation, reason: message(e) });
+      this.refuse({ worker, kind: 'malformed', generation: gen.generation, reason: errorMessage(e) });
       chunk.thrownAway++;
       this.requeue(gen, chunk);
       return;
@@ -483,21 +422,11 @@ export class FarmEvaluator implements Evaluator {
     const stall = this.opts.stallMs ?? DEFAULT_STALL_MS;
     if (!this.inFlight.size || !this.trust.refusedCount || this.jobs.lostRedis) return;
     if (Date.now() - this.lastTrusted < stall) return;
-    const refused = this.trust
-      .refusals()
-      .map((r) => `${safeText(r.worker, 120)} (${kindText(r.kind)}: ${safeText(r.reason, 200)})`);
-    const err = new FarmError(
-      'no-trusted-worker',
-      `no trusted farm worker has answered for ${Math.round(stall / 1000)} s; refused: ${refused.join('; ')}; start a farm worker of ${this.app} with ${this.opts.engine} (npm run farm-worker -- ${this.display}), then continue with --resume`,
-    );
+    const err = noTrustedWorker(this.trust.refusals(), stall, `${this.app} with ${this.opts.engine}`, this.display);
     for (const gen of [...this.inFlight]) gen.collector.fail(err);
   }
 
   private say(message: string): void {
     this.opts.onStatus?.(message);
   }
-}
-
-function message(e: unknown): string {
-  return e instanceof Error ? e.message : String(e);
 }

@@ -1,5 +1,6 @@
 /** The farm's errors and how a refusal reads, shared by the coordinator and its parts. */
-import type { RefusalKind } from '../core/runfile/types.ts';
+import type { RefusalKind, RefusedWorker } from '../core/runfile/types.ts';
+import { safeText } from '../core/text.ts';
 
 /**
  * What went wrong, for code to act on (the message is for people):
@@ -34,4 +35,28 @@ export function kindText(kind: RefusalKind): string {
     case 'refused':
       return 'it refused a job';
   }
+}
+
+/** The name a worker gave in an answer, when it gave one. */
+export function answerer(x: unknown): string | null {
+  const w = x && typeof x === 'object' ? (x as { worker?: unknown }).worker : undefined;
+  return typeof w === 'string' && w.length > 0 && w.length <= 300 ? w : null;
+}
+
+export function errorMessage(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
+
+/** The run's stop when refused workers answer and no trusted one has for `stallMs`: every refused worker named, and the fix. */
+export function noTrustedWorker(
+  refused: readonly RefusedWorker[],
+  stallMs: number,
+  needs: string,
+  url: string,
+): FarmError {
+  const who = refused.map((r) => `${safeText(r.worker, 120)} (${kindText(r.kind)}: ${safeText(r.reason, 200)})`);
+  return new FarmError(
+    'no-trusted-worker',
+    `no trusted farm worker has answered for ${Math.round(stallMs / 1000)} s; refused: ${who.join('; ')}; start a farm worker of ${needs} (npm run farm-worker -- ${url}), then continue with --resume`,
+  );
 }

@@ -10,8 +10,10 @@ import type { CandidateResult } from '../core/search/types.ts';
 import { combineScenarios } from '../sim/result.ts';
 import type { EvalResult } from '../sim/evaluate.ts';
 import { Collector, type EvaluateOptions } from '../workers/evaluator.ts';
-import { genomesKey } from './protocol.ts';
-import { firstChunks, laterChunks, type Chunk, type GenerationLayout } from './job-layout.ts';
+import { genomesKey, packGenomes } from './protocol.ts';
+import { episodePlan, firstChunks, laterChunks, type Chunk, type GenerationLayout } from './job-layout.ts';
+import { hashFloats } from '../core/util/hash.ts';
+import type { TaskConfig } from '../core/task.ts';
 import type { TrustedResult, Unit } from './trust.ts';
 
 export class FarmGeneration {
@@ -44,6 +46,28 @@ export class FarmGeneration {
     this.final = new Array<CandidateResult | undefined>(n).fill(undefined);
     this.collector = new Collector<CandidateResult>(n, opts);
     if (holdForKept) this.keptHold = this.collector.hold();
+  }
+
+  /** A generation's genomes laid out for the farm (packed once; each job names its slice). */
+  static of(
+    task: TaskConfig,
+    genomes: readonly Float32Array[],
+    at: Pick<GenerationLayout, 'run' | 'island' | 'generation' | 'app' | 'engine'>,
+    opts: Pick<EvaluateOptions<CandidateResult>, 'onResult' | 'signal'>,
+    holdForKept: boolean,
+  ): FarmGeneration {
+    const layout: GenerationLayout = {
+      ...at,
+      task,
+      plan: episodePlan(task),
+      bytes: Buffer.from(packGenomes(genomes, genomeLength(task)).buffer),
+    };
+    return new FarmGeneration(
+      layout,
+      genomes.map((g) => hashFloats(g)),
+      opts,
+      holdForKept,
+    );
   }
 
   get generation(): number {

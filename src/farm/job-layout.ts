@@ -6,11 +6,11 @@
  * A task without scenarios: the genomes still needed, cut into chunks by the pool's chunking
  * rule (contiguous runs of needed genomes, each cut by `chunkSize`). A task with scenarios goes
  * out as (candidate, scenario) units: every candidate's first scenario in such chunks, then one
- * job per later scenario of each candidate past the gate (`episodePlan`), so a few long
+ * job per later scenario of each candidate past the gate (`episodePlan`, core/scenario/plan.ts), so a few long
  * candidates still spread over every worker.
  */
 import { genomeLength } from '../core/control/encodings.ts';
-import { passesGate, scenarioTasks } from '../core/scenario/scenarios.ts';
+import { scenarioPlan } from '../core/scenario/plan.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { chunkSize, spans } from '../workers/evaluator.ts';
 import { chunkHash, jobId, PROTOCOL, taskHash, unpackGenomes, type JobData } from './protocol.ts';
@@ -61,11 +61,10 @@ export interface EpisodePlan {
   later(firstFitness: number): readonly number[];
 }
 
+/** The farm's view of core/scenario/plan.ts, the one plan evaluate() and the pool's units follow too. */
 export function episodePlan(task: TaskConfig): EpisodePlan {
-  if (!task.scenarios) return { tasks: [task], scenarios: false, later: () => [] };
-  const tasks = scenarioTasks(task);
-  const rest = tasks.map((_, i) => i).slice(1);
-  return { tasks, scenarios: true, later: (f) => (passesGate(task, f) ? rest : []) };
+  const plan = scenarioPlan(task);
+  return { tasks: plan.tasks, scenarios: task.scenarios !== undefined, later: (f) => plan.later(f) };
 }
 
 /** What every job of one generation shares. */
