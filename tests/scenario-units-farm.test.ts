@@ -157,7 +157,7 @@ describe('the farm: a scenario task as (candidate, scenario) jobs', () => {
       expect(lied.some((id) => id.endsWith('-s0')) && lied.some((id) => !id.endsWith('-s0'))).toBe(true);
       expect(farm.refusals().map((r) => r.worker)).toEqual([LIAR]);
       expect(said.join('\n')).toMatch(
-        /worker liar-host:4343 refused: generation 0, genome \d+: its result differs from the re-simulation here/,
+        /worker liar-host:4343 refused \(a result differs\): generation 0, genome \d+: its result differs from the re-simulation here/,
       );
     } finally {
       await farm.close();
