@@ -86,7 +86,12 @@ describe('argument parsing', () => {
       farm: null,
       farmChunk: null,
       verifyShare: null,
+      farmStall: null,
     });
+    expect(parseCommand(['--resume', 'a.json', '--farm', 'redis://h:6379', '--farm-stall', '5'])).toMatchObject({
+      farmStall: 5,
+    });
+    expect(() => parseCommand(['--farm-stall', '5'])).toThrow('--farm-stall is only used with --farm');
     expect(parseCommand(['--resume', 'a.json', '--farm', 'redis://h:6379'])).toMatchObject({
       kind: 'resume',
       workers: null,
