@@ -44,8 +44,8 @@ const RUN = ['--population', '4', '--episode-seconds', '1', '--seed', '5', '--qu
 
 describe.skipIf(probe !== null)('run files on a full disk (tmpfs)', () => {
   it('the write that does not fit fails with one line, exit 2; the last good version is a valid run file and no temp file is left', async () => {
-    // 8 KiB = two pages: the first files fit beside their temp copy; one past 4 KiB does not.
-    mount(8192);
+    // 12 KiB = three pages: the run's lock, and the first files beside their temp copy; one past 4 KiB does not fit.
+    mount(12288);
     try {
       const file = join(mnt, 'run.json');
       const r = await cli(...RUN, '--generations', '12', '--out', file);

@@ -12,10 +12,13 @@
  */
 import { randomBytes } from 'node:crypto';
 import { hostname } from 'node:os';
-import { linkSync, mkdirSync, readFileSync, realpathSync, unlinkSync, writeFileSync } from 'node:fs';
+import { existsSync, linkSync, mkdirSync, readFileSync, realpathSync, unlinkSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { UsageError } from './args.ts';
 import { quotePath } from './files.ts';
+import { writeError } from './store.ts';
+
+const DISK_FULL = ['ENOSPC', 'EDQUOT', 'EIO', 'EROFS'];
 import { safeText } from '../core/text.ts';
 
 export interface RunLock {
@@ -79,7 +82,14 @@ export function lockRunFile(file: string, flag: string, say: (line: string) => v
     mkdirSync(dirname(target), { recursive: true });
     writeFileSync(tmp, JSON.stringify(me) + '\n', { flag: 'wx' });
   } catch (e) {
+    try {
+      unlinkSync(tmp);
+    } catch {
+      /* not created */
+    }
     const code = (e as NodeJS.ErrnoException).code ?? (e as Error).message;
+    // A full disk is the run file's problem as much as the lock's: said as a failed write of it.
+    if (DISK_FULL.includes(String(code))) throw writeError(file, e, existsSync(target));
     throw new UsageError(
       `--${flag} ${quotePath(file)}: cannot create its lock file in ${quotePath(dirname(target))} (${code}); the run file could not be written there either`,
     );

@@ -41,7 +41,7 @@ function codeOf(e: unknown): string {
   return (e as NodeJS.ErrnoException).code ?? (e instanceof Error ? e.name : 'unknown');
 }
 
-function writeError(file: string, e: unknown, existed: boolean): WriteError {
+export function writeError(file: string, e: unknown, existed: boolean): WriteError {
   const code = codeOf(e);
   const what = DISK_CODES[code] ?? (e as Error).message ?? String(e);
   const kept = existed ? `the last good version of ${file} is intact` : `${file} was not created`;
