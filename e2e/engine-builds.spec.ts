@@ -10,12 +10,11 @@
 // 4-7, a pass of one build took 9-19 s a browser.
 import { existsSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import puppeteer from 'puppeteer-core';
+import { FIREFOX, launchFirefox } from './firefox-helpers.ts';
 import { DEFAULT_ENGINE_PACKAGE, ENGINE_BUILDS } from '../src/sim/engines.ts';
 import { CASES, caseGenome, caseLabel, caseTask, readGolden } from '../tests/fixtures/golden-cases.ts';
 import type { TaskConfig } from '../src/core/task.ts';
 
-const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
 const PICKED = CASES.map((c, i) => ({ c, i })).filter(({ c }) => 'genomeSeed' in c && c.genomeSeed === 1);
 const ITEMS: Array<{ task: TaskConfig; genome: number[] }> = PICKED.map(({ c }) => {
   const task = caseTask(c);
@@ -74,12 +73,7 @@ test('Chromium: the page workers reproduce the golden vectors of every engine bu
 test('Firefox: the page workers reproduce the golden vectors of every engine build', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const browser = await puppeteer.launch({
-    browser: 'firefox',
-    executablePath: FIREFOX,
-    headless: true,
-    protocol: 'webDriverBiDi',
-  });
+  const browser = await launchFirefox();
   try {
     const page = await browser.newPage();
     await page.goto(baseURL!, { waitUntil: 'load' });

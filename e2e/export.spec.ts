@@ -4,9 +4,8 @@
 // (SwiftShader WebGL) and Firefox ESR where it has WebGL. The video's first frame goes to SHOTS_DIR.
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
-import puppeteer from 'puppeteer-core';
 import { watchConsole } from './helpers.ts';
-import { FIREFOX } from './firefox-helpers.ts';
+import { FIREFOX, launchFirefox } from './firefox-helpers.ts';
 import { readVerdict } from './runs-helpers.ts';
 
 const SHOTS = process.env.SHOTS_DIR || 'e2e/artifacts';
@@ -123,12 +122,7 @@ test('Chromium: a PNG of the frame on screen and a WebM of the replay at its spe
 test('Firefox ESR: the same WebM and PNG where it has WebGL', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const browser = await puppeteer.launch({
-    browser: 'firefox',
-    executablePath: FIREFOX,
-    headless: true,
-    protocol: 'webDriverBiDi',
-  });
+  const browser = await launchFirefox();
   try {
     const page = await browser.newPage();
     await page.setViewport({ width: 1280, height: 800 });

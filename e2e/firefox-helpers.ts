@@ -4,6 +4,11 @@ import puppeteer, { type Page as PPage } from 'puppeteer-core';
 
 export const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
 
+/** The system Firefox ESR, headless, over WebDriver BiDi: every Firefox spec starts it this way. */
+export function launchFirefox() {
+  return puppeteer.launch({ browser: 'firefox', executablePath: FIREFOX, headless: true, protocol: 'webDriverBiDi' });
+}
+
 export interface Verdict {
   state: string;
   badge: string;
@@ -20,12 +25,7 @@ export async function firefoxReplay(
   g: number,
   c: number,
 ): Promise<Verdict & { version: string }> {
-  const browser = await puppeteer.launch({
-    browser: 'firefox',
-    executablePath: FIREFOX,
-    headless: true,
-    protocol: 'webDriverBiDi',
-  });
+  const browser = await launchFirefox();
   try {
     const version = await browser.version();
     const page: PPage = await browser.newPage();

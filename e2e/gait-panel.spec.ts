@@ -2,9 +2,8 @@
 // human band, and its figures, in Chromium (on a phone's screen too) and in Firefox ESR.
 import { existsSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import puppeteer from 'puppeteer-core';
 import { artifactPath, contrasts, watchConsole } from './helpers.ts';
-import { FIREFOX } from './firefox-helpers.ts';
+import { FIREFOX, launchFirefox } from './firefox-helpers.ts';
 
 const CHARTS = ['hip', 'knee', 'ankle', 'trunkLean', 'shoulder'];
 
@@ -86,12 +85,7 @@ test('on a phone (390 x 844) the panel fits the screen, one chart a row, its tex
 test('Firefox ESR shows the same panel', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(240_000);
-  const browser = await puppeteer.launch({
-    browser: 'firefox',
-    executablePath: FIREFOX,
-    headless: true,
-    protocol: 'webDriverBiDi',
-  });
+  const browser = await launchFirefox();
   try {
     const page = await browser.newPage();
     const errors: string[] = [];

@@ -4,8 +4,7 @@
 // playback controls for a motion it cannot draw, while its numbers and verdict still work.
 import { existsSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
-import puppeteer from 'puppeteer-core';
-import { FIREFOX } from './firefox-helpers.ts';
+import { FIREFOX, launchFirefox } from './firefox-helpers.ts';
 import { watchConsole } from './helpers.ts';
 
 test.use({
@@ -68,12 +67,7 @@ test('without WebGL: a line says why, no 3D controls or orbit hint, no playback 
 test('headless Firefox (no WebGL here): the same line, no 3D controls, no replay transport', async ({ baseURL }) => {
   test.setTimeout(240_000);
   test.skip(!existsSync(FIREFOX), `no Firefox at ${FIREFOX}`);
-  const browser = await puppeteer.launch({
-    browser: 'firefox',
-    executablePath: FIREFOX,
-    headless: true,
-    protocol: 'webDriverBiDi',
-  });
+  const browser = await launchFirefox();
   try {
     const page = await browser.newPage();
     const errors: string[] = [];

@@ -5,10 +5,9 @@
 // Firefox ESR (puppeteer-core over WebDriver BiDi; Playwright cannot drive a stock Firefox).
 import { existsSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import puppeteer, { type Page as PPage } from 'puppeteer-core';
+import { type Page as PPage } from 'puppeteer-core';
+import { FIREFOX, launchFirefox } from './firefox-helpers.ts';
 import { watchConsole } from './helpers.ts';
-
-const FIREFOX = process.env.FIREFOX_PATH || '/usr/bin/firefox-esr';
 
 /** What the steps need of a browser: both drivers evaluate expressions and move the mouse. */
 interface Driver {
@@ -217,12 +216,7 @@ test('Chromium: play the walker live, push it, move its flag, reset, and return 
 test('Firefox: the same steps (those that need WebGL only where it has it)', async ({ baseURL }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const browser = await puppeteer.launch({
-    browser: 'firefox',
-    executablePath: FIREFOX,
-    headless: true,
-    protocol: 'webDriverBiDi',
-  });
+  const browser = await launchFirefox();
   try {
     const page = await browser.newPage();
     await page.setViewport({ width: 1280, height: 800 });

@@ -5,9 +5,8 @@
 // comes from that re-simulation, bit for bit. In Chromium (software WebGL) and Firefox ESR.
 import { existsSync, readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
-import puppeteer from 'puppeteer-core';
 import { startRun, waitForGenerations, watchConsole } from './helpers.ts';
-import { FIREFOX } from './firefox-helpers.ts';
+import { FIREFOX, launchFirefox } from './firefox-helpers.ts';
 import { readVerdict } from './runs-helpers.ts';
 
 const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import.meta.url), 'utf8')) as {
@@ -83,12 +82,7 @@ test('Firefox ESR: after Evolve and Stop, Watch a walker reproduces the walker b
 }) => {
   test.skip(!existsSync(FIREFOX), `Firefox not found at ${FIREFOX} (install firefox-esr, or set FIREFOX_PATH)`);
   test.setTimeout(300_000);
-  const browser = await puppeteer.launch({
-    browser: 'firefox',
-    executablePath: FIREFOX,
-    headless: true,
-    protocol: 'webDriverBiDi',
-  });
+  const browser = await launchFirefox();
   try {
     const page = await browser.newPage();
     await page.setViewport({ width: 1280, height: 800 });
