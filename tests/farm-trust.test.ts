@@ -16,11 +16,11 @@ import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { parseTask } from '../src/core/task.ts';
 import { scenarioTasks } from '../src/core/scenario/scenarios.ts';
 import { hashString } from '../src/core/util/hash.ts';
-import { encodeResult, genomesKey, jobFailureText, PROTOCOL, QUEUE, unpackGenomes } from '../src/farm/protocol.ts';
+import { encodeResult, genomesKey, jobFailureText, PROTOCOL, unpackGenomes } from '../src/farm/protocol.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 import { cli, tempDir } from './cli-helper.ts';
-import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
+import { fakeFarmWorker, kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';
 
 const dir = tempDir();
@@ -50,12 +50,7 @@ function load(file: string): RunFile {
 
 /** A BullMQ worker on the farm's queue in this process, answering every job with `answer(job)`. */
 function fakeWorker(answer: (job: Job) => unknown): Worker {
-  const w = new Worker(QUEUE, async (job) => answer(job), {
-    connection: { host: '127.0.0.1', port: redis.port },
-    concurrency: 2,
-    name: BAD,
-  });
-  w.on('error', () => {});
+  const w = fakeFarmWorker(redis.port, BAD, 2, answer);
   fakes.push(w);
   return w;
 }
@@ -198,10 +193,13 @@ describe('a farm no single worker can stop or fool', () => {
     expect(farm.refusedWorkers).toEqual([expect.objectContaining({ worker: BAD, kind: 'malformed', generation: 0 })]);
   }, 900_000);
 
+  // The liar lies from generation 3 on; 8 generations give it five in which a lie of its can be
+  // kept and caught (with 5, seed 3 was caught in its last one only, or not at all).
+  const LIAR_GENERATIONS = 8;
   for (const seed of [1, 2, 3]) {
-    // Which jobs the liar takes depends on the two workers' timing, so on a loaded machine it can
-    // happen that none of its lies is kept or sampled before the run ends while one still swayed
-    // selection: then the file differs from the local run although nothing was done wrong. Two
+    // Which jobs the liar takes depends on the two workers' timing, so it can happen that none of
+    // its lies is kept or sampled before the run ends while one still swayed selection: then the
+    // file differs from the local run although nothing was done wrong. More generations and two
     // more tries make that chance small; a broken check or redo fails every try.
     it(
       `(c) the plausible liar, seed ${seed}: caught by the kept-result checks, its generations redone; the run equals the local run`,
@@ -213,12 +211,20 @@ describe('a farm no single worker can stop or fool', () => {
         const flush = new Redis(redis.port, '127.0.0.1');
         await flush.flushall();
         flush.disconnect();
-        const local = await localRun(seed, 5);
+        const local = await localRun(seed, LIAR_GENERATIONS);
         fakeWorker(liar);
         procs.push(await startWorkerProcess(redis.url, 1));
         const file = join(dir, `farm-c-${seed}.json`);
         // No random share: only the kept results are checked (and the young-run rule's one per worker).
-        const r = await cli(...run(seed, 5), '--farm', redis.url, '--verify-share', '0.000001', '--out', file);
+        const r = await cli(
+          ...run(seed, LIAR_GENERATIONS),
+          '--farm',
+          redis.url,
+          '--verify-share',
+          '0.000001',
+          '--out',
+          file,
+        );
         expect(r.code, r.stderr).toBe(0);
         const farm = load(file);
         expectSameRun(farm, local);

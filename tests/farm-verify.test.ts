@@ -14,9 +14,9 @@ import { UnrecoverableError, Worker, type Job } from 'bullmq';
 import { Redis } from 'ioredis';
 import { afterAll, afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
-import { jobFailureText, PROTOCOL, QUEUE } from '../src/farm/protocol.ts';
+import { jobFailureText, PROTOCOL } from '../src/farm/protocol.ts';
 import { cli, tempDir } from './cli-helper.ts';
-import { kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
+import { fakeFarmWorker, kill, startWorkerProcess, type FarmWorkerProcess } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';
 
 const dir = tempDir();
@@ -32,12 +32,7 @@ function load(file: string): RunFile {
 
 /** A worker on the farm's queue that never simulates: it answers every job with `answer(job)`. */
 function fakeWorker(answer: (job: Job) => unknown): Worker {
-  const w = new Worker(QUEUE, async (job) => answer(job), {
-    connection: { host: '127.0.0.1', port: redis.port },
-    concurrency: 4,
-    name: LIAR,
-  });
-  w.on('error', () => {});
+  const w = fakeFarmWorker(redis.port, LIAR, 4, answer);
   fakes.push(w);
   return w;
 }
