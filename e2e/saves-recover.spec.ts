@@ -5,7 +5,7 @@
 import { expect, test } from '@playwright/test';
 import { startRun, waitForGenerations, waitIdle, watchConsole } from './helpers.ts';
 
-const RUN = { population: 4, elitism: 1, generations: 9, episodeSeconds: 1, workers: 1, speed: 'Max' } as const;
+const RUN = { population: 4, elitism: 1, generations: 16, episodeSeconds: 1, workers: 1, speed: 'Max' } as const;
 
 test('saves fail for a while (quota) and recover: nothing is lost, and the messages count what is stored', async ({
   page,
@@ -31,13 +31,16 @@ test('saves fail for a while (quota) and recover: nothing is lost, and the messa
   await page.evaluate(() => ((window as unknown as { __full: boolean }).__full = true));
   const messages = page.locator('#messages');
   await expect(messages).toContainText(
-    /Generation \d could not be saved: Storage is full.*So far the stored run has generations 0-\d; saving is retried/,
+    /Generation \d+ could not be saved: Storage is full.*So far the stored run has generations 0-\d+; saving is retried/,
   );
   const text = (await messages.textContent()) ?? '';
-  const [, failed, last] = /Generation (\d) could not be saved: .*So far the stored run has generations 0-(\d)/.exec(
+  const [, failed, last] = /Generation (\d+) could not be saved: .*So far the stored run has generations 0-(\d+)/.exec(
     text,
   )!;
   expect(Number(last)).toBe(Number(failed) - 1);
+  // Two generations evolve while nothing can be stored. The run is long enough that they exist
+  // even when the failure is first reported late (a loaded machine), so the wait cannot outlast it.
+  expect(Number(failed) + 2).toBeLessThan(RUN.generations);
   await waitForGenerations(page, Number(failed) + 2);
   await page.evaluate(() => ((window as unknown as { __full: boolean }).__full = false));
   await expect(messages).toContainText(/Saving works again: all \d+ generations of this run are stored/);
