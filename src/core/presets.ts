@@ -1,0 +1,227 @@
+import type { TaskConfig } from './task-schema.ts';
+import type { DeepPartial } from './util/deep-merge.ts';
+
+/**
+ * The task presets, each one entry that owns everything about itself: a line saying what it asks
+ * for (the page's picker and the CLI's help; its numbers read from the resolved task), its task
+ * overrides (applied on top of defaultTask()) and its search settings (applied on top of the GA's
+ * and the encoding's defaults by resolveRunConfig, which validates them: a misspelt setting is a
+ * ConfigError naming the field). Adding a preset is adding an entry here, plus its golden vectors
+ * (DEVELOPERS.md).
+ */
+export interface TaskPreset {
+  readonly description: (task: TaskConfig) => string;
+  readonly task: DeepPartial<TaskConfig>;
+  /** Overrides of the run's GA settings (search/config.ts GaConfig), where the run sets none. */
+  readonly ga?: Readonly<Record<string, unknown>>;
+}
+
+const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
+
+/** examples/walker.json's best genome (the walk preset, seed 2): where robust-walk starts. */
+const WALKER_GENOME =
+  'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
+
+/** examples/robust-walker.json's best genome (the robust-walk preset, seed 1): where walk-natural starts. */
+const ROBUST_WALKER_GENOME =
+  'J0xAvgD++jucDYO+/aMdv7aLHD85z2Y9QTJYPy/HvT59mAu+pw84Pv1QZ74XjZo+mOwUP+DiSz/RU6k8Zj5nPq0d2j6Os0m/p3IgP2thab5Tfdq87tW7Pj2Ntj6M5bM+xONOPqZ5Zb2aN9G9SveMvgAAgD9sGKe+0QybvZ9skT7fgMY+g2mKPg==';
+
+export const PRESETS: Readonly<Record<string, TaskPreset>> = {
+  // Walk to the target zone and stay there: the balance controller stands once a touchdown lands
+  // within 0.2 m of it; reach counts only what is still there, on its feet, a second after the
+  // episode; episodes end at a fall. The thesis's version: --encoding torque with a plain reach
+  // term (docs/tasks.md).
+  reach: {
+    description: (t) =>
+      `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
+    task: {
+      preset: 'reach',
+      // 0.5 m/s: a walker that arrives slowly lands its feet under it and stands (at the walk's
+      // 0.8-1.2 m/s the stand after arriving fell within 2-4 s on most seeds). Standing begins at
+      // a touchdown within 0.2 m of the flag's centre, the distance the reach term's 0.95 allows
+      // (4 m ahead): from 0.3 m a stand could settle 0.21 m away and score 0.947 (seed 9101).
+      encoding: { name: 'balance', standRadius: 0.2, targetSpeed: 0.5 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
+    },
+    // Four islands of 16 around the shipped walker (examples/walker.json's best), which already
+    // walks: from random genomes the best reached 0.95 (within 0.2 m of the flag, standing
+    // through the judging second) on 1 of 11 seeds (0.47-0.97).
+    ga: { population: 64, islands: { count: 4 }, init: { genome: WALKER_GENOME, spread: 0.05 } },
+  },
+  stand: {
+    description: () => 'keep the head high (thesis walking v1)',
+    task: { preset: 'stand', fitness: { terms: [{ term: 'headHeight', weight: 1 }] } },
+  },
+  // The thesis's refined walking function on a controller that balances: the closed-loop gait
+  // encoding with the ankle reflex (as stand-balance). The balance encoding, evolved on this
+  // term alone, stayed near 0.35 (it has to learn to walk before it can stand).
+  'walk-thesis': {
+    description: () => "the thesis's refined walking function",
+    task: {
+      preset: 'walk-thesis',
+      encoding: {
+        name: 'gait',
+        gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 },
+      },
+      fitness: { terms: [{ term: 'thesisWalk', weight: 1 }] },
+    },
+  },
+  // Walking, judged strictly (core/fitness/gait-report.ts): the balance controller, scored by the
+  // gaitWalk term (progress before any fall, credited per alternating step), and episodes end at
+  // a fall. The target lies far ahead so the heading control never turns back within 11 s.
+  walk: {
+    description: (t) =>
+      `the balance controller walks toward a target ${ahead(t)}, judged strictly: alternating steps, upright through an extra second; an episode ends at a fall`,
+    task: {
+      preset: 'walk',
+      target: { x: 10, z: 0, radius: 0.5 },
+      encoding: { name: 'balance' },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'gaitWalk', weight: 1, distance: 5, steps: 10 }] },
+    },
+    // Sized to finish within 30 minutes on 2 cores, and to stop as soon as a walker meets every
+    // target (gaitWalk = 1 only then).
+    ga: { population: 32, generations: 200, stop: { targetFitness: 1 } },
+  },
+  // Walking that goes on (Wang, Fleet, Hertzmann 2009: one controller scored over perturbed
+  // episodes): the balance controller at a target speed of 1.0 m/s, scored by robustWalk (full
+  // progress at 1.2 m/s) over three scenarios, the mean of their values: 30 s on flat ground with
+  // eight 250 N pushes to the pelvis, 20 s up a 5 degree slope, 20 s over 3 cm bumps (four pushes
+  // from one seed, seed 1's first run, survived them but only 1 of 7 unseen sets of four: eight
+  // give the GA more directions in the same episode). A candidate
+  // that scores below 0.25 on the first is not tried on the others. The target lies 100 m ahead:
+  // never reached.
+  'robust-walk': {
+    description: (t) =>
+      `the balance controller walks on, ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s, pushed, uphill and over bumps (${t.scenarios?.length ?? 1} scenarios), torso upright`,
+    task: {
+      preset: 'robust-walk',
+      episodeSeconds: 30,
+      target: { x: 100, z: 0, radius: 0.5 },
+      encoding: { name: 'balance', targetSpeed: 1.0 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
+      scenarios: [
+        {
+          name: 'pushed',
+          pushes: { seed: 1, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28 },
+        },
+        { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
+        { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
+      ],
+      aggregate: 'mean',
+      scenarioGate: 0.25,
+    },
+    // Up to 70 simulated seconds per candidate: 24 a generation, stopping at a value only a walker
+    // that meets every goal of every scenario reaches. Starts from a walker (examples/walker.json's
+    // best, found by the walk preset in about a minute): from random genomes the scenarios' 30 s and
+    // 20 s episodes gave no signal in 80 generations (best 0.038, seed 1: every candidate fell within 3 s).
+    ga: {
+      population: 24,
+      generations: 40,
+      stop: { targetFitness: 0.97 },
+      init: { genome: WALKER_GENOME, spread: 0.05 },
+    },
+  },
+  // A course of flags: 3 m ahead, then 45 degrees left, 45 degrees left again, then 135 degrees
+  // right to the last flag, where it stands (standRadius) until the episode's end and a second
+  // after. The capture controller's nominal genome walks it at 0.8 m/s in about 24 s; 40 s makes
+  // the stand there last 16 s (at 25 s the balance controller's best fell 1.5 s after its
+  // judging second).
+  course: {
+    description: (t) =>
+      `the capture controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there`,
+    task: {
+      preset: 'course',
+      episodeSeconds: 40,
+      target: { x: 7.5, z: 2.5, radius: 0.5 },
+      waypoints: [
+        { x: 3, z: 0, radius: 0.6 },
+        { x: 5, z: 2, radius: 0.6 },
+        { x: 5, z: 5, radius: 0.6 },
+      ],
+      encoding: { name: 'capture', standRadius: 0.3, targetSpeed: 0.8 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'course', weight: 1 }] },
+    },
+    ga: { population: 32, generations: 30 },
+  },
+  // Standing that lasts, on the capture controller (core/control/capture.ts), which stands by
+  // construction and steps when the capture point leaves the feet: scored by head height over
+  // 30 s unpushed and 30 s with four 150 N pushes from evenly spread directions, the mean of the
+  // two; episodes end at a fall. A stand that lasts a second past the episode earns no more than
+  // one that falls then: the score is the whole episode's mean. examples/stand-still.json is the
+  // balance encoding's version of the same (it falls within 11-15 s).
+  // Walking that looks human (the gait lab, core/gait): the strict rules of robustWalk (progress
+  // before any fall credited per alternating step, steps, upright through the judging second,
+  // torso within 8 degrees) at 1.3 m/s, plus closeness to human walking (humanGait: hip, knee and
+  // ankle curves against the human means, trunk, speed, cadence, step length, double support, arm
+  // swing) and little effort (effort: the motors' mechanical cost of transport), as Wang, Fleet and
+  // Hertzmann (2009) made optimised SIMBICON gaits natural. 10 s on flat ground; episodes end at a
+  // fall. From the shipped robust walker, which already walks at 1.25 m/s for 30 s (cost of
+  // transport 0.97, steps 0.54 m at 132 a minute).
+  'walk-natural': {
+    description: (t) =>
+      `the balance controller walks ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s like a person: strict gait rules, joint curves near human ones, little effort`,
+    task: {
+      preset: 'walk-natural',
+      episodeSeconds: 10,
+      target: { x: 100, z: 0, radius: 0.5 },
+      encoding: { name: 'balance', targetSpeed: 1.3 },
+      endOnFall: true,
+      fitness: {
+        terms: [
+          { term: 'robustWalk', weight: 2, speed: 1.3, torsoDegrees: 8 },
+          { term: 'humanGait', weight: 2 },
+          { term: 'effort', weight: 1, cotZero: 2 },
+        ],
+      },
+    },
+    // 16 x 40 around it, in small steps (spread and mutation sigma 0.03 instead of the balance
+    // encoding's 0.08): mutations of a tuned gait mostly fall (docs/walking.md, the CMA-ES
+    // refinement), and a first version at spread 0.05 and sigma 0.08 was still below its
+    // starting walker after 12 generations. About 640 episodes of up to 11 s.
+    ga: {
+      population: 16,
+      generations: 40,
+      mutation: { kind: 'gaussian', rate: 1, sigma: 0.03 },
+      init: { genome: ROBUST_WALKER_GENOME, spread: 0.03 },
+    },
+  },
+  'stand-still': {
+    description: (t) =>
+      `the capture controller stands in place ${t.episodeSeconds} s, unpushed and pushed (${t.scenarios?.length ?? 1} scenarios), head high`,
+    task: {
+      preset: 'stand-still',
+      episodeSeconds: 30,
+      encoding: { name: 'capture', standRadius: 1000 },
+      endOnFall: true,
+      fitness: { terms: [{ term: 'headHeight', weight: 1 }] },
+      scenarios: [
+        { name: 'still' },
+        {
+          name: 'pushed',
+          pushes: { seed: 1, count: 4, newtons: 150, seconds: 0.2, parts: ['pelvis'], from: 3, to: 27, even: true },
+        },
+      ],
+      aggregate: 'mean',
+    },
+    ga: { population: 16, generations: 10 },
+  },
+  // The thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes
+  // against the lean over the feet, 4 mirrored keyframes. Reaches ~0.99 within a few
+  // generations where open-loop encodings fall.
+  'stand-balance': {
+    description: () => "the thesis's walking v1 (head height) with the closed-loop gait encoding: ankle reflexes",
+    task: {
+      preset: 'stand-balance',
+      encoding: {
+        name: 'gait',
+        gait: { genes: 4, feedbackSteps: 2, ankleGain: 4, hipGain: 0, stepGain: 0, damping: 0.1 },
+      },
+      fitness: { terms: [{ term: 'headHeight', weight: 1 }] },
+    },
+  },
+};
+export const PRESET_NAMES = Object.keys(PRESETS);
