@@ -2,27 +2,32 @@
  * Farm URLs and first connections, against real redis-servers: a URL that does not parse never
  * shows its password; a bad %-escape is a message, not a URIError with a stack trace (CLI and
  * worker); a password-protected server asked without one says how to give it (NOAUTH); rediss://
- * to a plain port names the mix-up at once instead of timing out; a database number the server
+ * to a plain port and redis:// to a TLS port (a redis-server speaking TLS only, with a self-signed
+ * certificate) name the mix-up and the fix at once instead of timing out or a bare ECONNRESET
+ * (in the CLI and the worker as well); a database number the server
  * does not have is refused instead of silently using database 0; and Ctrl-C while Redis is down
  * ends the coordinator promptly (it used to hang in close() for 15 s and more).
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { FarmUrlError, parseRedisUrl, probe } from '../src/farm/connection.ts';
-import { cli, startCli, TINY } from './cli-helper.ts';
-import { workerCli } from './farm-helper.ts';
+import { cli, startCli, tempDir, TINY } from './cli-helper.ts';
+import { startTlsRedis, workerCli } from './farm-helper.ts';
 import { startRedis, type RedisServer } from './redis-helper.ts';
 
 let plain: RedisServer;
 let locked: RedisServer;
+let tls: RedisServer;
 
 beforeAll(async () => {
   plain = await startRedis();
   locked = await startRedis({ args: ['--requirepass', 'hunter2'] });
+  tls = await startTlsRedis(tempDir());
 });
 
 afterAll(async () => {
   await plain?.stop();
   await locked?.stop();
+  await tls?.stop();
 });
 
 function urlError(text: string): string {
@@ -72,6 +77,30 @@ describe('farm connections: messages that help and never show a password', () =>
       /; the server speaks plain Redis, not TLS: use redis:\/\/ instead of rediss:\/\/$/,
     );
   }, 30_000);
+
+  it('redis:// to a TLS port names the mix-up: use rediss://', async () => {
+    const hint = '; the server does not answer plain Redis: if it speaks TLS, use rediss:// instead of redis://';
+    const err = await probe(parseRedisUrl(`redis://127.0.0.1:${tls.port}`, {})).then(
+      () => null,
+      (e: Error) => e,
+    );
+    expect(err).toBeInstanceOf(FarmUrlError);
+    expect(err!.message.startsWith(`cannot use Redis at redis://127.0.0.1:${tls.port}: `)).toBe(true);
+    expect(err!.message.endsWith(hint)).toBe(true);
+    // The same server asked over TLS answers (the hint is not said of every failure): only its certificate is unknown here.
+    await expect(probe(parseRedisUrl(`rediss://localhost:${tls.port}`, {}))).rejects.toThrow(/self-signed certificate/);
+    // The CLI and the worker: one line naming the fix, exit 2, no stack trace.
+    const r = await cli(...TINY, '--farm', `redis://127.0.0.1:${tls.port}`);
+    expect(r.code).toBe(2);
+    const errors = r.stderr.split('\n').filter((l) => l.startsWith('error: '));
+    expect(errors).toHaveLength(1);
+    expect(errors[0].endsWith(hint)).toBe(true);
+    expect(r.stderr).not.toMatch(/internal error|\n\s+at /);
+    const w = await workerCli(`redis://127.0.0.1:${tls.port}`, '--workers', '1');
+    expect(w.code).toBe(2);
+    expect(w.stderr).toContain(hint);
+    expect(w.stderr).not.toMatch(/internal error|\n\s+at /);
+  }, 60_000);
 
   it('a database number the server does not have is refused', async () => {
     await expect(probe(parseRedisUrl(`${plain.url}/99`, {}))).rejects.toThrow(
