@@ -17,68 +17,33 @@
  * fitness, is the same either way (pinned by tests/app-controller.test.ts and the e2e
  * determinism test against the CLI).
  */
-import { episodeSteps } from '../../core/control/encodings.ts';
+
 import type { RunConfig } from '../../core/search/config.ts';
 import { runEvolution } from '../../core/search/driver.ts';
 import { eliteIndices } from '../../core/search/ga/elitism.ts';
-import { resultFromRecord } from '../../core/search/record.ts';
 import type { Candidate, CandidateResult, GenerationRecord } from '../../core/search/types.ts';
-import type { TermValues } from '../../core/fitness/terms.ts';
-import type { GaitReport } from '../../core/fitness/gait-report.ts';
 import { newRunFile, rebuildGeneration, type RunFile } from '../../core/runfile/runfile.ts';
 import { prepareResume, type RunSink } from '../../core/runfile/lifecycle.ts';
 import { checkKeptSources } from '../../core/runfile/resume-check.ts';
 import type { TaskConfig } from '../../core/task.ts';
-import type { EvalResult } from '../../sim/evaluate.ts';
 import { recordOne, type Evaluator } from '../../workers/evaluator.ts';
 import { Lineage } from './lineage.ts';
-import { Playback } from './playback.ts';
+import { evaluatePaced, stripPoses, type Previous } from './paced-evaluation.ts';
+import { RunView } from './run-view.ts';
+import { MAX_SHOWN, type ControllerEvents, type RunSinks, type RunState, type Shown, type Speed } from './run-types.ts';
 import { errorText } from '../../core/util/error-text.ts';
 
-export type Speed = 1 | 2 | 4 | 8 | 'max';
-export const SPEEDS: readonly Speed[] = [1, 2, 4, 8, 'max'];
-
-/** Ragdolls drawn at once; a bigger population is still evaluated in full, only not all drawn. */
-export const MAX_SHOWN = 48;
-
-export type RunState = 'idle' | 'starting' | 'running' | 'paused' | 'stopping';
-
-/** What the scene shows: a generation being played (paced), or one candidate on a loop (Max, or the end of a run). */
-export interface Shown {
-  kind: 'none' | 'generation' | 'best';
-  generation: number;
-  task: TaskConfig | null;
-  /** Per slot: the candidate's index in its generation. */
-  candidate: number[];
-  /** Per slot: copied unchanged from the previous generation (drawn with a green outline). */
-  elite: boolean[];
-  /** Per slot: the simulation's result, once known. */
-  fitness: (number | null)[];
-  terms: (TermValues | null)[];
-  /** Per slot: the strict gait report (distance, steps, upright), once known. */
-  gait: (GaitReport | null)[];
-  /** Slot with the highest known fitness (-1: none yet). */
-  bestSlot: number;
-  /** Bumped on every change, so the view re-colours only when needed. */
-  version: number;
-}
-
-export interface ControllerEvents {
-  state(s: RunState): void;
-  /** A generation's evaluation begins (index, population). */
-  generationStart(generation: number, population: number, run: RunFile): void;
-  /** Candidates of the current generation whose result is known (elites count as known). */
-  progress(done: number, total: number): void;
-  /** One episode was simulated for the GA (for evaluations per second). */
-  evaluated(): void;
-  /** A generation completed and, when runs are stored, has been saved. */
-  generationDone(record: GenerationRecord, run: RunFile): void;
-  /** The run ended: complete, stopped by the user, or failed (message; run is null if it never started). */
-  finished(run: RunFile | null, how: 'complete' | 'stopped' | 'error', message?: string): void;
-}
-
-/** Where the page keeps a run: a RunSink (core/runfile) for the stored run it continues (null: a new one); see persist.ts. */
-export type RunSinks = (storeId: string | null) => RunSink;
+// The page imports these from here (the controller's own vocabulary), wherever they are defined.
+export {
+  MAX_SHOWN,
+  SPEEDS,
+  type ControllerEvents,
+  type RunSinks,
+  type RunState,
+  type Shown,
+  type Speed,
+} from './run-types.ts';
+export { stripPoses } from './paced-evaluation.ts';
 
 /** What a run needs once the workers are up and their engine build is known. */
 interface Launch {
@@ -86,25 +51,6 @@ interface Launch {
   /** The stored run it continues (null: a new run). */
   storeId: string | null;
   prev: Previous | null;
-}
-
-/** A completed generation: its candidates and whatever poses were recorded (by candidate). */
-interface Previous {
-  record: GenerationRecord;
-  candidates: Candidate[];
-  poses: (Float32Array | null)[];
-}
-
-/** A generation evaluated with recordings: what the view shows of it, and its recordings by slot. */
-interface PacedGeneration {
-  generation: number;
-  task: TaskConfig;
-  shown: Shown;
-  /** By slot (= candidate index): its recording once in (null: not yet, or not drawn). */
-  poses: (Float32Array | null)[];
-  /** Slots whose recording will not come (an elite whose display recording failed). */
-  dropped: Set<number>;
-  complete: boolean;
 }
 
 interface Deferred {
@@ -119,79 +65,25 @@ function deferred(): Deferred {
   return { promise, resolve };
 }
 
-/** The GA's view of a simulation: the result without the recording. */
-export function stripPoses(r: EvalResult & { poses?: Float32Array }): CandidateResult {
-  // Every field the search records (what a headless run records from the same result), without the poses.
-  return {
-    fitness: r.fitness,
-    terms: r.terms,
-    stateHash: r.stateHash,
-    steps: r.steps,
-    flags: { nonFinite: r.flags.nonFinite, outOfArena: r.flags.outOfArena },
-    gait: r.gait,
-    ...(r.quality ? { quality: r.quality } : {}),
-    ...(r.scenarios
-      ? {
-          scenarios: r.scenarios.map(({ name, fitness, terms, gait, quality, skipped }) => ({
-            name,
-            fitness,
-            terms,
-            gait,
-            quality,
-            skipped,
-          })),
-        }
-      : {}),
-  };
-}
-
 function isAbort(e: unknown): boolean {
   return e instanceof Error && e.name === 'AbortError';
 }
 
-function termsAt(record: GenerationRecord, i: number): TermValues {
-  return resultFromRecord(record, i).terms;
-}
-
 export class EvolveController {
-  readonly playback = new Playback();
   /** Which candidate continues which from generation to generation (the view's selection follows it). */
   readonly lineage = new Lineage();
-  private shownValue: Shown = {
-    kind: 'none',
-    generation: -1,
-    task: null,
-    candidate: [],
-    elite: [],
-    fitness: [],
-    terms: [],
-    gait: [],
-    bestSlot: -1,
-    version: 0,
-  };
+  /** What the scene shows, and when it moves on (run-view.ts). */
+  private readonly view: RunView;
   private stateValue: RunState = 'idle';
   private runValue: RunFile | null = null;
   /** When the page is hidden nobody watches: paced generations do not wait for their playback. */
   private hiddenValue = false;
-  /** The last `Shown.version` given: every change of what is shown takes the next one (changed()). */
-  private shownVersion = 0;
   private speedValue: Speed = 2;
   private pool: Evaluator | null = null;
   private abort: AbortController | null = null;
   private pauseGate: Deferred | null = null;
   /** The last completed generation. */
   private prev: Previous | null = null;
-  /** The generation being evaluated with recordings (paced speeds), and the newest completed one. */
-  private inProgress: PacedGeneration | null = null;
-  private latest: PacedGeneration | null = null;
-  /** Generation whose playback is on screen (paced; -1: none), so late recordings of another are not drawn. */
-  private playing = -1;
-  /** Bumped with each playback started, so the end of an old one does not move the view on. */
-  private playToken = 0;
-  /** What to show once the playback on screen ends and nothing newer is waiting (the run's end: its best). */
-  private afterPlayback: (() => void) | null = null;
-  /** State hash of the candidate looped at Max, so an unchanged best is not recorded again. */
-  private loopHash: string | null = null;
 
   constructor(
     private readonly deps: {
@@ -202,9 +94,20 @@ export class EvolveController {
       maxShown?: number;
     },
   ) {
-    this.playback.speed = 2;
+    this.view = new RunView({
+      speed: () => this.speedValue,
+      state: () => this.stateValue,
+      record: (task, genome) => {
+        const pool = this.pool;
+        return pool ? recordOne(pool, task, genome, { engine: this.run?.engine }).then((r) => r.poses) : null;
+      },
+    });
   }
 
+  /** The playback the page draws `shown` through every frame. */
+  get playback(): RunView['playback'] {
+    return this.view.playback;
+  }
   get speed(): Speed {
     return this.speedValue;
   }
@@ -220,31 +123,20 @@ export class EvolveController {
   }
   /** What the scene shows (read-only for the page: the controller changes it, and its version with it). */
   get shown(): Readonly<Shown> {
-    return this.shownValue;
+    return this.view.shown;
   }
   get hidden(): boolean {
     return this.hiddenValue;
   }
 
-  /** Marks `shown` (the one on screen, or about to be) as changed: the one place a version is given. */
-  private changed(shown: Omit<Shown, 'version'> & { version?: number }): Shown {
-    shown.version = ++this.shownVersion;
-    return shown as Shown;
-  }
-
   setSpeed(s: Speed): void {
     this.speedValue = s;
-    if (s === 'max') {
-      // Let a paced generation end now; the next ones run unthrottled.
-      if (this.shown.kind === 'generation') this.playback.skip();
-    } else {
-      this.playback.speed = s;
-    }
+    this.view.setSpeed(s);
   }
 
   setHidden(hidden: boolean): void {
     this.hiddenValue = hidden;
-    if (hidden && this.shown.kind === 'generation') this.playback.skip();
+    this.view.setHidden(hidden);
   }
 
   /**
@@ -320,8 +212,7 @@ export class EvolveController {
     g?.resolve();
     this.setState('running');
     // A generation completed while paused and the view had nothing left to play: it plays now.
-    if (this.latest && this.latest.generation > this.playing && this.speedValue !== 'max' && this.viewIdle())
-      this.play(this.latest);
+    this.view.catchUp();
   }
 
   /** Stops the run: in-flight simulations are cancelled; completed generations stay in the run. */
@@ -351,9 +242,7 @@ export class EvolveController {
 
   private async loop(run: RunFile, sink: RunSink | undefined): Promise<void> {
     this.runValue = run;
-    this.loopHash = null;
-    this.inProgress = this.latest = null;
-    this.afterPlayback = null;
+    this.view.clear();
     this.lineage.clear();
     const abort = new AbortController();
     this.abort = abort;
@@ -371,12 +260,15 @@ export class EvolveController {
       // Done: keep the champion of the last generation moving on screen, once the view has played
       // the generations it has not shown yet (the search ran ahead of it).
       const prev = this.prev;
-      if (prev) {
-        const best = () => this.showBest(prev.record, prev.candidates, run.config.task);
-        if (this.speedValue !== 'max' && this.shownValue.kind === 'generation' && !this.viewIdle())
-          this.afterPlayback = best;
-        else best();
-      }
+      if (prev)
+        this.view.finish(() =>
+          this.view.showBest(
+            prev.record,
+            prev.candidates,
+            run.config.task,
+            prev.poses[prev.record.stats.bestIndex] ?? null,
+          ),
+        );
     } catch (e) {
       if (abort.signal.aborted || isAbort(e)) how = 'stopped';
       else {
@@ -421,132 +313,25 @@ export class EvolveController {
     };
     const engine = run.engine;
     if (this.speedValue === 'max') {
-      this.inProgress = null;
+      this.view.unpaced();
       const out = await pool.evaluate(task, genomes, { signal, engine, onResult: (i, r) => tick(i, stripPoses(r)) });
       return out.map(stripPoses);
     }
-    return this.evaluatePaced(pool, task, genomes, elites, generation, tick, { signal, engine });
-  }
-
-  /**
-   * One paced generation: slots 0..elites-1 are the elites (their poses from the previous
-   * generation's recordings, or re-recorded for display), then the bred candidates in order.
-   */
-  private async evaluatePaced(
-    pool: Evaluator,
-    task: TaskConfig,
-    genomes: Float32Array[],
-    elites: number,
-    generation: number,
-    tick: (i: number, r: CandidateResult) => void,
-    call: { signal: AbortSignal; engine: string },
-  ): Promise<CandidateResult[]> {
-    const population = elites + genomes.length;
-    const shownN = Math.min(population, this.deps.maxShown ?? MAX_SHOWN);
-    const poses: (Float32Array | null)[] = new Array(population).fill(null);
-    const gen: PacedGeneration = {
-      generation,
-      task,
-      poses,
-      dropped: new Set(),
-      complete: false,
-      shown: {
-        kind: 'generation',
-        generation,
-        task,
-        candidate: Array.from({ length: shownN }, (_, i) => i),
-        elite: Array.from({ length: shownN }, (_, i) => i < elites),
-        fitness: new Array(shownN).fill(null),
-        terms: new Array(shownN).fill(null),
-        gait: new Array(shownN).fill(null),
-        bestSlot: -1,
-        version: 0,
-      },
-    };
-    this.inProgress = gen;
     // Its elites' line is known now (the view may show this generation before it completes).
-    if (this.prev) this.lineage.record(generation, population, eliteIndices(this.prev.record.fitness, elites));
-    // Nothing newer to play (the first generation, or the view has caught up): watch this one as it comes in.
-    if (this.viewIdle()) this.play(gen);
-    const shown = gen.shown;
-    const current = () => this.playing === generation && this.shownValue === shown;
-    const place = (slot: number, p: Float32Array, fitness: number, terms: TermValues, gait: GaitReport | null) => {
-      if (slot >= shownN) return;
-      poses[slot] = p;
-      shown.fitness[slot] = fitness;
-      shown.terms[slot] = terms;
-      shown.gait[slot] = gait;
-      if (shown.bestSlot < 0 || fitness > (shown.fitness[shown.bestSlot] ?? -Infinity)) shown.bestSlot = slot;
-      if (!current()) return;
-      this.playback.setTrack(slot, p);
-      this.changed(shown);
-    };
-    const drop = (slot: number) => {
-      gen.dropped.add(slot);
-      if (current()) this.playback.drop(slot);
-    };
-
-    // Elites: results known; draw them from the previous generation's recordings when there are some.
-    const display: Array<() => Promise<void>> = [];
-    if (elites > 0 && this.prev) {
-      const prev = this.prev;
-      const src = eliteIndices(prev.record.fitness, elites);
-      src.forEach((from, slot) => {
-        if (slot >= shownN) return;
-        const fitness = prev.record.fitness[from],
-          terms = termsAt(prev.record, from);
-        // The record keeps the report of its best only; a re-recording gives it for any elite.
-        const gait = resultFromRecord(prev.record, from).gait ?? null;
-        const p = prev.poses[from];
-        if (p) {
-          place(slot, p, fitness, terms, gait);
-          return;
-        }
-        // Display only: a failure here must not fail the generation, the elite is just not drawn.
-        display.push(() =>
-          recordOne(pool, task, prev.candidates[from].genome, call).then(
-            (r) => place(slot, r.poses, fitness, terms, r.gait),
-            () => drop(slot),
-          ),
-        );
-      });
-    } else {
-      for (let slot = 0; slot < Math.min(elites, shownN); slot++) drop(slot);
-    }
-
-    const results: CandidateResult[] = new Array(genomes.length);
-    const recorded: number[] = [],
-      rest: number[] = [];
-    genomes.forEach((_, i) => (elites + i < shownN ? recorded : rest).push(i));
-    const jobs: Array<() => Promise<void>> = recorded.map(
-      (i) => () =>
-        recordOne(pool, task, genomes[i], call).then((r) => {
-          const res = stripPoses(r);
-          results[i] = res;
-          place(elites + i, r.poses, res.fitness, res.terms, res.gait ?? null);
-          tick(i, res);
-        }),
-    );
-    // Recordings go ahead of queued work, first come first served: submitted in slot order, they play roughly in order.
-    const pending: Promise<void>[] = [...display, ...jobs].map((job) => job());
-    if (rest.length > 0) {
-      // Candidates beyond what is drawn: plain evaluation, no recording.
-      pending.push(
-        pool
-          .evaluate(
-            task,
-            rest.map((i) => genomes[i]),
-            { ...call, onResult: (k, r) => tick(rest[k], stripPoses(r)) },
-          )
-          .then((out) => {
-            out.forEach((r, k) => {
-              results[rest[k]] = stripPoses(r);
-            });
-          }),
-      );
-    }
-    await Promise.all(pending);
-    return results;
+    const prev = this.prev;
+    if (prev) this.lineage.record(generation, population, eliteIndices(prev.record.fitness, elites));
+    return evaluatePaced({
+      pool,
+      task,
+      genomes,
+      elites,
+      generation,
+      prev,
+      maxShown: this.deps.maxShown ?? MAX_SHOWN,
+      sink: this.view,
+      tick,
+      call: { signal, engine },
+    });
   }
 
   private async onGeneration(
@@ -555,7 +340,6 @@ export class EvolveController {
     candidates: Candidate[],
     signal: AbortSignal,
   ): Promise<void> {
-    const paced = this.inProgress?.generation === record.index ? this.inProgress : null;
     const before = this.prev;
     if (before) {
       const elites = record.elite.filter(Boolean).length;
@@ -566,12 +350,8 @@ export class EvolveController {
         record.parents,
       );
     }
+    const paced = this.view.completed(record.index);
     this.prev = { record, candidates, poses: paced?.poses ?? [] };
-    if (paced) {
-      paced.complete = true;
-      this.inProgress = null;
-      this.latest = paced;
-    }
     // Saved already (the driver hands each generation to the sink first): once the page counts a
     // generation as done, a reload can no longer lose it.
     this.deps.events.generationDone(record, run);
@@ -579,91 +359,8 @@ export class EvolveController {
     // The view never holds the search up: the next generation starts now. If the view has
     // nothing newer to play, it plays this one.
     // Not while paused: the view stays as it is (a selection made then stays on its ragdoll).
-    if (paced && this.playing !== paced.generation && this.stateValue !== 'paused' && this.viewIdle()) this.play(paced);
-    if (this.speedValue === 'max' && !signal.aborted) this.showBest(record, candidates, run.config.task);
-  }
-
-  /** The view has no generation left to play: none yet, its playback is over, or it loops a best. */
-  private viewIdle(): boolean {
-    return this.shownValue.kind !== 'generation' || this.playback.finished;
-  }
-
-  /**
-   * Puts a paced generation on screen from its start: its recordings so far (all of them once it
-   * is complete; the rest stream in through place()); when its playback ends, the view moves on.
-   */
-  private play(gen: PacedGeneration): void {
-    const n = gen.shown.candidate.length;
-    this.playing = gen.generation;
-    this.playback.reset(n, gen.task.stepHz, episodeSteps(gen.task));
-    this.playback.speed = this.speedValue === 'max' ? 1 : this.speedValue;
-    for (let slot = 0; slot < n; slot++) {
-      const p = gen.poses[slot];
-      if (p) this.playback.setTrack(slot, p);
-      else if (gen.dropped.has(slot) || (gen.complete && !p)) this.playback.drop(slot);
-    }
-    this.shownValue = this.changed(gen.shown);
-    const my = ++this.playToken;
-    void this.playback.whenFinished().then(() => {
-      if (my === this.playToken && this.playing === gen.generation) this.playbackEnded();
-    });
-  }
-
-  /** The playback on screen is over: the newest complete generation, else the one being evaluated, else what the run's end left. */
-  private playbackEnded(): void {
-    // Let go (Stop, a mode change) rather than played to its end: the view stays as it is.
-    if (this.speedValue === 'max' || this.stateValue === 'stopping' || !this.playback.finished) return;
-    const shownGen = this.playing;
-    if (this.latest && this.latest.generation > shownGen) this.play(this.latest);
-    else if (this.inProgress && this.inProgress.generation > shownGen && this.stateValue !== 'idle')
-      this.play(this.inProgress);
-    else if (this.afterPlayback) {
-      const f = this.afterPlayback;
-      this.afterPlayback = null;
-      f();
-    }
-  }
-
-  /** Loops one generation's best in the scene (recorded ahead of the queue if it was not already). */
-  private showBest(record: GenerationRecord, candidates: Candidate[], task: TaskConfig): void {
-    const best = record.stats.bestIndex;
-    const hash = record.stateHash[best];
-    if (hash === this.loopHash && this.shown.kind === 'best') {
-      // Same champion (an elite carried over): keep looping it, only relabel the generation.
-      this.shownValue = this.changed({ ...this.shownValue, generation: record.index });
-      return;
-    }
-    this.loopHash = hash;
-    const show = (poses: Float32Array) => {
-      if (this.loopHash !== hash) return;
-      this.playing = -1;
-      this.playback.reset(1, task.stepHz, episodeSteps(task), true);
-      this.playback.speed = 1;
-      this.playback.setTrack(0, poses);
-      this.shownValue = this.changed({
-        kind: 'best',
-        generation: record.index,
-        task,
-        candidate: [best],
-        elite: [record.elite[best]],
-        fitness: [record.fitness[best]],
-        terms: [termsAt(record, best)],
-        gait: [resultFromRecord(record, best).gait ?? null],
-        bestSlot: 0,
-      });
-    };
-    const known = this.prev?.record === record ? this.prev.poses[best] : null;
-    if (known) {
-      show(known);
-      return;
-    }
-    const pool = this.pool;
-    if (!pool) return;
-    recordOne(pool, task, candidates[best].genome, { engine: this.run?.engine }).then(
-      (r) => show(r.poses),
-      () => {
-        /* cancelled or failed: keep the old loop */
-      },
-    );
+    if (paced && this.stateValue !== 'paused') this.view.offer(paced);
+    if (this.speedValue === 'max')
+      this.view.showBest(record, candidates, run.config.task, paced?.poses[record.stats.bestIndex] ?? null);
   }
 }
