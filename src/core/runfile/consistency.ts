@@ -166,6 +166,14 @@ function logProblems(run: RunFile, opts: ConsistencyOptions): string[] {
           `${at}.fitness[${j}]: elite ${j} is an unchanged copy of a candidate of generation ${rec.index - 1}, but its recorded result differs from its source's (${diff.join(', ')})`,
         );
     }
+    // Parents say where the view's selection goes next: ones the rebuild does not make would send it astray.
+    if (rec.parents) {
+      const j = cands.findIndex((c, k) => c.parents && String(c.parents) !== String(rec.parents![k]));
+      if (j >= 0 && out.length < MAX_PROBLEMS)
+        out.push(
+          `${at}.parents[${j}]: [${rec.parents[j]}], but the log breeds candidate ${j} from [${cands[j].parents}] of generation ${rec.index - 1}`,
+        );
+    }
     if (rec.bestGait && cands[rec.stats.bestIndex]?.known?.gait) {
       const src = cands[rec.stats.bestIndex].known!.gait!;
       if (JSON.stringify(src) !== JSON.stringify(rec.bestGait))

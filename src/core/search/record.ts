@@ -131,7 +131,14 @@ export function makeRecord(
           stats.bestIndex,
         )
       : {}),
+    ...parentsField(index, candidates),
   };
+}
+
+/** Every candidate's parents when the strategy gave them (generation 0 and CMA-ES have none). */
+function parentsField(index: number, candidates: readonly Candidate[]): Pick<GenerationRecord, 'parents'> {
+  if (index === 0 || candidates.length === 0 || !candidates.every((c) => Array.isArray(c.parents))) return {};
+  return { parents: candidates.map((c) => [...c.parents!]) };
 }
 
 /** Per scenario, every candidate's fitness (0 where a result has none: an elite carried over), and the best's outcomes. */

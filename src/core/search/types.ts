@@ -46,6 +46,12 @@ export interface Candidate {
   elite: boolean;
   /** known result (elites: deterministic physics, not re-simulated) */
   known: CandidateResult | null;
+  /**
+   * Indices in the previous generation of what it was made from (an elite: itself; a child: the
+   * parent it starts as, then the other). Absent in generation 0 and for strategies without
+   * parents; written to its record's `parents`, never read by any operator.
+   */
+  parents?: number[];
 }
 
 export interface GenerationStats {

@@ -60,7 +60,9 @@ function seededPopulation(config: RunConfig, init: { genome: string; spread: num
  * Generation `next` from the previous generation's genomes and results (candidate order).
  * Elites (best first, ties to the lower index) fill the first slots with their known result;
  * the rest are bred in pairs: select two parents, cross them (with the crossover rate), mutate
- * each child; an odd last slot drops the second child.
+ * each child; an odd last slot drops the second child. Each candidate says where it came from
+ * (`parents`: an elite its source, a child its two parents, the one it starts as first); that
+ * bookkeeping draws nothing, so the genomes are what they were before it was kept.
  */
 export function breed(
   config: RunConfig,
@@ -87,7 +89,7 @@ export function breed(
   const fitness = results.map((r) => r.fitness);
   const out: Candidate[] = [];
   for (const i of eliteIndices(fitness, ga.elitism))
-    out.push({ genome: prev[i].slice(), elite: true, known: results[i] });
+    out.push({ genome: prev[i].slice(), elite: true, known: results[i], parents: [i] });
 
   const select = makeSelector(ga.selection, fitness);
   const sRng = Rng.from(seed, `selection:${next}`);
@@ -98,10 +100,11 @@ export function breed(
       b = select(sRng);
     const [c1, c2] = crossover(prev[a], prev[b], ga.crossover, gs, xRng);
     mutate(c1, ga.mutation, enc, gs, mRng);
-    out.push({ genome: c1, elite: false, known: null });
+    // c1 starts as a copy of a (b's genes swapped in where the mask says), c2 as a copy of b.
+    out.push({ genome: c1, elite: false, known: null, parents: [a, b] });
     if (out.length < ga.population) {
       mutate(c2, ga.mutation, enc, gs, mRng);
-      out.push({ genome: c2, elite: false, known: null });
+      out.push({ genome: c2, elite: false, known: null, parents: [b, a] });
     }
   }
   return out;

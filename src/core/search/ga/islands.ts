@@ -68,6 +68,8 @@ export class IslandStrategy extends PopulationSearch {
     const pop = this.islands.map((island, k) => ({
       genomes: island.candidates.map((c) => c.genome),
       results: Array.from({ length: P }, (_, i) => resultFromRecord(rec, k * P + i)),
+      // Per slot, the candidate of the whole generation it holds (a migrant: the sender's).
+      origin: Array.from({ length: P }, (_, i) => k * P + i),
     }));
     if (migratesAfter(this.config, rec.index)) {
       const n = this.config.ga.islands.migrants;
@@ -76,7 +78,7 @@ export class IslandStrategy extends PopulationSearch {
         eliteIndices(
           p.results.map((r) => r.fitness),
           n,
-        ).map((i) => ({ genome: p.genomes[i], result: p.results[i] })),
+        ).map((i) => ({ genome: p.genomes[i], result: p.results[i], origin: p.origin[i] })),
       );
       pop.forEach((p, k) => {
         const incoming = sent[(k - 1 + K) % K];
@@ -86,11 +88,16 @@ export class IslandStrategy extends PopulationSearch {
         ).forEach((slot, m) => {
           p.genomes[slot] = incoming[m].genome;
           p.results[slot] = incoming[m].result;
+          p.origin[slot] = incoming[m].origin;
         });
       });
     }
     const next = this.islands.map((island, k) =>
-      breed(island.config, island.seed, rec.index + 1, pop[k].genomes, pop[k].results),
+      breed(island.config, island.seed, rec.index + 1, pop[k].genomes, pop[k].results).map((c) => ({
+        ...c,
+        // breed() names slots of the island's pool; the record names candidates of the whole generation.
+        parents: c.parents?.map((i) => pop[k].origin[i]),
+      })),
     );
     this.stop.record(rec.index, rec.fitness);
     this.islands.forEach((island, k) => {
