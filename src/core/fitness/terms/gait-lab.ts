@@ -1,0 +1,29 @@
+/** The terms the gait lab measures: closeness to human walking, and effort. */
+import { z } from 'zod';
+import { effortScore, humanGaitScore, labOfTrace } from '../../gait/natural.ts';
+import { finite } from '../../validate.ts';
+import { defineTerm, weight } from '../term-entry.ts';
+
+export const humanGaitTerm = defineTerm(z.object({ term: z.literal('humanGait'), weight: weight() }).strict(), {
+  description:
+    'closeness to human walking (the gait lab): hip, knee and ankle curves against the human means, trunk lean, speed, cadence, step length, double support, arm swing against the legs',
+  needs: () => ({ target: true, gaitTrace: true, gaitLab: true }),
+  value: (_t, trace) => humanGaitScore(labOfTrace(trace.gait)),
+});
+
+export const effortTerm = defineTerm(
+  z
+    .object({
+      term: z.literal('effort'),
+      weight: weight(),
+      /** Mechanical cost of transport (positive joint work / (m g distance)) that earns nothing; none earns 1. */
+      cotZero: finite().min(0.01).max(100).default(2),
+    })
+    .strict(),
+  {
+    description:
+      'little effort: 1 - mechanical cost of transport (positive joint work of the motors / (m g distance)) / cotZero, over the steady gait cycles',
+    needs: () => ({ target: true, gaitTrace: true, gaitLab: true }),
+    value: (t, trace) => effortScore(labOfTrace(trace.gait), t.cotZero),
+  },
+);
