@@ -10,10 +10,12 @@ import {
   presetOption,
   routeIssues,
   validateForm,
+  type FormValues,
 } from '../src/app/model/form-model.ts';
 import { ENCODINGS } from '../src/core/control/encodings.ts';
 import { TERM_DESCRIPTIONS } from '../src/core/fitness/terms.ts';
 import { PRESET_NAMES } from '../src/core/task.ts';
+import { humanIssue } from '../src/app/model/issue-text.ts';
 
 describe('controls form model', () => {
   it('defaults are valid and sized for visible progress within a minute', () => {
@@ -146,7 +148,7 @@ describe('controls form model', () => {
     expect(r.config!.ga.strategy).toBe('cma-es');
     expect(r.config!.ga.cmaes.sigma).toBe(0.4);
     expect(validateForm(configToValues(r.config!, 1)).config).toEqual(r.config);
-    expect(validateForm({ ...v, cmaSigma: '0' }).errors.cmaSigma).toMatch(/Too small/);
+    expect(validateForm({ ...v, cmaSigma: '0' }).errors.cmaSigma).toBe('must be more than 0');
   });
 
   it('routes every error line by the longest matching field path; unknown paths go to the general slot', () => {
@@ -213,5 +215,57 @@ describe('controls form model', () => {
         expect(at(r.config!), f.id).toBe(changed);
       }
     }
+  });
+});
+
+describe('the form says what is wrong in plain words, at the field that is wrong', () => {
+  const allZero = () => {
+    const v: FormValues = { ...defaultValues(2), preset: CUSTOM };
+    for (const f of FIELDS) if (f.term?.key === 'weight') v[f.id] = '0';
+    return v;
+  };
+
+  it('a range as a rule, not the validator text', () => {
+    const v = defaultValues(2);
+    expect(validateForm({ ...v, population: '1' }).errors.population).toBe('must be at least 2');
+    expect(validateForm({ ...v, crossoverRate: '2' }).errors.crossoverRate).toBe('must be at most 1');
+    expect(validateForm({ ...v, generations: '0' }).errors.generations).toBe('must be at least 1');
+    expect(validateForm({ ...v, episodeSeconds: '0' }).errors.episodeSeconds).toBe('must be at least 0.25');
+    // No field's message anywhere keeps the validator's own wording.
+    const bads: FormValues[] = [
+      { population: '1' },
+      { mutationRate: '-1' },
+      { selection: 'tournament', tournamentSize: '0' },
+    ];
+    for (const bad of bads) {
+      const r = validateForm({ ...v, ...bad });
+      expect(Object.values(r.errors).join(' | ')).not.toMatch(/Too small|Too big|Invalid input|expected/);
+      expect(r.ok).toBe(false);
+    }
+    expect(humanIssue('Too small: expected number to be >0')).toBe('must be more than 0');
+    expect(humanIssue('Too big: expected number to be <1')).toBe('must be less than 1');
+    expect(humanIssue('Too small: expected array to have >=1 items')).toBe('needs at least 1 items');
+    expect(humanIssue('Invalid input: expected int, received number')).toBe('must be a whole number');
+    expect(humanIssue('Invalid option: expected one of "a"|"b"')).toBe('must be one of a, b');
+    expect(humanIssue('must be less than population (16)')).toBe('must be less than population (16)');
+  });
+
+  it('a negative weight is refused at its own field, never read as 0', () => {
+    const withReach = { ...allZero(), w_reach: '1', w_walk: '-1' };
+    const r = validateForm(withReach);
+    expect(r.ok).toBe(false);
+    expect(r.errors).toEqual({ w_walk: 'must be 0 or more (0 leaves the term out)' });
+    const only = validateForm({ ...allZero(), w_walk: '-0.5' });
+    expect(only.errors.w_walk).toBe('must be 0 or more (0 leaves the term out)');
+    expect(only.errors.w_reach).toBeUndefined();
+    expect(validateForm({ ...withReach, w_walk: '0' }).ok).toBe(true);
+  });
+
+  it('no weight above 0: said under the weight just set to 0 (the first one when none was edited)', () => {
+    const v = allZero();
+    expect(validateForm(v, 'w_walk').errors).toEqual({ w_walk: 'at least one term needs a weight above 0' });
+    expect(validateForm(v, 'w_effort').errors).toEqual({ w_effort: 'at least one term needs a weight above 0' });
+    expect(validateForm(v).errors).toEqual({ w_reach: 'at least one term needs a weight above 0' });
+    expect(validateForm(v, 'population').errors).toEqual({ w_reach: 'at least one term needs a weight above 0' });
   });
 });

@@ -1,6 +1,6 @@
 /**
  * Renders the control fields (specs in model/form-model.ts) and keeps them validated on every edit:
- * each bad value gets its message inline next to its input, and `onChange` reports whether the
+ * each bad value gets its message inline next to its input, in plain words (model/issue-text.ts), and `onChange` reports whether the
  * whole form is valid (the page disables Evolve while it is not). Hover help is each field's
  * `title`. Under the fields, the run's estimated duration on this machine (model/estimate.ts).
  */
@@ -88,6 +88,8 @@ export class ControlsForm {
   }
 
   private resetButton: HTMLButtonElement | null = null;
+  /** The field edited last: a problem of several fields together (the term mix) is said under it. */
+  private edited: string | undefined;
 
   /** The chosen preset's task and GA settings into the fields (a custom mix keeps what it has). */
   private applyPreset(): void {
@@ -135,9 +137,11 @@ export class ControlsForm {
     err.setAttribute('aria-live', 'polite');
     input.setAttribute('aria-describedby', err.id);
     input.addEventListener('input', () => {
+      this.edited = f.id;
       this.current = this.validate();
     });
     input.addEventListener('change', () => {
+      this.edited = f.id;
       // A task preset brings its own settings: the form then runs what `npm run headless -- --task X` runs.
       if (f.id === 'preset') this.applyPreset();
       this.current = this.validate();
@@ -166,7 +170,7 @@ export class ControlsForm {
   private validate(): FormResult {
     const v = this.values;
     for (const f of FIELDS) this.rows.get(f.id)!.hidden = !!f.when && !f.when(v);
-    const r = validateForm(v);
+    const r = validateForm(v, this.edited);
     for (const f of FIELDS) {
       const msg = r.errors[f.id] ?? '';
       const err = this.errors.get(f.id)!;

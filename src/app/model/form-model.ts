@@ -19,6 +19,7 @@ import { TERM_DESCRIPTIONS, TERM_NAMES, type TermName } from '../../core/fitness
 import type { TaskConfig, TermConfig } from '../../core/task.ts';
 import { PRESET_NAMES, PRESETS } from '../../core/task.ts';
 import { engineHelp, engineOptions, parseEngineChoice } from './engine-choice.ts';
+import { humanIssue } from './issue-text.ts';
 
 export type FieldKind = 'int' | 'number' | 'select';
 
@@ -327,9 +328,13 @@ function customTerms(v: FormValues, num: (id: string) => number): TermConfig[] {
     }
     return t as unknown as TermConfig;
   });
+  // A negative weight is refused at its own field (validateForm), never read as 0.
   const used = all.filter((t) => t.weight > 0);
   return used.length > 0 ? used : all;
 }
+
+/** The weight fields of the custom mix, in TERM_NAMES order. */
+const WEIGHT_FIELDS = (): FieldSpec[] => FIELDS.filter((f) => f.term?.key === 'weight');
 
 /** Writes `value` at `path` in `obj`, making the objects on the way. */
 function setAt(obj: Record<string, unknown>, path: readonly string[], value: unknown): void {
@@ -338,8 +343,12 @@ function setAt(obj: Record<string, unknown>, path: readonly string[], value: unk
   o[path[path.length - 1]] = value;
 }
 
-/** Values -> overrides for resolveRunConfig, plus the run settings that are not part of the config. */
-export function validateForm(v: FormValues): FormResult {
+/**
+ * Values -> overrides for resolveRunConfig, plus the run settings that are not part of the config.
+ * `edited`: the field the user changed last; a problem of the whole term mix (no weight above 0)
+ * is said under it when it is one of the weights, else under the first weight.
+ */
+export function validateForm(v: FormValues, edited?: string): FormResult {
   const errors: Record<string, string> = {};
   const nums: Record<string, number> = {};
   for (const f of FIELDS) {
@@ -367,11 +376,14 @@ export function validateForm(v: FormValues): FormResult {
     errors.workers = `must be between 1 and ${MAX_WORKERS}`;
   const engine = parseEngineChoice(v.engine);
   if (engine.error) errors.engine = engine.error;
+  const custom = isCustom(v);
+  if (custom)
+    for (const f of WEIGHT_FIELDS())
+      if (!errors[f.id] && nums[f.id] < 0) errors[f.id] = 'must be 0 or more (0 leaves the term out)';
 
   // Each setting at its own config path (the catalogue's): a choice as the form has it, a number
   // only while its field is shown and valid (a field known to be bad stays out: the schema would
   // only repeat the error). Term settings go into the custom mix instead.
-  const custom = isCustom(v);
   const overrides: Record<string, Record<string, unknown>> = { task: {}, ga: {} };
   for (const f of FIELDS) {
     if (!f.configPath || !Object.hasOwn(overrides, f.configPath[0])) continue;
@@ -380,7 +392,8 @@ export function validateForm(v: FormValues): FormResult {
     else if (!errors[f.id] && Number.isFinite(nums[f.id])) value = nums[f.id];
     if (value !== undefined) setAt(overrides, f.configPath, value);
   }
-  if (custom) overrides.task.fitness = { terms: customTerms(v, num) };
+  const terms = custom ? customTerms(v, num) : [];
+  if (custom) overrides.task.fitness = { terms };
   const { task, ga } = overrides;
 
   let config: RunConfig | null = null;
@@ -390,8 +403,18 @@ export function validateForm(v: FormValues): FormResult {
     if (custom) config = { ...config, task: { ...config.task, preset: CUSTOM } };
   } catch (e) {
     if (!(e instanceof ConfigError)) throw e;
-    for (const [fieldId, msg] of routeIssues(e.issues)) {
-      if (!errors[fieldId]) errors[fieldId] = msg;
+    // An issue of the mix's k-th term belongs to that term's own field, one of the whole mix to the edited weight.
+    const mixField = WEIGHT_FIELDS().some((f) => f.id === edited) ? edited : undefined;
+    for (const i of e.issues) {
+      const k = /^task\.fitness\.terms\[(\d+)\]\.(\w+)/.exec(i.path);
+      const term = k && custom ? terms[Number(k[1])] : undefined;
+      const own = term && FIELDS.find((f) => f.term?.name === term.term && f.term.key === k![2]);
+      const [fieldId, msg] = own
+        ? [own.id, i.message]
+        : i.path === 'task.fitness.terms' && mixField
+          ? [mixField, i.message]
+          : routeIssues([i])[0];
+      if (!errors[fieldId]) errors[fieldId] = humanIssue(msg);
     }
   }
   const ok = Object.keys(errors).length === 0 && config !== null;
