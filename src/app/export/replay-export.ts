@@ -8,20 +8,14 @@
 import type { ReplayView } from '../replay/replay-view.ts';
 import type { Notice } from '../share/notice.ts';
 import { errorText } from '../runs/messages.ts';
+import { toolButton } from '../ui/dom.ts';
 import { download, recordingSeconds, recordWebm, slug, snapshotPng, webmType } from './canvas-export.ts';
 
 export function mountReplayExport(view: ReplayView, notice: Notice): void {
   const doc = view.el.ownerDocument;
-  const button = (text: string, title: string, testid: string) => {
-    const b = doc.createElement('button');
-    b.type = 'button';
-    b.textContent = text;
-    b.title = title;
-    b.dataset.testid = testid;
-    return b;
-  };
-  const still = button('Save picture', 'Download the frame on screen as a PNG picture', 'save-picture');
-  const video = button(
+  const still = toolButton(doc, 'Save picture', 'Download the frame on screen as a PNG picture', 'save-picture');
+  const video = toolButton(
+    doc,
     'Record video',
     "Record this candidate from start to end as a WebM video, at the replay's speed and with its camera as on screen (it takes the replay's length / speed)",
     'record-video',

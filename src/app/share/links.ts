@@ -18,6 +18,7 @@ import type { RunStore } from '../store/run-store.ts';
 import { fetchRunText, importRunText } from '../runs/import-run.ts';
 import type { MessageArea } from '../runs/messages.ts';
 import { SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, type ShippedRunKey } from '../runs/watch-walker.ts';
+import { toolButton } from '../ui/dom.ts';
 import { mountReplayExport } from '../export/replay-export.ts';
 import { deflateRaw } from './deflate.ts';
 import { createNotice, type Notice } from './notice.ts';
@@ -281,20 +282,14 @@ function mountShareTools(
   current: () => PageAddress,
 ): void {
   const doc = view.el.ownerDocument;
-  const button = (text: string, title: string, testid: string) => {
-    const b = doc.createElement('button');
-    b.type = 'button';
-    b.textContent = text;
-    b.title = title;
-    b.dataset.testid = testid;
-    return b;
-  };
-  const copy = button(
+  const copy = toolButton(
+    doc,
     'Copy link',
     'Copy the address of this replay (this run, generation and candidate): opened, it shows this candidate replaying',
     'copy-link',
   );
-  const walker = button(
+  const walker = toolButton(
+    doc,
     'Copy walker link',
     'Copy a link that carries this candidate itself (genome, task, engine, expected fitness and hash): it replays anywhere, without the run file',
     'copy-walker-link',

@@ -21,3 +21,8 @@ export function h<K extends keyof HTMLElementTagNameMap>(
   el.append(...children);
   return el;
 }
+
+/** A button of a tools row (the replay's): its label, its tooltip and the test id the specs find it by. */
+export function toolButton(doc: Document, text: string, title: string, testid: string): HTMLButtonElement {
+  return h(doc, 'button', { type: 'button', text, title, 'data-testid': testid });
+}
