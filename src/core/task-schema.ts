@@ -6,6 +6,7 @@
 import { z } from 'zod';
 import { EncodingSchema, ENCODINGS, type EncodingConfig } from './control/encodings.ts';
 import { SolverSchema } from './control/schema.ts';
+import { BodySchema } from './body/ranges.ts';
 import { ConfigError, finite, toIssues, type ConfigIssue } from './validate.ts';
 import { GroundSchema } from './scenario/ground.ts';
 import { PushesSchema } from './scenario/pushes.ts';
@@ -35,6 +36,8 @@ export const TaskSchema = z
     stepHz: z.number().int().min(30).max(480),
     solverIterations: z.number().int().min(1).max(64),
     solver: SolverSchema.optional(),
+    /** Joint ranges other than the model's (core/body/ranges.ts); absent: the model's own. */
+    body: BodySchema.optional(),
     gravity: finite().min(-100).max(0),
     groundFriction: finite().min(0).max(10),
     /** Where the pelvis starts (the start zone's centre), on the ground plane. */

@@ -6,7 +6,8 @@
  * one simulates is the caller's choice (sim/engines.ts), never a module's state.
  */
 import type RAPIER_T from '@dimforge/rapier3d-deterministic-compat';
-import { JOINTS, PART, PARTS, partMass, type Shape } from '../core/body/model.ts';
+import { PART, PARTS, partMass, type Shape } from '../core/body/model.ts';
+import { bodyJoints } from '../core/body/ranges.ts';
 import type { SolverConfig, TaskConfig } from '../core/task.ts';
 import { getEncoding, partStrengths } from '../core/control/encodings.ts';
 import type { RagdollSim } from './engine.ts';
@@ -116,9 +117,11 @@ function populate(R: Rapier, axes: MotorAxes, world: World, task: TaskConfig): R
   }
 
   const joints: RagdollWorld['joints'] = [];
-  const gains = motors ? new Float64Array(JOINTS.length * 2) : null;
+  // The model's joints with the task's ranges (task.body; absent: the model's own).
+  const modelJoints = bodyJoints(task.body);
+  const gains = motors ? new Float64Array(modelJoints.length * 2) : null;
   const raw = world.impulseJoints.raw;
-  for (const j of JOINTS) {
+  for (const j of modelJoints) {
     const a = PARTS[j.parent].center,
       b = PARTS[j.child].center;
     const a1 = { x: j.anchor[0] - a[0], y: j.anchor[1] - a[1], z: j.anchor[2] - a[2] };

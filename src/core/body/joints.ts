@@ -19,11 +19,14 @@ export const JOINT_RANGES: Float32Array = (() => {
   return r;
 })();
 
-/** Clamps motor targets (3 per part, in model order) to the joints' ranges, in place. */
-export function clampTargets(t: Float32Array | Float64Array): void {
+/**
+ * Clamps motor targets (3 per part, in model order) to the joints' ranges, in place: the model's,
+ * or a task's own (body/ranges.ts jointRanges, the task's body setting).
+ */
+export function clampTargets(t: Float32Array | Float64Array, ranges: Float32Array = JOINT_RANGES): void {
   for (let j = 0; j < PART_COUNT * 3; j++) {
-    const lo = JOINT_RANGES[j * 2],
-      hi = JOINT_RANGES[j * 2 + 1];
+    const lo = ranges[j * 2],
+      hi = ranges[j * 2 + 1];
     t[j] = t[j] < lo ? lo : t[j] > hi ? hi : t[j];
   }
 }

@@ -8,6 +8,7 @@
  * Only + - * / sqrt abs min max fround on these paths.
  */
 import { PART_COUNT } from '../body/model.ts';
+import type { BodyConfig } from '../body/ranges.ts';
 
 /** What a controller may read at a control step (world frame, SI units). */
 export interface Sensors {
@@ -93,5 +94,7 @@ export interface ControlTask<E> {
   gravity: number;
   target: Zone;
   waypoints?: readonly Zone[];
+  /** The body's joint ranges, when not the model's (body/ranges.ts; the targets' clamp follows them). */
+  body?: BodyConfig;
   encoding: E;
 }
