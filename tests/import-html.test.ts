@@ -1,7 +1,7 @@
 /** `?run=` pointing at a web page: one clear line saying so, and nothing stored. */
 import 'fake-indexeddb/auto';
 import { describe, expect, it } from 'vitest';
-import { openRunStore } from '../src/app/store/run-store.ts';
+import { openRunStore } from '../src/app/store/idb-run-store.ts';
 import { importRunText, ImportError } from '../src/app/runs/import-run.ts';
 
 describe('import of a web page', () => {

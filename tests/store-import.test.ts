@@ -1,7 +1,8 @@
 // Importing run files: validation before any write, size limits, duplicates, fetch errors.
 import 'fake-indexeddb/auto';
 import { afterEach, beforeAll, describe, expect, it } from 'vitest';
-import { openRunStore, type RunStore } from '../src/app/store/run-store.ts';
+import { openRunStore } from '../src/app/store/idb-run-store.ts';
+import type { RunStore } from '../src/app/store/run-store.ts';
 import { fetchRunText, importRunText, ImportError, nameFromSource, readRunFile } from '../src/app/runs/import-run.ts';
 import { RUN_VERSION, serializeRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { exportFileName } from '../src/app/runs/export-run.ts';

@@ -2,7 +2,8 @@
 import 'fake-indexeddb/auto';
 import { afterEach, describe, expect, it } from 'vitest';
 import { openDB } from 'idb';
-import { openRunStore, StoreError, type RunStore } from '../src/app/store/run-store.ts';
+import { openRunStore } from '../src/app/store/idb-run-store.ts';
+import { StoreError, type RunStore } from '../src/app/store/run-store.ts';
 import { sampleRun, sampleGeneration, sampleBest } from './store-fixtures.ts';
 import { serializeRunFile } from '../src/core/runfile/index.ts';
 

@@ -11,7 +11,9 @@
  */
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { mountRuns } from './runs/mount.ts';
-import { openRunStore, StoreError, type RunStore } from './store/run-store.ts';
+import type { EarlyLink } from './share/early-link.ts';
+import { openRunStore } from './store/idb-run-store.ts';
+import { StoreError, type RunStore } from './store/run-store.ts';
 
 /** A failed save is tried again this often (besides with every new generation). */
 const RETRY_MS = 5000;
@@ -47,6 +49,8 @@ export interface PersistOptions {
   play?: PlayView;
   /** Store name (tests use their own database). */
   dbName?: string;
+  /** The link the page was opened by, read and its episode started before the page was built (share/early-link.ts). */
+  early?: EarlyLink | null;
 }
 
 /** Opens the store in the background and returns at once; the sink knows whether it is open yet. */
@@ -96,6 +100,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
           // Evolved here while this tab holds its lock (from begin to end).
           liveId: () => (lock ? currentId : null),
           replayView,
+          early: opts.early,
         });
         refresh = () => panelApi.refresh();
       },
