@@ -6,14 +6,18 @@ import { describe, expect, it } from 'vitest';
 import {
   GRID_ACROSS,
   GRID_ALONG,
+  LANE_GAP,
   LANE_SPACING,
+  acrossExtent,
   gridColumns,
+  laneCentres,
   heading,
   layoutOffsets,
   layoutRadius,
   visibleSlots,
 } from '../src/app/model/layout.ts';
 import { newBestOf } from '../src/app/model/record-cue.ts';
+import { FRAME_FLOATS, POSE_STRIDE } from '../src/core/body/pose.ts';
 
 const f = Math.fround;
 const pairs = (a: Float32Array, slots: number[]) => slots.map((s) => [a[s * 2], a[s * 2 + 1]]);
@@ -119,5 +123,77 @@ describe('newBestOf', () => {
     expect(newBestOf(gens(0.2, 0.5, 0.4))).toBeNull();
     expect(newBestOf(gens(0.2))).toBeNull();
     expect(newBestOf([])).toBeNull();
+  });
+});
+
+describe('lanes never overlap', () => {
+  const east = { x: 1, z: 0 };
+  const start = { x: 0, z: 0 };
+  /** A recording of `frames` frames whose bodies all sit at (x, z) of frame k. */
+  const track = (at: (k: number) => [number, number], frames = 5) => {
+    const poses = new Float32Array(frames * FRAME_FLOATS);
+    for (let k = 0; k < frames; k++)
+      for (let b = 0; b < FRAME_FLOATS; b += POSE_STRIDE) {
+        const [x, z] = at(k);
+        poses[k * FRAME_FLOATS + b] = x;
+        poses[k * FRAME_FLOATS + b + 2] = z;
+      }
+    return poses;
+  };
+
+  it("acrossExtent: the bodies' reach across the heading, over the whole recording", () => {
+    // Heading +x: "across" is -z. A walker drifting to +z by 2 m strays to -2 across.
+    const e = acrossExtent(
+      track((k) => [k, k * 0.5]),
+      start,
+      east,
+    );
+    expect(e).toEqual({ lo: -2, hi: 0 });
+    expect(acrossExtent(new Float32Array(0), start, east)).toEqual({ lo: 0, hi: 0 });
+    // Another heading (+z): across is +x.
+    expect(
+      acrossExtent(
+        track(() => [0.75, 3]),
+        start,
+        { x: 0, z: 1 },
+      ),
+    ).toEqual({ lo: 0.75, hi: 0.75 });
+  });
+
+  it('no extents, or small ones: the lanes of before, LANE_SPACING apart', () => {
+    expect(laneCentres(3, () => null)).toEqual([-LANE_SPACING, 0, LANE_SPACING]);
+    const small = { lo: -0.3, hi: 0.3 };
+    expect(laneCentres(3, () => small)).toEqual([-LANE_SPACING, 0, LANE_SPACING]);
+    const plain = layoutOffsets('lanes', 3, [0, 1, 2], east);
+    expect(Array.from(layoutOffsets('lanes', 3, [0, 1, 2], east, undefined, [small, small, small]))).toEqual(
+      Array.from(plain),
+    );
+  });
+
+  it('neighbours that veer towards each other get lanes far enough apart, whatever the extents', () => {
+    let n = 12345;
+    const rnd = () => ((n = (Math.imul(n, 1103515245) + 12345) >>> 0) / 2 ** 32) * 6 - 3;
+    for (let trial = 0; trial < 50; trial++) {
+      const ext = Array.from({ length: 8 }, () => {
+        const a = rnd(),
+          b = rnd();
+        return { lo: Math.min(a, b), hi: Math.max(a, b) };
+      });
+      const u = laneCentres(8, (r) => ext[r]);
+      for (let r = 1; r < 8; r++) {
+        expect(u[r] - u[r - 1]).toBeGreaterThanOrEqual(LANE_SPACING - 1e-9);
+        // The strip lane r's bodies sweep starts at least LANE_GAP beyond where lane r-1's ends.
+        expect(u[r] + ext[r].lo - (u[r - 1] + ext[r - 1].hi)).toBeGreaterThanOrEqual(LANE_GAP - 1e-9);
+      }
+      expect(u[0] + u[7]).toBeCloseTo(0, 12);
+    }
+    // Through layoutOffsets, by slot: slot 2 veers 2 m towards slot 3's lane.
+    const ext = [null, null, { lo: -0.2, hi: 2 }, { lo: -0.2, hi: 0.2 }];
+    const out = layoutOffsets('lanes', 4, [0, 1, 2, 3], east, undefined, ext);
+    // Heading +x: across is -z, so the across offset is -z.
+    const across = (s: number) => -out[s * 2 + 1];
+    expect(across(3) - across(2)).toBeCloseTo(2 + 0.2 + LANE_GAP, 6);
+    expect(across(1) - across(0)).toBeCloseTo(LANE_SPACING, 6);
+    expect(layoutRadius('lanes', 4, Math.abs(across(3)))).toBeGreaterThan(layoutRadius('lanes', 4));
   });
 });

@@ -18,7 +18,16 @@ import { ScenarioDecor } from './scenario/decor.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
 import { standingPose } from './model/standing.ts';
-import { heading, layoutOffsets, layoutRadius, visibleSlots, type Layout, type ShowSet } from './model/layout.ts';
+import {
+  acrossExtent,
+  heading,
+  layoutOffsets,
+  layoutRadius,
+  visibleSlots,
+  type Extent,
+  type Layout,
+  type ShowSet,
+} from './model/layout.ts';
 
 const COLOR_BEST = new THREE.Color(0xffc83d);
 const COLOR_ELITE = new THREE.Color(0x6fdc7a);
@@ -82,6 +91,9 @@ export class LiveView {
   private relayout = true;
   /** Ground radius last framed by the camera (0: frame on the next layout). */
   private framedRadius = 0;
+  /** Per slot, how far its recording strays across the heading (lanes widen for it), and the recording it was measured on. */
+  private extents: (Extent | null)[] = [];
+  private extentOf: (Float32Array | null)[] = [];
 
   constructor(
     canvas: HTMLCanvasElement,
@@ -242,9 +254,10 @@ export class LiveView {
       this.relayout = true;
       this.dirty = true;
     }
+    const pb = controller.playback;
+    if (this.layoutValue === 'lanes') this.measureTracks(shown);
     if (this.relayout) this.layOut(shown);
 
-    const pb = controller.playback;
     pb.advance(dt);
     const n = Math.min(pb.count, meshes.count);
     const off = this.offsets;
@@ -382,9 +395,28 @@ export class LiveView {
     const task = shown.task ?? (this.zonesTask as TaskConfig | null);
     const head = task ? heading(task.start, task.target) : { x: 1, z: 0 };
     if (this.offsets.length < n * 2) this.offsets = new Float32Array(n * 2);
-    layoutOffsets(this.layoutValue, n, visible, head, this.offsets);
-    const radius = layoutRadius(this.layoutValue, visible.length);
+    layoutOffsets(this.layoutValue, n, visible, head, this.offsets, this.extents);
+    let farthest = 0;
+    for (const s of visible) farthest = Math.max(farthest, Math.hypot(this.offsets[s * 2], this.offsets[s * 2 + 1]));
+    const radius = layoutRadius(this.layoutValue, visible.length, farthest);
     if (this.framedRadius === 0 || radius > this.framedRadius) this.frameRadius(radius);
+  }
+
+  /**
+   * A recording that arrived for a drawn slot is measured across the heading once; lanes are laid
+   * out again when it strays further than its lane allowed (model/layout.ts: lanes never overlap).
+   */
+  private measureTracks(shown: Shown): void {
+    const task = shown.task ?? (this.zonesTask as TaskConfig | null);
+    if (!task) return;
+    const tracks = this.controller.playback.tracks;
+    for (const slot of this.visible) {
+      const t = tracks[slot] ?? null;
+      if (t === (this.extentOf[slot] ?? null)) continue;
+      this.extentOf[slot] = t;
+      this.extents[slot] = t ? acrossExtent(t, task.start, heading(task.start, task.target)) : null;
+      this.relayout = true;
+    }
   }
 
   /** Moves the camera along its line of sight so a ground disc of `radius` m around the target fits the view. */
@@ -417,6 +449,8 @@ export class LiveView {
         : -1;
     this.shownRef = shown;
     this.selected = line >= 0 ? shown.candidate.indexOf(line) : -1;
+    this.extents = [];
+    this.extentOf = [];
     const n = shown.candidate.length;
     this.meshes.setVisibleCount(n);
     this.visible = [];
