@@ -1,12 +1,13 @@
 /**
  * The coordinator's checks of its workers' results, re-simulated here on the run's engine build
- * and compared bit for bit: a random share of every chunk (verify.ts; the young-run rule on
- * top), and every result that would be kept (FarmOptions.kept) before its generation is
- * returned. A difference refuses the worker (the coordinator's `refuse`).
+ * and compared bit for bit: a random share of every chunk as it comes in (verify.ts), and before
+ * its generation is returned every result that would be kept (FarmOptions.kept) and, while the
+ * run is young, one result of each worker that has none checked. Each unit is checked once,
+ * whichever reason picks it first. A difference refuses the worker (the coordinator's `refuse`).
  */
 import { safeText } from '../core/text.ts';
 import { resultDifferences } from './protocol.ts';
-import { sampledForCheck, YOUNG_GENERATIONS, type Refusal, type VerifyOptions } from './verify.ts';
+import { sampledForCheck, youngPick, YOUNG_GENERATIONS, type Refusal, type VerifyOptions } from './verify.ts';
 import type { Chunk } from './job-layout.ts';
 import type { FarmGeneration } from './farm-generation.ts';
 import type { Trust, Unit } from './trust.ts';
@@ -22,7 +23,7 @@ export interface CheckContext {
 }
 
 /** The random share of a chunk's results, re-simulated (not awaited: the generation's hold waits for it). */
-export function sampleChunk(c: CheckContext, gen: FarmGeneration, chunk: Chunk, worker: string, units: Unit[]): void {
+export function sampleChunk(c: CheckContext, gen: FarmGeneration, chunk: Chunk, units: Unit[]): void {
   const v = c.verify;
   if (!v || v.share <= 0) return;
   const { start } = chunk.data;
@@ -30,28 +31,44 @@ export function sampleChunk(c: CheckContext, gen: FarmGeneration, chunk: Chunk, 
   units.forEach((_, k) => {
     if (sampledForCheck(v, c.run, gen.island, gen.generation, start + k, chunk.data.scenario)) picked.push(k);
   });
-  // While the run is young, every worker has at least one result of every generation checked: a liar is caught in its first generation.
-  if (picked.length === 0 && gen.generation < (v.young ?? YOUNG_GENERATIONS) && !gen.checked.has(worker))
-    picked.push(0);
   if (picked.length === 0) return;
-  gen.checked.add(worker);
+  // Once done, the kept check may find the generation complete and nothing left to check (or this check's units among its own).
   void verifyUnits(
     c,
     gen,
     picked.map((k) => ({ i: start + k, unit: units[k] })),
-  );
+  ).then(() => checkKept(c, gen));
 }
 
 /**
- * The kept results, re-simulated before the generation is returned: it is held until every one
- * of them is checked; a refusal meanwhile reopens what the worker gave, and the check runs again
- * on the new results once they are in.
+ * While the run is young, one result of each worker that gave this generation results and has
+ * none of them checked (kept, sampled, or being checked): a worker that lies about everything is
+ * caught in its first generation, and a worker whose results are checked anyway costs nothing more.
+ */
+function youngChecks(c: CheckContext, gen: FarmGeneration, kept: ReadonlySet<number>): { i: number; unit: Unit }[] {
+  const v = c.verify;
+  if (!v || v.share <= 0 || gen.generation >= (v.young ?? YOUNG_GENERATIONS)) return [];
+  const out: { i: number; unit: Unit }[] = [];
+  for (const [worker, units] of gen.unitsByWorker()) {
+    if (units.some(({ i, unit }) => unit.checked || gen.checking.has(unit) || kept.has(i))) continue;
+    out.push(units[youngPick(v, c.run, gen.island, gen.generation, worker, units.length)]);
+  }
+  return out;
+}
+
+/**
+ * The kept results (and the young-run rule's picks), re-simulated before the generation is
+ * returned: it is held until every one of them is checked; a refusal meanwhile reopens what the
+ * worker gave, and the check runs again on the new results once they are in. A unit that a
+ * sample is checking already is not simulated twice: that check calls this again when it ends.
  */
 export function checkKept(c: CheckContext, gen: FarmGeneration): void {
   if (!gen.waitsForKept || gen.keptRunning || !gen.complete_ || gen.collector.done) return;
-  const todo = gen.unchecked(c.kept ? c.kept(gen.generation, gen.fitness()) : []);
+  const kept = c.kept ? c.kept(gen.generation, gen.fitness()) : [];
+  const wanted = [...gen.unchecked(kept), ...youngChecks(c, gen, new Set(kept))];
+  const todo = wanted.filter(({ unit }) => !gen.checking.has(unit));
   if (todo.length === 0) {
-    gen.releaseKept();
+    if (wanted.length === 0) gen.releaseKept();
     return;
   }
   gen.keptRunning = true;
@@ -68,6 +85,7 @@ export async function verifyUnits(
   todo: { i: number; unit: Unit }[],
 ): Promise<void> {
   const release = gen.collector.hold();
+  for (const { unit } of todo) gen.checking.add(unit);
   try {
     for (const slot of new Set(todo.map((t) => t.unit.slot))) {
       const group = todo.filter((t) => t.unit.slot === slot);
@@ -96,6 +114,7 @@ export async function verifyUnits(
   } catch (e) {
     c.failed(gen, `cannot re-simulate a result here to check it: ${safeText(e instanceof Error ? e.message : e, 600)}`);
   } finally {
+    for (const { unit } of todo) gen.checking.delete(unit);
     release();
   }
 }

@@ -28,8 +28,8 @@ export class FarmGeneration {
   readonly collector: Collector<CandidateResult>;
   private keptHold: (() => void) | null = null;
   keptRunning = false;
-  /** Workers with at least one result of this generation checked (the young-run rule). */
-  readonly checked = new Set<string>();
+  /** Units being re-simulated here now (a sample's check under way): the kept check waits for it instead of doing it again. */
+  readonly checking = new Set<Unit>();
   /** Submitted as a session's first generation of its island: jobs added later are reconciled too (they may exist already). */
   resumable = false;
 
@@ -153,6 +153,23 @@ export class FarmGeneration {
   /** The fitness of every candidate (only once complete_). */
   fitness(): number[] {
     return this.final.map((r) => r!.fitness);
+  }
+
+  /** The episodes this generation's chunks took from each worker (results reused from memory in a redo are not among them). */
+  unitsByWorker(): Map<string, { i: number; unit: Unit }[]> {
+    const out = new Map<string, { i: number; unit: Unit }[]>();
+    for (const c of this.chunks) {
+      if (c.state.kind !== 'done') continue;
+      const { worker } = c.state;
+      for (let i = c.data.start; i < c.data.start + c.data.count; i++) {
+        const unit = this.units[i][c.slot];
+        if (!unit || unit.worker !== worker) continue;
+        let list = out.get(worker);
+        if (!list) out.set(worker, (list = []));
+        list.push({ i, unit });
+      }
+    }
+    return out;
   }
 
   /** The episodes of candidates `kept` not checked yet. */

@@ -9,7 +9,9 @@
  * worker cannot know which of its answers will be checked. Which results are checked never
  * changes a result: the run is the same whatever the salt. While the run is young (its first
  * YOUNG_GENERATIONS generations) every worker also has at least one result of every generation
- * checked, so a worker that lies about everything is caught in the first generation it works on.
+ * checked, so a worker that lies about everything is caught in the first generation it works on:
+ * a kept result or a sampled one counts, and a worker with neither has one of its results, chosen
+ * by the same salted hash (youngPick), checked with the kept ones.
  */
 import type { RefusedWorker } from '../core/runfile/types.ts';
 import type { CandidateResult } from '../core/search/types.ts';
@@ -58,4 +60,17 @@ export function sampledForCheck(
   if (v.share >= 1) return true;
   const h = hashString(`${v.salt}|${run}|${island}|${generation}|${index}${scenario ? `|s${scenario}` : ''}`);
   return parseInt(h.slice(0, 8), 16) / 0x1_0000_0000 < v.share;
+}
+
+/** The young-run rule's pick: which of the `count` results `worker` gave (run, island, generation) is checked. */
+export function youngPick(
+  v: Pick<VerifyOptions, 'salt'>,
+  run: string,
+  island: number,
+  generation: number,
+  worker: string,
+  count: number,
+): number {
+  const h = hashString(`${v.salt}|${run}|${island}|${generation}|young|${worker}`);
+  return parseInt(h.slice(0, 8), 16) % count;
 }
