@@ -268,7 +268,7 @@ export class FarmEvaluator implements Evaluator {
     this.lastProgress = this.lastTrusted = Date.now();
     const { units, later } = gen.take(chunk, worker, results);
     // The sample first: its check holds the generation, which the last chunk taken would otherwise hand back.
-    sampleChunk(this.checks, gen, chunk, worker, units);
+    sampleChunk(this.checks, gen, chunk, units);
     if (later.length) this.addUnits(gen, later);
     gen.completeChunk(chunk);
     checkKept(this.checks, gen);
