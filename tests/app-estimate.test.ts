@@ -27,12 +27,13 @@ describe('the work a run asks for', () => {
   });
   it('the GA reuses its elites after the first generation, per island; CMA-ES simulates everyone', () => {
     expect(generationEpisodes(small)).toEqual({ first: 10, later: 8 });
+    // Four islands of 8, each keeping its elites.
+    const islands = resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32, islands: { count: 4 } } });
+    expect(islands.ga.islands.count).toBe(4);
+    expect(islands.ga.elitism).toBe(2);
+    expect(generationEpisodes(islands)).toEqual({ first: 32, later: 32 - 2 * 4 });
     const reach = resolveRunConfig({ task: { preset: 'reach' } });
-    expect(reach.ga.islands.count).toBeGreaterThan(1);
-    expect(generationEpisodes(reach)).toEqual({
-      first: reach.ga.population,
-      later: reach.ga.population - reach.ga.elitism * reach.ga.islands.count,
-    });
+    expect(generationEpisodes(reach)).toEqual({ first: 32, later: 32 - reach.ga.elitism });
     const cma = resolveRunConfig({
       task: { preset: 'walk' },
       ga: { strategy: 'cma-es', population: 12, generations: 5 },

@@ -161,9 +161,12 @@ describe('task config validation', () => {
     expect(resolveTask({ preset: 'stand' }).fitness.terms.map((t) => t.term)).toEqual(['headHeight']);
     expect(resolveTask({ preset: 'walk-thesis' }).fitness.terms.map((t) => t.term)).toEqual(['thesisWalk']);
     expect(resolveTask().fitness.terms).toEqual([{ term: 'reach', weight: 1, mode: 'end', upright: true }]);
-    // The reach preset's balance controller stands at the target; its standRadius does not follow a change of encoding.
-    expect(resolveTask().encoding).toMatchObject({ name: 'balance', standRadius: 0.2 });
+    // The reach preset's capture controller walks at 0.5 m/s and stands at the target; its own
+    // settings do not follow a change of encoding.
+    expect(resolveTask().encoding).toMatchObject({ name: 'capture', standRadius: 0.2, targetSpeed: 0.5 });
+    expect(resolveTask().episodeSeconds).toBe(20);
     expect(resolveTask({ encoding: { name: 'torque' } }).encoding.standRadius).toBeUndefined();
+    expect(resolveTask({ encoding: { name: 'torque' } }).encoding.targetSpeed).toBeUndefined();
     expect(resolveTask().encoding.standRadius).toBe(0.2);
   });
 });

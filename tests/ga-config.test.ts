@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { defaultGaConfig, gaDefaultsFor, parseRunConfig, resolveRunConfig } from '../src/core/search/config.ts';
 import { ConfigError, resolveTask } from '../src/core/task.ts';
+import { PRESETS, type TaskPreset } from '../src/core/presets.ts';
 
 function errorOf(f: () => unknown): Error {
   try {
@@ -11,12 +12,31 @@ function errorOf(f: () => unknown): Error {
   throw new Error('expected an error');
 }
 
+/**
+ * No shipped preset splits its population into islands now (reach did, on the balance encoding):
+ * a preset entry that does, for the tests of how a preset's island count is fitted, removed after.
+ */
+const ISLANDS = 'islands-test';
+function withIslandsPreset(f: () => void): void {
+  const presets = PRESETS as Record<string, TaskPreset>;
+  presets[ISLANDS] = {
+    description: () => 'a preset with islands',
+    task: { preset: ISLANDS, encoding: { name: 'capture' } },
+    ga: { population: 64, islands: { count: 4 } },
+  };
+  try {
+    f();
+  } finally {
+    delete presets[ISLANDS];
+  }
+}
+
 describe('GA config', () => {
   it('defaults resolve to a valid run config with the reach task', () => {
     const c = resolveRunConfig();
     expect(c.task).toEqual(resolveTask({ preset: 'reach' }));
-    // The balance encoding brings its GA settings (4 elites, gaussian mutation), the reach preset
-    // its own (64 candidates on 4 islands).
+    // The capture encoding brings its GA settings (4 elites, gaussian mutation), the reach preset
+    // its own (its initial population around the controller's nominal genome).
     expect(c.ga).toEqual(gaDefaultsFor(c.task));
     expect(parseRunConfig(c)).toEqual(c);
   });
@@ -24,17 +44,20 @@ describe('GA config', () => {
   it("an encoding's GA settings follow the encoding into any preset; a preset's stay with the preset", () => {
     const plain = defaultGaConfig();
     const reach = resolveRunConfig({ task: { preset: 'reach' } }).ga;
-    const standOnBalance = resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'balance' } } }).ga;
+    const standOnCapture = resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'capture' } } }).ga;
     const standOnTorque = resolveRunConfig({ task: { preset: 'stand', encoding: { name: 'torque' } } }).ga;
-    expect(resolveTask({ preset: 'reach' }).encoding.name).toBe('balance');
-    // The balance encoding's mutation, wherever it runs; the GA's own on another encoding.
-    expect(standOnBalance.mutation).toEqual(reach.mutation);
-    expect(standOnBalance.mutation).not.toEqual(plain.mutation);
+    expect(resolveTask({ preset: 'reach' }).encoding.name).toBe('capture');
+    // The capture encoding's mutation and elites, wherever it runs; the GA's own on another encoding.
+    expect(standOnCapture.mutation).toEqual(reach.mutation);
+    expect(standOnCapture.elitism).toBe(reach.elitism);
+    expect(standOnCapture.mutation).not.toEqual(plain.mutation);
     expect(standOnTorque.mutation).toEqual(plain.mutation);
-    // reach's population and islands are its own: stand on the same encoding keeps the GA's.
-    expect(reach.population).not.toBe(plain.population);
-    expect(reach.islands.count).toBeGreaterThan(1);
-    expect([standOnBalance.population, standOnBalance.islands.count]).toEqual([plain.population, plain.islands.count]);
+    // reach's initial population is its own: around the nominal capture genome (25 zeros), which
+    // stand on the same encoding does not get, nor reach on another encoding (not its genome).
+    expect(reach.init).toEqual({ genome: 'A'.repeat(134) + '==', spread: 0.25 });
+    expect(standOnCapture.init).toBeUndefined();
+    expect(resolveRunConfig({ task: { preset: 'reach', encoding: { name: 'balance' } } }).ga.init).toBeUndefined();
+    expect([reach.population, reach.generations]).toEqual([32, 20]);
   });
 
   it('takes a task preset and GA overrides', () => {
@@ -86,32 +109,34 @@ describe('GA config', () => {
     ).toContain('ga.elitism: must be less than population (4)');
   });
 
-  it("a preset's island count applies to the GA only, and only with at least 8 candidates per island", () => {
-    const preset = gaDefaultsFor(resolveTask({ preset: 'reach' })).islands.count;
-    expect(preset).toBeGreaterThan(2);
-    const islandsAt = (population: number) =>
-      resolveRunConfig({ task: { preset: 'reach' }, ga: { population } }).ga.islands.count;
-    // Enough candidates: the preset's count.
-    expect(islandsAt(8 * preset)).toBe(preset);
-    // Fewer: the most islands, up to the preset's, that split the population evenly into islands of 8 or more.
-    for (const population of [4, 8, 12, 16, 24, 8 * preset - 8, 8 * preset + 8, 100]) {
-      const k = islandsAt(population);
-      const fits = (n: number) => population % n === 0 && population / n >= 8;
-      expect(k === 1 || fits(k)).toBe(true);
-      for (let more = k + 1; more <= preset; more++) expect(fits(more)).toBe(false);
-    }
-    expect(islandsAt(8 * (preset - 1))).toBe(preset - 1);
-    expect(islandsAt(4)).toBe(1);
-    expect(resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es' } }).ga.islands.count).toBe(1);
-    // Said by the caller, it stays (and is checked).
-    expect(
-      resolveRunConfig({ task: { preset: 'reach' }, ga: { population: 32, islands: { count: 8 } } }).ga.islands.count,
-    ).toBe(8);
-    expect(
-      errorOf(() => resolveRunConfig({ task: { preset: 'reach' }, ga: { strategy: 'cma-es', islands: { count: 4 } } }))
-        .message,
-    ).toContain('ga.islands.count');
-  });
+  it("a preset's island count applies to the GA only, and only with at least 8 candidates per island", () =>
+    withIslandsPreset(() => {
+      const preset = gaDefaultsFor(resolveTask({ preset: ISLANDS })).islands.count;
+      expect(preset).toBeGreaterThan(2);
+      const islandsAt = (population: number) =>
+        resolveRunConfig({ task: { preset: ISLANDS }, ga: { population } }).ga.islands.count;
+      // Enough candidates: the preset's count.
+      expect(islandsAt(8 * preset)).toBe(preset);
+      // Fewer: the most islands, up to the preset's, that split the population evenly into islands of 8 or more.
+      for (const population of [4, 8, 12, 16, 24, 8 * preset - 8, 8 * preset + 8, 100]) {
+        const k = islandsAt(population);
+        const fits = (n: number) => population % n === 0 && population / n >= 8;
+        expect(k === 1 || fits(k)).toBe(true);
+        for (let more = k + 1; more <= preset; more++) expect(fits(more)).toBe(false);
+      }
+      expect(islandsAt(8 * (preset - 1))).toBe(preset - 1);
+      expect(islandsAt(4)).toBe(1);
+      expect(resolveRunConfig({ task: { preset: ISLANDS }, ga: { strategy: 'cma-es' } }).ga.islands.count).toBe(1);
+      // Said by the caller, it stays (and is checked).
+      expect(
+        resolveRunConfig({ task: { preset: ISLANDS }, ga: { population: 32, islands: { count: 8 } } }).ga.islands.count,
+      ).toBe(8);
+      expect(
+        errorOf(() =>
+          resolveRunConfig({ task: { preset: ISLANDS }, ga: { strategy: 'cma-es', islands: { count: 4 } } }),
+        ).message,
+      ).toContain('ga.islands.count');
+    }));
 
   it("default elitism is the encoding's or preset's, at most a quarter of the population (of one island)", () => {
     const walk = gaDefaultsFor(resolveTask({ preset: 'walk' }));

@@ -60,7 +60,7 @@ function syntheticRun(config: RunConfig): RunFile {
 describe('run file size budget', () => {
   it('100 candidates x 100 generations, default 10 s torque episodes: <= 10 MB, and it reads back', () => {
     const config = resolveRunConfig({
-      task: { encoding: { name: 'torque' } },
+      task: { encoding: { name: 'torque' }, episodeSeconds: 10 },
       ga: { population: 100, generations: 100, islands: { count: 1 } },
     });
     expect(config.task.episodeSeconds).toBe(10);

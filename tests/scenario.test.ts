@@ -258,16 +258,17 @@ describe('scenarios', () => {
 
   it('a run with a scenario of another length is refused by name where the genome is sized by the episode (open loop), accepted where it is not', () => {
     const scenarios = [{ name: 'short' }, { name: 'long', episodeSeconds: 5 }];
-    expect(() => resolveRunConfig({ task: { preset: 'reach', encoding: { name: 'torque' }, scenarios } })).toThrow(
+    // The reach preset's 20 s episode made 10 s, the thesis's (and the torque genome's) length.
+    const torque = { preset: 'reach', episodeSeconds: 10, encoding: { name: 'torque' } };
+    expect(() => resolveRunConfig({ task: { ...torque, scenarios } })).toThrow(
       /^task\.scenarios\[1\]\.episodeSeconds: scenario "long" lasts 5 s but the torque encoding's genome holds one gene per 1 steps of the task's 10 s/m,
     );
     expect(
-      resolveRunConfig({ task: { preset: 'reach', encoding: { name: 'torque', cycleGenes: 10 }, scenarios } }).task
-        .scenarios,
+      resolveRunConfig({ task: { ...torque, encoding: { name: 'torque', cycleGenes: 10 }, scenarios } }).task.scenarios,
     ).toHaveLength(2);
     expect(resolveRunConfig({ task: { preset: 'walk', scenarios } }).task.scenarios).toHaveLength(2);
     // A stored task alone still loads (the golden vectors hold every encoding under every preset).
-    expect(resolveTask({ preset: 'reach', encoding: { name: 'torque' }, scenarios }).scenarios).toHaveLength(2);
+    expect(resolveTask({ ...torque, scenarios }).scenarios).toHaveLength(2);
   });
 });
 

@@ -26,28 +26,32 @@ const WALKER_GENOME =
 const ROBUST_WALKER_GENOME =
   'J0xAvgD++jucDYO+/aMdv7aLHD85z2Y9QTJYPy/HvT59mAu+pw84Pv1QZ74XjZo+mOwUP+DiSz/RU6k8Zj5nPq0d2j6Os0m/p3IgP2thab5Tfdq87tW7Pj2Ntj6M5bM+xONOPqZ5Zb2aN9G9SveMvgAAgD9sGKe+0QybvZ9skT7fgMY+g2mKPg==';
 
+/** The capture controller's nominal genome (its 25 parameters all 0: the hand-set controller). */
+const NOMINAL_CAPTURE_GENOME = 'A'.repeat(134) + '==';
+
 export const PRESETS: Readonly<Record<string, TaskPreset>> = {
-  // Walk to the target zone and stay there: the balance controller stands once a touchdown lands
-  // within 0.2 m of it; reach counts only what is still there, on its feet, a second after the
-  // episode; episodes end at a fall. The thesis's version: --encoding torque with a plain reach
-  // term (docs/tasks.md).
+  // Walk to the target zone and stay there, on the capture controller (core/control/capture.ts),
+  // which stands by construction and steps when the capture point leaves its feet: it walks at
+  // 0.5 m/s, stands once within 0.2 m of the flag (the distance the reach term's 0.95 allows, 4 m
+  // ahead), and the reach term counts only what is still there, on its feet, a second after the
+  // episode; episodes end at a fall. 20 s: it arrives at about 8 s, so the stand lasts about 12 s,
+  // not the one judged second the balance controller's version (examples/reach-walker.json)
+  // learnt to last exactly (its bests fell 11-17 s in). The thesis's version: --encoding torque
+  // with a plain reach term (docs/tasks.md).
   reach: {
     description: (t) =>
-      `the balance controller walks to the target zone ${ahead(t)} and stands there, judged a second after the episode; an episode ends at a fall`,
+      `the capture controller walks to the target zone ${ahead(t)} at ${t.encoding.targetSpeed} m/s and stands there to the end of the ${t.episodeSeconds} s episode, judged a second after it; an episode ends at a fall`,
     task: {
       preset: 'reach',
-      // 0.5 m/s: a walker that arrives slowly lands its feet under it and stands (at the walk's
-      // 0.8-1.2 m/s the stand after arriving fell within 2-4 s on most seeds). Standing begins at
-      // a touchdown within 0.2 m of the flag's centre, the distance the reach term's 0.95 allows
-      // (4 m ahead): from 0.3 m a stand could settle 0.21 m away and score 0.947 (seed 9101).
-      encoding: { name: 'balance', standRadius: 0.2, targetSpeed: 0.5 },
+      episodeSeconds: 20,
+      encoding: { name: 'capture', standRadius: 0.2, targetSpeed: 0.5 },
       endOnFall: true,
       fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
     },
-    // Four islands of 16 around the shipped walker (examples/walker.json's best), which already
-    // walks: from random genomes the best reached 0.95 (within 0.2 m of the flag, standing
-    // through the judging second) on 1 of 11 seeds (0.47-0.97).
-    ga: { population: 64, islands: { count: 4 }, init: { genome: WALKER_GENOME, spread: 0.05 } },
+    // Around the controller's nominal genome, which already walks there and stands (0.972): 32 x
+    // 20 reached 0.995 or more on every seed run (docs/walking.md). The same settings as
+    // examples/reach-capture.json, so its runs are this preset's.
+    ga: { population: 32, generations: 20, init: { genome: NOMINAL_CAPTURE_GENOME, spread: 0.25 } },
   },
   stand: {
     description: () => 'keep the head high (thesis walking v1)',
