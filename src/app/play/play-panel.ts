@@ -46,6 +46,9 @@ export class PlayPanel {
   private readonly speedOut: HTMLElement;
   private readonly scenarioSel: HTMLSelectElement;
   private readonly scenarioLabel: HTMLElement;
+  /** The help's list (set by help(); without a 3D view it names only the buttons and keys). */
+  private helpList!: HTMLElement;
+  private helpNote!: HTMLElement;
 
   constructor(
     private readonly doc: Document,
@@ -179,7 +182,7 @@ export class PlayPanel {
       'div',
       { class: 'play-help', 'data-testid': 'play-help' },
       h(d, 'h3', { text: 'How to play' }),
-      h(
+      (this.helpList = h(
         d,
         'ul',
         {},
@@ -200,11 +203,11 @@ export class PlayPanel {
         ),
         item('Camera: ', 'drag empty space to orbit, right-drag to pan, scroll to zoom; it follows the walker.'),
         h(d, 'li', {}, kbd('R'), ' resets, ', kbd('Esc'), ' leaves play mode.'),
-      ),
-      h(d, 'p', {
+      )),
+      (this.helpNote = h(d, 'p', {
         class: 'note',
         text: 'Pushes are drawn as red arrows at the part while they act. What happens here is simulated live and is not recorded: the run is not changed.',
-      }),
+      })),
     );
   }
 
@@ -257,10 +260,38 @@ export class PlayPanel {
     this.status.textContent = 'stopped';
   }
 
-  /** Without a 3D view: why, and that the walker is simulated all the same. */
+  /**
+   * Without a 3D view: the stage says why there is nothing to see (not a black pane), and the help
+   * names only what works without it (the buttons and keys; nothing to drag).
+   */
   showNoView(why: string): void {
     this.noView.hidden = false;
-    this.noView.textContent = `The 3D view is off (WebGL could not start: ${why}); the walker is still simulated live: the buttons and keys push it and move its flag (the arrow keys as seen from behind it).`;
+    this.noView.textContent = `No 3D view: WebGL could not start here (${why}). The walker is still simulated live: push it with the buttons or Space, move its flag with the arrow keys (as seen from behind it); the status beside says where it is and whether it is up.`;
+    if (this.noView.parentElement !== this.stage) {
+      this.stage.classList.add('play-stage-no-view');
+      this.stage.append(this.noView);
+    }
+    const d = this.doc;
+    const kbd = (text: string) => h(d, 'kbd', { text });
+    const item = (head: string, ...rest: (Node | string)[]) => h(d, 'li', {}, h(d, 'b', { text: head }), ...rest);
+    this.helpList.replaceChildren(
+      item(
+        'Push: ',
+        'the buttons above push the pelvis with the force and duration set there; ',
+        kbd('Space'),
+        ' pushes it from behind.',
+      ),
+      item(
+        'Flag: ',
+        kbd('←'),
+        kbd('↑'),
+        kbd('→'),
+        kbd('↓'),
+        ` move it ${FLAG_STEP} m a press, as seen from behind the walker; Flag back puts it where the task has it.`,
+      ),
+      h(d, 'li', {}, kbd('R'), ' resets, ', kbd('Esc'), ' leaves play mode.'),
+    );
+    this.helpNote.textContent = 'What happens here is simulated live and is not recorded: the run is not changed.';
   }
 
   /** Where the walker is: time, upright or fallen, the waypoint it heads for, the flag, the pushes. */
