@@ -16,7 +16,7 @@ import { genomeLength } from '../core/control/encodings.ts';
 import { parseTask } from '../core/task.ts';
 import { scenarioTasks } from '../core/scenario/scenarios.ts';
 import { APP_NAME, APP_VERSION } from '../core/version.ts';
-import { engineId, ENGINE_BUILDS, initPhysics } from '../sim/engines.ts';
+import { ENGINE_BUILDS, loadEngine } from '../sim/engines.ts';
 import { createNodePool } from '../workers/node-pool.ts';
 import type { SimPool } from '../workers/pool.ts';
 import { parseRedisUrl, probe } from './connection.ts';
@@ -94,10 +94,7 @@ export async function startFarmWorker(opts: FarmWorkerOptions): Promise<FarmWork
     await pool.warmUp();
     // Every installed build: a run is simulated with the build it was made with.
     const engines: string[] = [];
-    for (const b of ENGINE_BUILDS) {
-      await initPhysics(b.package);
-      engines.push(engineId());
-    }
+    for (const b of ENGINE_BUILDS) engines.push((await loadEngine(b.package)).id);
     redis = new Redis({ ...conn.options, lazyConnect: true });
     redis.on('error', () => {});
     await redis.connect();

@@ -125,20 +125,3 @@ export async function loadEngine(engine: string = DEFAULT_ENGINE_PACKAGE): Promi
   }
   return e;
 }
-
-/**
- * Transitional: the farm worker's start-up (src/farm/worker.ts) still names its builds through
- * this pair, which remembers the build loaded last. Everything else passes the Engine from
- * loadEngine(); once the farm worker does (`(await loadEngine(pkg)).id`), these two go.
- * @deprecated use loadEngine() and engine.id
- */
-const lastLoaded: { engine: Engine | null } = { engine: null };
-/** @deprecated use loadEngine() */
-export async function initPhysics(engine?: string): Promise<Engine> {
-  return (lastLoaded.engine = await loadEngine(engine));
-}
-/** @deprecated use the Engine's id */
-export function engineId(): string {
-  if (!lastLoaded.engine) throw new Error('no engine build is loaded yet: call loadEngine() first');
-  return lastLoaded.engine.id;
-}
