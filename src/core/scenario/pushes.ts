@@ -66,20 +66,28 @@ export function resolvePushes(p: PushesConfig | undefined): Push[] {
   const out: Push[] = [];
   for (let i = 0; i < p.count; i++) {
     const at = p.from + (p.to - p.from) * rng.float();
-    // A uniform horizontal direction by rejection from the square: no trigonometry.
-    let x = 0,
-      z = 0,
-      n = 0;
-    do {
-      x = rng.range(-1, 1);
-      z = rng.range(-1, 1);
-      n = x * x + z * z;
-    } while (n > 1 || n < 1e-6);
+    const { x, z, n } = discPoint(rng);
     const s = p.newtons / Math.sqrt(n);
     const part = p.parts[rng.int(p.parts.length)];
     out.push({ at, part, force: { x: x * s, y: 0, z: z * s }, seconds: p.seconds });
   }
   return out.sort((a, b) => a.at - b.at);
+}
+
+/**
+ * A point of the unit disc (not too near its centre) and its squared length n, by rejection from
+ * the square: (x, z) / sqrt(n) is a uniform horizontal direction, with no trigonometry.
+ */
+function discPoint(rng: Rng): { x: number; z: number; n: number } {
+  let x = 0,
+    z = 0,
+    n = 0;
+  do {
+    x = rng.range(-1, 1);
+    z = rng.range(-1, 1);
+    n = x * x + z * z;
+  } while (n > 1 || n < 1e-6);
+  return { x, z, n };
 }
 
 /** Unit vectors count apart around the circle, the first (x, z): by rotation, plain arithmetic (no Math.sin). */
@@ -111,14 +119,7 @@ function compass(count: number, x: number, z: number): [number, number][] {
 /** PushDraw with even: times and parts drawn as usual, directions evenly spread and shuffled. */
 function evenPushes(p: PushDraw): Push[] {
   const rng = Rng.from(p.seed, 'pushes-even');
-  let x = 0,
-    z = 0,
-    n = 0;
-  do {
-    x = rng.range(-1, 1);
-    z = rng.range(-1, 1);
-    n = x * x + z * z;
-  } while (n > 1 || n < 1e-6);
+  const { x, z, n } = discPoint(rng);
   const dirs = compass(p.count, x / Math.sqrt(n), z / Math.sqrt(n));
   for (let i = dirs.length - 1; i > 0; i--) {
     const j = rng.int(i + 1);
