@@ -331,25 +331,20 @@ interface CandidateResultLike {
   flags: { nonFinite: boolean; outOfArena: boolean };
   gait?: object;
   quality?: object;
-  scenarios?: readonly {
-    name: string;
-    fitness: number;
-    terms: object;
-    gait: object;
-    quality: object;
-    skipped: boolean;
-  }[];
+  scenarios?: readonly ScenarioOutcomeLike[];
 }
 
-/** What the wire carries of a scenario's outcome (the fields the run file records). */
-function scenarioKey(x: {
+interface ScenarioOutcomeLike {
   name: string;
   fitness: number;
   terms: object;
   gait: object;
   quality: object;
   skipped: boolean;
-}) {
+}
+
+/** What the wire carries of a scenario's outcome (the fields the run file records). */
+function scenarioKey(x: ScenarioOutcomeLike) {
   return { name: x.name, fitness: x.fitness, terms: x.terms, gait: x.gait, quality: x.quality, skipped: x.skipped };
 }
 
