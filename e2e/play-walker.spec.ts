@@ -6,7 +6,7 @@ import { readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
 import { watchConsole } from './helpers.ts';
 
-const course = JSON.parse(readFileSync(new URL('../examples/course-walker.json', import.meta.url), 'utf8')) as {
+const course = JSON.parse(readFileSync(new URL('../examples/course-capture.json', import.meta.url), 'utf8')) as {
   best: Array<{ generation: number; candidate: number }>;
 };
 const P = 'window.__ragdollPlay';

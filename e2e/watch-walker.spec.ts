@@ -58,7 +58,7 @@ test('the Watch a walker link replays the shipped walker at its best candidate, 
 // form (?watch=<key>); each replays its file's best candidate, re-simulated here to the bits.
 const SHIPPED = [
   { key: 'robust', file: 'robust-walker.json', link: 'Watch a robust walker' },
-  { key: 'course', file: 'course-walker.json', link: 'Watch a course' },
+  { key: 'course', file: 'course-capture.json', link: 'Watch a course' },
   { key: 'reach', file: 'reach-walker.json', link: 'Watch a stop at the flag' },
 ] as const;
 

@@ -20,7 +20,7 @@ import { encodeGenome } from '../src/core/runfile/codec.ts';
 import { inProcess } from './replay-small-run.ts';
 
 const read = (f: string): RunFile => parseRunFile(readFileSync(`examples/${f}`, 'utf8'), f);
-const SHIPPED = ['walker.json', 'robust-walker.json', 'course-walker.json', 'reach-walker.json'];
+const SHIPPED = ['walker.json', 'robust-walker.json', 'course-capture.json', 'course-walker.json', 'reach-walker.json'];
 
 describe('walker links', () => {
   for (const file of SHIPPED) {

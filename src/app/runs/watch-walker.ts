@@ -2,7 +2,8 @@
  * "Watch a walker": a run file that ships with the page (examples/walker.json, made by
  * `npm run headless`), replayed at its best candidate, so a visitor sees what evolution found
  * before running anything; beside it the other shipped walkers (SHIPPED_RUNS: pushed and uphill,
- * through a course, stopping at a flag), each a link and an address (?watch=robust). Its replay is a real re-simulation checked against the file's record,
+ * through a course on the capture controller, which stands at its last flag for good and is what
+ * play mode opens, stopping at a flag), each a link and an address (?watch=robust). Its replay is a real re-simulation checked against the file's record,
  * like any imported run; the candidate's recorded motion ships too (assets/walker-poses.*, see
  * scripts/walker-poses.ts), so the walker moves the moment it is asked for while the check runs.
  * The run is also stored in the runs library (once), in the background. The walker's files are
@@ -18,7 +19,7 @@ import { parseTask, type TaskConfig } from '../../core/task.ts';
 import { fetchRunText, importRunText } from './import-run.ts';
 import walkerUrl from '../../../examples/walker.json?url';
 import robustUrl from '../../../examples/robust-walker.json?url';
-import courseUrl from '../../../examples/course-walker.json?url';
+import courseUrl from '../../../examples/course-capture.json?url';
 import reachUrl from '../../../examples/reach-walker.json?url';
 import posesUrl from './assets/walker-poses.bin?url';
 import posesMeta from './assets/walker-poses.json';
@@ -32,7 +33,7 @@ export const WALKER_NAME = 'Watch a walker';
 export const SHIPPED_RUNS = {
   walker: { name: WALKER_NAME, file: 'walker.json', url: walkerUrl },
   robust: { name: 'Watch a robust walker', file: 'robust-walker.json', url: robustUrl },
-  course: { name: 'Watch a course', file: 'course-walker.json', url: courseUrl },
+  course: { name: 'Watch a course', file: 'course-capture.json', url: courseUrl },
   reach: { name: 'Watch a stop at the flag', file: 'reach-walker.json', url: reachUrl },
 } as const;
 export type ShippedRunKey = keyof typeof SHIPPED_RUNS;
