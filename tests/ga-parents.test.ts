@@ -9,7 +9,7 @@ import { describe, expect, it } from 'vitest';
 import { resolveRunConfig, type RunConfig } from '../src/core/search/config.ts';
 import { createStrategy } from '../src/core/search/strategies.ts';
 import { eliteIndices } from '../src/core/search/ga/elitism.ts';
-import { runEvolution } from '../src/core/search/driver.ts';
+import { runEvolution, type EvaluateFn } from '../src/core/search/driver.ts';
 import { newRunFile, parseRunFile, serializeRunFile } from '../src/core/runfile/runfile.ts';
 import { consistencyProblems } from '../src/core/runfile/consistency.ts';
 import type { SearchStrategy } from '../src/core/search/search.ts';
@@ -41,12 +41,12 @@ const bits = (g: Float32Array) => Array.from(new Uint32Array(g.buffer, g.byteOff
 
 describe('parents in the GA records', () => {
   it('the genomes are bit for bit those of the GA before parents were recorded', () => {
-    // Computed at 87fedab (no parents kept) with the same configs, seeds 5 + k and the fake evaluator.
+    // Computed at 87fedab (no parents kept) with the same configs and task, seeds 5 + k and the fake evaluator.
     const before: Record<number, string[]> = {
-      0: ['87a50e6c4134de0b', '032a050cdff4fe27', '11bd79471d9ed427', 'cff171abce2de888', '29ec65bff2a84cba', 'f148cb8c0d71dbca', '16fc5fb78245f67d', '228f2a24466ed65c'], // prettier-ignore
-      1: ['27d74565baabeb58', 'd6e56f19aa4ffa99', 'c83f2b0c790e16b7', 'ba8baf098d487ebb', 'a44838ba732c7b73', '9975a3ad2679efef', 'd9c936ddf8c58d0f', '901b3a2e78e3f4fa'], // prettier-ignore
-      2: ['7395dd0470867fca', '913da0e86a0da977', '3ad840ebe44e93a0', '50e031a3f66ab10c', 'c9deb97a5019d7d7', '07e2636895f90afc', '7f7b11ae4d9eca2f', '3a964b093ce44e77'], // prettier-ignore
-      3: ['a1f9d6931840975a', '01413c9551d1a49b', '2565b07d4b1393ba', '39a5f184a99600e6', '734e29fcba26323b', '4747fc9b4aa591aa', '7162716d882b2f27', '2e28b32fd8b0803f'], // prettier-ignore
+      0: ['24b34b9798a0aa04', '18b988ae58babbac', '8a4ea47ff1807f58', '076087a322203b4e', '076087a322203b4e', '308892e21c254053', '076087a322203b4e', '076087a322203b4e'], // prettier-ignore
+      1: ['4f59c12124be4698', 'dac5625cf6a07dcc', 'f2f9f3f09a232979', 'ef6239eb7a6573aa', '26a51105b079d5eb', 'dfce5d97490fc3c5', 'd616ec332379393e', 'e77e661109780de0'], // prettier-ignore
+      2: ['9b6e72ddfdc74ffd', '90132d0d6feee897', '71ec85c30a1c5851', '6a34720d313d0723', '1e94203f86468bff', 'e619917e74a85384', '0e3b832760e33381', 'b3fcec7afa664807'], // prettier-ignore
+      3: ['8f508a3e78cebd64', '70503f789d9ba29d', 'ef6f823c7003d5d4', '362a6f7ba7956a73', 'ad9754afcbce1f4b', '02f92e234bcf2b1b', 'f1055d3d3431bff0', '8302c2a98e90b07e'], // prettier-ignore
     };
     const gas = [
       { population: 10, elitism: 2 },
@@ -61,9 +61,7 @@ describe('parents in the GA records', () => {
       { population: 12, elitism: 2, islands: { count: 3, migrateEvery: 2, migrants: 1 } },
     ];
     gas.forEach((ga, k) => {
-      // The default task (its seeded initial population), as the hashes were computed.
-      const c = resolveRunConfig({ task: { episodeSeconds: 1 }, ga: { generations: 8, ...ga } });
-      expect(run(createStrategy(c, 5 + k), 8).records.map((r) => r.genomeHash)).toEqual(before[k]);
+      expect(run(createStrategy(config(ga), 5 + k), 8).records.map((r) => r.genomeHash)).toEqual(before[k]);
     });
   });
 
@@ -183,5 +181,16 @@ describe('parents in the GA records', () => {
     expect(consistencyProblems(parseRunFile(serializeRunFile(forged), 'forged.json'))).toEqual([
       expect.stringMatching(/^generations\[2\]\.parents\[4\]: /),
     ]);
+  });
+
+  it('the evaluator is told every candidate parents before the results (what the page selection follows meanwhile)', async () => {
+    const seen: (number[][] | undefined)[] = [];
+    const evaluate: EvaluateFn = async (_task, genomes, _onResult, ctx) => {
+      seen[ctx!.generation] = ctx!.parents;
+      return genomes.map(fakeResult);
+    };
+    const whole = await runEvolution({ run: newRunFile(config({ population: 6, elitism: 2 }, 4), 5, meta), evaluate });
+    expect(seen[0]).toBeUndefined();
+    expect(seen.slice(1)).toEqual(whole.generations.slice(1).map((g) => g.parents));
   });
 });

@@ -32,6 +32,7 @@ import {
 const COLOR_BEST = new THREE.Color(0xffc83d);
 const COLOR_ELITE = new THREE.Color(0x6fdc7a);
 const COLOR_SELECTED_RING = 0xffffff;
+const COLOR_SELECTED_OUTLINE = new THREE.Color(0xffffff);
 /** Lowest angle (radians above the ground) the camera looks down at lanes and grids from, when it frames them. */
 const MIN_ELEVATION = (38 * Math.PI) / 180;
 
@@ -458,7 +459,7 @@ export class LiveView {
     this.relayout = true;
     if (this.drawn.length < n) this.drawn = new Uint8Array(Math.max(n, this.drawn.length * 2));
     this.drawn.fill(0);
-    this.meshes.setOutlined(shown.elite.flatMap((e, i) => (e && shown.kind === 'generation' ? [i] : [])));
+    this.outlineShown(shown);
     if (shown.task && shown.task !== this.zonesTask) {
       this.zonesTask = shown.task;
       this.stage.setZones(shown.task);
@@ -466,8 +467,17 @@ export class LiveView {
     }
   }
 
+  /** Outlines: the elites green, the selected candidate white (a clear mark, besides the ring under it). */
+  private outlineShown(shown: Shown): void {
+    const slots = shown.elite.flatMap((e, i) => (e && shown.kind === 'generation' ? [i] : []));
+    const sel = this.selected;
+    if (sel >= 0 && sel < shown.candidate.length && !slots.includes(sel)) slots.push(sel);
+    this.meshes.setOutlined(slots, (s) => (s === this.selected ? COLOR_SELECTED_OUTLINE : undefined));
+  }
+
   private recolor(shown: Shown): void {
     this.shownVersion = shown.version;
+    this.outlineShown(shown);
     for (let i = 0; i < shown.candidate.length; i++) {
       const c = i === shown.bestSlot ? COLOR_BEST : shown.elite[i] ? COLOR_ELITE : baseColor(i, this.scratchColor);
       this.meshes.setColor(i, c);

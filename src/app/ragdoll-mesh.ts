@@ -10,7 +10,7 @@
  * vertices (and shadow-map vertices), which is what a software renderer pays for. Children often move exactly
  * like the elites they came from (slots 0, 1, ...) for a while; with equal depth the last drawn
  * wins, and the highlighted elite stays visible instead of a copy in plain colours. Elites get a second, slightly larger back-face "hull" instance in
- * green: an outline like the thesis's (figures 18-19). A slot may be drawn away from where it
+ * green: an outline like the thesis's (figures 18-19); the live view's selected candidate one in white. A slot may be drawn away from where it
  * was simulated (the live view's lanes and grid): `writePose` adds a ground offset to every
  * part, a drawing transform only. Per frame only matrices are written, through scratch
  * objects: no allocation in the render loop.
@@ -68,6 +68,8 @@ const _s = new THREE.Vector3();
 const _qa = new Float32Array(4);
 const _c = new THREE.Color();
 const HIDDEN = new THREE.Matrix4().makeScale(0, 0, 0);
+/** The elites' outline (thesis figures 18-19). */
+const ELITE_OUTLINE = new THREE.Color(0x39ff6a);
 
 export class RagdollMeshes {
   private groups: Group[] = [];
@@ -86,7 +88,10 @@ export class RagdollMeshes {
   private pelvisBuf = new Float32Array(0);
   private readonly root = new THREE.Group();
   private readonly material = new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.55, metalness: 0.05 });
-  private readonly outlineMaterial = new THREE.MeshBasicMaterial({ color: 0x39ff6a, side: THREE.BackSide });
+  /** White: each outline instance has its own colour (an elite's green, the selected one's white). */
+  private readonly outlineMaterial = new THREE.MeshBasicMaterial({ color: 0xffffff, side: THREE.BackSide });
+  /** An outlined slot's own colour (undefined: the elites' green). */
+  private outlineColorOf: (slot: number) => THREE.Color | undefined = () => undefined;
 
   constructor(scene: THREE.Scene, capacity: number) {
     scene.add(this.root);
@@ -134,7 +139,10 @@ export class RagdollMeshes {
       outline.frustumCulled = false;
       outline.count = 0;
       const white = new THREE.Color(0xffffff);
-      for (let i = 0; i < n * parts.length; i++) mesh.setColorAt(i, white);
+      for (let i = 0; i < n * parts.length; i++) {
+        mesh.setColorAt(i, white);
+        outline.setColorAt(i, ELITE_OUTLINE);
+      }
       this.root.add(mesh, outline);
       this.groups.push({ parts, scale, outlineScale, geometry, mesh, outline });
     }
@@ -190,16 +198,29 @@ export class RagdollMeshes {
     return slot >= 0 && slot < this.visible && this.drawIndex[slot] >= 0;
   }
 
-  /** Candidates drawn with a green outline (the elites carried over from the previous generation). */
-  setOutlined(slots: readonly number[]): void {
+  /**
+   * Candidates drawn with an outline: green (the elites carried over from the previous
+   * generation) unless `colorOf` gives a slot its own (the live view's selection: white).
+   */
+  setOutlined(slots: readonly number[], colorOf?: (slot: number) => THREE.Color | undefined): void {
     this.outlined = slots.slice();
+    if (colorOf) this.outlineColorOf = colorOf;
     this.outlineOf.fill(-1);
     let j = 0;
-    for (const s of slots) if (s < this.capacity && this.drawIndex[s] >= 0) this.outlineOf[s] = j++;
+    for (const s of slots)
+      if (s < this.capacity && this.drawIndex[s] >= 0 && this.outlineOf[s] < 0) this.outlineOf[s] = j++;
     for (const g of this.groups) {
-      g.outline.count = j * g.parts.length;
+      const n = g.parts.length;
+      g.outline.count = j * n;
       for (let i = 0; i < g.outline.count; i++) g.outline.setMatrixAt(i, HIDDEN);
+      for (const s of this.outlined) {
+        const oj = s < this.capacity ? this.outlineOf[s] : -1;
+        if (oj < 0) continue;
+        const c = this.outlineColorOf(s) ?? ELITE_OUTLINE;
+        for (let k = 0; k < n; k++) g.outline.setColorAt(oj * n + k, c);
+      }
       g.outline.instanceMatrix.needsUpdate = true;
+      if (g.outline.instanceColor) g.outline.instanceColor.needsUpdate = true;
     }
   }
 

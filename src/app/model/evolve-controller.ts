@@ -253,7 +253,7 @@ export class EvolveController {
       await runEvolution({
         run,
         signal: abort.signal,
-        evaluate: (task, genomes, onResult) => this.evaluate(task, genomes, onResult, abort.signal),
+        evaluate: (task, genomes, onResult, ctx) => this.evaluate(task, genomes, onResult, abort.signal, ctx?.parents),
         sink,
         onGeneration: (record, r, candidates) => this.onGeneration(record, r, candidates, abort.signal),
       });
@@ -295,6 +295,7 @@ export class EvolveController {
     genomes: Float32Array[],
     onResult: ((i: number, r: CandidateResult) => void) | undefined,
     signal: AbortSignal,
+    parents?: number[][],
   ): Promise<CandidateResult[]> {
     await this.gate(signal);
     const pool = this.pool!;
@@ -317,9 +318,9 @@ export class EvolveController {
       const out = await pool.evaluate(task, genomes, { signal, engine, onResult: (i, r) => tick(i, stripPoses(r)) });
       return out.map(stripPoses);
     }
-    // Its elites' line is known now (the view may show this generation before it completes).
+    // Its elites' and children's lines are known now (the view may show this generation before it completes).
     const prev = this.prev;
-    if (prev) this.lineage.record(generation, population, eliteIndices(prev.record.fitness, elites));
+    if (prev) this.lineage.record(generation, population, eliteIndices(prev.record.fitness, elites), parents);
     return evaluatePaced({
       pool,
       task,

@@ -16,6 +16,11 @@ import type { Candidate, CandidateResult, GenerationRecord } from './types.ts';
 export interface EvaluateContext {
   generation: number;
   island: number;
+  /**
+   * Every candidate's parents in the previous generation (candidate order, elites included), when
+   * the strategy breeds with parents: what the page's selection follows before the record is in.
+   */
+  parents?: number[][];
 }
 
 export type EvaluateFn = (
@@ -146,7 +151,15 @@ async function step(strategy: SearchStrategy, opts: RunEvolutionOptions): Promis
   };
   const genomes = todo.map((i) => candidates[i].genome.slice());
   const simulated = await raceAbort(
-    Promise.resolve().then(() => evaluate(strategy.config.task, genomes, onResult, { generation, island: 0 })),
+    Promise.resolve().then(() =>
+      evaluate(strategy.config.task, genomes, onResult, {
+        generation,
+        island: 0,
+        ...(candidates.every((c) => c.parents) && generation > 0
+          ? { parents: candidates.map((c) => c.parents!.slice()) }
+          : {}),
+      }),
+    ),
     signal,
   );
   if (!Array.isArray(simulated) || simulated.length !== total) {
