@@ -82,20 +82,18 @@ export const TaskSchema = z
   })
   .strict()
   .superRefine((t, ctx) => {
-    const steps = t.episodeSeconds * t.stepHz;
-    if (Math.abs(steps - Math.round(steps)) > 1e-9)
-      ctx.addIssue({
-        code: 'custom',
-        path: ['episodeSeconds'],
-        message: `episodeSeconds * stepHz must be a whole number of steps (got ${steps})`,
-      });
-    const ss = t.sampleSeconds * t.stepHz;
-    if (Math.abs(ss - Math.round(ss)) > 1e-9)
-      ctx.addIssue({
-        code: 'custom',
-        path: ['sampleSeconds'],
-        message: `sampleSeconds * stepHz must be a whole number of steps (got ${ss})`,
-      });
+    /** A duration of the task that must be a whole number of physics steps. */
+    const wholeSteps = (path: (string | number)[], seconds: number) => {
+      const steps = seconds * t.stepHz;
+      if (Math.abs(steps - Math.round(steps)) > 1e-9)
+        ctx.addIssue({
+          code: 'custom',
+          path,
+          message: `${path[path.length - 1]} * stepHz must be a whole number of steps (got ${steps})`,
+        });
+    };
+    wholeSteps(['episodeSeconds'], t.episodeSeconds);
+    wholeSteps(['sampleSeconds'], t.sampleSeconds);
     if (t.fitness.terms.every((x) => x.weight === 0))
       ctx.addIssue({ code: 'custom', path: ['fitness', 'terms'], message: 'at least one term needs a weight above 0' });
     // Each term checks the task around it (fitness/terms.ts: what it needs, its own rules).
@@ -109,13 +107,7 @@ export const TaskSchema = z
           message: `scenario "${sc.name}" appears twice; names must differ`,
         });
       names.add(sc.name);
-      const len = (sc.episodeSeconds ?? t.episodeSeconds) * t.stepHz;
-      if (Math.abs(len - Math.round(len)) > 1e-9)
-        ctx.addIssue({
-          code: 'custom',
-          path: ['scenarios', i, 'episodeSeconds'],
-          message: `episodeSeconds * stepHz must be a whole number of steps (got ${len})`,
-        });
+      wholeSteps(['scenarios', i, 'episodeSeconds'], sc.episodeSeconds ?? t.episodeSeconds);
     });
     const seen = new Set<string>();
     t.fitness.terms.forEach((x, i) => {
