@@ -129,7 +129,7 @@ function ownerOnly(field: string): readonly { id: string; value: string }[] {
 const GA_ONLY = ownerOnly('elitism');
 const CMA_ONLY = ownerOnly('cmaes');
 
-/** Each preset's own description (its entry in PRESETS, task.ts), of its resolved task. */
+/** Each preset's own description (its entry in PRESETS, presets.ts), of its resolved task. */
 const presetChoices = choices(PRESET_NAMES, (p) => PRESETS[p].description(resolveTask({ preset: p })));
 
 export const SETTING_FIELDS: readonly SettingField[] = [

@@ -61,7 +61,7 @@ export const SearchSchema = z
 
 /**
  * The search's own defaults, before an encoding's or a preset's (ENCODINGS[name].ga in
- * control/encodings.ts, PRESETS[name].ga in task.ts), with every strategy entry's: the GA's,
+ * control/encodings.ts, PRESETS[name].ga in presets.ts), with every strategy entry's: the GA's,
  * sized for the thesis's reach task on 10 s torque episodes (~0.12 s CPU each): 32 x 20
  * candidates minus 2 reused elites per generation is ~600 episodes, about a minute on 2 cores.
  */
