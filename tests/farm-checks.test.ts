@@ -4,7 +4,8 @@
  * result, and while the run is young one result of each worker that has none checked. A worker
  * whose results are checked anyway (one of them is kept) costs nothing more; a worker that
  * understates every result (so none of them is kept) is still caught in its first generation;
- * once the run is no longer young, only the kept results are simulated again. No Redis: the
+ * after a worker's first three generations only the kept results are simulated again, and a worker
+ * that joins later has its first generations checked too. No Redis: the
  * coordinator's part (re-queueing a refused worker's jobs) is played by the test.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -39,6 +40,8 @@ afterAll(async () => {
 
 interface Setup {
   generation: number;
+  /** Workers that served three generations of this session already (past the young-run rule). */
+  seasoned?: string[];
   /** Positions the kept rule names (as keptResults would). */
   kept: number[];
   /** Each chunk's worker, in order. */
@@ -50,6 +53,19 @@ interface Setup {
 /** One generation: chunks taken from the named workers, then the check; returns what was checked and refused. */
 async function run(s: Setup): Promise<{ checks: number; refused: Refusal[]; gen: FarmGeneration }> {
   const trust = new Trust();
+  for (let k = 0; k < 3 && s.seasoned; k++)
+    trust.returned(
+      k,
+      new Map([
+        [
+          `earlier-${k}`,
+          {
+            result: honest[0],
+            units: s.seasoned.map((worker) => ({ slot: 0, worker, result: honest[0], checked: true })),
+          },
+        ],
+      ]),
+    );
   const refused: Refusal[] = [];
   const gen = FarmGeneration.of(
     task,
@@ -112,9 +128,13 @@ describe('the coordinator re-simulates what it keeps, and while the run is young
     expect(one.checks).toBe(3);
   });
 
-  it('once the run is no longer young, only the kept results are re-simulated', async () => {
-    expect((await run({ generation: 3, kept: [], workers: ['a:1', 'b:2', 'a:1', 'b:2'] })).checks).toBe(0);
-    expect((await run({ generation: 3, kept: [2, 5], workers: ['a:1', 'b:2', 'a:1', 'b:2'] })).checks).toBe(2);
+  it("after a worker's first three generations only the kept results are re-simulated; a worker joining later is checked in its first", async () => {
+    const workers = ['a:1', 'b:2', 'a:1', 'b:2'];
+    expect((await run({ generation: 3, kept: [], workers, seasoned: ['a:1', 'b:2'] })).checks).toBe(0);
+    expect((await run({ generation: 3, kept: [2, 5], workers, seasoned: ['a:1', 'b:2'] })).checks).toBe(2);
+    // Generation 7 of the run, b:2's first: one of its results is checked, none of a:1's.
+    const late = await run({ generation: 7, kept: [], workers, seasoned: ['a:1'] });
+    expect(late.checks).toBe(1);
   });
 
   it('a worker understating every result (none kept) is caught in its first generation; its results are given again', async () => {

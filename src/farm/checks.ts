@@ -1,8 +1,8 @@
 /**
  * The coordinator's checks of its workers' results, re-simulated here on the run's engine build
  * and compared bit for bit: a random share of every chunk as it comes in (verify.ts), and before
- * its generation is returned every result that would be kept (FarmOptions.kept) and, while the
- * run is young, one result of each worker that has none checked. Each unit is checked once,
+ * its generation is returned every result that would be kept (FarmOptions.kept) and, in each
+ * worker's first generations, one of its results if none is checked. Each unit is checked once,
  * whichever reason picks it first. A difference refuses the worker (the coordinator's `refuse`).
  */
 import { safeText } from '../core/text.ts';
@@ -41,15 +41,19 @@ export function sampleChunk(c: CheckContext, gen: FarmGeneration, chunk: Chunk, 
 }
 
 /**
- * While the run is young, one result of each worker that gave this generation results and has
- * none of them checked (kept, sampled, or being checked): a worker that lies about everything is
- * caught in its first generation, and a worker whose results are checked anyway costs nothing more.
+ * The young-run rule: one result of each worker that gave this generation results, is in one of
+ * its first YOUNG_GENERATIONS generations of this session (a worker that joins later included),
+ * and has none of them checked (kept, sampled, or being checked): a worker that lies about
+ * everything is caught in its first generation, and a worker whose results are checked anyway
+ * costs nothing more.
  */
 function youngChecks(c: CheckContext, gen: FarmGeneration, kept: ReadonlySet<number>): { i: number; unit: Unit }[] {
   const v = c.verify;
-  if (!v || v.share <= 0 || gen.generation >= (v.young ?? YOUNG_GENERATIONS)) return [];
+  if (!v || v.share <= 0) return [];
+  const young = v.young ?? YOUNG_GENERATIONS;
   const out: { i: number; unit: Unit }[] = [];
   for (const [worker, units] of gen.unitsByWorker()) {
+    if (c.trust.generationsOf(worker) >= young) continue;
     if (units.some(({ i, unit }) => unit.checked || gen.checking.has(unit) || kept.has(i))) continue;
     out.push(units[youngPick(v, c.run, gen.island, gen.generation, worker, units.length)]);
   }

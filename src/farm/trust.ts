@@ -53,6 +53,8 @@ export class Trust {
   private readonly firstUse = new Map<string, number>();
   private readonly byGenome = new Map<string, TrustedResult>();
   private readonly redos: RedoneGenerations[];
+  /** Generations returned in this session with results of each worker (the young-run rule counts them). */
+  private readonly served = new Map<string, number>();
   /** Results re-simulated here. */
   checks = 0;
   /** Simulated steps of those re-simulations (their cost, for the summary). */
@@ -93,6 +95,9 @@ export class Trust {
    * genome for a redo. A refused worker's later uses are not counted (it has none).
    */
   returned(generation: number, byGenome: ReadonlyMap<string, TrustedResult>): void {
+    const workers = new Set<string>();
+    for (const t of byGenome.values()) for (const u of t.units) workers.add(u.worker);
+    for (const w of workers) this.served.set(w, (this.served.get(w) ?? 0) + 1);
     for (const [hash, t] of byGenome) {
       for (const u of t.units) {
         const first = this.firstUse.get(u.worker);
@@ -100,6 +105,11 @@ export class Trust {
       }
       this.byGenome.set(hash, t);
     }
+  }
+
+  /** How many generations returned in this session used results of `worker`. */
+  generationsOf(worker: string): number {
+    return this.served.get(worker) ?? 0;
   }
 
   /** The generation a refusal of `worker` sends the run back to (null: none of its results was used). */

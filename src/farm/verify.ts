@@ -7,11 +7,12 @@
  * the run, the island, the generation and the genome's position, so the choice is fixed for a
  * given salt and spread evenly over workers; the salt is drawn per coordinator session, so a
  * worker cannot know which of its answers will be checked. Which results are checked never
- * changes a result: the run is the same whatever the salt. While the run is young (its first
- * YOUNG_GENERATIONS generations) every worker also has at least one result of every generation
- * checked, so a worker that lies about everything is caught in the first generation it works on:
- * a kept result or a sampled one counts, and a worker with neither has one of its results, chosen
- * by the same salted hash (youngPick), checked with the kept ones.
+ * changes a result: the run is the same whatever the salt. In a worker's first
+ * YOUNG_GENERATIONS generations of a session (from the run's start or whenever it joins) it also
+ * has at least one result of every generation checked, so a worker that lies about everything is
+ * caught in the first generation it works on: a kept result or a sampled one counts, and a worker
+ * with neither has one of its results, chosen by the same salted hash (youngPick), checked with
+ * the kept ones.
  */
 import type { RefusedWorker } from '../core/runfile/types.ts';
 import type { CandidateResult } from '../core/search/types.ts';
@@ -26,7 +27,7 @@ import { hashString } from '../core/util/hash.ts';
 export const DEFAULT_VERIFY_SHARE = 0.01;
 /** With refused workers answering, the run stops when no trusted worker has answered for this long. */
 export const DEFAULT_STALL_MS = 60_000;
-/** Generations during which every worker has at least one result per generation checked. */
+/** A worker's first generations (in a session) in each of which it has at least one result checked. */
 export const YOUNG_GENERATIONS = 3;
 
 export interface VerifyOptions {
@@ -36,7 +37,7 @@ export interface VerifyOptions {
   simulate(task: TaskConfig, genomes: Float32Array[]): Promise<CandidateResult[]>;
   /** Salt of the sample (default: drawn by the caller per session). */
   salt: string;
-  /** Generations of the young-run rule (default YOUNG_GENERATIONS). */
+  /** Generations of each worker under the young-run rule (default YOUNG_GENERATIONS). */
   young?: number;
 }
 
