@@ -18,15 +18,24 @@
  *   twist is servoed back instead of turning the frame the feedback is measured in.
  * - Walking (a target beyond standRadius, with targetSpeed): steps go on, each shortened by
  *   walkPlaceShare seconds of the wanted velocity, the pelvis leaning into it, the heading turning
- *   toward the flag at a bounded rate.
+ *   toward the flag at a bounded rate (capture-route.ts).
+ * - The walking genes (capture-walk-params.ts, the capture-walk encoding; a 25-float capture
+ *   genome has none and runs exactly as before): a speed ramp, the stance ankle on the speed
+ *   error and pushing off late in the step, heel strike, swing knee bend, an early swing target,
+ *   step timing that hurries when the target is out of reach, a swing foot that lands at once
+ *   when pushed toward the stance side, and touchdowns gated by the foot's height and place.
  *
  * Only + - * / sqrt and exact-math's atan2 on these paths.
  */
-import type { ActionFrame, ControlTask, Controller, Sensors, Zone } from './controller.ts';
+import type { ActionFrame, ControlTask, Controller, Sensors } from './controller.ts';
+import { FlagRoute } from './capture-route.ts';
+import { feetUnderHips, firstLeg, insideFeet } from './capture-support.ts';
 import { atan2 } from '../util/exact-math.ts';
 import { clampTargets } from '../body/joints.ts';
+import { jointRanges } from '../body/ranges.ts';
 import { BODY_MASS, JOINTS, PART, PARTS } from '../body/model.ts';
 import { CAPTURE_PARAM_COUNT, decodeCapture, type CaptureParams } from './capture-params.ts';
+import { CAPTURE_WALK_PARAM_COUNT, decodeCaptureWalk, type CaptureWalkParams } from './capture-walk-params.ts';
 import { anklePos, fwdOf, limbPitch, limbRoll, partAxes, rightOf, SOLE, yawOf, type Heading } from './frames.ts';
 import { legIk, type LegAngles } from './leg-ik.ts';
 
@@ -43,14 +52,12 @@ const STEP_TIMEOUT = 1.8;
 const REACH_DOWN = 0.03;
 /** The swing ankle reaches the landing point's horizontal place by this share of the step (then only lowers). */
 const SWING_REACH = 0.5;
+/** Walking genes: a touchdown before the step's time is up counts within this of the landing point, fore and aft (m). */
+const LAND_SHORT = 0.1;
 /** The swing foot never lands closer than this to the stance foot side to side (no crossing into it). */
 const MIN_WIDTH = 0.1;
 /** The heading turns toward the flag at most this fast (rad/s, as a share of the unit vector per second). */
 const TURN_RATE = 1.0;
-/** Within this many metres of the final flag the wanted speed falls linearly to 0. */
-const SLOW_RADIUS = 1.0;
-/** Feet under the hips: side to side within these multiples of stepWidth, and this close front to back (m). */
-const UNDER_HIPS = { lo: 0.5, hi: 1.7, fwd: 0.15 } as const;
 
 /**
  * The joint motors reach their strength this far (rad) from their target (sim/world.ts
@@ -84,12 +91,25 @@ export class CaptureController implements Controller {
   readonly period = 1;
   readonly closedLoop = true;
   private readonly q: CaptureParams;
+  /** The task's joint ranges (body/ranges.ts): the model's unless task.body widens the hips. */
+  private readonly ranges: Float32Array;
+  /** The walking genes (capture-walk-params.ts); null for a 25-gene capture genome, which runs as it always has. */
+  private readonly w: CaptureWalkParams | null;
+  /** Walking genes only: the step's phase (0 at lift-off, 1 at its nominal end), advanced faster when it hurries. */
+  private phase = 0;
+  /** Walking genes only: the swing foot lands now, where it is (a push toward the stance side). */
+  private landNow = false;
+  private landF = 0;
+  private landS = 0;
+  /** Walking genes only: the wanted speed as it ramps up (m/s). */
+  private wantNow = 0;
+  /** Walking genes only: the landing point's forward coordinate last control step (heading frame). */
+  private targetF = 0;
+  /** The capture point's forward coordinate this control step (heading frame). */
+  private xiF = 0;
   private readonly dt: number;
   private readonly gravity: number;
-  private zones: Zone[];
-  private leg = 0;
-  private speed: number;
-  private readonly standRadius2: number;
+  private readonly route: FlagRoute;
   private mode: Mode = Mode.stand;
   /** The stepping leg: 0 left, 1 right. */
   private swing = 0;
@@ -117,36 +137,38 @@ export class CaptureController implements Controller {
 
   constructor(
     genome: Float32Array,
-    task: Pick<ControlTask<CaptureSettings>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding'>,
+    task: Pick<ControlTask<CaptureSettings>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding' | 'body'>,
   ) {
-    if (genome.length !== CAPTURE_PARAM_COUNT)
-      throw new RangeError(`capture genome has ${genome.length} floats; it needs ${CAPTURE_PARAM_COUNT}`);
+    const full = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT;
+    if (genome.length !== CAPTURE_PARAM_COUNT && genome.length !== full)
+      throw new RangeError(
+        `capture genome has ${genome.length} floats; it needs ${CAPTURE_PARAM_COUNT} (capture) or ${full} (capture-walk)`,
+      );
     this.q = decodeCapture(genome);
+    this.ranges = jointRanges(task.body);
+    this.w = genome.length === full ? decodeCaptureWalk(genome, CAPTURE_PARAM_COUNT) : null;
     this.dt = 1 / task.stepHz;
     this.gravity = -task.gravity;
-    this.zones = [
-      ...(task.waypoints ?? []).map((w) => ({ ...w })),
-      { x: task.target.x, z: task.target.z, radius: task.target.radius },
-    ];
-    this.speed = task.encoding.targetSpeed ?? 0;
+    this.route = new FlagRoute(
+      [
+        ...(task.waypoints ?? []).map((w) => ({ ...w })),
+        { x: task.target.x, z: task.target.z, radius: task.target.radius },
+      ],
+      task.encoding.targetSpeed ?? 0,
+      task.encoding.standRadius ?? 0,
+    );
     const torqueScale = (task.encoding as { torqueScale?: number }).torqueScale ?? 1;
     this.perTorque = MOTOR_SATURATION / (torqueScale * PARTS[PART.footL].maxTorque);
-    const r = task.encoding.standRadius ?? 0;
-    this.standRadius2 = r * r;
   }
 
   /** Play mode: a new flag and wanted speed (null: 0, stand where it is). */
   steer(target: { x: number; z: number } | null, speed?: number | null): void {
-    if (target) {
-      const last = this.zones[this.zones.length - 1];
-      this.zones = [{ x: target.x, z: target.z, radius: last.radius }];
-      this.leg = 0;
-    }
-    if (speed !== undefined) this.speed = speed ?? 0;
+    if (target) this.route.retarget(target.x, target.z);
+    if (speed !== undefined) this.route.speed = speed ?? 0;
   }
 
   get zoneIndex(): number {
-    return this.leg;
+    return this.route.leg;
   }
 
   control(s: Sensors, out: ActionFrame): boolean {
@@ -162,9 +184,9 @@ export class CaptureController implements Controller {
       }
       this.started = true;
     }
-    this.nextZone(s);
-    const walk = this.walking(s);
-    if (walk) this.turn(s);
+    this.route.nextZone(s);
+    const walk = this.route.walking(s);
+    if (walk) this.route.turn(s, this.h, this.dt);
     const h = this.h;
     anklePos(s.pos, s.rot, PART.footL, this.ax, this.ankL);
     anklePos(s.pos, s.rot, PART.footR, this.ax, this.ankR);
@@ -182,11 +204,22 @@ export class CaptureController implements Controller {
       cs = rightOf(h, s.com[0], s.com[2]);
     const xiF = cf + vf * tc,
       xiS = cs + vs * tc;
-    const want = walk ? this.wantedSpeed(s) : 0;
+    this.xiF = xiF;
+    const w = this.w;
+    let want = walk ? this.route.wantedSpeed(s) : 0;
+    if (w) {
+      // The wanted speed ramps up from standing at accel (it drops at once: stopping is the stand's job).
+      const up = this.wantNow + w.accel * this.dt;
+      this.wantNow = want < up ? want : up;
+      want = this.wantNow;
+    }
 
     // Transitions.
     if (this.mode === Mode.stand) {
-      if (walk || !this.insideFeet(xiF, xiS, q.stepMargin, q.stepMarginSide)) this.startStep(s, this.firstLeg(xiS, cs));
+      if (walk || !insideFeet(this.h, this.ankL, this.ankR, xiF, xiS, q.stepMargin, q.stepMarginSide))
+        this.startStep(s, firstLeg(this.h, this.ankL, this.ankR, xiS, cs));
+    } else if (w) {
+      this.stepTransitions(s, w, xiS, walk);
     } else {
       const elapsed = (s.step - this.stepStart) * this.dt;
       const contact = this.swing === 0 ? s.contactL : s.contactR;
@@ -194,7 +227,12 @@ export class CaptureController implements Controller {
       // A touchdown: the swing foot back on the ground after leaving it, past half the step.
       const touchdown = contact && this.airborne && elapsed >= TOUCHDOWN_AFTER * this.stepTime;
       if (touchdown || elapsed >= STEP_TIMEOUT * this.stepTime) {
-        if (!walk && this.insideFeet(xiF, xiS, 0, 0) && this.feetUnderHips()) this.mode = Mode.stand;
+        if (
+          !walk &&
+          insideFeet(this.h, this.ankL, this.ankR, xiF, xiS, 0, 0) &&
+          feetUnderHips(this.h, this.ankL, this.ankR, q.stepWidth)
+        )
+          this.mode = Mode.stand;
         else this.startStep(s, 1 - this.swing);
       }
     }
@@ -245,21 +283,35 @@ export class CaptureController implements Controller {
       const side = this.swing === 0 ? -1 : 1; // the swing leg's outward direction along "right"
       const stAnk = this.swing === 0 ? r : l;
       const elapsed = (s.step - this.stepStart) * this.dt;
-      const phase = elapsed / this.stepTime;
+      const phase = w ? this.phase : elapsed / this.stepTime;
       // Where the swing ankle should land: the inverted-pendulum step from the centre of mass.
       const g2 = 4 * g * g;
+      const gainS = w && walk ? w.walkStepGainSide : q.stepGainSide;
       let stepF = q.stepGainFwd * vf * Math.sqrt(height / g + (vf * vf) / g2) - q.walkPlaceShare * want;
-      let stepS = q.stepGainSide * vs * Math.sqrt(height / g + (vs * vs) / g2) + (side * q.stepWidth) / 2;
+      let stepS = gainS * vs * Math.sqrt(height / g + (vs * vs) / g2) + (side * q.stepWidth) / 2;
+      if (w) {
+        // Step timing: the farther the target lies out of reach, the sooner the step ends (never later).
+        const out =
+          (stepF > q.stepMax ? stepF - q.stepMax : stepF < -q.stepMax ? -q.stepMax - stepF : 0) +
+          (stepS > q.stepMax ? stepS - q.stepMax : stepS < -q.stepMax ? -q.stepMax - stepS : 0);
+        this.phase += (this.dt / this.stepTime) * (1 + w.hurry * out);
+      }
       stepF = stepF > q.stepMax ? q.stepMax : stepF < -q.stepMax ? -q.stepMax : stepF;
       stepS = stepS > q.stepMax ? q.stepMax : stepS < -q.stepMax ? -q.stepMax : stepS;
       let pf = cf + stepF,
         ps = cs + stepS;
       const stS = rightOf(h, stAnk[0], stAnk[2]);
       if (side * (ps - stS) < MIN_WIDTH) ps = stS + side * MIN_WIDTH;
+      if (w && this.landNow) {
+        pf = this.landF;
+        ps = this.landS;
+      }
+      this.targetF = pf;
       // The swing ankle's path: from lift-off toward the landing point, lifted mid-step.
       const liftF = fwdOf(h, this.liftX, this.liftZ),
         liftS = rightOf(h, this.liftX, this.liftZ);
-      const blend = phase >= SWING_REACH ? 1 : phase / SWING_REACH;
+      const reach = w && walk ? w.swingReach : SWING_REACH;
+      const blend = phase >= reach ? 1 : phase / reach;
       const af = liftF + (pf - liftF) * blend,
         as = liftS + (ps - liftS) * blend;
       const up = phase < 0.3 ? phase / 0.3 : phase < 0.7 ? 1 : phase < 1 ? (1 - phase) / 0.3 : 0;
@@ -287,6 +339,14 @@ export class CaptureController implements Controller {
       partAxes(s.rot, sw + 1, this.ax);
       t[(sw + 2) * 3 + 2] = -limbPitch(h, this.ax);
       t[(sw + 2) * 3] = -limbRoll(h, this.ax);
+      if (w && walk) {
+        // Swing knee flexion early in the swing, heel first at its end, push-off while the foot is still down.
+        const bend = phase < 0.25 ? phase / 0.25 : phase < 0.6 ? (0.6 - phase) / 0.35 : 0;
+        t[(sw + 1) * 3 + 2] -= w.swingKnee * bend;
+        const heel = phase < 0.5 ? 0 : phase < 0.7 ? (phase - 0.5) / 0.2 : 1;
+        t[(sw + 2) * 3 + 2] += w.heelStrike * heel;
+        if (!this.airborne && phase < w.pushOffShare) t[(sw + 2) * 3 + 2] -= w.pushOff;
+      }
       // Stance leg: the hip servoes the pelvis's lean, roll and heading.
       const lean = q.torsoLean + q.walkLean * want;
       partAxes(s.rot, st, this.ax);
@@ -299,10 +359,17 @@ export class CaptureController implements Controller {
       partAxes(s.rot, st + 1, this.ax);
       const ef = cf - fwdOf(h, stAnk[0], stAnk[2]) - q.comAhead;
       t[(st + 2) * 3 + 2] = -limbPitch(h, this.ax) - q.stanceAnkleKp * this.perTorque * BODY_MASS * g * ef;
+      if (w && walk) {
+        // The stance ankle regulates the speed (toe down when faster than wanted) and pushes off
+        // over the step's last pushOffShare.
+        const late = phase - (1 - w.pushOffShare);
+        const push = late <= 0 ? 0 : late >= w.pushOffShare ? 1 : late / w.pushOffShare;
+        t[(st + 2) * 3 + 2] -= w.ankleSpeed * this.perTorque * BODY_MASS * g * (vf - want) * tc + w.pushOff * push;
+      }
       t[(st + 2) * 3] = -limbRoll(h, this.ax);
     }
     this.upperBody(t);
-    clampTargets(t);
+    clampTargets(t, this.ranges);
     return true;
   }
 
@@ -314,8 +381,51 @@ export class CaptureController implements Controller {
     t[PART.forearmR * 3 + 2] = q.elbow;
   }
 
+  /**
+   * A step's end with the walking genes: timed by its phase (which hurries when the capture point
+   * runs away), ended by a loaded touchdown (contact with the ankle down near its standing height)
+   * past half the step, or at once when the swing foot lands now; a push toward the stance side
+   * (the capture point beyond the stance foot's outer edge) lands the swing foot now, or, if it
+   * has not left the ground yet, ends the step so the outer leg swings.
+   */
+  private stepTransitions(s: Sensors, w: CaptureWalkParams, xiS: number, walk: boolean): void {
+    const contact = this.swing === 0 ? s.contactL : s.contactR;
+    if (!contact) this.airborne = true;
+    const sw = this.swing === 0 ? this.ankL : this.ankR,
+      st = this.swing === 0 ? this.ankR : this.ankL;
+    const h = this.h;
+    const side = this.swing === 0 ? -1 : 1;
+    const beyond = -side * (xiS - rightOf(h, st[0], st[2])) - SOLE.halfWidth;
+    if (!this.landNow && beyond > w.abortMargin) {
+      if (!this.airborne) {
+        this.startStep(s, 1 - this.swing);
+        return;
+      }
+      this.landNow = true;
+      this.landF = fwdOf(h, sw[0], sw[2]);
+      this.landS = rightOf(h, sw[0], sw[2]);
+      if (this.phase < 1) this.phase = 1;
+    }
+    const ground = (sw[1] < st[1] ? sw[1] : st[1]) - ANKLE_HEIGHT;
+    const loaded = contact && this.airborne && sw[1] - ground - ANKLE_HEIGHT <= w.landHeight;
+    // Before its time is up, a touchdown counts only near the landing point (not a foot dragged short of it).
+    const near = this.phase >= 1 || fwdOf(h, sw[0], sw[2]) >= this.targetF - LAND_SHORT;
+    const touchdown = loaded && (this.landNow || (this.phase >= TOUCHDOWN_AFTER && near));
+    if (touchdown || this.phase >= STEP_TIMEOUT) {
+      if (
+        !walk &&
+        insideFeet(h, this.ankL, this.ankR, this.xiF, xiS, 0, 0) &&
+        feetUnderHips(h, this.ankL, this.ankR, this.q.stepWidth)
+      )
+        this.mode = Mode.stand;
+      else this.startStep(s, 1 - this.swing);
+    }
+  }
+
   /** Starts a step of `leg` from the swing ankle's current place. */
   private startStep(s: Sensors, leg: number): void {
+    this.phase = 0;
+    this.landNow = false;
     this.mode = Mode.step;
     this.intF = this.intS = 0;
     this.airborne = false;
@@ -324,97 +434,6 @@ export class CaptureController implements Controller {
     const a = leg === 0 ? this.ankL : this.ankR;
     this.liftX = a[0];
     this.liftZ = a[2];
-    this.stepTime = this.walking(s) ? this.q.walkSwingTime : this.q.swingTime;
-  }
-
-  /**
-   * The first leg of a recovery: the one on the side the capture point runs to sideways (a side
-   * step, not a crossing one), else the one the centre of mass leans away from.
-   */
-  private firstLeg(xiS: number, cs: number): number {
-    const h = this.h;
-    const ms = (rightOf(h, this.ankL[0], this.ankL[2]) + rightOf(h, this.ankR[0], this.ankR[2])) / 2;
-    const d = xiS - ms;
-    if (Math.abs(d) > SOLE.halfWidth) return d > 0 ? 1 : 0;
-    return cs > ms ? 0 : 1;
-  }
-
-  /** Whether (f, s) in the heading frame lies over the feet's bounding box, grown by margin (fore and aft) and side. */
-  private insideFeet(f: number, s: number, margin: number, side: number): boolean {
-    const h = this.h,
-      l = this.ankL,
-      r = this.ankR;
-    const lf = fwdOf(h, l[0], l[2]),
-      rf = fwdOf(h, r[0], r[2]),
-      ls = rightOf(h, l[0], l[2]),
-      rs = rightOf(h, r[0], r[2]);
-    const back = (lf < rf ? lf : rf) - SOLE.heel - margin,
-      front = (lf > rf ? lf : rf) + SOLE.toe + margin;
-    const left = (ls < rs ? ls : rs) - SOLE.halfWidth - side,
-      right = (ls > rs ? ls : rs) + SOLE.halfWidth + side;
-    return f >= back && f <= front && s >= left && s <= right;
-  }
-
-  /** The feet side by side about a step width apart: what standing starts from. */
-  private feetUnderHips(): boolean {
-    const h = this.h,
-      l = this.ankL,
-      r = this.ankR;
-    const w = rightOf(h, r[0], r[2]) - rightOf(h, l[0], l[2]),
-      f = fwdOf(h, r[0], r[2]) - fwdOf(h, l[0], l[2]);
-    const sw = this.q.stepWidth;
-    return w >= UNDER_HIPS.lo * sw && w <= UNDER_HIPS.hi * sw && Math.abs(f) <= UNDER_HIPS.fwd;
-  }
-
-  /** Whether it walks: a wanted speed and the final flag farther than standRadius. */
-  private walking(s: Sensors): boolean {
-    if (!(this.speed > 0)) return false;
-    const z = this.zones[this.leg];
-    const x = z.x - s.pos[PART.pelvis * 3],
-      y = z.z - s.pos[PART.pelvis * 3 + 2];
-    if (this.leg < this.zones.length - 1) return true;
-    return x * x + y * y >= this.standRadius2;
-  }
-
-  /** The heading turns toward the flag it heads for, by at most TURN_RATE per second. */
-  private turn(s: Sensors): void {
-    const z = this.zones[this.leg];
-    let x = z.x - s.pos[PART.pelvis * 3],
-      y = z.z - s.pos[PART.pelvis * 3 + 2];
-    const n = Math.sqrt(x * x + y * y);
-    if (n < 1e-6) return;
-    x /= n;
-    y /= n;
-    const k = TURN_RATE * this.dt;
-    let hx = this.h.hx + k * (x - this.h.hx),
-      hz = this.h.hz + k * (y - this.h.hz);
-    const m = Math.sqrt(hx * hx + hz * hz);
-    if (m < 1e-6) {
-      // Exactly behind: turn a quarter toward the right first.
-      hx = -this.h.hz;
-      hz = this.h.hx;
-    } else {
-      hx /= m;
-      hz /= m;
-    }
-    this.h.hx = hx;
-    this.h.hz = hz;
-  }
-
-  private wantedSpeed(s: Sensors): number {
-    if (this.leg < this.zones.length - 1) return this.speed;
-    const z = this.zones[this.leg];
-    const x = z.x - s.pos[PART.pelvis * 3],
-      y = z.z - s.pos[PART.pelvis * 3 + 2];
-    const d = Math.sqrt(x * x + y * y);
-    return d >= SLOW_RADIUS ? this.speed : (this.speed * d) / SLOW_RADIUS;
-  }
-
-  private nextZone(s: Sensors): void {
-    if (this.leg >= this.zones.length - 1) return;
-    const z = this.zones[this.leg];
-    const x = z.x - s.pos[PART.pelvis * 3],
-      y = z.z - s.pos[PART.pelvis * 3 + 2];
-    if (x * x + y * y < z.radius * z.radius) this.leg++;
+    this.stepTime = this.route.walking(s) ? this.q.walkSwingTime : this.q.swingTime;
   }
 }

@@ -4,14 +4,14 @@
  * by the part's strength (see `partStrengths`), so operators never need to know the physical units.
  *
  * The registry: every entry by name, each in its family's file under encodings/ (keyframe.ts: the
- * open-loop torque, force-torque and motor encodings; gait.ts; balance.ts; capture.ts), what an
- * entry is and the gene layout in encodings/encoding.ts.
+ * open-loop torque, force-torque and motor encodings; gait.ts; balance.ts; capture.ts: capture and
+ * capture-walk), what an entry is and the gene layout in encodings/encoding.ts.
  */
 import { z } from 'zod';
 import type { Rng } from '../util/rng.ts';
 import type { EncodingBaseConfig } from './schema.ts';
 import { balance } from './encodings/balance.ts';
-import { capture } from './encodings/capture.ts';
+import { capture, captureWalk } from './encodings/capture.ts';
 import { geneSize, openLoopGeneAt, openLoopGeneCount, type Encoding, type EncodingTask } from './encodings/encoding.ts';
 import { gait } from './encodings/gait.ts';
 import { forceTorque, motor, torque } from './encodings/keyframe.ts';
@@ -22,10 +22,15 @@ export { keyframeController } from './encodings/keyframe.ts';
 export { partStrengths, type PartStrengths } from './encodings/strengths.ts';
 
 /** Every encoding by its config name (`task.encoding.name`): the task schema, CLI and page list these. */
-export const ENCODINGS = { torque, 'force-torque': forceTorque, motor, gait, balance, capture } satisfies Record<
-  string,
-  { readonly name: string; readonly schema: z.ZodObject }
->;
+export const ENCODINGS = {
+  torque,
+  'force-torque': forceTorque,
+  motor,
+  gait,
+  balance,
+  capture,
+  'capture-walk': captureWalk,
+} satisfies Record<string, { readonly name: string; readonly schema: z.ZodObject }>;
 export type EncodingName = keyof typeof ENCODINGS;
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as [EncodingName, ...EncodingName[]];
 

@@ -1,9 +1,12 @@
 import { PART_COUNT } from '../../body/model.ts';
 import { finite } from '../../validate.ts';
-import { CAPTURE_PARAM_COUNT } from '../capture-params.ts';
-import { CaptureController } from '../capture.ts';
+import { CAPTURE_PARAM_COUNT, captureGenome } from '../capture-params.ts';
+import { CAPTURE_WALK_PARAM_COUNT } from '../capture-walk-params.ts';
+import { CaptureController, type CaptureSettings } from '../capture.ts';
+import type { ControlTask } from '../controller.ts';
 import type { SolverConfig } from '../schema.ts';
 import { defineEncoding } from './encoding.ts';
+import type { Rng } from '../../util/rng.ts';
 import { MOTOR_SOLVER, MOTOR_SOLVER_ITERATIONS } from './solvers.ts';
 
 /**
@@ -18,11 +21,48 @@ import { MOTOR_SOLVER, MOTOR_SOLVER_ITERATIONS } from './solvers.ts';
  */
 const CAPTURE_SOLVER: SolverConfig = { ...MOTOR_SOLVER, pgsIterations: 8, distalArmature: 0.3 };
 
-/** The capture encoding's initial genomes lie within this of the nominal (all-zero) controller. */
+/** The capture encodings' initial genomes lie within this of their centre (capture: the nominal, all-zero controller). */
 const CAPTURE_INIT = 0.25;
-/** Its genome: one gene; the parameters beyond a whole number per part are the gene's header. */
-const CAPTURE_PART_SIZE = Math.floor(CAPTURE_PARAM_COUNT / PART_COUNT);
-const CAPTURE_HEADER = CAPTURE_PARAM_COUNT - CAPTURE_PART_SIZE * PART_COUNT;
+
+/** Both encodings' settings: where it stands and how fast it walks. */
+const SETTINGS = {
+  /** Metres from the final flag within which it stands; absent or 0: it walks on while targetSpeed > 0. */
+  standRadius: finite().min(0).max(1000).optional(),
+  /** The walking speed (m/s) it steps toward the flag at; absent or 0: it stands and steps only to recover. */
+  targetSpeed: finite().min(0).max(3).optional(),
+};
+
+/**
+ * What the two capture encodings share: one gene of `count` parameters (those beyond a whole
+ * number per part are the gene's header), drawn within CAPTURE_INIT of `centre` (null: of 0),
+ * the capture solver, the capture controller.
+ */
+function captureSpec(description: string, count: number, centre: Float32Array | null) {
+  const partSize = Math.floor(count / PART_COUNT),
+    header = count - partSize * PART_COUNT;
+  const draw = (rng: Rng, i: number) =>
+    centre ? centre[i] + rng.range(-CAPTURE_INIT, CAPTURE_INIT) : rng.range(-CAPTURE_INIT, CAPTURE_INIT);
+  return {
+    description,
+    headerSize: header,
+    partSize,
+    usesForces: false,
+    usesMotors: true,
+    randomGene(rng: Rng, genome: Float32Array, gene: number) {
+      for (let i = 0; i < count; i++) genome[gene * count + i] = draw(rng, i);
+    },
+    randomPart(rng: Rng, genome: Float32Array, gene: number, part: number) {
+      const at = header + part * partSize;
+      for (let i = 0; i < partSize; i++) genome[gene * count + at + i] = draw(rng, at + i);
+    },
+    solverIterations: MOTOR_SOLVER_ITERATIONS,
+    solver: CAPTURE_SOLVER,
+    ga: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
+    steerable: true,
+    genes: () => 1,
+    controller: (genome: Float32Array, task: ControlTask<CaptureSettings>) => new CaptureController(genome, task),
+  };
+}
 
 /**
  * Capture-point standing and stepping (core/control/capture.ts): one gene of CAPTURE_PARAM_COUNT
@@ -31,32 +71,44 @@ const CAPTURE_HEADER = CAPTURE_PARAM_COUNT - CAPTURE_PART_SIZE * PART_COUNT;
  */
 export const capture = defineEncoding(
   'capture',
-  {
-    /** Metres from the final flag within which it stands; absent or 0: it walks on while targetSpeed > 0. */
-    standRadius: finite().min(0).max(1000).optional(),
-    /** The walking speed (m/s) it steps toward the flag at; absent or 0: it stands and steps only to recover. */
-    targetSpeed: finite().min(0).max(3).optional(),
-  },
-  {
-    description:
-      'capture-point controller: ankle and hip strategy standing, recovery and walking steps placed from the capture point (closed loop)',
-    headerSize: CAPTURE_HEADER,
-    partSize: CAPTURE_PART_SIZE,
-    usesForces: false,
-    usesMotors: true,
-    randomGene(rng, genome, gene) {
-      for (let i = 0; i < CAPTURE_PARAM_COUNT; i++)
-        genome[gene * CAPTURE_PARAM_COUNT + i] = rng.range(-CAPTURE_INIT, CAPTURE_INIT);
-    },
-    randomPart(rng, genome, gene, part) {
-      const at = gene * CAPTURE_PARAM_COUNT + CAPTURE_HEADER + part * CAPTURE_PART_SIZE;
-      for (let i = 0; i < CAPTURE_PART_SIZE; i++) genome[at + i] = rng.range(-CAPTURE_INIT, CAPTURE_INIT);
-    },
-    solverIterations: MOTOR_SOLVER_ITERATIONS,
-    solver: CAPTURE_SOLVER,
-    ga: { elitism: 4, mutation: { kind: 'gaussian', rate: 1, sigma: 0.08 } },
-    steerable: true,
-    genes: () => 1,
-    controller: (genome, task) => new CaptureController(genome, task),
-  },
+  SETTINGS,
+  captureSpec(
+    'capture-point controller: ankle and hip strategy standing, recovery and walking steps placed from the capture point (closed loop)',
+    CAPTURE_PARAM_COUNT,
+    null,
+  ),
+);
+
+/** The capture-walk genome: the capture genes, then the walking genes (capture-walk-params.ts). */
+const WALK_COUNT = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT;
+
+/**
+ * Where its random genomes are drawn around (within CAPTURE_INIT): the nominal controller with the
+ * pelvis held upright while walking (torsoLean 0, walkLean 0.02 rad per m/s instead of 0.02 and
+ * 0.08). Leaning into the walk spends the hip's 0.5 rad of extension: after a push from behind the
+ * stance hip reached its limit and the trailing leg pulled the pelvis into a dive (pushed 250 N at
+ * 6 s from 8 directions while walking: up in 2 of 8 leaning, 4 upright; docs/walking.md).
+ */
+const WALK_CENTRE: Float32Array = (() => {
+  const c = new Float32Array(WALK_COUNT);
+  c.set(captureGenome({ torsoLean: 0, walkLean: 0.02 }));
+  return c;
+})();
+
+/**
+ * The capture controller with its walking genes (core/control/capture-walk-params.ts): the same
+ * controller and settings as `capture`, one gene of its 25 parameters followed by the walking
+ * ones (speed ramp, stance ankle speed regulation, push-off, heel strike, swing knee flexion,
+ * step timing that hurries when the capture point runs away, a swing foot that lands at once
+ * when pushed toward the stance side, touchdown gating). The `capture` encoding's files are not
+ * this layout and keep their behaviour; all zero is again the hand-set controller.
+ */
+export const captureWalk = defineEncoding(
+  'capture-walk',
+  SETTINGS,
+  captureSpec(
+    'capture-point controller with walking genes: speed ramp, stance ankle on speed, push-off, heel strike, swing knee, step timing and landing from the capture point (closed loop)',
+    WALK_COUNT,
+    WALK_CENTRE,
+  ),
 );

@@ -1,0 +1,90 @@
+/**
+ * The capture controller's route (core/control/capture.ts): the flags it walks through, the
+ * wanted speed, whether it walks or stands, and the desired heading turning toward the next flag
+ * at a bounded rate (the heading frame its feedback is measured in: a push does not turn it).
+ * Only + - * / and sqrt.
+ */
+import type { Sensors, Zone } from './controller.ts';
+import { PART } from '../body/model.ts';
+import type { Heading } from './frames.ts';
+
+/** The heading turns toward the flag at most this fast (rad/s, as a share of the unit vector per second). */
+const TURN_RATE = 1.0;
+/** Within this many metres of the final flag the wanted speed falls linearly to 0. */
+const SLOW_RADIUS = 1.0;
+
+export class FlagRoute {
+  private zones: Zone[];
+  /** The flag it heads for (index into zones). */
+  leg = 0;
+  /** The wanted walking speed (m/s); 0: it stands. */
+  speed: number;
+  private readonly standRadius2: number;
+
+  constructor(zones: Zone[], speed: number, standRadius: number) {
+    this.zones = zones;
+    this.speed = speed;
+    this.standRadius2 = standRadius * standRadius;
+  }
+
+  /** Play mode: a new single flag (the last flag's radius), and from now on this one. */
+  retarget(x: number, z: number): void {
+    const last = this.zones[this.zones.length - 1];
+    this.zones = [{ x, z, radius: last.radius }];
+    this.leg = 0;
+  }
+
+  /** Moves on to the next flag once the pelvis is inside the current one (not past the last). */
+  nextZone(s: Sensors): void {
+    if (this.leg >= this.zones.length - 1) return;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    if (x * x + y * y < z.radius * z.radius) this.leg++;
+  }
+
+  /** Whether it walks: a wanted speed and the final flag farther than standRadius. */
+  walking(s: Sensors): boolean {
+    if (!(this.speed > 0)) return false;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    if (this.leg < this.zones.length - 1) return true;
+    return x * x + y * y >= this.standRadius2;
+  }
+
+  /** The heading h turns toward the flag it heads for, by at most TURN_RATE per second (dt seconds a call). */
+  turn(s: Sensors, h: Heading, dt: number): void {
+    const z = this.zones[this.leg];
+    let x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const n = Math.sqrt(x * x + y * y);
+    if (n < 1e-6) return;
+    x /= n;
+    y /= n;
+    const k = TURN_RATE * dt;
+    let hx = h.hx + k * (x - h.hx),
+      hz = h.hz + k * (y - h.hz);
+    const m = Math.sqrt(hx * hx + hz * hz);
+    if (m < 1e-6) {
+      // Exactly behind: turn a quarter toward the right first.
+      hx = -h.hz;
+      hz = h.hx;
+    } else {
+      hx /= m;
+      hz /= m;
+    }
+    h.hx = hx;
+    h.hz = hz;
+  }
+
+  /** The wanted speed: the set speed, falling linearly to 0 over the last SLOW_RADIUS metres to the final flag. */
+  wantedSpeed(s: Sensors): number {
+    if (this.leg < this.zones.length - 1) return this.speed;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const d = Math.sqrt(x * x + y * y);
+    return d >= SLOW_RADIUS ? this.speed : (this.speed * d) / SLOW_RADIUS;
+  }
+}

@@ -1,0 +1,49 @@
+/**
+ * Where the feet are, for the capture controller's transitions (core/control/capture.ts): whether
+ * a point (the capture point) lies over the feet, whether the feet stand under the hips, and which
+ * leg a recovery steps with. Points and ankles in the heading frame h (frames.ts); ankles are
+ * world positions (x, y, z).
+ */
+import { fwdOf, rightOf, SOLE, type Heading } from './frames.ts';
+
+/** Feet under the hips: side to side within these multiples of stepWidth, and this close front to back (m). */
+const UNDER_HIPS = { lo: 0.5, hi: 1.7, fwd: 0.15 } as const;
+
+/**
+ * The first leg of a recovery (0 left, 1 right): the one on the side the capture point runs to
+ * sideways (a side step, not a crossing one), else the one the centre of mass (cs) leans away from.
+ */
+export function firstLeg(h: Heading, l: Float64Array, r: Float64Array, xiS: number, cs: number): number {
+  const ms = (rightOf(h, l[0], l[2]) + rightOf(h, r[0], r[2])) / 2;
+  const d = xiS - ms;
+  if (Math.abs(d) > SOLE.halfWidth) return d > 0 ? 1 : 0;
+  return cs > ms ? 0 : 1;
+}
+
+/** Whether (f, s) lies over the feet's bounding box, grown by margin (fore and aft) and side. */
+export function insideFeet(
+  h: Heading,
+  l: Float64Array,
+  r: Float64Array,
+  f: number,
+  s: number,
+  margin: number,
+  side: number,
+): boolean {
+  const lf = fwdOf(h, l[0], l[2]),
+    rf = fwdOf(h, r[0], r[2]),
+    ls = rightOf(h, l[0], l[2]),
+    rs = rightOf(h, r[0], r[2]);
+  const back = (lf < rf ? lf : rf) - SOLE.heel - margin,
+    front = (lf > rf ? lf : rf) + SOLE.toe + margin;
+  const left = (ls < rs ? ls : rs) - SOLE.halfWidth - side,
+    right = (ls > rs ? ls : rs) + SOLE.halfWidth + side;
+  return f >= back && f <= front && s >= left && s <= right;
+}
+
+/** The feet side by side about a step width apart: what standing starts from. */
+export function feetUnderHips(h: Heading, l: Float64Array, r: Float64Array, stepWidth: number): boolean {
+  const w = rightOf(h, r[0], r[2]) - rightOf(h, l[0], l[2]),
+    f = fwdOf(h, r[0], r[2]) - fwdOf(h, l[0], l[2]);
+  return w >= UNDER_HIPS.lo * stepWidth && w <= UNDER_HIPS.hi * stepWidth && Math.abs(f) <= UNDER_HIPS.fwd;
+}
