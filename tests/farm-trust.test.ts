@@ -129,6 +129,13 @@ async function localRun(seed: number, generations: number): Promise<RunFile> {
   return locals.get(key)!;
 }
 
+/** What a farm run did, for the log: refusals, generations redone, the checks' cost. */
+function said(what: string, farm: RunFile, stdout: string): void {
+  console.log(
+    `${what}: refused ${JSON.stringify((farm.refusedWorkers ?? []).map((x) => `${x.worker} ${x.kind} g${x.generation}`))}, redone ${JSON.stringify(farm.redone ?? [])}; ${stdout.match(/^checks: .*$/m)?.[0]}; equal to the local run`,
+  );
+}
+
 function expectSameRun(farm: RunFile, local: RunFile): void {
   expect(farm.generations.length).toBe(local.generations.length);
   farm.generations.forEach((g, i) => {
@@ -176,6 +183,7 @@ describe('a farm no single worker can stop or fool', () => {
       [BAD, 'incompatible'],
       ['old-host:7', 'incompatible'],
     ]);
+    said('(a)', farm, r.stdout);
   }, 900_000);
 
   it('(b) a worker returning malformed results (results: []) is refused; the run equals the local run', async () => {
@@ -191,12 +199,14 @@ describe('a farm no single worker can stop or fool', () => {
     const farm = load(file);
     expectSameRun(farm, local);
     expect(farm.refusedWorkers).toEqual([expect.objectContaining({ worker: BAD, kind: 'malformed', generation: 0 })]);
+    said('(b)', farm, r.stdout);
   }, 900_000);
 
   // The liar lies from generation 3 on; 8 generations give it five in which a lie of its can be
   // kept and caught (with 5, seed 3 was caught in its last one only, or not at all).
   const LIAR_GENERATIONS = 8;
   for (const seed of [1, 2, 3]) {
+    let tries = 0;
     // Which jobs the liar takes depends on the two workers' timing, so it can happen that none of
     // its lies is kept or sampled before the run ends while one still swayed selection: then the
     // file differs from the local run although nothing was done wrong. More generations and two
@@ -205,6 +215,7 @@ describe('a farm no single worker can stop or fool', () => {
       `(c) the plausible liar, seed ${seed}: caught by the kept-result checks, its generations redone; the run equals the local run`,
       { retry: 2, timeout: 900_000 },
       async () => {
+        tries++;
         // A failed try's workers and queue are cleared before the next one.
         await Promise.all(fakes.splice(0).map((w) => w.close(true)));
         await Promise.all(procs.splice(0).map((w) => kill(w)));
@@ -236,9 +247,7 @@ describe('a farm no single worker can stop or fool', () => {
         // Whether the liar answered a kept result depends on which jobs it took; when it did, the
         // generations from its first use on were redone.
         for (const x of farm.redone ?? []) expect(x.worker).toBe(BAD);
-        console.log(
-          `seed ${seed}: refused ${JSON.stringify(farm.refusedWorkers ?? [])}, redone ${JSON.stringify(farm.redone ?? [])}; ${r.stdout.match(/^checks: .*$/m)?.[0]}`,
-        );
+        said(`(c) seed ${seed}, try ${tries}`, farm, r.stdout);
       },
     );
   }
