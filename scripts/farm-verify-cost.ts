@@ -13,6 +13,7 @@ import { join } from 'node:path';
 import { loadavg } from 'node:os';
 import { parseRunFile, type RunFile } from '../src/core/runfile/index.ts';
 import { keptResults } from '../src/farm/trust.ts';
+import { episodePlan } from '../src/farm/job-layout.ts';
 import { mergeBest } from '../src/core/runfile/best.ts';
 import { rebuildGeneration } from '../src/core/runfile/rebuild.ts';
 import { cli, kill, startRedis, startWorkerProcess, tempDir } from './lib/processes.ts';
@@ -71,10 +72,23 @@ const RUN = [
   '--quiet',
 ];
 
-/** The kept results of every generation of a finished run (as the coordinator chose them) and their steps. */
-function keptCost(run: RunFile): { results: number; steps: number; simulated: number; episodes: number } {
+/**
+ * The kept results of every generation of a finished run (as the coordinator chose them) and
+ * their steps. With scenarios a candidate is several results (its episodes: the first scenario,
+ * and every later one if it passed the gate), each checked: `results` counts episodes.
+ */
+function keptCost(run: RunFile): {
+  candidates: number;
+  results: number;
+  steps: number;
+  simulated: number;
+  episodes: number;
+} {
   const replay: RunFile = { ...run, generations: [], best: [] };
-  let results = 0,
+  const plan = episodePlan(run.config.task);
+  const first = run.config.task.scenarios?.[0]?.name;
+  let candidates = 0,
+    results = 0,
     steps = 0,
     simulated = 0,
     episodes = 0;
@@ -85,10 +99,14 @@ function keptCost(run: RunFile): { results: number; steps: number; simulated: nu
       k,
       todo.map((i) => g.fitness[i]),
     );
-    results += kept.length;
-    for (const j of kept) steps += g.steps![todo[j]];
+    const units = (i: number) => (first === undefined ? 1 : 1 + plan.later(g.scenarioFitness![first][i]).length);
+    candidates += kept.length;
+    for (const j of kept) {
+      steps += g.steps![todo[j]];
+      results += units(todo[j]);
+    }
     for (const i of todo) simulated += g.steps![i];
-    episodes += todo.length;
+    for (const i of todo) episodes += units(i);
     replay.generations.push(g);
     replay.best = mergeBest(
       replay.best,
@@ -96,7 +114,7 @@ function keptCost(run: RunFile): { results: number; steps: number; simulated: nu
       rebuildGeneration(run, k).map((c) => c.genome),
     );
   });
-  return { results, steps, simulated, episodes };
+  return { candidates, results, steps, simulated, episodes };
 }
 
 const pct = (a: number, b: number) => `${((100 * a) / Math.max(b, 1)).toFixed(1)} %`;
@@ -134,7 +152,7 @@ try {
       const checkedSteps = Math.round((Number(m[2]) / 100) * k.simulated);
       line =
         `seed ${seed}: ${run.generations.length} generations, ${k.episodes} episodes simulated (${k.simulated} steps); ` +
-        `checks ${total} results, ${m[2]} %: kept ${k.results} (${k.steps} steps, ${pct(k.steps, k.simulated)}), ` +
+        `checks ${total} results, ${m[2]} %: kept ${k.results}${k.results !== k.candidates ? ` (episodes of ${k.candidates} candidates)` : ''} (${k.steps} steps, ${pct(k.steps, k.simulated)}), ` +
         `the rest ${total - k.results} (~${Math.max(0, checkedSteps - k.steps)} steps, ~${pct(Math.max(0, checkedSteps - k.steps), k.simulated)})` +
         `${run.refusedWorkers?.length ? `; refused ${run.refusedWorkers.map((x) => x.worker).join(', ')}` : ''}`;
     }
