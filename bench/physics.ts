@@ -47,6 +47,18 @@ const SETUPS: Array<{ key: string; label: string; over: object }> = [
   { key: 'torque', label: 'torque (reach)', over: { preset: 'reach', encoding: { name: 'torque' } } },
   { key: 'force-torque', label: 'force-torque (reach)', over: { preset: 'reach', encoding: { name: 'force-torque' } } },
   { key: 'gait', label: 'gait (stand-balance)', over: { preset: 'stand-balance' } },
+  // The capture controller at its own solver (4 x 8 PGS, armature 0.3: what stops the feet
+  // creeping) and at the balance encoding's (4 x 2 PGS, armature 0.02), which it was built to
+  // leave: its random genomes stand at their own and fall within about 2 s at the balance one.
+  { key: 'capture', label: 'capture (reach)', over: { preset: 'reach' } },
+  {
+    key: 'capture-old-solver',
+    label: "capture (reach) at the balance encoding's solver",
+    over: {
+      preset: 'reach',
+      solver: { pgsIterations: 2, predictionDistance: 0.1, distalArmature: 0.02, motorDamping: 0.12 },
+    },
+  },
 ];
 export const SETUP_KEYS = SETUPS.map((s) => s.key);
 
