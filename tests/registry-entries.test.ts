@@ -28,7 +28,8 @@ describe('encoding entries', () => {
     expect(own('balance')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
     for (const n of ENCODING_NAMES.filter((x) => x !== 'gait')) expect(own(n)).not.toContain('gait');
     expect(own('capture')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
-    for (const n of ENCODING_NAMES.filter((x) => x !== 'balance' && x !== 'capture'))
+    expect(own('capture-walk')).toEqual(own('capture'));
+    for (const n of ENCODING_NAMES.filter((x) => x !== 'balance' && x !== 'capture' && x !== 'capture-walk'))
       expect(own(n)).not.toContain('standRadius');
   });
 
