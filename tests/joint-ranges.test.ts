@@ -114,3 +114,28 @@ describe('body setting given: the hips reach the new limit', () => {
       if (i !== PART.thighL * 3 && i !== PART.thighR * 3) expect(t[i]).toBe(t0[i]);
   });
 });
+
+describe("the capture controller's targets follow the task's range", () => {
+  /** The largest outward (abduction) target either hip is given in a stand pushed hard to its right. */
+  function widestStep(body: TaskConfig['body']): number {
+    const task: TaskConfig = {
+      ...resolveTask({ preset: 'stand-still', episodeSeconds: 5 }),
+      scenarios: undefined,
+      aggregate: undefined,
+      scenarioGate: undefined,
+      pushes: [{ at: 2, part: 'pelvis', force: { x: 0, y: 0, z: 250 }, seconds: 0.2 }],
+      ...(body ? { body } : {}),
+    };
+    const r = evaluate(new Float32Array(25), task, engine, { record: true });
+    const t = r.motorTargets!;
+    let widest = 0;
+    for (let f = 0; f < t.length / (PART_COUNT * 3); f++)
+      widest = Math.max(widest, t[f * PART_COUNT * 3 + PART.thighL * 3], -t[f * PART_COUNT * 3 + PART.thighR * 3]);
+    return widest;
+  }
+
+  it('the nominal stand pushed 250 N sideways asks for the whole range: 0.7 rad in the model, 0.79 with the setting', () => {
+    expect(widestStep(undefined)).toBe(Math.fround(0.7));
+    expect(widestStep({ hipAbduction: 0.79 })).toBe(Math.fround(0.79));
+  });
+});
