@@ -18,6 +18,7 @@ import { ScenarioDecor } from './scenario/decor.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
 import { standingPose } from './model/standing.ts';
+import { frameCount } from '../core/body/pose.ts';
 import {
   acrossExtent,
   heading,
@@ -31,8 +32,9 @@ import {
 
 const COLOR_BEST = new THREE.Color(0xffc83d);
 const COLOR_ELITE = new THREE.Color(0x6fdc7a);
-const COLOR_SELECTED_RING = 0xffffff;
-const COLOR_SELECTED_OUTLINE = new THREE.Color(0xffffff);
+const COLOR_SELECTED_RING = 0xff4fd8;
+const COLOR_SELECTED_OUTLINE = new THREE.Color(0xff4fd8);
+const COLOR_GHOST = new THREE.Color(0xdfe8ff);
 /** Lowest angle (radians above the ground) the camera looks down at lanes and grids from, when it frames them. */
 const MIN_ELEVATION = (38 * Math.PI) / 180;
 
@@ -92,6 +94,19 @@ export class LiveView {
   private relayout = true;
   /** Ground radius last framed by the camera (0: frame on the next layout). */
   private framedRadius = 0;
+  /**
+   * The ghost (the "Ghost" toggle, index.html #show-ghost): the best of the generation shown before
+   * this one, translucent, in the best's lane and on the same clock. `lastBest`: the shown
+   * generation's best recording as last seen (it becomes the ghost when the next one is shown).
+   */
+  private ghostOn = false;
+  private ghostMeshes: RagdollMeshes | null = null;
+  private ghost: { poses: Float32Array; frames: number; generation: number } | null = null;
+  private lastBest: { poses: Float32Array; generation: number } | null = null;
+  /** The run the ghost's generations belong to. */
+  private ghostRun: unknown = null;
+  private readonly ghostLabel: HTMLSpanElement;
+  private readonly ghostSample = { a: 0, b: 0, alpha: 0 };
   /** Per slot, how far its recording strays across the heading (lanes widen for it), and the recording it was measured on. */
   private extents: (Extent | null)[] = [];
   private extentOf: (Float32Array | null)[] = [];
@@ -108,6 +123,14 @@ export class LiveView {
     this.labels.setAttribute('aria-hidden', 'true');
     this.labels.hidden = true;
     canvas.after(this.labels);
+    this.ghostLabel = canvas.ownerDocument.createElement('span');
+    this.ghostLabel.className = 'ragdoll-ghost-label';
+    this.ghostLabel.dataset.testid = 'ghost-label';
+    this.ghostLabel.setAttribute('aria-hidden', 'true');
+    this.ghostLabel.hidden = true;
+    this.labels.after(this.ghostLabel);
+    const toggle = canvas.ownerDocument.getElementById('show-ghost') as HTMLInputElement | null;
+    toggle?.addEventListener('change', () => this.setGhost(toggle.checked));
     // The replay borrows this renderer (and its canvas) while it is open.
     sharedGl.renderer ??= this.stage.renderer;
     this.rig = new CameraRig(this.stage.camera, canvas);
@@ -221,6 +244,22 @@ export class LiveView {
     this.selected = slot;
     this.shownVersion = -1; // re-colour (selection ring) on the next frame
     this.dirty = true;
+    this.markSelection();
+  }
+
+  /**
+   * The generation on screen and the selected candidate (-1: none) with what it is, on the canvas
+   * (data-generation, data-selected, data-selected-kind): one read gives both, as the view has them
+   * (the text over the scene follows only once a frame is drawn). For tests.
+   */
+  private markSelection(): void {
+    const s = this.shownRef,
+      d = this.canvas.dataset;
+    const slot = this.selected;
+    const on = s && slot >= 0 && slot < s.candidate.length;
+    d.generation = s && s.kind !== 'none' ? String(s.generation) : '-1';
+    d.selected = on ? String(s.candidate[slot]) : '-1';
+    d.selectedKind = on ? (slot === s.bestSlot ? 'best' : s.elite[slot] ? 'elite' : 'child') : '';
   }
 
   /**
@@ -279,6 +318,10 @@ export class LiveView {
       }
     }
     meshes.commit();
+    // The best's recording as it stands: the ghost of the next generation shown.
+    if (shown.kind === 'generation' && shown.bestSlot >= 0 && pb.tracks[shown.bestSlot])
+      this.lastBest = { poses: pb.tracks[shown.bestSlot]!, generation: shown.generation };
+    if (this.ghostOn || this.ghostMeshes) this.drawGhost(shown);
 
     const focus = this.focusSlot;
     const pel = meshes.pelvisPositions;
@@ -306,6 +349,54 @@ export class LiveView {
     const drew = this.render();
     if (drew) this.placeLabels(shown);
     return drew;
+  }
+
+  /** The previous best as a translucent ghost (the view's "Ghost" toggle). */
+  setGhost(on: boolean): void {
+    this.ghostOn = on;
+    if (on) this.ghostMeshes ??= new RagdollMeshes(this.stage.scene, 1, { ghost: true });
+    if (this.ghostMeshes) {
+      this.ghostMeshes.setVisibleCount(on ? 1 : 0);
+      this.ghostMeshes.setColor(0, COLOR_GHOST);
+    }
+    if (!on) this.ghostLabel.hidden = true;
+    this.dirty = true;
+  }
+
+  /** The generation the ghost comes from (-1: none drawn). For tests. */
+  get ghostGeneration(): number {
+    return this.ghostOn && this.ghost && !this.ghostLabel.hidden ? this.ghost.generation : -1;
+  }
+
+  /** Draws the ghost in the best's lane at the clock's frame (its last frame once its episode ended). */
+  private drawGhost(shown: Shown): void {
+    const gm = this.ghostMeshes;
+    if (!gm) return;
+    const g = this.ghost;
+    const pb = this.controller.playback;
+    const best = shown.bestSlot;
+    if (!this.ghostOn || !g || shown.kind !== 'generation' || g.generation >= shown.generation || best < 0) {
+      gm.hide(0);
+      gm.commit();
+      this.ghostLabel.hidden = true;
+      return;
+    }
+    const at = this.ghostSample;
+    const last = g.frames - 1;
+    at.a = Math.min(pb.frame, last);
+    at.b = Math.min(at.a + 1, last);
+    at.alpha = at.a < last && pb.sample(best, this.sample) ? this.sample.alpha : 0;
+    const off = this.offsets;
+    gm.writePose(0, g.poses, at.a, at.b, at.alpha, off[best * 2] ?? 0, off[best * 2 + 1] ?? 0);
+    gm.commit();
+    const p = gm.pelvisPositions;
+    this.scratchV.set(p[0], p[1] + 1.05, p[2]).project(this.stage.camera);
+    const text = `ghost: best of generation ${g.generation}`;
+    if (this.ghostLabel.textContent !== text) this.ghostLabel.textContent = text;
+    const w = this.canvas.clientWidth,
+      h = this.canvas.clientHeight;
+    this.ghostLabel.style.transform = `translate(${(((this.scratchV.x + 1) / 2) * w).toFixed(1)}px, ${(((1 - this.scratchV.y) / 2) * h).toFixed(1)}px) translate(-50%, -100%)`;
+    this.ghostLabel.hidden = this.scratchV.z > 1;
   }
 
   /** Candidate numbers over the ragdolls (the view's "Numbers" toggle). */
@@ -392,7 +483,10 @@ export class LiveView {
       this.meshes.setDrawnSlots(visible);
       this.drawn.fill(0);
     }
-    if (this.selected >= 0 && !visible.includes(this.selected)) this.selected = -1;
+    if (this.selected >= 0 && !visible.includes(this.selected)) {
+      this.selected = -1;
+      this.markSelection();
+    }
     const task = shown.task ?? (this.zonesTask as TaskConfig | null);
     const head = task ? heading(task.start, task.target) : { x: 1, z: 0 };
     if (this.offsets.length < n * 2) this.offsets = new Float32Array(n * 2);
@@ -450,8 +544,21 @@ export class LiveView {
         : -1;
     this.shownRef = shown;
     this.selected = line >= 0 ? shown.candidate.indexOf(line) : -1;
+    // The best of the generation shown before becomes the ghost (a new run starts without one).
+    if (this.controller.run !== this.ghostRun) {
+      this.ghostRun = this.controller.run;
+      this.lastBest = this.ghost = null;
+    }
+    const lb = this.lastBest;
+    this.ghost =
+      lb && shown.kind === 'generation' && lb.generation < shown.generation
+        ? { poses: lb.poses, frames: frameCount(lb.poses), generation: lb.generation }
+        : shown.kind === 'generation' && this.ghost && this.ghost.generation < shown.generation
+          ? this.ghost
+          : null;
     this.extents = [];
     this.extentOf = [];
+    this.markSelection();
     const n = shown.candidate.length;
     this.meshes.setVisibleCount(n);
     this.visible = [];
@@ -467,7 +574,7 @@ export class LiveView {
     }
   }
 
-  /** Outlines: the elites green, the selected candidate white (a clear mark, besides the ring under it). */
+  /** Outlines: the elites green, the selected candidate magenta (unlike any body colour; the ring under it too). */
   private outlineShown(shown: Shown): void {
     const slots = shown.elite.flatMap((e, i) => (e && shown.kind === 'generation' ? [i] : []));
     const sel = this.selected;
@@ -478,6 +585,7 @@ export class LiveView {
   private recolor(shown: Shown): void {
     this.shownVersion = shown.version;
     this.outlineShown(shown);
+    this.markSelection();
     for (let i = 0; i < shown.candidate.length; i++) {
       const c = i === shown.bestSlot ? COLOR_BEST : shown.elite[i] ? COLOR_ELITE : baseColor(i, this.scratchColor);
       this.meshes.setColor(i, c);

@@ -87,13 +87,22 @@ export class RagdollMeshes {
   /** Pelvis position per slot (xyz), as last drawn: what the follow camera tracks. */
   private pelvisBuf = new Float32Array(0);
   private readonly root = new THREE.Group();
-  private readonly material = new THREE.MeshStandardMaterial({ color: 0xffffff, roughness: 0.55, metalness: 0.05 });
+  private readonly material: THREE.MeshStandardMaterial;
+  /** A translucent figure that casts no shadow (the live view's ghost of the previous best). */
+  private readonly ghost: boolean;
   /** White: each outline instance has its own colour (an elite's green, the selected one's white). */
   private readonly outlineMaterial = new THREE.MeshBasicMaterial({ color: 0xffffff, side: THREE.BackSide });
   /** An outlined slot's own colour (undefined: the elites' green). */
   private outlineColorOf: (slot: number) => THREE.Color | undefined = () => undefined;
 
-  constructor(scene: THREE.Scene, capacity: number) {
+  constructor(scene: THREE.Scene, capacity: number, opts: { ghost?: boolean } = {}) {
+    this.ghost = opts.ghost === true;
+    this.material = new THREE.MeshStandardMaterial({
+      color: 0xffffff,
+      roughness: 0.55,
+      metalness: 0.05,
+      ...(this.ghost ? { transparent: true, opacity: 0.35, depthWrite: false } : {}),
+    });
     scene.add(this.root);
     this.ensureCapacity(capacity);
   }
@@ -129,8 +138,8 @@ export class RagdollMeshes {
       });
       const mesh = new THREE.InstancedMesh(geometry, this.material, n * parts.length);
       mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
-      mesh.castShadow = true;
-      mesh.receiveShadow = true;
+      mesh.castShadow = !this.ghost;
+      mesh.receiveShadow = !this.ghost;
       // Instances move far from where a bounding sphere was last computed: never cull.
       mesh.frustumCulled = false;
       mesh.count = 0;

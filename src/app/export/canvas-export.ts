@@ -143,3 +143,54 @@ export function slug(text: string): string {
       .slice(0, 60) || 'ragdoll'
   );
 }
+
+/**
+ * Records `canvas` as WebM from now until `stop` aborts (then it resolves with what was recorded)
+ * or `maxSeconds` have passed: for a view with no end, such as play mode. `cancel` aborting
+ * rejects with an AbortError and keeps nothing. `progress` gets the seconds recorded, a few
+ * times a second. Real time: the video lasts as long as it was recorded.
+ */
+export function recordLiveWebm(
+  canvas: HTMLCanvasElement,
+  opts: { stop: AbortSignal; cancel?: AbortSignal; maxSeconds?: number; fps?: number; progress?(s: number): void },
+): Promise<Blob> {
+  const type = webmType(canvas);
+  if (!type)
+    return Promise.reject(new Error('this browser cannot record a video of the view (no MediaRecorder for WebM)'));
+  const stream = canvas.captureStream(opts.fps ?? 30);
+  const recorder = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 5_000_000 });
+  const chunks: Blob[] = [];
+  const max = opts.maxSeconds ?? 120;
+  return new Promise<Blob>((resolve, reject) => {
+    let cancelled = false;
+    const t0 = performance.now();
+    const timer = window.setInterval(() => {
+      const s = (performance.now() - t0) / 1000;
+      opts.progress?.(s);
+      if (s >= max && recorder.state === 'recording') recorder.stop();
+    }, 250);
+    const finish = () => {
+      clearInterval(timer);
+      for (const t of stream.getTracks()) t.stop();
+    };
+    recorder.ondataavailable = (e) => {
+      if (e.data.size > 0) chunks.push(e.data);
+    };
+    recorder.onstop = () => {
+      finish();
+      if (cancelled) reject(new DOMException('the recording was cancelled', 'AbortError'));
+      else resolve(new Blob(chunks, { type: 'video/webm' }));
+    };
+    recorder.onerror = (e) => {
+      finish();
+      reject(new Error(`the browser stopped the recording: ${String((e as ErrorEvent).message ?? e.type)}`));
+    };
+    const end = (cancel: boolean) => {
+      cancelled ||= cancel;
+      if (recorder.state !== 'inactive') recorder.stop();
+    };
+    opts.stop.addEventListener('abort', () => end(false), { once: true });
+    opts.cancel?.addEventListener('abort', () => end(true), { once: true });
+    recorder.start(500);
+  });
+}

@@ -38,6 +38,8 @@ export class PlayPanel {
   readonly slow: HTMLElement;
   readonly error: HTMLElement;
   readonly noView: HTMLElement;
+  /** The export buttons' row (export/play-export.ts fills it). */
+  readonly tools: HTMLElement;
   private readonly title: HTMLElement;
   private readonly newtons: HTMLInputElement;
   private readonly seconds: HTMLInputElement;
@@ -159,6 +161,7 @@ export class PlayPanel {
         this.speedOut,
       ),
       row(reset, flagBack),
+      (this.tools = h(d, 'div', { class: 'play-row play-tools' })),
       this.help(),
     );
     this.stage = h(d, 'div', { class: 'replay-stage' });

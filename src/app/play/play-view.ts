@@ -26,6 +26,7 @@ import { MAX_DRAG_NEWTONS, PlayPanel, type PushSide } from './play-panel.ts';
 import { PlayScene } from './play-scene.ts';
 import { LiveWalker, type PlayRequest } from './live-walker.ts';
 import { heading } from './pick.ts';
+import { mountPlayExport, type PlayExport } from '../export/play-export.ts';
 import './play.css';
 
 export type { PlayRequest } from './live-walker.ts';
@@ -49,6 +50,8 @@ export class PlayView implements InputTarget {
   resets = 0;
   private lastSteer = 0;
   private infoTimer = 0;
+  /** Save picture / Record video (export/play-export.ts). */
+  private readonly exporter: PlayExport;
 
   constructor(
     private readonly doc: Document,
@@ -74,6 +77,11 @@ export class PlayView implements InputTarget {
       onError: (m) => this.panel.fail(m),
     });
     this.input = new PlayInput(this);
+    this.exporter = mountPlayExport(doc, this.panel.tools, {
+      canvas: () => this.scene?.canvas ?? null,
+      label: () => this.req?.label ?? 'walker',
+      seconds: () => (this.frameData && this.task ? this.frameData.step / this.task.stepHz : 0),
+    });
     installPlayHook(this);
   }
 
@@ -122,6 +130,7 @@ export class PlayView implements InputTarget {
     this.panel.open(req.label, scenarioNames(req.task), scenario);
     this.doc.defaultView?.addEventListener('keydown', this.input.keys, true);
     this.ensureScene()?.take();
+    this.exporter.setAvailable(this.scene !== null);
     (this.scene?.canvas ?? this.slot).focus({ preventScroll: true });
     this.infoTimer = window.setInterval(() => this.showInfo(), 250);
     this.opts.onOpenChange?.(true);
@@ -132,6 +141,8 @@ export class PlayView implements InputTarget {
     if (!this.isOpen) return;
     this.isOpen = this.input.active = false;
     this.input.drag = null;
+    // A recording under way is saved before the canvas goes back to the page.
+    this.exporter.stop();
     this.walker.end();
     clearInterval(this.infoTimer);
     this.doc.defaultView?.removeEventListener('keydown', this.input.keys, true);
