@@ -33,7 +33,7 @@ describe('judgeEpisodes', () => {
       expect(e.task.aggregate).toBeUndefined();
       expect(e.task.endOnFall).toBe(true);
       expect(e.task.target).toEqual({ x: 100, z: 0, radius: 0.5 });
-      expect(e.task.encoding.targetSpeed).toBe(1.0);
+      expect(e.task.encoding.targetSpeed).toBe(1.3);
     }
     expect(eps.map((e) => e.task.episodeSeconds)).toEqual([30, 30, 30, 20, 20]);
     expect(eps[0].task.pushes).toBeUndefined();
@@ -111,7 +111,7 @@ describe('a judged pushed episode', () => {
     engine = await loadEngine();
   });
   it('simulates its pushes: the poses equal the unpushed ones up to the push, and differ after it', () => {
-    const base = resolveTask({ preset: 'robust-walk' });
+    const base = resolveTask({ preset: 'robust-walk', encoding: { name: 'balance' } });
     // 2 s of the nominal controller, with and without one push at 1 s (step 60 at 60 Hz).
     const flat = evaluate(new Float32Array(34), judgeTask(base, { episodeSeconds: 2 }), engine, { record: true });
     const pushed = evaluate(

@@ -46,8 +46,10 @@ function poseHash(poses: Float32Array): string {
 
 describe('LiveSession', () => {
   it('is the Episode evaluate() scores: left alone it walks the recording pose for pose, task pushes included (robust-walk scenario, 1.5 s)', () => {
+    // The robust-walk preset's scenarios on the balance controller (examples/walker.json's genome).
     const task = resolveTask({
       preset: 'robust-walk',
+      encoding: { name: 'balance' },
       episodeSeconds: 1.5,
       scenarios: [
         { name: 'flat' },
@@ -112,7 +114,7 @@ describe('LiveSession', () => {
 
   it('refuses what it cannot play, in one line naming the field', () => {
     expect(() => new LiveSession(engine, genome, resolveTask({ preset: 'stand' }))).toThrow(
-      /play mode needs the balance (or \w+ )?encoding/,
+      /play mode needs the balance( or [\w-]+)* encoding/,
     );
     expect(() => new LiveSession(engine, genome.subarray(1), walker.config.task)).toThrow(/genome has \d+ floats/);
     expect(() => new LiveSession(engine, genome, walker.config.task, 1)).toThrow(/scenario 1 does not exist/);

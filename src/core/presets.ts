@@ -18,10 +18,6 @@ export interface TaskPreset {
 
 const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
 
-/** examples/walker.json's best genome (the walk preset, seed 2): where robust-walk starts. */
-const WALKER_GENOME =
-  'aY/+vnBTC77fsWO93vEJv1fVEz+L/OG9Wy4MPy7ziz5JNmU9L69WPCG5k77pjeU9ToFPP+kU+j7Q9cA9p+DjPfDb4D6WGTa/5p0BP7V1ij6pgig9x8qxPrR5Wj+JYCg+xuLnPr5Fcj4bZh4+UPqjvOdLWz9ChYK+Rmb/vY53mz4Ux74+lmGpPQ==';
-
 /** examples/robust-walker.json's best genome (the robust-walk preset, seed 1): where walk-natural starts. */
 const ROBUST_WALKER_GENOME =
   'J0xAvgD++jucDYO+/aMdv7aLHD85z2Y9QTJYPy/HvT59mAu+pw84Pv1QZ74XjZo+mOwUP+DiSz/RU6k8Zj5nPq0d2j6Os0m/p3IgP2thab5Tfdq87tW7Pj2Ntj6M5bM+xONOPqZ5Zb2aN9G9SveMvgAAgD9sGKe+0QybvZ9skT7fgMY+g2mKPg==';
@@ -89,21 +85,21 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     ga: { population: 32, generations: 200, stop: { targetFitness: 1 } },
   },
   // Walking that goes on (Wang, Fleet, Hertzmann 2009: one controller scored over perturbed
-  // episodes): the balance controller at a target speed of 1.0 m/s, scored by robustWalk (full
-  // progress at 1.2 m/s) over three scenarios, the mean of their values: 30 s on flat ground with
-  // eight 250 N pushes to the pelvis, 20 s up a 5 degree slope, 20 s over 3 cm bumps (four pushes
-  // from one seed, seed 1's first run, survived them but only 1 of 7 unseen sets of four: eight
-  // give the GA more directions in the same episode). A candidate
-  // that scores below 0.25 on the first is not tried on the others. The target lies 100 m ahead:
-  // never reached.
+  // episodes): the capture controller with its walking genes (capture-walk: foot placement and
+  // step timing from the capture point, push-off, heel strike, swing knee) asked for 1.3 m/s,
+  // scored by robustWalk (full progress at 1.2 m/s) over three scenarios, the mean of their values:
+  // 30 s on flat ground with eight 250 N pushes to the pelvis, 20 s up a 5 degree slope, 20 s over
+  // 3 cm bumps. A candidate that scores below 0.25 on the first is not tried on the others. The
+  // target lies 100 m ahead: never reached. (Before: the balance controller at 1.0 m/s from
+  // examples/walker.json's best, examples/robust-walker.json.)
   'robust-walk': {
     description: (t) =>
-      `the balance controller walks on, ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s, pushed, uphill and over bumps (${t.scenarios?.length ?? 1} scenarios), torso upright`,
+      `the capture controller walks on, ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s, pushed, uphill and over bumps (${t.scenarios?.length ?? 1} scenarios), torso upright`,
     task: {
       preset: 'robust-walk',
       episodeSeconds: 30,
       target: { x: 100, z: 0, radius: 0.5 },
-      encoding: { name: 'balance', targetSpeed: 1.0 },
+      encoding: { name: 'capture-walk', targetSpeed: 1.3 },
       endOnFall: true,
       fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
       scenarios: [
@@ -117,16 +113,10 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       aggregate: 'mean',
       scenarioGate: 0.25,
     },
-    // Up to 70 simulated seconds per candidate: 24 a generation, stopping at a value only a walker
-    // that meets every goal of every scenario reaches. Starts from a walker (examples/walker.json's
-    // best, found by the walk preset in about a minute): from random genomes the scenarios' 30 s and
-    // 20 s episodes gave no signal in 80 generations (best 0.038, seed 1: every candidate fell within 3 s).
-    ga: {
-      population: 24,
-      generations: 40,
-      stop: { targetFitness: 0.97 },
-      init: { genome: WALKER_GENOME, spread: 0.05 },
-    },
+    // Up to 70 simulated seconds per candidate, 16 a generation, from random genomes: the
+    // encoding draws them within 0.25 of its nominal controller, which walks by construction
+    // (no shipped genome). Sized for 45 minutes on 2 shared cores.
+    ga: { population: 16, generations: 24, stop: { targetFitness: 0.97 } },
   },
   // A course of flags: 3 m ahead, then 45 degrees left, 45 degrees left again, then 135 degrees
   // right to the last flag, where it stands (standRadius) until the episode's end and a second
