@@ -67,6 +67,19 @@ test('a selected child follows its first parent line into the next generation sh
   // Lanes: every drawn ragdoll's pelvis on screen, each lane's neighbours apart (numbers over each).
   await page.locator('#pause').click();
   await expect.poll(() => page.evaluate(() => window.__ragdoll?.state)).toBe('paused');
+  // Following the best, the box names the generation on screen (the counters may be ahead of it).
+  await page.locator('#scene').focus();
+  await page.keyboard.press('Escape');
+  await expect
+    .poll(() =>
+      page.evaluate(() => {
+        const g = document.querySelector<HTMLElement>('#scene')!.dataset.generation;
+        return (document.querySelector('#selected-info h3')?.textContent ?? '').startsWith(
+          `Best of generation ${g}: candidate`,
+        );
+      }),
+    )
+    .toBe(true);
   const drawn = await page.evaluate(() => window.__ragdoll!.drawnSlots);
   await expect(page.locator('.ragdoll-label:not([hidden])')).toHaveCount(drawn.length);
   await page.screenshot({ path: '/tmp/follow/lanes.png' });

@@ -57,9 +57,8 @@ export class InfoOverlay {
     const who =
       view.selected >= 0
         ? 'Selected: candidate'
-        : s.kind === 'best'
-          ? `Best of generation ${s.generation}: candidate`
-          : 'Best so far: candidate';
+        : // The generation on screen, named: the view may play one older than the counters' (it never paces the search).
+          `Best of generation ${s.generation}: candidate`;
     const tags = [s.elite[slot] ? 'elite' : '', view.selected >= 0 && slot === s.bestSlot ? 'best' : '']
       .filter(Boolean)
       .join(', ');

@@ -10,6 +10,7 @@ import { Playback } from '../model/playback.ts';
 import { RagdollMeshes } from '../ragdoll-mesh.ts';
 import { ScenarioDecor } from '../scenario/decor.ts';
 import { createStage, type Quality, type Stage } from '../scene.ts';
+import { acrossExtent, heading, layoutOffsets } from '../model/layout.ts';
 
 const REPLAY_COLOR = new THREE.Color(0xffd166);
 
@@ -25,6 +26,12 @@ export class ReplayScene {
   private last = 0;
   private readonly at = { a: 0, b: 0, alpha: 0 };
   private readonly lookAt = new THREE.Vector3();
+  /**
+   * A race (race.ts): several recordings side by side in lanes that never overlap (model/layout.ts),
+   * on one clock; null: the one candidate of load(). Offsets: x, z per lane.
+   */
+  private raceTracks: Float32Array[] | null = null;
+  private raceOffsets: Float32Array = new Float32Array(0);
   /** Called every rendered frame with the clock's time (seconds) and frame. */
   onFrame: (time: number, frame: number) => void = () => {};
 
@@ -71,8 +78,57 @@ export class ReplayScene {
   private shownIn = 0;
   private shownWaiters: Array<() => void> = [];
 
+  /** Whether a race is on screen (race()), until the next load(). */
+  get racing(): boolean {
+    return this.raceTracks !== null;
+  }
+
+  /**
+   * Several recordings of one task side by side from their start, one lane each (in `colors`), on
+   * one clock that runs to the longest; the camera follows the middle of the pack. The next load()
+   * ends it. `lastFrame`: the longest track's last frame.
+   */
+  race(task: TaskConfig, tracks: readonly Float32Array[], lastFrame: number, colors: readonly THREE.Color[]): void {
+    const n = tracks.length;
+    this.stage.setZones(task);
+    this.decor.load(task);
+    this.raceTracks = tracks.slice();
+    this.canvas.dataset.raceLanes = String(n);
+    this.meshes.setVisibleCount(n);
+    tracks.forEach((_, i) => this.meshes.setColor(i, colors[i % colors.length]));
+    const head = heading(task.start, task.target);
+    this.raceOffsets = layoutOffsets(
+      'lanes',
+      n,
+      tracks.map((_, i) => i),
+      head,
+      undefined,
+      tracks.map((t) => acrossExtent(t, task.start, head)),
+    );
+    this.poses = tracks[0];
+    this.stampPending = true;
+    this.shownIn = 0;
+    const speed = this.playback.speed;
+    this.playback.reset(n, task.stepHz, lastFrame);
+    tracks.forEach((t, i) => this.playback.setTrack(i, t));
+    this.playback.speed = speed;
+    this.playback.paused = false;
+    const offset = new THREE.Vector3().subVectors(this.stage.camera.position, this.rig.target);
+    this.rig.target.set(task.start.x, 0.8, task.start.z);
+    // Back far enough to take every lane in.
+    const across = Math.max(...Array.from(this.raceOffsets).map(Math.abs), 1);
+    offset.setLength(Math.max(offset.length(), 3 + across * 2));
+    this.stage.camera.position.copy(this.rig.target).add(offset);
+  }
+
   /** Shows a new trajectory from its start. Playing resumes unless paused. */
   load(task: TaskConfig, poses: Float32Array, steps: number): void {
+    if (this.raceTracks) {
+      this.raceTracks = null;
+      delete this.canvas.dataset.raceLanes;
+      this.meshes.setVisibleCount(1);
+      this.meshes.setColor(0, REPLAY_COLOR);
+    }
     this.stage.setZones(task);
     this.decor.load(task, poses);
     this.poses = poses;
@@ -121,6 +177,12 @@ export class ReplayScene {
   clear(): void {
     this.settleShown();
     this.poses = null;
+    if (this.raceTracks) {
+      this.raceTracks = null;
+      delete this.canvas.dataset.raceLanes;
+      this.meshes.setVisibleCount(1);
+      this.meshes.setColor(0, REPLAY_COLOR);
+    }
     this.decor.clear();
     delete this.canvas.dataset.poseFrameAt;
     delete this.canvas.dataset.poseFrameShownAt;
@@ -184,7 +246,37 @@ export class ReplayScene {
     let x = Number.NaN,
       y = 0,
       z = 0;
-    if (this.poses) {
+    const race = this.raceTracks;
+    if (race) {
+      pb.advance(dt);
+      let sx = 0,
+        sz = 0,
+        m = 0;
+      race.forEach((t, i) => {
+        if (!pb.sample(i, this.at)) return;
+        this.meshes.writePose(
+          i,
+          t,
+          this.at.a,
+          this.at.b,
+          this.at.alpha,
+          this.raceOffsets[i * 2],
+          this.raceOffsets[i * 2 + 1],
+        );
+        const p = this.meshes.pelvisPositions;
+        sx += p[i * 3] - this.raceOffsets[i * 2];
+        sz += p[i * 3 + 2] - this.raceOffsets[i * 2 + 1];
+        m++;
+      });
+      this.meshes.commit();
+      // The middle of the pack, where it was simulated (the lanes are centred on it).
+      if (m > 0) {
+        x = sx / m;
+        y = 0.9;
+        z = sz / m;
+      }
+      this.onFrame(pb.time, pb.frame);
+    } else if (this.poses) {
       pb.advance(dt);
       if (pb.sample(0, this.at)) {
         this.meshes.writePose(0, this.poses, this.at.a, this.at.b, this.at.alpha);

@@ -30,6 +30,7 @@ import { modalFocus } from './modal-focus.ts';
 import { ReplayPanel } from './replay-panel.ts';
 import { showRecorded, showResimulated } from './replay-results.ts';
 import { ReplayScene } from './replay-scene.ts';
+import { mountRace } from './race.ts';
 import { TimeChart } from './time-chart.ts';
 
 export interface ReplayRun {
@@ -143,6 +144,20 @@ class Replay implements ReplayView {
     this.scenarios.el.after(this.gait.el);
     this.modal = modalFocus(this.p.el);
     this.wire();
+    // Compare generations: their bests side by side in lanes (race.ts).
+    const self = this;
+    mountRace(
+      {
+        el: this.p.el,
+        tools: this.p.tools,
+        get scene() {
+          return self.sceneValue;
+        },
+        run: () => this.current,
+        reselect: () => void (this.current && this.select(this.gen, this.cand)),
+      },
+      opts.pool,
+    );
   }
 
   get el(): HTMLElement {
