@@ -18,13 +18,14 @@ import { PRESET_NAMES } from '../src/core/task.ts';
 import { humanIssue } from '../src/app/model/issue-text.ts';
 
 describe('controls form model', () => {
-  it('defaults are valid and sized for visible progress within a minute', () => {
+  it('defaults are valid and are the walk preset as the CLI runs it', () => {
     const r = validateForm(defaultValues(4));
     expect(r.errors).toEqual({});
     expect(r.ok).toBe(true);
     expect(r.config!.task.preset).toBe('walk');
     expect(r.config!.task.encoding.name).toBe('balance');
-    expect(r.config!.ga.population).toBeLessThanOrEqual(16);
+    // What `npm run headless -- --task walk --seed 1` runs: the same config, so the page evolves what the CLI does.
+    expect(r.config).toEqual(resolveRunConfig({ task: { preset: 'walk' } }));
     expect(r.workers).toBe(4);
     expect(r.seed).toBe(1);
   });

@@ -211,14 +211,15 @@ export function defaultWorkers(hardwareConcurrency: number | undefined): number 
 }
 
 /**
- * Defaults chosen so a new visitor sees the population learn within a minute: the walk task
- * (the balance controller, judged strictly; a fallen ragdoll's episode ends at its fall) with a
- * small population. Measured headless, seed 1: best 0.18 after 3 generations, 0.90 after 12
- * (6 m in alternating steps), in 24 s on 2 workers; at the page's 2x each generation plays for
- * at most 5 s. GA settings otherwise come from the preset's defaults.
+ * Defaults: the walk preset exactly as `npm run headless -- --task walk` runs it (the balance
+ * controller, judged strictly; a fallen ragdoll's episode ends at its fall; 32 candidates; the
+ * run stops at the first walker), seed 1, so what the page evolves is what the CLI's preset
+ * evolves. Its population of 32 finds a walker where 16 does not soon: headless on 2 workers,
+ * seed 1 met every walk goal in its 21st generation with 32 candidates, in its 175th with 16
+ * (docs/page.md, "A walker in the first two minutes").
  */
 export function defaultValues(hardwareConcurrency?: number): FormValues {
-  const base = resolveRunConfig({ task: { preset: 'walk' }, ga: { population: 16 } });
+  const base = resolveRunConfig({ task: { preset: 'walk' } });
   const v = configToValues(base, 1);
   v.generations = String(Math.max(base.ga.generations, 1));
   v.workers = String(defaultWorkers(hardwareConcurrency));
