@@ -1,5 +1,5 @@
 /**
- * `npx tsx bench/page.ts [walker|rate|first-walker] [--runs N] [--seeds 1,2,3] [--no-build] [--root DIR]`: the page's first-minute figures in headless
+ * `npx tsx bench/page.ts [walker|rate|first-walker|link] [--runs N] [--seeds 1,2,3] [--no-build] [--root DIR]`: the page's first-minute figures in headless
  * Chromium (software WebGL), on the production build served by `vite preview`, as a user gets it.
  * - walker: "Watch a walker" on a fresh page (a new browser context each time: empty IndexedDB),
  *   and again after Evolve, 20 s, Stop: ms from the click to the first walker frame drawn and to
@@ -11,6 +11,10 @@
  *   on seeds 1, 2 and 3 (--seeds), N tries each (default 3): seconds from the click to the first
  *   completed generation whose best meets every walk goal (the walk preset's gaitWalk is 1 only
  *   then), taken in the page; at most 180 s a try. Target: median <= 120 s per seed.
+ * - link: a walker link (Copy walker link) and a run link (`?run=<a run file elsewhere>&g=&c=`)
+ *   opened in a fresh browser context, N tries each interleaved: ms from the navigation's start to
+ *   the first replay frame drawn and to the bit-for-bit verdict, with the page's marks. Target:
+ *   the verdict within 2 s (median).
  * Each try is printed with the 1-minute load average, then the medians.
  * Timestamps are taken in the page (performance.now() at the click, at the first frame, at the
  * badge change), so polling from here adds nothing to them.
@@ -19,6 +23,7 @@ import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
 import { createServer } from 'node:net';
 import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { readFileSync } from 'node:fs';
 import { chromium, type Browser, type Page } from '@playwright/test';
 import { median } from './stats.ts';
 
@@ -387,6 +392,131 @@ async function firstWalkerRows(browser: Browser, url: string, runs: number, seed
     );
 }
 
+/** What a link opened in a fresh browser context gave: ms (page clock, from the navigation's start) to each step. */
+interface LinkRow {
+  frameMs: number;
+  verdictMs: number;
+  /** Wall ms from goto() in Node to the verdict seen here (polled every 50 ms). */
+  wallMs: number;
+  badge: string;
+  marks: string;
+  load: number;
+}
+
+/**
+ * Opens `link` in a new browser context (empty IndexedDB, no cache: as a person the link was
+ * sent to) and times, in the page's clock from the navigation's start, the first replay frame
+ * drawn and the bit-for-bit verdict; `route` serves a run file at a foreign address first.
+ */
+async function openLink(browser: Browser, link: string, route?: { url: string; body: string }): Promise<LinkRow> {
+  const ctx = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+  if (route)
+    await ctx.route(route.url, (r) =>
+      r.fulfill({
+        status: 200,
+        body: route.body,
+        headers: { 'content-type': 'application/json', 'access-control-allow-origin': '*' },
+      }),
+    );
+  await ctx.addInitScript(() => {
+    const w = window as unknown as { __link: Record<string, number> };
+    w.__link = {};
+    new MutationObserver(() => {
+      const b = document.querySelector<HTMLElement>('[data-testid="replay-badge"]');
+      if (b && /reproduced|diverged|error/.test(b.dataset.state ?? '') && !w.__link.verdict)
+        w.__link.verdict = performance.now();
+      const c = document.querySelector<HTMLElement>('.replay-canvas[data-pose-frame-at]');
+      if (c && !w.__link.frame) w.__link.frame = Number(c.dataset.poseFrameAt);
+    }).observe(document, {
+      subtree: true,
+      childList: true,
+      attributes: true,
+      attributeFilter: ['data-state', 'data-pose-frame-at'],
+    });
+  });
+  const page = await ctx.newPage();
+  const load = loadavg()[0];
+  const t0 = Date.now();
+  await page.goto(link, { waitUntil: 'commit' });
+  await page.waitForFunction(() => (window as unknown as { __link: Record<string, number> }).__link?.verdict, null, {
+    timeout: 180_000,
+    polling: 50,
+  });
+  const wallMs = Date.now() - t0;
+  // The first frame can come after the verdict (the motion is loaded with it): wait for it too.
+  await page
+    .waitForFunction(() => (window as unknown as { __link: Record<string, number> }).__link.frame, null, {
+      timeout: 30_000,
+      polling: 50,
+    })
+    .catch(() => {});
+  const t = await page.evaluate(() => {
+    const l = (window as unknown as { __link: Record<string, number> }).__link;
+    const res = performance
+      .getEntriesByType('resource')
+      .filter((e) => /sim-worker|index-|\.wasm/.test(e.name))
+      .map(
+        (e) => `${e.name.split('/').pop()!.slice(0, 24)} ${Math.round((e as PerformanceResourceTiming).responseEnd)}`,
+      );
+    const marks = performance
+      .getEntriesByType('mark')
+      .filter((m) => m.name.startsWith('ragdoll:'))
+      .map((m) => `${m.name.slice(8)} ${Math.round(m.startTime)}`);
+    const nav = performance.getEntriesByType('navigation')[0] as PerformanceNavigationTiming | undefined;
+    return {
+      frame: l.frame ?? NaN,
+      verdict: l.verdict,
+      marks: [
+        `domContentLoaded ${Math.round(nav?.domContentLoadedEventEnd ?? NaN)}`,
+        ...res.map((r) => `loaded ${r}`),
+        ...marks,
+      ].join(', '),
+    };
+  });
+  const badge = (await page.getByTestId('replay-badge').textContent()) ?? '';
+  await ctx.close();
+  return { frameMs: t.frame, verdictMs: t.verdict, wallMs, badge, marks: t.marks, load };
+}
+
+/**
+ * link: a walker link copied from the replay (Copy walker link) and a run link (a run file at
+ * another address, with its generation and candidate), each opened `runs` times in a fresh
+ * context, interleaved. Target: the verdict within 2 s (median).
+ */
+async function linkRows(browser: Browser, url: string, runs: number): Promise<void> {
+  const src = await fresh(browser, `${url}?watch=walker`);
+  await src.getByTestId('replay-badge').and(src.locator('[data-state="reproduced"]')).waitFor({ timeout: 120_000 });
+  await src.getByTestId('copy-walker-link').click();
+  const walkerLink = await src.getByTestId('share-link').inputValue();
+  await src.context().close();
+  const body = readFileSync(join(ROOT, 'examples/walker.json'), 'utf8');
+  const best = (JSON.parse(body) as { best: Array<{ generation: number; candidate: number }> }).best[0];
+  const runUrl = 'https://runs.example.org/walker.json';
+  const runLink = `${url}?run=${encodeURIComponent(runUrl)}&g=${best.generation}&c=${best.candidate}`;
+  const rows: Record<'walker' | 'run', LinkRow[]> = { walker: [], run: [] };
+  for (let i = 0; i < runs; i++) {
+    for (const kind of ['walker', 'run'] as const) {
+      const r =
+        kind === 'walker'
+          ? await openLink(browser, walkerLink)
+          : await openLink(browser, runLink, { url: runUrl, body });
+      rows[kind].push(r);
+      console.log(
+        `  ${kind} link, try ${i + 1}: first frame drawn ${Math.round(r.frameMs)} ms, verdict ${Math.round(r.verdictMs)} ms (wall ${r.wallMs} ms), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`,
+      );
+      console.log(`    ${r.marks}`);
+    }
+  }
+  for (const kind of ['walker', 'run'] as const) {
+    const f = rows[kind].map((r) => Math.round(r.frameMs)),
+      v = rows[kind].map((r) => Math.round(r.verdictMs)),
+      w = rows[kind].map((r) => r.wallMs);
+    console.log(
+      `${kind} link in a fresh context: first frame ${f.join(', ')} ms (median ${median(f)}); verdict ${v.join(', ')} ms (median ${median(v)}; target <= 2000); wall ${w.join(', ')} ms (median ${median(w)}); load ${rows[kind].map((r) => r.load.toFixed(1)).join(', ')}`,
+    );
+  }
+}
+
 const what = process.argv[2] ?? 'walker';
 const seedsAt = process.argv.indexOf('--seeds');
 const seeds = seedsAt > 0 ? process.argv[seedsAt + 1].split(',').map(Number) : [1, 2, 3];
@@ -405,8 +535,9 @@ try {
   );
   if (what === 'walker') await walkerRows(browser, url, runs);
   else if (what === 'rate') await rateRows(browser, url, runs);
+  else if (what === 'link') await linkRows(browser, url, runs);
   else if (what === 'first-walker') await firstWalkerRows(browser, url, runsAt > 0 ? runs : 3, seeds);
-  else throw new Error(`unknown section "${what}" (walker, rate, first-walker)`);
+  else throw new Error(`unknown section "${what}" (walker, rate, first-walker, link)`);
   console.log(
     `load average after: ${loadavg()
       .map((x) => x.toFixed(2))

@@ -135,7 +135,8 @@ test('a walker link copied from the replay opens in a fresh browser and replays 
     await p.screenshot({ path: `${SHOTS}/link-walker-opened.png` });
     // A link cut short is refused with a reason, on the page.
     await p.goto(link.slice(0, link.length - 40));
-    await expect(p.getByTestId('link-notice')).toContainText('The walker link cannot be opened');
+    // Said once the page is built and its runs library open (as above: slow under load).
+    await expect(p.getByTestId('link-notice')).toContainText('The walker link cannot be opened', { timeout: 90_000 });
     await expect(p.getByTestId('replay-view')).toBeHidden();
     expect(freshErrors).toEqual([]);
   } finally {

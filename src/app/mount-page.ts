@@ -18,6 +18,7 @@ import { createPageState } from './model/page-state.ts';
 import { InfoOverlay } from './info-overlay.ts';
 import { LiveView } from './live-view.ts';
 import { setupPersistence, type Persistence } from './persist.ts';
+import type { EarlyLink } from './share/early-link.ts';
 import { renderQuality } from './render-quality.ts';
 import { StatusView } from './status.ts';
 import { expectationFor } from './model/expectation.ts';
@@ -43,9 +44,13 @@ function storedThroughput(): Throughput | null {
   }
 }
 
-/** Mounts the page on `doc` (index.html's elements) and returns its test hook. */
-export function mountPage(doc: Document): RagdollHook {
+/**
+ * Mounts the page on `doc` (index.html's elements) and returns its test hook. `opts`: the page's
+ * pool and the link it was opened by, when main.ts started that link's episode before the page.
+ */
+export function mountPage(doc: Document, opts: { pool?: SimPool; early?: EarlyLink | null } = {}): RagdollHook {
   const $ = <T extends HTMLElement>(id: string) => doc.getElementById(id) as T;
+  performance.mark('ragdoll:mount');
   const page = createPageState();
 
   // --- Status read-outs and the run's buttons. ---
@@ -67,8 +72,12 @@ export function mountPage(doc: Document): RagdollHook {
   // --- The page's one pool: evolution, live view and replays; workers start when the page is
   // idle (so the first replay or run does not wait for them) and stop when idle; Evolve sets its
   // size to the form's worker count. ---
-  const pool = createBrowserPool(defaultWorkers(navigator.hardwareConcurrency));
-  warmWhenIdle(pool);
+  const pool = opts.pool ?? createBrowserPool(defaultWorkers(navigator.hardwareConcurrency));
+  // A walker or run link's episode is under way already (main.ts, share/early-link.ts): the other
+  // workers start after it.
+  const early = opts.early ?? null;
+  if (early) void early.settled.then(() => warmWhenIdle(pool));
+  else warmWhenIdle(pool);
   const getPool = async (workers: number): Promise<SimPool> => {
     pool.resize(workers);
     return pool;
@@ -81,7 +90,8 @@ export function mountPage(doc: Document): RagdollHook {
   // --- Runs library (IndexedDB); the page works without it. ---
   // A run started before the store is open is not saved, and the page says so (persist.ts).
   const persistence: Persistence = setupPersistence($('runs-panel'), {
-    pool,
+    pool: early?.evaluator ?? pool,
+    early,
     onResume: (id, run) =>
       void resumeStored(id, run).catch((e) => status.message('error', `Could not resume: ${errorText(e)}`)),
     notify: (level, text) => status.message(level, text),
@@ -89,6 +99,8 @@ export function mountPage(doc: Document): RagdollHook {
     play,
   });
   /** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
+  // The marks let the page's timings (bench/page.ts link) say what a link's opening waited for.
+  void persistence.ready.then(() => performance.mark('ragdoll:store-open'));
   const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
 
   // --- Controls (the form reports its first result while it is built). ---
@@ -345,7 +357,8 @@ export function mountPage(doc: Document): RagdollHook {
     controller,
     view,
     hideView,
-    covered: () => page.state.replayOpen,
+    // A link's replay is about to cover the view: drawing it meanwhile would only delay the replay.
+    covered: () => page.state.replayOpen || (early?.opening ?? false),
     play,
     maxFps,
     maxFpsAtMax,

@@ -11,6 +11,7 @@
  */
 import type { GenerationRecord, RunFile } from '../core/runfile/types.ts';
 import { mountRuns } from './runs/mount.ts';
+import type { EarlyLink } from './share/early-link.ts';
 import { openRunStore } from './store/idb-run-store.ts';
 import { StoreError, type RunStore } from './store/run-store.ts';
 
@@ -48,6 +49,8 @@ export interface PersistOptions {
   play?: PlayView;
   /** Store name (tests use their own database). */
   dbName?: string;
+  /** The link the page was opened by, read and its episode started before the page was built (share/early-link.ts). */
+  early?: EarlyLink | null;
 }
 
 /** Opens the store in the background and returns at once; the sink knows whether it is open yet. */
@@ -97,6 +100,7 @@ export function setupPersistence(panel: HTMLElement, opts: PersistOptions): Pers
           // Evolved here while this tab holds its lock (from begin to end).
           liveId: () => (lock ? currentId : null),
           replayView,
+          early: opts.early,
         });
         refresh = () => panelApi.refresh();
       },

@@ -21,6 +21,7 @@ import {
   type ShippedRunKey,
 } from './watch-walker.ts';
 import { mountLinks, type Links } from '../share/links.ts';
+import type { EarlyLink } from '../share/early-link.ts';
 import './runs.css';
 
 export interface RunsContext {
@@ -35,6 +36,8 @@ export interface RunsContext {
   replayView?(): ReplayView;
   /** The stored run this tab is evolving now (null: none): its card says so. */
   liveId?(): string | null;
+  /** The link the page was opened by, read before the page was built (share/early-link.ts). */
+  early?: EarlyLink | null;
 }
 
 export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Promise<void> } {
@@ -244,6 +247,7 @@ export function mountRuns(panel: HTMLElement, ctx: RunsContext): { refresh(): Pr
   // listing), a run file or a stored run once the library is listed; the header's links go through it.
   links = mountLinks({
     doc,
+    early: ctx.early ?? null,
     replayView,
     store,
     messages,

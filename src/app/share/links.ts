@@ -15,7 +15,8 @@ import { at, formatAddress, parseAddress, sameAddress, sameSource, type PageAddr
 import { decodeWalkerLink, encodeWalkerLink, walkerLinkWithGenome, walkerRunFile } from '../model/walker-link.ts';
 import type { ReplayView } from '../replay/replay-view.ts';
 import type { RunStore } from '../store/run-store.ts';
-import { fetchRunText, importRunText } from '../runs/import-run.ts';
+import { fetchRunText, importRunText, nameFromSource } from '../runs/import-run.ts';
+import type { EarlyLink } from './early-link.ts';
 import type { MessageArea } from '../runs/messages.ts';
 import { SHIPPED_RUN_KEYS, SHIPPED_RUNS, shippedRunKey, type ShippedRunKey } from '../runs/watch-walker.ts';
 import { toolButton } from '../ui/dom.ts';
@@ -34,6 +35,8 @@ export interface LinkDeps {
   /** The stored run's name, if the library lists it. */
   storedName(id: string): string | undefined;
   refresh(): Promise<void>;
+  /** The link the page was opened by, read before the page was built (early-link.ts). */
+  early: EarlyLink | null;
   /** Opens a shipped run's replay (at its best unless g, c are given); with `play`, play mode on it once re-simulated. */
   watch(key: ShippedRunKey, play: boolean, g?: number, c?: number): Promise<void>;
 }
@@ -131,22 +134,50 @@ export function mountLinks(deps: LinkDeps): Links {
     } catch {
       throw new Error(`?run=${url} is not a valid address`);
     }
-    const text = await fetchRunText(abs);
+    // Fetched (and read) before the page was built, when the page was opened by this link.
+    const early = deps.early?.run(url);
+    const { text, run: read } = early ? await early : { text: await fetchRunText(abs), run: null };
+    performance.mark('ragdoll:link-fetched');
+    // Read and checked already (what the import checks): the replay opens now, from the file as
+    // read, and the import into this browser's runs follows beside it.
+    let opened: Promise<void> | null = null;
+    if (read) {
+      const id = `run-link:${abs}`;
+      bases.set(id, { kind: 'run', url });
+      opened = view().open({ id, name: nameFromSource(abs) ?? 'a shared run', run: read }, g, c);
+    }
     await deps.listed;
-    // Already stored (a reload of this link, or the same file imported before): opened from there, not imported again.
-    const outcome = await importRunText(deps.store, text, { source: abs, confirmDuplicate: () => false });
+    performance.mark('ragdoll:link-listed');
+    let outcome: Awaited<ReturnType<typeof importRunText>>;
+    try {
+      // Already stored (a reload of this link, or the same file imported before): not imported again.
+      outcome = await importRunText(deps.store, text, {
+        source: abs,
+        confirmDuplicate: () => false,
+        ...(read ? { parsed: read } : {}),
+      });
+    } catch (e) {
+      if (!opened) throw e;
+      const what = `Replayed from the file as read, but not stored in this browser's runs: ${errorText(e)}`;
+      deps.messages.show('error', what);
+      notice.show('error', what, view());
+      return opened;
+    }
     const id = outcome.kind === 'imported' ? outcome.id : outcome.duplicateOf[0].id;
     const name = outcome.kind === 'imported' ? outcome.name : outcome.duplicateOf[0].name;
     const n = outcome.run.generations.length;
     const said =
       outcome.kind === 'imported'
         ? `Imported "${name}" (${n} generation${n === 1 ? '' : 's'}) from ${abs} into this browser's runs.`
-        : `"${name}" from ${abs} is already in this browser's runs: opened from there, not imported again.`;
+        : `"${name}" from ${abs} is already in this browser's runs: ${opened ? 'not imported again' : 'opened from there, not imported again'}.`;
     deps.messages.show('success', said);
     await deps.refresh();
-    bases.set(id, { kind: 'run', url });
-    await view().open({ id, name, run: outcome.run }, g, c);
+    if (!opened) {
+      bases.set(id, { kind: 'run', url });
+      opened = view().open({ id, name, run: outcome.run }, g, c);
+    }
     notice.show('success', said, view());
+    await opened;
   };
 
   const openStored = async (id: string, g?: number, c?: number) => {
@@ -163,7 +194,9 @@ export function mountLinks(deps: LinkDeps): Links {
 
   const openWalker = async (a: PageAddress & { kind: 'walker' }) => {
     notice.show('info', 'Reading the walker in the link …', view());
-    const link = await decodeWalkerLink(a.payload, deflateRaw);
+    // Read before the page was built, when the page was opened by this link.
+    const link = await (deps.early?.walker(a.payload) ?? decodeWalkerLink(a.payload, deflateRaw));
+    performance.mark('ragdoll:link-read');
     const run = walkerRunFile(link);
     const id = `walker-link:${link.result.stateHash}`;
     bases.set(id, a);
@@ -239,6 +272,7 @@ export function mountLinks(deps: LinkDeps): Links {
       notice.show('error', what);
     });
 
+  performance.mark('ragdoll:link-open');
   const opened = parseAddress(loc.search);
   if (opened.problems.length) notice.show('error', `In the address: ${opened.problems.join('; ')}.`);
   void open(opened.address);
