@@ -2,7 +2,8 @@
  * The capture-walk encoding (core/control/capture-walk-params.ts on the capture controller): its
  * gene layout beside the capture encoding's, and its walking centre (the genome its random
  * genomes are drawn around) walking 20 s at the robust-walk preset's wanted speed and taking a
- * 250 N x 0.2 s push from behind, the same run twice bit-identical.
+ * 250 N x 0.2 s push from behind, the same run twice bit-identical; the shipped walker
+ * (examples/robust-capture.json) walking fast and taking an unseen set of four pushes.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadEngine, type Engine } from '../src/sim/engines.ts';
@@ -18,6 +19,9 @@ import { genomeLength, randomGenome } from '../src/core/control/encodings.ts';
 import { Rng } from '../src/core/util/rng.ts';
 import { resolveTask } from '../src/core/task.ts';
 import type { Push } from '../src/core/scenario/pushes.ts';
+import { judgeEpisodes } from '../src/core/scenario/judging.ts';
+import { decodeGenome } from '../src/core/runfile/index.ts';
+import { readExample } from './fixtures/examples.ts';
 
 let engine: Engine;
 
@@ -80,6 +84,20 @@ describe('capture-walk encoding', () => {
       // Pushed hard enough, it falls: the test can fail.
       const hard: Push[] = [{ at: 6, part: 'pelvis', force: { x: 700, y: 0, z: 0 }, seconds: 0.2 }];
       expect(evaluate(centre(), walk(12, hard), engine).gait.upright).toBe(false);
+    });
+
+    it("examples/robust-capture.json's best walks the judge's flat 30 s at over 1.3 m/s and takes push seed 201's four 250 N pushes", () => {
+      const ex = readExample('robust-capture.json');
+      if (ex.kind !== 'run') throw new Error('robust-capture.json is not a run file');
+      const genome = decodeGenome(ex.run.best[0].genome);
+      const [flat, pushed] = judgeEpisodes(ex.run.config.task, [201]);
+      const f = evaluate(genome, flat.task, engine);
+      expect(f.gait.upright).toBe(true);
+      expect(f.gait.distance / 30).toBeGreaterThan(1.3);
+      const p = evaluate(genome, pushed.task, engine);
+      expect(p.gait.upright).toBe(true);
+      // Its genes are the capture-walk layout: the walking ones are in use (swing knee, heel strike).
+      expect(genome.length).toBe(CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT);
     });
   });
 });
