@@ -104,8 +104,8 @@ export const FLAGS: readonly FlagSpec[] = [
     name: 'verify-share',
     kind: 'number',
     arg: 'x',
-    help: "with --farm: share (0-1) of the workers' results simulated again here; a worker whose result differs is refused and its results simulated again (0: no checks)",
-    defaultText: `${DEFAULT_VERIFY_SHARE}, and at least one per worker per generation in the first ${YOUNG_GENERATIONS}`,
+    help: "with --farm: share (0-1) of the workers' results simulated again here, besides every result the run keeps (a new elite or best); a worker whose result differs is refused and its results simulated again (0: no random checks)",
+    defaultText: `${DEFAULT_VERIFY_SHARE}, and at least one of each worker's results in each of its first ${YOUNG_GENERATIONS} generations`,
     modes: ['run', 'resume'],
   },
   {
