@@ -47,9 +47,11 @@ describe('gait lab on evaluate() recordings', () => {
   });
 
   it('walk-natural scores the gait lab in the simulator: its terms in [0, 1], the same on every run and when recorded', () => {
-    const ex = readExample('robust-walker.json');
-    if (ex.kind !== 'run') throw new Error('robust-walker.json is not a run file');
+    // Where the preset starts: the capture-walk walker (its encoding is the preset's).
+    const ex = readExample('robust-capture.json');
+    if (ex.kind !== 'run') throw new Error('robust-capture.json is not a run file');
     const task = resolveTask({ preset: 'walk-natural', episodeSeconds: 4 });
+    expect(task.encoding.name).toBe('capture-walk');
     const genome = decodeGenome(ex.run.best[0].genome);
     const a = evaluate(genome, task, engine),
       b = evaluate(genome, task, engine);

@@ -18,9 +18,9 @@ export interface TaskPreset {
 
 const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
 
-/** examples/robust-walker.json's best genome (the robust-walk preset, seed 1): where walk-natural starts. */
-const ROBUST_WALKER_GENOME =
-  'J0xAvgD++jucDYO+/aMdv7aLHD85z2Y9QTJYPy/HvT59mAu+pw84Pv1QZ74XjZo+mOwUP+DiSz/RU6k8Zj5nPq0d2j6Os0m/p3IgP2thab5Tfdq87tW7Pj2Ntj6M5bM+xONOPqZ5Zb2aN9G9SveMvgAAgD9sGKe+0QybvZ9skT7fgMY+g2mKPg==';
+/** examples/robust-capture.json's best genome (the robust-walk preset on capture-walk, seed 3): where walk-natural starts. */
+const ROBUST_CAPTURE_GENOME =
+  'iphfPz9wBj/cFaK+P2kYPaxmfD6/+ei++FcIv5wb1D2NLIQ9ddaUvjUWq76HFEu9J2+dPnbj/74pulQ+CHMdvpIrmD6MAfs+Z1WJPu3gCj31LVG/qAxHPZBR8D7jzNI9UEdrPkAgDb78PVi+LlUIvikLgj3pBhA/sUEbP3desjy9a7g+HqQ1vvKfDr8Dgm6+';
 
 /** The capture controller's nominal genome (its 25 parameters all 0: the hand-set controller). */
 const NOMINAL_CAPTURE_GENOME = 'A'.repeat(134) + '==';
@@ -153,34 +153,35 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // ankle curves against the human means, trunk, speed, cadence, step length, double support, arm
   // swing) and little effort (effort: the motors' mechanical cost of transport), as Wang, Fleet and
   // Hertzmann (2009) made optimised SIMBICON gaits natural. 10 s on flat ground; episodes end at a
-  // fall. From the shipped robust walker, which already walks at 1.25 m/s for 30 s (cost of
-  // transport 0.97, steps 0.54 m at 132 a minute).
+  // fall. From the capture-walk robust walker, which already walks at 1.43 m/s for 30 s (cost of
+  // transport 0.48, steps 0.62 m at 131 a minute).
   'walk-natural': {
     description: (t) =>
-      `the balance controller walks ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s like a person: strict gait rules, joint curves near human ones, little effort`,
+      `the capture controller walks ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s like a person: strict gait rules, joint curves near human ones, little effort`,
     task: {
       preset: 'walk-natural',
       episodeSeconds: 10,
       target: { x: 100, z: 0, radius: 0.5 },
-      encoding: { name: 'balance', targetSpeed: 1.3 },
+      encoding: { name: 'capture-walk', targetSpeed: 1.3 },
       endOnFall: true,
       fitness: {
         terms: [
           { term: 'robustWalk', weight: 2, speed: 1.3, torsoDegrees: 8 },
           { term: 'humanGait', weight: 2 },
-          { term: 'effort', weight: 1, cotZero: 2 },
+          // cotZero 1, not 2: the capture walker starts near 0.5, where 2 left the term little slope.
+          { term: 'effort', weight: 1, cotZero: 1 },
         ],
       },
     },
-    // 16 x 40 around it, in small steps (spread and mutation sigma 0.03 instead of the balance
-    // encoding's 0.08): mutations of a tuned gait mostly fall (docs/walking.md, the CMA-ES
-    // refinement), and a first version at spread 0.05 and sigma 0.08 was still below its
-    // starting walker after 12 generations. About 640 episodes of up to 11 s.
+    // On the capture-walk encoding, which has the push-off, heel-strike and swing-knee genes the
+    // balance encoding lacked (its walkers stayed crouched, docs/gait-lab.md). 16 x 24 around
+    // examples/robust-capture.json's best in small steps (spread and mutation sigma 0.04): about
+    // 380 episodes of up to 11 s, sized for 30 minutes on 2 shared cores.
     ga: {
       population: 16,
-      generations: 40,
-      mutation: { kind: 'gaussian', rate: 1, sigma: 0.03 },
-      init: { genome: ROBUST_WALKER_GENOME, spread: 0.03 },
+      generations: 24,
+      mutation: { kind: 'gaussian', rate: 1, sigma: 0.04 },
+      init: { genome: ROBUST_CAPTURE_GENOME, spread: 0.04 },
     },
   },
   'stand-still': {
