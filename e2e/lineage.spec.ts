@@ -69,6 +69,11 @@ test('a selected child follows its first parent line into the next generation sh
   await expect.poll(() => page.evaluate(() => window.__ragdoll?.state)).toBe('paused');
   // Following the best, the box names the generation on screen (the counters may be ahead of it).
   await page.locator('#scene').focus();
+  const frames = await page.evaluate(() => window.__ragdoll!.frames);
+  await page.keyboard.press(']');
+  // A frame drawn since: the selection's outline, ring and label are on screen.
+  await expect.poll(() => page.evaluate(() => window.__ragdoll!.frames)).toBeGreaterThan(frames);
+  await page.screenshot({ path: '/tmp/follow/selected.png' });
   await page.keyboard.press('Escape');
   await expect
     .poll(() =>

@@ -11,6 +11,8 @@ import {
   acrossExtent,
   gridColumns,
   laneCentres,
+  nearestSlot,
+  TrackExtents,
   heading,
   layoutOffsets,
   layoutRadius,
@@ -195,5 +197,39 @@ describe('lanes never overlap', () => {
     expect(across(3) - across(2)).toBeCloseTo(2 + 0.2 + LANE_GAP, 6);
     expect(across(1) - across(0)).toBeCloseTo(LANE_SPACING, 6);
     expect(layoutRadius('lanes', 4, Math.abs(across(3)))).toBeGreaterThan(layoutRadius('lanes', 4));
+  });
+});
+
+describe('measured once per recording; a click near a figure', () => {
+  it('TrackExtents measures a slot when its recording arrives or changes, not again', () => {
+    const e = new TrackExtents();
+    const poses = new Float32Array(FRAME_FLOATS);
+    for (let b = 0; b < FRAME_FLOATS; b += POSE_STRIDE) poses[b + 2] = -1; // z = -1: across +x heading, +1
+    const tracks: (Float32Array | null)[] = [null, poses];
+    const start = { x: 0, z: 0 },
+      target = { x: 5, z: 0 };
+    expect(e.update([0, 1], tracks, start, target)).toBe(true);
+    expect(e.extents[1]).toEqual({ lo: 1, hi: 1 });
+    expect(e.extents[0] ?? null).toBeNull();
+    expect(e.update([0, 1], tracks, start, target)).toBe(false);
+    tracks[0] = poses;
+    expect(e.update([0, 1], tracks, start, target)).toBe(true);
+    e.clear();
+    expect(e.extents).toEqual([]);
+  });
+
+  it('nearestSlot: the nearest drawn point within the radius, vertical distance counted at 0.6', () => {
+    const pts: Record<number, { x: number; y: number } | null> = {
+      0: { x: 100, y: 100 },
+      1: { x: 130, y: 100 },
+      2: null,
+    };
+    const at = (s: number) => pts[s] ?? null;
+    expect(nearestSlot([0, 1, 2], at, 110, 100, 36)).toBe(0);
+    expect(nearestSlot([0, 1, 2], at, 125, 100, 36)).toBe(1);
+    // 50 px above: 30 px counted, inside 36.
+    expect(nearestSlot([0], at, 100, 50, 36)).toBe(0);
+    expect(nearestSlot([0], at, 140, 100, 36)).toBe(-1);
+    expect(nearestSlot([2], at, 0, 0, 1e9)).toBe(-1);
   });
 });

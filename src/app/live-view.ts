@@ -18,45 +18,30 @@ import { ScenarioDecor } from './scenario/decor.ts';
 import type { TaskConfig } from '../core/task.ts';
 import { createStage, sharedGl, type Quality, type Stage } from './scene.ts';
 import { standingPose } from './model/standing.ts';
-import { frameCount } from '../core/body/pose.ts';
+import { LiveGhost } from './live-ghost.ts';
+import { LiveLabels } from './live-labels.ts';
+import { baseColor, COLOR_SELECTED, paintShown } from './live-colors.ts';
 import {
-  acrossExtent,
   heading,
   layoutOffsets,
   layoutRadius,
+  nearestSlot,
+  TrackExtents,
   visibleSlots,
-  type Extent,
   type Layout,
   type ShowSet,
 } from './model/layout.ts';
 
-const COLOR_BEST = new THREE.Color(0xffc83d);
-const COLOR_ELITE = new THREE.Color(0x6fdc7a);
-const COLOR_SELECTED_RING = 0xff4fd8;
-const COLOR_SELECTED_OUTLINE = new THREE.Color(0xff4fd8);
-const COLOR_GHOST = new THREE.Color(0xdfe8ff);
 /** Lowest angle (radians above the ground) the camera looks down at lanes and grids from, when it frames them. */
 const MIN_ELEVATION = (38 * Math.PI) / 180;
-
-/**
- * New candidates in muted slate tones (a small spread tells neighbours apart), darker than the
- * gold best and the green elites, so those stand out of the heap at the start zone.
- */
-function baseColor(slot: number, out: THREE.Color): THREE.Color {
-  const k = (slot * 7) % 12;
-  return out.setHSL(0.58 + k * 0.01, 0.12 + (k % 3) * 0.04, 0.36 + (k % 4) * 0.035);
-}
 
 /** How far (px) from a ragdoll's pelvis on screen a click still selects it. */
 const PICK_RADIUS_PX = 36;
 
 export class LiveView {
   private readonly canvas: HTMLCanvasElement;
-  /** The candidate numbers over the ragdolls (setLabels), one span per slot. */
-  private readonly labels: HTMLDivElement;
-  private readonly labelEls: HTMLSpanElement[] = [];
-  private labelsOn = false;
-  private readonly scratchV = new THREE.Vector3();
+  /** The candidate numbers over the ragdolls (setLabels: live-labels.ts). */
+  private readonly labels: LiveLabels;
   readonly stage: Stage;
   readonly rig: CameraRig;
   private readonly meshes: RagdollMeshes;
@@ -71,7 +56,6 @@ export class LiveView {
   private readonly raycaster = new THREE.Raycaster();
   private readonly ndc = new THREE.Vector2();
   private readonly sample = { a: 0, b: 0, alpha: 0 };
-  private readonly scratchColor = new THREE.Color();
   private drawn = new Uint8Array(0);
   private shownRef: Shown | null = null;
   private shownVersion = -1;
@@ -94,22 +78,10 @@ export class LiveView {
   private relayout = true;
   /** Ground radius last framed by the camera (0: frame on the next layout). */
   private framedRadius = 0;
-  /**
-   * The ghost (the "Ghost" toggle, index.html #show-ghost): the best of the generation shown before
-   * this one, translucent, in the best's lane and on the same clock. `lastBest`: the shown
-   * generation's best recording as last seen (it becomes the ghost when the next one is shown).
-   */
-  private ghostOn = false;
-  private ghostMeshes: RagdollMeshes | null = null;
-  private ghost: { poses: Float32Array; frames: number; generation: number } | null = null;
-  private lastBest: { poses: Float32Array; generation: number } | null = null;
-  /** The run the ghost's generations belong to. */
-  private ghostRun: unknown = null;
-  private readonly ghostLabel: HTMLSpanElement;
-  private readonly ghostSample = { a: 0, b: 0, alpha: 0 };
-  /** Per slot, how far its recording strays across the heading (lanes widen for it), and the recording it was measured on. */
-  private extents: (Extent | null)[] = [];
-  private extentOf: (Float32Array | null)[] = [];
+  /** The previous best, translucent (the Ghost toggle: live-ghost.ts). */
+  private readonly ghost: LiveGhost;
+  /** Per slot, how far its recording strays across the heading (lanes widen for it). */
+  private readonly extents = new TrackExtents();
 
   constructor(
     canvas: HTMLCanvasElement,
@@ -118,27 +90,18 @@ export class LiveView {
   ) {
     this.stage = createStage(canvas, quality);
     this.canvas = canvas;
-    this.labels = canvas.ownerDocument.createElement('div');
-    this.labels.className = 'ragdoll-labels';
-    this.labels.setAttribute('aria-hidden', 'true');
-    this.labels.hidden = true;
-    canvas.after(this.labels);
-    this.ghostLabel = canvas.ownerDocument.createElement('span');
-    this.ghostLabel.className = 'ragdoll-ghost-label';
-    this.ghostLabel.dataset.testid = 'ghost-label';
-    this.ghostLabel.setAttribute('aria-hidden', 'true');
-    this.ghostLabel.hidden = true;
-    this.labels.after(this.ghostLabel);
-    const toggle = canvas.ownerDocument.getElementById('show-ghost') as HTMLInputElement | null;
-    toggle?.addEventListener('change', () => this.setGhost(toggle.checked));
+    this.labels = new LiveLabels(canvas);
     // The replay borrows this renderer (and its canvas) while it is open.
     sharedGl.renderer ??= this.stage.renderer;
     this.rig = new CameraRig(this.stage.camera, canvas);
+    this.ghost = new LiveGhost(this.stage.scene, canvas, this.labels.el);
+    const toggle = canvas.ownerDocument.getElementById('show-ghost') as HTMLInputElement | null;
+    toggle?.addEventListener('change', () => this.setGhost(toggle.checked));
     this.meshes = new RagdollMeshes(this.stage.scene, 16);
     this.ring = new THREE.Mesh(
       // Wide and opaque: the selected ragdoll is found at a glance among sixteen.
       new THREE.RingGeometry(0.34, 0.5, 48),
-      new THREE.MeshBasicMaterial({ color: COLOR_SELECTED_RING, transparent: true, opacity: 0.95, depthWrite: false }),
+      new THREE.MeshBasicMaterial({ color: COLOR_SELECTED, transparent: true, opacity: 0.95, depthWrite: false }),
     );
     this.ring.rotation.x = -Math.PI / 2;
     this.ring.visible = false;
@@ -221,20 +184,8 @@ export class LiveView {
     let hit = this.meshes.pick(this.raycaster);
     // A miss near a figure still picks it: the nearest drawn pelvis within PICK_RADIUS_PX (a
     // 15-20 px figure is a small target, most of all on a touch screen).
-    if (hit < 0) {
-      let best = PICK_RADIUS_PX * PICK_RADIUS_PX;
-      for (const slot of this.drawnSlots()) {
-        const p = this.screenPosition(slot);
-        if (!p) continue;
-        // The pelvis is mid-height: a click on the head or the feet is still this ragdoll.
-        const dx = p.x - clientX,
-          dy = (p.y - clientY) * 0.6;
-        if (dx * dx + dy * dy < best) {
-          best = dx * dx + dy * dy;
-          hit = slot;
-        }
-      }
-    }
+    if (hit < 0)
+      hit = nearestSlot(this.drawnSlots(), (slot) => this.screenPosition(slot), clientX, clientY, PICK_RADIUS_PX);
     this.select(hit);
     return this.selected;
   }
@@ -318,10 +269,8 @@ export class LiveView {
       }
     }
     meshes.commit();
-    // The best's recording as it stands: the ghost of the next generation shown.
-    if (shown.kind === 'generation' && shown.bestSlot >= 0 && pb.tracks[shown.bestSlot])
-      this.lastBest = { poses: pb.tracks[shown.bestSlot]!, generation: shown.generation };
-    if (this.ghostOn || this.ghostMeshes) this.drawGhost(shown);
+    const b = shown.bestSlot;
+    this.ghost.frame(shown, pb, b >= 0 ? off[b * 2] : 0, b >= 0 ? off[b * 2 + 1] : 0, stage.camera);
 
     const focus = this.focusSlot;
     const pel = meshes.pelvisPositions;
@@ -347,104 +296,39 @@ export class LiveView {
       this.dirty = true;
     }
     const drew = this.render();
-    if (drew) this.placeLabels(shown);
+    if (drew && this.labels.shown)
+      this.labels.place(
+        this.visible,
+        (slot) => this.drawn[slot] === 1 && slot < shown.candidate.length,
+        meshes.pelvisPositions,
+        stage.camera,
+        (slot) => shown.candidate[slot],
+        shown.bestSlot,
+        this.selected,
+      );
     return drew;
   }
 
   /** The previous best as a translucent ghost (the view's "Ghost" toggle). */
   setGhost(on: boolean): void {
-    this.ghostOn = on;
-    if (on) this.ghostMeshes ??= new RagdollMeshes(this.stage.scene, 1, { ghost: true });
-    if (this.ghostMeshes) {
-      this.ghostMeshes.setVisibleCount(on ? 1 : 0);
-      this.ghostMeshes.setColor(0, COLOR_GHOST);
-    }
-    if (!on) this.ghostLabel.hidden = true;
+    this.ghost.setOn(on);
     this.dirty = true;
-  }
-
-  /** The generation the ghost comes from (-1: none drawn). For tests. */
-  get ghostGeneration(): number {
-    return this.ghostOn && this.ghost && !this.ghostLabel.hidden ? this.ghost.generation : -1;
-  }
-
-  /** Draws the ghost in the best's lane at the clock's frame (its last frame once its episode ended). */
-  private drawGhost(shown: Shown): void {
-    const gm = this.ghostMeshes;
-    if (!gm) return;
-    const g = this.ghost;
-    const pb = this.controller.playback;
-    const best = shown.bestSlot;
-    if (!this.ghostOn || !g || shown.kind !== 'generation' || g.generation >= shown.generation || best < 0) {
-      gm.hide(0);
-      gm.commit();
-      this.ghostLabel.hidden = true;
-      return;
-    }
-    const at = this.ghostSample;
-    const last = g.frames - 1;
-    at.a = Math.min(pb.frame, last);
-    at.b = Math.min(at.a + 1, last);
-    at.alpha = at.a < last && pb.sample(best, this.sample) ? this.sample.alpha : 0;
-    const off = this.offsets;
-    gm.writePose(0, g.poses, at.a, at.b, at.alpha, off[best * 2] ?? 0, off[best * 2 + 1] ?? 0);
-    gm.commit();
-    const p = gm.pelvisPositions;
-    this.scratchV.set(p[0], p[1] + 1.05, p[2]).project(this.stage.camera);
-    const text = `ghost: best of generation ${g.generation}`;
-    if (this.ghostLabel.textContent !== text) this.ghostLabel.textContent = text;
-    const w = this.canvas.clientWidth,
-      h = this.canvas.clientHeight;
-    this.ghostLabel.style.transform = `translate(${(((this.scratchV.x + 1) / 2) * w).toFixed(1)}px, ${(((1 - this.scratchV.y) / 2) * h).toFixed(1)}px) translate(-50%, -100%)`;
-    this.ghostLabel.hidden = this.scratchV.z > 1;
   }
 
   /** Candidate numbers over the ragdolls (the view's "Numbers" toggle). */
   setLabels(on: boolean): void {
-    this.labelsOn = on;
-    this.labels.hidden = !on;
+    this.labels.setOn(on);
     this.dirty = true;
-  }
-
-  /** Each drawn ragdoll's candidate number, over its head, where the frame just drawn has it (only while shown). */
-  private placeLabels(shown: Shown): void {
-    if (!this.labelsOn) return;
-    const cam = this.stage.camera;
-    const w = this.canvas.clientWidth,
-      h = this.canvas.clientHeight;
-    const pel = this.meshes.pelvisPositions;
-    const used = new Set<number>();
-    for (const slot of this.visible) {
-      if (!this.drawn[slot] || slot >= shown.candidate.length) continue;
-      this.scratchV.set(pel[slot * 3], pel[slot * 3 + 1] + 0.95, pel[slot * 3 + 2]).project(cam);
-      if (this.scratchV.z > 1) continue;
-      let el = this.labelEls[slot];
-      if (!el) {
-        el = this.labelEls[slot] = this.canvas.ownerDocument.createElement('span');
-        el.className = 'ragdoll-label';
-        this.labels.append(el);
-      }
-      const text = String(shown.candidate[slot]);
-      if (el.textContent !== text) el.textContent = text;
-      el.classList.toggle('ragdoll-label-selected', slot === this.selected);
-      el.classList.toggle('ragdoll-label-best', slot === shown.bestSlot);
-      el.style.transform = `translate(${(((this.scratchV.x + 1) / 2) * w).toFixed(1)}px, ${(((1 - this.scratchV.y) / 2) * h).toFixed(1)}px) translate(-50%, -100%)`;
-      el.hidden = false;
-      used.add(slot);
-    }
-    this.labelEls.forEach((el, slot) => {
-      if (el && !used.has(slot)) el.hidden = true;
-    });
   }
 
   /** Before the first run: the ragdoll standing at the start, the camera on it. */
   private frameStanding(dt: number, pose: Float32Array): boolean {
     if (this.shownRef !== null || this.meshes.count < 1 || !this.drawn[0]) {
       this.shownRef = null;
-      for (const el of this.labelEls) if (el) el.hidden = true;
+      this.labels.hideAll();
       this.meshes.setVisibleCount(1);
       this.meshes.setOutlined([]);
-      this.meshes.setColor(0, baseColor(0, this.scratchColor));
+      this.meshes.setColor(0, baseColor(0));
       if (this.drawn.length < 1) this.drawn = new Uint8Array(16);
       this.meshes.writePose(0, pose, 0, 0, 0);
       this.meshes.commit();
@@ -490,7 +374,7 @@ export class LiveView {
     const task = shown.task ?? (this.zonesTask as TaskConfig | null);
     const head = task ? heading(task.start, task.target) : { x: 1, z: 0 };
     if (this.offsets.length < n * 2) this.offsets = new Float32Array(n * 2);
-    layoutOffsets(this.layoutValue, n, visible, head, this.offsets, this.extents);
+    layoutOffsets(this.layoutValue, n, visible, head, this.offsets, this.extents.extents);
     let farthest = 0;
     for (const s of visible) farthest = Math.max(farthest, Math.hypot(this.offsets[s * 2], this.offsets[s * 2 + 1]));
     const radius = layoutRadius(this.layoutValue, visible.length, farthest);
@@ -503,15 +387,8 @@ export class LiveView {
    */
   private measureTracks(shown: Shown): void {
     const task = shown.task ?? (this.zonesTask as TaskConfig | null);
-    if (!task) return;
-    const tracks = this.controller.playback.tracks;
-    for (const slot of this.visible) {
-      const t = tracks[slot] ?? null;
-      if (t === (this.extentOf[slot] ?? null)) continue;
-      this.extentOf[slot] = t;
-      this.extents[slot] = t ? acrossExtent(t, task.start, heading(task.start, task.target)) : null;
+    if (task && this.extents.update(this.visible, this.controller.playback.tracks, task.start, task.target))
       this.relayout = true;
-    }
   }
 
   /** Moves the camera along its line of sight so a ground disc of `radius` m around the target fits the view. */
@@ -544,20 +421,8 @@ export class LiveView {
         : -1;
     this.shownRef = shown;
     this.selected = line >= 0 ? shown.candidate.indexOf(line) : -1;
-    // The best of the generation shown before becomes the ghost (a new run starts without one).
-    if (this.controller.run !== this.ghostRun) {
-      this.ghostRun = this.controller.run;
-      this.lastBest = this.ghost = null;
-    }
-    const lb = this.lastBest;
-    this.ghost =
-      lb && shown.kind === 'generation' && lb.generation < shown.generation
-        ? { poses: lb.poses, frames: frameCount(lb.poses), generation: lb.generation }
-        : shown.kind === 'generation' && this.ghost && this.ghost.generation < shown.generation
-          ? this.ghost
-          : null;
-    this.extents = [];
-    this.extentOf = [];
+    this.ghost.shownChanged(this.controller.run, shown);
+    this.extents.clear();
     this.markSelection();
     const n = shown.candidate.length;
     this.meshes.setVisibleCount(n);
@@ -566,7 +431,7 @@ export class LiveView {
     this.relayout = true;
     if (this.drawn.length < n) this.drawn = new Uint8Array(Math.max(n, this.drawn.length * 2));
     this.drawn.fill(0);
-    this.outlineShown(shown);
+    paintShown(this.meshes, shown, this.selected);
     if (shown.task && shown.task !== this.zonesTask) {
       this.zonesTask = shown.task;
       this.stage.setZones(shown.task);
@@ -574,21 +439,9 @@ export class LiveView {
     }
   }
 
-  /** Outlines: the elites green, the selected candidate magenta (unlike any body colour; the ring under it too). */
-  private outlineShown(shown: Shown): void {
-    const slots = shown.elite.flatMap((e, i) => (e && shown.kind === 'generation' ? [i] : []));
-    const sel = this.selected;
-    if (sel >= 0 && sel < shown.candidate.length && !slots.includes(sel)) slots.push(sel);
-    this.meshes.setOutlined(slots, (s) => (s === this.selected ? COLOR_SELECTED_OUTLINE : undefined));
-  }
-
   private recolor(shown: Shown): void {
     this.shownVersion = shown.version;
-    this.outlineShown(shown);
+    paintShown(this.meshes, shown, this.selected);
     this.markSelection();
-    for (let i = 0; i < shown.candidate.length; i++) {
-      const c = i === shown.bestSlot ? COLOR_BEST : shown.elite[i] ? COLOR_ELITE : baseColor(i, this.scratchColor);
-      this.meshes.setColor(i, c);
-    }
   }
 }

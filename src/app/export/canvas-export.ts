@@ -24,6 +24,36 @@ export function webmType(canvas: HTMLCanvasElement): string | null {
   return WEBM_TYPES.find((t) => MediaRecorder.isTypeSupported(t)) ?? null;
 }
 
+/**
+ * A MediaRecorder of the canvas's stream as WebM (`type`), not started; `done` gets the video once it
+ * stops (or the browser's error), the stream's tracks stopped either way.
+ */
+function webmRecorder(
+  canvas: HTMLCanvasElement,
+  type: string,
+  fps: number | undefined,
+  done: (blob: Blob | null, error: Error | null) => void,
+): MediaRecorder {
+  const stream = canvas.captureStream(fps ?? 30);
+  const recorder = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 5_000_000 });
+  const chunks: Blob[] = [];
+  const stopTracks = () => {
+    for (const t of stream.getTracks()) t.stop();
+  };
+  recorder.ondataavailable = (e) => {
+    if (e.data.size > 0) chunks.push(e.data);
+  };
+  recorder.onstop = () => {
+    stopTracks();
+    done(new Blob(chunks, { type: 'video/webm' }), null);
+  };
+  recorder.onerror = (e) => {
+    stopTracks();
+    done(null, new Error(`the browser stopped the recording: ${String((e as ErrorEvent).message ?? e.type)}`));
+  };
+  return recorder;
+}
+
 /** Seconds of the replay from the start to its last frame at its speed: the video's length. */
 export function recordingSeconds(pb: Playback): number {
   return (pb.lastFrame * pb.stepSeconds) / pb.speed;
@@ -41,9 +71,6 @@ export function recordWebm(
   const type = webmType(target.canvas);
   if (!type)
     return Promise.reject(new Error('this browser cannot record a video of the view (no MediaRecorder for WebM)'));
-  const stream = target.canvas.captureStream(opts.fps ?? 30);
-  const recorder = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 5_000_000 });
-  const chunks: Blob[] = [];
   const pb = target.playback;
   return new Promise<Blob>((resolve, reject) => {
     let timer = 0;
@@ -54,20 +81,13 @@ export function recordWebm(
     const finish = () => {
       pb.maxRealDt = maxRealDt;
       clearInterval(timer);
-      for (const t of stream.getTracks()) t.stop();
     };
-    recorder.ondataavailable = (e) => {
-      if (e.data.size > 0) chunks.push(e.data);
-    };
-    recorder.onstop = () => {
+    const recorder = webmRecorder(target.canvas, type, opts.fps, (blob, error) => {
       finish();
-      if (aborted) reject(new DOMException('the recording was cancelled', 'AbortError'));
-      else resolve(new Blob(chunks, { type: 'video/webm' }));
-    };
-    recorder.onerror = (e) => {
-      finish();
-      reject(new Error(`the browser stopped the recording: ${String((e as ErrorEvent).message ?? e.type)}`));
-    };
+      if (error) reject(error);
+      else if (aborted) reject(new DOMException('the recording was cancelled', 'AbortError'));
+      else resolve(blob!);
+    });
     opts.signal?.addEventListener(
       'abort',
       () => {
@@ -75,6 +95,7 @@ export function recordWebm(
         if (recorder.state !== 'inactive') recorder.stop();
         else {
           finish();
+          for (const t of recorder.stream.getTracks()) t.stop();
           reject(new DOMException('the recording was cancelled', 'AbortError'));
         }
       },
@@ -157,9 +178,6 @@ export function recordLiveWebm(
   const type = webmType(canvas);
   if (!type)
     return Promise.reject(new Error('this browser cannot record a video of the view (no MediaRecorder for WebM)'));
-  const stream = canvas.captureStream(opts.fps ?? 30);
-  const recorder = new MediaRecorder(stream, { mimeType: type, videoBitsPerSecond: 5_000_000 });
-  const chunks: Blob[] = [];
   const max = opts.maxSeconds ?? 120;
   return new Promise<Blob>((resolve, reject) => {
     let cancelled = false;
@@ -169,22 +187,12 @@ export function recordLiveWebm(
       opts.progress?.(s);
       if (s >= max && recorder.state === 'recording') recorder.stop();
     }, 250);
-    const finish = () => {
+    const recorder = webmRecorder(canvas, type, opts.fps, (blob, error) => {
       clearInterval(timer);
-      for (const t of stream.getTracks()) t.stop();
-    };
-    recorder.ondataavailable = (e) => {
-      if (e.data.size > 0) chunks.push(e.data);
-    };
-    recorder.onstop = () => {
-      finish();
-      if (cancelled) reject(new DOMException('the recording was cancelled', 'AbortError'));
-      else resolve(new Blob(chunks, { type: 'video/webm' }));
-    };
-    recorder.onerror = (e) => {
-      finish();
-      reject(new Error(`the browser stopped the recording: ${String((e as ErrorEvent).message ?? e.type)}`));
-    };
+      if (error) reject(error);
+      else if (cancelled) reject(new DOMException('the recording was cancelled', 'AbortError'));
+      else resolve(blob!);
+    });
     const end = (cancel: boolean) => {
       cancelled ||= cancel;
       if (recorder.state !== 'inactive') recorder.stop();

@@ -168,3 +168,62 @@ export function layoutRadius(layout: Layout, m: number, farthest = 0): number {
     h = ((rows - 1) / 2) * GRID_ALONG;
   return Math.sqrt(w * w + h * h) + margin;
 }
+
+/**
+ * Each drawn slot's acrossExtent, measured once per recording (a recording arriving for a slot is
+ * measured; one already measured is not): what widens the lanes (layoutOffsets' `extents`).
+ */
+export class TrackExtents {
+  readonly extents: (Extent | null)[] = [];
+  private of: (Float32Array | null)[] = [];
+
+  clear(): void {
+    this.extents.length = 0;
+    this.of = [];
+  }
+
+  /** Measures the slots whose recording changed; whether any did (then lay out again). */
+  update(
+    slots: readonly number[],
+    tracks: readonly (Float32Array | null)[],
+    start: { x: number; z: number },
+    target: { x: number; z: number },
+  ): boolean {
+    let changed = false;
+    for (const slot of slots) {
+      const t = tracks[slot] ?? null;
+      if (t === (this.of[slot] ?? null)) continue;
+      this.of[slot] = t;
+      this.extents[slot] = t ? acrossExtent(t, start, heading(start, target)) : null;
+      changed = true;
+    }
+    return changed;
+  }
+}
+
+/**
+ * The slot nearest a click among `points` (client coordinates per slot; null: not drawn), within
+ * `radius` px, the vertical distance counted at 0.6 (the pelvis is mid-height: a click on the head
+ * or the feet is still that ragdoll); -1 when none is that near.
+ */
+export function nearestSlot(
+  slots: readonly number[],
+  point: (slot: number) => { x: number; y: number } | null,
+  x: number,
+  y: number,
+  radius: number,
+): number {
+  let best = radius * radius,
+    hit = -1;
+  for (const slot of slots) {
+    const p = point(slot);
+    if (!p) continue;
+    const dx = p.x - x,
+      dy = (p.y - y) * 0.6;
+    if (dx * dx + dy * dy < best) {
+      best = dx * dx + dy * dy;
+      hit = slot;
+    }
+  }
+  return hit;
+}
