@@ -44,10 +44,7 @@ function storedThroughput(): Throughput | null {
   }
 }
 
-/**
- * Mounts the page on `doc` (index.html's elements) and returns its test hook. `opts`: the page's
- * pool and the link it was opened by, when main.ts started that link's episode before the page.
- */
+/** Mounts the page on `doc` and returns its test hook; `opts`: the pool and the link main.ts started early. */
 export function mountPage(doc: Document, opts: { pool?: SimPool; early?: EarlyLink | null } = {}): RagdollHook {
   const $ = <T extends HTMLElement>(id: string) => doc.getElementById(id) as T;
   performance.mark('ragdoll:mount');
@@ -73,8 +70,7 @@ export function mountPage(doc: Document, opts: { pool?: SimPool; early?: EarlyLi
   // idle (so the first replay or run does not wait for them) and stop when idle; Evolve sets its
   // size to the form's worker count. ---
   const pool = opts.pool ?? createBrowserPool(defaultWorkers(navigator.hardwareConcurrency));
-  // A walker or run link's episode is under way already (main.ts, share/early-link.ts): the other
-  // workers start after it.
+  // A link's episode is under way already (share/early-link.ts): the other workers start after it.
   const early = opts.early ?? null;
   if (early) void early.settled.then(() => warmWhenIdle(pool));
   else warmWhenIdle(pool);
@@ -99,8 +95,7 @@ export function mountPage(doc: Document, opts: { pool?: SimPool; early?: EarlyLi
     play,
   });
   /** Resolves when the store is open, or after 3 s (a store blocked by another tab must not block Evolve). */
-  // The marks let the page's timings (bench/page.ts link) say what a link's opening waited for.
-  void persistence.ready.then(() => performance.mark('ragdoll:store-open'));
+  void persistence.ready.then(() => performance.mark('ragdoll:store-open')); // for bench/page.ts link
   const storeReady = Promise.race([persistence.ready, new Promise<void>((r) => setTimeout(r, 3000))]);
 
   // --- Controls (the form reports its first result while it is built). ---
