@@ -5,7 +5,7 @@
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { decodeGenome } from '../src/core/runfile/index.ts';
-import { labOfRecording } from '../src/core/gait/judged.ts';
+import { labOfRecording, labTask } from '../src/core/gait/judged.ts';
 import { GaitLabSchema } from '../src/core/gait/lab-schema.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
@@ -62,5 +62,26 @@ describe('gait lab on evaluate() recordings', () => {
     expect(a.terms.effort!).toBeLessThan(1);
     // The record run sees the same terms (the lab frames do not depend on recording).
     expect(evaluate(genome, task, engine, { record: true }).terms).toEqual(a.terms);
+  });
+
+  it("examples/walk-natural.json's best on the judged 30 s flat: upright, human step length and double support, the trunk and hip near human, half the balance walker's cost", () => {
+    const ex = readExample('walk-natural.json');
+    if (ex.kind !== 'run') throw new Error('walk-natural.json is not a run file');
+    const task = labTask(ex.run.config.task);
+    const lab = labOfRecording(task, evaluate(decodeGenome(ex.run.best[0].genome), task, engine, { record: true }));
+    // docs/gait-lab.md, walk-natural seed 1: 1.47 m/s, 0.62 m, 29 %, trunk 5.0 / 10.5, hip RMS 8.2, cost 0.45.
+    expect(lab.window.fell).toBe(false);
+    expect(lab.speed).toBeGreaterThan(1.2);
+    expect(lab.speed).toBeLessThan(1.5);
+    expect(lab.stepLength).toBeGreaterThanOrEqual(0.6);
+    expect(lab.doubleSupportShare).toBeGreaterThanOrEqual(0.15);
+    expect(lab.doubleSupportShare).toBeLessThanOrEqual(0.3);
+    expect(lab.trunkLeanMedian).toBeLessThanOrEqual(8);
+    expect(lab.trunkLeanP95).toBeLessThanOrEqual(12);
+    expect(lab.swingKneePeak).toBeGreaterThanOrEqual(50);
+    expect(lab.swingKneePeak).toBeLessThanOrEqual(70);
+    expect(lab.curves.find((c) => c.name === 'hip')!.rmsFromNorm).toBeLessThanOrEqual(10);
+    // examples/robust-walker.json's is 0.97.
+    expect(lab.effort.costOfTransport!).toBeLessThanOrEqual(0.97 / 2);
   });
 });
