@@ -7,29 +7,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 import { watchConsole } from './helpers.ts';
 import { FIREFOX, launchFirefox } from './firefox-helpers.ts';
-
-function pngSize(bytes: Buffer): { width: number; height: number } {
-  expect(bytes.subarray(1, 4).toString('latin1')).toBe('PNG');
-  return { width: bytes.readUInt32BE(16), height: bytes.readUInt32BE(20) };
-}
-
-/** A WebM's duration as a <video> reads it (seeked past its end: MediaRecorder writes no duration). */
-const READ_DURATION = async (b64: string) => {
-  const bytes = Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0));
-  const v = document.createElement('video');
-  v.muted = true;
-  v.src = URL.createObjectURL(new Blob([bytes], { type: 'video/webm' }));
-  await new Promise<void>((ok, bad) => {
-    v.onloadedmetadata = () => ok();
-    v.onerror = () => bad(new Error(`the video does not load: ${v.error?.message ?? v.error?.code}`));
-  });
-  if (!Number.isFinite(v.duration))
-    await new Promise<void>((ok) => {
-      v.ondurationchange = () => Number.isFinite(v.duration) && ok();
-      v.currentTime = 1e9;
-    });
-  return { duration: v.duration, width: v.videoWidth, height: v.videoHeight };
-};
+import { pngSize, READ_VIDEO } from './media-helpers.ts';
 
 /** Simulated seconds play mode's status line shows. */
 async function simSeconds(page: Page): Promise<number> {
@@ -69,7 +47,7 @@ test('Chromium: play mode saves a PNG of the frame and a WebM from Record to Sto
   const webm = readFileSync(await video.path());
   expect(webm.subarray(0, 4).toString('hex')).toBe('1a45dfa3');
   expect(webm.length).toBeGreaterThan(5_000);
-  const read = await page.evaluate(READ_DURATION, webm.toString('base64'));
+  const read = await page.evaluate(READ_VIDEO, webm.toString('base64'));
   console.log(`play WebM: ${read.duration.toFixed(2)} s recorded over ${wall.toFixed(1)} s, ${webm.length} bytes`);
   // As long as it was recorded: from the click to Stop (a little less: the stop click's own wait).
   expect(read.duration).toBeGreaterThan(1);

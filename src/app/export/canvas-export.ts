@@ -130,13 +130,20 @@ export function recordWebm(
  * (a WebGL canvas keeps no copy of it once it is on screen).
  */
 export function snapshotPng(canvas: HTMLCanvasElement): Promise<Blob> {
+  return snapshotSized(canvas).then((s) => s.blob);
+}
+
+/** snapshotPng, with the drawing buffer's size when it was taken (a view may change its resolution meanwhile). */
+export function snapshotSized(canvas: HTMLCanvasElement): Promise<{ blob: Blob; width: number; height: number }> {
   return new Promise((resolve, reject) =>
-    requestAnimationFrame(() =>
+    requestAnimationFrame(() => {
+      const width = canvas.width,
+        height = canvas.height;
       canvas.toBlob(
-        (b) => (b ? resolve(b) : reject(new Error('the browser gave no picture of the view'))),
+        (b) => (b ? resolve({ blob: b, width, height }) : reject(new Error('the browser gave no picture of the view'))),
         'image/png',
-      ),
-    ),
+      );
+    }),
   );
 }
 

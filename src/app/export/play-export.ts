@@ -8,7 +8,7 @@
  */
 import { errorText } from '../../core/util/error-text.ts';
 import { h, toolButton } from '../ui/dom.ts';
-import { download, recordLiveWebm, slug, snapshotPng, webmType } from './canvas-export.ts';
+import { download, recordLiveWebm, slug, snapshotSized, webmType } from './canvas-export.ts';
 
 /** What play mode gives the export (structural: play-view.ts imports this module). */
 export interface LiveSource {
@@ -48,11 +48,12 @@ export function mountPlayExport(doc: Document, row: HTMLElement, src: LiveSource
     const canvas = src.canvas();
     if (!canvas) return;
     const t = src.seconds().toFixed(2);
-    void snapshotPng(canvas).then(
-      (blob) => {
+    // The size as taken: play mode lowers its resolution when it draws slowly.
+    void snapshotSized(canvas).then(
+      ({ blob, width, height }) => {
         const file = `${base()}-t${t}s.png`;
         download(doc, blob, file);
-        say(`Saved the picture ${file} (${canvas.width} × ${canvas.height}).`);
+        say(`Saved the picture ${file} (${width} × ${height}).`);
       },
       (e) => say(`No picture: ${errorText(e)}.`),
     );
