@@ -119,9 +119,14 @@ export function traceFromPoses(
   for (let f = every; f <= end; f += every) take(f);
   // The last frame counts as the final sample, as the episode's last step does (a 0-step view samples frame 0).
   if (end % every !== 0 || end === 0) take(end);
+  // A recording that stops short of the episode ended there at a fall (endOnFall): the simulator
+  // scores it against the whole episode's length (the share of it before the fall), not as an
+  // episode that was planned to end at that frame.
+  const planned = Math.round(task.episodeSeconds * task.stepHz);
+  const episode = end === frameCount(poses) - 1 && end < planned ? planned : end;
   // The gait trace costs a pass over the recording: only for a task whose terms read it.
   return usesGaitTrace(task)
-    ? { initial, samples, gait: gaitTraceFromPoses(poses, task, end, footContactY) }
+    ? { initial, samples, gait: gaitTraceFromPoses(poses, task, end, footContactY, episode) }
     : { initial, samples };
 }
 
@@ -135,6 +140,7 @@ export function gaitTraceFromPoses(
   task: TaskConfig,
   last: number,
   footContactY: number,
+  episodeSteps = last,
 ): GaitTrace {
   const n = Math.floor(last / GAIT_EVERY) + 1;
   const frames = new Float64Array(n * GAIT_FRAME),
@@ -173,7 +179,7 @@ export function gaitTraceFromPoses(
   return {
     stepHz: task.stepHz,
     every: GAIT_EVERY,
-    episodeFrames: n,
+    episodeFrames: Math.floor(episodeSteps / GAIT_EVERY) + 1,
     frames,
     contacts,
     dirX: dir.x,
