@@ -47,7 +47,7 @@ describe('gait lab on evaluate() recordings', () => {
   });
 
   it('walk-natural scores the gait lab in the simulator: its terms in [0, 1], the same on every run and when recorded', () => {
-    // Where the preset starts: the capture-walk walker (its encoding is the preset's).
+    // The capture-walk walker the preset starts from (its push-off aside; its encoding is the preset's).
     const ex = readExample('robust-capture.json');
     if (ex.kind !== 'run') throw new Error('robust-capture.json is not a run file');
     const task = resolveTask({ preset: 'walk-natural', episodeSeconds: 4 });
@@ -64,15 +64,18 @@ describe('gait lab on evaluate() recordings', () => {
     expect(evaluate(genome, task, engine, { record: true }).terms).toEqual(a.terms);
   });
 
-  it("examples/walk-natural.json's best on the judged 30 s flat: upright, human step length and double support, the trunk and hip near human, half the balance walker's cost", () => {
+  it("examples/walk-natural.json's best on the judged 30 s flat: upright, human speed, cadence, step length and double support, the trunk, swing knee and hip near human, half the balance walker's cost", () => {
     const ex = readExample('walk-natural.json');
     if (ex.kind !== 'run') throw new Error('walk-natural.json is not a run file');
     const task = labTask(ex.run.config.task);
     const lab = labOfRecording(task, evaluate(decodeGenome(ex.run.best[0].genome), task, engine, { record: true }));
-    // docs/gait-lab.md, walk-natural seed 1: 1.47 m/s, 0.62 m, 29 %, trunk 5.0 / 10.5, hip RMS 8.2, cost 0.45.
+    // docs/gait-lab.md, walk-natural seed 1: 1.41 m/s, 124 /min, 0.65 m, 30 %, trunk 6.5 / 11.8, knee peak 55,
+    // hip RMS 6.9, cost 0.45.
     expect(lab.window.fell).toBe(false);
     expect(lab.speed).toBeGreaterThan(1.2);
     expect(lab.speed).toBeLessThan(1.5);
+    expect(lab.cadence).toBeGreaterThanOrEqual(100);
+    expect(lab.cadence).toBeLessThanOrEqual(125);
     expect(lab.stepLength).toBeGreaterThanOrEqual(0.6);
     expect(lab.doubleSupportShare).toBeGreaterThanOrEqual(0.15);
     expect(lab.doubleSupportShare).toBeLessThanOrEqual(0.3);

@@ -18,9 +18,13 @@ export interface TaskPreset {
 
 const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
 
-/** examples/robust-capture.json's best genome (the robust-walk preset on capture-walk, seed 3): where walk-natural starts. */
-const ROBUST_CAPTURE_GENOME =
-  'iphfPz9wBj/cFaK+P2kYPaxmfD6/+ei++FcIv5wb1D2NLIQ9ddaUvjUWq76HFEu9J2+dPnbj/74pulQ+CHMdvpIrmD6MAfs+Z1WJPu3gCj31LVG/qAxHPZBR8D7jzNI9UEdrPkAgDb78PVi+LlUIvikLgj3pBhA/sUEbP3desjy9a7g+HqQ1vvKfDr8Dgm6+';
+/**
+ * examples/robust-capture.json's best genome (the robust-walk preset on capture-walk, seed 3) with
+ * its push-off gene at 0.31 (0.2 rad of stance ankle plantarflexion instead of its 0.017): where
+ * walk-natural starts. Around 0.02 rad the search never moved it far enough to push off.
+ */
+const NATURAL_START_GENOME =
+  'iphfPz9wBj/cFaK+P2kYPaxmfD6/+ei++FcIv5wb1D2NLIQ9ddaUvjUWq76HFEu9J2+dPnbj/74pulQ+CHMdvpIrmD6MAfs+Z1WJPu3gCj31LVG/qAxHPZBR8D7jzNI9UEdrPkAgDb78PVi+UriePikLgj3pBhA/sUEbP3desjy9a7g+HqQ1vvKfDr8Dgm6+';
 
 /** The capture controller's nominal genome (its 25 parameters all 0: the hand-set controller). */
 const NOMINAL_CAPTURE_GENOME = 'A'.repeat(134) + '==';
@@ -162,12 +166,14 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       preset: 'walk-natural',
       episodeSeconds: 10,
       target: { x: 100, z: 0, radius: 0.5 },
-      encoding: { name: 'capture-walk', targetSpeed: 1.3 },
+      // The controller overshoots its wanted speed: at 1.3 its bests walked 1.47-1.51 m/s, at 1.1 1.41-1.45.
+      encoding: { name: 'capture-walk', targetSpeed: 1.1 },
       endOnFall: true,
       fitness: {
         terms: [
           { term: 'robustWalk', weight: 2, speed: 1.3, torsoDegrees: 8 },
-          { term: 'humanGait', weight: 2 },
+          // x 4, not 2: at 2 the bests kept the start's cadence (133-135 /min) and crouch.
+          { term: 'humanGait', weight: 4 },
           // cotZero 1, not 2: the capture walker starts near 0.5, where 2 left the term little slope.
           { term: 'effort', weight: 1, cotZero: 1 },
         ],
@@ -175,13 +181,13 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     },
     // On the capture-walk encoding, which has the push-off, heel-strike and swing-knee genes the
     // balance encoding lacked (its walkers stayed crouched, docs/gait-lab.md). 16 x 24 around
-    // examples/robust-capture.json's best in small steps (spread and mutation sigma 0.04): about
-    // 380 episodes of up to 11 s, sized for 30 minutes on 2 shared cores.
+    // examples/robust-capture.json's best with its push-off raised, in small steps (spread and
+    // mutation sigma 0.04): about 380 episodes of up to 11 s, 2-13 minutes on 2 shared cores.
     ga: {
       population: 16,
       generations: 24,
       mutation: { kind: 'gaussian', rate: 1, sigma: 0.04 },
-      init: { genome: ROBUST_CAPTURE_GENOME, spread: 0.04 },
+      init: { genome: NATURAL_START_GENOME, spread: 0.04 },
     },
   },
   'stand-still': {
