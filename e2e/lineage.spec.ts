@@ -24,17 +24,21 @@ function follow(parents: (number[][] | undefined)[], from: number, c: number, to
 test('a selected child follows its first parent line into the next generation shown; lanes do not overlap', async ({
   page,
 }) => {
-  test.setTimeout(300_000);
+  test.setTimeout(600_000);
   const errors = watchConsole(page);
   await page.goto('./');
-  // 2 workers' worth of work kept small; 60 generations the run cannot finish before the checks.
-  await startRun(page, { population: 6, elitism: 1, generations: 60, episodeSeconds: 1, workers: 1, speed: '1x' });
+  // Work kept small; far more generations than can finish before the checks, however fast the
+  // machine (60 were all done before a child was followed once).
+  await startRun(page, { population: 6, elitism: 1, generations: 100_000, episodeSeconds: 1, workers: 1, speed: '1x' });
   await waitForGenerations(page, 2, 180_000);
   await page.getByTestId('show-numbers').check();
 
   let followedChild = 0,
     tries = 0;
-  while (followedChild === 0 && tries < 8) {
+  // Which children's lines live on is the search's doing: with elitism 1 most lines end within a
+  // few generations, and the search runs generations ahead of the view, so a try often picks a
+  // child whose line has already ended (checked too: let go). Up to 20 tries to see one followed.
+  while (followedChild === 0 && tries < 20) {
     tries++;
     await expect.poll(async () => (await view(page)).g, { timeout: 120_000 }).toBeGreaterThanOrEqual(1);
     // A plain child (not an elite, not the best) whose line lives on in the newest record so far
