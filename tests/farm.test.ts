@@ -3,7 +3,6 @@
  * farm worker processes: a farm run gives exactly a local run's generations, whatever is
  * killed on the way (a worker mid-job, the coordinator, Redis itself), and bad jobs fail alone.
  */
-import { execFileSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Queue, QueueEvents } from 'bullmq';
@@ -17,7 +16,7 @@ import { genomeLength } from '../src/core/control/encodings.ts';
 import { loadEngine, type Engine } from '../src/sim/engines.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import { cli, startCli, tempDir } from './cli-helper.ts';
-import { kill, startWorkerProcess, workerCli, type FarmWorkerProcess } from './farm-helper.ts';
+import { kill, startTlsRedis, startWorkerProcess, workerCli, type FarmWorkerProcess } from './farm-helper.ts';
 import { freePort, startRedis, type RedisServer } from './redis-helper.ts';
 
 let engine: Engine;
@@ -232,46 +231,9 @@ describe('evaluation farm on a real Redis', { timeout: 600_000 }, () => {
   });
 
   it('rediss:// with a private CA (NODE_EXTRA_CA_CERTS) runs over TLS; without the CA the certificate is refused by name', async () => {
-    const key = join(dir, 'key.pem'),
-      cert = join(dir, 'cert.pem');
-    execFileSync(
-      'openssl',
-      [
-        'req',
-        '-x509',
-        '-newkey',
-        'rsa:2048',
-        '-nodes',
-        '-keyout',
-        key,
-        '-out',
-        cert,
-        '-days',
-        '1',
-        '-subj',
-        '/CN=localhost',
-        '-addext',
-        'subjectAltName=DNS:localhost',
-      ],
-      { stdio: 'ignore' },
-    );
-    const port = await freePort();
-    // The plain port off, TLS on the free one.
-    const tls = await startRedis({
-      port,
-      args: [
-        '--port',
-        '0',
-        '--tls-port',
-        String(port),
-        '--tls-cert-file',
-        cert,
-        '--tls-key-file',
-        key,
-        '--tls-auth-clients',
-        'no',
-      ],
-    });
+    // The plain port off, TLS on a free one, with a self-signed certificate for localhost.
+    const tls = await startTlsRedis(dir);
+    const { port, cert } = tls;
     const url = `rediss://localhost:${port}`;
     const env = { ...process.env, NODE_EXTRA_CA_CERTS: cert };
     try {
