@@ -27,28 +27,42 @@ test('a selected child follows its first parent line into the next generation sh
   test.setTimeout(600_000);
   const errors = watchConsole(page);
   await page.goto('./');
-  // Work kept small; far more generations than can finish before the checks, however fast the
-  // machine (60 were all done before a child was followed once).
-  await startRun(page, { population: 6, elitism: 1, generations: 100_000, episodeSeconds: 1, workers: 1, speed: '1x' });
+  // Work kept small, but a population large enough that a child's line often outlives the few
+  // generations the search runs ahead of the view (with 6, lines merged within the generations
+  // skipped while one was played, and no child was ever followed on a fast machine). Far more
+  // generations than can finish before the checks, however fast the machine.
+  await startRun(page, {
+    population: 12,
+    elitism: 1,
+    generations: 100_000,
+    episodeSeconds: 1,
+    workers: 1,
+    speed: '1x',
+  });
   await waitForGenerations(page, 2, 180_000);
   await page.getByTestId('show-numbers').check();
 
   let followedChild = 0,
-    tries = 0;
-  // Which children's lines live on is the search's doing: with elitism 1 most lines end within a
-  // few generations, and the search runs generations ahead of the view, so a try often picks a
-  // child whose line has already ended (checked too: let go). Up to 20 tries to see one followed.
+    tries = 0,
+    lastTried = -1;
+  // Which children's lines live on is the search's doing: with elitism 1 many lines end within a
+  // few generations, and the search runs generations ahead of the view, so a try may pick a child
+  // whose line ends before the view moves on (checked too: let go). Each try takes a generation
+  // not tried before, up to 20, to see one followed.
   while (followedChild === 0 && tries < 20) {
     tries++;
-    await expect.poll(async () => (await view(page)).g, { timeout: 120_000 }).toBeGreaterThanOrEqual(1);
-    // A plain child (not an elite, not the best) whose line lives on in the newest record so far
-    // (the search runs ahead of the view), selected by ] through the drawn candidates.
+    await expect.poll(async () => (await view(page)).g, { timeout: 120_000 }).toBeGreaterThan(Math.max(0, lastTried));
+    // A plain child (not an elite, not the best), preferably one whose line lives on in the newest
+    // record so far (the search runs ahead of the view), selected by ] through the drawn candidates.
     const known = await page.evaluate(() => window.__ragdoll!.records.map((r) => r.parents));
     const g0 = (await view(page)).g;
-    const alive = [0, 1, 2, 3, 4, 5].filter((c) => follow(known, g0, c, known.length - 1) >= 0);
+    lastTried = g0;
+    const alive = Array.from({ length: 12 }, (_, c) => c).filter((c) => follow(known, g0, c, known.length - 1) >= 0);
+    const wanted = (s: { kind: string; c: number }) =>
+      s.kind === 'child' && (alive.length === 0 || alive.includes(s.c));
     await page.locator('#scene').focus();
     let sel = await view(page);
-    for (let k = 0; k < 7 && !(sel.kind === 'child' && alive.includes(sel.c) && sel.g === g0); k++) {
+    for (let k = 0; k < 13 && !(wanted(sel) && sel.g === g0); k++) {
       await page.keyboard.press(']');
       sel = await view(page);
     }
@@ -61,7 +75,7 @@ test('a selected child follows its first parent line into the next generation sh
       .toBe(true);
     const parents = await page.evaluate(() => window.__ragdoll!.records.map((r) => r.parents));
     expect(parents[0]).toBeUndefined();
-    expect(parents.slice(1).every((p) => p?.length === 6)).toBe(true);
+    expect(parents.slice(1).every((p) => p?.length === 12)).toBe(true);
     const expected = follow(parents, sel.g, sel.c, now.g);
     expect(now.c, `candidate ${sel.c} of generation ${sel.g} in generation ${now.g}`).toBe(expected);
     if (expected >= 0) followedChild++;
