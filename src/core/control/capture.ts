@@ -123,6 +123,8 @@ export class CaptureController implements Controller {
   /** The desired heading (unit vector on the ground); started from the pelvis at the first control step. */
   private readonly h: Heading = { hx: 1, hz: 0 };
   private started = false;
+  /** Whether it walked toward a flag at the last control step (readStepState). */
+  private walkNow = false;
   /** Ankle target offset (rad) per newton-metre of one ankle's torque. */
   private readonly perTorque: number;
   /** The ankle law's integral of the centre of mass's offset (m, forward and sideways). */
@@ -186,6 +188,7 @@ export class CaptureController implements Controller {
     }
     this.route.nextZone(s);
     const walk = this.route.walking(s);
+    this.walkNow = walk;
     if (walk) this.route.turn(s, this.h, this.dt);
     const h = this.h;
     anklePos(s.pos, s.rot, PART.footL, this.ax, this.ankL);
@@ -371,6 +374,14 @@ export class CaptureController implements Controller {
     this.upperBody(t);
     clampTargets(t, this.ranges);
     return true;
+  }
+
+  /** Read-only step state for a layer over this controller (gait-style.ts): swing leg (-1 standing), phase (walking genes), foot up yet, walking. */
+  readStepState(out: { swing: number; phase: number; airborne: boolean; walking: boolean }): void {
+    out.swing = this.mode === Mode.step ? this.swing : -1;
+    out.phase = this.phase;
+    out.airborne = this.airborne;
+    out.walking = this.walkNow;
   }
 
   private upperBody(t: Float32Array): void {
