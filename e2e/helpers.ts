@@ -77,6 +77,35 @@ export async function waitIdle(page: Page, timeout = 120_000): Promise<void> {
   await expect.poll(() => page.evaluate(() => window.__ragdoll?.state), { timeout }).toBe('idle');
 }
 
+/**
+ * Pauses the run once the counter shows `after` completed generations and waits until the
+ * generation under way then has completed: from then on the search stands still until Resume,
+ * however fast or slow the machine. Returns the completed generations. The click and the reads
+ * that tell whether a generation is under way happen in one task of the page, so no generation
+ * can complete between them: the run holds a generation being saved before the counter counts
+ * it (then that one is the last), otherwise the one under way is (Pause gates the next one).
+ * At Max as at paced speeds; the run must not end first (give it generations to spare).
+ */
+export async function pauseSettled(page: Page, after = 1, timeout = 120_000): Promise<number> {
+  await page.waitForFunction(
+    (n) => Number(document.querySelector('[data-testid="generation"]')?.textContent) >= n,
+    after,
+    { timeout, polling: 20 },
+  );
+  const last = await page.evaluate(() => {
+    const hook = window.__ragdoll!;
+    if (hook.state !== 'running') throw new Error(`pauseSettled: the run is ${hook.state}, not running`);
+    document.querySelector<HTMLButtonElement>('#pause')!.click();
+    const held = hook.records.length;
+    const counted = Number(document.querySelector('[data-testid="generation"]')!.textContent);
+    return held > counted ? held : held + 1;
+  });
+  await expect.poll(() => page.evaluate(() => window.__ragdoll?.state)).toBe('paused');
+  await waitForGenerations(page, last, timeout);
+  expect(await completedGenerations(page), 'no generation started while paused').toBe(last);
+  return last;
+}
+
 /** The page's completed generation records (fitness per candidate etc.), exactly as computed there. */
 export function pageRecords(
   page: Page,

@@ -3,9 +3,9 @@
 // page says what is stored, keeps evolving, writes every missing generation once storage works
 // again and says so; after a reload the stored run has every generation the page completed.
 import { expect, test } from '@playwright/test';
-import { startRun, waitForGenerations, waitIdle, watchConsole } from './helpers.ts';
+import { pauseSettled, startRun, waitForGenerations, waitIdle, watchConsole } from './helpers.ts';
 
-const RUN = { population: 4, elitism: 1, generations: 16, episodeSeconds: 1, workers: 1, speed: 'Max' } as const;
+const RUN = { population: 4, elitism: 1, generations: 8, episodeSeconds: 1, workers: 1, speed: 'Max' } as const;
 
 test('saves fail for a while (quota) and recover: nothing is lost, and the messages count what is stored', async ({
   page,
@@ -27,8 +27,11 @@ test('saves fail for a while (quota) and recover: nothing is lost, and the messa
   await page.goto('./');
   await expect(page.getByTestId('import-run')).toBeAttached();
   await startRun(page, RUN);
-  await waitForGenerations(page, 2);
+  // Storage fills while the run stands still after its second generation, so the generation that
+  // first fails is known (whatever the machine's speed) and the run has generations left after it.
+  const stored = await pauseSettled(page, 2);
   await page.evaluate(() => ((window as unknown as { __full: boolean }).__full = true));
+  await page.locator('#pause').click();
   const messages = page.locator('#messages');
   await expect(messages).toContainText(
     /Generation \d+ could not be saved: Storage is full.*So far the stored run has generations 0-\d+; saving is retried/,
@@ -37,11 +40,11 @@ test('saves fail for a while (quota) and recover: nothing is lost, and the messa
   const [, failed, last] = /Generation (\d+) could not be saved: .*So far the stored run has generations 0-(\d+)/.exec(
     text,
   )!;
-  expect(Number(last)).toBe(Number(failed) - 1);
-  // Two generations evolve while nothing can be stored. The run is long enough that they exist
-  // even when the failure is first reported late (a loaded machine), so the wait cannot outlast it.
-  expect(Number(failed) + 2).toBeLessThan(RUN.generations);
-  await waitForGenerations(page, Number(failed) + 2);
+  expect(Number(failed)).toBe(stored);
+  expect(Number(last)).toBe(stored - 1);
+  // Two generations evolve while nothing can be stored (the run has generations to spare after them).
+  expect(stored + 2).toBeLessThan(RUN.generations);
+  await waitForGenerations(page, stored + 2);
   await page.evaluate(() => ((window as unknown as { __full: boolean }).__full = false));
   await expect(messages).toContainText(/Saving works again: all \d+ generations of this run are stored/);
   await waitIdle(page);
