@@ -47,3 +47,14 @@ export function feetUnderHips(h: Heading, l: Float64Array, r: Float64Array, step
     f = fwdOf(h, r[0], r[2]) - fwdOf(h, l[0], l[2]);
   return w >= UNDER_HIPS.lo * stepWidth && w <= UNDER_HIPS.hi * stepWidth && Math.abs(f) <= UNDER_HIPS.fwd;
 }
+
+export function clamp(x: number, max: number): number {
+  return x > max ? max : x < -max ? -max : x;
+}
+
+/** Wraps an angle difference into (-pi, pi]. */
+export function wrap(a: number): number {
+  while (a > Math.PI) a -= 2 * Math.PI;
+  while (a <= -Math.PI) a += 2 * Math.PI;
+  return a;
+}

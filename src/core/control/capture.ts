@@ -29,13 +29,15 @@
  */
 import type { ActionFrame, ControlTask, Controller, Sensors } from './controller.ts';
 import { FlagRoute } from './capture-route.ts';
-import { feetUnderHips, firstLeg, insideFeet } from './capture-support.ts';
+import { clamp, feetUnderHips, firstLeg, insideFeet, wrap } from './capture-support.ts';
 import { atan2 } from '../util/exact-math.ts';
 import { clampTargets } from '../body/joints.ts';
 import { jointRanges } from '../body/ranges.ts';
 import { BODY_MASS, JOINTS, PART, PARTS } from '../body/model.ts';
 import { CAPTURE_PARAM_COUNT, decodeCapture, type CaptureParams } from './capture-params.ts';
 import { CAPTURE_WALK_PARAM_COUNT, decodeCaptureWalk, type CaptureWalkParams } from './capture-walk-params.ts';
+import { CAPTURE_RECOVER_PARAM_COUNT, crossWidth, decodeCaptureRecover, MIN_WIDTH } from './capture-recover-params.ts';
+import { stanceYieldBend, type CaptureRecoverParams } from './capture-recover-params.ts';
 import { anklePos, fwdOf, limbPitch, limbRoll, partAxes, rightOf, SOLE, yawOf, type Heading } from './frames.ts';
 import { legIk, type LegAngles } from './leg-ik.ts';
 
@@ -54,8 +56,6 @@ const REACH_DOWN = 0.03;
 const SWING_REACH = 0.5;
 /** Walking genes: a touchdown before the step's time is up counts within this of the landing point, fore and aft (m). */
 const LAND_SHORT = 0.1;
-/** The swing foot never lands closer than this to the stance foot side to side (no crossing into it). */
-const MIN_WIDTH = 0.1;
 /** The heading turns toward the flag at most this fast (rad/s, as a share of the unit vector per second). */
 const TURN_RATE = 1.0;
 
@@ -71,17 +71,6 @@ const INTEGRAL_MAX = 0.15;
 const Mode = { stand: 0, step: 1 } as const;
 type Mode = (typeof Mode)[keyof typeof Mode];
 
-function clamp(x: number, max: number): number {
-  return x > max ? max : x < -max ? -max : x;
-}
-
-/** Wraps an angle difference into (-pi, pi]. */
-function wrap(a: number): number {
-  while (a > Math.PI) a -= 2 * Math.PI;
-  while (a <= -Math.PI) a += 2 * Math.PI;
-  return a;
-}
-
 export interface CaptureSettings {
   standRadius?: number;
   targetSpeed?: number;
@@ -95,6 +84,8 @@ export class CaptureController implements Controller {
   private readonly ranges: Float32Array;
   /** The walking genes (capture-walk-params.ts); null for a 25-gene capture genome, which runs as it always has. */
   private readonly w: CaptureWalkParams | null;
+  /** The recovery genes (capture-recover-params.ts); null unless the genome holds them (capture-recover). */
+  private readonly x: CaptureRecoverParams | null;
   /** Walking genes only: the step's phase (0 at lift-off, 1 at its nominal end), advanced faster when it hurries. */
   private phase = 0;
   /** Walking genes only: the swing foot lands now, where it is (a push toward the stance side). */
@@ -141,14 +132,16 @@ export class CaptureController implements Controller {
     genome: Float32Array,
     task: Pick<ControlTask<CaptureSettings>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding' | 'body'>,
   ) {
-    const full = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT;
-    if (genome.length !== CAPTURE_PARAM_COUNT && genome.length !== full)
+    const full = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT,
+      recover = full + CAPTURE_RECOVER_PARAM_COUNT;
+    if (genome.length !== CAPTURE_PARAM_COUNT && genome.length !== full && genome.length !== recover)
       throw new RangeError(
-        `capture genome has ${genome.length} floats; it needs ${CAPTURE_PARAM_COUNT} (capture) or ${full} (capture-walk)`,
+        `capture genome has ${genome.length} floats; it needs ${CAPTURE_PARAM_COUNT} (capture), ${full} (capture-walk) or ${recover} (capture-recover)`,
       );
     this.q = decodeCapture(genome);
     this.ranges = jointRanges(task.body);
-    this.w = genome.length === full ? decodeCaptureWalk(genome, CAPTURE_PARAM_COUNT) : null;
+    this.w = genome.length >= full ? decodeCaptureWalk(genome, CAPTURE_PARAM_COUNT) : null;
+    this.x = genome.length === recover ? decodeCaptureRecover(genome, full) : null;
     this.dt = 1 / task.stepHz;
     this.gravity = -task.gravity;
     this.route = new FlagRoute(
@@ -304,7 +297,9 @@ export class CaptureController implements Controller {
       let pf = cf + stepF,
         ps = cs + stepS;
       const stS = rightOf(h, stAnk[0], stAnk[2]);
-      if (side * (ps - stS) < MIN_WIDTH) ps = stS + side * MIN_WIDTH;
+      // A crossing step (recovery genes only) once the capture point passes the stance foot's outer edge.
+      const minW = this.x ? crossWidth(this.x.crossStep, side, xiS, stS, SOLE.halfWidth) : MIN_WIDTH;
+      if (side * (ps - stS) < minW) ps = stS + side * minW;
       if (w && this.landNow) {
         pf = this.landF;
         ps = this.landS;
@@ -359,6 +354,7 @@ export class CaptureController implements Controller {
       const footYaw = yawOf(this.ax);
       t[st * 3 + 1] = wrap(footYaw - pelvisYaw) + tg * wrap(pelvisYaw - wantYaw);
       t[(st + 1) * 3 + 2] = -q.stanceKnee;
+      if (this.x) t[(st + 1) * 3 + 2] -= stanceYieldBend(this.x.stanceYield, phase);
       partAxes(s.rot, st + 1, this.ax);
       const ef = cf - fwdOf(h, stAnk[0], stAnk[2]) - q.comAhead;
       t[(st + 2) * 3 + 2] = -limbPitch(h, this.ax) - q.stanceAnkleKp * this.perTorque * BODY_MASS * g * ef;

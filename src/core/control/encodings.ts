@@ -11,9 +11,10 @@ import { z } from 'zod';
 import type { Rng } from '../util/rng.ts';
 import type { EncodingBaseConfig } from './schema.ts';
 import { balance } from './encodings/balance.ts';
-import { capture, captureWalk } from './encodings/capture.ts';
+import { capture, captureRecover, captureWalk } from './encodings/capture.ts';
 import { geneSize, openLoopGeneAt, openLoopGeneCount, type Encoding, type EncodingTask } from './encodings/encoding.ts';
 import { gait } from './encodings/gait.ts';
+import { captureNatural } from './encodings/gait-style.ts';
 import { forceTorque, motor, torque } from './encodings/keyframe.ts';
 
 export { createActionFrame, type ActionFrame } from './controller.ts';
@@ -30,6 +31,8 @@ export const ENCODINGS = {
   balance,
   capture,
   'capture-walk': captureWalk,
+  'capture-natural': captureNatural,
+  'capture-recover': captureRecover,
 } satisfies Record<string, { readonly name: string; readonly schema: z.ZodObject }>;
 export type EncodingName = keyof typeof ENCODINGS;
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as [EncodingName, ...EncodingName[]];

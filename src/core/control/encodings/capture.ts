@@ -2,6 +2,7 @@ import { PART_COUNT } from '../../body/model.ts';
 import { finite } from '../../validate.ts';
 import { CAPTURE_PARAM_COUNT, captureGenome } from '../capture-params.ts';
 import { CAPTURE_WALK_PARAM_COUNT } from '../capture-walk-params.ts';
+import { CAPTURE_RECOVER_PARAM_COUNT } from '../capture-recover-params.ts';
 import { CaptureController, type CaptureSettings } from '../capture.ts';
 import type { ControlTask } from '../controller.ts';
 import type { SolverConfig } from '../schema.ts';
@@ -110,5 +111,29 @@ export const captureWalk = defineEncoding(
     'capture-point controller with walking genes: speed ramp, stance ankle on speed, push-off, heel strike, swing knee, step timing and landing from the capture point (closed loop)',
     WALK_COUNT,
     WALK_CENTRE,
+  ),
+);
+
+/** The capture-recover genome: the capture-walk genes, then the recovery genes (capture-recover-params.ts). */
+const RECOVER_COUNT = WALK_COUNT + CAPTURE_RECOVER_PARAM_COUNT;
+const RECOVER_CENTRE: Float32Array = (() => {
+  const c = new Float32Array(RECOVER_COUNT);
+  c.set(WALK_CENTRE);
+  return c;
+})();
+
+/**
+ * capture-walk with the recovery genes (core/control/capture-recover-params.ts): a crossing step
+ * when a push carries the capture point past the stance foot's outer edge, and a stance knee
+ * that yields while a late swing foot is still in the air. capture-walk's files are not this
+ * layout and keep their behaviour.
+ */
+export const captureRecover = defineEncoding(
+  'capture-recover',
+  SETTINGS,
+  captureSpec(
+    'capture-walk with recovery genes: a crossing step when pushed toward the stance side, a stance knee that yields for a late swing foot (closed loop)',
+    RECOVER_COUNT,
+    RECOVER_CENTRE,
   ),
 );
