@@ -89,10 +89,12 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     ga: { population: 32, generations: 200, stop: { targetFitness: 1 } },
   },
   // Walking that goes on (Wang, Fleet, Hertzmann 2009: one controller scored over perturbed
-  // episodes): the capture controller with its walking genes (capture-walk: foot placement and
-  // step timing from the capture point, push-off, heel strike, swing knee) asked for 1.3 m/s,
-  // scored by robustWalk (full progress at 1.2 m/s) over three scenarios, the mean of their values:
-  // 30 s on flat ground with eight 250 N pushes to the pelvis, 20 s up a 5 degree slope, 20 s over
+  // episodes): the capture controller with its walking and recovery genes (capture-recover: foot
+  // placement and step timing from the capture point, push-off, heel strike, swing knee, a crossing
+  // step, a stance knee that yields for a late swing foot) asked for 1.3 m/s, scored by robustWalk
+  // (full progress at 1.2 m/s) over three scenarios, the mean of their values: 30 s on flat ground
+  // with eight 250 N pushes to the pelvis from directions 45 degrees apart (a random draw of eight
+  // left whole sides untrained: the bests fell to the diagonals), 20 s up a 5 degree slope, 20 s over
   // 3 cm bumps. A candidate that scores below 0.25 on the first is not tried on the others. The
   // target lies 100 m ahead: never reached. (Before: the balance controller at 1.0 m/s from
   // examples/walker.json's best, examples/robust-walker.json.)
@@ -103,13 +105,13 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       preset: 'robust-walk',
       episodeSeconds: 30,
       target: { x: 100, z: 0, radius: 0.5 },
-      encoding: { name: 'capture-walk', targetSpeed: 1.3 },
+      encoding: { name: 'capture-recover', targetSpeed: 1.3 },
       endOnFall: true,
       fitness: { terms: [{ term: 'robustWalk', weight: 1, speed: 1.2, torsoDegrees: 10 }] },
       scenarios: [
         {
           name: 'pushed',
-          pushes: { seed: 1, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28 },
+          pushes: { seed: 1, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28, even: true },
         },
         { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
         { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
