@@ -19,12 +19,19 @@ export interface TaskPreset {
 const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
 
 /**
- * examples/robust-capture.json's best genome (the robust-walk preset on capture-walk, seed 3) with
- * its push-off gene at 0.31 (0.2 rad of stance ankle plantarflexion instead of its 0.017): where
- * walk-natural starts. Around 0.02 rad the search never moved it far enough to push off.
+ * Where walk-natural starts, on the capture-natural encoding: examples/walk-natural.json's best
+ * (the preset's seed-1 best on capture-walk, itself from examples/robust-capture.json's best with
+ * its push-off raised) with the style genes set to arm swing 0.6 (rad of shoulder per rad of the
+ * hips' difference), trunk servo 0.8 and a 0.2 share of the stance ankle relative to the shin, the
+ * others 0: 0.793 on the preset (0.730 unstyled), the arms 30 degrees peak to peak against the
+ * hips and the trunk 2.6 degrees median (docs/gait-lab.md). Around 0 the search would not move
+ * them far enough to matter (its steps are 0.04).
  */
 const NATURAL_START_GENOME =
-  'iphfPz9wBj/cFaK+P2kYPaxmfD6/+ei++FcIv5wb1D2NLIQ9ddaUvjUWq76HFEu9J2+dPnbj/74pulQ+CHMdvpIrmD6MAfs+Z1WJPu3gCj31LVG/qAxHPZBR8D7jzNI9UEdrPkAgDb78PVi+UriePikLgj3pBhA/sUEbP3desjy9a7g+HqQ1vvKfDr8Dgm6+';
+  '+gZ3P1GBAT9088i96/f9PWuovT7o5sa+HdOwvixD6L1chfM93BHivvkuB79t0AW+FUOsPgLyz76NW2Q+VPswveKjnz4CzNE+5nGUPg5SiD0U7Ha/XVviPPDPyz7GLNw9yZ6YPuhDST0sp12+bm+kPsNvmj3OGgg+9lK1Ph51KT4qgIe8nK8PvrwmAb+eex6+mpmZPgAAAAAAAAAAAAAAAM3MTD4AAAAAAAAAAM3MzD4=';
+
+/** How many of a task's pushes start within its episode (the preset lines' count). */
+const pushesWithin = (t: TaskConfig) => resolvePushes(t.pushes).filter((p) => p.at < t.episodeSeconds).length;
 
 /** The capture controller's nominal genome (its 25 parameters all 0: the hand-set controller). */
 const NOMINAL_CAPTURE_GENOME = 'A'.repeat(134) + '==';
@@ -169,7 +176,7 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       episodeSeconds: 10,
       target: { x: 100, z: 0, radius: 0.5 },
       // The controller overshoots its wanted speed: at 1.3 its bests walked 1.47-1.51 m/s, at 1.1 1.41-1.45.
-      encoding: { name: 'capture-walk', targetSpeed: 1.1 },
+      encoding: { name: 'capture-natural', targetSpeed: 1.1 },
       endOnFall: true,
       fitness: {
         terms: [
@@ -181,10 +188,11 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
         ],
       },
     },
-    // On the capture-walk encoding, which has the push-off, heel-strike and swing-knee genes the
-    // balance encoding lacked (its walkers stayed crouched, docs/gait-lab.md). 16 x 24 around
-    // examples/robust-capture.json's best with its push-off raised, in small steps (spread and
-    // mutation sigma 0.04): about 380 episodes of up to 11 s, 2-13 minutes on 2 shared cores.
+    // On the capture-natural encoding: capture-walk (push-off, heel strike, swing knee) with the
+    // gait-style layer over it (arm swing, elbow, swing knee extension, ankles relative to the
+    // shin, trunk servo; core/control/gait-style.ts). 16 x 24 around examples/walk-natural.json's
+    // best with its style genes set, in small steps (spread and mutation sigma 0.04): about 380
+    // episodes of up to 11 s, 2-13 minutes on 2 shared cores.
     ga: {
       population: 16,
       generations: 24,
