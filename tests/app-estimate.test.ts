@@ -33,7 +33,7 @@ describe('the work a run asks for', () => {
     expect(islands.ga.elitism).toBe(2);
     expect(generationEpisodes(islands)).toEqual({ first: 32, later: 32 - 2 * 4 });
     const reach = resolveRunConfig({ task: { preset: 'reach' } });
-    expect(generationEpisodes(reach)).toEqual({ first: 32, later: 32 - reach.ga.elitism });
+    expect(generationEpisodes(reach)).toEqual({ first: 16, later: 16 - reach.ga.elitism });
     const cma = resolveRunConfig({
       task: { preset: 'walk' },
       ga: { strategy: 'cma-es', population: 12, generations: 5 },

@@ -164,7 +164,7 @@ describe('task config validation', () => {
     // The reach preset's capture controller walks at 0.5 m/s and stands at the target; its own
     // settings do not follow a change of encoding.
     expect(resolveTask().encoding).toMatchObject({ name: 'capture', standRadius: 0.2, targetSpeed: 0.5 });
-    expect(resolveTask().episodeSeconds).toBe(20);
+    expect(resolveTask().episodeSeconds).toBe(40);
     expect(resolveTask({ encoding: { name: 'torque' } }).encoding.standRadius).toBeUndefined();
     expect(resolveTask({ encoding: { name: 'torque' } }).encoding.targetSpeed).toBeUndefined();
     expect(resolveTask().encoding.standRadius).toBe(0.2);

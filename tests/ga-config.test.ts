@@ -57,7 +57,7 @@ describe('GA config', () => {
     expect(reach.init).toEqual({ genome: 'A'.repeat(134) + '==', spread: 0.25 });
     expect(standOnCapture.init).toBeUndefined();
     expect(resolveRunConfig({ task: { preset: 'reach', encoding: { name: 'balance' } } }).ga.init).toBeUndefined();
-    expect([reach.population, reach.generations]).toEqual([32, 20]);
+    expect([reach.population, reach.generations]).toEqual([16, 15]);
   });
 
   it('takes a task preset and GA overrides', () => {

@@ -258,7 +258,7 @@ describe('scenarios', () => {
 
   it('a run with a scenario of another length is refused by name where the genome is sized by the episode (open loop), accepted where it is not', () => {
     const scenarios = [{ name: 'short' }, { name: 'long', episodeSeconds: 5 }];
-    // The reach preset's 20 s episode made 10 s, the thesis's (and the torque genome's) length.
+    // The reach preset's 40 s episode made 10 s, the thesis's (and the torque genome's) length.
     const torque = { preset: 'reach', episodeSeconds: 10, encoding: { name: 'torque' } };
     expect(() => resolveRunConfig({ task: { ...torque, scenarios } })).toThrow(
       /^task\.scenarios\[1\]\.episodeSeconds: scenario "long" lasts 5 s but the torque encoding's genome holds one gene per 1 steps of the task's 10 s/m,

@@ -1,5 +1,6 @@
 import type { TaskConfig } from './task-schema.ts';
 import type { DeepPartial } from './util/deep-merge.ts';
+import { resolvePushes } from './scenario/pushes.ts';
 
 /**
  * The task presets, each one entry that owns everything about itself: a line saying what it asks
@@ -37,28 +38,32 @@ const pushesWithin = (t: TaskConfig) => resolvePushes(t.pushes).filter((p) => p.
 const NOMINAL_CAPTURE_GENOME = 'A'.repeat(134) + '==';
 
 export const PRESETS: Readonly<Record<string, TaskPreset>> = {
-  // Walk to the target zone and stay there, on the capture controller (core/control/capture.ts),
-  // which stands by construction and steps when the capture point leaves its feet: it walks at
-  // 0.5 m/s, stands once within 0.2 m of the flag (the distance the reach term's 0.95 allows, 4 m
-  // ahead), and the reach term counts only what is still there, on its feet, a second after the
-  // episode; episodes end at a fall. 20 s: it arrives at about 8 s, so the stand lasts about 12 s,
-  // not the one judged second the balance controller's version (examples/reach-walker.json)
-  // learnt to last exactly (its bests fell 11-17 s in). The thesis's version: --encoding torque
-  // with a plain reach term (docs/tasks.md).
+  // Walk to the target zone and stay there, pushed, on the capture controller
+  // (core/control/capture.ts), which stands by construction and steps when the capture point
+  // leaves its feet: it walks at 0.5 m/s, stands once within 0.2 m of the flag (the distance the
+  // reach term's 0.95 allows, 4 m ahead), and the reach term counts only what is still there, on
+  // its feet, a second after the episode; episodes end at a fall. 40 s, pushed while it stands: it
+  // arrives at about 8-10 s, then eight 150 N x 0.2 s pelvis pushes from directions 45 degrees
+  // apart, 2.3-4.1 s apart from 14.5 s to 36.5 s (push seed 9841, picked for that spacing and
+  // for directions 20-25 degrees from the judge's eight). Scored unpushed over 20 s, the bests
+  // stood 60 s on 6 of 7 seeds but took 7 of 8 pushes while standing on 3 (docs/walking.md). The
+  // pushes are the task's own, not scenarios of another length, so every encoding's reach stays
+  // a valid run: the thesis's version is --encoding torque with a plain reach term (docs/tasks.md).
   reach: {
     description: (t) =>
-      `the capture controller walks to the target zone ${ahead(t)} at ${t.encoding.targetSpeed} m/s and stands there to the end of the ${t.episodeSeconds} s episode, judged a second after it; an episode ends at a fall`,
+      `the capture controller walks to the target zone ${ahead(t)} at ${t.encoding.targetSpeed} m/s and stands there to the end of the ${t.episodeSeconds} s episode, pushed ${pushesWithin(t)} times, judged a second after it; an episode ends at a fall`,
     task: {
       preset: 'reach',
-      episodeSeconds: 20,
+      episodeSeconds: 40,
       encoding: { name: 'capture', standRadius: 0.2, targetSpeed: 0.5 },
       endOnFall: true,
       fitness: { terms: [{ term: 'reach', weight: 1, mode: 'end', upright: true }] },
+      pushes: { seed: 9841, count: 8, newtons: 150, seconds: 0.2, parts: ['pelvis'], from: 12, to: 38, even: true },
     },
-    // Around the controller's nominal genome, which already walks there and stands (0.972): 32 x
-    // 20 reached 0.995 or more on every seed run (docs/walking.md). The same settings as
-    // examples/reach-capture.json, so its runs are this preset's.
-    ga: { population: 32, generations: 20, init: { genome: NOMINAL_CAPTURE_GENOME, spread: 0.25 } },
+    // Around the controller's nominal genome, which already walks there and stands: 16 x 15 (a
+    // candidate's 40 s is twice the unpushed version's 20 s; about as many simulated seconds as
+    // its 32 x 20). examples/reach-capture.json keeps the unpushed 20 s task.
+    ga: { population: 16, generations: 15, init: { genome: NOMINAL_CAPTURE_GENOME, spread: 0.25 } },
   },
   stand: {
     description: () => 'keep the head high (thesis walking v1)',
