@@ -2,7 +2,15 @@
 // live in the 3D view with the chart filling in; invalid settings are caught inline; Max speed,
 // selecting a ragdoll, Stop (saved as stopped in the runs library) and Resume.
 import { expect, test } from '@playwright/test';
-import { artifactPath, setField, startRun, waitForGenerations, waitIdle, watchConsole } from './helpers.ts';
+import {
+  artifactPath,
+  pauseSettled,
+  setField,
+  startRun,
+  waitForGenerations,
+  waitIdle,
+  watchConsole,
+} from './helpers.ts';
 
 test('Evolve runs generations live: counter, best fitness, chart points, no console errors', async ({ page }, info) => {
   const errors = watchConsole(page);
@@ -10,13 +18,11 @@ test('Evolve runs generations live: counter, best fitness, chart points, no cons
   await expect(page.getByTestId('generation')).toHaveText('0');
   // 1x: each generation plays for a whole episode while the search runs ahead (it does not wait
   // for the view); paused, the run holds its next generation for as long as the checks take.
-  // Enough generations that it is still running when paused, however fast the machine.
+  // Paused the moment a second generation is counted (pauseSettled), so it has generations left.
   await startRun(page, { population: 6, generations: 12, episodeSeconds: 1, workers: 1, speed: '1x' });
 
-  await waitForGenerations(page, 2);
+  expect(await pauseSettled(page, 2)).toBeLessThan(12);
   const pause = page.locator('#pause');
-  await pause.click();
-  await expect.poll(() => page.evaluate(() => window.__ragdoll?.state)).toBe('paused');
   await expect(pause).toHaveText('Resume');
   const chart = page.locator('#chart');
   await expect.poll(async () => Number(await chart.getAttribute('data-points'))).toBeGreaterThanOrEqual(2);
