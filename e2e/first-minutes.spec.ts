@@ -29,7 +29,8 @@ test('every button reads at 4.5:1 or more, and the 3D view shows keyboard focus'
 test('"Hide the 3D view" stops drawing while the run goes on', async ({ page }) => {
   test.setTimeout(180_000);
   await page.goto('./');
-  await startRun(page, { population: 4, elitism: 1, generations: 30, episodeSeconds: 1, speed: 'Max' });
+  // Far more generations than the test waits for, however fast the machine (stopped at the end).
+  await startRun(page, { population: 4, elitism: 1, generations: 100_000, episodeSeconds: 1, speed: 'Max' });
   await waitForGenerations(page, 1);
   await page.getByTestId('hide-view').check();
   await expect(page.locator('#view-hidden-note')).toBeVisible();
@@ -39,6 +40,7 @@ test('"Hide the 3D view" stops drawing while the run goes on', async ({ page }) 
   expect(await page.evaluate(() => window.__ragdoll!.frames)).toBe(frames);
   await page.getByTestId('hide-view').uncheck();
   await expect.poll(() => page.evaluate(() => window.__ragdoll!.frames)).toBeGreaterThan(frames);
+  await page.getByRole('button', { name: 'Stop', exact: true }).click();
 });
 
 test('at phone width (390 px) nothing on the view covers anything else, and the replay keeps its controls on screen', async ({
