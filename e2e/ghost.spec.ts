@@ -7,7 +7,8 @@ test('Ghost: the previous best drawn with the generation on screen, labelled; of
   test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('./');
-  await startRun(page, { population: 6, elitism: 1, generations: 60, episodeSeconds: 2, workers: 1, speed: '1x' });
+  // Far more generations than run before Pause, however fast the machine (the search is not paced by the view).
+  await startRun(page, { population: 6, elitism: 1, generations: 100_000, episodeSeconds: 2, workers: 1, speed: '1x' });
   await waitForGenerations(page, 1, 180_000);
   await page.getByTestId('show-ghost').check();
   const label = page.getByTestId('ghost-label');
