@@ -403,7 +403,9 @@ export class CaptureController implements Controller {
     const h = this.h;
     const side = this.swing === 0 ? -1 : 1;
     const beyond = -side * (xiS - rightOf(h, st[0], st[2])) - SOLE.halfWidth;
-    if (!this.landNow && beyond > w.abortMargin) {
+    // With the recovery genes a swing foot not yet lifted keeps its step (crossing, crossWidth): the
+    // outer foot has just landed and bears the body, so a step of it never leaves the ground.
+    if (!this.landNow && beyond > w.abortMargin && !(this.x && !this.airborne)) {
       if (!this.airborne) {
         this.startStep(s, 1 - this.swing);
         return;
