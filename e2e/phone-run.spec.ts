@@ -36,7 +36,8 @@ test('390 x 844 during a run: the 3D view is uncovered, the panels under it', as
   await page.goto('./');
   await expect(page.locator('#scene-info')).toContainText('Press Evolve');
   await page.screenshot({ path: `${SHOTS}/phone-cold.png` });
-  await startRun(page, { population: 6, elitism: 1, generations: 30, episodeSeconds: 1, workers: 1, speed: '2x' });
+  // Still running at Stop, however fast the machine (the search is not paced by the view).
+  await startRun(page, { population: 6, elitism: 1, generations: 100_000, episodeSeconds: 1, workers: 1, speed: '2x' });
   await waitForGenerations(page, 2);
   // Select a ragdoll so its panel is there too.
   const p = await page.evaluate(() => window.__ragdoll!.screenPosition(0));
