@@ -4,7 +4,7 @@
 // box over the view never exceeds the Best fitness counter (which shows a figure as soon as the box
 // shows one).
 import { expect, test } from '@playwright/test';
-import { startRun, waitForGenerations, watchConsole } from './helpers.ts';
+import { startRun, watchConsole } from './helpers.ts';
 
 interface Sample {
   counter: string;
@@ -33,9 +33,25 @@ test('status line, counters and the candidate box agree from the first generatio
       });
     }, 100);
   });
-  await startRun(page, { population: 6, elitism: 1, generations: 50, episodeSeconds: 1, workers: 1, speed: '4x' });
-  await waitForGenerations(page, 3);
+  // A run that cannot end first, however fast the machine; sampled until three generations are
+  // counted, more than ten samples taken and the box has shown a final (not a time or a count of
+  // generations, which a fast machine passes before the rest).
+  await startRun(page, { population: 6, elitism: 1, generations: 100_000, episodeSeconds: 1, workers: 1, speed: '4x' });
+  await expect
+    .poll(
+      () =>
+        page.evaluate(() => {
+          const s = (window as unknown as { samples: Sample[] }).samples;
+          return (
+            s.length > 10 && Number(s[s.length - 1].counter) >= 3 && s.some((x) => x.final !== null && x.final !== '—')
+          );
+        }),
+      { timeout: 120_000 },
+    )
+    .toBe(true);
+  // Read before Stop: a stopped run's box and Best fitness are another story.
   const samples = await page.evaluate(() => (window as unknown as { samples: Sample[] }).samples);
+  await page.getByRole('button', { name: 'Stop', exact: true }).click();
   expect(samples.length).toBeGreaterThan(10);
   const bad: string[] = [];
   let boxSeen = 0;
