@@ -4,7 +4,7 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { expect, test } from '@playwright/test';
-import { tempDir, watchConsole } from './helpers.ts';
+import { pauseSettled, tempDir, watchConsole } from './helpers.ts';
 import { cli, runRows } from './runs-helpers.ts';
 
 const GENERATIONS = 5;
@@ -25,12 +25,13 @@ test('reload mid-run, resume, export, replay in the CLI', async ({ page }, info)
   await fill('Episode (s)', '1');
   await fill('Seed', '5');
   await fill('Workers', '1');
-  // Paced at 1x: each generation plays for a whole second, so the reload lands mid-run.
   await page.getByLabel('1x', { exact: true }).check();
   await page.getByRole('button', { name: 'Evolve', exact: true }).click();
 
-  const counter = page.getByTestId('generation');
-  await expect.poll(async () => Number(await counter.textContent()), { timeout: 120_000 }).toBeGreaterThanOrEqual(1);
+  // The search is not paced by the 1x view: the run is paused once a generation is counted, so
+  // the reload lands mid-run however fast the machine.
+  const paused = await pauseSettled(page, 1);
+  expect(paused).toBeLessThan(GENERATIONS);
   await page.reload();
 
   // The interrupted run is in the library with what was completed.
@@ -38,8 +39,7 @@ test('reload mid-run, resume, export, replay in the CLI', async ({ page }, info)
   await expect(runRows(page)).toHaveCount(1);
   await expect(row.getByTestId('run-status')).toHaveText('incomplete');
   const stored = Number(await row.getByTestId('run-generations').textContent());
-  expect(stored).toBeGreaterThanOrEqual(1);
-  expect(stored).toBeLessThan(GENERATIONS);
+  expect(stored).toBe(paused);
   await page.locator('.runs-panel').screenshot({ path: info.outputPath('after-reload.png') });
 
   await row.getByRole('button', { name: 'Resume' }).click();
