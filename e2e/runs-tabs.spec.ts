@@ -34,11 +34,12 @@ test('a run being evolved in one tab is refused at once in another, which can vi
   test.setTimeout(240_000);
   const a = await context.newPage();
   await a.goto('./');
-  // Paced at 1x with many generations: still running while the other tab tries to resume it.
+  // Far more generations than can finish, however fast the machine (the search is not paced by
+  // the 1x view): still running while the other tab tries to resume it.
   await startRun(a, {
     population: 4,
     elitism: 1,
-    generations: 40,
+    generations: 100_000,
     episodeSeconds: 1,
     seed: 3,
     workers: 1,
