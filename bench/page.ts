@@ -1,5 +1,5 @@
 /**
- * `npx tsx bench/page.ts [walker|rate|first-walker|link] [--runs N] [--seeds 1,2,3] [--no-build] [--root DIR]`: the page's first-minute figures in headless
+ * `npx tsx bench/page.ts [walker|rate|first-walker|link] [--runs N] [--seeds 1,2,3] [--no-build] [--root DIR] [--base DIR]`: the page's first-minute figures in headless
  * Chromium (software WebGL), on the production build served by `vite preview`, as a user gets it.
  * - walker: "Watch a walker" on a fresh page (a new browser context each time: empty IndexedDB),
  *   and again after Evolve, 20 s, Stop: ms from the click to the first walker frame drawn and to
@@ -13,8 +13,10 @@
  *   then), taken in the page; at most 180 s a try. Target: median <= 120 s per seed.
  * - link: a walker link (Copy walker link) and a run link (`?run=<a run file elsewhere>&g=&c=`)
  *   opened in a fresh browser context, N tries each interleaved: ms from the navigation's start to
- *   the first replay frame drawn and to the bit-for-bit verdict, with the page's marks. Target:
- *   the verdict within 2 s (median).
+ *   the first frame of the candidate's motion drawn (it plays as its episode runs) and to the
+ *   bit-for-bit verdict (the episode's end), with the page's marks. Target: the candidate
+ *   replaying within 2 s (median of the first frame). `--base DIR`: another checkout's build,
+ *   each try run on both in turns.
  * Each try is printed with the 1-minute load average, then the medians.
  * Timestamps are taken in the page (performance.now() at the click, at the first frame, at the
  * badge change), so polling from here adds nothing to them.
@@ -50,13 +52,18 @@ function freePort(): Promise<number> {
   });
 }
 
-/** The build this bench serves: a folder of its own, so an e2e build of dist/ meanwhile cannot replace the chunks the open page loads. */
-const OUT = join(tmpdir(), 'ragdoll-bench-page');
+// --base DIR (link): another checkout served beside this one, its tries interleaved with this one's (the same load on both).
+const baseAt = process.argv.indexOf('--base');
+const BASE = baseAt > 0 ? process.argv[baseAt + 1] : null;
 
-async function serve(): Promise<{ url: string; proc: ChildProcess }> {
+/** The build this bench serves: a folder of its own, so an e2e build of dist/ meanwhile cannot replace the chunks the open page loads. */
+const outDir = (root: string) => join(tmpdir(), root === ROOT ? 'ragdoll-bench-page' : 'ragdoll-bench-page-base');
+
+async function serve(root = ROOT): Promise<{ url: string; proc: ChildProcess }> {
+  const OUT = outDir(root);
   if (!process.argv.includes('--no-build')) {
     const b = spawnSync('npx', ['vite', 'build', '--logLevel', 'error', '--outDir', OUT, '--emptyOutDir'], {
-      cwd: ROOT,
+      cwd: root,
       encoding: 'utf8',
     });
     if (b.status !== 0) throw new Error(`vite build failed: ${b.stderr || b.stdout}`);
@@ -64,7 +71,7 @@ async function serve(): Promise<{ url: string; proc: ChildProcess }> {
   const port = await freePort();
   const args = ['vite', 'preview', '--outDir', OUT, '--port', String(port), '--strictPort', '--host', '127.0.0.1'];
   const proc = spawn('npx', args, {
-    cwd: ROOT,
+    cwd: root,
     stdio: 'ignore',
     detached: true,
   });
@@ -483,36 +490,46 @@ async function openLink(browser: Browser, link: string, route?: { url: string; b
  * another address, with its generation and candidate), each opened `runs` times in a fresh
  * context, interleaved. Target: the verdict within 2 s (median).
  */
-async function linkRows(browser: Browser, url: string, runs: number): Promise<void> {
+async function linkRows(browser: Browser, url: string, runs: number, baseUrl: string | null): Promise<void> {
   const src = await fresh(browser, `${url}?watch=walker`);
   await src.getByTestId('replay-badge').and(src.locator('[data-state="reproduced"]')).waitFor({ timeout: 120_000 });
   await src.getByTestId('copy-walker-link').click();
-  const walkerLink = await src.getByTestId('share-link').inputValue();
+  const walkerSearch = new URL(await src.getByTestId('share-link').inputValue()).search;
   await src.context().close();
   const body = readFileSync(join(ROOT, 'examples/walker.json'), 'utf8');
   const best = (JSON.parse(body) as { best: Array<{ generation: number; candidate: number }> }).best[0];
   const runUrl = 'https://runs.example.org/walker.json';
-  const runLink = `${url}?run=${encodeURIComponent(runUrl)}&g=${best.generation}&c=${best.candidate}`;
-  const rows: Record<'walker' | 'run', LinkRow[]> = { walker: [], run: [] };
+  const runSearch = `?run=${encodeURIComponent(runUrl)}&g=${best.generation}&c=${best.candidate}`;
+  // With --base: each try on this build, then on the base build, under the same load.
+  const builds = baseUrl
+    ? ([
+        ['this', url],
+        ['base', baseUrl],
+      ] as const)
+    : ([['this', url]] as const);
+  const rows = new Map<string, LinkRow[]>();
   for (let i = 0; i < runs; i++) {
     for (const kind of ['walker', 'run'] as const) {
-      const r =
-        kind === 'walker'
-          ? await openLink(browser, walkerLink)
-          : await openLink(browser, runLink, { url: runUrl, body });
-      rows[kind].push(r);
-      console.log(
-        `  ${kind} link, try ${i + 1}: first frame drawn ${Math.round(r.frameMs)} ms, verdict ${Math.round(r.verdictMs)} ms (wall ${r.wallMs} ms), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`,
-      );
-      console.log(`    ${r.marks}`);
+      for (const [label, at] of builds) {
+        const r =
+          kind === 'walker'
+            ? await openLink(browser, `${at}${walkerSearch}`)
+            : await openLink(browser, `${at}${runSearch}`, { url: runUrl, body });
+        const key = `${kind} link${baseUrl ? ` (${label})` : ''}`;
+        rows.set(key, [...(rows.get(key) ?? []), r]);
+        console.log(
+          `  ${key}, try ${i + 1}: first frame drawn ${Math.round(r.frameMs)} ms, verdict ${Math.round(r.verdictMs)} ms (wall ${r.wallMs} ms), ${r.badge.includes('reproduced') ? 'reproduced' : r.badge}, load ${r.load.toFixed(1)}`,
+        );
+        console.log(`    ${r.marks}`);
+      }
     }
   }
-  for (const kind of ['walker', 'run'] as const) {
-    const f = rows[kind].map((r) => Math.round(r.frameMs)),
-      v = rows[kind].map((r) => Math.round(r.verdictMs)),
-      w = rows[kind].map((r) => r.wallMs);
+  for (const [key, rs] of rows) {
+    const f = rs.map((r) => Math.round(r.frameMs)),
+      v = rs.map((r) => Math.round(r.verdictMs)),
+      w = rs.map((r) => r.wallMs);
     console.log(
-      `${kind} link in a fresh context: first frame ${f.join(', ')} ms (median ${median(f)}); verdict ${v.join(', ')} ms (median ${median(v)}; target <= 2000); wall ${w.join(', ')} ms (median ${median(w)}); load ${rows[kind].map((r) => r.load.toFixed(1)).join(', ')}`,
+      `${key} in a fresh context: first frame ${f.join(', ')} ms (median ${median(f)}; target <= 2000); verdict ${v.join(', ')} ms (median ${median(v)}); wall ${w.join(', ')} ms (median ${median(w)}); load ${rs.map((r) => r.load.toFixed(1)).join(', ')}`,
     );
   }
 }
@@ -526,6 +543,7 @@ const runs = runsAt > 0 ? Number(process.argv[runsAt + 1]) : 5;
 const onlyAt = process.argv.indexOf('--only');
 const only = onlyAt > 0 ? process.argv[onlyAt + 1] : null;
 const { url, proc } = await serve();
+const base = what === 'link' && BASE ? await serve(BASE) : null;
 const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
 try {
   console.log(
@@ -535,7 +553,7 @@ try {
   );
   if (what === 'walker') await walkerRows(browser, url, runs);
   else if (what === 'rate') await rateRows(browser, url, runs);
-  else if (what === 'link') await linkRows(browser, url, runs);
+  else if (what === 'link') await linkRows(browser, url, runs, base?.url ?? null);
   else if (what === 'first-walker') await firstWalkerRows(browser, url, runsAt > 0 ? runs : 3, seeds);
   else throw new Error(`unknown section "${what}" (walker, rate, first-walker, link)`);
   console.log(
@@ -546,4 +564,5 @@ try {
 } finally {
   await browser.close();
   process.kill(-proc.pid!);
+  if (base) process.kill(-base.proc.pid!);
 }

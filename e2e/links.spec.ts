@@ -65,6 +65,8 @@ test('a run link opens its replay at the candidate it names, the import said at 
   const v = await readVerdict(page);
   expect(v.badge).toContain('reproduced bit-for-bit');
   expect(v.recorded).toBe((run.generations[1].fitness[2] as number).toPrecision(17));
+  // The link's own episode played as it ran, and its whole recording took over without a jump.
+  await expect(page.getByTestId('replay-view').getByText('played frame by frame as it ran')).toBeVisible();
   const notice = page.getByTestId('link-notice');
   await expect(notice).toContainText('Imported "shared" (3 generations)');
   // At the top: right under the replay's title, inside the window.
@@ -127,6 +129,7 @@ test('a walker link copied from the replay opens in a fresh browser and replays 
     expect(v.badge).toContain('reproduced bit-for-bit');
     expect(v.recorded).toBe(walker.generations[g].fitness[c].toPrecision(17));
     await expect(p.getByTestId('replayed-hash')).toHaveText(walker.generations[g].stateHash[c]);
+    await expect(p.getByTestId('replay-view').getByText('played frame by frame as it ran')).toBeVisible();
     await expect(p.getByTestId('link-notice')).toContainText('came in the link alone');
     // The link stays in the address: opened again, it shows the same.
     expect(p.url()).toBe(link);

@@ -30,7 +30,17 @@ export interface EvalOptions {
   record?: boolean;
   /** A task with scenarios: which one to record (default 0, the first). */
   scenario?: number;
+  /**
+   * With `record`: the recorded frames while the episode runs, in the order a replay plays them
+   * (the episode's frames, then the judging second's after its last), each frame once: `from` is
+   * the first frame's index in that order. Reads the recording only (the results are the same with
+   * it or without); the final result is still the recording to trust (a consumer shows these early).
+   */
+  onFrames?: (from: number, frames: Float32Array) => void;
 }
+
+/** Steps between two onFrames calls: a tenth of a second at 60 Hz, so a replay fed by it starts at once. */
+const FRAMES_EVERY = 6;
 
 export { POSE_STRIDE, FRAME_FLOATS };
 
@@ -117,7 +127,7 @@ function evaluateScenarios(
   let recording: EvalRecording | null = null;
   const one = (i: number): EvalResult =>
     opts.record && i === pick
-      ? (recording = evaluate(genome, plan.tasks[i], engine, { record: true }))
+      ? (recording = evaluate(genome, plan.tasks[i], engine, { record: true, onFrames: opts.onFrames }))
       : evaluate(genome, plan.tasks[i], engine);
   const first = (episodes[plan.first] = one(plan.first));
   for (const s of plan.later(first.fitness)) episodes[s] = one(s);
@@ -148,6 +158,19 @@ function run(
   const samples: Sample[] = [];
   const initial = sample(sim, 0, contacts);
   if (poses) writePose(sim, poses, 0);
+  // Frames handed to opts.onFrames so far (episode frames, then judged frames after the last one).
+  let sent = 0;
+  const flush = (played: number) => {
+    if (!opts.onFrames || !poses || played <= sent) return;
+    const from = sent;
+    const src = from <= steps ? poses! : extra!;
+    const at = from <= steps ? from : from - steps;
+    const n = from <= steps ? Math.min(played, steps + 1) - from : played - from;
+    opts.onFrames(from, src.slice(at * FRAME_FLOATS, (at + n) * FRAME_FLOATS));
+    sent = from + n;
+    if (sent < played) flush(played);
+  };
+  flush(1);
   // The gait report's trace: a frame every GAIT_EVERY steps, through the episode and the judging second.
   const gait = new GaitRecorder(task, steps, judgeSteps, sim.groundModel);
   gait.record(sim);
@@ -167,7 +190,11 @@ function run(
       // The judging second: only the gait report looks at it; it ends at a fall.
       judged = s + 1 - steps;
       if (extra) writePose(sim, extra, judged);
-      if (fell || !finiteState(sim)) break;
+      if (fell || !finiteState(sim)) {
+        flush(steps + judged + 1);
+        break;
+      }
+      if (judged % FRAMES_EVERY === 0) flush(steps + judged + 1);
       continue;
     }
     done = s + 1;
@@ -180,6 +207,7 @@ function run(
       samples.push(sample(sim, done, contacts));
     }
     if (stop) break;
+    if (done % FRAMES_EVERY === 0) flush(done + 1);
   }
 
   const failed = flags.nonFinite || flags.outOfArena;

@@ -29,6 +29,13 @@ export interface EvaluateOptions<R = EvalResult> {
   priority?: Priority;
   /** Record every body's pose after every step: the results carry `poses`. */
   record?: boolean;
+  /**
+   * With `record` and one genome: its recorded frames while the episode runs (`from`: the first
+   * frame's index in the order a replay plays them; sim/evaluate.ts onFrames), where the evaluator
+   * can (SimPool; others ignore it). A retried episode starts again from frame 0. Only for showing
+   * early: the result is the recording to trust.
+   */
+  onFrames?: (from: number, frames: Float32Array) => void;
   /** Which generation and island of a run: a remote evaluator names its jobs by them, so a resume reuses them. */
   at?: EvaluateContext;
 }

@@ -38,7 +38,7 @@ import {
   type Evaluator,
   type Span,
 } from './evaluator.ts';
-import type { BatchResult, SimWorkerApi } from './sim-api.ts';
+import type { BatchResult, FramesMessage, FramesPort, SimWorkerApi } from './sim-api.ts';
 import { evaluateInUnits } from './scenario-units.ts';
 
 export { AbortError, ranges, SimPoolError };
@@ -78,6 +78,8 @@ interface Job {
   engine: string | undefined;
   genomes: Float32Array[];
   record: boolean;
+  /** The recorded frames while one genome's episode runs (EvaluateOptions.onFrames). */
+  onFrames: ((from: number, frames: Float32Array) => void) | undefined;
   high: boolean;
   collector: Collector<BatchResult>;
 }
@@ -177,6 +179,7 @@ export class SimPool implements Evaluator {
       genomes,
       engine: opts.engine ?? this.engine,
       record: opts.record === true,
+      onFrames: opts.record === true && genomes.length === 1 ? opts.onFrames : undefined,
       high: opts.priority === 'high',
       // A recording's onResult takes EvalRecording: what the workers return when record is set.
       collector: new Collector<BatchResult>(genomes.length, {
@@ -284,13 +287,17 @@ export class SimPool implements Evaluator {
       const len = job.genomes[start].length;
       const packed = new Float32Array(len * count);
       for (let k = 0; k < count; k++) packed.set(job.genomes[start + k], k * len);
+      const frames = job.onFrames ? framesChannel(job.onFrames) : null;
+      const batchOpts = { record: job.record, engine: job.engine, ...(frames ? { frames: frames.port } : {}) };
       const out = await Promise.race([
-        slot.api.evaluateBatch(job.task, transfer(packed, [packed.buffer]), count, {
-          record: job.record,
-          engine: job.engine,
-        }),
+        slot.api.evaluateBatch(
+          job.task,
+          transfer(packed, [packed.buffer]),
+          count,
+          frames ? transfer(batchOpts, [frames.port as unknown as Transferable]) : batchOpts,
+        ),
         slot.down,
-      ]);
+      ]).finally(() => frames?.close());
       if (!Array.isArray(out) || out.length !== count)
         throw new Error(`worker returned ${Array.isArray(out) ? out.length : typeof out} results for ${count} genomes`);
       job.collector.take(start, out);
@@ -389,6 +396,27 @@ export class SimPool implements Evaluator {
     const i = this.slots.indexOf(slot);
     if (i >= 0) this.slots[i] = null;
   }
+}
+
+/**
+ * A channel for one episode's frames (BatchOptions.frames): `port` goes to the worker, the
+ * chunks arriving on the other end go to `onFrames` until close().
+ */
+function framesChannel(onFrames: (from: number, frames: Float32Array) => void): {
+  port: FramesPort;
+  close(): void;
+} {
+  const ch = new MessageChannel();
+  ch.port1.onmessage = (e: MessageEvent<FramesMessage>) => {
+    if (e.data && e.data.frames instanceof Float32Array) onFrames(e.data.from, e.data.frames);
+  };
+  return {
+    port: ch.port2 as unknown as FramesPort,
+    close: () => {
+      ch.port1.onmessage = null;
+      ch.port1.close();
+    },
+  };
 }
 
 function checkSize(size: number): number {

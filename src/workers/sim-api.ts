@@ -14,6 +14,23 @@ export interface BatchOptions {
   record?: boolean;
   /** Engine build to simulate with (package name or engine id); default: the build new runs use. */
   engine?: string;
+  /**
+   * With `record` and one genome: a port the worker posts the recorded frames on while the
+   * episode runs (FramesMessage, each chunk's buffer transferred; sim/evaluate.ts onFrames), so a
+   * replay can play before the episode ends. The result is the same with it or without.
+   */
+  frames?: FramesPort;
+}
+
+/** A chunk of recorded frames: `from` is its first frame's index in the order a replay plays them. */
+export interface FramesMessage {
+  from: number;
+  frames: Float32Array;
+}
+
+/** What the worker needs of a MessagePort (the browser's or worker_threads'); the caller's end closes it. */
+export interface FramesPort {
+  postMessage(message: FramesMessage, transfer: ArrayBuffer[]): void;
 }
 
 export type BatchResult = EvalResult & { poses?: Float32Array };

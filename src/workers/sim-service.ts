@@ -27,7 +27,11 @@ export function evaluatePacked(
   const out: BatchResult[] = [];
   for (let i = 0; i < count; i++) {
     const genome = packed.subarray(i * len, (i + 1) * len);
-    out.push(opts.record ? evaluate(genome, task, engine, { record: true }) : evaluate(genome, task, engine));
+    const port = count === 1 ? opts.frames : undefined;
+    const onFrames = port
+      ? (from: number, frames: Float32Array) => port.postMessage({ from, frames }, [frames.buffer as ArrayBuffer])
+      : undefined;
+    out.push(opts.record ? evaluate(genome, task, engine, { record: true, onFrames }) : evaluate(genome, task, engine));
   }
   return out;
 }

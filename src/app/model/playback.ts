@@ -52,6 +52,11 @@ export class Playback {
    */
   maxRealDt = MAX_REAL_DT;
   private waiters: Array<() => void> = [];
+  /**
+   * The last frame the clock may reach for now (a recording still arriving: growing-motion.ts):
+   * at it the clock waits instead of treating the track as ended. Infinity: no bound.
+   */
+  bound = Infinity;
 
   /** Starts a new generation of `count` slots simulated at `stepHz` for `episodeSteps` steps. */
   reset(count: number, stepHz: number, episodeSteps: number, loop = false): void {
@@ -71,15 +76,24 @@ export class Playback {
     this.loop = loop;
     this.started = false;
     this.waited = 0;
+    this.bound = Infinity;
   }
 
-  /** Hands slot `i` its recording (see the class comment for when the clock starts). */
-  setTrack(i: number, poses: Float32Array): void {
+  /** The episode turned out `lastFrame` frames long (a recording that arrived in chunks). */
+  end(lastFrame: number): void {
+    this.episodeFrames = lastFrame + 1;
+    this.bound = Infinity;
+    if (this.frame > lastFrame) this.frame = lastFrame;
+    this.settle();
+  }
+
+  /** Hands slot `i` its recording, of which `frames` are in (see the class comment for when the clock starts). */
+  setTrack(i: number, poses: Float32Array, frames = frameCount(poses)): void {
     if (i < 0 || i >= this.tracks.length)
       throw new RangeError(`playback slot ${i} out of range 0..${this.tracks.length - 1}`);
     if (this.tracks[i] === null) this.arrived++;
     this.tracks[i] = poses;
-    this.frames[i] = frameCount(poses);
+    this.frames[i] = Math.min(frames, frameCount(poses));
     if (this.allArrived) this.started = true;
     this.settle();
   }
@@ -128,12 +142,12 @@ export class Playback {
       this.started = true;
     }
     this.acc += Math.min(realDt, this.maxRealDt) * this.speed;
-    const last = this.lastFrame;
+    const last = Math.min(this.lastFrame, this.bound);
     while (this.acc >= this.stepDt) {
       if (this.frame < last) {
         this.frame++;
         this.acc -= this.stepDt;
-      } else if (this.loop) {
+      } else if (this.loop && last === this.lastFrame) {
         this.frame = 0;
         this.acc -= this.stepDt;
       } else {

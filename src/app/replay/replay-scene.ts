@@ -6,6 +6,7 @@
 import * as THREE from 'three';
 import type { TaskConfig } from '../../core/task.ts';
 import { CameraRig } from '../camera.ts';
+import type { GrowingMotion } from '../model/growing-motion.ts';
 import { Playback } from '../model/playback.ts';
 import { RagdollMeshes } from '../ragdoll-mesh.ts';
 import { ScenarioDecor } from '../scenario/decor.ts';
@@ -32,6 +33,10 @@ export class ReplayScene {
    */
   private raceTracks: Float32Array[] | null = null;
   private raceOffsets: Float32Array = new Float32Array(0);
+  /** The recording still arriving that load() was given (follow()): its unsubscribe, null otherwise. */
+  private growing: (() => void) | null = null;
+  /** The frame (and blend) last drawn of that recording. */
+  private heldAt = -1;
   /** Called every rendered frame with the clock's time (seconds) and frame. */
   onFrame: (time: number, frame: number) => void = () => {};
 
@@ -89,6 +94,7 @@ export class ReplayScene {
    * ends it. `lastFrame`: the longest track's last frame.
    */
   race(task: TaskConfig, tracks: readonly Float32Array[], lastFrame: number, colors: readonly THREE.Color[]): void {
+    this.letGo();
     const n = tracks.length;
     this.stage.setZones(task);
     this.decor.load(task);
@@ -121,8 +127,36 @@ export class ReplayScene {
     this.stage.camera.position.copy(this.rig.target).add(offset);
   }
 
+  /**
+   * Plays `m`'s frames as they arrive, the clock waiting at the last one in, and its whole
+   * recording once it is done (`done` is called then); after load(task, m.poses, m.lastFrame).
+   * The next load(), race() or clear() lets it go.
+   */
+  follow(m: GrowingMotion, done: () => void): void {
+    const sync = () => {
+      this.poses = m.poses;
+      this.playback.setTrack(0, m.poses, m.frames);
+      if (m.done) {
+        this.growing?.();
+        this.growing = null;
+        this.playback.end(m.lastFrame);
+        this.decor.track(m.poses);
+        done();
+      } else this.playback.bound = m.frames - 1;
+    };
+    this.heldAt = -1;
+    this.growing = m.subscribe(sync);
+    sync();
+  }
+
+  private letGo(): void {
+    this.growing?.();
+    this.growing = null;
+  }
+
   /** Shows a new trajectory from its start. Playing resumes unless paused. */
   load(task: TaskConfig, poses: Float32Array, steps: number): void {
+    this.letGo();
     if (this.raceTracks) {
       this.raceTracks = null;
       delete this.canvas.dataset.raceLanes;
@@ -175,6 +209,7 @@ export class ReplayScene {
   }
 
   clear(): void {
+    this.letGo();
     this.settleShown();
     this.poses = null;
     if (this.raceTracks) {
@@ -247,6 +282,8 @@ export class ReplayScene {
       y = 0,
       z = 0;
     const race = this.raceTracks;
+    // Whether a ragdoll is drawn (not when its recording has no frame in yet: follow()).
+    let drew = race !== null;
     if (race) {
       pb.advance(dt);
       let sx = 0,
@@ -278,9 +315,11 @@ export class ReplayScene {
       this.onFrame(pb.time, pb.frame);
     } else if (this.poses) {
       pb.advance(dt);
-      if (pb.sample(0, this.at)) {
+      drew = pb.sample(0, this.at);
+      if (drew) {
         this.meshes.writePose(0, this.poses, this.at.a, this.at.b, this.at.alpha);
-        this.decor.frame(this.at.alpha < 0.5 ? this.at.a : this.at.b, this.poses);
+        // A recording still arriving has no path or pushes to draw yet (follow()).
+        if (!this.growing) this.decor.frame(this.at.alpha < 0.5 ? this.at.a : this.at.b, this.poses);
         this.meshes.commit();
         const p = this.meshes.pelvisPositions;
         x = p[0];
@@ -290,10 +329,17 @@ export class ReplayScene {
       this.onFrame(pb.time, pb.frame);
     }
     this.rig.update(dt, x, y, z);
+    // A recording still arriving (follow()): no frame drawn before its first one is in, nor again
+    // while the clock waits at the last one in; those frames would only take the cores its episode runs on.
+    if (this.growing) {
+      const at = drew ? this.at.a + this.at.alpha : -1;
+      if (at < 0 || at === this.heldAt) return;
+      this.heldAt = at;
+    }
     this.lookAt.copy(this.rig.target);
     this.stage.aimSun(this.lookAt);
     this.stage.render();
-    if (this.stampPending && this.poses) {
+    if (this.stampPending && this.poses && drew) {
       // When a ragdoll first stood on screen (performance.now()): the page's timings read it.
       this.stampPending = false;
       this.canvas.dataset.poseFrameAt = String(performance.now());

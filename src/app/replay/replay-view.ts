@@ -12,14 +12,13 @@ import type { TaskConfig } from '../../core/task.ts';
 import { candidateCount, GenomeCache, replayCandidate, type ReplayOutcome } from '../../core/runfile/replay.ts';
 import { errorText } from '../../core/util/error-text.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
-import type { Evaluator } from '../../workers/evaluator.ts';
 import { watchContextLoss } from '../gl-loss.ts';
 import { LatestOnly } from '../latest-only.ts';
+import type { GrowingMotion } from '../model/growing-motion.ts';
 import { episodeSeries } from '../model/series.ts';
 import { playedPoses, samePoses } from '../model/replay-poses.ts';
 import { poolSimulator } from '../model/simulators.ts';
 import { playEntry, type PlayEntry } from '../play/play-entry.ts';
-import type { PlayView } from '../play/play-view.ts';
 import { renderQuality } from '../render-quality.ts';
 import { ScenarioPanel } from '../scenario/scenario-panel.ts';
 import { GaitPanel } from '../gait/gait-panel.ts';
@@ -32,56 +31,9 @@ import { showRecorded, showResimulated } from './replay-results.ts';
 import { ReplayScene } from './replay-scene.ts';
 import { mountRace } from './race.ts';
 import { TimeChart } from './time-chart.ts';
+import type { KnownMotion, ReplayRun, ReplayView, ReplayViewOptions } from './replay-types.ts';
 
-export interface ReplayRun {
-  id: string;
-  name: string;
-  run: RunFile;
-}
-
-/** A candidate's motion known before its re-simulation ends (the walker's, shipped with the page): played at once. */
-export interface KnownMotion {
-  generation: number;
-  candidate: number;
-  poses: Float32Array;
-  lastFrame: number;
-}
-
-export interface ReplayView {
-  readonly el: HTMLElement;
-  /**
-   * Covers the page at once with a title and a progress line, before the run is at hand; with
-   * `early`, that motion plays meanwhile (open() with the same poses as `known` plays on undisturbed).
-   */
-  showPending(
-    title: string,
-    progress: string,
-    early?: { task: TaskConfig; poses: Float32Array; lastFrame: number },
-  ): void;
-  /**
-   * Opens the replay of `run` at a generation (default: the last) and candidate (default: its
-   * best). With `known` for that candidate, its motion plays while the re-simulation checks it.
-   */
-  open(run: ReplayRun, generation?: number, candidate?: number, known?: KnownMotion): Promise<void>;
-  close(): void;
-  /**
-   * What is shown (null: closed or pending): the run, candidate and, once re-simulated, its
-   * genome. Each new selection dispatches `replay-select` on `el`, closing `replay-close`
-   * (the page's address follows them: src/app/share).
-   */
-  readonly shown: { run: ReplayRun; generation: number; candidate: number; genome: Float32Array | null } | null;
-  /** The 3D view (null before the first replay, or without WebGL): what picture and video export record. */
-  readonly scene: ReplayScene | null;
-  /** A row under the title for the page's own tools (share, export: src/app/share, src/app/export). */
-  readonly tools: HTMLElement;
-}
-
-export interface ReplayViewOptions {
-  pool: Evaluator;
-  /** The page's play mode (none: no Play live button). */
-  play?: PlayView;
-  onOpenChange?(open: boolean): void;
-}
+export type { KnownMotion, ReplayRun, ReplayView, ReplayViewOptions } from './replay-types.ts';
 
 /**
  * How long the check waits at most for a known motion's first frame to be on screen (ms): the
@@ -175,13 +127,19 @@ class Replay implements ReplayView {
   }
 
   /** The one way a recording goes on screen: loaded from its start, the scrubber reset. */
-  private load(task: TaskConfig, poses: Float32Array, lastFrame: number): ReplayScene | null {
+  private load(task: TaskConfig, poses: Float32Array, lastFrame: number, growing?: GrowingMotion): ReplayScene | null {
     const s = this.ensureScene();
     if (!s) return null;
     s.load(task, poses, lastFrame);
     this.p.scrub.max = String(s.lastFrame);
     this.p.scrub.value = '0';
     this.playing = poses;
+    // Once the episode ends its recording replaces the frames so far (the same floats: it plays on).
+    if (growing)
+      s.follow(growing, () => {
+        this.p.scrub.max = String(s.lastFrame);
+        this.playing = growing.poses;
+      });
     return s;
   }
 
@@ -238,7 +196,11 @@ class Replay implements ReplayView {
     const lines = showResimulated(this.p, run, o, where, played.judged);
     if (this.playing && samePoses(this.playing, played.poses)) {
       // The motion already on screen is the re-simulated one, float for float: it plays on undisturbed.
-      lines.push('The motion shown from the start (shipped with the page) is this re-simulation, float for float.');
+      lines.push(
+        this.known?.growing
+          ? 'The motion shown from the start is this re-simulation, played frame by frame as it ran.'
+          : 'The motion shown from the start (shipped with the page) is this re-simulation, float for float.',
+      );
     } else {
       if (this.playing && this.sceneValue)
         lines.push(
@@ -287,7 +249,7 @@ class Replay implements ReplayView {
     if (!k || this.playing !== k.poses) this.playing = null;
     const sc = k ? this.ensureScene() : this.sceneValue;
     if (k && sc) {
-      if (this.playing !== k.poses) this.load(r.run.config.task, k.poses, k.lastFrame);
+      if (this.playing !== k.poses) this.load(r.run.config.task, k.poses, k.lastFrame, k.growing);
       p.setBadge(
         'pending',
         `playing the recorded motion; re-simulating candidate ${c} of generation ${g} here to check it bit for bit …`,

@@ -17,7 +17,12 @@ import { candidateGenome } from '../../core/runfile/replay.ts';
 import type { TaskConfig } from '../../core/task.ts';
 import type { EvalRecording } from '../../sim/evaluate.ts';
 import { recordOne, type Evaluator } from '../../workers/evaluator.ts';
+import { episodeSteps } from '../../core/control/encodings.ts';
+import { JUDGE_SECONDS } from '../../core/fitness/gait-report.ts';
+import { GrowingMotion } from '../model/growing-motion.ts';
 import { parseAddress } from '../model/page-address.ts';
+import { playedPoses } from '../model/replay-poses.ts';
+import type { KnownMotion } from '../replay/replay-types.ts';
 import { decodeWalkerLink, walkerRunFile, type WalkerLink } from '../model/walker-link.ts';
 import { fetchRunText } from '../runs/import-run.ts';
 import { deflateRaw } from './deflate.ts';
@@ -45,6 +50,11 @@ export interface EarlyLink {
   walker(payload: string): Promise<WalkerLink> | null;
   /** The run link's file at `url` (as the address has it), as fetched; null for another. */
   run(url: string): Promise<EarlyRun> | null;
+  /**
+   * The link's candidate and its motion as the episode records it, frame by frame while it runs
+   * (the replay plays it at once: KnownMotion.growing); null when the episode could not start.
+   */
+  readonly motion: Promise<KnownMotion | null>;
 }
 
 interface Episode {
@@ -52,6 +62,7 @@ interface Episode {
   engine: string;
   genome: Float32Array;
   result: Promise<EvalRecording>;
+  motion: KnownMotion;
 }
 
 function sameBits(a: Float32Array, b: Float32Array): boolean {
@@ -117,12 +128,35 @@ export function startEarlyLink(
     const { genome } = candidateGenome(run, g, c);
     performance.mark('ragdoll:early-episode');
     const task = run.config.task;
-    return {
-      task: JSON.stringify(task),
-      engine: run.engine,
-      genome,
-      result: recordOne(pool, task, genome.slice(), { engine: run.engine }),
+    // Its frames as they are simulated, so the replay plays before the episode ends; the
+    // recording at the end replaces them (the verdict is the whole episode's, never the chunks').
+    const m = new GrowingMotion(episodeSteps(task) + Math.round(JUDGE_SECONDS * task.stepHz));
+    let first = true;
+    const onFrames = (from: number, frames: Float32Array) => {
+      if (first) performance.mark('ragdoll:early-first-frames');
+      first = false;
+      m.add(from, frames);
     };
+    const result = recordOne(pool, task, genome.slice(), { engine: run.engine, onFrames });
+    result.then(
+      (r) => {
+        const played = playedPoses(r);
+        m.finish(played.poses, played.lastFrame);
+      },
+      () => {},
+    );
+    const motion: KnownMotion = {
+      generation: g,
+      candidate: c,
+      get poses() {
+        return m.poses;
+      },
+      get lastFrame() {
+        return m.lastFrame;
+      },
+      growing: m,
+    };
+    return { task: JSON.stringify(task), engine: run.engine, genome, result, motion };
   });
   const settled = episode
     .then(
@@ -185,6 +219,10 @@ export function startEarlyLink(
       return opening;
     },
     begun,
+    motion: episode.then(
+      (e) => e.motion,
+      () => null,
+    ),
     walker: (payload) => (walker && walker.payload === payload ? walker.link : null),
     run: (url) => (runLink && runLink.url === url ? runLink.file : null),
   };

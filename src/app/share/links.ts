@@ -144,7 +144,9 @@ export function mountLinks(deps: LinkDeps): Links {
     if (read) {
       const id = `run-link:${abs}`;
       bases.set(id, { kind: 'run', url });
-      opened = view().open({ id, name: nameFromSource(abs) ?? 'a shared run', run: read }, g, c);
+      // The link's own episode (early-link.ts) plays as it is simulated.
+      const motion = (early && (await deps.early!.motion)) ?? undefined;
+      opened = view().open({ id, name: nameFromSource(abs) ?? 'a shared run', run: read }, g, c, motion);
     }
     await deps.listed;
     performance.mark('ragdoll:link-listed');
@@ -195,13 +197,14 @@ export function mountLinks(deps: LinkDeps): Links {
   const openWalker = async (a: PageAddress & { kind: 'walker' }) => {
     notice.show('info', 'Reading the walker in the link …', view());
     // Read before the page was built, when the page was opened by this link.
-    const link = await (deps.early?.walker(a.payload) ?? decodeWalkerLink(a.payload, deflateRaw));
+    const early = deps.early?.walker(a.payload);
+    const link = await (early ?? decodeWalkerLink(a.payload, deflateRaw));
     performance.mark('ragdoll:link-read');
     const run = walkerRunFile(link);
     const id = `walker-link:${link.result.stateHash}`;
     bases.set(id, a);
     const name = link.name || 'a walker from a link';
-    await view().open({ id, name, run }, 0, 0);
+    await view().open({ id, name, run }, 0, 0, (early && (await deps.early!.motion)) ?? undefined);
     notice.show(
       'success',
       `A walker from a link: its genome, task and engine (${link.engine}) came in the link alone; re-simulated here and checked against the fitness and trajectory hash it carries.`,
