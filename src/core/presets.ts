@@ -20,16 +20,16 @@ export interface TaskPreset {
 const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
 
 /**
- * Where walk-natural starts, on the capture-natural encoding: examples/walk-natural.json's best
- * (the preset's seed-1 best on capture-walk, itself from examples/robust-capture.json's best with
- * its push-off raised) with the style genes set to arm swing 0.6 (rad of shoulder per rad of the
- * hips' difference), trunk servo 0.8 and a 0.2 share of the stance ankle relative to the shin, the
- * others 0: 0.793 on the preset (0.730 unstyled), the arms 30 degrees peak to peak against the
- * hips and the trunk 2.6 degrees median (docs/gait-lab.md). Around 0 the search would not move
- * them far enough to matter (its steps are 0.04).
+ * Where walk-natural starts, on the capture-natural encoding: the best of the preset's first
+ * capture-natural version, seed 1 (docs/gait-lab-runs/walk-natural-style-v1-seed1.json: from
+ * examples/walk-natural.json's best with arm swing 0.6, trunk servo 0.8 and a 0.2 share of the
+ * stance ankle relative to the shin), with its arm swing raised from 0.51 to 0.7 and its swing
+ * ankle's share relative to the shin from 0.07 to 0.4: 0.819 on that version's task, ankle RMS
+ * 15.9 degrees against 18.7 (docs/gait-lab.md). The search's steps (0.04) would not move them
+ * that far in 24 generations.
  */
 const NATURAL_START_GENOME =
-  '+gZ3P1GBAT9088i96/f9PWuovT7o5sa+HdOwvixD6L1chfM93BHivvkuB79t0AW+FUOsPgLyz76NW2Q+VPswveKjnz4CzNE+5nGUPg5SiD0U7Ha/XVviPPDPyz7GLNw9yZ6YPuhDST0sp12+bm+kPsNvmj3OGgg+9lK1Ph51KT4qgIe8nK8PvrwmAb+eex6+mpmZPgAAAAAAAAAAAAAAAM3MTD4AAAAAAAAAAM3MzD4=';
+  'XQFkP/XD6z7dVyu+ELsQPum2sz7nf9a++SadvqHbjrzJxAI+/tXlvntKyb4irk6+XMUBP+lcqr7e5TI+/FooPXZahz5VyJI+LtXYPhU34TyrpX+/T+i4PanWoT4KqQG+3IpOPsnhsD2fc469KkOKPozlXj4qnOc8OB2hPicglz6P3bk9dMCfPBgN+74g+3e+MzOzPtLmV71aZo88tBX4PDAtlD5itZ08zczMPmGjrT4=';
 
 /** How many of a task's pushes start within its episode (the preset lines' count). */
 const pushesWithin = (t: TaskConfig) => resolvePushes(t.pushes).filter((p) => p.at < t.episodeSeconds).length;
@@ -180,8 +180,9 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       preset: 'walk-natural',
       episodeSeconds: 10,
       target: { x: 100, z: 0, radius: 0.5 },
-      // The controller overshoots its wanted speed: at 1.3 its bests walked 1.47-1.51 m/s, at 1.1 1.41-1.45.
-      encoding: { name: 'capture-natural', targetSpeed: 1.1 },
+      // The controller overshoots its wanted speed: on capture-walk at 1.3 its bests walked 1.47-1.51 m/s,
+      // at 1.1 1.41-1.45; on capture-natural at 1.1 1.49-1.62, at 1.0 1.51-1.59 (longer steps).
+      encoding: { name: 'capture-natural', targetSpeed: 1.0 },
       endOnFall: true,
       fitness: {
         terms: [
@@ -195,9 +196,9 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
     },
     // On the capture-natural encoding: capture-walk (push-off, heel strike, swing knee) with the
     // gait-style layer over it (arm swing, elbow, swing knee extension, ankles relative to the
-    // shin, trunk servo; core/control/gait-style.ts). 16 x 24 around examples/walk-natural.json's
-    // best with its style genes set, in small steps (spread and mutation sigma 0.04): about 380
-    // episodes of up to 11 s, 2-13 minutes on 2 shared cores.
+    // shin, trunk servo; core/control/gait-style.ts). 16 x 24 around the first capture-natural
+    // version's seed-1 best with two style genes raised, in small steps (spread and mutation sigma
+    // 0.04): about 380 episodes of up to 11 s, 2-13 minutes on 2 shared cores.
     ga: {
       population: 16,
       generations: 24,
