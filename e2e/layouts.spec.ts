@@ -2,9 +2,7 @@
 // (all, best + elites, best only), a click selecting a ragdoll in each layout through the page's
 // own selection path, and the "new best" banner when a generation beats the run's record.
 import { expect, test, type Page } from '@playwright/test';
-import { artifactPath, startRun, waitIdle, watchConsole } from './helpers.ts';
-
-test.describe.configure({ retries: 2 });
+import { artifactPath, pauseSettled, startRun, waitIdle, watchConsole } from './helpers.ts';
 
 type Hook = NonNullable<Window['__ragdoll']>;
 const hook = <K extends keyof Hook>(page: Page, k: K) =>
@@ -46,22 +44,24 @@ test('lanes and grid draw every candidate apart, a click selects one in each lay
   page,
 }) => {
   test.setTimeout(180_000);
-  // Known flake (1 of 4 on a quiet machine at d7f070e, before the engine setting; once in a CI
-  // run): a selection made while paused is sometimes let go a moment later ("Best so far"
-  // again, selected -1), as if a new generation were put on screen though the run is paused.
-  // Cause not found yet; the retries (describe.configure above) keep it from failing a run until
-  // it is, and a first failure still shows in the report as flaky.
-  test.info().annotations.push({ type: 'known flake', description: 'selection let go while paused, under load' });
   const errors = watchConsole(page);
   await page.goto('./');
   await expect(page.getByTestId('layout')).toHaveValue('lanes');
   await expect(page.getByTestId('show-set')).toHaveValue('all');
   // 1x, paused once a generation with two elites carried over is on screen: the ragdolls hold
-  // still while clicked (a paused generation's playback waits). Far more generations than run meanwhile.
-  await startRun(page, { population: 6, elitism: 2, generations: 50, episodeSeconds: 1, workers: 1, speed: '1x' });
+  // still while clicked (a paused generation's playback waits). Far more generations than can run
+  // meanwhile, however fast the machine (the search is not paced by the view); the generation
+  // under way at the pause completes before the clicks (pauseSettled), so nothing arrives then.
+  await startRun(page, { population: 6, elitism: 2, generations: 100_000, episodeSeconds: 1, workers: 1, speed: '1x' });
   await expect(page.locator('#scene-info')).toContainText(/Generation [1-9]\d* · 6 ragdolls/, { timeout: 120_000 });
-  await page.locator('#pause').click();
-  await expect.poll(() => hook(page, 'state')).toBe('paused');
+  await pauseSettled(page, 1);
+  // And the view has caught up with it: a frame drawn since (a selection and its release make
+  // one), so the generation the clicks land on is the one the page shows. A slow machine draws a
+  // few frames a second: a click on the generation drawn before would be followed into the new
+  // one, where a child's line may have ended (the selection let go, "Best so far" again).
+  await page.locator('#scene').focus();
+  await andDrawn(page, () => page.keyboard.press(']'));
+  await page.keyboard.press('Escape');
   await expect(page.locator('#scene-info')).toContainText(/Generation [1-9]\d* · 6 ragdolls/);
   const all = [0, 1, 2, 3, 4, 5];
   await expect.poll(() => hook(page, 'drawnSlots'), { timeout: 60_000 }).toEqual(all);
