@@ -28,8 +28,10 @@ describe('encoding entries', () => {
     expect(own('balance')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
     for (const n of ENCODING_NAMES.filter((x) => x !== 'gait')) expect(own(n)).not.toContain('gait');
     expect(own('capture')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
-    expect(own('capture-walk')).toEqual(own('capture'));
-    for (const n of ENCODING_NAMES.filter((x) => x !== 'balance' && x !== 'capture' && x !== 'capture-walk'))
+    // The capture family (capture-walk, capture-recover, capture-natural: the same controller) owns the capture settings.
+    const captureFamily = ['capture', 'capture-walk', 'capture-recover', 'capture-natural'];
+    for (const n of captureFamily) expect(own(n)).toEqual(own('capture'));
+    for (const n of ENCODING_NAMES.filter((x) => x !== 'balance' && !captureFamily.includes(x)))
       expect(own(n)).not.toContain('standRadius');
   });
 
