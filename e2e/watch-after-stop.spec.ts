@@ -15,7 +15,8 @@ const walker = JSON.parse(readFileSync(new URL('../examples/walker.json', import
 };
 const { generation: G, candidate: C } = walker.best[0];
 const RECORDED = walker.generations[G].fitness[C].toPrecision(17);
-const SMALL = { population: 8, episodeSeconds: 2, generations: 50 } as const;
+// Far more generations than can finish before Stop, however fast the machine.
+const SMALL = { population: 8, episodeSeconds: 2, generations: 100_000 } as const;
 
 /** Where the page's marks fell (ms), by name without the "ragdoll:" prefix: the last of each. */
 const MARKS = `(() => Object.fromEntries(performance.getEntriesByType('mark').filter((m) => m.name.startsWith('ragdoll:replay')).map((m) => [m.name.slice(8), m.startTime])))()`;
