@@ -138,15 +138,17 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   },
   // A course of flags: 3 m ahead, then 45 degrees left, 45 degrees left again, then 135 degrees
   // right to the last flag, where it stands (standRadius) until the episode's end and a second
-  // after. The capture controller's nominal genome walks it at 0.8 m/s in about 24 s; 40 s makes
-  // the stand there last 16 s (at 25 s the balance controller's best fell 1.5 s after its
-  // judging second).
+  // after. The capture controller's nominal genome walks it at 0.8 m/s in about 24 s; 58 s, pushed
+  // while it stands there: eight 150 N x 0.2 s pelvis pushes from directions 45 degrees apart,
+  // 2.1-4.5 s apart from 31.2 s to 54.3 s (push seed 422, picked for that spacing and for
+  // directions 21-24 degrees from the judge's eight). Unpushed (40 s, 32 x 30) its bests took 7 of
+  // 8 pushes while standing at the last flag on 1 seed of 3 (docs/walking.md).
   course: {
     description: (t) =>
-      `the capture controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there`,
+      `the capture controller walks through ${t.waypoints?.length ?? 0} flags with turns of 45-135 degrees, to the last, and stands there, pushed ${pushesWithin(t)} times`,
     task: {
       preset: 'course',
-      episodeSeconds: 40,
+      episodeSeconds: 58,
       target: { x: 7.5, z: 2.5, radius: 0.5 },
       waypoints: [
         { x: 3, z: 0, radius: 0.6 },
@@ -156,8 +158,11 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       encoding: { name: 'capture', standRadius: 0.3, targetSpeed: 0.8 },
       endOnFall: true,
       fitness: { terms: [{ term: 'course', weight: 1 }] },
+      pushes: { seed: 422, count: 8, newtons: 150, seconds: 0.2, parts: ['pelvis'], from: 30, to: 56, even: true },
     },
-    ga: { population: 32, generations: 30 },
+    // 16 x 10 (the capture controller's random genomes lie within 0.25 of its nominal, which walks
+    // the course): about 7,000 simulated seconds a run, a fifth of the unpushed 32 x 30's.
+    ga: { population: 16, generations: 10 },
   },
   // Standing that lasts, on the capture controller (core/control/capture.ts), which stands by
   // construction and steps when the capture point leaves the feet: scored by head height over

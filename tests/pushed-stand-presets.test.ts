@@ -1,14 +1,15 @@
 /**
- * The reach preset scored pushed while standing: its eight pushes are the task's own (not
- * scenarios of another length), so the thesis's version (--encoding torque) and a shorter episode
- * stay valid runs, and a short episode never meets them (the golden vectors' 3 s cases replay
- * unchanged). Real Rapier.
+ * The reach and course presets scored pushed while standing at their last flag: their eight
+ * pushes are the task's own (not scenarios of another length), so the thesis's version
+ * (--encoding torque) and a shorter episode stay valid runs, and a short episode never meets them
+ * (the golden vectors' 3 s cases replay unchanged). Real Rapier.
  */
 import { beforeAll, describe, expect, it } from 'vitest';
 import { resolvePushes } from '../src/core/scenario/pushes.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { resolveRunConfig } from '../src/core/search/config.ts';
 import { decodeGenome } from '../src/core/runfile/codec.ts';
+import type { Push } from '../src/core/scenario/pushes.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { loadEngine, type Engine } from '../src/sim/engines.ts';
 
@@ -65,5 +66,36 @@ describe('the reach preset, pushed while standing', () => {
     const first = pushes[0];
     const early = { ...three, pushes: [{ ...first, at: 1 }] };
     expect(evaluate(nominal, early, engine).stateHash).not.toBe(none.stateHash);
+  });
+});
+
+/** Degrees of a push from a walking direction (dx, dz), and how far it lies from the nearest multiple of 45. */
+function offJudged(p: Push, dx: number, dz: number): number {
+  const d = ((Math.atan2(p.force.z, p.force.x) - Math.atan2(dz, dx)) * 180) / Math.PI;
+  return Math.abs(d - 45 * Math.round(d / 45));
+}
+
+describe('the course preset, pushed while standing at the last flag', () => {
+  const task = resolveTask({ preset: 'course' });
+  const pushes = resolvePushes(task.pushes);
+
+  it('pushes eight times, 45 degrees apart, 21-24 degrees from the judge’s directions (from the start-to-target line)', () => {
+    expect(pushes).toHaveLength(8);
+    const dx = task.target.x - task.start.x,
+      dz = task.target.z - task.start.z;
+    for (const p of pushes) {
+      expect(offJudged(p, dx, dz)).toBeGreaterThan(21);
+      expect(offJudged(p, dx, dz)).toBeLessThan(24);
+      expect(Math.hypot(p.force.x, p.force.z)).toBeCloseTo(150, 9);
+    }
+    const degrees = pushes.map((p) => (Math.atan2(p.force.z, p.force.x) * 180) / Math.PI).sort((a, b) => a - b);
+    for (let i = 1; i < degrees.length; i++) expect(degrees[i] - degrees[i - 1]).toBeCloseTo(45, 6);
+  });
+
+  it('pushes after the nominal walk reaches the last flag (about 24 s), at least 2 s apart, the last 3 s before the end', () => {
+    expect(pushes[0].at).toBeGreaterThan(31);
+    for (let i = 1; i < pushes.length; i++) expect(pushes[i].at - pushes[i - 1].at).toBeGreaterThan(2);
+    expect(task.episodeSeconds - pushes[pushes.length - 1].at).toBeGreaterThan(3);
+    expect(() => resolveRunConfig({ task: { preset: 'course', encoding: { name: 'torque' } } })).not.toThrow();
   });
 });
