@@ -104,9 +104,11 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // episodes): the capture controller with its walking and recovery genes (capture-recover: foot
   // placement and step timing from the capture point, push-off, heel strike, swing knee, a crossing
   // step, a stance knee that yields for a late swing foot) asked for 1.3 m/s, scored by robustWalk
-  // (full progress at 1.2 m/s) over three scenarios, the mean of their values: 30 s on flat ground
+  // (full progress at 1.2 m/s) over four scenarios, the mean of their values: 30 s on flat ground
   // with eight 250 N pushes to the pelvis from directions 45 degrees apart (a random draw of eight
-  // left whole sides untrained: the bests fell to the diagonals), 20 s up a 5 degree slope, 20 s over
+  // left whole sides untrained: the bests fell to the diagonals), the same with other times and
+  // directions (with one pushed episode a best took all eight of its pushes and 3 of 10 unseen
+  // sets: it learnt the episode, not the pushes), 20 s up a 5 degree slope, 20 s over
   // 3 cm bumps. A candidate that scores below 0.25 on the first is not tried on the others. The
   // target lies 100 m ahead: never reached. (Before: the balance controller at 1.0 m/s from
   // examples/walker.json's best, examples/robust-walker.json.)
@@ -125,13 +127,17 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
           name: 'pushed',
           pushes: { seed: 1, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28, even: true },
         },
+        {
+          name: 'pushed again',
+          pushes: { seed: 2, count: 8, newtons: 250, seconds: 0.2, parts: ['pelvis'], from: 2, to: 28, even: true },
+        },
         { name: 'uphill', episodeSeconds: 20, ground: { kind: 'slope', degrees: 5 } },
         { name: 'bumps', episodeSeconds: 20, ground: { kind: 'bumps', amplitude: 0.03, wavelength: 0.8, seed: 1 } },
       ],
       aggregate: 'mean',
       scenarioGate: 0.25,
     },
-    // Up to 70 simulated seconds per candidate, 16 a generation, from random genomes: the
+    // Up to 100 simulated seconds per candidate, 16 a generation, from random genomes: the
     // encoding draws them within 0.25 of its nominal controller, which walks by construction
     // (no shipped genome). Sized for 45 minutes on 2 shared cores.
     ga: { population: 16, generations: 24, stop: { targetFitness: 0.97 } },
