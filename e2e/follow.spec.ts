@@ -2,7 +2,7 @@
 // the 3D view (] next, [ previous, Escape back to the best), a click beside a figure still picks
 // it, and the keyboard's focus kept when Evolve is pressed with Enter (it goes to Pause).
 import { expect, test, type Page } from '@playwright/test';
-import { setField, waitForGenerations, watchConsole } from './helpers.ts';
+import { pauseSettled, setField, watchConsole } from './helpers.ts';
 
 const hook = (page: Page) =>
   page.evaluate(() => ({ selected: window.__ragdoll!.selected, drawn: window.__ragdoll!.drawnSlots }));
@@ -15,7 +15,8 @@ test('numbers over the ragdolls, keyboard selection, a forgiving click, focus ke
   await page.goto('./');
   await setField(page, 'Population', '6');
   await setField(page, 'Elitism', '1');
-  await setField(page, 'Generations', '40');
+  // Far more than can finish before Pause, however fast the machine (the view does not pace the search).
+  await setField(page, 'Generations', '100000');
   await setField(page, 'Episode (s)', '2');
   await setField(page, 'Workers', '1');
   await page.getByLabel('1x', { exact: true }).check();
@@ -24,9 +25,15 @@ test('numbers over the ragdolls, keyboard selection, a forgiving click, focus ke
   await page.keyboard.press('Enter');
   await expect.poll(() => page.evaluate(() => window.__ragdoll?.state)).toBe('running');
   await expect.poll(() => page.evaluate(() => document.activeElement?.id)).toBe('pause');
-  await waitForGenerations(page, 1);
-  await page.locator('#pause').click();
-  await expect.poll(() => page.evaluate(() => window.__ragdoll?.state)).toBe('paused');
+  // Paused with the generation under way completed (nothing arrives during the checks), and a
+  // frame drawn since (a selection and its release make one): the keys and the click then act on
+  // the generation the page shows, not on one drawn before it that the next frame would replace.
+  await pauseSettled(page, 1);
+  await page.locator('#scene').focus();
+  const frames = await page.evaluate(() => window.__ragdoll!.frames);
+  await page.keyboard.press(']');
+  await expect.poll(() => page.evaluate(() => window.__ragdoll!.frames)).toBeGreaterThan(frames);
+  await page.keyboard.press('Escape');
 
   await page.getByTestId('show-numbers').check();
   const labels = page.locator('.ragdoll-label:not([hidden])');
