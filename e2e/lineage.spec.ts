@@ -46,6 +46,19 @@ async function selectWhere(page: Page, g: number, wanted: (kind: string, c: numb
   return sel;
 }
 
+/**
+ * Waits until the view has drawn what the page shows now: a frame drawn after a selection and its
+ * release. A slow machine draws a few frames a second, and until the next one the view (and its
+ * data-generation) can still be on the generation before.
+ */
+async function caughtUp(page: Page): Promise<void> {
+  await page.locator('#scene').focus();
+  const frames = await page.evaluate(() => window.__ragdoll!.frames);
+  await page.keyboard.press(']');
+  await expect.poll(() => page.evaluate(() => window.__ragdoll!.frames)).toBeGreaterThan(frames);
+  await page.keyboard.press('Escape');
+}
+
 /** The records' parents once generation `g` has completed (checked for shape). */
 async function parentsThrough(page: Page, g: number): Promise<(number[][] | undefined)[]> {
   await expect
@@ -92,6 +105,7 @@ test('a selected child follows its first parent line into the next generation sh
   const rounds: string[] = [];
   for (let round = 0; round < 12 && followed === 0; round++) {
     const last = (await pauseSettled(page, after)) - 1;
+    await caughtUp(page);
     const g0 = (await view(page)).g;
     const known = await parentsThrough(page, last);
     rounds.push(`${g0}/${last}`);
@@ -100,7 +114,7 @@ test('a selected child follows its first parent line into the next generation sh
       const sel = await selectWhere(page, g0, (kind, c) => kind === 'child' && alive.includes(c));
       await showNewest(page);
       await expect.poll(async () => (await view(page)).g, { timeout: 60_000 }).toBe(last);
-      if (sel.kind === 'child' && alive.includes(sel.c)) {
+      if (sel.g === g0 && sel.kind === 'child' && alive.includes(sel.c)) {
         const now = await view(page);
         expect(now.c, `candidate ${sel.c} of generation ${g0} in generation ${last}`).toBe(
           follow(known, g0, sel.c, last),
@@ -117,7 +131,7 @@ test('a selected child follows its first parent line into the next generation sh
       const target = fit.sort((a, b) => b.f - a.f)[0]?.c ?? -1;
       const sel = await selectWhere(page, g0, (kind, c) => kind === 'child' && c === target);
       await page.locator('#pause').click();
-      if (sel.kind === 'child') {
+      if (sel.g === g0 && sel.kind === 'child') {
         await expect.poll(async () => (await view(page)).g, { timeout: 120_000 }).toBeGreaterThan(g0);
         const now = await view(page);
         const parents = await parentsThrough(page, now.g);
