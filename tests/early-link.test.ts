@@ -12,6 +12,7 @@ import { decodeWalkerLink, encodeWalkerLink, walkerLinkOf, walkerRunFile } from 
 import { deflateRaw } from '../src/app/share/deflate.ts';
 import { startEarlyLink } from '../src/app/share/early-link.ts';
 import { poolSimulator } from '../src/app/model/simulators.ts';
+import { playedPoses, samePoses } from '../src/app/model/replay-poses.ts';
 import { createNodePool } from '../src/workers/node-pool.ts';
 import type { SimPool } from '../src/workers/pool.ts';
 
@@ -55,6 +56,13 @@ describe('a link started before the page', () => {
     expect(first.verdict.reproduced).toBe(true);
     expect(first.result.stateHash).toBe(run.generations[g].stateHash[c]);
     expect(calls()).toBe(1);
+    // The motion the replay played as the episode ran: now the whole recording, as played.
+    const motion = (await early.motion)!;
+    expect([motion.generation, motion.candidate]).toEqual([0, 0]);
+    const played = playedPoses(first.result);
+    expect(motion.growing!.done).toBe(true);
+    expect(motion.lastFrame).toBe(played.lastFrame);
+    expect(samePoses(motion.poses, played.poses)).toBe(true);
     // Asked again (a second selection of it): simulated, the same bits.
     const again = await replayCandidate(linkRun, 0, 0, sim);
     expect(calls()).toBe(2);
@@ -75,6 +83,7 @@ describe('a link started before the page', () => {
     await expect(early.walker(payload)!).rejects.toThrow(reason);
     await early.settled;
     expect(calls()).toBe(0);
+    expect(await early.motion).toBeNull();
     expect(early.walker('another')).toBeNull();
     for (const search of ['', '?watch=walker', '?stored=abc&g=1&c=2', '?fps=10'])
       expect(startEarlyLink(search, 'http://127.0.0.1/', pool, 2)).toBeNull();

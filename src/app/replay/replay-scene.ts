@@ -147,6 +147,9 @@ export class ReplayScene {
     this.heldAt = -1;
     this.growing = m.subscribe(sync);
     sync();
+    // Its first frame waits for the episode's first steps: the stage's and the ragdoll's shaders
+    // are compiled meanwhile, so that frame does not compile them (seconds on a software rasteriser).
+    if (!m.done) void this.stage.renderer.compileAsync(this.stage.scene, this.stage.camera).catch(() => {});
   }
 
   private letGo(): void {
