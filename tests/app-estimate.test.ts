@@ -22,7 +22,8 @@ describe('the work a run asks for', () => {
     expect(candidateSeconds(small.task)).toBe(4 + 1);
     const robust = resolveRunConfig({ task: { preset: 'robust-walk' } }).task;
     const scenarioSeconds = robust.scenarios!.map((s) => (s.episodeSeconds ?? robust.episodeSeconds) + 1);
-    expect(scenarioSeconds).toHaveLength(3);
+    // Two pushed scenarios, uphill, bumps (core/presets.ts).
+    expect(scenarioSeconds).toHaveLength(4);
     expect(candidateSeconds(robust)).toBe(scenarioSeconds.reduce((a, b) => a + b, 0));
   });
   it('the GA reuses its elites after the first generation, per island; CMA-ES simulates everyone', () => {

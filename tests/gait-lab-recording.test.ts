@@ -47,11 +47,11 @@ describe('gait lab on evaluate() recordings', () => {
   });
 
   it('walk-natural scores the gait lab in the simulator: its terms in [0, 1], the same on every run and when recorded', () => {
-    // The capture-walk walker the preset starts from (its push-off aside; its encoding is the preset's).
-    const ex = readExample('robust-capture.json');
-    if (ex.kind !== 'run') throw new Error('robust-capture.json is not a run file');
+    // The preset's seed-3 best (its encoding is the preset's: capture-natural).
+    const ex = readExample('walk-natural-style.json');
+    if (ex.kind !== 'run') throw new Error('walk-natural-style.json is not a run file');
     const task = resolveTask({ preset: 'walk-natural', episodeSeconds: 4 });
-    expect(task.encoding.name).toBe('capture-walk');
+    expect(task.encoding.name).toBe('capture-natural');
     const genome = decodeGenome(ex.run.best[0].genome);
     const a = evaluate(genome, task, engine),
       b = evaluate(genome, task, engine);
