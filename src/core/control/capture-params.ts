@@ -5,6 +5,8 @@
  * tunes around it. Angles in radians, lengths in metres, times in seconds.
  */
 
+import { decodeGeneParams, geneParam, geneParamGenes, geneParamValue, type GeneParam } from './gene-params.ts';
+
 export type CaptureParamName =
   | 'comAhead'
   | 'ankleKp'
@@ -32,21 +34,10 @@ export type CaptureParamName =
   | 'elbow'
   | 'stepMarginSide';
 
-export interface CaptureParam {
-  name: CaptureParamName;
-  lo: number;
-  nominal: number;
-  hi: number;
-  description: string;
-}
+export type CaptureParam = GeneParam<CaptureParamName>;
 
-const p = (name: CaptureParamName, lo: number, nominal: number, hi: number, description: string): CaptureParam => ({
-  name,
-  lo,
-  nominal,
-  hi,
-  description,
-});
+const p: (name: CaptureParamName, lo: number, nominal: number, hi: number, description: string) => CaptureParam =
+  geneParam;
 
 /** The parameters, in genome order. Appending is a new layout: never reorder or rename. */
 export const CAPTURE_PARAMS: readonly CaptureParam[] = [
@@ -103,33 +94,19 @@ export const CAPTURE_PARAMS: readonly CaptureParam[] = [
 export type CaptureParams = Record<CaptureParamName, number>;
 export const CAPTURE_PARAM_COUNT = CAPTURE_PARAMS.length;
 
-const IDX: Readonly<Record<string, number>> = Object.fromEntries(CAPTURE_PARAMS.map((q, i) => [q.name, i]));
-if (Object.keys(IDX).length !== CAPTURE_PARAMS.length) throw new Error('CAPTURE_PARAMS lists a parameter twice');
+if (new Set(CAPTURE_PARAMS.map((q) => q.name)).size !== CAPTURE_PARAMS.length)
+  throw new Error('CAPTURE_PARAMS lists a parameter twice');
 
 /** Gene value in [-1, 1] -> parameter value: 0 the nominal, -1 lo, +1 hi. */
 export function captureParamValue(i: number, x: number): number {
-  const q = CAPTURE_PARAMS[i];
-  if (x === 0) return q.nominal;
-  return x > 0 ? q.hi - (1 - x) * (q.hi - q.nominal) : q.lo + (1 + x) * (q.nominal - q.lo);
+  return geneParamValue(CAPTURE_PARAMS[i], x);
 }
 
 export function decodeCapture(genome: Float32Array): CaptureParams {
-  const out = {} as CaptureParams;
-  for (let i = 0; i < CAPTURE_PARAMS.length; i++) out[CAPTURE_PARAMS[i].name] = captureParamValue(i, genome[i]);
-  return out;
+  return decodeGeneParams(CAPTURE_PARAMS, genome, 0);
 }
 
 /** The genome whose parameters take these values, the others their nominal (to float32 precision). */
 export function captureGenome(values: Readonly<Partial<CaptureParams>>): Float32Array {
-  const g = new Float32Array(CAPTURE_PARAM_COUNT);
-  for (const [name, v] of Object.entries(values) as [string, number][]) {
-    const i = IDX[name];
-    if (i === undefined) throw new RangeError(`unknown capture parameter "${name}"`);
-    const q = CAPTURE_PARAMS[i];
-    if (!(v >= q.lo && v <= q.hi))
-      throw new RangeError(`capture parameter ${name} = ${v} is outside its range [${q.lo}, ${q.hi}]`);
-    g[i] =
-      v === q.nominal ? 0 : v > q.nominal ? (v - q.nominal) / (q.hi - q.nominal) : (v - q.nominal) / (q.nominal - q.lo);
-  }
-  return g;
+  return geneParamGenes(CAPTURE_PARAMS, values, 'capture');
 }

@@ -13,15 +13,11 @@
  *   instead of swinging on while the stance leg's straight length holds it off the ground.
  */
 
+import { decodeGeneParams, geneParamValue, type GeneParam } from './gene-params.ts';
+
 export type CaptureRecoverParamName = 'crossStep' | 'stanceYield';
 
-export interface CaptureRecoverParam {
-  name: CaptureRecoverParamName;
-  lo: number;
-  nominal: number;
-  hi: number;
-  description: string;
-}
+export type CaptureRecoverParam = GeneParam<CaptureRecoverParamName>;
 
 /** In genome order after CAPTURE_WALK_PARAMS. Appending is a new layout: never reorder or rename. */
 export const CAPTURE_RECOVER_PARAMS: readonly CaptureRecoverParam[] = [
@@ -46,17 +42,12 @@ export const CAPTURE_RECOVER_PARAM_COUNT = CAPTURE_RECOVER_PARAMS.length;
 
 /** Gene value in [-1, 1] -> parameter value. */
 export function captureRecoverParamValue(i: number, x: number): number {
-  const q = CAPTURE_RECOVER_PARAMS[i];
-  if (x === 0) return q.nominal;
-  return x > 0 ? q.hi - (1 - x) * (q.hi - q.nominal) : q.lo + (1 + x) * (q.nominal - q.lo);
+  return geneParamValue(CAPTURE_RECOVER_PARAMS[i], x);
 }
 
 /** The recovery parameters from genome[at .. at + CAPTURE_RECOVER_PARAM_COUNT). */
 export function decodeCaptureRecover(genome: Float32Array, at: number): CaptureRecoverParams {
-  const out = {} as CaptureRecoverParams;
-  for (let i = 0; i < CAPTURE_RECOVER_PARAMS.length; i++)
-    out[CAPTURE_RECOVER_PARAMS[i].name] = captureRecoverParamValue(i, genome[at + i]);
-  return out;
+  return decodeGeneParams(CAPTURE_RECOVER_PARAMS, genome, at);
 }
 
 /** Ramp over which the crossing allowance grows as the capture point passes the stance foot's outer edge (m). */

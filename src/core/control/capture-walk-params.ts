@@ -23,6 +23,8 @@
  *   foot trailing a target that moves, and dragging short of it after a push.
  */
 
+import { decodeGeneParams, geneParam, geneParamGenes, geneParamValue, type GeneParam } from './gene-params.ts';
+
 export type CaptureWalkParamName =
   | 'accel'
   | 'ankleSpeed'
@@ -36,21 +38,15 @@ export type CaptureWalkParamName =
   | 'landHeight'
   | 'swingReach';
 
-export interface CaptureWalkParam {
-  name: CaptureWalkParamName;
-  lo: number;
-  nominal: number;
-  hi: number;
-  description: string;
-}
+export type CaptureWalkParam = GeneParam<CaptureWalkParamName>;
 
-const p = (
+const p: (
   name: CaptureWalkParamName,
   lo: number,
   nominal: number,
   hi: number,
   description: string,
-): CaptureWalkParam => ({ name, lo, nominal, hi, description });
+) => CaptureWalkParam = geneParam;
 
 /** In genome order after CAPTURE_PARAMS. Appending is a new layout: never reorder or rename. */
 export const CAPTURE_WALK_PARAMS: readonly CaptureWalkParam[] = [
@@ -71,30 +67,15 @@ export const CAPTURE_WALK_PARAM_COUNT = CAPTURE_WALK_PARAMS.length;
 
 /** Gene value in [-1, 1] -> parameter value. */
 export function captureWalkParamValue(i: number, x: number): number {
-  const q = CAPTURE_WALK_PARAMS[i];
-  if (x === 0) return q.nominal;
-  return x > 0 ? q.hi - (1 - x) * (q.hi - q.nominal) : q.lo + (1 + x) * (q.nominal - q.lo);
+  return geneParamValue(CAPTURE_WALK_PARAMS[i], x);
 }
 
 /** The walking parameters from genome[at .. at + CAPTURE_WALK_PARAM_COUNT). */
 export function decodeCaptureWalk(genome: Float32Array, at: number): CaptureWalkParams {
-  const out = {} as CaptureWalkParams;
-  for (let i = 0; i < CAPTURE_WALK_PARAMS.length; i++)
-    out[CAPTURE_WALK_PARAMS[i].name] = captureWalkParamValue(i, genome[at + i]);
-  return out;
+  return decodeGeneParams(CAPTURE_WALK_PARAMS, genome, at);
 }
 
 /** Normalised gene values of these parameter values (the others 0, their nominal). */
 export function captureWalkGenes(values: Readonly<Partial<CaptureWalkParams>>): Float32Array {
-  const g = new Float32Array(CAPTURE_WALK_PARAM_COUNT);
-  for (const [name, v] of Object.entries(values) as [string, number][]) {
-    const i = CAPTURE_WALK_PARAMS.findIndex((q) => q.name === name);
-    if (i < 0) throw new RangeError(`unknown capture-walk parameter "${name}"`);
-    const q = CAPTURE_WALK_PARAMS[i];
-    if (!(v >= q.lo && v <= q.hi))
-      throw new RangeError(`capture-walk parameter ${name} = ${v} is outside its range [${q.lo}, ${q.hi}]`);
-    g[i] =
-      v === q.nominal ? 0 : v > q.nominal ? (v - q.nominal) / (q.hi - q.nominal) : (v - q.nominal) / (q.nominal - q.lo);
-  }
-  return g;
+  return geneParamGenes(CAPTURE_WALK_PARAMS, values, 'capture-walk');
 }

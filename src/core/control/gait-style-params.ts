@@ -23,6 +23,8 @@
  *   (split over the two spine joints), so the chest stays upright while the pelvis rocks.
  */
 
+import { decodeGeneParams, geneParam, geneParamGenes, geneParamValue, type GeneParam } from './gene-params.ts';
+
 export type GaitStyleParamName =
   | 'armSwing'
   | 'elbowBend'
@@ -33,21 +35,10 @@ export type GaitStyleParamName =
   | 'swingAnkleShin'
   | 'trunkServo';
 
-export interface GaitStyleParam {
-  name: GaitStyleParamName;
-  lo: number;
-  nominal: number;
-  hi: number;
-  description: string;
-}
+export type GaitStyleParam = GeneParam<GaitStyleParamName>;
 
-const p = (name: GaitStyleParamName, lo: number, nominal: number, hi: number, description: string): GaitStyleParam => ({
-  name,
-  lo,
-  nominal,
-  hi,
-  description,
-});
+const p: (name: GaitStyleParamName, lo: number, nominal: number, hi: number, description: string) => GaitStyleParam =
+  geneParam;
 
 /** In genome order after the capture-walk genes. Appending is a new layout: never reorder or rename. */
 export const GAIT_STYLE_PARAMS: readonly GaitStyleParam[] = [
@@ -77,30 +68,15 @@ export const GAIT_STYLE_PARAM_COUNT = GAIT_STYLE_PARAMS.length;
 
 /** Gene value in [-1, 1] -> parameter value. */
 export function gaitStyleParamValue(i: number, x: number): number {
-  const q = GAIT_STYLE_PARAMS[i];
-  if (x === 0) return q.nominal;
-  return x > 0 ? q.hi - (1 - x) * (q.hi - q.nominal) : q.lo + (1 + x) * (q.nominal - q.lo);
+  return geneParamValue(GAIT_STYLE_PARAMS[i], x);
 }
 
 /** The style parameters from genome[at .. at + GAIT_STYLE_PARAM_COUNT). */
 export function decodeGaitStyle(genome: Float32Array, at: number): GaitStyleParams {
-  const out = {} as GaitStyleParams;
-  for (let i = 0; i < GAIT_STYLE_PARAMS.length; i++)
-    out[GAIT_STYLE_PARAMS[i].name] = gaitStyleParamValue(i, genome[at + i]);
-  return out;
+  return decodeGeneParams(GAIT_STYLE_PARAMS, genome, at);
 }
 
 /** Normalised gene values of these parameter values (the others 0, their nominal). */
 export function gaitStyleGenes(values: Readonly<Partial<GaitStyleParams>>): Float32Array {
-  const g = new Float32Array(GAIT_STYLE_PARAM_COUNT);
-  for (const [name, v] of Object.entries(values) as [string, number][]) {
-    const i = GAIT_STYLE_PARAMS.findIndex((q) => q.name === name);
-    if (i < 0) throw new RangeError(`unknown gait-style parameter "${name}"`);
-    const q = GAIT_STYLE_PARAMS[i];
-    if (!(v >= q.lo && v <= q.hi))
-      throw new RangeError(`gait-style parameter ${name} = ${v} is outside its range [${q.lo}, ${q.hi}]`);
-    g[i] =
-      v === q.nominal ? 0 : v > q.nominal ? (v - q.nominal) / (q.hi - q.nominal) : (v - q.nominal) / (q.nominal - q.lo);
-  }
-  return g;
+  return geneParamGenes(GAIT_STYLE_PARAMS, values, 'gait-style');
 }
