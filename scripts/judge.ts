@@ -15,10 +15,9 @@
  * Exit 0 when every judged figure meets its target, 1 otherwise, 2 on bad usage or a refused file.
  * Episodes run on a pool of worker threads (--workers); progress goes to stderr.
  */
-import { readFileSync, statSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
-import { parseRunFile, RunFileError, type RunFile } from '../src/core/runfile/index.ts';
-import { consistencyProblems } from '../src/core/runfile/consistency.ts';
+import type { RunFile } from '../src/core/runfile/index.ts';
+import { loadRun } from './lib/load-run.ts';
 import { replayCandidate, ReplayError } from '../src/core/runfile/replay.ts';
 import { formatGaitReport } from '../src/core/fitness/gait-report.ts';
 import { emptyGaitQuality, formatGaitQuality } from '../src/core/fitness/gait-quality.ts';
@@ -38,7 +37,7 @@ import {
   type JudgeRun,
 } from '../src/core/judge/report.ts';
 import { SWEEP_DEFAULTS, bisectionEpisodes } from '../src/core/judge/push-sweep.ts';
-import { JudgeUsageError, parseJudgeArgs, type JudgeArgs } from '../src/core/judge/args.ts';
+import { JUDGE_USAGE, JudgeUsageError, parseJudgeArgs, type JudgeArgs } from '../src/core/judge/args.ts';
 import { heldStand, pushSweep, pushedStands, type JudgeSimulator } from '../src/core/judge/sections.ts';
 import { formatPushSweep, formatStandPushes, formatHeldStand, verdictProblems } from '../src/core/judge/format.ts';
 import type { EvalRecording, EvalResult } from '../src/sim/evaluate.ts';
@@ -50,49 +49,6 @@ import type { SimPool } from '../src/workers/pool.ts';
 /** A problem with the command line or the file: exit 2, nothing judged. */
 const UsageError = JudgeUsageError;
 type Args = JudgeArgs;
-
-/** The largest run file read (the page's limit): a device or a huge file is refused, not read. */
-const MAX_FILE_BYTES = 50 * 1024 * 1024;
-
-/** Reads and checks the run file: a missing file, a folder, a device or an oversized file named as such. */
-function loadRun(file: string): RunFile {
-  let st;
-  try {
-    st = statSync(file);
-  } catch (e) {
-    const code = (e as NodeJS.ErrnoException).code;
-    throw new UsageError(
-      `${file}: ${code === 'ENOENT' ? 'no such file' : `cannot read the file (${code ?? (e as Error).message})`}`,
-    );
-  }
-  if (st.isDirectory()) throw new UsageError(`${file}: is a folder, not a run file`);
-  if (!st.isFile()) throw new UsageError(`${file}: not a regular file (a device or a pipe), not a run file`);
-  if (st.size > MAX_FILE_BYTES)
-    throw new UsageError(`${file}: ${(st.size / 1024 / 1024).toFixed(1)} MB, larger than a run file may be (50 MB)`);
-  let text: string;
-  try {
-    text = readFileSync(file, 'utf8');
-  } catch (e) {
-    throw new UsageError(
-      `${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
-    );
-  }
-  let run: RunFile;
-  try {
-    run = parseRunFile(text, file);
-  } catch (e) {
-    if (e instanceof RunFileError) throw new UsageError(e.message);
-    throw e;
-  }
-  if (run.generations.length === 0) throw new UsageError(`${file}: the run has no completed generation to judge yet`);
-  // What the log implies (elites, best list, stats, terms, status), as --replay checks it.
-  const problems = consistencyProblems(run, { allowUnrebuilt: true });
-  if (problems.length)
-    throw new UsageError(
-      `${file}: refused, inconsistent: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`,
-    );
-  return run;
-}
 
 /** What every section reads. */
 interface Context {
@@ -296,6 +252,10 @@ function progressLine(): (done: number, total: number, what: string) => void {
 
 async function main(): Promise<number> {
   const args = parseJudgeArgs(process.argv.slice(2), availableParallelism());
+  if (args.help) {
+    process.stdout.write(`${JUDGE_USAGE}\n`);
+    return 0;
+  }
   for (const n of args.notes) process.stderr.write(`judge: ${n}\n`);
   const run = loadRun(args.file);
   const pool = createNodePool(args.workers, { engine: run.engine });

@@ -30,17 +30,22 @@ function copy(name: string): string {
   return f;
 }
 
-/** Resolves once the child's stderr matches. */
-function waitFor(text: () => string, re: RegExp, ms = 120_000): Promise<void> {
+/**
+ * Resolves once the child's stderr matches; rejects when the child ends first (`done`) or after
+ * `ms`, a bound far beyond what the tiny runs need on a slow machine.
+ */
+function waitFor(text: () => string, re: RegExp, done?: Promise<unknown>, ms = 300_000): Promise<void> {
   return new Promise((resolve, reject) => {
     const t0 = Date.now();
+    let ended = false;
+    void done?.then(() => (ended = true));
     const timer = setInterval(() => {
       if (re.test(text())) {
         clearInterval(timer);
         resolve();
-      } else if (Date.now() - t0 > ms) {
+      } else if (ended || Date.now() - t0 > ms) {
         clearInterval(timer);
-        reject(new Error(`no ${re} in: ${text()}`));
+        reject(new Error(`no ${re}${ended ? ' before the CLI ended' : ''} in: ${text()}`));
       }
     }, 50);
   });
@@ -53,10 +58,12 @@ describe('headless CLI: one writer, limits, signals, messages', () => {
     goodText = readFileSync(good, 'utf8');
   });
 
-  it('a second writer of a run file is refused by the holder; the first ends with its own generations', async () => {
+  it('a second writer of a run file is refused by the holder; the holder, stopped after it, keeps every generation it finished', async () => {
     const f = copy('two-writers.json');
-    const a = startCli(['--resume', f, '--generations', '40', '--workers', '1', '--quiet']);
-    await waitFor(a.stderrText, /^generation 2\//m);
+    // Writer A has far more generations than can finish, so it holds the lock until the test
+    // stops it (SIGINT, after writer B is refused), however fast or slow the machine.
+    const a = startCli(['--resume', f, '--generations', '100000', '--workers', '1', '--quiet']);
+    await waitFor(a.stderrText, /^generation 2\//m, a.done);
     const b = await cli('--resume', f, '--generations', '60', '--workers', '1', '--quiet');
     expect(b.code).toBe(2);
     expect(b.stderr).toMatch(
@@ -65,9 +72,19 @@ describe('headless CLI: one writer, limits, signals, messages', () => {
         'm',
       ),
     );
+    expect(a.child.exitCode, 'writer A still running when B was refused').toBe(null);
+    a.child.kill('SIGINT');
     const ra = await a.done;
-    expect(ra.code, ra.stderr).toBe(0);
-    expect(load(f).generations).toHaveLength(40);
+    expect(ra.code, ra.stderr).toBe(130);
+    const run = load(f);
+    expect(run.status).toBe('stopped');
+    expect(run.stopReason).toBe('aborted');
+    // Every generation A reported is in the file (B wrote nothing), and no more than it started.
+    const reported = Math.max(...[...ra.stderr.matchAll(/^generation (\d+)\//gm)].map((m) => Number(m[1])));
+    expect(reported).toBeGreaterThanOrEqual(2);
+    expect(run.generations.length).toBeGreaterThanOrEqual(reported);
+    expect(run.generations.length).toBeLessThanOrEqual(reported + 1);
+    expect(run.config.ga.generations).toBe(100000);
     expect(existsSync(`${f}.lock`)).toBe(false);
   }, 600_000);
 

@@ -60,6 +60,11 @@ export function cli(...args: string[]): Promise<CliResult> {
   return startCli(args).done;
 }
 
+/** Another tsx entry of this checkout (`scripts/judge.ts`, `scripts/filmstrip.ts`) run to its end. */
+export function runEntry(entry: string, ...args: string[]): Promise<CliResult> {
+  return startEntry(join(ROOT, entry), args).done;
+}
+
 export function tempDir(): string {
   return mkdtempSync(join(tmpdir(), 'ragdoll-cli-'));
 }

@@ -6,12 +6,12 @@
  */
 import { JUDGE_BUMP_SEED, JUDGE_PUSH_SEEDS } from '../scenario/judging.ts';
 import { safeText } from '../text.ts';
+import { ArgvError, numberValue, readArgv } from '../util/argv.ts';
 import { DIRECTION_COUNTS, SWEEP_DEFAULTS } from './push-sweep.ts';
 
-/** A problem with the command line or the file: exit 2, nothing judged. */
-export class JudgeUsageError extends Error {
-  override name = 'JudgeUsageError';
-}
+/** A problem with the command line or the file: exit 2, nothing judged (the shared reader's error). */
+export const JudgeUsageError = ArgvError;
+export type JudgeUsageError = ArgvError;
 const UsageError = JudgeUsageError;
 
 /** Workers at most per core: more only adds threads that wait. */
@@ -40,16 +40,6 @@ export interface JudgeArgs {
 
 export const JUDGE_USAGE =
   'usage: npm run judge -- <run file> [--generation g --candidate i] [--json] [--no-episodes] [--push-seeds 101,102,103] [--bump-seed 7] [--push-sweep [--directions 8] [--phases 4] [--sweep-max 600] [--sweep-tolerance 10] [--survive-seconds 5] [--settle-seconds 4]] [--stand SECONDS] [--stand-pushes] [--gait-lab] [--workers N]';
-
-/** A number flag's value: finite, in [min, max], whole when asked. */
-function numberValue(flag: string, v: string, min: number, max: number, whole: boolean): number {
-  const n = v.trim() === '' ? NaN : Number(v);
-  if (!Number.isFinite(n) || n < min || n > max || (whole && !Number.isInteger(n)))
-    throw new UsageError(
-      `${flag} ${JSON.stringify(safeText(v, 40))}: ${whole ? 'a whole number' : 'a number'} from ${min} to ${max}`,
-    );
-  return n;
-}
 
 /** Flags that take a value: how each is read into Args. */
 const FLAGS: Record<string, (a: JudgeArgs, v: string, flag: string) => void> = {
@@ -86,8 +76,8 @@ const SWITCHES: Record<string, (a: JudgeArgs) => void> = {
 /** Flags that only mean something with --push-sweep. */
 const SWEEP_FLAGS = ['--phases', '--sweep-max', '--sweep-tolerance', '--survive-seconds', '--settle-seconds'];
 
-/** The judge's arguments; `cores` sets the default and the cap of --workers. */
-export function parseJudgeArgs(argv: readonly string[], cores: number): JudgeArgs & { notes: string[] } {
+/** The judge's arguments; `cores` sets the default and the cap of --workers. `help`: print JUDGE_USAGE, exit 0. */
+export function parseJudgeArgs(argv: readonly string[], cores: number): JudgeArgs & { notes: string[]; help: boolean } {
   const a: JudgeArgs = {
     file: '',
     generation: null,
@@ -108,29 +98,17 @@ export function parseJudgeArgs(argv: readonly string[], cores: number): JudgeArg
     gaitLab: false,
     workers: cores,
   };
-  const seen = new Set<string>();
+  const { seen, help } = readArgv(argv, a, {
+    flags: FLAGS,
+    switches: SWITCHES,
+    positional: (a, arg) => {
+      if (a.file) throw new UsageError(`unexpected argument ${JSON.stringify(safeText(arg, 60))} (one run file only)`);
+      a.file = arg;
+    },
+    unknownHint: `\n${JUDGE_USAGE}`,
+  });
+  if (help) return { ...a, notes: [], help };
   const notes: string[] = [];
-  for (let i = 0; i < argv.length; i++) {
-    const arg = argv[i];
-    const eq = arg.startsWith('--') ? arg.indexOf('=') : -1;
-    const k = eq > 0 ? arg.slice(0, eq) : arg;
-    if (k in FLAGS) {
-      const v = eq > 0 ? arg.slice(eq + 1) : argv[++i];
-      if (v === undefined) throw new UsageError(`${k} needs a value`);
-      if (seen.has(k)) throw new UsageError(`${k} given twice`);
-      FLAGS[k](a, v, k);
-      seen.add(k);
-    } else if (k in SWITCHES) {
-      if (eq > 0) throw new UsageError(`${k} takes no value`);
-      SWITCHES[k](a);
-      seen.add(k);
-    } else if (k === '--help' || k === '-h') {
-      throw new UsageError(JUDGE_USAGE);
-    } else if (k.startsWith('-') && k !== '-') {
-      throw new UsageError(`unknown flag ${JSON.stringify(safeText(k, 60))}\n${JUDGE_USAGE}`);
-    } else if (!a.file) a.file = arg;
-    else throw new UsageError(`unexpected argument ${JSON.stringify(safeText(arg, 60))} (one run file only)`);
-  }
   if (!a.file) throw new UsageError(`no run file given\n${JUDGE_USAGE}`);
   if ((a.generation === null) !== (a.candidate === null))
     throw new UsageError(
@@ -151,5 +129,5 @@ export function parseJudgeArgs(argv: readonly string[], cores: number): JudgeArg
     notes.push(`--workers ${a.workers}: capped at ${cap} (${MAX_WORKERS_PER_CORE} per core on ${cores} cores)`);
     a.workers = cap;
   }
-  return { ...a, notes };
+  return { ...a, notes, help: false };
 }

@@ -158,6 +158,42 @@ export async function heldStand(
   };
 }
 
+/** The unpushed episode whose standing moment the pushed stands start from. */
+export function standSearchTask(base: TaskConfig): TaskConfig {
+  return ownTask(base, { episodeSeconds: STAND_SEARCH_SECONDS });
+}
+
+/** One pushed stand: its direction, its push and its episode. */
+export interface StandPushEpisode {
+  direction: SweepDirection;
+  push: Push;
+  task: TaskConfig;
+}
+
+/**
+ * The pushed stands after the unpushed episode's trace (standSearchTask): the push moment (the
+ * first standing moment, on a physics step) and one episode per direction, pushed then and run
+ * STAND_PUSH_AFTER seconds on; null when the episode never stands. The judge and the filmstrip
+ * (`--stand-push`) take their episodes from here.
+ */
+export function standPushEpisodes(
+  base: TaskConfig,
+  ref: GaitTrace,
+  directionCount = 8,
+): { at: number; directions: SweepDirection[]; episodes: StandPushEpisode[] | null } {
+  const task = standSearchTask(base);
+  const dir = targetDirection(task);
+  const directions = sweepDirections(directionCount, dir.x, dir.z);
+  const moment = standingMoment(ref, standAnchor(task));
+  if (moment === null) return { at: 0, directions, episodes: null };
+  const at = onStep(moment, base.stepHz);
+  const episodes = directions.map((d) => {
+    const push = sweepPush(d, at, STAND_PUSH_NEWTONS, STAND_PUSH_SECONDS);
+    return { direction: d, push, task: pushedTask(base, push, STAND_PUSH_AFTER) };
+  });
+  return { at, directions, episodes };
+}
+
 /**
  * `--stand-pushes`: the moment the unpushed episode stands, then one push from each direction
  * (all at once). Never standing: no push simulated, `pushes` empty, every direction failed, `at` 0.
@@ -169,27 +205,23 @@ export async function pushedStands(
   directionCount = 8,
   progress?: Progress,
 ): Promise<JudgeStandPushes> {
-  const task = ownTask(base, { episodeSeconds: STAND_SEARCH_SECONDS });
-  const anchor = standAnchor(task);
-  const dir = targetDirection(task);
-  const directions = sweepDirections(directionCount, dir.x, dir.z);
-  const ref = await sim.recorded(task, genome);
-  const moment = standingMoment(ref.gaitTrace, anchor);
+  const ref = await sim.recorded(standSearchTask(base), genome);
+  const plan = standPushEpisodes(base, ref.gaitTrace, directionCount);
   const base_ = {
     newtons: STAND_PUSH_NEWTONS,
     seconds: STAND_PUSH_SECONDS,
     afterSeconds: STAND_PUSH_AFTER,
   };
   // Never standing: nothing to push; every direction counts as failed.
-  if (moment === null) return { ...base_, at: 0, stood: false, pushes: [], passed: 0, of: directions.length };
-  const at = onStep(moment, base.stepHz);
+  if (plan.episodes === null)
+    return { ...base_, at: 0, stood: false, pushes: [], passed: 0, of: plan.directions.length };
+  const at = plan.at;
   let done = 0;
   const pushes = await Promise.all(
-    directions.map(async (d) => {
-      const push = sweepPush(d, at, STAND_PUSH_NEWTONS, STAND_PUSH_SECONDS);
-      const r = await sim.recorded(pushedTask(base, push, STAND_PUSH_AFTER), genome);
+    plan.episodes.map(async ({ direction: d, task }) => {
+      const r = await sim.recorded(task, genome);
       const j = judgePushedStand(r.gaitTrace, at, r.gait.upright);
-      progress?.(++done, directions.length, 'pushed stands');
+      progress?.(++done, plan.directions.length, 'pushed stands');
       return { degrees: d.degrees, upright: r.gait.upright, fallSeconds: r.gait.fallSeconds, ...j };
     }),
   );

@@ -22,8 +22,12 @@ export const STAND_PUSH_SECONDS = 0.2;
 export const STAND_PUSH_AFTER = 6;
 /** Both feet down this long (s) is standing. */
 export const STILL_SECONDS = 1;
-/** The unpushed episode looked at for the moment it stands (s). */
-export const STAND_SEARCH_SECONDS = 30;
+/**
+ * The unpushed episode looked at for the moment it stands (s): past the course preset's first push
+ * (31.2 s), since a best may reach its last flag as late as that (a course best that stood at 31 s
+ * was not found within 30 s). A stand found before 30 s is the same moment at any length.
+ */
+export const STAND_SEARCH_SECONDS = 45;
 
 export interface StandAnchor {
   anchor: 'start' | 'flag';
