@@ -131,6 +131,16 @@ test('a walker link copied from the replay opens in a fresh browser and replays 
     await expect(p.getByTestId('replayed-hash')).toHaveText(walker.generations[g].stateHash[c]);
     await expect(p.getByTestId('replay-view').getByText('played frame by frame as it ran')).toBeVisible();
     await expect(p.getByTestId('link-notice')).toContainText('came in the link alone');
+    // Drawn at the view's size, not the never-sized canvas's 300 x 150 (blocky, and its video that small).
+    const buffer = await p
+      .getByTestId('replay-view')
+      .locator('canvas.replay-canvas')
+      .first()
+      .evaluate((c: HTMLCanvasElement) => ({
+        width: c.width,
+        box: c.clientWidth,
+      }));
+    expect(buffer.width * 2, JSON.stringify(buffer)).toBeGreaterThanOrEqual(buffer.box * 0.75);
     // The link stays in the address: opened again, it shows the same.
     expect(p.url()).toBe(link);
     // Nothing was imported: the link is the walker.

@@ -5,6 +5,7 @@
 // where a frame costs nothing there, the loop draws at its frame cap as before.
 import { afterEach, beforeEach, describe, expect, it } from 'vitest';
 import { RenderLoop, type RenderLoopDeps } from '../src/app/render-loop.ts';
+import { Playback } from '../src/app/model/playback.ts';
 
 const REFRESH = 1000 / 60;
 
@@ -181,5 +182,37 @@ describe("RenderLoop pacing by the compositor's cost", () => {
     run(2000);
     expect(playDraws.length).toBe(before);
     expect(liveDraws.length).toBeGreaterThan(0);
+  });
+
+  it("keeps the live clock on wall time when it spaces a run's frames seconds apart (a costly frame), at the chosen speed", () => {
+    const frames: FrameRequestCallback[] = [];
+    (globalThis as unknown as { requestAnimationFrame: (cb: FrameRequestCallback) => number }).requestAnimationFrame = (
+      cb,
+    ) => frames.push(cb);
+    // A generation of 10 s episodes at 60 Hz, played at 2x.
+    const playback = new Playback();
+    playback.reset(1, 60, 600, true);
+    playback.setTrack(0, new Float32Array(601 * 8 * 7));
+    playback.speed = 2;
+    // A frame costing 1 s of the main thread during a run: the loop draws one every 4 s.
+    const loop = new RenderLoop({
+      controller: { speed: 2, busy: true, shown: { kind: 'generation' }, playback },
+      view: { renderMs: 1000, frame: (dt: number) => (playback.advance(dt), true) },
+      hideView: { checked: false },
+      covered: () => false,
+      maxFps: 30,
+      maxFpsAtMax: 10,
+    } as unknown as RenderLoopDeps);
+    loop.start();
+    let now = performance.now();
+    for (let i = 0; i < 4; i++) {
+      now += 4000;
+      frames.shift()!(now);
+      while (frames.length > 1) frames.shift();
+    }
+    // 16 s of wall time at 2x: 32 s of episodes (looped), not the 4 x 0.5 x 2 = 4 s of a clock capped at 0.5 s a frame.
+    expect(playback.maxRealDt).toBe(4);
+    expect(loop.frames).toBeGreaterThanOrEqual(3);
+    expect(playback.frame).toBe((32 * 60) % 601);
   });
 });

@@ -10,8 +10,11 @@
  */
 import type { LiveView } from './live-view.ts';
 import type { EvolveController } from './model/evolve-controller.ts';
+import { MAX_REAL_DT } from './model/playback.ts';
 
 const RENDER_SHARE = 0.25;
+/** The most one live frame moves the clock, however far apart frames are (s). */
+const LIVE_MAX_DT = 4;
 /** Weight of the newest measure in the smoothed frame cost. */
 const COST_WEIGHT = 0.3;
 /** A 60 Hz display's refresh; on a faster one the cost reads low by a few ms, on a GPU it is 0 either way. */
@@ -128,6 +131,12 @@ export class RenderLoop {
     if (now - this.last < minFrameMs - 2) return;
     const dt = Math.max(0, (now - this.last) / 1000);
     this.last = now;
+    // The live clock keeps wall time across the frames this loop itself spaces out: a software
+    // rasteriser under load draws a 32-ragdoll frame in about a second, so frames come every few
+    // seconds, and at the playback's usual 0.5 s a frame a 2x run played at a quarter of real time
+    // (generation 0 still on screen a minute after Evolve, ten generations done). A real stall (a
+    // tab in the background) still moves it by no more than LIVE_MAX_DT.
+    controller.playback.maxRealDt = Math.min(LIVE_MAX_DT, Math.max(MAX_REAL_DT, (2 * minFrameMs) / 1000));
     if (hideView.checked) {
       controller.playback.advance(dt);
       return;

@@ -22,7 +22,7 @@ import { frameCount } from '../../core/body/pose.ts';
  * long GC) does not jump through the episode, while a slow display (down to 2 fps, e.g. a
  * software renderer) still plays at the chosen speed.
  */
-const MAX_REAL_DT = 0.5;
+export const MAX_REAL_DT = 0.5;
 
 export class Playback {
   /** Recorded poses per slot (null until its recording arrives). */

@@ -274,6 +274,11 @@ export class ReplayScene {
       this.measure = false;
       const w = this.canvas.clientWidth,
         h = this.canvas.clientHeight;
+      // A canvas the live view never sized (a link opened straight into its replay) still has the
+      // default 300 x 150 buffer: drawn blocky, and a video of it that small. Size it once; this
+      // comes while the first frames are awaited, and costs what the live view's own buffer does.
+      const pr = this.stage.renderer.getPixelRatio();
+      if (this.canvas.width * 2 < w * pr || this.canvas.height * 2 < h * pr) this.stage.resize();
       const cam = this.stage.camera;
       if (w > 0 && h > 0 && cam.aspect !== w / h) {
         cam.aspect = w / h;
