@@ -28,8 +28,15 @@ describe('encoding entries', () => {
     expect(own('balance')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
     for (const n of ENCODING_NAMES.filter((x) => x !== 'gait')) expect(own(n)).not.toContain('gait');
     expect(own('capture')).toEqual(expect.arrayContaining(['standRadius', 'targetSpeed']));
-    // The capture family (capture-walk, capture-recover, capture-natural: the same controller) owns the capture settings.
-    const captureFamily = ['capture', 'capture-walk', 'capture-recover', 'capture-natural'];
+    // The capture family (capture-walk, capture-recover, capture-shift, capture-natural, capture-human: the same controller) owns the capture settings.
+    const captureFamily = [
+      'capture',
+      'capture-walk',
+      'capture-recover',
+      'capture-shift',
+      'capture-natural',
+      'capture-human',
+    ];
     for (const n of captureFamily) expect(own(n)).toEqual(own('capture'));
     for (const n of ENCODING_NAMES.filter((x) => x !== 'balance' && !captureFamily.includes(x)))
       expect(own(n)).not.toContain('standRadius');

@@ -13,6 +13,13 @@ const TURN_RATE = 1.0;
 /** Within this many metres of the final flag the wanted speed falls linearly to 0. */
 const SLOW_RADIUS = 1.0;
 
+/** The route's settings of the capture encodings (their schema: encodings/capture.ts SETTINGS). */
+export interface RouteSettings {
+  standRadius?: number;
+  targetSpeed?: number;
+  resumeRadius?: number;
+}
+
 export class FlagRoute {
   private zones: Zone[];
   /** The flag it heads for (index into zones). */
@@ -20,11 +27,23 @@ export class FlagRoute {
   /** The wanted walking speed (m/s); 0: it stands. */
   speed: number;
   private readonly standRadius2: number;
+  /**
+   * resumeRadius squared, or -1 without one (today's route: it walks whenever the final flag lies
+   * beyond standRadius, mid-recovery too).
+   */
+  private readonly resume2: number;
+  /** With a resumeRadius: it has stood within standRadius of the final flag and not walked since. */
+  private arrived = false;
 
-  constructor(zones: Zone[], speed: number, standRadius: number) {
+  constructor(zones: Zone[], settings: RouteSettings) {
+    const stand = settings.standRadius ?? 0,
+      resume = settings.resumeRadius;
+    if (resume !== undefined && !(resume >= stand))
+      throw new RangeError(`encoding.resumeRadius (${resume}) must be at least encoding.standRadius (${stand})`);
     this.zones = zones;
-    this.speed = speed;
-    this.standRadius2 = standRadius * standRadius;
+    this.speed = settings.targetSpeed ?? 0;
+    this.standRadius2 = stand * stand;
+    this.resume2 = resume === undefined ? -1 : resume * resume;
   }
 
   /** Play mode: a new single flag (the last flag's radius), and from now on this one. */
@@ -32,6 +51,7 @@ export class FlagRoute {
     const last = this.zones[this.zones.length - 1];
     this.zones = [{ x, z, radius: last.radius }];
     this.leg = 0;
+    this.arrived = false;
   }
 
   /** Moves on to the next flag once the pelvis is inside the current one (not past the last). */
@@ -43,14 +63,29 @@ export class FlagRoute {
     if (x * x + y * y < z.radius * z.radius) this.leg++;
   }
 
-  /** Whether it walks: a wanted speed and the final flag farther than standRadius. */
-  walking(s: Sensors): boolean {
+  /**
+   * Whether it walks (called once a control step, before its transitions; standing: both feet
+   * down, not stepping): a wanted speed and the final flag farther than standRadius. With a
+   * resumeRadius, once it has stood within standRadius of the final flag a push that carries it
+   * out does not start the walk back mid-recovery: it walks again only from a finished stand
+   * farther than resumeRadius, and then until it stands within standRadius again.
+   */
+  walking(s: Sensors, standing: boolean): boolean {
     if (!(this.speed > 0)) return false;
     const z = this.zones[this.leg];
     const x = z.x - s.pos[PART.pelvis * 3],
       y = z.z - s.pos[PART.pelvis * 3 + 2];
     if (this.leg < this.zones.length - 1) return true;
-    return x * x + y * y >= this.standRadius2;
+    const d2 = x * x + y * y;
+    if (this.resume2 < 0) return d2 >= this.standRadius2;
+    if (!this.arrived) {
+      if (d2 >= this.standRadius2) return true;
+      if (standing) this.arrived = true;
+      return false;
+    }
+    if (!standing || d2 < this.resume2) return false;
+    this.arrived = false;
+    return true;
   }
 
   /** The heading h turns toward the flag it heads for, by at most TURN_RATE per second (dt seconds a call). */

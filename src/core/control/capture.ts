@@ -28,8 +28,8 @@
  * Only + - * / sqrt and exact-math's atan2 on these paths.
  */
 import type { ActionFrame, ControlTask, Controller, Sensors } from './controller.ts';
-import { FlagRoute } from './capture-route.ts';
-import { clamp, feetUnderHips, firstLeg, insideFeet, wrap } from './capture-support.ts';
+import { FlagRoute, type RouteSettings } from './capture-route.ts';
+import { feetUnderHips, firstLeg, insideFeet, STAND_STAGGER, wrap } from './capture-support.ts';
 import { atan2 } from '../util/exact-math.ts';
 import { clampTargets } from '../body/joints.ts';
 import { jointRanges } from '../body/ranges.ts';
@@ -38,14 +38,15 @@ import { CAPTURE_PARAM_COUNT, decodeCapture, type CaptureParams } from './captur
 import { CAPTURE_WALK_PARAM_COUNT, decodeCaptureWalk, type CaptureWalkParams } from './capture-walk-params.ts';
 import { CAPTURE_RECOVER_PARAM_COUNT, crossWidth, decodeCaptureRecover, MIN_WIDTH } from './capture-recover-params.ts';
 import { stanceYieldBend, type CaptureRecoverParams } from './capture-recover-params.ts';
+import { CAPTURE_SHIFT_PARAM_COUNT, decodeCaptureShift, type CaptureShiftParams } from './capture-shift-params.ts';
+import { Lift, liftDecision, swingShare } from './capture-shift-params.ts';
 import { anklePos, fwdOf, limbPitch, limbRoll, partAxes, rightOf, SOLE, yawOf, type Heading } from './frames.ts';
-import { legIk, type LegAngles } from './leg-ik.ts';
+import { type LegAngles } from './leg-ik.ts';
+import { HIP_SIDE, swingLegTargets } from './capture-swing.ts';
+import { StandLegs } from './capture-stand.ts';
 
 /** The ankle joint's height above the sole (m). */
 const ANKLE_HEIGHT = JOINTS.find((j) => j.child === PART.footL)!.anchor[1];
-/** The hip joints relative to the pelvis's centre (its local frame): down and to each side. */
-const HIP_DOWN = JOINTS.find((j) => j.child === PART.thighL)!.anchor[1] - PARTS[PART.pelvis].center[1];
-const HIP_SIDE = JOINTS.find((j) => j.child === PART.thighR)!.anchor[2];
 /** A step's touchdown can end it only past this share of its time (cartwheel-3d's gating). */
 const TOUCHDOWN_AFTER = 0.5;
 /** A step not ended by contact ends at this multiple of its time (the foot reaches down meanwhile). */
@@ -65,15 +66,14 @@ const TURN_RATE = 1.0;
  * laws below are written as torques and turned into target offsets with it.
  */
 const MOTOR_SATURATION = 0.3;
-/** The integral term's hold on the centre of mass is at most this many metres of offset. */
-const INTEGRAL_MAX = 0.15;
 
 const Mode = { stand: 0, step: 1 } as const;
 type Mode = (typeof Mode)[keyof typeof Mode];
 
-export interface CaptureSettings {
-  standRadius?: number;
-  targetSpeed?: number;
+/** The capture encodings' own settings (encodings/capture.ts): the route's (capture-route.ts) and the stand's. */
+export interface CaptureSettings extends RouteSettings {
+  standStagger?: number;
+  unloadedStep?: number;
 }
 
 export class CaptureController implements Controller {
@@ -86,6 +86,10 @@ export class CaptureController implements Controller {
   private readonly w: CaptureWalkParams | null;
   /** The recovery genes (capture-recover-params.ts); null unless the genome holds them (capture-recover). */
   private readonly x: CaptureRecoverParams | null;
+  /** The weight-shift genes (capture-shift-params.ts); null unless the genome holds them (capture-shift). */
+  private readonly sh: CaptureShiftParams | null;
+  /** Shift genes: the physics step since which the step's leg is held down (its load moving off); -1 lifted. */
+  private holdFrom = -1;
   /** Walking genes only: the step's phase (0 at lift-off, 1 at its nominal end), advanced faster when it hurries. */
   private phase = 0;
   /** Walking genes only: the swing foot lands now, where it is (a push toward the stance side). */
@@ -118,9 +122,12 @@ export class CaptureController implements Controller {
   private walkNow = false;
   /** Ankle target offset (rad) per newton-metre of one ankle's torque. */
   private readonly perTorque: number;
-  /** The ankle law's integral of the centre of mass's offset (m, forward and sideways). */
-  private intF = 0;
-  private intS = 0;
+  /** Standing's legs and its ankle law's integral (capture-stand.ts). */
+  private readonly stand: StandLegs;
+  /** How far apart fore and aft (m) the feet may be for a step to end in standing (feetUnderHips). */
+  private readonly stagger: number;
+  /** Fore-aft stagger (m) beyond which a recovery's first step is the unloaded foot's (firstLeg); -1: never. */
+  private readonly unloadedStep: number;
   // Scratch.
   private readonly ax = new Float64Array(9);
   private readonly pelvisAx = new Float64Array(9);
@@ -133,15 +140,17 @@ export class CaptureController implements Controller {
     task: Pick<ControlTask<CaptureSettings>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding' | 'body'>,
   ) {
     const full = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT,
-      recover = full + CAPTURE_RECOVER_PARAM_COUNT;
-    if (genome.length !== CAPTURE_PARAM_COUNT && genome.length !== full && genome.length !== recover)
+      recover = full + CAPTURE_RECOVER_PARAM_COUNT,
+      shift = recover + CAPTURE_SHIFT_PARAM_COUNT;
+    if (![CAPTURE_PARAM_COUNT, full, recover, shift].includes(genome.length))
       throw new RangeError(
-        `capture genome has ${genome.length} floats; it needs ${CAPTURE_PARAM_COUNT} (capture), ${full} (capture-walk) or ${recover} (capture-recover)`,
+        `capture genome has ${genome.length} floats; it needs ${CAPTURE_PARAM_COUNT} (capture), ${full} (capture-walk), ${recover} (capture-recover) or ${shift} (capture-shift)`,
       );
     this.q = decodeCapture(genome);
     this.ranges = jointRanges(task.body);
     this.w = genome.length >= full ? decodeCaptureWalk(genome, CAPTURE_PARAM_COUNT) : null;
-    this.x = genome.length === recover ? decodeCaptureRecover(genome, full) : null;
+    this.x = genome.length >= recover ? decodeCaptureRecover(genome, full) : null;
+    this.sh = genome.length === shift ? decodeCaptureShift(genome, recover) : null;
     this.dt = 1 / task.stepHz;
     this.gravity = -task.gravity;
     this.route = new FlagRoute(
@@ -149,11 +158,13 @@ export class CaptureController implements Controller {
         ...(task.waypoints ?? []).map((w) => ({ ...w })),
         { x: task.target.x, z: task.target.z, radius: task.target.radius },
       ],
-      task.encoding.targetSpeed ?? 0,
-      task.encoding.standRadius ?? 0,
+      task.encoding,
     );
     const torqueScale = (task.encoding as { torqueScale?: number }).torqueScale ?? 1;
     this.perTorque = MOTOR_SATURATION / (torqueScale * PARTS[PART.footL].maxTorque);
+    this.stand = new StandLegs(this.perTorque, this.dt);
+    this.stagger = task.encoding.standStagger ?? STAND_STAGGER;
+    this.unloadedStep = task.encoding.unloadedStep ?? -1;
   }
 
   /** Play mode: a new flag and wanted speed (null: 0, stand where it is). */
@@ -180,7 +191,7 @@ export class CaptureController implements Controller {
       this.started = true;
     }
     this.route.nextZone(s);
-    const walk = this.route.walking(s);
+    const walk = this.route.walking(s, this.mode === Mode.stand);
     this.walkNow = walk;
     if (walk) this.route.turn(s, this.h, this.dt);
     const h = this.h;
@@ -213,7 +224,7 @@ export class CaptureController implements Controller {
     // Transitions.
     if (this.mode === Mode.stand) {
       if (walk || !insideFeet(this.h, this.ankL, this.ankR, xiF, xiS, q.stepMargin, q.stepMarginSide))
-        this.startStep(s, firstLeg(this.h, this.ankL, this.ankR, xiS, cs));
+        this.startStep(s, firstLeg(this.h, this.ankL, this.ankR, xiS, cs, cf, this.unloadedStep));
     } else if (w) {
       this.stepTransitions(s, w, xiS, walk);
     } else {
@@ -226,7 +237,7 @@ export class CaptureController implements Controller {
         if (
           !walk &&
           insideFeet(this.h, this.ankL, this.ankR, xiF, xiS, 0, 0) &&
-          feetUnderHips(this.h, this.ankL, this.ankR, q.stepWidth)
+          feetUnderHips(this.h, this.ankL, this.ankR, q.stepWidth, this.stagger)
         )
           this.mode = Mode.stand;
         else this.startStep(s, 1 - this.swing);
@@ -242,37 +253,8 @@ export class CaptureController implements Controller {
     const tg = 1 + q.torsoGain;
 
     if (this.mode === Mode.stand) {
-      // Ankle strategy: the ankles' torque that holds the centre of mass as a pendulum of
-      // stiffness ankleKp and damping ankleKd about comAhead, gravity's share included:
-      // tau = m g x + m h (kp (x - x*) + kd v + ki * integral), split over both ankles.
-      const mf = (fwdOf(h, l[0], l[2]) + fwdOf(h, r[0], r[2])) / 2,
-        ms = (rightOf(h, l[0], l[2]) + rightOf(h, r[0], r[2])) / 2;
-      const xf = cf - mf,
-        xs = cs - ms;
-      const ef = xf - q.comAhead;
-      this.intF = clamp(this.intF + q.ankleKi * ef * this.dt, INTEGRAL_MAX);
-      this.intS = clamp(this.intS + q.ankleKi * xs * this.dt, INTEGRAL_MAX);
-      const m = BODY_MASS,
-        k = this.perTorque / 2;
-      const dF = -k * m * (g * xf + height * (q.ankleKp * (ef + this.intF) + q.ankleKd * vf));
-      const dS = k * m * (g * xs + height * (q.ankleSideKp * (xs + this.intS) + q.ankleSideKd * vs));
-      const lean = q.torsoLean + q.hipStrategy * (xiF - mf - q.comAhead);
-      for (let leg = 0; leg < 2; leg++) {
-        const thigh = leg === 0 ? PART.thighL : PART.thighR;
-        partAxes(s.rot, thigh, this.ax);
-        t[thigh * 3 + 2] = limbPitch(h, this.ax) - pelvisPitch + tg * (pelvisPitch + lean);
-        // Sideways, each leg points from where its hip would be with the pelvis centred over the
-        // feet down to its ankle: legs parallel when the feet are under the hips, splayed as wide
-        // as they stand otherwise (legs held parallel over wide feet roll the feet onto their edges).
-        const ank = leg === 0 ? l : r;
-        const hipS = ms + (leg === 0 ? -HIP_SIDE : HIP_SIDE);
-        const drop = s.pos[P * 3 + 1] + HIP_DOWN - ank[1];
-        t[thigh * 3] = atan2(hipS - rightOf(h, ank[0], ank[2]), drop > 0.1 ? drop : 0.1) - pelvisRoll;
-        t[(thigh + 1) * 3 + 2] = -q.standKnee;
-        partAxes(s.rot, thigh + 1, this.ax);
-        t[(thigh + 2) * 3 + 2] = -limbPitch(h, this.ax) + dF;
-        t[(thigh + 2) * 3] = -limbRoll(h, this.ax) + dS;
-      }
+      // Ankle and hip strategy (capture-stand.ts).
+      this.stand.targets(s, h, q, l, r, cf, cs, vf, vs, xiF, height, g, pelvisPitch, pelvisRoll, tg, t);
     } else {
       const sw = this.swing === 0 ? PART.thighL : PART.thighR,
         st = this.swing === 0 ? PART.thighR : PART.thighL;
@@ -284,8 +266,9 @@ export class CaptureController implements Controller {
       const g2 = 4 * g * g;
       const gainS = w && walk ? w.walkStepGainSide : q.stepGainSide;
       let stepF = q.stepGainFwd * vf * Math.sqrt(height / g + (vf * vf) / g2) - q.walkPlaceShare * want;
+      if (this.sh && walk) stepF -= this.sh.placeSpeed * (want - vf);
       let stepS = gainS * vs * Math.sqrt(height / g + (vs * vs) / g2) + (side * q.stepWidth) / 2;
-      if (w) {
+      if (w && this.holdFrom < 0) {
         // Step timing: the farther the target lies out of reach, the sooner the step ends (never later).
         const out =
           (stepF > q.stepMax ? stepF - q.stepMax : stepF < -q.stepMax ? -q.stepMax - stepF : 0) +
@@ -314,29 +297,11 @@ export class CaptureController implements Controller {
         as = liftS + (ps - liftS) * blend;
       const up = phase < 0.3 ? phase / 0.3 : phase < 0.7 ? 1 : phase < 1 ? (1 - phase) / 0.3 : 0;
       const ay = ground + ANKLE_HEIGHT + (phase < 1 ? q.liftHeight * up : -REACH_DOWN);
-      // World point -> the hip's frame -> two-link IK.
+      // World point -> the hip's frame -> two-link IK (capture-swing.ts).
       const wx = af * h.hx - as * h.hz,
         wz = af * h.hz + as * h.hx;
-      const pa = this.pelvisAx,
-        hipSide = this.swing === 0 ? -HIP_SIDE : HIP_SIDE;
-      const hx = s.pos[P * 3] + HIP_DOWN * pa[3] + hipSide * pa[6],
-        hy = s.pos[P * 3 + 1] + HIP_DOWN * pa[4] + hipSide * pa[7],
-        hz = s.pos[P * 3 + 2] + HIP_DOWN * pa[5] + hipSide * pa[8];
-      const dx = wx - hx,
-        dy = ay - hy,
-        dz = wz - hz;
-      legIk(
-        dx * pa[0] + dy * pa[1] + dz * pa[2],
-        dx * pa[3] + dy * pa[4] + dz * pa[5],
-        dx * pa[6] + dy * pa[7] + dz * pa[8],
-        this.ik,
-      );
-      t[sw * 3 + 2] = this.ik.hipFlex;
-      t[sw * 3] = this.ik.hipSide;
-      t[(sw + 1) * 3 + 2] = -this.ik.knee;
-      partAxes(s.rot, sw + 1, this.ax);
-      t[(sw + 2) * 3 + 2] = -limbPitch(h, this.ax);
-      t[(sw + 2) * 3] = -limbRoll(h, this.ax);
+      const hipSide = this.swing === 0 ? -HIP_SIDE : HIP_SIDE;
+      swingLegTargets(s.pos, s.rot, h, this.pelvisAx, sw, hipSide, wx, ay, wz, this.ax, this.ik, t);
       if (w && walk) {
         // Swing knee flexion early in the swing, heel first at its end, push-off while the foot is still down.
         const bend = phase < 0.25 ? phase / 0.25 : phase < 0.6 ? (0.6 - phase) / 0.35 : 0;
@@ -396,6 +361,7 @@ export class CaptureController implements Controller {
    * has not left the ground yet, ends the step so the outer leg swings.
    */
   private stepTransitions(s: Sensors, w: CaptureWalkParams, xiS: number, walk: boolean): void {
+    if (this.holdFrom >= 0 && this.held(s, xiS)) return;
     const contact = this.swing === 0 ? s.contactL : s.contactR;
     if (!contact) this.airborne = true;
     const sw = this.swing === 0 ? this.ankL : this.ankR,
@@ -424,7 +390,7 @@ export class CaptureController implements Controller {
       if (
         !walk &&
         insideFeet(h, this.ankL, this.ankR, this.xiF, xiS, 0, 0) &&
-        feetUnderHips(h, this.ankL, this.ankR, this.q.stepWidth)
+        feetUnderHips(h, this.ankL, this.ankR, this.q.stepWidth, this.stagger)
       )
         this.mode = Mode.stand;
       else this.startStep(s, 1 - this.swing);
@@ -436,13 +402,33 @@ export class CaptureController implements Controller {
     this.phase = 0;
     this.landNow = false;
     this.mode = Mode.step;
-    this.intF = this.intS = 0;
+    this.stand.intF = this.stand.intS = 0;
     this.airborne = false;
     this.swing = leg;
     this.stepStart = s.step;
     const a = leg === 0 ? this.ankL : this.ankR;
     this.liftX = a[0];
     this.liftZ = a[2];
-    this.stepTime = this.route.walking(s) ? this.q.walkSwingTime : this.q.swingTime;
+    this.stepTime = this.walkNow ? this.q.walkSwingTime : this.q.swingTime;
+    if (this.sh && this.sh.shiftMax > 0) this.holdFrom = s.step;
+  }
+
+  /** Shift genes: whether the step's leg stays down while its load moves off it (liftDecision); else it lifts from where it is, or the other leg does. */
+  private held(s: Sensors, xiS: number): boolean {
+    const [sw, st] = this.swing === 0 ? [this.ankL, this.ankR] : [this.ankR, this.ankL];
+    const down = this.swing === 0 ? s.contactL : s.contactR;
+    const d = liftDecision(
+      this.sh!,
+      swingShare(this.h, st, sw, this.xiF, xiS),
+      down,
+      (s.step - this.holdFrom) * this.dt,
+    );
+    if (d === Lift.hold) return true;
+    if (d === Lift.swap) this.swing = 1 - this.swing;
+    const a = this.swing === 0 ? this.ankL : this.ankR;
+    this.liftX = a[0];
+    this.liftZ = a[2];
+    this.holdFrom = -1;
+    return false;
   }
 }

@@ -3,6 +3,7 @@ import { finite } from '../../validate.ts';
 import { CAPTURE_PARAM_COUNT, captureGenome } from '../capture-params.ts';
 import { CAPTURE_WALK_PARAM_COUNT } from '../capture-walk-params.ts';
 import { CAPTURE_RECOVER_PARAM_COUNT } from '../capture-recover-params.ts';
+import { CAPTURE_SHIFT_PARAM_COUNT } from '../capture-shift-params.ts';
 import { CaptureController, type CaptureSettings } from '../capture.ts';
 import type { ControlTask } from '../controller.ts';
 import type { SolverConfig } from '../schema.ts';
@@ -31,7 +32,30 @@ const SETTINGS = {
   standRadius: finite().min(0).max(1000).optional(),
   /** The walking speed (m/s) it steps toward the flag at; absent or 0: it stands and steps only to recover. */
   targetSpeed: finite().min(0).max(3).optional(),
+  /**
+   * Metres from the final flag beyond which a stand walks back to it, once it has stood there
+   * (at least standRadius); absent: it walks back whenever it lies beyond standRadius, mid-recovery
+   * too (a push carries the pelvis out of the stand radius and the walk back starts before the
+   * recovery steps have stood it again). With it the recovery finishes first, and a finished stand
+   * within resumeRadius stays where it stands.
+   */
+  resumeRadius: finite().min(0).max(1000).optional(),
+  /**
+   * How far apart fore and aft (m) the feet may stand for a recovery to end in standing; absent:
+   * 0.15. Smaller: a stand ends staggered less, with a closing step first (a stand on staggered
+   * feet, its weight on the front one, cannot lift that foot for the next push's step).
+   */
+  standStagger: finite().min(0).max(1).optional(),
+  /**
+   * Fore-aft stagger (m) of the feet beyond which a recovery that leaves them ahead or behind
+   * steps first with the foot farther from the centre of mass (pushed forward: the rear one, the
+   * front one carrying the body); absent: the leg the body leans away from sideways, as before.
+   */
+  unloadedStep: finite().min(0).max(1).optional(),
 };
+
+/** The capture family's settings, for the encodings over the same controller (gait-style.ts). */
+export const CAPTURE_SETTINGS = SETTINGS;
 
 /**
  * What the two capture encodings share: one gene of `count` parameters (those beyond a whole
@@ -80,6 +104,13 @@ export const capture = defineEncoding(
   ),
 );
 
+/** A longer layout's centre: the shorter one's, then its added genes at their nominal (0). */
+function extended(centre: Float32Array, count: number): Float32Array {
+  const c = new Float32Array(count);
+  c.set(centre);
+  return c;
+}
+
 /** The capture-walk genome: the capture genes, then the walking genes (capture-walk-params.ts). */
 const WALK_COUNT = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT;
 
@@ -90,11 +121,7 @@ const WALK_COUNT = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT;
  * stance hip reached its limit and the trailing leg pulled the pelvis into a dive (pushed 250 N at
  * 6 s from 8 directions while walking: up in 2 of 8 leaning, 4 upright; docs/walking.md).
  */
-const WALK_CENTRE: Float32Array = (() => {
-  const c = new Float32Array(WALK_COUNT);
-  c.set(captureGenome({ torsoLean: 0, walkLean: 0.02 }));
-  return c;
-})();
+const WALK_CENTRE = extended(captureGenome({ torsoLean: 0, walkLean: 0.02 }), WALK_COUNT);
 
 /**
  * The capture controller with its walking genes (core/control/capture-walk-params.ts): the same
@@ -116,11 +143,7 @@ export const captureWalk = defineEncoding(
 
 /** The capture-recover genome: the capture-walk genes, then the recovery genes (capture-recover-params.ts). */
 const RECOVER_COUNT = WALK_COUNT + CAPTURE_RECOVER_PARAM_COUNT;
-const RECOVER_CENTRE: Float32Array = (() => {
-  const c = new Float32Array(RECOVER_COUNT);
-  c.set(WALK_CENTRE);
-  return c;
-})();
+const RECOVER_CENTRE = extended(WALK_CENTRE, RECOVER_COUNT);
 
 /**
  * capture-walk with the recovery genes (core/control/capture-recover-params.ts): a crossing step
@@ -135,5 +158,25 @@ export const captureRecover = defineEncoding(
     'capture-walk with recovery genes: a crossing step when pushed toward the stance side, a stance knee that yields for a late swing foot (closed loop)',
     RECOVER_COUNT,
     RECOVER_CENTRE,
+  ),
+);
+
+/** The capture-shift genome: the capture-recover genes, then the weight-shift genes (capture-shift-params.ts). */
+const SHIFT_COUNT = RECOVER_COUNT + CAPTURE_SHIFT_PARAM_COUNT;
+const SHIFT_CENTRE = extended(RECOVER_CENTRE, SHIFT_COUNT);
+
+/**
+ * capture-recover with the weight-shift genes (core/control/capture-shift-params.ts): a step's
+ * leg lifts only once its load has moved off it (the capture point near the stance foot), the
+ * other leg stepping instead if the stance foot unloads first, and the walking step placed on the
+ * speed shortfall. capture-recover's files are not this layout and keep their behaviour.
+ */
+export const captureShift = defineEncoding(
+  'capture-shift',
+  SETTINGS,
+  captureSpec(
+    'capture-recover with weight shift: a loaded swing foot lifts only once the capture point moves off it, steps placed on the speed shortfall (closed loop)',
+    SHIFT_COUNT,
+    SHIFT_CENTRE,
   ),
 );
