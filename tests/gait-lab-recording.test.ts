@@ -7,6 +7,7 @@ import { beforeAll, describe, expect, it } from 'vitest';
 import { decodeGenome } from '../src/core/runfile/index.ts';
 import { labOfRecording, labTask } from '../src/core/gait/judged.ts';
 import { GaitLabSchema } from '../src/core/gait/lab-schema.ts';
+import { PRESETS } from '../src/core/presets.ts';
 import { resolveTask } from '../src/core/task.ts';
 import { evaluate } from '../src/sim/evaluate.ts';
 import { loadEngine, type Engine } from '../src/sim/engines.ts';
@@ -47,12 +48,10 @@ describe('gait lab on evaluate() recordings', () => {
   });
 
   it('walk-natural scores the gait lab in the simulator: its terms in [0, 1], the same on every run and when recorded', () => {
-    // The preset's seed-3 best (its encoding is the preset's: capture-natural).
-    const ex = readExample('walk-natural-style.json');
-    if (ex.kind !== 'run') throw new Error('walk-natural-style.json is not a run file');
+    // The preset's start (its encoding is the preset's: capture-human).
     const task = resolveTask({ preset: 'walk-natural', episodeSeconds: 4 });
-    expect(task.encoding.name).toBe('capture-natural');
-    const genome = decodeGenome(ex.run.best[0].genome);
+    expect(task.encoding.name).toBe('capture-human');
+    const genome = decodeGenome((PRESETS['walk-natural'].ga as { init: { genome: string } }).init.genome);
     const a = evaluate(genome, task, engine),
       b = evaluate(genome, task, engine);
     expect(b).toEqual(a);

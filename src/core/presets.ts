@@ -20,16 +20,15 @@ export interface TaskPreset {
 const ahead = (t: TaskConfig) => `${Math.hypot(t.target.x - t.start.x, t.target.z - t.start.z)} m ahead`;
 
 /**
- * Where walk-natural starts, on the capture-natural encoding: the best of the preset's first
- * capture-natural version, seed 1 (docs/gait-lab-runs/walk-natural-style-v1-seed1.json: from
- * examples/walk-natural.json's best with arm swing 0.6, trunk servo 0.8 and a 0.2 share of the
- * stance ankle relative to the shin), with its arm swing raised from 0.51 to 0.7 and its swing
- * ankle's share relative to the shin from 0.07 to 0.4: 0.819 on that version's task, ankle RMS
- * 15.9 degrees against 18.7 (docs/gait-lab.md). The search's steps (0.04) would not move them
- * that far in 24 generations.
+ * Where walk-natural starts, on the capture-human encoding: the capture-natural version's seed-3
+ * best (docs/gait-lab-runs/walk-natural-style-seed3.json, examples/walk-natural-style.json) with the
+ * second style block's push-off through toe-off (toeOff 0.4 toward -0.3 rad relative to the shin,
+ * released over 0.2 of the step) and extra swing knee bend (0.15 rad peaking at phase 0.3): 0.861
+ * on this preset against 0.859 unstyled; judged 30 s flat, swing knee peak 54 degrees against 49,
+ * double support 32 % against 26 (docs/gait-lab.md).
  */
-const NATURAL_START_GENOME =
-  'XQFkP/XD6z7dVyu+ELsQPum2sz7nf9a++SadvqHbjrzJxAI+/tXlvntKyb4irk6+XMUBP+lcqr7e5TI+/FooPXZahz5VyJI+LtXYPhU34TyrpX+/T+i4PanWoT4KqQG+3IpOPsnhsD2fc469KkOKPozlXj4qnOc8OB2hPicglz6P3bk9dMCfPBgN+74g+3e+MzOzPtLmV71aZo88tBX4PDAtlD5itZ08zczMPmGjrT4=';
+const HUMAN_START_GENOME =
+  '8FVbP6youT5YJ5m+U/Q8PWwphj6Ju/O+aepYvpsUo71vbKM9uAG5vl5Hx77M9Ve+32AeP6cXv75dVG0+VUhXPiNbLj6TRqk+lRzcPu8SfD2ZF2O/ZGY7vdsFtT68+lQ9Zf+1vMmDWj7QtH4+/ZlZPjBapT7aR+O7FDx8PpLVvz4GK8o+K3kcPis66r49O9W+gaXTPlST6b0y/rw8jBGjPT8phz5LWnQ9OMS8PtSptj7NzMw+JUkSvgAAAAAAAIC+mpkZPs3MTL4=';
 
 /** How many of a task's pushes start within its episode (the preset lines' count). */
 const pushesWithin = (t: TaskConfig) => resolvePushes(t.pushes).filter((p) => p.at < t.episodeSeconds).length;
@@ -49,6 +48,8 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // stood 60 s on 6 of 7 seeds but took 7 of 8 pushes while standing on 3 (docs/walking.md). The
   // pushes are the task's own, not scenarios of another length, so every encoding's reach stays
   // a valid run: the thesis's version is --encoding torque with a plain reach term (docs/tasks.md).
+  // The stand settings (resumeRadius, unloadedStep) are not set: retrained with them, 2 of 10
+  // seeds took 7 of 8 pushes while standing, against 5 of 9 without (docs/walking.md).
   reach: {
     description: (t) =>
       `the capture controller walks to the target zone ${ahead(t)} at ${t.encoding.targetSpeed} m/s and stands there to the end of the ${t.episodeSeconds} s episode, pushed ${pushesWithin(t)} times, judged a second after it; an episode ends at a fall`,
@@ -178,12 +179,12 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
   // balance encoding's version of the same (it falls within 11-15 s).
   // Walking that looks human (the gait lab, core/gait): the strict rules of robustWalk (progress
   // before any fall credited per alternating step, steps, upright through the judging second,
-  // torso within 8 degrees) at 1.3 m/s, plus closeness to human walking (humanGait: hip, knee and
+  // torso within 8 degrees) at 1.1 m/s, plus closeness to human walking (humanGait: hip, knee and
   // ankle curves against the human means, trunk, speed, cadence, step length, double support, arm
-  // swing) and little effort (effort: the motors' mechanical cost of transport), as Wang, Fleet and
-  // Hertzmann (2009) made optimised SIMBICON gaits natural. 10 s on flat ground; episodes end at a
-  // fall. From the capture-walk robust walker, which already walks at 1.43 m/s for 30 s (cost of
-  // transport 0.48, steps 0.62 m at 131 a minute).
+  // swing, swing knee peak, the trunk's 95th percentile) and little effort (effort: the motors'
+  // mechanical cost of transport), as Wang, Fleet and Hertzmann (2009) made optimised SIMBICON
+  // gaits natural. 10 s on flat ground; episodes end at a fall. From a walker that already walks
+  // 30 s (the capture-natural version's best, below).
   'walk-natural': {
     description: (t) =>
       `the capture controller walks ${t.episodeSeconds} s at ${t.encoding.targetSpeed} m/s like a person: strict gait rules, joint curves near human ones, little effort`,
@@ -193,28 +194,32 @@ export const PRESETS: Readonly<Record<string, TaskPreset>> = {
       target: { x: 100, z: 0, radius: 0.5 },
       // The controller overshoots its wanted speed: on capture-walk at 1.3 its bests walked 1.47-1.51 m/s,
       // at 1.1 1.41-1.45; on capture-natural at 1.1 1.49-1.62, at 1.0 1.51-1.59 (longer steps).
-      encoding: { name: 'capture-natural', targetSpeed: 1.0 },
+      encoding: { name: 'capture-human', targetSpeed: 1.0 },
       endOnFall: true,
       fitness: {
         terms: [
-          { term: 'robustWalk', weight: 2, speed: 1.3, torsoDegrees: 8 },
-          // x 4, not 2: at 2 the bests kept the start's cadence (133-135 /min) and crouch.
-          { term: 'humanGait', weight: 4 },
+          // 1.1 m/s over the 10 s from standing, not 1.3: 13 m in 10 s took a steady 1.5-1.6 m/s,
+          // past the human 1.2-1.5 that humanGait asks for.
+          { term: 'robustWalk', weight: 2, speed: 1.1, torsoDegrees: 8 },
+          // x 4, not 2: at 2 the bests kept the start's cadence (133-135 /min) and crouch. The swing
+          // knee peak and the trunk's 95th percentile count too: nothing else asked for them.
+          { term: 'humanGait', weight: 4, swingKnee: true, trunkP95: true },
           // cotZero 1, not 2: the capture walker starts near 0.5, where 2 left the term little slope.
           { term: 'effort', weight: 1, cotZero: 1 },
         ],
       },
     },
-    // On the capture-natural encoding: capture-walk (push-off, heel strike, swing knee) with the
+    // On the capture-human encoding: capture-walk (push-off, heel strike, swing knee) with the
     // gait-style layer over it (arm swing, elbow, swing knee extension, ankles relative to the
-    // shin, trunk servo; core/control/gait-style.ts). 16 x 24 around the first capture-natural
-    // version's seed-1 best with two style genes raised, in small steps (spread and mutation sigma
-    // 0.04): about 380 episodes of up to 11 s, 2-13 minutes on 2 shared cores.
+    // shin, trunk servo; then a push-off relative to the shin through toe-off and a shaped swing
+    // knee bend; core/control/gait-style.ts). 16 x 24 around the capture-natural version's seed-3
+    // best with the second block set by hand, in small steps (spread and mutation sigma 0.04):
+    // about 380 episodes of up to 11 s, 2-13 minutes on 2 shared cores.
     ga: {
       population: 16,
       generations: 24,
       mutation: { kind: 'gaussian', rate: 1, sigma: 0.04 },
-      init: { genome: NATURAL_START_GENOME, spread: 0.04 },
+      init: { genome: HUMAN_START_GENOME, spread: 0.04 },
     },
   },
   'stand-still': {

@@ -5,16 +5,17 @@
  *
  * The registry: every entry by name, each in its family's file under encodings/ (keyframe.ts: the
  * open-loop torque, force-torque and motor encodings; gait.ts; balance.ts; capture.ts: capture and
- * capture-walk), what an entry is and the gene layout in encodings/encoding.ts.
+ * capture-walk, capture-recover; gait-style.ts: capture-natural, capture-human), what an entry is
+ * and the gene layout in encodings/encoding.ts.
  */
 import { z } from 'zod';
 import type { Rng } from '../util/rng.ts';
 import type { EncodingBaseConfig } from './schema.ts';
 import { balance } from './encodings/balance.ts';
-import { capture, captureRecover, captureWalk } from './encodings/capture.ts';
+import { capture, captureRecover, captureShift, captureWalk } from './encodings/capture.ts';
 import { geneSize, openLoopGeneAt, openLoopGeneCount, type Encoding, type EncodingTask } from './encodings/encoding.ts';
 import { gait } from './encodings/gait.ts';
-import { captureNatural } from './encodings/gait-style.ts';
+import { captureHuman, captureNatural } from './encodings/gait-style.ts';
 import { forceTorque, motor, torque } from './encodings/keyframe.ts';
 
 export { createActionFrame, type ActionFrame } from './controller.ts';
@@ -32,7 +33,9 @@ export const ENCODINGS = {
   capture,
   'capture-walk': captureWalk,
   'capture-natural': captureNatural,
+  'capture-human': captureHuman,
   'capture-recover': captureRecover,
+  'capture-shift': captureShift,
 } satisfies Record<string, { readonly name: string; readonly schema: z.ZodObject }>;
 export type EncodingName = keyof typeof ENCODINGS;
 export const ENCODING_NAMES = Object.keys(ENCODINGS) as [EncodingName, ...EncodingName[]];

@@ -12,16 +12,21 @@
  *   controller's balance, speed, heel-strike and push-off terms;
  * - trunk: the spine servoes the chest's pitch and roll toward vertical.
  *
+ * The capture-human encoding appends a second block (gait-human-params.ts): a push-off that
+ * plantarflexes the trailing ankle relative to the shin through toe-off and an extra
+ * swing knee bend shaped over the swing.
+ *
  * It reads the controller's step state through CaptureController.readStepState and never changes
  * its decisions. A style gene at 0 leaves its targets untouched (not even re-written), so an
- * all-zero style block is the capture-walk controller's trajectory to the bit. Only + - * / and
- * exact-math's atan2 on these paths.
+ * all-zero style block is the capture-walk controller's trajectory to the bit, and an all-zero
+ * second block capture-natural's. Only + - * / and exact-math's atan2 on these paths.
  */
 import type { ActionFrame, ControlTask, Controller, Sensors } from './controller.ts';
 import { CaptureController, type CaptureSettings } from './capture.ts';
 import { CAPTURE_PARAM_COUNT } from './capture-params.ts';
 import { CAPTURE_WALK_PARAM_COUNT } from './capture-walk-params.ts';
 import { decodeGaitStyle, GAIT_STYLE_PARAM_COUNT, type GaitStyleParams } from './gait-style-params.ts';
+import { decodeGaitHuman, GAIT_HUMAN_PARAM_COUNT, type GaitHumanParams } from './gait-human-params.ts';
 import { limbPitch, limbRoll, partAxes, type Heading } from './frames.ts';
 import { atan2 } from '../util/exact-math.ts';
 import { clampTargets } from '../body/joints.ts';
@@ -32,14 +37,24 @@ import { PART } from '../body/model.ts';
 export const CAPTURE_WALK_LENGTH = CAPTURE_PARAM_COUNT + CAPTURE_WALK_PARAM_COUNT;
 /** The capture-natural genome's length: capture-walk's, then the style genes. */
 export const CAPTURE_NATURAL_LENGTH = CAPTURE_WALK_LENGTH + GAIT_STYLE_PARAM_COUNT;
+/** The capture-human genome's length: capture-natural's, then the second style block. */
+export const CAPTURE_HUMAN_LENGTH = CAPTURE_NATURAL_LENGTH + GAIT_HUMAN_PARAM_COUNT;
 /** The knee flexion (rad) the swing knee's extension aims at: people land on about 5 degrees. */
 const LAND_KNEE = 0.08;
+/** The push-off's share while the trailing foot is still down rises over this much of the step. */
+const PRE_RISE = 0.3;
+/** The swing-phase span over which the extra swing knee bend falls back to 0 after its peak. */
+const SWING_FLEX_FALL = 0.35;
 
 export class GaitStyleController implements Controller {
   readonly period = 1;
   readonly closedLoop = true;
   private readonly inner: CaptureController;
   private readonly g: GaitStyleParams;
+  /** The second style block (gait-human-params.ts); null for a capture-natural genome. */
+  private readonly u: GaitHumanParams | null;
+  /** The step phase at which the swing foot left the ground (the second block's push-off); -1 while it is down. */
+  private liftPhase = -1;
   private readonly ranges: Float32Array;
   private readonly state = { swing: -1, phase: 0, airborne: false, walking: false };
   /** The pelvis's heading (its forward axis on the ground), recomputed every control step. */
@@ -51,12 +66,13 @@ export class GaitStyleController implements Controller {
     genome: Float32Array,
     task: Pick<ControlTask<CaptureSettings>, 'stepHz' | 'gravity' | 'target' | 'waypoints' | 'encoding' | 'body'>,
   ) {
-    if (genome.length !== CAPTURE_NATURAL_LENGTH)
+    if (genome.length !== CAPTURE_NATURAL_LENGTH && genome.length !== CAPTURE_HUMAN_LENGTH)
       throw new RangeError(
-        `capture-natural genome has ${genome.length} floats; it needs ${CAPTURE_NATURAL_LENGTH} (capture-walk's ${CAPTURE_WALK_LENGTH} and ${GAIT_STYLE_PARAM_COUNT} style genes)`,
+        `gait-style genome has ${genome.length} floats; it needs ${CAPTURE_NATURAL_LENGTH} (capture-natural: capture-walk's ${CAPTURE_WALK_LENGTH} and ${GAIT_STYLE_PARAM_COUNT} style genes) or ${CAPTURE_HUMAN_LENGTH} (capture-human: and ${GAIT_HUMAN_PARAM_COUNT} more)`,
       );
     this.inner = new CaptureController(genome.subarray(0, CAPTURE_WALK_LENGTH), task);
     this.g = decodeGaitStyle(genome, CAPTURE_WALK_LENGTH);
+    this.u = genome.length === CAPTURE_HUMAN_LENGTH ? decodeGaitHuman(genome, CAPTURE_NATURAL_LENGTH) : null;
     this.ranges = jointRanges(task.body);
   }
 
@@ -69,18 +85,17 @@ export class GaitStyleController implements Controller {
   }
 
   control(s: Sensors, out: ActionFrame): boolean {
+    const u = this.u;
     const changed = this.inner.control(s, out);
     const g = this.g;
     const st = this.state;
+    const swingBefore = st.swing;
     this.inner.readStepState(st);
+    // The lift-off's phase: kept while the same step's foot stays up, taken when it first is.
+    if (u)
+      this.liftPhase = !st.airborne ? -1 : st.swing === swingBefore && this.liftPhase >= 0 ? this.liftPhase : st.phase;
     const t = out.target;
-    const pa = this.pelvisAx;
-    partAxes(s.rot, PART.pelvis, pa);
-    const n = Math.sqrt(pa[0] * pa[0] + pa[2] * pa[2]);
-    if (n > 1e-9) {
-      this.h.hx = pa[0] / n;
-      this.h.hz = pa[2] / n;
-    }
+    this.heading(s);
     let touched = false;
     if (g.armSwing !== 0) {
       const d = (this.hipFlexion(s, PART.thighR) - this.hipFlexion(s, PART.thighL)) / 2;
@@ -110,12 +125,49 @@ export class GaitStyleController implements Controller {
     return changed;
   }
 
+  /** The pelvis's heading (its forward axis on the ground) into this.h and its axes into pelvisAx. */
+  private heading(s: Sensors): void {
+    const pa = this.pelvisAx;
+    partAxes(s.rot, PART.pelvis, pa);
+    const n = Math.sqrt(pa[0] * pa[0] + pa[2] * pa[2]);
+    if (n > 1e-9) {
+      this.h.hx = pa[0] / n;
+      this.h.hz = pa[2] / n;
+    }
+  }
+
+  /** The second block's extra swing knee bend (before the style block's extension, which has the last word late in the swing). */
+  private swingFlex(t: Float32Array, u: GaitHumanParams, sw: number, phase: number): void {
+    const at = u.swingFlexAt;
+    const bump =
+      phase < at ? phase / at : phase < at + SWING_FLEX_FALL ? (at + SWING_FLEX_FALL - phase) / SWING_FLEX_FALL : 0;
+    t[(sw + 1) * 3 + 2] -= u.swingFlex * bump;
+  }
+
+  /** The second block's push-off on the trailing (swing) leg, over whatever its ankle's target is by then. */
+  private toeOff(t: Float32Array, u: GaitHumanParams, sw: number, phase: number, airborne: boolean): void {
+    let w: number;
+    if (!airborne) w = u.toeOffPre * (phase < PRE_RISE ? phase / PRE_RISE : 1);
+    else {
+      const after = phase - this.liftPhase;
+      w = after < u.toeOffRelease ? u.toeOff * (1 - after / u.toeOffRelease) : 0;
+    }
+    if (w === 0) return;
+    const k = (sw + 2) * 3 + 2;
+    t[k] += w * (u.toeOffAngle - t[k]);
+  }
+
   /** The swing knee's extension and the ankles' shin-relative share; whether it wrote a target. */
   private legs(s: Sensors, t: Float32Array, swing: number, phase: number, airborne: boolean): boolean {
     const g = this.g;
     const sw = swing === 0 ? PART.thighL : PART.thighR,
       stance = swing === 0 ? PART.thighR : PART.thighL;
+    const u = this.u;
     let touched = false;
+    if (u && u.swingFlex !== 0) {
+      this.swingFlex(t, u, sw, phase);
+      touched = true;
+    }
     if (g.kneeExtend !== 0 && phase > g.kneeExtendFrom) {
       const ramp = phase >= 1 ? 1 : (phase - g.kneeExtendFrom) / (1 - g.kneeExtendFrom);
       const k = (sw + 1) * 3 + 2;
@@ -131,6 +183,10 @@ export class GaitStyleController implements Controller {
     if (g.swingAnkleShin !== 0 && airborne) {
       partAxes(s.rot, sw + 1, this.ax);
       t[(sw + 2) * 3 + 2] += g.swingAnkleShin * limbPitch(this.h, this.ax);
+      touched = true;
+    }
+    if (u && (u.toeOff !== 0 || u.toeOffPre !== 0)) {
+      this.toeOff(t, u, sw, phase, airborne);
       touched = true;
     }
     return touched;

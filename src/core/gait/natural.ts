@@ -12,7 +12,11 @@
  *   speed 1.2-1.5 m/s (0 at 0.6 / 2.1), cadence 100-125 steps/min (0 at 60 / 165), step length
  *   0.6-0.8 m (0 at 0.3 / 1.1), double support 15-30 % of the cycle (0 at 0 / 50 %);
  *   arms: shoulder swing 20 degrees peak to peak or more (0 at none), times the share of its
- *   anti-correlation with the same-side hip reaching -0.5 (0 at 0).
+ *   anti-correlation with the same-side hip reaching -0.5 (0 at 0);
+ * and, when the term asks for them (HumanGaitExtras, each off unless set, so a term without them
+ * scores as it always has), one share more each:
+ *   swingKnee: the swing knee's peak 50-70 degrees (0 at 20 / 100);
+ *   trunkP95: the trunk lean's 95th percentile within 12 degrees (0 at 25).
  * effort: 1 - cost of transport / cotZero, clamped (cotZero: the cost that earns nothing).
  * Both are 0 without a steady gait cycle, and effort is 0 without motor targets.
  *
@@ -50,8 +54,14 @@ export function labOfTrace(g: GaitTrace | undefined): GaitLab | null {
   return lab;
 }
 
+/** The humanGait term's optional shares (see the module's comment). */
+export interface HumanGaitExtras {
+  swingKnee?: boolean;
+  trunkP95?: boolean;
+}
+
 /** The humanGait term's value of a lab (see the module's comment). */
-export function humanGaitScore(lab: GaitLab | null): number {
+export function humanGaitScore(lab: GaitLab | null, extras: HumanGaitExtras = {}): number {
   if (!lab || lab.steadyCycles === 0) return 0;
   const rms = (name: string) => {
     const c = lab.curves.find((k) => k.name === name);
@@ -70,6 +80,8 @@ export function humanGaitScore(lab: GaitLab | null): number {
     within(lab.doubleSupportShare, 0, 0.15, 0.3, 0.5),
     arms,
   ];
+  if (extras.swingKnee) shares.push(within(lab.swingKneePeak, 20, 50, 70, 100));
+  if (extras.trunkP95) shares.push(within(lab.trunkLeanP95, -1, 0, 12, 25));
   let s = 0;
   for (const x of shares) s += x;
   return s / shares.length;

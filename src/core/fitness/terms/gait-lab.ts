@@ -4,12 +4,24 @@ import { effortScore, humanGaitScore, labOfTrace } from '../../gait/natural.ts';
 import { finite } from '../../validate.ts';
 import { defineTerm, weight } from '../term-entry.ts';
 
-export const humanGaitTerm = defineTerm(z.object({ term: z.literal('humanGait'), weight: weight() }).strict(), {
-  description:
-    'closeness to human walking (the gait lab): hip, knee and ankle curves against the human means, trunk lean, speed, cadence, step length, double support, arm swing against the legs',
-  needs: () => ({ target: true, gaitTrace: true, gaitLab: true }),
-  value: (_t, trace) => humanGaitScore(labOfTrace(trace.gait)),
-});
+export const humanGaitTerm = defineTerm(
+  z
+    .object({
+      term: z.literal('humanGait'),
+      weight: weight(),
+      /** Also the swing knee's peak within 50-70 degrees (a share more); absent: not counted, as before. */
+      swingKnee: z.boolean().optional(),
+      /** Also the trunk lean's 95th percentile within 12 degrees (a share more); absent: not counted. */
+      trunkP95: z.boolean().optional(),
+    })
+    .strict(),
+  {
+    description:
+      'closeness to human walking (the gait lab): hip, knee and ankle curves against the human means, trunk lean, speed, cadence, step length, double support, arm swing against the legs (optionally the swing knee peak and the trunk lean 95th percentile)',
+    needs: () => ({ target: true, gaitTrace: true, gaitLab: true }),
+    value: (t, trace) => humanGaitScore(labOfTrace(trace.gait), t),
+  },
+);
 
 export const effortTerm = defineTerm(
   z
