@@ -18,6 +18,7 @@ export interface RouteSettings {
   standRadius?: number;
   targetSpeed?: number;
   resumeRadius?: number;
+  walkBack?: number;
 }
 
 export class FlagRoute {
@@ -34,6 +35,10 @@ export class FlagRoute {
   private readonly resume2: number;
   /** With a resumeRadius: it has stood within standRadius of the final flag and not walked since. */
   private arrived = false;
+  /** walkBack squared, or -1 without one. */
+  private readonly back2: number;
+  /** It has stood within standRadius of the final flag (walkBack's walk back starts only after). */
+  private stood = false;
 
   constructor(zones: Zone[], settings: RouteSettings) {
     const stand = settings.standRadius ?? 0,
@@ -44,6 +49,7 @@ export class FlagRoute {
     this.speed = settings.targetSpeed ?? 0;
     this.standRadius2 = stand * stand;
     this.resume2 = resume === undefined ? -1 : resume * resume;
+    this.back2 = settings.walkBack === undefined ? -1 : settings.walkBack * settings.walkBack;
   }
 
   /** Play mode: a new single flag (the last flag's radius), and from now on this one. */
@@ -52,6 +58,7 @@ export class FlagRoute {
     this.zones = [{ x, z, radius: last.radius }];
     this.leg = 0;
     this.arrived = false;
+    this.stood = false;
   }
 
   /** Moves on to the next flag once the pelvis is inside the current one (not past the last). */
@@ -77,6 +84,7 @@ export class FlagRoute {
       y = z.z - s.pos[PART.pelvis * 3 + 2];
     if (this.leg < this.zones.length - 1) return true;
     const d2 = x * x + y * y;
+    if (this.back2 >= 0 && standing && d2 < this.standRadius2) this.stood = true;
     if (this.resume2 < 0) return d2 >= this.standRadius2;
     if (!this.arrived) {
       if (d2 >= this.standRadius2) return true;
@@ -85,6 +93,25 @@ export class FlagRoute {
     }
     if (!standing || d2 < this.resume2) return false;
     this.arrived = false;
+    return true;
+  }
+
+  /**
+   * With a walkBack: once it has stood at the final flag and lies within walkBack of it, the unit
+   * vector toward the flag in the heading frame h (forward, right) into out, and true: the walk
+   * back keeps its heading and steps toward the flag, sideways or backward, instead of turning
+   * toward it while walking forward (a flag behind it nearer than the turning circle is circled).
+   */
+  walkingBack(s: Sensors, h: Heading, out: { f: number; s: number }): boolean {
+    if (!this.stood || this.leg < this.zones.length - 1) return false;
+    const z = this.zones[this.leg];
+    const x = z.x - s.pos[PART.pelvis * 3],
+      y = z.z - s.pos[PART.pelvis * 3 + 2];
+    const d2 = x * x + y * y;
+    if (!(d2 < this.back2) || d2 < 1e-12) return false;
+    const n = Math.sqrt(d2);
+    out.f = (x * h.hx + y * h.hz) / n;
+    out.s = (-x * h.hz + y * h.hx) / n;
     return true;
   }
 

@@ -128,6 +128,8 @@ export class CaptureController implements Controller {
   private readonly stagger: number;
   /** Fore-aft stagger (m) beyond which a recovery's first step is the unloaded foot's (firstLeg); -1: never. */
   private readonly unloadedStep: number;
+  /** The walk back's direction to the flag (heading frame), when walkingBack. */
+  private readonly toFlag = { f: 0, s: 0 };
   // Scratch.
   private readonly ax = new Float64Array(9);
   private readonly pelvisAx = new Float64Array(9);
@@ -193,7 +195,8 @@ export class CaptureController implements Controller {
     this.route.nextZone(s);
     const walk = this.route.walking(s, this.mode === Mode.stand);
     this.walkNow = walk;
-    if (walk) this.route.turn(s, this.h, this.dt);
+    const back = walk && this.route.walkingBack(s, this.h, this.toFlag);
+    if (walk && !back) this.route.turn(s, this.h, this.dt);
     const h = this.h;
     anklePos(s.pos, s.rot, PART.footL, this.ax, this.ankL);
     anklePos(s.pos, s.rot, PART.footR, this.ax, this.ankR);
@@ -219,6 +222,12 @@ export class CaptureController implements Controller {
       const up = this.wantNow + w.accel * this.dt;
       this.wantNow = want < up ? want : up;
       want = this.wantNow;
+    }
+    // The walk back (walkBack): the wanted velocity toward the flag, forward and sideways.
+    let wantS = 0;
+    if (back) {
+      wantS = want * this.toFlag.s;
+      want *= this.toFlag.f;
     }
 
     // Transitions.
@@ -268,6 +277,7 @@ export class CaptureController implements Controller {
       let stepF = q.stepGainFwd * vf * Math.sqrt(height / g + (vf * vf) / g2) - q.walkPlaceShare * want;
       if (this.sh && walk) stepF -= this.sh.placeSpeed * (want - vf);
       let stepS = gainS * vs * Math.sqrt(height / g + (vs * vs) / g2) + (side * q.stepWidth) / 2;
+      if (back) stepS -= q.walkPlaceShare * wantS;
       if (w && this.holdFrom < 0) {
         // Step timing: the farther the target lies out of reach, the sooner the step ends (never later).
         const out =

@@ -52,6 +52,13 @@ const SETTINGS = {
    * front one carrying the body); absent: the leg the body leans away from sideways, as before.
    */
   unloadedStep: finite().min(0).max(1).optional(),
+  /**
+   * Metres from the final flag within which, once it has stood there, the walk back keeps its
+   * heading and steps toward the flag (sideways or backward, the wanted velocity pointing at it);
+   * absent: the heading turns toward the flag at 1 rad/s while it walks forward, and a flag behind
+   * it nearer than that turning circle (0.5 m at 0.5 m/s) is circled.
+   */
+  walkBack: finite().min(0).max(10).optional(),
 };
 
 /** The capture family's settings, for the encodings over the same controller (gait-style.ts). */
