@@ -225,7 +225,8 @@ describe('a farm no single worker can stop or fool', () => {
         const local = await localRun(seed, LIAR_GENERATIONS);
         fakeWorker(liar);
         procs.push(await startWorkerProcess(redis.url, 1));
-        const file = join(dir, `farm-c-${seed}.json`);
+        // A file of its own per try: a failed try's file is still there, and --out refuses to overwrite it.
+        const file = join(dir, `farm-c-${seed}-try${tries}.json`);
         // No random share: only the kept results are checked (and the young-run rule's one per worker).
         const r = await cli(
           ...run(seed, LIAR_GENERATIONS),
