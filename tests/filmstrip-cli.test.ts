@@ -16,8 +16,7 @@ import { JudgeReportSchema } from '../src/core/judge/report.ts';
 import { judgePushes } from '../src/core/scenario/judging.ts';
 import { resolvePushes } from '../src/core/scenario/pushes.ts';
 
-const run = runEntry;
-const filmstrip = (...args: string[]) => run('scripts/filmstrip.ts', ...args);
+const filmstrip = (...args: string[]) => runEntry('scripts/filmstrip.ts', ...args);
 
 /** A PNG's size and its tEXt chunks; its pixels inflate to the size's rows. */
 function readPng(file: string): { width: number; height: number; texts: Record<string, string> } {
@@ -104,7 +103,7 @@ describe('npm run filmstrip: what it draws', () => {
     const out = join(dir, 'pushed.png');
     const [r, j] = await Promise.all([
       filmstrip(tiny, out, '--push-seed', String(seed), '--every', '1'),
-      run('scripts/judge.ts', tiny, '--push-seeds', String(seed), '--workers', '1', '--json'),
+      runEntry('scripts/judge.ts', tiny, '--push-seeds', String(seed), '--workers', '1', '--json'),
     ]);
     expect(r.code, r.stderr).toBe(0);
     const caption = r.stdout.trim().slice(`${out}: `.length);

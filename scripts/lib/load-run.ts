@@ -9,8 +9,6 @@ import { parseRunFile, RunFileError, type RunFile } from '../../src/core/runfile
 import { consistencyProblems } from '../../src/core/runfile/consistency.ts';
 import { ArgvError } from '../../src/core/util/argv.ts';
 
-const UsageError = ArgvError;
-
 /** The largest run file read (the page's limit): a device or a huge file is refused, not read. */
 const MAX_FILE_BYTES = 50 * 1024 * 1024;
 
@@ -21,34 +19,32 @@ export function loadRun(file: string, what = 'judge'): RunFile {
     st = statSync(file);
   } catch (e) {
     const code = (e as NodeJS.ErrnoException).code;
-    throw new UsageError(
+    throw new ArgvError(
       `${file}: ${code === 'ENOENT' ? 'no such file' : `cannot read the file (${code ?? (e as Error).message})`}`,
     );
   }
-  if (st.isDirectory()) throw new UsageError(`${file}: is a folder, not a run file`);
-  if (!st.isFile()) throw new UsageError(`${file}: not a regular file (a device or a pipe), not a run file`);
+  if (st.isDirectory()) throw new ArgvError(`${file}: is a folder, not a run file`);
+  if (!st.isFile()) throw new ArgvError(`${file}: not a regular file (a device or a pipe), not a run file`);
   if (st.size > MAX_FILE_BYTES)
-    throw new UsageError(`${file}: ${(st.size / 1024 / 1024).toFixed(1)} MB, larger than a run file may be (50 MB)`);
+    throw new ArgvError(`${file}: ${(st.size / 1024 / 1024).toFixed(1)} MB, larger than a run file may be (50 MB)`);
   let text: string;
   try {
     text = readFileSync(file, 'utf8');
   } catch (e) {
-    throw new UsageError(
-      `${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
-    );
+    throw new ArgvError(`${file}: cannot read the file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
   }
   let run: RunFile;
   try {
     run = parseRunFile(text, file);
   } catch (e) {
-    if (e instanceof RunFileError) throw new UsageError(e.message);
+    if (e instanceof RunFileError) throw new ArgvError(e.message);
     throw e;
   }
-  if (run.generations.length === 0) throw new UsageError(`${file}: the run has no completed generation to ${what} yet`);
+  if (run.generations.length === 0) throw new ArgvError(`${file}: the run has no completed generation to ${what} yet`);
   // What the log implies (elites, best list, stats, terms, status), as --replay checks it.
   const problems = consistencyProblems(run, { allowUnrebuilt: true });
   if (problems.length)
-    throw new UsageError(
+    throw new ArgvError(
       `${file}: refused, inconsistent: ${problems[0]}${problems.length > 1 ? ` (and ${problems.length - 1} more problem${problems.length > 2 ? 's' : ''})` : ''}`,
     );
   return run;
